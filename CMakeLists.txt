@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(shadelab VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHADELAB_WERROR "Treat compiler warnings as errors" OFF)
+option(SHADELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# --- dependencies: Debian 12 packages only (cmake/debian-packages.txt) -------------------------
+find_package(PkgConfig REQUIRED)
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json REQUIRED)
+# OpenImageIO through pkg-config: Debian's CMake config insists on its command-line tools
+# (openimageio-tools, which pulls in Qt) being installed.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(glfw3 REQUIRED)
+find_package(GTest REQUIRED)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+# OSMesa left Mesa in 25.1: the backend is built only where the library is found.
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+
+include(cmake/Warnings.cmake)
+include(cmake/EmbedShaders.cmake)
+
+add_subdirectory(app)
+
+enable_testing()
+#add_subdirectory(tests)

@@ -1,0 +1,61 @@
+# shadelab's code: one library (everything but main) that the binary and the tests share.
+add_library(shadelab_lib STATIC
+    core/image.cpp
+    core/image_io.cpp
+    scene/scene.cpp
+    scene/normals.cpp
+    scene/procedural.cpp
+    scene/builtin_scene.cpp
+    scene/gltf_loader.cpp
+    shading/frame.cpp
+    gpu/gl_api.cpp
+    gpu/shader_variant.cpp
+    gpu/program.cpp
+    gpu/renderer.cpp
+    gpu/platform/context.cpp
+    gpu/platform/egl_context.cpp
+    cli/render_options.cpp
+    cli/render_command.cpp
+)
+target_include_directories(shadelab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shadelab_lib
+    PUBLIC glm::glm fmt::fmt CLI11::CLI11
+    PRIVATE shadelab_warnings TinyGLTF::TinyGLTF PkgConfig::OIIO PkgConfig::EGL)
+# GLES 3 headers only: every GL call goes through gpu/gl_api.h's function table.
+target_compile_definitions(shadelab_lib PUBLIC GL_GLES_PROTOTYPES=0)
+if(OSMESA_FOUND)
+    target_sources(shadelab_lib PRIVATE gpu/platform/osmesa_context.cpp)
+    target_link_libraries(shadelab_lib PRIVATE PkgConfig::OSMESA)
+    target_compile_definitions(shadelab_lib PUBLIC SHADELAB_HAVE_OSMESA=1)
+    message(STATUS "shadelab: OSMesa found, the osmesa backend is built")
+else()
+    message(STATUS "shadelab: OSMesa not found, only the egl backend is built")
+endif()
+
+set(SHADELAB_SHADER_FILES
+    ${PROJECT_SOURCE_DIR}/shaders/lighting.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/surface.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/attributes.vert.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/flat.vert
+    ${PROJECT_SOURCE_DIR}/shaders/flat.frag
+    ${PROJECT_SOURCE_DIR}/shaders/gouraud.vert
+    ${PROJECT_SOURCE_DIR}/shaders/gouraud.frag
+    ${PROJECT_SOURCE_DIR}/shaders/phong.vert
+    ${PROJECT_SOURCE_DIR}/shaders/phong.frag
+)
+shadelab_embed_shaders(shadelab_lib
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
+    FILES ${SHADELAB_SHADER_FILES})
+
+add_executable(shadelab cli/main.cpp)
+target_link_libraries(shadelab PRIVATE shadelab_lib shadelab_warnings)
+# The binary lands at build/shadelab, where the README's commands call it.
+set_target_properties(shadelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Writes assets/: the project's own models, so their origin is clear.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/make_assets.cpp) # TEMP
+add_executable(shadelab-make-assets tools/make_assets.cpp)
+target_link_libraries(shadelab-make-assets PRIVATE shadelab_lib shadelab_warnings
+    TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+set_target_properties(shadelab-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif() # TEMP

@@ -1,0 +1,19 @@
+#pragma once
+// shadelab's subcommands, one file each. Each registers its options on the CLI11 app and
+// returns the function that runs it; the function returns the process exit code.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace shadelab::cli {
+
+using Command = std::function<int()>;
+
+// Exit codes shared by every subcommand.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1; // ran, but the result failed a check (compare, diff)
+inline constexpr int kExitError = 2;  // bad option, bad input, backend could not start
+
+Command addRenderCommand(CLI::App& app);
+
+} // namespace shadelab::cli

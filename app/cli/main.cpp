@@ -1,0 +1,41 @@
+// shadelab: flat, Gouraud and Phong shading of glTF models on Mesa, measured and tested.
+#include <iostream>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+    using namespace shadelab::cli;
+    CLI::App app{"shadelab: the lecture's flat, Gouraud and Phong shading, rendered on Mesa "
+                 "(EGL or OSMesa)"};
+    app.require_subcommand(1);
+    const std::vector<Command> commands = {addRenderCommand(app)};
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app.help();
+        return kExitOk;
+    } catch (const CLI::CallForAllHelp&) {
+        std::cout << app.help("", CLI::AppFormatMode::All);
+        return kExitOk;
+    } catch (const CLI::ParseError& e) {
+        // Help on a subcommand comes here too; CLI11 knows which one was asked for.
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::cerr << "shadelab: " << e.what() << " (see shadelab --help)\n";
+        return kExitError;
+    }
+    try {
+        for (const Command& command : commands)
+            if (const int code = command(); code >= 0) return code;
+        return kExitError;
+    } catch (const shadelab::Error& e) {
+        std::cerr << "shadelab: " << e.what() << '\n';
+        return kExitError;
+    } catch (const std::exception& e) {
+        std::cerr << "shadelab: internal error: " << e.what() << '\n';
+        return kExitError;
+    }
+}

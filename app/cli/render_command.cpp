@@ -1,0 +1,93 @@
+// shadelab render: draw a scene with one or all three shading modes, write PNGs.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/render_options.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "gpu/renderer.h"
+#include "scene/builtin_scene.h"
+#include "scene/gltf_loader.h"
+
+namespace shadelab::cli {
+namespace fs = std::filesystem;
+namespace {
+
+struct RenderCommand {
+    RenderOptions options;
+    std::string output;
+    std::string mode = "phong";
+
+    int run() const;
+};
+
+// --mode all writes OUT-flat.png, OUT-gouraud.png and OUT-phong.png beside OUT.png.
+fs::path outputFor(const fs::path& output, ShadingMode mode, bool all) {
+    if (!all) return output;
+    fs::path named = output;
+    named.replace_filename(output.stem().string() + "-" + toString(mode) + output.extension().string());
+    return named;
+}
+
+int RenderCommand::run() const {
+    RenderSettings settings = toSettings(options);
+    const fs::path outputPath(output);
+    if (outputPath.extension() != ".png" && outputPath.extension() != ".PNG")
+        throw Error("-o {}: the output must be a .png file", output);
+
+    Scene scene;
+    if (options.model.empty()) {
+        scene = builtinScene();
+    } else {
+        GltfLoadOptions load;
+        if (options.scene) load.scene = *options.scene;
+        LoadedScene loaded = loadGltf(options.model, load);
+        for (const std::string& warning : loaded.warnings)
+            std::cerr << "shadelab: warning: " << warning << '\n';
+        scene = std::move(loaded.scene);
+    }
+
+    std::vector<ShadingMode> modes;
+    if (mode == "all")
+        modes.assign(std::begin(kAllShadingModes), std::end(kAllShadingModes));
+    else
+        modes.push_back(mode == "flat" ? ShadingMode::Flat
+                        : mode == "gouraud" ? ShadingMode::Gouraud
+                                            : ShadingMode::Phong);
+
+    auto context = gpu::createHeadlessContext(toBackend(options));
+    gpu::Renderer renderer(*context);
+    renderer.setScene(scene);
+    // Every image is rendered before any is written: a failure leaves no partial set behind.
+    std::vector<std::pair<fs::path, Image>> images;
+    for (ShadingMode m : modes) {
+        settings.mode = m;
+        const Frame frame = resolveFrame(scene, settings);
+        images.emplace_back(outputFor(outputPath, m, mode == "all"), renderer.render(frame));
+    }
+    for (const auto& [path, image] : images) {
+        writePng(path, image);
+        std::cout << "wrote " << path.string() << '\n';
+    }
+    return kExitOk;
+}
+
+} // namespace
+
+Command addRenderCommand(CLI::App& app) {
+    auto command = std::make_shared<RenderCommand>();
+    CLI::App* sub = app.add_subcommand("render", "render a glTF model (or the built-in sphere) to PNG");
+    sub->add_option("-o,--output", command->output, "output PNG; with --mode all, OUT-MODE.png each")
+        ->required();
+    sub->add_option("--mode", command->mode, "shading mode: flat, gouraud, phong or all")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong", "all"}))
+        ->capture_default_str();
+    addRenderOptions(*sub, command->options);
+    return [command, sub]() { return sub->parsed() ? command->run() : -1; };
+}
+
+} // namespace shadelab::cli

@@ -1,0 +1,130 @@
+#include "cli/render_options.h"
+
+#include <charconv>
+#include <cmath>
+#include <vector>
+
+#include "core/error.h"
+
+namespace shadelab::cli {
+namespace {
+
+std::vector<double> parseNumbers(const std::string& option, const std::string& text,
+                                 std::size_t minCount, std::size_t maxCount, const char* form) {
+    std::vector<double> values;
+    const char* p = text.data();
+    const char* end = p + text.size();
+    while (p <= end) {
+        const char* comma = std::find(p, end, ',');
+        double value = 0.0;
+        auto [stop, ec] = std::from_chars(p, comma, value);
+        if (ec != std::errc() || stop != comma || !std::isfinite(value))
+            throw Error("{} '{}': expected {} (finite numbers separated by commas)", option, text, form);
+        values.push_back(value);
+        p = comma + 1;
+    }
+    if (values.size() < minCount || values.size() > maxCount)
+        throw Error("{} '{}': expected {}", option, text, form);
+    return values;
+}
+
+dvec3 parseVec3(const std::string& option, const std::string& text) {
+    const auto v = parseNumbers(option, text, 3, 3, "X,Y,Z");
+    return {v[0], v[1], v[2]};
+}
+
+vec3 parseColor(const std::string& option, const std::string& text) {
+    const auto v = parseNumbers(option, text, 3, 3, "R,G,B");
+    for (double c : v)
+        if (c < 0.0) throw Error("{} '{}': colour components must not be negative", option, text);
+    return vec3(dvec3(v[0], v[1], v[2]));
+}
+
+} // namespace
+
+void addRenderOptions(CLI::App& command, RenderOptions& o) {
+    command.add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere");
+    command.add_option("--backend", o.backend, "GPU backend: egl (surfaceless) or osmesa")
+        ->check(CLI::IsMember({"egl", "osmesa"}))
+        ->capture_default_str();
+    command.add_option("--size", o.size, "image size WxH")->capture_default_str();
+    command.add_option("--eye", o.eye, "camera position X,Y,Z (world); default: frames the scene");
+    command.add_option("--target", o.target, "point looked at X,Y,Z; default: the scene's centre");
+    command.add_option("--up", o.up, "up direction X,Y,Z; default 0,1,0");
+    command.add_option("--fov", o.fov, "vertical field of view in degrees")->capture_default_str();
+    command.add_option("--near", o.znear, "near plane distance; default: fits the scene");
+    command.add_option("--far", o.zfar, "far plane distance; default: fits the scene");
+    command.add_option("--camera", o.camera, "use the scene's N-th glTF camera (node order)");
+    command.add_option("--scene", o.scene, "draw the file's scene N instead of its default");
+    command.add_option("--light", o.light, "point light X,Y,Z in eye space (uLightPosition)");
+    command.add_option("--ambient", o.ambient, "ambient light colour R,G,B; default 0.1,0.1,0.1");
+    command.add_option("--diffuse", o.diffuse, "diffuse light colour R,G,B; default 0.7,0.7,0.7");
+    command.add_option("--specular", o.specular, "specular light colour R,G,B; default 0.7,0.7,0.7");
+    command.add_option("--shininess", o.shininess, "Phong exponent alpha")->capture_default_str();
+    command.add_option("--background", o.background, "clear colour R,G,B[,A]; default 0.1,0.1,0.1,1");
+    command.add_option("--normals", o.normals, "vertex normals: file, averaged or face")
+        ->check(CLI::IsMember({"file", "averaged", "face"}))
+        ->capture_default_str();
+    command.add_option("--precision", o.precision,
+                       "fragment float precision: highp, or mediump as the lecture declares")
+        ->check(CLI::IsMember({"highp", "mediump"}))
+        ->capture_default_str();
+}
+
+RenderSettings toSettings(const RenderOptions& o) {
+    RenderSettings s;
+    {
+        const auto x = o.size.find('x');
+        int width = 0, height = 0;
+        const char* begin = o.size.data();
+        const char* end = begin + o.size.size();
+        const bool ok = x != std::string::npos &&
+                        std::from_chars(begin, begin + x, width).ptr == begin + x &&
+                        std::from_chars(begin + x + 1, end, height).ptr == end;
+        if (!ok || width <= 0 || height <= 0)
+            throw Error("--size '{}': expected WIDTHxHEIGHT, two positive integers", o.size);
+        s.width = width;
+        s.height = height;
+    }
+    if (o.eye) s.eye = parseVec3("--eye", *o.eye);
+    if (o.target) s.target = parseVec3("--target", *o.target);
+    if (o.up) {
+        s.up = parseVec3("--up", *o.up);
+        if (glm::length(s.up) == 0.0) throw Error("--up '{}': must not be zero", *o.up);
+    }
+    if (!(o.fov > 0.0 && o.fov < 180.0)) throw Error("--fov {}: must be between 0 and 180 degrees", o.fov);
+    s.fovYDegrees = o.fov;
+    if (o.znear && !(*o.znear > 0.0 && std::isfinite(*o.znear)))
+        throw Error("--near {}: must be a positive distance", *o.znear);
+    if (o.zfar && !(std::isfinite(*o.zfar) && *o.zfar > o.znear.value_or(0.0)))
+        throw Error("--far {}: must be finite and beyond --near", *o.zfar);
+    s.znear = o.znear;
+    s.zfar = o.zfar;
+    s.camera = o.camera;
+    if (o.light) s.lightPositionEye = vec3(parseVec3("--light", *o.light));
+    if (o.ambient) s.ambient = parseColor("--ambient", *o.ambient);
+    if (o.diffuse) s.diffuse = parseColor("--diffuse", *o.diffuse);
+    if (o.specular) s.specular = parseColor("--specular", *o.specular);
+    if (!std::isfinite(o.shininess) || o.shininess < 0.0)
+        throw Error("--shininess {}: must be a finite number >= 0", o.shininess);
+    s.shininess = static_cast<float>(o.shininess);
+    if (o.background) {
+        const auto v = parseNumbers("--background", *o.background, 3, 4, "R,G,B or R,G,B,A");
+        for (double c : v)
+            if (c < 0.0 || c > 1.0)
+                throw Error("--background '{}': components must be within 0..1", *o.background);
+        s.background = vec4(static_cast<float>(v[0]), static_cast<float>(v[1]),
+                            static_cast<float>(v[2]), v.size() == 4 ? static_cast<float>(v[3]) : 1.0f);
+    }
+    s.normals = o.normals == "averaged" ? NormalSource::Averaged
+                : o.normals == "face"   ? NormalSource::Face
+                                        : NormalSource::File;
+    s.precision = o.precision == "mediump" ? Precision::Mediump : Precision::Highp;
+    return s;
+}
+
+gpu::Backend toBackend(const RenderOptions& o) {
+    return o.backend == "osmesa" ? gpu::Backend::Osmesa : gpu::Backend::Egl;
+}
+
+} // namespace shadelab::cli

@@ -1,0 +1,32 @@
+#include "core/image.h"
+
+#include <cassert>
+
+namespace shadelab {
+
+Image::Image(int width, int height, Rgba8 fill)
+    : width_(width), height_(height), bytes_(static_cast<std::size_t>(width) * height * 4) {
+    for (std::size_t i = 0; i < bytes_.size(); i += 4) {
+        bytes_[i + 0] = fill.r;
+        bytes_[i + 1] = fill.g;
+        bytes_[i + 2] = fill.b;
+        bytes_[i + 3] = fill.a;
+    }
+}
+
+Rgba8 Image::at(int x, int y) const {
+    assert(x >= 0 && x < width_ && y >= 0 && y < height_);
+    const std::uint8_t* p = &bytes_[(static_cast<std::size_t>(y) * width_ + x) * 4];
+    return {p[0], p[1], p[2], p[3]};
+}
+
+void Image::set(int x, int y, Rgba8 value) {
+    assert(x >= 0 && x < width_ && y >= 0 && y < height_);
+    std::uint8_t* p = &bytes_[(static_cast<std::size_t>(y) * width_ + x) * 4];
+    p[0] = value.r;
+    p[1] = value.g;
+    p[2] = value.b;
+    p[3] = value.a;
+}
+
+} // namespace shadelab

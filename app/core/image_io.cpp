@@ -1,0 +1,112 @@
+#include "core/image_io.h"
+
+#include <atomic>
+#include <memory>
+#include <system_error>
+#include <unistd.h>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include "core/error.h"
+
+namespace shadelab {
+namespace fs = std::filesystem;
+namespace {
+
+// OpenImageIO's messages can span lines; an Error is one line.
+std::string oneLine(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    return text.empty() ? "unknown error" : text;
+}
+
+Image readOpened(OIIO::ImageInput& input, const std::string& what) {
+    const OIIO::ImageSpec& spec = input.spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw Error("{}: image has no pixels", what);
+    constexpr long long maxPixels = 1LL << 28; // 256 Mpixel, 1 GiB as RGBA8
+    if (static_cast<long long>(spec.width) * spec.height > maxPixels)
+        throw Error("{}: image of {}x{} pixels is larger than shadelab accepts", what, spec.width,
+                    spec.height);
+    const int channels = spec.nchannels;
+    std::vector<std::uint8_t> raw(static_cast<std::size_t>(spec.width) * spec.height * channels);
+    if (!input.read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, raw.data()))
+        throw Error("{}: cannot decode image: {}", what, oneLine(input.geterror()));
+
+    Image image(spec.width, spec.height);
+    std::uint8_t* out = image.data();
+    for (std::size_t i = 0, n = static_cast<std::size_t>(spec.width) * spec.height; i < n; ++i) {
+        const std::uint8_t* in = &raw[i * channels];
+        const bool grey = channels < 3;
+        out[i * 4 + 0] = in[0];
+        out[i * 4 + 1] = grey ? in[0] : in[1];
+        out[i * 4 + 2] = grey ? in[0] : in[2];
+        out[i * 4 + 3] = channels == 2 ? in[1] : channels >= 4 ? in[3] : 255;
+    }
+    return image;
+}
+
+} // namespace
+
+Image readImage(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw Error("{}: no such file", path.string());
+    auto input = OIIO::ImageInput::open(path.string());
+    if (!input)
+        throw Error("{}: cannot read image: {}", path.string(), oneLine(OIIO::geterror()));
+    return readOpened(*input, path.string());
+}
+
+Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what) {
+    // Pick the decoder from the signature, not from a file name (data URIs and .glb buffers
+    // have none).
+    const char* format = nullptr;
+    if (bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G')
+        format = "png";
+    else if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF)
+        format = "jpeg";
+    if (!format) throw Error("{}: not a PNG or JPEG image", what);
+
+    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
+    const std::string name = std::string("memory.") + format; // the extension picks the decoder
+    OIIO::ImageSpec config;
+    auto input = OIIO::ImageInput::open(name, &config, &reader);
+    if (!input) throw Error("{}: cannot decode {}: {}", what, format, oneLine(OIIO::geterror()));
+    Image image = readOpened(*input, what);
+    input->close();
+    return image;
+}
+
+void writePng(const fs::path& path, const Image& image) {
+    if (image.empty()) throw Error("{}: refusing to write an empty image", path.string());
+    std::error_code ec;
+    const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    fs::create_directories(parent, ec);
+    if (ec) throw Error("{}: cannot create folder {}: {}", path.string(), parent.string(), ec.message());
+
+    // Unique per process and call, in the target's folder so rename() cannot cross devices.
+    static std::atomic<unsigned> counter{0};
+    const fs::path temporary = parent / fmt::format(".{}.{}.{}.tmp", path.filename().string(),
+                                                    ::getpid(), counter++);
+    auto output = OIIO::ImageOutput::create("png");
+    if (!output) throw Error("{}: no PNG encoder: {}", path.string(), oneLine(OIIO::geterror()));
+    OIIO::ImageSpec spec(image.width(), image.height(), 4, OIIO::TypeDesc::UINT8);
+    spec.attribute("png:compressionLevel", 1);
+    spec.attribute("png:filter", 0x08); // libpng's PNG_FILTER_NONE
+    const auto fail = [&](const std::string& problem) {
+        fs::remove(temporary, ec);
+        throw Error("{}: cannot write PNG: {}", path.string(), oneLine(problem));
+    };
+    if (!output->open(temporary.string(), spec)) fail(output->geterror());
+    if (!output->write_image(OIIO::TypeDesc::UINT8, image.data())) fail(output->geterror());
+    if (!output->close()) fail(output->geterror());
+    fs::rename(temporary, path, ec);
+    if (ec) {
+        fs::remove(temporary, ec);
+        throw Error("{}: cannot write PNG: {}", path.string(), ec.message());
+    }
+}
+
+} // namespace shadelab

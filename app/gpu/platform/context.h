@@ -1,0 +1,36 @@
+#pragma once
+// A current GL ES 3 context and its function table. Contexts only: creating one, making it
+// current, loading its entry points. Rendering lives in gpu/renderer.h, which works the same
+// on every context (headless EGL, OSMesa, the viewer's GLFW window).
+#include <memory>
+#include <string>
+
+#include "gpu/gl_api.h"
+
+namespace shadelab::gpu {
+
+enum class Backend { Egl, Osmesa };
+const char* toString(Backend backend);
+// Whether this build has the backend (OSMesa is optional: Mesa 25.1 removed it).
+bool backendCompiledIn(Backend backend);
+
+class Context {
+public:
+    virtual ~Context() = default;
+    const GlApi& gl() const { return gl_; }
+    virtual const char* backendName() const = 0;
+    // "OpenGL ES 3.2 Mesa 22.3.6, llvmpipe (LLVM 15.0.6, 256 bits)"
+    std::string description() const;
+
+protected:
+    GlApi gl_;
+};
+
+// A headless context, made current on the calling thread. Throws Error in one line if the
+// backend cannot start, naming the other backend to try.
+std::unique_ptr<Context> createHeadlessContext(Backend backend);
+
+std::unique_ptr<Context> createEglContext();
+std::unique_ptr<Context> createOsmesaContext();
+
+} // namespace shadelab::gpu

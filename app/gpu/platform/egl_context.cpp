@@ -1,0 +1,96 @@
+// Headless EGL: Mesa's surfaceless platform (no window system, no GPU needed: llvmpipe), or,
+// where that is missing, the first EGL device. A GLES 3 context with no surface at all; the
+// renderer draws into its own framebuffer object.
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+
+#include "core/error.h"
+#include "gpu/platform/context.h"
+
+namespace shadelab::gpu {
+namespace {
+
+const char* eglErrorName(EGLint error) {
+    switch (error) {
+    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+    default: return "EGL error";
+    }
+}
+
+[[noreturn]] void fail(const char* what) {
+    throw Error("--backend egl: {} ({}); try --backend osmesa", what, eglErrorName(eglGetError()));
+}
+
+class EglContext final : public Context {
+public:
+    EglContext() {
+        const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+        const std::string extensions = clientExtensions ? clientExtensions : "";
+        auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+            eglGetProcAddress("eglGetPlatformDisplayEXT"));
+        if (!getPlatformDisplay) fail("EGL has no eglGetPlatformDisplayEXT");
+        if (extensions.find("EGL_MESA_platform_surfaceless") != std::string::npos)
+            display_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+        EGLint major = 0, minor = 0;
+        if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor)) {
+            display_ = deviceDisplay(getPlatformDisplay);
+            if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor))
+                fail("cannot open a headless EGL display (surfaceless or device platform)");
+        }
+        if (!eglBindAPI(EGL_OPENGL_ES_API)) fail("cannot bind the OpenGL ES API");
+        const EGLint contextAttributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3,
+                                            EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
+        // No config and no surface: EGL_KHR_no_config_context + EGL_KHR_surfaceless_context.
+        context_ = eglCreateContext(display_, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, contextAttributes);
+        if (context_ == EGL_NO_CONTEXT) {
+            const EGLint configAttributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT, EGL_NONE};
+            EGLConfig config = nullptr;
+            EGLint count = 0;
+            if (eglChooseConfig(display_, configAttributes, &config, 1, &count) && count > 0)
+                context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, contextAttributes);
+        }
+        if (context_ == EGL_NO_CONTEXT) fail("cannot create an OpenGL ES 3 context");
+        if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+            fail("cannot make the context current without a surface");
+        gl_.load([](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); },
+                 "--backend egl");
+    }
+
+    ~EglContext() override {
+        if (display_ != EGL_NO_DISPLAY) {
+            eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+            if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
+            eglTerminate(display_);
+        }
+    }
+
+    const char* backendName() const override { return "egl"; }
+
+private:
+    static EGLDisplay deviceDisplay(PFNEGLGETPLATFORMDISPLAYEXTPROC getPlatformDisplay) {
+        auto queryDevices =
+            reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+        if (!queryDevices) return EGL_NO_DISPLAY;
+        EGLDeviceEXT devices[8];
+        EGLint count = 0;
+        if (!queryDevices(8, devices, &count) || count == 0) return EGL_NO_DISPLAY;
+        return getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[0], nullptr);
+    }
+
+    EGLDisplay display_ = EGL_NO_DISPLAY;
+    EGLContext context_ = EGL_NO_CONTEXT;
+};
+
+} // namespace
+
+std::unique_ptr<Context> createEglContext() { return std::make_unique<EglContext>(); }
+
+} // namespace shadelab::gpu

@@ -1,0 +1,51 @@
+// OSMesa: Mesa's off-screen interface, a desktop GL core-profile context on llvmpipe. It runs
+// the same GLSL ES 3.00 shaders (GL 4.3 / ARB_ES3_compatibility accept #version 300 es). The
+// 1x1 colour buffer OSMesa insists on is never drawn to: the renderer uses its own FBO.
+#include <GL/osmesa.h>
+
+#include "core/error.h"
+#include "gpu/platform/context.h"
+
+namespace shadelab::gpu {
+namespace {
+
+class OsmesaContext final : public Context {
+public:
+    OsmesaContext() {
+        const int attributes[] = {OSMESA_FORMAT,
+                                  OSMESA_RGBA,
+                                  OSMESA_DEPTH_BITS,
+                                  0,
+                                  OSMESA_PROFILE,
+                                  OSMESA_CORE_PROFILE,
+                                  OSMESA_CONTEXT_MAJOR_VERSION,
+                                  4,
+                                  OSMESA_CONTEXT_MINOR_VERSION,
+                                  3,
+                                  0};
+        context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+        if (!context_)
+            throw Error("--backend osmesa: cannot create an OSMesa GL 4.3 core context; try "
+                        "--backend egl");
+        if (!OSMesaMakeCurrent(context_, &pixel_, GL_UNSIGNED_BYTE, 1, 1))
+            throw Error("--backend osmesa: cannot make the OSMesa context current; try --backend egl");
+        gl_.load([](const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); },
+                 "--backend osmesa");
+    }
+
+    ~OsmesaContext() override {
+        if (context_) OSMesaDestroyContext(context_);
+    }
+
+    const char* backendName() const override { return "osmesa"; }
+
+private:
+    OSMesaContext context_ = nullptr;
+    unsigned int pixel_ = 0;
+};
+
+} // namespace
+
+std::unique_ptr<Context> createOsmesaContext() { return std::make_unique<OsmesaContext>(); }
+
+} // namespace shadelab::gpu

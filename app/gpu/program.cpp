@@ -1,0 +1,99 @@
+#include "gpu/program.h"
+
+#include <vector>
+
+#include "core/error.h"
+
+namespace shadelab::gpu {
+namespace {
+
+std::string oneLine(std::string text) {
+    std::string out;
+    for (char c : text) {
+        if (c == '\n') {
+            if (!out.empty() && out.back() != ' ') out += "; ";
+        } else if (c != '\r') {
+            out += c;
+        }
+    }
+    while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+    return out;
+}
+
+GLuint compile(const GlApi& gl, GLenum stage, const std::string& file, const ShaderVariant& variant) {
+    const StageSource source = assembleStage(file, variant);
+    const GLuint shader = gl.CreateShader(stage);
+    const char* text = source.text.c_str();
+    gl.ShaderSource(shader, 1, &text, nullptr);
+    gl.CompileShader(shader);
+    GLint ok = GL_FALSE;
+    gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        GLint length = 0;
+        gl.GetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+        std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
+        gl.GetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
+        gl.DeleteShader(shader);
+        throw Error("shaders/{}: does not compile: {}", file, oneLine(source.translateLog(log.data())));
+    }
+    return shader;
+}
+
+} // namespace
+
+Program::Program(const GlApi& gl, const ShaderVariant& variant) : gl_(gl), variant_(variant) {
+    const std::string vertexFile = vertexFileOf(variant.mode);
+    const std::string fragmentFile = fragmentFileOf(variant.mode);
+    const GLuint vertex = compile(gl, GL_VERTEX_SHADER, vertexFile, variant);
+    GLuint fragment = 0;
+    try {
+        fragment = compile(gl, GL_FRAGMENT_SHADER, fragmentFile, variant);
+    } catch (...) {
+        gl.DeleteShader(vertex);
+        throw;
+    }
+    program_ = gl.CreateProgram();
+    gl.AttachShader(program_, vertex);
+    gl.AttachShader(program_, fragment);
+    gl.BindAttribLocation(program_, kPositionLocation, "aVertexPosition");
+    gl.BindAttribLocation(program_, kNormalLocation, "aVertexNormal");
+    gl.BindAttribLocation(program_, kTexCoordLocation, "aTextureCoordinates");
+    gl.BindAttribLocation(program_, kColorLocation, "aVertexColor");
+    gl.BindAttribLocation(program_, kFaceCentroidLocation, "aFaceCentroid");
+    gl.BindAttribLocation(program_, kFaceNormalLocation, "aFaceNormal");
+    gl.LinkProgram(program_);
+    gl.DeleteShader(vertex); // the program keeps them alive
+    gl.DeleteShader(fragment);
+    GLint ok = GL_FALSE;
+    gl.GetProgramiv(program_, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        GLint length = 0;
+        gl.GetProgramiv(program_, GL_INFO_LOG_LENGTH, &length);
+        std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
+        gl.GetProgramInfoLog(program_, static_cast<GLsizei>(log.size()), nullptr, log.data());
+        gl.DeleteProgram(program_);
+        throw Error("shaders/{} + shaders/{}: do not link: {}", vertexFile, fragmentFile,
+                    oneLine(log.data()));
+    }
+    const auto location = [&](const char* name) { return gl.GetUniformLocation(program_, name); };
+    uniforms_.mvMatrix = location("uMVMatrix");
+    uniforms_.pMatrix = location("uPMatrix");
+    uniforms_.nMatrix = location("uNMatrix");
+    uniforms_.ambientLightColor = location("uAmbientLightColor");
+    uniforms_.lightPosition = location("uLightPosition");
+    uniforms_.diffuseLightColor = location("uDiffuseLightColor");
+    uniforms_.specularLightColor = location("uSpecularLightColor");
+    uniforms_.spotDirection = location("uSpotDirection");
+    uniforms_.spotScaleOffset = location("uSpotScaleOffset");
+    uniforms_.shininess = location("uShininess");
+    uniforms_.baseColorFactor = location("uBaseColorFactor");
+    uniforms_.sampler = location("uSampler");
+    uniforms_.alphaCutoff = location("uAlphaCutoff");
+    gl.check("linking the shader program");
+}
+
+Program::~Program() {
+    if (program_) gl_.DeleteProgram(program_);
+}
+
+} // namespace shadelab::gpu

@@ -1,0 +1,313 @@
+#include "gpu/renderer.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/error.h"
+#include "scene/normals.h"
+
+namespace shadelab::gpu {
+namespace {
+
+template <typename T>
+GLuint uploadArray(const GlApi& gl, GLenum target, const std::vector<T>& data) {
+    GLuint buffer = 0;
+    gl.GenBuffers(1, &buffer);
+    gl.BindBuffer(target, buffer);
+    gl.BufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(), GL_STATIC_DRAW);
+    return buffer;
+}
+
+void setFloatAttribute(const GlApi& gl, GLuint location, int components) {
+    gl.EnableVertexAttribArray(location);
+    gl.VertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, 0, nullptr);
+}
+
+bool isMipmapFilter(int filter) {
+    return filter == GL_NEAREST_MIPMAP_NEAREST || filter == GL_LINEAR_MIPMAP_NEAREST ||
+           filter == GL_NEAREST_MIPMAP_LINEAR || filter == GL_LINEAR_MIPMAP_LINEAR;
+}
+bool isWrap(int wrap) {
+    return wrap == GL_REPEAT || wrap == GL_CLAMP_TO_EDGE || wrap == GL_MIRRORED_REPEAT;
+}
+
+mat4 toFloat(const dmat4& m) { return mat4(m); }
+mat3 toFloat(const dmat3& m) { return mat3(m); }
+
+} // namespace
+
+Renderer::Renderer(const Context& context) : gl_(context.gl()) {}
+
+Renderer::~Renderer() {
+    releaseScene();
+    programs_.clear();
+    if (framebuffer_) gl_.DeleteFramebuffers(1, &framebuffer_);
+    if (colorBuffer_) gl_.DeleteRenderbuffers(1, &colorBuffer_);
+    if (depthBuffer_) gl_.DeleteRenderbuffers(1, &depthBuffer_);
+}
+
+void Renderer::releaseScene() {
+    for (auto& [key, mesh] : meshes_) {
+        gl_.DeleteVertexArrays(1, &mesh.vertexArray);
+        gl_.DeleteBuffers(static_cast<GLsizei>(mesh.buffers.size()), mesh.buffers.data());
+    }
+    meshes_.clear();
+    for (auto& [index, texture] : textures_) gl_.DeleteTextures(1, &texture);
+    textures_.clear();
+    scene_ = nullptr;
+}
+
+void Renderer::setScene(const Scene& scene) {
+    releaseScene();
+    scene_ = &scene;
+}
+
+int Renderer::maxFramebufferSize() const {
+    GLint renderbuffer = 0;
+    GLint viewport[2] = {0, 0};
+    gl_.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
+    gl_.GetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
+    return std::min({renderbuffer, viewport[0], viewport[1]});
+}
+
+Renderer::GpuMesh& Renderer::meshFor(int meshIndex, Layout layout) {
+    const auto key = std::make_pair(meshIndex, layout);
+    if (auto it = meshes_.find(key); it != meshes_.end()) return it->second;
+
+    const Mesh& source = scene_->meshes[meshIndex];
+    const Material& material = scene_->materialOf(source);
+    Mesh mesh;
+    FaceAttributes faces;
+    switch (layout) {
+    case Layout::FileNormals: mesh = withNormals(source, NormalSource::File); break;
+    case Layout::AveragedNormals: mesh = withNormals(source, NormalSource::Averaged); break;
+    case Layout::FaceNormals: mesh = withNormals(source, NormalSource::Face); break;
+    case Layout::Flat:
+        mesh = unshareVertices(source);
+        faces = faceAttributes(mesh);
+        break;
+    }
+
+    GpuMesh gpu;
+    gl_.GenVertexArrays(1, &gpu.vertexArray);
+    gl_.BindVertexArray(gpu.vertexArray);
+    const auto attribute = [&](const auto& data, GLuint location, int components) {
+        gpu.buffers.push_back(uploadArray(gl_, GL_ARRAY_BUFFER, data));
+        setFloatAttribute(gl_, location, components);
+    };
+    attribute(mesh.positions, kPositionLocation, 3);
+    if (layout == Layout::Flat) {
+        attribute(faces.centroids, kFaceCentroidLocation, 3);
+        attribute(faces.normals, kFaceNormalLocation, 3);
+    } else {
+        attribute(mesh.normals, kNormalLocation, 3);
+    }
+    // Only the texture coordinates the material samples, only colours the mesh has.
+    const auto& texcoords = mesh.texcoords[material.baseColorTexCoord];
+    if (material.baseColorTexture >= 0 && !texcoords.empty())
+        attribute(texcoords, kTexCoordLocation, 2);
+    if (!mesh.colors.empty()) attribute(mesh.colors, kColorLocation, 4);
+
+    // An unshared mesh's indices are 0, 1, 2, ...: draw it without an index buffer.
+    gpu.indexed = layout == Layout::FileNormals || layout == Layout::AveragedNormals;
+    if (layout == Layout::FileNormals && source.normals.empty()) gpu.indexed = false;
+    if (gpu.indexed) {
+        gpu.buffers.push_back(uploadArray(gl_, GL_ELEMENT_ARRAY_BUFFER, mesh.indices));
+        gpu.vertexCount = static_cast<GLsizei>(mesh.indices.size());
+    } else {
+        gpu.vertexCount = static_cast<GLsizei>(mesh.positions.size());
+    }
+    gl_.BindVertexArray(0);
+    gl_.check("uploading a mesh");
+    return meshes_.emplace(key, std::move(gpu)).first->second;
+}
+
+Program& Renderer::programFor(const ShaderVariant& variant) {
+    for (auto& program : programs_)
+        if (program->variant() == variant) return *program;
+    programs_.push_back(std::make_unique<Program>(gl_, variant));
+    return *programs_.back();
+}
+
+GLuint Renderer::textureFor(int textureIndex) {
+    if (auto it = textures_.find(textureIndex); it != textures_.end()) return it->second;
+    const Texture& texture = scene_->textures[textureIndex];
+    const Image& image = scene_->images[texture.image];
+    const Sampler& sampler = texture.sampler;
+    GLuint id = 0;
+    gl_.GenTextures(1, &id);
+    gl_.BindTexture(GL_TEXTURE_2D, id);
+    gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // Rows go up top row first, so t = 0 is the image's top row, which is where glTF puts v = 0.
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width(), image.height(), 0, GL_RGBA,
+                   GL_UNSIGNED_BYTE, image.data());
+    const int minFilter = (isMipmapFilter(sampler.minFilter) || sampler.minFilter == GL_NEAREST ||
+                           sampler.minFilter == GL_LINEAR)
+                              ? sampler.minFilter
+                              : GL_LINEAR_MIPMAP_LINEAR;
+    const int magFilter = sampler.magFilter == GL_NEAREST ? GL_NEAREST : GL_LINEAR;
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, minFilter);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, magFilter);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, isWrap(sampler.wrapS) ? sampler.wrapS : GL_REPEAT);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, isWrap(sampler.wrapT) ? sampler.wrapT : GL_REPEAT);
+    if (isMipmapFilter(minFilter)) gl_.GenerateMipmap(GL_TEXTURE_2D);
+    gl_.check("uploading a texture");
+    textures_.emplace(textureIndex, id);
+    return id;
+}
+
+void Renderer::drawInstance(const Frame& frame, const Instance& instance) {
+    const Mesh& mesh = scene_->meshes[instance.mesh];
+    if (mesh.indices.empty()) return;
+    const Material& material = scene_->materialOf(mesh);
+
+    Layout layout = Layout::Flat;
+    if (frame.mode != ShadingMode::Flat) {
+        switch (frame.normals) {
+        case NormalSource::File: layout = Layout::FileNormals; break;
+        case NormalSource::Averaged: layout = Layout::AveragedNormals; break;
+        case NormalSource::Face: layout = Layout::FaceNormals; break;
+        }
+    }
+    ShaderVariant variant;
+    variant.mode = frame.mode;
+    variant.textured = material.baseColorTexture >= 0 &&
+                       !mesh.texcoords[material.baseColorTexCoord].empty();
+    variant.vertexColors = !mesh.colors.empty();
+    variant.lightCount = static_cast<int>(frame.lights.size());
+    variant.spotLights = std::any_of(frame.lights.begin(), frame.lights.end(),
+                                     [](const LightEye& l) { return l.spot; });
+    variant.alphaMode = material.alphaMode;
+    variant.precision = frame.precision;
+    Program& program = programFor(variant);
+    const ProgramUniforms& u = program.uniforms();
+    gl_.UseProgram(program.id());
+
+    const InstanceMatrices matrices = instanceMatrices(frame, instance);
+    const mat4 mvMatrix = toFloat(matrices.eyeFromModel);
+    const mat4 pMatrix = toFloat(frame.clipFromEye);
+    const mat3 nMatrix = toFloat(matrices.normalEyeFromModel);
+    gl_.UniformMatrix4fv(u.mvMatrix, 1, GL_FALSE, glm::value_ptr(mvMatrix));
+    gl_.UniformMatrix4fv(u.pMatrix, 1, GL_FALSE, glm::value_ptr(pMatrix));
+    gl_.UniformMatrix3fv(u.nMatrix, 1, GL_FALSE, glm::value_ptr(nMatrix));
+
+    const std::size_t n = frame.lights.size();
+    std::vector<vec4> positions(n);
+    std::vector<vec3> diffuse(n), specular(n), spotDirections(n);
+    std::vector<vec2> spotScaleOffsets(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        positions[i] = frame.lights[i].position;
+        diffuse[i] = frame.lights[i].diffuse;
+        specular[i] = frame.lights[i].specular;
+        spotDirections[i] = frame.lights[i].spotDirection;
+        spotScaleOffsets[i] = vec2(frame.lights[i].spotScale, frame.lights[i].spotOffset);
+    }
+    const auto count = static_cast<GLsizei>(n);
+    gl_.Uniform3fv(u.ambientLightColor, 1, glm::value_ptr(frame.ambient));
+    gl_.Uniform4fv(u.lightPosition, count, glm::value_ptr(positions[0]));
+    gl_.Uniform3fv(u.diffuseLightColor, count, glm::value_ptr(diffuse[0]));
+    gl_.Uniform3fv(u.specularLightColor, count, glm::value_ptr(specular[0]));
+    if (variant.spotLights) {
+        gl_.Uniform3fv(u.spotDirection, count, glm::value_ptr(spotDirections[0]));
+        gl_.Uniform2fv(u.spotScaleOffset, count, glm::value_ptr(spotScaleOffsets[0]));
+    }
+    gl_.Uniform1f(u.shininess, frame.shininess);
+    gl_.Uniform4fv(u.baseColorFactor, 1, glm::value_ptr(material.baseColorFactor));
+    if (material.alphaMode == AlphaMode::Mask) gl_.Uniform1f(u.alphaCutoff, material.alphaCutoff);
+    if (variant.textured) {
+        gl_.ActiveTexture(GL_TEXTURE0);
+        gl_.BindTexture(GL_TEXTURE_2D, textureFor(material.baseColorTexture));
+        gl_.Uniform1i(u.sampler, 0);
+    }
+
+    // GL decides front and back from the winding in window space; a mirroring transform turns
+    // counter-clockwise triangles clockwise there.
+    if (material.doubleSided) {
+        gl_.Disable(GL_CULL_FACE);
+    } else {
+        gl_.Enable(GL_CULL_FACE);
+        gl_.CullFace(GL_BACK);
+    }
+    gl_.FrontFace(matrices.mirrored ? GL_CW : GL_CCW);
+
+    const GpuMesh& gpu = meshFor(instance.mesh, layout);
+    gl_.BindVertexArray(gpu.vertexArray);
+    if (gpu.indexed)
+        gl_.DrawElements(GL_TRIANGLES, gpu.vertexCount, GL_UNSIGNED_INT, nullptr);
+    else
+        gl_.DrawArrays(GL_TRIANGLES, 0, gpu.vertexCount);
+    gl_.BindVertexArray(0);
+    gl_.check("drawing a mesh");
+}
+
+void Renderer::draw(const Frame& frame) {
+    if (!scene_) throw Error("internal: Renderer::draw without a scene");
+    gl_.Viewport(0, 0, frame.width, frame.height);
+    gl_.ClearColor(frame.background.r, frame.background.g, frame.background.b, frame.background.a);
+    gl_.ClearDepthf(1.0f);
+    gl_.DepthMask(GL_TRUE);
+    gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl_.Enable(GL_DEPTH_TEST);
+    gl_.DepthFunc(GL_LESS);
+    gl_.Disable(GL_BLEND);
+    for (const Instance& instance : scene_->instances)
+        if (scene_->materialOf(scene_->meshes[instance.mesh]).alphaMode != AlphaMode::Blend)
+            drawInstance(frame, instance);
+    // Blended surfaces after the opaque ones, testing depth but not writing it.
+    gl_.Enable(GL_BLEND);
+    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl_.DepthMask(GL_FALSE);
+    for (const Instance& instance : scene_->instances)
+        if (scene_->materialOf(scene_->meshes[instance.mesh]).alphaMode == AlphaMode::Blend)
+            drawInstance(frame, instance);
+    gl_.DepthMask(GL_TRUE);
+    gl_.Disable(GL_BLEND);
+    gl_.check("drawing the scene");
+}
+
+void Renderer::ensureFramebuffer(int width, int height) {
+    const int limit = maxFramebufferSize();
+    if (width > limit || height > limit)
+        throw Error("--size {}x{}: larger than this driver's limit of {} pixels a side", width,
+                    height, limit);
+    if (framebuffer_ && width == framebufferWidth_ && height == framebufferHeight_) return;
+    if (!framebuffer_) {
+        gl_.GenFramebuffers(1, &framebuffer_);
+        gl_.GenRenderbuffers(1, &colorBuffer_);
+        gl_.GenRenderbuffers(1, &depthBuffer_);
+    }
+    gl_.BindRenderbuffer(GL_RENDERBUFFER, colorBuffer_);
+    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    gl_.BindRenderbuffer(GL_RENDERBUFFER, depthBuffer_);
+    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colorBuffer_);
+    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depthBuffer_);
+    gl_.check("creating the off-screen framebuffer");
+    const GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        throw Error("--size {}x{}: the off-screen framebuffer is incomplete (0x{:04x})", width,
+                    height, status);
+    framebufferWidth_ = width;
+    framebufferHeight_ = height;
+}
+
+Image Renderer::render(const Frame& frame) {
+    ensureFramebuffer(frame.width, frame.height);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    draw(frame);
+    Image image(frame.width, frame.height);
+    std::vector<std::uint8_t> bottomUp(image.byteCount());
+    gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl_.ReadPixels(0, 0, frame.width, frame.height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
+    gl_.check("reading back the image");
+    // GL's row 0 is the bottom of the picture; an Image's row 0 is the top.
+    const std::size_t rowBytes = static_cast<std::size_t>(frame.width) * 4;
+    for (int y = 0; y < frame.height; ++y)
+        std::memcpy(image.data() + static_cast<std::size_t>(y) * rowBytes,
+                    bottomUp.data() + static_cast<std::size_t>(frame.height - 1 - y) * rowBytes,
+                    rowBytes);
+    return image;
+}
+
+} // namespace shadelab::gpu

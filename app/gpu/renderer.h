@@ -1,0 +1,69 @@
+#pragma once
+// The GPU-style pipeline: draws a Scene as a Frame describes it with the shaders of shaders/,
+// on whatever GL ES 3 context it is given. The same code draws for `render` (headless, into
+// an FBO, read back) and for the viewer's window (into its default framebuffer).
+//
+// It uploads and compiles only what a draw needs, on first use, and keeps it: per mesh the
+// vertex layout of the mode (indexed with vertex normals for Gouraud and Phong, one vertex per
+// triangle corner with face centroid and normal for flat), per material the textures it
+// samples, per ShaderVariant one program.
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "core/image.h"
+#include "gpu/platform/context.h"
+#include "gpu/program.h"
+#include "scene/scene.h"
+#include "shading/frame.h"
+
+namespace shadelab::gpu {
+
+class Renderer {
+public:
+    explicit Renderer(const Context& context);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // The scene must outlive its use; setting another drops what was uploaded for the last.
+    void setScene(const Scene& scene);
+
+    // Draws into the currently bound framebuffer (viewport 0, 0, width, height): clears to the
+    // background, then the opaque and masked instances, then the blended ones in scene order.
+    void draw(const Frame& frame);
+
+    // Draws into an off-screen RGBA8 + 24-bit depth framebuffer of the frame's size and reads it
+    // back, rows top to bottom.
+    Image render(const Frame& frame);
+
+    // Largest width or height render() accepts (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_VIEWPORT_DIMS).
+    int maxFramebufferSize() const;
+    int programsCompiled() const { return static_cast<int>(programs_.size()); }
+
+private:
+    enum class Layout { FileNormals, AveragedNormals, FaceNormals, Flat };
+    struct GpuMesh {
+        GLuint vertexArray = 0;
+        std::vector<GLuint> buffers;
+        GLsizei vertexCount = 0; // draw count: indices, or vertices when not indexed
+        bool indexed = false;
+    };
+
+    GpuMesh& meshFor(int meshIndex, Layout layout);
+    Program& programFor(const ShaderVariant& variant);
+    GLuint textureFor(int textureIndex);
+    void drawInstance(const Frame& frame, const Instance& instance);
+    void releaseScene();
+    void ensureFramebuffer(int width, int height);
+
+    const GlApi& gl_;
+    const Scene* scene_ = nullptr;
+    std::map<std::pair<int, Layout>, GpuMesh> meshes_;
+    std::vector<std::unique_ptr<Program>> programs_;
+    std::map<int, GLuint> textures_;
+    GLuint framebuffer_ = 0, colorBuffer_ = 0, depthBuffer_ = 0;
+    int framebufferWidth_ = 0, framebufferHeight_ = 0;
+};
+
+} // namespace shadelab::gpu

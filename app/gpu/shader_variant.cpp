@@ -1,0 +1,88 @@
+#include "gpu/shader_variant.h"
+
+#include <regex>
+#include <sstream>
+
+#include "core/error.h"
+#include "gpu/shader_files.h"
+
+namespace shadelab::gpu {
+
+const ShaderFile& shaderFile(std::string_view name) {
+    for (const ShaderFile& file : embeddedShaderFiles())
+        if (name == file.name) return file;
+    throw Error("shaders/{}: no such shader file in this build", name);
+}
+
+std::string ShaderVariant::defines() const {
+    std::string out;
+    out += fmt::format("#define NUM_LIGHTS {}\n", lightCount);
+    if (spotLights) out += "#define HAS_SPOT_LIGHTS\n";
+    if (textured) out += "#define HAS_TEXTURE\n";
+    if (vertexColors) out += "#define HAS_VERTEX_COLOR\n";
+    switch (alphaMode) {
+    case AlphaMode::Opaque: out += "#define ALPHA_MODE_OPAQUE\n"; break;
+    case AlphaMode::Mask: out += "#define ALPHA_MODE_MASK\n"; break;
+    case AlphaMode::Blend: out += "#define ALPHA_MODE_BLEND\n"; break;
+    }
+    out += fmt::format("#define FRAGMENT_PRECISION {}\n", toString(precision));
+    return out;
+}
+
+std::string vertexFileOf(ShadingMode mode) { return std::string(toString(mode)) + ".vert"; }
+std::string fragmentFileOf(ShadingMode mode) { return std::string(toString(mode)) + ".frag"; }
+
+namespace {
+
+void appendFile(const std::string& name, StageSource& stage, int depth) {
+    if (depth > 8) throw Error("shaders/{}: #include nested too deeply", name);
+    const int number = static_cast<int>(stage.files.size());
+    stage.files.push_back("shaders/" + name);
+    stage.text += fmt::format("#line 1 {}\n", number);
+    std::istringstream lines(shaderFile(name).text);
+    std::string line;
+    int lineNumber = 0;
+    static const std::regex include(R"(^\s*#\s*include\s+"([^"]+)\"\s*$)");
+    while (std::getline(lines, line)) {
+        ++lineNumber;
+        std::smatch match;
+        if (std::regex_match(line, match, include)) {
+            appendFile(match[1].str(), stage, depth + 1);
+            stage.text += fmt::format("#line {} {}\n", lineNumber + 1, number);
+        } else {
+            stage.text += line;
+            stage.text += '\n';
+        }
+    }
+}
+
+} // namespace
+
+StageSource assembleStage(const std::string& fileName, const ShaderVariant& variant) {
+    StageSource stage;
+    stage.files.push_back("<shadelab's generated #defines>");
+    stage.text = "#version 300 es\n" + variant.defines();
+    appendFile(fileName, stage, 0);
+    return stage;
+}
+
+std::string StageSource::translateLog(const std::string& log) const {
+    // Mesa writes "0:12(5): error: ..."; other drivers "ERROR: 0:12: ...".
+    static const std::regex location(R"((\d+):(\d+)([(:]))");
+    std::string out;
+    auto begin = std::sregex_iterator(log.begin(), log.end(), location);
+    std::size_t last = 0;
+    for (auto it = begin; it != std::sregex_iterator(); ++it) {
+        const std::size_t number = std::stoul((*it)[1].str());
+        out += log.substr(last, it->position() - last);
+        if (number < files.size())
+            out += files[number] + ":" + (*it)[2].str() + (*it)[3].str();
+        else
+            out += it->str();
+        last = it->position() + it->length();
+    }
+    out += log.substr(last);
+    return out;
+}
+
+} // namespace shadelab::gpu

@@ -1,0 +1,627 @@
+#include "scene/gltf_loader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <set>
+
+#include <glm/gtc/quaternion.hpp>
+#include <tiny_gltf.h>
+
+#include "core/error.h"
+#include "core/image_io.h"
+
+namespace shadelab {
+namespace fs = std::filesystem;
+namespace {
+
+// Extensions shadelab reads. A file that *requires* another is refused (glTF 2.0, 3.12);
+// one that merely uses another is rendered without it, with a warning.
+const std::set<std::string> kSupportedExtensions = {"KHR_mesh_quantization",
+                                                     "KHR_lights_punctual"};
+
+// Counts above this are refused before anything is allocated for them: 2^26 elements is far
+// beyond any model shadelab is meant for and keeps one attribute array under 1 GiB.
+constexpr std::size_t kMaxElements = std::size_t{1} << 26;
+constexpr int kMaxNodeDepth = 1024;
+
+std::string joinLines(const std::string& text) {
+    std::string out;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        std::string line = text.substr(start, end - start);
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        if (!line.empty()) out += (out.empty() ? "" : "; ") + line;
+        start = end + 1;
+    }
+    return out;
+}
+
+// Images are decoded while tinygltf parses, through this callback, straight into the Scene's
+// image list (tinygltf's own copy stays empty).
+struct ImageSink {
+    std::vector<Image>* images = nullptr;
+    std::string file;
+    std::string error;
+};
+
+bool decodeImageCallback(tinygltf::Image* /*image*/, const int imageIndex, std::string* err,
+                         std::string* /*warn*/, int, int, const unsigned char* bytes, int size,
+                         void* user) {
+    auto& sink = *static_cast<ImageSink*>(user);
+    try {
+        if (imageIndex < 0) throw Error("{}: image index {} is invalid", sink.file, imageIndex);
+        Image decoded = decodeImage({bytes, static_cast<std::size_t>(std::max(size, 0))},
+                                    fmt::format("{}: image {}", sink.file, imageIndex));
+        if (sink.images->size() <= static_cast<std::size_t>(imageIndex))
+            sink.images->resize(static_cast<std::size_t>(imageIndex) + 1);
+        (*sink.images)[static_cast<std::size_t>(imageIndex)] = std::move(decoded);
+        return true;
+    } catch (const Error& e) {
+        sink.error = e.what();
+        if (err) *err = e.what();
+        return false;
+    }
+}
+
+class Loader {
+public:
+    Loader(const tinygltf::Model& model, std::string file, std::vector<std::string>& warnings)
+        : model_(model), file_(std::move(file)), warnings_(warnings) {}
+
+    Scene build(int sceneOption, std::vector<Image> images);
+
+private:
+    template <typename... Args>
+    [[noreturn]] void fail(fmt::format_string<Args...> format, Args&&... args) const {
+        throw Error("{}: {}", file_, fmt::format(format, std::forward<Args>(args)...));
+    }
+    template <typename... Args>
+    void warn(fmt::format_string<Args...> format, Args&&... args) {
+        warnings_.push_back(fmt::format("{}: {}", file_, fmt::format(format, std::forward<Args>(args)...)));
+    }
+
+    std::vector<double> readAccessor(int index, int& components, const std::string& what) const;
+    std::vector<float> readFloats(int index, int components, const std::string& what) const;
+    std::vector<std::uint32_t> readIndices(int index, const std::string& what) const;
+    void checkBufferRange(int bufferViewIndex, std::size_t offset, std::size_t stride,
+                          std::size_t count, std::size_t elementSize, const std::string& what) const;
+
+    void convertMaterials(Scene& scene);
+    void convertTextures(Scene& scene);
+    void convertMeshes(Scene& scene);
+    void placeNode(Scene& scene, int node, const dmat4& worldFromParent, int depth);
+
+    const tinygltf::Model& model_;
+    std::string file_;
+    std::vector<std::string>& warnings_;
+    std::vector<std::vector<int>> meshPrimitives_; // glTF mesh -> shadelab meshes
+    std::vector<bool> onPath_;                     // nodes on the current root-to-node path
+    std::vector<bool> placed_;
+};
+
+int componentCount(int type) {
+    switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return 1;
+    case TINYGLTF_TYPE_VEC2: return 2;
+    case TINYGLTF_TYPE_VEC3: return 3;
+    case TINYGLTF_TYPE_VEC4: return 4;
+    default: return 0; // matrices are not vertex attributes shadelab reads
+    }
+}
+
+int componentSize(int componentType) {
+    switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;
+    }
+}
+
+template <typename T> T load(const unsigned char* p) {
+    T value;
+    std::memcpy(&value, p, sizeof value); // glTF data need not be aligned in memory
+    return value;
+}
+
+// One component as a number, with glTF's normalisation rules (2.0 spec, 3.11): signed
+// normalised values map c / (2^(b-1) - 1) clamped to -1, unsigned ones c / (2^b - 1).
+double decodeComponent(const unsigned char* p, int componentType, bool normalized) {
+    switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const double c = load<std::int8_t>(p);
+        return normalized ? std::max(c / 127.0, -1.0) : c;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
+        const double c = load<std::uint8_t>(p);
+        return normalized ? c / 255.0 : c;
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        const double c = load<std::int16_t>(p);
+        return normalized ? std::max(c / 32767.0, -1.0) : c;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        const double c = load<std::uint16_t>(p);
+        return normalized ? c / 65535.0 : c;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load<std::uint32_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(p);
+    default: return 0.0;
+    }
+}
+
+void Loader::checkBufferRange(int bufferViewIndex, std::size_t offset, std::size_t stride,
+                              std::size_t count, std::size_t elementSize,
+                              const std::string& what) const {
+    if (bufferViewIndex < 0 || bufferViewIndex >= static_cast<int>(model_.bufferViews.size()))
+        fail("{}: buffer view {} does not exist", what, bufferViewIndex);
+    const tinygltf::BufferView& view = model_.bufferViews[bufferViewIndex];
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(model_.buffers.size()))
+        fail("{}: buffer view {} names buffer {}, which does not exist", what, bufferViewIndex,
+             view.buffer);
+    const std::size_t bufferSize = model_.buffers[view.buffer].data.size();
+    if (view.byteOffset > bufferSize || view.byteLength > bufferSize - view.byteOffset)
+        fail("{}: buffer view {} (bytes {}..{}) runs past the end of buffer {} ({} bytes)", what,
+             bufferViewIndex, view.byteOffset, view.byteOffset + view.byteLength, view.buffer,
+             bufferSize);
+    if (count == 0) return;
+    // The last element ends at offset + stride * (count - 1) + elementSize.
+    if (offset > view.byteLength || elementSize > view.byteLength - offset ||
+        (count - 1) > (view.byteLength - offset - elementSize) / stride)
+        fail("{}: {} elements of {} bytes with stride {} from byte {} do not fit buffer view {} "
+             "({} bytes)",
+             what, count, elementSize, stride, offset, bufferViewIndex, view.byteLength);
+}
+
+std::vector<double> Loader::readAccessor(int index, int& components, const std::string& what) const {
+    if (index < 0 || index >= static_cast<int>(model_.accessors.size()))
+        fail("{}: accessor {} does not exist", what, index);
+    const tinygltf::Accessor& accessor = model_.accessors[index];
+    const std::string label = fmt::format("{} (accessor {})", what, index);
+    components = componentCount(accessor.type);
+    const int size = componentSize(accessor.componentType);
+    if (components == 0 || size == 0)
+        fail("{}: unsupported type {} / component type {}", label, accessor.type,
+             accessor.componentType);
+    if (accessor.count > kMaxElements)
+        fail("{}: {} elements is more than shadelab's limit of {}", label, accessor.count,
+             kMaxElements);
+
+    const std::size_t count = accessor.count;
+    const std::size_t elementSize = static_cast<std::size_t>(components) * size;
+    std::vector<double> values(count * components, 0.0); // no buffer view: zeros (spec 3.6.2.3)
+    if (accessor.bufferView >= 0) {
+        const tinygltf::BufferView* view =
+            accessor.bufferView < static_cast<int>(model_.bufferViews.size())
+                ? &model_.bufferViews[accessor.bufferView]
+                : nullptr;
+        const std::size_t stride = view && view->byteStride ? view->byteStride : elementSize;
+        if (stride < elementSize)
+            fail("{}: byte stride {} is smaller than an element ({} bytes)", label, stride,
+                 elementSize);
+        checkBufferRange(accessor.bufferView, accessor.byteOffset, stride, count, elementSize, label);
+        const unsigned char* base = model_.buffers[view->buffer].data.data() + view->byteOffset +
+                                    accessor.byteOffset;
+        for (std::size_t i = 0; i < count; ++i)
+            for (int c = 0; c < components; ++c)
+                values[i * components + c] = decodeComponent(base + i * stride + c * size,
+                                                             accessor.componentType,
+                                                             accessor.normalized);
+    }
+
+    if (accessor.sparse.isSparse) {
+        const auto& sparse = accessor.sparse;
+        if (sparse.count < 0 || static_cast<std::size_t>(sparse.count) > count)
+            fail("{}: sparse count {} exceeds the accessor's {} elements", label, sparse.count,
+                 count);
+        const int indexSize = componentSize(sparse.indices.componentType);
+        if (indexSize == 0 || sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+            sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
+            sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT)
+            fail("{}: sparse indices have component type {}, not an unsigned integer", label,
+                 sparse.indices.componentType);
+        const auto n = static_cast<std::size_t>(sparse.count);
+        checkBufferRange(sparse.indices.bufferView, static_cast<std::size_t>(sparse.indices.byteOffset),
+                         indexSize, n, indexSize, label + " sparse indices");
+        checkBufferRange(sparse.values.bufferView, static_cast<std::size_t>(sparse.values.byteOffset),
+                         elementSize, n, elementSize, label + " sparse values");
+        const auto& indexView = model_.bufferViews[sparse.indices.bufferView];
+        const auto& valueView = model_.bufferViews[sparse.values.bufferView];
+        const unsigned char* indexBase = model_.buffers[indexView.buffer].data.data() +
+                                         indexView.byteOffset + sparse.indices.byteOffset;
+        const unsigned char* valueBase = model_.buffers[valueView.buffer].data.data() +
+                                         valueView.byteOffset + sparse.values.byteOffset;
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto target = static_cast<std::size_t>(
+                decodeComponent(indexBase + i * indexSize, sparse.indices.componentType, false));
+            if (target >= count)
+                fail("{}: sparse index {} is out of range ({} elements)", label, target, count);
+            for (int c = 0; c < components; ++c)
+                values[target * components + c] = decodeComponent(
+                    valueBase + i * elementSize + c * size, accessor.componentType,
+                    accessor.normalized);
+        }
+    }
+    return values;
+}
+
+std::vector<float> Loader::readFloats(int index, int components, const std::string& what) const {
+    int actual = 0;
+    const std::vector<double> values = readAccessor(index, actual, what);
+    if (actual != components)
+        fail("{} (accessor {}): has {} components per element, expected {}", what, index, actual,
+             components);
+    std::vector<float> out(values.size());
+    std::transform(values.begin(), values.end(), out.begin(),
+                   [](double v) { return static_cast<float>(v); });
+    return out;
+}
+
+std::vector<std::uint32_t> Loader::readIndices(int index, const std::string& what) const {
+    if (index < 0 || index >= static_cast<int>(model_.accessors.size()))
+        fail("{}: accessor {} does not exist", what, index);
+    const int type = model_.accessors[index].componentType;
+    if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+        type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+        fail("{} (accessor {}): indices must be unsigned integers, not component type {}", what,
+             index, type);
+    int components = 0;
+    const std::vector<double> values = readAccessor(index, components, what);
+    if (components != 1) fail("{} (accessor {}): indices must be scalars", what, index);
+    std::vector<std::uint32_t> out(values.size());
+    std::transform(values.begin(), values.end(), out.begin(),
+                   [](double v) { return static_cast<std::uint32_t>(v); });
+    return out;
+}
+
+Sampler convertSampler(const tinygltf::Sampler& in) {
+    Sampler out;
+    if (in.magFilter > 0) out.magFilter = in.magFilter;
+    if (in.minFilter > 0) out.minFilter = in.minFilter;
+    out.wrapS = in.wrapS;
+    out.wrapT = in.wrapT;
+    return out;
+}
+
+void Loader::convertTextures(Scene& scene) {
+    for (std::size_t i = 0; i < model_.textures.size(); ++i) {
+        const tinygltf::Texture& in = model_.textures[i];
+        Texture out;
+        if (in.source >= 0 && in.source < static_cast<int>(scene.images.size()) &&
+            !scene.images[in.source].empty())
+            out.image = in.source;
+        else
+            warn("texture {}: has no decodable image source, drawn untextured", i);
+        if (in.sampler >= 0) {
+            if (in.sampler >= static_cast<int>(model_.samplers.size()))
+                fail("texture {}: sampler {} does not exist", i, in.sampler);
+            out.sampler = convertSampler(model_.samplers[in.sampler]);
+        }
+        scene.textures.push_back(out);
+    }
+}
+
+void Loader::convertMaterials(Scene& scene) {
+    for (std::size_t i = 0; i < model_.materials.size(); ++i) {
+        const tinygltf::Material& in = model_.materials[i];
+        Material out;
+        out.name = in.name;
+        const auto& factor = in.pbrMetallicRoughness.baseColorFactor;
+        if (factor.size() == 4)
+            out.baseColorFactor = vec4(static_cast<float>(factor[0]), static_cast<float>(factor[1]),
+                                       static_cast<float>(factor[2]), static_cast<float>(factor[3]));
+        const auto& texture = in.pbrMetallicRoughness.baseColorTexture;
+        if (texture.index >= 0) {
+            if (texture.index >= static_cast<int>(scene.textures.size()))
+                fail("material {}: base colour texture {} does not exist", i, texture.index);
+            if (scene.textures[texture.index].image >= 0) out.baseColorTexture = texture.index;
+            if (texture.texCoord < 0 || texture.texCoord > 1) {
+                warn("material {}: TEXCOORD_{} is not supported, drawn untextured", i,
+                     texture.texCoord);
+                out.baseColorTexture = -1;
+            }
+            out.baseColorTexCoord = std::clamp(texture.texCoord, 0, 1);
+            for (const auto& [name, value] : texture.extensions)
+                warn("material {}: base colour texture extension {} is not supported", i, name);
+        }
+        if (in.alphaMode == "MASK")
+            out.alphaMode = AlphaMode::Mask;
+        else if (in.alphaMode == "BLEND")
+            out.alphaMode = AlphaMode::Blend;
+        else if (!in.alphaMode.empty() && in.alphaMode != "OPAQUE")
+            warn("material {}: unknown alphaMode '{}', drawn opaque", i, in.alphaMode);
+        out.alphaCutoff = static_cast<float>(in.alphaCutoff);
+        out.doubleSided = in.doubleSided;
+        scene.materials.push_back(out);
+    }
+}
+
+// Turns strips and fans into lists (glTF 2.0, 3.7.2.1): strip triangle i is
+// {i, i + 1 + i%2, i + 2 - i%2}, fan triangle i is {i + 1, i + 2, 0}, which keeps the winding.
+std::vector<std::uint32_t> toTriangleList(const std::vector<std::uint32_t>& v, int mode) {
+    std::vector<std::uint32_t> out;
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+        out.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 3 * 3));
+    } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (std::size_t i = 0; i + 2 < v.size(); ++i) {
+            const std::size_t odd = i % 2;
+            out.insert(out.end(), {v[i], v[i + 1 + odd], v[i + 2 - odd]});
+        }
+    } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+        for (std::size_t i = 0; i + 2 < v.size(); ++i) out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
+    }
+    return out;
+}
+
+template <typename V> std::vector<V> toVectors(const std::vector<float>& flat, int width) {
+    std::vector<V> out(flat.size() / width);
+    for (std::size_t i = 0; i < out.size(); ++i)
+        for (int c = 0; c < width; ++c) out[i][c] = flat[i * width + c];
+    return out;
+}
+
+void Loader::convertMeshes(Scene& scene) {
+    meshPrimitives_.resize(model_.meshes.size());
+    for (std::size_t m = 0; m < model_.meshes.size(); ++m) {
+        const tinygltf::Mesh& gltfMesh = model_.meshes[m];
+        for (std::size_t p = 0; p < gltfMesh.primitives.size(); ++p) {
+            const tinygltf::Primitive& primitive = gltfMesh.primitives[p];
+            const std::string what = fmt::format("mesh {} primitive {}", m, p);
+            const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
+            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+                mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+                warn("{}: mode {} (points or lines) is not drawn", what, mode);
+                continue;
+            }
+            const auto attribute = [&](const char* name) {
+                auto it = primitive.attributes.find(name);
+                return it == primitive.attributes.end() ? -1 : it->second;
+            };
+            if (attribute("POSITION") < 0) {
+                warn("{}: has no POSITION, not drawn", what);
+                continue;
+            }
+            if (!primitive.targets.empty()) warn("{}: morph targets are not supported", what);
+            if (attribute("JOINTS_0") >= 0) warn("{}: skinning is not supported", what);
+
+            Mesh mesh;
+            mesh.name = gltfMesh.name.empty() ? what : gltfMesh.name;
+            mesh.positions = toVectors<vec3>(readFloats(attribute("POSITION"), 3, what + " POSITION"), 3);
+            const std::size_t vertexCount = mesh.positions.size();
+            for (std::size_t i = 0; i < vertexCount; ++i)
+                if (!std::isfinite(mesh.positions[i].x) || !std::isfinite(mesh.positions[i].y) ||
+                    !std::isfinite(mesh.positions[i].z))
+                    fail("{}: POSITION {} is not finite", what, i);
+            const auto sameCount = [&](const auto& values, const char* name) {
+                if (values.size() != vertexCount)
+                    fail("{}: {} has {} elements but POSITION has {}", what, name, values.size(),
+                         vertexCount);
+            };
+            if (attribute("NORMAL") >= 0) {
+                mesh.normals = toVectors<vec3>(readFloats(attribute("NORMAL"), 3, what + " NORMAL"), 3);
+                sameCount(mesh.normals, "NORMAL");
+            }
+            for (int set = 0; set < 2; ++set) {
+                const std::string name = fmt::format("TEXCOORD_{}", set);
+                if (attribute(name.c_str()) < 0) continue;
+                mesh.texcoords[set] =
+                    toVectors<vec2>(readFloats(attribute(name.c_str()), 2, what + " " + name), 2);
+                sameCount(mesh.texcoords[set], name.c_str());
+            }
+            if (const int colors = attribute("COLOR_0"); colors >= 0) {
+                int width = 0;
+                const std::vector<double> values = readAccessor(colors, width, what + " COLOR_0");
+                if (width != 3 && width != 4)
+                    fail("{} COLOR_0: must be VEC3 or VEC4, has {} components", what, width);
+                mesh.colors.resize(values.size() / width, vec4(1.0f));
+                for (std::size_t i = 0; i < mesh.colors.size(); ++i)
+                    for (int c = 0; c < width; ++c)
+                        mesh.colors[i][c] = static_cast<float>(values[i * width + c]);
+                sameCount(mesh.colors, "COLOR_0");
+            }
+
+            std::vector<std::uint32_t> order;
+            if (primitive.indices >= 0) {
+                order = readIndices(primitive.indices, what + " indices");
+                for (std::size_t i = 0; i < order.size(); ++i)
+                    if (order[i] >= vertexCount)
+                        fail("{}: index {} at position {} is out of range ({} vertices)", what,
+                             order[i], i, vertexCount);
+            } else {
+                order.resize(vertexCount);
+                for (std::size_t i = 0; i < vertexCount; ++i) order[i] = static_cast<std::uint32_t>(i);
+            }
+            mesh.indices = toTriangleList(order, mode);
+
+            if (primitive.material >= static_cast<int>(scene.materials.size()))
+                fail("{}: material {} does not exist", what, primitive.material);
+            mesh.material = primitive.material;
+            const Material& material = scene.materialOf(mesh);
+            if (material.baseColorTexture >= 0 && mesh.texcoords[material.baseColorTexCoord].empty())
+                warn("{}: its material's texture reads TEXCOORD_{}, which it lacks", what,
+                     material.baseColorTexCoord);
+            meshPrimitives_[m].push_back(static_cast<int>(scene.meshes.size()));
+            scene.meshes.push_back(std::move(mesh));
+        }
+    }
+}
+
+dmat4 localTransform(const tinygltf::Node& node) {
+    if (node.matrix.size() == 16) {
+        dmat4 m;
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[c * 4 + r]; // column-major, as GLM
+        return m;
+    }
+    dmat4 m(1.0);
+    if (node.translation.size() == 3)
+        m = glm::translate(m, dvec3(node.translation[0], node.translation[1], node.translation[2]));
+    if (node.rotation.size() == 4) // glTF stores x, y, z, w
+        m *= glm::mat4_cast(glm::normalize(
+            glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2])));
+    if (node.scale.size() == 3) m = glm::scale(m, dvec3(node.scale[0], node.scale[1], node.scale[2]));
+    return m;
+}
+
+bool isFinite(const dmat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, int depth) {
+    if (index < 0 || index >= static_cast<int>(model_.nodes.size()))
+        fail("node {} does not exist", index);
+    if (onPath_[index]) fail("the node graph has a cycle through node {}", index);
+    if (placed_[index]) fail("node {} has more than one parent", index);
+    if (depth > kMaxNodeDepth) fail("the node hierarchy is deeper than {}", kMaxNodeDepth);
+    onPath_[index] = true;
+    placed_[index] = true;
+
+    const tinygltf::Node& node = model_.nodes[index];
+    const dmat4 worldFromNode = worldFromParent * localTransform(node);
+    if (!isFinite(worldFromNode)) fail("node {}: its transform is not finite", index);
+
+    if (node.mesh >= 0) {
+        if (node.mesh >= static_cast<int>(model_.meshes.size()))
+            fail("node {}: mesh {} does not exist", index, node.mesh);
+        if (node.skin >= 0) warn("node {}: skin ignored, drawn in its bind pose", index);
+        for (int mesh : meshPrimitives_[node.mesh]) scene.instances.push_back({mesh, worldFromNode});
+    }
+    if (node.camera >= 0) {
+        if (node.camera >= static_cast<int>(model_.cameras.size()))
+            fail("node {}: camera {} does not exist", index, node.camera);
+        const tinygltf::Camera& in = model_.cameras[node.camera];
+        Camera camera;
+        camera.name = in.name.empty() ? fmt::format("camera {}", node.camera) : in.name;
+        camera.worldFromCamera = worldFromNode;
+        if (in.type == "orthographic") {
+            camera.perspective = false;
+            camera.xmag = in.orthographic.xmag;
+            camera.ymag = in.orthographic.ymag;
+            camera.znear = in.orthographic.znear;
+            camera.zfar = in.orthographic.zfar;
+        } else {
+            camera.yfovRadians = in.perspective.yfov;
+            camera.znear = in.perspective.znear;
+            if (in.perspective.zfar > 0.0) camera.zfar = in.perspective.zfar;
+        }
+        scene.cameras.push_back(camera);
+    }
+    if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end()) {
+        const tinygltf::Value& ref = it->second.Get("light");
+        const int light = ref.IsInt() ? ref.Get<int>() : -1;
+        if (light < 0 || light >= static_cast<int>(model_.lights.size()))
+            fail("node {}: KHR_lights_punctual light {} does not exist", index, light);
+        const tinygltf::Light& in = model_.lights[light];
+        Light out;
+        out.name = in.name;
+        if (in.type == "directional")
+            out.type = LightType::Directional;
+        else if (in.type == "spot")
+            out.type = LightType::Spot;
+        else
+            out.type = LightType::Point;
+        if (in.color.size() == 3)
+            out.color = vec3(static_cast<float>(in.color[0]), static_cast<float>(in.color[1]),
+                             static_cast<float>(in.color[2]));
+        out.intensity = static_cast<float>(in.intensity);
+        out.innerConeRadians = in.spot.innerConeAngle;
+        out.outerConeRadians = in.spot.outerConeAngle;
+        out.positionWorld = dvec3(worldFromNode * dvec4(0.0, 0.0, 0.0, 1.0));
+        out.directionWorld = glm::normalize(dmat3(worldFromNode) * dvec3(0.0, 0.0, -1.0));
+        scene.lights.push_back(out);
+    }
+    for (int child : node.children) placeNode(scene, child, worldFromNode, depth + 1);
+    onPath_[index] = false;
+}
+
+Scene Loader::build(int sceneOption, std::vector<Image> images) {
+    for (const std::string& name : model_.extensionsRequired)
+        if (!kSupportedExtensions.count(name))
+            fail("requires extension {}, which shadelab does not support", name);
+    for (const std::string& name : model_.extensionsUsed)
+        if (!kSupportedExtensions.count(name)) warn("extension {} is not supported, ignored", name);
+
+    Scene scene;
+    scene.images = std::move(images);
+    scene.images.resize(model_.images.size());
+    convertTextures(scene);
+    convertMaterials(scene);
+    convertMeshes(scene);
+
+    onPath_.assign(model_.nodes.size(), false);
+    placed_.assign(model_.nodes.size(), false);
+    std::vector<int> roots;
+    if (sceneOption >= 0) {
+        if (sceneOption >= static_cast<int>(model_.scenes.size()))
+            throw Error("--scene {}: {} has {} scene(s)", sceneOption, file_, model_.scenes.size());
+        roots = model_.scenes[sceneOption].nodes;
+    } else if (!model_.scenes.empty()) {
+        const int chosen = model_.defaultScene >= 0 &&
+                                   model_.defaultScene < static_cast<int>(model_.scenes.size())
+                               ? model_.defaultScene
+                               : 0;
+        roots = model_.scenes[chosen].nodes;
+    } else {
+        // No scene: draw every node that is nobody's child (glTF allows files without scenes).
+        std::vector<bool> isChild(model_.nodes.size(), false);
+        for (const auto& node : model_.nodes)
+            for (int child : node.children)
+                if (child >= 0 && child < static_cast<int>(isChild.size())) isChild[child] = true;
+        for (std::size_t i = 0; i < model_.nodes.size(); ++i)
+            if (!isChild[i]) roots.push_back(static_cast<int>(i));
+        if (!model_.nodes.empty()) warn("has no scene; drawing its {} root node(s)", roots.size());
+    }
+    for (int root : roots) placeNode(scene, root, dmat4(1.0), 0);
+    if (scene.instances.empty()) warn("the scene has no triangles to draw");
+    return scene;
+}
+
+} // namespace
+
+LoadedScene loadGltf(const fs::path& path, const GltfLoadOptions& options) {
+    const std::string file = path.string();
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw Error("{}: no such file", file);
+    if (fs::is_directory(path, ec)) throw Error("{}: is a folder, not a glTF file", file);
+    char magic[4] = {};
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw Error("{}: cannot open for reading", file);
+        in.read(magic, 4);
+    }
+    const bool binary = std::memcmp(magic, "glTF", 4) == 0;
+
+    LoadedScene result;
+    std::vector<Image> images;
+    ImageSink sink{&images, file, {}};
+    tinygltf::TinyGLTF parser;
+    parser.SetImageLoader(decodeImageCallback, &sink);
+    tinygltf::Model model;
+    std::string err, warn;
+    const bool ok = binary ? parser.LoadBinaryFromFile(&model, &err, &warn, file)
+                           : parser.LoadASCIIFromFile(&model, &err, &warn, file);
+    if (!sink.error.empty()) throw Error(sink.error);
+    if (!ok) {
+        const std::string reason = joinLines(err);
+        throw Error("{}: not a valid glTF {}file: {}", file, binary ? "binary " : "",
+                    reason.empty() ? "unknown parse error" : reason);
+    }
+    if (const std::string w = joinLines(warn); !w.empty())
+        result.warnings.push_back(fmt::format("{}: {}", file, w));
+    Loader loader(model, file, result.warnings);
+    result.scene = loader.build(options.scene, std::move(images));
+    return result;
+}
+
+} // namespace shadelab

@@ -1,0 +1,25 @@
+#pragma once
+// glTF 2.0 (.gltf and .glb) -> Scene, through tinygltf, with shadelab's own checks on top:
+// accessor and buffer-view bounds, index ranges, finite positions, cycles in the node graph.
+// Images are decoded by OpenImageIO (core/image_io). Anything wrong with the file throws
+// shadelab::Error naming the file and the problem; anything skipped is reported as a warning.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace shadelab {
+
+struct GltfLoadOptions {
+    int scene = -1; // -1: the file's default scene (or its first, or every root node)
+};
+
+struct LoadedScene {
+    Scene scene;
+    std::vector<std::string> warnings; // each names the file and what was skipped
+};
+
+LoadedScene loadGltf(const std::filesystem::path& path, const GltfLoadOptions& options = {});
+
+} // namespace shadelab

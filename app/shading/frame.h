@@ -1,0 +1,52 @@
+#pragma once
+// A Frame is a RenderSettings resolved against a Scene: everything a renderer needs for one
+// image, in eye space, with the matrices composed in double. The GPU renderer and the CPU
+// reference both draw a Frame, so they cannot disagree about the camera or the lights.
+#include <vector>
+
+#include "scene/scene.h"
+#include "shading/settings.h"
+
+namespace shadelab {
+
+// One light as the shaders see it (the lecture's uniforms, one array entry per light).
+struct LightEye {
+    vec4 position;      // uLightPosition: w = 1 a point in eye space; w = 0 the direction
+                        // *towards* a directional light
+    vec3 diffuse;       // uDiffuseLightColor
+    vec3 specular;      // uSpecularLightColor
+    bool spot = false;
+    vec3 spotDirection{0.0f, 0.0f, -1.0f}; // where a spot light shines, eye space
+    float spotScale = 0.0f;                // KHR_lights_punctual's cone falloff:
+    float spotOffset = 1.0f;               //   clamp(dot(-L, dir) * scale + offset, 0, 1)^2
+};
+
+struct Frame {
+    int width = 0;
+    int height = 0;
+    ShadingMode mode = ShadingMode::Phong;
+    NormalSource normals = NormalSource::File;
+    Precision precision = Precision::Highp;
+
+    dmat4 eyeFromWorld{1.0}; // the view matrix
+    dmat4 clipFromEye{1.0};  // the lecture's uPMatrix
+    double znear = 0.1, zfar = 100.0;
+
+    vec3 ambient{0.1f}; // uAmbientLightColor
+    std::vector<LightEye> lights;
+    float shininess = 32.0f;
+    vec4 background{0.0f};
+};
+
+// Throws Error for settings the scene cannot satisfy (e.g. --camera out of range).
+Frame resolveFrame(const Scene& scene, const RenderSettings& settings);
+
+// Per instance: the lecture's uMVMatrix and uNMatrix, composed in double.
+struct InstanceMatrices {
+    dmat4 eyeFromModel;    // uMVMatrix
+    dmat3 normalEyeFromModel; // uNMatrix
+    bool mirrored;         // det < 0: the winding flips, so front faces are clockwise
+};
+InstanceMatrices instanceMatrices(const Frame& frame, const Instance& instance);
+
+} // namespace shadelab

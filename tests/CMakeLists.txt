@@ -1,0 +1,24 @@
+# Tests, labelled by what they need (see docs/DESIGN.md):
+#   unit   no GL at all
+#   render draws through a headless backend (EGL / OSMesa on llvmpipe)
+#   cli    runs the shadelab binary as a user would
+include(GoogleTest)
+
+add_executable(shadelab_unit_tests
+    unit/loader_test.cpp
+    unit/normals_test.cpp
+    unit/matrices_test.cpp
+    unit/shader_variant_test.cpp
+    unit/procedural_test.cpp
+    unit/image_io_test.cpp
+)
+target_link_libraries(shadelab_unit_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+gtest_discover_tests(shadelab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(shadelab_render_tests render/render_test.cpp)
+target_link_libraries(shadelab_render_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+gtest_discover_tests(shadelab_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:shadelab>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
