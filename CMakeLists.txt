@@ -34,4 +34,4 @@ include(cmake/EmbedShaders.cmake)
 add_subdirectory(app)
 
 enable_testing()
-#add_subdirectory(tests)
+add_subdirectory(tests)

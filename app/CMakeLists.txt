@@ -53,9 +53,7 @@ target_link_libraries(shadelab PRIVATE shadelab_lib shadelab_warnings)
 set_target_properties(shadelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # Writes assets/: the project's own models, so their origin is clear.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/make_assets.cpp) # TEMP
 add_executable(shadelab-make-assets tools/make_assets.cpp)
 target_link_libraries(shadelab-make-assets PRIVATE shadelab_lib shadelab_warnings
-    TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+    nlohmann_json::nlohmann_json)
 set_target_properties(shadelab-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-endif() # TEMP

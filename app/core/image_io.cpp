@@ -53,7 +53,10 @@ Image readOpened(OIIO::ImageInput& input, const std::string& what) {
 Image readImage(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error("{}: no such file", path.string());
-    auto input = OIIO::ImageInput::open(path.string());
+    // Keep alpha unassociated, as PNG stores it (OpenImageIO would premultiply by default).
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto input = OIIO::ImageInput::open(path.string(), &config);
     if (!input)
         throw Error("{}: cannot read image: {}", path.string(), oneLine(OIIO::geterror()));
     return readOpened(*input, path.string());
@@ -71,9 +74,12 @@ Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what) 
 
     OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
     const std::string name = std::string("memory.") + format; // the extension picks the decoder
-    OIIO::ImageSpec config;
-    auto input = OIIO::ImageInput::open(name, &config, &reader);
-    if (!input) throw Error("{}: cannot decode {}: {}", what, format, oneLine(OIIO::geterror()));
+    auto input = OIIO::ImageInput::create(format);
+    if (!input) throw Error("{}: no {} decoder: {}", what, format, oneLine(OIIO::geterror()));
+    OIIO::ImageSpec config, spec;
+    config.attribute("oiio:UnassociatedAlpha", 1); // glTF textures are not premultiplied
+    if (!input->set_ioproxy(&reader) || !input->open(name, spec, config))
+        throw Error("{}: cannot decode {}: {}", what, format, oneLine(input->geterror()));
     Image image = readOpened(*input, what);
     input->close();
     return image;
@@ -95,6 +101,7 @@ void writePng(const fs::path& path, const Image& image) {
     OIIO::ImageSpec spec(image.width(), image.height(), 4, OIIO::TypeDesc::UINT8);
     spec.attribute("png:compressionLevel", 1);
     spec.attribute("png:filter", 0x08); // libpng's PNG_FILTER_NONE
+    spec.attribute("oiio:UnassociatedAlpha", 1); // GL's alpha is not premultiplied: store as is
     const auto fail = [&](const std::string& problem) {
         fs::remove(temporary, ec);
         throw Error("{}: cannot write PNG: {}", path.string(), oneLine(problem));

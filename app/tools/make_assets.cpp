@@ -1,0 +1,240 @@
+// shadelab-make-assets OUTDIR: writes the committed test models (assets/*.gltf, *.bin and the
+// plane's checker texture) from app/scene/procedural, so where they come from is on record
+// and they can be made again byte for byte.
+#include <array>
+#include <atomic>
+#include <bit>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <string>
+#include <system_error>
+#include <vector>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/image.h"
+#include "core/image_io.h"
+#include "scene/procedural.h"
+
+namespace shadelab {
+namespace {
+
+namespace fs = std::filesystem;
+// Keys in the order written, so the files read top-down like the glTF spec's examples.
+using Json = nlohmann::ordered_json;
+
+// The .bin holds raw little-endian values, which is what glTF requires.
+static_assert(std::endian::native == std::endian::little);
+
+// glTF's (that is, GL's) enums.
+constexpr int kFloat = 5126;
+constexpr int kUnsignedShort = 5123;
+constexpr int kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+constexpr int kTriangles = 4;
+constexpr int kLinear = 9729;
+constexpr int kLinearMipmapLinear = 9987;
+constexpr int kRepeat = 10497;
+
+const std::string kCheckerImage = "plane-checker.png";
+
+struct Asset {
+    std::string baseName; // sphere -> sphere.gltf + sphere.bin
+    Mesh mesh;
+    std::array<double, 4> baseColorFactor; // written as given, not rounded through float
+    bool checkerTexture = false;
+};
+
+// Writes through a temporary file in the same folder renamed into place, so a reader never
+// sees half a file and a failed run leaves the old one.
+void writeFileAtomically(const fs::path& path, const void* bytes, std::size_t size) {
+    static std::atomic<unsigned> counter{0};
+    const fs::path temporary = path.parent_path() / fmt::format(".{}.{}.{}.tmp",
+                                                                path.filename().string(),
+                                                                ::getpid(), counter++);
+    std::error_code ec;
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (out) out.write(static_cast<const char*>(bytes), static_cast<std::streamsize>(size));
+        out.close();
+        if (!out) {
+            fs::remove(temporary, ec);
+            throw Error("{}: cannot write: {}", path.string(), std::strerror(errno));
+        }
+    }
+    fs::rename(temporary, path, ec);
+    if (ec) {
+        const std::string problem = ec.message();
+        fs::remove(temporary, ec);
+        throw Error("{}: cannot write: {}", path.string(), problem);
+    }
+}
+
+// The buffer and its views as they grow, one view per attribute.
+class BufferBuilder {
+public:
+    // Appends a tightly packed array and returns its bufferView's index.
+    template <typename T>
+    int addView(const std::vector<T>& values, int target, Json& bufferViews) {
+        // Every view starts 4-byte aligned, enough for any component type.
+        while (bytes_.size() % 4 != 0) bytes_.push_back(0);
+        const std::size_t offset = bytes_.size();
+        const std::size_t length = values.size() * sizeof(T);
+        bytes_.resize(offset + length);
+        if (length > 0) std::memcpy(bytes_.data() + offset, values.data(), length);
+        bufferViews.push_back(Json{
+            {"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}, {"target", target}});
+        return static_cast<int>(bufferViews.size()) - 1;
+    }
+    const std::vector<std::uint8_t>& bytes() const { return bytes_; }
+
+private:
+    std::vector<std::uint8_t> bytes_;
+};
+
+Json floats(std::initializer_list<float> values) {
+    Json array = Json::array();
+    for (float value : values) array.push_back(static_cast<double>(value));
+    return array;
+}
+
+// Writes OUTDIR/<baseName>.gltf and .bin.
+void writeAsset(const fs::path& outDir, const Asset& asset) {
+    const Mesh& mesh = asset.mesh;
+    const std::size_t vertexCount = mesh.positions.size();
+
+    Json bufferViews = Json::array();
+    Json accessors = Json::array();
+    BufferBuilder buffer;
+
+    const auto addAccessor = [&](int view, int componentType, std::size_t count,
+                                 const char* type) {
+        accessors.push_back(Json{{"bufferView", view},
+                                 {"componentType", componentType},
+                                 {"count", count},
+                                 {"type", type}});
+        return static_cast<int>(accessors.size()) - 1;
+    };
+
+    // POSITION must carry its bounds (glTF 2.0, 3.6.2.4).
+    vec3 low(std::numeric_limits<float>::max()), high(std::numeric_limits<float>::lowest());
+    for (const vec3& p : mesh.positions) {
+        low = glm::min(low, p);
+        high = glm::max(high, p);
+    }
+    const int position = addAccessor(buffer.addView(mesh.positions, kArrayBuffer, bufferViews),
+                                     kFloat, vertexCount, "VEC3");
+    accessors[static_cast<std::size_t>(position)]["min"] = floats({low.x, low.y, low.z});
+    accessors[static_cast<std::size_t>(position)]["max"] = floats({high.x, high.y, high.z});
+    const int normal = addAccessor(buffer.addView(mesh.normals, kArrayBuffer, bufferViews),
+                                   kFloat, vertexCount, "VEC3");
+    const int texcoord = addAccessor(buffer.addView(mesh.texcoords[0], kArrayBuffer, bufferViews),
+                                     kFloat, vertexCount, "VEC2");
+    int indices = 0;
+    if (vertexCount <= std::numeric_limits<std::uint16_t>::max()) {
+        std::vector<std::uint16_t> narrow(mesh.indices.begin(), mesh.indices.end());
+        indices = addAccessor(buffer.addView(narrow, kElementArrayBuffer, bufferViews),
+                              kUnsignedShort, narrow.size(), "SCALAR");
+    } else {
+        indices = addAccessor(buffer.addView(mesh.indices, kElementArrayBuffer, bufferViews),
+                              kUnsignedInt, mesh.indices.size(), "SCALAR");
+    }
+
+    Json pbr{{"baseColorFactor", asset.baseColorFactor},
+             // Dielectric: glTF's default metallicFactor of 1 would look black in a PBR viewer.
+             {"metallicFactor", 0.0},
+             {"roughnessFactor", 0.5}};
+    if (asset.checkerTexture) pbr["baseColorTexture"] = Json{{"index", 0}};
+
+    const std::string binName = asset.baseName + ".bin";
+    Json gltf{
+        {"asset", {{"version", "2.0"}, {"generator", "shadelab-make-assets"}}},
+        {"scene", 0},
+        {"scenes", Json::array({Json{{"name", asset.baseName}, {"nodes", {0}}}})},
+        {"nodes", Json::array({Json{{"name", asset.baseName}, {"mesh", 0}}})},
+        {"meshes", Json::array({Json{
+                       {"name", mesh.name},
+                       {"primitives", Json::array({Json{{"attributes",
+                                                         {{"POSITION", position},
+                                                          {"NORMAL", normal},
+                                                          {"TEXCOORD_0", texcoord}}},
+                                                        {"indices", indices},
+                                                        {"material", 0},
+                                                        {"mode", kTriangles}}})}}})},
+        {"materials",
+         Json::array({Json{{"name", asset.baseName}, {"pbrMetallicRoughness", pbr}}})},
+    };
+    if (asset.checkerTexture) {
+        gltf["textures"] = Json::array({Json{{"sampler", 0}, {"source", 0}}});
+        gltf["images"] = Json::array({Json{{"uri", kCheckerImage}}});
+        gltf["samplers"] = Json::array({Json{{"magFilter", kLinear},
+                                             {"minFilter", kLinearMipmapLinear},
+                                             {"wrapS", kRepeat},
+                                             {"wrapT", kRepeat}}});
+    }
+    gltf["buffers"] = Json::array({Json{{"uri", binName}, {"byteLength", buffer.bytes().size()}}});
+    gltf["bufferViews"] = bufferViews;
+    gltf["accessors"] = accessors;
+
+    writeFileAtomically(outDir / binName, buffer.bytes().data(), buffer.bytes().size());
+    const std::string text = gltf.dump(2) + "\n";
+    writeFileAtomically(outDir / (asset.baseName + ".gltf"), text.data(), text.size());
+}
+
+// 8 x 8 squares over 256 x 256 pixels, so each square is 32 pixels and the edges fall on
+// pixel boundaries at every mipmap level down to 8 x 8.
+Image checkerboard() {
+    constexpr int size = 256, squares = 8, squareSize = size / squares;
+    constexpr Rgba8 light{235, 230, 215, 255}, dark{40, 80, 150, 255};
+    Image image(size, size);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x)
+            image.set(x, y, (x / squareSize + y / squareSize) % 2 == 0 ? light : dark);
+    return image;
+}
+
+int run(int argc, char** argv) {
+    if (argc != 2) {
+        std::fprintf(stderr, "usage: shadelab-make-assets OUTDIR\n");
+        return 1;
+    }
+    const fs::path outDir = argv[1];
+    std::error_code ec;
+    fs::create_directories(outDir, ec);
+    if (ec) throw Error("{}: cannot create folder: {}", outDir.string(), ec.message());
+
+    const std::array<Asset, 5> assets{{
+        // Deliberately coarse: Gouraud shading visibly misses the highlight between vertices.
+        {"sphere", procedural::uvSphere(16, 8), {0.9, 0.45, 0.2, 1.0}},
+        {"cube", procedural::cube(1.0f), {0.3, 0.6, 0.9, 1.0}},
+        {"torus", procedural::torus(48, 24, 1.0f, 0.35f), {0.4, 0.8, 0.4, 1.0}},
+        {"plane", procedural::plane(8, 2.0f), {1.0, 1.0, 1.0, 1.0}, true},
+        {"teapot", procedural::teapot(8), {0.85, 0.85, 0.8, 1.0}},
+    }};
+    writePng(outDir / kCheckerImage, checkerboard());
+    for (const Asset& asset : assets) writeAsset(outDir, asset);
+    return 0;
+}
+
+} // namespace
+} // namespace shadelab
+
+int main(int argc, char** argv) {
+    try {
+        return shadelab::run(argc, argv);
+    } catch (const std::exception& error) {
+        std::fprintf(stderr, "shadelab-make-assets: %s\n", error.what());
+        return 1;
+    }
+}
