@@ -17,6 +17,8 @@ add_library(shadelab_lib STATIC
     cli/render_options.cpp
     cli/render_command.cpp
 )
+# The CPU reference pipeline (app/ref/) lists its own sources.
+include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)
 target_include_directories(shadelab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadelab_lib
     PUBLIC glm::glm fmt::fmt CLI11::CLI11

@@ -24,3 +24,6 @@ gtest_discover_tests(shadelab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOU
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
+
+# The CPU reference pipeline's own stage tests.
+add_subdirectory(ref)

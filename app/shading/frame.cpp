@@ -20,6 +20,10 @@ const char* toString(Precision precision) {
     return precision == Precision::Mediump ? "mediump" : "highp";
 }
 
+const char* toString(Interpolation interpolation) {
+    return interpolation == Interpolation::Screen ? "screen" : "perspective";
+}
+
 const char* toString(NormalSource source) {
     switch (source) {
     case NormalSource::File: return "file";
@@ -149,6 +153,7 @@ Frame resolveFrame(const Scene& scene, const RenderSettings& settings) {
     frame.mode = settings.mode;
     frame.normals = settings.normals;
     frame.precision = settings.precision;
+    frame.interpolation = settings.interpolation;
     frame.shininess = settings.shininess;
     frame.background = settings.background;
     resolveCamera(scene, settings, frame);

@@ -27,6 +27,7 @@ struct Frame {
     ShadingMode mode = ShadingMode::Phong;
     NormalSource normals = NormalSource::File;
     Precision precision = Precision::Highp;
+    Interpolation interpolation = Interpolation::Perspective;
 
     dmat4 eyeFromWorld{1.0}; // the view matrix
     dmat4 clipFromEye{1.0};  // the lecture's uPMatrix

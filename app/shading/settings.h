@@ -20,6 +20,12 @@ const char* toString(ShadingMode mode);
 // evaluates it in 16-bit floats.
 enum class Precision { Highp, Mediump };
 const char* toString(Precision precision);
+
+// How varyings cross a triangle: perspective-correct (GL's default), or linearly in screen
+// space, the lecture's "perspective distortion" (GLES has no `noperspective`, so the GPU path
+// emulates it in the shaders).
+enum class Interpolation { Perspective, Screen };
+const char* toString(Interpolation interpolation);
 const char* toString(NormalSource source);
 
 struct RenderSettings {
@@ -28,6 +34,7 @@ struct RenderSettings {
     ShadingMode mode = ShadingMode::Phong;
     NormalSource normals = NormalSource::File;
     Precision precision = Precision::Highp;
+    Interpolation interpolation = Interpolation::Perspective;
 
     // Camera: a glTF camera of the scene, or lookAt(eye, target, up) with a perspective
     // projection; with neither, the camera frames the scene's bounding sphere.

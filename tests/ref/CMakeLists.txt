@@ -1,0 +1,1 @@
+# Stage tests of the CPU reference pipeline (label unit: no GL).
