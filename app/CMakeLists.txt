@@ -59,3 +59,9 @@ add_executable(shadelab-make-assets tools/make_assets.cpp)
 target_link_libraries(shadelab-make-assets PRIVATE shadelab_lib shadelab_warnings
     nlohmann_json::nlohmann_json)
 set_target_properties(shadelab-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Speed measurements (Google Benchmark): never run by the tests.
+find_package(benchmark REQUIRED)
+add_executable(shadelab-benchmarks bench/benchmarks.cpp)
+target_link_libraries(shadelab-benchmarks PRIVATE shadelab_lib shadelab_warnings benchmark::benchmark PkgConfig::OIIO)
+set_target_properties(shadelab-benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -10,6 +10,7 @@
 namespace shadelab {
 
 using glm::dmat3;
+using glm::dvec2;
 using glm::dmat4;
 using glm::dvec3;
 using glm::dvec4;

@@ -1,0 +1,81 @@
+// shadelab's speed measurements (Google Benchmark). Speed lives here, never in a timed test.
+//   build/shadelab-benchmarks                       all of them
+//   build/shadelab-benchmarks --benchmark_filter=Png  one family
+// The machine is noisy: read medians (--benchmark_repetitions=N reports them) and ratios from
+// one run.
+#include <benchmark/benchmark.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include "core/image_io.h"
+#include "gpu/renderer.h"
+#include "scene/procedural.h"
+#include "shading/frame.h"
+
+namespace shadelab {
+namespace {
+
+Scene sphereScene(int segments, int rings) {
+    Scene scene;
+    Material material;
+    material.baseColorFactor = vec4(0.9f, 0.45f, 0.2f, 1.0f);
+    scene.materials.push_back(material);
+    Mesh mesh = procedural::uvSphere(segments, rings);
+    mesh.material = 0;
+    scene.meshes.push_back(std::move(mesh));
+    scene.instances.push_back({0, dmat4(1.0)});
+    return scene;
+}
+
+// One warm GPU frame: draw + glReadPixels + row flip (what `render` pays per image once the
+// context exists and the shaders are compiled).
+void GpuFrame(benchmark::State& state, gpu::Backend backend, ShadingMode mode) {
+    const Scene scene = sphereScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2);
+    RenderSettings settings;
+    settings.mode = mode;
+    const Frame frame = resolveFrame(scene, settings);
+    auto context = gpu::createHeadlessContext(backend);
+    gpu::Renderer renderer(*context);
+    renderer.setScene(scene);
+    renderer.render(frame); // warm-up: compile, upload
+    for (auto _ : state) benchmark::DoNotOptimize(renderer.render(frame));
+    state.counters["triangles"] = static_cast<double>(scene.triangleCount());
+}
+BENCHMARK_CAPTURE(GpuFrame, egl_flat, gpu::Backend::Egl, ShadingMode::Flat)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(GpuFrame, egl_gouraud, gpu::Backend::Egl, ShadingMode::Gouraud)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(GpuFrame, egl_phong, gpu::Backend::Egl, ShadingMode::Phong)->Arg(64)->Unit(benchmark::kMillisecond);
+#ifdef SHADELAB_HAVE_OSMESA
+BENCHMARK_CAPTURE(GpuFrame, osmesa_phong, gpu::Backend::Osmesa, ShadingMode::Phong)->Arg(64)->Unit(benchmark::kMillisecond);
+#endif
+
+// Encoding one 1920x1080 render as PNG: OpenImageIO's default settings against the ones
+// writePng uses (zlib level 1, no row filters).
+void PngEncode(benchmark::State& state, int level, bool unfiltered) {
+    const Scene scene = sphereScene(64, 32);
+    RenderSettings settings;
+    settings.width = 1920;
+    settings.height = 1080;
+    auto context = gpu::createHeadlessContext(gpu::Backend::Egl);
+    gpu::Renderer renderer(*context);
+    renderer.setScene(scene);
+    const Image image = renderer.render(resolveFrame(scene, settings));
+    const std::string path = "/tmp/shadelab-bench-png-" + std::to_string(level) + ".png";
+    for (auto _ : state) {
+        auto output = OIIO::ImageOutput::create("png");
+        OIIO::ImageSpec spec(image.width(), image.height(), 4, OIIO::TypeDesc::UINT8);
+        if (level >= 0) spec.attribute("png:compressionLevel", level);
+        if (unfiltered) spec.attribute("png:filter", 0x08);
+        output->open(path, spec);
+        output->write_image(OIIO::TypeDesc::UINT8, image.data());
+        output->close();
+    }
+    std::remove(path.c_str());
+}
+BENCHMARK_CAPTURE(PngEncode, oiio_default, -1, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PngEncode, level1, 1, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PngEncode, level1_unfiltered_as_writePng, 1, true)->Unit(benchmark::kMillisecond);
+
+} // namespace
+} // namespace shadelab
+
+BENCHMARK_MAIN();

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# shadelab as a user runs it: the binary, its exit codes, its one-line errors, its files.
+# Usage: cli_test.sh SHADELAB_BINARY SOURCE_DIR
+set -u
+shadelab=$1
+source_dir=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+passes=0
+
+pass() { passes=$((passes + 1)); }
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect_error CODE OPTION_OR_FILE_TEXT -- ARGS...: exit code CODE, exactly one stderr line that
+# contains the text, nothing on stdout.
+expect_error() {
+    local code=$1 text=$2
+    shift 3
+    "$shadelab" "$@" >"$work/out" 2>"$work/err"
+    local got=$?
+    local lines
+    lines=$(wc -l <"$work/err")
+    if [ "$got" -ne "$code" ]; then
+        fail "shadelab $*: exit $got, expected $code ($(cat "$work/err"))"
+    elif [ "$lines" -ne 1 ]; then
+        fail "shadelab $*: $lines stderr lines, expected 1: $(cat "$work/err")"
+    elif ! grep -qF -- "$text" "$work/err"; then
+        fail "shadelab $*: stderr does not mention '$text': $(cat "$work/err")"
+    elif [ -s "$work/out" ]; then
+        fail "shadelab $*: wrote to stdout on error: $(cat "$work/out")"
+    else
+        pass
+    fi
+}
+
+is_png() { [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; }
+
+# --- help --------------------------------------------------------------------------------
+"$shadelab" --help >"$work/help" 2>&1 && grep -q render "$work/help" && pass || fail "--help"
+"$shadelab" render --help >"$work/help" 2>&1 && grep -q -- "--mode" "$work/help" && pass \
+    || fail "render --help"
+
+# --- the default scene, all three modes ----------------------------------------------------
+if "$shadelab" render --mode all -o "$work/new/default.png" --size 160x120 >"$work/out" 2>"$work/err"; then
+    for mode in flat gouraud phong; do
+        if is_png "$work/new/default-$mode.png" && grep -qF "default-$mode.png" "$work/out"; then pass
+        else fail "--mode all did not write default-$mode.png"; fi
+    done
+    cmp -s "$work/new/default-gouraud.png" "$work/new/default-phong.png" \
+        && fail "gouraud and phong images are identical" || pass
+else
+    fail "render --mode all failed: $(cat "$work/err")"
+fi
+[ -z "$(ls -A "$work/new" | grep -v '^default-\(flat\|gouraud\|phong\)\.png$')" ] && pass \
+    || fail "stray files left: $(ls -A "$work/new")"
+
+# --- every committed asset, both backends ---------------------------------------------------
+backends="egl"
+"$shadelab" render --backend osmesa -o "$work/probe.png" --size 8x8 >/dev/null 2>&1 && backends="egl osmesa"
+for asset in "$source_dir"/assets/*.gltf; do
+    for backend in $backends; do
+        name=$(basename "$asset" .gltf)
+        if "$shadelab" render "$asset" --backend "$backend" --size 96x72 -o "$work/$name-$backend.png" \
+            >/dev/null 2>"$work/err" && is_png "$work/$name-$backend.png" && [ ! -s "$work/err" ]; then pass
+        else fail "render $name on $backend: $(cat "$work/err")"; fi
+    done
+done
+
+# --- a real glTF made by someone else (Khronos sample, Debian's assimp-testmodels) ----------
+box=/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf
+if [ -f "$box" ]; then
+    "$shadelab" render "$box" --size 96x72 -o "$work/box.png" >/dev/null 2>"$work/err" \
+        && is_png "$work/box.png" && pass || fail "BoxTextured: $(cat "$work/err")"
+else
+    fail "$box is missing: cmake/setup.sh installs assimp-testmodels"
+fi
+
+# --- errors: one line, exit 2, no file written, nothing destroyed ----------------------------
+expect_error 2 "$work/missing.gltf: no such file" -- render "$work/missing.gltf" -o "$work/e1.png"
+[ -e "$work/e1.png" ] && fail "a PNG was written for a missing model" || pass
+
+echo '{ "asset": ' >"$work/broken.gltf"
+expect_error 2 "$work/broken.gltf" -- render "$work/broken.gltf" -o "$work/e2.png"
+[ -e "$work/e2.png" ] && fail "a PNG was written for a broken model" || pass
+
+printf 'precious' >"$work/keep.png"
+expect_error 2 "no such file" -- render "$work/missing.gltf" -o "$work/keep.png"
+[ "$(cat "$work/keep.png")" = precious ] && pass || fail "an existing output was destroyed"
+
+expect_error 2 "--size '0x5'" -- render -o "$work/e3.png" --size 0x5
+expect_error 2 "--size 'big'" -- render -o "$work/e3.png" --size big
+expect_error 2 "--mode" -- render -o "$work/e3.png" --mode banana
+expect_error 2 "--eye '1,2'" -- render -o "$work/e3.png" --eye 1,2
+expect_error 2 "--light 'a,b,c'" -- render -o "$work/e3.png" --light a,b,c
+expect_error 2 "--shininess -1" -- render -o "$work/e3.png" --shininess -1
+expect_error 2 "--backend" -- render -o "$work/e3.png" --backend vulkan
+expect_error 2 "must be a .png file" -- render -o "$work/e3.jpg"
+expect_error 2 "--output is required" -- render
+expect_error 2 "--camera 0: the scene has 0 camera(s)" -- render -o "$work/e3.png" --camera 0
+expect_error 2 "larger than this driver's limit" -- render -o "$work/e3.png" --size 100000x2
+[ -e "$work/e3.png" ] && fail "a PNG was written for a bad option" || pass
+
+echo "cli: $passes passed, $failures failed"
+[ "$failures" -eq 0 ]
