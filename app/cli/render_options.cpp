@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "gpu/shader_files.h"
 
 namespace shadelab::cli {
 namespace {
@@ -69,6 +70,9 @@ void addRenderOptions(CLI::App& command, RenderOptions& o) {
                        "fragment float precision: highp, or mediump as the lecture declares")
         ->check(CLI::IsMember({"highp", "mediump"}))
         ->capture_default_str();
+    command.add_option("--shaders", o.shaders,
+                       "read the shader files from DIR (an edited copy of shaders/), not the "
+                       "built-in ones");
 }
 
 RenderSettings toSettings(const RenderOptions& o) {
@@ -120,6 +124,7 @@ RenderSettings toSettings(const RenderOptions& o) {
                 : o.normals == "face"   ? NormalSource::Face
                                         : NormalSource::File;
     s.precision = o.precision == "mediump" ? Precision::Mediump : Precision::Highp;
+    if (o.shaders) gpu::useShaderDirectory(*o.shaders);
     return s;
 }
 

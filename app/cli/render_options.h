@@ -23,11 +23,13 @@ struct RenderOptions {
     std::optional<double> znear, zfar;
     double shininess = 32.0;
     std::optional<int> scene, camera;
+    std::optional<std::string> shaders; // --shaders DIR: edited shader files instead of the built-in
 };
 
 void addRenderOptions(CLI::App& command, RenderOptions& options);
 
 // Throws Error naming the option for a value it cannot use. `mode` is filled in by the caller.
+// Also applies --shaders, which is process-wide.
 RenderSettings toSettings(const RenderOptions& options);
 gpu::Backend toBackend(const RenderOptions& options);
 

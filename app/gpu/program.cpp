@@ -3,21 +3,29 @@
 #include <vector>
 
 #include "core/error.h"
+#include "gpu/shader_files.h"
 
 namespace shadelab::gpu {
 namespace {
 
-std::string oneLine(std::string text) {
-    std::string out;
-    for (char c : text) {
-        if (c == '\n') {
-            if (!out.empty() && out.back() != ' ') out += "; ";
-        } else if (c != '\r') {
-            out += c;
-        }
+// A driver log as one line: its first error (or first line), and how many lines followed.
+std::string firstError(const std::string& log) {
+    std::vector<std::string> lines;
+    std::size_t start = 0;
+    while (start < log.size()) {
+        std::size_t end = log.find('\n', start);
+        if (end == std::string::npos) end = log.size();
+        std::string line = log.substr(start, end - start);
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        if (!line.empty()) lines.push_back(line);
+        start = end + 1;
     }
-    while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
-    return out;
+    if (lines.empty()) return "the driver gave no log";
+    std::size_t first = 0;
+    while (first < lines.size() && lines[first].find("error") == std::string::npos) ++first;
+    if (first == lines.size()) first = 0;
+    return lines.size() == 1 ? lines[first]
+                             : fmt::format("{} ({} more log lines)", lines[first], lines.size() - 1);
 }
 
 GLuint compile(const GlApi& gl, GLenum stage, const std::string& file, const ShaderVariant& variant) {
@@ -34,7 +42,7 @@ GLuint compile(const GlApi& gl, GLenum stage, const std::string& file, const Sha
         std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
         gl.GetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
         gl.DeleteShader(shader);
-        throw Error("shaders/{}: does not compile: {}", file, oneLine(source.translateLog(log.data())));
+        throw Error("{}: does not compile: {}", shaderLabel(file), firstError(source.translateLog(log.data())));
     }
     return shader;
 }
@@ -72,8 +80,8 @@ Program::Program(const GlApi& gl, const ShaderVariant& variant) : gl_(gl), varia
         std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
         gl.GetProgramInfoLog(program_, static_cast<GLsizei>(log.size()), nullptr, log.data());
         gl.DeleteProgram(program_);
-        throw Error("shaders/{} + shaders/{}: do not link: {}", vertexFile, fragmentFile,
-                    oneLine(log.data()));
+        throw Error("{} + {}: do not link: {}", shaderLabel(vertexFile), shaderLabel(fragmentFile),
+                    firstError(log.data()));
     }
     const auto location = [&](const char* name) { return gl.GetUniformLocation(program_, name); };
     uniforms_.mvMatrix = location("uMVMatrix");

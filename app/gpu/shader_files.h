@@ -1,6 +1,8 @@
 #pragma once
 // The GLSL files of shaders/, built into the binary by cmake/EmbedShaders.cmake.
+#include <filesystem>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace shadelab::gpu {
@@ -14,5 +16,12 @@ std::span<const ShaderFile> embeddedShaderFiles();
 
 // Throws Error if there is no such file.
 const ShaderFile& shaderFile(std::string_view name);
+
+// `--shaders DIR`: read the shader files from DIR instead of the built-in copies, so a person
+// can edit a shader and see the result without rebuilding. Files are read on first use.
+void useShaderDirectory(const std::filesystem::path& directory);
+
+// How logs and errors name a shader file: "shaders/phong.frag", or its path under DIR.
+std::string shaderLabel(std::string_view name);
 
 } // namespace shadelab::gpu

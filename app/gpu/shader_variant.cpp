@@ -1,5 +1,8 @@
 #include "gpu/shader_variant.h"
 
+#include <fstream>
+#include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -8,7 +11,38 @@
 
 namespace shadelab::gpu {
 
+namespace {
+std::optional<std::filesystem::path> shaderDirectory;
+std::map<std::string, std::pair<std::string, std::string>, std::less<>> filesFromDirectory;
+} // namespace
+
+void useShaderDirectory(const std::filesystem::path& directory) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(directory, ec))
+        throw Error("--shaders {}: not a folder", directory.string());
+    shaderDirectory = directory;
+    filesFromDirectory.clear();
+}
+
+std::string shaderLabel(std::string_view name) {
+    return shaderDirectory ? (*shaderDirectory / name).string() : "shaders/" + std::string(name);
+}
+
 const ShaderFile& shaderFile(std::string_view name) {
+    if (shaderDirectory) {
+        // Kept for the life of the process: a ShaderFile points into the stored strings.
+        static std::map<std::string, ShaderFile, std::less<>> views;
+        if (auto it = views.find(name); it != views.end()) return it->second;
+        const std::filesystem::path path = *shaderDirectory / name;
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw Error("{}: cannot read shader file", path.string());
+        std::ostringstream text;
+        text << in.rdbuf();
+        auto& stored = filesFromDirectory[std::string(name)];
+        stored = {std::string(name), text.str()};
+        return views.emplace(std::string(name), ShaderFile{stored.first.c_str(), stored.second.c_str()})
+            .first->second;
+    }
     for (const ShaderFile& file : embeddedShaderFiles())
         if (name == file.name) return file;
     throw Error("shaders/{}: no such shader file in this build", name);
@@ -35,10 +69,10 @@ std::string fragmentFileOf(ShadingMode mode) { return std::string(toString(mode)
 namespace {
 
 void appendFile(const std::string& name, StageSource& stage, int depth) {
-    if (depth > 8) throw Error("shaders/{}: #include nested too deeply", name);
+    if (depth > 8) throw Error("{}: #include nested too deeply", shaderLabel(name));
     const int number = static_cast<int>(stage.files.size());
-    stage.files.push_back("shaders/" + name);
-    stage.text += fmt::format("#line 1 {}\n", number);
+    stage.files.push_back(shaderLabel(name));
+    stage.text += fmt::format("#line {} {}\n", number * kLinesPerFile + 1, number);
     std::istringstream lines(shaderFile(name).text);
     std::string line;
     int lineNumber = 0;
@@ -48,7 +82,7 @@ void appendFile(const std::string& name, StageSource& stage, int depth) {
         std::smatch match;
         if (std::regex_match(line, match, include)) {
             appendFile(match[1].str(), stage, depth + 1);
-            stage.text += fmt::format("#line {} {}\n", lineNumber + 1, number);
+            stage.text += fmt::format("#line {} {}\n", number * kLinesPerFile + lineNumber + 1, number);
         } else {
             stage.text += line;
             stage.text += '\n';
@@ -67,16 +101,18 @@ StageSource assembleStage(const std::string& fileName, const ShaderVariant& vari
 }
 
 std::string StageSource::translateLog(const std::string& log) const {
-    // Mesa writes "0:12(5): error: ..."; other drivers "ERROR: 0:12: ...".
+    // Mesa writes "0:12(5): error: ..."; other drivers "ERROR: 0:12: ...". Mesa keeps #line's
+    // line number but not its source-string number, so the file is read off the line number.
     static const std::regex location(R"((\d+):(\d+)([(:]))");
     std::string out;
     auto begin = std::sregex_iterator(log.begin(), log.end(), location);
     std::size_t last = 0;
     for (auto it = begin; it != std::sregex_iterator(); ++it) {
-        const std::size_t number = std::stoul((*it)[1].str());
+        const std::size_t line = std::stoul((*it)[2].str());
+        const std::size_t number = line / kLinesPerFile;
         out += log.substr(last, it->position() - last);
-        if (number < files.size())
-            out += files[number] + ":" + (*it)[2].str() + (*it)[3].str();
+        if (number > 0 && number < files.size())
+            out += fmt::format("{}:{}{}", files[number], line % kLinesPerFile, (*it)[3].str());
         else
             out += it->str();
         last = it->position() + it->length();

@@ -23,9 +23,10 @@ struct ShaderVariant {
     friend bool operator==(const ShaderVariant&, const ShaderVariant&) = default;
 };
 
-// One stage's source, ready for glShaderSource, with `#include "x"` expanded. Each file gets
-// its own GLSL source-string number through #line, so the driver's "N:LINE(COL)" in a log maps
-// back to files[N].
+// One stage's source, ready for glShaderSource, with `#include "x"` expanded. File number N
+// (files[N]) is numbered from line N * kLinesPerFile + 1 by #line, so a driver's
+// "0:LINE(COL)" in a log maps back to its file and line.
+inline constexpr std::size_t kLinesPerFile = 10000;
 struct StageSource {
     std::string text;
     std::vector<std::string> files; // "shaders/phong.frag", ...; [0] is the generated preamble

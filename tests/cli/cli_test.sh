@@ -101,5 +101,22 @@ expect_error 2 "--camera 0: the scene has 0 camera(s)" -- render -o "$work/e3.pn
 expect_error 2 "larger than this driver's limit" -- render -o "$work/e3.png" --size 100000x2
 [ -e "$work/e3.png" ] && fail "a PNG was written for a bad option" || pass
 
+# --- --shaders DIR: an edited copy of shaders/ is used without rebuilding ----------------------
+mkdir -p "$work/shaders"
+cp "$source_dir"/shaders/* "$work/shaders/"
+"$shadelab" render -o "$work/builtin.png" --size 64x48 >/dev/null 2>&1
+"$shadelab" render -o "$work/copy.png" --size 64x48 --shaders "$work/shaders" >/dev/null 2>&1
+cmp -s "$work/builtin.png" "$work/copy.png" && pass || fail "an unedited copy of shaders/ renders differently"
+sed -i 's/vec3 weighting = uAmbientLightColor;/vec3 weighting = 4.0 * uAmbientLightColor;/' "$work/shaders/lighting.glsl"
+"$shadelab" render -o "$work/edited.png" --size 64x48 --shaders "$work/shaders" >/dev/null 2>&1
+cmp -s "$work/builtin.png" "$work/edited.png" && fail "an edited shader made no difference" || pass
+line=$(grep -n 'float diffuseLightWeighting' "$work/shaders/lighting.glsl" | cut -d: -f1)
+sed -i 's/max(dot(normalEye, vectorToLightSource), 0.0)/max(dot(normalEye, undeclaredThing), 0.0)/' \
+    "$work/shaders/lighting.glsl"
+expect_error 2 "$work/shaders/lighting.glsl:$line(" -- render -o "$work/e4.png" --shaders "$work/shaders"
+grep -qF "undeclaredThing" "$work/err" && pass || fail "the driver's message is not reported: $(cat "$work/err")"
+expect_error 2 "--shaders $work/nowhere: not a folder" -- render -o "$work/e4.png" --shaders "$work/nowhere"
+[ -e "$work/e4.png" ] && fail "a PNG was written for a broken shader" || pass
+
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

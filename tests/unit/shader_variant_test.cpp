@@ -40,7 +40,7 @@ TEST(ShaderVariant, ExpandsIncludesWithLineDirectives) {
     EXPECT_EQ(stage.files[1], "shaders/phong.frag");
     EXPECT_EQ(stage.files[2], "shaders/lighting.glsl");
     EXPECT_EQ(stage.files[3], "shaders/surface.glsl");
-    EXPECT_NE(stage.text.find("#line 1 2\n"), std::string::npos);
+    EXPECT_NE(stage.text.find("#line 20001 2\n"), std::string::npos); // lighting.glsl, line 1
 }
 
 TEST(ShaderVariant, EachModeUsesItsOwnFiles) {
@@ -55,10 +55,10 @@ TEST(ShaderVariant, EachModeUsesItsOwnFiles) {
 
 TEST(ShaderVariant, TranslatesDriverLogLocationsToFiles) {
     const StageSource stage = assembleStage("phong.frag", ShaderVariant{});
-    EXPECT_EQ(stage.translateLog("2:40(12): error: `foo' undeclared"),
+    EXPECT_EQ(stage.translateLog("0:20040(12): error: `foo' undeclared"),
               "shaders/lighting.glsl:40(12): error: `foo' undeclared");
-    EXPECT_EQ(stage.translateLog("ERROR: 1:7: bad"), "ERROR: shaders/phong.frag:7: bad");
-    EXPECT_EQ(stage.translateLog("9:1(1): unknown file"), "9:1(1): unknown file");
+    EXPECT_EQ(stage.translateLog("ERROR: 0:10007: bad"), "ERROR: shaders/phong.frag:7: bad");
+    EXPECT_EQ(stage.translateLog("0:90001(1): unknown file"), "0:90001(1): unknown file");
 }
 
 } // namespace
