@@ -16,6 +16,9 @@ add_library(shadelab_lib STATIC
     gpu/platform/egl_context.cpp
     cli/render_options.cpp
     cli/render_command.cpp
+    cli/compare_options.cpp
+    cli/diff_command.cpp
+    compare/image_compare.cpp
 )
 # The CPU reference pipeline (app/ref/) lists its own sources.
 include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)

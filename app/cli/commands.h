@@ -15,5 +15,6 @@ inline constexpr int kExitFailed = 1; // ran, but the result failed a check (com
 inline constexpr int kExitError = 2;  // bad option, bad input, backend could not start
 
 Command addRenderCommand(CLI::App& app);
+Command addDiffCommand(CLI::App& app);
 
 } // namespace shadelab::cli

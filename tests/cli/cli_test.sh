@@ -118,5 +118,21 @@ grep -qF "undeclaredThing" "$work/err" && pass || fail "the driver's message is 
 expect_error 2 "--shaders $work/nowhere: not a folder" -- render -o "$work/e4.png" --shaders "$work/nowhere"
 [ -e "$work/e4.png" ] && fail "a PNG was written for a broken shader" || pass
 
+# --- diff: idiff's thresholds and exit codes -------------------------------------------------
+"$shadelab" render -o "$work/d1.png" --size 80x60 >/dev/null 2>&1
+"$shadelab" render -o "$work/d2.png" --size 80x60 --light -3,3,1 >/dev/null 2>&1
+"$shadelab" diff "$work/d1.png" "$work/d1.png" >"$work/out" 2>&1 && grep -q "result: PASS" "$work/out" \
+    && pass || fail "diff of an image with itself: $(cat "$work/out")"
+"$shadelab" diff "$work/d1.png" "$work/d2.png" --heatmap "$work/heat.png" >"$work/out" 2>&1
+[ $? -eq 1 ] && grep -q "result: FAILURE" "$work/out" && is_png "$work/heat.png" && pass \
+    || fail "diff of different images must exit 1 and write the heatmap: $(cat "$work/out")"
+"$shadelab" diff "$work/d1.png" "$work/d2.png" --fail 1 --json >"$work/out" 2>&1 \
+    && grep -q '"failing_pixels": 0,' "$work/out" && grep -q '"result": "WARNING"' "$work/out" && pass \
+    || fail "diff --fail 1 --json (within tolerance, with warnings: exit 0): $(cat "$work/out")"
+"$shadelab" render -o "$work/d3.png" --size 40x30 >/dev/null 2>&1
+expect_error 2 "cannot compare images of different sizes" -- diff "$work/d1.png" "$work/d3.png"
+expect_error 2 "$work/none.png: no such file" -- diff "$work/d1.png" "$work/none.png"
+expect_error 2 "--fail 'x'" -- diff "$work/d1.png" "$work/d1.png" --fail x
+
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

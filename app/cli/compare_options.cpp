@@ -1,0 +1,61 @@
+#include "cli/compare_options.h"
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "core/image_io.h"
+
+namespace shadelab::cli {
+namespace {
+std::string text(double value) { return std::isinf(value) ? "inf" : fmt::format("{}", value); }
+double parseOrInfinity(const std::string& option, const std::string& value) {
+    return value == "inf" ? std::numeric_limits<double>::infinity() : parseThreshold(option, value);
+}
+} // namespace
+
+void addCompareOptions(CLI::App& command, CompareOptions& o, const CompareThresholds& d) {
+    o.fail = text(d.fail);
+    o.failPercent = text(d.failPercent);
+    o.hardFail = text(d.hardFail);
+    o.warn = text(d.warn);
+    o.warnPercent = text(d.warnPercent);
+    o.hardWarn = text(d.hardWarn);
+    command.add_option("--fail", o.fail, "a pixel fails when a channel differs by more than this "
+                                         "(fraction of full scale, or N/255)")
+        ->capture_default_str();
+    command.add_option("--failpercent", o.failPercent, "the comparison fails when more than this "
+                                                       "percentage of pixels fail")
+        ->capture_default_str();
+    command.add_option("--hardfail", o.hardFail, "...or when any channel differs by more than this")
+        ->capture_default_str();
+    command.add_option("--warn", o.warn, "warning threshold per channel")->capture_default_str();
+    command.add_option("--warnpercent", o.warnPercent, "warning percentage")->capture_default_str();
+    command.add_option("--hardwarn", o.hardWarn, "warn when any channel differs by more than this")
+        ->capture_default_str();
+    command.add_option("--heatmap", o.heatmap, "write a difference picture (PNG)");
+    command.add_flag("--json", o.json, "print the result as one JSON object");
+}
+
+CompareThresholds toThresholds(const CompareOptions& o) {
+    CompareThresholds t;
+    t.fail = parseThreshold("--fail", o.fail);
+    t.failPercent = parseThreshold("--failpercent", o.failPercent);
+    t.hardFail = parseOrInfinity("--hardfail", o.hardFail);
+    t.warn = parseThreshold("--warn", o.warn);
+    t.warnPercent = parseThreshold("--warnpercent", o.warnPercent);
+    t.hardWarn = parseOrInfinity("--hardwarn", o.hardWarn);
+    return t;
+}
+
+int reportComparison(const CompareResult& result, const CompareOptions& o, const Image& a,
+                     const Image& b, std::optional<Rgba8> background) {
+    if (o.heatmap) writePng(*o.heatmap, differenceHeatmap(a, b, background));
+    std::cout << (o.json ? result.json() : result.summary());
+    return result.verdict == CompareVerdict::Fail ? kExitFailed : kExitOk;
+}
+
+} // namespace shadelab::cli

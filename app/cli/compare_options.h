@@ -1,0 +1,27 @@
+#pragma once
+// The comparison options `diff` and `compare` share: idiff's thresholds, --heatmap, --json.
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "compare/image_compare.h"
+
+namespace shadelab::cli {
+
+struct CompareOptions {
+    std::string fail, failPercent, hardFail, warn, warnPercent, hardWarn;
+    std::optional<std::string> heatmap;
+    bool json = false;
+};
+
+// `defaults` are the thresholds this command uses when an option is not given.
+void addCompareOptions(CLI::App& command, CompareOptions& options, const CompareThresholds& defaults);
+CompareThresholds toThresholds(const CompareOptions& options);
+
+// Prints the result (text or JSON), writes the heatmap, returns the exit code: 0 pass or
+// warning, 1 failure.
+int reportComparison(const CompareResult& result, const CompareOptions& options, const Image& a,
+                     const Image& b, std::optional<Rgba8> background);
+
+} // namespace shadelab::cli
