@@ -41,6 +41,8 @@ set(SHADELAB_SHADER_FILES
     ${PROJECT_SOURCE_DIR}/shaders/lighting.glsl
     ${PROJECT_SOURCE_DIR}/shaders/surface.glsl
     ${PROJECT_SOURCE_DIR}/shaders/attributes.vert.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/interpolation.vert.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/interpolation.frag.glsl
     ${PROJECT_SOURCE_DIR}/shaders/flat.vert
     ${PROJECT_SOURCE_DIR}/shaders/flat.frag
     ${PROJECT_SOURCE_DIR}/shaders/gouraud.vert

@@ -7,6 +7,7 @@ flat in vec3 vLightWeighting;
 
 out vec4 fragColor;
 
+#include "interpolation.frag.glsl"
 #include "surface.glsl"
 
 void main() {

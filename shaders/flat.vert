@@ -15,6 +15,7 @@ uniform mat3 uNMatrix;
 flat out vec3 vLightWeighting;
 
 #include "lighting.glsl"
+#include "interpolation.vert.glsl"
 #include "attributes.vert.glsl"
 
 void main() {

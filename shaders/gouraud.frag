@@ -7,9 +7,10 @@ in vec3 vLightWeighting;
 
 out vec4 fragColor;
 
+#include "interpolation.frag.glsl"
 #include "surface.glsl"
 
 void main() {
     vec4 texelColor = sampleTexelColor();
-    fragColor = vec4(vLightWeighting * texelColor.rgb, texelColor.a);
+    fragColor = vec4(INTERPOLATED(vLightWeighting) * texelColor.rgb, texelColor.a);
 }

@@ -11,6 +11,7 @@ uniform mat3 uNMatrix;
 out vec3 vLightWeighting;
 
 #include "lighting.glsl"
+#include "interpolation.vert.glsl"
 #include "attributes.vert.glsl"
 
 void main() {
@@ -21,5 +22,6 @@ void main() {
     vLightWeighting = phongLightWeighting(vertexPositionEye3, vertexNormalEye);
 
     gl_Position = uPMatrix * uMVMatrix * vec4(aVertexPosition, 1.0);
+    SCREEN_SPACE_VARYING(vLightWeighting);
     passSurfaceAttributes();
 }

@@ -12,10 +12,11 @@ in vec3 vPositionEye3;
 out vec4 fragColor; // the lecture's gl_FragColor
 
 #include "lighting.glsl"
+#include "interpolation.frag.glsl"
 #include "surface.glsl"
 
 void main() {
-    vec3 lightWeighting = phongLightWeighting(vPositionEye3, vNormalEye);
+    vec3 lightWeighting = phongLightWeighting(INTERPOLATED(vPositionEye3), INTERPOLATED(vNormalEye));
 
     // Sample the texture, modulate texel color with lightweighting and write as final color
     vec4 texelColor = sampleTexelColor();

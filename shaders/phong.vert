@@ -11,6 +11,7 @@ uniform mat3 uNMatrix;
 out vec3 vNormalEye;
 out vec3 vPositionEye3;
 
+#include "interpolation.vert.glsl"
 #include "attributes.vert.glsl"
 
 void main() {
@@ -25,5 +26,7 @@ void main() {
     // Transform the geometry
     gl_Position = uPMatrix * uMVMatrix * vec4(aVertexPosition, 1.0);
 
+    SCREEN_SPACE_VARYING(vPositionEye3);
+    SCREEN_SPACE_VARYING(vNormalEye);
     passSurfaceAttributes();
 }

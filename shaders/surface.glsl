@@ -19,10 +19,10 @@ uniform float uAlphaCutoff;
 vec4 sampleTexelColor() {
     vec4 color = uBaseColorFactor;
 #ifdef HAS_TEXTURE
-    color *= texture(uSampler, vTextureCoordinates);
+    color *= texture(uSampler, INTERPOLATED(vTextureCoordinates));
 #endif
 #ifdef HAS_VERTEX_COLOR
-    color *= vVertexColor;
+    color *= INTERPOLATED(vVertexColor);
 #endif
 #if defined(ALPHA_MODE_OPAQUE)
     color.a = 1.0;

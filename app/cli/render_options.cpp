@@ -70,6 +70,11 @@ void addRenderOptions(CLI::App& command, RenderOptions& o) {
                        "fragment float precision: highp, or mediump as the lecture declares")
         ->check(CLI::IsMember({"highp", "mediump"}))
         ->capture_default_str();
+    command.add_option("--interpolation", o.interpolation,
+                       "varyings across a triangle: perspective (GL's) or screen (the lecture's "
+                       "perspective distortion)")
+        ->check(CLI::IsMember({"perspective", "screen"}))
+        ->capture_default_str();
     command.add_option("--shaders", o.shaders,
                        "read the shader files from DIR (an edited copy of shaders/), not the "
                        "built-in ones");
@@ -124,6 +129,7 @@ RenderSettings toSettings(const RenderOptions& o) {
                 : o.normals == "face"   ? NormalSource::Face
                                         : NormalSource::File;
     s.precision = o.precision == "mediump" ? Precision::Mediump : Precision::Highp;
+    s.interpolation = o.interpolation == "screen" ? Interpolation::Screen : Interpolation::Perspective;
     if (o.shaders) gpu::useShaderDirectory(*o.shaders);
     return s;
 }

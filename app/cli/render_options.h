@@ -18,6 +18,7 @@ struct RenderOptions {
     std::string size = "800x600";
     std::string normals = "file";
     std::string precision = "highp";
+    std::string interpolation = "perspective";
     std::optional<std::string> eye, target, up, light, ambient, diffuse, specular, background;
     double fov = 45.0;
     std::optional<double> znear, zfar;

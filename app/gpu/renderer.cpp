@@ -179,6 +179,7 @@ void Renderer::drawInstance(const Frame& frame, const Instance& instance) {
                                      [](const LightEye& l) { return l.spot; });
     variant.alphaMode = material.alphaMode;
     variant.precision = frame.precision;
+    variant.interpolation = frame.interpolation;
     Program& program = programFor(variant);
     const ProgramUniforms& u = program.uniforms();
     gl_.UseProgram(program.id());

@@ -60,6 +60,7 @@ std::string ShaderVariant::defines() const {
     case AlphaMode::Blend: out += "#define ALPHA_MODE_BLEND\n"; break;
     }
     out += fmt::format("#define FRAGMENT_PRECISION {}\n", toString(precision));
+    if (interpolation == Interpolation::Screen) out += "#define SCREEN_SPACE_INTERPOLATION\n";
     return out;
 }
 

@@ -18,6 +18,7 @@ struct ShaderVariant {
     bool spotLights = false;
     AlphaMode alphaMode = AlphaMode::Opaque;
     Precision precision = Precision::Highp;
+    Interpolation interpolation = Interpolation::Perspective;
 
     std::string defines() const; // the generated #define lines
     friend bool operator==(const ShaderVariant&, const ShaderVariant&) = default;

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "scene/builtin_scene.h"
 #include "scene/gltf_loader.h"
+#include "scene/normals.h"
 #include "scene/procedural.h"
 #include "shading/lighting.h"
 #include "support/render_helpers.h"
@@ -239,6 +240,42 @@ TEST_P(RenderTest, TextureIsUprightAndUnmirrored) {
     EXPECT_EQ(image.at(38, 26), (Rgba8{0, 255, 0, 255}));
     EXPECT_EQ(image.at(26, 38), (Rgba8{0, 0, 255, 255}));
     EXPECT_EQ(image.at(38, 38), (Rgba8{255, 255, 255, 255}));
+}
+
+// The lecture's perspective distortion: screen-space interpolation equals perspective-correct
+// interpolation where w is constant across a triangle (a plane seen head-on), and bends the
+// texture where it is not (the same plane at a grazing angle).
+TEST_P(RenderTest, ScreenSpaceInterpolationDistortsOnlyUnderPerspective) {
+    LoadedScene loaded = loadGltf(SHADELAB_SOURCE_DIR "/assets/plane.gltf");
+    Scene& scene = loaded.scene;
+    scene.meshes[0] = withNormals(procedural::plane(1, 2.0f), NormalSource::File); // two triangles
+    scene.meshes[0].material = 0;
+    const auto differingPixels = [&](RenderSettings settings) {
+        settings.width = 160;
+        settings.height = 120;
+        settings.interpolation = Interpolation::Perspective;
+        const Image perspective = render(scene, resolveFrame(scene, settings));
+        settings.interpolation = Interpolation::Screen;
+        const Image screen = render(scene, resolveFrame(scene, settings));
+        int differing = 0;
+        for (int y = 0; y < perspective.height(); ++y)
+            for (int x = 0; x < perspective.width(); ++x)
+                differing += luminance(perspective.at(x, y)) != luminance(screen.at(x, y));
+        return differing;
+    };
+    RenderSettings headOn;
+    headOn.eye = dvec3(0, 5, 0);
+    headOn.target = dvec3(0, 0, 0);
+    headOn.up = dvec3(0, 0, -1);
+    headOn.lightPositionEye = vec3(0.0f); // no specular variation to hide anything
+    RenderSettings grazing = headOn;
+    grazing.eye = dvec3(0, 0.6, 2.6);
+    grazing.up = dvec3(0, 1, 0);
+    for (ShadingMode mode : kAllShadingModes) {
+        headOn.mode = grazing.mode = mode;
+        EXPECT_LT(differingPixels(headOn), 160 * 120 / 500) << toString(mode); // rounding only
+        EXPECT_GT(differingPixels(grazing), 160 * 120 / 20) << toString(mode);
+    }
 }
 
 TEST_P(RenderTest, BackFacesAreCulledUnlessDoubleSided) {
