@@ -18,7 +18,10 @@ add_library(shadelab_lib STATIC
     cli/render_command.cpp
     cli/compare_options.cpp
     cli/diff_command.cpp
+    cli/compare_command.cpp
+    cli/backends.cpp
     compare/image_compare.cpp
+    compare/agreement.cpp
 )
 # The CPU reference pipeline (app/ref/) lists its own sources.
 include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)

@@ -30,3 +30,9 @@ set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
 
 # The CPU reference pipeline's own stage tests.
 add_subdirectory(ref)
+
+# GPU against the CPU reference (label pixel): tests/pixel/pixel_test.cpp.
+add_executable(shadelab_pixel_tests pixel/pixel_test.cpp)
+target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest)
+target_compile_definitions(shadelab_pixel_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(shadelab_pixel_tests PROPERTIES LABELS pixel DISCOVERY_TIMEOUT 60)

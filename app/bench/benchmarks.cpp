@@ -9,6 +9,7 @@
 
 #include "core/image_io.h"
 #include "gpu/renderer.h"
+#include "ref/reference_renderer.h"
 #include "scene/procedural.h"
 #include "shading/frame.h"
 
@@ -43,10 +44,28 @@ void GpuFrame(benchmark::State& state, gpu::Backend backend, ShadingMode mode) {
 }
 BENCHMARK_CAPTURE(GpuFrame, egl_flat, gpu::Backend::Egl, ShadingMode::Flat)->Arg(64)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(GpuFrame, egl_gouraud, gpu::Backend::Egl, ShadingMode::Gouraud)->Arg(64)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(GpuFrame, egl_phong, gpu::Backend::Egl, ShadingMode::Phong)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(GpuFrame, egl_phong, gpu::Backend::Egl, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
 #ifdef SHADELAB_HAVE_OSMESA
 BENCHMARK_CAPTURE(GpuFrame, osmesa_phong, gpu::Backend::Osmesa, ShadingMode::Phong)->Arg(64)->Unit(benchmark::kMillisecond);
 #endif
+
+// The CPU reference on the same scenes as GpuFrame (issue 3's aim: double within 2x of
+// llvmpipe). Arg: segments around the sphere.
+void ReferenceFrame(benchmark::State& state, ref::RefPrecision precision, ShadingMode mode) {
+    const Scene scene = sphereScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2);
+    RenderSettings settings;
+    settings.mode = mode;
+    const Frame frame = resolveFrame(scene, settings);
+    ref::RefOptions options;
+    options.precision = precision;
+    ref::renderReference(scene, frame, options); // warm-up
+    for (auto _ : state) benchmark::DoNotOptimize(ref::renderReference(scene, frame, options));
+    state.counters["triangles"] = static_cast<double>(scene.triangleCount());
+}
+BENCHMARK_CAPTURE(ReferenceFrame, double_flat, ref::RefPrecision::Double, ShadingMode::Flat)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReferenceFrame, double_gouraud, ref::RefPrecision::Double, ShadingMode::Gouraud)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReferenceFrame, double_phong, ref::RefPrecision::Double, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReferenceFrame, float_phong, ref::RefPrecision::Float, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
 
 // Encoding one 1920x1080 render as PNG: OpenImageIO's default settings against the ones
 // writePng uses (zlib level 1, no row filters).

@@ -16,5 +16,6 @@ inline constexpr int kExitError = 2;  // bad option, bad input, backend could no
 
 Command addRenderCommand(CLI::App& app);
 Command addDiffCommand(CLI::App& app);
+Command addCompareCommand(CLI::App& app);
 
 } // namespace shadelab::cli

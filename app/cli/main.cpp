@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
     CLI::App app{"shadelab: the lecture's flat, Gouraud and Phong shading, rendered on Mesa "
                  "(EGL or OSMesa)"};
     app.require_subcommand(1);
-    const std::vector<Command> commands = {addRenderCommand(app), addDiffCommand(app)};
+    const std::vector<Command> commands = {addRenderCommand(app), addCompareCommand(app),
+                                           addDiffCommand(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp&) {

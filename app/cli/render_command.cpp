@@ -9,9 +9,6 @@
 #include "cli/render_options.h"
 #include "core/error.h"
 #include "core/image_io.h"
-#include "gpu/renderer.h"
-#include "scene/builtin_scene.h"
-#include "scene/gltf_loader.h"
 
 namespace shadelab::cli {
 namespace fs = std::filesystem;
@@ -38,36 +35,15 @@ int RenderCommand::run() const {
     const fs::path outputPath(output);
     if (outputPath.extension() != ".png" && outputPath.extension() != ".PNG")
         throw Error("-o {}: the output must be a .png file", output);
+    const Scene scene = loadScene(options);
+    auto renderer = makeSceneRenderer(toBackend(options), scene, toReferenceOptions(options));
 
-    Scene scene;
-    if (options.model.empty()) {
-        scene = builtinScene();
-    } else {
-        GltfLoadOptions load;
-        if (options.scene) load.scene = *options.scene;
-        LoadedScene loaded = loadGltf(options.model, load);
-        for (const std::string& warning : loaded.warnings)
-            std::cerr << "shadelab: warning: " << warning << '\n';
-        scene = std::move(loaded.scene);
-    }
-
-    std::vector<ShadingMode> modes;
-    if (mode == "all")
-        modes.assign(std::begin(kAllShadingModes), std::end(kAllShadingModes));
-    else
-        modes.push_back(mode == "flat" ? ShadingMode::Flat
-                        : mode == "gouraud" ? ShadingMode::Gouraud
-                                            : ShadingMode::Phong);
-
-    auto context = gpu::createHeadlessContext(toBackend(options));
-    gpu::Renderer renderer(*context);
-    renderer.setScene(scene);
     // Every image is rendered before any is written: a failure leaves no partial set behind.
     std::vector<std::pair<fs::path, Image>> images;
-    for (ShadingMode m : modes) {
+    for (ShadingMode m : parseModes(mode)) {
         settings.mode = m;
-        const Frame frame = resolveFrame(scene, settings);
-        images.emplace_back(outputFor(outputPath, m, mode == "all"), renderer.render(frame));
+        images.emplace_back(outputFor(outputPath, m, mode == "all"),
+                            renderer->render(resolveFrame(scene, settings)));
     }
     for (const auto& [path, image] : images) {
         writePng(path, image);
@@ -83,9 +59,7 @@ Command addRenderCommand(CLI::App& app) {
     CLI::App* sub = app.add_subcommand("render", "render a glTF model (or the built-in sphere) to PNG");
     sub->add_option("-o,--output", command->output, "output PNG; with --mode all, OUT-MODE.png each")
         ->required();
-    sub->add_option("--mode", command->mode, "shading mode: flat, gouraud, phong or all")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong", "all"}))
-        ->capture_default_str();
+    addModeOption(*sub, command->mode);
     addRenderOptions(*sub, command->options);
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }

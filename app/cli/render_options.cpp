@@ -4,7 +4,11 @@
 #include <cmath>
 #include <vector>
 
+#include <iostream>
+
 #include "core/error.h"
+#include "scene/builtin_scene.h"
+#include "scene/gltf_loader.h"
 #include "gpu/shader_files.h"
 
 namespace shadelab::cli {
@@ -43,10 +47,27 @@ vec3 parseColor(const std::string& option, const std::string& text) {
 
 } // namespace
 
-void addRenderOptions(CLI::App& command, RenderOptions& o) {
+void addModeOption(CLI::App& command, std::string& mode) {
+    command.add_option("--mode", mode, "shading mode: flat, gouraud, phong or all")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong", "all"}))
+        ->capture_default_str();
+}
+
+std::vector<ShadingMode> parseModes(const std::string& mode) {
+    if (mode == "all") return {std::begin(kAllShadingModes), std::end(kAllShadingModes)};
+    if (mode == "flat") return {ShadingMode::Flat};
+    if (mode == "gouraud") return {ShadingMode::Gouraud};
+    return {ShadingMode::Phong};
+}
+
+void addRenderOptions(CLI::App& command, RenderOptions& o, const std::string& backendHelp) {
     command.add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere");
-    command.add_option("--backend", o.backend, "GPU backend: egl (surfaceless) or osmesa")
-        ->check(CLI::IsMember({"egl", "osmesa"}))
+    command.add_option("--backend", o.backend, backendHelp)
+        ->check(CLI::IsMember({"egl", "osmesa", "cpu"}))
+        ->capture_default_str();
+    command.add_option("--reference-precision", o.referencePrecision,
+                       "the CPU reference's arithmetic: double (accurate) or float")
+        ->check(CLI::IsMember({"double", "float"}))
         ->capture_default_str();
     command.add_option("--size", o.size, "image size WxH")->capture_default_str();
     command.add_option("--eye", o.eye, "camera position X,Y,Z (world); default: frames the scene");
@@ -134,8 +155,22 @@ RenderSettings toSettings(const RenderOptions& o) {
     return s;
 }
 
-gpu::Backend toBackend(const RenderOptions& o) {
-    return o.backend == "osmesa" ? gpu::Backend::Osmesa : gpu::Backend::Egl;
+BackendKind toBackend(const RenderOptions& o) { return parseBackend(o.backend); }
+
+ref::RefOptions toReferenceOptions(const RenderOptions& o) {
+    ref::RefOptions options;
+    options.precision = o.referencePrecision == "float" ? ref::RefPrecision::Float : ref::RefPrecision::Double;
+    return options;
+}
+
+Scene loadScene(const RenderOptions& o) {
+    if (o.model.empty()) return builtinScene();
+    GltfLoadOptions load;
+    if (o.scene) load.scene = *o.scene;
+    LoadedScene loaded = loadGltf(o.model, load);
+    for (const std::string& warning : loaded.warnings)
+        std::cerr << "shadelab: warning: " << warning << '\n';
+    return std::move(loaded.scene);
 }
 
 } // namespace shadelab::cli

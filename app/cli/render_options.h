@@ -7,7 +7,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "gpu/platform/context.h"
+#include <vector>
+
+#include "cli/backends.h"
+#include "scene/scene.h"
 #include "shading/settings.h"
 
 namespace shadelab::cli {
@@ -15,6 +18,7 @@ namespace shadelab::cli {
 struct RenderOptions {
     std::string model; // empty: the built-in default scene
     std::string backend = "egl";
+    std::string referencePrecision = "double";
     std::string size = "800x600";
     std::string normals = "file";
     std::string precision = "highp";
@@ -27,11 +31,21 @@ struct RenderOptions {
     std::optional<std::string> shaders; // --shaders DIR: edited shader files instead of the built-in
 };
 
-void addRenderOptions(CLI::App& command, RenderOptions& options);
+// `backendHelp` says what --backend means for this command.
+void addRenderOptions(CLI::App& command, RenderOptions& options,
+                      const std::string& backendHelp = "egl (surfaceless), osmesa, or cpu (the "
+                                                       "reference pipeline)");
+// --mode for commands that render one or all modes.
+void addModeOption(CLI::App& command, std::string& mode);
+std::vector<ShadingMode> parseModes(const std::string& mode); // "flat" ... or "all"
 
 // Throws Error naming the option for a value it cannot use. `mode` is filled in by the caller.
 // Also applies --shaders, which is process-wide.
 RenderSettings toSettings(const RenderOptions& options);
-gpu::Backend toBackend(const RenderOptions& options);
+BackendKind toBackend(const RenderOptions& options);
+ref::RefOptions toReferenceOptions(const RenderOptions& options);
+
+// The scene MODEL names (or the built-in one), its warnings printed to stderr.
+Scene loadScene(const RenderOptions& options);
 
 } // namespace shadelab::cli

@@ -20,6 +20,7 @@ const ShaderFile& shaderFile(std::string_view name);
 // `--shaders DIR`: read the shader files from DIR instead of the built-in copies, so a person
 // can edit a shader and see the result without rebuilding. Files are read on first use.
 void useShaderDirectory(const std::filesystem::path& directory);
+void useEmbeddedShaders(); // back to the built-in copies
 
 // How logs and errors name a shader file: "shaders/phong.frag", or its path under DIR.
 std::string shaderLabel(std::string_view name);

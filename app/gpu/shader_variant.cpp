@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -12,8 +13,13 @@
 namespace shadelab::gpu {
 
 namespace {
+// --shaders DIR, and the files read from it so far (a ShaderFile points into them).
+struct LoadedShader {
+    std::string name, text;
+};
 std::optional<std::filesystem::path> shaderDirectory;
-std::map<std::string, std::pair<std::string, std::string>, std::less<>> filesFromDirectory;
+std::map<std::string, std::unique_ptr<LoadedShader>, std::less<>> loadedShaders;
+std::map<std::string, ShaderFile, std::less<>> loadedShaderViews;
 } // namespace
 
 void useShaderDirectory(const std::filesystem::path& directory) {
@@ -21,7 +27,14 @@ void useShaderDirectory(const std::filesystem::path& directory) {
     if (!std::filesystem::is_directory(directory, ec))
         throw Error("--shaders {}: not a folder", directory.string());
     shaderDirectory = directory;
-    filesFromDirectory.clear();
+    loadedShaderViews.clear();
+    loadedShaders.clear();
+}
+
+void useEmbeddedShaders() {
+    shaderDirectory.reset();
+    loadedShaderViews.clear();
+    loadedShaders.clear();
 }
 
 std::string shaderLabel(std::string_view name) {
@@ -30,17 +43,16 @@ std::string shaderLabel(std::string_view name) {
 
 const ShaderFile& shaderFile(std::string_view name) {
     if (shaderDirectory) {
-        // Kept for the life of the process: a ShaderFile points into the stored strings.
-        static std::map<std::string, ShaderFile, std::less<>> views;
-        if (auto it = views.find(name); it != views.end()) return it->second;
+        if (auto it = loadedShaderViews.find(name); it != loadedShaderViews.end()) return it->second;
         const std::filesystem::path path = *shaderDirectory / name;
         std::ifstream in(path, std::ios::binary);
         if (!in) throw Error("{}: cannot read shader file", path.string());
         std::ostringstream text;
         text << in.rdbuf();
-        auto& stored = filesFromDirectory[std::string(name)];
-        stored = {std::string(name), text.str()};
-        return views.emplace(std::string(name), ShaderFile{stored.first.c_str(), stored.second.c_str()})
+        auto& stored = loadedShaders[std::string(name)];
+        stored = std::make_unique<LoadedShader>(LoadedShader{std::string(name), text.str()});
+        return loadedShaderViews
+            .emplace(std::string(name), ShaderFile{stored->name.c_str(), stored->text.c_str()})
             .first->second;
     }
     for (const ShaderFile& file : embeddedShaderFiles())

@@ -134,5 +134,16 @@ expect_error 2 "cannot compare images of different sizes" -- diff "$work/d1.png"
 expect_error 2 "$work/none.png: no such file" -- diff "$work/d1.png" "$work/none.png"
 expect_error 2 "--fail 'x'" -- diff "$work/d1.png" "$work/d1.png" --fail x
 
+# --- compare: GPU against the CPU reference ----------------------------------------------------
+"$shadelab" compare --mode all --size 120x90 --heatmap "$work/cmp.png" >"$work/out" 2>&1 \
+    && [ "$(grep -c 'result: ' "$work/out")" -eq 3 ] && ! grep -q FAILURE "$work/out" \
+    && is_png "$work/cmp-phong.png" && pass || fail "compare --mode all: $(cat "$work/out")"
+"$shadelab" compare "$source_dir/assets/torus.gltf" --size 120x90 --json >"$work/out" 2>&1 \
+    && grep -q '"coverage": {"only_first": 0' "$work/out" && pass || fail "compare --json: $(cat "$work/out")"
+"$shadelab" render --backend cpu -o "$work/cpu.png" --size 120x90 >/dev/null 2>&1 && is_png "$work/cpu.png" \
+    && pass || fail "render --backend cpu"
+expect_error 2 "--against egl: compares egl with itself" -- compare --against egl
+expect_error 2 "$work/missing.gltf: no such file" -- compare "$work/missing.gltf"
+
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

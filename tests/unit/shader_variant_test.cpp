@@ -36,10 +36,11 @@ TEST(ShaderVariant, ExpandsIncludesWithLineDirectives) {
     EXPECT_EQ(stage.text.rfind("#version 300 es\n", 0), 0u); // first, as GLSL ES requires
     EXPECT_EQ(stage.text.find("#include"), std::string::npos);
     EXPECT_NE(stage.text.find("vec3 phongLightWeighting("), std::string::npos);
-    ASSERT_EQ(stage.files.size(), 4u);
+    ASSERT_EQ(stage.files.size(), 5u);
     EXPECT_EQ(stage.files[1], "shaders/phong.frag");
     EXPECT_EQ(stage.files[2], "shaders/lighting.glsl");
-    EXPECT_EQ(stage.files[3], "shaders/surface.glsl");
+    EXPECT_EQ(stage.files[3], "shaders/interpolation.frag.glsl");
+    EXPECT_EQ(stage.files[4], "shaders/surface.glsl");
     EXPECT_NE(stage.text.find("#line 20001 2\n"), std::string::npos); // lighting.glsl, line 1
 }
 

@@ -1,0 +1,66 @@
+#include "cli/backends.h"
+
+#include "gpu/renderer.h"
+
+namespace shadelab::cli {
+namespace {
+
+class GpuSceneRenderer final : public SceneRenderer {
+public:
+    GpuSceneRenderer(gpu::Backend backend, const Scene& scene)
+        : context_(gpu::createHeadlessContext(backend)), renderer_(*context_) {
+        renderer_.setScene(scene);
+    }
+    Image render(const Frame& frame) override { return renderer_.render(frame); }
+    std::string description() const override {
+        return std::string(context_->backendName()) + ": " + context_->description();
+    }
+
+private:
+    std::unique_ptr<gpu::Context> context_;
+    gpu::Renderer renderer_;
+};
+
+class CpuSceneRenderer final : public SceneRenderer {
+public:
+    CpuSceneRenderer(const Scene& scene, const ref::RefOptions& options)
+        : scene_(scene), options_(options) {}
+    Image render(const Frame& frame) override { return ref::renderReference(scene_, frame, options_); }
+    std::string description() const override {
+        return std::string("cpu: shadelab's reference pipeline, ") +
+               (options_.precision == ref::RefPrecision::Float ? "float" : "double");
+    }
+
+private:
+    const Scene& scene_;
+    ref::RefOptions options_;
+};
+
+} // namespace
+
+BackendKind parseBackend(const std::string& name) {
+    if (name == "osmesa") return BackendKind::Osmesa;
+    if (name == "cpu") return BackendKind::Cpu;
+    return BackendKind::Egl;
+}
+
+const char* toString(BackendKind kind) {
+    switch (kind) {
+    case BackendKind::Egl: return "egl";
+    case BackendKind::Osmesa: return "osmesa";
+    case BackendKind::Cpu: return "cpu";
+    }
+    return "?";
+}
+
+std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& scene,
+                                                 const ref::RefOptions& reference) {
+    switch (kind) {
+    case BackendKind::Egl: return std::make_unique<GpuSceneRenderer>(gpu::Backend::Egl, scene);
+    case BackendKind::Osmesa: return std::make_unique<GpuSceneRenderer>(gpu::Backend::Osmesa, scene);
+    case BackendKind::Cpu: return std::make_unique<CpuSceneRenderer>(scene, reference);
+    }
+    return nullptr;
+}
+
+} // namespace shadelab::cli

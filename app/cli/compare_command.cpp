@@ -1,0 +1,95 @@
+// shadelab compare: render a scene on a GPU backend and on the CPU reference (or another
+// backend) and compare the two images.
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/compare_options.h"
+#include "cli/render_options.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "ref/color_output.h"
+
+namespace shadelab::cli {
+namespace {
+
+// The agreement shadelab expects between llvmpipe and its reference (docs/agreement.md):
+// at most 0.05% of pixels more than one 8-bit step apart.
+CompareThresholds defaultThresholds() {
+    CompareThresholds t;
+    t.fail = 1.5 / 255.0;
+    t.failPercent = 0.05;
+    t.warn = 0.5 / 255.0;
+    t.warnPercent = 1.0;
+    return t;
+}
+
+struct CompareCommand {
+    RenderOptions options;
+    std::string mode = "phong";
+    std::string against = "cpu";
+    CompareOptions compare;
+    std::optional<std::string> save;
+
+    int run() const {
+        RenderSettings settings = toSettings(options);
+        const CompareThresholds thresholds = toThresholds(compare);
+        if (options.backend == against)
+            throw Error("--against {}: compares {} with itself; pick another backend", against,
+                        options.backend);
+        const Scene scene = loadScene(options);
+        auto first = makeSceneRenderer(toBackend(options), scene, toReferenceOptions(options));
+        auto second = makeSceneRenderer(parseBackend(against), scene, toReferenceOptions(options));
+        // The clear colour as both sides store it (llvmpipe's unorm8 rounding, which the
+        // reference reproduces): what "nothing drawn" looks like, for the coverage counts.
+        const Rgba8 background = ref::writeColor(settings.background);
+        const std::vector<ShadingMode> modes = parseModes(mode);
+        int exitCode = kExitOk;
+        for (ShadingMode m : modes) {
+            settings.mode = m;
+            const Frame frame = resolveFrame(scene, settings);
+            const Image a = first->render(frame);
+            const Image b = second->render(frame);
+            const CompareResult result = compareImages(a, b, thresholds, background);
+            CompareOptions perMode = compare;
+            if (compare.heatmap && modes.size() > 1)
+                perMode.heatmap = withSuffix(*compare.heatmap, toString(m));
+            if (!compare.json)
+                std::cout << toString(m) << ": " << options.backend << " against " << against << '\n';
+            if (save) {
+                writePng(withSuffix(*save, std::string(toString(m)) + "-" + options.backend), a);
+                writePng(withSuffix(*save, std::string(toString(m)) + "-" + against), b);
+            }
+            if (reportComparison(result, perMode, a, b, background) != kExitOk) exitCode = kExitFailed;
+        }
+        return exitCode;
+    }
+
+    static std::string withSuffix(const std::string& path, const std::string& suffix) {
+        const auto dot = path.rfind('.');
+        const auto slash = path.rfind('/');
+        if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+            return path + "-" + suffix + ".png";
+        return path.substr(0, dot) + "-" + suffix + path.substr(dot);
+    }
+};
+
+} // namespace
+
+Command addCompareCommand(CLI::App& app) {
+    auto command = std::make_shared<CompareCommand>();
+    CLI::App* sub = app.add_subcommand(
+        "compare", "render on a GPU backend and on the CPU reference, compare the images; exit 0 "
+                   "within tolerance, 1 over it, 2 on error");
+    addModeOption(*sub, command->mode);
+    addRenderOptions(*sub, command->options, "the first renderer: egl, osmesa or cpu");
+    sub->add_option("--against", command->against, "the second renderer: cpu, egl or osmesa")
+        ->check(CLI::IsMember({"egl", "osmesa", "cpu"}))
+        ->capture_default_str();
+    sub->add_option("--save", command->save,
+                    "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)");
+    addCompareOptions(*sub, command->compare, defaultThresholds());
+    return [command, sub]() { return sub->parsed() ? command->run() : -1; };
+}
+
+} // namespace shadelab::cli

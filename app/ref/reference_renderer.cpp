@@ -1,0 +1,307 @@
+#include "ref/reference_renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "core/error.h"
+#include "ref/clipping.h"
+#include "ref/color_output.h"
+#include "ref/fragment_shading.h"
+#include "ref/interpolation.h"
+#include "ref/rasterizer.h"
+#include "ref/texture_sampling.h"
+#include "ref/viewport.h"
+
+namespace shadelab::ref {
+namespace {
+
+// Rows of the target one worker renders at a time; even, so 2x2 quads never straddle two.
+constexpr int kTileRows = 16;
+// Window coordinates stay within about 16384 pixels of the viewport (fixed point in int64).
+constexpr double kGuardBandPixels = 16384.0;
+
+struct DrawState {
+    const Material* material = nullptr;
+    const TextureSampler* texture = nullptr; // null: untextured draw
+    VaryingLayout layout;
+    bool blend = false; // blended, depth writes off
+};
+
+template <typename T> struct RasterTriangle {
+    CoverageSetup coverage;
+    Plane<T> depth, oneOverW;
+    std::uint32_t firstVarying = 0; // its varyings' planes in Scratch::planes
+    glm::vec<3, T> flatLightWeighting{0};
+    int state = 0;
+};
+
+// Buffers one calling thread reuses from frame to frame: first touches of fresh pages cost
+// more than the drawing of a small scene on this kind of machine.
+template <typename T> struct Scratch {
+    std::vector<RasterTriangle<T>> triangles;
+    std::vector<Plane<T>> planes;
+    std::vector<std::uint32_t> depthBuffer;
+    std::vector<std::vector<std::uint32_t>> bins;
+};
+
+template <typename T> class Pipeline {
+public:
+    Pipeline(const Scene& scene, const Frame& frame, Scratch<T>& scratch)
+        : scene_(scene), frame_(frame), triangles_(scratch.triangles), planes_(scratch.planes),
+          depthBuffer_(scratch.depthBuffer), bins_(scratch.bins) {
+        triangles_.clear();
+        planes_.clear();
+        const int largest = std::max(frame.width, frame.height);
+        guardBand_ = static_cast<T>(std::max(1.0, kGuardBandPixels / largest));
+    }
+
+    void drawInstance(const Instance& instance) {
+        const Mesh& mesh = scene_.meshes[instance.mesh];
+        if (mesh.indices.empty()) return;
+        const Material& material = scene_.materialOf(mesh);
+        const InstanceMatrices matrices = instanceMatrices(frame_, instance);
+        const VertexStageOutput<T> vs = processVertices<T>(mesh, material, frame_, matrices);
+
+        DrawState state;
+        state.material = &material;
+        state.layout = vs.layout;
+        state.blend = material.alphaMode == AlphaMode::Blend;
+        if (drawIsTextured(mesh, material)) state.texture = &textureFor(material.baseColorTexture);
+        const int stateIndex = static_cast<int>(states_.size());
+        states_.push_back(state);
+
+        const bool cullBack = !material.doubleSided;
+        const int varyingCount = vs.layout.count;
+        for (std::size_t t = 0; t * 3 + 2 < vs.indices.size(); ++t) {
+            const glm::vec<3, T> flat =
+                vs.flatLightWeighting.empty() ? glm::vec<3, T>(0) : vs.flatLightWeighting[t];
+            const ClipVertex<T>& a = vs.vertices[vs.indices[3 * t]];
+            const ClipVertex<T>& b = vs.vertices[vs.indices[3 * t + 1]];
+            const ClipVertex<T>& c = vs.vertices[vs.indices[3 * t + 2]];
+            if (insideClipVolume(a, b, c, guardBand_)) {
+                const WindowVertex<T> w[3] = {toWindow(a, frame_.width, frame_.height),
+                                              toWindow(b, frame_.width, frame_.height),
+                                              toWindow(c, frame_.width, frame_.height)};
+                setupTriangle(w, flat, stateIndex, cullBack, matrices.mirrored, varyingCount);
+                continue;
+            }
+            const ClippedPolygon<T> polygon = clipTriangle(a, b, c, varyingCount, guardBand_);
+            if (polygon.count < 3) continue;
+            WindowVertex<T> window[kMaxClippedVertices];
+            for (int i = 0; i < polygon.count; ++i)
+                window[i] = toWindow(polygon.vertices[i], frame_.width, frame_.height);
+            for (int i = 1; i + 1 < polygon.count; ++i) {
+                const WindowVertex<T> w[3] = {window[0], window[i], window[i + 1]};
+                setupTriangle(w, flat, stateIndex, cullBack, matrices.mirrored, varyingCount);
+            }
+        }
+    }
+
+    Image finish(int threadCount) {
+        const int width = frame_.width, height = frame_.height;
+        const std::size_t pixels = static_cast<std::size_t>(width) * height;
+        Image image(width, height, writeColor(glm::vec<4, T>(frame_.background)));
+        colorBuffer_ = reinterpret_cast<Rgba8 *>(image.data()); // Rgba8 is 4 bytes, RGBA
+        depthBuffer_.assign(pixels, toDepth24(T(1)));
+
+        // Bin triangles by tile row, in draw order.
+        const int tileCount = (height + kTileRows - 1) / kTileRows;
+        bins_.resize(static_cast<std::size_t>(tileCount));
+        for (auto& bin : bins_)
+            bin.clear();
+        for (std::size_t i = 0; i < triangles_.size(); ++i) {
+            const CoverageSetup& c = triangles_[i].coverage;
+            for (int tile = c.minY / kTileRows; tile <= c.maxY / kTileRows; ++tile)
+                bins_[static_cast<std::size_t>(tile)].push_back(static_cast<std::uint32_t>(i));
+        }
+        std::atomic<int> nextTile{0};
+        const auto worker = [&] {
+            for (int tile = nextTile++; tile < tileCount; tile = nextTile++)
+                for (std::uint32_t i : bins_[static_cast<std::size_t>(tile)])
+                    rasterizeTriangle(triangles_[i], tile * kTileRows,
+                                      std::min(height, (tile + 1) * kTileRows));
+        };
+        const int workers = std::clamp(threadCount, 1, std::max(1, tileCount));
+        std::vector<std::thread> pool;
+        for (int i = 1; i < workers; ++i)
+            pool.emplace_back(worker);
+        worker();
+        for (std::thread& thread : pool)
+            thread.join();
+
+        colorBuffer_ = nullptr;
+        return image;
+    }
+
+private:
+    const TextureSampler& textureFor(int textureIndex) {
+        auto& slot = textures_[textureIndex];
+        if (!slot) {
+            const Texture& texture = scene_.textures[textureIndex];
+            slot = std::make_unique<TextureSampler>(scene_.images[texture.image], texture.sampler);
+        }
+        return *slot;
+    }
+
+    void setupTriangle(const WindowVertex<T> (&v)[3], const glm::vec<3, T>& flatLightWeighting,
+                       int stateIndex, bool cullBack, bool mirrored, int varyingCount) {
+        const T x[3] = {v[0].positionWindow.x, v[1].positionWindow.x, v[2].positionWindow.x};
+        const T y[3] = {v[0].positionWindow.y, v[1].positionWindow.y, v[2].positionWindow.y};
+        const std::optional<CoverageSetup> coverage =
+            setupCoverage(x, y, frame_.width, frame_.height);
+        if (!coverage) return;
+        // Front faces are counter-clockwise, clockwise under a mirroring transform (glFrontFace).
+        const bool front = coverage->counterClockwise != mirrored;
+        if (cullBack && !front) return;
+
+        RasterTriangle<T> tri;
+        tri.coverage = *coverage;
+        tri.flatLightWeighting = flatLightWeighting;
+        tri.state = stateIndex;
+        const PlaneSetup<T> planes(v[0].positionWindow, v[1].positionWindow, v[2].positionWindow);
+        if (!std::isfinite(planes.oneOverArea)) return; // snapped area > 0, float area 0
+        const auto plane = [&](T a, T b, T c) { return planes.plane(a, b, c); };
+        tri.depth = plane(v[0].positionWindow.z, v[1].positionWindow.z, v[2].positionWindow.z);
+        const bool perspective = frame_.interpolation == Interpolation::Perspective;
+        tri.oneOverW = plane(v[0].oneOverW, v[1].oneOverW, v[2].oneOverW);
+        tri.firstVarying = static_cast<std::uint32_t>(planes_.size());
+        for (int k = 0; k < varyingCount; ++k) {
+            if (perspective)
+                planes_.push_back(plane(v[0].varyings[k] * v[0].oneOverW,
+                                        v[1].varyings[k] * v[1].oneOverW,
+                                        v[2].varyings[k] * v[2].oneOverW));
+            else
+                planes_.push_back(plane(v[0].varyings[k], v[1].varyings[k], v[2].varyings[k]));
+        }
+        triangles_.push_back(tri);
+    }
+
+    // Interpolated varyings at the centre of pixel (x, y).
+    void interpolate(const RasterTriangle<T>& tri, int count, int x, int y, T* out) const {
+        const Plane<T>* varyings = planes_.data() + tri.firstVarying;
+        if (frame_.interpolation == Interpolation::Perspective) {
+            const T w = T(1) / tri.oneOverW.at(x, y);
+            for (int k = 0; k < count; ++k)
+                out[k] = varyings[k].at(x, y) * w;
+        } else {
+            for (int k = 0; k < count; ++k)
+                out[k] = varyings[k].at(x, y);
+        }
+    }
+
+    void rasterizeTriangle(const RasterTriangle<T>& tri, int rowBegin, int rowEnd) {
+        const CoverageSetup& c = tri.coverage;
+        const DrawState& state = states_[static_cast<std::size_t>(tri.state)];
+        const int count = state.layout.count;
+        const int yBegin = std::max(c.minY, rowBegin) & ~1, yEnd = std::min(c.maxY + 1, rowEnd);
+        const int xBegin = c.minX & ~1, xEnd = c.maxX + 1;
+        const int width = frame_.width;
+        for (int qy = yBegin; qy < yEnd; qy += 2) {
+            // Pixels of the quad row outside the rows or columns this call draws.
+            unsigned rowMask = 0xF;
+            if (qy < rowBegin || qy < c.minY) rowMask &= ~0x3u;
+            if (qy + 1 >= yEnd) rowMask &= ~0xCu;
+            // The edge functions at the quad's pixel 0, stepped two pixels at a time.
+            std::int64_t edgeAt[3];
+            for (int e = 0; e < 3; ++e)
+                edgeAt[e] = c.edges[e].at(xBegin, qy);
+            for (int qx = xBegin; qx < xEnd; qx += 2) {
+                // The 2x2 quad: 0 (qx, qy), 1 (qx+1, qy), 2 (qx, qy+1), 3 (qx+1, qy+1).
+                unsigned mask = rowMask;
+                if (qx < c.minX) mask &= ~0x5u;
+                if (qx + 1 >= xEnd) mask &= ~0xAu;
+                for (int e = 0; e < 3; ++e) {
+                    const std::int64_t e0 = edgeAt[e], e1 = e0 + c.edges[e].stepX;
+                    const std::int64_t e2 = e0 + c.edges[e].stepY, e3 = e1 + c.edges[e].stepY;
+                    mask &= (e0 > 0 ? 1u : 0u) | (e1 > 0 ? 2u : 0u) | (e2 > 0 ? 4u : 0u) |
+                            (e3 > 0 ? 8u : 0u);
+                    edgeAt[e] = e0 + 2 * c.edges[e].stepX;
+                }
+                if (!mask) continue;
+                std::optional<T> lambda;
+                T quadUv[4][2] = {};
+                if (state.texture) {
+                    // Texture coordinates at all four pixels, covered or not (helpers), and
+                    // one level of detail for the quad from the differences to pixel 0.
+                    const int at = state.layout.texcoord;
+                    for (int k = 0; k < 4; ++k) {
+                        T v[kMaxVaryings];
+                        interpolate(tri, count, qx + (k & 1), qy + (k >> 1), v);
+                        quadUv[k][0] = v[at];
+                        quadUv[k][1] = v[at + 1];
+                    }
+                    lambda = state.texture->levelOfDetail(
+                        quadUv[1][0] - quadUv[0][0], quadUv[1][1] - quadUv[0][1],
+                        quadUv[2][0] - quadUv[0][0], quadUv[2][1] - quadUv[0][1]);
+                }
+                for (int k = 0; k < 4; ++k) {
+                    if (!(mask & (1u << k))) continue;
+                    const int px = qx + (k & 1), py = qy + (k >> 1);
+                    const std::size_t index = static_cast<std::size_t>(py) * width + px;
+                    // GL's row 0 is the bottom; an Image's row 0 is the top.
+                    Rgba8& pixel =
+                        colorBuffer_[static_cast<std::size_t>(frame_.height - 1 - py) * width + px];
+                    const std::uint32_t depth = toDepth24(tri.depth.at(px, py));
+                    if (!(depth < depthBuffer_[index])) continue; // GL_LESS
+                    T varyings[kMaxVaryings];
+                    interpolate(tri, count, px, py, varyings);
+                    FragmentInput<T> in;
+                    in.varyings = varyings;
+                    in.flatLightWeighting = tri.flatLightWeighting;
+                    if (state.texture)
+                        in.textureColor =
+                            state.texture->sample(quadUv[k][0], quadUv[k][1], *lambda);
+                    const std::optional<glm::vec<4, T>> color =
+                        shadeFragment(frame_, *state.material, state.layout, in);
+                    if (!color) continue; // discarded
+                    if (state.blend) {
+                        pixel = blendColor(*color, pixel);
+                    } else {
+                        pixel = writeColor(*color);
+                        depthBuffer_[index] = depth;
+                    }
+                }
+            }
+        }
+    }
+
+    const Scene& scene_;
+    const Frame& frame_;
+    T guardBand_;
+    std::vector<DrawState> states_;
+    std::vector<RasterTriangle<T>>& triangles_;
+    std::vector<Plane<T>>& planes_;
+    std::vector<std::uint32_t>& depthBuffer_; // 24-bit unorm, GL rows: row 0 at the bottom
+    std::vector<std::vector<std::uint32_t>>& bins_;
+    std::map<int, std::unique_ptr<TextureSampler>> textures_;
+    Rgba8* colorBuffer_ = nullptr; // the Image being drawn, rows top to bottom
+};
+
+template <typename T> Image render(const Scene& scene, const Frame& frame, int threads) {
+    thread_local Scratch<T> scratch;
+    Pipeline<T> pipeline(scene, frame, scratch);
+    // gpu::Renderer's order: opaque and masked instances, then blended ones, in scene order.
+    for (const Instance& instance : scene.instances)
+        if (scene.materialOf(scene.meshes[instance.mesh]).alphaMode != AlphaMode::Blend)
+            pipeline.drawInstance(instance);
+    for (const Instance& instance : scene.instances)
+        if (scene.materialOf(scene.meshes[instance.mesh]).alphaMode == AlphaMode::Blend)
+            pipeline.drawInstance(instance);
+    return pipeline.finish(threads);
+}
+
+} // namespace
+
+Image renderReference(const Scene& scene, const Frame& frame, const RefOptions& options) {
+    if (frame.width <= 0 || frame.height <= 0) throw Error("--size must be positive");
+    int threads = options.threads;
+    if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (options.precision == RefPrecision::Float) return render<float>(scene, frame, threads);
+    return render<double>(scene, frame, threads);
+}
+
+} // namespace shadelab::ref

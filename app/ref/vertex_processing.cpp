@@ -1,0 +1,127 @@
+#include "ref/vertex_processing.h"
+
+#include "scene/normals.h"
+#include "shading/lighting.h"
+
+namespace shadelab::ref {
+
+bool drawIsTextured(const Mesh& mesh, const Material& material) {
+    return material.baseColorTexture >= 0 && !mesh.texcoords[material.baseColorTexCoord].empty();
+}
+
+namespace {
+
+template <typename T> struct Uniforms {
+    glm::mat<4, 4, T> mvMatrix;  // uMVMatrix
+    glm::mat<4, 4, T> pMvMatrix; // uPMatrix * uMVMatrix, evaluated left to right as GLSL does
+    glm::mat<3, 3, T> nMatrix;   // uNMatrix
+};
+
+template <typename T> Uniforms<T> uniformsOf(const Frame& frame, const InstanceMatrices& matrices) {
+    // Float: the same casts gpu::Renderer makes before glUniformMatrix*fv.
+    Uniforms<T> u;
+    u.mvMatrix = glm::mat<4, 4, T>(matrices.eyeFromModel);
+    u.nMatrix = glm::mat<3, 3, T>(matrices.normalEyeFromModel);
+    u.pMvMatrix = glm::mat<4, 4, T>(frame.clipFromEye) * u.mvMatrix;
+    return u;
+}
+
+// passSurfaceAttributes() of attributes.vert.glsl.
+template <typename T>
+void passSurfaceAttributes(const Mesh& mesh, const Material& material, const VaryingLayout& layout,
+                           std::uint32_t source, ClipVertex<T>& out) {
+    if (layout.texcoord >= 0) {
+        const vec2 uv = mesh.texcoords[material.baseColorTexCoord][source];
+        out.varyings[layout.texcoord] = static_cast<T>(uv.x);
+        out.varyings[layout.texcoord + 1] = static_cast<T>(uv.y);
+    }
+    if (layout.color >= 0)
+        for (int c = 0; c < 4; ++c)
+            out.varyings[layout.color + c] = static_cast<T>(mesh.colors[source][c]);
+}
+
+VaryingLayout layoutFor(ShadingMode mode, bool textured, bool colored) {
+    VaryingLayout layout;
+    const auto take = [&](int n) {
+        const int at = layout.count;
+        layout.count += n;
+        return at;
+    };
+    if (mode == ShadingMode::Gouraud) layout.lightWeighting = take(3);
+    if (mode == ShadingMode::Phong) {
+        layout.normalEye = take(3);
+        layout.positionEye = take(3);
+    }
+    if (textured) layout.texcoord = take(2);
+    if (colored) layout.color = take(4);
+    return layout;
+}
+
+} // namespace
+
+template <typename T>
+VertexStageOutput<T> processVertices(const Mesh& source, const Material& material,
+                                     const Frame& frame, const InstanceMatrices& matrices) {
+    using V3 = glm::vec<3, T>;
+    using V4 = glm::vec<4, T>;
+    const Uniforms<T> u = uniformsOf<T>(frame, matrices);
+    VertexStageOutput<T> out;
+    out.layout = layoutFor(frame.mode, drawIsTextured(source, material), !source.colors.empty());
+
+    if (frame.mode == ShadingMode::Flat) {
+        // flat.vert: every triangle has its own vertices carrying its centroid and face normal.
+        const Mesh mesh = unshareVertices(source);
+        const FaceAttributes faces = faceAttributes(mesh);
+        out.vertices.resize(mesh.positions.size());
+        out.indices = mesh.indices;
+        out.flatLightWeighting.resize(mesh.triangleCount());
+        for (std::size_t t = 0; t < out.flatLightWeighting.size(); ++t) {
+            // The lighting model once per triangle: all three vertices compute the same value.
+            const V4 centroidEye4 = u.mvMatrix * V4(V3(faces.centroids[3 * t]), T(1));
+            const V3 faceNormalEye = glm::normalize(u.nMatrix * V3(faces.normals[3 * t]));
+            out.flatLightWeighting[t] =
+                phongLightWeighting<T>(V3(centroidEye4) / centroidEye4.w, faceNormalEye, frame);
+        }
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+            out.vertices[i].positionClip = u.pMvMatrix * V4(V3(mesh.positions[i]), T(1));
+            passSurfaceAttributes(mesh, material, out.layout, static_cast<std::uint32_t>(i),
+                                  out.vertices[i]);
+        }
+        return out;
+    }
+
+    // Gouraud and Phong: the layout gpu::Renderer uploads for frame.normals.
+    Mesh withVertexNormals;
+    const bool fileNormals = frame.normals == NormalSource::File && !source.normals.empty();
+    if (!fileNormals) withVertexNormals = withNormals(source, frame.normals);
+    const Mesh& mesh = fileNormals ? source : withVertexNormals;
+    out.indices = mesh.indices;
+    out.vertices.resize(mesh.positions.size());
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        ClipVertex<T>& vertex = out.vertices[i];
+        const V4 vertexPositionEye4 = u.mvMatrix * V4(V3(mesh.positions[i]), T(1));
+        const V3 vertexPositionEye3 = V3(vertexPositionEye4) / vertexPositionEye4.w;
+        const V3 vertexNormalEye = glm::normalize(u.nMatrix * V3(mesh.normals[i]));
+        if (frame.mode == ShadingMode::Gouraud) {
+            const V3 lightWeighting =
+                phongLightWeighting<T>(vertexPositionEye3, vertexNormalEye, frame);
+            for (int c = 0; c < 3; ++c)
+                vertex.varyings[out.layout.lightWeighting + c] = lightWeighting[c];
+        } else {
+            for (int c = 0; c < 3; ++c) {
+                vertex.varyings[out.layout.normalEye + c] = vertexNormalEye[c];
+                vertex.varyings[out.layout.positionEye + c] = vertexPositionEye3[c];
+            }
+        }
+        vertex.positionClip = u.pMvMatrix * V4(V3(mesh.positions[i]), T(1));
+        passSurfaceAttributes(mesh, material, out.layout, static_cast<std::uint32_t>(i), vertex);
+    }
+    return out;
+}
+
+template VertexStageOutput<double> processVertices<double>(const Mesh &, const Material &,
+                                                           const Frame &, const InstanceMatrices &);
+template VertexStageOutput<float> processVertices<float>(const Mesh &, const Material &,
+                                                         const Frame &, const InstanceMatrices &);
+
+} // namespace shadelab::ref
