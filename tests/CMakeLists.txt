@@ -36,3 +36,7 @@ add_executable(shadelab_pixel_tests pixel/pixel_test.cpp)
 target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest)
 target_compile_definitions(shadelab_pixel_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(shadelab_pixel_tests PROPERTIES LABELS pixel DISCOVERY_TIMEOUT 60)
+
+# Every glTF file of Debian's assimp-testmodels through `render` (label corpus).
+add_test(NAME corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/corpus/corpus_test.sh $<TARGET_FILE:shadelab>)
+set_tests_properties(corpus PROPERTIES LABELS corpus TIMEOUT 600)

@@ -68,6 +68,61 @@ bool decodeImageCallback(tinygltf::Image* /*image*/, const int imageIndex, std::
     }
 }
 
+// Files a glTF names (buffers and images by URI) are read through these callbacks, which keep
+// every read inside the model's own folder: a URI such as "../../etc/shadow" is refused, and
+// so is a symbolic link that leads out. Files larger than the memory budget are refused before
+// they are read.
+constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{1} << 30;
+
+struct FileAccess {
+    fs::path folder; // canonical
+    std::string prefix; // the folder as tinygltf joins it in front of a URI
+    std::string file;
+    std::string error;
+
+    bool allowed(const std::string& path) {
+        std::error_code ec;
+        const fs::path resolved = fs::weakly_canonical(fs::path(path), ec);
+        const auto [end, rest] = std::mismatch(folder.begin(), folder.end(), resolved.begin(), resolved.end());
+        if (!ec && end == folder.end()) return true;
+        const std::string uri =
+            path.rfind(prefix, 0) == 0 ? path.substr(prefix.size()) : path;
+        if (error.empty())
+            error = fmt::format("{}: refuses to read '{}': it is outside the model's folder", file, uri);
+        return false;
+    }
+};
+
+bool fileExistsCallback(const std::string& path, void* user) {
+    auto& access = *static_cast<FileAccess*>(user);
+    return access.allowed(path) && tinygltf::FileExists(path, nullptr);
+}
+
+std::string expandFilePathCallback(const std::string& path, void*) { return path; }
+
+bool readWholeFileCallback(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                           void* user) {
+    auto& access = *static_cast<FileAccess*>(user);
+    if (!access.allowed(path)) {
+        if (err) *err = access.error;
+        return false;
+    }
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > kMaxFileBytes) {
+        access.error = fmt::format("{}: {} is {} bytes, more than shadelab's limit of {}", access.file,
+                                   path, size, kMaxFileBytes);
+        if (err) *err = access.error;
+        return false;
+    }
+    return tinygltf::ReadWholeFile(out, err, path, nullptr);
+}
+
+bool writeWholeFileCallback(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "shadelab never writes through the glTF loader";
+    return false;
+}
+
 class Loader {
 public:
     Loader(const tinygltf::Model& model, std::string file, std::vector<std::string>& warnings)
@@ -378,7 +433,11 @@ void Loader::convertMeshes(Scene& scene) {
             const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
             if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
                 mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-                warn("{}: mode {} (points or lines) is not drawn", what, mode);
+                static const char* const kModeNames[] = {"points", "lines", "a line loop", "a line strip"};
+                if (mode >= 0 && mode <= 3)
+                    warn("{}: {} (mode {}) not drawn: shadelab shades triangles", what, kModeNames[mode], mode);
+                else
+                    warn("{}: unknown primitive mode {}, not drawn", what, mode);
                 continue;
             }
             const auto attribute = [&](const char* name) {
@@ -607,10 +666,21 @@ LoadedScene loadGltf(const fs::path& path, const GltfLoadOptions& options) {
     ImageSink sink{&images, file, {}};
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(decodeImageCallback, &sink);
+    FileAccess access;
+    {
+        const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+        access.folder = fs::weakly_canonical(folder, ec);
+        const auto slash = file.find_last_of("/\\");
+        access.prefix = slash == std::string::npos ? "" : file.substr(0, slash + 1);
+        access.file = file;
+    }
+    parser.SetFsCallbacks({fileExistsCallback, expandFilePathCallback, readWholeFileCallback,
+                           writeWholeFileCallback, &access});
     tinygltf::Model model;
     std::string err, warn;
     const bool ok = binary ? parser.LoadBinaryFromFile(&model, &err, &warn, file)
                            : parser.LoadASCIIFromFile(&model, &err, &warn, file);
+    if (!access.error.empty()) throw Error(access.error);
     if (!sink.error.empty()) throw Error(sink.error);
     if (!ok) {
         const std::string reason = joinLines(err);

@@ -150,7 +150,8 @@ TEST(Loader, TurnsStripsAndFansIntoListsKeepingTheWinding) {
     const LoadedScene loaded = loadGltf(dir / "m.gltf");
     ASSERT_EQ(loaded.scene.meshes.size(), 2u); // the points are skipped...
     ASSERT_EQ(loaded.warnings.size(), 1u);     // ...with a warning naming them
-    EXPECT_NE(loaded.warnings[0].find("mesh 2 primitive 0"), std::string::npos);
+    EXPECT_NE(loaded.warnings[0].find("mesh 2 primitive 0: points (mode 0) not drawn"), std::string::npos)
+        << loaded.warnings[0];
     // strip 0 1 2 3 -> (0 1 2), (1 3 2); fan 0 1 2 3 -> (1 2 0), (2 3 0)
     EXPECT_EQ(loaded.scene.meshes[0].indices, (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2}));
     EXPECT_EQ(loaded.scene.meshes[1].indices, (std::vector<std::uint32_t>{1, 2, 0, 2, 3, 0}));
@@ -317,6 +318,37 @@ TEST(LoaderErrors, ImageThatFailsToDecode) {
     const std::string message = errorOf(dir / "img.gltf");
     EXPECT_NE(message.find("img.gltf: image 0"), std::string::npos) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+TEST(LoaderErrors, BufferUrisMayNotLeaveTheModelsFolder) {
+    TempDir dir;
+    std::filesystem::create_directory(dir / "model");
+    TestGltf file = triangleFile();
+    file.writeExternal(dir / "outside.gltf"); // writes outside.bin next to the model folder
+    file.json["buffers"][0]["uri"] = "../outside.bin";
+    std::ofstream(dir / "model" / "escape.gltf") << file.json.dump();
+    const std::string message = errorOf(dir / "model" / "escape.gltf");
+    EXPECT_NE(message.find("refuses to read '../outside.bin': it is outside the model's folder"),
+              std::string::npos)
+        << message;
+    // The same buffer inside the folder loads: the refusal is about the path, nothing else.
+    std::filesystem::copy_file(dir / "outside.bin", dir / "model" / "inside.bin");
+    file.json["buffers"][0]["uri"] = "inside.bin";
+    std::ofstream(dir / "model" / "inside.gltf") << file.json.dump();
+    EXPECT_EQ(errorOf(dir / "model" / "inside.gltf"), "");
+    // A symbolic link that leads out is refused too.
+    std::filesystem::create_symlink(dir / "outside.bin", dir / "model" / "link.bin");
+    file.json["buffers"][0]["uri"] = "link.bin";
+    std::ofstream(dir / "model" / "link.gltf") << file.json.dump();
+    EXPECT_NE(errorOf(dir / "model" / "link.gltf").find("outside the model's folder"), std::string::npos);
+}
+
+TEST(LoaderErrors, FilesBeyondTheMemoryBudgetAreNotRead) {
+    TempDir dir;
+    triangleFile().writeExternal(dir / "big.gltf");
+    std::filesystem::resize_file(dir / "big.bin", std::uintmax_t{3} << 29); // sparse, 1.5 GiB
+    const std::string message = errorOf(dir / "big.gltf");
+    EXPECT_NE(message.find("more than shadelab's limit"), std::string::npos) << message;
 }
 
 TEST(LoaderErrors, SceneOptionOutOfRange) {
