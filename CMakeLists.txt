@@ -35,3 +35,15 @@ add_subdirectory(app)
 
 enable_testing()
 add_subdirectory(tests)
+
+# The libFuzzer target (clang only; tests/fuzz/run_fuzz.sh builds it in a build folder of its own).
+option(SHADELAB_FUZZ "Build the libFuzzer target over glTF loading (needs clang)" OFF)
+if(SHADELAB_FUZZ)
+    add_executable(shadelab_fuzz_gltf tests/fuzz/fuzz_gltf.cpp app/scene/gltf_loader.cpp
+        app/scene/scene.cpp app/core/image.cpp app/core/image_io.cpp)
+    target_include_directories(shadelab_fuzz_gltf PRIVATE app)
+    target_compile_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(shadelab_fuzz_gltf PRIVATE glm::glm fmt::fmt TinyGLTF::TinyGLTF PkgConfig::OIIO)
+    set_target_properties(shadelab_fuzz_gltf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

@@ -40,3 +40,9 @@ gtest_discover_tests(shadelab_pixel_tests PROPERTIES LABELS pixel DISCOVERY_TIME
 # Every glTF file of Debian's assimp-testmodels through `render` (label corpus).
 add_test(NAME corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/corpus/corpus_test.sh $<TARGET_FILE:shadelab>)
 set_tests_properties(corpus PROPERTIES LABELS corpus TIMEOUT 600)
+
+# libFuzzer over glTF loading, built with clang in a folder of its own, for a bounded time
+# (label fuzz).
+add_test(NAME fuzz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
+         ${PROJECT_BINARY_DIR}/fuzz 60)
+set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)

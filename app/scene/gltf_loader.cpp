@@ -648,38 +648,30 @@ Scene Loader::build(int sceneOption, std::vector<Image> images) {
 
 } // namespace
 
-LoadedScene loadGltf(const fs::path& path, const GltfLoadOptions& options) {
-    const std::string file = path.string();
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw Error("{}: no such file", file);
-    if (fs::is_directory(path, ec)) throw Error("{}: is a folder, not a glTF file", file);
-    char magic[4] = {};
-    {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw Error("{}: cannot open for reading", file);
-        in.read(magic, 4);
-    }
-    const bool binary = std::memcmp(magic, "glTF", 4) == 0;
-
+LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& file,
+                               const fs::path& folder, const GltfLoadOptions& options) {
+    const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     LoadedScene result;
     std::vector<Image> images;
     ImageSink sink{&images, file, {}};
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(decodeImageCallback, &sink);
     FileAccess access;
-    {
-        const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
-        access.folder = fs::weakly_canonical(folder, ec);
-        const auto slash = file.find_last_of("/\\");
-        access.prefix = slash == std::string::npos ? "" : file.substr(0, slash + 1);
-        access.file = file;
-    }
+    std::error_code ec;
+    access.folder = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
+    const std::string baseDir = folder.string();
+    access.prefix = baseDir.empty() ? "" : (baseDir.back() == '/' ? baseDir : baseDir + "/");
+    access.file = file;
     parser.SetFsCallbacks({fileExistsCallback, expandFilePathCallback, readWholeFileCallback,
                            writeWholeFileCallback, &access});
     tinygltf::Model model;
     std::string err, warn;
-    const bool ok = binary ? parser.LoadBinaryFromFile(&model, &err, &warn, file)
-                           : parser.LoadASCIIFromFile(&model, &err, &warn, file);
+    const bool ok =
+        binary ? parser.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                             static_cast<unsigned int>(bytes.size()), baseDir)
+               : parser.LoadASCIIFromString(&model, &err, &warn,
+                                            reinterpret_cast<const char*>(bytes.data()),
+                                            static_cast<unsigned int>(bytes.size()), baseDir);
     if (!access.error.empty()) throw Error(access.error);
     if (!sink.error.empty()) throw Error(sink.error);
     if (!ok) {
@@ -692,6 +684,22 @@ LoadedScene loadGltf(const fs::path& path, const GltfLoadOptions& options) {
     Loader loader(model, file, result.warnings);
     result.scene = loader.build(options.scene, std::move(images));
     return result;
+}
+
+LoadedScene loadGltf(const fs::path& path, const GltfLoadOptions& options) {
+    const std::string file = path.string();
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw Error("{}: no such file", file);
+    if (fs::is_directory(path, ec)) throw Error("{}: is a folder, not a glTF file", file);
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec) throw Error("{}: cannot read: {}", file, ec.message());
+    if (size > kMaxFileBytes)
+        throw Error("{}: {} bytes is more than shadelab's limit of {}", file, size, kMaxFileBytes);
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+    std::ifstream in(path, std::ios::binary);
+    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+        throw Error("{}: cannot open for reading", file);
+    return loadGltfFromMemory(bytes, file, path.parent_path(), options);
 }
 
 } // namespace shadelab

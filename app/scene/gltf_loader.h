@@ -3,7 +3,9 @@
 // accessor and buffer-view bounds, index ranges, finite positions, cycles in the node graph.
 // Images are decoded by OpenImageIO (core/image_io). Anything wrong with the file throws
 // shadelab::Error naming the file and the problem; anything skipped is reported as a warning.
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,5 +23,11 @@ struct LoadedScene {
 };
 
 LoadedScene loadGltf(const std::filesystem::path& path, const GltfLoadOptions& options = {});
+
+// The same from bytes in memory (the fuzzer's entry point): `file` names it in messages,
+// `folder` is where its relative URIs point (reads stay inside it).
+LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& file,
+                               const std::filesystem::path& folder,
+                               const GltfLoadOptions& options = {});
 
 } // namespace shadelab
