@@ -18,7 +18,7 @@ target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(shadelab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(shadelab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(shadelab_render_tests render/render_test.cpp)
+add_executable(shadelab_render_tests render/render_test.cpp render/gl_errors_test.cpp)
 target_link_libraries(shadelab_render_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 target_include_directories(shadelab_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_render_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 // direct call could reach the wrong library's context; through the table every backend's calls
 // reach its own. shadelab never links libGLESv2 or calls a gl* symbol directly.
 #include <GLES3/gl3.h>
+#include <GLES3/gl32.h> // KHR_debug's types (core in GL ES 3.2)
 
 #include <string>
 
@@ -85,10 +86,16 @@ struct GlApi {
     SHADELAB_GL_FUNCTIONS(SHADELAB_GL_MEMBER)
 #undef SHADELAB_GL_MEMBER
 
-    // Fills every entry; throws Error naming the first function the context lacks.
+    // KHR_debug, optional (core in GL ES 3.2 and GL 4.3; llvmpipe has it): when present, the
+    // driver's own words about an error are added to check()'s message.
+    PFNGLDEBUGMESSAGECALLBACKPROC DebugMessageCallback = nullptr;
+
+    // Fills every entry; throws Error naming the first function the context lacks. Turns on
+    // synchronous KHR_debug output where the context has it.
     void load(GetProcAddress getProcAddress, const std::string& backendName);
 
-    // Throws Error "<what>: GL error 0x0502 (GL_INVALID_OPERATION)" if GL recorded one.
+    // Throws Error "<what>: GL error 0x0502 (GL_INVALID_OPERATION): <the driver's message>"
+    // if GL recorded an error since the last check.
     void check(const char* what) const;
 };
 
