@@ -9,14 +9,21 @@
 //
 // Where the lecture leaves a case open, shadelab does what the lecture's code does:
 //  - the specular term is added even when N.L < 0 (light behind the surface); R.V can still
-//    be positive there;
-//  - pow(0.0, 0.0) is undefined in GLSL, so shininess 0 gives whatever the driver returns
-//    where R.V = 0 (llvmpipe: 1.0);
-//  - a zero-length N, L or V (light or eye on the surface) makes normalize() undefined;
+//    be positive there. SPECULAR_GUARD (`--specular-guard`) drops it there instead;
 //  - the normal passed in is used as given: Phong's interpolated vNormalEye is not
 //    renormalised, as in the lecture.
+// Where the lecture's formula is undefined, shadelab guards it (docs/extremes.md). A guard
+// changes nothing where the formula is defined (same operations, same bits):
+//  - pow(0.0, 0.0) is undefined in GLSL: no specular where R.V <= 0, for every shininess
+//    (pow(0, a) is 0 anyway for a > 0, so only shininess 0 sees the guard);
+//  - normalize() of a zero-length, NaN or Inf vector is undefined: usableDirection() says
+//    whether it is defined. A light exactly at the point (L = 0) adds nothing; the eye exactly
+//    at the point (V = 0) gets no specular; a normal of zero length, NaN or Inf (from the
+//    file, or interpolated through zero) leaves the ambient term alone; a zero R (an
+//    unnormalised N of length 1/sqrt(2) along L) gets no specular;
+// LECTURE_UNGUARDED removes these guards (tests only: it shows what the lecture's code does).
 // shadelab's generated #defines: NUM_LIGHTS (>= 1), HAS_SPOT_LIGHTS when a spot light is in
-// the scene.
+// the scene, SPECULAR_GUARD, LECTURE_UNGUARDED.
 
 uniform vec3 uAmbientLightColor;
 // Eye space. w = 1: a point light at xyz (the lecture's uLightPosition); w = 0: a directional
@@ -32,20 +39,45 @@ uniform vec3 uSpotDirection[NUM_LIGHTS];
 uniform vec2 uSpotScaleOffset[NUM_LIGHTS];
 #endif
 
+// normalize(v) is defined: v has a non-zero, finite length (false for NaN too).
+bool usableDirection(vec3 v) {
+#ifdef LECTURE_UNGUARDED
+    return true;
+#else
+    float lengthSquared = dot(v, v);
+    return lengthSquared > 0.0 && !isinf(lengthSquared);
+#endif
+}
+
 vec3 phongLightWeighting(vec3 positionEye3, vec3 normalEye) {
-    // Calculate viewVector (V) in eye coordinates as (0.0, 0.0, 0.0) - positionEye3
-    vec3 viewVectorEye = -normalize(positionEye3);
     vec3 weighting = uAmbientLightColor;
+    if (!usableDirection(normalEye)) return weighting; // no normal: ambient only
+    bool eyeAtPoint = !usableDirection(positionEye3);
+    // Calculate viewVector (V) in eye coordinates as (0.0, 0.0, 0.0) - positionEye3
+    vec3 viewVectorEye = eyeAtPoint ? vec3(0.0) : -normalize(positionEye3);
     for (int i = 0; i < NUM_LIGHTS; ++i) {
+        vec3 toLight = uLightPosition[i].xyz - positionEye3 * uLightPosition[i].w;
+        if (!usableDirection(toLight)) continue; // the light is at the point
         // Calculate the vector (L) to the light source
-        vec3 vectorToLightSource =
-            normalize(uLightPosition[i].xyz - positionEye3 * uLightPosition[i].w);
+        vec3 vectorToLightSource = normalize(toLight);
         // Calculate N dot L for diffuse lighting
         float diffuseLightWeighting = max(dot(normalEye, vectorToLightSource), 0.0);
-        // Calculate the reflection vector (R) that is needed for specular light
-        vec3 reflectionVector = normalize(reflect(-vectorToLightSource, normalEye));
-        float rdotv = max(dot(reflectionVector, viewVectorEye), 0.0);
+        // Calculate the reflection vector (R) that is needed for specular light. R is zero
+        // where an unnormalised N has length 1/sqrt(2) along L (Phong between opposite normals).
+        vec3 reflected = reflect(-vectorToLightSource, normalEye);
+        float rdotv = 0.0;
+        if (usableDirection(reflected)) {
+            vec3 reflectionVector = normalize(reflected);
+            rdotv = max(dot(reflectionVector, viewVectorEye), 0.0);
+        }
+#ifdef LECTURE_UNGUARDED
         float specularLightWeighting = pow(rdotv, uShininess);
+#else
+        float specularLightWeighting = rdotv > 0.0 ? pow(rdotv, uShininess) : 0.0;
+#endif
+#ifdef SPECULAR_GUARD
+        if (!(diffuseLightWeighting > 0.0)) specularLightWeighting = 0.0; // light behind
+#endif
         vec3 lightI = uDiffuseLightColor[i] * diffuseLightWeighting +
                       uSpecularLightColor[i] * specularLightWeighting;
 #ifdef HAS_SPOT_LIGHTS

@@ -41,6 +41,13 @@ gtest_discover_tests(shadelab_pixel_tests PROPERTIES LABELS pixel DISCOVERY_TIME
 add_test(NAME corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/corpus/corpus_test.sh $<TARGET_FILE:shadelab>)
 set_tests_properties(corpus PROPERTIES LABELS corpus TIMEOUT 600)
 
+# Numerical extremes on egl, osmesa and the reference (label extremes): tests/extremes/.
+add_executable(shadelab_extremes_tests extremes/extremes_test.cpp)
+target_link_libraries(shadelab_extremes_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest)
+target_include_directories(shadelab_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(shadelab_extremes_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(shadelab_extremes_tests PROPERTIES LABELS extremes DISCOVERY_TIMEOUT 60)
+
 # libFuzzer over glTF loading, built with clang in a folder of its own, for a bounded time
 # (label fuzz).
 add_test(NAME fuzz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}

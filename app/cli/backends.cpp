@@ -27,8 +27,10 @@ public:
         : scene_(scene), options_(options) {}
     Image render(const Frame& frame) override { return ref::renderReference(scene_, frame, options_); }
     std::string description() const override {
-        return std::string("cpu: shadelab's reference pipeline, ") +
-               (options_.precision == ref::RefPrecision::Float ? "float" : "double");
+        const char* precision = options_.precision == ref::RefPrecision::Float  ? "float"
+                                : options_.precision == ref::RefPrecision::Half ? "half (mediump)"
+                                                                                : "double";
+        return std::string("cpu: shadelab's reference pipeline, ") + precision;
     }
 
 private:

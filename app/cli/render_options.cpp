@@ -66,8 +66,9 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, const std::string& ba
         ->check(CLI::IsMember({"egl", "osmesa", "cpu"}))
         ->capture_default_str();
     command.add_option("--reference-precision", o.referencePrecision,
-                       "the CPU reference's arithmetic: double (accurate) or float")
-        ->check(CLI::IsMember({"double", "float"}))
+                       "the CPU reference's arithmetic: double (accurate), float, or half (float, "
+                       "with the fragment shader in IEEE half, as a mediump GPU computes)")
+        ->check(CLI::IsMember({"double", "float", "half"}))
         ->capture_default_str();
     command.add_option("--size", o.size, "image size WxH")->capture_default_str();
     command.add_option("--eye", o.eye, "camera position X,Y,Z (world); default: frames the scene");
@@ -95,6 +96,11 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, const std::string& ba
                        "varyings across a triangle: perspective (GL's) or screen (the lecture's "
                        "perspective distortion)")
         ->check(CLI::IsMember({"perspective", "screen"}))
+        ->capture_default_str();
+    command.add_flag("--specular-guard", o.specularGuard,
+                     "no specular where N.L <= 0 (the lecture adds it behind the surface too)");
+    command.add_option("--depth", o.depth, "depth buffer: 24 (unorm, default) or float (32-bit)")
+        ->check(CLI::IsMember({"24", "float"}))
         ->capture_default_str();
     command.add_option("--shaders", o.shaders,
                        "read the shader files from DIR (an edited copy of shaders/), not the "
@@ -151,6 +157,8 @@ RenderSettings toSettings(const RenderOptions& o) {
                                         : NormalSource::File;
     s.precision = o.precision == "mediump" ? Precision::Mediump : Precision::Highp;
     s.interpolation = o.interpolation == "screen" ? Interpolation::Screen : Interpolation::Perspective;
+    s.specularGuard = o.specularGuard;
+    s.floatDepth = o.depth == "float";
     if (o.shaders) gpu::useShaderDirectory(*o.shaders);
     return s;
 }
@@ -159,7 +167,9 @@ BackendKind toBackend(const RenderOptions& o) { return parseBackend(o.backend); 
 
 ref::RefOptions toReferenceOptions(const RenderOptions& o) {
     ref::RefOptions options;
-    options.precision = o.referencePrecision == "float" ? ref::RefPrecision::Float : ref::RefPrecision::Double;
+    options.precision = o.referencePrecision == "float"  ? ref::RefPrecision::Float
+                        : o.referencePrecision == "half" ? ref::RefPrecision::Half
+                                                         : ref::RefPrecision::Double;
     return options;
 }
 

@@ -23,6 +23,8 @@ struct RenderOptions {
     std::string normals = "file";
     std::string precision = "highp";
     std::string interpolation = "perspective";
+    std::string depth = "24";   // --depth 24|float
+    bool specularGuard = false; // --specular-guard
     std::optional<std::string> eye, target, up, light, ambient, diffuse, specular, background;
     double fov = 45.0;
     std::optional<double> znear, zfar;

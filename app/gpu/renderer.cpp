@@ -180,6 +180,8 @@ void Renderer::drawInstance(const Frame& frame, const Instance& instance) {
     variant.alphaMode = material.alphaMode;
     variant.precision = frame.precision;
     variant.interpolation = frame.interpolation;
+    variant.specularGuard = frame.specularGuard;
+    variant.undefinedGuards = frame.undefinedGuards;
     Program& program = programFor(variant);
     const ProgramUniforms& u = program.uniforms();
     gl_.UseProgram(program.id());
@@ -266,12 +268,14 @@ void Renderer::draw(const Frame& frame) {
     gl_.check("drawing the scene");
 }
 
-void Renderer::ensureFramebuffer(int width, int height) {
+void Renderer::ensureFramebuffer(int width, int height, bool floatDepth) {
     const int limit = maxFramebufferSize();
     if (width > limit || height > limit)
         throw Error("--size {}x{}: larger than this driver's limit of {} pixels a side", width,
                     height, limit);
-    if (framebuffer_ && width == framebufferWidth_ && height == framebufferHeight_) return;
+    if (framebuffer_ && width == framebufferWidth_ && height == framebufferHeight_ &&
+        floatDepth == framebufferFloatDepth_)
+        return;
     if (!framebuffer_) {
         gl_.GenFramebuffers(1, &framebuffer_);
         gl_.GenRenderbuffers(1, &colorBuffer_);
@@ -280,7 +284,8 @@ void Renderer::ensureFramebuffer(int width, int height) {
     gl_.BindRenderbuffer(GL_RENDERBUFFER, colorBuffer_);
     gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
     gl_.BindRenderbuffer(GL_RENDERBUFFER, depthBuffer_);
-    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    gl_.RenderbufferStorage(GL_RENDERBUFFER, floatDepth ? GL_DEPTH_COMPONENT32F : GL_DEPTH_COMPONENT24,
+                            width, height);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colorBuffer_);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depthBuffer_);
@@ -291,10 +296,11 @@ void Renderer::ensureFramebuffer(int width, int height) {
                     height, status);
     framebufferWidth_ = width;
     framebufferHeight_ = height;
+    framebufferFloatDepth_ = floatDepth;
 }
 
 Image Renderer::render(const Frame& frame) {
-    ensureFramebuffer(frame.width, frame.height);
+    ensureFramebuffer(frame.width, frame.height, frame.floatDepth);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     draw(frame);
     Image image(frame.width, frame.height);

@@ -33,8 +33,8 @@ public:
     // background, then the opaque and masked instances, then the blended ones in scene order.
     void draw(const Frame& frame);
 
-    // Draws into an off-screen RGBA8 + 24-bit depth framebuffer of the frame's size and reads it
-    // back, rows top to bottom.
+    // Draws into an off-screen RGBA8 + 24-bit depth framebuffer (32-bit float depth with
+    // frame.floatDepth) of the frame's size and reads it back, rows top to bottom.
     Image render(const Frame& frame);
 
     // Largest width or height render() accepts (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_VIEWPORT_DIMS).
@@ -55,7 +55,7 @@ private:
     GLuint textureFor(int textureIndex);
     void drawInstance(const Frame& frame, const Instance& instance);
     void releaseScene();
-    void ensureFramebuffer(int width, int height);
+    void ensureFramebuffer(int width, int height, bool floatDepth);
 
     const GlApi& gl_;
     const Scene* scene_ = nullptr;
@@ -64,6 +64,7 @@ private:
     std::map<int, GLuint> textures_;
     GLuint framebuffer_ = 0, colorBuffer_ = 0, depthBuffer_ = 0;
     int framebufferWidth_ = 0, framebufferHeight_ = 0;
+    bool framebufferFloatDepth_ = false;
 };
 
 } // namespace shadelab::gpu

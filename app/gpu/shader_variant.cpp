@@ -73,6 +73,8 @@ std::string ShaderVariant::defines() const {
     }
     out += fmt::format("#define FRAGMENT_PRECISION {}\n", toString(precision));
     if (interpolation == Interpolation::Screen) out += "#define SCREEN_SPACE_INTERPOLATION\n";
+    if (specularGuard) out += "#define SPECULAR_GUARD\n";
+    if (!undefinedGuards) out += "#define LECTURE_UNGUARDED\n";
     return out;
 }
 

@@ -19,6 +19,8 @@ struct ShaderVariant {
     AlphaMode alphaMode = AlphaMode::Opaque;
     Precision precision = Precision::Highp;
     Interpolation interpolation = Interpolation::Perspective;
+    bool specularGuard = false;   // SPECULAR_GUARD
+    bool undefinedGuards = true;  // false: LECTURE_UNGUARDED
 
     std::string defines() const; // the generated #define lines
     friend bool operator==(const ShaderVariant&, const ShaderVariant&) = default;

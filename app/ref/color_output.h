@@ -5,10 +5,12 @@
 //    gives; measured, docs/reference.md), so 0.5 -> 128 but 126.5 / 255 -> 126;
 //  - blending: SRC_ALPHA, ONE_MINUS_SRC_ALPHA for colour and ONE, ONE_MINUS_SRC_ALPHA for
 //    alpha, in llvmpipe's 8-bit integer arithmetic (measured: bit-exact on a flat-shaded blend);
-//  - depth: z_w clamped to [0, 1], times 2^24 - 1, rounded to nearest.
+//  - depth: z_w clamped to [0, 1], times 2^24 - 1, rounded to nearest; or, for a float depth
+//    buffer (Frame::floatDepth), z_w clamped and rounded to float.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include <glm/glm.hpp>
 
@@ -35,6 +37,15 @@ template <typename T> std::uint32_t toDepth24(T zWindow) {
     if (!(zWindow > T(0))) return 0;
     if (zWindow >= T(1)) return 16777215u;
     return static_cast<std::uint32_t>(roundHalfEven(static_cast<double>(zWindow) * 16777215.0));
+}
+
+// GL_DEPTH_COMPONENT32F: z_w clamped to [0, 1] and rounded to float, stored as its bits
+// (which order like the values for non-negative floats, so one GL_LESS on uint32 serves both).
+template <typename T> std::uint32_t toDepthFloat(T zWindow) {
+    const float z = zWindow > T(0) ? (zWindow < T(1) ? static_cast<float>(zWindow) : 1.0f) : 0.0f;
+    std::uint32_t bits;
+    std::memcpy(&bits, &z, sizeof bits);
+    return bits;
 }
 
 template <typename T> Rgba8 writeColor(const glm::vec<4, T>& color) {

@@ -6,11 +6,13 @@
 #include <map>
 #include <memory>
 #include <thread>
+#include <type_traits>
 
 #include "core/error.h"
 #include "ref/clipping.h"
 #include "ref/color_output.h"
 #include "ref/fragment_shading.h"
+#include "ref/half.h"
 #include "ref/interpolation.h"
 #include "ref/rasterizer.h"
 #include "ref/texture_sampling.h"
@@ -50,8 +52,10 @@ template <typename T> struct Scratch {
 
 template <typename T> class Pipeline {
 public:
-    Pipeline(const Scene& scene, const Frame& frame, Scratch<T>& scratch)
-        : scene_(scene), frame_(frame), triangles_(scratch.triangles), planes_(scratch.planes),
+    Pipeline(const Scene& scene, const Frame& frame, Scratch<T>& scratch, bool halfFragments,
+             RefStatistics* statistics)
+        : scene_(scene), frame_(frame), halfFragments_(halfFragments), statistics_(statistics),
+          triangles_(scratch.triangles), planes_(scratch.planes),
           depthBuffer_(scratch.depthBuffer), bins_(scratch.bins) {
         triangles_.clear();
         planes_.clear();
@@ -65,6 +69,7 @@ public:
         const Material& material = scene_.materialOf(mesh);
         const InstanceMatrices matrices = instanceMatrices(frame_, instance);
         const VertexStageOutput<T> vs = processVertices<T>(mesh, material, frame_, matrices);
+        if (statistics_) countNonFiniteVertices(vs);
 
         DrawState state;
         state.material = &material;
@@ -106,7 +111,7 @@ public:
         const std::size_t pixels = static_cast<std::size_t>(width) * height;
         Image image(width, height, writeColor(glm::vec<4, T>(frame_.background)));
         colorBuffer_ = reinterpret_cast<Rgba8 *>(image.data()); // Rgba8 is 4 bytes, RGBA
-        depthBuffer_.assign(pixels, toDepth24(T(1)));
+        depthBuffer_.assign(pixels, depthValue(T(1)));
 
         // Bin triangles by tile row, in draw order.
         const int tileCount = (height + kTileRows - 1) / kTileRows;
@@ -119,11 +124,15 @@ public:
                 bins_[static_cast<std::size_t>(tile)].push_back(static_cast<std::uint32_t>(i));
         }
         std::atomic<int> nextTile{0};
+        std::atomic<std::size_t> fragments{0}, nonFinite{0};
         const auto worker = [&] {
+            FragmentCounts counts;
             for (int tile = nextTile++; tile < tileCount; tile = nextTile++)
                 for (std::uint32_t i : bins_[static_cast<std::size_t>(tile)])
                     rasterizeTriangle(triangles_[i], tile * kTileRows,
-                                      std::min(height, (tile + 1) * kTileRows));
+                                      std::min(height, (tile + 1) * kTileRows), counts);
+            fragments += counts.fragments;
+            nonFinite += counts.nonFinite;
         };
         const int workers = std::clamp(threadCount, 1, std::max(1, tileCount));
         std::vector<std::thread> pool;
@@ -134,10 +143,34 @@ public:
             thread.join();
 
         colorBuffer_ = nullptr;
+        if (statistics_) {
+            statistics_->fragments += fragments;
+            statistics_->nonFiniteFragments += nonFinite;
+        }
         return image;
     }
 
 private:
+    struct FragmentCounts {
+        std::size_t fragments = 0, nonFinite = 0;
+    };
+
+    std::uint32_t depthValue(T zWindow) const {
+        return frame_.floatDepth ? toDepthFloat(zWindow) : toDepth24(zWindow);
+    }
+
+    void countNonFiniteVertices(const VertexStageOutput<T>& vs) {
+        const auto finite = [](T x) { return std::isfinite(x); };
+        for (const ClipVertex<T>& v : vs.vertices) {
+            bool ok = finite(v.positionClip.x) && finite(v.positionClip.y) &&
+                      finite(v.positionClip.z) && finite(v.positionClip.w);
+            for (int k = 0; k < vs.layout.count; ++k) ok = ok && finite(v.varyings[k]);
+            if (!ok) ++statistics_->nonFiniteVertices;
+        }
+        for (const glm::vec<3, T>& c : vs.flatLightWeighting)
+            if (!finite(c.x) || !finite(c.y) || !finite(c.z)) ++statistics_->nonFiniteVertices;
+    }
+
     const TextureSampler& textureFor(int textureIndex) {
         auto& slot = textures_[textureIndex];
         if (!slot) {
@@ -193,7 +226,8 @@ private:
         }
     }
 
-    void rasterizeTriangle(const RasterTriangle<T>& tri, int rowBegin, int rowEnd) {
+    void rasterizeTriangle(const RasterTriangle<T>& tri, int rowBegin, int rowEnd,
+                           FragmentCounts& counts) {
         const CoverageSetup& c = tri.coverage;
         const DrawState& state = states_[static_cast<std::size_t>(tri.state)];
         const int count = state.layout.count;
@@ -245,7 +279,7 @@ private:
                     // GL's row 0 is the bottom; an Image's row 0 is the top.
                     Rgba8& pixel =
                         colorBuffer_[static_cast<std::size_t>(frame_.height - 1 - py) * width + px];
-                    const std::uint32_t depth = toDepth24(tri.depth.at(px, py));
+                    const std::uint32_t depth = depthValue(tri.depth.at(px, py));
                     if (!(depth < depthBuffer_[index])) continue; // GL_LESS
                     T varyings[kMaxVaryings];
                     interpolate(tri, count, px, py, varyings);
@@ -255,9 +289,12 @@ private:
                     if (state.texture)
                         in.textureColor =
                             state.texture->sample(quadUv[k][0], quadUv[k][1], *lambda);
-                    const std::optional<glm::vec<4, T>> color =
-                        shadeFragment(frame_, *state.material, state.layout, in);
+                    const std::optional<glm::vec<4, T>> color = shade(state, in);
                     if (!color) continue; // discarded
+                    ++counts.fragments;
+                    if (!std::isfinite(color->r) || !std::isfinite(color->g) ||
+                        !std::isfinite(color->b) || !std::isfinite(color->a))
+                        ++counts.nonFinite;
                     if (state.blend) {
                         pixel = blendColor(*color, pixel);
                     } else {
@@ -269,8 +306,23 @@ private:
         }
     }
 
+    std::optional<glm::vec<4, T>> shade(const DrawState& state, const FragmentInput<T>& in) const {
+        if constexpr (std::is_same_v<T, float>) {
+            if (halfFragments_) {
+                HalfFragmentInput half;
+                half.varyings = in.varyings;
+                half.flatLightWeighting = in.flatLightWeighting;
+                half.textureColor = in.textureColor;
+                return shadeFragmentHalf(frame_, *state.material, state.layout, half);
+            }
+        }
+        return shadeFragment(frame_, *state.material, state.layout, in);
+    }
+
     const Scene& scene_;
     const Frame& frame_;
+    bool halfFragments_ = false;
+    RefStatistics* statistics_ = nullptr;
     T guardBand_;
     std::vector<DrawState> states_;
     std::vector<RasterTriangle<T>>& triangles_;
@@ -281,9 +333,11 @@ private:
     Rgba8* colorBuffer_ = nullptr; // the Image being drawn, rows top to bottom
 };
 
-template <typename T> Image render(const Scene& scene, const Frame& frame, int threads) {
+template <typename T>
+Image render(const Scene& scene, const Frame& frame, int threads, bool halfFragments,
+             RefStatistics* statistics) {
     thread_local Scratch<T> scratch;
-    Pipeline<T> pipeline(scene, frame, scratch);
+    Pipeline<T> pipeline(scene, frame, scratch, halfFragments, statistics);
     // gpu::Renderer's order: opaque and masked instances, then blended ones, in scene order.
     for (const Instance& instance : scene.instances)
         if (scene.materialOf(scene.meshes[instance.mesh]).alphaMode != AlphaMode::Blend)
@@ -300,8 +354,10 @@ Image renderReference(const Scene& scene, const Frame& frame, const RefOptions& 
     if (frame.width <= 0 || frame.height <= 0) throw Error("--size must be positive");
     int threads = options.threads;
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    if (options.precision == RefPrecision::Float) return render<float>(scene, frame, threads);
-    return render<double>(scene, frame, threads);
+    if (options.precision != RefPrecision::Double)
+        return render<float>(scene, frame, threads, options.precision == RefPrecision::Half,
+                             options.statistics);
+    return render<double>(scene, frame, threads, false, options.statistics);
 }
 
 } // namespace shadelab::ref

@@ -11,19 +11,32 @@
 //   texture_sampling   7  filters, mipmaps, wraps, per-quad level of detail
 //   color_output       8  unorm8 and depth24 conversion, blending
 //   fragment_shading      the fragment shaders and the material model
+#include <cstddef>
+
 #include "core/image.h"
 #include "scene/scene.h"
 #include "shading/frame.h"
 
 namespace shadelab::ref {
 
-enum class RefPrecision { Double, Float };
+enum class RefPrecision { Double, Float, Half };
+
+// What the fragments computed, counted before the conversion to unorm8 (which cannot hold a
+// NaN): the testable meaning of "no NaN or Inf reaches a pixel" (docs/extremes.md).
+struct RefStatistics {
+    std::size_t fragments = 0;         // shaded (depth test passed)
+    std::size_t nonFiniteFragments = 0; // colour with a NaN or Inf component
+    std::size_t nonFiniteVertices = 0;  // vertex outputs (clip position, varyings, flat colour)
+};
 
 struct RefOptions {
     // Double: the accurate side, double matrices and math. Float: the float matrices the GPU
-    // receives and float math, to come as close to llvmpipe's highp as possible.
+    // receives and float math, to come as close to llvmpipe's highp as possible. Half: Float,
+    // with every fragment-shader operation rounded to IEEE half (ref/half.h), as a GPU running
+    // `precision mediump float` computes.
     RefPrecision precision = RefPrecision::Double;
     int threads = 0; // 0: std::thread::hardware_concurrency()
+    RefStatistics* statistics = nullptr; // filled in when given
 };
 
 // Same bytes for the same input, whatever the thread count.

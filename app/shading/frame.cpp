@@ -156,6 +156,8 @@ Frame resolveFrame(const Scene& scene, const RenderSettings& settings) {
     frame.interpolation = settings.interpolation;
     frame.shininess = settings.shininess;
     frame.background = settings.background;
+    frame.specularGuard = settings.specularGuard;
+    frame.floatDepth = settings.floatDepth;
     resolveCamera(scene, settings, frame);
     resolveLights(scene, settings, frame);
     return frame;

@@ -37,6 +37,14 @@ struct Frame {
     std::vector<LightEye> lights;
     float shininess = 32.0f;
     vec4 background{0.0f};
+
+    // Guards (shaders/lighting.glsl, docs/extremes.md). specularGuard: no specular where
+    // N.L <= 0 (SPECULAR_GUARD; off: the lecture's behaviour). undefinedGuards = false removes
+    // the guards of pow(0, 0) and normalize(0) (LECTURE_UNGUARDED; tests only).
+    bool specularGuard = false;
+    bool undefinedGuards = true;
+    // GL_DEPTH_COMPONENT32F instead of GL_DEPTH_COMPONENT24 (both renderers).
+    bool floatDepth = false;
 };
 
 // Throws Error for settings the scene cannot satisfy (e.g. --camera out of range).

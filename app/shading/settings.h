@@ -54,6 +54,9 @@ struct RenderSettings {
     std::optional<vec3> specular;         // uSpecularLightColor
     float shininess = 32.0f;              // the lecture's `const float shininess = 32.0`
     vec4 background{0.1f, 0.1f, 0.1f, 1.0f};
+
+    bool specularGuard = false; // --specular-guard: no specular where N.L <= 0
+    bool floatDepth = false;    // --depth float: a 32-bit float depth buffer
 };
 
 // Defaults for the one point light when the scene brings none.
