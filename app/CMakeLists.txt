@@ -52,10 +52,22 @@ set(SHADELAB_SHADER_FILES
     ${PROJECT_SOURCE_DIR}/shaders/gouraud.frag
     ${PROJECT_SOURCE_DIR}/shaders/phong.vert
     ${PROJECT_SOURCE_DIR}/shaders/phong.frag
+    ${PROJECT_SOURCE_DIR}/shaders/wireframe.vert
+    ${PROJECT_SOURCE_DIR}/shaders/wireframe.frag
 )
 shadelab_embed_shaders(shadelab_lib
     OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
     FILES ${SHADELAB_SHADER_FILES})
+
+# The interactive viewer (`shadelab view`): a GLFW window drawing with the same Renderer.
+target_sources(shadelab_lib PRIVATE
+    gpu/platform/glfw_window.cpp
+    viewer/keys.cpp
+    viewer/orbit_camera.cpp
+    viewer/wireframe.cpp
+    viewer/viewer.cpp
+    cli/view_command.cpp)
+target_link_libraries(shadelab_lib PRIVATE glfw)
 
 add_executable(shadelab cli/main.cpp)
 target_link_libraries(shadelab PRIVATE shadelab_lib shadelab_warnings)

@@ -37,6 +37,11 @@ target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_lib shadelab_warning
 target_compile_definitions(shadelab_pixel_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(shadelab_pixel_tests PROPERTIES LABELS pixel DISCOVERY_TIMEOUT 60)
 
+# The interactive viewer under its own Xvfb, driven by real X key events (label window).
+add_test(NAME window COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh
+         $<TARGET_FILE:shadelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(window PROPERTIES LABELS window TIMEOUT 120)
+
 # Every glTF file of Debian's assimp-testmodels through `render` (label corpus).
 add_test(NAME corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/corpus/corpus_test.sh $<TARGET_FILE:shadelab>)
 set_tests_properties(corpus PROPERTIES LABELS corpus TIMEOUT 600)

@@ -17,5 +17,6 @@ inline constexpr int kExitError = 2;  // bad option, bad input, backend could no
 Command addRenderCommand(CLI::App& app);
 Command addDiffCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
+Command addViewCommand(CLI::App& app); // the interactive window (app/viewer/)
 
 } // namespace shadelab::cli

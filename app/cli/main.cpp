@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
                  "(EGL or OSMesa)"};
     app.require_subcommand(1);
     const std::vector<Command> commands = {addRenderCommand(app), addCompareCommand(app),
-                                           addDiffCommand(app)};
+                                           addDiffCommand(app), addViewCommand(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp&) {

@@ -1,0 +1,39 @@
+#pragma once
+// The viewer's window: a GLFW window with an OpenGL ES 3.0 context, made current on the calling
+// thread, its GlApi loaded through glfwGetProcAddress. A Context like the headless ones, so
+// gpu::Renderer draws into it unchanged (into the default framebuffer, with draw()).
+#include <string>
+
+#include "gpu/platform/context.h"
+
+struct GLFWwindow;
+
+namespace shadelab::gpu {
+
+class GlfwWindow final : public Context {
+public:
+    // Opens a window of width x height screen coordinates. Throws Error in one line when there
+    // is no display (pointing to `shadelab render`) or no GLES 3 context can be had.
+    GlfwWindow(const std::string& title, int width, int height);
+    ~GlfwWindow() override;
+    GlfwWindow(const GlfwWindow&) = delete;
+    GlfwWindow& operator=(const GlfwWindow&) = delete;
+
+    // "glfw-egl" or "glfw-glx": which context creation API gave the context.
+    const char* backendName() const override { return backendName_; }
+    GLFWwindow* handle() const { return window_; }
+
+    void setTitle(const std::string& title);
+    // 0 draws as fast as it can (for measuring); 1 waits for the display's refresh.
+    void setSwapInterval(int interval);
+    void swapBuffers();
+    // The framebuffer's size in pixels (what the viewport and a screenshot use).
+    void framebufferSize(int& width, int& height) const;
+    bool closeRequested() const;
+
+private:
+    GLFWwindow* window_ = nullptr;
+    const char* backendName_ = "glfw";
+};
+
+} // namespace shadelab::gpu

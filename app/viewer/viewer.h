@@ -1,0 +1,28 @@
+#pragma once
+// `shadelab view`: a window that draws a Scene with the same gpu::Renderer and shaders as
+// `render`, into its default framebuffer, with keys to switch what the lecture compares
+// (viewer/keys.h) and a mouse-driven orbit camera (viewer/orbit_camera.h).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+#include "shading/settings.h"
+#include "viewer/keys.h"
+
+namespace shadelab::viewer {
+
+struct ViewerOptions {
+    RenderSettings settings;        // the start: mode, camera, light, window size (--size)
+    std::optional<int> frames;      // --frames N: draw N frames, print frame times, exit
+    std::vector<Action> scriptedKeys; // --keys: one applied before each frame, in order
+    // Where S writes: {n} becomes the screenshot's number in this run (1, 2, ...), {mode} the
+    // shading mode.
+    std::string screenshotPattern = "shadelab-view-{n}-{mode}.png";
+};
+
+// Opens the window and runs until Esc / Q, the window is closed, or --frames are drawn.
+// Returns the exit code (0). Throws Error if no window can open.
+int runViewer(const Scene& scene, const ViewerOptions& options);
+
+} // namespace shadelab::viewer

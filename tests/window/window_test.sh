@@ -1,0 +1,213 @@
+#!/usr/bin/env bash
+# `shadelab view` under a real X server (label window): starts its own Xvfb, drives the window
+# with real X key and mouse events (xdotool, through XTEST), grabs the framebuffer with the S
+# key, and checks the pixels against `shadelab render` for the same mode and camera.
+# Usage: window_test.sh SHADELAB_BINARY SOURCE_DIR
+set -u
+shadelab=$1
+source_dir=$2
+asset=$source_dir/assets/sphere.gltf
+work=$(mktemp -d)
+xvfb_pid=
+viewer_pid=
+cleanup() {
+    [ -n "$viewer_pid" ] && kill "$viewer_pid" 2>/dev/null
+    [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null
+    rm -rf "$work"
+}
+trap cleanup EXIT
+failures=0
+passes=0
+pass() { passes=$((passes + 1)); }
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+fatal() { echo "FAIL: $*"; [ -f "$work/view.log" ] && cat "$work/view.log"; exit 1; }
+
+# The window's default framebuffer is the X visual's format (BGRA), render's is an RGBA8 FBO;
+# llvmpipe rounds a handful of fragments one step differently between the two (measured on the
+# 400x300 sphere: flat 0 pixels, Gouraud 13 and Phong 3 of 480000 at 800x600, never more than
+# 1/255). So: at most 0.05% of pixels one step off, none more.
+window_tolerance=(--fail 0.5/255 --failpercent 0.05 --hardfail 1.5/255)
+# Modes "must differ": more than 1% of the pixels more than 2 steps apart (measured on this
+# sphere: flat/Gouraud about 60%, Gouraud/Phong about 15%).
+differ_tolerance=(--fail 2/255 --failpercent 1)
+
+# same A B: within the window tolerance (exit 0); differs A B: clearly different (exit 1).
+same() {
+    "$shadelab" diff "$2" "$3" "${window_tolerance[@]}" >"$work/diff.out" 2>&1
+    local code=$?
+    [ "$code" -eq 0 ] && pass || fail "$1: $(basename "$2") and $(basename "$3") should match (diff exit $code): $(tail -3 "$work/diff.out" | tr '\n' ' ')"
+}
+identical() {
+    # Equal pixels make equal files (the same encoder, no time stamps): cmp first, which is
+    # much quicker; the exact diff decides when the files differ.
+    cmp -s "$2" "$3" && { pass; return; }
+    "$shadelab" diff "$2" "$3" >"$work/diff.out" 2>&1
+    local code=$?
+    [ "$code" -eq 0 ] && pass || fail "$1: $(basename "$2") and $(basename "$3") should be identical (diff exit $code)"
+}
+differs() {
+    "$shadelab" diff "$2" "$3" "${differ_tolerance[@]}" >"$work/diff.out" 2>&1
+    local code=$?
+    [ "$code" -eq 1 ] && pass || fail "$1: $(basename "$2") and $(basename "$3") should differ (diff exit $code): $(tail -3 "$work/diff.out" | tr '\n' ' ')"
+}
+
+# --- before any window: errors need no display ------------------------------------------
+DISPLAY= "$shadelab" view "$asset" >"$work/out" 2>"$work/err"
+code=$?
+[ "$code" -eq 2 ] && grep -q "no display" "$work/err" && grep -q "shadelab render" "$work/err" &&
+    [ "$(wc -l <"$work/err")" -eq 1 ] && pass || fail "view without a display: exit $code: $(cat "$work/err")"
+# A model that fails to load: the same message as render, before (and without) a display.
+DISPLAY= "$shadelab" view "$work/missing.gltf" 2>"$work/view-err"
+code=$?
+"$shadelab" render "$work/missing.gltf" -o "$work/x.png" 2>"$work/render-err"
+[ "$code" -eq 2 ] && [ -s "$work/view-err" ] && cmp -s "$work/view-err" "$work/render-err" && pass ||
+    fail "view of a missing model: exit $code, '$(cat "$work/view-err")' vs render's '$(cat "$work/render-err")'"
+"$shadelab" view --backend osmesa >/dev/null 2>"$work/err"
+[ $? -eq 2 ] && grep -q -- "--backend osmesa" "$work/err" && pass || fail "view --backend osmesa: $(cat "$work/err")"
+"$shadelab" view --help >"$work/help" 2>&1 && grep -q "Esc / Q" "$work/help" && grep -q "3 / P" "$work/help" &&
+    pass || fail "view --help lists the keys"
+
+# --- the X server ------------------------------------------------------------------------
+Xvfb -displayfd 3 -screen 0 1024x768x24 -nolisten tcp 3>"$work/display" >"$work/xvfb.log" 2>&1 &
+xvfb_pid=$!
+for _ in $(seq 100); do [ -s "$work/display" ] && break; sleep 0.1; done
+[ -s "$work/display" ] || fatal "Xvfb did not start: $(cat "$work/xvfb.log")"
+export DISPLAY=:$(head -1 "$work/display")
+
+# --- the references: render with the same options ----------------------------------------
+size=400x300
+"$shadelab" render "$asset" --size $size --mode all -o "$work/render.png" >/dev/null || fatal "render"
+"$shadelab" render "$asset" --size $size --shininess 64 -o "$work/render-shiny.png" >/dev/null &&
+"$shadelab" render "$asset" --size $size --normals face -o "$work/render-face.png" >/dev/null &&
+"$shadelab" render "$asset" --size $size --interpolation screen -o "$work/render-screen.png" >/dev/null &&
+"$shadelab" render "$asset" --size 520x360 -o "$work/render-resized.png" >/dev/null || fatal "render"
+
+# --- the window, driven by real key events -------------------------------------------------
+"$shadelab" view "$asset" --size $size --screenshot "$work/shot-{n}.png" >"$work/view.log" 2>&1 &
+viewer_pid=$!
+window=$(timeout 15 xdotool search --sync --onlyvisible --name '^shadelab view' | head -1)
+[ -n "$window" ] || fatal "no shadelab window appeared"
+# No window manager: focus the window ourselves, and wait until the server has done so, so
+# the first key press reaches it.
+for _ in $(seq 50); do
+    xdotool windowfocus "$window" 2>/dev/null
+    [ "$(xdotool getwindowfocus 2>/dev/null)" = "$window" ] && break
+    sleep 0.1
+done
+[ "$(xdotool getwindowfocus)" = "$window" ] || fatal "the viewer's window did not get the focus"
+
+shots=0
+# shot NAME XDOTOOL_ARGS...: runs the xdotool commands, presses S, waits for the screenshot
+# line and keeps the PNG as NAME.png.
+shot() {
+    local name=$1
+    shift
+    [ $# -gt 0 ] && xdotool "$@"
+    xdotool key s
+    shots=$((shots + 1))
+    for _ in $(seq 100); do
+        [ "$(grep -c '^screenshot: ' "$work/view.log")" -ge $shots ] && break
+        sleep 0.1
+    done
+    [ -f "$work/shot-$shots.png" ] || fatal "no screenshot after $name"
+    mv "$work/shot-$shots.png" "$work/$name.png"
+}
+
+shot start
+shot flat key 1
+shot gouraud key 2
+shot phong key 3
+shot unmapped key x # a key the viewer does not map: nothing may change
+shot f key f
+shot g key g
+shot p key p
+
+identical "the untouched window is render's default (phong)" "$work/start.png" "$work/phong.png"
+for mode in flat gouraud phong; do
+    same "key for $mode against render --mode $mode" "$work/$mode.png" "$work/render-$mode.png"
+done
+differs "flat and Gouraud" "$work/flat.png" "$work/gouraud.png"
+differs "Gouraud and Phong" "$work/gouraud.png" "$work/phong.png"
+identical "F is 1" "$work/f.png" "$work/flat.png"
+identical "G is 2" "$work/g.png" "$work/gouraud.png"
+identical "P is 3" "$work/p.png" "$work/phong.png"
+# Negative controls: an unmapped key changes nothing, and the window tolerance is tight enough
+# to tell a mode key that failed to switch (the image stays the previous mode's).
+identical "unmapped key" "$work/unmapped.png" "$work/phong.png"
+"$shadelab" diff "$work/flat.png" "$work/render-gouraud.png" "${window_tolerance[@]}" >/dev/null
+[ $? -eq 1 ] && pass || fail "negative control: flat must not pass as Gouraud"
+
+shot shiny key bracketright
+shot unshiny key bracketleft
+same "] doubles the shininess (render --shininess 64)" "$work/shiny.png" "$work/render-shiny.png"
+identical "[ halves it back" "$work/unshiny.png" "$work/phong.png"
+
+shot averaged key n
+shot face key n
+shot file key n
+same "N N gives face normals (render --normals face)" "$work/face.png" "$work/render-face.png"
+identical "a third N is back to the file's normals" "$work/file.png" "$work/phong.png"
+
+shot screen key i
+shot perspective key i
+same "I gives screen-space interpolation" "$work/screen.png" "$work/render-screen.png"
+identical "I again is perspective-correct" "$work/perspective.png" "$work/phong.png"
+
+shot wire key w
+shot nowire key w
+differs "W draws the wireframe" "$work/wire.png" "$work/phong.png"
+identical "W again removes it" "$work/nowire.png" "$work/phong.png"
+
+# Orbiting is seen in flat mode: a smooth-shaded sphere looks the same from every side.
+xdotool key 1
+shot orbit mousemove --window "$window" 200 150 mousedown 1 mousemove --window "$window" 260 170 mouseup 1
+shot zoom click 4
+shot reset key r
+differs "a mouse drag orbits" "$work/orbit.png" "$work/flat.png"
+differs "scrolling zooms" "$work/zoom.png" "$work/orbit.png"
+identical "R resets the camera" "$work/reset.png" "$work/flat.png"
+xdotool key 3
+
+shot light mousemove --window "$window" 200 150 keydown l mousemove --window "$window" 330 60 keyup l
+shot unlit key r
+differs "L + mouse moves the light" "$work/light.png" "$work/phong.png"
+identical "R puts the light back" "$work/unlit.png" "$work/phong.png"
+
+xdotool key h
+for _ in $(seq 50); do grep -q "Esc / Q" "$work/view.log" && break; sleep 0.1; done
+grep -q "Esc / Q" "$work/view.log" && pass || fail "H prints the keys"
+
+# The sphere of assets/: 16 slices, 8 rings, 2 * 16 * (8 - 1) = 224 triangles.
+title=$(xdotool getwindowname "$window")
+echo "$title" | grep -Eq '^shadelab view \| phong \| shininess 32 \| 224 triangles \| [0-9.]+ fps [0-9.]+ ms' &&
+    pass || fail "window title: '$title'"
+
+# Resize: the framebuffer follows the window and the aspect ratio follows the framebuffer.
+xdotool windowsize "$window" 520 360
+sleep 0.5
+shot resized
+same "after a resize to 520x360, render --size 520x360" "$work/resized.png" "$work/render-resized.png"
+
+xdotool key Escape
+for _ in $(seq 50); do kill -0 "$viewer_pid" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$viewer_pid" 2>/dev/null; then
+    fail "Esc did not end the viewer"
+else
+    wait "$viewer_pid"
+    code=$?
+    [ "$code" -eq 0 ] && pass || fail "Esc: exit $code, expected 0: $(cat "$work/view.log")"
+    viewer_pid=
+fi
+
+# --- scripted runs: --keys, --frames, T on a textured model --------------------------------
+plane=$source_dir/assets/plane.gltf
+"$shadelab" view "$plane" --size 200x150 --keys S,T,S,T,S,Esc --screenshot "$work/plane-{n}.png" \
+    >"$work/plane.log" 2>&1 || fail "view plane --keys: $(cat "$work/plane.log")"
+differs "T turns the texture off" "$work/plane-1.png" "$work/plane-2.png"
+identical "T again turns it back on" "$work/plane-1.png" "$work/plane-3.png"
+"$shadelab" view "$asset" --size 200x150 --frames 5 >"$work/frames.log" 2>&1
+grep -Eq '^5 frames at 200x150 .*mean [0-9.]+ ms, median [0-9.]+ ms' "$work/frames.log" && pass ||
+    fail "--frames 5: $(cat "$work/frames.log")"
+
+echo "window tests: $passes passed, $failures failed"
+[ "$failures" -eq 0 ]
