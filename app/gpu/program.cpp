@@ -28,7 +28,10 @@ std::string firstError(const std::string& log) {
                              : fmt::format("{} ({} more log lines)", lines[first], lines.size() - 1);
 }
 
-GLuint compile(const GlApi& gl, GLenum stage, const std::string& file, const ShaderVariant& variant) {
+} // namespace
+
+GLuint compileShaderStage(const GlApi& gl, GLenum stage, const std::string& file,
+                          const ShaderVariant& variant) {
     const StageSource source = assembleStage(file, variant);
     const GLuint shader = gl.CreateShader(stage);
     const char* text = source.text.c_str();
@@ -47,15 +50,13 @@ GLuint compile(const GlApi& gl, GLenum stage, const std::string& file, const Sha
     return shader;
 }
 
-} // namespace
-
 Program::Program(const GlApi& gl, const ShaderVariant& variant) : gl_(gl), variant_(variant) {
     const std::string vertexFile = vertexFileOf(variant.mode);
     const std::string fragmentFile = fragmentFileOf(variant.mode);
-    const GLuint vertex = compile(gl, GL_VERTEX_SHADER, vertexFile, variant);
+    const GLuint vertex = compileShaderStage(gl, GL_VERTEX_SHADER, vertexFile, variant);
     GLuint fragment = 0;
     try {
-        fragment = compile(gl, GL_FRAGMENT_SHADER, fragmentFile, variant);
+        fragment = compileShaderStage(gl, GL_FRAGMENT_SHADER, fragmentFile, variant);
     } catch (...) {
         gl.DeleteShader(vertex);
         throw;

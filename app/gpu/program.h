@@ -21,6 +21,11 @@ struct ProgramUniforms {
     GLint alphaCutoff = -1;       // uAlphaCutoff
 };
 
+// Compiles one stage of `file` (shaders/) specialised for `variant`; throws Error with the
+// file, line and the driver's first error.
+GLuint compileShaderStage(const GlApi& gl, GLenum stage, const std::string& file,
+                          const ShaderVariant& variant);
+
 class Program {
 public:
     // Compiles and links; throws Error with the file, line and the driver's log on failure.

@@ -299,22 +299,25 @@ void Renderer::ensureFramebuffer(int width, int height, bool floatDepth) {
     framebufferFloatDepth_ = floatDepth;
 }
 
+Image readFramebuffer(const GlApi& gl, int width, int height, const char* what) {
+    Image image(width, height);
+    std::vector<std::uint8_t> bottomUp(image.byteCount());
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
+    gl.check(what);
+    // GL's row 0 is the bottom of the picture; an Image's row 0 is the top.
+    const std::size_t rowBytes = static_cast<std::size_t>(width) * 4;
+    for (int y = 0; y < height; ++y)
+        std::memcpy(image.data() + static_cast<std::size_t>(y) * rowBytes,
+                    bottomUp.data() + static_cast<std::size_t>(height - 1 - y) * rowBytes, rowBytes);
+    return image;
+}
+
 Image Renderer::render(const Frame& frame) {
     ensureFramebuffer(frame.width, frame.height, frame.floatDepth);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     draw(frame);
-    Image image(frame.width, frame.height);
-    std::vector<std::uint8_t> bottomUp(image.byteCount());
-    gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl_.ReadPixels(0, 0, frame.width, frame.height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
-    gl_.check("reading back the image");
-    // GL's row 0 is the bottom of the picture; an Image's row 0 is the top.
-    const std::size_t rowBytes = static_cast<std::size_t>(frame.width) * 4;
-    for (int y = 0; y < frame.height; ++y)
-        std::memcpy(image.data() + static_cast<std::size_t>(y) * rowBytes,
-                    bottomUp.data() + static_cast<std::size_t>(frame.height - 1 - y) * rowBytes,
-                    rowBytes);
-    return image;
+    return readFramebuffer(gl_, frame.width, frame.height, "reading back the image");
 }
 
 } // namespace shadelab::gpu

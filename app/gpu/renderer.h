@@ -19,6 +19,10 @@
 
 namespace shadelab::gpu {
 
+// Reads the bound framebuffer's colour (0, 0, width, height) as an Image, flipping GL's
+// bottom-up rows so row 0 is the top. `what` names it in a GL error.
+Image readFramebuffer(const GlApi& gl, int width, int height, const char* what);
+
 class Renderer {
 public:
     explicit Renderer(const Context& context);

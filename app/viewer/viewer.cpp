@@ -233,17 +233,8 @@ void Viewer::prepare() {
 void Viewer::screenshot() {
     const Frame frame = frameFor(settings_.mode);
     drawFrame(frame);
-    const gpu::GlApi& gl = window_.gl();
-    Image image(frame.width, frame.height);
-    std::vector<std::uint8_t> bottomUp(image.byteCount());
-    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl.ReadPixels(0, 0, frame.width, frame.height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
-    gl.check("reading back the window's framebuffer");
-    const std::size_t rowBytes = static_cast<std::size_t>(frame.width) * 4;
-    for (int y = 0; y < frame.height; ++y)
-        std::memcpy(image.data() + static_cast<std::size_t>(y) * rowBytes,
-                    bottomUp.data() + static_cast<std::size_t>(frame.height - 1 - y) * rowBytes,
-                    rowBytes);
+    const Image image = gpu::readFramebuffer(window_.gl(), frame.width, frame.height,
+                                             "reading back the window's framebuffer");
     const std::string path = replaceAll(replaceAll(options_.screenshotPattern, "{n}",
                                                    std::to_string(++screenshots_)),
                                         "{mode}", toString(frame.mode));

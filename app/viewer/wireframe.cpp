@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "core/error.h"
+#include "gpu/program.h"
 #include "gpu/shader_files.h"
 #include "gpu/shader_variant.h"
 
@@ -32,22 +33,7 @@ std::vector<std::uint32_t> edgeIndices(const Mesh& mesh) {
 }
 
 GLuint compileStage(const gpu::GlApi& gl, GLenum stage, const std::string& file) {
-    const gpu::StageSource source = gpu::assembleStage(file, gpu::ShaderVariant{});
-    const GLuint shader = gl.CreateShader(stage);
-    const char* text = source.text.c_str();
-    gl.ShaderSource(shader, 1, &text, nullptr);
-    gl.CompileShader(shader);
-    GLint ok = GL_FALSE;
-    gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[1024] = {};
-        gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
-        gl.DeleteShader(shader);
-        std::string message = source.translateLog(log);
-        message = message.substr(0, message.find('\n'));
-        throw Error("{}: does not compile: {}", gpu::shaderLabel(file), message);
-    }
-    return shader;
+    return gpu::compileShaderStage(gl, stage, file, gpu::ShaderVariant{});
 }
 
 } // namespace
