@@ -58,3 +58,9 @@ gtest_discover_tests(shadelab_extremes_tests PROPERTIES LABELS extremes DISCOVER
 add_test(NAME fuzz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
          ${PROJECT_BINARY_DIR}/fuzz 60)
 set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
+
+# The unit, corpus and extremes tests again under AddressSanitizer + UBSan, in a build folder
+# of their own (label sanitize).
+add_test(NAME sanitize COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/run_sanitized.sh
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/sanitize)
+set_tests_properties(sanitize PROPERTIES LABELS sanitize TIMEOUT 2400)
