@@ -40,6 +40,19 @@ struct AgreementTolerance {
     std::size_t maxCoverageMismatchAwayFromEdges = 0; // ...and none elsewhere
 };
 
+// The tolerance the pixel and extremes suites hold llvmpipe (highp) against the reference
+// to. Every pixel case measured within 1/255 everywhere (docs/agreement.md); this keeps one
+// more step of headroom away from edges for a CPU on which LLVM fuses llvmpipe's arithmetic
+// differently, and stays far below what the negative controls produce.
+inline AgreementTolerance llvmpipeTolerance() {
+    AgreementTolerance t;
+    t.minWithinOnePercent = 99.95;
+    t.maxDifferenceAwayFromEdges = 2;
+    t.maxCoverageMismatchPercent = 0.01;
+    t.maxCoverageMismatchAwayFromEdges = 0;
+    return t;
+}
+
 // Empty when the agreement is within the tolerance, else what is not.
 std::string checkAgreement(const Agreement& agreement, const AgreementTolerance& tolerance);
 

@@ -46,15 +46,8 @@ const fs::path kSourceDir = SHADELAB_SOURCE_DIR;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// tests/pixel's tolerance (measuredTolerance() there).
-AgreementTolerance pixelTolerance() {
-    AgreementTolerance t;
-    t.minWithinOnePercent = 99.95;
-    t.maxDifferenceAwayFromEdges = 2;
-    t.maxCoverageMismatchPercent = 0.01;
-    t.maxCoverageMismatchAwayFromEdges = 0;
-    return t;
-}
+// tests/pixel's tolerance.
+AgreementTolerance pixelTolerance() { return llvmpipeTolerance(); }
 
 // --- GPU access: one context per backend, a plain and a probing renderer on each ----------
 

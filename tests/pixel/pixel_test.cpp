@@ -30,17 +30,7 @@ namespace fs = std::filesystem;
 const fs::path kSourceDir = SHADELAB_SOURCE_DIR;
 const fs::path kKhronosModels = "/usr/share/assimp/models/glTF2";
 
-// Every case measured within 1/255 everywhere (docs/agreement.md). The tolerance keeps one more
-// step of headroom away from edges for a CPU on which LLVM fuses llvmpipe's arithmetic
-// differently, and stays far below what the negative controls produce.
-AgreementTolerance measuredTolerance() {
-    AgreementTolerance t;
-    t.minWithinOnePercent = 99.95;
-    t.maxDifferenceAwayFromEdges = 2;
-    t.maxCoverageMismatchPercent = 0.01;
-    t.maxCoverageMismatchAwayFromEdges = 0;
-    return t;
-}
+AgreementTolerance measuredTolerance() { return llvmpipeTolerance(); }
 
 struct PixelCase {
     std::string model;   // an asset name, or a path under kKhronosModels
@@ -301,7 +291,7 @@ int writeAgreementReport(const fs::path& path) {
            "the default framing camera and light. Differences are the largest channel "
            "difference in 8-bit steps; \"away from edges\" excludes pixels next to a silhouette "
            "or a colour step of more than 3 in the reference (see app/compare/agreement.h).\n\n"
-           "The tolerance of every case (`measuredTolerance()` in tests/pixel/pixel_test.cpp): "
+           "The tolerance of every case (`llvmpipeTolerance()` in app/compare/agreement.h): "
            "at least 99.95% of pixels within 1/255, nothing more than 2/255 away from an edge, "
            "coverage mismatches only at edges and on at most 0.01% of pixels. Every case "
            "measures within 1/255 everywhere; the tolerance keeps one step of headroom away "
