@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "gpu/shader_files.h"
 
 namespace shadelab::gpu {
@@ -10,16 +11,7 @@ namespace {
 
 // A driver log as one line: its first error (or first line), and how many lines followed.
 std::string firstError(const std::string& log) {
-    std::vector<std::string> lines;
-    std::size_t start = 0;
-    while (start < log.size()) {
-        std::size_t end = log.find('\n', start);
-        if (end == std::string::npos) end = log.size();
-        std::string line = log.substr(start, end - start);
-        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
-        if (!line.empty()) lines.push_back(line);
-        start = end + 1;
-    }
+    const std::vector<std::string> lines = nonEmptyLines(log);
     if (lines.empty()) return "the driver gave no log";
     std::size_t first = 0;
     while (first < lines.size() && lines[first].find("error") == std::string::npos) ++first;

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/text.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -29,15 +30,7 @@ constexpr int kMaxNodeDepth = 1024;
 
 std::string joinLines(const std::string& text) {
     std::string out;
-    std::size_t start = 0;
-    while (start < text.size()) {
-        std::size_t end = text.find('\n', start);
-        if (end == std::string::npos) end = text.size();
-        std::string line = text.substr(start, end - start);
-        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
-        if (!line.empty()) out += (out.empty() ? "" : "; ") + line;
-        start = end + 1;
-    }
+    for (const std::string& line : nonEmptyLines(text)) out += (out.empty() ? "" : "; ") + line;
     return out;
 }
 
