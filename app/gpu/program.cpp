@@ -42,9 +42,8 @@ GLuint compileShaderStage(const GlApi& gl, GLenum stage, const std::string& file
     return shader;
 }
 
-Program::Program(const GlApi& gl, const ShaderVariant& variant) : gl_(gl), variant_(variant) {
-    const std::string vertexFile = vertexFileOf(variant.mode);
-    const std::string fragmentFile = fragmentFileOf(variant.mode);
+GLuint buildProgram(const GlApi& gl, const std::string& vertexFile, const std::string& fragmentFile,
+                    const ShaderVariant& variant) {
     const GLuint vertex = compileShaderStage(gl, GL_VERTEX_SHADER, vertexFile, variant);
     GLuint fragment = 0;
     try {
@@ -53,29 +52,35 @@ Program::Program(const GlApi& gl, const ShaderVariant& variant) : gl_(gl), varia
         gl.DeleteShader(vertex);
         throw;
     }
-    program_ = gl.CreateProgram();
-    gl.AttachShader(program_, vertex);
-    gl.AttachShader(program_, fragment);
-    gl.BindAttribLocation(program_, kPositionLocation, "aVertexPosition");
-    gl.BindAttribLocation(program_, kNormalLocation, "aVertexNormal");
-    gl.BindAttribLocation(program_, kTexCoordLocation, "aTextureCoordinates");
-    gl.BindAttribLocation(program_, kColorLocation, "aVertexColor");
-    gl.BindAttribLocation(program_, kFaceCentroidLocation, "aFaceCentroid");
-    gl.BindAttribLocation(program_, kFaceNormalLocation, "aFaceNormal");
-    gl.LinkProgram(program_);
+    const GLuint program = gl.CreateProgram();
+    gl.AttachShader(program, vertex);
+    gl.AttachShader(program, fragment);
+    // Names a program does not declare are ignored, so every program binds the full set.
+    gl.BindAttribLocation(program, kPositionLocation, "aVertexPosition");
+    gl.BindAttribLocation(program, kNormalLocation, "aVertexNormal");
+    gl.BindAttribLocation(program, kTexCoordLocation, "aTextureCoordinates");
+    gl.BindAttribLocation(program, kColorLocation, "aVertexColor");
+    gl.BindAttribLocation(program, kFaceCentroidLocation, "aFaceCentroid");
+    gl.BindAttribLocation(program, kFaceNormalLocation, "aFaceNormal");
+    gl.LinkProgram(program);
     gl.DeleteShader(vertex); // the program keeps them alive
     gl.DeleteShader(fragment);
     GLint ok = GL_FALSE;
-    gl.GetProgramiv(program_, GL_LINK_STATUS, &ok);
+    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
     if (!ok) {
         GLint length = 0;
-        gl.GetProgramiv(program_, GL_INFO_LOG_LENGTH, &length);
+        gl.GetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
         std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
-        gl.GetProgramInfoLog(program_, static_cast<GLsizei>(log.size()), nullptr, log.data());
-        gl.DeleteProgram(program_);
+        gl.GetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
+        gl.DeleteProgram(program);
         throw Error("{} + {}: do not link: {}", shaderLabel(vertexFile), shaderLabel(fragmentFile),
                     firstError(log.data()));
     }
+    return program;
+}
+
+Program::Program(const GlApi& gl, const ShaderVariant& variant) : gl_(gl), variant_(variant) {
+    program_ = buildProgram(gl, vertexFileOf(variant.mode), fragmentFileOf(variant.mode), variant);
     const auto location = [&](const char* name) { return gl.GetUniformLocation(program_, name); };
     uniforms_.mvMatrix = location("uMVMatrix");
     uniforms_.pMatrix = location("uPMatrix");

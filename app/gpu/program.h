@@ -26,6 +26,11 @@ struct ProgramUniforms {
 GLuint compileShaderStage(const GlApi& gl, GLenum stage, const std::string& file,
                           const ShaderVariant& variant);
 
+// Compiles both stages, binds the shared attribute locations, links; throws Error with the
+// files and the driver's first error.
+GLuint buildProgram(const GlApi& gl, const std::string& vertexFile, const std::string& fragmentFile,
+                    const ShaderVariant& variant);
+
 class Program {
 public:
     // Compiles and links; throws Error with the file, line and the driver's log on failure.

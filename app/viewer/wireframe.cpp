@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 
-#include "core/error.h"
 #include "gpu/program.h"
-#include "gpu/shader_files.h"
 #include "gpu/shader_variant.h"
 
 namespace shadelab::viewer {
@@ -32,9 +30,6 @@ std::vector<std::uint32_t> edgeIndices(const Mesh& mesh) {
     return lines;
 }
 
-GLuint compileStage(const gpu::GlApi& gl, GLenum stage, const std::string& file) {
-    return gpu::compileShaderStage(gl, stage, file, gpu::ShaderVariant{});
-}
 
 } // namespace
 
@@ -47,24 +42,7 @@ WireframeOverlay::~WireframeOverlay() {
 }
 
 void WireframeOverlay::prepare(const Scene& scene) {
-    const GLuint vertex = compileStage(gl_, GL_VERTEX_SHADER, "wireframe.vert");
-    GLuint fragment = 0;
-    try {
-        fragment = compileStage(gl_, GL_FRAGMENT_SHADER, "wireframe.frag");
-    } catch (...) {
-        gl_.DeleteShader(vertex);
-        throw;
-    }
-    program_ = gl_.CreateProgram();
-    gl_.AttachShader(program_, vertex);
-    gl_.AttachShader(program_, fragment);
-    gl_.BindAttribLocation(program_, gpu::kPositionLocation, "aVertexPosition");
-    gl_.LinkProgram(program_);
-    gl_.DeleteShader(vertex);
-    gl_.DeleteShader(fragment);
-    GLint ok = GL_FALSE;
-    gl_.GetProgramiv(program_, GL_LINK_STATUS, &ok);
-    if (!ok) throw Error("{}: does not link", gpu::shaderLabel("wireframe.vert"));
+    program_ = gpu::buildProgram(gl_, "wireframe.vert", "wireframe.frag", gpu::ShaderVariant{});
     mvMatrix_ = gl_.GetUniformLocation(program_, "uMVMatrix");
     pMatrix_ = gl_.GetUniformLocation(program_, "uPMatrix");
     wireColor_ = gl_.GetUniformLocation(program_, "uWireColor");
