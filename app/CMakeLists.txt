@@ -5,6 +5,7 @@ add_library(shadelab_lib STATIC
     scene/scene.cpp
     scene/normals.cpp
     scene/procedural.cpp
+    scene/procedural_scene.cpp
     scene/builtin_scene.cpp
     scene/gltf_loader.cpp
     shading/frame.cpp
@@ -22,6 +23,7 @@ add_library(shadelab_lib STATIC
     cli/backends.cpp
     compare/image_compare.cpp
     compare/agreement.cpp
+    exact/exact_renderer.cpp
 )
 # The CPU reference pipeline (app/ref/) lists its own sources.
 include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)

@@ -38,11 +38,30 @@ private:
     ref::RefOptions options_;
 };
 
+class ExactSceneRenderer final : public SceneRenderer {
+public:
+    ExactSceneRenderer(const Scene& scene, const exact::ExactOptions& options)
+        : scene_(scene), options_(options) {
+        exact::requireAnalyticSurfaces(scene_);
+    }
+    Image render(const Frame& frame) override { return exact::renderExact(scene_, frame, options_); }
+    std::string description() const override {
+        return "exact: ray-cast analytic surfaces in double, " +
+               std::to_string(options_.samplesPerAxis) + "x" +
+               std::to_string(options_.samplesPerAxis) + " samples per pixel";
+    }
+
+private:
+    const Scene& scene_;
+    exact::ExactOptions options_;
+};
+
 } // namespace
 
 BackendKind parseBackend(const std::string& name) {
     if (name == "osmesa") return BackendKind::Osmesa;
     if (name == "cpu") return BackendKind::Cpu;
+    if (name == "exact") return BackendKind::Exact;
     return BackendKind::Egl;
 }
 
@@ -51,16 +70,18 @@ const char* toString(BackendKind kind) {
     case BackendKind::Egl: return "egl";
     case BackendKind::Osmesa: return "osmesa";
     case BackendKind::Cpu: return "cpu";
+    case BackendKind::Exact: return "exact";
     }
     return "?";
 }
 
 std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& scene,
-                                                 const ref::RefOptions& reference) {
+                                                 const BackendOptions& options) {
     switch (kind) {
     case BackendKind::Egl: return std::make_unique<GpuSceneRenderer>(gpu::Backend::Egl, scene);
     case BackendKind::Osmesa: return std::make_unique<GpuSceneRenderer>(gpu::Backend::Osmesa, scene);
-    case BackendKind::Cpu: return std::make_unique<CpuSceneRenderer>(scene, reference);
+    case BackendKind::Cpu: return std::make_unique<CpuSceneRenderer>(scene, options.reference);
+    case BackendKind::Exact: return std::make_unique<ExactSceneRenderer>(scene, options.exact);
     }
     return nullptr;
 }

@@ -38,8 +38,8 @@ struct CompareCommand {
             throw Error("--against {}: compares {} with itself; pick another backend", against,
                         options.backend);
         const Scene scene = loadScene(options);
-        auto first = makeSceneRenderer(toBackend(options), scene, toReferenceOptions(options));
-        auto second = makeSceneRenderer(parseBackend(against), scene, toReferenceOptions(options));
+        auto first = makeSceneRenderer(toBackend(options), scene, toBackendOptions(options));
+        auto second = makeSceneRenderer(parseBackend(against), scene, toBackendOptions(options));
         // The clear colour as both sides store it (llvmpipe's unorm8 rounding, which the
         // reference reproduces): what "nothing drawn" looks like, for the coverage counts.
         const Rgba8 background = ref::writeColor(settings.background);
@@ -83,8 +83,8 @@ Command addCompareCommand(CLI::App& app) {
                    "within tolerance, 1 over it, 2 on error");
     addModeOption(*sub, command->mode);
     addRenderOptions(*sub, command->options, "the first renderer: egl, osmesa or cpu");
-    sub->add_option("--against", command->against, "the second renderer: cpu, egl or osmesa")
-        ->check(CLI::IsMember({"egl", "osmesa", "cpu"}))
+    sub->add_option("--against", command->against, "the second renderer: cpu, egl, osmesa or exact")
+        ->check(CLI::IsMember({"egl", "osmesa", "cpu", "exact"}))
         ->capture_default_str();
     sub->add_option("--save", command->save,
                     "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)");

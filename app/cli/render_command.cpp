@@ -36,7 +36,7 @@ int RenderCommand::run() const {
     if (outputPath.extension() != ".png" && outputPath.extension() != ".PNG")
         throw Error("-o {}: the output must be a .png file", output);
     const Scene scene = loadScene(options);
-    auto renderer = makeSceneRenderer(toBackend(options), scene, toReferenceOptions(options));
+    auto renderer = makeSceneRenderer(toBackend(options), scene, toBackendOptions(options));
 
     // Every image is rendered before any is written: a failure leaves no partial set behind.
     std::vector<std::pair<fs::path, Image>> images;

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "scene/builtin_scene.h"
 #include "scene/gltf_loader.h"
+#include "scene/procedural_scene.h"
 #include "gpu/shader_files.h"
 
 namespace shadelab::cli {
@@ -62,8 +63,14 @@ std::vector<ShadingMode> parseModes(const std::string& mode) {
 
 void addRenderOptions(CLI::App& command, RenderOptions& o, const std::string& backendHelp) {
     command.add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere");
+    command.add_option("--procedural", o.procedural,
+                       "instead of MODEL, a scene from a formula: sphere:S[xR], torus:M[xN], "
+                       "plane:N (textured), teapot:N or cube");
     command.add_option("--backend", o.backend, backendHelp)
-        ->check(CLI::IsMember({"egl", "osmesa", "cpu"}))
+        ->check(CLI::IsMember({"egl", "osmesa", "cpu", "exact"}))
+        ->capture_default_str();
+    command.add_option("--samples", o.samples,
+                       "exact backend: N x N ray-cast samples per pixel")
         ->capture_default_str();
     command.add_option("--reference-precision", o.referencePrecision,
                        "the CPU reference's arithmetic: double (accurate), float, or half (float, "
@@ -173,7 +180,21 @@ ref::RefOptions toReferenceOptions(const RenderOptions& o) {
     return options;
 }
 
+BackendOptions toBackendOptions(const RenderOptions& o) {
+    if (o.samples < 1 || o.samples > 64)
+        throw Error("--samples {}: must be between 1 and 64 (samples per pixel side)", o.samples);
+    BackendOptions options;
+    options.reference = toReferenceOptions(o);
+    options.exact.samplesPerAxis = o.samples;
+    return options;
+}
+
 Scene loadScene(const RenderOptions& o) {
+    if (o.procedural) {
+        if (!o.model.empty())
+            throw Error("--procedural {}: give a MODEL or --procedural, not both", *o.procedural);
+        return proceduralScene(*o.procedural);
+    }
     if (o.model.empty()) return builtinScene();
     GltfLoadOptions load;
     if (o.scene) load.scene = *o.scene;

@@ -17,6 +17,8 @@ namespace shadelab::cli {
 
 struct RenderOptions {
     std::string model; // empty: the built-in default scene
+    std::optional<std::string> procedural; // --procedural SPEC (scene/procedural_scene.h)
+    int samples = 4;  // --samples N: the exact backend's N x N samples per pixel
     std::string backend = "egl";
     std::string referencePrecision = "double";
     std::string size = "800x600";
@@ -35,8 +37,9 @@ struct RenderOptions {
 
 // `backendHelp` says what --backend means for this command.
 void addRenderOptions(CLI::App& command, RenderOptions& options,
-                      const std::string& backendHelp = "egl (surfaceless), osmesa, or cpu (the "
-                                                       "reference pipeline)");
+                      const std::string& backendHelp = "egl (surfaceless), osmesa, cpu (the "
+                                                       "reference pipeline), or exact (ray-cast "
+                                                       "ground truth of --procedural scenes)");
 // --mode for commands that render one or all modes.
 void addModeOption(CLI::App& command, std::string& mode);
 std::vector<ShadingMode> parseModes(const std::string& mode); // "flat" ... or "all"
@@ -46,8 +49,9 @@ std::vector<ShadingMode> parseModes(const std::string& mode); // "flat" ... or "
 RenderSettings toSettings(const RenderOptions& options);
 BackendKind toBackend(const RenderOptions& options);
 ref::RefOptions toReferenceOptions(const RenderOptions& options);
+BackendOptions toBackendOptions(const RenderOptions& options); // reference + exact options
 
-// The scene MODEL names (or the built-in one), its warnings printed to stderr.
+// The scene MODEL or --procedural names (or the built-in one), its warnings printed to stderr.
 Scene loadScene(const RenderOptions& options);
 
 } // namespace shadelab::cli

@@ -6,7 +6,6 @@
 #include "cli/commands.h"
 #include "cli/render_options.h"
 #include "core/error.h"
-#include "scene/procedural.h"
 #include "viewer/keys.h"
 #include "viewer/viewer.h"
 
@@ -18,41 +17,10 @@ struct ViewCommand {
     std::string mode = "phong";
     std::optional<int> frames;
     std::optional<std::string> keys;
-    std::optional<std::string> procedural;
     viewer::ViewerOptions viewerOptions;
 
     int run();
 };
-
-// --procedural teapot:N or sphere:SxR: a formula mesh of any size, for measuring frame times
-// on a model of a chosen triangle count (e.g. teapot:15, 14,280 triangles).
-Scene proceduralScene(const std::string& spec) {
-    const auto fail = [&]() -> Error {
-        return Error("--procedural '{}': expected teapot:N (N >= 2) or sphere:SxR (S >= 3, R >= 2)",
-                     spec);
-    };
-    Scene scene;
-    Material material;
-    material.baseColorFactor = vec4(0.85f, 0.85f, 0.8f, 1.0f);
-    scene.materials.push_back(material);
-    int first = 0, second = 0;
-    char separator = 0;
-    if (spec.rfind("teapot:", 0) == 0) {
-        if (std::sscanf(spec.c_str() + 7, "%d%c", &first, &separator) != 1 || first < 2 || first > 200)
-            throw fail();
-        scene.meshes.push_back(procedural::teapot(first));
-    } else if (spec.rfind("sphere:", 0) == 0) {
-        if (std::sscanf(spec.c_str() + 7, "%dx%d%c", &first, &second, &separator) != 2 ||
-            first < 3 || second < 2 || first > 4000 || second > 4000)
-            throw fail();
-        scene.meshes.push_back(procedural::uvSphere(first, second));
-    } else {
-        throw fail();
-    }
-    scene.meshes[0].material = 0;
-    scene.instances.push_back({0, dmat4(1.0)});
-    return scene;
-}
 
 int ViewCommand::run() {
     // Everything that can fail on the user's input fails here, before a window opens.
@@ -69,9 +37,7 @@ int ViewCommand::run() {
     viewerOptions.settings.mode = parseModes(mode).front();
     viewerOptions.frames = frames;
     if (keys) viewerOptions.scriptedKeys = viewer::parseKeyList(*keys);
-    if (procedural && !options.model.empty())
-        throw Error("--procedural {}: give a MODEL or --procedural, not both", *procedural);
-    const Scene scene = procedural ? proceduralScene(*procedural) : loadScene(options);
+    const Scene scene = loadScene(options);
     return viewer::runViewer(scene, viewerOptions);
 }
 
@@ -91,9 +57,6 @@ Command addViewCommand(CLI::App& app) {
     sub->add_option("--screenshot", command->viewerOptions.screenshotPattern,
                     "where S writes its PNG; {n} = the screenshot's number, {mode} = the mode")
         ->capture_default_str();
-    sub->add_option("--procedural", command->procedural,
-                    "instead of MODEL: teapot:N (64 N^2 - 8 N triangles) or sphere:SxR "
-                    "(2 S (R - 1) triangles), for measuring speed");
     addRenderOptions(*sub, command->options,
                      "not used by view (it draws through its window's GLES context); only the "
                      "default is accepted");

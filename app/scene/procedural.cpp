@@ -245,6 +245,7 @@ Mesh uvSphere(int segments, int rings, float radius) {
     assert(segments >= 3 && rings >= 2 && radius > 0.0f);
     Mesh mesh;
     mesh.name = "uvSphere";
+    mesh.surface = AnalyticSurface{AnalyticSurface::Kind::Sphere, radius};
 
     // Longitude phi = 2 pi u turns from +Z towards +X, so u grows to the right seen from
     // outside; colatitude theta = pi v runs from +Y down.
@@ -332,6 +333,9 @@ Mesh torus(int majorSegments, int minorSegments, float majorRadius, float minorR
     assert(minorRadius > 0.0f && minorRadius < majorRadius);
     Mesh mesh;
     mesh.name = "torus";
+    mesh.surface = AnalyticSurface{.kind = AnalyticSurface::Kind::Torus,
+                                   .majorRadius = majorRadius,
+                                   .minorRadius = minorRadius};
 
     // u turns around Y as on the sphere (from +Z towards +X); v = 0 is the outer equator and
     // v grows downwards there, so the texture reads unmirrored from outside.
@@ -362,6 +366,7 @@ Mesh plane(int subdivisions, float halfExtent) {
     assert(subdivisions >= 1 && halfExtent > 0.0f);
     Mesh mesh;
     mesh.name = "plane";
+    mesh.surface = AnalyticSurface{.kind = AnalyticSurface::Kind::Plane, .halfExtent = halfExtent};
 
     // Seen from above, +X is right and +Z is down: the picture's orientation for u and v.
     for (int i = 0; i <= subdivisions; ++i) {
@@ -386,6 +391,7 @@ Mesh teapot(int tessellation) {
     assert(tessellation >= 2);
     Mesh mesh;
     mesh.name = "teapot";
+    mesh.surface = AnalyticSurface{.kind = AnalyticSurface::Kind::Teapot};
 
     // The data's Z up becomes Y up by a quarter turn about X, (x, y, z) -> (x, z, -y): a
     // rotation, so it keeps every patch's orientation.
@@ -431,6 +437,16 @@ Mesh teapot(int tessellation) {
             }
     }
     return mesh;
+}
+
+Image checkerboard() {
+    constexpr int size = 256, squares = 8, squareSize = size / squares;
+    constexpr Rgba8 light{235, 230, 215, 255}, dark{40, 80, 150, 255};
+    Image image(size, size);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x)
+            image.set(x, y, (x / squareSize + y / squareSize) % 2 == 0 ? light : dark);
+    return image;
 }
 
 } // namespace shadelab::procedural

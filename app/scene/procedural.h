@@ -44,4 +44,9 @@ Mesh plane(int subdivisions, float halfExtent);
 // tessellation >= 2 (at 1 the corners of the spout tip patches fall on one line).
 Mesh teapot(int tessellation);
 
+// The plane's texture: 8 x 8 squares over 256 x 256 pixels, so each square is 32 pixels and
+// the edges fall on pixel boundaries at every mipmap level down to 8 x 8. The top-left square
+// is light.
+Image checkerboard();
+
 } // namespace shadelab::procedural

@@ -8,6 +8,7 @@
 
 #include "core/image.h"
 #include "core/math.h"
+#include "scene/analytic.h"
 
 namespace shadelab {
 
@@ -47,6 +48,8 @@ struct Mesh {
     std::vector<vec4> colors;       // COLOR_0, RGB widened with alpha 1
     std::vector<std::uint32_t> indices; // three per triangle, counter-clockwise = front
     int material = -1;              // index into Scene::materials, -1 = glTF's default material
+    // The surface the triangles approximate, for procedural meshes (the exact renderer's).
+    std::optional<AnalyticSurface> surface;
 
     std::size_t triangleCount() const { return indices.size() / 3; }
 };

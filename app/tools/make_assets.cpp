@@ -192,18 +192,6 @@ void writeAsset(const fs::path& outDir, const Asset& asset) {
     writeFileAtomically(outDir / (asset.baseName + ".gltf"), text.data(), text.size());
 }
 
-// 8 x 8 squares over 256 x 256 pixels, so each square is 32 pixels and the edges fall on
-// pixel boundaries at every mipmap level down to 8 x 8.
-Image checkerboard() {
-    constexpr int size = 256, squares = 8, squareSize = size / squares;
-    constexpr Rgba8 light{235, 230, 215, 255}, dark{40, 80, 150, 255};
-    Image image(size, size);
-    for (int y = 0; y < size; ++y)
-        for (int x = 0; x < size; ++x)
-            image.set(x, y, (x / squareSize + y / squareSize) % 2 == 0 ? light : dark);
-    return image;
-}
-
 int run(int argc, char** argv) {
     if (argc != 2) {
         std::fprintf(stderr, "usage: shadelab-make-assets OUTDIR\n");
@@ -222,7 +210,7 @@ int run(int argc, char** argv) {
         {"plane", procedural::plane(8, 2.0f), {1.0, 1.0, 1.0, 1.0}, true},
         {"teapot", procedural::teapot(8), {0.85, 0.85, 0.8, 1.0}},
     }};
-    writePng(outDir / kCheckerImage, checkerboard());
+    writePng(outDir / kCheckerImage, procedural::checkerboard());
     for (const Asset& asset : assets) writeAsset(outDir, asset);
     return 0;
 }
