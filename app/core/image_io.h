@@ -3,6 +3,7 @@
 // names the file and the problem.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -21,6 +22,22 @@ Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what);
 // the same folder, which is renamed over `path` only once complete. Missing parent folders
 // are created. Compression level 1 without row filters: for rendered frames it is several
 // times faster than the library default for a slightly larger file (see docs/DESIGN.md).
+// Interrupted: SIGINT, SIGTERM or SIGHUP (where the program left them at their default action)
+// unlink the temporary in flight, then the process dies of the signal as before. SIGKILL
+// cannot be caught: its temporary stays until the next writePng of the same target, which
+// first calls removeStaleTemporaries().
 void writePng(const std::filesystem::path& path, const Image& image);
+
+// writePng's temporary for `target` (a file name): ".TARGET.PID.N.tmp", N counting the
+// process's writes.
+std::string temporaryPngName(const std::string& target, long pid, unsigned counter);
+
+// The writer's PID if `name` is a temporary of `target` in that pattern, else nothing.
+std::optional<long> temporaryPngWriter(const std::string& name, const std::string& target);
+
+// Removes the temporaries of `path` (in its folder, matching the pattern exactly) whose writer
+// process no longer exists; returns how many. A live writer's file, another target's and any
+// other name are left alone. (A PID reused since is taken as alive: the file stays.)
+int removeStaleTemporaries(const std::filesystem::path& path);
 
 } // namespace shadelab

@@ -101,6 +101,79 @@ expect_error 2 "--camera 0: the scene has 0 camera(s)" -- render -o "$work/e3.pn
 expect_error 2 "larger than this driver's limit" -- render -o "$work/e3.png" --size 100000x2
 [ -e "$work/e3.png" ] && fail "a PNG was written for a bad option" || pass
 
+# --- interrupted: nothing half-written, nothing destroyed -------------------------------------
+# A render over an existing PNG is stopped by a signal at start-up and in the middle of its PNG
+# write (2048x2048 makes the write last long enough to be seen: the signal is sent once the
+# temporary exists). Afterwards the target is either the old file, byte for byte, or the
+# complete new one, and no temporary remains, except after SIGKILL, which cannot be caught:
+# then the next write of that target removes it (core/image_io.h). env --default-signal undoes
+# the SIG_IGN a script gives the SIGINT of its background jobs, so SIGINT acts as Ctrl-C does.
+int_dir="$work/interrupt"
+mkdir -p "$int_dir"
+big=(render --size 2048x2048)
+"$shadelab" render --size 64x48 -o "$int_dir/old.png" >/dev/null 2>&1
+"$shadelab" "${big[@]}" -o "$int_dir/full.png" >/dev/null 2>&1
+comm=$(basename "$shadelab" | cut -c1-15) # the process's name once exec'd, as /proc shows it
+temporaries() { compgen -G "$int_dir/.keep.png.*.tmp"; }
+# interrupt SIGNAL start|write [env options]: sets $code, $hit (the temporary was seen before
+# the signal was sent).
+interrupt() {
+    local signal=$1 moment=$2 f
+    shift 2
+    rm -f "$int_dir"/.keep.png.*.tmp # each case on its own
+    cp "$int_dir/old.png" "$int_dir/keep.png"
+    env "$@" "$shadelab" "${big[@]}" -o "$int_dir/keep.png" >/dev/null 2>&1 &
+    local pid=$!
+    # Until env has exec'd shadelab, the child is a copy of this shell, traps and all.
+    while kill -0 "$pid" 2>/dev/null && [ "$(cat /proc/$pid/comm 2>/dev/null)" != "$comm" ]; do :; done
+    hit=0
+    if [ "$moment" = write ]; then
+        while [ $hit -eq 0 ] && kill -0 "$pid" 2>/dev/null; do
+            for f in "$int_dir"/.keep.png."$pid".*.tmp; do [ -e "$f" ] && hit=1; done
+        done
+    else
+        sleep 0.2
+    fi
+    kill -s "$signal" "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    code=$?
+}
+# intact_or_complete WHAT: the target is the old file or the finished render.
+intact_or_complete() {
+    if cmp -s "$int_dir/keep.png" "$int_dir/old.png" || cmp -s "$int_dir/keep.png" "$int_dir/full.png"; then pass
+    else fail "$1: the target is neither the old PNG nor the complete new one"; fi
+}
+declare -A signal_code=([TERM]=143 [INT]=130 [HUP]=129 [KILL]=137)
+for signal in TERM INT HUP KILL; do
+    for moment in start write; do
+        what="SIG$signal at $moment"
+        # A signal that lands after the rename (the write was missed) proves nothing: again.
+        for attempt in 1 2 3; do
+            interrupt "$signal" "$moment" --default-signal=INT,TERM,HUP
+            [ "$code" -eq 0 ] || break
+        done
+        [ "$code" -eq "${signal_code[$signal]}" ] && pass || fail "$what: exit $code, expected ${signal_code[$signal]}"
+        [ "$moment" = start ] || [ $hit -eq 1 ] && pass || fail "$what: the temporary was never seen"
+        intact_or_complete "$what"
+        cmp -s "$int_dir/keep.png" "$int_dir/old.png" && pass || fail "$what: the old PNG was replaced"
+        if [ "$signal" = KILL ] && [ "$moment" = write ]; then
+            [ -n "$(temporaries)" ] && pass || fail "$what: no temporary left, so the write was not hit"
+            "$shadelab" render --size 64x48 --light -3,3,1 -o "$int_dir/keep.png" >/dev/null 2>&1 \
+                && is_png "$int_dir/keep.png" && ! cmp -s "$int_dir/keep.png" "$int_dir/old.png" && pass \
+                || fail "$what: the next render of the target failed"
+            [ -z "$(temporaries)" ] && pass || fail "$what: the next write left the stale temporary: $(temporaries)"
+        else
+            [ -z "$(temporaries)" ] && pass || fail "$what: a temporary remains: $(temporaries)"
+        fi
+    done
+done
+# An ignored signal stays ignored (nohup): the render finishes and replaces the target whole.
+interrupt HUP write --ignore-signal=HUP
+[ "$code" -eq 0 ] && cmp -s "$int_dir/keep.png" "$int_dir/full.png" && [ -z "$(temporaries)" ] && pass \
+    || fail "SIGHUP ignored: exit $code, the target must be the complete new PNG, no temporary"
+[ "$(ls -A "$int_dir" | sort | tr '\n' ' ')" = "full.png keep.png old.png " ] && pass \
+    || fail "interrupted renders left files behind: $(ls -A "$int_dir")"
+
 # --- --shaders DIR: an edited copy of shaders/ is used without rebuilding ----------------------
 mkdir -p "$work/shaders"
 cp "$source_dir"/shaders/* "$work/shaders/"

@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "core/image_io.h"
@@ -31,6 +36,113 @@ TEST(ImageIo, AFailedWriteLeavesTheExistingFileAndNoTemporary) {
     int entries = 0;
     for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++entries;
     EXPECT_EQ(entries, 2); // keep.png and folder.png, no .tmp left behind
+}
+
+std::set<std::string> entriesOf(const std::filesystem::path& folder) {
+    std::set<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(folder))
+        names.insert(entry.path().filename().string());
+    return names;
+}
+
+// A PID that belonged to a process which has exited and been reaped.
+pid_t deadPid() {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    ::waitpid(child, nullptr, 0);
+    return child;
+}
+
+TEST(ImageIo, TemporaryNamesAreRecognisedExactly) {
+    EXPECT_EQ(temporaryPngName("a.png", 123, 4), ".a.png.123.4.tmp");
+    EXPECT_EQ(temporaryPngWriter(".a.png.123.4.tmp", "a.png"), 123);
+    EXPECT_EQ(temporaryPngWriter(".x.y.png.7.0.tmp", "x.y.png"), 7); // dots in the target
+    for (const char* other : {"a.png.123.4.tmp", ".a.png.123.4.tm", ".a.png.123.tmp", ".a.png.12x.4.tmp",
+                              ".a.png..4.tmp", ".a.png.123..tmp", ".b.png.123.4.tmp", ".aa.png.123.4.tmp",
+                              ".a.png.123.4.5.tmp", "a.png", ".a.png.1234567890.0.tmp"})
+        EXPECT_FALSE(temporaryPngWriter(other, "a.png")) << other;
+}
+
+// SIGKILL cannot be caught, so its temporary stays; the next write of the same target removes
+// it, and nothing else: not a live writer's, not another target's, not a look-alike name.
+TEST(ImageIo, StaleTemporariesOfDeadWritersAreRemovedByTheNextWrite) {
+    test::TempDir dir;
+    const pid_t dead = deadPid();
+    const pid_t alive = ::fork(); // a writer still at work
+    if (alive == 0) {
+        ::pause();
+        ::_exit(0);
+    }
+    const std::string stale = temporaryPngName("a.png", dead, 0);
+    const std::string live = temporaryPngName("a.png", alive, 0);
+    const std::string otherTarget = temporaryPngName("b.png", dead, 0);
+    const std::string lookAlike = "." + std::string("a.png.") + std::to_string(dead) + ".x.tmp";
+    const std::string parentWriter = temporaryPngName("a.png", ::getppid(), 3);
+    for (const std::string& name : {stale, live, otherTarget, lookAlike, parentWriter})
+        std::ofstream(dir / name) << "half a PNG";
+
+    const Image image(2, 2, {1, 2, 3, 255});
+    writePng(dir / "a.png", image);
+    EXPECT_EQ(readImage(dir / "a.png"), image);
+    const std::set<std::string> expected{"a.png", live, otherTarget, lookAlike, parentWriter};
+    EXPECT_EQ(entriesOf(dir.path()), expected);
+
+    // Once the live writer is gone, its file is stale too.
+    ::kill(alive, SIGKILL);
+    ::waitpid(alive, nullptr, 0);
+    EXPECT_EQ(removeStaleTemporaries(dir / "a.png"), 1);
+    EXPECT_FALSE(std::filesystem::exists(dir / live));
+    EXPECT_EQ(removeStaleTemporaries(dir / "a.png"), 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / otherTarget)); // b.png's own write will see to it
+    writePng(dir / "b.png", image);
+    EXPECT_FALSE(std::filesystem::exists(dir / otherTarget));
+}
+
+// A signal in the middle of a write: the handler unlinks the temporary, the process dies of
+// the signal, the old file is untouched. The write is made long (an image of noise the encoder
+// cannot squeeze) and the signal sent once the temporary exists. (tests/cli does the same to
+// the shadelab binary, SIGKILL included.)
+TEST(ImageIo, ASignalDuringTheWriteRemovesTheTemporaryAndKeepsTheOldFile) {
+    test::TempDir dir;
+    const int signals[] = {SIGTERM, SIGINT, SIGHUP};
+    // The writers are forked first, before this process has written anything.
+    pid_t children[3];
+    int go[3][2];
+    for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(::pipe(go[i]), 0);
+        children[i] = ::fork();
+        if (children[i] == 0) {
+            Image big(4096, 4096);
+            std::uint32_t state = 12345;
+            for (std::size_t b = 0; b < 4096u * 4096u * 4u; ++b) {
+                state = state * 1664525u + 1013904223u;
+                big.data()[b] = static_cast<std::uint8_t>(state >> 24);
+            }
+            char byte = 0;
+            if (::read(go[i][0], &byte, 1) != 1) ::_exit(4);
+            writePng(dir / "keep.png", big);
+            ::_exit(3); // finished before the signal came: the test fails on the status
+        }
+    }
+    const Image before(2, 2, {9, 8, 7, 255});
+    writePng(dir / "keep.png", before);
+    for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(::write(go[i][1], "g", 1), 1);
+        bool seen = false;
+        for (int wait = 0; wait < 20000 && !seen; ++wait) {
+            for (const std::string& name : entriesOf(dir.path()))
+                if (temporaryPngWriter(name, "keep.png") == children[i]) seen = true;
+            if (!seen) ::usleep(500);
+        }
+        EXPECT_TRUE(seen) << "writer " << i << " never started writing";
+        ::kill(children[i], signals[i]);
+        int status = 0;
+        ::waitpid(children[i], &status, 0);
+        EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signals[i])
+            << "signal " << signals[i] << ": status " << status;
+        EXPECT_EQ(entriesOf(dir.path()), std::set<std::string>{"keep.png"}) << "signal " << signals[i];
+        EXPECT_EQ(readImage(dir / "keep.png"), before);
+    }
 }
 
 TEST(ImageIo, ErrorsNameTheFile) {
