@@ -24,6 +24,8 @@ add_library(shadelab_lib STATIC
     compare/image_compare.cpp
     compare/agreement.cpp
     exact/exact_renderer.cpp
+    exact/surfaces.cpp
+    exact/teapot_intersector.cpp
 )
 # The CPU reference pipeline (app/ref/) lists its own sources.
 include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)

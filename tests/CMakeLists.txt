@@ -37,6 +37,12 @@ target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_lib shadelab_warning
 target_compile_definitions(shadelab_pixel_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(shadelab_pixel_tests PROPERTIES LABELS pixel DISCOVERY_TIMEOUT 60)
 
+# The exact ray-cast backend against the lighting equation, geometry and the reference (label
+# exact, no GL): tests/exact/exact_test.cpp.
+add_executable(shadelab_exact_tests exact/exact_test.cpp)
+target_link_libraries(shadelab_exact_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+gtest_discover_tests(shadelab_exact_tests PROPERTIES LABELS exact DISCOVERY_TIMEOUT 60)
+
 # The interactive viewer under its own Xvfb, driven by real X key events (label window).
 add_test(NAME window COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh
          $<TARGET_FILE:shadelab> ${PROJECT_SOURCE_DIR})

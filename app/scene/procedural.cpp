@@ -439,6 +439,28 @@ Mesh teapot(int tessellation) {
     return mesh;
 }
 
+int teapotPatchCount() { return kTeapotPatchCount; }
+
+std::array<dvec3, 16> teapotPatch(int index) {
+    assert(index >= 0 && index < kTeapotPatchCount);
+    // teapot()'s quarter turn from the data's Z up to Y up.
+    std::array<dvec3, 16> control;
+    for (std::size_t k = 0; k < 16; ++k) {
+        const double* zUp = kTeapotPoints[kTeapotPatches[index][k]];
+        control[k] = dvec3(zUp[0], zUp[2], -zUp[1]);
+    }
+    return control;
+}
+
+BezierPatchPoint evaluateBezierPatch(const std::array<dvec3, 16>& control, double u, double v) {
+    const PatchSample sample = evaluatePatch(control, u, v);
+    return {sample.position, sample.dPdu, sample.dPdv};
+}
+
+dvec3 bezierPatchNormal(const std::array<dvec3, 16>& control, double u, double v) {
+    return patchNormal(control, u, v);
+}
+
 Image checkerboard() {
     constexpr int size = 256, squares = 8, squareSize = size / squares;
     constexpr Rgba8 light{235, 230, 215, 255}, dark{40, 80, 150, 255};

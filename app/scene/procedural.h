@@ -6,6 +6,8 @@
 // from outside (OpenGL's default front face), unit normals pointing outward, TEXCOORD_0 set
 // and colors left empty. TEXCOORD_0 follows glTF: (0, 0) is the top-left of the image, so a
 // texture reads upright and unmirrored seen from outside.
+#include <array>
+
 #include "scene/scene.h"
 
 namespace shadelab::procedural {
@@ -43,6 +45,21 @@ Mesh plane(int subdivisions, float halfExtent);
 // Vertices: 32 (tessellation + 1)^2; triangles: 64 tessellation^2 - 8 tessellation.
 // tessellation >= 2 (at 1 the corners of the spout tip patches fall on one line).
 Mesh teapot(int tessellation);
+
+// The teapot's patches as teapot() evaluates them, for the exact renderer (app/exact/): the
+// 16 control points of patch `index` (0 .. teapotPatchCount() - 1, the data set's order) in
+// teapot()'s Y-up model space; point 4 i + j is row i (along u) and column j (along v).
+int teapotPatchCount();
+std::array<dvec3, 16> teapotPatch(int index);
+
+// A bicubic Bezier patch P(u, v) = sum B_i(u) B_j(v) control[4 i + j] and its derivatives.
+struct BezierPatchPoint {
+    dvec3 position, dPdu, dPdv;
+};
+BezierPatchPoint evaluateBezierPatch(const std::array<dvec3, 16>& control, double u, double v);
+// The unit normal teapot() gives its vertices: dP/dv x dP/du (outward on every teapot patch),
+// taken a little way towards the patch centre where an edge collapses to a point.
+dvec3 bezierPatchNormal(const std::array<dvec3, 16>& control, double u, double v);
 
 // The plane's texture: 8 x 8 squares over 256 x 256 pixels, so each square is 32 pixels and
 // the edges fall on pixel boundaries at every mipmap level down to 8 x 8. The top-left square
