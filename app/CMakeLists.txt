@@ -73,6 +73,12 @@ target_sources(shadelab_lib PRIVATE
     cli/view_command.cpp)
 target_link_libraries(shadelab_lib PRIVATE glfw)
 
+# The bench's drawing (`shadelab bench`): charts, contact sheets, the terminal progress bar.
+target_sources(shadelab_lib PRIVATE
+    bench/chart.cpp
+    bench/contact_sheet.cpp
+    bench/progress.cpp)
+
 add_executable(shadelab cli/main.cpp)
 target_link_libraries(shadelab PRIVATE shadelab_lib shadelab_warnings)
 # The binary lands at build/shadelab, where the README's commands call it.

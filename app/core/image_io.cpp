@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 
 #include "core/error.h"
@@ -230,6 +231,11 @@ void writePng(const fs::path& path, const Image& image) {
         fs::remove(temporary, ec);
         throw Error("{}: cannot write PNG: {}", path.string(), ec.message());
     }
+}
+
+OIIO::ImageBuf imageBufView(Image& image) {
+    const OIIO::ImageSpec spec(image.width(), image.height(), 4, OIIO::TypeDesc::UINT8);
+    return OIIO::ImageBuf(spec, image.data());
 }
 
 } // namespace shadelab

@@ -7,7 +7,14 @@
 #include <span>
 #include <string>
 
+#include <OpenImageIO/oiioversion.h>
+
 #include "core/image.h"
+
+// Declared only: the full ImageBuf header is heavy, and only OpenImageIO users need it.
+OIIO_NAMESPACE_BEGIN
+class ImageBuf;
+OIIO_NAMESPACE_END
 
 namespace shadelab {
 
@@ -39,5 +46,9 @@ std::optional<long> temporaryPngWriter(const std::string& name, const std::strin
 // process no longer exists; returns how many. A live writer's file, another target's and any
 // other name are left alone. (A PID reused since is taken as alive: the file stays.)
 int removeStaleTemporaries(const std::filesystem::path& path);
+
+// The same pixels as an RGBA8 ImageBuf, without a copy, for ImageBufAlgo: the buffer writes
+// into `image` and must not outlive it.
+OIIO::ImageBuf imageBufView(Image& image);
 
 } // namespace shadelab

@@ -1,0 +1,848 @@
+#include "bench/chart.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace shadelab::bench {
+namespace {
+
+// ---- pixels ------------------------------------------------------------------------------
+
+std::uint8_t mixChannel(std::uint8_t from, std::uint8_t to, double amount) {
+    return static_cast<std::uint8_t>(std::lround(from + (to - from) * amount));
+}
+
+// Straight "over" of an opaque-or-translucent colour with a coverage of 0..1.
+void blendPixel(Image& image, int x, int y, Rgba8 color, double coverage) {
+    if (x < 0 || y < 0 || x >= image.width() || y >= image.height()) return;
+    const double amount = std::clamp(coverage, 0.0, 1.0) * color.a / 255.0;
+    if (!(amount > 0.0)) return;
+    Rgba8 pixel = image.at(x, y);
+    pixel.r = mixChannel(pixel.r, color.r, amount);
+    pixel.g = mixChannel(pixel.g, color.g, amount);
+    pixel.b = mixChannel(pixel.b, color.b, amount);
+    pixel.a = mixChannel(pixel.a, 255, amount);
+    image.set(x, y, pixel);
+}
+
+Rgba8 darker(Rgba8 color, double factor) {
+    const auto scale = [&](std::uint8_t c) {
+        return static_cast<std::uint8_t>(std::lround(c * factor));
+    };
+    return {scale(color.r), scale(color.g), scale(color.b), color.a};
+}
+
+constexpr Rgba8 kWhite{255, 255, 255, 255};
+constexpr Rgba8 kTextColor{33, 33, 33, 255};
+constexpr Rgba8 kNoteColor{110, 110, 110, 255};
+constexpr Rgba8 kFrameColor{120, 120, 120, 255};
+constexpr Rgba8 kGridColor{222, 222, 222, 255};
+constexpr Rgba8 kMinorGridColor{241, 241, 241, 255};
+
+// ---- text --------------------------------------------------------------------------------
+
+const char* fontFile() {
+    // Checked until found once: the font can appear (be installed) while a program runs.
+    static std::atomic<bool> found{false};
+    if (!found) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(kChartFontFile, ec))
+            throw Error("{}: font not found; install the Debian package {}", kChartFontFile,
+                        kChartFontPackage);
+        found = true;
+    }
+    return kChartFontFile;
+}
+
+OIIO::ROI textSize(const std::string& text, int size) {
+    const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, fontFile());
+    if (!roi.defined()) throw Error("{}: cannot draw text with this font", kChartFontFile);
+    return roi;
+}
+
+// The capitals' height and the descenders' depth at a size; kept, as FreeType takes a while.
+std::pair<int, int> fontMetrics(int size) {
+    static std::mutex mutex;
+    static std::map<int, std::pair<int, int>> known;
+    const std::lock_guard lock(mutex);
+    const auto found = known.find(size);
+    if (found != known.end()) return found->second;
+    return known[size] = {-textSize("H", size).ybegin, textSize("g", size).yend};
+}
+
+// Where a line of text goes in its own (unrotated) mask, and where the anchor is.
+struct TextGeometry {
+    int inkLeft = 0, inkWidth = 0;  // in the mask, from text_size
+    int capHeight = 0, descent = 0; // the font's, so that every line of a size aligns alike
+    int pad = 0;
+    int maskWidth = 0, maskHeight = 0;
+    int originX = 0, baselineY = 0; // where render_text puts the baseline's left end
+};
+
+TextGeometry textGeometry(const std::string& text, int size, int pad) {
+    TextGeometry g;
+    g.pad = pad;
+    std::tie(g.capHeight, g.descent) = fontMetrics(size);
+    const OIIO::ROI ink = text.empty() ? OIIO::ROI(0, 0, 0, 0) : textSize(text, size);
+    g.inkWidth = std::max(0, ink.xend - ink.xbegin);
+    const int top = std::min(-g.capHeight, ink.ybegin);
+    const int bottom = std::max(g.descent, ink.yend);
+    g.inkLeft = pad;
+    g.originX = pad - ink.xbegin;
+    g.baselineY = pad - top;
+    g.maskWidth = g.inkWidth + 2 * pad;
+    g.maskHeight = bottom - top + 2 * pad;
+    return g;
+}
+
+double alignedAt(TextAlign align, double start, double end) {
+    switch (align) {
+    case TextAlign::Start:
+        return start;
+    case TextAlign::Center:
+        return 0.5 * (start + end);
+    case TextAlign::End:
+        return end;
+    }
+    return start;
+}
+
+// The mask's top-left pixel on the page for a text anchored at (x, y), and the box that counts
+// as the text's (ink width by the font's line height, on the page).
+struct TextPlacement {
+    int maskLeft = 0, maskTop = 0;
+    PixelBox box;
+};
+
+TextPlacement placeText(const TextGeometry& g, int x, int y, const TextStyle& style) {
+    // The line box in mask coordinates (unrotated): ink width, capitals' top to descenders.
+    const double boxLeft = g.inkLeft, boxRight = g.inkLeft + g.inkWidth;
+    const double boxTop = g.baselineY - g.capHeight, boxBottom = g.baselineY + g.descent;
+    double pageLeft, pageRight, pageTop, pageBottom; // the line box after rotation
+    if (!style.vertical) {
+        pageLeft = boxLeft, pageRight = boxRight, pageTop = boxTop, pageBottom = boxBottom;
+    } else {
+        // Counter-clockwise: mask (u, v) goes to (v, maskWidth - u).
+        pageLeft = boxTop, pageRight = boxBottom;
+        pageTop = g.maskWidth - boxRight, pageBottom = g.maskWidth - boxLeft;
+    }
+    const double anchorX = alignedAt(style.alignX, pageLeft, pageRight);
+    const double anchorY = alignedAt(style.alignY, pageTop, pageBottom);
+    TextPlacement p;
+    p.maskLeft = x - static_cast<int>(std::lround(anchorX));
+    p.maskTop = y - static_cast<int>(std::lround(anchorY));
+    p.box = {p.maskLeft + static_cast<int>(pageLeft), p.maskTop + static_cast<int>(pageTop),
+             p.maskLeft + static_cast<int>(pageRight), p.maskTop + static_cast<int>(pageBottom)};
+    return p;
+}
+
+// Coverage 0..1 per pixel, row by row.
+struct Mask {
+    int width = 0, height = 0;
+    std::vector<float> coverage;
+    float at(int x, int y) const { return coverage[static_cast<std::size_t>(y) * width + x]; }
+};
+
+Mask renderMask(const std::string& text, const TextGeometry& g, int size) {
+    OIIO::ImageBuf buffer(OIIO::ImageSpec(g.maskWidth, g.maskHeight, 1, OIIO::TypeDesc::FLOAT));
+    OIIO::ImageBufAlgo::zero(buffer);
+    const float white = 1.0f;
+    if (!OIIO::ImageBufAlgo::render_text(buffer, g.originX, g.baselineY, text, size, fontFile(),
+                                         OIIO::cspan<float>(&white, 1)))
+        throw Error("{}: cannot draw text: {}", kChartFontFile, buffer.geterror());
+    Mask mask{g.maskWidth, g.maskHeight,
+              std::vector<float>(static_cast<std::size_t>(g.maskWidth) * g.maskHeight)};
+    buffer.get_pixels(buffer.roi(), OIIO::TypeDesc::FLOAT, mask.coverage.data());
+    return mask;
+}
+
+Mask rotatedCounterClockwise(const Mask& mask) {
+    Mask turned{mask.height, mask.width, std::vector<float>(mask.coverage.size())};
+    for (int v = 0; v < mask.height; ++v)
+        for (int u = 0; u < mask.width; ++u)
+            turned.coverage[static_cast<std::size_t>(mask.width - 1 - u) * turned.width + v] =
+                mask.at(u, v);
+    return turned;
+}
+
+// The mask grown by `radius` pixels (a disc): an outline that keeps text legible over lines.
+Mask dilated(const Mask& mask, int radius) {
+    Mask grown{mask.width, mask.height, std::vector<float>(mask.coverage.size(), 0.0f)};
+    for (int y = 0; y < mask.height; ++y)
+        for (int x = 0; x < mask.width; ++x) {
+            float best = 0.0f;
+            for (int dy = -radius; dy <= radius; ++dy)
+                for (int dx = -radius; dx <= radius; ++dx) {
+                    const int sx = x + dx, sy = y + dy;
+                    if (dx * dx + dy * dy > radius * radius + 1 || sx < 0 || sy < 0 ||
+                        sx >= mask.width || sy >= mask.height)
+                        continue;
+                    best = std::max(best, mask.at(sx, sy));
+                }
+            grown.coverage[static_cast<std::size_t>(y) * mask.width + x] = best;
+        }
+    return grown;
+}
+
+void blendMask(Image& image, const Mask& mask, int left, int top, Rgba8 color) {
+    for (int y = 0; y < mask.height; ++y)
+        for (int x = 0; x < mask.width; ++x)
+            if (const float c = mask.at(x, y); c > 0.0f)
+                blendPixel(image, left + x, top + y, color, c);
+}
+
+constexpr int kHaloRadius = 2;
+
+// ---- shapes ------------------------------------------------------------------------------
+
+// Signed distance (pixels, negative inside) from `p` relative to the centre, per shape.
+double markerDistance(MarkerShape shape, double dx, double dy, double radius) {
+    switch (shape) {
+    case MarkerShape::Circle:
+        return std::hypot(dx, dy) - radius;
+    case MarkerShape::Square:
+        return std::max(std::abs(dx), std::abs(dy)) - radius * 0.86;
+    case MarkerShape::Diamond:
+        return (std::abs(dx) + std::abs(dy) - radius * 1.25) / std::sqrt(2.0);
+    case MarkerShape::Triangle: {
+        // Equilateral, pointing up (y grows downwards), centroid at the centre.
+        const double inradius = radius * 0.62;
+        const double sides = std::abs(dx) * 0.8660254 - dy * 0.5;
+        return std::max(dy, sides) - inradius;
+    }
+    }
+    return std::hypot(dx, dy) - radius;
+}
+
+void fillShape(Image& image, double cx, double cy, double radius, MarkerShape shape, Rgba8 color) {
+    const double reach = radius * 1.6 + 1.0;
+    const int x0 = std::max(0, static_cast<int>(std::floor(cx - reach)));
+    const int x1 = std::min(image.width() - 1, static_cast<int>(std::ceil(cx + reach)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(cy - reach)));
+    const int y1 = std::min(image.height() - 1, static_cast<int>(std::ceil(cy + reach)));
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const double d = markerDistance(shape, x + 0.5 - cx, y + 0.5 - cy, radius);
+            blendPixel(image, x, y, color, 0.5 - d);
+        }
+}
+
+// ---- ticks and ranges --------------------------------------------------------------------
+
+double powerOfTen(int exponent) {
+    // Division for negative exponents gives the correctly rounded 0.001 rather than pow's.
+    return exponent >= 0 ? std::pow(10.0, exponent) : 1.0 / std::pow(10.0, -exponent);
+}
+
+double niceStep(double span, int targetCount) {
+    const double raw = span / std::max(1, targetCount);
+    const double magnitude = powerOfTen(static_cast<int>(std::floor(std::log10(raw))));
+    const double normalised = raw / magnitude;
+    const double nice = normalised < 1.5   ? 1.0
+                        : normalised < 3.5 ? 2.0
+                        : normalised < 7.5 ? 5.0
+                                           : 10.0;
+    return nice * magnitude;
+}
+
+bool nearlyIn(double value, const std::vector<double>& values) {
+    return std::any_of(values.begin(), values.end(),
+                       [&](double v) { return std::abs(v - value) <= 1e-9 * std::abs(v); });
+}
+
+struct DataRange {
+    double min = 0.0, max = 0.0;
+    bool any = false;
+    void add(double v) {
+        min = any ? std::min(min, v) : v;
+        max = any ? std::max(max, v) : v;
+        any = true;
+    }
+};
+
+// The drawn range: the data's with 6% on either side, or one sensible span around a single
+// value.
+std::pair<double, double> paddedRange(const DataRange& data, bool log) {
+    if (!data.any) return log ? std::pair{1.0, 100.0} : std::pair{0.0, 1.0};
+    if (log) {
+        const double lo = std::log10(data.min), hi = std::log10(data.max);
+        const double pad = hi > lo ? 0.06 * (hi - lo) : 0.5;
+        return {std::pow(10.0, lo - pad), std::pow(10.0, hi + pad)};
+    }
+    const double span = data.max - data.min;
+    if (!(span > 0.0)) {
+        const double pad = data.min != 0.0 ? 0.1 * std::abs(data.min) : 1.0;
+        return {data.min - pad, data.max + pad};
+    }
+    const double pad = std::isfinite(span) ? 0.06 * span : 0.0;
+    return {data.min - pad, data.max + pad};
+}
+
+std::string formatTick(double value, double step, bool log) {
+    if (value == 0.0) return "0";
+    const double magnitude = std::abs(value);
+    if (log || magnitude >= 1e6 || magnitude < 1e-4) return fmt::format("{:g}", value);
+    const int decimals = std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 0, 10);
+    return fmt::format("{:.{}f}", value, decimals);
+}
+
+void fillAxisTicks(ChartAxis& axis, int targetCount) {
+    axis.ticks =
+        axis.log ? logTicks(axis.min, axis.max) : linearTicks(axis.min, axis.max, targetCount);
+    if (axis.log && std::log10(axis.max / axis.min) <= 6.0) {
+        const int first = static_cast<int>(std::floor(std::log10(axis.min)));
+        const int last = static_cast<int>(std::ceil(std::log10(axis.max)));
+        for (int exponent = first; exponent <= last; ++exponent)
+            for (int m = 1; m <= 9; ++m) {
+                const double v = m * powerOfTen(exponent);
+                if (v >= axis.min && v <= axis.max && !nearlyIn(v, axis.ticks))
+                    axis.minorTicks.push_back(v);
+            }
+    }
+    const double step =
+        axis.ticks.size() >= 2 ? axis.ticks[1] - axis.ticks[0] : std::abs(axis.max - axis.min);
+    for (double tick : axis.ticks)
+        axis.tickLabels.push_back(formatTick(tick, step, axis.log));
+}
+
+bool isDecade(double value) {
+    const double exponent = std::log10(value);
+    return std::abs(exponent - std::round(exponent)) < 1e-9;
+}
+
+// Leaves out tick labels until neighbours keep `spacing` pixels apart along the axis: first
+// all but the decades on a log axis, then every other, third, ... label.
+void thinTickLabels(ChartAxis& axis, const std::vector<std::pair<double, double>>& extents,
+                    double spacing) {
+    const auto fits = [&](const std::vector<bool>& shown) {
+        double lastEnd = -1e300;
+        for (std::size_t i = 0; i < extents.size(); ++i) {
+            if (!shown[i]) continue;
+            if (extents[i].first < lastEnd + spacing) return false;
+            lastEnd = extents[i].second;
+        }
+        return true;
+    };
+    const std::size_t n = axis.ticks.size();
+    std::vector<bool> shown(n, true);
+    if (fits(shown)) return;
+    if (axis.log) {
+        std::vector<bool> decades(n);
+        std::size_t count = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            count += (decades[i] = isDecade(axis.ticks[i])) ? 1 : 0;
+        if (count >= 2 && fits(decades)) shown = decades;
+    }
+    for (std::size_t every = 2; !fits(shown) && every <= n; ++every)
+        for (std::size_t i = 0; i < n; ++i)
+            shown[i] = i % every == 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (!shown[i]) axis.tickLabels[i].clear();
+}
+
+// ---- the chart's measures ----------------------------------------------------------------
+
+struct ChartFonts {
+    int base, title, axisLabel, tick, pointLabel, note;
+    int gap, tickLength, margin;
+    double lineWidth, markerRadius;
+};
+
+ChartFonts chartFonts(int width, int height) {
+    const int base =
+        std::clamp(static_cast<int>(std::lround(std::min(width, height) / 46.0)), 10, 40);
+    const auto scaled = [&](double f) {
+        return std::max(8, static_cast<int>(std::lround(base * f)));
+    };
+    return {base,
+            scaled(1.35),
+            scaled(1.1),
+            scaled(0.9),
+            scaled(0.8),
+            scaled(0.8),
+            std::max(4, base / 2),
+            std::max(3, static_cast<int>(std::lround(base * 0.35))),
+            base,
+            std::max(1.5, base / 7.0),
+            std::max(3.0, base * 0.36)};
+}
+
+int lineHeight(int size) {
+    const TextGeometry g = textGeometry("", size, 0);
+    return g.capHeight + g.descent;
+}
+
+MarkerShape markerFor(std::size_t seriesIndex) {
+    constexpr std::array shapes{MarkerShape::Circle, MarkerShape::Square, MarkerShape::Diamond,
+                                MarkerShape::Triangle};
+    return shapes[seriesIndex % shapes.size()];
+}
+
+struct Legend {
+    std::vector<std::size_t> entries; // series with a name
+    int width = 0, height = 0, rowHeight = 0, swatchWidth = 0, padding = 0;
+};
+
+Legend measureLegend(const std::vector<ChartSeries>& series, const ChartFonts& fonts) {
+    Legend legend;
+    int nameWidth = 0;
+    const TextStyle style{.size = fonts.base};
+    for (std::size_t i = 0; i < series.size(); ++i) {
+        if (series[i].name.empty()) continue;
+        legend.entries.push_back(i);
+        nameWidth = std::max(nameWidth, measureText(series[i].name, 0, 0, style).width());
+    }
+    if (legend.entries.empty()) return legend;
+    legend.padding = fonts.gap;
+    legend.swatchWidth = static_cast<int>(std::lround(fonts.base * 2.2));
+    legend.rowHeight = lineHeight(fonts.base) + fonts.gap;
+    legend.width = 2 * legend.padding + legend.swatchWidth + fonts.gap + nameWidth;
+    legend.height =
+        2 * legend.padding + legend.rowHeight * static_cast<int>(legend.entries.size()) - fonts.gap;
+    return legend;
+}
+
+std::string pointsText(std::size_t count) {
+    return count == 1 ? "1 point" : fmt::format("{} points", count);
+}
+
+} // namespace
+
+// ---- public: primitives ------------------------------------------------------------------
+
+bool PixelBox::overlaps(const PixelBox& other) const {
+    return x0 < other.x1 && other.x0 < x1 && y0 < other.y1 && other.y0 < y1;
+}
+
+PixelBox measureText(const std::string& text, int x, int y, const TextStyle& style) {
+    if (text.empty()) return {x, y, x, y};
+    const TextGeometry g = textGeometry(text, style.size, style.halo ? kHaloRadius + 1 : 1);
+    return placeText(g, x, y, style).box;
+}
+
+PixelBox drawText(Image& image, const std::string& text, int x, int y, const TextStyle& style) {
+    if (text.empty()) return {x, y, x, y};
+    const TextGeometry g = textGeometry(text, style.size, style.halo ? kHaloRadius + 1 : 1);
+    const TextPlacement placement = placeText(g, x, y, style);
+    Mask mask = renderMask(text, g, style.size);
+    if (style.vertical) mask = rotatedCounterClockwise(mask);
+    if (style.halo)
+        blendMask(image, dilated(mask, kHaloRadius), placement.maskLeft, placement.maskTop,
+                  *style.halo);
+    blendMask(image, mask, placement.maskLeft, placement.maskTop, style.color);
+    return placement.box;
+}
+
+void fillBox(Image& image, const PixelBox& box, Rgba8 color) {
+    for (int y = std::max(0, box.y0); y < std::min(image.height(), box.y1); ++y)
+        for (int x = std::max(0, box.x0); x < std::min(image.width(), box.x1); ++x)
+            blendPixel(image, x, y, color, 1.0);
+}
+
+void outlineBox(Image& image, const PixelBox& box, Rgba8 color) {
+    if (box.width() <= 0 || box.height() <= 0) return;
+    fillBox(image, {box.x0, box.y0, box.x1, box.y0 + 1}, color);
+    fillBox(image, {box.x0, box.y1 - 1, box.x1, box.y1}, color);
+    fillBox(image, {box.x0, box.y0 + 1, box.x0 + 1, box.y1 - 1}, color);
+    fillBox(image, {box.x1 - 1, box.y0 + 1, box.x1, box.y1 - 1}, color);
+}
+
+void drawLine(Image& image, double x0, double y0, double x1, double y1, double width, Rgba8 color) {
+    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1) ||
+        !(width > 0.0))
+        return;
+    const double half = 0.5 * std::max(width, 1.0);
+    const double fade = std::min(width, 1.0); // thinner than a pixel: fainter, not thinner
+    const double reach = half + 1.0;
+    const auto clampX = [&](double v) {
+        return static_cast<int>(std::clamp(v, -1.0, image.width() + 1.0));
+    };
+    const auto clampY = [&](double v) {
+        return static_cast<int>(std::clamp(v, -1.0, image.height() + 1.0));
+    };
+    const int left = std::max(0, clampX(std::floor(std::min(x0, x1) - reach)));
+    const int right = std::min(image.width() - 1, clampX(std::ceil(std::max(x0, x1) + reach)));
+    const int top = std::max(0, clampY(std::floor(std::min(y0, y1) - reach)));
+    const int bottom = std::min(image.height() - 1, clampY(std::ceil(std::max(y0, y1) + reach)));
+    const double dx = x1 - x0, dy = y1 - y0, lengthSquared = dx * dx + dy * dy;
+    for (int y = top; y <= bottom; ++y)
+        for (int x = left; x <= right; ++x) {
+            const double px = x + 0.5 - x0, py = y + 0.5 - y0;
+            const double t = lengthSquared > 0.0
+                                 ? std::clamp((px * dx + py * dy) / lengthSquared, 0.0, 1.0)
+                                 : 0.0;
+            const double distance = std::hypot(px - t * dx, py - t * dy);
+            blendPixel(image, x, y, color, fade * (half + 0.5 - distance));
+        }
+}
+
+void drawMarker(Image& image, double x, double y, double radius, MarkerShape shape, Rgba8 fill,
+                std::optional<Rgba8> outline) {
+    if (!std::isfinite(x) || !std::isfinite(y) || !(radius > 0.0)) return;
+    if (outline) fillShape(image, x, y, radius + 1.5, shape, *outline);
+    fillShape(image, x, y, radius, shape, fill);
+}
+
+// ---- public: ticks, axes, palette --------------------------------------------------------
+
+std::vector<double> linearTicks(double min, double max, int targetCount) {
+    if (!std::isfinite(min) || !std::isfinite(max)) return {};
+    if (min > max) std::swap(min, max);
+    const double span = max - min;
+    if (!(span > 0.0) || !std::isfinite(span)) return {min};
+    const double step = niceStep(span, targetCount);
+    const double first = std::ceil(min / step - 1e-9), last = std::floor(max / step + 1e-9);
+    std::vector<double> ticks;
+    for (double k = first; k <= last && ticks.size() < 100; k += 1.0) {
+        const double v = k * step;
+        ticks.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+    }
+    return ticks;
+}
+
+std::vector<double> logTicks(double min, double max) {
+    if (!std::isfinite(min) || !std::isfinite(max) || !(min > 0.0) || !(max > 0.0)) return {};
+    if (min > max) std::swap(min, max);
+    const double decades = std::log10(max / min);
+    const int first = static_cast<int>(std::floor(std::log10(min)));
+    const int last = static_cast<int>(std::ceil(std::log10(max)));
+    const std::vector<double> mantissas =
+        decades <= 2.5 ? std::vector{1.0, 2.0, 5.0} : std::vector{1.0};
+    const int every = decades <= 12.0 ? 1 : static_cast<int>(std::ceil(decades / 8.0));
+    std::vector<double> ticks;
+    for (int exponent = first; exponent <= last; ++exponent) {
+        if (((exponent % every) + every) % every != 0) continue;
+        for (double m : mantissas) {
+            const double v = m * powerOfTen(exponent);
+            // A relative tolerance so that 10^k computed in double still counts at the ends.
+            if (v >= min * (1 - 1e-12) && v <= max * (1 + 1e-12)) ticks.push_back(v);
+        }
+    }
+    if (ticks.size() >= 2) return ticks;
+    std::vector<double> linear = linearTicks(min, max, 5);
+    std::erase_if(linear, [](double v) { return !(v > 0.0); });
+    return linear;
+}
+
+Rgba8 chartColor(std::size_t index) {
+    // Okabe & Ito (2008), "Color Universal Design"; their yellow is left out (unreadable on white).
+    constexpr std::array<Rgba8, 8> palette{{{0, 114, 178, 255},
+                                            {213, 94, 0, 255},
+                                            {0, 158, 115, 255},
+                                            {204, 121, 167, 255},
+                                            {230, 159, 0, 255},
+                                            {86, 180, 233, 255},
+                                            {0, 0, 0, 255},
+                                            {140, 86, 75, 255}}};
+    return palette[index % palette.size()];
+}
+
+std::optional<double> ChartAxis::fraction(double value) const {
+    if (!std::isfinite(value)) return std::nullopt;
+    double f;
+    if (log) {
+        if (!(value > 0.0)) return std::nullopt;
+        f = std::log10(value / min) / std::log10(max / min);
+    } else {
+        // Halves so that a range of +-1e308 does not overflow.
+        f = (value / 2 - min / 2) / (max / 2 - min / 2);
+    }
+    if (!std::isfinite(f)) return std::nullopt;
+    return f;
+}
+
+std::optional<std::pair<double, double>> ChartLayout::toPixel(double px, double py) const {
+    const auto fx = x.fraction(px), fy = y.fraction(py);
+    if (!fx || !fy) return std::nullopt;
+    return std::pair{plotLeft + *fx * (plotRight - plotLeft),
+                     plotBottom - *fy * (plotBottom - plotTop)};
+}
+
+// ---- public: layout and drawing ----------------------------------------------------------
+
+ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
+    if (axes.width < 240 || axes.height < 180)
+        throw Error("chart: {}x{} pixels is too small (at least 240x180)", axes.width, axes.height);
+    ChartLayout layout;
+    layout.width = axes.width;
+    layout.height = axes.height;
+
+    DataRange xs, ys;
+    std::size_t total = 0, notFinite = 0, xNotPositive = 0, yNotPositive = 0;
+    for (const ChartSeries& s : series)
+        for (const ChartPoint& p : s.points) {
+            ++total;
+            if (!std::isfinite(p.x) || !std::isfinite(p.y))
+                ++notFinite;
+            else if (axes.logX && !(p.x > 0.0))
+                ++xNotPositive;
+            else if (axes.logY && !(p.y > 0.0))
+                ++yNotPositive;
+            else
+                xs.add(p.x), ys.add(p.y);
+        }
+    if (total == 0)
+        layout.notes.push_back("no data");
+    else if (!xs.any)
+        layout.notes.push_back("no point can be shown");
+    if (notFinite)
+        layout.notes.push_back(fmt::format("left out: {} not finite", pointsText(notFinite)));
+    if (xNotPositive)
+        layout.notes.push_back(
+            fmt::format("left out: {} with x <= 0 (log axis)", pointsText(xNotPositive)));
+    if (yNotPositive)
+        layout.notes.push_back(
+            fmt::format("left out: {} with y <= 0 (log axis)", pointsText(yNotPositive)));
+
+    layout.x.log = axes.logX;
+    layout.y.log = axes.logY;
+    std::tie(layout.x.min, layout.x.max) = paddedRange(xs, axes.logX);
+    std::tie(layout.y.min, layout.y.max) = paddedRange(ys, axes.logY);
+    fillAxisTicks(layout.x, std::clamp(axes.width / 160, 3, 10));
+    fillAxisTicks(layout.y, std::clamp(axes.height / 110, 3, 10));
+
+    const ChartFonts f = chartFonts(axes.width, axes.height);
+    const TextStyle tickStyle{.size = f.tick};
+    int yTickWidth = 0;
+    for (const std::string& label : layout.y.tickLabels)
+        yTickWidth = std::max(yTickWidth, measureText(label, 0, 0, tickStyle).width());
+    int lastXTickHalf = 0;
+    if (!layout.x.tickLabels.empty())
+        lastXTickHalf = measureText(layout.x.tickLabels.back(), 0, 0, tickStyle).width() / 2 + 1;
+
+    const Legend legend = measureLegend(series, f);
+    const int top = f.margin + (axes.title.empty() ? f.gap : lineHeight(f.title) + f.gap * 2);
+    const int left = f.margin + (axes.yLabel.empty() ? 0 : lineHeight(f.axisLabel) + f.gap) +
+                     yTickWidth + f.gap + f.tickLength;
+    const int notesHeight =
+        static_cast<int>(layout.notes.size()) * (lineHeight(f.note) + f.gap / 2);
+    const int bottom = f.tickLength + f.gap + lineHeight(f.tick) +
+                       (axes.xLabel.empty() ? 0 : f.gap * 2 + lineHeight(f.axisLabel)) +
+                       (notesHeight ? f.gap + notesHeight : 0) + f.margin;
+    const int right =
+        f.margin + std::max(lastXTickHalf, legend.width ? legend.width + 2 * f.gap : 0);
+    layout.plotLeft = left;
+    layout.plotTop = top;
+    layout.plotRight = axes.width - right;
+    layout.plotBottom = axes.height - bottom;
+    if (layout.plotRight - layout.plotLeft < 60 || layout.plotBottom - layout.plotTop < 60)
+        throw Error("chart: {}x{} pixels leaves no room for the plot beside its labels", axes.width,
+                    axes.height);
+
+    // Tick labels that would touch their neighbours are left out.
+    std::vector<std::pair<double, double>> xExtents, yExtents;
+    for (std::size_t i = 0; i < layout.x.ticks.size(); ++i) {
+        const double centre = layout.toPixel(layout.x.ticks[i], layout.y.min)->first;
+        const double half = measureText(layout.x.tickLabels[i], 0, 0, tickStyle).width() / 2.0;
+        xExtents.emplace_back(centre - half, centre + half);
+    }
+    const double tickHeight = lineHeight(f.tick);
+    for (std::size_t i = layout.y.ticks.size(); i-- > 0;) { // top to bottom
+        const double centre = layout.toPixel(layout.x.min, layout.y.ticks[i])->second;
+        yExtents.emplace_back(centre - tickHeight / 2, centre + tickHeight / 2);
+    }
+    thinTickLabels(layout.x, xExtents, f.gap * 1.5);
+    std::reverse(layout.y.tickLabels.begin(), layout.y.tickLabels.end());
+    std::reverse(layout.y.ticks.begin(), layout.y.ticks.end());
+    thinTickLabels(layout.y, yExtents, f.gap * 0.5);
+    std::reverse(layout.y.tickLabels.begin(), layout.y.tickLabels.end());
+    std::reverse(layout.y.ticks.begin(), layout.y.ticks.end());
+    return layout;
+}
+
+namespace {
+
+struct PlacedPoint {
+    double x, y;
+    std::size_t series, index;
+};
+
+// Picks, for each point label, the spot around its marker that covers the fewest other
+// markers, labels and lines, staying inside the plot; prefers the upper right.
+void drawPointLabels(Image& image, const ChartLayout& layout,
+                     const std::vector<ChartSeries>& series, const std::vector<PlacedPoint>& points,
+                     const std::vector<std::pair<PlacedPoint, PlacedPoint>>& segments,
+                     const ChartFonts& f) {
+    const double radius = f.markerRadius + 1.5;
+    std::vector<PixelBox> taken;
+    for (const PlacedPoint& p : points)
+        taken.push_back(
+            {static_cast<int>(std::floor(p.x - radius)), static_cast<int>(std::floor(p.y - radius)),
+             static_cast<int>(std::ceil(p.x + radius)), static_cast<int>(std::ceil(p.y + radius))});
+    // Lines as samples every few pixels; a label over a line is legible (halo) but worse.
+    std::vector<std::pair<double, double>> lineSamples;
+    for (const auto& [a, b] : segments) {
+        const double length = std::hypot(b.x - a.x, b.y - a.y);
+        const int steps = std::max(1, static_cast<int>(length / 3.0));
+        for (int i = 0; i <= steps; ++i) {
+            const double t = static_cast<double>(i) / steps;
+            lineSamples.emplace_back(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+        }
+    }
+    const PixelBox plot{static_cast<int>(layout.plotLeft), static_cast<int>(layout.plotTop),
+                        static_cast<int>(layout.plotRight), static_cast<int>(layout.plotBottom)};
+    const double d = radius + 2.0, diagonal = d * 0.75;
+    for (const PlacedPoint& p : points) {
+        const std::string& text = series[p.series].points[p.index].label;
+        if (text.empty()) continue;
+        const TextStyle style{
+            .size = f.pointLabel, .color = darker(series[p.series].color, 0.75), .halo = kWhite};
+        const PixelBox size = measureText(text, 0, 0, style);
+        const double w = size.width(), h = size.height();
+        const std::array<std::pair<double, double>, 8> corners{{
+            {p.x + diagonal, p.y - diagonal - h}, // upper right
+            {p.x + diagonal, p.y + diagonal},     // lower right
+            {p.x - diagonal - w, p.y - diagonal - h},
+            {p.x - diagonal - w, p.y + diagonal},
+            {p.x + d, p.y - h / 2}, // right
+            {p.x - d - w, p.y - h / 2},
+            {p.x - w / 2, p.y - d - h}, // above
+            {p.x - w / 2, p.y + d},
+        }};
+        double bestCost = 1e300;
+        PixelBox best;
+        for (std::size_t c = 0; c < corners.size(); ++c) {
+            const int x0 = static_cast<int>(std::lround(corners[c].first));
+            const int y0 = static_cast<int>(std::lround(corners[c].second));
+            const PixelBox box{x0 - 1, y0 - 1, x0 + size.width() + 1, y0 + size.height() + 1};
+            double cost = 0.1 * static_cast<double>(c);
+            if (box.x0 < plot.x0 || box.y0 < plot.y0 || box.x1 > plot.x1 || box.y1 > plot.y1)
+                cost += 1000.0;
+            for (const PixelBox& other : taken)
+                if (box.overlaps(other)) {
+                    const int ow = std::min(box.x1, other.x1) - std::max(box.x0, other.x0);
+                    const int oh = std::min(box.y1, other.y1) - std::max(box.y0, other.y0);
+                    cost += 10.0 + ow * oh;
+                }
+            for (const auto& [sx, sy] : lineSamples)
+                if (sx >= box.x0 && sx < box.x1 && sy >= box.y0 && sy < box.y1) cost += 3.0;
+            if (cost < bestCost) bestCost = cost, best = box;
+        }
+        // measureText(.., 0, 0) puts the box's corner at (0, 0) plus an offset: keep it.
+        drawText(image, text, best.x0 + 1 - size.x0, best.y0 + 1 - size.y0, style);
+        taken.push_back(best);
+    }
+}
+
+} // namespace
+
+Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
+    const ChartLayout layout = layoutChart(axes, series);
+    const ChartFonts f = chartFonts(axes.width, axes.height);
+    Image image(axes.width, axes.height, kWhite);
+    const double left = layout.plotLeft, right = layout.plotRight, top = layout.plotTop,
+                 bottom = layout.plotBottom;
+    // Grid lines on pixel centres, so that they are one crisp pixel wide.
+    const auto crisp = [](double v) { return std::floor(v) + 0.5; };
+
+    for (double v : layout.x.minorTicks) {
+        const double px = crisp(layout.toPixel(v, layout.y.min)->first);
+        drawLine(image, px, top, px, bottom, 1.0, kMinorGridColor);
+    }
+    for (double v : layout.y.minorTicks) {
+        const double py = crisp(layout.toPixel(layout.x.min, v)->second);
+        drawLine(image, left, py, right, py, 1.0, kMinorGridColor);
+    }
+    const TextStyle xTickStyle{.size = f.tick, .color = kTextColor, .alignX = TextAlign::Center};
+    const TextStyle yTickStyle{
+        .size = f.tick, .color = kTextColor, .alignX = TextAlign::End, .alignY = TextAlign::Center};
+    for (std::size_t i = 0; i < layout.x.ticks.size(); ++i) {
+        const double px = crisp(layout.toPixel(layout.x.ticks[i], layout.y.min)->first);
+        drawLine(image, px, top, px, bottom, 1.0, kGridColor);
+        drawLine(image, px, bottom, px, bottom + f.tickLength, 1.0, kFrameColor);
+        drawText(image, layout.x.tickLabels[i], static_cast<int>(px),
+                 static_cast<int>(bottom) + f.tickLength + f.gap, xTickStyle);
+    }
+    for (std::size_t i = 0; i < layout.y.ticks.size(); ++i) {
+        const double py = crisp(layout.toPixel(layout.x.min, layout.y.ticks[i])->second);
+        drawLine(image, left, py, right, py, 1.0, kGridColor);
+        drawLine(image, left - f.tickLength, py, left, py, 1.0, kFrameColor);
+        drawText(image, layout.y.tickLabels[i], static_cast<int>(left) - f.tickLength - f.gap,
+                 static_cast<int>(py), yTickStyle);
+    }
+    outlineBox(image,
+               {static_cast<int>(left), static_cast<int>(top), static_cast<int>(right) + 1,
+                static_cast<int>(bottom) + 1},
+               kFrameColor);
+
+    // Labels, title and notes.
+    const int plotCentreX = static_cast<int>((left + right) / 2);
+    int below = static_cast<int>(bottom) + f.tickLength + f.gap + lineHeight(f.tick);
+    if (!axes.xLabel.empty()) {
+        below += f.gap * 2;
+        drawText(image, axes.xLabel, plotCentreX, below,
+                 {.size = f.axisLabel, .color = kTextColor, .alignX = TextAlign::Center});
+        below += lineHeight(f.axisLabel);
+    }
+    below += f.gap;
+    for (const std::string& note : layout.notes) {
+        drawText(image, note, static_cast<int>(left), below, {.size = f.note, .color = kNoteColor});
+        below += lineHeight(f.note) + f.gap / 2;
+    }
+    if (!axes.yLabel.empty())
+        drawText(image, axes.yLabel, f.margin, static_cast<int>((top + bottom) / 2),
+                 {.size = f.axisLabel,
+                  .color = kTextColor,
+                  .alignX = TextAlign::Start,
+                  .alignY = TextAlign::Center,
+                  .vertical = true});
+    if (!axes.title.empty())
+        drawText(image, axes.title, plotCentreX, f.margin,
+                 {.size = f.title, .color = kTextColor, .alignX = TextAlign::Center});
+
+    // Series: all lines first, then all markers on top, then the labels around them.
+    std::vector<PlacedPoint> points;
+    std::vector<std::pair<PlacedPoint, PlacedPoint>> segments;
+    for (std::size_t s = 0; s < series.size(); ++s) {
+        std::optional<PlacedPoint> previous;
+        for (std::size_t i = 0; i < series[s].points.size(); ++i) {
+            const auto pixel = layout.toPixel(series[s].points[i].x, series[s].points[i].y);
+            if (!pixel) continue; // left out and noted by the layout
+            const PlacedPoint p{pixel->first, pixel->second, s, i};
+            if (series[s].connect && previous) segments.emplace_back(*previous, p);
+            points.push_back(p);
+            previous = p;
+        }
+    }
+    for (const auto& [a, b] : segments)
+        drawLine(image, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color);
+    for (const PlacedPoint& p : points)
+        drawMarker(image, p.x, p.y, f.markerRadius, markerFor(p.series), series[p.series].color,
+                   kWhite);
+    drawPointLabels(image, layout, series, points, segments, f);
+
+    // The legend, outside the plot on the right, so it never hides data.
+    const Legend legend = measureLegend(series, f);
+    if (!legend.entries.empty()) {
+        const int x0 = static_cast<int>(right) + 2 * f.gap, y0 = static_cast<int>(top);
+        outlineBox(image, {x0, y0, x0 + legend.width, y0 + legend.height}, kGridColor);
+        for (std::size_t row = 0; row < legend.entries.size(); ++row) {
+            const ChartSeries& s = series[legend.entries[row]];
+            const int rowTop = y0 + legend.padding + static_cast<int>(row) * legend.rowHeight;
+            const double centreY = rowTop + lineHeight(f.base) / 2.0;
+            const double swatchLeft = x0 + legend.padding,
+                         swatchRight = swatchLeft + legend.swatchWidth;
+            if (s.connect)
+                drawLine(image, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color);
+            drawMarker(image, (swatchLeft + swatchRight) / 2, centreY, f.markerRadius,
+                       markerFor(legend.entries[row]), s.color, kWhite);
+            drawText(image, s.name, static_cast<int>(swatchRight) + f.gap,
+                     static_cast<int>(std::lround(centreY)),
+                     {.size = f.base, .color = kTextColor, .alignY = TextAlign::Center});
+        }
+    }
+    return image;
+}
+
+} // namespace shadelab::bench

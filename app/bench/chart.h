@@ -1,0 +1,125 @@
+#pragma once
+// A scatter / line chart drawn into an Image: the bench's Pareto chart (time against error,
+// one series per shading mode, each point labelled by its tessellation), but nothing in it
+// knows about shading. Also the drawing primitives (text, lines, boxes, markers) that the
+// contact sheet shares.
+//
+// Text is drawn by OpenImageIO (FreeType) with one font file, kChartFontFile; every function
+// that draws text throws shadelab::Error naming the file and its Debian package if it is
+// missing.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/image.h"
+
+namespace shadelab::bench {
+
+// ---- the chart ------------------------------------------------------------------------------
+
+struct ChartPoint {
+    double x = 0.0, y = 0.0;
+    std::string label; // drawn next to the marker (e.g. the tessellation "64"); may be empty
+};
+
+struct ChartSeries {
+    std::string name; // in the legend; a series without a name has no legend entry
+    Rgba8 color{0, 114, 178, 255};
+    std::vector<ChartPoint> points;
+    bool connect = true; // a line through the points in their order
+};
+
+struct ChartAxes {
+    std::string title, xLabel, yLabel;
+    bool logX = true, logY = false;
+    int width = 1200, height = 800; // at least 240 x 180
+};
+
+// One axis as drawn: its range (with padding) and where its ticks are.
+struct ChartAxis {
+    double min = 0.0, max = 1.0; // data units; min > 0 on a log axis
+    bool log = false;
+    std::vector<double> ticks;           // grid line and tick mark each
+    std::vector<double> minorTicks;      // lighter grid lines (2..9 x 10^k on a log axis)
+    std::vector<std::string> tickLabels; // one per tick; "" where left out to avoid overlap
+
+    // 0 at min, 1 at max (log10 in between on a log axis); nullopt for a value the axis cannot
+    // show (not finite, or <= 0 on a log axis).
+    std::optional<double> fraction(double value) const;
+};
+
+// Where everything goes; drawChart draws exactly this.
+struct ChartLayout {
+    int width = 0, height = 0;
+    // The plot area in pixel coordinates (x right, y down; pixel (i, j) spans i..i+1, j..j+1).
+    double plotLeft = 0, plotTop = 0, plotRight = 0, plotBottom = 0;
+    ChartAxis x, y;
+    // What could not be drawn, e.g. "left out: 2 points with x <= 0 (log axis)". Drawn under
+    // the chart as well.
+    std::vector<std::string> notes;
+
+    // The pixel position of a data point; nullopt where an axis cannot show it.
+    std::optional<std::pair<double, double>> toPixel(double x, double y) const;
+};
+
+ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& series);
+
+// The chart, on white. Robust to empty input, a single point, equal values and values a log
+// axis cannot show (left out and noted). Throws Error if the size is too small or the font is
+// missing.
+Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series);
+
+// Tick values. Linear: multiples of 1, 2 or 5 x 10^k, about `targetCount` of them inside
+// [min, max]. Log (0 < min): 1-2-5 in each decade for up to 2.5 decades, decades up to 12, then
+// every n-th decade; a range too narrow for two such values gets linear ticks.
+std::vector<double> linearTicks(double min, double max, int targetCount = 6);
+std::vector<double> logTicks(double min, double max);
+
+// Distinguishable colours (Okabe and Ito's colour-blind-safe set), repeating after 8.
+Rgba8 chartColor(std::size_t index);
+
+// ---- drawing primitives (shared with the contact sheet) ---------------------------------
+
+inline constexpr const char* kChartFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+inline constexpr const char* kChartFontPackage = "fonts-dejavu-core";
+
+// A rectangle in pixels: x0 <= x < x1, y0 <= y < y1.
+struct PixelBox {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+    bool overlaps(const PixelBox& other) const;
+};
+
+enum class TextAlign { Start, Center, End };
+
+struct TextStyle {
+    int size = 16; // nominal height in pixels
+    Rgba8 color{0, 0, 0, 255};
+    // Horizontal anchor; vertical: Start = top of the capitals, Center = middle of the
+    // capitals, End = bottom of the descenders. For vertical text both refer to the page.
+    TextAlign alignX = TextAlign::Start, alignY = TextAlign::Start;
+    bool vertical = false;       // reads bottom to top (a y-axis label)
+    std::optional<Rgba8> halo{}; // a 2-pixel outline in this colour, for text over lines
+};
+
+// The box the text would cover when drawn at (x, y); empty text gives an empty box at (x, y).
+PixelBox measureText(const std::string& text, int x, int y, const TextStyle& style);
+// Draws and returns the box it covers.
+PixelBox drawText(Image& image, const std::string& text, int x, int y, const TextStyle& style);
+
+// Blends `color` over the pixels of `box` (clipped to the image).
+void fillBox(Image& image, const PixelBox& box, Rgba8 color);
+// A one-pixel outline just inside `box`.
+void outlineBox(Image& image, const PixelBox& box, Rgba8 color);
+// An anti-aliased line of `width` pixels between two points in pixel coordinates.
+void drawLine(Image& image, double x0, double y0, double x1, double y1, double width, Rgba8 color);
+
+enum class MarkerShape { Circle, Square, Diamond, Triangle };
+// A filled marker centred on (x, y), `radius` pixels, with an `outline`-coloured rim.
+void drawMarker(Image& image, double x, double y, double radius, MarkerShape shape, Rgba8 fill,
+                std::optional<Rgba8> outline);
+
+} // namespace shadelab::bench

@@ -1,0 +1,682 @@
+// The bench's drawing: chart layout and pixels, tick values, text, the contact sheet's grid and
+// scaling, the progress line and its terminal behaviour.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include "bench/chart.h"
+#include "bench/contact_sheet.h"
+#include "bench/progress.h"
+#include "compare/image_compare.h"
+#include "core/error.h"
+
+namespace shadelab::bench {
+namespace {
+
+constexpr Rgba8 kWhite{255, 255, 255, 255};
+
+int channelDistance(Rgba8 a, Rgba8 b) {
+    return std::max(
+        {std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
+}
+
+// The pixel containing a pixel-coordinate position.
+Rgba8 pixelAt(const Image& image, std::pair<double, double> position) {
+    return image.at(static_cast<int>(std::floor(position.first)),
+                    static_cast<int>(std::floor(position.second)));
+}
+
+int countPixels(const Image& image, const PixelBox& box, const auto& predicate) {
+    int count = 0;
+    for (int y = std::max(0, box.y0); y < std::min(image.height(), box.y1); ++y)
+        for (int x = std::max(0, box.x0); x < std::min(image.width(), box.x1); ++x)
+            count += predicate(image.at(x, y));
+    return count;
+}
+
+// The bounding box of the pixels within `colour`'s reach (8 steps), inside `within`.
+PixelBox boundsOf(const Image& image, Rgba8 colour, const PixelBox& within) {
+    PixelBox box{within.x1, within.y1, within.x0, within.y0};
+    for (int y = within.y0; y < within.y1; ++y)
+        for (int x = within.x0; x < within.x1; ++x)
+            if (channelDistance(image.at(x, y), colour) <= 8) {
+                box.x0 = std::min(box.x0, x), box.y0 = std::min(box.y0, y);
+                box.x1 = std::max(box.x1, x + 1), box.y1 = std::max(box.y1, y + 1);
+            }
+    return box;
+}
+
+void expectFiniteAxis(const ChartAxis& axis) {
+    EXPECT_TRUE(std::isfinite(axis.min));
+    EXPECT_TRUE(std::isfinite(axis.max));
+    EXPECT_LT(axis.min, axis.max);
+    if (axis.log) {
+        EXPECT_GT(axis.min, 0.0);
+    }
+    EXPECT_EQ(axis.ticks.size(), axis.tickLabels.size());
+    for (double tick : axis.ticks) {
+        EXPECT_TRUE(std::isfinite(tick));
+        EXPECT_TRUE(axis.fraction(tick).has_value());
+    }
+}
+
+// ---- ticks -------------------------------------------------------------------------------
+
+TEST(ChartTicks, LogAxisOfTwoAndAHalfDecadesHasOneTwoFive) {
+    const std::vector<double> ticks = logTicks(3.0, 700.0);
+    const std::vector<double> expected{5, 10, 20, 50, 100, 200, 500};
+    ASSERT_EQ(ticks.size(), expected.size());
+    for (std::size_t i = 0; i < ticks.size(); ++i)
+        EXPECT_DOUBLE_EQ(ticks[i], expected[i]);
+}
+
+TEST(ChartTicks, LogAxisOfManyDecadesHasDecadesOnly) {
+    const std::vector<double> ticks = logTicks(0.005, 20000.0);
+    const std::vector<double> expected{0.01, 0.1, 1, 10, 100, 1000, 10000};
+    ASSERT_EQ(ticks.size(), expected.size());
+    for (std::size_t i = 0; i < ticks.size(); ++i)
+        EXPECT_DOUBLE_EQ(ticks[i], expected[i]);
+    // Forty decades: every n-th decade, a handful of ticks rather than forty.
+    const std::vector<double> wide = logTicks(1e-20, 1e20);
+    EXPECT_GE(wide.size(), 4u);
+    EXPECT_LE(wide.size(), 12u);
+    for (double v : wide)
+        EXPECT_NEAR(std::log10(v), std::round(std::log10(v)), 1e-9);
+}
+
+TEST(ChartTicks, NarrowLogRangeFallsBackToLinearTicks) {
+    const std::vector<double> ticks = logTicks(2.1, 4.9); // no 1-2-5 value but 2... none inside
+    ASSERT_GE(ticks.size(), 2u);
+    for (double v : ticks) {
+        EXPECT_GE(v, 2.1);
+        EXPECT_LE(v, 4.9);
+    }
+    EXPECT_TRUE(logTicks(0.0, 10.0).empty()); // no log axis through 0
+    EXPECT_TRUE(logTicks(-5.0, 10.0).empty());
+}
+
+TEST(ChartTicks, LinearStepsAreOneTwoOrFiveTimesAPowerOfTen) {
+    std::vector<double> ticks = linearTicks(0.0, 1.0, 6);
+    ASSERT_EQ(ticks.size(), 6u);
+    for (std::size_t i = 0; i < ticks.size(); ++i)
+        EXPECT_NEAR(ticks[i], 0.2 * static_cast<double>(i), 1e-12);
+
+    ticks = linearTicks(-3.7, 12.2, 6);
+    const std::vector<double> expected{-2, 0, 2, 4, 6, 8, 10, 12};
+    ASSERT_EQ(ticks.size(), expected.size());
+    for (std::size_t i = 0; i < ticks.size(); ++i)
+        EXPECT_DOUBLE_EQ(ticks[i], expected[i]);
+
+    for (auto [lo, hi] :
+         {std::pair{0.013, 0.0171}, std::pair{-1e6, 3e7}, std::pair{1.0, 1.0 + 1e-9}}) {
+        ticks = linearTicks(lo, hi, 6);
+        ASSERT_GE(ticks.size(), 2u) << lo << " " << hi;
+        const double step = ticks[1] - ticks[0];
+        const double mantissa = step / std::pow(10.0, std::floor(std::log10(step)));
+        EXPECT_TRUE(std::abs(mantissa - 1) < 1e-6 || std::abs(mantissa - 2) < 1e-6 ||
+                    std::abs(mantissa - 5) < 1e-6 || std::abs(mantissa - 10) < 1e-6)
+            << step;
+        EXPECT_GE(ticks.front(), lo);
+        EXPECT_LE(ticks.back(), hi);
+    }
+    EXPECT_EQ(linearTicks(3.0, 3.0).size(), 1u); // no range: the value itself
+}
+
+// ---- the chart ---------------------------------------------------------------------------
+
+ChartSeries series(std::string name, Rgba8 colour, std::vector<ChartPoint> points,
+                   bool connect = true) {
+    ChartSeries s;
+    s.name = std::move(name);
+    s.color = colour;
+    s.points = std::move(points);
+    s.connect = connect;
+    return s;
+}
+
+TEST(ChartPixels, APointLandsWhereTheAxisMappingPutsIt) {
+    const Rgba8 colour = chartColor(1);
+    const std::vector<ChartSeries> data{
+        series("phong", colour, {{1, 10, "8"}, {100, 30, "128"}, {10, 20, "32"}})};
+    ChartAxes axes;
+    axes.title = "time against error";
+    axes.xLabel = "ms";
+    axes.yLabel = "RMSE";
+    const ChartLayout layout = layoutChart(axes, data);
+    const Image image = drawChart(axes, data);
+    ASSERT_EQ(image.width(), axes.width);
+    ASSERT_EQ(image.height(), axes.height);
+    // The range covers the data with room to spare.
+    EXPECT_LT(layout.x.min, 1.0);
+    EXPECT_GT(layout.x.max, 100.0);
+    EXPECT_LT(layout.y.min, 10.0);
+    EXPECT_GT(layout.y.max, 30.0);
+    for (const ChartPoint& p : data[0].points) {
+        // The mapping worked out here: log10 across x, linear up y.
+        const double fx = std::log10(p.x / layout.x.min) / std::log10(layout.x.max / layout.x.min);
+        const double fy = (p.y - layout.y.min) / (layout.y.max - layout.y.min);
+        const double px = layout.plotLeft + fx * (layout.plotRight - layout.plotLeft);
+        const double py = layout.plotBottom - fy * (layout.plotBottom - layout.plotTop);
+        const auto mapped = layout.toPixel(p.x, p.y);
+        ASSERT_TRUE(mapped);
+        EXPECT_NEAR(mapped->first, px, 1e-9);
+        EXPECT_NEAR(mapped->second, py, 1e-9);
+        EXPECT_GT(px, layout.plotLeft);
+        EXPECT_LT(px, layout.plotRight);
+        EXPECT_EQ(pixelAt(image, {px, py}), colour) << "no marker at " << p.x << ", " << p.y;
+    }
+    // On a log axis 10 lies halfway between 1 and 100; 20 is halfway between 10 and 30 on y.
+    const auto a = *layout.toPixel(1, 10), b = *layout.toPixel(100, 30),
+               mid = *layout.toPixel(10, 20);
+    EXPECT_NEAR(mid.first, (a.first + b.first) / 2, 1e-6);
+    EXPECT_NEAR(mid.second, (a.second + b.second) / 2, 1e-6);
+    EXPECT_LT(b.second, a.second); // larger y is higher up
+    // Off the plot there is no marker colour: the legend's swatch is right of the plot.
+    const PixelBox leftMargin{0, 0, static_cast<int>(layout.plotLeft) - 1, image.height()};
+    EXPECT_EQ(countPixels(image, leftMargin, [&](Rgba8 p) { return p == colour; }), 0);
+    const PixelBox legendArea{static_cast<int>(layout.plotRight) + 1, 0, image.width(),
+                              image.height() / 2};
+    EXPECT_GT(countPixels(image, legendArea, [&](Rgba8 p) { return p == colour; }), 20);
+}
+
+TEST(ChartPixels, LinesJoinThePointsInTheirOrder) {
+    const Rgba8 colour{200, 0, 0, 255};
+    // A -> B -> C; A to C is not a segment, and its midpoint is on neither A-B nor B-C.
+    const std::vector<ChartPoint> points{{1, 1, ""}, {100, 3, ""}, {10, 1, ""}};
+    ChartAxes axes;
+    const ChartLayout layout = layoutChart(axes, {series("s", colour, points)});
+    const auto a = *layout.toPixel(1, 1), b = *layout.toPixel(100, 3), c = *layout.toPixel(10, 1);
+    const auto midpoint = [](std::pair<double, double> p, std::pair<double, double> q) {
+        return std::pair{(p.first + q.first) / 2, (p.second + q.second) / 2};
+    };
+    const Image connected = drawChart(axes, {series("s", colour, points)});
+    EXPECT_LE(channelDistance(pixelAt(connected, midpoint(a, b)), colour), 12);
+    EXPECT_LE(channelDistance(pixelAt(connected, midpoint(b, c)), colour), 12);
+    EXPECT_GT(channelDistance(pixelAt(connected, midpoint(a, c)), colour), 100);
+
+    const Image scattered = drawChart(axes, {series("s", colour, points, false)});
+    EXPECT_GT(channelDistance(pixelAt(scattered, midpoint(a, b)), colour), 100);
+    EXPECT_EQ(pixelAt(scattered, a), colour); // the markers stay
+}
+
+TEST(ChartPixels, PointLabelsDrawBesideTheirMarkers) {
+    const Rgba8 colour = chartColor(0);
+    ChartAxes axes;
+    const std::vector<ChartPoint> points{{1, 1, "64"}, {10, 2, "256"}};
+    const Image labelled = drawChart(axes, {series("s", colour, points)});
+    std::vector<ChartPoint> bare = points;
+    for (ChartPoint& p : bare)
+        p.label.clear();
+    const Image unlabelled = drawChart(axes, {series("s", colour, bare)});
+    const ChartLayout layout = layoutChart(axes, {series("s", colour, points)});
+    for (const ChartPoint& p : points) {
+        const auto [x, y] = *layout.toPixel(p.x, p.y);
+        const PixelBox around{static_cast<int>(x) - 60, static_cast<int>(y) - 40,
+                              static_cast<int>(x) + 60, static_cast<int>(y) + 40};
+        int changed = 0;
+        for (int py = around.y0; py < around.y1; ++py)
+            for (int px = around.x0; px < around.x1; ++px)
+                changed += labelled.at(px, py) != unlabelled.at(px, py);
+        EXPECT_GT(changed, 20) << "no label near " << p.label;
+        EXPECT_EQ(pixelAt(labelled, {x, y}), colour) << "the label covers its marker";
+    }
+}
+
+TEST(ChartText, TextChangesPixelsInsideItsBoxOnly) {
+    Image image(300, 100, kWhite);
+    const TextStyle style{.size = 20, .color = {0, 0, 0, 255}};
+    const PixelBox measured = measureText("Gouraud 64", 20, 30, style);
+    const PixelBox drawn = drawText(image, "Gouraud 64", 20, 30, style);
+    EXPECT_EQ(drawn.x0, measured.x0);
+    EXPECT_EQ(drawn.y1, measured.y1);
+    EXPECT_EQ(drawn.width(), measured.width());
+    EXPECT_GT(drawn.width(), 80);
+    EXPECT_GE(drawn.height(), 14);
+    EXPECT_NEAR(drawn.y0, 30, 2); // Start: the capitals' top at y
+    const auto dark = [](Rgba8 p) { return p.r < 128; };
+    EXPECT_GT(countPixels(image, drawn, dark), 100);
+    const PixelBox grown{drawn.x0 - 2, drawn.y0 - 2, drawn.x1 + 2, drawn.y1 + 2};
+    EXPECT_EQ(countPixels(image, {0, 0, image.width(), image.height()}, dark),
+              countPixels(image, grown, dark));
+    // Longer text, wider box; centred text is centred.
+    EXPECT_GT(measureText("Gouraud 640", 0, 0, style).width(), drawn.width());
+    TextStyle centred = style;
+    centred.alignX = TextAlign::Center;
+    const PixelBox c = measureText("Gouraud 64", 150, 50, centred);
+    EXPECT_NEAR((c.x0 + c.x1) / 2.0, 150, 1.0);
+    // Vertical text: taller than wide.
+    TextStyle vertical = style;
+    vertical.vertical = true;
+    Image tall(60, 300, kWhite);
+    const PixelBox v = drawText(tall, "Gouraud 64", 10, 250, vertical);
+    EXPECT_GT(v.height(), v.width());
+    EXPECT_GT(countPixels(tall, v, dark), 100);
+}
+
+TEST(ChartText, TitleAndAxisLabelsDraw) {
+    const std::vector<ChartSeries> data{series("flat", chartColor(0), {{1, 1, ""}, {10, 2, ""}})};
+    ChartAxes plain;
+    ChartAxes labelled = plain;
+    labelled.title = "sphere: frame time against error";
+    labelled.xLabel = "median frame time, ms";
+    labelled.yLabel = "RMSE, 8-bit steps";
+    const Image a = drawChart(plain, data), b = drawChart(labelled, data);
+    const ChartLayout layout = layoutChart(labelled, data);
+    const auto dark = [](Rgba8 p) { return p.r < 100 && p.g < 100 && p.b < 100; };
+    const int titleWidth = static_cast<int>(layout.plotRight);
+    EXPECT_EQ(countPixels(a, {0, 0, titleWidth, static_cast<int>(layout.plotTop) - 1}, dark), 0);
+    EXPECT_GT(countPixels(b, {0, 0, titleWidth, static_cast<int>(layout.plotTop) - 1}, dark), 100);
+    const PixelBox underXTicks{static_cast<int>(layout.plotLeft),
+                               static_cast<int>(layout.plotBottom) + 30,
+                               static_cast<int>(layout.plotRight), b.height()};
+    EXPECT_GT(countPixels(b, underXTicks, dark), countPixels(a, underXTicks, dark) + 100);
+    const PixelBox leftStrip{0, static_cast<int>(layout.plotTop), 30,
+                             static_cast<int>(layout.plotBottom)};
+    EXPECT_GT(countPixels(b, leftStrip, dark), 100);
+}
+
+TEST(ChartLayoutTest, TickLabelsDoNotOverlapOnANarrowChart) {
+    ChartAxes axes;
+    axes.width = 260;
+    axes.height = 200;
+    const std::vector<ChartSeries> data{series("s", chartColor(0), {{2, 1, ""}, {300, 2, ""}})};
+    const ChartLayout layout = layoutChart(axes, data);
+    ASSERT_GE(layout.x.ticks.size(), 5u); // 1-2-5 over 2.2 decades
+    const TextStyle style{.size = 10};
+    int shown = 0, lastEnd = -1000;
+    for (std::size_t i = 0; i < layout.x.ticks.size(); ++i) {
+        if (layout.x.tickLabels[i].empty()) continue;
+        ++shown;
+        const int centre = static_cast<int>(layout.toPixel(layout.x.ticks[i], layout.y.min)->first);
+        const PixelBox box = measureText(layout.x.tickLabels[i], centre, 0,
+                                         {.size = style.size, .alignX = TextAlign::Center});
+        EXPECT_GT(box.x0, lastEnd) << layout.x.tickLabels[i];
+        lastEnd = box.x1;
+    }
+    EXPECT_GE(shown, 2);
+    EXPECT_LT(shown, static_cast<int>(layout.x.ticks.size())); // some were left out
+    // On the default, wide chart every label has room.
+    const ChartLayout wide = layoutChart(ChartAxes{}, data);
+    for (const std::string& label : wide.x.tickLabels)
+        EXPECT_FALSE(label.empty());
+}
+
+TEST(ChartDegenerate, EmptyInputGivesAnEmptyChart) {
+    for (const std::vector<ChartSeries>& data :
+         {std::vector<ChartSeries>{},
+          std::vector<ChartSeries>{series("none", chartColor(0), {})}}) {
+        const ChartLayout layout = layoutChart(ChartAxes{}, data);
+        expectFiniteAxis(layout.x);
+        expectFiniteAxis(layout.y);
+        ASSERT_EQ(layout.notes.size(), 1u);
+        EXPECT_EQ(layout.notes[0], "no data");
+        EXPECT_EQ(drawChart(ChartAxes{}, data).width(), 1200);
+    }
+}
+
+TEST(ChartDegenerate, SinglePointAndEqualValuesGetARange) {
+    const Rgba8 colour = chartColor(2);
+    for (bool logY : {false, true})
+        for (const std::vector<ChartPoint>& points :
+             {std::vector<ChartPoint>{{5, 3.2, "1"}},
+              std::vector<ChartPoint>{{5, 3.2, "1"}, {5, 3.2, "2"}},
+              std::vector<ChartPoint>{{7, 0.0, ""}, {9, 0.0, ""}}}) {
+            ChartAxes axes;
+            axes.logY = logY;
+            const std::vector<ChartSeries> data{series("s", colour, points)};
+            const ChartLayout layout = layoutChart(axes, data);
+            expectFiniteAxis(layout.x);
+            expectFiniteAxis(layout.y);
+            const Image image = drawChart(axes, data);
+            if (logY && points[0].y == 0.0) {
+                EXPECT_FALSE(layout.toPixel(points[0].x, points[0].y));
+                continue;
+            }
+            const auto pixel = layout.toPixel(points[0].x, points[0].y);
+            ASSERT_TRUE(pixel);
+            EXPECT_GT(pixel->first, layout.plotLeft);
+            EXPECT_LT(pixel->first, layout.plotRight);
+            EXPECT_GT(pixel->second, layout.plotTop);
+            EXPECT_LT(pixel->second, layout.plotBottom);
+            EXPECT_EQ(pixelAt(image, *pixel), colour);
+        }
+}
+
+TEST(ChartDegenerate, ValuesALogAxisCannotShowAreLeftOutAndNoted) {
+    const Rgba8 colour = chartColor(0);
+    const double nan = std::nan(""), inf = INFINITY;
+    const std::vector<ChartSeries> data{series("s", colour,
+                                               {{0.0, 1, "zero"},
+                                                {-3, 2, "negative"},
+                                                {nan, 1, ""},
+                                                {1, inf, ""},
+                                                {2, 1, ""},
+                                                {20, 5, ""},
+                                                {4, -1, ""}})};
+    ChartAxes axes;
+    axes.logY = true;
+    const ChartLayout layout = layoutChart(axes, data);
+    expectFiniteAxis(layout.x);
+    expectFiniteAxis(layout.y);
+    const auto has = [&](const std::string& text) {
+        return std::any_of(layout.notes.begin(), layout.notes.end(),
+                           [&](const std::string& n) { return n.find(text) != std::string::npos; });
+    };
+    EXPECT_TRUE(has("2 points with x <= 0")) << ::testing::PrintToString(layout.notes);
+    EXPECT_TRUE(has("1 point with y <= 0"));
+    EXPECT_TRUE(has("2 points not finite"));
+    // The range comes from the points that can be shown.
+    EXPECT_LT(layout.x.min, 2.0);
+    EXPECT_GT(layout.x.max, 20.0);
+    EXPECT_LT(layout.x.max, 40.0);
+    const Image image = drawChart(axes, data);
+    EXPECT_EQ(pixelAt(image, *layout.toPixel(2, 1)), colour);
+    EXPECT_EQ(pixelAt(image, *layout.toPixel(20, 5)), colour);
+    // Everything invalid on both axes: no point at all, still a chart.
+    const std::vector<ChartSeries> invalid{series("s", colour, {{0, 0, ""}, {-1, -1, ""}})};
+    const ChartLayout empty = layoutChart(axes, invalid);
+    expectFiniteAxis(empty.x);
+    expectFiniteAxis(empty.y);
+    EXPECT_NO_THROW(drawChart(axes, invalid));
+}
+
+TEST(ChartDegenerate, TooSmallACanvasIsAnError) {
+    ChartAxes axes;
+    axes.width = 100;
+    axes.height = 80;
+    EXPECT_THROW(drawChart(axes, {}), Error);
+}
+
+TEST(ChartPalette, ColoursAreDistinct) {
+    for (std::size_t i = 0; i < 8; ++i)
+        for (std::size_t j = i + 1; j < 8; ++j)
+            EXPECT_GT(channelDistance(chartColor(i), chartColor(j)), 40);
+    EXPECT_EQ(chartColor(0), chartColor(8));
+}
+
+// ---- the contact sheet -------------------------------------------------------------------
+
+Rgba8 cellColour(std::size_t row, std::size_t column, std::size_t image) {
+    return {static_cast<std::uint8_t>(40 + 80 * row), static_cast<std::uint8_t>(30 + 60 * column),
+            static_cast<std::uint8_t>(image ? 230 : 20), 255};
+}
+
+TEST(ContactSheetTest, CellsLandInTheirGridSlots) {
+    ContactSheet sheet;
+    sheet.title = "sphere";
+    sheet.rowHeaders = {"flat", "phong"};
+    sheet.columnHeaders = {"8", "32", "128"};
+    sheet.imageLabels = {"render", "error"};
+    sheet.cells.resize(2);
+    for (std::size_t r = 0; r < 2; ++r)
+        for (std::size_t c = 0; c < 3; ++c)
+            sheet.cells[r].push_back(
+                {{Image(64, 48, cellColour(r, c, 0)), Image(64, 48, cellColour(r, c, 1))},
+                 "RMSE 3.2"});
+    const ContactSheetLayout layout = layoutContactSheet(sheet);
+    const Image image = drawContactSheet(sheet);
+    ASSERT_EQ(image.width(), layout.width);
+    ASSERT_EQ(image.height(), layout.height);
+    EXPECT_EQ(layout.slotWidth, 64); // no scaling: the images' own size
+    EXPECT_EQ(layout.slotHeight, 48);
+    ASSERT_EQ(layout.rows, 2u);
+    ASSERT_EQ(layout.columns, 3u);
+    ASSERT_EQ(layout.imagesPerCell, 2u);
+    for (std::size_t r = 0; r < 2; ++r)
+        for (std::size_t c = 0; c < 3; ++c)
+            for (std::size_t i = 0; i < 2; ++i) {
+                const PixelBox& slot = layout.slot(r, c, i);
+                EXPECT_EQ(slot.width(), 64);
+                EXPECT_EQ(slot.height(), 48);
+                EXPECT_GE(slot.x0, 0);
+                EXPECT_LE(slot.x1, image.width());
+                const Rgba8 colour = cellColour(r, c, i);
+                EXPECT_EQ(countPixels(image, slot, [&](Rgba8 p) { return p == colour; }), 64 * 48)
+                    << "row " << r << " column " << c << " image " << i;
+                // Only there.
+                EXPECT_EQ(countPixels(image, {0, 0, image.width(), image.height()},
+                                      [&](Rgba8 p) { return p == colour; }),
+                          64 * 48);
+                // Columns left to right, rows top to bottom, images of a cell side by side.
+                if (i > 0) {
+                    EXPECT_GE(slot.x0, layout.slot(r, c, i - 1).x1);
+                }
+                if (c > 0) {
+                    EXPECT_GT(slot.x0, layout.slot(r, c - 1, 1).x1);
+                }
+                if (r > 0) {
+                    EXPECT_GT(slot.y0, layout.slot(r - 1, c, i).y1);
+                }
+            }
+    // The headers and captions are drawn: dark pixels above the first row, left of the first
+    // column and under each cell.
+    const auto dark = [](Rgba8 p) { return p.r < 128 && p.g < 128 && p.b < 128; };
+    const PixelBox& first = layout.slot(0, 0, 0);
+    EXPECT_GT(countPixels(image, {first.x0, 0, layout.slot(0, 0, 1).x1, first.y0 - 1}, dark), 30);
+    EXPECT_GT(countPixels(image, {0, first.y0, first.x0 - 2, first.y1}, dark), 30);
+    EXPECT_GT(
+        countPixels(image,
+                    {first.x0, first.y1 + 2, layout.slot(0, 0, 1).x1, layout.slot(1, 0, 0).y0 - 1},
+                    dark),
+        30);
+}
+
+TEST(ContactSheetTest, ImagesOfOtherSizesScaleIntoTheCommonSlot) {
+    const Rgba8 red{220, 20, 20, 255}, green{20, 200, 40, 255}, blue{30, 40, 210, 255};
+    ContactSheet sheet;
+    sheet.maxSlotWidth = 100;
+    sheet.cells = {{{{Image(200, 100, red)}, ""},
+                    {{Image(50, 50, green)}, ""},
+                    {{Image(400, 300, blue)}, ""}}};
+    const ContactSheetLayout layout = layoutContactSheet(sheet);
+    // The largest image, 400x300, scaled down to 100 wide.
+    ASSERT_EQ(layout.slotWidth, 100);
+    ASSERT_EQ(layout.slotHeight, 75);
+    const Image image = drawContactSheet(sheet);
+    // 200x100 -> 100x50, centred vertically.
+    const PixelBox& s0 = layout.slot(0, 0, 0);
+    const PixelBox r = boundsOf(image, red, s0);
+    EXPECT_EQ(r.x0, s0.x0);
+    EXPECT_EQ(r.x1, s0.x1);
+    EXPECT_NEAR(r.y0, s0.y0 + 12, 1);
+    EXPECT_NEAR(r.height(), 50, 1);
+    // 50x50 -> 75x75 (enlarged), centred horizontally.
+    const PixelBox& s1 = layout.slot(0, 1, 0);
+    const PixelBox g = boundsOf(image, green, s1);
+    EXPECT_NEAR(g.x0, s1.x0 + 12, 1);
+    EXPECT_NEAR(g.width(), 75, 1);
+    EXPECT_EQ(g.y0, s1.y0);
+    EXPECT_EQ(g.y1, s1.y1);
+    // 400x300 fills its slot; a solid colour stays that colour through the filter.
+    const PixelBox& s2 = layout.slot(0, 2, 0);
+    EXPECT_EQ(boundsOf(image, blue, s2).width(), 100);
+    EXPECT_LE(channelDistance(image.at((s2.x0 + s2.x1) / 2, (s2.y0 + s2.y1) / 2), blue), 1);
+    // Letterbox bars show the slot background.
+    EXPECT_EQ(image.at(s0.x0 + 50, s0.y0 + 2), sheet.slotBackground);
+}
+
+TEST(ContactSheetTest, TransparentPixelsShowTheSlotBackground) {
+    Image render(40, 30, {0, 0, 0, 0});
+    for (int y = 10; y < 20; ++y)
+        for (int x = 10; x < 30; ++x)
+            render.set(x, y, {250, 250, 250, 255});
+    ContactSheet sheet;
+    sheet.slotBackground = {60, 70, 80, 255};
+    sheet.cells = {{{{render, render}, ""}}};
+    for (int scaledSlot : {0, 80}) { // the image's own size, then enlarged
+        sheet.slotWidth = scaledSlot;
+        sheet.slotHeight = scaledSlot * 3 / 4;
+        const ContactSheetLayout layout = layoutContactSheet(sheet);
+        const Image image = drawContactSheet(sheet);
+        const PixelBox& slot = layout.slot(0, 0, 0);
+        EXPECT_EQ(image.at(slot.x0 + 1, slot.y0 + 1), sheet.slotBackground);
+        EXPECT_LE(channelDistance(image.at((slot.x0 + slot.x1) / 2, (slot.y0 + slot.y1) / 2),
+                                  {250, 250, 250, 255}),
+                  2);
+    }
+}
+
+TEST(ContactSheetTest, MissingCellsAndEmptySheetsDrawWithoutThrowing) {
+    ContactSheet sheet;
+    sheet.title = "nothing yet";
+    EXPECT_GE(drawContactSheet(sheet).width(), 200);
+    sheet.columnHeaders = {"a", "b"};
+    sheet.rowHeaders = {"x", "y"};
+    sheet.cells = {{{{Image(20, 20, {255, 0, 0, 255})}, "only one"}}}; // row 1 and column b missing
+    const ContactSheetLayout layout = layoutContactSheet(sheet);
+    EXPECT_EQ(layout.rows, 2u);
+    EXPECT_EQ(layout.columns, 2u);
+    const Image image = drawContactSheet(sheet);
+    EXPECT_EQ(image.at(layout.slot(1, 1, 0).x0 + 5, layout.slot(1, 1, 0).y0 + 5),
+              sheet.slotBackground);
+}
+
+TEST(ContactSheetTest, HeatmapKeyColoursAreTheHeatmapsOwn) {
+    const std::vector<ColorKeyEntry> key = heatmapKey();
+    ASSERT_EQ(key.size(), 5u);
+    for (std::size_t i = 0; i < key.size(); ++i)
+        for (std::size_t j = i + 1; j < key.size(); ++j)
+            EXPECT_GT(channelDistance(key[i].color, key[j].color), 50);
+    // A 20-step difference is in the "16+" band.
+    const Image a(1, 1, {100, 100, 100, 255}), b(1, 1, {120, 100, 100, 255});
+    EXPECT_EQ(differenceHeatmap(a, b).at(0, 0), key[3].color);
+    // The key is drawn: its swatches appear under the grid.
+    ContactSheet sheet;
+    sheet.cells = {{{{Image(30, 30, {0, 0, 0, 255})}, ""}}};
+    sheet.keyTitle = "error:";
+    sheet.key = key;
+    const Image image = drawContactSheet(sheet);
+    const PixelBox under{0, layoutContactSheet(sheet).slot(0, 0, 0).y1 + 2, image.width(),
+                         image.height()};
+    for (const ColorKeyEntry& entry : key)
+        EXPECT_GT(countPixels(image, under, [&](Rgba8 p) { return p == entry.color; }), 20)
+            << entry.text;
+}
+
+// ---- the progress line -------------------------------------------------------------------
+
+TEST(ProgressFormat, BarCountsElapsedAndRemaining) {
+    // 12 of 48 in 23 s: 36 more at 23/12 s each is 69 s; 30 cells, 12/48 of them filled.
+    EXPECT_EQ(formatProgress(12, 48, 23.0, "sphere:64 phong egl highp 800x600", 120),
+              "[#######.......................] 12/48  0:23 elapsed  ~1:09 left  sphere:64 phong "
+              "egl highp 800x600");
+    EXPECT_EQ(formatProgress(0, 4, 0.0, "first", 120),
+              "[..............................] 0/4  0:00 elapsed  ~?:?? left  first");
+    EXPECT_EQ(formatProgress(4, 4, 61.4, "", 120),
+              "[##############################] 4/4  1:01 elapsed  ~0:00 left");
+    EXPECT_EQ(formatProgress(2, 4, 10.0, "x", 120).substr(0, 32),
+              "[###############...............]");
+}
+
+TEST(ProgressFormat, FitsTheWidthByShrinkingThenCutting) {
+    const std::string label = "teapot:32 gouraud osmesa mediump 1920x1080";
+    for (int width = 1; width <= 140; ++width) {
+        const std::string line = formatProgress(7, 48, 100.0, label, width);
+        EXPECT_LE(line.size(), static_cast<std::size_t>(width)) << width;
+        EXPECT_EQ(line.find_first_of("\r\n"), std::string::npos);
+    }
+    // Room for everything at a narrower bar.
+    const std::string seventy = formatProgress(7, 48, 100.0, label, 90);
+    EXPECT_NE(seventy.find(label), std::string::npos);
+    EXPECT_LT(seventy.find(']'), 31u);
+    // The label is cut with "...".
+    const std::string sixty = formatProgress(7, 48, 100.0, label, 60);
+    EXPECT_EQ(sixty.size(), 60u);
+    EXPECT_EQ(sixty.substr(sixty.size() - 3), "...");
+    // 41 more at 100/7 s each: 586 s.
+    EXPECT_EQ(sixty, "[#.........] 7/48  1:40 elapsed  ~9:46 left  teapot:32 go...");
+    // Narrower: the label goes, then the elapsed time, then the remaining; bar and counts stay.
+    EXPECT_EQ(formatProgress(7, 48, 100.0, label, 45),
+              "[#.........] 7/48  1:40 elapsed  ~9:46 left");
+    EXPECT_EQ(formatProgress(7, 48, 100.0, label, 35), "[#.........] 7/48  ~9:46 left");
+    EXPECT_EQ(formatProgress(7, 48, 100.0, label, 20), "[#.........] 7/48");
+    EXPECT_EQ(formatProgress(7, 48, 100.0, label, 8), "[#......");
+    EXPECT_EQ(formatProgress(7, 48, 100.0, label, 0), "");
+}
+
+TEST(ProgressFormat, OddInputsStayReadable) {
+    EXPECT_EQ(formatProgress(9, 4, -5.0, "a\nb", 100),
+              "[##############################] 4/4  0:00 elapsed  ~0:00 left  a b");
+    EXPECT_EQ(formatProgress(0, 0, NAN, "", 100),
+              "[..............................] 0/0  0:00 elapsed  ~?:?? left");
+    EXPECT_EQ(formatDuration(5), "0:05");
+    EXPECT_EQ(formatDuration(754), "12:34");
+    EXPECT_EQ(formatDuration(3723), "1:02:03");
+    EXPECT_EQ(formatDuration(-1), "?:??");
+    EXPECT_EQ(formatDuration(INFINITY), "?:??");
+}
+
+TEST(ProgressBarTest, WritesNothingWhenNotATerminal) {
+    std::FILE* file = std::tmpfile();
+    ASSERT_NE(file, nullptr);
+    {
+        ProgressBar bar(true, file);
+        EXPECT_FALSE(bar.active());
+        bar.update(1, 3, "sphere:8");
+        bar.update(3, 3, "done");
+        bar.finish();
+    }
+    EXPECT_EQ(std::ftell(file), 0L);
+    std::fclose(file);
+}
+
+TEST(ProgressBarTest, RedrawsInPlaceOnATerminalAndClearsTheLine) {
+    const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+    if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0)
+        GTEST_SKIP() << "no pseudo-terminal";
+    const char* name = ::ptsname(master);
+    ASSERT_NE(name, nullptr);
+    std::FILE* terminal = std::fopen(name, "w");
+    ASSERT_NE(terminal, nullptr);
+    winsize size{};
+    size.ws_col = 50;
+    size.ws_row = 24;
+    ASSERT_EQ(::ioctl(::fileno(terminal), TIOCSWINSZ, &size), 0);
+    EXPECT_EQ(terminalColumns(::fileno(terminal)), 50);
+    {
+        ProgressBar bar(true, terminal);
+        EXPECT_TRUE(bar.active());
+        bar.update(1, 4, "sphere:8 flat egl highp 320x240 and a long tail");
+        bar.update(2, 4, "b");
+        bar.finish();
+    }
+    std::fclose(terminal);
+    std::string written;
+    char buffer[4096];
+    pollfd ready{master, POLLIN, 0};
+    while (::poll(&ready, 1, 200) > 0 && (ready.revents & POLLIN)) {
+        const ssize_t n = ::read(master, buffer, sizeof buffer);
+        if (n <= 0) break;
+        written.append(buffer, static_cast<std::size_t>(n));
+    }
+    ::close(master);
+    EXPECT_EQ(written.find('\n'), std::string::npos);
+    EXPECT_NE(written.find("1/4"), std::string::npos);
+    EXPECT_NE(written.find("2/4"), std::string::npos);
+    // Every redraw starts with '\r' and fits 49 columns; the last one blanks the line.
+    ASSERT_FALSE(written.empty());
+    EXPECT_EQ(written.front(), '\r');
+    std::size_t start = 0;
+    std::string last;
+    while (start < written.size()) {
+        const std::size_t end = std::min(written.find('\r', start + 1), written.size());
+        last = written.substr(start + 1, end - start - 1);
+        EXPECT_LE(last.size(), 49u) << last;
+        start = end;
+    }
+    EXPECT_EQ(written.back(), '\r');
+    const std::size_t blankStart = written.rfind('\r', written.size() - 2);
+    const std::string blank = written.substr(blankStart + 1, written.size() - blankStart - 2);
+    EXPECT_FALSE(blank.empty());
+    EXPECT_EQ(blank.find_first_not_of(' '), std::string::npos) << blank;
+}
+
+} // namespace
+} // namespace shadelab::bench
