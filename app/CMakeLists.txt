@@ -2,6 +2,7 @@
 add_library(shadelab_lib STATIC
     core/image.cpp
     core/image_io.cpp
+    core/file_io.cpp
     scene/scene.cpp
     scene/normals.cpp
     scene/procedural.cpp
@@ -23,6 +24,13 @@ add_library(shadelab_lib STATIC
     cli/backends.cpp
     compare/image_compare.cpp
     compare/agreement.cpp
+    bench/accuracy.cpp
+    bench/bench_matrix.cpp
+    bench/bench_run.cpp
+    bench/bench_table.cpp
+    bench/bench_figures.cpp
+    bench/bench_report.cpp
+    cli/bench_command.cpp
     exact/exact_renderer.cpp
     exact/surfaces.cpp
     exact/teapot_intersector.cpp
@@ -31,7 +39,7 @@ add_library(shadelab_lib STATIC
 include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)
 target_include_directories(shadelab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadelab_lib
-    PUBLIC glm::glm fmt::fmt CLI11::CLI11
+    PUBLIC glm::glm fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json
     PRIVATE shadelab_warnings TinyGLTF::TinyGLTF PkgConfig::OIIO PkgConfig::EGL)
 # GLES 3 headers only: every GL call goes through gpu/gl_api.h's function table.
 target_compile_definitions(shadelab_lib PUBLIC GL_GLES_PROTOTYPES=0)

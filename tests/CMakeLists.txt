@@ -71,3 +71,19 @@ set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
 add_test(NAME sanitize COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/run_sanitized.sh
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/sanitize)
 set_tests_properties(sanitize PROPERTIES LABELS sanitize TIMEOUT 2400)
+
+# `shadelab bench --quick` once (the bench_quick fixture), then checks on what it wrote: the
+# files, the orderings the lecture predicts, a deterministic exact image (label bench).
+add_test(NAME bench_quick COMMAND $<TARGET_FILE:shadelab> bench --quick --no-progress
+         --out ${CMAKE_CURRENT_BINARY_DIR}/bench-quick)
+set_tests_properties(bench_quick PROPERTIES LABELS bench TIMEOUT 300 FIXTURES_SETUP bench_output)
+add_executable(shadelab_bench_tests bench/bench_test.cpp)
+target_link_libraries(shadelab_bench_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+target_include_directories(shadelab_bench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(shadelab_bench_tests
+    PROPERTIES LABELS bench FIXTURES_REQUIRED bench_output
+               ENVIRONMENT SHADELAB_BENCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/bench-quick
+    DISCOVERY_TIMEOUT 60)
+add_test(NAME bench_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_cli_test.sh $<TARGET_FILE:shadelab>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_cli PROPERTIES LABELS bench TIMEOUT 300)

@@ -18,5 +18,6 @@ Command addRenderCommand(CLI::App& app);
 Command addDiffCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app); // the interactive window (app/viewer/)
+Command addBenchCommand(CLI::App& app); // the speed-for-accuracy matrix (app/bench/)
 
 } // namespace shadelab::cli

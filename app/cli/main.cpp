@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
                  "(EGL or OSMesa)"};
     app.require_subcommand(1);
     const std::vector<Command> commands = {addRenderCommand(app), addCompareCommand(app),
-                                           addDiffCommand(app), addViewCommand(app)};
+                                           addDiffCommand(app), addViewCommand(app),
+                                           addBenchCommand(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp&) {

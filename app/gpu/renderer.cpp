@@ -314,9 +314,19 @@ Image readFramebuffer(const GlApi& gl, int width, int height, const char* what) 
 }
 
 Image Renderer::render(const Frame& frame) {
+    drawOffscreen(frame, false);
+    return readOffscreen(frame);
+}
+
+void Renderer::drawOffscreen(const Frame& frame, bool finish) {
     ensureFramebuffer(frame.width, frame.height, frame.floatDepth);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     draw(frame);
+    if (finish) gl_.Finish();
+}
+
+Image Renderer::readOffscreen(const Frame& frame) {
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     return readFramebuffer(gl_, frame.width, frame.height, "reading back the image");
 }
 

@@ -41,6 +41,12 @@ public:
     // frame.floatDepth) of the frame's size and reads it back, rows top to bottom.
     Image render(const Frame& frame);
 
+    // render() in its two halves, for timing them apart (shadelab bench): drawOffscreen()
+    // draws into the off-screen framebuffer and, with `finish`, waits for the driver to
+    // complete (glFinish); readOffscreen() reads the last drawOffscreen() image back.
+    void drawOffscreen(const Frame& frame, bool finish);
+    Image readOffscreen(const Frame& frame);
+
     // Largest width or height render() accepts (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_VIEWPORT_DIMS).
     int maxFramebufferSize() const;
     int programsCompiled() const { return static_cast<int>(programs_.size()); }

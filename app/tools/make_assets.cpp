@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/image.h"
 #include "core/image_io.h"
 #include "scene/procedural.h"
@@ -55,31 +56,6 @@ struct Asset {
     std::array<double, 4> baseColorFactor; // written as given, not rounded through float
     bool checkerTexture = false;
 };
-
-// Writes through a temporary file in the same folder renamed into place, so a reader never
-// sees half a file and a failed run leaves the old one.
-void writeFileAtomically(const fs::path& path, const void* bytes, std::size_t size) {
-    static std::atomic<unsigned> counter{0};
-    const fs::path temporary = path.parent_path() / fmt::format(".{}.{}.{}.tmp",
-                                                                path.filename().string(),
-                                                                ::getpid(), counter++);
-    std::error_code ec;
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (out) out.write(static_cast<const char*>(bytes), static_cast<std::streamsize>(size));
-        out.close();
-        if (!out) {
-            fs::remove(temporary, ec);
-            throw Error("{}: cannot write: {}", path.string(), std::strerror(errno));
-        }
-    }
-    fs::rename(temporary, path, ec);
-    if (ec) {
-        const std::string problem = ec.message();
-        fs::remove(temporary, ec);
-        throw Error("{}: cannot write: {}", path.string(), problem);
-    }
-}
 
 // The buffer and its views as they grow, one view per attribute.
 class BufferBuilder {
@@ -187,9 +163,11 @@ void writeAsset(const fs::path& outDir, const Asset& asset) {
     gltf["bufferViews"] = bufferViews;
     gltf["accessors"] = accessors;
 
-    writeFileAtomically(outDir / binName, buffer.bytes().data(), buffer.bytes().size());
+    writeFileAtomically(outDir / binName,
+                        std::string_view(reinterpret_cast<const char*>(buffer.bytes().data()),
+                                         buffer.bytes().size()));
     const std::string text = gltf.dump(2) + "\n";
-    writeFileAtomically(outDir / (asset.baseName + ".gltf"), text.data(), text.size());
+    writeFileAtomically(outDir / (asset.baseName + ".gltf"), text);
 }
 
 int run(int argc, char** argv) {

@@ -1,0 +1,116 @@
+#include "bench/bench_figures.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "bench/chart.h"
+#include "bench/contact_sheet.h"
+#include "compare/image_compare.h"
+
+namespace shadelab::bench {
+namespace {
+
+std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
+
+Image paretoChart(const BenchResults& results, const BenchScene& scene) {
+    const BenchConfig& config = results.config;
+    std::vector<ChartSeries> series;
+    for (std::size_t m = 0; m < config.modes.size(); ++m) {
+        ChartSeries curve;
+        curve.name = toString(config.modes[m]);
+        curve.color = chartColor(m);
+        for (const BenchRow& row : results.rows)
+            if (row.cell.scene.name == scene.name && row.cell.mode == config.modes[m] &&
+                isShown(config, row.cell) && row.cell.interpolation == Interpolation::Perspective)
+                curve.points.push_back({row.timing.medianMs, row.accuracy.rmse,
+                                        std::to_string(row.cell.tessellation)});
+        series.push_back(std::move(curve));
+    }
+    ChartAxes axes;
+    axes.title = fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
+                             scene.name, cli::toString(shownBackend(config)),
+                             toString(shownPrecision(config)), sizeText(referenceSize(config)));
+    axes.xLabel = "median frame time, ms (draw + glFinish)";
+    axes.yLabel = "RMSE against the exact image, 8-bit steps";
+    axes.logX = true;
+    axes.logY = true;
+    return drawChart(axes, series);
+}
+
+Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
+    const BenchConfig& config = results.config;
+    std::vector<ChartSeries> series;
+    std::size_t colour = 0;
+    for (ShadingMode mode : config.modes)
+        for (Interpolation interpolation : {Interpolation::Perspective, Interpolation::Screen}) {
+            ChartSeries curve;
+            curve.name = fmt::format("{} {}", toString(mode), toString(interpolation));
+            curve.color = chartColor(colour++);
+            for (const BenchRow& row : results.rows)
+                if (row.cell.scene.name == scene.name && row.cell.mode == mode &&
+                    row.cell.interpolation == interpolation && isShown(config, row.cell))
+                    curve.points.push_back({static_cast<double>(row.cell.tessellation),
+                                            row.accuracy.rmse, ""});
+            series.push_back(std::move(curve));
+        }
+    ChartAxes axes;
+    axes.title = fmt::format("textured plane at a grazing angle: error by subdivision ({} {}, {})",
+                             cli::toString(shownBackend(config)), toString(shownPrecision(config)),
+                             sizeText(referenceSize(config)));
+    axes.xLabel = "quads per side";
+    axes.yLabel = "RMSE against the exact image, 8-bit steps";
+    axes.logX = true;
+    axes.logY = true;
+    return drawChart(axes, series);
+}
+
+// The first scene's shown cells: a row per mode, a column per tessellation, each the render
+// and its difference heatmap against the exact image.
+Image contactSheet(const BenchResults& results) {
+    const BenchConfig& config = results.config;
+    const BenchScene& scene = config.scenes.front();
+    ContactSheet sheet;
+    sheet.title = fmt::format("{}: renders and their errors against the exact image ({} {}, {})",
+                              scene.name, cli::toString(shownBackend(config)),
+                              toString(shownPrecision(config)), sizeText(referenceSize(config)));
+    for (ShadingMode mode : config.modes) sheet.rowHeaders.push_back(toString(mode));
+    for (int t : scene.tessellations) sheet.columnHeaders.push_back(std::to_string(t));
+    sheet.imageLabels = {"render", "error"};
+    sheet.keyTitle = "error heatmap:";
+    sheet.key = heatmapKey();
+    // What the renders are cleared to (bench_matrix.cpp: 0.1 grey, alpha 0, as unorm8).
+    const Rgba8 background{26, 26, 26, 0};
+    sheet.cells.assign(config.modes.size(), std::vector<ContactCell>(scene.tessellations.size()));
+    for (const auto& [index, image] : results.images) {
+        const BenchRow& row = results.rows[index];
+        const auto mode = std::find(config.modes.begin(), config.modes.end(), row.cell.mode);
+        const auto column = std::find(scene.tessellations.begin(), scene.tessellations.end(), row.cell.tessellation);
+        if (row.cell.scene.name != scene.name || mode == config.modes.end() || column == scene.tessellations.end())
+            continue;
+        const ExactImage* exact = results.exactFor(row.cell);
+        ContactCell& cell = sheet.cells[static_cast<std::size_t>(mode - config.modes.begin())]
+                                       [static_cast<std::size_t>(column - scene.tessellations.begin())];
+        cell.images = {image, exact ? differenceHeatmap(image, exact->result.color, background) : Image()};
+        cell.caption = fmt::format("RMSE {:.2f}, highlight {:.2f}\n{:.2f} ms, {} triangles",
+                                   row.accuracy.rmse, row.accuracy.highlightRmse,
+                                   row.timing.medianMs, row.triangles);
+    }
+    return drawContactSheet(sheet);
+}
+
+} // namespace
+
+Figures drawFigures(const BenchResults& results) {
+    Figures figures;
+    const BenchConfig& config = results.config;
+    if (config.scenes.empty()) return figures;
+    figures.images.emplace_back("pareto.png", paretoChart(results, config.scenes.front()));
+    for (const BenchScene& scene : config.scenes)
+        if (scene.interpolationStudy)
+            figures.images.emplace_back("perspective.png", perspectiveChart(results, scene));
+    figures.images.emplace_back("contact-sheet.png", contactSheet(results));
+    return figures;
+}
+
+} // namespace shadelab::bench

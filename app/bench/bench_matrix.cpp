@@ -1,0 +1,161 @@
+#include "bench/bench_matrix.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "scene/procedural_scene.h"
+
+namespace shadelab::bench {
+
+std::vector<int> defaultTessellations(AnalyticSurface::Kind kind) {
+    switch (kind) {
+    case AnalyticSurface::Kind::Sphere:
+    case AnalyticSurface::Kind::Torus: return {8, 16, 32, 64, 128, 256, 512, 1024};
+    case AnalyticSurface::Kind::Plane: return {1, 2, 4, 8, 16, 32, 64, 128};
+    case AnalyticSurface::Kind::Teapot: return {2, 4, 8, 16, 32, 64};
+    }
+    return {};
+}
+
+BenchScene benchScene(const std::string& name) {
+    BenchScene scene;
+    scene.name = name;
+    if (name == "sphere") scene.kind = AnalyticSurface::Kind::Sphere;
+    else if (name == "torus") scene.kind = AnalyticSurface::Kind::Torus;
+    else if (name == "plane") scene.kind = AnalyticSurface::Kind::Plane;
+    else if (name == "teapot") scene.kind = AnalyticSurface::Kind::Teapot;
+    else if (name == "facet") scene.kind = AnalyticSurface::Kind::Plane;
+    else throw Error("--scenes: unknown scene '{}' (sphere, torus, plane, teapot, facet)", name);
+    scene.tessellations = defaultTessellations(scene.kind);
+    scene.interpolationStudy = name == "plane";
+    if (name == "facet") {
+        scene.textured = false;
+        scene.distant = true;
+        scene.tessellations = {1, 4};
+    }
+    return scene;
+}
+
+BenchConfig fullConfig() {
+    BenchConfig config;
+    for (const char* name : {"sphere", "torus", "plane", "teapot", "facet"})
+        config.scenes.push_back(benchScene(name));
+    config.modes = {std::begin(kAllShadingModes), std::end(kAllShadingModes)};
+    config.backends = {cli::BackendKind::Egl, cli::BackendKind::Osmesa, cli::BackendKind::Cpu};
+    config.precisions = {Precision::Highp, Precision::Mediump};
+    config.sizes = {{400, 300}, {800, 600}, {1920, 1080}};
+    for (BenchScene& scene : config.scenes)
+        if (scene.name != "sphere") scene.sizes = {{800, 600}};
+    return config;
+}
+
+BenchConfig quickConfig() {
+    BenchConfig config;
+    BenchScene sphere = benchScene("sphere");
+    sphere.tessellations = {8, 16, 32, 64};
+    BenchScene plane = benchScene("plane");
+    plane.tessellations = {1, 4, 16};
+    BenchScene facet = benchScene("facet");
+    facet.tessellations = {1};
+    config.scenes = {sphere, plane, facet};
+    config.modes = {std::begin(kAllShadingModes), std::end(kAllShadingModes)};
+    config.backends = {cli::BackendKind::Egl, cli::BackendKind::Cpu};
+    config.precisions = {Precision::Highp, Precision::Mediump};
+    config.sizes = {{320, 240}};
+    config.frames = 8;
+    config.cpuFrames = 2;
+    config.warmup = 2;
+    config.repeats = 2;
+    config.quick = true;
+    return config;
+}
+
+std::string BenchCell::label() const {
+    std::string text = fmt::format("{}:{} {} {} {} {}x{}", scene.name, tessellation, toString(mode),
+                                   cli::toString(backend), toString(precision), size.width,
+                                   size.height);
+    if (scene.interpolationStudy) text += fmt::format(" {}", toString(interpolation));
+    return text;
+}
+
+std::vector<BenchCell> expandMatrix(const BenchConfig& config) {
+    std::vector<BenchCell> cells;
+    for (const BenchScene& scene : config.scenes) {
+        std::vector<Interpolation> interpolations{Interpolation::Perspective};
+        if (scene.interpolationStudy) interpolations.push_back(Interpolation::Screen);
+        for (int tessellation : scene.tessellations)
+            for (const Size& size : sizesOf(scene, config))
+                for (cli::BackendKind backend : config.backends)
+                    for (Precision precision : config.precisions)
+                        for (ShadingMode mode : config.modes)
+                            for (Interpolation interpolation : interpolations)
+                                cells.push_back({scene, mode, tessellation, backend, precision,
+                                                 interpolation, size});
+    }
+    return cells;
+}
+
+const std::vector<Size>& sizesOf(const BenchScene& scene, const BenchConfig& config) {
+    return scene.sizes.empty() ? config.sizes : scene.sizes;
+}
+
+RenderSettings cellSettings(const BenchCell& cell, const BenchConfig& config) {
+    RenderSettings settings;
+    settings.width = cell.size.width;
+    settings.height = cell.size.height;
+    settings.mode = cell.mode;
+    settings.precision = cell.precision;
+    settings.interpolation = cell.interpolation;
+    settings.shininess = config.shininess;
+    settings.background = vec4(0.1f, 0.1f, 0.1f, 0.0f); // alpha 0: coverage is alpha > 0
+    if (cell.scene.distant) {
+        // 1000 radii away along the default framing direction, the field of view narrowed to
+        // frame the plane (radius 2 sqrt 2) as the default camera would.
+        const double radius = 2.0 * std::sqrt(2.0), distance = 1000.0 * radius;
+        settings.eye = glm::normalize(dvec3(0.35, 0.45, 1.0)) * distance;
+        settings.target = dvec3(0.0);
+        settings.fovYDegrees = glm::degrees(2.0 * std::asin(1.1 * radius / distance));
+        settings.znear = distance - 1.5 * radius;
+        settings.zfar = distance + 1.5 * radius;
+    } else if (cell.scene.kind == AnalyticSurface::Kind::Plane) {
+        // The grazing view of the pixel suite's perspective case (tests/pixel).
+        settings.eye = dvec3(0.0, 0.4, 2.2);
+        settings.target = dvec3(0.0, 0.0, -0.5);
+    }
+    return settings;
+}
+
+Frame cellFrame(const Scene& framing, const BenchCell& cell, const BenchConfig& config) {
+    Frame frame = resolveFrame(framing, cellSettings(cell, config));
+    if (cell.scene.distant) {
+        // The default light's direction from the scene's centre (up and to the left of the
+        // camera), at infinity.
+        for (LightEye& light : frame.lights)
+            light.position = vec4(glm::normalize(vec3(-0.6f, 0.6f, 1.0f)), 0.0f);
+    }
+    return frame;
+}
+
+Scene benchSceneAt(const BenchScene& scene, int tessellation) {
+    ProceduralSpec spec;
+    spec.kind = scene.kind;
+    spec.tessellation = tessellation;
+    Scene built = proceduralScene(spec);
+    if (!scene.textured) {
+        for (Material& material : built.materials) material.baseColorTexture = -1;
+        built.textures.clear();
+        built.images.clear();
+    }
+    return built;
+}
+
+Scene framingScene(const BenchScene& scene) {
+    const int fine = scene.kind == AnalyticSurface::Kind::Teapot  ? 16
+                     : scene.kind == AnalyticSurface::Kind::Plane ? 1
+                                                                  : 256;
+    return benchSceneAt(scene, fine);
+}
+
+} // namespace shadelab::bench

@@ -1,0 +1,92 @@
+#pragma once
+// What `shadelab bench` measures: a matrix of cells, scene x shading mode x tessellation x
+// backend x precision x size (x interpolation on the textured plane), each timed and compared
+// with the exact image of its scene (app/exact/).
+#include <string>
+#include <vector>
+
+#include "cli/backends.h"
+#include "scene/analytic.h"
+#include "scene/scene.h"
+#include "shading/frame.h"
+#include "shading/settings.h"
+
+namespace shadelab::bench {
+
+struct Size {
+    int width = 0, height = 0;
+};
+
+// One scene of the matrix: a procedural shape at several tessellations, with its camera.
+struct BenchScene {
+    std::string name; // "sphere", "torus", "plane", "teapot", "facet" (untextured plane, distant)
+    AnalyticSurface::Kind kind = AnalyticSurface::Kind::Sphere;
+    std::vector<int> tessellations; // coarse to fine
+    // The textured plane at a grazing angle is the lecture's perspective-distortion study:
+    // its cells come with both interpolations.
+    bool interpolationStudy = false;
+    bool textured = true; // the plane's checker texture (off: plain white)
+    // A directional light and a viewer 1000 radii away with a narrow field of view: where the
+    // lecture says flat shading is exact on faceted geometry.
+    bool distant = false;
+    // Sizes for this scene only (empty: the config's). The full matrix measures every size on
+    // the sphere and the others at the reference size, to keep the run in minutes.
+    std::vector<Size> sizes;
+};
+
+
+struct BenchConfig {
+    std::vector<BenchScene> scenes;
+    std::vector<ShadingMode> modes;
+    std::vector<cli::BackendKind> backends;
+    std::vector<Precision> precisions;
+    std::vector<Size> sizes;
+    float shininess = 32.0f; // the lecture's
+    int frames = 10;    // timed frames per cell and round (GPU)
+    int cpuFrames = 1;  // the CPU reference is ~10x slower per frame
+    int warmup = 3;     // untimed frames before the first round
+    int repeats = 3;    // rounds; each cell's frames are measured once per round
+    int exactSamples = 4; // the exact image's N x N samples per pixel
+    bool quick = false;
+};
+
+// The matrix: sphere, torus, plane and teapot; all modes; egl, osmesa and cpu;
+// highp and mediump; 400x300, 800x600 and 1920x1080.
+BenchConfig fullConfig();
+// A small matrix for tests and a first look, under a minute on two cores.
+BenchConfig quickConfig();
+
+// The default tessellation ladder of a shape, coarse to fine.
+std::vector<int> defaultTessellations(AnalyticSurface::Kind kind);
+BenchScene benchScene(const std::string& name); // throws Error for an unknown name
+
+// One cell of the matrix.
+struct BenchCell {
+    BenchScene scene;
+    ShadingMode mode = ShadingMode::Phong;
+    int tessellation = 0;
+    cli::BackendKind backend = cli::BackendKind::Egl;
+    Precision precision = Precision::Highp;
+    Interpolation interpolation = Interpolation::Perspective;
+    Size size;
+    std::string label() const; // "sphere:64 phong egl highp 800x600"
+};
+
+std::vector<BenchCell> expandMatrix(const BenchConfig& config);
+const std::vector<Size>& sizesOf(const BenchScene& scene, const BenchConfig& config);
+
+// The render settings of a cell: the scene's camera, background alpha 0 (coverage), the
+// config's shininess.
+RenderSettings cellSettings(const BenchCell& cell, const BenchConfig& config);
+// The cell's frame, resolved against `framing` (one scene per BenchScene for every
+// tessellation), with the distant light of a `distant` scene.
+Frame cellFrame(const Scene& framing, const BenchCell& cell, const BenchConfig& config);
+
+// The scene of a cell at a tessellation (procedural, with the BenchScene's variations).
+Scene benchSceneAt(const BenchScene& scene, int tessellation);
+// One camera and light per scene for every tessellation and for the exact image, so errors
+// compare like with like: the scene at a fine tessellation, whose bounding sphere is the
+// surface's to within a few parts in 10^5.
+Scene framingScene(const BenchScene& scene);
+
+} // namespace shadelab::bench

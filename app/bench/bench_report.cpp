@@ -1,0 +1,303 @@
+#include "bench/bench_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+namespace shadelab::bench {
+namespace fs = std::filesystem;
+namespace {
+
+std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
+
+std::string cpuModel() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown CPU";
+}
+
+const BenchScene* sceneNamed(const BenchConfig& config, const std::string& name) {
+    for (const BenchScene& scene : config.scenes)
+        if (scene.name == name) return &scene;
+    return nullptr;
+}
+
+bool hasMode(const BenchConfig& config, ShadingMode mode) {
+    return std::find(config.modes.begin(), config.modes.end(), mode) != config.modes.end();
+}
+
+// The shown cell of a scene, mode and tessellation (bench_run.h's isShown).
+const BenchRow* shownRow(const BenchResults& results, const std::string& scene, ShadingMode mode,
+                         int tessellation, Interpolation interpolation = Interpolation::Perspective) {
+    const BenchConfig& c = results.config;
+    return findRow(results, scene, mode, tessellation, shownBackend(c), shownPrecision(c),
+                   referenceSize(c), interpolation);
+}
+
+// 1. At which tessellation Gouraud's error falls under Phong's at the coarsest level, over
+// the whole footprint and in the highlight.
+std::string gouraudAgainstPhong(const BenchResults& results, const BenchScene& sphere) {
+    const int coarsest = sphere.tessellations.front();
+    const BenchRow* phong = shownRow(results, sphere.name, ShadingMode::Phong, coarsest);
+    if (!phong) return "";
+    const auto firstBelow = [&](double Accuracy::*metric) -> const BenchRow* {
+        for (int t : sphere.tessellations) {
+            const BenchRow* gouraud = shownRow(results, sphere.name, ShadingMode::Gouraud, t);
+            if (gouraud && gouraud->accuracy.*metric < phong->accuracy.*metric) return gouraud;
+        }
+        return nullptr;
+    };
+    const auto verdict = [&](const BenchRow* gouraud, double Accuracy::*metric) {
+        if (!gouraud)
+            return fmt::format("stays above it up to the finest tessellation measured ({} segments)",
+                               sphere.tessellations.back());
+        return fmt::format("gets under it at **{} segments** ({:.2f}; {}x the triangles, {:.2f} ms a "
+                           "frame against Phong's {:.2f} ms)",
+                           gouraud->cell.tessellation, gouraud->accuracy.*metric,
+                           gouraud->triangles / std::max<std::size_t>(phong->triangles, 1),
+                           gouraud->timing.medianMs, phong->timing.medianMs);
+    };
+    return fmt::format(
+        "- **Gouraud against Phong.** On the shiny sphere (shininess {}), Phong at the coarsest "
+        "tessellation, {} segments, is {:.2f} steps RMS from the exact image over the sphere and "
+        "{:.2f} in the highlight. Over the sphere, Gouraud {}. In the highlight, Gouraud {}. "
+        "(The whole-sphere figure includes the polygonal silhouette, which is the same for "
+        "every mode.)\n",
+        results.config.shininess, coarsest, phong->accuracy.rmse, phong->accuracy.highlightRmse,
+        verdict(firstBelow(&Accuracy::rmse), &Accuracy::rmse),
+        verdict(firstBelow(&Accuracy::highlightRmse), &Accuracy::highlightRmse));
+}
+
+// 2. What Phong costs over Gouraud per fragment on llvmpipe: at the largest size, where the
+// fragments dominate, per tessellation; the median of the ratios.
+std::string phongCost(const BenchResults& results, const BenchScene& sphere) {
+    const BenchConfig& c = results.config;
+    if (c.sizes.empty()) return "";
+    const Size largest = *std::max_element(c.sizes.begin(), c.sizes.end(), [](Size a, Size b) {
+        return a.width * a.height < b.width * b.height;
+    });
+    std::vector<double> ratios, extraNs;
+    std::string perTessellation;
+    for (int t : sphere.tessellations) {
+        const BenchRow* g = findRow(results, sphere.name, ShadingMode::Gouraud, t, shownBackend(c),
+                                    shownPrecision(c), largest);
+        const BenchRow* p = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c),
+                                    shownPrecision(c), largest);
+        if (!g || !p || g->timing.medianMs <= 0.0 || p->coveredPixels == 0) continue;
+        ratios.push_back(p->timing.medianMs / g->timing.medianMs);
+        extraNs.push_back((p->timing.medianMs - g->timing.medianMs) * 1e6 / static_cast<double>(p->coveredPixels));
+        perTessellation += fmt::format("{}{}: {:.2f}x", perTessellation.empty() ? "" : ", ", t, ratios.back());
+    }
+    if (ratios.empty()) return "";
+    return fmt::format(
+        "- **What Phong costs.** On {} at {}, a Phong frame takes a median **{:.2f}x** a Gouraud "
+        "frame of the same sphere (per tessellation: {}), about **{:.1f} ns more per covered "
+        "pixel** (median). Phong evaluates the lighting per fragment, Gouraud per vertex, so the "
+        "ratio {} as the tessellation rises from {} to {} ({:.2f}x to {:.2f}x).\n",
+        cli::toString(shownBackend(c)), sizeText(largest), quantile(ratios, 0.5), perTessellation,
+        quantile(extraNs, 0.5), ratios.back() < ratios.front() ? "narrows" : "does not narrow",
+        sphere.tessellations.front(), sphere.tessellations.back(), ratios.front(), ratios.back());
+}
+
+// 3. How error falls with subdivision: the exponent k of error ~ n^-k between the coarsest
+// level and the one before the error stops falling by more than 10%.
+std::string errorBySubdivision(const BenchResults& results, const BenchScene& sphere) {
+    std::string text = fmt::format("- **Error by subdivision** ({}, RMS steps from the exact image "
+                                   "at each tessellation):\n",
+                                   sphere.name);
+    for (ShadingMode mode : results.config.modes) {
+        std::vector<std::pair<int, double>> points;
+        for (int t : sphere.tessellations)
+            if (const BenchRow* row = shownRow(results, sphere.name, mode, t)) points.emplace_back(t, row->accuracy.rmse);
+        if (points.size() < 2) continue;
+        std::size_t last = 1;
+        while (last + 1 < points.size() && points[last + 1].second < 0.9 * points[last].second) ++last;
+        const double k = -std::log(points[last].second / points[0].second) /
+                         std::log(static_cast<double>(points[last].first) / points[0].first);
+        std::string values;
+        for (const auto& [t, rmse] : points) values += fmt::format("{}{}: {:.2f}", values.empty() ? "" : ", ", t, rmse);
+        text += fmt::format("  - {}: {}; from {} to {} segments the error goes as n^-{:.2f}{}.\n",
+                            toString(mode), values, points[0].first, points[last].first, k,
+                            last + 1 < points.size()
+                                ? fmt::format(", then levels off near {:.2f} (the 8-bit floor, edges "
+                                              "and the texture-free shading's own rounding)",
+                                              points.back().second)
+                                : "");
+    }
+    return text;
+}
+
+// 4. Where flat is exact: the untextured facet under a distant light and viewer.
+std::string flatExact(const BenchResults& results) {
+    const BenchScene* facet = sceneNamed(results.config, "facet");
+    const BenchScene* sphere = sceneNamed(results.config, "sphere");
+    if (!facet || !hasMode(results.config, ShadingMode::Flat) || !hasMode(results.config, ShadingMode::Phong))
+        return "";
+    const int t = facet->tessellations.front();
+    const BenchRow* flat = shownRow(results, facet->name, ShadingMode::Flat, t);
+    const BenchRow* phong = shownRow(results, facet->name, ShadingMode::Phong, t);
+    if (!flat || !phong) return "";
+    std::string text = fmt::format(
+        "- **Where flat is exact.** A flat facet (the untextured plane, {} quad(s) per side) lit "
+        "by a directional light and seen from 1000 radii away: flat is {:.2f} steps RMS from the "
+        "exact image (max {:.0f}), Phong {:.2f} (max {:.0f}): the same, because N, L and V are "
+        "constant over the face, so the one colour per face is the true one.",
+        t, flat->accuracy.interiorRmse, flat->accuracy.interiorMaxError, phong->accuracy.interiorRmse,
+        phong->accuracy.interiorMaxError);
+    if (sphere) {
+        const BenchRow* flatSphere = shownRow(results, sphere->name, ShadingMode::Flat, sphere->tessellations.back());
+        if (flatSphere)
+            text += fmt::format(" On the curved sphere with a near light, flat is still {:.2f} steps RMS "
+                                "off at {} segments.",
+                                flatSphere->accuracy.rmse, sphere->tessellations.back());
+    }
+    return text + " (Errors here are over fully covered pixels.)\n";
+}
+
+// 5. Perspective distortion on the textured plane.
+std::string perspectiveDistortion(const BenchResults& results) {
+    const BenchScene* plane = sceneNamed(results.config, "plane");
+    if (!plane || !hasMode(results.config, ShadingMode::Phong)) return "";
+    std::string screen, perspective;
+    for (int t : plane->tessellations) {
+        const BenchRow* s = shownRow(results, plane->name, ShadingMode::Phong, t, Interpolation::Screen);
+        const BenchRow* p = shownRow(results, plane->name, ShadingMode::Phong, t, Interpolation::Perspective);
+        if (!s || !p) continue;
+        screen += fmt::format("{}{}: {:.2f}", screen.empty() ? "" : ", ", t, s->accuracy.rmse);
+        perspective += fmt::format("{}{}: {:.2f}", perspective.empty() ? "" : ", ", t, p->accuracy.rmse);
+    }
+    if (screen.empty()) return "";
+    return fmt::format("- **Perspective distortion** (the textured plane at a grazing angle, Phong, RMS "
+                       "steps by quads per side). Screen-space interpolation: {}. Perspective-correct: "
+                       "{}. Subdividing is the lecture's remedy for the screen-space error; the "
+                       "perspective-correct error that remains is texture filtering (GL's trilinear "
+                       "mipmaps against the exact image's supersampled base level).\n",
+                       screen, perspective);
+}
+
+// 6. mediump: llvmpipe's real fp16 and the CPU's half emulation against exact, on the
+// finest sphere (where the tessellation's own error is smallest); and what it costs.
+std::string mediump(const BenchResults& results, const BenchScene& sphere) {
+    const BenchConfig& c = results.config;
+    const auto has = [&](Precision p) {
+        return std::find(c.precisions.begin(), c.precisions.end(), p) != c.precisions.end();
+    };
+    if (!has(Precision::Mediump) || !has(Precision::Highp) || !hasMode(c, ShadingMode::Phong)) return "";
+    const Size size = referenceSize(c);
+    const int finest = sphere.tessellations.back();
+    std::string errors;
+    for (cli::BackendKind backend : c.backends) {
+        const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, finest, backend, Precision::Highp, size);
+        const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, finest, backend, Precision::Mediump, size);
+        if (!h || !m) continue;
+        errors += fmt::format("{}{} {}: {:.2f} RMS (max {:.0f}) on fully covered pixels against highp's "
+                              "{:.2f} (max {:.0f}), {:.2f} against {:.2f} in the highlight",
+                              errors.empty() ? "" : "; ", cli::toString(backend),
+                              backend == cli::BackendKind::Cpu ? "half emulation" : "mediump (real fp16)",
+                              m->accuracy.interiorRmse, m->accuracy.interiorMaxError, h->accuracy.interiorRmse,
+                              h->accuracy.interiorMaxError, m->accuracy.highlightRmse, h->accuracy.highlightRmse);
+    }
+    if (errors.empty()) return "";
+    std::vector<double> costRatios;
+    for (const BenchRow& m : results.rows) {
+        if (m.cell.precision != Precision::Mediump || m.cell.backend == cli::BackendKind::Cpu) continue;
+        const BenchRow* h = findRow(results, m.cell.scene.name, m.cell.mode, m.cell.tessellation, m.cell.backend,
+                                    Precision::Highp, m.cell.size, m.cell.interpolation);
+        if (h && h->timing.medianMs > 0.0) costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
+    }
+    std::string text = fmt::format("- **mediump** (Phong sphere, {} segments, {}): {}.", finest, sizeText(size), errors);
+    if (!costRatios.empty()) {
+        const double ratio = quantile(costRatios, 0.5);
+        text += fmt::format(" {}: a mediump frame takes a median **{:.2f}x** the highp frame of the same "
+                            "cell (range {:.2f}x to {:.2f}x over {} GPU cells).",
+                            ratio > 1.0 ? "On llvmpipe mediump is not the cheaper option"
+                                        : "On llvmpipe mediump is the cheaper option here",
+                            ratio, quantile(costRatios, 0.0), quantile(costRatios, 1.0), costRatios.size());
+    }
+    return text + "\n";
+}
+
+std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
+    const BenchConfig& c = results.config;
+    std::string text = fmt::format("\n### {} ({} {}, {})\n\n", scene.name, cli::toString(shownBackend(c)),
+                                   toString(shownPrecision(c)), sizeText(referenceSize(c)));
+    text += "| mode | tessellation | interpolation | triangles | frame ms median [q1, q3] | first frame ms | RMSE | max | p99 | highlight RMSE | silhouette % |\n";
+    text += "|---|---:|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
+    for (const BenchRow& row : results.rows) {
+        if (row.cell.scene.name != scene.name || !isShown(c, row.cell)) continue;
+        text += fmt::format("| {} | {} | {} | {} | {:.3f} [{:.3f}, {:.3f}] | {:.1f} | {:.2f} | {:.0f} | {:.0f} | {:.2f} | {:.3f} |\n",
+                            toString(row.cell.mode), row.cell.tessellation, toString(row.cell.interpolation),
+                            row.triangles, row.timing.medianMs, row.timing.q1Ms, row.timing.q3Ms,
+                            row.timing.firstFrameMs, row.accuracy.rmse, row.accuracy.maxError,
+                            row.accuracy.p99Error, row.accuracy.highlightRmse,
+                            row.accuracy.silhouetteMismatchPercent());
+    }
+    return text;
+}
+
+} // namespace
+
+const BenchRow* findRow(const BenchResults& results, const std::string& scene, ShadingMode mode,
+                        int tessellation, cli::BackendKind backend, Precision precision, Size size,
+                        Interpolation interpolation) {
+    for (const BenchRow& row : results.rows) {
+        const BenchCell& c = row.cell;
+        if (c.scene.name == scene && c.mode == mode && c.tessellation == tessellation &&
+            c.backend == backend && c.precision == precision && c.size.width == size.width &&
+            c.size.height == size.height && c.interpolation == interpolation)
+            return &row;
+    }
+    return nullptr;
+}
+
+std::string markdownReport(const BenchResults& results, const fs::path& outDir, const fs::path& reportPath) {
+    const BenchConfig& c = results.config;
+    const fs::path reportDir = reportPath.has_parent_path() ? reportPath.parent_path() : fs::path(".");
+    const std::string links = fs::relative(fs::absolute(outDir), fs::absolute(reportDir)).generic_string();
+    std::string text = "# The speed-for-accuracy trade, measured\n\n";
+    text += "<!-- Generated by `shadelab bench`; do not edit: rerun it. -->\n\n";
+    std::string sizes, backends;
+    for (Size s : c.sizes) sizes += (sizes.empty() ? "" : ", ") + sizeText(s);
+    for (cli::BackendKind b : c.backends) backends += fmt::format("{}{}", backends.empty() ? "" : ", ", cli::toString(b));
+    text += fmt::format(
+        "Generated by `build/shadelab bench{} --out {} --markdown {}` in {:.0f} s on {} ({} hardware "
+        "threads). {} cells: scenes ",
+        c.quick ? " --quick" : "", outDir.generic_string(), reportPath.generic_string(), results.totalSeconds,
+        cpuModel(), std::thread::hardware_concurrency(), results.rows.size());
+    for (std::size_t i = 0; i < c.scenes.size(); ++i) text += fmt::format("{}{}", i ? ", " : "", c.scenes[i].name);
+    text += fmt::format("; backends {}; sizes {}; shininess {}. GPU cells: {} warm-up frames, then {} "
+                        "round(s) of {} timed frames (draw + glFinish; readback timed apart); cpu "
+                        "cells: {} frames a round. Errors are against the exact image ({}x{} "
+                        "ray-cast samples per pixel, `--backend exact`), in 8-bit steps over the "
+                        "object's footprint. The whole table: [bench.csv]({}/bench.csv), "
+                        "[bench.json]({}/bench.json).\n\n",
+                        backends, sizes, c.shininess, c.warmup, c.repeats, c.frames, c.cpuFrames,
+                        c.exactSamples, c.exactSamples, links, links);
+    for (const auto& [name, description] : results.backendDescriptions)
+        text += fmt::format("- {}: {}\n", name, description);
+    text += "\n## Reading\n\n";
+    if (const BenchScene* sphere = sceneNamed(c, "sphere")) {
+        if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong)) {
+            text += gouraudAgainstPhong(results, *sphere);
+            text += phongCost(results, *sphere);
+        }
+        text += errorBySubdivision(results, *sphere);
+        text += mediump(results, *sphere);
+    }
+    text += flatExact(results);
+    text += perspectiveDistortion(results);
+    text += "\n## Pictures\n\n";
+    text += fmt::format("![Pareto chart: frame time against error]({}/pareto.png)\n\n", links);
+    if (sceneNamed(c, "plane")) text += fmt::format("![Perspective distortion by subdivision]({}/perspective.png)\n\n", links);
+    text += fmt::format("![Contact sheet: renders and error heatmaps, mode by tessellation]({}/contact-sheet.png)\n", links);
+    text += "\n## Tables\n";
+    for (const BenchScene& scene : c.scenes) text += sceneTable(results, scene);
+    return text;
+}
+
+} // namespace shadelab::bench

@@ -1,0 +1,22 @@
+#pragma once
+// The bench's Markdown report (docs/trade.md): how it was made, a short reading of the
+// numbers computed from them (so it stays true when the numbers change), the pictures and
+// the tables of the shown cells.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "bench/bench_run.h"
+
+namespace shadelab::bench {
+
+// `outDir` holds the PNGs; links are made relative to the report's folder.
+std::string markdownReport(const BenchResults& results, const std::filesystem::path& outDir,
+                           const std::filesystem::path& reportPath);
+
+// The row of a cell, if measured.
+const BenchRow* findRow(const BenchResults& results, const std::string& scene, ShadingMode mode,
+                        int tessellation, cli::BackendKind backend, Precision precision, Size size,
+                        Interpolation interpolation = Interpolation::Perspective);
+
+} // namespace shadelab::bench

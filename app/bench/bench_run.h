@@ -1,0 +1,71 @@
+#pragma once
+// Runs a bench matrix (bench/bench_matrix.h): times every cell and measures its error against
+// the exact image of its scene.
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/accuracy.h"
+#include "bench/bench_matrix.h"
+#include "core/image.h"
+
+namespace shadelab::bench {
+
+// Frame times of one cell, in milliseconds.
+struct Timing {
+    std::vector<double> framesMs;      // every timed frame of every round
+    std::vector<double> roundMediansMs; // the median of each round
+    double medianMs = 0.0, q1Ms = 0.0, q3Ms = 0.0, minMs = 0.0, maxMs = 0.0;
+    double readbackMedianMs = 0.0; // GPU: glReadPixels and the row flip, timed apart; cpu: 0
+    double firstFrameMs = 0.0;     // a fresh renderer's first image: shader compilation, upload,
+                                   // framebuffer, draw, readback (cpu: the first render)
+};
+
+struct BenchRow {
+    BenchCell cell;
+    std::size_t triangles = 0;
+    std::size_t coveredPixels = 0; // alpha > 0 in the image: the fragments that land
+    Timing timing;
+    Accuracy accuracy;
+    double trianglesPerSecond() const;
+    double fragmentsPerSecond() const;
+};
+
+struct ExactImage {
+    std::string scene;
+    Size size;
+    exact::ExactResult result;
+    double renderSeconds = 0.0;
+};
+
+struct BenchResults {
+    BenchConfig config;
+    std::vector<BenchRow> rows;
+    std::vector<ExactImage> exactImages;
+    std::map<std::string, std::string> backendDescriptions; // "egl" -> "OpenGL ES 3.2 Mesa ..."
+    // The readback of the cells the contact sheet shows (see keepsImage()), by row index.
+    std::map<std::size_t, Image> images;
+    double totalSeconds = 0.0;
+
+    const ExactImage* exactFor(const BenchCell& cell) const;
+};
+
+// What the charts, the contact sheet and the report's reading look at: the first GPU backend
+// (cpu if none), highp (if measured), the middle size.
+cli::BackendKind shownBackend(const BenchConfig& config);
+Precision shownPrecision(const BenchConfig& config);
+Size referenceSize(const BenchConfig& config);
+bool isShown(const BenchConfig& config, const BenchCell& cell); // backend, precision and size
+// Which cells keep their image: the shown cells of the first scene with perspective
+// interpolation: the contact sheet's mode x tessellation grid.
+bool keepsImage(const BenchConfig& config, const BenchCell& cell);
+
+// `progress(done, total, label)` is called before each measuring step.
+using ProgressCallback = std::function<void(int done, int total, const std::string& label)>;
+BenchResults runBench(const BenchConfig& config, const ProgressCallback& progress = {});
+
+// Quantiles of unsorted values by linear interpolation (q in 0..1); 0 for none.
+double quantile(std::vector<double> values, double q);
+
+} // namespace shadelab::bench

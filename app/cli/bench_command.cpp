@@ -1,0 +1,201 @@
+// shadelab bench: the speed-for-accuracy trade, measured (app/bench/). Times every cell of a
+// matrix, compares its image with the exact one, writes the table as CSV and JSON, the
+// charts and the contact sheet, and optionally a Markdown report (docs/trade.md).
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "bench/bench_figures.h"
+#include "bench/bench_report.h"
+#include "bench/bench_run.h"
+#include "bench/bench_table.h"
+#include "bench/progress.h"
+#include "cli/commands.h"
+#include "cli/render_options.h"
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/image_io.h"
+#include "gpu/platform/context.h"
+
+namespace shadelab::cli {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> items;
+    std::stringstream stream(text);
+    std::string item;
+    while (std::getline(stream, item, ','))
+        if (!item.empty()) items.push_back(item);
+    return items;
+}
+
+int parsePositive(const std::string& option, const std::string& text, int maximum) {
+    int value = 0;
+    const char* end = text.data() + text.size();
+    const auto [stop, ec] = std::from_chars(text.data(), end, value);
+    if (ec != std::errc() || stop != end || value < 1 || value > maximum)
+        throw Error("{} '{}': expected whole numbers from 1 to {}", option, text, maximum);
+    return value;
+}
+
+struct BenchCommand {
+    bool quick = false;
+    std::string out = ".";
+    std::optional<std::string> scenes, modes, tessellations, backends, precisions, sizes, markdown;
+    std::optional<int> frames, repeats, samples;
+    std::optional<double> shininess;
+    bool noProgress = false;
+
+    bench::BenchConfig config() const {
+        bench::BenchConfig c = quick ? bench::quickConfig() : bench::fullConfig();
+        if (scenes) {
+            c.scenes.clear();
+            for (const std::string& name : splitList(*scenes)) c.scenes.push_back(bench::benchScene(name));
+            if (c.scenes.empty()) throw Error("--scenes '{}': name at least one scene", *scenes);
+        }
+        if (tessellations) {
+            std::vector<int> ladder;
+            for (const std::string& t : splitList(*tessellations))
+                ladder.push_back(parsePositive("--tessellations", t, 4096));
+            if (ladder.empty()) throw Error("--tessellations '{}': name at least one", *tessellations);
+            for (bench::BenchScene& scene : c.scenes) {
+                const int minimum = scene.kind == AnalyticSurface::Kind::Plane    ? 1
+                                    : scene.kind == AnalyticSurface::Kind::Teapot ? 2
+                                                                                  : 4;
+                for (int t : ladder)
+                    if (t < minimum || (scene.kind == AnalyticSurface::Kind::Teapot && t > 512))
+                        throw Error("--tessellations {}: out of range for the {}", t, scene.name);
+                scene.tessellations = ladder;
+            }
+        }
+        if (modes) {
+            c.modes.clear();
+            for (const std::string& m : splitList(*modes)) {
+                if (m != "flat" && m != "gouraud" && m != "phong")
+                    throw Error("--modes: unknown mode '{}' (flat, gouraud, phong)", m);
+                c.modes.push_back(parseModes(m).front());
+            }
+            if (c.modes.empty()) throw Error("--modes '{}': name at least one mode", *modes);
+        }
+        if (backends) {
+            c.backends.clear();
+            for (const std::string& b : splitList(*backends)) {
+                if (b != "egl" && b != "osmesa" && b != "cpu")
+                    throw Error("--backends: unknown backend '{}' (egl, osmesa, cpu)", b);
+                c.backends.push_back(parseBackend(b));
+            }
+            if (c.backends.empty()) throw Error("--backends '{}': name at least one backend", *backends);
+        }
+        if (precisions) {
+            c.precisions.clear();
+            for (const std::string& p : splitList(*precisions)) {
+                if (p != "highp" && p != "mediump")
+                    throw Error("--precisions: unknown precision '{}' (highp, mediump)", p);
+                c.precisions.push_back(p == "mediump" ? Precision::Mediump : Precision::Highp);
+            }
+            if (c.precisions.empty()) throw Error("--precisions '{}': name at least one", *precisions);
+        }
+        if (sizes) {
+            c.sizes.clear();
+            for (const std::string& s : splitList(*sizes)) {
+                const std::size_t x = s.find('x');
+                if (x == std::string::npos) throw Error("--sizes: '{}' is not WIDTHxHEIGHT", s);
+                c.sizes.push_back({parsePositive("--sizes", s.substr(0, x), 8192),
+                                   parsePositive("--sizes", s.substr(x + 1), 8192)});
+            }
+            if (c.sizes.empty()) throw Error("--sizes '{}': name at least one size", *sizes);
+            for (bench::BenchScene& scene : c.scenes) scene.sizes.clear();
+        }
+        if (frames) c.frames = parsePositive("--frames", std::to_string(*frames), 100000);
+        if (repeats) c.repeats = parsePositive("--repeats", std::to_string(*repeats), 1000);
+        if (samples) c.exactSamples = parsePositive("--samples", std::to_string(*samples), 64);
+        if (shininess) {
+            if (!(std::isfinite(*shininess) && *shininess >= 0.0))
+                throw Error("--shininess {}: must be a finite number >= 0", *shininess);
+            c.shininess = static_cast<float>(*shininess);
+        }
+        return c;
+    }
+
+    int run() const {
+        const bench::BenchConfig c = config();
+        if (markdown && fs::path(*markdown).extension() != ".md")
+            throw Error("--markdown {}: the report must be a .md file", *markdown);
+        // What can fail is tried before the long run: the output folder, every GPU backend.
+        {
+            std::error_code ec;
+            fs::create_directories(out, ec);
+            if (ec || !fs::is_directory(out))
+                throw Error("--out {}: cannot create the folder{}", out, ec ? ": " + ec.message() : "");
+            if (::access(out.c_str(), W_OK) != 0)
+                throw Error("--out {}: the folder is not writable", out);
+        }
+        for (BackendKind backend : c.backends)
+            if (backend != BackendKind::Cpu)
+                gpu::createHeadlessContext(backend == BackendKind::Osmesa ? gpu::Backend::Osmesa
+                                                                          : gpu::Backend::Egl);
+        const std::size_t cellCount = bench::expandMatrix(c).size();
+        std::cerr << fmt::format("shadelab bench: {} cells, {} round(s) each, into {}\n", cellCount,
+                                 c.repeats, fs::path(out).string());
+        bench::ProgressBar bar(!noProgress);
+        const bench::BenchResults results = bench::runBench(
+            c, [&](int done, int total, const std::string& label) { bar.update(done, total, label); });
+        bar.finish();
+
+        // Everything is computed before anything is written; each file lands whole.
+        const fs::path dir(out);
+        const bench::Figures figures = bench::drawFigures(results);
+        writeFileAtomically(dir / "bench.csv", bench::csvText(results));
+        writeFileAtomically(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
+        for (const auto& [name, image] : figures.images) writePng(dir / name, image);
+        for (const bench::ExactImage& exact : results.exactImages)
+            writePng(dir / fmt::format("exact-{}-{}x{}.png", exact.scene, exact.size.width, exact.size.height),
+                     exact.result.color);
+        if (markdown) {
+            writeFileAtomically(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
+        }
+        std::cout << fmt::format("{} cells in {:.0f} s: wrote {} (bench.csv, bench.json", results.rows.size(),
+                                 results.totalSeconds, dir.string());
+        for (const auto& [name, image] : figures.images) std::cout << ", " << name;
+        std::cout << ")" << (markdown ? " and " + *markdown : std::string()) << '\n';
+        return kExitOk;
+    }
+};
+
+} // namespace
+
+Command addBenchCommand(CLI::App& app) {
+    auto command = std::make_shared<BenchCommand>();
+    CLI::App* sub = app.add_subcommand(
+        "bench", "measure the speed-for-accuracy trade: time and error against the exact image of "
+                 "every mode x tessellation x backend x precision x size");
+    sub->add_flag("--quick", command->quick,
+                  "a small matrix (sphere and plane, egl and cpu, 320x240) in under a minute");
+    sub->add_option("--out", command->out, "folder for bench.csv, bench.json and the PNGs")
+        ->capture_default_str();
+    sub->add_option("--markdown", command->markdown,
+                    "also write a Markdown report (docs/trade.md) linking the PNGs in --out");
+    sub->add_option("--scenes", command->scenes, "comma-separated: sphere, torus, plane, teapot");
+    sub->add_option("--modes", command->modes, "comma-separated: flat, gouraud, phong");
+    sub->add_option("--tessellations", command->tessellations,
+                    "comma-separated, for every scene (default: each scene's own ladder)");
+    sub->add_option("--backends", command->backends, "comma-separated: egl, osmesa, cpu");
+    sub->add_option("--precisions", command->precisions, "comma-separated: highp, mediump");
+    sub->add_option("--sizes", command->sizes, "comma-separated WxH list");
+    sub->add_option("--frames", command->frames, "timed GPU frames per cell and round");
+    sub->add_option("--repeats", command->repeats, "rounds over the cells");
+    sub->add_option("--samples", command->samples, "the exact image's N x N samples per pixel");
+    sub->add_option("--shininess", command->shininess, "Phong exponent of every scene (default 32)");
+    sub->add_flag("--no-progress", command->noProgress, "no progress bar even on a terminal");
+    return [command, sub]() { return sub->parsed() ? command->run() : -1; };
+}
+
+} // namespace shadelab::cli

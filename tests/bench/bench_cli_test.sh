@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# `shadelab bench` and `render --backend exact` from the command line: bad options get one
+# line naming the option and exit 2 before anything runs; exact renders procedural scenes and
+# refuses files without an analytic surface.
+# Usage: bench_cli_test.sh SHADELAB SOURCE_DIR
+set -uo pipefail
+shadelab=$1
+source_dir=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect_error "WHAT THE LINE MUST SAY" ARGS...: exit 2, one line on stderr containing it.
+expect_error() {
+    local needle=$1
+    shift
+    "$shadelab" "$@" >"$work/out" 2>"$work/err"
+    local code=$?
+    local lines
+    lines=$(wc -l <"$work/err")
+    if [[ $code -ne 2 ]]; then fail "$* -> exit $code, expected 2"; return; fi
+    if [[ $lines -ne 1 ]]; then fail "$* -> $lines lines on stderr: $(cat "$work/err")"; return; fi
+    grep -qF -- "$needle" "$work/err" || fail "$* -> '$(cat "$work/err")' does not say '$needle'"
+}
+
+expect_error "--scenes" bench --quick --scenes cylinder --out "$work/a"
+expect_error "--modes" bench --quick --modes toon --out "$work/a"
+expect_error "--backends" bench --quick --backends vulkan --out "$work/a"
+expect_error "--precisions" bench --quick --precisions lowp --out "$work/a"
+expect_error "--sizes" bench --quick --sizes 320 --out "$work/a"
+expect_error "--sizes" bench --quick --sizes 0x240 --out "$work/a"
+expect_error "--tessellations" bench --quick --tessellations 8,x --out "$work/a"
+expect_error "--tessellations" bench --quick --scenes sphere --tessellations 2 --out "$work/a"
+expect_error "--frames" bench --quick --frames 0 --out "$work/a"
+expect_error "--samples" bench --quick --samples 65 --out "$work/a"
+expect_error "--markdown" bench --quick --markdown "$work/report.txt" --out "$work/a"
+touch "$work/file"
+expect_error "--out" bench --quick --out "$work/file"
+[[ -e "$work/a" ]] && fail "a refused bench created its --out folder"
+
+# exact: procedural scenes render, with any sample count; files and the cube are refused.
+"$shadelab" render --procedural sphere:16 --backend exact --samples 2 --size 64x48 -o "$work/exact.png" \
+    >/dev/null 2>"$work/err" || fail "render --backend exact: $(cat "$work/err")"
+[[ -s "$work/exact.png" ]] || fail "render --backend exact wrote no PNG"
+expect_error "analytic" render "$source_dir/assets/sphere.gltf" --backend exact -o "$work/x.png"
+expect_error "analytic" render --procedural cube --backend exact -o "$work/x.png"
+expect_error "--samples" render --procedural sphere:16 --backend exact --samples 0 -o "$work/x.png"
+expect_error "--procedural" render --procedural sphere:2 -o "$work/x.png"
+expect_error "--procedural" render --procedural cone:8 -o "$work/x.png"
+expect_error "--procedural" render "$source_dir/assets/sphere.gltf" --procedural sphere:16 -o "$work/x.png"
+[[ -e "$work/x.png" ]] && fail "a refused render wrote its output"
+
+# compare against exact: a fine Phong sphere is closer to it than a coarse one.
+fine=$("$shadelab" compare --procedural sphere:128 --against exact --size 160x120 --json 2>/dev/null)
+coarse=$("$shadelab" compare --procedural sphere:8 --against exact --size 160x120 --json 2>/dev/null)
+rmse() { sed -n 's/.*"rmse": *\([0-9.e+-]*\).*/\1/p' | head -1; }
+fine_rmse=$(echo "$fine" | rmse)
+coarse_rmse=$(echo "$coarse" | rmse)
+if [[ -z "$fine_rmse" || -z "$coarse_rmse" ]]; then
+    fail "compare --against exact --json gave no rmse: $fine"
+elif ! awk -v f="$fine_rmse" -v c="$coarse_rmse" 'BEGIN { exit !(f < c) }'; then
+    fail "compare --against exact: sphere:128 rmse $fine_rmse is not below sphere:8's $coarse_rmse"
+fi
+
+if [[ $failures -ne 0 ]]; then echo "$failures check(s) failed"; exit 1; fi
+echo "all bench/exact command-line checks passed"

@@ -1,0 +1,131 @@
+// The bench label: checks on the output of `shadelab bench --quick` (written by the
+// bench_quick fixture into SHADELAB_BENCH_DIR): the files a user gets, the orderings the
+// lecture predicts, and that the exact image is deterministic. Never a time.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <gtest/gtest.h>
+
+#include "bench/bench_matrix.h"
+#include "bench/bench_table.h"
+#include "bench/bench_checks.h"
+#include "core/image_io.h"
+#include "exact/exact_renderer.h"
+
+namespace shadelab {
+namespace {
+
+namespace fs = std::filesystem;
+using bench_checks::Json;
+
+fs::path benchDir() {
+    const char* dir = std::getenv("SHADELAB_BENCH_DIR");
+    return dir ? fs::path(dir) : fs::path("bench-quick");
+}
+
+const Json& benchJson() {
+    static const Json document = [] {
+        std::ifstream in(benchDir() / "bench.json");
+        if (!in) throw std::runtime_error("no bench.json in " + benchDir().string());
+        return Json::parse(in);
+    }();
+    return document;
+}
+
+std::string readText(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+TEST(BenchOutput, CsvHasTheNamedColumnsAndOneRowPerCell) {
+    const std::string csv = readText(benchDir() / "bench.csv");
+    const std::string header = csv.substr(0, csv.find('\n'));
+    for (const char* column : {"scene", "mode", "tessellation", "backend", "precision", "width", "height",
+                               "frame_ms_median", "rmse", "max_error"})
+        EXPECT_NE((',' + header + ',').find(std::string(",") + column + ","), std::string::npos) << column;
+    std::size_t lines = 0;
+    for (char c : csv) lines += c == '\n';
+    EXPECT_EQ(lines - 1, benchJson().at("rows").size());
+    EXPECT_EQ(benchJson().at("rows").size(), bench::expandMatrix(bench::quickConfig()).size());
+    // The JSON's columns are the CSV's, in order.
+    std::vector<std::string> names;
+    for (const Json& column : benchJson().at("columns")) names.push_back(column.at("name").get<std::string>());
+    const std::string jsonHeader = fmt::format("{}", fmt::join(names, ","));
+    EXPECT_EQ(header, jsonHeader);
+}
+
+TEST(BenchOutput, EveryCellWasTimedAndMeasured) {
+    for (const Json& row : benchJson().at("rows")) {
+        EXPECT_GT(row.at("frames").get<int>(), 0) << row.dump();
+        EXPECT_GT(row.at("frame_ms_median").get<double>(), 0.0) << row.dump();
+        EXPECT_LE(row.at("frame_ms_q1").get<double>(), row.at("frame_ms_median").get<double>());
+        EXPECT_LE(row.at("frame_ms_median").get<double>(), row.at("frame_ms_q3").get<double>());
+        EXPECT_GT(row.at("covered_pixels").get<long long>(), 0) << row.dump();
+        EXPECT_GE(row.at("max_error").get<double>(), row.at("p99_error").get<double>());
+        EXPECT_GE(row.at("rmse").get<double>(), 0.0);
+    }
+}
+
+TEST(BenchOutput, PicturesAreWhole) {
+    for (const char* name : {"pareto.png", "perspective.png", "contact-sheet.png", "exact-sphere-320x240.png",
+                             "exact-plane-320x240.png", "exact-facet-320x240.png"}) {
+        const Image image = readImage(benchDir() / name);
+        EXPECT_GT(image.width(), 100) << name;
+        EXPECT_GT(image.height(), 100) << name;
+    }
+}
+
+// The lecture's ordering at equal tessellation on the shiny sphere, for highp on every
+// backend.
+TEST(BenchOrdering, PhongBeatsGouraudBeatsFlatAtEqualTessellation) {
+    const auto violations = bench_checks::modeOrderingViolations(benchJson().at("rows"), "sphere", "highp");
+    for (const std::string& v : violations) ADD_FAILURE() << v;
+}
+
+TEST(BenchOrdering, ErrorFallsAsTessellationRises) {
+    for (const char* precision : {"highp", "mediump"}) {
+        const auto violations = bench_checks::tessellationViolations(benchJson().at("rows"), "sphere", precision);
+        for (const std::string& v : violations) ADD_FAILURE() << v;
+    }
+}
+
+// Negative controls: the checks see a swapped pair and a coarse level made too good.
+TEST(BenchOrdering, ChecksFailOnDoctoredResults) {
+    Json swapped = benchJson().at("rows");
+    for (Json& row : swapped)
+        if (row.at("scene") == "sphere" && row.at("tessellation") == 16) {
+            if (row.at("mode") == "phong") row["mode"] = "gouraud";
+            else if (row.at("mode") == "gouraud") row["mode"] = "phong";
+        }
+    EXPECT_FALSE(bench_checks::modeOrderingViolations(swapped, "sphere", "highp").empty());
+    Json flattened = benchJson().at("rows");
+    for (Json& row : flattened)
+        if (row.at("scene") == "sphere" && row.at("tessellation") == 8) row["rmse"] = 0.0;
+    EXPECT_FALSE(bench_checks::tessellationViolations(flattened, "sphere", "highp").empty());
+}
+
+// The exact image the bench wrote is what renderExact gives again, with any thread count.
+TEST(BenchExact, ExactImageIsDeterministic) {
+    const bench::BenchConfig config = bench::quickConfig();
+    const bench::BenchScene& sphere = config.scenes.front();
+    const Scene framing = bench::framingScene(sphere);
+    bench::BenchCell cell{sphere, ShadingMode::Phong, 0, cli::BackendKind::Exact, Precision::Highp,
+                          Interpolation::Perspective, config.sizes.front()};
+    const Frame frame = bench::cellFrame(framing, cell, config);
+    exact::ExactOptions one, three;
+    one.samplesPerAxis = three.samplesPerAxis = config.exactSamples;
+    one.threads = 1;
+    three.threads = 3;
+    const Image single = exact::renderExact(framing, frame, one);
+    EXPECT_TRUE(single == exact::renderExact(framing, frame, three));
+    EXPECT_TRUE(single == readImage(benchDir() / "exact-sphere-320x240.png"));
+}
+
+} // namespace
+} // namespace shadelab
