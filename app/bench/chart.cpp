@@ -225,12 +225,19 @@ double markerDistance(MarkerShape shape, double dx, double dy, double radius) {
     return std::hypot(dx, dy) - radius;
 }
 
+// A pixel coordinate as an int, kept just outside 0..limit: a far-off position must not
+// overflow the conversion.
+int clampedPixel(double v, int limit) {
+    return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(limit) + 1.0));
+}
+
 void fillShape(Image& image, double cx, double cy, double radius, MarkerShape shape, Rgba8 color) {
     const double reach = radius * 1.6 + 1.0;
-    const int x0 = std::max(0, static_cast<int>(std::floor(cx - reach)));
-    const int x1 = std::min(image.width() - 1, static_cast<int>(std::ceil(cx + reach)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(cy - reach)));
-    const int y1 = std::min(image.height() - 1, static_cast<int>(std::ceil(cy + reach)));
+    const int x0 = std::max(0, clampedPixel(std::floor(cx - reach), image.width()));
+    const int x1 = std::min(image.width() - 1, clampedPixel(std::ceil(cx + reach), image.width()));
+    const int y0 = std::max(0, clampedPixel(std::floor(cy - reach), image.height()));
+    const int y1 =
+        std::min(image.height() - 1, clampedPixel(std::ceil(cy + reach), image.height()));
     for (int y = y0; y <= y1; ++y)
         for (int x = x0; x <= x1; ++x) {
             const double d = markerDistance(shape, x + 0.5 - cx, y + 0.5 - cy, radius);
@@ -465,16 +472,11 @@ void drawLine(Image& image, double x0, double y0, double x1, double y1, double w
     const double half = 0.5 * std::max(width, 1.0);
     const double fade = std::min(width, 1.0); // thinner than a pixel: fainter, not thinner
     const double reach = half + 1.0;
-    const auto clampX = [&](double v) {
-        return static_cast<int>(std::clamp(v, -1.0, image.width() + 1.0));
-    };
-    const auto clampY = [&](double v) {
-        return static_cast<int>(std::clamp(v, -1.0, image.height() + 1.0));
-    };
-    const int left = std::max(0, clampX(std::floor(std::min(x0, x1) - reach)));
-    const int right = std::min(image.width() - 1, clampX(std::ceil(std::max(x0, x1) + reach)));
-    const int top = std::max(0, clampY(std::floor(std::min(y0, y1) - reach)));
-    const int bottom = std::min(image.height() - 1, clampY(std::ceil(std::max(y0, y1) + reach)));
+    const int w = image.width(), h = image.height();
+    const int left = std::max(0, clampedPixel(std::floor(std::min(x0, x1) - reach), w));
+    const int right = std::min(w - 1, clampedPixel(std::ceil(std::max(x0, x1) + reach), w));
+    const int top = std::max(0, clampedPixel(std::floor(std::min(y0, y1) - reach), h));
+    const int bottom = std::min(h - 1, clampedPixel(std::ceil(std::max(y0, y1) + reach), h));
     const double dx = x1 - x0, dy = y1 - y0, lengthSquared = dx * dx + dy * dy;
     for (int y = top; y <= bottom; ++y)
         for (int x = left; x <= right; ++x) {

@@ -105,7 +105,8 @@ struct TextStyle {
     std::optional<Rgba8> halo{}; // a 2-pixel outline in this colour, for text over lines
 };
 
-// The box the text would cover when drawn at (x, y); empty text gives an empty box at (x, y).
+// One line of text (no '\n'). The box it would cover when drawn at (x, y); empty text gives an
+// empty box at (x, y).
 PixelBox measureText(const std::string& text, int x, int y, const TextStyle& style);
 // Draws and returns the box it covers.
 PixelBox drawText(Image& image, const std::string& text, int x, int y, const TextStyle& style);

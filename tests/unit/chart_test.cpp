@@ -387,6 +387,20 @@ TEST(ChartDegenerate, ValuesALogAxisCannotShowAreLeftOutAndNoted) {
     EXPECT_NO_THROW(drawChart(axes, invalid));
 }
 
+TEST(ChartDegenerate, PrimitivesFarOffOrNotFiniteDrawNothing) {
+    Image image(50, 40, kWhite);
+    const Image before = image;
+    drawLine(image, -1e300, 5, -1e299, 1e300, 2.0, {0, 0, 0, 255});
+    drawLine(image, std::nan(""), 5, 10, 10, 2.0, {0, 0, 0, 255});
+    drawMarker(image, 1e300, -1e300, 5, MarkerShape::Triangle, {0, 0, 0, 255}, kWhite);
+    drawMarker(image, INFINITY, 3, 5, MarkerShape::Circle, {0, 0, 0, 255}, std::nullopt);
+    EXPECT_EQ(image, before);
+    // A line across the image from far outside still draws where it crosses.
+    drawLine(image, -1e9, 20.5, 1e9, 20.5, 1.0, {0, 0, 0, 255});
+    EXPECT_EQ(image.at(25, 20), (Rgba8{0, 0, 0, 255}));
+    EXPECT_EQ(image.at(25, 18), kWhite);
+}
+
 TEST(ChartDegenerate, TooSmallACanvasIsAnError) {
     ChartAxes axes;
     axes.width = 100;
