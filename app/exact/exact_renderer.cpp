@@ -129,7 +129,10 @@ private:
             intersectPlane(instance.surface, rayModel, tMin, tMax, hits);
             break;
         case AnalyticSurface::Kind::Teapot:
-            teapot_->intersect(rayModel, tMin, tMax, hits);
+            // Behind an opaque, culled surface's nearest front crossing nothing shows.
+            teapot_->intersect(rayModel, tMin, tMax, hits,
+                               instance.material->alphaMode == AlphaMode::Opaque &&
+                                   !instance.material->doubleSided);
             break;
         }
     }

@@ -157,7 +157,7 @@ void intersectPlane(const AnalyticSurface& plane, const RayModel& ray, double tM
 }
 
 bool rayHitsBox(const Box& box, const dvec3& origin, const dvec3& inverseDirection, double tMin,
-                double tMax) {
+                double tMax, double* entry) {
     for (int axis = 0; axis < 3; ++axis) {
         double t0 = (box.min[axis] - origin[axis]) * inverseDirection[axis];
         double t1 = (box.max[axis] - origin[axis]) * inverseDirection[axis];
@@ -167,6 +167,7 @@ bool rayHitsBox(const Box& box, const dvec3& origin, const dvec3& inverseDirecti
         if (t1 < tMax) tMax = t1;
         if (tMin > tMax) return false;
     }
+    if (entry) *entry = tMin;
     return true;
 }
 

@@ -70,7 +70,8 @@ void intersectTorus(const AnalyticSurface& torus, const RayModel& ray, double tM
 void intersectPlane(const AnalyticSurface& plane, const RayModel& ray, double tMin, double tMax,
                     HitList& hits);
 
-// Slab test: the part of [tMin, tMax] in which the ray is inside the box, if any.
+// Slab test: whether the ray is inside the box somewhere in [tMin, tMax]; *entry (if given)
+// is where that part begins.
 struct Box {
     dvec3 min{1e300}, max{-1e300};
     void add(const dvec3& p) {
@@ -83,6 +84,6 @@ struct Box {
     }
 };
 bool rayHitsBox(const Box& box, const dvec3& origin, const dvec3& inverseDirection, double tMin,
-                double tMax);
+                double tMax, double* entry = nullptr);
 
 } // namespace shadelab::exact

@@ -105,7 +105,8 @@ NewtonResult newton(const Patch& control, const RayModel& ray, double u, double 
 struct TeapotIntersector::Query {
     RayModel ray;
     dvec3 inverseDirection;
-    double tMin, tMax;
+    double tMin, tMax; // tMax shrinks to the nearest front crossing with nearestFrontOnly
+    bool nearestFrontOnly;
     HitList* hits;
     Statistics* statistics;
 };
@@ -179,31 +180,41 @@ int TeapotIntersector::build(int first, int count) {
     return index;
 }
 
-void TeapotIntersector::intersect(const RayModel& ray, double tMin, double tMax,
-                                  HitList& hits) const {
-    intersect(ray, tMin, tMax, hits, nullptr);
-}
-
 void TeapotIntersector::intersect(const RayModel& ray, double tMin, double tMax, HitList& hits,
-                                  Statistics* statistics) const {
-    const Query query{ray, 1.0 / ray.direction, tMin, tMax, &hits, statistics};
+                                  bool nearestFrontOnly, Statistics* statistics) const {
+    Query query{ray, 1.0 / ray.direction, tMin, tMax, nearestFrontOnly, &hits, statistics};
+    // Depth first, the nearer child first, so that a front crossing found early prunes the rest.
     int stack[64];
     int top = 0;
-    stack[top++] = 0;
+    if (rayHitsBox(nodes_[0].box, ray.origin, query.inverseDirection, tMin, tMax)) stack[top++] = 0;
     while (top > 0) {
         const Node& node = nodes_[static_cast<std::size_t>(stack[--top])];
-        if (!rayHitsBox(node.box, ray.origin, query.inverseDirection, tMin, tMax)) continue;
         if (node.count > 0) {
-            for (int k = node.first; k < node.first + node.count; ++k)
-                solveCell(query, cells_[static_cast<std::size_t>(k)], 0);
+            for (int k = node.first; k < node.first + node.count; ++k) {
+                const Cell& cell = cells_[static_cast<std::size_t>(k)];
+                if (rayHitsBox(cell.box, ray.origin, query.inverseDirection, query.tMin, query.tMax))
+                    solveCell(query, cell, 0);
+            }
             continue;
         }
-        stack[top++] = node.left;
-        stack[top++] = node.right;
+        double entryLeft = 0.0, entryRight = 0.0;
+        const bool left = rayHitsBox(nodes_[static_cast<std::size_t>(node.left)].box, ray.origin,
+                                     query.inverseDirection, query.tMin, query.tMax, &entryLeft);
+        const bool right = rayHitsBox(nodes_[static_cast<std::size_t>(node.right)].box, ray.origin,
+                                      query.inverseDirection, query.tMin, query.tMax, &entryRight);
+        if (left && right) {
+            const bool leftFirst = entryLeft <= entryRight;
+            stack[top++] = leftFirst ? node.right : node.left;
+            stack[top++] = leftFirst ? node.left : node.right;
+        } else if (left) {
+            stack[top++] = node.left;
+        } else if (right) {
+            stack[top++] = node.right;
+        }
     }
 }
 
-void TeapotIntersector::solveCell(const Query& query, const Cell& cell, int depth) const {
+void TeapotIntersector::solveCell(Query& query, const Cell& cell, int depth) const {
     if (query.statistics) ++query.statistics->cellsTried;
     const Patch& control = patches_[static_cast<std::size_t>(cell.patch)];
     const NewtonResult root =
@@ -222,6 +233,8 @@ void TeapotIntersector::solveCell(const Query& query, const Cell& cell, int dept
             for (int i = 0; i < query.hits->size() && !known; ++i)
                 known = std::abs((*query.hits)[i].t - root.t) < kSameHitDistance;
             if (!known) query.hits->insert({root.t, normal, dvec2(u, v)});
+            if (query.nearestFrontOnly && glm::dot(normal, query.ray.direction) < 0.0)
+                query.tMax = std::min(query.tMax, root.t + kSameHitDistance);
         }
     }
     // Only a clear root inside the cell settles it. Split where Newton found nothing (the ray

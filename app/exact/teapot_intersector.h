@@ -23,17 +23,17 @@ public:
     // Built once, shared by every thread (read only after construction).
     static const TeapotIntersector& shared();
 
-    // Every crossing in [tMin, tMax]; texcoord = the patch's (u, v), as teapot() sets it.
-    void intersect(const RayModel& ray, double tMin, double tMax, HitList& hits) const;
-
-    int cellCount() const { return static_cast<int>(cells_.size()); }
-
-    // Counters for docs/exact.md: cells given to Newton and how often it was refined.
+    // Counters for docs/exact.md: cells given to Newton and how often one was split.
     struct Statistics {
         long long cellsTried = 0, splits = 0;
     };
+    int cellCount() const { return static_cast<int>(cells_.size()); }
+
+    // Every crossing in [tMin, tMax]; texcoord = the patch's (u, v), as teapot() sets it. With
+    // nearestFrontOnly, the search stops short of what lies behind the nearest crossing from
+    // outside (dot(normal, direction) < 0): all an opaque single-sided surface lets through.
     void intersect(const RayModel& ray, double tMin, double tMax, HitList& hits,
-                   Statistics* statistics) const;
+                   bool nearestFrontOnly = false, Statistics* statistics = nullptr) const;
 
 private:
     struct Cell {
@@ -51,7 +51,7 @@ private:
 
     void addCell(Cell cell, int refinement);
     int build(int first, int count);
-    void solveCell(const Query& query, const Cell& cell, int depth) const;
+    void solveCell(Query& query, const Cell& cell, int depth) const;
 
     std::vector<std::array<dvec3, 16>> patches_;
     std::vector<Cell> cells_;

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "exact/exact_renderer.h"
 #include "exact/surfaces.h"
+#include "exact/teapot_intersector.h"
 #include "ref/reference_renderer.h"
 #include "scene/procedural.h"
 #include "scene/procedural_scene.h"
@@ -221,6 +222,52 @@ TEST(ExactPixels, SpecularAndCoverageOutputs) {
     EXPECT_GT(partial, 20); // the silhouette crosses pixels
 }
 
+TEST(ExactPixels, SamplesAreClampedBeforeTheyAreAveraged) {
+    // Ambient 8 saturates every lit sample (8 x 0.2 > 1 in the bluest channel), so a pixel is
+    // coverage x 1 + (1 - coverage) x 0: as the colour buffer clamps each sample's colour.
+    // Averaging first and clamping after would saturate partly covered pixels as well.
+    const Scene scene = proceduralScene("sphere:16");
+    Frame frame = lookAtFrame(31, 31, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30.0, {2, 2, 0});
+    frame.ambient = vec3(8.0f);
+    const exact::ExactResult result = renderExactDetailed(scene, frame, samples(4));
+    int partial = 0;
+    for (int y = 0; y < 31; ++y)
+        for (int x = 0; x < 31; ++x) {
+            const float coverage = result.coverage[static_cast<std::size_t>(y * 31 + x)];
+            const int expected = unorm8(coverage);
+            const Rgba8 p = result.color.at(x, y);
+            EXPECT_EQ(p.r, expected) << x << ", " << y;
+            EXPECT_EQ(p.b, expected) << x << ", " << y;
+            partial += coverage > 0.0f && coverage < 1.0f ? 1 : 0;
+        }
+    EXPECT_GT(partial, 20);
+}
+
+TEST(ExactPixels, AlphaModesFollowSurfaceGlsl) {
+    // Head-on sphere pixel, one sample, light at the eye so N.L = R.V = 1:
+    // weighting = ambient + diffuse + specular.
+    Scene scene = proceduralScene("sphere:16");
+    const Frame frame = lookAtFrame(21, 21, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30.0, {0, 0, 0});
+    const dvec3 lit = (kAmbient + kDiffuse + kSpecular) * dvec3(0.9f, 0.45f, 0.2f);
+    Material& material = scene.materials[0];
+
+    // Blended over the transparent black background, after GL clamps the fragment's colour
+    // (lit.r = 1.2375).
+    material.alphaMode = AlphaMode::Blend;
+    material.baseColorFactor.a = 0.5f;
+    expectPixel(renderExact(scene, frame, samples(1)), 10, 10, 0.5 * glm::min(lit, dvec3(1.0)),
+                unorm8(0.5));
+
+    material.alphaMode = AlphaMode::Mask; // 0.5 reaches the cutoff: kept, opaque
+    expectPixel(renderExact(scene, frame, samples(1)), 10, 10, lit, 255);
+
+    material.baseColorFactor.a = 0.25f; // below it: discarded, the back face is culled
+    EXPECT_EQ(renderExact(scene, frame, samples(1)).at(10, 10), (Rgba8{0, 0, 0, 0}));
+
+    material.alphaMode = AlphaMode::Opaque; // alpha ignored
+    expectPixel(renderExact(scene, frame, samples(1)), 10, 10, lit, 255);
+}
+
 // --- geometry ------------------------------------------------------------------------------
 
 TEST(ExactGeometry, SphereSilhouetteAreaMatchesItsProjection) {
@@ -235,6 +282,8 @@ TEST(ExactGeometry, SphereSilhouetteAreaMatchesItsProjection) {
         const exact::ExactResult result = renderExactDetailed(scene, frame, samples(n));
         double area = 0.0;
         for (const float c : result.coverage) area += static_cast<double>(c);
+        std::cout << "[ measured ] " << n << "x" << n << ": silhouette area " << area
+                  << " pixels, projection " << expected << "\n";
         // Regular-grid coverage of a circle: the error falls with the sample spacing.
         EXPECT_NEAR(area, expected, expected * (n == 4 ? 2e-3 : 1e-3)) << n << "x" << n;
     }
@@ -313,6 +362,95 @@ TEST(ExactGeometry, TeapotPatchesAreTheOnesTeapotTessellates) {
     }
 }
 
+// The nearest crossing from outside by brute force: Newton's method on (u, v, t) from a
+// 33 x 33 grid of seeds on every patch near the ray (the seeds within 0.3 of it), independent
+// of the cells, boxes and splits of TeapotIntersector. -1 when there is none.
+double bruteForceNearestFront(const exact::RayModel& ray) {
+    double nearest = -1.0;
+    for (int p = 0; p < procedural::teapotPatchCount(); ++p) {
+        const std::array<dvec3, 16> control = procedural::teapotPatch(p);
+        // Skip a patch whose control points all lie more than 0.3 from the ray on one side.
+        bool near = false;
+        for (const dvec3& point : control)
+            near = near || glm::length(point - (ray.origin + glm::dot(point - ray.origin, ray.direction) *
+                                                                   ray.direction)) < 1.5;
+        if (!near) continue;
+        for (int i = 0; i <= 32; ++i)
+            for (int j = 0; j <= 32; ++j) {
+                double u = i / 32.0, v = j / 32.0;
+                procedural::BezierPatchPoint point = procedural::evaluateBezierPatch(control, u, v);
+                double t = glm::dot(point.position - ray.origin, ray.direction);
+                if (glm::length(point.position - (ray.origin + t * ray.direction)) > 0.3) continue;
+                bool converged = false;
+                for (int iteration = 0; iteration < 40 && !converged; ++iteration) {
+                    // [dP/du dP/dv -d] (du, dv, dt) = -(P - o - t d).
+                    const dvec3 residual = point.position - (ray.origin + t * ray.direction);
+                    const dmat3 jacobian(point.dPdu, point.dPdv, -ray.direction);
+                    if (glm::determinant(jacobian) == 0.0) break;
+                    const dvec3 step = glm::inverse(jacobian) * -residual;
+                    u += step.x;
+                    v += step.y;
+                    t += step.z;
+                    if (u < -0.5 || u > 1.5 || v < -0.5 || v > 1.5) break;
+                    point = procedural::evaluateBezierPatch(control, u, v);
+                    converged = std::abs(step.x) + std::abs(step.y) < 1e-13 &&
+                                glm::length(point.position - (ray.origin + t * ray.direction)) < 1e-10;
+                }
+                if (!converged || u < -1e-9 || u > 1 + 1e-9 || v < -1e-9 || v > 1 + 1e-9) continue;
+                const dvec3 normal = procedural::bezierPatchNormal(control, std::clamp(u, 0.0, 1.0),
+                                                                   std::clamp(v, 0.0, 1.0));
+                if (glm::dot(normal, ray.direction) < 0.0 && t > 0.0 && (nearest < 0.0 || t < nearest))
+                    nearest = t;
+            }
+    }
+    return nearest;
+}
+
+TEST(ExactGeometry, TeapotFindsTheNearestCrossingAtTheSilhouettes) {
+    // Rays through the pixels the silhouette crosses, where roots come in close pairs and
+    // Newton from a cell's centre alone loses some (measured: 2 of 10800 rays over the whole
+    // image without the cell splits).
+    const Scene scene = proceduralScene("teapot:4");
+    const exact::TeapotIntersector& teapot = exact::TeapotIntersector::shared();
+    int rays = 0, wrong = 0;
+    for (const dvec3 direction : {dvec3(0.35, 0.45, 1.0), dvec3(-1.0, 0.1, 0.2), dvec3(1.0, -0.3, -0.5)}) {
+        RenderSettings settings;
+        settings.width = 64;
+        settings.height = 48;
+        settings.target = dvec3(0.0, 1.5, 0.0);
+        settings.eye = *settings.target + 8.0 * glm::normalize(direction);
+        const Frame frame = resolveFrame(scene, settings);
+        const exact::ExactResult coverage = renderExactDetailed(scene, frame, samples(2));
+        const dmat4 eyeFromClip = glm::inverse(frame.clipFromEye);
+        const dmat4 modelFromEye = glm::inverse(instanceMatrices(frame, scene.instances[0]).eyeFromModel);
+        for (int y = 0; y < 48; ++y)
+            for (int x = 0; x < 64; ++x) {
+                const float c = coverage.coverage[static_cast<std::size_t>(y * 64 + x)];
+                if (!(c > 0.0f && c < 1.0f)) continue;
+                for (int k = 0; k < 9; ++k) {
+                    const double xNdc = 2.0 * (x + (k % 3 + 0.5) / 3.0) / 64 - 1.0;
+                    const double yNdc = 2.0 * (47 - y + (k / 3 + 0.5) / 3.0) / 48 - 1.0;
+                    const dvec4 nearH = eyeFromClip * dvec4(xNdc, yNdc, -1.0, 1.0);
+                    const dvec4 farH = eyeFromClip * dvec4(xNdc, yNdc, 0.0, 1.0);
+                    const dvec3 originModel = dvec3(modelFromEye * (nearH / nearH.w));
+                    const dvec3 towards = dvec3(modelFromEye * (farH / farH.w));
+                    const exact::RayModel ray{originModel, glm::normalize(towards - originModel)};
+                    exact::HitList hits;
+                    teapot.intersect(ray, 0.0, 1e9, hits, true);
+                    double nearest = -1.0;
+                    for (int h = 0; h < hits.size() && nearest < 0.0; ++h)
+                        if (glm::dot(hits[h].normalModel, ray.direction) < 0.0) nearest = hits[h].t;
+                    const double expected = bruteForceNearestFront(ray);
+                    ++rays;
+                    if (std::abs(nearest - expected) > 1e-7) ++wrong;
+                }
+            }
+    }
+    std::cout << "[ measured ] silhouette rays " << rays << ", nearest front crossing wrong " << wrong << "\n";
+    EXPECT_GT(rays, 1500);
+    EXPECT_EQ(wrong, 0);
+}
+
 TEST(ExactGeometry, PolynomialRootsAreFoundNearDoubleRoots) {
     std::array<double, 4> roots{};
     // (x - 1)(x - 2)(x - 3)(x - 4) = x^4 - 10 x^3 + 35 x^2 - 50 x + 24.
@@ -342,6 +480,10 @@ TEST(ExactSampling, ConvergesAsSamplesIncrease) {
     double previousStep = 1e9, previousError = 1e9;
     for (std::size_t k = 0; k < images.size(); ++k) {
         const double error = rmse(images[k], reference);
+        std::cout << "[ measured ] " << (1 << k) << "x" << (1 << k) << ": RMSE to 16x16 " << error;
+        if (k > 0) std::cout << ", to " << (1 << (k - 1)) << "x" << (1 << (k - 1)) << " "
+                             << rmse(images[k], images[k - 1]);
+        std::cout << "\n";
         EXPECT_LT(error, previousError) << "samples level " << k;
         previousError = error;
         if (k == 0) continue;
