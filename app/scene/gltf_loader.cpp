@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 
 #include <glm/gtc/quaternion.hpp>
@@ -142,6 +143,7 @@ private:
     void convertMaterials(Scene& scene);
     void convertTextures(Scene& scene);
     void convertMeshes(Scene& scene);
+    void repairNormals(Mesh& mesh, const std::string& what);
     void placeNode(Scene& scene, int node, const dmat4& worldFromParent, int depth);
 
     const tinygltf::Model& model_;
@@ -416,6 +418,60 @@ template <typename V> std::vector<V> toVectors(const std::vector<float>& flat, i
     return out;
 }
 
+// A normal the shaders can normalise in float: finite, and a squared length that is neither 0
+// (nor subnormal, which GPUs flush to 0) nor Inf. The shaders' guard (usableDirection) would
+// otherwise give such a vertex ambient light only.
+bool usableNormal(const vec3& n) {
+    const float lengthSquared = n.x * n.x + n.y * n.y + n.z * n.z; // NaN for NaN or Inf - Inf
+    return lengthSquared >= std::numeric_limits<float>::min() && !std::isinf(lengthSquared);
+}
+
+// glTF requires unit NORMALs; a zero, NaN or Inf one (an exporter's bug: BoxBadNormals) would
+// make a dark spot where the file means a surface. Each such normal is replaced by the
+// angle-weighted average of the face normals of the triangles that use that vertex (not
+// welded by position, so a box's unshared face gets its own face normal back), with one
+// warning per primitive. Non-unit finite normals are left as they are: the vertex shader
+// normalises. POSITION is checked before this and refused when not finite.
+void Loader::repairNormals(Mesh& mesh, const std::string& what) {
+    std::vector<char> bad(mesh.normals.size(), 0);
+    std::size_t badCount = 0, first = 0;
+    for (std::size_t i = mesh.normals.size(); i-- > 0;)
+        if (!usableNormal(mesh.normals[i])) {
+            bad[i] = 1;
+            ++badCount;
+            first = i;
+        }
+    if (badCount == 0) return;
+    std::vector<dvec3> sums(mesh.normals.size(), dvec3(0.0));
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const std::uint32_t v[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
+        if (!bad[v[0]] && !bad[v[1]] && !bad[v[2]]) continue;
+        const dvec3 p[3] = {dvec3(mesh.positions[v[0]]), dvec3(mesh.positions[v[1]]),
+                            dvec3(mesh.positions[v[2]])};
+        const dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+        const double length = glm::length(n);
+        if (!(length > 0.0)) continue; // zero area: no direction to give
+        for (int corner = 0; corner < 3; ++corner) {
+            if (!bad[v[corner]]) continue;
+            const dvec3 u = p[(corner + 1) % 3] - p[corner], w = p[(corner + 2) % 3] - p[corner];
+            const double lu = glm::length(u), lw = glm::length(w);
+            if (lu == 0.0 || lw == 0.0) continue;
+            sums[v[corner]] += (n / length) * std::acos(std::clamp(glm::dot(u, w) / (lu * lw), -1.0, 1.0));
+        }
+    }
+    std::size_t left = 0;
+    for (std::size_t i = 0; i < mesh.normals.size(); ++i) {
+        if (!bad[i]) continue;
+        const double length = glm::length(sums[i]);
+        mesh.normals[i] = length > 0.0 ? vec3(sums[i] / length) : vec3(0.0f);
+        left += !(length > 0.0);
+    }
+    warn("{}: {} of {} NORMAL vectors are zero, NaN or infinite (the first: vertex {}); replaced by "
+         "the average of their triangles' face normals{}",
+         what, badCount, mesh.normals.size(), first,
+         left ? fmt::format(" ({} in no triangle with an area stay zero: ambient light only)", left) : "");
+}
+
 void Loader::convertMeshes(Scene& scene) {
     meshPrimitives_.resize(model_.meshes.size());
     for (std::size_t m = 0; m < model_.meshes.size(); ++m) {
@@ -492,6 +548,7 @@ void Loader::convertMeshes(Scene& scene) {
                 for (std::size_t i = 0; i < vertexCount; ++i) order[i] = static_cast<std::uint32_t>(i);
             }
             mesh.indices = toTriangleList(order, mode);
+            if (!mesh.normals.empty()) repairNormals(mesh, what);
 
             if (primitive.material >= static_cast<int>(scene.materials.size()))
                 fail("{}: material {} does not exist", what, primitive.material);

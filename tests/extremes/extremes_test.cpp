@@ -28,7 +28,11 @@
 #include <memory>
 #include <sstream>
 
+#include <EGL/egl.h>
 #include <fmt/format.h>
+#ifdef SHADELAB_HAVE_OSMESA
+#include <GL/osmesa.h>
+#endif
 
 #include "compare/agreement.h"
 #include "core/error.h"
@@ -36,7 +40,9 @@
 #include "gpu/shader_files.h"
 #include "ref/half.h"
 #include "ref/reference_renderer.h"
+#include "scene/gltf_loader.h"
 #include "scene/procedural.h"
+#include "support/test_gltf.h"
 
 namespace shadelab {
 namespace {
@@ -79,18 +85,53 @@ fs::path probeShaderFolder() {
     return folder;
 }
 
+// EGL (Mesa's DRI driver) and OSMesa share libglapi's current context: creating the OSMesa
+// context makes it current for every GL call, the egl renderer's too, and gpu::Context has no
+// way to make the EGL context current again. Measured: an egl highp render after the first
+// osmesa one drew with osmesa's programs (its mediump one, 343 pixels off). So every use of a
+// backend here goes through gpuSide(), which first makes that backend's context current.
 struct GpuSide {
     std::unique_ptr<gpu::Context> context;
     std::unique_ptr<gpu::Renderer> plain, probe;
+    EGLDisplay eglDisplay = EGL_NO_DISPLAY;
+    EGLContext eglContext = EGL_NO_CONTEXT;
+#ifdef SHADELAB_HAVE_OSMESA
+    OSMesaContext osmesaContext = nullptr;
+    unsigned int osmesaPixel = 0; // OSMesa wants a colour buffer; the renderer draws to an FBO
+#endif
+    void makeCurrent() {
+        bool ok = true;
+        // EGL still counts its context as current and would skip the call: release it first.
+        if (eglContext != EGL_NO_CONTEXT)
+            ok = eglMakeCurrent(eglDisplay, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT) &&
+                 eglMakeCurrent(eglDisplay, EGL_NO_SURFACE, EGL_NO_SURFACE, eglContext);
+#ifdef SHADELAB_HAVE_OSMESA
+        if (osmesaContext) ok = OSMesaMakeCurrent(osmesaContext, &osmesaPixel, GL_UNSIGNED_BYTE, 1, 1);
+#endif
+        if (!ok) throw Error("cannot make the {} context current", context->backendName());
+    }
+    ~GpuSide() {
+        if (context) makeCurrent(); // the renderers delete their objects in their own context
+    }
 };
 GpuSide& gpuSide(gpu::Backend backend) {
     static std::map<gpu::Backend, GpuSide> sides;
     GpuSide& side = sides[backend];
     if (!side.context) {
-        side.context = gpu::createHeadlessContext(backend);
+        side.context = gpu::createHeadlessContext(backend); // current on creation
+        if (backend == gpu::Backend::Egl) {
+            side.eglDisplay = eglGetCurrentDisplay();
+            side.eglContext = eglGetCurrentContext();
+        }
+#ifdef SHADELAB_HAVE_OSMESA
+        if (backend == gpu::Backend::Osmesa) side.osmesaContext = OSMesaGetCurrentContext();
+#endif
         side.plain = std::make_unique<gpu::Renderer>(*side.context);
         side.probe = std::make_unique<gpu::Renderer>(*side.context);
     }
+    static const GpuSide* current = nullptr;
+    if (current != &side) side.makeCurrent();
+    current = &side;
     return side;
 }
 
@@ -265,6 +306,31 @@ CaseSetup badNormalCase(ShadingMode mode, vec3 bad) {
     return {sceneOf({m}), baseSettings(mode)};
 }
 
+// The same sphere as a glTF file in memory, every 5th NORMAL replaced by `bad` (and POSITION 7
+// by NaN if asked), through the real loader: what a user's broken file meets.
+constexpr std::size_t kBadNormalStride = 5;
+LoadedScene loadSphereFile(vec3 bad, bool nanPosition = false) {
+    const Mesh m = sphere();
+    std::vector<float> positions, normals;
+    for (std::size_t i = 0; i < m.positions.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            positions.push_back(nanPosition && i == 7 ? kNaN : m.positions[i][c]);
+            normals.push_back(i % kBadNormalStride == 0 ? bad[c] : m.normals[i][c]);
+        }
+    test::TestGltf g;
+    const int position = g.addFloats(positions, "VEC3", 3);
+    // Not addFloats: its min/max would put the Inf into the JSON (as null).
+    const int normal = g.addAccessor(g.addView(normals), 5126, m.normals.size(), "VEC3");
+    const int indices = g.addAccessor(g.addView(m.indices), 5125, m.indices.size(), "SCALAR");
+    g.addMesh({{"POSITION", position}, {"NORMAL", normal}}, indices);
+    g.setScene({g.addNode({{"mesh", 0}})});
+    g.json["buffers"] = {{{"byteLength", g.bytes().size()},
+                          {"uri", "data:application/octet-stream;base64," + test::TestGltf::base64(g.bytes())}}};
+    const std::string text = g.json.dump();
+    return loadGltfFromMemory({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()},
+                              "bad-normals.gltf", fs::temp_directory_path());
+}
+
 std::vector<ExtremeCase> extremeCases() {
     std::vector<ExtremeCase> cases;
     // Shininess.
@@ -387,6 +453,46 @@ std::vector<ExtremeCase> extremeCases() {
                              "not usable; Phong interpolates the NaN over the vertex's triangles; "
                              "flat uses face normals, unaffected", why);
         c.build = [bad = bad](ShadingMode mode) { return badNormalCase(mode, bad); };
+        cases.push_back(c);
+    }
+    // The same bad normals in a file: the loader repairs them (gltf_loader.cpp, repairNormals).
+    for (auto [name, bad, why] : badNormals) {
+        ExtremeCase c;
+        c.name = std::string("file_") + name;
+        c.what = "the same normals in a glTF file, through loadGltf: one warning naming the "
+                 "primitive and the count; each bad NORMAL replaced by the angle-weighted average of "
+                 "its triangles' face normals, so no vertex is left to the guard";
+        c.build = [bad = bad](ShadingMode mode) {
+            return CaseSetup{loadSphereFile(bad).scene, baseSettings(mode)};
+        };
+        c.check = [bad = bad](const CaseResult& r, ShadingMode mode) {
+            const LoadedScene loaded = loadSphereFile(bad);
+            const Mesh& mesh = loaded.scene.meshes.at(0);
+            const std::size_t badCount = (mesh.normals.size() + kBadNormalStride - 1) / kBadNormalStride;
+            EXPECT_EQ(loaded.warnings.size(), 1u);
+            const std::string expected = fmt::format("bad-normals.gltf: mesh 0 primitive 0: {} of {} NORMAL "
+                                                     "vectors are zero, NaN or infinite (the first: vertex 0)",
+                                                     badCount, mesh.normals.size());
+            EXPECT_TRUE(!loaded.warnings.empty() && loaded.warnings[0].starts_with(expected))
+                << (loaded.warnings.empty() ? "no warning" : loaded.warnings[0]);
+            // Every repaired normal is unit and within one facet's angle (360/32 degrees) of the
+            // sphere's true normal, normalize(position).
+            double worstDegrees = 0.0;
+            for (std::size_t i = 0; i < mesh.normals.size(); i += kBadNormalStride) {
+                const dvec3 n(mesh.normals[i]);
+                EXPECT_NEAR(glm::length(n), 1.0, 1e-6) << "vertex " << i;
+                const double cosine = glm::dot(n, glm::normalize(dvec3(mesh.positions[i])));
+                worstDegrees = std::max(worstDegrees, glm::degrees(std::acos(std::clamp(cosine, -1.0, 1.0))));
+            }
+            EXPECT_LT(worstDegrees, 360.0 / 32.0);
+            // Against the intact sphere: what the repair changes in the image.
+            const CaseSetup intact{sceneOf({sphere()}), baseSettings(mode)};
+            const Image expectedImage = renderCpu(intact.scene, resolveFrame(intact.scene, intact.settings));
+            const Agreement a = measureAgreement(r.reference, expectedImage);
+            return fmt::format("repaired normals at most {:.2f} deg from the true ones; against the intact "
+                               "sphere: {:.2f}% within 1, max {}", worstDegrees, a.withinOnePercent(),
+                               a.maxDifference);
+        };
         cases.push_back(c);
     }
     {
@@ -700,21 +806,25 @@ TEST(ExtremesControl, ProbeSeesAnInfiniteColour) {
             text.insert(text.find(line) + line.size(), "    lightWeighting /= uShininess - 32.0;\n");
         std::ofstream(folder / entry.path().filename()) << text;
     }
-    for (gpu::Backend backend : gpuBackends()) {
-        gpu::Renderer renderer(*gpuSide(backend).context);
-        gpu::useShaderDirectory(folder);
-        renderer.setScene(s.scene);
-        const Image image = renderer.render(frame);
-        gpu::useEmbeddedShaders();
-        std::size_t n = 0, covered = 0;
-        for (int y = 0; y < image.height(); ++y)
-            for (int x = 0; x < image.width(); ++x) {
-                n += image.at(x, y).a == 128;
-                covered += image.at(x, y).a != 0;
-            }
-        std::cout << toString(backend) << ": " << n << " of " << covered << " pixels flagged\n";
-        EXPECT_GT(n, covered / 2) << toString(backend);
-    }
+    for (gpu::Backend backend : gpuBackends())
+        for (Precision precision : {Precision::Highp, Precision::Mediump}) { // isnan in 16 bits too
+            Frame f = frame;
+            f.precision = precision;
+            gpu::Renderer renderer(*gpuSide(backend).context);
+            gpu::useShaderDirectory(folder);
+            renderer.setScene(s.scene);
+            const Image image = renderer.render(f);
+            gpu::useEmbeddedShaders();
+            std::size_t n = 0, covered = 0;
+            for (int y = 0; y < image.height(); ++y)
+                for (int x = 0; x < image.width(); ++x) {
+                    n += image.at(x, y).a == 128;
+                    covered += image.at(x, y).a != 0;
+                }
+            std::cout << toString(backend) << " " << toString(precision) << ": " << n << " of " << covered
+                      << " pixels flagged\n";
+            EXPECT_GT(n, covered / 2) << toString(backend) << " " << toString(precision);
+        }
     fs::remove_all(folder);
 }
 
@@ -730,6 +840,26 @@ TEST(ExtremesControl, FloatWorldPositionsFarAwayFail) {
         std::cout << "float world positions at " << offset << ": " << apart << " pixels > 1 step apart\n";
         EXPECT_GT(apart, 20u);
     }
+}
+
+// A non-finite POSITION in a file is refused: one line naming the file, the primitive and the
+// vertex (a position has no repair that would keep the model's shape).
+TEST(ExtremesFile, NonFinitePositionIsRefused) {
+    try {
+        loadSphereFile(vec3(0, 0, 1), true);
+        FAIL() << "a NaN POSITION was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "bad-normals.gltf: mesh 0 primitive 0: POSITION 7 is not finite");
+    }
+}
+
+// A file whose normals are all usable loads without a warning, its normals untouched.
+TEST(ExtremesFile, GoodNormalsAreLeftAlone) {
+    const LoadedScene loaded = loadSphereFile(vec3(0, 0, 1));
+    EXPECT_TRUE(loaded.warnings.empty());
+    const Mesh intact = sphere();
+    for (std::size_t i = 0; i < intact.normals.size(); ++i)
+        ASSERT_EQ(loaded.scene.meshes.at(0).normals[i], i % kBadNormalStride ? intact.normals[i] : vec3(0, 0, 1));
 }
 
 // --- half precision -------------------------------------------------------------------
@@ -835,6 +965,142 @@ INSTANTIATE_TEST_SUITE_P(Cases, Mediump, ::testing::Range<std::size_t>(0, 4),
                              return mediumpCases()[p.param].name;
                          });
 
+// --- mediump far from the eye --------------------------------------------------------------
+// llvmpipe's mediump is binary16 (max 65504), so dot(P, P) overflows to Inf once the eye-space
+// point P is more than 255.9 units from the eye: normalize(P) = P * inversesqrt(Inf) = P * 0.
+// A Phong sphere of radius 0.1 d seen from distance d (every visible point between 0.9 d and
+// d from the eye), the light 0.23 d to 0.43 d from its surface, 160x120, fragment shaders in
+// mediump on egl and osmesa and in the half emulation, with the guards and without them
+// (LECTURE_UNGUARDED). Only Phong: flat and Gouraud light in the vertex shader, which stays
+// highp.
+const double kDistances[] = {100.0, 250.0, 300.0, 1000.0, 1e5};
+constexpr double kHalfOverflowDistance = 255.9; // sqrt(65504)
+
+CaseSetup distanceCase(double d) {
+    CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}, {Material{}}, {glm::scale(dmat4(1.0), dvec3(0.1 * d))}),
+                baseSettings(ShadingMode::Phong, 160, 120)};
+    s.settings.eye = dvec3(0, 0, d);
+    s.settings.target = dvec3(0.0);
+    s.settings.fovYDegrees = 15.0;
+    s.settings.znear = 0.5 * d;
+    s.settings.zfar = 2.0 * d;
+    s.settings.lightPositionEye = vec3(dvec3(-0.15, 0.15, -0.75) * d);
+    return s;
+}
+
+struct DistanceSide {
+    std::size_t nonFinite = 0; // GPU: probe pixels; half: fragments
+    std::size_t specular = 0;  // covered pixels > 8 steps brighter than the same without specular
+    std::size_t unlit = 0;     // covered pixels at the ambient level where the diffuse should show
+};
+struct DistanceMeasure {
+    std::size_t covered = 0, lit = 0; // lit: the diffuse shows (the double render without specular)
+    DistanceSide highp; // egl, highp: where the highlight is
+    std::map<std::string, DistanceSide> guarded, unguarded; // egl, osmesa, half
+};
+
+DistanceSide compareToDiffuseOnly(const Image& image, const Image& diffuseOnly) {
+    DistanceSide side;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const Rgba8 p = image.at(x, y), q = diffuseOnly.at(x, y);
+            if (p.a == 0 || q.a == 0) continue;
+            side.specular += maxChannel(p) > maxChannel(q) + 8;
+            side.unlit += maxChannel(p) <= 27 && maxChannel(q) > 40; // ambient is 0.1 x 255
+        }
+    return side;
+}
+
+DistanceMeasure measureDistance(double d) {
+    CaseSetup s = distanceCase(d);
+    DistanceMeasure m;
+    const Frame highp = resolveFrame(s.scene, s.settings);
+    s.settings.specular = vec3(0.0f);
+    const Image diffuseOnly = renderCpu(s.scene, resolveFrame(s.scene, s.settings));
+    s.settings.specular.reset();
+    for (int y = 0; y < diffuseOnly.height(); ++y)
+        for (int x = 0; x < diffuseOnly.width(); ++x) {
+            m.covered += diffuseOnly.at(x, y).a != 0;
+            m.lit += diffuseOnly.at(x, y).a != 0 && maxChannel(diffuseOnly.at(x, y)) > 40;
+        }
+    m.highp = compareToDiffuseOnly(renderGpu(gpu::Backend::Egl, s.scene, highp), diffuseOnly);
+    s.settings.precision = Precision::Mediump;
+    for (bool guards : {true, false}) {
+        Frame frame = resolveFrame(s.scene, s.settings);
+        frame.undefinedGuards = guards;
+        auto& sides = guards ? m.guarded : m.unguarded;
+        for (gpu::Backend backend : gpuBackends()) {
+            DistanceSide& side = sides[toString(backend)];
+            side = compareToDiffuseOnly(renderGpu(backend, s.scene, frame), diffuseOnly);
+            side.nonFinite = gpuNonFinitePixels(backend, s.scene, frame);
+        }
+        ref::RefStatistics statistics;
+        const Image half = renderCpu(s.scene, frame, &statistics, ref::RefPrecision::Half);
+        sides["half"] = compareToDiffuseOnly(half, diffuseOnly);
+        sides["half"].nonFinite = statistics.nonFiniteFragments;
+    }
+    return m;
+}
+
+class MediumpDistance : public ::testing::TestWithParam<double> {};
+
+TEST_P(MediumpDistance, GuardsKeepPixelsFiniteAndTheHighlightGoesPast256) {
+    const double d = GetParam();
+    const DistanceMeasure m = measureDistance(d);
+    // From the geometry: points seen lie 0.9 d .. d from the eye, 0.23 d .. 0.43 d from the light.
+    const bool within = d < kHalfOverflowDistance;
+    const bool viewOverflows = 0.9 * d > kHalfOverflowDistance;        // dot(P, P) = Inf everywhere
+    const bool lightWithin = 0.43 * d < kHalfOverflowDistance;         // dot(L, L) finite everywhere
+    const bool lightOverflows = 0.23 * d > kHalfOverflowDistance;      // dot(L, L) = Inf everywhere
+    const bool lightOverflowsSomewhere = 0.43 * d > kHalfOverflowDistance;
+    ASSERT_GT(m.highp.specular, 20u) << "highp shows a highlight";
+    ASSERT_GT(m.lit, m.covered / 2);
+    for (const auto& [who, side] : m.guarded) {
+        std::cout << "d " << d << " guarded " << who << ": non-finite " << side.nonFinite << ", specular "
+                  << side.specular << " (highp " << m.highp.specular << "), unlit " << side.unlit << " of "
+                  << m.lit << " lit\n";
+        EXPECT_EQ(side.nonFinite, 0u) << who << ": NaN/Inf reaches the colour with the guards";
+        // The guard finds dot(P, P) = Inf: V unusable, no specular; dot(L, L) = Inf: the
+        // light is dropped, ambient only.
+        if (within) {
+            EXPECT_GT(side.specular, m.highp.specular / 2) << who << ": the highlight survives";
+        }
+        if (viewOverflows) {
+            EXPECT_EQ(side.specular, 0u) << who;
+        }
+        if (lightWithin) {
+            EXPECT_EQ(side.unlit, 0u) << who;
+        }
+        if (lightOverflows) {
+            EXPECT_EQ(side.unlit, m.lit) << who;
+        }
+    }
+    for (const auto& [who, side] : m.unguarded) {
+        std::cout << "d " << d << " unguarded " << who << ": non-finite " << side.nonFinite << ", specular "
+                  << side.specular << ", unlit " << side.unlit << '\n';
+        if (within) {
+            EXPECT_EQ(side.nonFinite, 0u) << who;
+            EXPECT_GT(side.specular, m.highp.specular / 2) << who;
+        }
+        // Unguarded, V = P * inversesqrt(Inf) = 0 exactly, so R.V = 0: the highlight is lost
+        // the same way, by accident.
+        if (viewOverflows) {
+            EXPECT_EQ(side.specular, 0u) << who;
+        }
+        // Where dot(L, L) = Inf, L = 0 and R = reflect(0, N) = 0, normalize(R) = 0 * Inf = NaN.
+        // The emulation's max (half.h) passes the NaN on; llvmpipe's max(NaN, 0) is 0, so the
+        // GPU stays finite (reported, not asserted: that is Mesa's choice, not GLSL's).
+        if (who == "half" && lightOverflowsSomewhere) {
+            EXPECT_GT(side.nonFinite, 0u) << "the unguarded breakdown";
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Distances, MediumpDistance, ::testing::ValuesIn(kDistances),
+                         [](const ::testing::TestParamInfo<double>& p) {
+                             return fmt::format("d{:.0f}", p.param);
+                         });
+
 // --- docs/extremes.md -------------------------------------------------------------------
 
 std::string agreementCell(const Agreement& a) {
@@ -880,6 +1146,21 @@ int writeReport(const fs::path& path) {
              << agreementCell(m.doubleVsGpu) << " | " << agreementCell(m.highpVsDouble) << " | "
              << m.mediumpPixelsChanged << " | " << c.what << " |\n";
     }
+    std::ostringstream far;
+    far << "| eye distance d | points seen: from the eye / from the light | highp: specular px, lit px | guarded: NaN / specular / unlit px | unguarded: NaN / specular / unlit px |\n"
+           "|---|---|---|---|---|\n";
+    for (double d : kDistances) {
+        const DistanceMeasure m = measureDistance(d);
+        const auto cells = [](const std::map<std::string, DistanceSide>& sides) {
+            std::string cell;
+            for (const auto& [who, side] : sides)
+                cell += fmt::format("{}{} {} / {} / {}", cell.empty() ? "" : "; ", who, side.nonFinite,
+                                    side.specular, side.unlit);
+            return cell;
+        };
+        far << fmt::format("| {:g} | {:g} .. {:g} / {:g} .. {:g} | {}, {} | {} | {} |\n", d, 0.9 * d, d, 0.23 * d,
+                           0.43 * d, m.highp.specular, m.lit, cells(m.guarded), cells(m.unguarded));
+    }
     std::ifstream in(path);
     std::string doc((std::istreambuf_iterator<char>(in)), {});
     const auto replaceBetween = [&](const std::string& tag, const std::string& body) {
@@ -890,6 +1171,7 @@ int writeReport(const fs::path& path) {
     };
     replaceBetween("matrix", table.str());
     replaceBetween("mediump", half.str());
+    replaceBetween("mediump-distance", far.str());
     std::ofstream(path) << doc;
     std::cout << "wrote " << path.string() << '\n';
     return 0;
