@@ -44,6 +44,9 @@ gtest_discover_tests(shadelab_pixel_tests PROPERTIES LABELS pixel DISCOVERY_TIME
 add_executable(shadelab_exact_tests exact/exact_test.cpp)
 target_link_libraries(shadelab_exact_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 gtest_discover_tests(shadelab_exact_tests PROPERTIES LABELS exact DISCOVERY_TIMEOUT 60)
+# Prints the timings and convergence figures docs/exact.md quotes; not a test.
+add_executable(shadelab_exact_measure exact/exact_measure.cpp)
+target_link_libraries(shadelab_exact_measure PRIVATE shadelab_lib shadelab_warnings)
 
 # The interactive viewer under its own Xvfb, driven by real X key events (label window).
 add_test(NAME window COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh

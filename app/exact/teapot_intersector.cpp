@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "scene/procedural.h"
 
@@ -19,7 +20,7 @@ constexpr double kSameHitDistance = 1e-9;
 // 5 x 5 grid). A ray that crosses a cell twice is parallel to the surface somewhere between,
 // so at both crossings |cos(normal, ray)| <= sin(12 degrees) = 0.21: below kGrazingCosine,
 // where solveCell looks for the twin.
-constexpr double kCellNormalCone = 6.0 * 3.14159265358979323846 / 180.0;
+constexpr double kCellNormalCone = 6.0 * std::numbers::pi / 180.0;
 constexpr int kMaxCellRefinements = 5;
 constexpr double kGrazingCosine = 0.25;
 

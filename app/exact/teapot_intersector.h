@@ -1,12 +1,15 @@
 #pragma once
 // Ray against Newell's 32 bicubic Bezier patches (procedural::teapotPatch), in teapot()'s
-// Y-up model space. Each patch is cut into kLeafCells x kLeafCells cells; a cell's Bezier
-// sub-patch lies inside the convex hull of its 16 control points (de Casteljau), so the box of
-// those points bounds the true surface and a bounding volume hierarchy over the boxes finds
-// every cell a ray can touch. In each such cell Newton's method solves P(u, v) = o + t d for
-// (u, v, t) from the cell's centre; where it fails, converges outside the cell, or lands at
-// grazing incidence (where a second root may sit close by), the cell is split in four, down to
-// kMaxSplits times, each quarter tested against its own control-point box first.
+// Y-up model space. Each patch is cut into kLeafCells x kLeafCells cells, and each cell in
+// four again until the surface's normal turns by no more than a few degrees across it, so a
+// ray can cross one cell twice only at grazing incidence. A cell's Bezier sub-patch lies
+// inside the convex hull of its 16 control points (de Casteljau), so the box of those points
+// bounds the true surface and a bounding volume hierarchy over the boxes finds every cell a
+// ray can touch. In each such cell Newton's method solves P(u, v) = o + t d for (u, v, t) from
+// the cell's centre; where it fails, converges outside the cell, or lands at grazing incidence
+// (where a second root may sit close by), the cell is split in four, down to kMaxSplits times,
+// each quarter tested against its own control-point box first. docs/exact.md has the
+// measurements behind these choices.
 #include <array>
 #include <vector>
 

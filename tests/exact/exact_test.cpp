@@ -622,6 +622,8 @@ TEST(ExactVersusReference, PlaneTextureLinesUpWithTheTessellatedPlane) {
     for (int y = 0; y < 96; ++y)
         for (int x = 0; x < 96; ++x)
             worstShifted = std::max(worstShifted, maxChannelDifference(truth.color.at(x, y), off.at(x, y)));
+    std::cout << "[ measured ] plane: largest difference " << worst << ", shifted texture "
+              << worstShifted << "\n";
     EXPECT_GT(worstShifted, 50);
 }
 
