@@ -18,15 +18,18 @@ struct ExactOptions {
     int threads = 0;        // 0: one per hardware thread; the image does not depend on it
 };
 
-// Throws Error naming the first mesh that has no analytic surface.
+// Throws Error naming the first mesh that has no analytic surface. renderExact also throws
+// Error for samplesPerAxis outside 1..64 and an empty frame. docs/exact.md has the method.
 void requireAnalyticSurfaces(const Scene& scene);
 
 // What the exact renderer knows per pixel beyond the colour, for measuring where errors fall.
+// coverage and specular hold width x height values in the Image's order (row 0 at the top).
 struct ExactResult {
     Image color;                 // RGBA8, rows top to bottom; alpha = coverage over the background's
     std::vector<float> coverage; // fraction of the pixel's samples that hit a surface, 0..1
     std::vector<float> specular; // mean over the samples of the summed specular light weighting
-                                 // (luminance of sum_i specular_i * pow(R.V, alpha)), 0 on misses
+                                 // (Rec. 709 luminance of sum_i specular_i * pow(R.V, alpha)
+                                 // at the front-most surface), 0 on misses
 };
 
 ExactResult renderExactDetailed(const Scene& scene, const Frame& frame, const ExactOptions& options);

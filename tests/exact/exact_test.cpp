@@ -289,6 +289,27 @@ TEST(ExactGeometry, SphereSilhouetteAreaMatchesItsProjection) {
     }
 }
 
+TEST(ExactGeometry, OrthographicSilhouetteAndHeadOnPixel) {
+    // glm::ortho with half height 2 on 64 x 64 pixels: the unit sphere's silhouette is a
+    // circle of 16 pixels radius, and every ray runs down -Z, so the centre pixel is head-on
+    // as in perspective, but with V = (0, 0, 1) everywhere.
+    const Scene scene = proceduralScene("sphere:16");
+    Frame frame = lookAtFrame(64, 64, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30.0, {2, 2, 0});
+    frame.clipFromEye = glm::ortho(-2.0, 2.0, -2.0, 2.0, frame.znear, frame.zfar);
+    const exact::ExactResult result = renderExactDetailed(scene, frame, samples(8));
+    double area = 0.0;
+    for (const float c : result.coverage) area += static_cast<double>(c);
+    EXPECT_NEAR(area, std::numbers::pi * 16.0 * 16.0, 0.5);
+
+    // Pixel (32, 32)'s single sample sits at the image centre: hit (0, 0, -4) eye space.
+    frame.width = frame.height = 65;
+    const Image image = renderExact(scene, frame, samples(1));
+    const dvec3 l = dvec3(2, 2, 4) / std::sqrt(24.0);
+    const double nDotL = l.z, rDotV = 2.0 * nDotL - l.z; // N = V = (0, 0, 1)
+    const double weighting = kAmbient + kDiffuse * nDotL + kSpecular * std::pow(rDotV, kShininess);
+    expectPixel(image, 32, 32, weighting * dvec3(0.9f, 0.45f, 0.2f));
+}
+
 TEST(ExactGeometry, NearPlaneClipsTheFrontOfTheSphere) {
     // znear = 4.5 lies inside the sphere (its front at depth 4): the front hit is clipped and
     // the back hit faces away, so the centre shows the background, as GL clips and culls.
