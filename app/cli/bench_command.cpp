@@ -157,7 +157,7 @@ struct BenchCommand {
         writeFileAtomically(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
         for (const auto& [name, image] : figures.images) writePng(dir / name, image);
         for (const bench::ExactImage& exact : results.exactImages)
-            writePng(dir / fmt::format("exact-{}-{}x{}.png", exact.scene, exact.size.width, exact.size.height),
+            writePng(dir / "exact" / fmt::format("{}-{}x{}.png", exact.scene, exact.size.width, exact.size.height),
                      exact.result.color);
         if (markdown) {
             writeFileAtomically(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
@@ -179,7 +179,7 @@ Command addBenchCommand(CLI::App& app) {
                  "every mode x tessellation x backend x precision x size");
     sub->add_flag("--quick", command->quick,
                   "a small matrix (sphere and plane, egl and cpu, 320x240) in under a minute");
-    sub->add_option("--out", command->out, "folder for bench.csv, bench.json and the PNGs")
+    sub->add_option("--out", command->out, "folder for bench.csv, bench.json, the PNGs, and exact/ (the exact images)")
         ->capture_default_str();
     sub->add_option("--markdown", command->markdown,
                     "also write a Markdown report (docs/trade.md) linking the PNGs in --out");

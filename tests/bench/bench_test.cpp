@@ -73,8 +73,8 @@ TEST(BenchOutput, EveryCellWasTimedAndMeasured) {
 }
 
 TEST(BenchOutput, PicturesAreWhole) {
-    for (const char* name : {"pareto.png", "perspective.png", "contact-sheet.png", "exact-sphere-320x240.png",
-                             "exact-plane-320x240.png", "exact-facet-320x240.png"}) {
+    for (const char* name : {"pareto.png", "perspective.png", "contact-sheet.png", "exact/sphere-320x240.png",
+                             "exact/plane-320x240.png", "exact/facet-320x240.png"}) {
         const Image image = readImage(benchDir() / name);
         EXPECT_GT(image.width(), 100) << name;
         EXPECT_GT(image.height(), 100) << name;
@@ -124,7 +124,7 @@ TEST(BenchExact, ExactImageIsDeterministic) {
     three.threads = 3;
     const Image single = exact::renderExact(framing, frame, one);
     EXPECT_TRUE(single == exact::renderExact(framing, frame, three));
-    EXPECT_TRUE(single == readImage(benchDir() / "exact-sphere-320x240.png"));
+    EXPECT_TRUE(single == readImage(benchDir() / "exact" / "sphere-320x240.png"));
 }
 
 } // namespace
