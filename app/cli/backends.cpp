@@ -8,17 +8,19 @@ namespace {
 class GpuSceneRenderer final : public SceneRenderer {
 public:
     GpuSceneRenderer(gpu::Backend backend, const Scene& scene)
-        : context_(gpu::createHeadlessContext(backend)), renderer_(*context_) {
+        : context_(gpu::createHeadlessContext(backend)), renderer_(*context_),
+          description_(std::string(context_->backendName()) + ": " + context_->description()) {
         renderer_.setScene(scene);
     }
+    // `compare --backend egl --against osmesa` holds two contexts: render() makes its own
+    // current (gpu/renderer.h).
     Image render(const Frame& frame) override { return renderer_.render(frame); }
-    std::string description() const override {
-        return std::string(context_->backendName()) + ": " + context_->description();
-    }
+    std::string description() const override { return description_; }
 
 private:
     std::unique_ptr<gpu::Context> context_;
     gpu::Renderer renderer_;
+    std::string description_;
 };
 
 class CpuSceneRenderer final : public SceneRenderer {

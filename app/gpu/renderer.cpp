@@ -36,9 +36,10 @@ mat3 toFloat(const dmat3& m) { return mat3(m); }
 
 } // namespace
 
-Renderer::Renderer(const Context& context) : gl_(context.gl()) {}
+Renderer::Renderer(const Context& context) : context_(context), gl_(context.gl()) {}
 
 Renderer::~Renderer() {
+    context_.makeCurrent(); // delete the objects in their own context
     releaseScene();
     programs_.clear();
     if (framebuffer_) gl_.DeleteFramebuffers(1, &framebuffer_);
@@ -58,6 +59,7 @@ void Renderer::releaseScene() {
 }
 
 void Renderer::setScene(const Scene& scene) {
+    context_.makeCurrent();
     releaseScene();
     scene_ = &scene;
 }
@@ -314,6 +316,7 @@ Image readFramebuffer(const GlApi& gl, int width, int height, const char* what) 
 }
 
 Image Renderer::render(const Frame& frame) {
+    context_.makeCurrent();
     drawOffscreen(frame, false);
     return readOffscreen(frame);
 }

@@ -33,6 +33,10 @@ public:
     // The scene must outlive its use; setting another drops what was uploaded for the last.
     void setScene(const Scene& scene);
 
+    // render(), setScene() and the destructor make the renderer's context current first (a
+    // process may hold an EGL and an OSMesa context); draw(), drawOffscreen() and
+    // readOffscreen() leave that to the caller, so a timed frame times only the frame.
+    //
     // Draws into the currently bound framebuffer (viewport 0, 0, width, height): clears to the
     // background, then the opaque and masked instances, then the blended ones in scene order.
     void draw(const Frame& frame);
@@ -67,6 +71,7 @@ private:
     void releaseScene();
     void ensureFramebuffer(int width, int height, bool floatDepth);
 
+    const Context& context_;
     const GlApi& gl_;
     const Scene* scene_ = nullptr;
     std::map<std::pair<int, Layout>, GpuMesh> meshes_;

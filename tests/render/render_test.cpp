@@ -363,6 +363,31 @@ TEST(RenderBackends, EglAndOsmesaAgreeExactly) {
     }
 }
 
+// Mesa's EGL and OSMesa share one current context: creating the OSMesa context takes over the
+// EGL one's calls until makeCurrent() gives them back (before it existed, the test above
+// compared OSMesa with itself).
+TEST(RenderBackends, EachContextDrawsInItsOwn) {
+    auto egl = test::contextOrSkip(Backend::Egl);
+    auto osmesa = test::contextOrSkip(Backend::Osmesa);
+    if (!osmesa) GTEST_SKIP() << "osmesa is not built";
+    const auto version = [](const gpu::Context& context) {
+        return std::string(reinterpret_cast<const char*>(context.gl().GetString(GL_VERSION)));
+    };
+    // OSMesa, created last, is current for both function tables now.
+    EXPECT_EQ(version(*egl).rfind("OpenGL ES", 0), std::string::npos);
+    egl->makeCurrent();
+    EXPECT_EQ(version(*egl).rfind("OpenGL ES", 0), 0u) << version(*egl);
+    osmesa->makeCurrent();
+    EXPECT_EQ(version(*osmesa).rfind("OpenGL ES", 0), std::string::npos) << version(*osmesa);
+    // A Renderer makes its own context current: an egl render after osmesa's is on EGL.
+    const LoadedScene sphere = loadGltf(SHADELAB_SOURCE_DIR "/assets/sphere.gltf");
+    RenderSettings settings;
+    settings.width = 64;
+    settings.height = 48;
+    test::renderOn(*egl, sphere.scene, resolveFrame(sphere.scene, settings));
+    EXPECT_EQ(version(*egl).rfind("OpenGL ES", 0), 0u) << version(*egl);
+}
+
 // llvmpipe evaluates `precision mediump float` in 16-bit floats: the lecture's declaration
 // changes the picture (slightly), which is why shadelab defaults to highp.
 TEST(RenderPrecision, MediumpReallyDiffersFromHighpOnLlvmpipe) {

@@ -19,6 +19,10 @@ public:
     virtual ~Context() = default;
     const GlApi& gl() const { return gl_; }
     virtual const char* backendName() const = 0;
+    // Makes this context current on the calling thread. Needed whenever a process holds more
+    // than one: Mesa's EGL and OSMesa share one current context (libglapi), so creating an
+    // OSMesa context silently redirects every later call of the EGL one. Throws Error.
+    virtual void makeCurrent() const = 0;
     // "OpenGL ES 3.2 Mesa 22.3.6, llvmpipe (LLVM 15.0.6, 256 bits)"
     std::string description() const;
 
@@ -26,7 +30,8 @@ protected:
     GlApi gl_;
 };
 
-// A headless context, made current on the calling thread. Throws Error in one line if the
+// A headless context, made current on the calling thread (a second one replaces it: see
+// makeCurrent()). Throws Error in one line if the
 // backend cannot start, naming the other backend to try.
 std::unique_ptr<Context> createHeadlessContext(Backend backend);
 

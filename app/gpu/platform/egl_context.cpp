@@ -74,6 +74,14 @@ public:
 
     const char* backendName() const override { return "egl"; }
 
+    void makeCurrent() const override {
+        // EGL still counts its context as current after OSMesa took libglapi's slot and would
+        // skip a plain eglMakeCurrent: release it first.
+        if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT) ||
+            !eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+            throw Error("--backend egl: cannot make the EGL context current again");
+    }
+
 private:
     static EGLDisplay deviceDisplay(PFNEGLGETPLATFORMDISPLAYEXTPROC getPlatformDisplay) {
         auto queryDevices =

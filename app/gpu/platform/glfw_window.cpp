@@ -93,4 +93,6 @@ void GlfwWindow::framebufferSize(int& width, int& height) const {
 }
 bool GlfwWindow::closeRequested() const { return glfwWindowShouldClose(window_) != 0; }
 
+void GlfwWindow::makeCurrent() const { glfwMakeContextCurrent(window_); }
+
 } // namespace shadelab::gpu

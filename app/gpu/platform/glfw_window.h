@@ -21,6 +21,7 @@ public:
 
     // "glfw-egl" or "glfw-glx": which context creation API gave the context.
     const char* backendName() const override { return backendName_; }
+    void makeCurrent() const override;
     GLFWwindow* handle() const { return window_; }
 
     void setTitle(const std::string& title);

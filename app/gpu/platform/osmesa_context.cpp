@@ -39,9 +39,14 @@ public:
 
     const char* backendName() const override { return "osmesa"; }
 
+    void makeCurrent() const override {
+        if (!OSMesaMakeCurrent(context_, &pixel_, GL_UNSIGNED_BYTE, 1, 1))
+            throw Error("--backend osmesa: cannot make the OSMesa context current again");
+    }
+
 private:
     OSMesaContext context_ = nullptr;
-    unsigned int pixel_ = 0;
+    mutable unsigned int pixel_ = 0; // OSMesa's 1x1 buffer (written through a non-const pointer)
 };
 
 } // namespace
