@@ -115,6 +115,10 @@ std::string errorBySubdivision(const BenchResults& results, const BenchScene& sp
         for (int t : sphere.tessellations)
             if (const BenchRow* row = shownRow(results, sphere.name, mode, t)) points.emplace_back(t, row->accuracy.rmse);
         if (points.size() < 2) continue;
+        const auto interiorAtFinest = [&](ShadingMode m) {
+            const BenchRow* row = shownRow(results, sphere.name, m, sphere.tessellations.back());
+            return row ? row->accuracy.interiorRmse : 0.0;
+        };
         std::size_t last = 1;
         while (last + 1 < points.size() && points[last + 1].second < 0.9 * points[last].second) ++last;
         const double k = -std::log(points[last].second / points[0].second) /
@@ -124,9 +128,11 @@ std::string errorBySubdivision(const BenchResults& results, const BenchScene& sp
         text += fmt::format("  - {}: {}; from {} to {} segments the error goes as n^-{:.2f}{}.\n",
                             toString(mode), values, points[0].first, points[last].first, k,
                             last + 1 < points.size()
-                                ? fmt::format(", then levels off near {:.2f} (the 8-bit floor, edges "
-                                              "and the texture-free shading's own rounding)",
-                                              points.back().second)
+                                ? fmt::format(", then levels off near {:.2f}: what is left is mostly "
+                                              "the silhouette (a rasterised pixel is in or out, the "
+                                              "exact one partly covered); on fully covered pixels "
+                                              "the finest level is {:.2f} RMS",
+                                              points.back().second, interiorAtFinest(mode))
                                 : "");
     }
     return text;
@@ -211,6 +217,16 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
         if (h && h->timing.medianMs > 0.0) costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
     }
     std::string text = fmt::format("- **mediump** (Phong sphere, {} segments, {}): {}.", finest, sizeText(size), errors);
+    // Where the fragments dominate: Phong at the largest size.
+    std::vector<double> phongRatios;
+    Size largest = c.sizes.empty() ? Size{} : c.sizes.front();
+    for (Size s : c.sizes)
+        if (s.width * s.height > largest.width * largest.height) largest = s;
+    for (int t : sphere.tessellations) {
+        const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c), Precision::Highp, largest);
+        const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c), Precision::Mediump, largest);
+        if (h && m && h->timing.medianMs > 0.0) phongRatios.push_back(m->timing.medianMs / h->timing.medianMs);
+    }
     if (!costRatios.empty()) {
         const double ratio = quantile(costRatios, 0.5);
         text += fmt::format(" {}: a mediump frame takes a median **{:.2f}x** the highp frame of the same "
@@ -218,6 +234,10 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
                             ratio > 1.0 ? "On llvmpipe mediump is not the cheaper option"
                                         : "On llvmpipe mediump is the cheaper option here",
                             ratio, quantile(costRatios, 0.0), quantile(costRatios, 1.0), costRatios.size());
+        if (!phongRatios.empty())
+            text += fmt::format(" Where the fragment shader dominates (Phong on the sphere at {}, {}), "
+                                "mediump takes a median {:.2f}x highp's time.",
+                                sizeText(largest), cli::toString(shownBackend(c)), quantile(phongRatios, 0.5));
     }
     return text + "\n";
 }

@@ -62,7 +62,10 @@ public:
             const BenchCell& cell = cells_[index];
             if (!isGpu(cell.backend) || renderers.count(cell.backend)) continue;
             auto& context = contexts_[cell.backend];
-            if (!context) context = gpu::createHeadlessContext(gpuBackend(cell.backend));
+            if (!context) {
+                context = gpu::createHeadlessContext(gpuBackend(cell.backend));
+                results_.backendDescriptions[cli::toString(cell.backend)] = context->description();
+            }
             renderers[cell.backend] = std::make_unique<gpu::Renderer>(*context);
             renderers[cell.backend]->setScene(scene);
         }
@@ -84,8 +87,10 @@ public:
                 images[g] = ref::renderReference(scene, frame, referenceOptions(cell));
             }
             firstFrameMs[g] = millisecondsSince(start);
-            if (isGpu(cell.backend))
+            if (isGpu(cell.backend)) {
+                contexts_[cell.backend]->makeCurrent();
                 for (int i = 0; i < config_.warmup; ++i) renderers[cell.backend]->drawOffscreen(frame, true);
+            }
         }
 
         for (int round = 0; round < config_.repeats; ++round)
@@ -96,6 +101,7 @@ public:
                 std::vector<double>& times = rounds[g].emplace_back();
                 if (isGpu(cell.backend)) {
                     gpu::Renderer& renderer = *renderers[cell.backend];
+                    contexts_[cell.backend]->makeCurrent(); // egl and osmesa alternate
                     renderer.drawOffscreen(frame, true); // untimed: another cell's framebuffer size
                     for (int i = 0; i < config_.frames; ++i) {
                         const auto start = Clock::now();
@@ -253,7 +259,6 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
             GroupRunner(config, cells, group, framing, results, contexts, step).run();
         }
     }
-    for (const auto& [kind, context] : contexts) results.backendDescriptions[cli::toString(kind)] = context->description();
     results.backendDescriptions["cpu"] = "shadelab's reference pipeline (double; mediump: IEEE half emulation)";
     results.totalSeconds = millisecondsSince(start) * 1e-3;
     if (progress) progress(total, total, "done");
