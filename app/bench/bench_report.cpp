@@ -160,7 +160,7 @@ std::string flatExact(const BenchResults& results) {
         if (flatSphere)
             text += fmt::format(" On the curved sphere with a near light, flat is still {:.2f} steps RMS "
                                 "off at {} segments.",
-                                flatSphere->accuracy.rmse, sphere->tessellations.back());
+                                flatSphere->accuracy.interiorRmse, sphere->tessellations.back());
     }
     return text + " (Errors here are over fully covered pixels.)\n";
 }
@@ -292,7 +292,7 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     for (std::size_t i = 0; i < c.scenes.size(); ++i) text += fmt::format("{}{}", i ? ", " : "", c.scenes[i].name);
     text += fmt::format("; backends {}; sizes {}; shininess {}. GPU cells: {} warm-up frames, then {} "
                         "round(s) of {} timed frames (draw + glFinish; readback timed apart); cpu "
-                        "cells: {} frames a round. Errors are against the exact image ({}x{} "
+                        "cells: {} frame(s) a round. Errors are against the exact image ({}x{} "
                         "ray-cast samples per pixel, `--backend exact`), in 8-bit steps over the "
                         "object's footprint. The whole table: [bench.csv]({}/bench.csv), "
                         "[bench.json]({}/bench.json).\n\n",
