@@ -61,8 +61,6 @@ set_tests_properties(corpus PROPERTIES LABELS corpus TIMEOUT 600)
 add_executable(shadelab_extremes_tests extremes/extremes_test.cpp)
 target_link_libraries(shadelab_extremes_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest
                       nlohmann_json::nlohmann_json) # support/test_gltf.h: glTF files in memory
-# The test switches between the EGL and OSMesa contexts itself (extremes_test.cpp, gpuSide).
-target_link_libraries(shadelab_extremes_tests PRIVATE PkgConfig::EGL $<$<BOOL:${OSMESA_FOUND}>:PkgConfig::OSMESA>)
 target_include_directories(shadelab_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_extremes_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(shadelab_extremes_tests PROPERTIES LABELS extremes DISCOVERY_TIMEOUT 60)

@@ -28,11 +28,7 @@
 #include <memory>
 #include <sstream>
 
-#include <EGL/egl.h>
 #include <fmt/format.h>
-#ifdef SHADELAB_HAVE_OSMESA
-#include <GL/osmesa.h>
-#endif
 
 #include "compare/agreement.h"
 #include "core/error.h"
@@ -85,53 +81,26 @@ fs::path probeShaderFolder() {
     return folder;
 }
 
-// EGL (Mesa's DRI driver) and OSMesa share libglapi's current context: creating the OSMesa
-// context makes it current for every GL call, the egl renderer's too, and gpu::Context has no
-// way to make the EGL context current again. Measured: an egl highp render after the first
-// osmesa one drew with osmesa's programs (its mediump one, 343 pixels off). So every use of a
-// backend here goes through gpuSide(), which first makes that backend's context current.
+// Both contexts live in one process: each Renderer makes its own context current
+// (Context::makeCurrent), since Mesa's EGL and OSMesa share libglapi's current context.
 struct GpuSide {
     std::unique_ptr<gpu::Context> context;
     std::unique_ptr<gpu::Renderer> plain, probe;
-    EGLDisplay eglDisplay = EGL_NO_DISPLAY;
-    EGLContext eglContext = EGL_NO_CONTEXT;
-#ifdef SHADELAB_HAVE_OSMESA
-    OSMesaContext osmesaContext = nullptr;
-    unsigned int osmesaPixel = 0; // OSMesa wants a colour buffer; the renderer draws to an FBO
-#endif
-    void makeCurrent() {
-        bool ok = true;
-        // EGL still counts its context as current and would skip the call: release it first.
-        if (eglContext != EGL_NO_CONTEXT)
-            ok = eglMakeCurrent(eglDisplay, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT) &&
-                 eglMakeCurrent(eglDisplay, EGL_NO_SURFACE, EGL_NO_SURFACE, eglContext);
-#ifdef SHADELAB_HAVE_OSMESA
-        if (osmesaContext) ok = OSMesaMakeCurrent(osmesaContext, &osmesaPixel, GL_UNSIGNED_BYTE, 1, 1);
-#endif
-        if (!ok) throw Error("cannot make the {} context current", context->backendName());
-    }
-    ~GpuSide() {
-        if (context) makeCurrent(); // the renderers delete their objects in their own context
-    }
 };
-GpuSide& gpuSide(gpu::Backend backend) {
+std::map<gpu::Backend, GpuSide>& gpuSides() {
     static std::map<gpu::Backend, GpuSide> sides;
-    GpuSide& side = sides[backend];
+    return sides;
+}
+// Called by main() before it returns: at static destruction Mesa's own exit handlers have run,
+// and a Renderer's destructor (which makes its context current) crashed in OSMesaMakeCurrent.
+void releaseGpuSides() { gpuSides().clear(); }
+GpuSide& gpuSide(gpu::Backend backend) {
+    GpuSide& side = gpuSides()[backend];
     if (!side.context) {
-        side.context = gpu::createHeadlessContext(backend); // current on creation
-        if (backend == gpu::Backend::Egl) {
-            side.eglDisplay = eglGetCurrentDisplay();
-            side.eglContext = eglGetCurrentContext();
-        }
-#ifdef SHADELAB_HAVE_OSMESA
-        if (backend == gpu::Backend::Osmesa) side.osmesaContext = OSMesaGetCurrentContext();
-#endif
+        side.context = gpu::createHeadlessContext(backend);
         side.plain = std::make_unique<gpu::Renderer>(*side.context);
         side.probe = std::make_unique<gpu::Renderer>(*side.context);
     }
-    static const GpuSide* current = nullptr;
-    if (current != &side) side.makeCurrent();
-    current = &side;
     return side;
 }
 
@@ -923,7 +892,8 @@ std::vector<MediumpCase> mediumpCases() {
              return s;
          }},
         {"eye_space_300", "sphere 300 units away: dot(P, P) = 9e4 > 65504 overflows, V unusable, "
-                          "no specular (guard; without it NaN)",
+                          "no specular (guard; unguarded the same, V = P * inversesqrt(Inf) = 0: see "
+                          "the distance table)",
          [] {
              CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}, {Material{}},
                              {glm::scale(dmat4(1.0), dvec3(40.0))}),
@@ -1182,8 +1152,10 @@ int writeReport(const fs::path& path) {
 
 int main(int argc, char** argv) {
     ::testing::InitGoogleTest(&argc, argv);
+    int result = -1;
     for (int i = 1; i + 1 < argc; ++i)
-        if (std::strcmp(argv[i], "--report") == 0) return shadelab::writeReport(argv[i + 1]);
-    const int result = RUN_ALL_TESTS();
+        if (std::strcmp(argv[i], "--report") == 0) result = shadelab::writeReport(argv[i + 1]);
+    if (result < 0) result = RUN_ALL_TESTS();
+    shadelab::releaseGpuSides();
     return result;
 }
