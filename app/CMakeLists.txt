@@ -2,7 +2,6 @@
 add_library(shadelab_lib STATIC
     core/image.cpp
     core/image_io.cpp
-    core/file_io.cpp
     scene/scene.cpp
     scene/normals.cpp
     scene/procedural.cpp

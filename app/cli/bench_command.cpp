@@ -20,7 +20,6 @@
 #include "cli/commands.h"
 #include "cli/render_options.h"
 #include "core/error.h"
-#include "core/file_io.h"
 #include "core/image_io.h"
 #include "gpu/platform/context.h"
 

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <string_view>
@@ -230,6 +231,40 @@ void writePng(const fs::path& path, const Image& image) {
     if (ec) {
         fs::remove(temporary, ec);
         throw Error("{}: cannot write PNG: {}", path.string(), ec.message());
+    }
+}
+
+void writeFileAtomically(const fs::path& path, std::string_view bytes) {
+    std::error_code ec;
+    const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    fs::create_directories(parent, ec);
+    if (ec) throw Error("{}: cannot create folder {}: {}", path.string(), parent.string(), ec.message());
+    // The same temporaries, signal cleanup and stale cleanup as writePng.
+    removeStaleTemporaries(path);
+    installSignalCleanup();
+    static std::atomic<unsigned> counter{0};
+    const fs::path temporary =
+        parent / temporaryPngName(path.filename().string(), ::getpid(), counter++);
+    const int slot = armTemporary(temporary.string());
+    struct Disarm {
+        int slot;
+        ~Disarm() { disarmTemporary(slot); }
+    } disarm{slot};
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (out) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        out.close();
+        if (!out) {
+            const std::string problem = std::strerror(errno);
+            fs::remove(temporary, ec);
+            throw Error("{}: cannot write: {}", path.string(), problem);
+        }
+    }
+    fs::rename(temporary, path, ec);
+    if (ec) {
+        const std::string problem = ec.message();
+        fs::remove(temporary, ec);
+        throw Error("{}: cannot write: {}", path.string(), problem);
     }
 }
 

@@ -6,6 +6,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include <OpenImageIO/oiioversion.h>
 
@@ -34,6 +35,10 @@ Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what);
 // cannot be caught: its temporary stays until the next writePng of the same target, which
 // first calls removeStaleTemporaries().
 void writePng(const std::filesystem::path& path, const Image& image);
+
+// Any file written the same way (the bench's CSV, JSON and report; the assets): a temporary in
+// the same folder renamed over `path`, with the same signal and stale cleanup. Throws Error.
+void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
 // writePng's temporary for `target` (a file name): ".TARGET.PID.N.tmp", N counting the
 // process's writes.

@@ -22,7 +22,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "core/file_io.h"
 #include "core/image.h"
 #include "core/image_io.h"
 #include "scene/procedural.h"

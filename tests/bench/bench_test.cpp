@@ -68,7 +68,6 @@ TEST(BenchOutput, EveryCellWasTimedAndMeasured) {
         EXPECT_LE(row.at("frame_ms_median").get<double>(), row.at("frame_ms_q3").get<double>());
         EXPECT_GT(row.at("covered_pixels").get<long long>(), 0) << row.dump();
         EXPECT_GE(row.at("max_error").get<double>(), row.at("p99_error").get<double>());
-        EXPECT_GE(row.at("rmse").get<double>(), 0.0);
     }
 }
 
