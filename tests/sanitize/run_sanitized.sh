@@ -25,7 +25,9 @@ export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1"
 # "<unknown module>" or as whatever library lies below it, which changes with ASLR, so no
 # suppression can name it). Preloading the driver keeps it mapped, and LeakSanitizer finds
 # those blocks reachable from its globals, which they are. ASan's runtime must come first.
-asan_runtime=$(ldd "$build_dir/shadelab" | awk '/libasan/ {print $3; exit}')
+# awk reads all of ldd's output: an early exit would end ldd with SIGPIPE, which pipefail and
+# set -e turn into a silent failure of the whole script (it did, in CI, on a busy machine).
+asan_runtime=$(ldd "$build_dir/shadelab" | awk '/libasan/ && !found {print $3; found = 1}')
 dri_driver=$(EGL_LOG_LEVEL=debug ASAN_OPTIONS=detect_leaks=0 "$build_dir/shadelab" render --size 1x1 \
     -o "$build_dir/driver-probe.png" 2>&1 | sed -n 's/.*MESA-LOADER: dlopen(\(.*\))$/\1/p' | tail -1 || true)
 gl_preload="" gl_leaks=0
