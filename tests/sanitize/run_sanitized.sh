@@ -5,13 +5,17 @@
 # suppressed by tests/sanitize/lsan.supp, each with its reason.
 # Usage: run_sanitized.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
+# set -e alone ends the script without a word; say which command stopped it.
+trap 'echo "sanitize: stopped at line $LINENO by: $BASH_COMMAND (exit $?)" >&2' ERR
 source_dir=$(cd "$1" && pwd)
 build_dir=$2
 # -O1 -g1 instead of RelWithDebInfo's -O2 -g: half the compile time (ref/reference_renderer.cpp:
 # 7 s against 15 s), reports still name file and line, and -O1 is what ASan's documentation
-# recommends. NDEBUG as in the other builds, so the same code is checked.
+# recommends. NDEBUG as in the other builds, so the same code is checked. At -O1 GCC 12 warns
+# maybe-uninitialized inside libstdc++'s <regex> (std::function moves), a false positive that
+# buried the real error in CI's log: off for this build only.
 cmake -S "$source_dir" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADELAB_SANITIZE=ON \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG -Wno-maybe-uninitialized" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     >/dev/null
 # Only what the three labels run: the binary (corpus) and the unit and extremes tests.
 cmake --build "$build_dir" --parallel 2 --target shadelab shadelab_unit_tests shadelab_ref_tests \
