@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include "compare/agreement.h"
 #include "gpu/platform/context.h"
 #include "gpu/renderer.h"
-#include "image_compare.h"
 #include "ref/color_output.h"
 #include "ref/reference_renderer.h"
 #include "scene/gltf_loader.h"
@@ -16,6 +16,9 @@
 #include "shading/frame.h"
 
 namespace shadelab {
+// The measure the pixel suites use (compare/agreement.h); the fixture below is also called
+// Agreement, after its ctest names.
+using AgreementStats = shadelab::Agreement;
 namespace {
 
 #ifndef SHADELAB_SOURCE_DIR
@@ -53,7 +56,7 @@ protected:
         return renderer_->render(frame);
     }
 
-    static test::ImageDiff measure(const Scene& scene, const Frame& frame,
+    static AgreementStats measure(const Scene& scene, const Frame& frame,
                                    ref::RefPrecision precision, const char* name) {
         auto start = std::chrono::steady_clock::now();
         const Image gpu = gpuImage(scene, frame);
@@ -65,8 +68,7 @@ protected:
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
-        const Rgba8 background = ref::writeColor(frame.background);
-        const test::ImageDiff diff = test::compareImages(gpu, cpu, background);
+        const AgreementStats diff = measureAgreement(gpu, cpu);
         std::printf("[%s, %s, ref %.1f ms, llvmpipe %.1f ms] %s\n", name,
                     precision == ref::RefPrecision::Double ? "double" : "float", ms, gpuMs,
                     diff.summary().c_str());
@@ -76,20 +78,20 @@ protected:
     // The target: identical coverage but for isolated edge pixels, within one unorm step on
     // 99.95% of the pixels, never more than 3 away from the silhouette.
     static void expectAgreement(const Scene& scene, const Frame& frame, const char* name,
-                                int maxCoverageMismatch, int maxInteriorDiff = 3,
-                                double withinOne = 0.9995) {
+                                std::size_t maxCoverageMismatch, int maxInteriorDiff = 3,
+                                double withinOnePercent = 99.95) {
         for (ref::RefPrecision precision : {ref::RefPrecision::Double, ref::RefPrecision::Float}) {
-            const test::ImageDiff diff = measure(scene, frame, precision, name);
+            const AgreementStats diff = measure(scene, frame, precision, name);
             EXPECT_LE(diff.coverageMismatch, maxCoverageMismatch) << name;
-            EXPECT_LE(diff.maxDiffInterior, maxInteriorDiff) << name;
-            EXPECT_GE(diff.withinOneFraction(), withinOne) << name;
+            EXPECT_LE(diff.maxDifferenceAwayFromEdges, maxInteriorDiff) << name;
+            EXPECT_GE(diff.withinOnePercent(), withinOnePercent) << name;
         }
     }
 
     static Frame frameFor(const Scene& scene, ShadingMode mode) {
         RenderSettings settings;
         settings.mode = mode;
-        // Alpha 0: the coverage of both images is told by alpha (see image_compare.h).
+        // Alpha 0: the coverage of both images is told by alpha (see compare/agreement.h).
         settings.background.a = 0.0f;
         return resolveFrame(scene, settings);
     }
@@ -197,9 +199,9 @@ TEST_F(Agreement, MovedLightFailsTheTolerance) {
     moved.lights[0].position *= vec4(1.02f, 1.0f, 1.0f, 1.0f);
     const Image gpu = gpuImage(scene, frame);
     const Image cpu = ref::renderReference(scene, moved);
-    const test::ImageDiff diff = test::compareImages(gpu, cpu, ref::writeColor(frame.background));
+    const AgreementStats diff = measureAgreement(gpu, cpu);
     std::printf("[moved light] %s\n", diff.summary().c_str());
-    EXPECT_LT(diff.withinOneFraction(), 0.9995);
+    EXPECT_LT(diff.withinOnePercent(), 99.95);
 }
 
 // Negative control for coverage: the reference's image shifted by a quarter pixel to the
@@ -212,9 +214,9 @@ TEST_F(Agreement, QuarterPixelShiftFailsTheCoverageBound) {
         glm::translate(dmat4(1.0), dvec3(0.5 / frame.width, 0.0, 0.0)) * frame.clipFromEye;
     const Image gpu = gpuImage(scene, frame);
     const Image cpu = ref::renderReference(scene, shifted);
-    const test::ImageDiff diff = test::compareImages(gpu, cpu, ref::writeColor(frame.background));
+    const AgreementStats diff = measureAgreement(gpu, cpu);
     std::printf("[shifted 1/4 pixel] %s\n", diff.summary().c_str());
-    EXPECT_GT(diff.coverageMismatch, 8);
+    EXPECT_GT(diff.coverageMismatch, 8u);
 }
 
 } // namespace
