@@ -75,7 +75,9 @@ set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
 # of their own (label sanitize).
 add_test(NAME sanitize COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/run_sanitized.sh
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/sanitize)
-set_tests_properties(sanitize PROPERTIES LABELS sanitize TIMEOUT 2400)
+# The longest test by far (a build and three suites, ~9 min): a high COST makes ctest start it
+# first, so the other tests run beside it instead of it running alone at the end.
+set_tests_properties(sanitize PROPERTIES LABELS sanitize TIMEOUT 2400 COST 1000)
 
 # `shadelab bench --quick` once (the bench_quick fixture), then checks on what it wrote: the
 # files, the orderings the lecture predicts, a deterministic exact image (label bench).
