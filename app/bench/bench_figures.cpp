@@ -22,7 +22,8 @@ Image paretoChart(const BenchResults& results, const BenchScene& scene) {
         curve.color = chartColor(m);
         for (const BenchRow& row : results.rows)
             if (row.cell.scene.name == scene.name && row.cell.mode == config.modes[m] &&
-                isShown(config, row.cell) && row.cell.interpolation == Interpolation::Perspective)
+                isShown(config, row.cell) && row.cell.interpolation == Interpolation::Perspective &&
+                row.cell.lights == shownLightCount(scene))
                 curve.points.push_back({row.timing.medianMs, row.accuracy.rmse,
                                         std::to_string(row.cell.tessellation)});
         series.push_back(std::move(curve));
@@ -49,7 +50,8 @@ Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
             curve.color = chartColor(colour++);
             for (const BenchRow& row : results.rows)
                 if (row.cell.scene.name == scene.name && row.cell.mode == mode &&
-                    row.cell.interpolation == interpolation && isShown(config, row.cell))
+                    row.cell.interpolation == interpolation && isShown(config, row.cell) &&
+                    row.cell.lights == shownLightCount(scene))
                     curve.points.push_back({static_cast<double>(row.cell.tessellation),
                                             row.accuracy.rmse, ""});
             series.push_back(std::move(curve));
@@ -61,6 +63,37 @@ Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
     axes.xLabel = "quads per side";
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
     axes.logX = true;
+    axes.logY = true;
+    return drawChart(axes, series);
+}
+
+// The lights study: median frame time against the light count, one curve per mode at the
+// coarsest and at the finest tessellation (per-vertex against per-fragment lighting).
+Image lightsChart(const BenchResults& results, const BenchScene& scene) {
+    const BenchConfig& config = results.config;
+    std::vector<ChartSeries> series;
+    std::vector<int> shownTessellations{scene.tessellations.front()};
+    if (scene.tessellations.size() > 1) shownTessellations.push_back(scene.tessellations.back());
+    std::size_t colour = 0;
+    for (ShadingMode mode : config.modes)
+        for (int t : shownTessellations) {
+            ChartSeries curve;
+            curve.name = fmt::format("{}, {} segments", toString(mode), t);
+            curve.color = chartColor(colour++);
+            for (const BenchRow& row : results.rows)
+                if (row.cell.scene.name == scene.name && row.cell.mode == mode && row.cell.tessellation == t &&
+                    isShown(config, row.cell))
+                    curve.points.push_back({static_cast<double>(row.cell.lights), row.timing.medianMs, ""});
+            std::sort(curve.points.begin(), curve.points.end(),
+                      [](const ChartPoint& a, const ChartPoint& b) { return a.x < b.x; });
+            series.push_back(std::move(curve));
+        }
+    ChartAxes axes;
+    axes.title = fmt::format("sphere: frame time by light count ({} {}, {})", cli::toString(shownBackend(config)),
+                             toString(shownPrecision(config)), sizeText(referenceSize(config)));
+    axes.xLabel = "point lights (one shader variant each)";
+    axes.yLabel = "median frame time, ms (draw + glFinish)";
+    axes.logX = false;
     axes.logY = true;
     return drawChart(axes, series);
 }
@@ -109,6 +142,9 @@ Figures drawFigures(const BenchResults& results) {
     for (const BenchScene& scene : config.scenes)
         if (scene.interpolationStudy)
             figures.images.emplace_back("perspective.png", perspectiveChart(results, scene));
+    for (const BenchScene& scene : config.scenes)
+        if (scene.name == "lights" && scene.lightCounts.size() > 1)
+            figures.images.emplace_back("lights.png", lightsChart(results, scene));
     figures.images.emplace_back("contact-sheet.png", contactSheet(results));
     return figures;
 }

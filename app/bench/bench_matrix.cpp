@@ -27,7 +27,8 @@ BenchScene benchScene(const std::string& name) {
     else if (name == "plane") scene.kind = AnalyticSurface::Kind::Plane;
     else if (name == "teapot") scene.kind = AnalyticSurface::Kind::Teapot;
     else if (name == "facet") scene.kind = AnalyticSurface::Kind::Plane;
-    else throw Error("--scenes: unknown scene '{}' (sphere, torus, plane, teapot, facet)", name);
+    else if (name == "lights") scene.kind = AnalyticSurface::Kind::Sphere;
+    else throw Error("--scenes: unknown scene '{}' (sphere, torus, plane, teapot, facet, lights)", name);
     scene.tessellations = defaultTessellations(scene.kind);
     scene.interpolationStudy = name == "plane";
     if (name == "facet") {
@@ -35,12 +36,18 @@ BenchScene benchScene(const std::string& name) {
         scene.distant = true;
         scene.tessellations = {1, 4};
     }
+    if (name == "lights") {
+        // The sphere with 1 to 8 lights, coarse (vertices few, fragments many) to fine (about
+        // as many vertices as covered pixels at 800x600).
+        scene.tessellations = {8, 64, 512};
+        scene.lightCounts = {1, 2, 4, 8};
+    }
     return scene;
 }
 
 BenchConfig fullConfig() {
     BenchConfig config;
-    for (const char* name : {"sphere", "torus", "plane", "teapot", "facet"})
+    for (const char* name : {"sphere", "torus", "plane", "teapot", "facet", "lights"})
         config.scenes.push_back(benchScene(name));
     config.modes = {std::begin(kAllShadingModes), std::end(kAllShadingModes)};
     config.backends = {cli::BackendKind::Egl, cli::BackendKind::Osmesa, cli::BackendKind::Cpu};
@@ -59,7 +66,10 @@ BenchConfig quickConfig() {
     plane.tessellations = {1, 4, 16};
     BenchScene facet = benchScene("facet");
     facet.tessellations = {1};
-    config.scenes = {sphere, plane, facet};
+    BenchScene lights = benchScene("lights");
+    lights.tessellations = {16};
+    lights.lightCounts = {1, 4};
+    config.scenes = {sphere, plane, facet, lights};
     config.modes = {std::begin(kAllShadingModes), std::end(kAllShadingModes)};
     config.backends = {cli::BackendKind::Egl, cli::BackendKind::Cpu};
     config.precisions = {Precision::Highp, Precision::Mediump};
@@ -77,6 +87,7 @@ std::string BenchCell::label() const {
                                    cli::toString(backend), toString(precision), size.width,
                                    size.height);
     if (scene.interpolationStudy) text += fmt::format(" {}", toString(interpolation));
+    if (lights != 1) text += fmt::format(" {} lights", lights);
     return text;
 }
 
@@ -89,10 +100,11 @@ std::vector<BenchCell> expandMatrix(const BenchConfig& config) {
             for (const Size& size : sizesOf(scene, config))
                 for (cli::BackendKind backend : config.backends)
                     for (Precision precision : config.precisions)
-                        for (ShadingMode mode : config.modes)
-                            for (Interpolation interpolation : interpolations)
-                                cells.push_back({scene, mode, tessellation, backend, precision,
-                                                 interpolation, size});
+                        for (int lights : scene.lightCounts)
+                            for (ShadingMode mode : config.modes)
+                                for (Interpolation interpolation : interpolations)
+                                    cells.push_back({scene, mode, tessellation, backend, precision,
+                                                     interpolation, size, lights});
     }
     return cells;
 }
@@ -134,6 +146,24 @@ Frame cellFrame(const Scene& framing, const BenchCell& cell, const BenchConfig& 
         // camera), at infinity.
         for (LightEye& light : frame.lights)
             light.position = vec4(glm::normalize(vec3(-0.6f, 0.6f, 1.0f)), 0.0f);
+    }
+    if (cell.lights > 1 && frame.lights.size() == 1) {
+        const LightEye first = frame.lights.front();
+        const BoundingSphere bounds = boundingSphere(framing);
+        const dvec3 centerEye = dvec3(frame.eyeFromWorld * dvec4(bounds.center, 1.0));
+        const dvec3 offset = dvec3(first.position) - (first.position.w != 0.0f ? centerEye : dvec3(0.0));
+        frame.lights.clear();
+        for (int i = 0; i < cell.lights; ++i) {
+            const double angle = 2.0 * glm::pi<double>() * i / cell.lights;
+            const double c = std::cos(angle), s = std::sin(angle);
+            // About the eye's z axis, the view direction: x and y turn, the depth stays.
+            const dvec3 turned(c * offset.x - s * offset.y, s * offset.x + c * offset.y, offset.z);
+            LightEye light = first;
+            light.position = first.position.w != 0.0f ? vec4(vec3(centerEye + turned), 1.0f)
+                                                      : vec4(vec3(turned), 0.0f);
+            light.diffuse = first.diffuse / static_cast<float>(cell.lights);
+            frame.lights.push_back(light);
+        }
     }
     return frame;
 }

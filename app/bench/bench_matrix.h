@@ -1,7 +1,7 @@
 #pragma once
 // What `shadelab bench` measures: a matrix of cells, scene x shading mode x tessellation x
-// backend x precision x size (x interpolation on the textured plane), each timed and compared
-// with the exact image of its scene (app/exact/).
+// backend x precision x size (x interpolation on the textured plane, x light count on the
+// lights study), each timed and compared with the exact image of its scene (app/exact/).
 #include <string>
 #include <vector>
 
@@ -32,6 +32,10 @@ struct BenchScene {
     // Sizes for this scene only (empty: the config's). The full matrix measures every size on
     // the sphere and the others at the reference size, to keep the run in minutes.
     std::vector<Size> sizes;
+    // How many point lights its cells are drawn with. Each count is its own shader variant
+    // (NUM_LIGHTS) and its own exact image: what a light costs per vertex (Gouraud) and per
+    // fragment (Phong). Every scene but "lights" has one.
+    std::vector<int> lightCounts{1};
 };
 
 
@@ -69,7 +73,8 @@ struct BenchCell {
     Precision precision = Precision::Highp;
     Interpolation interpolation = Interpolation::Perspective;
     Size size;
-    std::string label() const; // "sphere:64 phong egl highp 800x600"
+    int lights = 1;
+    std::string label() const; // "sphere:64 phong egl highp 800x600" (+ " 4 lights")
 };
 
 std::vector<BenchCell> expandMatrix(const BenchConfig& config);
@@ -79,7 +84,10 @@ const std::vector<Size>& sizesOf(const BenchScene& scene, const BenchConfig& con
 // config's shininess.
 RenderSettings cellSettings(const BenchCell& cell, const BenchConfig& config);
 // The cell's frame, resolved against `framing` (one scene per BenchScene for every
-// tessellation), with the distant light of a `distant` scene.
+// tessellation), with the distant light of a `distant` scene and the `lights` of the cell:
+// the default light turned about the view axis through the scene's centre to N evenly spaced
+// places, each with 1/N of the default diffuse colour (the lit sphere as bright as with one)
+// and the whole specular colour (N highlights, each as strong as the one).
 Frame cellFrame(const Scene& framing, const BenchCell& cell, const BenchConfig& config);
 
 // The scene of a cell at a tessellation (procedural, with the BenchScene's variations).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <thread>
 
 #include <fmt/format.h>
@@ -33,10 +34,13 @@ bool hasMode(const BenchConfig& config, ShadingMode mode) {
 
 // The shown cell of a scene, mode and tessellation (bench_run.h's isShown).
 const BenchRow* shownRow(const BenchResults& results, const std::string& scene, ShadingMode mode,
-                         int tessellation, Interpolation interpolation = Interpolation::Perspective) {
+                         int tessellation, Interpolation interpolation = Interpolation::Perspective,
+                         std::optional<int> lights = std::nullopt) {
     const BenchConfig& c = results.config;
+    const BenchScene* shown = sceneNamed(c, scene);
     return findRow(results, scene, mode, tessellation, shownBackend(c), shownPrecision(c),
-                   referenceSize(c), interpolation);
+                   referenceSize(c), interpolation,
+                   lights.value_or(shown ? shownLightCount(*shown) : 1));
 }
 
 // 1. At which tessellation Gouraud's error falls under Phong's at the coarsest level, over
@@ -213,7 +217,7 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
     for (const BenchRow& m : results.rows) {
         if (m.cell.precision != Precision::Mediump || m.cell.backend == cli::BackendKind::Cpu) continue;
         const BenchRow* h = findRow(results, m.cell.scene.name, m.cell.mode, m.cell.tessellation, m.cell.backend,
-                                    Precision::Highp, m.cell.size, m.cell.interpolation);
+                                    Precision::Highp, m.cell.size, m.cell.interpolation, m.cell.lights);
         if (h && h->timing.medianMs > 0.0) costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
     }
     std::string text = fmt::format("- **mediump** (Phong sphere, {} segments, {}): {}.", finest, sizeText(size), errors);
@@ -242,16 +246,102 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
     return text + "\n";
 }
 
+// 7. What a light costs: the lights study's median frame time against the light count (the
+// least-squares slope), per mode and tessellation; what a shader for more lights than the
+// scene has would cost; the first frame, which compiles the bigger shader.
+std::string lightCost(const BenchResults& results) {
+    const BenchConfig& c = results.config;
+    const BenchScene* study = sceneNamed(c, "lights");
+    if (!study || study->lightCounts.size() < 2) return "";
+    const int fewest = study->lightCounts.front(), most = study->lightCounts.back();
+    std::string counts;
+    for (int n : study->lightCounts) counts += fmt::format("{}{}", counts.empty() ? "" : ", ", n);
+    std::string text = fmt::format(
+        "- **What a light costs** (the sphere with {} point lights, {} {}, {}; every count is its "
+        "own shader variant, NUM_LIGHTS). Milliseconds each light adds to a frame (least-squares "
+        "slope of the median frame time over the light counts), on the {}-light frame:\n",
+        counts, cli::toString(shownBackend(c)), toString(shownPrecision(c)), sizeText(referenceSize(c)), fewest);
+    std::map<ShadingMode, std::vector<double>> slopes; // by tessellation, coarse to fine
+    double largestRatio = 0.0; // of the most-lights frame to the fewest-lights frame
+    for (ShadingMode mode : c.modes) {
+        std::string line;
+        for (int t : study->tessellations) {
+            std::vector<std::pair<double, double>> points;
+            for (int n : study->lightCounts)
+                if (const BenchRow* row = shownRow(results, study->name, mode, t, Interpolation::Perspective, n))
+                    points.emplace_back(n, row->timing.medianMs);
+            if (points.size() < 2) continue;
+            double meanX = 0, meanY = 0;
+            for (const auto& [x, y] : points) meanX += x, meanY += y;
+            meanX /= static_cast<double>(points.size());
+            meanY /= static_cast<double>(points.size());
+            double sxy = 0, sxx = 0;
+            for (const auto& [x, y] : points) sxy += (x - meanX) * (y - meanY), sxx += (x - meanX) * (x - meanX);
+            const double slope = sxx > 0 ? sxy / sxx : 0.0;
+            slopes[mode].push_back(slope);
+            const double base = points.front().second, last = points.back().second;
+            if (base > 0) largestRatio = std::max(largestRatio, last / base);
+            line += fmt::format("{}{} segments {:+.3f} ms per light on {:.3f} ms ({} lights: {:.2f}x)",
+                                line.empty() ? "" : "; ", t, slope, base, most, base > 0 ? last / base : 0.0);
+        }
+        if (!line.empty()) text += fmt::format("  - {}: {}.\n", toString(mode), line);
+    }
+    const auto trend = [&](ShadingMode mode) -> std::string {
+        const std::vector<double>& s = slopes[mode];
+        if (s.size() < 2 || s.front() <= 0.0) return "";
+        return fmt::format("{:.1f}x from {} to {} segments", s.back() / s.front(),
+                           study->tessellations.front(), study->tessellations.back());
+    };
+    std::string notes;
+    if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong) &&
+        !trend(ShadingMode::Gouraud).empty() && !trend(ShadingMode::Phong).empty())
+        notes += fmt::format(" Gouraud lights each vertex, Phong each fragment: a light's cost changes by {} "
+                             "for Gouraud and by {} for Phong.",
+                             trend(ShadingMode::Gouraud), trend(ShadingMode::Phong));
+    if (hasMode(c, ShadingMode::Phong)) {
+        const int t = study->tessellations.front();
+        const BenchRow* one = shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, fewest);
+        const BenchRow* many = shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, most);
+        if (one && many)
+            notes += fmt::format(" A fresh renderer's first Phong frame (shader compilation included) takes {:.1f} "
+                                 "ms with {} {} and {:.1f} ms with {} ({} segments).",
+                                 one->timing.firstFrameMs, fewest, fewest == 1 ? "light" : "lights",
+                                 many->timing.firstFrameMs, most, t);
+    }
+    if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong)) {
+        const int t = study->tessellations.front();
+        const BenchRow* g = shownRow(results, study->name, ShadingMode::Gouraud, t, Interpolation::Perspective, most);
+        const BenchRow* p = shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, most);
+        if (g && p)
+            notes += fmt::format(" With {} lights ({} highlights) at {} segments, Gouraud is {:.2f} steps RMS from "
+                                 "the exact image in the highlights and Phong {:.2f}.",
+                                 most, most, t, g->accuracy.highlightRmse, p->accuracy.highlightRmse);
+    }
+    if (largestRatio > 1.05)
+        notes += fmt::format(" Up to {:.2f}x the frame time is what a shader written for {} lights costs a "
+                             "scene that has {}: why shadelab compiles one variant per light count.",
+                             largestRatio, most, fewest);
+    if (!notes.empty()) text += "  -" + notes + "\n";
+    return text;
+}
+
 std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& c = results.config;
     std::string text = fmt::format("\n### {} ({} {}, {})\n\n", scene.name, cli::toString(shownBackend(c)),
                                    toString(shownPrecision(c)), sizeText(referenceSize(c)));
-    text += "| mode | tessellation | interpolation | triangles | frame ms median [q1, q3] | first frame ms | RMSE | max | p99 | highlight RMSE | silhouette % |\n";
+    const bool lights = scene.lightCounts.size() > 1;
+    text += fmt::format("| mode | tessellation | {} | triangles | frame ms median [q1, q3] | first frame ms | RMSE | max | "
+                        "p99 | highlight RMSE | silhouette % |\n",
+                        !lights ? "interpolation" : scene.interpolationStudy ? "interpolation, lights" : "lights");
     text += "|---|---:|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
     for (const BenchRow& row : results.rows) {
         if (row.cell.scene.name != scene.name || !isShown(c, row.cell)) continue;
         text += fmt::format("| {} | {} | {} | {} | {:.3f} [{:.3f}, {:.3f}] | {:.1f} | {:.2f} | {:.0f} | {:.0f} | {:.2f} | {:.3f} |\n",
-                            toString(row.cell.mode), row.cell.tessellation, toString(row.cell.interpolation),
+                            toString(row.cell.mode), row.cell.tessellation,
+                            !lights ? std::string(toString(row.cell.interpolation))
+                            : scene.interpolationStudy
+                                ? fmt::format("{}, {}", toString(row.cell.interpolation), row.cell.lights)
+                                : std::to_string(row.cell.lights),
                             row.triangles, row.timing.medianMs, row.timing.q1Ms, row.timing.q3Ms,
                             row.timing.firstFrameMs, row.accuracy.rmse, row.accuracy.maxError,
                             row.accuracy.p99Error, row.accuracy.highlightRmse,
@@ -264,12 +354,12 @@ std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
 
 const BenchRow* findRow(const BenchResults& results, const std::string& scene, ShadingMode mode,
                         int tessellation, cli::BackendKind backend, Precision precision, Size size,
-                        Interpolation interpolation) {
+                        Interpolation interpolation, int lights) {
     for (const BenchRow& row : results.rows) {
         const BenchCell& c = row.cell;
         if (c.scene.name == scene && c.mode == mode && c.tessellation == tessellation &&
             c.backend == backend && c.precision == precision && c.size.width == size.width &&
-            c.size.height == size.height && c.interpolation == interpolation)
+            c.size.height == size.height && c.interpolation == interpolation && c.lights == lights)
             return &row;
     }
     return nullptr;
@@ -311,9 +401,12 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     }
     text += flatExact(results);
     text += perspectiveDistortion(results);
+    text += lightCost(results);
     text += "\n## Pictures\n\n";
     text += fmt::format("![Pareto chart: frame time against error]({}/pareto.png)\n\n", links);
     if (sceneNamed(c, "plane")) text += fmt::format("![Perspective distortion by subdivision]({}/perspective.png)\n\n", links);
+    if (const BenchScene* study = sceneNamed(c, "lights"); study && study->lightCounts.size() > 1)
+        text += fmt::format("![Frame time by light count]({}/lights.png)\n\n", links);
     text += fmt::format("![Contact sheet: renders and error heatmaps, mode by tessellation]({}/contact-sheet.png)\n", links);
     text += "\n## Tables\n";
     for (const BenchScene& scene : c.scenes) text += sceneTable(results, scene);

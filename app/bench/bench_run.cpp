@@ -185,7 +185,7 @@ double BenchRow::fragmentsPerSecond() const {
 const ExactImage* BenchResults::exactFor(const BenchCell& cell) const {
     for (const ExactImage& exact : exactImages)
         if (exact.scene == cell.scene.name && exact.size.width == cell.size.width &&
-            exact.size.height == cell.size.height)
+            exact.size.height == cell.size.height && exact.lights == cell.lights)
             return &exact;
     return nullptr;
 }
@@ -212,9 +212,14 @@ bool isShown(const BenchConfig& config, const BenchCell& cell) {
            cell.size.width == size.width && cell.size.height == size.height;
 }
 
+int shownLightCount(const BenchScene& scene) {
+    return scene.lightCounts.empty() ? 1 : *std::min_element(scene.lightCounts.begin(), scene.lightCounts.end());
+}
+
 bool keepsImage(const BenchConfig& config, const BenchCell& cell) {
     return !config.scenes.empty() && cell.scene.name == config.scenes.front().name &&
-           isShown(config, cell) && cell.interpolation == Interpolation::Perspective;
+           isShown(config, cell) && cell.interpolation == Interpolation::Perspective &&
+           cell.lights == shownLightCount(cell.scene);
 }
 
 BenchResults runBench(const BenchConfig& config, const ProgressCallback& progress) {
@@ -227,7 +232,8 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
     const std::vector<BenchCell> cells = expandMatrix(config);
 
     int exactCount = 0;
-    for (const BenchScene& scene : config.scenes) exactCount += static_cast<int>(sizesOf(scene, config).size());
+    for (const BenchScene& scene : config.scenes)
+        exactCount += static_cast<int>(sizesOf(scene, config).size() * scene.lightCounts.size());
     const int total = exactCount + static_cast<int>(cells.size()) * config.repeats;
     int done = 0;
     const std::function<void(const std::string&)> step = [&](const std::string& label) {
@@ -238,18 +244,20 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
     std::map<cli::BackendKind, std::unique_ptr<gpu::Context>> contexts;
     for (const BenchScene& scene : config.scenes) {
         const Scene framing = framingScene(scene);
-        for (const Size& size : sizesOf(scene, config)) {
-            step(fmt::format("exact {} {}x{}", scene.name, size.width, size.height));
-            BenchCell cell{scene, ShadingMode::Phong, 0, cli::BackendKind::Exact, Precision::Highp,
-                           Interpolation::Perspective, size};
-            const auto exactStart = Clock::now();
-            exact::ExactOptions options;
-            options.samplesPerAxis = config.exactSamples;
-            ExactImage exact{scene.name, size,
-                             exact::renderExactDetailed(framing, cellFrame(framing, cell, config), options)};
-            exact.renderSeconds = millisecondsSince(exactStart) * 1e-3;
-            results.exactImages.push_back(std::move(exact));
-        }
+        for (const Size& size : sizesOf(scene, config))
+            for (int lights : scene.lightCounts) {
+                BenchCell cell{scene, ShadingMode::Phong, 0, cli::BackendKind::Exact, Precision::Highp,
+                               Interpolation::Perspective, size, lights};
+                step(fmt::format("exact {} {}x{}{}", scene.name, size.width, size.height,
+                                 lights != 1 ? fmt::format(" {} lights", lights) : ""));
+                const auto exactStart = Clock::now();
+                exact::ExactOptions options;
+                options.samplesPerAxis = config.exactSamples;
+                ExactImage exact{scene.name, size, lights,
+                                 exact::renderExactDetailed(framing, cellFrame(framing, cell, config), options)};
+                exact.renderSeconds = millisecondsSince(exactStart) * 1e-3;
+                results.exactImages.push_back(std::move(exact));
+            }
         for (int tessellation : scene.tessellations) {
             std::vector<std::size_t> group;
             for (std::size_t i = 0; i < cells.size(); ++i)

@@ -35,6 +35,7 @@ struct BenchRow {
 struct ExactImage {
     std::string scene;
     Size size;
+    int lights = 1;
     exact::ExactResult result;
     double renderSeconds = 0.0;
 };
@@ -57,6 +58,8 @@ cli::BackendKind shownBackend(const BenchConfig& config);
 Precision shownPrecision(const BenchConfig& config);
 Size referenceSize(const BenchConfig& config);
 bool isShown(const BenchConfig& config, const BenchCell& cell); // backend, precision and size
+// The light count the charts and readings of a scene use: its fewest (1 unless --lights).
+int shownLightCount(const BenchScene& scene);
 // Which cells keep their image: the shown cells of the first scene with perspective
 // interpolation: the contact sheet's mode x tessellation grid.
 bool keepsImage(const BenchConfig& config, const BenchCell& cell);

@@ -22,6 +22,8 @@ const std::vector<Column>& benchColumns() {
          [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.precision)); }},
         {"interpolation", "perspective (GL's) or screen (the lecture's distortion)",
          [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.interpolation)); }},
+        {"lights", "point lights, each shader variant compiled for exactly that many (NUM_LIGHTS)",
+         [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.lights); }},
         {"width", "image width", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.width); }},
         {"height", "image height", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.height); }},
         {"frames", "timed frames over all rounds", [](const BenchRow& r) { return integer(r.timing.framesMs.size()); }},
@@ -92,7 +94,10 @@ nlohmann::json jsonDocument(const BenchResults& results) {
         json sceneSizes = json::array();
         for (const Size& size : sizesOf(scene, config))
             sceneSizes.push_back(fmt::format("{}x{}", size.width, size.height));
-        scenes.push_back({{"name", scene.name}, {"tessellations", scene.tessellations}, {"sizes", sceneSizes}});
+        scenes.push_back({{"name", scene.name},
+                          {"tessellations", scene.tessellations},
+                          {"sizes", sceneSizes},
+                          {"light_counts", scene.lightCounts}});
     }
     json sizes = json::array();
     for (const Size& size : config.sizes) sizes.push_back(fmt::format("{}x{}", size.width, size.height));
@@ -107,6 +112,7 @@ nlohmann::json jsonDocument(const BenchResults& results) {
         exact.push_back({{"scene", image.scene},
                          {"width", image.size.width},
                          {"height", image.size.height},
+                         {"lights", image.lights},
                          {"seconds", image.renderSeconds}});
     document["exact_images"] = exact;
     document["total_seconds"] = results.totalSeconds;

@@ -1,6 +1,7 @@
 // shadelab bench: the speed-for-accuracy trade, measured (app/bench/). Times every cell of a
 // matrix, compares its image with the exact one, writes the table as CSV and JSON, the
 // charts and the contact sheet, and optionally a Markdown report (docs/trade.md).
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -48,7 +49,7 @@ int parsePositive(const std::string& option, const std::string& text, int maximu
 struct BenchCommand {
     bool quick = false;
     std::string out = ".";
-    std::optional<std::string> scenes, modes, tessellations, backends, precisions, sizes, markdown;
+    std::optional<std::string> scenes, modes, tessellations, lights, backends, precisions, sizes, markdown;
     std::optional<int> frames, repeats, samples;
     std::optional<double> shininess;
     bool noProgress = false;
@@ -74,6 +75,14 @@ struct BenchCommand {
                         throw Error("--tessellations {}: out of range for the {}", t, scene.name);
                 scene.tessellations = ladder;
             }
+        }
+        if (lights) {
+            std::vector<int> counts;
+            for (const std::string& n : splitList(*lights)) counts.push_back(parsePositive("--lights", n, 16));
+            if (counts.empty()) throw Error("--lights '{}': name at least one light count", *lights);
+            std::sort(counts.begin(), counts.end());
+            counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
+            for (bench::BenchScene& scene : c.scenes) scene.lightCounts = counts;
         }
         if (modes) {
             c.modes.clear();
@@ -156,7 +165,8 @@ struct BenchCommand {
         writeFileAtomically(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
         for (const auto& [name, image] : figures.images) writePng(dir / name, image);
         for (const bench::ExactImage& exact : results.exactImages)
-            writePng(dir / "exact" / fmt::format("{}-{}x{}.png", exact.scene, exact.size.width, exact.size.height),
+            writePng(dir / "exact" / fmt::format("{}-{}x{}{}.png", exact.scene, exact.size.width, exact.size.height,
+                                                 exact.lights != 1 ? fmt::format("-{}lights", exact.lights) : ""),
                      exact.result.color);
         if (markdown) {
             writeFileAtomically(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
@@ -182,10 +192,14 @@ Command addBenchCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--markdown", command->markdown,
                     "also write a Markdown report (docs/trade.md) linking the PNGs in --out");
-    sub->add_option("--scenes", command->scenes, "comma-separated: sphere, torus, plane, teapot");
+    sub->add_option("--scenes", command->scenes,
+                    "comma-separated: sphere, torus, plane, teapot, facet (flat's exact case), lights "
+                    "(the sphere with 1, 2, 4 and 8 lights)");
     sub->add_option("--modes", command->modes, "comma-separated: flat, gouraud, phong");
     sub->add_option("--tessellations", command->tessellations,
                     "comma-separated, for every scene (default: each scene's own ladder)");
+    sub->add_option("--lights", command->lights,
+                    "comma-separated light counts (1 to 16) for every scene (default: 1; the lights scene 1,2,4,8)");
     sub->add_option("--backends", command->backends, "comma-separated: egl, osmesa, cpu");
     sub->add_option("--precisions", command->precisions, "comma-separated: highp, mediump");
     sub->add_option("--sizes", command->sizes, "comma-separated WxH list");

@@ -14,18 +14,18 @@ namespace shadelab::bench_checks {
 using Json = nlohmann::json;
 
 // The cells of one scene that differ only in mode and tessellation: backend, precision,
-// size, interpolation.
-using Group = std::tuple<std::string, std::string, long long, long long, std::string>;
+// size, interpolation, light count.
+using Group = std::tuple<std::string, std::string, long long, long long, std::string, long long>;
 
 inline Group groupOf(const Json& row) {
     return {row.at("backend").get<std::string>(), row.at("precision").get<std::string>(),
             row.at("width").get<long long>(), row.at("height").get<long long>(),
-            row.at("interpolation").get<std::string>()};
+            row.at("interpolation").get<std::string>(), row.at("lights").get<long long>()};
 }
 
 inline std::string describe(const Group& g) {
-    return fmt::format("{} {} {}x{} {}", std::get<0>(g), std::get<1>(g), std::get<2>(g), std::get<3>(g),
-                       std::get<4>(g));
+    return fmt::format("{} {} {}x{} {} {} light(s)", std::get<0>(g), std::get<1>(g), std::get<2>(g),
+                       std::get<3>(g), std::get<4>(g), std::get<5>(g));
 }
 
 // rmse[group][mode][tessellation] for one scene (and precision, if given).

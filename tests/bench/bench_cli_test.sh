@@ -33,6 +33,9 @@ expect_error "--sizes" bench --quick --sizes 0x240 --out "$work/a"
 expect_error "--tessellations" bench --quick --tessellations 8,x --out "$work/a"
 expect_error "--tessellations" bench --quick --scenes sphere --tessellations 2 --out "$work/a"
 expect_error "--frames" bench --quick --frames 0 --out "$work/a"
+expect_error "--lights" bench --quick --lights 0 --out "$work/a"
+expect_error "--lights" bench --quick --lights 1,17 --out "$work/a"
+expect_error "--lights" bench --quick --lights , --out "$work/a"
 expect_error "--samples" bench --quick --samples 65 --out "$work/a"
 expect_error "--markdown" bench --quick --markdown "$work/report.txt" --out "$work/a"
 touch "$work/file"
@@ -50,6 +53,20 @@ expect_error "--procedural" render --procedural sphere:2 -o "$work/x.png"
 expect_error "--procedural" render --procedural cone:8 -o "$work/x.png"
 expect_error "--procedural" render "$source_dir/assets/sphere.gltf" --procedural sphere:16 -o "$work/x.png"
 [[ -e "$work/x.png" ]] && fail "a refused render wrote its output"
+
+# --lights: every listed count is a cell of its own, with its own exact image.
+"$shadelab" bench --scenes sphere --lights 3,1 --modes phong --backends cpu --precisions highp --sizes 64x48 \
+    --tessellations 8 --repeats 1 --no-progress --out "$work/lights" >/dev/null 2>"$work/err" ||
+    fail "bench --lights 3,1: $(cat "$work/err")"
+lights_column=$(head -1 "$work/lights/bench.csv" | tr ',' '\n' | grep -nx lights | cut -d: -f1)
+if [[ -z "$lights_column" ]]; then
+    fail "bench.csv has no lights column"
+else
+    counts=$(tail -n +2 "$work/lights/bench.csv" | cut -d, -f"$lights_column" | sort -n | tr '\n' ' ')
+    [[ "$counts" == "1 3 " ]] || fail "bench --lights 3,1: light counts '$counts', expected '1 3 '"
+fi
+[[ -s "$work/lights/exact/sphere-64x48.png" && -s "$work/lights/exact/sphere-64x48-3lights.png" ]] ||
+    fail "bench --lights 3,1 did not write an exact image per light count: $(ls "$work/lights/exact")"
 
 # compare against exact: a fine Phong sphere is closer to it than a coarse one.
 fine=$("$shadelab" compare --procedural sphere:128 --against exact --size 160x120 --json 2>/dev/null)

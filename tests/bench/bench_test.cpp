@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -72,8 +73,9 @@ TEST(BenchOutput, EveryCellWasTimedAndMeasured) {
 }
 
 TEST(BenchOutput, PicturesAreWhole) {
-    for (const char* name : {"pareto.png", "perspective.png", "contact-sheet.png", "exact/sphere-320x240.png",
-                             "exact/plane-320x240.png", "exact/facet-320x240.png"}) {
+    for (const char* name : {"pareto.png", "perspective.png", "lights.png", "contact-sheet.png",
+                             "exact/sphere-320x240.png", "exact/plane-320x240.png", "exact/facet-320x240.png",
+                             "exact/lights-320x240.png", "exact/lights-320x240-4lights.png"}) {
         const Image image = readImage(benchDir() / name);
         EXPECT_GT(image.width(), 100) << name;
         EXPECT_GT(image.height(), 100) << name;
@@ -85,6 +87,37 @@ TEST(BenchOutput, PicturesAreWhole) {
 TEST(BenchOrdering, PhongBeatsGouraudBeatsFlatAtEqualTessellation) {
     const auto violations = bench_checks::modeOrderingViolations(benchJson().at("rows"), "sphere", "highp");
     for (const std::string& v : violations) ADD_FAILURE() << v;
+}
+
+// The same ordering with several lights (several highlights) at every light count.
+TEST(BenchOrdering, PhongBeatsGouraudBeatsFlatWithSeveralLights) {
+    std::set<long long> counts;
+    for (const Json& row : benchJson().at("rows"))
+        if (row.at("scene") == "lights") counts.insert(row.at("lights").get<long long>());
+    EXPECT_EQ(counts, (std::set<long long>{1, 4}));
+    const auto violations = bench_checks::modeOrderingViolations(benchJson().at("rows"), "lights", "highp");
+    for (const std::string& v : violations) ADD_FAILURE() << v;
+}
+
+// Each light count is measured against its own exact image: the lights scene's 1-light cells
+// match the sphere at the same tessellation (same scene, same light), its 4-light cells do not.
+TEST(BenchOutput, EachLightCountHasItsOwnExactImage) {
+    const Image one = readImage(benchDir() / "exact" / "lights-320x240.png");
+    const Image four = readImage(benchDir() / "exact" / "lights-320x240-4lights.png");
+    EXPECT_TRUE(one == readImage(benchDir() / "exact" / "sphere-320x240.png"));
+    EXPECT_FALSE(one == four);
+    const auto rmseOf = [&](const std::string& scene, long long lights, const std::string& backend) {
+        for (const Json& row : benchJson().at("rows"))
+            if (row.at("scene") == scene && row.at("lights") == lights && row.at("tessellation") == 16 &&
+                row.at("mode") == "phong" && row.at("backend") == backend && row.at("precision") == "highp")
+                return row.at("rmse").get<double>();
+        return -1.0;
+    };
+    for (const char* backend : {"egl", "cpu"}) {
+        EXPECT_GE(rmseOf("lights", 1, backend), 0.0) << backend;
+        EXPECT_DOUBLE_EQ(rmseOf("lights", 1, backend), rmseOf("sphere", 1, backend)) << backend;
+        EXPECT_NE(rmseOf("lights", 4, backend), rmseOf("lights", 1, backend)) << backend;
+    }
 }
 
 TEST(BenchOrdering, ErrorFallsAsTessellationRises) {

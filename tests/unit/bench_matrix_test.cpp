@@ -1,0 +1,68 @@
+// The bench matrix (app/bench/bench_matrix.h): the lights study's cells and the lights they
+// are drawn with.
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "bench/bench_matrix.h"
+#include "core/error.h"
+
+namespace shadelab::bench {
+namespace {
+
+TEST(BenchMatrix, TheLightsStudyCrossesEveryLightCount) {
+    BenchConfig config = quickConfig();
+    config.scenes = {benchScene("lights")};
+    std::set<int> counts;
+    for (const BenchCell& cell : expandMatrix(config)) counts.insert(cell.lights);
+    EXPECT_EQ(counts, (std::set<int>{1, 2, 4, 8}));
+    EXPECT_EQ(expandMatrix(config).size(), 3u * 4u * config.modes.size() * config.backends.size() *
+                                               config.precisions.size() * config.sizes.size());
+    // Every other scene has one light.
+    for (const BenchCell& cell : expandMatrix(quickConfig()))
+        if (cell.scene.name != "lights") {
+            EXPECT_EQ(cell.lights, 1) << cell.label();
+        }
+    EXPECT_THROW(benchScene("candles"), Error);
+}
+
+// N lights: the first is the one light of a single-light cell; all lie as far from the
+// sphere's centre, at the same depth, turned about the view axis in equal steps; diffuse is
+// shared out (the sum is the one light's), specular is each light's whole.
+TEST(BenchMatrix, SeveralLightsAreTheOneLightTurnedAboutTheViewAxis) {
+    const BenchConfig config = quickConfig();
+    const BenchScene scene = benchScene("lights");
+    const Scene framing = framingScene(scene);
+    BenchCell cell{scene, ShadingMode::Phong, 16, cli::BackendKind::Egl, Precision::Highp,
+                   Interpolation::Perspective, config.sizes.front(), 1};
+    const Frame single = cellFrame(framing, cell, config);
+    ASSERT_EQ(single.lights.size(), 1u);
+    const LightEye one = single.lights.front();
+    const dvec3 centerEye = dvec3(single.eyeFromWorld * dvec4(boundingSphere(framing).center, 1.0));
+    const dvec3 offset = dvec3(one.position) - centerEye;
+
+    for (int n : {2, 4, 8}) {
+        cell.lights = n;
+        const Frame frame = cellFrame(framing, cell, config);
+        ASSERT_EQ(frame.lights.size(), static_cast<std::size_t>(n));
+        vec3 diffuseSum(0.0f);
+        for (int i = 0; i < n; ++i) {
+            const LightEye& light = frame.lights[static_cast<std::size_t>(i)];
+            const dvec3 o = dvec3(light.position) - centerEye;
+            EXPECT_EQ(light.position.w, 1.0f);
+            EXPECT_NEAR(glm::length(o), glm::length(offset), 1e-4 * glm::length(offset)) << n << " " << i;
+            EXPECT_NEAR(o.z, offset.z, 1e-4 * glm::length(offset)) << n << " " << i;
+            const double angle = std::atan2(offset.x * o.y - offset.y * o.x, offset.x * o.x + offset.y * o.y);
+            const double expected = std::remainder(2.0 * glm::pi<double>() * i / n, 2.0 * glm::pi<double>());
+            EXPECT_NEAR(angle, expected, 1e-5) << n << " " << i;
+            EXPECT_EQ(light.specular, one.specular);
+            diffuseSum += light.diffuse;
+        }
+        EXPECT_NEAR(glm::length(diffuseSum - one.diffuse), 0.0f, 1e-6f) << n;
+        EXPECT_NEAR(glm::length(dvec3(frame.lights[0].position) - dvec3(one.position)), 0.0,
+                    1e-4 * glm::length(offset));
+    }
+}
+
+} // namespace
+} // namespace shadelab::bench
