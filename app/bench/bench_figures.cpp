@@ -145,7 +145,8 @@ Figures drawFigures(const BenchResults& results) {
     for (const BenchScene& scene : config.scenes)
         if (scene.name == "lights" && scene.lightCounts.size() > 1)
             figures.images.emplace_back("lights.png", lightsChart(results, scene));
-    figures.images.emplace_back("contact-sheet.png", contactSheet(results));
+    // Only with the renders it shows (a run's, not `bench --from`'s).
+    if (!results.images.empty()) figures.images.emplace_back("contact-sheet.png", contactSheet(results));
     return figures;
 }
 

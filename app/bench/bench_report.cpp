@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -13,14 +11,6 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
-
-std::string cpuModel() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown CPU";
-}
 
 const BenchScene* sceneNamed(const BenchConfig& config, const std::string& name) {
     for (const BenchScene& scene : config.scenes)
@@ -261,15 +251,27 @@ std::string lightCost(const BenchResults& results) {
         "own shader variant, NUM_LIGHTS). Milliseconds each light adds to a frame (least-squares "
         "slope of the median frame time over the light counts), on the {}-light frame:\n",
         counts, cli::toString(shownBackend(c)), toString(shownPrecision(c)), sizeText(referenceSize(c)), fewest);
-    std::map<ShadingMode, std::vector<double>> slopes; // by tessellation, coarse to fine
-    double largestRatio = 0.0; // of the most-lights frame to the fewest-lights frame
+    // A cell's cost per light is "measured" only where the most-lights frame and the
+    // fewest-lights frame differ by more than the wider of their interquartile ranges.
+    struct LightSlope {
+        int tessellation = 0;
+        double slope = 0.0;
+        bool aboveSpread = false;
+    };
+    std::map<ShadingMode, std::vector<LightSlope>> slopes; // by tessellation, coarse to fine
+    double largestRatio = 0.0; // of the most-lights frame to the fewest-lights frame, where measured
     for (ShadingMode mode : c.modes) {
         std::string line;
         for (int t : study->tessellations) {
             std::vector<std::pair<double, double>> points;
+            const BenchRow* first = nullptr;
+            const BenchRow* lastRow = nullptr;
             for (int n : study->lightCounts)
-                if (const BenchRow* row = shownRow(results, study->name, mode, t, Interpolation::Perspective, n))
+                if (const BenchRow* row = shownRow(results, study->name, mode, t, Interpolation::Perspective, n)) {
                     points.emplace_back(n, row->timing.medianMs);
+                    if (!first) first = row;
+                    lastRow = row;
+                }
             if (points.size() < 2) continue;
             double meanX = 0, meanY = 0;
             for (const auto& [x, y] : points) meanX += x, meanY += y;
@@ -278,26 +280,35 @@ std::string lightCost(const BenchResults& results) {
             double sxy = 0, sxx = 0;
             for (const auto& [x, y] : points) sxy += (x - meanX) * (y - meanY), sxx += (x - meanX) * (x - meanX);
             const double slope = sxx > 0 ? sxy / sxx : 0.0;
-            slopes[mode].push_back(slope);
             const double base = points.front().second, last = points.back().second;
-            if (base > 0) largestRatio = std::max(largestRatio, last / base);
-            line += fmt::format("{}{} segments {:+.3f} ms per light on {:.3f} ms ({} lights: {:.2f}x)",
-                                line.empty() ? "" : "; ", t, slope, base, most, base > 0 ? last / base : 0.0);
+            const double spread = std::max(first->timing.q3Ms - first->timing.q1Ms,
+                                           lastRow->timing.q3Ms - lastRow->timing.q1Ms);
+            const bool aboveSpread = std::abs(last - base) > spread;
+            slopes[mode].push_back({t, slope, aboveSpread});
+            if (aboveSpread) {
+                if (base > 0) largestRatio = std::max(largestRatio, last / base);
+                line += fmt::format("{}{} segments {:+.3f} ms per light on {:.3f} ms ({} lights: {:.2f}x)",
+                                    line.empty() ? "" : "; ", t, slope, base, most, base > 0 ? last / base : 0.0);
+            } else {
+                line += fmt::format("{}{} segments no cost above the spread ({:.3f} ms, {} lights {:.3f} ms, "
+                                    "interquartile range up to {:.3f} ms)",
+                                    line.empty() ? "" : "; ", t, base, most, last, spread);
+            }
         }
         if (!line.empty()) text += fmt::format("  - {}: {}.\n", toString(mode), line);
     }
-    const auto trend = [&](ShadingMode mode) -> std::string {
-        const std::vector<double>& s = slopes[mode];
-        if (s.size() < 2 || s.front() <= 0.0) return "";
-        return fmt::format("{:.1f}x from {} to {} segments", s.back() / s.front(),
-                           study->tessellations.front(), study->tessellations.back());
+    const auto perLight = [&](ShadingMode mode) {
+        std::string list;
+        for (const LightSlope& s : slopes[mode])
+            list += fmt::format("{}{} ms at {} segments", list.empty() ? "" : ", ",
+                                s.aboveSpread ? fmt::format("{:.3f}", s.slope) : std::string("~0"), s.tessellation);
+        return list;
     };
     std::string notes;
-    if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong) &&
-        !trend(ShadingMode::Gouraud).empty() && !trend(ShadingMode::Phong).empty())
-        notes += fmt::format(" Gouraud lights each vertex, Phong each fragment: a light's cost changes by {} "
-                             "for Gouraud and by {} for Phong.",
-                             trend(ShadingMode::Gouraud), trend(ShadingMode::Phong));
+    if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong))
+        notes += fmt::format(" Gouraud lights each vertex, so a light costs it {}; Phong lights each "
+                             "fragment, {}.",
+                             perLight(ShadingMode::Gouraud), perLight(ShadingMode::Phong));
     if (hasMode(c, ShadingMode::Phong)) {
         const int t = study->tessellations.front();
         const BenchRow* one = shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, fewest);
@@ -375,10 +386,9 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     for (Size s : c.sizes) sizes += (sizes.empty() ? "" : ", ") + sizeText(s);
     for (cli::BackendKind b : c.backends) backends += fmt::format("{}{}", backends.empty() ? "" : ", ", cli::toString(b));
     text += fmt::format(
-        "Generated by `build/shadelab bench{} --out {} --markdown {}` in {:.0f} s on {} ({} hardware "
-        "threads). {} cells: scenes ",
+        "Generated by `build/shadelab bench{} --out {} --markdown {}` in {:.0f} s on {}. {} cells: scenes ",
         c.quick ? " --quick" : "", outDir.generic_string(), reportPath.generic_string(), results.totalSeconds,
-        cpuModel(), std::thread::hardware_concurrency(), results.rows.size());
+        results.machine.empty() ? machineDescription() : results.machine, results.rows.size());
     for (std::size_t i = 0; i < c.scenes.size(); ++i) text += fmt::format("{}{}", i ? ", " : "", c.scenes[i].name);
     text += fmt::format("; backends {}; sizes {}; shininess {}. GPU cells: {} warm-up frames, then {} "
                         "round(s) of {} timed frames (draw + glFinish; readback timed apart); cpu "

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -93,8 +95,14 @@ public:
             }
         }
 
+        // Each round starts at another cell (spread evenly over the group), so whatever the
+        // first cell after a switch pays (seen: ~0.3 ms on 1 ms frames) falls on different cells.
+        const std::size_t groupSize = group_.size();
         for (int round = 0; round < config_.repeats; ++round)
-            for (std::size_t g = 0; g < group_.size(); ++g) {
+            for (std::size_t step = 0; step < groupSize; ++step) {
+                const std::size_t g =
+                    (step + static_cast<std::size_t>(round) * groupSize / static_cast<std::size_t>(config_.repeats)) %
+                    groupSize;
                 const BenchCell& cell = cells_[group_[g]];
                 step_(fmt::format("{} (round {}/{})", cell.label(), round + 1, config_.repeats));
                 const Frame frame = cellFrame(framing_, cell, config_);
@@ -163,6 +171,17 @@ private:
 };
 
 } // namespace
+
+std::string machineDescription() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line, model = "unknown CPU";
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) {
+            model = line.substr(line.find(':') + 2);
+            break;
+        }
+    return fmt::format("{} ({} hardware threads)", model, std::thread::hardware_concurrency());
+}
 
 double quantile(std::vector<double> values, double q) {
     if (values.empty()) return 0.0;
@@ -268,6 +287,7 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
         }
     }
     results.backendDescriptions["cpu"] = "shadelab's reference pipeline (double; mediump: IEEE half emulation)";
+    results.machine = machineDescription();
     results.totalSeconds = millisecondsSince(start) * 1e-3;
     if (progress) progress(total, total, "done");
     return results;

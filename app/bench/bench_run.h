@@ -48,6 +48,7 @@ struct BenchResults {
     // The readback of the cells the contact sheet shows (see keepsImage()), by row index.
     std::map<std::size_t, Image> images;
     double totalSeconds = 0.0;
+    std::string machine; // "CPU model, N hardware threads", where it was measured
 
     const ExactImage* exactFor(const BenchCell& cell) const;
 };
@@ -67,6 +68,9 @@ bool keepsImage(const BenchConfig& config, const BenchCell& cell);
 // `progress(done, total, label)` is called before each measuring step.
 using ProgressCallback = std::function<void(int done, int total, const std::string& label)>;
 BenchResults runBench(const BenchConfig& config, const ProgressCallback& progress = {});
+
+// "CPU model (N hardware threads)" of this machine.
+std::string machineDescription();
 
 // Quantiles of unsorted values by linear interpolation (q in 0..1); 0 for none.
 double quantile(std::vector<double> values, double q);

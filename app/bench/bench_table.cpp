@@ -1,6 +1,11 @@
 #include "bench/bench_table.h"
 
+#include <algorithm>
+#include <cstdio>
+
 #include <fmt/format.h>
+
+#include "core/error.h"
 
 namespace shadelab::bench {
 namespace {
@@ -101,12 +106,18 @@ nlohmann::json jsonDocument(const BenchResults& results) {
     }
     json sizes = json::array();
     for (const Size& size : config.sizes) sizes.push_back(fmt::format("{}x{}", size.width, size.height));
+    json modes = json::array(), backends = json::array(), precisions = json::array();
+    for (ShadingMode mode : config.modes) modes.push_back(toString(mode));
+    for (cli::BackendKind backend : config.backends) backends.push_back(cli::toString(backend));
+    for (Precision precision : config.precisions) precisions.push_back(toString(precision));
     document["config"] = {{"quick", config.quick},        {"scenes", scenes},
-                          {"sizes", sizes},               {"shininess", config.shininess},
-                          {"frames", config.frames},      {"cpu_frames", config.cpuFrames},
-                          {"warmup", config.warmup},      {"repeats", config.repeats},
-                          {"exact_samples", config.exactSamples}};
+                          {"modes", modes},               {"backends", backends},
+                          {"precisions", precisions},     {"sizes", sizes},
+                          {"shininess", config.shininess}, {"frames", config.frames},
+                          {"cpu_frames", config.cpuFrames}, {"warmup", config.warmup},
+                          {"repeats", config.repeats},    {"exact_samples", config.exactSamples}};
     document["backends"] = results.backendDescriptions;
+    document["machine"] = results.machine;
     json exact = json::array();
     for (const ExactImage& image : results.exactImages)
         exact.push_back({{"scene", image.scene},
@@ -128,6 +139,166 @@ nlohmann::json jsonDocument(const BenchResults& results) {
     }
     document["rows"] = std::move(rows);
     return document;
+}
+
+} // namespace shadelab::bench
+
+namespace shadelab::bench {
+namespace {
+
+using nlohmann::json;
+
+Size parseSize(const std::string& text, const std::string& where) {
+    const std::size_t x = text.find('x');
+    int width = 0, height = 0;
+    if (x == std::string::npos || std::sscanf(text.c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
+        height < 1)
+        throw Error("{}: '{}' is not WIDTHxHEIGHT", where, text);
+    return {width, height};
+}
+
+ShadingMode parseMode(const std::string& text, const std::string& where) {
+    for (ShadingMode mode : kAllShadingModes)
+        if (text == toString(mode)) return mode;
+    throw Error("{}: unknown mode '{}'", where, text);
+}
+
+Precision parsePrecision(const std::string& text, const std::string& where) {
+    if (text == "highp") return Precision::Highp;
+    if (text == "mediump") return Precision::Mediump;
+    throw Error("{}: unknown precision '{}'", where, text);
+}
+
+Interpolation parseInterpolation(const std::string& text, const std::string& where) {
+    if (text == toString(Interpolation::Perspective)) return Interpolation::Perspective;
+    if (text == toString(Interpolation::Screen)) return Interpolation::Screen;
+    throw Error("{}: unknown interpolation '{}'", where, text);
+}
+
+cli::BackendKind parseBackendName(const std::string& text, const std::string& where) {
+    for (cli::BackendKind backend : {cli::BackendKind::Egl, cli::BackendKind::Osmesa, cli::BackendKind::Cpu})
+        if (text == cli::toString(backend)) return backend;
+    throw Error("{}: unknown backend '{}'", where, text);
+}
+
+// `object[key]` with the path in the message when it is missing or of the wrong type.
+template <typename T>
+T field(const json& object, const char* key, const std::string& where) {
+    const auto it = object.find(key);
+    if (it == object.end()) throw Error("{}: no \"{}\"", where, key);
+    try {
+        return it->get<T>();
+    } catch (const json::exception&) {
+        throw Error("{}: \"{}\" is {}, not the expected type", where, key, it->dump());
+    }
+}
+
+template <typename T>
+void appendOnce(std::vector<T>& values, T value) {
+    if (std::find(values.begin(), values.end(), value) == values.end()) values.push_back(value);
+}
+
+} // namespace
+
+BenchResults resultsFromJson(const json& document) {
+    if (!document.is_object()) throw Error("the document is not an object");
+    BenchResults results;
+    BenchConfig& config = results.config;
+    const json config_ = field<json>(document, "config", "top level");
+    config.quick = field<bool>(config_, "quick", "config");
+    config.shininess = field<float>(config_, "shininess", "config");
+    config.frames = field<int>(config_, "frames", "config");
+    config.cpuFrames = field<int>(config_, "cpu_frames", "config");
+    config.warmup = field<int>(config_, "warmup", "config");
+    config.repeats = field<int>(config_, "repeats", "config");
+    config.exactSamples = field<int>(config_, "exact_samples", "config");
+    for (const std::string& size : field<std::vector<std::string>>(config_, "sizes", "config"))
+        config.sizes.push_back(parseSize(size, "config.sizes"));
+    for (const json& entry : field<json>(config_, "scenes", "config")) {
+        const std::string where = fmt::format("config.scenes[{}]", config.scenes.size());
+        BenchScene scene = benchScene(field<std::string>(entry, "name", where));
+        scene.tessellations = field<std::vector<int>>(entry, "tessellations", where);
+        scene.sizes.clear();
+        for (const std::string& size : field<std::vector<std::string>>(entry, "sizes", where))
+            scene.sizes.push_back(parseSize(size, where + ".sizes"));
+        if (scene.sizes.size() == config.sizes.size() &&
+            std::equal(scene.sizes.begin(), scene.sizes.end(), config.sizes.begin(),
+                       [](Size a, Size b) { return a.width == b.width && a.height == b.height; }))
+            scene.sizes.clear(); // the config's: as fullConfig() and quickConfig() leave them
+        // Files written before the lights study have no "light_counts": one light.
+        scene.lightCounts = entry.contains("light_counts") ? field<std::vector<int>>(entry, "light_counts", where)
+                                                           : std::vector<int>{1};
+        config.scenes.push_back(std::move(scene));
+    }
+    const bool listed = config_.contains("modes");
+    if (listed) {
+        for (const std::string& m : field<std::vector<std::string>>(config_, "modes", "config"))
+            config.modes.push_back(parseMode(m, "config.modes"));
+        for (const std::string& b : field<std::vector<std::string>>(config_, "backends", "config"))
+            config.backends.push_back(parseBackendName(b, "config.backends"));
+        for (const std::string& p : field<std::vector<std::string>>(config_, "precisions", "config"))
+            config.precisions.push_back(parsePrecision(p, "config.precisions"));
+    }
+
+    for (const json& row : field<json>(document, "rows", "top level")) {
+        const std::string where = fmt::format("rows[{}]", results.rows.size());
+        BenchRow r;
+        const std::string sceneName = field<std::string>(row, "scene", where);
+        const auto scene = std::find_if(config.scenes.begin(), config.scenes.end(),
+                                        [&](const BenchScene& s) { return s.name == sceneName; });
+        if (scene == config.scenes.end()) throw Error("{}: scene '{}' is not in config.scenes", where, sceneName);
+        r.cell.scene = *scene;
+        r.cell.mode = parseMode(field<std::string>(row, "mode", where), where);
+        r.cell.tessellation = field<int>(row, "tessellation", where);
+        r.cell.backend = parseBackendName(field<std::string>(row, "backend", where), where);
+        r.cell.precision = parsePrecision(field<std::string>(row, "precision", where), where);
+        r.cell.interpolation = parseInterpolation(field<std::string>(row, "interpolation", where), where);
+        r.cell.size = {field<int>(row, "width", where), field<int>(row, "height", where)};
+        r.cell.lights = row.contains("lights") ? field<int>(row, "lights", where) : 1;
+        if (!listed) { // older files: the lists in the order the rows first use them
+            appendOnce(config.modes, r.cell.mode);
+            appendOnce(config.backends, r.cell.backend);
+            appendOnce(config.precisions, r.cell.precision);
+        }
+        r.triangles = field<std::size_t>(row, "triangles", where);
+        r.coveredPixels = field<std::size_t>(row, "covered_pixels", where);
+        Timing& t = r.timing;
+        t.medianMs = field<double>(row, "frame_ms_median", where);
+        t.q1Ms = field<double>(row, "frame_ms_q1", where);
+        t.q3Ms = field<double>(row, "frame_ms_q3", where);
+        t.minMs = field<double>(row, "frame_ms_min", where);
+        t.maxMs = field<double>(row, "frame_ms_max", where);
+        t.roundMediansMs = {field<double>(row, "round_median_ms_min", where),
+                            field<double>(row, "round_median_ms_max", where)};
+        // The single frames are not in the file, only how many there were.
+        t.framesMs.assign(field<std::size_t>(row, "frames", where), t.medianMs);
+        t.readbackMedianMs = field<double>(row, "readback_ms_median", where);
+        t.firstFrameMs = field<double>(row, "first_frame_ms", where);
+        Accuracy& a = r.accuracy;
+        a.rmse = field<double>(row, "rmse", where);
+        a.maxError = field<double>(row, "max_error", where);
+        a.p99Error = field<double>(row, "p99_error", where);
+        a.highlightRmse = field<double>(row, "highlight_rmse", where);
+        a.highlightPixels = field<std::size_t>(row, "highlight_pixels", where);
+        a.interiorRmse = field<double>(row, "interior_rmse", where);
+        a.interiorMaxError = field<double>(row, "interior_max_error", where);
+        a.silhouetteMismatchPixels = field<std::size_t>(row, "silhouette_mismatch_pixels", where);
+        a.footprintPixels = field<std::size_t>(row, "footprint_pixels", where);
+        results.rows.push_back(std::move(r));
+    }
+    for (const json& entry : field<json>(document, "exact_images", "top level")) {
+        const std::string where = fmt::format("exact_images[{}]", results.exactImages.size());
+        ExactImage image;
+        image.scene = field<std::string>(entry, "scene", where);
+        image.size = {field<int>(entry, "width", where), field<int>(entry, "height", where)};
+        image.lights = entry.contains("lights") ? field<int>(entry, "lights", where) : 1;
+        image.renderSeconds = field<double>(entry, "seconds", where);
+        results.exactImages.push_back(std::move(image));
+    }
+    results.backendDescriptions = field<std::map<std::string, std::string>>(document, "backends", "top level");
+    results.totalSeconds = field<double>(document, "total_seconds", "top level");
+    if (document.contains("machine")) results.machine = field<std::string>(document, "machine", "top level");
+    return results;
 }
 
 } // namespace shadelab::bench

@@ -24,4 +24,9 @@ const std::vector<Column>& benchColumns();
 std::string csvText(const BenchResults& results);
 nlohmann::json jsonDocument(const BenchResults& results); // {"config", "backends", "rows", ...}
 
+// The results again from a jsonDocument() (`bench --from`): config, rows, backends, exact
+// image list and times; not the images (the contact sheet's renders, the exact images), which
+// the JSON does not hold. Throws Error naming the first key that is missing or wrong.
+BenchResults resultsFromJson(const nlohmann::json& document);
+
 } // namespace shadelab::bench

@@ -2,7 +2,10 @@
 // matrix, compares its image with the exact one, writes the table as CSV and JSON, the
 // charts and the contact sheet, and optionally a Markdown report (docs/trade.md).
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
+#include <fstream>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -52,6 +55,8 @@ struct BenchCommand {
     std::optional<std::string> scenes, modes, tessellations, lights, backends, precisions, sizes, markdown;
     std::optional<int> frames, repeats, samples;
     std::optional<double> shininess;
+    std::optional<std::string> from;
+    bool outGiven = false;
     bool noProgress = false;
 
     bench::BenchConfig config() const {
@@ -133,19 +138,62 @@ struct BenchCommand {
         return c;
     }
 
+    static void prepareOut(const std::string& out) {
+        std::error_code ec;
+        fs::create_directories(out, ec);
+        if (ec || !fs::is_directory(out))
+            throw Error("--out {}: cannot create the folder{}", out, ec ? ": " + ec.message() : "");
+        if (::access(out.c_str(), W_OK) != 0) throw Error("--out {}: the folder is not writable", out);
+    }
+
+    // --from: the charts and the report again from an earlier run's bench.json, nothing
+    // measured. The contact sheet and the exact images need the renders, which the JSON does
+    // not hold: they stay as they are.
+    int redraw() const {
+        const std::pair<const char*, bool> measuring[] = {
+            {"--quick", quick},           {"--scenes", bool(scenes)},   {"--modes", bool(modes)},
+            {"--tessellations", bool(tessellations)}, {"--lights", bool(lights)}, {"--backends", bool(backends)},
+            {"--precisions", bool(precisions)}, {"--sizes", bool(sizes)}, {"--frames", bool(frames)},
+            {"--repeats", bool(repeats)}, {"--samples", bool(samples)}, {"--shininess", bool(shininess)}};
+        for (const auto& [option, given] : measuring)
+            if (given) throw Error("--from: cannot be combined with {} (the matrix is the file's)", option);
+        if (markdown && fs::path(*markdown).extension() != ".md")
+            throw Error("--markdown {}: the report must be a .md file", *markdown);
+        std::ifstream in(*from);
+        if (!in) throw Error("--from {}: cannot read the file: {}", *from, std::strerror(errno));
+        bench::BenchResults results;
+        try {
+            results = bench::resultsFromJson(nlohmann::json::parse(in));
+        } catch (const nlohmann::json::exception& e) {
+            throw Error("--from {}: not a bench.json: {}", *from, e.what());
+        } catch (const Error& e) {
+            throw Error("--from {}: not a bench.json: {}", *from, e.what());
+        }
+        if (results.rows.empty()) throw Error("--from {}: the file has no rows", *from);
+        // By default next to the file, where its pictures are.
+        const std::string dir = outGiven ? out : fs::path(*from).parent_path().empty()
+                                                     ? std::string(".")
+                                                     : fs::path(*from).parent_path().string();
+        prepareOut(dir);
+        const bench::Figures figures = bench::drawFigures(results);
+        for (const auto& [name, image] : figures.images) writePng(fs::path(dir) / name, image);
+        if (markdown) writeFileAtomically(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
+        std::cout << fmt::format("{} cells from {}: redrew", results.rows.size(), *from);
+        for (std::size_t i = 0; i < figures.images.size(); ++i)
+            std::cout << (i ? ", " : " ") << (fs::path(dir) / figures.images[i].first).string();
+        std::cout << (markdown ? " and " + *markdown : std::string()) << '\n';
+        std::cerr << "shadelab bench --from: the contact sheet and exact/ need the renders, which bench.json "
+                     "does not hold: not redrawn\n";
+        return kExitOk;
+    }
+
     int run() const {
+        if (from) return redraw();
         const bench::BenchConfig c = config();
         if (markdown && fs::path(*markdown).extension() != ".md")
             throw Error("--markdown {}: the report must be a .md file", *markdown);
         // What can fail is tried before the long run: the output folder, every GPU backend.
-        {
-            std::error_code ec;
-            fs::create_directories(out, ec);
-            if (ec || !fs::is_directory(out))
-                throw Error("--out {}: cannot create the folder{}", out, ec ? ": " + ec.message() : "");
-            if (::access(out.c_str(), W_OK) != 0)
-                throw Error("--out {}: the folder is not writable", out);
-        }
+        prepareOut(out);
         for (BackendKind backend : c.backends)
             if (backend != BackendKind::Cpu)
                 gpu::createHeadlessContext(backend == BackendKind::Osmesa ? gpu::Backend::Osmesa
@@ -207,8 +255,16 @@ Command addBenchCommand(CLI::App& app) {
     sub->add_option("--repeats", command->repeats, "rounds over the cells");
     sub->add_option("--samples", command->samples, "the exact image's N x N samples per pixel");
     sub->add_option("--shininess", command->shininess, "Phong exponent of every scene (default 32)");
+    sub->add_option("--from", command->from,
+                    "redraw the charts (and --markdown's report) from an earlier run's bench.json, "
+                    "measuring nothing; --out defaults to the file's folder");
     sub->add_flag("--no-progress", command->noProgress, "no progress bar even on a terminal");
-    return [command, sub]() { return sub->parsed() ? command->run() : -1; };
+    CLI::Option* outOption = sub->get_option("--out");
+    return [command, sub, outOption]() {
+        if (!sub->parsed()) return -1;
+        command->outGiven = outOption->count() > 0;
+        return command->run();
+    };
 }
 
 } // namespace shadelab::cli

@@ -68,6 +68,35 @@ fi
 [[ -s "$work/lights/exact/sphere-64x48.png" && -s "$work/lights/exact/sphere-64x48-3lights.png" ]] ||
     fail "bench --lights 3,1 did not write an exact image per light count: $(ls "$work/lights/exact")"
 
+# --from: the charts and the report again from bench.json, the same bytes as the run's.
+run_dir="$work/from"
+"$shadelab" bench --scenes sphere,lights --lights 1,2 --tessellations 8,16 --modes gouraud,phong \
+    --backends cpu --precisions highp --sizes 64x48 --repeats 1 --no-progress --out "$run_dir" \
+    --markdown "$run_dir/report.md" >/dev/null 2>"$work/err" || fail "bench for --from: $(cat "$work/err")"
+mkdir -p "$work/first"
+cp "$run_dir"/*.png "$run_dir/report.md" "$work/first/"
+rm "$run_dir"/pareto.png "$run_dir"/lights.png "$run_dir/report.md"
+"$shadelab" bench --from "$run_dir/bench.json" --markdown "$run_dir/report.md" >/dev/null 2>"$work/err" ||
+    fail "bench --from: $(cat "$work/err")"
+for file in pareto.png lights.png report.md; do
+    cmp -s "$work/first/$file" "$run_dir/$file" || fail "bench --from: $file differs from the run's"
+done
+cmp -s "$work/first/contact-sheet.png" "$run_dir/contact-sheet.png" ||
+    fail "bench --from touched the contact sheet it cannot redraw"
+# Negative control: the same paths, a doctored rmse: the report and the chart change.
+sed 's/"rmse": [0-9.e+-]*/"rmse": 0.5/' "$run_dir/bench.json" >"$work/doctored.json"
+"$shadelab" bench --from "$work/doctored.json" --out "$run_dir" --markdown "$run_dir/report.md" \
+    >/dev/null 2>&1 || fail "bench --from a doctored file failed"
+cmp -s "$work/first/report.md" "$run_dir/report.md" && fail "bench --from: a doctored rmse left the report unchanged"
+cmp -s "$work/first/pareto.png" "$run_dir/pareto.png" && fail "bench --from: a doctored rmse left pareto.png unchanged"
+echo '{"config": ' >"$work/truncated.json"
+expect_error "--from" bench --from "$work/truncated.json"
+expect_error "No such file" bench --from "$work/missing.json"
+sed 's/"footprint_pixels"/"footprint"/' "$run_dir/bench.json" >"$work/renamed.json"
+expect_error "footprint_pixels" bench --from "$work/renamed.json" --out "$work/renamed"
+expect_error "--scenes" bench --from "$run_dir/bench.json" --scenes sphere
+[[ -e "$work/renamed" ]] && fail "a refused bench --from created its --out folder"
+
 # compare against exact: a fine Phong sphere is closer to it than a coarse one.
 fine=$("$shadelab" compare --procedural sphere:128 --against exact --size 160x120 --json 2>/dev/null)
 coarse=$("$shadelab" compare --procedural sphere:8 --against exact --size 160x120 --json 2>/dev/null)

@@ -14,6 +14,7 @@
 #include "bench/bench_matrix.h"
 #include "bench/bench_table.h"
 #include "bench/bench_checks.h"
+#include "core/error.h"
 #include "core/image_io.h"
 #include "exact/exact_renderer.h"
 
@@ -79,6 +80,26 @@ TEST(BenchOutput, PicturesAreWhole) {
         const Image image = readImage(benchDir() / name);
         EXPECT_GT(image.width(), 100) << name;
         EXPECT_GT(image.height(), 100) << name;
+    }
+}
+
+// `bench --from` reads the results back: written again, every row, column and config entry
+// is what the run wrote.
+TEST(BenchOutput, TheJsonReadsBackToTheSameResults) {
+    const bench::BenchResults again = bench::resultsFromJson(benchJson());
+    const Json rewritten = bench::jsonDocument(again);
+    EXPECT_EQ(rewritten.at("rows"), benchJson().at("rows"));
+    EXPECT_EQ(rewritten.at("config"), benchJson().at("config"));
+    EXPECT_EQ(rewritten.at("exact_images"), benchJson().at("exact_images"));
+    EXPECT_EQ(rewritten.at("machine"), benchJson().at("machine"));
+    // And a broken file names what is wrong.
+    Json broken = benchJson();
+    broken["rows"][3].erase("rmse");
+    try {
+        bench::resultsFromJson(broken);
+        ADD_FAILURE() << "a row without rmse was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("rows[3]: no \"rmse\""), std::string::npos) << e.what();
     }
 }
 
