@@ -283,9 +283,15 @@ std::string lightCost(const BenchResults& results) {
             const double base = points.front().second, last = points.back().second;
             const double spread = std::max(first->timing.q3Ms - first->timing.q1Ms,
                                            lastRow->timing.q3Ms - lastRow->timing.q1Ms);
-            const bool aboveSpread = std::abs(last - base) > spread;
+            const bool aboveSpread = last - base > spread && slope > 0.0;
             slopes[mode].push_back({t, slope, aboveSpread});
-            if (aboveSpread) {
+            if (last < base - spread) {
+                // Not a cost: sub-millisecond frames on llvmpipe swing by more than their
+                // quartiles show from one cell to the next.
+                line += fmt::format("{}{} segments no cost measured (the {}-light frame was the faster: "
+                                    "{:.3f} ms against {:.3f} ms)",
+                                    line.empty() ? "" : "; ", t, most, last, base);
+            } else if (aboveSpread) {
                 if (base > 0) largestRatio = std::max(largestRatio, last / base);
                 line += fmt::format("{}{} segments {:+.3f} ms per light on {:.3f} ms ({} lights: {:.2f}x)",
                                     line.empty() ? "" : "; ", t, slope, base, most, base > 0 ? last / base : 0.0);
