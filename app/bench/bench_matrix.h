@@ -49,6 +49,9 @@ struct BenchConfig {
     int frames = 10;    // timed frames per cell and round (GPU)
     int cpuFrames = 1;  // the CPU reference is ~10x slower per frame
     int warmup = 3;     // untimed frames before the first round
+    // Untimed frames for at least this long before a GPU cell whose predecessor ran on another
+    // backend (bench_run.cpp says why).
+    double switchWarmupMs = 200.0;
     int repeats = 3;    // rounds; each cell's frames are measured once per round
     int exactSamples = 4; // the exact image's N x N samples per pixel
     bool quick = false;

@@ -396,13 +396,18 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
         c.quick ? " --quick" : "", outDir.generic_string(), reportPath.generic_string(), results.totalSeconds,
         results.machine.empty() ? machineDescription() : results.machine, results.rows.size());
     for (std::size_t i = 0; i < c.scenes.size(); ++i) text += fmt::format("{}{}", i ? ", " : "", c.scenes[i].name);
-    text += fmt::format("; backends {}; sizes {}; shininess {}. GPU cells: {} warm-up frames, then {} "
+    text += fmt::format("; backends {}; sizes {}; shininess {}. GPU cells: {} warm-up frames{}, then {} "
                         "round(s) of {} timed frames (draw + glFinish; readback timed apart); cpu "
                         "cells: {} frame(s) a round. Errors are against the exact image ({}x{} "
                         "ray-cast samples per pixel, `--backend exact`), in 8-bit steps over the "
                         "object's footprint. The whole table: [bench.csv]({}/bench.csv), "
                         "[bench.json]({}/bench.json).\n\n",
-                        backends, sizes, c.shininess, c.warmup, c.repeats, c.frames, c.cpuFrames,
+                        backends, sizes, c.shininess, c.warmup,
+                        c.switchWarmupMs > 0
+                            ? fmt::format(" (and {:.0f} ms of untimed frames after another backend's cells)",
+                                          c.switchWarmupMs)
+                            : "",
+                        c.repeats, c.frames, c.cpuFrames,
                         c.exactSamples, c.exactSamples, links, links);
     for (const auto& [name, description] : results.backendDescriptions)
         text += fmt::format("- {}: {}\n", name, description);

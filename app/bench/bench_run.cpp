@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -110,7 +111,15 @@ public:
                 if (isGpu(cell.backend)) {
                     gpu::Renderer& renderer = *renderers[cell.backend];
                     contexts_[cell.backend]->makeCurrent(); // egl and osmesa alternate
-                    renderer.drawOffscreen(frame, true); // untimed: another cell's framebuffer size
+                    // Untimed: one frame for another cell's framebuffer size; after another
+                    // backend's cells (a cpu cell leaves llvmpipe idle for up to seconds) frames
+                    // for a while: the first egl cell after the cpu ones measured a Phong
+                    // sphere at 4.3 ms against osmesa's 2.5 ms in every round, and 2.9 against
+                    // 2.9 after 200 ms of frames (3 frames were not enough).
+                    const bool switched = previousBackend_ != cell.backend;
+                    const auto warm = Clock::now();
+                    for (int i = 0; i < 1 || (switched && millisecondsSince(warm) < config_.switchWarmupMs); ++i)
+                        renderer.drawOffscreen(frame, true);
                     for (int i = 0; i < config_.frames; ++i) {
                         const auto start = Clock::now();
                         renderer.drawOffscreen(frame, true);
@@ -125,7 +134,9 @@ public:
                         }
                         readbackMs[g] = quantile(readbacks, 0.5);
                     }
+                    previousBackend_ = cell.backend;
                 } else {
+                    previousBackend_ = cell.backend;
                     for (int i = 0; i < config_.cpuFrames; ++i) {
                         const auto start = Clock::now();
                         images[g] = ref::renderReference(scene, frame, referenceOptions(cell));
@@ -168,6 +179,7 @@ private:
     BenchResults& results_;
     std::map<cli::BackendKind, std::unique_ptr<gpu::Context>>& contexts_;
     const std::function<void(const std::string&)>& step_;
+    std::optional<cli::BackendKind> previousBackend_; // of the cell measured last
 };
 
 } // namespace

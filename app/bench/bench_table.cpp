@@ -115,7 +115,8 @@ nlohmann::json jsonDocument(const BenchResults& results) {
                           {"precisions", precisions},     {"sizes", sizes},
                           {"shininess", config.shininess}, {"frames", config.frames},
                           {"cpu_frames", config.cpuFrames}, {"warmup", config.warmup},
-                          {"repeats", config.repeats},    {"exact_samples", config.exactSamples}};
+                          {"repeats", config.repeats},    {"exact_samples", config.exactSamples},
+                          {"switch_warmup_ms", config.switchWarmupMs}};
     document["backends"] = results.backendDescriptions;
     document["machine"] = results.machine;
     json exact = json::array();
@@ -212,6 +213,9 @@ BenchResults resultsFromJson(const json& document) {
     config.warmup = field<int>(config_, "warmup", "config");
     config.repeats = field<int>(config_, "repeats", "config");
     config.exactSamples = field<int>(config_, "exact_samples", "config");
+    // Files written before the switch warm-up existed had none.
+    config.switchWarmupMs =
+        config_.contains("switch_warmup_ms") ? field<double>(config_, "switch_warmup_ms", "config") : 0.0;
     for (const std::string& size : field<std::vector<std::string>>(config_, "sizes", "config"))
         config.sizes.push_back(parseSize(size, "config.sizes"));
     for (const json& entry : field<json>(config_, "scenes", "config")) {
