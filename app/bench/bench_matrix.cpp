@@ -1,6 +1,8 @@
 #include "bench/bench_matrix.h"
 
+#include <charconv>
 #include <cmath>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -8,6 +10,44 @@
 #include "scene/procedural_scene.h"
 
 namespace shadelab::bench {
+
+ShadingMode parseMode(const std::string& text, const std::string& where) {
+    for (ShadingMode mode : kAllShadingModes)
+        if (text == toString(mode)) return mode;
+    throw Error("{}: unknown mode '{}' (flat, gouraud, phong)", where, text);
+}
+
+cli::BackendKind parseBackend(const std::string& text, const std::string& where) {
+    for (cli::BackendKind backend : {cli::BackendKind::Egl, cli::BackendKind::Osmesa, cli::BackendKind::Cpu})
+        if (text == cli::toString(backend)) return backend;
+    throw Error("{}: unknown backend '{}' (egl, osmesa, cpu)", where, text);
+}
+
+Precision parsePrecision(const std::string& text, const std::string& where) {
+    for (Precision precision : {Precision::Highp, Precision::Mediump})
+        if (text == toString(precision)) return precision;
+    throw Error("{}: unknown precision '{}' (highp, mediump)", where, text);
+}
+
+Interpolation parseInterpolation(const std::string& text, const std::string& where) {
+    for (Interpolation interpolation : {Interpolation::Perspective, Interpolation::Screen})
+        if (text == toString(interpolation)) return interpolation;
+    throw Error("{}: unknown interpolation '{}' (perspective, screen)", where, text);
+}
+
+Size parseSize(const std::string& text, const std::string& where) {
+    const auto number = [&](std::string_view digits) {
+        int value = 0;
+        const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+        if (ec != std::errc() || end != digits.data() + digits.size() || value < 1 || value > 8192)
+            throw Error("{}: '{}' is not WIDTHxHEIGHT (whole numbers from 1 to 8192)", where, text);
+        return value;
+    };
+    const std::size_t x = text.find('x');
+    if (x == std::string::npos) throw Error("{}: '{}' is not WIDTHxHEIGHT", where, text);
+    const std::string_view view(text);
+    return {number(view.substr(0, x)), number(view.substr(x + 1))};
+}
 
 std::vector<int> defaultTessellations(AnalyticSurface::Kind kind) {
     switch (kind) {

@@ -32,7 +32,7 @@ struct BenchScene {
     // Sizes for this scene only (empty: the config's). The full matrix measures every size on
     // the sphere and the others at the reference size, to keep the run in minutes.
     std::vector<Size> sizes;
-    // How many point lights its cells are drawn with. Each count is its own shader variant
+    // How many point lights its cells are drawn with, ascending. Each count is its own shader variant
     // (NUM_LIGHTS) and its own exact image: what a light costs per vertex (Gouraud) and per
     // fragment (Phong). Every scene but "lights" has one.
     std::vector<int> lightCounts{1};
@@ -62,6 +62,14 @@ struct BenchConfig {
 BenchConfig fullConfig();
 // A small matrix for tests and a first look, under a minute on two cores.
 BenchConfig quickConfig();
+
+// The bench's names for its dimensions, as `--modes` etc. and bench.json spell them. Each
+// throws Error("WHERE: unknown mode 'x' (flat, gouraud, phong)") and the like.
+ShadingMode parseMode(const std::string& text, const std::string& where);
+cli::BackendKind parseBackend(const std::string& text, const std::string& where); // egl, osmesa, cpu
+Precision parsePrecision(const std::string& text, const std::string& where);
+Interpolation parseInterpolation(const std::string& text, const std::string& where);
+Size parseSize(const std::string& text, const std::string& where); // "WxH", each 1..8192
 
 // The default tessellation ladder of a shape, coarse to fine.
 std::vector<int> defaultTessellations(AnalyticSurface::Kind kind);

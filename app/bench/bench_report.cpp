@@ -263,26 +263,25 @@ std::string lightCost(const BenchResults& results) {
     for (ShadingMode mode : c.modes) {
         std::string line;
         for (int t : study->tessellations) {
-            std::vector<std::pair<double, double>> points;
-            const BenchRow* first = nullptr;
-            const BenchRow* lastRow = nullptr;
+            std::vector<const BenchRow*> rows; // by light count, ascending
             for (int n : study->lightCounts)
-                if (const BenchRow* row = shownRow(results, study->name, mode, t, Interpolation::Perspective, n)) {
-                    points.emplace_back(n, row->timing.medianMs);
-                    if (!first) first = row;
-                    lastRow = row;
-                }
-            if (points.size() < 2) continue;
+                if (const BenchRow* row = shownRow(results, study->name, mode, t, Interpolation::Perspective, n))
+                    rows.push_back(row);
+            if (rows.size() < 2) continue;
             double meanX = 0, meanY = 0;
-            for (const auto& [x, y] : points) meanX += x, meanY += y;
-            meanX /= static_cast<double>(points.size());
-            meanY /= static_cast<double>(points.size());
+            for (const BenchRow* r : rows) meanX += r->cell.lights, meanY += r->timing.medianMs;
+            meanX /= static_cast<double>(rows.size());
+            meanY /= static_cast<double>(rows.size());
             double sxy = 0, sxx = 0;
-            for (const auto& [x, y] : points) sxy += (x - meanX) * (y - meanY), sxx += (x - meanX) * (x - meanX);
+            for (const BenchRow* r : rows) {
+                const double dx = r->cell.lights - meanX;
+                sxy += dx * (r->timing.medianMs - meanY);
+                sxx += dx * dx;
+            }
             const double slope = sxx > 0 ? sxy / sxx : 0.0;
-            const double base = points.front().second, last = points.back().second;
-            const double spread = std::max(first->timing.q3Ms - first->timing.q1Ms,
-                                           lastRow->timing.q3Ms - lastRow->timing.q1Ms);
+            const Timing &fewestTiming = rows.front()->timing, &mostTiming = rows.back()->timing;
+            const double base = fewestTiming.medianMs, last = mostTiming.medianMs;
+            const double spread = std::max(fewestTiming.q3Ms - fewestTiming.q1Ms, mostTiming.q3Ms - mostTiming.q1Ms);
             const bool aboveSpread = last - base > spread && slope > 0.0;
             slopes[mode].push_back({t, slope, aboveSpread});
             if (last < base - spread) {

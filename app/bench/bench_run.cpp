@@ -96,8 +96,9 @@ public:
             }
         }
 
-        // Each round starts at another cell (spread evenly over the group), so whatever the
-        // first cell after a switch pays (seen: ~0.3 ms on 1 ms frames) falls on different cells.
+        // Each round starts at another cell (spread evenly over the group), so an effect of the
+        // order within a round falls on different cells. (It did not remove the slow first cell
+        // after a backend switch; the warm-up below did.)
         const std::size_t groupSize = group_.size();
         for (int round = 0; round < config_.repeats; ++round)
             for (std::size_t step = 0; step < groupSize; ++step) {
@@ -118,8 +119,8 @@ public:
                     // 2.9 after 200 ms of frames (3 frames were not enough).
                     const bool switched = previousBackend_ != cell.backend;
                     const auto warm = Clock::now();
-                    for (int i = 0; i < 1 || (switched && millisecondsSince(warm) < config_.switchWarmupMs); ++i)
-                        renderer.drawOffscreen(frame, true);
+                    do renderer.drawOffscreen(frame, true);
+                    while (switched && millisecondsSince(warm) < config_.switchWarmupMs);
                     for (int i = 0; i < config_.frames; ++i) {
                         const auto start = Clock::now();
                         renderer.drawOffscreen(frame, true);
@@ -134,15 +135,14 @@ public:
                         }
                         readbackMs[g] = quantile(readbacks, 0.5);
                     }
-                    previousBackend_ = cell.backend;
                 } else {
-                    previousBackend_ = cell.backend;
                     for (int i = 0; i < config_.cpuFrames; ++i) {
                         const auto start = Clock::now();
                         images[g] = ref::renderReference(scene, frame, referenceOptions(cell));
                         times.push_back(millisecondsSince(start));
                     }
                 }
+                previousBackend_ = cell.backend;
             }
 
         for (std::size_t g = 0; g < group_.size(); ++g) {
@@ -244,7 +244,7 @@ bool isShown(const BenchConfig& config, const BenchCell& cell) {
 }
 
 int shownLightCount(const BenchScene& scene) {
-    return scene.lightCounts.empty() ? 1 : *std::min_element(scene.lightCounts.begin(), scene.lightCounts.end());
+    return scene.lightCounts.empty() ? 1 : scene.lightCounts.front(); // ascending
 }
 
 bool keepsImage(const BenchConfig& config, const BenchCell& cell) {

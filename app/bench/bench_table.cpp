@@ -1,7 +1,6 @@
 #include "bench/bench_table.h"
 
 #include <algorithm>
-#include <cstdio>
 
 #include <fmt/format.h>
 
@@ -149,39 +148,6 @@ namespace {
 
 using nlohmann::json;
 
-Size parseSize(const std::string& text, const std::string& where) {
-    const std::size_t x = text.find('x');
-    int width = 0, height = 0;
-    if (x == std::string::npos || std::sscanf(text.c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
-        height < 1)
-        throw Error("{}: '{}' is not WIDTHxHEIGHT", where, text);
-    return {width, height};
-}
-
-ShadingMode parseMode(const std::string& text, const std::string& where) {
-    for (ShadingMode mode : kAllShadingModes)
-        if (text == toString(mode)) return mode;
-    throw Error("{}: unknown mode '{}'", where, text);
-}
-
-Precision parsePrecision(const std::string& text, const std::string& where) {
-    if (text == "highp") return Precision::Highp;
-    if (text == "mediump") return Precision::Mediump;
-    throw Error("{}: unknown precision '{}'", where, text);
-}
-
-Interpolation parseInterpolation(const std::string& text, const std::string& where) {
-    if (text == toString(Interpolation::Perspective)) return Interpolation::Perspective;
-    if (text == toString(Interpolation::Screen)) return Interpolation::Screen;
-    throw Error("{}: unknown interpolation '{}'", where, text);
-}
-
-cli::BackendKind parseBackendName(const std::string& text, const std::string& where) {
-    for (cli::BackendKind backend : {cli::BackendKind::Egl, cli::BackendKind::Osmesa, cli::BackendKind::Cpu})
-        if (text == cli::toString(backend)) return backend;
-    throw Error("{}: unknown backend '{}'", where, text);
-}
-
 // `object[key]` with the path in the message when it is missing or of the wrong type.
 template <typename T>
 T field(const json& object, const char* key, const std::string& where) {
@@ -232,6 +198,7 @@ BenchResults resultsFromJson(const json& document) {
         // Files written before the lights study have no "light_counts": one light.
         scene.lightCounts = entry.contains("light_counts") ? field<std::vector<int>>(entry, "light_counts", where)
                                                            : std::vector<int>{1};
+        std::sort(scene.lightCounts.begin(), scene.lightCounts.end()); // BenchScene keeps them ascending
         config.scenes.push_back(std::move(scene));
     }
     const bool listed = config_.contains("modes");
@@ -239,7 +206,7 @@ BenchResults resultsFromJson(const json& document) {
         for (const std::string& m : field<std::vector<std::string>>(config_, "modes", "config"))
             config.modes.push_back(parseMode(m, "config.modes"));
         for (const std::string& b : field<std::vector<std::string>>(config_, "backends", "config"))
-            config.backends.push_back(parseBackendName(b, "config.backends"));
+            config.backends.push_back(parseBackend(b, "config.backends"));
         for (const std::string& p : field<std::vector<std::string>>(config_, "precisions", "config"))
             config.precisions.push_back(parsePrecision(p, "config.precisions"));
     }
@@ -254,7 +221,7 @@ BenchResults resultsFromJson(const json& document) {
         r.cell.scene = *scene;
         r.cell.mode = parseMode(field<std::string>(row, "mode", where), where);
         r.cell.tessellation = field<int>(row, "tessellation", where);
-        r.cell.backend = parseBackendName(field<std::string>(row, "backend", where), where);
+        r.cell.backend = parseBackend(field<std::string>(row, "backend", where), where);
         r.cell.precision = parsePrecision(field<std::string>(row, "precision", where), where);
         r.cell.interpolation = parseInterpolation(field<std::string>(row, "interpolation", where), where);
         r.cell.size = {field<int>(row, "width", where), field<int>(row, "height", where)};

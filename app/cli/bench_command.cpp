@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
-#include <cstring>
-#include <fstream>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -91,39 +91,23 @@ struct BenchCommand {
         }
         if (modes) {
             c.modes.clear();
-            for (const std::string& m : splitList(*modes)) {
-                if (m != "flat" && m != "gouraud" && m != "phong")
-                    throw Error("--modes: unknown mode '{}' (flat, gouraud, phong)", m);
-                c.modes.push_back(parseModes(m).front());
-            }
+            for (const std::string& m : splitList(*modes)) c.modes.push_back(bench::parseMode(m, "--modes"));
             if (c.modes.empty()) throw Error("--modes '{}': name at least one mode", *modes);
         }
         if (backends) {
             c.backends.clear();
-            for (const std::string& b : splitList(*backends)) {
-                if (b != "egl" && b != "osmesa" && b != "cpu")
-                    throw Error("--backends: unknown backend '{}' (egl, osmesa, cpu)", b);
-                c.backends.push_back(parseBackend(b));
-            }
+            for (const std::string& b : splitList(*backends)) c.backends.push_back(bench::parseBackend(b, "--backends"));
             if (c.backends.empty()) throw Error("--backends '{}': name at least one backend", *backends);
         }
         if (precisions) {
             c.precisions.clear();
-            for (const std::string& p : splitList(*precisions)) {
-                if (p != "highp" && p != "mediump")
-                    throw Error("--precisions: unknown precision '{}' (highp, mediump)", p);
-                c.precisions.push_back(p == "mediump" ? Precision::Mediump : Precision::Highp);
-            }
+            for (const std::string& p : splitList(*precisions))
+                c.precisions.push_back(bench::parsePrecision(p, "--precisions"));
             if (c.precisions.empty()) throw Error("--precisions '{}': name at least one", *precisions);
         }
         if (sizes) {
             c.sizes.clear();
-            for (const std::string& s : splitList(*sizes)) {
-                const std::size_t x = s.find('x');
-                if (x == std::string::npos) throw Error("--sizes: '{}' is not WIDTHxHEIGHT", s);
-                c.sizes.push_back({parsePositive("--sizes", s.substr(0, x), 8192),
-                                   parsePositive("--sizes", s.substr(x + 1), 8192)});
-            }
+            for (const std::string& s : splitList(*sizes)) c.sizes.push_back(bench::parseSize(s, "--sizes"));
             if (c.sizes.empty()) throw Error("--sizes '{}': name at least one size", *sizes);
             for (bench::BenchScene& scene : c.scenes) scene.sizes.clear();
         }
@@ -157,8 +141,6 @@ struct BenchCommand {
             {"--repeats", bool(repeats)}, {"--samples", bool(samples)}, {"--shininess", bool(shininess)}};
         for (const auto& [option, given] : measuring)
             if (given) throw Error("--from: cannot be combined with {} (the matrix is the file's)", option);
-        if (markdown && fs::path(*markdown).extension() != ".md")
-            throw Error("--markdown {}: the report must be a .md file", *markdown);
         std::ifstream in(*from);
         if (!in) throw Error("--from {}: cannot read the file: {}", *from, std::strerror(errno));
         bench::BenchResults results;
@@ -171,16 +153,15 @@ struct BenchCommand {
         }
         if (results.rows.empty()) throw Error("--from {}: the file has no rows", *from);
         // By default next to the file, where its pictures are.
-        const std::string dir = outGiven ? out : fs::path(*from).parent_path().empty()
-                                                     ? std::string(".")
-                                                     : fs::path(*from).parent_path().string();
-        prepareOut(dir);
+        fs::path dir = outGiven ? fs::path(out) : fs::path(*from).parent_path();
+        if (dir.empty()) dir = ".";
+        prepareOut(dir.string());
         const bench::Figures figures = bench::drawFigures(results);
-        for (const auto& [name, image] : figures.images) writePng(fs::path(dir) / name, image);
+        for (const auto& [name, image] : figures.images) writePng(dir / name, image);
         if (markdown) writeFileAtomically(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
         std::cout << fmt::format("{} cells from {}: redrew", results.rows.size(), *from);
         for (std::size_t i = 0; i < figures.images.size(); ++i)
-            std::cout << (i ? ", " : " ") << (fs::path(dir) / figures.images[i].first).string();
+            std::cout << (i ? ", " : " ") << (dir / figures.images[i].first).string();
         std::cout << (markdown ? " and " + *markdown : std::string()) << '\n';
         std::cerr << "shadelab bench --from: the contact sheet and exact/ need the renders, which bench.json "
                      "does not hold: not redrawn\n";
@@ -188,10 +169,10 @@ struct BenchCommand {
     }
 
     int run() const {
-        if (from) return redraw();
-        const bench::BenchConfig c = config();
         if (markdown && fs::path(*markdown).extension() != ".md")
             throw Error("--markdown {}: the report must be a .md file", *markdown);
+        if (from) return redraw();
+        const bench::BenchConfig c = config();
         // What can fail is tried before the long run: the output folder, every GPU backend.
         prepareOut(out);
         for (BackendKind backend : c.backends)
