@@ -76,7 +76,7 @@ set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
 # of their own (label sanitize).
 add_test(NAME sanitize COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/run_sanitized.sh
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/sanitize)
-# The longest test by far (a build and three suites, ~9 min): a high COST makes ctest start it
+# The longest test by far (a build and three suites, 580-680 s in CI here): a high COST makes ctest start it
 # first, so the other tests run beside it instead of it running alone at the end.
 set_tests_properties(sanitize PROPERTIES LABELS sanitize TIMEOUT 2400 COST 1000)
 
