@@ -11,6 +11,10 @@ endif()
 
 option(SHADELAB_WERROR "Treat compiler warnings as errors" OFF)
 option(SHADELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Tests too long for every CI run (label long, off by default; docs/DESIGN.md "Tests"): an hour
+# of random fuzzing.
+option(SHADELAB_LONG_TESTS "Add the long tests (label long): random fuzzing for an hour" OFF)
+set(SHADELAB_FUZZ_SECONDS 3600 CACHE STRING "How long the long fuzz test fuzzes, in seconds")
 
 # --- dependencies: Debian 12 packages only (cmake/debian-packages.txt) -------------------------
 find_package(PkgConfig REQUIRED)
@@ -36,14 +40,20 @@ add_subdirectory(app)
 enable_testing()
 add_subdirectory(tests)
 
-# The libFuzzer target (clang only; tests/fuzz/run_fuzz.sh builds it in a build folder of its own).
+# The libFuzzer target (clang only; tests/fuzz/run_fuzz.sh builds it in a build folder of its own)
+# and the writer of its hostile seeds.
 option(SHADELAB_FUZZ "Build the libFuzzer target over glTF loading (needs clang)" OFF)
 if(SHADELAB_FUZZ)
     add_executable(shadelab_fuzz_gltf tests/fuzz/fuzz_gltf.cpp app/scene/gltf_loader.cpp
-        app/scene/scene.cpp app/core/image.cpp app/core/image_io.cpp)
+        app/scene/scene.cpp app/core/image.cpp app/core/image_io.cpp app/core/files.cpp)
     target_include_directories(shadelab_fuzz_gltf PRIVATE app)
     target_compile_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(shadelab_fuzz_gltf PRIVATE glm::glm fmt::fmt TinyGLTF::TinyGLTF PkgConfig::OIIO)
+    target_link_libraries(shadelab_fuzz_gltf PRIVATE glm::glm fmt::fmt TinyGLTF::TinyGLTF
+                          nlohmann_json::nlohmann_json PkgConfig::OIIO)
     set_target_properties(shadelab_fuzz_gltf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+    add_executable(shadelab_fuzz_seeds tests/fuzz/fuzz_seeds.cpp)
+    target_include_directories(shadelab_fuzz_seeds PRIVATE tests)
+    target_link_libraries(shadelab_fuzz_seeds PRIVATE nlohmann_json::nlohmann_json)
+    set_target_properties(shadelab_fuzz_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

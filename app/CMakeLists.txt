@@ -2,6 +2,7 @@
 add_library(shadelab_lib STATIC
     core/image.cpp
     core/image_io.cpp
+    core/files.cpp
     scene/scene.cpp
     scene/normals.cpp
     scene/procedural.cpp

@@ -6,6 +6,7 @@ include(GoogleTest)
 
 add_executable(shadelab_unit_tests
     unit/loader_test.cpp
+    unit/hostile_loader_test.cpp
     unit/normals_test.cpp
     unit/matrices_test.cpp
     unit/shader_variant_test.cpp
@@ -66,11 +67,19 @@ target_include_directories(shadelab_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURC
 target_compile_definitions(shadelab_extremes_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(shadelab_extremes_tests PROPERTIES LABELS extremes DISCOVERY_TIMEOUT 60)
 
-# libFuzzer over glTF loading, built with clang in a folder of its own, for a bounded time
-# (label fuzz).
+# libFuzzer over glTF loading, built with clang in a folder of its own (label fuzz): a fixed seed
+# and a fixed number of inputs from a corpus rebuilt each run, so a commit gets the same verdict
+# every time (about 40 s of fuzzing here). The hour of random fuzzing is fuzz_long (label long,
+# -DSHADELAB_LONG_TESTS=ON), which the README's test command does not run.
 add_test(NAME fuzz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
-         ${PROJECT_BINARY_DIR}/fuzz 60)
+         ${PROJECT_BINARY_DIR}/fuzz --runs 100000)
 set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
+if(SHADELAB_LONG_TESTS)
+    add_test(NAME fuzz_long COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
+             ${PROJECT_BINARY_DIR}/fuzz-long --seconds ${SHADELAB_FUZZ_SECONDS})
+    math(EXPR fuzz_long_timeout "${SHADELAB_FUZZ_SECONDS} + 900")
+    set_tests_properties(fuzz_long PROPERTIES LABELS long TIMEOUT ${fuzz_long_timeout})
+endif()
 
 # The unit, corpus and extremes tests again under AddressSanitizer + UBSan, in a build folder
 # of their own (label sanitize).

@@ -24,6 +24,7 @@
 #include "cli/commands.h"
 #include "cli/render_options.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/image_io.h"
 #include "gpu/platform/context.h"
 
@@ -141,11 +142,10 @@ struct BenchCommand {
             {"--repeats", bool(repeats)}, {"--samples", bool(samples)}, {"--shininess", bool(shininess)}};
         for (const auto& [option, given] : measuring)
             if (given) throw Error("--from: cannot be combined with {} (the matrix is the file's)", option);
-        std::ifstream in(*from);
-        if (!in) throw Error("--from {}: cannot read the file: {}", *from, std::strerror(errno));
+        const std::vector<std::uint8_t> text = readRegularFile(*from, std::uintmax_t{1} << 30, "--from " + *from);
         bench::BenchResults results;
         try {
-            results = bench::resultsFromJson(nlohmann::json::parse(in));
+            results = bench::resultsFromJson(nlohmann::json::parse(text.begin(), text.end()));
         } catch (const nlohmann::json::exception& e) {
             throw Error("--from {}: not a bench.json: {}", *from, e.what());
         } catch (const Error& e) {

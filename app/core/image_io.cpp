@@ -18,6 +18,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -160,8 +161,7 @@ int removeStaleTemporaries(const fs::path& path) {
 }
 
 Image readImage(const fs::path& path) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw Error("{}: no such file", path.string());
+    requireRegularFile(path, path.string()); // a FIFO would block OpenImageIO's open
     // Keep alpha unassociated, as PNG stores it (OpenImageIO would premultiply by default).
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);

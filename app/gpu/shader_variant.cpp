@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "gpu/shader_files.h"
 
 namespace shadelab::gpu {
@@ -45,12 +46,11 @@ const ShaderFile& shaderFile(std::string_view name) {
     if (shaderDirectory) {
         if (auto it = loadedShaderViews.find(name); it != loadedShaderViews.end()) return it->second;
         const std::filesystem::path path = *shaderDirectory / name;
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw Error("{}: cannot read shader file", path.string());
-        std::ostringstream text;
-        text << in.rdbuf();
+        // A shader is source text: 1 MiB is far beyond any (and a FIFO is refused, not waited on).
+        const std::vector<std::uint8_t> bytes = readRegularFile(path, 1u << 20, path.string() + ": shader file");
         auto& stored = loadedShaders[std::string(name)];
-        stored = std::make_unique<LoadedShader>(LoadedShader{std::string(name), text.str()});
+        stored = std::make_unique<LoadedShader>(
+            LoadedShader{std::string(name), std::string(bytes.begin(), bytes.end())});
         return loadedShaderViews
             .emplace(std::string(name), ShaderFile{stored->name.c_str(), stored->text.c_str()})
             .first->second;

@@ -9,9 +9,11 @@
 #include <set>
 
 #include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/image_io.h"
 #include "core/text.h"
 
@@ -28,6 +30,10 @@ const std::set<std::string> kSupportedExtensions = {"KHR_mesh_quantization",
 // beyond any model shadelab is meant for and keeps one attribute array under 1 GiB.
 constexpr std::size_t kMaxElements = std::size_t{1} << 26;
 constexpr int kMaxNodeDepth = 1024;
+// JSON nested deeper than this is refused before tinygltf sees it: tinygltf converts JSON
+// values recursively and overflows the stack somewhere past 10,000 levels (less under ASan).
+// glTF's own structures nest 7 deep; 256 leaves extras and extensions room.
+constexpr std::size_t kMaxJsonDepth = 256;
 
 std::string joinLines(const std::string& text) {
     std::string out;
@@ -35,31 +41,113 @@ std::string joinLines(const std::string& text) {
     return out;
 }
 
-// Images are decoded while tinygltf parses, through this callback, straight into the Scene's
-// image list (tinygltf's own copy stays empty).
+// Images are not decoded while tinygltf parses: its image callback only keeps the encoded
+// bytes of images named by URI (a file or a data URI), and ignores the bytes it offers for an
+// image in a buffer view, which it takes from the buffer before anyone has checked that the
+// view lies inside it. The Loader decodes, after its own checks, only the images a drawn
+// material uses.
 struct ImageSink {
-    std::vector<Image>* images = nullptr;
+    std::vector<std::vector<std::uint8_t>> encoded; // by image index; empty: not (yet) read
     std::string file;
     std::string error;
 };
 
-bool decodeImageCallback(tinygltf::Image* /*image*/, const int imageIndex, std::string* err,
-                         std::string* /*warn*/, int, int, const unsigned char* bytes, int size,
-                         void* user) {
+bool keepImageCallback(tinygltf::Image* image, const int imageIndex, std::string* err,
+                       std::string* /*warn*/, int, int, const unsigned char* bytes, int size,
+                       void* user) {
     auto& sink = *static_cast<ImageSink*>(user);
-    try {
-        if (imageIndex < 0) throw Error("{}: image index {} is invalid", sink.file, imageIndex);
-        Image decoded = decodeImage({bytes, static_cast<std::size_t>(std::max(size, 0))},
-                                    fmt::format("{}: image {}", sink.file, imageIndex));
-        if (sink.images->size() <= static_cast<std::size_t>(imageIndex))
-            sink.images->resize(static_cast<std::size_t>(imageIndex) + 1);
-        (*sink.images)[static_cast<std::size_t>(imageIndex)] = std::move(decoded);
-        return true;
-    } catch (const Error& e) {
-        sink.error = e.what();
-        if (err) *err = e.what();
+    if (imageIndex < 0 || !image) {
+        sink.error = fmt::format("{}: image index {} is invalid", sink.file, imageIndex);
+        if (err) *err = sink.error;
         return false;
     }
+    if (image->bufferView >= 0) return true; // read from the checked view later
+    if (sink.encoded.size() <= static_cast<std::size_t>(imageIndex))
+        sink.encoded.resize(static_cast<std::size_t>(imageIndex) + 1);
+    if (bytes && size > 0) sink.encoded[static_cast<std::size_t>(imageIndex)].assign(bytes, bytes + size);
+    return true;
+}
+
+// Refuses JSON nested deeper than kMaxJsonDepth, and text that is not JSON, before tinygltf
+// parses it: nlohmann's SAX parser keeps its own stack, so depth costs it nothing.
+class DepthCheck : public nlohmann::json_sax<nlohmann::json> {
+public:
+    std::size_t depth = 0, deepestAt = 0;
+    bool tooDeep = false;
+    std::string syntaxError;
+
+    bool null() override { return true; }
+    bool boolean(bool) override { return true; }
+    bool number_integer(number_integer_t) override { return true; }
+    bool number_unsigned(number_unsigned_t) override { return true; }
+    bool number_float(number_float_t, const string_t&) override { return true; }
+    bool string(string_t&) override { return true; }
+    bool binary(binary_t&) override { return true; }
+    bool key(string_t&) override { return true; }
+    bool start_object(std::size_t) override { return enter(); }
+    bool end_object() override { return leave(); }
+    bool start_array(std::size_t) override { return enter(); }
+    bool end_array() override { return leave(); }
+    bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) override {
+        std::string text = e.what();
+        if (const auto end = text.find("] "); text.starts_with("[json.exception") && end != std::string::npos)
+            text = text.substr(end + 2);
+        syntaxError = fmt::format("{} (byte {})", text, position);
+        return false;
+    }
+
+private:
+    bool enter() {
+        if (++depth > kMaxJsonDepth) tooDeep = true;
+        return !tooDeep;
+    }
+    bool leave() {
+        --depth;
+        return true;
+    }
+};
+
+void checkJson(std::string_view text, const std::string& file) {
+    DepthCheck check;
+    nlohmann::json::sax_parse(text.begin(), text.end(), &check, nlohmann::json::input_format_t::json,
+                              /*strict=*/true);
+    if (check.tooDeep)
+        throw Error("{}: not a valid glTF file: its JSON nests deeper than shadelab's limit of {} levels",
+                    file, kMaxJsonDepth);
+    if (!check.syntaxError.empty())
+        throw Error("{}: not a valid glTF file: it is not JSON: {}", file, check.syntaxError);
+}
+
+std::uint32_t readU32(std::span<const std::uint8_t> bytes, std::size_t at) {
+    return static_cast<std::uint32_t>(bytes[at]) | static_cast<std::uint32_t>(bytes[at + 1]) << 8 |
+           static_cast<std::uint32_t>(bytes[at + 2]) << 16 | static_cast<std::uint32_t>(bytes[at + 3]) << 24;
+}
+
+// The GLB container (glTF 2.0, 4.4): a 12-byte header, a JSON chunk, an optional BIN chunk,
+// each chunk with an 8-byte header of its own. Checked in full before tinygltf reads it
+// (tinygltf 2.7 lets a BIN chunk end up to 8 bytes past the file). Returns the JSON text.
+std::string_view checkGlbContainer(std::span<const std::uint8_t> bytes, const std::string& file) {
+    const auto broken = [&file](const std::string& why) {
+        return Error("{}: not a valid glTF binary file: {}", file, why);
+    };
+    if (bytes.size() < 20) throw broken(fmt::format("{} bytes is shorter than a GLB header", bytes.size()));
+    const std::uint32_t version = readU32(bytes, 4), length = readU32(bytes, 8);
+    if (version != 2) throw broken(fmt::format("GLB version {}; shadelab reads glTF 2.0", version));
+    if (length != bytes.size())
+        throw broken(fmt::format("its header says {} bytes, the file has {}", length, bytes.size()));
+    const std::uint64_t jsonLength = readU32(bytes, 12);
+    if (readU32(bytes, 16) != 0x4E4F534Au) throw broken("the first chunk is not JSON");
+    if (20 + jsonLength > length)
+        throw broken(fmt::format("the JSON chunk of {} bytes runs past the end of the file", jsonLength));
+    const std::uint64_t binAt = 20 + jsonLength;
+    if (binAt < length) {
+        if (binAt + 8 > length) throw broken("the file ends inside a chunk header");
+        const std::uint64_t binLength = readU32(bytes, binAt);
+        if (binAt + 8 + binLength > length)
+            throw broken(fmt::format("the chunk at byte {} declares {} bytes, {} more than the file holds",
+                                     binAt, binLength, binAt + 8 + binLength - length));
+    }
+    return {reinterpret_cast<const char*>(bytes.data()) + 20, static_cast<std::size_t>(jsonLength)};
 }
 
 // Files a glTF names (buffers and images by URI) are read through these callbacks, which keep
@@ -72,24 +160,45 @@ struct FileAccess {
     fs::path folder; // canonical
     std::string prefix; // the folder as tinygltf joins it in front of a URI
     std::string file;
-    std::string error;
+    std::string error;                // a refusal: the load fails with it
+    std::vector<std::string> missing; // URIs that name no file
+
+    std::string uriOf(const std::string& path) const {
+        return path.rfind(prefix, 0) == 0 ? path.substr(prefix.size()) : path;
+    }
+
+    // tinygltf looks for a URI in the model's folder, then again relative to the working
+    // directory: only the first is shadelab's to answer (the second would read outside).
+    bool isFallback(const std::string& path) const {
+        return !prefix.empty() && path.rfind(prefix, 0) != 0;
+    }
 
     bool allowed(const std::string& path) {
         std::error_code ec;
         const fs::path resolved = fs::weakly_canonical(fs::path(path), ec);
         const auto [end, rest] = std::mismatch(folder.begin(), folder.end(), resolved.begin(), resolved.end());
         if (!ec && end == folder.end()) return true;
-        const std::string uri =
-            path.rfind(prefix, 0) == 0 ? path.substr(prefix.size()) : path;
         if (error.empty())
-            error = fmt::format("{}: refuses to read '{}': it is outside the model's folder", file, uri);
+            error = fmt::format("{}: refuses to read '{}': it is outside the model's folder", file,
+                                uriOf(path));
         return false;
     }
 };
 
 bool fileExistsCallback(const std::string& path, void* user) {
     auto& access = *static_cast<FileAccess*>(user);
-    return access.allowed(path) && tinygltf::FileExists(path, nullptr);
+    if (access.isFallback(path) || !access.allowed(path)) return false;
+    // Never opened here: tinygltf's own FileExists opens the file, and a FIFO blocks in open.
+    const std::string type = describeFileType(path);
+    if (type == "a regular file") return true;
+    if (type == "nothing") {
+        if (std::find(access.missing.begin(), access.missing.end(), access.uriOf(path)) == access.missing.end())
+            access.missing.push_back(access.uriOf(path));
+    } else if (access.error.empty()) {
+        access.error = fmt::format("{}: refuses to read '{}': it is {}, not a regular file", access.file,
+                                   access.uriOf(path), type);
+    }
+    return false;
 }
 
 std::string expandFilePathCallback(const std::string& path, void*) { return path; }
@@ -101,15 +210,14 @@ bool readWholeFileCallback(std::vector<unsigned char>* out, std::string* err, co
         if (err) *err = access.error;
         return false;
     }
-    std::error_code ec;
-    const std::uintmax_t size = fs::file_size(path, ec);
-    if (!ec && size > kMaxFileBytes) {
-        access.error = fmt::format("{}: {} is {} bytes, more than shadelab's limit of {}", access.file,
-                                   path, size, kMaxFileBytes);
-        if (err) *err = access.error;
+    try {
+        *out = readRegularFile(path, kMaxFileBytes, fmt::format("{}: '{}'", access.file, access.uriOf(path)));
+        return true;
+    } catch (const Error& e) {
+        if (access.error.empty()) access.error = e.what();
+        if (err) *err = e.what();
         return false;
     }
-    return tinygltf::ReadWholeFile(out, err, path, nullptr);
 }
 
 bool writeWholeFileCallback(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -122,7 +230,8 @@ public:
     Loader(const tinygltf::Model& model, std::string file, std::vector<std::string>& warnings)
         : model_(model), file_(std::move(file)), warnings_(warnings) {}
 
-    Scene build(int sceneOption, std::vector<Image> images);
+    // `encoded`: the bytes of the images named by URI, by image index (ImageSink).
+    Scene build(int sceneOption, std::vector<std::vector<std::uint8_t>> encoded);
 
 private:
     template <typename... Args>
@@ -145,6 +254,7 @@ private:
     void convertMeshes(Scene& scene);
     void repairNormals(Mesh& mesh, const std::string& what);
     void placeNode(Scene& scene, int node, const dmat4& worldFromParent, int depth);
+    void decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_t>> encoded);
 
     const tinygltf::Model& model_;
     std::string file_;
@@ -345,11 +455,10 @@ void Loader::convertTextures(Scene& scene) {
     for (std::size_t i = 0; i < model_.textures.size(); ++i) {
         const tinygltf::Texture& in = model_.textures[i];
         Texture out;
-        if (in.source >= 0 && in.source < static_cast<int>(scene.images.size()) &&
-            !scene.images[in.source].empty())
-            out.image = in.source;
+        if (in.source >= 0 && in.source < static_cast<int>(model_.images.size()))
+            out.image = in.source; // decoded later, if a drawn material uses it
         else
-            warn("texture {}: has no decodable image source, drawn untextured", i);
+            warn("texture {}: has no image source, drawn untextured", i);
         if (in.sampler >= 0) {
             if (in.sampler >= static_cast<int>(model_.samplers.size()))
                 fail("texture {}: sampler {} does not exist", i, in.sampler);
@@ -654,7 +763,55 @@ void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, in
     onPath_[index] = false;
 }
 
-Scene Loader::build(int sceneOption, std::vector<Image> images) {
+// Decodes the images that the drawn meshes' materials use, and only those: an image no drawn
+// material needs costs nothing. An image in a buffer view is read only after the view is
+// checked against its buffer. A texture whose image file is missing is drawn untextured, with
+// a warning naming it; an image that is there but does not decode is refused.
+void Loader::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_t>> encoded) {
+    scene.images.assign(model_.images.size(), Image{});
+    std::vector<bool> drawn(scene.materials.size(), false);
+    for (const Instance& instance : scene.instances) {
+        const int material = scene.meshes[static_cast<std::size_t>(instance.mesh)].material;
+        if (material >= 0) drawn[static_cast<std::size_t>(material)] = true;
+    }
+    std::vector<int> state(model_.images.size(), 0); // 0 not needed, 1 decoded, -1 missing
+    for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+        Material& material = scene.materials[m];
+        if (!drawn[m] || material.baseColorTexture < 0) continue;
+        const int index = scene.textures[static_cast<std::size_t>(material.baseColorTexture)].image;
+        if (index < 0) continue;
+        const auto i = static_cast<std::size_t>(index);
+        if (state[i] == 0) {
+            const tinygltf::Image& image = model_.images[i];
+            const std::string what = fmt::format("image {}", index);
+            std::span<const std::uint8_t> bytes;
+            if (image.bufferView >= 0) {
+                checkBufferRange(image.bufferView, 0, 1, 0, 1, what);
+                const tinygltf::BufferView& view = model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
+                bytes = {model_.buffers[static_cast<std::size_t>(view.buffer)].data.data() + view.byteOffset,
+                         view.byteLength};
+            } else if (i < encoded.size()) {
+                bytes = encoded[i];
+            }
+            if (bytes.empty()) {
+                state[i] = -1;
+                warn("{} ('{}') could not be read, so material {} is drawn untextured", what, image.uri, m);
+            } else {
+                scene.images[i] = decodeImage(bytes, fmt::format("{}: {}", file_, what));
+                state[i] = 1;
+                if (i < encoded.size()) std::vector<std::uint8_t>().swap(encoded[i]);
+            }
+        }
+        if (state[i] < 0) material.baseColorTexture = -1;
+    }
+    // Every texture a material still names has its pixels (the renderers rely on it).
+    for (Material& material : scene.materials)
+        if (material.baseColorTexture >= 0 &&
+            scene.images[static_cast<std::size_t>(scene.textures[static_cast<std::size_t>(material.baseColorTexture)].image)].empty())
+            material.baseColorTexture = -1;
+}
+
+Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> encoded) {
     for (const std::string& name : model_.extensionsRequired)
         if (!kSupportedExtensions.count(name))
             fail("requires extension {}, which shadelab does not support", name);
@@ -662,8 +819,6 @@ Scene Loader::build(int sceneOption, std::vector<Image> images) {
         if (!kSupportedExtensions.count(name)) warn("extension {} is not supported, ignored", name);
 
     Scene scene;
-    scene.images = std::move(images);
-    scene.images.resize(model_.images.size());
     convertTextures(scene);
     convertMaterials(scene);
     convertMeshes(scene);
@@ -693,6 +848,7 @@ Scene Loader::build(int sceneOption, std::vector<Image> images) {
     }
     for (int root : roots) placeNode(scene, root, dmat4(1.0), 0);
     if (scene.instances.empty()) warn("the scene has no triangles to draw");
+    decodeDrawnImages(scene, std::move(encoded));
     return scene;
 }
 
@@ -701,11 +857,14 @@ Scene Loader::build(int sceneOption, std::vector<Image> images) {
 LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& file,
                                const fs::path& folder, const GltfLoadOptions& options) {
     const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    // What tinygltf would trust, checked first: the GLB container, then the JSON's depth.
+    checkJson(binary ? checkGlbContainer(bytes, file)
+                     : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+              file);
     LoadedScene result;
-    std::vector<Image> images;
-    ImageSink sink{&images, file, {}};
+    ImageSink sink{{}, file, {}};
     tinygltf::TinyGLTF parser;
-    parser.SetImageLoader(decodeImageCallback, &sink);
+    parser.SetImageLoader(keepImageCallback, &sink);
     FileAccess access;
     std::error_code ec;
     access.folder = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
@@ -725,30 +884,33 @@ LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::s
     if (!access.error.empty()) throw Error(access.error);
     if (!sink.error.empty()) throw Error(sink.error);
     if (!ok) {
+        // A buffer that names no file: say so (tinygltf's "File not found" after a second look
+        // in the working directory says less). A missing buffer fails the load, a missing image
+        // only warns, so the error text tells which of the missing URIs was a buffer.
+        for (const std::string& uri : access.missing)
+            if (err.find("File not found : " + uri) != std::string::npos)
+                throw Error("{}: buffer '{}' does not exist (no such file in {})", file, uri,
+                            access.folder.string());
         const std::string reason = joinLines(err);
         throw Error("{}: not a valid glTF {}file: {}", file, binary ? "binary " : "",
                     reason.empty() ? "unknown parse error" : reason);
     }
-    if (const std::string w = joinLines(warn); !w.empty())
+    // tinygltf's own lines about image files it could not find: the Loader says it better,
+    // for the images a drawn material uses.
+    std::string kept;
+    for (const std::string& line : nonEmptyLines(warn))
+        if (!line.starts_with("File not found") && !line.starts_with("Failed to load external"))
+            kept += line + "\n";
+    if (const std::string w = joinLines(kept); !w.empty())
         result.warnings.push_back(fmt::format("{}: {}", file, w));
     Loader loader(model, file, result.warnings);
-    result.scene = loader.build(options.scene, std::move(images));
+    result.scene = loader.build(options.scene, std::move(sink.encoded));
     return result;
 }
 
 LoadedScene loadGltf(const fs::path& path, const GltfLoadOptions& options) {
     const std::string file = path.string();
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw Error("{}: no such file", file);
-    if (fs::is_directory(path, ec)) throw Error("{}: is a folder, not a glTF file", file);
-    const std::uintmax_t size = fs::file_size(path, ec);
-    if (ec) throw Error("{}: cannot read: {}", file, ec.message());
-    if (size > kMaxFileBytes)
-        throw Error("{}: {} bytes is more than shadelab's limit of {}", file, size, kMaxFileBytes);
-    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-    std::ifstream in(path, std::ios::binary);
-    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
-        throw Error("{}: cannot open for reading", file);
+    const std::vector<std::uint8_t> bytes = readRegularFile(path, kMaxFileBytes, file);
     return loadGltfFromMemory(bytes, file, path.parent_path(), options);
 }
 

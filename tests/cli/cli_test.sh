@@ -17,11 +17,14 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 expect_error() {
     local code=$1 text=$2
     shift 3
-    "$shadelab" "$@" >"$work/out" 2>"$work/err"
+    # A minute is hundreds of times what an error takes: past it, shadelab hangs (124).
+    timeout -k 5 60 "$shadelab" "$@" >"$work/out" 2>"$work/err"
     local got=$?
     local lines
     lines=$(wc -l <"$work/err")
-    if [ "$got" -ne "$code" ]; then
+    if [ "$got" -eq 124 ] || [ "$got" -eq 137 ]; then
+        fail "shadelab $*: hung (killed after 60 s)"
+    elif [ "$got" -ne "$code" ]; then
         fail "shadelab $*: exit $got, expected $code ($(cat "$work/err"))"
     elif [ "$lines" -ne 1 ]; then
         fail "shadelab $*: $lines stderr lines, expected 1: $(cat "$work/err")"
@@ -217,6 +220,34 @@ expect_error 2 "--fail 'x'" -- diff "$work/d1.png" "$work/d1.png" --fail x
     && pass || fail "render --backend cpu"
 expect_error 2 "--against egl: compares egl with itself" -- compare --against egl
 expect_error 2 "$work/missing.gltf: no such file" -- compare "$work/missing.gltf"
+
+# --- paths that are not regular files: refused on their type, before anything opens them -------
+# (open() on a FIFO blocks until a writer comes: these hung before.)
+mkdir -p "$work/odd"
+mkfifo "$work/odd/fifo.gltf" "$work/odd/fifo.png"
+mkdir "$work/odd/folder.gltf"
+expect_error 2 "$work/odd/fifo.gltf: is a FIFO, not a regular file" -- render "$work/odd/fifo.gltf" -o "$work/e5.png"
+expect_error 2 "$work/odd/folder.gltf: is a folder, not a regular file" -- render "$work/odd/folder.gltf" -o "$work/e5.png"
+expect_error 2 "/dev/null: is a character device, not a regular file" -- render /dev/null -o "$work/e5.png"
+expect_error 2 "$work/odd/fifo.gltf: is a FIFO, not a regular file" -- compare "$work/odd/fifo.gltf"
+expect_error 2 "$work/odd/fifo.png: is a FIFO, not a regular file" -- diff "$work/d1.png" "$work/odd/fifo.png"
+expect_error 2 "$work/odd/fifo.png: is a FIFO, not a regular file" -- diff "$work/odd/fifo.png" "$work/d1.png"
+expect_error 2 "/dev/zero: is a character device, not a regular file" -- diff /dev/zero "$work/d1.png"
+expect_error 2 "$work/odd: is a folder, not a regular file" -- diff "$work/odd" "$work/d1.png"
+# A buffer URI naming a FIFO, from a model that is otherwise fine.
+cp "$source_dir/assets/cube.gltf" "$work/odd/cube.gltf"
+mkfifo "$work/odd/cube.bin"
+expect_error 2 "refuses to read 'cube.bin': it is a FIFO, not a regular file" -- render "$work/odd/cube.gltf" -o "$work/e5.png"
+rm "$work/odd/cube.bin"
+mkdir "$work/odd/cube.bin"
+expect_error 2 "refuses to read 'cube.bin': it is a folder, not a regular file" -- render "$work/odd/cube.gltf" -o "$work/e5.png"
+mkdir -p "$work/odd/shaders"
+cp "$source_dir"/shaders/* "$work/odd/shaders/"
+rm "$work/odd/shaders/lighting.glsl"
+mkfifo "$work/odd/shaders/lighting.glsl"
+expect_error 2 "$work/odd/shaders/lighting.glsl: shader file: is a FIFO, not a regular file" -- render -o "$work/e5.png" --shaders "$work/odd/shaders"
+expect_error 2 "--from $work/odd/fifo.png: is a FIFO, not a regular file" -- bench --from "$work/odd/fifo.png"
+[ -e "$work/e5.png" ] && fail "a PNG was written for a path that is not a file" || pass
 
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -20,6 +20,10 @@ cmake -S "$source_dir" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADE
 # Only what the three labels run: the binary (corpus) and the unit and extremes tests.
 cmake --build "$build_dir" --parallel 2 --target shadelab shadelab_unit_tests shadelab_ref_tests \
     shadelab_extremes_tests >/dev/null
+# Reports with function names, or no run at all (the suppressions match function names).
+# shellcheck source=../support/symbolizer.sh
+source "$source_dir/tests/support/symbolizer.sh"
+require_symbolizer "$build_dir/shadelab" main
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$source_dir/tests/sanitize/lsan.supp:print_suppressions=0"
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1"

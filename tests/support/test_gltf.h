@@ -84,9 +84,12 @@ public:
     }
 
     // Writes FILE.gltf with the buffer as a data URI.
-    void writeEmbedded(const std::filesystem::path& path) {
+    void writeEmbedded(const std::filesystem::path& path) { std::ofstream(path) << embeddedText(); }
+
+    // The .gltf text with the buffer as a data URI, in memory.
+    std::string embeddedText() {
         finishBuffer("data:application/octet-stream;base64," + base64(bytes_));
-        std::ofstream(path) << json.dump(2);
+        return json.dump(2);
     }
 
     // Writes FILE.gltf and FILE.bin beside it.
@@ -101,24 +104,43 @@ public:
 
     // Writes a .glb: header, JSON chunk, BIN chunk.
     void writeBinary(const std::filesystem::path& path) {
+        const std::vector<std::uint8_t> glb = binaryBytes();
+        std::ofstream(path, std::ios::binary)
+            .write(reinterpret_cast<const char*>(glb.data()), static_cast<std::streamsize>(glb.size()));
+    }
+
+    // The .glb in memory.
+    std::vector<std::uint8_t> binaryBytes() {
         json["buffers"] = {{{"byteLength", bytes_.size()}}};
-        std::string text = json.dump();
+        return glbFile(json.dump(), bytes_);
+    }
+
+    // A GLB container around `text` and `bin` (each padded to 4 bytes). The BIN chunk header
+    // declares `binLength` bytes when given (a lie, for hostile tests), else the padded size;
+    // an empty `bin` leaves the BIN chunk out.
+    static std::vector<std::uint8_t> glbFile(std::string text, std::vector<std::uint8_t> bin,
+                                             long long binLength = -1) {
         while (text.size() % 4) text += ' ';
-        std::vector<std::uint8_t> bin = bytes_;
         while (bin.size() % 4) bin.push_back(0);
-        const auto u32 = [](std::ofstream& out, std::uint32_t v) {
-            out.write(reinterpret_cast<const char*>(&v), 4);
+        std::vector<std::uint8_t> out;
+        const auto u32 = [&out](std::uint32_t v) {
+            for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
         };
-        std::ofstream out(path, std::ios::binary);
-        out.write("glTF", 4);
-        u32(out, 2);
-        u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
-        u32(out, static_cast<std::uint32_t>(text.size()));
-        out.write("JSON", 4);
-        out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        u32(out, static_cast<std::uint32_t>(bin.size()));
-        out.write("BIN\0", 4);
-        out.write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
+        const auto bytes = [&out](const void* p, std::size_t n) {
+            out.insert(out.end(), static_cast<const std::uint8_t*>(p), static_cast<const std::uint8_t*>(p) + n);
+        };
+        bytes("glTF", 4);
+        u32(2);
+        u32(static_cast<std::uint32_t>(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size())));
+        u32(static_cast<std::uint32_t>(text.size()));
+        bytes("JSON", 4);
+        bytes(text.data(), text.size());
+        if (!bin.empty()) {
+            u32(static_cast<std::uint32_t>(binLength >= 0 ? binLength : static_cast<long long>(bin.size())));
+            bytes("BIN\0", 4);
+            bytes(bin.data(), bin.size());
+        }
+        return out;
     }
 
     static std::string base64(const std::vector<std::uint8_t>& data) {

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "scene/gltf_loader.h"
+#include "support/hostile_gltf.h"
 #include "support/test_gltf.h"
 
 namespace shadelab {
@@ -311,13 +312,19 @@ TEST(LoaderErrors, UnsupportedRequiredExtension) {
 
 TEST(LoaderErrors, ImageThatFailsToDecode) {
     TempDir dir;
-    TestGltf file = triangleFile();
+    TestGltf file = test::texturedTriangle();
     const std::vector<std::uint8_t> garbage = {0x89, 'P', 'N', 'G', 1, 2, 3, 4, 5, 6, 7, 8};
     file.json["images"] = {{{"uri", "data:image/png;base64," + TestGltf::base64(garbage)}}};
     file.writeEmbedded(dir / "img.gltf");
     const std::string message = errorOf(dir / "img.gltf");
     EXPECT_NE(message.find("img.gltf: image 0"), std::string::npos) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    // The same image, used by no drawn material, is never decoded: the file loads.
+    file.json["meshes"][0]["primitives"][0].erase("material");
+    file.writeEmbedded(dir / "unused.gltf");
+    const LoadedScene loaded = loadGltf(dir / "unused.gltf");
+    ASSERT_EQ(loaded.scene.images.size(), 1u);
+    EXPECT_TRUE(loaded.scene.images[0].empty());
 }
 
 TEST(LoaderErrors, BufferUrisMayNotLeaveTheModelsFolder) {

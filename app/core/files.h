@@ -1,0 +1,26 @@
+#pragma once
+// Reading files a stranger named. A path from a model file or the command line may name a
+// FIFO (open blocks until a writer comes), a device, a folder or a file that grows while it is
+// read: each is refused in one line before anything blocks or allocates.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace shadelab {
+
+// What a path names, in words for a message: "a regular file", "a folder", "a FIFO",
+// "a character device", "a block device", "a socket", or "nothing" when it does not exist.
+std::string describeFileType(const std::filesystem::path& path);
+
+// Throws Error "WHAT: no such file" or "WHAT: is a FIFO, not a regular file" unless `path`
+// (links followed) is a regular file.
+void requireRegularFile(const std::filesystem::path& path, const std::string& what);
+
+// The bytes of a regular file of at most `maxBytes`; throws Error naming `what` and the
+// problem otherwise. The file is opened without blocking (a FIFO that appears after the check
+// is still refused) and its type checked on the open descriptor.
+std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path, std::uintmax_t maxBytes,
+                                          const std::string& what);
+
+} // namespace shadelab

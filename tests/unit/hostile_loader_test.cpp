@@ -1,0 +1,157 @@
+// Hostile model files (docs/hostile.md): what tinygltf would trust is checked before it
+// dereferences, and files that are not files are refused before anything opens them. Under
+// the sanitizer build (label sanitize) these same tests are where an out-of-bounds read would
+// be reported.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <sys/stat.h>
+
+#include "core/error.h"
+#include "scene/gltf_loader.h"
+#include "support/hostile_gltf.h"
+#include "support/test_gltf.h"
+
+namespace shadelab {
+namespace {
+
+using test::TempDir;
+using test::TestGltf;
+
+std::string errorOfBytes(const std::vector<std::uint8_t>& bytes, const std::filesystem::path& folder) {
+    try {
+        loadGltfFromMemory(bytes, "hostile.glb", folder);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+std::vector<std::uint8_t> bytesOf(const std::string& text) { return {text.begin(), text.end()}; }
+
+std::string errorOfFile(const std::filesystem::path& path) {
+    try {
+        loadGltf(path);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << (text)
+
+TEST(HostileFiles, JsonNestedBeyondTheLimitIsRefusedBeforeTinygltfRecursesIntoIt) {
+    TempDir dir;
+    // 20,000 levels overflowed tinygltf's recursive conversion (a 40 KB file).
+    const std::string message = errorOfBytes(bytesOf(test::deeplyNestedExtras(20000)), dir.path());
+    EXPECT_HAS(message, "hostile.glb: not a valid glTF file: its JSON nests deeper than shadelab's limit of 256");
+    // Below the limit the same file loads: the check is about depth, nothing else.
+    EXPECT_EQ(errorOfBytes(bytesOf(test::deeplyNestedExtras(200)), dir.path()), "");
+}
+
+TEST(HostileFiles, TextThatIsNotJsonIsNamedSo) {
+    TempDir dir;
+    const std::string message = errorOfBytes(bytesOf("{\"asset\": {\"version\": \"2.0\"}, oops}"), dir.path());
+    EXPECT_HAS(message, "hostile.glb: not a valid glTF file: it is not JSON: ");
+    EXPECT_HAS(message, "(byte 31)");
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+TEST(HostileFiles, GlbBinChunkPastTheEndOfTheFileIsRefused) {
+    TempDir dir;
+    // The BIN chunk declares 8 (or 4) bytes more than follow its header: tinygltf's check
+    // forgot the chunk header and read them from beyond the file.
+    for (int extra : {8, 4}) {
+        const std::string message = errorOfBytes(test::glbBinChunkPastTheFile(extra), dir.path());
+        EXPECT_HAS(message, "hostile.glb: not a valid glTF binary file: the chunk at byte");
+        EXPECT_HAS(message, fmt::format("{} more than the file holds", extra));
+    }
+    // The honest file loads.
+    TestGltf honest = test::texturedTriangle();
+    honest.json.erase("materials");
+    honest.json.erase("textures");
+    honest.json["meshes"][0]["primitives"][0].erase("material");
+    EXPECT_EQ(errorOfBytes(honest.binaryBytes(), dir.path()), "");
+}
+
+TEST(HostileFiles, GlbHeadersThatDisagreeWithTheFileAreRefused) {
+    TempDir dir;
+    std::vector<std::uint8_t> glb = test::glbImageView(0, test::tinyPng().size());
+    EXPECT_EQ(errorOfBytes(glb, dir.path()), "");
+    std::vector<std::uint8_t> truncated(glb.begin(), glb.end() - 4);
+    EXPECT_HAS(errorOfBytes(truncated, dir.path()), "its header says");
+    std::vector<std::uint8_t> version = glb;
+    version[4] = 1;
+    EXPECT_HAS(errorOfBytes(version, dir.path()), "GLB version 1; shadelab reads glTF 2.0");
+    std::vector<std::uint8_t> jsonPastEnd = glb;
+    jsonPastEnd[14] = 0x7f; // JSON chunk length + 8 MiB
+    EXPECT_HAS(errorOfBytes(jsonPastEnd, dir.path()), "the JSON chunk of");
+    std::vector<std::uint8_t> tiny(glb.begin(), glb.begin() + 12);
+    EXPECT_HAS(errorOfBytes(tiny, dir.path()), "12 bytes is shorter than a GLB header");
+}
+
+TEST(HostileFiles, ImageBufferViewsAreCheckedBeforeTheirBytesAreRead) {
+    TempDir dir;
+    // A view 2^40 bytes into its buffer was a SIGSEGV in the PNG decoder; one that runs past
+    // the buffer made it read past the heap block.
+    EXPECT_HAS(errorOfBytes(test::glbImageView(std::uint64_t{1} << 40, test::tinyPng().size()), dir.path()),
+               "image 0: buffer view 2 (bytes 1099511627836..");
+    const std::string past = errorOfBytes(test::glbImageView(0, test::tinyPng().size() + 4096), dir.path());
+    EXPECT_HAS(past, "image 0: buffer view 2");
+    EXPECT_HAS(past, "runs past the end of buffer 0");
+    // In range, the same view decodes: orange over sky blue.
+    const LoadedScene loaded = loadGltfFromMemory(test::glbImageView(0, test::tinyPng().size()), "ok.glb", dir.path());
+    ASSERT_EQ(loaded.scene.images.size(), 1u);
+    ASSERT_EQ(loaded.scene.images[0].height(), 2);
+    EXPECT_EQ(loaded.scene.images[0].at(0, 0).r, 255);
+    EXPECT_EQ(loaded.scene.images[0].at(0, 1).b, 255);
+}
+
+TEST(HostileFiles, UrisThatNameAFifoOrAFolderAreRefusedWithoutOpeningThem) {
+    TempDir dir;
+    TestGltf file = test::texturedTriangle();
+    file.writeExternal(dir / "m.gltf");
+    std::filesystem::remove(dir / "m.bin");
+    ASSERT_EQ(::mkfifo((dir / "m.bin").c_str(), 0600), 0);
+    // Opening the FIFO would block forever: refused on its type alone.
+    EXPECT_HAS(errorOfFile(dir / "m.gltf"), "m.gltf: refuses to read 'm.bin': it is a FIFO, not a regular file");
+    std::filesystem::remove(dir / "m.bin");
+    std::filesystem::create_directory(dir / "m.bin");
+    EXPECT_HAS(errorOfFile(dir / "m.gltf"), "m.gltf: refuses to read 'm.bin': it is a folder, not a regular file");
+}
+
+TEST(HostileFiles, AModelPathThatIsNotARegularFileIsRefusedWithoutOpeningIt) {
+    TempDir dir;
+    ASSERT_EQ(::mkfifo((dir / "fifo.gltf").c_str(), 0600), 0);
+    EXPECT_EQ(errorOfFile(dir / "fifo.gltf"), (dir / "fifo.gltf").string() + ": is a FIFO, not a regular file");
+    std::filesystem::create_directory(dir / "folder.gltf");
+    EXPECT_EQ(errorOfFile(dir / "folder.gltf"), (dir / "folder.gltf").string() + ": is a folder, not a regular file");
+    EXPECT_EQ(errorOfFile("/dev/null"), "/dev/null: is a character device, not a regular file");
+}
+
+TEST(HostileFiles, AMissingBufferIsReportedAsMissingNotAsOutsideTheFolder) {
+    TempDir dir;
+    test::texturedTriangle().writeExternal(dir / "t.gltf");
+    std::filesystem::remove(dir / "t.bin");
+    const std::string message = errorOfFile(dir / "t.gltf");
+    EXPECT_HAS(message, "t.gltf: buffer 't.bin' does not exist (no such file in ");
+    EXPECT_EQ(message.find("outside"), std::string::npos) << message;
+}
+
+TEST(HostileFiles, AMissingTextureImageIsDrawnUntexturedWithAWarningNamingIt) {
+    TempDir dir;
+    TestGltf file = test::texturedTriangle();
+    file.json["images"] = {{{"uri", "missing.png"}}};
+    file.writeEmbedded(dir / "t.gltf");
+    const LoadedScene loaded = loadGltf(dir / "t.gltf");
+    ASSERT_EQ(loaded.scene.materials.size(), 1u);
+    EXPECT_EQ(loaded.scene.materials[0].baseColorTexture, -1);
+    std::string all;
+    for (const std::string& w : loaded.warnings) all += w + "\n";
+    EXPECT_HAS(all, "image 0 ('missing.png') could not be read, so material 0 is drawn untextured");
+    EXPECT_EQ(all.find("outside"), std::string::npos) << all;
+}
+
+} // namespace
+} // namespace shadelab
