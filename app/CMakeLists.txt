@@ -3,6 +3,7 @@ add_library(shadelab_lib STATIC
     core/image.cpp
     core/image_io.cpp
     core/files.cpp
+    core/atomic_write.cpp
     scene/scene.cpp
     scene/normals.cpp
     scene/procedural.cpp

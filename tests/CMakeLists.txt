@@ -12,6 +12,7 @@ add_executable(shadelab_unit_tests
     unit/shader_variant_test.cpp
     unit/procedural_test.cpp
     unit/image_io_test.cpp
+    unit/atomic_write_test.cpp
     unit/image_compare_test.cpp
     unit/chart_test.cpp
     unit/bench_accuracy_test.cpp

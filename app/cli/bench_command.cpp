@@ -23,6 +23,7 @@
 #include "bench/progress.h"
 #include "cli/commands.h"
 #include "cli/render_options.h"
+#include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/image_io.h"
@@ -157,8 +158,10 @@ struct BenchCommand {
         if (dir.empty()) dir = ".";
         prepareOut(dir.string());
         const bench::Figures figures = bench::drawFigures(results);
-        for (const auto& [name, image] : figures.images) writePng(dir / name, image);
-        if (markdown) writeFileAtomically(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
+        FileSet files; // the charts and the report land together or not at all
+        for (const auto& [name, image] : figures.images) files.stage(dir / name, encodePng(image, (dir / name).string()));
+        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
+        files.commit();
         std::cout << fmt::format("{} cells from {}: redrew", results.rows.size(), *from);
         for (std::size_t i = 0; i < figures.images.size(); ++i)
             std::cout << (i ? ", " : " ") << (dir / figures.images[i].first).string();
@@ -190,16 +193,18 @@ struct BenchCommand {
         // Everything is computed before anything is written; each file lands whole.
         const fs::path dir(out);
         const bench::Figures figures = bench::drawFigures(results);
-        writeFileAtomically(dir / "bench.csv", bench::csvText(results));
-        writeFileAtomically(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
-        for (const auto& [name, image] : figures.images) writePng(dir / name, image);
-        for (const bench::ExactImage& exact : results.exactImages)
-            writePng(dir / "exact" / fmt::format("{}-{}x{}{}.png", exact.scene, exact.size.width, exact.size.height,
-                                                 exact.lights != 1 ? fmt::format("-{}lights", exact.lights) : ""),
-                     exact.result.color);
-        if (markdown) {
-            writeFileAtomically(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
+        // The results, their pictures and the report land together or not at all.
+        FileSet files;
+        files.stage(dir / "bench.csv", bench::csvText(results));
+        files.stage(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
+        for (const auto& [name, image] : figures.images) files.stage(dir / name, encodePng(image, (dir / name).string()));
+        for (const bench::ExactImage& exact : results.exactImages) {
+            const fs::path path = dir / "exact" / fmt::format("{}-{}x{}{}.png", exact.scene, exact.size.width, exact.size.height,
+                                                              exact.lights != 1 ? fmt::format("-{}lights", exact.lights) : "");
+            files.stage(path, encodePng(exact.result.color, path.string()));
         }
+        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
+        files.commit();
         std::cout << fmt::format("{} cells in {:.0f} s: wrote {} (bench.csv, bench.json", results.rows.size(),
                                  results.totalSeconds, dir.string());
         for (const auto& [name, image] : figures.images) std::cout << ", " << name;

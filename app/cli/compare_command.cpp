@@ -1,5 +1,6 @@
 // shadelab compare: render a scene on a GPU backend and on the CPU reference (or another
 // backend) and compare the two images.
+#include <sstream>
 #include <iostream>
 #include <memory>
 
@@ -45,6 +46,8 @@ struct CompareCommand {
         const Rgba8 background = ref::writeColor(settings.background);
         const std::vector<ShadingMode> modes = parseModes(mode);
         int exitCode = kExitOk;
+        FileSet outputs; // every image of the run lands together, after the last comparison
+        std::ostringstream report; // printed once they have
         for (ShadingMode m : modes) {
             settings.mode = m;
             const Frame frame = resolveFrame(scene, settings);
@@ -55,13 +58,18 @@ struct CompareCommand {
             if (compare.heatmap && modes.size() > 1)
                 perMode.heatmap = withSuffix(*compare.heatmap, toString(m));
             if (!compare.json)
-                std::cout << toString(m) << ": " << options.backend << " against " << against << '\n';
+                report << toString(m) << ": " << options.backend << " against " << against << '\n';
             if (save) {
-                writePng(withSuffix(*save, std::string(toString(m)) + "-" + options.backend), a);
-                writePng(withSuffix(*save, std::string(toString(m)) + "-" + against), b);
+                for (const auto& [backend, image] : {std::pair{options.backend, &a}, std::pair{against, &b}}) {
+                    const std::string path = withSuffix(*save, std::string(toString(m)) + "-" + backend);
+                    outputs.stage(path, encodePng(*image, path));
+                }
             }
-            if (reportComparison(result, perMode, a, b, background) != kExitOk) exitCode = kExitFailed;
+            if (reportComparison(result, perMode, a, b, background, outputs, report) != kExitOk)
+                exitCode = kExitFailed;
         }
+        outputs.commit();
+        std::cout << report.str();
         return exitCode;
     }
 

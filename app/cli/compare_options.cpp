@@ -52,9 +52,9 @@ CompareThresholds toThresholds(const CompareOptions& o) {
 }
 
 int reportComparison(const CompareResult& result, const CompareOptions& o, const Image& a,
-                     const Image& b, std::optional<Rgba8> background) {
-    if (o.heatmap) writePng(*o.heatmap, differenceHeatmap(a, b, background));
-    std::cout << (o.json ? result.json() : result.summary());
+                     const Image& b, std::optional<Rgba8> background, FileSet& outputs, std::ostream& out) {
+    if (o.heatmap) outputs.stage(*o.heatmap, encodePng(differenceHeatmap(a, b, background), *o.heatmap));
+    out << (o.json ? result.json() : result.summary());
     return result.verdict == CompareVerdict::Fail ? kExitFailed : kExitOk;
 }
 

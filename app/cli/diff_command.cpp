@@ -1,5 +1,7 @@
 // shadelab diff A.png B.png: idiff's comparison of any two images, with coverage and heatmap.
+#include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/commands.h"
 #include "cli/compare_options.h"
@@ -30,8 +32,13 @@ struct DiffCommand {
             backgroundColor = Rgba8{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g),
                                     static_cast<std::uint8_t>(b8), static_cast<std::uint8_t>(alpha)};
         }
-        return reportComparison(compareImages(a, b, thresholds, backgroundColor), compare, a, b,
-                                backgroundColor);
+        FileSet outputs;
+        std::ostringstream report;
+        const int exitCode = reportComparison(compareImages(a, b, thresholds, backgroundColor), compare,
+                                              a, b, backgroundColor, outputs, report);
+        outputs.commit();
+        std::cout << report.str();
+        return exitCode;
     }
 };
 

@@ -1,4 +1,5 @@
 // shadelab: flat, Gouraud and Phong shading of glTF models on Mesa, measured and tested.
+#include <csignal>
 #include <iostream>
 #include <vector>
 
@@ -9,6 +10,11 @@
 
 int main(int argc, char** argv) {
     using namespace shadelab::cli;
+    // Past a file-size limit (ulimit -f) the kernel kills with SIGXFSZ; ignored, the write fails
+    // with EFBIG, and shadelab (or Mesa's shader cache, which writes before shadelab does)
+    // reports it and keeps the old file. A parent that ignored or caught it is left as it was.
+    if (struct sigaction current {}; ::sigaction(SIGXFSZ, nullptr, &current) == 0 && current.sa_handler == SIG_DFL)
+        std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"shadelab: the lecture's flat, Gouraud and Phong shading, rendered on Mesa "
                  "(EGL or OSMesa)"};
     app.require_subcommand(1);

@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/render_options.h"
 #include "core/error.h"
+#include "core/atomic_write.h"
 #include "core/image_io.h"
 
 namespace shadelab::cli {
@@ -45,10 +46,11 @@ int RenderCommand::run() const {
         images.emplace_back(outputFor(outputPath, m, mode == "all"),
                             renderer->render(resolveFrame(scene, settings)));
     }
-    for (const auto& [path, image] : images) {
-        writePng(path, image);
-        std::cout << "wrote " << path.string() << '\n';
-    }
+    // All land or none do: every file is complete on disk before the first replaces its target.
+    FileSet files;
+    for (const auto& [path, image] : images) files.stage(path, encodePng(image, path.string()));
+    files.commit();
+    for (const auto& [path, image] : images) std::cout << "wrote " << path.string() << '\n';
     return kExitOk;
 }
 

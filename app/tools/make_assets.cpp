@@ -23,6 +23,7 @@
 
 #include "core/error.h"
 #include "core/image.h"
+#include "core/atomic_write.h"
 #include "core/image_io.h"
 #include "scene/procedural.h"
 

@@ -12,13 +12,14 @@ passes=0
 pass() { passes=$((passes + 1)); }
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
+runner=() # a command to run shadelab under (prlimit), for expect_error
 # expect_error CODE OPTION_OR_FILE_TEXT -- ARGS...: exit code CODE, exactly one stderr line that
 # contains the text, nothing on stdout.
 expect_error() {
     local code=$1 text=$2
     shift 3
     # A minute is hundreds of times what an error takes: past it, shadelab hangs (124).
-    timeout -k 5 60 "$shadelab" "$@" >"$work/out" 2>"$work/err"
+    timeout -k 5 60 "${runner[@]}" "$shadelab" "$@" >"$work/out" 2>"$work/err"
     local got=$?
     local lines
     lines=$(wc -l <"$work/err")
@@ -248,6 +249,77 @@ mkfifo "$work/odd/shaders/lighting.glsl"
 expect_error 2 "$work/odd/shaders/lighting.glsl: shader file: is a FIFO, not a regular file" -- render -o "$work/e5.png" --shaders "$work/odd/shaders"
 expect_error 2 "--from $work/odd/fifo.png: is a FIFO, not a regular file" -- bench --from "$work/odd/fifo.png"
 [ -e "$work/e5.png" ] && fail "a PNG was written for a path that is not a file" || pass
+
+# --- writes that fail: the old file stays byte-identical, nothing says "wrote" -----------------
+# expect_kept WHAT FILE...: every FILE is as saved by `keep`, and no temporary is left beside it.
+keep() { for f in "$@"; do cp -p "$f" "$f.saved"; done; }
+expect_kept() {
+    local what=$1 f ok=1
+    shift
+    for f in "$@"; do
+        cmp -s "$f" "$f.saved" || { fail "$what: $f was changed"; ok=0; }
+        compgen -G "$(dirname "$f")/.$(basename "$f").*.tmp" >/dev/null && { fail "$what: a temporary of $f is left"; ok=0; }
+    done
+    grep -q "^wrote" "$work/out" && { fail "$what: said it wrote: $(cat "$work/out")"; ok=0; }
+    [ "$ok" -eq 1 ] && pass
+}
+# prlimit_error CODE TEXT -- ARGS: expect_error under a 4 KiB file-size limit (no root needed).
+prlimit_error() {
+    runner=(prlimit --fsize=4096)
+    expect_error "$@"
+    runner=()
+}
+mkdir -p "$work/w"
+"$shadelab" render -o "$work/w/keep.png" --size 32x24 >/dev/null 2>&1
+"$shadelab" render --mode all -o "$work/w/set.png" --size 32x24 >/dev/null 2>&1
+keep "$work/w/keep.png" "$work/w/set-flat.png" "$work/w/set-gouraud.png" "$work/w/set-phong.png"
+prlimit_error 2 "$work/w/keep.png: cannot write: File too large" -- render -o "$work/w/keep.png" --size 256x192
+expect_kept "render under a file-size limit" "$work/w/keep.png"
+prlimit_error 2 "cannot write: File too large" -- render --mode all -o "$work/w/set.png" --size 256x192
+expect_kept "render --mode all under a file-size limit" "$work/w/set-flat.png" "$work/w/set-gouraud.png" "$work/w/set-phong.png"
+# --mode all whose third file cannot be written: the first two are not replaced either.
+mv "$work/w/set-phong.png" "$work/w/phong.saved"
+mkdir "$work/w/set-phong.png"
+expect_error 2 "$work/w/set-phong.png: cannot write: it is a folder" -- render --mode all -o "$work/w/set.png" --size 64x48
+expect_kept "render --mode all with the third file failing" "$work/w/set-flat.png" "$work/w/set-gouraud.png"
+rmdir "$work/w/set-phong.png" && mv "$work/w/phong.saved" "$work/w/set-phong.png"
+# The other writers: diff's heat map, compare's --save and --heatmap, bench's charts.
+"$shadelab" render -o "$work/w/d1.png" --size 256x192 >/dev/null 2>&1
+"$shadelab" render -o "$work/w/d2.png" --size 256x192 --light -3,3,1 >/dev/null 2>&1
+"$shadelab" diff "$work/w/d1.png" "$work/w/d2.png" --heatmap "$work/w/heat.png" >/dev/null 2>&1
+"$shadelab" compare --size 64x48 --save "$work/w/save.png" --heatmap "$work/w/cmp.png" >/dev/null 2>&1
+keep "$work/w/heat.png" "$work/w/save-phong-egl.png" "$work/w/save-phong-cpu.png" "$work/w/cmp.png"
+prlimit_error 2 "$work/w/heat.png: cannot write: File too large" -- diff "$work/w/d1.png" "$work/w/d2.png" --heatmap "$work/w/heat.png" --fail 1
+expect_kept "diff --heatmap under a file-size limit" "$work/w/heat.png"
+prlimit_error 2 "cannot write: File too large" -- compare --size 256x192 --save "$work/w/save.png" --heatmap "$work/w/cmp.png"
+expect_kept "compare --save --heatmap under a file-size limit" "$work/w/save-phong-egl.png" "$work/w/save-phong-cpu.png" "$work/w/cmp.png"
+if "$shadelab" bench --from "$source_dir/docs/trade/bench.json" --out "$work/w/charts" >/dev/null 2>&1; then
+    charts=("$work"/w/charts/*.png)
+    keep "${charts[@]}"
+    prlimit_error 2 "cannot write: File too large" -- bench --from "$source_dir/docs/trade/bench.json" --out "$work/w/charts"
+    expect_kept "bench --from under a file-size limit" "${charts[@]}"
+else
+    fail "bench --from docs/trade/bench.json did not draw its charts"
+fi
+# A legal 250-byte name: its temporary must fit NAME_MAX too.
+long="$work/w/$(printf 'n%.0s' $(seq 246)).png"
+"$shadelab" render -o "$long" --size 32x24 >"$work/out" 2>"$work/err" && is_png "$long" && pass \
+    || fail "a 250-byte output name: $(cat "$work/err")"
+# A full disk: a tiny tmpfs (needs root, as CI has; skipped where mounting is not allowed).
+mkdir -p "$work/full"
+if mount -t tmpfs -o size=256k tmpfs "$work/full" 2>/dev/null; then
+    "$shadelab" render -o "$work/full/keep.png" --size 32x24 >/dev/null 2>&1
+    keep "$work/full/keep.png"
+    mv "$work/full/keep.png.saved" "$work/w/full-keep.saved"
+    dd if=/dev/zero of="$work/full/filler" bs=4k >/dev/null 2>&1 || true # until the disk is full
+    truncate -s -8k "$work/full/filler" # room for a part of the new PNG, not all of it
+    expect_error 2 "$work/full/keep.png: cannot write: No space left on device" -- render -o "$work/full/keep.png" --size 400x300
+    cmp -s "$work/full/keep.png" "$work/w/full-keep.saved" && pass || fail "full disk: keep.png was changed"
+    [ "$(ls -A "$work/full")" = "$(printf 'filler\nkeep.png')" ] && pass || fail "full disk: left $(ls -A "$work/full")"
+    umount "$work/full"
+else
+    echo "SKIP: the full-disk case (mount -t tmpfs is not allowed here)"
+fi
 
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/atomic_write.h"
 #include "core/image_io.h"
 #include "support/test_gltf.h"
 
@@ -54,13 +55,13 @@ pid_t deadPid() {
 }
 
 TEST(ImageIo, TemporaryNamesAreRecognisedExactly) {
-    EXPECT_EQ(temporaryPngName("a.png", 123, 4), ".a.png.123.4.tmp");
-    EXPECT_EQ(temporaryPngWriter(".a.png.123.4.tmp", "a.png"), 123);
-    EXPECT_EQ(temporaryPngWriter(".x.y.png.7.0.tmp", "x.y.png"), 7); // dots in the target
+    EXPECT_EQ(temporaryFileName("a.png", 123, 4), ".a.png.123.4.tmp");
+    EXPECT_EQ(temporaryFileWriter(".a.png.123.4.tmp", "a.png"), 123);
+    EXPECT_EQ(temporaryFileWriter(".x.y.png.7.0.tmp", "x.y.png"), 7); // dots in the target
     for (const char* other : {"a.png.123.4.tmp", ".a.png.123.4.tm", ".a.png.123.tmp", ".a.png.12x.4.tmp",
                               ".a.png..4.tmp", ".a.png.123..tmp", ".b.png.123.4.tmp", ".aa.png.123.4.tmp",
                               ".a.png.123.4.5.tmp", "a.png", ".a.png.1234567890.0.tmp"})
-        EXPECT_FALSE(temporaryPngWriter(other, "a.png")) << other;
+        EXPECT_FALSE(temporaryFileWriter(other, "a.png")) << other;
 }
 
 // SIGKILL cannot be caught, so its temporary stays; the next write of the same target removes
@@ -73,11 +74,11 @@ TEST(ImageIo, StaleTemporariesOfDeadWritersAreRemovedByTheNextWrite) {
         ::pause();
         ::_exit(0);
     }
-    const std::string stale = temporaryPngName("a.png", dead, 0);
-    const std::string live = temporaryPngName("a.png", alive, 0);
-    const std::string otherTarget = temporaryPngName("b.png", dead, 0);
+    const std::string stale = temporaryFileName("a.png", dead, 0);
+    const std::string live = temporaryFileName("a.png", alive, 0);
+    const std::string otherTarget = temporaryFileName("b.png", dead, 0);
     const std::string lookAlike = "." + std::string("a.png.") + std::to_string(dead) + ".x.tmp";
-    const std::string parentWriter = temporaryPngName("a.png", ::getppid(), 3);
+    const std::string parentWriter = temporaryFileName("a.png", ::getppid(), 3);
     for (const std::string& name : {stale, live, otherTarget, lookAlike, parentWriter})
         std::ofstream(dir / name) << "half a PNG";
 
@@ -112,15 +113,13 @@ TEST(ImageIo, ASignalDuringTheWriteRemovesTheTemporaryAndKeepsTheOldFile) {
         ASSERT_EQ(::pipe(go[i]), 0);
         children[i] = ::fork();
         if (children[i] == 0) {
-            Image big(4096, 4096);
-            std::uint32_t state = 12345;
-            for (std::size_t b = 0; b < 4096u * 4096u * 4u; ++b) {
-                state = state * 1664525u + 1013904223u;
-                big.data()[b] = static_cast<std::uint8_t>(state >> 24);
-            }
+            // 128 MiB written and flushed to disk: the temporary exists for long enough that
+            // the signal, sent once it appears, lands during the write (writePng encodes in
+            // memory first, then writes the same way).
+            const std::vector<std::uint8_t> big(std::size_t{128} << 20, 0x5a);
             char byte = 0;
             if (::read(go[i][0], &byte, 1) != 1) ::_exit(4);
-            writePng(dir / "keep.png", big);
+            writeFileAtomically(dir / "keep.png", big);
             ::_exit(3); // finished before the signal came: the test fails on the status
         }
     }
@@ -131,7 +130,7 @@ TEST(ImageIo, ASignalDuringTheWriteRemovesTheTemporaryAndKeepsTheOldFile) {
         bool seen = false;
         for (int wait = 0; wait < 20000 && !seen; ++wait) {
             for (const std::string& name : entriesOf(dir.path()))
-                if (temporaryPngWriter(name, "keep.png") == children[i]) seen = true;
+                if (temporaryFileWriter(name, "keep.png") == children[i]) seen = true;
             if (!seen) ::usleep(500);
         }
         EXPECT_TRUE(seen) << "writer " << i << " never started writing";

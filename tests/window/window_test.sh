@@ -205,6 +205,14 @@ plane=$source_dir/assets/plane.gltf
     >"$work/plane.log" 2>&1 || fail "view plane --keys: $(cat "$work/plane.log")"
 differs "T turns the texture off" "$work/plane-1.png" "$work/plane-2.png"
 identical "T again turns it back on" "$work/plane-1.png" "$work/plane-3.png"
+# A screenshot that cannot be written (a 4 KiB file-size limit): reported, the old file kept,
+# the window goes on to the next key.
+cp "$work/plane-1.png" "$work/plane-1.saved"
+prlimit --fsize=4096 "$shadelab" view "$plane" --size 200x150 --keys S,Esc --screenshot "$work/plane-{n}.png" \
+    >"$work/limited.log" 2>&1
+grep -qF "$work/plane-1.png: cannot write: File too large" "$work/limited.log" && ! grep -q '^screenshot: ' "$work/limited.log" \
+    && cmp -s "$work/plane-1.png" "$work/plane-1.saved" && ! compgen -G "$work/.plane-1.png.*.tmp" >/dev/null && pass \
+    || fail "a screenshot under a file-size limit: $(cat "$work/limited.log")"
 "$shadelab" view "$asset" --size 200x150 --frames 5 >"$work/frames.log" 2>&1
 grep -Eq '^5 frames at 200x150 .*mean [0-9.]+ ms, median [0-9.]+ ms' "$work/frames.log" && pass ||
     fail "--frames 5: $(cat "$work/frames.log")"
