@@ -40,8 +40,8 @@ add_subdirectory(app)
 enable_testing()
 add_subdirectory(tests)
 
-# The libFuzzer target (clang only; tests/fuzz/run_fuzz.sh builds it in a build folder of its own)
-# and the writer of its hostile seeds.
+# The libFuzzer target (clang only; tests/fuzz/run_fuzz.sh builds it in a build folder of its own,
+# beside shadelab_hostile_files, which writes its seeds: tests/CMakeLists.txt).
 option(SHADELAB_FUZZ "Build the libFuzzer target over glTF loading (needs clang)" OFF)
 if(SHADELAB_FUZZ)
     add_executable(shadelab_fuzz_gltf tests/fuzz/fuzz_gltf.cpp app/scene/gltf_loader.cpp
@@ -52,8 +52,4 @@ if(SHADELAB_FUZZ)
     target_link_libraries(shadelab_fuzz_gltf PRIVATE glm::glm fmt::fmt TinyGLTF::TinyGLTF
                           nlohmann_json::nlohmann_json PkgConfig::OIIO)
     set_target_properties(shadelab_fuzz_gltf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-    add_executable(shadelab_fuzz_seeds tests/fuzz/fuzz_seeds.cpp)
-    target_include_directories(shadelab_fuzz_seeds PRIVATE tests)
-    target_link_libraries(shadelab_fuzz_seeds PRIVATE nlohmann_json::nlohmann_json)
-    set_target_properties(shadelab_fuzz_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

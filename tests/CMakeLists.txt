@@ -3,6 +3,7 @@
 #   render draws through a headless backend (EGL / OSMesa on llvmpipe)
 #   cli    runs the shadelab binary as a user would
 include(GoogleTest)
+find_package(ZLIB REQUIRED) # tests/support/hostile_gltf.h deflates its huge PNGs
 
 add_executable(shadelab_unit_tests
     unit/loader_test.cpp
@@ -19,7 +20,7 @@ add_executable(shadelab_unit_tests
     unit/bench_matrix_test.cpp
 )
 target_link_libraries(shadelab_unit_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
-target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_include_directories(shadelab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(shadelab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -32,6 +33,19 @@ gtest_discover_tests(shadelab_render_tests PROPERTIES LABELS render DISCOVERY_TI
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
+
+# Hostile inputs, written by the tests' own generator (tests/support/hostile_gltf.h), and a
+# peak-memory meter: the memory test (label cli) holds each to docs/hostile.md's bound; the
+# fuzzer starts from the small ones.
+add_executable(shadelab_hostile_files support/write_hostile_files.cpp)
+target_include_directories(shadelab_hostile_files PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shadelab_hostile_files PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
+set_target_properties(shadelab_hostile_files PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_executable(shadelab_peak_rss memory/peak_rss.cpp)
+set_target_properties(shadelab_peak_rss PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_test(NAME memory COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory/memory_test.sh $<TARGET_FILE:shadelab>
+         $<TARGET_FILE:shadelab_peak_rss> $<TARGET_FILE:shadelab_hostile_files> ${PROJECT_SOURCE_DIR})
+set_tests_properties(memory PROPERTIES LABELS cli TIMEOUT 300)
 
 # The CPU reference pipeline's own stage tests.
 add_subdirectory(ref)

@@ -1,6 +1,7 @@
 // shadelab: flat, Gouraud and Phong shading of glTF models on Mesa, measured and tested.
 #include <csignal>
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -41,6 +42,12 @@ int main(int argc, char** argv) {
         return kExitError;
     } catch (const shadelab::Error& e) {
         std::cerr << "shadelab: " << e.what() << '\n';
+        return kExitError;
+    } catch (const std::bad_alloc&) {
+        // The budgets (docs/hostile.md) keep every input within a stated bound; past them the
+        // machine itself is short of memory (or a ulimit -v is in force).
+        std::cerr << "shadelab: out of memory: this machine (or its ulimit -v) cannot hold what "
+                     "the command asked for\n";
         return kExitError;
     } catch (const std::exception& e) {
         std::cerr << "shadelab: internal error: " << e.what() << '\n';

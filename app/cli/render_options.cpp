@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "core/error.h"
+#include "core/image.h"
 #include "scene/builtin_scene.h"
 #include "scene/gltf_loader.h"
 #include "scene/procedural_scene.h"
@@ -126,6 +127,7 @@ RenderSettings toSettings(const RenderOptions& o) {
                         std::from_chars(begin + x + 1, end, height).ptr == end;
         if (!ok || width <= 0 || height <= 0)
             throw Error("--size '{}': expected WIDTHxHEIGHT, two positive integers", o.size);
+        checkImageSize(width, height, "--size"); // the same limit on every backend
         s.width = width;
         s.height = height;
     }

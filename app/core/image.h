@@ -3,9 +3,19 @@
 // viewer show it). GL reads back bottom-up; the GPU renderer flips once on readback.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace shadelab {
+
+// The largest image shadelab makes or reads, on every backend and for every input: GL's
+// framebuffer limit on llvmpipe a side, and 64 Mpixel (256 MiB as RGBA8) in all, so that the
+// memory a render needs stays a stated function of its size (docs/hostile.md, "Memory").
+constexpr int kMaxImageSide = 16384;
+constexpr long long kMaxImagePixels = 1LL << 26;
+
+// Throws Error "WHAT WxH: ..." when an image of that size is past either limit.
+void checkImageSize(int width, int height, const std::string& what);
 
 struct Rgba8 {
     std::uint8_t r = 0, g = 0, b = 0, a = 0;

@@ -1,5 +1,6 @@
 #include "core/image_io.h"
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <string_view>
@@ -30,24 +31,26 @@ Image readOpened(OIIO::ImageInput& input, const std::string& what) {
     const OIIO::ImageSpec& spec = input.spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw Error("{}: image has no pixels", what);
-    constexpr long long maxPixels = 1LL << 28; // 256 Mpixel, 1 GiB as RGBA8
-    if (static_cast<long long>(spec.width) * spec.height > maxPixels)
-        throw Error("{}: image of {}x{} pixels is larger than shadelab accepts", what, spec.width,
-                    spec.height);
-    const int channels = spec.nchannels;
-    std::vector<std::uint8_t> raw(static_cast<std::size_t>(spec.width) * spec.height * channels);
-    if (!input.read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, raw.data()))
-        throw Error("{}: cannot decode image: {}", what, oneLine(input.geterror()));
-
+    if (static_cast<long long>(spec.width) * spec.height > kMaxImagePixels)
+        throw Error("{}: image of {}x{} pixels is larger than shadelab's limit of {} pixels", what,
+                    spec.width, spec.height, kMaxImagePixels);
+    // Decoded straight into the RGBA8 image, with as many channels as the file has (at most 4),
+    // then spread out in place from the last pixel back: no second copy of the pixels.
+    const int channels = std::min(spec.nchannels, 4);
     Image image(spec.width, spec.height);
     std::uint8_t* out = image.data();
-    for (std::size_t i = 0, n = static_cast<std::size_t>(spec.width) * spec.height; i < n; ++i) {
-        const std::uint8_t* in = &raw[i * channels];
+    if (!input.read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, out))
+        throw Error("{}: cannot decode image: {}", what, oneLine(input.geterror()));
+    if (channels == 4) return image;
+    for (std::size_t i = static_cast<std::size_t>(spec.width) * spec.height; i-- > 0;) {
+        const std::uint8_t* in = out + i * static_cast<std::size_t>(channels);
         const bool grey = channels < 3;
-        out[i * 4 + 0] = in[0];
-        out[i * 4 + 1] = grey ? in[0] : in[1];
-        out[i * 4 + 2] = grey ? in[0] : in[2];
-        out[i * 4 + 3] = channels == 2 ? in[1] : channels >= 4 ? in[3] : 255;
+        const std::uint8_t r = in[0], g = grey ? in[0] : in[1], b = grey ? in[0] : in[2];
+        const std::uint8_t a = channels == 2 ? in[1] : 255;
+        out[i * 4 + 0] = r; // pixel i's source lies at or before its destination: read first
+        out[i * 4 + 1] = g;
+        out[i * 4 + 2] = b;
+        out[i * 4 + 3] = a;
     }
     return image;
 }
@@ -65,17 +68,18 @@ Image readImage(const fs::path& path) {
     return readOpened(*input, path.string());
 }
 
-Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what) {
-    // Pick the decoder from the signature, not from a file name (data URIs and .glb buffers
-    // have none).
+namespace {
+
+// An ImageInput reading `bytes` through `reader`, picked by the signature, not by a file name
+// (data URIs and .glb buffers have none).
+std::unique_ptr<OIIO::ImageInput> openEncoded(std::span<const std::uint8_t> bytes, const std::string& what,
+                                              OIIO::Filesystem::IOMemReader& reader) {
     const char* format = nullptr;
     if (bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G')
         format = "png";
     else if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF)
         format = "jpeg";
     if (!format) throw Error("{}: not a PNG or JPEG image", what);
-
-    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
     const std::string name = std::string("memory.") + format; // the extension picks the decoder
     auto input = OIIO::ImageInput::create(format);
     if (!input) throw Error("{}: no {} decoder: {}", what, format, oneLine(OIIO::geterror()));
@@ -83,6 +87,23 @@ Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what) 
     config.attribute("oiio:UnassociatedAlpha", 1); // glTF textures are not premultiplied
     if (!input->set_ioproxy(&reader) || !input->open(name, spec, config))
         throw Error("{}: cannot decode {}: {}", what, format, oneLine(input->geterror()));
+    return input;
+}
+
+} // namespace
+
+ImageHeader readImageHeader(std::span<const std::uint8_t> bytes, const std::string& what) {
+    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
+    auto input = openEncoded(bytes, what, reader);
+    const OIIO::ImageSpec& spec = input->spec();
+    ImageHeader header{spec.width, spec.height, spec.nchannels};
+    input->close();
+    return header;
+}
+
+Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what) {
+    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
+    auto input = openEncoded(bytes, what, reader);
     Image image = readOpened(*input, what);
     input->close();
     return image;

@@ -20,8 +20,16 @@ OIIO_NAMESPACE_END
 
 namespace shadelab {
 
-// Reads any format OpenImageIO knows into RGBA8 (grey is spread to RGB, a missing alpha is 1).
+// Reads any format OpenImageIO knows into RGBA8 (grey is spread to RGB, a missing alpha is 1),
+// at most kMaxImagePixels (core/image.h). Decoded in place: the RGBA8 image is the only copy of the pixels.
 Image readImage(const std::filesystem::path& path);
+
+struct ImageHeader {
+    int width = 0, height = 0, channels = 0;
+};
+
+// The size of an encoded PNG or JPEG, from its header alone (nothing decoded).
+ImageHeader readImageHeader(std::span<const std::uint8_t> bytes, const std::string& what);
 
 // Decodes an encoded image held in memory (a glTF texture: PNG or JPEG bytes). `what` names
 // it in errors, e.g. "model.gltf: image 2".

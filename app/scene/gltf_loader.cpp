@@ -162,6 +162,7 @@ struct FileAccess {
     std::string file;
     std::string error;                // a refusal: the load fails with it
     std::vector<std::string> missing; // URIs that name no file
+    std::uint64_t bytesRead = 0;      // by every file read so far (the model's own bytes too)
 
     std::string uriOf(const std::string& path) const {
         return path.rfind(prefix, 0) == 0 ? path.substr(prefix.size()) : path;
@@ -211,7 +212,10 @@ bool readWholeFileCallback(std::vector<unsigned char>* out, std::string* err, co
         return false;
     }
     try {
-        *out = readRegularFile(path, kMaxFileBytes, fmt::format("{}: '{}'", access.file, access.uriOf(path)));
+        // The limit is on everything a model makes shadelab read, not on each file.
+        const std::uint64_t left = access.bytesRead < kMaxFileBytes ? kMaxFileBytes - access.bytesRead : 0;
+        *out = readRegularFile(path, left, fmt::format("{}: '{}'", access.file, access.uriOf(path)));
+        access.bytesRead += out->size();
         return true;
     } catch (const Error& e) {
         if (access.error.empty()) access.error = e.what();
@@ -227,8 +231,11 @@ bool writeWholeFileCallback(std::string* err, const std::string&, const std::vec
 
 class Loader {
 public:
-    Loader(const tinygltf::Model& model, std::string file, std::vector<std::string>& warnings)
-        : model_(model), file_(std::move(file)), warnings_(warnings) {}
+    // `inputBytes`: the model file and every file it made shadelab read (the budgets grow with it).
+    Loader(const tinygltf::Model& model, std::string file, std::vector<std::string>& warnings,
+           std::uint64_t inputBytes)
+        : model_(model), file_(std::move(file)), warnings_(warnings), inputBytes_(inputBytes),
+          valuesLeft_(decodedValueBudget(inputBytes)), pixelsLeft_(decodedPixelBudget(inputBytes)) {}
 
     // `encoded`: the bytes of the images named by URI, by image index (ImageSink).
     Scene build(int sceneOption, std::vector<std::vector<std::uint8_t>> encoded);
@@ -255,10 +262,14 @@ private:
     void repairNormals(Mesh& mesh, const std::string& what);
     void placeNode(Scene& scene, int node, const dmat4& worldFromParent, int depth);
     void decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_t>> encoded);
+    void chargeValues(std::uint64_t values, const std::string& what) const;
 
     const tinygltf::Model& model_;
     std::string file_;
     std::vector<std::string>& warnings_;
+    std::uint64_t inputBytes_;
+    mutable std::uint64_t valuesLeft_; // decoded accessor values the file may still ask for (reads charge it)
+    std::uint64_t pixelsLeft_; // decoded image pixels it may still ask for
     std::vector<std::vector<int>> meshPrimitives_; // glTF mesh -> shadelab meshes
     std::vector<bool> onPath_;                     // nodes on the current root-to-node path
     std::vector<bool> placed_;
@@ -318,6 +329,14 @@ double decodeComponent(const unsigned char* p, int componentType, bool normalize
     }
 }
 
+void Loader::chargeValues(std::uint64_t values, const std::string& what) const {
+    if (values > valuesLeft_)
+        fail("{}: asks for {} more decoded values, past shadelab's budget for this file of {} "
+             "(2^22 + 2 per byte of its {} input bytes; docs/hostile.md)",
+             what, values, decodedValueBudget(inputBytes_), inputBytes_);
+    valuesLeft_ -= values;
+}
+
 void Loader::checkBufferRange(int bufferViewIndex, std::size_t offset, std::size_t stride,
                               std::size_t count, std::size_t elementSize,
                               const std::string& what) const {
@@ -357,17 +376,23 @@ std::vector<double> Loader::readAccessor(int index, int& components, const std::
 
     const std::size_t count = accessor.count;
     const std::size_t elementSize = static_cast<std::size_t>(components) * size;
-    std::vector<double> values(count * components, 0.0); // no buffer view: zeros (spec 3.6.2.3)
+    // Everything the accessor reads is checked before anything is allocated for it.
+    std::size_t stride = elementSize;
     if (accessor.bufferView >= 0) {
         const tinygltf::BufferView* view =
             accessor.bufferView < static_cast<int>(model_.bufferViews.size())
                 ? &model_.bufferViews[accessor.bufferView]
                 : nullptr;
-        const std::size_t stride = view && view->byteStride ? view->byteStride : elementSize;
+        if (view && view->byteStride) stride = view->byteStride;
         if (stride < elementSize)
             fail("{}: byte stride {} is smaller than an element ({} bytes)", label, stride,
                  elementSize);
         checkBufferRange(accessor.bufferView, accessor.byteOffset, stride, count, elementSize, label);
+    }
+    chargeValues(std::uint64_t{count} * static_cast<std::uint64_t>(components), label);
+    std::vector<double> values(count * components, 0.0); // no buffer view: zeros (spec 3.6.2.3)
+    if (accessor.bufferView >= 0) {
+        const tinygltf::BufferView* view = &model_.bufferViews[accessor.bufferView];
         const unsigned char* base = model_.buffers[view->buffer].data.data() + view->byteOffset +
                                     accessor.byteOffset;
         for (std::size_t i = 0; i < count; ++i)
@@ -797,6 +822,14 @@ void Loader::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_
                 state[i] = -1;
                 warn("{} ('{}') could not be read, so material {} is drawn untextured", what, image.uri, m);
             } else {
+                const ImageHeader header = readImageHeader(bytes, fmt::format("{}: {}", file_, what));
+                const std::uint64_t pixels = std::uint64_t{static_cast<unsigned>(header.width)} *
+                                             static_cast<unsigned>(header.height);
+                if (pixels > pixelsLeft_)
+                    fail("{}: {}x{} pixels, past shadelab's budget for the images of this file of {} "
+                         "pixels (2^24 + 16 per byte of its {} input bytes; docs/hostile.md)",
+                         what, header.width, header.height, decodedPixelBudget(inputBytes_), inputBytes_);
+                pixelsLeft_ -= pixels;
                 scene.images[i] = decodeImage(bytes, fmt::format("{}: {}", file_, what));
                 state[i] = 1;
                 if (i < encoded.size()) std::vector<std::uint8_t>().swap(encoded[i]);
@@ -871,6 +904,7 @@ LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::s
     const std::string baseDir = folder.string();
     access.prefix = baseDir.empty() ? "" : (baseDir.back() == '/' ? baseDir : baseDir + "/");
     access.file = file;
+    access.bytesRead = bytes.size();
     parser.SetFsCallbacks({fileExistsCallback, expandFilePathCallback, readWholeFileCallback,
                            writeWholeFileCallback, &access});
     tinygltf::Model model;
@@ -903,7 +937,7 @@ LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::s
             kept += line + "\n";
     if (const std::string w = joinLines(kept); !w.empty())
         result.warnings.push_back(fmt::format("{}: {}", file, w));
-    Loader loader(model, file, result.warnings);
+    Loader loader(model, file, result.warnings, access.bytesRead);
     result.scene = loader.build(options.scene, std::move(sink.encoded));
     return result;
 }

@@ -102,7 +102,12 @@ expect_error 2 "--backend" -- render -o "$work/e3.png" --backend vulkan
 expect_error 2 "must be a .png file" -- render -o "$work/e3.jpg"
 expect_error 2 "--output is required" -- render
 expect_error 2 "--camera 0: the scene has 0 camera(s)" -- render -o "$work/e3.png" --camera 0
-expect_error 2 "larger than this driver's limit" -- render -o "$work/e3.png" --size 100000x2
+expect_error 2 "--size 100000x2: larger than shadelab's limit of 16384 pixels a side" -- render -o "$work/e3.png" --size 100000x2
+# The same limits on every backend (the cpu backend's memory grows with the size too).
+for backend in egl cpu exact; do
+    expect_error 2 "--size 100000x2: larger than shadelab's limit" -- render -o "$work/e3.png" --size 100000x2 --backend $backend
+    expect_error 2 "--size 9000x9000: 81000000 pixels, more than shadelab's limit of 67108864" -- render -o "$work/e3.png" --size 9000x9000 --backend $backend
+done
 [ -e "$work/e3.png" ] && fail "a PNG was written for a bad option" || pass
 
 # --- interrupted: nothing half-written, nothing destroyed -------------------------------------

@@ -2,7 +2,7 @@
 # Builds the libFuzzer target with clang (AddressSanitizer + UndefinedBehaviorSanitizer) in its
 # own build folder and fuzzes glTF loading from a seed corpus built afresh each run: the
 # project's assets, Debian's assimp test models, the hostile classes that
-# shadelab_fuzz_seeds writes, and the regression inputs in tests/fuzz/regressions/. Fails on
+# shadelab_hostile_files --seeds writes, and the regression inputs in tests/fuzz/regressions/. Fails on
 # any crash, leak, sanitizer report, time-out or memory limit.
 #
 # Usage: run_fuzz.sh SOURCE_DIR BUILD_DIR --runs N      (CI: the same verdict on every run)
@@ -28,7 +28,7 @@ esac
 command -v clang++ >/dev/null || { echo "FAIL: clang++ is missing (cmake/debian-packages.txt)"; exit 1; }
 cmake -S "$source_dir" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DSHADELAB_FUZZ=ON >/dev/null
-cmake --build "$build_dir" --target shadelab_fuzz_gltf shadelab_fuzz_seeds --parallel 2 >/dev/null
+cmake --build "$build_dir" --target shadelab_fuzz_gltf shadelab_hostile_files --parallel 2 >/dev/null
 build_dir=$(cd "$build_dir" && pwd)
 # shellcheck source=../support/symbolizer.sh
 source "$source_dir/tests/support/symbolizer.sh"
@@ -41,15 +41,21 @@ for seed in "$source_dir"/assets/*.gltf /usr/share/assimp/models/glTF2/*/*.gltf 
             /usr/share/assimp/models/glTF2/*/*.glb "$source_dir"/tests/fuzz/regressions/*; do
     [ -f "$seed" ] && [ "$(stat -c %s "$seed")" -lt 200000 ] && cp "$seed" "$corpus/" 2>/dev/null || true
 done
-"$build_dir/shadelab_fuzz_seeds" "$corpus"
+"$build_dir/shadelab_hostile_files" "$corpus" --seeds
 echo "fuzz: $(find "$corpus" -type f | wc -l) seed inputs"
 
 cd "$build_dir"
 export LSAN_OPTIONS="suppressions=$source_dir/tests/fuzz/lsan.supp:print_suppressions=0"
-# -rss_limit_mb: the loader's memory bound for the largest input libFuzzer makes (docs/DESIGN.md,
-# "Memory"); more than that is amplification, a finding.
-flags=(-rss_limit_mb=2048 -timeout=120 -print_final_stats=1 -dict="$source_dir/tests/fuzz/gltf.dict"
-       -artifact_prefix="$build_dir/")
+# The memory limit is docs/hostile.md's bound for the largest input the fuzzer may make
+# (-max_len: the largest seed), with no output image: 464 MiB + 174 bytes per input byte, plus
+# 512 MiB for AddressSanitizer (its 256 MiB quarantine of freed blocks, shadow memory,
+# redzones) and libFuzzer's corpus. More than that is amplification, and a finding.
+max_len=0
+for seed in "$corpus"/*; do size=$(stat -c %s "$seed"); [ "$size" -gt "$max_len" ] && max_len=$size; done
+rss_limit_mb=$(((464 * 1048576 + 174 * max_len) / 1048576 + 512))
+echo "fuzz: inputs up to $max_len bytes, memory limit $rss_limit_mb MiB"
+flags=(-max_len="$max_len" -rss_limit_mb="$rss_limit_mb" -malloc_limit_mb="$rss_limit_mb" -timeout=120
+       -print_final_stats=1 -dict="$source_dir/tests/fuzz/gltf.dict" -artifact_prefix="$build_dir/")
 runner=()
 if [ "$mode" = --runs ]; then
     flags+=(-seed=1 -runs="$amount" -reload=0)
