@@ -1,11 +1,14 @@
 #include "scene/gltf_loader.h"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include <glm/gtc/quaternion.hpp>
@@ -156,6 +159,95 @@ std::string_view checkGlbContainer(std::span<const std::uint8_t> bytes, const st
 // they are read.
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{1} << 30;
 
+// --- data URIs, decoded once ----------------------------------------------------------------
+// tinygltf decodes a data URI through three copies of it (a substring, a decoded string, the
+// buffer), beside the file and its parsed JSON: a file of data URIs cost five times its size.
+// shadelab decodes them itself, straight into the buffer or image bytes, replaces each URI by
+// a name of its own (kInlinePrefix + index) and serves those bytes to tinygltf through the file
+// callbacks, which move them into the buffer without a copy.
+constexpr std::string_view kInlinePrefix = "shadelab-data-uri-";
+
+std::optional<std::vector<std::uint8_t>> decodeBase64(std::string_view text) {
+    static const auto table = [] {
+        std::array<std::int8_t, 256> t{};
+        t.fill(-1);
+        const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(alphabet[i])] = static_cast<std::int8_t>(i);
+        return t;
+    }();
+    while (!text.empty() && text.back() == '=') text.remove_suffix(1);
+    if (text.size() % 4 == 1) return std::nullopt;
+    std::vector<std::uint8_t> out;
+    out.reserve(text.size() / 4 * 3 + 2);
+    std::uint32_t bits = 0;
+    int count = 0;
+    for (unsigned char c : text) {
+        const int value = table[c];
+        if (value < 0) return std::nullopt;
+        bits = bits << 6 | static_cast<std::uint32_t>(value);
+        if (++count == 4) {
+            out.insert(out.end(), {static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 8),
+                                   static_cast<std::uint8_t>(bits)});
+            bits = 0;
+            count = 0;
+        }
+    }
+    if (count == 2) out.push_back(static_cast<std::uint8_t>(bits >> 4));
+    if (count == 3) out.insert(out.end(), {static_cast<std::uint8_t>(bits >> 10), static_cast<std::uint8_t>(bits >> 2)});
+    return out;
+}
+
+// Replaces the data URIs of buffers and images in `json` by kInlinePrefix names; their bytes go
+// to `inline_`, by that index. Returns the JSON text to parse, or nothing when it had none.
+std::optional<std::string> takeDataUris(std::string_view json, std::vector<std::vector<std::uint8_t>>& inlined,
+                                        const std::string& file) {
+    if (json.find("\"data:") == std::string_view::npos) return std::nullopt;
+    nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), nullptr, /*allow_exceptions=*/false);
+    if (document.is_discarded() || !document.is_object()) return std::nullopt; // tinygltf reports it
+    bool changed = false;
+    for (const char* kind : {"buffers", "images"}) {
+        auto list = document.find(kind);
+        if (list == document.end() || !list->is_array()) continue;
+        for (std::size_t i = 0; i < list->size(); ++i) {
+            nlohmann::json& item = (*list)[i];
+            if (!item.is_object()) continue;
+            auto uri = item.find("uri");
+            if (uri == item.end() || !uri->is_string()) continue;
+            const std::string& text = uri->get_ref<const std::string&>();
+            if (!text.starts_with("data:")) continue;
+            const auto comma = text.find(',');
+            if (comma == std::string::npos || std::string_view(text).substr(0, comma).ends_with(";base64") == false)
+                throw Error("{}: {}[{}].uri: a data URI that is not base64 (data:[TYPE];base64,DATA)", file, kind, i);
+            std::optional<std::vector<std::uint8_t>> bytes = decodeBase64(std::string_view(text).substr(comma + 1));
+            if (!bytes) throw Error("{}: {}[{}].uri: its data is not valid base64", file, kind, i);
+            *uri = fmt::format("{}{}", kInlinePrefix, inlined.size()); // frees the URI's text
+            inlined.push_back(std::move(*bytes));
+            changed = true;
+        }
+    }
+    if (!changed) return std::nullopt;
+    return document.dump();
+}
+
+// The GLB `bytes` with its JSON chunk replaced by `json` (padded with spaces, as the spec says).
+std::vector<std::uint8_t> withJsonChunk(std::span<const std::uint8_t> bytes, std::string json) {
+    while (json.size() % 4) json += ' ';
+    const std::size_t oldJson = readU32(bytes, 12);
+    const std::span<const std::uint8_t> rest = bytes.subspan(20 + oldJson);
+    std::vector<std::uint8_t> out;
+    out.reserve(20 + json.size() + rest.size());
+    const auto u32 = [&out](std::size_t v) {
+        for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+    };
+    out.insert(out.end(), bytes.begin(), bytes.begin() + 8);
+    u32(20 + json.size() + rest.size());
+    u32(json.size());
+    out.insert(out.end(), {'J', 'S', 'O', 'N'});
+    out.insert(out.end(), json.begin(), json.end());
+    out.insert(out.end(), rest.begin(), rest.end());
+    return out;
+}
+
 struct FileAccess {
     fs::path folder; // canonical
     std::string prefix; // the folder as tinygltf joins it in front of a URI
@@ -163,6 +255,19 @@ struct FileAccess {
     std::string error;                // a refusal: the load fails with it
     std::vector<std::string> missing; // URIs that name no file
     std::uint64_t bytesRead = 0;      // by every file read so far (the model's own bytes too)
+    std::vector<std::vector<std::uint8_t>> inlined; // decoded data URIs, served as kInlinePrefix + i
+
+    // The data URI a kInlinePrefix name stands for, or -1.
+    int inlinedIndex(const std::string& path) const {
+        const std::string uri = uriOf(path);
+        if (!uri.starts_with(kInlinePrefix)) return -1;
+        const std::string_view digits = std::string_view(uri).substr(kInlinePrefix.size());
+        std::size_t index = 0;
+        const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+        return ec == std::errc() && end == digits.data() + digits.size() && index < inlined.size()
+                   ? static_cast<int>(index)
+                   : -1;
+    }
 
     std::string uriOf(const std::string& path) const {
         return path.rfind(prefix, 0) == 0 ? path.substr(prefix.size()) : path;
@@ -188,7 +293,9 @@ struct FileAccess {
 
 bool fileExistsCallback(const std::string& path, void* user) {
     auto& access = *static_cast<FileAccess*>(user);
-    if (access.isFallback(path) || !access.allowed(path)) return false;
+    if (access.isFallback(path)) return false;
+    if (access.inlinedIndex(path) >= 0) return true;
+    if (!access.allowed(path)) return false;
     // Never opened here: tinygltf's own FileExists opens the file, and a FIFO blocks in open.
     const std::string type = describeFileType(path);
     if (type == "a regular file") return true;
@@ -207,6 +314,10 @@ std::string expandFilePathCallback(const std::string& path, void*) { return path
 bool readWholeFileCallback(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                            void* user) {
     auto& access = *static_cast<FileAccess*>(user);
+    if (const int index = access.inlinedIndex(path); index >= 0) {
+        *out = std::move(access.inlined[static_cast<std::size_t>(index)]); // no copy: tinygltf swaps it in
+        return true;
+    }
     if (!access.allowed(path)) {
         if (err) *err = access.error;
         return false;
@@ -891,20 +1002,28 @@ LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::s
                                const fs::path& folder, const GltfLoadOptions& options) {
     const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     // What tinygltf would trust, checked first: the GLB container, then the JSON's depth.
-    checkJson(binary ? checkGlbContainer(bytes, file)
-                     : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
-              file);
+    const std::string_view json = binary ? checkGlbContainer(bytes, file)
+                                         : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    checkJson(json, file);
+    FileAccess access;
+    // Data URIs decoded here, once; tinygltf then parses the JSON without them.
+    std::vector<std::uint8_t> rewritten;
+    if (std::optional<std::string> lean = takeDataUris(json, access.inlined, file)) {
+        rewritten = binary ? withJsonChunk(bytes, std::move(*lean))
+                           : std::vector<std::uint8_t>(lean->begin(), lean->end());
+        bytes = rewritten;
+    }
     LoadedScene result;
     ImageSink sink{{}, file, {}};
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(keepImageCallback, &sink);
-    FileAccess access;
     std::error_code ec;
     access.folder = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
     const std::string baseDir = folder.string();
     access.prefix = baseDir.empty() ? "" : (baseDir.back() == '/' ? baseDir : baseDir + "/");
     access.file = file;
     access.bytesRead = bytes.size();
+    for (const auto& data : access.inlined) access.bytesRead += data.size();
     parser.SetFsCallbacks({fileExistsCallback, expandFilePathCallback, readWholeFileCallback,
                            writeWholeFileCallback, &access});
     tinygltf::Model model;

@@ -8,6 +8,8 @@
 
 #include <sys/stat.h>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
 #include "scene/gltf_loader.h"
 #include "support/hostile_gltf.h"
@@ -151,6 +153,26 @@ TEST(HostileFiles, AMissingTextureImageIsDrawnUntexturedWithAWarningNamingIt) {
     for (const std::string& w : loaded.warnings) all += w + "\n";
     EXPECT_HAS(all, "image 0 ('missing.png') could not be read, so material 0 is drawn untextured");
     EXPECT_EQ(all.find("outside"), std::string::npos) << all;
+}
+
+TEST(HostileFiles, DataUrisAreDecodedOnceAndBrokenOnesNamed) {
+    TempDir dir;
+    // A buffer and an image as data URIs: decoded by shadelab, the same pixels as a file's.
+    const std::string text = test::texturedWithImages({test::tinyPng()}, 0);
+    const LoadedScene loaded = loadGltfFromMemory(bytesOf(text), "inline.gltf", dir.path());
+    ASSERT_EQ(loaded.scene.images.size(), 1u);
+    EXPECT_EQ(loaded.scene.images[0].at(0, 0).r, 255);
+    ASSERT_EQ(loaded.scene.meshes.size(), 1u);
+    EXPECT_EQ(loaded.scene.meshes[0].positions[1].x, 1.0f);
+    nlohmann::json json = nlohmann::json::parse(text);
+    json["buffers"][0]["uri"] = "data:application/octet-stream;base64,AAA*";
+    EXPECT_HAS(errorOfBytes(bytesOf(json.dump()), dir.path()), "hostile.glb: buffers[0].uri: its data is not valid base64");
+    json["buffers"][0]["uri"] = "data:application/octet-stream,plain";
+    EXPECT_HAS(errorOfBytes(bytesOf(json.dump()), dir.path()), "buffers[0].uri: a data URI that is not base64");
+    // A byteLength that disagrees with the decoded data is still tinygltf's to refuse.
+    json = nlohmann::json::parse(text);
+    json["buffers"][0]["byteLength"] = json["buffers"][0]["byteLength"].get<int>() + 4;
+    EXPECT_HAS(errorOfBytes(bytesOf(json.dump()), dir.path()), "not a valid glTF file");
 }
 
 } // namespace
