@@ -10,6 +10,7 @@ add_library(shadelab_lib STATIC
     scene/procedural_scene.cpp
     scene/builtin_scene.cpp
     scene/gltf_loader.cpp
+    scene/gltf_schema.cpp
     shading/frame.cpp
     gpu/gl_api.cpp
     gpu/shader_variant.cpp

@@ -8,6 +8,7 @@ find_package(ZLIB REQUIRED) # tests/support/hostile_gltf.h deflates its huge PNG
 add_executable(shadelab_unit_tests
     unit/loader_test.cpp
     unit/hostile_loader_test.cpp
+    unit/gltf_schema_test.cpp
     unit/normals_test.cpp
     unit/matrices_test.cpp
     unit/shader_variant_test.cpp

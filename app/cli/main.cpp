@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/text.h"
 
 int main(int argc, char** argv) {
     using namespace shadelab::cli;
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         // Help on a subcommand comes here too; CLI11 knows which one was asked for.
         if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "shadelab: " << e.what() << " (see shadelab --help)\n";
+        std::cerr << "shadelab: " << shadelab::printable(e.what()) << " (see shadelab --help)\n";
         return kExitError;
     }
     try {
@@ -41,7 +42,8 @@ int main(int argc, char** argv) {
             if (const int code = command(); code >= 0) return code;
         return kExitError;
     } catch (const shadelab::Error& e) {
-        std::cerr << "shadelab: " << e.what() << '\n';
+        // Messages quote files (URIs, names): printed escaped, one line each, whatever they hold.
+        std::cerr << "shadelab: " << shadelab::printable(e.what()) << '\n';
         return kExitError;
     } catch (const std::bad_alloc&) {
         // The budgets (docs/hostile.md) keep every input within a stated bound; past them the
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
                      "the command asked for\n";
         return kExitError;
     } catch (const std::exception& e) {
-        std::cerr << "shadelab: internal error: " << e.what() << '\n';
+        std::cerr << "shadelab: internal error: " << shadelab::printable(e.what()) << '\n';
         return kExitError;
     }
 }

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "core/image.h"
 #include "scene/builtin_scene.h"
 #include "scene/gltf_loader.h"
@@ -202,7 +203,7 @@ Scene loadScene(const RenderOptions& o) {
     if (o.scene) load.scene = *o.scene;
     LoadedScene loaded = loadGltf(o.model, load);
     for (const std::string& warning : loaded.warnings)
-        std::cerr << "shadelab: warning: " << warning << '\n';
+        std::cerr << "shadelab: warning: " << printable(warning) << '\n';
     return std::move(loaded.scene);
 }
 

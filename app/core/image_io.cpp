@@ -1,11 +1,14 @@
 #include "core/image_io.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string_view>
 #include <system_error>
 
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
@@ -18,6 +21,34 @@
 namespace shadelab {
 namespace fs = std::filesystem;
 namespace {
+
+// libpng's default error handler (which OpenImageIO 2.4's PNG reader keeps) prints
+// "libpng error: ..." to stderr before OpenImageIO reports the same text to shadelab, which says
+// it in its own one line. So stderr goes to /dev/null while an image is opened and decoded.
+// (Process-wide: another thread's stderr output in that window is lost too; shadelab decodes
+// before it starts the GL threads.)
+class QuietStderr {
+public:
+    QuietStderr() {
+        std::fflush(stderr);
+        saved_ = ::dup(2);
+        const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+        if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+        if (null >= 0) ::close(null);
+    }
+    ~QuietStderr() {
+        std::fflush(stderr);
+        if (saved_ >= 0) {
+            ::dup2(saved_, 2);
+            ::close(saved_);
+        }
+    }
+    QuietStderr(const QuietStderr&) = delete;
+    QuietStderr& operator=(const QuietStderr&) = delete;
+
+private:
+    int saved_ = -1;
+};
 
 // OpenImageIO's messages can span lines; an Error is one line.
 std::string oneLine(std::string text) {
@@ -62,6 +93,7 @@ Image readImage(const fs::path& path) {
     // Keep alpha unassociated, as PNG stores it (OpenImageIO would premultiply by default).
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
+    const QuietStderr quiet;
     auto input = OIIO::ImageInput::open(path.string(), &config);
     if (!input)
         throw Error("{}: cannot read image: {}", path.string(), oneLine(OIIO::geterror()));
@@ -93,6 +125,7 @@ std::unique_ptr<OIIO::ImageInput> openEncoded(std::span<const std::uint8_t> byte
 } // namespace
 
 ImageHeader readImageHeader(std::span<const std::uint8_t> bytes, const std::string& what) {
+    const QuietStderr quiet;
     OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
     auto input = openEncoded(bytes, what, reader);
     const OIIO::ImageSpec& spec = input->spec();
@@ -102,6 +135,7 @@ ImageHeader readImageHeader(std::span<const std::uint8_t> bytes, const std::stri
 }
 
 Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what) {
+    const QuietStderr quiet;
     OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
     auto input = openEncoded(bytes, what, reader);
     Image image = readOpened(*input, what);

@@ -1,6 +1,7 @@
 #pragma once
 // Library and driver messages come in lines; shadelab's errors are one line.
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace shadelab {
@@ -18,6 +19,28 @@ inline std::vector<std::string> nonEmptyLines(const std::string& text) {
         start = end + 1;
     }
     return lines;
+}
+
+// `text` safe to print on a terminal: bytes from a file (a URI, a name, an extension) may hold
+// a newline, NUL or an ANSI escape sequence, which would forge lines or colours. Control bytes
+// (below 0x20, and 0x7f) become \xNN, a backslash becomes \\; everything else, UTF-8
+// included, is left as it is.
+inline std::string printable(std::string_view text) {
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    out.reserve(text.size());
+    for (unsigned char c : text) {
+        if (c == '\\') {
+            out += "\\\\";
+        } else if (c < 0x20 || c == 0x7f) {
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    return out;
 }
 
 } // namespace shadelab

@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "core/files.h"
+#include "scene/gltf_schema.h"
 #include "core/image_io.h"
 #include "core/text.h"
 
@@ -24,15 +25,15 @@ namespace shadelab {
 namespace fs = std::filesystem;
 namespace {
 
-// Extensions shadelab reads. A file that *requires* another is refused (glTF 2.0, 3.12);
-// one that merely uses another is rendered without it, with a warning.
-const std::set<std::string> kSupportedExtensions = {"KHR_mesh_quantization",
-                                                     "KHR_lights_punctual"};
 
 // Counts above this are refused before anything is allocated for them: 2^26 elements is far
 // beyond any model shadelab is meant for and keeps one attribute array under 1 GiB.
 constexpr std::size_t kMaxElements = std::size_t{1} << 26;
 constexpr int kMaxNodeDepth = 1024;
+// A world transform with an entry beyond this is refused: float's largest is 3.4e38, and the
+// shaders square eye-space distances (1e18 squared is 1e36). The extremes suite draws scenes
+// 1e8 from the origin.
+constexpr double kMaxTransformEntry = 1e18;
 // JSON nested deeper than this is refused before tinygltf sees it: tinygltf converts JSON
 // values recursively and overflows the stack somewhere past 10,000 levels (less under ASan).
 // glTF's own structures nest 7 deep; 256 leaves extras and extensions room.
@@ -197,13 +198,11 @@ std::optional<std::vector<std::uint8_t>> decodeBase64(std::string_view text) {
     return out;
 }
 
-// Replaces the data URIs of buffers and images in `json` by kInlinePrefix names; their bytes go
-// to `inline_`, by that index. Returns the JSON text to parse, or nothing when it had none.
-std::optional<std::string> takeDataUris(std::string_view json, std::vector<std::vector<std::uint8_t>>& inlined,
+// Replaces the data URIs of buffers and images in `document` by kInlinePrefix names; their
+// bytes go to `inlined`, by that index. Returns the JSON text to parse, or nothing when it had
+// none.
+std::optional<std::string> takeDataUris(nlohmann::json& document, std::vector<std::vector<std::uint8_t>>& inlined,
                                         const std::string& file) {
-    if (json.find("\"data:") == std::string_view::npos) return std::nullopt;
-    nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), nullptr, /*allow_exceptions=*/false);
-    if (document.is_discarded() || !document.is_object()) return std::nullopt; // tinygltf reports it
     bool changed = false;
     for (const char* kind : {"buffers", "images"}) {
         auto list = document.find(kind);
@@ -779,6 +778,17 @@ void Loader::convertMeshes(Scene& scene) {
                     for (int c = 0; c < width; ++c)
                         mesh.colors[i][c] = static_cast<float>(values[i * width + c]);
                 sameCount(mesh.colors, "COLOR_0");
+                std::size_t nonFinite = 0, firstBad = 0;
+                for (std::size_t i = mesh.colors.size(); i-- > 0;)
+                    for (int c = 0; c < 4; ++c)
+                        if (!std::isfinite(mesh.colors[i][c])) {
+                            mesh.colors[i][c] = 1.0f; // neutral: the material's colour stays
+                            ++nonFinite;
+                            firstBad = i;
+                        }
+                if (nonFinite)
+                    warn("{}: {} COLOR_0 values are NaN or infinite (the first at vertex {}); drawn as 1", what,
+                         nonFinite, firstBad);
             }
 
             std::vector<std::uint32_t> order;
@@ -792,6 +802,9 @@ void Loader::convertMeshes(Scene& scene) {
                 order.resize(vertexCount);
                 for (std::size_t i = 0; i < vertexCount; ++i) order[i] = static_cast<std::uint32_t>(i);
             }
+            if (mode == TINYGLTF_MODE_TRIANGLES && order.size() % 3)
+                warn("{}: {} {} is not a multiple of 3; the last {} are not drawn", what, order.size(),
+                     primitive.indices >= 0 ? "indices" : "vertices", order.size() % 3);
             mesh.indices = toTriangleList(order, mode);
             if (!mesh.normals.empty()) repairNormals(mesh, what);
 
@@ -844,6 +857,14 @@ void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, in
     const tinygltf::Node& node = model_.nodes[index];
     const dmat4 worldFromNode = worldFromParent * localTransform(node);
     if (!isFinite(worldFromNode)) fail("node {}: its transform is not finite", index);
+    // Finite in double is not enough: GL draws in float, and lighting squares distances.
+    double largest = 0.0;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) largest = std::max(largest, std::fabs(worldFromNode[c][r]));
+    if (largest > kMaxTransformEntry)
+        fail("node {}: its transform reaches {:g}, beyond what shadelab draws in float (at most {:g}: "
+             "squared, it must stay finite)",
+             index, largest, kMaxTransformEntry);
 
     if (node.mesh >= 0) {
         if (node.mesh >= static_cast<int>(model_.meshes.size()))
@@ -855,6 +876,11 @@ void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, in
         if (node.camera >= static_cast<int>(model_.cameras.size()))
             fail("node {}: camera {} does not exist", index, node.camera);
         const tinygltf::Camera& in = model_.cameras[node.camera];
+        // A camera scaled to nothing sees nothing (glTF cameras must not be scaled at all).
+        if (const double det = glm::determinant(dmat3(worldFromNode)); !(std::fabs(det) > 1e-30))
+            fail("node {}: camera {} is scaled to nothing (its transform's determinant is {:g}), so it "
+                 "would see no picture",
+                 index, node.camera, det);
         Camera camera;
         camera.name = in.name.empty() ? fmt::format("camera {}", node.camera) : in.name;
         camera.worldFromCamera = worldFromNode;
@@ -957,10 +983,10 @@ void Loader::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_
 
 Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> encoded) {
     for (const std::string& name : model_.extensionsRequired)
-        if (!kSupportedExtensions.count(name))
+        if (!isSupportedExtension(name))
             fail("requires extension {}, which shadelab does not support", name);
     for (const std::string& name : model_.extensionsUsed)
-        if (!kSupportedExtensions.count(name)) warn("extension {} is not supported, ignored", name);
+        if (!isSupportedExtension(name)) warn("extension {} is not supported, ignored", name);
 
     Scene scene;
     convertTextures(scene);
@@ -1005,15 +1031,20 @@ LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::s
     const std::string_view json = binary ? checkGlbContainer(bytes, file)
                                          : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     checkJson(json, file);
+    LoadedScene result;
+    // The document against the specification, every property with its JSON pointer
+    // (scene/gltf_schema.h), before tinygltf reads what it would trust.
+    nlohmann::json document = nlohmann::json::parse(json.begin(), json.end());
+    checkGltfSchema(document, file, result.warnings);
     FileAccess access;
     // Data URIs decoded here, once; tinygltf then parses the JSON without them.
     std::vector<std::uint8_t> rewritten;
-    if (std::optional<std::string> lean = takeDataUris(json, access.inlined, file)) {
+    if (std::optional<std::string> lean = takeDataUris(document, access.inlined, file)) {
         rewritten = binary ? withJsonChunk(bytes, std::move(*lean))
                            : std::vector<std::uint8_t>(lean->begin(), lean->end());
         bytes = rewritten;
     }
-    LoadedScene result;
+    document = nlohmann::json(); // tinygltf parses its own
     ImageSink sink{{}, file, {}};
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(keepImageCallback, &sink);

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "core/image_io.h"
 #include "gpu/platform/glfw_window.h"
 #include "gpu/renderer.h"
@@ -243,7 +244,7 @@ void Viewer::screenshot() {
         std::cout << "screenshot: " << path << std::endl;
     } catch (const Error& e) {
         // A failed screenshot is reported; the window stays open.
-        std::cerr << "shadelab: " << e.what() << std::endl;
+        std::cerr << "shadelab: " << printable(e.what()) << std::endl;
     }
 }
 

@@ -74,8 +74,8 @@ for case in accessor-past-view:"do not fit buffer view 0 (48 bytes)" \
     name=${case%%:*} expect=${case#*:}
     measure "$name.gltf" "$expect" "$(size_of "$h/$name.gltf")" $small - - -- render "$h/$name.gltf" -o "$work/o.png" --size 64x48
 done
-for case in glb-bin-past-end:"8 more than the file holds" image-view-far-offset:"runs past the end of buffer 0" \
-            image-view-past-buffer:"runs past the end of buffer 0" image-view-valid:ok; do
+for case in glb-bin-past-end:"8 more than the file holds" image-view-far-offset:"run past the end of buffer 0" \
+            image-view-past-buffer:"run past the end of buffer 0" image-view-valid:ok; do
     name=${case%%:*} expect=${case#*:}
     measure "$name.glb" "$expect" "$(size_of "$h/$name.glb")" $small - - -- render "$h/$name.glb" -o "$work/o.png" --size 64x48
 done

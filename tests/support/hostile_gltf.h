@@ -30,6 +30,7 @@ inline TestGltf texturedTriangle() {
     const int uvs = file.addFloats({0, 0, 1, 0, 0, 1}, "VEC2", 2);
     file.json["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
     file.json["textures"] = {{{"source", 0}}};
+    file.json["images"] = {{{"uri", "data:image/png;base64," + TestGltf::base64(tinyPng())}}};
     const int mesh = file.addMesh({{"POSITION", positions}, {"TEXCOORD_0", uvs}}, -1, -1, 0);
     file.setScene({file.addNode({{"mesh", mesh}})});
     return file;

@@ -97,11 +97,11 @@ TEST(HostileFiles, ImageBufferViewsAreCheckedBeforeTheirBytesAreRead) {
     TempDir dir;
     // A view 2^40 bytes into its buffer was a SIGSEGV in the PNG decoder; one that runs past
     // the buffer made it read past the heap block.
-    EXPECT_HAS(errorOfBytes(test::glbImageView(std::uint64_t{1} << 40, test::tinyPng().size()), dir.path()),
-               "image 0: buffer view 2 (bytes 1099511627836..");
-    const std::string past = errorOfBytes(test::glbImageView(0, test::tinyPng().size() + 4096), dir.path());
-    EXPECT_HAS(past, "image 0: buffer view 2");
-    EXPECT_HAS(past, "runs past the end of buffer 0");
+    // Both are refused with the view's JSON pointer, before tinygltf reads the image.
+    EXPECT_EQ(errorOfBytes(test::glbImageView(std::uint64_t{1} << 40, test::tinyPng().size()), dir.path()),
+              "hostile.glb: /bufferViews/2: bytes 1099511627836..1099511627911 run past the end of buffer 0 (135 bytes)");
+    EXPECT_EQ(errorOfBytes(test::glbImageView(0, test::tinyPng().size() + 4096), dir.path()),
+              "hostile.glb: /bufferViews/2: bytes 60..4231 run past the end of buffer 0 (135 bytes)");
     // In range, the same view decodes: orange over sky blue.
     const LoadedScene loaded = loadGltfFromMemory(test::glbImageView(0, test::tinyPng().size()), "ok.glb", dir.path());
     ASSERT_EQ(loaded.scene.images.size(), 1u);
