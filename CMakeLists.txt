@@ -46,7 +46,7 @@ option(SHADELAB_FUZZ "Build the libFuzzer target over glTF loading (needs clang)
 if(SHADELAB_FUZZ)
     add_executable(shadelab_fuzz_gltf tests/fuzz/fuzz_gltf.cpp app/scene/gltf_loader.cpp
         app/scene/scene.cpp app/core/image.cpp app/core/image_io.cpp app/core/files.cpp app/core/atomic_write.cpp
-        app/scene/gltf_schema.cpp)
+        app/scene/gltf_schema.cpp app/scene/gltf_reader.cpp)
     target_include_directories(shadelab_fuzz_gltf PRIVATE app)
     target_compile_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -11,6 +11,7 @@ add_library(shadelab_lib STATIC
     scene/builtin_scene.cpp
     scene/gltf_loader.cpp
     scene/gltf_schema.cpp
+    scene/gltf_reader.cpp
     shading/frame.cpp
     gpu/gl_api.cpp
     gpu/shader_variant.cpp

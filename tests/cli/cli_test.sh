@@ -255,6 +255,16 @@ expect_error 2 "$work/odd/shaders/lighting.glsl: shader file: is a FIFO, not a r
 expect_error 2 "--from $work/odd/fifo.png: is a FIFO, not a regular file" -- bench --from "$work/odd/fifo.png"
 [ -e "$work/e5.png" ] && fail "a PNG was written for a path that is not a file" || pass
 
+# --- bytes from a file reach the terminal escaped; a library's own lines do not reach it --------
+sed 's|"uri" *: *"cube.bin"|"uri": "cube\\u001b[31m\\nred.bin"|' "$source_dir/assets/cube.gltf" >"$work/odd/ansi.gltf"
+expect_error 2 "buffer 'cube\\x1b[31m\\x0ared.bin' does not exist" -- render "$work/odd/ansi.gltf" -o "$work/e6.png"
+grep -q $'\x1b' "$work/err" && fail "an escape sequence from the file reached the terminal" || pass
+# A texture whose PNG is broken: shadelab's one line, not libpng's "libpng error" before it.
+printf '\x89PNG\r\n\x1a\n\0\0\0\x0dIHDRbroken-header-crc' >"$work/odd/broken.png"
+sed 's|"uri" *: *"plane-checker.png"|"uri": "broken.png"|' "$source_dir/assets/plane.gltf" >"$work/odd/plane.gltf"
+cp "$source_dir/assets/plane.bin" "$work/odd/plane.bin"
+expect_error 2 "image 0: cannot decode png" -- render "$work/odd/plane.gltf" -o "$work/e6.png"
+
 # --- writes that fail: the old file stays byte-identical, nothing says "wrote" -----------------
 # expect_kept WHAT FILE...: every FILE is as saved by `keep`, and no temporary is left beside it.
 keep() { for f in "$@"; do cp -p "$f" "$f.saved"; done; }

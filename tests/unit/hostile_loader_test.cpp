@@ -169,6 +169,13 @@ TEST(HostileFiles, DataUrisAreDecodedOnceAndBrokenOnesNamed) {
     EXPECT_HAS(errorOfBytes(bytesOf(json.dump()), dir.path()), "hostile.glb: buffers[0].uri: its data is not valid base64");
     json["buffers"][0]["uri"] = "data:application/octet-stream,plain";
     EXPECT_HAS(errorOfBytes(bytesOf(json.dump()), dir.path()), "buffers[0].uri: a data URI that is not base64");
+    // The same image as a data URI inside a GLB: its JSON chunk is rewritten, its BIN kept.
+    TestGltf glb = test::texturedTriangle();
+    std::vector<std::uint8_t> binary = glb.binaryBytes();
+    const LoadedScene fromGlb = loadGltfFromMemory(binary, "inline.glb", dir.path());
+    ASSERT_EQ(fromGlb.scene.images.size(), 1u);
+    EXPECT_EQ(fromGlb.scene.images[0].at(0, 1).b, 255);
+    EXPECT_EQ(fromGlb.scene.meshes[0].positions[2].y, 1.0f);
     // A byteLength that disagrees with the decoded data is still tinygltf's to refuse.
     json = nlohmann::json::parse(text);
     json["buffers"][0]["byteLength"] = json["buffers"][0]["byteLength"].get<int>() + 4;
