@@ -91,7 +91,7 @@ cmp -s "$work/first/report.md" "$run_dir/report.md" && fail "bench --from: a doc
 cmp -s "$work/first/pareto.png" "$run_dir/pareto.png" && fail "bench --from: a doctored rmse left pareto.png unchanged"
 echo '{"config": ' >"$work/truncated.json"
 expect_error "--from" bench --from "$work/truncated.json"
-expect_error "No such file" bench --from "$work/missing.json"
+expect_error "--from $work/missing.json: no such file" bench --from "$work/missing.json"
 sed 's/"footprint_pixels"/"footprint"/' "$run_dir/bench.json" >"$work/renamed.json"
 expect_error "footprint_pixels" bench --from "$work/renamed.json" --out "$work/renamed"
 expect_error "--scenes" bench --from "$run_dir/bench.json" --scenes sphere

@@ -38,7 +38,7 @@ corpus="$build_dir/fuzz-corpus"
 rm -rf "$corpus"
 mkdir -p "$corpus"
 for seed in "$source_dir"/assets/*.gltf /usr/share/assimp/models/glTF2/*/*.gltf \
-            /usr/share/assimp/models/glTF2/*/*.glb "$source_dir"/tests/fuzz/regressions/*; do
+            /usr/share/assimp/models/glTF2/*/*.glb "$source_dir"/tests/fuzz/regressions/*.gl*; do
     [ -f "$seed" ] && [ "$(stat -c %s "$seed")" -lt 200000 ] && cp "$seed" "$corpus/" 2>/dev/null || true
 done
 "$build_dir/shadelab_hostile_files" "$corpus" --seeds
