@@ -196,6 +196,7 @@ private:
     void buffersAndViews();
     void cameras();
     void lights();
+    void skinsAndAnimations();
 
     const json& root_;
     std::string file_;
@@ -502,6 +503,47 @@ void Schema::lights() {
     });
 }
 
+// Not drawn (skins are ignored, animations not played) but read by tinygltf, so checked too.
+void Schema::skinsAndAnimations() {
+    const auto indices = [&](const char* collection) {
+        return [this, collection](const json& list, const std::string& p) {
+            if (!list.is_array()) fail(p, fmt::format("must be an array, is {}", typeName(list)));
+            for (std::size_t i = 0; i < list.size(); ++i) indexInto(collection)(list[i], at(p, i));
+        };
+    };
+    topLevel("skins", [&](const json& skin, const std::string& path) {
+        common(skin, path);
+        optional(skin, "inverseBindMatrices", path, indexInto("accessors"));
+        optional(skin, "skeleton", path, indexInto("nodes"));
+        required(skin, "joints", path, indices("nodes"));
+    });
+    topLevel("animations", [&](const json& animation, const std::string& path) {
+        common(animation, path);
+        required(animation, "samplers", path, [&](const json& list, const std::string& sp) {
+            objects(list, sp, [&](const json& sampler, const std::string& p) {
+                required(sampler, "input", p, indexInto("accessors"));
+                required(sampler, "output", p, indexInto("accessors"));
+                optional(sampler, "interpolation", p, oneOf({"LINEAR", "STEP", "CUBICSPLINE"}));
+            });
+        });
+        const std::size_t samplers = animation["samplers"].size();
+        required(animation, "channels", path, [&](const json& list, const std::string& cp) {
+            objects(list, cp, [&](const json& channel, const std::string& p) {
+                required(channel, "sampler", p, [&](const json& v, const std::string& vp) {
+                    const long long index = integer(v, vp);
+                    if (index < 0 || static_cast<std::size_t>(index) >= samplers)
+                        fail(vp, fmt::format("{} is not an index into this animation's samplers ({})", index, samplers));
+                });
+                required(channel, "target", p, [&](const json& v, const std::string& tp) {
+                    const json& target = object(v, tp);
+                    optional(target, "node", tp, indexInto("nodes"));
+                    required(target, "path", tp, oneOf({"translation", "rotation", "scale", "weights"}));
+                });
+            });
+        });
+    });
+}
+
 void Schema::check() {
     object(root_, "");
     extensions(); // first: a file that requires what shadelab lacks is refused for that reason
@@ -514,8 +556,7 @@ void Schema::check() {
     cameras();
     lights();
     scenesAndNodes();
-    for (const char* list : {"skins", "animations"})
-        topLevel(list, [&](const json& item, const std::string& path) { common(item, path); });
+    skinsAndAnimations();
 }
 
 } // namespace

@@ -92,6 +92,20 @@ TEST(GltfSchema, IndicesThatPointAtNothingAreRefused) {
                           "(2 elements)");
 }
 
+TEST(GltfSchema, SkinsAndAnimationsAreCheckedThoughNotDrawn) {
+    json f = validFile();
+    json animation;
+    animation["samplers"] = json::array({{{"input", 0}, {"output", 1}}});
+    animation["channels"] = json::array({{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}}});
+    f["animations"] = json::array({animation});
+    EXPECT_EQ(errorOf(f), "");
+    f["animations"][0]["channels"][0]["target"]["path"] = "colour";
+    EXPECT_EQ(errorOf(f), "m.gltf: /animations/0/channels/0/target/path: 'colour' is not one of the values glTF allows");
+    f = validFile();
+    f["skins"] = {{{"joints", {0, 9}}}};
+    EXPECT_EQ(errorOf(f), "m.gltf: /skins/0/joints/1: 9 is not an index into nodes (3 elements)");
+}
+
 TEST(GltfSchema, ABufferViewPastItsBuffersLengthIsRefusedWithItsPointer) {
     json f = validFile();
     f["bufferViews"][1]["byteLength"] = 4000;
