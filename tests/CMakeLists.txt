@@ -78,7 +78,7 @@ set_tests_properties(corpus PROPERTIES LABELS corpus TIMEOUT 600)
 # Numerical extremes on egl, osmesa and the reference (label extremes): tests/extremes/.
 add_executable(shadelab_extremes_tests extremes/extremes_test.cpp)
 target_link_libraries(shadelab_extremes_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest
-                      nlohmann_json::nlohmann_json) # support/test_gltf.h: glTF files in memory
+                      nlohmann_json::nlohmann_json ZLIB::ZLIB) # support/: glTF files in memory
 target_include_directories(shadelab_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_extremes_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(shadelab_extremes_tests PROPERTIES LABELS extremes DISCOVERY_TIMEOUT 60)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cmath>
 #include <limits>
 
 namespace shadelab::ref {
@@ -155,6 +156,11 @@ glm::vec<4, T> TextureSampler::sampleLevel(const MipLevel& level, T s, T t, int 
 }
 
 template <typename T> glm::vec<4, T> TextureSampler::sample(T s, T t, T lambda) const {
+    // GL leaves a NaN coordinate undefined; llvmpipe samples it as 0, each coordinate on its own
+    // (measured: NaN in s, in t or in both draws what 0 there draws, on egl and osmesa, in all
+    // three modes; tests/extremes, file_texcoords_nan).
+    if (std::isnan(s)) s = T(0);
+    if (std::isnan(t)) t = T(0);
     // Magnification where lambda <= 0 (c = 0: GL's rule for a LINEAR mag filter, and the
     // filters glTF gives are handled the same way).
     if (!(lambda > T(0))) return sampleLevel(levels_[0], s, t, state_.magFilter);

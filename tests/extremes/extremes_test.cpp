@@ -38,6 +38,7 @@
 #include "ref/reference_renderer.h"
 #include "scene/gltf_loader.h"
 #include "scene/procedural.h"
+#include "support/hostile_gltf.h"
 #include "support/test_gltf.h"
 
 namespace shadelab {
@@ -300,6 +301,23 @@ LoadedScene loadSphereFile(vec3 bad, bool nanPosition = false) {
                               "bad-normals.gltf", fs::temp_directory_path());
 }
 
+// A textured square in a glTF file with NaN texture coordinates: vertex 1 NaN in s and t
+// (every fragment of the first triangle), vertex 3 NaN in t only (the second triangle).
+LoadedScene loadNanTexcoordFile() {
+    test::TestGltf g;
+    const int position = g.addFloats({-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}, "VEC3", 3);
+    const int texcoord =
+        g.addAccessor(g.addView(std::vector<float>{0, 0, kNaN, kNaN, 1, 1, 0.25f, kNaN}), 5126, 4, "VEC2");
+    const int indices = g.addAccessor(g.addView(std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}), 5125, 6, "SCALAR");
+    g.json["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    g.json["textures"] = {{{"source", 0}}};
+    g.json["images"] = {{{"uri", "data:image/png;base64," + test::TestGltf::base64(test::tinyPng())}}};
+    g.setScene({g.addNode({{"mesh", g.addMesh({{"POSITION", position}, {"TEXCOORD_0", texcoord}}, indices, -1, 0)}})});
+    const std::string text = g.embeddedText();
+    return loadGltfFromMemory({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()},
+                              "nan-texcoords.gltf", fs::temp_directory_path());
+}
+
 std::vector<ExtremeCase> extremeCases() {
     std::vector<ExtremeCase> cases;
     // Shininess.
@@ -422,6 +440,15 @@ std::vector<ExtremeCase> extremeCases() {
                              "not usable; Phong interpolates the NaN over the vertex's triangles; "
                              "flat uses face normals, unaffected", why);
         c.build = [bad = bad](ShadingMode mode) { return badNormalCase(mode, bad); };
+        cases.push_back(c);
+    }
+    {
+        ExtremeCase c;
+        c.name = "file_texcoords_nan";
+        c.what = "NaN texture coordinates (s and t at one vertex, t alone at another) on a textured "
+                 "square: GL leaves the sample undefined; llvmpipe samples a NaN coordinate as 0, and so "
+                 "does the reference (ref/texture_sampling.cpp; it drew black there before)";
+        c.build = [](ShadingMode mode) { return CaseSetup{loadNanTexcoordFile().scene, baseSettings(mode)}; };
         cases.push_back(c);
     }
     // The same bad normals in a file: the loader repairs them (gltf_loader.cpp, repairNormals).
