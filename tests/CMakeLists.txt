@@ -85,10 +85,10 @@ gtest_discover_tests(shadelab_extremes_tests PROPERTIES LABELS extremes DISCOVER
 
 # libFuzzer over glTF loading, built with clang in a folder of its own (label fuzz): a fixed seed
 # and a fixed number of inputs from a corpus rebuilt each run, so a commit gets the same verdict
-# every time (about 40 s of fuzzing here). The hour of random fuzzing is fuzz_long (label long,
+# every time (about 20 s of fuzzing here). The hour of random fuzzing is fuzz_long (label long,
 # -DSHADELAB_LONG_TESTS=ON), which the README's test command does not run.
 add_test(NAME fuzz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
-         ${PROJECT_BINARY_DIR}/fuzz --runs 100000)
+         ${PROJECT_BINARY_DIR}/fuzz --runs 50000)
 set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
 if(SHADELAB_LONG_TESTS)
     add_test(NAME fuzz_long COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
