@@ -1,5 +1,4 @@
 // shadelab: flat, Gouraud and Phong shading of glTF models on Mesa, measured and tested.
-#include <csignal>
 #include <iostream>
 #include <new>
 #include <vector>
@@ -7,16 +6,15 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/text.h"
 
 int main(int argc, char** argv) {
     using namespace shadelab::cli;
-    // Past a file-size limit (ulimit -f) the kernel kills with SIGXFSZ; ignored, the write fails
-    // with EFBIG, and shadelab (or Mesa's shader cache, which writes before shadelab does)
-    // reports it and keeps the old file. A parent that ignored or caught it is left as it was.
-    if (struct sigaction current {}; ::sigaction(SIGXFSZ, nullptr, &current) == 0 && current.sa_handler == SIG_DFL)
-        std::signal(SIGXFSZ, SIG_IGN);
+    // Before anything writes (Mesa's shader cache does, before shadelab): a file-size limit is
+    // an error to report, not a death (core/atomic_write.h).
+    shadelab::ignoreFileSizeSignal();
     CLI::App app{"shadelab: the lecture's flat, Gouraud and Phong shading, rendered on Mesa "
                  "(EGL or OSMesa)"};
     app.require_subcommand(1);

@@ -62,11 +62,8 @@ void installSignalCleanup() {
             cleanup.sa_flags = SA_RESTART;
             ::sigaction(signalNumber, &cleanup, nullptr);
         }
-        // Past a file-size limit (ulimit -f) the kernel sends SIGXFSZ, whose default action
-        // kills the process with the temporary in place; ignored, write() fails with EFBIG,
-        // which is reported like any other write error.
-        if (hasDefaultAction(SIGXFSZ)) std::signal(SIGXFSZ, SIG_IGN);
     });
+    ignoreFileSizeSignal();
 }
 
 // Registers `temporary` for the signal handler; -1 when every slot is taken or the path is too
@@ -132,6 +129,10 @@ void syncFolder(const fs::path& folder) {
 }
 
 } // namespace
+
+void ignoreFileSizeSignal() {
+    if (hasDefaultAction(SIGXFSZ)) std::signal(SIGXFSZ, SIG_IGN);
+}
 
 std::string temporaryFileName(const std::string& target, long pid, unsigned counter) {
     return fmt::format(".{}.{}.{}.tmp", temporaryStem(target), pid, counter);
@@ -230,9 +231,8 @@ void FileSet::commit() {
 }
 
 void writeFileAtomically(const fs::path& path, std::string_view bytes) {
-    FileSet set;
-    set.stage(path, bytes);
-    set.commit();
+    writeFileAtomically(path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                                           bytes.size()));
 }
 
 void writeFileAtomically(const fs::path& path, std::span<const std::uint8_t> bytes) {

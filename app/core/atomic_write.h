@@ -50,6 +50,12 @@ private:
     std::vector<Staged> staged_;
 };
 
+// Sets SIGXFSZ to be ignored where it still has its default action (a parent's choice is
+// kept): past a file-size limit a write then fails with EFBIG, which is reported, instead of
+// the kernel killing the process with the temporary in place. Every FileSet calls it; main()
+// calls it first too, because Mesa's shader cache writes before shadelab does.
+void ignoreFileSizeSignal();
+
 // A FileSet of one.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 void writeFileAtomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);

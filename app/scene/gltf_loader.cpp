@@ -1,15 +1,9 @@
 #include "scene/gltf_loader.h"
 
 #include <algorithm>
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <functional>
 #include <limits>
-#include <optional>
-#include <set>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -676,9 +670,7 @@ void Loader::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_
 }
 
 Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> encoded) {
-    for (const std::string& name : model_.extensionsRequired)
-        if (!isSupportedExtension(name))
-            fail("requires extension {}, which shadelab does not support", name);
+    // extensionsRequired was checked by the schema, before tinygltf read the file.
     for (const std::string& name : model_.extensionsUsed)
         if (!isSupportedExtension(name)) warn("extension {} is not supported, ignored", name);
 

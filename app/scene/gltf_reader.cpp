@@ -55,54 +55,29 @@ bool keepImageCallback(tinygltf::Image* image, const int imageIndex, std::string
     return true;
 }
 
-// Refuses JSON nested deeper than kMaxJsonDepth, and text that is not JSON, before tinygltf
-// parses it: nlohmann's SAX parser keeps its own stack, so depth costs it nothing.
-class DepthCheck : public nlohmann::json_sax<nlohmann::json> {
-public:
-    std::size_t depth = 0, deepestAt = 0;
-    bool tooDeep = false;
-    std::string syntaxError;
-
-    bool null() override { return true; }
-    bool boolean(bool) override { return true; }
-    bool number_integer(number_integer_t) override { return true; }
-    bool number_unsigned(number_unsigned_t) override { return true; }
-    bool number_float(number_float_t, const string_t&) override { return true; }
-    bool string(string_t&) override { return true; }
-    bool binary(binary_t&) override { return true; }
-    bool key(string_t&) override { return true; }
-    bool start_object(std::size_t) override { return enter(); }
-    bool end_object() override { return leave(); }
-    bool start_array(std::size_t) override { return enter(); }
-    bool end_array() override { return leave(); }
-    bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) override {
-        std::string text = e.what();
-        if (const auto end = text.find("] "); text.starts_with("[json.exception") && end != std::string::npos)
-            text = text.substr(end + 2);
-        syntaxError = fmt::format("{} (byte {})", text, position);
-        return false;
-    }
-
-private:
-    bool enter() {
-        if (++depth > kMaxJsonDepth) tooDeep = true;
-        return !tooDeep;
-    }
-    bool leave() {
-        --depth;
+// Parses the JSON once, for the schema and the data URIs, refusing nesting deeper than
+// kMaxJsonDepth as it goes (nlohmann's parser keeps its own stack, so depth costs it nothing;
+// tinygltf's conversion recurses) and text that is not JSON, in one line each.
+nlohmann::json parseJson(std::string_view text, const std::string& file) {
+    const auto depthLimit = [&file](int depth, nlohmann::json::parse_event_t event, nlohmann::json&) {
+        if ((event == nlohmann::json::parse_event_t::object_start ||
+             event == nlohmann::json::parse_event_t::array_start) &&
+            depth >= static_cast<int>(kMaxJsonDepth))
+            throw Error("{}: not a valid glTF file: its JSON nests deeper than shadelab's limit of {} levels",
+                        file, kMaxJsonDepth);
         return true;
+    };
+    try {
+        return nlohmann::json::parse(text.begin(), text.end(), depthLimit);
+    } catch (const nlohmann::json::exception& e) {
+        // parse_error (syntax) and out_of_range (a number too large for a double) alike.
+        std::string why = e.what();
+        if (const auto end = why.find("] "); why.starts_with("[json.exception") && end != std::string::npos)
+            why = why.substr(end + 2);
+        const auto* syntax = dynamic_cast<const nlohmann::json::parse_error*>(&e);
+        throw Error("{}: not a valid glTF file: it is not JSON: {}{}", file, why,
+                    syntax ? fmt::format(" (byte {})", syntax->byte) : "");
     }
-};
-
-void checkJson(std::string_view text, const std::string& file) {
-    DepthCheck check;
-    nlohmann::json::sax_parse(text.begin(), text.end(), &check, nlohmann::json::input_format_t::json,
-                              /*strict=*/true);
-    if (check.tooDeep)
-        throw Error("{}: not a valid glTF file: its JSON nests deeper than shadelab's limit of {} levels",
-                    file, kMaxJsonDepth);
-    if (!check.syntaxError.empty())
-        throw Error("{}: not a valid glTF file: it is not JSON: {}", file, check.syntaxError);
 }
 
 std::uint32_t readU32(std::span<const std::uint8_t> bytes, std::size_t at) {
@@ -328,11 +303,10 @@ GltfDocument readGltfDocument(std::span<const std::uint8_t> bytes, const std::st
     // What tinygltf would trust, checked first: the GLB container, then the JSON's depth.
     const std::string_view json = binary ? checkGlbContainer(bytes, file)
                                          : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-    checkJson(json, file);
     GltfDocument result;
     // The document against the specification, every property with its JSON pointer
     // (scene/gltf_schema.h), before tinygltf reads what it would trust.
-    nlohmann::json document = nlohmann::json::parse(json.begin(), json.end());
+    nlohmann::json document = parseJson(json, file);
     checkGltfSchema(document, file, result.warnings);
     FileAccess access;
     // Data URIs decoded here, once; tinygltf then parses the JSON without them.

@@ -144,6 +144,17 @@ private:
             for (std::size_t i = 0; i < value.size(); ++i) number(value[i], at(path, i));
         };
     }
+    // An array whose every element passes `each(element, path)`.
+    template <typename Each> auto arrayOf(Each each) {
+        return [this, each](const json& list, const std::string& path) {
+            if (!list.is_array()) fail(path, fmt::format("must be an array, is {}", typeName(list)));
+            for (std::size_t i = 0; i < list.size(); ++i) each(list[i], at(path, i));
+        };
+    }
+    auto numberList() {
+        return arrayOf([this](const json& value, const std::string& path) { number(value, path); });
+    }
+    auto indices(const char* collection) { return arrayOf(indexInto(collection)); }
     auto string() {
         return [this](const json& value, const std::string& path) {
             if (!value.is_string()) fail(path, fmt::format("must be a string, is {}", typeName(value)));
@@ -221,23 +232,17 @@ void Schema::asset() {
 
 void Schema::extensions() {
     std::set<std::string> used;
-    optional(root_, "extensionsUsed", "", [&](const json& list, const std::string& path) {
-        if (!list.is_array()) fail(path, fmt::format("must be an array, is {}", typeName(list)));
-        for (std::size_t i = 0; i < list.size(); ++i) {
-            string()(list[i], at(path, i));
-            used.insert(list[i].get<std::string>());
-        }
-    });
-    optional(root_, "extensionsRequired", "", [&](const json& list, const std::string& path) {
-        if (!list.is_array()) fail(path, fmt::format("must be an array, is {}", typeName(list)));
-        for (std::size_t i = 0; i < list.size(); ++i) {
-            string()(list[i], at(path, i));
-            const std::string name = list[i].get<std::string>();
-            if (!isSupportedExtension(name))
-                throw Error("{}: requires extension {}, which shadelab does not support", file_, name);
-            if (!used.count(name)) fail(at(path, i), fmt::format("{} is required but not in extensionsUsed", name));
-        }
-    });
+    optional(root_, "extensionsUsed", "", arrayOf([&](const json& value, const std::string& path) {
+        string()(value, path);
+        used.insert(value.get<std::string>());
+    }));
+    optional(root_, "extensionsRequired", "", arrayOf([&](const json& value, const std::string& path) {
+        string()(value, path);
+        const std::string name = value.get<std::string>();
+        if (!isSupportedExtension(name))
+            throw Error("{}: requires extension {}, which shadelab does not support", file_, name);
+        if (!used.count(name)) fail(path, fmt::format("{} is required but not in extensionsUsed", name));
+    }));
     optional(root_, "extensions", "", objectValue());
 }
 
@@ -245,28 +250,19 @@ void Schema::scenesAndNodes() {
     optional(root_, "scene", "", indexInto("scenes"));
     topLevel("scenes", [&](const json& scene, const std::string& path) {
         common(scene, path);
-        optional(scene, "nodes", path, [&](const json& list, const std::string& p) {
-            if (!list.is_array()) fail(p, fmt::format("must be an array, is {}", typeName(list)));
-            for (std::size_t i = 0; i < list.size(); ++i) indexInto("nodes")(list[i], at(p, i));
-        });
+        optional(scene, "nodes", path, indices("nodes"));
     });
     topLevel("nodes", [&](const json& node, const std::string& path) {
         common(node, path);
         optional(node, "camera", path, indexInto("cameras"));
         optional(node, "mesh", path, indexInto("meshes"));
         optional(node, "skin", path, indexInto("skins"));
-        optional(node, "children", path, [&](const json& list, const std::string& p) {
-            if (!list.is_array()) fail(p, fmt::format("must be an array, is {}", typeName(list)));
-            for (std::size_t i = 0; i < list.size(); ++i) indexInto("nodes")(list[i], at(p, i));
-        });
+        optional(node, "children", path, indices("nodes"));
         optional(node, "matrix", path, numbers(16));
         optional(node, "translation", path, numbers(3));
         optional(node, "rotation", path, numbers(4));
         optional(node, "scale", path, numbers(3));
-        optional(node, "weights", path, [&](const json& list, const std::string& p) {
-            if (!list.is_array()) fail(p, fmt::format("must be an array, is {}", typeName(list)));
-            for (std::size_t i = 0; i < list.size(); ++i) number(list[i], at(p, i));
-        });
+        optional(node, "weights", path, numberList());
         if (member(node, "matrix") && (member(node, "translation") || member(node, "rotation") || member(node, "scale")))
             fail(path, "has both 'matrix' and translation, rotation or scale (glTF allows one or the other)");
         if (const json* ext = member(node, "extensions"); ext && ext->is_object())
@@ -304,10 +300,7 @@ void Schema::meshes() {
             });
             if (list.empty()) fail(p, "must hold at least one primitive");
         });
-        optional(mesh, "weights", path, [&](const json& list, const std::string& p) {
-            if (!list.is_array()) fail(p, fmt::format("must be an array, is {}", typeName(list)));
-            for (std::size_t i = 0; i < list.size(); ++i) number(list[i], at(p, i));
-        });
+        optional(mesh, "weights", path, numberList());
     });
 }
 
@@ -373,11 +366,7 @@ void Schema::accessors() {
         optional(accessor, "normalized", path, boolean());
         required(accessor, "count", path, integerIn(1, 1ll << 53));
         required(accessor, "type", path, oneOf({"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"}));
-        for (const char* bound : {"min", "max"})
-            optional(accessor, bound, path, [&](const json& list, const std::string& p) {
-                if (!list.is_array()) fail(p, fmt::format("must be an array of numbers, is {}", typeName(list)));
-                for (std::size_t i = 0; i < list.size(); ++i) number(list[i], at(p, i));
-            });
+        for (const char* bound : {"min", "max"}) optional(accessor, bound, path, numberList());
         optional(accessor, "sparse", path, [&](const json& value, const std::string& p) {
             const json& sparse = object(value, p);
             required(sparse, "count", p, integerIn(1, 1ll << 53));
@@ -505,12 +494,6 @@ void Schema::lights() {
 
 // Not drawn (skins are ignored, animations not played) but read by tinygltf, so checked too.
 void Schema::skinsAndAnimations() {
-    const auto indices = [&](const char* collection) {
-        return [this, collection](const json& list, const std::string& p) {
-            if (!list.is_array()) fail(p, fmt::format("must be an array, is {}", typeName(list)));
-            for (std::size_t i = 0; i < list.size(); ++i) indexInto(collection)(list[i], at(p, i));
-        };
-    };
     topLevel("skins", [&](const json& skin, const std::string& path) {
         common(skin, path);
         optional(skin, "inverseBindMatrices", path, indexInto("accessors"));

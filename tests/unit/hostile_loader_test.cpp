@@ -58,6 +58,10 @@ TEST(HostileFiles, TextThatIsNotJsonIsNamedSo) {
     EXPECT_HAS(message, "hostile.glb: not a valid glTF file: it is not JSON: ");
     EXPECT_HAS(message, "(byte 31)");
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    // A number past a double's range is nlohmann's out_of_range, not a parse_error: refused
+    // the same way (the fuzz test found it terminating the process).
+    EXPECT_EQ(errorOfBytes(bytesOf("{\"asset\": {\"version\": \"2.0\"}, \"x\": -3e2583}"), dir.path()),
+              "hostile.glb: not a valid glTF file: it is not JSON: number overflow parsing '-3e2583'");
 }
 
 TEST(HostileFiles, GlbBinChunkPastTheEndOfTheFileIsRefused) {
