@@ -25,6 +25,10 @@ add_library(shadelab_lib STATIC
     cli/diff_command.cpp
     cli/compare_command.cpp
     cli/backends.cpp
+    cli/choices.cpp
+    cli/suggest.cpp
+    cli/usage.cpp
+    cli/info_command.cpp
     compare/image_compare.cpp
     compare/agreement.cpp
     bench/accuracy.cpp
@@ -38,6 +42,22 @@ add_library(shadelab_lib STATIC
     exact/surfaces.cpp
     exact/teapot_intersector.cpp
 )
+# The version and the git commit, written at every build (cmake/BuildInfo.cmake), rewritten only
+# when they change.
+set(build_info_source ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(shadelab_build_info_source
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${build_info_source}
+            -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
+    BYPRODUCTS ${build_info_source}
+    VERBATIM)
+add_library(shadelab_build_info STATIC ${build_info_source})
+add_dependencies(shadelab_build_info shadelab_build_info_source)
+target_include_directories(shadelab_build_info PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shadelab_lib PUBLIC shadelab_build_info)
+# info prints the version of tinygltf (header-only: the headers' version is the one in use).
+set_source_files_properties(cli/info_command.cpp PROPERTIES
+    COMPILE_DEFINITIONS SHADELAB_TINYGLTF_VERSION="${TinyGLTF_VERSION}")
+
 # The CPU reference pipeline (app/ref/) lists its own sources.
 include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)
 target_include_directories(shadelab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

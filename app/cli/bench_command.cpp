@@ -221,7 +221,8 @@ Command addBenchCommand(CLI::App& app) {
         "bench", "measure the speed-for-accuracy trade: time and error against the exact image of "
                  "every mode x tessellation x backend x precision x size");
     sub->add_flag("--quick", command->quick,
-                  "a small matrix (sphere and plane, egl and cpu, 320x240) in under a minute");
+                  "a small matrix: the sphere, the textured plane, the flat facet and the sphere with 1 "
+                  "and 4 lights, on egl and cpu, at 320x240 (README: about 20 s)");
     sub->add_option("--out", command->out, "folder for bench.csv, bench.json, the PNGs, and exact/ (the exact images)")
         ->capture_default_str();
     sub->add_option("--markdown", command->markdown,

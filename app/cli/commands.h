@@ -19,5 +19,6 @@ Command addDiffCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app); // the interactive window (app/viewer/)
 Command addBenchCommand(CLI::App& app); // the speed-for-accuracy matrix (app/bench/)
+Command addInfoCommand(CLI::App& app);  // the backends, their drivers, the libraries
 
 } // namespace shadelab::cli

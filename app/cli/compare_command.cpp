@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/choices.h"
 #include "cli/commands.h"
 #include "cli/compare_options.h"
 #include "cli/render_options.h"
@@ -38,9 +39,10 @@ struct CompareCommand {
         if (options.backend == against)
             throw Error("--against {}: compares {} with itself; pick another backend", against,
                         options.backend);
+        const BackendOptions backendOptions = toBackendOptions(options, {toBackend(options), parseBackend(against)});
         const Scene scene = loadScene(options);
-        auto first = makeSceneRenderer(toBackend(options), scene, toBackendOptions(options));
-        auto second = makeSceneRenderer(parseBackend(against), scene, toBackendOptions(options));
+        auto first = makeSceneRenderer(toBackend(options), scene, backendOptions);
+        auto second = makeSceneRenderer(parseBackend(against), scene, backendOptions);
         // The clear colour as both sides store it (llvmpipe's unorm8 rounding, which the
         // reference reproduces): what "nothing drawn" looks like, for the coverage counts.
         const Rgba8 background = ref::writeColor(settings.background);
@@ -90,9 +92,10 @@ Command addCompareCommand(CLI::App& app) {
         "compare", "render on a GPU backend and on the CPU reference, compare the images; exit 0 "
                    "within tolerance, 1 over it, 2 on error");
     addModeOption(*sub, command->mode);
-    addRenderOptions(*sub, command->options, "the first renderer: egl, osmesa or cpu");
-    sub->add_option("--against", command->against, "the second renderer: cpu, egl, osmesa or exact")
-        ->check(CLI::IsMember({"egl", "osmesa", "cpu", "exact"}))
+    addRenderOptions(*sub, command->options, DrawTarget::Headless,
+                     "the first renderer: egl, osmesa, cpu or exact");
+    sub->add_option("--against", command->against, "the second renderer: egl, osmesa, cpu or exact")
+        ->check(oneOf(backendNames()))
         ->capture_default_str();
     sub->add_option("--save", command->save,
                     "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)");

@@ -11,7 +11,15 @@
 
 namespace shadelab::cli {
 namespace {
-std::string text(double value) { return std::isinf(value) ? "inf" : fmt::format("{}", value); }
+// A default as a user would type it: 0.05, inf, or 1.5/255 rather than 0.0058823529411764705.
+std::string text(double value) {
+    if (std::isinf(value)) return "inf";
+    const std::string decimal = fmt::format("{}", value);
+    const double steps = value * 255.0;
+    if (decimal.size() > 6 && std::abs(steps * 2.0 - std::round(steps * 2.0)) < 1e-9)
+        return fmt::format("{}/255", std::round(steps * 2.0) / 2.0);
+    return decimal;
+}
 double parseOrInfinity(const std::string& option, const std::string& value) {
     return value == "inf" ? std::numeric_limits<double>::infinity() : parseThreshold(option, value);
 }

@@ -1,14 +1,32 @@
 // shadelab: flat, Gouraud and Phong shading of glTF models on Mesa, measured and tested.
 #include <iostream>
+#include <memory>
 #include <new>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "cli/usage.h"
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/text.h"
+
+namespace {
+
+// shadelab help [COMMAND]: the help of shadelab or of one command, as git and cargo have it.
+shadelab::cli::Command addHelpCommand(CLI::App& app) {
+    auto command = std::make_shared<std::string>();
+    CLI::App* sub = app.add_subcommand("help", "print the help of shadelab, or of COMMAND");
+    sub->add_option("COMMAND", *command, "a shadelab command");
+    return [command, sub, &app]() {
+        if (!sub->parsed()) return -1;
+        std::cout << shadelab::cli::helpText(app, *command);
+        return shadelab::cli::kExitOk;
+    };
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     using namespace shadelab::cli;
@@ -17,22 +35,17 @@ int main(int argc, char** argv) {
     shadelab::ignoreFileSizeSignal();
     CLI::App app{"shadelab: the lecture's flat, Gouraud and Phong shading, rendered on Mesa "
                  "(EGL or OSMesa)"};
+    applyConventions(app);
     app.require_subcommand(1);
-    const std::vector<Command> commands = {addRenderCommand(app), addCompareCommand(app),
-                                           addDiffCommand(app), addViewCommand(app),
-                                           addBenchCommand(app)};
+    const std::vector<Command> commands = {addRenderCommand(app), addCompareCommand(app), addDiffCommand(app),
+                                           addViewCommand(app),   addBenchCommand(app),   addInfoCommand(app),
+                                           addHelpCommand(app)};
     try {
         app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-        std::cout << app.help();
-        return kExitOk;
-    } catch (const CLI::CallForAllHelp&) {
-        std::cout << app.help("", CLI::AppFormatMode::All);
-        return kExitOk;
     } catch (const CLI::ParseError& e) {
-        // Help on a subcommand comes here too; CLI11 knows which one was asked for.
+        // --help and --version (of shadelab or of a subcommand) come here too, with exit code 0.
         if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "shadelab: " << shadelab::printable(e.what()) << " (see shadelab --help)\n";
+        std::cerr << "shadelab: " << describeParseError(app, e) << '\n';
         return kExitError;
     }
     try {

@@ -36,8 +36,9 @@ int RenderCommand::run() const {
     const fs::path outputPath(output);
     if (outputPath.extension() != ".png" && outputPath.extension() != ".PNG")
         throw Error("-o {}: the output must be a .png file", output);
+    const BackendOptions backendOptions = toBackendOptions(options, {toBackend(options)});
     const Scene scene = loadScene(options);
-    auto renderer = makeSceneRenderer(toBackend(options), scene, toBackendOptions(options));
+    auto renderer = makeSceneRenderer(toBackend(options), scene, backendOptions);
 
     // Every image is rendered before any is written: a failure leaves no partial set behind.
     std::vector<std::pair<fs::path, Image>> images;
@@ -62,7 +63,7 @@ Command addRenderCommand(CLI::App& app) {
     sub->add_option("-o,--output", command->output, "output PNG; with --mode all, OUT-MODE.png each")
         ->required();
     addModeOption(*sub, command->mode);
-    addRenderOptions(*sub, command->options);
+    addRenderOptions(*sub, command->options, DrawTarget::Headless);
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

@@ -1,11 +1,12 @@
 #include "cli/render_options.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iostream>
 #include <vector>
 
-#include <iostream>
-
+#include "cli/choices.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "core/image.h"
@@ -52,7 +53,7 @@ vec3 parseColor(const std::string& option, const std::string& text) {
 
 void addModeOption(CLI::App& command, std::string& mode) {
     command.add_option("--mode", mode, "shading mode: flat, gouraud, phong or all")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong", "all"}))
+        ->check(oneOf({"flat", "gouraud", "phong", "all"}))
         ->capture_default_str();
 }
 
@@ -63,22 +64,27 @@ std::vector<ShadingMode> parseModes(const std::string& mode) {
     return {ShadingMode::Phong};
 }
 
-void addRenderOptions(CLI::App& command, RenderOptions& o, const std::string& backendHelp) {
-    command.add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere");
+const std::vector<std::string>& backendNames() {
+    static const std::vector<std::string> names = {"egl", "osmesa", "cpu", "exact"};
+    return names;
+}
+
+void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, const std::string& backendHelp) {
+    // One model: a second is a mistake, not an override (the other options' last one wins).
+    command.add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere")
+        ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
     command.add_option("--procedural", o.procedural,
                        "instead of MODEL, a scene from a formula: sphere:S[xR], torus:M[xN], "
                        "plane:N (textured), teapot:N or cube");
-    command.add_option("--backend", o.backend, backendHelp)
-        ->check(CLI::IsMember({"egl", "osmesa", "cpu", "exact"}))
-        ->capture_default_str();
-    command.add_option("--samples", o.samples,
-                       "exact backend: N x N ray-cast samples per pixel")
-        ->capture_default_str();
-    command.add_option("--reference-precision", o.referencePrecision,
-                       "the CPU reference's arithmetic: double (accurate), float, or half (float, "
-                       "with the fragment shader in IEEE half, as a mediump GPU computes)")
-        ->check(CLI::IsMember({"double", "float", "half"}))
-        ->capture_default_str();
+    if (target == DrawTarget::Headless) {
+        command.add_option("--backend", o.backend, backendHelp)->check(oneOf(backendNames()))->capture_default_str();
+        command.add_option("--samples", o.samples,
+                           "the exact backend's N x N ray-cast samples per pixel (default 4)");
+        command.add_option("--reference-precision", o.referencePrecision,
+                           "the cpu backend's arithmetic: double (default, accurate), float, or half "
+                           "(float, with the fragment shader in IEEE half, as a mediump GPU computes)")
+            ->check(oneOf({"double", "float", "half"}));
+    }
     command.add_option("--size", o.size, "image size WxH")->capture_default_str();
     command.add_option("--eye", o.eye, "camera position X,Y,Z (world); default: frames the scene");
     command.add_option("--target", o.target, "point looked at X,Y,Z; default: the scene's centre");
@@ -95,22 +101,23 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, const std::string& ba
     command.add_option("--shininess", o.shininess, "Phong exponent alpha")->capture_default_str();
     command.add_option("--background", o.background, "clear colour R,G,B[,A]; default 0.1,0.1,0.1,1");
     command.add_option("--normals", o.normals, "vertex normals: file, averaged or face")
-        ->check(CLI::IsMember({"file", "averaged", "face"}))
+        ->check(oneOf({"file", "averaged", "face"}))
         ->capture_default_str();
     command.add_option("--precision", o.precision,
                        "fragment float precision: highp, or mediump as the lecture declares")
-        ->check(CLI::IsMember({"highp", "mediump"}))
+        ->check(oneOf({"highp", "mediump"}))
         ->capture_default_str();
     command.add_option("--interpolation", o.interpolation,
                        "varyings across a triangle: perspective (GL's) or screen (the lecture's "
                        "perspective distortion)")
-        ->check(CLI::IsMember({"perspective", "screen"}))
+        ->check(oneOf({"perspective", "screen"}))
         ->capture_default_str();
     command.add_flag("--specular-guard", o.specularGuard,
                      "no specular where N.L <= 0 (the lecture adds it behind the surface too)");
-    command.add_option("--depth", o.depth, "depth buffer: 24 (unorm, default) or float (32-bit)")
-        ->check(CLI::IsMember({"24", "float"}))
-        ->capture_default_str();
+    if (target == DrawTarget::Headless)
+        command.add_option("--depth", o.depth, "depth buffer: 24 (unorm, default) or float (32-bit)")
+            ->check(oneOf({"24", "float"}))
+            ->capture_default_str();
     command.add_option("--shaders", o.shaders,
                        "read the shader files from DIR (an edited copy of shaders/), not the "
                        "built-in ones");
@@ -177,18 +184,32 @@ BackendKind toBackend(const RenderOptions& o) { return parseBackend(o.backend); 
 
 ref::RefOptions toReferenceOptions(const RenderOptions& o) {
     ref::RefOptions options;
-    options.precision = o.referencePrecision == "float"  ? ref::RefPrecision::Float
-                        : o.referencePrecision == "half" ? ref::RefPrecision::Half
-                                                         : ref::RefPrecision::Double;
+    const std::string precision = o.referencePrecision.value_or("double");
+    options.precision = precision == "float"  ? ref::RefPrecision::Float
+                        : precision == "half" ? ref::RefPrecision::Half
+                                              : ref::RefPrecision::Double;
     return options;
 }
 
-BackendOptions toBackendOptions(const RenderOptions& o) {
-    if (o.samples < 1 || o.samples > 64)
-        throw Error("--samples {}: must be between 1 and 64 (samples per pixel side)", o.samples);
+BackendOptions toBackendOptions(const RenderOptions& o, const std::vector<BackendKind>& drawnBy) {
+    const auto drawsWith = [&](BackendKind kind) {
+        return std::find(drawnBy.begin(), drawnBy.end(), kind) != drawnBy.end();
+    };
+    const std::string backends = drawnBy.size() == 1 ? std::string("--backend ") + toString(drawnBy[0])
+                                                     : fmt::format("--backend {} --against {}", toString(drawnBy[0]),
+                                                                   toString(drawnBy[1]));
+    if (o.samples && !drawsWith(BackendKind::Exact))
+        throw Error("--samples {}: only the exact backend takes samples, and {} does not draw with it",
+                    *o.samples, backends);
+    if (o.referencePrecision && !drawsWith(BackendKind::Cpu))
+        throw Error("--reference-precision {}: only the cpu backend has it, and {} does not draw with it",
+                    *o.referencePrecision, backends);
+    const int samples = o.samples.value_or(4);
+    if (samples < 1 || samples > 64)
+        throw Error("--samples {}: must be between 1 and 64 (samples per pixel side)", samples);
     BackendOptions options;
     options.reference = toReferenceOptions(o);
-    options.exact.samplesPerAxis = o.samples;
+    options.exact.samplesPerAxis = samples;
     return options;
 }
 

@@ -5,9 +5,9 @@
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "cli/backends.h"
 #include "scene/scene.h"
@@ -18,9 +18,9 @@ namespace shadelab::cli {
 struct RenderOptions {
     std::string model; // empty: the built-in default scene
     std::optional<std::string> procedural; // --procedural SPEC (scene/procedural_scene.h)
-    int samples = 4;  // --samples N: the exact backend's N x N samples per pixel
+    std::optional<int> samples; // --samples N: the exact backend's N x N samples per pixel (4)
     std::string backend = "egl";
-    std::string referencePrecision = "double";
+    std::optional<std::string> referencePrecision; // the cpu backend's arithmetic (double)
     std::string size = "800x600";
     std::string normals = "file";
     std::string precision = "highp";
@@ -35,11 +35,17 @@ struct RenderOptions {
     std::optional<std::string> shaders; // --shaders DIR: edited shader files instead of the built-in
 };
 
-// `backendHelp` says what --backend means for this command.
-void addRenderOptions(CLI::App& command, RenderOptions& options,
+// Which renderers a command draws with: a headless one it picks with --backend (render,
+// compare: --backend, --samples, --reference-precision and --depth exist), or the window's own
+// GLES context (view: they do not, so its help does not list them).
+enum class DrawTarget { Headless, Window };
+// `backendHelp` says what --backend means for this command (Headless only).
+void addRenderOptions(CLI::App& command, RenderOptions& options, DrawTarget target,
                       const std::string& backendHelp = "egl (surfaceless), osmesa, cpu (the "
                                                        "reference pipeline), or exact (ray-cast "
                                                        "ground truth of --procedural scenes)");
+// The backend names --backend and compare's --against accept.
+const std::vector<std::string>& backendNames();
 // --mode for commands that render one or all modes.
 void addModeOption(CLI::App& command, std::string& mode);
 std::vector<ShadingMode> parseModes(const std::string& mode); // "flat" ... or "all"
@@ -49,7 +55,10 @@ std::vector<ShadingMode> parseModes(const std::string& mode); // "flat" ... or "
 RenderSettings toSettings(const RenderOptions& options);
 BackendKind toBackend(const RenderOptions& options);
 ref::RefOptions toReferenceOptions(const RenderOptions& options);
-BackendOptions toBackendOptions(const RenderOptions& options); // reference + exact options
+// The reference's and the exact backend's options. `drawnBy` are the backends the command draws
+// with: an option none of them uses is refused (--samples without exact, --reference-precision
+// without cpu) rather than ignored.
+BackendOptions toBackendOptions(const RenderOptions& options, const std::vector<BackendKind>& drawnBy);
 
 // The scene MODEL or --procedural names (or the built-in one), its warnings printed to stderr.
 Scene loadScene(const RenderOptions& options);

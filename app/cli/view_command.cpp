@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/choices.h"
 #include "cli/commands.h"
 #include "cli/render_options.h"
 #include "core/error.h"
@@ -23,15 +24,9 @@ struct ViewCommand {
 };
 
 int ViewCommand::run() {
-    // Everything that can fail on the user's input fails here, before a window opens.
-    if (options.backend != "egl")
-        throw Error("--backend {}: view draws through its window's own GLES context; --backend "
-                    "chooses a headless backend for render and compare",
-                    options.backend);
-    if (options.depth != "24")
-        throw Error("--depth {}: view's window has a 24-bit depth buffer; --depth applies to "
-                    "render and compare",
-                    options.depth);
+    // Everything that can fail on the user's input fails here, before a window opens. (View
+    // has no --backend, --samples, --reference-precision or --depth: it draws through its
+    // window's GLES context, with a 24-bit depth buffer.)
     if (frames && *frames <= 0) throw Error("--frames {}: must be at least 1", *frames);
     viewerOptions.settings = toSettings(options);
     viewerOptions.settings.mode = parseModes(mode).front();
@@ -48,7 +43,7 @@ Command addViewCommand(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "view", "open a window showing a glTF model (or the built-in sphere); keys switch modes");
     sub->add_option("--mode", command->mode, "shading mode to start with: flat, gouraud or phong")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong"}))
+        ->check(oneOf({"flat", "gouraud", "phong"}))
         ->capture_default_str();
     sub->add_option("--frames", command->frames,
                     "draw N frames as fast as possible, print the mean and median frame time, exit");
@@ -57,9 +52,7 @@ Command addViewCommand(CLI::App& app) {
     sub->add_option("--screenshot", command->viewerOptions.screenshotPattern,
                     "where S writes its PNG; {n} = the screenshot's number, {mode} = the mode")
         ->capture_default_str();
-    addRenderOptions(*sub, command->options,
-                     "not used by view (it draws through its window's GLES context); only the "
-                     "default is accepted");
+    addRenderOptions(*sub, command->options, DrawTarget::Window);
     // --size is the window's starting size.
     sub->footer(viewer::keysHelp());
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };

@@ -168,4 +168,9 @@ OIIO::ImageBuf imageBufView(Image& image) {
     return OIIO::ImageBuf(spec, image.data());
 }
 
+std::string imageLibraryVersion() {
+    const int v = OIIO::openimageio_version(); // 20407: major * 10000 + minor * 100 + patch
+    return fmt::format("OpenImageIO {}.{}.{}", v / 10000, v / 100 % 100, v % 100);
+}
+
 } // namespace shadelab

@@ -45,6 +45,9 @@ std::vector<std::uint8_t> encodePng(const Image& image, const std::string& what)
 // encodePng into a FileSet.
 void writePng(const std::filesystem::path& path, const Image& image);
 
+// The image library's version as it runs ("OpenImageIO 2.4.7").
+std::string imageLibraryVersion();
+
 // The same pixels as an RGBA8 ImageBuf, without a copy, for ImageBufAlgo: the buffer writes
 // into `image` and must not outlive it.
 OIIO::ImageBuf imageBufView(Image& image);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -55,6 +56,7 @@ private:
                           std::size_t count, std::size_t elementSize, const std::string& what) const;
 
     void convertMaterials(Scene& scene);
+    void warnUnsupportedExtensions();
     void convertTextures(Scene& scene);
     void convertMeshes(Scene& scene);
     void repairNormals(Mesh& mesh, const std::string& what);
@@ -68,6 +70,7 @@ private:
     std::uint64_t inputBytes_;
     mutable std::uint64_t valuesLeft_; // decoded accessor values the file may still ask for (reads charge it)
     std::uint64_t pixelsLeft_; // decoded image pixels it may still ask for
+    std::map<std::string, std::vector<std::size_t>> unsupportedOnTextures_; // extension: materials
     std::vector<std::vector<int>> meshPrimitives_; // glTF mesh -> shadelab meshes
     std::vector<bool> onPath_;                     // nodes on the current root-to-node path
     std::vector<bool> placed_;
@@ -312,7 +315,7 @@ void Loader::convertMaterials(Scene& scene) {
             }
             out.baseColorTexCoord = std::clamp(texture.texCoord, 0, 1);
             for (const auto& [name, value] : texture.extensions)
-                warn("material {}: base colour texture extension {} is not supported", i, name);
+                if (!isSupportedExtension(name)) unsupportedOnTextures_[name].push_back(i);
         }
         if (in.alphaMode == "MASK")
             out.alphaMode = AlphaMode::Mask;
@@ -669,14 +672,36 @@ void Loader::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_
             material.baseColorTexture = -1;
 }
 
-Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> encoded) {
-    // extensionsRequired was checked by the schema, before tinygltf read the file.
+// One warning per extension and file, however many objects use it (TextureTransformTest names
+// KHR_texture_transform on six textures and in extensionsUsed: one line, naming the six).
+// extensionsRequired was checked by the schema, before tinygltf read the file.
+void Loader::warnUnsupportedExtensions() {
+    std::vector<std::string> names;
     for (const std::string& name : model_.extensionsUsed)
-        if (!isSupportedExtension(name)) warn("extension {} is not supported, ignored", name);
+        if (!isSupportedExtension(name) && std::find(names.begin(), names.end(), name) == names.end())
+            names.push_back(name);
+    for (const auto& [name, materials] : unsupportedOnTextures_) // used without being declared
+        if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    for (const std::string& name : names) {
+        std::string where;
+        if (const auto it = unsupportedOnTextures_.find(name); it != unsupportedOnTextures_.end()) {
+            const std::vector<std::size_t>& materials = it->second;
+            constexpr std::size_t kListed = 8; // a file with 10,000 materials gets a line, not a page
+            std::string list;
+            for (std::size_t k = 0; k < std::min(materials.size(), kListed); ++k)
+                list += fmt::format("{}{}", k ? ", " : "", materials[k]);
+            if (materials.size() > kListed) list += fmt::format(" and {} more", materials.size() - kListed);
+            where = fmt::format(" (on the base colour texture of material{} {})", materials.size() > 1 ? "s" : "", list);
+        }
+        warn("extension {} is not supported, ignored{}", name, where);
+    }
+}
 
+Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> encoded) {
     Scene scene;
     convertTextures(scene);
     convertMaterials(scene);
+    warnUnsupportedExtensions();
     convertMeshes(scene);
 
     onPath_.assign(model_.nodes.size(), false);

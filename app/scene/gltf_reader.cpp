@@ -55,6 +55,23 @@ bool keepImageCallback(tinygltf::Image* image, const int imageIndex, std::string
     return true;
 }
 
+// nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error
+// while parsing value - invalid literal; last read: 'no'" as "line 1, column 2: invalid literal".
+std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e) {
+    const std::string what = e.what();
+    std::string where = fmt::format("byte {}", e.byte);
+    if (const auto at = what.find(" at line "); at != std::string::npos) {
+        const auto colon = what.find(':', at);
+        if (colon != std::string::npos) where = what.substr(at + 4, colon - at - 4);
+    }
+    std::string reason;
+    if (const auto dash = what.find(" - "); dash != std::string::npos) {
+        reason = what.substr(dash + 3);
+        reason = reason.substr(0, reason.find(';'));
+    }
+    return reason.empty() ? where : where + ": " + reason;
+}
+
 // Parses the JSON once, for the schema and the data URIs, refusing nesting deeper than
 // kMaxJsonDepth as it goes (nlohmann's parser keeps its own stack, so depth costs it nothing;
 // tinygltf's conversion recurses) and text that is not JSON, in one line each.
@@ -69,14 +86,14 @@ nlohmann::json parseJson(std::string_view text, const std::string& file) {
     };
     try {
         return nlohmann::json::parse(text.begin(), text.end(), depthLimit);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw Error("{}: not a valid glTF file: it is not JSON: {}", file, jsonSyntaxProblem(e));
     } catch (const nlohmann::json::exception& e) {
-        // parse_error (syntax) and out_of_range (a number too large for a double) alike.
+        // out_of_range: a number too large for a double ("number overflow parsing '1e999'").
         std::string why = e.what();
         if (const auto end = why.find("] "); why.starts_with("[json.exception") && end != std::string::npos)
             why = why.substr(end + 2);
-        const auto* syntax = dynamic_cast<const nlohmann::json::parse_error*>(&e);
-        throw Error("{}: not a valid glTF file: it is not JSON: {}{}", file, why,
-                    syntax ? fmt::format(" (byte {})", syntax->byte) : "");
+        throw Error("{}: not a valid glTF file: it is not JSON: {}", file, why);
     }
 }
 

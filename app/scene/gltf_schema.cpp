@@ -103,7 +103,7 @@ private:
         for (std::size_t i = 0; i < list.size(); ++i) check(object(list[i], at(path, i)), at(path, i));
     }
     template <typename Check> void topLevel(const char* key, Check check) {
-        if (const json* list = member(root_, key)) objects(*list, "/" + std::string(key), check);
+        if (const json* list = member(root_, key)) objects(*list, fmt::format("/{}", key), check); // not "/" + string: GCC 12's false -Wrestrict
     }
 
     auto integerIn(long long lo, long long hi) {
@@ -223,6 +223,12 @@ void Schema::asset() {
         fail("", "'asset' is required (a glTF 2.0 file starts with \"asset\": {\"version\": \"2.0\"})");
     }
     object(*asset, "/asset");
+    // Early glTF 1.0 exporters (collada2gltf, e.g. CesiumMilkTruck in Debian's assimp test
+    // models) wrote the version as a number; a file from before 2.0 is named as such, not
+    // reported as a type error.
+    if (const json* version = member(*asset, "version"); version && version->is_number() && *version < 2)
+        fail("/asset/version", fmt::format("glTF {} (written as a number, as glTF 1.0 exporters did): shadelab "
+                                           "reads glTF 2.0", version->dump()));
     required(*asset, "version", "/asset", string());
     const std::string version = (*asset)["version"].get<std::string>();
     if (!version.starts_with("2."))

@@ -45,6 +45,58 @@ is_png() { [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a
 "$shadelab" render --help >"$work/help" 2>&1 && grep -q -- "--mode" "$work/help" && pass \
     || fail "render --help"
 
+# --- the conventions of packaged tools: version, help, typos, the last option wins ------------
+version_re='^shadelab [0-9]+\.[0-9]+\.[0-9]+( \(git [0-9a-f]{12}(, modified)?\))?$'
+for flag in --version -V; do
+    "$shadelab" $flag >"$work/out" 2>"$work/err" && [ "$(wc -l <"$work/out")" -eq 1 ] \
+        && grep -Eq "$version_re" "$work/out" && [ ! -s "$work/err" ] && pass \
+        || fail "shadelab $flag: $(cat "$work/out" "$work/err")"
+done
+# Built from this checkout, the version names its commit (where git is there to ask).
+if command -v git >/dev/null && commit=$(git -c safe.directory='*' -C "$source_dir" rev-parse --short=12 HEAD 2>/dev/null); then
+    grep -q "(git $commit" "$work/out" && pass || fail "--version does not name commit $commit: $(cat "$work/out")"
+fi
+"$shadelab" help >"$work/help-cmd" 2>&1 && "$shadelab" --help >"$work/help-flag" 2>&1 \
+    && cmp -s "$work/help-cmd" "$work/help-flag" && grep -q "^  info" "$work/help-cmd" && pass \
+    || fail "shadelab help differs from --help (or lists no info command)"
+"$shadelab" help compare >"$work/help-cmd" 2>&1 && "$shadelab" compare --help >"$work/help-flag" 2>&1 \
+    && cmp -s "$work/help-cmd" "$work/help-flag" && pass || fail "shadelab help compare differs from compare --help"
+# Usage names the program, not the path it was started by.
+ln -s "$(readlink -f "$shadelab")" "$work/renamed-binary"
+"$work/renamed-binary" render --help | grep -q "^Usage: shadelab render " && pass \
+    || fail "usage line: $("$work/renamed-binary" render --help | grep Usage)"
+expect_error 2 "'rendr' is not a shadelab command; did you mean 'render'? (see shadelab help)" -- rendr
+expect_error 2 "help: 'rendr' is not a shadelab command; did you mean 'render'?" -- help rendr
+expect_error 2 "name a command: render, compare, diff, view, bench, info or help" --
+expect_error 2 "render: unknown option '--sizee'; did you mean '--size'? (see shadelab help render)" -- render -o "$work/x.png" --sizee 8x8
+expect_error 2 "view: unknown option '--samples' (see shadelab help view)" -- view --samples 4
+expect_error 2 "--samples 8: only the exact backend takes samples, and --backend egl does not draw with it" -- render -o "$work/x.png" --samples 8
+expect_error 2 "--reference-precision half: only the cpu backend has it" -- compare --backend egl --against osmesa --reference-precision half
+# The last of a repeated option wins, as with GNU tools: 16x12, not 8x8, in b.png, not a.png.
+png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{print ($1*16777216+$2*65536+$3*256+$4) "x" ($5*16777216+$6*65536+$7*256+$8)}'; }
+if "$shadelab" render -o "$work/a.png" --size 8x8 --mode flat -o "$work/b.png" --size 16x12 --mode phong >/dev/null 2>"$work/err"; then
+    [ ! -e "$work/a.png" ] && [ "$(png_size "$work/b.png")" = "16x12" ] && pass \
+        || fail "repeated options: a.png $( [ -e "$work/a.png" ] && echo exists || echo absent), b.png $(png_size "$work/b.png")"
+else
+    fail "repeated options were refused: $(cat "$work/err")"
+fi
+# info: every backend with its driver's strings, as eglinfo prints them; --json for scripts.
+if "$shadelab" info >"$work/info" 2>"$work/err"; then
+    grep -q "^egl: available$" "$work/info" && grep -Eq "^    GL_RENDERER: +llvmpipe" "$work/info" \
+        && grep -Eq "^    EGL_VERSION: +1\.[0-9]" "$work/info" && grep -q "^cpu: available$" "$work/info" \
+        && grep -q "^Mesa shader cache: " "$work/info" && grep -Eq "^    OpenImageIO: +[0-9]" "$work/info" \
+        && head -1 "$work/info" | grep -Eq "$version_re" && pass || fail "info: $(cat "$work/info")"
+else
+    fail "info failed: $(cat "$work/err")"
+fi
+MESA_SHADER_CACHE_DISABLE=true "$shadelab" info | grep -q "^Mesa shader cache: off (MESA_SHADER_CACHE_DISABLE=true)$" \
+    && pass || fail "info does not see the shader cache turned off"
+MESA_SHADER_CACHE_DIR="$work/cache" "$shadelab" info | grep -qF "Mesa shader cache: $work/cache/mesa_shader_cache (from MESA_SHADER_CACHE_DIR)" \
+    && pass || fail "info does not follow MESA_SHADER_CACHE_DIR"
+"$shadelab" info --json >"$work/info.json" 2>"$work/err" && head -c1 "$work/info.json" | grep -q "{" \
+    && grep -q '"GL_RENDERER": "llvmpipe' "$work/info.json" && grep -q '"version": "[0-9]' "$work/info.json" \
+    && pass || fail "info --json: $(head -c 400 "$work/info.json") $(cat "$work/err")"
+
 # --- the default scene, all three modes ----------------------------------------------------
 if "$shadelab" render --mode all -o "$work/new/default.png" --size 160x120 >"$work/out" 2>"$work/err"; then
     for mode in flat gouraud phong; do
@@ -79,6 +131,15 @@ if [ -f "$box" ]; then
 else
     fail "$box is missing: cmake/setup.sh installs assimp-testmodels"
 fi
+# Others' files that shadelab cannot draw fully, in its words: one warning per unsupported
+# extension (TextureTransformTest uses KHR_texture_transform on six textures), glTF 1.0 named.
+models=/usr/share/assimp/models
+"$shadelab" render "$models/glTF2/textureTransform/TextureTransformTest.gltf" --size 64x48 -o "$work/tt.png" \
+    >/dev/null 2>"$work/err" && [ "$(wc -l <"$work/err")" -eq 1 ] \
+    && grep -qF "extension KHR_texture_transform is not supported, ignored (on the base colour texture of materials 0, 1, 2, 3, 4, 5)" "$work/err" \
+    && pass || fail "TextureTransformTest's warnings: $(cat "$work/err")"
+expect_error 2 "CesiumMilkTruck.gltf: /asset/version: glTF 1 (written as a number, as glTF 1.0 exporters did): shadelab reads glTF 2.0" \
+    -- render "$models/glTF/CesiumMilkTruck/CesiumMilkTruck.gltf" -o "$work/x.png"
 
 # --- errors: one line, exit 2, no file written, nothing destroyed ----------------------------
 expect_error 2 "$work/missing.gltf: no such file" -- render "$work/missing.gltf" -o "$work/e1.png"

@@ -55,8 +55,8 @@ TEST(HostileFiles, JsonNestedBeyondTheLimitIsRefusedBeforeTinygltfRecursesIntoIt
 TEST(HostileFiles, TextThatIsNotJsonIsNamedSo) {
     TempDir dir;
     const std::string message = errorOfBytes(bytesOf("{\"asset\": {\"version\": \"2.0\"}, oops}"), dir.path());
-    EXPECT_HAS(message, "hostile.glb: not a valid glTF file: it is not JSON: ");
-    EXPECT_HAS(message, "(byte 31)");
+    // Where (as an editor counts) and what, not nlohmann's "[json.exception.parse_error.101] ..."
+    EXPECT_EQ(message, "hostile.glb: not a valid glTF file: it is not JSON: line 1, column 31: invalid literal");
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     // A number past a double's range is nlohmann's out_of_range, not a parse_error: refused
     // the same way (the fuzz test found it terminating the process).

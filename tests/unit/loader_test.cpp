@@ -234,9 +234,44 @@ TEST(LoaderErrors, NotJson) {
     TempDir dir;
     std::ofstream(dir / "bad.gltf") << "{ this is not json";
     const std::string message = errorOf(dir / "bad.gltf");
-    EXPECT_NE(message.find("bad.gltf"), std::string::npos) << message;
-    EXPECT_NE(message.find("not a valid glTF"), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    // Where and what, in shadelab's words: not nlohmann's "[json.exception.parse_error.101]
+    // parse error at ...: syntax error while parsing object key - ...; last read: ..." text.
+    EXPECT_EQ(message, (dir / "bad.gltf").string() + ": not a valid glTF file: it is not JSON: line 1, column 4: "
+                                                      "invalid literal")
+        << message;
+}
+
+TEST(LoaderErrors, GltfOneIsNamedAsSuchWhateverTypeItsVersionHas) {
+    TempDir dir;
+    // collada2gltf's glTF 1.0 (Debian's CesiumMilkTruck): "version": 1, a number.
+    std::ofstream(dir / "v1.gltf") << R"({"asset": {"version": 1}, "meshes": {}})";
+    EXPECT_EQ(errorOf(dir / "v1.gltf"), (dir / "v1.gltf").string() +
+                                            ": /asset/version: glTF 1 (written as a number, as glTF 1.0 exporters "
+                                            "did): shadelab reads glTF 2.0");
+    std::ofstream(dir / "v1s.gltf") << R"({"asset": {"version": "1.0"}})";
+    EXPECT_EQ(errorOf(dir / "v1s.gltf"), (dir / "v1s.gltf").string() + ": /asset/version: glTF 1.0: shadelab reads glTF 2.0");
+    // A number that is no glTF version at all stays a type error.
+    std::ofstream(dir / "v2n.gltf") << R"({"asset": {"version": 2}})";
+    EXPECT_NE(errorOf(dir / "v2n.gltf").find("/asset/version: must be a string"), std::string::npos)
+        << errorOf(dir / "v2n.gltf");
+}
+
+TEST(Loader, WarnsOncePerUnsupportedExtensionNamingWhereItIsUsed) {
+    TempDir dir;
+    TestGltf file = test::texturedTriangle();
+    // Three materials with KHR_texture_transform on their texture, as TextureTransformTest has
+    // six: one warning for the file, not one per use and one more for extensionsUsed.
+    nlohmann::json material = file.json["materials"][0];
+    material["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+        {"KHR_texture_transform", {{"scale", {2, 2}}}}};
+    file.json["materials"] = {material, material, material};
+    file.json["extensionsUsed"] = {"KHR_texture_transform", "EXT_unheard_of"};
+    file.writeEmbedded(dir / "tt.gltf");
+    const std::vector<std::string> warnings = loadGltf(dir / "tt.gltf").warnings;
+    ASSERT_EQ(warnings.size(), 2u) << ::testing::PrintToString(warnings);
+    EXPECT_EQ(warnings[0], (dir / "tt.gltf").string() + ": extension KHR_texture_transform is not supported, ignored "
+                                                        "(on the base colour texture of materials 0, 1, 2)");
+    EXPECT_EQ(warnings[1], (dir / "tt.gltf").string() + ": extension EXT_unheard_of is not supported, ignored");
 }
 
 TEST(LoaderErrors, MissingExternalBuffer) {

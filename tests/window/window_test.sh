@@ -63,7 +63,7 @@ code=$?
 [ "$code" -eq 2 ] && [ -s "$work/view-err" ] && cmp -s "$work/view-err" "$work/render-err" && pass ||
     fail "view of a missing model: exit $code, '$(cat "$work/view-err")' vs render's '$(cat "$work/render-err")'"
 "$shadelab" view --backend osmesa >/dev/null 2>"$work/err"
-[ $? -eq 2 ] && grep -q -- "--backend osmesa" "$work/err" && pass || fail "view --backend osmesa: $(cat "$work/err")"
+[ $? -eq 2 ] && grep -q -- "view: unknown option '--backend'" "$work/err" && pass || fail "view --backend osmesa: $(cat "$work/err")"
 "$shadelab" view --help >"$work/help" 2>&1 && grep -q "Esc / Q" "$work/help" && grep -q "3 / P" "$work/help" &&
     pass || fail "view --help lists the keys"
 

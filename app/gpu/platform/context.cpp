@@ -14,12 +14,22 @@ bool backendCompiledIn([[maybe_unused]] Backend backend) {
 #endif
 }
 
-std::string Context::description() const {
-    const auto text = [&](GLenum name) {
-        const GLubyte* s = gl_.GetString(name);
-        return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
-    };
-    return text(GL_VERSION) + ", " + text(GL_RENDERER);
+namespace {
+std::string glString(const GlApi& gl, GLenum name) {
+    const GLubyte* s = gl.GetString(name);
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+}
+} // namespace
+
+std::string Context::description() const { return glString(gl_, GL_VERSION) + ", " + glString(gl_, GL_RENDERER); }
+
+Context::Facts Context::facts() const {
+    Facts all = {{"GL_VENDOR", glString(gl_, GL_VENDOR)},
+                 {"GL_RENDERER", glString(gl_, GL_RENDERER)},
+                 {"GL_VERSION", glString(gl_, GL_VERSION)},
+                 {"GL_SHADING_LANGUAGE_VERSION", glString(gl_, GL_SHADING_LANGUAGE_VERSION)}};
+    for (auto& fact : platformFacts()) all.push_back(std::move(fact));
+    return all;
 }
 
 std::unique_ptr<Context> createHeadlessContext(Backend backend) {

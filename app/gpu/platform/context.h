@@ -4,6 +4,8 @@
 // on every context (headless EGL, OSMesa, the viewer's GLFW window).
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gpu/gl_api.h"
 
@@ -25,8 +27,14 @@ public:
     virtual void makeCurrent() const = 0;
     // "OpenGL ES 3.2 Mesa 22.3.6, llvmpipe (LLVM 15.0.6, 256 bits)"
     std::string description() const;
+    // What the driver says about itself, as eglinfo and glmark2 print it: GL_VENDOR,
+    // GL_RENDERER, GL_VERSION, GL_SHADING_LANGUAGE_VERSION, then the platform's own
+    // (EGL_VENDOR, EGL_VERSION, the EGL platform; OSMesa's version). Needs it current.
+    using Facts = std::vector<std::pair<std::string, std::string>>;
+    Facts facts() const;
 
 protected:
+    virtual Facts platformFacts() const { return {}; }
     GlApi gl_;
 };
 

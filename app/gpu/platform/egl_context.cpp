@@ -41,6 +41,7 @@ public:
             display_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         EGLint major = 0, minor = 0;
         if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor)) {
+            platform_ = "device";
             display_ = deviceDisplay(getPlatformDisplay);
             if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor))
                 fail("cannot open a headless EGL display (surfaceless or device platform)");
@@ -83,6 +84,19 @@ public:
     }
 
 private:
+    Facts platformFacts() const override {
+        const auto text = [this](EGLint name) {
+            const char* s = eglQueryString(display_, name);
+            std::string value = s ? s : "?";
+            while (!value.empty() && value.back() == ' ') value.pop_back(); // Mesa ends EGL_CLIENT_APIS with one
+            return value;
+        };
+        return {{"EGL_VENDOR", text(EGL_VENDOR)},
+                {"EGL_VERSION", text(EGL_VERSION)},
+                {"EGL_CLIENT_APIS", text(EGL_CLIENT_APIS)},
+                {"EGL platform", platform_}};
+    }
+
     static EGLDisplay deviceDisplay(PFNEGLGETPLATFORMDISPLAYEXTPROC getPlatformDisplay) {
         auto queryDevices =
             reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
@@ -95,6 +109,7 @@ private:
 
     EGLDisplay display_ = EGL_NO_DISPLAY;
     EGLContext context_ = EGL_NO_CONTEXT;
+    const char* platform_ = "surfaceless"; // EGL_MESA_platform_surfaceless, else EGL_EXT_platform_device
 };
 
 } // namespace

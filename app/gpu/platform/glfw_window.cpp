@@ -95,4 +95,6 @@ bool GlfwWindow::closeRequested() const { return glfwWindowShouldClose(window_) 
 
 void GlfwWindow::makeCurrent() const { glfwMakeContextCurrent(window_); }
 
+const char* glfwVersionText() { return glfwGetVersionString(); }
+
 } // namespace shadelab::gpu

@@ -37,4 +37,7 @@ private:
     const char* backendName_ = "glfw";
 };
 
+// The GLFW library's own version string ("3.3.8 X11 GLX EGL OSMesa ..."), without a window.
+const char* glfwVersionText();
+
 } // namespace shadelab::gpu

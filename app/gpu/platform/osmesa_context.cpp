@@ -1,6 +1,8 @@
 // OSMesa: Mesa's off-screen interface, a desktop GL core-profile context on llvmpipe. It runs
 // the same GLSL ES 3.00 shaders (GL 4.3 / ARB_ES3_compatibility accept #version 300 es). The
 // 1x1 colour buffer OSMesa insists on is never drawn to: the renderer uses its own FBO.
+#include <string>
+
 #include <GL/osmesa.h>
 
 #include "core/error.h"
@@ -45,6 +47,11 @@ public:
     }
 
 private:
+    Facts platformFacts() const override {
+        return {{"OSMesa", std::to_string(OSMESA_MAJOR_VERSION) + "." + std::to_string(OSMESA_MINOR_VERSION) + "." +
+                               std::to_string(OSMESA_PATCH_VERSION) + " (GL 4.3 core profile context)"}};
+    }
+
     OSMesaContext context_ = nullptr;
     mutable unsigned int pixel_ = 0; // OSMesa's 1x1 buffer (written through a non-const pointer)
 };

@@ -1,0 +1,15 @@
+#pragma once
+// Options that take one of a few names (--mode, --backend, --normals ...): a CLI11 validator
+// whose refusal lists the names and suggests the nearest, in the one wording every command uses.
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace shadelab::cli {
+
+// Accepts exactly one of `names`; help shows them as {a,b,c}. A refusal reads
+// "--mode: 'phnog' is not one of flat, gouraud, phong or all; did you mean 'phong'?".
+CLI::Validator oneOf(std::vector<std::string> names);
+
+} // namespace shadelab::cli

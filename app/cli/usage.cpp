@@ -1,0 +1,85 @@
+#include "cli/usage.h"
+
+#include <vector>
+
+#include "cli/suggest.h"
+#include "core/build_info.h"
+#include "core/error.h"
+#include "core/text.h"
+
+namespace shadelab::cli {
+namespace {
+
+std::vector<std::string> commandNames(const CLI::App& app) {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        names.push_back(sub->get_name());
+    return names;
+}
+
+std::vector<std::string> optionNames(const CLI::App& command) {
+    std::vector<std::string> names;
+    for (const CLI::Option* option : command.get_options()) {
+        for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+        for (const std::string& name : option->get_snames()) names.push_back("-" + name);
+    }
+    return names;
+}
+
+// The command the error happened in: the parsed subcommand, or shadelab itself.
+const CLI::App* commandInError(const CLI::App& app) {
+    const auto parsed = app.get_subcommands();
+    return parsed.empty() ? &app : parsed.front();
+}
+
+std::string seeHelp(const CLI::App& app, const CLI::App* command) {
+    return command == &app ? " (see shadelab help)" : " (see shadelab help " + command->get_name() + ")";
+}
+
+// "unknown option '--sizee'; did you mean '--size'?" for the first argument CLI11 could not place.
+std::string describeUnplaced(const CLI::App& command, const std::string& argument) {
+    if (argument.size() > 1 && argument[0] == '-') {
+        const std::string name = argument.substr(0, argument.find('='));
+        return "unknown option '" + printable(name) + "'" + didYouMean(name, optionNames(command));
+    }
+    return "unexpected argument '" + printable(argument) + "'";
+}
+
+} // namespace
+
+void applyConventions(CLI::App& app) {
+    app.name("shadelab");
+    app.set_version_flag("-V,--version", versionLine(), "print shadelab's version (and git commit) and exit");
+    // GNU's rule, which scripts that append overrides to a base command line rely on.
+    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    app.footer("Run 'shadelab help COMMAND' (or 'shadelab COMMAND --help') for a command's options.");
+}
+
+std::string describeParseError(const CLI::App& app, const CLI::ParseError& error) {
+    const CLI::App* command = commandInError(app);
+    const std::string prefix = command == &app ? "" : command->get_name() + ": ";
+    const std::vector<std::string> unplaced = command->remaining();
+    if (command == &app && dynamic_cast<const CLI::RequiredError*>(&error)) {
+        // No subcommand: a typo of one, an option shadelab itself does not have, or nothing.
+        const std::vector<std::string> commands = commandNames(app);
+        if (!unplaced.empty() && unplaced.front().starts_with('-'))
+            return describeUnplaced(app, unplaced.front()) + seeHelp(app, command);
+        if (!unplaced.empty())
+            return "'" + printable(unplaced.front()) + "' is not a shadelab command" +
+                   didYouMean(unplaced.front(), commands) + seeHelp(app, command);
+        return "name a command: " + joinChoices(commands) + seeHelp(app, command);
+    }
+    if (dynamic_cast<const CLI::ExtrasError*>(&error) && !unplaced.empty())
+        return prefix + describeUnplaced(*command, unplaced.front()) + seeHelp(app, command);
+    return prefix + printable(error.what()) + seeHelp(app, command);
+}
+
+std::string helpText(const CLI::App& app, const std::string& command) {
+    if (command.empty()) return app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        if (sub->get_name() == command) return sub->help(app.get_name());
+    throw Error("help: '{}' is not a shadelab command{} (see shadelab help)", printable(command),
+                didYouMean(command, commandNames(app)));
+}
+
+} // namespace shadelab::cli
