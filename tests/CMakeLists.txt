@@ -5,6 +5,20 @@
 include(GoogleTest)
 find_package(ZLIB REQUIRED) # tests/support/hostile_gltf.h deflates its huge PNGs
 
+# A gtest binary is one ctest test (named after the binary; its output names a failing case,
+# and `--gtest_filter` picks cases), unless -DSHADELAB_TEST_PER_CASE=ON makes every case its own
+# ctest test. Each process start costs about half a second here (the libraries OpenImageIO
+# pulls in), and the suites hold about 400 cases: per case, that was 400 s of CI's 955 s.
+function(shadelab_add_gtest target label)
+    cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "PROPERTIES")
+    if(SHADELAB_TEST_PER_CASE)
+        gtest_discover_tests(${target} PROPERTIES LABELS ${label} ${arg_PROPERTIES} DISCOVERY_TIMEOUT 60)
+    else()
+        add_test(NAME ${target} COMMAND ${target})
+        set_tests_properties(${target} PROPERTIES LABELS ${label} TIMEOUT 900 ${arg_PROPERTIES})
+    endif()
+endfunction()
+
 add_executable(shadelab_unit_tests
     unit/loader_test.cpp
     unit/hostile_loader_test.cpp
@@ -24,13 +38,13 @@ add_executable(shadelab_unit_tests
 target_link_libraries(shadelab_unit_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_include_directories(shadelab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(shadelab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+shadelab_add_gtest(shadelab_unit_tests unit)
 
 add_executable(shadelab_render_tests render/render_test.cpp render/gl_errors_test.cpp)
 target_link_libraries(shadelab_render_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 target_include_directories(shadelab_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_render_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(shadelab_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+shadelab_add_gtest(shadelab_render_tests render)
 
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
@@ -56,13 +70,13 @@ add_subdirectory(ref)
 add_executable(shadelab_pixel_tests pixel/pixel_test.cpp)
 target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest)
 target_compile_definitions(shadelab_pixel_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(shadelab_pixel_tests PROPERTIES LABELS pixel DISCOVERY_TIMEOUT 60)
+shadelab_add_gtest(shadelab_pixel_tests pixel)
 
 # The exact ray-cast backend against the lighting equation, geometry and the reference (label
 # exact, no GL): tests/exact/exact_test.cpp.
 add_executable(shadelab_exact_tests exact/exact_test.cpp)
 target_link_libraries(shadelab_exact_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
-gtest_discover_tests(shadelab_exact_tests PROPERTIES LABELS exact DISCOVERY_TIMEOUT 60)
+shadelab_add_gtest(shadelab_exact_tests exact)
 # Prints the timings and convergence figures docs/exact.md quotes; not a test.
 add_executable(shadelab_exact_measure exact/exact_measure.cpp)
 target_link_libraries(shadelab_exact_measure PRIVATE shadelab_lib shadelab_warnings)
@@ -82,7 +96,7 @@ target_link_libraries(shadelab_extremes_tests PRIVATE shadelab_lib shadelab_warn
                       nlohmann_json::nlohmann_json ZLIB::ZLIB) # support/: glTF files in memory
 target_include_directories(shadelab_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_extremes_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(shadelab_extremes_tests PROPERTIES LABELS extremes DISCOVERY_TIMEOUT 60)
+shadelab_add_gtest(shadelab_extremes_tests extremes)
 
 # libFuzzer over glTF loading, built with clang in a folder of its own (label fuzz): a fixed seed
 # and a fixed number of inputs from a corpus rebuilt each run, so a commit gets the same verdict
@@ -114,10 +128,9 @@ set_tests_properties(bench_quick PROPERTIES LABELS bench TIMEOUT 300 FIXTURES_SE
 add_executable(shadelab_bench_tests bench/bench_test.cpp)
 target_link_libraries(shadelab_bench_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 target_include_directories(shadelab_bench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(shadelab_bench_tests
-    PROPERTIES LABELS bench FIXTURES_REQUIRED bench_output
-               ENVIRONMENT SHADELAB_BENCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/bench-quick
-    DISCOVERY_TIMEOUT 60)
+shadelab_add_gtest(shadelab_bench_tests bench
+    PROPERTIES FIXTURES_REQUIRED bench_output
+               ENVIRONMENT SHADELAB_BENCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/bench-quick)
 add_test(NAME bench_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_cli_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_cli PROPERTIES LABELS bench TIMEOUT 300)

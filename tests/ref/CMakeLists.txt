@@ -4,14 +4,14 @@ add_executable(shadelab_ref_tests
     stage_tests.cpp
 )
 target_link_libraries(shadelab_ref_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
-gtest_discover_tests(shadelab_ref_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+shadelab_add_gtest(shadelab_ref_tests unit)
 
 add_executable(shadelab_ref_render_tests agreement_test.cpp)
 target_link_libraries(shadelab_ref_render_tests PRIVATE shadelab_lib shadelab_warnings
     GTest::gtest_main)
 target_compile_definitions(shadelab_ref_render_tests PRIVATE
     SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(shadelab_ref_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+shadelab_add_gtest(shadelab_ref_render_tests render)
 
 # Measures llvmpipe's rules (fill rule, sub-pixel snapping, unorm8 rounding); prints only.
 add_executable(shadelab_llvmpipe_probe llvmpipe_probe.cpp)
