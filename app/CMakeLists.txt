@@ -1,47 +1,11 @@
-# shadelab's code: one library (everything but main) that the binary and the tests share.
-add_library(shadelab_lib STATIC
-    core/image.cpp
-    core/image_io.cpp
-    core/files.cpp
-    core/atomic_write.cpp
-    scene/scene.cpp
-    scene/normals.cpp
-    scene/procedural.cpp
-    scene/procedural_scene.cpp
-    scene/builtin_scene.cpp
-    scene/gltf_loader.cpp
-    scene/gltf_schema.cpp
-    scene/gltf_reader.cpp
-    shading/frame.cpp
-    gpu/gl_api.cpp
-    gpu/shader_variant.cpp
-    gpu/program.cpp
-    gpu/renderer.cpp
-    gpu/platform/context.cpp
-    gpu/platform/egl_context.cpp
-    cli/render_options.cpp
-    cli/render_command.cpp
-    cli/compare_options.cpp
-    cli/diff_command.cpp
-    cli/compare_command.cpp
-    cli/backends.cpp
-    cli/choices.cpp
-    cli/suggest.cpp
-    cli/usage.cpp
-    cli/info_command.cpp
-    compare/image_compare.cpp
-    compare/agreement.cpp
-    bench/accuracy.cpp
-    bench/bench_matrix.cpp
-    bench/bench_run.cpp
-    bench/bench_table.cpp
-    bench/bench_figures.cpp
-    bench/bench_report.cpp
-    cli/bench_command.cpp
-    exact/exact_renderer.cpp
-    exact/surfaces.cpp
-    exact/teapot_intersector.cpp
-)
+# shadelab's code, a library per part (docs/DESIGN.md, "Architecture"), each linking only the
+# parts below it; tests/unit/layers_test.cpp holds the #includes to the same order:
+#
+#   core <- scene <- shading <- {gpu, ref, compare} <- exact <- render <- {viewer, bench} <- cli
+#
+# (compare needs only core; exact uses ref's colour output and texture sampling.)
+
+# --- core: images, image files, files from strangers, atomic writes, text, the version --------
 # The version and the git commit, written at every build (cmake/BuildInfo.cmake), rewritten only
 # when they change.
 set(build_info_source ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
@@ -50,31 +14,55 @@ add_custom_target(shadelab_build_info_source
             -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
     BYPRODUCTS ${build_info_source}
     VERBATIM)
-add_library(shadelab_build_info STATIC ${build_info_source})
-add_dependencies(shadelab_build_info shadelab_build_info_source)
-target_include_directories(shadelab_build_info PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shadelab_lib PUBLIC shadelab_build_info)
-# info prints the version of tinygltf (header-only: the headers' version is the one in use).
-set_source_files_properties(cli/info_command.cpp PROPERTIES
-    COMPILE_DEFINITIONS SHADELAB_TINYGLTF_VERSION="${TinyGLTF_VERSION}")
+add_library(shadelab_core STATIC
+    core/image.cpp
+    core/image_io.cpp
+    core/files.cpp
+    core/atomic_write.cpp
+    core/suggest.cpp
+    ${build_info_source})
+add_dependencies(shadelab_core shadelab_build_info_source)
+target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# image_io.h names OpenImageIO's version header: its include path is public, the library too.
+target_link_libraries(shadelab_core PUBLIC glm::glm fmt::fmt PkgConfig::OIIO PRIVATE shadelab_warnings)
 
-# The CPU reference pipeline (app/ref/) lists its own sources.
-include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)
-target_include_directories(shadelab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shadelab_lib
-    PUBLIC glm::glm fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json
-    PRIVATE shadelab_warnings TinyGLTF::TinyGLTF PkgConfig::OIIO PkgConfig::EGL)
+# --- scene: glTF -> Scene, normals, procedural meshes ------------------------------------------
+add_library(shadelab_scene STATIC
+    scene/scene.cpp
+    scene/normals.cpp
+    scene/procedural.cpp
+    scene/procedural_scene.cpp
+    scene/builtin_scene.cpp
+    scene/gltf_loader.cpp
+    scene/gltf_schema.cpp
+    scene/gltf_reader.cpp)
+target_link_libraries(shadelab_scene PUBLIC shadelab_core TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+                      PRIVATE shadelab_warnings)
+
+# --- shading: settings -> Frame, the lighting model in C++ -------------------------------------
+add_library(shadelab_shading STATIC shading/frame.cpp)
+target_link_libraries(shadelab_shading PUBLIC shadelab_scene PRIVATE shadelab_warnings)
+
+# --- gpu: GL through a function table, shader variants, the renderer, the contexts --------------
+add_library(shadelab_gpu STATIC
+    gpu/gl_api.cpp
+    gpu/shader_variant.cpp
+    gpu/program.cpp
+    gpu/renderer.cpp
+    gpu/platform/context.cpp
+    gpu/platform/egl_context.cpp
+    gpu/platform/glfw_window.cpp)
+target_link_libraries(shadelab_gpu PUBLIC shadelab_shading PRIVATE shadelab_warnings PkgConfig::EGL glfw)
 # GLES 3 headers only: every GL call goes through gpu/gl_api.h's function table.
-target_compile_definitions(shadelab_lib PUBLIC GL_GLES_PROTOTYPES=0)
+target_compile_definitions(shadelab_gpu PUBLIC GL_GLES_PROTOTYPES=0)
 if(OSMESA_FOUND)
-    target_sources(shadelab_lib PRIVATE gpu/platform/osmesa_context.cpp)
-    target_link_libraries(shadelab_lib PRIVATE PkgConfig::OSMESA)
-    target_compile_definitions(shadelab_lib PUBLIC SHADELAB_HAVE_OSMESA=1)
+    target_sources(shadelab_gpu PRIVATE gpu/platform/osmesa_context.cpp)
+    target_link_libraries(shadelab_gpu PRIVATE PkgConfig::OSMESA)
+    target_compile_definitions(shadelab_gpu PUBLIC SHADELAB_HAVE_OSMESA=1)
     message(STATUS "shadelab: OSMesa found, the osmesa backend is built")
 else()
     message(STATUS "shadelab: OSMesa not found, only the egl backend is built")
 endif()
-
 set(SHADELAB_SHADER_FILES
     ${PROJECT_SOURCE_DIR}/shaders/lighting.glsl
     ${PROJECT_SOURCE_DIR}/shaders/surface.glsl
@@ -90,39 +78,77 @@ set(SHADELAB_SHADER_FILES
     ${PROJECT_SOURCE_DIR}/shaders/wireframe.vert
     ${PROJECT_SOURCE_DIR}/shaders/wireframe.frag
 )
-shadelab_embed_shaders(shadelab_lib
+shadelab_embed_shaders(shadelab_gpu
     OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
     FILES ${SHADELAB_SHADER_FILES})
 
-# The interactive viewer (`shadelab view`): a GLFW window drawing with the same Renderer.
-target_sources(shadelab_lib PRIVATE
-    gpu/platform/glfw_window.cpp
-    viewer/keys.cpp
-    viewer/orbit_camera.cpp
-    viewer/wireframe.cpp
-    viewer/viewer.cpp
-    cli/view_command.cpp)
-target_link_libraries(shadelab_lib PRIVATE glfw)
+# --- ref: the CPU reference pipeline (app/ref/ lists its own sources) ---------------------------
+add_library(shadelab_ref STATIC)
+include(${CMAKE_CURRENT_SOURCE_DIR}/ref/sources.cmake)
+target_link_libraries(shadelab_ref PUBLIC shadelab_shading PRIVATE shadelab_warnings)
 
-# The bench's drawing (`shadelab bench`): charts, contact sheets, the terminal progress bar.
-target_sources(shadelab_lib PRIVATE
+# --- compare: idiff's comparison, heatmaps, agreement -------------------------------------------
+add_library(shadelab_compare STATIC compare/image_compare.cpp compare/agreement.cpp)
+target_link_libraries(shadelab_compare PUBLIC shadelab_core PRIVATE shadelab_warnings)
+
+# --- exact: ray-cast ground truth of analytic surfaces ------------------------------------------
+add_library(shadelab_exact STATIC exact/exact_renderer.cpp exact/surfaces.cpp exact/teapot_intersector.cpp)
+target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnings)
+
+# --- render: the one renderer interface and the backend registry --------------------------------
+add_library(shadelab_render STATIC render/backend.cpp render/scene_renderer.cpp)
+target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_ref shadelab_exact PRIVATE shadelab_warnings)
+
+# --- viewer: the interactive window ---------------------------------------------------------------
+add_library(shadelab_viewer STATIC viewer/keys.cpp viewer/orbit_camera.cpp viewer/wireframe.cpp viewer/viewer.cpp)
+target_link_libraries(shadelab_viewer PUBLIC shadelab_gpu PRIVATE shadelab_warnings glfw)
+
+# --- bench: the speed-for-accuracy matrix, its charts, contact sheet and report -----------------
+add_library(shadelab_bench STATIC
+    bench/accuracy.cpp
+    bench/bench_matrix.cpp
+    bench/bench_run.cpp
+    bench/bench_table.cpp
+    bench/bench_figures.cpp
+    bench/bench_report.cpp
     bench/chart.cpp
     bench/contact_sheet.cpp
     bench/progress.cpp)
+target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare PRIVATE shadelab_warnings)
+
+# --- cli: the shadelab command and its subcommands ------------------------------------------------
+add_library(shadelab_cli STATIC
+    cli/usage.cpp
+    cli/choices.cpp
+    cli/render_options.cpp
+    cli/render_command.cpp
+    cli/compare_options.cpp
+    cli/compare_command.cpp
+    cli/diff_command.cpp
+    cli/view_command.cpp
+    cli/bench_command.cpp
+    cli/info_command.cpp)
+target_link_libraries(shadelab_cli PUBLIC shadelab_bench shadelab_viewer CLI11::CLI11 PRIVATE shadelab_warnings)
+# info prints the version of tinygltf (header-only: the headers' version is the one in use).
+set_source_files_properties(cli/info_command.cpp PROPERTIES
+    COMPILE_DEFINITIONS SHADELAB_TINYGLTF_VERSION="${TinyGLTF_VERSION}")
 
 add_executable(shadelab cli/main.cpp)
-target_link_libraries(shadelab PRIVATE shadelab_lib shadelab_warnings)
+target_link_libraries(shadelab PRIVATE shadelab_cli shadelab_warnings)
 # The binary lands at build/shadelab, where the README's commands call it.
 set_target_properties(shadelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# Every part at once, for the tests that span them.
+add_library(shadelab_lib INTERFACE)
+target_link_libraries(shadelab_lib INTERFACE shadelab_cli)
+
 # Writes assets/: the project's own models, so their origin is clear.
 add_executable(shadelab-make-assets tools/make_assets.cpp)
-target_link_libraries(shadelab-make-assets PRIVATE shadelab_lib shadelab_warnings
-    nlohmann_json::nlohmann_json)
+target_link_libraries(shadelab-make-assets PRIVATE shadelab_scene shadelab_warnings)
 set_target_properties(shadelab-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # Speed measurements (Google Benchmark): never run by the tests.
 find_package(benchmark REQUIRED)
 add_executable(shadelab-benchmarks bench/benchmarks.cpp)
-target_link_libraries(shadelab-benchmarks PRIVATE shadelab_lib shadelab_warnings benchmark::benchmark PkgConfig::OIIO)
+target_link_libraries(shadelab-benchmarks PRIVATE shadelab_bench shadelab_warnings benchmark::benchmark)
 set_target_properties(shadelab-benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

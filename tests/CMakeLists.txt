@@ -8,7 +8,8 @@ find_package(ZLIB REQUIRED) # tests/support/hostile_gltf.h deflates its huge PNG
 # A gtest binary is one ctest test (named after the binary; its output names a failing case,
 # and `--gtest_filter` picks cases), unless -DSHADELAB_TEST_PER_CASE=ON makes every case its own
 # ctest test. Each process start costs about half a second here (the libraries OpenImageIO
-# pulls in), and the suites hold about 400 cases: per case, that was 400 s of CI's 955 s.
+# pulls in), and the suites hold about 400 cases: per case they took 482 s of CI's 955 s of
+# ctest, as one process per binary 29 s (a clean clone's .ci/run: 21 min 9 s before, 17 min 21 s after).
 function(shadelab_add_gtest target label)
     cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "PROPERTIES")
     if(SHADELAB_TEST_PER_CASE)
@@ -34,13 +35,15 @@ add_executable(shadelab_unit_tests
     unit/bench_accuracy_test.cpp
     unit/bench_matrix_test.cpp
     unit/command_line_test.cpp
+    unit/layers_test.cpp
 )
 target_link_libraries(shadelab_unit_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_include_directories(shadelab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(shadelab_unit_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # layers_test
 shadelab_add_gtest(shadelab_unit_tests unit)
 
-add_executable(shadelab_render_tests render/render_test.cpp render/gl_errors_test.cpp)
+add_executable(shadelab_render_tests render/render_test.cpp render/gl_errors_test.cpp render/scene_renderer_test.cpp)
 target_link_libraries(shadelab_render_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 target_include_directories(shadelab_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_render_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

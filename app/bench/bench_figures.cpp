@@ -30,7 +30,7 @@ Image paretoChart(const BenchResults& results, const BenchScene& scene) {
     }
     ChartAxes axes;
     axes.title = fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
-                             scene.name, cli::toString(shownBackend(config)),
+                             scene.name, render::toString(shownBackend(config)),
                              toString(shownPrecision(config)), sizeText(referenceSize(config)));
     axes.xLabel = "median frame time, ms (draw + glFinish)";
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
@@ -58,7 +58,7 @@ Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
         }
     ChartAxes axes;
     axes.title = fmt::format("textured plane at a grazing angle: error by subdivision ({} {}, {})",
-                             cli::toString(shownBackend(config)), toString(shownPrecision(config)),
+                             render::toString(shownBackend(config)), toString(shownPrecision(config)),
                              sizeText(referenceSize(config)));
     axes.xLabel = "quads per side";
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
@@ -89,7 +89,7 @@ Image lightsChart(const BenchResults& results, const BenchScene& scene) {
             series.push_back(std::move(curve));
         }
     ChartAxes axes;
-    axes.title = fmt::format("sphere: frame time by light count ({} {}, {})", cli::toString(shownBackend(config)),
+    axes.title = fmt::format("sphere: frame time by light count ({} {}, {})", render::toString(shownBackend(config)),
                              toString(shownPrecision(config)), sizeText(referenceSize(config)));
     axes.xLabel = "point lights (one shader variant each)";
     axes.yLabel = "median frame time, ms (draw + glFinish)";
@@ -105,7 +105,7 @@ Image contactSheet(const BenchResults& results) {
     const BenchScene& scene = config.scenes.front();
     ContactSheet sheet;
     sheet.title = fmt::format("{}: renders and their errors against the exact image ({} {}, {})",
-                              scene.name, cli::toString(shownBackend(config)),
+                              scene.name, render::toString(shownBackend(config)),
                               toString(shownPrecision(config)), sizeText(referenceSize(config)));
     for (ShadingMode mode : config.modes) sheet.rowHeaders.push_back(toString(mode));
     for (int t : scene.tessellations) sheet.columnHeaders.push_back(std::to_string(t));

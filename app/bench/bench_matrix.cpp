@@ -17,10 +17,11 @@ ShadingMode parseMode(const std::string& text, const std::string& where) {
     throw Error("{}: unknown mode '{}' (flat, gouraud, phong)", where, text);
 }
 
-cli::BackendKind parseBackend(const std::string& text, const std::string& where) {
-    for (cli::BackendKind backend : {cli::BackendKind::Egl, cli::BackendKind::Osmesa, cli::BackendKind::Cpu})
-        if (text == cli::toString(backend)) return backend;
-    throw Error("{}: unknown backend '{}' (egl, osmesa, cpu)", where, text);
+render::BackendKind parseBackend(const std::string& text, const std::string& where) {
+    const render::BackendKind kind = render::parseBackendName(text, where);
+    if (kind == render::BackendKind::Exact)
+        throw Error("{}: 'exact' is the bench's reference, not a backend it measures (egl, osmesa or cpu)", where);
+    return kind;
 }
 
 Precision parsePrecision(const std::string& text, const std::string& where) {
@@ -90,7 +91,7 @@ BenchConfig fullConfig() {
     for (const char* name : {"sphere", "torus", "plane", "teapot", "facet", "lights"})
         config.scenes.push_back(benchScene(name));
     config.modes = {std::begin(kAllShadingModes), std::end(kAllShadingModes)};
-    config.backends = {cli::BackendKind::Egl, cli::BackendKind::Osmesa, cli::BackendKind::Cpu};
+    config.backends = {render::BackendKind::Egl, render::BackendKind::Osmesa, render::BackendKind::Cpu};
     config.precisions = {Precision::Highp, Precision::Mediump};
     config.sizes = {{400, 300}, {800, 600}, {1920, 1080}};
     for (BenchScene& scene : config.scenes)
@@ -111,7 +112,7 @@ BenchConfig quickConfig() {
     lights.lightCounts = {1, 4};
     config.scenes = {sphere, plane, facet, lights};
     config.modes = {std::begin(kAllShadingModes), std::end(kAllShadingModes)};
-    config.backends = {cli::BackendKind::Egl, cli::BackendKind::Cpu};
+    config.backends = {render::BackendKind::Egl, render::BackendKind::Cpu};
     config.precisions = {Precision::Highp, Precision::Mediump};
     config.sizes = {{320, 240}};
     config.frames = 8;
@@ -124,7 +125,7 @@ BenchConfig quickConfig() {
 
 std::string BenchCell::label() const {
     std::string text = fmt::format("{}:{} {} {} {} {}x{}", scene.name, tessellation, toString(mode),
-                                   cli::toString(backend), toString(precision), size.width,
+                                   render::toString(backend), toString(precision), size.width,
                                    size.height);
     if (scene.interpolationStudy) text += fmt::format(" {}", toString(interpolation));
     if (lights != 1) text += fmt::format(" {} lights", lights);
@@ -138,7 +139,7 @@ std::vector<BenchCell> expandMatrix(const BenchConfig& config) {
         if (scene.interpolationStudy) interpolations.push_back(Interpolation::Screen);
         for (int tessellation : scene.tessellations)
             for (const Size& size : sizesOf(scene, config))
-                for (cli::BackendKind backend : config.backends)
+                for (render::BackendKind backend : config.backends)
                     for (Precision precision : config.precisions)
                         for (int lights : scene.lightCounts)
                             for (ShadingMode mode : config.modes)

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/backends.h"
+#include "render/backend.h"
 #include "scene/analytic.h"
 #include "scene/scene.h"
 #include "shading/frame.h"
@@ -42,7 +42,7 @@ struct BenchScene {
 struct BenchConfig {
     std::vector<BenchScene> scenes;
     std::vector<ShadingMode> modes;
-    std::vector<cli::BackendKind> backends;
+    std::vector<render::BackendKind> backends;
     std::vector<Precision> precisions;
     std::vector<Size> sizes;
     float shininess = 32.0f; // the lecture's
@@ -66,7 +66,8 @@ BenchConfig quickConfig();
 // The bench's names for its dimensions, as `--modes` etc. and bench.json spell them. Each
 // throws Error("WHERE: unknown mode 'x' (flat, gouraud, phong)") and the like.
 ShadingMode parseMode(const std::string& text, const std::string& where);
-cli::BackendKind parseBackend(const std::string& text, const std::string& where); // egl, osmesa, cpu
+// egl, osmesa, cpu: render::parseBackendName's wording, and exact refused (the bench's reference)
+render::BackendKind parseBackend(const std::string& text, const std::string& where);
 Precision parsePrecision(const std::string& text, const std::string& where);
 Interpolation parseInterpolation(const std::string& text, const std::string& where);
 Size parseSize(const std::string& text, const std::string& where); // "WxH", each 1..8192
@@ -80,7 +81,7 @@ struct BenchCell {
     BenchScene scene;
     ShadingMode mode = ShadingMode::Phong;
     int tessellation = 0;
-    cli::BackendKind backend = cli::BackendKind::Egl;
+    render::BackendKind backend = render::BackendKind::Egl;
     Precision precision = Precision::Highp;
     Interpolation interpolation = Interpolation::Perspective;
     Size size;

@@ -93,7 +93,7 @@ std::string phongCost(const BenchResults& results, const BenchScene& sphere) {
         "frame of the same sphere (per tessellation: {}), about **{:.1f} ns more per covered "
         "pixel** (median). Phong evaluates the lighting per fragment, Gouraud per vertex, so the "
         "ratio {} as the tessellation rises from {} to {} ({:.2f}x to {:.2f}x).\n",
-        cli::toString(shownBackend(c)), sizeText(largest), quantile(ratios, 0.5), perTessellation,
+        render::toString(shownBackend(c)), sizeText(largest), quantile(ratios, 0.5), perTessellation,
         quantile(extraNs, 0.5), ratios.back() < ratios.front() ? "narrows" : "does not narrow",
         sphere.tessellations.front(), sphere.tessellations.back(), ratios.front(), ratios.back());
 }
@@ -191,21 +191,21 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
     const Size size = referenceSize(c);
     const int finest = sphere.tessellations.back();
     std::string errors;
-    for (cli::BackendKind backend : c.backends) {
+    for (render::BackendKind backend : c.backends) {
         const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, finest, backend, Precision::Highp, size);
         const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, finest, backend, Precision::Mediump, size);
         if (!h || !m) continue;
         errors += fmt::format("{}{} {}: {:.2f} RMS (max {:.0f}) on fully covered pixels against highp's "
                               "{:.2f} (max {:.0f}), {:.2f} against {:.2f} in the highlight",
-                              errors.empty() ? "" : "; ", cli::toString(backend),
-                              backend == cli::BackendKind::Cpu ? "half emulation" : "mediump (real fp16)",
+                              errors.empty() ? "" : "; ", render::toString(backend),
+                              backend == render::BackendKind::Cpu ? "half emulation" : "mediump (real fp16)",
                               m->accuracy.interiorRmse, m->accuracy.interiorMaxError, h->accuracy.interiorRmse,
                               h->accuracy.interiorMaxError, m->accuracy.highlightRmse, h->accuracy.highlightRmse);
     }
     if (errors.empty()) return "";
     std::vector<double> costRatios;
     for (const BenchRow& m : results.rows) {
-        if (m.cell.precision != Precision::Mediump || m.cell.backend == cli::BackendKind::Cpu) continue;
+        if (m.cell.precision != Precision::Mediump || m.cell.backend == render::BackendKind::Cpu) continue;
         const BenchRow* h = findRow(results, m.cell.scene.name, m.cell.mode, m.cell.tessellation, m.cell.backend,
                                     Precision::Highp, m.cell.size, m.cell.interpolation, m.cell.lights);
         if (h && h->timing.medianMs > 0.0) costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
@@ -231,7 +231,7 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
         if (!phongRatios.empty())
             text += fmt::format(" Where the fragment shader dominates (Phong on the sphere at {}, {}), "
                                 "mediump takes a median {:.2f}x highp's time.",
-                                sizeText(largest), cli::toString(shownBackend(c)), quantile(phongRatios, 0.5));
+                                sizeText(largest), render::toString(shownBackend(c)), quantile(phongRatios, 0.5));
     }
     return text + "\n";
 }
@@ -250,7 +250,7 @@ std::string lightCost(const BenchResults& results) {
         "- **What a light costs** (the sphere with {} point lights, {} {}, {}; every count is its "
         "own shader variant, NUM_LIGHTS). Milliseconds each light adds to a frame (least-squares "
         "slope of the median frame time over the light counts), on the {}-light frame:\n",
-        counts, cli::toString(shownBackend(c)), toString(shownPrecision(c)), sizeText(referenceSize(c)), fewest);
+        counts, render::toString(shownBackend(c)), toString(shownPrecision(c)), sizeText(referenceSize(c)), fewest);
     // A cell's cost per light is "measured" only where the most-lights frame and the
     // fewest-lights frame differ by more than the wider of their interquartile ranges.
     struct LightSlope {
@@ -343,7 +343,7 @@ std::string lightCost(const BenchResults& results) {
 
 std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& c = results.config;
-    std::string text = fmt::format("\n### {} ({} {}, {})\n\n", scene.name, cli::toString(shownBackend(c)),
+    std::string text = fmt::format("\n### {} ({} {}, {})\n\n", scene.name, render::toString(shownBackend(c)),
                                    toString(shownPrecision(c)), sizeText(referenceSize(c)));
     const bool lights = scene.lightCounts.size() > 1;
     text += fmt::format("| mode | tessellation | {} | triangles | frame ms median [q1, q3] | first frame ms | RMSE | max | "
@@ -369,7 +369,7 @@ std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
 } // namespace
 
 const BenchRow* findRow(const BenchResults& results, const std::string& scene, ShadingMode mode,
-                        int tessellation, cli::BackendKind backend, Precision precision, Size size,
+                        int tessellation, render::BackendKind backend, Precision precision, Size size,
                         Interpolation interpolation, int lights) {
     for (const BenchRow& row : results.rows) {
         const BenchCell& c = row.cell;
@@ -389,7 +389,7 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     text += "<!-- Generated by `shadelab bench`; do not edit: rerun it. -->\n\n";
     std::string sizes, backends;
     for (Size s : c.sizes) sizes += (sizes.empty() ? "" : ", ") + sizeText(s);
-    for (cli::BackendKind b : c.backends) backends += fmt::format("{}{}", backends.empty() ? "" : ", ", cli::toString(b));
+    for (render::BackendKind b : c.backends) backends += fmt::format("{}{}", backends.empty() ? "" : ", ", render::toString(b));
     text += fmt::format(
         "Generated by `build/shadelab bench{} --out {} --markdown {}` in {:.0f} s on {}. {} cells: scenes ",
         c.quick ? " --quick" : "", outDir.generic_string(), reportPath.generic_string(), results.totalSeconds,

@@ -4,14 +4,14 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <thread>
 
 #include <fmt/format.h>
 
-#include "gpu/renderer.h"
-#include "ref/reference_renderer.h"
+#include "render/scene_renderer.h"
 #include "scene/procedural_scene.h"
 #include "shading/frame.h"
 
@@ -22,14 +22,6 @@ using Clock = std::chrono::steady_clock;
 
 double millisecondsSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-bool isGpu(cli::BackendKind backend) {
-    return backend == cli::BackendKind::Egl || backend == cli::BackendKind::Osmesa;
-}
-
-gpu::Backend gpuBackend(cli::BackendKind backend) {
-    return backend == cli::BackendKind::Osmesa ? gpu::Backend::Osmesa : gpu::Backend::Egl;
 }
 
 Timing summarise(std::vector<std::vector<double>> rounds) {
@@ -47,30 +39,29 @@ Timing summarise(std::vector<std::vector<double>> rounds) {
 }
 
 // The cells of one scene at one tessellation share the uploaded scene; their rounds
-// interleave, so a change in the machine's load falls on all of them alike.
+// interleave, so a change in the machine's load falls on all of them alike. Every backend is
+// driven through render::SceneRenderer, as `render` and `compare` draw: draw() is the timed
+// frame, readBack() is timed apart.
 class GroupRunner {
 public:
     GroupRunner(const BenchConfig& config, const std::vector<BenchCell>& cells,
                 const std::vector<std::size_t>& group, const Scene& framing, BenchResults& results,
-                std::map<cli::BackendKind, std::unique_ptr<gpu::Context>>& contexts,
-                const std::function<void(const std::string&)>& step)
+                render::GpuContexts& contexts, const std::function<void(const std::string&)>& step)
         : config_(config), cells_(cells), group_(group), framing_(framing), results_(results),
           contexts_(contexts), step_(step) {}
 
     void run() {
         const BenchCell& first = cells_[group_.front()];
         const Scene scene = benchSceneAt(first.scene, first.tessellation);
-        std::map<cli::BackendKind, std::unique_ptr<gpu::Renderer>> renderers;
+        // One warm renderer per backend (a GPU one draws every precision: the shader variant
+        // follows the frame) and, on the cpu backend, per precision (double or half).
+        std::map<RendererKey, std::unique_ptr<render::SceneRenderer>> renderers;
         for (std::size_t index : group_) {
             const BenchCell& cell = cells_[index];
-            if (!isGpu(cell.backend) || renderers.count(cell.backend)) continue;
-            auto& context = contexts_[cell.backend];
-            if (!context) {
-                context = gpu::createHeadlessContext(gpuBackend(cell.backend));
-                results_.backendDescriptions[cli::toString(cell.backend)] = context->description();
-            }
-            renderers[cell.backend] = std::make_unique<gpu::Renderer>(*context);
-            renderers[cell.backend]->setScene(scene);
+            if (renderers.count(keyOf(cell))) continue;
+            if (render::isGpu(cell.backend))
+                results_.backendDescriptions[render::toString(cell.backend)] = contexts_.get(cell.backend).description();
+            renderers[keyOf(cell)] = render::makeSceneRenderer(cell.backend, scene, optionsOf(cell), &contexts_);
         }
 
         std::vector<std::vector<std::vector<double>>> rounds(group_.size());
@@ -82,17 +73,15 @@ public:
             const BenchCell& cell = cells_[group_[g]];
             const Frame frame = cellFrame(framing_, cell, config_);
             const auto start = Clock::now();
-            if (isGpu(cell.backend)) {
-                gpu::Renderer fresh(*contexts_[cell.backend]);
-                fresh.setScene(scene);
-                images[g] = fresh.render(frame);
-            } else {
-                images[g] = ref::renderReference(scene, frame, referenceOptions(cell));
+            {
+                const auto fresh = render::makeSceneRenderer(cell.backend, scene, optionsOf(cell), &contexts_);
+                images[g] = fresh->render(frame);
             }
             firstFrameMs[g] = millisecondsSince(start);
-            if (isGpu(cell.backend)) {
-                contexts_[cell.backend]->makeCurrent();
-                for (int i = 0; i < config_.warmup; ++i) renderers[cell.backend]->drawOffscreen(frame, true);
+            if (render::isGpu(cell.backend)) {
+                render::SceneRenderer& renderer = *renderers[keyOf(cell)];
+                renderer.makeCurrent();
+                for (int i = 0; i < config_.warmup; ++i) renderer.draw(frame);
             }
         }
 
@@ -109,9 +98,9 @@ public:
                 step_(fmt::format("{} (round {}/{})", cell.label(), round + 1, config_.repeats));
                 const Frame frame = cellFrame(framing_, cell, config_);
                 std::vector<double>& times = rounds[g].emplace_back();
-                if (isGpu(cell.backend)) {
-                    gpu::Renderer& renderer = *renderers[cell.backend];
-                    contexts_[cell.backend]->makeCurrent(); // egl and osmesa alternate
+                render::SceneRenderer& renderer = *renderers[keyOf(cell)];
+                if (render::isGpu(cell.backend)) {
+                    renderer.makeCurrent(); // egl and osmesa alternate
                     // Untimed: one frame for another cell's framebuffer size; after another
                     // backend's cells (a cpu cell leaves llvmpipe idle for up to seconds) frames
                     // for a while: the first egl cell after the cpu ones measured a Phong
@@ -119,18 +108,18 @@ public:
                     // 2.9 after 200 ms of frames (3 frames were not enough).
                     const bool switched = previousBackend_ != cell.backend;
                     const auto warm = Clock::now();
-                    do renderer.drawOffscreen(frame, true);
+                    do renderer.draw(frame);
                     while (switched && millisecondsSince(warm) < config_.switchWarmupMs);
                     for (int i = 0; i < config_.frames; ++i) {
                         const auto start = Clock::now();
-                        renderer.drawOffscreen(frame, true);
+                        renderer.draw(frame);
                         times.push_back(millisecondsSince(start));
                     }
                     if (round + 1 == config_.repeats) {
                         std::vector<double> readbacks;
                         for (int i = 0; i < 3; ++i) {
                             const auto start = Clock::now();
-                            images[g] = renderer.readOffscreen(frame);
+                            images[g] = renderer.readBack(frame);
                             readbacks.push_back(millisecondsSince(start));
                         }
                         readbackMs[g] = quantile(readbacks, 0.5);
@@ -138,9 +127,10 @@ public:
                 } else {
                     for (int i = 0; i < config_.cpuFrames; ++i) {
                         const auto start = Clock::now();
-                        images[g] = ref::renderReference(scene, frame, referenceOptions(cell));
+                        renderer.draw(frame);
                         times.push_back(millisecondsSince(start));
                     }
+                    images[g] = renderer.readBack(frame);
                 }
                 previousBackend_ = cell.backend;
             }
@@ -163,12 +153,16 @@ public:
     }
 
 private:
-    static ref::RefOptions referenceOptions(const BenchCell& cell) {
+    using RendererKey = std::pair<render::BackendKind, ref::RefPrecision>;
+    static RendererKey keyOf(const BenchCell& cell) {
+        return {cell.backend, render::isGpu(cell.backend) ? ref::RefPrecision::Double : optionsOf(cell).reference.precision};
+    }
+    static render::BackendOptions optionsOf(const BenchCell& cell) {
         // cpu: highp is the double reference (what `--backend cpu` draws), mediump the IEEE
         // half emulation of the fragment shader.
-        ref::RefOptions options;
-        options.precision = cell.precision == Precision::Mediump ? ref::RefPrecision::Half
-                                                                 : ref::RefPrecision::Double;
+        render::BackendOptions options;
+        options.reference.precision = cell.precision == Precision::Mediump ? ref::RefPrecision::Half
+                                                                           : ref::RefPrecision::Double;
         return options;
     }
 
@@ -177,9 +171,9 @@ private:
     const std::vector<std::size_t>& group_;
     const Scene& framing_;
     BenchResults& results_;
-    std::map<cli::BackendKind, std::unique_ptr<gpu::Context>>& contexts_;
+    render::GpuContexts& contexts_;
     const std::function<void(const std::string&)>& step_;
-    std::optional<cli::BackendKind> previousBackend_; // of the cell measured last
+    std::optional<render::BackendKind> previousBackend_; // of the cell measured last
 };
 
 } // namespace
@@ -221,10 +215,10 @@ const ExactImage* BenchResults::exactFor(const BenchCell& cell) const {
     return nullptr;
 }
 
-cli::BackendKind shownBackend(const BenchConfig& config) {
-    for (cli::BackendKind backend : config.backends)
-        if (isGpu(backend)) return backend;
-    return config.backends.empty() ? cli::BackendKind::Cpu : config.backends.front();
+render::BackendKind shownBackend(const BenchConfig& config) {
+    for (render::BackendKind backend : config.backends)
+        if (render::isGpu(backend)) return backend;
+    return config.backends.empty() ? render::BackendKind::Cpu : config.backends.front();
 }
 
 Precision shownPrecision(const BenchConfig& config) {
@@ -272,12 +266,12 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
         ++done;
     };
 
-    std::map<cli::BackendKind, std::unique_ptr<gpu::Context>> contexts;
+    render::GpuContexts contexts;
     for (const BenchScene& scene : config.scenes) {
         const Scene framing = framingScene(scene);
         for (const Size& size : sizesOf(scene, config))
             for (int lights : scene.lightCounts) {
-                BenchCell cell{scene, ShadingMode::Phong, 0, cli::BackendKind::Exact, Precision::Highp,
+                BenchCell cell{scene, ShadingMode::Phong, 0, render::BackendKind::Exact, Precision::Highp,
                                Interpolation::Perspective, size, lights};
                 step(fmt::format("exact {} {}x{}{}", scene.name, size.width, size.height,
                                  lights != 1 ? fmt::format(" {} lights", lights) : ""));

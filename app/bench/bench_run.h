@@ -55,7 +55,7 @@ struct BenchResults {
 
 // What the charts, the contact sheet and the report's reading look at: the first GPU backend
 // (cpu if none), highp (if measured), the middle size.
-cli::BackendKind shownBackend(const BenchConfig& config);
+render::BackendKind shownBackend(const BenchConfig& config);
 Precision shownPrecision(const BenchConfig& config);
 Size referenceSize(const BenchConfig& config);
 bool isShown(const BenchConfig& config, const BenchCell& cell); // backend, precision and size

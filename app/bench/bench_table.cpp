@@ -21,7 +21,7 @@ const std::vector<Column>& benchColumns() {
          [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.tessellation); }},
         {"triangles", "triangles drawn", [](const BenchRow& r) { return integer(r.triangles); }},
         {"backend", "egl, osmesa (llvmpipe) or cpu (the reference)",
-         [](const BenchRow& r) -> CellValue { return std::string(cli::toString(r.cell.backend)); }},
+         [](const BenchRow& r) -> CellValue { return std::string(render::toString(r.cell.backend)); }},
         {"precision", "fragment precision: highp, or mediump (llvmpipe: real fp16; cpu: the half emulation)",
          [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.precision)); }},
         {"interpolation", "perspective (GL's) or screen (the lecture's distortion)",
@@ -107,7 +107,7 @@ nlohmann::json jsonDocument(const BenchResults& results) {
     for (const Size& size : config.sizes) sizes.push_back(fmt::format("{}x{}", size.width, size.height));
     json modes = json::array(), backends = json::array(), precisions = json::array();
     for (ShadingMode mode : config.modes) modes.push_back(toString(mode));
-    for (cli::BackendKind backend : config.backends) backends.push_back(cli::toString(backend));
+    for (render::BackendKind backend : config.backends) backends.push_back(render::toString(backend));
     for (Precision precision : config.precisions) precisions.push_back(toString(precision));
     document["config"] = {{"quick", config.quick},        {"scenes", scenes},
                           {"modes", modes},               {"backends", backends},

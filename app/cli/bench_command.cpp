@@ -27,7 +27,7 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/image_io.h"
-#include "gpu/platform/context.h"
+#include "render/scene_renderer.h"
 
 namespace shadelab::cli {
 namespace fs = std::filesystem;
@@ -178,10 +178,11 @@ struct BenchCommand {
         const bench::BenchConfig c = config();
         // What can fail is tried before the long run: the output folder, every GPU backend.
         prepareOut(out);
-        for (BackendKind backend : c.backends)
-            if (backend != BackendKind::Cpu)
-                gpu::createHeadlessContext(backend == BackendKind::Osmesa ? gpu::Backend::Osmesa
-                                                                          : gpu::Backend::Egl);
+        {
+            render::GpuContexts probe; // started and stopped: the run starts its own
+            for (BackendKind backend : c.backends)
+                if (render::isGpu(backend)) probe.get(backend);
+        }
         const std::size_t cellCount = bench::expandMatrix(c).size();
         std::cerr << fmt::format("shadelab bench: {} cells, {} round(s) each, into {}\n", cellCount,
                                  c.repeats, fs::path(out).string());

@@ -11,5 +11,7 @@ namespace shadelab::cli {
 // Accepts exactly one of `names`; help shows them as {a,b,c}. A refusal reads
 // "--mode: 'phnog' is not one of flat, gouraud, phong or all; did you mean 'phong'?".
 CLI::Validator oneOf(std::vector<std::string> names);
+// --backend and --against: render::parseBackendName's refusal, the one every command prints.
+CLI::Validator backendName();
 
 } // namespace shadelab::cli

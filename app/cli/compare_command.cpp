@@ -39,10 +39,11 @@ struct CompareCommand {
         if (options.backend == against)
             throw Error("--against {}: compares {} with itself; pick another backend", against,
                         options.backend);
-        const BackendOptions backendOptions = toBackendOptions(options, {toBackend(options), parseBackend(against)});
+        const BackendKind againstKind = render::parseBackendName(against, "--against");
+        const BackendOptions backendOptions = toBackendOptions(options, {toBackend(options), againstKind});
         const Scene scene = loadScene(options);
-        auto first = makeSceneRenderer(toBackend(options), scene, backendOptions);
-        auto second = makeSceneRenderer(parseBackend(against), scene, backendOptions);
+        auto first = render::makeSceneRenderer(toBackend(options), scene, backendOptions);
+        auto second = render::makeSceneRenderer(againstKind, scene, backendOptions);
         // The clear colour as both sides store it (llvmpipe's unorm8 rounding, which the
         // reference reproduces): what "nothing drawn" looks like, for the coverage counts.
         const Rgba8 background = ref::writeColor(settings.background);
@@ -95,7 +96,7 @@ Command addCompareCommand(CLI::App& app) {
     addRenderOptions(*sub, command->options, DrawTarget::Headless,
                      "the first renderer: egl, osmesa, cpu or exact");
     sub->add_option("--against", command->against, "the second renderer: egl, osmesa, cpu or exact")
-        ->check(oneOf(backendNames()))
+        ->check(backendName())
         ->capture_default_str();
     sub->add_option("--save", command->save,
                     "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)");

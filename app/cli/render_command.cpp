@@ -38,7 +38,7 @@ int RenderCommand::run() const {
         throw Error("-o {}: the output must be a .png file", output);
     const BackendOptions backendOptions = toBackendOptions(options, {toBackend(options)});
     const Scene scene = loadScene(options);
-    auto renderer = makeSceneRenderer(toBackend(options), scene, backendOptions);
+    auto renderer = render::makeSceneRenderer(toBackend(options), scene, backendOptions);
 
     // Every image is rendered before any is written: a failure leaves no partial set behind.
     std::vector<std::pair<fs::path, Image>> images;

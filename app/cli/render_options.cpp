@@ -64,11 +64,6 @@ std::vector<ShadingMode> parseModes(const std::string& mode) {
     return {ShadingMode::Phong};
 }
 
-const std::vector<std::string>& backendNames() {
-    static const std::vector<std::string> names = {"egl", "osmesa", "cpu", "exact"};
-    return names;
-}
-
 void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, const std::string& backendHelp) {
     // One model: a second is a mistake, not an override (the other options' last one wins).
     command.add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere")
@@ -77,7 +72,7 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, co
                        "instead of MODEL, a scene from a formula: sphere:S[xR], torus:M[xN], "
                        "plane:N (textured), teapot:N or cube");
     if (target == DrawTarget::Headless) {
-        command.add_option("--backend", o.backend, backendHelp)->check(oneOf(backendNames()))->capture_default_str();
+        command.add_option("--backend", o.backend, backendHelp)->check(backendName())->capture_default_str();
         command.add_option("--samples", o.samples,
                            "the exact backend's N x N ray-cast samples per pixel (default 4)");
         command.add_option("--reference-precision", o.referencePrecision,
@@ -180,7 +175,7 @@ RenderSettings toSettings(const RenderOptions& o) {
     return s;
 }
 
-BackendKind toBackend(const RenderOptions& o) { return parseBackend(o.backend); }
+BackendKind toBackend(const RenderOptions& o) { return render::parseBackendName(o.backend, "--backend"); }
 
 ref::RefOptions toReferenceOptions(const RenderOptions& o) {
     ref::RefOptions options;
@@ -195,9 +190,10 @@ BackendOptions toBackendOptions(const RenderOptions& o, const std::vector<Backen
     const auto drawsWith = [&](BackendKind kind) {
         return std::find(drawnBy.begin(), drawnBy.end(), kind) != drawnBy.end();
     };
-    const std::string backends = drawnBy.size() == 1 ? std::string("--backend ") + toString(drawnBy[0])
-                                                     : fmt::format("--backend {} --against {}", toString(drawnBy[0]),
-                                                                   toString(drawnBy[1]));
+    const std::string backends = drawnBy.size() == 1
+                                     ? std::string("--backend ") + render::toString(drawnBy[0])
+                                     : fmt::format("--backend {} --against {}", render::toString(drawnBy[0]),
+                                                   render::toString(drawnBy[1]));
     if (o.samples && !drawsWith(BackendKind::Exact))
         throw Error("--samples {}: only the exact backend takes samples, and {} does not draw with it",
                     *o.samples, backends);

@@ -9,11 +9,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli/backends.h"
+#include "render/scene_renderer.h"
 #include "scene/scene.h"
 #include "shading/settings.h"
 
 namespace shadelab::cli {
+
+using render::BackendKind;
+using render::BackendOptions;
 
 struct RenderOptions {
     std::string model; // empty: the built-in default scene
@@ -44,8 +47,6 @@ void addRenderOptions(CLI::App& command, RenderOptions& options, DrawTarget targ
                       const std::string& backendHelp = "egl (surfaceless), osmesa, cpu (the "
                                                        "reference pipeline), or exact (ray-cast "
                                                        "ground truth of --procedural scenes)");
-// The backend names --backend and compare's --against accept.
-const std::vector<std::string>& backendNames();
 // --mode for commands that render one or all modes.
 void addModeOption(CLI::App& command, std::string& mode);
 std::vector<ShadingMode> parseModes(const std::string& mode); // "flat" ... or "all"

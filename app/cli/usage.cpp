@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "cli/suggest.h"
+#include "core/suggest.h"
 #include "core/build_info.h"
 #include "core/error.h"
 #include "core/text.h"

@@ -168,7 +168,7 @@ TEST(BenchExact, ExactImageIsDeterministic) {
     const bench::BenchConfig config = bench::quickConfig();
     const bench::BenchScene& sphere = config.scenes.front();
     const Scene framing = bench::framingScene(sphere);
-    bench::BenchCell cell{sphere, ShadingMode::Phong, 0, cli::BackendKind::Exact, Precision::Highp,
+    bench::BenchCell cell{sphere, ShadingMode::Phong, 0, render::BackendKind::Exact, Precision::Highp,
                           Interpolation::Perspective, config.sizes.front()};
     const Frame frame = bench::cellFrame(framing, cell, config);
     exact::ExactOptions one, three;

@@ -33,7 +33,7 @@ TEST(BenchMatrix, SeveralLightsAreTheOneLightTurnedAboutTheViewAxis) {
     const BenchConfig config = quickConfig();
     const BenchScene scene = benchScene("lights");
     const Scene framing = framingScene(scene);
-    BenchCell cell{scene, ShadingMode::Phong, 16, cli::BackendKind::Egl, Precision::Highp,
+    BenchCell cell{scene, ShadingMode::Phong, 16, render::BackendKind::Egl, Precision::Highp,
                    Interpolation::Perspective, config.sizes.front(), 1};
     const Frame single = cellFrame(framing, cell, config);
     ASSERT_EQ(single.lights.size(), 1u);

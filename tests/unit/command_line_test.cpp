@@ -11,7 +11,7 @@
 
 #include "cli/commands.h"
 #include "cli/render_options.h"
-#include "cli/suggest.h"
+#include "core/suggest.h"
 #include "cli/usage.h"
 #include "core/error.h"
 

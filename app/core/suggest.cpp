@@ -1,11 +1,11 @@
-#include "cli/suggest.h"
+#include "core/suggest.h"
 
 #include <algorithm>
 #include <cctype>
 
 #include <fmt/format.h>
 
-namespace shadelab::cli {
+namespace shadelab {
 
 std::size_t editDistance(std::string_view a, std::string_view b) {
     const auto same = [](char x, char y) {
@@ -68,4 +68,4 @@ std::string joinChoices(const std::vector<std::string>& names, std::string_view 
     return text;
 }
 
-} // namespace shadelab::cli
+} // namespace shadelab

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace shadelab::cli {
+namespace shadelab {
 
 // Edits (insert, delete, substitute, swap neighbours) that turn `a` into `b`, case ignored.
 std::size_t editDistance(std::string_view a, std::string_view b);
@@ -23,4 +23,4 @@ std::string didYouMean(std::string_view typed, const std::vector<std::string>& c
 // "a, b, c or d".
 std::string joinChoices(const std::vector<std::string>& names, std::string_view last = "or");
 
-} // namespace shadelab::cli
+} // namespace shadelab

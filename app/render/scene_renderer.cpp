@@ -1,0 +1,90 @@
+#include "render/scene_renderer.h"
+
+#include "gpu/renderer.h"
+
+namespace shadelab::render {
+namespace {
+
+gpu::Backend gpuBackend(BackendKind kind) { return kind == BackendKind::Osmesa ? gpu::Backend::Osmesa : gpu::Backend::Egl; }
+
+class GpuSceneRenderer final : public SceneRenderer {
+public:
+    // `owned` is null when `context` belongs to a GpuContexts.
+    GpuSceneRenderer(std::unique_ptr<gpu::Context> owned, gpu::Context& context, const Scene& scene)
+        : owned_(std::move(owned)), context_(context), renderer_(context_),
+          description_(std::string(context_.backendName()) + ": " + context_.description()) {
+        renderer_.setScene(scene);
+    }
+    void makeCurrent() const override { context_.makeCurrent(); }
+    void draw(const Frame& frame) override { renderer_.drawOffscreen(frame, true); }
+    Image readBack(const Frame& frame) override { return renderer_.readOffscreen(frame); }
+    std::string description() const override { return description_; }
+
+private:
+    std::unique_ptr<gpu::Context> owned_;
+    gpu::Context& context_;
+    gpu::Renderer renderer_;
+    std::string description_;
+};
+
+class CpuSceneRenderer final : public SceneRenderer {
+public:
+    CpuSceneRenderer(const Scene& scene, const ref::RefOptions& options) : scene_(scene), options_(options) {}
+    void draw(const Frame& frame) override { image_ = ref::renderReference(scene_, frame, options_); }
+    Image readBack(const Frame&) override { return image_; }
+    std::string description() const override {
+        const char* precision = options_.precision == ref::RefPrecision::Float  ? "float"
+                                : options_.precision == ref::RefPrecision::Half ? "half (mediump)"
+                                                                                : "double";
+        return std::string("cpu: shadelab's reference pipeline, ") + precision;
+    }
+
+private:
+    const Scene& scene_;
+    ref::RefOptions options_;
+    Image image_;
+};
+
+class ExactSceneRenderer final : public SceneRenderer {
+public:
+    ExactSceneRenderer(const Scene& scene, const exact::ExactOptions& options) : scene_(scene), options_(options) {
+        exact::requireAnalyticSurfaces(scene_);
+    }
+    void draw(const Frame& frame) override { image_ = exact::renderExact(scene_, frame, options_); }
+    Image readBack(const Frame&) override { return image_; }
+    std::string description() const override {
+        return "exact: ray-cast analytic surfaces in double, " + std::to_string(options_.samplesPerAxis) + "x" +
+               std::to_string(options_.samplesPerAxis) + " samples per pixel";
+    }
+
+private:
+    const Scene& scene_;
+    exact::ExactOptions options_;
+    Image image_;
+};
+
+} // namespace
+
+gpu::Context& GpuContexts::get(BackendKind kind) {
+    auto& context = contexts_[kind];
+    if (!context) context = gpu::createHeadlessContext(gpuBackend(kind));
+    return *context;
+}
+
+std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& scene, const BackendOptions& options,
+                                                 GpuContexts* shared) {
+    switch (kind) {
+    case BackendKind::Egl:
+    case BackendKind::Osmesa: {
+        if (shared) return std::make_unique<GpuSceneRenderer>(nullptr, shared->get(kind), scene);
+        auto owned = gpu::createHeadlessContext(gpuBackend(kind));
+        gpu::Context& context = *owned;
+        return std::make_unique<GpuSceneRenderer>(std::move(owned), context, scene);
+    }
+    case BackendKind::Cpu: return std::make_unique<CpuSceneRenderer>(scene, options.reference);
+    case BackendKind::Exact: return std::make_unique<ExactSceneRenderer>(scene, options.exact);
+    }
+    return nullptr;
+}
+
+} // namespace shadelab::render

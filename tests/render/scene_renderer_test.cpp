@@ -1,0 +1,72 @@
+// The one renderer interface (app/render/scene_renderer.h): every backend, made by name through
+// the registry, draws the same way; draw() then readBack() is render(); a GPU renderer on a
+// shared context draws what one on its own context draws.
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "gpu/platform/context.h"
+#include "render/scene_renderer.h"
+#include "scene/builtin_scene.h"
+#include "scene/procedural_scene.h"
+
+namespace shadelab {
+namespace {
+
+Frame frameOf(const Scene& scene) {
+    RenderSettings settings;
+    settings.width = 96;
+    settings.height = 72;
+    settings.mode = ShadingMode::Phong;
+    return resolveFrame(scene, settings);
+}
+
+TEST(SceneRenderer, EveryBackendDrawsThroughTheOneInterface) {
+    const Scene scene = proceduralScene("sphere:16");
+    const Frame frame = frameOf(scene);
+    for (const std::string& name : render::backendNames()) {
+        const render::BackendKind kind = render::parseBackendName(name, "test");
+        if (kind == render::BackendKind::Osmesa && !gpu::backendCompiledIn(gpu::Backend::Osmesa)) continue;
+        SCOPED_TRACE(name);
+        render::BackendOptions options;
+        options.exact.samplesPerAxis = 1;
+        const auto renderer = render::makeSceneRenderer(kind, scene, options);
+        EXPECT_EQ(renderer->description().rfind(name + ": ", 0), 0u) << renderer->description();
+        const Image rendered = renderer->render(frame);
+        ASSERT_EQ(rendered.width(), 96);
+        ASSERT_EQ(rendered.height(), 72);
+        // The sphere is drawn in the middle, the clear colour is in the corner.
+        EXPECT_EQ(rendered.at(48, 36).a, 255);
+        EXPECT_NE(rendered.at(48, 36), rendered.at(0, 0));
+        // render() is draw() then readBack(): what the bench times and reads apart.
+        renderer->makeCurrent();
+        renderer->draw(frame);
+        EXPECT_EQ(renderer->readBack(frame), rendered);
+    }
+}
+
+TEST(SceneRenderer, ASharedContextDrawsWhatAnOwnContextDraws) {
+    const Scene scene = builtinScene();
+    const Frame frame = frameOf(scene);
+    render::GpuContexts shared;
+    const Image own = render::makeSceneRenderer(render::BackendKind::Egl, scene)->render(frame);
+    const auto first = render::makeSceneRenderer(render::BackendKind::Egl, scene, {}, &shared);
+    const auto second = render::makeSceneRenderer(render::BackendKind::Egl, scene, {}, &shared);
+    EXPECT_EQ(first->render(frame), own);
+    EXPECT_EQ(second->render(frame), own);
+    EXPECT_EQ(&shared.get(render::BackendKind::Egl), &shared.get(render::BackendKind::Egl)); // one context
+}
+
+TEST(BackendNames, OneParserWithOneRefusal) {
+    EXPECT_EQ(render::parseBackendName("osmesa", "--backend"), render::BackendKind::Osmesa);
+    try {
+        render::parseBackendName("osmsa", "--backends");
+        ADD_FAILURE() << "osmsa was accepted";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "--backends: 'osmsa' is not one of egl, osmesa, cpu or exact; did you mean 'osmesa'?");
+    }
+    EXPECT_EQ(render::backendNameProblem("cpu"), "");
+    EXPECT_EQ(render::backendNameProblem("gpu"), "'gpu' is not one of egl, osmesa, cpu or exact; did you mean 'cpu'?");
+}
+
+} // namespace
+} // namespace shadelab
