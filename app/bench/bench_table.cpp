@@ -9,67 +9,128 @@
 namespace shadelab::bench {
 namespace {
 
+using nlohmann::json;
+
 CellValue integer(std::size_t value) { return static_cast<long long>(value); }
+
+// The row's value of the column as T, or an Error naming the row and the key.
+template <typename T> T as(const json* value, const ColumnReader& reader) {
+    if (!value) throw Error("{}: no \"{}\"", reader.where, reader.key);
+    try {
+        return value->get<T>();
+    } catch (const json::exception&) {
+        throw Error("{}: \"{}\" is {}, not the expected type", reader.where, reader.key, value->dump());
+    }
+}
+
+// Reads a column straight into a member of the row.
+#define SHADELAB_READ(member, type) [](BenchRow& r, const json* v, const ColumnReader& c) { r.member = as<type>(v, c); }
 
 } // namespace
 
 const std::vector<Column>& benchColumns() {
     static const std::vector<Column> columns = {
-        {"scene", "procedural shape", [](const BenchRow& r) -> CellValue { return r.cell.scene.name; }},
-        {"mode", "flat, gouraud or phong", [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.mode)); }},
+        {"scene", "procedural shape", [](const BenchRow& r) -> CellValue { return r.cell.scene.name; },
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             const std::string name = as<std::string>(v, c);
+             const auto scene = std::find_if(c.config.scenes.begin(), c.config.scenes.end(),
+                                             [&](const BenchScene& s) { return s.name == name; });
+             if (scene == c.config.scenes.end()) throw Error("{}: scene '{}' is not in config.scenes", c.where, name);
+             r.cell.scene = *scene;
+         }},
+        {"mode", "flat, gouraud or phong", [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.mode)); },
+         [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.mode = parseMode(as<std::string>(v, c), c.where); }},
         {"tessellation", "segments around (sphere, torus), quads per side (plane, teapot patch)",
-         [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.tessellation); }},
-        {"triangles", "triangles drawn", [](const BenchRow& r) { return integer(r.triangles); }},
+         [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.tessellation); },
+         SHADELAB_READ(cell.tessellation, int)},
+        {"triangles", "triangles drawn", [](const BenchRow& r) { return integer(r.triangles); },
+         SHADELAB_READ(triangles, std::size_t)},
         {"backend", "egl, osmesa (llvmpipe) or cpu (the reference)",
-         [](const BenchRow& r) -> CellValue { return std::string(render::toString(r.cell.backend)); }},
+         [](const BenchRow& r) -> CellValue { return std::string(render::toString(r.cell.backend)); },
+         [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.backend = parseBackend(as<std::string>(v, c), c.where); }},
         {"precision", "fragment precision: highp, or mediump (llvmpipe: real fp16; cpu: the half emulation)",
-         [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.precision)); }},
+         [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.precision)); },
+         [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.precision = parsePrecision(as<std::string>(v, c), c.where); }},
         {"interpolation", "perspective (GL's) or screen (the lecture's distortion)",
-         [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.interpolation)); }},
+         [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.interpolation)); },
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             r.cell.interpolation = parseInterpolation(as<std::string>(v, c), c.where);
+         }},
         {"lights", "point lights, each shader variant compiled for exactly that many (NUM_LIGHTS)",
-         [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.lights); }},
-        {"width", "image width", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.width); }},
-        {"height", "image height", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.height); }},
-        {"frames", "timed frames over all rounds", [](const BenchRow& r) { return integer(r.timing.framesMs.size()); }},
+         [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.lights); },
+         // Files written before the lights study have no "lights": one light.
+         [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.lights = v ? as<int>(v, c) : 1; }},
+        {"width", "image width", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.width); },
+         SHADELAB_READ(cell.size.width, int)},
+        {"height", "image height", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.height); },
+         SHADELAB_READ(cell.size.height, int)},
+        {"frames", "timed frames over all rounds", [](const BenchRow& r) { return integer(r.timing.framesMs.size()); },
+         // The single frames are not in the file, only how many there were (each is given the
+         // median once the row is read).
+         [](BenchRow& r, const json* v, const ColumnReader& c) { r.timing.framesMs.resize(as<std::size_t>(v, c)); }},
         {"frame_ms_median", "median warm frame time (GPU: draw + glFinish, no readback)",
-         [](const BenchRow& r) -> CellValue { return r.timing.medianMs; }},
-        {"frame_ms_q1", "first quartile of the frame times", [](const BenchRow& r) -> CellValue { return r.timing.q1Ms; }},
-        {"frame_ms_q3", "third quartile of the frame times", [](const BenchRow& r) -> CellValue { return r.timing.q3Ms; }},
-        {"frame_ms_min", "fastest frame", [](const BenchRow& r) -> CellValue { return r.timing.minMs; }},
-        {"frame_ms_max", "slowest frame", [](const BenchRow& r) -> CellValue { return r.timing.maxMs; }},
+         [](const BenchRow& r) -> CellValue { return r.timing.medianMs; }, SHADELAB_READ(timing.medianMs, double)},
+        {"frame_ms_q1", "first quartile of the frame times", [](const BenchRow& r) -> CellValue { return r.timing.q1Ms; },
+         SHADELAB_READ(timing.q1Ms, double)},
+        {"frame_ms_q3", "third quartile of the frame times", [](const BenchRow& r) -> CellValue { return r.timing.q3Ms; },
+         SHADELAB_READ(timing.q3Ms, double)},
+        {"frame_ms_min", "fastest frame", [](const BenchRow& r) -> CellValue { return r.timing.minMs; },
+         SHADELAB_READ(timing.minMs, double)},
+        {"frame_ms_max", "slowest frame", [](const BenchRow& r) -> CellValue { return r.timing.maxMs; },
+         SHADELAB_READ(timing.maxMs, double)},
         {"round_median_ms_min", "lowest of the per-round medians",
-         [](const BenchRow& r) -> CellValue { return quantile(r.timing.roundMediansMs, 0.0); }},
+         [](const BenchRow& r) -> CellValue { return quantile(r.timing.roundMediansMs, 0.0); },
+         // The file keeps the lowest and the highest round median: read back as two rounds.
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             r.timing.roundMediansMs.resize(2);
+             r.timing.roundMediansMs[0] = as<double>(v, c);
+         }},
         {"round_median_ms_max", "highest of the per-round medians",
-         [](const BenchRow& r) -> CellValue { return quantile(r.timing.roundMediansMs, 1.0); }},
+         [](const BenchRow& r) -> CellValue { return quantile(r.timing.roundMediansMs, 1.0); },
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             r.timing.roundMediansMs.resize(2);
+             r.timing.roundMediansMs[1] = as<double>(v, c);
+         }},
         {"readback_ms_median", "GPU: glReadPixels + row flip, timed apart (cpu: 0)",
-         [](const BenchRow& r) -> CellValue { return r.timing.readbackMedianMs; }},
+         [](const BenchRow& r) -> CellValue { return r.timing.readbackMedianMs; },
+         SHADELAB_READ(timing.readbackMedianMs, double)},
         {"first_frame_ms", "a fresh renderer's first image, shader compilation and upload included",
-         [](const BenchRow& r) -> CellValue { return r.timing.firstFrameMs; }},
+         [](const BenchRow& r) -> CellValue { return r.timing.firstFrameMs; }, SHADELAB_READ(timing.firstFrameMs, double)},
         {"covered_pixels", "pixels drawn (alpha > 0): the fragments that land",
-         [](const BenchRow& r) { return integer(r.coveredPixels); }},
-        {"triangles_per_s", "triangles / median frame time", [](const BenchRow& r) -> CellValue { return r.trianglesPerSecond(); }},
-        {"fragments_per_s", "covered pixels / median frame time", [](const BenchRow& r) -> CellValue { return r.fragmentsPerSecond(); }},
+         [](const BenchRow& r) { return integer(r.coveredPixels); }, SHADELAB_READ(coveredPixels, std::size_t)},
+        {"triangles_per_s", "triangles / median frame time", [](const BenchRow& r) -> CellValue { return r.trianglesPerSecond(); },
+         nullptr},
+        {"fragments_per_s", "covered pixels / median frame time", [](const BenchRow& r) -> CellValue { return r.fragmentsPerSecond(); },
+         nullptr},
         {"rmse", "RMS error against the exact image over the footprint, 8-bit steps",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.rmse; }},
-        {"max_error", "largest channel error, 8-bit steps", [](const BenchRow& r) -> CellValue { return r.accuracy.maxError; }},
+         [](const BenchRow& r) -> CellValue { return r.accuracy.rmse; }, SHADELAB_READ(accuracy.rmse, double)},
+        {"max_error", "largest channel error, 8-bit steps", [](const BenchRow& r) -> CellValue { return r.accuracy.maxError; },
+         SHADELAB_READ(accuracy.maxError, double)},
         {"p99_error", "99th percentile of the per-pixel error, 8-bit steps",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.p99Error; }},
+         [](const BenchRow& r) -> CellValue { return r.accuracy.p99Error; }, SHADELAB_READ(accuracy.p99Error, double)},
         {"highlight_rmse", "RMS error where the exact specular weighting >= 0.1",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.highlightRmse; }},
-        {"highlight_pixels", "pixels in the highlight region", [](const BenchRow& r) { return integer(r.accuracy.highlightPixels); }},
+         [](const BenchRow& r) -> CellValue { return r.accuracy.highlightRmse; },
+         SHADELAB_READ(accuracy.highlightRmse, double)},
+        {"highlight_pixels", "pixels in the highlight region", [](const BenchRow& r) { return integer(r.accuracy.highlightPixels); },
+         SHADELAB_READ(accuracy.highlightPixels, std::size_t)},
         {"interior_rmse", "RMS error on pixels the surface covers fully (no edges)",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.interiorRmse; }},
+         [](const BenchRow& r) -> CellValue { return r.accuracy.interiorRmse; },
+         SHADELAB_READ(accuracy.interiorRmse, double)},
         {"interior_max_error", "largest channel error on those pixels",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.interiorMaxError; }},
+         [](const BenchRow& r) -> CellValue { return r.accuracy.interiorMaxError; },
+         SHADELAB_READ(accuracy.interiorMaxError, double)},
         {"silhouette_mismatch_pixels", "pixels drawn but under half covered in the exact image, or the reverse",
-         [](const BenchRow& r) { return integer(r.accuracy.silhouetteMismatchPixels); }},
+         [](const BenchRow& r) { return integer(r.accuracy.silhouetteMismatchPixels); },
+         SHADELAB_READ(accuracy.silhouetteMismatchPixels, std::size_t)},
         {"silhouette_mismatch_percent", "the same, % of the footprint",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.silhouetteMismatchPercent(); }},
+         [](const BenchRow& r) -> CellValue { return r.accuracy.silhouetteMismatchPercent(); }, nullptr},
         {"footprint_pixels", "pixels the exact image or the render covers",
-         [](const BenchRow& r) { return integer(r.accuracy.footprintPixels); }},
+         [](const BenchRow& r) { return integer(r.accuracy.footprintPixels); },
+         SHADELAB_READ(accuracy.footprintPixels, std::size_t)},
     };
     return columns;
 }
+#undef SHADELAB_READ
 
 std::string csvText(const BenchResults& results) {
     std::string text;
@@ -213,48 +274,20 @@ BenchResults resultsFromJson(const json& document) {
 
     for (const json& row : field<json>(document, "rows", "top level")) {
         const std::string where = fmt::format("rows[{}]", results.rows.size());
+        if (!row.is_object()) throw Error("{}: not an object", where);
         BenchRow r;
-        const std::string sceneName = field<std::string>(row, "scene", where);
-        const auto scene = std::find_if(config.scenes.begin(), config.scenes.end(),
-                                        [&](const BenchScene& s) { return s.name == sceneName; });
-        if (scene == config.scenes.end()) throw Error("{}: scene '{}' is not in config.scenes", where, sceneName);
-        r.cell.scene = *scene;
-        r.cell.mode = parseMode(field<std::string>(row, "mode", where), where);
-        r.cell.tessellation = field<int>(row, "tessellation", where);
-        r.cell.backend = parseBackend(field<std::string>(row, "backend", where), where);
-        r.cell.precision = parsePrecision(field<std::string>(row, "precision", where), where);
-        r.cell.interpolation = parseInterpolation(field<std::string>(row, "interpolation", where), where);
-        r.cell.size = {field<int>(row, "width", where), field<int>(row, "height", where)};
-        r.cell.lights = row.contains("lights") ? field<int>(row, "lights", where) : 1;
+        // Every column the table writes is read back by the same table.
+        for (const Column& column : benchColumns()) {
+            if (!column.read) continue;
+            const auto it = row.find(column.name);
+            column.read(r, it == row.end() ? nullptr : &*it, ColumnReader{where, column.name, config});
+        }
+        std::fill(r.timing.framesMs.begin(), r.timing.framesMs.end(), r.timing.medianMs);
         if (!listed) { // older files: the lists in the order the rows first use them
             appendOnce(config.modes, r.cell.mode);
             appendOnce(config.backends, r.cell.backend);
             appendOnce(config.precisions, r.cell.precision);
         }
-        r.triangles = field<std::size_t>(row, "triangles", where);
-        r.coveredPixels = field<std::size_t>(row, "covered_pixels", where);
-        Timing& t = r.timing;
-        t.medianMs = field<double>(row, "frame_ms_median", where);
-        t.q1Ms = field<double>(row, "frame_ms_q1", where);
-        t.q3Ms = field<double>(row, "frame_ms_q3", where);
-        t.minMs = field<double>(row, "frame_ms_min", where);
-        t.maxMs = field<double>(row, "frame_ms_max", where);
-        t.roundMediansMs = {field<double>(row, "round_median_ms_min", where),
-                            field<double>(row, "round_median_ms_max", where)};
-        // The single frames are not in the file, only how many there were.
-        t.framesMs.assign(field<std::size_t>(row, "frames", where), t.medianMs);
-        t.readbackMedianMs = field<double>(row, "readback_ms_median", where);
-        t.firstFrameMs = field<double>(row, "first_frame_ms", where);
-        Accuracy& a = r.accuracy;
-        a.rmse = field<double>(row, "rmse", where);
-        a.maxError = field<double>(row, "max_error", where);
-        a.p99Error = field<double>(row, "p99_error", where);
-        a.highlightRmse = field<double>(row, "highlight_rmse", where);
-        a.highlightPixels = field<std::size_t>(row, "highlight_pixels", where);
-        a.interiorRmse = field<double>(row, "interior_rmse", where);
-        a.interiorMaxError = field<double>(row, "interior_max_error", where);
-        a.silhouetteMismatchPixels = field<std::size_t>(row, "silhouette_mismatch_pixels", where);
-        a.footprintPixels = field<std::size_t>(row, "footprint_pixels", where);
         results.rows.push_back(std::move(r));
     }
     for (const json& entry : field<json>(document, "exact_images", "top level")) {

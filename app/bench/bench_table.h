@@ -13,10 +13,22 @@ namespace shadelab::bench {
 
 using CellValue = std::variant<std::string, long long, double>;
 
+// What reading a row back needs besides its value: where it is (for messages), and the file's
+// config (a row names its scene, which the config describes).
+struct ColumnReader {
+    std::string where; // "rows[3]"
+    const char* key;   // the column's name
+    const BenchConfig& config;
+};
+
+// A column of bench.csv and bench.json, written by `value` and read back (`bench --from`) by
+// `read`, which is given the row's value or null where the row has none (files from before a
+// column existed); `read` is null for a column computed from others.
 struct Column {
     const char* name;
     const char* meaning; // for docs and --help
     CellValue (*value)(const BenchRow& row);
+    void (*read)(BenchRow& row, const nlohmann::json* value, const ColumnReader& reader);
 };
 
 const std::vector<Column>& benchColumns();

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <memory>
 #include <thread>
 
@@ -13,7 +14,9 @@
 #include "ref/color_output.h"
 #include "ref/texture_sampling.h"
 #include "ref/vertex_processing.h"
+#include "shading/draw_plan.h"
 #include "shading/lighting.h"
+#include "shading/surface.h"
 
 namespace shadelab::exact {
 namespace {
@@ -25,6 +28,7 @@ struct PreparedInstance {
     AnalyticSurface surface;
     const Material* material = nullptr;
     const ref::TextureSampler* texture = nullptr; // null: untextured
+    std::optional<dvec4> vertexColor;              // COLOR_0, the same at every vertex (requireAnalyticSurfaces)
     dmat4 modelFromEye{1.0};
     dmat3 normalEyeFromModel{1.0};
 };
@@ -65,7 +69,8 @@ public:
             prepared.material = &scene.materialOf(mesh);
             prepared.modelFromEye = glm::inverse(matrices.eyeFromModel);
             prepared.normalEyeFromModel = matrices.normalEyeFromModel;
-            if (ref::drawIsTextured(mesh, *prepared.material))
+            if (!mesh.colors.empty()) prepared.vertexColor = dvec4(mesh.colors.front());
+            if (drawIsTextured(mesh, *prepared.material))
                 prepared.texture = &textureFor(scene, prepared.material->baseColorTexture);
             if (prepared.surface.kind == AnalyticSurface::Kind::Teapot)
                 teapot_ = &TeapotIntersector::shared();
@@ -184,25 +189,22 @@ private:
             // the GPU path does (no flip towards the eye).
             if (!material.doubleSided && glm::dot(normalEye, directionEye) > 0.0) continue;
 
-            // surface.glsl: baseColorFactor x texture, then alphaMode.
-            dvec4 texel = dvec4(material.baseColorFactor);
+            // surface.glsl's sampleTexelColor(), the one material function (shading/surface.h).
+            std::optional<dvec4> texture;
             if (instance.texture)
-                texel *= instance.texture->sample(hit.texcoord.x, hit.texcoord.y,
-                                                  -std::numeric_limits<double>::infinity());
-            if (material.alphaMode == AlphaMode::Mask) {
-                if (texel.a < static_cast<double>(material.alphaCutoff)) continue; // discard
-                texel.a = 1.0;
-            } else if (material.alphaMode == AlphaMode::Opaque) {
-                texel.a = 1.0;
-            }
+                texture = dvec4(instance.texture->sample(hit.texcoord.x, hit.texcoord.y,
+                                                         -std::numeric_limits<double>::infinity()));
+            const std::optional<dvec4> texelColor = sampleTexelColor(material, texture, instance.vertexColor);
+            if (!texelColor) continue; // MASK discards
+            const dvec4& texel = *texelColor;
 
             const dvec3 positionEye = originEye + hit.t * directionEye;
-            const dvec3 lightWeighting = phongLightWeighting<double>(positionEye, normalEye, frame_);
+            const dvec3 lightWeighting = phongLightWeighting(positionEye, normalEye, frame_);
             const dvec4 color = clamp01(dvec4(lightWeighting * dvec3(texel), texel.a));
             if (!result.covered) {
                 result.covered = true;
                 result.specular =
-                    luminance(phongLightWeighting<double>(positionEye, normalEye, specularOnly_));
+                    luminance(phongLightWeighting(positionEye, normalEye, specularOnly_));
             }
             if (material.alphaMode == AlphaMode::Blend) {
                 blended[static_cast<std::size_t>(blendedCount++)] = color;
@@ -234,11 +236,20 @@ private:
 } // namespace
 
 void requireAnalyticSurfaces(const Scene& scene) {
-    for (const Mesh& mesh : scene.meshes)
+    for (const Mesh& mesh : scene.meshes) {
         if (!mesh.surface)
             throw Error("--backend exact: mesh '{}' has no analytic surface; exact renders "
                         "--procedural scenes (sphere, torus, plane, teapot)",
                         mesh.name);
+        // COLOR_0 exists only at the vertices of a tessellation; on the true surface a colour
+        // is defined only where it is the same at every vertex (a tint). A varying one has no
+        // exact value between the vertices, so it is refused rather than guessed.
+        for (const vec4& color : mesh.colors)
+            if (color != mesh.colors.front())
+                throw Error("--backend exact: mesh '{}' has a COLOR_0 that varies from vertex to vertex; "
+                            "exact draws vertex colours only where they are the same at every vertex",
+                            mesh.name);
+    }
 }
 
 ExactResult renderExactDetailed(const Scene& scene, const Frame& frame, const ExactOptions& options) {

@@ -158,10 +158,11 @@ GLuint Renderer::textureFor(int textureIndex) {
     return id;
 }
 
-void Renderer::drawInstance(const Frame& frame, const Instance& instance) {
-    const Mesh& mesh = scene_->meshes[instance.mesh];
+void Renderer::drawInstance(const Frame& frame, const Draw& draw) {
+    const Instance& instance = *draw.instance;
+    const Mesh& mesh = *draw.mesh;
     if (mesh.indices.empty()) return;
-    const Material& material = scene_->materialOf(mesh);
+    const Material& material = *draw.material;
 
     Layout layout = Layout::Flat;
     if (frame.mode != ShadingMode::Flat) {
@@ -173,9 +174,8 @@ void Renderer::drawInstance(const Frame& frame, const Instance& instance) {
     }
     ShaderVariant variant;
     variant.mode = frame.mode;
-    variant.textured = material.baseColorTexture >= 0 &&
-                       !mesh.texcoords[material.baseColorTexCoord].empty();
-    variant.vertexColors = !mesh.colors.empty();
+    variant.textured = draw.textured;
+    variant.vertexColors = draw.vertexColors;
     variant.lightCount = static_cast<int>(frame.lights.size());
     variant.spotLights = std::any_of(frame.lights.begin(), frame.lights.end(),
                                      [](const LightEye& l) { return l.spot; });
@@ -255,16 +255,18 @@ void Renderer::draw(const Frame& frame) {
     gl_.Enable(GL_DEPTH_TEST);
     gl_.DepthFunc(GL_LESS);
     gl_.Disable(GL_BLEND);
-    for (const Instance& instance : scene_->instances)
-        if (scene_->materialOf(scene_->meshes[instance.mesh]).alphaMode != AlphaMode::Blend)
-            drawInstance(frame, instance);
-    // Blended surfaces after the opaque ones, testing depth but not writing it.
-    gl_.Enable(GL_BLEND);
-    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    gl_.DepthMask(GL_FALSE);
-    for (const Instance& instance : scene_->instances)
-        if (scene_->materialOf(scene_->meshes[instance.mesh]).alphaMode == AlphaMode::Blend)
-            drawInstance(frame, instance);
+    // shading/draw_plan.h's order, which the reference follows too: blended surfaces after the
+    // opaque ones, testing depth but not writing it.
+    bool blending = false;
+    for (const Draw& draw : planDraws(*scene_)) {
+        if (draw.blended && !blending) {
+            gl_.Enable(GL_BLEND);
+            gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+            gl_.DepthMask(GL_FALSE);
+            blending = true;
+        }
+        drawInstance(frame, draw);
+    }
     gl_.DepthMask(GL_TRUE);
     gl_.Disable(GL_BLEND);
     gl_.check("drawing the scene");

@@ -15,6 +15,7 @@
 #include "gpu/platform/context.h"
 #include "gpu/program.h"
 #include "scene/scene.h"
+#include "shading/draw_plan.h"
 #include "shading/frame.h"
 
 namespace shadelab::gpu {
@@ -67,7 +68,7 @@ private:
     GpuMesh& meshFor(int meshIndex, Layout layout);
     Program& programFor(const ShaderVariant& variant);
     GLuint textureFor(int textureIndex);
-    void drawInstance(const Frame& frame, const Instance& instance);
+    void drawInstance(const Frame& frame, const Draw& draw);
     void releaseScene();
     void ensureFramebuffer(int width, int height, bool floatDepth);
 

@@ -8,7 +8,8 @@
 // pow, exp2 and log2 are float's, rounded once: a half GPU's own approximations differ.
 //
 // shadeFragmentHalf() is the fragment stage of fragment_shading.h with every operation in
-// Half, in the order Mesa lowers GLSL's built-ins: dot = x*x' + y*y' + z*z' (one rounding per
+// Half; the lighting is shading/lighting.h's one phongLightWeighting, instantiated on Half3,
+// whose functions below keep the order Mesa lowers GLSL's built-ins in: dot = x*x' + y*y' + z*z' (one rounding per
 // multiply and add), normalize(v) = v * inversesqrt(dot(v, v)), reflect(I, N) =
 // I - (2 * dot(N, I)) * N. Uniforms and varyings are rounded to half on entry, as a mediump
 // declaration makes them. docs/extremes.md measures how close this comes to llvmpipe.
@@ -20,6 +21,8 @@
 #include "ref/vertex_processing.h"
 #include "scene/scene.h"
 #include "shading/frame.h"
+#include "shading/lighting.h"
+#include "shading/surface.h"
 
 namespace shadelab::ref {
 
@@ -78,51 +81,23 @@ struct Half3 {
     friend Half3 operator-(const Half3& a) { return {-a.x, -a.y, -a.z}; }
     vec3 toFloat() const { return {x.v, y.v, z.v}; }
 };
+// A colour in half: surface.glsl's sampleTexelColor() (shading/surface.h) multiplies these.
+struct Half4 {
+    Half c[4];
+    Half4() = default;
+    explicit Half4(const vec4& v) : c{Half(v.r), Half(v.g), Half(v.b), Half(v.a)} {}
+    Half& operator[](int i) { return c[i]; }
+    const Half& operator[](int i) const { return c[i]; }
+    friend Half4 operator*(const Half4& a, const Half4& b) {
+        Half4 out;
+        for (int i = 0; i < 4; ++i) out.c[i] = a.c[i] * b.c[i];
+        return out;
+    }
+};
+
 inline Half dot(const Half3& a, const Half3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Half3 normalize(const Half3& v) { return v * inversesqrt(dot(v, v)); }
 inline Half3 reflect(const Half3& i, const Half3& n) { return i - (Half(2.0f) * dot(n, i)) * n; }
-
-// lighting.glsl's usableDirection() and phongLightWeighting() in half, line for line.
-inline bool usableDirection(const Half3& v, const Frame& frame) {
-    if (!frame.undefinedGuards) return true;
-    const Half lengthSquared = dot(v, v);
-    return lengthSquared > Half(0.0f) && !isinf(lengthSquared);
-}
-
-inline Half3 phongLightWeightingHalf(const Half3& positionEye3, const Half3& normalEye,
-                                     const Frame& frame) {
-    const Half zero(0.0f);
-    Half3 weighting(frame.ambient);
-    if (!usableDirection(normalEye, frame)) return weighting;
-    const bool eyeAtPoint = !usableDirection(positionEye3, frame);
-    const Half3 viewVectorEye = eyeAtPoint ? Half3(zero) : -normalize(positionEye3);
-    const Half shininess(frame.shininess);
-    for (const LightEye& light : frame.lights) {
-        const Half3 toLight =
-            Half3(vec3(light.position)) - positionEye3 * Half(light.position.w);
-        if (!usableDirection(toLight, frame)) continue;
-        const Half3 vectorToLightSource = normalize(toLight);
-        const Half diffuseLightWeighting = max(dot(normalEye, vectorToLightSource), zero);
-        const Half3 reflected = reflect(-vectorToLightSource, normalEye);
-        Half rdotv = zero;
-        if (usableDirection(reflected, frame))
-            rdotv = max(dot(normalize(reflected), viewVectorEye), zero);
-        Half specularLightWeighting =
-            frame.undefinedGuards && !(rdotv > zero) ? zero : pow(rdotv, shininess);
-        if (frame.specularGuard && !(diffuseLightWeighting > zero)) specularLightWeighting = zero;
-        Half3 lightI = Half3(light.diffuse) * diffuseLightWeighting +
-                       Half3(light.specular) * specularLightWeighting;
-        if (light.spot) {
-            const Half cone =
-                clamp(dot(Half3(light.spotDirection), -vectorToLightSource) * Half(light.spotScale) +
-                          Half(light.spotOffset),
-                      zero, Half(1.0f));
-            lightI = lightI * (cone * cone);
-        }
-        weighting = weighting + lightI;
-    }
-    return weighting;
-}
 
 // The fragment stage of the three modes in half (fragment_shading.h's shadeFragment, with the
 // same inputs: varyings interpolated in float, rounded to half here).
@@ -143,23 +118,18 @@ inline std::optional<vec4> shadeFragmentHalf(const Frame& frame, const Material&
     case ShadingMode::Flat: lightWeighting = Half3(in.flatLightWeighting); break;
     case ShadingMode::Gouraud: lightWeighting = varying3(layout.lightWeighting); break;
     case ShadingMode::Phong:
-        lightWeighting = phongLightWeightingHalf(varying3(layout.positionEye),
-                                                 varying3(layout.normalEye), frame);
+        lightWeighting = phongLightWeighting(varying3(layout.positionEye), varying3(layout.normalEye), frame);
         break;
     }
-    // surface.glsl's sampleTexelColor() in half.
-    Half color[4] = {Half(material.baseColorFactor.r), Half(material.baseColorFactor.g),
-                     Half(material.baseColorFactor.b), Half(material.baseColorFactor.a)};
-    if (in.textureColor)
-        for (int c = 0; c < 4; ++c) color[c] = color[c] * Half((*in.textureColor)[c]);
+    // surface.glsl's sampleTexelColor(), the one material function, in half.
+    std::optional<Half4> texture, vertexColor;
+    if (in.textureColor) texture = Half4(*in.textureColor);
     if (layout.color >= 0)
-        for (int c = 0; c < 4; ++c) color[c] = color[c] * Half(in.varyings[layout.color + c]);
-    if (material.alphaMode == AlphaMode::Opaque) {
-        color[3] = Half(1.0f);
-    } else if (material.alphaMode == AlphaMode::Mask) {
-        if (color[3] < Half(material.alphaCutoff)) return std::nullopt;
-        color[3] = Half(1.0f);
-    }
+        vertexColor = Half4(vec4(in.varyings[layout.color], in.varyings[layout.color + 1],
+                                 in.varyings[layout.color + 2], in.varyings[layout.color + 3]));
+    const std::optional<Half4> texelColor = sampleTexelColor(material, texture, vertexColor);
+    if (!texelColor) return std::nullopt;
+    const Half4& color = *texelColor;
     const Half3 rgb = lightWeighting * Half3(color[0], color[1], color[2]);
     return vec4(rgb.toFloat(), color[3].v);
 }

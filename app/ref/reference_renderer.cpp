@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "core/error.h"
+#include "shading/draw_plan.h"
 #include "ref/clipping.h"
 #include "ref/color_output.h"
 #include "ref/fragment_shading.h"
@@ -63,10 +64,11 @@ public:
         guardBand_ = static_cast<T>(std::max(1.0, kGuardBandPixels / largest));
     }
 
-    void drawInstance(const Instance& instance) {
-        const Mesh& mesh = scene_.meshes[instance.mesh];
+    void drawInstance(const Draw& draw) {
+        const Instance& instance = *draw.instance;
+        const Mesh& mesh = *draw.mesh;
         if (mesh.indices.empty()) return;
-        const Material& material = scene_.materialOf(mesh);
+        const Material& material = *draw.material;
         const InstanceMatrices matrices = instanceMatrices(frame_, instance);
         const VertexStageOutput<T> vs = processVertices<T>(mesh, material, frame_, matrices);
         if (statistics_) countNonFiniteVertices(vs);
@@ -74,8 +76,8 @@ public:
         DrawState state;
         state.material = &material;
         state.layout = vs.layout;
-        state.blend = material.alphaMode == AlphaMode::Blend;
-        if (drawIsTextured(mesh, material)) state.texture = &textureFor(material.baseColorTexture);
+        state.blend = draw.blended;
+        if (draw.textured) state.texture = &textureFor(material.baseColorTexture);
         const int stateIndex = static_cast<int>(states_.size());
         states_.push_back(state);
 
@@ -338,13 +340,8 @@ Image render(const Scene& scene, const Frame& frame, int threads, bool halfFragm
              RefStatistics* statistics) {
     thread_local Scratch<T> scratch;
     Pipeline<T> pipeline(scene, frame, scratch, halfFragments, statistics);
-    // gpu::Renderer's order: opaque and masked instances, then blended ones, in scene order.
-    for (const Instance& instance : scene.instances)
-        if (scene.materialOf(scene.meshes[instance.mesh]).alphaMode != AlphaMode::Blend)
-            pipeline.drawInstance(instance);
-    for (const Instance& instance : scene.instances)
-        if (scene.materialOf(scene.meshes[instance.mesh]).alphaMode == AlphaMode::Blend)
-            pipeline.drawInstance(instance);
+    // shading/draw_plan.h's order, which gpu::Renderer follows too.
+    for (const Draw& draw : planDraws(scene)) pipeline.drawInstance(draw);
     return pipeline.finish(threads);
 }
 

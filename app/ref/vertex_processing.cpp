@@ -1,13 +1,10 @@
 #include "ref/vertex_processing.h"
 
 #include "scene/normals.h"
+#include "shading/draw_plan.h"
 #include "shading/lighting.h"
 
 namespace shadelab::ref {
-
-bool drawIsTextured(const Mesh& mesh, const Material& material) {
-    return material.baseColorTexture >= 0 && !mesh.texcoords[material.baseColorTexCoord].empty();
-}
 
 namespace {
 
@@ -80,7 +77,7 @@ VertexStageOutput<T> processVertices(const Mesh& source, const Material& materia
             const V4 centroidEye4 = u.mvMatrix * V4(V3(faces.centroids[3 * t]), T(1));
             const V3 faceNormalEye = glm::normalize(u.nMatrix * V3(faces.normals[3 * t]));
             out.flatLightWeighting[t] =
-                phongLightWeighting<T>(V3(centroidEye4) / centroidEye4.w, faceNormalEye, frame);
+                phongLightWeighting(V3(V3(centroidEye4) / centroidEye4.w), faceNormalEye, frame);
         }
         for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
             out.vertices[i].positionClip = u.pMvMatrix * V4(V3(mesh.positions[i]), T(1));
@@ -104,7 +101,7 @@ VertexStageOutput<T> processVertices(const Mesh& source, const Material& materia
         const V3 vertexNormalEye = glm::normalize(u.nMatrix * V3(mesh.normals[i]));
         if (frame.mode == ShadingMode::Gouraud) {
             const V3 lightWeighting =
-                phongLightWeighting<T>(vertexPositionEye3, vertexNormalEye, frame);
+                phongLightWeighting(V3(vertexPositionEye3), V3(vertexNormalEye), frame);
             for (int c = 0; c < 3; ++c)
                 vertex.varyings[out.layout.lightWeighting + c] = lightWeighting[c];
         } else {

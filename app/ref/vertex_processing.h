@@ -36,9 +36,6 @@ template <typename T> struct VertexStageOutput {
     std::vector<glm::vec<3, T>> flatLightWeighting; // flat: one per triangle
 };
 
-// Whether a draw samples the material's texture (as gpu::Renderer decides it).
-bool drawIsTextured(const Mesh& mesh, const Material& material);
-
 // Runs the vertex stage of frame.mode over one instance of a mesh.
 template <typename T>
 VertexStageOutput<T> processVertices(const Mesh& mesh, const Material& material, const Frame& frame,

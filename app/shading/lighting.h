@@ -1,15 +1,22 @@
 #pragma once
 // The lecture's Phong lighting model in C++: shaders/lighting.glsl line for line, with the same
-// names, so the two can be read side by side. Templated on the scalar so the CPU side can
-// evaluate it in double (accurate) or float (as highp GLSL does). Like the shader, it copies
-// the lecture's open cases (see shaders/lighting.glsl): specular even when N.L < 0 (unless
-// frame.specularGuard, SPECULAR_GUARD), no renormalisation of the normal it is given; and the
-// same guards where the lecture's formula is undefined (pow(0, 0), normalize of a zero, NaN or
-// Inf vector), which change nothing where it is defined (docs/extremes.md).
+// names, so the two can be read side by side. One function for every CPU path: it is written
+// against a vector type V3 and the functions GLSL has (dot, normalize, reflect, max, pow,
+// clamp, isinf), found by argument-dependent lookup, so glm's vectors evaluate it in double
+// (accurate) or float (as highp GLSL does), and ref/half.h's Half3 in IEEE half with Mesa's
+// operation order (as a mediump GPU does). Like the shader, it copies the lecture's open cases
+// (see shaders/lighting.glsl): specular even when N.L < 0 (unless frame.specularGuard,
+// SPECULAR_GUARD), no renormalisation of the normal it is given; and the same guards where the
+// lecture's formula is undefined (pow(0, 0), normalize of a zero, NaN or Inf vector), which
+// change nothing where it is defined (docs/extremes.md).
 // frame.undefinedGuards = false is LECTURE_UNGUARDED (tests only).
+//
+// What V3 must offer: V3(vec3) and V3(S) (S = the scalar dot returns), S(float), + - * between
+// vectors, vector * S, unary minus; and dot, normalize, reflect on V3, max, pow, clamp, isinf
+// on S, in V3's (or S's) namespace or std's.
 #include <algorithm>
 #include <cmath>
-#include <vector>
+#include <utility>
 
 #include <glm/glm.hpp>
 
@@ -17,48 +24,49 @@
 
 namespace shadelab {
 
+// The scalar of a lighting vector type: double for dvec3, float for vec3, Half for Half3.
+template <typename V3> using LightingScalar = decltype(dot(std::declval<V3>(), std::declval<V3>()));
+
 // lighting.glsl's usableDirection(): normalize(v) is defined (non-zero, finite length).
-template <typename T> bool usableDirection(const glm::vec<3, T>& v, const Frame& frame) {
+template <typename V3> bool usableDirection(const V3& v, const Frame& frame) {
+    using S = LightingScalar<V3>;
+    using std::isinf;
     if (!frame.undefinedGuards) return true;
-    const T lengthSquared = glm::dot(v, v);
-    return lengthSquared > T(0) && !std::isinf(lengthSquared);
+    const S lengthSquared = dot(v, v);
+    return lengthSquared > S(0.0f) && !isinf(lengthSquared);
 }
 
-template <typename T>
-glm::vec<3, T> phongLightWeighting(const glm::vec<3, T>& positionEye3,
-                                   const glm::vec<3, T>& normalEye, const Frame& frame) {
-    using V3 = glm::vec<3, T>;
+template <typename V3> V3 phongLightWeighting(const V3& positionEye3, const V3& normalEye, const Frame& frame) {
+    using S = LightingScalar<V3>;
+    using std::clamp, std::max, std::pow;
+    const S zero(0.0f);
     V3 weighting = V3(frame.ambient);
     if (!usableDirection(normalEye, frame)) return weighting; // no normal: ambient only
     const bool eyeAtPoint = !usableDirection(positionEye3, frame);
-    const V3 viewVectorEye = eyeAtPoint ? V3(0) : -glm::normalize(positionEye3);
+    const V3 viewVectorEye = eyeAtPoint ? V3(zero) : -normalize(positionEye3);
+    const S shininess(frame.shininess);
     for (const LightEye& light : frame.lights) {
-        const V3 lightPosition = V3(glm::vec<3, T>(light.position));
-        const V3 toLight = lightPosition - positionEye3 * static_cast<T>(light.position.w);
+        const V3 toLight = V3(vec3(light.position)) - positionEye3 * S(light.position.w);
         if (!usableDirection(toLight, frame)) continue; // the light is at the point
-        const V3 vectorToLightSource = glm::normalize(toLight);
-        const T diffuseLightWeighting = std::max(glm::dot(normalEye, vectorToLightSource), T(0));
-        const V3 reflected = glm::reflect(-vectorToLightSource, normalEye);
-        T rdotv = T(0);
+        const V3 vectorToLightSource = normalize(toLight);
+        const S diffuseLightWeighting = max(dot(normalEye, vectorToLightSource), zero);
+        const V3 reflected = reflect(-vectorToLightSource, normalEye);
+        S rdotv = zero;
         if (usableDirection(reflected, frame)) {
-            const V3 reflectionVector = glm::normalize(reflected);
-            rdotv = std::max(glm::dot(reflectionVector, viewVectorEye), T(0));
+            const V3 reflectionVector = normalize(reflected);
+            rdotv = max(dot(reflectionVector, viewVectorEye), zero);
         }
-        T specularLightWeighting = frame.undefinedGuards && !(rdotv > T(0))
-                                       ? T(0)
-                                       : std::pow(rdotv, static_cast<T>(frame.shininess));
-        if (frame.specularGuard && !(diffuseLightWeighting > T(0)))
-            specularLightWeighting = T(0); // light behind the surface
-        V3 lightI = V3(light.diffuse) * diffuseLightWeighting +
-                    V3(light.specular) * specularLightWeighting;
+        S specularLightWeighting = frame.undefinedGuards && !(rdotv > zero) ? zero : pow(rdotv, shininess);
+        if (frame.specularGuard && !(diffuseLightWeighting > zero))
+            specularLightWeighting = zero; // light behind the surface
+        V3 lightI = V3(light.diffuse) * diffuseLightWeighting + V3(light.specular) * specularLightWeighting;
         if (light.spot) {
-            const T cone = std::clamp(glm::dot(V3(light.spotDirection), -vectorToLightSource) *
-                                              static_cast<T>(light.spotScale) +
-                                          static_cast<T>(light.spotOffset),
-                                      T(0), T(1));
-            lightI *= cone * cone;
+            const S cone =
+                clamp(dot(V3(light.spotDirection), -vectorToLightSource) * S(light.spotScale) + S(light.spotOffset),
+                      zero, S(1.0f));
+            lightI = lightI * (cone * cone);
         }
-        weighting += lightI;
+        weighting = weighting + lightI;
     }
     return weighting;
 }

@@ -268,6 +268,27 @@ TEST(ExactPixels, AlphaModesFollowSurfaceGlsl) {
     expectPixel(renderExact(scene, frame, samples(1)), 10, 10, lit, 255);
 }
 
+TEST(ExactPixels, VertexColoursTintAsSurfaceGlslMultipliesThem) {
+    // COLOR_0 the same at every vertex (a tint) multiplies the texel colour, as
+    // shading/surface.h (and surface.glsl) has it: the head-on pixel of AlphaModes, tinted.
+    Scene scene = proceduralScene("sphere:16");
+    const Frame frame = lookAtFrame(21, 21, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30.0, {0, 0, 0});
+    const dvec3 lit = (kAmbient + kDiffuse + kSpecular) * dvec3(0.9f, 0.45f, 0.2f);
+    const vec4 tint(0.5f, 1.0f, 0.25f, 1.0f);
+    Mesh& mesh = scene.meshes[0];
+    mesh.colors.assign(mesh.positions.size(), tint);
+    expectPixel(renderExact(scene, frame, samples(1)), 10, 10, lit * dvec3(vec3(tint)), 255);
+    // A colour that varies between vertices has no exact value on the true surface: refused.
+    mesh.colors[3] = vec4(1.0f);
+    try {
+        exact::requireAnalyticSurfaces(scene);
+        ADD_FAILURE() << "a varying COLOR_0 was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("COLOR_0 that varies from vertex to vertex"), std::string::npos)
+            << e.what();
+    }
+}
+
 // --- geometry ------------------------------------------------------------------------------
 
 TEST(ExactGeometry, SphereSilhouetteAreaMatchesItsProjection) {

@@ -1,0 +1,26 @@
+#pragma once
+// The draws of a scene and the order they go in, which the GPU renderer and the CPU reference
+// both follow (the exact backend resolves visibility per ray and needs no order): opaque and
+// masked instances in scene order, then blended ones, depth-tested without writing depth, with
+// GL's SRC_ALPHA, ONE_MINUS_SRC_ALPHA (colour) and ONE, ONE_MINUS_SRC_ALPHA (alpha).
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace shadelab {
+
+// A base colour texture, and the texture coordinates it names: the draw samples it (HAS_TEXTURE).
+bool drawIsTextured(const Mesh& mesh, const Material& material);
+
+struct Draw {
+    const Instance* instance = nullptr;
+    const Mesh* mesh = nullptr;
+    const Material* material = nullptr;
+    bool blended = false;      // alphaMode BLEND: after every other draw
+    bool textured = false;     // drawIsTextured
+    bool vertexColors = false; // COLOR_0 (HAS_VERTEX_COLOR)
+};
+
+std::vector<Draw> planDraws(const Scene& scene);
+
+} // namespace shadelab
