@@ -1,12 +1,6 @@
 #include "cli/choices.h"
 
-#include <algorithm>
-
-#include <fmt/format.h>
-
 #include "core/suggest.h"
-#include "core/text.h"
-#include "render/backend.h"
 
 namespace shadelab::cli {
 
@@ -22,16 +16,7 @@ std::string braced(const std::vector<std::string>& names) {
 CLI::Validator oneOf(std::vector<std::string> names) {
     const std::string description = braced(names);
     return CLI::Validator(
-        [names](std::string& value) -> std::string {
-            if (std::find(names.begin(), names.end(), value) != names.end()) return {};
-            return fmt::format("'{}' is not one of {}{}", printable(value), joinChoices(names), didYouMean(value, names));
-        },
-        description, "one of");
-}
-
-CLI::Validator backendName() {
-    return CLI::Validator([](std::string& value) { return render::backendNameProblem(value); },
-                          braced(render::backendNames()), "backend");
+        [names](std::string& value) { return notOneOf(value, names); }, description, "one of");
 }
 
 } // namespace shadelab::cli

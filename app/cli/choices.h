@@ -9,9 +9,8 @@
 namespace shadelab::cli {
 
 // Accepts exactly one of `names`; help shows them as {a,b,c}. A refusal reads
-// "--mode: 'phnog' is not one of flat, gouraud, phong or all; did you mean 'phong'?".
+// "--mode: 'phnog' is not one of flat, gouraud, phong or all; did you mean 'phong'?" (core's
+// notOneOf, which render::parseBackendName words its refusal with too).
 CLI::Validator oneOf(std::vector<std::string> names);
-// --backend and --against: render::parseBackendName's refusal, the one every command prints.
-CLI::Validator backendName();
 
 } // namespace shadelab::cli

@@ -96,7 +96,7 @@ Command addCompareCommand(CLI::App& app) {
     addRenderOptions(*sub, command->options, DrawTarget::Headless,
                      "the first renderer: egl, osmesa, cpu or exact");
     sub->add_option("--against", command->against, "the second renderer: egl, osmesa, cpu or exact")
-        ->check(backendName())
+        ->check(oneOf(render::backendNames()))
         ->capture_default_str();
     sub->add_option("--save", command->save,
                     "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)");

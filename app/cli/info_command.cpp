@@ -42,11 +42,8 @@ BackendInfo gpuBackend(gpu::Backend backend) {
     BackendInfo info;
     info.name = gpu::toString(backend);
     info.builtIn = gpu::backendCompiledIn(backend);
-    if (!info.builtIn) {
-        info.problem = "not built in (this build found no OSMesa; Mesa removed it in 25.1)";
-        return info;
-    }
-    try {
+    try { // a backend this build lacks is refused by createHeadlessContext, with its reason
+
         const auto context = gpu::createHeadlessContext(backend);
         info.facts = context->facts();
         info.available = true;
@@ -108,7 +105,7 @@ ShaderCache shaderCache() {
 }
 
 Facts libraryVersions() {
-    return {{"OpenImageIO", imageLibraryVersion().substr(std::string("OpenImageIO ").size())},
+    return {{"OpenImageIO", imageLibraryVersion()},
             {"GLFW", gpu::glfwVersionText()},
             {"tinygltf", SHADELAB_TINYGLTF_VERSION},
             {"GLM", fmt::format("{}.{}.{}.{}", GLM_VERSION_MAJOR, GLM_VERSION_MINOR, GLM_VERSION_PATCH,

@@ -72,7 +72,7 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, co
                        "instead of MODEL, a scene from a formula: sphere:S[xR], torus:M[xN], "
                        "plane:N (textured), teapot:N or cube");
     if (target == DrawTarget::Headless) {
-        command.add_option("--backend", o.backend, backendHelp)->check(backendName())->capture_default_str();
+        command.add_option("--backend", o.backend, backendHelp)->check(oneOf(render::backendNames()))->capture_default_str();
         command.add_option("--samples", o.samples,
                            "the exact backend's N x N ray-cast samples per pixel (default 4)");
         command.add_option("--reference-precision", o.referencePrecision,

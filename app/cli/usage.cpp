@@ -32,6 +32,11 @@ const CLI::App* commandInError(const CLI::App& app) {
     return parsed.empty() ? &app : parsed.front();
 }
 
+// "'rendr' is not a shadelab command; did you mean 'render'?"
+std::string notACommand(const CLI::App& app, const std::string& name) {
+    return "'" + printable(name) + "' is not a shadelab command" + didYouMean(name, commandNames(app));
+}
+
 std::string seeHelp(const CLI::App& app, const CLI::App* command) {
     return command == &app ? " (see shadelab help)" : " (see shadelab help " + command->get_name() + ")";
 }
@@ -61,13 +66,10 @@ std::string describeParseError(const CLI::App& app, const CLI::ParseError& error
     const std::vector<std::string> unplaced = command->remaining();
     if (command == &app && dynamic_cast<const CLI::RequiredError*>(&error)) {
         // No subcommand: a typo of one, an option shadelab itself does not have, or nothing.
-        const std::vector<std::string> commands = commandNames(app);
         if (!unplaced.empty() && unplaced.front().starts_with('-'))
             return describeUnplaced(app, unplaced.front()) + seeHelp(app, command);
-        if (!unplaced.empty())
-            return "'" + printable(unplaced.front()) + "' is not a shadelab command" +
-                   didYouMean(unplaced.front(), commands) + seeHelp(app, command);
-        return "name a command: " + joinChoices(commands) + seeHelp(app, command);
+        if (!unplaced.empty()) return notACommand(app, unplaced.front()) + seeHelp(app, command);
+        return "name a command: " + joinChoices(commandNames(app)) + seeHelp(app, command);
     }
     if (dynamic_cast<const CLI::ExtrasError*>(&error) && !unplaced.empty())
         return prefix + describeUnplaced(*command, unplaced.front()) + seeHelp(app, command);
@@ -78,8 +80,7 @@ std::string helpText(const CLI::App& app, const std::string& command) {
     if (command.empty()) return app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
         if (sub->get_name() == command) return sub->help(app.get_name());
-    throw Error("help: '{}' is not a shadelab command{} (see shadelab help)", printable(command),
-                didYouMean(command, commandNames(app)));
+    throw Error("help: {} (see shadelab help)", notACommand(app, command));
 }
 
 } // namespace shadelab::cli

@@ -170,7 +170,7 @@ OIIO::ImageBuf imageBufView(Image& image) {
 
 std::string imageLibraryVersion() {
     const int v = OIIO::openimageio_version(); // 20407: major * 10000 + minor * 100 + patch
-    return fmt::format("OpenImageIO {}.{}.{}", v / 10000, v / 100 % 100, v % 100);
+    return fmt::format("{}.{}.{}", v / 10000, v / 100 % 100, v % 100);
 }
 
 } // namespace shadelab

@@ -45,7 +45,7 @@ std::vector<std::uint8_t> encodePng(const Image& image, const std::string& what)
 // encodePng into a FileSet.
 void writePng(const std::filesystem::path& path, const Image& image);
 
-// The image library's version as it runs ("OpenImageIO 2.4.7").
+// The version of OpenImageIO as it runs ("2.4.7").
 std::string imageLibraryVersion();
 
 // The same pixels as an RGBA8 ImageBuf, without a copy, for ImageBufAlgo: the buffer writes

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "core/text.h"
+
 namespace shadelab {
 
 std::size_t editDistance(std::string_view a, std::string_view b) {
@@ -57,6 +59,11 @@ std::optional<std::string> nearestName(std::string_view typed, const std::vector
 std::string didYouMean(std::string_view typed, const std::vector<std::string>& candidates) {
     const auto name = nearestName(typed, candidates);
     return name ? fmt::format("; did you mean '{}'?", *name) : std::string(); // "..." + string: GCC 12's false -Wrestrict
+}
+
+std::string notOneOf(std::string_view value, const std::vector<std::string>& names) {
+    if (std::find(names.begin(), names.end(), value) != names.end()) return {};
+    return fmt::format("'{}' is not one of {}{}", printable(value), joinChoices(names), didYouMean(value, names));
 }
 
 std::string joinChoices(const std::vector<std::string>& names, std::string_view last) {

@@ -20,6 +20,10 @@ std::optional<std::string> nearestName(std::string_view typed, const std::vector
 // "; did you mean 'render'?" or "".
 std::string didYouMean(std::string_view typed, const std::vector<std::string>& candidates);
 
+// "" when `value` is one of `names`, else "'x' is not one of a, b or c; did you mean 'b'?": the
+// one wording of a refused name, for option values (cli/choices.h) and backend names alike.
+std::string notOneOf(std::string_view value, const std::vector<std::string>& names);
+
 // "a, b, c or d".
 std::string joinChoices(const std::vector<std::string>& names, std::string_view last = "or");
 

@@ -56,12 +56,14 @@ void Renderer::releaseScene() {
     for (auto& [index, texture] : textures_) gl_.DeleteTextures(1, &texture);
     textures_.clear();
     scene_ = nullptr;
+    draws_.clear();
 }
 
 void Renderer::setScene(const Scene& scene) {
     context_.makeCurrent();
     releaseScene();
     scene_ = &scene;
+    draws_ = planDraws(scene); // once per scene: the frames the bench times do not plan again
 }
 
 int Renderer::maxFramebufferSize() const {
@@ -258,7 +260,7 @@ void Renderer::draw(const Frame& frame) {
     // shading/draw_plan.h's order, which the reference follows too: blended surfaces after the
     // opaque ones, testing depth but not writing it.
     bool blending = false;
-    for (const Draw& draw : planDraws(*scene_)) {
+    for (const Draw& draw : draws_) {
         if (draw.blended && !blending) {
             gl_.Enable(GL_BLEND);
             gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);

@@ -75,6 +75,7 @@ private:
     const Context& context_;
     const GlApi& gl_;
     const Scene* scene_ = nullptr;
+    std::vector<Draw> draws_; // planDraws(*scene_)
     std::map<std::pair<int, Layout>, GpuMesh> meshes_;
     std::vector<std::unique_ptr<Program>> programs_;
     std::map<int, GLuint> textures_;

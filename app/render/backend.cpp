@@ -1,12 +1,7 @@
 #include "render/backend.h"
 
-#include <algorithm>
-
-#include <fmt/format.h>
-
 #include "core/error.h"
 #include "core/suggest.h"
-#include "core/text.h"
 
 namespace shadelab::render {
 
@@ -27,14 +22,8 @@ const std::vector<std::string>& backendNames() {
 
 bool isGpu(BackendKind kind) { return kind == BackendKind::Egl || kind == BackendKind::Osmesa; }
 
-std::string backendNameProblem(std::string_view name) {
-    const auto& names = backendNames();
-    if (std::find(names.begin(), names.end(), name) != names.end()) return {};
-    return fmt::format("'{}' is not one of {}{}", printable(name), joinChoices(names), didYouMean(name, names));
-}
-
 BackendKind parseBackendName(std::string_view name, std::string_view option) {
-    if (const std::string problem = backendNameProblem(name); !problem.empty())
+    if (const std::string problem = notOneOf(name, backendNames()); !problem.empty())
         throw Error("{}: {}", option, problem);
     for (BackendKind kind : {BackendKind::Egl, BackendKind::Osmesa, BackendKind::Cpu, BackendKind::Exact})
         if (name == toString(kind)) return kind;

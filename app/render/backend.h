@@ -14,9 +14,8 @@ const char* toString(BackendKind kind); // "egl", "osmesa", "cpu", "exact"
 const std::vector<std::string>& backendNames(); // in that order
 bool isGpu(BackendKind kind);                    // egl, osmesa
 
-// Throws Error "OPTION: 'eglx' is not one of egl, osmesa, cpu or exact; did you mean 'egl'?".
+// Throws Error "OPTION: 'eglx' is not one of egl, osmesa, cpu or exact; did you mean 'egl'?"
+// (core's notOneOf: the CLI's validator of --backend words it the same way).
 BackendKind parseBackendName(std::string_view name, std::string_view option);
-// The same refusal without the option ("" when `name` is a backend), for a CLI11 validator.
-std::string backendNameProblem(std::string_view name);
 
 } // namespace shadelab::render

@@ -64,8 +64,13 @@ TEST(BackendNames, OneParserWithOneRefusal) {
     } catch (const Error& e) {
         EXPECT_STREQ(e.what(), "--backends: 'osmsa' is not one of egl, osmesa, cpu or exact; did you mean 'osmesa'?");
     }
-    EXPECT_EQ(render::backendNameProblem("cpu"), "");
-    EXPECT_EQ(render::backendNameProblem("gpu"), "'gpu' is not one of egl, osmesa, cpu or exact; did you mean 'cpu'?");
+    EXPECT_EQ(render::parseBackendName("cpu", "--backend"), render::BackendKind::Cpu);
+    try {
+        render::parseBackendName("gpu", "--backend");
+        ADD_FAILURE() << "gpu was accepted";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "--backend: 'gpu' is not one of egl, osmesa, cpu or exact; did you mean 'cpu'?");
+    }
 }
 
 } // namespace
