@@ -27,6 +27,8 @@ find_package(nlohmann_json REQUIRED)
 # OpenImageIO through pkg-config: Debian's CMake config insists on its command-line tools
 # (openimageio-tools, which pulls in Qt) being installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# PNG encoding of rendered frames, without OpenImageIO (docs/DESIGN.md, "Start-up").
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(glfw3 REQUIRED)
@@ -37,6 +39,12 @@ pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 
 include(cmake/Warnings.cmake)
 include(cmake/EmbedShaders.cmake)
+include(cmake/Soname.cmake)
+
+# shadelab's own modules (libshadelab-oiio.so), opened at run time: every program of the build
+# finds them through its RUNPATH (core/dynamic_library.cpp).
+set(SHADELAB_MODULE_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/shadelab)
+list(APPEND CMAKE_BUILD_RPATH ${SHADELAB_MODULE_OUTPUT_DIR})
 
 add_subdirectory(app)
 
@@ -47,13 +55,15 @@ add_subdirectory(tests)
 # beside shadelab_hostile_files, which writes its seeds: tests/CMakeLists.txt).
 option(SHADELAB_FUZZ "Build the libFuzzer target over glTF loading (needs clang)" OFF)
 if(SHADELAB_FUZZ)
+    # The image module is compiled in (core/image_library.cpp then uses it without dlopen).
     add_executable(shadelab_fuzz_gltf tests/fuzz/fuzz_gltf.cpp app/scene/gltf_loader.cpp
         app/scene/scene.cpp app/core/image.cpp app/core/image_io.cpp app/core/files.cpp app/core/atomic_write.cpp
+        app/core/image_library.cpp app/core/oiio_module.cpp app/core/dynamic_library.cpp
         app/scene/gltf_schema.cpp app/scene/gltf_reader.cpp)
     target_include_directories(shadelab_fuzz_gltf PRIVATE app)
     target_compile_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_libraries(shadelab_fuzz_gltf PRIVATE glm::glm fmt::fmt TinyGLTF::TinyGLTF
-                          nlohmann_json::nlohmann_json PkgConfig::OIIO)
+                          nlohmann_json::nlohmann_json PkgConfig::OIIO PkgConfig::PNG ${CMAKE_DL_LIBS})
     set_target_properties(shadelab_fuzz_gltf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

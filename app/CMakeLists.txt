@@ -17,14 +17,25 @@ add_custom_target(shadelab_build_info_source
 add_library(shadelab_core STATIC
     core/image.cpp
     core/image_io.cpp
+    core/image_library.cpp
+    core/dynamic_library.cpp
     core/files.cpp
     core/atomic_write.cpp
     core/suggest.cpp
     ${build_info_source})
-add_dependencies(shadelab_core shadelab_build_info_source)
+add_dependencies(shadelab_core shadelab_build_info_source shadelab_oiio)
 target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# image_io.h names OpenImageIO's version header: its include path is public, the library too.
-target_link_libraries(shadelab_core PUBLIC glm::glm fmt::fmt PkgConfig::OIIO PRIVATE shadelab_warnings)
+# Linked: libpng (every render writes a PNG). Not linked: OpenImageIO, in the module below.
+target_link_libraries(shadelab_core PUBLIC glm::glm fmt::fmt PRIVATE PkgConfig::PNG ${CMAKE_DL_LIBS}
+                      shadelab_warnings)
+
+# The image module, libshadelab-oiio.so: core/image_library.h over OpenImageIO, opened by the
+# first call that needs it (textures, compare, heat maps, charts). It links nothing of shadelab.
+add_library(shadelab_oiio MODULE core/oiio_module.cpp)
+target_include_directories(shadelab_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shadelab_oiio PRIVATE PkgConfig::OIIO shadelab_warnings)
+set_target_properties(shadelab_oiio PROPERTIES OUTPUT_NAME shadelab-oiio
+                      LIBRARY_OUTPUT_DIRECTORY ${SHADELAB_MODULE_OUTPUT_DIR})
 
 # --- scene: glTF -> Scene, normals, procedural meshes ------------------------------------------
 add_library(shadelab_scene STATIC
@@ -51,13 +62,25 @@ add_library(shadelab_gpu STATIC
     gpu/renderer.cpp
     gpu/platform/context.cpp
     gpu/platform/egl_context.cpp
+    gpu/platform/glfw_api.cpp
     gpu/platform/glfw_window.cpp)
-target_link_libraries(shadelab_gpu PUBLIC shadelab_shading PRIVATE shadelab_warnings PkgConfig::EGL glfw)
+# EGL is linked (every render uses it). GLFW and OSMesa are opened by name when first used
+# (gpu/platform/glfw_api.cpp, osmesa_context.cpp): only their headers here.
+target_link_libraries(shadelab_gpu PUBLIC shadelab_shading PRIVATE shadelab_warnings PkgConfig::EGL)
+target_include_directories(shadelab_gpu PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>)
+get_target_property(glfw_library glfw LOCATION)
+shadelab_soname(SHADELAB_GLFW_SONAME ${glfw_library})
+set_source_files_properties(gpu/platform/glfw_api.cpp PROPERTIES
+    COMPILE_DEFINITIONS SHADELAB_GLFW_SONAME="${SHADELAB_GLFW_SONAME}")
 # GLES 3 headers only: every GL call goes through gpu/gl_api.h's function table.
 target_compile_definitions(shadelab_gpu PUBLIC GL_GLES_PROTOTYPES=0)
 if(OSMESA_FOUND)
     target_sources(shadelab_gpu PRIVATE gpu/platform/osmesa_context.cpp)
-    target_link_libraries(shadelab_gpu PRIVATE PkgConfig::OSMESA)
+    target_include_directories(shadelab_gpu PRIVATE ${OSMESA_INCLUDE_DIRS})
+    find_library(osmesa_library NAMES OSMesa HINTS ${OSMESA_LIBRARY_DIRS} REQUIRED)
+    shadelab_soname(SHADELAB_OSMESA_SONAME ${osmesa_library})
+    set_source_files_properties(gpu/platform/osmesa_context.cpp PROPERTIES
+        COMPILE_DEFINITIONS SHADELAB_OSMESA_SONAME="${SHADELAB_OSMESA_SONAME}")
     target_compile_definitions(shadelab_gpu PUBLIC SHADELAB_HAVE_OSMESA=1)
     message(STATUS "shadelab: OSMesa found, the osmesa backend is built")
 else()
@@ -101,7 +124,8 @@ target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_ref shadelab_
 
 # --- viewer: the interactive window ---------------------------------------------------------------
 add_library(shadelab_viewer STATIC viewer/keys.cpp viewer/orbit_camera.cpp viewer/wireframe.cpp viewer/viewer.cpp)
-target_link_libraries(shadelab_viewer PUBLIC shadelab_gpu PRIVATE shadelab_warnings glfw)
+target_link_libraries(shadelab_viewer PUBLIC shadelab_gpu PRIVATE shadelab_warnings)
+target_include_directories(shadelab_viewer PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # --- bench: the speed-for-accuracy matrix, its charts, contact sheet and report -----------------
 add_library(shadelab_bench STATIC
@@ -150,5 +174,7 @@ set_target_properties(shadelab-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY $
 # Speed measurements (Google Benchmark): never run by the tests.
 find_package(benchmark REQUIRED)
 add_executable(shadelab-benchmarks bench/benchmarks.cpp)
-target_link_libraries(shadelab-benchmarks PRIVATE shadelab_bench shadelab_warnings benchmark::benchmark)
+# It times OpenImageIO's own PNG writer against encodePng's: linked here, not in shadelab.
+target_link_libraries(shadelab-benchmarks PRIVATE shadelab_bench shadelab_warnings benchmark::benchmark
+                      PkgConfig::OIIO)
 set_target_properties(shadelab-benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

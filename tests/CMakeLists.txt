@@ -29,6 +29,7 @@ add_executable(shadelab_unit_tests
     unit/shader_variant_test.cpp
     unit/procedural_test.cpp
     unit/image_io_test.cpp
+    unit/dynamic_library_test.cpp
     unit/atomic_write_test.cpp
     unit/image_compare_test.cpp
     unit/chart_test.cpp
@@ -39,7 +40,8 @@ add_executable(shadelab_unit_tests
     unit/draw_plan_test.cpp
 )
 target_link_libraries(shadelab_unit_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
-target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
+# OpenImageIO itself: image_io_test holds libpng's PNGs to the bytes its writer made.
+target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::OIIO)
 target_include_directories(shadelab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_unit_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # layers_test
 shadelab_add_gtest(shadelab_unit_tests unit)

@@ -5,6 +5,7 @@
 // one run.
 #include <benchmark/benchmark.h>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "core/image_io.h"
@@ -67,9 +68,9 @@ BENCHMARK_CAPTURE(ReferenceFrame, double_gouraud, ref::RefPrecision::Double, Sha
 BENCHMARK_CAPTURE(ReferenceFrame, double_phong, ref::RefPrecision::Double, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ReferenceFrame, float_phong, ref::RefPrecision::Float, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
 
-// Encoding one 1920x1080 render as PNG: OpenImageIO's default settings against the ones
-// writePng uses (zlib level 1, no row filters).
-void PngEncode(benchmark::State& state, int level, bool unfiltered) {
+// Encoding one 1920x1080 render as PNG: OpenImageIO's writer with its default settings and
+// with zlib level 1, against encodePng (libpng, level 1, no row filters: what writePng writes).
+Image benchmarkFrame() {
     const Scene scene = sphereScene(64, 32);
     RenderSettings settings;
     settings.width = 1920;
@@ -77,22 +78,35 @@ void PngEncode(benchmark::State& state, int level, bool unfiltered) {
     auto context = gpu::createHeadlessContext(gpu::Backend::Egl);
     gpu::Renderer renderer(*context);
     renderer.setScene(scene);
-    const Image image = renderer.render(resolveFrame(scene, settings));
-    const std::string path = "/tmp/shadelab-bench-png-" + std::to_string(level) + ".png";
+    return renderer.render(resolveFrame(scene, settings));
+}
+
+void PngEncodeOiio(benchmark::State& state, int level) {
+    const Image image = benchmarkFrame();
     for (auto _ : state) {
+        std::vector<unsigned char> bytes;
+        OIIO::Filesystem::IOVecOutput memory(bytes);
         auto output = OIIO::ImageOutput::create("png");
         OIIO::ImageSpec spec(image.width(), image.height(), 4, OIIO::TypeDesc::UINT8);
         if (level >= 0) spec.attribute("png:compressionLevel", level);
-        if (unfiltered) spec.attribute("png:filter", 0x08);
-        output->open(path, spec);
+        output->set_ioproxy(&memory);
+        output->open("memory.png", spec);
         output->write_image(OIIO::TypeDesc::UINT8, image.data());
         output->close();
+        benchmark::DoNotOptimize(bytes.data());
     }
-    std::remove(path.c_str());
 }
-BENCHMARK_CAPTURE(PngEncode, oiio_default, -1, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(PngEncode, level1, 1, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(PngEncode, level1_unfiltered_as_writePng, 1, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PngEncodeOiio, oiio_default, -1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PngEncodeOiio, oiio_level1, 1)->Unit(benchmark::kMillisecond);
+
+void PngEncodeAsWritePng(benchmark::State& state) {
+    const Image image = benchmarkFrame();
+    for (auto _ : state) {
+        const std::vector<std::uint8_t> bytes = encodePng(image, "benchmark");
+        benchmark::DoNotOptimize(bytes.data());
+    }
+}
+BENCHMARK(PngEncodeAsWritePng)->Unit(benchmark::kMillisecond);
 
 } // namespace
 } // namespace shadelab

@@ -8,11 +8,10 @@
 #include <map>
 #include <mutex>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/image_library.h"
 
 namespace shadelab::bench {
 namespace {
@@ -65,10 +64,10 @@ const char* fontFile() {
     return kChartFontFile;
 }
 
-OIIO::ROI textSize(const std::string& text, int size) {
-    const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, fontFile());
-    if (!roi.defined()) throw Error("{}: cannot draw text with this font", kChartFontFile);
-    return roi;
+TextBox textSize(const std::string& text, int size) {
+    const TextBox box = imageLibrary().textSize(text, size, fontFile());
+    if (!box.defined) throw Error("{}: cannot draw text with this font", kChartFontFile);
+    return box;
 }
 
 // The capitals' height and the descenders' depth at a size; kept, as FreeType takes a while.
@@ -78,7 +77,7 @@ std::pair<int, int> fontMetrics(int size) {
     const std::lock_guard lock(mutex);
     const auto found = known.find(size);
     if (found != known.end()) return found->second;
-    return known[size] = {-textSize("H", size).ybegin, textSize("g", size).yend};
+    return known[size] = {-textSize("H", size).yBegin, textSize("g", size).yEnd};
 }
 
 // Where a line of text goes in its own (unrotated) mask, and where the anchor is.
@@ -94,12 +93,12 @@ TextGeometry textGeometry(const std::string& text, int size, int pad) {
     TextGeometry g;
     g.pad = pad;
     std::tie(g.capHeight, g.descent) = fontMetrics(size);
-    const OIIO::ROI ink = text.empty() ? OIIO::ROI(0, 0, 0, 0) : textSize(text, size);
-    g.inkWidth = std::max(0, ink.xend - ink.xbegin);
-    const int top = std::min(-g.capHeight, ink.ybegin);
-    const int bottom = std::max(g.descent, ink.yend);
+    const TextBox ink = text.empty() ? TextBox{} : textSize(text, size);
+    g.inkWidth = std::max(0, ink.xEnd - ink.xBegin);
+    const int top = std::min(-g.capHeight, ink.yBegin);
+    const int bottom = std::max(g.descent, ink.yEnd);
     g.inkLeft = pad;
-    g.originX = pad - ink.xbegin;
+    g.originX = pad - ink.xBegin;
     g.baselineY = pad - top;
     g.maskWidth = g.inkWidth + 2 * pad;
     g.maskHeight = bottom - top + 2 * pad;
@@ -155,15 +154,12 @@ struct Mask {
 };
 
 Mask renderMask(const std::string& text, const TextGeometry& g, int size) {
-    OIIO::ImageBuf buffer(OIIO::ImageSpec(g.maskWidth, g.maskHeight, 1, OIIO::TypeDesc::FLOAT));
-    OIIO::ImageBufAlgo::zero(buffer);
-    const float white = 1.0f;
-    if (!OIIO::ImageBufAlgo::render_text(buffer, g.originX, g.baselineY, text, size, fontFile(),
-                                         OIIO::cspan<float>(&white, 1)))
-        throw Error("{}: cannot draw text: {}", kChartFontFile, buffer.geterror());
     Mask mask{g.maskWidth, g.maskHeight,
               std::vector<float>(static_cast<std::size_t>(g.maskWidth) * g.maskHeight)};
-    buffer.get_pixels(buffer.roi(), OIIO::TypeDesc::FLOAT, mask.coverage.data());
+    std::string error;
+    if (!imageLibrary().renderText(mask.coverage.data(), g.maskWidth, g.maskHeight, g.originX,
+                                   g.baselineY, text, size, fontFile(), error))
+        throw Error("{}: cannot draw text: {}", kChartFontFile, error);
     return mask;
 }
 

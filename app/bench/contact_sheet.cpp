@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "compare/image_compare.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/image_library.h"
 
 namespace shadelab::bench {
 namespace {
@@ -90,18 +88,12 @@ void drawScaled(Image& sheet, const Image& image, int left, int top, int width, 
             pixels[i + 3] = alpha;
         }
     } else {
-        Image copy = image; // the view writes through; keep the caller's image untouched
-        OIIO::ImageBuf premultiplied;
-        premultiplied.copy(imageBufView(copy), OIIO::TypeDesc::FLOAT);
-        OIIO::ImageBufAlgo::premult(premultiplied, premultiplied);
         const bool enlarging = width > image.width() || height > image.height();
-        const OIIO::ImageBuf scaled =
-            OIIO::ImageBufAlgo::resize(premultiplied, enlarging ? "box" : "", 0.0f,
-                                       OIIO::ROI(0, width, 0, height, 0, 1, 0, 4));
-        if (scaled.has_error() ||
-            !scaled.get_pixels(scaled.roi(), OIIO::TypeDesc::FLOAT, pixels.data()))
+        std::string error;
+        if (!imageLibrary().resizePremultiplied(image.data(), image.width(), image.height(), width,
+                                                height, enlarging, pixels.data(), error))
             throw Error("contact sheet: cannot scale a {}x{} image: {}", image.width(),
-                        image.height(), scaled.geterror());
+                        image.height(), error);
     }
     const auto channel = [](float premultipliedValue, std::uint8_t behind, float alpha) {
         const float v =

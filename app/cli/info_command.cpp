@@ -106,6 +106,7 @@ ShaderCache shaderCache() {
 
 Facts libraryVersions() {
     return {{"OpenImageIO", imageLibraryVersion()},
+            {"libpng", pngLibraryVersion()},
             {"GLFW", gpu::glfwVersionText()},
             {"tinygltf", SHADELAB_TINYGLTF_VERSION},
             {"GLM", fmt::format("{}.{}.{}.{}", GLM_VERSION_MAJOR, GLM_VERSION_MINOR, GLM_VERSION_PATCH,

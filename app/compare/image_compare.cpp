@@ -4,20 +4,13 @@
 #include <charconv>
 #include <cmath>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/image_library.h"
 
 namespace shadelab {
 namespace {
-
-OIIO::ImageBuf wrap(const Image& image) {
-    const OIIO::ImageSpec spec(image.width(), image.height(), 4, OIIO::TypeDesc::UINT8);
-    // ImageBuf wraps the pixels without copying; compare() only reads them.
-    return OIIO::ImageBuf(spec, const_cast<std::uint8_t*>(image.data()));
-}
 
 int channelDifference(Rgba8 a, Rgba8 b) {
     return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
@@ -51,20 +44,19 @@ CompareResult compareImages(const Image& a, const Image& b, const CompareThresho
     CompareResult result;
     result.width = a.width();
     result.height = a.height();
-    const OIIO::ImageBuf bufferA = wrap(a), bufferB = wrap(b);
-    const auto failing = OIIO::ImageBufAlgo::compare(bufferA, bufferB, static_cast<float>(t.fail),
-                                                     static_cast<float>(t.warn));
-    // `failing.error` is not an error here: OpenImageIO sets it whenever pixels fail.
-    if (bufferA.has_error() || bufferB.has_error())
-        throw Error("comparing images: {}{}", bufferA.geterror(), bufferB.geterror());
-    result.maxError = failing.maxerror * 255.0;
-    result.maxX = failing.maxx;
-    result.maxY = failing.maxy;
-    result.meanError = failing.meanerror * 255.0;
-    result.rmse = failing.rms_error * 255.0;
-    result.psnr = failing.rms_error > 0.0 ? failing.PSNR : kInfinity;
-    result.failingPixels = failing.nfail;
-    result.warningPixels = failing.nwarn;
+    ImageDifference failing;
+    std::string error;
+    if (!imageLibrary().compare(a.data(), b.data(), a.width(), a.height(), static_cast<float>(t.fail),
+                                static_cast<float>(t.warn), failing, error))
+        throw Error("comparing images: {}", error);
+    result.maxError = failing.maxError * 255.0;
+    result.maxX = failing.maxX;
+    result.maxY = failing.maxY;
+    result.meanError = failing.meanError * 255.0;
+    result.rmse = failing.rmsError * 255.0;
+    result.psnr = failing.rmsError > 0.0 ? failing.psnr : kInfinity;
+    result.failingPixels = failing.failing;
+    result.warningPixels = failing.warning;
 
     if (background) {
         std::size_t onlyA = 0, onlyB = 0;
@@ -80,7 +72,7 @@ CompareResult compareImages(const Image& a, const Image& b, const CompareThresho
 
     // idiff's verdict.
     const double pixels = static_cast<double>(result.pixelCount());
-    const double maxFraction = failing.maxerror;
+    const double maxFraction = failing.maxError;
     if (static_cast<double>(result.failingPixels) > pixels * t.failPercent / 100.0 ||
         maxFraction > t.hardFail)
         result.verdict = CompareVerdict::Fail;

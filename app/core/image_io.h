@@ -1,6 +1,7 @@
 #pragma once
-// Image files through OpenImageIO. Every function throws shadelab::Error with one line that
-// names the file and the problem.
+// Image files. Reading goes through OpenImageIO (core/image_library.h, loaded on first use);
+// writing PNG, which every render does, through libpng alone. Every function throws
+// shadelab::Error with one line that names the file and the problem.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -9,14 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include <OpenImageIO/oiioversion.h>
-
 #include "core/image.h"
-
-// Declared only: the full ImageBuf header is heavy, and only OpenImageIO users need it.
-OIIO_NAMESPACE_BEGIN
-class ImageBuf;
-OIIO_NAMESPACE_END
 
 namespace shadelab {
 
@@ -37,7 +31,9 @@ Image decodeImage(std::span<const std::uint8_t> bytes, const std::string& what);
 
 // A PNG in memory: RGBA8, unassociated alpha, zlib level 1 without row filters (for rendered
 // frames several times faster than the library's default for a slightly larger file; see
-// docs/DESIGN.md). `what` names the image in errors.
+// docs/DESIGN.md), through libpng: the same bytes OpenImageIO's PNG writer made with these
+// settings, which shadelab used before (tests/unit/image_io_test.cpp holds them equal). `what`
+// names the image in errors.
 std::vector<std::uint8_t> encodePng(const Image& image, const std::string& what);
 
 // encodePng, then writeFileAtomically (core/atomic_write.h): the old file stays as it was
@@ -45,11 +41,10 @@ std::vector<std::uint8_t> encodePng(const Image& image, const std::string& what)
 // encodePng into a FileSet.
 void writePng(const std::filesystem::path& path, const Image& image);
 
-// The version of OpenImageIO as it runs ("2.4.7").
+// The version of OpenImageIO as it runs ("2.4.7"; loads the image module).
 std::string imageLibraryVersion();
 
-// The same pixels as an RGBA8 ImageBuf, without a copy, for ImageBufAlgo: the buffer writes
-// into `image` and must not outlive it.
-OIIO::ImageBuf imageBufView(Image& image);
+// The version of libpng as it runs ("1.6.39").
+std::string pngLibraryVersion();
 
 } // namespace shadelab

@@ -8,13 +8,12 @@
 #include <memory>
 #include <numeric>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/text.h"
 #include "core/image_io.h"
+#include "gpu/platform/glfw_api.h"
 #include "gpu/platform/glfw_window.h"
 #include "gpu/renderer.h"
 #include "shading/frame.h"
@@ -63,19 +62,19 @@ public:
             untexturedRenderer_ = std::make_unique<gpu::Renderer>(window_);
             untexturedRenderer_->setScene(*untexturedScene_);
         }
-        glfwSetWindowUserPointer(window_.handle(), this);
-        glfwSetKeyCallback(window_.handle(), onKey);
-        glfwSetMouseButtonCallback(window_.handle(), onMouseButton);
-        glfwSetCursorPosCallback(window_.handle(), onCursor);
-        glfwSetScrollCallback(window_.handle(), onScroll);
-        glfwGetCursorPos(window_.handle(), &cursorX_, &cursorY_);
+        gpu::glfwApi().SetWindowUserPointer(window_.handle(), this);
+        gpu::glfwApi().SetKeyCallback(window_.handle(), onKey);
+        gpu::glfwApi().SetMouseButtonCallback(window_.handle(), onMouseButton);
+        gpu::glfwApi().SetCursorPosCallback(window_.handle(), onCursor);
+        gpu::glfwApi().SetScrollCallback(window_.handle(), onScroll);
+        gpu::glfwApi().GetCursorPos(window_.handle(), &cursorX_, &cursorY_);
     }
 
     int run();
 
 private:
     static Viewer& of(GLFWwindow* window) {
-        return *static_cast<Viewer*>(glfwGetWindowUserPointer(window));
+        return *static_cast<Viewer*>(gpu::glfwApi().GetWindowUserPointer(window));
     }
     static void onKey(GLFWwindow* window, int key, int scancode, int action, int mods);
     static void onMouseButton(GLFWwindow* window, int button, int action, int mods);
@@ -134,7 +133,7 @@ void Viewer::onCursor(GLFWwindow* window, double x, double y) {
     viewer.cursorX_ = x;
     viewer.cursorY_ = y;
     int width = 0, height = 0;
-    glfwGetWindowSize(window, &width, &height);
+    gpu::glfwApi().GetWindowSize(window, &width, &height);
     if (width <= 0 || height <= 0) return;
     if (viewer.lightHeld_) {
         // The light goes where the cursor is, in the plane of the eye, as far out as the
@@ -275,7 +274,7 @@ int Viewer::run() {
     int titleFrames = 0;
     double titleWorkMs = 0.0; // drawing and presenting, without the wait for the next frame
     while (!quit_ && !window_.closeRequested()) {
-        glfwPollEvents();
+        gpu::glfwApi().PollEvents();
         if (scripted < options_.scriptedKeys.size()) pending_.push_back(options_.scriptedKeys[scripted++]);
         while (!pending_.empty() && !quit_) {
             const Action action = pending_.front();
@@ -286,7 +285,7 @@ int Viewer::run() {
         int width = 0, height = 0;
         window_.framebufferSize(width, height);
         if (width <= 0 || height <= 0) { // minimised: nothing to draw
-            glfwWaitEventsTimeout(0.1);
+            gpu::glfwApi().WaitEventsTimeout(0.1);
             continue;
         }
         const Clock::time_point drawStart = Clock::now();
@@ -312,7 +311,7 @@ int Viewer::run() {
             // setups ignore the swap interval: wait out the rest of the frame for input instead
             // of spinning, so the viewer leaves the CPU to everything else.
             const double spareSeconds = (kFramePeriodMs - millisecondsBetween(drawStart, now)) / 1000.0;
-            if (spareSeconds > 0.0) glfwWaitEventsTimeout(spareSeconds);
+            if (spareSeconds > 0.0) gpu::glfwApi().WaitEventsTimeout(spareSeconds);
         }
     }
 

@@ -397,5 +397,29 @@ else
     echo "SKIP: the full-disk case (mount -t tmpfs is not allowed here)"
 fi
 
+# --- start-up: a command loads only the libraries it uses (docs/DESIGN.md, "Start-up") ---------
+# The shared objects a run maps, by file name, as the dynamic linker reports them.
+loaded_by() { LD_DEBUG=files "$shadelab" "$@" 2>&1 >/dev/null | sed -n 's/.*file=\([^ ;]*\).*/\1/p' | xargs -r -n1 basename | sort -u; }
+heavy='libOpenImageIO|libOSMesa|libglfw|libX11\.so'
+needed=$(readelf -d "$shadelab" | grep NEEDED)
+echo "$needed" | grep -Eq "$heavy|libLLVM" && fail "the binary links what only some commands use: $needed" || pass
+for args in "--help" "--version" "help render" "view --help"; do
+    loaded=$(loaded_by $args)
+    echo "$loaded" | grep -Eq "$heavy|libLLVM" && fail "shadelab $args loads $(echo "$loaded" | grep -E "$heavy|libLLVM" | tr '\n' ' ')" || pass
+done
+loaded=$(loaded_by render -o "$work/startup.png" --size 32x24)
+echo "$loaded" | grep -q '^libEGL_mesa' && pass || fail "render did not load Mesa's EGL: $loaded" # the probe sees loads
+echo "$loaded" | grep -Eq "$heavy" && fail "render of the built-in sphere loads $(echo "$loaded" | grep -E "$heavy" | tr '\n' ' ')" || pass
+loaded=$(loaded_by render "$box" -o "$work/startup.png" --size 32x24) # textures: the image module
+echo "$loaded" | grep -q '^libshadelab-oiio\.so$' && echo "$loaded" | grep -q '^libOpenImageIO' && pass \
+    || fail "render of a textured model did not load the image module"
+loaded=$(loaded_by compare --size 32x24)
+echo "$loaded" | grep -q '^libOpenImageIO' && pass || fail "compare did not load OpenImageIO"
+if [[ $backends == *osmesa* ]]; then
+    loaded=$(loaded_by render --backend osmesa -o "$work/startup.png" --size 32x24)
+    echo "$loaded" | grep -q '^libOSMesa' && ! echo "$loaded" | grep -Eq 'libOpenImageIO|libglfw' && pass \
+        || fail "render --backend osmesa loads: $(echo "$loaded" | grep -E "$heavy" | tr '\n' ' ')"
+fi
+
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

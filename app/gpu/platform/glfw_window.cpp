@@ -3,11 +3,8 @@
 #include <cstdlib>
 #include <string>
 
-// No GL header from GLFW: shadelab has its own (GLES 3, through gpu/gl_api.h).
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 #include "core/error.h"
+#include "gpu/platform/glfw_api.h"
 
 namespace shadelab::gpu {
 namespace {
@@ -24,29 +21,29 @@ bool environmentSet(const char* name) {
 }
 
 GLFWwindow* createWindow(const std::string& title, int width, int height, int creationApi) {
-    glfwDefaultWindowHints();
-    glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_ES_API);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 0);
-    glfwWindowHint(GLFW_CONTEXT_CREATION_API, creationApi);
+    glfwApi().DefaultWindowHints();
+    glfwApi().WindowHint(GLFW_CLIENT_API, GLFW_OPENGL_ES_API);
+    glfwApi().WindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwApi().WindowHint(GLFW_CONTEXT_VERSION_MINOR, 0);
+    glfwApi().WindowHint(GLFW_CONTEXT_CREATION_API, creationApi);
     // The same depth precision as the off-screen framebuffer of `render` (DEPTH_COMPONENT24).
-    glfwWindowHint(GLFW_DEPTH_BITS, 24);
-    glfwWindowHint(GLFW_RED_BITS, 8);
-    glfwWindowHint(GLFW_GREEN_BITS, 8);
-    glfwWindowHint(GLFW_BLUE_BITS, 8);
-    glfwWindowHint(GLFW_SAMPLES, 0); // no multisampling: render's images have none
-    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
-    return glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+    glfwApi().WindowHint(GLFW_DEPTH_BITS, 24);
+    glfwApi().WindowHint(GLFW_RED_BITS, 8);
+    glfwApi().WindowHint(GLFW_GREEN_BITS, 8);
+    glfwApi().WindowHint(GLFW_BLUE_BITS, 8);
+    glfwApi().WindowHint(GLFW_SAMPLES, 0); // no multisampling: render's images have none
+    glfwApi().WindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+    return glfwApi().CreateWindow(width, height, title.c_str(), nullptr, nullptr);
 }
 
 } // namespace
 
 GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
-    glfwSetErrorCallback(recordGlfwError);
+    glfwApi().SetErrorCallback(recordGlfwError);
     if (!environmentSet("DISPLAY") && !environmentSet("WAYLAND_DISPLAY"))
         throw Error("view: no display (DISPLAY is not set), so no window can open; "
                     "`shadelab render` draws the same images without one");
-    if (!glfwInit())
+    if (!glfwApi().Init())
         throw Error("view: cannot open the display ({}); `shadelab render` draws the same "
                     "images without one",
                     lastGlfwError);
@@ -66,35 +63,43 @@ GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
     }
     if (!window_) {
         const std::string reason = lastGlfwError;
-        glfwTerminate();
+        glfwApi().Terminate();
         throw Error("view: cannot create a window with an OpenGL ES 3.0 context ({})", reason);
     }
-    glfwMakeContextCurrent(window_);
+    glfwApi().MakeContextCurrent(window_);
     try {
-        gl_.load([](const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); },
+        gl_.load([](const char* name) { return reinterpret_cast<void*>(glfwApi().GetProcAddress(name)); },
                  "view");
     } catch (...) {
-        glfwDestroyWindow(window_);
-        glfwTerminate();
+        glfwApi().DestroyWindow(window_);
+        glfwApi().Terminate();
         throw;
     }
 }
 
 GlfwWindow::~GlfwWindow() {
-    glfwDestroyWindow(window_);
-    glfwTerminate();
+    glfwApi().DestroyWindow(window_);
+    glfwApi().Terminate();
 }
 
-void GlfwWindow::setTitle(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
-void GlfwWindow::setSwapInterval(int interval) { glfwSwapInterval(interval); }
-void GlfwWindow::swapBuffers() { glfwSwapBuffers(window_); }
+void GlfwWindow::setTitle(const std::string& title) { glfwApi().SetWindowTitle(window_, title.c_str()); }
+void GlfwWindow::setSwapInterval(int interval) { glfwApi().SwapInterval(interval); }
+void GlfwWindow::swapBuffers() { glfwApi().SwapBuffers(window_); }
 void GlfwWindow::framebufferSize(int& width, int& height) const {
-    glfwGetFramebufferSize(window_, &width, &height);
+    glfwApi().GetFramebufferSize(window_, &width, &height);
 }
-bool GlfwWindow::closeRequested() const { return glfwWindowShouldClose(window_) != 0; }
+bool GlfwWindow::closeRequested() const { return glfwApi().WindowShouldClose(window_) != 0; }
 
-void GlfwWindow::makeCurrent() const { glfwMakeContextCurrent(window_); }
+void GlfwWindow::makeCurrent() const { glfwApi().MakeContextCurrent(window_); }
 
-const char* glfwVersionText() { return glfwGetVersionString(); }
+// From the headers shadelab was built with: asking the library would load it, and X11 with it,
+// for `info` (Debian's libglfw3-dev is the version of libglfw3 it depends on).
+const char* glfwVersionText() {
+#define SHADELAB_STRINGIFY(x) #x
+#define SHADELAB_VERSION_TEXT(a, b, c) SHADELAB_STRINGIFY(a) "." SHADELAB_STRINGIFY(b) "." SHADELAB_STRINGIFY(c)
+    return SHADELAB_VERSION_TEXT(GLFW_VERSION_MAJOR, GLFW_VERSION_MINOR, GLFW_VERSION_REVISION);
+#undef SHADELAB_VERSION_TEXT
+#undef SHADELAB_STRINGIFY
+}
 
 } // namespace shadelab::gpu

@@ -1,15 +1,41 @@
 // OSMesa: Mesa's off-screen interface, a desktop GL core-profile context on llvmpipe. It runs
 // the same GLSL ES 3.00 shaders (GL 4.3 / ARB_ES3_compatibility accept #version 300 es). The
 // 1x1 colour buffer OSMesa insists on is never drawn to: the renderer uses its own FBO.
+//
+// libOSMesa is opened when the first OSMesa context is made, not linked: it brings libLLVM and
+// libz3, tens of milliseconds of loading that every other command would pay (docs/DESIGN.md,
+// "Start-up").
 #include <string>
 
 #include <GL/osmesa.h>
 
+#include "core/dynamic_library.h"
 #include "core/error.h"
 #include "gpu/platform/context.h"
 
 namespace shadelab::gpu {
 namespace {
+
+// The four OSMesa functions shadelab calls, from the library opened once.
+struct OsmesaApi {
+    decltype(&::OSMesaCreateContextAttribs) createContextAttribs;
+    decltype(&::OSMesaMakeCurrent) makeCurrent;
+    decltype(&::OSMesaDestroyContext) destroyContext;
+    decltype(&::OSMesaGetProcAddress) getProcAddress;
+};
+
+const OsmesaApi& osmesa() {
+    static const OsmesaApi api = [] {
+        const DynamicLibrary library =
+            DynamicLibrary::open(SHADELAB_OSMESA_SONAME, "--backend osmesa", "libosmesa6");
+        return OsmesaApi{
+            library.function<decltype(&::OSMesaCreateContextAttribs)>("OSMesaCreateContextAttribs"),
+            library.function<decltype(&::OSMesaMakeCurrent)>("OSMesaMakeCurrent"),
+            library.function<decltype(&::OSMesaDestroyContext)>("OSMesaDestroyContext"),
+            library.function<decltype(&::OSMesaGetProcAddress)>("OSMesaGetProcAddress")};
+    }();
+    return api;
+}
 
 class OsmesaContext final : public Context {
 public:
@@ -25,24 +51,24 @@ public:
                                   OSMESA_CONTEXT_MINOR_VERSION,
                                   3,
                                   0};
-        context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+        context_ = osmesa().createContextAttribs(attributes, nullptr);
         if (!context_)
             throw Error("--backend osmesa: cannot create an OSMesa GL 4.3 core context; try "
                         "--backend egl");
-        if (!OSMesaMakeCurrent(context_, &pixel_, GL_UNSIGNED_BYTE, 1, 1))
+        if (!osmesa().makeCurrent(context_, &pixel_, GL_UNSIGNED_BYTE, 1, 1))
             throw Error("--backend osmesa: cannot make the OSMesa context current; try --backend egl");
-        gl_.load([](const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); },
+        gl_.load([](const char* name) { return reinterpret_cast<void*>(osmesa().getProcAddress(name)); },
                  "--backend osmesa");
     }
 
     ~OsmesaContext() override {
-        if (context_) OSMesaDestroyContext(context_);
+        if (context_) osmesa().destroyContext(context_);
     }
 
     const char* backendName() const override { return "osmesa"; }
 
     void makeCurrent() const override {
-        if (!OSMesaMakeCurrent(context_, &pixel_, GL_UNSIGNED_BYTE, 1, 1))
+        if (!osmesa().makeCurrent(context_, &pixel_, GL_UNSIGNED_BYTE, 1, 1))
             throw Error("--backend osmesa: cannot make the OSMesa context current again");
     }
 
