@@ -171,6 +171,10 @@ add_executable(shadelab-make-assets tools/make_assets.cpp)
 target_link_libraries(shadelab-make-assets PRIVATE shadelab_scene shadelab_warnings)
 set_target_properties(shadelab-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# The start-up yardstick (app/tools/bare/measure_startup.sh): a bare EGL + GLES + libpng
+# program drawing what shadelab draws, and the program that writes its inputs.
+add_subdirectory(tools/bare)
+
 # Speed measurements (Google Benchmark): never run by the tests.
 find_package(benchmark REQUIRED)
 add_executable(shadelab-benchmarks bench/benchmarks.cpp)

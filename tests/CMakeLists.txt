@@ -140,3 +140,10 @@ shadelab_add_gtest(shadelab_bench_tests bench
 add_test(NAME bench_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_cli_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_cli PROPERTIES LABELS bench TIMEOUT 300)
+
+# The start-up yardstick stays a yardstick: shadelab-bare, fed by shadelab-bare-inputs, must
+# write the very PNG `shadelab render` writes at both sizes (and differ from its flat image).
+# One timed round is printed, never asserted: speed lives in the measurement, not in tests.
+add_test(NAME startup_yardstick COMMAND ${PROJECT_SOURCE_DIR}/app/tools/bare/measure_startup.sh
+         ${PROJECT_BINARY_DIR} 1)
+set_tests_properties(startup_yardstick PROPERTIES LABELS bench TIMEOUT 300)
