@@ -4,7 +4,7 @@
 #   app/tools/bare/measure_view.sh BUILD_DIR [ROUNDS]
 #
 # glmark2 (Debian 12 package glmark2-es2-x11: `apt-get install glmark2-es2-x11`) draws its
-# 14,000-triangle cat with Gouraud and Phong shading at 800x600 through EGL on X11; shadelab
+# 14,348-triangle cat with Gouraud and Phong shading at 800x600 through EGL on X11; shadelab
 # draws the Bezier teapot at 15 segments (14,280 triangles) in the same size and modes, through
 # GLX (its default) and through EGL (SHADELAB_VIEW_CONTEXT=egl, glmark2's way). Both run
 # uncapped (glmark2 --swap-mode immediate, shadelab --frames). ROUNDS (default 3) alternates the
@@ -47,7 +47,7 @@ row() {
     g=$(median <"$work/$name-gouraud"); p=$(median <"$work/$name-phong")
     awk -v l="$label" -v g="$g" -v p="$p" 'BEGIN {printf "| %s | %.2f ms (%.0f fps) | %.2f ms (%.0f fps) |\n", l, g, 1000 / g, p, 1000 / p}'
 }
-row "glmark2-es2 shading, the cat (14,000 triangles), EGL on X11" glmark2
+row "glmark2-es2 shading, the cat (14,348 triangles), EGL on X11" glmark2
 row "shadelab view, teapot:15 (14,280 triangles), GLX" shadelab-glx
 row "shadelab view, teapot:15 (14,280 triangles), EGL on X11" shadelab-egl
 echo
