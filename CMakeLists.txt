@@ -16,7 +16,7 @@ option(SHADELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SHADELAB_LONG_TESTS "Add the long tests (label long): random fuzzing for an hour" OFF)
 set(SHADELAB_FUZZ_SECONDS 3600 CACHE STRING "How long the long fuzz test fuzzes, in seconds")
 # ctest runs each gtest binary as one test; ON registers every gtest case as a test of its own
-# (`ctest -R Loader`), at half a second of process start-up per case (tests/CMakeLists.txt).
+# (`ctest -R Loader`), at a process start per case (tests/CMakeLists.txt).
 option(SHADELAB_TEST_PER_CASE "Register every gtest case as its own ctest test" OFF)
 
 # --- dependencies: Debian 12 packages only (cmake/debian-packages.txt) -------------------------

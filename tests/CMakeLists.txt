@@ -7,9 +7,10 @@ find_package(ZLIB REQUIRED) # tests/support/hostile_gltf.h deflates its huge PNG
 
 # A gtest binary is one ctest test (named after the binary; its output names a failing case,
 # and `--gtest_filter` picks cases), unless -DSHADELAB_TEST_PER_CASE=ON makes every case its own
-# ctest test. Each process start costs about half a second here (the libraries OpenImageIO
-# pulls in), and the suites hold about 400 cases: per case they took 482 s of CI's 955 s of
-# ctest, as one process per binary 29 s (a clean clone's .ci/run: 21 min 9 s before, 17 min 21 s after).
+# ctest test. Before issue 18 each process start cost about half a second here (the libraries
+# OpenImageIO pulls in), and the suites hold about 400 cases: per case they took 482 s of CI's
+# 955 s of ctest, as one process per binary 29 s (a clean clone's .ci/run: 21 min 9 s before,
+# 17 min 21 s after). A test binary now starts in about 0.01 s, plus GL's start where it draws.
 function(shadelab_add_gtest target label)
     cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "PROPERTIES")
     if(SHADELAB_TEST_PER_CASE)
@@ -40,11 +41,16 @@ add_executable(shadelab_unit_tests
     unit/draw_plan_test.cpp
 )
 target_link_libraries(shadelab_unit_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
-# OpenImageIO itself: image_io_test holds libpng's PNGs to the bytes its writer made.
-target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::OIIO)
+target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_include_directories(shadelab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_unit_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # layers_test
 shadelab_add_gtest(shadelab_unit_tests unit)
+
+# Links OpenImageIO itself (its PNG writer is the reference of encodePng's bytes): apart, so the
+# other unit tests start without it.
+add_executable(shadelab_png_bytes_tests unit/png_bytes_test.cpp)
+target_link_libraries(shadelab_png_bytes_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main PkgConfig::OIIO)
+shadelab_add_gtest(shadelab_png_bytes_tests unit)
 
 add_executable(shadelab_render_tests render/render_test.cpp render/gl_errors_test.cpp render/scene_renderer_test.cpp)
 target_link_libraries(shadelab_render_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)

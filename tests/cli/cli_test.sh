@@ -217,10 +217,15 @@ declare -A signal_code=([TERM]=143 [INT]=130 [HUP]=129 [KILL]=137)
 for signal in TERM INT HUP KILL; do
     for moment in start write; do
         what="SIG$signal at $moment"
-        # A signal that lands after the rename (the write was missed) proves nothing: again.
-        for attempt in 1 2 3; do
+        # A signal that lands after the rename (the write was missed: the render exits 0, or the
+        # signal kills it between the rename and its exit, with the new file in place) proves
+        # nothing: again. (Since issue 18 a render exits within milliseconds of its rename.)
+        for attempt in 1 2 3 4 5; do
             interrupt "$signal" "$moment" --default-signal=INT,TERM,HUP
-            [ "$code" -eq 0 ] || break
+            missed=0
+            [ "$code" -eq 0 ] && missed=1
+            [ "$moment" = write ] && cmp -s "$int_dir/keep.png" "$int_dir/full.png" && missed=1
+            [ "$missed" -eq 1 ] || break
         done
         [ "$code" -eq "${signal_code[$signal]}" ] && pass || fail "$what: exit $code, expected ${signal_code[$signal]}"
         [ "$moment" = start ] || [ $hit -eq 1 ] && pass || fail "$what: the temporary was never seen"
