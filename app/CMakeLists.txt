@@ -41,6 +41,7 @@ set_target_properties(shadelab_oiio PROPERTIES OUTPUT_NAME shadelab-oiio
 add_library(shadelab_scene STATIC
     scene/scene.cpp
     scene/normals.cpp
+    scene/subdivision.cpp
     scene/procedural.cpp
     scene/procedural_scene.cpp
     scene/builtin_scene.cpp

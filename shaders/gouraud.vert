@@ -17,7 +17,13 @@ out vec3 vLightWeighting;
 void main() {
     vec4 vertexPositionEye4 = uMVMatrix * vec4(aVertexPosition, 1.0);
     vec3 vertexPositionEye3 = vertexPositionEye4.xyz / vertexPositionEye4.w;
+#ifdef NORMALS_AS_GIVEN
+    // A subdivided mesh's normal is Phong's interpolated one already (not of unit length):
+    // used as it is, Gouraud at the new vertex lights what Phong lights there.
+    vec3 vertexNormalEye = uNMatrix * aVertexNormal;
+#else
     vec3 vertexNormalEye = normalize(uNMatrix * aVertexNormal);
+#endif
 
     vLightWeighting = phongLightWeighting(vertexPositionEye3, vertexNormalEye);
 

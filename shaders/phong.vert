@@ -21,7 +21,11 @@ void main() {
     vPositionEye3 = vertexPositionEye4.xyz / vertexPositionEye4.w;
 
     // Transform the vertex normal to eye coordinates and send to fragment shader
+#ifdef NORMALS_AS_GIVEN
+    vNormalEye = uNMatrix * aVertexNormal; // a subdivided mesh's: interpolated already
+#else
     vNormalEye = normalize(uNMatrix * aVertexNormal);
+#endif
 
     // Transform the geometry
     gl_Position = uPMatrix * uMVMatrix * vec4(aVertexPosition, 1.0);

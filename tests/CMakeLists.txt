@@ -26,6 +26,7 @@ add_executable(shadelab_unit_tests
     unit/hostile_loader_test.cpp
     unit/gltf_schema_test.cpp
     unit/normals_test.cpp
+    unit/subdivision_test.cpp
     unit/matrices_test.cpp
     unit/shader_variant_test.cpp
     unit/procedural_test.cpp
@@ -52,7 +53,8 @@ add_executable(shadelab_png_bytes_tests unit/png_bytes_test.cpp)
 target_link_libraries(shadelab_png_bytes_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main PkgConfig::OIIO)
 shadelab_add_gtest(shadelab_png_bytes_tests unit)
 
-add_executable(shadelab_render_tests render/render_test.cpp render/gl_errors_test.cpp render/scene_renderer_test.cpp)
+add_executable(shadelab_render_tests render/render_test.cpp render/gl_errors_test.cpp render/scene_renderer_test.cpp
+               render/subdivision_render_test.cpp)
 target_link_libraries(shadelab_render_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 target_include_directories(shadelab_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_render_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

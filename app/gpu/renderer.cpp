@@ -74,23 +74,31 @@ int Renderer::maxFramebufferSize() const {
     return std::min({renderbuffer, viewport[0], viewport[1]});
 }
 
-Renderer::GpuMesh& Renderer::meshFor(int meshIndex, Layout layout) {
+VertexArrays vertexArraysFor(const Mesh& source, VertexLayout layout) {
+    VertexArrays out;
+    switch (layout) {
+    case VertexLayout::FileNormals: out.mesh = withNormals(source, NormalSource::File); break;
+    case VertexLayout::AveragedNormals: out.mesh = withNormals(source, NormalSource::Averaged); break;
+    case VertexLayout::FaceNormals: out.mesh = withNormals(source, NormalSource::Face); break;
+    case VertexLayout::Flat:
+        out.mesh = unshareVertices(source);
+        out.faces = faceAttributes(out.mesh);
+        break;
+    }
+    // An unshared mesh's indices are 0, 1, 2, ...: drawn without an index buffer.
+    out.indexed = layout == VertexLayout::FileNormals || layout == VertexLayout::AveragedNormals;
+    if (layout == VertexLayout::FileNormals && source.normals.empty()) out.indexed = false;
+    return out;
+}
+
+Renderer::GpuMesh& Renderer::meshFor(int meshIndex, VertexLayout layout) {
     const auto key = std::make_pair(meshIndex, layout);
     if (auto it = meshes_.find(key); it != meshes_.end()) return it->second;
 
     const Mesh& source = scene_->meshes[meshIndex];
     const Material& material = scene_->materialOf(source);
-    Mesh mesh;
-    FaceAttributes faces;
-    switch (layout) {
-    case Layout::FileNormals: mesh = withNormals(source, NormalSource::File); break;
-    case Layout::AveragedNormals: mesh = withNormals(source, NormalSource::Averaged); break;
-    case Layout::FaceNormals: mesh = withNormals(source, NormalSource::Face); break;
-    case Layout::Flat:
-        mesh = unshareVertices(source);
-        faces = faceAttributes(mesh);
-        break;
-    }
+    const VertexArrays arrays = vertexArraysFor(source, layout);
+    const Mesh& mesh = arrays.mesh;
 
     GpuMesh gpu;
     gl_.GenVertexArrays(1, &gpu.vertexArray);
@@ -100,9 +108,9 @@ Renderer::GpuMesh& Renderer::meshFor(int meshIndex, Layout layout) {
         setFloatAttribute(gl_, location, components);
     };
     attribute(mesh.positions, kPositionLocation, 3);
-    if (layout == Layout::Flat) {
-        attribute(faces.centroids, kFaceCentroidLocation, 3);
-        attribute(faces.normals, kFaceNormalLocation, 3);
+    if (layout == VertexLayout::Flat) {
+        attribute(arrays.faces.centroids, kFaceCentroidLocation, 3);
+        attribute(arrays.faces.normals, kFaceNormalLocation, 3);
     } else {
         attribute(mesh.normals, kNormalLocation, 3);
     }
@@ -112,9 +120,7 @@ Renderer::GpuMesh& Renderer::meshFor(int meshIndex, Layout layout) {
         attribute(texcoords, kTexCoordLocation, 2);
     if (!mesh.colors.empty()) attribute(mesh.colors, kColorLocation, 4);
 
-    // An unshared mesh's indices are 0, 1, 2, ...: draw it without an index buffer.
-    gpu.indexed = layout == Layout::FileNormals || layout == Layout::AveragedNormals;
-    if (layout == Layout::FileNormals && source.normals.empty()) gpu.indexed = false;
+    gpu.indexed = arrays.indexed;
     if (gpu.indexed) {
         gpu.buffers.push_back(uploadArray(gl_, GL_ELEMENT_ARRAY_BUFFER, mesh.indices));
         gpu.vertexCount = static_cast<GLsizei>(mesh.indices.size());
@@ -160,20 +166,18 @@ GLuint Renderer::textureFor(int textureIndex) {
     return id;
 }
 
-void Renderer::drawInstance(const Frame& frame, const Draw& draw) {
-    const Instance& instance = *draw.instance;
-    const Mesh& mesh = *draw.mesh;
-    if (mesh.indices.empty()) return;
-    const Material& material = *draw.material;
-
-    Layout layout = Layout::Flat;
-    if (frame.mode != ShadingMode::Flat) {
-        switch (frame.normals) {
-        case NormalSource::File: layout = Layout::FileNormals; break;
-        case NormalSource::Averaged: layout = Layout::AveragedNormals; break;
-        case NormalSource::Face: layout = Layout::FaceNormals; break;
-        }
+VertexLayout vertexLayoutFor(const Frame& frame, const Mesh& mesh) {
+    if (frame.mode == ShadingMode::Flat) return VertexLayout::Flat;
+    if (mesh.normalsAsInterpolated) return VertexLayout::FileNormals; // its own, whatever --normals says
+    switch (frame.normals) {
+    case NormalSource::File: return VertexLayout::FileNormals;
+    case NormalSource::Averaged: return VertexLayout::AveragedNormals;
+    case NormalSource::Face: return VertexLayout::FaceNormals;
     }
+    return VertexLayout::FileNormals;
+}
+
+ShaderVariant shaderVariantFor(const Frame& frame, const Draw& draw) {
     ShaderVariant variant;
     variant.mode = frame.mode;
     variant.textured = draw.textured;
@@ -181,11 +185,35 @@ void Renderer::drawInstance(const Frame& frame, const Draw& draw) {
     variant.lightCount = static_cast<int>(frame.lights.size());
     variant.spotLights = std::any_of(frame.lights.begin(), frame.lights.end(),
                                      [](const LightEye& l) { return l.spot; });
-    variant.alphaMode = material.alphaMode;
+    variant.alphaMode = draw.material->alphaMode;
     variant.precision = frame.precision;
     variant.interpolation = frame.interpolation;
     variant.specularGuard = frame.specularGuard;
     variant.undefinedGuards = frame.undefinedGuards;
+    variant.normalsAsGiven = frame.mode != ShadingMode::Flat && draw.mesh->normalsAsInterpolated;
+    return variant;
+}
+
+LightUniforms lightUniforms(const Frame& frame) {
+    LightUniforms out;
+    for (const LightEye& light : frame.lights) {
+        out.positions.push_back(light.position);
+        out.diffuse.push_back(light.diffuse);
+        out.specular.push_back(light.specular);
+        out.spotDirections.push_back(light.spotDirection);
+        out.spotScaleOffsets.push_back(vec2(light.spotScale, light.spotOffset));
+    }
+    return out;
+}
+
+void Renderer::drawInstance(const Frame& frame, const Draw& draw) {
+    const Instance& instance = *draw.instance;
+    const Mesh& mesh = *draw.mesh;
+    if (mesh.indices.empty()) return;
+    const Material& material = *draw.material;
+
+    const VertexLayout layout = vertexLayoutFor(frame, mesh);
+    const ShaderVariant variant = shaderVariantFor(frame, draw);
     Program& program = programFor(variant);
     const ProgramUniforms& u = program.uniforms();
     gl_.UseProgram(program.id());
@@ -198,25 +226,15 @@ void Renderer::drawInstance(const Frame& frame, const Draw& draw) {
     gl_.UniformMatrix4fv(u.pMatrix, 1, GL_FALSE, glm::value_ptr(pMatrix));
     gl_.UniformMatrix3fv(u.nMatrix, 1, GL_FALSE, glm::value_ptr(nMatrix));
 
-    const std::size_t n = frame.lights.size();
-    std::vector<vec4> positions(n);
-    std::vector<vec3> diffuse(n), specular(n), spotDirections(n);
-    std::vector<vec2> spotScaleOffsets(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        positions[i] = frame.lights[i].position;
-        diffuse[i] = frame.lights[i].diffuse;
-        specular[i] = frame.lights[i].specular;
-        spotDirections[i] = frame.lights[i].spotDirection;
-        spotScaleOffsets[i] = vec2(frame.lights[i].spotScale, frame.lights[i].spotOffset);
-    }
-    const auto count = static_cast<GLsizei>(n);
+    const LightUniforms lights = lightUniforms(frame);
+    const auto count = static_cast<GLsizei>(frame.lights.size());
     gl_.Uniform3fv(u.ambientLightColor, 1, glm::value_ptr(frame.ambient));
-    gl_.Uniform4fv(u.lightPosition, count, glm::value_ptr(positions[0]));
-    gl_.Uniform3fv(u.diffuseLightColor, count, glm::value_ptr(diffuse[0]));
-    gl_.Uniform3fv(u.specularLightColor, count, glm::value_ptr(specular[0]));
+    gl_.Uniform4fv(u.lightPosition, count, glm::value_ptr(lights.positions[0]));
+    gl_.Uniform3fv(u.diffuseLightColor, count, glm::value_ptr(lights.diffuse[0]));
+    gl_.Uniform3fv(u.specularLightColor, count, glm::value_ptr(lights.specular[0]));
     if (variant.spotLights) {
-        gl_.Uniform3fv(u.spotDirection, count, glm::value_ptr(spotDirections[0]));
-        gl_.Uniform2fv(u.spotScaleOffset, count, glm::value_ptr(spotScaleOffsets[0]));
+        gl_.Uniform3fv(u.spotDirection, count, glm::value_ptr(lights.spotDirections[0]));
+        gl_.Uniform2fv(u.spotScaleOffset, count, glm::value_ptr(lights.spotScaleOffsets[0]));
     }
     gl_.Uniform1f(u.shininess, frame.shininess);
     gl_.Uniform4fv(u.baseColorFactor, 1, glm::value_ptr(material.baseColorFactor));

@@ -14,6 +14,8 @@
 #include "core/image.h"
 #include "gpu/platform/context.h"
 #include "gpu/program.h"
+#include "gpu/shader_variant.h"
+#include "scene/normals.h"
 #include "scene/scene.h"
 #include "shading/draw_plan.h"
 #include "shading/frame.h"
@@ -23,6 +25,32 @@ namespace shadelab::gpu {
 // Reads the bound framebuffer's colour (0, 0, width, height) as an Image, flipping GL's
 // bottom-up rows so row 0 is the top. `what` names it in a GL error.
 Image readFramebuffer(const GlApi& gl, int width, int height, const char* what);
+
+// The frame's lights as the shaders' uniform arrays (uLightPosition[NUM_LIGHTS], ...), one
+// entry per light in the frame's order.
+struct LightUniforms {
+    std::vector<vec4> positions;
+    std::vector<vec3> diffuse, specular, spotDirections;
+    std::vector<vec2> spotScaleOffsets;
+};
+LightUniforms lightUniforms(const Frame& frame);
+
+// What a draw sends GL, decided apart from the Renderer so that another program can send the
+// same (app/tools/bare/ draws the built-in scene with these and nothing else of shadelab's).
+// The vertex layout of a mode: indexed with vertex normals (from the file, averaged, or per
+// face) for Gouraud and Phong, one vertex per triangle corner with face centroid and normal
+// for flat.
+enum class VertexLayout { FileNormals, AveragedNormals, FaceNormals, Flat };
+VertexLayout vertexLayoutFor(const Frame& frame, const Mesh& mesh);
+ShaderVariant shaderVariantFor(const Frame& frame, const Draw& draw);
+// The arrays a layout uploads: the mesh (with the layout's normals, unshared for flat), the
+// flat layout's face attributes, and whether it is drawn through an index buffer.
+struct VertexArrays {
+    Mesh mesh;
+    FaceAttributes faces;
+    bool indexed = false;
+};
+VertexArrays vertexArraysFor(const Mesh& source, VertexLayout layout);
 
 class Renderer {
 public:
@@ -57,7 +85,6 @@ public:
     int programsCompiled() const { return static_cast<int>(programs_.size()); }
 
 private:
-    enum class Layout { FileNormals, AveragedNormals, FaceNormals, Flat };
     struct GpuMesh {
         GLuint vertexArray = 0;
         std::vector<GLuint> buffers;
@@ -65,7 +92,7 @@ private:
         bool indexed = false;
     };
 
-    GpuMesh& meshFor(int meshIndex, Layout layout);
+    GpuMesh& meshFor(int meshIndex, VertexLayout layout);
     Program& programFor(const ShaderVariant& variant);
     GLuint textureFor(int textureIndex);
     void drawInstance(const Frame& frame, const Draw& draw);
@@ -76,7 +103,7 @@ private:
     const GlApi& gl_;
     const Scene* scene_ = nullptr;
     std::vector<Draw> draws_; // planDraws(*scene_)
-    std::map<std::pair<int, Layout>, GpuMesh> meshes_;
+    std::map<std::pair<int, VertexLayout>, GpuMesh> meshes_;
     std::vector<std::unique_ptr<Program>> programs_;
     std::map<int, GLuint> textures_;
     GLuint framebuffer_ = 0, colorBuffer_ = 0, depthBuffer_ = 0;

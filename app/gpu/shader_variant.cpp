@@ -75,6 +75,7 @@ std::string ShaderVariant::defines() const {
     if (interpolation == Interpolation::Screen) out += "#define SCREEN_SPACE_INTERPOLATION\n";
     if (specularGuard) out += "#define SPECULAR_GUARD\n";
     if (!undefinedGuards) out += "#define LECTURE_UNGUARDED\n";
+    if (normalsAsGiven) out += "#define NORMALS_AS_GIVEN\n";
     return out;
 }
 

@@ -43,15 +43,21 @@ vec3 faceNormal(const vec3& a, const vec3& b, const vec3& c) {
     return length > 0.0 ? vec3(n / length) : vec3(0.0f);
 }
 
-std::vector<vec3> averagedNormals(const Mesh& mesh) {
+std::vector<std::uint32_t> weldPositions(const std::vector<vec3>& positions, std::size_t* weldedCount) {
     std::unordered_map<PositionKey, std::uint32_t, PositionKeyHash> weldedIndex;
-    std::vector<std::uint32_t> welded(mesh.positions.size());
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-        welded[i] = weldedIndex.try_emplace(keyOf(mesh.positions[i]),
-                                            static_cast<std::uint32_t>(weldedIndex.size()))
+    std::vector<std::uint32_t> welded(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        welded[i] = weldedIndex.try_emplace(keyOf(positions[i]), static_cast<std::uint32_t>(weldedIndex.size()))
                         .first->second;
+    if (weldedCount) *weldedCount = weldedIndex.size();
+    return welded;
+}
 
-    std::vector<dvec3> sums(weldedIndex.size(), dvec3(0.0));
+std::vector<vec3> averagedNormals(const Mesh& mesh) {
+    std::size_t weldedCount = 0;
+    const std::vector<std::uint32_t> welded = weldPositions(mesh.positions, &weldedCount);
+
+    std::vector<dvec3> sums(weldedCount, dvec3(0.0));
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const std::uint32_t v[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
         const dvec3 p[3] = {dvec3(mesh.positions[v[0]]), dvec3(mesh.positions[v[1]]),

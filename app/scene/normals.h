@@ -19,6 +19,12 @@ enum class NormalSource {
 // zero for a zero-area triangle (it covers no pixel, so its normal is never used).
 vec3 faceNormal(const vec3& a, const vec3& b, const vec3& c);
 
+// Per vertex, the number of its position among the distinct positions (bit-equal, -0 = +0), in
+// order of first appearance: vertices split at texture seams or hard edges get one number.
+// `weldedCount` (if given) receives how many distinct positions there are.
+std::vector<std::uint32_t> weldPositions(const std::vector<vec3>& positions,
+                                         std::size_t* weldedCount = nullptr);
+
 // Per vertex: the sum of the normals of the triangles that meet at the vertex's *position*
 // (vertices split at texture seams are welded), each weighted by the triangle's angle at that
 // corner, normalised. Angle weighting (Thuermer and Wuethrich 1998) does not depend on how a

@@ -48,6 +48,10 @@ struct Mesh {
     std::vector<vec4> colors;       // COLOR_0, RGB widened with alpha 1
     std::vector<std::uint32_t> indices; // three per triangle, counter-clockwise = front
     int material = -1;              // index into Scene::materials, -1 = glTF's default material
+    // The normals are Phong's interpolated eye-space normals, written back to model space
+    // (scene/subdivision.h): Gouraud and Phong use them as they are (not --normals, and not
+    // renormalised in the vertex shader: ShaderVariant::normalsAsGiven).
+    bool normalsAsInterpolated = false;
     // The surface the triangles approximate, for procedural meshes (the exact renderer's).
     std::optional<AnalyticSurface> surface;
 

@@ -4,10 +4,10 @@
 // in. measure_startup.sh times the two against each other and checks their images are equal.
 //
 // The values come from shadelab's own code: builtinScene, RenderSettings' defaults, resolveFrame,
-// planDraws, instanceMatrices, withNormals / unshareVertices / faceAttributes, assembleStage.
-// What gpu::Renderer keeps private (the choice of vertex layout and ShaderVariant, the uniform
-// calls, the GL state of draw()) is reproduced here step by step from gpu/renderer.cpp; the
-// pixel comparison of measure_startup.sh proves the copy right.
+// planDraws, instanceMatrices, and gpu::Renderer's public rules (vertexLayoutFor,
+// shaderVariantFor, vertexArraysFor, lightUniforms), assembleStage. What the Renderer does in
+// GL calls (the uniforms' order, the GL state of draw()) is written out here from
+// gpu/renderer.cpp; measure_startup.sh's byte comparison of the two PNGs proves it right.
 //
 // OUTDIR/frame.txt holds one `NAME TYPE VALUES...` line each ('#' starts a comment):
 //   NAME int|float|enum V...            the GL state of a draw (enums in hex)
@@ -30,6 +30,7 @@
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "gpu/gl_api.h" // GL's enums
+#include "gpu/renderer.h" // lightUniforms
 #include "gpu/shader_variant.h"
 #include "scene/builtin_scene.h"
 #include "scene/normals.h"
@@ -109,26 +110,9 @@ void writeInputs(const fs::path& dir, int width, int height) {
     out.line("depth_func enum " + hex(GL_LESS));
     out.line("blend int 0");
 
-    // Renderer::drawInstance: the layout and the ShaderVariant.
-    enum class Layout { FileNormals, AveragedNormals, FaceNormals, Flat } layout = Layout::Flat;
-    if (frame.mode != ShadingMode::Flat) {
-        switch (frame.normals) {
-        case NormalSource::File: layout = Layout::FileNormals; break;
-        case NormalSource::Averaged: layout = Layout::AveragedNormals; break;
-        case NormalSource::Face: layout = Layout::FaceNormals; break;
-        }
-    }
-    gpu::ShaderVariant variant;
-    variant.mode = frame.mode;
-    variant.textured = draw.textured;
-    variant.vertexColors = draw.vertexColors;
-    variant.lightCount = static_cast<int>(frame.lights.size());
-    variant.spotLights = std::any_of(frame.lights.begin(), frame.lights.end(), [](const LightEye& l) { return l.spot; });
-    variant.alphaMode = material.alphaMode;
-    variant.precision = frame.precision;
-    variant.interpolation = frame.interpolation;
-    variant.specularGuard = frame.specularGuard;
-    variant.undefinedGuards = frame.undefinedGuards;
+    // Renderer::drawInstance: the layout and the ShaderVariant, by the Renderer's own rules.
+    const gpu::VertexLayout layout = gpu::vertexLayoutFor(frame, *draw.mesh);
+    const gpu::ShaderVariant variant = gpu::shaderVariantFor(frame, draw);
     out.file("vertex.glsl", gpu::assembleStage(gpu::vertexFileOf(variant.mode), variant).text);
     out.file("fragment.glsl", gpu::assembleStage(gpu::fragmentFileOf(variant.mode), variant).text);
     out.line("vertex_shader file vertex.glsl");
@@ -150,24 +134,15 @@ void writeInputs(const fs::path& dir, int width, int height) {
     out.uniform("uNMatrix", "mat3", 1, glm::value_ptr(nMatrix), 9);
     const std::size_t n = frame.lights.size();
     if (n == 0) throw Error("internal: a frame without lights");
-    std::vector<vec4> positions(n);
-    std::vector<vec3> diffuse(n), specular(n), spotDirections(n);
-    std::vector<vec2> spotScaleOffsets(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        positions[i] = frame.lights[i].position;
-        diffuse[i] = frame.lights[i].diffuse;
-        specular[i] = frame.lights[i].specular;
-        spotDirections[i] = frame.lights[i].spotDirection;
-        spotScaleOffsets[i] = vec2(frame.lights[i].spotScale, frame.lights[i].spotOffset);
-    }
+    const gpu::LightUniforms lights = gpu::lightUniforms(frame);
     const int count = static_cast<int>(n);
     out.uniform("uAmbientLightColor", "vec3", 1, glm::value_ptr(frame.ambient), 3);
-    out.uniform("uLightPosition", "vec4", count, glm::value_ptr(positions[0]), 4 * n);
-    out.uniform("uDiffuseLightColor", "vec3", count, glm::value_ptr(diffuse[0]), 3 * n);
-    out.uniform("uSpecularLightColor", "vec3", count, glm::value_ptr(specular[0]), 3 * n);
+    out.uniform("uLightPosition", "vec4", count, glm::value_ptr(lights.positions[0]), 4 * n);
+    out.uniform("uDiffuseLightColor", "vec3", count, glm::value_ptr(lights.diffuse[0]), 3 * n);
+    out.uniform("uSpecularLightColor", "vec3", count, glm::value_ptr(lights.specular[0]), 3 * n);
     if (variant.spotLights) {
-        out.uniform("uSpotDirection", "vec3", count, glm::value_ptr(spotDirections[0]), 3 * n);
-        out.uniform("uSpotScaleOffset", "vec2", count, glm::value_ptr(spotScaleOffsets[0]), 2 * n);
+        out.uniform("uSpotDirection", "vec3", count, glm::value_ptr(lights.spotDirections[0]), 3 * n);
+        out.uniform("uSpotScaleOffset", "vec2", count, glm::value_ptr(lights.spotScaleOffsets[0]), 2 * n);
     }
     out.uniform("uShininess", "float", 1, &frame.shininess, 1);
     out.uniform("uBaseColorFactor", "vec4", 1, glm::value_ptr(material.baseColorFactor), 4);
@@ -178,34 +153,22 @@ void writeInputs(const fs::path& dir, int width, int height) {
     out.line("front_face enum " + hex(matrices.mirrored ? GL_CW : GL_CCW));
 
     // Renderer::meshFor: one tightly packed float buffer per attribute, then the indices.
-    const Mesh& source = *draw.mesh;
-    Mesh mesh;
-    FaceAttributes faces;
-    switch (layout) {
-    case Layout::FileNormals: mesh = withNormals(source, NormalSource::File); break;
-    case Layout::AveragedNormals: mesh = withNormals(source, NormalSource::Averaged); break;
-    case Layout::FaceNormals: mesh = withNormals(source, NormalSource::Face); break;
-    case Layout::Flat:
-        mesh = unshareVertices(source);
-        faces = faceAttributes(mesh);
-        break;
-    }
+    const gpu::VertexArrays arrays = gpu::vertexArraysFor(*draw.mesh, layout);
+    const Mesh& mesh = arrays.mesh;
     const auto attribute = [&](const char* name, const auto& data, unsigned location, int components) {
         const std::string file = fmt::format("attribute{}.bin", location);
         out.file(file, bytesOf(data));
         out.line(fmt::format("{} attribute {} {} {}", name, location, components, file));
     };
     attribute("aVertexPosition", mesh.positions, gpu::kPositionLocation, 3);
-    if (layout == Layout::Flat) {
-        attribute("aFaceCentroid", faces.centroids, gpu::kFaceCentroidLocation, 3);
-        attribute("aFaceNormal", faces.normals, gpu::kFaceNormalLocation, 3);
+    if (layout == gpu::VertexLayout::Flat) {
+        attribute("aFaceCentroid", arrays.faces.centroids, gpu::kFaceCentroidLocation, 3);
+        attribute("aFaceNormal", arrays.faces.normals, gpu::kFaceNormalLocation, 3);
     } else {
         attribute("aVertexNormal", mesh.normals, gpu::kNormalLocation, 3);
     }
     if (!mesh.colors.empty()) attribute("aVertexColor", mesh.colors, gpu::kColorLocation, 4);
-    bool indexed = layout == Layout::FileNormals || layout == Layout::AveragedNormals;
-    if (layout == Layout::FileNormals && source.normals.empty()) indexed = false;
-    if (indexed) {
+    if (arrays.indexed) {
         out.file("indices.bin", bytesOf(mesh.indices));
         out.line("index_buffer file indices.bin");
         out.line(fmt::format("draw_count int {}", mesh.indices.size()));

@@ -1,0 +1,193 @@
+#include "scene/subdivision.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <unordered_map>
+
+#include "core/error.h"
+#include "scene/normals.h"
+
+namespace shadelab {
+namespace {
+
+std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
+    if (a > b) std::swap(a, b);
+    return (std::uint64_t{a} << 32) | b;
+}
+
+// An output vertex on an edge: the edge's two vertices (in canonical order) and the cut.
+struct CutKey {
+    std::uint32_t lo, hi;
+    int cut;
+    bool operator==(const CutKey&) const = default;
+};
+struct CutKeyHash {
+    std::size_t operator()(const CutKey& k) const {
+        return (std::size_t{k.lo} * 73856093u) ^ (std::size_t{k.hi} * 19349663u) ^
+               (static_cast<std::size_t>(k.cut) * 83492791u);
+    }
+};
+
+class Builder {
+public:
+    Builder(const Mesh& mesh, const dmat3& eyeNormalFromModel) : in_(mesh) {
+        out_.name = mesh.name;
+        out_.material = mesh.material;
+        out_.normalsAsInterpolated = true;
+        normalEye_ = eyeNormalFromModel;
+        const double det = glm::determinant(eyeNormalFromModel);
+        // A singular normal matrix belongs to an instance scaled to nothing: it covers no pixel.
+        modelFromNormalEye_ = std::isfinite(det) && det != 0.0 ? glm::inverse(eyeNormalFromModel) : dmat3(0.0);
+        for (int set = 0; set < 2; ++set) hasTexcoords_[set] = !mesh.texcoords[set].empty();
+        hasColors_ = !mesh.colors.empty();
+        welded_ = weldPositions(mesh.positions);
+    }
+
+    std::uint32_t welded(std::uint32_t vertex) const { return welded_[vertex]; }
+
+    // The output vertex of an original vertex.
+    std::uint32_t corner(std::uint32_t vertex) {
+        const auto [it, added] = corners_.try_emplace(vertex, 0u);
+        if (added) it->second = addVertex(dvec3(in_.positions[vertex]), {vertex, vertex, vertex}, {1.0, 0.0, 0.0});
+        return it->second;
+    }
+
+    // Cut `cut` of `cuts` along the edge from original vertex u to v.
+    std::uint32_t onEdge(std::uint32_t u, std::uint32_t v, int cut, int cuts) {
+        if (cut == 0) return corner(u);
+        if (cut == cuts) return corner(v);
+        // One order for both triangles of the edge, by position, so that they compute the same
+        // bits for the same point: seam duplicates (other vertices, same position) agree too.
+        if (welded_[u] > welded_[v] || (welded_[u] == welded_[v] && u > v)) {
+            std::swap(u, v);
+            cut = cuts - cut;
+        }
+        const CutKey key{u, v, cut};
+        const auto [it, added] = cuts_.try_emplace(key, 0u);
+        if (added) {
+            const double t = static_cast<double>(cut) / cuts;
+            const dvec3 lo(in_.positions[u]), hi(in_.positions[v]);
+            it->second = addVertex(lo + (hi - lo) * t, {u, v, v}, {1.0 - t, t, 0.0});
+        }
+        return it->second;
+    }
+
+    std::uint32_t inside(const std::uint32_t corners[3], const dvec3& weights) {
+        const dvec3 position = dvec3(in_.positions[corners[0]]) * weights[0] +
+                               dvec3(in_.positions[corners[1]]) * weights[1] +
+                               dvec3(in_.positions[corners[2]]) * weights[2];
+        return addVertex(position, {corners[0], corners[1], corners[2]}, weights);
+    }
+
+    void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t parent) {
+        if (a == b || b == c || c == a) return; // collapsed onto a coarser edge: covers nothing
+        out_.indices.insert(out_.indices.end(), {a, b, c});
+        parents_.push_back(parent);
+    }
+
+    Subdivided finish() { return {std::move(out_), std::move(parents_)}; }
+
+private:
+    // Phong's normal at a corner: normalised in eye space (phong.vert), zero where it has no
+    // direction (the lighting leaves such a point ambient, as for a zero normal in a file).
+    dvec3 normalEye(std::uint32_t vertex) const {
+        const dvec3 n = normalEye_ * dvec3(in_.normals[vertex]);
+        const double length = glm::length(n);
+        return length > 0.0 && std::isfinite(length) ? n / length : dvec3(0.0);
+    }
+
+    std::uint32_t addVertex(const dvec3& position, std::array<std::uint32_t, 3> from, const dvec3& w) {
+        out_.positions.push_back(vec3(position));
+        const dvec3 blended = normalEye(from[0]) * w[0] + normalEye(from[1]) * w[1] + normalEye(from[2]) * w[2];
+        out_.normals.push_back(vec3(modelFromNormalEye_ * blended));
+        for (int set = 0; set < 2; ++set)
+            if (hasTexcoords_[set]) {
+                const auto& uv = in_.texcoords[set];
+                out_.texcoords[set].push_back(vec2(dvec2(uv[from[0]]) * w[0] + dvec2(uv[from[1]]) * w[1] +
+                                                   dvec2(uv[from[2]]) * w[2]));
+            }
+        if (hasColors_) {
+            const auto& c = in_.colors;
+            out_.colors.push_back(vec4(dvec4(c[from[0]]) * w[0] + dvec4(c[from[1]]) * w[1] + dvec4(c[from[2]]) * w[2]));
+        }
+        return static_cast<std::uint32_t>(out_.positions.size() - 1);
+    }
+
+    const Mesh& in_;
+    Mesh out_;
+    std::vector<std::uint32_t> parents_;
+    dmat3 normalEye_{1.0}, modelFromNormalEye_{1.0};
+    bool hasTexcoords_[2] = {false, false};
+    bool hasColors_ = false;
+    std::vector<std::uint32_t> welded_;
+    std::unordered_map<std::uint32_t, std::uint32_t> corners_;
+    std::unordered_map<CutKey, std::uint32_t, CutKeyHash> cuts_;
+};
+
+// Grid point (a, b) of a triangle cut into n: corner 0 + a/n (corner 1 - corner 0) + b/n
+// (corner 2 - corner 0). On an edge it moves to the nearest of the edge's own cuts.
+int nearestCut(int step, int n, int cuts) { return (2 * step * cuts + n) / (2 * n); }
+
+} // namespace
+
+Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel) {
+    if (mesh.normals.size() != mesh.positions.size())
+        throw Error("{}: subdividing needs a normal per vertex", mesh.name);
+    if (levels.size() != mesh.triangleCount())
+        throw Error("{}: {} subdivision levels for {} triangles", mesh.name, levels.size(), mesh.triangleCount());
+    Builder builder(mesh, eyeNormalFromModel);
+    const auto levelOf = [&](std::size_t t) { return std::clamp(levels[t], 1, kMaxSubdivisionLevel); };
+
+    // An edge is cut into the largest level asked for by a triangle on it.
+    std::unordered_map<std::uint64_t, int> edgeCuts;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+        for (int e = 0; e < 3; ++e) {
+            const std::uint64_t key = edgeKey(builder.welded(mesh.indices[3 * t + e]),
+                                              builder.welded(mesh.indices[3 * t + (e + 1) % 3]));
+            int& cuts = edgeCuts[key];
+            cuts = std::max(cuts, levelOf(t));
+        }
+    const auto cutsOf = [&](std::uint32_t u, std::uint32_t v) {
+        return edgeCuts.at(edgeKey(builder.welded(u), builder.welded(v)));
+    };
+
+    std::size_t total = 0;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        const std::uint32_t* c = &mesh.indices[3 * t];
+        const std::size_t n = static_cast<std::size_t>(
+            std::max({levelOf(t), cutsOf(c[0], c[1]), cutsOf(c[1], c[2]), cutsOf(c[2], c[0])}));
+        total += n * n;
+    }
+    if (total > kMaxSubdividedTriangles)
+        throw Error("{}: subdivided it would have {} triangles, more than shadelab's limit of {}", mesh.name,
+                    total, kMaxSubdividedTriangles);
+
+    std::vector<std::uint32_t> row; // the output vertex of each grid point, (a, b) at index(a, b)
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        const std::uint32_t c[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]};
+        const int cuts01 = cutsOf(c[0], c[1]), cuts12 = cutsOf(c[1], c[2]), cuts20 = cutsOf(c[2], c[0]);
+        const int n = std::max({levelOf(t), cuts01, cuts12, cuts20});
+        const auto index = [n](int a, int b) { return static_cast<std::size_t>(b) * (n + 1) + a; };
+        row.assign(static_cast<std::size_t>(n + 1) * (n + 1), 0u);
+        for (int b = 0; b <= n; ++b)
+            for (int a = 0; a + b <= n; ++a) {
+                std::uint32_t vertex;
+                if (b == 0) vertex = builder.onEdge(c[0], c[1], nearestCut(a, n, cuts01), cuts01);
+                else if (a + b == n) vertex = builder.onEdge(c[1], c[2], nearestCut(b, n, cuts12), cuts12);
+                else if (a == 0) vertex = builder.onEdge(c[2], c[0], nearestCut(n - b, n, cuts20), cuts20);
+                else vertex = builder.inside(c, dvec3(n - a - b, a, b) / static_cast<double>(n));
+                row[index(a, b)] = vertex;
+            }
+        const auto parent = static_cast<std::uint32_t>(t);
+        for (int b = 0; b < n; ++b)
+            for (int a = 0; a + b < n; ++a) {
+                builder.triangle(row[index(a, b)], row[index(a + 1, b)], row[index(a, b + 1)], parent);
+                if (a + b + 2 <= n)
+                    builder.triangle(row[index(a + 1, b)], row[index(a + 1, b + 1)], row[index(a, b + 1)], parent);
+            }
+    }
+    return builder.finish();
+}
+
+} // namespace shadelab

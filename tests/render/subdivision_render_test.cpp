@@ -1,0 +1,106 @@
+// Gouraud on a subdivided mesh converges to the lecture's Phong shading of the original mesh
+// (the candidates of `--mode auto`), on the GPU and on the CPU reference alike, because each
+// new vertex carries Phong's interpolated, unrenormalised normal; and the subdivided mesh
+// covers the pixels the original covers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "ref/reference_renderer.h"
+#include "scene/normals.h"
+#include "scene/procedural.h"
+#include "scene/subdivision.h"
+#include "support/render_helpers.h"
+
+namespace shadelab {
+namespace {
+
+Scene sphereScene(Mesh mesh) {
+    Scene scene;
+    Material material;
+    material.baseColorFactor = vec4(0.9f, 0.45f, 0.2f, 1.0f);
+    scene.materials.push_back(material);
+    mesh.material = 0;
+    scene.meshes.push_back(std::move(mesh));
+    // A non-uniform scale, so that normalising before or after the normal matrix differs.
+    scene.instances.push_back({0, glm::scale(dmat4(1.0), dvec3(1.0, 0.8, 1.2))});
+    return scene;
+}
+
+struct Difference {
+    int largest = 0;         // the largest channel difference where both images drew
+    std::size_t onlyOne = 0; // pixels drawn in only one of them
+};
+
+Difference coveredDifference(const Image& a, const Image& b, Rgba8 background) {
+    Difference d;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            const Rgba8 p = a.at(x, y), q = b.at(x, y);
+            const bool inA = p != background, inB = q != background;
+            if (inA != inB) {
+                ++d.onlyOne;
+            } else if (inA) {
+                d.largest = std::max({d.largest, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
+                                      std::abs(p.a - q.a)});
+            }
+        }
+    return d;
+}
+
+// The Gouraud image of the sphere cut `level` times per edge, against Phong of the uncut one.
+class Convergence : public ::testing::TestWithParam<const char*> {
+protected:
+    Image render(const Scene& scene, const Frame& frame) {
+        if (std::string(GetParam()) == "cpu") return ref::renderReference(scene, frame, {});
+        if (!context_) context_ = test::contextOrSkip(gpu::Backend::Egl);
+        return test::renderOn(*context_, scene, frame);
+    }
+    std::unique_ptr<gpu::Context> context_;
+};
+
+TEST_P(Convergence, GouraudOnTheSubdividedMeshFallsToPhongsOneStepFloor) {
+    const Mesh coarse = withNormals(procedural::uvSphere(8, 6), NormalSource::File);
+    const Scene original = sphereScene(coarse);
+    RenderSettings settings;
+    settings.width = 200;
+    settings.height = 150;
+    settings.mode = ShadingMode::Phong;
+    const Frame phongFrame = resolveFrame(original, settings);
+    const Image phong = render(original, phongFrame);
+    settings.mode = ShadingMode::Gouraud;
+    const Frame gouraudFrame = resolveFrame(original, settings);
+    const Rgba8 background = phong.at(0, 0); // the camera frames the sphere with a margin
+    ASSERT_EQ(phong.at(phong.width() - 1, phong.height() - 1), background);
+    const dmat3 normalMatrix = instanceMatrices(gouraudFrame, original.instances[0]).normalEyeFromModel;
+
+    std::vector<int> errors;
+    for (int level : {1, 2, 4, 8, 16, 32, 64}) {
+        const std::vector<int> levels(coarse.triangleCount(), level);
+        const Scene cut = sphereScene(subdivide(coarse, levels, normalMatrix).mesh);
+        const Difference d = coveredDifference(render(cut, gouraudFrame), phong, background);
+        errors.push_back(d.largest);
+        EXPECT_LE(d.onlyOne, phong.width() * phong.height() / 10000) << "level " << level;
+    }
+    ::testing::Test::RecordProperty("largestByLevel", ::testing::PrintToString(errors));
+    EXPECT_GT(errors.front(), 20) << ::testing::PrintToString(errors); // the coarse mesh misses the highlight
+    for (std::size_t i = 1; i < errors.size(); ++i)
+        EXPECT_LE(errors[i], std::max(errors[i - 1], 1)) << "does not fall: " << ::testing::PrintToString(errors);
+    EXPECT_LE(errors.back(), 1) << "errors by level: " << ::testing::PrintToString(errors);
+
+    // The trap the lecture sets: renormalised at each new vertex, as gouraud.vert does for a
+    // mesh's own normals, Gouraud converges to something else (Phong's normal is shorter inside
+    // a coarse triangle, so Phong is darker there) and stays steps away however fine the cut.
+    const std::vector<int> levels(coarse.triangleCount(), 32);
+    Mesh renormalised = subdivide(coarse, levels, normalMatrix).mesh;
+    renormalised.normalsAsInterpolated = false;
+    const Difference trap = coveredDifference(render(sphereScene(renormalised), gouraudFrame), phong, background);
+    EXPECT_GT(trap.largest, 3) << "renormalising should not converge to Phong";
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Convergence, ::testing::Values("egl", "cpu"),
+                         [](const auto& test) { return std::string(test.param); });
+
+} // namespace
+} // namespace shadelab
