@@ -166,9 +166,9 @@ GLuint Renderer::textureFor(int textureIndex) {
     return id;
 }
 
-VertexLayout vertexLayoutFor(const Frame& frame, const Mesh& mesh) {
-    if (frame.mode == ShadingMode::Flat) return VertexLayout::Flat;
-    if (mesh.normalsAsInterpolated) return VertexLayout::FileNormals; // its own, whatever --normals says
+VertexLayout vertexLayoutFor(const Frame& frame, const Draw& draw) {
+    if (drawMode(frame, draw) == ShadingMode::Flat) return VertexLayout::Flat;
+    if (draw.mesh->normalsAsInterpolated) return VertexLayout::FileNormals; // its own, whatever --normals says
     switch (frame.normals) {
     case NormalSource::File: return VertexLayout::FileNormals;
     case NormalSource::Averaged: return VertexLayout::AveragedNormals;
@@ -179,7 +179,7 @@ VertexLayout vertexLayoutFor(const Frame& frame, const Mesh& mesh) {
 
 ShaderVariant shaderVariantFor(const Frame& frame, const Draw& draw) {
     ShaderVariant variant;
-    variant.mode = frame.mode;
+    variant.mode = drawMode(frame, draw);
     variant.textured = draw.textured;
     variant.vertexColors = draw.vertexColors;
     variant.lightCount = static_cast<int>(frame.lights.size());
@@ -190,7 +190,7 @@ ShaderVariant shaderVariantFor(const Frame& frame, const Draw& draw) {
     variant.interpolation = frame.interpolation;
     variant.specularGuard = frame.specularGuard;
     variant.undefinedGuards = frame.undefinedGuards;
-    variant.normalsAsGiven = frame.mode != ShadingMode::Flat && draw.mesh->normalsAsInterpolated;
+    variant.normalsAsGiven = variant.mode != ShadingMode::Flat && draw.mesh->normalsAsInterpolated;
     return variant;
 }
 
@@ -212,7 +212,7 @@ void Renderer::drawInstance(const Frame& frame, const Draw& draw) {
     if (mesh.indices.empty()) return;
     const Material& material = *draw.material;
 
-    const VertexLayout layout = vertexLayoutFor(frame, mesh);
+    const VertexLayout layout = vertexLayoutFor(frame, draw);
     const ShaderVariant variant = shaderVariantFor(frame, draw);
     Program& program = programFor(variant);
     const ProgramUniforms& u = program.uniforms();

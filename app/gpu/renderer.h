@@ -41,7 +41,7 @@ LightUniforms lightUniforms(const Frame& frame);
 // face) for Gouraud and Phong, one vertex per triangle corner with face centroid and normal
 // for flat.
 enum class VertexLayout { FileNormals, AveragedNormals, FaceNormals, Flat };
-VertexLayout vertexLayoutFor(const Frame& frame, const Mesh& mesh);
+VertexLayout vertexLayoutFor(const Frame& frame, const Draw& draw);
 ShaderVariant shaderVariantFor(const Frame& frame, const Draw& draw);
 // The arrays a layout uploads: the mesh (with the layout's normals, unshared for flat), the
 // flat layout's face attributes, and whether it is drawn through an index buffer.

@@ -1,6 +1,7 @@
 #include "ref/reference_renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <map>
@@ -28,6 +29,7 @@ constexpr int kTileRows = 16;
 constexpr double kGuardBandPixels = 16384.0;
 
 struct DrawState {
+    const Frame* frame = nullptr; // the frame in the draw's own mode (Frame::instanceModes)
     const Material* material = nullptr;
     const TextureSampler* texture = nullptr; // null: untextured draw
     VaryingLayout layout;
@@ -58,6 +60,11 @@ public:
         : scene_(scene), frame_(frame), halfFragments_(halfFragments), statistics_(statistics),
           triangles_(scratch.triangles), planes_(scratch.planes),
           depthBuffer_(scratch.depthBuffer), bins_(scratch.bins) {
+        for (ShadingMode mode : kAllShadingModes) {
+            Frame& copy = modeFrames_[static_cast<std::size_t>(mode)];
+            copy = frame;
+            copy.mode = mode;
+        }
         triangles_.clear();
         planes_.clear();
         const int largest = std::max(frame.width, frame.height);
@@ -69,11 +76,13 @@ public:
         const Mesh& mesh = *draw.mesh;
         if (mesh.indices.empty()) return;
         const Material& material = *draw.material;
+        const Frame& drawFrame = modeFrames_[static_cast<std::size_t>(drawMode(frame_, draw))];
         const InstanceMatrices matrices = instanceMatrices(frame_, instance);
-        const VertexStageOutput<T> vs = processVertices<T>(mesh, material, frame_, matrices);
+        const VertexStageOutput<T> vs = processVertices<T>(mesh, material, drawFrame, matrices);
         if (statistics_) countNonFiniteVertices(vs);
 
         DrawState state;
+        state.frame = &drawFrame;
         state.material = &material;
         state.layout = vs.layout;
         state.blend = draw.blended;
@@ -315,14 +324,17 @@ private:
                 half.varyings = in.varyings;
                 half.flatLightWeighting = in.flatLightWeighting;
                 half.textureColor = in.textureColor;
-                return shadeFragmentHalf(frame_, *state.material, state.layout, half);
+                return shadeFragmentHalf(*state.frame, *state.material, state.layout, half);
             }
         }
-        return shadeFragment(frame_, *state.material, state.layout, in);
+        return shadeFragment(*state.frame, *state.material, state.layout, in);
     }
 
     const Scene& scene_;
     const Frame& frame_;
+    // frame_ in each mode, by ShadingMode, for frames that choose a mode per instance: the
+    // draws' states point at them until the last triangle is shaded.
+    std::array<Frame, std::size(kAllShadingModes)> modeFrames_;
     bool halfFragments_ = false;
     RefStatistics* statistics_ = nullptr;
     T guardBand_;

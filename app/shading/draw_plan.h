@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "scene/scene.h"
+#include "shading/frame.h"
 
 namespace shadelab {
 
@@ -13,6 +14,7 @@ namespace shadelab {
 bool drawIsTextured(const Mesh& mesh, const Material& material);
 
 struct Draw {
+    std::size_t instanceIndex = 0; // in Scene::instances
     const Instance* instance = nullptr;
     const Mesh* mesh = nullptr;
     const Material* material = nullptr;
@@ -22,5 +24,8 @@ struct Draw {
 };
 
 std::vector<Draw> planDraws(const Scene& scene);
+
+// The mode a draw is drawn in: its instance's in Frame::instanceModes, else Frame::mode.
+ShadingMode drawMode(const Frame& frame, const Draw& draw);
 
 } // namespace shadelab

@@ -25,6 +25,9 @@ struct Frame {
     int width = 0;
     int height = 0;
     ShadingMode mode = ShadingMode::Phong;
+    // Per instance (by its index in Scene::instances), the mode it is drawn in, for a choice
+    // per primitive (`--mode auto`, docs/auto.md); empty: every instance in `mode`.
+    std::vector<ShadingMode> instanceModes;
     NormalSource normals = NormalSource::File;
     Precision precision = Precision::Highp;
     Interpolation interpolation = Interpolation::Perspective;

@@ -102,5 +102,41 @@ TEST_P(Convergence, GouraudOnTheSubdividedMeshFallsToPhongsOneStepFloor) {
 INSTANTIATE_TEST_SUITE_P(Backends, Convergence, ::testing::Values("egl", "cpu"),
                          [](const auto& test) { return std::string(test.param); });
 
+// Frame::instanceModes: each instance in its own mode, exactly as a frame of that mode draws it.
+class InstanceModes : public Convergence {};
+
+TEST_P(InstanceModes, EachInstanceIsDrawnInItsOwnModeAsAFrameOfThatModeDrawsIt) {
+    Scene scene = sphereScene(withNormals(procedural::uvSphere(12, 8), NormalSource::File));
+    scene.instances = {{0, glm::translate(dmat4(1.0), dvec3(-1.5, 0, 0))},
+                       {0, glm::translate(dmat4(1.0), dvec3(1.5, 0, 0))}};
+    RenderSettings settings;
+    settings.width = 240;
+    settings.height = 120;
+    settings.mode = ShadingMode::Flat;
+    const Frame flatFrame = resolveFrame(scene, settings);
+    settings.mode = ShadingMode::Phong;
+    const Frame phongFrame = resolveFrame(scene, settings);
+    Frame mixed = phongFrame;
+    mixed.instanceModes = {ShadingMode::Flat, ShadingMode::Phong};
+    const Image flat = render(scene, flatFrame), phong = render(scene, phongFrame), both = render(scene, mixed);
+    const int half = both.width() / 2; // the spheres do not reach the middle column
+    int leftDiffersFromFlat = 0, rightDiffersFromPhong = 0, leftDiffersFromPhong = 0;
+    for (int y = 0; y < both.height(); ++y)
+        for (int x = 0; x < both.width(); ++x) {
+            if (x < half) {
+                leftDiffersFromFlat += both.at(x, y) != flat.at(x, y);
+                leftDiffersFromPhong += both.at(x, y) != phong.at(x, y);
+            } else {
+                rightDiffersFromPhong += both.at(x, y) != phong.at(x, y);
+            }
+        }
+    EXPECT_EQ(leftDiffersFromFlat, 0);
+    EXPECT_EQ(rightDiffersFromPhong, 0);
+    EXPECT_GT(leftDiffersFromPhong, 100) << "the left sphere must look flat, not Phong";
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, InstanceModes, ::testing::Values("egl", "cpu"),
+                         [](const auto& test) { return std::string(test.param); });
+
 } // namespace
 } // namespace shadelab

@@ -111,7 +111,7 @@ void writeInputs(const fs::path& dir, int width, int height) {
     out.line("blend int 0");
 
     // Renderer::drawInstance: the layout and the ShaderVariant, by the Renderer's own rules.
-    const gpu::VertexLayout layout = gpu::vertexLayoutFor(frame, *draw.mesh);
+    const gpu::VertexLayout layout = gpu::vertexLayoutFor(frame, draw);
     const gpu::ShaderVariant variant = gpu::shaderVariantFor(frame, draw);
     out.file("vertex.glsl", gpu::assembleStage(gpu::vertexFileOf(variant.mode), variant).text);
     out.file("fragment.glsl", gpu::assembleStage(gpu::fragmentFileOf(variant.mode), variant).text);
