@@ -52,7 +52,7 @@ target_link_libraries(shadelab_scene PUBLIC shadelab_core TinyGLTF::TinyGLTF nlo
                       PRIVATE shadelab_warnings)
 
 # --- shading: settings -> Frame, the lighting model in C++ -------------------------------------
-add_library(shadelab_shading STATIC shading/frame.cpp shading/draw_plan.cpp)
+add_library(shadelab_shading STATIC shading/frame.cpp shading/draw_plan.cpp shading/drawing_choice.cpp)
 target_link_libraries(shadelab_shading PUBLIC shadelab_scene PRIVATE shadelab_warnings)
 
 # --- gpu: GL through a function table, shader variants, the renderer, the contexts --------------

@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "core/error.h"
 #include "ref/reference_renderer.h"
 #include "scene/normals.h"
 #include "scene/procedural.h"
 #include "scene/subdivision.h"
+#include "shading/drawing_choice.h"
 #include "support/render_helpers.h"
 
 namespace shadelab {
@@ -136,6 +138,62 @@ TEST_P(InstanceModes, EachInstanceIsDrawnInItsOwnModeAsAFrameOfThatModeDrawsIt) 
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, InstanceModes, ::testing::Values("egl", "cpu"),
+                         [](const auto& test) { return std::string(test.param); });
+
+} // namespace
+} // namespace shadelab
+
+namespace shadelab {
+namespace {
+
+// withChoices: the scene and frame that draw each instance as chosen, pixel for pixel what the
+// same drawing built by hand gives.
+class Choices : public Convergence {};
+
+TEST_P(Choices, EachInstanceIsDrawnAsChosenSubdividedOrNot) {
+    const Mesh sphere = withNormals(procedural::uvSphere(8, 6), NormalSource::File);
+    Scene scene = sphereScene(sphere);
+    scene.instances = {{0, glm::translate(dmat4(1.0), dvec3(-1.5, 0, 0))},
+                       {0, glm::translate(dmat4(1.0), dvec3(1.5, 0, 0))}};
+    RenderSettings settings;
+    settings.width = 240;
+    settings.height = 120;
+    const Frame phongFrame = resolveFrame(scene, settings);
+    const std::vector<DrawingChoice> choices = {
+        {ShadingMode::Gouraud, std::vector<int>(sphere.triangleCount(), 8)}, {ShadingMode::Flat, {}}};
+    Frame chosenFrame = phongFrame;
+    const Scene chosen = withChoices(scene, chosenFrame, choices);
+    ASSERT_EQ(chosen.meshes.size(), 2u); // the original and instance 0's own cut copy
+    EXPECT_EQ(chosen.instances[0].mesh, 1);
+    EXPECT_EQ(chosen.instances[1].mesh, 0);
+    EXPECT_EQ(chosenFrame.instanceModes, (std::vector<ShadingMode>{ShadingMode::Gouraud, ShadingMode::Flat}));
+    EXPECT_EQ(chosen.meshes[1].triangleCount(), sphere.triangleCount() * 64);
+
+    // By hand: instance 0's mesh cut with its own normal matrix, drawn in Gouraud; instance 1 flat.
+    Scene left = scene;
+    left.meshes[0] = subdivide(scene.meshes[0], choices[0].levels,
+                               instanceMatrices(phongFrame, scene.instances[0]).normalEyeFromModel).mesh;
+    Frame gouraudFrame = phongFrame, flatFrame = phongFrame;
+    gouraudFrame.mode = ShadingMode::Gouraud;
+    flatFrame.mode = ShadingMode::Flat;
+    const Image image = render(chosen, chosenFrame), byHandLeft = render(left, gouraudFrame),
+                byHandRight = render(scene, flatFrame), phong = render(scene, phongFrame);
+    int differsLeft = 0, differsRight = 0, differsFromPhong = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            if (x < image.width() / 2) differsLeft += image.at(x, y) != byHandLeft.at(x, y);
+            else differsRight += image.at(x, y) != byHandRight.at(x, y);
+            differsFromPhong += image.at(x, y) != phong.at(x, y);
+        }
+    EXPECT_EQ(differsLeft, 0);
+    EXPECT_EQ(differsRight, 0);
+    EXPECT_GT(differsFromPhong, 100);
+
+    const std::vector<DrawingChoice> tooFew = {choices[0]};
+    EXPECT_THROW(withChoices(scene, chosenFrame, tooFew), Error);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Choices, ::testing::Values("egl", "cpu"),
                          [](const auto& test) { return std::string(test.param); });
 
 } // namespace
