@@ -30,6 +30,7 @@ constexpr double kGuardBandPixels = 16384.0;
 
 struct DrawState {
     const Frame* frame = nullptr; // the frame in the draw's own mode (Frame::instanceModes)
+    std::uint32_t instance = 0;   // index in Scene::instances
     const Material* material = nullptr;
     const TextureSampler* texture = nullptr; // null: untextured draw
     VaryingLayout layout;
@@ -42,6 +43,7 @@ template <typename T> struct RasterTriangle {
     std::uint32_t firstVarying = 0; // its varyings' planes in Scratch::planes
     glm::vec<3, T> flatLightWeighting{0};
     int state = 0;
+    std::uint32_t sourceTriangle = 0; // the mesh's triangle it comes from (clipping may split it)
 };
 
 // Buffers one calling thread reuses from frame to frame: first touches of fresh pages cost
@@ -56,10 +58,11 @@ template <typename T> struct Scratch {
 template <typename T> class Pipeline {
 public:
     Pipeline(const Scene& scene, const Frame& frame, Scratch<T>& scratch, bool halfFragments,
-             RefStatistics* statistics)
+             RefStatistics* statistics, std::vector<PixelSource>* sources)
         : scene_(scene), frame_(frame), halfFragments_(halfFragments), statistics_(statistics),
           triangles_(scratch.triangles), planes_(scratch.planes),
-          depthBuffer_(scratch.depthBuffer), bins_(scratch.bins) {
+          depthBuffer_(scratch.depthBuffer), bins_(scratch.bins), sources_(sources) {
+        if (sources_) sources_->assign(static_cast<std::size_t>(frame.width) * frame.height, PixelSource{});
         for (ShadingMode mode : kAllShadingModes) {
             Frame& copy = modeFrames_[static_cast<std::size_t>(mode)];
             copy = frame;
@@ -83,6 +86,7 @@ public:
 
         DrawState state;
         state.frame = &drawFrame;
+        state.instance = static_cast<std::uint32_t>(draw.instanceIndex);
         state.material = &material;
         state.layout = vs.layout;
         state.blend = draw.blended;
@@ -102,7 +106,8 @@ public:
                 const WindowVertex<T> w[3] = {toWindow(a, frame_.width, frame_.height),
                                               toWindow(b, frame_.width, frame_.height),
                                               toWindow(c, frame_.width, frame_.height)};
-                setupTriangle(w, flat, stateIndex, cullBack, matrices.mirrored, varyingCount);
+                setupTriangle(w, flat, stateIndex, static_cast<std::uint32_t>(t), cullBack, matrices.mirrored,
+                              varyingCount);
                 continue;
             }
             const ClippedPolygon<T> polygon = clipTriangle(a, b, c, varyingCount, guardBand_);
@@ -112,7 +117,8 @@ public:
                 window[i] = toWindow(polygon.vertices[i], frame_.width, frame_.height);
             for (int i = 1; i + 1 < polygon.count; ++i) {
                 const WindowVertex<T> w[3] = {window[0], window[i], window[i + 1]};
-                setupTriangle(w, flat, stateIndex, cullBack, matrices.mirrored, varyingCount);
+                setupTriangle(w, flat, stateIndex, static_cast<std::uint32_t>(t), cullBack, matrices.mirrored,
+                              varyingCount);
             }
         }
     }
@@ -192,7 +198,8 @@ private:
     }
 
     void setupTriangle(const WindowVertex<T> (&v)[3], const glm::vec<3, T>& flatLightWeighting,
-                       int stateIndex, bool cullBack, bool mirrored, int varyingCount) {
+                       int stateIndex, std::uint32_t sourceTriangle, bool cullBack, bool mirrored,
+                       int varyingCount) {
         const T x[3] = {v[0].positionWindow.x, v[1].positionWindow.x, v[2].positionWindow.x};
         const T y[3] = {v[0].positionWindow.y, v[1].positionWindow.y, v[2].positionWindow.y};
         const std::optional<CoverageSetup> coverage =
@@ -206,6 +213,7 @@ private:
         tri.coverage = *coverage;
         tri.flatLightWeighting = flatLightWeighting;
         tri.state = stateIndex;
+        tri.sourceTriangle = sourceTriangle;
         const PlaneSetup<T> planes(v[0].positionWindow, v[1].positionWindow, v[2].positionWindow);
         if (!std::isfinite(planes.oneOverArea)) return; // snapped area > 0, float area 0
         const auto plane = [&](T a, T b, T c) { return planes.plane(a, b, c); };
@@ -312,6 +320,9 @@ private:
                         pixel = writeColor(*color);
                         depthBuffer_[index] = depth;
                     }
+                    if (sources_)
+                        (*sources_)[static_cast<std::size_t>(frame_.height - 1 - py) * width + px] = {
+                            state.instance, tri.sourceTriangle};
                 }
             }
         }
@@ -345,13 +356,14 @@ private:
     std::vector<std::vector<std::uint32_t>>& bins_;
     std::map<int, std::unique_ptr<TextureSampler>> textures_;
     Rgba8* colorBuffer_ = nullptr; // the Image being drawn, rows top to bottom
+    std::vector<PixelSource>* sources_ = nullptr; // RefOptions::sources, rows top to bottom
 };
 
 template <typename T>
 Image render(const Scene& scene, const Frame& frame, int threads, bool halfFragments,
-             RefStatistics* statistics) {
+             RefStatistics* statistics, std::vector<PixelSource>* sources) {
     thread_local Scratch<T> scratch;
-    Pipeline<T> pipeline(scene, frame, scratch, halfFragments, statistics);
+    Pipeline<T> pipeline(scene, frame, scratch, halfFragments, statistics, sources);
     // shading/draw_plan.h's order, which gpu::Renderer follows too.
     for (const Draw& draw : planDraws(scene)) pipeline.drawInstance(draw);
     return pipeline.finish(threads);
@@ -365,8 +377,8 @@ Image renderReference(const Scene& scene, const Frame& frame, const RefOptions& 
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (options.precision != RefPrecision::Double)
         return render<float>(scene, frame, threads, options.precision == RefPrecision::Half,
-                             options.statistics);
-    return render<double>(scene, frame, threads, false, options.statistics);
+                             options.statistics, options.sources);
+    return render<double>(scene, frame, threads, false, options.statistics, options.sources);
 }
 
 } // namespace shadelab::ref

@@ -12,6 +12,8 @@
 //   color_output       8  unorm8 and depth24 conversion, blending
 //   fragment_shading      the fragment shaders and the material model
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "core/image.h"
 #include "scene/scene.h"
@@ -29,6 +31,16 @@ struct RefStatistics {
     std::size_t nonFiniteVertices = 0;  // vertex outputs (clip position, varyings, flat colour)
 };
 
+// Which primitive a pixel's colour came from: the instance (index in Scene::instances) and the
+// triangle of its mesh that drew it last (kNoSource: nothing drawn). `--mode auto` attributes
+// the differences between two images to the primitives and triangles under them with it.
+inline constexpr std::uint32_t kNoSource = 0xFFFFFFFFu;
+struct PixelSource {
+    std::uint32_t instance = kNoSource;
+    std::uint32_t triangle = kNoSource;
+    friend bool operator==(const PixelSource&, const PixelSource&) = default;
+};
+
 struct RefOptions {
     // Double: the accurate side, double matrices and math. Float: the float matrices the GPU
     // receives and float math, to come as close to llvmpipe's highp as possible. Half: Float,
@@ -37,6 +49,8 @@ struct RefOptions {
     RefPrecision precision = RefPrecision::Double;
     int threads = 0; // 0: std::thread::hardware_concurrency()
     RefStatistics* statistics = nullptr; // filled in when given
+    // Filled in when given: one PixelSource per pixel, rows top to bottom like the Image.
+    std::vector<PixelSource>* sources = nullptr;
 };
 
 // Same bytes for the same input, whatever the thread count.

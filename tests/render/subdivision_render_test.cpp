@@ -198,3 +198,54 @@ INSTANTIATE_TEST_SUITE_P(Backends, Choices, ::testing::Values("egl", "cpu"),
 
 } // namespace
 } // namespace shadelab
+
+namespace shadelab {
+namespace {
+
+// RefOptions::sources: the instance and triangle under each pixel, where --mode auto's oracle
+// attributes differences. Each drawn pixel's centre lies in the triangle it names, projected
+// with the frame's matrices; background pixels name nothing; asking does not change the image.
+TEST(PixelSources, NameTheInstanceAndTheTriangleUnderEachPixel) {
+    Scene scene = sphereScene(withNormals(procedural::uvSphere(12, 8), NormalSource::File));
+    scene.instances = {{0, glm::translate(dmat4(1.0), dvec3(-1.5, 0, 0))},
+                       {0, glm::translate(dmat4(1.0), dvec3(1.5, 0.3, 0))}};
+    RenderSettings settings;
+    settings.width = 240;
+    settings.height = 120;
+    const Frame frame = resolveFrame(scene, settings);
+    std::vector<ref::PixelSource> sources;
+    ref::RefOptions options;
+    options.sources = &sources;
+    const Image image = ref::renderReference(scene, frame, options);
+    EXPECT_EQ(image, ref::renderReference(scene, frame));
+    ASSERT_EQ(sources.size(), static_cast<std::size_t>(image.width()) * image.height());
+    const Rgba8 background = image.at(0, 0);
+    std::size_t drawn[2] = {0, 0}, outside = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const ref::PixelSource s = sources[static_cast<std::size_t>(y) * image.width() + x];
+            ASSERT_EQ(s.instance == ref::kNoSource, image.at(x, y) == background) << x << "," << y;
+            if (s.instance == ref::kNoSource) continue;
+            ASSERT_LT(s.instance, 2u);
+            ++drawn[s.instance];
+            const Instance& instance = scene.instances[s.instance];
+            const Mesh& mesh = scene.meshes[instance.mesh];
+            ASSERT_LT(s.triangle, mesh.triangleCount());
+            dvec2 p[3];
+            for (int c = 0; c < 3; ++c)
+                p[c] = test::projectToImage(
+                    frame, dvec3(instance.worldFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * s.triangle + c]]), 1.0)));
+            const dvec2 centre(x + 0.5, y + 0.5);
+            const auto edge = [](dvec2 a, dvec2 b, dvec2 q) { return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x); };
+            const double e0 = edge(p[0], p[1], centre), e1 = edge(p[1], p[2], centre), e2 = edge(p[2], p[0], centre);
+            const double eps = 1e-3 * std::abs(edge(p[0], p[1], p[2]));
+            const bool inside = (e0 >= -eps && e1 >= -eps && e2 >= -eps) || (e0 <= eps && e1 <= eps && e2 <= eps);
+            outside += !inside;
+        }
+    EXPECT_GT(drawn[0], 1000u);
+    EXPECT_GT(drawn[1], 1000u);
+    EXPECT_EQ(outside, 0u);
+}
+
+} // namespace
+} // namespace shadelab
