@@ -1,7 +1,7 @@
 # shadelab's code, a library per part (docs/DESIGN.md, "Architecture"), each linking only the
 # parts below it; tests/unit/layers_test.cpp holds the #includes to the same order:
 #
-#   core <- scene <- shading <- {gpu, ref, compare} <- exact <- render <- {viewer, bench} <- cli
+#   core <- scene <- shading <- {gpu, ref, compare} <- {exact, choice} <- render <- {viewer, bench} <- cli
 #
 # (compare needs only core; exact uses ref's colour output and texture sampling.)
 
@@ -119,6 +119,10 @@ target_link_libraries(shadelab_compare PUBLIC shadelab_core PRIVATE shadelab_war
 add_library(shadelab_exact STATIC exact/exact_renderer.cpp exact/surfaces.cpp exact/teapot_intersector.cpp)
 target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnings)
 
+# --- choice: --mode auto's measured choice of a drawing per primitive (docs/auto.md) -------------
+add_library(shadelab_choice STATIC choice/refine.cpp)
+target_link_libraries(shadelab_choice PUBLIC shadelab_ref PRIVATE shadelab_warnings)
+
 # --- render: the one renderer interface and the backend registry --------------------------------
 add_library(shadelab_render STATIC render/backend.cpp render/scene_renderer.cpp)
 target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_ref shadelab_exact PRIVATE shadelab_warnings)
@@ -165,7 +169,8 @@ set_target_properties(shadelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 
 # Every part at once, for the tests that span them.
 add_library(shadelab_lib INTERFACE)
-target_link_libraries(shadelab_lib INTERFACE shadelab_cli)
+# (choice is not used by a command yet: docs/auto.md.)
+target_link_libraries(shadelab_lib INTERFACE shadelab_cli shadelab_choice)
 
 # Writes assets/: the project's own models, so their origin is clear.
 add_executable(shadelab-make-assets tools/make_assets.cpp)

@@ -12,6 +12,7 @@
 #include "scene/normals.h"
 #include "scene/procedural.h"
 #include "scene/subdivision.h"
+#include "choice/refine.h"
 #include "shading/drawing_choice.h"
 #include "support/render_helpers.h"
 
@@ -28,6 +29,21 @@ Scene sphereScene(Mesh mesh) {
     // A non-uniform scale, so that normalising before or after the normal matrix differs.
     scene.instances.push_back({0, glm::scale(dmat4(1.0), dvec3(1.0, 0.8, 1.2))});
     return scene;
+}
+
+// The sphere twice, side by side (the right one raised by `rightRaise`), and a frame size that
+// shows both without either reaching the middle column.
+Scene twoSpheres(Mesh mesh, double rightRaise = 0.0) {
+    Scene scene = sphereScene(std::move(mesh));
+    scene.instances = {{0, glm::translate(dmat4(1.0), dvec3(-1.5, 0, 0))},
+                       {0, glm::translate(dmat4(1.0), dvec3(1.5, rightRaise, 0))}};
+    return scene;
+}
+RenderSettings wideSettings() {
+    RenderSettings settings;
+    settings.width = 240;
+    settings.height = 120;
+    return settings;
 }
 
 struct Difference {
@@ -108,12 +124,8 @@ INSTANTIATE_TEST_SUITE_P(Backends, Convergence, ::testing::Values("egl", "cpu"),
 class InstanceModes : public Convergence {};
 
 TEST_P(InstanceModes, EachInstanceIsDrawnInItsOwnModeAsAFrameOfThatModeDrawsIt) {
-    Scene scene = sphereScene(withNormals(procedural::uvSphere(12, 8), NormalSource::File));
-    scene.instances = {{0, glm::translate(dmat4(1.0), dvec3(-1.5, 0, 0))},
-                       {0, glm::translate(dmat4(1.0), dvec3(1.5, 0, 0))}};
-    RenderSettings settings;
-    settings.width = 240;
-    settings.height = 120;
+    const Scene scene = twoSpheres(withNormals(procedural::uvSphere(12, 8), NormalSource::File));
+    RenderSettings settings = wideSettings();
     settings.mode = ShadingMode::Flat;
     const Frame flatFrame = resolveFrame(scene, settings);
     settings.mode = ShadingMode::Phong;
@@ -140,11 +152,6 @@ TEST_P(InstanceModes, EachInstanceIsDrawnInItsOwnModeAsAFrameOfThatModeDrawsIt) 
 INSTANTIATE_TEST_SUITE_P(Backends, InstanceModes, ::testing::Values("egl", "cpu"),
                          [](const auto& test) { return std::string(test.param); });
 
-} // namespace
-} // namespace shadelab
-
-namespace shadelab {
-namespace {
 
 // withChoices: the scene and frame that draw each instance as chosen, pixel for pixel what the
 // same drawing built by hand gives.
@@ -152,13 +159,8 @@ class Choices : public Convergence {};
 
 TEST_P(Choices, EachInstanceIsDrawnAsChosenSubdividedOrNot) {
     const Mesh sphere = withNormals(procedural::uvSphere(8, 6), NormalSource::File);
-    Scene scene = sphereScene(sphere);
-    scene.instances = {{0, glm::translate(dmat4(1.0), dvec3(-1.5, 0, 0))},
-                       {0, glm::translate(dmat4(1.0), dvec3(1.5, 0, 0))}};
-    RenderSettings settings;
-    settings.width = 240;
-    settings.height = 120;
-    const Frame phongFrame = resolveFrame(scene, settings);
+    const Scene scene = twoSpheres(sphere);
+    const Frame phongFrame = resolveFrame(scene, wideSettings());
     const std::vector<DrawingChoice> choices = {
         {ShadingMode::Gouraud, std::vector<int>(sphere.triangleCount(), 8)}, {ShadingMode::Flat, {}}};
     Frame chosenFrame = phongFrame;
@@ -196,23 +198,13 @@ TEST_P(Choices, EachInstanceIsDrawnAsChosenSubdividedOrNot) {
 INSTANTIATE_TEST_SUITE_P(Backends, Choices, ::testing::Values("egl", "cpu"),
                          [](const auto& test) { return std::string(test.param); });
 
-} // namespace
-} // namespace shadelab
-
-namespace shadelab {
-namespace {
 
 // RefOptions::sources: the instance and triangle under each pixel, where --mode auto's oracle
 // attributes differences. Each drawn pixel's centre lies in the triangle it names, projected
 // with the frame's matrices; background pixels name nothing; asking does not change the image.
 TEST(PixelSources, NameTheInstanceAndTheTriangleUnderEachPixel) {
-    Scene scene = sphereScene(withNormals(procedural::uvSphere(12, 8), NormalSource::File));
-    scene.instances = {{0, glm::translate(dmat4(1.0), dvec3(-1.5, 0, 0))},
-                       {0, glm::translate(dmat4(1.0), dvec3(1.5, 0.3, 0))}};
-    RenderSettings settings;
-    settings.width = 240;
-    settings.height = 120;
-    const Frame frame = resolveFrame(scene, settings);
+    const Scene scene = twoSpheres(withNormals(procedural::uvSphere(12, 8), NormalSource::File), 0.3);
+    const Frame frame = resolveFrame(scene, wideSettings());
     std::vector<ref::PixelSource> sources;
     ref::RefOptions options;
     options.sources = &sources;
@@ -246,6 +238,44 @@ TEST(PixelSources, NameTheInstanceAndTheTriangleUnderEachPixel) {
     EXPECT_GT(drawn[1], 1000u);
     EXPECT_EQ(outside, 0u);
 }
+
+
+// choice::refineGouraud: Gouraud within the budget of Phong by cutting finer only the
+// triangles over it, measured on the backend itself, in fewer triangles than a uniform cut.
+class Refine : public Convergence {};
+
+TEST_P(Refine, ReachesTheBudgetWithFewerTrianglesThanAUniformCut) {
+    const Scene scene = sphereScene(withNormals(procedural::uvSphere(8, 6), NormalSource::File));
+    RenderSettings settings;
+    settings.width = 200;
+    settings.height = 150;
+    const Frame phongFrame = resolveFrame(scene, settings);
+    const choice::DrawScene draw = [&](const Scene& s, const Frame& f) { return render(s, f); };
+    const choice::PhongReference reference = choice::phongReference(scene, phongFrame, draw);
+    const std::size_t original = scene.meshes[0].triangleCount();
+    for (int budget : {2, 8}) {
+        const choice::Refinement r = choice::refineGouraud(scene, phongFrame, 0, budget, reference, draw);
+        ASSERT_TRUE(r.withinBudget) << "budget " << budget;
+        EXPECT_LE(r.measurement.largest, budget);
+        EXPECT_GT(r.rounds, 1); // the mesh as it is misses the highlight by far
+        EXPECT_LE(r.measurement.coveredInOneOnly, r.measurement.pixels / 1000);
+        // A uniform cut needs level 32 for 2 steps here (Convergence's table): 1,024 x.
+        if (budget == 2) {
+            EXPECT_LT(r.measurement.triangles, original * 1024 / 4);
+        }
+        EXPECT_GT(r.measurement.triangles, original);
+        ::testing::Test::RecordProperty("budget" + std::to_string(budget) + "Triangles",
+                                        std::to_string(r.measurement.triangles));
+    }
+    // Measuring Phong itself against the reference gives nothing: the measurement is sound.
+    const choice::Measurement phong =
+        choice::measure(scene, phongFrame, 0, DrawingChoice{ShadingMode::Phong, {}}, reference, draw);
+    EXPECT_EQ(phong.largest, 0);
+    EXPECT_GT(phong.pixels, 5000u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Refine, ::testing::Values("egl", "cpu"),
+                         [](const auto& test) { return std::string(test.param); });
 
 } // namespace
 } // namespace shadelab
