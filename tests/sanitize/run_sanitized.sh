@@ -18,7 +18,7 @@ cmake -S "$source_dir" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADE
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG -Wno-maybe-uninitialized" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     >/dev/null
 # Only what the three labels run: the binary (corpus) and the unit and extremes tests.
-cmake --build "$build_dir" --parallel 2 --target shadelab shadelab_unit_tests shadelab_ref_tests \
+cmake --build "$build_dir" --parallel 2 --target shadelab shadelab_unit_tests shadelab_png_bytes_tests shadelab_ref_tests \
     shadelab_extremes_tests >/dev/null
 # Reports with function names, or no run at all (the suppressions match function names).
 # shellcheck source=../support/symbolizer.sh
