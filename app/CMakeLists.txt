@@ -121,7 +121,7 @@ target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnin
 
 # --- choice: --mode auto's measured choice of a drawing per primitive (docs/auto.md) -------------
 add_library(shadelab_choice STATIC choice/refine.cpp)
-target_link_libraries(shadelab_choice PUBLIC shadelab_ref PRIVATE shadelab_warnings)
+target_link_libraries(shadelab_choice PUBLIC shadelab_ref shadelab_compare PRIVATE shadelab_warnings)
 
 # --- render: the one renderer interface and the backend registry --------------------------------
 add_library(shadelab_render STATIC render/backend.cpp render/scene_renderer.cpp)

@@ -1,19 +1,12 @@
 #include "choice/refine.h"
 
 #include <algorithm>
-#include <cstdlib>
 
+#include "compare/image_compare.h"
 #include "core/error.h"
 #include "scene/subdivision.h"
 
 namespace shadelab::choice {
-namespace {
-
-int channelDifference(Rgba8 a, Rgba8 b) {
-    return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
-}
-
-} // namespace
 
 PhongReference phongReference(const Scene& scene, const Frame& phongFrame, const DrawScene& draw) {
     PhongReference reference;

@@ -12,16 +12,16 @@
 namespace shadelab {
 namespace {
 
-int channelDifference(Rgba8 a, Rgba8 b) {
-    return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
-}
-
 std::string number(double value) {
     if (std::isinf(value)) return "inf";
     return fmt::format("{:.4g}", value);
 }
 
 } // namespace
+
+int channelDifference(Rgba8 a, Rgba8 b) {
+    return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
+}
 
 const char* toString(CompareVerdict verdict) {
     switch (verdict) {

@@ -52,6 +52,9 @@ struct CompareResult {
 CompareResult compareImages(const Image& a, const Image& b, const CompareThresholds& thresholds,
                             std::optional<Rgba8> background = std::nullopt);
 
+// The largest of the four channel differences of two pixels, in 8-bit steps.
+int channelDifference(Rgba8 a, Rgba8 b);
+
 // A difference picture for people: image A dimmed to grey where the images agree, and the
 // largest channel difference of each pixel in colour: 1 step blue, 2-3 green, 4-15 yellow,
 // 16 or more red; magenta where only one image has something drawn.
