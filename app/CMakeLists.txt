@@ -120,7 +120,7 @@ add_library(shadelab_exact STATIC exact/exact_renderer.cpp exact/surfaces.cpp ex
 target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnings)
 
 # --- choice: --mode auto's measured choice of a drawing per primitive (docs/auto.md) -------------
-add_library(shadelab_choice STATIC choice/refine.cpp)
+add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_model.cpp choice/refine.cpp)
 target_link_libraries(shadelab_choice PUBLIC shadelab_ref shadelab_compare PRIVATE shadelab_warnings)
 
 # --- render: the one renderer interface and the backend registry --------------------------------
@@ -141,15 +141,17 @@ add_library(shadelab_bench STATIC
     bench/bench_figures.cpp
     bench/bench_report.cpp
     bench/chart.cpp
+    bench/cost_fit.cpp
     bench/contact_sheet.cpp
     bench/progress.cpp)
-target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare PRIVATE shadelab_warnings)
+target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare shadelab_choice PRIVATE shadelab_warnings)
 
 # --- cli: the shadelab command and its subcommands ------------------------------------------------
 add_library(shadelab_cli STATIC
     cli/usage.cpp
     cli/choices.cpp
     cli/render_options.cpp
+    cli/auto_drawing.cpp
     cli/render_command.cpp
     cli/compare_options.cpp
     cli/compare_command.cpp
@@ -157,7 +159,7 @@ add_library(shadelab_cli STATIC
     cli/view_command.cpp
     cli/bench_command.cpp
     cli/info_command.cpp)
-target_link_libraries(shadelab_cli PUBLIC shadelab_bench shadelab_viewer CLI11::CLI11 PRIVATE shadelab_warnings)
+target_link_libraries(shadelab_cli PUBLIC shadelab_bench shadelab_viewer shadelab_choice CLI11::CLI11 PRIVATE shadelab_warnings)
 # info prints the version of tinygltf (header-only: the headers' version is the one in use).
 set_source_files_properties(cli/info_command.cpp PROPERTIES
     COMPILE_DEFINITIONS SHADELAB_TINYGLTF_VERSION="${TinyGLTF_VERSION}")
@@ -169,8 +171,7 @@ set_target_properties(shadelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 
 # Every part at once, for the tests that span them.
 add_library(shadelab_lib INTERFACE)
-# (choice is not used by a command yet: docs/auto.md.)
-target_link_libraries(shadelab_lib INTERFACE shadelab_cli shadelab_choice)
+target_link_libraries(shadelab_lib INTERFACE shadelab_cli)
 
 # Writes assets/: the project's own models, so their origin is clear.
 add_executable(shadelab-make-assets tools/make_assets.cpp)

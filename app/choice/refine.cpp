@@ -8,68 +8,125 @@
 
 namespace shadelab::choice {
 
+Frame measuringFrame(const Frame& frame) {
+    Frame measuring = frame;
+    measuring.mode = ShadingMode::Phong;
+    measuring.instanceModes.clear();
+    measuring.background = vec4(0.0f);
+    return measuring;
+}
+
 PhongReference phongReference(const Scene& scene, const Frame& phongFrame, const DrawScene& draw) {
+    const Frame frame = measuringFrame(phongFrame);
     PhongReference reference;
-    reference.image = draw(scene, phongFrame);
+    reference.image = draw(scene, frame);
     ref::RefOptions options;
     options.sources = &reference.sources;
-    ref::renderReference(scene, phongFrame, options); // only its sources are used
+    ref::renderReference(scene, frame, options); // only its sources are used
+    reference.pixelsOf.assign(scene.instances.size(), 0);
+    for (const ref::PixelSource& source : reference.sources)
+        if (source.instance < reference.pixelsOf.size()) ++reference.pixelsOf[source.instance];
     return reference;
 }
 
-Measurement measure(const Scene& scene, const Frame& phongFrame, std::size_t instance,
-                    const DrawingChoice& candidate, const PhongReference& reference, const DrawScene& draw) {
-    std::vector<DrawingChoice> choices(scene.instances.size(), DrawingChoice{});
-    choices.at(instance) = candidate;
-    Frame frame = phongFrame;
+std::vector<Measurement> measureAll(const Scene& scene, const Frame& phongFrame,
+                                    const std::vector<DrawingChoice>& choices, const PhongReference& reference,
+                                    const DrawScene& draw, std::size_t* extraCoverage) {
+    Frame frame = measuringFrame(phongFrame);
     const Scene chosen = withChoices(scene, frame, choices);
     const Image image = draw(chosen, frame);
     const Image& phong = reference.image;
     if (image.width() != phong.width() || image.height() != phong.height())
         throw Error("measuring a candidate: its image is {}x{}, the reference {}x{}", image.width(),
                     image.height(), phong.width(), phong.height());
-    const Mesh& mesh = scene.meshes[scene.instances[instance].mesh];
-    Measurement m;
-    m.triangles = chosen.meshes[chosen.instances[instance].mesh].triangleCount();
-    m.largestPerTriangle.assign(mesh.triangleCount(), 0);
-    const Rgba8 background = phong.at(0, 0);
+    std::vector<Measurement> measurements(scene.instances.size());
+    for (std::size_t i = 0; i < measurements.size(); ++i) {
+        measurements[i].triangles = chosen.meshes[chosen.instances[i].mesh].triangleCount();
+        measurements[i].largestPerTriangle.assign(scene.meshes[scene.instances[i].mesh].triangleCount(), 0);
+    }
+    if (extraCoverage) *extraCoverage = 0;
     for (int y = 0; y < phong.height(); ++y)
         for (int x = 0; x < phong.width(); ++x) {
             const ref::PixelSource& source = reference.sources[static_cast<std::size_t>(y) * phong.width() + x];
-            if (source.instance != instance) continue;
+            const bool inImage = image.at(x, y).a != 0, inPhong = phong.at(x, y).a != 0;
+            if (source.instance >= measurements.size()) { // no primitive's in the reference
+                if (extraCoverage && inImage != inPhong) ++*extraCoverage;
+                continue;
+            }
+            Measurement& m = measurements[source.instance];
             ++m.pixels;
-            if (image.at(x, y) == background) { // drawn in the reference only
+            if (inImage != inPhong) { // covered in one image only
                 ++m.coveredInOneOnly;
                 continue;
             }
             const int d = channelDifference(image.at(x, y), phong.at(x, y));
             m.largest = std::max(m.largest, d);
-            int& worst = m.largestPerTriangle[source.triangle];
+            int& worst = m.largestPerTriangle.at(source.triangle);
             worst = std::max(worst, d);
         }
-    return m;
+    return measurements;
+}
+
+Measurement measure(const Scene& scene, const Frame& phongFrame, std::size_t instance,
+                    const DrawingChoice& candidate, const PhongReference& reference, const DrawScene& draw) {
+    std::vector<DrawingChoice> choices(scene.instances.size(), DrawingChoice{});
+    choices.at(instance) = candidate;
+    return measureAll(scene, phongFrame, choices, reference, draw).at(instance);
+}
+
+std::vector<Refinement> refineGouraudAll(const Scene& scene, const Frame& phongFrame,
+                                         const std::vector<RefineRequest>& requests, int budget,
+                                         const PhongReference& reference, const DrawScene& draw) {
+    std::vector<Refinement> results(requests.size());
+    std::vector<bool> active(requests.size(), true);
+    for (std::size_t r = 0; r < requests.size(); ++r) {
+        const Mesh& mesh = scene.meshes.at(scene.instances.at(requests[r].instance).mesh);
+        results[r].choice = {ShadingMode::Gouraud, std::vector<int>(mesh.triangleCount(), 1)};
+    }
+    for (;;) {
+        std::vector<DrawingChoice> choices(scene.instances.size(), DrawingChoice{});
+        bool any = false;
+        for (std::size_t r = 0; r < requests.size(); ++r)
+            if (active[r]) {
+                choices[requests[r].instance] = results[r].choice;
+                any = true;
+            }
+        if (!any) return results;
+        const std::vector<Measurement> measured = measureAll(scene, phongFrame, choices, reference, draw);
+        for (std::size_t r = 0; r < requests.size(); ++r) {
+            if (!active[r]) continue;
+            Refinement& result = results[r];
+            ++result.rounds;
+            result.measurement = measured[requests[r].instance];
+            if (result.measurement.largest <= budget) {
+                result.withinBudget = true;
+                active[r] = false;
+                continue;
+            }
+            // The next levels: the triangles over budget cut twice as finely.
+            std::vector<int> next = result.choice.levels;
+            bool finer = false;
+            std::size_t estimate = 0; // triangles, each cut by its own level (the edges may add some)
+            for (std::size_t t = 0; t < next.size(); ++t) {
+                if (result.measurement.largestPerTriangle[t] > budget && next[t] < kMaxSubdivisionLevel) {
+                    next[t] = std::min(2 * next[t], kMaxSubdivisionLevel);
+                    finer = true;
+                }
+                estimate += static_cast<std::size_t>(next[t]) * static_cast<std::size_t>(next[t]);
+            }
+            const std::size_t stop = requests[r].stopAtTriangles;
+            if (!finer || (stop != 0 && estimate >= stop) || estimate > kMaxSubdividedTriangles / 2) {
+                active[r] = false; // over budget at the finest levels it may use
+                continue;
+            }
+            result.choice.levels = std::move(next);
+        }
+    }
 }
 
 Refinement refineGouraud(const Scene& scene, const Frame& phongFrame, std::size_t instance, int budget,
                          const PhongReference& reference, const DrawScene& draw) {
-    const Mesh& mesh = scene.meshes.at(scene.instances.at(instance).mesh);
-    Refinement r;
-    r.choice = {ShadingMode::Gouraud, std::vector<int>(mesh.triangleCount(), 1)};
-    for (;;) {
-        ++r.rounds;
-        r.measurement = measure(scene, phongFrame, instance, r.choice, reference, draw);
-        if (r.measurement.largest <= budget) {
-            r.withinBudget = true;
-            return r;
-        }
-        bool finer = false;
-        for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
-            if (r.measurement.largestPerTriangle[t] > budget && r.choice.levels[t] < kMaxSubdivisionLevel) {
-                r.choice.levels[t] = std::min(2 * r.choice.levels[t], kMaxSubdivisionLevel);
-                finer = true;
-            }
-        if (!finer) return r; // over budget at the finest levels it may use
-    }
+    return refineGouraudAll(scene, phongFrame, {{instance, 0}}, budget, reference, draw).front();
 }
 
 } // namespace shadelab::choice

@@ -9,7 +9,7 @@
 namespace shadelab::cli {
 
 // Accepts exactly one of `names`; help shows them as {a,b,c}. A refusal reads
-// "--mode: 'phnog' is not one of flat, gouraud, phong or all; did you mean 'phong'?" (core's
+// "--mode: 'phnog' is not one of flat, gouraud, phong, all or auto; did you mean 'phong'?" (core's
 // notOneOf, which render::parseBackendName words its refusal with too).
 CLI::Validator oneOf(std::vector<std::string> names);
 

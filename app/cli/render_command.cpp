@@ -1,10 +1,13 @@
-// shadelab render: draw a scene with one or all three shading modes, write PNGs.
+// shadelab render: draw a scene with one or all three shading modes, or the choice of
+// --mode auto, write PNGs.
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <utility>
 #include <vector>
 
+#include "cli/auto_drawing.h"
 #include "cli/commands.h"
 #include "cli/render_options.h"
 #include "core/error.h"
@@ -19,6 +22,8 @@ struct RenderCommand {
     RenderOptions options;
     std::string output;
     std::string mode = "phong";
+    AutoOptions autoOptions;
+    bool json = false;
 
     int run() const;
 };
@@ -36,23 +41,54 @@ int RenderCommand::run() const {
     const fs::path outputPath(output);
     if (outputPath.extension() != ".png" && outputPath.extension() != ".PNG")
         throw Error("-o {}: the output must be a .png file", output);
-    const BackendOptions backendOptions = toBackendOptions(options, {toBackend(options)});
+    const bool autoMode = mode == "auto";
+    if (json && !autoMode) throw Error("--json: only --mode auto has a decision to print");
+    const BackendKind backend = toBackend(options);
+    checkAutoOptions(autoOptions, autoMode, options, {backend});
+    const BackendOptions backendOptions = toBackendOptions(options, {backend});
     const Scene scene = loadScene(options);
-    auto renderer = render::makeSceneRenderer(toBackend(options), scene, backendOptions);
 
     // Every image is rendered before any is written: a failure leaves no partial set behind.
     std::vector<std::pair<fs::path, Image>> images;
-    for (ShadingMode m : parseModes(mode)) {
-        settings.mode = m;
-        images.emplace_back(outputFor(outputPath, m, mode == "all"),
-                            renderer->render(resolveFrame(scene, settings)));
+    int exitCode = kExitOk;
+    nlohmann::json document;
+    std::ostringstream report; // printed once the files have landed
+    if (autoMode) {
+        render::GpuContexts contexts;
+        settings.mode = ShadingMode::Phong;
+        const Frame phongFrame = resolveFrame(scene, settings);
+        const AutoDrawing drawing = chooseDrawings(scene, phongFrame, autoOptions, backend, backendOptions, contexts);
+        images.emplace_back(outputPath,
+                            render::makeSceneRenderer(backend, drawing.scene, backendOptions, &contexts)->render(drawing.frame));
+        if (json) document["auto"] = decisionJson(drawing.decision, backend);
+        if (autoOptions.explain && !json) printExplanation(drawing.decision, backend, report);
+        if (autoOptions.verify) {
+            const Verification v = verifyDrawings(scene, phongFrame, drawing.decision, backend, backendOptions, contexts);
+            if (json) document["verify"] = verificationJson(v, backend);
+            else printVerification(v, drawing.decision, backend, report);
+            if (!v.withinBudget()) exitCode = kExitFailed;
+        }
+    } else {
+        auto renderer = render::makeSceneRenderer(backend, scene, backendOptions);
+        for (ShadingMode m : parseModes(mode)) {
+            settings.mode = m;
+            images.emplace_back(outputFor(outputPath, m, mode == "all"),
+                                renderer->render(resolveFrame(scene, settings)));
+        }
     }
     // All land or none do: every file is complete on disk before the first replaces its target.
     FileSet files;
     for (const auto& [path, image] : images) files.stage(path, encodePng(image, path.string()));
     files.commit();
+    if (json) {
+        document["wrote"] = nlohmann::json::array();
+        for (const auto& [path, image] : images) document["wrote"].push_back(path.string());
+        std::cout << document.dump(2) << '\n';
+        return exitCode;
+    }
     for (const auto& [path, image] : images) std::cout << "wrote " << path.string() << '\n';
-    return kExitOk;
+    std::cout << report.str();
+    return exitCode;
 }
 
 } // namespace
@@ -63,6 +99,9 @@ Command addRenderCommand(CLI::App& app) {
     sub->add_option("-o,--output", command->output, "output PNG; with --mode all, OUT-MODE.png each")
         ->required();
     addModeOption(*sub, command->mode);
+    addAutoOptions(*sub, command->autoOptions);
+    sub->add_flag("--json", command->json,
+                  "with --mode auto: print the decision (and --verify's result) as one JSON object");
     addRenderOptions(*sub, command->options, DrawTarget::Headless);
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }

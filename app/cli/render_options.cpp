@@ -52,8 +52,10 @@ vec3 parseColor(const std::string& option, const std::string& text) {
 } // namespace
 
 void addModeOption(CLI::App& command, std::string& mode) {
-    command.add_option("--mode", mode, "shading mode: flat, gouraud, phong or all")
-        ->check(oneOf({"flat", "gouraud", "phong", "all"}))
+    command.add_option("--mode", mode,
+                       "shading mode: flat, gouraud, phong, all (the three), or auto (per primitive the "
+                       "cheapest drawing within --max-error of phong)")
+        ->check(oneOf({"flat", "gouraud", "phong", "all", "auto"}))
         ->capture_default_str();
 }
 

@@ -49,7 +49,7 @@ void addRenderOptions(CLI::App& command, RenderOptions& options, DrawTarget targ
                                                        "ground truth of --procedural scenes)");
 // --mode for commands that render one or all modes.
 void addModeOption(CLI::App& command, std::string& mode);
-std::vector<ShadingMode> parseModes(const std::string& mode); // "flat" ... or "all"
+std::vector<ShadingMode> parseModes(const std::string& mode); // "flat" ... or "all" (not "auto")
 
 // Throws Error naming the option for a value it cannot use. `mode` is filled in by the caller.
 // Also applies --shaders, which is process-wide.

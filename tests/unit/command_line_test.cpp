@@ -86,7 +86,7 @@ TEST(CommandLine, AnUnknownOptionNamesItsCommandAndTheNearestOption) {
               "diff: unknown option '--failpercnt'; did you mean '--failpercent'? (see shadelab help diff)");
     CommandLine value;
     EXPECT_EQ(value.errorOf({"render", "-o", "x.png", "--mode", "phnog"}),
-              "render: --mode: 'phnog' is not one of flat, gouraud, phong or all; did you mean 'phong'? (see "
+              "render: --mode: 'phnog' is not one of flat, gouraud, phong, all or auto; did you mean 'phong'? (see "
               "shadelab help render)");
 }
 

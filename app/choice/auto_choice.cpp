@@ -1,0 +1,176 @@
+#include "choice/auto_choice.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace shadelab::choice {
+namespace {
+
+std::size_t coverageAllowance(const Frame& frame) {
+    return static_cast<std::size_t>(kCoverageTolerance * static_cast<double>(frame.width) * frame.height);
+}
+
+Candidate measured(DrawingChoice drawing, const Measurement& m, std::size_t pixels, int budget,
+                   std::size_t allowance, const CostModel& cost) {
+    Candidate c;
+    c.drawing = std::move(drawing);
+    c.triangles = m.triangles;
+    c.largest = m.largest;
+    c.coveredInOneOnly = m.coveredInOneOnly;
+    c.costMs = cost.ms(c.drawing.mode, c.triangles, pixels);
+    c.withinBudget = m.largest <= budget && m.coveredInOneOnly <= allowance;
+    return c;
+}
+
+Candidate phongCandidate(std::size_t triangles, std::size_t pixels, const CostModel& cost) {
+    Candidate c;
+    c.drawing = {ShadingMode::Phong, {}};
+    c.triangles = triangles;
+    c.costMs = cost.ms(ShadingMode::Phong, triangles, pixels);
+    c.withinBudget = true; // the reference itself
+    return c;
+}
+
+std::size_t cheapestWithinBudget(const std::vector<Candidate>& candidates) {
+    std::size_t best = candidates.size();
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+        if (candidates[i].withinBudget && (best == candidates.size() || candidates[i].costMs < candidates[best].costMs))
+            best = i;
+    return best;
+}
+
+// The most triangles at which Gouraud still costs less than `limitMs` for these pixels.
+std::size_t trianglesBelow(const DrawCost& gouraud, double limitMs, std::size_t pixels) {
+    const double spare = limitMs - gouraud.fixedMs - gouraud.msPerPixel * static_cast<double>(pixels);
+    if (spare <= 0.0) return 1;
+    if (gouraud.msPerTriangle <= 0.0) return 0; // no limit
+    return static_cast<std::size_t>(std::ceil(spare / gouraud.msPerTriangle));
+}
+
+} // namespace
+
+std::string Candidate::name() const {
+    if (drawing.mode != ShadingMode::Gouraud) return toString(drawing.mode);
+    const int finest = drawing.levels.empty() ? 1 : *std::max_element(drawing.levels.begin(), drawing.levels.end());
+    return finest <= 1 ? std::string("gouraud") : fmt::format("gouraud x{}", finest);
+}
+
+std::vector<DrawingChoice> AutoDecision::choices() const {
+    std::vector<DrawingChoice> out;
+    for (const PrimitiveDecision& p : primitives) out.push_back(p.choice().drawing);
+    return out;
+}
+
+double AutoDecision::costMs() const {
+    double sum = 0.0;
+    for (const PrimitiveDecision& p : primitives) sum += p.choice().costMs;
+    return sum;
+}
+
+double AutoDecision::phongCostMs() const {
+    double sum = 0.0;
+    for (const PrimitiveDecision& p : primitives)
+        for (const Candidate& c : p.candidates)
+            if (c.drawing.mode == ShadingMode::Phong) sum += c.costMs;
+    return sum;
+}
+
+AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
+                            const DrawScene& draw) {
+    if (budget < 0 || budget > 255) throw Error("--max-error {}: must be between 0 and 255 steps", budget);
+    if (phongFrame.interpolation == Interpolation::Screen)
+        throw Error("--mode auto: --interpolation screen distorts every candidate differently and none "
+                    "converges to Phong; use perspective");
+    Frame frame = phongFrame;
+    frame.mode = ShadingMode::Phong;
+    frame.instanceModes.clear();
+
+    AutoDecision decision;
+    decision.budget = budget;
+    decision.imagePixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+    const std::size_t n = scene.instances.size();
+    decision.primitives.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        PrimitiveDecision& p = decision.primitives[i];
+        const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
+        p.instance = i;
+        p.mesh = mesh.name;
+        p.trianglesBefore = mesh.triangleCount();
+    }
+    if (budget == 0) { // Phong itself: nothing to measure
+        for (PrimitiveDecision& p : decision.primitives) p.candidates = {phongCandidate(p.trianglesBefore, 0, cost)};
+        return decision;
+    }
+
+    const PhongReference reference = phongReference(scene, frame, draw);
+    decision.imagesDrawn = 1;
+    const std::size_t allowance = coverageAllowance(frame);
+    for (std::size_t i = 0; i < n; ++i) decision.primitives[i].pixels = reference.pixelsOf[i];
+
+    // Flat and Gouraud as they are: every primitive in one image each.
+    for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Gouraud}) {
+        const std::vector<DrawingChoice> all(n, DrawingChoice{mode, {}});
+        const std::vector<Measurement> m = measureAll(scene, frame, all, reference, draw);
+        ++decision.imagesDrawn;
+        for (std::size_t i = 0; i < n; ++i) {
+            PrimitiveDecision& p = decision.primitives[i];
+            p.candidates.push_back(measured({mode, {}}, m[i], p.pixels, budget, allowance, cost));
+        }
+    }
+    // Refined Gouraud where neither is within budget, and only while it can be cheaper than
+    // the cheapest drawing within budget so far (Phong at worst).
+    std::vector<RefineRequest> requests;
+    for (std::size_t i = 0; i < n; ++i) {
+        PrimitiveDecision& p = decision.primitives[i];
+        p.candidates.push_back(phongCandidate(p.trianglesBefore, p.pixels, cost));
+        const std::size_t best = cheapestWithinBudget(p.candidates);
+        if (p.candidates[best].drawing.mode != ShadingMode::Phong || p.pixels == 0) continue;
+        const Candidate& gouraud = p.candidates[1];
+        if (gouraud.withinBudget) continue;
+        const std::size_t stop = trianglesBelow(cost.gouraud, p.candidates[best].costMs, p.pixels);
+        if (stop != 0 && stop <= p.trianglesBefore) continue; // cannot pay off at any level
+        requests.push_back({i, stop});
+    }
+    if (!requests.empty()) {
+        const std::vector<Refinement> refined = refineGouraudAll(scene, frame, requests, budget, reference, draw);
+        int rounds = 0;
+        for (std::size_t r = 0; r < requests.size(); ++r) {
+            rounds = std::max(rounds, refined[r].rounds);
+            PrimitiveDecision& p = decision.primitives[requests[r].instance];
+            Candidate c = measured(refined[r].choice, refined[r].measurement, p.pixels, budget, allowance, cost);
+            if (!refined[r].withinBudget) c.withinBudget = false;
+            if (c.drawing.subdivides()) p.candidates.insert(p.candidates.end() - 1, std::move(c));
+        }
+        decision.imagesDrawn += rounds;
+    }
+    for (PrimitiveDecision& p : decision.primitives) p.chosen = cheapestWithinBudget(p.candidates);
+
+    // The chosen drawings together, measured once more: a primitive whose pixels another's
+    // choice changed (where they meet) and that misses the budget falls back to Phong.
+    for (;;) {
+        std::size_t extra = 0;
+        const std::vector<Measurement> m = measureAll(scene, frame, decision.choices(), reference, draw, &extra);
+        ++decision.imagesDrawn;
+        bool changed = false;
+        decision.coveredInOneOnly = extra;
+        for (std::size_t i = 0; i < n; ++i) {
+            PrimitiveDecision& p = decision.primitives[i];
+            p.largest = m[i].largest;
+            p.coveredInOneOnly = m[i].coveredInOneOnly;
+            decision.coveredInOneOnly += m[i].coveredInOneOnly;
+            if (p.choice().drawing.mode != ShadingMode::Phong &&
+                (m[i].largest > budget || m[i].coveredInOneOnly > allowance)) {
+                p.candidates[p.chosen].withinBudget = false;
+                p.chosen = cheapestWithinBudget(p.candidates);
+                changed = true;
+            }
+        }
+        if (!changed) return decision;
+    }
+}
+
+} // namespace shadelab::choice

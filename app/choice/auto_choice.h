@@ -1,0 +1,65 @@
+#pragma once
+// `--mode auto`'s measured choice, the oracle (docs/auto.md): for every primitive of the scene
+// (a mesh under its instance), the cheapest drawing whose pixels stay within E steps of the
+// lecture's Phong shading of the same mesh on the same backend. The candidates are flat,
+// Gouraud on the mesh as it is, Gouraud on the mesh subdivided where it misses (refine.h), and
+// Phong; each is drawn and measured, "cheapest" is the cost model's (cost_model.h), and the
+// chosen drawings are drawn together and measured once more before they are returned.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "choice/cost_model.h"
+#include "choice/refine.h"
+
+namespace shadelab::choice {
+
+// Pixels covered in only one of the chosen image and the Phong image may be at most this
+// fraction of the image (a subdivided edge may snap a pixel differently): 0.01%.
+inline constexpr double kCoverageTolerance = 1e-4;
+
+struct Candidate {
+    DrawingChoice drawing;
+    std::size_t triangles = 0;
+    int largest = 0;                  // measured against Phong (Phong itself: 0, not drawn)
+    std::size_t coveredInOneOnly = 0; // of the primitive's pixels
+    double costMs = 0.0;              // the cost model's, for its triangles and the pixels
+    bool withinBudget = false;
+
+    std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong"
+};
+
+struct PrimitiveDecision {
+    std::size_t instance = 0;
+    std::string mesh;              // the mesh's name ("" when the file has none)
+    std::size_t trianglesBefore = 0;
+    std::size_t pixels = 0;        // covered in the Phong image
+    std::vector<Candidate> candidates; // what was drawn and measured, in the order tried
+    std::size_t chosen = 0;        // index into candidates
+    int largest = 0;               // the chosen drawing's, measured with every choice in place
+    std::size_t coveredInOneOnly = 0;
+
+    const Candidate& choice() const { return candidates[chosen]; }
+};
+
+struct AutoDecision {
+    int budget = 0;
+    std::vector<PrimitiveDecision> primitives; // one per instance, in the scene's order
+    std::size_t imagePixels = 0;
+    // Pixels the chosen image covers that the Phong image does not, or the reverse, over all
+    // primitives (a primitive counts only those the Phong image gave it).
+    std::size_t coveredInOneOnly = 0;
+    int imagesDrawn = 0; // images drawn to decide, the Phong reference included
+
+    std::vector<DrawingChoice> choices() const;
+    double costMs() const;      // the chosen drawings' cost
+    double phongCostMs() const; // every primitive in Phong
+};
+
+// `phongFrame`: the frame in Phong (its instanceModes empty). `budget` in 8-bit steps, 0 to
+// 255; 0 chooses Phong everywhere without drawing. Throws Error for a frame auto cannot
+// choose for (screen-space interpolation, where no candidate converges to Phong).
+AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
+                            const DrawScene& draw);
+
+} // namespace shadelab::choice

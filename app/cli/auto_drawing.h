@@ -1,0 +1,56 @@
+#pragma once
+// `--mode auto` on the command line (render, compare; docs/auto.md): its options, the choice
+// made on the backend that draws, and the decision printed as a table (--explain) or JSON.
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "choice/auto_choice.h"
+#include "cli/render_options.h"
+
+namespace shadelab::cli {
+
+struct AutoOptions {
+    std::optional<int> maxError; // --max-error E (default 2)
+    bool explain = false;        // --explain
+    bool verify = false;         // --verify
+};
+
+inline constexpr int kDefaultMaxError = 2;
+
+void addAutoOptions(CLI::App& command, AutoOptions& options);
+
+// Refuses the auto options without --mode auto, and --mode auto where it cannot choose (the
+// exact backend, --interpolation screen), each in one line naming the option. `drawnBy`: the
+// backends the command draws with.
+void checkAutoOptions(const AutoOptions& options, bool autoMode, const RenderOptions& render,
+                      const std::vector<BackendKind>& drawnBy);
+
+// The scene and frame that draw the choice, and the decision.
+struct AutoDrawing {
+    choice::AutoDecision decision;
+    Scene scene;
+    Frame frame;
+};
+AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& options,
+                           BackendKind backend, const BackendOptions& backendOptions, render::GpuContexts& contexts);
+
+// --verify: the chosen drawings against a fresh Phong image of the same backend, per primitive.
+struct Verification {
+    std::vector<choice::Measurement> primitives;
+    int budget = 0;
+    bool withinBudget() const;
+};
+Verification verifyDrawings(const Scene& scene, const Frame& phongFrame, const choice::AutoDecision& decision,
+                            BackendKind backend, const BackendOptions& backendOptions, render::GpuContexts& contexts);
+
+void printExplanation(const choice::AutoDecision& decision, BackendKind backend, std::ostream& out);
+void printVerification(const Verification& verification, const choice::AutoDecision& decision,
+                       BackendKind backend, std::ostream& out);
+nlohmann::json decisionJson(const choice::AutoDecision& decision, BackendKind backend);
+nlohmann::json verificationJson(const Verification& verification, BackendKind backend);
+
+} // namespace shadelab::cli
