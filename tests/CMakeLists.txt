@@ -156,3 +156,17 @@ set_tests_properties(bench_cli PROPERTIES LABELS bench TIMEOUT 300)
 add_test(NAME startup_yardstick COMMAND ${PROJECT_SOURCE_DIR}/app/tools/bare/measure_startup.sh
          ${PROJECT_BINARY_DIR} 1)
 set_tests_properties(startup_yardstick PROPERTIES LABELS bench TIMEOUT 300)
+
+# --mode auto held to its budget by measurements of its own (label auto): a subset of the matrix
+# of scenes, budgets, sizes, cameras and backends in CI; the whole matrix (SHADELAB_AUTO_MATRIX=
+# full) is auto_matrix, label long (-DSHADELAB_LONG_TESTS=ON), which the README's command leaves out.
+add_executable(shadelab_auto_tests auto/auto_test.cpp)
+target_link_libraries(shadelab_auto_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+target_include_directories(shadelab_auto_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(shadelab_auto_tests PRIVATE SHADELAB_BINARY="$<TARGET_FILE:shadelab>") # --json, --explain
+add_dependencies(shadelab_auto_tests shadelab)
+shadelab_add_gtest(shadelab_auto_tests auto)
+if(SHADELAB_LONG_TESTS)
+    add_test(NAME auto_matrix COMMAND shadelab_auto_tests --gtest_filter=Cases/AutoMatrix.*)
+    set_tests_properties(auto_matrix PROPERTIES LABELS long ENVIRONMENT SHADELAB_AUTO_MATRIX=full TIMEOUT 3600)
+endif()

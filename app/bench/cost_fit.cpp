@@ -12,113 +12,126 @@
 namespace shadelab::bench {
 namespace {
 
+// The unknowns: the frame's part, then per mode (flat, Gouraud, Phong) per triangle and per pixel.
+constexpr int kUnknowns = 7;
+using Vector = std::array<double, kUnknowns>;
+
 struct Sample {
-    std::array<double, 3> x; // 1, triangles, pixels
+    Vector x;
     double ms;
+    ShadingMode mode;
 };
 
-// Weighted least squares over the coefficients `free` marks (the others held at 0), by the
-// normal equations (3 unknowns at most). Empty when they are singular.
-std::optional<std::array<double, 3>> solve(const std::vector<Sample>& samples, std::array<bool, 3> free) {
-    std::array<std::array<double, 4>, 3> m{};
+int modeIndex(ShadingMode mode) { return mode == ShadingMode::Flat ? 0 : mode == ShadingMode::Gouraud ? 1 : 2; }
+
+// Weighted least squares (weights 1 / ms^2: the relative error) over the unknowns `free` marks,
+// the others held at 0, by the normal equations with scaled columns and partial pivoting.
+std::optional<Vector> solve(const std::vector<Sample>& samples, unsigned free) {
+    std::array<std::array<double, kUnknowns + 1>, kUnknowns> m{};
     for (const Sample& s : samples) {
-        const double w = 1.0 / (s.ms * s.ms); // relative error
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) m[i][j] += w * s.x[i] * s.x[j];
-            m[i][3] += w * s.x[i] * s.ms;
+        const double w = 1.0 / (s.ms * s.ms);
+        for (int i = 0; i < kUnknowns; ++i) {
+            for (int j = 0; j < kUnknowns; ++j) m[i][j] += w * s.x[i] * s.x[j];
+            m[i][kUnknowns] += w * s.x[i] * s.ms;
         }
     }
-    for (int i = 0; i < 3; ++i)
-        if (!free[i]) { // the equation x_i = 0
-            m[i] = {0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < kUnknowns; ++i)
+        if (!(free & (1u << i))) { // the equation x_i = 0
+            m[i].fill(0.0);
             m[i][i] = 1.0;
-            for (int k = 0; k < 3; ++k)
+            for (int k = 0; k < kUnknowns; ++k)
                 if (k != i) m[k][i] = 0.0;
         }
-    // Scale each column so the pivots compare (triangles and pixels run to millions).
-    std::array<double, 3> scale{};
-    for (int j = 0; j < 3; ++j) {
-        scale[j] = std::max({std::abs(m[0][j]), std::abs(m[1][j]), std::abs(m[2][j])});
+    Vector scale{};
+    for (int j = 0; j < kUnknowns; ++j) {
+        for (int i = 0; i < kUnknowns; ++i) scale[j] = std::max(scale[j], std::abs(m[i][j]));
         if (scale[j] == 0.0) return std::nullopt;
-        for (int i = 0; i < 3; ++i) m[i][j] /= scale[j];
+        for (int i = 0; i < kUnknowns; ++i) m[i][j] /= scale[j];
     }
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < kUnknowns; ++c) {
         int pivot = c;
-        for (int r = c + 1; r < 3; ++r)
+        for (int r = c + 1; r < kUnknowns; ++r)
             if (std::abs(m[r][c]) > std::abs(m[pivot][c])) pivot = r;
         if (std::abs(m[pivot][c]) < 1e-12) return std::nullopt;
         std::swap(m[c], m[pivot]);
-        for (int r = 0; r < 3; ++r)
+        for (int r = 0; r < kUnknowns; ++r)
             if (r != c) {
                 const double f = m[r][c] / m[c][c];
-                for (int j = c; j < 4; ++j) m[r][j] -= f * m[c][j];
+                for (int j = c; j <= kUnknowns; ++j) m[r][j] -= f * m[c][j];
             }
     }
-    std::array<double, 3> x{};
-    for (int i = 0; i < 3; ++i) x[i] = m[i][3] / m[i][i] / scale[i];
+    Vector x{};
+    for (int i = 0; i < kUnknowns; ++i) x[i] = m[i][kUnknowns] / m[i][i] / scale[i];
     return x;
 }
 
-double weightedResidual(const std::vector<Sample>& samples, const std::array<double, 3>& c) {
+double predicted(const Sample& s, const Vector& c) {
     double sum = 0.0;
-    for (const Sample& s : samples) {
-        const double r = (c[0] + c[1] * s.x[1] + c[2] * s.x[2] - s.ms) / s.ms;
-        sum += r * r;
-    }
+    for (int i = 0; i < kUnknowns; ++i) sum += c[i] * s.x[i];
     return sum;
+}
+
+FitQuality quality(const std::vector<Sample>& samples, const Vector& c, ShadingMode mode) {
+    std::vector<double> relative;
+    for (const Sample& s : samples)
+        if (s.mode == mode) relative.push_back(std::abs(predicted(s, c) - s.ms) / s.ms);
+    std::sort(relative.begin(), relative.end());
+    FitQuality q;
+    q.cells = relative.size();
+    const std::size_t n = relative.size();
+    q.medianRelativeError = n % 2 ? relative[n / 2] : 0.5 * (relative[n / 2 - 1] + relative[n / 2]);
+    q.largestRelativeError = relative.back();
+    return q;
 }
 
 } // namespace
 
-CostFit fitDrawCost(const BenchResults& results, render::BackendKind backend, ShadingMode mode) {
+CostModelFit fitCostModel(const BenchResults& results, render::BackendKind backend) {
     std::vector<Sample> samples;
+    std::array<std::size_t, 3> perMode{};
     for (const BenchRow& row : results.rows) {
         const BenchCell& c = row.cell;
-        if (c.backend != backend || c.mode != mode || c.precision != Precision::Highp ||
-            c.interpolation != Interpolation::Perspective || c.lights != 1 || !(row.timing.medianMs > 0.0))
+        if (c.backend != backend || c.precision != Precision::Highp || c.interpolation != Interpolation::Perspective ||
+            c.lights != 1 || !(row.timing.medianMs > 0.0) || !std::isfinite(row.timing.medianMs))
             continue;
-        samples.push_back({{1.0, static_cast<double>(row.triangles), static_cast<double>(row.coveredPixels)},
-                           row.timing.medianMs});
+        Sample s{{}, row.timing.medianMs, c.mode};
+        s.x[0] = 1.0;
+        s.x[1 + 2 * modeIndex(c.mode)] = static_cast<double>(row.triangles);
+        s.x[2 + 2 * modeIndex(c.mode)] = static_cast<double>(row.coveredPixels);
+        samples.push_back(s);
+        ++perMode[modeIndex(c.mode)];
     }
-    if (samples.size() < 3)
-        throw Error("fitting the cost of {} on {}: {} one-light highp perspective cells, at least 3 needed",
-                    toString(mode), render::toString(backend), samples.size());
-    // The best fit with every coefficient >= 0: of the subsets of free coefficients, the one
-    // with the least residual whose solution has no negative coefficient (7 subsets).
-    std::array<double, 3> best{};
+    for (ShadingMode mode : kAllShadingModes)
+        if (perMode[modeIndex(mode)] < 3)
+            throw Error("fitting the cost of {} on {}: {} one-light highp perspective cells, at least 3 needed",
+                        toString(mode), render::toString(backend), perMode[modeIndex(mode)]);
+    // The best fit with every coefficient >= 0: of the subsets of free unknowns, the one with the
+    // least residual whose solution has no negative coefficient.
+    Vector best{};
     double bestResidual = std::numeric_limits<double>::infinity();
-    for (int mask = 1; mask < 8; ++mask) {
-        const std::array<bool, 3> free{(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0};
+    for (unsigned free = 1; free < (1u << kUnknowns); ++free) {
         const auto c = solve(samples, free);
-        if (!c || (*c)[0] < 0.0 || (*c)[1] < 0.0 || (*c)[2] < 0.0) continue;
-        const double residual = weightedResidual(samples, *c);
+        if (!c || std::any_of(c->begin(), c->end(), [](double v) { return v < 0.0; })) continue;
+        double residual = 0.0;
+        for (const Sample& s : samples) {
+            const double r = (predicted(s, *c) - s.ms) / s.ms;
+            residual += r * r;
+        }
         if (residual < bestResidual) {
             bestResidual = residual;
             best = *c;
         }
     }
     if (!std::isfinite(bestResidual))
-        throw Error("fitting the cost of {} on {}: no fit with non-negative coefficients", toString(mode),
-                    render::toString(backend));
-    CostFit fit;
-    fit.cost = {best[0], best[1], best[2]};
-    fit.cells = samples.size();
-    std::vector<double> relative;
-    for (const Sample& s : samples)
-        relative.push_back(std::abs(fit.cost.ms(static_cast<std::size_t>(s.x[1]), static_cast<std::size_t>(s.x[2])) - s.ms) / s.ms);
-    std::sort(relative.begin(), relative.end());
-    const std::size_t n = relative.size();
-    fit.medianRelativeError = n % 2 ? relative[n / 2] : 0.5 * (relative[n / 2 - 1] + relative[n / 2]);
-    fit.largestRelativeError = relative.back();
-    return fit;
-}
-
-CostModelFit fitCostModel(const BenchResults& results, render::BackendKind backend) {
+        throw Error("fitting the cost model of {}: no fit with non-negative coefficients", render::toString(backend));
     CostModelFit fit;
-    fit.flat = fitDrawCost(results, backend, ShadingMode::Flat);
-    fit.gouraud = fitDrawCost(results, backend, ShadingMode::Gouraud);
-    fit.phong = fitDrawCost(results, backend, ShadingMode::Phong);
-    fit.model = {fit.flat.cost, fit.gouraud.cost, fit.phong.cost};
+    fit.model.frameMs = best[0];
+    fit.model.flat = {best[1], best[2]};
+    fit.model.gouraud = {best[3], best[4]};
+    fit.model.phong = {best[5], best[6]};
+    fit.flat = quality(samples, best, ShadingMode::Flat);
+    fit.gouraud = quality(samples, best, ShadingMode::Gouraud);
+    fit.phong = quality(samples, best, ShadingMode::Phong);
     return fit;
 }
 

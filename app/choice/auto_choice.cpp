@@ -45,7 +45,7 @@ std::size_t cheapestWithinBudget(const std::vector<Candidate>& candidates) {
 
 // The most triangles at which Gouraud still costs less than `limitMs` for these pixels.
 std::size_t trianglesBelow(const DrawCost& gouraud, double limitMs, std::size_t pixels) {
-    const double spare = limitMs - gouraud.fixedMs - gouraud.msPerPixel * static_cast<double>(pixels);
+    const double spare = limitMs - gouraud.msPerPixel * static_cast<double>(pixels);
     if (spare <= 0.0) return 1;
     if (gouraud.msPerTriangle <= 0.0) return 0; // no limit
     return static_cast<std::size_t>(std::ceil(spare / gouraud.msPerTriangle));

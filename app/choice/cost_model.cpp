@@ -5,25 +5,13 @@
 namespace shadelab::choice {
 
 // Fitted by bench::fitCostModel to docs/trade/bench.json (the bench's full matrix on this
-// 2-core machine, Mesa 22.3.6 llvmpipe): {fixed ms, ms per triangle, ms per covered pixel}.
-// Refit after a new bench run: the test CostModel.ConstantsAreTheFitOfTheCommittedBench
-// prints the values it expects.
+// 2-core machine, Mesa 22.3.6 llvmpipe): the frame's ms, then {ms per triangle, ms per covered
+// pixel} for flat, Gouraud and Phong. Refit after a new bench run: the test
+// CostModel.ConstantsAreTheFitOfTheCommittedBench prints the values it expects.
 const CostModel& measuredCostModel(std::string_view backend) {
-    static const CostModel egl{
-        {0.1526, 0.000129, 4.945e-06}, // flat
-        {0.1407, 0.0001018, 5.156e-06}, // gouraud
-        {0.2516, 8.325e-05, 1.688e-05}, // phong
-    };
-    static const CostModel osmesa{
-        {0.1433, 0.0001343, 4.948e-06}, // flat
-        {0.1394, 0.0001003, 5.205e-06}, // gouraud
-        {0.2442, 7.939e-05, 1.683e-05}, // phong
-    };
-    static const CostModel cpu{
-        {0.3863, 0.0002412, 1.402e-05}, // flat
-        {0.1423, 0.0001292, 1.549e-05}, // gouraud
-        {0, 0.0001187, 4.92e-05}, // phong
-    };
+    static const CostModel egl{0.1542, {0.000129, 4.935e-06}, {0.0001018, 5.07e-06}, {8.338e-05, 1.754e-05}};
+    static const CostModel osmesa{0.1488, {0.0001343, 4.913e-06}, {0.0001002, 5.145e-06}, {7.951e-05, 1.748e-05}};
+    static const CostModel cpu{0.2178, {0.0002429, 1.51e-05}, {0.000129, 1.493e-05}, {0.0001184, 4.749e-05}};
     if (backend == "egl") return egl;
     if (backend == "osmesa") return osmesa;
     if (backend == "cpu") return cpu;

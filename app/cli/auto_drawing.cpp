@@ -92,6 +92,12 @@ Verification verifyDrawings(const Scene& scene, const Frame& phongFrame, const c
 }
 
 void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::ostream& out) {
+    if (d.imagesDrawn == 0) { // E = 0
+        out << fmt::format("auto, within 0 steps of phong on {}: {} ({} primitives); E = 0 is phong itself, "
+                           "nothing drawn to decide\n",
+                           render::toString(backend), mix(d), d.primitives.size());
+        return;
+    }
     out << fmt::format("auto, within {} steps of phong on {}: {} ({} primitives); cost {:.3f} ms, phong {:.3f} ms; "
                        "{} images drawn to decide\n",
                        d.budget, render::toString(backend), mix(d), d.primitives.size(), d.costMs(), d.phongCostMs(),
@@ -157,11 +163,18 @@ nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) 
                               {"cost_ms", p.choice().costMs},
                               {"candidates", candidates}});
     }
+    const bool measured = d.imagesDrawn > 0; // E = 0 measures nothing: no pixels, no costs
+    if (!measured)
+        for (nlohmann::json& p : primitives) {
+            p["pixels"] = nullptr;
+            p["cost_ms"] = nullptr;
+            for (nlohmann::json& c : p["candidates"]) c["cost_ms"] = nullptr;
+        }
     return {{"backend", render::toString(backend)},
             {"max_error", d.budget},
             {"mix", mix(d)},
-            {"cost_ms", d.costMs()},
-            {"phong_cost_ms", d.phongCostMs()},
+            {"cost_ms", measured ? nlohmann::json(d.costMs()) : nlohmann::json()},
+            {"phong_cost_ms", measured ? nlohmann::json(d.phongCostMs()) : nlohmann::json()},
             {"images_drawn", d.imagesDrawn},
             {"image_pixels", d.imagePixels},
             {"covered_in_one_only", d.coveredInOneOnly},

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/auto_drawing.h"
 #include "cli/choices.h"
 #include "cli/commands.h"
 #include "cli/compare_options.h"
@@ -32,6 +33,7 @@ struct CompareCommand {
     std::string against = "cpu";
     CompareOptions compare;
     std::optional<std::string> save;
+    AutoOptions autoOptions;
 
     int run() const {
         RenderSettings settings = toSettings(options);
@@ -40,8 +42,11 @@ struct CompareCommand {
             throw Error("--against {}: compares {} with itself; pick another backend", against,
                         options.backend);
         const BackendKind againstKind = render::parseBackendName(against, "--against");
+        const bool autoMode = mode == "auto";
+        checkAutoOptions(autoOptions, autoMode, options, {toBackend(options), againstKind});
         const BackendOptions backendOptions = toBackendOptions(options, {toBackend(options), againstKind});
         const Scene scene = loadScene(options);
+        if (autoMode) return runAuto(scene, settings, thresholds, againstKind, backendOptions);
         auto first = render::makeSceneRenderer(toBackend(options), scene, backendOptions);
         auto second = render::makeSceneRenderer(againstKind, scene, backendOptions);
         // The clear colour as both sides store it (llvmpipe's unorm8 rounding, which the
@@ -76,6 +81,51 @@ struct CompareCommand {
         return exitCode;
     }
 
+    // --mode auto: the choice is made on the first backend, and both draw it (--against keeps
+    // its meaning); --verify checks it against Phong on the first backend.
+    int runAuto(const Scene& scene, RenderSettings settings, const CompareThresholds& thresholds,
+                BackendKind againstKind, const BackendOptions& backendOptions) const {
+        const BackendKind firstKind = toBackend(options);
+        render::GpuContexts contexts;
+        settings.mode = ShadingMode::Phong;
+        const Frame phongFrame = resolveFrame(scene, settings);
+        const AutoDrawing drawing = chooseDrawings(scene, phongFrame, autoOptions, firstKind, backendOptions, contexts);
+        const Image a = render::makeSceneRenderer(firstKind, drawing.scene, backendOptions, &contexts)->render(drawing.frame);
+        const Image b = render::makeSceneRenderer(againstKind, drawing.scene, backendOptions, &contexts)->render(drawing.frame);
+        const Rgba8 background = ref::writeColor(settings.background);
+        const CompareResult result = compareImages(a, b, thresholds, background);
+        FileSet outputs;
+        std::ostringstream report;
+        if (save)
+            for (const auto& [backend, image] : {std::pair{options.backend, &a}, std::pair{against, &b}}) {
+                const std::string path = withSuffix(*save, "auto-" + backend);
+                outputs.stage(path, encodePng(*image, path));
+            }
+        std::optional<Verification> verification;
+        if (autoOptions.verify)
+            verification = verifyDrawings(scene, phongFrame, drawing.decision, firstKind, backendOptions, contexts);
+        int exitCode = kExitOk;
+        if (compare.json) {
+            std::ostringstream comparison;
+            if (reportComparison(result, compare, a, b, background, outputs, comparison) != kExitOk)
+                exitCode = kExitFailed;
+            nlohmann::json document = nlohmann::json::parse(comparison.str());
+            document["auto"] = decisionJson(drawing.decision, firstKind);
+            if (verification) document["verify"] = verificationJson(*verification, firstKind);
+            report << document.dump(2) << '\n';
+        } else {
+            report << "auto: " << options.backend << " against " << against << '\n';
+            if (reportComparison(result, compare, a, b, background, outputs, report) != kExitOk)
+                exitCode = kExitFailed;
+            if (autoOptions.explain) printExplanation(drawing.decision, firstKind, report);
+            if (verification) printVerification(*verification, drawing.decision, firstKind, report);
+        }
+        if (verification && !verification->withinBudget()) exitCode = kExitFailed;
+        outputs.commit();
+        std::cout << report.str();
+        return exitCode;
+    }
+
     static std::string withSuffix(const std::string& path, const std::string& suffix) {
         const auto dot = path.rfind('.');
         const auto slash = path.rfind('/');
@@ -100,6 +150,7 @@ Command addCompareCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--save", command->save,
                     "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)");
+    addAutoOptions(*sub, command->autoOptions);
     addCompareOptions(*sub, command->compare, defaultThresholds());
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }

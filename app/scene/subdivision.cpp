@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
 #include <unordered_map>
+
 
 #include "core/error.h"
 #include "scene/normals.h"
@@ -29,6 +33,76 @@ struct CutKeyHash {
     }
 };
 
+// Positions that are one point up to float rounding get one number, in order of first
+// appearance, and the first vertex of each number is its representative. "Up to rounding":
+// within 2^-20 of the mesh's extent on every axis (a UV sphere's seam, u = 0 and u = 1, differs in
+// the last bits of cos and sin). Edges are matched by these numbers, and a cut point is computed
+// from the representatives' positions, so both sides of such a seam put the same bits on it.
+struct Welded {
+    std::vector<std::uint32_t> number;         // per vertex
+    std::vector<std::uint32_t> representative; // per number
+};
+
+Welded weldNearPositions(const std::vector<vec3>& positions) {
+    vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const vec3& p : positions)
+        if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+    const double extent = positions.empty() || lo.x > hi.x ? 0.0 : double(std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}));
+    const double tolerance = std::ldexp(extent, -20);
+    Welded w;
+    w.number.resize(positions.size());
+    if (!(tolerance > 0.0) || !std::isfinite(tolerance)) { // a point, or nothing finite: bit-equal only
+        w.number = weldPositions(positions);
+        for (std::size_t i = 0; i < positions.size(); ++i)
+            if (w.number[i] == w.representative.size()) w.representative.push_back(static_cast<std::uint32_t>(i));
+        return w;
+    }
+    // A grid of cells one tolerance wide: a near position is in the same or a neighbouring cell.
+    struct CellHash {
+        std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
+            return static_cast<std::size_t>(c[0] * 73856093 ^ c[1] * 19349663 ^ c[2] * 83492791);
+        }
+    };
+    std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>, CellHash> cells; // -> numbers
+    const dvec3 origin(lo);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const dvec3 p(positions[i]);
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+            w.number[i] = static_cast<std::uint32_t>(w.representative.size());
+            w.representative.push_back(static_cast<std::uint32_t>(i));
+            continue;
+        }
+        const dvec3 q = (p - origin) / tolerance; // at most 2^20 per axis
+        const std::array<std::int64_t, 3> cell{static_cast<std::int64_t>(std::floor(q.x)),
+                                               static_cast<std::int64_t>(std::floor(q.y)),
+                                               static_cast<std::int64_t>(std::floor(q.z))};
+        std::optional<std::uint32_t> found;
+        for (int dz = -1; dz <= 1 && !found; ++dz)
+            for (int dy = -1; dy <= 1 && !found; ++dy)
+                for (int dx = -1; dx <= 1 && !found; ++dx) {
+                    const auto it = cells.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+                    if (it == cells.end()) continue;
+                    for (std::uint32_t number : it->second) {
+                        const dvec3 d = glm::abs(dvec3(positions[w.representative[number]]) - p);
+                        if (d.x <= tolerance && d.y <= tolerance && d.z <= tolerance) {
+                            found = number;
+                            break;
+                        }
+                    }
+                }
+        if (!found) {
+            found = static_cast<std::uint32_t>(w.representative.size());
+            w.representative.push_back(static_cast<std::uint32_t>(i));
+            cells[cell].push_back(*found);
+        }
+        w.number[i] = *found;
+    }
+    return w;
+}
+
 class Builder {
 public:
     Builder(const Mesh& mesh, const dmat3& eyeNormalFromModel) : in_(mesh) {
@@ -41,10 +115,10 @@ public:
         modelFromNormalEye_ = std::isfinite(det) && det != 0.0 ? glm::inverse(eyeNormalFromModel) : dmat3(0.0);
         for (int set = 0; set < 2; ++set) hasTexcoords_[set] = !mesh.texcoords[set].empty();
         hasColors_ = !mesh.colors.empty();
-        welded_ = weldPositions(mesh.positions);
+        welded_ = weldNearPositions(mesh.positions);
     }
 
-    std::uint32_t welded(std::uint32_t vertex) const { return welded_[vertex]; }
+    std::uint32_t welded(std::uint32_t vertex) const { return welded_.number[vertex]; }
 
     // The output vertex of an original vertex.
     std::uint32_t corner(std::uint32_t vertex) {
@@ -59,7 +133,7 @@ public:
         if (cut == cuts) return corner(v);
         // One order for both triangles of the edge, by position, so that they compute the same
         // bits for the same point: seam duplicates (other vertices, same position) agree too.
-        if (welded_[u] > welded_[v] || (welded_[u] == welded_[v] && u > v)) {
+        if (welded(u) > welded(v) || (welded(u) == welded(v) && u > v)) {
             std::swap(u, v);
             cut = cuts - cut;
         }
@@ -67,7 +141,8 @@ public:
         const auto [it, added] = cuts_.try_emplace(key, 0u);
         if (added) {
             const double t = static_cast<double>(cut) / cuts;
-            const dvec3 lo(in_.positions[u]), hi(in_.positions[v]);
+            const dvec3 lo(in_.positions[welded_.representative[welded(u)]]);
+            const dvec3 hi(in_.positions[welded_.representative[welded(v)]]);
             it->second = addVertex(lo + (hi - lo) * t, {u, v, v}, {1.0 - t, t, 0.0});
         }
         return it->second;
@@ -120,7 +195,7 @@ private:
     dmat3 normalEye_{1.0}, modelFromNormalEye_{1.0};
     bool hasTexcoords_[2] = {false, false};
     bool hasColors_ = false;
-    std::vector<std::uint32_t> welded_;
+    Welded welded_;
     std::unordered_map<std::uint32_t, std::uint32_t> corners_;
     std::unordered_map<CutKey, std::uint32_t, CutKeyHash> cuts_;
 };

@@ -293,6 +293,31 @@ expect_error 2 "--fail 'x'" -- diff "$work/d1.png" "$work/d1.png" --fail x
 expect_error 2 "--against egl: compares egl with itself" -- compare --against egl
 expect_error 2 "$work/missing.gltf: no such file" -- compare "$work/missing.gltf"
 
+# --- --mode auto: the cheapest drawing within --max-error of Phong (docs/auto.md) ----------------
+"$shadelab" render --mode auto --size 160x120 -o "$work/auto.png" --explain --verify >"$work/out" 2>&1 \
+    && is_png "$work/auto.png" && grep -q "^wrote $work/auto.png" "$work/out" \
+    && grep -q "^auto, within 2 steps of phong on egl: " "$work/out" && grep -q "^primitive  *triangles" "$work/out" \
+    && grep -q "^verify: every primitive within 2 steps of phong on egl" "$work/out" && pass \
+    || fail "render --mode auto --explain --verify: $(cat "$work/out")"
+"$shadelab" render --mode auto --max-error 0 --size 160x120 -o "$work/auto0.png" --explain >"$work/out" 2>&1 \
+    && grep -q "E = 0 is phong itself, nothing drawn to decide" "$work/out" && pass \
+    || fail "render --mode auto --max-error 0 --explain: $(cat "$work/out")"
+[ ! -e "$work/auto-flat.png" ] && pass || fail "render --mode auto wrote a file per mode"
+"$shadelab" compare --mode auto --size 160x120 --max-error 4 --against osmesa >"$work/out" 2>&1 \
+    && grep -q "^auto: egl against osmesa" "$work/out" && grep -q "result: PASS" "$work/out" && pass \
+    || fail "compare --mode auto --against osmesa: $(cat "$work/out")"
+expect_error 2 "--max-error 3: only --mode auto takes an error budget" -- render -o "$work/x.png" --max-error 3
+expect_error 2 "--explain: only --mode auto" -- render -o "$work/x.png" --mode phong --explain
+expect_error 2 "--verify: only --mode auto" -- compare --mode all --verify
+expect_error 2 "--json: only --mode auto" -- render -o "$work/x.png" --json
+expect_error 2 "--max-error 256: must be between 0 and 255" -- render -o "$work/x.png" --mode auto --max-error 256
+expect_error 2 "--max-error -1: must be between 0 and 255" -- render -o "$work/x.png" --mode auto --max-error=-1
+expect_error 2 "--mode auto: the exact backend" -- render -o "$work/x.png" --mode auto --backend exact --procedural sphere:8
+expect_error 2 "--mode auto: the exact backend" -- compare --mode auto --against exact --procedural sphere:8
+expect_error 2 "--mode auto: with --interpolation screen" -- render -o "$work/x.png" --mode auto --interpolation screen
+expect_error 2 "--mode: 'auto' is not one of flat, gouraud or phong" -- view --mode auto
+[ ! -e "$work/x.png" ] && pass || fail "a refused --mode auto wrote $work/x.png"
+
 # --- paths that are not regular files: refused on their type, before anything opens them -------
 # (open() on a FIFO blocks until a writer comes: these hung before.)
 mkdir -p "$work/odd"

@@ -1,0 +1,490 @@
+// --mode auto (docs/auto.md), held to what it promises by measurements of its own, not by the
+// oracle's report: the chosen drawings, drawn on the backend, against a fresh Phong image of the
+// same backend, over a matrix of scenes, budgets, sizes, cameras and backends.
+//
+// The CI subset runs by default; SHADELAB_AUTO_MATRIX=full runs the whole matrix (ctest label
+// long, -DSHADELAB_LONG_TESTS=ON).
+#include <algorithm>
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <sstream>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "bench/bench_matrix.h"
+#include "choice/auto_choice.h"
+#include "compare/agreement.h"
+#include "compare/image_compare.h"
+#include "ref/reference_renderer.h"
+#include "render/scene_renderer.h"
+#include "scene/gltf_loader.h"
+#include "scene/procedural_scene.h"
+
+namespace shadelab {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kKhronosModels = "/usr/share/assimp/models/glTF2";
+
+render::GpuContexts& contexts() {
+    static render::GpuContexts shared;
+    return shared;
+}
+
+choice::DrawScene drawOn(render::BackendKind backend) {
+    return [backend](const Scene& scene, const Frame& frame) {
+        return render::makeSceneRenderer(backend, scene, {}, &contexts())->render(frame);
+    };
+}
+
+// A scene and how it is looked at.
+struct AutoScene {
+    std::string name;
+    std::function<Scene()> make;
+    std::function<void(const Scene&, RenderSettings&)> farCamera = [](const Scene&, RenderSettings&) {};
+    // Lights the frame as the scene needs (the facet: a directional light).
+    std::function<void(Frame&)> light = [](Frame&) {};
+};
+
+Scene loadModel(const fs::path& path) { return loadGltf(path.string()).scene; }
+
+const std::vector<AutoScene>& autoScenes() {
+    static const std::vector<AutoScene> scenes = [] {
+        std::vector<AutoScene> s;
+        for (const char* spec : {"sphere:16", "torus:24", "plane:4", "teapot:4", "cube"})
+            s.push_back({spec, [spec] { return proceduralScene(spec); }});
+        // The bench's facet: the untextured plane seen from 1000 radii, a directional light
+        // (bench/bench_matrix.cpp), where flat is exact.
+        AutoScene facet{"facet", [] { return bench::benchSceneAt(bench::benchScene("facet"), 1); }};
+        facet.farCamera = [](const Scene&, RenderSettings& settings) {
+            bench::BenchCell cell;
+            cell.scene = bench::benchScene("facet");
+            cell.size = {settings.width, settings.height};
+            const RenderSettings bench = bench::cellSettings(cell, bench::BenchConfig{});
+            settings.eye = bench.eye;
+            settings.target = bench.target;
+            settings.fovYDegrees = bench.fovYDegrees;
+            settings.znear = bench.znear;
+            settings.zfar = bench.zfar;
+        };
+        facet.light = [](Frame& frame) {
+            for (LightEye& light : frame.lights) light.position = vec4(glm::normalize(vec3(-0.6f, 0.6f, 1.0f)), 0.0f);
+        };
+        s.push_back(facet);
+        s.push_back({"BoxTextured", [] { return loadModel(kKhronosModels / "BoxTextured-glTF/BoxTextured.gltf"); }});
+        s.push_back({"2CylinderEngine",
+                     [] { return loadModel(kKhronosModels / "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"); }});
+        return s;
+    }();
+    return scenes;
+}
+
+const AutoScene& autoScene(const std::string& name) {
+    for (const AutoScene& s : autoScenes())
+        if (s.name == name) return s;
+    throw std::runtime_error("no scene " + name);
+}
+
+const Scene& sceneOf(const std::string& name) {
+    static std::map<std::string, Scene> cache;
+    auto it = cache.find(name);
+    if (it == cache.end()) it = cache.emplace(name, autoScene(name).make()).first;
+    return it->second;
+}
+
+enum class Camera { Far, Close };
+
+struct AutoCase {
+    std::string scene;
+    int budget = 2;
+    int width = 160, height = 120;
+    Camera camera = Camera::Far;
+    render::BackendKind backend = render::BackendKind::Egl;
+    float shininess = 32.0f;
+
+    std::string name() const {
+        std::string n = fmt::format("{}_E{}_{}x{}_{}_{}", scene, budget, width, height,
+                                    camera == Camera::Far ? "far" : "close", render::toString(backend));
+        for (char& c : n)
+            if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+        return n;
+    }
+};
+
+// The Phong frame of a case, cleared to alpha 0 (coverage is alpha > 0). Close: a third of the
+// default distance from the scene's centre, so a triangle of a coarse mesh covers thousands of
+// pixels.
+Frame phongFrameOf(const AutoCase& c) {
+    const Scene& scene = sceneOf(c.scene);
+    const AutoScene& s = autoScene(c.scene);
+    RenderSettings settings;
+    settings.width = c.width;
+    settings.height = c.height;
+    settings.mode = ShadingMode::Phong;
+    settings.shininess = c.shininess;
+    settings.background = vec4(0.1f, 0.1f, 0.1f, 0.0f);
+    if (c.camera == Camera::Far) {
+        s.farCamera(scene, settings);
+    } else {
+        const BoundingSphere bounds = boundingSphere(scene);
+        settings.target = bounds.center;
+        settings.eye = bounds.center + glm::normalize(dvec3(0.35, 0.45, 1.0)) * (1.25 * bounds.radius);
+        settings.znear = 0.01 * bounds.radius;
+        settings.zfar = 4.0 * bounds.radius;
+    }
+    Frame frame = resolveFrame(scene, settings);
+    s.light(frame);
+    return frame;
+}
+
+// What the test measures of an auto image against the Phong image, on its own.
+struct Check {
+    int largest = 0;                  // over pixels both cover
+    std::size_t coverageDiffers = 0;  // covered in one image only
+    std::size_t cracks = 0;           // Phong's interior pixels (all 8 neighbours covered) the auto image leaves empty
+    std::size_t covered = 0;
+};
+
+Check check(const Image& chosen, const Image& phong) {
+    Check k;
+    const auto covered = [](const Image& image, int x, int y) { return image.at(x, y).a != 0; };
+    for (int y = 0; y < phong.height(); ++y)
+        for (int x = 0; x < phong.width(); ++x) {
+            const bool inChosen = covered(chosen, x, y), inPhong = covered(phong, x, y);
+            if (inPhong) ++k.covered;
+            if (inChosen && inPhong) k.largest = std::max(k.largest, channelDifference(chosen.at(x, y), phong.at(x, y)));
+            if (inChosen == inPhong) continue;
+            ++k.coverageDiffers;
+            if (!inPhong || x == 0 || y == 0 || x + 1 == phong.width() || y + 1 == phong.height()) continue;
+            bool interior = true;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) interior = interior && covered(phong, x + dx, y + dy);
+            if (interior) ++k.cracks;
+        }
+    return k;
+}
+
+std::size_t allowance(const Image& image) {
+    return static_cast<std::size_t>(choice::kCoverageTolerance * image.width() * image.height());
+}
+
+struct Outcome {
+    choice::AutoDecision decision;
+    Scene scene;
+    Frame frame;
+    Image chosen, phong;
+};
+
+Outcome decideAndDraw(const AutoCase& c) {
+    const Scene& scene = sceneOf(c.scene);
+    const Frame phongFrame = phongFrameOf(c);
+    const std::string backend = render::toString(c.backend);
+    Outcome o;
+    o.decision = choice::chooseDrawings(scene, phongFrame, c.budget, choice::measuredCostModel(backend), drawOn(c.backend));
+    o.frame = phongFrame;
+    o.scene = withChoices(scene, o.frame, o.decision.choices());
+    o.chosen = drawOn(c.backend)(o.scene, o.frame);
+    o.phong = drawOn(c.backend)(scene, phongFrame);
+    return o;
+}
+
+std::vector<AutoCase> matrix(bool full) {
+    std::vector<AutoCase> cases;
+    const std::vector<render::BackendKind> backends =
+        full ? std::vector{render::BackendKind::Egl, render::BackendKind::Osmesa, render::BackendKind::Cpu}
+             : std::vector{render::BackendKind::Egl};
+    for (const AutoScene& s : autoScenes())
+        for (render::BackendKind backend : backends)
+            for (Camera camera : {Camera::Far, Camera::Close})
+                for (auto [w, h] : {std::pair{160, 120}, std::pair{640, 480}})
+                    for (int budget : {1, 2, 4, 8}) {
+                        AutoCase c{s.name, budget, w, h, camera, backend};
+                        if (!full) {
+                            // The subset: every scene and camera at the small size, budgets 1
+                            // and 8 far, 2 and 4 close; the large size at budget 2, far.
+                            const bool small = w == 160;
+                            const bool picked = small ? (camera == Camera::Far ? budget == 1 || budget == 8
+                                                                               : budget == 2 || budget == 4)
+                                                      : budget == 2 && camera == Camera::Far;
+                            if (!picked) continue;
+                        }
+                        cases.push_back(c);
+                    }
+    if (!full) // the reference as the backend: a few cases
+        for (const char* scene : {"sphere:16", "BoxTextured", "2CylinderEngine"})
+            cases.push_back({scene, 2, 160, 120, Camera::Close, render::BackendKind::Cpu});
+    return cases;
+}
+
+// "flat 3*, gouraud 1*, phong 0* -> gouraud" per primitive, for failure messages.
+std::string describe(const choice::AutoDecision& d) {
+    std::string text;
+    for (const choice::PrimitiveDecision& p : d.primitives) {
+        text += fmt::format("[{} px:", p.pixels);
+        for (const choice::Candidate& c : p.candidates)
+            text += fmt::format(" {} {}{} {:.4f}ms", c.name(), c.largest, c.withinBudget ? "*" : "", c.costMs);
+        text += " -> " + p.choice().name() + "] ";
+    }
+    return text;
+}
+
+bool fullMatrix() {
+    const char* value = std::getenv("SHADELAB_AUTO_MATRIX");
+    return value && std::string(value) == "full";
+}
+
+class AutoMatrix : public ::testing::TestWithParam<AutoCase> {};
+
+TEST_P(AutoMatrix, EveryPixelWithinTheBudgetOfPhongWithoutCracks) {
+    const AutoCase& c = GetParam();
+    const Outcome o = decideAndDraw(c);
+    const Check k = check(o.chosen, o.phong);
+    const std::string mix = o.decision.primitives.size() <= 4 ? describe(o.decision) : "";
+    RecordProperty("largest", k.largest);
+    RecordProperty("coverage_differs", static_cast<int>(k.coverageDiffers));
+    RecordProperty("cost_ratio", fmt::format("{:.3f}", o.decision.costMs() / o.decision.phongCostMs()));
+    EXPECT_LE(k.largest, c.budget) << c.name() << ": " << mix;
+    EXPECT_LE(k.coverageDiffers, allowance(o.phong)) << c.name() << ": " << mix;
+    EXPECT_EQ(k.cracks, 0u) << c.name() << ": " << mix;
+    EXPECT_GT(k.covered, 0u) << c.name() << ": the scene is not in view";
+    // The oracle's own report agrees with the independent measurement.
+    int reported = 0;
+    for (const choice::PrimitiveDecision& p : o.decision.primitives) reported = std::max(reported, p.largest);
+    EXPECT_EQ(reported, k.largest) << c.name();
+    EXPECT_LE(o.decision.costMs(), o.decision.phongCostMs() + 1e-9) << c.name() << ": never dearer than Phong";
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, AutoMatrix, ::testing::ValuesIn(matrix(fullMatrix())),
+                         [](const ::testing::TestParamInfo<AutoCase>& info) { return info.param.name(); });
+
+// The check above can fail: Gouraud on the mesh as it is (what auto must not choose on the
+// sphere) is far over budget, and a triangle taken out of a subdivided mesh is a crack.
+TEST(AutoChecks, CatchADrawingOverBudgetAndACrack) {
+    AutoCase c{"sphere:16", 2, 160, 120, Camera::Close, render::BackendKind::Egl};
+    const Scene& scene = sceneOf(c.scene);
+    const Frame phongFrame = phongFrameOf(c);
+    Frame gouraud = phongFrame;
+    gouraud.mode = ShadingMode::Gouraud;
+    const Image phong = drawOn(c.backend)(scene, phongFrame);
+    EXPECT_GT(check(drawOn(c.backend)(scene, gouraud), phong).largest, 2 * c.budget);
+
+    Outcome o = decideAndDraw(c);
+    ASSERT_TRUE(o.decision.primitives[0].choice().drawing.subdivides()) << describe(o.decision);
+    ASSERT_EQ(check(o.chosen, phong).cracks, 0u);
+    // The triangle of the cut mesh under the image's centre goes (the reference names it).
+    std::vector<ref::PixelSource> sources;
+    ref::RefOptions options;
+    options.sources = &sources;
+    ref::renderReference(o.scene, choice::measuringFrame(o.frame), options);
+    const ref::PixelSource centre = sources[static_cast<std::size_t>(c.height / 2) * c.width + c.width / 2];
+    ASSERT_EQ(centre.instance, 0u);
+    Mesh& cut = o.scene.meshes[o.scene.instances[0].mesh];
+    const auto first = cut.indices.begin() + static_cast<std::ptrdiff_t>(3 * centre.triangle);
+    cut.indices.erase(first, first + 3);
+    const std::size_t cracks = check(drawOn(c.backend)(o.scene, o.frame), phong).cracks;
+    EXPECT_GT(cracks, 0u);
+}
+
+TEST(AutoChoices, FlatOnTheFacet) {
+    for (Camera camera : {Camera::Far}) {
+        const AutoCase c{"facet", 2, 640, 480, camera, render::BackendKind::Egl};
+        const Outcome o = decideAndDraw(c);
+        ASSERT_EQ(o.decision.primitives.size(), 1u);
+        const choice::PrimitiveDecision& p = o.decision.primitives[0];
+        EXPECT_EQ(p.choice().drawing.mode, ShadingMode::Flat) << describe(o.decision);
+        EXPECT_EQ(p.largest, 0);
+        EXPECT_GT(p.pixels, 10000u);
+    }
+}
+
+TEST(AutoChoices, PhongOrFineSubdivisionNearATightHighlight) {
+    // Shininess 512 on the 16-segment sphere seen close: the highlight is narrower than a
+    // triangle, so neither flat nor Gouraud as it is can stay within 2 steps.
+    AutoCase c{"sphere:16", 2, 320, 240, Camera::Close, render::BackendKind::Egl};
+    c.shininess = 512.0f;
+    const Outcome o = decideAndDraw(c);
+    const choice::Candidate& chosen = o.decision.primitives[0].choice();
+    EXPECT_TRUE(chosen.drawing.mode == ShadingMode::Phong || chosen.drawing.subdivides()) << describe(o.decision);
+    if (chosen.drawing.subdivides()) {
+        // Fine where the highlight is: the triangle under Phong's brightest pixel is cut at
+        // least 4 times, and more finely than the coarsest (adaptive, not uniform).
+        const choice::PhongReference reference =
+            choice::phongReference(sceneOf(c.scene), phongFrameOf(c), drawOn(c.backend));
+        std::size_t brightest = 0;
+        int brightness = -1;
+        for (std::size_t i = 0; i < reference.sources.size(); ++i) {
+            const Rgba8 p = reference.image.at(static_cast<int>(i % c.width), static_cast<int>(i / c.width));
+            if (p.a != 0 && p.r + p.g + p.b > brightness) {
+                brightness = p.r + p.g + p.b;
+                brightest = i;
+            }
+        }
+        const std::vector<int>& levels = chosen.drawing.levels;
+        const int atHighlight = levels.at(reference.sources[brightest].triangle);
+        EXPECT_GE(atHighlight, 4) << describe(o.decision);
+        EXPECT_GT(atHighlight, *std::min_element(levels.begin(), levels.end())) << describe(o.decision);
+    }
+    EXPECT_LE(check(o.chosen, o.phong).largest, c.budget);
+}
+
+TEST(AutoChoices, BudgetZeroIsPhongItselfAndALargerBudgetNeverCostsMore) {
+    AutoCase c{"torus:24", 0, 320, 240, Camera::Far, render::BackendKind::Egl};
+    const Outcome zero = decideAndDraw(c);
+    EXPECT_EQ(zero.decision.imagesDrawn, 0);
+    EXPECT_EQ(zero.decision.primitives[0].choice().drawing.mode, ShadingMode::Phong);
+    EXPECT_EQ(check(zero.chosen, zero.phong).largest, 0);
+    double previous = zero.decision.phongCostMs() + 1.0;
+    for (int budget : {1, 2, 4, 8, 32}) {
+        c.budget = budget;
+        const Outcome o = decideAndDraw(c);
+        EXPECT_LE(o.decision.costMs(), previous + 1e-9) << "budget " << budget;
+        previous = o.decision.costMs();
+    }
+}
+
+// GPU and CPU agree on the auto image as they do on the other modes (the pixel suite's rule):
+// the choice made on egl, drawn by egl and by the reference.
+TEST(AutoChoices, GpuAndCpuAgreeOnTheAutoImage) {
+    for (const char* scene : {"sphere:16", "BoxTextured", "2CylinderEngine", "torus:24"}) {
+        const AutoCase c{scene, 2, 400, 300, Camera::Close, render::BackendKind::Egl};
+        const Outcome o = decideAndDraw(c);
+        const Image cpu = drawOn(render::BackendKind::Cpu)(o.scene, o.frame);
+        const Agreement agreement = measureAgreement(o.chosen, cpu);
+        EXPECT_EQ(checkAgreement(agreement, llvmpipeTolerance()), "") << scene << ": " << agreement.summary();
+    }
+}
+
+// `render --mode auto --json` and `--explain`, field by field, against the decision made here
+// for the same scene and settings (the built-in sphere at 200x150, the default light).
+std::string runShadelab(const std::string& arguments, int* exitCode) {
+    const std::string command = std::string(SHADELAB_BINARY) + " " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buffer{};
+    while (pipe && fgets(buffer.data(), static_cast<int>(buffer.size()), pipe)) out += buffer.data();
+    const int status = pipe ? pclose(pipe) : -1;
+    *exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return out;
+}
+
+TEST(AutoCommandLine, JsonAndExplainSayWhatWasDecided) {
+    const fs::path dir = fs::path(::testing::TempDir()) / "shadelab-auto-cli";
+    fs::create_directories(dir);
+    const std::string png = (dir / "auto.png").string();
+    const std::string options = "--procedural torus:24 --size 200x150 --max-error 4 -o " + png;
+    int exitCode = -1;
+    const std::string json = runShadelab("render --mode auto --json --verify " + options, &exitCode);
+    ASSERT_EQ(exitCode, 0) << json;
+    const nlohmann::json d = nlohmann::json::parse(json);
+
+    // The same decision in-process.
+    RenderSettings settings;
+    settings.width = 200;
+    settings.height = 150;
+    const Scene scene = proceduralScene("torus:24");
+    const Frame phongFrame = resolveFrame(scene, settings);
+    const choice::AutoDecision decision = choice::chooseDrawings(scene, phongFrame, 4, choice::measuredCostModel("egl"),
+                                                                 drawOn(render::BackendKind::Egl));
+    ASSERT_EQ(decision.primitives.size(), 1u);
+    const choice::PrimitiveDecision& p = decision.primitives[0];
+
+    EXPECT_EQ(d.at("wrote"), nlohmann::json::array({png}));
+    const nlohmann::json& a = d.at("auto");
+    EXPECT_EQ(a.at("backend"), "egl");
+    EXPECT_EQ(a.at("max_error"), 4);
+    EXPECT_EQ(a.at("mix"), "1 " + p.choice().name());
+    EXPECT_EQ(a.at("images_drawn"), decision.imagesDrawn);
+    EXPECT_EQ(a.at("image_pixels"), 200 * 150);
+    EXPECT_EQ(a.at("covered_in_one_only"), decision.coveredInOneOnly);
+    EXPECT_NEAR(a.at("cost_ms").get<double>(), decision.costMs(), 1e-9);
+    EXPECT_NEAR(a.at("phong_cost_ms").get<double>(), decision.phongCostMs(), 1e-9);
+    ASSERT_EQ(a.at("primitives").size(), 1u);
+    const nlohmann::json& j = a.at("primitives")[0];
+    EXPECT_EQ(j.at("instance"), 0);
+    EXPECT_EQ(j.at("mesh"), scene.meshes[0].name);
+    EXPECT_EQ(j.at("triangles"), scene.meshes[0].triangleCount());
+    EXPECT_EQ(j.at("triangles_drawn"), p.choice().triangles);
+    EXPECT_EQ(j.at("pixels"), p.pixels);
+    EXPECT_EQ(j.at("chosen"), p.choice().name());
+    EXPECT_EQ(j.at("mode"), toString(p.choice().drawing.mode));
+    EXPECT_EQ(j.at("largest"), p.largest);
+    EXPECT_LE(j.at("largest").get<int>(), 4);
+    EXPECT_EQ(j.at("covered_in_one_only"), p.coveredInOneOnly);
+    ASSERT_EQ(j.at("candidates").size(), p.candidates.size());
+    for (std::size_t i = 0; i < p.candidates.size(); ++i) {
+        const nlohmann::json& c = j.at("candidates")[i];
+        const choice::Candidate& e = p.candidates[i];
+        EXPECT_EQ(c.at("drawing"), e.name());
+        EXPECT_EQ(c.at("mode"), toString(e.drawing.mode));
+        EXPECT_EQ(c.at("triangles"), e.triangles);
+        EXPECT_EQ(c.at("largest"), e.largest);
+        EXPECT_EQ(c.at("covered_in_one_only"), e.coveredInOneOnly);
+        EXPECT_NEAR(c.at("cost_ms").get<double>(), e.costMs, 1e-9);
+        EXPECT_EQ(c.at("within_budget"), e.withinBudget);
+    }
+    // The torus is neither flat- nor Gouraud-exact at 4 steps: more than those two were tried.
+    EXPECT_GE(p.candidates.size(), 3u);
+    const nlohmann::json& v = d.at("verify");
+    EXPECT_EQ(v.at("backend"), "egl");
+    EXPECT_EQ(v.at("max_error"), 4);
+    EXPECT_EQ(v.at("within_budget"), true);
+    EXPECT_EQ(v.at("primitives")[0].at("largest"), p.largest);
+
+    // --explain: the header, the column names, one row per primitive with its figures.
+    const std::string text = runShadelab("render --mode auto --explain " + options, &exitCode);
+    ASSERT_EQ(exitCode, 0) << text;
+    std::istringstream lines(text);
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(lines, line);) rows.push_back(line);
+    ASSERT_EQ(rows.size(), 5u) << text;
+    EXPECT_EQ(rows[0], "wrote " + png);
+    EXPECT_EQ(rows[1].rfind(fmt::format("auto, within 4 steps of phong on egl: 1 {} (1 primitives); cost {:.3f} ms, "
+                                        "phong {:.3f} ms; {} images drawn to decide",
+                                        p.choice().name(), decision.costMs(), decision.phongCostMs(), decision.imagesDrawn),
+                            0),
+              0u)
+        << rows[1];
+    std::istringstream header(rows[2]);
+    std::vector<std::string> columns;
+    for (std::string word; header >> word;) columns.push_back(word);
+    EXPECT_EQ(std::vector<std::string>(columns.begin(), columns.begin() + 7),
+              (std::vector<std::string>{"primitive", "triangles", "drawn", "pixels", "chosen", "largest", "cost"}));
+    std::istringstream row(rows[3]);
+    std::vector<std::string> t;
+    for (std::string word; row >> word;) t.push_back(word);
+    const std::string chosen = p.choice().name();
+    const std::size_t nameWords = static_cast<std::size_t>(std::count(chosen.begin(), chosen.end(), ' ')) + 1;
+    ASSERT_GE(t.size(), 7 + nameWords) << rows[3];
+    EXPECT_EQ(t[0], "0");
+    EXPECT_EQ(t[1], scene.meshes[0].name);
+    EXPECT_EQ(t[2], std::to_string(scene.meshes[0].triangleCount()));
+    EXPECT_EQ(t[3], std::to_string(p.choice().triangles));
+    EXPECT_EQ(t[4], std::to_string(p.pixels));
+    std::string name = t[5];
+    for (std::size_t w = 1; w < nameWords; ++w) name += " " + t[5 + w];
+    EXPECT_EQ(name, chosen);
+    EXPECT_EQ(t[5 + nameWords], std::to_string(p.largest));
+    EXPECT_EQ(t[6 + nameWords], fmt::format("{:.3f}", p.choice().costMs));
+    std::string tried;
+    for (const choice::Candidate& c : p.candidates)
+        tried += fmt::format("{}{} {}{}", tried.empty() ? "" : ", ", c.name(), c.largest, c.withinBudget ? "*" : "");
+    EXPECT_EQ(rows[3].substr(rows[3].size() - tried.size()), tried) << rows[3];
+    EXPECT_EQ(rows[4].rfind(fmt::format("pixels covered in only one of the chosen and the phong image: {} of 30000",
+                                        decision.coveredInOneOnly),
+                            0),
+              0u)
+        << rows[4];
+}
+
+} // namespace
+} // namespace shadelab
