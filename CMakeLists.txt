@@ -13,7 +13,7 @@ option(SHADELAB_WERROR "Treat compiler warnings as errors" OFF)
 option(SHADELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Tests too long for every CI run (label long, off by default; docs/DESIGN.md "Tests"): an hour
 # of random fuzzing.
-option(SHADELAB_LONG_TESTS "Add the long tests (label long): random fuzzing for an hour" OFF)
+option(SHADELAB_LONG_TESTS "Add the long tests (label long): random fuzzing for an hour, --mode auto's whole test matrix" OFF)
 set(SHADELAB_FUZZ_SECONDS 3600 CACHE STRING "How long the long fuzz test fuzzes, in seconds")
 # ctest runs each gtest binary as one test; ON registers every gtest case as a test of its own
 # (`ctest -R Loader`), at a process start per case (tests/CMakeLists.txt).

@@ -265,7 +265,7 @@ TEST_P(AutoMatrix, EveryPixelWithinTheBudgetOfPhongWithoutCracks) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, AutoMatrix, ::testing::ValuesIn(matrix(fullMatrix())),
-                         [](const ::testing::TestParamInfo<AutoCase>& info) { return info.param.name(); });
+                         [](const ::testing::TestParamInfo<AutoCase>& param) { return param.param.name(); });
 
 // The check above can fail: Gouraud on the mesh as it is (what auto must not choose on the
 // sphere) is far over budget, and a triangle taken out of a subdivided mesh is a crack.

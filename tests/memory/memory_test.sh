@@ -90,6 +90,10 @@ measure "default 800x600" ok 0 $((800 * 600)) - - -- render -o "$work/o.png"
 measure "default 1920x1080" ok 0 $((1920 * 1080)) - - -- render -o "$work/o.png" --size 1920x1080
 measure "default 800x600, cpu" ok 0 $((800 * 600)) - - -- render -o "$work/o.png" --backend cpu
 measure "compare default 800x600" ok 0 $((2 * 800 * 600)) - - -- compare
+# --mode auto draws 4 to 11 images to decide, and subdivides (docs/auto.md, "Memory").
+measure "auto default 800x600" ok 0 $((800 * 600)) - - -- render -o "$work/o.png" --mode auto
+measure "auto default 1920x1080, E = 1" ok 0 $((1920 * 1080)) - - -- render -o "$work/o.png" --mode auto \
+    --size 1920x1080 --max-error 1
 for asset in teapot plane; do
     input=$(($(size_of "$source_dir/assets/$asset.gltf") + $(size_of "$source_dir/assets/$asset.bin")))
     [ "$asset" = plane ] && input=$((input + $(size_of "$source_dir/assets/plane-checker.png")))
