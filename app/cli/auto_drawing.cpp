@@ -59,6 +59,14 @@ void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& 
         if (backend == BackendKind::Exact)
             throw Error("--mode auto: the exact backend ray-casts the surfaces and draws no candidates; "
                         "choose on egl, osmesa or cpu");
+    // The budget is measured against Phong at highp (the cpu backend: float or double), and a
+    // mediump drawing is not one of the candidates.
+    if (render.precision == "mediump")
+        throw Error("--mode auto: the budget is measured against Phong at highp, and --precision mediump "
+                    "is not a candidate; leave --precision at highp");
+    if (render.referencePrecision && *render.referencePrecision == "half")
+        throw Error("--mode auto: the budget is measured against Phong at highp, and --reference-precision "
+                    "half is mediump's emulation; use double or float");
     if (render.interpolation == "screen")
         throw Error("--mode auto: with --interpolation screen no candidate converges to Phong (each "
                     "is distorted differently); use --interpolation perspective");

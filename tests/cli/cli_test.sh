@@ -315,6 +315,8 @@ expect_error 2 "--max-error -1: must be between 0 and 255" -- render -o "$work/x
 expect_error 2 "--mode auto: the exact backend" -- render -o "$work/x.png" --mode auto --backend exact --procedural sphere:8
 expect_error 2 "--mode auto: the exact backend" -- compare --mode auto --against exact --procedural sphere:8
 expect_error 2 "--mode auto: with --interpolation screen" -- render -o "$work/x.png" --mode auto --interpolation screen
+expect_error 2 "--mode auto: the budget is measured against Phong at highp" -- render -o "$work/x.png" --mode auto --precision mediump
+expect_error 2 "--reference-precision half is mediump's emulation" -- render -o "$work/x.png" --mode auto --backend cpu --reference-precision half
 expect_error 2 "--mode: 'auto' is not one of flat, gouraud or phong" -- view --mode auto
 [ ! -e "$work/x.png" ] && pass || fail "a refused --mode auto wrote $work/x.png"
 
