@@ -105,7 +105,7 @@ Welded weldNearPositions(const std::vector<vec3>& positions) {
 
 class Builder {
 public:
-    Builder(const Mesh& mesh, const dmat3& eyeNormalFromModel) : in_(mesh) {
+    Builder(const Mesh& mesh, const dmat3& eyeNormalFromModel, bool textured) : in_(mesh), textured_(textured) {
         out_.name = mesh.name;
         out_.material = mesh.material;
         out_.normalsAsInterpolated = true;
@@ -119,6 +119,24 @@ public:
     }
 
     std::uint32_t welded(std::uint32_t vertex) const { return welded_.number[vertex]; }
+
+    // Two vertices at one position draw alike: the same normal direction (in eye space, as the
+    // shaders normalise it), texture coordinates and colour, to float rounding.
+    bool sameAttributes(std::uint32_t a, std::uint32_t b) const {
+        if (a == b) return true;
+        const auto near = [](double x, double y) { return std::abs(x - y) <= 1e-5 * std::max({1.0, std::abs(x), std::abs(y)}); };
+        const dvec3 na = normalEye(a), nb = normalEye(b);
+        for (int i = 0; i < 3; ++i)
+            if (!near(na[i], nb[i])) return false;
+        for (int set = 0; set < 2; ++set)
+            if (hasTexcoords_[set] && textured_)
+                for (int i = 0; i < 2; ++i)
+                    if (!near(in_.texcoords[set][a][i], in_.texcoords[set][b][i])) return false;
+        if (hasColors_)
+            for (int i = 0; i < 4; ++i)
+                if (!near(in_.colors[a][i], in_.colors[b][i])) return false;
+        return true;
+    }
 
     // The output vertex of an original vertex.
     std::uint32_t corner(std::uint32_t vertex) {
@@ -190,6 +208,7 @@ private:
     }
 
     const Mesh& in_;
+    bool textured_ = true;
     Mesh out_;
     std::vector<std::uint32_t> parents_;
     dmat3 normalEye_{1.0}, modelFromNormalEye_{1.0};
@@ -206,25 +225,48 @@ int nearestCut(int step, int n, int cuts) { return (2 * step * cuts + n) / (2 * 
 
 } // namespace
 
-Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel) {
+bool samplesTexture(const Scene& scene, const Mesh& mesh) {
+    return mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size() &&
+           scene.materials[mesh.material].baseColorTexture >= 0;
+}
+
+Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel, bool textured) {
     if (mesh.normals.size() != mesh.positions.size())
         throw Error("{}: subdividing needs a normal per vertex", mesh.name);
     if (levels.size() != mesh.triangleCount())
         throw Error("{}: {} subdivision levels for {} triangles", mesh.name, levels.size(), mesh.triangleCount());
-    Builder builder(mesh, eyeNormalFromModel);
+    Builder builder(mesh, eyeNormalFromModel, textured);
     const auto levelOf = [&](std::size_t t) { return std::clamp(levels[t], 1, kMaxSubdivisionLevel); };
 
-    // An edge is cut into the largest level asked for by a triangle on it.
-    std::unordered_map<std::uint64_t, int> edgeCuts;
+    // An edge is cut into the largest level asked for by a triangle on it, except a crease: an
+    // edge whose triangles give its ends different attributes (a hard edge's normals, a texture
+    // seam's coordinates, colours) stays as it is. A cut point lies on the edge only up to float
+    // rounding, so a pixel centre on the edge could change sides, and across a crease that
+    // changes its colour; on the original edge both sides keep the pixels they had.
+    struct EdgeUse {
+        int cuts = 0;
+        std::uint32_t lo = 0, hi = 0; // the first triangle's vertices at the ends (by welded number)
+        bool crease = false;
+    };
+    std::unordered_map<std::uint64_t, EdgeUse> edgeCuts;
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
         for (int e = 0; e < 3; ++e) {
-            const std::uint64_t key = edgeKey(builder.welded(mesh.indices[3 * t + e]),
-                                              builder.welded(mesh.indices[3 * t + (e + 1) % 3]));
-            int& cuts = edgeCuts[key];
-            cuts = std::max(cuts, levelOf(t));
+            std::uint32_t u = mesh.indices[3 * t + e], v = mesh.indices[3 * t + (e + 1) % 3];
+            if (builder.welded(u) > builder.welded(v)) std::swap(u, v);
+            const auto [it, added] = edgeCuts.try_emplace(edgeKey(builder.welded(u), builder.welded(v)));
+            EdgeUse& use = it->second;
+            if (added) {
+                use.lo = u;
+                use.hi = v;
+            } else if (!builder.sameAttributes(use.lo, u) || !builder.sameAttributes(use.hi, v)) {
+                use.crease = true;
+            }
+            use.cuts = std::max(use.cuts, levelOf(t));
         }
+    for (auto& [key, use] : edgeCuts)
+        if (use.crease) use.cuts = 1;
     const auto cutsOf = [&](std::uint32_t u, std::uint32_t v) {
-        return edgeCuts.at(edgeKey(builder.welded(u), builder.welded(v)));
+        return edgeCuts.at(edgeKey(builder.welded(u), builder.welded(v))).cuts;
     };
 
     std::size_t total = 0;

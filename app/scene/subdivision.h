@@ -29,8 +29,16 @@ struct Subdivided {
 
 // `mesh` must have a normal per vertex (withNormals). `levels`: one per triangle, >= 1 (at
 // most kMaxSubdivisionLevel). `eyeNormalFromModel`: the instance's uNMatrix in the frame it is
-// drawn in. Throws Error when the result would exceed kMaxSubdividedTriangles.
-Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel);
+// drawn in. `textured`: its material samples a texture, so a texture seam is a crease (an edge
+// whose two sides give its ends different normals, colours or, if textured, texture
+// coordinates), which is not cut: a cut point lies on an edge only to float rounding, and a
+// pixel centre on a crease that changed sides would change colour. Throws Error when the result
+// would exceed kMaxSubdividedTriangles.
+Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel,
+                     bool textured);
+
+// Whether the mesh's material samples a texture (subdivide's `textured`).
+bool samplesTexture(const Scene& scene, const Mesh& mesh);
 
 // The levels' limits: 64 cuts an edge (4,096 triangles from one), 16 million triangles in all.
 inline constexpr int kMaxSubdivisionLevel = 64;

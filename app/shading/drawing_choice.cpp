@@ -25,7 +25,7 @@ Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choi
         // The normals Gouraud and Phong would use (--normals), then Phong's at every new vertex.
         const Mesh source = withNormals(scene.meshes[instance.mesh], frame.normals);
         const dmat3 normalMatrix = instanceMatrices(frame, instance).normalEyeFromModel;
-        Subdivided cut = subdivide(source, choice.levels, normalMatrix);
+        Subdivided cut = subdivide(source, choice.levels, normalMatrix, samplesTexture(scene, source));
         scene.meshes.push_back(std::move(cut.mesh));
         instance.mesh = static_cast<int>(scene.meshes.size() - 1);
     }

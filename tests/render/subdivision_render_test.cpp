@@ -96,7 +96,7 @@ TEST_P(Convergence, GouraudOnTheSubdividedMeshFallsToPhongsOneStepFloor) {
     std::vector<int> errors;
     for (int level : {1, 2, 4, 8, 16, 32, 64}) {
         const std::vector<int> levels(coarse.triangleCount(), level);
-        const Scene cut = sphereScene(subdivide(coarse, levels, normalMatrix).mesh);
+        const Scene cut = sphereScene(subdivide(coarse, levels, normalMatrix, false).mesh);
         const Difference d = coveredDifference(render(cut, gouraudFrame), phong, background);
         errors.push_back(d.largest);
         EXPECT_LE(d.onlyOne, phong.width() * phong.height() / 10000) << "level " << level;
@@ -111,7 +111,7 @@ TEST_P(Convergence, GouraudOnTheSubdividedMeshFallsToPhongsOneStepFloor) {
     // mesh's own normals, Gouraud converges to something else (Phong's normal is shorter inside
     // a coarse triangle, so Phong is darker there) and stays steps away however fine the cut.
     const std::vector<int> levels(coarse.triangleCount(), 32);
-    Mesh renormalised = subdivide(coarse, levels, normalMatrix).mesh;
+    Mesh renormalised = subdivide(coarse, levels, normalMatrix, false).mesh;
     renormalised.normalsAsInterpolated = false;
     const Difference trap = coveredDifference(render(sphereScene(renormalised), gouraudFrame), phong, background);
     EXPECT_GT(trap.largest, 3) << "renormalising should not converge to Phong";
@@ -174,7 +174,8 @@ TEST_P(Choices, EachInstanceIsDrawnAsChosenSubdividedOrNot) {
     // By hand: instance 0's mesh cut with its own normal matrix, drawn in Gouraud; instance 1 flat.
     Scene left = scene;
     left.meshes[0] = subdivide(scene.meshes[0], choices[0].levels,
-                               instanceMatrices(phongFrame, scene.instances[0]).normalEyeFromModel).mesh;
+                               instanceMatrices(phongFrame, scene.instances[0]).normalEyeFromModel,
+                               samplesTexture(scene, scene.meshes[0])).mesh;
     Frame gouraudFrame = phongFrame, flatFrame = phongFrame;
     gouraudFrame.mode = ShadingMode::Gouraud;
     flatFrame.mode = ShadingMode::Flat;

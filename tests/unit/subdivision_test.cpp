@@ -54,7 +54,7 @@ TEST(Subdivision, AUniformLevelCutsATriangleIntoLevelSquaredInItsPlane) {
     const Mesh mesh = oneTriangle();
     for (int level : {1, 2, 3, 7}) {
         const int levels[] = {level};
-        const Subdivided out = subdivide(mesh, levels, dmat3(1.0));
+        const Subdivided out = subdivide(mesh, levels, dmat3(1.0), false);
         ASSERT_EQ(out.mesh.triangleCount(), static_cast<std::size_t>(level * level));
         EXPECT_EQ(out.parentTriangle, std::vector<std::uint32_t>(level * level, 0u));
         double total = 0.0;
@@ -77,7 +77,7 @@ TEST(Subdivision, NewVerticesCarryPhongsInterpolatedNormalNotRenormalised) {
     // phong.vert normalises and phong.frag interpolates.
     const dmat3 eyeNormalFromModel = glm::transpose(glm::inverse(dmat3(glm::scale(dmat4(1.0), dvec3(1, 3, 0.5)))));
     const int levels[] = {4};
-    const Subdivided out = subdivide(mesh, levels, eyeNormalFromModel);
+    const Subdivided out = subdivide(mesh, levels, eyeNormalFromModel, false);
     const auto eye = [&](const vec3& n) { return glm::normalize(eyeNormalFromModel * dvec3(n)); };
     bool sawShortNormal = false;
     for (std::size_t i = 0; i < out.mesh.positions.size(); ++i) {
@@ -108,7 +108,7 @@ TEST(Subdivision, NeighboursAgreeOnEveryEdgeWhateverTheirLevels) {
     std::mt19937 random(3);
     std::vector<int> levels(sphere.triangleCount());
     for (int& level : levels) level = 1 + static_cast<int>(random() % 5);
-    const Subdivided out = subdivide(sphere, levels, dmat3(1.0));
+    const Subdivided out = subdivide(sphere, levels, dmat3(1.0), false);
     EXPECT_GT(out.mesh.triangleCount(), sphere.triangleCount() * 3);
     EXPECT_EQ(edgesNotUsedTwice(out.mesh), 0) << "a T-junction leaves a crack";
 
@@ -123,7 +123,7 @@ TEST(Subdivision, NeighboursAgreeOnEveryEdgeWhateverTheirLevels) {
         }
         one.indices = {0, 1, 2};
         const int level[] = {levels[t]};
-        const Mesh piece = subdivide(one, level, dmat3(1.0)).mesh;
+        const Mesh piece = subdivide(one, level, dmat3(1.0), false).mesh;
         const auto base = static_cast<std::uint32_t>(separately.positions.size());
         separately.positions.insert(separately.positions.end(), piece.positions.begin(), piece.positions.end());
         for (std::uint32_t i : piece.indices) separately.indices.push_back(base + i);
@@ -135,7 +135,7 @@ TEST(Subdivision, TheSurfaceItCoversIsTheOriginalOne) {
     const Mesh sphere = withNormals(procedural::uvSphere(8, 6), NormalSource::File);
     std::vector<int> levels(sphere.triangleCount(), 1);
     for (std::size_t t = 0; t < levels.size(); t += 3) levels[t] = 6;
-    const Subdivided out = subdivide(sphere, levels, dmat3(1.0));
+    const Subdivided out = subdivide(sphere, levels, dmat3(1.0), false);
     std::vector<double> parentArea(sphere.triangleCount(), 0.0);
     for (std::size_t t = 0; t < out.mesh.triangleCount(); ++t) parentArea[out.parentTriangle[t]] += area(out.mesh, t);
     for (std::size_t t = 0; t < sphere.triangleCount(); ++t)
@@ -146,11 +146,11 @@ TEST(Subdivision, RefusesWhatWouldExceedItsLimitAndMeshesWithoutNormals) {
     Mesh noNormals = oneTriangle();
     noNormals.normals.clear();
     const int one[] = {1};
-    EXPECT_THROW(subdivide(noNormals, one, dmat3(1.0)), Error);
+    EXPECT_THROW(subdivide(noNormals, one, dmat3(1.0), false), Error);
     const Mesh sphere = withNormals(procedural::uvSphere(128, 64), NormalSource::File);
     const std::vector<int> levels(sphere.triangleCount(), kMaxSubdivisionLevel);
     try {
-        subdivide(sphere, levels, dmat3(1.0));
+        subdivide(sphere, levels, dmat3(1.0), false);
         FAIL() << "subdivided past the limit";
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("more than shadelab's limit"), std::string::npos) << e.what();
