@@ -120,7 +120,7 @@ add_library(shadelab_exact STATIC exact/exact_renderer.cpp exact/surfaces.cpp ex
 target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnings)
 
 # --- choice: --mode auto's measured choice of a drawing per primitive (docs/auto.md) -------------
-add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_model.cpp choice/refine.cpp)
+add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_model.cpp choice/predict.cpp choice/refine.cpp)
 target_link_libraries(shadelab_choice PUBLIC shadelab_ref shadelab_compare PRIVATE shadelab_warnings)
 
 # --- render: the one renderer interface and the backend registry --------------------------------

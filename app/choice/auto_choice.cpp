@@ -79,12 +79,57 @@ double AutoDecision::phongCostMs() const {
     return sum;
 }
 
-AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
-                            const DrawScene& draw) {
+namespace {
+void checkChoosable(const Frame& frame, int budget) {
     if (budget < 0 || budget > 255) throw Error("--max-error {}: must be between 0 and 255 steps", budget);
-    if (phongFrame.interpolation == Interpolation::Screen)
+    if (frame.interpolation == Interpolation::Screen)
         throw Error("--mode auto: --interpolation screen distorts every candidate differently and none "
                     "converges to Phong; use perspective");
+}
+} // namespace
+
+AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
+                             const PredictOptions& options) {
+    checkChoosable(phongFrame, budget);
+    Frame frame = phongFrame;
+    frame.mode = ShadingMode::Phong;
+    frame.instanceModes.clear();
+    AutoDecision decision;
+    decision.budget = budget;
+    decision.predicted = true;
+    decision.imagePixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        PrimitiveDecision p;
+        const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
+        p.instance = i;
+        p.mesh = mesh.name;
+        p.trianglesBefore = mesh.triangleCount();
+        p.largest = -1;
+        if (budget == 0) {
+            p.candidates = {phongCandidate(p.trianglesBefore, 0, cost)};
+        } else {
+            const Prediction prediction = predictDrawing(scene, i, frame, budget, cost, options);
+            p.pixels = prediction.pixels;
+            for (const PredictedCandidate& c : prediction.candidates) {
+                Candidate candidate;
+                candidate.drawing = c.drawing;
+                candidate.triangles = c.triangles;
+                candidate.largest = -1;
+                candidate.costMs = c.costMs;
+                candidate.withinBudget = c.withinBudget;
+                candidate.bound = c.drawing.mode == ShadingMode::Phong ? 0.0 : c.bound;
+                p.candidates.push_back(std::move(candidate));
+            }
+            p.chosen = prediction.chosen;
+        }
+        decision.primitives.push_back(std::move(p));
+    }
+    return decision;
+}
+
+AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
+                            const DrawScene& draw) {
+    checkChoosable(phongFrame, budget);
     Frame frame = phongFrame;
     frame.mode = ShadingMode::Phong;
     frame.instanceModes.clear();

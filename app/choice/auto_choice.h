@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "choice/cost_model.h"
+#include "choice/predict.h"
 #include "choice/refine.h"
 
 namespace shadelab::choice {
@@ -21,10 +22,11 @@ inline constexpr double kCoverageTolerance = 1e-4;
 struct Candidate {
     DrawingChoice drawing;
     std::size_t triangles = 0;
-    int largest = 0;                  // measured against Phong (Phong itself: 0, not drawn)
+    int largest = 0;                  // measured against Phong (Phong itself: 0, not drawn; -1: not measured)
     std::size_t coveredInOneOnly = 0; // of the primitive's pixels
     double costMs = 0.0;              // the cost model's, for its triangles and the pixels
     bool withinBudget = false;
+    double bound = -1.0;              // predicted: the a priori bound, steps (< 0: not predicted)
 
     std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong"
 };
@@ -36,7 +38,7 @@ struct PrimitiveDecision {
     std::size_t pixels = 0;        // covered in the Phong image
     std::vector<Candidate> candidates; // what was drawn and measured, in the order tried
     std::size_t chosen = 0;        // index into candidates
-    int largest = 0;               // the chosen drawing's, measured with every choice in place
+    int largest = 0;               // the chosen drawing's, measured with every choice in place (-1: predicted, not measured)
     std::size_t coveredInOneOnly = 0;
 
     const Candidate& choice() const { return candidates[chosen]; }
@@ -50,6 +52,7 @@ struct AutoDecision {
     // primitives (a primitive counts only those the Phong image gave it).
     std::size_t coveredInOneOnly = 0;
     int imagesDrawn = 0; // images drawn to decide, the Phong reference included
+    bool predicted = false; // by predictDrawings: nothing drawn, pixels and bounds a priori
 
     std::vector<DrawingChoice> choices() const;
     double costMs() const;      // the chosen drawings' cost
@@ -61,5 +64,10 @@ struct AutoDecision {
 // choose for (screen-space interpolation, where no candidate converges to Phong).
 AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
                             const DrawScene& draw);
+
+// The predicted choice (issue 20): per primitive, the cheapest drawing whose a priori bound is
+// within budget (predict.h), without drawing anything. Same refusals as chooseDrawings.
+AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
+                             const PredictOptions& options = {});
 
 } // namespace shadelab::choice

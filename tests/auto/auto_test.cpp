@@ -185,12 +185,17 @@ struct Outcome {
     Image chosen, phong;
 };
 
-Outcome decideAndDraw(const AutoCase& c) {
+enum class Decide { Measure, Predict };
+
+Outcome decideAndDraw(const AutoCase& c, Decide how = Decide::Measure, const choice::PredictOptions& options = {}) {
     const Scene& scene = sceneOf(c.scene);
     const Frame phongFrame = phongFrameOf(c);
     const std::string backend = render::toString(c.backend);
     Outcome o;
-    o.decision = choice::chooseDrawings(scene, phongFrame, c.budget, choice::measuredCostModel(backend), drawOn(c.backend));
+    o.decision = how == Decide::Measure
+                     ? choice::chooseDrawings(scene, phongFrame, c.budget, choice::measuredCostModel(backend),
+                                              drawOn(c.backend))
+                     : choice::predictDrawings(scene, phongFrame, c.budget, choice::measuredCostModel(backend), options);
     o.frame = phongFrame;
     o.scene = withChoices(scene, o.frame, o.decision.choices());
     o.chosen = drawOn(c.backend)(o.scene, o.frame);
@@ -232,7 +237,8 @@ std::string describe(const choice::AutoDecision& d) {
     for (const choice::PrimitiveDecision& p : d.primitives) {
         text += fmt::format("[{} px:", p.pixels);
         for (const choice::Candidate& c : p.candidates)
-            text += fmt::format(" {} {}{} {:.4f}ms", c.name(), c.largest, c.withinBudget ? "*" : "", c.costMs);
+            text += fmt::format(" {} {}{}{} {:.4f}ms", c.name(), c.largest, c.bound >= 0.0 ? fmt::format("/{:.2f}", c.bound) : "",
+                                c.withinBudget ? "*" : "", c.costMs);
         text += " -> " + p.choice().name() + "] ";
     }
     return text;
@@ -266,6 +272,41 @@ TEST_P(AutoMatrix, EveryPixelWithinTheBudgetOfPhongWithoutCracks) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, AutoMatrix, ::testing::ValuesIn(matrix(fullMatrix())),
                          [](const ::testing::TestParamInfo<AutoCase>& param) { return param.param.name(); });
+
+// The prediction (issue 20): the drawings chosen without drawing, held to the same checks, and
+// every primitive's a priori bound at least what is measured (less the one step of rounding).
+class PredictedMatrix : public ::testing::TestWithParam<AutoCase> {};
+
+TEST_P(PredictedMatrix, EveryPixelWithinTheBudgetOfPhongWithoutCracks) {
+    const AutoCase& c = GetParam();
+    const Outcome o = decideAndDraw(c, Decide::Predict);
+    const Check k = check(o.chosen, o.phong);
+    const std::string mix = o.decision.primitives.size() <= 4 ? describe(o.decision) : "";
+    RecordProperty("largest", k.largest);
+    RecordProperty("cost_ratio", fmt::format("{:.3f}", o.decision.costMs() / o.decision.phongCostMs()));
+    EXPECT_LE(k.largest, c.budget) << c.name() << ": " << mix;
+    EXPECT_LE(k.coverageDiffers, allowance(o.phong)) << c.name() << ": " << mix;
+    EXPECT_EQ(k.cracks, 0u) << c.name() << ": " << mix;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, PredictedMatrix, ::testing::ValuesIn(matrix(fullMatrix())),
+                         [](const ::testing::TestParamInfo<AutoCase>& param) { return param.param.name(); });
+
+// A bound is at least what is measured: per primitive, the chosen drawing's a priori bound
+// against the largest difference drawn (rounding adds at most one step).
+TEST(AutoPrediction, TheBoundIsAtLeastWhatIsMeasured) {
+    for (const char* scene : {"sphere:16", "torus:24", "facet", "BoxTextured", "plane:4"}) {
+        const AutoCase c{scene, 8, 320, 240, Camera::Close, render::BackendKind::Egl};
+        const Outcome o = decideAndDraw(c, Decide::Predict);
+        const choice::PhongReference reference = choice::phongReference(sceneOf(scene), phongFrameOf(c), drawOn(c.backend));
+        const std::vector<choice::Measurement> measured = choice::measureAll(
+            sceneOf(scene), phongFrameOf(c), o.decision.choices(), reference, drawOn(c.backend));
+        for (std::size_t i = 0; i < measured.size(); ++i) {
+            const choice::Candidate& chosen = o.decision.primitives[i].choice();
+            EXPECT_LE(measured[i].largest, std::floor(chosen.bound) + 1) << scene << ": " << describe(o.decision);
+        }
+    }
+}
 
 // The check above can fail: Gouraud on the mesh as it is (what auto must not choose on the
 // sphere) is far over budget, and a triangle taken out of a subdivided mesh is a crack.

@@ -1,0 +1,390 @@
+#include "choice/predict.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "scene/normals.h"
+#include "scene/subdivision.h"
+#include "shading/lighting.h"
+
+namespace shadelab::choice {
+namespace {
+
+// The second derivative of normalize(v) along a unit direction is at most sqrt(4/3) / |v|^2:
+// D2u[h, h] = ((3c^2 - 1) u - 2c h) / |v|^2 with c = u.h, whose squared length 1 + 2c^2 - 3c^4
+// peaks at 4/3 (c^2 = 1/3). Its first derivative is at most 1 / |v| (a projection over |v|).
+const double kNormalizeCurvature = std::sqrt(4.0 / 3.0);
+
+// The point of triangle abc nearest q (Ericson, Real-Time Collision Detection, 5.1.5).
+dvec3 closestPoint(const dvec3& q, const dvec3& a, const dvec3& b, const dvec3& c) {
+    const dvec3 ab = b - a, ac = c - a, aq = q - a;
+    const double d1 = glm::dot(ab, aq), d2 = glm::dot(ac, aq);
+    if (d1 <= 0.0 && d2 <= 0.0) return a;
+    const dvec3 bq = q - b;
+    const double d3 = glm::dot(ab, bq), d4 = glm::dot(ac, bq);
+    if (d3 >= 0.0 && d4 <= d3) return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + ab * (d1 / (d1 - d3));
+    const dvec3 cq = q - c;
+    const double d5 = glm::dot(ab, cq), d6 = glm::dot(ac, cq);
+    if (d6 >= 0.0 && d5 <= d6) return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + ac * (d2 / (d2 - d6));
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    const double denominator = 1.0 / (va + vb + vc);
+    return a + ab * (vb * denominator) + ac * (vc * denominator);
+}
+
+double distanceToTriangle(const dvec3& q, const dvec3 t[3]) { return glm::length(q - closestPoint(q, t[0], t[1], t[2])); }
+
+// max over the triangle of sum_i b_i |x - x_i|^2 = R^2 - |x - centre|^2: R^2 when the
+// circumcentre is inside (not obtuse), else (longest edge / 2)^2, reached at its midpoint.
+double rhoSquared(const dvec3 p[3]) {
+    const double a2 = glm::dot(p[1] - p[2], p[1] - p[2]);
+    const double b2 = glm::dot(p[2] - p[0], p[2] - p[0]);
+    const double c2 = glm::dot(p[0] - p[1], p[0] - p[1]);
+    const double longest2 = std::max({a2, b2, c2});
+    const dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+    const double area2 = glm::dot(n, n); // (2 area)^2
+    if (longest2 >= a2 + b2 + c2 - longest2 || !(area2 > 0.0)) return longest2 / 4.0;
+    return a2 * b2 * c2 / area2; // R^2 = (abc / (4 area))^2
+}
+
+// The operator norm of dN/dx, N the linear blend of the corners' normals u over the triangle p,
+// and the largest |N . dN/dx h| over the triangle and unit h (`alongN`: how fast |N| changes,
+// which a blend of unit normals keeps small; N . J h is linear in x, so a corner has it).
+double normalRate(const dvec3 p[3], const dvec3 u[3], double* alongN) {
+    *alongN = 0.0;
+    const dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const double l1 = glm::length(e1);
+    const dvec3 n = glm::cross(e1, e2);
+    const double twiceArea = glm::length(n);
+    if (!(l1 > 0.0) || !(twiceArea > 0.0)) return 0.0; // no area: no pixel
+    // An orthonormal basis of the plane, e1 and e2 in it, and dN/d(s, t) = A G^-1.
+    const dvec3 t1 = e1 / l1, t2 = glm::normalize(glm::cross(n, e1));
+    const glm::dmat2 g(l1, 0.0, glm::dot(e2, t1), glm::dot(e2, t2)); // columns: e1, e2 in (t1, t2)
+    const glm::dmat2 gInverse = glm::inverse(g);
+    const dvec3 a1 = u[1] - u[0], a2 = u[2] - u[0];
+    const dvec3 c1 = a1 * gInverse[0][0] + a2 * gInverse[0][1];
+    const dvec3 c2 = a1 * gInverse[1][0] + a2 * gInverse[1][1];
+    // Spectral norm of the 3x2 matrix [c1 c2]: sqrt of the largest eigenvalue of its Gram matrix.
+    for (int i = 0; i < 3; ++i)
+        *alongN = std::max(*alongN, std::hypot(glm::dot(c1, u[i]), glm::dot(c2, u[i])));
+    const double p11 = glm::dot(c1, c1), p12 = glm::dot(c1, c2), p22 = glm::dot(c2, c2);
+    const double half = 0.5 * (p11 + p22);
+    const double root = std::sqrt(std::max(0.0, 0.25 * (p11 - p22) * (p11 - p22) + p12 * p12));
+    return std::sqrt(half + root);
+}
+
+double maxComponent(const vec3& v) { return std::max({double(v.x), double(v.y), double(v.z)}); }
+
+// The largest colour a texel of the primitive can have: baseColorFactor x texture (<= 1) x COLOR_0.
+double largestTexel(const Scene& scene, const Mesh& mesh) {
+    double factor = 1.0;
+    if (mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size())
+        factor = maxComponent(vec3(scene.materials[mesh.material].baseColorFactor));
+    double colors = 1.0;
+    if (!mesh.colors.empty()) {
+        colors = 0.0;
+        for (const vec4& c : mesh.colors) colors = std::max(colors, maxComponent(vec3(c)));
+    }
+    return std::max(0.0, factor * colors);
+}
+
+// Phong's normal at a corner (phong.vert): uNMatrix n, normalised unless the mesh's normals are
+// already Phong's interpolated ones (a subdivided mesh).
+dvec3 cornerNormal(const Mesh& mesh, std::uint32_t vertex, const dmat3& normalMatrix) {
+    const dvec3 n = normalMatrix * dvec3(mesh.normals[vertex]);
+    if (mesh.normalsAsInterpolated) return n;
+    const double length = glm::length(n);
+    return length > 0.0 && std::isfinite(length) ? n / length : dvec3(0.0);
+}
+
+struct TriangleEye {
+    dvec3 p[3];
+    dvec3 u[3];
+};
+
+TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, const Frame& frame, double texel,
+                            const PredictOptions& options) {
+    TriangleBound b;
+    const double rho2 = rhoSquared(t.p);
+    b.rho = std::sqrt(rho2);
+    const dvec3 centroid = (t.p[0] + t.p[1] + t.p[2]) / 3.0;
+    const double toCorner = std::max({glm::length(t.p[0] - centroid), glm::length(t.p[1] - centroid),
+                                      glm::length(t.p[2] - centroid)});
+    double alongN = 0.0;
+    const double rateN = normalRate(t.p, t.u, &alongN);
+    const dvec3 normalAtCentroid = (t.u[0] + t.u[1] + t.u[2]) / 3.0;
+    const double nMax = std::max({glm::length(t.u[0]), glm::length(t.u[1]), glm::length(t.u[2])});
+    const double nMin = distanceToTriangle(dvec3(0.0), t.u);
+    const double eyeDistance = distanceToTriangle(dvec3(0.0), t.p);
+    const double steps = 255.0 * texel;
+    if (!(steps > 0.0)) return b; // black: every drawing is the same
+    const auto unbounded = [&] {
+        b.diffuse = b.specular = {kUnbounded, kUnbounded, kUnbounded};
+        b.flat = kUnbounded;
+        return b;
+    };
+    // A normal that reaches zero inside the triangle leaves the ambient term alone there (the
+    // guard of normalize(0)): a step that no interpolation follows.
+    if (!(nMin > 1e-9) || !(eyeDistance > 0.0)) return unbounded();
+    const double rateV = 1.0 / eyeDistance, curveV = kNormalizeCurvature / (eyeDistance * eyeDistance);
+    const double shininess = options.ignoreShininess ? 1.0 : double(frame.shininess);
+    double lipschitz = 0.0; // of F, all terms, for flat's bound
+    for (const LightEye& light : frame.lights) {
+        if (light.spot) return unbounded(); // the cone's clamp: not bounded here
+        const bool point = light.position.w != 0.0f;
+        const dvec3 lightEye(light.position);
+        double rateL = 0.0, curveL = 0.0;
+        if (point) {
+            const double r = distanceToTriangle(lightEye, t.p);
+            if (!(r > 0.0)) return unbounded();
+            rateL = 1.0 / r;
+            curveL = kNormalizeCurvature / (r * r);
+        }
+        // d = N.L, smooth (N linear, L smooth): d' <= |N'| + |N| |L'|, d'' <= 2 |N'| |L'| + |N| |L''|.
+        const double rateD = rateN + nMax * rateL, curveD = 2.0 * rateN * rateL + nMax * curveL;
+        double dLow = kUnbounded, dHigh = -kUnbounded;
+        for (int i = 0; i < 3; ++i) {
+            const dvec3 l = point ? glm::normalize(lightEye - t.p[i]) : glm::normalize(lightEye);
+            const double d = glm::dot(t.u[i], l);
+            dLow = std::min(dLow, d);
+            dHigh = std::max(dHigh, d);
+        }
+        // d's range: the corners' and the interpolation remainder d'' rho^2 / 2, or the
+        // centroid's value and d' times the distance to the farthest corner, whichever is tighter.
+        const dvec3 lightAtCentroid = point ? glm::normalize(lightEye - centroid) : glm::normalize(lightEye);
+        const double dCentroid = glm::dot(normalAtCentroid, lightAtCentroid);
+        dLow = std::max(dLow - 0.5 * curveD * rho2, dCentroid - rateD * toCorner);
+        dHigh = std::min(dHigh + 0.5 * curveD * rho2, dCentroid + rateD * toCorner);
+        const double diffuse = steps * maxComponent(light.diffuse);
+        if (dHigh > 0.0 && diffuse > 0.0) {
+            if (dLow > 0.0) b.diffuse.smooth += 0.5 * diffuse * curveD; // max(d, 0) = d throughout
+            else b.diffuse.kinked += diffuse * rateD;                 // the kink of max(d, 0) inside
+            b.diffuse.range += diffuse * (dHigh - std::max(dLow, 0.0));
+            lipschitz += diffuse * rateD;
+        }
+        const double specular = steps * maxComponent(light.specular);
+        if (!(specular > 0.0)) continue;
+        if (frame.specularGuard) {
+            if (!(dHigh > 0.0)) continue;            // light behind throughout: no specular
+            if (!(dLow > 0.0)) return unbounded(); // the guard cuts the highlight off inside
+        }
+        if (shininess < 1.0) return unbounded(); // pow(t, a < 1): unbounded slope at t = 0
+        // R = w / |w|, w = reflect(-L, N) = 2 d N - L; |w|^2 = 1 - 4 d^2 (1 - |N|^2).
+        const double dAbs = std::min(nMax, std::max(std::abs(dLow), std::abs(dHigh)));
+        const double w2 = 1.0 - 4.0 * dAbs * dAbs * std::max(0.0, 1.0 - nMin * nMin);
+        if (!(w2 > 1e-6)) return unbounded(); // R can vanish (Phong between opposite normals)
+        const double wMin = std::sqrt(w2);
+        // w' = 2 (N'.L) N + 2 (N.L) N' + (2 N N^T - I) L'. The first two, for m = N' h: their
+        // length is 2 |N| |m| times the square root of the largest eigenvalue of
+        // a a^T + b b^T + c (a b^T + b a^T) (a, b the unit N and m, c = a.b), which is 1 + |c|:
+        // at most 2 (|N| |N'| + |N . N' h|). The last is at most |L'| (|N| <= 1: the
+        // eigenvalues of 2 N N^T - I are 2|N|^2 - 1 and -1).
+        const double rateW = 2.0 * (nMax * rateN + alongN) + std::max(1.0, 2.0 * nMax * nMax - 1.0) * rateL;
+        // w'' = 2 d'' N + 4 d' N' - L'' (N'' = 0: N is linear over the triangle).
+        const double curveW = 2.0 * curveD * nMax + 4.0 * rateD * rateN + curveL;
+        const double rateR = rateW / wMin;
+        const double curveR = kNormalizeCurvature * rateW * rateW / w2 + curveW / wMin;
+        // s = max(R.V, 0)^a, t = R.V = cos(theta). |t'| <= (|R'| + |V'|) sin(theta) (R and V are
+        // unit vectors), |t''| <= |R''| + 2 |R'| |V'| + |V''|, and t stays below tHigh: its
+        // largest corner value plus its interpolation remainder |t''| rho^2 / 2. Then
+        //   s'  = a t^(a-1) t'                      <= a tHigh^(a-1) (|R'| + |V'|)
+        //   s'' = a (a-1) t^(a-2) t'^2 + a t^(a-1) t''
+        //       <= a min(1, (a-1) tHigh^(a-2)) (|R'| + |V'|)^2 + a tHigh^(a-1) |t''|
+        // using (a-1) sin^2 cos^(a-2) <= 1 for a >= 2 (its peak, at sin^2 = 2/a, is below 1).
+        const double turn = rateR + rateV;
+        const double curveT = curveR + 2.0 * rateR * rateV + curveV;
+        // tHigh, the cosine of the smallest angle R and V can make over the triangle: V's
+        // directions form a spherical triangle, within the angle of its farthest corner from the
+        // centroid's V; R turns at most |R'| per unit of distance from the centroid. Also at most
+        // the corners' largest t plus the interpolation remainder.
+        const dvec3 wCentroid = 2.0 * dCentroid * normalAtCentroid - lightAtCentroid;
+        if (!(glm::dot(wCentroid, wCentroid) > 0.0)) return unbounded();
+        const dvec3 rCentroid = glm::normalize(wCentroid), vCentroid = -glm::normalize(centroid);
+        double spreadV = 0.0, tCorners = -kUnbounded;
+        for (int i = 0; i < 3; ++i) {
+            const dvec3 v = -glm::normalize(t.p[i]);
+            spreadV = std::max(spreadV, std::acos(std::clamp(glm::dot(v, vCentroid), -1.0, 1.0)));
+            const dvec3 l = point ? glm::normalize(lightEye - t.p[i]) : glm::normalize(lightEye);
+            const dvec3 w = 2.0 * glm::dot(t.u[i], l) * t.u[i] - l;
+            tCorners = std::max(tCorners, glm::dot(glm::normalize(w), v));
+        }
+        const double apart = std::acos(std::clamp(glm::dot(rCentroid, vCentroid), -1.0, 1.0));
+        const double closest = std::max(0.0, apart - spreadV - rateR * toCorner);
+        const double tHigh = std::min({1.0, std::cos(std::min(closest, 3.14159)), tCorners + 0.5 * curveT * rho2});
+        if (!(tHigh > 0.0)) continue; // R.V <= 0 throughout: no specular in the triangle
+        const double rateS = shininess * std::pow(tHigh, shininess - 1.0) * turn;
+        lipschitz += specular * rateS;
+        b.specular.range += specular * std::pow(tHigh, shininess);
+        if (shininess >= 2.0) {
+            const double first = std::min(1.0, (shininess - 1.0) * std::pow(tHigh, shininess - 2.0));
+            b.specular.smooth +=
+                0.5 * specular * shininess * (first * turn * turn + std::pow(tHigh, shininess - 1.0) * curveT);
+        } else {
+            b.specular.kinked += specular * rateS; // 1 <= a < 2: s' is bounded, s'' is not at t = 0
+        }
+    }
+    // Flat: the colour of the face normal at the centroid, against Phong's F, which is within
+    // lipschitz x |x - centroid| of its value at the centroid.
+    const dvec3 phong = phongLightWeighting(centroid, normalAtCentroid, frame);
+    const dvec3 flat = phongLightWeighting(centroid, faceNormalEye, frame);
+    const dvec3 gap = glm::abs(phong - flat); // the texel and the clamp to 1 only shrink it
+    b.flat = steps * std::max({gap.x, gap.y, gap.z}) +
+             std::min(lipschitz * toCorner, b.diffuse.range + b.specular.range);
+    return b;
+}
+
+} // namespace
+
+std::vector<double> trianglesRho(const Mesh& mesh, const dmat4& eyeFromModel) {
+    std::vector<double> rho(mesh.triangleCount());
+    for (std::size_t t = 0; t < rho.size(); ++t) {
+        dvec3 p[3];
+        for (int i = 0; i < 3; ++i) p[i] = dvec3(eyeFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0));
+        rho[t] = std::sqrt(rhoSquared(p));
+    }
+    return rho;
+}
+
+std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
+                                          const Frame& frame, const PredictOptions& options) {
+    if (mesh.normals.size() != mesh.positions.size())
+        throw Error("{}: predicting needs a normal per vertex", mesh.name);
+    const InstanceMatrices m = instanceMatrices(frame, instance);
+    const double texel = largestTexel(scene, mesh);
+    std::vector<TriangleBound> bounds(mesh.triangleCount());
+    for (std::size_t t = 0; t < bounds.size(); ++t) {
+        TriangleEye e;
+        dvec3 model[3];
+        for (int i = 0; i < 3; ++i) {
+            const std::uint32_t v = mesh.indices[3 * t + i];
+            model[i] = dvec3(mesh.positions[v]);
+            e.p[i] = dvec3(m.eyeFromModel * dvec4(model[i], 1.0));
+            e.u[i] = cornerNormal(mesh, v, m.normalEyeFromModel);
+        }
+        // flat.vert's face normal: normalize(uNMatrix normalize(cross(b - a, c - a))).
+        const dvec3 faceModel = glm::cross(model[1] - model[0], model[2] - model[0]);
+        const dvec3 faceEye = m.normalEyeFromModel * faceModel;
+        const double length = glm::length(faceEye);
+        bounds[t] = boundTriangle(e, length > 0.0 ? faceEye / length : dvec3(0.0), frame, texel, options);
+    }
+    return bounds;
+}
+
+std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
+    const InstanceMatrices m = instanceMatrices(frame, instance);
+    const bool doubleSided = mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size() &&
+                             scene.materials[mesh.material].doubleSided;
+    const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
+    double area = 0.0;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        dvec2 s[3];
+        bool visible = true;
+        for (int i = 0; i < 3; ++i) {
+            const dvec4 clip = clipFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0);
+            if (!(clip.w > 0.0)) { visible = false; break; } // crosses the eye plane: counted as nothing
+            s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
+        }
+        if (!visible) continue;
+        const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+        const bool front = (twice > 0.0) != m.mirrored; // counter-clockwise in window space
+        if (front || doubleSided) area += 0.5 * std::abs(twice);
+    }
+    const double image = static_cast<double>(frame.width) * frame.height;
+    return static_cast<std::size_t>(std::min(area, image));
+}
+
+Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const Frame& phongFrame, int budget,
+                          const CostModel& cost, const PredictOptions& options) {
+    const Instance& instance = scene.instances.at(instanceIndex);
+    const Mesh& given = scene.meshes.at(instance.mesh);
+    const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
+    const std::vector<TriangleBound> bounds = boundTriangles(scene, mesh, instance, phongFrame, options);
+    Prediction p;
+    p.pixels = predictedPixels(scene, mesh, instance, phongFrame);
+    // Within budget: bound < E (then rounding keeps every pixel within E), less 1/64 step for
+    // the GPU's float arithmetic.
+    const double within = budget - 1.0 / 64.0;
+    const std::size_t triangles = mesh.triangleCount();
+    const auto add = [&](DrawingChoice drawing, std::size_t count, double bound) {
+        PredictedCandidate c;
+        c.drawing = std::move(drawing);
+        c.triangles = count;
+        c.bound = bound;
+        c.costMs = cost.ms(c.drawing.mode, count, p.pixels);
+        c.withinBudget = budget > 0 && bound < within;
+        p.candidates.push_back(std::move(c));
+    };
+    double flatBound = 0.0, gouraudBound = 0.0;
+    for (const TriangleBound& b : bounds) {
+        flatBound = std::max(flatBound, b.flat);
+        gouraudBound = std::max(gouraudBound, b.gouraud(b.rho));
+    }
+    add({ShadingMode::Flat, {}}, triangles, flatBound);
+    add({ShadingMode::Gouraud, {}}, triangles, gouraudBound);
+    PredictedCandidate phong;
+    phong.drawing = {ShadingMode::Phong, {}};
+    phong.triangles = triangles;
+    phong.costMs = cost.ms(ShadingMode::Phong, triangles, p.pixels);
+    phong.withinBudget = true;
+
+    // Refined Gouraud: each triangle cut so that its pieces' bound is within budget, if that
+    // can cost less than the cheapest drawing within budget so far.
+    double bestMs = phong.costMs;
+    for (const PredictedCandidate& c : p.candidates)
+        if (c.withinBudget) bestMs = std::min(bestMs, c.costMs);
+    if (budget > 0 && !p.candidates[1].withinBudget && cost.gouraud.ms(triangles, p.pixels) < bestMs) {
+        // From the mesh as it is, the triangles with a piece over budget are cut twice as finely,
+        // as the oracle does, but judged by their pieces' own bounds instead of by drawing.
+        std::vector<int> levels(triangles, 1);
+        bool feasible = true;
+        std::size_t estimate = triangles;
+        for (std::size_t t = 0; t < triangles; ++t)
+            if (!(bounds[t].gouraud(bounds[t].rho) < within)) {
+                levels[t] = 2;
+                estimate += 3;
+            }
+        // The pieces of the cut mesh are triangles Gouraud draws: each gets its own bound (its
+        // corners carry Phong's interpolated normals), tighter than its parent's; a parent with
+        // a piece over budget is cut more finely, and the cut is bounded again.
+        const dmat3 normalMatrix = instanceMatrices(phongFrame, instance).normalEyeFromModel;
+        for (int round = 0; feasible && round < 8; ++round) { // 2, 4, ... 64, and one more to see 64 fail
+            if (!(cost.gouraud.ms(estimate, p.pixels) < bestMs) || estimate > kMaxSubdividedTriangles / 2) {
+                feasible = false;
+                break;
+            }
+            const Subdivided cut = subdivide(mesh, levels, normalMatrix, samplesTexture(scene, mesh));
+            const std::vector<TriangleBound> pieces = boundTriangles(scene, cut.mesh, instance, phongFrame, options);
+            double bound = 0.0;
+            std::vector<bool> finer(triangles, false);
+            for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
+                const double e = pieces[piece].gouraud(pieces[piece].rho);
+                bound = std::max(bound, e);
+                if (!(e < within)) finer[cut.parentTriangle[piece]] = true;
+            }
+            if (bound < within) {
+                add({ShadingMode::Gouraud, levels}, cut.mesh.triangleCount(), bound);
+                break;
+            }
+            estimate = 0;
+            for (std::size_t t = 0; t < triangles; ++t) {
+                if (finer[t]) {
+                    if (levels[t] == kMaxSubdivisionLevel) feasible = false; // over budget at the finest
+                    levels[t] = std::min(kMaxSubdivisionLevel, 2 * levels[t]);
+                }
+                estimate += static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
+            }
+        }
+    }
+    p.candidates.push_back(phong);
+    p.chosen = p.candidates.size() - 1;
+    for (std::size_t i = 0; i < p.candidates.size(); ++i)
+        if (p.candidates[i].withinBudget && p.candidates[i].costMs < p.candidates[p.chosen].costMs) p.chosen = i;
+    return p;
+}
+
+} // namespace shadelab::choice

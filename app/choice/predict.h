@@ -1,0 +1,90 @@
+#pragma once
+// `--mode auto`'s prediction (issue 20, docs/auto.md "The a priori bound"): for every triangle
+// of a primitive, an upper bound of how far flat and Gouraud shading can be from the lecture's
+// Phong shading of the same mesh, from what is known before drawing (the triangle in eye space,
+// how fast N, L, V and R turn across it, the shininess, the lights, the colours). It sets each
+// triangle's subdivision level and each primitive's drawing without rendering anything.
+//
+// The bound (derived in docs/auto.md): Phong and Gouraud interpolate with the same
+// perspective-correct barycentrics, so in a triangle Gouraud is the linear interpolation of
+// Phong's lighting F at the corners, and its error is F's interpolation error:
+//     |F - I F| <= M rho^2 / 2 + K rho
+// where M bounds the second derivative of F's smooth terms along the triangle, K the first
+// derivative of the terms with a kink inside it (max(N.L, 0) where N.L changes sign), and rho^2
+// is the largest value of sum_i b_i |x - x_i|^2 over the triangle (its circumradius squared
+// when it is acute, a quarter of its longest edge squared otherwise).
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "choice/cost_model.h"
+#include "scene/scene.h"
+#include "shading/drawing_choice.h"
+#include "shading/frame.h"
+
+namespace shadelab::choice {
+
+inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
+// A term of the lighting (the diffuse or the specular part, summed over the lights): its
+// interpolation error on a piece of size rho is at most smooth rho^2 + kinked rho, and never
+// more than the term's range over the triangle (Gouraud's value is a blend of corner values).
+struct TermBound {
+    double smooth = 0.0; // M / 2, steps per squared eye-space unit
+    double kinked = 0.0; // K, steps per eye-space unit
+    double range = 0.0;  // steps
+
+    double at(double rho) const { return std::min(smooth * rho * rho + kinked * rho, range); }
+};
+
+// One triangle's bound, in 8-bit steps, as a function of the size of the pieces it is cut into.
+struct TriangleBound {
+    TermBound diffuse, specular;
+    double rho = 0.0;  // the triangle's own rho, eye-space units
+    double flat = 0.0; // flat shading's bound over the whole triangle
+
+    double smooth() const { return diffuse.smooth + specular.smooth; }
+    double kinked() const { return diffuse.kinked + specular.kinked; }
+    // Gouraud's bound on a piece of this triangle whose rho is `pieceRho`.
+    double gouraud(double pieceRho) const { return diffuse.at(pieceRho) + specular.at(pieceRho); }
+};
+
+struct PredictOptions {
+    bool ignoreShininess = false; // a negative control: the specular bound as if shininess were 1
+};
+
+// Per triangle of `mesh` drawn as `instance` in `frame` (normals as Gouraud and Phong use them:
+// the caller passes withNormals(mesh, frame.normals)); kUnbounded where no bound holds (a spot
+// light, a normal that can reach R = 0, shininess below 1, a discontinuity of the specular
+// guard inside the triangle).
+std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
+                                          const Frame& frame, const PredictOptions& options = {});
+
+// Eye-space rho of every triangle of a mesh drawn with `eyeFromModel`.
+std::vector<double> trianglesRho(const Mesh& mesh, const dmat4& eyeFromModel);
+
+// The pixels the primitive's front faces (both faces when double-sided) cover at most, from
+// their screen-space areas (no occlusion, no clipping), at most the image's.
+std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame);
+
+// The prediction for a primitive: the bound of each drawing, the drawings within budget (bound
+// < E, so that rounding keeps every pixel within E), their cost, and the cheapest.
+struct PredictedCandidate {
+    DrawingChoice drawing;
+    std::size_t triangles = 0;
+    double bound = 0.0; // steps
+    double costMs = 0.0;
+    bool withinBudget = false;
+};
+struct Prediction {
+    std::vector<PredictedCandidate> candidates; // flat, gouraud, gouraud refined (if any), phong
+    std::size_t pixels = 0;
+    std::size_t chosen = 0;
+    const PredictedCandidate& choice() const { return candidates[chosen]; }
+};
+Prediction predictDrawing(const Scene& scene, std::size_t instance, const Frame& phongFrame, int budget,
+                          const CostModel& cost, const PredictOptions& options = {});
+
+} // namespace shadelab::choice
