@@ -167,6 +167,6 @@ target_compile_definitions(shadelab_auto_tests PRIVATE SHADELAB_BINARY="$<TARGET
 add_dependencies(shadelab_auto_tests shadelab)
 shadelab_add_gtest(shadelab_auto_tests auto)
 if(SHADELAB_LONG_TESTS)
-    add_test(NAME auto_matrix COMMAND shadelab_auto_tests --gtest_filter=Cases/AutoMatrix.*)
+    add_test(NAME auto_matrix COMMAND shadelab_auto_tests --gtest_filter=Cases/*)
     set_tests_properties(auto_matrix PROPERTIES LABELS long ENVIRONMENT SHADELAB_AUTO_MATRIX=full TIMEOUT 3600)
 endif()

@@ -125,7 +125,7 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     if (!(steps > 0.0)) return b; // black: every drawing is the same
     const auto unbounded = [&] {
         b.diffuse = b.specular = {kUnbounded, kUnbounded, kUnbounded};
-        b.flat = kUnbounded;
+        b.flat = b.own = kUnbounded;
         return b;
     };
     // A normal that reaches zero inside the triangle leaves the ambient term alone there (the
@@ -235,6 +235,37 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     const dvec3 gap = glm::abs(phong - flat); // the texel and the clamp to 1 only shrink it
     b.flat = steps * std::max({gap.x, gap.y, gap.z}) +
              std::min(lipschitz * toCorner, b.diffuse.range + b.specular.range);
+
+    // Gouraud on the triangle as it is. F - I F is F minus a linear function, so its own
+    // interpolation error on each triangle of a k x k grid is F's there: at most the bound for
+    // rho / k. It is therefore at most its largest value at the grid's nodes plus that. Flat
+    // likewise: |F - flat| at the nodes plus F's slope times the distance to the nearest node
+    // (at most the grid triangles' longest edge).
+    b.own = b.gouraud(b.rho);
+    const double remainder = b.gouraud(b.rho / kSampleGrid);
+    const double longest = std::max({glm::length(t.p[1] - t.p[0]), glm::length(t.p[2] - t.p[1]),
+                                     glm::length(t.p[0] - t.p[2])});
+    const double flatRemainder = lipschitz * longest / kSampleGrid;
+    const bool sampleGouraud = std::isfinite(b.own) && b.own > 0.25 && remainder < b.own;
+    const bool sampleFlat = std::isfinite(b.flat) && b.flat > 0.25 && flatRemainder < b.flat;
+    if (sampleGouraud || sampleFlat) {
+        dvec3 corner[3];
+        for (int i = 0; i < 3; ++i) corner[i] = phongLightWeighting(t.p[i], t.u[i], frame);
+        double largest = 0.0, largestFlat = 0.0;
+        for (int j = 0; j <= kSampleGrid; ++j)
+            for (int i = 0; i + j <= kSampleGrid; ++i) {
+                const dvec3 bary = dvec3(kSampleGrid - i - j, i, j) / double(kSampleGrid);
+                const dvec3 position = t.p[0] * bary[0] + t.p[1] * bary[1] + t.p[2] * bary[2];
+                const dvec3 normal = t.u[0] * bary[0] + t.u[1] * bary[1] + t.u[2] * bary[2];
+                const dvec3 phongHere = phongLightWeighting(position, normal, frame);
+                const dvec3 e = glm::abs(phongHere - (corner[0] * bary[0] + corner[1] * bary[1] + corner[2] * bary[2]));
+                largest = std::max({largest, e.x, e.y, e.z});
+                const dvec3 f = glm::abs(phongHere - flat);
+                largestFlat = std::max({largestFlat, f.x, f.y, f.z});
+            }
+        if (sampleGouraud) b.own = std::min(b.own, steps * largest + remainder);
+        if (sampleFlat) b.flat = std::min(b.flat, steps * largestFlat + flatRemainder);
+    }
     return b;
 }
 
@@ -322,7 +353,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     double flatBound = 0.0, gouraudBound = 0.0;
     for (const TriangleBound& b : bounds) {
         flatBound = std::max(flatBound, b.flat);
-        gouraudBound = std::max(gouraudBound, b.gouraud(b.rho));
+        gouraudBound = std::max(gouraudBound, b.own);
     }
     add({ShadingMode::Flat, {}}, triangles, flatBound);
     add({ShadingMode::Gouraud, {}}, triangles, gouraudBound);
@@ -344,7 +375,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         bool feasible = true;
         std::size_t estimate = triangles;
         for (std::size_t t = 0; t < triangles; ++t)
-            if (!(bounds[t].gouraud(bounds[t].rho) < within)) {
+            if (!(bounds[t].own < within)) {
                 levels[t] = 2;
                 estimate += 3;
             }
@@ -362,7 +393,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
             double bound = 0.0;
             std::vector<bool> finer(triangles, false);
             for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
-                const double e = pieces[piece].gouraud(pieces[piece].rho);
+                const double e = pieces[piece].own;
                 bound = std::max(bound, e);
                 if (!(e < within)) finer[cut.parentTriangle[piece]] = true;
             }

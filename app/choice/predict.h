@@ -44,12 +44,18 @@ struct TriangleBound {
     TermBound diffuse, specular;
     double rho = 0.0;  // the triangle's own rho, eye-space units
     double flat = 0.0; // flat shading's bound over the whole triangle
+    // Gouraud's bound on the triangle as it is: gouraud(rho), or, where that is not small, the
+    // error F - I F evaluated on a grid of kSampleGrid x kSampleGrid over the triangle plus
+    // the bound of the grid's triangles (rho / kSampleGrid) between them, whichever is less.
+    double own = 0.0;
 
     double smooth() const { return diffuse.smooth + specular.smooth; }
     double kinked() const { return diffuse.kinked + specular.kinked; }
     // Gouraud's bound on a piece of this triangle whose rho is `pieceRho`.
     double gouraud(double pieceRho) const { return diffuse.at(pieceRho) + specular.at(pieceRho); }
 };
+
+inline constexpr int kSampleGrid = 8;
 
 struct PredictOptions {
     bool ignoreShininess = false; // a negative control: the specular bound as if shininess were 1
