@@ -80,30 +80,38 @@ double AutoDecision::phongCostMs() const {
 }
 
 namespace {
-void checkChoosable(const Frame& frame, int budget) {
+// What both ways of choosing start from: the refusals, the frame in Phong, a decision per
+// primitive naming it.
+AutoDecision startDecision(const Scene& scene, const Frame& phongFrame, int budget, Frame& frame) {
     if (budget < 0 || budget > 255) throw Error("--max-error {}: must be between 0 and 255 steps", budget);
-    if (frame.interpolation == Interpolation::Screen)
+    if (phongFrame.interpolation == Interpolation::Screen)
         throw Error("--mode auto: --interpolation screen distorts every candidate differently and none "
                     "converges to Phong; use perspective");
+    frame = phongFrame;
+    frame.mode = ShadingMode::Phong;
+    frame.instanceModes.clear();
+    AutoDecision decision;
+    decision.budget = budget;
+    decision.imagePixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+    decision.primitives.resize(scene.instances.size());
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        PrimitiveDecision& p = decision.primitives[i];
+        const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
+        p.instance = i;
+        p.mesh = mesh.name;
+        p.trianglesBefore = mesh.triangleCount();
+    }
+    return decision;
 }
 } // namespace
 
 AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
                              const PredictOptions& options) {
-    checkChoosable(phongFrame, budget);
-    Frame frame = phongFrame;
-    frame.mode = ShadingMode::Phong;
-    frame.instanceModes.clear();
-    AutoDecision decision;
-    decision.budget = budget;
+    Frame frame;
+    AutoDecision decision = startDecision(scene, phongFrame, budget, frame);
     decision.predicted = true;
-    decision.imagePixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-        PrimitiveDecision p;
-        const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
-        p.instance = i;
-        p.mesh = mesh.name;
-        p.trianglesBefore = mesh.triangleCount();
+        PrimitiveDecision& p = decision.primitives[i];
         p.largest = -1;
         if (budget == 0) {
             p.candidates = {phongCandidate(p.trianglesBefore, 0, cost)};
@@ -122,30 +130,15 @@ AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int bu
             }
             p.chosen = prediction.chosen;
         }
-        decision.primitives.push_back(std::move(p));
     }
     return decision;
 }
 
 AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
                             const DrawScene& draw) {
-    checkChoosable(phongFrame, budget);
-    Frame frame = phongFrame;
-    frame.mode = ShadingMode::Phong;
-    frame.instanceModes.clear();
-
-    AutoDecision decision;
-    decision.budget = budget;
-    decision.imagePixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+    Frame frame;
+    AutoDecision decision = startDecision(scene, phongFrame, budget, frame);
     const std::size_t n = scene.instances.size();
-    decision.primitives.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        PrimitiveDecision& p = decision.primitives[i];
-        const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
-        p.instance = i;
-        p.mesh = mesh.name;
-        p.trianglesBefore = mesh.triangleCount();
-    }
     if (budget == 0) { // Phong itself: nothing to measure
         for (PrimitiveDecision& p : decision.primitives) p.candidates = {phongCandidate(p.trianglesBefore, 0, cost)};
         return decision;
