@@ -107,6 +107,58 @@ struct TriangleEye {
     dvec3 u[3];
 };
 
+double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, double errorSlope) {
+    constexpr double kMaxPixels = 4096.0; // beyond: the sampled bound stands
+    dvec2 s[3];
+    double w[3];
+    for (int i = 0; i < 3; ++i) {
+        const dvec4 clip = frame.clipFromEye * dvec4(t.p[i], 1.0);
+        if (!(clip.w > 0.0)) return kUnbounded; // crosses the eye plane: clipped, not bounded here
+        w[i] = clip.w;
+        s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
+    }
+    const double area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+    if (!(std::abs(area) > 1e-12)) return 0.0; // no area on screen: no pixel centre inside
+    const double x0 = std::max(0.0, std::floor(std::min({s[0].x, s[1].x, s[2].x}) - 1.0));
+    const double x1 = std::min(double(frame.width), std::ceil(std::max({s[0].x, s[1].x, s[2].x}) + 1.0));
+    const double y0 = std::max(0.0, std::floor(std::min({s[0].y, s[1].y, s[2].y}) - 1.0));
+    const double y1 = std::min(double(frame.height), std::ceil(std::max({s[0].y, s[1].y, s[2].y}) + 1.0));
+    if (x1 <= x0 || y1 <= y0) return 0.0; // off screen
+    if ((x1 - x0) * (y1 - y0) > kMaxPixels) return kUnbounded;
+    double longestPixels = 0.0, longestEye = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        longestPixels = std::max(longestPixels, glm::length(s[(i + 1) % 3] - s[i]));
+        longestEye = std::max(longestEye, glm::length(t.p[(i + 1) % 3] - t.p[i]));
+    }
+    const double spare = 1.0 / 64.0; // pixels
+    dvec3 corner[3];
+    for (int i = 0; i < 3; ++i) corner[i] = phongLightWeighting(t.p[i], t.u[i], frame);
+    double largest = 0.0;
+    for (double y = y0 + 0.5; y < y1; y += 1.0)
+        for (double x = x0 + 0.5; x < x1; x += 1.0) {
+            // Screen-space barycentrics, each edge's distance in pixels to spare.
+            dvec3 lambda;
+            bool inside = true;
+            for (int i = 0; i < 3; ++i) {
+                const dvec2 a = s[(i + 1) % 3], c = s[(i + 2) % 3];
+                const double edge = (c.x - a.x) * (y - a.y) - (c.y - a.y) * (x - a.x);
+                lambda[i] = edge / area;
+                const double edgeLength = glm::length(c - a);
+                if (lambda[i] * std::abs(area) < -spare * edgeLength) inside = false;
+            }
+            if (!inside) continue;
+            const dvec3 perspective(lambda[0] / w[0], lambda[1] / w[1], lambda[2] / w[2]);
+            const dvec3 bary = perspective / (perspective[0] + perspective[1] + perspective[2]);
+            const dvec3 position = t.p[0] * bary[0] + t.p[1] * bary[1] + t.p[2] * bary[2];
+            const dvec3 normal = t.u[0] * bary[0] + t.u[1] * bary[1] + t.u[2] * bary[2];
+            const dvec3 e = glm::abs(phongLightWeighting(position, normal, frame) -
+                                     (corner[0] * bary[0] + corner[1] * bary[1] + corner[2] * bary[2]));
+            largest = std::max({largest, e.x, e.y, e.z});
+        }
+    const double pixelEye = longestPixels > 0.0 ? longestEye / longestPixels : 0.0;
+    return steps * largest + errorSlope * pixelEye / 16.0;
+}
+
 TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, const Frame& frame, double texel,
                             const PredictOptions& options) {
     TriangleBound b;
@@ -266,6 +318,12 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
         if (sampleGouraud) b.own = std::min(b.own, steps * largest + remainder);
         if (sampleFlat) b.flat = std::min(b.flat, steps * largestFlat + flatRemainder);
     }
+    // What is drawn is the error at pixel centres (shadelab draws one sample a pixel). Where the
+    // bound over the whole triangle is still not small and the triangle is small on screen,
+    // the error at every pixel centre it can cover, a closed test with 1/64 pixel to spare for
+    // the rasteriser's snapped vertices, at the perspective-correct barycentrics GL uses, plus
+    // the error's slope over 1/16 pixel for the difference in its arithmetic.
+    if (std::isfinite(b.own) && b.own > 0.5) b.own = std::min(b.own, pixelCentreBound(t, frame, steps, 2.0 * lipschitz));
     return b;
 }
 
