@@ -159,8 +159,7 @@ double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, 
     return steps * largest + errorSlope * pixelEye / 16.0;
 }
 
-TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, const Frame& frame, double texel,
-                            const PredictOptions& options) {
+TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, const Frame& frame, double texel) {
     TriangleBound b;
     const double rho2 = rhoSquared(t.p);
     b.rho = std::sqrt(rho2);
@@ -184,7 +183,7 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     // guard of normalize(0)): a step that no interpolation follows.
     if (!(nMin > 1e-9) || !(eyeDistance > 0.0)) return unbounded();
     const double rateV = 1.0 / eyeDistance, curveV = kNormalizeCurvature / (eyeDistance * eyeDistance);
-    const double shininess = options.ignoreShininess ? 1.0 : double(frame.shininess);
+    const double shininess = frame.shininess;
     double lipschitz = 0.0; // of F, all terms, for flat's bound
     for (const LightEye& light : frame.lights) {
         if (light.spot) return unbounded(); // the cone's clamp: not bounded here
@@ -345,6 +344,10 @@ std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, 
         throw Error("{}: predicting needs a normal per vertex", mesh.name);
     const InstanceMatrices m = instanceMatrices(frame, instance);
     const double texel = largestTexel(scene, mesh);
+    // The negative control bounds the lighting as if the shininess were 2 (the broadest
+    // highlight with a bounded second derivative), everywhere.
+    Frame lit = frame;
+    if (options.ignoreShininess) lit.shininess = 2.0f;
     std::vector<TriangleBound> bounds(mesh.triangleCount());
     for (std::size_t t = 0; t < bounds.size(); ++t) {
         TriangleEye e;
@@ -359,7 +362,7 @@ std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, 
         const dvec3 faceModel = glm::cross(model[1] - model[0], model[2] - model[0]);
         const dvec3 faceEye = m.normalEyeFromModel * faceModel;
         const double length = glm::length(faceEye);
-        bounds[t] = boundTriangle(e, length > 0.0 ? faceEye / length : dvec3(0.0), frame, texel, options);
+        bounds[t] = boundTriangle(e, length > 0.0 ? faceEye / length : dvec3(0.0), lit, texel);
     }
     return bounds;
 }

@@ -58,7 +58,7 @@ struct TriangleBound {
 inline constexpr int kSampleGrid = 8;
 
 struct PredictOptions {
-    bool ignoreShininess = false; // a negative control: the specular bound as if shininess were 1
+    bool ignoreShininess = false; // a negative control: the lighting bounded as if the shininess were 2
 };
 
 // Per triangle of `mesh` drawn as `instance` in `frame` (normals as Gouraud and Phong use them:

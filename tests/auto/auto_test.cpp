@@ -292,6 +292,24 @@ TEST_P(PredictedMatrix, EveryPixelWithinTheBudgetOfPhongWithoutCracks) {
 INSTANTIATE_TEST_SUITE_P(Cases, PredictedMatrix, ::testing::ValuesIn(matrix(fullMatrix())),
                          [](const ::testing::TestParamInfo<AutoCase>& param) { return param.param.name(); });
 
+// The negative control the prediction is held to: bounding the lighting as if the shininess
+// were 2 (a predictor blind to it) lets Gouraud through, cut too coarsely, on the shiny sphere, and the image breaks the
+// budget; the real bound keeps it.
+TEST(AutoPrediction, IgnoringTheShininessBreaksTheBudgetOnTheShinySphere) {
+    AutoCase c{"sphere:16", 2, 640, 480, Camera::Close, render::BackendKind::Egl};
+    choice::PredictOptions careless;
+    careless.ignoreShininess = true;
+    const Outcome wrong = decideAndDraw(c, Decide::Predict, careless);
+    EXPECT_NE(wrong.decision.primitives[0].choice().drawing.mode, ShadingMode::Phong) << describe(wrong.decision);
+    EXPECT_GT(check(wrong.chosen, wrong.phong).largest, c.budget) << describe(wrong.decision);
+    RecordProperty("blind", fmt::format("{}, largest {}", wrong.decision.primitives[0].choice().name(),
+                                        check(wrong.chosen, wrong.phong).largest));
+    const Outcome right = decideAndDraw(c, Decide::Predict);
+    RecordProperty("bounded", fmt::format("{}, largest {}", right.decision.primitives[0].choice().name(),
+                                          check(right.chosen, right.phong).largest));
+    EXPECT_LE(check(right.chosen, right.phong).largest, c.budget) << describe(right.decision);
+}
+
 // A bound is at least what is measured: per primitive, the chosen drawing's a priori bound
 // against the largest difference drawn (rounding adds at most one step).
 TEST(AutoPrediction, TheBoundIsAtLeastWhatIsMeasured) {
