@@ -109,25 +109,15 @@ AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int bu
                              const PredictOptions& options) {
     Frame frame;
     AutoDecision decision = startDecision(scene, phongFrame, budget, frame);
-    decision.predicted = true;
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
         PrimitiveDecision& p = decision.primitives[i];
         p.largest = -1;
         if (budget == 0) {
             p.candidates = {phongCandidate(p.trianglesBefore, 0, cost)};
         } else {
-            const Prediction prediction = predictDrawing(scene, i, frame, budget, cost, options);
+            Prediction prediction = predictDrawing(scene, i, frame, budget, cost, options);
             p.pixels = prediction.pixels;
-            for (const PredictedCandidate& c : prediction.candidates) {
-                Candidate candidate;
-                candidate.drawing = c.drawing;
-                candidate.triangles = c.triangles;
-                candidate.largest = -1;
-                candidate.costMs = c.costMs;
-                candidate.withinBudget = c.withinBudget;
-                candidate.bound = c.drawing.mode == ShadingMode::Phong ? 0.0 : c.bound;
-                p.candidates.push_back(std::move(candidate));
-            }
+            p.candidates = std::move(prediction.candidates);
             p.chosen = prediction.chosen;
         }
     }

@@ -19,17 +19,6 @@ namespace shadelab::choice {
 // fraction of the image (a subdivided edge may snap a pixel differently): 0.01%.
 inline constexpr double kCoverageTolerance = 1e-4;
 
-struct Candidate {
-    DrawingChoice drawing;
-    std::size_t triangles = 0;
-    int largest = 0;                  // measured against Phong (Phong itself: 0, not drawn; -1: not measured)
-    std::size_t coveredInOneOnly = 0; // of the primitive's pixels
-    double costMs = 0.0;              // the cost model's, for its triangles and the pixels
-    bool withinBudget = false;
-    double bound = -1.0;              // predicted: the a priori bound, steps (< 0: not predicted)
-
-    std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong"
-};
 
 struct PrimitiveDecision {
     std::size_t instance = 0;
@@ -51,8 +40,7 @@ struct AutoDecision {
     // Pixels the chosen image covers that the Phong image does not, or the reverse, over all
     // primitives (a primitive counts only those the Phong image gave it).
     std::size_t coveredInOneOnly = 0;
-    int imagesDrawn = 0; // images drawn to decide, the Phong reference included
-    bool predicted = false; // by predictDrawings: nothing drawn, pixels and bounds a priori
+    int imagesDrawn = 0; // images drawn to decide, the Phong reference included (0: predicted, or E = 0)
 
     std::vector<DrawingChoice> choices() const;
     double costMs() const;      // the chosen drawings' cost

@@ -328,16 +328,6 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
 
 } // namespace
 
-std::vector<double> trianglesRho(const Mesh& mesh, const dmat4& eyeFromModel) {
-    std::vector<double> rho(mesh.triangleCount());
-    for (std::size_t t = 0; t < rho.size(); ++t) {
-        dvec3 p[3];
-        for (int i = 0; i < 3; ++i) p[i] = dvec3(eyeFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0));
-        rho[t] = std::sqrt(rhoSquared(p));
-    }
-    return rho;
-}
-
 std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
                                           const Frame& frame, const PredictOptions& options) {
     if (mesh.normals.size() != mesh.positions.size())
@@ -403,9 +393,10 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     const double within = budget - 1.0 / 64.0;
     const std::size_t triangles = mesh.triangleCount();
     const auto add = [&](DrawingChoice drawing, std::size_t count, double bound) {
-        PredictedCandidate c;
+        Candidate c;
         c.drawing = std::move(drawing);
         c.triangles = count;
+        c.largest = -1;
         c.bound = bound;
         c.costMs = cost.ms(c.drawing.mode, count, p.pixels);
         c.withinBudget = budget > 0 && bound < within;
@@ -418,16 +409,18 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     }
     add({ShadingMode::Flat, {}}, triangles, flatBound);
     add({ShadingMode::Gouraud, {}}, triangles, gouraudBound);
-    PredictedCandidate phong;
+    Candidate phong;
     phong.drawing = {ShadingMode::Phong, {}};
     phong.triangles = triangles;
+    phong.largest = -1;
+    phong.bound = 0.0;
     phong.costMs = cost.ms(ShadingMode::Phong, triangles, p.pixels);
     phong.withinBudget = true;
 
     // Refined Gouraud: each triangle cut so that its pieces' bound is within budget, if that
     // can cost less than the cheapest drawing within budget so far.
     double bestMs = phong.costMs;
-    for (const PredictedCandidate& c : p.candidates)
+    for (const Candidate& c : p.candidates)
         if (c.withinBudget) bestMs = std::min(bestMs, c.costMs);
     if (budget > 0 && !p.candidates[1].withinBudget && cost.gouraud.ms(triangles, p.pixels) < bestMs) {
         // From the mesh as it is, the triangles with a piece over budget are cut twice as finely,

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "choice/candidate.h"
 #include "choice/cost_model.h"
 #include "scene/scene.h"
 #include "shading/drawing_choice.h"
@@ -49,8 +50,6 @@ struct TriangleBound {
     // the bound of the grid's triangles (rho / kSampleGrid) between them, whichever is less.
     double own = 0.0;
 
-    double smooth() const { return diffuse.smooth + specular.smooth; }
-    double kinked() const { return diffuse.kinked + specular.kinked; }
     // Gouraud's bound on a piece of this triangle whose rho is `pieceRho`.
     double gouraud(double pieceRho) const { return diffuse.at(pieceRho) + specular.at(pieceRho); }
 };
@@ -68,27 +67,17 @@ struct PredictOptions {
 std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
                                           const Frame& frame, const PredictOptions& options = {});
 
-// Eye-space rho of every triangle of a mesh drawn with `eyeFromModel`.
-std::vector<double> trianglesRho(const Mesh& mesh, const dmat4& eyeFromModel);
-
 // The pixels the primitive's front faces (both faces when double-sided) cover at most, from
 // their screen-space areas (no occlusion, no clipping), at most the image's.
 std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame);
 
-// The prediction for a primitive: the bound of each drawing, the drawings within budget (bound
-// < E, so that rounding keeps every pixel within E), their cost, and the cheapest.
-struct PredictedCandidate {
-    DrawingChoice drawing;
-    std::size_t triangles = 0;
-    double bound = 0.0; // steps
-    double costMs = 0.0;
-    bool withinBudget = false;
-};
+// The prediction for a primitive: each drawing's bound (Candidate::bound; `largest` is -1, as
+// nothing is drawn), within budget when bound < E (then rounding keeps every pixel within E),
+// its cost, and the cheapest.
 struct Prediction {
-    std::vector<PredictedCandidate> candidates; // flat, gouraud, gouraud refined (if any), phong
+    std::vector<Candidate> candidates; // flat, gouraud, gouraud refined (if any), phong
     std::size_t pixels = 0;
     std::size_t chosen = 0;
-    const PredictedCandidate& choice() const { return candidates[chosen]; }
 };
 Prediction predictDrawing(const Scene& scene, std::size_t instance, const Frame& phongFrame, int budget,
                           const CostModel& cost, const PredictOptions& options = {});
