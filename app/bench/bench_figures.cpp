@@ -21,12 +21,23 @@ Image paretoChart(const BenchResults& results, const BenchScene& scene) {
         curve.name = toString(config.modes[m]);
         curve.color = chartColor(m);
         for (const BenchRow& row : results.rows)
-            if (row.cell.scene.name == scene.name && row.cell.mode == config.modes[m] &&
+            if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == config.modes[m] &&
                 isShown(config, row.cell) && row.cell.interpolation == Interpolation::Perspective &&
                 row.cell.lights == shownLightCount(scene))
                 curve.points.push_back({row.timing.medianMs, row.accuracy.rmse,
                                         std::to_string(row.cell.tessellation)});
         series.push_back(std::move(curve));
+    }
+    // --mode auto at each budget: its predicted choice per tessellation.
+    for (std::size_t b = 0; b < config.budgets.size(); ++b) {
+        ChartSeries curve;
+        curve.name = fmt::format("auto {}", config.budgets[b]);
+        curve.color = chartColor(config.modes.size() + b);
+        for (const BenchRow& row : results.rows)
+            if (row.cell.isAuto() && row.cell.budget == config.budgets[b] && row.cell.scene.name == scene.name &&
+                isShown(config, row.cell))
+                curve.points.push_back({row.timing.medianMs, row.accuracy.rmse, std::to_string(row.cell.tessellation)});
+        if (!curve.points.empty()) series.push_back(std::move(curve));
     }
     ChartAxes axes;
     axes.title = fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
@@ -49,7 +60,7 @@ Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
             curve.name = fmt::format("{} {}", toString(mode), toString(interpolation));
             curve.color = chartColor(colour++);
             for (const BenchRow& row : results.rows)
-                if (row.cell.scene.name == scene.name && row.cell.mode == mode &&
+                if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == mode &&
                     row.cell.interpolation == interpolation && isShown(config, row.cell) &&
                     row.cell.lights == shownLightCount(scene))
                     curve.points.push_back({static_cast<double>(row.cell.tessellation),
@@ -81,7 +92,7 @@ Image lightsChart(const BenchResults& results, const BenchScene& scene) {
             curve.name = fmt::format("{}, {} segments", toString(mode), t);
             curve.color = chartColor(colour++);
             for (const BenchRow& row : results.rows)
-                if (row.cell.scene.name == scene.name && row.cell.mode == mode && row.cell.tessellation == t &&
+                if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == mode && row.cell.tessellation == t &&
                     isShown(config, row.cell))
                     curve.points.push_back({static_cast<double>(row.cell.lights), row.timing.medianMs, ""});
             std::sort(curve.points.begin(), curve.points.end(),

@@ -1,5 +1,6 @@
 #include "bench/bench_matrix.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string_view>
@@ -95,7 +96,9 @@ BenchConfig fullConfig() {
     config.precisions = {Precision::Highp, Precision::Mediump};
     config.sizes = {{400, 300}, {800, 600}, {1920, 1080}};
     for (BenchScene& scene : config.scenes)
-        if (scene.name != "sphere") scene.sizes = {{800, 600}};
+        if (scene.name == "torus" || scene.name == "teapot") scene.sizes = {{800, 600}, {1920, 1080}};
+        else if (scene.name != "sphere") scene.sizes = {{800, 600}};
+    config.budgets = {1, 2, 4, 8};
     return config;
 }
 
@@ -115,6 +118,7 @@ BenchConfig quickConfig() {
     config.backends = {render::BackendKind::Egl, render::BackendKind::Cpu};
     config.precisions = {Precision::Highp, Precision::Mediump};
     config.sizes = {{320, 240}};
+    config.budgets = {2};
     config.frames = 8;
     config.cpuFrames = 2;
     config.warmup = 2;
@@ -123,8 +127,11 @@ BenchConfig quickConfig() {
     return config;
 }
 
+std::string BenchCell::modeName() const { return isAuto() ? std::string("auto") : std::string(toString(mode)); }
+
 std::string BenchCell::label() const {
-    std::string text = fmt::format("{}:{} {} {} {} {}x{}", scene.name, tessellation, toString(mode),
+    const std::string shown = isAuto() ? fmt::format("auto {}", budget) : modeName();
+    std::string text = fmt::format("{}:{} {} {} {} {}x{}", scene.name, tessellation, shown,
                                    render::toString(backend), toString(precision), size.width,
                                    size.height);
     if (scene.interpolationStudy) text += fmt::format(" {}", toString(interpolation));
@@ -134,10 +141,13 @@ std::string BenchCell::label() const {
 
 std::vector<BenchCell> expandMatrix(const BenchConfig& config) {
     std::vector<BenchCell> cells;
+    const bool anyGpu = std::any_of(config.backends.begin(), config.backends.end(), render::isGpu);
+    const bool highp = std::find(config.precisions.begin(), config.precisions.end(), Precision::Highp) !=
+                       config.precisions.end();
     for (const BenchScene& scene : config.scenes) {
         std::vector<Interpolation> interpolations{Interpolation::Perspective};
         if (scene.interpolationStudy) interpolations.push_back(Interpolation::Screen);
-        for (int tessellation : scene.tessellations)
+        for (int tessellation : scene.tessellations) {
             for (const Size& size : sizesOf(scene, config))
                 for (render::BackendKind backend : config.backends)
                     for (Precision precision : config.precisions)
@@ -146,6 +156,21 @@ std::vector<BenchCell> expandMatrix(const BenchConfig& config) {
                                 for (Interpolation interpolation : interpolations)
                                     cells.push_back({scene, mode, tessellation, backend, precision,
                                                      interpolation, size, lights});
+            // Auto cells after the modes of their group (a scene at a tessellation is measured
+            // together), where a budget against Phong at highp can be kept.
+            if (!highp) continue;
+            for (const Size& size : sizesOf(scene, config))
+                for (render::BackendKind backend : config.backends) {
+                    if (anyGpu && !render::isGpu(backend)) continue;
+                    for (int budget : config.budgets) {
+                        BenchCell cell{scene, ShadingMode::Phong, tessellation, backend, Precision::Highp,
+                                       Interpolation::Perspective, size,
+                                       scene.lightCounts.empty() ? 1 : scene.lightCounts.front()};
+                        cell.budget = budget;
+                        cells.push_back(cell);
+                    }
+                }
+        }
     }
     return cells;
 }
@@ -158,7 +183,7 @@ RenderSettings cellSettings(const BenchCell& cell, const BenchConfig& config) {
     RenderSettings settings;
     settings.width = cell.size.width;
     settings.height = cell.size.height;
-    settings.mode = cell.mode;
+    settings.mode = cell.mode; // an auto cell: Phong, what its choice is measured against
     settings.precision = cell.precision;
     settings.interpolation = cell.interpolation;
     settings.shininess = config.shininess;

@@ -54,11 +54,16 @@ struct BenchConfig {
     double switchWarmupMs = 200.0;
     int repeats = 3;    // rounds; each cell's frames are measured once per round
     int exactSamples = 4; // the exact image's N x N samples per pixel
+    // `--mode auto`'s error budgets E (docs/auto.md): one auto cell per budget beside the modes,
+    // at highp with perspective interpolation and the scene's first light count, on the GPU
+    // backends (on cpu where the matrix has no GPU backend). Empty: no auto cells.
+    std::vector<int> budgets;
     bool quick = false;
 };
 
-// The matrix: sphere, torus, plane and teapot; all modes; egl, osmesa and cpu;
-// highp and mediump; 400x300, 800x600 and 1920x1080.
+// The matrix: sphere, torus, plane and teapot; all modes and auto at 1, 2, 4 and 8
+// steps; egl, osmesa and cpu; highp and mediump; 400x300, 800x600 and 1920x1080 (the sphere),
+// 800x600 and 1920x1080 (the torus and the teapot), 800x600 (the others).
 BenchConfig fullConfig();
 // A small matrix for tests and a first look, under a minute on two cores.
 BenchConfig quickConfig();
@@ -86,7 +91,10 @@ struct BenchCell {
     Interpolation interpolation = Interpolation::Perspective;
     Size size;
     int lights = 1;
-    std::string label() const; // "sphere:64 phong egl highp 800x600" (+ " 4 lights")
+    int budget = 0; // an auto cell's error budget E in 8-bit steps (mode: Phong, its reference); 0: not auto
+    bool isAuto() const { return budget > 0; }
+    std::string modeName() const; // "flat", "gouraud", "phong" or "auto"
+    std::string label() const;    // "sphere:64 phong egl highp 800x600" (+ " 4 lights"), "sphere:64 auto 2 egl ..."
 };
 
 std::vector<BenchCell> expandMatrix(const BenchConfig& config);

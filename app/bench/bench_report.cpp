@@ -205,7 +205,7 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
     if (errors.empty()) return "";
     std::vector<double> costRatios;
     for (const BenchRow& m : results.rows) {
-        if (m.cell.precision != Precision::Mediump || m.cell.backend == render::BackendKind::Cpu) continue;
+        if (m.cell.precision != Precision::Mediump || m.cell.backend == render::BackendKind::Cpu || m.cell.isAuto()) continue;
         const BenchRow* h = findRow(results, m.cell.scene.name, m.cell.mode, m.cell.tessellation, m.cell.backend,
                                     Precision::Highp, m.cell.size, m.cell.interpolation, m.cell.lights);
         if (h && h->timing.medianMs > 0.0) costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
@@ -341,6 +341,131 @@ std::string lightCost(const BenchResults& results) {
     return text;
 }
 
+// 8. --mode auto (docs/auto.md): every auto cell against its budget of Phong on its own
+// backend; per scene at its largest size and E = 2, the speed-up over Phong, auto's frame
+// against the oracle's, and what was chosen; the prediction's time on the largest mesh.
+std::string autoAgainstPhong(const BenchResults& results) {
+    const BenchConfig& c = results.config;
+    if (c.budgets.empty()) return "";
+    std::size_t cells = 0, within = 0;
+    int largestStep = 0;
+    std::string over;
+    for (const BenchRow& row : results.rows) {
+        if (!row.autoFigures) continue;
+        ++cells;
+        const AutoFigures& a = *row.autoFigures;
+        const double image = static_cast<double>(row.cell.size.width) * row.cell.size.height;
+        largestStep = std::max(largestStep, a.phongLargest);
+        if (a.phongLargest <= row.cell.budget && static_cast<double>(a.phongCoverageMismatch) <= 1e-4 * image) ++within;
+        else
+            over += fmt::format("{}{} ({} steps, {} pixels covered in one only)", over.empty() ? "" : "; ",
+                                row.cell.label(), a.phongLargest, a.phongCoverageMismatch);
+    }
+    if (cells == 0) return "";
+    std::string budgets;
+    for (int e : c.budgets) budgets += fmt::format("{}{}", budgets.empty() ? "" : ", ", e);
+    std::string text = fmt::format(
+        "- **`--mode auto`** (the predicted choice drawn; budgets {} steps; {} cells). Against Phong on the "
+        "same backend, **{} of {} cells are within their budget** (largest step {}{}){}.\n",
+        budgets, cells, within, cells, largestStep, ", pixels covered in only one image at most 0.01%",
+        over.empty() ? "" : fmt::format("; over: {}", over));
+    const render::BackendKind backend = shownBackend(c);
+    const int budget = std::find(c.budgets.begin(), c.budgets.end(), 2) != c.budgets.end() ? 2 : c.budgets.front();
+    for (const BenchScene& scene : c.scenes) {
+        Size largest{};
+        for (Size s : sizesOf(scene, c))
+            if (s.width * s.height > largest.width * largest.height) largest = s;
+        std::vector<double> speedUps, againstOracle;
+        std::string mixes;
+        int allPhong = 0, slower = 0;
+        for (int t : scene.tessellations) {
+            const BenchRow* phong = findRow(results, scene.name, ShadingMode::Phong, t, backend, Precision::Highp, largest,
+                                            Interpolation::Perspective, shownLightCount(scene));
+            const BenchRow* chosen = nullptr;
+            for (const BenchRow& row : results.rows)
+                if (row.autoFigures && row.cell.scene.name == scene.name && row.cell.tessellation == t &&
+                    row.cell.backend == backend && row.cell.budget == budget && row.cell.size.width == largest.width &&
+                    row.cell.size.height == largest.height)
+                    chosen = &row;
+            if (!chosen || !phong || !(chosen->timing.medianMs > 0.0)) continue;
+            const AutoFigures& a = *chosen->autoFigures;
+            speedUps.push_back(phong->timing.medianMs / chosen->timing.medianMs);
+            if (a.oracleTiming.medianMs > 0.0) againstOracle.push_back(chosen->timing.medianMs / a.oracleTiming.medianMs);
+            if (a.mix == "1 phong") ++allPhong;
+            const double spread = std::max(chosen->timing.q3Ms - chosen->timing.q1Ms, phong->timing.q3Ms - phong->timing.q1Ms);
+            if (a.mix != "1 phong" && chosen->timing.medianMs - phong->timing.medianMs > spread) ++slower;
+            mixes += fmt::format("{}{}: {}{}", mixes.empty() ? "" : "; ", t, a.mix,
+                                 a.oracleMix == a.mix ? std::string() : fmt::format(" (oracle {})", a.oracleMix));
+        }
+        if (speedUps.empty()) continue;
+        text += fmt::format(
+            "  - {} at {} ({}), E = {}: auto's median speed-up over Phong across {} tessellations **{:.2f}x** "
+            "(range {:.2f}x to {:.2f}x); its frame takes a median **{:.2f}x** the oracle's (range {:.2f}x to "
+            "{:.2f}x); {} of {} chose Phong throughout (Phong's draws); elsewhere slower than Phong by more than "
+            "the interquartile range in {}. Chosen, by tessellation: {}.\n",
+            scene.name, sizeText(largest), render::toString(backend), budget, speedUps.size(), quantile(speedUps, 0.5),
+            quantile(speedUps, 0.0), quantile(speedUps, 1.0), againstOracle.empty() ? 0.0 : quantile(againstOracle, 0.5),
+            againstOracle.empty() ? 0.0 : quantile(againstOracle, 0.0),
+            againstOracle.empty() ? 0.0 : quantile(againstOracle, 1.0), allPhong, speedUps.size(), slower, mixes);
+    }
+    // The prediction's time where it matters most: the largest mesh, against its Phong frame.
+    const BenchRow* biggest = nullptr;
+    const BenchRow* biggestPhong = nullptr;
+    for (const BenchRow& row : results.rows) {
+        if (!row.autoFigures || row.cell.backend != backend) continue;
+        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong, row.cell.tessellation, backend,
+                                        Precision::Highp, row.cell.size, Interpolation::Perspective, row.cell.lights);
+        if (!phong) continue;
+        if (!biggestPhong || phong->triangles > biggestPhong->triangles ||
+            (phong->triangles == biggestPhong->triangles && row.autoFigures->decideMs > biggest->autoFigures->decideMs)) {
+            biggest = &row;
+            biggestPhong = phong;
+        }
+    }
+    std::vector<double> decideRatios, oracleDecide;
+    for (const BenchRow& row : results.rows)
+        if (row.autoFigures && row.autoFigures->oracleDecideMs > 0.0)
+            oracleDecide.push_back(row.autoFigures->decideMs / row.autoFigures->oracleDecideMs);
+    if (biggest && biggestPhong->timing.medianMs > 0.0)
+        text += fmt::format(
+            "  - The prediction for the largest mesh ({}, {} triangles, {}) took {:.2f} ms, {:.1f}% of its Phong "
+            "frame ({:.2f} ms). Over all auto cells the prediction took a median {:.3f}x the oracle's time to "
+            "decide (the oracle draws and measures images).\n",
+            biggest->cell.label(), biggestPhong->triangles, biggest->autoFigures->mix, biggest->autoFigures->decideMs,
+            100.0 * biggest->autoFigures->decideMs / biggestPhong->timing.medianMs, biggestPhong->timing.medianMs,
+            oracleDecide.empty() ? 0.0 : quantile(oracleDecide, 0.5));
+    return text;
+}
+
+// The auto cells of the shown backend: what was predicted, what the oracle chose, the frames.
+std::string autoTable(const BenchResults& results) {
+    const BenchConfig& c = results.config;
+    std::string text;
+    for (const BenchRow& row : results.rows) {
+        if (!row.autoFigures || row.cell.backend != shownBackend(c)) continue;
+        const AutoFigures& a = *row.autoFigures;
+        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong, row.cell.tessellation,
+                                        row.cell.backend, Precision::Highp, row.cell.size, Interpolation::Perspective,
+                                        row.cell.lights);
+        text += fmt::format("| {} | {} | {} | {} | {} | {} | {:.2f} | {:.3f} | {} | {:.2f} | {} | {} | {:.3f} | {:.2f} | "
+                            "{:.1f} |\n",
+                            row.cell.scene.name, row.cell.tessellation, sizeText(row.cell.size), row.cell.budget, a.mix,
+                            row.triangles, a.bound, row.timing.medianMs,
+                            phong ? fmt::format("{:.3f}", phong->timing.medianMs) : std::string("-"), a.decideMs,
+                            a.phongLargest, a.oracleMix, a.oracleTiming.medianMs,
+                            phong && row.timing.medianMs > 0.0 ? phong->timing.medianMs / row.timing.medianMs : 0.0,
+                            a.oracleDecideMs);
+    }
+    if (text.empty()) return "";
+    return fmt::format("\n### auto ({} highp; the predicted choice, Phong and the oracle's choice, each timed in the "
+                       "same rounds)\n\n",
+                       render::toString(shownBackend(c))) +
+           "| scene | tessellation | size | E | predicted | triangles | bound | frame ms | phong ms | predict ms | "
+           "step from phong | oracle | oracle ms | speed-up | oracle decide ms |\n"
+           "|---|---:|---|---:|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|\n" +
+           text;
+}
+
 std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& c = results.config;
     std::string text = fmt::format("\n### {} ({} {}, {})\n\n", scene.name, render::toString(shownBackend(c)),
@@ -353,7 +478,8 @@ std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
     for (const BenchRow& row : results.rows) {
         if (row.cell.scene.name != scene.name || !isShown(c, row.cell)) continue;
         text += fmt::format("| {} | {} | {} | {} | {:.3f} [{:.3f}, {:.3f}] | {:.1f} | {:.2f} | {:.0f} | {:.0f} | {:.2f} | {:.3f} |\n",
-                            toString(row.cell.mode), row.cell.tessellation,
+                            row.cell.isAuto() ? fmt::format("auto {}", row.cell.budget) : row.cell.modeName(),
+                            row.cell.tessellation,
                             !lights ? std::string(toString(row.cell.interpolation))
                             : scene.interpolationStudy
                                 ? fmt::format("{}, {}", toString(row.cell.interpolation), row.cell.lights)
@@ -373,7 +499,7 @@ const BenchRow* findRow(const BenchResults& results, const std::string& scene, S
                         Interpolation interpolation, int lights) {
     for (const BenchRow& row : results.rows) {
         const BenchCell& c = row.cell;
-        if (c.scene.name == scene && c.mode == mode && c.tessellation == tessellation &&
+        if (!c.isAuto() && c.scene.name == scene && c.mode == mode && c.tessellation == tessellation &&
             c.backend == backend && c.precision == precision && c.size.width == size.width &&
             c.size.height == size.height && c.interpolation == interpolation && c.lights == lights)
             return &row;
@@ -422,6 +548,7 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     text += flatExact(results);
     text += perspectiveDistortion(results);
     text += lightCost(results);
+    text += autoAgainstPhong(results);
     text += "\n## Pictures\n\n";
     text += fmt::format("![Pareto chart: frame time against error]({}/pareto.png)\n\n", links);
     if (sceneNamed(c, "plane")) text += fmt::format("![Perspective distortion by subdivision]({}/perspective.png)\n\n", links);
@@ -430,6 +557,7 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     text += fmt::format("![Contact sheet: renders and error heatmaps, mode by tessellation]({}/contact-sheet.png)\n", links);
     text += "\n## Tables\n";
     for (const BenchScene& scene : c.scenes) text += sceneTable(results, scene);
+    text += autoTable(results);
     return text;
 }
 

@@ -11,8 +11,10 @@
 
 #include <fmt/format.h>
 
+#include "choice/auto_choice.h"
 #include "render/scene_renderer.h"
 #include "scene/procedural_scene.h"
+#include "shading/drawing_choice.h"
 #include "shading/frame.h"
 
 namespace shadelab::bench {
@@ -63,25 +65,50 @@ public:
                 results_.backendDescriptions[render::toString(cell.backend)] = contexts_.get(cell.backend).description();
             renderers[keyOf(cell)] = render::makeSceneRenderer(cell.backend, scene, optionsOf(cell), &contexts_);
         }
+        // Auto cells: the choices, predicted and measured, each with a renderer of its own.
+        std::map<std::size_t, AutoDrawings> autos;
+        for (std::size_t g = 0; g < group_.size(); ++g)
+            if (cells_[group_[g]].isAuto()) {
+                step_(fmt::format("{} (deciding)", cells_[group_[g]].label()));
+                AutoDrawings& a = autos.emplace(g, decide(cells_[group_[g]], scene)).first->second;
+                const BenchCell& cell = cells_[group_[g]];
+                a.predicted = render::makeSceneRenderer(cell.backend, a.predictedScene, optionsOf(cell), &contexts_);
+                a.oracle = render::makeSceneRenderer(cell.backend, a.oracleScene, optionsOf(cell), &contexts_);
+            }
 
-        std::vector<std::vector<std::vector<double>>> rounds(group_.size());
+        std::vector<std::vector<std::vector<double>>> rounds(group_.size()), oracleRounds(group_.size());
         std::vector<double> firstFrameMs(group_.size()), readbackMs(group_.size());
         std::vector<Image> images(group_.size());
+        // What a cell draws: its scene and frame, and (auto) the oracle's beside it.
+        const auto drawn = [&](std::size_t g) -> std::pair<const Scene*, Frame> {
+            const auto it = autos.find(g);
+            if (it != autos.end()) return {&it->second.predictedScene, it->second.predictedFrame};
+            return {&scene, cellFrame(framing_, cells_[group_[g]], config_)};
+        };
+        const auto rendererOf = [&](std::size_t g) -> render::SceneRenderer& {
+            const auto it = autos.find(g);
+            return it != autos.end() ? *it->second.predicted : *renderers[keyOf(cells_[group_[g]])];
+        };
 
         // First frames: a fresh renderer (GPU: compiles its program, uploads the mesh).
         for (std::size_t g = 0; g < group_.size(); ++g) {
             const BenchCell& cell = cells_[group_[g]];
-            const Frame frame = cellFrame(framing_, cell, config_);
+            const auto [cellScene, frame] = drawn(g);
             const auto start = Clock::now();
             {
-                const auto fresh = render::makeSceneRenderer(cell.backend, scene, optionsOf(cell), &contexts_);
+                const auto fresh = render::makeSceneRenderer(cell.backend, *cellScene, optionsOf(cell), &contexts_);
                 images[g] = fresh->render(frame);
             }
             firstFrameMs[g] = millisecondsSince(start);
             if (render::isGpu(cell.backend)) {
-                render::SceneRenderer& renderer = *renderers[keyOf(cell)];
+                render::SceneRenderer& renderer = rendererOf(g);
                 renderer.makeCurrent();
                 for (int i = 0; i < config_.warmup; ++i) renderer.draw(frame);
+                if (autos.count(g)) {
+                    AutoDrawings& a = autos.at(g);
+                    a.oracle->makeCurrent();
+                    for (int i = 0; i < config_.warmup; ++i) a.oracle->draw(a.oracleFrame);
+                }
             }
         }
 
@@ -96,26 +123,11 @@ public:
                     groupSize;
                 const BenchCell& cell = cells_[group_[g]];
                 step_(fmt::format("{} (round {}/{})", cell.label(), round + 1, config_.repeats));
-                const Frame frame = cellFrame(framing_, cell, config_);
-                std::vector<double>& times = rounds[g].emplace_back();
-                render::SceneRenderer& renderer = *renderers[keyOf(cell)];
-                if (render::isGpu(cell.backend)) {
-                    renderer.makeCurrent(); // egl and osmesa alternate
-                    // Untimed: one frame for another cell's framebuffer size; after another
-                    // backend's cells (a cpu cell leaves llvmpipe idle for up to seconds) frames
-                    // for a while: the first egl cell after the cpu ones measured a Phong
-                    // sphere at 4.3 ms against osmesa's 2.5 ms in every round, and 2.9 against
-                    // 2.9 after 200 ms of frames (3 frames were not enough).
-                    const bool switched = previousBackend_ != cell.backend;
-                    const auto warm = Clock::now();
-                    do renderer.draw(frame);
-                    while (switched && millisecondsSince(warm) < config_.switchWarmupMs);
-                    for (int i = 0; i < config_.frames; ++i) {
-                        const auto start = Clock::now();
-                        renderer.draw(frame);
-                        times.push_back(millisecondsSince(start));
-                    }
-                    if (round + 1 == config_.repeats) {
+                const Frame frame = drawn(g).second;
+                render::SceneRenderer& renderer = rendererOf(g);
+                timeFrames(cell, renderer, frame, rounds[g].emplace_back());
+                if (round + 1 == config_.repeats) {
+                    if (render::isGpu(cell.backend)) {
                         std::vector<double> readbacks;
                         for (int i = 0; i < 3; ++i) {
                             const auto start = Clock::now();
@@ -123,22 +135,21 @@ public:
                             readbacks.push_back(millisecondsSince(start));
                         }
                         readbackMs[g] = quantile(readbacks, 0.5);
+                    } else {
+                        images[g] = renderer.readBack(frame);
                     }
-                } else {
-                    for (int i = 0; i < config_.cpuFrames; ++i) {
-                        const auto start = Clock::now();
-                        renderer.draw(frame);
-                        times.push_back(millisecondsSince(start));
-                    }
-                    images[g] = renderer.readBack(frame);
                 }
-                previousBackend_ = cell.backend;
+                // The oracle's choice right after, so both see the same load.
+                if (autos.count(g)) {
+                    AutoDrawings& a = autos.at(g);
+                    timeFrames(cell, *a.oracle, a.oracleFrame, oracleRounds[g].emplace_back());
+                }
             }
 
         for (std::size_t g = 0; g < group_.size(); ++g) {
             BenchRow row;
             row.cell = cells_[group_[g]];
-            row.triangles = scene.triangleCount();
+            row.triangles = drawn(g).first->triangleCount();
             row.timing = summarise(std::move(rounds[g]));
             row.timing.firstFrameMs = firstFrameMs[g];
             row.timing.readbackMedianMs = readbackMs[g];
@@ -147,12 +158,89 @@ public:
                     if (images[g].at(x, y).a > 0) ++row.coveredPixels;
             const ExactImage* exact = results_.exactFor(row.cell);
             row.accuracy = measureAccuracy(images[g], exact->result);
+            if (autos.count(g)) {
+                AutoDrawings& a = autos.at(g);
+                a.figures.oracleTiming = summarise(std::move(oracleRounds[g]));
+                // Against Phong on the same backend: what the budget promises.
+                const Image phong = renderers[keyOf(row.cell)]->render(cellFrame(framing_, row.cell, config_));
+                for (int y = 0; y < phong.height(); ++y)
+                    for (int x = 0; x < phong.width(); ++x) {
+                        const Rgba8 p = phong.at(x, y), q = images[g].at(x, y);
+                        if ((p.a > 0) != (q.a > 0)) ++a.figures.phongCoverageMismatch;
+                        else if (p.a > 0)
+                            a.figures.phongLargest = std::max({a.figures.phongLargest, std::abs(p.r - q.r),
+                                                               std::abs(p.g - q.g), std::abs(p.b - q.b)});
+                    }
+                row.autoFigures = std::move(a.figures);
+            }
             if (keepsImage(config_, row.cell)) results_.images[results_.rows.size()] = std::move(images[g]);
             results_.rows.push_back(std::move(row));
         }
     }
 
 private:
+    struct AutoDrawings {
+        Scene predictedScene, oracleScene;
+        Frame predictedFrame, oracleFrame;
+        std::unique_ptr<render::SceneRenderer> predicted, oracle;
+        AutoFigures figures;
+    };
+
+    // The predicted choice (what `--mode auto` draws) and the oracle's, each timed.
+    AutoDrawings decide(const BenchCell& cell, const Scene& scene) {
+        AutoDrawings a;
+        const Frame phongFrame = cellFrame(framing_, cell, config_);
+        const choice::CostModel cost = choice::measuredCostModel(render::toString(cell.backend));
+        auto start = Clock::now();
+        const choice::AutoDecision predicted = choice::predictDrawings(scene, phongFrame, cell.budget, cost);
+        a.figures.decideMs = millisecondsSince(start);
+        const render::BackendOptions options = optionsOf(cell);
+        const choice::DrawScene draw = [&](const Scene& s, const Frame& f) {
+            return render::makeSceneRenderer(cell.backend, s, options, &contexts_)->render(f);
+        };
+        start = Clock::now();
+        const choice::AutoDecision oracle = choice::chooseDrawings(scene, phongFrame, cell.budget, cost, draw);
+        a.figures.oracleDecideMs = millisecondsSince(start);
+        a.predictedFrame = a.oracleFrame = phongFrame;
+        a.predictedScene = withChoices(scene, a.predictedFrame, predicted.choices());
+        a.oracleScene = withChoices(scene, a.oracleFrame, oracle.choices());
+        a.figures.mix = predicted.mix();
+        for (const choice::PrimitiveDecision& p : predicted.primitives)
+            a.figures.bound = std::max(a.figures.bound, p.choice().bound);
+        a.figures.oracleMix = oracle.mix();
+        a.figures.oracleTriangles = a.oracleScene.triangleCount();
+        return a; // its renderers are made where it stays (they keep a reference to the scenes)
+    }
+
+    // One cell's timed frames of a round.
+    void timeFrames(const BenchCell& cell, render::SceneRenderer& renderer, const Frame& frame,
+                    std::vector<double>& times) {
+        if (render::isGpu(cell.backend)) {
+            renderer.makeCurrent(); // egl and osmesa alternate
+            // Untimed: one frame for another cell's framebuffer size; after another backend's
+            // cells (a cpu cell leaves llvmpipe idle for up to seconds) frames for a while: the
+            // first egl cell after the cpu ones measured a Phong sphere at 4.3 ms against
+            // osmesa's 2.5 ms in every round, and 2.9 against 2.9 after 200 ms of frames (3
+            // frames were not enough).
+            const bool switched = previousBackend_ != cell.backend;
+            const auto warm = Clock::now();
+            do renderer.draw(frame);
+            while (switched && millisecondsSince(warm) < config_.switchWarmupMs);
+            for (int i = 0; i < config_.frames; ++i) {
+                const auto start = Clock::now();
+                renderer.draw(frame);
+                times.push_back(millisecondsSince(start));
+            }
+        } else {
+            for (int i = 0; i < config_.cpuFrames; ++i) {
+                const auto start = Clock::now();
+                renderer.draw(frame);
+                times.push_back(millisecondsSince(start));
+            }
+        }
+        previousBackend_ = cell.backend;
+    }
+
     using RendererKey = std::pair<render::BackendKind, ref::RefPrecision>;
     static RendererKey keyOf(const BenchCell& cell) {
         return {cell.backend, render::isGpu(cell.backend) ? ref::RefPrecision::Double : optionsOf(cell).reference.precision};
@@ -242,7 +330,7 @@ int shownLightCount(const BenchScene& scene) {
 }
 
 bool keepsImage(const BenchConfig& config, const BenchCell& cell) {
-    return !config.scenes.empty() && cell.scene.name == config.scenes.front().name &&
+    return !cell.isAuto() && !config.scenes.empty() && cell.scene.name == config.scenes.front().name &&
            isShown(config, cell) && cell.interpolation == Interpolation::Perspective &&
            cell.lights == shownLightCount(cell.scene);
 }

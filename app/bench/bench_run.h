@@ -3,6 +3,7 @@
 // the exact image of its scene.
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,12 +23,28 @@ struct Timing {
                                    // framebuffer, draw, readback (cpu: the first render)
 };
 
+// An auto cell's decision and what it is held to (docs/auto.md): the predicted choice (the
+// cell's timing is its frames), the oracle's choice for the same scene, size and budget (timed
+// beside it), and the predicted image against Phong on the same backend.
+struct AutoFigures {
+    std::string mix;              // "1 gouraud x8"
+    double bound = 0.0;           // the largest predicted bound of the chosen drawings, steps
+    double decideMs = 0.0;        // the prediction's wall time
+    int phongLargest = 0;         // largest step from Phong on the same backend, pixels both cover
+    std::size_t phongCoverageMismatch = 0; // pixels covered in only one of the two
+    std::string oracleMix;
+    std::size_t oracleTriangles = 0;
+    double oracleDecideMs = 0.0;  // the oracle's wall time (its images drawn and measured)
+    Timing oracleTiming;          // the oracle's choice, drawn like the cell
+};
+
 struct BenchRow {
     BenchCell cell;
-    std::size_t triangles = 0;
+    std::size_t triangles = 0; // drawn (an auto cell: its choice's)
     std::size_t coveredPixels = 0; // alpha > 0 in the image: the fragments that land
     Timing timing;
     Accuracy accuracy;
+    std::optional<AutoFigures> autoFigures; // auto cells only
     double trianglesPerSecond() const;
     double fragmentsPerSecond() const;
 };

@@ -1,6 +1,7 @@
 #include "bench/bench_table.h"
 
 #include <algorithm>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -26,6 +27,24 @@ template <typename T> T as(const json* value, const ColumnReader& reader) {
 // Reads a column straight into a member of the row.
 #define SHADELAB_READ(member, type) [](BenchRow& r, const json* v, const ColumnReader& c) { r.member = as<type>(v, c); }
 
+// An auto cell's figure (empty for the other cells), and its reader: a member of AutoFigures,
+// read where the row is an auto cell (its budget is read before).
+template <typename F> CellValue autoValue(const BenchRow& r, F get) {
+    if (!r.autoFigures) return std::monostate{};
+    return get(*r.autoFigures);
+}
+#define SHADELAB_AUTO(member, cast)                                                                            \
+    [](const BenchRow& r) { return autoValue(r, [](const AutoFigures& a) -> CellValue { return cast(a.member); }); }, \
+        [](BenchRow& r, const json* v, const ColumnReader& c) {                                                \
+            if (!r.cell.isAuto()) return;                                                                     \
+            if (!r.autoFigures) r.autoFigures.emplace();                                                      \
+            r.autoFigures->member = as<decltype(AutoFigures{}.member)>(v, c);                                  \
+        }
+std::string asText(const std::string& s) { return s; }
+long long asInteger(std::size_t n) { return static_cast<long long>(n); }
+long long asInt(int n) { return n; }
+double asReal(double x) { return x; }
+
 } // namespace
 
 const std::vector<Column>& benchColumns() {
@@ -38,8 +57,13 @@ const std::vector<Column>& benchColumns() {
              if (scene == c.config.scenes.end()) throw Error("{}: scene '{}' is not in config.scenes", c.where, name);
              r.cell.scene = *scene;
          }},
-        {"mode", "flat, gouraud or phong", [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.mode)); },
-         [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.mode = parseMode(as<std::string>(v, c), c.where); }},
+        {"mode", "flat, gouraud, phong, or auto (--mode auto's choice, the budget column's E)",
+         [](const BenchRow& r) -> CellValue { return r.cell.modeName(); },
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             const std::string mode = as<std::string>(v, c);
+             r.cell.mode = mode == "auto" ? ShadingMode::Phong : parseMode(mode, c.where);
+             r.cell.budget = mode == "auto" ? -1 : 0; // the budget column says which
+         }},
         {"tessellation", "segments around (sphere, torus), quads per side (plane, teapot patch)",
          [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.tessellation); },
          SHADELAB_READ(cell.tessellation, int)},
@@ -60,6 +84,16 @@ const std::vector<Column>& benchColumns() {
          [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.lights); },
          // Files written before the lights study have no "lights": one light.
          [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.lights = v ? as<int>(v, c) : 1; }},
+        {"budget", "auto: the error budget E, 8-bit steps from Phong on the same backend (empty: not auto)",
+         [](const BenchRow& r) -> CellValue {
+             return r.cell.isAuto() ? CellValue(static_cast<long long>(r.cell.budget)) : CellValue(std::monostate{});
+         },
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             if (r.cell.budget == 0) return; // not auto
+             r.cell.budget = as<int>(v, c);
+             if (r.cell.budget < 1 || r.cell.budget > 255) throw Error("{}: \"budget\" {} is not 1 to 255", c.where, r.cell.budget);
+             r.autoFigures.emplace();
+         }},
         {"width", "image width", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.width); },
          SHADELAB_READ(cell.size.width, int)},
         {"height", "image height", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.height); },
@@ -127,10 +161,28 @@ const std::vector<Column>& benchColumns() {
         {"footprint_pixels", "pixels the exact image or the render covers",
          [](const BenchRow& r) { return integer(r.accuracy.footprintPixels); },
          SHADELAB_READ(accuracy.footprintPixels, std::size_t)},
+        // Auto cells (docs/auto.md): the prediction, and the oracle's choice timed beside it.
+        {"auto_mix", "auto: the predicted choice (\"1 gouraud x8\"), what the cell draws", SHADELAB_AUTO(mix, asText)},
+        {"auto_bound", "auto: the largest a priori bound of the chosen drawings, steps", SHADELAB_AUTO(bound, asReal)},
+        {"decide_ms", "auto: the prediction's wall time", SHADELAB_AUTO(decideMs, asReal)},
+        {"phong_max_error", "auto: largest step from Phong on the same backend, pixels both cover (<= budget)",
+         SHADELAB_AUTO(phongLargest, asInt)},
+        {"phong_coverage_mismatch_pixels", "auto: pixels covered in only one of the cell and Phong",
+         SHADELAB_AUTO(phongCoverageMismatch, asInteger)},
+        {"oracle_mix", "auto: the oracle's choice (drawn and measured) for the same scene, size and budget",
+         SHADELAB_AUTO(oracleMix, asText)},
+        {"oracle_triangles", "auto: triangles the oracle's choice draws", SHADELAB_AUTO(oracleTriangles, asInteger)},
+        {"oracle_decide_ms", "auto: the oracle's wall time (its images drawn and measured)",
+         SHADELAB_AUTO(oracleDecideMs, asReal)},
+        {"oracle_frame_ms_median", "auto: median frame time of the oracle's choice, timed with the cell",
+         SHADELAB_AUTO(oracleTiming.medianMs, asReal)},
+        {"oracle_frame_ms_q1", "auto: its first quartile", SHADELAB_AUTO(oracleTiming.q1Ms, asReal)},
+        {"oracle_frame_ms_q3", "auto: its third quartile", SHADELAB_AUTO(oracleTiming.q3Ms, asReal)},
     };
     return columns;
 }
 #undef SHADELAB_READ
+#undef SHADELAB_AUTO
 
 std::string csvText(const BenchResults& results) {
     std::string text;
@@ -141,8 +193,16 @@ std::string csvText(const BenchResults& results) {
         for (std::size_t c = 0; c < columns.size(); ++c) {
             if (c) text += ',';
             const CellValue value = columns[c].value(row);
-            if (const auto* s = std::get_if<std::string>(&value)) text += *s; // no commas in names
-            else if (const auto* i = std::get_if<long long>(&value)) text += std::to_string(*i);
+            if (std::holds_alternative<std::monostate>(value)) continue; // empty
+            if (const auto* s = std::get_if<std::string>(&value)) {
+                // RFC 4180: a field with a comma or a quote is quoted, its quotes doubled.
+                if (s->find_first_of(",\"") == std::string::npos) text += *s;
+                else {
+                    text += '"';
+                    for (char ch : *s) text += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+                    text += '"';
+                }
+            } else if (const auto* i = std::get_if<long long>(&value)) text += std::to_string(*i);
             else text += fmt::format("{:.6g}", std::get<double>(value));
         }
         text += '\n';
@@ -171,6 +231,7 @@ nlohmann::json jsonDocument(const BenchResults& results) {
     for (render::BackendKind backend : config.backends) backends.push_back(render::toString(backend));
     for (Precision precision : config.precisions) precisions.push_back(toString(precision));
     document["config"] = {{"quick", config.quick},        {"scenes", scenes},
+                          {"budgets", config.budgets},
                           {"modes", modes},               {"backends", backends},
                           {"precisions", precisions},     {"sizes", sizes},
                           {"shininess", config.shininess}, {"frames", config.frames},
@@ -195,7 +256,12 @@ nlohmann::json jsonDocument(const BenchResults& results) {
     for (const BenchRow& row : results.rows) {
         json object = json::object();
         for (const Column& column : benchColumns())
-            std::visit([&](const auto& v) { object[column.name] = v; }, column.value(row));
+            std::visit(
+                [&](const auto& v) {
+                    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::monostate>) object[column.name] = nullptr;
+                    else object[column.name] = v;
+                },
+                column.value(row));
         rows.push_back(std::move(object));
     }
     document["rows"] = std::move(rows);
@@ -262,6 +328,8 @@ BenchResults resultsFromJson(const json& document) {
         std::sort(scene.lightCounts.begin(), scene.lightCounts.end()); // BenchScene keeps them ascending
         config.scenes.push_back(std::move(scene));
     }
+    // Files written before auto cells have no "budgets".
+    if (config_.contains("budgets")) config.budgets = field<std::vector<int>>(config_, "budgets", "config");
     const bool listed = config_.contains("modes");
     if (listed) {
         for (const std::string& m : field<std::vector<std::string>>(config_, "modes", "config"))

@@ -92,7 +92,7 @@ CostModelFit fitCostModel(const BenchResults& results, render::BackendKind backe
     for (const BenchRow& row : results.rows) {
         const BenchCell& c = row.cell;
         if (c.backend != backend || c.precision != Precision::Highp || c.interpolation != Interpolation::Perspective ||
-            c.lights != 1 || !(row.timing.medianMs > 0.0) || !std::isfinite(row.timing.medianMs))
+            c.lights != 1 || c.isAuto() || !(row.timing.medianMs > 0.0) || !std::isfinite(row.timing.medianMs))
             continue;
         Sample s{{}, row.timing.medianMs, c.mode};
         s.x[0] = 1.0;

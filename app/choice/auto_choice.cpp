@@ -65,6 +65,19 @@ std::vector<DrawingChoice> AutoDecision::choices() const {
     return out;
 }
 
+std::string AutoDecision::mix() const {
+    std::vector<std::pair<std::string, int>> counts;
+    for (const PrimitiveDecision& p : primitives) {
+        const std::string name = p.choice().name();
+        auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == name; });
+        if (it == counts.end()) counts.emplace_back(name, 1);
+        else ++it->second;
+    }
+    std::string text;
+    for (const auto& [name, count] : counts) text += fmt::format("{}{} {}", text.empty() ? "" : ", ", count, name);
+    return text;
+}
+
 double AutoDecision::costMs() const {
     double sum = 0.0;
     for (const PrimitiveDecision& p : primitives) sum += p.choice().costMs;
@@ -109,6 +122,7 @@ AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int bu
                              const PredictOptions& options) {
     Frame frame;
     AutoDecision decision = startDecision(scene, phongFrame, budget, frame);
+    decision.predicted = true;
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
         PrimitiveDecision& p = decision.primitives[i];
         p.largest = -1;

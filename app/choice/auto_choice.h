@@ -41,8 +41,11 @@ struct AutoDecision {
     // primitives (a primitive counts only those the Phong image gave it).
     std::size_t coveredInOneOnly = 0;
     int imagesDrawn = 0; // images drawn to decide, the Phong reference included (0: predicted, or E = 0)
+    bool predicted = false; // by the a priori bound (predictDrawings), not by drawing
+    double decideMs = 0.0;  // wall time taken to decide, measured by the caller (0: not measured)
 
     std::vector<DrawingChoice> choices() const;
+    std::string mix() const;    // "2 phong, 5 gouraud x4, 1 flat": the choices by how many primitives took each
     double costMs() const;      // the chosen drawings' cost
     double phongCostMs() const; // every primitive in Phong
 };

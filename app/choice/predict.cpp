@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 
 #include "core/error.h"
 #include "scene/normals.h"
@@ -37,7 +39,20 @@ dvec3 closestPoint(const dvec3& q, const dvec3& a, const dvec3& b, const dvec3& 
     return a + ab * (vb * denominator) + ac * (vc * denominator);
 }
 
-double distanceToTriangle(const dvec3& q, const dvec3 t[3]) { return glm::length(q - closestPoint(q, t[0], t[1], t[2])); }
+double distanceToSegment(const dvec3& q, const dvec3& a, const dvec3& b) {
+    const dvec3 ab = b - a;
+    const double length2 = glm::dot(ab, ab);
+    const double s = length2 > 0.0 ? std::clamp(glm::dot(q - a, ab) / length2, 0.0, 1.0) : 0.0;
+    return glm::length(q - (a + ab * s));
+}
+
+// Ericson's closest point divides by the triangle's area: where the corners are collinear or
+// equal (two pieces' corners with the same normal) it is the nearest of the three edges.
+double distanceToTriangle(const dvec3& q, const dvec3 t[3]) {
+    const double d = glm::length(q - closestPoint(q, t[0], t[1], t[2]));
+    if (std::isfinite(d)) return d;
+    return std::min({distanceToSegment(q, t[0], t[1]), distanceToSegment(q, t[1], t[2]), distanceToSegment(q, t[2], t[0])});
+}
 
 // max over the triangle of sum_i b_i |x - x_i|^2 = R^2 - |x - centre|^2: R^2 when the
 // circumcentre is inside (not obtuse), else (longest edge / 2)^2, reached at its midpoint.
@@ -107,8 +122,8 @@ struct TriangleEye {
     dvec3 u[3];
 };
 
-double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, double errorSlope) {
-    constexpr double kMaxPixels = 4096.0; // beyond: the sampled bound stands
+// kUnbounded where the triangle's box on screen has more than `maxPixels` pixels.
+double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, double errorSlope, double maxPixels) {
     dvec2 s[3];
     double w[3];
     for (int i = 0; i < 3; ++i) {
@@ -124,7 +139,7 @@ double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, 
     const double y0 = std::max(0.0, std::floor(std::min({s[0].y, s[1].y, s[2].y}) - 1.0));
     const double y1 = std::min(double(frame.height), std::ceil(std::max({s[0].y, s[1].y, s[2].y}) + 1.0));
     if (x1 <= x0 || y1 <= y0) return 0.0; // off screen
-    if ((x1 - x0) * (y1 - y0) > kMaxPixels) return kUnbounded;
+    if ((x1 - x0) * (y1 - y0) > maxPixels) return kUnbounded;
     double longestPixels = 0.0, longestEye = 0.0;
     for (int i = 0; i < 3; ++i) {
         longestPixels = std::max(longestPixels, glm::length(s[(i + 1) % 3] - s[i]));
@@ -159,7 +174,11 @@ double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, 
     return steps * largest + errorSlope * pixelEye / 16.0;
 }
 
-TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, const Frame& frame, double texel) {
+constexpr double kTinyPixels = 48.0;  // fewer pixel centres than kSampleGrid's 45 nodes, about
+constexpr double kMaxPixels = 4096.0; // beyond: the sampled bound stands
+
+TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, const Frame& frame, double texel,
+                            double enough) {
     TriangleBound b;
     const double rho2 = rhoSquared(t.p);
     b.rho = std::sqrt(rho2);
@@ -220,10 +239,10 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
         }
         const double specular = steps * maxComponent(light.specular);
         if (!(specular > 0.0)) continue;
-        if (frame.specularGuard) {
-            if (!(dHigh > 0.0)) continue;            // light behind throughout: no specular
-            if (!(dLow > 0.0)) return unbounded(); // the guard cuts the highlight off inside
-        }
+        if (frame.specularGuard && !(dHigh > 0.0)) continue; // light behind throughout: no specular
+        // The guard cuts the highlight off inside the triangle: a step no interpolation follows,
+        // bounded only by the term's range (both drawings stay between 0 and its largest value).
+        const bool guardCuts = frame.specularGuard && !(dLow > 0.0);
         if (shininess < 1.0) return unbounded(); // pow(t, a < 1): unbounded slope at t = 0
         // R = w / |w|, w = reflect(-L, N) = 2 d N - L; |w|^2 = 1 - 4 d^2 (1 - |N|^2).
         const double dAbs = std::min(nMax, std::max(std::abs(dLow), std::abs(dHigh)));
@@ -268,6 +287,12 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
         const double closest = std::max(0.0, apart - spreadV - rateR * toCorner);
         const double tHigh = std::min({1.0, std::cos(std::min(closest, 3.14159)), tCorners + 0.5 * curveT * rho2});
         if (!(tHigh > 0.0)) continue; // R.V <= 0 throughout: no specular in the triangle
+        if (guardCuts) {
+            b.specular.range += specular * std::pow(tHigh, shininess);
+            b.specular.smooth = kUnbounded; // at() gives the range
+            lipschitz = kUnbounded;
+            continue;
+        }
         const double rateS = shininess * std::pow(tHigh, shininess - 1.0) * turn;
         lipschitz += specular * rateS;
         b.specular.range += specular * std::pow(tHigh, shininess);
@@ -284,8 +309,8 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     const dvec3 phong = phongLightWeighting(centroid, normalAtCentroid, frame);
     const dvec3 flat = phongLightWeighting(centroid, faceNormalEye, frame);
     const dvec3 gap = glm::abs(phong - flat); // the texel and the clamp to 1 only shrink it
-    b.flat = steps * std::max({gap.x, gap.y, gap.z}) +
-             std::min(lipschitz * toCorner, b.diffuse.range + b.specular.range);
+    const double ranges = b.diffuse.range + b.specular.range;
+    b.flat = steps * std::max({gap.x, gap.y, gap.z}) + (std::isfinite(lipschitz) ? std::min(lipschitz * toCorner, ranges) : ranges);
 
     // Gouraud on the triangle as it is. F - I F is F minus a linear function, so its own
     // interpolation error on each triangle of a k x k grid is F's there: at most the bound for
@@ -297,8 +322,12 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     const double longest = std::max({glm::length(t.p[1] - t.p[0]), glm::length(t.p[2] - t.p[1]),
                                      glm::length(t.p[0] - t.p[2])});
     const double flatRemainder = lipschitz * longest / kSampleGrid;
-    const bool sampleGouraud = std::isfinite(b.own) && b.own > 0.25 && remainder < b.own;
-    const bool sampleFlat = std::isfinite(b.flat) && b.flat > 0.25 && flatRemainder < b.flat;
+    // A triangle a few pixels large (a refined piece) has fewer pixel centres than grid nodes:
+    // its pixel centres first (below), the grid only if they do not settle it.
+    const bool tiny = std::isfinite(b.own) && std::isfinite(lipschitz) && b.own > std::max(0.5, enough);
+    if (tiny) b.own = std::min(b.own, pixelCentreBound(t, frame, steps, 2.0 * lipschitz, kTinyPixels));
+    const bool sampleGouraud = std::isfinite(b.own) && b.own > std::max(0.25, enough) && remainder < b.own;
+    const bool sampleFlat = std::isfinite(b.flat) && b.flat > std::max(0.25, enough) && flatRemainder < b.flat;
     if (sampleGouraud || sampleFlat) {
         dvec3 corner[3];
         for (int i = 0; i < 3; ++i) corner[i] = phongLightWeighting(t.p[i], t.u[i], frame);
@@ -322,14 +351,26 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     // the error at every pixel centre it can cover, a closed test with 1/64 pixel to spare for
     // the rasteriser's snapped vertices, at the perspective-correct barycentrics GL uses, plus
     // the error's slope over 1/16 pixel for the difference in its arithmetic.
-    if (std::isfinite(b.own) && b.own > 0.5) b.own = std::min(b.own, pixelCentreBound(t, frame, steps, 2.0 * lipschitz));
+    if (std::isfinite(b.own) && std::isfinite(lipschitz) && b.own > std::max(0.5, enough))
+        b.own = std::min(b.own, pixelCentreBound(t, frame, steps, 2.0 * lipschitz, kMaxPixels));
     return b;
 }
 
 } // namespace
 
-std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
-                                          const Frame& frame, const PredictOptions& options) {
+namespace {
+
+// A refined piece lies inside its parent, under the same interpolated normal field, so the
+// parent's derivative bounds hold on it: its Gouraud bound is at most the parent's terms at the
+// piece's own rho. Only pieces that this does not settle are bounded themselves.
+struct Parents {
+    const std::vector<TriangleBound>* bounds = nullptr;
+    const std::vector<std::uint32_t>* ofPiece = nullptr;
+};
+
+std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const Instance& instance,
+                                     const Frame& frame, const PredictOptions& options, double enough,
+                                     const Parents& parents) {
     if (mesh.normals.size() != mesh.positions.size())
         throw Error("{}: predicting needs a normal per vertex", mesh.name);
     const InstanceMatrices m = instanceMatrices(frame, instance);
@@ -339,22 +380,63 @@ std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, 
     Frame lit = frame;
     if (options.ignoreShininess) lit.shininess = 2.0f;
     std::vector<TriangleBound> bounds(mesh.triangleCount());
-    for (std::size_t t = 0; t < bounds.size(); ++t) {
-        TriangleEye e;
-        dvec3 model[3];
-        for (int i = 0; i < 3; ++i) {
-            const std::uint32_t v = mesh.indices[3 * t + i];
-            model[i] = dvec3(mesh.positions[v]);
-            e.p[i] = dvec3(m.eyeFromModel * dvec4(model[i], 1.0));
-            e.u[i] = cornerNormal(mesh, v, m.normalEyeFromModel);
+    const auto range = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t) {
+            TriangleEye e;
+            dvec3 model[3];
+            for (int i = 0; i < 3; ++i) {
+                const std::uint32_t v = mesh.indices[3 * t + i];
+                model[i] = dvec3(mesh.positions[v]);
+                e.p[i] = dvec3(m.eyeFromModel * dvec4(model[i], 1.0));
+                e.u[i] = cornerNormal(mesh, v, m.normalEyeFromModel);
+            }
+            if (parents.bounds) {
+                const TriangleBound& parent = (*parents.bounds)[(*parents.ofPiece)[t]];
+                const double inherited = parent.gouraud(std::sqrt(rhoSquared(e.p)));
+                if (inherited < enough) {
+                    bounds[t].rho = std::sqrt(rhoSquared(e.p));
+                    bounds[t].own = inherited;
+                    bounds[t].flat = kUnbounded; // not asked of a piece
+                    continue;
+                }
+            }
+            // flat.vert's face normal: normalize(uNMatrix normalize(cross(b - a, c - a))).
+            const dvec3 faceModel = glm::cross(model[1] - model[0], model[2] - model[0]);
+            const dvec3 faceEye = m.normalEyeFromModel * faceModel;
+            const double length = glm::length(faceEye);
+            bounds[t] = boundTriangle(e, length > 0.0 ? faceEye / length : dvec3(0.0), lit, texel, enough);
         }
-        // flat.vert's face normal: normalize(uNMatrix normalize(cross(b - a, c - a))).
-        const dvec3 faceModel = glm::cross(model[1] - model[0], model[2] - model[0]);
-        const dvec3 faceEye = m.normalEyeFromModel * faceModel;
-        const double length = glm::length(faceEye);
-        bounds[t] = boundTriangle(e, length > 0.0 ? faceEye / length : dvec3(0.0), lit, texel);
+    };
+    // Two halves on two threads when there is enough to share (each triangle is independent).
+    const std::size_t n = bounds.size();
+    if (n < 2048 || std::thread::hardware_concurrency() < 2) {
+        range(0, n);
+    } else {
+        std::exception_ptr failure;
+        std::thread other([&] {
+            try {
+                range(n / 2, n);
+            } catch (...) {
+                failure = std::current_exception();
+            }
+        });
+        try {
+            range(0, n / 2);
+        } catch (...) {
+            other.join();
+            throw;
+        }
+        other.join();
+        if (failure) std::rethrow_exception(failure);
     }
     return bounds;
+}
+
+} // namespace
+
+std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
+                                          const Frame& frame, const PredictOptions& options, double enough) {
+    return boundEach(scene, mesh, instance, frame, options, enough, {});
 }
 
 std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
@@ -380,18 +462,67 @@ std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance
     return static_cast<std::size_t>(std::min(area, image));
 }
 
+namespace {
+// The pixels of the primitive's bounding box on screen (its eight corners' window rectangle,
+// clipped to the image; the whole image where a corner is behind the eye): at least what it
+// can cover, in one pass over the positions.
+std::size_t boxPixels(const Mesh& mesh, const Instance& instance, const Frame& frame) {
+    const std::size_t image = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+    if (mesh.positions.empty()) return 0;
+    dvec3 low(mesh.positions[0]), high(mesh.positions[0]);
+    for (const vec3& p : mesh.positions) {
+        low = glm::min(low, dvec3(p));
+        high = glm::max(high, dvec3(p));
+    }
+    const dmat4 clipFromModel = frame.clipFromEye * instanceMatrices(frame, instance).eyeFromModel;
+    dvec2 lo(kUnbounded), hi(-kUnbounded);
+    for (int corner = 0; corner < 8; ++corner) {
+        const dvec3 p((corner & 1) ? high.x : low.x, (corner & 2) ? high.y : low.y, (corner & 4) ? high.z : low.z);
+        const dvec4 clip = clipFromModel * dvec4(p, 1.0);
+        if (!(clip.w > 0.0)) return image;
+        const dvec2 s((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
+        lo = glm::min(lo, s);
+        hi = glm::max(hi, s);
+    }
+    const double w = std::clamp(std::ceil(hi.x) + 1.0, 0.0, double(frame.width)) - std::clamp(std::floor(lo.x) - 1.0, 0.0, double(frame.width));
+    const double h = std::clamp(std::ceil(hi.y) + 1.0, 0.0, double(frame.height)) - std::clamp(std::floor(lo.y) - 1.0, 0.0, double(frame.height));
+    return static_cast<std::size_t>(std::max(0.0, w) * std::max(0.0, h));
+}
+} // namespace
+
 Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const Frame& phongFrame, int budget,
                           const CostModel& cost, const PredictOptions& options) {
     const Instance& instance = scene.instances.at(instanceIndex);
     const Mesh& given = scene.meshes.at(instance.mesh);
-    const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
-    const std::vector<TriangleBound> bounds = boundTriangles(scene, mesh, instance, phongFrame, options);
+    const std::size_t triangles = given.triangleCount();
     Prediction p;
-    p.pixels = predictedPixels(scene, mesh, instance, phongFrame);
+    Candidate phong;
+    phong.drawing = {ShadingMode::Phong, {}};
+    phong.triangles = triangles;
+    phong.largest = -1;
+    phong.bound = 0.0;
+    phong.withinBudget = true;
+    // Where flat and Gouraud, with the mesh's own triangles, cost more than Phong at every
+    // pixel count the primitive can cover (its bounding box on screen), Phong is the choice
+    // and there is nothing to bound: a fine mesh, whose vertices cost more than Phong's
+    // fragments save (sphere:1024 at 800x600: Gouraud 83 ms, Phong 68 ms in the bench).
+    const std::size_t most = boxPixels(given, instance, phongFrame);
+    const auto cheaperSomewhere = [&](const DrawCost& c) { // costs are linear: check both ends
+        return c.ms(triangles, 0) < cost.phong.ms(triangles, 0) || c.ms(triangles, most) < cost.phong.ms(triangles, most);
+    };
+    if (!cheaperSomewhere(cost.flat) && !cheaperSomewhere(cost.gouraud)) {
+        p.pixels = most;
+        phong.costMs = cost.phong.ms(triangles, most);
+        p.candidates = {phong};
+        return p;
+    }
+    const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
     // Within budget: bound < E (then rounding keeps every pixel within E), less 1/64 step for
-    // the GPU's float arithmetic.
+    // the GPU's float arithmetic. A triangle's bound is tightened (sampled) only where the
+    // analytic one is not already within.
     const double within = budget - 1.0 / 64.0;
-    const std::size_t triangles = mesh.triangleCount();
+    const std::vector<TriangleBound> bounds = boundTriangles(scene, mesh, instance, phongFrame, options, within);
+    p.pixels = predictedPixels(scene, mesh, instance, phongFrame);
     const auto add = [&](DrawingChoice drawing, std::size_t count, double bound) {
         Candidate c;
         c.drawing = std::move(drawing);
@@ -409,13 +540,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     }
     add({ShadingMode::Flat, {}}, triangles, flatBound);
     add({ShadingMode::Gouraud, {}}, triangles, gouraudBound);
-    Candidate phong;
-    phong.drawing = {ShadingMode::Phong, {}};
-    phong.triangles = triangles;
-    phong.largest = -1;
-    phong.bound = 0.0;
     phong.costMs = cost.ms(ShadingMode::Phong, triangles, p.pixels);
-    phong.withinBudget = true;
 
     // Refined Gouraud: each triangle cut so that its pieces' bound is within budget, if that
     // can cost less than the cheapest drawing within budget so far.
@@ -423,33 +548,45 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     for (const Candidate& c : p.candidates)
         if (c.withinBudget) bestMs = std::min(bestMs, c.costMs);
     if (budget > 0 && !p.candidates[1].withinBudget && cost.gouraud.ms(triangles, p.pixels) < bestMs) {
-        // From the mesh as it is, the triangles with a piece over budget are cut twice as finely,
-        // as the oracle does, but judged by their pieces' own bounds instead of by drawing.
+        // From the mesh as it is, each triangle over budget is cut by the factor its bound asks
+        // for: Gouraud's error shrinks with the square of the pieces' size where the lighting is
+        // smooth (linearly across a kink, which the next round catches), so a bound b wants the
+        // level times sqrt(b / target), with a margin; at least 1.25 times (a level more), at
+        // most 4 times a round, 2 times where the bound is infinite. The oracle doubles; the
+        // finer steps keep a neighbour, whose shared edges follow the finer side, from being cut
+        // further than it needs.
+        const double target = 0.85 * within;
+        const auto finerLevel = [&](int level, double b) {
+            const double factor = std::isfinite(b) ? std::clamp(std::sqrt(b / target), 1.25, 4.0) : 2.0;
+            return std::min(kMaxSubdivisionLevel,
+                            std::max(level + 1, static_cast<int>(std::ceil(level * factor))));
+        };
         std::vector<int> levels(triangles, 1);
         bool feasible = true;
-        std::size_t estimate = triangles;
-        for (std::size_t t = 0; t < triangles; ++t)
-            if (!(bounds[t].own < within)) {
-                levels[t] = 2;
-                estimate += 3;
-            }
+        std::size_t estimate = 0;
+        for (std::size_t t = 0; t < triangles; ++t) {
+            if (!(bounds[t].own < within)) levels[t] = finerLevel(1, bounds[t].own);
+            estimate += static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
+        }
         // The pieces of the cut mesh are triangles Gouraud draws: each gets its own bound (its
         // corners carry Phong's interpolated normals), tighter than its parent's; a parent with
         // a piece over budget is cut more finely, and the cut is bounded again.
         const dmat3 normalMatrix = instanceMatrices(phongFrame, instance).normalEyeFromModel;
-        for (int round = 0; feasible && round < 8; ++round) { // 2, 4, ... 64, and one more to see 64 fail
+        for (int round = 0; feasible && round < 12; ++round) {
             if (!(cost.gouraud.ms(estimate, p.pixels) < bestMs) || estimate > kMaxSubdividedTriangles / 2) {
                 feasible = false;
                 break;
             }
             const Subdivided cut = subdivide(mesh, levels, normalMatrix, samplesTexture(scene, mesh));
-            const std::vector<TriangleBound> pieces = boundTriangles(scene, cut.mesh, instance, phongFrame, options);
+            const std::vector<TriangleBound> pieces =
+                boundEach(scene, cut.mesh, instance, phongFrame, options, within, {&bounds, &cut.parentTriangle});
             double bound = 0.0;
-            std::vector<bool> finer(triangles, false);
+            std::vector<double> worst(triangles, 0.0); // each parent's worst piece
             for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
                 const double e = pieces[piece].own;
                 bound = std::max(bound, e);
-                if (!(e < within)) finer[cut.parentTriangle[piece]] = true;
+                double& w = worst[cut.parentTriangle[piece]];
+                w = std::max(w, std::isnan(e) ? kUnbounded : e);
             }
             if (bound < within) {
                 add({ShadingMode::Gouraud, levels}, cut.mesh.triangleCount(), bound);
@@ -457,9 +594,9 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
             }
             estimate = 0;
             for (std::size_t t = 0; t < triangles; ++t) {
-                if (finer[t]) {
+                if (!(worst[t] < within)) {
                     if (levels[t] == kMaxSubdivisionLevel) feasible = false; // over budget at the finest
-                    levels[t] = std::min(kMaxSubdivisionLevel, 2 * levels[t]);
+                    levels[t] = finerLevel(levels[t], worst[t]);
                 }
                 estimate += static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
             }

@@ -14,6 +14,7 @@
 // is the largest value of sum_i b_i |x - x_i|^2 over the triangle (its circumradius squared
 // when it is acute, a quarter of its longest edge squared otherwise).
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -37,7 +38,11 @@ struct TermBound {
     double kinked = 0.0; // K, steps per eye-space unit
     double range = 0.0;  // steps
 
-    double at(double rho) const { return std::min(smooth * rho * rho + kinked * rho, range); }
+    // A step inside (the specular guard) leaves only the range: smooth or kinked is infinite.
+    double at(double rho) const {
+        if (!std::isfinite(smooth) || !std::isfinite(kinked)) return range;
+        return std::min(smooth * rho * rho + kinked * rho, range);
+    }
 };
 
 // One triangle's bound, in 8-bit steps, as a function of the size of the pieces it is cut into.
@@ -63,9 +68,11 @@ struct PredictOptions {
 // Per triangle of `mesh` drawn as `instance` in `frame` (normals as Gouraud and Phong use them:
 // the caller passes withNormals(mesh, frame.normals)); kUnbounded where no bound holds (a spot
 // light, a normal that can reach R = 0, shininess below 1, a discontinuity of the specular
-// guard inside the triangle).
+// guard inside the triangle). A bound already below `enough` is not tightened further (the
+// sampling and the pixel centres of TriangleBound::own are skipped).
 std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
-                                          const Frame& frame, const PredictOptions& options = {});
+                                          const Frame& frame, const PredictOptions& options = {},
+                                          double enough = 0.0);
 
 // The pixels the primitive's front faces (both faces when double-sided) cover at most, from
 // their screen-space areas (no occlusion, no clipping), at most the image's.

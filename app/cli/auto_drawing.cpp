@@ -1,5 +1,9 @@
 #include "cli/auto_drawing.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -17,20 +21,6 @@ std::string primitiveName(const choice::PrimitiveDecision& p) {
     return p.mesh.empty() ? fmt::format("{}", p.instance) : fmt::format("{} {}", p.instance, p.mesh);
 }
 
-// "2 phong, 5 gouraud x4, 1 flat": the choices by how many primitives took each.
-std::string mix(const choice::AutoDecision& decision) {
-    std::vector<std::pair<std::string, int>> counts;
-    for (const choice::PrimitiveDecision& p : decision.primitives) {
-        const std::string name = p.choice().name();
-        auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == name; });
-        if (it == counts.end()) counts.emplace_back(name, 1);
-        else ++it->second;
-    }
-    std::string text;
-    for (const auto& [name, count] : counts) text += fmt::format("{}{} {}", text.empty() ? "" : ", ", count, name);
-    return text;
-}
-
 } // namespace
 
 void addAutoOptions(CLI::App& command, AutoOptions& o) {
@@ -42,7 +32,10 @@ void addAutoOptions(CLI::App& command, AutoOptions& o) {
                      "with --mode auto: print the decision per primitive (what was tried, what was chosen)");
     command.add_flag("--verify", o.verify,
                      "with --mode auto: measure the chosen drawings against Phong on the same backend, per "
-                     "primitive; exit 1 over budget");
+                     "primitive, and the predicted choice against the measured one; exit 1 over budget");
+    command.add_flag("--oracle", o.oracle,
+                     "with --mode auto: choose by drawing and measuring the candidates (slower) instead of by "
+                     "the a priori bound");
 }
 
 void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& render,
@@ -51,6 +44,7 @@ void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& 
         if (o.maxError) throw Error("--max-error {}: only --mode auto takes an error budget", *o.maxError);
         if (o.explain) throw Error("--explain: only --mode auto has a decision to explain");
         if (o.verify) throw Error("--verify: only --mode auto has a choice to verify");
+        if (o.oracle) throw Error("--oracle: only --mode auto makes a choice");
         return;
     }
     if (o.maxError && (*o.maxError < 0 || *o.maxError > 255))
@@ -75,9 +69,14 @@ void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& 
 AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& o, BackendKind backend,
                            const BackendOptions& backendOptions, render::GpuContexts& contexts) {
     AutoDrawing drawing;
-    drawing.decision = choice::chooseDrawings(scene, phongFrame, o.maxError.value_or(kDefaultMaxError),
-                                              choice::measuredCostModel(render::toString(backend)),
-                                              drawOn(backend, backendOptions, contexts));
+    const int budget = o.maxError.value_or(kDefaultMaxError);
+    const choice::CostModel cost = choice::measuredCostModel(render::toString(backend));
+    const auto start = std::chrono::steady_clock::now();
+    drawing.decision = o.oracle
+                           ? choice::chooseDrawings(scene, phongFrame, budget, cost, drawOn(backend, backendOptions, contexts))
+                           : choice::predictDrawings(scene, phongFrame, budget, cost);
+    drawing.decision.decideMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     drawing.frame = phongFrame;
     drawing.scene = withChoices(scene, drawing.frame, drawing.decision.choices());
     return drawing;
@@ -89,6 +88,16 @@ bool Verification::withinBudget() const {
     return true;
 }
 
+std::vector<std::size_t> Verification::aboveBound(const choice::AutoDecision& decision) const {
+    std::vector<std::size_t> out;
+    if (!decision.predicted) return out;
+    for (std::size_t i = 0; i < primitives.size() && i < decision.primitives.size(); ++i)
+        // A bound b keeps the unrounded difference below b (and the GPU's float arithmetic within
+        // 1/64 more), so the rounded values differ by less than b + 1 + 1/64.
+        if (primitives[i].largest >= decision.primitives[i].choice().bound + 1.0 + 1.0 / 64.0) out.push_back(i);
+    return out;
+}
+
 Verification verifyDrawings(const Scene& scene, const Frame& phongFrame, const choice::AutoDecision& decision,
                             BackendKind backend, const BackendOptions& backendOptions, render::GpuContexts& contexts) {
     const choice::DrawScene draw = drawOn(backend, backendOptions, contexts);
@@ -96,39 +105,70 @@ Verification verifyDrawings(const Scene& scene, const Frame& phongFrame, const c
     Verification v;
     v.budget = decision.budget;
     v.primitives = choice::measureAll(scene, phongFrame, decision.choices(), reference, draw);
+    if (decision.predicted && decision.budget > 0) {
+        const auto start = std::chrono::steady_clock::now();
+        v.oracle = choice::chooseDrawings(scene, phongFrame, decision.budget,
+                                          choice::measuredCostModel(render::toString(backend)), draw);
+        v.oracle->decideMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
     return v;
 }
 
+namespace {
+
+std::string boundText(double bound) {
+    if (bound < 0.0) return "-";
+    return std::isinf(bound) ? std::string("unbounded") : fmt::format("{:.2f}", bound);
+}
+
+nlohmann::json boundJson(double bound) {
+    return bound < 0.0 || std::isinf(bound) ? nlohmann::json() : nlohmann::json(bound);
+}
+
+std::string percentOf(std::size_t part, std::size_t whole) {
+    return fmt::format("{:.4f}%", whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
+}
+
+} // namespace
+
 void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::ostream& out) {
-    if (d.imagesDrawn == 0) { // E = 0
-        out << fmt::format("auto, within 0 steps of phong on {}: {} ({} primitives); E = 0 is phong itself, "
-                           "nothing drawn to decide\n",
-                           render::toString(backend), mix(d), d.primitives.size());
+    const std::string head = fmt::format("auto, within {} steps of phong on {}: {} ({} primitives)", d.budget,
+                                         render::toString(backend), d.mix(), d.primitives.size());
+    if (d.budget == 0) {
+        out << head << "; E = 0 is phong itself, nothing to decide\n";
         return;
     }
-    out << fmt::format("auto, within {} steps of phong on {}: {} ({} primitives); cost {:.3f} ms, phong {:.3f} ms; "
-                       "{} images drawn to decide\n",
-                       d.budget, render::toString(backend), mix(d), d.primitives.size(), d.costMs(), d.phongCostMs(),
-                       d.imagesDrawn);
-    out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<12} {:>7} {:>8}  {}\n", "primitive", "triangles", "drawn",
-                       "pixels", "chosen", "largest", "cost ms", "tried (largest step, * within budget)");
+    const bool predicted = d.predicted;
+    if (predicted)
+        out << fmt::format("{}; cost {:.3f} ms, phong {:.3f} ms; predicted in {:.2f} ms, nothing drawn to decide\n", head,
+                           d.costMs(), d.phongCostMs(), d.decideMs);
+    else
+        out << fmt::format("{}; cost {:.3f} ms, phong {:.3f} ms; {} images drawn to decide in {:.1f} ms\n", head,
+                           d.costMs(), d.phongCostMs(), d.imagesDrawn, d.decideMs);
+    out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<12} {:>9} {:>8}  {}\n", "primitive", "triangles", "drawn",
+                       "pixels", "chosen", predicted ? "bound" : "largest", "cost ms",
+                       predicted ? "tried (bound in steps, * within budget)" : "tried (largest step, * within budget)");
     for (const choice::PrimitiveDecision& p : d.primitives) {
         std::string tried;
         for (const choice::Candidate& c : p.candidates)
-            tried += fmt::format("{}{} {}{}", tried.empty() ? "" : ", ", c.name(), c.largest, c.withinBudget ? "*" : "");
+            tried += fmt::format("{}{} {}{}", tried.empty() ? "" : ", ", c.name(),
+                                 predicted ? boundText(c.bound) : std::to_string(c.largest), c.withinBudget ? "*" : "");
         const choice::Candidate& chosen = p.choice();
-        out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<12} {:>7} {:>8.3f}  {}\n", primitiveName(p),
-                           p.trianglesBefore, chosen.triangles, p.pixels, chosen.name(), p.largest, chosen.costMs,
-                           tried);
+        out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<12} {:>9} {:>8.3f}  {}\n", primitiveName(p),
+                           p.trianglesBefore, chosen.triangles, p.pixels, chosen.name(),
+                           predicted ? boundText(chosen.bound) : std::to_string(p.largest), chosen.costMs, tried);
     }
-    out << fmt::format("pixels covered in only one of the chosen and the phong image: {} of {} ({:.4f}%, at most "
-                       "{:.2f}%)\n",
-                       d.coveredInOneOnly, d.imagePixels,
-                       d.imagePixels ? 100.0 * static_cast<double>(d.coveredInOneOnly) / static_cast<double>(d.imagePixels) : 0.0,
-                       100.0 * choice::kCoverageTolerance);
+    if (predicted)
+        out << "pixels: the front faces' screen area, at most the image's; a bound below E keeps every pixel within E\n";
+    else
+        out << fmt::format("pixels covered in only one of the chosen and the phong image: {} of {} ({}, at most "
+                           "{:.2f}%)\n",
+                           d.coveredInOneOnly, d.imagePixels, percentOf(d.coveredInOneOnly, d.imagePixels),
+                           100.0 * choice::kCoverageTolerance);
 }
 
 void printVerification(const Verification& v, const choice::AutoDecision& d, BackendKind backend, std::ostream& out) {
+    const std::string on = render::toString(backend);
     int largest = 0;
     int over = 0;
     for (std::size_t i = 0; i < v.primitives.size(); ++i) {
@@ -137,70 +177,113 @@ void printVerification(const Verification& v, const choice::AutoDecision& d, Bac
             ++over;
             out << fmt::format("verify: primitive {} ({}) is {} steps from phong on {}, over the budget of {}\n",
                                primitiveName(d.primitives[i]), d.primitives[i].choice().name(),
-                               v.primitives[i].largest, render::toString(backend), v.budget);
+                               v.primitives[i].largest, on, v.budget);
         }
     }
+    for (std::size_t i : v.aboveBound(d))
+        out << fmt::format("verify: primitive {} ({}) is {} steps from phong on {}, above its predicted bound of {}\n",
+                           primitiveName(d.primitives[i]), d.primitives[i].choice().name(), v.primitives[i].largest,
+                           on, boundText(d.primitives[i].choice().bound));
     if (over == 0)
-        out << fmt::format("verify: every primitive within {} steps of phong on {} (largest {})\n", v.budget,
-                           render::toString(backend), largest);
+        out << fmt::format("verify: every primitive within {} steps of phong on {} (largest {})\n", v.budget, on,
+                           largest);
     else
         out << fmt::format("verify: {} of {} primitives over budget\n", over, v.primitives.size());
+    if (!v.oracle) return;
+    // The prediction against the oracle: per primitive where they differ, then the totals.
+    const choice::AutoDecision& o = *v.oracle;
+    int differ = 0;
+    for (std::size_t i = 0; i < d.primitives.size() && i < o.primitives.size(); ++i) {
+        const choice::Candidate& mine = d.primitives[i].choice();
+        const choice::Candidate& theirs = o.primitives[i].choice();
+        if (mine.name() == theirs.name() && mine.triangles == theirs.triangles) continue;
+        ++differ;
+        out << fmt::format("verify: primitive {}: predicted {} ({} triangles, bound {}, measured {}), oracle {} ({} "
+                           "triangles, measured {})\n",
+                           primitiveName(d.primitives[i]), mine.name(), mine.triangles, boundText(mine.bound),
+                           v.primitives[i].largest, theirs.name(), theirs.triangles, o.primitives[i].largest);
+    }
+    out << fmt::format("verify: predicted {} at {:.3f} ms in {:.2f} ms; the oracle chose {} at {:.3f} ms ({:.2f}x) "
+                       "in {:.1f} ms ({} images); {} of {} primitives chosen alike\n",
+                       d.mix(), d.costMs(), d.decideMs, o.mix(), o.costMs(),
+                       o.costMs() > 0.0 ? d.costMs() / o.costMs() : 1.0, o.decideMs, o.imagesDrawn,
+                       d.primitives.size() - static_cast<std::size_t>(differ), d.primitives.size());
 }
 
 nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) {
     nlohmann::json primitives = nlohmann::json::array();
+    const bool costed = d.budget > 0; // E = 0 measures and predicts nothing: no pixels, no costs
+    const auto largest = [&](int value) { return d.predicted || !costed ? nlohmann::json() : nlohmann::json(value); };
     for (const choice::PrimitiveDecision& p : d.primitives) {
         nlohmann::json candidates = nlohmann::json::array();
         for (const choice::Candidate& c : p.candidates)
             candidates.push_back({{"drawing", c.name()},
                                   {"mode", toString(c.drawing.mode)},
                                   {"triangles", c.triangles},
-                                  {"largest", c.largest},
-                                  {"covered_in_one_only", c.coveredInOneOnly},
-                                  {"cost_ms", c.costMs},
+                                  {"largest", largest(c.largest)},
+                                  {"bound", boundJson(c.bound)},
+                                  {"covered_in_one_only", d.predicted ? nlohmann::json() : nlohmann::json(c.coveredInOneOnly)},
+                                  {"cost_ms", costed ? nlohmann::json(c.costMs) : nlohmann::json()},
                                   {"within_budget", c.withinBudget}});
         primitives.push_back({{"instance", p.instance},
                               {"mesh", p.mesh},
                               {"triangles", p.trianglesBefore},
                               {"triangles_drawn", p.choice().triangles},
-                              {"pixels", p.pixels},
+                              {"pixels", costed ? nlohmann::json(p.pixels) : nlohmann::json()},
                               {"chosen", p.choice().name()},
                               {"mode", toString(p.choice().drawing.mode)},
-                              {"largest", p.largest},
-                              {"covered_in_one_only", p.coveredInOneOnly},
-                              {"cost_ms", p.choice().costMs},
+                              {"largest", largest(p.largest)},
+                              {"bound", boundJson(p.choice().bound)},
+                              {"covered_in_one_only", d.predicted ? nlohmann::json() : nlohmann::json(p.coveredInOneOnly)},
+                              {"cost_ms", costed ? nlohmann::json(p.choice().costMs) : nlohmann::json()},
                               {"candidates", candidates}});
     }
-    const bool measured = d.imagesDrawn > 0; // E = 0 measures nothing: no pixels, no costs
-    if (!measured)
-        for (nlohmann::json& p : primitives) {
-            p["pixels"] = nullptr;
-            p["cost_ms"] = nullptr;
-            for (nlohmann::json& c : p["candidates"]) c["cost_ms"] = nullptr;
-        }
     return {{"backend", render::toString(backend)},
             {"max_error", d.budget},
-            {"mix", mix(d)},
-            {"cost_ms", measured ? nlohmann::json(d.costMs()) : nlohmann::json()},
-            {"phong_cost_ms", measured ? nlohmann::json(d.phongCostMs()) : nlohmann::json()},
+            {"decided_by", d.predicted ? "prediction" : "oracle"},
+            {"decide_ms", d.decideMs},
+            {"mix", d.mix()},
+            {"cost_ms", costed ? nlohmann::json(d.costMs()) : nlohmann::json()},
+            {"phong_cost_ms", costed ? nlohmann::json(d.phongCostMs()) : nlohmann::json()},
             {"images_drawn", d.imagesDrawn},
             {"image_pixels", d.imagePixels},
-            {"covered_in_one_only", d.coveredInOneOnly},
+            {"covered_in_one_only", d.predicted ? nlohmann::json() : nlohmann::json(d.coveredInOneOnly)},
             {"primitives", primitives}};
 }
 
-nlohmann::json verificationJson(const Verification& v, BackendKind backend) {
+nlohmann::json verificationJson(const Verification& v, const choice::AutoDecision& d, BackendKind backend) {
+    const std::vector<std::size_t> above = v.aboveBound(d);
     nlohmann::json primitives = nlohmann::json::array();
-    for (std::size_t i = 0; i < v.primitives.size(); ++i)
-        primitives.push_back({{"instance", i},
-                              {"largest", v.primitives[i].largest},
-                              {"pixels", v.primitives[i].pixels},
-                              {"covered_in_one_only", v.primitives[i].coveredInOneOnly},
-                              {"within_budget", v.primitives[i].largest <= v.budget}});
-    return {{"backend", render::toString(backend)},
-            {"max_error", v.budget},
-            {"within_budget", v.withinBudget()},
-            {"primitives", primitives}};
+    for (std::size_t i = 0; i < v.primitives.size(); ++i) {
+        nlohmann::json p = {{"instance", i},
+                            {"largest", v.primitives[i].largest},
+                            {"pixels", v.primitives[i].pixels},
+                            {"covered_in_one_only", v.primitives[i].coveredInOneOnly},
+                            {"within_budget", v.primitives[i].largest <= v.budget}};
+        if (d.predicted) {
+            p["bound"] = boundJson(d.primitives[i].choice().bound);
+            p["within_bound"] = std::find(above.begin(), above.end(), i) == above.end();
+        }
+        if (v.oracle) {
+            const choice::PrimitiveDecision& o = v.oracle->primitives[i];
+            p["oracle"] = {{"chosen", o.choice().name()},
+                           {"triangles_drawn", o.choice().triangles},
+                           {"largest", o.largest},
+                           {"cost_ms", o.choice().costMs}};
+        }
+        primitives.push_back(std::move(p));
+    }
+    nlohmann::json out = {{"backend", render::toString(backend)},
+                          {"max_error", v.budget},
+                          {"within_budget", v.withinBudget()},
+                          {"primitives", primitives}};
+    if (d.predicted) out["within_bound"] = above.empty();
+    if (v.oracle)
+        out["oracle"] = {{"mix", v.oracle->mix()},
+                         {"cost_ms", v.oracle->costMs()},
+                         {"decide_ms", v.oracle->decideMs},
+                         {"images_drawn", v.oracle->imagesDrawn}};
+    return out;
 }
 
 } // namespace shadelab::cli

@@ -54,7 +54,7 @@ int parsePositive(const std::string& option, const std::string& text, int maximu
 struct BenchCommand {
     bool quick = false;
     std::string out = ".";
-    std::optional<std::string> scenes, modes, tessellations, lights, backends, precisions, sizes, markdown;
+    std::optional<std::string> scenes, modes, tessellations, lights, backends, precisions, sizes, markdown, budgets;
     std::optional<int> frames, repeats, samples;
     std::optional<double> shininess;
     std::optional<std::string> from;
@@ -93,8 +93,25 @@ struct BenchCommand {
         }
         if (modes) {
             c.modes.clear();
-            for (const std::string& m : splitList(*modes)) c.modes.push_back(bench::parseMode(m, "--modes"));
-            if (c.modes.empty()) throw Error("--modes '{}': name at least one mode", *modes);
+            bool autoMode = false;
+            for (const std::string& m : splitList(*modes)) {
+                if (m == "auto") autoMode = true;
+                else c.modes.push_back(bench::parseMode(m, "--modes"));
+            }
+            if (c.modes.empty() && !autoMode) throw Error("--modes '{}': name at least one mode", *modes);
+            if (!autoMode) {
+                if (budgets) throw Error("--budgets {}: --modes '{}' has no auto", *budgets, *modes);
+                c.budgets.clear();
+            } else if (c.budgets.empty()) {
+                c.budgets = {2};
+            }
+        }
+        if (budgets) {
+            c.budgets.clear();
+            for (const std::string& e : splitList(*budgets)) c.budgets.push_back(parsePositive("--budgets", e, 255));
+            if (c.budgets.empty()) throw Error("--budgets '{}': name at least one budget", *budgets);
+            std::sort(c.budgets.begin(), c.budgets.end());
+            c.budgets.erase(std::unique(c.budgets.begin(), c.budgets.end()), c.budgets.end());
         }
         if (backends) {
             c.backends.clear();
@@ -137,7 +154,7 @@ struct BenchCommand {
     // not hold: they stay as they are.
     int redraw() const {
         const std::pair<const char*, bool> measuring[] = {
-            {"--quick", quick},           {"--scenes", bool(scenes)},   {"--modes", bool(modes)},
+            {"--quick", quick},           {"--scenes", bool(scenes)},   {"--modes", bool(modes)}, {"--budgets", bool(budgets)},
             {"--tessellations", bool(tessellations)}, {"--lights", bool(lights)}, {"--backends", bool(backends)},
             {"--precisions", bool(precisions)}, {"--sizes", bool(sizes)}, {"--frames", bool(frames)},
             {"--repeats", bool(repeats)}, {"--samples", bool(samples)}, {"--shininess", bool(shininess)}};
@@ -231,7 +248,11 @@ Command addBenchCommand(CLI::App& app) {
     sub->add_option("--scenes", command->scenes,
                     "comma-separated: sphere, torus, plane, teapot, facet (flat's exact case), lights "
                     "(the sphere with 1, 2, 4 and 8 lights)");
-    sub->add_option("--modes", command->modes, "comma-separated: flat, gouraud, phong");
+    sub->add_option("--modes", command->modes,
+                    "comma-separated: flat, gouraud, phong, auto (--mode auto at each of --budgets; default: all)");
+    sub->add_option("--budgets", command->budgets,
+                    "comma-separated error budgets E (1 to 255 steps) of the auto cells (default 1,2,4,8; "
+                    "--quick: 2)");
     sub->add_option("--tessellations", command->tessellations,
                     "comma-separated, for every scene (default: each scene's own ladder)");
     sub->add_option("--lights", command->lights,

@@ -111,7 +111,7 @@ struct CompareCommand {
                 exitCode = kExitFailed;
             nlohmann::json document = nlohmann::json::parse(comparison.str());
             document["auto"] = decisionJson(drawing.decision, firstKind);
-            if (verification) document["verify"] = verificationJson(*verification, firstKind);
+            if (verification) document["verify"] = verificationJson(*verification, drawing.decision, firstKind);
             report << document.dump(2) << '\n';
         } else {
             report << "auto: " << options.backend << " against " << against << '\n';

@@ -64,7 +64,7 @@ int RenderCommand::run() const {
         if (autoOptions.explain && !json) printExplanation(drawing.decision, backend, report);
         if (autoOptions.verify) {
             const Verification v = verifyDrawings(scene, phongFrame, drawing.decision, backend, backendOptions, contexts);
-            if (json) document["verify"] = verificationJson(v, backend);
+            if (json) document["verify"] = verificationJson(v, drawing.decision, backend);
             else printVerification(v, drawing.decision, backend, report);
             if (!v.withinBudget()) exitCode = kExitFailed;
         }

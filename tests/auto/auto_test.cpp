@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <sys/wait.h>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <cstdlib>
@@ -436,11 +437,11 @@ std::string runShadelab(const std::string& arguments, int* exitCode) {
     return out;
 }
 
-TEST(AutoCommandLine, JsonAndExplainSayWhatWasDecided) {
+TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
     const fs::path dir = fs::path(::testing::TempDir()) / "shadelab-auto-cli";
     fs::create_directories(dir);
     const std::string png = (dir / "auto.png").string();
-    const std::string options = "--procedural torus:24 --size 200x150 --max-error 4 -o " + png;
+    const std::string options = "--procedural torus:24 --size 200x150 --max-error 4 --oracle -o " + png;
     int exitCode = -1;
     const std::string json = runShadelab("render --mode auto --json --verify " + options, &exitCode);
     ASSERT_EQ(exitCode, 0) << json;
@@ -463,6 +464,8 @@ TEST(AutoCommandLine, JsonAndExplainSayWhatWasDecided) {
     EXPECT_EQ(a.at("max_error"), 4);
     EXPECT_EQ(a.at("mix"), "1 " + p.choice().name());
     EXPECT_EQ(a.at("images_drawn"), decision.imagesDrawn);
+    EXPECT_EQ(a.at("decided_by"), "oracle");
+    EXPECT_GT(a.at("decide_ms").get<double>(), 0.0);
     EXPECT_EQ(a.at("image_pixels"), 200 * 150);
     EXPECT_EQ(a.at("covered_in_one_only"), decision.coveredInOneOnly);
     EXPECT_NEAR(a.at("cost_ms").get<double>(), decision.costMs(), 1e-9);
@@ -490,6 +493,7 @@ TEST(AutoCommandLine, JsonAndExplainSayWhatWasDecided) {
         EXPECT_EQ(c.at("covered_in_one_only"), e.coveredInOneOnly);
         EXPECT_NEAR(c.at("cost_ms").get<double>(), e.costMs, 1e-9);
         EXPECT_EQ(c.at("within_budget"), e.withinBudget);
+        EXPECT_TRUE(c.at("bound").is_null()); // measured, not predicted
     }
     // The torus is neither flat- nor Gouraud-exact at 4 steps: more than those two were tried.
     EXPECT_GE(p.candidates.size(), 3u);
@@ -498,6 +502,7 @@ TEST(AutoCommandLine, JsonAndExplainSayWhatWasDecided) {
     EXPECT_EQ(v.at("max_error"), 4);
     EXPECT_EQ(v.at("within_budget"), true);
     EXPECT_EQ(v.at("primitives")[0].at("largest"), p.largest);
+    EXPECT_FALSE(v.contains("oracle")); // the choice is the oracle's already
 
     // --explain: the header, the column names, one row per primitive with its figures.
     const std::string text = runShadelab("render --mode auto --explain " + options, &exitCode);
@@ -543,6 +548,91 @@ TEST(AutoCommandLine, JsonAndExplainSayWhatWasDecided) {
                             0),
               0u)
         << rows[4];
+}
+
+// The default, the prediction: `--json --verify` says what was predicted (the bounds, nothing
+// drawn), what it measured, and what the oracle would have chosen, each against the same
+// decisions made here; `--explain` prints the bounds.
+TEST(AutoCommandLine, PredictionJsonVerifyAndExplainSayWhatWasPredicted) {
+    const fs::path dir = fs::path(::testing::TempDir()) / "shadelab-auto-cli";
+    fs::create_directories(dir);
+    const std::string png = (dir / "predicted.png").string();
+    const std::string options = "--procedural sphere:16 --size 640x480 --max-error 4 -o " + png;
+    int exitCode = -1;
+    const std::string json = runShadelab("render --mode auto --json --verify " + options, &exitCode);
+    ASSERT_EQ(exitCode, 0) << json;
+    const nlohmann::json d = nlohmann::json::parse(json);
+
+    RenderSettings settings;
+    settings.width = 640;
+    settings.height = 480;
+    const Scene scene = proceduralScene("sphere:16");
+    const Frame phongFrame = resolveFrame(scene, settings);
+    const choice::CostModel cost = choice::measuredCostModel("egl");
+    const choice::AutoDecision predicted = choice::predictDrawings(scene, phongFrame, 4, cost);
+    const choice::AutoDecision oracle = choice::chooseDrawings(scene, phongFrame, 4, cost, drawOn(render::BackendKind::Egl));
+    ASSERT_EQ(predicted.primitives.size(), 1u);
+    const choice::PrimitiveDecision& p = predicted.primitives[0];
+    // The sphere at 640x480 is not Gouraud-exact at 4 steps: the prediction cuts it.
+    ASSERT_TRUE(p.choice().drawing.subdivides()) << p.choice().name();
+
+    const nlohmann::json& a = d.at("auto");
+    EXPECT_EQ(a.at("decided_by"), "prediction");
+    EXPECT_EQ(a.at("images_drawn"), 0);
+    EXPECT_EQ(a.at("mix"), predicted.mix());
+    EXPECT_TRUE(a.at("covered_in_one_only").is_null());
+    EXPECT_NEAR(a.at("cost_ms").get<double>(), predicted.costMs(), 1e-9);
+    const nlohmann::json& j = a.at("primitives")[0];
+    EXPECT_EQ(j.at("chosen"), p.choice().name());
+    EXPECT_EQ(j.at("triangles_drawn"), p.choice().triangles);
+    EXPECT_EQ(j.at("pixels"), p.pixels);
+    EXPECT_TRUE(j.at("largest").is_null()); // nothing drawn
+    EXPECT_NEAR(j.at("bound").get<double>(), p.choice().bound, 1e-9);
+    EXPECT_LT(j.at("bound").get<double>(), 4.0);
+    ASSERT_EQ(j.at("candidates").size(), p.candidates.size());
+    for (std::size_t i = 0; i < p.candidates.size(); ++i) {
+        const nlohmann::json& c = j.at("candidates")[i];
+        EXPECT_EQ(c.at("drawing"), p.candidates[i].name());
+        EXPECT_EQ(c.at("within_budget"), p.candidates[i].withinBudget);
+        if (std::isfinite(p.candidates[i].bound)) EXPECT_NEAR(c.at("bound").get<double>(), p.candidates[i].bound, 1e-9);
+        else EXPECT_TRUE(c.at("bound").is_null());
+    }
+
+    // --verify: measured within the budget and within the bound; the oracle's choice beside it.
+    const nlohmann::json& v = d.at("verify");
+    EXPECT_EQ(v.at("within_budget"), true);
+    EXPECT_EQ(v.at("within_bound"), true);
+    const nlohmann::json& vp = v.at("primitives")[0];
+    EXPECT_LE(vp.at("largest").get<int>(), 4);
+    EXPECT_LT(vp.at("largest").get<double>(), vp.at("bound").get<double>() + 1.0 + 1.0 / 64.0);
+    EXPECT_EQ(vp.at("oracle").at("chosen"), oracle.primitives[0].choice().name());
+    EXPECT_EQ(vp.at("oracle").at("triangles_drawn"), oracle.primitives[0].choice().triangles);
+    EXPECT_EQ(vp.at("oracle").at("largest"), oracle.primitives[0].largest);
+    EXPECT_EQ(v.at("oracle").at("mix"), oracle.mix());
+    EXPECT_EQ(v.at("oracle").at("images_drawn"), oracle.imagesDrawn);
+    EXPECT_NEAR(v.at("oracle").at("cost_ms").get<double>(), oracle.costMs(), 1e-9);
+
+    // --explain: the bound column, the chosen drawing's bound, nothing drawn to decide.
+    const std::string text = runShadelab("render --mode auto --explain " + options, &exitCode);
+    ASSERT_EQ(exitCode, 0) << text;
+    std::istringstream lines(text);
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(lines, line);) rows.push_back(line);
+    ASSERT_EQ(rows.size(), 5u) << text;
+    EXPECT_EQ(rows[1].rfind(fmt::format("auto, within 4 steps of phong on egl: {} (1 primitives); cost {:.3f} ms, "
+                                        "phong {:.3f} ms; predicted in ",
+                                        predicted.mix(), predicted.costMs(), predicted.phongCostMs()),
+                            0),
+              0u)
+        << rows[1];
+    EXPECT_NE(rows[1].find("nothing drawn to decide"), std::string::npos) << rows[1];
+    std::istringstream header(rows[2]);
+    std::vector<std::string> columns;
+    for (std::string word; header >> word;) columns.push_back(word);
+    ASSERT_GE(columns.size(), 7u);
+    EXPECT_EQ(columns[5], "bound");
+    EXPECT_NE(rows[3].find(fmt::format("{:.2f}", p.choice().bound)), std::string::npos) << rows[3];
+    EXPECT_NE(rows[3].find(p.choice().name()), std::string::npos) << rows[3];
 }
 
 } // namespace

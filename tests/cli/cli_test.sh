@@ -297,10 +297,15 @@ expect_error 2 "$work/missing.gltf: no such file" -- compare "$work/missing.gltf
 "$shadelab" render --mode auto --size 160x120 -o "$work/auto.png" --explain --verify >"$work/out" 2>&1 \
     && is_png "$work/auto.png" && grep -q "^wrote $work/auto.png" "$work/out" \
     && grep -q "^auto, within 2 steps of phong on egl: " "$work/out" && grep -q "^primitive  *triangles" "$work/out" \
-    && grep -q "^verify: every primitive within 2 steps of phong on egl" "$work/out" && pass \
+    && grep -q "^verify: every primitive within 2 steps of phong on egl" "$work/out" \
+    && grep -q "predicted in .* ms, nothing drawn to decide" "$work/out" \
+    && grep -q "^verify: predicted .* the oracle chose " "$work/out" && pass \
     || fail "render --mode auto --explain --verify: $(cat "$work/out")"
+"$shadelab" render --mode auto --oracle --size 160x120 -o "$work/auto.png" --explain >"$work/out" 2>&1 \
+    && grep -q "images drawn to decide in" "$work/out" && grep -q "^primitive .* largest " "$work/out" && pass \
+    || fail "render --mode auto --oracle --explain: $(cat "$work/out")"
 "$shadelab" render --mode auto --max-error 0 --size 160x120 -o "$work/auto0.png" --explain >"$work/out" 2>&1 \
-    && grep -q "E = 0 is phong itself, nothing drawn to decide" "$work/out" && pass \
+    && grep -q "E = 0 is phong itself, nothing to decide" "$work/out" && pass \
     || fail "render --mode auto --max-error 0 --explain: $(cat "$work/out")"
 [ ! -e "$work/auto-flat.png" ] && pass || fail "render --mode auto wrote a file per mode"
 "$shadelab" compare --mode auto --size 160x120 --max-error 4 --against osmesa >"$work/out" 2>&1 \
@@ -309,6 +314,7 @@ expect_error 2 "$work/missing.gltf: no such file" -- compare "$work/missing.gltf
 expect_error 2 "--max-error 3: only --mode auto takes an error budget" -- render -o "$work/x.png" --max-error 3
 expect_error 2 "--explain: only --mode auto" -- render -o "$work/x.png" --mode phong --explain
 expect_error 2 "--verify: only --mode auto" -- compare --mode all --verify
+expect_error 2 "--oracle: only --mode auto makes a choice" -- render -o "$work/x.png" --mode phong --oracle
 expect_error 2 "--json: only --mode auto" -- render -o "$work/x.png" --json
 expect_error 2 "--max-error 256: must be between 0 and 255" -- render -o "$work/x.png" --mode auto --max-error 256
 expect_error 2 "--max-error -1: must be between 0 and 255" -- render -o "$work/x.png" --mode auto --max-error=-1
