@@ -55,8 +55,11 @@ std::size_t trianglesBelow(const DrawCost& gouraud, double limitMs, std::size_t 
 
 std::string Candidate::name() const {
     if (drawing.mode != ShadingMode::Gouraud) return toString(drawing.mode);
-    const int finest = drawing.levels.empty() ? 1 : *std::max_element(drawing.levels.begin(), drawing.levels.end());
-    return finest <= 1 ? std::string("gouraud") : fmt::format("gouraud x{}", finest);
+    int finest = 1;
+    for (std::size_t t = 0; t < drawing.levels.size(); ++t)
+        if (drawing.phong.empty() || !drawing.phong[t]) finest = std::max(finest, drawing.levels[t]);
+    const std::string gouraud = finest <= 1 ? std::string("gouraud") : fmt::format("gouraud x{}", finest);
+    return drawing.mixed() ? fmt::format("{} + phong {}", gouraud, drawing.phongCount()) : gouraud;
 }
 
 std::vector<DrawingChoice> AutoDecision::choices() const {
@@ -68,7 +71,9 @@ std::vector<DrawingChoice> AutoDecision::choices() const {
 std::string AutoDecision::mix() const {
     std::vector<std::pair<std::string, int>> counts;
     for (const PrimitiveDecision& p : primitives) {
-        const std::string name = p.choice().name();
+        std::string name = p.choice().name();
+        // A mixed drawing by its kind, not its count of Phong triangles ("gouraud x4 + phong").
+        if (const auto plus = name.find(" + phong"); plus != std::string::npos) name = name.substr(0, plus + 8);
         auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == name; });
         if (it == counts.end()) counts.emplace_back(name, 1);
         else ++it->second;

@@ -45,7 +45,7 @@ struct AutoDecision {
     double decideMs = 0.0;  // wall time taken to decide, measured by the caller (0: not measured)
 
     std::vector<DrawingChoice> choices() const;
-    std::string mix() const;    // "2 phong, 5 gouraud x4, 1 flat": the choices by how many primitives took each
+    std::string mix() const;    // "2 phong, 5 gouraud x4, 1 gouraud + phong": the choices by how many primitives took each
     double costMs() const;      // the chosen drawings' cost
     double phongCostMs() const; // every primitive in Phong
 };

@@ -366,6 +366,7 @@ namespace {
 struct Parents {
     const std::vector<TriangleBound>* bounds = nullptr;
     const std::vector<std::uint32_t>* ofPiece = nullptr;
+    const std::vector<char>* phong = nullptr; // parents drawn in Phong: their pieces are Phong's own (bound 0)
 };
 
 std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const Instance& instance,
@@ -390,6 +391,7 @@ std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const
                 e.p[i] = dvec3(m.eyeFromModel * dvec4(model[i], 1.0));
                 e.u[i] = cornerNormal(mesh, v, m.normalEyeFromModel);
             }
+            if (parents.phong && (*parents.phong)[(*parents.ofPiece)[t]]) continue; // bound 0
             if (parents.bounds) {
                 const TriangleBound& parent = (*parents.bounds)[(*parents.ofPiece)[t]];
                 const double inherited = parent.gouraud(std::sqrt(rhoSquared(e.p)));
@@ -439,25 +441,35 @@ std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, 
     return boundEach(scene, mesh, instance, frame, options, enough, {});
 }
 
-std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
+namespace {
+// Each triangle's front-facing window area in pixels (both faces when double-sided; nothing
+// where it crosses the eye plane).
+std::vector<double> windowAreas(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
     const InstanceMatrices m = instanceMatrices(frame, instance);
     const bool doubleSided = mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size() &&
                              scene.materials[mesh.material].doubleSided;
     const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
-    double area = 0.0;
+    std::vector<double> areas(mesh.triangleCount(), 0.0);
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
         dvec2 s[3];
         bool visible = true;
         for (int i = 0; i < 3; ++i) {
             const dvec4 clip = clipFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0);
-            if (!(clip.w > 0.0)) { visible = false; break; } // crosses the eye plane: counted as nothing
+            if (!(clip.w > 0.0)) { visible = false; break; }
             s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
         }
         if (!visible) continue;
         const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
         const bool front = (twice > 0.0) != m.mirrored; // counter-clockwise in window space
-        if (front || doubleSided) area += 0.5 * std::abs(twice);
+        if (front || doubleSided) areas[t] = 0.5 * std::abs(twice);
     }
+    return areas;
+}
+} // namespace
+
+std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
+    double area = 0.0;
+    for (double a : windowAreas(scene, mesh, instance, frame)) area += a;
     const double image = static_cast<double>(frame.width) * frame.height;
     return static_cast<std::size_t>(std::min(area, image));
 }
@@ -561,45 +573,94 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
             return std::min(kMaxSubdivisionLevel,
                             std::max(level + 1, static_cast<int>(std::ceil(level * factor))));
         };
+        // A triangle whose level would pass the one where Gouraud stops paying for itself on it
+        // (L^2 triangles of Gouraud against one of Phong over its pixels: L^2 g_t + A g_p <
+        // p_t + A p_p), or that stays over budget at the finest level (around a zero normal),
+        // is drawn in Phong instead: a mixed drawing.
+        const std::vector<double> area = windowAreas(scene, mesh, instance, phongFrame);
+        double areaSum = 0.0;
+        for (double a : area) areaSum += a;
+        const double toPixels = areaSum > 0.0 ? static_cast<double>(p.pixels) / areaSum : 0.0; // clipped to the image
+        const auto breakEven = [&](std::size_t t) {
+            const double a = area[t] * toPixels;
+            const double spare = cost.phong.ms(1, 0) + (cost.phong.msPerPixel - cost.gouraud.msPerPixel) * a;
+            if (!(cost.gouraud.msPerTriangle > 0.0)) return kMaxSubdivisionLevel;
+            return static_cast<int>(std::clamp(std::floor(std::sqrt(std::max(0.0, spare) / cost.gouraud.msPerTriangle)),
+                                               1.0, double(kMaxSubdivisionLevel)));
+        };
         std::vector<int> levels(triangles, 1);
-        bool feasible = true;
-        std::size_t estimate = 0;
-        for (std::size_t t = 0; t < triangles; ++t) {
-            if (!(bounds[t].own < within)) levels[t] = finerLevel(1, bounds[t].own);
-            estimate += static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
-        }
+        std::vector<char> inPhong(triangles, 0);
+        const auto refineOrPhong = [&](std::size_t t, double b) {
+            const int next = finerLevel(levels[t], b);
+            if (next > breakEven(t) || (levels[t] == kMaxSubdivisionLevel)) {
+                inPhong[t] = 1;
+                levels[t] = 1; // its edges still follow its neighbours' cuts
+            } else {
+                levels[t] = next;
+            }
+        };
+        // What the drawing costs with these levels: Gouraud's L^2 pieces and pixels, Phong's.
+        const auto estimate = [&] {
+            double gouraudTriangles = 0.0, gouraudPixels = 0.0, phongTriangles = 0.0, phongPixels = 0.0;
+            for (std::size_t t = 0; t < triangles; ++t) {
+                if (inPhong[t]) {
+                    phongTriangles += 1.0;
+                    phongPixels += area[t] * toPixels;
+                } else {
+                    gouraudTriangles += double(levels[t]) * levels[t];
+                    gouraudPixels += area[t] * toPixels;
+                }
+            }
+            return cost.gouraud.msPerTriangle * gouraudTriangles + cost.gouraud.msPerPixel * gouraudPixels +
+                   cost.phong.msPerTriangle * phongTriangles + cost.phong.msPerPixel * phongPixels;
+        };
+        for (std::size_t t = 0; t < triangles; ++t)
+            if (!(bounds[t].own < within)) refineOrPhong(t, bounds[t].own);
         // The pieces of the cut mesh are triangles Gouraud draws: each gets its own bound (its
         // corners carry Phong's interpolated normals), tighter than its parent's; a parent with
-        // a piece over budget is cut more finely, and the cut is bounded again.
+        // a piece over budget is cut more finely (or drawn in Phong), and the cut is bounded again.
         const dmat3 normalMatrix = instanceMatrices(phongFrame, instance).normalEyeFromModel;
-        for (int round = 0; feasible && round < 12; ++round) {
-            if (!(cost.gouraud.ms(estimate, p.pixels) < bestMs) || estimate > kMaxSubdividedTriangles / 2) {
-                feasible = false;
-                break;
+        for (int round = 0; round < 16; ++round) {
+            std::size_t gouraudLeft = 0, estimateTriangles = 0;
+            for (std::size_t t = 0; t < triangles; ++t) {
+                gouraudLeft += !inPhong[t];
+                estimateTriangles += static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
             }
+            if (gouraudLeft == 0 || !(estimate() < bestMs) || estimateTriangles > kMaxSubdividedTriangles / 2) break;
             const Subdivided cut = subdivide(mesh, levels, normalMatrix, samplesTexture(scene, mesh));
-            const std::vector<TriangleBound> pieces =
-                boundEach(scene, cut.mesh, instance, phongFrame, options, within, {&bounds, &cut.parentTriangle});
+            const std::vector<TriangleBound> pieces = boundEach(scene, cut.mesh, instance, phongFrame, options, within,
+                                                                {&bounds, &cut.parentTriangle, &inPhong});
             double bound = 0.0;
-            std::vector<double> worst(triangles, 0.0); // each parent's worst piece
+            std::vector<double> worst(triangles, 0.0); // each Gouraud parent's worst piece
             for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
-                const double e = pieces[piece].own;
+                const std::uint32_t parent = cut.parentTriangle[piece];
+                if (inPhong[parent]) continue;
+                const double e = std::isnan(pieces[piece].own) ? kUnbounded : pieces[piece].own;
                 bound = std::max(bound, e);
-                double& w = worst[cut.parentTriangle[piece]];
-                w = std::max(w, std::isnan(e) ? kUnbounded : e);
+                worst[parent] = std::max(worst[parent], e);
             }
             if (bound < within) {
-                add({ShadingMode::Gouraud, levels}, cut.mesh.triangleCount(), bound);
+                // The pieces as cut: Gouraud's and Phong's, with their parents' pixels.
+                std::size_t gouraudPieces = 0, phongPieces = 0;
+                double gouraudPixels = 0.0, phongPixels = 0.0;
+                for (std::size_t piece = 0; piece < pieces.size(); ++piece)
+                    (inPhong[cut.parentTriangle[piece]] ? phongPieces : gouraudPieces) += 1;
+                for (std::size_t t = 0; t < triangles; ++t) (inPhong[t] ? phongPixels : gouraudPixels) += area[t] * toPixels;
+                DrawingChoice drawing{ShadingMode::Gouraud, levels, {}};
+                if (std::find(inPhong.begin(), inPhong.end(), 1) != inPhong.end()) drawing.phong = inPhong;
+                Candidate c;
+                c.drawing = std::move(drawing);
+                c.triangles = cut.mesh.triangleCount();
+                c.largest = -1;
+                c.bound = bound;
+                c.costMs = cost.gouraud.ms(gouraudPieces, static_cast<std::size_t>(gouraudPixels)) +
+                           cost.phong.ms(phongPieces, static_cast<std::size_t>(phongPixels));
+                c.withinBudget = true;
+                p.candidates.push_back(std::move(c));
                 break;
             }
-            estimate = 0;
-            for (std::size_t t = 0; t < triangles; ++t) {
-                if (!(worst[t] < within)) {
-                    if (levels[t] == kMaxSubdivisionLevel) feasible = false; // over budget at the finest
-                    levels[t] = finerLevel(levels[t], worst[t]);
-                }
-                estimate += static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
-            }
+            for (std::size_t t = 0; t < triangles; ++t)
+                if (!inPhong[t] && !(worst[t] < within)) refineOrPhong(t, worst[t]);
         }
     }
     p.candidates.push_back(phong);

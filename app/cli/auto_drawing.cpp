@@ -145,8 +145,10 @@ void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::o
     else
         out << fmt::format("{}; cost {:.3f} ms, phong {:.3f} ms; {} images drawn to decide in {:.1f} ms\n", head,
                            d.costMs(), d.phongCostMs(), d.imagesDrawn, d.decideMs);
-    out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<12} {:>9} {:>8}  {}\n", "primitive", "triangles", "drawn",
-                       "pixels", "chosen", predicted ? "bound" : "largest", "cost ms",
+    std::size_t chosenWidth = 12; // the longest chosen name, for the column
+    for (const choice::PrimitiveDecision& p : d.primitives) chosenWidth = std::max(chosenWidth, p.choice().name().size());
+    out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<{}} {:>9} {:>8}  {}\n", "primitive", "triangles", "drawn",
+                       "pixels", "chosen", chosenWidth, predicted ? "bound" : "largest", "cost ms",
                        predicted ? "tried (bound in steps, * within budget)" : "tried (largest step, * within budget)");
     for (const choice::PrimitiveDecision& p : d.primitives) {
         std::string tried;
@@ -154,8 +156,8 @@ void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::o
             tried += fmt::format("{}{} {}{}", tried.empty() ? "" : ", ", c.name(),
                                  predicted ? boundText(c.bound) : std::to_string(c.largest), c.withinBudget ? "*" : "");
         const choice::Candidate& chosen = p.choice();
-        out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<12} {:>9} {:>8.3f}  {}\n", primitiveName(p),
-                           p.trianglesBefore, chosen.triangles, p.pixels, chosen.name(),
+        out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<{}} {:>9} {:>8.3f}  {}\n", primitiveName(p),
+                           p.trianglesBefore, chosen.triangles, p.pixels, chosen.name(), chosenWidth,
                            predicted ? boundText(chosen.bound) : std::to_string(p.largest), chosen.costMs, tried);
     }
     if (predicted)

@@ -13,21 +13,53 @@ bool DrawingChoice::subdivides() const {
     return false;
 }
 
+bool DrawingChoice::mixed() const { return mode == ShadingMode::Gouraud && phongCount() > 0; }
+
+std::size_t DrawingChoice::phongCount() const {
+    std::size_t count = 0;
+    for (char p : phong) count += p != 0;
+    return count;
+}
+
 Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choices) {
     if (choices.size() != scene.instances.size())
         throw Error("{} drawing choices for {} instances", choices.size(), scene.instances.size());
     frame.instanceModes.clear();
+    std::vector<Instance> phongParts;
     for (std::size_t i = 0; i < choices.size(); ++i) {
         const DrawingChoice& choice = choices[i];
         frame.instanceModes.push_back(choice.mode);
-        if (!choice.subdivides()) continue;
+        if (!choice.subdivides() && !choice.mixed()) continue;
         Instance& instance = scene.instances[i];
         // The normals Gouraud and Phong would use (--normals), then Phong's at every new vertex.
         const Mesh source = withNormals(scene.meshes[instance.mesh], frame.normals);
+        if (!choice.phong.empty() && choice.phong.size() != source.triangleCount())
+            throw Error("a mixed drawing of {} triangles for a mesh of {}", choice.phong.size(), source.triangleCount());
+        const std::vector<int> levels =
+            choice.levels.empty() ? std::vector<int>(source.triangleCount(), 1) : choice.levels;
         const dmat3 normalMatrix = instanceMatrices(frame, instance).normalEyeFromModel;
-        Subdivided cut = subdivide(source, choice.levels, normalMatrix, samplesTexture(scene, source));
+        Subdivided cut = subdivide(source, levels, normalMatrix, samplesTexture(scene, source));
+        if (choice.mixed()) {
+            // The same vertices, the triangles parted by their parent's mode.
+            Mesh phongPart = cut.mesh;
+            phongPart.indices.clear();
+            std::vector<std::uint32_t> gouraudIndices;
+            for (std::size_t t = 0; t < cut.parentTriangle.size(); ++t) {
+                std::vector<std::uint32_t>& into = choice.phong[cut.parentTriangle[t]] ? phongPart.indices : gouraudIndices;
+                into.insert(into.end(), cut.mesh.indices.begin() + 3 * t, cut.mesh.indices.begin() + 3 * t + 3);
+            }
+            cut.mesh.indices = std::move(gouraudIndices);
+            scene.meshes.push_back(std::move(phongPart));
+            Instance part = instance;
+            part.mesh = static_cast<int>(scene.meshes.size() - 1);
+            phongParts.push_back(part);
+        }
         scene.meshes.push_back(std::move(cut.mesh));
         instance.mesh = static_cast<int>(scene.meshes.size() - 1);
+    }
+    for (const Instance& part : phongParts) {
+        scene.instances.push_back(part);
+        frame.instanceModes.push_back(ShadingMode::Phong);
     }
     return scene;
 }

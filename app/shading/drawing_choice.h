@@ -12,14 +12,23 @@ namespace shadelab {
 struct DrawingChoice {
     ShadingMode mode = ShadingMode::Phong;
     std::vector<int> levels; // Gouraud only: per triangle of the instance's mesh; empty: as it is
+    // Gouraud only: per triangle of the mesh, 1 where that triangle is drawn in Phong instead (a
+    // mixed drawing: Gouraud where it converges cheaply, Phong where it cannot, e.g. around a
+    // zero normal); empty: none.
+    std::vector<char> phong;
 
     bool subdivides() const;
+    bool mixed() const;            // some triangles in Phong
+    std::size_t phongCount() const; // how many
 };
 
 // `scene` with each instance drawn as `choices` says (one per instance): an instance whose
 // choice subdivides gets a mesh of its own, cut with the normal matrix it has in `frame`
-// (Phong's normals depend on it) and appended to the meshes; the originals stay. `frame`'s
-// instanceModes are set to the chosen modes. Throws Error when a choice does not fit its mesh.
+// (Phong's normals depend on it) and appended to the meshes; the originals stay. A mixed
+// choice's cut mesh is split in two that share every vertex (no crack where they meet): the
+// instance draws the Gouraud part, and an instance appended after the scene's own draws the
+// Phong part. `frame`'s instanceModes are set to the chosen modes (Phong for the appended).
+// Throws Error when a choice does not fit its mesh.
 Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choices);
 
 } // namespace shadelab

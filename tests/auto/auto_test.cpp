@@ -293,6 +293,32 @@ TEST_P(PredictedMatrix, EveryPixelWithinTheBudgetOfPhongWithoutCracks) {
 INSTANTIATE_TEST_SUITE_P(Cases, PredictedMatrix, ::testing::ValuesIn(matrix(fullMatrix())),
                          [](const ::testing::TestParamInfo<AutoCase>& param) { return param.param.name(); });
 
+// A mixed drawing (docs/auto.md): on the teapot, whose lid knob has a zero normal that no
+// Gouraud subdivision follows, the prediction draws the triangles where Gouraud cannot pay for
+// itself in Phong and the rest in Gouraud, the two parts sharing their vertices: within budget,
+// no crack, cheaper than Phong. The negative control: the same parts with the Phong part drawn
+// in Gouraud break the budget, so the Phong part is where it is needed.
+TEST(AutoPrediction, MixedDrawingOnTheTeapotWithinBudgetWithoutCracks) {
+    const AutoCase c{"teapot:4", 2, 640, 480, Camera::Close, render::BackendKind::Egl};
+    const Outcome o = decideAndDraw(c, Decide::Predict);
+    ASSERT_EQ(o.decision.primitives.size(), 1u);
+    const DrawingChoice& drawing = o.decision.primitives[0].choice().drawing;
+    ASSERT_TRUE(drawing.mixed()) << describe(o.decision);
+    EXPECT_LT(drawing.phongCount(), o.decision.primitives[0].trianglesBefore);
+    ASSERT_EQ(o.scene.instances.size(), 2u); // the Gouraud part, and the Phong part appended
+    ASSERT_EQ(o.frame.instanceModes, (std::vector<ShadingMode>{ShadingMode::Gouraud, ShadingMode::Phong}));
+    const Check k = check(o.chosen, o.phong);
+    EXPECT_LE(k.largest, c.budget) << describe(o.decision);
+    EXPECT_LE(k.coverageDiffers, allowance(o.phong));
+    EXPECT_EQ(k.cracks, 0u);
+    EXPECT_LT(o.decision.costMs(), o.decision.phongCostMs());
+
+    Frame allGouraud = o.frame;
+    allGouraud.instanceModes.back() = ShadingMode::Gouraud;
+    const Check broken = check(drawOn(c.backend)(o.scene, allGouraud), o.phong);
+    EXPECT_GT(broken.largest, 2 * c.budget) << "the Phong part drawn in Gouraud should miss the budget";
+}
+
 // The negative control the prediction is held to: bounding the lighting as if the shininess
 // were 2 (a predictor blind to it) lets Gouraud through, cut too coarsely, on the shiny sphere, and the image breaks the
 // budget; the real bound keeps it.
