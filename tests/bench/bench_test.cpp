@@ -103,6 +103,55 @@ TEST(BenchOutput, TheJsonReadsBackToTheSameResults) {
     }
 }
 
+// Auto cells: the predicted choice within its budget of Phong on the same backend, the
+// oracle's choice timed beside it; the other cells carry no auto figures.
+std::vector<std::string> autoViolations(const Json& rows) {
+    std::vector<std::string> found;
+    for (const Json& row : rows) {
+        const bool isAuto = row.at("mode") == "auto";
+        if (!isAuto) {
+            for (const char* column : {"budget", "auto_mix", "phong_max_error", "oracle_frame_ms_median"})
+                if (!row.at(column).is_null()) found.push_back(fmt::format("{} on a {} cell", column, row.at("mode").dump()));
+            continue;
+        }
+        const int budget = row.at("budget").get<int>();
+        const double image = row.at("width").get<double>() * row.at("height").get<double>();
+        if (row.at("phong_max_error").get<int>() > budget)
+            found.push_back(fmt::format("{}: {} steps from phong, budget {}", row.at("scene").dump(),
+                                        row.at("phong_max_error").get<int>(), budget));
+        if (row.at("phong_coverage_mismatch_pixels").get<double>() > 1e-4 * image)
+            found.push_back(fmt::format("{}: coverage differs", row.at("scene").dump()));
+        if (row.at("auto_mix").get<std::string>().empty() || row.at("oracle_mix").get<std::string>().empty())
+            found.push_back("no mix");
+        if (!(row.at("oracle_frame_ms_median").get<double>() > 0.0) || !(row.at("oracle_decide_ms").get<double>() > 0.0))
+            found.push_back("the oracle not timed");
+        if (!(row.at("decide_ms").get<double>() >= 0.0)) found.push_back("the prediction not timed");
+    }
+    return found;
+}
+
+TEST(BenchAuto, EveryAutoCellWithinItsBudgetOfPhongAndTheOracleTimedBeside) {
+    std::size_t autos = 0;
+    for (const Json& row : benchJson().at("rows")) autos += row.at("mode") == "auto";
+    EXPECT_GT(autos, 0u);
+    EXPECT_EQ(benchJson().at("config").at("budgets"), Json::array({2}));
+    const std::vector<std::string> found = autoViolations(benchJson().at("rows"));
+    EXPECT_TRUE(found.empty()) << fmt::format("{}", fmt::join(found, "; "));
+    // The negative control: a doctored cell over its budget, and auto figures on a Phong cell.
+    Json doctored = benchJson().at("rows");
+    for (Json& row : doctored)
+        if (row.at("mode") == "auto") {
+            row["phong_max_error"] = row.at("budget").get<int>() + 1;
+            break;
+        }
+    for (Json& row : doctored)
+        if (row.at("mode") == "phong") {
+            row["auto_mix"] = "1 phong";
+            break;
+        }
+    EXPECT_EQ(autoViolations(doctored).size(), 2u);
+}
+
 // The lecture's ordering at equal tessellation on the shiny sphere, for highp on every
 // backend.
 TEST(BenchOrdering, PhongBeatsGouraudBeatsFlatAtEqualTessellation) {

@@ -1,6 +1,8 @@
 // The bench matrix (app/bench/bench_matrix.h): the lights study's cells and the lights they
 // are drawn with.
+#include <algorithm>
 #include <set>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -13,6 +15,7 @@ namespace {
 TEST(BenchMatrix, TheLightsStudyCrossesEveryLightCount) {
     BenchConfig config = quickConfig();
     config.scenes = {benchScene("lights")};
+    config.budgets.clear(); // the modes only
     std::set<int> counts;
     for (const BenchCell& cell : expandMatrix(config)) counts.insert(cell.lights);
     EXPECT_EQ(counts, (std::set<int>{1, 2, 4, 8}));
@@ -62,6 +65,51 @@ TEST(BenchMatrix, SeveralLightsAreTheOneLightTurnedAboutTheViewAxis) {
         EXPECT_NEAR(glm::length(dvec3(frame.lights[0].position) - dvec3(one.position)), 0.0,
                     1e-4 * glm::length(offset));
     }
+}
+
+// Auto cells (issue 20): per scene, tessellation and size, one per budget on each GPU backend
+// (cpu only where no GPU backend is measured), at highp, perspective, the scene's first light
+// count, right after their group's mode cells; none where highp is not measured.
+TEST(BenchMatrix, AutoCellsPerBudgetOnTheGpuBackendsAtHighp) {
+    BenchConfig config = fullConfig();
+    EXPECT_EQ(config.budgets, (std::vector<int>{1, 2, 4, 8}));
+    std::size_t autos = 0, expected = 0;
+    for (const BenchScene& scene : config.scenes)
+        expected += scene.tessellations.size() * sizesOf(scene, config).size() * 2 /* egl, osmesa */ * 4;
+    const std::vector<BenchCell> cells = expandMatrix(config);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        const BenchCell& cell = cells[i];
+        if (!cell.isAuto()) continue;
+        ++autos;
+        EXPECT_TRUE(render::isGpu(cell.backend)) << cell.label();
+        EXPECT_EQ(cell.precision, Precision::Highp) << cell.label();
+        EXPECT_EQ(cell.interpolation, Interpolation::Perspective) << cell.label();
+        EXPECT_EQ(cell.lights, cell.scene.lightCounts.front()) << cell.label();
+        EXPECT_EQ(cell.mode, ShadingMode::Phong) << cell.label(); // what it is measured against
+        EXPECT_EQ(cell.modeName(), "auto");
+        // After the mode cells of its group.
+        for (std::size_t j = i + 1; j < cells.size(); ++j)
+            if (cells[j].scene.name == cell.scene.name && cells[j].tessellation == cell.tessellation)
+                EXPECT_TRUE(cells[j].isAuto()) << cells[j].label();
+    }
+    EXPECT_EQ(autos, expected);
+    // The torus and the teapot are measured at 1920x1080 too (where Phong is expensive).
+    for (const char* name : {"torus", "teapot", "sphere"}) {
+        bool large = false;
+        for (const BenchCell& cell : cells) large = large || (cell.scene.name == name && cell.size.width == 1920);
+        EXPECT_TRUE(large) << name;
+    }
+    const BenchCell& first = *std::find_if(cells.begin(), cells.end(), [](const BenchCell& c) { return c.isAuto(); });
+    EXPECT_EQ(first.label(), "sphere:8 auto 1 egl highp 400x300");
+
+    BenchConfig cpuOnly = quickConfig();
+    cpuOnly.backends = {render::BackendKind::Cpu};
+    std::size_t cpuAutos = 0;
+    for (const BenchCell& cell : expandMatrix(cpuOnly)) cpuAutos += cell.isAuto() && cell.backend == render::BackendKind::Cpu;
+    EXPECT_GT(cpuAutos, 0u);
+    BenchConfig mediumOnly = quickConfig();
+    mediumOnly.precisions = {Precision::Mediump};
+    for (const BenchCell& cell : expandMatrix(mediumOnly)) EXPECT_FALSE(cell.isAuto()) << cell.label();
 }
 
 } // namespace
