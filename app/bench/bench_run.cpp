@@ -347,7 +347,8 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
     int exactCount = 0;
     for (const BenchScene& scene : config.scenes)
         exactCount += static_cast<int>(sizesOf(scene, config).size() * scene.lightCounts.size());
-    const int total = exactCount + static_cast<int>(cells.size()) * config.repeats;
+    const int deciding = static_cast<int>(std::count_if(cells.begin(), cells.end(), [](const BenchCell& c) { return c.isAuto(); }));
+    const int total = exactCount + deciding + static_cast<int>(cells.size()) * config.repeats;
     int done = 0;
     const std::function<void(const std::string&)> step = [&](const std::string& label) {
         if (progress) progress(done, total, label);
