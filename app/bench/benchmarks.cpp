@@ -4,14 +4,17 @@
 // The machine is noisy: read medians (--benchmark_repetitions=N reports them) and ratios from
 // one run.
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include "choice/auto_choice.h"
 #include "core/image_io.h"
 #include "gpu/renderer.h"
 #include "ref/reference_renderer.h"
 #include "scene/procedural.h"
+#include "scene/procedural_scene.h"
 #include "shading/frame.h"
 
 namespace shadelab {
@@ -67,6 +70,42 @@ BENCHMARK_CAPTURE(ReferenceFrame, double_flat, ref::RefPrecision::Double, Shadin
 BENCHMARK_CAPTURE(ReferenceFrame, double_gouraud, ref::RefPrecision::Double, ShadingMode::Gouraud)->Arg(64)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ReferenceFrame, double_phong, ref::RefPrecision::Double, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ReferenceFrame, float_phong, ref::RefPrecision::Float, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
+
+// --mode auto's prediction (choice::predictDrawings, nothing drawn) at E = 2, against the
+// warm Phong frame of the same scene and size (issue 20's goal: under 10% of it for the bench's
+// largest mesh). Args: the procedural spec's tessellation, the width (height 3/4 or 9/16).
+void Predict(benchmark::State& state, const char* shape) {
+    const Scene scene = proceduralScene(fmt::format("{}:{}", shape, state.range(0)));
+    RenderSettings settings;
+    settings.width = static_cast<int>(state.range(1));
+    settings.height = settings.width == 1920 ? 1080 : settings.width * 3 / 4;
+    const Frame frame = resolveFrame(scene, settings);
+    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    choice::AutoDecision decision;
+    for (auto _ : state) benchmark::DoNotOptimize(decision = choice::predictDrawings(scene, frame, 2, cost));
+    state.counters["triangles"] = static_cast<double>(scene.triangleCount());
+    state.SetLabel(decision.mix());
+}
+BENCHMARK_CAPTURE(Predict, sphere, "sphere")->Args({16, 800})->Args({16, 1920})->Args({1024, 800})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Predict, torus, "torus")->Args({64, 1920})->Args({1024, 800})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Predict, teapot, "teapot")->Args({8, 1920})->Unit(benchmark::kMillisecond);
+
+void PhongFrameOf(benchmark::State& state, const char* shape) {
+    const Scene scene = proceduralScene(fmt::format("{}:{}", shape, state.range(0)));
+    RenderSettings settings;
+    settings.width = static_cast<int>(state.range(1));
+    settings.height = settings.width == 1920 ? 1080 : settings.width * 3 / 4;
+    settings.mode = ShadingMode::Phong;
+    const Frame frame = resolveFrame(scene, settings);
+    auto context = gpu::createHeadlessContext(gpu::Backend::Egl);
+    gpu::Renderer renderer(*context);
+    renderer.setScene(scene);
+    renderer.render(frame);
+    for (auto _ : state) renderer.drawOffscreen(frame, true);
+    state.counters["triangles"] = static_cast<double>(scene.triangleCount());
+}
+BENCHMARK_CAPTURE(PhongFrameOf, sphere, "sphere")->Args({1024, 800})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PhongFrameOf, torus, "torus")->Args({1024, 800})->Unit(benchmark::kMillisecond);
 
 // Encoding one 1920x1080 render as PNG: OpenImageIO's writer with its default settings and
 // with zlib level 1, against encodePng (libpng, level 1, no row filters: what writePng writes).

@@ -620,6 +620,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         // corners carry Phong's interpolated normals), tighter than its parent's; a parent with
         // a piece over budget is cut more finely (or drawn in Phong), and the cut is bounded again.
         const dmat3 normalMatrix = instanceMatrices(phongFrame, instance).normalEyeFromModel;
+        const std::vector<char> facing = windowFacing(mesh, instance, phongFrame); // as withChoices cuts it
         for (int round = 0; round < 16; ++round) {
             std::size_t gouraudLeft = 0, estimateTriangles = 0;
             for (std::size_t t = 0; t < triangles; ++t) {
@@ -627,7 +628,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                 estimateTriangles += static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
             }
             if (gouraudLeft == 0 || !(estimate() < bestMs) || estimateTriangles > kMaxSubdividedTriangles / 2) break;
-            const Subdivided cut = subdivide(mesh, levels, normalMatrix, samplesTexture(scene, mesh));
+            const Subdivided cut = subdivide(mesh, levels, normalMatrix, samplesTexture(scene, mesh), facing);
             const std::vector<TriangleBound> pieces = boundEach(scene, cut.mesh, instance, phongFrame, options, within,
                                                                 {&bounds, &cut.parentTriangle, &inPhong});
             double bound = 0.0;
@@ -646,7 +647,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                 for (std::size_t piece = 0; piece < pieces.size(); ++piece)
                     (inPhong[cut.parentTriangle[piece]] ? phongPieces : gouraudPieces) += 1;
                 for (std::size_t t = 0; t < triangles; ++t) (inPhong[t] ? phongPixels : gouraudPixels) += area[t] * toPixels;
-                DrawingChoice drawing{ShadingMode::Gouraud, levels, {}};
+                DrawingChoice drawing{ShadingMode::Gouraud, levels, {}, true};
                 if (std::find(inPhong.begin(), inPhong.end(), 1) != inPhong.end()) drawing.phong = inPhong;
                 Candidate c;
                 c.drawing = std::move(drawing);

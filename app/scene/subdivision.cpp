@@ -230,11 +230,14 @@ bool samplesTexture(const Scene& scene, const Mesh& mesh) {
            scene.materials[mesh.material].baseColorTexture >= 0;
 }
 
-Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel, bool textured) {
+Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel, bool textured,
+                     std::span<const char> facing) {
     if (mesh.normals.size() != mesh.positions.size())
         throw Error("{}: subdividing needs a normal per vertex", mesh.name);
     if (levels.size() != mesh.triangleCount())
         throw Error("{}: {} subdivision levels for {} triangles", mesh.name, levels.size(), mesh.triangleCount());
+    if (!facing.empty() && facing.size() != mesh.triangleCount())
+        throw Error("{}: {} facings for {} triangles", mesh.name, facing.size(), mesh.triangleCount());
     Builder builder(mesh, eyeNormalFromModel, textured);
     const auto levelOf = [&](std::size_t t) { return std::clamp(levels[t], 1, kMaxSubdivisionLevel); };
 
@@ -242,11 +245,14 @@ Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3&
     // edge whose triangles give its ends different attributes (a hard edge's normals, a texture
     // seam's coordinates, colours) stays as it is. A cut point lies on the edge only up to float
     // rounding, so a pixel centre on the edge could change sides, and across a crease that
-    // changes its colour; on the original edge both sides keep the pixels they had.
+    // changes its colour; on the original edge both sides keep the pixels they had. A contour
+    // (its triangles face the eye differently) likewise: there the other side is what lies
+    // behind the surface (the torus at 1920x1080 showed its far side through one such pixel).
     struct EdgeUse {
         int cuts = 0;
         std::uint32_t lo = 0, hi = 0; // the first triangle's vertices at the ends (by welded number)
         bool crease = false;
+        char facing = 0; // the first triangle's
     };
     std::unordered_map<std::uint64_t, EdgeUse> edgeCuts;
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
@@ -255,10 +261,13 @@ Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3&
             if (builder.welded(u) > builder.welded(v)) std::swap(u, v);
             const auto [it, added] = edgeCuts.try_emplace(edgeKey(builder.welded(u), builder.welded(v)));
             EdgeUse& use = it->second;
+            const char faces = facing.empty() ? char(1) : facing[t];
+            if (faces != 0 && faces != 1) use.crease = true; // edge-on: on the contour
             if (added) {
                 use.lo = u;
                 use.hi = v;
-            } else if (!builder.sameAttributes(use.lo, u) || !builder.sameAttributes(use.hi, v)) {
+                use.facing = faces;
+            } else if (!builder.sameAttributes(use.lo, u) || !builder.sameAttributes(use.hi, v) || use.facing != faces) {
                 use.crease = true;
             }
             use.cuts = std::max(use.cuts, levelOf(t));

@@ -32,10 +32,13 @@ struct Subdivided {
 // drawn in. `textured`: its material samples a texture, so a texture seam is a crease (an edge
 // whose two sides give its ends different normals, colours or, if textured, texture
 // coordinates), which is not cut: a cut point lies on an edge only to float rounding, and a
-// pixel centre on a crease that changed sides would change colour. Throws Error when the result
-// would exceed kMaxSubdividedTriangles.
+// pixel centre on a crease that changed sides would change colour. `facing` (optional): per
+// triangle, how it faces the eye in the frame it will be drawn in (1 front, 0 back, 2 edge-on
+// or crossing the eye plane); an edge whose triangles face differently is a contour and is not
+// cut either: a pixel centre on it that changed sides would show what lies behind the surface.
+// Throws Error when the result would exceed kMaxSubdividedTriangles.
 Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel,
-                     bool textured);
+                     bool textured, std::span<const char> facing = {});
 
 // Whether the mesh's material samples a texture (subdivide's `textured`).
 bool samplesTexture(const Scene& scene, const Mesh& mesh);

@@ -21,6 +21,25 @@ std::size_t DrawingChoice::phongCount() const {
     return count;
 }
 
+std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const Frame& frame) {
+    const InstanceMatrices m = instanceMatrices(frame, instance);
+    const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
+    std::vector<char> facing(mesh.triangleCount(), 2);
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        dvec2 s[3];
+        bool inFront = true;
+        for (int i = 0; i < 3 && inFront; ++i) {
+            const dvec4 clip = clipFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0);
+            inFront = clip.w > 0.0;
+            s[i] = dvec2(clip.x, clip.y) / clip.w;
+        }
+        if (!inFront) continue;
+        const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+        if (twice != 0.0) facing[t] = (twice > 0.0) != m.mirrored ? 1 : 0;
+    }
+    return facing;
+}
+
 Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choices) {
     if (choices.size() != scene.instances.size())
         throw Error("{} drawing choices for {} instances", choices.size(), scene.instances.size());
@@ -38,7 +57,8 @@ Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choi
         const std::vector<int> levels =
             choice.levels.empty() ? std::vector<int>(source.triangleCount(), 1) : choice.levels;
         const dmat3 normalMatrix = instanceMatrices(frame, instance).normalEyeFromModel;
-        Subdivided cut = subdivide(source, levels, normalMatrix, samplesTexture(scene, source));
+        Subdivided cut = subdivide(source, levels, normalMatrix, samplesTexture(scene, source),
+                                   choice.contoursWhole ? windowFacing(source, instance, frame) : std::vector<char>{});
         if (choice.mixed()) {
             // The same vertices, the triangles parted by their parent's mode.
             Mesh phongPart = cut.mesh;

@@ -16,11 +16,20 @@ struct DrawingChoice {
     // mixed drawing: Gouraud where it converges cheaply, Phong where it cannot, e.g. around a
     // zero normal); empty: none.
     std::vector<char> phong;
+    // Cut without cutting the contours of the frame's view (subdivide's `facing`): what the
+    // prediction draws, since it cannot see what lies behind a contour whose cut points move a
+    // pixel centre across it by rounding; the oracle measures that and may cut them.
+    bool contoursWhole = false;
 
     bool subdivides() const;
     bool mixed() const;            // some triangles in Phong
     std::size_t phongCount() const; // how many
 };
+
+// How each triangle of `mesh`, drawn as `instance`, faces the eye in `frame`: 1 front
+// (counter-clockwise in window space, clockwise where the instance mirrors), 0 back, 2 edge-on
+// or crossing the eye plane (subdivide's `facing`: contour edges are not cut).
+std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const Frame& frame);
 
 // `scene` with each instance drawn as `choices` says (one per instance): an instance whose
 // choice subdivides gets a mesh of its own, cut with the normal matrix it has in `frame`

@@ -319,6 +319,26 @@ TEST(AutoPrediction, MixedDrawingOnTheTeapotWithinBudgetWithoutCracks) {
     EXPECT_GT(broken.largest, 2 * c.budget) << "the Phong part drawn in Gouraud should miss the budget";
 }
 
+// The case the bench found (docs/auto.md, "Contours"): the coarse torus at 1920x1080, where a
+// pixel next to its inner contour showed the far side once the contour was cut (3 steps at E =
+// 2). With contours left whole it stays within budget (Subdivision.AContourIsNotCut holds the
+// rule itself, with its negative control).
+TEST(AutoPrediction, TheCoarseTorusAtFullHdKeepsItsContourWhole) {
+    RenderSettings settings;
+    settings.width = 1920;
+    settings.height = 1080;
+    const Scene scene = proceduralScene("torus:8");
+    const Frame phongFrame = resolveFrame(scene, settings);
+    const choice::AutoDecision d = choice::predictDrawings(scene, phongFrame, 2, choice::measuredCostModel("egl"));
+    ASSERT_TRUE(d.primitives[0].choice().drawing.subdivides()) << describe(d);
+    Frame frame = phongFrame;
+    const Scene chosen = withChoices(scene, frame, d.choices());
+    const Image phong = drawOn(render::BackendKind::Egl)(scene, phongFrame);
+    const Check k = check(drawOn(render::BackendKind::Egl)(chosen, frame), phong);
+    EXPECT_LE(k.largest, 2) << describe(d);
+    EXPECT_EQ(k.cracks, 0u);
+}
+
 // The negative control the prediction is held to: bounding the lighting as if the shininess
 // were 2 (a predictor blind to it) lets Gouraud through, cut too coarsely, on the shiny sphere, and the image breaks the
 // budget; the real bound keeps it.

@@ -1,5 +1,8 @@
 // Adaptive subdivision: crack-free by construction, positions in the triangle's plane, and the
 // attributes Phong would interpolate at each new vertex.
+#include <set>
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -140,6 +143,35 @@ TEST(Subdivision, TheSurfaceItCoversIsTheOriginalOne) {
     for (std::size_t t = 0; t < out.mesh.triangleCount(); ++t) parentArea[out.parentTriangle[t]] += area(out.mesh, t);
     for (std::size_t t = 0; t < sphere.triangleCount(); ++t)
         EXPECT_NEAR(parentArea[t], area(sphere, t), 1e-6 * (1.0 + area(sphere, t))) << t;
+}
+
+// A contour (an edge whose triangles face the eye differently) is not cut: its two ends stay
+// its only vertices, so the silhouette covers the pixels it covered; with every triangle facing
+// the same way the same edge is cut. The sphere seen from +z: its triangles facing +z are front.
+TEST(Subdivision, AContourIsNotCut) {
+    const Mesh sphere = closedSphere();
+    std::vector<char> facing(sphere.triangleCount());
+    for (std::size_t t = 0; t < sphere.triangleCount(); ++t) {
+        const dvec3 a(sphere.positions[sphere.indices[3 * t]]), b(sphere.positions[sphere.indices[3 * t + 1]]),
+            c(sphere.positions[sphere.indices[3 * t + 2]]);
+        facing[t] = glm::cross(b - a, c - a).z > 0.0 ? 1 : 0;
+    }
+    const std::vector<int> levels(sphere.triangleCount(), 4);
+    const Subdivided seen = subdivide(sphere, levels, dmat3(1.0), false, facing);
+    const Subdivided blind = subdivide(sphere, levels, dmat3(1.0), false);
+    EXPECT_EQ(edgesNotUsedTwice(seen.mesh), 0) << "no crack where cut meets whole";
+    // Vertices on the plane z = 0 (the contour, through the sphere's equator of edges): the
+    // whole contour keeps only the original ones.
+    const auto onContour = [](const Mesh& m) {
+        std::set<std::tuple<float, float, float>> points;
+        for (const vec3& p : m.positions)
+            if (std::abs(p.z) < 1e-6f) points.insert({p.x, p.y, p.z});
+        return points.size();
+    };
+    std::size_t original = onContour(sphere);
+    ASSERT_GT(original, 0u);
+    EXPECT_EQ(onContour(seen.mesh), original);
+    EXPECT_GT(onContour(blind.mesh), original); // the negative control: blind to facing, it is cut
 }
 
 TEST(Subdivision, RefusesWhatWouldExceedItsLimitAndMeshesWithoutNormals) {
