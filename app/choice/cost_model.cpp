@@ -4,10 +4,11 @@
 
 namespace shadelab::choice {
 
-// Fitted by bench::fitCostModel to docs/trade/bench.json (the bench's full matrix on this
-// 2-core machine, Mesa 22.3.6 llvmpipe): the frame's ms, then {ms per triangle, ms per covered
-// pixel} for flat, Gouraud and Phong. Refit after a new bench run: the test
-// CostModel.ConstantsAreTheFitOfTheCommittedBench prints the values it expects.
+// Fitted by bench::fitCostModel to docs/trade/cost-model.json (the one-light highp perspective
+// cells of session 7's full bench run on this 2-core machine, Mesa 22.3.6 llvmpipe): the
+// frame's ms, then {ms per triangle, ms per covered pixel} for flat, Gouraud and Phong. The
+// test CostModel.ConstantsAreTheFitOfTheCommittedBench refits that file and prints the values
+// it expects; a later run is not refitted blindly (docs/auto.md, "The cost model", says why).
 const CostModel& measuredCostModel(std::string_view backend) {
     static const CostModel egl{0.1542, {0.000129, 4.935e-06}, {0.0001018, 5.07e-06}, {8.338e-05, 1.754e-05}};
     static const CostModel osmesa{0.1488, {0.0001343, 4.913e-06}, {0.0001002, 5.145e-06}, {7.951e-05, 1.748e-05}};

@@ -3,7 +3,7 @@
 // fixed part (clear, finish: the same whatever is drawn) plus, per draw, a part per triangle
 // and a part per covered pixel that depend on the shading mode. Fitted to the bench's measured
 // frames on this machine (bench/cost_fit.h fits them; the unit test CostModel.* holds the
-// constants of measuredCostModel to that fit of docs/trade/bench.json). Auto compares the
+// constants of measuredCostModel to that fit of docs/trade/cost-model.json). Auto compares the
 // drawings of one primitive, so only the per-draw parts decide.
 #include <cstddef>
 #include <string_view>

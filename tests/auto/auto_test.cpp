@@ -483,22 +483,55 @@ std::string runShadelab(const std::string& arguments, int* exitCode) {
     return out;
 }
 
-TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
+// `render --mode auto --json --verify` of a procedural scene at a size and budget (and `extra`
+// options), and the same scene and Phong frame here, for the decision made in-process.
+struct AutoRun {
+    std::string png, options;
+    int exitCode = -1;
+    nlohmann::json document;
+    Scene scene;
+    Frame phongFrame;
+};
+
+AutoRun runAuto(const std::string& spec, int width, int height, int budget, const std::string& extra,
+                const std::string& name) {
     const fs::path dir = fs::path(::testing::TempDir()) / "shadelab-auto-cli";
     fs::create_directories(dir);
-    const std::string png = (dir / "auto.png").string();
-    const std::string options = "--procedural torus:24 --size 200x150 --max-error 4 --oracle -o " + png;
+    AutoRun run;
+    run.png = (dir / name).string();
+    run.options = fmt::format("--procedural {} --size {}x{} --max-error {} {} -o {}", spec, width, height, budget, extra,
+                              run.png);
+    const std::string json = runShadelab("render --mode auto --json --verify " + run.options, &run.exitCode);
+    if (run.exitCode == 0) run.document = nlohmann::json::parse(json);
+    else ADD_FAILURE() << json;
+    RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    run.scene = proceduralScene(spec);
+    run.phongFrame = resolveFrame(run.scene, settings);
+    return run;
+}
+
+// `render --mode auto --explain` with the run's options: its lines.
+std::vector<std::string> explainLines(const AutoRun& run) {
     int exitCode = -1;
-    const std::string json = runShadelab("render --mode auto --json --verify " + options, &exitCode);
-    ASSERT_EQ(exitCode, 0) << json;
-    const nlohmann::json d = nlohmann::json::parse(json);
+    const std::string text = runShadelab("render --mode auto --explain " + run.options, &exitCode);
+    EXPECT_EQ(exitCode, 0) << text;
+    std::istringstream lines(text);
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(lines, line);) rows.push_back(line);
+    return rows;
+}
+
+TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
+    const AutoRun run = runAuto("torus:24", 200, 150, 4, "--oracle", "auto.png");
+    ASSERT_EQ(run.exitCode, 0);
+    const nlohmann::json& d = run.document;
+    const std::string& png = run.png;
+    const Scene& scene = run.scene;
+    const Frame& phongFrame = run.phongFrame;
 
     // The same decision in-process.
-    RenderSettings settings;
-    settings.width = 200;
-    settings.height = 150;
-    const Scene scene = proceduralScene("torus:24");
-    const Frame phongFrame = resolveFrame(scene, settings);
     const choice::AutoDecision decision = choice::chooseDrawings(scene, phongFrame, 4, choice::measuredCostModel("egl"),
                                                                  drawOn(render::BackendKind::Egl));
     ASSERT_EQ(decision.primitives.size(), 1u);
@@ -551,12 +584,8 @@ TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
     EXPECT_FALSE(v.contains("oracle")); // the choice is the oracle's already
 
     // --explain: the header, the column names, one row per primitive with its figures.
-    const std::string text = runShadelab("render --mode auto --explain " + options, &exitCode);
-    ASSERT_EQ(exitCode, 0) << text;
-    std::istringstream lines(text);
-    std::vector<std::string> rows;
-    for (std::string line; std::getline(lines, line);) rows.push_back(line);
-    ASSERT_EQ(rows.size(), 5u) << text;
+    const std::vector<std::string> rows = explainLines(run);
+    ASSERT_EQ(rows.size(), 5u);
     EXPECT_EQ(rows[0], "wrote " + png);
     EXPECT_EQ(rows[1].rfind(fmt::format("auto, within 4 steps of phong on egl: 1 {} (1 primitives); cost {:.3f} ms, "
                                         "phong {:.3f} ms; {} images drawn to decide",
@@ -600,20 +629,11 @@ TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
 // drawn), what it measured, and what the oracle would have chosen, each against the same
 // decisions made here; `--explain` prints the bounds.
 TEST(AutoCommandLine, PredictionJsonVerifyAndExplainSayWhatWasPredicted) {
-    const fs::path dir = fs::path(::testing::TempDir()) / "shadelab-auto-cli";
-    fs::create_directories(dir);
-    const std::string png = (dir / "predicted.png").string();
-    const std::string options = "--procedural sphere:16 --size 640x480 --max-error 4 -o " + png;
-    int exitCode = -1;
-    const std::string json = runShadelab("render --mode auto --json --verify " + options, &exitCode);
-    ASSERT_EQ(exitCode, 0) << json;
-    const nlohmann::json d = nlohmann::json::parse(json);
-
-    RenderSettings settings;
-    settings.width = 640;
-    settings.height = 480;
-    const Scene scene = proceduralScene("sphere:16");
-    const Frame phongFrame = resolveFrame(scene, settings);
+    const AutoRun run = runAuto("sphere:16", 640, 480, 4, "", "predicted.png");
+    ASSERT_EQ(run.exitCode, 0);
+    const nlohmann::json& d = run.document;
+    const Scene& scene = run.scene;
+    const Frame& phongFrame = run.phongFrame;
     const choice::CostModel cost = choice::measuredCostModel("egl");
     const choice::AutoDecision predicted = choice::predictDrawings(scene, phongFrame, 4, cost);
     const choice::AutoDecision oracle = choice::chooseDrawings(scene, phongFrame, 4, cost, drawOn(render::BackendKind::Egl));
@@ -659,12 +679,8 @@ TEST(AutoCommandLine, PredictionJsonVerifyAndExplainSayWhatWasPredicted) {
     EXPECT_NEAR(v.at("oracle").at("cost_ms").get<double>(), oracle.costMs(), 1e-9);
 
     // --explain: the bound column, the chosen drawing's bound, nothing drawn to decide.
-    const std::string text = runShadelab("render --mode auto --explain " + options, &exitCode);
-    ASSERT_EQ(exitCode, 0) << text;
-    std::istringstream lines(text);
-    std::vector<std::string> rows;
-    for (std::string line; std::getline(lines, line);) rows.push_back(line);
-    ASSERT_EQ(rows.size(), 5u) << text;
+    const std::vector<std::string> rows = explainLines(run);
+    ASSERT_EQ(rows.size(), 5u);
     EXPECT_EQ(rows[1].rfind(fmt::format("auto, within 4 steps of phong on egl: {} (1 primitives); cost {:.3f} ms, "
                                         "phong {:.3f} ms; predicted in ",
                                         predicted.mix(), predicted.costMs(), predicted.phongCostMs()),

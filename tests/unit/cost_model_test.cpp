@@ -1,5 +1,6 @@
 // --mode auto's cost model (choice/cost_model.h): its constants are the fit of the committed
-// bench (docs/trade/bench.json) by bench::fitCostModel, and the fit describes those cells.
+// bench cells they were fitted to (docs/trade/cost-model.json) by bench::fitCostModel, and the
+// fit describes those cells.
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -17,8 +18,8 @@ namespace shadelab {
 namespace {
 
 bench::BenchResults committedBench() {
-    std::ifstream in(std::string(SHADELAB_SOURCE_DIR) + "/docs/trade/bench.json");
-    EXPECT_TRUE(in) << "docs/trade/bench.json";
+    std::ifstream in(std::string(SHADELAB_SOURCE_DIR) + "/docs/trade/cost-model.json");
+    EXPECT_TRUE(in) << "docs/trade/cost-model.json";
     return bench::resultsFromJson(nlohmann::json::parse(in));
 }
 
