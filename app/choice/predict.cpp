@@ -383,6 +383,7 @@ std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const
     std::vector<TriangleBound> bounds(mesh.triangleCount());
     const auto range = [&](std::size_t begin, std::size_t end) {
         for (std::size_t t = begin; t < end; ++t) {
+            if (parents.phong && (*parents.phong)[(*parents.ofPiece)[t]]) continue; // bound 0
             TriangleEye e;
             dvec3 model[3];
             for (int i = 0; i < 3; ++i) {
@@ -391,12 +392,12 @@ std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const
                 e.p[i] = dvec3(m.eyeFromModel * dvec4(model[i], 1.0));
                 e.u[i] = cornerNormal(mesh, v, m.normalEyeFromModel);
             }
-            if (parents.phong && (*parents.phong)[(*parents.ofPiece)[t]]) continue; // bound 0
             if (parents.bounds) {
                 const TriangleBound& parent = (*parents.bounds)[(*parents.ofPiece)[t]];
-                const double inherited = parent.gouraud(std::sqrt(rhoSquared(e.p)));
+                const double rho = std::sqrt(rhoSquared(e.p));
+                const double inherited = parent.gouraud(rho);
                 if (inherited < enough) {
-                    bounds[t].rho = std::sqrt(rhoSquared(e.p));
+                    bounds[t].rho = rho;
                     bounds[t].own = inherited;
                     bounds[t].flat = kUnbounded; // not asked of a piece
                     continue;
@@ -445,33 +446,23 @@ namespace {
 // Each triangle's front-facing window area in pixels (both faces when double-sided; nothing
 // where it crosses the eye plane).
 std::vector<double> windowAreas(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
-    const InstanceMatrices m = instanceMatrices(frame, instance);
     const bool doubleSided = mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size() &&
                              scene.materials[mesh.material].doubleSided;
-    const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
-    std::vector<double> areas(mesh.triangleCount(), 0.0);
-    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-        dvec2 s[3];
-        bool visible = true;
-        for (int i = 0; i < 3; ++i) {
-            const dvec4 clip = clipFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0);
-            if (!(clip.w > 0.0)) { visible = false; break; }
-            s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
-        }
-        if (!visible) continue;
-        const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
-        const bool front = (twice > 0.0) != m.mirrored; // counter-clockwise in window space
-        if (front || doubleSided) areas[t] = 0.5 * std::abs(twice);
-    }
+    std::vector<double> areas = windowAreas2(mesh, instance, frame);
+    for (double& a : areas) a = a > 0.0 || (doubleSided && a < 0.0) ? 0.5 * std::abs(a) : 0.0; // NaN: 0
     return areas;
+}
+
+std::size_t pixelsOf(const std::vector<double>& areas, const Frame& frame) {
+    double area = 0.0;
+    for (double a : areas) area += a;
+    const double image = static_cast<double>(frame.width) * frame.height;
+    return static_cast<std::size_t>(std::min(area, image));
 }
 } // namespace
 
 std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
-    double area = 0.0;
-    for (double a : windowAreas(scene, mesh, instance, frame)) area += a;
-    const double image = static_cast<double>(frame.width) * frame.height;
-    return static_cast<std::size_t>(std::min(area, image));
+    return pixelsOf(windowAreas(scene, mesh, instance, frame), frame);
 }
 
 namespace {
@@ -517,7 +508,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     // Where flat and Gouraud, with the mesh's own triangles, cost more than Phong at every
     // pixel count the primitive can cover (its bounding box on screen), Phong is the choice
     // and there is nothing to bound: a fine mesh, whose vertices cost more than Phong's
-    // fragments save (sphere:1024 at 800x600: Gouraud 83 ms, Phong 68 ms in the bench).
+    // fragments save (sphere:1024 at 800x600: Gouraud 87 ms, Phong 70 ms in docs/trade/bench.json).
     const std::size_t most = boxPixels(given, instance, phongFrame);
     const auto cheaperSomewhere = [&](const DrawCost& c) { // costs are linear: check both ends
         return c.ms(triangles, 0) < cost.phong.ms(triangles, 0) || c.ms(triangles, most) < cost.phong.ms(triangles, most);
@@ -534,7 +525,8 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     // analytic one is not already within.
     const double within = budget - 1.0 / 64.0;
     const std::vector<TriangleBound> bounds = boundTriangles(scene, mesh, instance, phongFrame, options, within);
-    p.pixels = predictedPixels(scene, mesh, instance, phongFrame);
+    const std::vector<double> area = windowAreas(scene, mesh, instance, phongFrame);
+    p.pixels = pixelsOf(area, phongFrame);
     const auto add = [&](DrawingChoice drawing, std::size_t count, double bound) {
         Candidate c;
         c.drawing = std::move(drawing);
@@ -577,7 +569,6 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         // (L^2 triangles of Gouraud against one of Phong over its pixels: L^2 g_t + A g_p <
         // p_t + A p_p), or that stays over budget at the finest level (around a zero normal),
         // is drawn in Phong instead: a mixed drawing.
-        const std::vector<double> area = windowAreas(scene, mesh, instance, phongFrame);
         double areaSum = 0.0;
         for (double a : area) areaSum += a;
         const double toPixels = areaSum > 0.0 ? static_cast<double>(p.pixels) / areaSum : 0.0; // clipped to the image

@@ -1,5 +1,7 @@
 #include "shading/drawing_choice.h"
 
+#include <limits>
+
 #include "core/error.h"
 #include "scene/normals.h"
 #include "scene/subdivision.h"
@@ -21,22 +23,31 @@ std::size_t DrawingChoice::phongCount() const {
     return count;
 }
 
-std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const Frame& frame) {
+std::vector<double> windowAreas2(const Mesh& mesh, const Instance& instance, const Frame& frame) {
     const InstanceMatrices m = instanceMatrices(frame, instance);
     const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
-    std::vector<char> facing(mesh.triangleCount(), 2);
+    std::vector<double> areas(mesh.triangleCount(), std::numeric_limits<double>::quiet_NaN());
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
         dvec2 s[3];
         bool inFront = true;
         for (int i = 0; i < 3 && inFront; ++i) {
             const dvec4 clip = clipFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0);
             inFront = clip.w > 0.0;
-            s[i] = dvec2(clip.x, clip.y) / clip.w;
+            s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
         }
         if (!inFront) continue;
         const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
-        if (twice != 0.0) facing[t] = (twice > 0.0) != m.mirrored ? 1 : 0;
+        areas[t] = m.mirrored ? -twice : twice;
     }
+    return areas;
+}
+
+std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const Frame& frame) {
+    const std::vector<double> areas = windowAreas2(mesh, instance, frame);
+    std::vector<char> facing(areas.size(), 2);
+    for (std::size_t t = 0; t < areas.size(); ++t)
+        if (areas[t] > 0.0) facing[t] = 1;
+        else if (areas[t] < 0.0) facing[t] = 0;
     return facing;
 }
 

@@ -15,7 +15,7 @@ struct DrawingChoice {
     // Gouraud only: per triangle of the mesh, 1 where that triangle is drawn in Phong instead (a
     // mixed drawing: Gouraud where it converges cheaply, Phong where it cannot, e.g. around a
     // zero normal); empty: none.
-    std::vector<char> phong;
+    std::vector<char> phong{};
     // Cut without cutting the contours of the frame's view (subdivide's `facing`): what the
     // prediction draws, since it cannot see what lies behind a contour whose cut points move a
     // pixel centre across it by rounding; the oracle measures that and may cut them.
@@ -26,9 +26,13 @@ struct DrawingChoice {
     std::size_t phongCount() const; // how many
 };
 
-// How each triangle of `mesh`, drawn as `instance`, faces the eye in `frame`: 1 front
-// (counter-clockwise in window space, clockwise where the instance mirrors), 0 back, 2 edge-on
-// or crossing the eye plane (subdivide's `facing`: contour edges are not cut).
+// Each triangle of `mesh`, drawn as `instance`, in `frame`'s window: twice its area in pixels,
+// positive where it faces the eye (counter-clockwise, clockwise where the instance mirrors),
+// negative where it faces away, NaN where it crosses the eye plane.
+std::vector<double> windowAreas2(const Mesh& mesh, const Instance& instance, const Frame& frame);
+
+// How each triangle faces the eye, from windowAreas2: 1 front, 0 back, 2 edge-on or crossing
+// the eye plane (subdivide's `facing`: contour edges are not cut).
 std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const Frame& frame);
 
 // `scene` with each instance drawn as `choices` says (one per instance): an instance whose
