@@ -41,6 +41,7 @@ add_executable(shadelab_unit_tests
     unit/layers_test.cpp
     unit/draw_plan_test.cpp
     unit/cost_model_test.cpp
+    unit/viewer_test.cpp
 )
 target_link_libraries(shadelab_unit_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
 target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)

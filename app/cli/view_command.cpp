@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/auto_drawing.h"
 #include "cli/choices.h"
 #include "cli/commands.h"
 #include "cli/render_options.h"
@@ -18,6 +19,7 @@ struct ViewCommand {
     std::string mode = "phong";
     std::optional<int> frames;
     std::optional<std::string> keys;
+    std::optional<int> maxError; // auto's budget at the start; A uses it whatever --mode is
     viewer::ViewerOptions viewerOptions;
 
     int run();
@@ -28,8 +30,14 @@ int ViewCommand::run() {
     // has no --backend, --samples, --reference-precision or --depth: it draws through its
     // window's GLES context, with a 24-bit depth buffer.)
     if (frames && *frames <= 0) throw Error("--frames {}: must be at least 1", *frames);
+    viewerOptions.startInAuto = mode == "auto";
+    if (maxError && (*maxError < 0 || *maxError > 255))
+        throw Error("--max-error {}: must be between 0 and 255 (8-bit steps)", *maxError);
+    // --mode auto's own refusals, as render's (the window draws on its own context: no backend).
+    if (viewerOptions.startInAuto) checkAutoOptions(AutoOptions{maxError}, true, options, {});
+    viewerOptions.budget = maxError.value_or(kDefaultMaxError);
     viewerOptions.settings = toSettings(options);
-    viewerOptions.settings.mode = parseModes(mode).front();
+    viewerOptions.settings.mode = viewerOptions.startInAuto ? ShadingMode::Phong : parseModes(mode).front();
     viewerOptions.frames = frames;
     if (keys) viewerOptions.scriptedKeys = viewer::parseKeyList(*keys);
     const Scene scene = loadScene(options);
@@ -42,9 +50,15 @@ Command addViewCommand(CLI::App& app) {
     auto command = std::make_shared<ViewCommand>();
     CLI::App* sub = app.add_subcommand(
         "view", "open a window showing a glTF model (or the built-in sphere); keys switch modes");
-    sub->add_option("--mode", command->mode, "shading mode to start with: flat, gouraud or phong")
-        ->check(oneOf({"flat", "gouraud", "phong"}))
+    sub->add_option("--mode", command->mode,
+                    "shading mode to start with: flat, gouraud, phong or auto (key A: per primitive the "
+                    "cheapest drawing within --max-error of Phong)")
+        ->check(oneOf({"flat", "gouraud", "phong", "auto"}))
         ->capture_default_str();
+    sub->add_option("--max-error", command->maxError,
+                    fmt::format("auto's error budget E at the start, in 8-bit steps from Phong (keys - and +; "
+                                "default {})",
+                                kDefaultMaxError));
     sub->add_option("--frames", command->frames,
                     "draw N frames as fast as possible, print the mean and median frame time, exit");
     sub->add_option("--keys", command->keys,

@@ -36,12 +36,18 @@ mat3 toFloat(const dmat3& m) { return mat3(m); }
 
 } // namespace
 
-Renderer::Renderer(const Context& context) : context_(context), gl_(context.gl()) {}
+Renderer::Renderer(const Context& context)
+    : context_(context), gl_(context.gl()), programs_(std::make_shared<std::vector<std::unique_ptr<Program>>>()) {}
+
+Renderer::Renderer(const Context& context, const Renderer& programsOf)
+    : context_(context), gl_(context.gl()), programs_(programsOf.programs_) {
+    if (&programsOf.context_ != &context) throw Error("renderers share programs only on one context");
+}
 
 Renderer::~Renderer() {
     context_.makeCurrent(); // delete the objects in their own context
     releaseScene();
-    programs_.clear();
+    programs_.reset();
     if (framebuffer_) gl_.DeleteFramebuffers(1, &framebuffer_);
     if (colorBuffer_) gl_.DeleteRenderbuffers(1, &colorBuffer_);
     if (depthBuffer_) gl_.DeleteRenderbuffers(1, &depthBuffer_);
@@ -133,10 +139,10 @@ Renderer::GpuMesh& Renderer::meshFor(int meshIndex, VertexLayout layout) {
 }
 
 Program& Renderer::programFor(const ShaderVariant& variant) {
-    for (auto& program : programs_)
+    for (auto& program : *programs_)
         if (program->variant() == variant) return *program;
-    programs_.push_back(std::make_unique<Program>(gl_, variant));
-    return *programs_.back();
+    programs_->push_back(std::make_unique<Program>(gl_, variant));
+    return *programs_->back();
 }
 
 GLuint Renderer::textureFor(int textureIndex) {

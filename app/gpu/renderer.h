@@ -55,6 +55,10 @@ VertexArrays vertexArraysFor(const Mesh& source, VertexLayout layout);
 class Renderer {
 public:
     explicit Renderer(const Context& context);
+    // A renderer on the same context that shares `programsOf`'s compiled programs (both add
+    // to one cache), so a second scene in the same window never waits for the compiler
+    // (the viewer's untextured and auto scenes).
+    Renderer(const Context& context, const Renderer& programsOf);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
@@ -82,7 +86,7 @@ public:
 
     // Largest width or height render() accepts (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_VIEWPORT_DIMS).
     int maxFramebufferSize() const;
-    int programsCompiled() const { return static_cast<int>(programs_.size()); }
+    int programsCompiled() const { return static_cast<int>(programs_->size()); }
 
 private:
     struct GpuMesh {
@@ -104,7 +108,8 @@ private:
     const Scene* scene_ = nullptr;
     std::vector<Draw> draws_; // planDraws(*scene_)
     std::map<std::pair<int, VertexLayout>, GpuMesh> meshes_;
-    std::vector<std::unique_ptr<Program>> programs_;
+    // Shared with the renderers made from this one; the last to go deletes them.
+    std::shared_ptr<std::vector<std::unique_ptr<Program>>> programs_;
     std::map<int, GLuint> textures_;
     GLuint framebuffer_ = 0, colorBuffer_ = 0, depthBuffer_ = 0;
     int framebufferWidth_ = 0, framebufferHeight_ = 0;

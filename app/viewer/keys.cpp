@@ -24,12 +24,23 @@ constexpr KeyBinding kBindings[] = {
     {GLFW_KEY_G, "G", Action::Gouraud},
     {GLFW_KEY_3, "3", Action::Phong},
     {GLFW_KEY_P, "P", Action::Phong},
+    {GLFW_KEY_A, "A", Action::Auto},
+    {GLFW_KEY_MINUS, "-", Action::BudgetDown},
+    {GLFW_KEY_KP_SUBTRACT, "-", Action::BudgetDown},
+    {GLFW_KEY_EQUAL, "+", Action::BudgetUp}, // the key that says + (shifted) and = on US layouts
+    {GLFW_KEY_KP_ADD, "+", Action::BudgetUp},
     {GLFW_KEY_N, "N", Action::CycleNormals},
     {GLFW_KEY_T, "T", Action::ToggleTexture},
     {GLFW_KEY_I, "I", Action::ToggleInterpolation},
     {GLFW_KEY_W, "W", Action::ToggleWireframe},
     {GLFW_KEY_LEFT_BRACKET, "[", Action::ShininessDown},
     {GLFW_KEY_RIGHT_BRACKET, "]", Action::ShininessUp},
+    {GLFW_KEY_LEFT, "Left", Action::OrbitLeft},
+    {GLFW_KEY_RIGHT, "Right", Action::OrbitRight},
+    {GLFW_KEY_UP, "Up", Action::OrbitUp},
+    {GLFW_KEY_DOWN, "Down", Action::OrbitDown},
+    {GLFW_KEY_PAGE_UP, "PgUp", Action::ZoomIn},
+    {GLFW_KEY_PAGE_DOWN, "PgDn", Action::ZoomOut},
     {GLFW_KEY_R, "R", Action::ResetCamera},
     {GLFW_KEY_S, "S", Action::Screenshot},
     {GLFW_KEY_H, "H", Action::Help},
@@ -51,21 +62,46 @@ std::optional<Action> actionForGlfwKey(int key) {
     return std::nullopt;
 }
 
+bool repeats(Action action) {
+    switch (action) {
+    case Action::ShininessDown: case Action::ShininessUp:
+    case Action::BudgetDown: case Action::BudgetUp:
+    case Action::OrbitLeft: case Action::OrbitRight: case Action::OrbitUp: case Action::OrbitDown:
+    case Action::ZoomIn: case Action::ZoomOut:
+        return true;
+    default: return false;
+    }
+}
+
 std::vector<Action> parseKeyList(const std::string& list) {
+    // A list that long is a mistake (a frame per key), not a script anyone means.
+    constexpr long kMostPresses = 1000000;
     std::vector<Action> actions;
     std::size_t start = 0;
     while (start <= list.size()) {
         std::size_t comma = list.find(',', start);
         if (comma == std::string::npos) comma = list.size();
-        const std::string name = list.substr(start, comma - start);
+        std::string name = list.substr(start, comma - start);
+        long count = 1;
+        // "*" is no key's name: NAME*N repeats. ("-*3" is three presses of "-".)
+        if (const std::size_t star = name.rfind('*'); star != std::string::npos && star > 0) {
+            const std::string digits = name.substr(star + 1);
+            if (digits.empty() || digits.size() > 7 ||
+                !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }) ||
+                (count = std::stol(digits)) < 1)
+                throw Error("--keys '{}': '{}' must be NAME*N with N from 1 to {}", list, name, kMostPresses);
+            name.resize(star);
+        }
         const auto binding =
             std::find_if(std::begin(kBindings), std::end(kBindings),
                          [&](const KeyBinding& b) { return upper(b.name) == upper(name); });
         if (binding == std::end(kBindings))
-            throw Error("--keys '{}': no key '{}' (keys: 1 2 3 F G P N T I W [ ] R S H Esc Q; "
-                        "L needs the mouse)",
+            throw Error("--keys '{}': no key '{}' (keys: 1 2 3 A F G P - + N T I W [ ] Left Right Up Down "
+                        "PgUp PgDn R S H Esc Q, NAME*N for N presses; L needs the mouse)",
                         list, name);
-        actions.push_back(binding->action);
+        if (static_cast<long>(actions.size()) + count > kMostPresses)
+            throw Error("--keys '{}': more than {} presses", list, kMostPresses);
+        actions.insert(actions.end(), static_cast<std::size_t>(count), binding->action);
         start = comma + 1;
     }
     return actions;
@@ -76,6 +112,9 @@ std::string keysHelp() {
            "  1 / F     flat shading\n"
            "  2 / G     Gouraud shading\n"
            "  3 / P     Phong shading\n"
+           "  A         auto: per primitive the cheapest drawing within E steps of Phong,\n"
+           "            chosen again as the camera, the light or the window changes\n"
+           "  - / +     auto's budget E one step lower / higher (start: --max-error)\n"
            "  N         normals: file -> averaged -> face (Gouraud and Phong)\n"
            "  T         texture on / off\n"
            "  I         interpolation: perspective-correct <-> screen-space\n"
@@ -83,7 +122,8 @@ std::string keysHelp() {
            "  [ / ]     shininess halved / doubled\n"
            "  L + mouse hold L and move the mouse to move the light\n"
            "  drag      orbit the camera around the scene's centre\n"
-           "  scroll    zoom\n"
+           "  arrows    orbit by 5 degrees a press\n"
+           "  scroll    zoom (PgUp / PgDn: one click in / out)\n"
            "  R         reset the camera (and the light)\n"
            "  S         screenshot of the framebuffer to a PNG (its path is printed)\n"
            "  H         print these keys\n"

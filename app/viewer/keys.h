@@ -12,12 +12,21 @@ enum class Action {
     Flat,
     Gouraud,
     Phong,
+    Auto,                // --mode auto: the cheapest drawing within the budget, chosen as the camera moves
+    BudgetDown,          // auto's budget E one step lower / higher (0 to 255)
+    BudgetUp,
     CycleNormals,        // file -> averaged -> face
     ToggleTexture,
     ToggleInterpolation, // perspective-correct <-> screen-space
     ToggleWireframe,
     ShininessDown,
     ShininessUp,
+    OrbitLeft,           // the camera turned about the target by a fixed step (the keys a script
+    OrbitRight,          // can press where a person drags)
+    OrbitUp,
+    OrbitDown,
+    ZoomIn,              // one scroll click's zoom
+    ZoomOut,
     ResetCamera,
     Screenshot,
     Help,
@@ -28,8 +37,13 @@ enum class Action {
 // L (light) is not an action: it is held, and read with the mouse (see viewer.cpp).
 std::optional<Action> actionForGlfwKey(int key);
 
-// `--keys 3,S,Esc`: names as the help text writes them, case-insensitive for letters.
-// Throws Error naming the option and the name it does not know.
+// Whether holding the key repeats its action (GLFW_REPEAT): the steps (shininess, budget,
+// orbit, zoom), not the switches.
+bool repeats(Action action);
+
+// `--keys 3,S,Esc`: names as the help text writes them, case-insensitive for letters;
+// NAME*N presses NAME N times (`Left*60`: a scripted drag). Throws Error naming the option
+// and the name or count it does not take.
 std::vector<Action> parseKeyList(const std::string& list);
 
 // The key list for H and `view --help`, one key per line.

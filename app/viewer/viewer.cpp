@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "choice/cost_model.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "core/image_io.h"
@@ -17,6 +18,7 @@
 #include "gpu/platform/glfw_window.h"
 #include "gpu/renderer.h"
 #include "shading/frame.h"
+#include "viewer/auto_chooser.h"
 #include "viewer/orbit_camera.h"
 #include "viewer/wireframe.h"
 
@@ -25,9 +27,20 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kFramePeriodMs = 1000.0 / 60.0; // the interactive frame rate cap
+constexpr double kOrbitStepRadians = glm::pi<double>() / 36.0; // an arrow key's turn: 5 degrees
+// The cost model auto weighs the drawings with: the window is llvmpipe like the egl backend,
+// so `view --mode auto` chooses what `render --mode auto` (on egl) chooses for the same camera.
+constexpr const char* kAutoCostModel = "egl";
 
 double millisecondsBetween(Clock::time_point from, Clock::time_point to) {
     return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+double median(std::vector<double> values) {
+    if (values.empty()) return 0.0;
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2.0;
 }
 
 bool hasTextures(const Scene& scene) {
@@ -55,11 +68,12 @@ public:
     Viewer(const Scene& scene, const ViewerOptions& options)
         : scene_(scene), options_(options), initial_(options.settings), settings_(options.settings),
           window_(windowTitle(), options.settings.width, options.settings.height),
-          renderer_(window_), wireframe_(window_.gl()) {
+          renderer_(window_), autoRenderer_(window_, renderer_), wireframe_(window_.gl()),
+          autoOn_(options.startInAuto), budget_(options.budget) {
         renderer_.setScene(scene_);
         if (hasTextures(scene_)) {
             untexturedScene_ = std::make_unique<Scene>(withoutTextures(scene_));
-            untexturedRenderer_ = std::make_unique<gpu::Renderer>(window_);
+            untexturedRenderer_ = std::make_unique<gpu::Renderer>(window_, renderer_);
             untexturedRenderer_->setScene(*untexturedScene_);
         }
         gpu::glfwApi().SetWindowUserPointer(window_.handle(), this);
@@ -87,7 +101,16 @@ private:
     void prepare();
     void screenshot();
     void beginOrbit();
+    void switchToAuto();
+    const Scene& shownScene() const { return !textureOn_ && untexturedScene_ ? *untexturedScene_ : scene_; }
+    // Auto: asks for the choice of `phongFrame` if it asks something new, and adopts a
+    // finished choice (`waitForIt`: the choice of this very frame, waiting if need be).
+    void updateAuto(const Frame& phongFrame, bool waitForIt);
+    void adopt(AutoChoice choice);
+    bool autoChoiceShown() const; // the current choice is for the shown scene and drawable
+    std::string modeName() const;
     std::string windowTitle(double fps = 0.0, double frameMs = 0.0) const;
+    void refreshTitle() { window_.setTitle(windowTitle(titleFps_, titleFrameMs_)); }
 
     const Scene& scene_;
     const ViewerOptions& options_;
@@ -100,12 +123,26 @@ private:
     bool dragging_ = false, lightHeld_ = false;
     double cursorX_ = 0.0, cursorY_ = 0.0;
     int screenshots_ = 0;
+    double titleFps_ = 0.0, titleFrameMs_ = 0.0; // the last measured, for a title set between
     std::unique_ptr<Scene> untexturedScene_;
     // The window before everything that holds GL objects, so its context is destroyed last.
     gpu::GlfwWindow window_;
     gpu::Renderer renderer_;
     std::unique_ptr<gpu::Renderer> untexturedRenderer_;
+    gpu::Renderer autoRenderer_; // the scene of the current auto choice, when it cuts a primitive
     WireframeOverlay wireframe_;
+    std::unique_ptr<WireframeOverlay> autoWireframe_; // the current auto scene's edges (W shows the cut)
+
+    // --mode auto (A): the chooser's thread is started by the first switch to auto.
+    bool autoOn_ = false;
+    int budget_ = 2;
+    std::unique_ptr<AutoChooser> chooser_;
+    std::optional<AutoChoice> autoChoice_; // the choice drawn
+    std::uint64_t requested_ = 0;          // the newest request's number (0: none)
+    Frame requestedFrame_;                 // what it asked
+    const Scene* requestedScene_ = nullptr;
+    int requestedBudget_ = -1;
+    std::string lastAutoError_;
 };
 
 void Viewer::onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
@@ -114,10 +151,9 @@ void Viewer::onKey(GLFWwindow* window, int key, int /*scancode*/, int action, in
         viewer.lightHeld_ = action != GLFW_RELEASE;
         return;
     }
-    // Shininess follows key repeat; every other key acts once per press.
-    const bool repeatable = key == GLFW_KEY_LEFT_BRACKET || key == GLFW_KEY_RIGHT_BRACKET;
-    if (action == GLFW_PRESS || (action == GLFW_REPEAT && repeatable))
-        if (const auto mapped = actionForGlfwKey(key)) viewer.pending_.push_back(*mapped);
+    // The steps (shininess, budget, orbit, zoom) follow key repeat; every other key acts once per press.
+    if (const auto mapped = actionForGlfwKey(key))
+        if (action == GLFW_PRESS || (action == GLFW_REPEAT && repeats(*mapped))) viewer.pending_.push_back(*mapped);
 }
 
 void Viewer::onMouseButton(GLFWwindow* window, int button, int action, int /*mods*/) {
@@ -165,11 +201,32 @@ void Viewer::beginOrbit() {
     orbit_.begin(eye, target, settings_.up);
 }
 
+// Auto chooses against perspective-correct Phong at highp: where the window draws something
+// else, A says why it stays and changes nothing.
+void Viewer::switchToAuto() {
+    if (settings_.interpolation == Interpolation::Screen) {
+        std::cout << "A: auto chooses against perspective-correct Phong; press I first" << std::endl;
+        return;
+    }
+    if (settings_.precision == Precision::Mediump) {
+        std::cout << "A: auto chooses against Phong at highp; start without --precision mediump" << std::endl;
+        return;
+    }
+    autoOn_ = true;
+    settings_.mode = ShadingMode::Phong; // drawn until the first choice is ready
+}
+
 void Viewer::apply(Action action) {
     switch (action) {
-    case Action::Flat: settings_.mode = ShadingMode::Flat; break;
-    case Action::Gouraud: settings_.mode = ShadingMode::Gouraud; break;
-    case Action::Phong: settings_.mode = ShadingMode::Phong; break;
+    case Action::Flat: autoOn_ = false; settings_.mode = ShadingMode::Flat; break;
+    case Action::Gouraud: autoOn_ = false; settings_.mode = ShadingMode::Gouraud; break;
+    case Action::Phong: autoOn_ = false; settings_.mode = ShadingMode::Phong; break;
+    case Action::Auto: switchToAuto(); break;
+    case Action::BudgetDown:
+    case Action::BudgetUp:
+        budget_ = std::clamp(budget_ + (action == Action::BudgetUp ? 1 : -1), 0, 255);
+        if (!autoOn_) std::cout << "auto's budget: E = " << budget_ << " (A switches to auto)" << std::endl;
+        break;
     case Action::CycleNormals:
         settings_.normals = settings_.normals == NormalSource::File       ? NormalSource::Averaged
                             : settings_.normals == NormalSource::Averaged ? NormalSource::Face
@@ -180,6 +237,10 @@ void Viewer::apply(Action action) {
         textureOn_ = !textureOn_;
         break;
     case Action::ToggleInterpolation:
+        if (autoOn_) {
+            std::cout << "I: auto chooses against perspective-correct Phong; press 1, 2 or 3 first" << std::endl;
+            break;
+        }
         settings_.interpolation = settings_.interpolation == Interpolation::Perspective
                                       ? Interpolation::Screen
                                       : Interpolation::Perspective;
@@ -188,6 +249,15 @@ void Viewer::apply(Action action) {
     case Action::ShininessDown: settings_.shininess = std::max(settings_.shininess / 2.0f, 1.0f); break;
     case Action::ShininessUp:
         settings_.shininess = std::min(std::max(settings_.shininess * 2.0f, 1.0f), 4096.0f);
+        break;
+    case Action::OrbitLeft: case Action::OrbitRight: case Action::OrbitUp: case Action::OrbitDown:
+        beginOrbit();
+        orbit_.rotate(action == Action::OrbitLeft ? kOrbitStepRadians : action == Action::OrbitRight ? -kOrbitStepRadians : 0.0,
+                      action == Action::OrbitUp ? -kOrbitStepRadians : action == Action::OrbitDown ? kOrbitStepRadians : 0.0);
+        break;
+    case Action::ZoomIn: case Action::ZoomOut:
+        beginOrbit();
+        orbit_.zoom(action == Action::ZoomIn ? 1.0 : -1.0);
         break;
     case Action::ResetCamera:
         orbit_.reset();
@@ -215,8 +285,59 @@ void Viewer::drawFrame(const Frame& frame) {
     const gpu::GlApi& gl = window_.gl();
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     const bool untextured = !textureOn_ && untexturedRenderer_;
-    (untextured ? *untexturedRenderer_ : renderer_).draw(frame);
+    gpu::Renderer& base = untextured ? *untexturedRenderer_ : renderer_;
+    if (autoOn_ && autoChoiceShown()) {
+        // The newest choice, drawn from this frame's camera: while the camera moves it may be
+        // the choice of a camera a prediction behind (docs/auto.md "In the viewer").
+        Frame chosen = frame;
+        chosen.instanceModes = autoChoice_->instanceModes;
+        if (autoChoice_->scene) {
+            autoRenderer_.draw(chosen);
+            if (wireframeOn_) {
+                if (!autoWireframe_) autoWireframe_ = std::make_unique<WireframeOverlay>(gl);
+                autoWireframe_->draw(*autoChoice_->scene, chosen);
+            }
+            return;
+        }
+        base.draw(chosen);
+    } else {
+        base.draw(frame);
+    }
     if (wireframeOn_) wireframe_.draw(scene_, frame);
+}
+
+bool Viewer::autoChoiceShown() const {
+    return autoChoice_ && autoChoice_->error.empty() && autoChoice_->source == &shownScene();
+}
+
+void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
+    if (!chooser_) chooser_ = std::make_unique<AutoChooser>(choice::measuredCostModel(kAutoCostModel));
+    const Scene& scene = shownScene();
+    if (requested_ == 0 || requestedScene_ != &scene || requestedBudget_ != budget_ ||
+        !sameChoiceInputs(requestedFrame_, phongFrame)) {
+        requested_ = chooser_->request(scene, phongFrame, budget_);
+        requestedFrame_ = phongFrame;
+        requestedScene_ = &scene;
+        requestedBudget_ = budget_;
+    }
+    if (waitForIt && (!autoChoice_ || autoChoice_->request != requested_)) {
+        adopt(chooser_->waitForNewest());
+    } else if (std::optional<AutoChoice> made = chooser_->take()) {
+        adopt(std::move(*made));
+    }
+}
+
+void Viewer::adopt(AutoChoice made) {
+    if (!made.error.empty() && made.error != lastAutoError_)
+        std::cerr << "shadelab: auto: " << printable(made.error) << "; drawing phong" << std::endl;
+    lastAutoError_ = made.error;
+    const bool newScene = made.scene && (!autoChoice_ || autoChoice_->scene != made.scene);
+    autoChoice_ = std::move(made);
+    if (newScene) {
+        autoRenderer_.setScene(*autoChoice_->scene);
+        autoWireframe_.reset();
+    }
+    refreshTitle();
 }
 
 // Compiles every mode's program (and uploads its vertex layout) before the first frame, so
@@ -230,14 +351,16 @@ void Viewer::prepare() {
 }
 
 // The framebuffer as the next swap would show it: drawn now, read back from the back buffer.
+// In auto, of the choice for this camera: it waits for the prediction if one is under way.
 void Viewer::screenshot() {
     const Frame frame = frameFor(settings_.mode);
+    if (autoOn_) updateAuto(frame, true);
     drawFrame(frame);
     const Image image = gpu::readFramebuffer(window_.gl(), frame.width, frame.height,
                                              "reading back the window's framebuffer");
     const std::string path = replaceAll(replaceAll(options_.screenshotPattern, "{n}",
                                                    std::to_string(++screenshots_)),
-                                        "{mode}", toString(frame.mode));
+                                        "{mode}", modeName());
     try {
         writePng(path, image);
         std::cout << "screenshot: " << path << std::endl;
@@ -247,10 +370,23 @@ void Viewer::screenshot() {
     }
 }
 
+std::string Viewer::modeName() const { return autoOn_ ? "auto" : toString(settings_.mode); }
+
 std::string Viewer::windowTitle(double fps, double frameMs) const {
-    std::string title = fmt::format("shadelab view | {} | shininess {:g} | {} triangles",
-                                    toString(settings_.mode), settings_.shininess,
-                                    scene_.triangleCount());
+    std::string mode = toString(settings_.mode);
+    std::string drawn;
+    if (autoOn_) {
+        // "auto 2: 1 gouraud x17 + phong", and "(choosing)" while the camera has moved on from it.
+        if (!autoChoiceShown()) {
+            mode = fmt::format("auto {}: choosing (phong meanwhile)", budget_);
+        } else {
+            mode = fmt::format("auto {}: {}", budget_, autoChoice_->decision.mix());
+            if (autoChoice_->request != requested_) mode += " (choosing)";
+            drawn = fmt::format(" ({} drawn)", autoChoice_->trianglesDrawn);
+        }
+    }
+    std::string title = fmt::format("shadelab view | {} | shininess {:g} | {} triangles{}", mode,
+                                    settings_.shininess, scene_.triangleCount(), drawn);
     if (settings_.normals != NormalSource::File)
         title += fmt::format(" | {} normals", toString(settings_.normals));
     if (!textureOn_) title += " | texture off";
@@ -267,6 +403,7 @@ int Viewer::run() {
     window_.setSwapInterval(options_.frames ? 0 : 1);
     prepare();
     lastFrame_ = frameFor(settings_.mode);
+    if (autoOn_) refreshTitle();
 
     std::vector<double> frameTimesMs;
     std::size_t scripted = 0;
@@ -290,6 +427,7 @@ int Viewer::run() {
         }
         const Clock::time_point drawStart = Clock::now();
         lastFrame_ = frameFor(settings_.mode);
+        if (autoOn_) updateAuto(lastFrame_, false);
         drawFrame(lastFrame_);
         window_.swapBuffers();
 
@@ -299,7 +437,9 @@ int Viewer::run() {
         ++titleFrames;
         titleWorkMs += millisecondsBetween(drawStart, now);
         if (const double since = millisecondsBetween(titleSince, now); since >= 500.0) {
-            window_.setTitle(windowTitle(1000.0 * titleFrames / since, titleWorkMs / titleFrames));
+            titleFps_ = 1000.0 * titleFrames / since;
+            titleFrameMs_ = titleWorkMs / titleFrames;
+            refreshTitle();
             titleSince = now;
             titleFrames = 0;
             titleWorkMs = 0.0;
@@ -316,15 +456,23 @@ int Viewer::run() {
     }
 
     if (options_.frames && !frameTimesMs.empty()) {
-        std::vector<double> sorted = frameTimesMs;
-        std::sort(sorted.begin(), sorted.end());
-        const std::size_t n = sorted.size();
-        const double median = n % 2 ? sorted[n / 2] : (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0;
-        const double mean = std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(n);
+        const std::size_t n = frameTimesMs.size();
+        const double middle = median(frameTimesMs);
+        const double mean = std::accumulate(frameTimesMs.begin(), frameTimesMs.end(), 0.0) / static_cast<double>(n);
+        const double worst = *std::max_element(frameTimesMs.begin(), frameTimesMs.end());
         std::cout << fmt::format("{} frames at {}x{} ({}, {}): frame time mean {:.2f} ms, median "
-                                 "{:.2f} ms ({:.1f} fps by the median)\n",
-                                 n, lastFrame_.width, lastFrame_.height, toString(settings_.mode),
-                                 window_.backendName(), mean, median, 1000.0 / median);
+                                 "{:.2f} ms, worst {:.2f} ms ({:.1f} fps by the median)\n",
+                                 n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(), mean,
+                                 middle, worst, 1000.0 / middle);
+        if (chooser_) {
+            // What the chooser's thread did meanwhile: how many cameras it caught up with.
+            const std::vector<double> predictions = chooser_->predictionTimesMs();
+            std::cout << fmt::format("auto {}: {} predictions while drawing (median {:.2f} ms, worst {:.2f} ms); "
+                                     "last choice: {}\n",
+                                     budget_, predictions.size(), median(predictions),
+                                     predictions.empty() ? 0.0 : *std::max_element(predictions.begin(), predictions.end()),
+                                     autoChoiceShown() ? autoChoice_->decision.mix() : std::string("none yet"));
+        }
     }
     return 0;
 }

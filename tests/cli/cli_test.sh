@@ -323,7 +323,13 @@ expect_error 2 "--mode auto: the exact backend" -- compare --mode auto --against
 expect_error 2 "--mode auto: with --interpolation screen" -- render -o "$work/x.png" --mode auto --interpolation screen
 expect_error 2 "--mode auto: the budget is measured against Phong at highp" -- render -o "$work/x.png" --mode auto --precision mediump
 expect_error 2 "--reference-precision half is mediump's emulation" -- render -o "$work/x.png" --mode auto --backend cpu --reference-precision half
-expect_error 2 "--mode: 'auto' is not one of flat, gouraud or phong" -- view --mode auto
+# view takes --mode auto and --max-error (A uses it whatever the mode); its refusals come
+# before a window opens, as render's do.
+expect_error 2 "--mode auto: with --interpolation screen" -- view --mode auto --interpolation screen
+expect_error 2 "--mode auto: the budget is measured against Phong at highp" -- view --mode auto --precision mediump
+expect_error 2 "--max-error 256: must be between 0 and 255" -- view --max-error 256
+expect_error 2 "--keys 'Left*0': 'Left*0' must be NAME*N with N from 1 to 1000000" -- view --keys 'Left*0'
+expect_error 2 "--explain" -- view --mode auto --explain
 [ ! -e "$work/x.png" ] && pass || fail "a refused --mode auto wrote $work/x.png"
 
 # --- paths that are not regular files: refused on their type, before anything opens them -------

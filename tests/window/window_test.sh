@@ -81,6 +81,9 @@ size=400x300
 "$shadelab" render "$asset" --size $size --normals face -o "$work/render-face.png" >/dev/null &&
 "$shadelab" render "$asset" --size $size --interpolation screen -o "$work/render-screen.png" >/dev/null &&
 "$shadelab" render "$asset" --size 520x360 -o "$work/render-resized.png" >/dev/null || fatal "render"
+for e in 1 2 3; do
+    "$shadelab" render "$asset" --size $size --mode auto --max-error $e -o "$work/render-auto$e.png" >/dev/null || fatal "render --mode auto"
+done
 
 # --- the window, driven by real key events -------------------------------------------------
 "$shadelab" view "$asset" --size $size --screenshot "$work/shot-{n}.png" >"$work/view.log" 2>&1 &
@@ -137,6 +140,66 @@ identical "unmapped key" "$work/unmapped.png" "$work/phong.png"
 "$shadelab" diff "$work/flat.png" "$work/render-gouraud.png" "${window_tolerance[@]}" >/dev/null
 [ $? -eq 1 ] && pass || fail "negative control: flat must not pass as Gouraud"
 
+# --- auto (A): the choice the prediction makes for this camera ------------------------------
+# within E: every pixel within E steps of Phong, at most 0.01% covered in only one image.
+within() {
+    "$shadelab" diff "$3" "$4" --fail "$2.5/255" --failpercent 0.01 >"$work/diff.out" 2>&1
+    local code=$?
+    [ "$code" -eq 0 ] && pass || fail "$1: $(basename "$3") is not within $2 steps of $(basename "$4") (diff exit $code): $(tail -3 "$work/diff.out" | tr '\n' ' ')"
+}
+over() {
+    "$shadelab" diff "$3" "$4" --fail "$2.5/255" --failpercent 0.01 >/dev/null 2>&1
+    [ $? -eq 1 ] && pass || fail "negative control: $1: $(basename "$3") should be more than $2 steps from $(basename "$4")"
+}
+# the mix of the window's title: "auto 2: 1 gouraud x17 + phong" -> "1 gouraud x17 + phong"
+mix_of() { sed -nE 's/^shadelab view \| auto [0-9]+: ([^|(]*[^ |(]).*/\1/p' <<<"$1"; }
+title_matches() {
+    local title
+    title=$(xdotool getwindowname "$window")
+    echo "$title" | grep -Eq "$2" && pass || fail "$1: window title '$title' does not match '$2'"
+}
+auto_title='^shadelab view \| auto 2: 1 gouraud x[0-9]+ \+ phong \| shininess 32 \| 224 triangles \([0-9]+ drawn\)'
+shot auto key a
+title_matches "A switches to auto" "$auto_title"
+mix2=$(mix_of "$(xdotool getwindowname "$window")")
+same "the first auto frame against render --mode auto" "$work/auto.png" "$work/render-auto2.png"
+within "auto within its budget of Phong" 2 "$work/auto.png" "$work/phong.png"
+"$shadelab" diff "$work/auto.png" "$work/render-phong.png" "${window_tolerance[@]}" >/dev/null
+[ $? -eq 1 ] && pass || fail "negative control: the auto frame must not pass as Phong"
+shot auto3 key equal
+title_matches "+ raises the budget" '^shadelab view \| auto 3: '
+same "+ against render --mode auto --max-error 3" "$work/auto3.png" "$work/render-auto3.png"
+shot auto1 key minus key minus
+title_matches "- lowers it" '^shadelab view \| auto 1: '
+same "- - against render --mode auto --max-error 1" "$work/auto1.png" "$work/render-auto1.png"
+mix1=$(mix_of "$(xdotool getwindowname "$window")")
+[ -n "$mix1" ] && [ "$mix1" != "$mix2" ] && pass || fail "the budget keys change the choice: E = 1 '$mix1', E = 2 '$mix2'"
+xdotool key equal
+# A scripted zoom, out (less subdivision needed) and then in past the start (more): each
+# step's choice within budget of that step's Phong, and the mix changes from step to step
+# (measured here: gouraud x17 at the start, x8, x5, then x26).
+mixes="$mix2"
+xdotool mousemove --window "$window" 200 150 # scroll events go to the window under the pointer
+zoom_steps=("click 5 click 5" "click 5 click 5 click 5 click 5" "click --repeat 10 4")
+for step in 1 2 3; do
+    # shellcheck disable=SC2086 # the step is xdotool's words
+    shot zoom-auto-$step ${zoom_steps[step - 1]}
+    mixes="$mixes|$(mix_of "$(xdotool getwindowname "$window")")"
+    shot zoom-phong-$step key 3
+    within "zoom step $step: auto within 2 steps of Phong" 2 "$work/zoom-auto-$step.png" "$work/zoom-phong-$step.png"
+    xdotool key a
+done
+shot zoom-gouraud key 2
+over "Gouraud as it is at the last zoom step" 2 "$work/zoom-gouraud.png" "$work/zoom-phong-3.png"
+changes=$(awk -F'|' '{ n = 0; for (i = 2; i <= NF; ++i) if ($i != $(i - 1) && $i != "") ++n; print n }' <<<"$mixes")
+[ "$changes" -eq 3 ] && ! grep -q '||' <<<"|$mixes|" && pass || fail "each zoom step changes the choice: mixes '$mixes'"
+# I is refused in auto (no candidate converges in screen space), and 3 leaves auto.
+xdotool key a key i
+for _ in $(seq 50); do grep -q "^I: auto chooses against perspective-correct Phong" "$work/view.log" && break; sleep 0.1; done
+grep -q "^I: auto chooses against perspective-correct Phong" "$work/view.log" && pass || fail "I in auto is refused in one line"
+shot back-to-phong key r key 3
+identical "R and 3 after auto: Phong as before" "$work/back-to-phong.png" "$work/phong.png"
+
 shot shiny key bracketright
 shot unshiny key bracketleft
 same "] doubles the shininess (render --shininess 64)" "$work/shiny.png" "$work/render-shiny.png"
@@ -160,6 +223,9 @@ identical "W again removes it" "$work/nowire.png" "$work/phong.png"
 
 # Orbiting is seen in flat mode: a smooth-shaded sphere looks the same from every side.
 xdotool key 1
+shot arrow key Left
+differs "an arrow key orbits" "$work/arrow.png" "$work/flat.png"
+xdotool key r
 shot orbit mousemove --window "$window" 200 150 mousedown 1 mousemove --window "$window" 260 170 mouseup 1
 shot zoom click 4
 shot reset key r
@@ -214,8 +280,17 @@ grep -qF "$work/plane-1.png: cannot write: File too large" "$work/limited.log" &
     && cmp -s "$work/plane-1.png" "$work/plane-1.saved" && ! compgen -G "$work/.plane-1.png.*.tmp" >/dev/null && pass \
     || fail "a screenshot under a file-size limit: $(cat "$work/limited.log")"
 "$shadelab" view "$asset" --size 200x150 --frames 5 >"$work/frames.log" 2>&1
-grep -Eq '^5 frames at 200x150 .*mean [0-9.]+ ms, median [0-9.]+ ms' "$work/frames.log" && pass ||
+grep -Eq '^5 frames at 200x150 .*mean [0-9.]+ ms, median [0-9.]+ ms, worst [0-9.]+ ms' "$work/frames.log" && pass ||
     fail "--frames 5: $(cat "$work/frames.log")"
+# --mode auto from the start, with a scripted drag (NAME*N): the first screenshot is render's
+# choice; the frames line says how many predictions the chooser made while the window drew.
+"$shadelab" view "$asset" --size $size --mode auto --frames 20 --keys 'S,Left*10,S' --screenshot "$work/scripted-{n}-{mode}.png" \
+    >"$work/auto-frames.log" 2>&1 || fail "view --mode auto --frames: $(cat "$work/auto-frames.log")"
+same "view --mode auto's first screenshot against render --mode auto" "$work/scripted-1-auto.png" "$work/render-auto2.png"
+differs "Left*10 turned the camera" "$work/scripted-1-auto.png" "$work/scripted-2-auto.png"
+grep -Eq '^20 frames at 400x300 \(auto, .*worst [0-9.]+ ms' "$work/auto-frames.log" &&
+    grep -Eq '^auto 2: [0-9]+ predictions while drawing \(median [0-9.]+ ms, worst [0-9.]+ ms\); last choice: 1 gouraud x[0-9]+ \+ phong$' "$work/auto-frames.log" &&
+    pass || fail "view --mode auto --frames 20: $(cat "$work/auto-frames.log")"
 
 echo "window tests: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -1,0 +1,128 @@
+// The viewer's parts that need no window: the key script (viewer/keys.h) and auto's chooser
+// (viewer/auto_chooser.h: the question a frame asks, the newest request worked on, the choice
+// the prediction makes). The window itself is tests/window/window_test.sh.
+#include <gtest/gtest.h>
+
+#include "choice/auto_choice.h"
+#include "choice/cost_model.h"
+#include "core/error.h"
+#include "scene/builtin_scene.h"
+#include "scene/procedural_scene.h"
+#include "shading/frame.h"
+#include "viewer/auto_chooser.h"
+#include "viewer/keys.h"
+
+namespace shadelab::viewer {
+namespace {
+
+TEST(ViewerKeys, AScriptRepeatsAKeyWithNameStarN) {
+    const std::vector<Action> script = parseKeyList("A,Left*3,+,PgUp*2,-*2,S");
+    const std::vector<Action> expected = {Action::Auto,       Action::OrbitLeft, Action::OrbitLeft, Action::OrbitLeft,
+                                          Action::BudgetUp,   Action::ZoomIn,    Action::ZoomIn,    Action::BudgetDown,
+                                          Action::BudgetDown, Action::Screenshot};
+    EXPECT_EQ(script, expected);
+    EXPECT_EQ(parseKeyList("left*1,pgdn"), (std::vector<Action>{Action::OrbitLeft, Action::ZoomOut}));
+}
+
+TEST(ViewerKeys, ABadCountOrNameIsRefusedNamingIt) {
+    for (const char* bad : {"Left*0", "Left*", "Left*x", "Left*-1", "Left*99999999", "Nope*2", "*3"}) {
+        try {
+            parseKeyList(bad);
+            ADD_FAILURE() << bad << " was accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(std::string("--keys '") + bad + "'"), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_THROW(parseKeyList("Left*600000,Left*600000"), Error); // over a million presses
+}
+
+TEST(ViewerKeys, StepsRepeatAndSwitchesDoNot) {
+    for (Action a : {Action::BudgetUp, Action::BudgetDown, Action::OrbitUp, Action::ZoomOut, Action::ShininessUp})
+        EXPECT_TRUE(repeats(a));
+    for (Action a : {Action::Auto, Action::Phong, Action::Screenshot, Action::ToggleTexture, Action::Quit})
+        EXPECT_FALSE(repeats(a));
+}
+
+Frame frameOf(const Scene& scene, RenderSettings settings) { return resolveFrame(scene, settings); }
+
+TEST(AutoChooser, AFrameAsksSomethingNewOnlyWhenWhatThePredictionReadsChanges) {
+    const Scene scene = builtinScene();
+    RenderSettings settings;
+    const Frame base = frameOf(scene, settings);
+    Frame other = base;
+    other.mode = ShadingMode::Flat;
+    other.instanceModes = {ShadingMode::Gouraud};
+    EXPECT_TRUE(sameChoiceInputs(base, other)) << "the mode is what auto decides, not what it reads";
+
+    const auto differs = [&](auto change, const char* what) {
+        RenderSettings s = settings;
+        change(s);
+        EXPECT_FALSE(sameChoiceInputs(base, frameOf(scene, s))) << what;
+    };
+    differs([](RenderSettings& s) { s.eye = dvec3(0.0, 0.0, 3.0); }, "the camera");
+    differs([](RenderSettings& s) { s.width = 640; }, "the size");
+    differs([](RenderSettings& s) { s.lightPositionEye = vec3(1.0f, 2.0f, 3.0f); }, "the light");
+    differs([](RenderSettings& s) { s.shininess = 64.0f; }, "the shininess");
+    differs([](RenderSettings& s) { s.normals = NormalSource::Face; }, "the normals");
+    differs([](RenderSettings& s) { s.specularGuard = true; }, "the guard");
+}
+
+TEST(AutoChooser, TheChoiceIsThePredictionOfTheNewestRequest) {
+    const Scene scene = builtinScene();
+    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    AutoChooser chooser(cost);
+    RenderSettings settings;
+    settings.width = 400;
+    settings.height = 300;
+    // Three cameras asked for in a row: the last is the one waited for.
+    std::uint64_t last = 0;
+    Frame newest;
+    for (double z : {8.0, 5.0, 3.0}) {
+        settings.eye = dvec3(0.0, 0.0, z);
+        newest = frameOf(scene, settings);
+        last = chooser.request(scene, newest, 2);
+    }
+    const AutoChoice made = chooser.waitForNewest();
+    EXPECT_EQ(made.request, last);
+    ASSERT_TRUE(made.error.empty()) << made.error;
+    EXPECT_EQ(made.source, &scene);
+    EXPECT_TRUE(sameChoiceInputs(made.frame, newest));
+
+    const choice::AutoDecision direct = choice::predictDrawings(scene, newest, 2, cost);
+    EXPECT_EQ(made.decision.mix(), direct.mix());
+    Frame drawn = newest;
+    const Scene expected = withChoices(scene, drawn, direct.choices());
+    ASSERT_TRUE(made.scene) << "the built-in sphere is cut (" << direct.mix() << ")";
+    EXPECT_EQ(made.scene->triangleCount(), expected.triangleCount());
+    EXPECT_EQ(made.trianglesDrawn, expected.triangleCount());
+    EXPECT_EQ(made.instanceModes, drawn.instanceModes);
+    EXPECT_FALSE(chooser.take()) << "a choice is handed out once";
+    EXPECT_GE(chooser.predictionTimesMs().size(), 1u);
+    EXPECT_LE(chooser.predictionTimesMs().size(), 3u);
+}
+
+TEST(AutoChooser, AChoiceThatCutsNothingDrawsTheSceneItselfInItsModes) {
+    // Budget 0 is Phong everywhere: no scene of its own, one mode per instance.
+    const Scene scene = proceduralScene("torus:16");
+    AutoChooser chooser(choice::measuredCostModel("egl"));
+    chooser.request(scene, frameOf(scene, RenderSettings{}), 0);
+    const AutoChoice made = chooser.waitForNewest();
+    ASSERT_TRUE(made.error.empty()) << made.error;
+    EXPECT_FALSE(made.scene);
+    EXPECT_EQ(made.instanceModes, std::vector<ShadingMode>(scene.instances.size(), ShadingMode::Phong));
+    EXPECT_EQ(made.trianglesDrawn, scene.triangleCount());
+}
+
+TEST(AutoChooser, AFrameAutoCannotChooseForIsReportedNotThrown) {
+    const Scene scene = builtinScene();
+    RenderSettings settings;
+    settings.interpolation = Interpolation::Screen;
+    AutoChooser chooser(choice::measuredCostModel("egl"));
+    chooser.request(scene, frameOf(scene, settings), 2);
+    const AutoChoice made = chooser.waitForNewest();
+    EXPECT_NE(made.error.find("screen"), std::string::npos) << made.error;
+    EXPECT_FALSE(made.scene);
+}
+
+} // namespace
+} // namespace shadelab::viewer
