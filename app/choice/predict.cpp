@@ -465,18 +465,22 @@ std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance
     return pixelsOf(windowAreas(scene, mesh, instance, frame), frame);
 }
 
-namespace {
-// The pixels of the primitive's bounding box on screen (its eight corners' window rectangle,
-// clipped to the image; the whole image where a corner is behind the eye): at least what it
-// can cover, in one pass over the positions.
-std::size_t boxPixels(const Mesh& mesh, const Instance& instance, const Frame& frame) {
-    const std::size_t image = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
-    if (mesh.positions.empty()) return 0;
-    dvec3 low(mesh.positions[0]), high(mesh.positions[0]);
+ModelBox modelBox(const Mesh& mesh) {
+    ModelBox box;
+    if (mesh.positions.empty()) return box;
+    box.empty = false;
+    box.low = box.high = dvec3(mesh.positions[0]);
     for (const vec3& p : mesh.positions) {
-        low = glm::min(low, dvec3(p));
-        high = glm::max(high, dvec3(p));
+        box.low = glm::min(box.low, dvec3(p));
+        box.high = glm::max(box.high, dvec3(p));
     }
+    return box;
+}
+
+std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame& frame) {
+    const std::size_t image = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+    if (box.empty) return 0;
+    const dvec3 low = box.low, high = box.high;
     const dmat4 clipFromModel = frame.clipFromEye * instanceMatrices(frame, instance).eyeFromModel;
     dvec2 lo(kUnbounded), hi(-kUnbounded);
     for (int corner = 0; corner < 8; ++corner) {
@@ -491,7 +495,13 @@ std::size_t boxPixels(const Mesh& mesh, const Instance& instance, const Frame& f
     const double h = std::clamp(std::ceil(hi.y) + 1.0, 0.0, double(frame.height)) - std::clamp(std::floor(lo.y) - 1.0, 0.0, double(frame.height));
     return static_cast<std::size_t>(std::max(0.0, w) * std::max(0.0, h));
 }
-} // namespace
+
+bool phongCheapestUpTo(std::size_t triangles, std::size_t pixels, const CostModel& cost) {
+    const auto cheaperSomewhere = [&](const DrawCost& c) { // costs are linear: check both ends
+        return c.ms(triangles, 0) < cost.phong.ms(triangles, 0) || c.ms(triangles, pixels) < cost.phong.ms(triangles, pixels);
+    };
+    return !cheaperSomewhere(cost.flat) && !cheaperSomewhere(cost.gouraud);
+}
 
 Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const Frame& phongFrame, int budget,
                           const CostModel& cost, const PredictOptions& options) {
@@ -509,11 +519,8 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     // pixel count the primitive can cover (its bounding box on screen), Phong is the choice
     // and there is nothing to bound: a fine mesh, whose vertices cost more than Phong's
     // fragments save (sphere:1024 at 800x600: Gouraud 87 ms, Phong 70 ms in docs/trade/bench.json).
-    const std::size_t most = boxPixels(given, instance, phongFrame);
-    const auto cheaperSomewhere = [&](const DrawCost& c) { // costs are linear: check both ends
-        return c.ms(triangles, 0) < cost.phong.ms(triangles, 0) || c.ms(triangles, most) < cost.phong.ms(triangles, most);
-    };
-    if (!cheaperSomewhere(cost.flat) && !cheaperSomewhere(cost.gouraud)) {
+    const std::size_t most = boxPixels(modelBox(given), instance, phongFrame);
+    if (phongCheapestUpTo(triangles, most, cost)) {
         p.pixels = most;
         phong.costMs = cost.phong.ms(triangles, most);
         p.candidates = {phong};

@@ -78,6 +78,22 @@ std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, 
 // their screen-space areas (no occlusion, no clipping), at most the image's.
 std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame);
 
+// A mesh's bounding box in model space, and the pixels of its window rectangle drawn as
+// `instance` in `frame` (its eight corners', clipped to the image; the whole image where a
+// corner is behind the eye): at least what the primitive can cover.
+struct ModelBox {
+    dvec3 low{0.0}, high{0.0};
+    bool empty = true;
+};
+ModelBox modelBox(const Mesh& mesh);
+std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame& frame);
+
+// Whether Phong costs no more than flat and Gouraud with the mesh's own `triangles` at every
+// pixel count from 0 to `pixels` (the costs are linear in the pixels: both ends are checked).
+// Then Phong is the prediction's choice without bounding anything: predictDrawing checks it
+// for the primitive's boxPixels, and so can a viewer whose camera moved, without predicting.
+bool phongCheapestUpTo(std::size_t triangles, std::size_t pixels, const CostModel& cost);
+
 // The prediction for a primitive: each drawing's bound (Candidate::bound; `largest` is -1, as
 // nothing is drawn), within budget when bound < E (then rounding keeps every pixel within E),
 // its cost, and the cheapest.

@@ -30,6 +30,7 @@ int ViewCommand::run() {
     // has no --backend, --samples, --reference-precision or --depth: it draws through its
     // window's GLES context, with a 24-bit depth buffer.)
     if (frames && *frames <= 0) throw Error("--frames {}: must be at least 1", *frames);
+    if (viewerOptions.frameTimesPath && !frames) throw Error("--frame-times {}: only --frames measures frame times", *viewerOptions.frameTimesPath);
     viewerOptions.startInAuto = mode == "auto";
     if (maxError && (*maxError < 0 || *maxError > 255))
         throw Error("--max-error {}: must be between 0 and 255 (8-bit steps)", *maxError);
@@ -61,6 +62,8 @@ Command addViewCommand(CLI::App& app) {
                                 kDefaultMaxError));
     sub->add_option("--frames", command->frames,
                     "draw N frames as fast as possible, print the mean and median frame time, exit");
+    sub->add_option("--frame-times", command->viewerOptions.frameTimesPath,
+                    "with --frames: write each frame's time in ms to FILE, one a line");
     sub->add_option("--keys", command->keys,
                     "keys to press, one before each frame, e.g. 3,S,Esc (names as listed below)");
     sub->add_option("--screenshot", command->viewerOptions.screenshotPattern,

@@ -103,8 +103,11 @@ Renderer::GpuMesh& Renderer::meshFor(int meshIndex, VertexLayout layout) {
 
     const Mesh& source = scene_->meshes[meshIndex];
     const Material& material = scene_->materialOf(source);
-    const VertexArrays arrays = vertexArraysFor(source, layout);
-    const Mesh& mesh = arrays.mesh;
+    // The file's own normals are uploaded from the scene itself, not from a copy (what a cut
+    // mesh of --mode auto uses: the viewer uploads one whenever the choice changes).
+    const bool asItIs = layout == VertexLayout::FileNormals && !source.normals.empty();
+    const VertexArrays arrays = asItIs ? VertexArrays{{}, {}, true} : vertexArraysFor(source, layout);
+    const Mesh& mesh = asItIs ? source : arrays.mesh;
 
     GpuMesh gpu;
     gl_.GenVertexArrays(1, &gpu.vertexArray);

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstring>
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -19,24 +21,42 @@ bool sameLight(const LightEye& a, const LightEye& b) {
            a.spotDirection == b.spotDirection && a.spotScale == b.spotScale && a.spotOffset == b.spotOffset;
 }
 
-// The chooser's thread below the window's: Linux keeps a nice value per thread, and the
-// threads the prediction starts inherit it.
+// The chooser's thread below the window's: SCHED_IDLE runs it only on a core nothing else
+// wants, and Linux keeps the policy per thread, inherited by the threads the prediction
+// starts. Where it is refused, nice +10 (per thread too).
 void lowerThisThreadsPriority() {
+    const sched_param none{};
+    if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &none) == 0) return;
     const auto tid = static_cast<id_t>(syscall(SYS_gettid));
     (void)setpriority(PRIO_PROCESS, tid, 10); // best effort: a refusal leaves it as it was
 }
 
 } // namespace
 
-bool sameChoiceInputs(const Frame& a, const Frame& b) {
+bool sameChoiceInputs(const Frame& a, const Frame& b, bool viewpoint) {
     if (a.width != b.width || a.height != b.height || a.normals != b.normals || a.precision != b.precision ||
-        a.interpolation != b.interpolation || a.eyeFromWorld != b.eyeFromWorld || a.clipFromEye != b.clipFromEye ||
-        a.znear != b.znear || a.zfar != b.zfar || a.ambient != b.ambient || a.shininess != b.shininess ||
+        a.interpolation != b.interpolation || a.ambient != b.ambient || a.shininess != b.shininess ||
         a.background != b.background || a.specularGuard != b.specularGuard ||
         a.undefinedGuards != b.undefinedGuards || a.floatDepth != b.floatDepth || a.lights.size() != b.lights.size())
         return false;
+    if (!viewpoint) return true;
+    if (a.eyeFromWorld != b.eyeFromWorld || a.clipFromEye != b.clipFromEye || a.znear != b.znear || a.zfar != b.zfar)
+        return false;
     for (std::size_t i = 0; i < a.lights.size(); ++i)
         if (!sameLight(a.lights[i], b.lights[i])) return false;
+    return true;
+}
+
+bool AutoChoice::holdsFor(const Scene& askedScene, const Frame& phongFrame, int budgetAsked,
+                          const choice::CostModel& cost) const {
+    if (source != &askedScene || budget != budgetAsked || !error.empty()) return false;
+    if (!phongByCost) return sameChoiceInputs(frame, phongFrame);
+    if (!sameChoiceInputs(frame, phongFrame, false)) return false;
+    if (budget == 0) return true;
+    for (std::size_t i = 0; i < boxes.size(); ++i)
+        if (!choice::phongCheapestUpTo(source->meshes[source->instances[i].mesh].triangleCount(),
+                                       choice::boxPixels(boxes[i], source->instances[i], phongFrame), cost))
+            return false;
     return true;
 }
 
@@ -90,6 +110,7 @@ AutoChoice AutoChooser::choose(const Request& request) const {
     out.request = request.number;
     out.source = request.scene;
     out.frame = request.frame;
+    out.budget = request.budget;
     try {
         const auto start = std::chrono::steady_clock::now();
         out.decision = choice::predictDrawings(*request.scene, request.frame, request.budget, cost_);
@@ -107,6 +128,15 @@ AutoChoice AutoChooser::choose(const Request& request) const {
         }
         out.instanceModes = drawn.instanceModes;
         out.trianglesDrawn = (out.scene ? *out.scene : *request.scene).triangleCount();
+        const Scene& scene = *request.scene;
+        out.phongByCost = request.budget == 0;
+        if (!out.phongByCost) {
+            for (const Instance& instance : scene.instances)
+                out.boxes.push_back(choice::modelBox(scene.meshes[instance.mesh]));
+            out.phongByCost = true; // asked of the boxes: is every primitive Phong by cost here?
+            out.phongByCost = out.holdsFor(scene, request.frame, request.budget, cost_);
+            if (!out.phongByCost) out.boxes.clear();
+        }
     } catch (const Error& e) {
         out.error = e.what();
     } catch (const std::bad_alloc&) {

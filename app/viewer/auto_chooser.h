@@ -18,14 +18,16 @@
 
 #include "choice/auto_choice.h"
 #include "choice/cost_model.h"
+#include "choice/predict.h"
 #include "scene/scene.h"
 #include "shading/frame.h"
 
 namespace shadelab::viewer {
 
 // Whether two frames of the same scene ask the prediction the same question: everything but
-// the mode (the camera, the size, the lights, the material settings, the guards).
-bool sameChoiceInputs(const Frame& a, const Frame& b);
+// the mode (the camera, the size, the lights, the material settings, the guards); with
+// `viewpoint` false, everything but the mode, the camera and the lights.
+bool sameChoiceInputs(const Frame& a, const Frame& b, bool viewpoint = true);
 
 struct AutoChoice {
     std::uint64_t request = 0; // which request it answers (AutoChooser::request's number)
@@ -38,6 +40,16 @@ struct AutoChoice {
     std::vector<ShadingMode> instanceModes; // for the drawing scene's instances
     std::size_t trianglesDrawn = 0;
     std::string error; // why no choice could be made (then the window draws Phong)
+    int budget = 0;
+    // Every primitive Phong because no other drawing is cheaper at the pixels its box covers
+    // (choice::phongCheapestUpTo), or E = 0: then for another camera or light the prediction
+    // chooses the same wherever that still holds, which holdsFor checks from the boxes (eight
+    // corners a primitive) instead of predicting again.
+    bool phongByCost = false;
+    std::vector<choice::ModelBox> boxes; // per instance of `source`, with phongByCost
+
+    // Whether this choice is the prediction's for `scene` drawn as `phongFrame` within `budget`.
+    bool holdsFor(const Scene& askedScene, const Frame& phongFrame, int budgetAsked, const choice::CostModel& cost) const;
 };
 
 class AutoChooser {
@@ -60,6 +72,7 @@ public:
 
     // How many predictions finished, and how long they took (wall time, ms), since the start.
     std::vector<double> predictionTimesMs() const;
+    const choice::CostModel& cost() const { return cost_; }
 
 private:
     struct Request {

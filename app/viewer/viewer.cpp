@@ -13,6 +13,7 @@
 #include "choice/cost_model.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "core/atomic_write.h"
 #include "core/image_io.h"
 #include "gpu/platform/glfw_api.h"
 #include "gpu/platform/glfw_window.h"
@@ -312,19 +313,21 @@ bool Viewer::autoChoiceShown() const {
 
 void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
     if (!chooser_) chooser_ = std::make_unique<AutoChooser>(choice::measuredCostModel(kAutoCostModel));
+    // A finished choice first, so that the question below is put to the newest one.
+    if (std::optional<AutoChoice> made = chooser_->take()) adopt(std::move(*made));
     const Scene& scene = shownScene();
-    if (requested_ == 0 || requestedScene_ != &scene || requestedBudget_ != budget_ ||
-        !sameChoiceInputs(requestedFrame_, phongFrame)) {
+    const bool asked = requested_ != 0 && requestedScene_ == &scene && requestedBudget_ == budget_ &&
+                       sameChoiceInputs(requestedFrame_, phongFrame);
+    // A choice that holds for every viewpoint (the largest meshes: Phong at any camera) is
+    // not asked again while the camera or the light moves.
+    const bool holds = autoChoice_ && autoChoice_->request == requested_ && autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost());
+    if (!asked && !holds) {
         requested_ = chooser_->request(scene, phongFrame, budget_);
         requestedFrame_ = phongFrame;
         requestedScene_ = &scene;
         requestedBudget_ = budget_;
     }
-    if (waitForIt && (!autoChoice_ || autoChoice_->request != requested_)) {
-        adopt(chooser_->waitForNewest());
-    } else if (std::optional<AutoChoice> made = chooser_->take()) {
-        adopt(std::move(*made));
-    }
+    if (waitForIt && (!autoChoice_ || autoChoice_->request != requested_)) adopt(chooser_->waitForNewest());
 }
 
 void Viewer::adopt(AutoChoice made) {
@@ -459,11 +462,17 @@ int Viewer::run() {
         const std::size_t n = frameTimesMs.size();
         const double middle = median(frameTimesMs);
         const double mean = std::accumulate(frameTimesMs.begin(), frameTimesMs.end(), 0.0) / static_cast<double>(n);
-        const double worst = *std::max_element(frameTimesMs.begin(), frameTimesMs.end());
+        // The first frame uploads the scene and starts everything: the worst is of the others.
+        const double worst = n > 1 ? *std::max_element(frameTimesMs.begin() + 1, frameTimesMs.end()) : frameTimesMs[0];
         std::cout << fmt::format("{} frames at {}x{} ({}, {}): frame time mean {:.2f} ms, median "
-                                 "{:.2f} ms, worst {:.2f} ms ({:.1f} fps by the median)\n",
+                                 "{:.2f} ms, worst {:.2f} ms after the first ({:.2f} ms) ({:.1f} fps by the median)\n",
                                  n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(), mean,
-                                 middle, worst, 1000.0 / middle);
+                                 middle, worst, frameTimesMs[0], 1000.0 / middle);
+        if (options_.frameTimesPath) {
+            std::string lines;
+            for (double ms : frameTimesMs) lines += fmt::format("{:.3f}\n", ms);
+            writeFileAtomically(*options_.frameTimesPath, lines); // throws Error naming the file
+        }
         if (chooser_) {
             // What the chooser's thread did meanwhile: how many cameras it caught up with.
             const std::vector<double> predictions = chooser_->predictionTimesMs();

@@ -126,3 +126,54 @@ TEST(AutoChooser, AFrameAutoCannotChooseForIsReportedNotThrown) {
 
 } // namespace
 } // namespace shadelab::viewer
+
+namespace shadelab::viewer {
+namespace {
+
+// A fine mesh in a small window: no drawing is cheaper than Phong at any camera that shows
+// it whole, so the choice is not predicted again as the camera turns (the bench's largest mesh
+// at 800x600 is such a case: torus:1024).
+TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionChooses) {
+    const Scene scene = proceduralScene("torus:256");
+    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    RenderSettings settings;
+    settings.width = 64;
+    settings.height = 48;
+    AutoChooser chooser(cost);
+    chooser.request(scene, frameOf(scene, settings), 2);
+    const AutoChoice made = chooser.waitForNewest();
+    ASSERT_TRUE(made.error.empty()) << made.error;
+    ASSERT_TRUE(made.phongByCost) << made.decision.mix();
+    EXPECT_EQ(made.decision.mix(), "1 phong");
+
+    settings.eye = dvec3(2.0, 3.0, 4.0); // another viewpoint, the whole torus still in view
+    const Frame turned = frameOf(scene, settings);
+    EXPECT_FALSE(sameChoiceInputs(made.frame, turned));
+    EXPECT_TRUE(made.holdsFor(scene, turned, 2, cost));
+    EXPECT_EQ(choice::predictDrawings(scene, turned, 2, cost).mix(), "1 phong") << "holdsFor said what the prediction says";
+
+    EXPECT_FALSE(made.holdsFor(scene, turned, 3, cost)) << "another budget";
+    const Scene other = proceduralScene("torus:256");
+    EXPECT_FALSE(made.holdsFor(other, turned, 2, cost)) << "another scene";
+    settings.width = 1920;
+    settings.height = 1080;
+    settings.eye.reset();
+    EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost)) << "a window large enough for Gouraud to pay";
+}
+
+TEST(AutoChooser, ACutChoiceHoldsOnlyForItsOwnCamera) {
+    const Scene scene = builtinScene();
+    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    RenderSettings settings;
+    AutoChooser chooser(cost);
+    chooser.request(scene, frameOf(scene, settings), 2);
+    const AutoChoice made = chooser.waitForNewest();
+    ASSERT_TRUE(made.error.empty()) << made.error;
+    EXPECT_FALSE(made.phongByCost);
+    EXPECT_TRUE(made.holdsFor(scene, frameOf(scene, settings), 2, cost));
+    settings.eye = dvec3(0.5, 0.5, 3.0);
+    EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost));
+}
+
+} // namespace
+} // namespace shadelab::viewer
