@@ -100,6 +100,14 @@ AutoChoice AutoChooser::waitForNewest() {
     return out;
 }
 
+std::optional<AutoChoice> AutoChooser::waitForNewest(std::chrono::milliseconds limit) {
+    std::unique_lock lock(mutex_);
+    if (!changed_.wait_for(lock, limit, [this] { return finished_ == requested_ && done_; })) return std::nullopt;
+    std::optional<AutoChoice> out = std::move(done_);
+    done_.reset();
+    return out;
+}
+
 std::vector<double> AutoChooser::predictionTimesMs() const {
     std::lock_guard lock(mutex_);
     return timesMs_;

@@ -7,6 +7,7 @@
 //
 // The thread runs at a lower priority than the window (nice +10): on a machine whose cores
 // llvmpipe already uses for the frame, the frame goes first and the choice follows it.
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -69,6 +70,8 @@ public:
     // Blocks until the choice of the newest request is finished and returns it (S: a
     // screenshot shows the choice for its own camera, never one a step behind).
     AutoChoice waitForNewest();
+    // The same for at most `limit`; nothing if the choice is not ready by then.
+    std::optional<AutoChoice> waitForNewest(std::chrono::milliseconds limit);
 
     // How many predictions finished, and how long they took (wall time, ms), since the start.
     std::vector<double> predictionTimesMs() const;

@@ -32,6 +32,11 @@ constexpr double kOrbitStepRadians = glm::pi<double>() / 36.0; // an arrow key's
 // The cost model auto weighs the drawings with: the window is llvmpipe like the egl backend,
 // so `view --mode auto` chooses what `render --mode auto` (on egl) chooses for the same camera.
 constexpr const char* kAutoCostModel = "egl";
+// A key that changes what auto is asked (A, the budget, N, T, the shininess) waits this long
+// for the new choice, so the frame after the key shows it (the built-in sphere's takes 20 to
+// 60 ms); a longer prediction is drawn when it is ready, Phong or the last choice meanwhile.
+// The camera, the light and the size never wait.
+constexpr std::chrono::milliseconds kKeyWaitsForChoice{250};
 
 double millisecondsBetween(Clock::time_point from, Clock::time_point to) {
     return std::chrono::duration<double, std::milli>(to - from).count();
@@ -70,7 +75,7 @@ public:
         : scene_(scene), options_(options), initial_(options.settings), settings_(options.settings),
           window_(windowTitle(), options.settings.width, options.settings.height),
           renderer_(window_), autoRenderer_(window_, renderer_), wireframe_(window_.gl()),
-          autoOn_(options.startInAuto), budget_(options.budget) {
+          autoOn_(options.startInAuto), budget_(options.budget), keyChangedQuestion_(options.startInAuto) {
         renderer_.setScene(scene_);
         if (hasTextures(scene_)) {
             untexturedScene_ = std::make_unique<Scene>(withoutTextures(scene_));
@@ -144,6 +149,7 @@ private:
     const Scene* requestedScene_ = nullptr;
     int requestedBudget_ = -1;
     std::string lastAutoError_;
+    bool keyChangedQuestion_ = false; // a key changed what auto is asked: the next frame waits a little
 };
 
 void Viewer::onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
@@ -218,6 +224,13 @@ void Viewer::switchToAuto() {
 }
 
 void Viewer::apply(Action action) {
+    switch (action) {
+    case Action::Auto: case Action::BudgetDown: case Action::BudgetUp: case Action::CycleNormals:
+    case Action::ToggleTexture: case Action::ShininessDown: case Action::ShininessUp:
+        keyChangedQuestion_ = true;
+        break;
+    default: break;
+    }
     switch (action) {
     case Action::Flat: autoOn_ = false; settings_.mode = ShadingMode::Flat; break;
     case Action::Gouraud: autoOn_ = false; settings_.mode = ShadingMode::Gouraud; break;
@@ -327,7 +340,13 @@ void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
         requestedScene_ = &scene;
         requestedBudget_ = budget_;
     }
-    if (waitForIt && (!autoChoice_ || autoChoice_->request != requested_)) adopt(chooser_->waitForNewest());
+    const bool behind = !autoChoice_ || autoChoice_->request != requested_;
+    if (waitForIt && behind) {
+        adopt(chooser_->waitForNewest());
+    } else if (keyChangedQuestion_ && behind) {
+        if (std::optional<AutoChoice> made = chooser_->waitForNewest(kKeyWaitsForChoice)) adopt(std::move(*made));
+    }
+    keyChangedQuestion_ = false;
 }
 
 void Viewer::adopt(AutoChoice made) {
