@@ -412,7 +412,7 @@ std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const
     };
     // Two halves on two threads when there is enough to share (each triangle is independent).
     const std::size_t n = bounds.size();
-    if (n < 2048 || std::thread::hardware_concurrency() < 2) {
+    if (n < 2048 || options.threads < 2 || std::thread::hardware_concurrency() < 2) {
         range(0, n);
     } else {
         std::exception_ptr failure;

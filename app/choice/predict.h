@@ -63,6 +63,9 @@ inline constexpr int kSampleGrid = 8;
 
 struct PredictOptions {
     bool ignoreShininess = false; // a negative control: the lighting bounded as if the shininess were 2
+    // Threads that bound the triangles (1 or 2): 2 where the machine has them and a mesh has
+    // enough triangles to share; the viewer's chooser uses 1, leaving a core to the frame.
+    int threads = 2;
 };
 
 // Per triangle of `mesh` drawn as `instance` in `frame` (normals as Gouraud and Phong use them:

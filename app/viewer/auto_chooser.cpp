@@ -4,8 +4,6 @@
 #include <chrono>
 #include <cstring>
 
-#include <pthread.h>
-#include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -21,12 +19,10 @@ bool sameLight(const LightEye& a, const LightEye& b) {
            a.spotDirection == b.spotDirection && a.spotScale == b.spotScale && a.spotOffset == b.spotOffset;
 }
 
-// The chooser's thread below the window's: SCHED_IDLE runs it only on a core nothing else
-// wants, and Linux keeps the policy per thread, inherited by the threads the prediction
-// starts. Where it is refused, nice +10 (per thread too).
+// The chooser's thread below the window's: Linux keeps a nice value per thread. Nice +10
+// weighs it a tenth of the window's threads, and never starves it as SCHED_IDLE would on a
+// machine whose cores other programs keep busy (a CI runner).
 void lowerThisThreadsPriority() {
-    const sched_param none{};
-    if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &none) == 0) return;
     const auto tid = static_cast<id_t>(syscall(SYS_gettid));
     (void)setpriority(PRIO_PROCESS, tid, 10); // best effort: a refusal leaves it as it was
 }
@@ -80,6 +76,7 @@ std::uint64_t AutoChooser::request(const Scene& scene, const Frame& phongFrame, 
     r.frame.mode = ShadingMode::Phong;
     r.frame.instanceModes.clear();
     r.budget = budget;
+    newest_ = r;
     next_ = std::move(r);
     changed_.notify_all();
     return requested_;
@@ -98,6 +95,28 @@ AutoChoice AutoChooser::waitForNewest() {
     AutoChoice out = std::move(*done_);
     done_.reset();
     return out;
+}
+
+AutoChoice AutoChooser::chooseNewestHere() {
+    std::unique_lock lock(mutex_);
+    if (finished_ == requested_ && done_) {
+        AutoChoice out = std::move(*done_);
+        done_.reset();
+        return out;
+    }
+    const Request request = newest_;
+    if (next_ && next_->number == request.number) next_.reset(); // not started: the chooser need not
+    lock.unlock();
+    const auto start = std::chrono::steady_clock::now();
+    AutoChoice made = choose(request);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    lock.lock();
+    if (request.number > finished_) {
+        finished_ = request.number;
+        timesMs_.push_back(ms);
+        done_.reset(); // an older answer nobody took
+    }
+    return made;
 }
 
 std::optional<AutoChoice> AutoChooser::waitForNewest(std::chrono::milliseconds limit) {
@@ -121,7 +140,9 @@ AutoChoice AutoChooser::choose(const Request& request) const {
     out.budget = request.budget;
     try {
         const auto start = std::chrono::steady_clock::now();
-        out.decision = choice::predictDrawings(*request.scene, request.frame, request.budget, cost_);
+        choice::PredictOptions options;
+        options.threads = 1;
+        out.decision = choice::predictDrawings(*request.scene, request.frame, request.budget, cost_, options);
         out.decision.decideMs =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         const std::vector<DrawingChoice> choices = out.decision.choices();
@@ -166,6 +187,7 @@ void AutoChooser::work() {
         AutoChoice made = choose(request);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         lock.lock();
+        if (request.number <= finished_) continue; // made on the caller's thread meanwhile
         timesMs_.push_back(ms);
         finished_ = request.number;
         done_ = std::move(made); // an older finished choice nobody took is replaced

@@ -5,8 +5,9 @@
 // so that a frame never waits for it. The window draws the newest choice it has; until the
 // first one is ready it draws Phong, which is within every budget.
 //
-// The thread runs at a lower priority than the window (nice +10): on a machine whose cores
-// llvmpipe already uses for the frame, the frame goes first and the choice follows it.
+// The thread runs at a lower priority than the window (nice +10, one thread for the bound): on
+// a machine whose cores llvmpipe already uses for the frame, the frame goes first and the
+// choice follows it. (Not SCHED_IDLE: on a machine busy with other work it would never run.)
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -67,9 +68,12 @@ public:
 
     // The newest finished choice not taken yet, if any.
     std::optional<AutoChoice> take();
-    // Blocks until the choice of the newest request is finished and returns it (S: a
-    // screenshot shows the choice for its own camera, never one a step behind).
+    // Blocks until the choice of the newest request is finished and returns it.
     AutoChoice waitForNewest();
+    // The choice of the newest request, made on the calling thread (at its priority, not the
+    // chooser's) unless it is finished already: S, whose screenshot shows the choice for its
+    // own camera, never one a step behind. The chooser's own answer to it is then dropped.
+    AutoChoice chooseNewestHere();
     // The same for at most `limit`; nothing if the choice is not ready by then.
     std::optional<AutoChoice> waitForNewest(std::chrono::milliseconds limit);
 
@@ -91,6 +95,7 @@ private:
     mutable std::mutex mutex_;
     std::condition_variable changed_;
     std::optional<Request> next_;      // waiting to be started
+    Request newest_;                   // the newest request (waiting, under way or done)
     std::optional<AutoChoice> done_;   // finished, not taken
     std::uint64_t requested_ = 0;      // the newest request's number
     std::uint64_t finished_ = 0;       // the newest finished request's number

@@ -342,7 +342,7 @@ void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
     }
     const bool behind = !autoChoice_ || autoChoice_->request != requested_;
     if (waitForIt && behind) {
-        adopt(chooser_->waitForNewest());
+        adopt(chooser_->chooseNewestHere());
     } else if (keyChangedQuestion_ && behind) {
         if (std::optional<AutoChoice> made = chooser_->waitForNewest(kKeyWaitsForChoice)) adopt(std::move(*made));
     }

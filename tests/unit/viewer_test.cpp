@@ -1,6 +1,9 @@
 // The viewer's parts that need no window: the key script (viewer/keys.h) and auto's chooser
 // (viewer/auto_chooser.h: the question a frame asks, the newest request worked on, the choice
 // the prediction makes). The window itself is tests/window/window_test.sh.
+#include <chrono>
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "choice/auto_choice.h"
@@ -173,6 +176,40 @@ TEST(AutoChooser, ACutChoiceHoldsOnlyForItsOwnCamera) {
     EXPECT_TRUE(made.holdsFor(scene, frameOf(scene, settings), 2, cost));
     settings.eye = dvec3(0.5, 0.5, 3.0);
     EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost));
+}
+
+} // namespace
+} // namespace shadelab::viewer
+
+namespace shadelab::viewer {
+namespace {
+
+// S's path: the newest choice made on the caller's thread, whatever the chooser's thread is
+// doing; the chooser's own answer to the same request is dropped, never handed out twice.
+TEST(AutoChooser, TheNewestChoiceMadeHereIsThePredictionAndIsHandedOutOnce) {
+    const Scene scene = builtinScene();
+    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    AutoChooser chooser(cost);
+    RenderSettings settings;
+    std::uint64_t last = 0;
+    Frame newest;
+    for (double z : {9.0, 6.0, 4.0}) {
+        settings.eye = dvec3(0.0, 1.0, z);
+        newest = frameOf(scene, settings);
+        last = chooser.request(scene, newest, 4);
+    }
+    const AutoChoice made = chooser.chooseNewestHere();
+    EXPECT_EQ(made.request, last);
+    ASSERT_TRUE(made.error.empty()) << made.error;
+    EXPECT_EQ(made.decision.mix(), choice::predictDrawings(scene, newest, 4, cost).mix());
+    // Whatever the chooser's thread finishes later is older or the same request: dropped.
+    chooser.request(scene, newest, 4);
+    const AutoChoice again = chooser.chooseNewestHere();
+    EXPECT_EQ(again.request, last + 1);
+    // Give the chooser's thread time to finish the request it may have started (the sphere's
+    // prediction takes tens of ms): its answer must not come out after the caller's.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    EXPECT_FALSE(chooser.take().has_value());
 }
 
 } // namespace

@@ -159,11 +159,12 @@ title_matches() {
     echo "$title" | grep -Eq "$2" && pass || fail "$1: window title '$title' does not match '$2'"
 }
 auto_title='^shadelab view \| auto 2: 1 gouraud x[0-9]+ \+ phong \| shininess 32 \| 224 triangles \([0-9]+ drawn\)'
-# The frame after A shows the choice: A waits for it (up to 250 ms; the sphere's takes 20 to
-# 60 ms), so the title goes from phong to the mix, never through "choosing".
+# A waits up to 250 ms for the choice (the sphere's takes 20 to 60 ms here), and draws Phong
+# meanwhile if it is not ready: a busy machine may show "choosing" first, so the title is
+# polled (no timing is asserted). S shows the choice for its own camera.
 xdotool key a
-for _ in $(seq 50); do xdotool getwindowname "$window" | grep -q '^shadelab view | auto' && break; sleep 0.1; done
-title_matches "A switches to auto, the first auto frame already the choice" "$auto_title"
+for _ in $(seq 200); do xdotool getwindowname "$window" | grep -Eq '^shadelab view \| auto 2: [0-9]' && break; sleep 0.1; done
+title_matches "A switches to auto and the title shows the mix" "$auto_title"
 shot auto
 mix2=$(mix_of "$(xdotool getwindowname "$window")")
 same "the first auto frame against render --mode auto" "$work/auto.png" "$work/render-auto2.png"
