@@ -1,6 +1,8 @@
 #include "shading/drawing_choice.h"
 
+#include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "core/error.h"
 #include "scene/normals.h"
@@ -51,6 +53,40 @@ std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const
     return facing;
 }
 
+namespace {
+// `mesh` with only the vertices `indices` use, in their order: a part of a mixed drawing
+// holds (and uploads) its own vertices, not the whole cut's. The values are copied bit for
+// bit, so where the two parts meet they still share every position and normal (no crack).
+Mesh withOnlyUsedVertices(const Mesh& mesh, const std::vector<std::uint32_t>& indices) {
+    constexpr std::uint32_t kUnused = ~std::uint32_t{0};
+    std::vector<std::uint32_t> renumbered(mesh.positions.size(), kUnused);
+    std::vector<std::uint32_t> kept;
+    Mesh out = mesh;
+    out.indices.clear();
+    out.indices.reserve(indices.size());
+    for (std::uint32_t v : indices) {
+        if (renumbered[v] == kUnused) {
+            renumbered[v] = static_cast<std::uint32_t>(kept.size());
+            kept.push_back(v);
+        }
+        out.indices.push_back(renumbered[v]);
+    }
+    const auto pick = [&](auto& values) {
+        if (values.empty()) return;
+        std::remove_reference_t<decltype(values)> picked;
+        picked.reserve(kept.size());
+        for (std::uint32_t v : kept) picked.push_back(values[v]);
+        values = std::move(picked);
+    };
+    pick(out.positions);
+    pick(out.normals);
+    pick(out.texcoords[0]);
+    pick(out.texcoords[1]);
+    pick(out.colors);
+    return out;
+}
+} // namespace
+
 Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choices) {
     if (choices.size() != scene.instances.size())
         throw Error("{} drawing choices for {} instances", choices.size(), scene.instances.size());
@@ -72,14 +108,13 @@ Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choi
                                    choice.contoursWhole ? windowFacing(source, instance, frame) : std::vector<char>{});
         if (choice.mixed()) {
             // The same vertices, the triangles parted by their parent's mode.
-            Mesh phongPart = cut.mesh;
-            phongPart.indices.clear();
-            std::vector<std::uint32_t> gouraudIndices;
+            std::vector<std::uint32_t> phongIndices, gouraudIndices;
             for (std::size_t t = 0; t < cut.parentTriangle.size(); ++t) {
-                std::vector<std::uint32_t>& into = choice.phong[cut.parentTriangle[t]] ? phongPart.indices : gouraudIndices;
+                std::vector<std::uint32_t>& into = choice.phong[cut.parentTriangle[t]] ? phongIndices : gouraudIndices;
                 into.insert(into.end(), cut.mesh.indices.begin() + 3 * t, cut.mesh.indices.begin() + 3 * t + 3);
             }
-            cut.mesh.indices = std::move(gouraudIndices);
+            Mesh phongPart = withOnlyUsedVertices(cut.mesh, phongIndices);
+            cut.mesh = withOnlyUsedVertices(cut.mesh, gouraudIndices);
             scene.meshes.push_back(std::move(phongPart));
             Instance part = instance;
             part.mesh = static_cast<int>(scene.meshes.size() - 1);

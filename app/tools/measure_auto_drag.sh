@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # How smooth a camera drag is in `view --mode auto` beside `view --mode phong`: the same scripted
-# drag (the Left arrow, 5 degrees a frame, --keys 'Left*N' --frames N, uncapped) in each mode,
+# drag (a screenshot, then the Left arrow, 5 degrees a frame: --keys 'S,Left*N' --frames N+1,
+# uncapped) in each mode,
 # in rounds that alternate the modes, in one Xvfb server. Per mode: the median frame time over
 # every frame of every round but each run's first (which uploads the scene), the median of the
 # rounds' worst frames, and the worst of all; for auto, how many predictions the chooser made.
@@ -39,8 +40,10 @@ for ((c = 0; c < ${#cases[@]}; c += 2)); do
     for round in $(seq "$rounds"); do
         for mode in phong auto; do
             # --frame-times: each frame's time, one a line.
+            # S first: auto's first choice made before the drag (as a person presses A and
+            # looks before dragging); the first frame, S's, is left out like the upload's.
             "$shadelab" view --frame-times "$work/run" --procedural "$scene" --mode "$mode" --size "$size" \
-                --frames "$frames" --keys "Left*$frames" >"$work/out" 2>&1
+                --frames $((frames + 1)) --keys "S,Left*$frames" --screenshot "$work/shot.png" >"$work/out" 2>&1
             tail -n +2 "$work/run" >>"$work/frames-$mode"
             tail -n +2 "$work/run" | max >>"$work/worst-$mode"
             [ "$mode" = auto ] && sed -n 's/^auto [0-9]*: \([0-9]*\) predictions.*/\1/p' "$work/out" >>"$work/predictions"

@@ -110,6 +110,7 @@ AutoChoice AutoChooser::chooseNewestHere() {
     const auto start = std::chrono::steady_clock::now();
     AutoChoice made = choose(request);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    made.madeInMs = ms;
     lock.lock();
     if (request.number > finished_) {
         finished_ = request.number;
@@ -188,6 +189,7 @@ void AutoChooser::work() {
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         lock.lock();
         if (request.number <= finished_) continue; // made on the caller's thread meanwhile
+        made.madeInMs = ms;
         timesMs_.push_back(ms);
         finished_ = request.number;
         done_ = std::move(made); // an older finished choice nobody took is replaced

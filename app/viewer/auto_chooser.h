@@ -42,6 +42,7 @@ struct AutoChoice {
     std::vector<ShadingMode> instanceModes; // for the drawing scene's instances
     std::size_t trianglesDrawn = 0;
     std::string error; // why no choice could be made (then the window draws Phong)
+    double madeInMs = 0.0; // wall time the chooser took over it (prediction and cut)
     int budget = 0;
     // Every primitive Phong because no other drawing is cheaper at the pixels its box covers
     // (choice::phongCheapestUpTo), or E = 0: then for another camera or light the prediction

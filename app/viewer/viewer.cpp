@@ -37,6 +37,13 @@ constexpr const char* kAutoCostModel = "egl";
 // 60 ms); a longer prediction is drawn when it is ready, Phong or the last choice meanwhile.
 // The camera, the light and the size never wait.
 constexpr std::chrono::milliseconds kKeyWaitsForChoice{250};
+// While the camera, the light or the size keep changing, the chooser is kept to a fifth of the
+// time: after a choice that took d ms, the next moving question is asked no sooner than 4 d
+// after it arrived; and at once when the question rests this long (the drag paused). On two
+// cores that llvmpipe keeps busy drawing, a prediction running beside every frame slowed
+// Phong's frames by a third to a half (torus:512 at 1920x1080), whatever its priority.
+constexpr double kMotionDutyFactor = 4.0;
+constexpr double kRestMs = 100.0;
 
 double millisecondsBetween(Clock::time_point from, Clock::time_point to) {
     return std::chrono::duration<double, std::milli>(to - from).count();
@@ -150,6 +157,11 @@ private:
     int requestedBudget_ = -1;
     std::string lastAutoError_;
     bool keyChangedQuestion_ = false; // a key changed what auto is asked: the next frame waits a little
+    Frame movingFrame_;                  // the question of the last frame, and since when it stands
+    Clock::time_point movingSince_{};
+    Clock::time_point answeredAt_{};     // when the current choice arrived
+    bool autoCurrent_ = false;           // the choice drawn answers this frame's question
+    bool adopted_ = false;
 };
 
 void Viewer::onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
@@ -334,7 +346,20 @@ void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
     // A choice that holds for every viewpoint (the largest meshes: Phong at any camera) is
     // not asked again while the camera or the light moves.
     const bool holds = autoChoice_ && autoChoice_->request == requested_ && autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost());
-    if (!asked && !holds) {
+    const Clock::time_point now = Clock::now();
+    if (requested_ == 0 || !sameChoiceInputs(movingFrame_, phongFrame)) {
+        movingFrame_ = phongFrame;
+        movingSince_ = now;
+    }
+    // What only moved (the camera, the light, the size) waits for a rest or for its share of
+    // the time; the first question, a key's and S's are asked at once.
+    const bool settingChanged = requestedScene_ != &scene || requestedBudget_ != budget_;
+    const bool answered = autoChoice_ && autoChoice_->request == requested_;
+    const bool rested = millisecondsBetween(movingSince_, now) >= kRestMs;
+    const bool dutyAllows =
+        answered && millisecondsBetween(answeredAt_, now) >= kMotionDutyFactor * autoChoice_->madeInMs;
+    const bool askNow = requested_ == 0 || settingChanged || waitForIt || keyChangedQuestion_ || rested || dutyAllows;
+    if (!asked && !holds && askNow) {
         requested_ = chooser_->request(scene, phongFrame, budget_);
         requestedFrame_ = phongFrame;
         requestedScene_ = &scene;
@@ -347,6 +372,11 @@ void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
         if (std::optional<AutoChoice> made = chooser_->waitForNewest(kKeyWaitsForChoice)) adopt(std::move(*made));
     }
     keyChangedQuestion_ = false;
+    autoCurrent_ = autoChoice_ && autoChoice_->request == requested_ &&
+                   (autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost()) ||
+                    sameChoiceInputs(requestedFrame_, phongFrame));
+    if (adopted_) refreshTitle();
+    adopted_ = false;
 }
 
 void Viewer::adopt(AutoChoice made) {
@@ -355,11 +385,12 @@ void Viewer::adopt(AutoChoice made) {
     lastAutoError_ = made.error;
     const bool newScene = made.scene && (!autoChoice_ || autoChoice_->scene != made.scene);
     autoChoice_ = std::move(made);
+    answeredAt_ = Clock::now();
+    adopted_ = true; // the title is set once updateAuto knows whether it answers this frame
     if (newScene) {
         autoRenderer_.setScene(*autoChoice_->scene);
         autoWireframe_.reset();
     }
-    refreshTitle();
 }
 
 // Compiles every mode's program (and uploads its vertex layout) before the first frame, so
@@ -403,7 +434,7 @@ std::string Viewer::windowTitle(double fps, double frameMs) const {
             mode = fmt::format("auto {}: choosing (phong meanwhile)", budget_);
         } else {
             mode = fmt::format("auto {}: {}", budget_, autoChoice_->decision.mix());
-            if (autoChoice_->request != requested_) mode += " (choosing)";
+            if (!autoCurrent_) mode += " (choosing)";
             drawn = fmt::format(" ({} drawn)", autoChoice_->trianglesDrawn);
         }
     }
