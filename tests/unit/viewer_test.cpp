@@ -48,6 +48,18 @@ TEST(ViewerKeys, StepsRepeatAndSwitchesDoNot) {
 
 Frame frameOf(const Scene& scene, RenderSettings settings) { return resolveFrame(scene, settings); }
 
+// Asks for the scene from each eye in turn, as a drag does; the last request's number and frame.
+std::uint64_t askForCameras(AutoChooser& chooser, const Scene& scene, RenderSettings settings,
+                            const std::vector<dvec3>& eyes, int budget, Frame& newest) {
+    std::uint64_t last = 0;
+    for (const dvec3& eye : eyes) {
+        settings.eye = eye;
+        newest = frameOf(scene, settings);
+        last = chooser.request(scene, newest, budget);
+    }
+    return last;
+}
+
 TEST(AutoChooser, AFrameAsksSomethingNewOnlyWhenWhatThePredictionReadsChanges) {
     const Scene scene = builtinScene();
     RenderSettings settings;
@@ -78,13 +90,8 @@ TEST(AutoChooser, TheChoiceIsThePredictionOfTheNewestRequest) {
     settings.width = 400;
     settings.height = 300;
     // Three cameras asked for in a row: the last is the one waited for.
-    std::uint64_t last = 0;
     Frame newest;
-    for (double z : {8.0, 5.0, 3.0}) {
-        settings.eye = dvec3(0.0, 0.0, z);
-        newest = frameOf(scene, settings);
-        last = chooser.request(scene, newest, 2);
-    }
+    const std::uint64_t last = askForCameras(chooser, scene, settings, {{0.0, 0.0, 8.0}, {0.0, 0.0, 5.0}, {0.0, 0.0, 3.0}}, 2, newest);
     const AutoChoice made = chooser.waitForNewest();
     EXPECT_EQ(made.request, last);
     ASSERT_TRUE(made.error.empty()) << made.error;
@@ -191,13 +198,8 @@ TEST(AutoChooser, TheNewestChoiceMadeHereIsThePredictionAndIsHandedOutOnce) {
     const choice::CostModel& cost = choice::measuredCostModel("egl");
     AutoChooser chooser(cost);
     RenderSettings settings;
-    std::uint64_t last = 0;
     Frame newest;
-    for (double z : {9.0, 6.0, 4.0}) {
-        settings.eye = dvec3(0.0, 1.0, z);
-        newest = frameOf(scene, settings);
-        last = chooser.request(scene, newest, 4);
-    }
+    const std::uint64_t last = askForCameras(chooser, scene, settings, {{0.0, 1.0, 9.0}, {0.0, 1.0, 6.0}, {0.0, 1.0, 4.0}}, 4, newest);
     const AutoChoice made = chooser.chooseNewestHere();
     EXPECT_EQ(made.request, last);
     ASSERT_TRUE(made.error.empty()) << made.error;
