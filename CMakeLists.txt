@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# CMake's switch for the tests (CTest's convention): OFF builds the tool without GoogleTest or
+# Google Benchmark (no tests, no shadelab-benchmarks).
+option(BUILD_TESTING "Build the tests and the benchmarks (GoogleTest, Google Benchmark)" ON)
 option(SHADELAB_WERROR "Treat compiler warnings as errors" OFF)
 option(SHADELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Tests too long for every CI run (label long, off by default; docs/DESIGN.md "Tests"): an hour
@@ -32,7 +35,9 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(glfw3 REQUIRED)
-find_package(GTest REQUIRED)
+if(BUILD_TESTING)
+    find_package(GTest REQUIRED)
+endif()
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 # OSMesa left Mesa in 25.1: the backend is built only where the library is found.
 pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
@@ -48,8 +53,10 @@ list(APPEND CMAKE_BUILD_RPATH ${SHADELAB_MODULE_OUTPUT_DIR})
 
 add_subdirectory(app)
 
-enable_testing()
-add_subdirectory(tests)
+if(BUILD_TESTING)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
 
 # The libFuzzer target (clang only; tests/fuzz/run_fuzz.sh builds it in a build folder of its own,
 # beside shadelab_hostile_files, which writes its seeds: tests/CMakeLists.txt).

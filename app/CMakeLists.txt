@@ -182,10 +182,12 @@ set_target_properties(shadelab-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY $
 # program drawing what shadelab draws, and the program that writes its inputs.
 add_subdirectory(tools/bare)
 
-# Speed measurements (Google Benchmark): never run by the tests.
-find_package(benchmark REQUIRED)
-add_executable(shadelab-benchmarks bench/benchmarks.cpp)
-# It times OpenImageIO's own PNG writer against encodePng's: linked here, not in shadelab.
-target_link_libraries(shadelab-benchmarks PRIVATE shadelab_bench shadelab_warnings benchmark::benchmark
-                      PkgConfig::OIIO)
-set_target_properties(shadelab-benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Speed measurements (Google Benchmark): never run by the tests; built with them (BUILD_TESTING).
+if(BUILD_TESTING)
+    find_package(benchmark REQUIRED)
+    add_executable(shadelab-benchmarks bench/benchmarks.cpp)
+    # It times OpenImageIO's own PNG writer against encodePng's: linked here, not in shadelab.
+    target_link_libraries(shadelab-benchmarks PRIVATE shadelab_bench shadelab_warnings benchmark::benchmark
+                          PkgConfig::OIIO)
+    set_target_properties(shadelab-benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
