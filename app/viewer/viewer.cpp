@@ -372,9 +372,8 @@ void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
         if (std::optional<AutoChoice> made = chooser_->waitForNewest(kKeyWaitsForChoice)) adopt(std::move(*made));
     }
     keyChangedQuestion_ = false;
-    autoCurrent_ = autoChoice_ && autoChoice_->request == requested_ &&
-                   (autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost()) ||
-                    sameChoiceInputs(requestedFrame_, phongFrame));
+    // holdsFor is the whole rule (a cut choice: its own frame; Phong by cost: the boxes).
+    autoCurrent_ = autoChoice_ && autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost());
     if (adopted_) refreshTitle();
     adopted_ = false;
 }
