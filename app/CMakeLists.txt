@@ -150,6 +150,8 @@ target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare sha
 add_library(shadelab_cli STATIC
     cli/usage.cpp
     cli/choices.cpp
+    cli/command_line.cpp
+    cli/completion.cpp
     cli/render_options.cpp
     cli/auto_drawing.cpp
     cli/render_command.cpp

@@ -240,11 +240,13 @@ Command addBenchCommand(CLI::App& app) {
                  "every mode x tessellation x backend x precision x size");
     sub->add_flag("--quick", command->quick,
                   "a small matrix: the sphere, the textured plane, the flat facet and the sphere with 1 "
-                  "and 4 lights, on egl and cpu, at 320x240 (README: about 20 s)");
+                  "and 4 lights, on egl and cpu, at 320x240 (docs/usage.md: about 20 s)");
     sub->add_option("--out", command->out, "folder for bench.csv, bench.json, the PNGs, and exact/ (the exact images)")
+        ->type_name("DIR")
         ->capture_default_str();
     sub->add_option("--markdown", command->markdown,
-                    "also write a Markdown report (docs/trade.md) linking the PNGs in --out");
+                    "also write a Markdown report (docs/trade.md) linking the PNGs in --out")
+        ->type_name("FILE");
     sub->add_option("--scenes", command->scenes,
                     "comma-separated: sphere, torus, plane, teapot, facet (flat's exact case), lights "
                     "(the sphere with 1, 2, 4 and 8 lights)");
@@ -266,7 +268,8 @@ Command addBenchCommand(CLI::App& app) {
     sub->add_option("--shininess", command->shininess, "Phong exponent of every scene (default 32)");
     sub->add_option("--from", command->from,
                     "redraw the charts (and --markdown's report) from an earlier run's bench.json, "
-                    "measuring nothing; --out defaults to the file's folder");
+                    "measuring nothing; --out defaults to the file's folder")
+        ->type_name("FILE");
     sub->add_flag("--no-progress", command->noProgress, "no progress bar even on a terminal");
     CLI::Option* outOption = sub->get_option("--out");
     return [command, sub, outOption]() {

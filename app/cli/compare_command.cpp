@@ -149,7 +149,8 @@ Command addCompareCommand(CLI::App& app) {
         ->check(oneOf(render::backendNames()))
         ->capture_default_str();
     sub->add_option("--save", command->save,
-                    "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)");
+                    "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)")
+        ->type_name("FILE");
     addAutoOptions(*sub, command->autoOptions);
     addCompareOptions(*sub, command->compare, defaultThresholds());
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };

@@ -44,7 +44,7 @@ void addCompareOptions(CLI::App& command, CompareOptions& o, const CompareThresh
     command.add_option("--warnpercent", o.warnPercent, "warning percentage")->capture_default_str();
     command.add_option("--hardwarn", o.hardWarn, "warn when any channel differs by more than this")
         ->capture_default_str();
-    command.add_option("--heatmap", o.heatmap, "write a difference picture (PNG)");
+    command.add_option("--heatmap", o.heatmap, "write a difference picture (PNG)")->type_name("FILE");
     command.add_flag("--json", o.json, "print the result as one JSON object");
 }
 

@@ -48,8 +48,8 @@ Command addDiffCommand(CLI::App& app) {
     auto command = std::make_shared<DiffCommand>();
     CLI::App* sub = app.add_subcommand("diff", "compare two images (idiff's thresholds); exit 0 "
                                                "within tolerance, 1 over it, 2 on error");
-    sub->add_option("A", command->first, "first image")->required();
-    sub->add_option("B", command->second, "second image")->required();
+    sub->add_option("A", command->first, "first image")->type_name("FILE")->required();
+    sub->add_option("B", command->second, "second image")->type_name("FILE")->required();
     sub->add_option("--background", command->background,
                     "colour of 'nothing drawn', R,G,B[,A] in 0..255, to count coverage");
     addCompareOptions(*sub, command->compare, CompareThresholds{});

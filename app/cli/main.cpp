@@ -1,32 +1,15 @@
 // shadelab: flat, Gouraud and Phong shading of glTF models on Mesa, measured and tested.
 #include <iostream>
-#include <memory>
 #include <new>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "cli/commands.h"
+#include "cli/command_line.h"
 #include "cli/usage.h"
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/text.h"
-
-namespace {
-
-// shadelab help [COMMAND]: the help of shadelab or of one command, as git and cargo have it.
-shadelab::cli::Command addHelpCommand(CLI::App& app) {
-    auto command = std::make_shared<std::string>();
-    CLI::App* sub = app.add_subcommand("help", "print the help of shadelab, or of COMMAND");
-    sub->add_option("COMMAND", *command, "a shadelab command");
-    return [command, sub, &app]() {
-        if (!sub->parsed()) return -1;
-        std::cout << shadelab::cli::helpText(app, *command);
-        return shadelab::cli::kExitOk;
-    };
-}
-
-} // namespace
 
 int main(int argc, char** argv) {
     using namespace shadelab::cli;
@@ -35,11 +18,7 @@ int main(int argc, char** argv) {
     shadelab::ignoreFileSizeSignal();
     CLI::App app{"shadelab: the lecture's flat, Gouraud and Phong shading, rendered on Mesa "
                  "(EGL or OSMesa)"};
-    applyConventions(app);
-    app.require_subcommand(1);
-    const std::vector<Command> commands = {addRenderCommand(app), addCompareCommand(app), addDiffCommand(app),
-                                           addViewCommand(app),   addBenchCommand(app),   addInfoCommand(app),
-                                           addHelpCommand(app)};
+    const std::vector<Command> commands = addCommandLine(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -97,6 +97,7 @@ Command addRenderCommand(CLI::App& app) {
     auto command = std::make_shared<RenderCommand>();
     CLI::App* sub = app.add_subcommand("render", "render a glTF model (or the built-in sphere) to PNG");
     sub->add_option("-o,--output", command->output, "output PNG; with --mode all, OUT-MODE.png each")
+        ->type_name("FILE")
         ->required();
     addModeOption(*sub, command->mode);
     addAutoOptions(*sub, command->autoOptions);

@@ -69,6 +69,7 @@ std::vector<ShadingMode> parseModes(const std::string& mode) {
 void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, const std::string& backendHelp) {
     // One model: a second is a mistake, not an override (the other options' last one wins).
     command.add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere")
+        ->type_name("FILE")
         ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
     command.add_option("--procedural", o.procedural,
                        "instead of MODEL, a scene from a formula: sphere:S[xR], torus:M[xN], "
@@ -117,7 +118,8 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, co
             ->capture_default_str();
     command.add_option("--shaders", o.shaders,
                        "read the shader files from DIR (an edited copy of shaders/), not the "
-                       "built-in ones");
+                       "built-in ones")
+        ->type_name("DIR");
 }
 
 RenderSettings toSettings(const RenderOptions& o) {

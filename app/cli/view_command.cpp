@@ -63,11 +63,13 @@ Command addViewCommand(CLI::App& app) {
     sub->add_option("--frames", command->frames,
                     "draw N frames as fast as possible, print the mean and median frame time, exit");
     sub->add_option("--frame-times", command->viewerOptions.frameTimesPath,
-                    "with --frames: write each frame's time in ms to FILE, one a line");
+                    "with --frames: write each frame's time in ms to FILE, one a line")
+        ->type_name("FILE");
     sub->add_option("--keys", command->keys,
                     "keys to press, one before each frame, e.g. 3,S,Esc (names as listed below)");
     sub->add_option("--screenshot", command->viewerOptions.screenshotPattern,
                     "where S writes its PNG; {n} = the screenshot's number, {mode} = the mode")
+        ->type_name("FILE")
         ->capture_default_str();
     addRenderOptions(*sub, command->options, DrawTarget::Window);
     // --size is the window's starting size.

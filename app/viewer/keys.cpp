@@ -120,7 +120,7 @@ std::string keysHelp() {
            "  I         interpolation: perspective-correct <-> screen-space\n"
            "  W         wireframe overlay on / off\n"
            "  [ / ]     shininess halved / doubled\n"
-           "  L + mouse hold L and move the mouse to move the light\n"
+           "  L+mouse   hold L and move the mouse to move the light\n"
            "  drag      orbit the camera around the scene's centre\n"
            "  arrows    orbit by 5 degrees a press\n"
            "  scroll    zoom (PgUp / PgDn: one click in / out)\n"

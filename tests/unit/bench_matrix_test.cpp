@@ -88,9 +88,11 @@ TEST(BenchMatrix, AutoCellsPerBudgetOnTheGpuBackendsAtHighp) {
         EXPECT_EQ(cell.mode, ShadingMode::Phong) << cell.label(); // what it is measured against
         EXPECT_EQ(cell.modeName(), "auto");
         // After the mode cells of its group.
-        for (std::size_t j = i + 1; j < cells.size(); ++j)
-            if (cells[j].scene.name == cell.scene.name && cells[j].tessellation == cell.tessellation)
+        for (std::size_t j = i + 1; j < cells.size(); ++j) {
+            if (cells[j].scene.name == cell.scene.name && cells[j].tessellation == cell.tessellation) {
                 EXPECT_TRUE(cells[j].isAuto()) << cells[j].label();
+            }
+        }
     }
     EXPECT_EQ(autos, expected);
     // The torus and the teapot are measured at 1920x1080 too (where Phong is expensive).

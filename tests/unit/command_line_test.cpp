@@ -9,7 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli/commands.h"
+#include "cli/command_line.h"
 #include "cli/render_options.h"
 #include "core/suggest.h"
 #include "cli/usage.h"
@@ -23,13 +23,7 @@ struct CommandLine {
     CLI::App app{"shadelab"};
     std::vector<Command> commands;
 
-    CommandLine() {
-        applyConventions(app);
-        app.require_subcommand(1);
-        commands = {addRenderCommand(app), addCompareCommand(app), addDiffCommand(app), addViewCommand(app),
-                    addBenchCommand(app),  addInfoCommand(app)};
-        app.add_subcommand("help", "print the help of shadelab, or of COMMAND");
-    }
+    CommandLine() : commands(addCommandLine(app)) {}
 
     // "" if the arguments parse, else the line shadelab prints after "shadelab: ".
     std::string errorOf(std::vector<std::string> args) {
@@ -72,7 +66,7 @@ TEST(CommandLine, AMistypedCommandGetsASuggestionAndThePointerToHelp) {
     CommandLine cli;
     EXPECT_EQ(cli.errorOf({"rendr"}), "'rendr' is not a shadelab command; did you mean 'render'? (see shadelab help)");
     CommandLine none;
-    EXPECT_EQ(none.errorOf({}), "name a command: render, compare, diff, view, bench, info or help (see shadelab help)");
+    EXPECT_EQ(none.errorOf({}), "name a command: render, compare, diff, view, bench, info, help or completion (see shadelab help)");
     CommandLine far;
     EXPECT_EQ(far.errorOf({"paint"}), "'paint' is not a shadelab command (see shadelab help)");
 }
