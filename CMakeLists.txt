@@ -18,6 +18,9 @@ option(SHADELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 # of random fuzzing.
 option(SHADELAB_LONG_TESTS "Add the long tests (label long): random fuzzing for an hour, --mode auto's whole test matrix" OFF)
 set(SHADELAB_FUZZ_SECONDS 3600 CACHE STRING "How long the long fuzz test fuzzes, in seconds")
+# The Debian package installed with apt into a fresh debootstrap'ed root (label fresh-root):
+# minutes, root and the network, so off by default (docs/install.md).
+option(SHADELAB_FRESH_ROOT_TESTS "Add the test that installs the .deb into a fresh Debian 12 root (label fresh-root)" OFF)
 # ctest runs each gtest binary as one test; ON registers every gtest case as a test of its own
 # (`ctest -R Loader`), at a process start per case (tests/CMakeLists.txt).
 option(SHADELAB_TEST_PER_CASE "Register every gtest case as its own ctest test" OFF)
@@ -52,6 +55,10 @@ set(SHADELAB_MODULE_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/shadelab)
 list(APPEND CMAKE_BUILD_RPATH ${SHADELAB_MODULE_OUTPUT_DIR})
 
 add_subdirectory(app)
+
+# cmake --install and the Debian package (docs/install.md).
+include(cmake/Install.cmake)
+include(cmake/Package.cmake)
 
 if(BUILD_TESTING)
     enable_testing()

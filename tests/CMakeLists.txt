@@ -38,6 +38,7 @@ add_executable(shadelab_unit_tests
     unit/bench_accuracy_test.cpp
     unit/bench_matrix_test.cpp
     unit/command_line_test.cpp
+    unit/completion_test.cpp
     unit/layers_test.cpp
     unit/draw_plan_test.cpp
     unit/cost_model_test.cpp
@@ -65,6 +66,18 @@ shadelab_add_gtest(shadelab_render_tests render)
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
+
+# What cmake --install and the .deb hold (tests/package): quick, in every run. Installing the
+# .deb into a fresh Debian root takes minutes, root and the network: label fresh-root, only with
+# -DSHADELAB_FRESH_ROOT_TESTS=ON (docs/install.md).
+if(SHADELAB_MAN_PAGES)
+    add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh ${PROJECT_BINARY_DIR})
+    set_tests_properties(package PROPERTIES LABELS package TIMEOUT 300)
+endif()
+if(SHADELAB_FRESH_ROOT_TESTS)
+    add_test(NAME fresh_root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/fresh_root_test.sh ${PROJECT_BINARY_DIR})
+    set_tests_properties(fresh_root PROPERTIES LABELS fresh-root TIMEOUT 3600 RUN_SERIAL TRUE)
+endif()
 
 # Hostile inputs, written by the tests' own generator (tests/support/hostile_gltf.h), and a
 # peak-memory meter: the memory test (label cli) holds each to docs/hostile.md's bound; the
