@@ -22,6 +22,7 @@ add_library(shadelab_core STATIC
     core/files.cpp
     core/atomic_write.cpp
     core/suggest.cpp
+    core/process_info.cpp
     ${build_info_source})
 add_dependencies(shadelab_core shadelab_build_info_source shadelab_oiio)
 target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

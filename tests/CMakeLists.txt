@@ -39,6 +39,7 @@ add_executable(shadelab_unit_tests
     unit/bench_matrix_test.cpp
     unit/command_line_test.cpp
     unit/completion_test.cpp
+    unit/process_info_test.cpp
     unit/layers_test.cpp
     unit/draw_plan_test.cpp
     unit/cost_model_test.cpp

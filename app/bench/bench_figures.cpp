@@ -13,6 +13,16 @@ namespace {
 
 std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
 
+// A point at a row's median time and its error, the time's interquartile range as its bar.
+ChartPoint timeAgainstError(const BenchRow& row) {
+    ChartPoint point{row.timing.medianMs, row.accuracy.rmse, std::to_string(row.cell.tessellation)};
+    point.xLow = row.timing.q1Ms;
+    point.xHigh = row.timing.q3Ms;
+    return point;
+}
+
+constexpr const char* kTimeAxis = "median frame time, ms (draw + glFinish); bars: first to third quartile";
+
 Image paretoChart(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& config = results.config;
     std::vector<ChartSeries> series;
@@ -24,8 +34,7 @@ Image paretoChart(const BenchResults& results, const BenchScene& scene) {
             if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == config.modes[m] &&
                 isShown(config, row.cell) && row.cell.interpolation == Interpolation::Perspective &&
                 row.cell.lights == shownLightCount(scene))
-                curve.points.push_back({row.timing.medianMs, row.accuracy.rmse,
-                                        std::to_string(row.cell.tessellation)});
+                curve.points.push_back(timeAgainstError(row));
         series.push_back(std::move(curve));
     }
     // --mode auto at each budget: its predicted choice per tessellation.
@@ -36,14 +45,44 @@ Image paretoChart(const BenchResults& results, const BenchScene& scene) {
         for (const BenchRow& row : results.rows)
             if (row.cell.isAuto() && row.cell.budget == config.budgets[b] && row.cell.scene.name == scene.name &&
                 isShown(config, row.cell))
-                curve.points.push_back({row.timing.medianMs, row.accuracy.rmse, std::to_string(row.cell.tessellation)});
+                curve.points.push_back(timeAgainstError(row));
         if (!curve.points.empty()) series.push_back(std::move(curve));
     }
     ChartAxes axes;
     axes.title = fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
                              scene.name, render::toString(shownBackend(config)),
                              toString(shownPrecision(config)), sizeText(referenceSize(config)));
-    axes.xLabel = "median frame time, ms (draw + glFinish)";
+    axes.xLabel = kTimeAxis;
+    axes.yLabel = "RMSE against the exact image, 8-bit steps";
+    axes.logX = true;
+    axes.logY = true;
+    return drawChart(axes, series);
+}
+
+// Phong on every backend and precision measured, beside the Pareto chart's one (egl highp):
+// the first scene at the reference size, a curve per backend and precision, labelled by
+// tessellation. Phong: the mode whose per-fragment pow() mediump changes most.
+Image backendsChart(const BenchResults& results, const BenchScene& scene) {
+    const BenchConfig& config = results.config;
+    const Size size = referenceSize(config);
+    std::vector<ChartSeries> series;
+    for (render::BackendKind backend : config.backends)
+        for (Precision precision : config.precisions) {
+            ChartSeries curve;
+            curve.name = fmt::format("{} {}", render::toString(backend), toString(precision));
+            curve.color = chartColor(series.size());
+            for (const BenchRow& row : results.rows)
+                if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == ShadingMode::Phong &&
+                    row.cell.backend == backend && row.cell.precision == precision &&
+                    row.cell.size.width == size.width && row.cell.size.height == size.height &&
+                    row.cell.interpolation == Interpolation::Perspective && row.cell.lights == shownLightCount(scene))
+                    curve.points.push_back(timeAgainstError(row));
+            if (!curve.points.empty()) series.push_back(std::move(curve));
+        }
+    ChartAxes axes;
+    axes.title = fmt::format("{}: Phong on every backend and precision ({}), labelled by tessellation", scene.name,
+                             sizeText(size));
+    axes.xLabel = kTimeAxis;
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
     axes.logX = true;
     axes.logY = true;
@@ -75,6 +114,7 @@ Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
     axes.logX = true;
     axes.logY = true;
+    axes.xTicksAtData = true;
     return drawChart(axes, series);
 }
 
@@ -93,8 +133,12 @@ Image lightsChart(const BenchResults& results, const BenchScene& scene) {
             curve.color = chartColor(colour++);
             for (const BenchRow& row : results.rows)
                 if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == mode && row.cell.tessellation == t &&
-                    isShown(config, row.cell))
-                    curve.points.push_back({static_cast<double>(row.cell.lights), row.timing.medianMs, ""});
+                    isShown(config, row.cell)) {
+                    ChartPoint point{static_cast<double>(row.cell.lights), row.timing.medianMs, ""};
+                    point.yLow = row.timing.q1Ms;
+                    point.yHigh = row.timing.q3Ms;
+                    curve.points.push_back(point);
+                }
             std::sort(curve.points.begin(), curve.points.end(),
                       [](const ChartPoint& a, const ChartPoint& b) { return a.x < b.x; });
             series.push_back(std::move(curve));
@@ -103,9 +147,10 @@ Image lightsChart(const BenchResults& results, const BenchScene& scene) {
     axes.title = fmt::format("sphere: frame time by light count ({} {}, {})", render::toString(shownBackend(config)),
                              toString(shownPrecision(config)), sizeText(referenceSize(config)));
     axes.xLabel = "point lights (one shader variant each)";
-    axes.yLabel = "median frame time, ms (draw + glFinish)";
+    axes.yLabel = "median frame time, ms (draw + glFinish); bars: first to third quartile";
     axes.logX = false;
     axes.logY = true;
+    axes.xTicksAtData = true;
     return drawChart(axes, series);
 }
 
@@ -150,6 +195,9 @@ Figures drawFigures(const BenchResults& results) {
     const BenchConfig& config = results.config;
     if (config.scenes.empty()) return figures;
     figures.images.emplace_back("pareto.png", paretoChart(results, config.scenes.front()));
+    // Beside it, where more than egl highp was measured.
+    if (config.backends.size() * config.precisions.size() > 1)
+        figures.images.emplace_back("backends.png", backendsChart(results, config.scenes.front()));
     for (const BenchScene& scene : config.scenes)
         if (scene.interpolationStudy)
             figures.images.emplace_back("perspective.png", perspectiveChart(results, scene));

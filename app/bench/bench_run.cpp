@@ -12,6 +12,8 @@
 #include <fmt/format.h>
 
 #include "choice/auto_choice.h"
+#include "core/build_info.h"
+#include "core/process_info.h"
 #include "render/scene_renderer.h"
 #include "scene/procedural_scene.h"
 #include "shading/drawing_choice.h"
@@ -62,7 +64,7 @@ public:
             const BenchCell& cell = cells_[index];
             if (renderers.count(keyOf(cell))) continue;
             if (render::isGpu(cell.backend))
-                results_.backendDescriptions[render::toString(cell.backend)] = contexts_.get(cell.backend).description();
+                results_.provenance.drivers[render::toString(cell.backend)] = contexts_.get(cell.backend).description();
             renderers[keyOf(cell)] = render::makeSceneRenderer(cell.backend, scene, optionsOf(cell), &contexts_);
         }
         // Auto cells: the choices, predicted and measured, each with a renderer of its own.
@@ -342,6 +344,12 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
     const auto start = Clock::now();
     BenchResults results;
     results.config = config;
+    results.provenance = {.version = shadelabVersion(),
+                          .commit = shadelabCommit(),
+                          .date = utcTimestamp(std::chrono::system_clock::now()),
+                          .commandLine = thisCommandLine(),
+                          .machine = machineDescription(),
+                          .drivers = {}};
     const std::vector<BenchCell> cells = expandMatrix(config);
 
     int exactCount = 0;
@@ -381,8 +389,7 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
             GroupRunner(config, cells, group, framing, results, contexts, step).run();
         }
     }
-    results.backendDescriptions["cpu"] = "shadelab's reference pipeline (double; mediump: IEEE half emulation)";
-    results.machine = machineDescription();
+    results.provenance.drivers["cpu"] = "shadelab's reference pipeline (double; mediump: IEEE half emulation)";
     results.totalSeconds = millisecondsSince(start) * 1e-3;
     if (progress) progress(total, total, "done");
     return results;

@@ -57,15 +57,25 @@ struct ExactImage {
     double renderSeconds = 0.0;
 };
 
+// Where a result came from, so that a result file can be traced to what made it: written as
+// bench.json's "provenance" and as the last columns of every bench.csv row.
+struct Provenance {
+    std::string version;     // "0.1.0"
+    std::string commit;      // "20e6b2e1a2b3" (", modified"); "" outside a checkout
+    std::string date;        // when the run began, "2026-12-22T01:30:00Z"
+    std::string commandLine; // "build/shadelab bench --quick --out out/bench", as typed
+    std::string machine;     // machineDescription()
+    std::map<std::string, std::string> drivers; // "egl" -> "OpenGL ES 3.2 Mesa ..." (the GL strings)
+};
+
 struct BenchResults {
     BenchConfig config;
     std::vector<BenchRow> rows;
     std::vector<ExactImage> exactImages;
-    std::map<std::string, std::string> backendDescriptions; // "egl" -> "OpenGL ES 3.2 Mesa ..."
     // The readback of the cells the contact sheet shows (see keepsImage()), by row index.
     std::map<std::size_t, Image> images;
     double totalSeconds = 0.0;
-    std::string machine; // "CPU model, N hardware threads", where it was measured
+    Provenance provenance;
 
     const ExactImage* exactFor(const BenchCell& cell) const;
 };

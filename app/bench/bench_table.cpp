@@ -184,27 +184,42 @@ const std::vector<Column>& benchColumns() {
 #undef SHADELAB_READ
 #undef SHADELAB_AUTO
 
+namespace {
+
+// RFC 4180: a field with a comma, a quote or a line break is quoted, its quotes doubled.
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+    std::string quoted = "\"";
+    for (char ch : s) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return quoted + '"';
+}
+
+// The provenance columns, last in every row: the same in each row but the driver, so that rows
+// of different runs pasted into one file still say where each came from.
+constexpr const char* kProvenanceColumns[] = {"shadelab_version", "commit", "date", "command_line", "machine", "driver"};
+
+} // namespace
+
 std::string csvText(const BenchResults& results) {
     std::string text;
     const auto& columns = benchColumns();
     for (std::size_t c = 0; c < columns.size(); ++c) text += fmt::format("{}{}", c ? "," : "", columns[c].name);
+    for (const char* name : kProvenanceColumns) text += fmt::format(",{}", name);
     text += '\n';
+    const Provenance& p = results.provenance;
     for (const BenchRow& row : results.rows) {
         for (std::size_t c = 0; c < columns.size(); ++c) {
             if (c) text += ',';
             const CellValue value = columns[c].value(row);
             if (std::holds_alternative<std::monostate>(value)) continue; // empty
-            if (const auto* s = std::get_if<std::string>(&value)) {
-                // RFC 4180: a field with a comma or a quote is quoted, its quotes doubled.
-                if (s->find_first_of(",\"") == std::string::npos) text += *s;
-                else {
-                    text += '"';
-                    for (char ch : *s) text += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-                    text += '"';
-                }
-            } else if (const auto* i = std::get_if<long long>(&value)) text += std::to_string(*i);
+            if (const auto* s = std::get_if<std::string>(&value)) text += csvField(*s);
+            else if (const auto* i = std::get_if<long long>(&value)) text += std::to_string(*i);
             else text += fmt::format("{:.6g}", std::get<double>(value));
         }
+        const auto driver = p.drivers.find(render::toString(row.cell.backend));
+        for (const std::string& field : {p.version, p.commit, p.date, p.commandLine, p.machine,
+                                         driver == p.drivers.end() ? std::string() : driver->second})
+            text += ',' + csvField(field);
         text += '\n';
     }
     return text;
@@ -238,8 +253,9 @@ nlohmann::json jsonDocument(const BenchResults& results) {
                           {"cpu_frames", config.cpuFrames}, {"warmup", config.warmup},
                           {"repeats", config.repeats},    {"exact_samples", config.exactSamples},
                           {"switch_warmup_ms", config.switchWarmupMs}};
-    document["backends"] = results.backendDescriptions;
-    document["machine"] = results.machine;
+    const Provenance& p = results.provenance;
+    document["provenance"] = {{"shadelab_version", p.version}, {"commit", p.commit},   {"date", p.date},
+                              {"command_line", p.commandLine}, {"machine", p.machine}, {"drivers", p.drivers}};
     json exact = json::array();
     for (const ExactImage& image : results.exactImages)
         exact.push_back({{"scene", image.scene},
@@ -367,9 +383,19 @@ BenchResults resultsFromJson(const json& document) {
         image.renderSeconds = field<double>(entry, "seconds", where);
         results.exactImages.push_back(std::move(image));
     }
-    results.backendDescriptions = field<std::map<std::string, std::string>>(document, "backends", "top level");
     results.totalSeconds = field<double>(document, "total_seconds", "top level");
-    if (document.contains("machine")) results.machine = field<std::string>(document, "machine", "top level");
+    if (document.contains("provenance")) {
+        const json& p = field<json>(document, "provenance", "top level");
+        results.provenance = {.version = field<std::string>(p, "shadelab_version", "provenance"),
+                              .commit = field<std::string>(p, "commit", "provenance"),
+                              .date = field<std::string>(p, "date", "provenance"),
+                              .commandLine = field<std::string>(p, "command_line", "provenance"),
+                              .machine = field<std::string>(p, "machine", "provenance"),
+                              .drivers = field<std::map<std::string, std::string>>(p, "drivers", "provenance")};
+    } else { // a bench.json from before provenance: the drivers and the machine only
+        results.provenance.drivers = field<std::map<std::string, std::string>>(document, "backends", "top level");
+        if (document.contains("machine")) results.provenance.machine = field<std::string>(document, "machine", "top level");
+    }
     return results;
 }
 

@@ -300,7 +300,13 @@ std::string formatTick(double value, double step, bool log) {
     return fmt::format("{:.{}f}", value, decimals);
 }
 
-void fillAxisTicks(ChartAxis& axis, int targetCount) {
+// `atData`: the values to tick instead of round numbers (sorted, distinct); empty for round ones.
+void fillAxisTicks(ChartAxis& axis, int targetCount, const std::vector<double>& atData = {}) {
+    if (!atData.empty()) {
+        axis.ticks = atData;
+        for (double tick : axis.ticks) axis.tickLabels.push_back(fmt::format("{:g}", tick));
+        return;
+    }
     axis.ticks =
         axis.log ? logTicks(axis.min, axis.max) : linearTicks(axis.min, axis.max, targetCount);
     if (axis.log && std::log10(axis.max / axis.min) <= 6.0) {
@@ -418,6 +424,40 @@ Legend measureLegend(const std::vector<ChartSeries>& series, const ChartFonts& f
 
 std::string pointsText(std::size_t count) {
     return count == 1 ? "1 point" : fmt::format("{} points", count);
+}
+
+// The markers' centres: each point's pixel, and where markers of different series would cover
+// each other (closer than a marker's radius), the group is spread sideways in series order,
+// a marker's width and a bit apart, centred on the data.
+void placeMarkers(ChartLayout& layout, const std::vector<ChartSeries>& series, double radius) {
+    layout.markerRadius = radius;
+    layout.markers.assign(series.size(), {});
+    struct Placed {
+        std::size_t series, index;
+        double x, y;
+    };
+    std::vector<std::vector<Placed>> groups;
+    for (std::size_t s = 0; s < series.size(); ++s) {
+        layout.markers[s].assign(series[s].points.size(), std::nullopt);
+        for (std::size_t i = 0; i < series[s].points.size(); ++i) {
+            const auto pixel = layout.toPixel(series[s].points[i].x, series[s].points[i].y);
+            if (!pixel) continue;
+            const Placed p{s, i, pixel->first, pixel->second};
+            const auto covers = [&](const std::vector<Placed>& group) {
+                return std::none_of(group.begin(), group.end(), [&](const Placed& q) { return q.series == s; }) &&
+                       std::abs(group.front().x - p.x) < radius && std::abs(group.front().y - p.y) < radius;
+            };
+            const auto group = std::find_if(groups.begin(), groups.end(), covers);
+            if (group != groups.end()) group->push_back(p);
+            else groups.push_back({p});
+        }
+    }
+    const double spacing = 2.0 * radius + 2.0;
+    for (const std::vector<Placed>& group : groups)
+        for (std::size_t k = 0; k < group.size(); ++k) {
+            const double offset = (static_cast<double>(k) - static_cast<double>(group.size() - 1) / 2.0) * spacing;
+            layout.markers[group[k].series][group[k].index] = std::pair{group.front().x + offset, group.front().y};
+        }
 }
 
 } // namespace
@@ -577,7 +617,12 @@ ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& s
     layout.height = axes.height;
 
     DataRange xs, ys;
+    std::vector<double> xValues; // of the points shown, for xTicksAtData
     std::size_t total = 0, notFinite = 0, xNotPositive = 0, yNotPositive = 0;
+    // A spread's end widens the range where the axis can show it.
+    const auto addSpread = [](DataRange& range, double v, bool log) {
+        if (std::isfinite(v) && (!log || v > 0.0)) range.add(v);
+    };
     for (const ChartSeries& s : series)
         for (const ChartPoint& p : s.points) {
             ++total;
@@ -587,9 +632,15 @@ ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& s
                 ++xNotPositive;
             else if (axes.logY && !(p.y > 0.0))
                 ++yNotPositive;
-            else
+            else {
                 xs.add(p.x), ys.add(p.y);
+                xValues.push_back(p.x);
+                addSpread(xs, p.xLow, axes.logX), addSpread(xs, p.xHigh, axes.logX);
+                addSpread(ys, p.yLow, axes.logY), addSpread(ys, p.yHigh, axes.logY);
+            }
         }
+    std::sort(xValues.begin(), xValues.end());
+    xValues.erase(std::unique(xValues.begin(), xValues.end()), xValues.end());
     if (total == 0)
         layout.notes.push_back("no data");
     else if (!xs.any)
@@ -607,7 +658,7 @@ ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& s
     layout.y.log = axes.logY;
     std::tie(layout.x.min, layout.x.max) = paddedRange(xs, axes.logX);
     std::tie(layout.y.min, layout.y.max) = paddedRange(ys, axes.logY);
-    fillAxisTicks(layout.x, std::clamp(axes.width / 160, 3, 10));
+    fillAxisTicks(layout.x, std::clamp(axes.width / 160, 3, 10), axes.xTicksAtData ? xValues : std::vector<double>{});
     fillAxisTicks(layout.y, std::clamp(axes.height / 110, 3, 10));
 
     const ChartFonts f = chartFonts(axes.width, axes.height);
@@ -656,6 +707,7 @@ ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& s
     thinTickLabels(layout.y, yExtents, f.gap * 0.5);
     std::reverse(layout.y.tickLabels.begin(), layout.y.tickLabels.end());
     std::reverse(layout.y.ticks.begin(), layout.y.ticks.end());
+    placeMarkers(layout, series, f.markerRadius);
     return layout;
 }
 
@@ -805,7 +857,7 @@ Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
     for (std::size_t s = 0; s < series.size(); ++s) {
         std::optional<PlacedPoint> previous;
         for (std::size_t i = 0; i < series[s].points.size(); ++i) {
-            const auto pixel = layout.toPixel(series[s].points[i].x, series[s].points[i].y);
+            const auto& pixel = layout.markers[s][i];
             if (!pixel) continue; // left out and noted by the layout
             const PlacedPoint p{pixel->first, pixel->second, s, i};
             if (series[s].connect && previous) segments.emplace_back(*previous, p);
@@ -815,10 +867,32 @@ Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
     }
     for (const auto& [a, b] : segments)
         drawLine(image, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color);
+    // Spreads: a bar with end caps through the marker, on the marker's own (spread) position.
+    // The point labels avoid them as they avoid the lines.
+    const double cap = f.markerRadius;
+    std::vector<std::pair<PlacedPoint, PlacedPoint>> obstacles = segments;
+    for (const PlacedPoint& p : points) {
+        const ChartPoint& point = series[p.series].points[p.index];
+        const Rgba8 color = darker(series[p.series].color, 0.85);
+        const auto bar = [&](double x0, double y0, double x1, double y1) {
+            drawLine(image, x0, y0, x1, y1, f.lineWidth * 0.8, color);
+            obstacles.emplace_back(PlacedPoint{x0, y0, p.series, p.index}, PlacedPoint{x1, y1, p.series, p.index});
+        };
+        const auto data = layout.toPixel(point.x, point.y);
+        if (const auto lo = layout.toPixel(point.xLow, point.y), hi = layout.toPixel(point.xHigh, point.y); data && lo && hi) {
+            const double shift = p.x - data->first; // the marker's sideways spread
+            bar(lo->first + shift, p.y, hi->first + shift, p.y);
+            for (double end : {lo->first + shift, hi->first + shift}) bar(end, p.y - cap, end, p.y + cap);
+        }
+        if (const auto lo = layout.toPixel(point.x, point.yLow), hi = layout.toPixel(point.x, point.yHigh); data && lo && hi) {
+            bar(p.x, lo->second, p.x, hi->second);
+            for (double end : {lo->second, hi->second}) bar(p.x - cap, end, p.x + cap, end);
+        }
+    }
     for (const PlacedPoint& p : points)
         drawMarker(image, p.x, p.y, f.markerRadius, markerFor(p.series), series[p.series].color,
                    kWhite);
-    drawPointLabels(image, layout, series, points, segments, f);
+    drawPointLabels(image, layout, series, points, obstacles, f);
 
     // The legend, outside the plot on the right, so it never hides data.
     const Legend legend = measureLegend(series, f);

@@ -8,6 +8,7 @@
 // that draws text throws shadelab::Error naming the file and its Debian package if it is
 // missing.
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -22,6 +23,10 @@ namespace shadelab::bench {
 struct ChartPoint {
     double x = 0.0, y = 0.0;
     std::string label; // drawn next to the marker (e.g. the tessellation "64"); may be empty
+    // A spread drawn as a bar through the marker, e.g. a time's interquartile range: from low to
+    // high on x, on y, or neither (NaN: none).
+    double xLow = kNoValue, xHigh = kNoValue, yLow = kNoValue, yHigh = kNoValue;
+    static constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ChartSeries {
@@ -34,6 +39,9 @@ struct ChartSeries {
 struct ChartAxes {
     std::string title, xLabel, yLabel;
     bool logX = true, logY = false;
+    // Ticks at the points' own x values (light counts, subdivisions measured), not at round
+    // numbers between them.
+    bool xTicksAtData = false;
     int width = 1200, height = 800; // at least 240 x 180
 };
 
@@ -59,6 +67,11 @@ struct ChartLayout {
     // What could not be drawn, e.g. "left out: 2 points with x <= 0 (log axis)". Drawn under
     // the chart as well.
     std::vector<std::string> notes;
+    // Where each point's marker goes, series by series (nullopt: left out): its data position,
+    // except that markers of different series that would cover each other (equal values) are
+    // spread sideways, so that no series hides another.
+    std::vector<std::vector<std::optional<std::pair<double, double>>>> markers;
+    double markerRadius = 0.0;
 
     // The pixel position of a data point; nullopt where an axis cannot show it.
     std::optional<std::pair<double, double>> toPixel(double x, double y) const;

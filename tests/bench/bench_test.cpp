@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -14,6 +16,7 @@
 #include "bench/bench_matrix.h"
 #include "bench/bench_table.h"
 #include "bench/bench_checks.h"
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "exact/exact_renderer.h"
@@ -55,11 +58,63 @@ TEST(BenchOutput, CsvHasTheNamedColumnsAndOneRowPerCell) {
     for (char c : csv) lines += c == '\n';
     EXPECT_EQ(lines - 1, benchJson().at("rows").size());
     EXPECT_EQ(benchJson().at("rows").size(), bench::expandMatrix(bench::quickConfig()).size());
-    // The JSON's columns are the CSV's, in order.
+    // The JSON's columns are the CSV's, in order, then the provenance columns.
     std::vector<std::string> names;
     for (const Json& column : benchJson().at("columns")) names.push_back(column.at("name").get<std::string>());
     const std::string jsonHeader = fmt::format("{}", fmt::join(names, ","));
-    EXPECT_EQ(header, jsonHeader);
+    EXPECT_EQ(header, jsonHeader + ",shadelab_version,commit,date,command_line,machine,driver");
+}
+
+// One CSV record's fields (RFC 4180: quoted fields, doubled quotes; no line breaks here).
+std::vector<std::string> csvFields(const std::string& line) {
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') fields.back() += '"', ++i;
+        else if (c == '"') quoted = !quoted;
+        else if (c == ',' && !quoted) fields.emplace_back();
+        else fields.back() += c;
+    }
+    return fields;
+}
+
+// Where the results came from: the version, commit, date, command line, machine and drivers,
+// in the JSON once and in every CSV row (the driver: the row's backend's).
+TEST(BenchOutput, BothFilesSayWhereTheyCameFrom) {
+    const Json& p = benchJson().at("provenance");
+    EXPECT_EQ(p.at("shadelab_version").get<std::string>(), shadelabVersion());
+    EXPECT_EQ(p.at("commit").get<std::string>(), shadelabCommit());
+    EXPECT_TRUE(std::regex_match(p.at("date").get<std::string>(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
+        << p.at("date");
+    const std::string command = p.at("command_line").get<std::string>();
+    EXPECT_NE(command.find(" bench --quick"), std::string::npos) << command; // the fixture's command
+    EXPECT_NE(p.at("machine").get<std::string>().find("hardware threads"), std::string::npos) << p.dump();
+    const auto drivers = p.at("drivers").get<std::map<std::string, std::string>>();
+    ASSERT_TRUE(drivers.contains("egl")) << p.dump();
+    EXPECT_NE(drivers.at("egl").find("Mesa"), std::string::npos) << drivers.at("egl");
+    ASSERT_TRUE(drivers.contains("cpu")) << p.dump();
+
+    std::istringstream csv(readText(benchDir() / "bench.csv"));
+    std::string line;
+    std::getline(csv, line);
+    const std::vector<std::string> header = csvFields(line);
+    const auto column = [&](const std::string& name) {
+        return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    std::size_t rows = 0;
+    while (std::getline(csv, line)) {
+        const std::vector<std::string> fields = csvFields(line);
+        ASSERT_EQ(fields.size(), header.size()) << line;
+        EXPECT_EQ(fields[column("shadelab_version")], shadelabVersion());
+        EXPECT_EQ(fields[column("commit")], shadelabCommit());
+        EXPECT_EQ(fields[column("date")], p.at("date").get<std::string>());
+        EXPECT_EQ(fields[column("command_line")], command);
+        EXPECT_EQ(fields[column("machine")], p.at("machine").get<std::string>());
+        EXPECT_EQ(fields[column("driver")], drivers.at(fields[column("backend")])) << line;
+        ++rows;
+    }
+    EXPECT_EQ(rows, benchJson().at("rows").size());
 }
 
 TEST(BenchOutput, EveryCellWasTimedAndMeasured) {
@@ -74,7 +129,7 @@ TEST(BenchOutput, EveryCellWasTimedAndMeasured) {
 }
 
 TEST(BenchOutput, PicturesAreWhole) {
-    for (const char* name : {"pareto.png", "perspective.png", "lights.png", "contact-sheet.png",
+    for (const char* name : {"pareto.png", "backends.png", "perspective.png", "lights.png", "contact-sheet.png",
                              "exact/sphere-320x240.png", "exact/plane-320x240.png", "exact/facet-320x240.png",
                              "exact/lights-320x240.png", "exact/lights-320x240-4lights.png"}) {
         const Image image = readImage(benchDir() / name);
@@ -91,7 +146,16 @@ TEST(BenchOutput, TheJsonReadsBackToTheSameResults) {
     EXPECT_EQ(rewritten.at("rows"), benchJson().at("rows"));
     EXPECT_EQ(rewritten.at("config"), benchJson().at("config"));
     EXPECT_EQ(rewritten.at("exact_images"), benchJson().at("exact_images"));
-    EXPECT_EQ(rewritten.at("machine"), benchJson().at("machine"));
+    EXPECT_EQ(rewritten.at("provenance"), benchJson().at("provenance"));
+    // A bench.json from before provenance still reads: its drivers and machine.
+    Json older = benchJson();
+    older.erase("provenance");
+    older["backends"] = benchJson().at("provenance").at("drivers");
+    older["machine"] = "an older machine";
+    const bench::BenchResults old = bench::resultsFromJson(older);
+    EXPECT_EQ(old.provenance.machine, "an older machine");
+    EXPECT_EQ(old.provenance.drivers.size(), benchJson().at("provenance").at("drivers").size());
+    EXPECT_EQ(old.provenance.commandLine, "");
     // And a broken file names what is wrong.
     Json broken = benchJson();
     broken["rows"][3].erase("rmse");

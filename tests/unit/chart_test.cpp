@@ -282,6 +282,75 @@ TEST(ChartText, TitleAndAxisLabelsDraw) {
     EXPECT_GT(countPixels(b, leftStrip, dark), 100);
 }
 
+// Light counts and subdivisions are ticked where they were measured (1, 2, 4, 8), not at round
+// numbers between them (3, 5, 6, 7); the negative control: the same data without the option.
+TEST(ChartLayoutTest, TicksAtTheDataWhereAsked) {
+    const std::vector<ChartSeries> data{series("flat", chartColor(0), {{1, 5, ""}, {2, 6, ""}, {8, 9, ""}}),
+                                        series("phong", chartColor(1), {{4, 7, ""}, {8, 10, ""}})};
+    ChartAxes axes;
+    axes.logX = false;
+    axes.xTicksAtData = true;
+    const ChartLayout layout = layoutChart(axes, data);
+    EXPECT_EQ(layout.x.ticks, (std::vector<double>{1, 2, 4, 8}));
+    EXPECT_EQ(layout.x.tickLabels, (std::vector<std::string>{"1", "2", "4", "8"}));
+    EXPECT_TRUE(layout.x.minorTicks.empty());
+    axes.xTicksAtData = false;
+    const ChartLayout round = layoutChart(axes, data);
+    EXPECT_NE(round.x.ticks, layout.x.ticks);
+    // On a log axis too: the perspective chart's 1, 4, 16 quads per side.
+    axes.logX = true;
+    axes.xTicksAtData = true;
+    const ChartLayout log = layoutChart(axes, {series("plane", chartColor(2), {{1, 3, ""}, {4, 2, ""}, {16, 1, ""}})});
+    EXPECT_EQ(log.x.ticks, (std::vector<double>{1, 4, 16}));
+}
+
+// Two series with equal values (the perspective chart's gouraud and phong at screen-space
+// interpolation): their markers are spread sideways, so both show; unequal points stay where
+// the data puts them.
+TEST(ChartLayoutTest, EqualPointsOfTwoSeriesAreSpreadApart) {
+    const std::vector<ChartSeries> data{series("gouraud screen", chartColor(0), {{1, 5, ""}, {4, 3, ""}}),
+                                        series("phong screen", chartColor(1), {{1, 5, ""}, {4, 2, ""}})};
+    ChartAxes axes;
+    const ChartLayout layout = layoutChart(axes, data);
+    ASSERT_EQ(layout.markers.size(), 2u);
+    const auto a = *layout.markers[0][0], b = *layout.markers[1][0];
+    const auto data0 = *layout.toPixel(1, 5);
+    EXPECT_GE(std::abs(a.first - b.first), 2 * layout.markerRadius) << "the markers still cover each other";
+    EXPECT_DOUBLE_EQ(a.second, data0.second);
+    EXPECT_NEAR((a.first + b.first) / 2, data0.first, 1e-9); // centred on the data
+    // Points that differ are where the data is.
+    EXPECT_EQ(*layout.markers[0][1], *layout.toPixel(4, 3));
+    EXPECT_EQ(*layout.markers[1][1], *layout.toPixel(4, 2));
+    // Drawn: both colours at their own markers.
+    const Image image = drawChart(axes, data);
+    EXPECT_EQ(pixelAt(image, a), chartColor(0));
+    EXPECT_EQ(pixelAt(image, b), chartColor(1));
+}
+
+// A time's interquartile range: the range grows to hold it, and the bar is drawn through the
+// marker from q1 to q3 (and not beyond).
+TEST(ChartLayoutTest, SpreadsAreInTheRangeAndDrawnAsBars) {
+    ChartPoint point{10, 5, ""};
+    point.xLow = 2;
+    point.xHigh = 50;
+    const std::vector<ChartSeries> data{series("phong", chartColor(1), {point, {20, 8, ""}})};
+    ChartAxes axes;
+    const ChartLayout layout = layoutChart(axes, data);
+    EXPECT_LT(layout.x.min, 2.0);
+    EXPECT_GT(layout.x.max, 50.0);
+    const Image image = drawChart(axes, data);
+    const auto centre = *layout.toPixel(10, 5), low = *layout.toPixel(2, 5), high = *layout.toPixel(50, 5);
+    const auto isBar = [&](Rgba8 p) { return channelDistance(p, kWhite) > 60; };
+    for (double x : {low.first + 2, (low.first + centre.first) / 2, (centre.first + high.first) / 2, high.first - 2})
+        EXPECT_TRUE(isBar(pixelAt(image, {x, centre.second}))) << "no bar at x " << x;
+    EXPECT_FALSE(isBar(pixelAt(image, {high.first + 8, centre.second})));
+    // Without the spread nothing is drawn there (the negative control).
+    const Image plain = drawChart(axes, {series("phong", chartColor(1), {{10, 5, ""}, {20, 8, ""}})});
+    const ChartLayout plainLayout = layoutChart(axes, {series("phong", chartColor(1), {{10, 5, ""}, {20, 8, ""}})});
+    const auto plainLow = *plainLayout.toPixel(12, 5);
+    EXPECT_FALSE(isBar(pixelAt(plain, {plainLow.first, plainLow.second - 0.0}))) << "a bar without a spread";
+}
+
 TEST(ChartLayoutTest, TickLabelsDoNotOverlapOnANarrowChart) {
     ChartAxes axes;
     axes.width = 260;
