@@ -144,8 +144,19 @@ add_library(shadelab_bench STATIC
     bench/chart.cpp
     bench/cost_fit.cpp
     bench/contact_sheet.cpp
-    bench/progress.cpp)
+    bench/progress.cpp
+    bench/canvas_library.cpp)
 target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare shadelab_choice PRIVATE shadelab_warnings)
+add_dependencies(shadelab_bench shadelab_cairo)
+
+# The chart module, libshadelab-cairo.so: bench/canvas.h over cairo, opened by the first chart
+# (bench only), so no other command loads cairo, fontconfig, freetype and pixman.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-svg freetype2)
+add_library(shadelab_cairo MODULE bench/cairo_module.cpp)
+target_include_directories(shadelab_cairo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shadelab_cairo PRIVATE PkgConfig::CAIRO shadelab_warnings)
+set_target_properties(shadelab_cairo PROPERTIES OUTPUT_NAME shadelab-cairo
+                      LIBRARY_OUTPUT_DIRECTORY ${SHADELAB_MODULE_OUTPUT_DIR})
 
 # --- cli: the shadelab command and its subcommands ------------------------------------------------
 add_library(shadelab_cli STATIC

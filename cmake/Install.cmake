@@ -3,6 +3,7 @@
 #   bin/shadelab                                  the program
 #   lib/shadelab/libshadelab-oiio.so              its image module, opened on demand (RUNPATH
 #                                                 $ORIGIN/../lib/shadelab, so the tree can move)
+#   lib/shadelab/libshadelab-cairo.so             its chart module (bench), the same way
 #   share/man/man1/shadelab.1.gz, shadelab-COMMAND.1.gz   help2man, from each command's --help
 #   share/bash-completion/completions/shadelab    `shadelab completion bash`
 #   share/zsh/vendor-completions/_shadelab        `shadelab completion zsh` (site-functions
@@ -19,7 +20,7 @@ set(SHADELAB_MODULE_INSTALL_DIR lib/shadelab)
 file(RELATIVE_PATH module_from_bin /${CMAKE_INSTALL_BINDIR} /${SHADELAB_MODULE_INSTALL_DIR})
 set_target_properties(shadelab PROPERTIES INSTALL_RPATH "$ORIGIN/${module_from_bin}")
 install(TARGETS shadelab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS shadelab_oiio LIBRARY DESTINATION ${SHADELAB_MODULE_INSTALL_DIR})
+install(TARGETS shadelab_oiio shadelab_cairo LIBRARY DESTINATION ${SHADELAB_MODULE_INSTALL_DIR})
 
 # Man pages and completion scripts, written by the built binary (so they say what it does).
 option(SHADELAB_MAN_PAGES "Write man pages with help2man and install them" ON)

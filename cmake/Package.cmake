@@ -1,6 +1,6 @@
 # cpack (cmake --build build --target package): build/shadelab_VERSION_ARCH.deb, installing what
 # cmake/Install.cmake installs under /usr. Its dependencies are dpkg-shlibdeps' reading of every
-# ELF file it installs (the program and the image module) plus, by hand, what shadelab opens
+# ELF file it installs (the program and its two modules) plus, by hand, what shadelab opens
 # itself or through Mesa and GLFW, which no ELF header names.
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME shadelab)

@@ -7,9 +7,16 @@
 #include "bench/chart.h"
 #include "bench/contact_sheet.h"
 #include "compare/image_compare.h"
+#include "core/image_io.h"
 
 namespace shadelab::bench {
 namespace {
+
+// A chart's definition: drawn as PNG, SVG or both.
+struct Chart {
+    ChartAxes axes;
+    std::vector<ChartSeries> series;
+};
 
 std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
 
@@ -23,7 +30,7 @@ ChartPoint timeAgainstError(const BenchRow& row) {
 
 constexpr const char* kTimeAxis = "median frame time, ms (draw + glFinish); bars: first to third quartile";
 
-Image paretoChart(const BenchResults& results, const BenchScene& scene) {
+Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& config = results.config;
     std::vector<ChartSeries> series;
     for (std::size_t m = 0; m < config.modes.size(); ++m) {
@@ -42,6 +49,7 @@ Image paretoChart(const BenchResults& results, const BenchScene& scene) {
         ChartSeries curve;
         curve.name = fmt::format("auto {}", config.budgets[b]);
         curve.color = chartColor(config.modes.size() + b);
+        curve.dashes = kVariantDashes;
         for (const BenchRow& row : results.rows)
             if (row.cell.isAuto() && row.cell.budget == config.budgets[b] && row.cell.scene.name == scene.name &&
                 isShown(config, row.cell))
@@ -56,13 +64,13 @@ Image paretoChart(const BenchResults& results, const BenchScene& scene) {
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
     axes.logX = true;
     axes.logY = true;
-    return drawChart(axes, series);
+    return {axes, std::move(series)};
 }
 
 // Phong on every backend and precision measured, beside the Pareto chart's one (egl highp):
 // the first scene at the reference size, a curve per backend and precision, labelled by
 // tessellation. Phong: the mode whose per-fragment pow() mediump changes most.
-Image backendsChart(const BenchResults& results, const BenchScene& scene) {
+Chart backendsChart(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& config = results.config;
     const Size size = referenceSize(config);
     std::vector<ChartSeries> series;
@@ -71,6 +79,7 @@ Image backendsChart(const BenchResults& results, const BenchScene& scene) {
             ChartSeries curve;
             curve.name = fmt::format("{} {}", render::toString(backend), toString(precision));
             curve.color = chartColor(series.size());
+            if (precision == Precision::Mediump) curve.dashes = kVariantDashes;
             for (const BenchRow& row : results.rows)
                 if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == ShadingMode::Phong &&
                     row.cell.backend == backend && row.cell.precision == precision &&
@@ -86,10 +95,10 @@ Image backendsChart(const BenchResults& results, const BenchScene& scene) {
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
     axes.logX = true;
     axes.logY = true;
-    return drawChart(axes, series);
+    return {axes, std::move(series)};
 }
 
-Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
+Chart perspectiveChart(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& config = results.config;
     std::vector<ChartSeries> series;
     std::size_t colour = 0;
@@ -98,6 +107,7 @@ Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
             ChartSeries curve;
             curve.name = fmt::format("{} {}", toString(mode), toString(interpolation));
             curve.color = chartColor(colour++);
+            if (interpolation == Interpolation::Screen) curve.dashes = kVariantDashes;
             for (const BenchRow& row : results.rows)
                 if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == mode &&
                     row.cell.interpolation == interpolation && isShown(config, row.cell) &&
@@ -115,12 +125,12 @@ Image perspectiveChart(const BenchResults& results, const BenchScene& scene) {
     axes.logX = true;
     axes.logY = true;
     axes.xTicksAtData = true;
-    return drawChart(axes, series);
+    return {axes, std::move(series)};
 }
 
 // The lights study: median frame time against the light count, one curve per mode at the
 // coarsest and at the finest tessellation (per-vertex against per-fragment lighting).
-Image lightsChart(const BenchResults& results, const BenchScene& scene) {
+Chart lightsChart(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& config = results.config;
     std::vector<ChartSeries> series;
     std::vector<int> shownTessellations{scene.tessellations.front()};
@@ -131,6 +141,7 @@ Image lightsChart(const BenchResults& results, const BenchScene& scene) {
             ChartSeries curve;
             curve.name = fmt::format("{}, {} segments", toString(mode), t);
             curve.color = chartColor(colour++);
+            if (t != shownTessellations.front()) curve.dashes = kVariantDashes;
             for (const BenchRow& row : results.rows)
                 if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == mode && row.cell.tessellation == t &&
                     isShown(config, row.cell)) {
@@ -151,7 +162,7 @@ Image lightsChart(const BenchResults& results, const BenchScene& scene) {
     axes.logX = false;
     axes.logY = true;
     axes.xTicksAtData = true;
-    return drawChart(axes, series);
+    return {axes, std::move(series)};
 }
 
 // The first scene's shown cells: a row per mode, a column per tessellation, each the render
@@ -190,22 +201,32 @@ Image contactSheet(const BenchResults& results) {
 
 } // namespace
 
-Figures drawFigures(const BenchResults& results) {
+Figures drawFigures(const BenchResults& results, ChartFormats formats) {
     Figures figures;
     const BenchConfig& config = results.config;
     if (config.scenes.empty()) return figures;
-    figures.images.emplace_back("pareto.png", paretoChart(results, config.scenes.front()));
+    std::vector<std::pair<std::string, Chart>> charts;
+    charts.emplace_back("pareto", paretoChart(results, config.scenes.front()));
     // Beside it, where more than egl highp was measured.
     if (config.backends.size() * config.precisions.size() > 1)
-        figures.images.emplace_back("backends.png", backendsChart(results, config.scenes.front()));
+        charts.emplace_back("backends", backendsChart(results, config.scenes.front()));
     for (const BenchScene& scene : config.scenes)
-        if (scene.interpolationStudy)
-            figures.images.emplace_back("perspective.png", perspectiveChart(results, scene));
+        if (scene.interpolationStudy) charts.emplace_back("perspective", perspectiveChart(results, scene));
     for (const BenchScene& scene : config.scenes)
-        if (scene.name == "lights" && scene.lightCounts.size() > 1)
-            figures.images.emplace_back("lights.png", lightsChart(results, scene));
-    // Only with the renders it shows (a run's, not `bench --from`'s).
-    if (!results.images.empty()) figures.images.emplace_back("contact-sheet.png", contactSheet(results));
+        if (scene.name == "lights" && scene.lightCounts.size() > 1) charts.emplace_back("lights", lightsChart(results, scene));
+    for (const auto& [name, chart] : charts) {
+        if (formats.png) {
+            const std::vector<std::uint8_t> png = encodePng(drawChart(chart.axes, chart.series), name + ".png");
+            figures.files.emplace_back(name + ".png", std::string(png.begin(), png.end()));
+        }
+        if (formats.svg) figures.files.emplace_back(name + ".svg", drawChartSvg(chart.axes, chart.series));
+    }
+    // A picture of renders, so PNG in either format; only with the renders it shows (a run's,
+    // not `bench --from`'s).
+    if (!results.images.empty()) {
+        const std::vector<std::uint8_t> png = encodePng(contactSheet(results), "contact-sheet.png");
+        figures.files.emplace_back("contact-sheet.png", std::string(png.begin(), png.end()));
+    }
     return figures;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // The bench's pictures, drawn from its results: the Pareto chart (frame time against error,
-// one curve per mode, labelled by tessellation), the perspective-distortion chart (the
-// textured plane's error by subdivision, both interpolations) and the contact sheet (renders
-// and their error heatmaps, mode by tessellation).
+// one curve per mode and auto budget, labelled by tessellation), the backends chart (Phong on
+// every backend and precision), the perspective-distortion chart (the textured plane's error by
+// subdivision, both interpolations), the lights chart (time by light count), each as PNG and
+// SVG, and the contact sheet (renders and their error heatmaps, mode by tessellation), a PNG.
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,10 +13,16 @@
 
 namespace shadelab::bench {
 
-struct Figures {
-    std::vector<std::pair<std::string, Image>> images; // file name -> picture
+// Which files each chart becomes (`bench --chart-format`); the contact sheet is a PNG in
+// either, as it shows renders.
+struct ChartFormats {
+    bool png = true, svg = true;
 };
 
-Figures drawFigures(const BenchResults& results);
+struct Figures {
+    std::vector<std::pair<std::string, std::string>> files; // file name ("pareto.svg") -> its bytes
+};
+
+Figures drawFigures(const BenchResults& results, ChartFormats formats = {});
 
 } // namespace shadelab::bench

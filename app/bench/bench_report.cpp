@@ -507,7 +507,9 @@ const BenchRow* findRow(const BenchResults& results, const std::string& scene, S
     return nullptr;
 }
 
-std::string markdownReport(const BenchResults& results, const fs::path& outDir, const fs::path& reportPath) {
+std::string markdownReport(const BenchResults& results, const fs::path& outDir, const fs::path& reportPath,
+                           ChartFormats formats) {
+    const char* chart = formats.png ? "png" : "svg";
     const BenchConfig& c = results.config;
     const fs::path reportDir = reportPath.has_parent_path() ? reportPath.parent_path() : fs::path(".");
     const std::string links = fs::relative(fs::absolute(outDir), fs::absolute(reportDir)).generic_string();
@@ -558,12 +560,12 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     text += lightCost(results);
     text += autoAgainstPhong(results);
     text += "\n## Pictures\n\n";
-    text += fmt::format("![Pareto chart: frame time against error]({}/pareto.png)\n\n", links);
+    text += fmt::format("![Pareto chart: frame time against error]({}/pareto.{})\n\n", links, chart);
     if (c.backends.size() * c.precisions.size() > 1)
-        text += fmt::format("![Phong on every backend and precision]({}/backends.png)\n\n", links);
-    if (sceneNamed(c, "plane")) text += fmt::format("![Perspective distortion by subdivision]({}/perspective.png)\n\n", links);
+        text += fmt::format("![Phong on every backend and precision]({}/backends.{})\n\n", links, chart);
+    if (sceneNamed(c, "plane")) text += fmt::format("![Perspective distortion by subdivision]({}/perspective.{})\n\n", links, chart);
     if (const BenchScene* study = sceneNamed(c, "lights"); study && study->lightCounts.size() > 1)
-        text += fmt::format("![Frame time by light count]({}/lights.png)\n\n", links);
+        text += fmt::format("![Frame time by light count]({}/lights.{})\n\n", links, chart);
     text += fmt::format("![Contact sheet: renders and error heatmaps, mode by tessellation]({}/contact-sheet.png)\n", links);
     text += "\n## Tables\n";
     for (const BenchScene& scene : c.scenes) text += sceneTable(results, scene);

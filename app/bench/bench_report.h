@@ -6,13 +6,15 @@
 #include <optional>
 #include <string>
 
+#include "bench/bench_figures.h"
 #include "bench/bench_run.h"
 
 namespace shadelab::bench {
 
-// `outDir` holds the PNGs; links are made relative to the report's folder.
+// `outDir` holds the charts; links are made relative to the report's folder, to the PNGs (the
+// SVGs where `formats` has no PNG).
 std::string markdownReport(const BenchResults& results, const std::filesystem::path& outDir,
-                           const std::filesystem::path& reportPath);
+                           const std::filesystem::path& reportPath, ChartFormats formats = {});
 
 // The row of a cell, if measured.
 const BenchRow* findRow(const BenchResults& results, const std::string& scene, ShadingMode mode,

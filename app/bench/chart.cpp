@@ -4,6 +4,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -11,32 +12,12 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "core/image_library.h"
 
 namespace shadelab::bench {
 namespace {
 
-// ---- pixels ------------------------------------------------------------------------------
-
-std::uint8_t mixChannel(std::uint8_t from, std::uint8_t to, double amount) {
-    return static_cast<std::uint8_t>(std::lround(from + (to - from) * amount));
-}
-
-// Straight "over" of an opaque-or-translucent colour with a coverage of 0..1.
-void blendPixel(Image& image, int x, int y, Rgba8 color, double coverage) {
-    if (x < 0 || y < 0 || x >= image.width() || y >= image.height()) return;
-    const double amount = std::clamp(coverage, 0.0, 1.0) * color.a / 255.0;
-    if (!(amount > 0.0)) return;
-    Rgba8 pixel = image.at(x, y);
-    pixel.r = mixChannel(pixel.r, color.r, amount);
-    pixel.g = mixChannel(pixel.g, color.g, amount);
-    pixel.b = mixChannel(pixel.b, color.b, amount);
-    pixel.a = mixChannel(pixel.a, 255, amount);
-    image.set(x, y, pixel);
-}
-
 Rgba8 darker(Rgba8 color, double factor) {
-    const auto scale = [&](std::uint8_t c) {
+    const auto scale = [factor](std::uint8_t c) {
         return static_cast<std::uint8_t>(std::lround(c * factor));
     };
     return {scale(color.r), scale(color.g), scale(color.b), color.a};
@@ -64,45 +45,24 @@ const char* fontFile() {
     return kChartFontFile;
 }
 
-TextBox textSize(const std::string& text, int size) {
-    const TextBox box = imageLibrary().textSize(text, size, fontFile());
-    if (!box.defined) throw Error("{}: cannot draw text with this font", kChartFontFile);
-    return box;
+// A line's ink relative to the left end of its baseline (y down), as cairo draws it.
+CanvasTextExtents textSize(const std::string& text, int size) {
+    CanvasTextExtents extents;
+    std::string error;
+    if (!canvasLibrary().textExtents(text, size, fontFile(), extents, error))
+        throw Error("{}: cannot measure text: {}", kChartFontFile, error);
+    return extents;
 }
 
-// The capitals' height and the descenders' depth at a size; kept, as FreeType takes a while.
-std::pair<int, int> fontMetrics(int size) {
+// The capitals' height and the descenders' depth at a size, so that every line of a size
+// aligns alike whatever letters it has; kept.
+std::pair<double, double> fontMetrics(int size) {
     static std::mutex mutex;
-    static std::map<int, std::pair<int, int>> known;
+    static std::map<int, std::pair<double, double>> known;
     const std::lock_guard lock(mutex);
     const auto found = known.find(size);
     if (found != known.end()) return found->second;
     return known[size] = {-textSize("H", size).yBegin, textSize("g", size).yEnd};
-}
-
-// Where a line of text goes in its own (unrotated) mask, and where the anchor is.
-struct TextGeometry {
-    int inkLeft = 0, inkWidth = 0;  // in the mask, from text_size
-    int capHeight = 0, descent = 0; // the font's, so that every line of a size aligns alike
-    int pad = 0;
-    int maskWidth = 0, maskHeight = 0;
-    int originX = 0, baselineY = 0; // where render_text puts the baseline's left end
-};
-
-TextGeometry textGeometry(const std::string& text, int size, int pad) {
-    TextGeometry g;
-    g.pad = pad;
-    std::tie(g.capHeight, g.descent) = fontMetrics(size);
-    const TextBox ink = text.empty() ? TextBox{} : textSize(text, size);
-    g.inkWidth = std::max(0, ink.xEnd - ink.xBegin);
-    const int top = std::min(-g.capHeight, ink.yBegin);
-    const int bottom = std::max(g.descent, ink.yEnd);
-    g.inkLeft = pad;
-    g.originX = pad - ink.xBegin;
-    g.baselineY = pad - top;
-    g.maskWidth = g.inkWidth + 2 * pad;
-    g.maskHeight = bottom - top + 2 * pad;
-    return g;
 }
 
 double alignedAt(TextAlign align, double start, double end) {
@@ -117,128 +77,54 @@ double alignedAt(TextAlign align, double start, double end) {
     return start;
 }
 
-// The mask's top-left pixel on the page for a text anchored at (x, y), and the box that counts
-// as the text's (ink width by the font's line height, on the page).
+// Where a line of text goes: the box that counts as its (ink width by the font's line height,
+// plus the halo, on the page) and the left end of its baseline, before any turn.
 struct TextPlacement {
-    int maskLeft = 0, maskTop = 0;
+    double originX = 0, originY = 0;
     PixelBox box;
 };
 
-TextPlacement placeText(const TextGeometry& g, int x, int y, const TextStyle& style) {
-    // The line box in mask coordinates (unrotated): ink width, capitals' top to descenders.
-    const double boxLeft = g.inkLeft, boxRight = g.inkLeft + g.inkWidth;
-    const double boxTop = g.baselineY - g.capHeight, boxBottom = g.baselineY + g.descent;
-    double pageLeft, pageRight, pageTop, pageBottom; // the line box after rotation
-    if (!style.vertical) {
-        pageLeft = boxLeft, pageRight = boxRight, pageTop = boxTop, pageBottom = boxBottom;
-    } else {
-        // Counter-clockwise: mask (u, v) goes to (v, maskWidth - u).
-        pageLeft = boxTop, pageRight = boxBottom;
-        pageTop = g.maskWidth - boxRight, pageBottom = g.maskWidth - boxLeft;
-    }
-    const double anchorX = alignedAt(style.alignX, pageLeft, pageRight);
-    const double anchorY = alignedAt(style.alignY, pageTop, pageBottom);
-    TextPlacement p;
-    p.maskLeft = x - static_cast<int>(std::lround(anchorX));
-    p.maskTop = y - static_cast<int>(std::lround(anchorY));
-    p.box = {p.maskLeft + static_cast<int>(pageLeft), p.maskTop + static_cast<int>(pageTop),
-             p.maskLeft + static_cast<int>(pageRight), p.maskTop + static_cast<int>(pageBottom)};
-    return p;
+constexpr double kHaloWidth = 2.0;
+
+TextPlacement placeText(const std::string& text, int x, int y, const TextStyle& style) {
+    const auto [capHeight, descent] = fontMetrics(style.size);
+    const CanvasTextExtents ink = text.empty() ? CanvasTextExtents{} : textSize(text, style.size);
+    const double pad = style.halo ? kHaloWidth + 1.0 : 1.0;
+    // The line box about the baseline's left end, unturned: u along the text, v down.
+    const double u0 = ink.xBegin - pad, u1 = ink.xEnd + pad, v0 = -capHeight - pad, v1 = descent + pad;
+    // On the page: unturned as it is; a quarter counter-clockwise takes (u, v) to (v, -u).
+    const double left = style.vertical ? v0 : u0, right = style.vertical ? v1 : u1;
+    const double top = style.vertical ? -u1 : v0, bottom = style.vertical ? -u0 : v1;
+    const double dx = x - alignedAt(style.alignX, left, right), dy = y - alignedAt(style.alignY, top, bottom);
+    TextPlacement placement;
+    placement.originX = dx;
+    placement.originY = dy;
+    placement.box = {static_cast<int>(std::floor(left + dx)), static_cast<int>(std::floor(top + dy)),
+                     static_cast<int>(std::ceil(right + dx)), static_cast<int>(std::ceil(bottom + dy))};
+    return placement;
 }
 
-// Coverage 0..1 per pixel, row by row.
-struct Mask {
-    int width = 0, height = 0;
-    std::vector<float> coverage;
-    float at(int x, int y) const { return coverage[static_cast<std::size_t>(y) * width + x]; }
-};
-
-Mask renderMask(const std::string& text, const TextGeometry& g, int size) {
-    Mask mask{g.maskWidth, g.maskHeight,
-              std::vector<float>(static_cast<std::size_t>(g.maskWidth) * g.maskHeight)};
-    std::string error;
-    if (!imageLibrary().renderText(mask.coverage.data(), g.maskWidth, g.maskHeight, g.originX,
-                                   g.baselineY, text, size, fontFile(), error))
-        throw Error("{}: cannot draw text: {}", kChartFontFile, error);
-    return mask;
-}
-
-Mask rotatedCounterClockwise(const Mask& mask) {
-    Mask turned{mask.height, mask.width, std::vector<float>(mask.coverage.size())};
-    for (int v = 0; v < mask.height; ++v)
-        for (int u = 0; u < mask.width; ++u)
-            turned.coverage[static_cast<std::size_t>(mask.width - 1 - u) * turned.width + v] =
-                mask.at(u, v);
-    return turned;
-}
-
-// The mask grown by `radius` pixels (a disc): an outline that keeps text legible over lines.
-Mask dilated(const Mask& mask, int radius) {
-    Mask grown{mask.width, mask.height, std::vector<float>(mask.coverage.size(), 0.0f)};
-    for (int y = 0; y < mask.height; ++y)
-        for (int x = 0; x < mask.width; ++x) {
-            float best = 0.0f;
-            for (int dy = -radius; dy <= radius; ++dy)
-                for (int dx = -radius; dx <= radius; ++dx) {
-                    const int sx = x + dx, sy = y + dy;
-                    if (dx * dx + dy * dy > radius * radius + 1 || sx < 0 || sy < 0 ||
-                        sx >= mask.width || sy >= mask.height)
-                        continue;
-                    best = std::max(best, mask.at(sx, sy));
-                }
-            grown.coverage[static_cast<std::size_t>(y) * mask.width + x] = best;
-        }
-    return grown;
-}
-
-void blendMask(Image& image, const Mask& mask, int left, int top, Rgba8 color) {
-    for (int y = 0; y < mask.height; ++y)
-        for (int x = 0; x < mask.width; ++x)
-            if (const float c = mask.at(x, y); c > 0.0f)
-                blendPixel(image, left + x, top + y, color, c);
-}
-
-constexpr int kHaloRadius = 2;
-
-// ---- shapes ------------------------------------------------------------------------------
-
-// Signed distance (pixels, negative inside) from `p` relative to the centre, per shape.
-double markerDistance(MarkerShape shape, double dx, double dy, double radius) {
+// A marker's outline as a polygon about its centre (y down); a circle is drawn as a circle.
+std::vector<double> markerPolygon(MarkerShape shape, double x, double y, double radius) {
     switch (shape) {
-    case MarkerShape::Circle:
-        return std::hypot(dx, dy) - radius;
-    case MarkerShape::Square:
-        return std::max(std::abs(dx), std::abs(dy)) - radius * 0.86;
-    case MarkerShape::Diamond:
-        return (std::abs(dx) + std::abs(dy) - radius * 1.25) / std::sqrt(2.0);
+    case MarkerShape::Square: {
+        const double h = radius * 0.86;
+        return {x - h, y - h, x + h, y - h, x + h, y + h, x - h, y + h};
+    }
+    case MarkerShape::Diamond: {
+        const double h = radius * 1.25;
+        return {x, y - h, x + h, y, x, y + h, x - h, y};
+    }
     case MarkerShape::Triangle: {
-        // Equilateral, pointing up (y grows downwards), centroid at the centre.
-        const double inradius = radius * 0.62;
-        const double sides = std::abs(dx) * 0.8660254 - dy * 0.5;
-        return std::max(dy, sides) - inradius;
+        // Equilateral, pointing up, its centroid at the centre.
+        const double inradius = radius * 0.62, circumradius = 2.0 * inradius;
+        const double halfSide = circumradius * 0.8660254;
+        return {x, y - circumradius, x + halfSide, y + inradius, x - halfSide, y + inradius};
     }
+    case MarkerShape::Circle:
+        break;
     }
-    return std::hypot(dx, dy) - radius;
-}
-
-// A pixel coordinate as an int, kept just outside 0..limit: a far-off position must not
-// overflow the conversion.
-int clampedPixel(double v, int limit) {
-    return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(limit) + 1.0));
-}
-
-void fillShape(Image& image, double cx, double cy, double radius, MarkerShape shape, Rgba8 color) {
-    const double reach = radius * 1.6 + 1.0;
-    const int x0 = std::max(0, clampedPixel(std::floor(cx - reach), image.width()));
-    const int x1 = std::min(image.width() - 1, clampedPixel(std::ceil(cx + reach), image.width()));
-    const int y0 = std::max(0, clampedPixel(std::floor(cy - reach), image.height()));
-    const int y1 =
-        std::min(image.height() - 1, clampedPixel(std::ceil(cy + reach), image.height()));
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-            const double d = markerDistance(shape, x + 0.5 - cx, y + 0.5 - cy, radius);
-            blendPixel(image, x, y, color, 0.5 - d);
-        }
+    return {};
 }
 
 // ---- ticks and ranges --------------------------------------------------------------------
@@ -388,8 +274,8 @@ ChartFonts chartFonts(int width, int height) {
 }
 
 int lineHeight(int size) {
-    const TextGeometry g = textGeometry("", size, 0);
-    return g.capHeight + g.descent;
+    const auto [capHeight, descent] = fontMetrics(size);
+    return static_cast<int>(std::ceil(capHeight + descent));
 }
 
 MarkerShape markerFor(std::size_t seriesIndex) {
@@ -470,66 +356,94 @@ bool PixelBox::overlaps(const PixelBox& other) const {
 
 PixelBox measureText(const std::string& text, int x, int y, const TextStyle& style) {
     if (text.empty()) return {x, y, x, y};
-    const TextGeometry g = textGeometry(text, style.size, style.halo ? kHaloRadius + 1 : 1);
-    return placeText(g, x, y, style).box;
+    return placeText(text, x, y, style).box;
 }
 
-PixelBox drawText(Image& image, const std::string& text, int x, int y, const TextStyle& style) {
+PixelBox drawText(Page& page, const std::string& text, int x, int y, const TextStyle& style) {
     if (text.empty()) return {x, y, x, y};
-    const TextGeometry g = textGeometry(text, style.size, style.halo ? kHaloRadius + 1 : 1);
-    const TextPlacement placement = placeText(g, x, y, style);
-    Mask mask = renderMask(text, g, style.size);
-    if (style.vertical) mask = rotatedCounterClockwise(mask);
-    if (style.halo)
-        blendMask(image, dilated(mask, kHaloRadius), placement.maskLeft, placement.maskTop,
-                  *style.halo);
-    blendMask(image, mask, placement.maskLeft, placement.maskTop, style.color);
+    const TextPlacement placement = placeText(text, x, y, style);
+    page.canvas().text(text, placement.originX, placement.originY, style.size, style.color, style.vertical,
+                       style.halo ? kHaloWidth : 0.0, style.halo.value_or(kWhite));
     return placement.box;
 }
 
-void fillBox(Image& image, const PixelBox& box, Rgba8 color) {
-    for (int y = std::max(0, box.y0); y < std::min(image.height(), box.y1); ++y)
-        for (int x = std::max(0, box.x0); x < std::min(image.width(), box.x1); ++x)
-            blendPixel(image, x, y, color, 1.0);
-}
-
-void outlineBox(Image& image, const PixelBox& box, Rgba8 color) {
+void fillBox(Page& page, const PixelBox& box, Rgba8 color) {
     if (box.width() <= 0 || box.height() <= 0) return;
-    fillBox(image, {box.x0, box.y0, box.x1, box.y0 + 1}, color);
-    fillBox(image, {box.x0, box.y1 - 1, box.x1, box.y1}, color);
-    fillBox(image, {box.x0, box.y0 + 1, box.x0 + 1, box.y1 - 1}, color);
-    fillBox(image, {box.x1 - 1, box.y0 + 1, box.x1, box.y1 - 1}, color);
+    page.canvas().fillRectangle(box.x0, box.y0, box.x1, box.y1, color);
 }
 
-void drawLine(Image& image, double x0, double y0, double x1, double y1, double width, Rgba8 color) {
-    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1) ||
-        !(width > 0.0))
+void outlineBox(Page& page, const PixelBox& box, Rgba8 color) {
+    if (box.width() <= 0 || box.height() <= 0) return;
+    fillBox(page, {box.x0, box.y0, box.x1, box.y0 + 1}, color);
+    fillBox(page, {box.x0, box.y1 - 1, box.x1, box.y1}, color);
+    fillBox(page, {box.x0, box.y0 + 1, box.x0 + 1, box.y1 - 1}, color);
+    fillBox(page, {box.x1 - 1, box.y0 + 1, box.x1, box.y1 - 1}, color);
+}
+
+void drawLine(Page& page, double x0, double y0, double x1, double y1, double width, Rgba8 color,
+              const std::vector<double>& dashes) {
+    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1) || !(width > 0.0))
         return;
-    const double half = 0.5 * std::max(width, 1.0);
-    const double fade = std::min(width, 1.0); // thinner than a pixel: fainter, not thinner
-    const double reach = half + 1.0;
-    const int w = image.width(), h = image.height();
-    const int left = std::max(0, clampedPixel(std::floor(std::min(x0, x1) - reach), w));
-    const int right = std::min(w - 1, clampedPixel(std::ceil(std::max(x0, x1) + reach), w));
-    const int top = std::max(0, clampedPixel(std::floor(std::min(y0, y1) - reach), h));
-    const int bottom = std::min(h - 1, clampedPixel(std::ceil(std::max(y0, y1) + reach), h));
-    const double dx = x1 - x0, dy = y1 - y0, lengthSquared = dx * dx + dy * dy;
-    for (int y = top; y <= bottom; ++y)
-        for (int x = left; x <= right; ++x) {
-            const double px = x + 0.5 - x0, py = y + 0.5 - y0;
-            const double t = lengthSquared > 0.0
-                                 ? std::clamp((px * dx + py * dy) / lengthSquared, 0.0, 1.0)
-                                 : 0.0;
-            const double distance = std::hypot(px - t * dx, py - t * dy);
-            blendPixel(image, x, y, color, fade * (half + 0.5 - distance));
-        }
+    // Clipped to the page and a margin (Liang-Barsky) first: cairo's 24.8 fixed-point numbers
+    // would overflow on a far-off end and draw the line elsewhere.
+    const double margin = width + 16.0;
+    const double dx = x1 - x0, dy = y1 - y0;
+    double t0 = 0.0, t1 = 1.0;
+    const auto clip = [&](double p, double q) { // keeps t with p * t <= q
+        if (p == 0.0) return q >= 0.0;
+        const double t = q / p;
+        if (p < 0.0) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+        return t0 <= t1;
+    };
+    if (!clip(-dx, x0 + margin) || !clip(dx, page.width() + margin - x0) || !clip(-dy, y0 + margin) ||
+        !clip(dy, page.height() + margin - y0))
+        return;
+    page.canvas().line(x0 + t0 * dx, y0 + t0 * dy, x0 + t1 * dx, y0 + t1 * dy, width, color, dashes);
 }
 
-void drawMarker(Image& image, double x, double y, double radius, MarkerShape shape, Rgba8 fill,
+void drawMarker(Page& page, double x, double y, double radius, MarkerShape shape, Rgba8 fill,
                 std::optional<Rgba8> outline) {
     if (!std::isfinite(x) || !std::isfinite(y) || !(radius > 0.0)) return;
-    if (outline) fillShape(image, x, y, radius + 1.5, shape, *outline);
-    fillShape(image, x, y, radius, shape, fill);
+    const double reach = 2.0 * radius + 4.0; // wholly off the page: nothing to draw
+    if (x < -reach || y < -reach || x > page.width() + reach || y > page.height() + reach) return;
+    const double outlineWidth = outline ? 3.0 : 0.0; // 1.5 pixels outside the shape
+    if (shape == MarkerShape::Circle) {
+        page.canvas().circle(x, y, radius + outlineWidth / 4, fill, outline.value_or(fill), outlineWidth);
+        page.canvas().circle(x, y, radius, fill, fill, 0.0);
+    } else {
+        page.canvas().polygon(markerPolygon(shape, x, y, radius), fill, outline.value_or(fill), outlineWidth);
+        page.canvas().polygon(markerPolygon(shape, x, y, radius), fill, fill, 0.0);
+    }
+}
+
+void drawImage(Page& page, const Image& image, double x, double y, double width, double height) {
+    if (image.width() == 0 || image.height() == 0) return;
+    page.canvas().image(image.data(), image.width(), image.height(), x, y, width, height);
+}
+
+Page::Page(int width, int height, CanvasKind kind) : width_(width), height_(height), kind_(kind) {
+    std::string error;
+    canvas_ = canvasLibrary().create(width, height, kind, fontFile(), error);
+    if (!canvas_) throw Error("chart: {}", error);
+}
+
+Page::~Page() = default;
+
+Image Page::raster() {
+    std::vector<std::uint8_t> pixels;
+    std::string svg, error;
+    if (kind_ != CanvasKind::Raster || !canvas_->finish(pixels, svg, error)) throw Error("chart: {}", error.empty() ? "not a raster page" : error);
+    Image image(width_, height_);
+    std::memcpy(image.data(), pixels.data(), pixels.size());
+    return image;
+}
+
+std::string Page::svg() {
+    std::vector<std::uint8_t> pixels;
+    std::string svg, error;
+    if (kind_ != CanvasKind::Svg || !canvas_->finish(pixels, svg, error)) throw Error("chart: {}", error.empty() ? "not an SVG page" : error);
+    return svg;
 }
 
 // ---- public: ticks, axes, palette --------------------------------------------------------
@@ -720,7 +634,7 @@ struct PlacedPoint {
 
 // Picks, for each point label, the spot around its marker that covers the fewest other
 // markers, labels and lines, staying inside the plot; prefers the upper right.
-void drawPointLabels(Image& image, const ChartLayout& layout,
+void drawPointLabels(Page& image, const ChartLayout& layout,
                      const std::vector<ChartSeries>& series, const std::vector<PlacedPoint>& points,
                      const std::vector<std::pair<PlacedPoint, PlacedPoint>>& segments,
                      const ChartFonts& f) {
@@ -787,10 +701,11 @@ void drawPointLabels(Image& image, const ChartLayout& layout,
 
 } // namespace
 
-Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
+namespace {
+
+void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeries>& series) {
     const ChartLayout layout = layoutChart(axes, series);
     const ChartFonts f = chartFonts(axes.width, axes.height);
-    Image image(axes.width, axes.height, kWhite);
     const double left = layout.plotLeft, right = layout.plotRight, top = layout.plotTop,
                  bottom = layout.plotBottom;
     // Grid lines on pixel centres, so that they are one crisp pixel wide.
@@ -866,7 +781,7 @@ Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
         }
     }
     for (const auto& [a, b] : segments)
-        drawLine(image, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color);
+        drawLine(image, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color, series[a.series].dashes);
     // Spreads: a bar with end caps through the marker, on the marker's own (spread) position.
     // The point labels avoid them as they avoid the lines.
     const double cap = f.markerRadius;
@@ -906,7 +821,7 @@ Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
             const double swatchLeft = x0 + legend.padding,
                          swatchRight = swatchLeft + legend.swatchWidth;
             if (s.connect)
-                drawLine(image, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color);
+                drawLine(image, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color, s.dashes);
             drawMarker(image, (swatchLeft + swatchRight) / 2, centreY, f.markerRadius,
                        markerFor(legend.entries[row]), s.color, kWhite);
             drawText(image, s.name, static_cast<int>(swatchRight) + f.gap,
@@ -914,7 +829,22 @@ Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
                      {.size = f.base, .color = kTextColor, .alignY = TextAlign::Center});
         }
     }
-    return image;
+}
+
+} // namespace
+
+Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
+    layoutChart(axes, series); // its refusals (too small) before the page is made
+    Page page(axes.width, axes.height, CanvasKind::Raster);
+    drawChartOn(page, axes, series);
+    return page.raster();
+}
+
+std::string drawChartSvg(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
+    layoutChart(axes, series);
+    Page page(axes.width, axes.height, CanvasKind::Svg);
+    drawChartOn(page, axes, series);
+    return page.svg();
 }
 
 } // namespace shadelab::bench

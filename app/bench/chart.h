@@ -4,16 +4,18 @@
 // knows about shading. Also the drawing primitives (text, lines, boxes, markers) that the
 // contact sheet shares.
 //
-// Text is drawn by OpenImageIO (FreeType) with one font file, kChartFontFile; every function
-// that draws text throws shadelab::Error naming the file and its Debian package if it is
-// missing.
+// Drawn by cairo (the chart module, bench/canvas.h) with one font file, kChartFontFile; every
+// function that draws text throws shadelab::Error naming the file and its Debian package if it
+// is missing.
 #include <cstddef>
+#include <memory>
 #include <limits>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "bench/canvas.h"
 #include "core/image.h"
 
 namespace shadelab::bench {
@@ -34,7 +36,13 @@ struct ChartSeries {
     Rgba8 color{0, 114, 178, 255};
     std::vector<ChartPoint> points;
     bool connect = true; // a line through the points in their order
+    // The line's dashes: on and off lengths in pixels (empty: solid), so that a series that
+    // runs along another stays visible, and variants (screen-space, mediump, auto) read as such.
+    std::vector<double> dashes;
 };
+
+// The dashes of a variant's line.
+inline const std::vector<double> kVariantDashes{7.0, 4.0};
 
 struct ChartAxes {
     std::string title, xLabel, yLabel;
@@ -79,10 +87,11 @@ struct ChartLayout {
 
 ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& series);
 
-// The chart, on white. Robust to empty input, a single point, equal values and values a log
-// axis cannot show (left out and noted). Throws Error if the size is too small or the font is
-// missing.
+// The chart, on white: pixels (for a PNG) or an SVG document. Robust to empty input, a single
+// point, equal values and values a log axis cannot show (left out and noted). Throws Error if
+// the size is too small or the font or the chart module (bench/canvas.h) is missing.
 Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series);
+std::string drawChartSvg(const ChartAxes& axes, const std::vector<ChartSeries>& series);
 
 // Tick values. Linear: multiples of 1, 2 or 5 x 10^k, about `targetCount` of them inside
 // [min, max]. Log (0 < min): 1-2-5 in each decade for up to 2.5 decades, decades up to 12, then
@@ -98,6 +107,25 @@ Rgba8 chartColor(std::size_t index);
 inline constexpr const char* kChartFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 inline constexpr const char* kChartFontPackage = "fonts-dejavu-core";
 
+// A page to draw on, white: a raster (for a PNG) or an SVG document, drawn by cairo in the
+// chart module (bench/canvas.h). Throws Error if the font or the module is missing.
+class Page {
+public:
+    Page(int width, int height, CanvasKind kind);
+    ~Page();
+    int width() const { return width_; }
+    int height() const { return height_; }
+    Canvas& canvas() { return *canvas_; }
+    // The drawing, once: a raster page's pixels, an SVG page's document.
+    Image raster();
+    std::string svg();
+
+private:
+    int width_, height_;
+    CanvasKind kind_;
+    std::unique_ptr<Canvas> canvas_;
+};
+
 // A rectangle in pixels: x0 <= x < x1, y0 <= y < y1.
 struct PixelBox {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
@@ -109,7 +137,7 @@ struct PixelBox {
 enum class TextAlign { Start, Center, End };
 
 struct TextStyle {
-    int size = 16; // nominal height in pixels
+    int size = 16; // the font's size in pixels
     Rgba8 color{0, 0, 0, 255};
     // Horizontal anchor; vertical: Start = top of the capitals, Center = middle of the
     // capitals, End = bottom of the descenders. For vertical text both refer to the page.
@@ -122,18 +150,22 @@ struct TextStyle {
 // empty box at (x, y).
 PixelBox measureText(const std::string& text, int x, int y, const TextStyle& style);
 // Draws and returns the box it covers.
-PixelBox drawText(Image& image, const std::string& text, int x, int y, const TextStyle& style);
+PixelBox drawText(Page& page, const std::string& text, int x, int y, const TextStyle& style);
 
-// Blends `color` over the pixels of `box` (clipped to the image).
-void fillBox(Image& image, const PixelBox& box, Rgba8 color);
+// Fills the pixels of `box`, blending a translucent colour.
+void fillBox(Page& page, const PixelBox& box, Rgba8 color);
 // A one-pixel outline just inside `box`.
-void outlineBox(Image& image, const PixelBox& box, Rgba8 color);
-// An anti-aliased line of `width` pixels between two points in pixel coordinates.
-void drawLine(Image& image, double x0, double y0, double x1, double y1, double width, Rgba8 color);
+void outlineBox(Page& page, const PixelBox& box, Rgba8 color);
+// An antialiased line of `width` pixels between two points in pixel coordinates; `dashes`: on
+// and off lengths (empty: solid).
+void drawLine(Page& page, double x0, double y0, double x1, double y1, double width, Rgba8 color,
+              const std::vector<double>& dashes = {});
 
 enum class MarkerShape { Circle, Square, Diamond, Triangle };
 // A filled marker centred on (x, y), `radius` pixels, with an `outline`-coloured rim.
-void drawMarker(Image& image, double x, double y, double radius, MarkerShape shape, Rgba8 fill,
+void drawMarker(Page& page, double x, double y, double radius, MarkerShape shape, Rgba8 fill,
                 std::optional<Rgba8> outline);
+// `image` scaled into the rectangle at (x, y) of width x height pixels (filtered down, nearest up).
+void drawImage(Page& page, const Image& image, double x, double y, double width, double height);
 
 } // namespace shadelab::bench

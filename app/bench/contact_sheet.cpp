@@ -6,7 +6,6 @@
 #include "compare/image_compare.h"
 #include "core/error.h"
 #include "core/image_io.h"
-#include "core/image_library.h"
 
 namespace shadelab::bench {
 namespace {
@@ -74,43 +73,6 @@ std::pair<int, int> fittedSize(int width, int height, int slotWidth, int slotHei
             std::clamp(static_cast<int>(std::lround(height * scale)), 1, slotHeight)};
 }
 
-// Scales `image` to width x height and draws it over `background` at (left, top): premultiplied
-// while filtering, so that a transparent background's colour does not bleed into the edges.
-void drawScaled(Image& sheet, const Image& image, int left, int top, int width, int height,
-                Rgba8 background) {
-    std::vector<float> pixels(static_cast<std::size_t>(width) * height * 4);
-    if (image.width() == width && image.height() == height) {
-        for (std::size_t i = 0; i < pixels.size(); i += 4) {
-            const std::uint8_t* p = image.data() + i;
-            const float alpha = p[3] / 255.0f;
-            for (int c = 0; c < 3; ++c)
-                pixels[i + c] = p[c] / 255.0f * alpha;
-            pixels[i + 3] = alpha;
-        }
-    } else {
-        const bool enlarging = width > image.width() || height > image.height();
-        std::string error;
-        if (!imageLibrary().resizePremultiplied(image.data(), image.width(), image.height(), width,
-                                                height, enlarging, pixels.data(), error))
-            throw Error("contact sheet: cannot scale a {}x{} image: {}", image.width(),
-                        image.height(), error);
-    }
-    const auto channel = [](float premultipliedValue, std::uint8_t behind, float alpha) {
-        const float v =
-            std::clamp(premultipliedValue + behind / 255.0f * (1.0f - alpha), 0.0f, 1.0f);
-        return static_cast<std::uint8_t>(std::lround(v * 255.0f));
-    };
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const int sx = left + x, sy = top + y;
-            if (sx < 0 || sy < 0 || sx >= sheet.width() || sy >= sheet.height()) continue;
-            const float* p = &pixels[(static_cast<std::size_t>(y) * width + x) * 4];
-            const float alpha = std::clamp(p[3], 0.0f, 1.0f);
-            sheet.set(sx, sy,
-                      {channel(p[0], background.r, alpha), channel(p[1], background.g, alpha),
-                       channel(p[2], background.b, alpha), 255});
-        }
-}
 
 // Everything layoutContactSheet works out, a little more than it tells.
 struct SheetGeometry {
@@ -207,11 +169,11 @@ Image drawContactSheet(const ContactSheet& sheet) {
     const SheetGeometry g = sheetGeometry(sheet);
     const ContactSheetLayout& layout = g.layout;
     const SheetFonts& f = g.fonts;
-    Image out(layout.width, layout.height, kWhite);
+    Page out(layout.width, layout.height, CanvasKind::Raster);
 
     if (!sheet.title.empty())
         drawText(out, sheet.title, f.margin, g.titleTop, {.size = f.title, .color = kTextColor});
-    if (layout.rows == 0 || layout.columns == 0) return out; // headers need a row to sit over
+    if (layout.rows == 0 || layout.columns == 0) return out.raster(); // headers need a row to sit over
     for (std::size_t column = 0; column < layout.columns; ++column) {
         const PixelBox& first = layout.slot(0, column, 0);
         const PixelBox& last = layout.slot(0, column, layout.imagesPerCell - 1);
@@ -242,8 +204,8 @@ Image drawContactSheet(const ContactSheet& sheet) {
                 const Image& image = cell->images[i];
                 const auto [w, h] =
                     fittedSize(image.width(), image.height(), layout.slotWidth, layout.slotHeight);
-                drawScaled(out, image, slot.x0 + (layout.slotWidth - w) / 2,
-                           slot.y0 + (layout.slotHeight - h) / 2, w, h, sheet.slotBackground);
+                // Over the slot's background, which shows through transparent pixels.
+                drawImage(out, image, slot.x0 + (layout.slotWidth - w) / 2, slot.y0 + (layout.slotHeight - h) / 2, w, h);
             }
             if (!cell) continue;
             const PixelBox& first = layout.slot(row, column, 0);
@@ -271,7 +233,7 @@ Image drawContactSheet(const ContactSheet& sheet) {
                 .x1 +
             f.gap;
     }
-    return out;
+    return out.raster();
 }
 
 std::vector<ColorKeyEntry> heatmapKey() {

@@ -25,6 +25,7 @@
 #include "cli/render_options.h"
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/suggest.h"
 #include "core/files.h"
 #include "core/image_io.h"
 #include "render/scene_renderer.h"
@@ -58,6 +59,7 @@ struct BenchCommand {
     std::optional<int> frames, repeats, samples;
     std::optional<double> shininess;
     std::optional<std::string> from;
+    std::string chartFormat = "png,svg";
     bool outGiven = false;
     bool noProgress = false;
 
@@ -141,6 +143,18 @@ struct BenchCommand {
         return c;
     }
 
+    // --chart-format: png, svg or both (comma-separated).
+    bench::ChartFormats chartFormats() const {
+        bench::ChartFormats formats{.png = false, .svg = false};
+        for (const std::string& name : splitList(chartFormat)) {
+            if (const std::string refusal = notOneOf(name, {"png", "svg"}); !refusal.empty())
+                throw Error("--chart-format: {}", refusal);
+            (name == "png" ? formats.png : formats.svg) = true;
+        }
+        if (!formats.png && !formats.svg) throw Error("--chart-format '{}': name png, svg or both", chartFormat);
+        return formats;
+    }
+
     static void prepareOut(const std::string& out) {
         std::error_code ec;
         fs::create_directories(out, ec);
@@ -174,14 +188,15 @@ struct BenchCommand {
         fs::path dir = outGiven ? fs::path(out) : fs::path(*from).parent_path();
         if (dir.empty()) dir = ".";
         prepareOut(dir.string());
-        const bench::Figures figures = bench::drawFigures(results);
+        const bench::ChartFormats formats = chartFormats();
+        const bench::Figures figures = bench::drawFigures(results, formats);
         FileSet files; // the charts and the report land together or not at all
-        for (const auto& [name, image] : figures.images) files.stage(dir / name, encodePng(image, (dir / name).string()));
-        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
+        for (const auto& [name, bytes] : figures.files) files.stage(dir / name, bytes);
+        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown), formats));
         files.commit();
         std::cout << fmt::format("{} cells from {}: redrew", results.rows.size(), *from);
-        for (std::size_t i = 0; i < figures.images.size(); ++i)
-            std::cout << (i ? ", " : " ") << (dir / figures.images[i].first).string();
+        for (std::size_t i = 0; i < figures.files.size(); ++i)
+            std::cout << (i ? ", " : " ") << (dir / figures.files[i].first).string();
         std::cout << (markdown ? " and " + *markdown : std::string()) << '\n';
         std::cerr << "shadelab bench --from: the contact sheet and exact/ need the renders, which bench.json "
                      "does not hold: not redrawn\n";
@@ -191,6 +206,7 @@ struct BenchCommand {
     int run() const {
         if (markdown && fs::path(*markdown).extension() != ".md")
             throw Error("--markdown {}: the report must be a .md file", *markdown);
+        const bench::ChartFormats formats = chartFormats(); // refused before anything is read or run
         if (from) return redraw();
         const bench::BenchConfig c = config();
         // What can fail is tried before the long run: the output folder, every GPU backend.
@@ -210,22 +226,22 @@ struct BenchCommand {
 
         // Everything is computed before anything is written; each file lands whole.
         const fs::path dir(out);
-        const bench::Figures figures = bench::drawFigures(results);
+        const bench::Figures figures = bench::drawFigures(results, formats);
         // The results, their pictures and the report land together or not at all.
         FileSet files;
         files.stage(dir / "bench.csv", bench::csvText(results));
         files.stage(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
-        for (const auto& [name, image] : figures.images) files.stage(dir / name, encodePng(image, (dir / name).string()));
+        for (const auto& [name, bytes] : figures.files) files.stage(dir / name, bytes);
         for (const bench::ExactImage& exact : results.exactImages) {
             const fs::path path = dir / "exact" / fmt::format("{}-{}x{}{}.png", exact.scene, exact.size.width, exact.size.height,
                                                               exact.lights != 1 ? fmt::format("-{}lights", exact.lights) : "");
             files.stage(path, encodePng(exact.result.color, path.string()));
         }
-        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown)));
+        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown), formats));
         files.commit();
         std::cout << fmt::format("{} cells in {:.0f} s: wrote {} (bench.csv, bench.json", results.rows.size(),
                                  results.totalSeconds, dir.string());
-        for (const auto& [name, image] : figures.images) std::cout << ", " << name;
+        for (const auto& [name, bytes] : figures.files) std::cout << ", " << name;
         std::cout << ")" << (markdown ? " and " + *markdown : std::string()) << '\n';
         return kExitOk;
     }
@@ -270,6 +286,9 @@ Command addBenchCommand(CLI::App& app) {
                     "redraw the charts (and --markdown's report) from an earlier run's bench.json, "
                     "measuring nothing; --out defaults to the file's folder")
         ->type_name("FILE");
+    sub->add_option("--chart-format", command->chartFormat,
+                    "png, svg or png,svg: the charts' files (the contact sheet is a PNG in either)")
+        ->capture_default_str();
     sub->add_flag("--no-progress", command->noProgress, "no progress bar even on a terminal");
     CLI::Option* outOption = sub->get_option("--out");
     return [command, sub, outOption]() {

@@ -15,6 +15,7 @@
 #include <glm/detail/setup.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench/canvas.h"
 #include "cli/commands.h"
 #include "cli/info.h"
 #include "core/build_info.h"
@@ -104,8 +105,19 @@ ShaderCache shaderCache() {
     return cache;
 }
 
+// cairo, in bench's chart module: its version, or why the module cannot load (info still reports
+// everything else).
+std::string chartLibraryVersion() {
+    try {
+        return bench::canvasLibrary().version();
+    } catch (const Error& e) {
+        return std::string("unavailable: ") + e.what();
+    }
+}
+
 Facts libraryVersions() {
     return {{"OpenImageIO", imageLibraryVersion()},
+            {"cairo", chartLibraryVersion()},
             {"libpng", pngLibraryVersion()},
             {"GLFW", gpu::glfwVersionText()},
             {"tinygltf", SHADELAB_TINYGLTF_VERSION},

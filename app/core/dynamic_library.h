@@ -33,4 +33,14 @@ private:
     std::string soname_, what_;
 };
 
+// One of shadelab's own modules (libshadelab-oiio.so, libshadelab-cairo.so), found beside the
+// binary through its RUNPATH: opened, and its one entry point called for the interface it
+// implements. The entry's name carries the interface's version. Throws Error as open() does.
+template <typename Interface>
+Interface* openModule(const std::string& soname, const std::string& what, const char* entry) {
+    const DynamicLibrary module = DynamicLibrary::open(soname, what, "shadelab, built whole");
+    using Entry = Interface* (*)();
+    return module.function<Entry>(entry)();
+}
+
 } // namespace shadelab

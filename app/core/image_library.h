@@ -1,6 +1,5 @@
 #pragma once
-// What only OpenImageIO does for shadelab (decoding images of any format, comparing, drawing
-// text, filtered resizing), behind one interface that libshadelab-oiio.so implements. The
+// What only OpenImageIO does for shadelab (decoding images of any format, comparing), behind one interface that libshadelab-oiio.so implements. The
 // module is opened on first use: a command that needs none of this (render of an untextured
 // model, --help) never loads OpenImageIO and the 260 libraries Debian's build of it brings.
 // Plain types only cross the boundary; errors come back as text (no exception crosses it).
@@ -32,11 +31,6 @@ struct ImageDifference {
     std::uint64_t failing = 0, warning = 0;
 };
 
-struct TextBox {
-    bool defined = false;
-    int xBegin = 0, xEnd = 0, yBegin = 0, yEnd = 0; // relative to the baseline's left end
-};
-
 class ImageLibrary {
 public:
     virtual ~ImageLibrary() = default;
@@ -54,25 +48,12 @@ public:
     virtual bool compare(const std::uint8_t* a, const std::uint8_t* b, int width, int height,
                          float failThreshold, float warnThreshold, ImageDifference& result,
                          std::string& error) = 0;
-
-    // ImageBufAlgo::text_size and render_text: a line of text in the font file at `size`
-    // pixels; render_text adds coverage 0..1 into a width x height one-channel mask with the
-    // baseline's left end at (x, y).
-    virtual TextBox textSize(const std::string& text, int size, const char* fontFile) = 0;
-    virtual bool renderText(float* mask, int width, int height, int x, int y,
-                            const std::string& text, int size, const char* fontFile,
-                            std::string& error) = 0;
-
-    // Premultiplies an RGBA8 image and resizes it to outWidth x outHeight RGBA floats
-    // (`box`: the box filter, for enlarging; otherwise OpenImageIO's default for the ratio).
-    virtual bool resizePremultiplied(const std::uint8_t* rgba, int width, int height, int outWidth,
-                                     int outHeight, bool box, float* out, std::string& error) = 0;
 };
 
 // The module's one entry point. Its name carries the interface's version: a module built for
 // another layout of ImageLibrary is refused by name, not called.
-#define SHADELAB_IMAGE_LIBRARY_ENTRY shadelab_image_library_v1
-#define SHADELAB_IMAGE_LIBRARY_NAME "shadelab_image_library_v1"
+#define SHADELAB_IMAGE_LIBRARY_ENTRY shadelab_image_library_v2
+#define SHADELAB_IMAGE_LIBRARY_NAME "shadelab_image_library_v2"
 extern "C" ImageLibrary* SHADELAB_IMAGE_LIBRARY_ENTRY();
 
 // The image library, the module loaded on first call (thread-safe). Throws Error naming the

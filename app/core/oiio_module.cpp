@@ -96,38 +96,6 @@ public:
                   stats.maxx,      stats.maxy,      stats.nfail, stats.nwarn};
         return true;
     }
-
-    TextBox textSize(const std::string& text, int size, const char* fontFile) override {
-        const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, fontFile);
-        if (!roi.defined()) return {};
-        return {true, roi.xbegin, roi.xend, roi.ybegin, roi.yend};
-    }
-
-    bool renderText(float* mask, int width, int height, int x, int y, const std::string& text,
-                    int size, const char* fontFile, std::string& error) override {
-        OIIO::ImageBuf buffer(OIIO::ImageSpec(width, height, 1, OIIO::TypeDesc::FLOAT), mask);
-        const float white = 1.0f;
-        if (!OIIO::ImageBufAlgo::render_text(buffer, x, y, text, size, fontFile,
-                                             OIIO::cspan<float>(&white, 1))) {
-            error = buffer.geterror();
-            return false;
-        }
-        return true;
-    }
-
-    bool resizePremultiplied(const std::uint8_t* rgba, int width, int height, int outWidth,
-                             int outHeight, bool box, float* out, std::string& error) override {
-        OIIO::ImageBuf premultiplied;
-        premultiplied.copy(wrap(rgba, width, height), OIIO::TypeDesc::FLOAT);
-        OIIO::ImageBufAlgo::premult(premultiplied, premultiplied);
-        const OIIO::ImageBuf scaled = OIIO::ImageBufAlgo::resize(
-            premultiplied, box ? "box" : "", 0.0f, OIIO::ROI(0, outWidth, 0, outHeight, 0, 1, 0, 4));
-        if (scaled.has_error() || !scaled.get_pixels(scaled.roi(), OIIO::TypeDesc::FLOAT, out)) {
-            error = scaled.geterror();
-            return false;
-        }
-        return true;
-    }
 };
 
 } // namespace

@@ -74,11 +74,11 @@ run_dir="$work/from"
     --backends cpu --precisions highp --sizes 64x48 --repeats 1 --no-progress --out "$run_dir" \
     --markdown "$run_dir/report.md" >/dev/null 2>"$work/err" || fail "bench for --from: $(cat "$work/err")"
 mkdir -p "$work/first"
-cp "$run_dir"/*.png "$run_dir/report.md" "$work/first/"
-rm "$run_dir"/pareto.png "$run_dir"/lights.png "$run_dir/report.md"
+cp "$run_dir"/*.png "$run_dir"/*.svg "$run_dir/report.md" "$work/first/"
+rm "$run_dir"/pareto.png "$run_dir"/lights.png "$run_dir"/pareto.svg "$run_dir"/lights.svg "$run_dir/report.md"
 "$shadelab" bench --from "$run_dir/bench.json" --markdown "$run_dir/report.md" >/dev/null 2>"$work/err" ||
     fail "bench --from: $(cat "$work/err")"
-for file in pareto.png lights.png report.md; do
+for file in pareto.png lights.png pareto.svg lights.svg report.md; do
     cmp -s "$work/first/$file" "$run_dir/$file" || fail "bench --from: $file differs from the run's"
 done
 cmp -s "$work/first/contact-sheet.png" "$run_dir/contact-sheet.png" ||
@@ -95,6 +95,13 @@ expect_error "--from $work/missing.json: no such file" bench --from "$work/missi
 sed 's/"footprint_pixels"/"footprint"/' "$run_dir/bench.json" >"$work/renamed.json"
 expect_error "footprint_pixels" bench --from "$work/renamed.json" --out "$work/renamed"
 expect_error "--scenes" bench --from "$run_dir/bench.json" --scenes sphere
+# --chart-format: SVG only writes no PNG chart and links the SVGs; a wrong name is refused.
+"$shadelab" bench --from "$run_dir/bench.json" --out "$work/svg-only" --chart-format svg --markdown "$work/svg-only/r.md" \
+    >/dev/null 2>&1 || fail "bench --from --chart-format svg failed"
+[[ -s "$work/svg-only/pareto.svg" && ! -e "$work/svg-only/pareto.png" ]] || fail "--chart-format svg: $(ls "$work/svg-only")"
+grep -q '](./pareto.svg)' "$work/svg-only/r.md" || fail "--chart-format svg: the report does not link pareto.svg"
+head -c 300 "$work/svg-only/pareto.svg" | grep -q 'width="1200px" height="800px"' || fail "pareto.svg is not 1200x800 pixels"
+expect_error "--chart-format: 'pgn' is not one of png or svg; did you mean 'png'?" bench --from "$run_dir/bench.json" --chart-format pgn
 [[ -e "$work/renamed" ]] && fail "a refused bench --from created its --out folder"
 
 # compare against exact: a fine Phong sphere is closer to it than a coarse one.

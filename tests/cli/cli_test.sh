@@ -444,7 +444,7 @@ fi
 # --- start-up: a command loads only the libraries it uses (docs/DESIGN.md, "Start-up") ---------
 # The shared objects a run maps, by file name, as the dynamic linker reports them.
 loaded_by() { LD_DEBUG=files "$shadelab" "$@" 2>&1 >/dev/null | sed -n 's/.*file=\([^ ;]*\).*/\1/p' | xargs -r -n1 basename | sort -u; }
-heavy='libOpenImageIO|libOSMesa|libglfw|libX11\.so'
+heavy='libOpenImageIO|libOSMesa|libglfw|libX11\.so|libcairo|libshadelab-cairo'
 needed=$(readelf -d "$shadelab" | grep NEEDED)
 echo "$needed" | grep -Eq "$heavy|libLLVM" && fail "the binary links what only some commands use: $needed" || pass
 for args in "--help" "--version" "help render" "view --help"; do
@@ -459,6 +459,8 @@ echo "$loaded" | grep -q '^libshadelab-oiio\.so$' && echo "$loaded" | grep -q '^
     || fail "render of a textured model did not load the image module"
 loaded=$(loaded_by compare --size 32x24)
 echo "$loaded" | grep -q '^libOpenImageIO' && pass || fail "compare did not load OpenImageIO"
+# The chart module is bench's alone (OpenImageIO itself brings libcairo to compare).
+echo "$loaded" | grep -q '^libshadelab-cairo' && fail "compare loads the chart module" || pass
 if [[ $backends == *osmesa* ]]; then
     loaded=$(loaded_by render --backend osmesa -o "$work/startup.png" --size 32x24)
     echo "$loaded" | grep -q '^libOSMesa' && ! echo "$loaded" | grep -Eq 'libOpenImageIO|libglfw' && pass \

@@ -29,7 +29,8 @@ if DESTDIR=$stage cmake --install "$build_dir" --prefix "$prefix" >"$work/instal
 else fail "cmake --install: $(tail -3 "$work/install.log")"; fi
 root=$stage$prefix
 installed=$root/bin/shadelab
-for path in bin/shadelab lib/shadelab/libshadelab-oiio.so share/bash-completion/completions/shadelab \
+for path in bin/shadelab lib/shadelab/libshadelab-oiio.so lib/shadelab/libshadelab-cairo.so \
+            share/bash-completion/completions/shadelab \
             share/zsh/site-functions/_shadelab share/doc/shadelab/README.md share/doc/shadelab/copyright \
             share/doc/shadelab/docs/DESIGN.md share/doc/shadelab/docs/images/default-phong.png \
             share/shadelab/assets/teapot.gltf share/shadelab/assets/plane-checker.png \
@@ -83,24 +84,24 @@ check_package() {
     [ -n "$(field Maintainer)" ] || problem "no Maintainer"
     [ "$(field Section)" = graphics ] || problem "Section is '$(field Section)'"
     field Description | grep -q 'Gouraud' || problem "no Description"
-    # Dependencies: dpkg-shlibdeps' of the program (libEGL, libpng) and of the module
-    # (OpenImageIO), and the ones declared by hand for what shadelab opens with dlopen.
+    # Dependencies: dpkg-shlibdeps' of the program (libEGL, libpng) and of the modules
+    # (OpenImageIO, cairo), and the ones declared by hand for what shadelab opens with dlopen.
     local depends
     depends=$(field Depends | tr ',' '\n' | sed 's/^ *//; s/ .*//')
-    for package in libc6 libegl1 libpng16-16 libopenimageio2.4 libosmesa6 libglfw3 libgles2 libgl1-mesa-dri fonts-dejavu-core; do
+    for package in libc6 libegl1 libpng16-16 libopenimageio2.4 libcairo2 libosmesa6 libglfw3 libgles2 libgl1-mesa-dri fonts-dejavu-core; do
         grep -qx "$package" <<<"$depends" || problem "Depends lacks $package"
     done
-    local expected=(/usr/bin/shadelab /usr/lib/shadelab/libshadelab-oiio.so
+    local expected=(/usr/bin/shadelab /usr/lib/shadelab/libshadelab-oiio.so /usr/lib/shadelab/libshadelab-cairo.so
                     /usr/share/bash-completion/completions/shadelab /usr/share/zsh/vendor-completions/_shadelab
                     /usr/share/doc/shadelab/copyright /usr/share/doc/shadelab/README.md
                     /usr/share/doc/shadelab/docs/usage.md /usr/share/shadelab/assets/sphere.gltf
                     /usr/share/man/man1/shadelab.1.gz)
     for command in "${commands[@]}"; do expected+=("/usr/share/man/man1/shadelab-$command.1.gz"); done
     for path in "${expected[@]}"; do grep -qx -- "$path" "$work/files" || problem "lacks $path"; done
-    # Nothing of the build's own: one program, one module, no tests, benchmarks, static
+    # Nothing of the build's own: one program, its two modules, no tests, benchmarks, static
     # libraries, headers or build paths, nothing outside shadelab's folders.
     local extra
-    extra=$(grep -E '^/usr/(bin|lib/shadelab)/.' "$work/files" | grep -vxE '/usr/bin/shadelab|/usr/lib/shadelab/libshadelab-oiio.so')
+    extra=$(grep -E '^/usr/(bin|lib/shadelab)/.' "$work/files" | grep -vxE '/usr/bin/shadelab|/usr/lib/shadelab/libshadelab-(oiio|cairo).so')
     extra+=$(grep -vE '^/usr/(bin|lib/shadelab|share/(man/man1|bash-completion/completions|zsh/vendor-completions|doc/shadelab|shadelab))(/|$)|^/(usr/((lib|share|share/zsh|share/bash-completion|share/doc|share/man)/)?)?$' "$work/files")
     [ -z "$extra" ] || problem "holds what it should not: $(tr '\n' ' ' <<<"$extra")"
     return $((problems > 0))

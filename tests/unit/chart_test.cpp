@@ -11,6 +11,8 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include "bench/chart.h"
 #include "bench/contact_sheet.h"
 #include "bench/progress.h"
@@ -229,11 +231,14 @@ TEST(ChartPixels, PointLabelsDrawBesideTheirMarkers) {
     }
 }
 
+// The box shadelab measures for a text (what the labels' placement and the layout avoid) is
+// where cairo draws it.
 TEST(ChartText, TextChangesPixelsInsideItsBoxOnly) {
-    Image image(300, 100, kWhite);
+    Page page(300, 100, CanvasKind::Raster);
     const TextStyle style{.size = 20, .color = {0, 0, 0, 255}};
     const PixelBox measured = measureText("Gouraud 64", 20, 30, style);
-    const PixelBox drawn = drawText(image, "Gouraud 64", 20, 30, style);
+    const PixelBox drawn = drawText(page, "Gouraud 64", 20, 30, style);
+    const Image image = page.raster();
     EXPECT_EQ(drawn.x0, measured.x0);
     EXPECT_EQ(drawn.y1, measured.y1);
     EXPECT_EQ(drawn.width(), measured.width());
@@ -254,10 +259,13 @@ TEST(ChartText, TextChangesPixelsInsideItsBoxOnly) {
     // Vertical text: taller than wide.
     TextStyle vertical = style;
     vertical.vertical = true;
-    Image tall(60, 300, kWhite);
-    const PixelBox v = drawText(tall, "Gouraud 64", 10, 250, vertical);
+    Page tallPage(60, 300, CanvasKind::Raster);
+    const PixelBox v = drawText(tallPage, "Gouraud 64", 10, 250, vertical);
+    const Image tall = tallPage.raster();
     EXPECT_GT(v.height(), v.width());
     EXPECT_GT(countPixels(tall, v, dark), 100);
+    const PixelBox vGrown{v.x0 - 2, v.y0 - 2, v.x1 + 2, v.y1 + 2};
+    EXPECT_EQ(countPixels(tall, {0, 0, tall.width(), tall.height()}, dark), countPixels(tall, vGrown, dark));
 }
 
 TEST(ChartText, TitleAndAxisLabelsDraw) {
@@ -456,18 +464,78 @@ TEST(ChartDegenerate, ValuesALogAxisCannotShowAreLeftOutAndNoted) {
     EXPECT_NO_THROW(drawChart(axes, invalid));
 }
 
+// What shadelab guards before cairo sees it: coordinates that are not finite, or so far off
+// that cairo's fixed-point numbers would overflow, draw nothing and leave the page usable.
 TEST(ChartDegenerate, PrimitivesFarOffOrNotFiniteDrawNothing) {
-    Image image(50, 40, kWhite);
-    const Image before = image;
-    drawLine(image, -1e300, 5, -1e299, 1e300, 2.0, {0, 0, 0, 255});
-    drawLine(image, std::nan(""), 5, 10, 10, 2.0, {0, 0, 0, 255});
-    drawMarker(image, 1e300, -1e300, 5, MarkerShape::Triangle, {0, 0, 0, 255}, kWhite);
-    drawMarker(image, INFINITY, 3, 5, MarkerShape::Circle, {0, 0, 0, 255}, std::nullopt);
-    EXPECT_EQ(image, before);
-    // A line across the image from far outside still draws where it crosses.
-    drawLine(image, -1e9, 20.5, 1e9, 20.5, 1.0, {0, 0, 0, 255});
+    const Image blank = Page(50, 40, CanvasKind::Raster).raster();
+    Page page(50, 40, CanvasKind::Raster);
+    drawLine(page, -1e300, 5, -1e299, 1e300, 2.0, {0, 0, 0, 255});
+    drawLine(page, std::nan(""), 5, 10, 10, 2.0, {0, 0, 0, 255});
+    drawMarker(page, 1e300, -1e300, 5, MarkerShape::Triangle, {0, 0, 0, 255}, kWhite);
+    drawMarker(page, INFINITY, 3, 5, MarkerShape::Circle, {0, 0, 0, 255}, std::nullopt);
+    EXPECT_EQ(page.raster(), blank);
+    // A line across the page from far outside still draws where it crosses.
+    Page crossed(50, 40, CanvasKind::Raster);
+    drawLine(crossed, -1e9, 20.5, 1e9, 20.5, 1.0, {0, 0, 0, 255});
+    const Image image = crossed.raster();
     EXPECT_EQ(image.at(25, 20), (Rgba8{0, 0, 0, 255}));
     EXPECT_EQ(image.at(25, 18), kWhite);
+}
+
+// cairo's SVG of a chart: the page in pixels, as the PNG; every series in it, found by its colour
+// (cairo writes text as glyph outlines, so names cannot be searched); the negative control: a
+// colour no series has is not there.
+std::string svgColour(Rgba8 c) {
+    const auto percent = [](std::uint8_t v) {
+        std::string text = fmt::format("{:.6f}", v / 2.55);
+        while (text.back() == '0') text.pop_back(); // cairo writes 44.705882%, 100%
+        if (text.back() == '.') text.pop_back();
+        return text + "%";
+    };
+    return fmt::format("rgb({},{},{})", percent(c.r), percent(c.g), percent(c.b));
+}
+
+TEST(ChartSvg, EverySeriesIsInTheDocumentAtThePagesSize) {
+    const std::vector<ChartSeries> data{series("flat", chartColor(0), {{1, 5, "8"}, {10, 3, "64"}}),
+                                        series("phong", chartColor(2), {{2, 4, "8"}, {20, 1, "64"}})};
+    ChartAxes axes;
+    axes.width = 900;
+    axes.height = 600;
+    const std::string svg = drawChartSvg(axes, data);
+    EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+    EXPECT_NE(svg.find(R"(width="900px" height="600px" viewBox="0 0 900 600")"), std::string::npos) << svg.substr(0, 300);
+    EXPECT_NE(svg.find(svgColour(chartColor(0))), std::string::npos) << svgColour(chartColor(0));
+    EXPECT_NE(svg.find(svgColour(chartColor(2))), std::string::npos) << svgColour(chartColor(2));
+    EXPECT_EQ(svg.find(svgColour(chartColor(5))), std::string::npos) << svgColour(chartColor(5));
+    EXPECT_NE(svg.find("</svg>"), std::string::npos);
+    // The same chart drawn again is the same document (bench --from redraws byte for byte).
+    EXPECT_EQ(drawChartSvg(axes, data), svg);
+}
+
+// The chart module (libshadelab-cairo.so) across its boundary: it loads from the build, says
+// which cairo it is, measures and draws in the font it is given, and a font it cannot read is an
+// error in words, not a crash.
+TEST(ChartModule, LoadsMeasuresDrawsAndRefusesAFontItCannotRead) {
+    CanvasLibrary& library = canvasLibrary();
+    EXPECT_EQ(library.version().rfind("1.", 0), 0u) << library.version();
+    CanvasTextExtents h, hh;
+    std::string error;
+    ASSERT_TRUE(library.textExtents("H", 20, kChartFontFile, h, error)) << error;
+    ASSERT_TRUE(library.textExtents("HH", 20, kChartFontFile, hh, error)) << error;
+    EXPECT_LT(h.yBegin, -10); // the capital rises above the baseline
+    EXPECT_GT(hh.xEnd - hh.xBegin, 1.8 * (h.xEnd - h.xBegin));
+    EXPECT_FALSE(library.textExtents("H", 20, "/nonexistent/font.ttf", h, error));
+    EXPECT_NE(error.find("/nonexistent/font.ttf"), std::string::npos) << error;
+    EXPECT_EQ(library.create(40, 30, CanvasKind::Raster, "/nonexistent/font.ttf", error), nullptr);
+    EXPECT_EQ(library.create(0, 30, CanvasKind::Raster, kChartFontFile, error), nullptr);
+    // A red square on white, pixel for pixel where it was asked.
+    Page page(40, 30, CanvasKind::Raster);
+    fillBox(page, {10, 5, 20, 15}, {255, 0, 0, 255});
+    const Image image = page.raster();
+    EXPECT_EQ(image.at(10, 5), (Rgba8{255, 0, 0, 255}));
+    EXPECT_EQ(image.at(19, 14), (Rgba8{255, 0, 0, 255}));
+    EXPECT_EQ(image.at(20, 14), kWhite);
+    EXPECT_EQ(image.at(9, 5), kWhite);
 }
 
 TEST(ChartDegenerate, TooSmallACanvasIsAnError) {
