@@ -2,7 +2,8 @@
 # The Debian package on a machine that has never seen shadelab: a fresh Debian 12 root
 # (debootstrap --variant=minbase bookworm), `apt-get install ./shadelab_*.deb` from the Debian
 # mirror, then render on egl and on osmesa, compare (a textured model, a heat map: the image
-# module), bench --quick (its charts: the font), info, view --help and the man pages.
+# module), bench --quick (its charts: the font and the chart module), info, view --help and the
+# man pages.
 #
 # Slow (minutes: debootstrap once, then apt's downloads) and needs root and the network, so it
 # is label fresh-root, added only with -DSHADELAB_FRESH_ROOT_TESTS=ON (docs/install.md):
@@ -81,8 +82,8 @@ ok "compare (osmesa against cpu) of the textured plane, with a heat map"
 shadelab diff egl.png osmesa.png >diff.out; [ $? -le 1 ] || fail "diff egl.png osmesa.png: $(cat diff.out)"
 ok "diff"
 shadelab bench --quick --no-progress --out bench >bench.log 2>&1 || fail "bench --quick: $(tail -3 bench.log)"
-ls bench/*.png >/dev/null 2>&1 || fail "bench --quick wrote no chart"
-ok "bench --quick (charts: $(ls bench/*.png | wc -l) PNGs)"
+ls bench/pareto.png bench/pareto.svg >/dev/null 2>&1 || fail "bench --quick wrote no PNG and SVG chart: $(ls bench)"
+ok "bench --quick (the chart module: $(ls bench/*.png | wc -l) PNGs, $(ls bench/*.svg | wc -l) SVGs)"
 shadelab info >info.out 2>&1 || fail "info: $(cat info.out)"
 ok "info"
 shadelab view --help | grep -q '^Usage: shadelab view' || fail "view --help"
