@@ -149,8 +149,9 @@ add_library(shadelab_bench STATIC
 target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare shadelab_choice PRIVATE shadelab_warnings)
 add_dependencies(shadelab_bench shadelab_cairo)
 
-# The chart module, libshadelab-cairo.so: bench/canvas.h over cairo, opened by the first chart
-# (bench only), so no other command loads cairo, fontconfig, freetype and pixman.
+# The chart module, libshadelab-cairo.so: bench/canvas.h over cairo, opened by bench's first
+# chart (and by info, for cairo's version), so render and --help never load cairo, fontconfig,
+# freetype and pixman.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-svg freetype2)
 add_library(shadelab_cairo MODULE bench/cairo_module.cpp)
 target_include_directories(shadelab_cairo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -30,6 +30,17 @@ ChartPoint timeAgainstError(const BenchRow& row) {
 
 constexpr const char* kTimeAxis = "median frame time, ms (draw + glFinish); bars: first to third quartile";
 
+// The axes of a chart of frame time (log) against error (log).
+ChartAxes timeAgainstErrorAxes(std::string title) {
+    ChartAxes axes;
+    axes.title = std::move(title);
+    axes.xLabel = kTimeAxis;
+    axes.yLabel = "RMSE against the exact image, 8-bit steps";
+    axes.logX = true;
+    axes.logY = true;
+    return axes;
+}
+
 Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& config = results.config;
     std::vector<ChartSeries> series;
@@ -56,15 +67,10 @@ Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
                 curve.points.push_back(timeAgainstError(row));
         if (!curve.points.empty()) series.push_back(std::move(curve));
     }
-    ChartAxes axes;
-    axes.title = fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
-                             scene.name, render::toString(shownBackend(config)),
-                             toString(shownPrecision(config)), sizeText(referenceSize(config)));
-    axes.xLabel = kTimeAxis;
-    axes.yLabel = "RMSE against the exact image, 8-bit steps";
-    axes.logX = true;
-    axes.logY = true;
-    return {axes, std::move(series)};
+    return {timeAgainstErrorAxes(fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
+                                             scene.name, render::toString(shownBackend(config)),
+                                             toString(shownPrecision(config)), sizeText(referenceSize(config)))),
+            std::move(series)};
 }
 
 // Phong on every backend and precision measured, beside the Pareto chart's one (egl highp):
@@ -72,7 +78,6 @@ Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
 // tessellation. Phong: the mode whose per-fragment pow() mediump changes most.
 Chart backendsChart(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& config = results.config;
-    const Size size = referenceSize(config);
     std::vector<ChartSeries> series;
     for (render::BackendKind backend : config.backends)
         for (Precision precision : config.precisions) {
@@ -83,19 +88,13 @@ Chart backendsChart(const BenchResults& results, const BenchScene& scene) {
             for (const BenchRow& row : results.rows)
                 if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == ShadingMode::Phong &&
                     row.cell.backend == backend && row.cell.precision == precision &&
-                    row.cell.size.width == size.width && row.cell.size.height == size.height &&
-                    row.cell.interpolation == Interpolation::Perspective && row.cell.lights == shownLightCount(scene))
+                    isAtReferenceSize(config, row.cell) && row.cell.interpolation == Interpolation::Perspective && row.cell.lights == shownLightCount(scene))
                     curve.points.push_back(timeAgainstError(row));
             if (!curve.points.empty()) series.push_back(std::move(curve));
         }
-    ChartAxes axes;
-    axes.title = fmt::format("{}: Phong on every backend and precision ({}), labelled by tessellation", scene.name,
-                             sizeText(size));
-    axes.xLabel = kTimeAxis;
-    axes.yLabel = "RMSE against the exact image, 8-bit steps";
-    axes.logX = true;
-    axes.logY = true;
-    return {axes, std::move(series)};
+    return {timeAgainstErrorAxes(fmt::format("{}: Phong on every backend and precision ({}), labelled by tessellation",
+                                             scene.name, sizeText(referenceSize(config)))),
+            std::move(series)};
 }
 
 Chart perspectiveChart(const BenchResults& results, const BenchScene& scene) {

@@ -321,10 +321,14 @@ Size referenceSize(const BenchConfig& config) {
     return config.sizes.empty() ? Size{} : config.sizes[config.sizes.size() / 2];
 }
 
-bool isShown(const BenchConfig& config, const BenchCell& cell) {
+bool isAtReferenceSize(const BenchConfig& config, const BenchCell& cell) {
     const Size size = referenceSize(config);
+    return cell.size.width == size.width && cell.size.height == size.height;
+}
+
+bool isShown(const BenchConfig& config, const BenchCell& cell) {
     return cell.backend == shownBackend(config) && cell.precision == shownPrecision(config) &&
-           cell.size.width == size.width && cell.size.height == size.height;
+           isAtReferenceSize(config, cell);
 }
 
 int shownLightCount(const BenchScene& scene) {

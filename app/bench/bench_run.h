@@ -86,6 +86,7 @@ render::BackendKind shownBackend(const BenchConfig& config);
 Precision shownPrecision(const BenchConfig& config);
 Size referenceSize(const BenchConfig& config);
 bool isShown(const BenchConfig& config, const BenchCell& cell); // backend, precision and size
+bool isAtReferenceSize(const BenchConfig& config, const BenchCell& cell);
 // The light count the charts and readings of a scene use: its fewest (1 unless --lights).
 int shownLightCount(const BenchScene& scene);
 // Which cells keep their image: the shown cells of the first scene with perspective

@@ -1,8 +1,8 @@
 #pragma once
 // What only cairo does for shadelab: drawing the bench's charts and contact sheet, antialiased,
 // to a raster (a PNG) or to an SVG document, behind one interface that libshadelab-cairo.so
-// implements. The module is opened by the first chart (bench only): no other command loads
-// cairo, fontconfig, freetype and pixman. Plain types cross the boundary; errors come back as
+// implements. The module is opened by bench's first chart (and by info, for cairo's version):
+// render and --help never load cairo, fontconfig, freetype and pixman. Plain types cross the boundary; errors come back as
 // text (no exception crosses it), as in core/image_library.h.
 //
 // Coordinates are pixels of the page: x right, y down, (0, 0) the top-left corner.

@@ -407,13 +407,17 @@ void drawMarker(Page& page, double x, double y, double radius, MarkerShape shape
     if (!std::isfinite(x) || !std::isfinite(y) || !(radius > 0.0)) return;
     const double reach = 2.0 * radius + 4.0; // wholly off the page: nothing to draw
     if (x < -reach || y < -reach || x > page.width() + reach || y > page.height() + reach) return;
-    const double outlineWidth = outline ? 3.0 : 0.0; // 1.5 pixels outside the shape
+    // The rim: a 3-pixel stroke centred on the edge, whose inner half the fill then covers, so
+    // 1.5 pixels show outside the shape.
+    const Rgba8 rim = outline.value_or(fill);
+    const double rimWidth = outline ? 3.0 : 0.0;
     if (shape == MarkerShape::Circle) {
-        page.canvas().circle(x, y, radius + outlineWidth / 4, fill, outline.value_or(fill), outlineWidth);
+        if (outline) page.canvas().circle(x, y, radius, rim, rim, rimWidth);
         page.canvas().circle(x, y, radius, fill, fill, 0.0);
     } else {
-        page.canvas().polygon(markerPolygon(shape, x, y, radius), fill, outline.value_or(fill), outlineWidth);
-        page.canvas().polygon(markerPolygon(shape, x, y, radius), fill, fill, 0.0);
+        const std::vector<double> polygon = markerPolygon(shape, x, y, radius);
+        if (outline) page.canvas().polygon(polygon, rim, rim, rimWidth);
+        page.canvas().polygon(polygon, fill, fill, 0.0);
     }
 }
 
@@ -634,7 +638,7 @@ struct PlacedPoint {
 
 // Picks, for each point label, the spot around its marker that covers the fewest other
 // markers, labels and lines, staying inside the plot; prefers the upper right.
-void drawPointLabels(Page& image, const ChartLayout& layout,
+void drawPointLabels(Page& page, const ChartLayout& layout,
                      const std::vector<ChartSeries>& series, const std::vector<PlacedPoint>& points,
                      const std::vector<std::pair<PlacedPoint, PlacedPoint>>& segments,
                      const ChartFonts& f) {
@@ -694,7 +698,7 @@ void drawPointLabels(Page& image, const ChartLayout& layout,
             if (cost < bestCost) bestCost = cost, best = box;
         }
         // measureText(.., 0, 0) puts the box's corner at (0, 0) plus an offset: keep it.
-        drawText(image, text, best.x0 + 1 - size.x0, best.y0 + 1 - size.y0, style);
+        drawText(page, text, best.x0 + 1 - size.x0, best.y0 + 1 - size.y0, style);
         taken.push_back(best);
     }
 }
@@ -703,8 +707,7 @@ void drawPointLabels(Page& image, const ChartLayout& layout,
 
 namespace {
 
-void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeries>& series) {
-    const ChartLayout layout = layoutChart(axes, series);
+void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes, const std::vector<ChartSeries>& series) {
     const ChartFonts f = chartFonts(axes.width, axes.height);
     const double left = layout.plotLeft, right = layout.plotRight, top = layout.plotTop,
                  bottom = layout.plotBottom;
@@ -713,30 +716,30 @@ void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeri
 
     for (double v : layout.x.minorTicks) {
         const double px = crisp(layout.toPixel(v, layout.y.min)->first);
-        drawLine(image, px, top, px, bottom, 1.0, kMinorGridColor);
+        drawLine(page, px, top, px, bottom, 1.0, kMinorGridColor);
     }
     for (double v : layout.y.minorTicks) {
         const double py = crisp(layout.toPixel(layout.x.min, v)->second);
-        drawLine(image, left, py, right, py, 1.0, kMinorGridColor);
+        drawLine(page, left, py, right, py, 1.0, kMinorGridColor);
     }
     const TextStyle xTickStyle{.size = f.tick, .color = kTextColor, .alignX = TextAlign::Center};
     const TextStyle yTickStyle{
         .size = f.tick, .color = kTextColor, .alignX = TextAlign::End, .alignY = TextAlign::Center};
     for (std::size_t i = 0; i < layout.x.ticks.size(); ++i) {
         const double px = crisp(layout.toPixel(layout.x.ticks[i], layout.y.min)->first);
-        drawLine(image, px, top, px, bottom, 1.0, kGridColor);
-        drawLine(image, px, bottom, px, bottom + f.tickLength, 1.0, kFrameColor);
-        drawText(image, layout.x.tickLabels[i], static_cast<int>(px),
+        drawLine(page, px, top, px, bottom, 1.0, kGridColor);
+        drawLine(page, px, bottom, px, bottom + f.tickLength, 1.0, kFrameColor);
+        drawText(page, layout.x.tickLabels[i], static_cast<int>(px),
                  static_cast<int>(bottom) + f.tickLength + f.gap, xTickStyle);
     }
     for (std::size_t i = 0; i < layout.y.ticks.size(); ++i) {
         const double py = crisp(layout.toPixel(layout.x.min, layout.y.ticks[i])->second);
-        drawLine(image, left, py, right, py, 1.0, kGridColor);
-        drawLine(image, left - f.tickLength, py, left, py, 1.0, kFrameColor);
-        drawText(image, layout.y.tickLabels[i], static_cast<int>(left) - f.tickLength - f.gap,
+        drawLine(page, left, py, right, py, 1.0, kGridColor);
+        drawLine(page, left - f.tickLength, py, left, py, 1.0, kFrameColor);
+        drawText(page, layout.y.tickLabels[i], static_cast<int>(left) - f.tickLength - f.gap,
                  static_cast<int>(py), yTickStyle);
     }
-    outlineBox(image,
+    outlineBox(page,
                {static_cast<int>(left), static_cast<int>(top), static_cast<int>(right) + 1,
                 static_cast<int>(bottom) + 1},
                kFrameColor);
@@ -746,24 +749,24 @@ void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeri
     int below = static_cast<int>(bottom) + f.tickLength + f.gap + lineHeight(f.tick);
     if (!axes.xLabel.empty()) {
         below += f.gap * 2;
-        drawText(image, axes.xLabel, plotCentreX, below,
+        drawText(page, axes.xLabel, plotCentreX, below,
                  {.size = f.axisLabel, .color = kTextColor, .alignX = TextAlign::Center});
         below += lineHeight(f.axisLabel);
     }
     below += f.gap;
     for (const std::string& note : layout.notes) {
-        drawText(image, note, static_cast<int>(left), below, {.size = f.note, .color = kNoteColor});
+        drawText(page, note, static_cast<int>(left), below, {.size = f.note, .color = kNoteColor});
         below += lineHeight(f.note) + f.gap / 2;
     }
     if (!axes.yLabel.empty())
-        drawText(image, axes.yLabel, f.margin, static_cast<int>((top + bottom) / 2),
+        drawText(page, axes.yLabel, f.margin, static_cast<int>((top + bottom) / 2),
                  {.size = f.axisLabel,
                   .color = kTextColor,
                   .alignX = TextAlign::Start,
                   .alignY = TextAlign::Center,
                   .vertical = true});
     if (!axes.title.empty())
-        drawText(image, axes.title, plotCentreX, f.margin,
+        drawText(page, axes.title, plotCentreX, f.margin,
                  {.size = f.title, .color = kTextColor, .alignX = TextAlign::Center});
 
     // Series: all lines first, then all markers on top, then the labels around them.
@@ -781,7 +784,7 @@ void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeri
         }
     }
     for (const auto& [a, b] : segments)
-        drawLine(image, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color, series[a.series].dashes);
+        drawLine(page, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color, series[a.series].dashes);
     // Spreads: a bar with end caps through the marker, on the marker's own (spread) position.
     // The point labels avoid them as they avoid the lines.
     const double cap = f.markerRadius;
@@ -790,7 +793,7 @@ void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeri
         const ChartPoint& point = series[p.series].points[p.index];
         const Rgba8 color = darker(series[p.series].color, 0.85);
         const auto bar = [&](double x0, double y0, double x1, double y1) {
-            drawLine(image, x0, y0, x1, y1, f.lineWidth * 0.8, color);
+            drawLine(page, x0, y0, x1, y1, f.lineWidth * 0.8, color);
             obstacles.emplace_back(PlacedPoint{x0, y0, p.series, p.index}, PlacedPoint{x1, y1, p.series, p.index});
         };
         const auto data = layout.toPixel(point.x, point.y);
@@ -805,15 +808,15 @@ void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeri
         }
     }
     for (const PlacedPoint& p : points)
-        drawMarker(image, p.x, p.y, f.markerRadius, markerFor(p.series), series[p.series].color,
+        drawMarker(page, p.x, p.y, f.markerRadius, markerFor(p.series), series[p.series].color,
                    kWhite);
-    drawPointLabels(image, layout, series, points, obstacles, f);
+    drawPointLabels(page, layout, series, points, obstacles, f);
 
     // The legend, outside the plot on the right, so it never hides data.
     const Legend legend = measureLegend(series, f);
     if (!legend.entries.empty()) {
         const int x0 = static_cast<int>(right) + 2 * f.gap, y0 = static_cast<int>(top);
-        outlineBox(image, {x0, y0, x0 + legend.width, y0 + legend.height}, kGridColor);
+        outlineBox(page, {x0, y0, x0 + legend.width, y0 + legend.height}, kGridColor);
         for (std::size_t row = 0; row < legend.entries.size(); ++row) {
             const ChartSeries& s = series[legend.entries[row]];
             const int rowTop = y0 + legend.padding + static_cast<int>(row) * legend.rowHeight;
@@ -821,10 +824,10 @@ void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeri
             const double swatchLeft = x0 + legend.padding,
                          swatchRight = swatchLeft + legend.swatchWidth;
             if (s.connect)
-                drawLine(image, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color, s.dashes);
-            drawMarker(image, (swatchLeft + swatchRight) / 2, centreY, f.markerRadius,
+                drawLine(page, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color, s.dashes);
+            drawMarker(page, (swatchLeft + swatchRight) / 2, centreY, f.markerRadius,
                        markerFor(legend.entries[row]), s.color, kWhite);
-            drawText(image, s.name, static_cast<int>(swatchRight) + f.gap,
+            drawText(page, s.name, static_cast<int>(swatchRight) + f.gap,
                      static_cast<int>(std::lround(centreY)),
                      {.size = f.base, .color = kTextColor, .alignY = TextAlign::Center});
         }
@@ -834,16 +837,16 @@ void drawChartOn(Page& image, const ChartAxes& axes, const std::vector<ChartSeri
 } // namespace
 
 Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
-    layoutChart(axes, series); // its refusals (too small) before the page is made
+    const ChartLayout layout = layoutChart(axes, series); // its refusals (too small) before the page is made
     Page page(axes.width, axes.height, CanvasKind::Raster);
-    drawChartOn(page, axes, series);
+    drawChartOn(page, layout, axes, series);
     return page.raster();
 }
 
 std::string drawChartSvg(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
-    layoutChart(axes, series);
+    const ChartLayout layout = layoutChart(axes, series);
     Page page(axes.width, axes.height, CanvasKind::Svg);
-    drawChartOn(page, axes, series);
+    drawChartOn(page, layout, axes, series);
     return page.svg();
 }
 

@@ -166,7 +166,7 @@ struct BenchCommand {
     // --from: the charts and the report again from an earlier run's bench.json, nothing
     // measured. The contact sheet and the exact images need the renders, which the JSON does
     // not hold: they stay as they are.
-    int redraw() const {
+    int redraw(bench::ChartFormats formats) const {
         const std::pair<const char*, bool> measuring[] = {
             {"--quick", quick},           {"--scenes", bool(scenes)},   {"--modes", bool(modes)}, {"--budgets", bool(budgets)},
             {"--tessellations", bool(tessellations)}, {"--lights", bool(lights)}, {"--backends", bool(backends)},
@@ -188,7 +188,6 @@ struct BenchCommand {
         fs::path dir = outGiven ? fs::path(out) : fs::path(*from).parent_path();
         if (dir.empty()) dir = ".";
         prepareOut(dir.string());
-        const bench::ChartFormats formats = chartFormats();
         const bench::Figures figures = bench::drawFigures(results, formats);
         FileSet files; // the charts and the report land together or not at all
         for (const auto& [name, bytes] : figures.files) files.stage(dir / name, bytes);
@@ -207,7 +206,7 @@ struct BenchCommand {
         if (markdown && fs::path(*markdown).extension() != ".md")
             throw Error("--markdown {}: the report must be a .md file", *markdown);
         const bench::ChartFormats formats = chartFormats(); // refused before anything is read or run
-        if (from) return redraw();
+        if (from) return redraw(formats);
         const bench::BenchConfig c = config();
         // What can fail is tried before the long run: the output folder, every GPU backend.
         prepareOut(out);

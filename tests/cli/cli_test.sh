@@ -459,7 +459,8 @@ echo "$loaded" | grep -q '^libshadelab-oiio\.so$' && echo "$loaded" | grep -q '^
     || fail "render of a textured model did not load the image module"
 loaded=$(loaded_by compare --size 32x24)
 echo "$loaded" | grep -q '^libOpenImageIO' && pass || fail "compare did not load OpenImageIO"
-# The chart module is bench's alone (OpenImageIO itself brings libcairo to compare).
+# The chart module is for bench's charts (and info's versions), not compare (OpenImageIO itself
+# brings libcairo to compare).
 echo "$loaded" | grep -q '^libshadelab-cairo' && fail "compare loads the chart module" || pass
 if [[ $backends == *osmesa* ]]; then
     loaded=$(loaded_by render --backend osmesa -o "$work/startup.png" --size 32x24)

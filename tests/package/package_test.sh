@@ -75,7 +75,7 @@ check_package() {
     local deb=$1 problems=0
     problem() { echo "$deb: $*"; problems=$((problems + 1)); }
     dpkg-deb -c "$deb" | awk '{print $NF}' | sed 's|^\./|/|' >"$work/files" || problem "not a package"
-    dpkg-deb -f "$deb" >"$work/control" || problem "no control file"
+    dpkg-deb -f "$deb" >/dev/null || problem "no control file"
     field() { dpkg-deb -f "$deb" "$1" 2>/dev/null; }
     [ "$(field Package)" = shadelab ] || problem "Package is '$(field Package)'"
     [ "$(field Version)" = "$("$shadelab" --version | sed -n 's/^shadelab \([0-9.]*\).*/\1/p')" ] \

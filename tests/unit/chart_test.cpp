@@ -356,7 +356,7 @@ TEST(ChartLayoutTest, SpreadsAreInTheRangeAndDrawnAsBars) {
     const Image plain = drawChart(axes, {series("phong", chartColor(1), {{10, 5, ""}, {20, 8, ""}})});
     const ChartLayout plainLayout = layoutChart(axes, {series("phong", chartColor(1), {{10, 5, ""}, {20, 8, ""}})});
     const auto plainLow = *plainLayout.toPixel(12, 5);
-    EXPECT_FALSE(isBar(pixelAt(plain, {plainLow.first, plainLow.second - 0.0}))) << "a bar without a spread";
+    EXPECT_FALSE(isBar(pixelAt(plain, plainLow))) << "a bar without a spread";
 }
 
 TEST(ChartLayoutTest, TickLabelsDoNotOverlapOnANarrowChart) {
