@@ -1,7 +1,7 @@
 # shadelab's code, a library per part (docs/DESIGN.md, "Architecture"), each linking only the
 # parts below it; tests/unit/layers_test.cpp holds the #includes to the same order:
 #
-#   core <- scene <- shading <- {gpu, ref, compare} <- {exact, choice} <- render <- {viewer, bench} <- cli
+#   core <- scene <- shading <- {gpu, ref, compare} <- {exact, choice} <- render <- {viewer, bench, suite} <- cli
 #
 # (compare needs only core; exact uses ref's colour output and texture sampling.)
 
@@ -23,6 +23,7 @@ add_library(shadelab_core STATIC
     core/atomic_write.cpp
     core/suggest.cpp
     core/process_info.cpp
+    core/csv.cpp
     ${build_info_source})
 add_dependencies(shadelab_core shadelab_build_info_source shadelab_oiio)
 target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -159,6 +160,18 @@ target_link_libraries(shadelab_cairo PRIVATE PkgConfig::CAIRO shadelab_warnings)
 set_target_properties(shadelab_cairo PROPERTIES OUTPUT_NAME shadelab-cairo
                       LIBRARY_OUTPUT_DIRECTORY ${SHADELAB_MODULE_OUTPUT_DIR})
 
+# --- suite: pixel-diff runs over a model corpus in long-lived workers (docs/suite.md) -------------
+add_library(shadelab_suite STATIC
+    suite/suite_case.cpp
+    suite/suite_file.cpp
+    suite/expectations.cpp
+    suite/results.cpp
+    suite/case_runner.cpp
+    suite/worker_pool.cpp
+    suite/suite_run.cpp)
+target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE tomlplusplus::tomlplusplus
+                      shadelab_warnings)
+
 # --- cli: the shadelab command and its subcommands ------------------------------------------------
 add_library(shadelab_cli STATIC
     cli/usage.cpp
@@ -173,8 +186,9 @@ add_library(shadelab_cli STATIC
     cli/diff_command.cpp
     cli/view_command.cpp
     cli/bench_command.cpp
+    cli/suite_command.cpp
     cli/info_command.cpp)
-target_link_libraries(shadelab_cli PUBLIC shadelab_bench shadelab_viewer shadelab_choice CLI11::CLI11 PRIVATE shadelab_warnings)
+target_link_libraries(shadelab_cli PUBLIC shadelab_bench shadelab_viewer shadelab_choice shadelab_suite CLI11::CLI11 PRIVATE shadelab_warnings)
 # info prints the version of tinygltf (header-only: the headers' version is the one in use).
 set_source_files_properties(cli/info_command.cpp PROPERTIES
     COMPILE_DEFINITIONS SHADELAB_TINYGLTF_VERSION="${TinyGLTF_VERSION}")

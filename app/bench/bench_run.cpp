@@ -268,17 +268,6 @@ private:
 
 } // namespace
 
-std::string machineDescription() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line, model = "unknown CPU";
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) {
-            model = line.substr(line.find(':') + 2);
-            break;
-        }
-    return fmt::format("{} ({} hardware threads)", model, std::thread::hardware_concurrency());
-}
-
 double quantile(std::vector<double> values, double q) {
     if (values.empty()) return 0.0;
     std::sort(values.begin(), values.end());
@@ -348,12 +337,7 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
     const auto start = Clock::now();
     BenchResults results;
     results.config = config;
-    results.provenance = {.version = shadelabVersion(),
-                          .commit = shadelabCommit(),
-                          .date = utcTimestamp(std::chrono::system_clock::now()),
-                          .commandLine = thisCommandLine(),
-                          .machine = machineDescription(),
-                          .drivers = {}};
+    results.provenance = startProvenance();
     const std::vector<BenchCell> cells = expandMatrix(config);
 
     int exactCount = 0;

@@ -10,6 +10,7 @@
 #include "bench/accuracy.h"
 #include "bench/bench_matrix.h"
 #include "core/image.h"
+#include "core/process_info.h"
 
 namespace shadelab::bench {
 
@@ -59,15 +60,6 @@ struct ExactImage {
 
 // Where a result came from, so that a result file can be traced to what made it: written as
 // bench.json's "provenance" and as the last columns of every bench.csv row.
-struct Provenance {
-    std::string version;     // "0.1.0"
-    std::string commit;      // "20e6b2e1a2b3" (", modified"); "" outside a checkout
-    std::string date;        // when the run began, "2026-12-22T01:30:00Z"
-    std::string commandLine; // "build/shadelab bench --quick --out out/bench", as typed
-    std::string machine;     // machineDescription()
-    std::map<std::string, std::string> drivers; // "egl" -> "OpenGL ES 3.2 Mesa ..." (the GL strings)
-};
-
 struct BenchResults {
     BenchConfig config;
     std::vector<BenchRow> rows;
@@ -98,7 +90,6 @@ using ProgressCallback = std::function<void(int done, int total, const std::stri
 BenchResults runBench(const BenchConfig& config, const ProgressCallback& progress = {});
 
 // "CPU model (N hardware threads)" of this machine.
-std::string machineDescription();
 
 // Quantiles of unsorted values by linear interpolation (q in 0..1); 0 for none.
 double quantile(std::vector<double> values, double q);

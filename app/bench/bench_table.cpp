@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace shadelab::bench {
@@ -186,13 +187,6 @@ const std::vector<Column>& benchColumns() {
 
 namespace {
 
-// RFC 4180: a field with a comma, a quote or a line break is quoted, its quotes doubled.
-std::string csvField(const std::string& s) {
-    if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-    std::string quoted = "\"";
-    for (char ch : s) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    return quoted + '"';
-}
 
 // The provenance columns, last in every row: the same in each row but the driver, so that rows
 // of different runs pasted into one file still say where each came from.

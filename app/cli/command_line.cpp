@@ -44,7 +44,8 @@ std::vector<Command> addCommandLine(CLI::App& app) {
     applyConventions(app);
     app.require_subcommand(1);
     return {addRenderCommand(app), addCompareCommand(app), addDiffCommand(app), addViewCommand(app),
-            addBenchCommand(app),  addInfoCommand(app),    addHelpCommand(app), addCompletionCommand(app)};
+            addBenchCommand(app),  addSuiteCommand(app),   addInfoCommand(app), addHelpCommand(app),
+            addCompletionCommand(app)};
 }
 
 } // namespace shadelab::cli

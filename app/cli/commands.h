@@ -20,5 +20,6 @@ Command addCompareCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app); // the interactive window (app/viewer/)
 Command addBenchCommand(CLI::App& app); // the speed-for-accuracy matrix (app/bench/)
 Command addInfoCommand(CLI::App& app);  // the backends, their drivers, the libraries
+Command addSuiteCommand(CLI::App& app); // pixel-diff runs over a corpus (app/suite/)
 
 } // namespace shadelab::cli

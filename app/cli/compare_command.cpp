@@ -16,17 +16,6 @@
 namespace shadelab::cli {
 namespace {
 
-// The agreement shadelab expects between llvmpipe and its reference (docs/agreement.md):
-// at most 0.05% of pixels more than one 8-bit step apart.
-CompareThresholds defaultThresholds() {
-    CompareThresholds t;
-    t.fail = 1.5 / 255.0;
-    t.failPercent = 0.05;
-    t.warn = 0.5 / 255.0;
-    t.warnPercent = 1.0;
-    return t;
-}
-
 struct CompareCommand {
     RenderOptions options;
     std::string mode = "phong";
@@ -152,7 +141,7 @@ Command addCompareCommand(CLI::App& app) {
                     "also write both images, as SAVE-MODE-BACKEND.png (SAVE ends in .png)")
         ->type_name("FILE");
     addAutoOptions(*sub, command->autoOptions);
-    addCompareOptions(*sub, command->compare, defaultThresholds());
+    addCompareOptions(*sub, command->compare, rendererAgreementThresholds());
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }
 

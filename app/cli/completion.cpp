@@ -77,11 +77,23 @@ std::string joined(const std::vector<std::string>& words, const std::string& sep
     return text;
 }
 
+// A command of a command ("suite run") is named with its parent's name in front.
+bool isNested(const CommandSpec& command) { return command.name.find(' ') != std::string::npos; }
+
+// shadelab's own commands (not "suite run").
 std::vector<std::string> commandNames(const std::vector<CommandSpec>& commands) {
     std::vector<std::string> names;
     for (const CommandSpec& command : commands)
-        if (!command.name.empty()) names.push_back(command.name);
+        if (!command.name.empty() && !isNested(command)) names.push_back(command.name);
     return names;
+}
+
+// The commands of `parent` ("run", "list" of "suite").
+std::vector<const CommandSpec*> childrenOf(const std::string& parent, const std::vector<CommandSpec>& commands) {
+    std::vector<const CommandSpec*> children;
+    for (const CommandSpec& command : commands)
+        if (command.name.starts_with(parent + " ")) children.push_back(&command);
+    return children;
 }
 
 std::vector<std::string> optionNames(const CommandSpec& command) {
@@ -106,10 +118,15 @@ std::string bashValues(ValueKind kind, const std::vector<std::string>& choices,
     return ":"; // a number, a size, a vector: the user types it
 }
 
+// A command's name as a case pattern: "suite run" quoted, for its space.
+std::string bashWord(const std::string& command) {
+    return command.find(' ') == std::string::npos ? command : "\"" + command + "\"";
+}
+
 // "-o|--output" as a case pattern, each name prefixed by "COMMAND:".
 std::string bashPattern(const std::string& command, const std::vector<std::string>& names) {
     std::string pattern;
-    for (const std::string& name : names) pattern += (pattern.empty() ? "" : "|") + command + ":" + name;
+    for (const std::string& name : names) pattern += (pattern.empty() ? "" : "|") + bashWord(command) + ":" + name;
     return pattern;
 }
 
@@ -158,12 +175,27 @@ std::string zshOptionSpec(const OptionSpec& option, const std::vector<CommandSpe
 
 std::vector<CommandSpec> describeCommandLine(const CLI::App& app) {
     std::vector<CommandSpec> commands{describeCommand(app, "")};
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    // CLI11 hides a command whose group is empty (suite worker, started by suite run only).
+    const auto visible = [](const CLI::App* sub) { return !sub->get_group().empty(); };
+    for (const CLI::App* sub : app.get_subcommands(visible)) {
         commands.push_back(describeCommand(*sub, sub->get_name()));
+        const std::vector<const CLI::App*> children = sub->get_subcommands(visible);
+        if (children.empty()) continue;
+        OptionSpec which{.names = {"COMMAND"}, .description = "a " + sub->get_name() + " command", .value = ValueKind::Choice, .choices = {}};
+        for (const CLI::App* child : children) which.choices.push_back(child->get_name());
+        commands.back().positionals.insert(commands.back().positionals.begin(), which);
+        for (const CLI::App* child : children) commands.push_back(describeCommand(*child, sub->get_name() + " " + child->get_name()));
+    }
     return commands;
 }
 
 std::string bashCompletion(const std::vector<CommandSpec>& commands) {
+    std::vector<std::string> parents;
+    for (const CommandSpec& command : commands)
+        if (!command.name.empty() && !isNested(command) && !childrenOf(command.name, commands).empty())
+            parents.push_back(command.name);
+    // No parent: a pattern that matches no command word.
+    const std::string nestingPattern = parents.empty() ? "\"\"" : joined(parents, "|");
     std::string script = "# bash completion for shadelab, written by `shadelab completion bash` from its own command line\n"
                          "# (" + versionLine() + ").\n\n"
                          "_shadelab_paths() { # $1: -f (files) or -d (folders); $2: the word so far\n"
@@ -179,10 +211,18 @@ std::string bashCompletion(const std::vector<CommandSpec>& commands) {
                          "    elif [[ $prev == = && $COMP_CWORD -ge 2 ]]; then\n"
                          "        prev=${COMP_WORDS[COMP_CWORD-2]}\n"
                          "    fi\n"
-                         "    # The command: the first word that is not one of shadelab's own flags.\n"
+                         "    # The command: the first word that is not one of shadelab's own flags; a command\n"
+                         "    # that has commands of its own (suite) takes the next such word too (\"suite run\").\n"
                          "    for ((i = 1; i < COMP_CWORD; i++)); do\n"
                          "        [[ ${COMP_WORDS[i]} == -* ]] && continue\n"
-                         "        command=${COMP_WORDS[i]}\n"
+                         "        if [[ -z $command ]]; then\n"
+                         "            command=${COMP_WORDS[i]}\n"
+                         "            case $command in\n"
+                         "                " + nestingPattern + ") continue ;;\n"
+                         "            esac\n"
+                         "        else\n"
+                         "            command=\"$command ${COMP_WORDS[i]}\"\n"
+                         "        fi\n"
                          "        break\n"
                          "    done\n"
                          "    # The value of the option before the word.\n"
@@ -211,7 +251,7 @@ std::string bashCompletion(const std::vector<CommandSpec>& commands) {
     for (const CommandSpec& command : commands) {
         if (command.name.empty() || command.positionals.empty()) continue;
         const OptionSpec& first = command.positionals.front();
-        script += "        " + command.name + ") " + bashValues(first.value, first.choices, commands) + " ;;\n";
+        script += "        " + bashWord(command.name) + ") " + bashValues(first.value, first.choices, commands) + " ;;\n";
     }
     script += "    esac\n"
               "}\n\n"
@@ -235,7 +275,7 @@ std::string zshCompletion(const std::vector<CommandSpec>& commands) {
               "    command)\n"
               "        local -a commands=(\n";
     for (const CommandSpec& command : commands)
-        if (!command.name.empty())
+        if (!command.name.empty() && !isNested(command))
             script += "            '" + command.name + ":" + zshQuoted(command.description) + "'\n";
     script += "        )\n"
               "        _describe -t commands 'shadelab command' commands && ret=0\n"
@@ -243,17 +283,43 @@ std::string zshCompletion(const std::vector<CommandSpec>& commands) {
               "    argument)\n"
               "        curcontext=${curcontext%:*:*}:shadelab-$words[1]:\n"
               "        case $words[1] in\n";
-    for (const CommandSpec& command : commands) {
-        if (command.name.empty()) continue;
-        script += "        " + command.name + ")\n"
-                  "            _arguments \\\n";
+    // One command's _arguments, its lines indented by `indent`.
+    const auto arguments = [&](const CommandSpec& command, const std::string& indent) {
+        std::string text = indent + "_arguments \\\n";
         for (const OptionSpec& option : command.options)
-            script += "                " + zshOptionSpec(option, commands) + " \\\n";
+            text += indent + "    " + zshOptionSpec(option, commands) + " \\\n";
         int index = 1;
         for (const OptionSpec& positional : command.positionals)
-            script += "                '" + std::to_string(index++) + ":" + zshQuoted(positional.names.front()) + ":" +
-                      zshQuoted(zshAction(positional.value, positional.choices, commands)) + "' \\\n";
-        script += "                && ret=0\n"
+            text += indent + "    '" + std::to_string(index++) + ":" + zshQuoted(positional.names.front()) + ":" +
+                    zshQuoted(zshAction(positional.value, positional.choices, commands)) + "' \\\n";
+        return text + indent + "    && ret=0\n";
+    };
+    for (const CommandSpec& command : commands) {
+        if (command.name.empty() || isNested(command)) continue;
+        script += "        " + command.name + ")\n";
+        const std::vector<const CommandSpec*> children = childrenOf(command.name, commands);
+        if (children.empty()) {
+            script += arguments(command, "            ") + "            ;;\n";
+            continue;
+        }
+        // suite run ...: the command's command first, then its own arguments.
+        script += "            if (( CURRENT == 2 )); then\n"
+                  "                local -a subcommands=(\n";
+        for (const CommandSpec* child : children)
+            script += "                    '" + child->name.substr(command.name.size() + 1) + ":" + zshQuoted(child->description) + "'\n";
+        script += "                )\n"
+                  "                _describe -t commands '" + command.name + " command' subcommands && ret=0\n"
+                  "            else\n"
+                  "                case $words[2] in\n";
+        for (const CommandSpec* child : children) {
+            script += "                " + child->name.substr(command.name.size() + 1) + ")\n"
+                      "                    shift words\n"
+                      "                    (( CURRENT-- ))\n"
+                      "                    curcontext=${curcontext%:*}-" + child->name.substr(command.name.size() + 1) + ":\n" +
+                      arguments(*child, "                    ") + "                    ;;\n";
+        }
+        script += "                esac\n"
+                  "            fi\n"
                   "            ;;\n";
     }
     script += "        esac\n"

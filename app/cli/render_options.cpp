@@ -86,6 +86,9 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, co
     command.add_option("--size", o.size, "image size WxH")->capture_default_str();
     command.add_option("--eye", o.eye, "camera position X,Y,Z (world); default: frames the scene");
     command.add_option("--target", o.target, "point looked at X,Y,Z; default: the scene's centre");
+    command.add_option("--view-direction", o.viewDirection,
+                       "without --eye, frame the scene from direction X,Y,Z (target to camera); "
+                       "default 0.35,0.45,1");
     command.add_option("--up", o.up, "up direction X,Y,Z; default 0,1,0");
     command.add_option("--fov", o.fov, "vertical field of view in degrees")->capture_default_str();
     command.add_option("--near", o.znear, "near plane distance; default: fits the scene");
@@ -140,6 +143,12 @@ RenderSettings toSettings(const RenderOptions& o) {
     }
     if (o.eye) s.eye = parseVec3("--eye", *o.eye);
     if (o.target) s.target = parseVec3("--target", *o.target);
+    if (o.viewDirection) {
+        if (o.eye) throw Error("--view-direction {}: give --eye or --view-direction, not both", *o.viewDirection);
+        s.viewDirection = parseVec3("--view-direction", *o.viewDirection);
+        if (glm::length(*s.viewDirection) == 0.0)
+            throw Error("--view-direction '{}': must not be zero", *o.viewDirection);
+    }
     if (o.up) {
         s.up = parseVec3("--up", *o.up);
         if (glm::length(s.up) == 0.0) throw Error("--up '{}': must not be zero", *o.up);

@@ -30,7 +30,7 @@ struct RenderOptions {
     std::string interpolation = "perspective";
     std::string depth = "24";   // --depth 24|float
     bool specularGuard = false; // --specular-guard
-    std::optional<std::string> eye, target, up, light, ambient, diffuse, specular, background;
+    std::optional<std::string> eye, target, viewDirection, up, light, ambient, diffuse, specular, background;
     double fov = 45.0;
     std::optional<double> znear, zfar;
     double shininess = 32.0;

@@ -26,6 +26,18 @@ struct CompareThresholds {
     double hardWarn = kInfinity;
 };
 
+// The agreement shadelab expects between llvmpipe and its reference (docs/agreement.md): at
+// most 0.05% of pixels more than one 8-bit step apart; a warning past 1% over half a step.
+// `compare`'s defaults and a suite's.
+inline CompareThresholds rendererAgreementThresholds() {
+    CompareThresholds t;
+    t.fail = 1.5 / 255.0;
+    t.failPercent = 0.05;
+    t.warn = 0.5 / 255.0;
+    t.warnPercent = 1.0;
+    return t;
+}
+
 enum class CompareVerdict { Pass, Warn, Fail };
 const char* toString(CompareVerdict verdict);
 

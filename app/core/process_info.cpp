@@ -4,8 +4,11 @@
 #include <ctime>
 #include <fstream>
 #include <iterator>
+#include <thread>
 
 #include <fmt/format.h>
+
+#include "core/build_info.h"
 
 namespace shadelab {
 namespace {
@@ -48,6 +51,26 @@ std::string utcTimestamp(std::chrono::system_clock::time_point time) {
     gmtime_r(&seconds, &utc);
     return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", utc.tm_year + 1900, utc.tm_mon + 1, utc.tm_mday,
                        utc.tm_hour, utc.tm_min, utc.tm_sec);
+}
+
+std::string machineDescription() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line, model = "unknown CPU";
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) {
+            model = line.substr(line.find(':') + 2);
+            break;
+        }
+    return fmt::format("{} ({} hardware threads)", model, std::thread::hardware_concurrency());
+}
+
+Provenance startProvenance() {
+    return {.version = shadelabVersion(),
+            .commit = shadelabCommit(),
+            .date = utcTimestamp(std::chrono::system_clock::now()),
+            .commandLine = thisCommandLine(),
+            .machine = machineDescription(),
+            .drivers = {}};
 }
 
 } // namespace shadelab

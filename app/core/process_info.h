@@ -2,6 +2,7 @@
 // What a result file records of the run that made it (bench.json's "provenance"): the command
 // line as typed, and when.
 #include <chrono>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,5 +16,21 @@ std::string shellCommandLine(const std::vector<std::string>& words); // the join
 
 // ISO 8601 in UTC to the second: "2026-12-22T01:30:00Z".
 std::string utcTimestamp(std::chrono::system_clock::time_point time);
+
+// "AMD EPYC (2 hardware threads)": /proc/cpuinfo's model name and the thread count.
+std::string machineDescription();
+
+// What a result file says of the run that wrote it: bench.json's "provenance" and the last
+// columns of bench.csv and a suite's results.csv.
+struct Provenance {
+    std::string version;     // "0.1.0"
+    std::string commit;      // "20e6b2e1a2b3" (", modified"); "" outside a checkout
+    std::string date;        // when the run began, "2026-12-22T01:30:00Z"
+    std::string commandLine; // "build/shadelab bench --quick --out out/bench", as typed
+    std::string machine;     // machineDescription()
+    std::map<std::string, std::string> drivers; // "egl" -> "OpenGL ES 3.2 Mesa ..." (the GL strings)
+};
+// This process's, beginning now; the drivers are the caller's to fill in.
+Provenance startProvenance();
 
 } // namespace shadelab

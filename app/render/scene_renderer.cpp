@@ -9,21 +9,25 @@ gpu::Backend gpuBackend(BackendKind kind) { return kind == BackendKind::Osmesa ?
 
 class GpuSceneRenderer final : public SceneRenderer {
 public:
-    // `owned` is null when `context` belongs to a GpuContexts.
-    GpuSceneRenderer(std::unique_ptr<gpu::Context> owned, gpu::Context& context, const Scene& scene)
-        : owned_(std::move(owned)), context_(context), renderer_(context_),
+    // `owned` is null when `context` belongs to a GpuContexts; `programsOf`, when not null,
+    // lends its program cache.
+    GpuSceneRenderer(std::unique_ptr<gpu::Context> owned, gpu::Context& context, const Scene& scene,
+                     const gpu::Renderer* programsOf = nullptr)
+        : owned_(std::move(owned)), context_(context),
+          renderer_(programsOf ? std::make_unique<gpu::Renderer>(context_, *programsOf)
+                               : std::make_unique<gpu::Renderer>(context_)),
           description_(std::string(context_.backendName()) + ": " + context_.description()) {
-        renderer_.setScene(scene);
+        renderer_->setScene(scene);
     }
     void makeCurrent() const override { context_.makeCurrent(); }
-    void draw(const Frame& frame) override { renderer_.drawOffscreen(frame, true); }
-    Image readBack(const Frame& frame) override { return renderer_.readOffscreen(frame); }
+    void draw(const Frame& frame) override { renderer_->drawOffscreen(frame, true); }
+    Image readBack(const Frame& frame) override { return renderer_->readOffscreen(frame); }
     std::string description() const override { return description_; }
 
 private:
     std::unique_ptr<gpu::Context> owned_;
     gpu::Context& context_;
-    gpu::Renderer renderer_;
+    std::unique_ptr<gpu::Renderer> renderer_;
     std::string description_;
 };
 
@@ -65,6 +69,16 @@ private:
 
 } // namespace
 
+GpuContexts::GpuContexts(bool sharePrograms) : sharePrograms_(sharePrograms) {}
+GpuContexts::~GpuContexts() { programs_.clear(); } // their GL objects need their contexts
+
+const gpu::Renderer* GpuContexts::programsOf(BackendKind kind) {
+    if (!sharePrograms_) return nullptr;
+    auto& renderer = programs_[kind];
+    if (!renderer) renderer = std::make_unique<gpu::Renderer>(get(kind));
+    return renderer.get();
+}
+
 gpu::Context& GpuContexts::get(BackendKind kind) {
     auto& context = contexts_[kind];
     if (!context) context = gpu::createHeadlessContext(gpuBackend(kind));
@@ -76,7 +90,7 @@ std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& 
     switch (kind) {
     case BackendKind::Egl:
     case BackendKind::Osmesa: {
-        if (shared) return std::make_unique<GpuSceneRenderer>(nullptr, shared->get(kind), scene);
+        if (shared) return std::make_unique<GpuSceneRenderer>(nullptr, shared->get(kind), scene, shared->programsOf(kind));
         auto owned = gpu::createHeadlessContext(gpuBackend(kind));
         gpu::Context& context = *owned;
         return std::make_unique<GpuSceneRenderer>(std::move(owned), context, scene);

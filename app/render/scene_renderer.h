@@ -15,6 +15,10 @@
 #include "scene/scene.h"
 #include "shading/frame.h"
 
+namespace shadelab::gpu {
+class Renderer;
+}
+
 namespace shadelab::render {
 
 class SceneRenderer {
@@ -44,11 +48,22 @@ struct BackendOptions {
 
 // GPU contexts to share between renderers (the bench makes a fresh renderer per first frame,
 // on the context it already has): one per GPU backend, started on first use.
+//
+// With `sharePrograms`, the renderers made on one context also share its compiled shader
+// programs, so a process drawing many scenes (a suite's worker) compiles each variant once;
+// the bench leaves it off, as its first frame is meant to include compiling.
 class GpuContexts {
 public:
+    explicit GpuContexts(bool sharePrograms = false);
+    ~GpuContexts();
     gpu::Context& get(BackendKind kind); // throws Error in one line if the backend cannot start
+    // The renderer whose program cache the context's renderers share; null without sharePrograms.
+    const gpu::Renderer* programsOf(BackendKind kind);
+
 private:
+    bool sharePrograms_;
     std::map<BackendKind, std::unique_ptr<gpu::Context>> contexts_;
+    std::map<BackendKind, std::unique_ptr<gpu::Renderer>> programs_; // before contexts_ goes
 };
 
 // The registry: a renderer of `kind` for `scene`, which must outlive it. A GPU renderer starts

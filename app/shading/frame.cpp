@@ -82,7 +82,7 @@ void resolveCamera(const Scene& scene, const RenderSettings& settings, Frame& fr
         const double fovX = 2.0 * std::atan(std::tan(fovY / 2.0) * aspect);
         // A 10% margin keeps the silhouette off the image border.
         const double distance = 1.1 * bounds.radius / std::sin(std::min(fovY, fovX) / 2.0);
-        eye = target + kFramingDirection * distance;
+        eye = target + glm::normalize(settings.viewDirection.value_or(kFramingDirection)) * distance;
     }
     if (glm::length(eye - target) == 0.0) throw Error("--eye and --target are the same point");
     if (glm::length(glm::cross(glm::normalize(target - eye), glm::normalize(settings.up))) < 1e-9)

@@ -41,6 +41,9 @@ struct RenderSettings {
     std::optional<int> camera;
     std::optional<dvec3> eye;
     std::optional<dvec3> target;
+    // Without an eye, the camera frames the scene from this direction (from the target towards
+    // the camera; shading/frame.cpp's default when unset).
+    std::optional<dvec3> viewDirection;
     dvec3 up{0.0, 1.0, 0.0};
     double fovYDegrees = 45.0;
     std::optional<double> znear;

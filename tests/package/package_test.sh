@@ -57,6 +57,13 @@ for command in "${commands[@]}"; do
     if [ -f "$page" ] && gzip -t "$page" && zcat "$page" | grep -q "^\.TH SHADELAB-${command^^} \"1\""; then pass
     else fail "no man page shadelab-$command(1) (or it does not name its command)"; fi
 done
+# A command's commands have pages of their own (git's git-submodule is one page; shadelab's
+# suite run and suite list are two), made from their own --help.
+for page in suite-run suite-list; do
+    [ -f "$root/share/man/man1/shadelab-$page.1.gz" ] && pass || fail "no man page shadelab-$page(1)"
+done
+zcat "$root/share/man/man1/shadelab-suite-run.1.gz" | grep -q -- 'update\\-goldens' && pass \
+    || fail "shadelab-suite-run(1) lacks suite run's --update-goldens"
 zcat "$root/share/man/man1/shadelab-render.1.gz" | grep -q -- 'output PNG' && pass \
     || fail "shadelab-render(1) lacks render's --output (not made from render --help?)"
 # bash: the script completes render's --mode and help's commands.
@@ -65,6 +72,8 @@ got=$(bash -c 'source "$1"; COMP_WORDS=(shadelab render --mode ""); COMP_CWORD=3
 [ "$got" = "flat gouraud phong all auto" ] && pass || fail "bash completion of render --mode gave '$got'"
 got=$(bash -c 'source "$1"; COMP_WORDS=(shadelab help re); COMP_CWORD=2; _shadelab; echo "${COMPREPLY[*]}"' _ "$completion")
 [ "$got" = "render" ] && pass || fail "bash completion of 'help re' gave '$got'"
+got=$(bash -c 'source "$1"; COMP_WORDS=(shadelab suite run x.toml --re); COMP_CWORD=4; _shadelab; echo "${COMPREPLY[*]}"' _ "$completion")
+[ "$got" = "--resume" ] && pass || fail "bash completion of 'suite run x.toml --re' gave '$got'"
 # zsh: the script parses (its completions are checked in tests/unit/completion_test.cpp).
 if zsh -n "$root/share/zsh/site-functions/_shadelab" 2>"$work/zsh.err"; then pass
 else fail "zsh -n _shadelab: $(head -2 "$work/zsh.err")"; fi
@@ -88,7 +97,7 @@ check_package() {
     # (OpenImageIO, cairo), and the ones declared by hand for what shadelab opens with dlopen.
     local depends
     depends=$(field Depends | tr ',' '\n' | sed 's/^ *//; s/ .*//')
-    for package in libc6 libegl1 libpng16-16 libopenimageio2.4 libcairo2 libosmesa6 libglfw3 libgles2 libgl1-mesa-dri fonts-dejavu-core; do
+    for package in libc6 libegl1 libpng16-16 libtomlplusplus3 libopenimageio2.4 libcairo2 libosmesa6 libglfw3 libgles2 libgl1-mesa-dri fonts-dejavu-core; do
         grep -qx "$package" <<<"$depends" || problem "Depends lacks $package"
     done
     local expected=(/usr/bin/shadelab /usr/lib/shadelab/libshadelab-oiio.so /usr/lib/shadelab/libshadelab-cairo.so
@@ -96,7 +105,7 @@ check_package() {
                     /usr/share/doc/shadelab/copyright /usr/share/doc/shadelab/README.md
                     /usr/share/doc/shadelab/docs/usage.md /usr/share/shadelab/assets/sphere.gltf
                     /usr/share/man/man1/shadelab.1.gz)
-    for command in "${commands[@]}"; do expected+=("/usr/share/man/man1/shadelab-$command.1.gz"); done
+    for command in "${commands[@]}" suite-run suite-list; do expected+=("/usr/share/man/man1/shadelab-$command.1.gz"); done
     for path in "${expected[@]}"; do grep -qx -- "$path" "$work/files" || problem "lacks $path"; done
     # Nothing of the build's own: one program, its two modules, no tests, benchmarks, static
     # libraries, headers or build paths, nothing outside shadelab's folders.

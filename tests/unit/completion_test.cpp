@@ -38,12 +38,23 @@ TEST(Completion, DescribesEveryCommandAndOptionOfTheCommandLine) {
     ASSERT_EQ(cli.specs.front().name, ""); // shadelab's own options first
     std::vector<std::string> names;
     for (const CommandSpec& c : cli.specs) names.push_back(c.name);
-    EXPECT_EQ(names, (std::vector<std::string>{"", "render", "compare", "diff", "view", "bench", "info", "help", "completion"}));
+    // A command's commands follow it, named with it ("suite run"); suite worker, which only
+    // suite run starts, is left out.
+    EXPECT_EQ(names, (std::vector<std::string>{"", "render", "compare", "diff", "view", "bench", "suite", "suite run",
+                                               "suite list", "info", "help", "completion"}));
     // Every option CLI11 knows, for every command, by every name.
-    for (const CLI::App* sub : cli.app.get_subcommands([](const CLI::App*) { return true; }))
-        for (const CLI::Option* option : sub->get_options([](const CLI::Option* o) { return o->nonpositional(); }))
-            for (const std::string& name : option->get_lnames())
-                EXPECT_NO_THROW(cli.option(sub->get_name(), "--" + name)) << sub->get_name() << " --" << name;
+    const auto check = [&](const CLI::App* command, const std::string& name) {
+        for (const CLI::Option* option : command->get_options([](const CLI::Option* o) { return o->nonpositional(); }))
+            for (const std::string& longName : option->get_lnames())
+                EXPECT_NO_THROW(cli.option(name, "--" + longName)) << name << " --" << longName;
+    };
+    for (const CLI::App* sub : cli.app.get_subcommands([](const CLI::App*) { return true; })) {
+        check(sub, sub->get_name());
+        for (const CLI::App* child : sub->get_subcommands([](const CLI::App* c) { return !c->get_group().empty(); }))
+            check(child, sub->get_name() + " " + child->get_name());
+    }
+    // suite's first word is one of its commands.
+    EXPECT_EQ(cli.command("suite").positionals.front().choices, (std::vector<std::string>{"run", "list"}));
 }
 
 TEST(Completion, CompletesEachValueByItsKind) {

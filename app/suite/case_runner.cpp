@@ -1,0 +1,226 @@
+#include "suite/case_runner.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "core/atomic_write.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/text.h"
+#include "ref/color_output.h"
+#include "scene/gltf_loader.h"
+#include "scene/procedural_scene.h"
+#include "shading/frame.h"
+
+namespace shadelab::suite {
+namespace {
+
+using nlohmann::json;
+
+json number(double value) { return std::isfinite(value) ? json(value) : json(value > 0 ? "inf" : "-inf"); }
+double numberFrom(const json& j) {
+    if (j.is_string()) return j.get<std::string>() == "inf" ? kInfinity : -kInfinity;
+    return j.get<double>();
+}
+
+json comparisonJson(const CompareResult& r) {
+    json j = {{"width", r.width},
+              {"height", r.height},
+              {"max_error", r.maxError},
+              {"max_x", r.maxX},
+              {"max_y", r.maxY},
+              {"mean_error", r.meanError},
+              {"rmse", r.rmse},
+              {"psnr", number(r.psnr)},
+              {"failing_pixels", r.failingPixels},
+              {"warning_pixels", r.warningPixels},
+              {"verdict", toString(r.verdict)}};
+    if (r.coveredOnlyInA) j["only_first"] = *r.coveredOnlyInA;
+    if (r.coveredOnlyInB) j["only_second"] = *r.coveredOnlyInB;
+    return j;
+}
+
+CompareResult comparisonFrom(const json& j) {
+    CompareResult r;
+    r.width = j.at("width").get<int>();
+    r.height = j.at("height").get<int>();
+    r.maxError = j.at("max_error").get<double>();
+    r.maxX = j.at("max_x").get<int>();
+    r.maxY = j.at("max_y").get<int>();
+    r.meanError = j.at("mean_error").get<double>();
+    r.rmse = j.at("rmse").get<double>();
+    r.psnr = numberFrom(j.at("psnr"));
+    r.failingPixels = j.at("failing_pixels").get<std::size_t>();
+    r.warningPixels = j.at("warning_pixels").get<std::size_t>();
+    const std::string verdict = j.at("verdict").get<std::string>();
+    r.verdict = verdict == toString(CompareVerdict::Fail)      ? CompareVerdict::Fail
+                : verdict == toString(CompareVerdict::Warn) ? CompareVerdict::Warn
+                                                               : CompareVerdict::Pass;
+    if (j.contains("only_first")) r.coveredOnlyInA = j["only_first"].get<std::size_t>();
+    if (j.contains("only_second")) r.coveredOnlyInB = j["only_second"].get<std::size_t>();
+    return r;
+}
+
+const char* statusOf(CompareVerdict verdict) {
+    return verdict == CompareVerdict::Fail ? "fail" : verdict == CompareVerdict::Warn ? "warn" : "pass";
+}
+
+// The test-only fault: "abort:CASE" or "sleep:CASE" from SHADELAB_SUITE_WORKER_FAULT.
+void injectFault(const std::string& name) {
+    const char* fault = std::getenv("SHADELAB_SUITE_WORKER_FAULT");
+    if (!fault) return;
+    const std::string text = fault;
+    if (text == "abort:" + name) std::abort();
+    if (text == "sleep:" + name) std::this_thread::sleep_for(std::chrono::hours(1));
+}
+
+void writeAll(int fd, const std::string& bytes) {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) throw Error("suite worker: the runner stopped listening");
+        done += static_cast<std::size_t>(n);
+    }
+}
+
+} // namespace
+
+json toJson(const CaseRequest& r) {
+    return {{"case", r.suiteCase}, {"heatmap", r.heatmap}, {"golden", r.golden}, {"update_golden", r.updateGolden}};
+}
+
+CaseRequest requestFrom(const json& j) {
+    try {
+        return {.suiteCase = j.at("case").get<SuiteCase>(),
+                .heatmap = j.at("heatmap").get<std::string>(),
+                .golden = j.at("golden").get<std::string>(),
+                .updateGolden = j.at("update_golden").get<bool>()};
+    } catch (const json::exception& e) {
+        throw Error("suite worker: a malformed request: {}", e.what());
+    }
+}
+
+json toJson(const CaseOutcome& o) {
+    json j = {{"name", o.name}, {"status", o.status}, {"detail", o.detail}, {"driver", o.driver}, {"seconds", o.seconds}};
+    if (o.comparison) j["comparison"] = comparisonJson(*o.comparison);
+    return j;
+}
+
+CaseOutcome outcomeFrom(const json& j) {
+    try {
+        CaseOutcome o;
+        o.name = j.at("name").get<std::string>();
+        o.status = j.at("status").get<std::string>();
+        o.detail = j.at("detail").get<std::string>();
+        o.driver = j.at("driver").get<std::string>();
+        o.seconds = j.at("seconds").get<double>();
+        if (j.contains("comparison")) o.comparison = comparisonFrom(j["comparison"]);
+        if (o.status != "pass" && o.status != "warn" && o.status != "fail")
+            throw Error("suite worker: an outcome of status '{}'", o.status);
+        return o;
+    } catch (const json::exception& e) {
+        throw Error("suite worker: a malformed outcome: {}", e.what());
+    }
+}
+
+CaseRunner::CaseRunner() = default;
+CaseRunner::~CaseRunner() {
+    renderers_.clear(); // before the contexts they draw on
+}
+
+const Scene& CaseRunner::sceneFor(const SuiteCase& c, std::string& warnings) {
+    const std::string key = c.procedural.empty() ? "file:" + c.path : "procedural:" + c.procedural;
+    if (key != sceneKey_ || !scene_) {
+        renderers_.clear();
+        scene_.reset();
+        sceneKey_.clear();
+        sceneWarnings_.clear();
+        if (c.procedural.empty()) {
+            LoadedScene loaded = loadGltf(c.path);
+            for (const std::string& warning : loaded.warnings)
+                sceneWarnings_ += (sceneWarnings_.empty() ? "" : "; ") + printable(warning);
+            scene_ = std::make_unique<Scene>(std::move(loaded.scene));
+        } else {
+            scene_ = std::make_unique<Scene>(proceduralScene(c.procedural));
+        }
+        sceneKey_ = key;
+    }
+    warnings = sceneWarnings_;
+    return *scene_;
+}
+
+render::SceneRenderer& CaseRunner::rendererFor(const std::string& backend, const Scene& scene) {
+    auto& renderer = renderers_[backend];
+    if (!renderer)
+        renderer = render::makeSceneRenderer(render::parseBackendName(backend, "backend"), scene, {}, &contexts_);
+    return *renderer;
+}
+
+CaseOutcome CaseRunner::run(const CaseRequest& request) {
+    const SuiteCase& c = request.suiteCase;
+    const auto start = std::chrono::steady_clock::now();
+    CaseOutcome outcome;
+    outcome.name = c.name;
+    try {
+        std::string warnings;
+        const Scene& scene = sceneFor(c, warnings);
+        const RenderSettings settings = c.settings();
+        const Frame frame = resolveFrame(scene, settings);
+        render::SceneRenderer& first = rendererFor(c.backend, scene);
+        outcome.driver = first.description();
+        const Image a = first.render(frame);
+        const Rgba8 background = ref::writeColor(settings.background);
+        if (c.againstGolden() && request.updateGolden) {
+            writePng(request.golden, a);
+            outcome.status = "pass";
+            outcome.detail = "golden written: " + request.golden;
+        } else {
+            Image b;
+            if (c.againstGolden()) {
+                if (!std::filesystem::exists(request.golden))
+                    throw Error("no golden {}: write it with suite run --update-goldens, and review it", request.golden);
+                b = readImage(request.golden);
+            } else {
+                b = rendererFor(c.against, scene).render(frame);
+            }
+            const CompareResult result = compareImages(a, b, c.thresholds, background);
+            outcome.status = statusOf(result.verdict);
+            if (result.verdict != CompareVerdict::Pass)
+                outcome.detail = fmt::format("max error {:.4g} / 255 at ({}, {}); {} pixels ({:.4g}%) over the fail threshold, {} over the warn threshold",
+                                             result.maxError, result.maxX, result.maxY, result.failingPixels,
+                                             result.failingPercent(), result.warningPixels);
+            if (result.verdict == CompareVerdict::Fail && !request.heatmap.empty())
+                writePng(request.heatmap, differenceHeatmap(a, b, background));
+            outcome.comparison = result;
+        }
+        if (!warnings.empty()) outcome.detail += (outcome.detail.empty() ? "" : "; ") + warnings;
+    } catch (const Error& e) {
+        outcome.status = "fail";
+        outcome.comparison.reset();
+        outcome.detail = e.what();
+    }
+    outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return outcome;
+}
+
+int runWorker(std::istream& in, int out) {
+    CaseRunner runner;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        const CaseRequest request = requestFrom(json::parse(line));
+        injectFault(request.suiteCase.name);
+        writeAll(out, toJson(runner.run(request)).dump() + '\n');
+    }
+    return 0;
+}
+
+} // namespace shadelab::suite

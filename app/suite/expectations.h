@@ -1,0 +1,45 @@
+#pragma once
+// What a run is told to expect, as Mesa CI's deqp-runner takes it:
+//   --baseline FILE  known failures: CSV lines "case,status" (a previous run's failures.csv
+//                    serves); a case failing with exactly that status is expected-fail, one
+//                    that passes is unexpected-pass.
+//   --skips FILE     regular expressions, one per line: matching cases are not run (skip).
+//   --flakes FILE    regular expressions: a matching case that fails is a flake, not a failure.
+// In the pattern files, blank lines and lines starting with '#' are ignored; a pattern matches
+// anywhere in the case name (ECMAScript syntax, as deqp-runner's Rust regexes search).
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <regex>
+#include <string>
+#include <vector>
+
+namespace shadelab::suite {
+
+struct Pattern {
+    std::regex regex;
+    std::string text;   // as written
+    std::string source; // "skips.txt:3"
+};
+
+struct Expectations {
+    std::map<std::string, std::string> baseline; // case -> the status it is known to end with
+    std::vector<Pattern> skips, flakes;
+
+    bool skipped(const std::string& name) const;
+    // The status to record for a case that ended `raw` (pass, warn, fail, crash, timeout).
+    std::string statusOf(const std::string& name, const std::string& raw) const;
+    std::string expected(const std::string& name) const; // the baseline's status, or ""
+};
+
+// Throws Error "FILE:LINE: what is wrong" for a line it cannot use.
+Expectations loadExpectations(const std::optional<std::filesystem::path>& baseline,
+                              const std::optional<std::filesystem::path>& skips,
+                              const std::optional<std::filesystem::path>& flakes);
+
+// The statuses a run records, and which of them fail it.
+inline constexpr const char* kStatuses[] = {"pass", "warn", "fail", "crash", "timeout", "skip",
+                                            "expected-fail", "unexpected-pass", "flake"};
+bool failsTheRun(const std::string& status); // fail, crash, timeout, unexpected-pass
+
+} // namespace shadelab::suite

@@ -1,0 +1,166 @@
+#include "suite/results.h"
+
+#include <charconv>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/files.h"
+#include "suite/expectations.h"
+
+namespace shadelab::suite {
+namespace {
+
+using nlohmann::json;
+
+const std::vector<std::string> kColumns{
+    "case",          "status",         "expected",    "pixels",      "max_error",   "mean_error",
+    "rmse",          "psnr",           "failing_pixels", "failing_percent", "warning_pixels", "only_first",
+    "only_second",   "duration_s",     "detail",      "heatmap",     "shadelab_version", "commit",
+    "date",          "command_line",   "machine",     "driver"};
+
+std::string number(double value) { return std::isinf(value) ? (value > 0 ? "inf" : "-inf") : fmt::format("{}", value); }
+double numberFrom(const std::string& text, const std::string& where) {
+    if (text == "inf") return kInfinity;
+    if (text == "-inf") return -kInfinity;
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || end != text.data() + text.size()) throw Error("{}: '{}' is not a number", where, text);
+    return value;
+}
+
+constexpr std::uintmax_t kMaxResultsBytes = 1u << 30;
+
+} // namespace
+
+std::string resultsHeader() { return csvLine(kColumns); }
+
+std::string resultLine(const ResultRow& row, const Provenance& p) {
+    std::vector<std::string> f{row.name, row.status, row.expected};
+    if (const auto& c = row.comparison) {
+        f.insert(f.end(), {std::to_string(c->pixelCount()), number(c->maxError), number(c->meanError), number(c->rmse),
+                           number(c->psnr), std::to_string(c->failingPixels), number(c->failingPercent()),
+                           std::to_string(c->warningPixels),
+                           c->coveredOnlyInA ? std::to_string(*c->coveredOnlyInA) : "",
+                           c->coveredOnlyInB ? std::to_string(*c->coveredOnlyInB) : ""});
+    } else {
+        f.insert(f.end(), 10, "");
+    }
+    f.insert(f.end(), {fmt::format("{:.3f}", row.seconds), row.detail, row.heatmap, p.version, p.commit, p.date,
+                       p.commandLine, p.machine, row.driver});
+    return csvLine(f);
+}
+
+ResultsFile readResults(const std::filesystem::path& file) {
+    const auto bytes = readRegularFile(file, kMaxResultsBytes, file.string());
+    const std::string text(bytes.begin(), bytes.end());
+    ResultsFile results;
+    const auto records = parseCsv(text, &results.completeBytes);
+    // A last record without its line break was cut short: it is not a result.
+    const std::size_t complete = !text.empty() && text.back() != '\n' ? records.size() - 1 : records.size();
+    if (complete == 0 || records[0] != kColumns)
+        throw Error("{}: not a suite's results file (its first line is not results.csv's header)", file.string());
+    for (std::size_t i = 1; i < complete; ++i) {
+        const std::vector<std::string>& r = records[i];
+        const std::string where = fmt::format("{}:{}", file.string(), i + 1);
+        if (r.size() != kColumns.size()) throw Error("{}: {} fields, not {}", where, r.size(), kColumns.size());
+        ResultRow row;
+        row.name = r[0];
+        row.status = r[1];
+        if (std::find(std::begin(kStatuses), std::end(kStatuses), row.status) == std::end(kStatuses))
+            throw Error("{}: '{}' is not a status", where, row.status);
+        row.expected = r[2];
+        if (!r[3].empty()) {
+            CompareResult c;
+            c.width = static_cast<int>(numberFrom(r[3], where));
+            c.height = 1;
+            c.maxError = numberFrom(r[4], where);
+            c.meanError = numberFrom(r[5], where);
+            c.rmse = numberFrom(r[6], where);
+            c.psnr = numberFrom(r[7], where);
+            c.failingPixels = static_cast<std::size_t>(numberFrom(r[8], where));
+            c.warningPixels = static_cast<std::size_t>(numberFrom(r[10], where));
+            if (!r[11].empty()) c.coveredOnlyInA = static_cast<std::size_t>(numberFrom(r[11], where));
+            if (!r[12].empty()) c.coveredOnlyInB = static_cast<std::size_t>(numberFrom(r[12], where));
+            row.comparison = c;
+        }
+        row.seconds = numberFrom(r[13], where);
+        row.detail = r[14];
+        row.heatmap = r[15];
+        results.provenance.push_back(
+            {.version = r[16], .commit = r[17], .date = r[18], .commandLine = r[19], .machine = r[20], .drivers = {}});
+        row.driver = r[21];
+        results.rows.push_back(std::move(row));
+    }
+    return results;
+}
+
+RunCounts countRows(const std::vector<ResultRow>& rows) {
+    RunCounts counts;
+    for (const ResultRow& row : rows) {
+        ++counts.byStatus[row.status];
+        ++counts.total;
+        if (failsTheRun(row.status)) ++counts.failing;
+    }
+    return counts;
+}
+
+std::string countsText(const RunCounts& counts) {
+    std::string text;
+    for (const char* status : kStatuses) {
+        const auto it = counts.byStatus.find(status);
+        if (it == counts.byStatus.end()) continue;
+        text += fmt::format("{}{} {}", text.empty() ? "" : ", ", it->second, status);
+    }
+    return text.empty() ? "nothing run" : text;
+}
+
+json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
+    const RunCounts counts = countRows(rows);
+    json failures = json::array();
+    for (const ResultRow& row : rows)
+        if (failsTheRun(row.status))
+            failures.push_back({{"case", row.name}, {"status", row.status}, {"expected", row.expected},
+                                {"max_error", row.comparison ? json(row.comparison->maxError) : json(nullptr)},
+                                {"detail", row.detail}, {"heatmap", row.heatmap}});
+    const Provenance& p = report.provenance;
+    return {{"suite", {{"name", report.suiteName}, {"file", report.suiteFile}, {"hash", report.suiteHash}, {"cases", report.cases}}},
+            {"complete", report.complete},
+            {"results", counts.total},
+            {"statuses", counts.byStatus},
+            {"failing", counts.failing},
+            {"seconds", report.seconds},
+            {"jobs", report.jobs},
+            {"failures", failures},
+            {"provenance",
+             {{"shadelab_version", p.version}, {"commit", p.commit}, {"date", p.date}, {"command_line", p.commandLine},
+              {"machine", p.machine}, {"drivers", p.drivers}}}};
+}
+
+std::string reportMarkdown(const RunReport& report, const std::vector<ResultRow>& rows) {
+    const RunCounts counts = countRows(rows);
+    const Provenance& p = report.provenance;
+    std::string md = fmt::format("# Suite {}: {}\n\n", report.suiteName, counts.failing == 0 ? "no unexpected result" : fmt::format("{} unexpected", counts.failing));
+    md += fmt::format("`{}` ran {} of {} cases ({}) in {:.1f} s with {} workers{}.\n\n", p.commandLine, counts.total,
+                      report.cases, countsText(counts), report.seconds, report.jobs,
+                      report.complete ? "" : "; it was stopped before the end (`--resume` continues)");
+    md += fmt::format("shadelab {} (commit {}), {}, on {}.\n\n", p.version, p.commit.empty() ? "unknown" : p.commit, p.date, p.machine);
+    for (const auto& [backend, driver] : p.drivers) md += fmt::format("- {}: {}\n", backend, driver);
+    md += fmt::format("\nSuite file `{}`, case list hash `{}`.\n", report.suiteFile, report.suiteHash);
+    if (counts.failing > 0) {
+        md += "\n| case | status | expected | max error | detail | heat map |\n|---|---|---|---|---|---|\n";
+        for (const ResultRow& row : rows) {
+            if (!failsTheRun(row.status)) continue;
+            std::string detail = row.detail;
+            for (std::size_t i = 0; (i = detail.find('|', i)) != std::string::npos; i += 2) detail.replace(i, 1, "\\|");
+            md += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", row.name, row.status, row.expected,
+                              row.comparison ? fmt::format("{} / 255", row.comparison->maxError) : "",
+                              detail, row.heatmap.empty() ? "" : fmt::format("[png]({})", row.heatmap));
+        }
+    }
+    return md;
+}
+
+} // namespace shadelab::suite

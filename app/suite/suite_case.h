@@ -1,0 +1,59 @@
+#pragma once
+// One case of a suite: a model drawn in one mode on one backend at one size from one camera,
+// compared with another backend or a stored golden. Its name, model/mode/backend/size/camera
+// ("teapot/phong/egl/96x72/default"), is stable: the same suite file expands to the same names
+// in the same order on every machine, so results, baselines and shards can refer to them.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "compare/image_compare.h"
+#include "core/math.h"
+#include "shading/settings.h"
+
+namespace shadelab::suite {
+
+// How a case places its camera: the framing camera (from the default direction, or from
+// `viewDirection`), an explicit lookAt, or the file's glTF camera N.
+struct CameraSpec {
+    std::string name = "default";
+    std::optional<int> gltfCamera;
+    std::optional<dvec3> eye, target, viewDirection, up;
+    std::optional<double> fovYDegrees;
+};
+
+inline constexpr const char* kAgainstGolden = "golden";
+
+struct SuiteCase {
+    std::string name;       // "teapot/phong/egl/96x72/default"
+    std::string model;      // the model's name in the suite ("teapot")
+    std::string file;       // the glTF file as the suite found it, relative to the suite's folder
+    std::string path;       // the same, absolute (not part of the hash: shards run elsewhere)
+    std::string procedural; // the --procedural spec; empty for a file
+    ShadingMode mode = ShadingMode::Phong;
+    std::string backend = "egl";
+    std::string against = "cpu"; // a backend name, or kAgainstGolden
+    int width = 96, height = 72;
+    CameraSpec camera;
+    CompareThresholds thresholds = rendererAgreementThresholds();
+
+    bool againstGolden() const { return against == kAgainstGolden; }
+    // The settings the case renders with (everything else at render's defaults).
+    RenderSettings settings() const;
+    // The same case as a `shadelab compare` command line (the words after the program name),
+    // for a person reproducing a result and for the shell-loop measurement; empty for a case
+    // against a golden, which no single command does.
+    std::vector<std::string> compareCommand() const;
+};
+
+void to_json(nlohmann::json& j, const SuiteCase& c);
+void from_json(const nlohmann::json& j, SuiteCase& c); // throws Error on a malformed case
+
+// A hash of the expanded list (every case's name and settings, in order): equal for two runs
+// of the same suite, different when any case differs. 16 hex digits.
+std::string caseListHash(const std::vector<SuiteCase>& cases);
+
+} // namespace shadelab::suite

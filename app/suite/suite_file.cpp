@@ -1,0 +1,384 @@
+#include "suite/suite_file.h"
+
+#include <glob.h>
+
+#include <algorithm>
+#include <charconv>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "core/error.h"
+#include "core/files.h"
+#include "core/image.h"
+#include "core/suggest.h"
+#include "render/backend.h"
+#include "scene/procedural_scene.h"
+
+namespace shadelab::suite {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr std::uintmax_t kMaxSuiteFileBytes = 16u << 20; // a suite is text a person writes
+
+// TOML's values as JSON's, so that one reader checks both formats.
+json toJson(const toml::node& node, const std::string& where) {
+    if (const toml::table* table = node.as_table()) {
+        json object = json::object();
+        for (auto&& [key, value] : *table) object[std::string(key.str())] = toJson(value, where + "." + std::string(key.str()));
+        return object;
+    }
+    if (const toml::array* array = node.as_array()) {
+        json list = json::array();
+        for (const toml::node& value : *array) list.push_back(toJson(value, where));
+        return list;
+    }
+    if (const auto* s = node.as_string()) return s->get();
+    if (const auto* i = node.as_integer()) return i->get();
+    if (const auto* f = node.as_floating_point()) return f->get();
+    if (const auto* b = node.as_boolean()) return b->get();
+    throw Error("{}: dates and times mean nothing in a suite", where);
+}
+
+json readDocument(const fs::path& file) {
+    const std::vector<std::uint8_t> bytes = readRegularFile(file, kMaxSuiteFileBytes, file.string());
+    const std::string text(bytes.begin(), bytes.end());
+    const std::string extension = file.extension().string();
+    if (extension == ".json") {
+        try {
+            return json::parse(text);
+        } catch (const json::parse_error& e) {
+            throw Error("{}: not JSON: {}", file.string(), e.what());
+        }
+    }
+    if (extension != ".toml")
+        throw Error("{}: a suite file is .toml or .json", file.string());
+    try {
+        return toJson(toml::parse(text, file.string()), "");
+    } catch (const toml::parse_error& e) {
+        throw Error("{}:{}:{}: {}", file.string(), e.source().begin.line, e.source().begin.column, e.description());
+    }
+}
+
+// Reads the suite document, each problem reported as "FILE: where: what".
+class Reader {
+public:
+    explicit Reader(const fs::path& file) : file_(file), folder_(file.parent_path()) {}
+
+    [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+        throw Error("{}: {}{}", file_.string(), where.empty() ? "" : where + ": ", what);
+    }
+
+    void onlyKeys(const json& object, const std::string& where, const std::vector<std::string>& known) const {
+        if (!object.is_object()) fail(where, "expected a table");
+        for (const auto& [key, value] : object.items())
+            if (std::find(known.begin(), known.end(), key) == known.end())
+                fail(where, fmt::format("unknown key '{}'{}", key, didYouMean(key, known)));
+    }
+
+    std::string string(const json& value, const std::string& where) const {
+        if (!value.is_string()) fail(where, "expected a string");
+        return value.get<std::string>();
+    }
+
+    std::vector<std::string> strings(const json& value, const std::string& where) const {
+        if (!value.is_array() || value.empty()) fail(where, "expected a list of one or more strings");
+        std::vector<std::string> list;
+        for (const json& item : value) {
+            const std::string text = string(item, where);
+            if (std::find(list.begin(), list.end(), text) != list.end()) fail(where, fmt::format("'{}' is listed twice", text));
+            list.push_back(text);
+        }
+        return list;
+    }
+
+    dvec3 vector3(const json& value, const std::string& where) const {
+        if (!value.is_array() || value.size() != 3 || !std::all_of(value.begin(), value.end(), [](const json& v) {
+                return v.is_number() && std::isfinite(v.get<double>());
+            }))
+            fail(where, "expected three finite numbers, [x, y, z]");
+        return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
+    }
+
+    double threshold(const json& value, const std::string& where) const {
+        if (value.is_string()) {
+            const std::string text = value.get<std::string>();
+            if (text == "inf") return kInfinity;
+            return parseThreshold(file_.string() + ": " + where, text);
+        }
+        if (!value.is_number() || !(value.get<double>() >= 0.0)) fail(where, "expected a number >= 0, 'N/255' or 'inf'");
+        return value.get<double>();
+    }
+
+    const fs::path& file() const { return file_; }
+    const fs::path& folder() const { return folder_; }
+
+private:
+    fs::path file_, folder_;
+};
+
+// What [defaults] or a model may set, the model's keys over the defaults'.
+struct CaseSettings {
+    std::vector<ShadingMode> modes{std::begin(kAllShadingModes), std::end(kAllShadingModes)};
+    std::vector<std::string> backends{"egl"};
+    std::string against = "cpu";
+    std::vector<std::pair<int, int>> sizes{{96, 72}};
+    std::vector<std::string> cameras{"default"};
+    CompareThresholds thresholds = rendererAgreementThresholds();
+};
+const std::vector<std::string> kSettingKeys{"modes", "backends", "against", "sizes", "cameras", "thresholds"};
+
+void applySettings(const Reader& r, const json& object, const std::string& where,
+                   const std::map<std::string, CameraSpec>& cameras, CaseSettings& s) {
+    if (object.contains("modes")) {
+        s.modes.clear();
+        for (const std::string& name : r.strings(object["modes"], where + ".modes")) {
+            const auto known = std::find_if(std::begin(kAllShadingModes), std::end(kAllShadingModes),
+                                            [&](ShadingMode m) { return name == toString(m); });
+            if (known == std::end(kAllShadingModes))
+                r.fail(where + ".modes", notOneOf(name, {"flat", "gouraud", "phong"}));
+            s.modes.push_back(*known);
+        }
+    }
+    if (object.contains("backends")) {
+        s.backends = r.strings(object["backends"], where + ".backends");
+        for (const std::string& name : s.backends) render::parseBackendName(name, r.file().string() + ": " + where + ".backends");
+    }
+    if (object.contains("against")) {
+        s.against = r.string(object["against"], where + ".against");
+        if (s.against != kAgainstGolden) {
+            std::vector<std::string> names = render::backendNames();
+            names.push_back(kAgainstGolden);
+            if (const std::string refusal = notOneOf(s.against, names); !refusal.empty()) r.fail(where + ".against", refusal);
+        }
+    }
+    if (object.contains("sizes")) {
+        s.sizes.clear();
+        for (const std::string& text : r.strings(object["sizes"], where + ".sizes")) {
+            const auto x = text.find('x');
+            int width = 0, height = 0;
+            const char* begin = text.data();
+            const char* end = begin + text.size();
+            const bool ok = x != std::string::npos && std::from_chars(begin, begin + x, width).ptr == begin + x &&
+                            std::from_chars(begin + x + 1, end, height).ptr == end && width > 0 && height > 0;
+            if (!ok) r.fail(where + ".sizes", fmt::format("'{}' is not WIDTHxHEIGHT, two positive integers", text));
+            checkImageSize(width, height, r.file().string() + ": " + where + ".sizes");
+            s.sizes.emplace_back(width, height);
+        }
+    }
+    if (object.contains("cameras")) {
+        s.cameras = r.strings(object["cameras"], where + ".cameras");
+        std::vector<std::string> known{"default"};
+        for (const auto& [name, camera] : cameras) known.push_back(name);
+        for (const std::string& name : s.cameras)
+            if (name != "default" && !cameras.contains(name))
+                r.fail(where + ".cameras", fmt::format("no camera '{}' in [cameras]{}", name, didYouMean(name, known)));
+    }
+    if (object.contains("thresholds")) {
+        const json& t = object["thresholds"];
+        const std::string at = where + ".thresholds";
+        r.onlyKeys(t, at, {"fail", "failpercent", "hardfail", "warn", "warnpercent", "hardwarn"});
+        if (t.contains("fail")) s.thresholds.fail = r.threshold(t["fail"], at + ".fail");
+        if (t.contains("failpercent")) s.thresholds.failPercent = r.threshold(t["failpercent"], at + ".failpercent");
+        if (t.contains("hardfail")) s.thresholds.hardFail = r.threshold(t["hardfail"], at + ".hardfail");
+        if (t.contains("warn")) s.thresholds.warn = r.threshold(t["warn"], at + ".warn");
+        if (t.contains("warnpercent")) s.thresholds.warnPercent = r.threshold(t["warnpercent"], at + ".warnpercent");
+        if (t.contains("hardwarn")) s.thresholds.hardWarn = r.threshold(t["hardwarn"], at + ".hardwarn");
+    }
+}
+
+CameraSpec readCamera(const Reader& r, const std::string& name, const json& object) {
+    const std::string where = "cameras." + name;
+    r.onlyKeys(object, where, {"eye", "target", "view_direction", "up", "fov", "gltf_camera"});
+    CameraSpec camera;
+    camera.name = name;
+    if (object.contains("gltf_camera")) {
+        if (!object["gltf_camera"].is_number_integer() || object["gltf_camera"].get<long long>() < 0 ||
+            object["gltf_camera"].get<long long>() > 1'000'000)
+            r.fail(where + ".gltf_camera", "expected a camera index, 0 or more");
+        if (object.size() > 1) r.fail(where, "gltf_camera takes the file's camera whole: give it alone");
+        camera.gltfCamera = object["gltf_camera"].get<int>();
+    }
+    if (object.contains("eye")) camera.eye = r.vector3(object["eye"], where + ".eye");
+    if (object.contains("target")) camera.target = r.vector3(object["target"], where + ".target");
+    if (object.contains("view_direction")) {
+        if (camera.eye) r.fail(where, "give eye or view_direction, not both");
+        camera.viewDirection = r.vector3(object["view_direction"], where + ".view_direction");
+        if (glm::length(*camera.viewDirection) == 0.0) r.fail(where + ".view_direction", "must not be zero");
+    }
+    if (object.contains("up")) {
+        camera.up = r.vector3(object["up"], where + ".up");
+        if (glm::length(*camera.up) == 0.0) r.fail(where + ".up", "must not be zero");
+    }
+    if (object.contains("fov")) {
+        const json& fov = object["fov"];
+        if (!fov.is_number() || !(fov.get<double>() > 0.0 && fov.get<double>() < 180.0))
+            r.fail(where + ".fov", "expected degrees between 0 and 180");
+        camera.fovYDegrees = fov.get<double>();
+    }
+    return camera;
+}
+
+// A name usable in a case name and as a file name: letters, digits and ._+-: kept, the rest '_'.
+std::string nameFrom(const std::string& text) {
+    std::string name;
+    for (char ch : text)
+        name += (std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("._+-:").find(ch) != std::string_view::npos) ? ch : '_';
+    if (name.empty() || name == "." || name == "..") name = "_" + name;
+    return name;
+}
+
+struct Model {
+    std::string name, file, path, procedural;
+    CaseSettings settings;
+    bool named = false; // the suite gave the name
+    std::string where;
+};
+
+std::vector<std::string> globFiles(const Reader& r, const std::string& pattern, const std::string& where) {
+    const fs::path full = fs::path(pattern).is_absolute() ? fs::path(pattern) : r.folder() / pattern;
+    glob_t found{};
+    const int status = ::glob(full.c_str(), GLOB_ERR, nullptr, &found);
+    std::vector<std::string> files;
+    if (status == 0)
+        for (std::size_t i = 0; i < found.gl_pathc; ++i) files.emplace_back(found.gl_pathv[i]);
+    ::globfree(&found);
+    if (status == GLOB_NOSPACE) throw std::bad_alloc();
+    if (files.empty()) r.fail(where, fmt::format("'{}' matches no file", pattern));
+    std::sort(files.begin(), files.end());
+    for (const std::string& file : files) requireRegularFile(file, r.file().string() + ": " + where + ": " + file);
+    return files;
+}
+
+} // namespace
+
+fs::path Suite::goldenFor(const SuiteCase& c) const { return goldens / (c.name + ".png"); }
+
+Suite expandSuite(const json& document, const fs::path& suiteFile) {
+    const fs::path file = fs::absolute(suiteFile).lexically_normal();
+    const Reader r(file);
+    r.onlyKeys(document, "", {"name", "goldens", "defaults", "cameras", "models"});
+    Suite suite;
+    suite.file = file;
+    suite.name = document.contains("name") ? r.string(document["name"], "name") : file.stem().string();
+    suite.goldens = (r.folder() / (document.contains("goldens") ? r.string(document["goldens"], "goldens") : "goldens"))
+                        .lexically_normal();
+
+    std::map<std::string, CameraSpec> cameras;
+    if (document.contains("cameras")) {
+        const json& table = document["cameras"];
+        if (!table.is_object()) r.fail("cameras", "expected a table of named cameras");
+        for (const auto& [name, camera] : table.items()) {
+            if (name == "default" || nameFrom(name) != name)
+                r.fail("cameras." + name, "a camera's name is letters, digits and ._+-:, and not 'default'");
+            cameras[name] = readCamera(r, name, camera);
+        }
+    }
+    CaseSettings defaults;
+    if (document.contains("defaults")) {
+        r.onlyKeys(document["defaults"], "defaults", kSettingKeys);
+        applySettings(r, document["defaults"], "defaults", cameras, defaults);
+    }
+
+    if (!document.contains("models") || !document["models"].is_array() || document["models"].empty())
+        r.fail("models", "expected one or more [[models]]");
+    std::vector<std::string> modelKeys{"path", "procedural", "name"};
+    modelKeys.insert(modelKeys.end(), kSettingKeys.begin(), kSettingKeys.end());
+    std::vector<Model> models;
+    for (std::size_t index = 0; index < document["models"].size(); ++index) {
+        const json& entry = document["models"][index];
+        const std::string where = fmt::format("models[{}]", index);
+        r.onlyKeys(entry, where, modelKeys);
+        CaseSettings settings = defaults;
+        applySettings(r, entry, where, cameras, settings);
+        const bool hasPath = entry.contains("path"), hasProcedural = entry.contains("procedural");
+        if (hasPath == hasProcedural) r.fail(where, "give a path or a procedural spec (one of them)");
+        std::optional<std::string> given;
+        if (entry.contains("name")) {
+            given = r.string(entry["name"], where + ".name");
+            if (nameFrom(*given) != *given) r.fail(where + ".name", fmt::format("'{}': a name is letters, digits and ._+-:", *given));
+        }
+        if (hasProcedural) {
+            const std::string spec = r.string(entry["procedural"], where + ".procedural");
+            try {
+                parseProceduralSpec(spec);
+            } catch (const Error& e) {
+                r.fail(where + ".procedural", e.what());
+            }
+            models.push_back({given.value_or(nameFrom(spec)), "", "", spec, settings, given.has_value(), where});
+            continue;
+        }
+        const std::string pattern = r.string(entry["path"], where + ".path");
+        const std::vector<std::string> files = globFiles(r, pattern, where + ".path");
+        if (given && files.size() > 1)
+            r.fail(where + ".name", fmt::format("'{}' matches {} files: one name cannot name them all", pattern, files.size()));
+        for (const std::string& found : files) {
+            const fs::path absolute = fs::path(found).lexically_normal();
+            const std::string relative = absolute.lexically_relative(r.folder()).string();
+            models.push_back({given.value_or(nameFrom(absolute.stem().string())), relative, absolute.string(), "",
+                              settings, given.has_value(), where});
+        }
+    }
+
+    // Files of one stem in different folders take their folders' names in front, as many as it
+    // takes to tell them apart: BoxTextured-glTF.BoxTextured, BoxTextured-glTF-Binary.BoxTextured.
+    for (int depth = 1; depth < 8; ++depth) {
+        std::map<std::string, int> uses;
+        for (const Model& m : models) ++uses[m.name];
+        bool clash = false;
+        for (Model& m : models) {
+            if (uses[m.name] < 2 || m.named || m.path.empty()) continue;
+            clash = true;
+            fs::path folder = fs::path(m.path).parent_path();
+            std::string name = nameFrom(fs::path(m.path).stem().string());
+            for (int d = 0; d < depth && !folder.filename().empty(); ++d, folder = folder.parent_path())
+                name = nameFrom(folder.filename().string()) + "." + name;
+            m.name = name;
+        }
+        if (!clash) break;
+    }
+    std::map<std::string, const Model*> byName;
+    for (const Model& m : models) {
+        const auto [it, fresh] = byName.emplace(m.name, &m);
+        if (!fresh)
+            r.fail(m.where, fmt::format("two models are named '{}' ({} and {}): give them a name", m.name,
+                                        it->second->file.empty() ? it->second->procedural : it->second->file,
+                                        m.file.empty() ? m.procedural : m.file));
+    }
+
+    for (const Model& m : models) {
+        for (const std::string& backend : m.settings.backends) {
+            if (backend == m.settings.against)
+                r.fail(m.where, fmt::format("backend {} is compared with itself: pick another `against`", backend));
+        }
+        for (ShadingMode mode : m.settings.modes)
+            for (const std::string& backend : m.settings.backends)
+                for (const auto& [width, height] : m.settings.sizes)
+                    for (const std::string& cameraName : m.settings.cameras) {
+                        SuiteCase c;
+                        c.model = m.name;
+                        c.file = m.file;
+                        c.path = m.path;
+                        c.procedural = m.procedural;
+                        c.mode = mode;
+                        c.backend = backend;
+                        c.against = m.settings.against;
+                        c.width = width;
+                        c.height = height;
+                        if (cameraName != "default") c.camera = cameras.at(cameraName);
+                        c.thresholds = m.settings.thresholds;
+                        c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backend, width, height, cameraName);
+                        suite.cases.push_back(std::move(c));
+                    }
+    }
+    suite.hash = caseListHash(suite.cases);
+    return suite;
+}
+
+Suite loadSuite(const fs::path& file) { return expandSuite(readDocument(file), file); }
+
+} // namespace shadelab::suite

@@ -1,0 +1,260 @@
+#include "suite/suite_run.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/atomic_write.h"
+#include "core/error.h"
+#include "core/process_info.h"
+#include "suite/expectations.h"
+#include "suite/results.h"
+#include "suite/suite_file.h"
+#include "suite/worker_pool.h"
+
+namespace shadelab::suite {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// The signal handler's pipe: a stop is a byte the worker pool's poll() sees.
+int stopPipe[2] = {-1, -1};
+volatile sig_atomic_t stopSignal = 0;
+
+void onStopSignal(int signal) {
+    stopSignal = signal;
+    const char byte = 1;
+    [[maybe_unused]] const ssize_t n = ::write(stopPipe[1], &byte, 1);
+}
+
+class StopSignals {
+public:
+    StopSignals() {
+        if (::pipe2(stopPipe, O_CLOEXEC | O_NONBLOCK) != 0) throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
+        struct sigaction action {};
+        action.sa_handler = onStopSignal;
+        sigemptyset(&action.sa_mask);
+        for (int i = 0; i < 3; ++i) ::sigaction(kSignals[i], &action, &previous_[i]);
+        struct sigaction ignore {};
+        ignore.sa_handler = SIG_IGN;
+        ::sigaction(SIGPIPE, &ignore, &previousPipe_); // a dead worker's pipe is an error to handle
+    }
+    ~StopSignals() {
+        for (int i = 0; i < 3; ++i) ::sigaction(kSignals[i], &previous_[i], nullptr);
+        ::sigaction(SIGPIPE, &previousPipe_, nullptr);
+        ::close(stopPipe[0]), ::close(stopPipe[1]);
+        stopPipe[0] = stopPipe[1] = -1;
+    }
+    int fd() const { return stopPipe[0]; }
+
+private:
+    static constexpr int kSignals[3] = {SIGTERM, SIGINT, SIGHUP};
+    struct sigaction previous_[3] {};
+    struct sigaction previousPipe_ {};
+};
+
+// A file the run appends a line to per case, each line flushed to the disk before the next
+// case is recorded: a stop at any moment leaves whole lines.
+class AppendFile {
+public:
+    AppendFile(const fs::path& path, bool truncateTo, std::size_t length) : path_(path) {
+        fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (truncateTo ? 0 : O_TRUNC), 0644);
+        if (fd_ < 0) throw Error("{}: cannot write: {}", path.string(), std::strerror(errno));
+        if (truncateTo && ::ftruncate(fd_, static_cast<off_t>(length)) != 0)
+            throw Error("{}: cannot cut its unfinished last line: {}", path.string(), std::strerror(errno));
+        if (::lseek(fd_, 0, SEEK_END) < 0) throw Error("{}: cannot seek: {}", path.string(), std::strerror(errno));
+    }
+    ~AppendFile() { ::close(fd_); }
+    AppendFile(const AppendFile&) = delete;
+    AppendFile& operator=(const AppendFile&) = delete;
+
+    void append(const std::string& line) {
+        std::size_t done = 0;
+        while (done < line.size()) {
+            const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) throw Error("{}: cannot write: {}", path_.string(), std::strerror(n < 0 ? errno : ENOSPC));
+            done += static_cast<std::size_t>(n);
+        }
+        if (::fdatasync(fd_) != 0) throw Error("{}: cannot flush to disk: {}", path_.string(), std::strerror(errno));
+    }
+
+private:
+    fs::path path_;
+    int fd_ = -1;
+};
+
+std::string driverBackend(const std::string& driver) { return driver.substr(0, driver.find(':')); }
+
+} // namespace
+
+int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
+    const auto start = std::chrono::steady_clock::now();
+    const Suite suite = loadSuite(options.suiteFile);
+    const Expectations expectations = loadExpectations(options.baseline, options.skips, options.flakes);
+    const fs::path dir = options.out;
+    const fs::path resultsPath = dir / "results.csv", failuresPath = dir / "failures.csv", runPath = dir / "run.json";
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw Error("--out {}: is not a folder", dir.string());
+
+    // What an earlier run of this folder recorded (--resume), in the suite's order.
+    std::map<std::string, std::size_t> indexOf;
+    for (std::size_t i = 0; i < suite.cases.size(); ++i) indexOf[suite.cases[i].name] = i;
+    std::vector<std::optional<std::pair<ResultRow, Provenance>>> recorded(suite.cases.size());
+    std::size_t keptBytes = 0;
+    const bool resuming = options.resume && fs::exists(resultsPath, ec);
+    if (!options.resume && fs::exists(resultsPath, ec))
+        throw Error("--out {}: holds the results of a run; --resume continues it, or pick another folder", dir.string());
+    if (resuming) {
+        const json run = [&] {
+            try {
+                std::ifstream in(runPath);
+                return json::parse(in);
+            } catch (const std::exception&) {
+                throw Error("--resume: {} is missing or unreadable: cannot tell which suite ran", runPath.string());
+            }
+        }();
+        if (!run.contains("hash") || run["hash"] != suite.hash)
+            throw Error("--resume: {} ran another suite (case list hash {}, this one's {})", dir.string(),
+                        run.value("hash", std::string("none")), suite.hash);
+        ResultsFile earlier = readResults(resultsPath);
+        keptBytes = earlier.completeBytes;
+        for (std::size_t i = 0; i < earlier.rows.size(); ++i) {
+            const auto it = indexOf.find(earlier.rows[i].name);
+            if (it == indexOf.end()) throw Error("--resume: {}: case {} is not in the suite", resultsPath.string(), earlier.rows[i].name);
+            if (!recorded[it->second]) recorded[it->second] = std::pair{earlier.rows[i], earlier.provenance[i]};
+        }
+    }
+    fs::create_directories(dir, ec);
+    if (ec) throw Error("--out {}: cannot make the folder: {}", dir.string(), ec.message());
+    writeFileAtomically(runPath, json{{"suite", suite.file.string()}, {"name", suite.name}, {"hash", suite.hash},
+                                      {"cases", suite.cases.size()}}.dump(2) + "\n");
+
+    Provenance provenance = startProvenance();
+    AppendFile results(resultsPath, resuming, keptBytes);
+    if (!resuming) results.append(resultsHeader());
+    AppendFile failures(failuresPath, false, 0); // rewritten: the kept rows' failures, then new ones
+    failures.append(resultsHeader());
+    for (const auto& entry : recorded)
+        if (entry && failsTheRun(entry->first.status)) failures.append(resultLine(entry->first, entry->second));
+
+    const auto record = [&](std::size_t index, ResultRow row) {
+        const std::string line = resultLine(row, provenance);
+        results.append(line);
+        if (failsTheRun(row.status)) {
+            failures.append(line);
+            err << fmt::format("suite: {} {}{}\n", row.status, row.name, row.detail.empty() ? "" : ": " + row.detail);
+        }
+        recorded[index] = std::pair{std::move(row), provenance};
+    };
+
+    std::vector<CaseRequest> requests;
+    std::vector<std::size_t> requestCase;
+    for (std::size_t i = 0; i < suite.cases.size(); ++i) {
+        if (recorded[i]) continue;
+        const SuiteCase& c = suite.cases[i];
+        if (expectations.skipped(c.name)) {
+            record(i, {.name = c.name, .status = "skip", .expected = expectations.expected(c.name)});
+            continue;
+        }
+        requests.push_back({.suiteCase = c,
+                            .heatmap = (dir / "heatmaps" / (c.name + ".png")).string(),
+                            .golden = c.againstGolden() ? suite.goldenFor(c).string() : "",
+                            .updateGolden = options.updateGoldens && c.againstGolden()});
+        requestCase.push_back(i);
+    }
+
+    bool stopped = false;
+    {
+        StopSignals signals;
+        WorkerPool pool(options.workerCommand, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, requests.size()))),
+                        options.timeoutSeconds);
+        pool.run(
+            requests,
+            [&](std::size_t r, WorkerResult result) {
+                const std::size_t index = requestCase[r];
+                const CaseOutcome& o = result.outcome;
+                ResultRow row{.name = o.name,
+                              .status = expectations.statusOf(o.name, o.status),
+                              .expected = expectations.expected(o.name),
+                              .comparison = o.comparison,
+                              .seconds = o.seconds,
+                              .detail = o.detail,
+                              .heatmap = "",
+                              .driver = o.driver};
+                std::error_code exists;
+                const fs::path heatmap = requests[r].heatmap;
+                if (o.status == "fail" && fs::exists(heatmap, exists)) row.heatmap = heatmap.lexically_relative(dir).string();
+                if ((o.status == "crash" || o.status == "timeout") && !result.log.empty()) {
+                    const fs::path log = dir / "logs" / (o.name + ".log");
+                    writeFileAtomically(log, result.log);
+                    row.detail += fmt::format(" (log: {})", log.lexically_relative(dir).string());
+                }
+                if (!o.driver.empty()) provenance.drivers.emplace(driverBackend(o.driver), o.driver.substr(o.driver.find(':') + 2));
+                record(index, std::move(row));
+            },
+            signals.fd());
+        stopped = stopSignal != 0;
+    }
+
+    std::vector<ResultRow> rows;
+    std::vector<Provenance> rowProvenance;
+    for (const auto& entry : recorded)
+        if (entry) rows.push_back(entry->first), rowProvenance.push_back(entry->second);
+    RunReport report{.suiteName = suite.name,
+                     .suiteFile = suite.file.string(),
+                     .suiteHash = suite.hash,
+                     .cases = suite.cases.size(),
+                     .seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                     .jobs = options.jobs,
+                     .complete = !stopped,
+                     .provenance = provenance};
+    if (!stopped) {
+        // The whole run in the suite's order (it was appended in the order cases ended).
+        std::string all = resultsHeader(), failing = resultsHeader();
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            const std::string line = resultLine(rows[i], rowProvenance[i]);
+            all += line;
+            if (failsTheRun(rows[i].status)) failing += line;
+        }
+        FileSet files;
+        files.stage(resultsPath, all);
+        files.stage(failuresPath, failing);
+        files.stage(dir / "report.json", reportJson(report, rows).dump(2) + "\n");
+        files.stage(dir / "report.md", reportMarkdown(report, rows));
+        files.commit();
+    } else {
+        FileSet files;
+        files.stage(dir / "report.json", reportJson(report, rows).dump(2) + "\n");
+        files.stage(dir / "report.md", reportMarkdown(report, rows));
+        files.commit();
+    }
+    const RunCounts counts = countRows(rows);
+    if (stopped) {
+        err << fmt::format("shadelab: suite run stopped by SIG{} after {} of {} cases; `suite run {} --out {} --resume` continues\n",
+                           ::sigabbrev_np(stopSignal), rows.size(), suite.cases.size(), options.suiteFile.string(), dir.string());
+        err.flush();
+        const int signal = stopSignal;
+        stopSignal = 0;
+        ::signal(signal, SIG_DFL);
+        ::raise(signal);
+        return 128 + signal;
+    }
+    out << fmt::format("suite {}: {} cases: {} in {:.1f} s ({} workers); {}\n", suite.name, suite.cases.size(),
+                       countsText(counts), report.seconds, options.jobs,
+                       counts.failing == 0 ? "nothing unexpected"
+                                           : fmt::format("{} unexpected, in {}", counts.failing, failuresPath.string()));
+    return counts.failing == 0 ? 0 : 1;
+}
+
+} // namespace shadelab::suite

@@ -1,0 +1,261 @@
+#include "suite/worker_pool.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/text.h"
+
+extern char** environ;
+
+namespace shadelab::suite {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::size_t kLogTail = 64u << 10; // of a worker's stderr per case
+
+void closeFd(int& fd) {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+}
+
+std::string signalName(int signal) {
+    const char* abbreviation = ::sigabbrev_np(signal);
+    return abbreviation ? fmt::format("signal {} (SIG{})", signal, abbreviation) : fmt::format("signal {}", signal);
+}
+
+// The last non-empty line of a log, printable, for the result's one-line detail.
+std::string lastLine(const std::string& log) {
+    std::size_t end = log.find_last_not_of("\r\n");
+    if (end == std::string::npos) return "";
+    const std::size_t begin = log.rfind('\n', end);
+    std::string line = log.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+    if (line.size() > 300) line = line.substr(0, 300) + "...";
+    return printable(line);
+}
+
+} // namespace
+
+struct WorkerPool::Worker {
+    pid_t pid = -1;
+    int toWorker = -1, fromWorker = -1, errors = -1;
+    std::string pending; // stdout read but not yet a whole line
+    std::string log;     // stderr during the current case
+    std::optional<std::size_t> request; // the case it is on
+    Clock::time_point started, deadline;
+    bool outputClosed = false;
+};
+
+WorkerPool::WorkerPool(std::vector<std::string> command, int jobs, double timeoutSeconds)
+    : command_(std::move(command)), jobs_(std::max(1, jobs)), timeoutSeconds_(timeoutSeconds), workers_(jobs_) {}
+
+WorkerPool::~WorkerPool() {
+    for (Worker& worker : workers_) stop(worker);
+}
+
+void WorkerPool::start(Worker& w) {
+    int in[2], out[2], err[2];
+    if (::pipe2(in, O_CLOEXEC) != 0) throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
+    if (::pipe2(out, O_CLOEXEC) != 0) {
+        ::close(in[0]), ::close(in[1]);
+        throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
+    }
+    if (::pipe2(err, O_CLOEXEC) != 0) {
+        ::close(in[0]), ::close(in[1]), ::close(out[0]), ::close(out[1]);
+        throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
+    }
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, in[0], 0);
+    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
+    posix_spawn_file_actions_adddup2(&actions, err[1], 2);
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    posix_spawnattr_setpgroup(&attributes, 0);
+    sigset_t all, none;
+    sigfillset(&all);
+    sigdelset(&all, SIGKILL);
+    sigdelset(&all, SIGSTOP);
+    sigemptyset(&none);
+    posix_spawnattr_setsigdefault(&attributes, &all); // the runner's handlers are not the worker's
+    posix_spawnattr_setsigmask(&attributes, &none);
+    std::vector<char*> argv;
+    for (std::string& word : command_) argv.push_back(word.data());
+    argv.push_back(nullptr);
+    const int status = ::posix_spawn(&w.pid, command_[0].c_str(), &actions, &attributes, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attributes);
+    ::close(in[0]), ::close(out[1]), ::close(err[1]);
+    if (status != 0) {
+        ::close(in[1]), ::close(out[0]), ::close(err[0]);
+        w.pid = -1;
+        throw Error("suite run: cannot start a worker ({}): {}", command_[0], std::strerror(status));
+    }
+    w.toWorker = in[1];
+    w.fromWorker = out[0];
+    w.errors = err[0];
+    ::fcntl(w.fromWorker, F_SETFL, O_NONBLOCK);
+    ::fcntl(w.errors, F_SETFL, O_NONBLOCK);
+    w.pending.clear();
+    w.log.clear();
+    w.outputClosed = false;
+    ++started_;
+}
+
+void WorkerPool::stop(Worker& w) {
+    closeFd(w.toWorker);
+    closeFd(w.fromWorker);
+    closeFd(w.errors);
+    if (w.pid > 0) {
+        ::kill(w.pid, SIGKILL);
+        while (::waitpid(w.pid, nullptr, 0) < 0 && errno == EINTR) {
+        }
+    }
+    w.pid = -1;
+    w.request.reset();
+}
+
+void WorkerPool::run(const std::vector<CaseRequest>& requests,
+                     const std::function<void(std::size_t, WorkerResult)>& done, int stopFd) {
+    std::size_t next = 0, finished = 0;
+    const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutSeconds_));
+
+    // Ends `w`'s case as crash or timeout, and the worker with it.
+    const auto lose = [&](Worker& w, const std::string& status, const std::string& why) {
+        WorkerResult result;
+        const std::size_t index = *w.request;
+        result.outcome.name = requests[index].suiteCase.name;
+        result.outcome.status = status;
+        result.outcome.seconds = std::chrono::duration<double>(Clock::now() - w.started).count();
+        result.log = w.log;
+        const std::string last = lastLine(w.log);
+        result.outcome.detail = last.empty() ? why : why + ": " + last;
+        stop(w);
+        ++finished;
+        done(index, std::move(result));
+    };
+
+    while (finished < requests.size()) {
+        // Give every idle worker the next case.
+        for (Worker& w : workers_) {
+            if (w.request || next >= requests.size()) continue;
+            if (w.pid < 0) start(w);
+            const std::string line = toJson(requests[next]).dump() + '\n';
+            w.request = next++;
+            w.log.clear();
+            w.started = Clock::now();
+            w.deadline = w.started + timeout;
+            std::size_t written = 0;
+            while (written < line.size()) {
+                const ssize_t n = ::write(w.toWorker, line.data() + written, line.size() - written);
+                if (n < 0 && errno == EINTR) continue;
+                if (n <= 0) break;
+                written += static_cast<std::size_t>(n);
+            }
+            if (written < line.size()) w.outputClosed = true; // it died: reaped below as a crash
+        }
+
+        std::vector<pollfd> fds;
+        std::vector<std::pair<Worker*, bool>> owners; // the worker, and whether it is its stdout
+        if (stopFd >= 0) fds.push_back({stopFd, POLLIN, 0}), owners.emplace_back(nullptr, false);
+        auto nearest = Clock::time_point::max();
+        for (Worker& w : workers_) {
+            if (!w.request) continue;
+            nearest = std::min(nearest, w.deadline);
+            if (w.fromWorker >= 0 && !w.outputClosed) fds.push_back({w.fromWorker, POLLIN, 0}), owners.emplace_back(&w, true);
+            if (w.errors >= 0) fds.push_back({w.errors, POLLIN, 0}), owners.emplace_back(&w, false);
+        }
+        int waitMs = 0;
+        bool anyClosed = std::any_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.request && w.outputClosed; });
+        if (!anyClosed && nearest != Clock::time_point::max()) {
+            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(nearest - Clock::now()).count();
+            waitMs = static_cast<int>(std::clamp<long long>(left + 1, 0, 60'000));
+        }
+        const int ready = ::poll(fds.data(), fds.size(), waitMs);
+        if (ready < 0 && errno != EINTR) throw Error("suite run: poll: {}", std::strerror(errno));
+        if (stopFd >= 0 && ready > 0 && (fds[0].revents & POLLIN)) {
+            for (Worker& w : workers_) stop(w);
+            return;
+        }
+        for (std::size_t i = 0; ready > 0 && i < fds.size(); ++i) {
+            Worker* w = owners[i].first;
+            if (!w || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            char buffer[65536];
+            const int fd = owners[i].second ? w->fromWorker : w->errors;
+            if (fd < 0) continue;
+            const ssize_t n = ::read(fd, buffer, sizeof buffer);
+            if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
+            if (!owners[i].second) {
+                if (n <= 0) closeFd(w->errors);
+                else {
+                    w->log.append(buffer, static_cast<std::size_t>(n));
+                    if (w->log.size() > kLogTail) w->log.erase(0, w->log.size() - kLogTail);
+                }
+                continue;
+            }
+            if (n <= 0) {
+                w->outputClosed = true;
+                continue;
+            }
+            w->pending.append(buffer, static_cast<std::size_t>(n));
+            const auto newline = w->pending.find('\n');
+            if (newline == std::string::npos || !w->request) continue;
+            const std::string line = w->pending.substr(0, newline);
+            w->pending.erase(0, newline + 1);
+            WorkerResult result;
+            try {
+                result.outcome = outcomeFrom(nlohmann::json::parse(line));
+            } catch (const std::exception& e) {
+                lose(*w, "crash", fmt::format("the worker answered with something else ({})", printable(e.what())));
+                continue;
+            }
+            const std::size_t index = *w->request;
+            if (result.outcome.name != requests[index].suiteCase.name) {
+                lose(*w, "crash", "the worker answered for another case");
+                continue;
+            }
+            result.log = w->log;
+            w->request.reset();
+            ++finished;
+            done(index, std::move(result));
+        }
+        // A worker whose output ended died: reap it and record its case as crash.
+        for (Worker& w : workers_) {
+            if (!w.request || !w.outputClosed) continue;
+            int status = 0;
+            pid_t reaped = 0;
+            for (int tries = 0; tries < 200 && (reaped = ::waitpid(w.pid, &status, WNOHANG)) == 0; ++tries)
+                std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            // Drain what it said on stderr before it went.
+            char buffer[65536];
+            ssize_t n;
+            while (w.errors >= 0 && (n = ::read(w.errors, buffer, sizeof buffer)) > 0) w.log.append(buffer, static_cast<std::size_t>(n));
+            std::string why = "the worker died";
+            if (reaped == w.pid) {
+                w.pid = -1;
+                why = WIFSIGNALED(status) ? "the worker died of " + signalName(WTERMSIG(status))
+                                          : fmt::format("the worker exited with status {}", WEXITSTATUS(status));
+            }
+            lose(w, "crash", why);
+        }
+        const auto now = Clock::now();
+        for (Worker& w : workers_)
+            if (w.request && now >= w.deadline)
+                lose(w, "timeout", fmt::format("no result within {} s; the worker was killed", timeoutSeconds_));
+    }
+}
+
+} // namespace shadelab::suite

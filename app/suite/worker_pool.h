@@ -1,0 +1,49 @@
+#pragma once
+// Long-lived worker processes (`shadelab suite worker`), each fed one case at a time over a
+// pipe, as deqp-runner keeps its deqp processes: start-up is paid once per worker. A worker
+// that dies during a case (a signal, an exit) has that case recorded as crash, and one that
+// gives no answer within the time limit is killed and its case recorded as timeout; either
+// way a fresh worker takes the next case. Workers run in a process group of their own, so a
+// terminal's Ctrl-C reaches the runner, which stops them itself.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "suite/case_runner.h"
+
+namespace shadelab::suite {
+
+struct WorkerResult {
+    CaseOutcome outcome; // status pass, warn or fail from the worker; crash or timeout from here
+    std::string log;     // what the worker wrote to stderr during the case (its tail)
+};
+
+class WorkerPool {
+public:
+    // `command`: the worker's program and arguments ({"/proc/self/exe", "suite", "worker"}).
+    WorkerPool(std::vector<std::string> command, int jobs, double timeoutSeconds);
+    ~WorkerPool(); // kills and reaps whatever still runs
+    WorkerPool(const WorkerPool&) = delete;
+    WorkerPool& operator=(const WorkerPool&) = delete;
+
+    // Runs `requests` in order over the workers, calling `done(index, result)` as each ends (in
+    // the order they end). Returns early, with the workers killed, once `stopFd` is readable
+    // (the signal handler's pipe; -1: none): the cases in flight are then not reported.
+    void run(const std::vector<CaseRequest>& requests,
+             const std::function<void(std::size_t, WorkerResult)>& done, int stopFd);
+
+    int workersStarted() const { return started_; }
+
+private:
+    struct Worker;
+    void start(Worker& worker);
+    void stop(Worker& worker);
+
+    std::vector<std::string> command_;
+    int jobs_;
+    double timeoutSeconds_;
+    std::vector<Worker> workers_;
+    int started_ = 0;
+};
+
+} // namespace shadelab::suite
