@@ -13,12 +13,15 @@ namespace {
 
 // shadelab help [COMMAND]: the help of shadelab or of one command, as git and cargo have it.
 Command addHelpCommand(CLI::App& app) {
-    auto command = std::make_shared<std::string>();
+    auto command = std::make_shared<std::vector<std::string>>();
     CLI::App* sub = app.add_subcommand("help", "print the help of shadelab, or of COMMAND");
-    sub->add_option("COMMAND", *command, "a shadelab command");
+    // Words, for a command's command: help suite run.
+    sub->add_option("COMMAND", *command, "a shadelab command")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     return [command, sub, &app]() {
         if (!sub->parsed()) return -1;
-        std::cout << helpText(app, *command);
+        std::string words;
+        for (const std::string& word : *command) words += (words.empty() ? "" : " ") + word;
+        std::cout << helpText(app, words);
         return kExitOk;
     };
 }

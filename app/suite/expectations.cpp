@@ -25,9 +25,10 @@ std::vector<Pattern> readPatterns(const std::filesystem::path& file, const std::
     std::vector<Pattern> patterns;
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        const auto first = line.find_first_not_of(" \t");
+        // Blanks around a pattern are not part of it (a pattern for a space: [ ]).
+        const auto first = line.find_first_not_of(" \t\r");
         if (first == std::string::npos || line[first] == '#') continue;
+        line = line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
         const std::string source = fmt::format("{}:{}", file.string(), number);
         try {
             patterns.push_back({std::regex(line, std::regex::ECMAScript | std::regex::optimize), line, source});

@@ -133,6 +133,7 @@ json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
             {"failing", counts.failing},
             {"seconds", report.seconds},
             {"jobs", report.jobs},
+            {"workers_started", report.workersStarted},
             {"failures", failures},
             {"provenance",
              {{"shadelab_version", p.version}, {"commit", p.commit}, {"date", p.date}, {"command_line", p.commandLine},

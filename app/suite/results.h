@@ -59,7 +59,8 @@ struct RunReport {
     std::string suiteName, suiteFile, suiteHash;
     std::size_t cases = 0;     // in the suite
     double seconds = 0.0;      // wall time of this run (not of a resumed run's first part)
-    int jobs = 0;
+    int jobs = 0;              // workers at once
+    int workersStarted = 0;    // in all (a crashed or timed-out worker is replaced)
     bool complete = true;      // false when a signal stopped the run
     Provenance provenance;
 };

@@ -67,7 +67,9 @@ json readDocument(const fs::path& file) {
 // Reads the suite document, each problem reported as "FILE: where: what".
 class Reader {
 public:
-    explicit Reader(const fs::path& file) : file_(file), folder_(file.parent_path()) {}
+    // `file` absolute (what paths are relative to), `shown` as the user typed it (what the
+    // messages name).
+    Reader(const fs::path& file, const fs::path& shown) : file_(shown), folder_(file.parent_path()) {}
 
     [[noreturn]] void fail(const std::string& where, const std::string& what) const {
         throw Error("{}: {}{}", file_.string(), where.empty() ? "" : where + ": ", what);
@@ -223,11 +225,15 @@ CameraSpec readCamera(const Reader& r, const std::string& name, const json& obje
     return camera;
 }
 
-// A name usable in a case name and as a file name: letters, digits and ._+-: kept, the rest '_'.
+// A name usable in a case name and as a file name on any system (goldens are committed and
+// checked out elsewhere): letters, digits and ._+- kept, a procedural spec's ':' becomes '-'
+// (sphere:16 -> sphere-16), the rest '_'.
 std::string nameFrom(const std::string& text) {
     std::string name;
     for (char ch : text)
-        name += (std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("._+-:").find(ch) != std::string_view::npos) ? ch : '_';
+        name += (std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("._+-").find(ch) != std::string_view::npos) ? ch
+                : ch == ':'                                                                                          ? '-'
+                                                                                                                     : '_';
     if (name.empty() || name == "." || name == "..") name = "_" + name;
     return name;
 }
@@ -260,7 +266,7 @@ fs::path Suite::goldenFor(const SuiteCase& c) const { return goldens / (c.name +
 
 Suite expandSuite(const json& document, const fs::path& suiteFile) {
     const fs::path file = fs::absolute(suiteFile).lexically_normal();
-    const Reader r(file);
+    const Reader r(file, suiteFile);
     r.onlyKeys(document, "", {"name", "goldens", "defaults", "cameras", "models"});
     Suite suite;
     suite.file = file;
@@ -274,7 +280,7 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
         if (!table.is_object()) r.fail("cameras", "expected a table of named cameras");
         for (const auto& [name, camera] : table.items()) {
             if (name == "default" || nameFrom(name) != name)
-                r.fail("cameras." + name, "a camera's name is letters, digits and ._+-:, and not 'default'");
+                r.fail("cameras." + name, "a camera's name is letters, digits and ._+-, and not 'default'");
             cameras[name] = readCamera(r, name, camera);
         }
     }
@@ -300,7 +306,7 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
         std::optional<std::string> given;
         if (entry.contains("name")) {
             given = r.string(entry["name"], where + ".name");
-            if (nameFrom(*given) != *given) r.fail(where + ".name", fmt::format("'{}': a name is letters, digits and ._+-:", *given));
+            if (nameFrom(*given) != *given) r.fail(where + ".name", fmt::format("'{}': a name is letters, digits and ._+-", *given));
         }
         if (hasProcedural) {
             const std::string spec = r.string(entry["procedural"], where + ".procedural");

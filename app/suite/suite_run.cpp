@@ -94,7 +94,12 @@ private:
     int fd_ = -1;
 };
 
-std::string driverBackend(const std::string& driver) { return driver.substr(0, driver.find(':')); }
+// "egl: OpenGL ES 3.2 Mesa ..." -> {"egl", "OpenGL ES 3.2 Mesa ..."}.
+std::pair<std::string, std::string> splitDriver(const std::string& driver) {
+    const auto colon = driver.find(": ");
+    if (colon == std::string::npos) return {driver, driver};
+    return {driver.substr(0, colon), driver.substr(colon + 2)};
+}
 
 } // namespace
 
@@ -164,7 +169,8 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         if (recorded[i]) continue;
         const SuiteCase& c = suite.cases[i];
         if (expectations.skipped(c.name)) {
-            record(i, {.name = c.name, .status = "skip", .expected = expectations.expected(c.name)});
+            record(i, {.name = c.name, .status = "skip", .expected = expectations.expected(c.name), .comparison = {},
+                       .seconds = 0.0, .detail = "", .heatmap = "", .driver = ""});
             continue;
         }
         requests.push_back({.suiteCase = c,
@@ -175,6 +181,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     }
 
     bool stopped = false;
+    int workers = 0, started = 0;
     {
         StopSignals signals;
         WorkerPool pool(options.workerCommand, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, requests.size()))),
@@ -200,11 +207,17 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
                     writeFileAtomically(log, result.log);
                     row.detail += fmt::format(" (log: {})", log.lexically_relative(dir).string());
                 }
-                if (!o.driver.empty()) provenance.drivers.emplace(driverBackend(o.driver), o.driver.substr(o.driver.find(':') + 2));
+                if (!o.driver.empty()) provenance.drivers.emplace(splitDriver(o.driver));
                 record(index, std::move(row));
             },
             signals.fd());
         stopped = stopSignal != 0;
+        workers = requests.empty() ? 0 : pool.size();
+        started = pool.workersStarted();
+        // A worker that fails on its way out (a leak report, a crash in a destructor) is a
+        // defect to see, though every case had its answer.
+        if (!stopped)
+            for (const std::string& problem : pool.finish()) err << "shadelab: warning: suite run: " << problem << '\n';
     }
 
     std::vector<ResultRow> rows;
@@ -216,7 +229,8 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
                      .suiteHash = suite.hash,
                      .cases = suite.cases.size(),
                      .seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                     .jobs = options.jobs,
+                     .jobs = workers,
+                     .workersStarted = started,
                      .complete = !stopped,
                      .provenance = provenance};
     if (!stopped) {
@@ -241,8 +255,13 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     }
     const RunCounts counts = countRows(rows);
     if (stopped) {
-        err << fmt::format("shadelab: suite run stopped by SIG{} after {} of {} cases; `suite run {} --out {} --resume` continues\n",
-                           ::sigabbrev_np(stopSignal), rows.size(), suite.cases.size(), options.suiteFile.string(), dir.string());
+        // The command as typed, so that the rest runs with the same expectations and workers.
+        const std::string again = provenance.commandLine.empty()
+                                      ? fmt::format("shadelab suite run {} --out {}", options.suiteFile.string(), dir.string())
+                                      : provenance.commandLine;
+        err << fmt::format("shadelab: suite run stopped by SIG{} after {} of {} cases; `{}{}` continues\n",
+                           ::sigabbrev_np(stopSignal), rows.size(), suite.cases.size(), again,
+                           options.resume ? "" : " --resume");
         err.flush();
         const int signal = stopSignal;
         stopSignal = 0;
@@ -251,7 +270,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         return 128 + signal;
     }
     out << fmt::format("suite {}: {} cases: {} in {:.1f} s ({} workers); {}\n", suite.name, suite.cases.size(),
-                       countsText(counts), report.seconds, options.jobs,
+                       countsText(counts), report.seconds, workers,
                        counts.failing == 0 ? "nothing unexpected"
                                            : fmt::format("{} unexpected, in {}", counts.failing, failuresPath.string()));
     return counts.failing == 0 ? 0 : 1;

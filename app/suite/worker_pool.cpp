@@ -128,6 +128,39 @@ void WorkerPool::stop(Worker& w) {
     w.request.reset();
 }
 
+std::vector<std::string> WorkerPool::finish(double graceSeconds) {
+    for (Worker& w : workers_) closeFd(w.toWorker);
+    std::vector<std::string> problems;
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(graceSeconds));
+    for (Worker& w : workers_) {
+        if (w.pid < 0) continue;
+        std::string said;
+        int status = 0;
+        pid_t reaped = 0;
+        while ((reaped = ::waitpid(w.pid, &status, WNOHANG)) == 0 && Clock::now() < deadline) {
+            char buffer[65536];
+            ssize_t n;
+            while (w.errors >= 0 && (n = ::read(w.errors, buffer, sizeof buffer)) > 0) said.append(buffer, static_cast<std::size_t>(n));
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        char buffer[65536];
+        ssize_t n;
+        while (reaped == w.pid && w.errors >= 0 && (n = ::read(w.errors, buffer, sizeof buffer)) > 0)
+            said.append(buffer, static_cast<std::size_t>(n));
+        if (reaped != w.pid) {
+            problems.push_back(fmt::format("worker {} did not end within {} s of its input closing; killed", w.pid, graceSeconds));
+        } else {
+            w.pid = -1;
+            if (WIFSIGNALED(status)) problems.push_back(fmt::format("worker ended by {}", signalName(WTERMSIG(status))));
+            else if (WEXITSTATUS(status) != 0) problems.push_back(fmt::format("worker exited with status {}", WEXITSTATUS(status)));
+            else said.clear();
+        }
+        if (!problems.empty() && !said.empty()) problems.back() += ":\n" + said;
+        stop(w);
+    }
+    return problems;
+}
+
 void WorkerPool::run(const std::vector<CaseRequest>& requests,
                      const std::function<void(std::size_t, WorkerResult)>& done, int stopFd) {
     std::size_t next = 0, finished = 0;

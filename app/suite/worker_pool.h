@@ -32,7 +32,14 @@ public:
     void run(const std::vector<CaseRequest>& requests,
              const std::function<void(std::size_t, WorkerResult)>& done, int stopFd);
 
-    int workersStarted() const { return started_; }
+    // Ends the idle workers as a worker should end: its input closed, then its exit awaited
+    // (up to `graceSeconds` for all), so that what it does on the way out runs (a sanitizer's
+    // leak check). Returns a line per worker that did not exit with status 0, each followed by
+    // what it wrote to stderr on the way out; those still running then are killed.
+    std::vector<std::string> finish(double graceSeconds = 10.0);
+
+    int size() const { return jobs_; }               // workers at once
+    int workersStarted() const { return started_; } // in all, a crash's or timeout's replacements included
 
 private:
     struct Worker;

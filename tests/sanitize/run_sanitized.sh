@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The unit, corpus and extremes tests again, in a build with AddressSanitizer and
+# The unit, corpus, extremes and shipped-suite tests again, in a build with AddressSanitizer and
 # UndefinedBehaviorSanitizer (-DSHADELAB_SANITIZE=ON) in a folder of its own, leak checks on
 # everywhere. Any sanitizer report fails the run. Leaks inside the libraries shadelab uses are
 # suppressed by tests/sanitize/lsan.supp, each with its reason.
@@ -66,6 +66,13 @@ LD_PRELOAD="$gl_preload" ASAN_OPTIONS="detect_leaks=$gl_leaks:halt_on_error=1" \
     failed=1
 }
 grep -E '^\[  (PASSED|FAILED)' "$build_dir/extremes.log" || true
+# The shipped suite and its strict control through the sanitized binary: the runner and its
+# workers (which inherit the preload and the options), each worker ending as it should so its
+# leak check runs; the runner passes on what a worker said on its way out, and any sanitizer
+# report fails the run.
+bash "$source_dir/tests/suite/shipped_test.sh" "$wrapper" "$source_dir" >"$build_dir/suite.log" 2>&1 || failed=1
+if grep -qE 'Sanitizer|runtime error:|suite run: worker' "$build_dir/suite.log"; then failed=1; fi
+tail -"$([ "$failed" -eq 0 ] && echo 3 || echo 60)" "$build_dir/suite.log"
 wait "$corpus" || failed=1
 tail -"$([ "$failed" -eq 0 ] && echo 2 || echo 40)" "$build_dir/corpus.log"
 echo "sanitize: leak checks for GL processes: $([ "$gl_leaks" -eq 1 ] && echo "on ($dri_driver preloaded)" || echo off)"

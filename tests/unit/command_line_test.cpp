@@ -71,6 +71,28 @@ TEST(CommandLine, AMistypedCommandGetsASuggestionAndThePointerToHelp) {
     EXPECT_EQ(far.errorOf({"paint"}), "'paint' is not a shadelab command (see shadelab help)");
 }
 
+TEST(CommandLine, ACommandsCommandIsNamedWithItsParentAndItsOwnHelp) {
+    EXPECT_EQ(CommandLine().errorOf({"suite"}), "suite: name a command: run or list (see shadelab help suite)");
+    EXPECT_EQ(CommandLine().errorOf({"suite", "rnu"}),
+              "suite: 'rnu' is not a suite command; did you mean 'run'? (see shadelab help suite)");
+    EXPECT_EQ(CommandLine().errorOf({"suite", "run", "s.toml"}), "suite run: --out is required (see shadelab help suite run)");
+    EXPECT_EQ(CommandLine().errorOf({"suite", "run", "s.toml", "--out", "d", "--jbos", "2"}),
+              "suite run: unknown option '--jbos'; did you mean '--jobs'? (see shadelab help suite run)");
+    CommandLine cli;
+    EXPECT_NE(helpText(cli.app, "suite run").find("Usage: shadelab suite run [OPTIONS] SUITE"), std::string::npos);
+    EXPECT_NE(helpText(cli.app, "suite").find("list"), std::string::npos);
+    // suite worker is started by suite run: no help lists it.
+    EXPECT_EQ(helpText(cli.app, "suite").find("\n  worker"), std::string::npos);
+    EXPECT_NE(helpText(cli.app, "suite").find("\n  run"), std::string::npos);
+    EXPECT_THROW(helpText(cli.app, "suite worker"), Error);
+    try {
+        helpText(cli.app, "suite lst");
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "help: 'lst' is not a suite command; did you mean 'list'? (see shadelab help suite)");
+    }
+}
+
 TEST(CommandLine, AnUnknownOptionNamesItsCommandAndTheNearestOption) {
     CommandLine cli;
     EXPECT_EQ(cli.errorOf({"render", "-o", "x.png", "--sizee", "8x8"}),

@@ -1,0 +1,331 @@
+// A suite's parts that need no GL (app/suite/): the suite file and its expansion into named
+// cases, the case-list hash, the expectations (baseline, skips, flakes), results.csv read back,
+// and the CSV underneath. The runs themselves, with workers, are tests/suite/suite_test.sh's.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "core/csv.h"
+#include "core/error.h"
+#include "suite/expectations.h"
+#include "suite/results.h"
+#include "suite/suite_file.h"
+
+namespace shadelab::suite {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A folder of its own per test, removed after.
+class SuiteFile : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() / ("shadelab-suite-test-" + std::to_string(::getpid()) + "-" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_ / "models" / "a");
+        fs::create_directories(dir_ / "models" / "b");
+        for (const char* name : {"models/a/box.gltf", "models/b/box.gltf", "models/ball.gltf", "models/cone.gltf"})
+            std::ofstream(dir_ / name) << "{}";
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path write(const std::string& name, const std::string& text) {
+        std::ofstream(dir_ / name) << text;
+        return dir_ / name;
+    }
+    // The Error's message of loading `text` as suite.toml ("" if it loads).
+    std::string errorOf(const std::string& text) {
+        try {
+            loadSuite(write("suite.toml", text));
+        } catch (const Error& e) {
+            return e.what();
+        }
+        return "";
+    }
+    static std::vector<std::string> names(const Suite& suite) {
+        std::vector<std::string> list;
+        for (const SuiteCase& c : suite.cases) list.push_back(c.name);
+        return list;
+    }
+    fs::path dir_;
+};
+
+TEST_F(SuiteFile, CasesExpandInFileOrderAndThenModesBackendsSizesCameras) {
+    const Suite suite = loadSuite(write("suite.toml", R"(
+name = "mine"
+[defaults]
+modes = ["phong", "flat"]
+sizes = ["64x48", "32x24"]
+cameras = ["default", "side"]
+[cameras.side]
+view_direction = [1, 0, 0]
+[[models]]
+procedural = "sphere:8"
+[[models]]
+path = "models/c*.gltf"
+modes = ["gouraud"]
+sizes = ["16x16"]
+)"));
+    EXPECT_EQ(suite.name, "mine");
+    EXPECT_EQ(names(suite), (std::vector<std::string>{
+                                "sphere-8/phong/egl/64x48/default", "sphere-8/phong/egl/64x48/side",
+                                "sphere-8/phong/egl/32x24/default", "sphere-8/phong/egl/32x24/side",
+                                "sphere-8/flat/egl/64x48/default",  "sphere-8/flat/egl/64x48/side",
+                                "sphere-8/flat/egl/32x24/default",  "sphere-8/flat/egl/32x24/side",
+                                "cone/gouraud/egl/16x16/default",   "cone/gouraud/egl/16x16/side"}));
+    const SuiteCase& side = suite.cases[1];
+    ASSERT_TRUE(side.camera.viewDirection);
+    EXPECT_EQ(*side.camera.viewDirection, dvec3(1, 0, 0));
+    EXPECT_EQ(side.width, 64);
+    EXPECT_EQ(side.against, "cpu");
+    const SuiteCase& cone = suite.cases[8];
+    EXPECT_EQ(cone.file, "models/cone.gltf"); // relative to the suite file
+    EXPECT_EQ(cone.path, (dir_ / "models/cone.gltf").string());
+    EXPECT_EQ(cone.settings().mode, ShadingMode::Gouraud);
+    EXPECT_FALSE(cone.settings().viewDirection);
+}
+
+TEST_F(SuiteFile, TheSameFileGivesTheSameCasesAndHashAndAnyChangeAnotherHash) {
+    const std::string text = "[[models]]\nprocedural = \"torus:8\"\n[[models]]\npath = \"models/*.gltf\"\n";
+    const Suite first = loadSuite(write("suite.toml", text));
+    const Suite second = loadSuite(write("suite.toml", text));
+    EXPECT_EQ(names(first), names(second));
+    EXPECT_EQ(first.hash, second.hash);
+    EXPECT_EQ(first.hash.size(), 16u);
+    EXPECT_EQ(first.cases.size(), 3u * 3u); // torus, ball and cone; three modes
+    // A threshold, a size or a mode changes the hash; so does the order of the models.
+    EXPECT_NE(loadSuite(write("suite.toml", text + "thresholds = { fail = 0.01 }\n")).hash, first.hash);
+    EXPECT_NE(loadSuite(write("suite.toml", "[defaults]\nsizes = [\"97x72\"]\n" + text)).hash, first.hash);
+    EXPECT_NE(loadSuite(write("suite.toml", "[[models]]\npath = \"models/*.gltf\"\n[[models]]\nprocedural = \"torus:8\"\n")).hash,
+              first.hash);
+    // Where the suite lives does not: shards check out the same suite elsewhere.
+    fs::create_directories(dir_ / "elsewhere" / "models");
+    for (const char* name : {"ball.gltf", "cone.gltf"}) fs::copy_file(dir_ / "models" / name, dir_ / "elsewhere/models" / name);
+    const Suite moved = loadSuite(write("elsewhere/suite.toml", text));
+    EXPECT_NE(moved.cases[3].path, first.cases[3].path);
+    EXPECT_EQ(moved.hash, first.hash);
+}
+
+TEST_F(SuiteFile, FilesOfOneStemTakeTheirFoldersNamesAndAProceduralTwinPushesTheFileAside) {
+    std::ofstream(dir_ / "models/cube.gltf") << "{}";
+    const Suite suite = loadSuite(write("suite.toml", R"(
+[defaults]
+modes = ["flat"]
+[[models]]
+path = "models/*/box.gltf"
+[[models]]
+path = "models/ball.gltf"
+[[models]]
+procedural = "cube"
+[[models]]
+path = "models/cube.gltf"
+[[models]]
+path = "models/cone.gltf"
+name = "pointy"
+)"));
+    EXPECT_EQ(names(suite), (std::vector<std::string>{"a.box/flat/egl/96x72/default", "b.box/flat/egl/96x72/default",
+                                                      "ball/flat/egl/96x72/default", "cube/flat/egl/96x72/default",
+                                                      "models.cube/flat/egl/96x72/default",
+                                                      "pointy/flat/egl/96x72/default"}));
+}
+
+TEST_F(SuiteFile, TomlAndJsonWithTheSameKeysAreTheSameSuite) {
+    const Suite toml = loadSuite(write("suite.toml", R"(
+[defaults]
+backends = ["egl", "osmesa"]
+thresholds = { fail = "2/255", hardfail = "inf" }
+[cameras.top]
+eye = [0, 5, 0.1]
+fov = 30
+[[models]]
+procedural = "plane:4"
+cameras = ["top"]
+)"));
+    const Suite fromJson = loadSuite(write("suite.json", R"({
+  "defaults": {"backends": ["egl", "osmesa"], "thresholds": {"fail": "2/255", "hardfail": "inf"}},
+  "cameras": {"top": {"eye": [0, 5, 0.1], "fov": 30}},
+  "models": [{"procedural": "plane:4", "cameras": ["top"]}]
+})"));
+    EXPECT_EQ(names(toml), names(fromJson));
+    EXPECT_EQ(toml.hash, fromJson.hash);
+    ASSERT_EQ(toml.cases.size(), 6u);
+    EXPECT_EQ(toml.cases[1].name, "plane-4/flat/osmesa/96x72/top");
+    EXPECT_DOUBLE_EQ(toml.cases[0].thresholds.fail, 2.0 / 255.0);
+    EXPECT_EQ(toml.cases[0].thresholds.failPercent, rendererAgreementThresholds().failPercent); // the default kept
+    EXPECT_TRUE(std::isinf(toml.cases[0].thresholds.hardFail));
+}
+
+TEST_F(SuiteFile, EachProblemIsOneLineNamingTheFileAndTheKey) {
+    const std::string file = (dir_ / "suite.toml").string();
+    const auto expectError = [&](const std::string& text, const std::string& expected) {
+        const std::string error = errorOf(text);
+        EXPECT_NE(error.find(expected), std::string::npos) << "got: " << error;
+        EXPECT_EQ(error.rfind(file, 0), 0u) << "does not begin with the file: " << error;
+        EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    };
+    const std::string model = "[[models]]\nprocedural = \"sphere:8\"\n";
+    expectError("[defaults]\nmodez = [\"flat\"]\n" + model, "defaults: unknown key 'modez'; did you mean 'modes'?");
+    expectError("nmae = \"x\"\n" + model, "unknown key 'nmae'; did you mean 'name'?");
+    expectError("[defaults]\nmodes = [\"flat\", \"flat\"]\n" + model, "defaults.modes: 'flat' is listed twice");
+    expectError("[defaults]\nmodes = [\"phnog\"]\n" + model, "'phnog' is not one of flat, gouraud or phong; did you mean 'phong'?");
+    expectError("[defaults]\nbackends = [\"elg\"]\n" + model, "did you mean 'egl'?");
+    expectError("[defaults]\nsizes = [\"96x\"]\n" + model, "defaults.sizes: '96x' is not WIDTHxHEIGHT");
+    expectError("[defaults]\nsizes = [\"99999x99999\"]\n" + model, "defaults.sizes");
+    expectError("[defaults]\ncameras = [\"sied\"]\n[cameras.side]\nup = [0, 0, 1]\n" + model,
+                "defaults.cameras: no camera 'sied' in [cameras]; did you mean 'side'?");
+    expectError("[defaults]\nagainst = \"egl\"\n" + model, "backend egl is compared with itself");
+    expectError("[defaults]\nthresholds = { fail = -1 }\n" + model, "defaults.thresholds.fail");
+    expectError("[defaults]\nthresholds = { failpercnt = 1 }\n" + model, "did you mean 'failpercent'?");
+    expectError("[[models]]\npath = \"models/*.obj\"\n", "models[0].path: 'models/*.obj' matches no file");
+    expectError("[[models]]\npath = \"models/*.gltf\"\nname = \"all\"\n", "models[0].name: 'models/*.gltf' matches 2 files");
+    expectError("[[models]]\nprocedural = \"sphere:x\"\n", "models[0].procedural");
+    expectError("[[models]]\nname = \"x\"\n", "models[0]: give a path or a procedural spec");
+    expectError(model + model, "two models are named 'sphere-8'");
+    expectError("name = \"x\"\n", "models: expected one or more [[models]]");
+    expectError("[cameras.side]\neye = [1, 2]\n" + model, "cameras.side.eye: expected three finite numbers");
+    expectError("[cameras.side]\ngltf_camera = 0\nfov = 20\n" + model, "gltf_camera takes the file's camera whole");
+    expectError("[defaults\n", file + ":1:"); // toml++'s line and column
+    try {
+        loadSuite(write("suite.yaml", "models: []"));
+        ADD_FAILURE() << "a .yaml suite was read";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("a suite file is .toml or .json"), std::string::npos) << e.what();
+    }
+    try {
+        loadSuite(dir_ / "missing.toml");
+        ADD_FAILURE() << "a missing suite was read";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("missing.toml"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(SuiteFile, ACaseIsTheCompareCommandItRuns) {
+    const Suite suite = loadSuite(write("suite.toml", R"(
+[defaults]
+modes = ["gouraud"]
+[cameras.side]
+view_direction = [1, -0.5, 0.25]
+up = [0, 0, 1]
+[[models]]
+path = "models/ball.gltf"
+cameras = ["side"]
+thresholds = { fail = "1/255", failpercent = 0.5 }
+[[models]]
+procedural = "teapot:4"
+against = "golden"
+)"));
+    ASSERT_EQ(suite.cases.size(), 2u);
+    EXPECT_EQ(suite.cases[0].compareCommand(),
+              (std::vector<std::string>{"compare", (dir_ / "models/ball.gltf").string(), "--mode", "gouraud", "--backend", "egl",
+                                        "--against", "cpu", "--size", "96x72", "--view-direction", "1,-0.5,0.25", "--up",
+                                        "0,0,1", "--fail", "0.00392156862745098", "--failpercent", "0.5", "--hardfail",
+                                        "inf", "--warn", "0.00196078431372549", "--warnpercent", "1", "--hardwarn", "inf"}));
+    // Against its golden: no one command does that.
+    EXPECT_TRUE(suite.cases[1].compareCommand().empty());
+    EXPECT_EQ(suite.goldenFor(suite.cases[1]), dir_ / "goldens/teapot-4/gouraud/egl/96x72/default.png");
+    // The case travels to the worker as JSON and comes back equal.
+    const SuiteCase back = json(suite.cases[0]).get<SuiteCase>();
+    EXPECT_EQ(json(back), json(suite.cases[0]));
+    EXPECT_EQ(back.compareCommand(), suite.cases[0].compareCommand());
+}
+
+TEST(SuiteExpectations, TheBaselineSkipsAndFlakesDecideTheStatusAsDeqpRunnerDoes) {
+    Expectations e;
+    e.baseline = {{"known/fail", "fail"}, {"known/crash", "crash"}};
+    e.flakes.push_back({std::regex("wobbly"), "wobbly", "flakes.txt:1"});
+    e.skips.push_back({std::regex("/flat/"), "/flat/", "skips.txt:1"});
+    EXPECT_EQ(e.statusOf("new/case", "pass"), "pass");
+    EXPECT_EQ(e.statusOf("new/case", "warn"), "warn");
+    EXPECT_EQ(e.statusOf("new/case", "fail"), "fail");
+    EXPECT_EQ(e.statusOf("known/fail", "fail"), "expected-fail");
+    EXPECT_EQ(e.statusOf("known/fail", "pass"), "unexpected-pass");
+    EXPECT_EQ(e.statusOf("known/fail", "crash"), "crash"); // a failure other than the known one is new
+    EXPECT_EQ(e.statusOf("known/crash", "crash"), "expected-fail");
+    EXPECT_EQ(e.statusOf("a/wobbly/case", "timeout"), "flake");
+    EXPECT_EQ(e.statusOf("a/wobbly/case", "pass"), "pass");
+    EXPECT_TRUE(e.skipped("sphere/flat/egl/96x72/default"));
+    EXPECT_FALSE(e.skipped("sphere/phong/egl/96x72/default"));
+    for (const char* status : {"fail", "crash", "timeout", "unexpected-pass"}) EXPECT_TRUE(failsTheRun(status)) << status;
+    for (const char* status : {"pass", "warn", "skip", "expected-fail", "flake"}) EXPECT_FALSE(failsTheRun(status)) << status;
+}
+
+TEST_F(SuiteFile, ExpectationFilesAreReadAndTheirMistakesNamedByLine) {
+    const Expectations e = loadExpectations(write("baseline.csv", resultsHeader() + "a/b,fail\n# a comment\nc/d,timeout,more,fields\n"),
+                                            write("skips.txt", "# comment\n\n/flat/\n"), write("flakes.txt", "^torus"));
+    EXPECT_EQ(e.baseline, (std::map<std::string, std::string>{{"a/b", "fail"}, {"c/d", "timeout"}}));
+    ASSERT_EQ(e.skips.size(), 1u);
+    EXPECT_EQ(e.skips[0].source, (dir_ / "skips.txt").string() + ":3");
+    EXPECT_TRUE(e.statusOf("torus/phong", "fail") == "flake");
+    const auto errorOf = [&](const std::optional<fs::path>& baseline, const std::optional<fs::path>& skips) -> std::string {
+        try {
+            loadExpectations(baseline, skips, std::nullopt);
+        } catch (const Error& error) {
+            return error.what();
+        }
+        return "";
+    };
+    EXPECT_NE(errorOf(write("pass.csv", "a/b,pass\n"), std::nullopt).find("pass.csv:1: a/b: a baseline lists what is known to fail"),
+              std::string::npos);
+    EXPECT_NE(errorOf(write("short.csv", "a/b\n"), std::nullopt).find("short.csv:1: expected 'case,status'"), std::string::npos);
+    EXPECT_NE(errorOf(std::nullopt, write("bad.txt", "ok\n(\n")).find("bad.txt:2: '(' is not a regular expression"),
+              std::string::npos);
+}
+
+TEST_F(SuiteFile, ResultsReadBackAsWrittenAndALineCutShortIsNoResult) {
+    Provenance p{.version = "0.1.0", .commit = "abc, modified", .date = "2026-12-22T00:00:00Z",
+                 .commandLine = "shadelab suite run 'my suite.toml' --out x", .machine = "CPU, with a comma", .drivers = {}};
+    CompareResult c;
+    c.width = 96;
+    c.height = 72;
+    c.maxError = 3;
+    c.meanError = 0.125;
+    c.rmse = 0.5;
+    c.psnr = kInfinity;
+    c.failingPixels = 7;
+    c.warningPixels = 9;
+    c.coveredOnlyInA = 1;
+    c.coveredOnlyInB = 0;
+    const ResultRow failed{.name = "teapot/phong/egl/96x72/default", .status = "fail", .expected = "", .comparison = c,
+                           .seconds = 0.25, .detail = "max error 3 / 255, \"quoted\"\nand a second line",
+                           .heatmap = "heatmaps/teapot/phong/egl/96x72/default.png", .driver = "egl: Mesa, llvmpipe"};
+    const ResultRow skipped{.name = "cube/flat/egl/96x72/default", .status = "skip", .expected = "",
+                            .comparison = std::nullopt, .seconds = 0.0, .detail = "", .heatmap = "", .driver = ""};
+    const std::string text = resultsHeader() + resultLine(failed, p) + resultLine(skipped, p);
+    const ResultsFile whole = readResults(write("results.csv", text));
+    ASSERT_EQ(whole.rows.size(), 2u);
+    EXPECT_EQ(whole.completeBytes, text.size());
+    EXPECT_EQ(resultLine(whole.rows[0], whole.provenance[0]), resultLine(failed, p)); // read back, written again: the same
+    EXPECT_EQ(resultLine(whole.rows[1], whole.provenance[1]), resultLine(skipped, p));
+    EXPECT_EQ(whole.rows[0].detail, failed.detail);
+    EXPECT_EQ(whole.provenance[0].machine, "CPU, with a comma");
+    EXPECT_NEAR(whole.rows[0].comparison->failingPercent(), c.failingPercent(), 1e-12);
+    // A write cut short: the second row without its end.
+    const std::string cut = text.substr(0, text.size() - 5);
+    const ResultsFile partial = readResults(write("results.csv", cut));
+    ASSERT_EQ(partial.rows.size(), 1u);
+    EXPECT_EQ(partial.completeBytes, (resultsHeader() + resultLine(failed, p)).size());
+    // Not a results file.
+    EXPECT_THROW(readResults(write("other.csv", "a,b\n1,2\n")), Error);
+    EXPECT_THROW(readResults(write("bad.csv", resultsHeader() + "x,finished" + std::string(20, ',') + "\n")), Error);
+}
+
+TEST(Csv, QuotesWhatNeedsItAndReadsItBack) {
+    EXPECT_EQ(csvField("plain"), "plain");
+    EXPECT_EQ(csvField("a,b"), "\"a,b\"");
+    EXPECT_EQ(csvField("say \"hi\""), "\"say \"\"hi\"\"\"");
+    const std::string text = csvLine({"a", "b,c", "d\"e", "line\nbreak", ""}) + "x,y\r\n" + "last,unfinished";
+    std::size_t complete = 0;
+    const auto records = parseCsv(text, &complete);
+    ASSERT_EQ(records.size(), 3u);
+    EXPECT_EQ(records[0], (std::vector<std::string>{"a", "b,c", "d\"e", "line\nbreak", ""}));
+    EXPECT_EQ(records[1], (std::vector<std::string>{"x", "y"}));
+    EXPECT_EQ(records[2], (std::vector<std::string>{"last", "unfinished"}));
+    EXPECT_EQ(complete, text.size() - std::string("last,unfinished").size());
+}
+
+} // namespace
+} // namespace shadelab::suite
