@@ -40,6 +40,7 @@ add_executable(shadelab_unit_tests
     unit/command_line_test.cpp
     unit/completion_test.cpp
     unit/process_info_test.cpp
+    unit/suite_test.cpp
     unit/layers_test.cpp
     unit/draw_plan_test.cpp
     unit/cost_model_test.cpp
@@ -119,6 +120,17 @@ set_tests_properties(window PROPERTIES LABELS window TIMEOUT 120)
 # Every glTF file of Debian's assimp-testmodels through `render` (label corpus).
 add_test(NAME corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/corpus/corpus_test.sh $<TARGET_FILE:shadelab>)
 set_tests_properties(corpus PROPERTIES LABELS corpus TIMEOUT 600)
+
+# `shadelab suite run/list` (label suite): exit codes, baseline/skips/flakes, crash and timeout
+# containment, SIGTERM and --resume, goldens, agreement with compare, the shipped suite.
+add_test(NAME suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/suite_test.sh $<TARGET_FILE:shadelab>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(suite PROPERTIES LABELS suite TIMEOUT 300)
+# The shipped suite (tests/suite/shipped.toml, 132 cases, egl against cpu) and its strict
+# negative control, as CI runs a suite (label suite; about 2 s here).
+add_test(NAME suite_shipped COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/shipped_test.sh $<TARGET_FILE:shadelab>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(suite_shipped PROPERTIES LABELS suite TIMEOUT 180)
 
 # Numerical extremes on egl, osmesa and the reference (label extremes): tests/extremes/.
 add_executable(shadelab_extremes_tests extremes/extremes_test.cpp)

@@ -18,14 +18,18 @@ std::string csvLine(const std::vector<std::string>& fields) {
     return line + '\n';
 }
 
-std::vector<std::vector<std::string>> parseCsv(std::string_view text, std::size_t* complete) {
+std::vector<std::vector<std::string>> parseCsv(std::string_view text, std::size_t* complete,
+                                               std::vector<std::size_t>* lines) {
     std::vector<std::vector<std::string>> records;
     std::vector<std::string> record;
     std::string field;
     bool quoted = false, any = false;
+    std::size_t line = 1, recordLine = 1;
     if (complete) *complete = 0;
+    if (lines) lines->clear();
     for (std::size_t i = 0; i < text.size(); ++i) {
         const char ch = text[i];
+        if (ch == '\n') ++line;
         if (quoted) {
             if (ch != '"') field += ch;
             else if (i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
@@ -39,6 +43,8 @@ std::vector<std::vector<std::string>> parseCsv(std::string_view text, std::size_
             record.push_back(std::move(field));
             field.clear();
             records.push_back(std::move(record));
+            if (lines) lines->push_back(recordLine);
+            recordLine = line;
             record.clear();
             any = false;
             if (complete) *complete = i + 1;
@@ -47,6 +53,7 @@ std::vector<std::vector<std::string>> parseCsv(std::string_view text, std::size_
     if (any || !field.empty()) {
         record.push_back(std::move(field));
         records.push_back(std::move(record));
+        if (lines) lines->push_back(recordLine);
     }
     return records;
 }

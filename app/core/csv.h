@@ -13,6 +13,9 @@ std::string csvLine(const std::vector<std::string>& fields); // the fields joine
 // The records of `text`, each a list of fields. A record may span lines inside quotes. A last
 // record without its line break is returned too, and `complete` (if given) is set to the
 // length of `text` up to the end of the last complete record (what survives a write cut short).
-std::vector<std::vector<std::string>> parseCsv(std::string_view text, std::size_t* complete = nullptr);
+// `lines` (if given) gets each record's first line number (1-based; a quoted field may hold
+// line breaks).
+std::vector<std::vector<std::string>> parseCsv(std::string_view text, std::size_t* complete = nullptr,
+                                               std::vector<std::size_t>* lines = nullptr);
 
 } // namespace shadelab

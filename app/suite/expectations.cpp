@@ -71,11 +71,12 @@ Expectations loadExpectations(const std::optional<std::filesystem::path>& baseli
                               const std::optional<std::filesystem::path>& flakes) {
     Expectations e;
     if (baseline) {
-        const std::vector<std::vector<std::string>> records = parseCsv(readText(*baseline, "--baseline"));
+        std::vector<std::size_t> lines;
+        const std::vector<std::vector<std::string>> records = parseCsv(readText(*baseline, "--baseline"), nullptr, &lines);
         const std::vector<std::string> failing{"fail", "crash", "timeout"};
         for (std::size_t i = 0; i < records.size(); ++i) {
             const std::vector<std::string>& r = records[i];
-            const std::string source = fmt::format("{}:{}", baseline->string(), i + 1);
+            const std::string source = fmt::format("{}:{}", baseline->string(), lines[i]);
             if (r.empty() || (r.size() == 1 && r[0].empty()) || r[0].starts_with('#')) continue;
             if (i == 0 && r[0] == "case") continue; // a results.csv or failures.csv header
             if (r.size() < 2) throw Error("{}: expected 'case,status'", source);

@@ -57,14 +57,15 @@ ResultsFile readResults(const std::filesystem::path& file) {
     const auto bytes = readRegularFile(file, kMaxResultsBytes, file.string());
     const std::string text(bytes.begin(), bytes.end());
     ResultsFile results;
-    const auto records = parseCsv(text, &results.completeBytes);
+    std::vector<std::size_t> lines;
+    const auto records = parseCsv(text, &results.completeBytes, &lines);
     // A last record without its line break was cut short: it is not a result.
     const std::size_t complete = !text.empty() && text.back() != '\n' ? records.size() - 1 : records.size();
     if (complete == 0 || records[0] != kColumns)
         throw Error("{}: not a suite's results file (its first line is not results.csv's header)", file.string());
     for (std::size_t i = 1; i < complete; ++i) {
         const std::vector<std::string>& r = records[i];
-        const std::string where = fmt::format("{}:{}", file.string(), i + 1);
+        const std::string where = fmt::format("{}:{}", file.string(), lines[i]);
         if (r.size() != kColumns.size()) throw Error("{}: {} fields, not {}", where, r.size(), kColumns.size());
         ResultRow row;
         row.name = r[0];

@@ -269,10 +269,18 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         ::raise(signal);
         return 128 + signal;
     }
-    out << fmt::format("suite {}: {} cases: {} in {:.1f} s ({} workers); {}\n", suite.name, suite.cases.size(),
-                       countsText(counts), report.seconds, workers,
+    out << fmt::format("suite {}: {} cases: {} in {:.1f} s ({} worker{}); {}\n", suite.name, suite.cases.size(),
+                       countsText(counts), report.seconds, workers, workers == 1 ? "" : "s",
                        counts.failing == 0 ? "nothing unexpected"
                                            : fmt::format("{} unexpected, in {}", counts.failing, failuresPath.string()));
+    out.flush();
+    // A stop that came while the last workers ended: every case has its result and the files
+    // say so, but the process still ends by the signal, as it was told to.
+    if (const int signal = stopSignal; signal != 0) {
+        stopSignal = 0;
+        ::signal(signal, SIG_DFL);
+        ::raise(signal);
+    }
     return counts.failing == 0 ? 0 : 1;
 }
 

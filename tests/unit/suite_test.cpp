@@ -271,6 +271,9 @@ TEST_F(SuiteFile, ExpectationFilesAreReadAndTheirMistakesNamedByLine) {
     EXPECT_NE(errorOf(write("pass.csv", "a/b,pass\n"), std::nullopt).find("pass.csv:1: a/b: a baseline lists what is known to fail"),
               std::string::npos);
     EXPECT_NE(errorOf(write("short.csv", "a/b\n"), std::nullopt).find("short.csv:1: expected 'case,status'"), std::string::npos);
+    // Lines, not records: a quoted detail may hold a line break.
+    EXPECT_NE(errorOf(write("lines.csv", "case,status,detail\na/b,fail,\"two\nlines\"\nc/d,pass\n"), std::nullopt).find("lines.csv:4: c/d"),
+              std::string::npos);
     EXPECT_NE(errorOf(std::nullopt, write("bad.txt", "ok\n(\n")).find("bad.txt:2: '(' is not a regular expression"),
               std::string::npos);
 }
@@ -319,7 +322,9 @@ TEST(Csv, QuotesWhatNeedsItAndReadsItBack) {
     EXPECT_EQ(csvField("say \"hi\""), "\"say \"\"hi\"\"\"");
     const std::string text = csvLine({"a", "b,c", "d\"e", "line\nbreak", ""}) + "x,y\r\n" + "last,unfinished";
     std::size_t complete = 0;
-    const auto records = parseCsv(text, &complete);
+    std::vector<std::size_t> lines;
+    const auto records = parseCsv(text, &complete, &lines);
+    EXPECT_EQ(lines, (std::vector<std::size_t>{1, 3, 4})); // the first record holds a line break
     ASSERT_EQ(records.size(), 3u);
     EXPECT_EQ(records[0], (std::vector<std::string>{"a", "b,c", "d\"e", "line\nbreak", ""}));
     EXPECT_EQ(records[1], (std::vector<std::string>{"x", "y"}));
