@@ -3,9 +3,10 @@
 #include <glob.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <cmath>
 #include <map>
-#include <set>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -24,6 +25,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr std::uintmax_t kMaxSuiteFileBytes = 16u << 20; // a suite is text a person writes
+// More cases than any corpus needs (dEQP's GLES suites hold about half as many), and few enough
+// to list in memory: a file whose lists multiply past it is refused before it is expanded.
+constexpr std::uintmax_t kMaxCases = 1'000'000;
 
 // TOML's values as JSON's, so that one reader checks both formats.
 json toJson(const toml::node& node, const std::string& where) {
@@ -356,6 +360,14 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
                                         m.file.empty() ? m.procedural : m.file));
     }
 
+    std::uintmax_t total = 0;
+    for (const Model& m : models) {
+        // In double: four factors of up to the file's size each cannot overflow it.
+        const double count = static_cast<double>(m.settings.modes.size()) * static_cast<double>(m.settings.backends.size()) *
+                             static_cast<double>(m.settings.sizes.size()) * static_cast<double>(m.settings.cameras.size());
+        if (count > static_cast<double>(kMaxCases) || (total += static_cast<std::uintmax_t>(count)) > kMaxCases)
+            r.fail(m.where, fmt::format("the suite expands to more than {} cases", kMaxCases));
+    }
     for (const Model& m : models) {
         for (const std::string& backend : m.settings.backends) {
             if (backend == m.settings.against)

@@ -8,6 +8,8 @@
 
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include "core/csv.h"
 #include "core/error.h"
 #include "suite/expectations.h"
@@ -189,6 +191,16 @@ TEST_F(SuiteFile, EachProblemIsOneLineNamingTheFileAndTheKey) {
     expectError("[cameras.side]\neye = [1, 2]\n" + model, "cameras.side.eye: expected three finite numbers");
     expectError("[cameras.side]\ngltf_camera = 0\nfov = 20\n" + model, "gltf_camera takes the file's camera whole");
     expectError("[defaults\n", file + ":1:"); // toml++'s line and column
+    {
+        // Lists that multiply past a million cases are refused before anything is expanded.
+        std::string sizes = "[defaults]\nsizes = [";
+        for (int w = 1; w <= 1100; ++w) sizes += fmt::format("\"{}x1\",", w);
+        sizes += "]\ncameras = [";
+        for (int c = 0; c < 400; ++c) sizes += fmt::format("\"c{}\",", c);
+        sizes += "]\n";
+        for (int c = 0; c < 400; ++c) sizes += fmt::format("[cameras.c{}]\nup = [0, 0, 1]\n", c);
+        expectError(sizes + model, "models[0]: the suite expands to more than 1000000 cases");
+    }
     try {
         loadSuite(write("suite.yaml", "models: []"));
         ADD_FAILURE() << "a .yaml suite was read";
