@@ -168,6 +168,8 @@ add_library(shadelab_suite STATIC
     suite/results.cpp
     suite/case_runner.cpp
     suite/worker_pool.cpp
+    suite/shards.cpp
+    suite/merge.cpp
     suite/suite_run.cpp)
 target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE tomlplusplus::tomlplusplus
                       shadelab_warnings)

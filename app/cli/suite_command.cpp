@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/process_info.h"
 #include "suite/case_runner.h"
+#include "suite/merge.h"
 #include "suite/suite_file.h"
 #include "suite/suite_run.h"
 
@@ -21,7 +22,28 @@ struct SuiteCommand {
     std::string listSuite;
     bool commands = false;
     int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::optional<std::string> shard;
+    std::optional<int> fraction, fractionStart;
+    std::vector<std::filesystem::path> mergeRuns;
+    std::filesystem::path mergeOut;
+    std::vector<std::string> workerBackends;
 };
+
+// --shard K/N, or deqp-runner's --fraction N [--fraction-start K] (K defaults to 1).
+std::optional<suite::Shard> shardOf(const SuiteCommand& command) {
+    if (command.shard && (command.fraction || command.fractionStart))
+        throw Error("--shard {}: give --shard or --fraction, not both", *command.shard);
+    if (command.shard) return suite::parseShard(*command.shard, "--shard");
+    if (command.fractionStart && !command.fraction)
+        throw Error("--fraction-start {}: it starts a --fraction: give --fraction N too", *command.fractionStart);
+    if (!command.fraction) return std::nullopt;
+    const int start = command.fractionStart.value_or(1);
+    if (*command.fraction < 1 || *command.fraction > 100'000)
+        throw Error("--fraction {}: expected a number of shards, 1 or more", *command.fraction);
+    if (start < 1 || start > *command.fraction)
+        throw Error("--fraction-start {}: expected 1 to --fraction's {}", start, *command.fraction);
+    return suite::Shard{start, *command.fraction};
+}
 
 int listCases(const SuiteCommand& command) {
     const suite::Suite suite = suite::loadSuite(command.listSuite);
@@ -43,10 +65,10 @@ int listCases(const SuiteCommand& command) {
 
 // The worker: requests on stdin, outcomes on the descriptor stdout was. Its own stdout then
 // goes to stderr, so that nothing a library prints can break the protocol.
-int runWorker() {
+int runWorker(const std::vector<std::string>& backends) {
     const int protocol = ::dup(1);
     if (protocol < 0 || ::dup2(2, 1) < 0) throw Error("suite worker: cannot set up its output");
-    return suite::runWorker(std::cin, protocol);
+    return suite::runWorker(std::cin, protocol, backends);
 }
 
 } // namespace
@@ -77,6 +99,16 @@ Command addSuiteCommand(CLI::App& app) {
         ->type_name("SECONDS")
         ->capture_default_str();
     run->add_flag("--resume", command->run.resume, "continue the run recorded in --out where it stopped");
+    run->add_option("--shard", command->shard,
+                    "run only shard K of N (1-based): every Nth case of the suite shuffled with a fixed seed, from the Kth")
+        ->type_name("K/N");
+    run->add_option("--fraction", command->fraction, "deqp-runner's name: --fraction N --fraction-start K is --shard K/N")
+        ->type_name("N");
+    run->add_option("--fraction-start", command->fractionStart, "with --fraction: the shard, from 1 (default 1)")
+        ->type_name("K");
+    run->add_option("--durations", command->run.durations,
+                    "cut the shards by an earlier run's results.csv: longest cases first to the least loaded shard")
+        ->type_name("FILE");
     run->add_flag("--update-goldens", command->run.updateGoldens,
                   "draw the cases compared against goldens and store their images as the goldens");
 
@@ -84,13 +116,21 @@ Command addSuiteCommand(CLI::App& app) {
     list->add_option("SUITE", command->listSuite, "the suite file (.toml or .json)")->type_name("FILE")->required();
     list->add_flag("--commands", command->commands, "print each case as the shadelab compare command it runs");
 
+    CLI::App* merge = sub->add_subcommand("merge", "merge the shards of one suite, run in folders of their own, into one run");
+    merge->add_option("RUN", command->mergeRuns, "a shard's --out folder")->type_name("DIR")->required()
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    merge->add_option("--out", command->mergeOut, "the folder of the merged results")->type_name("DIR")->required();
+
     CLI::App* worker = sub->add_subcommand("worker", "");
     worker->group(""); // started by suite run, not by people: not in the help
+    worker->add_option("--backends", command->workerBackends, "the backends to start before the first case")
+        ->delimiter(',');
 
-    return [command, sub, run, list, worker]() {
+    return [command, sub, run, list, merge, worker]() {
         if (!sub->parsed()) return -1;
-        if (worker->parsed()) return runWorker();
+        if (worker->parsed()) return runWorker(command->workerBackends);
         if (list->parsed()) return listCases(*command);
+        if (merge->parsed()) return suite::mergeRuns(command->mergeRuns, command->mergeOut, std::cout);
         if (run->parsed()) {
             if (command->jobs < 1 || command->jobs > 1024)
                 throw Error("--jobs {}: must be between 1 and 1024 worker processes", command->jobs);
@@ -98,6 +138,7 @@ Command addSuiteCommand(CLI::App& app) {
                 throw Error("--timeout {}: must be between 0.1 and 86400 seconds", command->run.timeoutSeconds);
             suite::RunOptions options = command->run;
             options.jobs = command->jobs;
+            options.shard = shardOf(*command);
             options.workerCommand = {"/proc/self/exe", "suite", "worker"};
             return suite::runSuite(options, std::cout, std::cerr);
         }

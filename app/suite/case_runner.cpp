@@ -213,8 +213,36 @@ CaseOutcome CaseRunner::run(const CaseRequest& request) {
     return outcome;
 }
 
-int runWorker(std::istream& in, int out) {
+void CaseRunner::startBackends(const std::vector<std::string>& backends) {
+    // Every case compares through OpenImageIO: its module (and the libraries it brings, a
+    // third of a second here) is opened now.
+    (void)imageLibraryVersion();
+    for (const std::string& name : backends) {
+        try {
+            const render::BackendKind kind = render::parseBackendName(name, "--backends");
+            if (!render::isGpu(kind)) continue;
+            // The context, and a small sphere drawn in each mode: the driver's first compile
+            // (LLVM's start in llvmpipe, a third of a second here) and the untextured programs
+            // then belong to the worker's start, not to whichever case comes first.
+            const Scene warmUp = proceduralScene("sphere:8");
+            const auto renderer = render::makeSceneRenderer(kind, warmUp, {}, &contexts_);
+            for (ShadingMode mode : kAllShadingModes) {
+                RenderSettings settings;
+                settings.width = settings.height = 8;
+                settings.mode = mode;
+                renderer->render(resolveFrame(warmUp, settings));
+            }
+        } catch (const Error&) {
+            // The first case on it says why, as its outcome.
+        }
+    }
+}
+
+int runWorker(std::istream& in, int out, const std::vector<std::string>& backends) {
+    const auto start = std::chrono::steady_clock::now();
     CaseRunner runner;
+    runner.startBackends(backends);
+    writeAll(out, json{{"ready", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}.dump() + '\n');
     std::string line;
     while (std::getline(in, line)) {
         if (line.empty()) continue;

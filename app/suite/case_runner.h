@@ -45,6 +45,10 @@ public:
     // Never throws for the case's own problems (a model that will not load, a backend that
     // cannot start, a missing golden): they are the outcome's fail and detail.
     CaseOutcome run(const CaseRequest& request);
+    // Opens the image module, and starts the GPU backends among `backends` (their contexts, the
+    // driver's first compile, the untextured programs), so that a worker's start-up is not
+    // charged to its first case. A backend that cannot start is left to that case to report.
+    void startBackends(const std::vector<std::string>& backends);
 
 private:
     const Scene& sceneFor(const SuiteCase& c, std::string& warnings);
@@ -57,9 +61,10 @@ private:
     std::map<std::string, std::unique_ptr<render::SceneRenderer>> renderers_; // of scene_, by backend
 };
 
-// The worker's loop: a request per line on `in`, an outcome per line on the file descriptor
-// `out`, until `in` ends. A test-only hook (SHADELAB_SUITE_WORKER_FAULT=abort:CASE or
+// The worker's loop: first the `backends` started and a line {"ready": seconds} on `out`,
+// then a request per line on `in`, an outcome per line on `out`, until `in` ends. A test-only
+// hook (SHADELAB_SUITE_WORKER_FAULT=abort:CASE or
 // sleep:CASE, docs/suite.md) makes it abort or hang on the named case.
-int runWorker(std::istream& in, int out);
+int runWorker(std::istream& in, int out, const std::vector<std::string>& backends);
 
 } // namespace shadelab::suite

@@ -127,7 +127,9 @@ json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
                                 {"max_error", row.comparison ? json(row.comparison->maxError) : json(nullptr)},
                                 {"detail", row.detail}, {"heatmap", row.heatmap}});
     const Provenance& p = report.provenance;
-    return {{"suite", {{"name", report.suiteName}, {"file", report.suiteFile}, {"hash", report.suiteHash}, {"cases", report.cases}}},
+    return {{"suite", {{"name", report.suiteName}, {"file", report.suiteFile}, {"hash", report.suiteHash}, {"cases", report.suiteCases}}},
+            {"shard", report.shard},
+            {"cases", report.cases},
             {"complete", report.complete},
             {"results", counts.total},
             {"statuses", counts.byStatus},
@@ -135,6 +137,7 @@ json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
             {"seconds", report.seconds},
             {"jobs", report.jobs},
             {"workers_started", report.workersStarted},
+            {"worker_start_seconds", report.workerStartSeconds},
             {"failures", failures},
             {"provenance",
              {{"shadelab_version", p.version}, {"commit", p.commit}, {"date", p.date}, {"command_line", p.commandLine},
@@ -145,8 +148,9 @@ std::string reportMarkdown(const RunReport& report, const std::vector<ResultRow>
     const RunCounts counts = countRows(rows);
     const Provenance& p = report.provenance;
     std::string md = fmt::format("# Suite {}: {}\n\n", report.suiteName, counts.failing == 0 ? "no unexpected result" : fmt::format("{} unexpected", counts.failing));
-    md += fmt::format("`{}` ran {} of {} cases ({}) in {:.1f} s with {} workers{}.\n\n", p.commandLine, counts.total,
-                      report.cases, countsText(counts), report.seconds, report.jobs,
+    md += fmt::format("`{}` ran {} of {} cases{} ({}) in {:.1f} s with {} workers{}.\n\n", p.commandLine, counts.total,
+                      report.cases, report.shard == "1/1" ? "" : fmt::format(" (shard {} of the suite's {})", report.shard, report.suiteCases),
+                      countsText(counts), report.seconds, report.jobs,
                       report.complete ? "" : "; it was stopped before the end (`--resume` continues)");
     md += fmt::format("shadelab {} (commit {}), {}, on {}.\n\n", p.version, p.commit.empty() ? "unknown" : p.commit, p.date, p.machine);
     for (const auto& [backend, driver] : p.drivers) md += fmt::format("- {}: {}\n", backend, driver);

@@ -57,10 +57,13 @@ std::string countsText(const RunCounts& counts); // "130 pass, 2 warn, 1 expecte
 
 struct RunReport {
     std::string suiteName, suiteFile, suiteHash;
-    std::size_t cases = 0;     // in the suite
+    std::size_t cases = 0;     // this run's (its shard's)
+    std::size_t suiteCases = 0; // in the suite
+    std::string shard = "1/1";
     double seconds = 0.0;      // wall time of this run (not of a resumed run's first part)
     int jobs = 0;              // workers at once
     int workersStarted = 0;    // in all (a crashed or timed-out worker is replaced)
+    double workerStartSeconds = 0.0; // their start-up, summed (not in any case's duration)
     bool complete = true;      // false when a signal stopped the run
     Provenance provenance;
 };

@@ -111,6 +111,22 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw Error("--out {}: is not a folder", dir.string());
 
+    // The cases this run takes: all, or its shard's.
+    const Shard shard = options.shard.value_or(Shard{});
+    std::vector<std::size_t> selection;
+    if (options.durations) {
+        if (!options.shard) throw Error("--durations {}: it splits shards: give --shard K/N too", options.durations->string());
+        std::map<std::string, double> durations;
+        for (const ResultRow& row : readResults(*options.durations).rows)
+            if (row.status != "skip") durations[row.name] = row.seconds;
+        selection = shardByDuration(suite.cases, durations, shard);
+    } else {
+        selection = shardByHash(suite.cases.size(), shard);
+    }
+    const std::string split = options.durations ? "durations" : "hash";
+    std::vector<bool> selected(suite.cases.size(), false);
+    for (const std::size_t i : selection) selected[i] = true;
+
     // What an earlier run of this folder recorded (--resume), in the suite's order.
     std::map<std::string, std::size_t> indexOf;
     for (std::size_t i = 0; i < suite.cases.size(); ++i) indexOf[suite.cases[i].name] = i;
@@ -131,18 +147,35 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         if (!run.contains("hash") || run["hash"] != suite.hash)
             throw Error("--resume: {} ran another suite (case list hash {}, this one's {})", dir.string(),
                         run.value("hash", std::string("none")), suite.hash);
+        if (run.value("shard", std::string()) != shard.text() || run.value("split", std::string()) != split ||
+            run.value("indices", std::vector<std::size_t>{}) != selection)
+            throw Error("--resume: {} ran shard {} (split by {}), not shard {} (split by {})", dir.string(),
+                        run.value("shard", std::string("?")), run.value("split", std::string("?")), shard.text(), split);
         ResultsFile earlier = readResults(resultsPath);
         keptBytes = earlier.completeBytes;
         for (std::size_t i = 0; i < earlier.rows.size(); ++i) {
             const auto it = indexOf.find(earlier.rows[i].name);
-            if (it == indexOf.end()) throw Error("--resume: {}: case {} is not in the suite", resultsPath.string(), earlier.rows[i].name);
+            if (it == indexOf.end() || !selected[it->second])
+                throw Error("--resume: {}: case {} is not in the suite{}", resultsPath.string(), earlier.rows[i].name,
+                            shard.count > 1 ? " shard " + shard.text() : "");
             if (!recorded[it->second]) recorded[it->second] = std::pair{earlier.rows[i], earlier.provenance[i]};
         }
     }
     fs::create_directories(dir, ec);
     if (ec) throw Error("--out {}: cannot make the folder: {}", dir.string(), ec.message());
-    writeFileAtomically(runPath, json{{"suite", suite.file.string()}, {"name", suite.name}, {"hash", suite.hash},
-                                      {"cases", suite.cases.size()}}.dump(2) + "\n");
+    // What suite merge checks a shard by: the suite (its hash and size), the shard and how it was
+    // cut, and the cases it holds (their places in the suite, and names).
+    std::vector<std::string> names;
+    for (const std::size_t i : selection) names.push_back(suite.cases[i].name);
+    writeFileAtomically(runPath, json{{"suite", suite.file.string()},
+                                      {"name", suite.name},
+                                      {"hash", suite.hash},
+                                      {"cases", suite.cases.size()},
+                                      {"shard", shard.text()},
+                                      {"split", split},
+                                      {"indices", selection},
+                                      {"names", names}}
+                                         .dump(2) + "\n");
 
     Provenance provenance = startProvenance();
     AppendFile results(resultsPath, resuming, keptBytes);
@@ -165,7 +198,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     std::vector<CaseRequest> requests;
     std::vector<std::size_t> requestCase;
     for (std::size_t i = 0; i < suite.cases.size(); ++i) {
-        if (recorded[i]) continue;
+        if (recorded[i] || !selected[i]) continue;
         const SuiteCase& c = suite.cases[i];
         if (expectations.skipped(c.name)) {
             record(i, {.name = c.name, .status = "skip", .expected = expectations.expected(c.name), .comparison = {},
@@ -179,11 +212,25 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         requestCase.push_back(i);
     }
 
+    // The workers start the GPU backends the cases draw with before their first case.
+    std::vector<std::string> backends;
+    for (const CaseRequest& request : requests)
+        for (const std::string& name : {request.suiteCase.backend, request.suiteCase.against})
+            if (name != kAgainstGolden && std::find(backends.begin(), backends.end(), name) == backends.end())
+                backends.push_back(name);
+    std::vector<std::string> workerCommand = options.workerCommand;
+    if (!backends.empty()) {
+        std::string list;
+        for (const std::string& name : backends) list += (list.empty() ? "" : ",") + name;
+        workerCommand.insert(workerCommand.end(), {"--backends", list});
+    }
+
     bool stopped = false;
     int workers = 0, started = 0;
+    double startSeconds = 0.0;
     {
         StopSignals signals;
-        WorkerPool pool(options.workerCommand, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, requests.size()))),
+        WorkerPool pool(workerCommand, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, requests.size()))),
                         options.timeoutSeconds);
         pool.run(
             requests,
@@ -213,6 +260,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         stopped = stopSignal != 0;
         workers = requests.empty() ? 0 : pool.size();
         started = pool.workersStarted();
+        startSeconds = pool.startSeconds();
         // A worker that fails on its way out (a leak report, a crash in a destructor) is a
         // defect to see, though every case had its answer.
         if (!stopped)
@@ -226,10 +274,13 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     RunReport report{.suiteName = suite.name,
                      .suiteFile = suite.file.string(),
                      .suiteHash = suite.hash,
-                     .cases = suite.cases.size(),
+                     .cases = selection.size(),
+                     .suiteCases = suite.cases.size(),
+                     .shard = shard.text(),
                      .seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                      .jobs = workers,
                      .workersStarted = started,
+                     .workerStartSeconds = startSeconds,
                      .complete = !stopped,
                      .provenance = provenance};
     if (!stopped) {
@@ -259,7 +310,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
                                       ? fmt::format("shadelab suite run {} --out {}", options.suiteFile.string(), dir.string())
                                       : provenance.commandLine;
         err << fmt::format("shadelab: suite run stopped by SIG{} after {} of {} cases; `{}{}` continues\n",
-                           ::sigabbrev_np(stopSignal), rows.size(), suite.cases.size(), again,
+                           ::sigabbrev_np(stopSignal), rows.size(), selection.size(), again,
                            options.resume ? "" : " --resume");
         err.flush();
         const int signal = stopSignal;
@@ -268,7 +319,9 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         ::raise(signal);
         return 128 + signal;
     }
-    out << fmt::format("suite {}: {} cases: {} in {:.1f} s ({} worker{}); {}\n", suite.name, suite.cases.size(),
+    out << fmt::format("suite {}{}: {} cases: {} in {:.1f} s ({} worker{}); {}\n", suite.name,
+                       shard.count > 1 ? fmt::format(" shard {} ({} of {} cases)", shard.text(), selection.size(), suite.cases.size()) : "",
+                       selection.size(),
                        countsText(counts), report.seconds, workers, workers == 1 ? "" : "s",
                        counts.failing == 0 ? "nothing unexpected"
                                            : fmt::format("{} unexpected, in {}", counts.failing, failuresPath.string()));

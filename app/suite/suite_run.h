@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "suite/shards.h"
+
 namespace shadelab::suite {
 
 struct RunOptions {
@@ -16,6 +18,8 @@ struct RunOptions {
     double timeoutSeconds = 60.0;
     bool resume = false;
     bool updateGoldens = false;
+    std::optional<Shard> shard;                      // run only shard K of N
+    std::optional<std::filesystem::path> durations; // split by an earlier results.csv's durations
     std::vector<std::string> workerCommand; // {"/proc/self/exe", "suite", "worker"}
 };
 

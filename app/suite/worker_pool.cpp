@@ -56,6 +56,7 @@ struct WorkerPool::Worker {
     std::optional<std::size_t> request; // the case it is on
     Clock::time_point started, deadline;
     bool outputClosed = false;
+    bool ready = false; // its "ready" line came
 };
 
 WorkerPool::WorkerPool(std::vector<std::string> command, int jobs, double timeoutSeconds)
@@ -112,6 +113,7 @@ void WorkerPool::start(Worker& w) {
     w.pending.clear();
     w.log.clear();
     w.outputClosed = false;
+    w.ready = false;
     ++started_;
 }
 
@@ -244,7 +246,20 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
                 continue;
             }
             w->pending.append(buffer, static_cast<std::size_t>(n));
-            const auto newline = w->pending.find('\n');
+            auto newline = w->pending.find('\n');
+            // The worker's first line says it is ready, and how long its start took.
+            if (newline != std::string::npos && !w->ready) {
+                const std::string line = w->pending.substr(0, newline);
+                w->pending.erase(0, newline + 1);
+                try {
+                    startSeconds_ += nlohmann::json::parse(line).at("ready").get<double>();
+                    w->ready = true;
+                } catch (const std::exception& e) {
+                    lose(*w, "crash", fmt::format("the worker did not start as a worker ({})", printable(e.what())));
+                    continue;
+                }
+                newline = w->pending.find('\n');
+            }
             if (newline == std::string::npos || !w->request) continue;
             const std::string line = w->pending.substr(0, newline);
             w->pending.erase(0, newline + 1);

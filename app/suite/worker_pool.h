@@ -39,6 +39,7 @@ public:
     std::vector<std::string> finish(double graceSeconds = 10.0);
 
     int size() const { return jobs_; }               // workers at once
+    double startSeconds() const { return startSeconds_; } // the workers' start-up, summed (their "ready" lines)
     int workersStarted() const { return started_; } // in all, a crash's or timeout's replacements included
 
 private:
@@ -51,6 +52,7 @@ private:
     double timeoutSeconds_;
     std::vector<Worker> workers_;
     int started_ = 0;
+    double startSeconds_ = 0.0;
 };
 
 } // namespace shadelab::suite
