@@ -1,5 +1,7 @@
 // shadelab suite run|list: pixel-diff runs over a model corpus in long-lived workers
 // (app/suite/, docs/suite.md); `suite worker` is the worker, started by `suite run` only.
+#include <signal.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -66,6 +68,10 @@ int listCases(const SuiteCommand& command) {
 // The worker: requests on stdin, outcomes on the descriptor stdout was. Its own stdout then
 // goes to stderr, so that nothing a library prints can break the protocol.
 int runWorker(const std::vector<std::string>& backends) {
+    // A worker ends with its runner, even one killed by SIGKILL (which cannot stop it itself).
+    const pid_t runner = ::getppid();
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != runner) return kExitError; // the runner went before the line above
     const int protocol = ::dup(1);
     if (protocol < 0 || ::dup2(2, 1) < 0) throw Error("suite worker: cannot set up its output");
     return suite::runWorker(std::cin, protocol, backends);

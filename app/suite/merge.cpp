@@ -122,6 +122,9 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
         const int shards = std::stoi(count);
         for (int k = 1; k <= shards; ++k)
             if (!byShard.contains(fmt::format("{}/{}", k, shards))) missing.push_back(fmt::format("{}/{}", k, shards));
+        if (missing.empty())
+            throw Error("the runs hold {} of the suite's {} cases, though every shard is there: they were cut from "
+                        "different --durations files", byIndex.size(), first.suiteCases);
         throw Error("the runs hold {} of the suite's {} cases: shard{} {} {} missing", byIndex.size(), first.suiteCases,
                     missing.size() == 1 ? "" : "s", fmt::join(missing, ", "), missing.size() == 1 ? "is" : "are");
     }
@@ -149,6 +152,16 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
                           {"provenance", run.report.value("provenance", json::object())}});
     }
     const double mean = total / static_cast<double>(runs.size());
+    // The merged run's wall time is its longest shard's (they ran side by side, or so a
+    // scheduler means them to); its workers are all the shards'.
+    double longestSeconds = 0.0, workerStartSeconds = 0.0;
+    int jobs = 0, workersStarted = 0;
+    for (const ShardRun& run : runs) {
+        longestSeconds = std::max(longestSeconds, run.report.value("seconds", 0.0));
+        jobs += run.report.value("jobs", 0);
+        workersStarted += run.report.value("workers_started", 0);
+        workerStartSeconds += run.report.value("worker_start_seconds", 0.0);
+    }
     const double balance = mean > 0.0 ? longest / mean : 1.0;
 
     RunReport report{.suiteName = first.name,
@@ -157,9 +170,11 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
                      .cases = first.suiteCases,
                      .suiteCases = first.suiteCases,
                      .shard = "1/1",
-                     .seconds = 0.0,
-                     .jobs = 0,
-                     .workersStarted = 0,
+                     .seconds = longestSeconds,
+                     .jobs = jobs,
+                     .workersStarted = workersStarted,
+                     .workerStartSeconds = workerStartSeconds,
+                     .mergedShards = static_cast<int>(runs.size()),
                      .complete = true,
                      .provenance = startProvenance()};
     for (const ShardRun& run : runs) {
@@ -177,6 +192,22 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
         const json p = run.report.value("provenance", json::object());
         md += fmt::format("| {} | `{}` | {} | {:.3f} s | {} | {} |\n", run.shard, run.dir.string(), run.names.size(),
                           run.summedSeconds, p.value("machine", std::string()), p.value("commit", std::string()));
+    }
+    // The failures' heat maps and logs come along, so the merged report's links work.
+    for (const auto& [index, where] : byIndex) {
+        const ResultRow& row = where.first->results.rows[where.second];
+        std::vector<std::string> attached;
+        if (!row.heatmap.empty()) attached.push_back(row.heatmap);
+        if (const auto log = row.detail.rfind("(log: "); log != std::string::npos && row.detail.back() == ')')
+            attached.push_back(row.detail.substr(log + 6, row.detail.size() - log - 7));
+        for (const std::string& file : attached) {
+            const fs::path from = where.first->dir / file, to = out / file;
+            // Only files inside the shard's folder: a results.csv is read as a stranger's.
+            if (fs::path(file).is_absolute() || file.find("..") != std::string::npos || !fs::is_regular_file(from, ec)) continue;
+            fs::create_directories(to.parent_path(), ec);
+            fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
+            if (ec) throw Error("{}: cannot copy it to {}: {}", from.string(), to.string(), ec.message());
+        }
     }
     FileSet files;
     files.stage(out / "results.csv", all);

@@ -136,6 +136,7 @@ json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
             {"failing", counts.failing},
             {"seconds", report.seconds},
             {"jobs", report.jobs},
+            {"merged_shards", report.mergedShards},
             {"workers_started", report.workersStarted},
             {"worker_start_seconds", report.workerStartSeconds},
             {"failures", failures},
@@ -148,10 +149,16 @@ std::string reportMarkdown(const RunReport& report, const std::vector<ResultRow>
     const RunCounts counts = countRows(rows);
     const Provenance& p = report.provenance;
     std::string md = fmt::format("# Suite {}: {}\n\n", report.suiteName, counts.failing == 0 ? "no unexpected result" : fmt::format("{} unexpected", counts.failing));
-    md += fmt::format("`{}` ran {} of {} cases{} ({}) in {:.1f} s with {} workers{}.\n\n", p.commandLine, counts.total,
-                      report.cases, report.shard == "1/1" ? "" : fmt::format(" (shard {} of the suite's {})", report.shard, report.suiteCases),
-                      countsText(counts), report.seconds, report.jobs,
-                      report.complete ? "" : "; it was stopped before the end (`--resume` continues)");
+    if (report.mergedShards > 0)
+        md += fmt::format("`{}` merged {} shards: {} of {} cases ({}); the longest shard took {:.1f} s, with {} workers in all.\n\n",
+                          p.commandLine, report.mergedShards, counts.total, report.cases, countsText(counts), report.seconds,
+                          report.jobs);
+    else
+        md += fmt::format("`{}` ran {} of {} cases{} ({}) in {:.1f} s with {} workers{}.\n\n", p.commandLine, counts.total,
+                          report.cases,
+                          report.shard == "1/1" ? "" : fmt::format(" (shard {} of the suite's {})", report.shard, report.suiteCases),
+                          countsText(counts), report.seconds, report.jobs,
+                          report.complete ? "" : "; it was stopped before the end (`--resume` continues)");
     md += fmt::format("shadelab {} (commit {}), {}, on {}.\n\n", p.version, p.commit.empty() ? "unknown" : p.commit, p.date, p.machine);
     for (const auto& [backend, driver] : p.drivers) md += fmt::format("- {}: {}\n", backend, driver);
     md += fmt::format("\nSuite file `{}`, case list hash `{}`.\n", report.suiteFile, report.suiteHash);

@@ -64,6 +64,7 @@ struct RunReport {
     int jobs = 0;              // workers at once
     int workersStarted = 0;    // in all (a crashed or timed-out worker is replaced)
     double workerStartSeconds = 0.0; // their start-up, summed (not in any case's duration)
+    int mergedShards = 0;            // suite merge's report: the shards it merged
     bool complete = true;      // false when a signal stopped the run
     Provenance provenance;
 };

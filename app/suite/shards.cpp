@@ -31,9 +31,12 @@ Shard parseShard(const std::string& text, const std::string& option) {
     Shard shard;
     const char* begin = text.data();
     const char* end = begin + text.size();
-    const bool ok = slash != std::string::npos &&
-                    std::from_chars(begin, begin + slash, shard.index).ptr == begin + slash &&
-                    std::from_chars(begin + slash + 1, end, shard.count).ptr == end;
+    const auto whole = [](const char* from, const char* to, int& value) {
+        const auto [stop, ec] = std::from_chars(from, to, value);
+        return ec == std::errc() && stop == to;
+    };
+    const bool ok = slash != std::string::npos && whole(begin, begin + slash, shard.index) &&
+                    whole(begin + slash + 1, end, shard.count);
     if (!ok || shard.count < 1 || shard.index < 1 || shard.index > shard.count || shard.count > 100'000)
         throw Error("{} '{}': expected K/N, shard K of N, with 1 <= K <= N", option, text);
     return shard;

@@ -147,10 +147,11 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         if (!run.contains("hash") || run["hash"] != suite.hash)
             throw Error("--resume: {} ran another suite (case list hash {}, this one's {})", dir.string(),
                         run.value("hash", std::string("none")), suite.hash);
-        if (run.value("shard", std::string()) != shard.text() || run.value("split", std::string()) != split ||
-            run.value("indices", std::vector<std::size_t>{}) != selection)
+        if (run.value("shard", std::string()) != shard.text() || run.value("split", std::string()) != split)
             throw Error("--resume: {} ran shard {} (split by {}), not shard {} (split by {})", dir.string(),
                         run.value("shard", std::string("?")), run.value("split", std::string("?")), shard.text(), split);
+        if (run.value("indices", std::vector<std::size_t>{}) != selection)
+            throw Error("--resume: {} ran shard {} with other cases: its --durations file was another", dir.string(), shard.text());
         ResultsFile earlier = readResults(resultsPath);
         keptBytes = earlier.completeBytes;
         for (std::size_t i = 0; i < earlier.rows.size(); ++i) {
@@ -319,9 +320,9 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         ::raise(signal);
         return 128 + signal;
     }
-    out << fmt::format("suite {}{}: {} cases: {} in {:.1f} s ({} worker{}); {}\n", suite.name,
-                       shard.count > 1 ? fmt::format(" shard {} ({} of {} cases)", shard.text(), selection.size(), suite.cases.size()) : "",
-                       selection.size(),
+    out << fmt::format("suite {}{}: {} in {:.1f} s ({} worker{}); {}\n", suite.name,
+                       shard.count > 1 ? fmt::format(" shard {}: {} of {} cases", shard.text(), selection.size(), suite.cases.size())
+                                       : fmt::format(": {} case{}", selection.size(), selection.size() == 1 ? "" : "s"),
                        countsText(counts), report.seconds, workers, workers == 1 ? "" : "s",
                        counts.failing == 0 ? "nothing unexpected"
                                            : fmt::format("{} unexpected, in {}", counts.failing, failuresPath.string()));

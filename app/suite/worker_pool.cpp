@@ -254,6 +254,9 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
                 try {
                     startSeconds_ += nlohmann::json::parse(line).at("ready").get<double>();
                     w->ready = true;
+                    // The case's clock starts now: its time limit is for the case, not the start.
+                    w->started = Clock::now();
+                    w->deadline = w->started + timeout;
                 } catch (const std::exception& e) {
                     lose(*w, "crash", fmt::format("the worker did not start as a worker ({})", printable(e.what())));
                     continue;
@@ -291,7 +294,7 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
             char buffer[65536];
             ssize_t n;
             while (w.errors >= 0 && (n = ::read(w.errors, buffer, sizeof buffer)) > 0) w.log.append(buffer, static_cast<std::size_t>(n));
-            std::string why = "the worker died";
+            std::string why = w.ready ? "the worker died" : "the worker died while it started";
             if (reaped == w.pid) {
                 w.pid = -1;
                 why = WIFSIGNALED(status) ? "the worker died of " + signalName(WTERMSIG(status))

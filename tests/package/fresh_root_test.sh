@@ -81,6 +81,11 @@ shadelab compare --backend osmesa $assets/plane.gltf --size 160x120 --heatmap he
 ok "compare (osmesa against cpu) of the textured plane, with a heat map"
 shadelab diff egl.png osmesa.png >diff.out; [ $? -le 1 ] || fail "diff egl.png osmesa.png: $(cat diff.out)"
 ok "diff"
+# A suite over the installed assets: the installed binary starts itself as its workers.
+printf '[defaults]\nmodes = ["flat", "phong"]\n[[models]]\npath = "%s/*.gltf"\n' "$assets" >suite.toml
+shadelab suite run suite.toml --out suite >suite.out 2>&1 || fail "suite run over the installed assets: $(tail -3 suite.out)"
+[ "$(grep -c . suite/results.csv)" -eq 11 ] || fail "suite run: $(grep -c . suite/results.csv) lines in results.csv, not 11"
+ok "suite run of the installed assets (10 cases in workers)"
 shadelab bench --quick --no-progress --out bench >bench.log 2>&1 || fail "bench --quick: $(tail -3 bench.log)"
 ls bench/pareto.png bench/pareto.svg >/dev/null 2>&1 || fail "bench --quick wrote no PNG and SVG chart: $(ls bench)"
 ok "bench --quick (the chart module: $(ls bench/*.png | wc -l) PNGs, $(ls bench/*.svg | wc -l) SVGs)"

@@ -59,7 +59,7 @@ for command in "${commands[@]}"; do
 done
 # A command's commands have pages of their own (git's git-submodule is one page; shadelab's
 # suite run and suite list are two), made from their own --help.
-for page in suite-run suite-list; do
+for page in suite-run suite-list suite-merge; do
     [ -f "$root/share/man/man1/shadelab-$page.1.gz" ] && pass || fail "no man page shadelab-$page(1)"
 done
 zcat "$root/share/man/man1/shadelab-suite-run.1.gz" | grep -q -- 'update\\-goldens' && pass \
@@ -105,7 +105,7 @@ check_package() {
                     /usr/share/doc/shadelab/copyright /usr/share/doc/shadelab/README.md
                     /usr/share/doc/shadelab/docs/usage.md /usr/share/shadelab/assets/sphere.gltf
                     /usr/share/man/man1/shadelab.1.gz)
-    for command in "${commands[@]}" suite-run suite-list; do expected+=("/usr/share/man/man1/shadelab-$command.1.gz"); done
+    for command in "${commands[@]}" suite-run suite-list suite-merge; do expected+=("/usr/share/man/man1/shadelab-$command.1.gz"); done
     for path in "${expected[@]}"; do grep -qx -- "$path" "$work/files" || problem "lacks $path"; done
     # Nothing of the build's own: one program, its two modules, no tests, benchmarks, static
     # libraries, headers or build paths, nothing outside shadelab's folders.

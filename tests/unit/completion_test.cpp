@@ -41,7 +41,7 @@ TEST(Completion, DescribesEveryCommandAndOptionOfTheCommandLine) {
     // A command's commands follow it, named with it ("suite run"); suite worker, which only
     // suite run starts, is left out.
     EXPECT_EQ(names, (std::vector<std::string>{"", "render", "compare", "diff", "view", "bench", "suite", "suite run",
-                                               "suite list", "info", "help", "completion"}));
+                                               "suite list", "suite merge", "info", "help", "completion"}));
     // Every option CLI11 knows, for every command, by every name.
     const auto check = [&](const CLI::App* command, const std::string& name) {
         for (const CLI::Option* option : command->get_options([](const CLI::Option* o) { return o->nonpositional(); }))
@@ -54,7 +54,7 @@ TEST(Completion, DescribesEveryCommandAndOptionOfTheCommandLine) {
             check(child, sub->get_name() + " " + child->get_name());
     }
     // suite's first word is one of its commands.
-    EXPECT_EQ(cli.command("suite").positionals.front().choices, (std::vector<std::string>{"run", "list"}));
+    EXPECT_EQ(cli.command("suite").positionals.front().choices, (std::vector<std::string>{"run", "list", "merge"}));
 }
 
 TEST(Completion, CompletesEachValueByItsKind) {

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "suite/expectations.h"
 #include "suite/results.h"
+#include "suite/shards.h"
 #include "suite/suite_file.h"
 
 namespace shadelab::suite {
@@ -326,6 +327,70 @@ TEST_F(SuiteFile, ResultsReadBackAsWrittenAndALineCutShortIsNoResult) {
     // Not a results file.
     EXPECT_THROW(readResults(write("other.csv", "a,b\n1,2\n")), Error);
     EXPECT_THROW(readResults(write("bad.csv", resultsHeader() + "x,finished" + std::string(20, ',') + "\n")), Error);
+}
+
+TEST(SuiteShards, EveryNthOfAFixedShuffleIsDisjointCoversAndBalances) {
+    for (const std::size_t cases : {0u, 1u, 7u, 132u, 1000u}) {
+        for (const int n : {1, 2, 3, 4, 7}) {
+            std::vector<int> owner(cases, 0);
+            for (int k = 1; k <= n; ++k) {
+                const std::vector<std::size_t> mine = shardByHash(cases, {k, n});
+                EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end()));
+                EXPECT_EQ(mine, shardByHash(cases, {k, n})); // the same on every call
+                // Sizes differ by one at most.
+                EXPECT_LE(mine.size(), cases / static_cast<std::size_t>(n) + 1);
+                EXPECT_GE(mine.size(), cases / static_cast<std::size_t>(n));
+                for (const std::size_t i : mine) ++owner[i];
+            }
+            EXPECT_TRUE(std::all_of(owner.begin(), owner.end(), [](int o) { return o == 1; })) << cases << " cases, " << n << " shards";
+        }
+    }
+    // A shuffle, not a stripe: shard 1 of 4 is not every fourth case from the first, and its
+    // cases spread over the whole list.
+    const std::vector<std::size_t> first = shardByHash(132, {1, 4});
+    std::vector<std::size_t> stripe;
+    for (std::size_t i = 0; i < 132; i += 4) stripe.push_back(i);
+    EXPECT_NE(first, stripe);
+    EXPECT_LT(first.front(), 20u);
+    EXPECT_GT(first.back(), 112u);
+    // The whole suite as one shard.
+    EXPECT_EQ(shardByHash(5, {1, 1}), (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+}
+
+TEST(SuiteShards, DurationsAreDealtLongestFirstToTheLeastLoadedShard) {
+    std::vector<SuiteCase> cases(6);
+    for (std::size_t i = 0; i < cases.size(); ++i) cases[i].name = fmt::format("c{}", i);
+    // 5, 4, 3, 3, 2 and one unknown (the median of those known, 3): LPT over two shards deals
+    // 5 (c1) and 4 (c3), then 3 (c2) to the 4, 3 (c4) to the 5, 3 (c5) to the 7, 2 (c0) to the
+    // 8: {c0, c1, c4} = 10 and {c2, c3, c5} = 10.
+    const std::map<std::string, double> durations{{"c0", 2}, {"c1", 5}, {"c2", 3}, {"c3", 4}, {"c4", 3}};
+    const auto a = shardByDuration(cases, durations, {1, 2});
+    const auto b = shardByDuration(cases, durations, {2, 2});
+    const auto sum = [&](const std::vector<std::size_t>& shard) {
+        double total = 0;
+        for (std::size_t i : shard) total += durations.contains(cases[i].name) ? durations.at(cases[i].name) : 3.0;
+        return total;
+    };
+    EXPECT_EQ(a.size() + b.size(), cases.size());
+    EXPECT_DOUBLE_EQ(sum(a), 10.0);
+    EXPECT_DOUBLE_EQ(sum(b), 10.0);
+    EXPECT_EQ(a, (std::vector<std::size_t>{0, 1, 4}));
+    // A hash split of the same six cases cannot promise that.
+    EXPECT_EQ(shardByDuration(cases, {}, {1, 3}).size(), 2u); // no durations: all equal, dealt round
+}
+
+TEST(SuiteShards, AShardIsKOfNFromOne) {
+    EXPECT_EQ(parseShard("2/4", "--shard").index, 2);
+    EXPECT_EQ(parseShard("2/4", "--shard").count, 4);
+    EXPECT_EQ(parseShard("1/1", "--shard").text(), "1/1");
+    for (const char* bad : {"0/4", "5/4", "2", "2/", "/4", "a/4", "2/4/8", "-1/4", "1/0", ""}) {
+        try {
+            parseShard(bad, "--shard");
+            ADD_FAILURE() << bad;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("--shard '" + std::string(bad) + "': expected K/N"), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(Csv, QuotesWhatNeedsItAndReadsItBack) {
