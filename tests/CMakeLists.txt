@@ -131,6 +131,12 @@ set_tests_properties(suite PROPERTIES LABELS suite TIMEOUT 300)
 add_test(NAME suite_shipped COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/shipped_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(suite_shipped PROPERTIES LABELS suite TIMEOUT 180)
+# Sharding (label suite; about 30 s here): the shipped suite's shards by --shard/--fraction
+# partition it, GNU parallel runs them and suite merge equals the unsharded run, --durations
+# balances the shards, merge's and run's refusals, --resume of another shard.
+add_test(NAME suite_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/shard_test.sh $<TARGET_FILE:shadelab>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(suite_shards PROPERTIES LABELS suite TIMEOUT 300)
 
 # Numerical extremes on egl, osmesa and the reference (label extremes): tests/extremes/.
 add_executable(shadelab_extremes_tests extremes/extremes_test.cpp)

@@ -221,16 +221,20 @@ void CaseRunner::startBackends(const std::vector<std::string>& backends) {
         try {
             const render::BackendKind kind = render::parseBackendName(name, "--backends");
             if (!render::isGpu(kind)) continue;
-            // The context, and a small sphere drawn in each mode: the driver's first compile
-            // (LLVM's start in llvmpipe, a third of a second here) and the untextured programs
-            // then belong to the worker's start, not to whichever case comes first.
-            const Scene warmUp = proceduralScene("sphere:8");
-            const auto renderer = render::makeSceneRenderer(kind, warmUp, {}, &contexts_);
-            for (ShadingMode mode : kAllShadingModes) {
-                RenderSettings settings;
-                settings.width = settings.height = 8;
-                settings.mode = mode;
-                renderer->render(resolveFrame(warmUp, settings));
+            // The context, and a small sphere and a small textured plane drawn in each mode: the
+            // driver's first compile (LLVM's start in llvmpipe, a third of a second here) and
+            // the plain and textured programs then belong to the worker's start, not to
+            // whichever case comes first (which made the durations a shard split is cut by
+            // depend on how many workers measured them).
+            for (const char* spec : {"sphere:8", "plane:1"}) {
+                const Scene warmUp = proceduralScene(spec);
+                const auto renderer = render::makeSceneRenderer(kind, warmUp, {}, &contexts_);
+                for (ShadingMode mode : kAllShadingModes) {
+                    RenderSettings settings;
+                    settings.width = settings.height = 8;
+                    settings.mode = mode;
+                    renderer->render(resolveFrame(warmUp, settings));
+                }
             }
         } catch (const Error&) {
             // The first case on it says why, as its outcome.
