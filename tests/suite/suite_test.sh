@@ -8,76 +8,11 @@ shadelab=$1
 source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
 ulimit -c 0 # the abort hook's worker leaves no core file behind
 
-pass() { passes=$((passes + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# sl NAME [VAR=VALUE...] -- ARGS...: shadelab ARGS under a minute's watchdog (hundreds of times
-# what a small suite takes: past it shadelab hangs, 124/137), with VAR=VALUE in its environment;
-# stdout in $work/NAME.out, stderr in $work/NAME.err, the exit code in $rc.
-rc=0
-sl() {
-    local name=$1
-    shift
-    local vars=()
-    while [ "$1" != "--" ]; do vars+=("$1"); shift; done
-    shift
-    rm -rf "$work/tsv"
-    timeout -k 5 60 env "${vars[@]}" "$shadelab" "$@" >"$work/$name.out" 2>"$work/$name.err"
-    rc=$?
-    if [ "$rc" -eq 124 ] || [ "$rc" -eq 137 ]; then fail "$name: shadelab $*: hung (killed after 60 s)"; fi
-}
-# expect_rc NAME CODE: the last sl call exited with CODE.
-expect_rc() {
-    if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit $rc, expected $2: $(tail -3 "$work/$1.err")"; fi
-}
-# expect_error NAME TEXT...: the last sl call exited 2 with one stderr line holding every TEXT and
-# nothing on stdout.
-expect_error() {
-    local name=$1
-    shift
-    local lines text
-    lines=$(wc -l <"$work/$name.err")
-    if [ "$rc" -ne 2 ]; then fail "$name: exit $rc, expected 2 ($(cat "$work/$name.err"))"; return; fi
-    if [ "$lines" -ne 1 ]; then fail "$name: $lines stderr lines, expected 1: $(cat "$work/$name.err")"; return; fi
-    for text in "$@"; do
-        grep -qF -- "$text" "$work/$name.err" || { fail "$name: stderr does not mention '$text': $(cat "$work/$name.err")"; return; }
-    done
-    if [ -s "$work/$name.out" ]; then fail "$name: wrote to stdout on error: $(cat "$work/$name.out")"; return; fi
-    pass
-}
-
-is_png() { [ -f "$1" ] && [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; }
-
-# results.csv holds provenance fields with commas and quotes: python's csv module reads it, once
-# per file (a python start is a tenth of a second or more here), into a tab-separated copy that
-# awk answers from. csvq FILE COLUMN: "case,VALUE" per row, in file order; csvq FILE COLUMN CASE:
-# that case's VALUE. sl drops the copies, since a run may rewrite the files.
-csvq() {
-    local file=$1 column=$2 name=${3-} copy
-    copy=$work/tsv/$(printf %s "$file" | tr / _)
-    if [ ! -f "$copy" ]; then
-        mkdir -p "$work/tsv"
-        python3 -c '
-import csv, sys
-for row in csv.reader(open(sys.argv[1], newline="")):
-    print("\t".join(v.replace("\t", " ").replace("\n", " ") for v in row))' "$file" >"$copy" 2>/dev/null \
-            || { rm -f "$copy"; echo "<no $file>"; return 1; }
-    fi
-    awk -F '\t' -v column="$column" -v name="$name" '
-        NR == 1 { for (i = 1; i <= NF; ++i) if ($i == column) c = i; next }
-        name == "" { print $1 "," $c; next }
-        $1 == name { found++; value = $c }
-        END { if (name != "") print (found == 1 ? value : "<" found + 0 " rows of " name ">") }' "$copy"
-}
-rows() { # rows FILE: how many cases a results.csv or failures.csv holds
-    local list
-    list=$(csvq "$1" case) || { echo none; return; }
-    if [ -z "$list" ]; then echo 0; else printf '%s\n' "$list" | wc -l; fi
-}
+# pass, fail, sl, expect_rc, expect_error, is_png, csvq, rows
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 # every_row_complete FILE: each record has results.csv's 22 fields and the file ends in a newline.
 every_row_complete() {
     [ "$(tail -c 1 "$1" | od -An -tx1 | tr -d ' ')" = "0a" ] && python3 -c '
@@ -103,31 +38,6 @@ marked_workers() {
 }
 
 # --- the small suites this test writes (procedural scenes at 64x48: a few ms a case) -------------
-# small.toml: 9 cases, nothing failing (plane:8 warns: one step over 0.5/255 on many pixels).
-# The models are named, so that case names do not hang on how a procedural spec becomes a name.
-# sphere/phong/egl/64x48/default (sphere:16) differs from the reference by one step somewhere,
-# so strict.toml, the same cases with impossible thresholds on the sphere, fails exactly there.
-write_small() { # write_small FILE [SPHERE_SETTINGS]
-    cat >"$1" <<EOF
-name = "small"
-[defaults]
-modes = ["flat", "gouraud", "phong"]
-backends = ["egl"]
-against = "cpu"
-sizes = ["64x48"]
-cameras = ["default"]
-[[models]]
-procedural = "sphere:16"
-name = "sphere"
-${2-}
-[[models]]
-procedural = "torus:24"
-name = "torus"
-[[models]]
-procedural = "plane:8"
-name = "plane"
-EOF
-}
 write_small "$work/small.toml"
 write_small "$work/strict.toml" 'thresholds = { fail = 0, failpercent = 0, hardfail = 0 }'
 stepped=sphere/phong/egl/64x48/default
