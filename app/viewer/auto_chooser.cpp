@@ -115,8 +115,10 @@ AutoChoice AutoChooser::chooseNewestHere() {
     if (request.number > finished_) {
         finished_ = request.number;
         timesMs_.push_back(ms);
-        done_.reset(); // an older answer nobody took
     }
+    // An answer of the chooser's thread to this request or an older one, whether it came before
+    // this one (it may have taken the same request and finished first) or not: nobody takes it.
+    if (done_ && done_->request <= request.number) done_.reset();
     return made;
 }
 
