@@ -171,8 +171,13 @@ add_library(shadelab_suite STATIC
     suite/shards.cpp
     suite/merge.cpp
     suite/suite_run.cpp)
-target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE tomlplusplus::tomlplusplus
-                      shadelab_warnings)
+target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE shadelab_warnings)
+# toml++ compiled into the one file that reads suites (its header-only form), rather than
+# libtomlplusplus.so linked into every start of shadelab for the one command that reads TOML
+# (docs/DESIGN.md, "Start-up"). The imported target's flags select the shared library, so only
+# its headers are taken.
+target_include_directories(shadelab_suite PRIVATE $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+set_source_files_properties(suite/suite_file.cpp PROPERTIES COMPILE_DEFINITIONS TOML_HEADER_ONLY=1)
 
 # --- cli: the shadelab command and its subcommands ------------------------------------------------
 add_library(shadelab_cli STATIC

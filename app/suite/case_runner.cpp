@@ -26,12 +26,6 @@ namespace {
 
 using nlohmann::json;
 
-json number(double value) { return std::isfinite(value) ? json(value) : json(value > 0 ? "inf" : "-inf"); }
-double numberFrom(const json& j) {
-    if (j.is_string()) return j.get<std::string>() == "inf" ? kInfinity : -kInfinity;
-    return j.get<double>();
-}
-
 json comparisonJson(const CompareResult& r) {
     json j = {{"width", r.width},
               {"height", r.height},
@@ -40,7 +34,7 @@ json comparisonJson(const CompareResult& r) {
               {"max_y", r.maxY},
               {"mean_error", r.meanError},
               {"rmse", r.rmse},
-              {"psnr", number(r.psnr)},
+              {"psnr", numberJson(r.psnr)},
               {"failing_pixels", r.failingPixels},
               {"warning_pixels", r.warningPixels},
               {"verdict", toString(r.verdict)}};
@@ -58,7 +52,7 @@ CompareResult comparisonFrom(const json& j) {
     r.maxY = j.at("max_y").get<int>();
     r.meanError = j.at("mean_error").get<double>();
     r.rmse = j.at("rmse").get<double>();
-    r.psnr = numberFrom(j.at("psnr"));
+    r.psnr = numberFromJson(j.at("psnr"));
     r.failingPixels = j.at("failing_pixels").get<std::size_t>();
     r.warningPixels = j.at("warning_pixels").get<std::size_t>();
     const std::string verdict = j.at("verdict").get<std::string>();
@@ -222,10 +216,9 @@ void CaseRunner::startBackends(const std::vector<std::string>& backends) {
             const render::BackendKind kind = render::parseBackendName(name, "--backends");
             if (!render::isGpu(kind)) continue;
             // The context, and a small sphere and a small textured plane drawn in each mode: the
-            // driver's first compile (LLVM's start in llvmpipe, a third of a second here) and
-            // the plain and textured programs then belong to the worker's start, not to
-            // whichever case comes first (which made the durations a shard split is cut by
-            // depend on how many workers measured them).
+            // driver's first compile and the plain and textured programs then belong to the
+            // worker's start, not to whichever case comes first (which made the durations a
+            // shard split is cut by depend on how many workers measured them).
             for (const char* spec : {"sphere:8", "plane:1"}) {
                 const Scene warmUp = proceduralScene(spec);
                 const auto renderer = render::makeSceneRenderer(kind, warmUp, {}, &contexts_);

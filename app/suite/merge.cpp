@@ -1,7 +1,6 @@
 #include "suite/merge.h"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <set>
 
@@ -10,7 +9,6 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
-#include "core/files.h"
 #include "core/process_info.h"
 #include "suite/expectations.h"
 #include "suite/results.h"
@@ -20,17 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr std::uintmax_t kMaxRunJsonBytes = 1u << 30;
-
-json readJson(const fs::path& file, const std::string& what) {
-    const std::vector<std::uint8_t> bytes = readRegularFile(file, kMaxRunJsonBytes, file.string());
-    try {
-        return json::parse(bytes.begin(), bytes.end());
-    } catch (const json::exception&) {
-        throw Error("{}: not {} (it does not parse as JSON)", file.string(), what);
-    }
-}
 
 struct ShardRun {
     fs::path dir;
@@ -49,7 +36,7 @@ ShardRun readShard(const fs::path& dir) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) throw Error("{}: not a folder of a suite run", dir.string());
     if (!fs::exists(dir / "run.json", ec)) throw Error("{}: not a suite run (no run.json)", dir.string());
-    const json r = readJson(dir / "run.json", "a suite run's run.json");
+    const json r = readRunFile(dir / "run.json", "a suite run's run.json");
     try {
         run.hash = r.at("hash").get<std::string>();
         run.name = r.at("name").get<std::string>();
@@ -65,7 +52,7 @@ ShardRun readShard(const fs::path& dir) {
         throw Error("{}: its indices and names differ in number", (dir / "run.json").string());
     if (!fs::exists(dir / "report.json", ec))
         throw Error("{}: the run did not end (no report.json): --resume it first", dir.string());
-    run.report = readJson(dir / "report.json", "a suite run's report.json");
+    run.report = readRunFile(dir / "report.json", "a suite run's report.json");
     if (!run.report.value("complete", false))
         throw Error("{}: the run was stopped before its end (report.json): --resume it first", dir.string());
     run.results = readResults(dir / "results.csv");
@@ -130,15 +117,13 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
     }
 
     // The merged run, in the suite's order; each row keeps its own provenance.
-    std::string all = resultsHeader(), failing = resultsHeader();
     std::vector<ResultRow> rows;
+    std::vector<Provenance> rowProvenance;
     for (const auto& [index, where] : byIndex) {
-        const ResultRow& row = where.first->results.rows[where.second];
-        const std::string line = resultLine(row, where.first->results.provenance[where.second]);
-        all += line;
-        if (failsTheRun(row.status)) failing += line;
-        rows.push_back(row);
+        rows.push_back(where.first->results.rows[where.second]);
+        rowProvenance.push_back(where.first->results.provenance[where.second]);
     }
+    const ResultsText text = resultsText(rows, rowProvenance);
     double longest = 0.0, total = 0.0;
     json shards = json::array();
     for (const ShardRun& run : runs) {
@@ -210,8 +195,8 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
         }
     }
     FileSet files;
-    files.stage(out / "results.csv", all);
-    files.stage(out / "failures.csv", failing);
+    files.stage(out / "results.csv", text.results);
+    files.stage(out / "failures.csv", text.failures);
     files.stage(out / "report.json", document.dump(2) + "\n");
     files.stage(out / "report.md", md);
     files.commit();

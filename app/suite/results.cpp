@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "suite/expectations.h"
+#include "suite/suite_case.h"
 
 namespace shadelab::suite {
 namespace {
@@ -21,7 +22,6 @@ const std::vector<std::string> kColumns{
     "only_second",   "duration_s",     "detail",      "heatmap",     "shadelab_version", "commit",
     "date",          "command_line",   "machine",     "driver"};
 
-std::string number(double value) { return std::isinf(value) ? (value > 0 ? "inf" : "-inf") : fmt::format("{}", value); }
 double numberFrom(const std::string& text, const std::string& where) {
     if (text == "inf") return kInfinity;
     if (text == "-inf") return -kInfinity;
@@ -40,8 +40,8 @@ std::string resultsHeader() { return csvLine(kColumns); }
 std::string resultLine(const ResultRow& row, const Provenance& p) {
     std::vector<std::string> f{row.name, row.status, row.expected};
     if (const auto& c = row.comparison) {
-        f.insert(f.end(), {std::to_string(c->pixelCount()), number(c->maxError), number(c->meanError), number(c->rmse),
-                           number(c->psnr), std::to_string(c->failingPixels), number(c->failingPercent()),
+        f.insert(f.end(), {std::to_string(c->pixelCount()), numberText(c->maxError), numberText(c->meanError), numberText(c->rmse),
+                           numberText(c->psnr), std::to_string(c->failingPixels), numberText(c->failingPercent()),
                            std::to_string(c->warningPixels),
                            c->coveredOnlyInA ? std::to_string(*c->coveredOnlyInA) : "",
                            c->coveredOnlyInB ? std::to_string(*c->coveredOnlyInB) : ""});
@@ -51,6 +51,25 @@ std::string resultLine(const ResultRow& row, const Provenance& p) {
     f.insert(f.end(), {fmt::format("{:.3f}", row.seconds), row.detail, row.heatmap, p.version, p.commit, p.date,
                        p.commandLine, p.machine, row.driver});
     return csvLine(f);
+}
+
+ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<Provenance>& provenance) {
+    ResultsText text{resultsHeader(), resultsHeader()};
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const std::string line = resultLine(rows[i], provenance[i]);
+        text.results += line;
+        if (failsTheRun(rows[i].status)) text.failures += line;
+    }
+    return text;
+}
+
+json readRunFile(const std::filesystem::path& file, const std::string& what) {
+    const std::vector<std::uint8_t> bytes = readRegularFile(file, kMaxResultsBytes, file.string());
+    try {
+        return json::parse(bytes.begin(), bytes.end());
+    } catch (const json::exception&) {
+        throw Error("{}: not {} (it does not parse as JSON)", file.string(), what);
+    }
 }
 
 ResultsFile readResults(const std::filesystem::path& file) {

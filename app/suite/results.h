@@ -37,6 +37,16 @@ struct ResultRow {
 std::string resultsHeader();
 std::string resultLine(const ResultRow& row, const Provenance& provenance);
 
+// results.csv and failures.csv holding `rows` in their order, each with its own provenance.
+struct ResultsText {
+    std::string results, failures;
+};
+ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<Provenance>& provenance);
+
+// A run's JSON file (run.json, report.json), `what` naming it in the Error for a file that is
+// missing, not regular, or not JSON.
+nlohmann::json readRunFile(const std::filesystem::path& file, const std::string& what);
+
 // The rows of a results.csv (or failures.csv), in file order; a last line cut short (a write
 // the machine did not finish) is left out, and `completeBytes` says where the complete lines end.
 // Throws Error naming `file` if it is not a results file.

@@ -20,16 +20,6 @@ dvec3 vec3From(const json& j) {
     return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
-// JSON has no infinity: an unlimited threshold (hardfail, hardwarn) is "inf".
-json thresholdJson(double value) { return std::isinf(value) ? json("inf") : json(value); }
-double thresholdFrom(const json& j) {
-    if (j.is_string() && j.get<std::string>() == "inf") return kInfinity;
-    return j.get<double>();
-}
-
-// A threshold as compare's option takes it: the shortest text that reads back as the same double.
-std::string thresholdText(double value) { return std::isinf(value) ? "inf" : fmt::format("{}", value); }
-
 ShadingMode modeFrom(const std::string& name) {
     for (ShadingMode mode : kAllShadingModes)
         if (name == toString(mode)) return mode;
@@ -37,6 +27,16 @@ ShadingMode modeFrom(const std::string& name) {
 }
 
 } // namespace
+
+json numberJson(double value) { return std::isinf(value) ? json(value > 0 ? "inf" : "-inf") : json(value); }
+
+double numberFromJson(const json& j) {
+    if (j.is_string() && (j.get<std::string>() == "inf" || j.get<std::string>() == "-inf"))
+        return j.get<std::string>() == "inf" ? kInfinity : -kInfinity;
+    return j.get<double>();
+}
+
+std::string numberText(double value) { return std::isinf(value) ? (value > 0 ? "inf" : "-inf") : fmt::format("{}", value); }
 
 RenderSettings SuiteCase::settings() const {
     RenderSettings s;
@@ -66,10 +66,10 @@ std::vector<std::string> SuiteCase::compareCommand() const {
     if (camera.up) words.insert(words.end(), {"--up", vec3Text(*camera.up)});
     if (camera.fovYDegrees) words.insert(words.end(), {"--fov", fmt::format("{}", *camera.fovYDegrees)});
     const CompareThresholds& t = thresholds;
-    words.insert(words.end(), {"--fail", thresholdText(t.fail), "--failpercent", thresholdText(t.failPercent),
-                               "--hardfail", thresholdText(t.hardFail), "--warn", thresholdText(t.warn),
-                               "--warnpercent", thresholdText(t.warnPercent), "--hardwarn",
-                               thresholdText(t.hardWarn)});
+    words.insert(words.end(), {"--fail", numberText(t.fail), "--failpercent", numberText(t.failPercent),
+                               "--hardfail", numberText(t.hardFail), "--warn", numberText(t.warn),
+                               "--warnpercent", numberText(t.warnPercent), "--hardwarn",
+                               numberText(t.hardWarn)});
     return words;
 }
 
@@ -94,12 +94,12 @@ void to_json(json& j, const SuiteCase& c) {
          {"height", c.height},
          {"camera", camera},
          {"thresholds",
-          {{"fail", thresholdJson(t.fail)},
-           {"failpercent", thresholdJson(t.failPercent)},
-           {"hardfail", thresholdJson(t.hardFail)},
-           {"warn", thresholdJson(t.warn)},
-           {"warnpercent", thresholdJson(t.warnPercent)},
-           {"hardwarn", thresholdJson(t.hardWarn)}}}};
+          {{"fail", numberJson(t.fail)},
+           {"failpercent", numberJson(t.failPercent)},
+           {"hardfail", numberJson(t.hardFail)},
+           {"warn", numberJson(t.warn)},
+           {"warnpercent", numberJson(t.warnPercent)},
+           {"hardwarn", numberJson(t.hardWarn)}}}};
 }
 
 void from_json(const json& j, SuiteCase& c) {
@@ -124,12 +124,12 @@ void from_json(const json& j, SuiteCase& c) {
         if (camera.contains("up")) c.camera.up = vec3From(camera["up"]);
         if (camera.contains("fov")) c.camera.fovYDegrees = camera["fov"].get<double>();
         const json& t = j.at("thresholds");
-        c.thresholds.fail = thresholdFrom(t.at("fail"));
-        c.thresholds.failPercent = thresholdFrom(t.at("failpercent"));
-        c.thresholds.hardFail = thresholdFrom(t.at("hardfail"));
-        c.thresholds.warn = thresholdFrom(t.at("warn"));
-        c.thresholds.warnPercent = thresholdFrom(t.at("warnpercent"));
-        c.thresholds.hardWarn = thresholdFrom(t.at("hardwarn"));
+        c.thresholds.fail = numberFromJson(t.at("fail"));
+        c.thresholds.failPercent = numberFromJson(t.at("failpercent"));
+        c.thresholds.hardFail = numberFromJson(t.at("hardfail"));
+        c.thresholds.warn = numberFromJson(t.at("warn"));
+        c.thresholds.warnPercent = numberFromJson(t.at("warnpercent"));
+        c.thresholds.hardWarn = numberFromJson(t.at("hardwarn"));
     } catch (const json::exception& e) {
         throw Error("a malformed suite case: {}", e.what());
     }

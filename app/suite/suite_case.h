@@ -52,6 +52,13 @@ struct SuiteCase {
 void to_json(nlohmann::json& j, const SuiteCase& c);
 void from_json(const nlohmann::json& j, SuiteCase& c); // throws Error on a malformed case
 
+// JSON and CSV have no infinity (an unlimited hardfail, an identical image's PSNR): +-inf
+// travels as "inf" / "-inf", any other value as itself, in text as the shortest form that
+// reads back as the same double (what compare's options, the worker's lines and results.csv use).
+nlohmann::json numberJson(double value);
+double numberFromJson(const nlohmann::json& j); // throws json's type_error for anything else
+std::string numberText(double value);
+
 // A hash of the expanded list (every case's name and settings, in order): equal for two runs
 // of the same suite, different when any case differs. 16 hex digits.
 std::string caseListHash(const std::vector<SuiteCase>& cases);

@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <fstream>
 #include <map>
 
 #include <fmt/format.h>
@@ -34,6 +33,16 @@ void onStopSignal(int signal) {
     stopSignal = signal;
     const char byte = 1;
     [[maybe_unused]] const ssize_t n = ::write(stopPipe[1], &byte, 1);
+}
+
+// Ends the process by the stop signal that came, as a shell expects of a stopped child (the
+// value returned only where the signal's default action is not to end it).
+int endBySignal() {
+    const int signal = stopSignal;
+    stopSignal = 0;
+    ::signal(signal, SIG_DFL);
+    ::raise(signal);
+    return 128 + signal;
 }
 
 class StopSignals {
@@ -136,14 +145,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     if (!options.resume && fs::exists(resultsPath, ec))
         throw Error("--out {}: holds the results of a run; --resume continues it, or pick another folder", dir.string());
     if (resuming) {
-        const json run = [&] {
-            try {
-                std::ifstream in(runPath);
-                return json::parse(in);
-            } catch (const std::exception&) {
-                throw Error("--resume: {} is missing or unreadable: cannot tell which suite ran", runPath.string());
-            }
-        }();
+        const json run = readRunFile(runPath, "a suite run's run.json, which tells --resume what ran");
         if (!run.contains("hash") || run["hash"] != suite.hash)
             throw Error("--resume: {} ran another suite (case list hash {}, this one's {})", dir.string(),
                         run.value("hash", std::string("none")), suite.hash);
@@ -284,26 +286,17 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
                      .workerStartSeconds = startSeconds,
                      .complete = !stopped,
                      .provenance = provenance};
+    FileSet files;
     if (!stopped) {
-        // The whole run in the suite's order (it was appended in the order cases ended).
-        std::string all = resultsHeader(), failing = resultsHeader();
-        for (std::size_t i = 0; i < rows.size(); ++i) {
-            const std::string line = resultLine(rows[i], rowProvenance[i]);
-            all += line;
-            if (failsTheRun(rows[i].status)) failing += line;
-        }
-        FileSet files;
-        files.stage(resultsPath, all);
-        files.stage(failuresPath, failing);
-        files.stage(dir / "report.json", reportJson(report, rows).dump(2) + "\n");
-        files.stage(dir / "report.md", reportMarkdown(report, rows));
-        files.commit();
-    } else {
-        FileSet files;
-        files.stage(dir / "report.json", reportJson(report, rows).dump(2) + "\n");
-        files.stage(dir / "report.md", reportMarkdown(report, rows));
-        files.commit();
+        // The whole run in the suite's order (it was appended in the order cases ended); a
+        // stopped run keeps its appended lines for --resume.
+        const ResultsText text = resultsText(rows, rowProvenance);
+        files.stage(resultsPath, text.results);
+        files.stage(failuresPath, text.failures);
     }
+    files.stage(dir / "report.json", reportJson(report, rows).dump(2) + "\n");
+    files.stage(dir / "report.md", reportMarkdown(report, rows));
+    files.commit();
     const RunCounts counts = countRows(rows);
     if (stopped) {
         // The command as typed, so that the rest runs with the same expectations and workers.
@@ -314,11 +307,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
                            ::sigabbrev_np(stopSignal), rows.size(), selection.size(), again,
                            options.resume ? "" : " --resume");
         err.flush();
-        const int signal = stopSignal;
-        stopSignal = 0;
-        ::signal(signal, SIG_DFL);
-        ::raise(signal);
-        return 128 + signal;
+        return endBySignal();
     }
     out << fmt::format("suite {}{}: {} in {:.1f} s ({} worker{}); {}\n", suite.name,
                        shard.count > 1 ? fmt::format(" shard {}: {} of {} cases", shard.text(), selection.size(), suite.cases.size())
@@ -329,11 +318,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     out.flush();
     // A stop that came while the last workers ended: every case has its result and the files
     // say so, but the process still ends by the signal, as it was told to.
-    if (const int signal = stopSignal; signal != 0) {
-        stopSignal = 0;
-        ::signal(signal, SIG_DFL);
-        ::raise(signal);
-    }
+    if (stopSignal != 0) return endBySignal();
     return counts.failing == 0 ? 0 : 1;
 }
 

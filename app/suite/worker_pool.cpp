@@ -36,6 +36,13 @@ std::string signalName(int signal) {
     return abbreviation ? fmt::format("signal {} (SIG{})", signal, abbreviation) : fmt::format("signal {}", signal);
 }
 
+// Appends what `fd` (non-blocking; -1: none) holds now to `into`.
+void drain(int fd, std::string& into) {
+    char buffer[65536];
+    ssize_t n;
+    while (fd >= 0 && (n = ::read(fd, buffer, sizeof buffer)) > 0) into.append(buffer, static_cast<std::size_t>(n));
+}
+
 // The last non-empty line of a log, printable, for the result's one-line detail.
 std::string lastLine(const std::string& log) {
     std::size_t end = log.find_last_not_of("\r\n");
@@ -140,15 +147,10 @@ std::vector<std::string> WorkerPool::finish(double graceSeconds) {
         int status = 0;
         pid_t reaped = 0;
         while ((reaped = ::waitpid(w.pid, &status, WNOHANG)) == 0 && Clock::now() < deadline) {
-            char buffer[65536];
-            ssize_t n;
-            while (w.errors >= 0 && (n = ::read(w.errors, buffer, sizeof buffer)) > 0) said.append(buffer, static_cast<std::size_t>(n));
+            drain(w.errors, said);
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
-        char buffer[65536];
-        ssize_t n;
-        while (reaped == w.pid && w.errors >= 0 && (n = ::read(w.errors, buffer, sizeof buffer)) > 0)
-            said.append(buffer, static_cast<std::size_t>(n));
+        if (reaped == w.pid) drain(w.errors, said);
         if (reaped != w.pid) {
             problems.push_back(fmt::format("worker {} did not end within {} s of its input closing; killed", w.pid, graceSeconds));
         } else {
@@ -290,10 +292,7 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
             pid_t reaped = 0;
             for (int tries = 0; tries < 200 && (reaped = ::waitpid(w.pid, &status, WNOHANG)) == 0; ++tries)
                 std::this_thread::sleep_for(std::chrono::milliseconds(10));
-            // Drain what it said on stderr before it went.
-            char buffer[65536];
-            ssize_t n;
-            while (w.errors >= 0 && (n = ::read(w.errors, buffer, sizeof buffer)) > 0) w.log.append(buffer, static_cast<std::size_t>(n));
+            drain(w.errors, w.log); // what it said on stderr before it went
             std::string why = w.ready ? "the worker died" : "the worker died while it started";
             if (reaped == w.pid) {
                 w.pid = -1;

@@ -444,7 +444,7 @@ fi
 # --- start-up: a command loads only the libraries it uses (docs/DESIGN.md, "Start-up") ---------
 # The shared objects a run maps, by file name, as the dynamic linker reports them.
 loaded_by() { LD_DEBUG=files "$shadelab" "$@" 2>&1 >/dev/null | sed -n 's/.*file=\([^ ;]*\).*/\1/p' | xargs -r -n1 basename | sort -u; }
-heavy='libOpenImageIO|libOSMesa|libglfw|libX11\.so|libcairo|libshadelab-cairo'
+heavy='libOpenImageIO|libOSMesa|libglfw|libX11\.so|libcairo|libshadelab-cairo|libtomlplusplus'
 needed=$(readelf -d "$shadelab" | grep NEEDED)
 echo "$needed" | grep -Eq "$heavy|libLLVM" && fail "the binary links what only some commands use: $needed" || pass
 for args in "--help" "--version" "help render" "view --help"; do

@@ -97,7 +97,7 @@ check_package() {
     # (OpenImageIO, cairo), and the ones declared by hand for what shadelab opens with dlopen.
     local depends
     depends=$(field Depends | tr ',' '\n' | sed 's/^ *//; s/ .*//')
-    for package in libc6 libegl1 libpng16-16 libtomlplusplus3 libopenimageio2.4 libcairo2 libosmesa6 libglfw3 libgles2 libgl1-mesa-dri fonts-dejavu-core; do
+    for package in libc6 libegl1 libpng16-16 libopenimageio2.4 libcairo2 libosmesa6 libglfw3 libgles2 libgl1-mesa-dri fonts-dejavu-core; do
         grep -qx "$package" <<<"$depends" || problem "Depends lacks $package"
     done
     local expected=(/usr/bin/shadelab /usr/lib/shadelab/libshadelab-oiio.so /usr/lib/shadelab/libshadelab-cairo.so
