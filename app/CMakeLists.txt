@@ -24,6 +24,7 @@ add_library(shadelab_core STATIC
     core/suggest.cpp
     core/process_info.cpp
     core/csv.cpp
+    core/shards.cpp
     ${build_info_source})
 add_dependencies(shadelab_core shadelab_build_info_source shadelab_oiio)
 target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -140,6 +141,8 @@ add_library(shadelab_bench STATIC
     bench/bench_matrix.cpp
     bench/bench_run.cpp
     bench/bench_table.cpp
+    bench/bench_merge.cpp
+    bench/exact_file.cpp
     bench/bench_figures.cpp
     bench/bench_report.cpp
     bench/chart.cpp

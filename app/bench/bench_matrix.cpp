@@ -139,6 +139,17 @@ std::string BenchCell::label() const {
     return text;
 }
 
+std::string BenchGroup::text() const { return fmt::format("{}:{}", scene, tessellation); }
+
+BenchGroup groupOf(const BenchCell& cell) { return {cell.scene.name, cell.tessellation}; }
+
+std::vector<BenchGroup> benchGroups(const BenchConfig& config) {
+    std::vector<BenchGroup> groups;
+    for (const BenchCell& cell : expandMatrix(config))
+        if (groups.empty() || !(groups.back() == groupOf(cell))) groups.push_back(groupOf(cell));
+    return groups;
+}
+
 std::vector<BenchCell> expandMatrix(const BenchConfig& config) {
     std::vector<BenchCell> cells;
     const bool anyGpu = std::any_of(config.backends.begin(), config.backends.end(), render::isGpu);

@@ -98,6 +98,20 @@ struct BenchCell {
 };
 
 std::vector<BenchCell> expandMatrix(const BenchConfig& config);
+
+// A group: the cells of one scene at one tessellation (every size, backend, precision, light
+// count, mode and budget). They share the uploaded scene and are timed in interleaved rounds
+// on one machine, which is what lets the report compare them; so a shard of the bench
+// (`bench --shard K/N`) is a set of whole groups.
+struct BenchGroup {
+    std::string scene;
+    int tessellation = 0;
+    std::string text() const; // "sphere:64"
+    bool operator==(const BenchGroup&) const = default;
+};
+BenchGroup groupOf(const BenchCell& cell);
+// The groups of a matrix in the order they are measured (scene, then tessellation).
+std::vector<BenchGroup> benchGroups(const BenchConfig& config);
 const std::vector<Size>& sizesOf(const BenchScene& scene, const BenchConfig& config);
 
 // The render settings of a cell: the scene's camera, background alpha 0 (coverage), the

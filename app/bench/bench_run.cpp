@@ -11,7 +11,9 @@
 
 #include <fmt/format.h>
 
+#include "bench/exact_file.h"
 #include "choice/auto_choice.h"
+#include "core/atomic_write.h"
 #include "core/build_info.h"
 #include "core/process_info.h"
 #include "render/scene_renderer.h"
@@ -330,7 +332,25 @@ bool keepsImage(const BenchConfig& config, const BenchCell& cell) {
            cell.lights == shownLightCount(cell.scene);
 }
 
-BenchResults runBench(const BenchConfig& config, const ProgressCallback& progress) {
+std::vector<std::size_t> groupsOfShard(const std::vector<BenchGroup>& groups, const BenchPlan& plan) {
+    if (!plan.groupSeconds) return shardByHash(groups.size(), plan.shard);
+    std::vector<double> known;
+    for (const BenchGroup& group : groups)
+        if (const auto it = plan.groupSeconds->find(group.text()); it != plan.groupSeconds->end()) known.push_back(it->second);
+    const double median = known.empty() ? 1.0 : quantile(known, 0.5);
+    std::vector<double> cost;
+    for (const BenchGroup& group : groups) {
+        const auto it = plan.groupSeconds->find(group.text());
+        cost.push_back(it != plan.groupSeconds->end() ? it->second : median);
+    }
+    return shardByCost(cost, plan.shard);
+}
+
+const ShardRecord* BenchResults::measuredBy(const BenchRow& row) const {
+    return row.shard < shards.size() ? &shards[row.shard] : nullptr;
+}
+
+BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const ProgressCallback& progress) {
     // Mesa's on-disk shader cache would turn a first frame's compilation into a file read on
     // every run after the first; the first-frame time is meant to include compiling.
     ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
@@ -340,11 +360,28 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
     results.provenance = startProvenance();
     const std::vector<BenchCell> cells = expandMatrix(config);
 
-    int exactCount = 0;
+    // The shard's groups, and the scenes they need the exact images of.
+    const std::vector<BenchGroup> allGroups = benchGroups(config);
+    ShardRecord record;
+    record.shard = plan.shard;
+    record.split = plan.groupSeconds ? "durations" : "hash";
+    for (const std::size_t i : groupsOfShard(allGroups, plan)) record.groups.push_back(allGroups[i]);
+    const auto measured = [&](const BenchGroup& group) {
+        return std::find(record.groups.begin(), record.groups.end(), group) != record.groups.end();
+    };
+    const auto needsExact = [&](const BenchScene& scene) {
+        return std::any_of(record.groups.begin(), record.groups.end(), [&](const BenchGroup& g) { return g.scene == scene.name; });
+    };
+
+    int exactCount = 0, deciding = 0, measuredCells = 0;
     for (const BenchScene& scene : config.scenes)
-        exactCount += static_cast<int>(sizesOf(scene, config).size() * scene.lightCounts.size());
-    const int deciding = static_cast<int>(std::count_if(cells.begin(), cells.end(), [](const BenchCell& c) { return c.isAuto(); }));
-    const int total = exactCount + deciding + static_cast<int>(cells.size()) * config.repeats;
+        if (needsExact(scene)) exactCount += static_cast<int>(sizesOf(scene, config).size() * scene.lightCounts.size());
+    for (const BenchCell& cell : cells)
+        if (measured(groupOf(cell))) {
+            ++measuredCells;
+            if (cell.isAuto()) ++deciding;
+        }
+    const int total = exactCount + deciding + measuredCells * config.repeats;
     int done = 0;
     const std::function<void(const std::string&)> step = [&](const std::string& label) {
         if (progress) progress(done, total, label);
@@ -353,32 +390,50 @@ BenchResults runBench(const BenchConfig& config, const ProgressCallback& progres
 
     render::GpuContexts contexts;
     for (const BenchScene& scene : config.scenes) {
+        if (!needsExact(scene)) continue;
         const Scene framing = framingScene(scene);
         for (const Size& size : sizesOf(scene, config))
             for (int lights : scene.lightCounts) {
                 BenchCell cell{scene, ShadingMode::Phong, 0, render::BackendKind::Exact, Precision::Highp,
                                Interpolation::Perspective, size, lights};
-                step(fmt::format("exact {} {}x{}{}", scene.name, size.width, size.height,
-                                 lights != 1 ? fmt::format(" {} lights", lights) : ""));
-                const auto exactStart = Clock::now();
-                exact::ExactOptions options;
-                options.samplesPerAxis = config.exactSamples;
-                ExactImage exact{scene.name, size, lights,
-                                 exact::renderExactDetailed(framing, cellFrame(framing, cell, config), options)};
-                exact.renderSeconds = millisecondsSince(exactStart) * 1e-3;
+                ExactImage exact{scene.name, size, lights, {}, 0.0};
+                const ExactKey key = exactKeyOf(exact, config);
+                std::optional<exact::ExactResult> shared;
+                if (!plan.exactDir.empty()) shared = readExactFile(plan.exactDir, key);
+                step(fmt::format("exact {} {}x{}{}{}", scene.name, size.width, size.height,
+                                 lights != 1 ? fmt::format(" {} lights", lights) : "", shared ? " (read)" : ""));
+                if (shared) {
+                    exact.result = std::move(*shared); // its seconds stay 0: not computed here
+                } else {
+                    const auto exactStart = Clock::now();
+                    exact::ExactOptions options;
+                    options.samplesPerAxis = config.exactSamples;
+                    exact.result = exact::renderExactDetailed(framing, cellFrame(framing, cell, config), options);
+                    exact.renderSeconds = millisecondsSince(exactStart) * 1e-3;
+                    // For the shards still to come (each file lands whole: a shard beside this
+                    // one reads the whole image or none).
+                    if (!plan.exactDir.empty())
+                        writeFileAtomically(plan.exactDir / exactFileName(key), encodeExactFile(key, exact.result));
+                }
                 results.exactImages.push_back(std::move(exact));
             }
         for (int tessellation : scene.tessellations) {
+            if (!measured({scene.name, tessellation})) continue;
             std::vector<std::size_t> group;
             for (std::size_t i = 0; i < cells.size(); ++i)
                 if (cells[i].scene.name == scene.name && cells[i].tessellation == tessellation)
                     group.push_back(i);
             if (group.empty()) continue;
+            const auto groupStart = Clock::now();
             GroupRunner(config, cells, group, framing, results, contexts, step).run();
+            record.groupSeconds.push_back(millisecondsSince(groupStart) * 1e-3);
         }
     }
     results.provenance.drivers["cpu"] = "shadelab's reference pipeline (double; mediump: IEEE half emulation)";
     results.totalSeconds = millisecondsSince(start) * 1e-3;
+    record.provenance = results.provenance;
+    record.totalSeconds = results.totalSeconds;
+    results.shards.push_back(std::move(record));
     if (progress) progress(total, total, "done");
     return results;
 }

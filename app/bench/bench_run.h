@@ -1,6 +1,7 @@
 #pragma once
 // Runs a bench matrix (bench/bench_matrix.h): times every cell and measures its error against
 // the exact image of its scene.
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "bench/bench_matrix.h"
 #include "core/image.h"
 #include "core/process_info.h"
+#include "core/shards.h"
 
 namespace shadelab::bench {
 
@@ -46,6 +48,7 @@ struct BenchRow {
     Timing timing;
     Accuracy accuracy;
     std::optional<AutoFigures> autoFigures; // auto cells only
+    std::size_t shard = 0; // which of BenchResults::shards measured it
     double trianglesPerSecond() const;
     double fragmentsPerSecond() const;
 };
@@ -58,6 +61,18 @@ struct ExactImage {
     double renderSeconds = 0.0;
 };
 
+// Who measured which groups (docs/trade.md, "Shards"): a run is one shard (1/1 unless `bench
+// --shard`), a merge (`bench --merge`) holds every shard of the matrix, each with the machine
+// and build that measured its groups. Times are compared only within a shard.
+struct ShardRecord {
+    Shard shard;
+    std::string split = "hash";       // how the groups were cut: "hash" or "durations"
+    std::vector<BenchGroup> groups;   // the groups it measured, in the matrix's order
+    std::vector<double> groupSeconds; // each group's wall time (its exact images not included)
+    Provenance provenance;
+    double totalSeconds = 0.0;
+};
+
 // Where a result came from, so that a result file can be traced to what made it: written as
 // bench.json's "provenance" and as the last columns of every bench.csv row.
 struct BenchResults {
@@ -67,10 +82,32 @@ struct BenchResults {
     // The readback of the cells the contact sheet shows (see keepsImage()), by row index.
     std::map<std::size_t, Image> images;
     double totalSeconds = 0.0;
-    Provenance provenance;
+    Provenance provenance; // of the run, or of the merge
+    std::vector<ShardRecord> shards; // none in a bench.json from before shards
 
     const ExactImage* exactFor(const BenchCell& cell) const;
+    // The record of the shard that measured `row` (null in files from before shards).
+    const ShardRecord* measuredBy(const BenchRow& row) const;
+    // Two rows' times may be compared: the same shard measured both.
+    bool sameMeasurement(const BenchRow& a, const BenchRow& b) const { return a.shard == b.shard; }
+    // A run of one shard of several: a part of the matrix, which the report does not read.
+    bool isPartial() const { return shards.size() == 1 && shards.front().shard.count > 1; }
 };
+
+// What part of a matrix a run measures, and where it finds the exact images.
+struct BenchPlan {
+    Shard shard; // 1/1: every group
+    // An earlier run's seconds per group (BenchGroup::text()), to cut the shards by cost
+    // (`--durations`); none: by a fixed shuffle.
+    std::optional<std::map<std::string, double>> groupSeconds;
+    // A folder of exact images shared by the shards (`--exact-dir`): each is read from it
+    // where it is there, else computed and written to it.
+    std::filesystem::path exactDir;
+};
+
+// The indices (into `groups`) of the plan's shard, ascending. A group without a time in
+// `plan.groupSeconds` counts as the median of those there.
+std::vector<std::size_t> groupsOfShard(const std::vector<BenchGroup>& groups, const BenchPlan& plan);
 
 // What the charts, the contact sheet and the report's reading look at: the first GPU backend
 // (cpu if none), highp (if measured), the middle size.
@@ -87,9 +124,7 @@ bool keepsImage(const BenchConfig& config, const BenchCell& cell);
 
 // `progress(done, total, label)` is called before each measuring step.
 using ProgressCallback = std::function<void(int done, int total, const std::string& label)>;
-BenchResults runBench(const BenchConfig& config, const ProgressCallback& progress = {});
-
-// "CPU model (N hardware threads)" of this machine.
+BenchResults runBench(const BenchConfig& config, const BenchPlan& plan = {}, const ProgressCallback& progress = {});
 
 // Quantiles of unsorted values by linear interpolation (q in 0..1); 0 for none.
 double quantile(std::vector<double> values, double q);

@@ -1,12 +1,14 @@
 #include "bench/bench_table.h"
 
 #include <algorithm>
+#include <cmath>
 #include <type_traits>
 
 #include <fmt/format.h>
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/shards.h"
 
 namespace shadelab::bench {
 namespace {
@@ -200,8 +202,10 @@ std::string csvText(const BenchResults& results) {
     for (std::size_t c = 0; c < columns.size(); ++c) text += fmt::format("{}{}", c ? "," : "", columns[c].name);
     for (const char* name : kProvenanceColumns) text += fmt::format(",{}", name);
     text += '\n';
-    const Provenance& p = results.provenance;
     for (const BenchRow& row : results.rows) {
+        // Each row names what measured it: in a merge, its shard's machine and build.
+        const ShardRecord* shard = results.measuredBy(row);
+        const Provenance& p = shard ? shard->provenance : results.provenance;
         for (std::size_t c = 0; c < columns.size(); ++c) {
             if (c) text += ',';
             const CellValue value = columns[c].value(row);
@@ -218,6 +222,15 @@ std::string csvText(const BenchResults& results) {
     }
     return text;
 }
+
+namespace {
+
+nlohmann::json provenanceJson(const Provenance& p) {
+    return {{"shadelab_version", p.version}, {"commit", p.commit},   {"date", p.date},
+            {"command_line", p.commandLine}, {"machine", p.machine}, {"drivers", p.drivers}};
+}
+
+} // namespace
 
 nlohmann::json jsonDocument(const BenchResults& results) {
     using nlohmann::json;
@@ -247,9 +260,22 @@ nlohmann::json jsonDocument(const BenchResults& results) {
                           {"cpu_frames", config.cpuFrames}, {"warmup", config.warmup},
                           {"repeats", config.repeats},    {"exact_samples", config.exactSamples},
                           {"switch_warmup_ms", config.switchWarmupMs}};
-    const Provenance& p = results.provenance;
-    document["provenance"] = {{"shadelab_version", p.version}, {"commit", p.commit},   {"date", p.date},
-                              {"command_line", p.commandLine}, {"machine", p.machine}, {"drivers", p.drivers}};
+    document["provenance"] = provenanceJson(results.provenance);
+    json shards = json::array();
+    for (const ShardRecord& record : results.shards) {
+        json groups = json::array();
+        for (std::size_t g = 0; g < record.groups.size(); ++g)
+            groups.push_back({{"group", record.groups[g].text()},
+                              {"seconds", g < record.groupSeconds.size() && std::isfinite(record.groupSeconds[g])
+                                             ? json(record.groupSeconds[g])
+                                             : json(nullptr)}});
+        shards.push_back({{"shard", record.shard.text()},
+                          {"split", record.split},
+                          {"groups", groups},
+                          {"provenance", provenanceJson(record.provenance)},
+                          {"total_seconds", record.totalSeconds}});
+    }
+    document["shards"] = shards;
     json exact = json::array();
     for (const ExactImage& image : results.exactImages)
         exact.push_back({{"scene", image.scene},
@@ -300,6 +326,53 @@ T field(const json& object, const char* key, const std::string& where) {
 template <typename T>
 void appendOnce(std::vector<T>& values, T value) {
     if (std::find(values.begin(), values.end(), value) == values.end()) values.push_back(value);
+}
+
+Provenance provenanceFromJson(const json& p, const std::string& where) {
+    return {.version = field<std::string>(p, "shadelab_version", where),
+            .commit = field<std::string>(p, "commit", where),
+            .date = field<std::string>(p, "date", where),
+            .commandLine = field<std::string>(p, "command_line", where),
+            .machine = field<std::string>(p, "machine", where),
+            .drivers = field<std::map<std::string, std::string>>(p, "drivers", where)};
+}
+
+// "sphere:64" of a matrix's groups; throws naming `where` otherwise.
+BenchGroup groupNamed(const std::vector<BenchGroup>& groups, const std::string& text, const std::string& where) {
+    for (const BenchGroup& group : groups)
+        if (group.text() == text) return group;
+    throw Error("{}: \"{}\" is not a group of the file's matrix", where, text);
+}
+
+// The shard records, and which of them measured each row: the one whose groups hold the row's.
+void readShards(const json& list, BenchResults& results) {
+    if (!list.is_array()) throw Error("\"shards\" is not a list");
+    const std::vector<BenchGroup> groups = benchGroups(results.config);
+    std::map<std::string, std::size_t> owner; // group -> record
+    for (const json& entry : list) {
+        const std::string where = fmt::format("shards[{}]", results.shards.size());
+        ShardRecord record;
+        record.shard = parseShard(field<std::string>(entry, "shard", where), where + ".shard");
+        record.split = field<std::string>(entry, "split", where);
+        for (const json& g : field<json>(entry, "groups", where)) {
+            const std::string at = fmt::format("{}.groups[{}]", where, record.groups.size());
+            record.groups.push_back(groupNamed(groups, field<std::string>(g, "group", at), at));
+            const auto seconds = g.find("seconds");
+            record.groupSeconds.push_back(seconds == g.end() || seconds->is_null() ? std::nan("") : field<double>(g, "seconds", at));
+            if (!owner.emplace(record.groups.back().text(), results.shards.size()).second)
+                throw Error("{}: group {} is in two shards", at, record.groups.back().text());
+        }
+        record.provenance = provenanceFromJson(field<json>(entry, "provenance", where), where + ".provenance");
+        record.totalSeconds = field<double>(entry, "total_seconds", where);
+        results.shards.push_back(std::move(record));
+    }
+    for (std::size_t i = 0; i < results.rows.size(); ++i) {
+        BenchRow& row = results.rows[i];
+        const auto it = owner.find(groupOf(row.cell).text());
+        if (it == owner.end())
+            throw Error("rows[{}]: {} is of group {}, which no shard measured", i, row.cell.label(), groupOf(row.cell).text());
+        row.shard = it->second;
+    }
 }
 
 } // namespace
@@ -379,17 +452,13 @@ BenchResults resultsFromJson(const json& document) {
     }
     results.totalSeconds = field<double>(document, "total_seconds", "top level");
     if (document.contains("provenance")) {
-        const json& p = field<json>(document, "provenance", "top level");
-        results.provenance = {.version = field<std::string>(p, "shadelab_version", "provenance"),
-                              .commit = field<std::string>(p, "commit", "provenance"),
-                              .date = field<std::string>(p, "date", "provenance"),
-                              .commandLine = field<std::string>(p, "command_line", "provenance"),
-                              .machine = field<std::string>(p, "machine", "provenance"),
-                              .drivers = field<std::map<std::string, std::string>>(p, "drivers", "provenance")};
+        results.provenance = provenanceFromJson(field<json>(document, "provenance", "top level"), "provenance");
     } else { // a bench.json from before provenance: the drivers and the machine only
         results.provenance.drivers = field<std::map<std::string, std::string>>(document, "backends", "top level");
         if (document.contains("machine")) results.provenance.machine = field<std::string>(document, "machine", "top level");
     }
+    // Files written before shards have none: their rows are one run's.
+    if (document.contains("shards")) readShards(field<json>(document, "shards", "top level"), results);
     return results;
 }
 

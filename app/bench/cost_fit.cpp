@@ -89,11 +89,18 @@ FitQuality quality(const std::vector<Sample>& samples, const Vector& c, ShadingM
 CostModelFit fitCostModel(const BenchResults& results, render::BackendKind backend) {
     std::vector<Sample> samples;
     std::array<std::size_t, 3> perMode{};
+    std::size_t firstShard = 0;
     for (const BenchRow& row : results.rows) {
         const BenchCell& c = row.cell;
         if (c.backend != backend || c.precision != Precision::Highp || c.interpolation != Interpolation::Perspective ||
             c.lights != 1 || c.isAuto() || !(row.timing.medianMs > 0.0) || !std::isfinite(row.timing.medianMs))
             continue;
+        // One machine's frames: a fit across shards would mix machines (docs/trade.md, "Shards").
+        if (!samples.empty() && row.shard != firstShard)
+            throw Error("fitting the cost on {}: the cells were measured in more than one shard (shards {} and {}); fit "
+                        "one machine's run",
+                        render::toString(backend), firstShard + 1, row.shard + 1);
+        firstShard = row.shard;
         Sample s{{}, row.timing.medianMs, c.mode};
         s.x[0] = 1.0;
         s.x[1 + 2 * modeIndex(c.mode)] = static_cast<double>(row.triangles);

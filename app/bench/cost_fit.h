@@ -4,7 +4,8 @@
 // covered_pixels over the one-light, highp, perspective cells of the three modes together (the
 // drawings auto chooses among; the frame's part is shared, as clearing and finishing a frame do
 // not depend on the mode), by least squares on the relative error (the cells span 0.3 to 300
-// ms, and each should count alike), every coefficient kept >= 0.
+// ms, and each should count alike), every coefficient kept >= 0. The cells must be one
+// shard's (one machine's): merged shards are refused.
 #include "bench/bench_run.h"
 #include "choice/cost_model.h"
 

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "bench/bench_figures.h"
+#include "bench/bench_merge.h"
 #include "bench/bench_report.h"
 #include "bench/bench_run.h"
 #include "bench/bench_table.h"
@@ -28,6 +29,7 @@
 #include "core/suggest.h"
 #include "core/files.h"
 #include "core/image_io.h"
+#include "core/shards.h"
 #include "render/scene_renderer.h"
 
 namespace shadelab::cli {
@@ -59,6 +61,9 @@ struct BenchCommand {
     std::optional<int> frames, repeats, samples;
     std::optional<double> shininess;
     std::optional<std::string> from;
+    std::optional<std::string> shard, durations, exactDir;
+    bool merge = false;
+    std::vector<std::string> shards; // --merge's
     std::string chartFormat = "png,svg";
     bool outGiven = false;
     bool noProgress = false;
@@ -155,25 +160,75 @@ struct BenchCommand {
         return formats;
     }
 
-    static void prepareOut(const std::string& out) {
+    static void prepareFolder(const char* option, const std::string& folder) {
         std::error_code ec;
-        fs::create_directories(out, ec);
-        if (ec || !fs::is_directory(out))
-            throw Error("--out {}: cannot create the folder{}", out, ec ? ": " + ec.message() : "");
-        if (::access(out.c_str(), W_OK) != 0) throw Error("--out {}: the folder is not writable", out);
+        fs::create_directories(folder, ec);
+        if (ec || !fs::is_directory(folder))
+            throw Error("{} {}: cannot create the folder{}", option, folder, ec ? ": " + ec.message() : "");
+        if (::access(folder.c_str(), W_OK) != 0) throw Error("{} {}: the folder is not writable", option, folder);
     }
+    static void prepareOut(const std::string& out) { prepareFolder("--out", out); }
 
     // --from: the charts and the report again from an earlier run's bench.json, nothing
     // measured. The contact sheet and the exact images need the renders, which the JSON does
     // not hold: they stay as they are.
-    int redraw(bench::ChartFormats formats) const {
+    // --from and --merge measure nothing: an option of the measuring is a mistake.
+    void refuseMeasuring(const char* mode) const {
         const std::pair<const char*, bool> measuring[] = {
             {"--quick", quick},           {"--scenes", bool(scenes)},   {"--modes", bool(modes)}, {"--budgets", bool(budgets)},
             {"--tessellations", bool(tessellations)}, {"--lights", bool(lights)}, {"--backends", bool(backends)},
             {"--precisions", bool(precisions)}, {"--sizes", bool(sizes)}, {"--frames", bool(frames)},
-            {"--repeats", bool(repeats)}, {"--samples", bool(samples)}, {"--shininess", bool(shininess)}};
+            {"--repeats", bool(repeats)}, {"--samples", bool(samples)}, {"--shininess", bool(shininess)},
+            {"--shard", bool(shard)}, {"--durations", bool(durations)}, {"--exact-dir", bool(exactDir)}};
         for (const auto& [option, given] : measuring)
-            if (given) throw Error("--from: cannot be combined with {} (the matrix is the file's)", option);
+            if (given) throw Error("{}: cannot be combined with {} (the matrix is the file's)", mode, option);
+    }
+
+    // What a run or a merge writes into `dir`: the table, the charts and the report (not for
+    // one shard of several: a part of the matrix), the exact images, all landing together.
+    void write(const bench::BenchResults& results, const fs::path& dir, bench::ChartFormats formats, FileSet& files) const {
+        files.stage(dir / "bench.csv", bench::csvText(results));
+        files.stage(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
+        if (results.isPartial()) return;
+        const bench::Figures figures = bench::drawFigures(results, formats);
+        for (const auto& [name, bytes] : figures.files) files.stage(dir / name, bytes);
+        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown), formats));
+    }
+
+    static fs::path exactPngName(const bench::ExactImage& exact) {
+        return fs::path("exact") / fmt::format("{}-{}x{}{}.png", exact.scene, exact.size.width, exact.size.height,
+                                               exact.lights != 1 ? fmt::format("-{}lights", exact.lights) : "");
+    }
+
+    // --merge: the shards as one result, its charts and report; the shards' exact images copied.
+    int mergeShards(bench::ChartFormats formats) const {
+        refuseMeasuring("--merge");
+        if (from) throw Error("--merge: cannot be combined with --from (merge, then --from the merged bench.json)");
+        std::vector<fs::path> paths(shards.begin(), shards.end());
+        const bench::BenchResults results = bench::mergeShards(paths);
+        prepareOut(out);
+        const fs::path dir(out);
+        FileSet files;
+        write(results, dir, formats, files);
+        std::size_t copied = 0;
+        for (const bench::ExactImage& exact : results.exactImages)
+            for (const fs::path& folder : paths) {
+                const fs::path png = bench::benchJsonOf(folder).parent_path() / exactPngName(exact);
+                std::error_code ec;
+                if (!fs::is_regular_file(png, ec)) continue;
+                files.stage(dir / exactPngName(exact), readRegularFile(png, std::uintmax_t{1} << 28, "--merge " + png.string()));
+                ++copied;
+                break;
+            }
+        files.commit();
+        std::cout << fmt::format("{} shards, {} cells: wrote {} (bench.csv, bench.json, the charts, {} exact images){}\n",
+                                 results.shards.size(), results.rows.size(), dir.string(), copied,
+                                 markdown ? " and " + *markdown : std::string());
+        return kExitOk;
+    }
+
+    int redraw(bench::ChartFormats formats) const {
+        refuseMeasuring("--from");
         const std::vector<std::uint8_t> text = readRegularFile(*from, std::uintmax_t{1} << 30, "--from " + *from);
         bench::BenchResults results;
         try {
@@ -184,6 +239,10 @@ struct BenchCommand {
             throw Error("--from {}: not a bench.json: {}", *from, e.what());
         }
         if (results.rows.empty()) throw Error("--from {}: the file has no rows", *from);
+        if (results.isPartial())
+            throw Error("--from {}: is shard {} of a matrix, a part the report cannot read: merge the shards first "
+                        "(shadelab bench --merge SHARD... --out DIR)",
+                        *from, results.shards.front().shard.text());
         // By default next to the file, where its pictures are.
         fs::path dir = outGiven ? fs::path(out) : fs::path(*from).parent_path();
         if (dir.empty()) dir = ".";
@@ -202,12 +261,48 @@ struct BenchCommand {
         return kExitOk;
     }
 
+    // --shard, --durations and --exact-dir: which groups this run measures, where the exact images are.
+    bench::BenchPlan plan() const {
+        bench::BenchPlan plan;
+        if (shard) plan.shard = parseShard(*shard, "--shard");
+        if (durations) {
+            if (!shard) throw Error("--durations {}: cuts shards; give --shard K/N too", *durations);
+            const std::vector<std::uint8_t> text = readRegularFile(*durations, std::uintmax_t{1} << 30, "--durations " + *durations);
+            bench::BenchResults earlier;
+            try {
+                earlier = bench::resultsFromJson(nlohmann::json::parse(text.begin(), text.end()));
+            } catch (const std::exception& e) {
+                throw Error("--durations {}: not a bench.json: {}", *durations, e.what());
+            }
+            std::map<std::string, double> seconds;
+            for (const bench::ShardRecord& record : earlier.shards)
+                for (std::size_t g = 0; g < record.groups.size() && g < record.groupSeconds.size(); ++g)
+                    if (std::isfinite(record.groupSeconds[g])) seconds[record.groups[g].text()] = record.groupSeconds[g];
+            if (seconds.empty())
+                throw Error("--durations {}: holds no group times (written before `bench --shard`)", *durations);
+            plan.groupSeconds = std::move(seconds);
+        }
+        if (exactDir) {
+            prepareFolder("--exact-dir", *exactDir);
+            plan.exactDir = *exactDir;
+        }
+        return plan;
+    }
+
     int run() const {
         if (markdown && fs::path(*markdown).extension() != ".md")
             throw Error("--markdown {}: the report must be a .md file", *markdown);
         const bench::ChartFormats formats = chartFormats(); // refused before anything is read or run
+        if (!merge && !shards.empty())
+            throw Error("{}: a shard to merge, without --merge (shadelab bench --merge SHARD... --out DIR)", shards.front());
+        if (merge) return mergeShards(formats);
         if (from) return redraw(formats);
         const bench::BenchConfig c = config();
+        const bench::BenchPlan p = plan();
+        if (p.shard.count > 1 && markdown)
+            throw Error("--markdown {}: shard {} measures a part of the matrix; the report comes from the merge "
+                        "(shadelab bench --merge SHARD... --markdown FILE)",
+                        *markdown, p.shard.text());
         // What can fail is tried before the long run: the output folder, every GPU backend.
         prepareOut(out);
         {
@@ -215,33 +310,35 @@ struct BenchCommand {
             for (BackendKind backend : c.backends)
                 if (render::isGpu(backend)) probe.get(backend);
         }
-        const std::size_t cellCount = bench::expandMatrix(c).size();
-        std::cerr << fmt::format("shadelab bench: {} cells, {} round(s) each, into {}\n", cellCount,
-                                 c.repeats, fs::path(out).string());
+        const std::vector<bench::BenchGroup> groups = bench::benchGroups(c);
+        const std::size_t shardGroups = bench::groupsOfShard(groups, p).size();
+        std::cerr << fmt::format("shadelab bench: {} cells, {} round(s) each, into {}{}\n", bench::expandMatrix(c).size(),
+                                 c.repeats, fs::path(out).string(),
+                                 p.shard.count > 1 ? fmt::format(" (shard {}: {} of the {} groups)", p.shard.text(),
+                                                                 shardGroups, groups.size())
+                                                   : "");
         bench::ProgressBar bar(!noProgress);
         const bench::BenchResults results = bench::runBench(
-            c, [&](int done, int total, const std::string& label) { bar.update(done, total, label); });
+            c, p, [&](int done, int total, const std::string& label) { bar.update(done, total, label); });
         bar.finish();
 
         // Everything is computed before anything is written; each file lands whole.
         const fs::path dir(out);
-        const bench::Figures figures = bench::drawFigures(results, formats);
         // The results, their pictures and the report land together or not at all.
         FileSet files;
-        files.stage(dir / "bench.csv", bench::csvText(results));
-        files.stage(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
-        for (const auto& [name, bytes] : figures.files) files.stage(dir / name, bytes);
+        write(results, dir, formats, files);
         for (const bench::ExactImage& exact : results.exactImages) {
-            const fs::path path = dir / "exact" / fmt::format("{}-{}x{}{}.png", exact.scene, exact.size.width, exact.size.height,
-                                                              exact.lights != 1 ? fmt::format("-{}lights", exact.lights) : "");
+            const fs::path path = dir / exactPngName(exact);
             files.stage(path, encodePng(exact.result.color, path.string()));
         }
-        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown), formats));
+        const std::size_t written = files.size();
         files.commit();
-        std::cout << fmt::format("{} cells in {:.0f} s: wrote {} (bench.csv, bench.json", results.rows.size(),
-                                 results.totalSeconds, dir.string());
-        for (const auto& [name, bytes] : figures.files) std::cout << ", " << name;
-        std::cout << ")" << (markdown ? " and " + *markdown : std::string()) << '\n';
+        std::cout << fmt::format("{} cells in {:.0f} s: wrote {} files into {}{}", results.rows.size(), results.totalSeconds,
+                                 written, dir.string(), markdown ? " and " + *markdown : std::string());
+        if (results.isPartial())
+            std::cout << fmt::format("; shard {}: the charts and the report come from the merge (shadelab bench --merge)",
+                                     p.shard.text());
+        std::cout << '\n';
         return kExitOk;
     }
 };
@@ -289,6 +386,24 @@ Command addBenchCommand(CLI::App& app) {
                     "png, svg or png,svg: the charts' files (the contact sheet is a PNG in either)")
         ->capture_default_str();
     sub->add_flag("--no-progress", command->noProgress, "no progress bar even on a terminal");
+    sub->add_option("--shard", command->shard,
+                    "measure only shard K of N (1-based): whole groups (a scene at a tessellation, every size), every "
+                    "Nth of them shuffled with a fixed seed, from the Kth; merge the shards with --merge")
+        ->type_name("K/N");
+    sub->add_option("--durations", command->durations,
+                    "with --shard: cut the shards by an earlier run's bench.json, costliest groups first to the least "
+                    "loaded shard")
+        ->type_name("FILE");
+    sub->add_option("--exact-dir", command->exactDir,
+                    "a folder of exact images shared by the shards: each read from it where there, else computed and "
+                    "written to it")
+        ->type_name("DIR");
+    sub->add_flag("--merge", command->merge,
+                  "merge the shards named (their --out folders or bench.json files) into --out, with the charts and "
+                  "--markdown's report; measures nothing");
+    sub->add_option("SHARD", command->shards, "with --merge: a shard's --out folder or bench.json")
+        ->type_name("DIR")
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     CLI::Option* outOption = sub->get_option("--out");
     return [command, sub, outOption]() {
         if (!sub->parsed()) return -1;

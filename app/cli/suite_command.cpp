@@ -32,10 +32,10 @@ struct SuiteCommand {
 };
 
 // --shard K/N, or deqp-runner's --fraction N [--fraction-start K] (K defaults to 1).
-std::optional<suite::Shard> shardOf(const SuiteCommand& command) {
+std::optional<Shard> shardOf(const SuiteCommand& command) {
     if (command.shard && (command.fraction || command.fractionStart))
         throw Error("--shard {}: give --shard or --fraction, not both", *command.shard);
-    if (command.shard) return suite::parseShard(*command.shard, "--shard");
+    if (command.shard) return parseShard(*command.shard, "--shard");
     if (command.fractionStart && !command.fraction)
         throw Error("--fraction-start {}: it starts a --fraction: give --fraction N too", *command.fractionStart);
     if (!command.fraction) return std::nullopt;
@@ -44,7 +44,7 @@ std::optional<suite::Shard> shardOf(const SuiteCommand& command) {
         throw Error("--fraction {}: expected a number of shards, 1 or more", *command.fraction);
     if (start < 1 || start > *command.fraction)
         throw Error("--fraction-start {}: expected 1 to --fraction's {}", start, *command.fraction);
-    return suite::Shard{start, *command.fraction};
+    return Shard{start, *command.fraction};
 }
 
 int listCases(const SuiteCommand& command) {

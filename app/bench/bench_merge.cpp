@@ -1,0 +1,157 @@
+#include "bench/bench_merge.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "bench/bench_table.h"
+#include "core/error.h"
+#include "core/files.h"
+#include "core/process_info.h"
+
+namespace shadelab::bench {
+namespace fs = std::filesystem;
+namespace {
+
+using nlohmann::json;
+
+struct ShardFile {
+    std::string name; // as given, for messages
+    json config;
+    BenchResults results;
+};
+
+ShardFile readShardFile(const fs::path& argument) {
+    const fs::path path = benchJsonOf(argument);
+    ShardFile file;
+    file.name = path.string();
+    const std::vector<std::uint8_t> text = readRegularFile(path, std::uintmax_t{1} << 30, "--merge " + file.name);
+    const json document = json::parse(text.begin(), text.end(), nullptr, false);
+    if (!document.is_object() || !document.contains("config"))
+        throw Error("--merge {}: not a bench.json", file.name);
+    if (!document.contains("shards"))
+        throw Error("--merge {}: has no shard record (written before `bench --shard`): run the shard again", file.name);
+    file.config = document["config"];
+    try {
+        file.results = resultsFromJson(document);
+    } catch (const Error& e) {
+        throw Error("--merge {}: not a bench.json: {}", file.name, e.what());
+    } catch (const json::exception& e) {
+        throw Error("--merge {}: not a bench.json: {}", file.name, e.what());
+    }
+    if (file.results.shards.size() != 1)
+        throw Error("--merge {}: is a merge of {} shards already; merge the shards' own files", file.name,
+                    file.results.shards.size());
+    return file;
+}
+
+// The first setting in which two configs differ: "frames 10 against 5".
+std::string firstDifference(const json& a, const json& b) {
+    for (const auto& [key, value] : a.items()) {
+        if (!b.contains(key)) return fmt::format("{} {} against none", key, value.dump());
+        if (b[key] != value) return fmt::format("{} {} against {}", key, value.dump(), b[key].dump());
+    }
+    for (const auto& [key, value] : b.items())
+        if (!a.contains(key)) return fmt::format("{} none against {}", key, value.dump());
+    return "";
+}
+
+} // namespace
+
+fs::path benchJsonOf(const fs::path& shard) {
+    std::error_code ec;
+    return fs::is_directory(shard, ec) ? shard / "bench.json" : shard;
+}
+
+BenchResults mergeShards(const std::vector<fs::path>& arguments) {
+    if (arguments.empty()) throw Error("--merge: name the shards' bench.json files or --out folders");
+    std::vector<ShardFile> files;
+    for (const fs::path& argument : arguments) files.push_back(readShardFile(argument));
+    const ShardFile& first = files.front();
+    const int count = first.results.shards.front().shard.count;
+    std::map<int, const ShardFile*> byIndex;
+    for (const ShardFile& file : files) {
+        const ShardRecord& record = file.results.shards.front();
+        if (file.config != first.config)
+            throw Error("--merge {}: another matrix than {} ({})", file.name, first.name, firstDifference(first.config, file.config));
+        if (record.shard.count != count)
+            throw Error("--merge {}: is shard {}, of another split than {} (shard {})", file.name, record.shard.text(),
+                        first.name, first.results.shards.front().shard.text());
+        const auto [it, fresh] = byIndex.emplace(record.shard.index, &file);
+        if (!fresh)
+            throw Error("--merge {}: shard {} is given twice (also {})", file.name, record.shard.text(), it->second->name);
+    }
+    std::vector<std::string> missing;
+    for (int k = 1; k <= count; ++k)
+        if (!byIndex.contains(k)) missing.push_back(Shard{k, count}.text());
+    if (!missing.empty())
+        throw Error("--merge: shard{} {} {} missing", missing.size() > 1 ? "s" : "", fmt::join(missing, ", "),
+                    missing.size() > 1 ? "are" : "is");
+
+    BenchResults merged;
+    merged.config = first.results.config;
+    merged.provenance = startProvenance();
+    // Every group of the matrix in exactly one shard, and each shard's rows exactly its groups' cells.
+    const std::vector<BenchCell> cells = expandMatrix(merged.config);
+    std::map<std::string, const ShardFile*> owner;
+    for (const auto& [index, file] : byIndex) {
+        const ShardRecord& record = file->results.shards.front();
+        for (const BenchGroup& group : record.groups) {
+            const auto [it, fresh] = owner.emplace(group.text(), file);
+            if (!fresh)
+                throw Error("--merge {}: group {} is in shard {} and in shard {} ({}): shards cut differently (another "
+                            "--durations file?)",
+                            file->name, group.text(), it->second->results.shards.front().shard.text(), record.shard.text(),
+                            it->second->name);
+        }
+        std::multiset<std::string> expected, found;
+        for (const BenchCell& cell : cells)
+            if (std::find(record.groups.begin(), record.groups.end(), groupOf(cell)) != record.groups.end())
+                expected.insert(cell.label());
+        for (const BenchRow& row : file->results.rows) found.insert(row.cell.label());
+        if (found != expected) {
+            std::vector<std::string> absent, extra;
+            std::set_difference(expected.begin(), expected.end(), found.begin(), found.end(), std::back_inserter(absent));
+            std::set_difference(found.begin(), found.end(), expected.begin(), expected.end(), std::back_inserter(extra));
+            throw Error("--merge {}: shard {} holds {} rows where its groups have {} cells ({})", file->name,
+                        record.shard.text(), found.size(), expected.size(),
+                        !absent.empty() ? fmt::format("no row for {}", absent.front())
+                                        : fmt::format("{} is not a cell of its groups, or is there twice", extra.front()));
+        }
+    }
+    for (const BenchGroup& group : benchGroups(merged.config))
+        if (!owner.contains(group.text()))
+            throw Error("--merge: group {} is in no shard: shards cut differently (another --durations file?)", group.text());
+
+    // Rows in the matrix's order (group by group), each naming its shard's record.
+    for (const auto& [index, file] : byIndex) merged.shards.push_back(file->results.shards.front());
+    for (const BenchGroup& group : benchGroups(merged.config)) {
+        const ShardFile& file = *owner.at(group.text());
+        const std::size_t record = static_cast<std::size_t>(file.results.shards.front().shard.index - 1);
+        for (const BenchRow& row : file.results.rows)
+            if (groupOf(row.cell) == group) {
+                merged.rows.push_back(row);
+                merged.rows.back().shard = record;
+            }
+    }
+    // The exact images each shard used, once each (shards of one scene share them).
+    for (const auto& [index, file] : byIndex) {
+        for (const ExactImage& image : file->results.exactImages) {
+            const bool known = std::any_of(merged.exactImages.begin(), merged.exactImages.end(), [&](const ExactImage& e) {
+                return e.scene == image.scene && e.size.width == image.size.width && e.size.height == image.size.height &&
+                       e.lights == image.lights;
+            });
+            if (!known) merged.exactImages.push_back(image);
+        }
+        merged.totalSeconds += file->results.totalSeconds;
+    }
+    for (const ShardRecord& record : merged.shards)
+        for (const auto& [backend, driver] : record.provenance.drivers) merged.provenance.drivers.emplace(backend, driver);
+    return merged;
+}
+
+} // namespace shadelab::bench
