@@ -41,6 +41,7 @@ add_executable(shadelab_unit_tests
     unit/completion_test.cpp
     unit/process_info_test.cpp
     unit/suite_test.cpp
+    unit/bench_shard_test.cpp
     unit/layers_test.cpp
     unit/draw_plan_test.cpp
     unit/cost_model_test.cpp
