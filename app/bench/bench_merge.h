@@ -1,5 +1,5 @@
 #pragma once
-// `shadelab bench --merge SHARD...` (docs/trade.md, "Shards"): the shards of one matrix, each a
+// `shadelab bench --merge SHARD...` (docs/usage.md, "The bench in shards"): the shards of one matrix, each a
 // `bench --shard K/N` run wherever the scheduler put it, as one result for the charts, the
 // report and `bench --from`. The merged result keeps, per shard, the machine and build that
 // measured its groups (ShardRecord), and every row knows its shard.

@@ -54,7 +54,7 @@ std::string gouraudAgainstPhong(const BenchResults& results, const BenchScene& s
             return fmt::format("stays above it up to the finest tessellation measured ({} segments)",
                                sphere.tessellations.back());
         // Frame times of two tessellations are two groups: compared only where one shard
-        // measured both (docs/trade.md, "Shards").
+        // measured both (docs/usage.md, "The bench in shards").
         const std::string times =
             results.sameMeasurement(*gouraud, *phong)
                 ? fmt::format(", {:.2f} ms a frame against Phong's {:.2f} ms", gouraud->timing.medianMs, phong->timing.medianMs)

@@ -61,7 +61,7 @@ struct ExactImage {
     double renderSeconds = 0.0;
 };
 
-// Who measured which groups (docs/trade.md, "Shards"): a run is one shard (1/1 unless `bench
+// Who measured which groups (docs/usage.md, "The bench in shards"): a run is one shard (1/1 unless `bench
 // --shard`), a merge (`bench --merge`) holds every shard of the matrix, each with the machine
 // and build that measured its groups. Times are compared only within a shard.
 struct ShardRecord {

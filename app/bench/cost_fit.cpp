@@ -95,7 +95,7 @@ CostModelFit fitCostModel(const BenchResults& results, render::BackendKind backe
         if (c.backend != backend || c.precision != Precision::Highp || c.interpolation != Interpolation::Perspective ||
             c.lights != 1 || c.isAuto() || !(row.timing.medianMs > 0.0) || !std::isfinite(row.timing.medianMs))
             continue;
-        // One machine's frames: a fit across shards would mix machines (docs/trade.md, "Shards").
+        // One machine's frames: a fit across shards would mix machines.
         if (!samples.empty() && row.shard != firstShard)
             throw Error("fitting the cost on {}: the cells were measured in more than one shard (shards {} and {}); fit "
                         "one machine's run",

@@ -1,4 +1,4 @@
-// The bench's shards (docs/trade.md, "Shards"): whole groups per shard, the shard records in
+// The bench's shards (docs/usage.md, "The bench in shards"): whole groups per shard, the shard records in
 // bench.json, the merge's refusals, the exact image files the shards share, and the report and
 // the cost fit, which never compare two shards' frame times. No GL: the results are made here.
 #include <algorithm>
