@@ -183,6 +183,11 @@ shadelab_add_gtest(shadelab_bench_tests bench
 add_test(NAME bench_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_cli_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_cli PROPERTIES LABELS bench TIMEOUT 300)
+# Sharding (label bench; about 45 s here): GNU parallel measures three shards of a small matrix
+# with a shared --exact-dir, bench --merge equals the unsharded run in any order and keeps each
+# row's shard, the report compares frame times only within a shard, --durations; the refusals.
+add_test(NAME bench_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/shard_test.sh $<TARGET_FILE:shadelab>)
+set_tests_properties(bench_shards PROPERTIES LABELS bench TIMEOUT 300)
 
 # The start-up yardstick stays a yardstick: shadelab-bare, fed by shadelab-bare-inputs, must
 # write the very PNG `shadelab render` writes at both sizes (and differ from its flat image).

@@ -67,7 +67,7 @@ fs::path benchJsonOf(const fs::path& shard) {
     return fs::is_directory(shard, ec) ? shard / "bench.json" : shard;
 }
 
-BenchResults mergeShards(const std::vector<fs::path>& arguments) {
+BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs::path>* folders) {
     if (arguments.empty()) throw Error("--merge: name the shards' bench.json files or --out folders");
     std::vector<ShardFile> files;
     for (const fs::path& argument : arguments) files.push_back(readShardFile(argument));
@@ -81,6 +81,9 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments) {
         if (record.shard.count != count)
             throw Error("--merge {}: is shard {}, of another split than {} (shard {})", file.name, record.shard.text(),
                         first.name, first.results.shards.front().shard.text());
+        if (record.split != first.results.shards.front().split)
+            throw Error("--merge {}: shard {} was cut by {}, {} by {}", file.name, record.shard.text(), record.split,
+                        first.name, first.results.shards.front().split);
         const auto [it, fresh] = byIndex.emplace(record.shard.index, &file);
         if (!fresh)
             throw Error("--merge {}: shard {} is given twice (also {})", file.name, record.shard.text(), it->second->name);
@@ -128,7 +131,13 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments) {
             throw Error("--merge: group {} is in no shard: shards cut differently (another --durations file?)", group.text());
 
     // Rows in the matrix's order (group by group), each naming its shard's record.
-    for (const auto& [index, file] : byIndex) merged.shards.push_back(file->results.shards.front());
+    for (const auto& [index, file] : byIndex) {
+        merged.shards.push_back(file->results.shards.front());
+        if (folders) {
+            const fs::path folder = fs::path(file->name).parent_path();
+            folders->push_back(folder.empty() ? fs::path(".") : folder);
+        }
+    }
     for (const BenchGroup& group : benchGroups(merged.config)) {
         const ShardFile& file = *owner.at(group.text());
         const std::size_t record = static_cast<std::size_t>(file.results.shards.front().shard.index - 1);

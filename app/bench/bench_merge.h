@@ -12,11 +12,13 @@ namespace shadelab::bench {
 
 // Each of `shards` is a shard's --out folder or its bench.json. Throws Error, in one line
 // naming the file, for a file that is not a shard's bench.json or is a merge already; shards of
-// another matrix (naming the first setting that differs) or another N; a shard given twice or
+// another matrix (naming the first setting that differs), another N or another kind of split
+// (hash, durations); a shard given twice or
 // missing; a group in two shards or in none (shards cut by different --durations); and a
 // shard whose rows are not exactly the cells of its groups (cut short, or edited). The rows
 // come in the matrix's order.
-BenchResults mergeShards(const std::vector<std::filesystem::path>& shards);
+// `folders` (if given) gets the folder of each shard's bench.json, by the merged shard records.
+BenchResults mergeShards(const std::vector<std::filesystem::path>& shards, std::vector<std::filesystem::path>* folders = nullptr);
 
 // The bench.json a SHARD argument names: the file, or bench.json in the folder.
 std::filesystem::path benchJsonOf(const std::filesystem::path& shard);

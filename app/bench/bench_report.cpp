@@ -606,7 +606,11 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     if (sceneNamed(c, "plane")) text += fmt::format("![Perspective distortion by subdivision]({}/perspective.{})\n\n", links, chart);
     if (const BenchScene* study = sceneNamed(c, "lights"); study && study->lightCounts.size() > 1)
         text += fmt::format("![Frame time by light count]({}/lights.{})\n\n", links, chart);
-    text += fmt::format("![Contact sheet: renders and error heatmaps, mode by tessellation]({}/contact-sheet.png)\n", links);
+    // The contact sheet needs the renders: a run's, or a merge's from its shards; `--from`
+    // links the one its folder already holds.
+    std::error_code ec;
+    if (!results.images.empty() || fs::is_regular_file(outDir / "contact-sheet.png", ec))
+        text += fmt::format("![Contact sheet: renders and error heatmaps, mode by tessellation]({}/contact-sheet.png)\n", links);
     text += "\n## Tables\n";
     for (const BenchScene& scene : c.scenes) text += sceneTable(results, scene);
     text += autoTable(results);

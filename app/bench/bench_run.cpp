@@ -350,6 +350,40 @@ const ShardRecord* BenchResults::measuredBy(const BenchRow& row) const {
     return row.shard < shards.size() ? &shards[row.shard] : nullptr;
 }
 
+std::string keptImagePath(const BenchCell& cell) {
+    std::string name = cell.label();
+    std::replace_if(name.begin(), name.end(), [](char c) { return c == ' ' || c == ':'; }, '-');
+    return "renders/" + name + ".png";
+}
+
+namespace {
+
+// The scenes whose exact images a shard needs: those it measures a group of.
+std::vector<const BenchScene*> scenesNeedingExact(const BenchConfig& config, const std::vector<BenchGroup>& groups) {
+    std::vector<const BenchScene*> scenes;
+    for (const BenchScene& scene : config.scenes)
+        if (std::any_of(groups.begin(), groups.end(), [&](const BenchGroup& g) { return g.scene == scene.name; }))
+            scenes.push_back(&scene);
+    return scenes;
+}
+
+std::vector<BenchGroup> shardGroups(const BenchConfig& config, const BenchPlan& plan) {
+    const std::vector<BenchGroup> all = benchGroups(config);
+    std::vector<BenchGroup> mine;
+    for (const std::size_t i : groupsOfShard(all, plan)) mine.push_back(all[i]);
+    return mine;
+}
+
+} // namespace
+
+void checkSharedExactImages(const BenchConfig& config, const BenchPlan& plan) {
+    if (plan.exactDir.empty()) return;
+    for (const BenchScene* scene : scenesNeedingExact(config, shardGroups(config, plan)))
+        for (const Size& size : sizesOf(*scene, config))
+            for (int lights : scene->lightCounts)
+                readExactFile(plan.exactDir, exactKeyOf(ExactImage{scene->name, size, lights, {}, 0.0}, config));
+}
+
 BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const ProgressCallback& progress) {
     // Mesa's on-disk shader cache would turn a first frame's compilation into a file read on
     // every run after the first; the first-frame time is meant to include compiling.
@@ -361,16 +395,16 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const Pr
     const std::vector<BenchCell> cells = expandMatrix(config);
 
     // The shard's groups, and the scenes they need the exact images of.
-    const std::vector<BenchGroup> allGroups = benchGroups(config);
     ShardRecord record;
     record.shard = plan.shard;
     record.split = plan.groupSeconds ? "durations" : "hash";
-    for (const std::size_t i : groupsOfShard(allGroups, plan)) record.groups.push_back(allGroups[i]);
+    record.groups = shardGroups(config, plan);
     const auto measured = [&](const BenchGroup& group) {
         return std::find(record.groups.begin(), record.groups.end(), group) != record.groups.end();
     };
+    const std::vector<const BenchScene*> exactScenes = scenesNeedingExact(config, record.groups);
     const auto needsExact = [&](const BenchScene& scene) {
-        return std::any_of(record.groups.begin(), record.groups.end(), [&](const BenchGroup& g) { return g.scene == scene.name; });
+        return std::find(exactScenes.begin(), exactScenes.end(), &scene) != exactScenes.end();
     };
 
     int exactCount = 0, deciding = 0, measuredCells = 0;

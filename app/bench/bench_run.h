@@ -121,10 +121,17 @@ int shownLightCount(const BenchScene& scene);
 // Which cells keep their image: the shown cells of the first scene with perspective
 // interpolation: the contact sheet's mode x tessellation grid.
 bool keepsImage(const BenchConfig& config, const BenchCell& cell);
+// Where a shard keeps such an image for the merge's contact sheet, relative to its --out:
+// "renders/sphere-8-phong-egl-highp-800x600.png".
+std::string keptImagePath(const BenchCell& cell);
 
 // `progress(done, total, label)` is called before each measuring step.
 using ProgressCallback = std::function<void(int done, int total, const std::string& label)>;
 BenchResults runBench(const BenchConfig& config, const BenchPlan& plan = {}, const ProgressCallback& progress = {});
+
+// What runBench would refuse in plan.exactDir, before it starts: each exact image the plan's
+// shard needs that the folder holds is read and checked (none is computed). Throws Error.
+void checkSharedExactImages(const BenchConfig& config, const BenchPlan& plan);
 
 // Quantiles of unsorted values by linear interpolation (q in 0..1); 0 for none.
 double quantile(std::vector<double> values, double q);

@@ -204,25 +204,38 @@ struct BenchCommand {
     int mergeShards(bench::ChartFormats formats) const {
         refuseMeasuring("--merge");
         if (from) throw Error("--merge: cannot be combined with --from (merge, then --from the merged bench.json)");
-        std::vector<fs::path> paths(shards.begin(), shards.end());
-        const bench::BenchResults results = bench::mergeShards(paths);
+        std::vector<fs::path> paths(shards.begin(), shards.end()), folders;
+        bench::BenchResults results = bench::mergeShards(paths, &folders);
+        // The contact sheet again, from what the shards kept: their renders of its cells and
+        // the exact images' colours (its heat maps), each from a shard that used it.
+        const auto present = [](const fs::path& path) {
+            std::error_code ec;
+            return fs::is_regular_file(path, ec);
+        };
+        std::vector<std::pair<fs::path, fs::path>> exactPngs; // from, to
+        for (bench::ExactImage& exact : results.exactImages)
+            for (const fs::path& folder : folders)
+                if (const fs::path png = folder / exactPngName(exact); present(png)) {
+                    exact.result.color = readImage(png);
+                    exactPngs.emplace_back(png, exactPngName(exact));
+                    break;
+                }
+        for (std::size_t i = 0; i < results.rows.size(); ++i) {
+            const bench::BenchRow& row = results.rows[i];
+            if (!bench::keepsImage(results.config, row.cell)) continue;
+            if (const fs::path png = folders[row.shard] / bench::keptImagePath(row.cell); present(png))
+                results.images[i] = readImage(png);
+        }
         prepareOut(out);
         const fs::path dir(out);
         FileSet files;
         write(results, dir, formats, files);
-        std::size_t copied = 0;
-        for (const bench::ExactImage& exact : results.exactImages)
-            for (const fs::path& folder : paths) {
-                const fs::path png = bench::benchJsonOf(folder).parent_path() / exactPngName(exact);
-                std::error_code ec;
-                if (!fs::is_regular_file(png, ec)) continue;
-                files.stage(dir / exactPngName(exact), readRegularFile(png, std::uintmax_t{1} << 28, "--merge " + png.string()));
-                ++copied;
-                break;
-            }
+        for (const auto& [source, to] : exactPngs)
+            files.stage(dir / to, readRegularFile(source, std::uintmax_t{1} << 28, "--merge " + source.string()));
         files.commit();
-        std::cout << fmt::format("{} shards, {} cells: wrote {} (bench.csv, bench.json, the charts, {} exact images){}\n",
-                                 results.shards.size(), results.rows.size(), dir.string(), copied,
+        std::cout << fmt::format("{} shards, {} cells: wrote {} (bench.csv, bench.json, the charts{}, {} exact images){}\n",
+                                 results.shards.size(), results.rows.size(), dir.string(),
+                                 results.images.empty() ? "" : ", the contact sheet", exactPngs.size(),
                                  markdown ? " and " + *markdown : std::string());
         return kExitOk;
     }
@@ -303,7 +316,9 @@ struct BenchCommand {
             throw Error("--markdown {}: shard {} measures a part of the matrix; the report comes from the merge "
                         "(shadelab bench --merge SHARD... --markdown FILE)",
                         *markdown, p.shard.text());
-        // What can fail is tried before the long run: the output folder, every GPU backend.
+        // What can fail is tried before the long run: the shared exact images, the output
+        // folder, every GPU backend.
+        bench::checkSharedExactImages(c, p);
         prepareOut(out);
         {
             render::GpuContexts probe; // started and stopped: the run starts its own
@@ -331,6 +346,12 @@ struct BenchCommand {
             const fs::path path = dir / exactPngName(exact);
             files.stage(path, encodePng(exact.result.color, path.string()));
         }
+        // A shard keeps the renders of the contact sheet's cells, for the merge to draw it.
+        if (results.isPartial())
+            for (const auto& [index, image] : results.images) {
+                const fs::path path = dir / bench::keptImagePath(results.rows[index].cell);
+                files.stage(path, encodePng(image, path.string()));
+            }
         const std::size_t written = files.size();
         files.commit();
         std::cout << fmt::format("{} cells in {:.0f} s: wrote {} files into {}{}", results.rows.size(), results.totalSeconds,

@@ -230,6 +230,10 @@ TEST(BenchShards, TheMergeRefusesMissingDuplicatedForeignAndTruncatedShards) {
                   fmt::format("another matrix than {} (frames {} against {})", s1.string(), config.frames, other.frames));
     // Another split.
     expectRefused({s1, folder.write("whole.json", madeUpRun(config, {1, 1}))}, "of another split");
+    // Another kind of split, though the groups fit.
+    json relabelled = jsonDocument(madeUpRun(config, {2, 3}));
+    relabelled["shards"][0]["split"] = "durations";
+    expectRefused({s1, folder.write("relabelled.json", relabelled), s3}, "shard 2/3 was cut by durations");
     // A row lost, and a row too many.
     json cut = jsonDocument(madeUpRun(config, {2, 3}));
     const std::size_t rows = cut["rows"].size();
