@@ -72,7 +72,10 @@ struct BenchCommand {
         bench::BenchConfig c = quick ? bench::quickConfig() : bench::fullConfig();
         if (scenes) {
             c.scenes.clear();
-            for (const std::string& name : splitList(*scenes)) c.scenes.push_back(bench::benchScene(name));
+            // A scene named twice is measured once (its groups would be run twice).
+            for (const std::string& name : splitList(*scenes))
+                if (std::none_of(c.scenes.begin(), c.scenes.end(), [&](const bench::BenchScene& s) { return s.name == name; }))
+                    c.scenes.push_back(bench::benchScene(name));
             if (c.scenes.empty()) throw Error("--scenes '{}': name at least one scene", *scenes);
         }
         if (tessellations) {
@@ -80,6 +83,8 @@ struct BenchCommand {
             for (const std::string& t : splitList(*tessellations))
                 ladder.push_back(parsePositive("--tessellations", t, 4096));
             if (ladder.empty()) throw Error("--tessellations '{}': name at least one", *tessellations);
+            std::sort(ladder.begin(), ladder.end()); // coarse to fine, each once
+            ladder.erase(std::unique(ladder.begin(), ladder.end()), ladder.end());
             for (bench::BenchScene& scene : c.scenes) {
                 const int minimum = scene.kind == AnalyticSurface::Kind::Plane    ? 1
                                     : scene.kind == AnalyticSurface::Kind::Teapot ? 2
@@ -169,9 +174,6 @@ struct BenchCommand {
     }
     static void prepareOut(const std::string& out) { prepareFolder("--out", out); }
 
-    // --from: the charts and the report again from an earlier run's bench.json, nothing
-    // measured. The contact sheet and the exact images need the renders, which the JSON does
-    // not hold: they stay as they are.
     // --from and --merge measure nothing: an option of the measuring is a mistake.
     void refuseMeasuring(const char* mode) const {
         const std::pair<const char*, bool> measuring[] = {
@@ -240,6 +242,9 @@ struct BenchCommand {
         return kExitOk;
     }
 
+    // --from: the charts and the report again from an earlier run's bench.json, nothing
+    // measured. The contact sheet and the exact images need the renders, which the JSON does
+    // not hold: they stay as they are.
     int redraw(bench::ChartFormats formats) const {
         refuseMeasuring("--from");
         const std::vector<std::uint8_t> text = readRegularFile(*from, std::uintmax_t{1} << 30, "--from " + *from);
