@@ -255,18 +255,7 @@ check() {
     if said=$(python3 "$q" "$@" 2>&1); then pass; else fail "$name: $what: $said"; fi
 }
 
-# GNU parallel (cmake/debian-packages.txt) runs the shards, as a CI job on one machine would, all
-# three at once (so two may compute and write the same exact image together); a HOME of its own
-# for ~/.parallel. Without it, a FAIL, and the shards run one after another.
-mkdir -p "$work/home/.parallel"
-touch "$work/home/.parallel/will-cite"
-if HOME=$work/home parallel --will-cite --version 2>/dev/null | grep -q '^GNU parallel'; then
-    pass
-    have_parallel=1
-else
-    fail "GNU parallel: 'parallel --version' does not say GNU parallel (not installed?)"
-    have_parallel=0
-fi
+find_parallel # all three shards at once (so two may compute and write one exact image together)
 # shards NAME PREFIX ARGS...: bench ARGS (with {} for K) as shards 1 to 3, --out PREFIX{}; their
 # output in $work/NAME.out and .err; each exits 0 and says it is shard K/3.
 shards() {

@@ -1,4 +1,4 @@
-# Shared by tests/suite/suite_test.sh and shard_test.sh (sourced): the counters, shadelab under a
+# Shared by tests/suite/suite_test.sh, shard_test.sh and tests/bench/shard_test.sh (sourced): the counters, shadelab under a
 # watchdog, the one-line-error rule, and results.csv read through python's csv module. The
 # sourcing script sets $shadelab and $work first.
 # shellcheck shell=bash
@@ -97,4 +97,20 @@ name = "torus"
 procedural = "plane:8"
 name = "plane"
 EOF
+}
+
+# find_parallel: GNU parallel (cmake/debian-packages.txt) runs the shards, as a CI job on one
+# machine would, with a HOME of its own (it keeps its state and the citation notice's in
+# ~/.parallel): have_parallel=1. Without it, a FAIL and have_parallel=0, so that a test runs its
+# shards one after another and its other checks still run.
+find_parallel() {
+    mkdir -p "$work/home/.parallel"
+    touch "$work/home/.parallel/will-cite"
+    if HOME=$work/home parallel --will-cite --version 2>/dev/null | grep -q '^GNU parallel'; then
+        pass
+        have_parallel=1
+    else
+        fail "GNU parallel: 'parallel --version' does not say GNU parallel (not installed? cmake/debian-packages.txt)"
+        have_parallel=0
+    fi
 }

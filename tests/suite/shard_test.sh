@@ -30,18 +30,7 @@ balance() {
 # same_except FILE_A FILE_B CASE: the "case,status" lines of two csvq outputs differ in CASE's only.
 same_except() { diff <(grep -v "^$3," "$1") <(grep -v "^$3," "$2") >/dev/null; }
 
-# GNU parallel (cmake/debian-packages.txt) runs the shards, as a CI job on one machine would; a
-# HOME of its own, since it keeps its state (and the citation notice's) in ~/.parallel. Without
-# it, a FAIL, and the shards run one after another so that the other checks still run.
-mkdir -p "$work/home/.parallel"
-touch "$work/home/.parallel/will-cite"
-if HOME=$work/home parallel --will-cite --version 2>/dev/null | grep -q '^GNU parallel'; then
-    pass
-    have_parallel=1
-else
-    fail "GNU parallel: 'parallel --version' does not say GNU parallel (not installed? cmake/debian-packages.txt)"
-    have_parallel=0
-fi
+find_parallel
 # shards NAME DIR ARGS...: shards 1 to 4 of ARGS (a suite run's arguments, --shard {}/4 in
 # them) two at a time, each under the watchdog, with --out DIR/K -j 1; their output in
 # $work/NAME.out and .err, the exit code in $rc.
