@@ -139,6 +139,25 @@ std::string BenchCell::label() const {
     return text;
 }
 
+double matrixCellCount(const BenchConfig& config) {
+    const bool anyGpu = std::any_of(config.backends.begin(), config.backends.end(), render::isGpu);
+    const bool highp = std::find(config.precisions.begin(), config.precisions.end(), Precision::Highp) !=
+                       config.precisions.end();
+    const double autoBackends = anyGpu ? static_cast<double>(std::count_if(config.backends.begin(), config.backends.end(), render::isGpu))
+                                       : static_cast<double>(config.backends.size());
+    double cells = 0.0;
+    for (const BenchScene& scene : config.scenes) {
+        const double perTessellation =
+            static_cast<double>(sizesOf(scene, config).size()) *
+            (static_cast<double>(config.backends.size()) * static_cast<double>(config.precisions.size()) *
+                 static_cast<double>(scene.lightCounts.size()) * static_cast<double>(config.modes.size()) *
+                 (scene.interpolationStudy ? 2.0 : 1.0) +
+             (highp ? autoBackends * static_cast<double>(config.budgets.size()) : 0.0));
+        cells += static_cast<double>(scene.tessellations.size()) * perTessellation;
+    }
+    return cells;
+}
+
 std::string BenchGroup::text() const { return fmt::format("{}:{}", scene, tessellation); }
 
 BenchGroup groupOf(const BenchCell& cell) { return {cell.scene.name, cell.tessellation}; }

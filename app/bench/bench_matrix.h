@@ -98,6 +98,9 @@ struct BenchCell {
 };
 
 std::vector<BenchCell> expandMatrix(const BenchConfig& config);
+// How many cells expandMatrix would make, counted without making them (a double: a matrix read
+// from a stranger's bench.json may multiply out past any integer).
+double matrixCellCount(const BenchConfig& config);
 
 // A group: the cells of one scene at one tessellation (every size, backend, precision, light
 // count, mode and budget). They share the uploaded scene and are timed in interleaved rounds

@@ -457,6 +457,10 @@ BenchResults resultsFromJson(const json& document) {
         results.provenance.drivers = field<std::map<std::string, std::string>>(document, "backends", "top level");
         if (document.contains("machine")) results.provenance.machine = field<std::string>(document, "machine", "top level");
     }
+    // What is expanded from the file's matrix (its groups, the merge's cells) stays within what a
+    // bench measures: the full matrix has about 2,000 cells.
+    if (const double cells = matrixCellCount(config); cells > 1e6)
+        throw Error("config: a matrix of {:.3g} cells, more than the 1,000,000 a bench.json may describe", cells);
     // Files written before shards have none: their rows are one run's.
     if (document.contains("shards")) readShards(field<json>(document, "shards", "top level"), results);
     return results;

@@ -179,6 +179,30 @@ TEST(BenchShards, ShardRecordsSurviveBenchJsonAndNameEachRowsShard) {
     }
 }
 
+TEST(BenchShards, AMatrixTooLargeToExpandIsRefusedNotExpanded) {
+    const BenchConfig config = smallConfig();
+    EXPECT_EQ(matrixCellCount(config), static_cast<double>(expandMatrix(config).size()));
+    BenchConfig withAuto = quickConfig();
+    EXPECT_EQ(matrixCellCount(withAuto), static_cast<double>(expandMatrix(withAuto).size()));
+    EXPECT_EQ(matrixCellCount(fullConfig()), static_cast<double>(expandMatrix(fullConfig()).size()));
+    // A stranger's bench.json: 4000 tessellations x 4000 sizes would be 16 million groups' cells.
+    json document = jsonDocument(madeUpRun(config, {1, 1}));
+    std::vector<int> ladder(4000);
+    std::vector<std::string> sizes(4000);
+    for (int i = 0; i < 4000; ++i) {
+        ladder[static_cast<std::size_t>(i)] = 8 + i;
+        sizes[static_cast<std::size_t>(i)] = fmt::format("{}x8", 8 + i);
+    }
+    document["config"]["scenes"][0]["tessellations"] = ladder;
+    document["config"]["scenes"][0]["sizes"] = sizes;
+    try {
+        resultsFromJson(document);
+        ADD_FAILURE() << "a matrix of 16 million cells was read";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("more than the 1,000,000 a bench.json may describe"), std::string::npos) << e.what();
+    }
+}
+
 TEST(BenchShards, TheMergeIsEveryShardsRowsInTheMatrixOrderEachWithItsMachine) {
     const BenchConfig config = smallConfig();
     Folder folder;
