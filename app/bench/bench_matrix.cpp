@@ -158,6 +158,19 @@ double matrixCellCount(const BenchConfig& config) {
     return cells;
 }
 
+void checkMatrixSize(const BenchConfig& config, const std::string& where) {
+    for (const BenchScene& scene : config.scenes) {
+        if (scene.tessellations.size() > 256)
+            throw Error("{}: the {} has {} tessellations, more than the 256 a matrix may have", where, scene.name,
+                        scene.tessellations.size());
+        if (sizesOf(scene, config).size() > 64)
+            throw Error("{}: the {} has {} sizes, more than the 64 a matrix may have", where, scene.name,
+                        sizesOf(scene, config).size());
+    }
+    if (const double cells = matrixCellCount(config); cells > 100'000)
+        throw Error("{}: a matrix of {:.0f} cells, more than the 100,000 a bench measures", where, cells);
+}
+
 std::string BenchGroup::text() const { return fmt::format("{}:{}", scene, tessellation); }
 
 BenchGroup groupOf(const BenchCell& cell) { return {cell.scene.name, cell.tessellation}; }

@@ -101,6 +101,10 @@ std::vector<BenchCell> expandMatrix(const BenchConfig& config);
 // How many cells expandMatrix would make, counted without making them (a double: a matrix read
 // from a stranger's bench.json may multiply out past any integer).
 double matrixCellCount(const BenchConfig& config);
+// The limits of a matrix, on the command line and in a bench.json from a stranger (whose
+// matrix is expanded to check its rows): at most 256 tessellations and 64 sizes a scene, and
+// 100,000 cells (the full matrix has 1,996). Throws Error naming `where`.
+void checkMatrixSize(const BenchConfig& config, const std::string& where);
 
 // A group: the cells of one scene at one tessellation (every size, backend, precision, light
 // count, mode and budget). They share the uploaded scene and are timed in interleaved rounds

@@ -111,10 +111,11 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs:
                             file->name, group.text(), it->second->results.shards.front().shard.text(), record.shard.text(),
                             it->second->name);
         }
+        std::set<std::string> mine; // the record's groups (a file's list may be long)
+        for (const BenchGroup& group : record.groups) mine.insert(group.text());
         std::multiset<std::string> expected, found;
         for (const BenchCell& cell : cells)
-            if (std::find(record.groups.begin(), record.groups.end(), groupOf(cell)) != record.groups.end())
-                expected.insert(cell.label());
+            if (mine.contains(groupOf(cell).text())) expected.insert(cell.label());
         for (const BenchRow& row : file->results.rows) found.insert(row.cell.label());
         if (found != expected) {
             std::vector<std::string> absent, extra;
@@ -138,14 +139,15 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs:
             folders->push_back(folder.empty() ? fs::path(".") : folder);
         }
     }
+    std::map<std::string, std::vector<const BenchRow*>> rowsOf; // by group, in each shard's order
+    for (const auto& [index, file] : byIndex)
+        for (const BenchRow& row : file->results.rows) rowsOf[groupOf(row.cell).text()].push_back(&row);
     for (const BenchGroup& group : benchGroups(merged.config)) {
-        const ShardFile& file = *owner.at(group.text());
-        const std::size_t record = static_cast<std::size_t>(file.results.shards.front().shard.index - 1);
-        for (const BenchRow& row : file.results.rows)
-            if (groupOf(row.cell) == group) {
-                merged.rows.push_back(row);
-                merged.rows.back().shard = record;
-            }
+        const std::size_t record = static_cast<std::size_t>(owner.at(group.text())->results.shards.front().shard.index - 1);
+        for (const BenchRow* row : rowsOf[group.text()]) {
+            merged.rows.push_back(*row);
+            merged.rows.back().shard = record;
+        }
     }
     // The exact images each shard used, once each (shards of one scene share them).
     for (const auto& [index, file] : byIndex) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <type_traits>
 
 #include <fmt/format.h>
@@ -337,17 +338,18 @@ Provenance provenanceFromJson(const json& p, const std::string& where) {
             .drivers = field<std::map<std::string, std::string>>(p, "drivers", where)};
 }
 
-// "sphere:64" of a matrix's groups; throws naming `where` otherwise.
-BenchGroup groupNamed(const std::vector<BenchGroup>& groups, const std::string& text, const std::string& where) {
-    for (const BenchGroup& group : groups)
-        if (group.text() == text) return group;
-    throw Error("{}: \"{}\" is not a group of the file's matrix", where, text);
+// "sphere:64" of a matrix's groups (by name: a file's list may be long); throws naming `where` otherwise.
+BenchGroup groupNamed(const std::map<std::string, BenchGroup>& groups, const std::string& text, const std::string& where) {
+    const auto it = groups.find(text);
+    if (it == groups.end()) throw Error("{}: \"{}\" is not a group of the file's matrix", where, text);
+    return it->second;
 }
 
 // The shard records, and which of them measured each row: the one whose groups hold the row's.
 void readShards(const json& list, BenchResults& results) {
     if (!list.is_array()) throw Error("\"shards\" is not a list");
-    const std::vector<BenchGroup> groups = benchGroups(results.config);
+    std::map<std::string, BenchGroup> groups;
+    for (const BenchGroup& group : benchGroups(results.config)) groups.emplace(group.text(), group);
     std::map<std::string, std::size_t> owner; // group -> record
     for (const json& entry : list) {
         const std::string where = fmt::format("shards[{}]", results.shards.size());
@@ -458,9 +460,8 @@ BenchResults resultsFromJson(const json& document) {
         if (document.contains("machine")) results.provenance.machine = field<std::string>(document, "machine", "top level");
     }
     // What is expanded from the file's matrix (its groups, the merge's cells) stays within what a
-    // bench measures: the full matrix has about 2,000 cells.
-    if (const double cells = matrixCellCount(config); cells > 1e6)
-        throw Error("config: a matrix of {:.3g} cells, more than the 1,000,000 a bench.json may describe", cells);
+    // bench measures.
+    checkMatrixSize(config, "config");
     // Files written before shards have none: their rows are one run's.
     if (document.contains("shards")) readShards(field<json>(document, "shards", "top level"), results);
     return results;

@@ -150,6 +150,7 @@ struct BenchCommand {
                 throw Error("--shininess {}: must be a finite number >= 0", *shininess);
             c.shininess = static_cast<float>(*shininess);
         }
+        bench::checkMatrixSize(c, "bench");
         return c;
     }
 

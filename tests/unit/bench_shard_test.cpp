@@ -185,22 +185,38 @@ TEST(BenchShards, AMatrixTooLargeToExpandIsRefusedNotExpanded) {
     BenchConfig withAuto = quickConfig();
     EXPECT_EQ(matrixCellCount(withAuto), static_cast<double>(expandMatrix(withAuto).size()));
     EXPECT_EQ(matrixCellCount(fullConfig()), static_cast<double>(expandMatrix(fullConfig()).size()));
-    // A stranger's bench.json: 4000 tessellations x 4000 sizes would be 16 million groups' cells.
-    json document = jsonDocument(madeUpRun(config, {1, 1}));
-    std::vector<int> ladder(4000);
-    std::vector<std::string> sizes(4000);
-    for (int i = 0; i < 4000; ++i) {
-        ladder[static_cast<std::size_t>(i)] = 8 + i;
-        sizes[static_cast<std::size_t>(i)] = fmt::format("{}x8", 8 + i);
-    }
-    document["config"]["scenes"][0]["tessellations"] = ladder;
-    document["config"]["scenes"][0]["sizes"] = sizes;
-    try {
-        resultsFromJson(document);
-        ADD_FAILURE() << "a matrix of 16 million cells was read";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("more than the 1,000,000 a bench.json may describe"), std::string::npos) << e.what();
-    }
+    // A stranger's bench.json: each cell holds its scene (with its ladder), so 100,000
+    // tessellations would be 10^10 numbers to expand; and many short lists multiply out.
+    const auto refusal = [](json document) -> std::string {
+        try {
+            resultsFromJson(document);
+        } catch (const Error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    const json fine = jsonDocument(madeUpRun(config, {1, 1}));
+    EXPECT_EQ(refusal(fine), "");
+    json longLadder = fine;
+    std::vector<int> ladder(100'000);
+    for (std::size_t i = 0; i < ladder.size(); ++i) ladder[i] = 8 + static_cast<int>(i);
+    longLadder["config"]["scenes"][0]["tessellations"] = ladder;
+    EXPECT_NE(refusal(longLadder).find("the sphere has 100000 tessellations, more than the 256"), std::string::npos)
+        << refusal(longLadder);
+    json manySizes = fine;
+    std::vector<std::string> sizes(65);
+    for (std::size_t i = 0; i < sizes.size(); ++i) sizes[i] = fmt::format("{}x8", 8 + i);
+    manySizes["config"]["scenes"][0]["sizes"] = sizes;
+    EXPECT_NE(refusal(manySizes).find("65 sizes, more than the 64"), std::string::npos) << refusal(manySizes);
+    json wide = fine; // 256 tessellations x 64 sizes x 9 budgets... past 100,000 cells
+    std::vector<int> ladder256(256);
+    for (std::size_t i = 0; i < ladder256.size(); ++i) ladder256[i] = 8 + static_cast<int>(i);
+    std::vector<std::string> sizes64(64);
+    for (std::size_t i = 0; i < sizes64.size(); ++i) sizes64[i] = fmt::format("{}x8", 8 + i);
+    wide["config"]["scenes"][0]["tessellations"] = ladder256;
+    wide["config"]["scenes"][0]["sizes"] = sizes64;
+    wide["config"]["scenes"][0]["light_counts"] = std::vector<int>{1, 2, 3, 4};
+    EXPECT_NE(refusal(wide).find("cells, more than the 100,000 a bench measures"), std::string::npos) << refusal(wide);
 }
 
 TEST(BenchShards, TheMergeIsEveryShardsRowsInTheMatrixOrderEachWithItsMachine) {
