@@ -10,7 +10,6 @@
 
 #include "bench/bench_table.h"
 #include "core/error.h"
-#include "core/files.h"
 #include "core/process_info.h"
 
 namespace shadelab::bench {
@@ -29,23 +28,14 @@ ShardFile readShardFile(const fs::path& argument) {
     const fs::path path = benchJsonOf(argument);
     ShardFile file;
     file.name = path.string();
-    const std::vector<std::uint8_t> text = readRegularFile(path, std::uintmax_t{1} << 30, "--merge " + file.name);
-    const json document = json::parse(text.begin(), text.end(), nullptr, false);
-    if (!document.is_object() || !document.contains("config"))
-        throw Error("--merge {}: not a bench.json", file.name);
-    if (!document.contains("shards"))
+    file.results = readBenchJson(path, "--merge " + file.name);
+    if (file.results.shards.empty())
         throw Error("--merge {}: has no shard record (written before `bench --shard`): run the shard again", file.name);
-    file.config = document["config"];
-    try {
-        file.results = resultsFromJson(document);
-    } catch (const Error& e) {
-        throw Error("--merge {}: not a bench.json: {}", file.name, e.what());
-    } catch (const json::exception& e) {
-        throw Error("--merge {}: not a bench.json: {}", file.name, e.what());
-    }
     if (file.results.shards.size() != 1)
         throw Error("--merge {}: is a merge of {} shards already; merge the shards' own files", file.name,
                     file.results.shards.size());
+    // The matrix as bench.json writes it: the same for every shard of one matrix.
+    file.config = jsonDocument(file.results)["config"];
     return file;
 }
 

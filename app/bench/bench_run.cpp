@@ -334,14 +334,10 @@ bool keepsImage(const BenchConfig& config, const BenchCell& cell) {
 
 std::vector<std::size_t> groupsOfShard(const std::vector<BenchGroup>& groups, const BenchPlan& plan) {
     if (!plan.groupSeconds) return shardByHash(groups.size(), plan.shard);
-    std::vector<double> known;
-    for (const BenchGroup& group : groups)
-        if (const auto it = plan.groupSeconds->find(group.text()); it != plan.groupSeconds->end()) known.push_back(it->second);
-    const double median = known.empty() ? 1.0 : quantile(known, 0.5);
-    std::vector<double> cost;
+    std::vector<std::optional<double>> cost;
     for (const BenchGroup& group : groups) {
         const auto it = plan.groupSeconds->find(group.text());
-        cost.push_back(it != plan.groupSeconds->end() ? it->second : median);
+        cost.push_back(it != plan.groupSeconds->end() ? std::optional<double>(it->second) : std::nullopt);
     }
     return shardByCost(cost, plan.shard);
 }
@@ -376,12 +372,19 @@ std::vector<BenchGroup> shardGroups(const BenchConfig& config, const BenchPlan& 
 
 } // namespace
 
-void checkSharedExactImages(const BenchConfig& config, const BenchPlan& plan) {
-    if (plan.exactDir.empty()) return;
+std::string exactImageStem(const std::string& scene, Size size, int lights) {
+    return fmt::format("{}-{}x{}{}", scene, size.width, size.height, lights != 1 ? fmt::format("-{}lights", lights) : "");
+}
+
+std::map<std::string, exact::ExactResult> readSharedExactImages(const BenchConfig& config, const BenchPlan& plan) {
+    std::map<std::string, exact::ExactResult> images;
+    if (plan.exactDir.empty()) return images;
     for (const BenchScene* scene : scenesNeedingExact(config, shardGroups(config, plan)))
         for (const Size& size : sizesOf(*scene, config))
             for (int lights : scene->lightCounts)
-                readExactFile(plan.exactDir, exactKeyOf(ExactImage{scene->name, size, lights, {}, 0.0}, config));
+                if (auto image = readExactFile(plan.exactDir, exactKeyOf(ExactImage{scene->name, size, lights, {}, 0.0}, config)))
+                    images.emplace(exactImageStem(scene->name, size, lights), std::move(*image));
+    return images;
 }
 
 BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const ProgressCallback& progress) {
@@ -432,12 +435,12 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const Pr
                                Interpolation::Perspective, size, lights};
                 ExactImage exact{scene.name, size, lights, {}, 0.0};
                 const ExactKey key = exactKeyOf(exact, config);
-                std::optional<exact::ExactResult> shared;
-                if (!plan.exactDir.empty()) shared = readExactFile(plan.exactDir, key);
+                const auto shared = plan.sharedExact.find(exactImageStem(scene.name, size, lights));
+                const bool read = shared != plan.sharedExact.end();
                 step(fmt::format("exact {} {}x{}{}{}", scene.name, size.width, size.height,
-                                 lights != 1 ? fmt::format(" {} lights", lights) : "", shared ? " (read)" : ""));
-                if (shared) {
-                    exact.result = std::move(*shared); // its seconds stay 0: not computed here
+                                 lights != 1 ? fmt::format(" {} lights", lights) : "", read ? " (read)" : ""));
+                if (read) {
+                    exact.result = shared->second; // its seconds stay 0: not computed here
                 } else {
                     const auto exactStart = Clock::now();
                     exact::ExactOptions options;

@@ -60,6 +60,9 @@ struct ExactImage {
     exact::ExactResult result;
     double renderSeconds = 0.0;
 };
+// The stem of an exact image's files: "sphere-800x600", "lights-800x600-4lights" (exact/STEM.png
+// in --out, STEM.exact in --exact-dir).
+std::string exactImageStem(const std::string& scene, Size size, int lights);
 
 // Who measured which groups (docs/usage.md, "The bench in shards"): a run is one shard (1/1 unless `bench
 // --shard`), a merge (`bench --merge`) holds every shard of the matrix, each with the machine
@@ -100,9 +103,11 @@ struct BenchPlan {
     // An earlier run's seconds per group (BenchGroup::text()), to cut the shards by cost
     // (`--durations`); none: by a fixed shuffle.
     std::optional<std::map<std::string, double>> groupSeconds;
-    // A folder of exact images shared by the shards (`--exact-dir`): each is read from it
-    // where it is there, else computed and written to it.
+    // A folder of exact images shared by the shards (`--exact-dir`): what it held when the run
+    // was planned is in sharedExact (readSharedExactImages); the others are computed and
+    // written to it.
     std::filesystem::path exactDir;
+    std::map<std::string, exact::ExactResult> sharedExact; // by exactImageStem
 };
 
 // The indices (into `groups`) of the plan's shard, ascending. A group without a time in
@@ -129,9 +134,10 @@ std::string keptImagePath(const BenchCell& cell);
 using ProgressCallback = std::function<void(int done, int total, const std::string& label)>;
 BenchResults runBench(const BenchConfig& config, const BenchPlan& plan = {}, const ProgressCallback& progress = {});
 
-// What runBench would refuse in plan.exactDir, before it starts: each exact image the plan's
-// shard needs that the folder holds is read and checked (none is computed). Throws Error.
-void checkSharedExactImages(const BenchConfig& config, const BenchPlan& plan);
+// The exact images of the plan's shard that plan.exactDir holds, read and checked before the
+// run says anything, by exactImageStem (for plan.sharedExact). Throws Error for a file that is
+// broken or was computed for another key.
+std::map<std::string, exact::ExactResult> readSharedExactImages(const BenchConfig& config, const BenchPlan& plan);
 
 // Quantiles of unsorted values by linear interpolation (q in 0..1); 0 for none.
 double quantile(std::vector<double> values, double q);

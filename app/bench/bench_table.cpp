@@ -9,6 +9,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/shards.h"
 
 namespace shadelab::bench {
@@ -465,6 +466,21 @@ BenchResults resultsFromJson(const json& document) {
     // Files written before shards have none: their rows are one run's.
     if (document.contains("shards")) readShards(field<json>(document, "shards", "top level"), results);
     return results;
+}
+
+} // namespace shadelab::bench
+
+namespace shadelab::bench {
+
+BenchResults readBenchJson(const std::filesystem::path& path, const std::string& what) {
+    const std::vector<std::uint8_t> text = readRegularFile(path, std::uintmax_t{1} << 30, what);
+    try {
+        return resultsFromJson(nlohmann::json::parse(text.begin(), text.end()));
+    } catch (const nlohmann::json::exception& e) {
+        throw Error("{}: not a bench.json: {}", what, e.what());
+    } catch (const Error& e) {
+        throw Error("{}: not a bench.json: {}", what, e.what());
+    }
 }
 
 } // namespace shadelab::bench

@@ -1,6 +1,7 @@
 #pragma once
 // The bench's results as a table: one row per cell, the columns named once here so the CSV
 // and the JSON cannot disagree.
+#include <filesystem>
 #include <string>
 #include <variant>
 #include <vector>
@@ -41,5 +42,10 @@ nlohmann::json jsonDocument(const BenchResults& results); // {"config", "backend
 // image list and times; not the images (the contact sheet's renders, the exact images), which
 // the JSON does not hold. Throws Error naming the first key that is missing or wrong.
 BenchResults resultsFromJson(const nlohmann::json& document);
+
+// resultsFromJson of a bench.json on disk, read as every file shadelab is given (at most 1 GiB,
+// a regular file). Throws Error "WHAT: ..." for a file it cannot read and "WHAT: not a
+// bench.json: ..." naming the first problem otherwise (`bench --from`, `--durations`, `--merge`).
+BenchResults readBenchJson(const std::filesystem::path& path, const std::string& what);
 
 } // namespace shadelab::bench

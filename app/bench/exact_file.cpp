@@ -43,10 +43,7 @@ ExactKey exactKeyOf(const ExactImage& image, const BenchConfig& config) {
             fmt::format("{} {}", shadelabVersion(), shadelabCommit())};
 }
 
-std::string exactFileName(const ExactKey& key) {
-    return fmt::format("{}-{}x{}{}.exact", key.scene, key.size.width, key.size.height,
-                       key.lights != 1 ? fmt::format("-{}lights", key.lights) : "");
-}
+std::string exactFileName(const ExactKey& key) { return exactImageStem(key.scene, key.size, key.lights) + ".exact"; }
 
 std::string encodeExactFile(const ExactKey& key, const exact::ExactResult& result) {
     const std::size_t pixels = static_cast<std::size_t>(result.color.width()) * static_cast<std::size_t>(result.color.height());

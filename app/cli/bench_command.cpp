@@ -199,8 +199,7 @@ struct BenchCommand {
     }
 
     static fs::path exactPngName(const bench::ExactImage& exact) {
-        return fs::path("exact") / fmt::format("{}-{}x{}{}.png", exact.scene, exact.size.width, exact.size.height,
-                                               exact.lights != 1 ? fmt::format("-{}lights", exact.lights) : "");
+        return fs::path("exact") / (bench::exactImageStem(exact.scene, exact.size, exact.lights) + ".png");
     }
 
     // --merge: the shards as one result, its charts and report; the shards' exact images copied.
@@ -215,12 +214,13 @@ struct BenchCommand {
             std::error_code ec;
             return fs::is_regular_file(path, ec);
         };
-        std::vector<std::pair<fs::path, fs::path>> exactPngs; // from, to
+        std::vector<std::pair<fs::path, std::vector<std::uint8_t>>> exactPngs; // where in --out, the bytes
         for (bench::ExactImage& exact : results.exactImages)
             for (const fs::path& folder : folders)
                 if (const fs::path png = folder / exactPngName(exact); present(png)) {
-                    exact.result.color = readImage(png);
-                    exactPngs.emplace_back(png, exactPngName(exact));
+                    std::vector<std::uint8_t> bytes = readRegularFile(png, std::uintmax_t{1} << 28, "--merge " + png.string());
+                    exact.result.color = decodeImage(bytes, png.string());
+                    exactPngs.emplace_back(exactPngName(exact), std::move(bytes));
                     break;
                 }
         for (std::size_t i = 0; i < results.rows.size(); ++i) {
@@ -233,8 +233,7 @@ struct BenchCommand {
         const fs::path dir(out);
         FileSet files;
         write(results, dir, formats, files);
-        for (const auto& [source, to] : exactPngs)
-            files.stage(dir / to, readRegularFile(source, std::uintmax_t{1} << 28, "--merge " + source.string()));
+        for (const auto& [name, bytes] : exactPngs) files.stage(dir / name, bytes);
         files.commit();
         std::cout << fmt::format("{} shards, {} cells: wrote {} (bench.csv, bench.json, the charts{}, {} exact images){}\n",
                                  results.shards.size(), results.rows.size(), dir.string(),
@@ -248,15 +247,7 @@ struct BenchCommand {
     // not hold: they stay as they are.
     int redraw(bench::ChartFormats formats) const {
         refuseMeasuring("--from");
-        const std::vector<std::uint8_t> text = readRegularFile(*from, std::uintmax_t{1} << 30, "--from " + *from);
-        bench::BenchResults results;
-        try {
-            results = bench::resultsFromJson(nlohmann::json::parse(text.begin(), text.end()));
-        } catch (const nlohmann::json::exception& e) {
-            throw Error("--from {}: not a bench.json: {}", *from, e.what());
-        } catch (const Error& e) {
-            throw Error("--from {}: not a bench.json: {}", *from, e.what());
-        }
+        const bench::BenchResults results = bench::readBenchJson(*from, "--from " + *from);
         if (results.rows.empty()) throw Error("--from {}: the file has no rows", *from);
         if (results.isPartial())
             throw Error("--from {}: is shard {} of a matrix, a part the report cannot read: merge the shards first "
@@ -286,13 +277,7 @@ struct BenchCommand {
         if (shard) plan.shard = parseShard(*shard, "--shard");
         if (durations) {
             if (!shard) throw Error("--durations {}: cuts shards; give --shard K/N too", *durations);
-            const std::vector<std::uint8_t> text = readRegularFile(*durations, std::uintmax_t{1} << 30, "--durations " + *durations);
-            bench::BenchResults earlier;
-            try {
-                earlier = bench::resultsFromJson(nlohmann::json::parse(text.begin(), text.end()));
-            } catch (const std::exception& e) {
-                throw Error("--durations {}: not a bench.json: {}", *durations, e.what());
-            }
+            const bench::BenchResults earlier = bench::readBenchJson(*durations, "--durations " + *durations);
             std::map<std::string, double> seconds;
             for (const bench::ShardRecord& record : earlier.shards)
                 for (std::size_t g = 0; g < record.groups.size() && g < record.groupSeconds.size(); ++g)
@@ -317,14 +302,14 @@ struct BenchCommand {
         if (merge) return mergeShards(formats);
         if (from) return redraw(formats);
         const bench::BenchConfig c = config();
-        const bench::BenchPlan p = plan();
+        bench::BenchPlan p = plan();
         if (p.shard.count > 1 && markdown)
             throw Error("--markdown {}: shard {} measures a part of the matrix; the report comes from the merge "
                         "(shadelab bench --merge SHARD... --markdown FILE)",
                         *markdown, p.shard.text());
         // What can fail is tried before the long run: the shared exact images, the output
         // folder, every GPU backend.
-        bench::checkSharedExactImages(c, p);
+        p.sharedExact = bench::readSharedExactImages(c, p);
         prepareOut(out);
         {
             render::GpuContexts probe; // started and stopped: the run starts its own

@@ -59,7 +59,14 @@ std::vector<std::size_t> shardByHash(std::size_t caseCount, const Shard& shard) 
     return mine;
 }
 
-std::vector<std::size_t> shardByCost(const std::vector<double>& cost, const Shard& shard) {
+std::vector<std::size_t> shardByCost(const std::vector<std::optional<double>>& known, const Shard& shard) {
+    std::vector<double> seen;
+    for (const std::optional<double>& c : known)
+        if (c) seen.push_back(*c);
+    std::sort(seen.begin(), seen.end());
+    const double median = seen.empty() ? 1.0 : seen[seen.size() / 2];
+    std::vector<double> cost;
+    for (const std::optional<double>& c : known) cost.push_back(c.value_or(median));
     std::vector<std::size_t> order(cost.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });

@@ -6,6 +6,7 @@
 // run, the items are dealt costliest first to the shard with the least so far. A suite shards
 // its cases (suite/shards.h), the bench its groups (bench/bench_shards.h).
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,10 @@ Shard parseShard(const std::string& text, const std::string& option);
 // The indices (0 .. itemCount - 1) of shard K of N, ascending.
 std::vector<std::size_t> shardByHash(std::size_t itemCount, const Shard& shard);
 
-// The indices of shard K of N when item i costs cost[i]: costliest first (ties in item
-// order), each to the shard with the least so far (ties to the lowest shard): the classic LPT
-// rule, within 4/3 of the best split. Ascending.
-std::vector<std::size_t> shardByCost(const std::vector<double>& cost, const Shard& shard);
+// The indices of shard K of N when item i costs cost[i] (an earlier run's seconds; an item
+// without one counts as the median of those known, 1 when none is): costliest first (ties in
+// item order), each to the shard with the least so far (ties to the lowest shard): the
+// classic LPT rule, within 4/3 of the best split. Ascending.
+std::vector<std::size_t> shardByCost(const std::vector<std::optional<double>>& cost, const Shard& shard);
 
 } // namespace shadelab

@@ -21,6 +21,7 @@
 #include "bench/cost_fit.h"
 #include "bench/exact_file.h"
 #include "core/error.h"
+#include "support/test_gltf.h"
 
 namespace shadelab::bench {
 namespace {
@@ -90,13 +91,11 @@ BenchResults madeUpRun(const BenchConfig& config, Shard shard, double msScale = 
     return results;
 }
 
+// A folder of its own (test::TempDir: a fresh name each, so runs side by side never share one)
+// to write bench.json files into.
 struct Folder {
-    fs::path path = fs::temp_directory_path() / fmt::format("shadelab-bench-shard-{}", ::testing::UnitTest::GetInstance()->random_seed());
-    Folder() {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~Folder() { fs::remove_all(path); }
+    test::TempDir dir;
+    const fs::path& path = dir.path();
     fs::path write(const std::string& name, const json& document) const {
         std::ofstream(path / name) << document.dump();
         return path / name;
