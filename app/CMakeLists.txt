@@ -20,6 +20,8 @@ add_library(shadelab_core STATIC
     core/image_library.cpp
     core/dynamic_library.cpp
     core/files.cpp
+    core/inside.cpp
+    core/json_read.cpp
     core/atomic_write.cpp
     core/suggest.cpp
     core/process_info.cpp
@@ -29,7 +31,7 @@ add_library(shadelab_core STATIC
 add_dependencies(shadelab_core shadelab_build_info_source shadelab_oiio)
 target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Linked: libpng (every render writes a PNG). Not linked: OpenImageIO, in the module below.
-target_link_libraries(shadelab_core PUBLIC glm::glm fmt::fmt PRIVATE PkgConfig::PNG ${CMAKE_DL_LIBS}
+target_link_libraries(shadelab_core PUBLIC glm::glm fmt::fmt nlohmann_json::nlohmann_json PRIVATE PkgConfig::PNG ${CMAKE_DL_LIBS}
                       shadelab_warnings)
 
 # The image module, libshadelab-oiio.so: core/image_library.h over OpenImageIO, opened by the
@@ -167,14 +169,16 @@ set_target_properties(shadelab_cairo PROPERTIES OUTPUT_NAME shadelab-cairo
 add_library(shadelab_suite STATIC
     suite/suite_case.cpp
     suite/suite_file.cpp
+    suite/patterns.cpp
     suite/expectations.cpp
     suite/results.cpp
+    suite/run_record.cpp
     suite/case_runner.cpp
     suite/worker_pool.cpp
     suite/shards.cpp
     suite/merge.cpp
     suite/suite_run.cpp)
-target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE shadelab_warnings)
+target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE PkgConfig::RE2 shadelab_warnings)
 # toml++ compiled into the one file that reads suites (its header-only form), rather than
 # libtomlplusplus.so linked into every start of shadelab for the one command that reads TOML
 # (docs/DESIGN.md, "Start-up"). The imported target's flags select the shared library, so only

@@ -36,6 +36,7 @@ Timing summarise(std::vector<std::vector<double>> rounds) {
         timing.framesMs.insert(timing.framesMs.end(), round.begin(), round.end());
         timing.roundMediansMs.push_back(quantile(round, 0.5));
     }
+    timing.frames = timing.framesMs.size();
     timing.medianMs = quantile(timing.framesMs, 0.5);
     timing.q1Ms = quantile(timing.framesMs, 0.25);
     timing.q3Ms = quantile(timing.framesMs, 0.75);

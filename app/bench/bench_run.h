@@ -18,7 +18,8 @@ namespace shadelab::bench {
 
 // Frame times of one cell, in milliseconds.
 struct Timing {
-    std::vector<double> framesMs;      // every timed frame of every round
+    std::vector<double> framesMs;      // every timed frame of every round (none when read back from a file)
+    std::size_t frames = 0;            // how many were timed: framesMs.size() when measured here
     std::vector<double> roundMediansMs; // the median of each round
     double medianMs = 0.0, q1Ms = 0.0, q3Ms = 0.0, minMs = 0.0, maxMs = 0.0;
     double readbackMedianMs = 0.0; // GPU: glReadPixels and the row flip, timed apart; cpu: 0

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <limits>
+#include <set>
 #include <type_traits>
 
 #include <fmt/format.h>
@@ -10,6 +12,8 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "core/json_read.h"
+#include "core/text.h"
 #include "core/shards.h"
 
 namespace shadelab::bench {
@@ -19,14 +23,35 @@ using nlohmann::json;
 
 CellValue integer(std::size_t value) { return static_cast<long long>(value); }
 
+// `value` as T, or an Error naming `where`: a whole number within T's range (an unsigned one
+// never from a negative number), a number, or a string, each checked before it is converted.
+template <typename T> T valueAs(const json& value, const std::string& where) {
+    if constexpr (std::is_same_v<T, bool>) {
+        if (!value.is_boolean()) throw Error("{} is {}, not true or false", where, printableExcerpt(value.dump()));
+        return value.get<bool>();
+    } else if constexpr (std::is_integral_v<T>) {
+        constexpr auto maximum = static_cast<std::int64_t>(std::min<std::uint64_t>(std::numeric_limits<T>::max(), INT64_MAX));
+        constexpr auto minimum = static_cast<std::int64_t>(std::numeric_limits<T>::min());
+        return static_cast<T>(jsonIntegerValue(value, where, minimum, maximum));
+    } else if constexpr (std::is_floating_point_v<T>) {
+        if (!value.is_number()) throw Error("{} is {}, not a number", where, printableExcerpt(value.dump()));
+        const double number = value.get<double>();
+        if (!(std::abs(number) <= static_cast<double>(std::numeric_limits<T>::max())))
+            throw Error("{} is {}, out of range", where, number);
+        return static_cast<T>(number);
+    } else {
+        try {
+            return value.get<T>();
+        } catch (const json::exception&) {
+            throw Error("{} is {}, not the expected type", where, printableExcerpt(value.dump()));
+        }
+    }
+}
+
 // The row's value of the column as T, or an Error naming the row and the key.
 template <typename T> T as(const json* value, const ColumnReader& reader) {
     if (!value) throw Error("{}: no \"{}\"", reader.where, reader.key);
-    try {
-        return value->get<T>();
-    } catch (const json::exception&) {
-        throw Error("{}: \"{}\" is {}, not the expected type", reader.where, reader.key, value->dump());
-    }
+    return valueAs<T>(*value, fmt::format("{}: \"{}\"", reader.where, reader.key));
 }
 
 // Reads a column straight into a member of the row.
@@ -103,10 +128,16 @@ const std::vector<Column>& benchColumns() {
          SHADELAB_READ(cell.size.width, int)},
         {"height", "image height", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.height); },
          SHADELAB_READ(cell.size.height, int)},
-        {"frames", "timed frames over all rounds", [](const BenchRow& r) { return integer(r.timing.framesMs.size()); },
-         // The single frames are not in the file, only how many there were (each is given the
-         // median once the row is read).
-         [](BenchRow& r, const json* v, const ColumnReader& c) { r.timing.framesMs.resize(as<std::size_t>(v, c)); }},
+        {"frames", "timed frames over all rounds", [](const BenchRow& r) { return integer(r.timing.frames); },
+         // The single frames are not in the file, only how many there were.
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             const std::size_t most = static_cast<std::size_t>(std::max(c.config.frames, c.config.cpuFrames)) *
+                                      static_cast<std::size_t>(c.config.repeats);
+             r.timing.frames = as<std::size_t>(v, c);
+             if (r.timing.frames > most)
+                 throw Error("{}: \"frames\" {} is more than the config's frames times its repeats ({})", c.where,
+                             r.timing.frames, most);
+         }},
         {"frame_ms_median", "median warm frame time (GPU: draw + glFinish, no readback)",
          [](const BenchRow& r) -> CellValue { return r.timing.medianMs; }, SHADELAB_READ(timing.medianMs, double)},
         {"frame_ms_q1", "first quartile of the frame times", [](const BenchRow& r) -> CellValue { return r.timing.q1Ms; },
@@ -225,15 +256,6 @@ std::string csvText(const BenchResults& results) {
     return text;
 }
 
-namespace {
-
-nlohmann::json provenanceJson(const Provenance& p) {
-    return {{"shadelab_version", p.version}, {"commit", p.commit},   {"date", p.date},
-            {"command_line", p.commandLine}, {"machine", p.machine}, {"drivers", p.drivers}};
-}
-
-} // namespace
-
 nlohmann::json jsonDocument(const BenchResults& results) {
     using nlohmann::json;
     const BenchConfig& config = results.config;
@@ -316,27 +338,35 @@ using nlohmann::json;
 // `object[key]` with the path in the message when it is missing or of the wrong type.
 template <typename T>
 T field(const json& object, const char* key, const std::string& where) {
+    if (!object.is_object()) throw Error("{}: is {}, not an object", where, printableExcerpt(object.dump()));
     const auto it = object.find(key);
     if (it == object.end()) throw Error("{}: no \"{}\"", where, key);
-    try {
-        return it->get<T>();
-    } catch (const json::exception&) {
-        throw Error("{}: \"{}\" is {}, not the expected type", where, key, it->dump());
+    return valueAs<T>(*it, fmt::format("{}: \"{}\"", where, key));
+}
+
+// A whole number of the config within the limits the command line sets.
+int configInteger(const json& config, const char* key, int minimum, int maximum) {
+    return static_cast<int>(jsonInteger(config, key, "config", minimum, maximum));
+}
+
+// A list of the config, each element read by `read` and none twice (a file is a stranger's:
+// a list that names a value twice would measure it twice, and the report reads it once).
+template <typename T, typename Read>
+std::vector<T> uniqueList(const json& object, const char* key, const std::string& where, std::size_t maxElements, Read read) {
+    const json& list = jsonArray(object, key, where, maxElements);
+    std::vector<T> values;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        T value = read(list[i], fmt::format("{}.{}[{}]", where, key, i));
+        if (std::find(values.begin(), values.end(), value) != values.end())
+            throw Error("{}.{}[{}]: {} is there twice", where, key, i, printableExcerpt(list[i].dump()));
+        values.push_back(std::move(value));
     }
+    return values;
 }
 
 template <typename T>
 void appendOnce(std::vector<T>& values, T value) {
     if (std::find(values.begin(), values.end(), value) == values.end()) values.push_back(value);
-}
-
-Provenance provenanceFromJson(const json& p, const std::string& where) {
-    return {.version = field<std::string>(p, "shadelab_version", where),
-            .commit = field<std::string>(p, "commit", where),
-            .date = field<std::string>(p, "date", where),
-            .commandLine = field<std::string>(p, "command_line", where),
-            .machine = field<std::string>(p, "machine", where),
-            .drivers = field<std::map<std::string, std::string>>(p, "drivers", where)};
 }
 
 // "sphere:64" of a matrix's groups (by name: a file's list may be long); throws naming `where` otherwise.
@@ -348,7 +378,6 @@ BenchGroup groupNamed(const std::map<std::string, BenchGroup>& groups, const std
 
 // The shard records, and which of them measured each row: the one whose groups hold the row's.
 void readShards(const json& list, BenchResults& results) {
-    if (!list.is_array()) throw Error("\"shards\" is not a list");
     std::map<std::string, BenchGroup> groups;
     for (const BenchGroup& group : benchGroups(results.config)) groups.emplace(group.text(), group);
     std::map<std::string, std::size_t> owner; // group -> record
@@ -356,17 +385,20 @@ void readShards(const json& list, BenchResults& results) {
         const std::string where = fmt::format("shards[{}]", results.shards.size());
         ShardRecord record;
         record.shard = parseShard(field<std::string>(entry, "shard", where), where + ".shard");
-        record.split = field<std::string>(entry, "split", where);
-        for (const json& g : field<json>(entry, "groups", where)) {
+        record.split = jsonString(entry, "split", where, 64);
+        if (record.split != "hash" && record.split != "durations")
+            throw Error("{}: \"split\" '{}' is not hash or durations", where, printableExcerpt(record.split));
+        for (const json& g : jsonArray(entry, "groups", where, groups.size())) {
             const std::string at = fmt::format("{}.groups[{}]", where, record.groups.size());
             record.groups.push_back(groupNamed(groups, field<std::string>(g, "group", at), at));
             const auto seconds = g.find("seconds");
-            record.groupSeconds.push_back(seconds == g.end() || seconds->is_null() ? std::nan("") : field<double>(g, "seconds", at));
+            record.groupSeconds.push_back(seconds == g.end() || seconds->is_null() ? std::nan("")
+                                                                                    : jsonNumber(g, "seconds", at, 0.0, 1e12));
             if (!owner.emplace(record.groups.back().text(), results.shards.size()).second)
                 throw Error("{}: group {} is in two shards", at, record.groups.back().text());
         }
-        record.provenance = provenanceFromJson(field<json>(entry, "provenance", where), where + ".provenance");
-        record.totalSeconds = field<double>(entry, "total_seconds", where);
+        record.provenance = provenanceFromJson(jsonObject(entry, "provenance", where), where + ".provenance");
+        record.totalSeconds = jsonNumber(entry, "total_seconds", where, 0.0, 1e12);
         results.shards.push_back(std::move(record));
     }
     for (std::size_t i = 0; i < results.rows.size(); ++i) {
@@ -384,49 +416,86 @@ BenchResults resultsFromJson(const json& document) {
     if (!document.is_object()) throw Error("the document is not an object");
     BenchResults results;
     BenchConfig& config = results.config;
-    const json config_ = field<json>(document, "config", "top level");
+    const json& config_ = jsonObject(document, "config", "top level");
+    // The limits of the command line (cli/bench_command.cpp): a file may not ask for more.
     config.quick = field<bool>(config_, "quick", "config");
-    config.shininess = field<float>(config_, "shininess", "config");
-    config.frames = field<int>(config_, "frames", "config");
-    config.cpuFrames = field<int>(config_, "cpu_frames", "config");
-    config.warmup = field<int>(config_, "warmup", "config");
-    config.repeats = field<int>(config_, "repeats", "config");
-    config.exactSamples = field<int>(config_, "exact_samples", "config");
+    config.shininess = static_cast<float>(jsonNumber(config_, "shininess", "config", 0.0, 1e6));
+    config.frames = configInteger(config_, "frames", 1, 100000);
+    config.cpuFrames = configInteger(config_, "cpu_frames", 1, 100000);
+    config.warmup = configInteger(config_, "warmup", 0, 100000);
+    config.repeats = configInteger(config_, "repeats", 1, 1000);
+    config.exactSamples = configInteger(config_, "exact_samples", 1, 64);
     // Files written before the switch warm-up existed had none.
     config.switchWarmupMs =
-        config_.contains("switch_warmup_ms") ? field<double>(config_, "switch_warmup_ms", "config") : 0.0;
-    for (const std::string& size : field<std::vector<std::string>>(config_, "sizes", "config"))
-        config.sizes.push_back(parseSize(size, "config.sizes"));
-    for (const json& entry : field<json>(config_, "scenes", "config")) {
+        config_.contains("switch_warmup_ms") ? jsonNumber(config_, "switch_warmup_ms", "config", 0.0, 1e6) : 0.0;
+    const auto sizeAt = [](const json& value, const std::string& where) { return parseSize(jsonStringValue(value, where, 64), where); };
+    const auto sameSize = [](Size a, Size b) { return a.width == b.width && a.height == b.height; };
+    const auto uniqueSizes = [&](const json& object, const std::string& where) {
+        const json& list = jsonArray(object, "sizes", where, 64);
+        std::vector<Size> sizes;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            const Size size = sizeAt(list[i], fmt::format("{}.sizes[{}]", where, i));
+            if (std::any_of(sizes.begin(), sizes.end(), [&](Size other) { return sameSize(size, other); }))
+                throw Error("{}.sizes[{}]: {}x{} is there twice", where, i, size.width, size.height);
+            sizes.push_back(size);
+        }
+        return sizes;
+    };
+    config.sizes = uniqueSizes(config_, "config");
+    const json& scenes = jsonArray(config_, "scenes", "config", 64);
+    for (const json& entry : scenes) {
         const std::string where = fmt::format("config.scenes[{}]", config.scenes.size());
-        BenchScene scene = benchScene(field<std::string>(entry, "name", where));
-        scene.tessellations = field<std::vector<int>>(entry, "tessellations", where);
-        scene.sizes.clear();
-        for (const std::string& size : field<std::vector<std::string>>(entry, "sizes", where))
-            scene.sizes.push_back(parseSize(size, where + ".sizes"));
+        BenchScene scene = benchScene(jsonString(entry, "name", where, 64));
+        if (std::any_of(config.scenes.begin(), config.scenes.end(), [&](const BenchScene& s) { return s.name == scene.name; }))
+            throw Error("{}: the {} is there twice", where, scene.name);
+        // checkMatrixSize's limits, said before anything is read of the lists.
+        if (const json& ladder = jsonArray(entry, "tessellations", where, 1u << 20); ladder.size() > 256)
+            throw Error("{}: the {} has {} tessellations, more than the 256 a matrix may have", where, scene.name, ladder.size());
+        if (const json& sizes = jsonArray(entry, "sizes", where, 1u << 20); sizes.size() > 64)
+            throw Error("{}: the {} has {} sizes, more than the 64 a matrix may have", where, scene.name, sizes.size());
+        scene.tessellations = uniqueList<int>(entry, "tessellations", where, 256, [](const json& v, const std::string& at) {
+            return static_cast<int>(jsonIntegerValue(v, at, 1, 4096));
+        });
+        scene.sizes = uniqueSizes(entry, where);
         if (scene.sizes.size() == config.sizes.size() &&
-            std::equal(scene.sizes.begin(), scene.sizes.end(), config.sizes.begin(),
-                       [](Size a, Size b) { return a.width == b.width && a.height == b.height; }))
+            std::equal(scene.sizes.begin(), scene.sizes.end(), config.sizes.begin(), sameSize))
             scene.sizes.clear(); // the config's: as fullConfig() and quickConfig() leave them
         // Files written before the lights study have no "light_counts": one light.
-        scene.lightCounts = entry.contains("light_counts") ? field<std::vector<int>>(entry, "light_counts", where)
-                                                           : std::vector<int>{1};
+        scene.lightCounts = entry.contains("light_counts")
+                                ? uniqueList<int>(entry, "light_counts", where, 16,
+                                                  [](const json& v, const std::string& at) {
+                                                      return static_cast<int>(jsonIntegerValue(v, at, 1, 16));
+                                                  })
+                                : std::vector<int>{1};
         std::sort(scene.lightCounts.begin(), scene.lightCounts.end()); // BenchScene keeps them ascending
         config.scenes.push_back(std::move(scene));
     }
     // Files written before auto cells have no "budgets".
-    if (config_.contains("budgets")) config.budgets = field<std::vector<int>>(config_, "budgets", "config");
+    if (config_.contains("budgets"))
+        config.budgets = uniqueList<int>(config_, "budgets", "config", 255, [](const json& v, const std::string& at) {
+            return static_cast<int>(jsonIntegerValue(v, at, 1, 255));
+        });
     const bool listed = config_.contains("modes");
     if (listed) {
-        for (const std::string& m : field<std::vector<std::string>>(config_, "modes", "config"))
-            config.modes.push_back(parseMode(m, "config.modes"));
-        for (const std::string& b : field<std::vector<std::string>>(config_, "backends", "config"))
-            config.backends.push_back(parseBackend(b, "config.backends"));
-        for (const std::string& p : field<std::vector<std::string>>(config_, "precisions", "config"))
-            config.precisions.push_back(parsePrecision(p, "config.precisions"));
+        config.modes = uniqueList<ShadingMode>(config_, "modes", "config", 8, [](const json& v, const std::string& at) {
+            return parseMode(jsonStringValue(v, at, 64), at);
+        });
+        config.backends = uniqueList<render::BackendKind>(config_, "backends", "config", 8, [](const json& v, const std::string& at) {
+            return parseBackend(jsonStringValue(v, at, 64), at);
+        });
+        config.precisions = uniqueList<Precision>(config_, "precisions", "config", 8, [](const json& v, const std::string& at) {
+            return parsePrecision(jsonStringValue(v, at, 64), at);
+        });
     }
+    // What is expanded from the file's matrix (its groups, the merge's cells) stays within what a
+    // bench measures; checked before the rows, which are held to its cells.
+    checkMatrixSize(config, "config");
 
-    for (const json& row : field<json>(document, "rows", "top level")) {
+    std::set<std::string> cells; // the matrix's, when the file lists its dimensions
+    if (listed)
+        for (const BenchCell& cell : expandMatrix(config)) cells.insert(cell.label());
+    std::set<std::string> seen;
+    for (const json& row : jsonArray(document, "rows", "top level", 100'000)) {
         const std::string where = fmt::format("rows[{}]", results.rows.size());
         if (!row.is_object()) throw Error("{}: not an object", where);
         BenchRow r;
@@ -436,7 +505,9 @@ BenchResults resultsFromJson(const json& document) {
             const auto it = row.find(column.name);
             column.read(r, it == row.end() ? nullptr : &*it, ColumnReader{where, column.name, config});
         }
-        std::fill(r.timing.framesMs.begin(), r.timing.framesMs.end(), r.timing.medianMs);
+        const std::string label = r.cell.label();
+        if (listed && !cells.contains(label)) throw Error("{}: {} is not a cell of the file's matrix", where, label);
+        if (!seen.insert(label).second) throw Error("{}: {} is there twice", where, label);
         if (!listed) { // older files: the lists in the order the rows first use them
             appendOnce(config.modes, r.cell.mode);
             appendOnce(config.backends, r.cell.backend);
@@ -444,27 +515,38 @@ BenchResults resultsFromJson(const json& document) {
         }
         results.rows.push_back(std::move(r));
     }
-    for (const json& entry : field<json>(document, "exact_images", "top level")) {
+    // The exact images: each of a scene, a size and a light count of the matrix, once.
+    std::set<std::string> exactStems;
+    for (const json& entry : jsonArray(document, "exact_images", "top level", 100'000)) {
         const std::string where = fmt::format("exact_images[{}]", results.exactImages.size());
         ExactImage image;
-        image.scene = field<std::string>(entry, "scene", where);
-        image.size = {field<int>(entry, "width", where), field<int>(entry, "height", where)};
-        image.lights = entry.contains("lights") ? field<int>(entry, "lights", where) : 1;
-        image.renderSeconds = field<double>(entry, "seconds", where);
+        image.scene = jsonString(entry, "scene", where, 64);
+        const auto scene = std::find_if(config.scenes.begin(), config.scenes.end(),
+                                        [&](const BenchScene& s) { return s.name == image.scene; });
+        if (scene == config.scenes.end())
+            throw Error("{}: scene '{}' is not in config.scenes", where, printableExcerpt(image.scene));
+        image.size = {static_cast<int>(jsonInteger(entry, "width", where, 1, 8192)),
+                      static_cast<int>(jsonInteger(entry, "height", where, 1, 8192))};
+        const std::vector<Size>& sizes = sizesOf(*scene, config);
+        if (std::none_of(sizes.begin(), sizes.end(), [&](Size s) { return sameSize(s, image.size); }))
+            throw Error("{}: {}x{} is not a size of the {}", where, image.size.width, image.size.height, image.scene);
+        image.lights = entry.contains("lights") ? static_cast<int>(jsonInteger(entry, "lights", where, 1, 16)) : 1;
+        if (std::find(scene->lightCounts.begin(), scene->lightCounts.end(), image.lights) == scene->lightCounts.end())
+            throw Error("{}: {} lights is not a light count of the {}", where, image.lights, image.scene);
+        if (!exactStems.insert(exactImageStem(image.scene, image.size, image.lights)).second)
+            throw Error("{}: the {} at {}x{} is there twice", where, image.scene, image.size.width, image.size.height);
+        image.renderSeconds = jsonNumber(entry, "seconds", where, 0.0, 1e9);
         results.exactImages.push_back(std::move(image));
     }
-    results.totalSeconds = field<double>(document, "total_seconds", "top level");
+    results.totalSeconds = jsonNumber(document, "total_seconds", "top level", 0.0, 1e12);
     if (document.contains("provenance")) {
-        results.provenance = provenanceFromJson(field<json>(document, "provenance", "top level"), "provenance");
+        results.provenance = provenanceFromJson(jsonObject(document, "provenance", "top level"), "provenance");
     } else { // a bench.json from before provenance: the drivers and the machine only
         results.provenance.drivers = field<std::map<std::string, std::string>>(document, "backends", "top level");
         if (document.contains("machine")) results.provenance.machine = field<std::string>(document, "machine", "top level");
     }
-    // What is expanded from the file's matrix (its groups, the merge's cells) stays within what a
-    // bench measures.
-    checkMatrixSize(config, "config");
     // Files written before shards have none: their rows are one run's.
-    if (document.contains("shards")) readShards(field<json>(document, "shards", "top level"), results);
+    if (document.contains("shards")) readShards(jsonArray(document, "shards", "top level", 100'000), results);
     return results;
 }
 
@@ -474,10 +556,16 @@ namespace shadelab::bench {
 
 BenchResults readBenchJson(const std::filesystem::path& path, const std::string& what) {
     const std::vector<std::uint8_t> text = readRegularFile(path, std::uintmax_t{1} << 30, what);
+    return resultsFromText(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), what);
+}
+
+BenchResults resultsFromText(std::string_view text, const std::string& what) {
+    // bench.json nests 5 levels (config.scenes[i].sizes): anything much deeper is no bench's.
+    const nlohmann::json document = parseStrangerJson(text, 32, what + ": not a bench.json");
     try {
-        return resultsFromJson(nlohmann::json::parse(text.begin(), text.end()));
+        return resultsFromJson(document);
     } catch (const nlohmann::json::exception& e) {
-        throw Error("{}: not a bench.json: {}", what, e.what());
+        throw Error("{}: not a bench.json: {}", what, printableExcerpt(e.what(), 160));
     } catch (const Error& e) {
         throw Error("{}: not a bench.json: {}", what, e.what());
     }

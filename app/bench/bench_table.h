@@ -47,5 +47,7 @@ BenchResults resultsFromJson(const nlohmann::json& document);
 // a regular file). Throws Error "WHAT: ..." for a file it cannot read and "WHAT: not a
 // bench.json: ..." naming the first problem otherwise (`bench --from`, `--durations`, `--merge`).
 BenchResults readBenchJson(const std::filesystem::path& path, const std::string& what);
+// The same from the file's text (a shard's bench.json read inside its folder).
+BenchResults resultsFromText(std::string_view text, const std::string& what);
 
 } // namespace shadelab::bench

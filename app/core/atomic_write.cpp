@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/inside.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -103,7 +104,7 @@ std::string systemError(int error) { return std::strerror(error); }
 // Writes all of `bytes` to a new file `temporary`, flushed to disk and closed; on failure
 // removes it and returns the system's reason.
 std::optional<std::string> writeNewFile(const fs::path& temporary, std::span<const std::uint8_t> bytes) {
-    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) return systemError(errno);
     std::optional<std::string> problem;
     std::size_t done = 0;
@@ -195,7 +196,8 @@ void FileSet::stage(const fs::path& path, std::span<const std::uint8_t> bytes) {
     fs::create_directories(parent, ec);
     if (ec) fail(fmt::format("cannot create folder {}: {}", parent.string(), ec.message()));
     // A folder in the target's place would fail the rename after other files of the set landed.
-    if (fs::is_directory(path, ec)) fail("it is a folder");
+    // (A symbolic link there is not followed: the rename replaces the link itself.)
+    if (fs::is_directory(fs::symlink_status(path, ec))) fail("it is a folder");
     for (const Staged& s : staged_)
         if (s.target == path) fail("named twice in one set of files");
 
@@ -208,6 +210,25 @@ void FileSet::stage(const fs::path& path, std::span<const std::uint8_t> bytes) {
     const int slot = armTemporary(temporary.string()); // before the file exists
     staged_.push_back({path, temporary, slot});
     if (std::optional<std::string> problem = writeNewFile(temporary, bytes)) fail(*problem);
+}
+
+void FileSet::stageInside(const fs::path& folder, const fs::path& relative, std::span<const std::uint8_t> bytes) {
+    const std::string what = (folder / relative).string();
+    if (const std::string problem = insideProblem(relative.string()); !problem.empty()) {
+        discard();
+        throw Error("{}: cannot write: '{}' {}", what, relative.string(), problem);
+    }
+    try {
+        makeFolderInside(folder, relative.parent_path().string(), what + ": cannot write");
+    } catch (const Error&) {
+        discard();
+        throw;
+    }
+    stage(folder / relative, bytes);
+}
+
+void FileSet::stageInside(const fs::path& folder, const fs::path& relative, std::string_view bytes) {
+    stageInside(folder, relative, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
 }
 
 void FileSet::commit() {
@@ -239,6 +260,16 @@ void writeFileAtomically(const fs::path& path, std::span<const std::uint8_t> byt
     FileSet set;
     set.stage(path, bytes);
     set.commit();
+}
+
+void writeFileInside(const fs::path& folder, const fs::path& relative, std::span<const std::uint8_t> bytes) {
+    FileSet set;
+    set.stageInside(folder, relative, bytes);
+    set.commit();
+}
+
+void writeFileInside(const fs::path& folder, const fs::path& relative, std::string_view bytes) {
+    writeFileInside(folder, relative, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
 }
 
 } // namespace shadelab

@@ -34,6 +34,12 @@ public:
     // removes every temporary of the set) on failure. Missing parent folders are created.
     void stage(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
     void stage(const std::filesystem::path& path, std::string_view bytes);
+    // The same for FOLDER/RELATIVE, where FOLDER's contents may be a stranger's (a shard, --out):
+    // RELATIVE must stay inside (core/inside.h), and the folders on the way below FOLDER are
+    // made real folders (a symbolic link in a folder's place is replaced, never followed).
+    void stageInside(const std::filesystem::path& folder, const std::filesystem::path& relative,
+                     std::span<const std::uint8_t> bytes);
+    void stageInside(const std::filesystem::path& folder, const std::filesystem::path& relative, std::string_view bytes);
 
     // Renames every temporary over its target, in the order staged. A rename can still fail
     // (a target replaced by a folder since it was staged): Error says how many had landed.
@@ -59,6 +65,11 @@ void ignoreFileSizeSignal();
 // A FileSet of one.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 void writeFileAtomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
+
+// A FileSet of one, staged inside FOLDER (FileSet::stageInside).
+void writeFileInside(const std::filesystem::path& folder, const std::filesystem::path& relative,
+                     std::span<const std::uint8_t> bytes);
+void writeFileInside(const std::filesystem::path& folder, const std::filesystem::path& relative, std::string_view bytes);
 
 // The temporary for `target` (a file name): ".TARGET.PID.N.tmp", N counting the process's
 // writes. A target too long for that within NAME_MAX (255 bytes) is shortened to its first

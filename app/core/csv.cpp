@@ -1,5 +1,9 @@
 #include "core/csv.h"
 
+#include <fmt/format.h>
+
+#include "core/error.h"
+
 namespace shadelab {
 
 std::string csvField(std::string_view text) {
@@ -18,44 +22,48 @@ std::string csvLine(const std::vector<std::string>& fields) {
     return line + '\n';
 }
 
-std::vector<std::vector<std::string>> parseCsv(std::string_view text, std::size_t* complete,
-                                               std::vector<std::size_t>* lines) {
-    std::vector<std::vector<std::string>> records;
-    std::vector<std::string> record;
+CsvReader::CsvReader(std::string_view text, std::size_t maxFields, std::string what)
+    : text_(text), maxFields_(maxFields), what_(std::move(what)) {
+    if (text_.starts_with("\xEF\xBB\xBF")) at_ = 3;
+}
+
+std::string CsvReader::where() const { return fmt::format("{}:{}", what_, line_); }
+
+bool CsvReader::next() {
+    fields_.clear();
+    if (at_ >= text_.size()) return false;
+    line_ = nextLine_;
+    complete_ = false;
     std::string field;
-    bool quoted = false, any = false;
-    std::size_t line = 1, recordLine = 1;
-    if (complete) *complete = 0;
-    if (lines) lines->clear();
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const char ch = text[i];
-        if (ch == '\n') ++line;
+    bool quoted = false;
+    const auto endField = [&] {
+        if (fields_.size() == maxFields_)
+            throw Error("{}: more than {} fields in a record", where(), maxFields_);
+        fields_.push_back(std::move(field));
+        field.clear();
+    };
+    for (; at_ < text_.size(); ++at_) {
+        const char ch = text_[at_];
+        if (ch == '\n') ++nextLine_;
         if (quoted) {
             if (ch != '"') field += ch;
-            else if (i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
+            else if (at_ + 1 < text_.size() && text_[at_ + 1] == '"') field += '"', ++at_;
             else quoted = false;
             continue;
         }
-        if (ch == '"') quoted = any = true;
-        else if (ch == ',') record.push_back(std::move(field)), field.clear(), any = true;
+        if (ch == '"') quoted = true;
+        else if (ch == ',') endField();
         else if (ch == '\n') {
             if (!field.empty() && field.back() == '\r') field.pop_back();
-            record.push_back(std::move(field));
-            field.clear();
-            records.push_back(std::move(record));
-            if (lines) lines->push_back(recordLine);
-            recordLine = line;
-            record.clear();
-            any = false;
-            if (complete) *complete = i + 1;
-        } else field += ch, any = true;
+            endField();
+            ++at_;
+            complete_ = true;
+            completeBytes_ = at_;
+            return true;
+        } else field += ch;
     }
-    if (any || !field.empty()) {
-        record.push_back(std::move(field));
-        records.push_back(std::move(record));
-        if (lines) lines->push_back(recordLine);
-    }
-    return records;
+    endField(); // the last record, without its line break
+    return true;
 }
 
 } // namespace shadelab

@@ -56,16 +56,20 @@ std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path, std
     requireRegularFile(path, what);
     const Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
     if (file.fd < 0) throw Error("{}: cannot open for reading: {}", what, std::strerror(errno));
+    return readOpenFile(file.fd, maxBytes, what);
+}
+
+std::vector<std::uint8_t> readOpenFile(int fd, std::uintmax_t maxBytes, const std::string& what) {
     struct stat status {};
-    if (::fstat(file.fd, &status) != 0) throw Error("{}: cannot read: {}", what, std::strerror(errno));
-    if (!S_ISREG(status.st_mode)) refuseType(status.st_mode, what); // replaced since the stat()
+    if (::fstat(fd, &status) != 0) throw Error("{}: cannot read: {}", what, std::strerror(errno));
+    if (!S_ISREG(status.st_mode)) refuseType(status.st_mode, what); // replaced since it was checked
     const auto size = static_cast<std::uintmax_t>(status.st_size);
     if (size > maxBytes)
         throw Error("{}: {} bytes is more than shadelab's limit of {}", what, size, maxBytes);
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
     std::size_t done = 0;
     while (done < bytes.size()) {
-        const ssize_t n = ::read(file.fd, bytes.data() + done, bytes.size() - done);
+        const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
         if (n < 0 && errno == EINTR) continue;
         if (n < 0) throw Error("{}: cannot read: {}", what, std::strerror(errno));
         if (n == 0) break; // shrank while read: what is there

@@ -23,4 +23,9 @@ void requireRegularFile(const std::filesystem::path& path, const std::string& wh
 std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path, std::uintmax_t maxBytes,
                                           const std::string& what);
 
+// The bytes of an open descriptor `fd` (not closed here): checked with fstat to be a regular
+// file of at most `maxBytes`, then read whole (EINTR retried; a file that shrinks while read
+// gives what is there). Throws Error naming `what`.
+std::vector<std::uint8_t> readOpenFile(int fd, std::uintmax_t maxBytes, const std::string& what);
+
 } // namespace shadelab

@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 
 #include "core/build_info.h"
+#include "core/error.h"
+#include "core/json_read.h"
 
 namespace shadelab {
 namespace {
@@ -17,8 +19,24 @@ std::string shellWord(const std::string& word) {
     const bool plain = !word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
                                                                "0123456789_./:=,+-") == std::string::npos;
     if (plain) return word;
-    std::string quoted = "'";
-    for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    const bool control = std::any_of(word.begin(), word.end(), [](char c) {
+        return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+    });
+    if (!control) {
+        std::string quoted = "'";
+        for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        return quoted + "'";
+    }
+    // $'...': every byte the line must not hold literally is an escape.
+    std::string quoted = "$'";
+    for (const char c : word) {
+        const auto byte = static_cast<unsigned char>(c);
+        if (c == '\\' || c == '\'') quoted += std::string("\\") + c;
+        else if (c == '\n') quoted += "\\n";
+        else if (c == '\t') quoted += "\\t";
+        else if (byte < 0x20 || byte == 0x7f) quoted += fmt::format("\\x{:02x}", byte);
+        else quoted += c;
+    }
     return quoted + "'";
 }
 
@@ -71,6 +89,25 @@ Provenance startProvenance() {
             .commandLine = thisCommandLine(),
             .machine = machineDescription(),
             .drivers = {}};
+}
+
+nlohmann::json provenanceJson(const Provenance& p) {
+    return {{"shadelab_version", p.version}, {"commit", p.commit},   {"date", p.date},
+            {"command_line", p.commandLine}, {"machine", p.machine}, {"drivers", p.drivers}};
+}
+
+Provenance provenanceFromJson(const nlohmann::json& object, const std::string& where) {
+    Provenance p{.version = jsonString(object, "shadelab_version", where, 256),
+                 .commit = jsonString(object, "commit", where, 256),
+                 .date = jsonString(object, "date", where, 256),
+                 .commandLine = jsonString(object, "command_line", where),
+                 .machine = jsonString(object, "machine", where, 4096),
+                 .drivers = {}};
+    const nlohmann::json& drivers = jsonObject(object, "drivers", where);
+    if (drivers.size() > 64) throw Error("{}: \"drivers\" names {} backends, more than 64", where, drivers.size());
+    for (const auto& [backend, driver] : drivers.items())
+        p.drivers.emplace(backend, jsonStringValue(driver, fmt::format("{}.drivers.{}", where, backend), 4096));
+    return p;
 }
 
 } // namespace shadelab

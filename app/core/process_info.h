@@ -6,10 +6,14 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace shadelab {
 
-// This process's argv (from /proc/self/cmdline), as a POSIX shell would take it back: words
-// joined by spaces, a word with anything but [A-Za-z0-9_./:=,+-] in single quotes.
+// This process's argv (from /proc/self/cmdline), as a shell would take it back: words joined by
+// spaces, a word with anything but [A-Za-z0-9_./:=,+-] in single quotes, and a word holding a
+// control byte (a line break, a tab, an escape) in $'...' with the byte as \n, \t or \xNN, so
+// that the line is one line whatever a path holds (bash, zsh, ksh and POSIX.1-2024 sh read $'...').
 // "" where /proc is not mounted.
 std::string thisCommandLine();
 std::string shellCommandLine(const std::vector<std::string>& words); // the joining and quoting
@@ -32,5 +36,11 @@ struct Provenance {
 };
 // This process's, beginning now; the drivers are the caller's to fill in.
 Provenance startProvenance();
+
+// The provenance as bench.json and report.json write it ({"shadelab_version", "commit", "date",
+// "command_line", "machine", "drivers"}), and read back from a stranger's file with every value
+// checked (core/json_read.h); `where` names the object in the Error.
+nlohmann::json provenanceJson(const Provenance& provenance);
+Provenance provenanceFromJson(const nlohmann::json& object, const std::string& where);
 
 } // namespace shadelab

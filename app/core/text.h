@@ -43,4 +43,11 @@ inline std::string printable(std::string_view text) {
     return out;
 }
 
+// printable(text), cut to its first `limit` bytes with the length said ("aaaa... (100000 bytes)"):
+// a stranger's value in a message of one line that a person reads.
+inline std::string printableExcerpt(std::string_view text, std::size_t limit = 80) {
+    if (text.size() <= limit) return printable(text);
+    return printable(text.substr(0, limit)) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
 } // namespace shadelab

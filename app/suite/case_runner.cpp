@@ -14,6 +14,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/inside.h"
 #include "core/image_io.h"
 #include "core/text.h"
 #include "ref/color_output.h"
@@ -25,6 +26,8 @@ namespace shadelab::suite {
 namespace {
 
 using nlohmann::json;
+
+constexpr std::uintmax_t kMaxGoldenBytes = 512u << 20;
 
 json comparisonJson(const CompareResult& r) {
     json j = {{"width", r.width},
@@ -90,13 +93,16 @@ void writeAll(int fd, const std::string& bytes) {
 } // namespace
 
 json toJson(const CaseRequest& r) {
-    return {{"case", r.suiteCase}, {"heatmap", r.heatmap}, {"golden", r.golden}, {"update_golden", r.updateGolden}};
+    return {{"case", r.suiteCase},         {"folder", r.folder}, {"heatmap", r.heatmap},
+            {"golden_folder", r.goldenFolder}, {"golden", r.golden}, {"update_golden", r.updateGolden}};
 }
 
 CaseRequest requestFrom(const json& j) {
     try {
         return {.suiteCase = j.at("case").get<SuiteCase>(),
+                .folder = j.at("folder").get<std::string>(),
                 .heatmap = j.at("heatmap").get<std::string>(),
+                .goldenFolder = j.at("golden_folder").get<std::string>(),
                 .golden = j.at("golden").get<std::string>(),
                 .updateGolden = j.at("update_golden").get<bool>()};
     } catch (const json::exception& e) {
@@ -174,16 +180,18 @@ CaseOutcome CaseRunner::run(const CaseRequest& request) {
         outcome.driver = first.description();
         const Image a = first.render(frame);
         const Rgba8 background = ref::writeColor(settings.background);
+        const std::filesystem::path golden = std::filesystem::path(request.goldenFolder) / request.golden;
         if (c.againstGolden() && request.updateGolden) {
-            writePng(request.golden, a);
+            writeFileInside(request.goldenFolder, request.golden, encodePng(a, golden.string()));
             outcome.status = "pass";
-            outcome.detail = "golden written: " + request.golden;
+            outcome.detail = "golden written: " + golden.string();
         } else {
             Image b;
             if (c.againstGolden()) {
-                if (!std::filesystem::exists(request.golden))
-                    throw Error("no golden {}: write it with suite run --update-goldens, and review it", request.golden);
-                b = readImage(request.golden);
+                // Inside the goldens folder, no link followed: a golden is a file someone committed.
+                const auto bytes = readFileInsideIfThere(request.goldenFolder, request.golden, kMaxGoldenBytes, golden.string());
+                if (!bytes) throw Error("no golden {}: write it with suite run --update-goldens, and review it", golden.string());
+                b = decodeImage(*bytes, golden.string());
             } else {
                 b = rendererFor(c.against, scene).render(frame);
             }
@@ -193,8 +201,10 @@ CaseOutcome CaseRunner::run(const CaseRequest& request) {
                 outcome.detail = fmt::format("max error {:.4g} / 255 at ({}, {}); {} pixels ({:.4g}%) over the fail threshold, {} over the warn threshold",
                                              result.maxError, result.maxX, result.maxY, result.failingPixels,
                                              result.failingPercent(), result.warningPixels);
-            if (result.verdict == CompareVerdict::Fail && !request.heatmap.empty())
-                writePng(request.heatmap, differenceHeatmap(a, b, background));
+            if (result.verdict == CompareVerdict::Fail && !request.heatmap.empty()) {
+                const std::filesystem::path heatmap = std::filesystem::path(request.folder) / request.heatmap;
+                writeFileInside(request.folder, request.heatmap, encodePng(differenceHeatmap(a, b, background), heatmap.string()));
+            }
             outcome.comparison = result;
         }
         if (!warnings.empty()) outcome.detail += (outcome.detail.empty() ? "" : "; ") + warnings;

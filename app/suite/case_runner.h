@@ -19,8 +19,10 @@ namespace shadelab::suite {
 
 struct CaseRequest {
     SuiteCase suiteCase;
-    std::string heatmap;      // where a failure's heat map goes ("": none)
-    std::string golden;       // the golden image, for a case against its golden
+    std::string folder;       // the run's output folder
+    std::string heatmap;      // where a failure's heat map goes inside it ("": none)
+    std::string goldenFolder; // the suite's goldens, for a case against its golden
+    std::string golden;       // the golden image inside goldenFolder
     bool updateGolden = false; // draw and store the golden instead of comparing
 };
 

@@ -1,7 +1,6 @@
 #include "suite/expectations.h"
 
 #include <algorithm>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -9,38 +8,36 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/suggest.h"
+#include "core/text.h"
 
 namespace shadelab::suite {
 namespace {
 
-constexpr std::uintmax_t kMaxListBytes = 64u << 20;
+// A baseline may be a whole failures.csv; a pattern list is text a person writes.
+constexpr std::uintmax_t kMaxBaselineBytes = 64u << 20;
+constexpr std::uintmax_t kMaxPatternBytes = 4u << 20;
+constexpr std::size_t kMaxBaselineFields = 64; // results.csv has 22
 
-std::string readText(const std::filesystem::path& file, const std::string& option) {
-    const auto bytes = readRegularFile(file, kMaxListBytes, option + " " + file.string());
+std::string readText(const std::filesystem::path& file, const std::string& option, std::uintmax_t limit) {
+    const auto bytes = readRegularFile(file, limit, option + " " + file.string());
     return {bytes.begin(), bytes.end()};
 }
 
-std::vector<Pattern> readPatterns(const std::filesystem::path& file, const std::string& option) {
-    std::istringstream in(readText(file, option));
-    std::vector<Pattern> patterns;
-    std::string line;
-    for (int number = 1; std::getline(in, line); ++number) {
+PatternList readPatterns(const std::filesystem::path& file, const std::string& option) {
+    std::string text = readText(file, option, kMaxPatternBytes);
+    if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3); // a byte order mark an editor wrote
+    std::vector<PatternLine> lines;
+    std::size_t start = 0;
+    for (std::size_t number = 1; start < text.size(); ++number) {
+        const std::size_t end = std::min(text.find('\n', start), text.size());
+        const std::string_view line = std::string_view(text).substr(start, end - start);
+        start = end + 1;
         // Blanks around a pattern are not part of it (a pattern for a space: [ ]).
         const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#') continue;
-        line = line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
-        const std::string source = fmt::format("{}:{}", file.string(), number);
-        try {
-            patterns.push_back({std::regex(line, std::regex::ECMAScript | std::regex::optimize), line, source});
-        } catch (const std::regex_error& e) {
-            throw Error("{}: '{}' is not a regular expression: {}", source, line, e.what());
-        }
+        if (first == std::string_view::npos || line[first] == '#') continue;
+        lines.push_back({std::string(line.substr(first, line.find_last_not_of(" \t\r") - first + 1)), number});
     }
-    return patterns;
-}
-
-bool anyMatch(const std::vector<Pattern>& patterns, const std::string& name) {
-    return std::any_of(patterns.begin(), patterns.end(), [&](const Pattern& p) { return std::regex_search(name, p.regex); });
+    return PatternList(std::move(lines), file.string(), option + " " + file.string());
 }
 
 } // namespace
@@ -49,7 +46,7 @@ bool failsTheRun(const std::string& status) {
     return status == "fail" || status == "crash" || status == "timeout" || status == "unexpected-pass";
 }
 
-bool Expectations::skipped(const std::string& name) const { return anyMatch(skips, name); }
+bool Expectations::skipped(const std::string& name) const { return skips.matches(name); }
 
 std::string Expectations::expected(const std::string& name) const {
     const auto it = baseline.find(name);
@@ -58,7 +55,7 @@ std::string Expectations::expected(const std::string& name) const {
 
 std::string Expectations::statusOf(const std::string& name, const std::string& raw) const {
     const bool failed = raw == "fail" || raw == "crash" || raw == "timeout";
-    if (failed && anyMatch(flakes, name)) return "flake";
+    if (failed && flakes.matches(name)) return "flake";
     const std::string known = expected(name);
     if (known.empty()) return raw;
     if (raw == known) return "expected-fail";
@@ -71,17 +68,17 @@ Expectations loadExpectations(const std::optional<std::filesystem::path>& baseli
                               const std::optional<std::filesystem::path>& flakes) {
     Expectations e;
     if (baseline) {
-        std::vector<std::size_t> lines;
-        const std::vector<std::vector<std::string>> records = parseCsv(readText(*baseline, "--baseline"), nullptr, &lines);
+        const std::string text = readText(*baseline, "--baseline", kMaxBaselineBytes);
+        CsvReader reader(text, kMaxBaselineFields, baseline->string());
         const std::vector<std::string> failing{"fail", "crash", "timeout"};
-        for (std::size_t i = 0; i < records.size(); ++i) {
-            const std::vector<std::string>& r = records[i];
-            const std::string source = fmt::format("{}:{}", baseline->string(), lines[i]);
-            if (r.empty() || (r.size() == 1 && r[0].empty()) || r[0].starts_with('#')) continue;
-            if (i == 0 && r[0] == "case") continue; // a results.csv or failures.csv header
-            if (r.size() < 2) throw Error("{}: expected 'case,status'", source);
+        for (bool first = true; reader.next(); first = false) {
+            const std::vector<std::string>& r = reader.fields();
+            if ((r.size() == 1 && r[0].empty()) || r[0].starts_with('#')) continue;
+            if (first && r[0] == "case") continue; // a results.csv or failures.csv header
+            if (r.size() < 2) throw Error("{}: expected 'case,status'", reader.where());
             if (const std::string refusal = notOneOf(r[1], failing); !refusal.empty())
-                throw Error("{}: {}: a baseline lists what is known to fail: {}", source, r[0], refusal);
+                throw Error("{}: {}: a baseline lists what is known to fail: {}", reader.where(), printableExcerpt(r[0]),
+                            refusal);
             e.baseline[r[0]] = r[1];
         }
     }

@@ -6,25 +6,21 @@
 //   --skips FILE     regular expressions, one per line: matching cases are not run (skip).
 //   --flakes FILE    regular expressions: a matching case that fails is a flake, not a failure.
 // In the pattern files, blank lines and lines starting with '#' are ignored; a pattern matches
-// anywhere in the case name (ECMAScript syntax, as deqp-runner's Rust regexes search).
+// anywhere in the case name, in RE2's syntax (suite/patterns.h: linear time, whatever it says).
+// Each file is read in memory and time linear in its size (docs/hostile.md).
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <regex>
 #include <string>
 #include <vector>
 
-namespace shadelab::suite {
+#include "suite/patterns.h"
 
-struct Pattern {
-    std::regex regex;
-    std::string text;   // as written
-    std::string source; // "skips.txt:3"
-};
+namespace shadelab::suite {
 
 struct Expectations {
     std::map<std::string, std::string> baseline; // case -> the status it is known to end with
-    std::vector<Pattern> skips, flakes;
+    PatternList skips, flakes;
 
     bool skipped(const std::string& name) const;
     // The status to record for a case that ended `raw` (pass, warn, fail, crash, timeout).

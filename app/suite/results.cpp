@@ -8,6 +8,8 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "core/inside.h"
+#include "core/text.h"
 #include "suite/expectations.h"
 #include "suite/suite_case.h"
 
@@ -27,11 +29,22 @@ double numberFrom(const std::string& text, const std::string& where) {
     if (text == "-inf") return -kInfinity;
     double value = 0.0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || end != text.data() + text.size()) throw Error("{}: '{}' is not a number", where, text);
+    if (ec != std::errc() || end != text.data() + text.size())
+        throw Error("{}: '{}' is not a number", where, printableExcerpt(text));
+    return value;
+}
+
+// A whole number of at most `maximum` (a pixel count: at most an image's 64 Mpixel).
+std::size_t countFrom(const std::string& text, const std::string& where, const char* column, std::size_t maximum) {
+    std::size_t value = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || end != text.data() + text.size() || value > maximum)
+        throw Error("{}: {} '{}' is not a whole number from 0 to {}", where, column, printableExcerpt(text), maximum);
     return value;
 }
 
 constexpr std::uintmax_t kMaxResultsBytes = 1u << 30;
+constexpr std::size_t kMaxPixels = std::size_t{1} << 26; // core/image.h's limit
 
 } // namespace
 
@@ -63,56 +76,61 @@ ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<Pr
     return text;
 }
 
-json readRunFile(const std::filesystem::path& file, const std::string& what) {
-    const std::vector<std::uint8_t> bytes = readRegularFile(file, kMaxResultsBytes, file.string());
-    try {
-        return json::parse(bytes.begin(), bytes.end());
-    } catch (const json::exception&) {
-        throw Error("{}: not {} (it does not parse as JSON)", file.string(), what);
-    }
-}
+namespace {
+
+std::string textOf(const std::vector<std::uint8_t>& bytes) { return {bytes.begin(), bytes.end()}; }
+
+} // namespace
 
 ResultsFile readResults(const std::filesystem::path& file) {
-    const auto bytes = readRegularFile(file, kMaxResultsBytes, file.string());
-    const std::string text(bytes.begin(), bytes.end());
+    return parseResults(textOf(readRegularFile(file, kMaxResultsBytes, file.string())), file.string());
+}
+
+ResultsFile readResults(const std::filesystem::path& folder, const std::string& name) {
+    const std::string what = (folder / name).string();
+    return parseResults(textOf(readFileInside(folder, name, kMaxResultsBytes, what)), what);
+}
+
+ResultsFile parseResults(std::string_view text, const std::string& what) {
     ResultsFile results;
-    std::vector<std::size_t> lines;
-    const auto records = parseCsv(text, &results.completeBytes, &lines);
+    CsvReader reader(text, kColumns.size(), what);
+    if (!reader.next() || reader.fields() != kColumns)
+        throw Error("{}: not a suite's results file (its first line is not results.csv's header)", what);
+    results.completeBytes = reader.completeBytes();
     // A last record without its line break was cut short: it is not a result.
-    const std::size_t complete = !text.empty() && text.back() != '\n' ? records.size() - 1 : records.size();
-    if (complete == 0 || records[0] != kColumns)
-        throw Error("{}: not a suite's results file (its first line is not results.csv's header)", file.string());
-    for (std::size_t i = 1; i < complete; ++i) {
-        const std::vector<std::string>& r = records[i];
-        const std::string where = fmt::format("{}:{}", file.string(), lines[i]);
+    while (reader.next() && reader.complete()) {
+        const std::vector<std::string>& r = reader.fields();
+        const std::string where = reader.where();
         if (r.size() != kColumns.size()) throw Error("{}: {} fields, not {}", where, r.size(), kColumns.size());
         ResultRow row;
         row.name = r[0];
         row.status = r[1];
         if (std::find(std::begin(kStatuses), std::end(kStatuses), row.status) == std::end(kStatuses))
-            throw Error("{}: '{}' is not a status", where, row.status);
+            throw Error("{}: '{}' is not a status", where, printableExcerpt(row.status));
         row.expected = r[2];
         if (!r[3].empty()) {
             CompareResult c;
-            c.width = static_cast<int>(numberFrom(r[3], where));
+            c.width = static_cast<int>(countFrom(r[3], where, "pixels", kMaxPixels));
             c.height = 1;
             c.maxError = numberFrom(r[4], where);
             c.meanError = numberFrom(r[5], where);
             c.rmse = numberFrom(r[6], where);
             c.psnr = numberFrom(r[7], where);
-            c.failingPixels = static_cast<std::size_t>(numberFrom(r[8], where));
-            c.warningPixels = static_cast<std::size_t>(numberFrom(r[10], where));
-            if (!r[11].empty()) c.coveredOnlyInA = static_cast<std::size_t>(numberFrom(r[11], where));
-            if (!r[12].empty()) c.coveredOnlyInB = static_cast<std::size_t>(numberFrom(r[12], where));
+            c.failingPixels = countFrom(r[8], where, "failing_pixels", kMaxPixels);
+            c.warningPixels = countFrom(r[10], where, "warning_pixels", kMaxPixels);
+            if (!r[11].empty()) c.coveredOnlyInA = countFrom(r[11], where, "only_first", kMaxPixels);
+            if (!r[12].empty()) c.coveredOnlyInB = countFrom(r[12], where, "only_second", kMaxPixels);
             row.comparison = c;
         }
         row.seconds = numberFrom(r[13], where);
+        if (!(row.seconds >= 0.0 && row.seconds < 1e9)) throw Error("{}: duration_s {} is not a duration", where, r[13]);
         row.detail = r[14];
         row.heatmap = r[15];
         results.provenance.push_back(
             {.version = r[16], .commit = r[17], .date = r[18], .commandLine = r[19], .machine = r[20], .drivers = {}});
         row.driver = r[21];
         results.rows.push_back(std::move(row));
+        results.completeBytes = reader.completeBytes();
     }
     return results;
 }
@@ -164,6 +182,12 @@ json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
               {"machine", p.machine}, {"drivers", p.drivers}}}};
 }
 
+std::string markdownCell(std::string_view text) {
+    std::string cell = printable(text);
+    for (std::size_t i = 0; (i = cell.find('|', i)) != std::string::npos; i += 2) cell.replace(i, 1, "\\|");
+    return cell;
+}
+
 std::string reportMarkdown(const RunReport& report, const std::vector<ResultRow>& rows) {
     const RunCounts counts = countRows(rows);
     const Provenance& p = report.provenance;
@@ -185,8 +209,7 @@ std::string reportMarkdown(const RunReport& report, const std::vector<ResultRow>
         md += "\n| case | status | expected | max error | detail | heat map |\n|---|---|---|---|---|---|\n";
         for (const ResultRow& row : rows) {
             if (!failsTheRun(row.status)) continue;
-            std::string detail = row.detail;
-            for (std::size_t i = 0; (i = detail.find('|', i)) != std::string::npos; i += 2) detail.replace(i, 1, "\\|");
+            const std::string detail = markdownCell(row.detail);
             md += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", row.name, row.status, row.expected,
                               row.comparison ? fmt::format("{} / 255", row.comparison->maxError) : "",
                               detail, row.heatmap.empty() ? "" : fmt::format("[png]({})", row.heatmap));

@@ -43,10 +43,6 @@ struct ResultsText {
 };
 ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<Provenance>& provenance);
 
-// A run's JSON file (run.json, report.json), `what` naming it in the Error for a file that is
-// missing, not regular, or not JSON.
-nlohmann::json readRunFile(const std::filesystem::path& file, const std::string& what);
-
 // The rows of a results.csv (or failures.csv), in file order; a last line cut short (a write
 // the machine did not finish) is left out, and `completeBytes` says where the complete lines end.
 // Throws Error naming `file` if it is not a results file.
@@ -56,6 +52,11 @@ struct ResultsFile {
     std::size_t completeBytes = 0;
 };
 ResultsFile readResults(const std::filesystem::path& file);
+// The same for NAME inside FOLDER, a folder whose contents a stranger wrote (a shard, the run
+// folder --resume continues): no symbolic link is followed (core/inside.h).
+ResultsFile readResults(const std::filesystem::path& folder, const std::string& name);
+// The rows of results.csv's text; `what` names it in messages. Memory: the rows, not the lines.
+ResultsFile parseResults(std::string_view text, const std::string& what);
 
 struct RunCounts {
     std::map<std::string, int> byStatus;
@@ -79,6 +80,9 @@ struct RunReport {
     Provenance provenance;
 };
 nlohmann::json reportJson(const RunReport& report, const std::vector<ResultRow>& rows);
+// A value for a Markdown table's cell: '|' escaped, control bytes as \xNN (a stranger's line
+// break would end the row).
+std::string markdownCell(std::string_view text);
 std::string reportMarkdown(const RunReport& report, const std::vector<ResultRow>& rows);
 
 } // namespace shadelab::suite

@@ -1,5 +1,6 @@
 #include "suite/suite_case.h"
 
+#include <cctype>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -27,6 +28,23 @@ ShadingMode modeFrom(const std::string& name) {
 }
 
 } // namespace
+
+std::string caseNameProblem(std::string_view name) {
+    if (name.empty()) return "it is empty";
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t slash = std::min(name.find('/', start), name.size());
+        const std::string_view part = name.substr(start, slash - start);
+        if (part.empty()) return "it has an empty part (a '/' at an end, or two together)";
+        if (part == "." || part == "..") return fmt::format("a part is '{}'", part);
+        if (part.size() > kMaxCaseNamePart) return fmt::format("a part is {} bytes, more than {}", part.size(), kMaxCaseNamePart);
+        for (char ch : part)
+            if (!std::isalnum(static_cast<unsigned char>(ch)) && std::string_view("._+-").find(ch) == std::string_view::npos)
+                return "a part holds a byte other than letters, digits and ._+-";
+        if (slash == name.size()) return "";
+        start = slash + 1;
+    }
+}
 
 json numberJson(double value) { return std::isinf(value) ? json(value > 0 ? "inf" : "-inf") : json(value); }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -48,6 +49,13 @@ struct SuiteCase {
     // against a golden, which no single command does.
     std::vector<std::string> compareCommand() const;
 };
+
+// "" when `name` is a case name as a suite expands them: parts joined by '/', each 1 to 200
+// bytes of letters, digits and ._+- and neither "." nor "..". So a case name is also a relative
+// path that stays inside its folder (heatmaps/NAME.png, logs/NAME.log, goldens/NAME.png) and
+// fits a file name. Otherwise what is wrong with it.
+std::string caseNameProblem(std::string_view name);
+inline constexpr std::size_t kMaxCaseNamePart = 200;
 
 void to_json(nlohmann::json& j, const SuiteCase& c);
 void from_json(const nlohmann::json& j, SuiteCase& c); // throws Error on a malformed case

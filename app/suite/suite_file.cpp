@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <map>
 
 #include <fmt/format.h>
@@ -13,6 +14,8 @@
 
 #include "core/error.h"
 #include "core/files.h"
+#include "core/inside.h"
+#include "core/text.h"
 #include "core/image.h"
 #include "core/suggest.h"
 #include "render/backend.h"
@@ -249,16 +252,27 @@ struct Model {
     std::string where;
 };
 
+// The folder glob() could not read first, for the message (glob's error callback has no
+// context argument; suites are read one at a time).
+thread_local std::string gUnreadable;
+extern "C" int noteUnreadable(const char* path, int error) {
+    if (gUnreadable.empty()) gUnreadable = fmt::format("{} ({})", path, std::strerror(error));
+    return 0; // go on: a readable match elsewhere still counts
+}
+
 std::vector<std::string> globFiles(const Reader& r, const std::string& pattern, const std::string& where) {
     const fs::path full = fs::path(pattern).is_absolute() ? fs::path(pattern) : r.folder() / pattern;
     glob_t found{};
-    const int status = ::glob(full.c_str(), GLOB_ERR, nullptr, &found);
+    gUnreadable.clear();
+    const int status = ::glob(full.c_str(), 0, noteUnreadable, &found);
     std::vector<std::string> files;
     if (status == 0)
         for (std::size_t i = 0; i < found.gl_pathc; ++i) files.emplace_back(found.gl_pathv[i]);
     ::globfree(&found);
     if (status == GLOB_NOSPACE) throw std::bad_alloc();
-    if (files.empty()) r.fail(where, fmt::format("'{}' matches no file", pattern));
+    if (files.empty())
+        r.fail(where, fmt::format("'{}' matches no file{}", printableExcerpt(pattern),
+                                  gUnreadable.empty() ? "" : fmt::format(" (a folder could not be read: {})", gUnreadable)));
     std::sort(files.begin(), files.end());
     for (const std::string& file : files) requireRegularFile(file, r.file().string() + ": " + where + ": " + file);
     return files;
@@ -275,8 +289,12 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
     Suite suite;
     suite.file = file;
     suite.name = document.contains("name") ? r.string(document["name"], "name") : file.stem().string();
-    suite.goldens = (r.folder() / (document.contains("goldens") ? r.string(document["goldens"], "goldens") : "goldens"))
-                        .lexically_normal();
+    // Inside the suite's folder: --update-goldens writes there, and a suite is a stranger's file.
+    std::string goldens = document.contains("goldens") ? r.string(document["goldens"], "goldens") : "goldens";
+    while (goldens.size() > 1 && goldens.back() == '/') goldens.pop_back();
+    if (const std::string problem = insideProblem(goldens); !problem.empty())
+        r.fail("goldens", fmt::format("'{}' {}: the goldens are a folder inside the suite's folder", printableExcerpt(goldens), problem));
+    suite.goldens = (r.folder() / goldens).lexically_normal();
 
     std::map<std::string, CameraSpec> cameras;
     if (document.contains("cameras")) {
@@ -390,6 +408,8 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
                         if (cameraName != "default") c.camera = cameras.at(cameraName);
                         c.thresholds = m.settings.thresholds;
                         c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backend, width, height, cameraName);
+                        if (const std::string problem = caseNameProblem(c.name); !problem.empty())
+                            r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}", printableExcerpt(c.name), problem));
                         suite.cases.push_back(std::move(c));
                     }
     }

@@ -13,9 +13,12 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/inside.h"
+#include "core/text.h"
 #include "core/process_info.h"
 #include "suite/expectations.h"
 #include "suite/results.h"
+#include "suite/run_record.h"
 #include "suite/suite_file.h"
 #include "suite/worker_pool.h"
 
@@ -72,34 +75,52 @@ private:
 };
 
 // A file the run appends a line to per case, each line flushed to the disk before the next
-// case is recorded: a stop at any moment leaves whole lines.
+// case is recorded: a stop at any moment leaves whole lines. Lines that cost nothing to redo
+// (a skipped case's) wait for the next flush (flush()), so that a suite of a million skips is
+// not a million syncs. The file is FOLDER/NAME, never a symbolic link's target: a link there
+// is removed before a new file is made, and an existing file is opened with O_NOFOLLOW.
 class AppendFile {
 public:
-    AppendFile(const fs::path& path, bool truncateTo, std::size_t length) : path_(path) {
-        fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (truncateTo ? 0 : O_TRUNC), 0644);
-        if (fd_ < 0) throw Error("{}: cannot write: {}", path.string(), std::strerror(errno));
+    AppendFile(const fs::path& folder, const std::string& name, bool truncateTo, std::size_t length) : path_(folder / name) {
+        if (!truncateTo) removeLinkInside(folder, name);
+        fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW | (truncateTo ? 0 : O_TRUNC), 0644);
+        if (fd_ < 0)
+            throw Error("{}: cannot write: {}", path_.string(),
+                        errno == ELOOP ? "it is a symbolic link" : std::strerror(errno));
         if (truncateTo && ::ftruncate(fd_, static_cast<off_t>(length)) != 0)
-            throw Error("{}: cannot cut its unfinished last line: {}", path.string(), std::strerror(errno));
-        if (::lseek(fd_, 0, SEEK_END) < 0) throw Error("{}: cannot seek: {}", path.string(), std::strerror(errno));
+            throw Error("{}: cannot cut its unfinished last line: {}", path_.string(), std::strerror(errno));
+        if (::lseek(fd_, 0, SEEK_END) < 0) throw Error("{}: cannot seek: {}", path_.string(), std::strerror(errno));
     }
     ~AppendFile() { ::close(fd_); }
     AppendFile(const AppendFile&) = delete;
     AppendFile& operator=(const AppendFile&) = delete;
 
     void append(const std::string& line) {
+        pending_ += line;
+        flush();
+    }
+    // Kept until the next flush, or until enough waits to be worth a write.
+    void appendLater(const std::string& line) {
+        pending_ += line;
+        if (pending_.size() >= (1u << 20)) flush();
+    }
+    void flush() {
+        if (pending_.empty()) return;
         std::size_t done = 0;
-        while (done < line.size()) {
-            const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+        while (done < pending_.size()) {
+            const ssize_t n = ::write(fd_, pending_.data() + done, pending_.size() - done);
             if (n < 0 && errno == EINTR) continue;
             if (n <= 0) throw Error("{}: cannot write: {}", path_.string(), std::strerror(n < 0 ? errno : ENOSPC));
             done += static_cast<std::size_t>(n);
         }
+        pending_.clear();
         if (::fdatasync(fd_) != 0) throw Error("{}: cannot flush to disk: {}", path_.string(), std::strerror(errno));
     }
 
 private:
     fs::path path_;
     int fd_ = -1;
+    std::string pending_;
 };
 
 // "egl: OpenGL ES 3.2 Mesa ..." -> {"egl", "OpenGL ES 3.2 Mesa ..."}.
@@ -116,7 +137,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     const Suite suite = loadSuite(options.suiteFile);
     const Expectations expectations = loadExpectations(options.baseline, options.skips, options.flakes);
     const fs::path dir = options.out;
-    const fs::path resultsPath = dir / "results.csv", failuresPath = dir / "failures.csv", runPath = dir / "run.json";
+    const fs::path resultsPath = dir / "results.csv", failuresPath = dir / "failures.csv";
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw Error("--out {}: is not a folder", dir.string());
 
@@ -141,26 +162,30 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     for (std::size_t i = 0; i < suite.cases.size(); ++i) indexOf[suite.cases[i].name] = i;
     std::vector<std::optional<std::pair<ResultRow, Provenance>>> recorded(suite.cases.size());
     std::size_t keptBytes = 0;
-    const bool resuming = options.resume && fs::exists(resultsPath, ec);
-    if (!options.resume && fs::exists(resultsPath, ec))
+    // A link counts as there (fs::exists would follow it, and a dangling one would be written through).
+    const bool there = fs::exists(fs::symlink_status(resultsPath, ec));
+    const bool resuming = options.resume && there;
+    if (!options.resume && there)
         throw Error("--out {}: holds the results of a run; --resume continues it, or pick another folder", dir.string());
     if (resuming) {
-        const json run = readRunFile(runPath, "a suite run's run.json, which tells --resume what ran");
-        if (!run.contains("hash") || run["hash"] != suite.hash)
+        if (entryInside(dir, "run.json", "--resume " + dir.string()) == EntryKind::Missing)
+            throw Error("--resume: {}: no run.json, which tells --resume what ran", dir.string());
+        const RunRecord run = readRunRecord(dir);
+        if (run.hash != suite.hash)
             throw Error("--resume: {} ran another suite (case list hash {}, this one's {})", dir.string(),
-                        run.value("hash", std::string("none")), suite.hash);
-        if (run.value("shard", std::string()) != shard.text() || run.value("split", std::string()) != split)
-            throw Error("--resume: {} ran shard {} (split by {}), not shard {} (split by {})", dir.string(),
-                        run.value("shard", std::string("?")), run.value("split", std::string("?")), shard.text(), split);
-        if (run.value("indices", std::vector<std::size_t>{}) != selection)
+                        printableExcerpt(run.hash), suite.hash);
+        if (run.shard != shard || run.split != split)
+            throw Error("--resume: {} ran shard {} (split by {}), not shard {} (split by {})", dir.string(), run.shard.text(),
+                        run.split, shard.text(), split);
+        if (run.indices != selection)
             throw Error("--resume: {} ran shard {} with other cases: its --durations file was another", dir.string(), shard.text());
-        ResultsFile earlier = readResults(resultsPath);
+        ResultsFile earlier = readResults(dir, "results.csv");
         keptBytes = earlier.completeBytes;
         for (std::size_t i = 0; i < earlier.rows.size(); ++i) {
             const auto it = indexOf.find(earlier.rows[i].name);
             if (it == indexOf.end() || !selected[it->second])
-                throw Error("--resume: {}: case {} is not in the suite{}", resultsPath.string(), earlier.rows[i].name,
-                            shard.count > 1 ? " shard " + shard.text() : "");
+                throw Error("--resume: {}: case {} is not in the suite{}", (dir / "results.csv").string(),
+                            printableExcerpt(earlier.rows[i].name), shard.count > 1 ? " shard " + shard.text() : "");
             if (!recorded[it->second]) recorded[it->second] = std::pair{earlier.rows[i], earlier.provenance[i]};
         }
     }
@@ -168,29 +193,30 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     if (ec) throw Error("--out {}: cannot make the folder: {}", dir.string(), ec.message());
     // What suite merge checks a shard by: the suite (its hash and size), the shard and how it was
     // cut, and the cases it holds (their places in the suite, and names).
-    std::vector<std::string> names;
-    for (const std::size_t i : selection) names.push_back(suite.cases[i].name);
-    writeFileAtomically(runPath, json{{"suite", suite.file.string()},
-                                      {"name", suite.name},
-                                      {"hash", suite.hash},
-                                      {"cases", suite.cases.size()},
-                                      {"shard", shard.text()},
-                                      {"split", split},
-                                      {"indices", selection},
-                                      {"names", names}}
-                                         .dump(2) + "\n");
+    RunRecord run{.suiteFile = suite.file.string(),
+                  .name = suite.name,
+                  .hash = suite.hash,
+                  .cases = suite.cases.size(),
+                  .shard = shard,
+                  .split = split,
+                  .indices = selection,
+                  .names = {}};
+    for (const std::size_t i : selection) run.names.push_back(suite.cases[i].name);
+    writeFileInside(dir, "run.json", toJson(run).dump(2) + "\n");
 
     Provenance provenance = startProvenance();
-    AppendFile results(resultsPath, resuming, keptBytes);
+    AppendFile results(dir, "results.csv", resuming, keptBytes);
     if (!resuming) results.append(resultsHeader());
-    AppendFile failures(failuresPath, false, 0); // rewritten: the kept rows' failures, then new ones
+    AppendFile failures(dir, "failures.csv", false, 0); // rewritten: the kept rows' failures, then new ones
     failures.append(resultsHeader());
     for (const auto& entry : recorded)
         if (entry && failsTheRun(entry->first.status)) failures.append(resultLine(entry->first, entry->second));
 
     const auto record = [&](std::size_t index, ResultRow row) {
         const std::string line = resultLine(row, provenance);
-        results.append(line);
+        // A skip is decided again by a resumed run: it need not reach the disk before the next case.
+        if (row.status == "skip") results.appendLater(line);
+        else results.append(line);
         if (failsTheRun(row.status)) {
             failures.append(line);
             err << fmt::format("suite: {} {}{}\n", row.status, row.name, row.detail.empty() ? "" : ": " + row.detail);
@@ -209,8 +235,10 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
             continue;
         }
         requests.push_back({.suiteCase = c,
-                            .heatmap = (dir / "heatmaps" / (c.name + ".png")).string(),
-                            .golden = c.againstGolden() ? suite.goldenFor(c).string() : "",
+                            .folder = dir.string(),
+                            .heatmap = "heatmaps/" + c.name + ".png",
+                            .goldenFolder = suite.goldens.string(),
+                            .golden = c.againstGolden() ? c.name + ".png" : "",
                             .updateGolden = options.updateGoldens && c.againstGolden()});
         requestCase.push_back(i);
     }
@@ -248,13 +276,12 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
                               .detail = o.detail,
                               .heatmap = "",
                               .driver = o.driver};
-                std::error_code exists;
-                const fs::path heatmap = requests[r].heatmap;
-                if (o.status == "fail" && fs::exists(heatmap, exists)) row.heatmap = heatmap.lexically_relative(dir).string();
+                const std::string& heatmap = requests[r].heatmap;
+                if (o.status == "fail" && entryInside(dir, heatmap, heatmap) == EntryKind::RegularFile) row.heatmap = heatmap;
                 if ((o.status == "crash" || o.status == "timeout") && !result.log.empty()) {
-                    const fs::path log = dir / "logs" / (o.name + ".log");
-                    writeFileAtomically(log, result.log);
-                    row.detail += fmt::format(" (log: {})", log.lexically_relative(dir).string());
+                    const std::string log = "logs/" + requests[r].suiteCase.name + ".log";
+                    writeFileInside(dir, log, result.log);
+                    row.detail += fmt::format(" (log: {})", log);
                 }
                 if (!o.driver.empty()) provenance.drivers.emplace(splitDriver(o.driver));
                 record(index, std::move(row));
@@ -286,16 +313,17 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
                      .workerStartSeconds = startSeconds,
                      .complete = !stopped,
                      .provenance = provenance};
+    results.flush();
     FileSet files;
     if (!stopped) {
         // The whole run in the suite's order (it was appended in the order cases ended); a
         // stopped run keeps its appended lines for --resume.
         const ResultsText text = resultsText(rows, rowProvenance);
-        files.stage(resultsPath, text.results);
-        files.stage(failuresPath, text.failures);
+        files.stageInside(dir, "results.csv", text.results);
+        files.stageInside(dir, "failures.csv", text.failures);
     }
-    files.stage(dir / "report.json", reportJson(report, rows).dump(2) + "\n");
-    files.stage(dir / "report.md", reportMarkdown(report, rows));
+    files.stageInside(dir, "report.json", reportJson(report, rows).dump(2) + "\n");
+    files.stageInside(dir, "report.md", reportMarkdown(report, rows));
     files.commit();
     const RunCounts counts = countRows(rows);
     if (stopped) {

@@ -281,7 +281,7 @@ TEST(BenchShards, TheMergeRefusesMissingDuplicatedForeignAndTruncatedShards) {
                   fmt::format("holds {} rows where its groups have {} cells (no row for", rows - 1, rows));
     json doubled = jsonDocument(madeUpRun(config, {2, 3}));
     doubled["rows"].push_back(doubled["rows"][0]);
-    expectRefused({s1, folder.write("doubled.json", doubled), s3}, "is not a cell of its groups, or is there twice");
+    expectRefused({s1, folder.write("doubled.json", doubled), s3}, "is there twice");
     // A group in two shards: shards cut by different --durations files.
     json moved = jsonDocument(madeUpRun(config, {2, 3}));
     const json one = jsonDocument(madeUpRun(config, {1, 3}));

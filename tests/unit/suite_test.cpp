@@ -249,8 +249,8 @@ against = "golden"
 TEST(SuiteExpectations, TheBaselineSkipsAndFlakesDecideTheStatusAsDeqpRunnerDoes) {
     Expectations e;
     e.baseline = {{"known/fail", "fail"}, {"known/crash", "crash"}};
-    e.flakes.push_back({std::regex("wobbly"), "wobbly", "flakes.txt:1"});
-    e.skips.push_back({std::regex("/flat/"), "/flat/", "skips.txt:1"});
+    e.flakes = PatternList({{"wobbly", 1}}, "flakes.txt", "--flakes flakes.txt");
+    e.skips = PatternList({{"/flat/", 1}}, "skips.txt", "--skips skips.txt");
     EXPECT_EQ(e.statusOf("new/case", "pass"), "pass");
     EXPECT_EQ(e.statusOf("new/case", "warn"), "warn");
     EXPECT_EQ(e.statusOf("new/case", "fail"), "fail");
@@ -271,7 +271,7 @@ TEST_F(SuiteFile, ExpectationFilesAreReadAndTheirMistakesNamedByLine) {
                                             write("skips.txt", "# comment\n\n/flat/\n"), write("flakes.txt", "^torus"));
     EXPECT_EQ(e.baseline, (std::map<std::string, std::string>{{"a/b", "fail"}, {"c/d", "timeout"}}));
     ASSERT_EQ(e.skips.size(), 1u);
-    EXPECT_EQ(e.skips[0].source, (dir_ / "skips.txt").string() + ":3");
+    EXPECT_EQ(e.skips.lines()[0].line, 3u);
     EXPECT_TRUE(e.statusOf("torus/phong", "fail") == "flake");
     const auto errorOf = [&](const std::optional<fs::path>& baseline, const std::optional<fs::path>& skips) -> std::string {
         try {
@@ -398,15 +398,22 @@ TEST(Csv, QuotesWhatNeedsItAndReadsItBack) {
     EXPECT_EQ(csvField("a,b"), "\"a,b\"");
     EXPECT_EQ(csvField("say \"hi\""), "\"say \"\"hi\"\"\"");
     const std::string text = csvLine({"a", "b,c", "d\"e", "line\nbreak", ""}) + "x,y\r\n" + "last,unfinished";
-    std::size_t complete = 0;
+    CsvReader reader(text, 8, "t.csv");
+    std::vector<std::vector<std::string>> records;
     std::vector<std::size_t> lines;
-    const auto records = parseCsv(text, &complete, &lines);
+    std::vector<bool> complete;
+    while (reader.next()) {
+        records.push_back(reader.fields());
+        lines.push_back(reader.line());
+        complete.push_back(reader.complete());
+    }
     EXPECT_EQ(lines, (std::vector<std::size_t>{1, 3, 4})); // the first record holds a line break
+    EXPECT_EQ(complete, (std::vector<bool>{true, true, false}));
     ASSERT_EQ(records.size(), 3u);
     EXPECT_EQ(records[0], (std::vector<std::string>{"a", "b,c", "d\"e", "line\nbreak", ""}));
     EXPECT_EQ(records[1], (std::vector<std::string>{"x", "y"}));
     EXPECT_EQ(records[2], (std::vector<std::string>{"last", "unfinished"}));
-    EXPECT_EQ(complete, text.size() - std::string("last,unfinished").size());
+    EXPECT_EQ(reader.completeBytes(), text.size() - std::string("last,unfinished").size());
 }
 
 } // namespace
