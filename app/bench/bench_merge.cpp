@@ -10,6 +10,7 @@
 
 #include "bench/bench_table.h"
 #include "core/error.h"
+#include "core/inside.h"
 #include "core/process_info.h"
 
 namespace shadelab::bench {
@@ -28,7 +29,14 @@ ShardFile readShardFile(const fs::path& argument) {
     const fs::path path = benchJsonOf(argument);
     ShardFile file;
     file.name = path.string();
-    file.results = readBenchJson(path, "--merge " + file.name);
+    std::error_code ec;
+    if (fs::is_directory(argument, ec)) {
+        // A shard's folder, from a job the merge does not trust: its bench.json, no link followed.
+        const std::vector<std::uint8_t> text = readFileInside(argument, "bench.json", std::uintmax_t{1} << 30, "--merge " + file.name);
+        file.results = resultsFromText(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), "--merge " + file.name);
+    } else {
+        file.results = readBenchJson(path, "--merge " + file.name);
+    }
     if (file.results.shards.empty())
         throw Error("--merge {}: has no shard record (written before `bench --shard`): run the shard again", file.name);
     if (file.results.shards.size() != 1)
@@ -140,14 +148,10 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs:
         }
     }
     // The exact images each shard used, once each (shards of one scene share them).
+    std::set<std::string> exactStems;
     for (const auto& [index, file] : byIndex) {
-        for (const ExactImage& image : file->results.exactImages) {
-            const bool known = std::any_of(merged.exactImages.begin(), merged.exactImages.end(), [&](const ExactImage& e) {
-                return e.scene == image.scene && e.size.width == image.size.width && e.size.height == image.size.height &&
-                       e.lights == image.lights;
-            });
-            if (!known) merged.exactImages.push_back(image);
-        }
+        for (const ExactImage& image : file->results.exactImages)
+            if (exactStems.insert(exactImageStem(image.scene, image.size, image.lights)).second) merged.exactImages.push_back(image);
         merged.totalSeconds += file->results.totalSeconds;
     }
     for (const ShardRecord& record : merged.shards)

@@ -451,7 +451,7 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const Pr
                     // For the shards still to come (each file lands whole: a shard beside this
                     // one reads the whole image or none).
                     if (!plan.exactDir.empty())
-                        writeFileAtomically(plan.exactDir / exactFileName(key), encodeExactFile(key, exact.result));
+                        writeFileInside(plan.exactDir, exactFileName(key), encodeExactFile(key, exact.result));
                 }
                 results.exactImages.push_back(std::move(exact));
             }

@@ -11,7 +11,7 @@
 
 #include "core/build_info.h"
 #include "core/error.h"
-#include "core/files.h"
+#include "core/inside.h"
 
 namespace shadelab::bench {
 namespace {
@@ -58,12 +58,13 @@ std::string encodeExactFile(const ExactKey& key, const exact::ExactResult& resul
 
 std::optional<exact::ExactResult> readExactFile(const std::filesystem::path& dir, const ExactKey& key) {
     const std::filesystem::path path = dir / exactFileName(key);
-    std::error_code ec;
-    if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec))) return std::nullopt;
     const std::string what = fmt::format("--exact-dir: {}", path.string());
     const std::size_t pixels = static_cast<std::size_t>(key.size.width) * static_cast<std::size_t>(key.size.height);
-    // The key's size bounds the file: nothing larger is read.
-    const std::vector<std::uint8_t> bytes = readRegularFile(path, 4096 + pixels * 12, what);
+    // The key's size bounds the file: nothing larger is read. The folder is shared by shards
+    // that other jobs ran: no link inside it is followed.
+    const std::optional<std::vector<std::uint8_t>> read = readFileInsideIfThere(dir, exactFileName(key), 4096 + pixels * 12, what);
+    if (!read) return std::nullopt;
+    const std::vector<std::uint8_t>& bytes = *read;
     const auto* begin = bytes.data();
     if (bytes.size() < kMagic.size() || std::memcmp(begin, kMagic.data(), kMagic.size()) != 0)
         throw Error("{}: not an exact image file (shadelab bench --exact-dir writes them)", what);

@@ -28,6 +28,7 @@
 #include "core/error.h"
 #include "core/suggest.h"
 #include "core/files.h"
+#include "core/inside.h"
 #include "core/image_io.h"
 #include "core/shards.h"
 #include "render/scene_renderer.h"
@@ -190,11 +191,11 @@ struct BenchCommand {
     // What a run or a merge writes into `dir`: the table, the charts and the report (not for
     // one shard of several: a part of the matrix), the exact images, all landing together.
     void write(const bench::BenchResults& results, const fs::path& dir, bench::ChartFormats formats, FileSet& files) const {
-        files.stage(dir / "bench.csv", bench::csvText(results));
-        files.stage(dir / "bench.json", bench::jsonDocument(results).dump(1) + "\n");
+        files.stageInside(dir, "bench.csv", bench::csvText(results));
+        files.stageInside(dir, "bench.json", bench::jsonDocument(results).dump(1) + "\n");
         if (results.isPartial()) return;
         const bench::Figures figures = bench::drawFigures(results, formats);
-        for (const auto& [name, bytes] : figures.files) files.stage(dir / name, bytes);
+        for (const auto& [name, bytes] : figures.files) files.stageInside(dir, name, bytes);
         if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown), formats));
     }
 
@@ -209,31 +210,32 @@ struct BenchCommand {
         std::vector<fs::path> paths(shards.begin(), shards.end()), folders;
         bench::BenchResults results = bench::mergeShards(paths, &folders);
         // The contact sheet again, from what the shards kept: their renders of its cells and
-        // the exact images' colours (its heat maps), each from a shard that used it.
-        const auto present = [](const fs::path& path) {
-            std::error_code ec;
-            return fs::is_regular_file(path, ec);
-        };
+        // the exact images' colours (its heat maps), each from a shard that used it. Each is
+        // read inside its shard's folder, no link followed (a shard is a stranger's artifact).
+        constexpr std::uintmax_t kMaxPngBytes = std::uintmax_t{1} << 28;
         std::vector<std::pair<fs::path, std::vector<std::uint8_t>>> exactPngs; // where in --out, the bytes
         for (bench::ExactImage& exact : results.exactImages)
-            for (const fs::path& folder : folders)
-                if (const fs::path png = folder / exactPngName(exact); present(png)) {
-                    std::vector<std::uint8_t> bytes = readRegularFile(png, std::uintmax_t{1} << 28, "--merge " + png.string());
-                    exact.result.color = decodeImage(bytes, png.string());
-                    exactPngs.emplace_back(exactPngName(exact), std::move(bytes));
-                    break;
-                }
+            for (const fs::path& folder : folders) {
+                const std::string name = exactPngName(exact).string();
+                auto bytes = readFileInsideIfThere(folder, name, kMaxPngBytes, "--merge " + (folder / name).string());
+                if (!bytes) continue;
+                exact.result.color = decodeImage(*bytes, (folder / name).string());
+                exactPngs.emplace_back(name, std::move(*bytes));
+                break;
+            }
         for (std::size_t i = 0; i < results.rows.size(); ++i) {
             const bench::BenchRow& row = results.rows[i];
             if (!bench::keepsImage(results.config, row.cell)) continue;
-            if (const fs::path png = folders[row.shard] / bench::keptImagePath(row.cell); present(png))
-                results.images[i] = readImage(png);
+            const fs::path& folder = folders[row.shard];
+            const std::string name = bench::keptImagePath(row.cell);
+            if (auto bytes = readFileInsideIfThere(folder, name, kMaxPngBytes, "--merge " + (folder / name).string()))
+                results.images[i] = decodeImage(*bytes, (folder / name).string());
         }
         prepareOut(out);
         const fs::path dir(out);
         FileSet files;
         write(results, dir, formats, files);
-        for (const auto& [name, bytes] : exactPngs) files.stage(dir / name, bytes);
+        for (const auto& [name, bytes] : exactPngs) files.stageInside(dir, name, bytes);
         files.commit();
         std::cout << fmt::format("{} shards, {} cells: wrote {} (bench.csv, bench.json, the charts{}, {} exact images){}\n",
                                  results.shards.size(), results.rows.size(), dir.string(),
@@ -259,7 +261,7 @@ struct BenchCommand {
         prepareOut(dir.string());
         const bench::Figures figures = bench::drawFigures(results, formats);
         FileSet files; // the charts and the report land together or not at all
-        for (const auto& [name, bytes] : figures.files) files.stage(dir / name, bytes);
+        for (const auto& [name, bytes] : figures.files) files.stageInside(dir, name, bytes);
         if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown), formats));
         files.commit();
         std::cout << fmt::format("{} cells from {}: redrew", results.rows.size(), *from);
@@ -334,14 +336,14 @@ struct BenchCommand {
         FileSet files;
         write(results, dir, formats, files);
         for (const bench::ExactImage& exact : results.exactImages) {
-            const fs::path path = dir / exactPngName(exact);
-            files.stage(path, encodePng(exact.result.color, path.string()));
+            const fs::path name = exactPngName(exact);
+            files.stageInside(dir, name, encodePng(exact.result.color, (dir / name).string()));
         }
         // A shard keeps the renders of the contact sheet's cells, for the merge to draw it.
         if (results.isPartial())
             for (const auto& [index, image] : results.images) {
-                const fs::path path = dir / bench::keptImagePath(results.rows[index].cell);
-                files.stage(path, encodePng(image, path.string()));
+                const std::string name = bench::keptImagePath(results.rows[index].cell);
+                files.stageInside(dir, name, encodePng(image, (dir / name).string()));
             }
         const std::size_t written = files.size();
         files.commit();
