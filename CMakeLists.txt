@@ -84,15 +84,20 @@ if(SHADELAB_FUZZ)
     set_target_properties(shadelab_fuzz_gltf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
     # The files CI jobs from strangers hand shadelab (tests/fuzz/fuzz_ci_inputs.cpp): suite files,
-    # expectations, CSV, results.csv, run.json and report.json. suite_file.cpp checks backend
-    # names (render/backend.cpp) and procedural specs (scene/procedural_scene.cpp, whose meshes
-    # need scene/procedural.cpp and scene/scene.cpp): those, but no GL library and no renderer.
+    # expectations, CSV, results.csv, run.json and report.json. The suite part's readers need a
+    # few files of the parts below, and no GL library or renderer: backend names
+    # (render/backend.cpp), procedural specs (scene/procedural_scene.cpp, whose meshes need
+    # scene/procedural.cpp and scene/scene.cpp), thresholds and CompareResult
+    # (compare/image_compare.cpp: its image module is opened only to compare images, never here),
+    # mode names (shading/frame.cpp). No bench.json: bench_table.cpp needs bench_run.cpp, which
+    # draws through render::SceneRenderer.
     add_executable(shadelab_fuzz_ci_inputs tests/fuzz/fuzz_ci_inputs.cpp
         app/suite/suite_file.cpp app/suite/suite_case.cpp app/suite/patterns.cpp app/suite/expectations.cpp
         app/suite/results.cpp app/suite/run_record.cpp
         app/core/csv.cpp app/core/files.cpp app/core/inside.cpp app/core/json_read.cpp
         app/core/process_info.cpp app/core/shards.cpp app/core/suggest.cpp app/core/image.cpp
         ${PROJECT_BINARY_DIR}/app/build_info.cpp
+        app/core/image_library.cpp app/core/dynamic_library.cpp app/compare/image_compare.cpp app/shading/frame.cpp
         app/render/backend.cpp app/scene/procedural_scene.cpp app/scene/procedural.cpp app/scene/scene.cpp)
     add_dependencies(shadelab_fuzz_ci_inputs shadelab_build_info_source)
     target_include_directories(shadelab_fuzz_ci_inputs PRIVATE app
@@ -101,6 +106,7 @@ if(SHADELAB_FUZZ)
         COMPILE_DEFINITIONS TOML_HEADER_ONLY=1)
     target_compile_options(shadelab_fuzz_ci_inputs PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(shadelab_fuzz_ci_inputs PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(shadelab_fuzz_ci_inputs PRIVATE glm::glm fmt::fmt nlohmann_json::nlohmann_json PkgConfig::RE2)
+    target_link_libraries(shadelab_fuzz_ci_inputs PRIVATE glm::glm fmt::fmt nlohmann_json::nlohmann_json PkgConfig::RE2
+                          ${CMAKE_DL_LIBS})
     set_target_properties(shadelab_fuzz_ci_inputs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

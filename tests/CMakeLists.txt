@@ -138,6 +138,12 @@ set_tests_properties(suite_shipped PROPERTIES LABELS suite TIMEOUT 180)
 add_test(NAME suite_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/shard_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(suite_shards PROPERTIES LABELS suite TIMEOUT 300)
+# Files from strangers in CI (label suite): shard folders, run folders, --out, baselines, skips,
+# flakes, suites and bench.json files written to lead outside, crash, hang or exhaust; nothing
+# outside changes, refusals are one line, the largest inputs' peak memory is bounded.
+add_test(NAME suite_hostile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/hostile_test.sh $<TARGET_FILE:shadelab>
+         $<TARGET_FILE:shadelab_peak_rss>)
+set_tests_properties(suite_hostile PROPERTIES LABELS suite TIMEOUT 300)
 
 # Numerical extremes on egl, osmesa and the reference (label extremes): tests/extremes/.
 add_executable(shadelab_extremes_tests extremes/extremes_test.cpp)

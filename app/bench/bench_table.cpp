@@ -27,14 +27,14 @@ CellValue integer(std::size_t value) { return static_cast<long long>(value); }
 // never from a negative number), a number, or a string, each checked before it is converted.
 template <typename T> T valueAs(const json& value, const std::string& where) {
     if constexpr (std::is_same_v<T, bool>) {
-        if (!value.is_boolean()) throw Error("{} is {}, not true or false", where, printableExcerpt(value.dump()));
+        if (!value.is_boolean()) throw Error("{} is {}, not true or false", where, excerpt(value.dump()));
         return value.get<bool>();
     } else if constexpr (std::is_integral_v<T>) {
         constexpr auto maximum = static_cast<std::int64_t>(std::min<std::uint64_t>(std::numeric_limits<T>::max(), INT64_MAX));
         constexpr auto minimum = static_cast<std::int64_t>(std::numeric_limits<T>::min());
         return static_cast<T>(jsonIntegerValue(value, where, minimum, maximum));
     } else if constexpr (std::is_floating_point_v<T>) {
-        if (!value.is_number()) throw Error("{} is {}, not a number", where, printableExcerpt(value.dump()));
+        if (!value.is_number()) throw Error("{} is {}, not a number", where, excerpt(value.dump()));
         const double number = value.get<double>();
         if (!(std::abs(number) <= static_cast<double>(std::numeric_limits<T>::max())))
             throw Error("{} is {}, out of range", where, number);
@@ -43,7 +43,7 @@ template <typename T> T valueAs(const json& value, const std::string& where) {
         try {
             return value.get<T>();
         } catch (const json::exception&) {
-            throw Error("{} is {}, not the expected type", where, printableExcerpt(value.dump()));
+            throw Error("{} is {}, not the expected type", where, excerpt(value.dump()));
         }
     }
 }
@@ -338,7 +338,7 @@ using nlohmann::json;
 // `object[key]` with the path in the message when it is missing or of the wrong type.
 template <typename T>
 T field(const json& object, const char* key, const std::string& where) {
-    if (!object.is_object()) throw Error("{}: is {}, not an object", where, printableExcerpt(object.dump()));
+    if (!object.is_object()) throw Error("{}: is {}, not an object", where, excerpt(object.dump()));
     const auto it = object.find(key);
     if (it == object.end()) throw Error("{}: no \"{}\"", where, key);
     return valueAs<T>(*it, fmt::format("{}: \"{}\"", where, key));
@@ -358,7 +358,7 @@ std::vector<T> uniqueList(const json& object, const char* key, const std::string
     for (std::size_t i = 0; i < list.size(); ++i) {
         T value = read(list[i], fmt::format("{}.{}[{}]", where, key, i));
         if (std::find(values.begin(), values.end(), value) != values.end())
-            throw Error("{}.{}[{}]: {} is there twice", where, key, i, printableExcerpt(list[i].dump()));
+            throw Error("{}.{}[{}]: {} is there twice", where, key, i, excerpt(list[i].dump()));
         values.push_back(std::move(value));
     }
     return values;
@@ -387,7 +387,7 @@ void readShards(const json& list, BenchResults& results) {
         record.shard = parseShard(field<std::string>(entry, "shard", where), where + ".shard");
         record.split = jsonString(entry, "split", where, 64);
         if (record.split != "hash" && record.split != "durations")
-            throw Error("{}: \"split\" '{}' is not hash or durations", where, printableExcerpt(record.split));
+            throw Error("{}: \"split\" '{}' is not hash or durations", where, excerpt(record.split));
         for (const json& g : jsonArray(entry, "groups", where, groups.size())) {
             const std::string at = fmt::format("{}.groups[{}]", where, record.groups.size());
             record.groups.push_back(groupNamed(groups, field<std::string>(g, "group", at), at));
@@ -524,7 +524,7 @@ BenchResults resultsFromJson(const json& document) {
         const auto scene = std::find_if(config.scenes.begin(), config.scenes.end(),
                                         [&](const BenchScene& s) { return s.name == image.scene; });
         if (scene == config.scenes.end())
-            throw Error("{}: scene '{}' is not in config.scenes", where, printableExcerpt(image.scene));
+            throw Error("{}: scene '{}' is not in config.scenes", where, excerpt(image.scene));
         image.size = {static_cast<int>(jsonInteger(entry, "width", where, 1, 8192)),
                       static_cast<int>(jsonInteger(entry, "height", where, 1, 8192))};
         const std::vector<Size>& sizes = sizesOf(*scene, config);
@@ -565,7 +565,7 @@ BenchResults resultsFromText(std::string_view text, const std::string& what) {
     try {
         return resultsFromJson(document);
     } catch (const nlohmann::json::exception& e) {
-        throw Error("{}: not a bench.json: {}", what, printableExcerpt(e.what(), 160));
+        throw Error("{}: not a bench.json: {}", what, excerpt(e.what(), 160));
     } catch (const Error& e) {
         throw Error("{}: not a bench.json: {}", what, e.what());
     }

@@ -9,7 +9,6 @@
 
 #include "core/error.h"
 #include "core/files.h"
-#include "core/text.h"
 
 namespace shadelab {
 namespace fs = std::filesystem;
@@ -59,7 +58,7 @@ EntryKind kindOf(int parent, const std::string& name) {
 
 void requireInside(std::string_view relative, const std::string& what) {
     if (const std::string problem = insideProblem(relative); !problem.empty())
-        throw Error("{}: '{}' {}", what, printable(relative), problem);
+        throw Error("{}: '{}' {}", what, relative, problem);
 }
 
 // The descriptor of the folder holding RELATIVE's last part, every part before it opened with
@@ -91,7 +90,7 @@ Walk walkTo(const fs::path& folder, std::string_view relative, const std::string
         if (next.fd < 0) {
             walk.stop = kindOf(walk.parent.fd, part);
             if (walk.stop == EntryKind::Folder) // there, but not to be opened
-                throw Error("{}: cannot open {}: {}", what, printable(done), std::strerror(errno));
+                throw Error("{}: cannot open {}: {}", what, done, std::strerror(errno));
             walk.stoppedAt = done;
             return walk;
         }
@@ -102,7 +101,7 @@ Walk walkTo(const fs::path& folder, std::string_view relative, const std::string
 }
 
 std::string linkRefusal(const fs::path& folder, const std::string& at) {
-    return fmt::format("{} is a symbolic link: shadelab follows no link inside {}", printable(at), printable(folder.string()));
+    return fmt::format("{} is a symbolic link: shadelab follows no link inside {}", at, folder.string());
 }
 
 } // namespace
@@ -130,7 +129,7 @@ std::optional<std::vector<std::uint8_t>> readFileInsideIfThere(const fs::path& f
     Walk walk = walkTo(folder, relative, what);
     if (walk.stop == EntryKind::Link) throw Error("{}: {}", what, linkRefusal(folder, walk.stoppedAt));
     if (walk.stop == EntryKind::Missing) return std::nullopt;
-    if (walk.stop != EntryKind::Folder) throw Error("{}: {} is not a folder", what, printable(walk.stoppedAt));
+    if (walk.stop != EntryKind::Folder) throw Error("{}: {} is not a folder", what, walk.stoppedAt);
     // The type first: opening a device or a FIFO has effects of its own.
     struct stat status {};
     if (::fstatat(walk.parent.fd, walk.last.c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) {
@@ -171,14 +170,14 @@ void makeFolderInside(const fs::path& folder, std::string_view relative, const s
             }
             const EntryKind kind = kindOf(parent.fd, part);
             if (attempt > 2 || (kind != EntryKind::Missing && kind != EntryKind::Link))
-                throw Error("{}: cannot make the folder {}: {}", what, printable(done),
+                throw Error("{}: cannot make the folder {}: {}", what, done,
                             kind == EntryKind::RegularFile || kind == EntryKind::Other ? "a file is in its place"
                                                                                        : std::strerror(errno));
             // A link where a folder goes is the folder's to replace: it is never written through.
             if (kind == EntryKind::Link && ::unlinkat(parent.fd, part.c_str(), 0) != 0 && errno != ENOENT)
-                throw Error("{}: cannot remove the link {}: {}", what, printable(done), std::strerror(errno));
+                throw Error("{}: cannot remove the link {}: {}", what, done, std::strerror(errno));
             if (::mkdirat(parent.fd, part.c_str(), 0777) != 0 && errno != EEXIST)
-                throw Error("{}: cannot make the folder {}: {}", what, printable(done), std::strerror(errno));
+                throw Error("{}: cannot make the folder {}: {}", what, done, std::strerror(errno));
         }
     }
 }

@@ -51,7 +51,7 @@ json parseStrangerJson(std::string_view text, std::size_t maxDepth, const std::s
     try {
         return json::parse(text.begin(), text.end());
     } catch (const json::parse_error& e) {
-        throw Error("{}: not JSON ({})", what, printableExcerpt(e.what(), 160));
+        throw Error("{}: not JSON ({})", what, excerpt(e.what(), 160));
     }
 }
 

@@ -43,11 +43,14 @@ inline std::string printable(std::string_view text) {
     return out;
 }
 
-// printable(text), cut to its first `limit` bytes with the length said ("aaaa... (100000 bytes)"):
-// a stranger's value in a message of one line that a person reads.
-inline std::string printableExcerpt(std::string_view text, std::size_t limit = 80) {
-    if (text.size() <= limit) return printable(text);
-    return printable(text.substr(0, limit)) + "... (" + std::to_string(text.size()) + " bytes)";
+// `text` cut to its first `limit` bytes with the length said ("aaaa... (100000 bytes)"), a NUL
+// byte shown as U+2400 (an exception's what() would end at it): a stranger's value in a message
+// that a person reads. The CLI prints every message printable(), which escapes the rest.
+inline std::string excerpt(std::string_view text, std::size_t limit = 80) {
+    std::string out;
+    for (char c : text.substr(0, limit)) out += c == '\0' ? std::string("\u2400") : std::string(1, c);
+    if (text.size() > limit) out += "... (" + std::to_string(text.size()) + " bytes)";
+    return out;
 }
 
 } // namespace shadelab

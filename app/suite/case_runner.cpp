@@ -192,6 +192,9 @@ CaseOutcome CaseRunner::run(const CaseRequest& request) {
                 const auto bytes = readFileInsideIfThere(request.goldenFolder, request.golden, kMaxGoldenBytes, golden.string());
                 if (!bytes) throw Error("no golden {}: write it with suite run --update-goldens, and review it", golden.string());
                 b = decodeImage(*bytes, golden.string());
+                if (b.width() != a.width() || b.height() != a.height())
+                    throw Error("golden {} is {}x{}, the case draws {}x{}: write it again with suite run --update-goldens, "
+                                "and review it", golden.string(), b.width(), b.height(), a.width(), a.height());
             } else {
                 b = rendererFor(c.against, scene).render(frame);
             }

@@ -18,19 +18,23 @@ constexpr std::uintmax_t kMaxBaselineBytes = 64u << 20;
 constexpr std::uintmax_t kMaxPatternBytes = 4u << 20;
 constexpr std::size_t kMaxBaselineFields = 64; // results.csv has 22
 
-std::string readText(const std::filesystem::path& file, const std::string& option, std::uintmax_t limit) {
-    const auto bytes = readRegularFile(file, limit, option + " " + file.string());
-    return {bytes.begin(), bytes.end()};
+std::vector<std::uint8_t> readBytes(const std::filesystem::path& file, const std::string& option, std::uintmax_t limit) {
+    return readRegularFile(file, limit, option + " " + file.string());
+}
+
+std::string_view textOf(const std::vector<std::uint8_t>& bytes) {
+    return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
 }
 
 PatternList readPatterns(const std::filesystem::path& file, const std::string& option) {
-    std::string text = readText(file, option, kMaxPatternBytes);
-    if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3); // a byte order mark an editor wrote
+    const std::vector<std::uint8_t> bytes = readBytes(file, option, kMaxPatternBytes);
+    std::string_view text = textOf(bytes);
+    if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3); // a byte order mark an editor wrote
     std::vector<PatternLine> lines;
     std::size_t start = 0;
     for (std::size_t number = 1; start < text.size(); ++number) {
         const std::size_t end = std::min(text.find('\n', start), text.size());
-        const std::string_view line = std::string_view(text).substr(start, end - start);
+        const std::string_view line = text.substr(start, end - start);
         start = end + 1;
         // Blanks around a pattern are not part of it (a pattern for a space: [ ]).
         const auto first = line.find_first_not_of(" \t\r");
@@ -68,8 +72,8 @@ Expectations loadExpectations(const std::optional<std::filesystem::path>& baseli
                               const std::optional<std::filesystem::path>& flakes) {
     Expectations e;
     if (baseline) {
-        const std::string text = readText(*baseline, "--baseline", kMaxBaselineBytes);
-        CsvReader reader(text, kMaxBaselineFields, baseline->string());
+        const std::vector<std::uint8_t> bytes = readBytes(*baseline, "--baseline", kMaxBaselineBytes);
+        CsvReader reader(textOf(bytes), kMaxBaselineFields, baseline->string());
         const std::vector<std::string> failing{"fail", "crash", "timeout"};
         for (bool first = true; reader.next(); first = false) {
             const std::vector<std::string>& r = reader.fields();
@@ -77,7 +81,7 @@ Expectations loadExpectations(const std::optional<std::filesystem::path>& baseli
             if (first && r[0] == "case") continue; // a results.csv or failures.csv header
             if (r.size() < 2) throw Error("{}: expected 'case,status'", reader.where());
             if (const std::string refusal = notOneOf(r[1], failing); !refusal.empty())
-                throw Error("{}: {}: a baseline lists what is known to fail: {}", reader.where(), printableExcerpt(r[0]),
+                throw Error("{}: {}: a baseline lists what is known to fail: {}", reader.where(), excerpt(r[0]),
                             refusal);
             e.baseline[r[0]] = r[1];
         }

@@ -37,7 +37,7 @@ void checkAttachment(const fs::path& dir, const ResultRow& row, const std::strin
                      std::vector<std::string>& attached) {
     if (file != expected)
         throw Error("{}: case {} names '{}' where its run writes {}", (dir / "results.csv").string(), row.name,
-                    printableExcerpt(file), expected);
+                    excerpt(file), expected);
     const std::string what = fmt::format("{}: case {}", (dir / file).string(), row.name);
     switch (entryInside(dir, file, what)) {
     case EntryKind::RegularFile: attached.push_back(file); return;
@@ -67,7 +67,7 @@ ShardRun readShard(const fs::path& dir) {
     for (const ResultRow& row : run.results.rows) {
         if (!mine.contains(row.name))
             throw Error("{}: results.csv holds {}, which is not one of its shard's cases", dir.string(),
-                        printableExcerpt(row.name));
+                        excerpt(row.name));
         if (!seen.insert(row.name).second) throw Error("{}: results.csv holds {} twice", dir.string(), row.name);
         run.summedSeconds += row.seconds;
         if (!row.heatmap.empty()) checkAttachment(dir, row, row.heatmap, "heatmaps/" + row.name + ".png", run.attached);
@@ -102,7 +102,7 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
     for (const ShardRun& run : runs) {
         if (run.run.hash != first.run.hash)
             throw Error("{}: ran another suite than {} (case list hash {}, not {})", run.dir.string(), first.dir.string(),
-                        printableExcerpt(run.run.hash), printableExcerpt(first.run.hash));
+                        excerpt(run.run.hash), excerpt(first.run.hash));
         if (run.run.cases != first.run.cases)
             throw Error("{}: its suite has {} cases, {}'s {}", run.dir.string(), run.run.cases, first.dir.string(), first.run.cases);
         if (run.run.shard.count != count || run.run.split != first.run.split)
@@ -142,10 +142,10 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
 
     // The merged run, in the suite's order; each row keeps its own provenance.
     std::vector<ResultRow> rows;
-    std::vector<Provenance> rowProvenance;
+    std::vector<const Provenance*> rowProvenance;
     for (const auto& [index, where] : byIndex) {
         rows.push_back(where.first->results.rows[where.second]);
-        rowProvenance.push_back(where.first->results.provenance[where.second]);
+        rowProvenance.push_back(where.first->results.provenance[where.second].get());
     }
     const ResultsText text = resultsText(rows, rowProvenance);
     double longest = 0.0, total = 0.0;

@@ -42,13 +42,13 @@ PatternList::PatternList(std::vector<PatternLine> lines, const std::string& file
     for (const PatternLine& line : lines_) {
         const RE2 alone(line.text, options(kPatternMemory));
         if (!alone.ok())
-            throw Error("{}:{}: '{}' is not a regular expression: {}", file, line.line, printableExcerpt(line.text), printableExcerpt(alone.error(), 160));
+            throw Error("{}:{}: '{}' is not a regular expression: {}", file, line.line, excerpt(line.text), excerpt(alone.error(), 160));
         any += (any.empty() ? "(?:" : "|(?:") + closed(line.text) + ")";
     }
     auto matcher = std::make_shared<const RE2>(any, options(kMatcherMemory));
     if (!matcher->ok())
         throw Error("{}: its {} patterns together are more than the matcher's {} MiB: {}", what, lines_.size(),
-                    kMatcherMemory >> 20, printableExcerpt(matcher->error(), 160));
+                    kMatcherMemory >> 20, excerpt(matcher->error(), 160));
     any_ = std::move(matcher);
 }
 

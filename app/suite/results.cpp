@@ -30,7 +30,7 @@ double numberFrom(const std::string& text, const std::string& where) {
     double value = 0.0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (ec != std::errc() || end != text.data() + text.size())
-        throw Error("{}: '{}' is not a number", where, printableExcerpt(text));
+        throw Error("{}: '{}' is not a number", where, excerpt(text));
     return value;
 }
 
@@ -39,7 +39,7 @@ std::size_t countFrom(const std::string& text, const std::string& where, const c
     std::size_t value = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (ec != std::errc() || end != text.data() + text.size() || value > maximum)
-        throw Error("{}: {} '{}' is not a whole number from 0 to {}", where, column, printableExcerpt(text), maximum);
+        throw Error("{}: {} '{}' is not a whole number from 0 to {}", where, column, excerpt(text), maximum);
     return value;
 }
 
@@ -66,10 +66,10 @@ std::string resultLine(const ResultRow& row, const Provenance& p) {
     return csvLine(f);
 }
 
-ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<Provenance>& provenance) {
+ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<const Provenance*>& provenance) {
     ResultsText text{resultsHeader(), resultsHeader()};
     for (std::size_t i = 0; i < rows.size(); ++i) {
-        const std::string line = resultLine(rows[i], provenance[i]);
+        const std::string line = resultLine(rows[i], *provenance[i]);
         text.results += line;
         if (failsTheRun(rows[i].status)) text.failures += line;
     }
@@ -78,7 +78,9 @@ ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<Pr
 
 namespace {
 
-std::string textOf(const std::vector<std::uint8_t>& bytes) { return {bytes.begin(), bytes.end()}; }
+std::string_view textOf(const std::vector<std::uint8_t>& bytes) {
+    return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
 
 } // namespace
 
@@ -106,7 +108,7 @@ ResultsFile parseResults(std::string_view text, const std::string& what) {
         row.name = r[0];
         row.status = r[1];
         if (std::find(std::begin(kStatuses), std::end(kStatuses), row.status) == std::end(kStatuses))
-            throw Error("{}: '{}' is not a status", where, printableExcerpt(row.status));
+            throw Error("{}: '{}' is not a status", where, excerpt(row.status));
         row.expected = r[2];
         if (!r[3].empty()) {
             CompareResult c;
@@ -126,8 +128,13 @@ ResultsFile parseResults(std::string_view text, const std::string& what) {
         if (!(row.seconds >= 0.0 && row.seconds < 1e9)) throw Error("{}: duration_s {} is not a duration", where, r[13]);
         row.detail = r[14];
         row.heatmap = r[15];
-        results.provenance.push_back(
-            {.version = r[16], .commit = r[17], .date = r[18], .commandLine = r[19], .machine = r[20], .drivers = {}});
+        const Provenance p{.version = r[16], .commit = r[17], .date = r[18], .commandLine = r[19], .machine = r[20], .drivers = {}};
+        const std::shared_ptr<const Provenance>* last = results.provenance.empty() ? nullptr : &results.provenance.back();
+        if (last && (*last)->version == p.version && (*last)->commit == p.commit && (*last)->date == p.date &&
+            (*last)->commandLine == p.commandLine && (*last)->machine == p.machine)
+            results.provenance.push_back(*last);
+        else
+            results.provenance.push_back(std::make_shared<const Provenance>(p));
         row.driver = r[21];
         results.rows.push_back(std::move(row));
         results.completeBytes = reader.completeBytes();

@@ -11,6 +11,7 @@
 //   run.json       the suite's file, name and case-list hash: what --resume checks
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,14 +42,15 @@ std::string resultLine(const ResultRow& row, const Provenance& provenance);
 struct ResultsText {
     std::string results, failures;
 };
-ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<Provenance>& provenance);
+ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<const Provenance*>& provenance);
 
 // The rows of a results.csv (or failures.csv), in file order; a last line cut short (a write
 // the machine did not finish) is left out, and `completeBytes` says where the complete lines end.
 // Throws Error naming `file` if it is not a results file.
 struct ResultsFile {
     std::vector<ResultRow> rows;
-    std::vector<Provenance> provenance; // each row's
+    // Each row's; rows of one run share one (a file of a million rows holds a few machines).
+    std::vector<std::shared_ptr<const Provenance>> provenance;
     std::size_t completeBytes = 0;
 };
 ResultsFile readResults(const std::filesystem::path& file);

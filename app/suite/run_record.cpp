@@ -44,7 +44,7 @@ RunRecord readRunRecord(const fs::path& folder) {
     r.shard = parseShard(jsonString(j, "shard", what, 64), what + ": \"shard\"");
     r.split = jsonString(j, "split", what, 64);
     if (r.split != "hash" && r.split != "durations")
-        throw Error("{}: \"split\" '{}' is not hash or durations", what, printableExcerpt(r.split));
+        throw Error("{}: \"split\" '{}' is not hash or durations", what, excerpt(r.split));
     const json& indices = jsonArray(j, "indices", what, r.cases);
     const json& names = jsonArray(j, "names", what, r.cases);
     if (indices.size() != names.size())
@@ -59,7 +59,7 @@ RunRecord readRunRecord(const fs::path& folder) {
         r.indices.push_back(index);
         std::string name = jsonStringValue(names[i], fmt::format("{}: names[{}]", what, i), 4096);
         if (const std::string problem = caseNameProblem(name); !problem.empty())
-            throw Error("{}: names[{}]: '{}' is not a case name: {}", what, i, printableExcerpt(name), problem);
+            throw Error("{}: names[{}]: '{}' is not a case name: {}", what, i, excerpt(name), problem);
         r.names.push_back(std::move(name));
     }
     return r;

@@ -271,7 +271,7 @@ std::vector<std::string> globFiles(const Reader& r, const std::string& pattern, 
     ::globfree(&found);
     if (status == GLOB_NOSPACE) throw std::bad_alloc();
     if (files.empty())
-        r.fail(where, fmt::format("'{}' matches no file{}", printableExcerpt(pattern),
+        r.fail(where, fmt::format("'{}' matches no file{}", excerpt(pattern),
                                   gUnreadable.empty() ? "" : fmt::format(" (a folder could not be read: {})", gUnreadable)));
     std::sort(files.begin(), files.end());
     for (const std::string& file : files) requireRegularFile(file, r.file().string() + ": " + where + ": " + file);
@@ -293,7 +293,7 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
     std::string goldens = document.contains("goldens") ? r.string(document["goldens"], "goldens") : "goldens";
     while (goldens.size() > 1 && goldens.back() == '/') goldens.pop_back();
     if (const std::string problem = insideProblem(goldens); !problem.empty())
-        r.fail("goldens", fmt::format("'{}' {}: the goldens are a folder inside the suite's folder", printableExcerpt(goldens), problem));
+        r.fail("goldens", fmt::format("'{}' {}: the goldens are a folder inside the suite's folder", excerpt(goldens), problem));
     suite.goldens = (r.folder() / goldens).lexically_normal();
 
     std::map<std::string, CameraSpec> cameras;
@@ -409,7 +409,7 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
                         c.thresholds = m.settings.thresholds;
                         c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backend, width, height, cameraName);
                         if (const std::string problem = caseNameProblem(c.name); !problem.empty())
-                            r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}", printableExcerpt(c.name), problem));
+                            r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}", excerpt(c.name), problem));
                         suite.cases.push_back(std::move(c));
                     }
     }

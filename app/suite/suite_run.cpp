@@ -160,7 +160,8 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     // What an earlier run of this folder recorded (--resume), in the suite's order.
     std::map<std::string, std::size_t> indexOf;
     for (std::size_t i = 0; i < suite.cases.size(); ++i) indexOf[suite.cases[i].name] = i;
-    std::vector<std::optional<std::pair<ResultRow, Provenance>>> recorded(suite.cases.size());
+    // Each case's row and the provenance it was recorded with (this run's, or an earlier part's).
+    std::vector<std::optional<std::pair<ResultRow, std::shared_ptr<const Provenance>>>> recorded(suite.cases.size());
     std::size_t keptBytes = 0;
     // A link counts as there (fs::exists would follow it, and a dangling one would be written through).
     const bool there = fs::exists(fs::symlink_status(resultsPath, ec));
@@ -173,7 +174,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         const RunRecord run = readRunRecord(dir);
         if (run.hash != suite.hash)
             throw Error("--resume: {} ran another suite (case list hash {}, this one's {})", dir.string(),
-                        printableExcerpt(run.hash), suite.hash);
+                        excerpt(run.hash), suite.hash);
         if (run.shard != shard || run.split != split)
             throw Error("--resume: {} ran shard {} (split by {}), not shard {} (split by {})", dir.string(), run.shard.text(),
                         run.split, shard.text(), split);
@@ -185,7 +186,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
             const auto it = indexOf.find(earlier.rows[i].name);
             if (it == indexOf.end() || !selected[it->second])
                 throw Error("--resume: {}: case {} is not in the suite{}", (dir / "results.csv").string(),
-                            printableExcerpt(earlier.rows[i].name), shard.count > 1 ? " shard " + shard.text() : "");
+                            excerpt(earlier.rows[i].name), shard.count > 1 ? " shard " + shard.text() : "");
             if (!recorded[it->second]) recorded[it->second] = std::pair{earlier.rows[i], earlier.provenance[i]};
         }
     }
@@ -204,13 +205,14 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     for (const std::size_t i : selection) run.names.push_back(suite.cases[i].name);
     writeFileInside(dir, "run.json", toJson(run).dump(2) + "\n");
 
-    Provenance provenance = startProvenance();
+    Provenance provenance = startProvenance(); // the report's: the drivers are added as cases report them
+    const auto rowProvenance = std::make_shared<const Provenance>(provenance); // the rows' (no drivers)
     AppendFile results(dir, "results.csv", resuming, keptBytes);
     if (!resuming) results.append(resultsHeader());
     AppendFile failures(dir, "failures.csv", false, 0); // rewritten: the kept rows' failures, then new ones
     failures.append(resultsHeader());
     for (const auto& entry : recorded)
-        if (entry && failsTheRun(entry->first.status)) failures.append(resultLine(entry->first, entry->second));
+        if (entry && failsTheRun(entry->first.status)) failures.append(resultLine(entry->first, *entry->second));
 
     const auto record = [&](std::size_t index, ResultRow row) {
         const std::string line = resultLine(row, provenance);
@@ -221,7 +223,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
             failures.append(line);
             err << fmt::format("suite: {} {}{}\n", row.status, row.name, row.detail.empty() ? "" : ": " + row.detail);
         }
-        recorded[index] = std::pair{std::move(row), provenance};
+        recorded[index] = std::pair{std::move(row), rowProvenance};
     };
 
     std::vector<CaseRequest> requests;
@@ -298,9 +300,11 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     }
 
     std::vector<ResultRow> rows;
-    std::vector<Provenance> rowProvenance;
-    for (const auto& entry : recorded)
-        if (entry) rows.push_back(entry->first), rowProvenance.push_back(entry->second);
+    std::vector<const Provenance*> rowsProvenance;
+    std::vector<std::shared_ptr<const Provenance>> keep; // what rowsProvenance points at
+    for (auto& entry : recorded)
+        if (entry) rows.push_back(std::move(entry->first)), keep.push_back(std::move(entry->second)), rowsProvenance.push_back(keep.back().get());
+    recorded = {}; // (its memory back before the final files are built)
     RunReport report{.suiteName = suite.name,
                      .suiteFile = suite.file.string(),
                      .suiteHash = suite.hash,
@@ -318,7 +322,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     if (!stopped) {
         // The whole run in the suite's order (it was appended in the order cases ended); a
         // stopped run keeps its appended lines for --resume.
-        const ResultsText text = resultsText(rows, rowProvenance);
+        const ResultsText text = resultsText(rows, rowsProvenance);
         files.stageInside(dir, "results.csv", text.results);
         files.stageInside(dir, "failures.csv", text.failures);
     }

@@ -89,7 +89,7 @@ void readInput(Reader reader, std::string_view bytes) {
         // machine's disk: seconds per input, and a verdict that depends on the machine. glob(3)
         // without GLOB_STAR reads "**" as "*", so it is the same walk. Such a file is refused
         // by nothing but its cost, which is the disk's, not shadelab's.
-        if (bytes.find("/*") != std::string_view::npos || bytes.find("**") != std::string_view::npos) return;
+        if (!std::getenv("FUZZ_NOFILTER") && bytes.find("/*") != std::string_view::npos || bytes.find("**") != std::string_view::npos) return;
         const char* name = reader == Reader::SuiteToml ? "x.toml" : "x.json";
         (void)suite::loadSuite(writeFile(freshFolder() / name, bytes));
         return;
@@ -114,7 +114,9 @@ void readInput(Reader reader, std::string_view bytes) {
         writeFile(folder / "report.json", bytes);
         try {
             (void)suite::readRunRecord(folder);
-        } catch (const Error&) {
+            if (std::getenv("FUZZ_VERBOSE")) std::fprintf(stderr, "run OK\n");
+        } catch (const Error& e) {
+            if (std::getenv("FUZZ_VERBOSE")) std::fprintf(stderr, "run ERR %s\n", e.what());
         }
         (void)suite::readReportRecord(folder);
         return;
@@ -132,7 +134,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string_view bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
     try {
         readInput(reader, bytes);
-    } catch (const Error&) {
+        if (std::getenv("FUZZ_VERBOSE")) std::fprintf(stderr, "OK %d\n", int(reader));
+    } catch (const Error& e) {
+        if (std::getenv("FUZZ_VERBOSE")) std::fprintf(stderr, "ERR %d %s\n", int(reader), e.what());
     }
     return 0;
 }

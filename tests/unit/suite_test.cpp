@@ -314,10 +314,10 @@ TEST_F(SuiteFile, ResultsReadBackAsWrittenAndALineCutShortIsNoResult) {
     const ResultsFile whole = readResults(write("results.csv", text));
     ASSERT_EQ(whole.rows.size(), 2u);
     EXPECT_EQ(whole.completeBytes, text.size());
-    EXPECT_EQ(resultLine(whole.rows[0], whole.provenance[0]), resultLine(failed, p)); // read back, written again: the same
-    EXPECT_EQ(resultLine(whole.rows[1], whole.provenance[1]), resultLine(skipped, p));
+    EXPECT_EQ(resultLine(whole.rows[0], *whole.provenance[0]), resultLine(failed, p)); // read back, written again: the same
+    EXPECT_EQ(resultLine(whole.rows[1], *whole.provenance[1]), resultLine(skipped, p));
     EXPECT_EQ(whole.rows[0].detail, failed.detail);
-    EXPECT_EQ(whole.provenance[0].machine, "CPU, with a comma");
+    EXPECT_EQ(whole.provenance[0]->machine, "CPU, with a comma");
     EXPECT_NEAR(whole.rows[0].comparison->failingPercent(), c.failingPercent(), 1e-12);
     // A write cut short: the second row without its end.
     const std::string cut = text.substr(0, text.size() - 5);
