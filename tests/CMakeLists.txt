@@ -33,6 +33,7 @@ add_executable(shadelab_unit_tests
     unit/image_io_test.cpp
     unit/dynamic_library_test.cpp
     unit/atomic_write_test.cpp
+    unit/inside_test.cpp
     unit/image_compare_test.cpp
     unit/chart_test.cpp
     unit/bench_accuracy_test.cpp

@@ -266,6 +266,31 @@ TEST(SuiteExpectations, TheBaselineSkipsAndFlakesDecideTheStatusAsDeqpRunnerDoes
     for (const char* status : {"pass", "warn", "skip", "expected-fail", "flake"}) EXPECT_FALSE(failsTheRun(status)) << status;
 }
 
+TEST(SuitePatterns, RE2MatchesInLinearTimeWhatABacktrackingEngineCannot) {
+    // Each of these hangs or overflows the stack of std::regex on a 30-letter name.
+    const std::string deep = std::string(20000, '(') + "zq" + std::string(20000, ')');
+    const PatternList patterns({{"(.|.)*Z", 1}, {"(a*)*b", 2}, {deep, 3}, {std::string(100000, 'q'), 4}, {"^sphere/(?i)PHONG/", 5}},
+                               "p.txt", "--skips p.txt");
+    const std::string name(30000, 'a');
+    EXPECT_FALSE(patterns.matches(name));
+    EXPECT_TRUE(patterns.matches(name + "b"));
+    EXPECT_TRUE(patterns.matches("xxZ"));
+    EXPECT_TRUE(patterns.matches("..zq.."));
+    EXPECT_TRUE(patterns.matches("sphere/phong/egl/96x72/default")); // a flag stays in its own pattern
+    EXPECT_FALSE(PatternList({{"(?i)X", 1}, {"Y", 2}}, "p.txt", "p").matches("y")); // ... and does not reach the next
+    // \Q without \E quotes to the end of its own pattern, not into the next one.
+    const PatternList quoted({{"\\Qa+b", 1}, {"^c", 2}}, "q.txt", "q");
+    EXPECT_TRUE(quoted.matches("xa+by"));
+    EXPECT_TRUE(quoted.matches("cat"));
+    EXPECT_FALSE(quoted.matches("aab"));
+    try {
+        PatternList({{"ok", 1}, {std::string("a\0(", 3), 2}}, "n.txt", "n");
+        ADD_FAILURE() << "a broken pattern was taken";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("n.txt:2: 'a\u2400(' is not a regular expression"), std::string::npos) << e.what();
+    }
+}
+
 TEST_F(SuiteFile, ExpectationFilesAreReadAndTheirMistakesNamedByLine) {
     const Expectations e = loadExpectations(write("baseline.csv", resultsHeader() + "a/b,fail\n# a comment\nc/d,timeout,more,fields\n"),
                                             write("skips.txt", "# comment\n\n/flat/\n"), write("flakes.txt", "^torus"));
