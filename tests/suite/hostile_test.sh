@@ -8,10 +8,12 @@
 # and shell words. Every refusal is one line with exit 2 and nothing written; nothing outside
 # this test's own folder changes (checksums before and after); the peak memory of the largest
 # inputs is held to a bound; every command runs under a watchdog (a hang fails).
-# Usage: hostile_test.sh SHADELAB PEAK_RSS
+# Usage: hostile_test.sh SHADELAB PEAK_RSS [--report]
+# --report prints the measured cases' peaks and times as a Markdown table (docs/hostile.md).
 set -u
 shadelab=$1
 peak_rss=$2
+report=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -41,11 +43,12 @@ untouched() {
 # absent NAME PATH: a refusal wrote nothing there.
 absent() { [ ! -e "$2" ] && pass || fail "$1: $2 was written though the command refused"; }
 
-# measure NAME BOUND_MIB ARGS...: shadelab ARGS under the watchdog and the meter; like sl, with
-# the meter's line taken off stderr, and a FAIL when the peak passes BOUND_MIB.
+# measure NAME INPUT_BYTES BOUND_MIB ARGS...: shadelab ARGS under the watchdog and the meter; like
+# sl, with the meter's line taken off stderr, and a FAIL when the peak passes BOUND_MIB.
+measured=""
 measure() {
-    local name=$1 bound=$2
-    shift 2
+    local name=$1 input=$2 bound=$3
+    shift 3
     timeout -k 5 60 "$peak_rss" "$shadelab" "$@" >"$work/$name.out" 2>"$work/$name.raw"
     rc=$?
     if [ "$rc" -eq 124 ] || [ "$rc" -eq 137 ]; then fail "$name: shadelab $*: hung (killed after 60 s)"; fi
@@ -54,6 +57,10 @@ measure() {
     kib=$(sed -n 's/^peak_rss_kib=\([0-9]*\) .*/\1/p' "$work/$name.raw")
     if [ -z "$kib" ]; then fail "$name: no measurement"; return; fi
     if [ "$kib" -le $((bound * 1024)) ]; then pass; else fail "$name: peak $((kib / 1024)) MiB, over the bound of $bound MiB"; fi
+    local ms
+    ms=$(sed -n 's/^peak_rss_kib=[0-9]* wall_ms=\([0-9]*\)$/\1/p' "$work/$name.raw")
+    measured+=$(printf '| %s | %s | %s | %d MiB | %d MiB | %s s |' "$name" "$([ "$rc" -eq 2 ] && echo refused || echo "exit $rc")" \
+        "$input" $((kib / 1024)) "$bound" "$(awk -v m="$ms" 'BEGIN {printf "%.2f", m / 1000}')")$'\n'
 }
 
 # --- 1. suite merge: shards whose files lead outside -----------------------------------------------
@@ -192,15 +199,45 @@ before=$(snapshot)
 sl exact-link -- bench --merge "$work/exact-link" "$work/b2" --out "$work/bm2"
 expect_error exact-link "exact is a symbolic link"
 bench_json frames 'j["rows"][0]["frames"] = 1000000000'
-measure frames 300 bench --merge "$work/frames" "$work/b2" --out "$work/bm3"
+measure frames "$(stat -c %s "$work/frames/bench.json")" 300 bench --merge "$work/frames" "$work/b2" --out "$work/bm3"
 expect_error frames "\"frames\" 1000000000 is more than the config's frames times its repeats"
 bench_json exact-many 'j["exact_images"] = j["exact_images"] * 100000'
-measure exact-many 600 bench --merge "$work/exact-many" "$work/b2" --out "$work/bm4"
+measure exact-many "$(stat -c %s "$work/exact-many/bench.json")" 600 bench --merge "$work/exact-many" "$work/b2" --out "$work/bm4"
 expect_error exact-many "exact_images[1]: the sphere at 32x24 is there twice"
 python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); j["rows"] = j["rows"] * 4000; json.dump(j, open(sys.argv[2], "w"))' \
     "$work/bm0/bench.json" "$work/repeated.json"
-measure repeated 600 bench --from "$work/repeated.json" --out "$work/bm5"
+measure repeated "$(stat -c %s "$work/repeated.json")" 600 bench --from "$work/repeated.json" --out "$work/bm5"
 expect_error repeated "rows[2]:" "is there twice"
+# A large matrix of real rows (23,040 distinct cells, each a copy of a measured row): --from reads
+# and draws it in time and memory linear in the file.
+python3 - "$work/bm0/bench.json" "$work/large.json" <<'EOF'
+import copy, json, sys
+j = json.load(open(sys.argv[1]))
+template = j["rows"][0]
+ladder = list(range(8, 24))
+sizes = [f"{32 + 8 * i}x{24 + 6 * i}" for i in range(40)]
+c = j["config"]
+c.update(sizes=sizes, modes=["flat", "gouraud", "phong"], backends=["egl", "osmesa", "cpu"], precisions=["highp", "mediump"],
+         budgets=[])
+c["scenes"] = [{"name": n, "tessellations": ladder, "sizes": sizes, "light_counts": [1]} for n in ("sphere", "torus")]
+rows = []
+for scene in ("sphere", "torus"):
+    for t in ladder:
+        for size in sizes:
+            w, h = map(int, size.split("x"))
+            for backend in ("egl", "osmesa", "cpu"):
+                for precision in ("highp", "mediump"):
+                    for mode in ("flat", "gouraud", "phong"):
+                        r = copy.deepcopy(template)
+                        r.update(scene=scene, tessellation=t, width=w, height=h, backend=backend, precision=precision, mode=mode)
+                        rows.append(r)
+j["rows"], j["exact_images"] = rows, []
+j.pop("shards", None)
+json.dump(j, open(sys.argv[2], "w"))
+EOF
+large=$(stat -c %s "$work/large.json")
+measure large "$large" $((256 + 8 * large / 1048576)) bench --from "$work/large.json" --out "$work/bm7" --chart-format svg
+expect_rc large 0
 mkdir -p "$work/bench-out/exact"
 ln -s "$outside/target" "$work/bench-out/bench.json"
 ln -s "$outside" "$work/bench-out/renders"
@@ -241,15 +278,15 @@ expect_error long-name "a part is 300 bytes, more than 200"
 # --- 5. sizes and counts: memory and time linear in the file --------------------------------------
 printf '.\n' >"$work/everything.txt" # skip every case: these measure reading, not drawing
 head -c $((64 << 20)) /dev/zero | tr '\0' '\n' >"$work/blank.csv"
-measure blank-baseline $((256 + 2 * 64)) suite run "$work/strict.toml" --out "$work/c1" --baseline "$work/blank.csv" \
+measure blank-baseline $((64 << 20)) $((256 + 2 * 64)) suite run "$work/strict.toml" --out "$work/c1" --baseline "$work/blank.csv" \
     --skips "$work/everything.txt"
 expect_rc blank-baseline 0
 head -c $((16 << 20)) /dev/zero | tr '\0' ',' >"$work/commas.csv"
-measure commas $((256 + 2 * 16)) suite run "$work/strict.toml" --out "$work/c2" --baseline "$work/commas.csv"
+measure commas $((16 << 20)) $((256 + 2 * 16)) suite run "$work/strict.toml" --out "$work/c2" --baseline "$work/commas.csv"
 expect_error commas "commas.csv:1: more than 64 fields in a record"
 shard blank-results
 head -c $((128 << 20)) /dev/zero | tr '\0' '\n' >>"$work/blank-results/results.csv"
-measure blank-results $((256 + 2 * 128)) suite run "$work/strict.toml" --out "$work/blank-results" --resume --shard \
+measure blank-results $((128 << 20)) $((256 + 2 * 128)) suite run "$work/strict.toml" --out "$work/blank-results" --resume --shard \
     "$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["shard"])' "$work/$bad/run.json")"
 expect_error blank-results "fields, not 22"
 rm -f "$work/blank.csv" "$work/commas.csv" "$work/blank-results/results.csv"
@@ -264,7 +301,7 @@ text += "".join(f"[cameras.c{i}]\nview_direction = [1.0, {i / 1000}, 0.5]\n" for
 text += '[[models]]\nprocedural = "sphere:8"\nname = "s"\n'
 open(sys.argv[1], "w").write(text)
 EOF
-measure many 1024 suite run "$work/many.toml" --out "$work/c3" --skips "$work/everything.txt"
+measure many "$(stat -c %s "$work/many.toml")" 1024 suite run "$work/many.toml" --out "$work/c3" --skips "$work/everything.txt"
 expect_rc many 0
 [ "$(wc -l <"$work/c3/results.csv")" -eq 300001 ] && pass || fail "many: $(wc -l <"$work/c3/results.csv") lines in results.csv"
 rm -rf "$work/c3"
@@ -296,5 +333,6 @@ sl goldens -- suite run "$work/goldens.toml" --out "$work/d2" --update-goldens
 expect_error goldens "goldens: '/tmp' is absolute: the goldens are a folder inside the suite's folder"
 
 untouched "every command"
+[ -n "$report" ] && printf '| case | outcome | input bytes | peak RSS | bound | wall |\n| --- | --- | ---: | ---: | ---: | ---: |\n%s' "$measured"
 echo "hostile: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]
