@@ -62,8 +62,8 @@ void requireInside(std::string_view relative, const std::string& what) {
 }
 
 // The descriptor of the folder holding RELATIVE's last part, every part before it opened with
-// O_NOFOLLOW from its parent. A part that is not a folder: `stop` gets its kind and the parts
-// walked so far (for the message), and the result is -1.
+// O_NOFOLLOW from its parent. Where a part is not a folder (or FOLDER does not exist), `stop`
+// is its kind, `stoppedAt` the path walked so far (for the message), and `parent` is closed.
 struct Walk {
     Descriptor parent{-1};
     std::string last;

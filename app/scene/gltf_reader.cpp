@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_read.h"
 #include "core/files.h"
 #include "core/text.h"
 #include "scene/gltf_schema.h"
@@ -73,19 +74,17 @@ std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e) {
 }
 
 // Parses the JSON once, for the schema and the data URIs, refusing nesting deeper than
-// kMaxJsonDepth as it goes (nlohmann's parser keeps its own stack, so depth costs it nothing;
-// tinygltf's conversion recurses) and text that is not JSON, in one line each.
+// kMaxJsonDepth (nlohmann's parser keeps its own stack, but tinygltf's conversion recurses) and
+// text that is not JSON, in one line each. The depth is counted in one pass over the text
+// before it is parsed (core/json_read.h): a parse callback would see every value, and
+// nlohmann's callback parser looks through an object's members each time one ends, which cost
+// the square of a list's length (a million samplers took minutes).
 nlohmann::json parseJson(std::string_view text, const std::string& file) {
-    const auto depthLimit = [&file](int depth, nlohmann::json::parse_event_t event, nlohmann::json&) {
-        if ((event == nlohmann::json::parse_event_t::object_start ||
-             event == nlohmann::json::parse_event_t::array_start) &&
-            depth >= static_cast<int>(kMaxJsonDepth))
-            throw Error("{}: not a valid glTF file: its JSON nests deeper than shadelab's limit of {} levels",
-                        file, kMaxJsonDepth);
-        return true;
-    };
+    if (jsonNestingDepth(text) > kMaxJsonDepth)
+        throw Error("{}: not a valid glTF file: its JSON nests deeper than shadelab's limit of {} levels", file,
+                    kMaxJsonDepth);
     try {
-        return nlohmann::json::parse(text.begin(), text.end(), depthLimit);
+        return nlohmann::json::parse(text.begin(), text.end());
     } catch (const nlohmann::json::parse_error& e) {
         throw Error("{}: not a valid glTF file: it is not JSON: {}", file, jsonSyntaxProblem(e));
     } catch (const nlohmann::json::exception& e) {

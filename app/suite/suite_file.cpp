@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/inside.h"
+#include "core/json_read.h"
 #include "core/text.h"
 #include "core/image.h"
 #include "core/suggest.h"
@@ -28,6 +29,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr std::uintmax_t kMaxSuiteFileBytes = 16u << 20; // a suite is text a person writes
+constexpr std::size_t kMaxSuiteDepth = 256;                // toml++'s TOML_MAX_NESTED_VALUES
 // More cases than any corpus needs (dEQP's GLES suites hold about half as many), and few enough
 // to list in memory: a file whose lists multiply past it is refused before it is expanded.
 constexpr std::uintmax_t kMaxCases = 1'000'000;
@@ -55,13 +57,7 @@ json readDocument(const fs::path& file) {
     const std::vector<std::uint8_t> bytes = readRegularFile(file, kMaxSuiteFileBytes, file.string());
     const std::string text(bytes.begin(), bytes.end());
     const std::string extension = file.extension().string();
-    if (extension == ".json") {
-        try {
-            return json::parse(text);
-        } catch (const json::parse_error& e) {
-            throw Error("{}: not JSON: {}", file.string(), e.what());
-        }
-    }
+    if (extension == ".json") return parseStrangerJson(text, kMaxSuiteDepth, file.string()); // as TOML's limit
     if (extension != ".toml")
         throw Error("{}: a suite file is .toml or .json", file.string());
     try {
