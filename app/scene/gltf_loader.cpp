@@ -735,9 +735,9 @@ Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> enco
 
 } // namespace
 
-LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& file,
-                               const fs::path& folder, const GltfLoadOptions& options) {
-    GltfDocument document = readGltfDocument(bytes, file, folder); // the first job: read and check
+namespace {
+
+LoadedScene loadDocument(GltfDocument document, const std::string& file, const GltfLoadOptions& options) {
     LoadedScene result;
     result.warnings = std::move(document.warnings);
     Loader loader(document.model, file, result.warnings, document.bytesRead); // the second: build
@@ -745,10 +745,17 @@ LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::s
     return result;
 }
 
+} // namespace
+
+LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& file,
+                               const fs::path& folder, const GltfLoadOptions& options) {
+    return loadDocument(readGltfDocument(bytes, file, folder), file, options); // read and check, then build
+}
+
 LoadedScene loadGltf(const fs::path& path, const GltfLoadOptions& options) {
     const std::string file = path.string();
-    const std::vector<std::uint8_t> bytes = readRegularFile(path, kMaxReadBytes, file);
-    return loadGltfFromMemory(bytes, file, path.parent_path(), options);
+    std::vector<std::uint8_t> bytes = readRegularFile(path, kMaxReadBytes, file);
+    return loadDocument(readGltfDocument(std::move(bytes), file, path.parent_path()), file, options);
 }
 
 } // namespace shadelab

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 
@@ -56,14 +57,29 @@ bool keepImageCallback(tinygltf::Image* image, const int imageIndex, std::string
     return true;
 }
 
+// Where the text's large data URIs were taken out (liftLargeDataUris): `at` in the shortened
+// text, `removed` bytes that stood there. A message's position is said in the file's own text.
+struct Lift {
+    std::size_t at = 0, removed = 0;
+};
+
 // nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error
-// while parsing value - invalid literal; last read: 'no'" as "line 1, column 2: invalid literal".
-std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e) {
+// while parsing value - invalid literal; last read: 'no'" as "line 1, column 2: invalid literal",
+// the column counted in the file's text (lifted strings held no line break).
+std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e, std::string_view text, const std::vector<Lift>& lifts) {
     const std::string what = e.what();
-    std::string where = fmt::format("byte {}", e.byte);
-    if (const auto at = what.find(" at line "); at != std::string::npos) {
-        const auto colon = what.find(':', at);
-        if (colon != std::string::npos) where = what.substr(at + 4, colon - at - 4);
+    std::size_t shift = 0, line = 1, column = 0;
+    const std::size_t error = std::min<std::size_t>(e.byte, text.size());
+    const std::size_t lineStart = text.substr(0, error).rfind('\n');
+    for (const Lift& lift : lifts)
+        if (lift.at < error) shift += lift.removed;
+    std::string where = fmt::format("byte {}", e.byte + shift);
+    if (const int matched = std::sscanf(what.c_str() + std::min(what.find(" at line "), what.size()), " at line %zu, column %zu", &line, &column);
+        matched == 2) {
+        std::size_t sameLine = 0;
+        for (const Lift& lift : lifts)
+            if (lift.at < error && (lineStart == std::string_view::npos || lift.at > lineStart)) sameLine += lift.removed;
+        where = fmt::format("line {}, column {}", line, column + sameLine);
     }
     std::string reason;
     if (const auto dash = what.find(" - "); dash != std::string::npos) {
@@ -79,14 +95,14 @@ std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e) {
 // before it is parsed (core/json_read.h): a parse callback would see every value, and
 // nlohmann's callback parser looks through an object's members each time one ends, which cost
 // the square of a list's length (a million samplers took minutes).
-nlohmann::json parseJson(std::string_view text, const std::string& file) {
+nlohmann::json parseJson(std::string_view text, const std::string& file, const std::vector<Lift>& lifts) {
     if (jsonNestingDepth(text) > kMaxJsonDepth)
         throw Error("{}: not a valid glTF file: its JSON nests deeper than shadelab's limit of {} levels", file,
                     kMaxJsonDepth);
     try {
         return nlohmann::json::parse(text.begin(), text.end());
     } catch (const nlohmann::json::parse_error& e) {
-        throw Error("{}: not a valid glTF file: it is not JSON: {}", file, jsonSyntaxProblem(e));
+        throw Error("{}: not a valid glTF file: it is not JSON: {}", file, jsonSyntaxProblem(e, text, lifts));
     } catch (const nlohmann::json::exception& e) {
         // out_of_range: a number too large for a double ("number overflow parsing '1e999'").
         std::string why = e.what();
@@ -169,6 +185,57 @@ std::optional<std::vector<std::uint8_t>> decodeBase64(std::string_view text) {
     if (count == 2) out.push_back(static_cast<std::uint8_t>(bits >> 4));
     if (count == 3) out.insert(out.end(), {static_cast<std::uint8_t>(bits >> 10), static_cast<std::uint8_t>(bits >> 2)});
     return out;
+}
+
+// Data URIs of at least this many bytes are decoded from the file's text before it is parsed:
+// nlohmann's lexer grows a string by doubling its buffer and then copies it into the document
+// (and keeps every byte of whitespace it skips in a buffer of its own), so a large URI was held
+// three times beside the file (a 134 MB file peaked at 4x its size).
+constexpr std::size_t kLiftBytes = 64u << 10;
+
+// Decodes every data URI of at least kLiftBytes in the JSON text `json` into `inlined` and
+// puts its kInlinePrefix name in its place, shortening the text in one pass (returns the new
+// length; `lifts` says where, for messages). Only strings a scan can take whole are lifted (no
+// escape inside, a base64 data URI that decodes); any other is left for takeDataUris, which
+// names the buffer or image of a broken one. A lifted string anywhere but a buffer's or an
+// image's uri becomes a name nothing reads.
+std::size_t liftLargeDataUris(std::span<char> json, std::vector<std::vector<std::uint8_t>>& inlined, std::vector<Lift>& lifts) {
+    std::size_t read = 0, write = 0;
+    const auto copy = [&](std::size_t until) {
+        if (write != read) std::memmove(json.data() + write, json.data() + read, until - read);
+        write += until - read;
+        read = until;
+    };
+    while (read < json.size()) {
+        const char* quote = static_cast<const char*>(std::memchr(json.data() + read, '"', json.size() - read));
+        if (!quote) break;
+        const std::size_t begin = static_cast<std::size_t>(quote - json.data()) + 1;
+        bool escaped = false;
+        std::size_t end = begin;
+        while (end < json.size() && json[end] != '"') {
+            if (json[end] == '\\') escaped = true, ++end;
+            ++end;
+        }
+        if (end >= json.size()) break; // an unterminated string: the parse will say so
+        const std::string_view text(json.data() + begin, end - begin);
+        std::optional<std::vector<std::uint8_t>> bytes;
+        if (!escaped && text.size() >= kLiftBytes && text.starts_with("data:"))
+            if (const std::size_t comma = text.find(','); comma != std::string_view::npos && text.substr(0, comma).ends_with(";base64"))
+                bytes = decodeBase64(text.substr(comma + 1));
+        if (!bytes) {
+            copy(end + 1);
+            continue;
+        }
+        copy(begin); // up to and with the opening quote
+        const std::string name = fmt::format("{}{}", kInlinePrefix, inlined.size());
+        std::memcpy(json.data() + write, name.data(), name.size()); // behind `read`: the URI is decoded
+        write += name.size();
+        lifts.push_back({write, text.size() - name.size()});
+        read = end; // the closing quote comes with the next copy
+        inlined.push_back(std::move(*bytes));
+    }
+    copy(json.size());
+    return write;
 }
 
 // Replaces the data URIs of buffers and images in `document` by kInlinePrefix names; their
@@ -315,16 +382,41 @@ bool writeWholeFileCallback(std::string* err, const std::string&, const std::vec
 
 GltfDocument readGltfDocument(std::span<const std::uint8_t> bytes, const std::string& file,
                               const fs::path& folder) {
-    const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    return readGltfDocument(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), file, folder);
+}
+
+GltfDocument readGltfDocument(std::vector<std::uint8_t> fileBytes, const std::string& file, const fs::path& folder) {
+    const bool binary = fileBytes.size() >= 4 && std::memcmp(fileBytes.data(), "glTF", 4) == 0;
     // What tinygltf would trust, checked first: the GLB container, then the JSON's depth.
-    const std::string_view json = binary ? checkGlbContainer(bytes, file)
-                                         : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    std::string_view json = binary ? checkGlbContainer(fileBytes, file)
+                                   : std::string_view(reinterpret_cast<const char*>(fileBytes.data()), fileBytes.size());
     GltfDocument result;
+    FileAccess access;
+    // Large data URIs decoded straight from the file's text, which is shortened in place.
+    std::vector<Lift> lifts;
+    const std::size_t jsonAt = binary ? 20 : 0;
+    std::size_t jsonLength = liftLargeDataUris({reinterpret_cast<char*>(fileBytes.data()) + jsonAt, json.size()}, access.inlined, lifts);
+    if (!lifts.empty()) {
+        if (binary) { // the JSON chunk padded to 4 bytes, the rest of the file moved up behind it
+            const std::size_t oldEnd = jsonAt + json.size();
+            while (jsonLength % 4) fileBytes[jsonAt + jsonLength++] = ' ';
+            std::memmove(fileBytes.data() + jsonAt + jsonLength, fileBytes.data() + oldEnd, fileBytes.size() - oldEnd);
+            fileBytes.resize(fileBytes.size() - (oldEnd - jsonAt - jsonLength));
+            const auto u32 = [&](std::size_t at, std::size_t v) {
+                for (int i = 0; i < 4; ++i) fileBytes[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+            };
+            u32(8, fileBytes.size());
+            u32(12, jsonLength);
+        } else {
+            fileBytes.resize(jsonLength);
+        }
+        json = {reinterpret_cast<const char*>(fileBytes.data()) + jsonAt, jsonLength};
+    }
+    std::span<const std::uint8_t> bytes = fileBytes;
     // The document against the specification, every property with its JSON pointer
     // (scene/gltf_schema.h), before tinygltf reads what it would trust.
-    nlohmann::json document = parseJson(json, file);
+    nlohmann::json document = parseJson(json, file, lifts);
     checkGltfSchema(document, file, result.warnings);
-    FileAccess access;
     // Data URIs decoded here, once; tinygltf then parses the JSON without them.
     std::vector<std::uint8_t> rewritten;
     if (std::optional<std::string> lean = takeDataUris(document, access.inlined, file)) {

@@ -29,5 +29,8 @@ struct GltfDocument {
 // Throws shadelab::Error naming the file (and the JSON pointer) for anything broken.
 GltfDocument readGltfDocument(std::span<const std::uint8_t> bytes, const std::string& file,
                               const std::filesystem::path& folder);
+// The same from the file's bytes, which it may rewrite in place (large data URIs are decoded
+// from them before the JSON is parsed): no copy of the file is made.
+GltfDocument readGltfDocument(std::vector<std::uint8_t> bytes, const std::string& file, const std::filesystem::path& folder);
 
 } // namespace shadelab

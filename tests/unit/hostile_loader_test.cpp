@@ -186,5 +186,73 @@ TEST(HostileFiles, DataUrisAreDecodedOnceAndBrokenOnesNamed) {
     EXPECT_HAS(errorOfBytes(bytesOf(json.dump()), dir.path()), "not a valid glTF file");
 }
 
+TEST(HostileFiles, LargeDataUrisAreDecodedFromTheTextItselfAndPositionsStayTheFiles) {
+    TempDir dir;
+    // A buffer of 96 KiB as a data URI: decoded before the JSON is parsed, so the text is never
+    // held again by the parser (docs/hostile.md, "Memory"); the same scene as the small one.
+    const std::string small = test::texturedWithImages({test::tinyPng()}, 0);
+    nlohmann::json json = nlohmann::json::parse(small);
+    const std::string prefix = "data:application/octet-stream;base64,";
+    std::string uri = json["buffers"][0]["uri"].get<std::string>();
+    std::vector<std::uint8_t> data;
+    {
+        // The buffer's bytes, then zeros to 96 KiB (no accessor reads them).
+        const std::string encoded = uri.substr(prefix.size());
+        const LoadedScene reference = loadGltfFromMemory(bytesOf(small), "small.gltf", dir.path());
+        ASSERT_EQ(reference.scene.meshes.size(), 1u);
+        static const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        std::uint32_t bits = 0;
+        int count = 0;
+        for (char c : encoded) {
+            if (c == '=') break;
+            bits = bits << 6 | static_cast<std::uint32_t>(alphabet.find(c));
+            if (++count == 4) {
+                data.insert(data.end(), {std::uint8_t(bits >> 16), std::uint8_t(bits >> 8), std::uint8_t(bits)});
+                bits = 0, count = 0;
+            }
+        }
+        if (count == 2) data.push_back(std::uint8_t(bits >> 4));
+        if (count == 3) data.insert(data.end(), {std::uint8_t(bits >> 10), std::uint8_t(bits >> 2)});
+    }
+    data.resize(96u << 10, 0);
+    json["buffers"][0]["byteLength"] = data.size();
+    json["buffers"][0]["uri"] = prefix + TestGltf::base64(data);
+    const std::string large = json.dump(2);
+    const LoadedScene loaded = loadGltfFromMemory(bytesOf(large), "large.gltf", dir.path());
+    ASSERT_EQ(loaded.scene.meshes.size(), 1u);
+    EXPECT_EQ(loaded.scene.meshes[0].positions[1].x, 1.0f);
+    ASSERT_EQ(loaded.scene.images.size(), 1u);
+    EXPECT_EQ(loaded.scene.images[0].at(0, 0).r, 255);
+    // A mistake after the lifted URI is placed in the file's own text: nlohmann's own line and
+    // column for the same text.
+    const std::string broken = large.substr(0, large.rfind('}')) + ", oops}";
+    std::string expected;
+    try {
+        (void)nlohmann::json::parse(broken);
+    } catch (const nlohmann::json::parse_error& e) {
+        const std::string what = e.what();
+        expected = what.substr(what.find(" at ") + 4, what.find(':', what.find(" at ")) - what.find(" at ") - 4);
+    }
+    ASSERT_FALSE(expected.empty());
+    EXPECT_HAS(errorOfBytes(bytesOf(broken), dir.path()), "it is not JSON: " + expected + ": invalid literal");
+    // One line holding the URI and the mistake: the column counts the URI's bytes.
+    const std::string oneLine = json.dump();
+    const std::string brokenLine = oneLine.substr(0, oneLine.size() - 1) + ", oops}";
+    EXPECT_HAS(errorOfBytes(bytesOf(brokenLine), dir.path()),
+               fmt::format("it is not JSON: line 1, column {}: invalid literal", brokenLine.find("oops") + 1));
+    // Broken base64 in a large URI is still named by its buffer.
+    json["buffers"][0]["uri"] = prefix + std::string(100000, 'A') + "*";
+    EXPECT_HAS(errorOfBytes(bytesOf(json.dump()), dir.path()), "buffers[0].uri: its data is not valid base64");
+    // In a GLB, the BIN chunk moves up behind the shortened JSON chunk and is read as before.
+    TestGltf glb = test::texturedTriangle();
+    const LoadedScene plainGlb = loadGltfFromMemory(glb.binaryBytes(), "plain.glb", dir.path());
+    glb.json["buffers"].push_back({{"byteLength", data.size()}, {"uri", prefix + TestGltf::base64(data)}});
+    const LoadedScene fromGlb = loadGltfFromMemory(TestGltf::glbFile(glb.json.dump(), glb.bytes()), "large.glb", dir.path());
+    ASSERT_EQ(fromGlb.scene.meshes.size(), 1u);
+    EXPECT_EQ(fromGlb.scene.meshes[0].positions, plainGlb.scene.meshes[0].positions);
+    ASSERT_EQ(fromGlb.scene.images.size(), 1u);
+    EXPECT_EQ(fromGlb.scene.images[0].at(0, 1).b, 255);
+}
+
 } // namespace
 } // namespace shadelab
