@@ -50,8 +50,10 @@ json parseStrangerJson(std::string_view text, std::size_t maxDepth, const std::s
         throw Error("{}: its JSON nests {} levels deep, more than the {} shadelab reads", what, depth, maxDepth);
     try {
         return json::parse(text.begin(), text.end());
-    } catch (const json::parse_error& e) {
-        throw Error("{}: not JSON ({})", what, excerpt(e.what(), 160));
+    } catch (const json::exception& e) { // parse_error, and out_of_range for a number past a double (1e999)
+        std::string why = e.what(); // "[json.exception.parse_error.101] parse error at ...": the words only
+        if (const auto end = why.find("] "); why.starts_with("[json.exception") && end != std::string::npos) why.erase(0, end + 2);
+        throw Error("{}: not JSON ({})", what, excerpt(why, 160));
     }
 }
 

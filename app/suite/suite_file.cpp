@@ -53,6 +53,34 @@ json toJson(const toml::node& node, const std::string& where) {
     throw Error("{}: dates and times mean nothing in a suite", where);
 }
 
+// toml++ 3.3 (Debian 12's) reaches __builtin_unreachable(), undefined behaviour, when it asks
+// whether one of these code points is whitespace, which it asks in places a stranger's file
+// decides (upstream marzer/tomlplusplus#295, fixed after 3.3.0). A TOML suite holding one is
+// refused before toml++ sees it: the same text in JSON, or the character as a \uXXXX escape in
+// a string, reads as the user meant.
+void refuseWhatTomlPlusPlusMishandles(std::string_view text, const std::string& file) {
+    constexpr std::pair<char32_t, char32_t> kMishandled[] = {
+        {0xA1, 0x499}, {0x2C5E, 0x2FFF}, {0x3001, 0x3057}, {0xFB26, 0xFEFE}};
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i < text.size(); ++column) {
+        const auto byte = static_cast<unsigned char>(text[i]);
+        if (byte == '\n') ++line, column = 0;
+        const int length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xE ? 3 : (byte >> 3) == 0x1E ? 4 : 1;
+        if (length == 1 || i + static_cast<std::size_t>(length) > text.size()) { // ASCII, or not UTF-8: toml++ says so
+            ++i;
+            continue;
+        }
+        char32_t code = byte & (0x7F >> length);
+        for (int k = 1; k < length; ++k) code = code << 6 | (static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]) & 0x3F);
+        for (const auto& [low, high] : kMishandled)
+            if (code >= low && code <= high)
+                throw Error("{}:{}:{}: U+{:04X} ('{}'): this TOML reader (toml++ 3.3) cannot read it safely; write its "
+                            "escape sequence in a quoted string, or the suite in JSON", file, line, column,
+                            static_cast<std::uint32_t>(code), text.substr(i, static_cast<std::size_t>(length)));
+        i += static_cast<std::size_t>(length);
+    }
+}
+
 json readDocument(const fs::path& file) {
     const std::vector<std::uint8_t> bytes = readRegularFile(file, kMaxSuiteFileBytes, file.string());
     const std::string text(bytes.begin(), bytes.end());
@@ -60,6 +88,7 @@ json readDocument(const fs::path& file) {
     if (extension == ".json") return parseStrangerJson(text, kMaxSuiteDepth, file.string()); // as TOML's limit
     if (extension != ".toml")
         throw Error("{}: a suite file is .toml or .json", file.string());
+    refuseWhatTomlPlusPlusMishandles(text, file.string());
     try {
         return toJson(toml::parse(text, file.string()), "");
     } catch (const toml::parse_error& e) {

@@ -132,6 +132,10 @@ expect_error negative-count "run.json: \"cases\": -1 is not a whole number from 
 run_json string-count 'j["cases"] = "9"'
 sl string-count -- suite merge "$work/string-count" --out "$work/m8"
 expect_error string-count "\"cases\": is a string, not a whole number"
+shard overflow
+printf '{"cases": 1e999}' >"$work/overflow/run.json"
+sl overflow -- suite merge "$work/overflow" --out "$work/m12"
+expect_error overflow "run.json: not JSON (number overflow parsing '1e999')"
 run_json twice 'j["names"][1] = j["names"][0]'
 sl twice -- suite merge "$work/twice" "$work/$good" --out "$work/m9"
 expect_error twice "run.json: names a case twice"
@@ -328,6 +332,10 @@ sl bom -- suite run "$work/strict.toml" --out "$work/d1" --baseline "$work/bom.c
 expect_rc bom 0 # the byte order mark is not part of the header: the failure is expected
 [ "$(csvq "$work/d1/results.csv" status "$stepped")" = expected-fail ] && pass \
     || fail "bom: $stepped is $(csvq "$work/d1/results.csv" status "$stepped"), expected expected-fail"
+# toml++ 3.3 meets undefined behaviour on such a code point (the fuzz test found it): refused first.
+printf '\xc3\xa9 = 1\n' >"$work/accent.toml"
+sl accent -- suite list "$work/accent.toml"
+expect_error accent "accent.toml:1:1: U+00E9" "cannot read it safely"
 printf 'name = "g"\ngoldens = "/tmp"\n[[models]]\nprocedural = "sphere:8"\n' >"$work/goldens.toml"
 sl goldens -- suite run "$work/goldens.toml" --out "$work/d2" --update-goldens
 expect_error goldens "goldens: '/tmp' is absolute: the goldens are a folder inside the suite's folder"
