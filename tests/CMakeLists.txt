@@ -95,6 +95,12 @@ set_target_properties(shadelab_peak_rss PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PR
 add_test(NAME memory COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory/memory_test.sh $<TARGET_FILE:shadelab>
          $<TARGET_FILE:shadelab_peak_rss> $<TARGET_FILE:shadelab_hostile_files> ${PROJECT_SOURCE_DIR})
 set_tests_properties(memory PROPERTIES LABELS cli TIMEOUT 300)
+# Time linear in a glTF's size (label cli; about a minute here): 10^4, 10^5 and 10^6 nodes,
+# samplers, accessors and materials, the time per element compared within the run, the peak
+# held to docs/hostile.md's bound.
+add_test(NAME gltf_scaling COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory/scaling_test.sh $<TARGET_FILE:shadelab>
+         $<TARGET_FILE:shadelab_peak_rss>)
+set_tests_properties(gltf_scaling PROPERTIES LABELS cli TIMEOUT 600)
 
 # The CPU reference pipeline's own stage tests.
 add_subdirectory(ref)

@@ -215,63 +215,92 @@ LightUniforms lightUniforms(const Frame& frame) {
     return out;
 }
 
-void Renderer::drawInstance(const Frame& frame, const Draw& draw) {
+void Renderer::drawInstance(const Frame& frame, const Draw& draw, FrameState& state) {
     const Instance& instance = *draw.instance;
     const Mesh& mesh = *draw.mesh;
     if (mesh.indices.empty()) return;
     const Material& material = *draw.material;
 
-    const VertexLayout layout = vertexLayoutFor(frame, draw);
-    const ShaderVariant variant = shaderVariantFor(frame, draw);
-    Program& program = programFor(variant);
+    // The layout, the program and the uploaded mesh follow from the mesh, the material and the
+    // mode (and the frame): decided again only when one of them changes.
+    const ShadingMode mode = drawMode(frame, draw);
+    const bool sameKind = state.program && state.mesh == &mesh && state.material == &material && state.mode == mode;
+    if (!sameKind) {
+        const VertexLayout layout = vertexLayoutFor(frame, draw);
+        state.program = &programFor(shaderVariantFor(frame, draw));
+        state.gpu = &meshFor(instance.mesh, layout);
+    }
+    Program& program = *state.program;
     const ProgramUniforms& u = program.uniforms();
-    gl_.UseProgram(program.id());
+    const bool programChanged = state.usedProgram != program.id();
+    if (programChanged) {
+        gl_.UseProgram(program.id());
+        state.usedProgram = program.id();
+    }
+    // What every draw of the frame shares: once a frame in each program (GL keeps a program's
+    // uniforms until they are set again).
+    if (std::find(state.framed.begin(), state.framed.end(), program.id()) == state.framed.end()) {
+        const mat4 pMatrix = toFloat(frame.clipFromEye);
+        gl_.UniformMatrix4fv(u.pMatrix, 1, GL_FALSE, glm::value_ptr(pMatrix));
+        const LightUniforms& lights = state.lights;
+        const auto count = static_cast<GLsizei>(frame.lights.size());
+        gl_.Uniform3fv(u.ambientLightColor, 1, glm::value_ptr(frame.ambient));
+        gl_.Uniform4fv(u.lightPosition, count, glm::value_ptr(lights.positions[0]));
+        gl_.Uniform3fv(u.diffuseLightColor, count, glm::value_ptr(lights.diffuse[0]));
+        gl_.Uniform3fv(u.specularLightColor, count, glm::value_ptr(lights.specular[0]));
+        if (program.variant().spotLights) {
+            gl_.Uniform3fv(u.spotDirection, count, glm::value_ptr(lights.spotDirections[0]));
+            gl_.Uniform2fv(u.spotScaleOffset, count, glm::value_ptr(lights.spotScaleOffsets[0]));
+        }
+        gl_.Uniform1f(u.shininess, frame.shininess);
+        state.framed.push_back(program.id());
+    }
+    // The material's, when it or the program changes.
+    if (!sameKind || programChanged) {
+        gl_.Uniform4fv(u.baseColorFactor, 1, glm::value_ptr(material.baseColorFactor));
+        if (material.alphaMode == AlphaMode::Mask) gl_.Uniform1f(u.alphaCutoff, material.alphaCutoff);
+        if (program.variant().textured) {
+            gl_.ActiveTexture(GL_TEXTURE0);
+            gl_.BindTexture(GL_TEXTURE_2D, textureFor(material.baseColorTexture));
+            gl_.Uniform1i(u.sampler, 0);
+        }
+    }
+    state.mesh = &mesh;
+    state.material = &material;
+    state.mode = mode;
 
+    // The instance's own.
     const InstanceMatrices matrices = instanceMatrices(frame, instance);
     const mat4 mvMatrix = toFloat(matrices.eyeFromModel);
-    const mat4 pMatrix = toFloat(frame.clipFromEye);
     const mat3 nMatrix = toFloat(matrices.normalEyeFromModel);
     gl_.UniformMatrix4fv(u.mvMatrix, 1, GL_FALSE, glm::value_ptr(mvMatrix));
-    gl_.UniformMatrix4fv(u.pMatrix, 1, GL_FALSE, glm::value_ptr(pMatrix));
     gl_.UniformMatrix3fv(u.nMatrix, 1, GL_FALSE, glm::value_ptr(nMatrix));
-
-    const LightUniforms lights = lightUniforms(frame);
-    const auto count = static_cast<GLsizei>(frame.lights.size());
-    gl_.Uniform3fv(u.ambientLightColor, 1, glm::value_ptr(frame.ambient));
-    gl_.Uniform4fv(u.lightPosition, count, glm::value_ptr(lights.positions[0]));
-    gl_.Uniform3fv(u.diffuseLightColor, count, glm::value_ptr(lights.diffuse[0]));
-    gl_.Uniform3fv(u.specularLightColor, count, glm::value_ptr(lights.specular[0]));
-    if (variant.spotLights) {
-        gl_.Uniform3fv(u.spotDirection, count, glm::value_ptr(lights.spotDirections[0]));
-        gl_.Uniform2fv(u.spotScaleOffset, count, glm::value_ptr(lights.spotScaleOffsets[0]));
-    }
-    gl_.Uniform1f(u.shininess, frame.shininess);
-    gl_.Uniform4fv(u.baseColorFactor, 1, glm::value_ptr(material.baseColorFactor));
-    if (material.alphaMode == AlphaMode::Mask) gl_.Uniform1f(u.alphaCutoff, material.alphaCutoff);
-    if (variant.textured) {
-        gl_.ActiveTexture(GL_TEXTURE0);
-        gl_.BindTexture(GL_TEXTURE_2D, textureFor(material.baseColorTexture));
-        gl_.Uniform1i(u.sampler, 0);
-    }
 
     // GL decides front and back from the winding in window space; a mirroring transform turns
     // counter-clockwise triangles clockwise there.
-    if (material.doubleSided) {
-        gl_.Disable(GL_CULL_FACE);
-    } else {
-        gl_.Enable(GL_CULL_FACE);
-        gl_.CullFace(GL_BACK);
+    if (const int culling = material.doubleSided ? 0 : 1; culling != state.culling) {
+        if (culling == 0) {
+            gl_.Disable(GL_CULL_FACE);
+        } else {
+            gl_.Enable(GL_CULL_FACE);
+            gl_.CullFace(GL_BACK);
+        }
+        state.culling = culling;
     }
-    gl_.FrontFace(matrices.mirrored ? GL_CW : GL_CCW);
+    if (const GLenum frontFace = matrices.mirrored ? GL_CW : GL_CCW; frontFace != state.frontFace) {
+        gl_.FrontFace(frontFace);
+        state.frontFace = frontFace;
+    }
 
-    const GpuMesh& gpu = meshFor(instance.mesh, layout);
-    gl_.BindVertexArray(gpu.vertexArray);
+    const GpuMesh& gpu = *state.gpu;
+    if (gpu.vertexArray != state.boundVertexArray) {
+        gl_.BindVertexArray(gpu.vertexArray);
+        state.boundVertexArray = gpu.vertexArray;
+    }
     if (gpu.indexed)
         gl_.DrawElements(GL_TRIANGLES, gpu.vertexCount, GL_UNSIGNED_INT, nullptr);
     else
         gl_.DrawArrays(GL_TRIANGLES, 0, gpu.vertexCount);
-    gl_.BindVertexArray(0);
-    gl_.check("drawing a mesh");
 }
 
 void Renderer::draw(const Frame& frame) {
@@ -287,6 +316,8 @@ void Renderer::draw(const Frame& frame) {
     // shading/draw_plan.h's order, which the reference follows too: blended surfaces after the
     // opaque ones, testing depth but not writing it.
     bool blending = false;
+    FrameState state;
+    state.lights = lightUniforms(frame);
     for (const Draw& draw : draws_) {
         if (draw.blended && !blending) {
             gl_.Enable(GL_BLEND);
@@ -294,8 +325,9 @@ void Renderer::draw(const Frame& frame) {
             gl_.DepthMask(GL_FALSE);
             blending = true;
         }
-        drawInstance(frame, draw);
+        drawInstance(frame, draw, state);
     }
+    gl_.BindVertexArray(0);
     gl_.DepthMask(GL_TRUE);
     gl_.Disable(GL_BLEND);
     gl_.check("drawing the scene");

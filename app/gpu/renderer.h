@@ -96,10 +96,26 @@ private:
         bool indexed = false;
     };
 
+    // What the draws of one frame have set so far, so that the instances of one mesh in one
+    // material and mode pay only for their own matrices (a million instances of a quad are a
+    // million draws): GL keeps a program's uniforms, and the state, from draw to draw.
+    struct FrameState {
+        LightUniforms lights;          // lightUniforms(frame), once a frame
+        std::vector<GLuint> framed;    // programs whose per-frame uniforms are set this frame
+        const Mesh* mesh = nullptr;    // the last draw's mesh, material and mode ...
+        const Material* material = nullptr;
+        ShadingMode mode = ShadingMode::Phong;
+        Program* program = nullptr;    // ... and what they decided
+        const GpuMesh* gpu = nullptr;
+        GLuint usedProgram = 0, boundVertexArray = 0;
+        int culling = -1;              // 0 off, 1 back faces; -1 not set yet
+        GLenum frontFace = 0;
+    };
+
     GpuMesh& meshFor(int meshIndex, VertexLayout layout);
     Program& programFor(const ShaderVariant& variant);
     GLuint textureFor(int textureIndex);
-    void drawInstance(const Frame& frame, const Draw& draw);
+    void drawInstance(const Frame& frame, const Draw& draw, FrameState& state);
     void releaseScene();
     void ensureFramebuffer(int width, int height, bool floatDepth);
 

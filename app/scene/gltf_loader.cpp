@@ -73,6 +73,7 @@ private:
     std::map<std::string, std::vector<std::size_t>> unsupportedOnTextures_; // extension: materials
     std::vector<std::vector<int>> meshPrimitives_; // glTF mesh -> shadelab meshes
     std::vector<bool> onPath_;                     // nodes on the current root-to-node path
+    std::size_t lightsLeftOut_ = 0;                // lights placed past kMaxSceneLights
     std::vector<bool> placed_;
 };
 
@@ -610,7 +611,8 @@ void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, in
         out.outerConeRadians = in.spot.outerConeAngle;
         out.positionWorld = dvec3(worldFromNode * dvec4(0.0, 0.0, 0.0, 1.0));
         out.directionWorld = glm::normalize(dmat3(worldFromNode) * dvec3(0.0, 0.0, -1.0));
-        scene.lights.push_back(out);
+        if (scene.lights.size() < kMaxSceneLights) scene.lights.push_back(out);
+        else ++lightsLeftOut_;
     }
     for (int child : node.children) placeNode(scene, child, worldFromNode, depth + 1);
     onPath_[index] = false;
@@ -728,6 +730,9 @@ Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> enco
         if (!model_.nodes.empty()) warn("has no scene; drawing its {} root node(s)", roots.size());
     }
     for (int root : roots) placeNode(scene, root, dmat4(1.0), 0);
+    if (lightsLeftOut_ > 0)
+        warn("places {} lights; drawn with the first {} (each light is a uniform of every shader), {} left out",
+             kMaxSceneLights + lightsLeftOut_, kMaxSceneLights, lightsLeftOut_);
     if (scene.instances.empty()) warn("the scene has no triangles to draw");
     decodeDrawnImages(scene, std::move(encoded));
     return scene;

@@ -199,6 +199,7 @@ private:
 
     void asset();
     void extensions();
+    void elementCount();
     void scenesAndNodes();
     void meshes();
     void materials();
@@ -234,6 +235,24 @@ void Schema::asset() {
     if (!version.starts_with("2."))
         fail("/asset/version", fmt::format("glTF {}: shadelab reads glTF 2.0", version));
     optional(*asset, "minVersion", "/asset", string());
+}
+
+// Each element of glTF's arrays becomes an object of tinygltf's before shadelab builds anything
+// (a material about 2.3 KB, a camera 1.6 KB, a node 0.5 KB, measured with 1,000,000 of each),
+// so a file of a few bytes an element could ask for gigabytes: their number is checked first,
+// and docs/hostile.md's memory bound has a term for it.
+void Schema::elementCount() {
+    std::size_t total = 0;
+    for (const char* name : {"accessors", "animations", "buffers", "bufferViews", "cameras", "images", "materials",
+                             "meshes", "nodes", "samplers", "scenes", "skins", "textures"})
+        total += countOf(name);
+    if (const json* extensions = member(root_, "extensions"); extensions && extensions->is_object())
+        if (const json* lights = member(*extensions, "KHR_lights_punctual"); lights && lights->is_object())
+            if (const json* list = member(*lights, "lights"); list && list->is_array()) total += list->size();
+    if (total > kMaxGltfElements)
+        fail("", fmt::format("its arrays hold {} elements (nodes, meshes, accessors, materials, ...), more than the {} "
+                             "shadelab reads",
+                             total, kMaxGltfElements));
 }
 
 void Schema::extensions() {
@@ -537,6 +556,7 @@ void Schema::check() {
     object(root_, "");
     extensions(); // first: a file that requires what shadelab lacks is refused for that reason
     asset();
+    elementCount();
     buffersAndViews();
     accessors();
     texturesImagesSamplers();

@@ -12,6 +12,10 @@
 
 namespace shadelab {
 
+// The most elements glTF's arrays may hold together (nodes, meshes, accessors, materials, lights,
+// ...): tinygltf builds an object of up to 2.3 KB for each.
+inline constexpr std::size_t kMaxGltfElements = std::size_t{1} << 21;
+
 // The extensions shadelab reads; a file that requires another is refused first of all.
 bool isSupportedExtension(const std::string& name);
 

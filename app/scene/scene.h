@@ -94,6 +94,11 @@ struct Bounds {
     dvec3 center() const { return (min + max) * 0.5; }
 };
 
+// The most lights a scene draws with: each is a uniform of every draw's shaders (3 vectors, 5
+// with a spot cone), and GLES 3.0 guarantees 224 fragment uniform vectors. A glTF file that
+// places more is drawn with its first kMaxSceneLights, and warned.
+inline constexpr std::size_t kMaxSceneLights = 32;
+
 struct Scene {
     std::vector<Mesh> meshes;
     std::vector<Instance> instances;
@@ -101,7 +106,7 @@ struct Scene {
     std::vector<Texture> textures;
     std::vector<Image> images;
     std::vector<Camera> cameras;
-    std::vector<Light> lights;
+    std::vector<Light> lights; // at most kMaxSceneLights
 
     const Material& materialOf(const Mesh& mesh) const;
     std::size_t triangleCount() const;
