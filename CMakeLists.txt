@@ -69,13 +69,15 @@ endif()
 
 # The libFuzzer target (clang only; tests/fuzz/run_fuzz.sh builds it in a build folder of its own,
 # beside shadelab_hostile_files, which writes its seeds: tests/CMakeLists.txt).
-option(SHADELAB_FUZZ "Build the libFuzzer target over glTF loading (needs clang)" OFF)
+option(SHADELAB_FUZZ "Build the libFuzzer targets over glTF loading and the files CI hands shadelab (needs clang)" OFF)
 if(SHADELAB_FUZZ)
     # The image module is compiled in (core/image_library.cpp then uses it without dlopen).
+    # core/inside.cpp for atomic_write.cpp's FileSet::stageInside, core/json_read.cpp for
+    # gltf_reader.cpp's jsonNestingDepth.
     add_executable(shadelab_fuzz_gltf tests/fuzz/fuzz_gltf.cpp app/scene/gltf_loader.cpp
         app/scene/scene.cpp app/core/image.cpp app/core/image_io.cpp app/core/files.cpp app/core/atomic_write.cpp
-        app/core/image_library.cpp app/core/oiio_module.cpp app/core/dynamic_library.cpp
-        app/scene/gltf_schema.cpp app/scene/gltf_reader.cpp)
+        app/core/inside.cpp app/core/json_read.cpp app/core/image_library.cpp app/core/oiio_module.cpp
+        app/core/dynamic_library.cpp app/scene/gltf_schema.cpp app/scene/gltf_reader.cpp)
     target_include_directories(shadelab_fuzz_gltf PRIVATE app)
     target_compile_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(shadelab_fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)

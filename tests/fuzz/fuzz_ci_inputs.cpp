@@ -8,8 +8,6 @@
 // Not here: bench.json (bench::resultsFromText). bench_table.cpp needs bench_run.cpp
 // (exactImageStem, BenchRow's figures), which draws through render::SceneRenderer: GL and
 // every renderer.
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -34,13 +32,18 @@ using namespace shadelab;
 
 enum class Reader : std::uint8_t { SuiteToml, SuiteJson, Baseline, Skips, Flakes, Csv, Results, RunFolder, Count };
 
-// One folder per process (libFuzzer's -jobs run several), emptied before every input so that
-// nothing an earlier input wrote is there to be globbed or read.
+// The folder the files are written to, emptied before every input so that nothing an earlier
+// input wrote is there to be globbed or read. Its name is fixed (run_fuzz.sh names one per build
+// folder): it is in the messages, and a name that changed from run to run (a process id) would
+// change what comparison tracing feeds the mutations, and with it a --runs verdict.
 const fs::path& freshFolder() {
-    static const fs::path folder = fs::temp_directory_path() / ("shadelab-fuzz-ci-" + std::to_string(::getpid()));
+    static const fs::path folder = [] {
+        const char* given = std::getenv("SHADELAB_FUZZ_CI_DIR");
+        return given && *given ? fs::path(given) : fs::temp_directory_path() / "shadelab-fuzz-ci";
+    }();
     std::error_code error;
     fs::remove_all(folder, error);
-    if (!fs::create_directories(folder, error)) {
+    if (!fs::create_directories(folder, error) && !fs::is_directory(folder)) {
         std::fprintf(stderr, "fuzz: cannot make %s: %s\n", folder.c_str(), error.message().c_str());
         std::abort(); // the harness's own failure, not a finding in shadelab
     }
@@ -85,11 +88,12 @@ void readInput(Reader reader, std::string_view bytes) {
     switch (reader) {
     case Reader::SuiteToml:
     case Reader::SuiteJson: {
-        // An absolute glob ("/*/*/*") or one climbing out of the folder ("../../*/*") walks the
-        // machine's disk: seconds per input, and a verdict that depends on the machine. glob(3)
-        // without GLOB_STAR reads "**" as "*", so it is the same walk. Such a file is refused
-        // by nothing but its cost, which is the disk's, not shadelab's.
-        if (!std::getenv("FUZZ_NOFILTER") && bytes.find("/*") != std::string_view::npos || bytes.find("**") != std::string_view::npos) return;
+        // A glob from the root or climbing out of the folder ("/*/*/*/*", "../../*/*/*") walks the
+        // machine's disk: 1.6 s and 380 MiB for four levels here, over ten minutes for six, a
+        // cost that is the disk's, not shadelab's. So no input that could spell one: "**" (glob(3)
+        // reads it as "*"), a wildcard after a slash, or an escaped slash ("\u002F", TOML and JSON).
+        for (const std::string_view walk : {"/*", "**", "/?", "/[", "002f", "002F"})
+            if (bytes.find(walk) != std::string_view::npos) return;
         const char* name = reader == Reader::SuiteToml ? "x.toml" : "x.json";
         (void)suite::loadSuite(writeFile(freshFolder() / name, bytes));
         return;
@@ -114,9 +118,7 @@ void readInput(Reader reader, std::string_view bytes) {
         writeFile(folder / "report.json", bytes);
         try {
             (void)suite::readRunRecord(folder);
-            if (std::getenv("FUZZ_VERBOSE")) std::fprintf(stderr, "run OK\n");
-        } catch (const Error& e) {
-            if (std::getenv("FUZZ_VERBOSE")) std::fprintf(stderr, "run ERR %s\n", e.what());
+        } catch (const Error&) {
         }
         (void)suite::readReportRecord(folder);
         return;
@@ -134,9 +136,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string_view bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
     try {
         readInput(reader, bytes);
-        if (std::getenv("FUZZ_VERBOSE")) std::fprintf(stderr, "OK %d\n", int(reader));
-    } catch (const Error& e) {
-        if (std::getenv("FUZZ_VERBOSE")) std::fprintf(stderr, "ERR %d %s\n", int(reader), e.what());
+    } catch (const Error&) {
     }
     return 0;
 }
