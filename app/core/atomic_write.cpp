@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/inside.h"
 
 namespace shadelab {
@@ -107,14 +108,7 @@ std::optional<std::string> writeNewFile(const fs::path& temporary, std::span<con
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) return systemError(errno);
     std::optional<std::string> problem;
-    std::size_t done = 0;
-    while (done < bytes.size() && !problem) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) problem = systemError(errno); // read errno before anything else can set it
-        else if (n == 0) problem = "the system wrote nothing";
-        else done += static_cast<std::size_t>(n);
-    }
+    if (const int error = writeAll(fd, bytes.data(), bytes.size()); error != 0) problem = systemError(error);
     // A filesystem may report a full disk only here (delayed allocation, NFS).
     if (!problem && ::fsync(fd) != 0) problem = systemError(errno);
     if (::close(fd) != 0 && !problem) problem = systemError(errno);

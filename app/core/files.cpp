@@ -79,4 +79,17 @@ std::vector<std::uint8_t> readOpenFile(int fd, std::uintmax_t maxBytes, const st
     return bytes;
 }
 
+int writeAll(int fd, const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const std::uint8_t*>(data);
+    std::size_t done = 0;
+    while (done < size) {
+        const ssize_t n = ::write(fd, bytes + done, size - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) return errno; // read before anything else can set it
+        if (n == 0) return ENOSPC;
+        done += static_cast<std::size_t>(n);
+    }
+    return 0;
+}
+
 } // namespace shadelab

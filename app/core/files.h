@@ -28,4 +28,8 @@ std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path, std
 // gives what is there). Throws Error naming `what`.
 std::vector<std::uint8_t> readOpenFile(int fd, std::uintmax_t maxBytes, const std::string& what);
 
+// Writes all `size` bytes of `data` to `fd`, a short write continued and EINTR retried.
+// Returns 0, or the errno of the write that failed (one that wrote nothing counts as ENOSPC).
+int writeAll(int fd, const void* data, std::size_t size);
+
 } // namespace shadelab

@@ -14,6 +14,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/inside.h"
 #include "core/image_io.h"
 #include "core/text.h"
@@ -59,9 +60,10 @@ CompareResult comparisonFrom(const json& j) {
     r.failingPixels = j.at("failing_pixels").get<std::size_t>();
     r.warningPixels = j.at("warning_pixels").get<std::size_t>();
     const std::string verdict = j.at("verdict").get<std::string>();
-    r.verdict = verdict == toString(CompareVerdict::Fail)      ? CompareVerdict::Fail
-                : verdict == toString(CompareVerdict::Warn) ? CompareVerdict::Warn
-                                                               : CompareVerdict::Pass;
+    if (verdict == toString(CompareVerdict::Fail)) r.verdict = CompareVerdict::Fail;
+    else if (verdict == toString(CompareVerdict::Warn)) r.verdict = CompareVerdict::Warn;
+    else if (verdict == toString(CompareVerdict::Pass)) r.verdict = CompareVerdict::Pass;
+    else throw Error("suite worker: a comparison of verdict '{}'", excerpt(verdict)); // never read as a pass
     if (j.contains("only_first")) r.coveredOnlyInA = j["only_first"].get<std::size_t>();
     if (j.contains("only_second")) r.coveredOnlyInB = j["only_second"].get<std::size_t>();
     return r;
@@ -80,14 +82,9 @@ void injectFault(const std::string& name) {
     if (text == "sleep:" + name) std::this_thread::sleep_for(std::chrono::hours(1));
 }
 
-void writeAll(int fd, const std::string& bytes) {
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) throw Error("suite worker: the runner stopped listening");
-        done += static_cast<std::size_t>(n);
-    }
+// A line to the runner; a runner that stopped listening ends the worker.
+void writeLine(int fd, const std::string& line) {
+    if (writeAll(fd, line.data(), line.size()) != 0) throw Error("suite worker: the runner stopped listening");
 }
 
 } // namespace
@@ -252,13 +249,13 @@ int runWorker(std::istream& in, int out, const std::vector<std::string>& backend
     const auto start = std::chrono::steady_clock::now();
     CaseRunner runner;
     runner.startBackends(backends);
-    writeAll(out, json{{"ready", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}.dump() + '\n');
+    writeLine(out, json{{"ready", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}.dump() + '\n');
     std::string line;
     while (std::getline(in, line)) {
         if (line.empty()) continue;
         const CaseRequest request = requestFrom(json::parse(line));
         injectFault(request.suiteCase.name);
-        writeAll(out, toJson(runner.run(request)).dump() + '\n');
+        writeLine(out, toJson(runner.run(request)).dump() + '\n');
     }
     return 0;
 }

@@ -13,6 +13,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/inside.h"
 #include "core/text.h"
 #include "core/process_info.h"
@@ -106,13 +107,8 @@ public:
     }
     void flush() {
         if (pending_.empty()) return;
-        std::size_t done = 0;
-        while (done < pending_.size()) {
-            const ssize_t n = ::write(fd_, pending_.data() + done, pending_.size() - done);
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) throw Error("{}: cannot write: {}", path_.string(), std::strerror(n < 0 ? errno : ENOSPC));
-            done += static_cast<std::size_t>(n);
-        }
+        if (const int error = writeAll(fd_, pending_.data(), pending_.size()); error != 0)
+            throw Error("{}: cannot write: {}", path_.string(), std::strerror(error));
         pending_.clear();
         if (::fdatasync(fd_) != 0) throw Error("{}: cannot flush to disk: {}", path_.string(), std::strerror(errno));
     }

@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/text.h"
 
 extern char** environ;
@@ -195,14 +196,7 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
             w.log.clear();
             w.started = Clock::now();
             w.deadline = w.started + timeout;
-            std::size_t written = 0;
-            while (written < line.size()) {
-                const ssize_t n = ::write(w.toWorker, line.data() + written, line.size() - written);
-                if (n < 0 && errno == EINTR) continue;
-                if (n <= 0) break;
-                written += static_cast<std::size_t>(n);
-            }
-            if (written < line.size()) w.outputClosed = true; // it died: reaped below as a crash
+            if (writeAll(w.toWorker, line.data(), line.size()) != 0) w.outputClosed = true; // it died: reaped below as a crash
         }
 
         std::vector<pollfd> fds;

@@ -12,6 +12,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "suite/case_runner.h"
 #include "suite/expectations.h"
 #include "suite/results.h"
 #include "suite/shards.h"
@@ -264,6 +265,31 @@ TEST(SuiteExpectations, TheBaselineSkipsAndFlakesDecideTheStatusAsDeqpRunnerDoes
     EXPECT_FALSE(e.skipped("sphere/phong/egl/96x72/default"));
     for (const char* status : {"fail", "crash", "timeout", "unexpected-pass"}) EXPECT_TRUE(failsTheRun(status)) << status;
     for (const char* status : {"pass", "warn", "skip", "expected-fail", "flake"}) EXPECT_FALSE(failsTheRun(status)) << status;
+}
+
+TEST(SuiteWorkerProtocol, AnOutcomeReadsBackAsWrittenAndAnUnknownVerdictIsNoPass) {
+    CaseOutcome outcome;
+    outcome.name = "sphere/phong/egl/64x48/default";
+    outcome.status = "fail";
+    CompareResult c;
+    c.width = 64;
+    c.height = 48;
+    c.maxError = 3;
+    c.verdict = CompareVerdict::Fail;
+    outcome.comparison = c;
+    nlohmann::json j = toJson(outcome);
+    const CaseOutcome back = outcomeFrom(j);
+    ASSERT_TRUE(back.comparison);
+    EXPECT_EQ(back.comparison->verdict, CompareVerdict::Fail);
+    EXPECT_EQ(back.status, "fail");
+    // A verdict the runner does not know was read as a pass; it is now a malformed outcome.
+    j["comparison"]["verdict"] = "FAIL!";
+    try {
+        outcomeFrom(j);
+        ADD_FAILURE() << "an unknown verdict was read";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("a comparison of verdict 'FAIL!'"), std::string::npos) << e.what();
+    }
 }
 
 TEST(SuitePatterns, RE2MatchesInLinearTimeWhatABacktrackingEngineCannot) {
