@@ -12,9 +12,9 @@ peak_rss=$2
 report=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0 passes=0
-pass() { passes=$((passes + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# pass, fail and the counters: the harness the suite's and the bench's shell tests share
+# shellcheck source-path=SCRIPTDIR source=../suite/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../suite/lib.sh"
 
 # make_gltf KIND N: $work/KIND-N.gltf, a quad (its buffer a data URI) plus N elements of KIND.
 make_gltf() {
