@@ -125,7 +125,8 @@ add_library(shadelab_exact STATIC exact/exact_renderer.cpp exact/surfaces.cpp ex
 target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnings)
 
 # --- choice: --mode auto's measured choice of a drawing per primitive (docs/auto.md) -------------
-add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_model.cpp choice/predict.cpp choice/refine.cpp)
+add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_file.cpp choice/cost_model.cpp choice/draw_work.cpp
+    choice/predict.cpp choice/refine.cpp)
 target_link_libraries(shadelab_choice PUBLIC shadelab_ref shadelab_compare PRIVATE shadelab_warnings)
 
 # --- render: the one renderer interface and the backend registry --------------------------------
@@ -148,11 +149,14 @@ add_library(shadelab_bench STATIC
     bench/bench_figures.cpp
     bench/bench_report.cpp
     bench/chart.cpp
+    bench/calibrate.cpp
     bench/cost_fit.cpp
     bench/contact_sheet.cpp
     bench/progress.cpp
     bench/canvas_library.cpp)
-target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare shadelab_choice PRIVATE shadelab_warnings)
+# Eigen: the non-negative least squares of the cost model's fit (bench/cost_fit.cpp), header-only.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare shadelab_choice PRIVATE Eigen3::Eigen shadelab_warnings)
 add_dependencies(shadelab_bench shadelab_cairo)
 
 # The chart module, libshadelab-cairo.so: bench/canvas.h over cairo, opened by bench's first
@@ -200,6 +204,7 @@ add_library(shadelab_cli STATIC
     cli/diff_command.cpp
     cli/view_command.cpp
     cli/bench_command.cpp
+    cli/calibrate_command.cpp
     cli/suite_command.cpp
     cli/info_command.cpp)
 target_link_libraries(shadelab_cli PUBLIC shadelab_bench shadelab_viewer shadelab_choice shadelab_suite CLI11::CLI11 PRIVATE shadelab_warnings)

@@ -13,6 +13,8 @@
 
 #include "bench/exact_file.h"
 #include "choice/auto_choice.h"
+#include "choice/cost_file.h"
+#include "choice/draw_work.h"
 #include "core/atomic_write.h"
 #include "core/build_info.h"
 #include "core/process_info.h"
@@ -155,6 +157,10 @@ public:
             BenchRow row;
             row.cell = cells_[group_[g]];
             row.triangles = drawn(g).first->triangleCount();
+            {
+                const auto [cellScene, frame] = drawn(g);
+                row.predictedMs = costModel(row.cell.backend).frameMs(choice::frameWork(*cellScene, frame));
+            }
             row.timing = summarise(std::move(rounds[g]));
             row.timing.firstFrameMs = firstFrameMs[g];
             row.timing.readbackMedianMs = readbackMs[g];
@@ -184,6 +190,17 @@ public:
     }
 
 private:
+    // The cost model auto decides with on a backend, and that predicts every cell's frame.
+    const choice::CostModel& costModel(render::BackendKind backend) {
+        auto it = costModels_.find(backend);
+        if (it == costModels_.end()) {
+            const std::string driver = render::isGpu(backend) ? contexts_.get(backend).description()
+                                                              : choice::cpuDriverDescription();
+            it = costModels_.emplace(backend, choice::costModelFor(render::toString(backend), driver)).first;
+        }
+        return it->second;
+    }
+
     struct AutoDrawings {
         Scene predictedScene, oracleScene;
         Frame predictedFrame, oracleFrame;
@@ -195,7 +212,7 @@ private:
     AutoDrawings decide(const BenchCell& cell, const Scene& scene) {
         AutoDrawings a;
         const Frame phongFrame = cellFrame(framing_, cell, config_);
-        const choice::CostModel cost = choice::measuredCostModel(render::toString(cell.backend));
+        const choice::CostModel cost = costModel(cell.backend);
         auto start = Clock::now();
         const choice::AutoDecision predicted = choice::predictDrawings(scene, phongFrame, cell.budget, cost);
         a.figures.decideMs = millisecondsSince(start);
@@ -267,6 +284,7 @@ private:
     render::GpuContexts& contexts_;
     const std::function<void(const std::string&)>& step_;
     std::optional<render::BackendKind> previousBackend_; // of the cell measured last
+    std::map<render::BackendKind, choice::CostModel> costModels_;
 };
 
 } // namespace

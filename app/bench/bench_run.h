@@ -47,6 +47,9 @@ struct BenchRow {
     std::size_t triangles = 0; // drawn (an auto cell: its choice's)
     std::size_t coveredPixels = 0; // alpha > 0 in the image: the fragments that land
     Timing timing;
+    // The cost model's frame time for what the cell draws (choice/cost_model.h: the model auto
+    // decided with on its backend); < 0 where not recorded (a bench.json of an older shadelab).
+    double predictedMs = -1.0;
     Accuracy accuracy;
     std::optional<AutoFigures> autoFigures; // auto cells only
     std::size_t shard = 0; // which of BenchResults::shards measured it

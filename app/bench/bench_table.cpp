@@ -148,6 +148,16 @@ const std::vector<Column>& benchColumns() {
          SHADELAB_READ(timing.minMs, double)},
         {"frame_ms_max", "slowest frame", [](const BenchRow& r) -> CellValue { return r.timing.maxMs; },
          SHADELAB_READ(timing.maxMs, double)},
+        {"predicted_ms", "the cost model's frame time for what the cell draws (docs/auto.md: the model auto decides with)",
+         [](const BenchRow& r) -> CellValue {
+             return r.predictedMs >= 0.0 ? CellValue(r.predictedMs) : CellValue(std::monostate{});
+         },
+         // Files of a shadelab before the cost model's terms have none: not recorded.
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             r.predictedMs = v && !v->is_null() ? as<double>(v, c) : -1.0;
+             if (v && !v->is_null() && !(r.predictedMs >= 0.0 && r.predictedMs < 1e9))
+                 throw Error("{}: \"predicted_ms\" {} is not a time", c.where, r.predictedMs);
+         }},
         {"round_median_ms_min", "lowest of the per-round medians",
          [](const BenchRow& r) -> CellValue { return quantile(r.timing.roundMediansMs, 0.0); },
          // The file keeps the lowest and the highest round median: read back as two rounds.

@@ -80,7 +80,7 @@ void Predict(benchmark::State& state, const char* shape) {
     settings.width = static_cast<int>(state.range(1));
     settings.height = settings.width == 1920 ? 1080 : settings.width * 3 / 4;
     const Frame frame = resolveFrame(scene, settings);
-    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    const choice::CostModel& cost = choice::costModelShipped("egl");
     choice::AutoDecision decision;
     for (auto _ : state) benchmark::DoNotOptimize(decision = choice::predictDrawings(scene, frame, 2, cost));
     state.counters["triangles"] = static_cast<double>(scene.triangleCount());

@@ -14,23 +14,23 @@ std::size_t coverageAllowance(const Frame& frame) {
     return static_cast<std::size_t>(kCoverageTolerance * static_cast<double>(frame.width) * frame.height);
 }
 
-Candidate measured(DrawingChoice drawing, const Measurement& m, std::size_t pixels, int budget,
-                   std::size_t allowance, const CostModel& cost) {
+Candidate measured(const Scene& scene, std::size_t instance, const Frame& frame, DrawingChoice drawing,
+                   const Measurement& m, int budget, std::size_t allowance, const CostModel& cost) {
     Candidate c;
     c.drawing = std::move(drawing);
     c.triangles = m.triangles;
     c.largest = m.largest;
     c.coveredInOneOnly = m.coveredInOneOnly;
-    c.costMs = cost.ms(c.drawing.mode, c.triangles, pixels);
+    c.costMs = drawingMs(scene, instance, frame, c.drawing, cost);
     c.withinBudget = m.largest <= budget && m.coveredInOneOnly <= allowance;
     return c;
 }
 
-Candidate phongCandidate(std::size_t triangles, std::size_t pixels, const CostModel& cost) {
+Candidate phongCandidate(const Scene& scene, std::size_t instance, const Frame& frame, const CostModel& cost) {
     Candidate c;
     c.drawing = {ShadingMode::Phong, {}};
-    c.triangles = triangles;
-    c.costMs = cost.ms(ShadingMode::Phong, triangles, pixels);
+    c.triangles = scene.meshes.at(scene.instances.at(instance).mesh).triangleCount();
+    c.costMs = drawingMs(scene, instance, frame, c.drawing, cost);
     c.withinBudget = true; // the reference itself
     return c;
 }
@@ -43,15 +43,35 @@ std::size_t cheapestWithinBudget(const std::vector<Candidate>& candidates) {
     return best;
 }
 
-// The most triangles at which Gouraud still costs less than `limitMs` for these pixels.
-std::size_t trianglesBelow(const DrawCost& gouraud, double limitMs, std::size_t pixels) {
-    const double spare = limitMs - gouraud.msPerPixel * static_cast<double>(pixels);
+// About the most triangles at which Gouraud still costs less than `limitMs` for these pixels:
+// a mesh cut evenly into small pieces, each with half a vertex, set up half the time (the front
+// faces), and a block of its own at its edges besides the pixels' blocks.
+std::size_t trianglesBelow(const Scene& scene, std::size_t instance, const Frame& frame, const CostModel& cost,
+                           double limitMs, std::size_t pixels) {
+    const Mesh& mesh = scene.meshes.at(scene.instances.at(instance).mesh);
+    DrawShape shape = drawShape(scene, mesh, frame, ShadingMode::Gouraud);
+    shape.work.blocks = static_cast<double>(pixels) / 16.0;
+    const double fixed = cost.drawMs(shape);
+    shape.work = {};
+    shape.work.triangles = 1.0;
+    shape.work.vertices = 0.5;
+    shape.work.rasterised = 0.5;
+    shape.work.blocks = 0.5;
+    const double perTriangle = cost.drawMs(shape);
+    const double spare = limitMs - fixed;
     if (spare <= 0.0) return 1;
-    if (gouraud.msPerTriangle <= 0.0) return 0; // no limit
-    return static_cast<std::size_t>(std::ceil(spare / gouraud.msPerTriangle));
+    if (perTriangle <= 0.0) return 0; // no limit
+    return static_cast<std::size_t>(std::ceil(spare / perTriangle));
 }
 
 } // namespace
+
+double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame, const DrawingChoice& drawing,
+                 const CostModel& cost) {
+    double sum = 0.0;
+    for (const DrawShape& draw : choiceDraws(scene, instance, frame, drawing)) sum += cost.drawMs(draw);
+    return sum;
+}
 
 std::string Candidate::name() const {
     if (drawing.mode != ShadingMode::Gouraud) return toString(drawing.mode);
@@ -132,7 +152,7 @@ AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int bu
         PrimitiveDecision& p = decision.primitives[i];
         p.largest = -1;
         if (budget == 0) {
-            p.candidates = {phongCandidate(p.trianglesBefore, 0, cost)};
+            p.candidates = {phongCandidate(scene, i, frame, cost)};
         } else {
             Prediction prediction = predictDrawing(scene, i, frame, budget, cost, options);
             p.pixels = prediction.pixels;
@@ -149,7 +169,7 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
     AutoDecision decision = startDecision(scene, phongFrame, budget, frame);
     const std::size_t n = scene.instances.size();
     if (budget == 0) { // Phong itself: nothing to measure
-        for (PrimitiveDecision& p : decision.primitives) p.candidates = {phongCandidate(p.trianglesBefore, 0, cost)};
+        for (std::size_t i = 0; i < n; ++i) decision.primitives[i].candidates = {phongCandidate(scene, i, frame, cost)};
         return decision;
     }
 
@@ -165,7 +185,7 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
         ++decision.imagesDrawn;
         for (std::size_t i = 0; i < n; ++i) {
             PrimitiveDecision& p = decision.primitives[i];
-            p.candidates.push_back(measured({mode, {}}, m[i], p.pixels, budget, allowance, cost));
+            p.candidates.push_back(measured(scene, i, frame, {mode, {}}, m[i], budget, allowance, cost));
         }
     }
     // Refined Gouraud where neither is within budget, and only while it can be cheaper than
@@ -173,12 +193,12 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
     std::vector<RefineRequest> requests;
     for (std::size_t i = 0; i < n; ++i) {
         PrimitiveDecision& p = decision.primitives[i];
-        p.candidates.push_back(phongCandidate(p.trianglesBefore, p.pixels, cost));
+        p.candidates.push_back(phongCandidate(scene, i, frame, cost));
         const std::size_t best = cheapestWithinBudget(p.candidates);
         if (p.candidates[best].drawing.mode != ShadingMode::Phong || p.pixels == 0) continue;
         const Candidate& gouraud = p.candidates[1];
         if (gouraud.withinBudget) continue;
-        const std::size_t stop = trianglesBelow(cost.gouraud, p.candidates[best].costMs, p.pixels);
+        const std::size_t stop = trianglesBelow(scene, i, frame, cost, p.candidates[best].costMs, p.pixels);
         if (stop != 0 && stop <= p.trianglesBefore) continue; // cannot pay off at any level
         requests.push_back({i, stop});
     }
@@ -188,7 +208,8 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
         for (std::size_t r = 0; r < requests.size(); ++r) {
             rounds = std::max(rounds, refined[r].rounds);
             PrimitiveDecision& p = decision.primitives[requests[r].instance];
-            Candidate c = measured(refined[r].choice, refined[r].measurement, p.pixels, budget, allowance, cost);
+            Candidate c = measured(scene, requests[r].instance, frame, refined[r].choice, refined[r].measurement, budget,
+                                   allowance, cost);
             if (!refined[r].withinBudget) c.withinBudget = false;
             if (c.drawing.subdivides()) p.candidates.insert(p.candidates.end() - 1, std::move(c));
         }

@@ -43,6 +43,10 @@ struct AutoDecision {
     int imagesDrawn = 0; // images drawn to decide, the Phong reference included (0: predicted, or E = 0)
     bool predicted = false; // by the a priori bound (predictDrawings), not by drawing
     double decideMs = 0.0;  // wall time taken to decide, measured by the caller (0: not measured)
+    // The cost model's whole frame, the chosen drawings and every primitive in Phong (< 0: not
+    // priced), and where the model came from ("shipped", "calibrated: FILE (DATE)"): set by the caller.
+    double frameMs = -1.0, phongFrameMs = -1.0;
+    std::string costModel;
 
     std::vector<DrawingChoice> choices() const;
     std::string mix() const;    // "2 phong, 5 gouraud x4, 1 gouraud + phong": the choices by how many primitives took each
@@ -58,6 +62,10 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
 
 // The predicted choice (issue 20): per primitive, the cheapest drawing whose a priori bound is
 // within budget (predict.h), without drawing anything. Same refusals as chooseDrawings.
+// What the draws of `drawing` for the scene's instance `instance` cost in `frame` by the model.
+double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame, const DrawingChoice& drawing,
+                 const CostModel& cost);
+
 AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
                              const PredictOptions& options = {});
 

@@ -1,40 +1,55 @@
 #pragma once
-// What a drawing costs, for `--mode auto`'s "cheapest" (docs/auto.md): a frame's time as a
-// fixed part (clear, finish: the same whatever is drawn) plus, per draw, a part per triangle
-// and a part per covered pixel that depend on the shading mode. Fitted to the bench's measured
-// frames on this machine (bench/cost_fit.h fits them; the unit test CostModel.* holds the
-// constants of measuredCostModel to that fit of docs/trade/cost-model.json). Auto compares the
-// drawings of one primitive, so only the per-draw parts decide.
+// What a drawing costs, for `--mode auto`'s "cheapest" (docs/auto.md "The cost model"): a
+// frame's time in milliseconds as a sum of terms, each a coefficient times a count the draws
+// ask of the rasteriser (choice/draw_work.h): per frame and per image pixel (clearing, writing
+// back), per 64 x 64 tile a triangle touches and 4 x 4 block it overlaps, per covered pixel and per textured 4 x 4 block,
+// shared by the modes; and per mode the draw call, the vertices (and vertices x lights: Gouraud
+// lights in the vertex shader), the triangles assembled, those set up, and the 4 x 4 blocks the
+// fragment shader runs on and their 4 x 2 halves it steps through (and halves x lights: Phong
+// lights there). `shadelab calibrate`
+// measures and fits them on the user's machine (bench/calibrate.h); choice/cost_file.h finds
+// the fitted file, and the shipped defaults (costModelShipped) hold where there is none.
+#include <array>
 #include <cstddef>
 #include <string_view>
 
+#include "choice/draw_work.h"
 #include "shading/settings.h"
 
 namespace shadelab::choice {
 
-struct DrawCost {
-    double msPerTriangle = 0.0; // vertex work, setup, binning
-    double msPerPixel = 0.0;    // the fragment shader, per covered pixel
+enum class SharedTerm : std::size_t { Frame, ImagePixel, Tile, Overlapped, Pixel, TexturedBlock, Count };
+enum class ModeTerm : std::size_t { Draw, Vertex, VertexLight, Triangle, Rasterised, Block, Half, HalfLight, Count };
+inline constexpr std::size_t kSharedTerms = static_cast<std::size_t>(SharedTerm::Count);
+inline constexpr std::size_t kModeTerms = static_cast<std::size_t>(ModeTerm::Count);
+inline constexpr std::size_t kCostTerms = kSharedTerms + 3 * kModeTerms;
 
-    double ms(std::size_t triangles, std::size_t pixels) const {
-        return msPerTriangle * static_cast<double>(triangles) + msPerPixel * static_cast<double>(pixels);
-    }
-};
+std::size_t termIndex(SharedTerm term);
+std::size_t termIndex(ShadingMode mode, ModeTerm term);
+// "frame", "image_pixel", ..., "phong.block_light": the names in the cost-model file.
+std::string_view termName(std::size_t index);
+// What one of the term counts is, for the calibration's table: "ms per frame", "ms per vertex".
+std::string_view termUnit(std::size_t index);
+
+using CostTerms = std::array<double, kCostTerms>;
+
+// The counts a frame (or one draw: frame parts 0) gives the terms.
+CostTerms termCounts(const DrawShape& draw);
+CostTerms termCounts(const FrameWork& frame);
 
 struct CostModel {
-    double frameMs = 0.0; // per frame, whatever is drawn
-    DrawCost flat, gouraud, phong;
+    CostTerms ms{}; // milliseconds per count of each term, all >= 0
 
-    const DrawCost& of(ShadingMode mode) const {
-        return mode == ShadingMode::Flat ? flat : mode == ShadingMode::Gouraud ? gouraud : phong;
-    }
-    // One draw's part of a frame.
-    double ms(ShadingMode mode, std::size_t triangles, std::size_t pixels) const {
-        return of(mode).ms(triangles, pixels);
-    }
+    double of(const CostTerms& counts) const;
+    // One draw's part of a frame (what auto compares between drawings of a primitive).
+    double drawMs(const DrawShape& draw) const { return of(termCounts(draw)); }
+    double frameMs(const FrameWork& frame) const { return of(termCounts(frame)); }
+    double coefficient(SharedTerm term) const { return ms[termIndex(term)]; }
+    double coefficient(ShadingMode mode, ModeTerm term) const { return ms[termIndex(mode, term)]; }
 };
 
-// The fitted model of a headless backend ("egl", "osmesa" or "cpu"); throws Error for any other.
-const CostModel& measuredCostModel(std::string_view backend);
+// The model shipped with shadelab for a headless backend ("egl", "osmesa" or "cpu"), fitted by
+// `shadelab calibrate` on the machine named in cost_model.cpp; throws Error for any other.
+const CostModel& costModelShipped(std::string_view backend);
 
 } // namespace shadelab::choice

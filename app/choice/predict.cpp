@@ -496,18 +496,70 @@ std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame
     return static_cast<std::size_t>(std::max(0.0, w) * std::max(0.0, h));
 }
 
-bool phongCheapestUpTo(std::size_t triangles, std::size_t pixels, const CostModel& cost) {
-    const auto cheaperSomewhere = [&](const DrawCost& c) { // costs are linear: check both ends
-        return c.ms(triangles, 0) < cost.phong.ms(triangles, 0) || c.ms(triangles, pixels) < cost.phong.ms(triangles, pixels);
+bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, std::size_t pixels,
+                       const CostModel& cost) {
+    // The modes differ only in their own terms, each linear in the counts: Phong is cheapest
+    // everywhere in the box of counts the primitive can reach (none to all of its triangles set
+    // up, none to `pixels` blocks shaded) when it is at the box's corners.
+    const double triangles = static_cast<double>(mesh.triangleCount());
+    const auto ms = [&](ShadingMode mode, double rasterised, double blocks) {
+        DrawShape shape = drawShape(scene, mesh, frame, mode);
+        shape.work.draws = 1.0;
+        shape.work.triangles = triangles;
+        shape.work.vertices = mode == ShadingMode::Flat ? 3.0 * triangles : static_cast<double>(mesh.positions.size());
+        shape.work.rasterised = rasterised;
+        shape.work.blocks = blocks;
+        return cost.drawMs(shape);
     };
-    return !cheaperSomewhere(cost.flat) && !cheaperSomewhere(cost.gouraud);
+    for (const double rasterised : {0.0, triangles})
+        for (const double blocks : {0.0, static_cast<double>(pixels)}) {
+            const double phong = ms(ShadingMode::Phong, rasterised, blocks);
+            if (ms(ShadingMode::Flat, rasterised, blocks) < phong || ms(ShadingMode::Gouraud, rasterised, blocks) < phong)
+                return false;
+        }
+    return true;
 }
+
+namespace {
+// A triangle's bounding-box width plus height in the window (what its blocks and tiles grow with).
+double windowSpan(const dvec2* corners) {
+    const dvec2 low = glm::min(corners[0], glm::min(corners[1], corners[2]));
+    const dvec2 high = glm::max(corners[0], glm::max(corners[1], corners[2]));
+    const double span = (high.x - low.x) + (high.y - low.y);
+    return std::isfinite(span) ? span : 0.0;
+}
+
+// A triangle's work cut evenly into level^2 compact pieces (about level^2 / 2 vertices of its
+// own), from its work whole: the pixels stay, the set-ups multiply, and the blocks grow with
+// the pieces' edges (draw_work.h's expectation per piece, summed).
+DrawWork evenCut(const DrawWork& whole, double span, int level) {
+    const double l = level, pieces = l * l;
+    DrawWork w;
+    w.vertices = 0.5 * pieces;
+    w.triangles = pieces;
+    w.rasterised = whole.rasterised * pieces;
+    if (whole.rasterised == 0.0) return w;
+    w.pixels = whole.pixels;
+    w.tiles = (whole.pixels + kTileSize * l * span) / (kTileSize * kTileSize) + pieces;
+    constexpr double reach = kBlockSize - 1.0;
+    w.blocks = std::min((whole.pixels + reach * l * span + reach * reach * pieces) / (kBlockSize * kBlockSize),
+                        whole.pixels);
+    return w;
+}
+} // namespace
 
 Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const Frame& phongFrame, int budget,
                           const CostModel& cost, const PredictOptions& options) {
     const Instance& instance = scene.instances.at(instanceIndex);
     const Mesh& given = scene.meshes.at(instance.mesh);
     const std::size_t triangles = given.triangleCount();
+    const bool doubleSided = scene.materialOf(given).doubleSided;
+    // What a draw of these counts costs in a mode, with the primitive's shaders (lights, texture).
+    const auto msOf = [&](ShadingMode mode, const DrawWork& work) {
+        DrawShape shape = drawShape(scene, given, phongFrame, mode);
+        shape.work = work;
+        return cost.drawMs(shape);
+    };
     Prediction p;
     Candidate phong;
     phong.drawing = {ShadingMode::Phong, {}};
@@ -520,9 +572,9 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     // and there is nothing to bound: a fine mesh, whose vertices cost more than Phong's
     // fragments save (sphere:1024 at 800x600: Gouraud 87 ms, Phong 70 ms in docs/trade/bench.json).
     const std::size_t most = boxPixels(modelBox(given), instance, phongFrame);
-    if (phongCheapestUpTo(triangles, most, cost)) {
+    if (phongCheapestUpTo(scene, given, phongFrame, most, cost)) {
         p.pixels = most;
-        phong.costMs = cost.phong.ms(triangles, most);
+        phong.costMs = msOf(ShadingMode::Phong, meshWork(given, instance, phongFrame, doubleSided, ShadingMode::Phong));
         p.candidates = {phong};
         return p;
     }
@@ -534,13 +586,33 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     const std::vector<TriangleBound> bounds = boundTriangles(scene, mesh, instance, phongFrame, options, within);
     const std::vector<double> area = windowAreas(scene, mesh, instance, phongFrame);
     p.pixels = pixelsOf(area, phongFrame);
+    // Each triangle's work as it is, and its window span.
+    const WindowTriangles window = windowTriangles(mesh, instance, phongFrame, doubleSided);
+    std::vector<DrawWork> own(triangles);
+    std::vector<double> span(triangles, 0.0);
+    DrawWork ownSum;
+    for (std::size_t t = 0; t < triangles; ++t) {
+        own[t].triangles = 1.0;
+        if (window.drawn[t]) {
+            own[t] += triangleWork(window.corners[3 * t], window.corners[3 * t + 1], window.corners[3 * t + 2],
+                                   phongFrame.width, phongFrame.height);
+            span[t] = windowSpan(&window.corners[3 * t]);
+        }
+        ownSum += own[t];
+    }
+    const auto wholeWork = [&](ShadingMode mode) {
+        DrawWork w = ownSum;
+        w.draws = 1.0;
+        w.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(triangles) : static_cast<double>(mesh.positions.size());
+        return w;
+    };
     const auto add = [&](DrawingChoice drawing, std::size_t count, double bound) {
         Candidate c;
         c.drawing = std::move(drawing);
         c.triangles = count;
         c.largest = -1;
         c.bound = bound;
-        c.costMs = cost.ms(c.drawing.mode, count, p.pixels);
+        c.costMs = msOf(c.drawing.mode, wholeWork(c.drawing.mode));
         c.withinBudget = budget > 0 && bound < within;
         p.candidates.push_back(std::move(c));
     };
@@ -551,14 +623,14 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     }
     add({ShadingMode::Flat, {}}, triangles, flatBound);
     add({ShadingMode::Gouraud, {}}, triangles, gouraudBound);
-    phong.costMs = cost.ms(ShadingMode::Phong, triangles, p.pixels);
+    phong.costMs = msOf(ShadingMode::Phong, wholeWork(ShadingMode::Phong));
 
     // Refined Gouraud: each triangle cut so that its pieces' bound is within budget, if that
     // can cost less than the cheapest drawing within budget so far.
     double bestMs = phong.costMs;
     for (const Candidate& c : p.candidates)
         if (c.withinBudget) bestMs = std::min(bestMs, c.costMs);
-    if (budget > 0 && !p.candidates[1].withinBudget && cost.gouraud.ms(triangles, p.pixels) < bestMs) {
+    if (budget > 0 && !p.candidates[1].withinBudget && p.candidates[1].costMs < bestMs) {
         // From the mesh as it is, each triangle over budget is cut by the factor its bound asks
         // for: Gouraud's error shrinks with the square of the pieces' size where the lighting is
         // smooth (linearly across a kink, which the next round catches), so a bound b wants the
@@ -572,19 +644,24 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
             return std::min(kMaxSubdivisionLevel,
                             std::max(level + 1, static_cast<int>(std::ceil(level * factor))));
         };
-        // A triangle whose level would pass the one where Gouraud stops paying for itself on it
-        // (L^2 triangles of Gouraud against one of Phong over its pixels: L^2 g_t + A g_p <
-        // p_t + A p_p), or that stays over budget at the finest level (around a zero normal),
-        // is drawn in Phong instead: a mixed drawing.
-        double areaSum = 0.0;
-        for (double a : area) areaSum += a;
-        const double toPixels = areaSum > 0.0 ? static_cast<double>(p.pixels) / areaSum : 0.0; // clipped to the image
+        // A triangle is drawn in Phong instead (a mixed drawing) where Gouraud on its pieces
+        // would cost more than Phong on it whole: its next level passes the last at which the
+        // cost model's even cut is cheaper, or it stays over budget at the finest level (around
+        // a zero normal), or, once cut, its pieces as drawn cost more (the fans of a contour
+        // kept whole are slivers: their blocks, not their area, are what they cost).
+        const auto phongOn = [&](std::size_t t) {
+            DrawWork w = own[t];
+            w.vertices = 0.5;
+            return msOf(ShadingMode::Phong, w);
+        };
         const auto breakEven = [&](std::size_t t) {
-            const double a = area[t] * toPixels;
-            const double spare = cost.phong.ms(1, 0) + (cost.phong.msPerPixel - cost.gouraud.msPerPixel) * a;
-            if (!(cost.gouraud.msPerTriangle > 0.0)) return kMaxSubdivisionLevel;
-            return static_cast<int>(std::clamp(std::floor(std::sqrt(std::max(0.0, spare) / cost.gouraud.msPerTriangle)),
-                                               1.0, double(kMaxSubdivisionLevel)));
+            const double limit = phongOn(t);
+            int level = 0;
+            for (int l = 1; l <= kMaxSubdivisionLevel; ++l) {
+                if (!(msOf(ShadingMode::Gouraud, evenCut(own[t], span[t], l)) < limit)) break;
+                level = l;
+            }
+            return level;
         };
         std::vector<int> levels(triangles, 1);
         std::vector<char> inPhong(triangles, 0);
@@ -597,20 +674,20 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                 levels[t] = next;
             }
         };
-        // What the drawing costs with these levels: Gouraud's L^2 pieces and pixels, Phong's.
+        // What the drawing costs with these levels, cut evenly: its Gouraud and Phong draws.
         const auto estimate = [&] {
-            double gouraudTriangles = 0.0, gouraudPixels = 0.0, phongTriangles = 0.0, phongPixels = 0.0;
+            DrawWork gouraud, phongPart;
             for (std::size_t t = 0; t < triangles; ++t) {
                 if (inPhong[t]) {
-                    phongTriangles += 1.0;
-                    phongPixels += area[t] * toPixels;
+                    phongPart += own[t];
+                    phongPart.vertices += 0.5;
                 } else {
-                    gouraudTriangles += double(levels[t]) * levels[t];
-                    gouraudPixels += area[t] * toPixels;
+                    gouraud += evenCut(own[t], span[t], levels[t]);
                 }
             }
-            return cost.gouraud.msPerTriangle * gouraudTriangles + cost.gouraud.msPerPixel * gouraudPixels +
-                   cost.phong.msPerTriangle * phongTriangles + cost.phong.msPerPixel * phongPixels;
+            gouraud.draws = 1.0;
+            phongPart.draws = phongPart.triangles > 0.0 ? 1.0 : 0.0;
+            return msOf(ShadingMode::Gouraud, gouraud) + msOf(ShadingMode::Phong, phongPart);
         };
         for (std::size_t t = 0; t < triangles; ++t)
             if (!(bounds[t].own < within)) refineOrPhong(t, bounds[t].own);
@@ -639,12 +716,41 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                 worst[parent] = std::max(worst[parent], e);
             }
             if (bound < within) {
-                // The pieces as cut: Gouraud's and Phong's, with their parents' pixels.
-                std::size_t gouraudPieces = 0, phongPieces = 0;
-                double gouraudPixels = 0.0, phongPixels = 0.0;
-                for (std::size_t piece = 0; piece < pieces.size(); ++piece)
-                    (inPhong[cut.parentTriangle[piece]] ? phongPieces : gouraudPieces) += 1;
-                for (std::size_t t = 0; t < triangles; ++t) (inPhong[t] ? phongPixels : gouraudPixels) += area[t] * toPixels;
+                // The pieces as cut, priced as drawn: a parent whose pieces cost more in Gouraud
+                // than the parent whole in Phong goes to Phong, and the cut is made again.
+                const WindowTriangles cutWindow = windowTriangles(cut.mesh, instance, phongFrame, doubleSided);
+                std::vector<DrawWork> parentPieces(triangles);
+                DrawWork gouraudPart, phongPart;
+                std::vector<char> usedBy(cut.mesh.positions.size(), 0); // 1 Gouraud, 2 Phong, 3 both
+                for (std::size_t piece = 0; piece < cut.parentTriangle.size(); ++piece) {
+                    const std::uint32_t parent = cut.parentTriangle[piece];
+                    DrawWork w;
+                    w.triangles = 1.0;
+                    if (cutWindow.drawn[piece])
+                        w += triangleWork(cutWindow.corners[3 * piece], cutWindow.corners[3 * piece + 1],
+                                          cutWindow.corners[3 * piece + 2], phongFrame.width, phongFrame.height);
+                    parentPieces[parent] += w;
+                    (inPhong[parent] ? phongPart : gouraudPart) += w;
+                    for (int i = 0; i < 3; ++i) usedBy[cut.mesh.indices[3 * piece + i]] |= inPhong[parent] ? 2 : 1;
+                }
+                bool moved = false;
+                for (std::size_t t = 0; t < triangles; ++t) {
+                    if (inPhong[t]) continue;
+                    DrawWork w = parentPieces[t];
+                    w.vertices = 0.5 * w.triangles;
+                    if (msOf(ShadingMode::Gouraud, w) > phongOn(t)) {
+                        inPhong[t] = 1;
+                        levels[t] = 1;
+                        moved = true;
+                    }
+                }
+                if (moved) continue;
+                for (char u : usedBy) {
+                    gouraudPart.vertices += (u & 1) ? 1.0 : 0.0;
+                    phongPart.vertices += (u & 2) ? 1.0 : 0.0;
+                }
+                gouraudPart.draws = 1.0;
+                phongPart.draws = phongPart.triangles > 0.0 ? 1.0 : 0.0;
                 DrawingChoice drawing{ShadingMode::Gouraud, levels, {}, true};
                 if (std::find(inPhong.begin(), inPhong.end(), 1) != inPhong.end()) drawing.phong = inPhong;
                 Candidate c;
@@ -652,8 +758,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                 c.triangles = cut.mesh.triangleCount();
                 c.largest = -1;
                 c.bound = bound;
-                c.costMs = cost.gouraud.ms(gouraudPieces, static_cast<std::size_t>(gouraudPixels)) +
-                           cost.phong.ms(phongPieces, static_cast<std::size_t>(phongPixels));
+                c.costMs = msOf(ShadingMode::Gouraud, gouraudPart) + msOf(ShadingMode::Phong, phongPart);
                 c.withinBudget = true;
                 p.candidates.push_back(std::move(c));
                 break;
@@ -663,6 +768,8 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         }
     }
     p.candidates.push_back(phong);
+    // The cheapest within budget by the model; Phong is one of them, so the choice never costs
+    // more than Phong by the model.
     p.chosen = p.candidates.size() - 1;
     for (std::size_t i = 0; i < p.candidates.size(); ++i)
         if (p.candidates[i].withinBudget && p.candidates[i].costMs < p.candidates[p.chosen].costMs) p.chosen = i;

@@ -22,6 +22,7 @@
 
 #include "choice/candidate.h"
 #include "choice/cost_model.h"
+#include "choice/draw_work.h"
 #include "scene/scene.h"
 #include "shading/drawing_choice.h"
 #include "shading/frame.h"
@@ -91,11 +92,13 @@ struct ModelBox {
 ModelBox modelBox(const Mesh& mesh);
 std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame& frame);
 
-// Whether Phong costs no more than flat and Gouraud with the mesh's own `triangles` at every
-// pixel count from 0 to `pixels` (the costs are linear in the pixels: both ends are checked).
-// Then Phong is the prediction's choice without bounding anything: predictDrawing checks it
-// for the primitive's boxPixels, and so can a viewer whose camera moved, without predicting.
-bool phongCheapestUpTo(std::size_t triangles, std::size_t pixels, const CostModel& cost);
+// Whether Phong costs no more than flat and Gouraud with the mesh as it is, however many of
+// its triangles are set up and up to `pixels` blocks shaded (the costs are linear in the counts:
+// the corners are checked). Then Phong is the prediction's choice without bounding anything:
+// predictDrawing checks it for the primitive's boxPixels, and so can a viewer whose camera
+// moved, without predicting.
+bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, std::size_t pixels,
+                       const CostModel& cost);
 
 // The prediction for a primitive: each drawing's bound (Candidate::bound; `largest` is -1, as
 // nothing is drawn), within budget when bound < E (then rounding keeps every pixel within E),

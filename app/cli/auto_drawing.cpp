@@ -6,7 +6,10 @@
 
 #include <fmt/format.h>
 
+#include "choice/cost_file.h"
+#include "choice/draw_work.h"
 #include "core/error.h"
+#include "core/text.h"
 
 namespace shadelab::cli {
 namespace {
@@ -66,11 +69,21 @@ void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& 
                     "is distorted differently); use --interpolation perspective");
 }
 
+choice::ChosenCostModel costModelOf(BackendKind backend, render::GpuContexts& contexts) {
+    const std::string driver =
+        render::isGpu(backend) ? contexts.get(backend).description() : choice::cpuDriverDescription();
+    choice::ChosenCostModel chosen = choice::chooseCostModel(render::toString(backend), driver);
+    // The warning once (costModelFor prints it), the model and its source here.
+    if (!chosen.warning.empty()) choice::costModelFor(render::toString(backend), driver);
+    return chosen;
+}
+
 AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& o, BackendKind backend,
                            const BackendOptions& backendOptions, render::GpuContexts& contexts) {
     AutoDrawing drawing;
     const int budget = o.maxError.value_or(kDefaultMaxError);
-    const choice::CostModel cost = choice::measuredCostModel(render::toString(backend));
+    const choice::ChosenCostModel chosen = costModelOf(backend, contexts);
+    const choice::CostModel& cost = chosen.model;
     const auto start = std::chrono::steady_clock::now();
     drawing.decision = o.oracle
                            ? choice::chooseDrawings(scene, phongFrame, budget, cost, drawOn(backend, backendOptions, contexts))
@@ -79,6 +92,9 @@ AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const Au
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     drawing.frame = phongFrame;
     drawing.scene = withChoices(scene, drawing.frame, drawing.decision.choices());
+    drawing.decision.costModel = chosen.source;
+    drawing.decision.frameMs = cost.frameMs(choice::frameWork(drawing.scene, drawing.frame));
+    drawing.decision.phongFrameMs = cost.frameMs(choice::frameWork(scene, phongFrame));
     return drawing;
 }
 
@@ -108,7 +124,7 @@ Verification verifyDrawings(const Scene& scene, const Frame& phongFrame, const c
     if (decision.predicted && decision.budget > 0) {
         const auto start = std::chrono::steady_clock::now();
         v.oracle = choice::chooseDrawings(scene, phongFrame, decision.budget,
-                                          choice::measuredCostModel(render::toString(backend)), draw);
+                                          costModelOf(backend, contexts).model, draw);
         v.oracle->decideMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     }
     return v;
@@ -149,12 +165,14 @@ void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::o
     for (const choice::PrimitiveDecision& p : d.primitives) chosenWidth = std::max(chosenWidth, p.choice().name().size());
     out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<{}} {:>9} {:>8}  {}\n", "primitive", "triangles", "drawn",
                        "pixels", "chosen", chosenWidth, predicted ? "bound" : "largest", "cost ms",
-                       predicted ? "tried (bound in steps, * within budget)" : "tried (largest step, * within budget)");
+                       predicted ? "tried (bound in steps, * within budget, predicted ms)"
+                                 : "tried (largest step, * within budget, predicted ms)");
     for (const choice::PrimitiveDecision& p : d.primitives) {
         std::string tried;
         for (const choice::Candidate& c : p.candidates)
-            tried += fmt::format("{}{} {}{}", tried.empty() ? "" : ", ", c.name(),
-                                 predicted ? boundText(c.bound) : std::to_string(c.largest), c.withinBudget ? "*" : "");
+            tried += fmt::format("{}{} {}{} {:.3f} ms", tried.empty() ? "" : ", ", c.name(),
+                                 predicted ? boundText(c.bound) : std::to_string(c.largest), c.withinBudget ? "*" : "",
+                                 c.costMs);
         const choice::Candidate& chosen = p.choice();
         out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<{}} {:>9} {:>8.3f}  {}\n", primitiveName(p),
                            p.trianglesBefore, chosen.triangles, p.pixels, chosen.name(), chosenWidth,
@@ -167,6 +185,10 @@ void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::o
                            "{:.2f}%)\n",
                            d.coveredInOneOnly, d.imagePixels, percentOf(d.coveredInOneOnly, d.imagePixels),
                            100.0 * choice::kCoverageTolerance);
+    if (d.frameMs >= 0.0)
+        out << fmt::format("frame predicted {:.3f} ms, in phong {:.3f} ms ({:.2f}x); cost model: {}\n", d.frameMs,
+                           d.phongFrameMs, d.frameMs > 0.0 ? d.phongFrameMs / d.frameMs : 1.0,
+                           printable(d.costModel));
 }
 
 void printVerification(const Verification& v, const choice::AutoDecision& d, BackendKind backend, std::ostream& out) {
@@ -247,6 +269,9 @@ nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) 
             {"mix", d.mix()},
             {"cost_ms", costed ? nlohmann::json(d.costMs()) : nlohmann::json()},
             {"phong_cost_ms", costed ? nlohmann::json(d.phongCostMs()) : nlohmann::json()},
+            {"frame_ms", d.frameMs >= 0.0 ? nlohmann::json(d.frameMs) : nlohmann::json()},
+            {"phong_frame_ms", d.phongFrameMs >= 0.0 ? nlohmann::json(d.phongFrameMs) : nlohmann::json()},
+            {"cost_model", d.costModel},
             {"images_drawn", d.imagesDrawn},
             {"image_pixels", d.imagePixels},
             {"covered_in_one_only", d.predicted ? nlohmann::json() : nlohmann::json(d.coveredInOneOnly)},

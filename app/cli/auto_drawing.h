@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "choice/auto_choice.h"
+#include "choice/cost_file.h"
 #include "cli/render_options.h"
 
 namespace shadelab::cli {
@@ -36,6 +37,10 @@ struct AutoDrawing {
     Scene scene;
     Frame frame;
 };
+// The cost model auto decides with on `backend`: the calibrated one where it fits its driver
+// (choice/cost_file.h), else the shipped one.
+choice::ChosenCostModel costModelOf(BackendKind backend, render::GpuContexts& contexts);
+
 AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& options,
                            BackendKind backend, const BackendOptions& backendOptions, render::GpuContexts& contexts);
 

@@ -47,7 +47,7 @@ std::vector<Command> addCommandLine(CLI::App& app) {
     applyConventions(app);
     app.require_subcommand(1);
     return {addRenderCommand(app), addCompareCommand(app), addDiffCommand(app), addViewCommand(app),
-            addBenchCommand(app),  addSuiteCommand(app),   addInfoCommand(app), addHelpCommand(app),
+            addBenchCommand(app),  addCalibrateCommand(app), addSuiteCommand(app),   addInfoCommand(app), addHelpCommand(app),
             addCompletionCommand(app)};
 }
 

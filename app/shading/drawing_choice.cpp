@@ -87,6 +87,32 @@ Mesh withOnlyUsedVertices(const Mesh& mesh, const std::vector<std::uint32_t>& in
 }
 } // namespace
 
+ChosenMeshes chosenMeshes(const Scene& scene, const Instance& instance, const Frame& frame,
+                          const DrawingChoice& choice) {
+    ChosenMeshes out;
+    // The normals Gouraud and Phong would use (--normals), then Phong's at every new vertex.
+    const Mesh source = withNormals(scene.meshes[instance.mesh], frame.normals);
+    if (!choice.phong.empty() && choice.phong.size() != source.triangleCount())
+        throw Error("a mixed drawing of {} triangles for a mesh of {}", choice.phong.size(), source.triangleCount());
+    const std::vector<int> levels = choice.levels.empty() ? std::vector<int>(source.triangleCount(), 1) : choice.levels;
+    const dmat3 normalMatrix = instanceMatrices(frame, instance).normalEyeFromModel;
+    Subdivided cut = subdivide(source, levels, normalMatrix, samplesTexture(scene, source),
+                               choice.contoursWhole ? windowFacing(source, instance, frame) : std::vector<char>{});
+    if (choice.mixed()) {
+        // The same vertices, the triangles parted by their parent's mode.
+        std::vector<std::uint32_t> phongIndices, gouraudIndices;
+        for (std::size_t t = 0; t < cut.parentTriangle.size(); ++t) {
+            std::vector<std::uint32_t>& into = choice.phong[cut.parentTriangle[t]] ? phongIndices : gouraudIndices;
+            into.insert(into.end(), cut.mesh.indices.begin() + 3 * t, cut.mesh.indices.begin() + 3 * t + 3);
+        }
+        out.phongPart = withOnlyUsedVertices(cut.mesh, phongIndices);
+        out.drawn = withOnlyUsedVertices(cut.mesh, gouraudIndices);
+    } else {
+        out.drawn = std::move(cut.mesh);
+    }
+    return out;
+}
+
 Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choices) {
     if (choices.size() != scene.instances.size())
         throw Error("{} drawing choices for {} instances", choices.size(), scene.instances.size());
@@ -97,30 +123,14 @@ Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choi
         frame.instanceModes.push_back(choice.mode);
         if (!choice.subdivides() && !choice.mixed()) continue;
         Instance& instance = scene.instances[i];
-        // The normals Gouraud and Phong would use (--normals), then Phong's at every new vertex.
-        const Mesh source = withNormals(scene.meshes[instance.mesh], frame.normals);
-        if (!choice.phong.empty() && choice.phong.size() != source.triangleCount())
-            throw Error("a mixed drawing of {} triangles for a mesh of {}", choice.phong.size(), source.triangleCount());
-        const std::vector<int> levels =
-            choice.levels.empty() ? std::vector<int>(source.triangleCount(), 1) : choice.levels;
-        const dmat3 normalMatrix = instanceMatrices(frame, instance).normalEyeFromModel;
-        Subdivided cut = subdivide(source, levels, normalMatrix, samplesTexture(scene, source),
-                                   choice.contoursWhole ? windowFacing(source, instance, frame) : std::vector<char>{});
-        if (choice.mixed()) {
-            // The same vertices, the triangles parted by their parent's mode.
-            std::vector<std::uint32_t> phongIndices, gouraudIndices;
-            for (std::size_t t = 0; t < cut.parentTriangle.size(); ++t) {
-                std::vector<std::uint32_t>& into = choice.phong[cut.parentTriangle[t]] ? phongIndices : gouraudIndices;
-                into.insert(into.end(), cut.mesh.indices.begin() + 3 * t, cut.mesh.indices.begin() + 3 * t + 3);
-            }
-            Mesh phongPart = withOnlyUsedVertices(cut.mesh, phongIndices);
-            cut.mesh = withOnlyUsedVertices(cut.mesh, gouraudIndices);
-            scene.meshes.push_back(std::move(phongPart));
+        ChosenMeshes meshes = chosenMeshes(scene, instance, frame, choice);
+        if (meshes.phongPart) {
+            scene.meshes.push_back(std::move(*meshes.phongPart));
             Instance part = instance;
             part.mesh = static_cast<int>(scene.meshes.size() - 1);
             phongParts.push_back(part);
         }
-        scene.meshes.push_back(std::move(cut.mesh));
+        scene.meshes.push_back(std::move(meshes.drawn));
         instance.mesh = static_cast<int>(scene.meshes.size() - 1);
     }
     for (const Instance& part : phongParts) {

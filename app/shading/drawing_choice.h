@@ -1,6 +1,7 @@
 #pragma once
 // What `--mode auto` decides for each instance, and the scene and frame that draw it
 // (docs/auto.md): a mode, and for Gouraud a subdivision level per triangle (scene/subdivision.h).
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -34,6 +35,16 @@ std::vector<double> windowAreas2(const Mesh& mesh, const Instance& instance, con
 // How each triangle faces the eye, from windowAreas2: 1 front, 0 back, 2 edge-on or crossing
 // the eye plane (subdivide's `facing`: contour edges are not cut).
 std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const Frame& frame);
+
+// The meshes a choice that subdivides or mixes draws for `instance` in `frame`: the cut mesh
+// (a mixed choice: its Gouraud part) and, for a mixed choice, its Phong part, sharing every
+// vertex where they meet. What withChoices appends; the cost model prices the same meshes.
+struct ChosenMeshes {
+    Mesh drawn;
+    std::optional<Mesh> phongPart;
+};
+ChosenMeshes chosenMeshes(const Scene& scene, const Instance& instance, const Frame& frame,
+                          const DrawingChoice& choice);
 
 // `scene` with each instance drawn as `choices` says (one per instance): an instance whose
 // choice subdivides gets a mesh of its own, cut with the normal matrix it has in `frame`

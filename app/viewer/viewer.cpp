@@ -1,5 +1,7 @@
 #include "viewer/viewer.h"
 
+#include "choice/cost_file.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -337,7 +339,7 @@ bool Viewer::autoChoiceShown() const {
 }
 
 void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
-    if (!chooser_) chooser_ = std::make_unique<AutoChooser>(choice::measuredCostModel(kAutoCostModel));
+    if (!chooser_) chooser_ = std::make_unique<AutoChooser>(choice::costModelFor(kAutoCostModel, window_.description()));
     // A finished choice first, so that the question below is put to the newest one.
     if (std::optional<AutoChoice> made = chooser_->take()) adopt(std::move(*made));
     const Scene& scene = shownScene();

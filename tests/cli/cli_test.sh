@@ -67,7 +67,7 @@ ln -s "$(readlink -f "$shadelab")" "$work/renamed-binary"
     || fail "usage line: $("$work/renamed-binary" render --help | grep Usage)"
 expect_error 2 "'rendr' is not a shadelab command; did you mean 'render'? (see shadelab help)" -- rendr
 expect_error 2 "help: 'rendr' is not a shadelab command; did you mean 'render'?" -- help rendr
-expect_error 2 "name a command: render, compare, diff, view, bench, suite, info, help or completion" --
+expect_error 2 "name a command: render, compare, diff, view, bench, calibrate, suite, info, help or completion" --
 expect_error 2 "render: unknown option '--sizee'; did you mean '--size'? (see shadelab help render)" -- render -o "$work/x.png" --sizee 8x8
 expect_error 2 "view: unknown option '--samples' (see shadelab help view)" -- view --samples 4
 expect_error 2 "--samples 8: only the exact backend takes samples, and --backend egl does not draw with it" -- render -o "$work/x.png" --samples 8

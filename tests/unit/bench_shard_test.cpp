@@ -18,7 +18,6 @@
 #include "bench/bench_merge.h"
 #include "bench/bench_report.h"
 #include "bench/bench_table.h"
-#include "bench/cost_fit.h"
 #include "bench/exact_file.h"
 #include "core/error.h"
 #include "support/test_gltf.h"
@@ -325,21 +324,6 @@ TEST(BenchShards, TheReportComparesFrameTimesWithinAShardOnly) {
     EXPECT_NE(report.find("Measured in 3 shards"), std::string::npos) << report;
     for (int k = 1; k <= 3; ++k) EXPECT_NE(report.find(fmt::format("| {}/3 | machine {} |", k, k)), std::string::npos) << k;
     EXPECT_NE(report.find("| shard |\n"), std::string::npos) << report; // the scene tables' column
-}
-
-TEST(BenchShards, TheCostFitRefusesFramesOfSeveralShards) {
-    BenchConfig config = smallConfig();
-    config.scenes[0].tessellations = {8, 16, 32, 64, 128};
-    Folder folder;
-    std::vector<fs::path> files;
-    for (int k = 1; k <= 2; ++k) files.push_back(folder.write(fmt::format("s{}.json", k), madeUpRun(config, {k, 2})));
-    try {
-        fitCostModel(mergeShards(files), render::BackendKind::Cpu);
-        ADD_FAILURE() << "a fit over two shards' frames";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("more than one shard"), std::string::npos) << e.what();
-    }
-    EXPECT_NO_THROW(fitCostModel(madeUpRun(config, {1, 1}), render::BackendKind::Cpu)); // one machine's
 }
 
 TEST(BenchShards, AnExactImageFileReadsBackAndRefusesAnythingElse) {

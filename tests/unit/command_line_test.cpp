@@ -66,7 +66,7 @@ TEST(CommandLine, AMistypedCommandGetsASuggestionAndThePointerToHelp) {
     CommandLine cli;
     EXPECT_EQ(cli.errorOf({"rendr"}), "'rendr' is not a shadelab command; did you mean 'render'? (see shadelab help)");
     CommandLine none;
-    EXPECT_EQ(none.errorOf({}), "name a command: render, compare, diff, view, bench, suite, info, help or completion (see shadelab help)");
+    EXPECT_EQ(none.errorOf({}), "name a command: render, compare, diff, view, bench, calibrate, suite, info, help or completion (see shadelab help)");
     CommandLine far;
     EXPECT_EQ(far.errorOf({"paint"}), "'paint' is not a shadelab command (see shadelab help)");
 }

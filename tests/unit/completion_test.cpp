@@ -40,7 +40,7 @@ TEST(Completion, DescribesEveryCommandAndOptionOfTheCommandLine) {
     for (const CommandSpec& c : cli.specs) names.push_back(c.name);
     // A command's commands follow it, named with it ("suite run"); suite worker, which only
     // suite run starts, is left out.
-    EXPECT_EQ(names, (std::vector<std::string>{"", "render", "compare", "diff", "view", "bench", "suite", "suite run",
+    EXPECT_EQ(names, (std::vector<std::string>{"", "render", "compare", "diff", "view", "bench", "calibrate", "suite", "suite run",
                                                "suite list", "suite merge", "info", "help", "completion"}));
     // Every option CLI11 knows, for every command, by every name.
     const auto check = [&](const CLI::App* command, const std::string& name) {

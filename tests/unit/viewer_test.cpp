@@ -84,7 +84,7 @@ TEST(AutoChooser, AFrameAsksSomethingNewOnlyWhenWhatThePredictionReadsChanges) {
 
 TEST(AutoChooser, TheChoiceIsThePredictionOfTheNewestRequest) {
     const Scene scene = builtinScene();
-    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    const choice::CostModel& cost = choice::costModelShipped("egl");
     AutoChooser chooser(cost);
     RenderSettings settings;
     settings.width = 400;
@@ -114,7 +114,7 @@ TEST(AutoChooser, TheChoiceIsThePredictionOfTheNewestRequest) {
 TEST(AutoChooser, AChoiceThatCutsNothingDrawsTheSceneItselfInItsModes) {
     // Budget 0 is Phong everywhere: no scene of its own, one mode per instance.
     const Scene scene = proceduralScene("torus:16");
-    AutoChooser chooser(choice::measuredCostModel("egl"));
+    AutoChooser chooser(choice::costModelShipped("egl"));
     chooser.request(scene, frameOf(scene, RenderSettings{}), 0);
     const AutoChoice made = chooser.waitForNewest();
     ASSERT_TRUE(made.error.empty()) << made.error;
@@ -127,7 +127,7 @@ TEST(AutoChooser, AFrameAutoCannotChooseForIsReportedNotThrown) {
     const Scene scene = builtinScene();
     RenderSettings settings;
     settings.interpolation = Interpolation::Screen;
-    AutoChooser chooser(choice::measuredCostModel("egl"));
+    AutoChooser chooser(choice::costModelShipped("egl"));
     chooser.request(scene, frameOf(scene, settings), 2);
     const AutoChoice made = chooser.waitForNewest();
     EXPECT_NE(made.error.find("screen"), std::string::npos) << made.error;
@@ -145,7 +145,7 @@ namespace {
 // at 800x600 is such a case: torus:1024).
 TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionChooses) {
     const Scene scene = proceduralScene("torus:256");
-    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    const choice::CostModel& cost = choice::costModelShipped("egl");
     RenderSettings settings;
     settings.width = 64;
     settings.height = 48;
@@ -173,7 +173,7 @@ TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionC
 
 TEST(AutoChooser, ACutChoiceHoldsOnlyForItsOwnCamera) {
     const Scene scene = builtinScene();
-    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    const choice::CostModel& cost = choice::costModelShipped("egl");
     RenderSettings settings;
     AutoChooser chooser(cost);
     chooser.request(scene, frameOf(scene, settings), 2);
@@ -195,7 +195,7 @@ namespace {
 // doing; the chooser's own answer to the same request is dropped, never handed out twice.
 TEST(AutoChooser, TheNewestChoiceMadeHereIsThePredictionAndIsHandedOutOnce) {
     const Scene scene = builtinScene();
-    const choice::CostModel& cost = choice::measuredCostModel("egl");
+    const choice::CostModel& cost = choice::costModelShipped("egl");
     AutoChooser chooser(cost);
     RenderSettings settings;
     Frame newest;

@@ -1,0 +1,201 @@
+#include "choice/draw_work.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "shading/draw_plan.h"
+
+namespace shadelab::choice {
+
+DrawWork& DrawWork::operator+=(const DrawWork& other) {
+    draws += other.draws;
+    vertices += other.vertices;
+    triangles += other.triangles;
+    rasterised += other.rasterised;
+    tiles += other.tiles;
+    blocks += other.blocks;
+    halves += other.halves;
+    overlapped += other.overlapped;
+    pixels += other.pixels;
+    return *this;
+}
+
+DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width, int height) {
+    DrawWork work;
+    const double lowY = std::min({a.y, b.y, c.y}), highY = std::max({a.y, b.y, c.y});
+    const double lowX = std::min({a.x, b.x, c.x}), highX = std::max({a.x, b.x, c.x});
+    if (!std::isfinite(lowY) || !std::isfinite(highY) || !std::isfinite(lowX) || !std::isfinite(highX)) return work;
+    if (highX < 0.0 || lowX > width || highY < 0.0 || lowY > height) return work; // off screen: culled
+    work.rasterised = 1.0;
+    // Pixel rows whose centre (y + 0.5) the triangle spans, within the image.
+    const int firstRow = std::max(0, static_cast<int>(std::ceil(lowY - 0.5)));
+    const int lastRow = std::min(height - 1, static_cast<int>(std::ceil(highY - 0.5)) - 1);
+    const dvec2 corners[3] = {a, b, c};
+    constexpr int kBlock = static_cast<int>(kBlockSize), kTile = static_cast<int>(kTileSize);
+    // Per band of rows (a block's 4, a half's 2, a tile's 64), the columns its rows cover.
+    struct Band {
+        int index = -1, first = 0, last = -1;
+    };
+    Band block, half, tile;
+    const auto close = [](Band& band, int size, double& count) {
+        if (band.index >= 0 && band.last >= band.first) count += band.last / size - band.first / size + 1;
+        band = {};
+    };
+    const auto extend = [](Band& band, int index, int first, int last) {
+        if (band.last < band.first) {
+            band.first = first;
+            band.last = last;
+        } else {
+            band.first = std::min(band.first, first);
+            band.last = std::max(band.last, last);
+        }
+        band.index = index;
+    };
+    for (int row = firstRow; row <= lastRow; ++row) {
+        const double y = row + 0.5;
+        double left = std::numeric_limits<double>::infinity(), right = -left;
+        for (int e = 0; e < 3; ++e) {
+            const dvec2 p = corners[e], q = corners[(e + 1) % 3];
+            if ((p.y - y) * (q.y - y) > 0.0 || p.y == q.y) continue;
+            const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+            left = std::min(left, x);
+            right = std::max(right, x);
+        }
+        // Pixel centres x + 0.5 in [left, right).
+        const int first = std::max(0, static_cast<int>(std::ceil(left - 0.5)));
+        const int last = std::min(width - 1, static_cast<int>(std::ceil(right - 0.5)) - 1);
+        if (!(right > left) || last < first) continue;
+        work.pixels += last - first + 1;
+        if (row / kBlock != block.index) close(block, kBlock, work.blocks);
+        if (row / 2 != half.index) close(half, kBlock, work.halves);
+        if (row / kTile != tile.index) close(tile, kTile, work.tiles);
+        extend(block, row / kBlock, first, last);
+        extend(half, row / 2, first, last);
+        extend(tile, row / kTile, first, last);
+    }
+    close(block, kBlock, work.blocks);
+    close(half, kBlock, work.halves);
+    close(tile, kTile, work.tiles);
+    if (work.tiles == 0.0) work.tiles = 1.0; // binned into its tile, though it covers no centre
+    // The 4 x 4 blocks it overlaps: per band of 4 rows, its extent across between the band's
+    // edges (where it crosses them, and its corners inside).
+    const int firstBand = std::max(0, static_cast<int>(std::floor(lowY / kBlock)));
+    const int lastBand = std::min((height - 1) / kBlock, static_cast<int>(std::floor(highY / kBlock)));
+    const int lastColumn = (width - 1) / kBlock;
+    for (int band = firstBand; band <= lastBand; ++band) {
+        const double top = std::max(lowY, double(band * kBlock)), bottom = std::min(highY, double((band + 1) * kBlock));
+        double left = std::numeric_limits<double>::infinity(), right = -left;
+        for (int e = 0; e < 3; ++e) {
+            const dvec2 p = corners[e], q = corners[(e + 1) % 3];
+            if (p.y >= top && p.y <= bottom) {
+                left = std::min(left, p.x);
+                right = std::max(right, p.x);
+            }
+            if (p.y == q.y) continue;
+            for (const double y : {top, bottom})
+                if ((p.y - y) * (q.y - y) <= 0.0) {
+                    const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+                    left = std::min(left, x);
+                    right = std::max(right, x);
+                }
+        }
+        if (!(right >= left)) continue;
+        const int first = std::max(0, static_cast<int>(std::floor(left / kBlock)));
+        const int last = std::min(lastColumn, static_cast<int>(std::floor(right / kBlock)));
+        if (last >= first) work.overlapped += last - first + 1;
+    }
+    return work;
+}
+
+WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided) {
+    const InstanceMatrices m = instanceMatrices(frame, instance);
+    const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
+    WindowTriangles out;
+    const std::size_t n = mesh.triangleCount();
+    out.corners.resize(3 * n);
+    out.drawn.assign(n, 0);
+    // Each vertex once: meshes share them.
+    std::vector<dvec2> window(mesh.positions.size());
+    std::vector<char> front(mesh.positions.size());
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+        const dvec4 clip = clipFromModel * dvec4(dvec3(mesh.positions[v]), 1.0);
+        front[v] = clip.w > 0.0;
+        window[v] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
+    }
+    for (std::size_t t = 0; t < n; ++t) {
+        bool inFront = true;
+        for (int i = 0; i < 3; ++i) {
+            const std::uint32_t v = mesh.indices[3 * t + i];
+            if (v >= window.size() || !front[v]) {
+                inFront = false;
+                break;
+            }
+            out.corners[3 * t + i] = window[v];
+        }
+        if (!inFront) continue; // crosses the eye plane: clipped, rare in what auto draws
+        const dvec2 *s = &out.corners[3 * t];
+        const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+        out.drawn[t] = doubleSided ? twice != 0.0 : (m.mirrored ? -twice : twice) > 0.0;
+    }
+    return out;
+}
+
+DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided, ShadingMode mode) {
+    DrawWork work;
+    const std::size_t n = mesh.triangleCount();
+    work.draws = 1.0;
+    work.triangles = static_cast<double>(n);
+    work.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(n) : static_cast<double>(mesh.positions.size());
+    const WindowTriangles window = windowTriangles(mesh, instance, frame, doubleSided);
+    for (std::size_t t = 0; t < n; ++t)
+        if (window.drawn[t])
+            work += triangleWork(window.corners[3 * t], window.corners[3 * t + 1], window.corners[3 * t + 2],
+                                 frame.width, frame.height);
+    return work;
+}
+
+FrameWork frameWork(const Scene& scene, const Frame& frame) {
+    FrameWork out;
+    out.imagePixels = static_cast<double>(frame.width) * static_cast<double>(frame.height);
+    for (const Draw& draw : planDraws(scene)) {
+        DrawShape shape;
+        shape.mode = drawMode(frame, draw);
+        shape.lights = static_cast<int>(frame.lights.size());
+        shape.textured = draw.textured;
+        shape.work = meshWork(*draw.mesh, *draw.instance, frame, draw.material->doubleSided, shape.mode);
+        out.draws.push_back(shape);
+    }
+    return out;
+}
+
+DrawShape drawShape(const Scene& scene, const Mesh& mesh, const Frame& frame, ShadingMode mode) {
+    DrawShape shape;
+    shape.mode = mode;
+    shape.lights = static_cast<int>(frame.lights.size());
+    shape.textured = drawIsTextured(mesh, scene.materialOf(mesh));
+    return shape;
+}
+
+std::vector<DrawShape> choiceDraws(const Scene& scene, std::size_t instanceIndex, const Frame& frame,
+                                   const DrawingChoice& choice) {
+    const Instance& instance = scene.instances.at(instanceIndex);
+    const Mesh& mesh = scene.meshes.at(instance.mesh);
+    const bool doubleSided = scene.materialOf(mesh).doubleSided;
+    std::vector<DrawShape> out;
+    const auto add = [&](const Mesh& drawn, ShadingMode mode) {
+        DrawShape shape = drawShape(scene, mesh, frame, mode);
+        shape.work = meshWork(drawn, instance, frame, doubleSided, mode);
+        out.push_back(shape);
+    };
+    if (!choice.subdivides() && !choice.mixed()) {
+        add(mesh, choice.mode);
+        return out;
+    }
+    const ChosenMeshes meshes = chosenMeshes(scene, instance, frame, choice);
+    add(meshes.drawn, choice.mode);
+    if (meshes.phongPart) add(*meshes.phongPart, ShadingMode::Phong);
+    return out;
+}
+
+} // namespace shadelab::choice
