@@ -443,6 +443,61 @@ std::string autoAgainstPhong(const BenchResults& results) {
     return text;
 }
 
+// The cost model against the frames (docs/auto.md "The cost model"): per backend and mode, how
+// far each cell's predicted frame is from its measured median; and the auto cells whose median
+// is above Phong's third quartile in the same group (auto dearer than Phong beyond its spread).
+std::string costModelAgainstFrames(const BenchResults& results) {
+    struct Errors {
+        std::vector<double> relative;
+        double worst = -1.0;
+        std::string worstLabel;
+    };
+    std::map<std::pair<std::string, std::string>, Errors> byBackendAndMode;
+    for (const BenchRow& row : results.rows) {
+        if (row.predictedMs < 0.0 || !(row.timing.medianMs > 0.0)) continue;
+        Errors& e = byBackendAndMode[{render::toString(row.cell.backend), row.cell.modeName()}];
+        const double relative = std::abs(row.predictedMs - row.timing.medianMs) / row.timing.medianMs;
+        e.relative.push_back(relative);
+        if (relative > e.worst) {
+            e.worst = relative;
+            e.worstLabel = fmt::format("{}: {:.3f} ms predicted, {:.3f} measured", row.cell.label(), row.predictedMs,
+                                       row.timing.medianMs);
+        }
+    }
+    std::string text;
+    if (!byBackendAndMode.empty()) {
+        text += "- **The cost model** (the frame each cell's drawing is predicted to take, `predicted_ms`, against "
+                "its measured median; the model auto decided with):\n";
+        for (const auto& [key, e] : byBackendAndMode)
+            text += fmt::format("  - {} {}: {} cells, median relative error **{:.1f}%**, worst {:.1f}% ({})\n", key.first,
+                                key.second, e.relative.size(), 100.0 * quantile(e.relative, 0.5), 100.0 * e.worst,
+                                e.worstLabel);
+    }
+    std::size_t autoCells = 0;
+    std::string above;
+    int aboveCount = 0;
+    for (const BenchRow& row : results.rows) {
+        if (!row.autoFigures || !(row.timing.medianMs > 0.0)) continue;
+        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong, row.cell.tessellation,
+                                        row.cell.backend, Precision::Highp, row.cell.size, Interpolation::Perspective,
+                                        row.cell.lights);
+        if (!phong) continue;
+        ++autoCells;
+        if (row.timing.medianMs > phong->timing.q3Ms) {
+            ++aboveCount;
+            if (aboveCount <= 12)
+                above += fmt::format("{}{} ({}: {:.3f} ms, Phong's third quartile {:.3f})", above.empty() ? "" : "; ",
+                                     row.cell.label(), row.autoFigures->mix, row.timing.medianMs, phong->timing.q3Ms);
+        }
+    }
+    if (autoCells > 0)
+        text += fmt::format("- **Auto against Phong's spread**: {} of {} auto cells have a median frame above Phong's "
+                            "third quartile in the same group{}{}{}.\n",
+                            aboveCount, autoCells, above.empty() ? "" : ": ", above,
+                            aboveCount > 12 ? fmt::format(" and {} more", aboveCount - 12) : "");
+    return text;
+}
+
 // The auto cells of the shown backend: what was predicted, what the oracle chose, the frames.
 std::string autoTable(const BenchResults& results) {
     const BenchConfig& c = results.config;
@@ -596,6 +651,7 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     text += perspectiveDistortion(results);
     text += lightCost(results);
     text += autoAgainstPhong(results);
+    text += costModelAgainstFrames(results);
     text += "\n## Pictures\n\n";
     text += fmt::format("![Pareto chart: frame time against error]({}/pareto.{})\n\n", links, chart);
     if (results.shards.size() > 1)

@@ -7,10 +7,12 @@
 
 #include "bench/bench_matrix.h"
 #include "bench/bench_run.h"
+#include "choice/auto_choice.h"
 #include "choice/cost_file.h"
 #include "choice/draw_work.h"
 #include "core/process_info.h"
 #include "render/scene_renderer.h"
+#include "shading/drawing_choice.h"
 
 namespace shadelab::bench {
 namespace {
@@ -56,7 +58,8 @@ Setup gridSetup(int nx, int ny, Size size) {
     mesh.name = "grid";
     for (int i = 0; i <= ny; ++i)
         for (int j = 0; j <= nx; ++j) {
-            mesh.positions.emplace_back(2.0f * j / nx - 1.0f, 0.0f, 2.0f * i / ny - 1.0f);
+            mesh.positions.emplace_back(2.0f * static_cast<float>(j) / static_cast<float>(nx) - 1.0f, 0.0f,
+                                        2.0f * static_cast<float>(i) / static_cast<float>(ny) - 1.0f);
             mesh.normals.emplace_back(0.0f, 1.0f, 0.0f);
         }
     const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(i * (nx + 1) + j); };
@@ -102,6 +105,20 @@ Setup drawsSetup(int count, Size size) {
     return s;
 }
 
+// What `--mode auto` draws for the bench's scene at E = 2, chosen with the shipped model: cut
+// meshes (Phong's normals at new vertices, slivers along whole contours) and mixed drawings of
+// two draws, so the fit sees the drawings it is asked to price. Only the modes the choice sets
+// are drawn; the cell's mode stands for the frame's mode, which the choice overrides.
+Setup autoSetup(const std::string& name, int tessellation, Size size) {
+    Setup s = benchSetup(name, tessellation, size, 1);
+    const choice::AutoDecision decision =
+        choice::predictDrawings(s.scene, s.frame, 2, choice::costModelShipped(render::toString(render::BackendKind::Egl)));
+    s.label = fmt::format("auto {}:{} {}x{} ({})", name, tessellation, size.width, size.height, decision.mix());
+    s.study = "auto";
+    s.scene = withChoices(s.scene, s.frame, decision.choices());
+    return s;
+}
+
 std::vector<Setup> setups(bool small) {
     std::vector<Setup> out;
     const Size qvga{400, 300}, svga{800, 600}, hd{1920, 1080}, vga{640, 480};
@@ -116,6 +133,7 @@ std::vector<Setup> setups(bool small) {
         out.push_back(benchSetup("sphere", t, hd, 1));
     }
     out.push_back(benchSetup("sphere", 32, svga, 1));
+    out.push_back(benchSetup("sphere", 1024, svga, 1)); // a million triangles: where vertices decide
     for (int t : {16, 64, 256}) {
         out.push_back(benchSetup("torus", t, svga, 1));
         out.push_back(benchSetup("torus", t, hd, 1));
@@ -141,6 +159,10 @@ std::vector<Setup> setups(bool small) {
     }
     out.push_back(gridSetup(256, 256, hd));
     out.push_back(drawsSetup(64, svga));
+    for (const auto& [name, t] : {std::pair{"sphere", 16}, std::pair{"torus", 32}, std::pair{"teapot", 8}}) {
+        out.push_back(autoSetup(name, t, hd));
+        out.push_back(autoSetup(name, t, svga));
+    }
     return out;
 }
 
@@ -149,7 +171,9 @@ std::vector<Setup> setups(bool small) {
 std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
     std::vector<Setup> scenes = setups(options.small);
     // Progress: per backend, each cell compiled once and timed once a round.
-    const int perBackend = static_cast<int>(scenes.size() * 3) * (1 + options.rounds);
+    std::size_t cellsPerBackend = 0;
+    for (const Setup& s : scenes) cellsPerBackend += s.study == "auto" ? 1 : 3;
+    const int perBackend = static_cast<int>(cellsPerBackend) * (1 + options.rounds);
     const int total = perBackend * static_cast<int>(options.backends.size());
     int done = 0;
     const auto say = [&](const std::string& text) {
@@ -171,11 +195,12 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
             const Setup* setup;
             Frame frame;
             std::unique_ptr<render::SceneRenderer> renderer;
-            std::vector<double> framesMs;
+            std::vector<double> roundMediansMs;
         };
         std::vector<Timed> timed;
         for (const Setup& s : scenes)
             for (ShadingMode mode : kAllShadingModes) {
+                if (s.study == "auto" && mode != ShadingMode::Phong) continue; // its modes are the choice's
                 Timed t{&s, s.frame, nullptr, {}};
                 t.frame.mode = mode;
                 say(fmt::format("{}: {} {} (compiling, uploading)", render::toString(backend), s.label, toString(mode)));
@@ -191,22 +216,24 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
                 t.renderer->makeCurrent();
                 t.renderer->draw(t.frame); // this cell's framebuffer, warm
                 const auto start = Clock::now();
-                int frames = 0;
-                while (frames < options.minimumFrames || millisecondsSince(start) < options.msPerCell) {
+                std::vector<double> framesMs;
+                while (static_cast<int>(framesMs.size()) < options.minimumFrames ||
+                       millisecondsSince(start) < options.msPerCell) {
                     const auto frame = Clock::now();
                     t.renderer->draw(t.frame);
-                    t.framesMs.push_back(millisecondsSince(frame));
-                    ++frames;
+                    framesMs.push_back(millisecondsSince(frame));
                 }
+                t.roundMediansMs.push_back(quantile(framesMs, 0.5));
             }
         std::vector<FitSample> samples;
         for (Timed& t : timed) {
             CalibrationCell cell;
-            cell.label = fmt::format("{} {}", t.setup->label, toString(t.frame.mode));
+            cell.label = t.setup->study == "auto" ? t.setup->label : fmt::format("{} {}", t.setup->label, toString(t.frame.mode));
             cell.study = t.setup->study;
             cell.mode = t.frame.mode;
             cell.counts = choice::termCounts(choice::frameWork(t.setup->scene, t.frame));
-            cell.measuredMs = quantile(t.framesMs, 0.5);
+            // The median of the rounds' medians: a round the machine slowed down for does not count.
+            cell.measuredMs = quantile(t.roundMediansMs, 0.5);
             samples.push_back({cell.counts, cell.measuredMs});
             calibration.cells.push_back(std::move(cell));
         }

@@ -66,6 +66,15 @@ std::size_t trianglesBelow(const Scene& scene, std::size_t instance, const Frame
 
 } // namespace
 
+std::size_t chooseCandidate(const std::vector<Candidate>& candidates) {
+    std::size_t phong = candidates.size();
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+        if (candidates[i].drawing.mode == ShadingMode::Phong && !candidates[i].drawing.subdivides()) phong = i;
+    const std::size_t best = cheapestWithinBudget(candidates);
+    if (phong == candidates.size() || best == candidates.size() || best == phong) return best;
+    return candidates[best].costMs <= (1.0 - kPhongMargin) * candidates[phong].costMs ? best : phong;
+}
+
 double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame, const DrawingChoice& drawing,
                  const CostModel& cost) {
     double sum = 0.0;
@@ -194,11 +203,13 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
     for (std::size_t i = 0; i < n; ++i) {
         PrimitiveDecision& p = decision.primitives[i];
         p.candidates.push_back(phongCandidate(scene, i, frame, cost));
-        const std::size_t best = cheapestWithinBudget(p.candidates);
+        const std::size_t best = chooseCandidate(p.candidates);
         if (p.candidates[best].drawing.mode != ShadingMode::Phong || p.pixels == 0) continue;
         const Candidate& gouraud = p.candidates[1];
         if (gouraud.withinBudget) continue;
-        const std::size_t stop = trianglesBelow(scene, i, frame, cost, p.candidates[best].costMs, p.pixels);
+        // A cut pays only where it beats Phong by the margin.
+        const std::size_t stop =
+            trianglesBelow(scene, i, frame, cost, (1.0 - kPhongMargin) * p.candidates[best].costMs, p.pixels);
         if (stop != 0 && stop <= p.trianglesBefore) continue; // cannot pay off at any level
         requests.push_back({i, stop});
     }
@@ -215,7 +226,7 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
         }
         decision.imagesDrawn += rounds;
     }
-    for (PrimitiveDecision& p : decision.primitives) p.chosen = cheapestWithinBudget(p.candidates);
+    for (PrimitiveDecision& p : decision.primitives) p.chosen = chooseCandidate(p.candidates);
 
     // The chosen drawings together, measured once more: a primitive whose pixels another's
     // choice changed (where they meet) and that misses the budget falls back to Phong.
@@ -233,7 +244,7 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
             if (p.choice().drawing.mode != ShadingMode::Phong &&
                 (m[i].largest > budget || m[i].coveredInOneOnly > allowance)) {
                 p.candidates[p.chosen].withinBudget = false;
-                p.chosen = cheapestWithinBudget(p.candidates);
+                p.chosen = chooseCandidate(p.candidates);
                 changed = true;
             }
         }

@@ -3,6 +3,7 @@
 // (auto_choice.h) or bounded by the prediction (predict.h). name() is in auto_choice.cpp.
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "shading/drawing_choice.h"
 
@@ -19,5 +20,17 @@ struct Candidate {
 
     std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong"
 };
+
+// A drawing other than Phong is chosen only where the model prices it at least this share
+// below Phong: the model misses a frame by a median 2 to 8% (docs/auto.md "The cost model"),
+// and a drawing predicted a few percent cheaper was measured a few percent dearer (the bench's
+// sphere:8 and teapot:2 at 1920x1080), so a smaller predicted gain is not a gain.
+inline constexpr double kPhongMargin = 0.1;
+
+// The candidate to draw: the cheapest within budget by the model, and Phong (which is within
+// every budget) unless that one is kPhongMargin cheaper than it; so never a drawing the model
+// prices above Phong. `candidates` holds one Phong candidate; returns its index where nothing
+// else qualifies.
+std::size_t chooseCandidate(const std::vector<Candidate>& candidates);
 
 } // namespace shadelab::choice

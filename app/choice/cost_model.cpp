@@ -5,23 +5,20 @@
 namespace shadelab::choice {
 namespace {
 
-constexpr std::array<std::string_view, kSharedTerms> kSharedNames{"frame", "image_pixel", "tile", "overlapped",
-                                                                  "pixel", "textured_block"};
+constexpr std::array<std::string_view, kSharedTerms> kSharedNames{
+    "frame", "image_pixel", "triangle", "rasterised", "tile", "overlapped", "pixel", "textured_block"};
 constexpr std::array<std::string_view, kSharedTerms> kSharedUnits{
-    "ms per frame",         "ms per image pixel", "ms per tile touched", "ms per 4x4 block overlapped",
-    "ms per pixel covered", "ms per textured block"};
-constexpr std::array<std::string_view, kModeTerms> kModeNames{"draw",       "vertex", "vertex_light", "triangle",
-                                                              "rasterised", "block",  "half",         "half_light"};
-constexpr std::array<std::string_view, kModeTerms> kModeUnits{
-    "ms per draw call",  "ms per vertex",       "ms per vertex x light", "ms per triangle",
-    "ms per triangle set up", "ms per 4x4 block", "ms per 4x2 half block", "ms per half x light"};
+    "ms per frame",        "ms per image pixel",          "ms per triangle",      "ms per triangle set up",
+    "ms per tile touched", "ms per 4x4 block overlapped", "ms per pixel covered", "ms per textured block"};
+constexpr std::array<std::string_view, kModeTerms> kModeUnits{"ms per draw call",      "ms per vertex",
+                                                              "ms per vertex x light", "ms per 4x4 block",
+                                                              "ms per 4x2 half block", "ms per half x light"};
 constexpr std::array<std::string_view, 3 * kModeTerms> kQualifiedNames{
-    "flat.draw", "flat.vertex", "flat.vertex_light", "flat.triangle",
-    "flat.rasterised", "flat.block", "flat.half", "flat.half_light",
-    "gouraud.draw", "gouraud.vertex", "gouraud.vertex_light", "gouraud.triangle",
-    "gouraud.rasterised", "gouraud.block", "gouraud.half", "gouraud.half_light",
-    "phong.draw", "phong.vertex", "phong.vertex_light", "phong.triangle",
-    "phong.rasterised", "phong.block", "phong.half", "phong.half_light",
+    "flat.draw", "flat.vertex", "flat.vertex_light", "flat.block",
+    "flat.half", "flat.half_light", "gouraud.draw", "gouraud.vertex",
+    "gouraud.vertex_light", "gouraud.block", "gouraud.half", "gouraud.half_light",
+    "phong.draw", "phong.vertex", "phong.vertex_light", "phong.block",
+    "phong.half", "phong.half_light",
 };
 
 std::size_t modeIndex(ShadingMode mode) { return mode == ShadingMode::Flat ? 0 : mode == ShadingMode::Gouraud ? 1 : 2; }
@@ -47,6 +44,8 @@ CostTerms termCounts(const DrawShape& draw) {
     CostTerms n{};
     const DrawWork& w = draw.work;
     const double lights = draw.lights;
+    n[termIndex(SharedTerm::Triangle)] = w.triangles;
+    n[termIndex(SharedTerm::Rasterised)] = w.rasterised;
     n[termIndex(SharedTerm::Tile)] = w.tiles;
     n[termIndex(SharedTerm::Overlapped)] = w.overlapped;
     n[termIndex(SharedTerm::Pixel)] = w.pixels;
@@ -54,8 +53,6 @@ CostTerms termCounts(const DrawShape& draw) {
     n[termIndex(draw.mode, ModeTerm::Draw)] = w.draws;
     n[termIndex(draw.mode, ModeTerm::Vertex)] = w.vertices;
     n[termIndex(draw.mode, ModeTerm::VertexLight)] = w.vertices * lights;
-    n[termIndex(draw.mode, ModeTerm::Triangle)] = w.triangles;
-    n[termIndex(draw.mode, ModeTerm::Rasterised)] = w.rasterised;
     n[termIndex(draw.mode, ModeTerm::Block)] = w.blocks;
     n[termIndex(draw.mode, ModeTerm::Half)] = w.halves;
     n[termIndex(draw.mode, ModeTerm::HalfLight)] = w.halves * lights;
@@ -79,24 +76,23 @@ double CostModel::of(const CostTerms& counts) const {
     return sum;
 }
 
-// Fitted by `shadelab calibrate` (bench/calibrate.cpp) on 2026-12-23, on an AMD EPYC of 2
+// Fitted by `shadelab calibrate` (bench/calibrate.cpp) on 2026-12-24, on an AMD EPYC of 2
 // hardware threads, llvmpipe with 2 rasteriser threads: egl "OpenGL ES 3.2 Mesa 22.3.6, llvmpipe
 // (LLVM 15.0.6, 256 bits)", osmesa "4.5 (Core Profile) Mesa 22.3.6, llvmpipe (...)". Per term,
 // in termName's order (docs/auto.md "The cost model" lists them by name). A user's calibration
 // (choice/cost_file.h) replaces them where it was fitted for the same driver and thread count.
 const CostModel& costModelShipped(std::string_view backend) {
     static const CostModel egl{{
-        0.03893, 7.369e-07, 3.018e-05, 8.742e-06, 0, 6.563e-05, 0.005476, 2.262e-05, 1.246e-05, 0, 3.024e-05,
-        1.977e-05, 0, 0, 0.00433, 0, 1.495e-05, 5.547e-05, 2.837e-05, 2.137e-05, 0, 0, 0.001277, 0, 1.32e-06,
-        4.491e-05, 0, 6.726e-05, 1.851e-05, 3.375e-05}};
+        0.05305, 4.262e-07, 1.711e-05, 7.287e-05, 1.544e-05, 7.115e-06, 0, 5.381e-05, 0.002155, 1.284e-05,
+        8.751e-06, 1.868e-05, 0, 0, 9.197e-05, 5.193e-05, 1.38e-05, 1.997e-05, 0, 0, 0.00132, 0, 0, 6.797e-05,
+        9.444e-06, 2.768e-05}};
     static const CostModel osmesa{{
-        0.06848, 5.047e-07, 5.827e-05, 8.127e-06, 0, 5.66e-05, 0.002361, 2.319e-05, 9.728e-06, 0, 3.655e-06,
-        1.814e-05, 0, 0, 0.001679, 0, 9.587e-06, 5.559e-05, 1.333e-05, 1.838e-05, 0, 0, 0, 0, 9.48e-05, 0,
-        7.108e-06, 2.325e-05, 3.634e-05, 2.8e-05}};
+        0.05366, 4.226e-07, 1.99e-05, 4.047e-05, 4.491e-05, 7.117e-06, 0, 5.421e-05, 0.002245, 1.091e-05,
+        8.971e-06, 1.824e-05, 0, 0, 0.002397, 4.727e-05, 1.303e-05, 1.969e-05, 0, 0, 0.001218, 0, 0, 6.361e-05,
+        1.137e-05, 2.753e-05}};
     static const CostModel cpu{{
-        0.08678, 3.294e-07, 0, 0, 8.316e-06, 0.0002212, 0, 5.062e-05, 8.299e-06, 0, 7.524e-05, 0, 1.881e-06, 0,
-        0.00101, 0, 3.906e-05, 8.439e-05, 4.603e-05, 1.51e-05, 0, 0, 0, 0, 0, 4.999e-05, 0, 0.0001068, 0,
-        7.764e-05}};
+        0.06841, 3.52e-07, 4.539e-05, 1.327e-05, 0, 0, 8.233e-06, 0.0002197, 0, 3.863e-05, 8.406e-06, 0,
+        2.453e-06, 0, 0, 9.553e-05, 3.723e-05, 1.609e-05, 0, 0, 0, 0, 0, 0.0001037, 0, 7.665e-05}};
     if (backend == "egl") return egl;
     if (backend == "osmesa") return osmesa;
     if (backend == "cpu") return cpu;

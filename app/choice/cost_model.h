@@ -1,14 +1,16 @@
 #pragma once
 // What a drawing costs, for `--mode auto`'s "cheapest" (docs/auto.md "The cost model"): a
 // frame's time in milliseconds as a sum of terms, each a coefficient times a count the draws
-// ask of the rasteriser (choice/draw_work.h): per frame and per image pixel (clearing, writing
-// back), per 64 x 64 tile a triangle touches and 4 x 4 block it overlaps, per covered pixel and per textured 4 x 4 block,
-// shared by the modes; and per mode the draw call, the vertices (and vertices x lights: Gouraud
-// lights in the vertex shader), the triangles assembled, those set up, and the 4 x 4 blocks the
-// fragment shader runs on and their 4 x 2 halves it steps through (and halves x lights: Phong
-// lights there). `shadelab calibrate`
-// measures and fits them on the user's machine (bench/calibrate.h); choice/cost_file.h finds
-// the fitted file, and the shipped defaults (costModelShipped) hold where there is none.
+// ask of the rasteriser (choice/draw_work.h). Shared by the modes: per frame and per image
+// pixel (clearing, writing back), per triangle assembled and per triangle set up, per 64 x 64
+// tile and 4 x 4 block a triangle touches, per covered pixel and per textured block. Per mode:
+// the draw call, the vertices (and vertices x lights: Gouraud lights in the vertex shader),
+// the 4 x 4 blocks the fragment shader runs on and the 4 x 2 halves it steps through (and
+// halves x lights: Phong lights there). `shadelab calibrate` measures and fits them on the
+// user's machine (bench/calibrate.h); choice/cost_file.h finds the fitted file, and the shipped
+// defaults (costModelShipped) hold where there is none. (Triangles are shared: fitted per mode
+// they traded against each other and the vertices, the modes' sums unchanged, so that a
+// comparison of modes at counts no cell had turned on the split.)
 #include <array>
 #include <cstddef>
 #include <string_view>
@@ -18,8 +20,8 @@
 
 namespace shadelab::choice {
 
-enum class SharedTerm : std::size_t { Frame, ImagePixel, Tile, Overlapped, Pixel, TexturedBlock, Count };
-enum class ModeTerm : std::size_t { Draw, Vertex, VertexLight, Triangle, Rasterised, Block, Half, HalfLight, Count };
+enum class SharedTerm : std::size_t { Frame, ImagePixel, Triangle, Rasterised, Tile, Overlapped, Pixel, TexturedBlock, Count };
+enum class ModeTerm : std::size_t { Draw, Vertex, VertexLight, Block, Half, HalfLight, Count };
 inline constexpr std::size_t kSharedTerms = static_cast<std::size_t>(SharedTerm::Count);
 inline constexpr std::size_t kModeTerms = static_cast<std::size_t>(ModeTerm::Count);
 inline constexpr std::size_t kCostTerms = kSharedTerms + 3 * kModeTerms;

@@ -498,25 +498,22 @@ std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame
 
 bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, std::size_t pixels,
                        const CostModel& cost) {
-    // The modes differ only in their own terms, each linear in the counts: Phong is cheapest
-    // everywhere in the box of counts the primitive can reach (none to all of its triangles set
-    // up, none to `pixels` blocks shaded) when it is at the box's corners.
+    // The modes differ only in their own terms (draw, vertices, blocks and halves shaded), each
+    // linear in the counts: Phong is cheapest at every count the primitive can reach (none to
+    // `pixels` blocks and halves: each shaded has a pixel inside) when it is at both ends.
     const double triangles = static_cast<double>(mesh.triangleCount());
-    const auto ms = [&](ShadingMode mode, double rasterised, double blocks) {
+    const auto ms = [&](ShadingMode mode, double shaded) {
         DrawShape shape = drawShape(scene, mesh, frame, mode);
         shape.work.draws = 1.0;
-        shape.work.triangles = triangles;
         shape.work.vertices = mode == ShadingMode::Flat ? 3.0 * triangles : static_cast<double>(mesh.positions.size());
-        shape.work.rasterised = rasterised;
-        shape.work.blocks = blocks;
+        shape.work.blocks = shaded;
+        shape.work.halves = shaded;
         return cost.drawMs(shape);
     };
-    for (const double rasterised : {0.0, triangles})
-        for (const double blocks : {0.0, static_cast<double>(pixels)}) {
-            const double phong = ms(ShadingMode::Phong, rasterised, blocks);
-            if (ms(ShadingMode::Flat, rasterised, blocks) < phong || ms(ShadingMode::Gouraud, rasterised, blocks) < phong)
-                return false;
-        }
+    for (const double shaded : {0.0, static_cast<double>(pixels)}) {
+        const double phong = ms(ShadingMode::Phong, shaded);
+        if (ms(ShadingMode::Flat, shaded) < phong || ms(ShadingMode::Gouraud, shaded) < phong) return false;
+    }
     return true;
 }
 
@@ -627,7 +624,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
 
     // Refined Gouraud: each triangle cut so that its pieces' bound is within budget, if that
     // can cost less than the cheapest drawing within budget so far.
-    double bestMs = phong.costMs;
+    double bestMs = (1.0 - kPhongMargin) * phong.costMs; // what a cut must beat (candidate.h)
     for (const Candidate& c : p.candidates)
         if (c.withinBudget) bestMs = std::min(bestMs, c.costMs);
     if (budget > 0 && !p.candidates[1].withinBudget && p.candidates[1].costMs < bestMs) {
@@ -731,7 +728,8 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                                           cutWindow.corners[3 * piece + 2], phongFrame.width, phongFrame.height);
                     parentPieces[parent] += w;
                     (inPhong[parent] ? phongPart : gouraudPart) += w;
-                    for (int i = 0; i < 3; ++i) usedBy[cut.mesh.indices[3 * piece + i]] |= inPhong[parent] ? 2 : 1;
+                    for (int i = 0; i < 3; ++i)
+                        usedBy[cut.mesh.indices[3 * piece + i]] |= static_cast<char>(inPhong[parent] ? 2 : 1);
                 }
                 bool moved = false;
                 for (std::size_t t = 0; t < triangles; ++t) {
@@ -768,11 +766,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         }
     }
     p.candidates.push_back(phong);
-    // The cheapest within budget by the model; Phong is one of them, so the choice never costs
-    // more than Phong by the model.
-    p.chosen = p.candidates.size() - 1;
-    for (std::size_t i = 0; i < p.candidates.size(); ++i)
-        if (p.candidates[i].withinBudget && p.candidates[i].costMs < p.candidates[p.chosen].costMs) p.chosen = i;
+    p.chosen = chooseCandidate(p.candidates); // never dearer than Phong by the model
     return p;
 }
 

@@ -92,9 +92,9 @@ struct ModelBox {
 ModelBox modelBox(const Mesh& mesh);
 std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame& frame);
 
-// Whether Phong costs no more than flat and Gouraud with the mesh as it is, however many of
-// its triangles are set up and up to `pixels` blocks shaded (the costs are linear in the counts:
-// the corners are checked). Then Phong is the prediction's choice without bounding anything:
+// Whether Phong costs no more than flat and Gouraud with the mesh as it is, with up to
+// `pixels` blocks and halves shaded (the costs are linear in the counts: both ends are checked;
+// what the triangles cost is the same in every mode). Then Phong is the prediction's choice without bounding anything:
 // predictDrawing checks it for the primitive's boxPixels, and so can a viewer whose camera
 // moved, without predicting.
 bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, std::size_t pixels,

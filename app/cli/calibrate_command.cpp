@@ -152,7 +152,13 @@ Command addCalibrateCommand(CLI::App& app) {
             // anything is measured, not overwritten.
             std::vector<choice::FittedModel> kept;
             std::error_code error;
-            if (fs::exists(fs::symlink_status(path, error))) kept = choice::readCostFile(path);
+            if (fs::exists(fs::symlink_status(path, error))) {
+                try {
+                    kept = choice::readCostFile(path);
+                } catch (const Error& e) {
+                    throw Error("{} (not overwritten: remove it, or name another file with --out)", e.what());
+                }
+            }
             if (!path.parent_path().empty()) fs::create_directories(path.parent_path());
 
             bench::CalibrationOptions options;

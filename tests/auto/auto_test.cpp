@@ -337,15 +337,20 @@ TEST(AutoPrediction, TheCoarseTorusAtFullHdKeepsItsContourWhole) {
     settings.height = 1080;
     const Scene scene = proceduralScene("torus:8");
     const Frame phongFrame = resolveFrame(scene, settings);
-    const choice::AutoDecision d = choice::predictDrawings(scene, phongFrame, 2, choice::costModelShipped("egl"));
-    // The cut is weighed (and, its contour's fans being slivers, found dearer than Phong by the
-    // model: issue 38); drawn, it keeps the contour whole and the budget.
+    // Priced by the shipped model, whose blocks see the slivers of the contour's fans, the choice
+    // never costs more than Phong (issue 38: the cut auto drew here was 1.7x slower in the bench).
+    const choice::AutoDecision shipped = choice::predictDrawings(scene, phongFrame, 2, choice::costModelShipped("egl"));
+    EXPECT_LE(shipped.primitives[0].choice().costMs, shipped.primitives[0].candidates.back().costMs) << describe(shipped);
+    // Under a model where only Phong's fragments cost, the prediction cuts; drawn, its cut keeps
+    // the contour whole and the budget.
+    choice::CostModel cutsPay;
+    cutsPay.ms[choice::termIndex(ShadingMode::Phong, choice::ModeTerm::Half)] = 1e-5;
+    const choice::AutoDecision d = choice::predictDrawings(scene, phongFrame, 2, cutsPay);
     const std::vector<choice::Candidate>& tried = d.primitives[0].candidates;
     const auto cut = std::find_if(tried.begin(), tried.end(), [](const choice::Candidate& c) {
         return c.drawing.subdivides() && c.drawing.contoursWhole;
     });
     ASSERT_NE(cut, tried.end()) << describe(d);
-    EXPECT_LE(d.primitives[0].choice().costMs, tried.back().costMs) << describe(d); // never dearer than Phong
     Frame frame = phongFrame;
     const std::vector<DrawingChoice> choices{cut->drawing};
     const Scene chosen = withChoices(scene, frame, choices);

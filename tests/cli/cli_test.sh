@@ -6,6 +6,9 @@ shadelab=$1
 source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+# No calibration of the machine's user decides what --mode auto draws here (choice/cost_file.h).
+export XDG_CONFIG_HOME="$work/config"
+unset SHADELAB_COST_MODEL
 failures=0
 passes=0
 
@@ -323,6 +326,35 @@ expect_error 2 "--mode auto: the exact backend" -- compare --mode auto --against
 expect_error 2 "--mode auto: with --interpolation screen" -- render -o "$work/x.png" --mode auto --interpolation screen
 expect_error 2 "--mode auto: the budget is measured against Phong at highp" -- render -o "$work/x.png" --mode auto --precision mediump
 expect_error 2 "--reference-precision half is mediump's emulation" -- render -o "$work/x.png" --mode auto --backend cpu --reference-precision half
+# --- calibrate: the cost model fitted here, written where --mode auto finds it -------------------
+"$shadelab" calibrate --quick --no-progress >"$work/out" 2>"$work/err" \
+    && grep -q "^wrote $work/config/shadelab/cost-model.json$" "$work/out" \
+    && grep -q "^egl: .*llvmpipe.*, [0-9]* rasteriser threads" "$work/out" && grep -q "^  phong.half  *" "$work/out" \
+    && grep -q '"format": "shadelab-cost-model"' "$work/config/shadelab/cost-model.json" && pass \
+    || fail "calibrate --quick: $(cat "$work/out" "$work/err")"
+"$shadelab" render --mode auto --size 160x120 -o "$work/auto.png" --explain >"$work/out" 2>"$work/err" \
+    && grep -q "cost model: calibrated: $work/config/shadelab/cost-model.json (" "$work/out" && [ ! -s "$work/err" ] \
+    && pass || fail "render --mode auto with a calibration: $(cat "$work/out" "$work/err")"
+# Fitted for another thread count: a warning naming the file, and the shipped model decides.
+LP_NUM_THREADS=7 "$shadelab" render --mode auto --size 160x120 -o "$work/auto.png" --explain >"$work/out" 2>"$work/err" \
+    && grep -q "cost model: shipped" "$work/out" && [ "$(wc -l <"$work/err")" -eq 1 ] \
+    && grep -q "^shadelab: warning: $work/config/shadelab/cost-model.json: its egl model was fitted on .* with [0-9]* rasteriser threads, this is .* with 7" "$work/err" \
+    && pass || fail "render --mode auto, calibrated for other threads: $(cat "$work/out" "$work/err")"
+printf '{"format": "shadelab-cost-model", "version": 1, "models": [' >"$work/broken-cost.json"
+SHADELAB_COST_MODEL=$work/broken-cost.json "$shadelab" render --mode auto --size 160x120 -o "$work/auto.png" --json \
+    >"$work/out" 2>"$work/err" && grep -q '"cost_model": *"shipped"' "$work/out" \
+    && grep -q "^shadelab: warning: $work/broken-cost.json: .*the shipped cost model decides" "$work/err" && pass \
+    || fail "render --mode auto with a broken cost model: $(cat "$work/err")"
+# A broken file is refused before anything is measured, and left as it was.
+cp "$work/broken-cost.json" "$work/broken-copy.json"
+expect_error 2 "$work/broken-cost.json: " -- calibrate --quick --no-progress -o "$work/broken-cost.json"
+cmp -s "$work/broken-cost.json" "$work/broken-copy.json" && pass || fail "calibrate changed a file it could not read"
+expect_error 2 "--backends: the exact backend draws no triangles" -- calibrate --backends exact -o "$work/c.json"
+expect_error 2 "--backends" -- calibrate --backends vulkan -o "$work/c.json"
+[ ! -e "$work/c.json" ] && pass || fail "a refused calibrate wrote $work/c.json"
+"$shadelab" calibrate --quick --no-progress --backends cpu --json -o "$work/cpu-cost.json" >"$work/out" 2>&1 \
+    && grep -q '"backend": "cpu"' "$work/out" && grep -q '"measured_ms"' "$work/out" \
+    && grep -q '"backend": "cpu"' "$work/cpu-cost.json" && pass || fail "calibrate --backends cpu --json: $(head -5 "$work/out")"
 # view takes --mode auto and --max-error (A uses it whatever the mode); its refusals come
 # before a window opens, as render's do.
 expect_error 2 "--mode auto: with --interpolation screen" -- view --mode auto --interpolation screen

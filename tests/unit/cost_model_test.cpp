@@ -87,7 +87,7 @@ TEST(CostFit, RecoversAKnownModelAndLeavesUnmeasuredTermsAtZero) {
     known.ms[choice::termIndex(ShadingMode::Gouraud, choice::ModeTerm::Vertex)] = 8e-5;
     known.ms[choice::termIndex(ShadingMode::Gouraud, choice::ModeTerm::Block)] = 2e-5;
     known.ms[choice::termIndex(ShadingMode::Phong, choice::ModeTerm::Half)] = 5e-5;
-    known.ms[choice::termIndex(ShadingMode::Phong, choice::ModeTerm::Rasterised)] = 3e-5;
+    known.ms[choice::termIndex(choice::SharedTerm::Rasterised)] = 3e-5;
     std::mt19937 random(3);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::vector<bench::FitSample> samples;

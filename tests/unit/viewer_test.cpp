@@ -144,11 +144,11 @@ namespace {
 // it whole, so the choice is not predicted again as the camera turns (the bench's largest mesh
 // at 800x600 is such a case: torus:1024).
 TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionChooses) {
-    const Scene scene = proceduralScene("torus:256");
+    const Scene scene = proceduralScene("torus:512"); // 131,072 vertices in 768 pixels
     const choice::CostModel& cost = choice::costModelShipped("egl");
     RenderSettings settings;
-    settings.width = 64;
-    settings.height = 48;
+    settings.width = 32;
+    settings.height = 24;
     AutoChooser chooser(cost);
     chooser.request(scene, frameOf(scene, settings), 2);
     const AutoChoice made = chooser.waitForNewest();
@@ -163,7 +163,7 @@ TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionC
     EXPECT_EQ(choice::predictDrawings(scene, turned, 2, cost).mix(), "1 phong") << "holdsFor said what the prediction says";
 
     EXPECT_FALSE(made.holdsFor(scene, turned, 3, cost)) << "another budget";
-    const Scene other = proceduralScene("torus:256");
+    const Scene other = proceduralScene("torus:512");
     EXPECT_FALSE(made.holdsFor(other, turned, 2, cost)) << "another scene";
     settings.width = 1920;
     settings.height = 1080;
