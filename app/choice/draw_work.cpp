@@ -1,6 +1,7 @@
 #include "choice/draw_work.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -108,6 +109,31 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
     return work;
 }
 
+double vertexShaderRuns(std::span<const std::uint32_t> indices) {
+    constexpr std::size_t kSegment = 1024, kCache = 256;
+    const std::size_t n = indices.size();
+    if (n == 0) return 0.0;
+    if (n <= kSegment) {
+        const auto [low, high] = std::minmax_element(indices.begin(), indices.end());
+        if (*high - *low <= n - 1) return static_cast<double>(*high - *low) + 1.0;
+    }
+    const std::size_t segment = kSegment - kSegment % 3;
+    std::array<std::uint32_t, kCache> cache{};
+    double runs = 0.0;
+    for (std::size_t start = 0; start < n; start += segment) {
+        cache.fill(~std::uint32_t{0});
+        for (std::size_t i = start; i < std::min(n, start + segment); ++i) {
+            const std::uint32_t index = indices[i];
+            std::uint32_t& slot = cache[index % kCache];
+            if (slot != index) {
+                slot = index;
+                runs += 1.0;
+            }
+        }
+    }
+    return runs;
+}
+
 WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided) {
     const InstanceMatrices m = instanceMatrices(frame, instance);
     const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
@@ -146,7 +172,7 @@ DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame
     const std::size_t n = mesh.triangleCount();
     work.draws = 1.0;
     work.triangles = static_cast<double>(n);
-    work.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(n) : static_cast<double>(mesh.positions.size());
+    work.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(n) : vertexShaderRuns(mesh.indices);
     const WindowTriangles window = windowTriangles(mesh, instance, frame, doubleSided);
     for (std::size_t t = 0; t < n; ++t)
         if (window.drawn[t])

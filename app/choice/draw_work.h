@@ -6,6 +6,8 @@
 // whole block whenever one of its pixel centres is inside. So a long sliver costs the blocks
 // along its length, not its area: what a count of triangles and covered pixels cannot see.
 #include <cstddef>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/math.h"
@@ -20,7 +22,7 @@ inline constexpr double kBlockSize = 4.0;  // the fragment shader's 4 x 4 block
 
 struct DrawWork {
     double draws = 0.0;      // draw calls
-    double vertices = 0.0;   // vertex shader invocations: the draw's vertices
+    double vertices = 0.0;   // vertex shader invocations (vertexShaderRuns), not the mesh's vertex count
     double triangles = 0.0;  // triangles assembled (clipped, culled)
     double rasterised = 0.0; // of them set up and binned: facing the eye, on screen
     double tiles = 0.0;      // 64 x 64 tiles they touch, summed over the triangles
@@ -43,6 +45,14 @@ struct DrawWork {
 // Costs a step per row the triangle spans.
 DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width, int height);
 
+// How many times llvmpipe runs the vertex shader for an indexed triangle list (Mesa's draw
+// module, draw_pt_vsplit): a draw of at most 1,024 indices whose range is no wider than its
+// count fetches that range once; any other is cut into segments of 1,023 indices (whole
+// triangles), each fetching through a 256-entry cache mapped by index modulo 256 and emptied
+// per segment. So a mesh whose triangles reuse nearby indices shades each vertex about once,
+// and a cut mesh, whose new vertices are numbered far from their neighbours', more often.
+double vertexShaderRuns(std::span<const std::uint32_t> indices);
+
 // Each triangle's window-space corners drawn as `instance` in `frame`, and whether it is drawn:
 // facing the eye (or double-sided) and in front of the eye plane.
 struct WindowTriangles {
@@ -51,8 +61,8 @@ struct WindowTriangles {
 };
 WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided);
 
-// A whole draw of `mesh` as `instance`: one draw call, its vertices (three per triangle for
-// flat, whose vertices are not shared), its triangles and their parts.
+// A whole draw of `mesh` as `instance`: one draw call, its vertex shader runs (three per
+// triangle for flat, drawn unindexed), its triangles and their parts.
 DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided, ShadingMode mode);
 
 // Each draw of a frame (shading/draw_plan.h's order) with what its shaders do, for the cost

@@ -505,6 +505,9 @@ bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame,
     const auto ms = [&](ShadingMode mode, double shaded) {
         DrawShape shape = drawShape(scene, mesh, frame, mode);
         shape.work.draws = 1.0;
+        // The mesh's vertices, not vertexShaderRuns (a pass over the indices, which a viewer
+        // checking every new camera should not pay): fewer runs than drawn, so Gouraud is
+        // priced lower and Phong claimed cheapest less often than it is.
         shape.work.vertices = mode == ShadingMode::Flat ? 3.0 * triangles : static_cast<double>(mesh.positions.size());
         shape.work.blocks = shaded;
         shape.work.halves = shaded;
@@ -518,6 +521,8 @@ bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame,
 }
 
 namespace {
+constexpr double kRunsPerPiece = 0.7;
+
 // A triangle's bounding-box width plus height in the window (what its blocks and tiles grow with).
 double windowSpan(const dvec2* corners) {
     const dvec2 low = glm::min(corners[0], glm::min(corners[1], corners[2]));
@@ -526,13 +531,13 @@ double windowSpan(const dvec2* corners) {
     return std::isfinite(span) ? span : 0.0;
 }
 
-// A triangle's work cut evenly into level^2 compact pieces (about level^2 / 2 vertices of its
-// own), from its work whole: the pixels stay, the set-ups multiply, and the blocks grow with
+// A triangle's work cut evenly into level^2 compact pieces (the vertex shader runs about 0.7
+// times a piece in the cut meshes of the bench's scenes, vertexShaderRuns), from its work whole: the pixels stay, the set-ups multiply, and the blocks grow with
 // the pieces' edges (draw_work.h's expectation per piece, summed).
 DrawWork evenCut(const DrawWork& whole, double span, int level) {
     const double l = level, pieces = l * l;
     DrawWork w;
-    w.vertices = 0.5 * pieces;
+    w.vertices = kRunsPerPiece * pieces;
     w.triangles = pieces;
     w.rasterised = whole.rasterised * pieces;
     if (whole.rasterised == 0.0) return w;
@@ -597,10 +602,11 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         }
         ownSum += own[t];
     }
+    const double sharedRuns = vertexShaderRuns(mesh.indices);
     const auto wholeWork = [&](ShadingMode mode) {
         DrawWork w = ownSum;
         w.draws = 1.0;
-        w.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(triangles) : static_cast<double>(mesh.positions.size());
+        w.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(triangles) : sharedRuns;
         return w;
     };
     const auto add = [&](DrawingChoice drawing, std::size_t count, double bound) {
@@ -648,7 +654,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         // kept whole are slivers: their blocks, not their area, are what they cost).
         const auto phongOn = [&](std::size_t t) {
             DrawWork w = own[t];
-            w.vertices = 0.5;
+            w.vertices = kRunsPerPiece;
             return msOf(ShadingMode::Phong, w);
         };
         const auto breakEven = [&](std::size_t t) {
@@ -677,7 +683,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
             for (std::size_t t = 0; t < triangles; ++t) {
                 if (inPhong[t]) {
                     phongPart += own[t];
-                    phongPart.vertices += 0.5;
+                    phongPart.vertices += kRunsPerPiece;
                 } else {
                     gouraud += evenCut(own[t], span[t], levels[t]);
                 }
@@ -718,7 +724,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                 const WindowTriangles cutWindow = windowTriangles(cut.mesh, instance, phongFrame, doubleSided);
                 std::vector<DrawWork> parentPieces(triangles);
                 DrawWork gouraudPart, phongPart;
-                std::vector<char> usedBy(cut.mesh.positions.size(), 0); // 1 Gouraud, 2 Phong, 3 both
+                std::vector<std::uint32_t> gouraudIndices, phongIndices; // the two parts' index lists
                 for (std::size_t piece = 0; piece < cut.parentTriangle.size(); ++piece) {
                     const std::uint32_t parent = cut.parentTriangle[piece];
                     DrawWork w;
@@ -728,14 +734,14 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                                           cutWindow.corners[3 * piece + 2], phongFrame.width, phongFrame.height);
                     parentPieces[parent] += w;
                     (inPhong[parent] ? phongPart : gouraudPart) += w;
-                    for (int i = 0; i < 3; ++i)
-                        usedBy[cut.mesh.indices[3 * piece + i]] |= static_cast<char>(inPhong[parent] ? 2 : 1);
+                    std::vector<std::uint32_t>& into = inPhong[parent] ? phongIndices : gouraudIndices;
+                    into.insert(into.end(), cut.mesh.indices.begin() + 3 * piece, cut.mesh.indices.begin() + 3 * piece + 3);
                 }
                 bool moved = false;
                 for (std::size_t t = 0; t < triangles; ++t) {
                     if (inPhong[t]) continue;
                     DrawWork w = parentPieces[t];
-                    w.vertices = 0.5 * w.triangles;
+                    w.vertices = kRunsPerPiece * w.triangles;
                     if (msOf(ShadingMode::Gouraud, w) > phongOn(t)) {
                         inPhong[t] = 1;
                         levels[t] = 1;
@@ -743,10 +749,20 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                     }
                 }
                 if (moved) continue;
-                for (char u : usedBy) {
-                    gouraudPart.vertices += (u & 1) ? 1.0 : 0.0;
-                    phongPart.vertices += (u & 2) ? 1.0 : 0.0;
-                }
+                // The vertex shader's runs over each part as drawn: a mixed drawing's parts keep
+                // only their own vertices, numbered by first use (withChoices).
+                const auto renumbered = [&](std::vector<std::uint32_t> indices) {
+                    std::vector<std::uint32_t> first(cut.mesh.positions.size(), ~std::uint32_t{0});
+                    std::uint32_t next = 0;
+                    for (std::uint32_t& v : indices) {
+                        if (first[v] == ~std::uint32_t{0}) first[v] = next++;
+                        v = first[v];
+                    }
+                    return indices;
+                };
+                const bool mixed = !phongIndices.empty();
+                gouraudPart.vertices = vertexShaderRuns(mixed ? renumbered(std::move(gouraudIndices)) : gouraudIndices);
+                phongPart.vertices = mixed ? vertexShaderRuns(renumbered(std::move(phongIndices))) : 0.0;
                 gouraudPart.draws = 1.0;
                 phongPart.draws = phongPart.triangles > 0.0 ? 1.0 : 0.0;
                 DrawingChoice drawing{ShadingMode::Gouraud, levels, {}, true};
