@@ -1,5 +1,5 @@
 #pragma once
-// Where `--mode auto` finds its cost model (docs/auto.md "Calibrating"): the file `shadelab
+// Where `--mode auto` finds its cost model (docs/auto.md "The cost model"): the file `shadelab
 // calibrate` writes, $SHADELAB_COST_MODEL, else $XDG_CONFIG_HOME/shadelab/cost-model.json
 // (~/.config/shadelab/cost-model.json), one fitted model per backend with the machine, driver
 // and rasteriser threads it was fitted on. A model fitted for another driver or thread count is

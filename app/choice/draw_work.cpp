@@ -34,6 +34,15 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
     const int lastRow = std::min(height - 1, static_cast<int>(std::ceil(highY - 0.5)) - 1);
     const dvec2 corners[3] = {a, b, c};
     constexpr int kBlock = static_cast<int>(kBlockSize), kTile = static_cast<int>(kTileSize);
+    // A triangle inside one block (a fine mesh's, mostly) overlaps that block and its tile, and
+    // covers no centre at all where it spans no row's: no walk.
+    const bool oneBlock = std::floor(lowX / kBlockSize) == std::floor(highX / kBlockSize) &&
+                          std::floor(lowY / kBlockSize) == std::floor(highY / kBlockSize);
+    if (oneBlock && lastRow < firstRow) {
+        work.tiles = 1.0;
+        work.overlapped = 1.0;
+        return work;
+    }
     // Per band of rows (a block's 4, a half's 2, a tile's 64), the columns its rows cover.
     struct Band {
         int index = -1, first = 0, last = -1;
@@ -79,6 +88,10 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
     close(half, kBlock, work.halves);
     close(tile, kTile, work.tiles);
     if (work.tiles == 0.0) work.tiles = 1.0; // binned into its tile, though it covers no centre
+    if (oneBlock) {
+        work.overlapped = 1.0;
+        return work;
+    }
     // The 4 x 4 blocks it overlaps: per band of 4 rows, its extent across between the band's
     // edges (where it crosses them, and its corners inside).
     const int firstBand = std::max(0, static_cast<int>(std::floor(lowY / kBlock)));
@@ -138,33 +151,35 @@ WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, cons
     const InstanceMatrices m = instanceMatrices(frame, instance);
     const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
     WindowTriangles out;
+    out.mesh = &mesh;
     const std::size_t n = mesh.triangleCount();
-    out.corners.resize(3 * n);
     out.drawn.assign(n, 0);
-    // Each vertex once: meshes share them.
-    std::vector<dvec2> window(mesh.positions.size());
-    std::vector<char> front(mesh.positions.size());
+    out.vertices.resize(mesh.positions.size());
+    // A vertex behind the eye plane (w <= 0) is marked NaN: its triangles are clipped, rare in
+    // what auto draws, and not counted.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
         const dvec4 clip = clipFromModel * dvec4(dvec3(mesh.positions[v]), 1.0);
-        front[v] = clip.w > 0.0;
-        window[v] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
+        out.vertices[v] = clip.w > 0.0 ? dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width,
+                                               (clip.y / clip.w + 1.0) * 0.5 * frame.height)
+                                       : dvec2(nan);
     }
     for (std::size_t t = 0; t < n; ++t) {
-        bool inFront = true;
-        for (int i = 0; i < 3; ++i) {
-            const std::uint32_t v = mesh.indices[3 * t + i];
-            if (v >= window.size() || !front[v]) {
-                inFront = false;
-                break;
-            }
-            out.corners[3 * t + i] = window[v];
-        }
-        if (!inFront) continue; // crosses the eye plane: clipped, rare in what auto draws
-        const dvec2 *s = &out.corners[3 * t];
+        bool valid = true;
+        for (int i = 0; i < 3; ++i) valid = valid && mesh.indices[3 * t + i] < out.vertices.size();
+        if (!valid) continue;
+        const std::array<dvec2, 3> s = out.corners(t);
         const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+        if (!std::isfinite(twice)) continue;
         out.drawn[t] = doubleSided ? twice != 0.0 : (m.mirrored ? -twice : twice) > 0.0;
     }
     return out;
+}
+
+DrawWork WindowTriangles::work(std::size_t triangle, int width, int height) const {
+    if (!drawn[triangle]) return {};
+    const std::array<dvec2, 3> c = corners(triangle);
+    return triangleWork(c[0], c[1], c[2], width, height);
 }
 
 DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided, ShadingMode mode) {
@@ -175,9 +190,7 @@ DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame
     work.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(n) : vertexShaderRuns(mesh.indices);
     const WindowTriangles window = windowTriangles(mesh, instance, frame, doubleSided);
     for (std::size_t t = 0; t < n; ++t)
-        if (window.drawn[t])
-            work += triangleWork(window.corners[3 * t], window.corners[3 * t + 1], window.corners[3 * t + 2],
-                                 frame.width, frame.height);
+        if (window.drawn[t]) work += window.work(t, frame.width, frame.height);
     return work;
 }
 

@@ -5,6 +5,7 @@
 // tile its bounding box touches, and runs the fragment shader on 4 x 4 blocks of pixels, the
 // whole block whenever one of its pixel centres is inside. So a long sliver costs the blocks
 // along its length, not its area: what a count of triangles and covered pixels cannot see.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -53,11 +54,19 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
 // and a cut mesh, whose new vertices are numbered far from their neighbours', more often.
 double vertexShaderRuns(std::span<const std::uint32_t> indices);
 
-// Each triangle's window-space corners drawn as `instance` in `frame`, and whether it is drawn:
-// facing the eye (or double-sided) and in front of the eye plane.
+// A mesh drawn as `instance` in `frame`: each vertex's window position, and per triangle
+// whether it is drawn (facing the eye, or double-sided, and in front of the eye plane). Kept
+// per vertex, not per corner: a million-triangle mesh's corners would be 48 MB to write.
 struct WindowTriangles {
-    std::vector<dvec2> corners; // three per triangle
-    std::vector<char> drawn;    // per triangle
+    const Mesh* mesh = nullptr;
+    std::vector<dvec2> vertices; // per vertex of the mesh
+    std::vector<char> drawn;     // per triangle
+    std::array<dvec2, 3> corners(std::size_t triangle) const {
+        const std::uint32_t* i = &mesh->indices[3 * triangle];
+        return {vertices[i[0]], vertices[i[1]], vertices[i[2]]};
+    }
+    // The triangle's part (triangleWork) where it is drawn, else none.
+    DrawWork work(std::size_t triangle, int width, int height) const;
 };
 WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided);
 

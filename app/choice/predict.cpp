@@ -1,6 +1,7 @@
 #include "choice/predict.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <thread>
@@ -470,6 +471,7 @@ ModelBox modelBox(const Mesh& mesh) {
     if (mesh.positions.empty()) return box;
     box.empty = false;
     box.low = box.high = dvec3(mesh.positions[0]);
+    box.vertexRuns = vertexShaderRuns(mesh.indices);
     for (const vec3& p : mesh.positions) {
         box.low = glm::min(box.low, dvec3(p));
         box.high = glm::max(box.high, dvec3(p));
@@ -496,8 +498,8 @@ std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame
     return static_cast<std::size_t>(std::max(0.0, w) * std::max(0.0, h));
 }
 
-bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, std::size_t pixels,
-                       const CostModel& cost) {
+bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, const ModelBox& box,
+                       std::size_t pixels, const CostModel& cost) {
     // The modes differ only in their own terms (draw, vertices, blocks and halves shaded), each
     // linear in the counts: Phong is cheapest at every count the primitive can reach (none to
     // `pixels` blocks and halves: each shaded has a pixel inside) when it is at both ends.
@@ -505,10 +507,7 @@ bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame,
     const auto ms = [&](ShadingMode mode, double shaded) {
         DrawShape shape = drawShape(scene, mesh, frame, mode);
         shape.work.draws = 1.0;
-        // The mesh's vertices, not vertexShaderRuns (a pass over the indices, which a viewer
-        // checking every new camera should not pay): fewer runs than drawn, so Gouraud is
-        // priced lower and Phong claimed cheapest less often than it is.
-        shape.work.vertices = mode == ShadingMode::Flat ? 3.0 * triangles : static_cast<double>(mesh.positions.size());
+        shape.work.vertices = mode == ShadingMode::Flat ? 3.0 * triangles : box.vertexRuns;
         shape.work.blocks = shaded;
         shape.work.halves = shaded;
         return cost.drawMs(shape);
@@ -524,7 +523,7 @@ namespace {
 constexpr double kRunsPerPiece = 0.7;
 
 // A triangle's bounding-box width plus height in the window (what its blocks and tiles grow with).
-double windowSpan(const dvec2* corners) {
+double windowSpan(const std::array<dvec2, 3>& corners) {
     const dvec2 low = glm::min(corners[0], glm::min(corners[1], corners[2]));
     const dvec2 high = glm::max(corners[0], glm::max(corners[1], corners[2]));
     const double span = (high.x - low.x) + (high.y - low.y);
@@ -573,42 +572,58 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     // pixel count the primitive can cover (its bounding box on screen), Phong is the choice
     // and there is nothing to bound: a fine mesh, whose vertices cost more than Phong's
     // fragments save (sphere:1024 at 800x600: Gouraud 87 ms, Phong 70 ms in docs/trade/bench.json).
-    const std::size_t most = boxPixels(modelBox(given), instance, phongFrame);
-    if (phongCheapestUpTo(scene, given, phongFrame, most, cost)) {
+    const ModelBox box = modelBox(given);
+    const std::size_t most = boxPixels(box, instance, phongFrame);
+    if (phongCheapestUpTo(scene, given, phongFrame, box, most, cost)) {
         p.pixels = most;
         phong.costMs = msOf(ShadingMode::Phong, meshWork(given, instance, phongFrame, doubleSided, ShadingMode::Phong));
         p.candidates = {phong};
         return p;
     }
-    const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
+    // The mesh's work as it is, summed over its triangles (the positions are the given mesh's),
+    // and the front faces' screen area (both faces when double-sided), at most the image's.
+    const WindowTriangles window = windowTriangles(given, instance, phongFrame, doubleSided);
+    DrawWork ownSum;
+    double area = 0.0;
+    ownSum.triangles = static_cast<double>(triangles);
+    for (std::size_t t = 0; t < triangles; ++t)
+        if (window.drawn[t]) {
+            ownSum += window.work(t, phongFrame.width, phongFrame.height);
+            const std::array<dvec2, 3> c = window.corners(t);
+            area += 0.5 * std::abs((c[1].x - c[0].x) * (c[2].y - c[0].y) - (c[2].x - c[0].x) * (c[1].y - c[0].y));
+        }
+    const auto wholeWork = [&](ShadingMode mode) {
+        DrawWork w = ownSum;
+        w.draws = 1.0;
+        w.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(triangles) : box.vertexRuns;
+        return w;
+    };
+    p.pixels = static_cast<std::size_t>(std::min(area, static_cast<double>(phongFrame.width) * phongFrame.height));
+    phong.costMs = msOf(ShadingMode::Phong, wholeWork(ShadingMode::Phong));
+    // Nothing to bound where flat and Gouraud as they are do not beat Phong by the margin: a
+    // cut only adds to Gouraud's work (the pixels stay, the pieces' set-ups and edges add), so
+    // no candidate can. The counts are a pass over the window, far less than the bound's.
+    if (!(msOf(ShadingMode::Flat, wholeWork(ShadingMode::Flat)) <= (1.0 - kPhongMargin) * phong.costMs) &&
+        !(msOf(ShadingMode::Gouraud, wholeWork(ShadingMode::Gouraud)) <= (1.0 - kPhongMargin) * phong.costMs)) {
+        p.candidates = {phong};
+        return p;
+    }
     // Within budget: bound < E (then rounding keeps every pixel within E), less 1/64 step for
     // the GPU's float arithmetic. A triangle's bound is tightened (sampled) only where the
     // analytic one is not already within.
     const double within = budget - 1.0 / 64.0;
-    const std::vector<TriangleBound> bounds = boundTriangles(scene, mesh, instance, phongFrame, options, within);
-    const std::vector<double> area = windowAreas(scene, mesh, instance, phongFrame);
-    p.pixels = pixelsOf(area, phongFrame);
-    // Each triangle's work as it is, and its window span.
-    const WindowTriangles window = windowTriangles(mesh, instance, phongFrame, doubleSided);
+    const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
+    // Each triangle's work as it is and its window span, for the cuts.
     std::vector<DrawWork> own(triangles);
     std::vector<double> span(triangles, 0.0);
-    DrawWork ownSum;
     for (std::size_t t = 0; t < triangles; ++t) {
         own[t].triangles = 1.0;
         if (window.drawn[t]) {
-            own[t] += triangleWork(window.corners[3 * t], window.corners[3 * t + 1], window.corners[3 * t + 2],
-                                   phongFrame.width, phongFrame.height);
-            span[t] = windowSpan(&window.corners[3 * t]);
+            own[t] += window.work(t, phongFrame.width, phongFrame.height);
+            span[t] = windowSpan(window.corners(t));
         }
-        ownSum += own[t];
     }
-    const double sharedRuns = vertexShaderRuns(mesh.indices);
-    const auto wholeWork = [&](ShadingMode mode) {
-        DrawWork w = ownSum;
-        w.draws = 1.0;
-        w.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(triangles) : sharedRuns;
-        return w;
-    };
+    const std::vector<TriangleBound> bounds = boundTriangles(scene, mesh, instance, phongFrame, options, within);
     const auto add = [&](DrawingChoice drawing, std::size_t count, double bound) {
         Candidate c;
         c.drawing = std::move(drawing);
@@ -626,7 +641,6 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     }
     add({ShadingMode::Flat, {}}, triangles, flatBound);
     add({ShadingMode::Gouraud, {}}, triangles, gouraudBound);
-    phong.costMs = msOf(ShadingMode::Phong, wholeWork(ShadingMode::Phong));
 
     // Refined Gouraud: each triangle cut so that its pieces' bound is within budget, if that
     // can cost less than the cheapest drawing within budget so far.
@@ -729,9 +743,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                     const std::uint32_t parent = cut.parentTriangle[piece];
                     DrawWork w;
                     w.triangles = 1.0;
-                    if (cutWindow.drawn[piece])
-                        w += triangleWork(cutWindow.corners[3 * piece], cutWindow.corners[3 * piece + 1],
-                                          cutWindow.corners[3 * piece + 2], phongFrame.width, phongFrame.height);
+                    w += cutWindow.work(piece, phongFrame.width, phongFrame.height);
                     parentPieces[parent] += w;
                     (inPhong[parent] ? phongPart : gouraudPart) += w;
                     std::vector<std::uint32_t>& into = inPhong[parent] ? phongIndices : gouraudIndices;

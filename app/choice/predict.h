@@ -82,12 +82,14 @@ std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, 
 // their screen-space areas (no occlusion, no clipping), at most the image's.
 std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame);
 
-// A mesh's bounding box in model space, and the pixels of its window rectangle drawn as
+// A mesh's bounding box in model space (and what its vertices cost the vertex shader, which
+// no camera changes), and the pixels of its window rectangle drawn as
 // `instance` in `frame` (its eight corners', clipped to the image; the whole image where a
 // corner is behind the eye): at least what the primitive can cover.
 struct ModelBox {
     dvec3 low{0.0}, high{0.0};
     bool empty = true;
+    double vertexRuns = 0.0; // the vertex shader's runs over the mesh (choice::vertexShaderRuns)
 };
 ModelBox modelBox(const Mesh& mesh);
 std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame& frame);
@@ -97,8 +99,8 @@ std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame
 // what the triangles cost is the same in every mode). Then Phong is the prediction's choice without bounding anything:
 // predictDrawing checks it for the primitive's boxPixels, and so can a viewer whose camera
 // moved, without predicting.
-bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, std::size_t pixels,
-                       const CostModel& cost);
+bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, const ModelBox& box,
+                       std::size_t pixels, const CostModel& cost);
 
 // The prediction for a primitive: each drawing's bound (Candidate::bound; `largest` is -1, as
 // nothing is drawn), within budget when bound < E (then rounding keeps every pixel within E),

@@ -1,7 +1,7 @@
 // shadelab calibrate: the cost model of `--mode auto` fitted on this machine (app/bench/
-// calibrate.h, docs/auto.md "Calibrating"). Times the calibration's cells on each backend,
+// calibrate.h, docs/auto.md "The cost model"). Times the calibration's cells on each backend,
 // fits the terms, prints what each costs and how well the fit describes its cells, and writes
-// the file render, compare, view, suite and bench read (choice/cost_file.h).
+// the file render, compare, view and bench read (choice/cost_file.h).
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -129,7 +129,7 @@ Command addCalibrateCommand(CLI::App& app) {
     auto command = std::make_shared<CalibrateCommand>();
     CLI::App* sub = app.add_subcommand(
         "calibrate", "fit --mode auto's cost model to this machine: time calibration scenes on each backend, fit the "
-                     "cost of each term, write the file render, compare, view, suite and bench read (about a minute a backend)");
+                     "cost of each term, write the file render, compare, view and bench read (about 50 s a backend)");
     sub->add_option("--backends", command->backends, "comma-separated: egl, osmesa, cpu (default egl,osmesa)");
     sub->add_option("-o,--out", command->out,
                     "the cost-model file to write (default $SHADELAB_COST_MODEL, else "

@@ -50,7 +50,7 @@ bool AutoChoice::holdsFor(const Scene& askedScene, const Frame& phongFrame, int 
     if (!sameChoiceInputs(frame, phongFrame, false)) return false;
     if (budget == 0) return true;
     for (std::size_t i = 0; i < boxes.size(); ++i)
-        if (!choice::phongCheapestUpTo(*source, source->meshes[source->instances[i].mesh], phongFrame,
+        if (!choice::phongCheapestUpTo(*source, source->meshes[source->instances[i].mesh], phongFrame, boxes[i],
                                        choice::boxPixels(boxes[i], source->instances[i], phongFrame), cost))
             return false;
     return true;
