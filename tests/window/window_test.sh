@@ -153,6 +153,14 @@ over() {
 }
 # the mix of the window's title: "auto 2: 1 gouraud x17 + phong" -> "1 gouraud x17 + phong"
 mix_of() { sed -nE 's/^shadelab view \| auto [0-9]+: ([^|(]*[^ |(]).*/\1/p' <<<"$1"; }
+# the choice a title shows: its mix and the triangles drawn ("1 gouraud x4 + phong, 2686 drawn"):
+# two budgets may share a mix's name and cut differently
+choice_of() {
+    local mix drawn
+    mix=$(mix_of "$1")
+    drawn=$(sed -nE 's/.* triangles \(([0-9]+) drawn\).*/\1/p' <<<"$1")
+    [ -n "$mix" ] && echo "$mix, $drawn drawn"
+}
 title_matches() {
     local title
     title=$(xdotool getwindowname "$window")
@@ -166,7 +174,7 @@ xdotool key a
 for _ in $(seq 200); do xdotool getwindowname "$window" | grep -Eq '^shadelab view \| auto 2: [0-9]' && break; sleep 0.1; done
 title_matches "A switches to auto and the title shows the mix" "$auto_title"
 shot auto
-mix2=$(mix_of "$(xdotool getwindowname "$window")")
+mix2=$(choice_of "$(xdotool getwindowname "$window")")
 same "the first auto frame against render --mode auto" "$work/auto.png" "$work/render-auto2.png"
 within "auto within its budget of Phong" 2 "$work/auto.png" "$work/phong.png"
 "$shadelab" diff "$work/auto.png" "$work/render-phong.png" "${window_tolerance[@]}" >/dev/null
@@ -177,19 +185,19 @@ same "+ against render --mode auto --max-error 3" "$work/auto3.png" "$work/rende
 shot auto1 key minus key minus
 title_matches "- lowers it" '^shadelab view \| auto 1: '
 same "- - against render --mode auto --max-error 1" "$work/auto1.png" "$work/render-auto1.png"
-mix1=$(mix_of "$(xdotool getwindowname "$window")")
+mix1=$(choice_of "$(xdotool getwindowname "$window")")
 [ -n "$mix1" ] && [ "$mix1" != "$mix2" ] && pass || fail "the budget keys change the choice: E = 1 '$mix1', E = 2 '$mix2'"
 xdotool key equal
 # A scripted zoom, out (less subdivision needed) and then in past the start (more): each
-# step's choice within budget of that step's Phong, and the mix changes from step to step
-# (measured here: gouraud x17 at the start, x8, x5, then x26).
+# step's choice within budget of that step's Phong, and the choice (its mix, its triangles drawn) changes
+# from step to step.
 mixes="$mix2"
 xdotool mousemove --window "$window" 200 150 # scroll events go to the window under the pointer
 zoom_steps=("click 5 click 5" "click 5 click 5 click 5 click 5" "click --repeat 10 4")
 for step in 1 2 3; do
     # shellcheck disable=SC2086 # the step is xdotool's words
     shot zoom-auto-$step ${zoom_steps[step - 1]}
-    mixes="$mixes|$(mix_of "$(xdotool getwindowname "$window")")"
+    mixes="$mixes|$(choice_of "$(xdotool getwindowname "$window")")"
     shot zoom-phong-$step key 3
     within "zoom step $step: auto within 2 steps of Phong" 2 "$work/zoom-auto-$step.png" "$work/zoom-phong-$step.png"
     xdotool key a
