@@ -16,6 +16,9 @@ cleanup() {
     rm -rf "$work"
 }
 trap cleanup EXIT
+# No calibration of the machine's user decides what --mode auto draws here (choice/cost_file.h).
+export XDG_CONFIG_HOME="$work/config"
+unset SHADELAB_COST_MODEL
 failures=0
 passes=0
 pass() { passes=$((passes + 1)); }
