@@ -30,8 +30,10 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
     if (highX < 0.0 || lowX > width || highY < 0.0 || lowY > height) return work; // off screen: culled
     work.rasterised = 1.0;
     // Pixel rows whose centre (y + 0.5) the triangle spans, within the image.
-    const int firstRow = std::max(0, static_cast<int>(std::ceil(lowY - 0.5)));
-    const int lastRow = std::min(height - 1, static_cast<int>(std::ceil(highY - 0.5)) - 1);
+    // (Clamped in double before the cast: a vertex just in front of the eye lands far outside.)
+    const auto toInt = [](double v, double low, double high) { return static_cast<int>(std::clamp(v, low, high)); };
+    const int firstRow = toInt(std::ceil(lowY - 0.5), 0.0, height);
+    const int lastRow = toInt(std::ceil(highY - 0.5) - 1.0, -1.0, height - 1.0);
     const dvec2 corners[3] = {a, b, c};
     constexpr int kBlock = static_cast<int>(kBlockSize), kTile = static_cast<int>(kTileSize);
     // A triangle inside one block (a fine mesh's, mostly) overlaps that block and its tile, and
@@ -73,9 +75,10 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
             right = std::max(right, x);
         }
         // Pixel centres x + 0.5 in [left, right).
-        const int first = std::max(0, static_cast<int>(std::ceil(left - 0.5)));
-        const int last = std::min(width - 1, static_cast<int>(std::ceil(right - 0.5)) - 1);
-        if (!(right > left) || last < first) continue;
+        if (!(right > left)) continue;
+        const int first = toInt(std::ceil(left - 0.5), 0.0, width);
+        const int last = toInt(std::ceil(right - 0.5) - 1.0, -1.0, width - 1.0);
+        if (last < first) continue;
         work.pixels += last - first + 1;
         if (row / kBlock != block.index) close(block, kBlock, work.blocks);
         if (row / 2 != half.index) close(half, kBlock, work.halves);
@@ -94,8 +97,8 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
     }
     // The 4 x 4 blocks it overlaps: per band of 4 rows, its extent across between the band's
     // edges (where it crosses them, and its corners inside).
-    const int firstBand = std::max(0, static_cast<int>(std::floor(lowY / kBlock)));
-    const int lastBand = std::min((height - 1) / kBlock, static_cast<int>(std::floor(highY / kBlock)));
+    const int firstBand = toInt(std::floor(lowY / kBlock), 0.0, height);
+    const int lastBand = toInt(std::floor(highY / kBlock), -1.0, (height - 1) / kBlock);
     const int lastColumn = (width - 1) / kBlock;
     for (int band = firstBand; band <= lastBand; ++band) {
         const double top = std::max(lowY, double(band * kBlock)), bottom = std::min(highY, double((band + 1) * kBlock));
@@ -115,8 +118,8 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
                 }
         }
         if (!(right >= left)) continue;
-        const int first = std::max(0, static_cast<int>(std::floor(left / kBlock)));
-        const int last = std::min(lastColumn, static_cast<int>(std::floor(right / kBlock)));
+        const int first = toInt(std::floor(left / kBlock), 0.0, width);
+        const int last = toInt(std::floor(right / kBlock), -1.0, lastColumn);
         if (last >= first) work.overlapped += last - first + 1;
     }
     return work;

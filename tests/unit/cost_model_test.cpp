@@ -78,6 +78,11 @@ TEST(DrawWork, ASliverCostsItsBlocksNotItsArea) {
     EXPECT_GT(sliver.overlapped, 10.0 * compact.overlapped);
     // Off screen: not set up at all.
     EXPECT_EQ(choice::triangleWork({-50, -50}, {-40, -50}, {-50, -40}, 640, 480).rasterised, 0.0);
+    // A vertex just in front of the eye lands far outside: counted within the image, no overflow.
+    const DrawWork huge = choice::triangleWork({-1e300, -1e300}, {1e300, -1e300}, {0, 1e300}, 640, 480);
+    EXPECT_EQ(huge.rasterised, 1.0);
+    EXPECT_LE(huge.pixels, 640.0 * 480.0);
+    EXPECT_LE(huge.overlapped, 160.0 * 120.0);
 }
 
 TEST(CostFit, RecoversAKnownModelAndLeavesUnmeasuredTermsAtZero) {
