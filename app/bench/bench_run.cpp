@@ -196,7 +196,7 @@ private:
         if (it == costModels_.end()) {
             const std::string driver = render::isGpu(backend) ? contexts_.get(backend).description()
                                                               : choice::cpuDriverDescription();
-            it = costModels_.emplace(backend, choice::costModelFor(render::toString(backend), driver)).first;
+            it = costModels_.emplace(backend, choice::costModelFor(render::toString(backend), driver).model).first;
         }
         return it->second;
     }

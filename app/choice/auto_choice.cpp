@@ -26,11 +26,13 @@ Candidate measured(const Scene& scene, std::size_t instance, const Frame& frame,
     return c;
 }
 
-Candidate phongCandidate(const Scene& scene, std::size_t instance, const Frame& frame, const CostModel& cost) {
+// Phong for a primitive; priced (a pass over its window) unless E = 0 asks nothing of the cost.
+Candidate phongCandidate(const Scene& scene, std::size_t instance, const Frame& frame, const CostModel& cost,
+                         bool priced = true) {
     Candidate c;
     c.drawing = {ShadingMode::Phong, {}};
     c.triangles = scene.meshes.at(scene.instances.at(instance).mesh).triangleCount();
-    c.costMs = drawingMs(scene, instance, frame, c.drawing, cost);
+    if (priced) c.costMs = drawingMs(scene, instance, frame, c.drawing, cost);
     c.withinBudget = true; // the reference itself
     return c;
 }
@@ -161,7 +163,7 @@ AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int bu
         PrimitiveDecision& p = decision.primitives[i];
         p.largest = -1;
         if (budget == 0) {
-            p.candidates = {phongCandidate(scene, i, frame, cost)};
+            p.candidates = {phongCandidate(scene, i, frame, cost, false)};
         } else {
             Prediction prediction = predictDrawing(scene, i, frame, budget, cost, options);
             p.pixels = prediction.pixels;
@@ -178,7 +180,8 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
     AutoDecision decision = startDecision(scene, phongFrame, budget, frame);
     const std::size_t n = scene.instances.size();
     if (budget == 0) { // Phong itself: nothing to measure
-        for (std::size_t i = 0; i < n; ++i) decision.primitives[i].candidates = {phongCandidate(scene, i, frame, cost)};
+        for (std::size_t i = 0; i < n; ++i)
+            decision.primitives[i].candidates = {phongCandidate(scene, i, frame, cost, false)};
         return decision;
     }
 

@@ -4,7 +4,8 @@
 #include <cstdlib>
 #include <iostream>
 #include <mutex>
-#include <set>
+#include <map>
+#include <tuple>
 #include <thread>
 
 #include <fmt/format.h>
@@ -144,15 +145,17 @@ ChosenCostModel chooseCostModel(std::string_view backend, std::string_view drive
     return chosen; // calibrated for other backends only
 }
 
-CostModel costModelFor(std::string_view backend, std::string_view driver) {
-    const ChosenCostModel chosen = chooseCostModel(backend, driver);
-    if (!chosen.warning.empty()) {
-        static std::mutex mutex;
-        static std::set<std::string> warned;
-        const std::lock_guard lock(mutex);
-        if (warned.insert(std::string(backend)).second) std::cerr << "shadelab: warning: " << chosen.warning << "\n";
+const ChosenCostModel& costModelFor(std::string_view backend, std::string_view driver) {
+    static std::mutex mutex;
+    static std::map<std::tuple<std::string, std::string, std::string>, ChosenCostModel> chosen;
+    const std::lock_guard lock(mutex);
+    const auto key = std::make_tuple(std::string(backend), std::string(driver), costFilePath().string());
+    auto it = chosen.find(key);
+    if (it == chosen.end()) {
+        it = chosen.emplace(key, chooseCostModel(backend, driver)).first;
+        if (!it->second.warning.empty()) std::cerr << "shadelab: warning: " << it->second.warning << "\n";
     }
-    return chosen.model;
+    return it->second;
 }
 
 } // namespace shadelab::choice

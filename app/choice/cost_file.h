@@ -47,7 +47,8 @@ struct ChosenCostModel {
 };
 ChosenCostModel chooseCostModel(std::string_view backend, std::string_view driver);
 
-// chooseCostModel, with its warning printed on stderr once per process and backend.
-CostModel costModelFor(std::string_view backend, std::string_view driver);
+// chooseCostModel, read once per process for each backend, driver and file, its warning
+// printed on stderr then.
+const ChosenCostModel& costModelFor(std::string_view backend, std::string_view driver);
 
 } // namespace shadelab::choice

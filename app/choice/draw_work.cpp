@@ -22,6 +22,13 @@ DrawWork& DrawWork::operator+=(const DrawWork& other) {
     return *this;
 }
 
+namespace {
+// Where the edge p q crosses the row y (p.y != q.y, y between them): the fraction along the edge
+// first, so that corners far outside the image (a vertex just in front of the eye) give a
+// finite x, not the product of two huge numbers.
+double crossing(const dvec2& p, const dvec2& q, double y) { return p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x); }
+} // namespace
+
 DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width, int height) {
     DrawWork work;
     const double lowY = std::min({a.y, b.y, c.y}), highY = std::max({a.y, b.y, c.y});
@@ -70,7 +77,7 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
         for (int e = 0; e < 3; ++e) {
             const dvec2 p = corners[e], q = corners[(e + 1) % 3];
             if ((p.y - y) * (q.y - y) > 0.0 || p.y == q.y) continue;
-            const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+            const double x = crossing(p, q, y);
             left = std::min(left, x);
             right = std::max(right, x);
         }
@@ -112,7 +119,7 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
             if (p.y == q.y) continue;
             for (const double y : {top, bottom})
                 if ((p.y - y) * (q.y - y) <= 0.0) {
-                    const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+                    const double x = crossing(p, q, y);
                     left = std::min(left, x);
                     right = std::max(right, x);
                 }

@@ -69,20 +69,17 @@ void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& 
                     "is distorted differently); use --interpolation perspective");
 }
 
-choice::ChosenCostModel costModelOf(BackendKind backend, render::GpuContexts& contexts) {
+const choice::ChosenCostModel& costModelOf(BackendKind backend, render::GpuContexts& contexts) {
     const std::string driver =
         render::isGpu(backend) ? contexts.get(backend).description() : choice::cpuDriverDescription();
-    choice::ChosenCostModel chosen = choice::chooseCostModel(render::toString(backend), driver);
-    // The warning once (costModelFor prints it), the model and its source here.
-    if (!chosen.warning.empty()) choice::costModelFor(render::toString(backend), driver);
-    return chosen;
+    return choice::costModelFor(render::toString(backend), driver);
 }
 
 AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& o, BackendKind backend,
                            const BackendOptions& backendOptions, render::GpuContexts& contexts) {
     AutoDrawing drawing;
     const int budget = o.maxError.value_or(kDefaultMaxError);
-    const choice::ChosenCostModel chosen = costModelOf(backend, contexts);
+    const choice::ChosenCostModel& chosen = costModelOf(backend, contexts);
     const choice::CostModel& cost = chosen.model;
     const auto start = std::chrono::steady_clock::now();
     drawing.decision = o.oracle
@@ -93,8 +90,12 @@ AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const Au
     drawing.frame = phongFrame;
     drawing.scene = withChoices(scene, drawing.frame, drawing.decision.choices());
     drawing.decision.costModel = chosen.source;
-    drawing.decision.frameMs = cost.frameMs(choice::frameWork(drawing.scene, drawing.frame));
-    drawing.decision.phongFrameMs = cost.frameMs(choice::frameWork(scene, phongFrame));
+    if (budget > 0) { // E = 0 prices nothing: Phong itself
+        // The frame's own part (clearing, writing back) and the draws the decision priced.
+        const double frame = cost.frameMs({static_cast<double>(drawing.decision.imagePixels), {}});
+        drawing.decision.frameMs = frame + drawing.decision.costMs();
+        drawing.decision.phongFrameMs = frame + drawing.decision.phongCostMs();
+    }
     return drawing;
 }
 

@@ -39,7 +39,7 @@ struct AutoDrawing {
 };
 // The cost model auto decides with on `backend`: the calibrated one where it fits its driver
 // (choice/cost_file.h), else the shipped one.
-choice::ChosenCostModel costModelOf(BackendKind backend, render::GpuContexts& contexts);
+const choice::ChosenCostModel& costModelOf(BackendKind backend, render::GpuContexts& contexts);
 
 AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& options,
                            BackendKind backend, const BackendOptions& backendOptions, render::GpuContexts& contexts);

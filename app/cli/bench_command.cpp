@@ -10,7 +10,6 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include <unistd.h>
 
@@ -22,6 +21,7 @@
 #include "bench/bench_run.h"
 #include "bench/bench_table.h"
 #include "bench/progress.h"
+#include "cli/choices.h"
 #include "cli/commands.h"
 #include "cli/render_options.h"
 #include "core/atomic_write.h"
@@ -36,15 +36,6 @@
 namespace shadelab::cli {
 namespace fs = std::filesystem;
 namespace {
-
-std::vector<std::string> splitList(const std::string& text) {
-    std::vector<std::string> items;
-    std::stringstream stream(text);
-    std::string item;
-    while (std::getline(stream, item, ','))
-        if (!item.empty()) items.push_back(item);
-    return items;
-}
 
 int parsePositive(const std::string& option, const std::string& text, int maximum) {
     int value = 0;

@@ -6,7 +6,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +13,7 @@
 #include "bench/calibrate.h"
 #include "bench/progress.h"
 #include "choice/cost_file.h"
+#include "cli/choices.h"
 #include "cli/commands.h"
 #include "core/atomic_write.h"
 #include "core/build_info.h"
@@ -35,10 +35,7 @@ struct CalibrateCommand {
 
 std::vector<render::BackendKind> parseBackends(const std::string& text) {
     std::vector<render::BackendKind> out;
-    std::stringstream stream(text);
-    std::string item;
-    while (std::getline(stream, item, ',')) {
-        if (item.empty()) continue;
+    for (const std::string& item : splitList(text)) {
         const render::BackendKind kind = render::parseBackendName(item, "--backends");
         if (kind == render::BackendKind::Exact)
             throw Error("--backends: the exact backend draws no triangles, it has no cost to calibrate");

@@ -1,5 +1,7 @@
 #include "cli/choices.h"
 
+#include <sstream>
+
 #include "core/suggest.h"
 
 namespace shadelab::cli {
@@ -17,6 +19,15 @@ CLI::Validator oneOf(std::vector<std::string> names) {
     const std::string description = braced(names);
     return CLI::Validator(
         [names](std::string& value) { return notOneOf(value, names); }, description, "one of");
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> items;
+    std::stringstream stream(text);
+    std::string item;
+    while (std::getline(stream, item, ','))
+        if (!item.empty()) items.push_back(item);
+    return items;
 }
 
 } // namespace shadelab::cli

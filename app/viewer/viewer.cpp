@@ -339,7 +339,7 @@ bool Viewer::autoChoiceShown() const {
 }
 
 void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
-    if (!chooser_) chooser_ = std::make_unique<AutoChooser>(choice::costModelFor(kAutoCostModel, window_.description()));
+    if (!chooser_) chooser_ = std::make_unique<AutoChooser>(choice::costModelFor(kAutoCostModel, window_.description()).model);
     // A finished choice first, so that the question below is put to the newest one.
     if (std::optional<AutoChoice> made = chooser_->take()) adopt(std::move(*made));
     const Scene& scene = shownScene();

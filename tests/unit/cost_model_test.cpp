@@ -55,14 +55,15 @@ TEST(DrawWork, ATrianglesPixelsBlocksAndHalvesAreTheCentresInside) {
         const DrawWork counted = choice::triangleWork(a, b, c, 160, 120);
         const DrawWork expected = bruteForce(a, b, c, 160, 120);
         const std::string what = fmt::format("({}, {}) ({}, {}) ({}, {})", a.x, a.y, b.x, b.y, c.x, c.y);
-        // Exact but for centres on an edge (GL's tie rule, here neither side's) and a band
-        // whose covered columns are counted as one run.
-        EXPECT_NEAR(counted.pixels, expected.pixels, 2.0 + 0.01 * expected.pixels) << what;
-        EXPECT_NEAR(counted.blocks, expected.blocks, 1.0 + 0.02 * expected.blocks) << what;
-        EXPECT_NEAR(counted.halves, expected.halves, 1.0 + 0.02 * expected.halves) << what;
-        EXPECT_GE(counted.overlapped, counted.blocks - 1.0) << what; // a block with a centre is overlapped
+        // Exact: random corners put no pixel centre on an edge (GL's tie rule is not modelled),
+        // and a convex triangle's covered columns in a band are one run.
+        EXPECT_EQ(counted.pixels, expected.pixels) << what;
+        EXPECT_EQ(counted.blocks, expected.blocks) << what;
+        EXPECT_EQ(counted.halves, expected.halves) << what;
+        EXPECT_GE(counted.overlapped, counted.blocks) << what; // a block with a centre is overlapped
         if (expected.pixels > 0.0) {
             EXPECT_EQ(counted.rasterised, 1.0) << what;
+            EXPECT_EQ(counted.tiles, expected.tiles) << what;
         }
     }
 }
@@ -79,10 +80,14 @@ TEST(DrawWork, ASliverCostsItsBlocksNotItsArea) {
     // Off screen: not set up at all.
     EXPECT_EQ(choice::triangleWork({-50, -50}, {-40, -50}, {-50, -40}, 640, 480).rasterised, 0.0);
     // A vertex just in front of the eye lands far outside: counted within the image, no overflow.
+    // It covers the whole image: every pixel, block and tile of it.
     const DrawWork huge = choice::triangleWork({-1e300, -1e300}, {1e300, -1e300}, {0, 1e300}, 640, 480);
     EXPECT_EQ(huge.rasterised, 1.0);
-    EXPECT_LE(huge.pixels, 640.0 * 480.0);
-    EXPECT_LE(huge.overlapped, 160.0 * 120.0);
+    EXPECT_EQ(huge.pixels, 640.0 * 480.0);
+    EXPECT_EQ(huge.blocks, 160.0 * 120.0);
+    EXPECT_EQ(huge.halves, 160.0 * 240.0);
+    EXPECT_EQ(huge.overlapped, 160.0 * 120.0);
+    EXPECT_EQ(huge.tiles, 10.0 * 8.0);
 }
 
 TEST(CostFit, RecoversAKnownModelAndLeavesUnmeasuredTermsAtZero) {
