@@ -26,8 +26,9 @@ Accuracy measureAccuracy(const Image& image, const exact::ExactResult& exact) {
     std::size_t interiorPixels = 0;
     for (int y = 0; y < image.height(); ++y)
         for (int x = 0; x < image.width(); ++x) {
-            const std::size_t index = static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width()) +
-                                      static_cast<std::size_t>(x);
+            const std::size_t index =
+                static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width()) +
+                static_cast<std::size_t>(x);
             const float coverage = exact.coverage[index];
             const Rgba8 a = image.at(x, y), b = truth.at(x, y);
             const bool drawn = a.a > 0;
@@ -51,7 +52,8 @@ Accuracy measureAccuracy(const Image& image, const exact::ExactResult& exact) {
             if (drawn && coverage >= 1.0f) {
                 ++interiorPixels;
                 interiorSquares += pixelSquares;
-                accuracy.interiorMaxError = std::max(accuracy.interiorMaxError, static_cast<double>(pixelError));
+                accuracy.interiorMaxError =
+                    std::max(accuracy.interiorMaxError, static_cast<double>(pixelError));
             }
         }
     const auto rms = [](double sum, std::size_t pixels) {

@@ -13,9 +13,9 @@ struct Accuracy {
     // Over the footprint: pixels that the exact image covers at all, or the image draws
     // (alpha > 0). Per pixel the error is the largest RGB channel difference.
     std::size_t footprintPixels = 0;
-    double rmse = 0.0;      // root mean square over the footprint's RGB channels
-    double maxError = 0.0;  // the largest channel difference anywhere
-    double p99Error = 0.0;  // 99th percentile of the per-pixel error over the footprint
+    double rmse = 0.0;     // root mean square over the footprint's RGB channels
+    double maxError = 0.0; // the largest channel difference anywhere
+    double p99Error = 0.0; // 99th percentile of the per-pixel error over the footprint
     // Where the exact image's specular weighting is at least kHighlightThreshold.
     std::size_t highlightPixels = 0;
     double highlightRmse = 0.0;

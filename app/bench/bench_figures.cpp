@@ -28,7 +28,8 @@ ChartPoint timeAgainstError(const BenchRow& row) {
     return point;
 }
 
-constexpr const char* kTimeAxis = "median frame time, ms (draw + glFinish); bars: first to third quartile";
+constexpr const char* kTimeAxis =
+    "median frame time, ms (draw + glFinish); bars: first to third quartile";
 
 // The axes of a chart of frame time (log) against error (log).
 ChartAxes timeAgainstErrorAxes(std::string title) {
@@ -49,8 +50,9 @@ Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
         curve.name = toString(config.modes[m]);
         curve.color = chartColor(m);
         for (const BenchRow& row : results.rows)
-            if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == config.modes[m] &&
-                isShown(config, row.cell) && row.cell.interpolation == Interpolation::Perspective &&
+            if (!row.cell.isAuto() && row.cell.scene.name == scene.name &&
+                row.cell.mode == config.modes[m] && isShown(config, row.cell) &&
+                row.cell.interpolation == Interpolation::Perspective &&
                 row.cell.lights == shownLightCount(scene))
                 curve.points.push_back(timeAgainstError(row));
         series.push_back(std::move(curve));
@@ -62,14 +64,15 @@ Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
         curve.color = chartColor(config.modes.size() + b);
         curve.dashes = kVariantDashes;
         for (const BenchRow& row : results.rows)
-            if (row.cell.isAuto() && row.cell.budget == config.budgets[b] && row.cell.scene.name == scene.name &&
-                isShown(config, row.cell))
+            if (row.cell.isAuto() && row.cell.budget == config.budgets[b] &&
+                row.cell.scene.name == scene.name && isShown(config, row.cell))
                 curve.points.push_back(timeAgainstError(row));
         if (!curve.points.empty()) series.push_back(std::move(curve));
     }
-    return {timeAgainstErrorAxes(fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
-                                             scene.name, render::toString(shownBackend(config)),
-                                             toString(shownPrecision(config)), sizeText(referenceSize(config)))),
+    return {timeAgainstErrorAxes(
+                fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
+                            scene.name, render::toString(shownBackend(config)),
+                            toString(shownPrecision(config)), sizeText(referenceSize(config)))),
             std::move(series)};
 }
 
@@ -86,14 +89,17 @@ Chart backendsChart(const BenchResults& results, const BenchScene& scene) {
             curve.color = chartColor(series.size());
             if (precision == Precision::Mediump) curve.dashes = kVariantDashes;
             for (const BenchRow& row : results.rows)
-                if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == ShadingMode::Phong &&
-                    row.cell.backend == backend && row.cell.precision == precision &&
-                    isAtReferenceSize(config, row.cell) && row.cell.interpolation == Interpolation::Perspective && row.cell.lights == shownLightCount(scene))
+                if (!row.cell.isAuto() && row.cell.scene.name == scene.name &&
+                    row.cell.mode == ShadingMode::Phong && row.cell.backend == backend &&
+                    row.cell.precision == precision && isAtReferenceSize(config, row.cell) &&
+                    row.cell.interpolation == Interpolation::Perspective &&
+                    row.cell.lights == shownLightCount(scene))
                     curve.points.push_back(timeAgainstError(row));
             if (!curve.points.empty()) series.push_back(std::move(curve));
         }
-    return {timeAgainstErrorAxes(fmt::format("{}: Phong on every backend and precision ({}), labelled by tessellation",
-                                             scene.name, sizeText(referenceSize(config)))),
+    return {timeAgainstErrorAxes(fmt::format(
+                "{}: Phong on every backend and precision ({}), labelled by tessellation",
+                scene.name, sizeText(referenceSize(config)))),
             std::move(series)};
 }
 
@@ -108,17 +114,17 @@ Chart perspectiveChart(const BenchResults& results, const BenchScene& scene) {
             curve.color = chartColor(colour++);
             if (interpolation == Interpolation::Screen) curve.dashes = kVariantDashes;
             for (const BenchRow& row : results.rows)
-                if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == mode &&
-                    row.cell.interpolation == interpolation && isShown(config, row.cell) &&
-                    row.cell.lights == shownLightCount(scene))
-                    curve.points.push_back({static_cast<double>(row.cell.tessellation),
-                                            row.accuracy.rmse, ""});
+                if (!row.cell.isAuto() && row.cell.scene.name == scene.name &&
+                    row.cell.mode == mode && row.cell.interpolation == interpolation &&
+                    isShown(config, row.cell) && row.cell.lights == shownLightCount(scene))
+                    curve.points.push_back(
+                        {static_cast<double>(row.cell.tessellation), row.accuracy.rmse, ""});
             series.push_back(std::move(curve));
         }
     ChartAxes axes;
     axes.title = fmt::format("textured plane at a grazing angle: error by subdivision ({} {}, {})",
-                             render::toString(shownBackend(config)), toString(shownPrecision(config)),
-                             sizeText(referenceSize(config)));
+                             render::toString(shownBackend(config)),
+                             toString(shownPrecision(config)), sizeText(referenceSize(config)));
     axes.xLabel = "quads per side";
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
     axes.logX = true;
@@ -142,7 +148,8 @@ Chart lightsChart(const BenchResults& results, const BenchScene& scene) {
             curve.color = chartColor(colour++);
             if (t != shownTessellations.front()) curve.dashes = kVariantDashes;
             for (const BenchRow& row : results.rows)
-                if (!row.cell.isAuto() && row.cell.scene.name == scene.name && row.cell.mode == mode && row.cell.tessellation == t &&
+                if (!row.cell.isAuto() && row.cell.scene.name == scene.name &&
+                    row.cell.mode == mode && row.cell.tessellation == t &&
                     isShown(config, row.cell)) {
                     ChartPoint point{static_cast<double>(row.cell.lights), row.timing.medianMs, ""};
                     point.yLow = row.timing.q1Ms;
@@ -154,7 +161,8 @@ Chart lightsChart(const BenchResults& results, const BenchScene& scene) {
             series.push_back(std::move(curve));
         }
     ChartAxes axes;
-    axes.title = fmt::format("sphere: frame time by light count ({} {}, {})", render::toString(shownBackend(config)),
+    axes.title = fmt::format("sphere: frame time by light count ({} {}, {})",
+                             render::toString(shownBackend(config)),
                              toString(shownPrecision(config)), sizeText(referenceSize(config)));
     axes.xLabel = "point lights (one shader variant each)";
     axes.yLabel = "median frame time, ms (draw + glFinish); bars: first to third quartile";
@@ -173,8 +181,10 @@ Image contactSheet(const BenchResults& results) {
     sheet.title = fmt::format("{}: renders and their errors against the exact image ({} {}, {})",
                               scene.name, render::toString(shownBackend(config)),
                               toString(shownPrecision(config)), sizeText(referenceSize(config)));
-    for (ShadingMode mode : config.modes) sheet.rowHeaders.push_back(toString(mode));
-    for (int t : scene.tessellations) sheet.columnHeaders.push_back(std::to_string(t));
+    for (ShadingMode mode : config.modes)
+        sheet.rowHeaders.push_back(toString(mode));
+    for (int t : scene.tessellations)
+        sheet.columnHeaders.push_back(std::to_string(t));
     sheet.imageLabels = {"render", "error"};
     sheet.keyTitle = "error heatmap:";
     sheet.key = heatmapKey();
@@ -184,16 +194,20 @@ Image contactSheet(const BenchResults& results) {
     for (const auto& [index, image] : results.images) {
         const BenchRow& row = results.rows[index];
         const auto mode = std::find(config.modes.begin(), config.modes.end(), row.cell.mode);
-        const auto column = std::find(scene.tessellations.begin(), scene.tessellations.end(), row.cell.tessellation);
-        if (row.cell.scene.name != scene.name || mode == config.modes.end() || column == scene.tessellations.end())
+        const auto column = std::find(scene.tessellations.begin(), scene.tessellations.end(),
+                                      row.cell.tessellation);
+        if (row.cell.scene.name != scene.name || mode == config.modes.end() ||
+            column == scene.tessellations.end())
             continue;
         const ExactImage* exact = results.exactFor(row.cell);
-        ContactCell& cell = sheet.cells[static_cast<std::size_t>(mode - config.modes.begin())]
-                                       [static_cast<std::size_t>(column - scene.tessellations.begin())];
-        cell.images = {image, exact ? differenceHeatmap(image, exact->result.color, background) : Image()};
-        cell.caption = fmt::format("RMSE {:.2f}, highlight {:.2f}\n{:.2f} ms, {} triangles",
-                                   row.accuracy.rmse, row.accuracy.highlightRmse,
-                                   row.timing.medianMs, row.triangles);
+        ContactCell& cell =
+            sheet.cells[static_cast<std::size_t>(mode - config.modes.begin())]
+                       [static_cast<std::size_t>(column - scene.tessellations.begin())];
+        cell.images = {image,
+                       exact ? differenceHeatmap(image, exact->result.color, background) : Image()};
+        cell.caption =
+            fmt::format("RMSE {:.2f}, highlight {:.2f}\n{:.2f} ms, {} triangles", row.accuracy.rmse,
+                        row.accuracy.highlightRmse, row.timing.medianMs, row.triangles);
     }
     return drawContactSheet(sheet);
 }
@@ -210,15 +224,19 @@ Figures drawFigures(const BenchResults& results, ChartFormats formats) {
     if (config.backends.size() * config.precisions.size() > 1)
         charts.emplace_back("backends", backendsChart(results, config.scenes.front()));
     for (const BenchScene& scene : config.scenes)
-        if (scene.interpolationStudy) charts.emplace_back("perspective", perspectiveChart(results, scene));
+        if (scene.interpolationStudy)
+            charts.emplace_back("perspective", perspectiveChart(results, scene));
     for (const BenchScene& scene : config.scenes)
-        if (scene.name == "lights" && scene.lightCounts.size() > 1) charts.emplace_back("lights", lightsChart(results, scene));
+        if (scene.name == "lights" && scene.lightCounts.size() > 1)
+            charts.emplace_back("lights", lightsChart(results, scene));
     for (const auto& [name, chart] : charts) {
         if (formats.png) {
-            const std::vector<std::uint8_t> png = encodePng(drawChart(chart.axes, chart.series), name + ".png");
+            const std::vector<std::uint8_t> png =
+                encodePng(drawChart(chart.axes, chart.series), name + ".png");
             figures.files.emplace_back(name + ".png", std::string(png.begin(), png.end()));
         }
-        if (formats.svg) figures.files.emplace_back(name + ".svg", drawChartSvg(chart.axes, chart.series));
+        if (formats.svg)
+            figures.files.emplace_back(name + ".svg", drawChartSvg(chart.axes, chart.series));
     }
     // A picture of renders, so PNG in either format; only with the renders it shows (a run's,
     // not `bench --from`'s).

@@ -21,7 +21,9 @@ ShadingMode parseMode(const std::string& text, const std::string& where) {
 render::BackendKind parseBackend(const std::string& text, const std::string& where) {
     const render::BackendKind kind = render::parseBackendName(text, where);
     if (kind == render::BackendKind::Exact)
-        throw Error("{}: 'exact' is the bench's reference, not a backend it measures (egl, osmesa or cpu)", where);
+        throw Error(
+            "{}: 'exact' is the bench's reference, not a backend it measures (egl, osmesa or cpu)",
+            where);
     return kind;
 }
 
@@ -54,9 +56,12 @@ Size parseSize(const std::string& text, const std::string& where) {
 std::vector<int> defaultTessellations(AnalyticSurface::Kind kind) {
     switch (kind) {
     case AnalyticSurface::Kind::Sphere:
-    case AnalyticSurface::Kind::Torus: return {8, 16, 32, 64, 128, 256, 512, 1024};
-    case AnalyticSurface::Kind::Plane: return {1, 2, 4, 8, 16, 32, 64, 128};
-    case AnalyticSurface::Kind::Teapot: return {2, 4, 8, 16, 32, 64};
+    case AnalyticSurface::Kind::Torus:
+        return {8, 16, 32, 64, 128, 256, 512, 1024};
+    case AnalyticSurface::Kind::Plane:
+        return {1, 2, 4, 8, 16, 32, 64, 128};
+    case AnalyticSurface::Kind::Teapot:
+        return {2, 4, 8, 16, 32, 64};
     }
     return {};
 }
@@ -64,13 +69,21 @@ std::vector<int> defaultTessellations(AnalyticSurface::Kind kind) {
 BenchScene benchScene(const std::string& name) {
     BenchScene scene;
     scene.name = name;
-    if (name == "sphere") scene.kind = AnalyticSurface::Kind::Sphere;
-    else if (name == "torus") scene.kind = AnalyticSurface::Kind::Torus;
-    else if (name == "plane") scene.kind = AnalyticSurface::Kind::Plane;
-    else if (name == "teapot") scene.kind = AnalyticSurface::Kind::Teapot;
-    else if (name == "facet") scene.kind = AnalyticSurface::Kind::Plane;
-    else if (name == "lights") scene.kind = AnalyticSurface::Kind::Sphere;
-    else throw Error("--scenes: unknown scene '{}' (sphere, torus, plane, teapot, facet, lights)", name);
+    if (name == "sphere")
+        scene.kind = AnalyticSurface::Kind::Sphere;
+    else if (name == "torus")
+        scene.kind = AnalyticSurface::Kind::Torus;
+    else if (name == "plane")
+        scene.kind = AnalyticSurface::Kind::Plane;
+    else if (name == "teapot")
+        scene.kind = AnalyticSurface::Kind::Teapot;
+    else if (name == "facet")
+        scene.kind = AnalyticSurface::Kind::Plane;
+    else if (name == "lights")
+        scene.kind = AnalyticSurface::Kind::Sphere;
+    else
+        throw Error("--scenes: unknown scene '{}' (sphere, torus, plane, teapot, facet, lights)",
+                    name);
     scene.tessellations = defaultTessellations(scene.kind);
     scene.interpolationStudy = name == "plane";
     if (name == "facet") {
@@ -92,12 +105,15 @@ BenchConfig fullConfig() {
     for (const char* name : {"sphere", "torus", "plane", "teapot", "facet", "lights"})
         config.scenes.push_back(benchScene(name));
     config.modes = {std::begin(kAllShadingModes), std::end(kAllShadingModes)};
-    config.backends = {render::BackendKind::Egl, render::BackendKind::Osmesa, render::BackendKind::Cpu};
+    config.backends = {render::BackendKind::Egl, render::BackendKind::Osmesa,
+                       render::BackendKind::Cpu};
     config.precisions = {Precision::Highp, Precision::Mediump};
     config.sizes = {{400, 300}, {800, 600}, {1920, 1080}};
     for (BenchScene& scene : config.scenes)
-        if (scene.name == "torus" || scene.name == "teapot") scene.sizes = {{800, 600}, {1920, 1080}};
-        else if (scene.name != "sphere") scene.sizes = {{800, 600}};
+        if (scene.name == "torus" || scene.name == "teapot")
+            scene.sizes = {{800, 600}, {1920, 1080}};
+        else if (scene.name != "sphere")
+            scene.sizes = {{800, 600}};
     config.budgets = {1, 2, 4, 8};
     return config;
 }
@@ -127,13 +143,15 @@ BenchConfig quickConfig() {
     return config;
 }
 
-std::string BenchCell::modeName() const { return isAuto() ? std::string("auto") : std::string(toString(mode)); }
+std::string BenchCell::modeName() const {
+    return isAuto() ? std::string("auto") : std::string(toString(mode));
+}
 
 std::string BenchCell::label() const {
     const std::string shown = isAuto() ? fmt::format("auto {}", budget) : modeName();
-    std::string text = fmt::format("{}:{} {} {} {} {}x{}", scene.name, tessellation, shown,
-                                   render::toString(backend), toString(precision), size.width,
-                                   size.height);
+    std::string text =
+        fmt::format("{}:{} {} {} {} {}x{}", scene.name, tessellation, shown,
+                    render::toString(backend), toString(precision), size.width, size.height);
     if (scene.interpolationStudy) text += fmt::format(" {}", toString(interpolation));
     if (lights != 1) text += fmt::format(" {} lights", lights);
     return text;
@@ -141,17 +159,20 @@ std::string BenchCell::label() const {
 
 double matrixCellCount(const BenchConfig& config) {
     const bool anyGpu = std::any_of(config.backends.begin(), config.backends.end(), render::isGpu);
-    const bool highp = std::find(config.precisions.begin(), config.precisions.end(), Precision::Highp) !=
-                       config.precisions.end();
-    const double autoBackends = anyGpu ? static_cast<double>(std::count_if(config.backends.begin(), config.backends.end(), render::isGpu))
-                                       : static_cast<double>(config.backends.size());
+    const bool highp = std::find(config.precisions.begin(), config.precisions.end(),
+                                 Precision::Highp) != config.precisions.end();
+    const double autoBackends =
+        anyGpu ? static_cast<double>(
+                     std::count_if(config.backends.begin(), config.backends.end(), render::isGpu))
+               : static_cast<double>(config.backends.size());
     double cells = 0.0;
     for (const BenchScene& scene : config.scenes) {
         const double perTessellation =
             static_cast<double>(sizesOf(scene, config).size()) *
-            (static_cast<double>(config.backends.size()) * static_cast<double>(config.precisions.size()) *
-                 static_cast<double>(scene.lightCounts.size()) * static_cast<double>(config.modes.size()) *
-                 (scene.interpolationStudy ? 2.0 : 1.0) +
+            (static_cast<double>(config.backends.size()) *
+                 static_cast<double>(config.precisions.size()) *
+                 static_cast<double>(scene.lightCounts.size()) *
+                 static_cast<double>(config.modes.size()) * (scene.interpolationStudy ? 2.0 : 1.0) +
              (highp ? autoBackends * static_cast<double>(config.budgets.size()) : 0.0));
         cells += static_cast<double>(scene.tessellations.size()) * perTessellation;
     }
@@ -161,14 +182,15 @@ double matrixCellCount(const BenchConfig& config) {
 void checkMatrixSize(const BenchConfig& config, const std::string& where) {
     for (const BenchScene& scene : config.scenes) {
         if (scene.tessellations.size() > 256)
-            throw Error("{}: the {} has {} tessellations, more than the 256 a matrix may have", where, scene.name,
-                        scene.tessellations.size());
+            throw Error("{}: the {} has {} tessellations, more than the 256 a matrix may have",
+                        where, scene.name, scene.tessellations.size());
         if (sizesOf(scene, config).size() > 64)
-            throw Error("{}: the {} has {} sizes, more than the 64 a matrix may have", where, scene.name,
-                        sizesOf(scene, config).size());
+            throw Error("{}: the {} has {} sizes, more than the 64 a matrix may have", where,
+                        scene.name, sizesOf(scene, config).size());
     }
     if (const double cells = matrixCellCount(config); cells > 100'000)
-        throw Error("{}: a matrix of {:.0f} cells, more than the 100,000 a bench measures", where, cells);
+        throw Error("{}: a matrix of {:.0f} cells, more than the 100,000 a bench measures", where,
+                    cells);
 }
 
 std::string BenchGroup::text() const { return fmt::format("{}:{}", scene, tessellation); }
@@ -185,8 +207,8 @@ std::vector<BenchGroup> benchGroups(const BenchConfig& config) {
 std::vector<BenchCell> expandMatrix(const BenchConfig& config) {
     std::vector<BenchCell> cells;
     const bool anyGpu = std::any_of(config.backends.begin(), config.backends.end(), render::isGpu);
-    const bool highp = std::find(config.precisions.begin(), config.precisions.end(), Precision::Highp) !=
-                       config.precisions.end();
+    const bool highp = std::find(config.precisions.begin(), config.precisions.end(),
+                                 Precision::Highp) != config.precisions.end();
     for (const BenchScene& scene : config.scenes) {
         std::vector<Interpolation> interpolations{Interpolation::Perspective};
         if (scene.interpolationStudy) interpolations.push_back(Interpolation::Screen);
@@ -206,8 +228,13 @@ std::vector<BenchCell> expandMatrix(const BenchConfig& config) {
                 for (render::BackendKind backend : config.backends) {
                     if (anyGpu && !render::isGpu(backend)) continue;
                     for (int budget : config.budgets) {
-                        BenchCell cell{scene, ShadingMode::Phong, tessellation, backend, Precision::Highp,
-                                       Interpolation::Perspective, size,
+                        BenchCell cell{scene,
+                                       ShadingMode::Phong,
+                                       tessellation,
+                                       backend,
+                                       Precision::Highp,
+                                       Interpolation::Perspective,
+                                       size,
                                        scene.lightCounts.empty() ? 1 : scene.lightCounts.front()};
                         cell.budget = budget;
                         cells.push_back(cell);
@@ -260,7 +287,8 @@ Frame cellFrame(const Scene& framing, const BenchCell& cell, const BenchConfig& 
         const LightEye first = frame.lights.front();
         const BoundingSphere bounds = boundingSphere(framing);
         const dvec3 centerEye = dvec3(frame.eyeFromWorld * dvec4(bounds.center, 1.0));
-        const dvec3 offset = dvec3(first.position) - (first.position.w != 0.0f ? centerEye : dvec3(0.0));
+        const dvec3 offset =
+            dvec3(first.position) - (first.position.w != 0.0f ? centerEye : dvec3(0.0));
         frame.lights.clear();
         for (int i = 0; i < cell.lights; ++i) {
             const double angle = 2.0 * glm::pi<double>() * i / cell.lights;
@@ -283,7 +311,8 @@ Scene benchSceneAt(const BenchScene& scene, int tessellation) {
     spec.tessellation = tessellation;
     Scene built = proceduralScene(spec);
     if (!scene.textured) {
-        for (Material& material : built.materials) material.baseColorTexture = -1;
+        for (Material& material : built.materials)
+            material.baseColorTexture = -1;
         built.textures.clear();
         built.images.clear();
     }

@@ -32,12 +32,11 @@ struct BenchScene {
     // Sizes for this scene only (empty: the config's). The full matrix measures every size on
     // the sphere and the others at the reference size, to keep the run in minutes.
     std::vector<Size> sizes;
-    // How many point lights its cells are drawn with, ascending. Each count is its own shader variant
-    // (NUM_LIGHTS) and its own exact image: what a light costs per vertex (Gouraud) and per
+    // How many point lights its cells are drawn with, ascending. Each count is its own shader
+    // variant (NUM_LIGHTS) and its own exact image: what a light costs per vertex (Gouraud) and per
     // fragment (Phong). Every scene but "lights" has one.
     std::vector<int> lightCounts{1};
 };
-
 
 struct BenchConfig {
     std::vector<BenchScene> scenes;
@@ -46,13 +45,13 @@ struct BenchConfig {
     std::vector<Precision> precisions;
     std::vector<Size> sizes;
     float shininess = 32.0f; // the lecture's
-    int frames = 10;    // timed frames per cell and round (GPU)
-    int cpuFrames = 1;  // the CPU reference is ~10x slower per frame
-    int warmup = 3;     // untimed frames before the first round
+    int frames = 10;         // timed frames per cell and round (GPU)
+    int cpuFrames = 1;       // the CPU reference is ~10x slower per frame
+    int warmup = 3;          // untimed frames before the first round
     // Untimed frames for at least this long before a GPU cell whose predecessor ran on another
     // backend (bench_run.cpp says why).
     double switchWarmupMs = 200.0;
-    int repeats = 3;    // rounds; each cell's frames are measured once per round
+    int repeats = 3;      // rounds; each cell's frames are measured once per round
     int exactSamples = 4; // the exact image's N x N samples per pixel
     // `--mode auto`'s error budgets E (docs/auto.md): one auto cell per budget beside the modes,
     // at highp with perspective interpolation and the scene's first light count, on the GPU
@@ -91,10 +90,12 @@ struct BenchCell {
     Interpolation interpolation = Interpolation::Perspective;
     Size size;
     int lights = 1;
-    int budget = 0; // an auto cell's error budget E in 8-bit steps (mode: Phong, its reference); 0: not auto
+    int budget =
+        0; // an auto cell's error budget E in 8-bit steps (mode: Phong, its reference); 0: not auto
     bool isAuto() const { return budget > 0; }
     std::string modeName() const; // "flat", "gouraud", "phong" or "auto"
-    std::string label() const;    // "sphere:64 phong egl highp 800x600" (+ " 4 lights"), "sphere:64 auto 2 egl ..."
+    std::string label()
+        const; // "sphere:64 phong egl highp 800x600" (+ " 4 lights"), "sphere:64 auto 2 egl ..."
 };
 
 std::vector<BenchCell> expandMatrix(const BenchConfig& config);

@@ -51,16 +51,19 @@ std::string gouraudAgainstPhong(const BenchResults& results, const BenchScene& s
     };
     const auto verdict = [&](const BenchRow* gouraud, double Accuracy::*metric) {
         if (!gouraud)
-            return fmt::format("stays above it up to the finest tessellation measured ({} segments)",
-                               sphere.tessellations.back());
+            return fmt::format(
+                "stays above it up to the finest tessellation measured ({} segments)",
+                sphere.tessellations.back());
         // Frame times of two tessellations are two groups: compared only where one shard
         // measured both (docs/usage.md, "The bench in shards").
         const std::string times =
             results.sameMeasurement(*gouraud, *phong)
-                ? fmt::format(", {:.2f} ms a frame against Phong's {:.2f} ms", gouraud->timing.medianMs, phong->timing.medianMs)
+                ? fmt::format(", {:.2f} ms a frame against Phong's {:.2f} ms",
+                              gouraud->timing.medianMs, phong->timing.medianMs)
                 : std::string(", frame times not compared: measured in different shards");
-        return fmt::format("gets under it at **{} segments** ({:.2f}; {}x the triangles{})", gouraud->cell.tessellation,
-                           gouraud->accuracy.*metric, gouraud->triangles / std::max<std::size_t>(phong->triangles, 1), times);
+        return fmt::format("gets under it at **{} segments** ({:.2f}; {}x the triangles{})",
+                           gouraud->cell.tessellation, gouraud->accuracy.*metric,
+                           gouraud->triangles / std::max<std::size_t>(phong->triangles, 1), times);
     };
     return fmt::format(
         "- **Gouraud against Phong.** On the shiny sphere (shininess {}), Phong at the coarsest "
@@ -90,8 +93,10 @@ std::string phongCost(const BenchResults& results, const BenchScene& sphere) {
                                     shownPrecision(c), largest);
         if (!g || !p || g->timing.medianMs <= 0.0 || p->coveredPixels == 0) continue;
         ratios.push_back(p->timing.medianMs / g->timing.medianMs);
-        extraNs.push_back((p->timing.medianMs - g->timing.medianMs) * 1e6 / static_cast<double>(p->coveredPixels));
-        perTessellation += fmt::format("{}{}: {:.2f}x", perTessellation.empty() ? "" : ", ", t, ratios.back());
+        extraNs.push_back((p->timing.medianMs - g->timing.medianMs) * 1e6 /
+                          static_cast<double>(p->coveredPixels));
+        perTessellation +=
+            fmt::format("{}{}: {:.2f}x", perTessellation.empty() ? "" : ", ", t, ratios.back());
     }
     if (ratios.empty()) return "";
     return fmt::format(
@@ -99,8 +104,9 @@ std::string phongCost(const BenchResults& results, const BenchScene& sphere) {
         "frame of the same sphere (per tessellation: {}), about **{:.1f} ns more per covered "
         "pixel** (median). Phong evaluates the lighting per fragment, Gouraud per vertex, so the "
         "ratio {} as the tessellation rises from {} to {} ({:.2f}x to {:.2f}x).\n",
-        render::toString(shownBackend(c)), sizeText(largest), quantile(ratios, 0.5), perTessellation,
-        quantile(extraNs, 0.5), ratios.back() < ratios.front() ? "narrows" : "does not narrow",
+        render::toString(shownBackend(c)), sizeText(largest), quantile(ratios, 0.5),
+        perTessellation, quantile(extraNs, 0.5),
+        ratios.back() < ratios.front() ? "narrows" : "does not narrow",
         sphere.tessellations.front(), sphere.tessellations.back(), ratios.front(), ratios.back());
 }
 
@@ -113,27 +119,31 @@ std::string errorBySubdivision(const BenchResults& results, const BenchScene& sp
     for (ShadingMode mode : results.config.modes) {
         std::vector<std::pair<int, double>> points;
         for (int t : sphere.tessellations)
-            if (const BenchRow* row = shownRow(results, sphere.name, mode, t)) points.emplace_back(t, row->accuracy.rmse);
+            if (const BenchRow* row = shownRow(results, sphere.name, mode, t))
+                points.emplace_back(t, row->accuracy.rmse);
         if (points.size() < 2) continue;
         const auto interiorAtFinest = [&](ShadingMode m) {
             const BenchRow* row = shownRow(results, sphere.name, m, sphere.tessellations.back());
             return row ? row->accuracy.interiorRmse : 0.0;
         };
         std::size_t last = 1;
-        while (last + 1 < points.size() && points[last + 1].second < 0.9 * points[last].second) ++last;
+        while (last + 1 < points.size() && points[last + 1].second < 0.9 * points[last].second)
+            ++last;
         const double k = -std::log(points[last].second / points[0].second) /
                          std::log(static_cast<double>(points[last].first) / points[0].first);
         std::string values;
-        for (const auto& [t, rmse] : points) values += fmt::format("{}{}: {:.2f}", values.empty() ? "" : ", ", t, rmse);
-        text += fmt::format("  - {}: {}; from {} to {} segments the error goes as n^-{:.2f}{}.\n",
-                            toString(mode), values, points[0].first, points[last].first, k,
-                            last + 1 < points.size()
-                                ? fmt::format(", then levels off near {:.2f}: what is left is mostly "
-                                              "the silhouette (a rasterised pixel is in or out, the "
-                                              "exact one partly covered); on fully covered pixels "
-                                              "the finest level is {:.2f} RMS",
-                                              points.back().second, interiorAtFinest(mode))
-                                : "");
+        for (const auto& [t, rmse] : points)
+            values += fmt::format("{}{}: {:.2f}", values.empty() ? "" : ", ", t, rmse);
+        text +=
+            fmt::format("  - {}: {}; from {} to {} segments the error goes as n^-{:.2f}{}.\n",
+                        toString(mode), values, points[0].first, points[last].first, k,
+                        last + 1 < points.size()
+                            ? fmt::format(", then levels off near {:.2f}: what is left is mostly "
+                                          "the silhouette (a rasterised pixel is in or out, the "
+                                          "exact one partly covered); on fully covered pixels "
+                                          "the finest level is {:.2f} RMS",
+                                          points.back().second, interiorAtFinest(mode))
+                            : "");
     }
     return text;
 }
@@ -142,7 +152,8 @@ std::string errorBySubdivision(const BenchResults& results, const BenchScene& sp
 std::string flatExact(const BenchResults& results) {
     const BenchScene* facet = sceneNamed(results.config, "facet");
     const BenchScene* sphere = sceneNamed(results.config, "sphere");
-    if (!facet || !hasMode(results.config, ShadingMode::Flat) || !hasMode(results.config, ShadingMode::Phong))
+    if (!facet || !hasMode(results.config, ShadingMode::Flat) ||
+        !hasMode(results.config, ShadingMode::Phong))
         return "";
     const int t = facet->tessellations.front();
     const BenchRow* flat = shownRow(results, facet->name, ShadingMode::Flat, t);
@@ -153,14 +164,16 @@ std::string flatExact(const BenchResults& results) {
         "by a directional light and seen from 1000 radii away: flat is {:.2f} steps RMS from the "
         "exact image (max {:.0f}), Phong {:.2f} (max {:.0f}): the same, because N, L and V are "
         "constant over the face, so the one colour per face is the true one.",
-        t, flat->accuracy.interiorRmse, flat->accuracy.interiorMaxError, phong->accuracy.interiorRmse,
-        phong->accuracy.interiorMaxError);
+        t, flat->accuracy.interiorRmse, flat->accuracy.interiorMaxError,
+        phong->accuracy.interiorRmse, phong->accuracy.interiorMaxError);
     if (sphere) {
-        const BenchRow* flatSphere = shownRow(results, sphere->name, ShadingMode::Flat, sphere->tessellations.back());
+        const BenchRow* flatSphere =
+            shownRow(results, sphere->name, ShadingMode::Flat, sphere->tessellations.back());
         if (flatSphere)
-            text += fmt::format(" On the curved sphere with a near light, flat is still {:.2f} steps RMS "
-                                "off at {} segments.",
-                                flatSphere->accuracy.interiorRmse, sphere->tessellations.back());
+            text += fmt::format(
+                " On the curved sphere with a near light, flat is still {:.2f} steps RMS "
+                "off at {} segments.",
+                flatSphere->accuracy.interiorRmse, sphere->tessellations.back());
     }
     return text + " (Errors here are over fully covered pixels.)\n";
 }
@@ -171,19 +184,23 @@ std::string perspectiveDistortion(const BenchResults& results) {
     if (!plane || !hasMode(results.config, ShadingMode::Phong)) return "";
     std::string screen, perspective;
     for (int t : plane->tessellations) {
-        const BenchRow* s = shownRow(results, plane->name, ShadingMode::Phong, t, Interpolation::Screen);
-        const BenchRow* p = shownRow(results, plane->name, ShadingMode::Phong, t, Interpolation::Perspective);
+        const BenchRow* s =
+            shownRow(results, plane->name, ShadingMode::Phong, t, Interpolation::Screen);
+        const BenchRow* p =
+            shownRow(results, plane->name, ShadingMode::Phong, t, Interpolation::Perspective);
         if (!s || !p) continue;
         screen += fmt::format("{}{}: {:.2f}", screen.empty() ? "" : ", ", t, s->accuracy.rmse);
-        perspective += fmt::format("{}{}: {:.2f}", perspective.empty() ? "" : ", ", t, p->accuracy.rmse);
+        perspective +=
+            fmt::format("{}{}: {:.2f}", perspective.empty() ? "" : ", ", t, p->accuracy.rmse);
     }
     if (screen.empty()) return "";
-    return fmt::format("- **Perspective distortion** (the textured plane at a grazing angle, Phong, RMS "
-                       "steps by quads per side). Screen-space interpolation: {}. Perspective-correct: "
-                       "{}. Subdividing is the lecture's remedy for the screen-space error; the "
-                       "perspective-correct error that remains is texture filtering (GL's trilinear "
-                       "mipmaps against the exact image's supersampled base level).\n",
-                       screen, perspective);
+    return fmt::format(
+        "- **Perspective distortion** (the textured plane at a grazing angle, Phong, RMS "
+        "steps by quads per side). Screen-space interpolation: {}. Perspective-correct: "
+        "{}. Subdividing is the lecture's remedy for the screen-space error; the "
+        "perspective-correct error that remains is texture filtering (GL's trilinear "
+        "mipmaps against the exact image's supersampled base level).\n",
+        screen, perspective);
 }
 
 // 6. mediump: llvmpipe's real fp16 and the CPU's half emulation against exact, on the
@@ -193,51 +210,65 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
     const auto has = [&](Precision p) {
         return std::find(c.precisions.begin(), c.precisions.end(), p) != c.precisions.end();
     };
-    if (!has(Precision::Mediump) || !has(Precision::Highp) || !hasMode(c, ShadingMode::Phong)) return "";
+    if (!has(Precision::Mediump) || !has(Precision::Highp) || !hasMode(c, ShadingMode::Phong))
+        return "";
     const Size size = referenceSize(c);
     const int finest = sphere.tessellations.back();
     std::string errors;
     for (render::BackendKind backend : c.backends) {
-        const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, finest, backend, Precision::Highp, size);
-        const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, finest, backend, Precision::Mediump, size);
+        const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, finest, backend,
+                                    Precision::Highp, size);
+        const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, finest, backend,
+                                    Precision::Mediump, size);
         if (!h || !m) continue;
-        errors += fmt::format("{}{} {}: {:.2f} RMS (max {:.0f}) on fully covered pixels against highp's "
-                              "{:.2f} (max {:.0f}), {:.2f} against {:.2f} in the highlight",
-                              errors.empty() ? "" : "; ", render::toString(backend),
-                              backend == render::BackendKind::Cpu ? "half emulation" : "mediump (real fp16)",
-                              m->accuracy.interiorRmse, m->accuracy.interiorMaxError, h->accuracy.interiorRmse,
-                              h->accuracy.interiorMaxError, m->accuracy.highlightRmse, h->accuracy.highlightRmse);
+        errors += fmt::format(
+            "{}{} {}: {:.2f} RMS (max {:.0f}) on fully covered pixels against highp's "
+            "{:.2f} (max {:.0f}), {:.2f} against {:.2f} in the highlight",
+            errors.empty() ? "" : "; ", render::toString(backend),
+            backend == render::BackendKind::Cpu ? "half emulation" : "mediump (real fp16)",
+            m->accuracy.interiorRmse, m->accuracy.interiorMaxError, h->accuracy.interiorRmse,
+            h->accuracy.interiorMaxError, m->accuracy.highlightRmse, h->accuracy.highlightRmse);
     }
     if (errors.empty()) return "";
     std::vector<double> costRatios;
     for (const BenchRow& m : results.rows) {
-        if (m.cell.precision != Precision::Mediump || m.cell.backend == render::BackendKind::Cpu || m.cell.isAuto()) continue;
-        const BenchRow* h = findRow(results, m.cell.scene.name, m.cell.mode, m.cell.tessellation, m.cell.backend,
-                                    Precision::Highp, m.cell.size, m.cell.interpolation, m.cell.lights);
-        if (h && h->timing.medianMs > 0.0) costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
+        if (m.cell.precision != Precision::Mediump || m.cell.backend == render::BackendKind::Cpu ||
+            m.cell.isAuto())
+            continue;
+        const BenchRow* h =
+            findRow(results, m.cell.scene.name, m.cell.mode, m.cell.tessellation, m.cell.backend,
+                    Precision::Highp, m.cell.size, m.cell.interpolation, m.cell.lights);
+        if (h && h->timing.medianMs > 0.0)
+            costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
     }
-    std::string text = fmt::format("- **mediump** (Phong sphere, {} segments, {}): {}.", finest, sizeText(size), errors);
+    std::string text = fmt::format("- **mediump** (Phong sphere, {} segments, {}): {}.", finest,
+                                   sizeText(size), errors);
     // Where the fragments dominate: Phong at the largest size.
     std::vector<double> phongRatios;
     Size largest = c.sizes.empty() ? Size{} : c.sizes.front();
     for (Size s : c.sizes)
         if (s.width * s.height > largest.width * largest.height) largest = s;
     for (int t : sphere.tessellations) {
-        const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c), Precision::Highp, largest);
-        const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c), Precision::Mediump, largest);
-        if (h && m && h->timing.medianMs > 0.0) phongRatios.push_back(m->timing.medianMs / h->timing.medianMs);
+        const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c),
+                                    Precision::Highp, largest);
+        const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c),
+                                    Precision::Mediump, largest);
+        if (h && m && h->timing.medianMs > 0.0)
+            phongRatios.push_back(m->timing.medianMs / h->timing.medianMs);
     }
     if (!costRatios.empty()) {
         const double ratio = quantile(costRatios, 0.5);
-        text += fmt::format(" {}: a mediump frame takes a median **{:.2f}x** the highp frame of the same "
-                            "cell (range {:.2f}x to {:.2f}x over {} GPU cells).",
-                            ratio > 1.0 ? "On llvmpipe mediump is not the cheaper option"
-                                        : "On llvmpipe mediump is the cheaper option here",
-                            ratio, quantile(costRatios, 0.0), quantile(costRatios, 1.0), costRatios.size());
+        text += fmt::format(
+            " {}: a mediump frame takes a median **{:.2f}x** the highp frame of the same "
+            "cell (range {:.2f}x to {:.2f}x over {} GPU cells).",
+            ratio > 1.0 ? "On llvmpipe mediump is not the cheaper option"
+                        : "On llvmpipe mediump is the cheaper option here",
+            ratio, quantile(costRatios, 0.0), quantile(costRatios, 1.0), costRatios.size());
         if (!phongRatios.empty())
-            text += fmt::format(" Where the fragment shader dominates (Phong on the sphere at {}, {}), "
-                                "mediump takes a median {:.2f}x highp's time.",
-                                sizeText(largest), render::toString(shownBackend(c)), quantile(phongRatios, 0.5));
+            text += fmt::format(
+                " Where the fragment shader dominates (Phong on the sphere at {}, {}), "
+                "mediump takes a median {:.2f}x highp's time.",
+                sizeText(largest), render::toString(shownBackend(c)), quantile(phongRatios, 0.5));
     }
     return text + "\n";
 }
@@ -251,12 +282,14 @@ std::string lightCost(const BenchResults& results) {
     if (!study || study->lightCounts.size() < 2) return "";
     const int fewest = study->lightCounts.front(), most = study->lightCounts.back();
     std::string counts;
-    for (int n : study->lightCounts) counts += fmt::format("{}{}", counts.empty() ? "" : ", ", n);
+    for (int n : study->lightCounts)
+        counts += fmt::format("{}{}", counts.empty() ? "" : ", ", n);
     std::string text = fmt::format(
         "- **What a light costs** (the sphere with {} point lights, {} {}, {}; every count is its "
         "own shader variant, NUM_LIGHTS). Milliseconds each light adds to a frame (least-squares "
         "slope of the median frame time over the light counts), on the {}-light frame:\n",
-        counts, render::toString(shownBackend(c)), toString(shownPrecision(c)), sizeText(referenceSize(c)), fewest);
+        counts, render::toString(shownBackend(c)), toString(shownPrecision(c)),
+        sizeText(referenceSize(c)), fewest);
     // A cell's cost per light is "measured" only where the most-lights frame and the
     // fewest-lights frame differ by more than the wider of their interquartile ranges.
     struct LightSlope {
@@ -265,17 +298,20 @@ std::string lightCost(const BenchResults& results) {
         bool aboveSpread = false;
     };
     std::map<ShadingMode, std::vector<LightSlope>> slopes; // by tessellation, coarse to fine
-    double largestRatio = 0.0; // of the most-lights frame to the fewest-lights frame, where measured
+    double largestRatio =
+        0.0; // of the most-lights frame to the fewest-lights frame, where measured
     for (ShadingMode mode : c.modes) {
         std::string line;
         for (int t : study->tessellations) {
             std::vector<const BenchRow*> rows; // by light count, ascending
             for (int n : study->lightCounts)
-                if (const BenchRow* row = shownRow(results, study->name, mode, t, Interpolation::Perspective, n))
+                if (const BenchRow* row =
+                        shownRow(results, study->name, mode, t, Interpolation::Perspective, n))
                     rows.push_back(row);
             if (rows.size() < 2) continue;
             double meanX = 0, meanY = 0;
-            for (const BenchRow* r : rows) meanX += r->cell.lights, meanY += r->timing.medianMs;
+            for (const BenchRow* r : rows)
+                meanX += r->cell.lights, meanY += r->timing.medianMs;
             meanX /= static_cast<double>(rows.size());
             meanY /= static_cast<double>(rows.size());
             double sxy = 0, sxx = 0;
@@ -287,23 +323,27 @@ std::string lightCost(const BenchResults& results) {
             const double slope = sxx > 0 ? sxy / sxx : 0.0;
             const Timing &fewestTiming = rows.front()->timing, &mostTiming = rows.back()->timing;
             const double base = fewestTiming.medianMs, last = mostTiming.medianMs;
-            const double spread = std::max(fewestTiming.q3Ms - fewestTiming.q1Ms, mostTiming.q3Ms - mostTiming.q1Ms);
+            const double spread =
+                std::max(fewestTiming.q3Ms - fewestTiming.q1Ms, mostTiming.q3Ms - mostTiming.q1Ms);
             const bool aboveSpread = last - base > spread && slope > 0.0;
             slopes[mode].push_back({t, slope, aboveSpread});
             if (last < base - spread) {
                 // Not a cost: sub-millisecond frames on llvmpipe swing by more than their
                 // quartiles show from one cell to the next.
-                line += fmt::format("{}{} segments no cost measured (the {}-light frame was the faster: "
-                                    "{:.3f} ms against {:.3f} ms)",
-                                    line.empty() ? "" : "; ", t, most, last, base);
+                line += fmt::format(
+                    "{}{} segments no cost measured (the {}-light frame was the faster: "
+                    "{:.3f} ms against {:.3f} ms)",
+                    line.empty() ? "" : "; ", t, most, last, base);
             } else if (aboveSpread) {
                 if (base > 0) largestRatio = std::max(largestRatio, last / base);
-                line += fmt::format("{}{} segments {:+.3f} ms per light on {:.3f} ms ({} lights: {:.2f}x)",
-                                    line.empty() ? "" : "; ", t, slope, base, most, base > 0 ? last / base : 0.0);
+                line += fmt::format(
+                    "{}{} segments {:+.3f} ms per light on {:.3f} ms ({} lights: {:.2f}x)",
+                    line.empty() ? "" : "; ", t, slope, base, most, base > 0 ? last / base : 0.0);
             } else {
-                line += fmt::format("{}{} segments no cost above the spread ({:.3f} ms, {} lights {:.3f} ms, "
-                                    "interquartile range up to {:.3f} ms)",
-                                    line.empty() ? "" : "; ", t, base, most, last, spread);
+                line += fmt::format(
+                    "{}{} segments no cost above the spread ({:.3f} ms, {} lights {:.3f} ms, "
+                    "interquartile range up to {:.3f} ms)",
+                    line.empty() ? "" : "; ", t, base, most, last, spread);
             }
         }
         if (!line.empty()) text += fmt::format("  - {}: {}.\n", toString(mode), line);
@@ -312,37 +352,46 @@ std::string lightCost(const BenchResults& results) {
         std::string list;
         for (const LightSlope& s : slopes[mode])
             list += fmt::format("{}{} ms at {} segments", list.empty() ? "" : ", ",
-                                s.aboveSpread ? fmt::format("{:.3f}", s.slope) : std::string("~0"), s.tessellation);
+                                s.aboveSpread ? fmt::format("{:.3f}", s.slope) : std::string("~0"),
+                                s.tessellation);
         return list;
     };
     std::string notes;
     if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong))
-        notes += fmt::format(" Gouraud lights each vertex, so a light costs it {}; Phong lights each "
-                             "fragment, {}.",
-                             perLight(ShadingMode::Gouraud), perLight(ShadingMode::Phong));
+        notes +=
+            fmt::format(" Gouraud lights each vertex, so a light costs it {}; Phong lights each "
+                        "fragment, {}.",
+                        perLight(ShadingMode::Gouraud), perLight(ShadingMode::Phong));
     if (hasMode(c, ShadingMode::Phong)) {
         const int t = study->tessellations.front();
-        const BenchRow* one = shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, fewest);
-        const BenchRow* many = shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, most);
+        const BenchRow* one = shownRow(results, study->name, ShadingMode::Phong, t,
+                                       Interpolation::Perspective, fewest);
+        const BenchRow* many =
+            shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, most);
         if (one && many)
-            notes += fmt::format(" A fresh renderer's first Phong frame (shader compilation included) takes {:.1f} "
-                                 "ms with {} {} and {:.1f} ms with {} ({} segments).",
-                                 one->timing.firstFrameMs, fewest, fewest == 1 ? "light" : "lights",
-                                 many->timing.firstFrameMs, most, t);
+            notes += fmt::format(
+                " A fresh renderer's first Phong frame (shader compilation included) takes {:.1f} "
+                "ms with {} {} and {:.1f} ms with {} ({} segments).",
+                one->timing.firstFrameMs, fewest, fewest == 1 ? "light" : "lights",
+                many->timing.firstFrameMs, most, t);
     }
     if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong)) {
         const int t = study->tessellations.front();
-        const BenchRow* g = shownRow(results, study->name, ShadingMode::Gouraud, t, Interpolation::Perspective, most);
-        const BenchRow* p = shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, most);
+        const BenchRow* g = shownRow(results, study->name, ShadingMode::Gouraud, t,
+                                     Interpolation::Perspective, most);
+        const BenchRow* p =
+            shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, most);
         if (g && p)
-            notes += fmt::format(" With {} lights ({} highlights) at {} segments, Gouraud is {:.2f} steps RMS from "
-                                 "the exact image in the highlights and Phong {:.2f}.",
-                                 most, most, t, g->accuracy.highlightRmse, p->accuracy.highlightRmse);
+            notes += fmt::format(
+                " With {} lights ({} highlights) at {} segments, Gouraud is {:.2f} steps RMS from "
+                "the exact image in the highlights and Phong {:.2f}.",
+                most, most, t, g->accuracy.highlightRmse, p->accuracy.highlightRmse);
     }
     if (largestRatio > 1.05)
-        notes += fmt::format(" Up to {:.2f}x the frame time is what a shader written for {} lights costs a "
-                             "scene that has {}: why shadelab compiles one variant per light count.",
-                             largestRatio, most, fewest);
+        notes += fmt::format(
+            " Up to {:.2f}x the frame time is what a shader written for {} lights costs a "
+            "scene that has {}: why shadelab compiles one variant per light count.",
+            largestRatio, most, fewest);
     if (!notes.empty()) text += "  -" + notes + "\n";
     return text;
 }
@@ -362,21 +411,28 @@ std::string autoAgainstPhong(const BenchResults& results) {
         const AutoFigures& a = *row.autoFigures;
         const double image = static_cast<double>(row.cell.size.width) * row.cell.size.height;
         largestStep = std::max(largestStep, a.phongLargest);
-        if (a.phongLargest <= row.cell.budget && static_cast<double>(a.phongCoverageMismatch) <= 1e-4 * image) ++within;
+        if (a.phongLargest <= row.cell.budget &&
+            static_cast<double>(a.phongCoverageMismatch) <= 1e-4 * image)
+            ++within;
         else
-            over += fmt::format("{}{} ({} steps, {} pixels covered in one only)", over.empty() ? "" : "; ",
-                                row.cell.label(), a.phongLargest, a.phongCoverageMismatch);
+            over += fmt::format("{}{} ({} steps, {} pixels covered in one only)",
+                                over.empty() ? "" : "; ", row.cell.label(), a.phongLargest,
+                                a.phongCoverageMismatch);
     }
     if (cells == 0) return "";
     std::string budgets;
-    for (int e : c.budgets) budgets += fmt::format("{}{}", budgets.empty() ? "" : ", ", e);
+    for (int e : c.budgets)
+        budgets += fmt::format("{}{}", budgets.empty() ? "" : ", ", e);
     std::string text = fmt::format(
-        "- **`--mode auto`** (the predicted choice drawn; budgets {} steps; {} cells). Against Phong on the "
+        "- **`--mode auto`** (the predicted choice drawn; budgets {} steps; {} cells). Against "
+        "Phong on the "
         "same backend, **{} of {} cells are within their budget** (largest step {}{}){}.\n",
-        budgets, cells, within, cells, largestStep, ", pixels covered in only one image at most 0.01%",
+        budgets, cells, within, cells, largestStep,
+        ", pixels covered in only one image at most 0.01%",
         over.empty() ? "" : fmt::format("; over: {}", over));
     const render::BackendKind backend = shownBackend(c);
-    const int budget = std::find(c.budgets.begin(), c.budgets.end(), 2) != c.budgets.end() ? 2 : c.budgets.front();
+    const int budget =
+        std::find(c.budgets.begin(), c.budgets.end(), 2) != c.budgets.end() ? 2 : c.budgets.front();
     for (const BenchScene& scene : c.scenes) {
         Size largest{};
         for (Size s : sizesOf(scene, c))
@@ -385,45 +441,58 @@ std::string autoAgainstPhong(const BenchResults& results) {
         std::string mixes;
         int allPhong = 0, slower = 0;
         for (int t : scene.tessellations) {
-            const BenchRow* phong = findRow(results, scene.name, ShadingMode::Phong, t, backend, Precision::Highp, largest,
-                                            Interpolation::Perspective, shownLightCount(scene));
+            const BenchRow* phong =
+                findRow(results, scene.name, ShadingMode::Phong, t, backend, Precision::Highp,
+                        largest, Interpolation::Perspective, shownLightCount(scene));
             const BenchRow* chosen = nullptr;
             for (const BenchRow& row : results.rows)
-                if (row.autoFigures && row.cell.scene.name == scene.name && row.cell.tessellation == t &&
-                    row.cell.backend == backend && row.cell.budget == budget && row.cell.size.width == largest.width &&
+                if (row.autoFigures && row.cell.scene.name == scene.name &&
+                    row.cell.tessellation == t && row.cell.backend == backend &&
+                    row.cell.budget == budget && row.cell.size.width == largest.width &&
                     row.cell.size.height == largest.height)
                     chosen = &row;
             if (!chosen || !phong || !(chosen->timing.medianMs > 0.0)) continue;
             const AutoFigures& a = *chosen->autoFigures;
             speedUps.push_back(phong->timing.medianMs / chosen->timing.medianMs);
-            if (a.oracleTiming.medianMs > 0.0) againstOracle.push_back(chosen->timing.medianMs / a.oracleTiming.medianMs);
+            if (a.oracleTiming.medianMs > 0.0)
+                againstOracle.push_back(chosen->timing.medianMs / a.oracleTiming.medianMs);
             if (a.mix == "1 phong") ++allPhong;
-            const double spread = std::max(chosen->timing.q3Ms - chosen->timing.q1Ms, phong->timing.q3Ms - phong->timing.q1Ms);
-            if (a.mix != "1 phong" && chosen->timing.medianMs - phong->timing.medianMs > spread) ++slower;
+            const double spread = std::max(chosen->timing.q3Ms - chosen->timing.q1Ms,
+                                           phong->timing.q3Ms - phong->timing.q1Ms);
+            if (a.mix != "1 phong" && chosen->timing.medianMs - phong->timing.medianMs > spread)
+                ++slower;
             mixes += fmt::format("{}{}: {}{}", mixes.empty() ? "" : "; ", t, a.mix,
-                                 a.oracleMix == a.mix ? std::string() : fmt::format(" (oracle {})", a.oracleMix));
+                                 a.oracleMix == a.mix ? std::string()
+                                                      : fmt::format(" (oracle {})", a.oracleMix));
         }
         if (speedUps.empty()) continue;
-        text += fmt::format(
-            "  - {} at {} ({}), E = {}: auto's median speed-up over Phong across {} tessellations **{:.2f}x** "
-            "(range {:.2f}x to {:.2f}x); its frame takes a median **{:.2f}x** the oracle's (range {:.2f}x to "
-            "{:.2f}x); {} of {} chose Phong throughout (Phong's draws); elsewhere slower than Phong by more than "
-            "the interquartile range in {}. Chosen, by tessellation: {}.\n",
-            scene.name, sizeText(largest), render::toString(backend), budget, speedUps.size(), quantile(speedUps, 0.5),
-            quantile(speedUps, 0.0), quantile(speedUps, 1.0), againstOracle.empty() ? 0.0 : quantile(againstOracle, 0.5),
-            againstOracle.empty() ? 0.0 : quantile(againstOracle, 0.0),
-            againstOracle.empty() ? 0.0 : quantile(againstOracle, 1.0), allPhong, speedUps.size(), slower, mixes);
+        text += fmt::format("  - {} at {} ({}), E = {}: auto's median speed-up over Phong across "
+                            "{} tessellations **{:.2f}x** "
+                            "(range {:.2f}x to {:.2f}x); its frame takes a median **{:.2f}x** the "
+                            "oracle's (range {:.2f}x to "
+                            "{:.2f}x); {} of {} chose Phong throughout (Phong's draws); elsewhere "
+                            "slower than Phong by more than "
+                            "the interquartile range in {}. Chosen, by tessellation: {}.\n",
+                            scene.name, sizeText(largest), render::toString(backend), budget,
+                            speedUps.size(), quantile(speedUps, 0.5), quantile(speedUps, 0.0),
+                            quantile(speedUps, 1.0),
+                            againstOracle.empty() ? 0.0 : quantile(againstOracle, 0.5),
+                            againstOracle.empty() ? 0.0 : quantile(againstOracle, 0.0),
+                            againstOracle.empty() ? 0.0 : quantile(againstOracle, 1.0), allPhong,
+                            speedUps.size(), slower, mixes);
     }
     // The prediction's time where it matters most: the largest mesh, against its Phong frame.
     const BenchRow* biggest = nullptr;
     const BenchRow* biggestPhong = nullptr;
     for (const BenchRow& row : results.rows) {
         if (!row.autoFigures || row.cell.backend != backend) continue;
-        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong, row.cell.tessellation, backend,
-                                        Precision::Highp, row.cell.size, Interpolation::Perspective, row.cell.lights);
+        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong,
+                                        row.cell.tessellation, backend, Precision::Highp,
+                                        row.cell.size, Interpolation::Perspective, row.cell.lights);
         if (!phong) continue;
         if (!biggestPhong || phong->triangles > biggestPhong->triangles ||
-            (phong->triangles == biggestPhong->triangles && row.autoFigures->decideMs > biggest->autoFigures->decideMs)) {
+            (phong->triangles == biggestPhong->triangles &&
+             row.autoFigures->decideMs > biggest->autoFigures->decideMs)) {
             biggest = &row;
             biggestPhong = phong;
         }
@@ -433,13 +502,16 @@ std::string autoAgainstPhong(const BenchResults& results) {
         if (row.autoFigures && row.autoFigures->oracleDecideMs > 0.0)
             oracleDecide.push_back(row.autoFigures->decideMs / row.autoFigures->oracleDecideMs);
     if (biggest && biggestPhong->timing.medianMs > 0.0)
-        text += fmt::format(
-            "  - The prediction for the largest mesh ({}, {} triangles, {}) took {:.2f} ms, {:.1f}% of its Phong "
-            "frame ({:.2f} ms). Over all auto cells the prediction took a median {:.3f}x the oracle's time to "
-            "decide (the oracle draws and measures images).\n",
-            biggest->cell.label(), biggestPhong->triangles, biggest->autoFigures->mix, biggest->autoFigures->decideMs,
-            100.0 * biggest->autoFigures->decideMs / biggestPhong->timing.medianMs, biggestPhong->timing.medianMs,
-            oracleDecide.empty() ? 0.0 : quantile(oracleDecide, 0.5));
+        text += fmt::format("  - The prediction for the largest mesh ({}, {} triangles, {}) took "
+                            "{:.2f} ms, {:.1f}% of its Phong "
+                            "frame ({:.2f} ms). Over all auto cells the prediction took a median "
+                            "{:.3f}x the oracle's time to "
+                            "decide (the oracle draws and measures images).\n",
+                            biggest->cell.label(), biggestPhong->triangles,
+                            biggest->autoFigures->mix, biggest->autoFigures->decideMs,
+                            100.0 * biggest->autoFigures->decideMs / biggestPhong->timing.medianMs,
+                            biggestPhong->timing.medianMs,
+                            oracleDecide.empty() ? 0.0 : quantile(oracleDecide, 0.5));
     return text;
 }
 
@@ -456,42 +528,47 @@ std::string costModelAgainstFrames(const BenchResults& results) {
     for (const BenchRow& row : results.rows) {
         if (row.predictedMs < 0.0 || !(row.timing.medianMs > 0.0)) continue;
         Errors& e = byBackendAndMode[{render::toString(row.cell.backend), row.cell.modeName()}];
-        const double relative = std::abs(row.predictedMs - row.timing.medianMs) / row.timing.medianMs;
+        const double relative =
+            std::abs(row.predictedMs - row.timing.medianMs) / row.timing.medianMs;
         e.relative.push_back(relative);
         if (relative > e.worst) {
             e.worst = relative;
-            e.worstLabel = fmt::format("{}: {:.3f} ms predicted, {:.3f} measured", row.cell.label(), row.predictedMs,
-                                       row.timing.medianMs);
+            e.worstLabel = fmt::format("{}: {:.3f} ms predicted, {:.3f} measured", row.cell.label(),
+                                       row.predictedMs, row.timing.medianMs);
         }
     }
     std::string text;
     if (!byBackendAndMode.empty()) {
-        text += "- **The cost model** (the frame each cell's drawing is predicted to take, `predicted_ms`, against "
+        text += "- **The cost model** (the frame each cell's drawing is predicted to take, "
+                "`predicted_ms`, against "
                 "its measured median; the model auto decided with):\n";
         for (const auto& [key, e] : byBackendAndMode)
-            text += fmt::format("  - {} {}: {} cells, median relative error **{:.1f}%**, worst {:.1f}% ({})\n", key.first,
-                                key.second, e.relative.size(), 100.0 * quantile(e.relative, 0.5), 100.0 * e.worst,
-                                e.worstLabel);
+            text += fmt::format(
+                "  - {} {}: {} cells, median relative error **{:.1f}%**, worst {:.1f}% ({})\n",
+                key.first, key.second, e.relative.size(), 100.0 * quantile(e.relative, 0.5),
+                100.0 * e.worst, e.worstLabel);
     }
     std::size_t autoCells = 0;
     std::string above;
     int aboveCount = 0;
     for (const BenchRow& row : results.rows) {
         if (!row.autoFigures || !(row.timing.medianMs > 0.0)) continue;
-        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong, row.cell.tessellation,
-                                        row.cell.backend, Precision::Highp, row.cell.size, Interpolation::Perspective,
-                                        row.cell.lights);
+        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong,
+                                        row.cell.tessellation, row.cell.backend, Precision::Highp,
+                                        row.cell.size, Interpolation::Perspective, row.cell.lights);
         if (!phong) continue;
         ++autoCells;
         if (row.timing.medianMs > phong->timing.q3Ms) {
             ++aboveCount;
             if (aboveCount <= 12)
-                above += fmt::format("{}{} ({}: {:.3f} ms, Phong's third quartile {:.3f})", above.empty() ? "" : "; ",
-                                     row.cell.label(), row.autoFigures->mix, row.timing.medianMs, phong->timing.q3Ms);
+                above += fmt::format("{}{} ({}: {:.3f} ms, Phong's third quartile {:.3f})",
+                                     above.empty() ? "" : "; ", row.cell.label(),
+                                     row.autoFigures->mix, row.timing.medianMs, phong->timing.q3Ms);
         }
     }
     if (autoCells > 0)
-        text += fmt::format("- **Auto against Phong's spread**: {} of {} auto cells have a median frame above Phong's "
+        text += fmt::format("- **Auto against Phong's spread**: {} of {} auto cells have a median "
+                            "frame above Phong's "
                             "third quartile in the same group{}{}{}.\n",
                             aboveCount, autoCells, above.empty() ? "" : ": ", above,
                             aboveCount > 12 ? fmt::format(" and {} more", aboveCount - 12) : "");
@@ -505,23 +582,27 @@ std::string autoTable(const BenchResults& results) {
     for (const BenchRow& row : results.rows) {
         if (!row.autoFigures || row.cell.backend != shownBackend(c)) continue;
         const AutoFigures& a = *row.autoFigures;
-        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong, row.cell.tessellation,
-                                        row.cell.backend, Precision::Highp, row.cell.size, Interpolation::Perspective,
-                                        row.cell.lights);
-        text += fmt::format("| {} | {} | {} | {} | {} | {} | {:.2f} | {:.3f} | {} | {:.2f} | {} | {} | {:.3f} | {:.2f} | "
-                            "{:.1f} |\n",
-                            row.cell.scene.name, row.cell.tessellation, sizeText(row.cell.size), row.cell.budget, a.mix,
-                            row.triangles, a.bound, row.timing.medianMs,
-                            phong ? fmt::format("{:.3f}", phong->timing.medianMs) : std::string("-"), a.decideMs,
-                            a.phongLargest, a.oracleMix, a.oracleTiming.medianMs,
-                            phong && row.timing.medianMs > 0.0 ? phong->timing.medianMs / row.timing.medianMs : 0.0,
-                            a.oracleDecideMs);
+        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong,
+                                        row.cell.tessellation, row.cell.backend, Precision::Highp,
+                                        row.cell.size, Interpolation::Perspective, row.cell.lights);
+        text += fmt::format(
+            "| {} | {} | {} | {} | {} | {} | {:.2f} | {:.3f} | {} | {:.2f} | {} | {} | {:.3f} | "
+            "{:.2f} | "
+            "{:.1f} |\n",
+            row.cell.scene.name, row.cell.tessellation, sizeText(row.cell.size), row.cell.budget,
+            a.mix, row.triangles, a.bound, row.timing.medianMs,
+            phong ? fmt::format("{:.3f}", phong->timing.medianMs) : std::string("-"), a.decideMs,
+            a.phongLargest, a.oracleMix, a.oracleTiming.medianMs,
+            phong && row.timing.medianMs > 0.0 ? phong->timing.medianMs / row.timing.medianMs : 0.0,
+            a.oracleDecideMs);
     }
     if (text.empty()) return "";
-    return fmt::format("\n### auto ({} highp; the predicted choice, Phong and the oracle's choice, each timed in the "
+    return fmt::format("\n### auto ({} highp; the predicted choice, Phong and the oracle's choice, "
+                       "each timed in the "
                        "same rounds)\n\n",
                        render::toString(shownBackend(c))) +
-           "| scene | tessellation | size | E | predicted | triangles | bound | frame ms | phong ms | predict ms | "
+           "| scene | tessellation | size | E | predicted | triangles | bound | frame ms | phong "
+           "ms | predict ms | "
            "step from phong | oracle | oracle ms | speed-up | oracle decide ms |\n"
            "|---|---:|---|---:|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|\n" +
            text;
@@ -529,31 +610,40 @@ std::string autoTable(const BenchResults& results) {
 
 std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
     const BenchConfig& c = results.config;
-    std::string text = fmt::format("\n### {} ({} {}, {})\n\n", scene.name, render::toString(shownBackend(c)),
-                                   toString(shownPrecision(c)), sizeText(referenceSize(c)));
+    std::string text =
+        fmt::format("\n### {} ({} {}, {})\n\n", scene.name, render::toString(shownBackend(c)),
+                    toString(shownPrecision(c)), sizeText(referenceSize(c)));
     const bool lights = scene.lightCounts.size() > 1;
     // Merged shards: which shard measured each row (times compare within a shard only).
     const bool sharded = results.shards.size() > 1;
-    text += fmt::format("| mode | tessellation | {} | triangles | frame ms median [q1, q3] | first frame ms | RMSE | max | "
+    text += fmt::format("| mode | tessellation | {} | triangles | frame ms median [q1, q3] | first "
+                        "frame ms | RMSE | max | "
                         "p99 | highlight RMSE | silhouette % |{}\n",
-                        !lights ? "interpolation" : scene.interpolationStudy ? "interpolation, lights" : "lights",
+                        !lights                    ? "interpolation"
+                        : scene.interpolationStudy ? "interpolation, lights"
+                                                   : "lights",
                         sharded ? " shard |" : "");
-    text += std::string("|---|---:|---|---:|---|---:|---:|---:|---:|---:|---:|") + (sharded ? "---:|" : "") + "\n";
+    text += std::string("|---|---:|---|---:|---|---:|---:|---:|---:|---:|---:|") +
+            (sharded ? "---:|" : "") + "\n";
     for (const BenchRow& row : results.rows) {
         if (row.cell.scene.name != scene.name || !isShown(c, row.cell)) continue;
         const ShardRecord* shard = results.measuredBy(row);
-        text += fmt::format("| {} | {} | {} | {} | {:.3f} [{:.3f}, {:.3f}] | {:.1f} | {:.2f} | {:.0f} | {:.0f} | {:.2f} | {:.3f} |{}\n",
-                            row.cell.isAuto() ? fmt::format("auto {}", row.cell.budget) : row.cell.modeName(),
-                            row.cell.tessellation,
-                            !lights ? std::string(toString(row.cell.interpolation))
-                            : scene.interpolationStudy
-                                ? fmt::format("{}, {}", toString(row.cell.interpolation), row.cell.lights)
-                                : std::to_string(row.cell.lights),
-                            row.triangles, row.timing.medianMs, row.timing.q1Ms, row.timing.q3Ms,
-                            row.timing.firstFrameMs, row.accuracy.rmse, row.accuracy.maxError,
-                            row.accuracy.p99Error, row.accuracy.highlightRmse,
-                            row.accuracy.silhouetteMismatchPercent(),
-                            sharded && shard ? fmt::format(" {} |", shard->shard.index) : sharded ? " - |" : "");
+        text += fmt::format(
+            "| {} | {} | {} | {} | {:.3f} [{:.3f}, {:.3f}] | {:.1f} | {:.2f} | {:.0f} | {:.0f} | "
+            "{:.2f} | {:.3f} |{}\n",
+            row.cell.isAuto() ? fmt::format("auto {}", row.cell.budget) : row.cell.modeName(),
+            row.cell.tessellation,
+            !lights ? std::string(toString(row.cell.interpolation))
+            : scene.interpolationStudy
+                ? fmt::format("{}, {}", toString(row.cell.interpolation), row.cell.lights)
+                : std::to_string(row.cell.lights),
+            row.triangles, row.timing.medianMs, row.timing.q1Ms, row.timing.q3Ms,
+            row.timing.firstFrameMs, row.accuracy.rmse, row.accuracy.maxError,
+            row.accuracy.p99Error, row.accuracy.highlightRmse,
+            row.accuracy.silhouetteMismatchPercent(),
+            sharded && shard ? fmt::format(" {} |", shard->shard.index)
+            : sharded        ? " - |"
+                             : "");
     }
     return text;
 }
@@ -561,74 +651,88 @@ std::string sceneTable(const BenchResults& results, const BenchScene& scene) {
 } // namespace
 
 const BenchRow* findRow(const BenchResults& results, const std::string& scene, ShadingMode mode,
-                        int tessellation, render::BackendKind backend, Precision precision, Size size,
-                        Interpolation interpolation, int lights) {
+                        int tessellation, render::BackendKind backend, Precision precision,
+                        Size size, Interpolation interpolation, int lights) {
     for (const BenchRow& row : results.rows) {
         const BenchCell& c = row.cell;
-        if (!c.isAuto() && c.scene.name == scene && c.mode == mode && c.tessellation == tessellation &&
-            c.backend == backend && c.precision == precision && c.size.width == size.width &&
-            c.size.height == size.height && c.interpolation == interpolation && c.lights == lights)
+        if (!c.isAuto() && c.scene.name == scene && c.mode == mode &&
+            c.tessellation == tessellation && c.backend == backend && c.precision == precision &&
+            c.size.width == size.width && c.size.height == size.height &&
+            c.interpolation == interpolation && c.lights == lights)
             return &row;
     }
     return nullptr;
 }
 
-std::string markdownReport(const BenchResults& results, const fs::path& outDir, const fs::path& reportPath,
-                           ChartFormats formats) {
+std::string markdownReport(const BenchResults& results, const fs::path& outDir,
+                           const fs::path& reportPath, ChartFormats formats) {
     const char* chart = formats.png ? "png" : "svg";
     const BenchConfig& c = results.config;
-    const fs::path reportDir = reportPath.has_parent_path() ? reportPath.parent_path() : fs::path(".");
-    const std::string links = fs::relative(fs::absolute(outDir), fs::absolute(reportDir)).generic_string();
+    const fs::path reportDir =
+        reportPath.has_parent_path() ? reportPath.parent_path() : fs::path(".");
+    const std::string links =
+        fs::relative(fs::absolute(outDir), fs::absolute(reportDir)).generic_string();
     std::string text = "# The speed-for-accuracy trade, measured\n\n";
     text += "<!-- Generated by `shadelab bench`; do not edit: rerun it. -->\n\n";
     std::string sizes, backends;
-    for (Size s : c.sizes) sizes += (sizes.empty() ? "" : ", ") + sizeText(s);
-    for (render::BackendKind b : c.backends) backends += fmt::format("{}{}", backends.empty() ? "" : ", ", render::toString(b));
+    for (Size s : c.sizes)
+        sizes += (sizes.empty() ? "" : ", ") + sizeText(s);
+    for (render::BackendKind b : c.backends)
+        backends += fmt::format("{}{}", backends.empty() ? "" : ", ", render::toString(b));
     // Provenance: what measured, when, with which command (bench.json's; older files lack it).
     const Provenance& p = results.provenance;
-    const std::string command = p.commandLine.empty()
-                                    ? fmt::format("build/shadelab bench{} --out {} --markdown {}", c.quick ? " --quick" : "",
-                                                  outDir.generic_string(), reportPath.generic_string())
-                                    : p.commandLine;
+    const std::string command =
+        p.commandLine.empty() ? fmt::format("build/shadelab bench{} --out {} --markdown {}",
+                                            c.quick ? " --quick" : "", outDir.generic_string(),
+                                            reportPath.generic_string())
+                              : p.commandLine;
     const std::string by = p.version.empty()
                                ? ""
-                               : fmt::format(" (shadelab {}{})", p.version, p.commit.empty() ? "" : ", git " + p.commit);
+                               : fmt::format(" (shadelab {}{})", p.version,
+                                             p.commit.empty() ? "" : ", git " + p.commit);
     // A merge measured nothing itself: its shards did, each on its own machine (below).
-    const std::string where = results.shards.size() > 1
-                                  ? fmt::format(" from {} shards", results.shards.size())
-                                  : fmt::format(" in {:.0f} s on {}", results.totalSeconds,
-                                                p.machine.empty() ? machineDescription() : p.machine);
-    text += fmt::format("Generated by `{}`{}{}{}. {} cells: scenes ", command, by, p.date.empty() ? "" : " on " + p.date,
-                        where, results.rows.size());
-    for (std::size_t i = 0; i < c.scenes.size(); ++i) text += fmt::format("{}{}", i ? ", " : "", c.scenes[i].name);
-    text += fmt::format("; backends {}; sizes {}; shininess {}. GPU cells: {} warm-up frames{}, then {} "
-                        "round(s) of {} timed frames (draw + glFinish; readback timed apart); cpu "
-                        "cells: {} frame(s) a round. Errors are against the exact image ({}x{} "
-                        "ray-cast samples per pixel, `--backend exact`), in 8-bit steps over the "
-                        "object's footprint. The whole table: [bench.csv]({}/bench.csv), "
-                        "[bench.json]({}/bench.json).\n\n",
-                        backends, sizes, c.shininess, c.warmup,
-                        c.switchWarmupMs > 0
-                            ? fmt::format(" (and {:.0f} ms of untimed frames after another backend's cells)",
-                                          c.switchWarmupMs)
-                            : "",
-                        c.repeats, c.frames, c.cpuFrames,
-                        c.exactSamples, c.exactSamples, links, links);
+    const std::string where =
+        results.shards.size() > 1
+            ? fmt::format(" from {} shards", results.shards.size())
+            : fmt::format(" in {:.0f} s on {}", results.totalSeconds,
+                          p.machine.empty() ? machineDescription() : p.machine);
+    text += fmt::format("Generated by `{}`{}{}{}. {} cells: scenes ", command, by,
+                        p.date.empty() ? "" : " on " + p.date, where, results.rows.size());
+    for (std::size_t i = 0; i < c.scenes.size(); ++i)
+        text += fmt::format("{}{}", i ? ", " : "", c.scenes[i].name);
+    text += fmt::format(
+        "; backends {}; sizes {}; shininess {}. GPU cells: {} warm-up frames{}, then {} "
+        "round(s) of {} timed frames (draw + glFinish; readback timed apart); cpu "
+        "cells: {} frame(s) a round. Errors are against the exact image ({}x{} "
+        "ray-cast samples per pixel, `--backend exact`), in 8-bit steps over the "
+        "object's footprint. The whole table: [bench.csv]({}/bench.csv), "
+        "[bench.json]({}/bench.json).\n\n",
+        backends, sizes, c.shininess, c.warmup,
+        c.switchWarmupMs > 0
+            ? fmt::format(" (and {:.0f} ms of untimed frames after another backend's cells)",
+                          c.switchWarmupMs)
+            : "",
+        c.repeats, c.frames, c.cpuFrames, c.exactSamples, c.exactSamples, links, links);
     if (results.shards.size() > 1) {
         // Who measured what; the reading below takes no ratio between two shards' frames.
-        text += fmt::format("Measured in {} shards (`bench --shard K/{}`, cut by {}), {:.0f} s of measuring in all. "
-                            "Frame times are compared only between cells one shard measured: the cells of a group (a "
+        text += fmt::format("Measured in {} shards (`bench --shard K/{}`, cut by {}), {:.0f} s of "
+                            "measuring in all. "
+                            "Frame times are compared only between cells one shard measured: the "
+                            "cells of a group (a "
                             "scene at a tessellation, all its sizes) are always one shard's.\n\n",
-                            results.shards.size(), results.shards.size(), results.shards.front().split,
-                            results.totalSeconds);
-        text += "| shard | machine | shadelab | date | groups | seconds |\n|---:|---|---|---|---|---:|\n";
+                            results.shards.size(), results.shards.size(),
+                            results.shards.front().split, results.totalSeconds);
+        text += "| shard | machine | shadelab | date | groups | seconds "
+                "|\n|---:|---|---|---|---|---:|\n";
         for (const ShardRecord& record : results.shards) {
             std::vector<std::string> groups;
-            for (const BenchGroup& group : record.groups) groups.push_back(group.text());
-            text += fmt::format("| {} | {} | {}{} | {} | {} | {:.0f} |\n", record.shard.text(), record.provenance.machine,
-                                record.provenance.version,
-                                record.provenance.commit.empty() ? "" : " (git " + record.provenance.commit + ")",
-                                record.provenance.date, fmt::join(groups, ", "), record.totalSeconds);
+            for (const BenchGroup& group : record.groups)
+                groups.push_back(group.text());
+            text += fmt::format(
+                "| {} | {} | {}{} | {} | {} | {:.0f} |\n", record.shard.text(),
+                record.provenance.machine, record.provenance.version,
+                record.provenance.commit.empty() ? "" : " (git " + record.provenance.commit + ")",
+                record.provenance.date, fmt::join(groups, ", "), record.totalSeconds);
         }
         text += "\n";
         for (const ShardRecord& record : results.shards)
@@ -653,22 +757,31 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir, 
     text += autoAgainstPhong(results);
     text += costModelAgainstFrames(results);
     text += "\n## Pictures\n\n";
-    text += fmt::format("![Pareto chart: frame time against error]({}/pareto.{})\n\n", links, chart);
+    text +=
+        fmt::format("![Pareto chart: frame time against error]({}/pareto.{})\n\n", links, chart);
     if (results.shards.size() > 1)
-        text += "The charts put each tessellation at its own shard's frame time: between tessellations measured in "
-                "different shards (the tables' shard column), the distance along the time axis is not a measurement.\n\n";
+        text += "The charts put each tessellation at its own shard's frame time: between "
+                "tessellations measured in "
+                "different shards (the tables' shard column), the distance along the time axis is "
+                "not a measurement.\n\n";
     if (c.backends.size() * c.precisions.size() > 1)
-        text += fmt::format("![Phong on every backend and precision]({}/backends.{})\n\n", links, chart);
-    if (sceneNamed(c, "plane")) text += fmt::format("![Perspective distortion by subdivision]({}/perspective.{})\n\n", links, chart);
+        text += fmt::format("![Phong on every backend and precision]({}/backends.{})\n\n", links,
+                            chart);
+    if (sceneNamed(c, "plane"))
+        text += fmt::format("![Perspective distortion by subdivision]({}/perspective.{})\n\n",
+                            links, chart);
     if (const BenchScene* study = sceneNamed(c, "lights"); study && study->lightCounts.size() > 1)
         text += fmt::format("![Frame time by light count]({}/lights.{})\n\n", links, chart);
     // The contact sheet needs the renders: a run's, or a merge's from its shards; `--from`
     // links the one its folder already holds.
     std::error_code ec;
     if (!results.images.empty() || fs::is_regular_file(outDir / "contact-sheet.png", ec))
-        text += fmt::format("![Contact sheet: renders and error heatmaps, mode by tessellation]({}/contact-sheet.png)\n", links);
+        text += fmt::format("![Contact sheet: renders and error heatmaps, mode by "
+                            "tessellation]({}/contact-sheet.png)\n",
+                            links);
     text += "\n## Tables\n";
-    for (const BenchScene& scene : c.scenes) text += sceneTable(results, scene);
+    for (const BenchScene& scene : c.scenes)
+        text += sceneTable(results, scene);
     text += autoTable(results);
     return text;
 }

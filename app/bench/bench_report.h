@@ -18,7 +18,8 @@ std::string markdownReport(const BenchResults& results, const std::filesystem::p
 
 // The row of a cell, if measured.
 const BenchRow* findRow(const BenchResults& results, const std::string& scene, ShadingMode mode,
-                        int tessellation, render::BackendKind backend, Precision precision, Size size,
-                        Interpolation interpolation = Interpolation::Perspective, int lights = 1);
+                        int tessellation, render::BackendKind backend, Precision precision,
+                        Size size, Interpolation interpolation = Interpolation::Perspective,
+                        int lights = 1);
 
 } // namespace shadelab::bench

@@ -69,8 +69,10 @@ public:
             const BenchCell& cell = cells_[index];
             if (renderers.count(keyOf(cell))) continue;
             if (render::isGpu(cell.backend))
-                results_.provenance.drivers[render::toString(cell.backend)] = contexts_.get(cell.backend).description();
-            renderers[keyOf(cell)] = render::makeSceneRenderer(cell.backend, scene, optionsOf(cell), &contexts_);
+                results_.provenance.drivers[render::toString(cell.backend)] =
+                    contexts_.get(cell.backend).description();
+            renderers[keyOf(cell)] =
+                render::makeSceneRenderer(cell.backend, scene, optionsOf(cell), &contexts_);
         }
         // Auto cells: the choices, predicted and measured, each with a renderer of its own.
         std::map<std::size_t, AutoDrawings> autos;
@@ -79,11 +81,14 @@ public:
                 step_(fmt::format("{} (deciding)", cells_[group_[g]].label()));
                 AutoDrawings& a = autos.emplace(g, decide(cells_[group_[g]], scene)).first->second;
                 const BenchCell& cell = cells_[group_[g]];
-                a.predicted = render::makeSceneRenderer(cell.backend, a.predictedScene, optionsOf(cell), &contexts_);
-                a.oracle = render::makeSceneRenderer(cell.backend, a.oracleScene, optionsOf(cell), &contexts_);
+                a.predicted = render::makeSceneRenderer(cell.backend, a.predictedScene,
+                                                        optionsOf(cell), &contexts_);
+                a.oracle = render::makeSceneRenderer(cell.backend, a.oracleScene, optionsOf(cell),
+                                                     &contexts_);
             }
 
-        std::vector<std::vector<std::vector<double>>> rounds(group_.size()), oracleRounds(group_.size());
+        std::vector<std::vector<std::vector<double>>> rounds(group_.size()),
+            oracleRounds(group_.size());
         std::vector<double> firstFrameMs(group_.size()), readbackMs(group_.size());
         std::vector<Image> images(group_.size());
         // What a cell draws: its scene and frame, and (auto) the oracle's beside it.
@@ -103,18 +108,21 @@ public:
             const auto [cellScene, frame] = drawn(g);
             const auto start = Clock::now();
             {
-                const auto fresh = render::makeSceneRenderer(cell.backend, *cellScene, optionsOf(cell), &contexts_);
+                const auto fresh = render::makeSceneRenderer(cell.backend, *cellScene,
+                                                             optionsOf(cell), &contexts_);
                 images[g] = fresh->render(frame);
             }
             firstFrameMs[g] = millisecondsSince(start);
             if (render::isGpu(cell.backend)) {
                 render::SceneRenderer& renderer = rendererOf(g);
                 renderer.makeCurrent();
-                for (int i = 0; i < config_.warmup; ++i) renderer.draw(frame);
+                for (int i = 0; i < config_.warmup; ++i)
+                    renderer.draw(frame);
                 if (autos.count(g)) {
                     AutoDrawings& a = autos.at(g);
                     a.oracle->makeCurrent();
-                    for (int i = 0; i < config_.warmup; ++i) a.oracle->draw(a.oracleFrame);
+                    for (int i = 0; i < config_.warmup; ++i)
+                        a.oracle->draw(a.oracleFrame);
                 }
             }
         }
@@ -125,9 +133,9 @@ public:
         const std::size_t groupSize = group_.size();
         for (int round = 0; round < config_.repeats; ++round)
             for (std::size_t step = 0; step < groupSize; ++step) {
-                const std::size_t g =
-                    (step + static_cast<std::size_t>(round) * groupSize / static_cast<std::size_t>(config_.repeats)) %
-                    groupSize;
+                const std::size_t g = (step + static_cast<std::size_t>(round) * groupSize /
+                                                  static_cast<std::size_t>(config_.repeats)) %
+                                      groupSize;
                 const BenchCell& cell = cells_[group_[g]];
                 step_(fmt::format("{} (round {}/{})", cell.label(), round + 1, config_.repeats));
                 const Frame frame = drawn(g).second;
@@ -159,7 +167,8 @@ public:
             row.triangles = drawn(g).first->triangleCount();
             {
                 const auto [cellScene, frame] = drawn(g);
-                row.predictedMs = costModel(row.cell.backend).frameMs(choice::frameWork(*cellScene, frame));
+                row.predictedMs =
+                    costModel(row.cell.backend).frameMs(choice::frameWork(*cellScene, frame));
             }
             row.timing = summarise(std::move(rounds[g]));
             row.timing.firstFrameMs = firstFrameMs[g];
@@ -173,18 +182,22 @@ public:
                 AutoDrawings& a = autos.at(g);
                 a.figures.oracleTiming = summarise(std::move(oracleRounds[g]));
                 // Against Phong on the same backend: what the budget promises.
-                const Image phong = renderers[keyOf(row.cell)]->render(cellFrame(framing_, row.cell, config_));
+                const Image phong =
+                    renderers[keyOf(row.cell)]->render(cellFrame(framing_, row.cell, config_));
                 for (int y = 0; y < phong.height(); ++y)
                     for (int x = 0; x < phong.width(); ++x) {
                         const Rgba8 p = phong.at(x, y), q = images[g].at(x, y);
-                        if ((p.a > 0) != (q.a > 0)) ++a.figures.phongCoverageMismatch;
+                        if ((p.a > 0) != (q.a > 0))
+                            ++a.figures.phongCoverageMismatch;
                         else if (p.a > 0)
-                            a.figures.phongLargest = std::max({a.figures.phongLargest, std::abs(p.r - q.r),
-                                                               std::abs(p.g - q.g), std::abs(p.b - q.b)});
+                            a.figures.phongLargest =
+                                std::max({a.figures.phongLargest, std::abs(p.r - q.r),
+                                          std::abs(p.g - q.g), std::abs(p.b - q.b)});
                     }
                 row.autoFigures = std::move(a.figures);
             }
-            if (keepsImage(config_, row.cell)) results_.images[results_.rows.size()] = std::move(images[g]);
+            if (keepsImage(config_, row.cell))
+                results_.images[results_.rows.size()] = std::move(images[g]);
             results_.rows.push_back(std::move(row));
         }
     }
@@ -196,7 +209,10 @@ private:
         if (it == costModels_.end()) {
             const std::string driver = render::isGpu(backend) ? contexts_.get(backend).description()
                                                               : choice::cpuDriverDescription();
-            it = costModels_.emplace(backend, choice::costModelFor(render::toString(backend), driver).model).first;
+            it =
+                costModels_
+                    .emplace(backend, choice::costModelFor(render::toString(backend), driver).model)
+                    .first;
         }
         return it->second;
     }
@@ -214,14 +230,16 @@ private:
         const Frame phongFrame = cellFrame(framing_, cell, config_);
         const choice::CostModel cost = costModel(cell.backend);
         auto start = Clock::now();
-        const choice::AutoDecision predicted = choice::predictDrawings(scene, phongFrame, cell.budget, cost);
+        const choice::AutoDecision predicted =
+            choice::predictDrawings(scene, phongFrame, cell.budget, cost);
         a.figures.decideMs = millisecondsSince(start);
         const render::BackendOptions options = optionsOf(cell);
         const choice::DrawScene draw = [&](const Scene& s, const Frame& f) {
             return render::makeSceneRenderer(cell.backend, s, options, &contexts_)->render(f);
         };
         start = Clock::now();
-        const choice::AutoDecision oracle = choice::chooseDrawings(scene, phongFrame, cell.budget, cost, draw);
+        const choice::AutoDecision oracle =
+            choice::chooseDrawings(scene, phongFrame, cell.budget, cost, draw);
         a.figures.oracleDecideMs = millisecondsSince(start);
         a.predictedFrame = a.oracleFrame = phongFrame;
         a.predictedScene = withChoices(scene, a.predictedFrame, predicted.choices());
@@ -246,7 +264,8 @@ private:
             // frames were not enough).
             const bool switched = previousBackend_ != cell.backend;
             const auto warm = Clock::now();
-            do renderer.draw(frame);
+            do
+                renderer.draw(frame);
             while (switched && millisecondsSince(warm) < config_.switchWarmupMs);
             for (int i = 0; i < config_.frames; ++i) {
                 const auto start = Clock::now();
@@ -265,14 +284,16 @@ private:
 
     using RendererKey = std::pair<render::BackendKind, ref::RefPrecision>;
     static RendererKey keyOf(const BenchCell& cell) {
-        return {cell.backend, render::isGpu(cell.backend) ? ref::RefPrecision::Double : optionsOf(cell).reference.precision};
+        return {cell.backend, render::isGpu(cell.backend) ? ref::RefPrecision::Double
+                                                          : optionsOf(cell).reference.precision};
     }
     static render::BackendOptions optionsOf(const BenchCell& cell) {
         // cpu: highp is the double reference (what `--backend cpu` draws), mediump the IEEE
         // half emulation of the fragment shader.
         render::BackendOptions options;
-        options.reference.precision = cell.precision == Precision::Mediump ? ref::RefPrecision::Half
-                                                                           : ref::RefPrecision::Double;
+        options.reference.precision = cell.precision == Precision::Mediump
+                                          ? ref::RefPrecision::Half
+                                          : ref::RefPrecision::Double;
         return options;
     }
 
@@ -304,7 +325,8 @@ double BenchRow::trianglesPerSecond() const {
 }
 
 double BenchRow::fragmentsPerSecond() const {
-    return timing.medianMs > 0.0 ? static_cast<double>(coveredPixels) / (timing.medianMs * 1e-3) : 0.0;
+    return timing.medianMs > 0.0 ? static_cast<double>(coveredPixels) / (timing.medianMs * 1e-3)
+                                 : 0.0;
 }
 
 const ExactImage* BenchResults::exactFor(const BenchCell& cell) const {
@@ -346,17 +368,20 @@ int shownLightCount(const BenchScene& scene) {
 }
 
 bool keepsImage(const BenchConfig& config, const BenchCell& cell) {
-    return !cell.isAuto() && !config.scenes.empty() && cell.scene.name == config.scenes.front().name &&
-           isShown(config, cell) && cell.interpolation == Interpolation::Perspective &&
+    return !cell.isAuto() && !config.scenes.empty() &&
+           cell.scene.name == config.scenes.front().name && isShown(config, cell) &&
+           cell.interpolation == Interpolation::Perspective &&
            cell.lights == shownLightCount(cell.scene);
 }
 
-std::vector<std::size_t> groupsOfShard(const std::vector<BenchGroup>& groups, const BenchPlan& plan) {
+std::vector<std::size_t> groupsOfShard(const std::vector<BenchGroup>& groups,
+                                       const BenchPlan& plan) {
     if (!plan.groupSeconds) return shardByHash(groups.size(), plan.shard);
     std::vector<std::optional<double>> cost;
     for (const BenchGroup& group : groups) {
         const auto it = plan.groupSeconds->find(group.text());
-        cost.push_back(it != plan.groupSeconds->end() ? std::optional<double>(it->second) : std::nullopt);
+        cost.push_back(it != plan.groupSeconds->end() ? std::optional<double>(it->second)
+                                                      : std::nullopt);
     }
     return shardByCost(cost, plan.shard);
 }
@@ -367,17 +392,20 @@ const ShardRecord* BenchResults::measuredBy(const BenchRow& row) const {
 
 std::string keptImagePath(const BenchCell& cell) {
     std::string name = cell.label();
-    std::replace_if(name.begin(), name.end(), [](char c) { return c == ' ' || c == ':'; }, '-');
+    std::replace_if(
+        name.begin(), name.end(), [](char c) { return c == ' ' || c == ':'; }, '-');
     return "renders/" + name + ".png";
 }
 
 namespace {
 
 // The scenes whose exact images a shard needs: those it measures a group of.
-std::vector<const BenchScene*> scenesNeedingExact(const BenchConfig& config, const std::vector<BenchGroup>& groups) {
+std::vector<const BenchScene*> scenesNeedingExact(const BenchConfig& config,
+                                                  const std::vector<BenchGroup>& groups) {
     std::vector<const BenchScene*> scenes;
     for (const BenchScene& scene : config.scenes)
-        if (std::any_of(groups.begin(), groups.end(), [&](const BenchGroup& g) { return g.scene == scene.name; }))
+        if (std::any_of(groups.begin(), groups.end(),
+                        [&](const BenchGroup& g) { return g.scene == scene.name; }))
             scenes.push_back(&scene);
     return scenes;
 }
@@ -385,28 +413,34 @@ std::vector<const BenchScene*> scenesNeedingExact(const BenchConfig& config, con
 std::vector<BenchGroup> shardGroups(const BenchConfig& config, const BenchPlan& plan) {
     const std::vector<BenchGroup> all = benchGroups(config);
     std::vector<BenchGroup> mine;
-    for (const std::size_t i : groupsOfShard(all, plan)) mine.push_back(all[i]);
+    for (const std::size_t i : groupsOfShard(all, plan))
+        mine.push_back(all[i]);
     return mine;
 }
 
 } // namespace
 
 std::string exactImageStem(const std::string& scene, Size size, int lights) {
-    return fmt::format("{}-{}x{}{}", scene, size.width, size.height, lights != 1 ? fmt::format("-{}lights", lights) : "");
+    return fmt::format("{}-{}x{}{}", scene, size.width, size.height,
+                       lights != 1 ? fmt::format("-{}lights", lights) : "");
 }
 
-std::map<std::string, exact::ExactResult> readSharedExactImages(const BenchConfig& config, const BenchPlan& plan) {
+std::map<std::string, exact::ExactResult> readSharedExactImages(const BenchConfig& config,
+                                                                const BenchPlan& plan) {
     std::map<std::string, exact::ExactResult> images;
     if (plan.exactDir.empty()) return images;
     for (const BenchScene* scene : scenesNeedingExact(config, shardGroups(config, plan)))
         for (const Size& size : sizesOf(*scene, config))
             for (int lights : scene->lightCounts)
-                if (auto image = readExactFile(plan.exactDir, exactKeyOf(ExactImage{scene->name, size, lights, {}, 0.0}, config)))
+                if (auto image = readExactFile(
+                        plan.exactDir,
+                        exactKeyOf(ExactImage{scene->name, size, lights, {}, 0.0}, config)))
                     images.emplace(exactImageStem(scene->name, size, lights), std::move(*image));
     return images;
 }
 
-BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const ProgressCallback& progress) {
+BenchResults runBench(const BenchConfig& config, const BenchPlan& plan,
+                      const ProgressCallback& progress) {
     // Mesa's on-disk shader cache would turn a first frame's compilation into a file read on
     // every run after the first; the first-frame time is meant to include compiling.
     ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
@@ -431,7 +465,9 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const Pr
 
     int exactCount = 0, deciding = 0, measuredCells = 0;
     for (const BenchScene& scene : config.scenes)
-        if (needsExact(scene)) exactCount += static_cast<int>(sizesOf(scene, config).size() * scene.lightCounts.size());
+        if (needsExact(scene))
+            exactCount +=
+                static_cast<int>(sizesOf(scene, config).size() * scene.lightCounts.size());
     for (const BenchCell& cell : cells)
         if (measured(groupOf(cell))) {
             ++measuredCells;
@@ -450,26 +486,35 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const Pr
         const Scene framing = framingScene(scene);
         for (const Size& size : sizesOf(scene, config))
             for (int lights : scene.lightCounts) {
-                BenchCell cell{scene, ShadingMode::Phong, 0, render::BackendKind::Exact, Precision::Highp,
-                               Interpolation::Perspective, size, lights};
+                BenchCell cell{scene,
+                               ShadingMode::Phong,
+                               0,
+                               render::BackendKind::Exact,
+                               Precision::Highp,
+                               Interpolation::Perspective,
+                               size,
+                               lights};
                 ExactImage exact{scene.name, size, lights, {}, 0.0};
                 const ExactKey key = exactKeyOf(exact, config);
                 const auto shared = plan.sharedExact.find(exactImageStem(scene.name, size, lights));
                 const bool read = shared != plan.sharedExact.end();
                 step(fmt::format("exact {} {}x{}{}{}", scene.name, size.width, size.height,
-                                 lights != 1 ? fmt::format(" {} lights", lights) : "", read ? " (read)" : ""));
+                                 lights != 1 ? fmt::format(" {} lights", lights) : "",
+                                 read ? " (read)" : ""));
                 if (read) {
                     exact.result = shared->second; // its seconds stay 0: not computed here
                 } else {
                     const auto exactStart = Clock::now();
                     exact::ExactOptions options;
                     options.samplesPerAxis = config.exactSamples;
-                    exact.result = exact::renderExactDetailed(framing, cellFrame(framing, cell, config), options);
+                    exact.result = exact::renderExactDetailed(
+                        framing, cellFrame(framing, cell, config), options);
                     exact.renderSeconds = millisecondsSince(exactStart) * 1e-3;
                     // For the shards still to come (each file lands whole: a shard beside this
                     // one reads the whole image or none).
                     if (!plan.exactDir.empty())
-                        writeFileInside(plan.exactDir, exactFileName(key), encodeExactFile(key, exact.result));
+                        writeFileInside(plan.exactDir, exactFileName(key),
+                                        encodeExactFile(key, exact.result));
                 }
                 results.exactImages.push_back(std::move(exact));
             }
@@ -485,7 +530,8 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan, const Pr
             record.groupSeconds.push_back(millisecondsSince(groupStart) * 1e-3);
         }
     }
-    results.provenance.drivers["cpu"] = "shadelab's reference pipeline (double; mediump: IEEE half emulation)";
+    results.provenance.drivers["cpu"] =
+        "shadelab's reference pipeline (double; mediump: IEEE half emulation)";
     results.totalSeconds = millisecondsSince(start) * 1e-3;
     record.provenance = results.provenance;
     record.totalSeconds = results.totalSeconds;

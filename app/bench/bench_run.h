@@ -18,8 +18,9 @@ namespace shadelab::bench {
 
 // Frame times of one cell, in milliseconds.
 struct Timing {
-    std::vector<double> framesMs;      // every timed frame of every round (none when read back from a file)
-    std::size_t frames = 0;            // how many were timed: framesMs.size() when measured here
+    std::vector<double>
+        framesMs;           // every timed frame of every round (none when read back from a file)
+    std::size_t frames = 0; // how many were timed: framesMs.size() when measured here
     std::vector<double> roundMediansMs; // the median of each round
     double medianMs = 0.0, q1Ms = 0.0, q3Ms = 0.0, minMs = 0.0, maxMs = 0.0;
     double readbackMedianMs = 0.0; // GPU: glReadPixels and the row flip, timed apart; cpu: 0
@@ -31,20 +32,20 @@ struct Timing {
 // cell's timing is its frames), the oracle's choice for the same scene, size and budget (timed
 // beside it), and the predicted image against Phong on the same backend.
 struct AutoFigures {
-    std::string mix;              // "1 gouraud x8"
-    double bound = 0.0;           // the largest predicted bound of the chosen drawings, steps
-    double decideMs = 0.0;        // the prediction's wall time
-    int phongLargest = 0;         // largest step from Phong on the same backend, pixels both cover
+    std::string mix;       // "1 gouraud x8"
+    double bound = 0.0;    // the largest predicted bound of the chosen drawings, steps
+    double decideMs = 0.0; // the prediction's wall time
+    int phongLargest = 0;  // largest step from Phong on the same backend, pixels both cover
     std::size_t phongCoverageMismatch = 0; // pixels covered in only one of the two
     std::string oracleMix;
     std::size_t oracleTriangles = 0;
-    double oracleDecideMs = 0.0;  // the oracle's wall time (its images drawn and measured)
-    Timing oracleTiming;          // the oracle's choice, drawn like the cell
+    double oracleDecideMs = 0.0; // the oracle's wall time (its images drawn and measured)
+    Timing oracleTiming;         // the oracle's choice, drawn like the cell
 };
 
 struct BenchRow {
     BenchCell cell;
-    std::size_t triangles = 0; // drawn (an auto cell: its choice's)
+    std::size_t triangles = 0;     // drawn (an auto cell: its choice's)
     std::size_t coveredPixels = 0; // alpha > 0 in the image: the fragments that land
     Timing timing;
     // The cost model's frame time for what the cell draws (choice/cost_model.h: the model auto
@@ -52,7 +53,7 @@ struct BenchRow {
     double predictedMs = -1.0;
     Accuracy accuracy;
     std::optional<AutoFigures> autoFigures; // auto cells only
-    std::size_t shard = 0; // which of BenchResults::shards measured it
+    std::size_t shard = 0;                  // which of BenchResults::shards measured it
     double trianglesPerSecond() const;
     double fragmentsPerSecond() const;
 };
@@ -68,7 +69,8 @@ struct ExactImage {
 // in --out, STEM.exact in --exact-dir).
 std::string exactImageStem(const std::string& scene, Size size, int lights);
 
-// Who measured which groups (docs/usage.md, "The bench in shards"): a run is one shard (1/1 unless `bench
+// Who measured which groups (docs/usage.md, "The bench in shards"): a run is one shard (1/1 unless
+// `bench
 // --shard`), a merge (`bench --merge`) holds every shard of the matrix, each with the machine
 // and build that measured its groups. Times are compared only within a shard.
 struct ShardRecord {
@@ -89,7 +91,7 @@ struct BenchResults {
     // The readback of the cells the contact sheet shows (see keepsImage()), by row index.
     std::map<std::size_t, Image> images;
     double totalSeconds = 0.0;
-    Provenance provenance; // of the run, or of the merge
+    Provenance provenance;           // of the run, or of the merge
     std::vector<ShardRecord> shards; // none in a bench.json from before shards
 
     const ExactImage* exactFor(const BenchCell& cell) const;
@@ -116,7 +118,8 @@ struct BenchPlan {
 
 // The indices (into `groups`) of the plan's shard, ascending. A group without a time in
 // `plan.groupSeconds` counts as the median of those there.
-std::vector<std::size_t> groupsOfShard(const std::vector<BenchGroup>& groups, const BenchPlan& plan);
+std::vector<std::size_t> groupsOfShard(const std::vector<BenchGroup>& groups,
+                                       const BenchPlan& plan);
 
 // What the charts, the contact sheet and the report's reading look at: the first GPU backend
 // (cpu if none), highp (if measured), the middle size.
@@ -136,12 +139,14 @@ std::string keptImagePath(const BenchCell& cell);
 
 // `progress(done, total, label)` is called before each measuring step.
 using ProgressCallback = std::function<void(int done, int total, const std::string& label)>;
-BenchResults runBench(const BenchConfig& config, const BenchPlan& plan = {}, const ProgressCallback& progress = {});
+BenchResults runBench(const BenchConfig& config, const BenchPlan& plan = {},
+                      const ProgressCallback& progress = {});
 
 // The exact images of the plan's shard that plan.exactDir holds, read and checked before the
 // run says anything, by exactImageStem (for plan.sharedExact). Throws Error for a file that is
 // broken or was computed for another key.
-std::map<std::string, exact::ExactResult> readSharedExactImages(const BenchConfig& config, const BenchPlan& plan);
+std::map<std::string, exact::ExactResult> readSharedExactImages(const BenchConfig& config,
+                                                                const BenchPlan& plan);
 
 // Quantiles of unsorted values by linear interpolation (q in 0..1); 0 for none.
 double quantile(std::vector<double> values, double q);

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <limits>
+#include <map>
 #include <set>
 #include <type_traits>
 
@@ -13,8 +13,8 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/json_read.h"
-#include "core/text.h"
 #include "core/shards.h"
+#include "core/text.h"
 
 namespace shadelab::bench {
 namespace {
@@ -27,10 +27,12 @@ CellValue integer(std::size_t value) { return static_cast<long long>(value); }
 // never from a negative number), a number, or a string, each checked before it is converted.
 template <typename T> T valueAs(const json& value, const std::string& where) {
     if constexpr (std::is_same_v<T, bool>) {
-        if (!value.is_boolean()) throw Error("{} is {}, not true or false", where, excerpt(value.dump()));
+        if (!value.is_boolean())
+            throw Error("{} is {}, not true or false", where, excerpt(value.dump()));
         return value.get<bool>();
     } else if constexpr (std::is_integral_v<T>) {
-        constexpr auto maximum = static_cast<std::int64_t>(std::min<std::uint64_t>(std::numeric_limits<T>::max(), INT64_MAX));
+        constexpr auto maximum = static_cast<std::int64_t>(
+            std::min<std::uint64_t>(std::numeric_limits<T>::max(), INT64_MAX));
         constexpr auto minimum = static_cast<std::int64_t>(std::numeric_limits<T>::min());
         return static_cast<T>(jsonIntegerValue(value, where, minimum, maximum));
     } else if constexpr (std::is_floating_point_v<T>) {
@@ -55,7 +57,8 @@ template <typename T> T as(const json* value, const ColumnReader& reader) {
 }
 
 // Reads a column straight into a member of the row.
-#define SHADELAB_READ(member, type) [](BenchRow& r, const json* v, const ColumnReader& c) { r.member = as<type>(v, c); }
+#define SHADELAB_READ(member, type)                                                                \
+    [](BenchRow& r, const json* v, const ColumnReader& c) { r.member = as<type>(v, c); }
 
 // An auto cell's figure (empty for the other cells), and its reader: a member of AutoFigures,
 // read where the row is an auto cell (its budget is read before).
@@ -63,12 +66,14 @@ template <typename F> CellValue autoValue(const BenchRow& r, F get) {
     if (!r.autoFigures) return std::monostate{};
     return get(*r.autoFigures);
 }
-#define SHADELAB_AUTO(member, cast)                                                                            \
-    [](const BenchRow& r) { return autoValue(r, [](const AutoFigures& a) -> CellValue { return cast(a.member); }); }, \
-        [](BenchRow& r, const json* v, const ColumnReader& c) {                                                \
-            if (!r.cell.isAuto()) return;                                                                     \
-            if (!r.autoFigures) r.autoFigures.emplace();                                                      \
-            r.autoFigures->member = as<decltype(AutoFigures{}.member)>(v, c);                                  \
+#define SHADELAB_AUTO(member, cast)                                                                \
+    [](const BenchRow& r) {                                                                        \
+        return autoValue(r, [](const AutoFigures& a) -> CellValue { return cast(a.member); });     \
+    },                                                                                             \
+        [](BenchRow& r, const json* v, const ColumnReader& c) {                                    \
+            if (!r.cell.isAuto()) return;                                                          \
+            if (!r.autoFigures) r.autoFigures.emplace();                                           \
+            r.autoFigures->member = as<decltype(AutoFigures{}.member)>(v, c);                      \
         }
 std::string asText(const std::string& s) { return s; }
 long long asInteger(std::size_t n) { return static_cast<long long>(n); }
@@ -79,12 +84,14 @@ double asReal(double x) { return x; }
 
 const std::vector<Column>& benchColumns() {
     static const std::vector<Column> columns = {
-        {"scene", "procedural shape", [](const BenchRow& r) -> CellValue { return r.cell.scene.name; },
+        {"scene", "procedural shape",
+         [](const BenchRow& r) -> CellValue { return r.cell.scene.name; },
          [](BenchRow& r, const json* v, const ColumnReader& c) {
              const std::string name = as<std::string>(v, c);
              const auto scene = std::find_if(c.config.scenes.begin(), c.config.scenes.end(),
                                              [&](const BenchScene& s) { return s.name == name; });
-             if (scene == c.config.scenes.end()) throw Error("{}: scene '{}' is not in config.scenes", c.where, name);
+             if (scene == c.config.scenes.end())
+                 throw Error("{}: scene '{}' is not in config.scenes", c.where, name);
              r.cell.scene = *scene;
          }},
         {"mode", "flat, gouraud, phong, or auto (--mode auto's choice, the budget column's E)",
@@ -100,11 +107,18 @@ const std::vector<Column>& benchColumns() {
         {"triangles", "triangles drawn", [](const BenchRow& r) { return integer(r.triangles); },
          SHADELAB_READ(triangles, std::size_t)},
         {"backend", "egl, osmesa (llvmpipe) or cpu (the reference)",
-         [](const BenchRow& r) -> CellValue { return std::string(render::toString(r.cell.backend)); },
-         [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.backend = parseBackend(as<std::string>(v, c), c.where); }},
-        {"precision", "fragment precision: highp, or mediump (llvmpipe: real fp16; cpu: the half emulation)",
+         [](const BenchRow& r) -> CellValue {
+             return std::string(render::toString(r.cell.backend));
+         },
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             r.cell.backend = parseBackend(as<std::string>(v, c), c.where);
+         }},
+        {"precision",
+         "fragment precision: highp, or mediump (llvmpipe: real fp16; cpu: the half emulation)",
          [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.precision)); },
-         [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.precision = parsePrecision(as<std::string>(v, c), c.where); }},
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             r.cell.precision = parsePrecision(as<std::string>(v, c), c.where);
+         }},
         {"interpolation", "perspective (GL's) or screen (the lecture's distortion)",
          [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.interpolation)); },
          [](BenchRow& r, const json* v, const ColumnReader& c) {
@@ -113,42 +127,59 @@ const std::vector<Column>& benchColumns() {
         {"lights", "point lights, each shader variant compiled for exactly that many (NUM_LIGHTS)",
          [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.lights); },
          // Files written before the lights study have no "lights": one light.
-         [](BenchRow& r, const json* v, const ColumnReader& c) { r.cell.lights = v ? as<int>(v, c) : 1; }},
-        {"budget", "auto: the error budget E, 8-bit steps from Phong on the same backend (empty: not auto)",
+         [](BenchRow& r, const json* v, const ColumnReader& c) {
+             r.cell.lights = v ? as<int>(v, c) : 1;
+         }},
+        {"budget",
+         "auto: the error budget E, 8-bit steps from Phong on the same backend (empty: not auto)",
          [](const BenchRow& r) -> CellValue {
-             return r.cell.isAuto() ? CellValue(static_cast<long long>(r.cell.budget)) : CellValue(std::monostate{});
+             return r.cell.isAuto() ? CellValue(static_cast<long long>(r.cell.budget))
+                                    : CellValue(std::monostate{});
          },
          [](BenchRow& r, const json* v, const ColumnReader& c) {
              if (r.cell.budget == 0) return; // not auto
              r.cell.budget = as<int>(v, c);
-             if (r.cell.budget < 1 || r.cell.budget > 255) throw Error("{}: \"budget\" {} is not 1 to 255", c.where, r.cell.budget);
+             if (r.cell.budget < 1 || r.cell.budget > 255)
+                 throw Error("{}: \"budget\" {} is not 1 to 255", c.where, r.cell.budget);
              r.autoFigures.emplace();
          }},
-        {"width", "image width", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.width); },
+        {"width", "image width",
+         [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.width); },
          SHADELAB_READ(cell.size.width, int)},
-        {"height", "image height", [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.height); },
+        {"height", "image height",
+         [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.height); },
          SHADELAB_READ(cell.size.height, int)},
-        {"frames", "timed frames over all rounds", [](const BenchRow& r) { return integer(r.timing.frames); },
+        {"frames", "timed frames over all rounds",
+         [](const BenchRow& r) { return integer(r.timing.frames); },
          // The single frames are not in the file, only how many there were.
          [](BenchRow& r, const json* v, const ColumnReader& c) {
-             const std::size_t most = static_cast<std::size_t>(std::max(c.config.frames, c.config.cpuFrames)) *
-                                      static_cast<std::size_t>(c.config.repeats);
+             const std::size_t most =
+                 static_cast<std::size_t>(std::max(c.config.frames, c.config.cpuFrames)) *
+                 static_cast<std::size_t>(c.config.repeats);
              r.timing.frames = as<std::size_t>(v, c);
              if (r.timing.frames > most)
-                 throw Error("{}: \"frames\" {} is more than the config's frames times its repeats ({})", c.where,
-                             r.timing.frames, most);
+                 throw Error(
+                     "{}: \"frames\" {} is more than the config's frames times its repeats ({})",
+                     c.where, r.timing.frames, most);
          }},
         {"frame_ms_median", "median warm frame time (GPU: draw + glFinish, no readback)",
-         [](const BenchRow& r) -> CellValue { return r.timing.medianMs; }, SHADELAB_READ(timing.medianMs, double)},
-        {"frame_ms_q1", "first quartile of the frame times", [](const BenchRow& r) -> CellValue { return r.timing.q1Ms; },
+         [](const BenchRow& r) -> CellValue { return r.timing.medianMs; },
+         SHADELAB_READ(timing.medianMs, double)},
+        {"frame_ms_q1", "first quartile of the frame times",
+         [](const BenchRow& r) -> CellValue { return r.timing.q1Ms; },
          SHADELAB_READ(timing.q1Ms, double)},
-        {"frame_ms_q3", "third quartile of the frame times", [](const BenchRow& r) -> CellValue { return r.timing.q3Ms; },
+        {"frame_ms_q3", "third quartile of the frame times",
+         [](const BenchRow& r) -> CellValue { return r.timing.q3Ms; },
          SHADELAB_READ(timing.q3Ms, double)},
-        {"frame_ms_min", "fastest frame", [](const BenchRow& r) -> CellValue { return r.timing.minMs; },
+        {"frame_ms_min", "fastest frame",
+         [](const BenchRow& r) -> CellValue { return r.timing.minMs; },
          SHADELAB_READ(timing.minMs, double)},
-        {"frame_ms_max", "slowest frame", [](const BenchRow& r) -> CellValue { return r.timing.maxMs; },
+        {"frame_ms_max", "slowest frame",
+         [](const BenchRow& r) -> CellValue { return r.timing.maxMs; },
          SHADELAB_READ(timing.maxMs, double)},
-        {"predicted_ms", "the cost model's frame time for what the cell draws (docs/auto.md: the model auto decides with)",
+        {"predicted_ms",
+         "the cost model's frame time for what the cell draws (docs/auto.md: the model auto "
+         "decides with)",
          [](const BenchRow& r) -> CellValue {
              return r.predictedMs >= 0.0 ? CellValue(r.predictedMs) : CellValue(std::monostate{});
          },
@@ -175,23 +206,29 @@ const std::vector<Column>& benchColumns() {
          [](const BenchRow& r) -> CellValue { return r.timing.readbackMedianMs; },
          SHADELAB_READ(timing.readbackMedianMs, double)},
         {"first_frame_ms", "a fresh renderer's first image, shader compilation and upload included",
-         [](const BenchRow& r) -> CellValue { return r.timing.firstFrameMs; }, SHADELAB_READ(timing.firstFrameMs, double)},
+         [](const BenchRow& r) -> CellValue { return r.timing.firstFrameMs; },
+         SHADELAB_READ(timing.firstFrameMs, double)},
         {"covered_pixels", "pixels drawn (alpha > 0): the fragments that land",
-         [](const BenchRow& r) { return integer(r.coveredPixels); }, SHADELAB_READ(coveredPixels, std::size_t)},
-        {"triangles_per_s", "triangles / median frame time", [](const BenchRow& r) -> CellValue { return r.trianglesPerSecond(); },
-         nullptr},
-        {"fragments_per_s", "covered pixels / median frame time", [](const BenchRow& r) -> CellValue { return r.fragmentsPerSecond(); },
-         nullptr},
+         [](const BenchRow& r) { return integer(r.coveredPixels); },
+         SHADELAB_READ(coveredPixels, std::size_t)},
+        {"triangles_per_s", "triangles / median frame time",
+         [](const BenchRow& r) -> CellValue { return r.trianglesPerSecond(); }, nullptr},
+        {"fragments_per_s", "covered pixels / median frame time",
+         [](const BenchRow& r) -> CellValue { return r.fragmentsPerSecond(); }, nullptr},
         {"rmse", "RMS error against the exact image over the footprint, 8-bit steps",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.rmse; }, SHADELAB_READ(accuracy.rmse, double)},
-        {"max_error", "largest channel error, 8-bit steps", [](const BenchRow& r) -> CellValue { return r.accuracy.maxError; },
+         [](const BenchRow& r) -> CellValue { return r.accuracy.rmse; },
+         SHADELAB_READ(accuracy.rmse, double)},
+        {"max_error", "largest channel error, 8-bit steps",
+         [](const BenchRow& r) -> CellValue { return r.accuracy.maxError; },
          SHADELAB_READ(accuracy.maxError, double)},
         {"p99_error", "99th percentile of the per-pixel error, 8-bit steps",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.p99Error; }, SHADELAB_READ(accuracy.p99Error, double)},
+         [](const BenchRow& r) -> CellValue { return r.accuracy.p99Error; },
+         SHADELAB_READ(accuracy.p99Error, double)},
         {"highlight_rmse", "RMS error where the exact specular weighting >= 0.1",
          [](const BenchRow& r) -> CellValue { return r.accuracy.highlightRmse; },
          SHADELAB_READ(accuracy.highlightRmse, double)},
-        {"highlight_pixels", "pixels in the highlight region", [](const BenchRow& r) { return integer(r.accuracy.highlightPixels); },
+        {"highlight_pixels", "pixels in the highlight region",
+         [](const BenchRow& r) { return integer(r.accuracy.highlightPixels); },
          SHADELAB_READ(accuracy.highlightPixels, std::size_t)},
         {"interior_rmse", "RMS error on pixels the surface covers fully (no edges)",
          [](const BenchRow& r) -> CellValue { return r.accuracy.interiorRmse; },
@@ -199,31 +236,41 @@ const std::vector<Column>& benchColumns() {
         {"interior_max_error", "largest channel error on those pixels",
          [](const BenchRow& r) -> CellValue { return r.accuracy.interiorMaxError; },
          SHADELAB_READ(accuracy.interiorMaxError, double)},
-        {"silhouette_mismatch_pixels", "pixels drawn but under half covered in the exact image, or the reverse",
+        {"silhouette_mismatch_pixels",
+         "pixels drawn but under half covered in the exact image, or the reverse",
          [](const BenchRow& r) { return integer(r.accuracy.silhouetteMismatchPixels); },
          SHADELAB_READ(accuracy.silhouetteMismatchPixels, std::size_t)},
         {"silhouette_mismatch_percent", "the same, % of the footprint",
-         [](const BenchRow& r) -> CellValue { return r.accuracy.silhouetteMismatchPercent(); }, nullptr},
+         [](const BenchRow& r) -> CellValue { return r.accuracy.silhouetteMismatchPercent(); },
+         nullptr},
         {"footprint_pixels", "pixels the exact image or the render covers",
          [](const BenchRow& r) { return integer(r.accuracy.footprintPixels); },
          SHADELAB_READ(accuracy.footprintPixels, std::size_t)},
         // Auto cells (docs/auto.md): the prediction, and the oracle's choice timed beside it.
-        {"auto_mix", "auto: the predicted choice (\"1 gouraud x8\"), what the cell draws", SHADELAB_AUTO(mix, asText)},
-        {"auto_bound", "auto: the largest a priori bound of the chosen drawings, steps", SHADELAB_AUTO(bound, asReal)},
+        {"auto_mix", "auto: the predicted choice (\"1 gouraud x8\"), what the cell draws",
+         SHADELAB_AUTO(mix, asText)},
+        {"auto_bound", "auto: the largest a priori bound of the chosen drawings, steps",
+         SHADELAB_AUTO(bound, asReal)},
         {"decide_ms", "auto: the prediction's wall time", SHADELAB_AUTO(decideMs, asReal)},
-        {"phong_max_error", "auto: largest step from Phong on the same backend, pixels both cover (<= budget)",
+        {"phong_max_error",
+         "auto: largest step from Phong on the same backend, pixels both cover (<= budget)",
          SHADELAB_AUTO(phongLargest, asInt)},
         {"phong_coverage_mismatch_pixels", "auto: pixels covered in only one of the cell and Phong",
          SHADELAB_AUTO(phongCoverageMismatch, asInteger)},
-        {"oracle_mix", "auto: the oracle's choice (drawn and measured) for the same scene, size and budget",
+        {"oracle_mix",
+         "auto: the oracle's choice (drawn and measured) for the same scene, size and budget",
          SHADELAB_AUTO(oracleMix, asText)},
-        {"oracle_triangles", "auto: triangles the oracle's choice draws", SHADELAB_AUTO(oracleTriangles, asInteger)},
+        {"oracle_triangles", "auto: triangles the oracle's choice draws",
+         SHADELAB_AUTO(oracleTriangles, asInteger)},
         {"oracle_decide_ms", "auto: the oracle's wall time (its images drawn and measured)",
          SHADELAB_AUTO(oracleDecideMs, asReal)},
-        {"oracle_frame_ms_median", "auto: median frame time of the oracle's choice, timed with the cell",
+        {"oracle_frame_ms_median",
+         "auto: median frame time of the oracle's choice, timed with the cell",
          SHADELAB_AUTO(oracleTiming.medianMs, asReal)},
-        {"oracle_frame_ms_q1", "auto: its first quartile", SHADELAB_AUTO(oracleTiming.q1Ms, asReal)},
-        {"oracle_frame_ms_q3", "auto: its third quartile", SHADELAB_AUTO(oracleTiming.q3Ms, asReal)},
+        {"oracle_frame_ms_q1", "auto: its first quartile",
+         SHADELAB_AUTO(oracleTiming.q1Ms, asReal)},
+        {"oracle_frame_ms_q3", "auto: its third quartile",
+         SHADELAB_AUTO(oracleTiming.q3Ms, asReal)},
     };
     return columns;
 }
@@ -232,18 +279,20 @@ const std::vector<Column>& benchColumns() {
 
 namespace {
 
-
 // The provenance columns, last in every row: the same in each row but the driver, so that rows
 // of different runs pasted into one file still say where each came from.
-constexpr const char* kProvenanceColumns[] = {"shadelab_version", "commit", "date", "command_line", "machine", "driver"};
+constexpr const char* kProvenanceColumns[] = {"shadelab_version", "commit",  "date",
+                                              "command_line",     "machine", "driver"};
 
 } // namespace
 
 std::string csvText(const BenchResults& results) {
     std::string text;
     const auto& columns = benchColumns();
-    for (std::size_t c = 0; c < columns.size(); ++c) text += fmt::format("{}{}", c ? "," : "", columns[c].name);
-    for (const char* name : kProvenanceColumns) text += fmt::format(",{}", name);
+    for (std::size_t c = 0; c < columns.size(); ++c)
+        text += fmt::format("{}{}", c ? "," : "", columns[c].name);
+    for (const char* name : kProvenanceColumns)
+        text += fmt::format(",{}", name);
     text += '\n';
     for (const BenchRow& row : results.rows) {
         // Each row names what measured it: in a merge, its shard's machine and build.
@@ -253,13 +302,17 @@ std::string csvText(const BenchResults& results) {
             if (c) text += ',';
             const CellValue value = columns[c].value(row);
             if (std::holds_alternative<std::monostate>(value)) continue; // empty
-            if (const auto* s = std::get_if<std::string>(&value)) text += csvField(*s);
-            else if (const auto* i = std::get_if<long long>(&value)) text += std::to_string(*i);
-            else text += fmt::format("{:.6g}", std::get<double>(value));
+            if (const auto* s = std::get_if<std::string>(&value))
+                text += csvField(*s);
+            else if (const auto* i = std::get_if<long long>(&value))
+                text += std::to_string(*i);
+            else
+                text += fmt::format("{:.6g}", std::get<double>(value));
         }
         const auto driver = p.drivers.find(render::toString(row.cell.backend));
-        for (const std::string& field : {p.version, p.commit, p.date, p.commandLine, p.machine,
-                                         driver == p.drivers.end() ? std::string() : driver->second})
+        for (const std::string& field :
+             {p.version, p.commit, p.date, p.commandLine, p.machine,
+              driver == p.drivers.end() ? std::string() : driver->second})
             text += ',' + csvField(field);
         text += '\n';
     }
@@ -281,28 +334,39 @@ nlohmann::json jsonDocument(const BenchResults& results) {
                           {"light_counts", scene.lightCounts}});
     }
     json sizes = json::array();
-    for (const Size& size : config.sizes) sizes.push_back(fmt::format("{}x{}", size.width, size.height));
+    for (const Size& size : config.sizes)
+        sizes.push_back(fmt::format("{}x{}", size.width, size.height));
     json modes = json::array(), backends = json::array(), precisions = json::array();
-    for (ShadingMode mode : config.modes) modes.push_back(toString(mode));
-    for (render::BackendKind backend : config.backends) backends.push_back(render::toString(backend));
-    for (Precision precision : config.precisions) precisions.push_back(toString(precision));
-    document["config"] = {{"quick", config.quick},        {"scenes", scenes},
+    for (ShadingMode mode : config.modes)
+        modes.push_back(toString(mode));
+    for (render::BackendKind backend : config.backends)
+        backends.push_back(render::toString(backend));
+    for (Precision precision : config.precisions)
+        precisions.push_back(toString(precision));
+    document["config"] = {{"quick", config.quick},
+                          {"scenes", scenes},
                           {"budgets", config.budgets},
-                          {"modes", modes},               {"backends", backends},
-                          {"precisions", precisions},     {"sizes", sizes},
-                          {"shininess", config.shininess}, {"frames", config.frames},
-                          {"cpu_frames", config.cpuFrames}, {"warmup", config.warmup},
-                          {"repeats", config.repeats},    {"exact_samples", config.exactSamples},
+                          {"modes", modes},
+                          {"backends", backends},
+                          {"precisions", precisions},
+                          {"sizes", sizes},
+                          {"shininess", config.shininess},
+                          {"frames", config.frames},
+                          {"cpu_frames", config.cpuFrames},
+                          {"warmup", config.warmup},
+                          {"repeats", config.repeats},
+                          {"exact_samples", config.exactSamples},
                           {"switch_warmup_ms", config.switchWarmupMs}};
     document["provenance"] = provenanceJson(results.provenance);
     json shards = json::array();
     for (const ShardRecord& record : results.shards) {
         json groups = json::array();
         for (std::size_t g = 0; g < record.groups.size(); ++g)
-            groups.push_back({{"group", record.groups[g].text()},
-                              {"seconds", g < record.groupSeconds.size() && std::isfinite(record.groupSeconds[g])
-                                             ? json(record.groupSeconds[g])
-                                             : json(nullptr)}});
+            groups.push_back(
+                {{"group", record.groups[g].text()},
+                 {"seconds", g < record.groupSeconds.size() && std::isfinite(record.groupSeconds[g])
+                                 ? json(record.groupSeconds[g])
+                                 : json(nullptr)}});
         shards.push_back({{"shard", record.shard.text()},
                           {"split", record.split},
                           {"groups", groups},
@@ -320,7 +384,8 @@ nlohmann::json jsonDocument(const BenchResults& results) {
     document["exact_images"] = exact;
     document["total_seconds"] = results.totalSeconds;
     json columns = json::array();
-    for (const Column& column : benchColumns()) columns.push_back({{"name", column.name}, {"meaning", column.meaning}});
+    for (const Column& column : benchColumns())
+        columns.push_back({{"name", column.name}, {"meaning", column.meaning}});
     document["columns"] = columns;
     json rows = json::array();
     for (const BenchRow& row : results.rows) {
@@ -328,8 +393,10 @@ nlohmann::json jsonDocument(const BenchResults& results) {
         for (const Column& column : benchColumns())
             std::visit(
                 [&](const auto& v) {
-                    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::monostate>) object[column.name] = nullptr;
-                    else object[column.name] = v;
+                    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::monostate>)
+                        object[column.name] = nullptr;
+                    else
+                        object[column.name] = v;
                 },
                 column.value(row));
         rows.push_back(std::move(object));
@@ -346,8 +413,7 @@ namespace {
 using nlohmann::json;
 
 // `object[key]` with the path in the message when it is missing or of the wrong type.
-template <typename T>
-T field(const json& object, const char* key, const std::string& where) {
+template <typename T> T field(const json& object, const char* key, const std::string& where) {
     if (!object.is_object()) throw Error("{}: is {}, not an object", where, excerpt(object.dump()));
     const auto it = object.find(key);
     if (it == object.end()) throw Error("{}: no \"{}\"", where, key);
@@ -362,7 +428,8 @@ int configInteger(const json& config, const char* key, int minimum, int maximum)
 // A list of the config, each element read by `read` and none twice (a file is a stranger's:
 // a list that names a value twice would measure it twice, and the report reads it once).
 template <typename T, typename Read>
-std::vector<T> uniqueList(const json& object, const char* key, const std::string& where, std::size_t maxElements, Read read) {
+std::vector<T> uniqueList(const json& object, const char* key, const std::string& where,
+                          std::size_t maxElements, Read read) {
     const json& list = jsonArray(object, key, where, maxElements);
     std::vector<T> values;
     for (std::size_t i = 0; i < list.size(); ++i) {
@@ -374,22 +441,25 @@ std::vector<T> uniqueList(const json& object, const char* key, const std::string
     return values;
 }
 
-template <typename T>
-void appendOnce(std::vector<T>& values, T value) {
+template <typename T> void appendOnce(std::vector<T>& values, T value) {
     if (std::find(values.begin(), values.end(), value) == values.end()) values.push_back(value);
 }
 
-// "sphere:64" of a matrix's groups (by name: a file's list may be long); throws naming `where` otherwise.
-BenchGroup groupNamed(const std::map<std::string, BenchGroup>& groups, const std::string& text, const std::string& where) {
+// "sphere:64" of a matrix's groups (by name: a file's list may be long); throws naming `where`
+// otherwise.
+BenchGroup groupNamed(const std::map<std::string, BenchGroup>& groups, const std::string& text,
+                      const std::string& where) {
     const auto it = groups.find(text);
-    if (it == groups.end()) throw Error("{}: \"{}\" is not a group of the file's matrix", where, text);
+    if (it == groups.end())
+        throw Error("{}: \"{}\" is not a group of the file's matrix", where, text);
     return it->second;
 }
 
 // The shard records, and which of them measured each row: the one whose groups hold the row's.
 void readShards(const json& list, BenchResults& results) {
     std::map<std::string, BenchGroup> groups;
-    for (const BenchGroup& group : benchGroups(results.config)) groups.emplace(group.text(), group);
+    for (const BenchGroup& group : benchGroups(results.config))
+        groups.emplace(group.text(), group);
     std::map<std::string, std::size_t> owner; // group -> record
     for (const json& entry : list) {
         const std::string where = fmt::format("shards[{}]", results.shards.size());
@@ -397,17 +467,20 @@ void readShards(const json& list, BenchResults& results) {
         record.shard = parseShard(field<std::string>(entry, "shard", where), where + ".shard");
         record.split = jsonString(entry, "split", where, 64);
         if (record.split != "hash" && record.split != "durations")
-            throw Error("{}: \"split\" '{}' is not hash or durations", where, excerpt(record.split));
+            throw Error("{}: \"split\" '{}' is not hash or durations", where,
+                        excerpt(record.split));
         for (const json& g : jsonArray(entry, "groups", where, groups.size())) {
             const std::string at = fmt::format("{}.groups[{}]", where, record.groups.size());
             record.groups.push_back(groupNamed(groups, field<std::string>(g, "group", at), at));
             const auto seconds = g.find("seconds");
-            record.groupSeconds.push_back(seconds == g.end() || seconds->is_null() ? std::nan("")
-                                                                                    : jsonNumber(g, "seconds", at, 0.0, 1e12));
+            record.groupSeconds.push_back(seconds == g.end() || seconds->is_null()
+                                              ? std::nan("")
+                                              : jsonNumber(g, "seconds", at, 0.0, 1e12));
             if (!owner.emplace(record.groups.back().text(), results.shards.size()).second)
                 throw Error("{}: group {} is in two shards", at, record.groups.back().text());
         }
-        record.provenance = provenanceFromJson(jsonObject(entry, "provenance", where), where + ".provenance");
+        record.provenance =
+            provenanceFromJson(jsonObject(entry, "provenance", where), where + ".provenance");
         record.totalSeconds = jsonNumber(entry, "total_seconds", where, 0.0, 1e12);
         results.shards.push_back(std::move(record));
     }
@@ -415,7 +488,8 @@ void readShards(const json& list, BenchResults& results) {
         BenchRow& row = results.rows[i];
         const auto it = owner.find(groupOf(row.cell).text());
         if (it == owner.end())
-            throw Error("rows[{}]: {} is of group {}, which no shard measured", i, row.cell.label(), groupOf(row.cell).text());
+            throw Error("rows[{}]: {} is of group {}, which no shard measured", i, row.cell.label(),
+                        groupOf(row.cell).text());
         row.shard = it->second;
     }
 }
@@ -436,17 +510,22 @@ BenchResults resultsFromJson(const json& document) {
     config.repeats = configInteger(config_, "repeats", 1, 1000);
     config.exactSamples = configInteger(config_, "exact_samples", 1, 64);
     // Files written before the switch warm-up existed had none.
-    config.switchWarmupMs =
-        config_.contains("switch_warmup_ms") ? jsonNumber(config_, "switch_warmup_ms", "config", 0.0, 1e6) : 0.0;
-    const auto sizeAt = [](const json& value, const std::string& where) { return parseSize(jsonStringValue(value, where, 64), where); };
+    config.switchWarmupMs = config_.contains("switch_warmup_ms")
+                                ? jsonNumber(config_, "switch_warmup_ms", "config", 0.0, 1e6)
+                                : 0.0;
+    const auto sizeAt = [](const json& value, const std::string& where) {
+        return parseSize(jsonStringValue(value, where, 64), where);
+    };
     const auto sameSize = [](Size a, Size b) { return a.width == b.width && a.height == b.height; };
     const auto uniqueSizes = [&](const json& object, const std::string& where) {
         const json& list = jsonArray(object, "sizes", where, 64);
         std::vector<Size> sizes;
         for (std::size_t i = 0; i < list.size(); ++i) {
             const Size size = sizeAt(list[i], fmt::format("{}.sizes[{}]", where, i));
-            if (std::any_of(sizes.begin(), sizes.end(), [&](Size other) { return sameSize(size, other); }))
-                throw Error("{}.sizes[{}]: {}x{} is there twice", where, i, size.width, size.height);
+            if (std::any_of(sizes.begin(), sizes.end(),
+                            [&](Size other) { return sameSize(size, other); }))
+                throw Error("{}.sizes[{}]: {}x{} is there twice", where, i, size.width,
+                            size.height);
             sizes.push_back(size);
         }
         return sizes;
@@ -456,46 +535,57 @@ BenchResults resultsFromJson(const json& document) {
     for (const json& entry : scenes) {
         const std::string where = fmt::format("config.scenes[{}]", config.scenes.size());
         BenchScene scene = benchScene(jsonString(entry, "name", where, 64));
-        if (std::any_of(config.scenes.begin(), config.scenes.end(), [&](const BenchScene& s) { return s.name == scene.name; }))
+        if (std::any_of(config.scenes.begin(), config.scenes.end(),
+                        [&](const BenchScene& s) { return s.name == scene.name; }))
             throw Error("{}: the {} is there twice", where, scene.name);
         // checkMatrixSize's limits, said before anything is read of the lists.
-        if (const json& ladder = jsonArray(entry, "tessellations", where, 1u << 20); ladder.size() > 256)
-            throw Error("{}: the {} has {} tessellations, more than the 256 a matrix may have", where, scene.name, ladder.size());
+        if (const json& ladder = jsonArray(entry, "tessellations", where, 1u << 20);
+            ladder.size() > 256)
+            throw Error("{}: the {} has {} tessellations, more than the 256 a matrix may have",
+                        where, scene.name, ladder.size());
         if (const json& sizes = jsonArray(entry, "sizes", where, 1u << 20); sizes.size() > 64)
-            throw Error("{}: the {} has {} sizes, more than the 64 a matrix may have", where, scene.name, sizes.size());
-        scene.tessellations = uniqueList<int>(entry, "tessellations", where, 256, [](const json& v, const std::string& at) {
-            return static_cast<int>(jsonIntegerValue(v, at, 1, 4096));
-        });
+            throw Error("{}: the {} has {} sizes, more than the 64 a matrix may have", where,
+                        scene.name, sizes.size());
+        scene.tessellations = uniqueList<int>(
+            entry, "tessellations", where, 256, [](const json& v, const std::string& at) {
+                return static_cast<int>(jsonIntegerValue(v, at, 1, 4096));
+            });
         scene.sizes = uniqueSizes(entry, where);
         if (scene.sizes.size() == config.sizes.size() &&
             std::equal(scene.sizes.begin(), scene.sizes.end(), config.sizes.begin(), sameSize))
             scene.sizes.clear(); // the config's: as fullConfig() and quickConfig() leave them
         // Files written before the lights study have no "light_counts": one light.
-        scene.lightCounts = entry.contains("light_counts")
-                                ? uniqueList<int>(entry, "light_counts", where, 16,
-                                                  [](const json& v, const std::string& at) {
-                                                      return static_cast<int>(jsonIntegerValue(v, at, 1, 16));
-                                                  })
-                                : std::vector<int>{1};
-        std::sort(scene.lightCounts.begin(), scene.lightCounts.end()); // BenchScene keeps them ascending
+        scene.lightCounts =
+            entry.contains("light_counts")
+                ? uniqueList<int>(entry, "light_counts", where, 16,
+                                  [](const json& v, const std::string& at) {
+                                      return static_cast<int>(jsonIntegerValue(v, at, 1, 16));
+                                  })
+                : std::vector<int>{1};
+        std::sort(scene.lightCounts.begin(),
+                  scene.lightCounts.end()); // BenchScene keeps them ascending
         config.scenes.push_back(std::move(scene));
     }
     // Files written before auto cells have no "budgets".
     if (config_.contains("budgets"))
-        config.budgets = uniqueList<int>(config_, "budgets", "config", 255, [](const json& v, const std::string& at) {
-            return static_cast<int>(jsonIntegerValue(v, at, 1, 255));
-        });
+        config.budgets = uniqueList<int>(
+            config_, "budgets", "config", 255, [](const json& v, const std::string& at) {
+                return static_cast<int>(jsonIntegerValue(v, at, 1, 255));
+            });
     const bool listed = config_.contains("modes");
     if (listed) {
-        config.modes = uniqueList<ShadingMode>(config_, "modes", "config", 8, [](const json& v, const std::string& at) {
-            return parseMode(jsonStringValue(v, at, 64), at);
-        });
-        config.backends = uniqueList<render::BackendKind>(config_, "backends", "config", 8, [](const json& v, const std::string& at) {
-            return parseBackend(jsonStringValue(v, at, 64), at);
-        });
-        config.precisions = uniqueList<Precision>(config_, "precisions", "config", 8, [](const json& v, const std::string& at) {
-            return parsePrecision(jsonStringValue(v, at, 64), at);
-        });
+        config.modes = uniqueList<ShadingMode>(config_, "modes", "config", 8,
+                                               [](const json& v, const std::string& at) {
+                                                   return parseMode(jsonStringValue(v, at, 64), at);
+                                               });
+        config.backends = uniqueList<render::BackendKind>(
+            config_, "backends", "config", 8, [](const json& v, const std::string& at) {
+                return parseBackend(jsonStringValue(v, at, 64), at);
+            });
+        config.precisions = uniqueList<Precision>(
+            config_, "precisions", "config", 8, [](const json& v, const std::string& at) {
+                return parsePrecision(jsonStringValue(v, at, 64), at);
+            });
     }
     // What is expanded from the file's matrix (its groups, the merge's cells) stays within what a
     // bench measures; checked before the rows, which are held to its cells.
@@ -503,7 +593,8 @@ BenchResults resultsFromJson(const json& document) {
 
     std::set<std::string> cells; // the matrix's, when the file lists its dimensions
     if (listed)
-        for (const BenchCell& cell : expandMatrix(config)) cells.insert(cell.label());
+        for (const BenchCell& cell : expandMatrix(config))
+            cells.insert(cell.label());
     std::set<std::string> seen;
     for (const json& row : jsonArray(document, "rows", "top level", 100'000)) {
         const std::string where = fmt::format("rows[{}]", results.rows.size());
@@ -513,10 +604,12 @@ BenchResults resultsFromJson(const json& document) {
         for (const Column& column : benchColumns()) {
             if (!column.read) continue;
             const auto it = row.find(column.name);
-            column.read(r, it == row.end() ? nullptr : &*it, ColumnReader{where, column.name, config});
+            column.read(r, it == row.end() ? nullptr : &*it,
+                        ColumnReader{where, column.name, config});
         }
         const std::string label = r.cell.label();
-        if (listed && !cells.contains(label)) throw Error("{}: {} is not a cell of the file's matrix", where, label);
+        if (listed && !cells.contains(label))
+            throw Error("{}: {} is not a cell of the file's matrix", where, label);
         if (!seen.insert(label).second) throw Error("{}: {} is there twice", where, label);
         if (!listed) { // older files: the lists in the order the rows first use them
             appendOnce(config.modes, r.cell.mode);
@@ -538,25 +631,36 @@ BenchResults resultsFromJson(const json& document) {
         image.size = {static_cast<int>(jsonInteger(entry, "width", where, 1, 8192)),
                       static_cast<int>(jsonInteger(entry, "height", where, 1, 8192))};
         const std::vector<Size>& sizes = sizesOf(*scene, config);
-        if (std::none_of(sizes.begin(), sizes.end(), [&](Size s) { return sameSize(s, image.size); }))
-            throw Error("{}: {}x{} is not a size of the {}", where, image.size.width, image.size.height, image.scene);
-        image.lights = entry.contains("lights") ? static_cast<int>(jsonInteger(entry, "lights", where, 1, 16)) : 1;
-        if (std::find(scene->lightCounts.begin(), scene->lightCounts.end(), image.lights) == scene->lightCounts.end())
-            throw Error("{}: {} lights is not a light count of the {}", where, image.lights, image.scene);
+        if (std::none_of(sizes.begin(), sizes.end(),
+                         [&](Size s) { return sameSize(s, image.size); }))
+            throw Error("{}: {}x{} is not a size of the {}", where, image.size.width,
+                        image.size.height, image.scene);
+        image.lights = entry.contains("lights")
+                           ? static_cast<int>(jsonInteger(entry, "lights", where, 1, 16))
+                           : 1;
+        if (std::find(scene->lightCounts.begin(), scene->lightCounts.end(), image.lights) ==
+            scene->lightCounts.end())
+            throw Error("{}: {} lights is not a light count of the {}", where, image.lights,
+                        image.scene);
         if (!exactStems.insert(exactImageStem(image.scene, image.size, image.lights)).second)
-            throw Error("{}: the {} at {}x{} is there twice", where, image.scene, image.size.width, image.size.height);
+            throw Error("{}: the {} at {}x{} is there twice", where, image.scene, image.size.width,
+                        image.size.height);
         image.renderSeconds = jsonNumber(entry, "seconds", where, 0.0, 1e9);
         results.exactImages.push_back(std::move(image));
     }
     results.totalSeconds = jsonNumber(document, "total_seconds", "top level", 0.0, 1e12);
     if (document.contains("provenance")) {
-        results.provenance = provenanceFromJson(jsonObject(document, "provenance", "top level"), "provenance");
+        results.provenance =
+            provenanceFromJson(jsonObject(document, "provenance", "top level"), "provenance");
     } else { // a bench.json from before provenance: the drivers and the machine only
-        results.provenance.drivers = field<std::map<std::string, std::string>>(document, "backends", "top level");
-        if (document.contains("machine")) results.provenance.machine = field<std::string>(document, "machine", "top level");
+        results.provenance.drivers =
+            field<std::map<std::string, std::string>>(document, "backends", "top level");
+        if (document.contains("machine"))
+            results.provenance.machine = field<std::string>(document, "machine", "top level");
     }
     // Files written before shards have none: their rows are one run's.
-    if (document.contains("shards")) readShards(jsonArray(document, "shards", "top level", 100'000), results);
+    if (document.contains("shards"))
+        readShards(jsonArray(document, "shards", "top level", 100'000), results);
     return results;
 }
 
@@ -566,7 +670,8 @@ namespace shadelab::bench {
 
 BenchResults readBenchJson(const std::filesystem::path& path, const std::string& what) {
     const std::vector<std::uint8_t> text = readRegularFile(path, std::uintmax_t{1} << 30, what);
-    return resultsFromText(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), what);
+    return resultsFromText(
+        std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), what);
 }
 
 BenchResults resultsFromText(std::string_view text, const std::string& what) {

@@ -12,7 +12,8 @@
 
 namespace shadelab::bench {
 
-// std::monostate: no value in this row (an auto column of a flat cell): empty in the CSV, null in the JSON.
+// std::monostate: no value in this row (an auto column of a flat cell): empty in the CSV, null in
+// the JSON.
 using CellValue = std::variant<std::monostate, std::string, long long, double>;
 
 // What reading a row back needs besides its value: where it is (for messages), and the file's

@@ -35,7 +35,8 @@ Scene sphereScene(int segments, int rings) {
 // One warm GPU frame: draw + glReadPixels + row flip (what `render` pays per image once the
 // context exists and the shaders are compiled).
 void GpuFrame(benchmark::State& state, gpu::Backend backend, ShadingMode mode) {
-    const Scene scene = sphereScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2);
+    const Scene scene =
+        sphereScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2);
     RenderSettings settings;
     settings.mode = mode;
     const Frame frame = resolveFrame(scene, settings);
@@ -43,33 +44,55 @@ void GpuFrame(benchmark::State& state, gpu::Backend backend, ShadingMode mode) {
     gpu::Renderer renderer(*context);
     renderer.setScene(scene);
     renderer.render(frame); // warm-up: compile, upload
-    for (auto _ : state) benchmark::DoNotOptimize(renderer.render(frame));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(renderer.render(frame));
     state.counters["triangles"] = static_cast<double>(scene.triangleCount());
 }
-BENCHMARK_CAPTURE(GpuFrame, egl_flat, gpu::Backend::Egl, ShadingMode::Flat)->Arg(64)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(GpuFrame, egl_gouraud, gpu::Backend::Egl, ShadingMode::Gouraud)->Arg(64)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(GpuFrame, egl_phong, gpu::Backend::Egl, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(GpuFrame, egl_flat, gpu::Backend::Egl, ShadingMode::Flat)
+    ->Arg(64)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(GpuFrame, egl_gouraud, gpu::Backend::Egl, ShadingMode::Gouraud)
+    ->Arg(64)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(GpuFrame, egl_phong, gpu::Backend::Egl, ShadingMode::Phong)
+    ->Arg(64)
+    ->Arg(512)
+    ->Unit(benchmark::kMillisecond);
 #ifdef SHADELAB_HAVE_OSMESA
-BENCHMARK_CAPTURE(GpuFrame, osmesa_phong, gpu::Backend::Osmesa, ShadingMode::Phong)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(GpuFrame, osmesa_phong, gpu::Backend::Osmesa, ShadingMode::Phong)
+    ->Arg(64)
+    ->Unit(benchmark::kMillisecond);
 #endif
 
 // The CPU reference on the same scenes as GpuFrame (issue 3's aim: double within 2x of
 // llvmpipe). Arg: segments around the sphere.
 void ReferenceFrame(benchmark::State& state, ref::RefPrecision precision, ShadingMode mode) {
-    const Scene scene = sphereScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2);
+    const Scene scene =
+        sphereScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2);
     RenderSettings settings;
     settings.mode = mode;
     const Frame frame = resolveFrame(scene, settings);
     ref::RefOptions options;
     options.precision = precision;
     ref::renderReference(scene, frame, options); // warm-up
-    for (auto _ : state) benchmark::DoNotOptimize(ref::renderReference(scene, frame, options));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(ref::renderReference(scene, frame, options));
     state.counters["triangles"] = static_cast<double>(scene.triangleCount());
 }
-BENCHMARK_CAPTURE(ReferenceFrame, double_flat, ref::RefPrecision::Double, ShadingMode::Flat)->Arg(64)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ReferenceFrame, double_gouraud, ref::RefPrecision::Double, ShadingMode::Gouraud)->Arg(64)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ReferenceFrame, double_phong, ref::RefPrecision::Double, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ReferenceFrame, float_phong, ref::RefPrecision::Float, ShadingMode::Phong)->Arg(64)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReferenceFrame, double_flat, ref::RefPrecision::Double, ShadingMode::Flat)
+    ->Arg(64)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReferenceFrame, double_gouraud, ref::RefPrecision::Double, ShadingMode::Gouraud)
+    ->Arg(64)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReferenceFrame, double_phong, ref::RefPrecision::Double, ShadingMode::Phong)
+    ->Arg(64)
+    ->Arg(512)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReferenceFrame, float_phong, ref::RefPrecision::Float, ShadingMode::Phong)
+    ->Arg(64)
+    ->Arg(512)
+    ->Unit(benchmark::kMillisecond);
 
 // --mode auto's prediction (choice::predictDrawings, nothing drawn) at E = 2, against the
 // warm Phong frame of the same scene and size (issue 20's goal: under 10% of it for the bench's
@@ -82,12 +105,20 @@ void Predict(benchmark::State& state, const char* shape) {
     const Frame frame = resolveFrame(scene, settings);
     const choice::CostModel& cost = choice::costModelShipped("egl");
     choice::AutoDecision decision;
-    for (auto _ : state) benchmark::DoNotOptimize(decision = choice::predictDrawings(scene, frame, 2, cost));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(decision = choice::predictDrawings(scene, frame, 2, cost));
     state.counters["triangles"] = static_cast<double>(scene.triangleCount());
     state.SetLabel(decision.mix());
 }
-BENCHMARK_CAPTURE(Predict, sphere, "sphere")->Args({16, 800})->Args({16, 1920})->Args({1024, 800})->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Predict, torus, "torus")->Args({64, 1920})->Args({1024, 800})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Predict, sphere, "sphere")
+    ->Args({16, 800})
+    ->Args({16, 1920})
+    ->Args({1024, 800})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Predict, torus, "torus")
+    ->Args({64, 1920})
+    ->Args({1024, 800})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Predict, teapot, "teapot")->Args({8, 1920})->Unit(benchmark::kMillisecond);
 
 void PhongFrameOf(benchmark::State& state, const char* shape) {
@@ -101,7 +132,8 @@ void PhongFrameOf(benchmark::State& state, const char* shape) {
     gpu::Renderer renderer(*context);
     renderer.setScene(scene);
     renderer.render(frame);
-    for (auto _ : state) renderer.drawOffscreen(frame, true);
+    for (auto _ : state)
+        renderer.drawOffscreen(frame, true);
     state.counters["triangles"] = static_cast<double>(scene.triangleCount());
 }
 BENCHMARK_CAPTURE(PhongFrameOf, sphere, "sphere")->Args({1024, 800})->Unit(benchmark::kMillisecond);

@@ -16,7 +16,9 @@
 namespace shadelab::bench {
 namespace {
 
-void setColor(cairo_t* cr, Rgba8 c) { cairo_set_source_rgba(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, c.a / 255.0); }
+void setColor(cairo_t* cr, Rgba8 c) {
+    cairo_set_source_rgba(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, c.a / 255.0);
+}
 
 // One FreeType face per font file for the process (cairo keeps a reference for every font
 // face it makes from it).
@@ -43,6 +45,7 @@ public:
         }
         return faces_[path] = face;
     }
+
 private:
     std::mutex mutex_;
     FT_Library library_ = nullptr;
@@ -81,10 +84,13 @@ public:
         cairo_surface_destroy(surface_);
     }
     bool ok(std::string& error) const {
-        if (cairo_surface_status(surface_) == CAIRO_STATUS_SUCCESS && cairo_status(cr_) == CAIRO_STATUS_SUCCESS) return true;
+        if (cairo_surface_status(surface_) == CAIRO_STATUS_SUCCESS &&
+            cairo_status(cr_) == CAIRO_STATUS_SUCCESS)
+            return true;
         error = std::string("cairo: ") +
-                cairo_status_to_string(cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS ? cairo_surface_status(surface_)
-                                                                                              : cairo_status(cr_));
+                cairo_status_to_string(cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS
+                                           ? cairo_surface_status(surface_)
+                                           : cairo_status(cr_));
         return false;
     }
 
@@ -104,14 +110,17 @@ public:
         setColor(cr_, color);
         cairo_fill(cr_);
     }
-    void polygon(const std::vector<double>& xy, Rgba8 fill, Rgba8 outline, double outlineWidth) override {
+    void polygon(const std::vector<double>& xy, Rgba8 fill, Rgba8 outline,
+                 double outlineWidth) override {
         if (xy.size() < 6) return;
         cairo_move_to(cr_, xy[0], xy[1]);
-        for (std::size_t i = 2; i + 1 < xy.size(); i += 2) cairo_line_to(cr_, xy[i], xy[i + 1]);
+        for (std::size_t i = 2; i + 1 < xy.size(); i += 2)
+            cairo_line_to(cr_, xy[i], xy[i + 1]);
         cairo_close_path(cr_);
         fillAndOutline(fill, outline, outlineWidth);
     }
-    void circle(double x, double y, double radius, Rgba8 fill, Rgba8 outline, double outlineWidth) override {
+    void circle(double x, double y, double radius, Rgba8 fill, Rgba8 outline,
+                double outlineWidth) override {
         cairo_new_sub_path(cr_);
         cairo_arc(cr_, x, y, radius, 0.0, 2.0 * M_PI);
         fillAndOutline(fill, outline, outlineWidth);
@@ -135,20 +144,22 @@ public:
         cairo_show_text(cr_, text.c_str());
         cairo_restore(cr_);
     }
-    void image(const std::uint8_t* rgba, int width, int height, double x, double y, double drawWidth,
-               double drawHeight) override {
+    void image(const std::uint8_t* rgba, int width, int height, double x, double y,
+               double drawWidth, double drawHeight) override {
         if (width <= 0 || height <= 0 || drawWidth <= 0 || drawHeight <= 0) return;
         cairo_surface_t* source = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
         cairo_surface_flush(source);
         unsigned char* data = cairo_image_surface_get_data(source);
         const int stride = cairo_image_surface_get_stride(source);
         for (int row = 0; row < height; ++row) { // RGBA8 -> premultiplied native-endian ARGB32
-            auto* out = reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(row) * stride);
+            auto* out =
+                reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(row) * stride);
             const std::uint8_t* in = rgba + static_cast<std::size_t>(row) * width * 4;
             for (int column = 0; column < width; ++column, in += 4) {
                 const std::uint32_t a = in[3];
                 const auto premultiplied = [a](std::uint32_t c) { return (c * a + 127) / 255; };
-                out[column] = a << 24 | premultiplied(in[0]) << 16 | premultiplied(in[1]) << 8 | premultiplied(in[2]);
+                out[column] = a << 24 | premultiplied(in[0]) << 16 | premultiplied(in[1]) << 8 |
+                              premultiplied(in[2]);
             }
         }
         cairo_surface_mark_dirty(source);
@@ -159,7 +170,8 @@ public:
         cairo_scale(cr_, drawWidth / width, drawHeight / height);
         cairo_set_source_surface(cr_, source, 0, 0);
         const bool enlarging = drawWidth >= width && drawHeight >= height;
-        cairo_pattern_set_filter(cairo_get_source(cr_), enlarging ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_GOOD);
+        cairo_pattern_set_filter(cairo_get_source(cr_),
+                                 enlarging ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_GOOD);
         cairo_paint(cr_);
         cairo_restore(cr_);
         cairo_surface_destroy(source);
@@ -188,14 +200,17 @@ public:
         const unsigned char* data = cairo_image_surface_get_data(surface_);
         const int stride = cairo_image_surface_get_stride(surface_);
         for (int row = 0; row < height_; ++row) { // premultiplied ARGB32 -> RGBA8
-            const auto* in = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::size_t>(row) * stride);
+            const auto* in = reinterpret_cast<const std::uint32_t*>(
+                data + static_cast<std::size_t>(row) * stride);
             std::uint8_t* out = pixels.data() + static_cast<std::size_t>(row) * width_ * 4;
             for (int column = 0; column < width_; ++column, out += 4) {
                 const std::uint32_t p = in[column], a = p >> 24;
                 const auto straight = [a](std::uint32_t c) {
-                    return static_cast<std::uint8_t>(a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));
+                    return static_cast<std::uint8_t>(
+                        a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));
                 };
-                out[0] = straight(p >> 16 & 0xff), out[1] = straight(p >> 8 & 0xff), out[2] = straight(p & 0xff);
+                out[0] = straight(p >> 16 & 0xff), out[1] = straight(p >> 8 & 0xff),
+                out[2] = straight(p & 0xff);
                 out[3] = static_cast<std::uint8_t>(a);
             }
         }
@@ -230,7 +245,8 @@ public:
     std::unique_ptr<Canvas> create(int width, int height, CanvasKind kind, const char* fontFile,
                                    std::string& error) override {
         if (width <= 0 || height <= 0 || width > 32767 || height > 32767) {
-            error = "cairo: a page of " + std::to_string(width) + "x" + std::to_string(height) + " pixels";
+            error = "cairo: a page of " + std::to_string(width) + "x" + std::to_string(height) +
+                    " pixels";
             return nullptr;
         }
         cairo_font_face_t* face = fonts().face(fontFile, error);
@@ -240,8 +256,8 @@ public:
         return canvas;
     }
 
-    bool textExtents(const std::string& text, double size, const char* fontFile, CanvasTextExtents& out,
-                     std::string& error) override {
+    bool textExtents(const std::string& text, double size, const char* fontFile,
+                     CanvasTextExtents& out, std::string& error) override {
         cairo_font_face_t* face = fonts().face(fontFile, error);
         if (!face) return false;
         cairo_matrix_t fontMatrix, identity;
@@ -258,7 +274,8 @@ public:
             error = std::string("cairo: ") + cairo_status_to_string(status);
             return false;
         }
-        out = {extents.x_bearing, extents.x_bearing + extents.width, extents.y_bearing, extents.y_bearing + extents.height};
+        out = {extents.x_bearing, extents.x_bearing + extents.width, extents.y_bearing,
+               extents.y_bearing + extents.height};
         return true;
     }
 };

@@ -39,8 +39,9 @@ Setup benchSetup(const std::string& name, int tessellation, Size size, int light
     cell.size = size;
     cell.lights = lights;
     Setup s;
-    s.label = fmt::format("{}:{}{} {}x{}", name, tessellation, lights > 1 ? fmt::format(" {} lights", lights) : "",
-                          size.width, size.height);
+    s.label =
+        fmt::format("{}:{}{} {}x{}", name, tessellation,
+                    lights > 1 ? fmt::format(" {} lights", lights) : "", size.width, size.height);
     s.study = "bench";
     s.scene = benchSceneAt(cell.scene, tessellation);
     s.frame = cellFrame(framingScene(cell.scene), cell, config);
@@ -58,8 +59,9 @@ Setup gridSetup(int nx, int ny, Size size) {
     mesh.name = "grid";
     for (int i = 0; i <= ny; ++i)
         for (int j = 0; j <= nx; ++j) {
-            mesh.positions.emplace_back(2.0f * static_cast<float>(j) / static_cast<float>(nx) - 1.0f, 0.0f,
-                                        2.0f * static_cast<float>(i) / static_cast<float>(ny) - 1.0f);
+            mesh.positions.emplace_back(
+                2.0f * static_cast<float>(j) / static_cast<float>(nx) - 1.0f, 0.0f,
+                2.0f * static_cast<float>(i) / static_cast<float>(ny) - 1.0f);
             mesh.normals.emplace_back(0.0f, 1.0f, 0.0f);
         }
     const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(i * (nx + 1) + j); };
@@ -93,8 +95,8 @@ Setup drawsSetup(int count, Size size) {
     s.scene.instances.clear();
     for (int i = 0; i < count; ++i) {
         Instance instance;
-        instance.worldFromModel =
-            glm::translate(dmat4(1.0), dvec3(2.2 * (i % 16) - 16.5, 2.2 * (i / 16) - 2.2 * (count / 32), 0.0));
+        instance.worldFromModel = glm::translate(
+            dmat4(1.0), dvec3(2.2 * (i % 16) - 16.5, 2.2 * (i / 16) - 2.2 * (count / 32), 0.0));
         s.scene.instances.push_back(instance);
     }
     RenderSettings settings;
@@ -111,9 +113,10 @@ Setup drawsSetup(int count, Size size) {
 // are drawn; the cell's mode stands for the frame's mode, which the choice overrides.
 Setup autoSetup(const std::string& name, int tessellation, Size size) {
     Setup s = benchSetup(name, tessellation, size, 1);
-    const choice::AutoDecision decision =
-        choice::predictDrawings(s.scene, s.frame, 2, choice::costModelShipped(render::toString(render::BackendKind::Egl)));
-    s.label = fmt::format("auto {}:{} {}x{} ({})", name, tessellation, size.width, size.height, decision.mix());
+    const choice::AutoDecision decision = choice::predictDrawings(
+        s.scene, s.frame, 2, choice::costModelShipped(render::toString(render::BackendKind::Egl)));
+    s.label = fmt::format("auto {}:{} {}x{} ({})", name, tessellation, size.width, size.height,
+                          decision.mix());
     s.study = "auto";
     s.scene = withChoices(s.scene, s.frame, decision.choices());
     return s;
@@ -133,7 +136,8 @@ std::vector<Setup> setups(bool small) {
         out.push_back(benchSetup("sphere", t, hd, 1));
     }
     out.push_back(benchSetup("sphere", 32, svga, 1));
-    out.push_back(benchSetup("sphere", 1024, svga, 1)); // a million triangles: where vertices decide
+    out.push_back(
+        benchSetup("sphere", 1024, svga, 1)); // a million triangles: where vertices decide
     for (int t : {16, 64, 256}) {
         out.push_back(benchSetup("torus", t, svga, 1));
         out.push_back(benchSetup("torus", t, hd, 1));
@@ -152,14 +156,16 @@ std::vector<Setup> setups(bool small) {
     // four pixels wide at 1920x1080 (four times that at 640x480) against square grids.
     for (Size size : {vga, hd}) {
         out.push_back(gridSetup(8, 8, size));
-        for (const auto& [strips, side] : {std::pair{4096, 64}, std::pair{1024, 32}, std::pair{256, 16}}) {
+        for (const auto& [strips, side] :
+             {std::pair{4096, 64}, std::pair{1024, 32}, std::pair{256, 16}}) {
             out.push_back(gridSetup(side, side, size));
             out.push_back(gridSetup(strips, 1, size));
         }
     }
     out.push_back(gridSetup(256, 256, hd));
     out.push_back(drawsSetup(64, svga));
-    for (const auto& [name, t] : {std::pair{"sphere", 16}, std::pair{"torus", 32}, std::pair{"teapot", 8}}) {
+    for (const auto& [name, t] :
+         {std::pair{"sphere", 16}, std::pair{"torus", 32}, std::pair{"teapot", 8}}) {
         out.push_back(autoSetup(name, t, hd));
         out.push_back(autoSetup(name, t, svga));
     }
@@ -172,7 +178,8 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
     std::vector<Setup> scenes = setups(options.small);
     // Progress: per backend, each cell compiled once and timed once a round.
     std::size_t cellsPerBackend = 0;
-    for (const Setup& s : scenes) cellsPerBackend += s.study == "auto" ? 1 : 3;
+    for (const Setup& s : scenes)
+        cellsPerBackend += s.study == "auto" ? 1 : 3;
     const int perBackend = static_cast<int>(cellsPerBackend) * (1 + options.rounds);
     const int total = perBackend * static_cast<int>(options.backends.size());
     int done = 0;
@@ -188,8 +195,10 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
         calibration.machine = machineDescription();
         calibration.threads = choice::rasteriserThreads(render::toString(backend));
         render::GpuContexts contexts;
-        if (render::isGpu(backend)) calibration.driver = contexts.get(backend).description();
-        else calibration.driver = choice::cpuDriverDescription();
+        if (render::isGpu(backend))
+            calibration.driver = contexts.get(backend).description();
+        else
+            calibration.driver = choice::cpuDriverDescription();
         // Every (scene, mode) a renderer of its own, alive for the rounds.
         struct Timed {
             const Setup* setup;
@@ -200,10 +209,12 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
         std::vector<Timed> timed;
         for (const Setup& s : scenes)
             for (ShadingMode mode : kAllShadingModes) {
-                if (s.study == "auto" && mode != ShadingMode::Phong) continue; // its modes are the choice's
+                if (s.study == "auto" && mode != ShadingMode::Phong)
+                    continue; // its modes are the choice's
                 Timed t{&s, s.frame, nullptr, {}};
                 t.frame.mode = mode;
-                say(fmt::format("{}: {} {} (compiling, uploading)", render::toString(backend), s.label, toString(mode)));
+                say(fmt::format("{}: {} {} (compiling, uploading)", render::toString(backend),
+                                s.label, toString(mode)));
                 t.renderer = render::makeSceneRenderer(backend, s.scene, {}, &contexts);
                 t.renderer->render(t.frame); // compiles and uploads, untimed
                 timed.push_back(std::move(t));
@@ -211,8 +222,8 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
         for (int round = 0; round < options.rounds; ++round)
             for (std::size_t i = 0; i < timed.size(); ++i) {
                 Timed& t = timed[i];
-                say(fmt::format("{}: {} {} (round {}/{})", render::toString(backend), t.setup->label,
-                                toString(t.frame.mode), round + 1, options.rounds));
+                say(fmt::format("{}: {} {} (round {}/{})", render::toString(backend),
+                                t.setup->label, toString(t.frame.mode), round + 1, options.rounds));
                 t.renderer->makeCurrent();
                 t.renderer->draw(t.frame); // this cell's framebuffer, warm
                 const auto start = Clock::now();
@@ -228,11 +239,14 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
         std::vector<FitSample> samples;
         for (Timed& t : timed) {
             CalibrationCell cell;
-            cell.label = t.setup->study == "auto" ? t.setup->label : fmt::format("{} {}", t.setup->label, toString(t.frame.mode));
+            cell.label = t.setup->study == "auto"
+                             ? t.setup->label
+                             : fmt::format("{} {}", t.setup->label, toString(t.frame.mode));
             cell.study = t.setup->study;
             cell.mode = t.frame.mode;
             cell.counts = choice::termCounts(choice::frameWork(t.setup->scene, t.frame));
-            // The median of the rounds' medians: a round the machine slowed down for does not count.
+            // The median of the rounds' medians: a round the machine slowed down for does not
+            // count.
             cell.measuredMs = quantile(t.roundMediansMs, 0.5);
             samples.push_back({cell.counts, cell.measuredMs});
             calibration.cells.push_back(std::move(cell));

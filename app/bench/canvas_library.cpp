@@ -7,7 +7,8 @@ namespace {
 
 CanvasLibrary* loadCanvasLibrary() {
     // Beside libshadelab-oiio.so, found the same way (core/image_library.cpp).
-    return openModule<CanvasLibrary>("libshadelab-cairo.so", "shadelab's chart module", SHADELAB_CANVAS_LIBRARY_NAME);
+    return openModule<CanvasLibrary>("libshadelab-cairo.so", "shadelab's chart module",
+                                     SHADELAB_CANVAS_LIBRARY_NAME);
 }
 
 } // namespace

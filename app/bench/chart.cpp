@@ -91,16 +91,19 @@ TextPlacement placeText(const std::string& text, int x, int y, const TextStyle& 
     const CanvasTextExtents ink = text.empty() ? CanvasTextExtents{} : textSize(text, style.size);
     const double pad = style.halo ? kHaloWidth + 1.0 : 1.0;
     // The line box about the baseline's left end, unturned: u along the text, v down.
-    const double u0 = ink.xBegin - pad, u1 = ink.xEnd + pad, v0 = -capHeight - pad, v1 = descent + pad;
+    const double u0 = ink.xBegin - pad, u1 = ink.xEnd + pad, v0 = -capHeight - pad,
+                 v1 = descent + pad;
     // On the page: unturned as it is; a quarter counter-clockwise takes (u, v) to (v, -u).
     const double left = style.vertical ? v0 : u0, right = style.vertical ? v1 : u1;
     const double top = style.vertical ? -u1 : v0, bottom = style.vertical ? -u0 : v1;
-    const double dx = x - alignedAt(style.alignX, left, right), dy = y - alignedAt(style.alignY, top, bottom);
+    const double dx = x - alignedAt(style.alignX, left, right),
+                 dy = y - alignedAt(style.alignY, top, bottom);
     TextPlacement placement;
     placement.originX = dx;
     placement.originY = dy;
-    placement.box = {static_cast<int>(std::floor(left + dx)), static_cast<int>(std::floor(top + dy)),
-                     static_cast<int>(std::ceil(right + dx)), static_cast<int>(std::ceil(bottom + dy))};
+    placement.box = {
+        static_cast<int>(std::floor(left + dx)), static_cast<int>(std::floor(top + dy)),
+        static_cast<int>(std::ceil(right + dx)), static_cast<int>(std::ceil(bottom + dy))};
     return placement;
 }
 
@@ -190,7 +193,8 @@ std::string formatTick(double value, double step, bool log) {
 void fillAxisTicks(ChartAxis& axis, int targetCount, const std::vector<double>& atData = {}) {
     if (!atData.empty()) {
         axis.ticks = atData;
-        for (double tick : axis.ticks) axis.tickLabels.push_back(fmt::format("{:g}", tick));
+        for (double tick : axis.ticks)
+            axis.tickLabels.push_back(fmt::format("{:g}", tick));
         return;
     }
     axis.ticks =
@@ -330,19 +334,25 @@ void placeMarkers(ChartLayout& layout, const std::vector<ChartSeries>& series, d
             if (!pixel) continue;
             const Placed p{s, i, pixel->first, pixel->second};
             const auto covers = [&](const std::vector<Placed>& group) {
-                return std::none_of(group.begin(), group.end(), [&](const Placed& q) { return q.series == s; }) &&
-                       std::abs(group.front().x - p.x) < radius && std::abs(group.front().y - p.y) < radius;
+                return std::none_of(group.begin(), group.end(),
+                                    [&](const Placed& q) { return q.series == s; }) &&
+                       std::abs(group.front().x - p.x) < radius &&
+                       std::abs(group.front().y - p.y) < radius;
             };
             const auto group = std::find_if(groups.begin(), groups.end(), covers);
-            if (group != groups.end()) group->push_back(p);
-            else groups.push_back({p});
+            if (group != groups.end())
+                group->push_back(p);
+            else
+                groups.push_back({p});
         }
     }
     const double spacing = 2.0 * radius + 2.0;
     for (const std::vector<Placed>& group : groups)
         for (std::size_t k = 0; k < group.size(); ++k) {
-            const double offset = (static_cast<double>(k) - static_cast<double>(group.size() - 1) / 2.0) * spacing;
-            layout.markers[group[k].series][group[k].index] = std::pair{group.front().x + offset, group.front().y};
+            const double offset =
+                (static_cast<double>(k) - static_cast<double>(group.size() - 1) / 2.0) * spacing;
+            layout.markers[group[k].series][group[k].index] =
+                std::pair{group.front().x + offset, group.front().y};
         }
 }
 
@@ -362,8 +372,8 @@ PixelBox measureText(const std::string& text, int x, int y, const TextStyle& sty
 PixelBox drawText(Page& page, const std::string& text, int x, int y, const TextStyle& style) {
     if (text.empty()) return {x, y, x, y};
     const TextPlacement placement = placeText(text, x, y, style);
-    page.canvas().text(text, placement.originX, placement.originY, style.size, style.color, style.vertical,
-                       style.halo ? kHaloWidth : 0.0, style.halo.value_or(kWhite));
+    page.canvas().text(text, placement.originX, placement.originY, style.size, style.color,
+                       style.vertical, style.halo ? kHaloWidth : 0.0, style.halo.value_or(kWhite));
     return placement.box;
 }
 
@@ -382,7 +392,8 @@ void outlineBox(Page& page, const PixelBox& box, Rgba8 color) {
 
 void drawLine(Page& page, double x0, double y0, double x1, double y1, double width, Rgba8 color,
               const std::vector<double>& dashes) {
-    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1) || !(width > 0.0))
+    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1) ||
+        !(width > 0.0))
         return;
     // Clipped to the page and a margin (Liang-Barsky) first: cairo's 24.8 fixed-point numbers
     // would overflow on a far-off end and draw the line elsewhere.
@@ -392,14 +403,17 @@ void drawLine(Page& page, double x0, double y0, double x1, double y1, double wid
     const auto clip = [&](double p, double q) { // keeps t with p * t <= q
         if (p == 0.0) return q >= 0.0;
         const double t = q / p;
-        if (p < 0.0) t0 = std::max(t0, t);
-        else t1 = std::min(t1, t);
+        if (p < 0.0)
+            t0 = std::max(t0, t);
+        else
+            t1 = std::min(t1, t);
         return t0 <= t1;
     };
-    if (!clip(-dx, x0 + margin) || !clip(dx, page.width() + margin - x0) || !clip(-dy, y0 + margin) ||
-        !clip(dy, page.height() + margin - y0))
+    if (!clip(-dx, x0 + margin) || !clip(dx, page.width() + margin - x0) ||
+        !clip(-dy, y0 + margin) || !clip(dy, page.height() + margin - y0))
         return;
-    page.canvas().line(x0 + t0 * dx, y0 + t0 * dy, x0 + t1 * dx, y0 + t1 * dy, width, color, dashes);
+    page.canvas().line(x0 + t0 * dx, y0 + t0 * dy, x0 + t1 * dx, y0 + t1 * dy, width, color,
+                       dashes);
 }
 
 void drawMarker(Page& page, double x, double y, double radius, MarkerShape shape, Rgba8 fill,
@@ -437,7 +451,8 @@ Page::~Page() = default;
 Image Page::raster() {
     std::vector<std::uint8_t> pixels;
     std::string svg, error;
-    if (kind_ != CanvasKind::Raster || !canvas_->finish(pixels, svg, error)) throw Error("chart: {}", error.empty() ? "not a raster page" : error);
+    if (kind_ != CanvasKind::Raster || !canvas_->finish(pixels, svg, error))
+        throw Error("chart: {}", error.empty() ? "not a raster page" : error);
     Image image(width_, height_);
     std::memcpy(image.data(), pixels.data(), pixels.size());
     return image;
@@ -446,7 +461,8 @@ Image Page::raster() {
 std::string Page::svg() {
     std::vector<std::uint8_t> pixels;
     std::string svg, error;
-    if (kind_ != CanvasKind::Svg || !canvas_->finish(pixels, svg, error)) throw Error("chart: {}", error.empty() ? "not an SVG page" : error);
+    if (kind_ != CanvasKind::Svg || !canvas_->finish(pixels, svg, error))
+        throw Error("chart: {}", error.empty() ? "not an SVG page" : error);
     return svg;
 }
 
@@ -576,7 +592,8 @@ ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& s
     layout.y.log = axes.logY;
     std::tie(layout.x.min, layout.x.max) = paddedRange(xs, axes.logX);
     std::tie(layout.y.min, layout.y.max) = paddedRange(ys, axes.logY);
-    fillAxisTicks(layout.x, std::clamp(axes.width / 160, 3, 10), axes.xTicksAtData ? xValues : std::vector<double>{});
+    fillAxisTicks(layout.x, std::clamp(axes.width / 160, 3, 10),
+                  axes.xTicksAtData ? xValues : std::vector<double>{});
     fillAxisTicks(layout.y, std::clamp(axes.height / 110, 3, 10));
 
     const ChartFonts f = chartFonts(axes.width, axes.height);
@@ -638,8 +655,8 @@ struct PlacedPoint {
 
 // Picks, for each point label, the spot around its marker that covers the fewest other
 // markers, labels and lines, staying inside the plot; prefers the upper right.
-void drawPointLabels(Page& page, const ChartLayout& layout,
-                     const std::vector<ChartSeries>& series, const std::vector<PlacedPoint>& points,
+void drawPointLabels(Page& page, const ChartLayout& layout, const std::vector<ChartSeries>& series,
+                     const std::vector<PlacedPoint>& points,
                      const std::vector<std::pair<PlacedPoint, PlacedPoint>>& segments,
                      const ChartFonts& f) {
     const double radius = f.markerRadius + 1.5;
@@ -707,7 +724,8 @@ void drawPointLabels(Page& page, const ChartLayout& layout,
 
 namespace {
 
-void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes, const std::vector<ChartSeries>& series) {
+void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes,
+                 const std::vector<ChartSeries>& series) {
     const ChartFonts f = chartFonts(axes.width, axes.height);
     const double left = layout.plotLeft, right = layout.plotRight, top = layout.plotTop,
                  bottom = layout.plotBottom;
@@ -784,7 +802,8 @@ void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes, c
         }
     }
     for (const auto& [a, b] : segments)
-        drawLine(page, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color, series[a.series].dashes);
+        drawLine(page, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color,
+                 series[a.series].dashes);
     // Spreads: a bar with end caps through the marker, on the marker's own (spread) position.
     // The point labels avoid them as they avoid the lines.
     const double cap = f.markerRadius;
@@ -794,17 +813,24 @@ void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes, c
         const Rgba8 color = darker(series[p.series].color, 0.85);
         const auto bar = [&](double x0, double y0, double x1, double y1) {
             drawLine(page, x0, y0, x1, y1, f.lineWidth * 0.8, color);
-            obstacles.emplace_back(PlacedPoint{x0, y0, p.series, p.index}, PlacedPoint{x1, y1, p.series, p.index});
+            obstacles.emplace_back(PlacedPoint{x0, y0, p.series, p.index},
+                                   PlacedPoint{x1, y1, p.series, p.index});
         };
         const auto data = layout.toPixel(point.x, point.y);
-        if (const auto lo = layout.toPixel(point.xLow, point.y), hi = layout.toPixel(point.xHigh, point.y); data && lo && hi) {
+        if (const auto lo = layout.toPixel(point.xLow, point.y),
+            hi = layout.toPixel(point.xHigh, point.y);
+            data && lo && hi) {
             const double shift = p.x - data->first; // the marker's sideways spread
             bar(lo->first + shift, p.y, hi->first + shift, p.y);
-            for (double end : {lo->first + shift, hi->first + shift}) bar(end, p.y - cap, end, p.y + cap);
+            for (double end : {lo->first + shift, hi->first + shift})
+                bar(end, p.y - cap, end, p.y + cap);
         }
-        if (const auto lo = layout.toPixel(point.x, point.yLow), hi = layout.toPixel(point.x, point.yHigh); data && lo && hi) {
+        if (const auto lo = layout.toPixel(point.x, point.yLow),
+            hi = layout.toPixel(point.x, point.yHigh);
+            data && lo && hi) {
             bar(p.x, lo->second, p.x, hi->second);
-            for (double end : {lo->second, hi->second}) bar(p.x - cap, end, p.x + cap, end);
+            for (double end : {lo->second, hi->second})
+                bar(p.x - cap, end, p.x + cap, end);
         }
     }
     for (const PlacedPoint& p : points)
@@ -824,7 +850,8 @@ void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes, c
             const double swatchLeft = x0 + legend.padding,
                          swatchRight = swatchLeft + legend.swatchWidth;
             if (s.connect)
-                drawLine(page, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color, s.dashes);
+                drawLine(page, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color,
+                         s.dashes);
             drawMarker(page, (swatchLeft + swatchRight) / 2, centreY, f.markerRadius,
                        markerFor(legend.entries[row]), s.color, kWhite);
             drawText(page, s.name, static_cast<int>(swatchRight) + f.gap,
@@ -837,7 +864,8 @@ void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes, c
 } // namespace
 
 Image drawChart(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
-    const ChartLayout layout = layoutChart(axes, series); // its refusals (too small) before the page is made
+    const ChartLayout layout =
+        layoutChart(axes, series); // its refusals (too small) before the page is made
     Page page(axes.width, axes.height, CanvasKind::Raster);
     drawChartOn(page, layout, axes, series);
     return page.raster();

@@ -8,8 +8,8 @@
 // function that draws text throws shadelab::Error naming the file and its Debian package if it
 // is missing.
 #include <cstddef>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>

@@ -25,9 +25,7 @@ std::vector<std::string> lines(const std::string& text) {
     return result;
 }
 
-int lineHeight(int size) {
-    return measureText("H", 0, 0, {.size = size}).height();
-}
+int lineHeight(int size) { return measureText("H", 0, 0, {.size = size}).height(); }
 int textWidth(const std::string& text, int size) {
     return measureText(text, 0, 0, {.size = size}).width();
 }
@@ -72,7 +70,6 @@ std::pair<int, int> fittedSize(int width, int height, int slotWidth, int slotHei
     return {std::clamp(static_cast<int>(std::lround(width * scale)), 1, slotWidth),
             std::clamp(static_cast<int>(std::lround(height * scale)), 1, slotHeight)};
 }
-
 
 // Everything layoutContactSheet works out, a little more than it tells.
 struct SheetGeometry {
@@ -173,7 +170,8 @@ Image drawContactSheet(const ContactSheet& sheet) {
 
     if (!sheet.title.empty())
         drawText(out, sheet.title, f.margin, g.titleTop, {.size = f.title, .color = kTextColor});
-    if (layout.rows == 0 || layout.columns == 0) return out.raster(); // headers need a row to sit over
+    if (layout.rows == 0 || layout.columns == 0)
+        return out.raster(); // headers need a row to sit over
     for (std::size_t column = 0; column < layout.columns; ++column) {
         const PixelBox& first = layout.slot(0, column, 0);
         const PixelBox& last = layout.slot(0, column, layout.imagesPerCell - 1);
@@ -205,7 +203,8 @@ Image drawContactSheet(const ContactSheet& sheet) {
                 const auto [w, h] =
                     fittedSize(image.width(), image.height(), layout.slotWidth, layout.slotHeight);
                 // Over the slot's background, which shows through transparent pixels.
-                drawImage(out, image, slot.x0 + (layout.slotWidth - w) / 2, slot.y0 + (layout.slotHeight - h) / 2, w, h);
+                drawImage(out, image, slot.x0 + (layout.slotWidth - w) / 2,
+                          slot.y0 + (layout.slotHeight - h) / 2, w, h);
             }
             if (!cell) continue;
             const PixelBox& first = layout.slot(row, column, 0);

@@ -9,10 +9,12 @@
 
 namespace shadelab::bench {
 
-FitQuality fitQuality(const std::vector<double>& predictedMs, const std::vector<double>& measuredMs) {
+FitQuality fitQuality(const std::vector<double>& predictedMs,
+                      const std::vector<double>& measuredMs) {
     std::vector<double> relative;
     for (std::size_t i = 0; i < std::min(predictedMs.size(), measuredMs.size()); ++i)
-        if (measuredMs[i] > 0.0) relative.push_back(std::abs(predictedMs[i] - measuredMs[i]) / measuredMs[i]);
+        if (measuredMs[i] > 0.0)
+            relative.push_back(std::abs(predictedMs[i] - measuredMs[i]) / measuredMs[i]);
     FitQuality q;
     q.cells = relative.size();
     if (relative.empty()) return q;
@@ -33,7 +35,8 @@ choice::CostModel fitCostTerms(const std::vector<FitSample>& samples) {
     for (int i = 0; i < n; ++i) {
         if (!(samples[i].ms > 0.0) || !std::isfinite(samples[i].ms))
             throw Error("fitting the cost model: a frame of {} ms", samples[i].ms);
-        for (int j = 0; j < k; ++j) a(i, j) = samples[i].counts[j] / samples[i].ms;
+        for (int j = 0; j < k; ++j)
+            a(i, j) = samples[i].counts[j] / samples[i].ms;
     }
     Eigen::VectorXd scale(k);
     for (int j = 0; j < k; ++j) {
@@ -52,10 +55,12 @@ choice::CostModel fitCostTerms(const std::vector<FitSample>& samples) {
         for (int j = 0; j < k; ++j)
             if (free[j]) columns.push_back(j);
         Eigen::MatrixXd sub(n, static_cast<int>(columns.size()));
-        for (std::size_t c = 0; c < columns.size(); ++c) sub.col(static_cast<int>(c)) = a.col(columns[c]);
+        for (std::size_t c = 0; c < columns.size(); ++c)
+            sub.col(static_cast<int>(c)) = a.col(columns[c]);
         const Eigen::VectorXd s = sub.colPivHouseholderQr().solve(b);
         Eigen::VectorXd z = Eigen::VectorXd::Zero(k);
-        for (std::size_t c = 0; c < columns.size(); ++c) z(columns[c]) = s(static_cast<int>(c));
+        for (std::size_t c = 0; c < columns.size(); ++c)
+            z(columns[c]) = s(static_cast<int>(c));
         return z;
     };
     constexpr double tolerance = 1e-10;
@@ -63,7 +68,8 @@ choice::CostModel fitCostTerms(const std::vector<FitSample>& samples) {
         const Eigen::VectorXd w = a.transpose() * (b - a * x);
         int best = -1;
         for (int j = 0; j < k; ++j)
-            if (!free[j] && scale(j) > 0.0 && w(j) > tolerance && (best < 0 || w(j) > w(best))) best = j;
+            if (!free[j] && scale(j) > 0.0 && w(j) > tolerance && (best < 0 || w(j) > w(best)))
+                best = j;
         if (best < 0) break;
         free[best] = 1;
         for (int inner = 0; inner < 3 * k; ++inner) {
@@ -87,7 +93,8 @@ choice::CostModel fitCostTerms(const std::vector<FitSample>& samples) {
         }
     }
     choice::CostModel model;
-    for (int j = 0; j < k; ++j) model.ms[j] = scale(j) > 0.0 ? std::max(0.0, x(j) / scale(j)) : 0.0;
+    for (int j = 0; j < k; ++j)
+        model.ms[j] = scale(j) > 0.0 ? std::max(0.0, x(j) / scale(j)) : 0.0;
     return model;
 }
 

@@ -20,7 +20,8 @@ struct FitQuality {
     double medianRelativeError = 0.0; // |fit - measured| / measured
     double largestRelativeError = 0.0;
 };
-FitQuality fitQuality(const std::vector<double>& predictedMs, const std::vector<double>& measuredMs);
+FitQuality fitQuality(const std::vector<double>& predictedMs,
+                      const std::vector<double>& measuredMs);
 
 // Throws Error when there are no samples or a sample's time is not positive.
 choice::CostModel fitCostTerms(const std::vector<FitSample>& samples);

@@ -26,13 +26,15 @@ struct ExactKey {
 };
 
 ExactKey exactKeyOf(const ExactImage& image, const BenchConfig& config);
-std::string exactFileName(const ExactKey& key); // "sphere-800x600.exact", "lights-800x600-4lights.exact"
+std::string
+exactFileName(const ExactKey& key); // "sphere-800x600.exact", "lights-800x600-4lights.exact"
 
 std::string encodeExactFile(const ExactKey& key, const exact::ExactResult& result);
 
 // The image in `dir` for `key`: none when the file does not exist. Throws Error naming the
 // file and the problem when it is not an exact image file, is cut short or holds values no
 // exact image has, or was computed for another key (naming the first field that differs).
-std::optional<exact::ExactResult> readExactFile(const std::filesystem::path& dir, const ExactKey& key);
+std::optional<exact::ExactResult> readExactFile(const std::filesystem::path& dir,
+                                                const ExactKey& key);
 
 } // namespace shadelab::bench

@@ -80,9 +80,7 @@ ProgressBar::ProgressBar(bool enabled, std::FILE* stream)
     : stream_(stream), active_(enabled && stream && ::isatty(::fileno(stream)) == 1),
       start_(std::chrono::steady_clock::now()) {}
 
-ProgressBar::~ProgressBar() {
-    finish();
-}
+ProgressBar::~ProgressBar() { finish(); }
 
 void ProgressBar::update(int done, int total, const std::string& label) {
     if (!active_) return;

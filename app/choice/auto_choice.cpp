@@ -11,11 +11,13 @@ namespace shadelab::choice {
 namespace {
 
 std::size_t coverageAllowance(const Frame& frame) {
-    return static_cast<std::size_t>(kCoverageTolerance * static_cast<double>(frame.width) * frame.height);
+    return static_cast<std::size_t>(kCoverageTolerance * static_cast<double>(frame.width) *
+                                    frame.height);
 }
 
-Candidate measured(const Scene& scene, std::size_t instance, const Frame& frame, DrawingChoice drawing,
-                   const Measurement& m, int budget, std::size_t allowance, const CostModel& cost) {
+Candidate measured(const Scene& scene, std::size_t instance, const Frame& frame,
+                   DrawingChoice drawing, const Measurement& m, int budget, std::size_t allowance,
+                   const CostModel& cost) {
     Candidate c;
     c.drawing = std::move(drawing);
     c.triangles = m.triangles;
@@ -27,8 +29,8 @@ Candidate measured(const Scene& scene, std::size_t instance, const Frame& frame,
 }
 
 // Phong for a primitive; priced (a pass over its window) unless E = 0 asks nothing of the cost.
-Candidate phongCandidate(const Scene& scene, std::size_t instance, const Frame& frame, const CostModel& cost,
-                         bool priced = true) {
+Candidate phongCandidate(const Scene& scene, std::size_t instance, const Frame& frame,
+                         const CostModel& cost, bool priced = true) {
     Candidate c;
     c.drawing = {ShadingMode::Phong, {}};
     c.triangles = scene.meshes.at(scene.instances.at(instance).mesh).triangleCount();
@@ -40,7 +42,8 @@ Candidate phongCandidate(const Scene& scene, std::size_t instance, const Frame& 
 std::size_t cheapestWithinBudget(const std::vector<Candidate>& candidates) {
     std::size_t best = candidates.size();
     for (std::size_t i = 0; i < candidates.size(); ++i)
-        if (candidates[i].withinBudget && (best == candidates.size() || candidates[i].costMs < candidates[best].costMs))
+        if (candidates[i].withinBudget &&
+            (best == candidates.size() || candidates[i].costMs < candidates[best].costMs))
             best = i;
     return best;
 }
@@ -48,8 +51,8 @@ std::size_t cheapestWithinBudget(const std::vector<Candidate>& candidates) {
 // About the most triangles at which Gouraud still costs less than `limitMs` for these pixels:
 // a mesh cut evenly into small pieces, each with half a vertex, set up half the time (the front
 // faces), and a block of its own at its edges besides the pixels' blocks.
-std::size_t trianglesBelow(const Scene& scene, std::size_t instance, const Frame& frame, const CostModel& cost,
-                           double limitMs, std::size_t pixels) {
+std::size_t trianglesBelow(const Scene& scene, std::size_t instance, const Frame& frame,
+                           const CostModel& cost, double limitMs, std::size_t pixels) {
     const Mesh& mesh = scene.meshes.at(scene.instances.at(instance).mesh);
     DrawShape shape = drawShape(scene, mesh, frame, ShadingMode::Gouraud);
     shape.work.blocks = static_cast<double>(pixels) / 16.0;
@@ -71,16 +74,19 @@ std::size_t trianglesBelow(const Scene& scene, std::size_t instance, const Frame
 std::size_t chooseCandidate(const std::vector<Candidate>& candidates) {
     std::size_t phong = candidates.size();
     for (std::size_t i = 0; i < candidates.size(); ++i)
-        if (candidates[i].drawing.mode == ShadingMode::Phong && !candidates[i].drawing.subdivides()) phong = i;
+        if (candidates[i].drawing.mode == ShadingMode::Phong && !candidates[i].drawing.subdivides())
+            phong = i;
     const std::size_t best = cheapestWithinBudget(candidates);
     if (phong == candidates.size() || best == candidates.size() || best == phong) return best;
-    return candidates[best].costMs <= (1.0 - kPhongMargin) * candidates[phong].costMs ? best : phong;
+    return candidates[best].costMs <= (1.0 - kPhongMargin) * candidates[phong].costMs ? best
+                                                                                      : phong;
 }
 
-double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame, const DrawingChoice& drawing,
-                 const CostModel& cost) {
+double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame,
+                 const DrawingChoice& drawing, const CostModel& cost) {
     double sum = 0.0;
-    for (const DrawShape& draw : choiceDraws(scene, instance, frame, drawing)) sum += cost.drawMs(draw);
+    for (const DrawShape& draw : choiceDraws(scene, instance, frame, drawing))
+        sum += cost.drawMs(draw);
     return sum;
 }
 
@@ -88,14 +94,17 @@ std::string Candidate::name() const {
     if (drawing.mode != ShadingMode::Gouraud) return toString(drawing.mode);
     int finest = 1;
     for (std::size_t t = 0; t < drawing.levels.size(); ++t)
-        if (drawing.phong.empty() || !drawing.phong[t]) finest = std::max(finest, drawing.levels[t]);
-    const std::string gouraud = finest <= 1 ? std::string("gouraud") : fmt::format("gouraud x{}", finest);
+        if (drawing.phong.empty() || !drawing.phong[t])
+            finest = std::max(finest, drawing.levels[t]);
+    const std::string gouraud =
+        finest <= 1 ? std::string("gouraud") : fmt::format("gouraud x{}", finest);
     return drawing.mixed() ? fmt::format("{} + phong {}", gouraud, drawing.phongCount()) : gouraud;
 }
 
 std::vector<DrawingChoice> AutoDecision::choices() const {
     std::vector<DrawingChoice> out;
-    for (const PrimitiveDecision& p : primitives) out.push_back(p.choice().drawing);
+    for (const PrimitiveDecision& p : primitives)
+        out.push_back(p.choice().drawing);
     return out;
 }
 
@@ -104,19 +113,25 @@ std::string AutoDecision::mix() const {
     for (const PrimitiveDecision& p : primitives) {
         std::string name = p.choice().name();
         // A mixed drawing by its kind, not its count of Phong triangles ("gouraud x4 + phong").
-        if (const auto plus = name.find(" + phong"); plus != std::string::npos) name = name.substr(0, plus + 8);
-        auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == name; });
-        if (it == counts.end()) counts.emplace_back(name, 1);
-        else ++it->second;
+        if (const auto plus = name.find(" + phong"); plus != std::string::npos)
+            name = name.substr(0, plus + 8);
+        auto it = std::find_if(counts.begin(), counts.end(),
+                               [&](const auto& c) { return c.first == name; });
+        if (it == counts.end())
+            counts.emplace_back(name, 1);
+        else
+            ++it->second;
     }
     std::string text;
-    for (const auto& [name, count] : counts) text += fmt::format("{}{} {}", text.empty() ? "" : ", ", count, name);
+    for (const auto& [name, count] : counts)
+        text += fmt::format("{}{} {}", text.empty() ? "" : ", ", count, name);
     return text;
 }
 
 double AutoDecision::costMs() const {
     double sum = 0.0;
-    for (const PrimitiveDecision& p : primitives) sum += p.choice().costMs;
+    for (const PrimitiveDecision& p : primitives)
+        sum += p.choice().costMs;
     return sum;
 }
 
@@ -132,16 +147,19 @@ namespace {
 // What both ways of choosing start from: the refusals, the frame in Phong, a decision per
 // primitive naming it.
 AutoDecision startDecision(const Scene& scene, const Frame& phongFrame, int budget, Frame& frame) {
-    if (budget < 0 || budget > 255) throw Error("--max-error {}: must be between 0 and 255 steps", budget);
+    if (budget < 0 || budget > 255)
+        throw Error("--max-error {}: must be between 0 and 255 steps", budget);
     if (phongFrame.interpolation == Interpolation::Screen)
-        throw Error("--mode auto: --interpolation screen distorts every candidate differently and none "
-                    "converges to Phong; use perspective");
+        throw Error(
+            "--mode auto: --interpolation screen distorts every candidate differently and none "
+            "converges to Phong; use perspective");
     frame = phongFrame;
     frame.mode = ShadingMode::Phong;
     frame.instanceModes.clear();
     AutoDecision decision;
     decision.budget = budget;
-    decision.imagePixels = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+    decision.imagePixels =
+        static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
     decision.primitives.resize(scene.instances.size());
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
         PrimitiveDecision& p = decision.primitives[i];
@@ -154,8 +172,8 @@ AutoDecision startDecision(const Scene& scene, const Frame& phongFrame, int budg
 }
 } // namespace
 
-AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
-                             const PredictOptions& options) {
+AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int budget,
+                             const CostModel& cost, const PredictOptions& options) {
     Frame frame;
     AutoDecision decision = startDecision(scene, phongFrame, budget, frame);
     decision.predicted = true;
@@ -174,8 +192,8 @@ AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int bu
     return decision;
 }
 
-AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget, const CostModel& cost,
-                            const DrawScene& draw) {
+AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget,
+                            const CostModel& cost, const DrawScene& draw) {
     Frame frame;
     AutoDecision decision = startDecision(scene, phongFrame, budget, frame);
     const std::size_t n = scene.instances.size();
@@ -188,7 +206,8 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
     const PhongReference reference = phongReference(scene, frame, draw);
     decision.imagesDrawn = 1;
     const std::size_t allowance = coverageAllowance(frame);
-    for (std::size_t i = 0; i < n; ++i) decision.primitives[i].pixels = reference.pixelsOf[i];
+    for (std::size_t i = 0; i < n; ++i)
+        decision.primitives[i].pixels = reference.pixelsOf[i];
 
     // Flat and Gouraud as they are: every primitive in one image each.
     for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Gouraud}) {
@@ -197,7 +216,8 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
         ++decision.imagesDrawn;
         for (std::size_t i = 0; i < n; ++i) {
             PrimitiveDecision& p = decision.primitives[i];
-            p.candidates.push_back(measured(scene, i, frame, {mode, {}}, m[i], budget, allowance, cost));
+            p.candidates.push_back(
+                measured(scene, i, frame, {mode, {}}, m[i], budget, allowance, cost));
         }
     }
     // Refined Gouraud where neither is within budget, and only while it can be cheaper than
@@ -211,31 +231,34 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
         const Candidate& gouraud = p.candidates[1];
         if (gouraud.withinBudget) continue;
         // A cut pays only where it beats Phong by the margin.
-        const std::size_t stop =
-            trianglesBelow(scene, i, frame, cost, (1.0 - kPhongMargin) * p.candidates[best].costMs, p.pixels);
+        const std::size_t stop = trianglesBelow(
+            scene, i, frame, cost, (1.0 - kPhongMargin) * p.candidates[best].costMs, p.pixels);
         if (stop != 0 && stop <= p.trianglesBefore) continue; // cannot pay off at any level
         requests.push_back({i, stop});
     }
     if (!requests.empty()) {
-        const std::vector<Refinement> refined = refineGouraudAll(scene, frame, requests, budget, reference, draw);
+        const std::vector<Refinement> refined =
+            refineGouraudAll(scene, frame, requests, budget, reference, draw);
         int rounds = 0;
         for (std::size_t r = 0; r < requests.size(); ++r) {
             rounds = std::max(rounds, refined[r].rounds);
             PrimitiveDecision& p = decision.primitives[requests[r].instance];
-            Candidate c = measured(scene, requests[r].instance, frame, refined[r].choice, refined[r].measurement, budget,
-                                   allowance, cost);
+            Candidate c = measured(scene, requests[r].instance, frame, refined[r].choice,
+                                   refined[r].measurement, budget, allowance, cost);
             if (!refined[r].withinBudget) c.withinBudget = false;
             if (c.drawing.subdivides()) p.candidates.insert(p.candidates.end() - 1, std::move(c));
         }
         decision.imagesDrawn += rounds;
     }
-    for (PrimitiveDecision& p : decision.primitives) p.chosen = chooseCandidate(p.candidates);
+    for (PrimitiveDecision& p : decision.primitives)
+        p.chosen = chooseCandidate(p.candidates);
 
     // The chosen drawings together, measured once more: a primitive whose pixels another's
     // choice changed (where they meet) and that misses the budget falls back to Phong.
     for (;;) {
         std::size_t extra = 0;
-        const std::vector<Measurement> m = measureAll(scene, frame, decision.choices(), reference, draw, &extra);
+        const std::vector<Measurement> m =
+            measureAll(scene, frame, decision.choices(), reference, draw, &extra);
         ++decision.imagesDrawn;
         bool changed = false;
         decision.coveredInOneOnly = extra;

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
-#include <mutex>
 #include <map>
-#include <tuple>
+#include <mutex>
 #include <thread>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -22,7 +22,9 @@ constexpr const char* kFormat = "shadelab-cost-model";
 constexpr std::int64_t kFormatVersion = 1;
 constexpr std::uintmax_t kMaxFileBytes = 1u << 20;
 
-bool isKnownBackend(std::string_view name) { return name == "egl" || name == "osmesa" || name == "cpu"; }
+bool isKnownBackend(std::string_view name) {
+    return name == "egl" || name == "osmesa" || name == "cpu";
+}
 
 } // namespace
 
@@ -51,14 +53,15 @@ std::filesystem::path costFilePath() {
 std::vector<FittedModel> readCostFile(const std::filesystem::path& path) {
     const std::string where = path.string();
     const std::vector<std::uint8_t> bytes = readRegularFile(path, kMaxFileBytes, where);
-    const nlohmann::json document =
-        parseStrangerJson(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), 8, where);
+    const nlohmann::json document = parseStrangerJson(
+        std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), 8, where);
     if (!document.is_object()) throw Error("{}: not a cost model (a JSON object expected)", where);
     if (jsonString(document, "format", where, 64) != kFormat)
         throw Error("{}: not a cost model (format is not \"{}\")", where, kFormat);
     const std::int64_t version = jsonInteger(document, "version", where, 0, 1000);
     if (version != kFormatVersion)
-        throw Error("{}: cost model format version {}, this shadelab reads {}", where, version, kFormatVersion);
+        throw Error("{}: cost model format version {}, this shadelab reads {}", where, version,
+                    kFormatVersion);
     const nlohmann::json& models = jsonArray(document, "models", where, 16);
     std::vector<FittedModel> out;
     for (std::size_t i = 0; i < models.size(); ++i) {
@@ -67,9 +70,11 @@ std::vector<FittedModel> readCostFile(const std::filesystem::path& path) {
         if (!m.is_object()) throw Error("{}: an object expected", at);
         FittedModel f;
         f.backend = jsonString(m, "backend", at, 16);
-        if (!isKnownBackend(f.backend)) throw Error("{}: unknown backend '{}' (egl, osmesa, cpu)", at, f.backend);
+        if (!isKnownBackend(f.backend))
+            throw Error("{}: unknown backend '{}' (egl, osmesa, cpu)", at, f.backend);
         for (const FittedModel& earlier : out)
-            if (earlier.backend == f.backend) throw Error("{}: a second model for {}", at, f.backend);
+            if (earlier.backend == f.backend)
+                throw Error("{}: a second model for {}", at, f.backend);
         f.driver = jsonString(m, "driver", at, 1024);
         f.threads = static_cast<int>(jsonInteger(m, "threads", at, 0, 1024));
         f.machine = jsonString(m, "machine", at, 1024);
@@ -95,7 +100,8 @@ std::string costFileText(const std::vector<FittedModel>& models) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const FittedModel& f : models) {
         nlohmann::ordered_json terms = nlohmann::ordered_json::object();
-        for (std::size_t t = 0; t < kCostTerms; ++t) terms[std::string(termName(t))] = f.model.ms[t];
+        for (std::size_t t = 0; t < kCostTerms; ++t)
+            terms[std::string(termName(t))] = f.model.ms[t];
         list.push_back({{"backend", f.backend},
                         {"driver", f.driver},
                         {"threads", f.threads},
@@ -108,7 +114,8 @@ std::string costFileText(const std::vector<FittedModel>& models) {
                           {"largest_relative_error", f.largestRelativeError}}},
                         {"ms", terms}});
     }
-    nlohmann::ordered_json document{{"format", kFormat}, {"version", kFormatVersion}, {"models", list}};
+    nlohmann::ordered_json document{
+        {"format", kFormat}, {"version", kFormatVersion}, {"models", list}};
     return document.dump(2) + "\n";
 }
 
@@ -120,22 +127,25 @@ ChosenCostModel chooseCostModel(std::string_view backend, std::string_view drive
     // No file where none was named: the shipped model, quietly. A file named by
     // SHADELAB_COST_MODEL must be there.
     const bool named = std::getenv("SHADELAB_COST_MODEL") && *std::getenv("SHADELAB_COST_MODEL");
-    if (!named && !std::filesystem::exists(std::filesystem::symlink_status(path, error))) return chosen;
+    if (!named && !std::filesystem::exists(std::filesystem::symlink_status(path, error)))
+        return chosen;
     std::vector<FittedModel> models;
     try {
         models = readCostFile(path);
     } catch (const Error& e) {
-        chosen.warning = fmt::format("{}; the shipped cost model decides (shadelab calibrate writes a new one)", e.what());
+        chosen.warning = fmt::format(
+            "{}; the shipped cost model decides (shadelab calibrate writes a new one)", e.what());
         return chosen;
     }
     const int threads = rasteriserThreads(backend);
     for (const FittedModel& f : models) {
         if (f.backend != backend) continue;
         if (f.driver != driver || f.threads != threads) {
-            chosen.warning = fmt::format(
-                "{}: its {} model was fitted on '{}' with {} rasteriser threads, this is '{}' with {}; the shipped "
-                "cost model decides (run shadelab calibrate on this machine)",
-                path.string(), backend, f.driver, f.threads, driver, threads);
+            chosen.warning =
+                fmt::format("{}: its {} model was fitted on '{}' with {} rasteriser threads, this "
+                            "is '{}' with {}; the shipped "
+                            "cost model decides (run shadelab calibrate on this machine)",
+                            path.string(), backend, f.driver, f.threads, driver, threads);
             return chosen;
         }
         chosen.model = f.model;
@@ -149,11 +159,13 @@ const ChosenCostModel& costModelFor(std::string_view backend, std::string_view d
     static std::mutex mutex;
     static std::map<std::tuple<std::string, std::string, std::string>, ChosenCostModel> chosen;
     const std::lock_guard lock(mutex);
-    const auto key = std::make_tuple(std::string(backend), std::string(driver), costFilePath().string());
+    const auto key =
+        std::make_tuple(std::string(backend), std::string(driver), costFilePath().string());
     auto it = chosen.find(key);
     if (it == chosen.end()) {
         it = chosen.emplace(key, chooseCostModel(backend, driver)).first;
-        if (!it->second.warning.empty()) std::cerr << "shadelab: warning: " << it->second.warning << "\n";
+        if (!it->second.warning.empty())
+            std::cerr << "shadelab: warning: " << it->second.warning << "\n";
     }
     return it->second;
 }

@@ -6,22 +6,27 @@ namespace shadelab::choice {
 namespace {
 
 constexpr std::array<std::string_view, kSharedTerms> kSharedNames{
-    "frame", "image_pixel", "triangle", "rasterised", "tile", "overlapped", "pixel", "textured_block"};
+    "frame", "image_pixel", "triangle", "rasterised",
+    "tile",  "overlapped",  "pixel",    "textured_block"};
 constexpr std::array<std::string_view, kSharedTerms> kSharedUnits{
-    "ms per frame",        "ms per image pixel",          "ms per triangle",      "ms per triangle set up",
-    "ms per tile touched", "ms per 4x4 block overlapped", "ms per pixel covered", "ms per textured block"};
-constexpr std::array<std::string_view, kModeTerms> kModeUnits{"ms per draw call",      "ms per vertex",
-                                                              "ms per vertex x light", "ms per 4x4 block",
-                                                              "ms per 4x2 half block", "ms per half x light"};
+    "ms per frame",           "ms per image pixel",   "ms per triangle",
+    "ms per triangle set up", "ms per tile touched",  "ms per 4x4 block overlapped",
+    "ms per pixel covered",   "ms per textured block"};
+constexpr std::array<std::string_view, kModeTerms> kModeUnits{
+    "ms per draw call", "ms per vertex",         "ms per vertex x light",
+    "ms per 4x4 block", "ms per 4x2 half block", "ms per half x light"};
 constexpr std::array<std::string_view, 3 * kModeTerms> kQualifiedNames{
-    "flat.draw", "flat.vertex", "flat.vertex_light", "flat.block",
-    "flat.half", "flat.half_light", "gouraud.draw", "gouraud.vertex",
-    "gouraud.vertex_light", "gouraud.block", "gouraud.half", "gouraud.half_light",
-    "phong.draw", "phong.vertex", "phong.vertex_light", "phong.block",
-    "phong.half", "phong.half_light",
+    "flat.draw",     "flat.vertex",    "flat.vertex_light",
+    "flat.block",    "flat.half",      "flat.half_light",
+    "gouraud.draw",  "gouraud.vertex", "gouraud.vertex_light",
+    "gouraud.block", "gouraud.half",   "gouraud.half_light",
+    "phong.draw",    "phong.vertex",   "phong.vertex_light",
+    "phong.block",   "phong.half",     "phong.half_light",
 };
 
-std::size_t modeIndex(ShadingMode mode) { return mode == ShadingMode::Flat ? 0 : mode == ShadingMode::Gouraud ? 1 : 2; }
+std::size_t modeIndex(ShadingMode mode) {
+    return mode == ShadingMode::Flat ? 0 : mode == ShadingMode::Gouraud ? 1 : 2;
+}
 
 } // namespace
 
@@ -37,7 +42,8 @@ std::string_view termName(std::size_t index) {
 
 std::string_view termUnit(std::size_t index) {
     if (index < kSharedTerms) return kSharedUnits[index];
-    return index < kCostTerms ? kModeUnits[(index - kSharedTerms) % kModeTerms] : std::string_view{};
+    return index < kCostTerms ? kModeUnits[(index - kSharedTerms) % kModeTerms]
+                              : std::string_view{};
 }
 
 CostTerms termCounts(const DrawShape& draw) {
@@ -65,14 +71,16 @@ CostTerms termCounts(const FrameWork& frame) {
     n[termIndex(SharedTerm::ImagePixel)] = frame.imagePixels;
     for (const DrawShape& draw : frame.draws) {
         const CostTerms d = termCounts(draw);
-        for (std::size_t i = 0; i < kCostTerms; ++i) n[i] += d[i];
+        for (std::size_t i = 0; i < kCostTerms; ++i)
+            n[i] += d[i];
     }
     return n;
 }
 
 double CostModel::of(const CostTerms& counts) const {
     double sum = 0.0;
-    for (std::size_t i = 0; i < kCostTerms; ++i) sum += ms[i] * counts[i];
+    for (std::size_t i = 0; i < kCostTerms; ++i)
+        sum += ms[i] * counts[i];
     return sum;
 }
 
@@ -82,21 +90,25 @@ double CostModel::of(const CostTerms& counts) const {
 // in termName's order (docs/auto.md "The cost model" lists them by name). A user's calibration
 // (choice/cost_file.h) replaces them where it was fitted for the same driver and thread count.
 const CostModel& costModelShipped(std::string_view backend) {
-    static const CostModel egl{{
-        0.05804, 4.441e-07, 1.443e-05, 5.748e-05, 5.393e-05, 7.051e-06, 0, 5.721e-05, 0.002211, 8.711e-06,
-        9.4e-06, 1.716e-05, 0, 0, 0.001618, 8.55e-07, 1.664e-05, 1.892e-05, 0, 0, 0.00114, 0, 0, 4.655e-05,
-        2.028e-05, 2.796e-05}};
-    static const CostModel osmesa{{
-        0.0546, 4.547e-07, 2.144e-05, 5.131e-05, 5.211e-05, 7.103e-06, 0, 5.564e-05, 0.002012, 7.204e-06,
-        9.574e-06, 1.719e-05, 0, 0, 0.001512, 0, 1.459e-05, 1.896e-05, 0, 0, 0.001402, 0, 0, 3.586e-05,
-        2.622e-05, 2.795e-05}};
-    static const CostModel cpu{{
-        0.06841, 3.52e-07, 4.539e-05, 1.327e-05, 0, 0, 8.233e-06, 0.0002197, 0, 3.863e-05, 8.406e-06, 0,
-        2.453e-06, 0, 0, 9.553e-05, 3.723e-05, 1.609e-05, 0, 0, 0, 0, 0, 0.0001037, 0, 7.665e-05}};
+    static const CostModel egl{{0.05804,   4.441e-07, 1.443e-05, 5.748e-05, 5.393e-05, 7.051e-06,
+                                0,         5.721e-05, 0.002211,  8.711e-06, 9.4e-06,   1.716e-05,
+                                0,         0,         0.001618,  8.55e-07,  1.664e-05, 1.892e-05,
+                                0,         0,         0.00114,   0,         0,         4.655e-05,
+                                2.028e-05, 2.796e-05}};
+    static const CostModel osmesa{{0.0546,    4.547e-07, 2.144e-05, 5.131e-05, 5.211e-05, 7.103e-06,
+                                   0,         5.564e-05, 0.002012,  7.204e-06, 9.574e-06, 1.719e-05,
+                                   0,         0,         0.001512,  0,         1.459e-05, 1.896e-05,
+                                   0,         0,         0.001402,  0,         0,         3.586e-05,
+                                   2.622e-05, 2.795e-05}};
+    static const CostModel cpu{
+        {0.06841,   3.52e-07,  4.539e-05, 1.327e-05, 0, 0,         8.233e-06, 0.0002197, 0,
+         3.863e-05, 8.406e-06, 0,         2.453e-06, 0, 0,         9.553e-05, 3.723e-05, 1.609e-05,
+         0,         0,         0,         0,         0, 0.0001037, 0,         7.665e-05}};
     if (backend == "egl") return egl;
     if (backend == "osmesa") return osmesa;
     if (backend == "cpu") return cpu;
-    throw Error("no cost model for the {} backend (--mode auto draws on egl, osmesa or cpu)", backend);
+    throw Error("no cost model for the {} backend (--mode auto draws on egl, osmesa or cpu)",
+                backend);
 }
 
 } // namespace shadelab::choice

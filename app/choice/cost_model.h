@@ -20,7 +20,17 @@
 
 namespace shadelab::choice {
 
-enum class SharedTerm : std::size_t { Frame, ImagePixel, Triangle, Rasterised, Tile, Overlapped, Pixel, TexturedBlock, Count };
+enum class SharedTerm : std::size_t {
+    Frame,
+    ImagePixel,
+    Triangle,
+    Rasterised,
+    Tile,
+    Overlapped,
+    Pixel,
+    TexturedBlock,
+    Count
+};
 enum class ModeTerm : std::size_t { Draw, Vertex, VertexLight, Block, Half, HalfLight, Count };
 inline constexpr std::size_t kSharedTerms = static_cast<std::size_t>(SharedTerm::Count);
 inline constexpr std::size_t kModeTerms = static_cast<std::size_t>(ModeTerm::Count);

@@ -26,19 +26,26 @@ namespace {
 // Where the edge p q crosses the row y (p.y != q.y, y between them): the fraction along the edge
 // first, so that corners far outside the image (a vertex just in front of the eye) give a
 // finite x, not the product of two huge numbers.
-double crossing(const dvec2& p, const dvec2& q, double y) { return p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x); }
+double crossing(const dvec2& p, const dvec2& q, double y) {
+    return p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x);
+}
 } // namespace
 
 DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width, int height) {
     DrawWork work;
     const double lowY = std::min({a.y, b.y, c.y}), highY = std::max({a.y, b.y, c.y});
     const double lowX = std::min({a.x, b.x, c.x}), highX = std::max({a.x, b.x, c.x});
-    if (!std::isfinite(lowY) || !std::isfinite(highY) || !std::isfinite(lowX) || !std::isfinite(highX)) return work;
-    if (highX < 0.0 || lowX > width || highY < 0.0 || lowY > height) return work; // off screen: culled
+    if (!std::isfinite(lowY) || !std::isfinite(highY) || !std::isfinite(lowX) ||
+        !std::isfinite(highX))
+        return work;
+    if (highX < 0.0 || lowX > width || highY < 0.0 || lowY > height)
+        return work; // off screen: culled
     work.rasterised = 1.0;
     // Pixel rows whose centre (y + 0.5) the triangle spans, within the image.
     // (Clamped in double before the cast: a vertex just in front of the eye lands far outside.)
-    const auto toInt = [](double v, double low, double high) { return static_cast<int>(std::clamp(v, low, high)); };
+    const auto toInt = [](double v, double low, double high) {
+        return static_cast<int>(std::clamp(v, low, high));
+    };
     const int firstRow = toInt(std::ceil(lowY - 0.5), 0.0, height);
     const int lastRow = toInt(std::ceil(highY - 0.5) - 1.0, -1.0, height - 1.0);
     const dvec2 corners[3] = {a, b, c};
@@ -58,7 +65,8 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
     };
     Band block, half, tile;
     const auto close = [](Band& band, int size, double& count) {
-        if (band.index >= 0 && band.last >= band.first) count += band.last / size - band.first / size + 1;
+        if (band.index >= 0 && band.last >= band.first)
+            count += band.last / size - band.first / size + 1;
         band = {};
     };
     const auto extend = [](Band& band, int index, int first, int last) {
@@ -108,7 +116,8 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
     const int lastBand = toInt(std::floor(highY / kBlock), -1.0, (height - 1) / kBlock);
     const int lastColumn = (width - 1) / kBlock;
     for (int band = firstBand; band <= lastBand; ++band) {
-        const double top = std::max(lowY, double(band * kBlock)), bottom = std::min(highY, double((band + 1) * kBlock));
+        const double top = std::max(lowY, double(band * kBlock)),
+                     bottom = std::min(highY, double((band + 1) * kBlock));
         double left = std::numeric_limits<double>::infinity(), right = -left;
         for (int e = 0; e < 3; ++e) {
             const dvec2 p = corners[e], q = corners[(e + 1) % 3];
@@ -157,7 +166,8 @@ double vertexShaderRuns(std::span<const std::uint32_t> indices) {
     return runs;
 }
 
-WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided) {
+WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, const Frame& frame,
+                                bool doubleSided) {
     const InstanceMatrices m = instanceMatrices(frame, instance);
     const dmat4 clipFromModel = frame.clipFromEye * m.eyeFromModel;
     WindowTriangles out;
@@ -176,10 +186,12 @@ WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, cons
     }
     for (std::size_t t = 0; t < n; ++t) {
         bool valid = true;
-        for (int i = 0; i < 3; ++i) valid = valid && mesh.indices[3 * t + i] < out.vertices.size();
+        for (int i = 0; i < 3; ++i)
+            valid = valid && mesh.indices[3 * t + i] < out.vertices.size();
         if (!valid) continue;
         const std::array<dvec2, 3> s = out.corners(t);
-        const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+        const double twice =
+            (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
         if (!std::isfinite(twice)) continue;
         out.drawn[t] = doubleSided ? twice != 0.0 : (m.mirrored ? -twice : twice) > 0.0;
     }
@@ -192,12 +204,14 @@ DrawWork WindowTriangles::work(std::size_t triangle, int width, int height) cons
     return triangleWork(c[0], c[1], c[2], width, height);
 }
 
-DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided, ShadingMode mode) {
+DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided,
+                  ShadingMode mode) {
     DrawWork work;
     const std::size_t n = mesh.triangleCount();
     work.draws = 1.0;
     work.triangles = static_cast<double>(n);
-    work.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(n) : vertexShaderRuns(mesh.indices);
+    work.vertices =
+        mode == ShadingMode::Flat ? 3.0 * static_cast<double>(n) : vertexShaderRuns(mesh.indices);
     const WindowTriangles window = windowTriangles(mesh, instance, frame, doubleSided);
     for (std::size_t t = 0; t < n; ++t)
         if (window.drawn[t]) work += window.work(t, frame.width, frame.height);
@@ -212,7 +226,8 @@ FrameWork frameWork(const Scene& scene, const Frame& frame) {
         shape.mode = drawMode(frame, draw);
         shape.lights = static_cast<int>(frame.lights.size());
         shape.textured = draw.textured;
-        shape.work = meshWork(*draw.mesh, *draw.instance, frame, draw.material->doubleSided, shape.mode);
+        shape.work =
+            meshWork(*draw.mesh, *draw.instance, frame, draw.material->doubleSided, shape.mode);
         out.draws.push_back(shape);
     }
     return out;
@@ -226,8 +241,8 @@ DrawShape drawShape(const Scene& scene, const Mesh& mesh, const Frame& frame, Sh
     return shape;
 }
 
-std::vector<DrawShape> choiceDraws(const Scene& scene, std::size_t instanceIndex, const Frame& frame,
-                                   const DrawingChoice& choice) {
+std::vector<DrawShape> choiceDraws(const Scene& scene, std::size_t instanceIndex,
+                                   const Frame& frame, const DrawingChoice& choice) {
     const Instance& instance = scene.instances.at(instanceIndex);
     const Mesh& mesh = scene.meshes.at(instance.mesh);
     const bool doubleSided = scene.materialOf(mesh).doubleSided;

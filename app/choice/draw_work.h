@@ -18,19 +18,21 @@
 
 namespace shadelab::choice {
 
-inline constexpr double kTileSize = 64.0;  // llvmpipe's bin (TILE_SIZE)
-inline constexpr double kBlockSize = 4.0;  // the fragment shader's 4 x 4 block
+inline constexpr double kTileSize = 64.0; // llvmpipe's bin (TILE_SIZE)
+inline constexpr double kBlockSize = 4.0; // the fragment shader's 4 x 4 block
 
 struct DrawWork {
-    double draws = 0.0;      // draw calls
-    double vertices = 0.0;   // vertex shader invocations (vertexShaderRuns), not the mesh's vertex count
+    double draws = 0.0; // draw calls
+    double vertices =
+        0.0; // vertex shader invocations (vertexShaderRuns), not the mesh's vertex count
     double triangles = 0.0;  // triangles assembled (clipped, culled)
     double rasterised = 0.0; // of them set up and binned: facing the eye, on screen
     double tiles = 0.0;      // 64 x 64 tiles they touch, summed over the triangles
     double blocks = 0.0;     // 4 x 4 blocks with a pixel centre inside, summed over the triangles
-    double halves = 0.0;     // of their 4 x 2 halves, those with a pixel centre inside (an 8-wide step)
-    double overlapped = 0.0; // 4 x 4 blocks the triangles overlap, a pixel centre inside or not (edge-tested)
-    double pixels = 0.0;     // pixels covered, summed over the triangles (overdraw counted)
+    double halves = 0.0; // of their 4 x 2 halves, those with a pixel centre inside (an 8-wide step)
+    double overlapped =
+        0.0; // 4 x 4 blocks the triangles overlap, a pixel centre inside or not (edge-tested)
+    double pixels = 0.0; // pixels covered, summed over the triangles (overdraw counted)
 
     DrawWork& operator+=(const DrawWork& other);
 };
@@ -68,11 +70,13 @@ struct WindowTriangles {
     // The triangle's part (triangleWork) where it is drawn, else none.
     DrawWork work(std::size_t triangle, int width, int height) const;
 };
-WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided);
+WindowTriangles windowTriangles(const Mesh& mesh, const Instance& instance, const Frame& frame,
+                                bool doubleSided);
 
 // A whole draw of `mesh` as `instance`: one draw call, its vertex shader runs (three per
 // triangle for flat, drawn unindexed), its triangles and their parts.
-DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided, ShadingMode mode);
+DrawWork meshWork(const Mesh& mesh, const Instance& instance, const Frame& frame, bool doubleSided,
+                  ShadingMode mode);
 
 // Each draw of a frame (shading/draw_plan.h's order) with what its shaders do, for the cost
 // model: its mode, how many lights its shaders loop over, whether it samples a texture.

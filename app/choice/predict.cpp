@@ -35,7 +35,8 @@ dvec3 closestPoint(const dvec3& q, const dvec3& a, const dvec3& b, const dvec3& 
     const double vb = d5 * d2 - d1 * d6;
     if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + ac * (d2 / (d2 - d6));
     const double va = d3 * d6 - d5 * d4;
-    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
     const double denominator = 1.0 / (va + vb + vc);
     return a + ab * (vb * denominator) + ac * (vc * denominator);
 }
@@ -52,7 +53,8 @@ double distanceToSegment(const dvec3& q, const dvec3& a, const dvec3& b) {
 double distanceToTriangle(const dvec3& q, const dvec3 t[3]) {
     const double d = glm::length(q - closestPoint(q, t[0], t[1], t[2]));
     if (std::isfinite(d)) return d;
-    return std::min({distanceToSegment(q, t[0], t[1]), distanceToSegment(q, t[1], t[2]), distanceToSegment(q, t[2], t[0])});
+    return std::min({distanceToSegment(q, t[0], t[1]), distanceToSegment(q, t[1], t[2]),
+                     distanceToSegment(q, t[2], t[0])});
 }
 
 // max over the triangle of sum_i b_i |x - x_i|^2 = R^2 - |x - centre|^2: R^2 when the
@@ -104,7 +106,8 @@ double largestTexel(const Scene& scene, const Mesh& mesh) {
     double colors = 1.0;
     if (!mesh.colors.empty()) {
         colors = 0.0;
-        for (const vec4& c : mesh.colors) colors = std::max(colors, maxComponent(vec3(c)));
+        for (const vec4& c : mesh.colors)
+            colors = std::max(colors, maxComponent(vec3(c)));
     }
     return std::max(0.0, factor * colors);
 }
@@ -124,21 +127,26 @@ struct TriangleEye {
 };
 
 // kUnbounded where the triangle's box on screen has more than `maxPixels` pixels.
-double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, double errorSlope, double maxPixels) {
+double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, double errorSlope,
+                        double maxPixels) {
     dvec2 s[3];
     double w[3];
     for (int i = 0; i < 3; ++i) {
         const dvec4 clip = frame.clipFromEye * dvec4(t.p[i], 1.0);
         if (!(clip.w > 0.0)) return kUnbounded; // crosses the eye plane: clipped, not bounded here
         w[i] = clip.w;
-        s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
+        s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width,
+                     (clip.y / clip.w + 1.0) * 0.5 * frame.height);
     }
-    const double area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+    const double area =
+        (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
     if (!(std::abs(area) > 1e-12)) return 0.0; // no area on screen: no pixel centre inside
     const double x0 = std::max(0.0, std::floor(std::min({s[0].x, s[1].x, s[2].x}) - 1.0));
-    const double x1 = std::min(double(frame.width), std::ceil(std::max({s[0].x, s[1].x, s[2].x}) + 1.0));
+    const double x1 =
+        std::min(double(frame.width), std::ceil(std::max({s[0].x, s[1].x, s[2].x}) + 1.0));
     const double y0 = std::max(0.0, std::floor(std::min({s[0].y, s[1].y, s[2].y}) - 1.0));
-    const double y1 = std::min(double(frame.height), std::ceil(std::max({s[0].y, s[1].y, s[2].y}) + 1.0));
+    const double y1 =
+        std::min(double(frame.height), std::ceil(std::max({s[0].y, s[1].y, s[2].y}) + 1.0));
     if (x1 <= x0 || y1 <= y0) return 0.0; // off screen
     if ((x1 - x0) * (y1 - y0) > maxPixels) return kUnbounded;
     double longestPixels = 0.0, longestEye = 0.0;
@@ -148,7 +156,8 @@ double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, 
     }
     const double spare = 1.0 / 64.0; // pixels
     dvec3 corner[3];
-    for (int i = 0; i < 3; ++i) corner[i] = phongLightWeighting(t.p[i], t.u[i], frame);
+    for (int i = 0; i < 3; ++i)
+        corner[i] = phongLightWeighting(t.p[i], t.u[i], frame);
     double largest = 0.0;
     for (double y = y0 + 0.5; y < y1; y += 1.0)
         for (double x = x0 + 0.5; x < x1; x += 1.0) {
@@ -167,8 +176,9 @@ double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, 
             const dvec3 bary = perspective / (perspective[0] + perspective[1] + perspective[2]);
             const dvec3 position = t.p[0] * bary[0] + t.p[1] * bary[1] + t.p[2] * bary[2];
             const dvec3 normal = t.u[0] * bary[0] + t.u[1] * bary[1] + t.u[2] * bary[2];
-            const dvec3 e = glm::abs(phongLightWeighting(position, normal, frame) -
-                                     (corner[0] * bary[0] + corner[1] * bary[1] + corner[2] * bary[2]));
+            const dvec3 e =
+                glm::abs(phongLightWeighting(position, normal, frame) -
+                         (corner[0] * bary[0] + corner[1] * bary[1] + corner[2] * bary[2]));
             largest = std::max({largest, e.x, e.y, e.z});
         }
     const double pixelEye = longestPixels > 0.0 ? longestEye / longestPixels : 0.0;
@@ -178,14 +188,15 @@ double pixelCentreBound(const TriangleEye& t, const Frame& frame, double steps, 
 constexpr double kTinyPixels = 48.0;  // fewer pixel centres than kSampleGrid's 45 nodes, about
 constexpr double kMaxPixels = 4096.0; // beyond: the sampled bound stands
 
-TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, const Frame& frame, double texel,
-                            double enough) {
+TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, const Frame& frame,
+                            double texel, double enough) {
     TriangleBound b;
     const double rho2 = rhoSquared(t.p);
     b.rho = std::sqrt(rho2);
     const dvec3 centroid = (t.p[0] + t.p[1] + t.p[2]) / 3.0;
-    const double toCorner = std::max({glm::length(t.p[0] - centroid), glm::length(t.p[1] - centroid),
-                                      glm::length(t.p[2] - centroid)});
+    const double toCorner =
+        std::max({glm::length(t.p[0] - centroid), glm::length(t.p[1] - centroid),
+                  glm::length(t.p[2] - centroid)});
     double alongN = 0.0;
     const double rateN = normalRate(t.p, t.u, &alongN);
     const dvec3 normalAtCentroid = (t.u[0] + t.u[1] + t.u[2]) / 3.0;
@@ -202,7 +213,8 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     // A normal that reaches zero inside the triangle leaves the ambient term alone there (the
     // guard of normalize(0)): a step that no interpolation follows.
     if (!(nMin > 1e-9) || !(eyeDistance > 0.0)) return unbounded();
-    const double rateV = 1.0 / eyeDistance, curveV = kNormalizeCurvature / (eyeDistance * eyeDistance);
+    const double rateV = 1.0 / eyeDistance,
+                 curveV = kNormalizeCurvature / (eyeDistance * eyeDistance);
     const double shininess = frame.shininess;
     double lipschitz = 0.0; // of F, all terms, for flat's bound
     for (const LightEye& light : frame.lights) {
@@ -216,7 +228,8 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
             rateL = 1.0 / r;
             curveL = kNormalizeCurvature / (r * r);
         }
-        // d = N.L, smooth (N linear, L smooth): d' <= |N'| + |N| |L'|, d'' <= 2 |N'| |L'| + |N| |L''|.
+        // d = N.L, smooth (N linear, L smooth): d' <= |N'| + |N| |L'|, d'' <= 2 |N'| |L'| + |N|
+        // |L''|.
         const double rateD = rateN + nMax * rateL, curveD = 2.0 * rateN * rateL + nMax * curveL;
         double dLow = kUnbounded, dHigh = -kUnbounded;
         for (int i = 0; i < 3; ++i) {
@@ -227,14 +240,17 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
         }
         // d's range: the corners' and the interpolation remainder d'' rho^2 / 2, or the
         // centroid's value and d' times the distance to the farthest corner, whichever is tighter.
-        const dvec3 lightAtCentroid = point ? glm::normalize(lightEye - centroid) : glm::normalize(lightEye);
+        const dvec3 lightAtCentroid =
+            point ? glm::normalize(lightEye - centroid) : glm::normalize(lightEye);
         const double dCentroid = glm::dot(normalAtCentroid, lightAtCentroid);
         dLow = std::max(dLow - 0.5 * curveD * rho2, dCentroid - rateD * toCorner);
         dHigh = std::min(dHigh + 0.5 * curveD * rho2, dCentroid + rateD * toCorner);
         const double diffuse = steps * maxComponent(light.diffuse);
         if (dHigh > 0.0 && diffuse > 0.0) {
-            if (dLow > 0.0) b.diffuse.smooth += 0.5 * diffuse * curveD; // max(d, 0) = d throughout
-            else b.diffuse.kinked += diffuse * rateD;                 // the kink of max(d, 0) inside
+            if (dLow > 0.0)
+                b.diffuse.smooth += 0.5 * diffuse * curveD; // max(d, 0) = d throughout
+            else
+                b.diffuse.kinked += diffuse * rateD; // the kink of max(d, 0) inside
             b.diffuse.range += diffuse * (dHigh - std::max(dLow, 0.0));
             lipschitz += diffuse * rateD;
         }
@@ -255,7 +271,8 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
         // a a^T + b b^T + c (a b^T + b a^T) (a, b the unit N and m, c = a.b), which is 1 + |c|:
         // at most 2 (|N| |N'| + |N . N' h|). The last is at most |L'| (|N| <= 1: the
         // eigenvalues of 2 N N^T - I are 2|N|^2 - 1 and -1).
-        const double rateW = 2.0 * (nMax * rateN + alongN) + std::max(1.0, 2.0 * nMax * nMax - 1.0) * rateL;
+        const double rateW =
+            2.0 * (nMax * rateN + alongN) + std::max(1.0, 2.0 * nMax * nMax - 1.0) * rateL;
         // w'' = 2 d'' N + 4 d' N' - L'' (N'' = 0: N is linear over the triangle).
         const double curveW = 2.0 * curveD * nMax + 4.0 * rateD * rateN + curveL;
         const double rateR = rateW / wMin;
@@ -286,7 +303,8 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
         }
         const double apart = std::acos(std::clamp(glm::dot(rCentroid, vCentroid), -1.0, 1.0));
         const double closest = std::max(0.0, apart - spreadV - rateR * toCorner);
-        const double tHigh = std::min({1.0, std::cos(std::min(closest, 3.14159)), tCorners + 0.5 * curveT * rho2});
+        const double tHigh =
+            std::min({1.0, std::cos(std::min(closest, 3.14159)), tCorners + 0.5 * curveT * rho2});
         if (!(tHigh > 0.0)) continue; // R.V <= 0 throughout: no specular in the triangle
         if (guardCuts) {
             b.specular.range += specular * std::pow(tHigh, shininess);
@@ -298,9 +316,10 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
         lipschitz += specular * rateS;
         b.specular.range += specular * std::pow(tHigh, shininess);
         if (shininess >= 2.0) {
-            const double first = std::min(1.0, (shininess - 1.0) * std::pow(tHigh, shininess - 2.0));
-            b.specular.smooth +=
-                0.5 * specular * shininess * (first * turn * turn + std::pow(tHigh, shininess - 1.0) * curveT);
+            const double first =
+                std::min(1.0, (shininess - 1.0) * std::pow(tHigh, shininess - 2.0));
+            b.specular.smooth += 0.5 * specular * shininess *
+                                 (first * turn * turn + std::pow(tHigh, shininess - 1.0) * curveT);
         } else {
             b.specular.kinked += specular * rateS; // 1 <= a < 2: s' is bounded, s'' is not at t = 0
         }
@@ -311,7 +330,8 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     const dvec3 flat = phongLightWeighting(centroid, faceNormalEye, frame);
     const dvec3 gap = glm::abs(phong - flat); // the texel and the clamp to 1 only shrink it
     const double ranges = b.diffuse.range + b.specular.range;
-    b.flat = steps * std::max({gap.x, gap.y, gap.z}) + (std::isfinite(lipschitz) ? std::min(lipschitz * toCorner, ranges) : ranges);
+    b.flat = steps * std::max({gap.x, gap.y, gap.z}) +
+             (std::isfinite(lipschitz) ? std::min(lipschitz * toCorner, ranges) : ranges);
 
     // Gouraud on the triangle as it is. F - I F is F minus a linear function, so its own
     // interpolation error on each triangle of a k x k grid is F's there: at most the bound for
@@ -320,18 +340,23 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
     // (at most the grid triangles' longest edge).
     b.own = b.gouraud(b.rho);
     const double remainder = b.gouraud(b.rho / kSampleGrid);
-    const double longest = std::max({glm::length(t.p[1] - t.p[0]), glm::length(t.p[2] - t.p[1]),
-                                     glm::length(t.p[0] - t.p[2])});
+    const double longest = std::max(
+        {glm::length(t.p[1] - t.p[0]), glm::length(t.p[2] - t.p[1]), glm::length(t.p[0] - t.p[2])});
     const double flatRemainder = lipschitz * longest / kSampleGrid;
     // A triangle a few pixels large (a refined piece) has fewer pixel centres than grid nodes:
     // its pixel centres first (below), the grid only if they do not settle it.
-    const bool tiny = std::isfinite(b.own) && std::isfinite(lipschitz) && b.own > std::max(0.5, enough);
-    if (tiny) b.own = std::min(b.own, pixelCentreBound(t, frame, steps, 2.0 * lipschitz, kTinyPixels));
-    const bool sampleGouraud = std::isfinite(b.own) && b.own > std::max(0.25, enough) && remainder < b.own;
-    const bool sampleFlat = std::isfinite(b.flat) && b.flat > std::max(0.25, enough) && flatRemainder < b.flat;
+    const bool tiny =
+        std::isfinite(b.own) && std::isfinite(lipschitz) && b.own > std::max(0.5, enough);
+    if (tiny)
+        b.own = std::min(b.own, pixelCentreBound(t, frame, steps, 2.0 * lipschitz, kTinyPixels));
+    const bool sampleGouraud =
+        std::isfinite(b.own) && b.own > std::max(0.25, enough) && remainder < b.own;
+    const bool sampleFlat =
+        std::isfinite(b.flat) && b.flat > std::max(0.25, enough) && flatRemainder < b.flat;
     if (sampleGouraud || sampleFlat) {
         dvec3 corner[3];
-        for (int i = 0; i < 3; ++i) corner[i] = phongLightWeighting(t.p[i], t.u[i], frame);
+        for (int i = 0; i < 3; ++i)
+            corner[i] = phongLightWeighting(t.p[i], t.u[i], frame);
         double largest = 0.0, largestFlat = 0.0;
         for (int j = 0; j <= kSampleGrid; ++j)
             for (int i = 0; i + j <= kSampleGrid; ++i) {
@@ -339,7 +364,8 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
                 const dvec3 position = t.p[0] * bary[0] + t.p[1] * bary[1] + t.p[2] * bary[2];
                 const dvec3 normal = t.u[0] * bary[0] + t.u[1] * bary[1] + t.u[2] * bary[2];
                 const dvec3 phongHere = phongLightWeighting(position, normal, frame);
-                const dvec3 e = glm::abs(phongHere - (corner[0] * bary[0] + corner[1] * bary[1] + corner[2] * bary[2]));
+                const dvec3 e = glm::abs(
+                    phongHere - (corner[0] * bary[0] + corner[1] * bary[1] + corner[2] * bary[2]));
                 largest = std::max({largest, e.x, e.y, e.z});
                 const dvec3 f = glm::abs(phongHere - flat);
                 largestFlat = std::max({largestFlat, f.x, f.y, f.z});
@@ -367,12 +393,13 @@ namespace {
 struct Parents {
     const std::vector<TriangleBound>* bounds = nullptr;
     const std::vector<std::uint32_t>* ofPiece = nullptr;
-    const std::vector<char>* phong = nullptr; // parents drawn in Phong: their pieces are Phong's own (bound 0)
+    const std::vector<char>* phong =
+        nullptr; // parents drawn in Phong: their pieces are Phong's own (bound 0)
 };
 
 std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const Instance& instance,
-                                     const Frame& frame, const PredictOptions& options, double enough,
-                                     const Parents& parents) {
+                                     const Frame& frame, const PredictOptions& options,
+                                     double enough, const Parents& parents) {
     if (mesh.normals.size() != mesh.positions.size())
         throw Error("{}: predicting needs a normal per vertex", mesh.name);
     const InstanceMatrices m = instanceMatrices(frame, instance);
@@ -408,7 +435,8 @@ std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const
             const dvec3 faceModel = glm::cross(model[1] - model[0], model[2] - model[0]);
             const dvec3 faceEye = m.normalEyeFromModel * faceModel;
             const double length = glm::length(faceEye);
-            bounds[t] = boundTriangle(e, length > 0.0 ? faceEye / length : dvec3(0.0), lit, texel, enough);
+            bounds[t] =
+                boundTriangle(e, length > 0.0 ? faceEye / length : dvec3(0.0), lit, texel, enough);
         }
     };
     // Two halves on two threads when there is enough to share (each triangle is independent).
@@ -438,31 +466,37 @@ std::vector<TriangleBound> boundEach(const Scene& scene, const Mesh& mesh, const
 
 } // namespace
 
-std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
-                                          const Frame& frame, const PredictOptions& options, double enough) {
+std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh,
+                                          const Instance& instance, const Frame& frame,
+                                          const PredictOptions& options, double enough) {
     return boundEach(scene, mesh, instance, frame, options, enough, {});
 }
 
 namespace {
 // Each triangle's front-facing window area in pixels (both faces when double-sided; nothing
 // where it crosses the eye plane).
-std::vector<double> windowAreas(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
-    const bool doubleSided = mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size() &&
+std::vector<double> windowAreas(const Scene& scene, const Mesh& mesh, const Instance& instance,
+                                const Frame& frame) {
+    const bool doubleSided = mesh.material >= 0 &&
+                             static_cast<std::size_t>(mesh.material) < scene.materials.size() &&
                              scene.materials[mesh.material].doubleSided;
     std::vector<double> areas = windowAreas2(mesh, instance, frame);
-    for (double& a : areas) a = a > 0.0 || (doubleSided && a < 0.0) ? 0.5 * std::abs(a) : 0.0; // NaN: 0
+    for (double& a : areas)
+        a = a > 0.0 || (doubleSided && a < 0.0) ? 0.5 * std::abs(a) : 0.0; // NaN: 0
     return areas;
 }
 
 std::size_t pixelsOf(const std::vector<double>& areas, const Frame& frame) {
     double area = 0.0;
-    for (double a : areas) area += a;
+    for (double a : areas)
+        area += a;
     const double image = static_cast<double>(frame.width) * frame.height;
     return static_cast<std::size_t>(std::min(area, image));
 }
 } // namespace
 
-std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame) {
+std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance,
+                            const Frame& frame) {
     return pixelsOf(windowAreas(scene, mesh, instance, frame), frame);
 }
 
@@ -480,26 +514,31 @@ ModelBox modelBox(const Mesh& mesh) {
 }
 
 std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame& frame) {
-    const std::size_t image = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+    const std::size_t image =
+        static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
     if (box.empty) return 0;
     const dvec3 low = box.low, high = box.high;
     const dmat4 clipFromModel = frame.clipFromEye * instanceMatrices(frame, instance).eyeFromModel;
     dvec2 lo(kUnbounded), hi(-kUnbounded);
     for (int corner = 0; corner < 8; ++corner) {
-        const dvec3 p((corner & 1) ? high.x : low.x, (corner & 2) ? high.y : low.y, (corner & 4) ? high.z : low.z);
+        const dvec3 p((corner & 1) ? high.x : low.x, (corner & 2) ? high.y : low.y,
+                      (corner & 4) ? high.z : low.z);
         const dvec4 clip = clipFromModel * dvec4(p, 1.0);
         if (!(clip.w > 0.0)) return image;
-        const dvec2 s((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
+        const dvec2 s((clip.x / clip.w + 1.0) * 0.5 * frame.width,
+                      (clip.y / clip.w + 1.0) * 0.5 * frame.height);
         lo = glm::min(lo, s);
         hi = glm::max(hi, s);
     }
-    const double w = std::clamp(std::ceil(hi.x) + 1.0, 0.0, double(frame.width)) - std::clamp(std::floor(lo.x) - 1.0, 0.0, double(frame.width));
-    const double h = std::clamp(std::ceil(hi.y) + 1.0, 0.0, double(frame.height)) - std::clamp(std::floor(lo.y) - 1.0, 0.0, double(frame.height));
+    const double w = std::clamp(std::ceil(hi.x) + 1.0, 0.0, double(frame.width)) -
+                     std::clamp(std::floor(lo.x) - 1.0, 0.0, double(frame.width));
+    const double h = std::clamp(std::ceil(hi.y) + 1.0, 0.0, double(frame.height)) -
+                     std::clamp(std::floor(lo.y) - 1.0, 0.0, double(frame.height));
     return static_cast<std::size_t>(std::max(0.0, w) * std::max(0.0, h));
 }
 
-bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, const ModelBox& box,
-                       std::size_t pixels, const CostModel& cost) {
+bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame,
+                       const ModelBox& box, std::size_t pixels, const CostModel& cost) {
     // The modes differ only in their own terms (draw, vertices, blocks and halves shaded), each
     // linear in the counts: Phong is cheapest at every count the primitive can reach (none to
     // `pixels` blocks and halves: each shaded has a pixel inside) when it is at both ends.
@@ -514,7 +553,8 @@ bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame,
     };
     for (const double shaded : {0.0, static_cast<double>(pixels)}) {
         const double phong = ms(ShadingMode::Phong, shaded);
-        if (ms(ShadingMode::Flat, shaded) < phong || ms(ShadingMode::Gouraud, shaded) < phong) return false;
+        if (ms(ShadingMode::Flat, shaded) < phong || ms(ShadingMode::Gouraud, shaded) < phong)
+            return false;
     }
     return true;
 }
@@ -531,8 +571,9 @@ double windowSpan(const std::array<dvec2, 3>& corners) {
 }
 
 // A triangle's work cut evenly into level^2 compact pieces (the vertex shader runs about 0.7
-// times a piece in the cut meshes of the bench's scenes, vertexShaderRuns), from its work whole: the pixels stay, the set-ups multiply, and the blocks grow with
-// the pieces' edges (draw_work.h's expectation per piece, summed).
+// times a piece in the cut meshes of the bench's scenes, vertexShaderRuns), from its work whole:
+// the pixels stay, the set-ups multiply, and the blocks grow with the pieces' edges (draw_work.h's
+// expectation per piece, summed).
 DrawWork evenCut(const DrawWork& whole, double span, int level) {
     const double l = level, pieces = l * l;
     DrawWork w;
@@ -543,14 +584,15 @@ DrawWork evenCut(const DrawWork& whole, double span, int level) {
     w.pixels = whole.pixels;
     w.tiles = (whole.pixels + kTileSize * l * span) / (kTileSize * kTileSize) + pieces;
     constexpr double reach = kBlockSize - 1.0;
-    w.blocks = std::min((whole.pixels + reach * l * span + reach * reach * pieces) / (kBlockSize * kBlockSize),
+    w.blocks = std::min((whole.pixels + reach * l * span + reach * reach * pieces) /
+                            (kBlockSize * kBlockSize),
                         whole.pixels);
     return w;
 }
 } // namespace
 
-Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const Frame& phongFrame, int budget,
-                          const CostModel& cost, const PredictOptions& options) {
+Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const Frame& phongFrame,
+                          int budget, const CostModel& cost, const PredictOptions& options) {
     const Instance& instance = scene.instances.at(instanceIndex);
     const Mesh& given = scene.meshes.at(instance.mesh);
     const std::size_t triangles = given.triangleCount();
@@ -576,7 +618,8 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     const std::size_t most = boxPixels(box, instance, phongFrame);
     if (phongCheapestUpTo(scene, given, phongFrame, box, most, cost)) {
         p.pixels = most;
-        phong.costMs = msOf(ShadingMode::Phong, meshWork(given, instance, phongFrame, doubleSided, ShadingMode::Phong));
+        phong.costMs = msOf(ShadingMode::Phong,
+                            meshWork(given, instance, phongFrame, doubleSided, ShadingMode::Phong));
         p.candidates = {phong};
         return p;
     }
@@ -590,21 +633,26 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         if (window.drawn[t]) {
             ownSum += window.work(t, phongFrame.width, phongFrame.height);
             const std::array<dvec2, 3> c = window.corners(t);
-            area += 0.5 * std::abs((c[1].x - c[0].x) * (c[2].y - c[0].y) - (c[2].x - c[0].x) * (c[1].y - c[0].y));
+            area += 0.5 * std::abs((c[1].x - c[0].x) * (c[2].y - c[0].y) -
+                                   (c[2].x - c[0].x) * (c[1].y - c[0].y));
         }
     const auto wholeWork = [&](ShadingMode mode) {
         DrawWork w = ownSum;
         w.draws = 1.0;
-        w.vertices = mode == ShadingMode::Flat ? 3.0 * static_cast<double>(triangles) : box.vertexRuns;
+        w.vertices =
+            mode == ShadingMode::Flat ? 3.0 * static_cast<double>(triangles) : box.vertexRuns;
         return w;
     };
-    p.pixels = static_cast<std::size_t>(std::min(area, static_cast<double>(phongFrame.width) * phongFrame.height));
+    p.pixels = static_cast<std::size_t>(
+        std::min(area, static_cast<double>(phongFrame.width) * phongFrame.height));
     phong.costMs = msOf(ShadingMode::Phong, wholeWork(ShadingMode::Phong));
     // Nothing to bound where flat and Gouraud as they are do not beat Phong by the margin: a
     // cut only adds to Gouraud's work (the pixels stay, the pieces' set-ups and edges add), so
     // no candidate can. The counts are a pass over the window, far less than the bound's.
-    if (!(msOf(ShadingMode::Flat, wholeWork(ShadingMode::Flat)) <= (1.0 - kPhongMargin) * phong.costMs) &&
-        !(msOf(ShadingMode::Gouraud, wholeWork(ShadingMode::Gouraud)) <= (1.0 - kPhongMargin) * phong.costMs)) {
+    if (!(msOf(ShadingMode::Flat, wholeWork(ShadingMode::Flat)) <=
+          (1.0 - kPhongMargin) * phong.costMs) &&
+        !(msOf(ShadingMode::Gouraud, wholeWork(ShadingMode::Gouraud)) <=
+          (1.0 - kPhongMargin) * phong.costMs)) {
         p.candidates = {phong};
         return p;
     }
@@ -623,7 +671,8 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
             span[t] = windowSpan(window.corners(t));
         }
     }
-    const std::vector<TriangleBound> bounds = boundTriangles(scene, mesh, instance, phongFrame, options, within);
+    const std::vector<TriangleBound> bounds =
+        boundTriangles(scene, mesh, instance, phongFrame, options, within);
     const auto add = [&](DrawingChoice drawing, std::size_t count, double bound) {
         Candidate c;
         c.drawing = std::move(drawing);
@@ -657,7 +706,8 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         // further than it needs.
         const double target = 0.85 * within;
         const auto finerLevel = [&](int level, double b) {
-            const double factor = std::isfinite(b) ? std::clamp(std::sqrt(b / target), 1.25, 4.0) : 2.0;
+            const double factor =
+                std::isfinite(b) ? std::clamp(std::sqrt(b / target), 1.25, 4.0) : 2.0;
             return std::min(kMaxSubdivisionLevel,
                             std::max(level + 1, static_cast<int>(std::ceil(level * factor))));
         };
@@ -712,17 +762,23 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         // corners carry Phong's interpolated normals), tighter than its parent's; a parent with
         // a piece over budget is cut more finely (or drawn in Phong), and the cut is bounded again.
         const dmat3 normalMatrix = instanceMatrices(phongFrame, instance).normalEyeFromModel;
-        const std::vector<char> facing = windowFacing(mesh, instance, phongFrame); // as withChoices cuts it
+        const std::vector<char> facing =
+            windowFacing(mesh, instance, phongFrame); // as withChoices cuts it
         for (int round = 0; round < 16; ++round) {
             std::size_t gouraudLeft = 0, estimateTriangles = 0;
             for (std::size_t t = 0; t < triangles; ++t) {
                 gouraudLeft += !inPhong[t];
-                estimateTriangles += static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
+                estimateTriangles +=
+                    static_cast<std::size_t>(levels[t]) * static_cast<std::size_t>(levels[t]);
             }
-            if (gouraudLeft == 0 || !(estimate() < bestMs) || estimateTriangles > kMaxSubdividedTriangles / 2) break;
-            const Subdivided cut = subdivide(mesh, levels, normalMatrix, samplesTexture(scene, mesh), facing);
-            const std::vector<TriangleBound> pieces = boundEach(scene, cut.mesh, instance, phongFrame, options, within,
-                                                                {&bounds, &cut.parentTriangle, &inPhong});
+            if (gouraudLeft == 0 || !(estimate() < bestMs) ||
+                estimateTriangles > kMaxSubdividedTriangles / 2)
+                break;
+            const Subdivided cut =
+                subdivide(mesh, levels, normalMatrix, samplesTexture(scene, mesh), facing);
+            const std::vector<TriangleBound> pieces =
+                boundEach(scene, cut.mesh, instance, phongFrame, options, within,
+                          {&bounds, &cut.parentTriangle, &inPhong});
             double bound = 0.0;
             std::vector<double> worst(triangles, 0.0); // each Gouraud parent's worst piece
             for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
@@ -735,10 +791,12 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
             if (bound < within) {
                 // The pieces as cut, priced as drawn: a parent whose pieces cost more in Gouraud
                 // than the parent whole in Phong goes to Phong, and the cut is made again.
-                const WindowTriangles cutWindow = windowTriangles(cut.mesh, instance, phongFrame, doubleSided);
+                const WindowTriangles cutWindow =
+                    windowTriangles(cut.mesh, instance, phongFrame, doubleSided);
                 std::vector<DrawWork> parentPieces(triangles);
                 DrawWork gouraudPart, phongPart;
-                std::vector<std::uint32_t> gouraudIndices, phongIndices; // the two parts' index lists
+                std::vector<std::uint32_t> gouraudIndices,
+                    phongIndices; // the two parts' index lists
                 for (std::size_t piece = 0; piece < cut.parentTriangle.size(); ++piece) {
                     const std::uint32_t parent = cut.parentTriangle[piece];
                     DrawWork w;
@@ -746,8 +804,10 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                     w += cutWindow.work(piece, phongFrame.width, phongFrame.height);
                     parentPieces[parent] += w;
                     (inPhong[parent] ? phongPart : gouraudPart) += w;
-                    std::vector<std::uint32_t>& into = inPhong[parent] ? phongIndices : gouraudIndices;
-                    into.insert(into.end(), cut.mesh.indices.begin() + 3 * piece, cut.mesh.indices.begin() + 3 * piece + 3);
+                    std::vector<std::uint32_t>& into =
+                        inPhong[parent] ? phongIndices : gouraudIndices;
+                    into.insert(into.end(), cut.mesh.indices.begin() + 3 * piece,
+                                cut.mesh.indices.begin() + 3 * piece + 3);
                 }
                 bool moved = false;
                 for (std::size_t t = 0; t < triangles; ++t) {
@@ -773,18 +833,22 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                     return indices;
                 };
                 const bool mixed = !phongIndices.empty();
-                gouraudPart.vertices = vertexShaderRuns(mixed ? renumbered(std::move(gouraudIndices)) : gouraudIndices);
-                phongPart.vertices = mixed ? vertexShaderRuns(renumbered(std::move(phongIndices))) : 0.0;
+                gouraudPart.vertices = vertexShaderRuns(
+                    mixed ? renumbered(std::move(gouraudIndices)) : gouraudIndices);
+                phongPart.vertices =
+                    mixed ? vertexShaderRuns(renumbered(std::move(phongIndices))) : 0.0;
                 gouraudPart.draws = 1.0;
                 phongPart.draws = phongPart.triangles > 0.0 ? 1.0 : 0.0;
                 DrawingChoice drawing{ShadingMode::Gouraud, levels, {}, true};
-                if (std::find(inPhong.begin(), inPhong.end(), 1) != inPhong.end()) drawing.phong = inPhong;
+                if (std::find(inPhong.begin(), inPhong.end(), 1) != inPhong.end())
+                    drawing.phong = inPhong;
                 Candidate c;
                 c.drawing = std::move(drawing);
                 c.triangles = cut.mesh.triangleCount();
                 c.largest = -1;
                 c.bound = bound;
-                c.costMs = msOf(ShadingMode::Gouraud, gouraudPart) + msOf(ShadingMode::Phong, phongPart);
+                c.costMs =
+                    msOf(ShadingMode::Gouraud, gouraudPart) + msOf(ShadingMode::Phong, phongPart);
                 c.withinBudget = true;
                 p.candidates.push_back(std::move(c));
                 break;

@@ -63,7 +63,8 @@ struct TriangleBound {
 inline constexpr int kSampleGrid = 8;
 
 struct PredictOptions {
-    bool ignoreShininess = false; // a negative control: the lighting bounded as if the shininess were 2
+    bool ignoreShininess =
+        false; // a negative control: the lighting bounded as if the shininess were 2
     // Threads that bound the triangles (1 or 2): 2 where the machine has them and a mesh has
     // enough triangles to share; the viewer's chooser uses 1, leaving a core to the frame.
     int threads = 2;
@@ -74,13 +75,14 @@ struct PredictOptions {
 // light, a normal that can reach R = 0, shininess below 1, a discontinuity of the specular
 // guard inside the triangle). A bound already below `enough` is not tightened further (the
 // sampling and the pixel centres of TriangleBound::own are skipped).
-std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh, const Instance& instance,
-                                          const Frame& frame, const PredictOptions& options = {},
-                                          double enough = 0.0);
+std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh,
+                                          const Instance& instance, const Frame& frame,
+                                          const PredictOptions& options = {}, double enough = 0.0);
 
 // The pixels the primitive's front faces (both faces when double-sided) cover at most, from
 // their screen-space areas (no occlusion, no clipping), at most the image's.
-std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance, const Frame& frame);
+std::size_t predictedPixels(const Scene& scene, const Mesh& mesh, const Instance& instance,
+                            const Frame& frame);
 
 // A mesh's bounding box in model space (and what its vertices cost the vertex shader, which
 // no camera changes), and the pixels of its window rectangle drawn as
@@ -96,11 +98,11 @@ std::size_t boxPixels(const ModelBox& box, const Instance& instance, const Frame
 
 // Whether Phong costs no more than flat and Gouraud with the mesh as it is, with up to
 // `pixels` blocks and halves shaded (the costs are linear in the counts: both ends are checked;
-// what the triangles cost is the same in every mode). Then Phong is the prediction's choice without bounding anything:
-// predictDrawing checks it for the primitive's boxPixels, and so can a viewer whose camera
-// moved, without predicting.
-bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame, const ModelBox& box,
-                       std::size_t pixels, const CostModel& cost);
+// what the triangles cost is the same in every mode). Then Phong is the prediction's choice without
+// bounding anything: predictDrawing checks it for the primitive's boxPixels, and so can a viewer
+// whose camera moved, without predicting.
+bool phongCheapestUpTo(const Scene& scene, const Mesh& mesh, const Frame& frame,
+                       const ModelBox& box, std::size_t pixels, const CostModel& cost);
 
 // The prediction for a primitive: each drawing's bound (Candidate::bound; `largest` is -1, as
 // nothing is drawn), within budget when bound < E (then rounding keeps every pixel within E),
@@ -110,7 +112,7 @@ struct Prediction {
     std::size_t pixels = 0;
     std::size_t chosen = 0;
 };
-Prediction predictDrawing(const Scene& scene, std::size_t instance, const Frame& phongFrame, int budget,
-                          const CostModel& cost, const PredictOptions& options = {});
+Prediction predictDrawing(const Scene& scene, std::size_t instance, const Frame& phongFrame,
+                          int budget, const CostModel& cost, const PredictOptions& options = {});
 
 } // namespace shadelab::choice

@@ -30,8 +30,9 @@ PhongReference phongReference(const Scene& scene, const Frame& phongFrame, const
 }
 
 std::vector<Measurement> measureAll(const Scene& scene, const Frame& phongFrame,
-                                    const std::vector<DrawingChoice>& choices, const PhongReference& reference,
-                                    const DrawScene& draw, std::size_t* extraCoverage) {
+                                    const std::vector<DrawingChoice>& choices,
+                                    const PhongReference& reference, const DrawScene& draw,
+                                    std::size_t* extraCoverage) {
     Frame frame = measuringFrame(phongFrame);
     const Scene chosen = withChoices(scene, frame, choices);
     const Image image = draw(chosen, frame);
@@ -42,12 +43,14 @@ std::vector<Measurement> measureAll(const Scene& scene, const Frame& phongFrame,
     std::vector<Measurement> measurements(scene.instances.size());
     for (std::size_t i = 0; i < measurements.size(); ++i) {
         measurements[i].triangles = chosen.meshes[chosen.instances[i].mesh].triangleCount();
-        measurements[i].largestPerTriangle.assign(scene.meshes[scene.instances[i].mesh].triangleCount(), 0);
+        measurements[i].largestPerTriangle.assign(
+            scene.meshes[scene.instances[i].mesh].triangleCount(), 0);
     }
     if (extraCoverage) *extraCoverage = 0;
     for (int y = 0; y < phong.height(); ++y)
         for (int x = 0; x < phong.width(); ++x) {
-            const ref::PixelSource& source = reference.sources[static_cast<std::size_t>(y) * phong.width() + x];
+            const ref::PixelSource& source =
+                reference.sources[static_cast<std::size_t>(y) * phong.width() + x];
             const bool inImage = image.at(x, y).a != 0, inPhong = phong.at(x, y).a != 0;
             if (source.instance >= measurements.size()) { // no primitive's in the reference
                 if (extraCoverage && inImage != inPhong) ++*extraCoverage;
@@ -68,7 +71,8 @@ std::vector<Measurement> measureAll(const Scene& scene, const Frame& phongFrame,
 }
 
 Measurement measure(const Scene& scene, const Frame& phongFrame, std::size_t instance,
-                    const DrawingChoice& candidate, const PhongReference& reference, const DrawScene& draw) {
+                    const DrawingChoice& candidate, const PhongReference& reference,
+                    const DrawScene& draw) {
     std::vector<DrawingChoice> choices(scene.instances.size(), DrawingChoice{});
     choices.at(instance) = candidate;
     return measureAll(scene, phongFrame, choices, reference, draw).at(instance);
@@ -92,7 +96,8 @@ std::vector<Refinement> refineGouraudAll(const Scene& scene, const Frame& phongF
                 any = true;
             }
         if (!any) return results;
-        const std::vector<Measurement> measured = measureAll(scene, phongFrame, choices, reference, draw);
+        const std::vector<Measurement> measured =
+            measureAll(scene, phongFrame, choices, reference, draw);
         for (std::size_t r = 0; r < requests.size(); ++r) {
             if (!active[r]) continue;
             Refinement& result = results[r];
@@ -106,16 +111,19 @@ std::vector<Refinement> refineGouraudAll(const Scene& scene, const Frame& phongF
             // The next levels: the triangles over budget cut twice as finely.
             std::vector<int> next = result.choice.levels;
             bool finer = false;
-            std::size_t estimate = 0; // triangles, each cut by its own level (the edges may add some)
+            std::size_t estimate =
+                0; // triangles, each cut by its own level (the edges may add some)
             for (std::size_t t = 0; t < next.size(); ++t) {
-                if (result.measurement.largestPerTriangle[t] > budget && next[t] < kMaxSubdivisionLevel) {
+                if (result.measurement.largestPerTriangle[t] > budget &&
+                    next[t] < kMaxSubdivisionLevel) {
                     next[t] = std::min(2 * next[t], kMaxSubdivisionLevel);
                     finer = true;
                 }
                 estimate += static_cast<std::size_t>(next[t]) * static_cast<std::size_t>(next[t]);
             }
             const std::size_t stop = requests[r].stopAtTriangles;
-            if (!finer || (stop != 0 && estimate >= stop) || estimate > kMaxSubdividedTriangles / 2) {
+            if (!finer || (stop != 0 && estimate >= stop) ||
+                estimate > kMaxSubdividedTriangles / 2) {
                 active[r] = false; // over budget at the finest levels it may use
                 continue;
             }
@@ -124,8 +132,8 @@ std::vector<Refinement> refineGouraudAll(const Scene& scene, const Frame& phongF
     }
 }
 
-Refinement refineGouraud(const Scene& scene, const Frame& phongFrame, std::size_t instance, int budget,
-                         const PhongReference& reference, const DrawScene& draw) {
+Refinement refineGouraud(const Scene& scene, const Frame& phongFrame, std::size_t instance,
+                         int budget, const PhongReference& reference, const DrawScene& draw) {
     return refineGouraudAll(scene, phongFrame, {{instance, 0}}, budget, reference, draw).front();
 }
 

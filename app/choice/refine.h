@@ -22,8 +22,8 @@ using DrawScene = std::function<Image(const Scene&, const Frame&)>;
 // included: both blend the same alpha over the same background.
 Frame measuringFrame(const Frame& frame);
 
-// The all-Phong image of the scene on that backend (drawn in measuringFrame), and which instance and triangle drew each
-// of its pixels (the CPU reference's RefOptions::sources).
+// The all-Phong image of the scene on that backend (drawn in measuringFrame), and which instance
+// and triangle drew each of its pixels (the CPU reference's RefOptions::sources).
 struct PhongReference {
     Image image;
     std::vector<ref::PixelSource> sources;
@@ -48,12 +48,14 @@ struct Measurement {
 // them all). `extraCoverage`, if given, gets the pixels the reference leaves empty that the
 // image covers. Drawn in measuringFrame(phongFrame).
 std::vector<Measurement> measureAll(const Scene& scene, const Frame& phongFrame,
-                                    const std::vector<DrawingChoice>& choices, const PhongReference& reference,
-                                    const DrawScene& draw, std::size_t* extraCoverage = nullptr);
+                                    const std::vector<DrawingChoice>& choices,
+                                    const PhongReference& reference, const DrawScene& draw,
+                                    std::size_t* extraCoverage = nullptr);
 
 // One candidate for one instance, every other instance in Phong.
 Measurement measure(const Scene& scene, const Frame& phongFrame, std::size_t instance,
-                    const DrawingChoice& candidate, const PhongReference& reference, const DrawScene& draw);
+                    const DrawingChoice& candidate, const PhongReference& reference,
+                    const DrawScene& draw);
 
 // Gouraud levels within `budget` steps: from the mesh as it is, the levels of the triangles
 // over budget are doubled (their edges agree, scene/subdivision.h) and measured again, up to
@@ -74,7 +76,7 @@ struct RefineRequest {
 std::vector<Refinement> refineGouraudAll(const Scene& scene, const Frame& phongFrame,
                                          const std::vector<RefineRequest>& requests, int budget,
                                          const PhongReference& reference, const DrawScene& draw);
-Refinement refineGouraud(const Scene& scene, const Frame& phongFrame, std::size_t instance, int budget,
-                         const PhongReference& reference, const DrawScene& draw);
+Refinement refineGouraud(const Scene& scene, const Frame& phongFrame, std::size_t instance,
+                         int budget, const PhongReference& reference, const DrawScene& draw);
 
 } // namespace shadelab::choice

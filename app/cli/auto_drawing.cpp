@@ -14,37 +14,44 @@
 namespace shadelab::cli {
 namespace {
 
-choice::DrawScene drawOn(BackendKind backend, const BackendOptions& options, render::GpuContexts& contexts) {
+choice::DrawScene drawOn(BackendKind backend, const BackendOptions& options,
+                         render::GpuContexts& contexts) {
     return [backend, &options, &contexts](const Scene& scene, const Frame& frame) {
         return render::makeSceneRenderer(backend, scene, options, &contexts)->render(frame);
     };
 }
 
 std::string primitiveName(const choice::PrimitiveDecision& p) {
-    return p.mesh.empty() ? fmt::format("{}", p.instance) : fmt::format("{} {}", p.instance, p.mesh);
+    return p.mesh.empty() ? fmt::format("{}", p.instance)
+                          : fmt::format("{} {}", p.instance, p.mesh);
 }
 
 } // namespace
 
 void addAutoOptions(CLI::App& command, AutoOptions& o) {
-    command.add_option("--max-error", o.maxError,
-                       fmt::format("with --mode auto: the error budget E, in 8-bit steps from Phong on the "
-                                   "same backend (0: Phong itself; default {})",
-                                   kDefaultMaxError));
-    command.add_flag("--explain", o.explain,
-                     "with --mode auto: print the decision per primitive (what was tried, what was chosen)");
-    command.add_flag("--verify", o.verify,
-                     "with --mode auto: measure the chosen drawings against Phong on the same backend, per "
-                     "primitive, and the predicted choice against the measured one; exit 1 over budget");
-    command.add_flag("--oracle", o.oracle,
-                     "with --mode auto: choose by drawing and measuring the candidates (slower) instead of by "
-                     "the a priori bound");
+    command.add_option(
+        "--max-error", o.maxError,
+        fmt::format("with --mode auto: the error budget E, in 8-bit steps from Phong on the "
+                    "same backend (0: Phong itself; default {})",
+                    kDefaultMaxError));
+    command.add_flag(
+        "--explain", o.explain,
+        "with --mode auto: print the decision per primitive (what was tried, what was chosen)");
+    command.add_flag(
+        "--verify", o.verify,
+        "with --mode auto: measure the chosen drawings against Phong on the same backend, per "
+        "primitive, and the predicted choice against the measured one; exit 1 over budget");
+    command.add_flag(
+        "--oracle", o.oracle,
+        "with --mode auto: choose by drawing and measuring the candidates (slower) instead of by "
+        "the a priori bound");
 }
 
 void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& render,
                       const std::vector<BackendKind>& drawnBy) {
     if (!autoMode) {
-        if (o.maxError) throw Error("--max-error {}: only --mode auto takes an error budget", *o.maxError);
+        if (o.maxError)
+            throw Error("--max-error {}: only --mode auto takes an error budget", *o.maxError);
         if (o.explain) throw Error("--explain: only --mode auto has a decision to explain");
         if (o.verify) throw Error("--verify: only --mode auto has a choice to verify");
         if (o.oracle) throw Error("--oracle: only --mode auto makes a choice");
@@ -54,37 +61,42 @@ void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& 
         throw Error("--max-error {}: must be between 0 and 255 (8-bit steps)", *o.maxError);
     for (BackendKind backend : drawnBy)
         if (backend == BackendKind::Exact)
-            throw Error("--mode auto: the exact backend ray-casts the surfaces and draws no candidates; "
-                        "choose on egl, osmesa or cpu");
+            throw Error(
+                "--mode auto: the exact backend ray-casts the surfaces and draws no candidates; "
+                "choose on egl, osmesa or cpu");
     // The budget is measured against Phong at highp (the cpu backend: float or double), and a
     // mediump drawing is not one of the candidates.
     if (render.precision == "mediump")
-        throw Error("--mode auto: the budget is measured against Phong at highp, and --precision mediump "
-                    "is not a candidate; leave --precision at highp");
+        throw Error(
+            "--mode auto: the budget is measured against Phong at highp, and --precision mediump "
+            "is not a candidate; leave --precision at highp");
     if (render.referencePrecision && *render.referencePrecision == "half")
-        throw Error("--mode auto: the budget is measured against Phong at highp, and --reference-precision "
-                    "half is mediump's emulation; use double or float");
+        throw Error(
+            "--mode auto: the budget is measured against Phong at highp, and --reference-precision "
+            "half is mediump's emulation; use double or float");
     if (render.interpolation == "screen")
-        throw Error("--mode auto: with --interpolation screen no candidate converges to Phong (each "
-                    "is distorted differently); use --interpolation perspective");
+        throw Error(
+            "--mode auto: with --interpolation screen no candidate converges to Phong (each "
+            "is distorted differently); use --interpolation perspective");
 }
 
 const choice::ChosenCostModel& costModelOf(BackendKind backend, render::GpuContexts& contexts) {
-    const std::string driver =
-        render::isGpu(backend) ? contexts.get(backend).description() : choice::cpuDriverDescription();
+    const std::string driver = render::isGpu(backend) ? contexts.get(backend).description()
+                                                      : choice::cpuDriverDescription();
     return choice::costModelFor(render::toString(backend), driver);
 }
 
-AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& o, BackendKind backend,
-                           const BackendOptions& backendOptions, render::GpuContexts& contexts) {
+AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& o,
+                           BackendKind backend, const BackendOptions& backendOptions,
+                           render::GpuContexts& contexts) {
     AutoDrawing drawing;
     const int budget = o.maxError.value_or(kDefaultMaxError);
     const choice::ChosenCostModel& chosen = costModelOf(backend, contexts);
     const choice::CostModel& cost = chosen.model;
     const auto start = std::chrono::steady_clock::now();
-    drawing.decision = o.oracle
-                           ? choice::chooseDrawings(scene, phongFrame, budget, cost, drawOn(backend, backendOptions, contexts))
-                           : choice::predictDrawings(scene, phongFrame, budget, cost);
+    drawing.decision = o.oracle ? choice::chooseDrawings(scene, phongFrame, budget, cost,
+                                                         drawOn(backend, backendOptions, contexts))
+                                : choice::predictDrawings(scene, phongFrame, budget, cost);
     drawing.decision.decideMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     drawing.frame = phongFrame;
@@ -111,12 +123,14 @@ std::vector<std::size_t> Verification::aboveBound(const choice::AutoDecision& de
     for (std::size_t i = 0; i < primitives.size() && i < decision.primitives.size(); ++i)
         // A bound b keeps the unrounded difference below b (and the GPU's float arithmetic within
         // 1/64 more), so the rounded values differ by less than b + 1 + 1/64.
-        if (primitives[i].largest >= decision.primitives[i].choice().bound + 1.0 + 1.0 / 64.0) out.push_back(i);
+        if (primitives[i].largest >= decision.primitives[i].choice().bound + 1.0 + 1.0 / 64.0)
+            out.push_back(i);
     return out;
 }
 
-Verification verifyDrawings(const Scene& scene, const Frame& phongFrame, const choice::AutoDecision& decision,
-                            BackendKind backend, const BackendOptions& backendOptions, render::GpuContexts& contexts) {
+Verification verifyDrawings(const Scene& scene, const Frame& phongFrame,
+                            const choice::AutoDecision& decision, BackendKind backend,
+                            const BackendOptions& backendOptions, render::GpuContexts& contexts) {
     const choice::DrawScene draw = drawOn(backend, backendOptions, contexts);
     const choice::PhongReference reference = choice::phongReference(scene, phongFrame, draw);
     Verification v;
@@ -126,7 +140,9 @@ Verification verifyDrawings(const Scene& scene, const Frame& phongFrame, const c
         const auto start = std::chrono::steady_clock::now();
         v.oracle = choice::chooseDrawings(scene, phongFrame, decision.budget,
                                           costModelOf(backend, contexts).model, draw);
-        v.oracle->decideMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        v.oracle->decideMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
     }
     return v;
 }
@@ -143,56 +159,67 @@ nlohmann::json boundJson(double bound) {
 }
 
 std::string percentOf(std::size_t part, std::size_t whole) {
-    return fmt::format("{:.4f}%", whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
+    return fmt::format(
+        "{:.4f}%", whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
 }
 
 } // namespace
 
 void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::ostream& out) {
-    const std::string head = fmt::format("auto, within {} steps of phong on {}: {} ({} primitives)", d.budget,
-                                         render::toString(backend), d.mix(), d.primitives.size());
+    const std::string head =
+        fmt::format("auto, within {} steps of phong on {}: {} ({} primitives)", d.budget,
+                    render::toString(backend), d.mix(), d.primitives.size());
     if (d.budget == 0) {
         out << head << "; E = 0 is phong itself, nothing to decide\n";
         return;
     }
     const bool predicted = d.predicted;
     if (predicted)
-        out << fmt::format("{}; cost {:.3f} ms, phong {:.3f} ms; predicted in {:.2f} ms, nothing drawn to decide\n", head,
-                           d.costMs(), d.phongCostMs(), d.decideMs);
+        out << fmt::format("{}; cost {:.3f} ms, phong {:.3f} ms; predicted in {:.2f} ms, nothing "
+                           "drawn to decide\n",
+                           head, d.costMs(), d.phongCostMs(), d.decideMs);
     else
-        out << fmt::format("{}; cost {:.3f} ms, phong {:.3f} ms; {} images drawn to decide in {:.1f} ms\n", head,
-                           d.costMs(), d.phongCostMs(), d.imagesDrawn, d.decideMs);
+        out << fmt::format(
+            "{}; cost {:.3f} ms, phong {:.3f} ms; {} images drawn to decide in {:.1f} ms\n", head,
+            d.costMs(), d.phongCostMs(), d.imagesDrawn, d.decideMs);
     std::size_t chosenWidth = 12; // the longest chosen name, for the column
-    for (const choice::PrimitiveDecision& p : d.primitives) chosenWidth = std::max(chosenWidth, p.choice().name().size());
-    out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<{}} {:>9} {:>8}  {}\n", "primitive", "triangles", "drawn",
-                       "pixels", "chosen", chosenWidth, predicted ? "bound" : "largest", "cost ms",
+    for (const choice::PrimitiveDecision& p : d.primitives)
+        chosenWidth = std::max(chosenWidth, p.choice().name().size());
+    out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<{}} {:>9} {:>8}  {}\n", "primitive",
+                       "triangles", "drawn", "pixels", "chosen", chosenWidth,
+                       predicted ? "bound" : "largest", "cost ms",
                        predicted ? "tried (bound in steps, * within budget, predicted ms)"
                                  : "tried (largest step, * within budget, predicted ms)");
     for (const choice::PrimitiveDecision& p : d.primitives) {
         std::string tried;
         for (const choice::Candidate& c : p.candidates)
             tried += fmt::format("{}{} {}{} {:.3f} ms", tried.empty() ? "" : ", ", c.name(),
-                                 predicted ? boundText(c.bound) : std::to_string(c.largest), c.withinBudget ? "*" : "",
-                                 c.costMs);
+                                 predicted ? boundText(c.bound) : std::to_string(c.largest),
+                                 c.withinBudget ? "*" : "", c.costMs);
         const choice::Candidate& chosen = p.choice();
-        out << fmt::format("{:<24} {:>9} {:>9} {:>9}  {:<{}} {:>9} {:>8.3f}  {}\n", primitiveName(p),
-                           p.trianglesBefore, chosen.triangles, p.pixels, chosen.name(), chosenWidth,
-                           predicted ? boundText(chosen.bound) : std::to_string(p.largest), chosen.costMs, tried);
+        out << fmt::format(
+            "{:<24} {:>9} {:>9} {:>9}  {:<{}} {:>9} {:>8.3f}  {}\n", primitiveName(p),
+            p.trianglesBefore, chosen.triangles, p.pixels, chosen.name(), chosenWidth,
+            predicted ? boundText(chosen.bound) : std::to_string(p.largest), chosen.costMs, tried);
     }
     if (predicted)
-        out << "pixels: the front faces' screen area, at most the image's; a bound below E keeps every pixel within E\n";
+        out << "pixels: the front faces' screen area, at most the image's; a bound below E keeps "
+               "every pixel within E\n";
     else
-        out << fmt::format("pixels covered in only one of the chosen and the phong image: {} of {} ({}, at most "
-                           "{:.2f}%)\n",
-                           d.coveredInOneOnly, d.imagePixels, percentOf(d.coveredInOneOnly, d.imagePixels),
-                           100.0 * choice::kCoverageTolerance);
+        out << fmt::format(
+            "pixels covered in only one of the chosen and the phong image: {} of {} ({}, at most "
+            "{:.2f}%)\n",
+            d.coveredInOneOnly, d.imagePixels, percentOf(d.coveredInOneOnly, d.imagePixels),
+            100.0 * choice::kCoverageTolerance);
     if (d.frameMs >= 0.0)
-        out << fmt::format("frame predicted {:.3f} ms, in phong {:.3f} ms ({:.2f}x); cost model: {}\n", d.frameMs,
-                           d.phongFrameMs, d.frameMs > 0.0 ? d.phongFrameMs / d.frameMs : 1.0,
-                           printable(d.costModel));
+        out << fmt::format(
+            "frame predicted {:.3f} ms, in phong {:.3f} ms ({:.2f}x); cost model: {}\n", d.frameMs,
+            d.phongFrameMs, d.frameMs > 0.0 ? d.phongFrameMs / d.frameMs : 1.0,
+            printable(d.costModel));
 }
 
-void printVerification(const Verification& v, const choice::AutoDecision& d, BackendKind backend, std::ostream& out) {
+void printVerification(const Verification& v, const choice::AutoDecision& d, BackendKind backend,
+                       std::ostream& out) {
     const std::string on = render::toString(backend);
     int largest = 0;
     int over = 0;
@@ -200,18 +227,20 @@ void printVerification(const Verification& v, const choice::AutoDecision& d, Bac
         largest = std::max(largest, v.primitives[i].largest);
         if (v.primitives[i].largest > v.budget) {
             ++over;
-            out << fmt::format("verify: primitive {} ({}) is {} steps from phong on {}, over the budget of {}\n",
-                               primitiveName(d.primitives[i]), d.primitives[i].choice().name(),
-                               v.primitives[i].largest, on, v.budget);
+            out << fmt::format(
+                "verify: primitive {} ({}) is {} steps from phong on {}, over the budget of {}\n",
+                primitiveName(d.primitives[i]), d.primitives[i].choice().name(),
+                v.primitives[i].largest, on, v.budget);
         }
     }
     for (std::size_t i : v.aboveBound(d))
-        out << fmt::format("verify: primitive {} ({}) is {} steps from phong on {}, above its predicted bound of {}\n",
-                           primitiveName(d.primitives[i]), d.primitives[i].choice().name(), v.primitives[i].largest,
-                           on, boundText(d.primitives[i].choice().bound));
+        out << fmt::format("verify: primitive {} ({}) is {} steps from phong on {}, above its "
+                           "predicted bound of {}\n",
+                           primitiveName(d.primitives[i]), d.primitives[i].choice().name(),
+                           v.primitives[i].largest, on, boundText(d.primitives[i].choice().bound));
     if (over == 0)
-        out << fmt::format("verify: every primitive within {} steps of phong on {} (largest {})\n", v.budget, on,
-                           largest);
+        out << fmt::format("verify: every primitive within {} steps of phong on {} (largest {})\n",
+                           v.budget, on, largest);
     else
         out << fmt::format("verify: {} of {} primitives over budget\n", over, v.primitives.size());
     if (!v.oracle) return;
@@ -223,12 +252,15 @@ void printVerification(const Verification& v, const choice::AutoDecision& d, Bac
         const choice::Candidate& theirs = o.primitives[i].choice();
         if (mine.name() == theirs.name() && mine.triangles == theirs.triangles) continue;
         ++differ;
-        out << fmt::format("verify: primitive {}: predicted {} ({} triangles, bound {}, measured {}), oracle {} ({} "
+        out << fmt::format("verify: primitive {}: predicted {} ({} triangles, bound {}, measured "
+                           "{}), oracle {} ({} "
                            "triangles, measured {})\n",
-                           primitiveName(d.primitives[i]), mine.name(), mine.triangles, boundText(mine.bound),
-                           v.primitives[i].largest, theirs.name(), theirs.triangles, o.primitives[i].largest);
+                           primitiveName(d.primitives[i]), mine.name(), mine.triangles,
+                           boundText(mine.bound), v.primitives[i].largest, theirs.name(),
+                           theirs.triangles, o.primitives[i].largest);
     }
-    out << fmt::format("verify: predicted {} at {:.3f} ms in {:.2f} ms; the oracle chose {} at {:.3f} ms ({:.2f}x) "
+    out << fmt::format("verify: predicted {} at {:.3f} ms in {:.2f} ms; the oracle chose {} at "
+                       "{:.3f} ms ({:.2f}x) "
                        "in {:.1f} ms ({} images); {} of {} primitives chosen alike\n",
                        d.mix(), d.costMs(), d.decideMs, o.mix(), o.costMs(),
                        o.costMs() > 0.0 ? d.costMs() / o.costMs() : 1.0, o.decideMs, o.imagesDrawn,
@@ -238,30 +270,36 @@ void printVerification(const Verification& v, const choice::AutoDecision& d, Bac
 nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) {
     nlohmann::json primitives = nlohmann::json::array();
     const bool costed = d.budget > 0; // E = 0 measures and predicts nothing: no pixels, no costs
-    const auto largest = [&](int value) { return d.predicted || !costed ? nlohmann::json() : nlohmann::json(value); };
+    const auto largest = [&](int value) {
+        return d.predicted || !costed ? nlohmann::json() : nlohmann::json(value);
+    };
     for (const choice::PrimitiveDecision& p : d.primitives) {
         nlohmann::json candidates = nlohmann::json::array();
         for (const choice::Candidate& c : p.candidates)
-            candidates.push_back({{"drawing", c.name()},
-                                  {"mode", toString(c.drawing.mode)},
-                                  {"triangles", c.triangles},
-                                  {"largest", largest(c.largest)},
-                                  {"bound", boundJson(c.bound)},
-                                  {"covered_in_one_only", d.predicted ? nlohmann::json() : nlohmann::json(c.coveredInOneOnly)},
-                                  {"cost_ms", costed ? nlohmann::json(c.costMs) : nlohmann::json()},
-                                  {"within_budget", c.withinBudget}});
-        primitives.push_back({{"instance", p.instance},
-                              {"mesh", p.mesh},
-                              {"triangles", p.trianglesBefore},
-                              {"triangles_drawn", p.choice().triangles},
-                              {"pixels", costed ? nlohmann::json(p.pixels) : nlohmann::json()},
-                              {"chosen", p.choice().name()},
-                              {"mode", toString(p.choice().drawing.mode)},
-                              {"largest", largest(p.largest)},
-                              {"bound", boundJson(p.choice().bound)},
-                              {"covered_in_one_only", d.predicted ? nlohmann::json() : nlohmann::json(p.coveredInOneOnly)},
-                              {"cost_ms", costed ? nlohmann::json(p.choice().costMs) : nlohmann::json()},
-                              {"candidates", candidates}});
+            candidates.push_back(
+                {{"drawing", c.name()},
+                 {"mode", toString(c.drawing.mode)},
+                 {"triangles", c.triangles},
+                 {"largest", largest(c.largest)},
+                 {"bound", boundJson(c.bound)},
+                 {"covered_in_one_only",
+                  d.predicted ? nlohmann::json() : nlohmann::json(c.coveredInOneOnly)},
+                 {"cost_ms", costed ? nlohmann::json(c.costMs) : nlohmann::json()},
+                 {"within_budget", c.withinBudget}});
+        primitives.push_back(
+            {{"instance", p.instance},
+             {"mesh", p.mesh},
+             {"triangles", p.trianglesBefore},
+             {"triangles_drawn", p.choice().triangles},
+             {"pixels", costed ? nlohmann::json(p.pixels) : nlohmann::json()},
+             {"chosen", p.choice().name()},
+             {"mode", toString(p.choice().drawing.mode)},
+             {"largest", largest(p.largest)},
+             {"bound", boundJson(p.choice().bound)},
+             {"covered_in_one_only",
+              d.predicted ? nlohmann::json() : nlohmann::json(p.coveredInOneOnly)},
+             {"cost_ms", costed ? nlohmann::json(p.choice().costMs) : nlohmann::json()},
+             {"candidates", candidates}});
     }
     return {{"backend", render::toString(backend)},
             {"max_error", d.budget},
@@ -271,15 +309,18 @@ nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) 
             {"cost_ms", costed ? nlohmann::json(d.costMs()) : nlohmann::json()},
             {"phong_cost_ms", costed ? nlohmann::json(d.phongCostMs()) : nlohmann::json()},
             {"frame_ms", d.frameMs >= 0.0 ? nlohmann::json(d.frameMs) : nlohmann::json()},
-            {"phong_frame_ms", d.phongFrameMs >= 0.0 ? nlohmann::json(d.phongFrameMs) : nlohmann::json()},
+            {"phong_frame_ms",
+             d.phongFrameMs >= 0.0 ? nlohmann::json(d.phongFrameMs) : nlohmann::json()},
             {"cost_model", d.costModel},
             {"images_drawn", d.imagesDrawn},
             {"image_pixels", d.imagePixels},
-            {"covered_in_one_only", d.predicted ? nlohmann::json() : nlohmann::json(d.coveredInOneOnly)},
+            {"covered_in_one_only",
+             d.predicted ? nlohmann::json() : nlohmann::json(d.coveredInOneOnly)},
             {"primitives", primitives}};
 }
 
-nlohmann::json verificationJson(const Verification& v, const choice::AutoDecision& d, BackendKind backend) {
+nlohmann::json verificationJson(const Verification& v, const choice::AutoDecision& d,
+                                BackendKind backend) {
     const std::vector<std::size_t> above = v.aboveBound(d);
     nlohmann::json primitives = nlohmann::json::array();
     for (std::size_t i = 0; i < v.primitives.size(); ++i) {

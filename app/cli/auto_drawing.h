@@ -18,7 +18,7 @@ struct AutoOptions {
     std::optional<int> maxError; // --max-error E (default 2)
     bool explain = false;        // --explain
     bool verify = false;         // --verify
-    bool oracle = false;         // --oracle: choose by drawing and measuring instead of by the bound
+    bool oracle = false; // --oracle: choose by drawing and measuring instead of by the bound
 };
 
 inline constexpr int kDefaultMaxError = 2;
@@ -42,7 +42,8 @@ struct AutoDrawing {
 const choice::ChosenCostModel& costModelOf(BackendKind backend, render::GpuContexts& contexts);
 
 AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& options,
-                           BackendKind backend, const BackendOptions& backendOptions, render::GpuContexts& contexts);
+                           BackendKind backend, const BackendOptions& backendOptions,
+                           render::GpuContexts& contexts);
 
 // --verify: the chosen drawings against a fresh Phong image of the same backend, per primitive;
 // for a predicted choice also the oracle's (the measured choice), so that the prediction is
@@ -50,19 +51,21 @@ AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const Au
 struct Verification {
     std::vector<choice::Measurement> primitives;
     int budget = 0;
-    std::optional<choice::AutoDecision> oracle; // a predicted decision's measured counterpart (E > 0)
+    std::optional<choice::AutoDecision>
+        oracle; // a predicted decision's measured counterpart (E > 0)
     bool withinBudget() const;
     // Primitives whose measured difference is above their predicted bound (the bound broken).
     std::vector<std::size_t> aboveBound(const choice::AutoDecision& decision) const;
 };
-Verification verifyDrawings(const Scene& scene, const Frame& phongFrame, const choice::AutoDecision& decision,
-                            BackendKind backend, const BackendOptions& backendOptions, render::GpuContexts& contexts);
+Verification verifyDrawings(const Scene& scene, const Frame& phongFrame,
+                            const choice::AutoDecision& decision, BackendKind backend,
+                            const BackendOptions& backendOptions, render::GpuContexts& contexts);
 
 void printExplanation(const choice::AutoDecision& decision, BackendKind backend, std::ostream& out);
 void printVerification(const Verification& verification, const choice::AutoDecision& decision,
                        BackendKind backend, std::ostream& out);
 nlohmann::json decisionJson(const choice::AutoDecision& decision, BackendKind backend);
-nlohmann::json verificationJson(const Verification& verification, const choice::AutoDecision& decision,
-                                BackendKind backend);
+nlohmann::json verificationJson(const Verification& verification,
+                                const choice::AutoDecision& decision, BackendKind backend);
 
 } // namespace shadelab::cli

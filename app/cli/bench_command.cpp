@@ -26,11 +26,11 @@
 #include "cli/render_options.h"
 #include "core/atomic_write.h"
 #include "core/error.h"
-#include "core/suggest.h"
 #include "core/files.h"
-#include "core/inside.h"
 #include "core/image_io.h"
+#include "core/inside.h"
 #include "core/shards.h"
+#include "core/suggest.h"
 #include "render/scene_renderer.h"
 
 namespace shadelab::cli {
@@ -49,7 +49,8 @@ int parsePositive(const std::string& option, const std::string& text, int maximu
 struct BenchCommand {
     bool quick = false;
     std::string out = ".";
-    std::optional<std::string> scenes, modes, tessellations, lights, backends, precisions, sizes, markdown, budgets;
+    std::optional<std::string> scenes, modes, tessellations, lights, backends, precisions, sizes,
+        markdown, budgets;
     std::optional<int> frames, repeats, samples;
     std::optional<double> shininess;
     std::optional<std::string> from;
@@ -66,7 +67,8 @@ struct BenchCommand {
             c.scenes.clear();
             // A scene named twice is measured once (its groups would be run twice).
             for (const std::string& name : splitList(*scenes))
-                if (std::none_of(c.scenes.begin(), c.scenes.end(), [&](const bench::BenchScene& s) { return s.name == name; }))
+                if (std::none_of(c.scenes.begin(), c.scenes.end(),
+                                 [&](const bench::BenchScene& s) { return s.name == name; }))
                     c.scenes.push_back(bench::benchScene(name));
             if (c.scenes.empty()) throw Error("--scenes '{}': name at least one scene", *scenes);
         }
@@ -74,7 +76,8 @@ struct BenchCommand {
             std::vector<int> ladder;
             for (const std::string& t : splitList(*tessellations))
                 ladder.push_back(parsePositive("--tessellations", t, 4096));
-            if (ladder.empty()) throw Error("--tessellations '{}': name at least one", *tessellations);
+            if (ladder.empty())
+                throw Error("--tessellations '{}': name at least one", *tessellations);
             std::sort(ladder.begin(), ladder.end()); // coarse to fine, each once
             ladder.erase(std::unique(ladder.begin(), ladder.end()), ladder.end());
             for (bench::BenchScene& scene : c.scenes) {
@@ -89,22 +92,29 @@ struct BenchCommand {
         }
         if (lights) {
             std::vector<int> counts;
-            for (const std::string& n : splitList(*lights)) counts.push_back(parsePositive("--lights", n, 16));
-            if (counts.empty()) throw Error("--lights '{}': name at least one light count", *lights);
+            for (const std::string& n : splitList(*lights))
+                counts.push_back(parsePositive("--lights", n, 16));
+            if (counts.empty())
+                throw Error("--lights '{}': name at least one light count", *lights);
             std::sort(counts.begin(), counts.end());
             counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
-            for (bench::BenchScene& scene : c.scenes) scene.lightCounts = counts;
+            for (bench::BenchScene& scene : c.scenes)
+                scene.lightCounts = counts;
         }
         if (modes) {
             c.modes.clear();
             bool autoMode = false;
             for (const std::string& m : splitList(*modes)) {
-                if (m == "auto") autoMode = true;
-                else c.modes.push_back(bench::parseMode(m, "--modes"));
+                if (m == "auto")
+                    autoMode = true;
+                else
+                    c.modes.push_back(bench::parseMode(m, "--modes"));
             }
-            if (c.modes.empty() && !autoMode) throw Error("--modes '{}': name at least one mode", *modes);
+            if (c.modes.empty() && !autoMode)
+                throw Error("--modes '{}': name at least one mode", *modes);
             if (!autoMode) {
-                if (budgets) throw Error("--budgets {}: --modes '{}' has no auto", *budgets, *modes);
+                if (budgets)
+                    throw Error("--budgets {}: --modes '{}' has no auto", *budgets, *modes);
                 c.budgets.clear();
             } else if (c.budgets.empty()) {
                 c.budgets = {2};
@@ -112,27 +122,34 @@ struct BenchCommand {
         }
         if (budgets) {
             c.budgets.clear();
-            for (const std::string& e : splitList(*budgets)) c.budgets.push_back(parsePositive("--budgets", e, 255));
-            if (c.budgets.empty()) throw Error("--budgets '{}': name at least one budget", *budgets);
+            for (const std::string& e : splitList(*budgets))
+                c.budgets.push_back(parsePositive("--budgets", e, 255));
+            if (c.budgets.empty())
+                throw Error("--budgets '{}': name at least one budget", *budgets);
             std::sort(c.budgets.begin(), c.budgets.end());
             c.budgets.erase(std::unique(c.budgets.begin(), c.budgets.end()), c.budgets.end());
         }
         if (backends) {
             c.backends.clear();
-            for (const std::string& b : splitList(*backends)) c.backends.push_back(bench::parseBackend(b, "--backends"));
-            if (c.backends.empty()) throw Error("--backends '{}': name at least one backend", *backends);
+            for (const std::string& b : splitList(*backends))
+                c.backends.push_back(bench::parseBackend(b, "--backends"));
+            if (c.backends.empty())
+                throw Error("--backends '{}': name at least one backend", *backends);
         }
         if (precisions) {
             c.precisions.clear();
             for (const std::string& p : splitList(*precisions))
                 c.precisions.push_back(bench::parsePrecision(p, "--precisions"));
-            if (c.precisions.empty()) throw Error("--precisions '{}': name at least one", *precisions);
+            if (c.precisions.empty())
+                throw Error("--precisions '{}': name at least one", *precisions);
         }
         if (sizes) {
             c.sizes.clear();
-            for (const std::string& s : splitList(*sizes)) c.sizes.push_back(bench::parseSize(s, "--sizes"));
+            for (const std::string& s : splitList(*sizes))
+                c.sizes.push_back(bench::parseSize(s, "--sizes"));
             if (c.sizes.empty()) throw Error("--sizes '{}': name at least one size", *sizes);
-            for (bench::BenchScene& scene : c.scenes) scene.sizes.clear();
+            for (bench::BenchScene& scene : c.scenes)
+                scene.sizes.clear();
         }
         if (frames) c.frames = parsePositive("--frames", std::to_string(*frames), 100000);
         if (repeats) c.repeats = parsePositive("--repeats", std::to_string(*repeats), 1000);
@@ -154,7 +171,8 @@ struct BenchCommand {
                 throw Error("--chart-format: {}", refusal);
             (name == "png" ? formats.png : formats.svg) = true;
         }
-        if (!formats.png && !formats.svg) throw Error("--chart-format '{}': name png, svg or both", chartFormat);
+        if (!formats.png && !formats.svg)
+            throw Error("--chart-format '{}': name png, svg or both", chartFormat);
         return formats;
     }
 
@@ -162,53 +180,76 @@ struct BenchCommand {
         std::error_code ec;
         fs::create_directories(folder, ec);
         if (ec || !fs::is_directory(folder))
-            throw Error("{} {}: cannot create the folder{}", option, folder, ec ? ": " + ec.message() : "");
-        if (::access(folder.c_str(), W_OK) != 0) throw Error("{} {}: the folder is not writable", option, folder);
+            throw Error("{} {}: cannot create the folder{}", option, folder,
+                        ec ? ": " + ec.message() : "");
+        if (::access(folder.c_str(), W_OK) != 0)
+            throw Error("{} {}: the folder is not writable", option, folder);
     }
     static void prepareOut(const std::string& out) { prepareFolder("--out", out); }
 
     // --from and --merge measure nothing: an option of the measuring is a mistake.
     void refuseMeasuring(const char* mode) const {
-        const std::pair<const char*, bool> measuring[] = {
-            {"--quick", quick},           {"--scenes", bool(scenes)},   {"--modes", bool(modes)}, {"--budgets", bool(budgets)},
-            {"--tessellations", bool(tessellations)}, {"--lights", bool(lights)}, {"--backends", bool(backends)},
-            {"--precisions", bool(precisions)}, {"--sizes", bool(sizes)}, {"--frames", bool(frames)},
-            {"--repeats", bool(repeats)}, {"--samples", bool(samples)}, {"--shininess", bool(shininess)},
-            {"--shard", bool(shard)}, {"--durations", bool(durations)}, {"--exact-dir", bool(exactDir)}};
+        const std::pair<const char*, bool> measuring[] = {{"--quick", quick},
+                                                          {"--scenes", bool(scenes)},
+                                                          {"--modes", bool(modes)},
+                                                          {"--budgets", bool(budgets)},
+                                                          {"--tessellations", bool(tessellations)},
+                                                          {"--lights", bool(lights)},
+                                                          {"--backends", bool(backends)},
+                                                          {"--precisions", bool(precisions)},
+                                                          {"--sizes", bool(sizes)},
+                                                          {"--frames", bool(frames)},
+                                                          {"--repeats", bool(repeats)},
+                                                          {"--samples", bool(samples)},
+                                                          {"--shininess", bool(shininess)},
+                                                          {"--shard", bool(shard)},
+                                                          {"--durations", bool(durations)},
+                                                          {"--exact-dir", bool(exactDir)}};
         for (const auto& [option, given] : measuring)
-            if (given) throw Error("{}: cannot be combined with {} (the matrix is the file's)", mode, option);
+            if (given)
+                throw Error("{}: cannot be combined with {} (the matrix is the file's)", mode,
+                            option);
     }
 
     // What a run or a merge writes into `dir`: the table, the charts and the report (not for
     // one shard of several: a part of the matrix), the exact images, all landing together.
-    void write(const bench::BenchResults& results, const fs::path& dir, bench::ChartFormats formats, FileSet& files) const {
+    void write(const bench::BenchResults& results, const fs::path& dir, bench::ChartFormats formats,
+               FileSet& files) const {
         files.stageInside(dir, "bench.csv", bench::csvText(results));
         files.stageInside(dir, "bench.json", bench::jsonDocument(results).dump(1) + "\n");
         if (results.isPartial()) return;
         const bench::Figures figures = bench::drawFigures(results, formats);
-        for (const auto& [name, bytes] : figures.files) files.stageInside(dir, name, bytes);
-        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown), formats));
+        for (const auto& [name, bytes] : figures.files)
+            files.stageInside(dir, name, bytes);
+        if (markdown)
+            files.stage(*markdown,
+                        bench::markdownReport(results, dir, fs::path(*markdown), formats));
     }
 
     static fs::path exactPngName(const bench::ExactImage& exact) {
-        return fs::path("exact") / (bench::exactImageStem(exact.scene, exact.size, exact.lights) + ".png");
+        return fs::path("exact") /
+               (bench::exactImageStem(exact.scene, exact.size, exact.lights) + ".png");
     }
 
     // --merge: the shards as one result, its charts and report; the shards' exact images copied.
     int mergeShards(bench::ChartFormats formats) const {
         refuseMeasuring("--merge");
-        if (from) throw Error("--merge: cannot be combined with --from (merge, then --from the merged bench.json)");
+        if (from)
+            throw Error("--merge: cannot be combined with --from (merge, then --from the merged "
+                        "bench.json)");
         std::vector<fs::path> paths(shards.begin(), shards.end()), folders;
         bench::BenchResults results = bench::mergeShards(paths, &folders);
         // The contact sheet again, from what the shards kept: their renders of its cells and
         // the exact images' colours (its heat maps), each from a shard that used it. Each is
         // read inside its shard's folder, no link followed (a shard is a stranger's artifact).
         constexpr std::uintmax_t kMaxPngBytes = std::uintmax_t{1} << 28;
-        std::vector<std::pair<fs::path, std::vector<std::uint8_t>>> exactPngs; // where in --out, the bytes
+        std::vector<std::pair<fs::path, std::vector<std::uint8_t>>>
+            exactPngs; // where in --out, the bytes
         for (bench::ExactImage& exact : results.exactImages)
             for (const fs::path& folder : folders) {
                 const std::string name = exactPngName(exact).string();
-                auto bytes = readFileInsideIfThere(folder, name, kMaxPngBytes, "--merge " + (folder / name).string());
+                auto bytes = readFileInsideIfThere(folder, name, kMaxPngBytes,
+                                                   "--merge " + (folder / name).string());
                 if (!bytes) continue;
                 exact.result.color = decodeImage(*bytes, (folder / name).string());
                 exactPngs.emplace_back(name, std::move(*bytes));
@@ -219,19 +260,22 @@ struct BenchCommand {
             if (!bench::keepsImage(results.config, row.cell)) continue;
             const fs::path& folder = folders[row.shard];
             const std::string name = bench::keptImagePath(row.cell);
-            if (auto bytes = readFileInsideIfThere(folder, name, kMaxPngBytes, "--merge " + (folder / name).string()))
+            if (auto bytes = readFileInsideIfThere(folder, name, kMaxPngBytes,
+                                                   "--merge " + (folder / name).string()))
                 results.images[i] = decodeImage(*bytes, (folder / name).string());
         }
         prepareOut(out);
         const fs::path dir(out);
         FileSet files;
         write(results, dir, formats, files);
-        for (const auto& [name, bytes] : exactPngs) files.stageInside(dir, name, bytes);
+        for (const auto& [name, bytes] : exactPngs)
+            files.stageInside(dir, name, bytes);
         files.commit();
-        std::cout << fmt::format("{} shards, {} cells: wrote {} (bench.csv, bench.json, the charts{}, {} exact images){}\n",
+        std::cout << fmt::format("{} shards, {} cells: wrote {} (bench.csv, bench.json, the "
+                                 "charts{}, {} exact images){}\n",
                                  results.shards.size(), results.rows.size(), dir.string(),
-                                 results.images.empty() ? "" : ", the contact sheet", exactPngs.size(),
-                                 markdown ? " and " + *markdown : std::string());
+                                 results.images.empty() ? "" : ", the contact sheet",
+                                 exactPngs.size(), markdown ? " and " + *markdown : std::string());
         return kExitOk;
     }
 
@@ -243,7 +287,8 @@ struct BenchCommand {
         const bench::BenchResults results = bench::readBenchJson(*from, "--from " + *from);
         if (results.rows.empty()) throw Error("--from {}: the file has no rows", *from);
         if (results.isPartial())
-            throw Error("--from {}: is shard {} of a matrix, a part the report cannot read: merge the shards first "
+            throw Error("--from {}: is shard {} of a matrix, a part the report cannot read: merge "
+                        "the shards first "
                         "(shadelab bench --merge SHARD... --out DIR)",
                         *from, results.shards.front().shard.text());
         // By default next to the file, where its pictures are.
@@ -252,31 +297,41 @@ struct BenchCommand {
         prepareOut(dir.string());
         const bench::Figures figures = bench::drawFigures(results, formats);
         FileSet files; // the charts and the report land together or not at all
-        for (const auto& [name, bytes] : figures.files) files.stageInside(dir, name, bytes);
-        if (markdown) files.stage(*markdown, bench::markdownReport(results, dir, fs::path(*markdown), formats));
+        for (const auto& [name, bytes] : figures.files)
+            files.stageInside(dir, name, bytes);
+        if (markdown)
+            files.stage(*markdown,
+                        bench::markdownReport(results, dir, fs::path(*markdown), formats));
         files.commit();
         std::cout << fmt::format("{} cells from {}: redrew", results.rows.size(), *from);
         for (std::size_t i = 0; i < figures.files.size(); ++i)
             std::cout << (i ? ", " : " ") << (dir / figures.files[i].first).string();
         std::cout << (markdown ? " and " + *markdown : std::string()) << '\n';
-        std::cerr << "shadelab bench --from: the contact sheet and exact/ need the renders, which bench.json "
+        std::cerr << "shadelab bench --from: the contact sheet and exact/ need the renders, which "
+                     "bench.json "
                      "does not hold: not redrawn\n";
         return kExitOk;
     }
 
-    // --shard, --durations and --exact-dir: which groups this run measures, where the exact images are.
+    // --shard, --durations and --exact-dir: which groups this run measures, where the exact images
+    // are.
     bench::BenchPlan plan() const {
         bench::BenchPlan plan;
         if (shard) plan.shard = parseShard(*shard, "--shard");
         if (durations) {
-            if (!shard) throw Error("--durations {}: cuts shards; give --shard K/N too", *durations);
-            const bench::BenchResults earlier = bench::readBenchJson(*durations, "--durations " + *durations);
+            if (!shard)
+                throw Error("--durations {}: cuts shards; give --shard K/N too", *durations);
+            const bench::BenchResults earlier =
+                bench::readBenchJson(*durations, "--durations " + *durations);
             std::map<std::string, double> seconds;
             for (const bench::ShardRecord& record : earlier.shards)
-                for (std::size_t g = 0; g < record.groups.size() && g < record.groupSeconds.size(); ++g)
-                    if (std::isfinite(record.groupSeconds[g])) seconds[record.groups[g].text()] = record.groupSeconds[g];
+                for (std::size_t g = 0; g < record.groups.size() && g < record.groupSeconds.size();
+                     ++g)
+                    if (std::isfinite(record.groupSeconds[g]))
+                        seconds[record.groups[g].text()] = record.groupSeconds[g];
             if (seconds.empty())
-                throw Error("--durations {}: holds no group times (written before `bench --shard`)", *durations);
+                throw Error("--durations {}: holds no group times (written before `bench --shard`)",
+                            *durations);
             plan.groupSeconds = std::move(seconds);
         }
         if (exactDir) {
@@ -289,15 +344,19 @@ struct BenchCommand {
     int run() const {
         if (markdown && fs::path(*markdown).extension() != ".md")
             throw Error("--markdown {}: the report must be a .md file", *markdown);
-        const bench::ChartFormats formats = chartFormats(); // refused before anything is read or run
+        const bench::ChartFormats formats =
+            chartFormats(); // refused before anything is read or run
         if (!merge && !shards.empty())
-            throw Error("{}: a shard to merge, without --merge (shadelab bench --merge SHARD... --out DIR)", shards.front());
+            throw Error(
+                "{}: a shard to merge, without --merge (shadelab bench --merge SHARD... --out DIR)",
+                shards.front());
         if (merge) return mergeShards(formats);
         if (from) return redraw(formats);
         const bench::BenchConfig c = config();
         bench::BenchPlan p = plan();
         if (p.shard.count > 1 && markdown)
-            throw Error("--markdown {}: shard {} measures a part of the matrix; the report comes from the merge "
+            throw Error("--markdown {}: shard {} measures a part of the matrix; the report comes "
+                        "from the merge "
                         "(shadelab bench --merge SHARD... --markdown FILE)",
                         *markdown, p.shard.text());
         // What can fail is tried before the long run: the shared exact images, the output
@@ -311,14 +370,17 @@ struct BenchCommand {
         }
         const std::vector<bench::BenchGroup> groups = bench::benchGroups(c);
         const std::size_t shardGroups = bench::groupsOfShard(groups, p).size();
-        std::cerr << fmt::format("shadelab bench: {} cells, {} round(s) each, into {}{}\n", bench::expandMatrix(c).size(),
-                                 c.repeats, fs::path(out).string(),
-                                 p.shard.count > 1 ? fmt::format(" (shard {}: {} of the {} groups)", p.shard.text(),
-                                                                 shardGroups, groups.size())
-                                                   : "");
+        std::cerr << fmt::format("shadelab bench: {} cells, {} round(s) each, into {}{}\n",
+                                 bench::expandMatrix(c).size(), c.repeats, fs::path(out).string(),
+                                 p.shard.count > 1
+                                     ? fmt::format(" (shard {}: {} of the {} groups)",
+                                                   p.shard.text(), shardGroups, groups.size())
+                                     : "");
         bench::ProgressBar bar(!noProgress);
-        const bench::BenchResults results = bench::runBench(
-            c, p, [&](int done, int total, const std::string& label) { bar.update(done, total, label); });
+        const bench::BenchResults results =
+            bench::runBench(c, p, [&](int done, int total, const std::string& label) {
+                bar.update(done, total, label);
+            });
         bar.finish();
 
         // Everything is computed before anything is written; each file lands whole.
@@ -338,10 +400,12 @@ struct BenchCommand {
             }
         const std::size_t written = files.size();
         files.commit();
-        std::cout << fmt::format("{} cells in {:.0f} s: wrote {} files into {}{}", results.rows.size(), results.totalSeconds,
-                                 written, dir.string(), markdown ? " and " + *markdown : std::string());
+        std::cout << fmt::format("{} cells in {:.0f} s: wrote {} files into {}{}",
+                                 results.rows.size(), results.totalSeconds, written, dir.string(),
+                                 markdown ? " and " + *markdown : std::string());
         if (results.isPartial())
-            std::cout << fmt::format("; shard {}: the charts and the report come from the merge (shadelab bench --merge)",
+            std::cout << fmt::format("; shard {}: the charts and the report come from the merge "
+                                     "(shadelab bench --merge)",
                                      p.shard.text());
         std::cout << '\n';
         return kExitOk;
@@ -355,34 +419,41 @@ Command addBenchCommand(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "bench", "measure the speed-for-accuracy trade: time and error against the exact image of "
                  "every mode x tessellation x backend x precision x size");
-    sub->add_flag("--quick", command->quick,
-                  "a small matrix: the sphere, the textured plane, the flat facet and the sphere with 1 "
-                  "and 4 lights, on egl and cpu, at 320x240 (docs/usage.md: about 20 s)");
-    sub->add_option("--out", command->out, "folder for bench.csv, bench.json, the PNGs, and exact/ (the exact images)")
+    sub->add_flag(
+        "--quick", command->quick,
+        "a small matrix: the sphere, the textured plane, the flat facet and the sphere with 1 "
+        "and 4 lights, on egl and cpu, at 320x240 (docs/usage.md: about 20 s)");
+    sub->add_option("--out", command->out,
+                    "folder for bench.csv, bench.json, the PNGs, and exact/ (the exact images)")
         ->type_name("DIR")
         ->capture_default_str();
     sub->add_option("--markdown", command->markdown,
                     "also write a Markdown report (docs/trade.md) linking the PNGs in --out")
         ->type_name("FILE");
-    sub->add_option("--scenes", command->scenes,
-                    "comma-separated: sphere, torus, plane, teapot, facet (flat's exact case), lights "
-                    "(the sphere with 1, 2, 4 and 8 lights)");
+    sub->add_option(
+        "--scenes", command->scenes,
+        "comma-separated: sphere, torus, plane, teapot, facet (flat's exact case), lights "
+        "(the sphere with 1, 2, 4 and 8 lights)");
     sub->add_option("--modes", command->modes,
-                    "comma-separated: flat, gouraud, phong, auto (--mode auto at each of --budgets; default: all)");
-    sub->add_option("--budgets", command->budgets,
-                    "comma-separated error budgets E (1 to 255 steps) of the auto cells (default 1,2,4,8; "
-                    "--quick: 2)");
+                    "comma-separated: flat, gouraud, phong, auto (--mode auto at each of "
+                    "--budgets; default: all)");
+    sub->add_option(
+        "--budgets", command->budgets,
+        "comma-separated error budgets E (1 to 255 steps) of the auto cells (default 1,2,4,8; "
+        "--quick: 2)");
     sub->add_option("--tessellations", command->tessellations,
                     "comma-separated, for every scene (default: each scene's own ladder)");
     sub->add_option("--lights", command->lights,
-                    "comma-separated light counts (1 to 16) for every scene (default: 1; the lights scene 1,2,4,8)");
+                    "comma-separated light counts (1 to 16) for every scene (default: 1; the "
+                    "lights scene 1,2,4,8)");
     sub->add_option("--backends", command->backends, "comma-separated: egl, osmesa, cpu");
     sub->add_option("--precisions", command->precisions, "comma-separated: highp, mediump");
     sub->add_option("--sizes", command->sizes, "comma-separated WxH list");
     sub->add_option("--frames", command->frames, "timed GPU frames per cell and round");
     sub->add_option("--repeats", command->repeats, "rounds over the cells");
     sub->add_option("--samples", command->samples, "the exact image's N x N samples per pixel");
-    sub->add_option("--shininess", command->shininess, "Phong exponent of every scene (default 32)");
+    sub->add_option("--shininess", command->shininess,
+                    "Phong exponent of every scene (default 32)");
     sub->add_option("--from", command->from,
                     "redraw the charts (and --markdown's report) from an earlier run's bench.json, "
                     "measuring nothing; --out defaults to the file's folder")
@@ -391,20 +462,25 @@ Command addBenchCommand(CLI::App& app) {
                     "png, svg or png,svg: the charts' files (the contact sheet is a PNG in either)")
         ->capture_default_str();
     sub->add_flag("--no-progress", command->noProgress, "no progress bar even on a terminal");
-    sub->add_option("--shard", command->shard,
-                    "measure only shard K of N (1-based): whole groups (a scene at a tessellation, every size), every "
-                    "Nth of them shuffled with a fixed seed, from the Kth; merge the shards with --merge")
+    sub->add_option(
+           "--shard", command->shard,
+           "measure only shard K of N (1-based): whole groups (a scene at a tessellation, every "
+           "size), every "
+           "Nth of them shuffled with a fixed seed, from the Kth; merge the shards with --merge")
         ->type_name("K/N");
     sub->add_option("--durations", command->durations,
-                    "with --shard: cut the shards by an earlier run's bench.json, costliest groups first to the least "
+                    "with --shard: cut the shards by an earlier run's bench.json, costliest groups "
+                    "first to the least "
                     "loaded shard")
         ->type_name("FILE");
     sub->add_option("--exact-dir", command->exactDir,
-                    "a folder of exact images shared by the shards: each read from it where there, else computed and "
+                    "a folder of exact images shared by the shards: each read from it where there, "
+                    "else computed and "
                     "written to it")
         ->type_name("DIR");
     sub->add_flag("--merge", command->merge,
-                  "merge the shards named (their --out folders or bench.json files) into --out, with the charts and "
+                  "merge the shards named (their --out folders or bench.json files) into --out, "
+                  "with the charts and "
                   "--markdown's report; measures nothing");
     sub->add_option("SHARD", command->shards, "with --merge: a shard's --out folder or bench.json")
         ->type_name("DIR")

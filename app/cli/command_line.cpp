@@ -16,11 +16,13 @@ Command addHelpCommand(CLI::App& app) {
     auto command = std::make_shared<std::vector<std::string>>();
     CLI::App* sub = app.add_subcommand("help", "print the help of shadelab, or of COMMAND");
     // Words, for a command's command: help suite run.
-    sub->add_option("COMMAND", *command, "a shadelab command")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    sub->add_option("COMMAND", *command, "a shadelab command")
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     return [command, sub, &app]() {
         if (!sub->parsed()) return -1;
         std::string words;
-        for (const std::string& word : *command) words += (words.empty() ? "" : " ") + word;
+        for (const std::string& word : *command)
+            words += (words.empty() ? "" : " ") + word;
         std::cout << helpText(app, words);
         return kExitOk;
     };
@@ -30,7 +32,8 @@ Command addHelpCommand(CLI::App& app) {
 Command addCompletionCommand(CLI::App& app) {
     auto shell = std::make_shared<std::string>();
     CLI::App* sub = app.add_subcommand(
-        "completion", "print the bash or zsh completion script (installed by cmake --install and the .deb)");
+        "completion",
+        "print the bash or zsh completion script (installed by cmake --install and the .deb)");
     sub->add_option("SHELL", *shell, "bash or zsh")->required()->check(oneOf({"bash", "zsh"}));
     sub->footer("Try it in this shell: source <(shadelab completion bash)");
     return [shell, sub, &app]() {
@@ -46,8 +49,9 @@ Command addCompletionCommand(CLI::App& app) {
 std::vector<Command> addCommandLine(CLI::App& app) {
     applyConventions(app);
     app.require_subcommand(1);
-    return {addRenderCommand(app), addCompareCommand(app), addDiffCommand(app), addViewCommand(app),
-            addBenchCommand(app),  addCalibrateCommand(app), addSuiteCommand(app),   addInfoCommand(app), addHelpCommand(app),
+    return {addRenderCommand(app),    addCompareCommand(app), addDiffCommand(app),
+            addViewCommand(app),      addBenchCommand(app),   addCalibrateCommand(app),
+            addSuiteCommand(app),     addInfoCommand(app),    addHelpCommand(app),
             addCompletionCommand(app)};
 }
 

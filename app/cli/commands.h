@@ -17,9 +17,10 @@ inline constexpr int kExitError = 2;  // bad option, bad input, backend could no
 Command addRenderCommand(CLI::App& app);
 Command addDiffCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
-Command addViewCommand(CLI::App& app); // the interactive window (app/viewer/)
+Command addViewCommand(CLI::App& app);  // the interactive window (app/viewer/)
 Command addBenchCommand(CLI::App& app); // the speed-for-accuracy matrix (app/bench/)
-Command addCalibrateCommand(CLI::App& app); // --mode auto's cost model fitted here (bench/calibrate.h)
+Command
+addCalibrateCommand(CLI::App& app);     // --mode auto's cost model fitted here (bench/calibrate.h)
 Command addInfoCommand(CLI::App& app);  // the backends, their drivers, the libraries
 Command addSuiteCommand(CLI::App& app); // pixel-diff runs over a corpus (app/suite/)
 

@@ -1,8 +1,8 @@
 // shadelab compare: render a scene on a GPU backend and on the CPU reference (or another
 // backend) and compare the two images.
-#include <sstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/auto_drawing.h"
 #include "cli/choices.h"
@@ -33,7 +33,8 @@ struct CompareCommand {
         const BackendKind againstKind = render::parseBackendName(against, "--against");
         const bool autoMode = mode == "auto";
         checkAutoOptions(autoOptions, autoMode, options, {toBackend(options), againstKind});
-        const BackendOptions backendOptions = toBackendOptions(options, {toBackend(options), againstKind});
+        const BackendOptions backendOptions =
+            toBackendOptions(options, {toBackend(options), againstKind});
         const Scene scene = loadScene(options);
         if (autoMode) return runAuto(scene, settings, thresholds, againstKind, backendOptions);
         auto first = render::makeSceneRenderer(toBackend(options), scene, backendOptions);
@@ -57,8 +58,10 @@ struct CompareCommand {
             if (!compare.json)
                 report << toString(m) << ": " << options.backend << " against " << against << '\n';
             if (save) {
-                for (const auto& [backend, image] : {std::pair{options.backend, &a}, std::pair{against, &b}}) {
-                    const std::string path = withSuffix(*save, std::string(toString(m)) + "-" + backend);
+                for (const auto& [backend, image] :
+                     {std::pair{options.backend, &a}, std::pair{against, &b}}) {
+                    const std::string path =
+                        withSuffix(*save, std::string(toString(m)) + "-" + backend);
                     outputs.stage(path, encodePng(*image, path));
                 }
             }
@@ -78,21 +81,28 @@ struct CompareCommand {
         render::GpuContexts contexts;
         settings.mode = ShadingMode::Phong;
         const Frame phongFrame = resolveFrame(scene, settings);
-        const AutoDrawing drawing = chooseDrawings(scene, phongFrame, autoOptions, firstKind, backendOptions, contexts);
-        const Image a = render::makeSceneRenderer(firstKind, drawing.scene, backendOptions, &contexts)->render(drawing.frame);
-        const Image b = render::makeSceneRenderer(againstKind, drawing.scene, backendOptions, &contexts)->render(drawing.frame);
+        const AutoDrawing drawing =
+            chooseDrawings(scene, phongFrame, autoOptions, firstKind, backendOptions, contexts);
+        const Image a =
+            render::makeSceneRenderer(firstKind, drawing.scene, backendOptions, &contexts)
+                ->render(drawing.frame);
+        const Image b =
+            render::makeSceneRenderer(againstKind, drawing.scene, backendOptions, &contexts)
+                ->render(drawing.frame);
         const Rgba8 background = ref::writeColor(settings.background);
         const CompareResult result = compareImages(a, b, thresholds, background);
         FileSet outputs;
         std::ostringstream report;
         if (save)
-            for (const auto& [backend, image] : {std::pair{options.backend, &a}, std::pair{against, &b}}) {
+            for (const auto& [backend, image] :
+                 {std::pair{options.backend, &a}, std::pair{against, &b}}) {
                 const std::string path = withSuffix(*save, "auto-" + backend);
                 outputs.stage(path, encodePng(*image, path));
             }
         std::optional<Verification> verification;
         if (autoOptions.verify)
-            verification = verifyDrawings(scene, phongFrame, drawing.decision, firstKind, backendOptions, contexts);
+            verification = verifyDrawings(scene, phongFrame, drawing.decision, firstKind,
+                                          backendOptions, contexts);
         int exitCode = kExitOk;
         if (compare.json) {
             std::ostringstream comparison;
@@ -100,7 +110,8 @@ struct CompareCommand {
                 exitCode = kExitFailed;
             nlohmann::json document = nlohmann::json::parse(comparison.str());
             document["auto"] = decisionJson(drawing.decision, firstKind);
-            if (verification) document["verify"] = verificationJson(*verification, drawing.decision, firstKind);
+            if (verification)
+                document["verify"] = verificationJson(*verification, drawing.decision, firstKind);
             report << document.dump(2) << '\n';
         } else {
             report << "auto: " << options.backend << " against " << against << '\n';

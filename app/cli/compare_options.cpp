@@ -32,19 +32,25 @@ void addCompareOptions(CLI::App& command, CompareOptions& o, const CompareThresh
     o.warn = text(d.warn);
     o.warnPercent = text(d.warnPercent);
     o.hardWarn = text(d.hardWarn);
-    command.add_option("--fail", o.fail, "a pixel fails when a channel differs by more than this "
-                                         "(fraction of full scale, or N/255)")
+    command
+        .add_option("--fail", o.fail,
+                    "a pixel fails when a channel differs by more than this "
+                    "(fraction of full scale, or N/255)")
         ->capture_default_str();
-    command.add_option("--failpercent", o.failPercent, "the comparison fails when more than this "
-                                                       "percentage of pixels fail")
+    command
+        .add_option("--failpercent", o.failPercent,
+                    "the comparison fails when more than this "
+                    "percentage of pixels fail")
         ->capture_default_str();
-    command.add_option("--hardfail", o.hardFail, "...or when any channel differs by more than this")
+    command
+        .add_option("--hardfail", o.hardFail, "...or when any channel differs by more than this")
         ->capture_default_str();
     command.add_option("--warn", o.warn, "warning threshold per channel")->capture_default_str();
     command.add_option("--warnpercent", o.warnPercent, "warning percentage")->capture_default_str();
     command.add_option("--hardwarn", o.hardWarn, "warn when any channel differs by more than this")
         ->capture_default_str();
-    command.add_option("--heatmap", o.heatmap, "write a difference picture (PNG)")->type_name("FILE");
+    command.add_option("--heatmap", o.heatmap, "write a difference picture (PNG)")
+        ->type_name("FILE");
     command.add_flag("--json", o.json, "print the result as one JSON object");
 }
 
@@ -60,8 +66,10 @@ CompareThresholds toThresholds(const CompareOptions& o) {
 }
 
 int reportComparison(const CompareResult& result, const CompareOptions& o, const Image& a,
-                     const Image& b, std::optional<Rgba8> background, FileSet& outputs, std::ostream& out) {
-    if (o.heatmap) outputs.stage(*o.heatmap, encodePng(differenceHeatmap(a, b, background), *o.heatmap));
+                     const Image& b, std::optional<Rgba8> background, FileSet& outputs,
+                     std::ostream& out) {
+    if (o.heatmap)
+        outputs.stage(*o.heatmap, encodePng(differenceHeatmap(a, b, background), *o.heatmap));
     out << (o.json ? result.json() : result.summary());
     return result.verdict == CompareVerdict::Fail ? kExitFailed : kExitOk;
 }

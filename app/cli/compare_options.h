@@ -18,7 +18,8 @@ struct CompareOptions {
 };
 
 // `defaults` are the thresholds this command uses when an option is not given.
-void addCompareOptions(CLI::App& command, CompareOptions& options, const CompareThresholds& defaults);
+void addCompareOptions(CLI::App& command, CompareOptions& options,
+                       const CompareThresholds& defaults);
 CompareThresholds toThresholds(const CompareOptions& options);
 
 // Prints the result (text or JSON), writes the heatmap, returns the exit code: 0 pass or
@@ -26,6 +27,7 @@ CompareThresholds toThresholds(const CompareOptions& options);
 // The heat map (if asked for) is staged into `outputs`, which the caller commits before it
 // prints `out`: a run whose files cannot be written reports only that.
 int reportComparison(const CompareResult& result, const CompareOptions& options, const Image& a,
-                     const Image& b, std::optional<Rgba8> background, FileSet& outputs, std::ostream& out);
+                     const Image& b, std::optional<Rgba8> background, FileSet& outputs,
+                     std::ostream& out);
 
 } // namespace shadelab::cli

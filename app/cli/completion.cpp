@@ -30,9 +30,13 @@ std::string firstClause(const std::string& description) {
     std::size_t end = 0;
     for (; end < description.size(); ++end) {
         const char c = description[end];
-        if (c == '(') ++depth;
-        else if (c == ')' && depth > 0) --depth;
-        else if (c == ';' && depth == 0 && end + 1 < description.size() && description[end + 1] == ' ') break;
+        if (c == '(')
+            ++depth;
+        else if (c == ')' && depth > 0)
+            --depth;
+        else if (c == ';' && depth == 0 && end + 1 < description.size() &&
+                 description[end + 1] == ' ')
+            break;
     }
     std::string clause = description.substr(0, end);
     std::replace(clause.begin(), clause.end(), '\n', ' ');
@@ -43,20 +47,28 @@ OptionSpec describeOption(const CLI::Option& option, const std::string& commandN
     OptionSpec spec;
     spec.description = firstClause(option.get_description());
     if (option.nonpositional()) {
-        for (const std::string& name : option.get_snames()) spec.names.push_back("-" + name);
-        for (const std::string& name : option.get_lnames()) spec.names.push_back("--" + name);
+        for (const std::string& name : option.get_snames())
+            spec.names.push_back("-" + name);
+        for (const std::string& name : option.get_lnames())
+            spec.names.push_back("--" + name);
     } else {
         spec.names.push_back(option.get_name());
     }
     const std::string typeName = option.get_type_name();
     spec.choices = bracedChoices(typeName);
-    if (option.get_expected_max() == 0) spec.value = ValueKind::None;
-    else if (!spec.choices.empty()) spec.value = ValueKind::Choice;
-    else if (typeName.starts_with("FILE")) spec.value = ValueKind::File;
-    else if (typeName.starts_with("DIR")) spec.value = ValueKind::Folder;
+    if (option.get_expected_max() == 0)
+        spec.value = ValueKind::None;
+    else if (!spec.choices.empty())
+        spec.value = ValueKind::Choice;
+    else if (typeName.starts_with("FILE"))
+        spec.value = ValueKind::File;
+    else if (typeName.starts_with("DIR"))
+        spec.value = ValueKind::Folder;
     // help's COMMAND takes any word (a wrong one gets a suggestion), but only a command is right.
-    else if (commandName == "help" && !option.nonpositional()) spec.value = ValueKind::CommandName;
-    else spec.value = ValueKind::Other;
+    else if (commandName == "help" && !option.nonpositional())
+        spec.value = ValueKind::CommandName;
+    else
+        spec.value = ValueKind::Other;
     return spec;
 }
 
@@ -73,7 +85,8 @@ CommandSpec describeCommand(const CLI::App& command, const std::string& name) {
 
 std::string joined(const std::vector<std::string>& words, const std::string& separator = " ") {
     std::string text;
-    for (const std::string& word : words) text += (text.empty() ? "" : separator) + word;
+    for (const std::string& word : words)
+        text += (text.empty() ? "" : separator) + word;
     return text;
 }
 
@@ -89,7 +102,8 @@ std::vector<std::string> commandNames(const std::vector<CommandSpec>& commands) 
 }
 
 // The commands of `parent` ("run", "list" of "suite").
-std::vector<const CommandSpec*> childrenOf(const std::string& parent, const std::vector<CommandSpec>& commands) {
+std::vector<const CommandSpec*> childrenOf(const std::string& parent,
+                                           const std::vector<CommandSpec>& commands) {
     std::vector<const CommandSpec*> children;
     for (const CommandSpec& command : commands)
         if (command.name.starts_with(parent + " ")) children.push_back(&command);
@@ -98,7 +112,8 @@ std::vector<const CommandSpec*> childrenOf(const std::string& parent, const std:
 
 std::vector<std::string> optionNames(const CommandSpec& command) {
     std::vector<std::string> names;
-    for (const OptionSpec& option : command.options) names.insert(names.end(), option.names.begin(), option.names.end());
+    for (const OptionSpec& option : command.options)
+        names.insert(names.end(), option.names.begin(), option.names.end());
     return names;
 }
 
@@ -108,12 +123,17 @@ std::vector<std::string> optionNames(const CommandSpec& command) {
 std::string bashValues(ValueKind kind, const std::vector<std::string>& choices,
                        const std::vector<CommandSpec>& commands) {
     switch (kind) {
-    case ValueKind::Choice: return "COMPREPLY=($(compgen -W \"" + joined(choices) + "\" -- \"$cur\"))";
-    case ValueKind::CommandName: return "COMPREPLY=($(compgen -W \"" + joined(commandNames(commands)) + "\" -- \"$cur\"))";
-    case ValueKind::File: return "_shadelab_paths -f \"$cur\"";
-    case ValueKind::Folder: return "_shadelab_paths -d \"$cur\"";
+    case ValueKind::Choice:
+        return "COMPREPLY=($(compgen -W \"" + joined(choices) + "\" -- \"$cur\"))";
+    case ValueKind::CommandName:
+        return "COMPREPLY=($(compgen -W \"" + joined(commandNames(commands)) + "\" -- \"$cur\"))";
+    case ValueKind::File:
+        return "_shadelab_paths -f \"$cur\"";
+    case ValueKind::Folder:
+        return "_shadelab_paths -d \"$cur\"";
     case ValueKind::Other:
-    case ValueKind::None: break;
+    case ValueKind::None:
+        break;
     }
     return ":"; // a number, a size, a vector: the user types it
 }
@@ -126,7 +146,8 @@ std::string bashWord(const std::string& command) {
 // "-o|--output" as a case pattern, each name prefixed by "COMMAND:".
 std::string bashPattern(const std::string& command, const std::vector<std::string>& names) {
     std::string pattern;
-    for (const std::string& name : names) pattern += (pattern.empty() ? "" : "|") + bashWord(command) + ":" + name;
+    for (const std::string& name : names)
+        pattern += (pattern.empty() ? "" : "|") + bashWord(command) + ":" + name;
     return pattern;
 }
 
@@ -136,23 +157,35 @@ std::string bashPattern(const std::string& command, const std::vector<std::strin
 std::string zshQuoted(const std::string& text) {
     std::string quoted;
     for (const char c : text) {
-        if (c == '\'') quoted += "'\\''";
-        else if (c == '[') quoted += '(';
-        else if (c == ']') quoted += ')';
-        else if (c == '\\') quoted += '/';
-        else quoted += c;
+        if (c == '\'')
+            quoted += "'\\''";
+        else if (c == '[')
+            quoted += '(';
+        else if (c == ']')
+            quoted += ')';
+        else if (c == '\\')
+            quoted += '/';
+        else
+            quoted += c;
     }
     return quoted;
 }
 
-std::string zshAction(ValueKind kind, const std::vector<std::string>& choices, const std::vector<CommandSpec>& commands) {
+std::string zshAction(ValueKind kind, const std::vector<std::string>& choices,
+                      const std::vector<CommandSpec>& commands) {
     switch (kind) {
-    case ValueKind::Choice: return "(" + joined(choices) + ")";
-    case ValueKind::CommandName: return "(" + joined(commandNames(commands)) + ")";
-    case ValueKind::File: return "_files";
-    case ValueKind::Folder: return "_files -/";
-    case ValueKind::Other: return " "; // nothing to offer: zsh shows the message only
-    case ValueKind::None: break;
+    case ValueKind::Choice:
+        return "(" + joined(choices) + ")";
+    case ValueKind::CommandName:
+        return "(" + joined(commandNames(commands)) + ")";
+    case ValueKind::File:
+        return "_files";
+    case ValueKind::Folder:
+        return "_files -/";
+    case ValueKind::Other:
+        return " "; // nothing to offer: zsh shows the message only
+    case ValueKind::None:
+        break;
     }
     return " ";
 }
@@ -164,10 +197,13 @@ std::string zshOptionSpec(const OptionSpec& option, const std::vector<CommandSpe
     for (const std::string& name : option.names)
         forms.push_back(name + (takesValue ? (name.starts_with("--") ? "=" : "+") : ""));
     std::string spec;
-    if (forms.size() > 1) spec = "'(" + joined(option.names) + ")'{" + joined(forms, ",") + "}'";
-    else spec = "'" + forms.front();
+    if (forms.size() > 1)
+        spec = "'(" + joined(option.names) + ")'{" + joined(forms, ",") + "}'";
+    else
+        spec = "'" + forms.front();
     spec += "[" + zshQuoted(option.description) + "]";
-    if (takesValue) spec += ":value:" + zshQuoted(zshAction(option.value, option.choices, commands));
+    if (takesValue)
+        spec += ":value:" + zshQuoted(zshAction(option.value, option.choices, commands));
     return spec + "'";
 }
 
@@ -181,10 +217,15 @@ std::vector<CommandSpec> describeCommandLine(const CLI::App& app) {
         commands.push_back(describeCommand(*sub, sub->get_name()));
         const std::vector<const CLI::App*> children = sub->get_subcommands(visible);
         if (children.empty()) continue;
-        OptionSpec which{.names = {"COMMAND"}, .description = "a " + sub->get_name() + " command", .value = ValueKind::Choice, .choices = {}};
-        for (const CLI::App* child : children) which.choices.push_back(child->get_name());
+        OptionSpec which{.names = {"COMMAND"},
+                         .description = "a " + sub->get_name() + " command",
+                         .value = ValueKind::Choice,
+                         .choices = {}};
+        for (const CLI::App* child : children)
+            which.choices.push_back(child->get_name());
         commands.back().positionals.insert(commands.back().positionals.begin(), which);
-        for (const CLI::App* child : children) commands.push_back(describeCommand(*child, sub->get_name() + " " + child->get_name()));
+        for (const CLI::App* child : children)
+            commands.push_back(describeCommand(*child, sub->get_name() + " " + child->get_name()));
     }
     return commands;
 }
@@ -192,66 +233,77 @@ std::vector<CommandSpec> describeCommandLine(const CLI::App& app) {
 std::string bashCompletion(const std::vector<CommandSpec>& commands) {
     std::vector<std::string> parents;
     for (const CommandSpec& command : commands)
-        if (!command.name.empty() && !isNested(command) && !childrenOf(command.name, commands).empty())
+        if (!command.name.empty() && !isNested(command) &&
+            !childrenOf(command.name, commands).empty())
             parents.push_back(command.name);
     // No parent: a pattern that matches no command word.
     const std::string nestingPattern = parents.empty() ? "\"\"" : joined(parents, "|");
-    std::string script = "# bash completion for shadelab, written by `shadelab completion bash` from its own command line\n"
-                         "# (" + versionLine() + ").\n\n"
-                         "_shadelab_paths() { # $1: -f (files) or -d (folders); $2: the word so far\n"
-                         "    compopt -o filenames 2>/dev/null\n"
-                         "    local IFS=$'\\n'\n"
-                         "    COMPREPLY=($(compgen \"$1\" -- \"$2\"))\n"
-                         "}\n\n"
-                         "_shadelab() {\n"
-                         "    local cur=${COMP_WORDS[COMP_CWORD]} prev=${COMP_WORDS[COMP_CWORD-1]} command=\"\" i\n"
-                         "    # --option=value: bash splits the word at '=' (COMP_WORDBREAKS).\n"
-                         "    if [[ $cur == = ]]; then\n"
-                         "        cur=\"\"\n"
-                         "    elif [[ $prev == = && $COMP_CWORD -ge 2 ]]; then\n"
-                         "        prev=${COMP_WORDS[COMP_CWORD-2]}\n"
-                         "    fi\n"
-                         "    # The command: the first word that is not one of shadelab's own flags; a command\n"
-                         "    # that has commands of its own (suite) takes the next such word too (\"suite run\").\n"
-                         "    for ((i = 1; i < COMP_CWORD; i++)); do\n"
-                         "        [[ ${COMP_WORDS[i]} == -* ]] && continue\n"
-                         "        if [[ -z $command ]]; then\n"
-                         "            command=${COMP_WORDS[i]}\n"
-                         "            case $command in\n"
-                         "                " + nestingPattern + ") continue ;;\n"
-                         "            esac\n"
-                         "        else\n"
-                         "            command=\"$command ${COMP_WORDS[i]}\"\n"
-                         "        fi\n"
-                         "        break\n"
-                         "    done\n"
-                         "    # The value of the option before the word.\n"
-                         "    case $command:$prev in\n";
+    std::string script =
+        "# bash completion for shadelab, written by `shadelab completion bash` from its own "
+        "command line\n"
+        "# (" +
+        versionLine() +
+        ").\n\n"
+        "_shadelab_paths() { # $1: -f (files) or -d (folders); $2: the word so far\n"
+        "    compopt -o filenames 2>/dev/null\n"
+        "    local IFS=$'\\n'\n"
+        "    COMPREPLY=($(compgen \"$1\" -- \"$2\"))\n"
+        "}\n\n"
+        "_shadelab() {\n"
+        "    local cur=${COMP_WORDS[COMP_CWORD]} prev=${COMP_WORDS[COMP_CWORD-1]} command=\"\" i\n"
+        "    # --option=value: bash splits the word at '=' (COMP_WORDBREAKS).\n"
+        "    if [[ $cur == = ]]; then\n"
+        "        cur=\"\"\n"
+        "    elif [[ $prev == = && $COMP_CWORD -ge 2 ]]; then\n"
+        "        prev=${COMP_WORDS[COMP_CWORD-2]}\n"
+        "    fi\n"
+        "    # The command: the first word that is not one of shadelab's own flags; a command\n"
+        "    # that has commands of its own (suite) takes the next such word too (\"suite run\").\n"
+        "    for ((i = 1; i < COMP_CWORD; i++)); do\n"
+        "        [[ ${COMP_WORDS[i]} == -* ]] && continue\n"
+        "        if [[ -z $command ]]; then\n"
+        "            command=${COMP_WORDS[i]}\n"
+        "            case $command in\n"
+        "                " +
+        nestingPattern +
+        ") continue ;;\n"
+        "            esac\n"
+        "        else\n"
+        "            command=\"$command ${COMP_WORDS[i]}\"\n"
+        "        fi\n"
+        "        break\n"
+        "    done\n"
+        "    # The value of the option before the word.\n"
+        "    case $command:$prev in\n";
     for (const CommandSpec& command : commands) {
         std::vector<std::string> typed; // values with nothing to offer, in one branch
         for (const OptionSpec& option : command.options) {
-            if (option.value == ValueKind::Other) typed.push_back(bashPattern(command.name, option.names));
+            if (option.value == ValueKind::Other)
+                typed.push_back(bashPattern(command.name, option.names));
             else if (option.value != ValueKind::None)
                 script += "        " + bashPattern(command.name, option.names) + ") " +
                           bashValues(option.value, option.choices, commands) + "; return ;;\n";
         }
-        if (!typed.empty()) script += "        " + joined(typed, "|") + ") return ;; # typed, not chosen\n";
+        if (!typed.empty())
+            script += "        " + joined(typed, "|") + ") return ;; # typed, not chosen\n";
     }
     script += "    esac\n"
               "    if [[ $cur == -* ]]; then\n"
               "        case $command in\n";
     for (const CommandSpec& command : commands)
-        script += "            \"" + command.name + "\") COMPREPLY=($(compgen -W \"" + joined(optionNames(command)) +
-                  "\" -- \"$cur\")) ;;\n";
+        script += "            \"" + command.name + "\") COMPREPLY=($(compgen -W \"" +
+                  joined(optionNames(command)) + "\" -- \"$cur\")) ;;\n";
     script += "        esac\n"
               "        return\n"
               "    fi\n"
               "    case $command in\n"
-              "        \"\") COMPREPLY=($(compgen -W \"" + joined(commandNames(commands)) + "\" -- \"$cur\")) ;;\n";
+              "        \"\") COMPREPLY=($(compgen -W \"" +
+              joined(commandNames(commands)) + "\" -- \"$cur\")) ;;\n";
     for (const CommandSpec& command : commands) {
         if (command.name.empty() || command.positionals.empty()) continue;
         const OptionSpec& first = command.positionals.front();
-        script += "        " + bashWord(command.name) + ") " + bashValues(first.value, first.choices, commands) + " ;;\n";
+        script += "        " + bashWord(command.name) + ") " +
+                  bashValues(first.value, first.choices, commands) + " ;;\n";
     }
     script += "    esac\n"
               "}\n\n"
@@ -261,8 +313,11 @@ std::string bashCompletion(const std::vector<CommandSpec>& commands) {
 
 std::string zshCompletion(const std::vector<CommandSpec>& commands) {
     std::string script = "#compdef shadelab\n"
-                         "# zsh completion for shadelab, written by `shadelab completion zsh` from its own command line\n"
-                         "# (" + versionLine() + ").\n\n"
+                         "# zsh completion for shadelab, written by `shadelab completion zsh` from "
+                         "its own command line\n"
+                         "# (" +
+                         versionLine() +
+                         ").\n\n"
                          "_shadelab() {\n"
                          "    local curcontext=$curcontext state line ret=1\n"
                          "    typeset -A opt_args\n"
@@ -290,7 +345,8 @@ std::string zshCompletion(const std::vector<CommandSpec>& commands) {
             text += indent + "    " + zshOptionSpec(option, commands) + " \\\n";
         int index = 1;
         for (const OptionSpec& positional : command.positionals)
-            text += indent + "    '" + std::to_string(index++) + ":" + zshQuoted(positional.names.front()) + ":" +
+            text += indent + "    '" + std::to_string(index++) + ":" +
+                    zshQuoted(positional.names.front()) + ":" +
                     zshQuoted(zshAction(positional.value, positional.choices, commands)) + "' \\\n";
         return text + indent + "    && ret=0\n";
     };
@@ -306,16 +362,21 @@ std::string zshCompletion(const std::vector<CommandSpec>& commands) {
         script += "            if (( CURRENT == 2 )); then\n"
                   "                local -a subcommands=(\n";
         for (const CommandSpec* child : children)
-            script += "                    '" + child->name.substr(command.name.size() + 1) + ":" + zshQuoted(child->description) + "'\n";
+            script += "                    '" + child->name.substr(command.name.size() + 1) + ":" +
+                      zshQuoted(child->description) + "'\n";
         script += "                )\n"
-                  "                _describe -t commands '" + command.name + " command' subcommands && ret=0\n"
+                  "                _describe -t commands '" +
+                  command.name +
+                  " command' subcommands && ret=0\n"
                   "            else\n"
                   "                case $words[2] in\n";
         for (const CommandSpec* child : children) {
-            script += "                " + child->name.substr(command.name.size() + 1) + ")\n"
+            script += "                " + child->name.substr(command.name.size() + 1) +
+                      ")\n"
                       "                    shift words\n"
                       "                    (( CURRENT-- ))\n"
-                      "                    curcontext=${curcontext%:*}-" + child->name.substr(command.name.size() + 1) + ":\n" +
+                      "                    curcontext=${curcontext%:*}-" +
+                      child->name.substr(command.name.size() + 1) + ":\n" +
                       arguments(*child, "                    ") + "                    ;;\n";
         }
         script += "                esac\n"

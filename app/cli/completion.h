@@ -11,12 +11,12 @@ namespace shadelab::cli {
 
 // What follows an option or fills a positional.
 enum class ValueKind {
-    None,    // a flag
-    Choice,  // one of `choices` (oneOf's {a,b,c})
-    File,    // a path (type name FILE)
-    Folder,  // a folder (type name DIR)
+    None,        // a flag
+    Choice,      // one of `choices` (oneOf's {a,b,c})
+    File,        // a path (type name FILE)
+    Folder,      // a folder (type name DIR)
     CommandName, // a shadelab command's name (help COMMAND)
-    Other    // a number, a size, a vector: nothing to offer
+    Other        // a number, a size, a vector: nothing to offer
 };
 
 struct OptionSpec {

@@ -29,13 +29,14 @@ struct DiffCommand {
             const int n = std::sscanf(background->c_str(), "%u,%u,%u,%u", &r, &g, &b8, &alpha);
             if ((n != 3 && n != 4) || r > 255 || g > 255 || b8 > 255 || alpha > 255)
                 throw Error("--background '{}': expected R,G,B[,A] in 0..255", *background);
-            backgroundColor = Rgba8{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g),
-                                    static_cast<std::uint8_t>(b8), static_cast<std::uint8_t>(alpha)};
+            backgroundColor =
+                Rgba8{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g),
+                      static_cast<std::uint8_t>(b8), static_cast<std::uint8_t>(alpha)};
         }
         FileSet outputs;
         std::ostringstream report;
-        const int exitCode = reportComparison(compareImages(a, b, thresholds, backgroundColor), compare,
-                                              a, b, backgroundColor, outputs, report);
+        const int exitCode = reportComparison(compareImages(a, b, thresholds, backgroundColor),
+                                              compare, a, b, backgroundColor, outputs, report);
         outputs.commit();
         std::cout << report.str();
         return exitCode;

@@ -94,7 +94,8 @@ ShaderCache shaderCache() {
     cache.exists = fs::is_directory(path, ec);
     if (cache.exists) {
         // Mesa bounds it (1 GiB by default): a walk of at most that many small files.
-        for (auto it = fs::recursive_directory_iterator(path, fs::directory_options::skip_permission_denied, ec);
+        for (auto it = fs::recursive_directory_iterator(
+                 path, fs::directory_options::skip_permission_denied, ec);
              !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
             if (it->is_regular_file(ec)) {
                 ++cache.files;
@@ -116,21 +117,28 @@ std::string chartLibraryVersion() {
 }
 
 Facts libraryVersions() {
-    return {{"OpenImageIO", imageLibraryVersion()},
-            {"cairo", chartLibraryVersion()},
-            {"libpng", pngLibraryVersion()},
-            {"GLFW", gpu::glfwVersionText()},
+    return {
+        {"OpenImageIO", imageLibraryVersion()}, {"cairo", chartLibraryVersion()},
+            {"libpng", pngLibraryVersion()}, {"GLFW", gpu::glfwVersionText()},
             {"tinygltf", SHADELAB_TINYGLTF_VERSION},
-            {"GLM", fmt::format("{}.{}.{}.{}", GLM_VERSION_MAJOR, GLM_VERSION_MINOR, GLM_VERSION_PATCH,
-                                GLM_VERSION_REVISION)},
-            {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},
-            {"nlohmann-json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
-                                          NLOHMANN_JSON_VERSION_PATCH)},
+            {"GLM", fmt::format("{}.{}.{}.{}", GLM_VERSION_MAJOR, GLM_VERSION_MINOR,
+                                GLM_VERSION_PATCH, GLM_VERSION_REVISION)},
+            {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100,
+                                FMT_VERSION % 100)},
+            {"nlohmann-json",
+             fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
+                         NLOHMANN_JSON_VERSION_PATCH)},
             {"CLI11", CLI11_VERSION},
 #if defined(__clang__)
-            {"compiler", "clang " __clang_version__}};
+        {
+            "compiler", "clang " __clang_version__
+        }
+    };
 #else
-            {"compiler", "GCC " __VERSION__}};
+        {
+            "compiler", "GCC " __VERSION__
+        }
+    };
 #endif
 }
 
@@ -147,20 +155,29 @@ nlohmann::ordered_json systemInfo() {
     for (const BackendInfo& b : {gpuBackend(gpu::Backend::Egl), gpuBackend(gpu::Backend::Osmesa)}) {
         nlohmann::ordered_json entry = {{"built_in", b.builtIn}, {"available", b.available}};
         if (!b.problem.empty()) entry["problem"] = b.problem;
-        for (const auto& [key, value] : b.facts) entry["facts"][key] = value;
+        for (const auto& [key, value] : b.facts)
+            entry["facts"][key] = value;
         out["backends"][b.name] = entry;
     }
-    out["backends"]["cpu"] = {{"built_in", true}, {"available", true},
-                              {"description", "shadelab's reference pipeline: GL's rules on the CPU, in double, float or half"}};
-    out["backends"]["exact"] = {{"built_in", true}, {"available", true},
-                                {"description", "ray-cast analytic surfaces in double (--procedural scenes)"}};
+    out["backends"]["cpu"] = {
+        {"built_in", true},
+        {"available", true},
+        {"description",
+         "shadelab's reference pipeline: GL's rules on the CPU, in double, float or half"}};
+    out["backends"]["exact"] = {
+        {"built_in", true},
+        {"available", true},
+        {"description", "ray-cast analytic surfaces in double (--procedural scenes)"}};
     const ShaderCache cache = shaderCache();
     out["shader_cache"] = {{"enabled", cache.enabled}, {"from", cache.why}};
     if (cache.enabled)
-        out["shader_cache"].update(
-            {{"path", cache.path}, {"exists", cache.exists}, {"files", cache.files}, {"bytes", cache.bytes}});
+        out["shader_cache"].update({{"path", cache.path},
+                                    {"exists", cache.exists},
+                                    {"files", cache.files},
+                                    {"bytes", cache.bytes}});
     out["shaders"] = "built in (--shaders DIR reads edited copies)";
-    for (const auto& [name, version] : libraryVersions()) out["libraries"][name] = version;
+    for (const auto& [name, version] : libraryVersions())
+        out["libraries"][name] = version;
     return out;
 }
 
@@ -174,15 +191,22 @@ struct InfoCommand {
         // Paths and driver strings are bytes from the system: nlohmann escapes control
         // characters, and replaces invalid UTF-8 rather than throwing.
         if (json) {
-            std::cout << info.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << '\n';
+            std::cout << info.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+                      << '\n';
             return kExitOk;
         }
-        const auto text = [](const nlohmann::ordered_json& value) { return printable(value.get<std::string>()); };
+        const auto text = [](const nlohmann::ordered_json& value) {
+            return printable(value.get<std::string>());
+        };
         std::cout << versionLine() << '\n';
         for (const auto& [name, backend] : info["backends"].items()) {
-            std::cout << '\n' << name << ": "
-                      << (backend["available"].get<bool>() ? std::string("available") : text(backend["problem"])) << '\n';
-            if (backend.contains("description")) std::cout << "    " << text(backend["description"]) << '\n';
+            std::cout << '\n'
+                      << name << ": "
+                      << (backend["available"].get<bool>() ? std::string("available")
+                                                           : text(backend["problem"]))
+                      << '\n';
+            if (backend.contains("description"))
+                std::cout << "    " << text(backend["description"]) << '\n';
             if (backend.contains("facts"))
                 for (const auto& [key, value] : backend["facts"].items())
                     std::cout << fmt::format("    {:<28} {}\n", key + ":", text(value));
@@ -193,9 +217,10 @@ struct InfoCommand {
             std::cout << "off (" << text(cache["from"]) << ")\n";
         else
             std::cout << text(cache["path"]) << " (from " << text(cache["from"]) << "), "
-                      << (cache["exists"].get<bool>() ? fmt::format("{} files, {}", cache["files"].get<std::uintmax_t>(),
-                                                                    sizeText(cache["bytes"].get<std::uintmax_t>()))
-                                                      : std::string("not created yet"))
+                      << (cache["exists"].get<bool>()
+                              ? fmt::format("{} files, {}", cache["files"].get<std::uintmax_t>(),
+                                            sizeText(cache["bytes"].get<std::uintmax_t>()))
+                              : std::string("not created yet"))
                       << '\n';
         std::cout << "shaders: " << text(info["shaders"]) << "\n\nlibraries:\n";
         for (const auto& [name, version] : info["libraries"].items())
@@ -209,8 +234,9 @@ struct InfoCommand {
 Command addInfoCommand(CLI::App& app) {
     auto command = std::make_shared<InfoCommand>();
     CLI::App* sub = app.add_subcommand(
-        "info", "what this shadelab can draw with: its backends and their GL drivers, Mesa's shader "
-                "cache, the library versions");
+        "info",
+        "what this shadelab can draw with: its backends and their GL drivers, Mesa's shader "
+        "cache, the library versions");
     sub->add_flag("--json", command->json, "print it as one JSON object");
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }

@@ -10,8 +10,8 @@
 #include "cli/auto_drawing.h"
 #include "cli/commands.h"
 #include "cli/render_options.h"
-#include "core/error.h"
 #include "core/atomic_write.h"
+#include "core/error.h"
 #include "core/image_io.h"
 
 namespace shadelab::cli {
@@ -32,7 +32,8 @@ struct RenderCommand {
 fs::path outputFor(const fs::path& output, ShadingMode mode, bool all) {
     if (!all) return output;
     fs::path named = output;
-    named.replace_filename(output.stem().string() + "-" + toString(mode) + output.extension().string());
+    named.replace_filename(output.stem().string() + "-" + toString(mode) +
+                           output.extension().string());
     return named;
 }
 
@@ -57,15 +58,20 @@ int RenderCommand::run() const {
         render::GpuContexts contexts;
         settings.mode = ShadingMode::Phong;
         const Frame phongFrame = resolveFrame(scene, settings);
-        const AutoDrawing drawing = chooseDrawings(scene, phongFrame, autoOptions, backend, backendOptions, contexts);
-        images.emplace_back(outputPath,
-                            render::makeSceneRenderer(backend, drawing.scene, backendOptions, &contexts)->render(drawing.frame));
+        const AutoDrawing drawing =
+            chooseDrawings(scene, phongFrame, autoOptions, backend, backendOptions, contexts);
+        images.emplace_back(
+            outputPath, render::makeSceneRenderer(backend, drawing.scene, backendOptions, &contexts)
+                            ->render(drawing.frame));
         if (json) document["auto"] = decisionJson(drawing.decision, backend);
         if (autoOptions.explain && !json) printExplanation(drawing.decision, backend, report);
         if (autoOptions.verify) {
-            const Verification v = verifyDrawings(scene, phongFrame, drawing.decision, backend, backendOptions, contexts);
-            if (json) document["verify"] = verificationJson(v, drawing.decision, backend);
-            else printVerification(v, drawing.decision, backend, report);
+            const Verification v = verifyDrawings(scene, phongFrame, drawing.decision, backend,
+                                                  backendOptions, contexts);
+            if (json)
+                document["verify"] = verificationJson(v, drawing.decision, backend);
+            else
+                printVerification(v, drawing.decision, backend, report);
             if (!v.withinBudget()) exitCode = kExitFailed;
         }
     } else {
@@ -78,15 +84,18 @@ int RenderCommand::run() const {
     }
     // All land or none do: every file is complete on disk before the first replaces its target.
     FileSet files;
-    for (const auto& [path, image] : images) files.stage(path, encodePng(image, path.string()));
+    for (const auto& [path, image] : images)
+        files.stage(path, encodePng(image, path.string()));
     files.commit();
     if (json) {
         document["wrote"] = nlohmann::json::array();
-        for (const auto& [path, image] : images) document["wrote"].push_back(path.string());
+        for (const auto& [path, image] : images)
+            document["wrote"].push_back(path.string());
         std::cout << document.dump(2) << '\n';
         return exitCode;
     }
-    for (const auto& [path, image] : images) std::cout << "wrote " << path.string() << '\n';
+    for (const auto& [path, image] : images)
+        std::cout << "wrote " << path.string() << '\n';
     std::cout << report.str();
     return exitCode;
 }
@@ -95,14 +104,17 @@ int RenderCommand::run() const {
 
 Command addRenderCommand(CLI::App& app) {
     auto command = std::make_shared<RenderCommand>();
-    CLI::App* sub = app.add_subcommand("render", "render a glTF model (or the built-in sphere) to PNG");
-    sub->add_option("-o,--output", command->output, "output PNG; with --mode all, OUT-MODE.png each")
+    CLI::App* sub =
+        app.add_subcommand("render", "render a glTF model (or the built-in sphere) to PNG");
+    sub->add_option("-o,--output", command->output,
+                    "output PNG; with --mode all, OUT-MODE.png each")
         ->type_name("FILE")
         ->required();
     addModeOption(*sub, command->mode);
     addAutoOptions(*sub, command->autoOptions);
-    sub->add_flag("--json", command->json,
-                  "with --mode auto: print the decision (and --verify's result) as one JSON object");
+    sub->add_flag(
+        "--json", command->json,
+        "with --mode auto: print the decision (and --verify's result) as one JSON object");
     addRenderOptions(*sub, command->options, DrawTarget::Headless);
     return [command, sub]() { return sub->parsed() ? command->run() : -1; };
 }

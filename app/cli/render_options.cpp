@@ -8,12 +8,12 @@
 
 #include "cli/choices.h"
 #include "core/error.h"
-#include "core/text.h"
 #include "core/image.h"
+#include "core/text.h"
+#include "gpu/shader_files.h"
 #include "scene/builtin_scene.h"
 #include "scene/gltf_loader.h"
 #include "scene/procedural_scene.h"
-#include "gpu/shader_files.h"
 
 namespace shadelab::cli {
 namespace {
@@ -28,7 +28,8 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
         double value = 0.0;
         auto [stop, ec] = std::from_chars(p, comma, value);
         if (ec != std::errc() || stop != comma || !std::isfinite(value))
-            throw Error("{} '{}': expected {} (finite numbers separated by commas)", option, text, form);
+            throw Error("{} '{}': expected {} (finite numbers separated by commas)", option, text,
+                        form);
         values.push_back(value);
         p = comma + 1;
     }
@@ -52,9 +53,11 @@ vec3 parseColor(const std::string& option, const std::string& text) {
 } // namespace
 
 void addModeOption(CLI::App& command, std::string& mode) {
-    command.add_option("--mode", mode,
-                       "shading mode: flat, gouraud, phong, all (the three), or auto (per primitive the "
-                       "cheapest drawing within --max-error of phong)")
+    command
+        .add_option(
+            "--mode", mode,
+            "shading mode: flat, gouraud, phong, all (the three), or auto (per primitive the "
+            "cheapest drawing within --max-error of phong)")
         ->check(oneOf({"flat", "gouraud", "phong", "all", "auto"}))
         ->capture_default_str();
 }
@@ -66,21 +69,26 @@ std::vector<ShadingMode> parseModes(const std::string& mode) {
     return {ShadingMode::Phong};
 }
 
-void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, const std::string& backendHelp) {
+void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
+                      const std::string& backendHelp) {
     // One model: a second is a mistake, not an override (the other options' last one wins).
-    command.add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere")
+    command
+        .add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere")
         ->type_name("FILE")
         ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
     command.add_option("--procedural", o.procedural,
                        "instead of MODEL, a scene from a formula: sphere:S[xR], torus:M[xN], "
                        "plane:N (textured), teapot:N or cube");
     if (target == DrawTarget::Headless) {
-        command.add_option("--backend", o.backend, backendHelp)->check(oneOf(render::backendNames()))->capture_default_str();
+        command.add_option("--backend", o.backend, backendHelp)
+            ->check(oneOf(render::backendNames()))
+            ->capture_default_str();
         command.add_option("--samples", o.samples,
                            "the exact backend's N x N ray-cast samples per pixel (default 4)");
-        command.add_option("--reference-precision", o.referencePrecision,
-                           "the cpu backend's arithmetic: double (default, accurate), float, or half "
-                           "(float, with the fragment shader in IEEE half, as a mediump GPU computes)")
+        command
+            .add_option("--reference-precision", o.referencePrecision,
+                        "the cpu backend's arithmetic: double (default, accurate), float, or half "
+                        "(float, with the fragment shader in IEEE half, as a mediump GPU computes)")
             ->check(oneOf({"double", "float", "half"}));
     }
     command.add_option("--size", o.size, "image size WxH")->capture_default_str();
@@ -98,30 +106,36 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target, co
     command.add_option("--light", o.light, "point light X,Y,Z in eye space (uLightPosition)");
     command.add_option("--ambient", o.ambient, "ambient light colour R,G,B; default 0.1,0.1,0.1");
     command.add_option("--diffuse", o.diffuse, "diffuse light colour R,G,B; default 0.7,0.7,0.7");
-    command.add_option("--specular", o.specular, "specular light colour R,G,B; default 0.7,0.7,0.7");
+    command.add_option("--specular", o.specular,
+                       "specular light colour R,G,B; default 0.7,0.7,0.7");
     command.add_option("--shininess", o.shininess, "Phong exponent alpha")->capture_default_str();
-    command.add_option("--background", o.background, "clear colour R,G,B[,A]; default 0.1,0.1,0.1,1");
+    command.add_option("--background", o.background,
+                       "clear colour R,G,B[,A]; default 0.1,0.1,0.1,1");
     command.add_option("--normals", o.normals, "vertex normals: file, averaged or face")
         ->check(oneOf({"file", "averaged", "face"}))
         ->capture_default_str();
-    command.add_option("--precision", o.precision,
-                       "fragment float precision: highp, or mediump as the lecture declares")
+    command
+        .add_option("--precision", o.precision,
+                    "fragment float precision: highp, or mediump as the lecture declares")
         ->check(oneOf({"highp", "mediump"}))
         ->capture_default_str();
-    command.add_option("--interpolation", o.interpolation,
-                       "varyings across a triangle: perspective (GL's) or screen (the lecture's "
-                       "perspective distortion)")
+    command
+        .add_option("--interpolation", o.interpolation,
+                    "varyings across a triangle: perspective (GL's) or screen (the lecture's "
+                    "perspective distortion)")
         ->check(oneOf({"perspective", "screen"}))
         ->capture_default_str();
     command.add_flag("--specular-guard", o.specularGuard,
                      "no specular where N.L <= 0 (the lecture adds it behind the surface too)");
     if (target == DrawTarget::Headless)
-        command.add_option("--depth", o.depth, "depth buffer: 24 (unorm, default) or float (32-bit)")
+        command
+            .add_option("--depth", o.depth, "depth buffer: 24 (unorm, default) or float (32-bit)")
             ->check(oneOf({"24", "float"}))
             ->capture_default_str();
-    command.add_option("--shaders", o.shaders,
-                       "read the shader files from DIR (an edited copy of shaders/), not the "
-                       "built-in ones")
+    command
+        .add_option("--shaders", o.shaders,
+                    "read the shader files from DIR (an edited copy of shaders/), not the "
+                    "built-in ones")
         ->type_name("DIR");
 }
 
@@ -144,7 +158,9 @@ RenderSettings toSettings(const RenderOptions& o) {
     if (o.eye) s.eye = parseVec3("--eye", *o.eye);
     if (o.target) s.target = parseVec3("--target", *o.target);
     if (o.viewDirection) {
-        if (o.eye) throw Error("--view-direction {}: give --eye or --view-direction, not both", *o.viewDirection);
+        if (o.eye)
+            throw Error("--view-direction {}: give --eye or --view-direction, not both",
+                        *o.viewDirection);
         s.viewDirection = parseVec3("--view-direction", *o.viewDirection);
         if (glm::length(*s.viewDirection) == 0.0)
             throw Error("--view-direction '{}': must not be zero", *o.viewDirection);
@@ -153,7 +169,8 @@ RenderSettings toSettings(const RenderOptions& o) {
         s.up = parseVec3("--up", *o.up);
         if (glm::length(s.up) == 0.0) throw Error("--up '{}': must not be zero", *o.up);
     }
-    if (!(o.fov > 0.0 && o.fov < 180.0)) throw Error("--fov {}: must be between 0 and 180 degrees", o.fov);
+    if (!(o.fov > 0.0 && o.fov < 180.0))
+        throw Error("--fov {}: must be between 0 and 180 degrees", o.fov);
     s.fovYDegrees = o.fov;
     if (o.znear && !(*o.znear > 0.0 && std::isfinite(*o.znear)))
         throw Error("--near {}: must be a positive distance", *o.znear);
@@ -174,21 +191,25 @@ RenderSettings toSettings(const RenderOptions& o) {
         for (double c : v)
             if (c < 0.0 || c > 1.0)
                 throw Error("--background '{}': components must be within 0..1", *o.background);
-        s.background = vec4(static_cast<float>(v[0]), static_cast<float>(v[1]),
-                            static_cast<float>(v[2]), v.size() == 4 ? static_cast<float>(v[3]) : 1.0f);
+        s.background =
+            vec4(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]),
+                 v.size() == 4 ? static_cast<float>(v[3]) : 1.0f);
     }
     s.normals = o.normals == "averaged" ? NormalSource::Averaged
                 : o.normals == "face"   ? NormalSource::Face
                                         : NormalSource::File;
     s.precision = o.precision == "mediump" ? Precision::Mediump : Precision::Highp;
-    s.interpolation = o.interpolation == "screen" ? Interpolation::Screen : Interpolation::Perspective;
+    s.interpolation =
+        o.interpolation == "screen" ? Interpolation::Screen : Interpolation::Perspective;
     s.specularGuard = o.specularGuard;
     s.floatDepth = o.depth == "float";
     if (o.shaders) gpu::useShaderDirectory(*o.shaders);
     return s;
 }
 
-BackendKind toBackend(const RenderOptions& o) { return render::parseBackendName(o.backend, "--backend"); }
+BackendKind toBackend(const RenderOptions& o) {
+    return render::parseBackendName(o.backend, "--backend");
+}
 
 ref::RefOptions toReferenceOptions(const RenderOptions& o) {
     ref::RefOptions options;
@@ -203,16 +224,18 @@ BackendOptions toBackendOptions(const RenderOptions& o, const std::vector<Backen
     const auto drawsWith = [&](BackendKind kind) {
         return std::find(drawnBy.begin(), drawnBy.end(), kind) != drawnBy.end();
     };
-    const std::string backends = drawnBy.size() == 1
-                                     ? std::string("--backend ") + render::toString(drawnBy[0])
-                                     : fmt::format("--backend {} --against {}", render::toString(drawnBy[0]),
-                                                   render::toString(drawnBy[1]));
+    const std::string backends =
+        drawnBy.size() == 1 ? std::string("--backend ") + render::toString(drawnBy[0])
+                            : fmt::format("--backend {} --against {}", render::toString(drawnBy[0]),
+                                          render::toString(drawnBy[1]));
     if (o.samples && !drawsWith(BackendKind::Exact))
-        throw Error("--samples {}: only the exact backend takes samples, and {} does not draw with it",
-                    *o.samples, backends);
+        throw Error(
+            "--samples {}: only the exact backend takes samples, and {} does not draw with it",
+            *o.samples, backends);
     if (o.referencePrecision && !drawsWith(BackendKind::Cpu))
-        throw Error("--reference-precision {}: only the cpu backend has it, and {} does not draw with it",
-                    *o.referencePrecision, backends);
+        throw Error(
+            "--reference-precision {}: only the cpu backend has it, and {} does not draw with it",
+            *o.referencePrecision, backends);
     const int samples = o.samples.value_or(4);
     if (samples < 1 || samples > 64)
         throw Error("--samples {}: must be between 1 and 64 (samples per pixel side)", samples);

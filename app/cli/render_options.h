@@ -19,7 +19,7 @@ using render::BackendKind;
 using render::BackendOptions;
 
 struct RenderOptions {
-    std::string model; // empty: the built-in default scene
+    std::string model;                     // empty: the built-in default scene
     std::optional<std::string> procedural; // --procedural SPEC (scene/procedural_scene.h)
     std::optional<int> samples; // --samples N: the exact backend's N x N samples per pixel (4)
     std::string backend = "egl";
@@ -30,12 +30,14 @@ struct RenderOptions {
     std::string interpolation = "perspective";
     std::string depth = "24";   // --depth 24|float
     bool specularGuard = false; // --specular-guard
-    std::optional<std::string> eye, target, viewDirection, up, light, ambient, diffuse, specular, background;
+    std::optional<std::string> eye, target, viewDirection, up, light, ambient, diffuse, specular,
+        background;
     double fov = 45.0;
     std::optional<double> znear, zfar;
     double shininess = 32.0;
     std::optional<int> scene, camera;
-    std::optional<std::string> shaders; // --shaders DIR: edited shader files instead of the built-in
+    std::optional<std::string>
+        shaders; // --shaders DIR: edited shader files instead of the built-in
 };
 
 // Which renderers a command draws with: a headless one it picks with --backend (render,
@@ -59,7 +61,8 @@ ref::RefOptions toReferenceOptions(const RenderOptions& options);
 // The reference's and the exact backend's options. `drawnBy` are the backends the command draws
 // with: an option none of them uses is refused (--samples without exact, --reference-precision
 // without cpu) rather than ignored.
-BackendOptions toBackendOptions(const RenderOptions& options, const std::vector<BackendKind>& drawnBy);
+BackendOptions toBackendOptions(const RenderOptions& options,
+                                const std::vector<BackendKind>& drawnBy);
 
 // The scene MODEL or --procedural names (or the built-in one), its warnings printed to stderr.
 Scene loadScene(const RenderOptions& options);

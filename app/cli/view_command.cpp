@@ -30,7 +30,9 @@ int ViewCommand::run() {
     // has no --backend, --samples, --reference-precision or --depth: it draws through its
     // window's GLES context, with a 24-bit depth buffer.)
     if (frames && *frames <= 0) throw Error("--frames {}: must be at least 1", *frames);
-    if (viewerOptions.frameTimesPath && !frames) throw Error("--frame-times {}: only --frames measures frame times", *viewerOptions.frameTimesPath);
+    if (viewerOptions.frameTimesPath && !frames)
+        throw Error("--frame-times {}: only --frames measures frame times",
+                    *viewerOptions.frameTimesPath);
     viewerOptions.startInAuto = mode == "auto";
     if (maxError && (*maxError < 0 || *maxError > 255))
         throw Error("--max-error {}: must be between 0 and 255 (8-bit steps)", *maxError);
@@ -38,7 +40,8 @@ int ViewCommand::run() {
     if (viewerOptions.startInAuto) checkAutoOptions(AutoOptions{maxError}, true, options, {});
     viewerOptions.budget = maxError.value_or(kDefaultMaxError);
     viewerOptions.settings = toSettings(options);
-    viewerOptions.settings.mode = viewerOptions.startInAuto ? ShadingMode::Phong : parseModes(mode).front();
+    viewerOptions.settings.mode =
+        viewerOptions.startInAuto ? ShadingMode::Phong : parseModes(mode).front();
     viewerOptions.frames = frames;
     if (keys) viewerOptions.scriptedKeys = viewer::parseKeyList(*keys);
     const Scene scene = loadScene(options);
@@ -51,17 +54,20 @@ Command addViewCommand(CLI::App& app) {
     auto command = std::make_shared<ViewCommand>();
     CLI::App* sub = app.add_subcommand(
         "view", "open a window showing a glTF model (or the built-in sphere); keys switch modes");
-    sub->add_option("--mode", command->mode,
-                    "shading mode to start with: flat, gouraud, phong or auto (key A: per primitive the "
-                    "cheapest drawing within --max-error of Phong)")
+    sub->add_option(
+           "--mode", command->mode,
+           "shading mode to start with: flat, gouraud, phong or auto (key A: per primitive the "
+           "cheapest drawing within --max-error of Phong)")
         ->check(oneOf({"flat", "gouraud", "phong", "auto"}))
         ->capture_default_str();
-    sub->add_option("--max-error", command->maxError,
-                    fmt::format("auto's error budget E at the start, in 8-bit steps from Phong (keys - and +; "
-                                "default {})",
-                                kDefaultMaxError));
-    sub->add_option("--frames", command->frames,
-                    "draw N frames as fast as possible, print the mean and median frame time, exit");
+    sub->add_option(
+        "--max-error", command->maxError,
+        fmt::format("auto's error budget E at the start, in 8-bit steps from Phong (keys - and +; "
+                    "default {})",
+                    kDefaultMaxError));
+    sub->add_option(
+        "--frames", command->frames,
+        "draw N frames as fast as possible, print the mean and median frame time, exit");
     sub->add_option("--frame-times", command->viewerOptions.frameTimesPath,
                     "with --frames: write each frame's time in ms to FILE, one a line")
         ->type_name("FILE");

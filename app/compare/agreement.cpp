@@ -11,7 +11,8 @@ namespace shadelab {
 namespace {
 
 int difference(Rgba8 a, Rgba8 b) {
-    return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
+    return std::max(
+        {std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
 }
 
 } // namespace
@@ -62,10 +63,14 @@ Agreement measureAgreement(const Image& gpu, const Image& reference) {
             if (!inGpu) continue;
             const int d = difference(gpu.at(x, y), reference.at(x, y));
             a.maxDifference = std::max(a.maxDifference, d);
-            if (d == 0) ++a.exact;
-            else if (d == 1) ++a.offByOne;
-            else if (d <= 3) ++a.offByTwoOrThree;
-            else ++a.offByMore;
+            if (d == 0)
+                ++a.exact;
+            else if (d == 1)
+                ++a.offByOne;
+            else if (d <= 3)
+                ++a.offByTwoOrThree;
+            else
+                ++a.offByMore;
             if (d > 1 && !atEdge(x, y)) {
                 a.maxDifferenceAwayFromEdges = std::max(a.maxDifferenceAwayFromEdges, d);
                 if (d > 3) ++a.offByMoreAwayFromEdges;
@@ -78,16 +83,18 @@ Agreement measureAgreement(const Image& gpu, const Image& reference) {
 
 std::string checkAgreement(const Agreement& a, const AgreementTolerance& t) {
     std::string problems;
-    const auto add = [&](const std::string& problem) { problems += (problems.empty() ? "" : "; ") + problem; };
+    const auto add = [&](const std::string& problem) {
+        problems += (problems.empty() ? "" : "; ") + problem;
+    };
     if (a.withinOnePercent() < t.minWithinOnePercent)
         add(fmt::format("only {:.4f}% of pixels within 1/255 (at least {}% required)",
                         a.withinOnePercent(), t.minWithinOnePercent));
     if (a.maxDifferenceAwayFromEdges > t.maxDifferenceAwayFromEdges)
-        add(fmt::format("{}/255 away from an edge (at most {} allowed)", a.maxDifferenceAwayFromEdges,
-                        t.maxDifferenceAwayFromEdges));
-    const double mismatchPercent = a.pixels ? 100.0 * static_cast<double>(a.coverageMismatch) /
-                                                  static_cast<double>(a.pixels)
-                                            : 0.0;
+        add(fmt::format("{}/255 away from an edge (at most {} allowed)",
+                        a.maxDifferenceAwayFromEdges, t.maxDifferenceAwayFromEdges));
+    const double mismatchPercent =
+        a.pixels ? 100.0 * static_cast<double>(a.coverageMismatch) / static_cast<double>(a.pixels)
+                 : 0.0;
     if (mismatchPercent > t.maxCoverageMismatchPercent)
         add(fmt::format("coverage differs on {} pixels ({:.4f}%, at most {}% allowed)",
                         a.coverageMismatch, mismatchPercent, t.maxCoverageMismatchPercent));

@@ -14,15 +14,15 @@ namespace shadelab {
 
 struct Agreement {
     std::size_t pixels = 0;
-    std::size_t covered = 0;            // by the reference
-    std::size_t exact = 0;              // among pixels both cover
+    std::size_t covered = 0; // by the reference
+    std::size_t exact = 0;   // among pixels both cover
     std::size_t offByOne = 0;
     std::size_t offByTwoOrThree = 0;
     std::size_t offByMore = 0;
     std::size_t offByMoreAwayFromEdges = 0;
-    std::size_t coverageMismatch = 0;   // covered in one image only
+    std::size_t coverageMismatch = 0; // covered in one image only
     std::size_t coverageMismatchAwayFromEdges = 0;
-    int maxDifference = 0;              // 8-bit steps, largest channel, both covered
+    int maxDifference = 0; // 8-bit steps, largest channel, both covered
     int maxDifferenceAwayFromEdges = 0;
 
     // Pixels within one step, a coverage mismatch counting as not, in % of all pixels.
@@ -36,7 +36,7 @@ Agreement measureAgreement(const Image& gpu, const Image& reference);
 struct AgreementTolerance {
     double minWithinOnePercent = 99.95; // colour within 1/255 on at least this share of pixels
     int maxDifferenceAwayFromEdges = 3; // never more than 3/255 away from an edge
-    double maxCoverageMismatchPercent = 0.02; // isolated edge pixels only...
+    double maxCoverageMismatchPercent = 0.02;         // isolated edge pixels only...
     std::size_t maxCoverageMismatchAwayFromEdges = 0; // ...and none elsewhere
 };
 

@@ -20,20 +20,26 @@ std::string number(double value) {
 } // namespace
 
 int channelDifference(Rgba8 a, Rgba8 b) {
-    return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
+    return std::max(
+        {std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
 }
 
 const char* toString(CompareVerdict verdict) {
     switch (verdict) {
-    case CompareVerdict::Pass: return "PASS";
-    case CompareVerdict::Warn: return "WARNING";
-    case CompareVerdict::Fail: return "FAILURE";
+    case CompareVerdict::Pass:
+        return "PASS";
+    case CompareVerdict::Warn:
+        return "WARNING";
+    case CompareVerdict::Fail:
+        return "FAILURE";
     }
     return "?";
 }
 
 double CompareResult::failingPercent() const {
-    return pixelCount() ? 100.0 * static_cast<double>(failingPixels) / static_cast<double>(pixelCount()) : 0.0;
+    return pixelCount()
+               ? 100.0 * static_cast<double>(failingPixels) / static_cast<double>(pixelCount())
+               : 0.0;
 }
 
 CompareResult compareImages(const Image& a, const Image& b, const CompareThresholds& t,
@@ -46,8 +52,9 @@ CompareResult compareImages(const Image& a, const Image& b, const CompareThresho
     result.height = a.height();
     ImageDifference failing;
     std::string error;
-    if (!imageLibrary().compare(a.data(), b.data(), a.width(), a.height(), static_cast<float>(t.fail),
-                                static_cast<float>(t.warn), failing, error))
+    if (!imageLibrary().compare(a.data(), b.data(), a.width(), a.height(),
+                                static_cast<float>(t.fail), static_cast<float>(t.warn), failing,
+                                error))
         throw Error("comparing images: {}", error);
     result.maxError = failing.maxError * 255.0;
     result.maxX = failing.maxX;
@@ -98,10 +105,13 @@ std::string CompareResult::summary() const {
 }
 
 std::string CompareResult::json() const {
-    const auto jsonNumber = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; };
+    const auto jsonNumber = [](double v) {
+        return std::isfinite(v) ? fmt::format("{}", v) : "null";
+    };
     std::string coverage = "null";
     if (coveredOnlyInA)
-        coverage = fmt::format("{{\"only_first\": {}, \"only_second\": {}}}", *coveredOnlyInA, *coveredOnlyInB);
+        coverage = fmt::format("{{\"only_first\": {}, \"only_second\": {}}}", *coveredOnlyInA,
+                               *coveredOnlyInB);
     return fmt::format(
         "{{\"width\": {}, \"height\": {}, \"max_error\": {}, \"max_x\": {}, \"max_y\": {}, "
         "\"mean_error\": {}, \"rmse\": {}, \"psnr\": {}, \"failing_pixels\": {}, "
@@ -123,7 +133,8 @@ Image differenceHeatmap(const Image& a, const Image& b, std::optional<Rgba8> bac
             if (background && ((pa == *background) != (pb == *background))) {
                 out.set(x, y, {255, 0, 255, 255});
             } else if (d == 0) {
-                const auto grey = static_cast<std::uint8_t>((pa.r * 54 + pa.g * 183 + pa.b * 19) / 256 / 3);
+                const auto grey =
+                    static_cast<std::uint8_t>((pa.r * 54 + pa.g * 183 + pa.b * 19) / 256 / 3);
                 out.set(x, y, {grey, grey, grey, 255});
             } else if (d == 1) {
                 out.set(x, y, {40, 90, 255, 255});
@@ -144,7 +155,8 @@ double parseThreshold(const std::string& option, const std::string& text) {
         double value = 0.0;
         auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
         if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(value) || value < 0.0)
-            throw Error("{} '{}': expected a non-negative number such as 0.004 or 1/255", option, text);
+            throw Error("{} '{}': expected a non-negative number such as 0.004 or 1/255", option,
+                        text);
         return value;
     };
     if (slash == std::string::npos) return parse(text);

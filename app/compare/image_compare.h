@@ -70,7 +70,8 @@ int channelDifference(Rgba8 a, Rgba8 b);
 // A difference picture for people: image A dimmed to grey where the images agree, and the
 // largest channel difference of each pixel in colour: 1 step blue, 2-3 green, 4-15 yellow,
 // 16 or more red; magenta where only one image has something drawn.
-Image differenceHeatmap(const Image& a, const Image& b, std::optional<Rgba8> background = std::nullopt);
+Image differenceHeatmap(const Image& a, const Image& b,
+                        std::optional<Rgba8> background = std::nullopt);
 
 // Parses a threshold as idiff writes it (0.004) or in 8-bit steps (1/255). Throws Error naming
 // the option.

@@ -60,7 +60,8 @@ void installSignalCleanup() {
             struct sigaction cleanup {};
             cleanup.sa_handler = removeTemporariesAndDie;
             sigemptyset(&cleanup.sa_mask);
-            for (int other : kCleanedSignals) sigaddset(&cleanup.sa_mask, other);
+            for (int other : kCleanedSignals)
+                sigaddset(&cleanup.sa_mask, other);
             cleanup.sa_flags = SA_RESTART;
             ::sigaction(signalNumber, &cleanup, nullptr);
         }
@@ -96,7 +97,8 @@ constexpr std::size_t kLongestStem = 200;
 std::string temporaryStem(const std::string& target) {
     if (target.size() <= kLongestStem) return target;
     std::uint64_t hash = 14695981039346656037ull; // FNV-1a
-    for (unsigned char c : target) hash = (hash ^ c) * 1099511628211ull;
+    for (unsigned char c : target)
+        hash = (hash ^ c) * 1099511628211ull;
     return fmt::format("{}~{:016x}", target.substr(0, 180), hash);
 }
 
@@ -104,11 +106,14 @@ std::string systemError(int error) { return std::strerror(error); }
 
 // Writes all of `bytes` to a new file `temporary`, flushed to disk and closed; on failure
 // removes it and returns the system's reason.
-std::optional<std::string> writeNewFile(const fs::path& temporary, std::span<const std::uint8_t> bytes) {
-    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+std::optional<std::string> writeNewFile(const fs::path& temporary,
+                                        std::span<const std::uint8_t> bytes) {
+    const int fd =
+        ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) return systemError(errno);
     std::optional<std::string> problem;
-    if (const int error = writeAll(fd, bytes.data(), bytes.size()); error != 0) problem = systemError(error);
+    if (const int error = writeAll(fd, bytes.data(), bytes.size()); error != 0)
+        problem = systemError(error);
     // A filesystem may report a full disk only here (delayed allocation, NFS).
     if (!problem && ::fsync(fd) != 0) problem = systemError(errno);
     if (::close(fd) != 0 && !problem) problem = systemError(errno);
@@ -140,10 +145,12 @@ std::optional<long> temporaryFileWriter(const std::string& name, const std::stri
     rest.remove_prefix(1);
     rest.remove_suffix(4);
     const auto counterDot = rest.rfind('.');
-    if (counterDot == std::string_view::npos || !allDigits(rest.substr(counterDot + 1))) return std::nullopt;
+    if (counterDot == std::string_view::npos || !allDigits(rest.substr(counterDot + 1)))
+        return std::nullopt;
     rest = rest.substr(0, counterDot);
     const auto pidDot = rest.rfind('.');
-    if (pidDot == std::string_view::npos || rest.substr(0, pidDot) != temporaryStem(target)) return std::nullopt;
+    if (pidDot == std::string_view::npos || rest.substr(0, pidDot) != temporaryStem(target))
+        return std::nullopt;
     const std::string_view pid = rest.substr(pidDot + 1);
     if (!allDigits(pid) || pid.size() > 9) return std::nullopt; // Linux PIDs are below 2^22
     return std::stol(std::string(pid));
@@ -155,7 +162,8 @@ int removeStaleTemporaries(const fs::path& path) {
     int removed = 0;
     std::error_code ec;
     for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
-        const std::optional<long> writer = temporaryFileWriter(it->path().filename().string(), target);
+        const std::optional<long> writer =
+            temporaryFileWriter(it->path().filename().string(), target);
         if (!writer || *writer == ::getpid() || *writer <= 0) continue;
         // Only a writer that no longer exists: EPERM means alive under another user.
         if (::kill(static_cast<pid_t>(*writer), 0) == 0 || errno != ESRCH) continue;
@@ -176,7 +184,8 @@ void FileSet::discard() {
 }
 
 void FileSet::stage(const fs::path& path, std::string_view bytes) {
-    stage(path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+    stage(path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                              bytes.size()));
 }
 
 void FileSet::stage(const fs::path& path, std::span<const std::uint8_t> bytes) {
@@ -200,13 +209,15 @@ void FileSet::stage(const fs::path& path, std::span<const std::uint8_t> bytes) {
     installSignalCleanup();
     // Unique per process and call, in the target's folder so rename() cannot cross devices.
     static std::atomic<unsigned> counter{0};
-    const fs::path temporary = parent / temporaryFileName(path.filename().string(), ::getpid(), counter++);
+    const fs::path temporary =
+        parent / temporaryFileName(path.filename().string(), ::getpid(), counter++);
     const int slot = armTemporary(temporary.string()); // before the file exists
     staged_.push_back({path, temporary, slot});
     if (std::optional<std::string> problem = writeNewFile(temporary, bytes)) fail(*problem);
 }
 
-void FileSet::stageInside(const fs::path& folder, const fs::path& relative, std::span<const std::uint8_t> bytes) {
+void FileSet::stageInside(const fs::path& folder, const fs::path& relative,
+                          std::span<const std::uint8_t> bytes) {
     const std::string what = (folder / relative).string();
     if (const std::string problem = insideProblem(relative.string()); !problem.empty()) {
         discard();
@@ -221,8 +232,11 @@ void FileSet::stageInside(const fs::path& folder, const fs::path& relative, std:
     stage(folder / relative, bytes);
 }
 
-void FileSet::stageInside(const fs::path& folder, const fs::path& relative, std::string_view bytes) {
-    stageInside(folder, relative, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+void FileSet::stageInside(const fs::path& folder, const fs::path& relative,
+                          std::string_view bytes) {
+    stageInside(folder, relative,
+                std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                              bytes.size()));
 }
 
 void FileSet::commit() {
@@ -235,19 +249,22 @@ void FileSet::commit() {
             const fs::path target = s.target;
             staged_.erase(staged_.begin(), staged_.begin() + static_cast<std::ptrdiff_t>(i));
             discard();
-            throw Error("{}: cannot write: {}{}", target.string(), problem,
-                        landed ? fmt::format(" ({} file(s) written before it were replaced)", landed) : "");
+            throw Error(
+                "{}: cannot write: {}{}", target.string(), problem,
+                landed ? fmt::format(" ({} file(s) written before it were replaced)", landed) : "");
         }
         disarmTemporary(s.slot);
         folders.insert(s.target.has_parent_path() ? s.target.parent_path() : fs::path("."));
     }
     staged_.clear();
-    for (const fs::path& folder : folders) syncFolder(folder);
+    for (const fs::path& folder : folders)
+        syncFolder(folder);
 }
 
 void writeFileAtomically(const fs::path& path, std::string_view bytes) {
-    writeFileAtomically(path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()),
-                                                           bytes.size()));
+    writeFileAtomically(
+        path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                            bytes.size()));
 }
 
 void writeFileAtomically(const fs::path& path, std::span<const std::uint8_t> bytes) {
@@ -256,14 +273,17 @@ void writeFileAtomically(const fs::path& path, std::span<const std::uint8_t> byt
     set.commit();
 }
 
-void writeFileInside(const fs::path& folder, const fs::path& relative, std::span<const std::uint8_t> bytes) {
+void writeFileInside(const fs::path& folder, const fs::path& relative,
+                     std::span<const std::uint8_t> bytes) {
     FileSet set;
     set.stageInside(folder, relative, bytes);
     set.commit();
 }
 
 void writeFileInside(const fs::path& folder, const fs::path& relative, std::string_view bytes) {
-    writeFileInside(folder, relative, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+    writeFileInside(folder, relative,
+                    std::span<const std::uint8_t>(
+                        reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
 }
 
 } // namespace shadelab

@@ -39,7 +39,8 @@ public:
     // made real folders (a symbolic link in a folder's place is replaced, never followed).
     void stageInside(const std::filesystem::path& folder, const std::filesystem::path& relative,
                      std::span<const std::uint8_t> bytes);
-    void stageInside(const std::filesystem::path& folder, const std::filesystem::path& relative, std::string_view bytes);
+    void stageInside(const std::filesystem::path& folder, const std::filesystem::path& relative,
+                     std::string_view bytes);
 
     // Renames every temporary over its target, in the order staged. A rename can still fail
     // (a target replaced by a folder since it was staged): Error says how many had landed.
@@ -69,7 +70,8 @@ void writeFileAtomically(const std::filesystem::path& path, std::span<const std:
 // A FileSet of one, staged inside FOLDER (FileSet::stageInside).
 void writeFileInside(const std::filesystem::path& folder, const std::filesystem::path& relative,
                      std::span<const std::uint8_t> bytes);
-void writeFileInside(const std::filesystem::path& folder, const std::filesystem::path& relative, std::string_view bytes);
+void writeFileInside(const std::filesystem::path& folder, const std::filesystem::path& relative,
+                     std::string_view bytes);
 
 // The temporary for `target` (a file name): ".TARGET.PID.N.tmp", N counting the process's
 // writes. A target too long for that within NAME_MAX (255 bytes) is shortened to its first

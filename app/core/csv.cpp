@@ -9,7 +9,8 @@ namespace shadelab {
 std::string csvField(std::string_view text) {
     if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
     std::string quoted = "\"";
-    for (char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    for (char ch : text)
+        quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
     return quoted + '"';
 }
 
@@ -46,13 +47,18 @@ bool CsvReader::next() {
         const char ch = text_[at_];
         if (ch == '\n') ++nextLine_;
         if (quoted) {
-            if (ch != '"') field += ch;
-            else if (at_ + 1 < text_.size() && text_[at_ + 1] == '"') field += '"', ++at_;
-            else quoted = false;
+            if (ch != '"')
+                field += ch;
+            else if (at_ + 1 < text_.size() && text_[at_ + 1] == '"')
+                field += '"', ++at_;
+            else
+                quoted = false;
             continue;
         }
-        if (ch == '"') quoted = true;
-        else if (ch == ',') endField();
+        if (ch == '"')
+            quoted = true;
+        else if (ch == ',')
+            endField();
         else if (ch == '\n') {
             if (!field.empty() && field.back() == '\r') field.pop_back();
             endField();
@@ -60,7 +66,8 @@ bool CsvReader::next() {
             complete_ = true;
             completeBytes_ = at_;
             return true;
-        } else field += ch;
+        } else
+            field += ch;
     }
     endField(); // the last record, without its line break
     return true;

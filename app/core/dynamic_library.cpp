@@ -26,10 +26,12 @@ std::vector<std::string> programSearchPath() {
     if (!program || ::dlinfo(program, RTLD_DI_SERINFOSIZE, &size) != 0) return {};
     std::vector<char> storage(size.dls_size);
     auto* info = reinterpret_cast<Dl_serinfo*>(storage.data());
-    if (::dlinfo(program, RTLD_DI_SERINFOSIZE, info) != 0 || ::dlinfo(program, RTLD_DI_SERINFO, info) != 0)
+    if (::dlinfo(program, RTLD_DI_SERINFOSIZE, info) != 0 ||
+        ::dlinfo(program, RTLD_DI_SERINFO, info) != 0)
         return {};
     std::vector<std::string> folders;
-    for (unsigned i = 0; i < info->dls_cnt; ++i) folders.emplace_back(info->dls_serpath[i].dls_name);
+    for (unsigned i = 0; i < info->dls_cnt; ++i)
+        folders.emplace_back(info->dls_serpath[i].dls_name);
     return folders;
 }
 

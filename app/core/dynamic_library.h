@@ -18,8 +18,7 @@ public:
     // The address of `name`; throws Error naming the library and the symbol when it lacks it.
     void* symbol(const char* name) const;
 
-    template <typename Function>
-    Function function(const char* name) const {
+    template <typename Function> Function function(const char* name) const {
         return reinterpret_cast<Function>(symbol(name));
     }
 

@@ -37,7 +37,8 @@ struct Descriptor {
 
 std::string describeFileType(const std::filesystem::path& path) {
     struct stat status {};
-    if (::stat(path.c_str(), &status) != 0) return errno == ENOENT ? "nothing" : std::strerror(errno);
+    if (::stat(path.c_str(), &status) != 0)
+        return errno == ENOENT ? "nothing" : std::strerror(errno);
     return typeName(status.st_mode);
 }
 
@@ -50,8 +51,8 @@ void requireRegularFile(const std::filesystem::path& path, const std::string& wh
     if (!S_ISREG(status.st_mode)) refuseType(status.st_mode, what);
 }
 
-std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path, std::uintmax_t maxBytes,
-                                          const std::string& what) {
+std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path,
+                                          std::uintmax_t maxBytes, const std::string& what) {
     // stat() first: opening some devices has effects of its own, even without reading.
     requireRegularFile(path, what);
     const Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};

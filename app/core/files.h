@@ -20,8 +20,8 @@ void requireRegularFile(const std::filesystem::path& path, const std::string& wh
 // The bytes of a regular file of at most `maxBytes`; throws Error naming `what` and the
 // problem otherwise. The file is opened without blocking (a FIFO that appears after the check
 // is still refused) and its type checked on the open descriptor.
-std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path, std::uintmax_t maxBytes,
-                                          const std::string& what);
+std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path,
+                                          std::uintmax_t maxBytes, const std::string& what);
 
 // The bytes of an open descriptor `fd` (not closed here): checked with fstat to be a regular
 // file of at most `maxBytes`, then read whole (EINTR retried; a file that shrinks while read

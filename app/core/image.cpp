@@ -8,13 +8,12 @@ namespace shadelab {
 
 void checkImageSize(int width, int height, const std::string& what) {
     if (width > kMaxImageSide || height > kMaxImageSide)
-        throw Error("{} {}x{}: larger than shadelab's limit of {} pixels a side", what, width, height,
-                    kMaxImageSide);
+        throw Error("{} {}x{}: larger than shadelab's limit of {} pixels a side", what, width,
+                    height, kMaxImageSide);
     if (static_cast<long long>(width) * height > kMaxImagePixels)
-        throw Error("{} {}x{}: {} pixels, more than shadelab's limit of {} (8192x8192)", what, width,
-                    height, static_cast<long long>(width) * height, kMaxImagePixels);
+        throw Error("{} {}x{}: {} pixels, more than shadelab's limit of {} (8192x8192)", what,
+                    width, height, static_cast<long long>(width) * height, kMaxImagePixels);
 }
-
 
 Image::Image(int width, int height, Rgba8 fill)
     : width_(width), height_(height), bytes_(static_cast<std::size_t>(width) * height * 4) {

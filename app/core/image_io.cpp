@@ -53,7 +53,8 @@ private:
 std::string oneLine(std::string text) {
     for (char& c : text)
         if (c == '\n' || c == '\r') c = ' ';
-    while (!text.empty() && text.back() == ' ') text.pop_back();
+    while (!text.empty() && text.back() == ' ')
+        text.pop_back();
     return text.empty() ? "unknown error" : text;
 }
 
@@ -102,9 +103,11 @@ namespace {
 
 // A reader of `bytes`, its decoder picked by the signature, not by a file name (data URIs and
 // .glb buffers have none).
-std::unique_ptr<ImageReader> openEncoded(std::span<const std::uint8_t> bytes, const std::string& what) {
+std::unique_ptr<ImageReader> openEncoded(std::span<const std::uint8_t> bytes,
+                                         const std::string& what) {
     const char* format = nullptr;
-    if (bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G')
+    if (bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' &&
+        bytes[3] == 'G')
         format = "png";
     else if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF)
         format = "jpeg";
@@ -171,7 +174,8 @@ bool encodeRows(png_structp png, png_infop info, const Image& image, png_bytepp 
 std::vector<std::uint8_t> encodePng(const Image& image, const std::string& what) {
     if (image.empty()) throw Error("{}: refusing to write an empty image", what);
     std::string problem;
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &problem, pngFailed, pngWarning);
+    png_structp png =
+        png_create_write_struct(PNG_LIBPNG_VER_STRING, &problem, pngFailed, pngWarning);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!info) {
         png_destroy_write_struct(&png, nullptr);
@@ -179,7 +183,8 @@ std::vector<std::uint8_t> encodePng(const Image& image, const std::string& what)
     }
     std::vector<png_bytep> rows(static_cast<std::size_t>(image.height()));
     for (std::size_t y = 0; y < rows.size(); ++y)
-        rows[y] = const_cast<png_bytep>(image.data() + y * static_cast<std::size_t>(image.width()) * 4);
+        rows[y] =
+            const_cast<png_bytep>(image.data() + y * static_cast<std::size_t>(image.width()) * 4);
     std::vector<std::uint8_t> bytes;
     // Compressed rendered frames are a fraction of the raw size; reserving it avoids regrowing.
     bytes.reserve(image.byteCount() / 4 + 1024);

@@ -15,7 +15,8 @@
 namespace shadelab {
 
 // Reads any format OpenImageIO knows into RGBA8 (grey is spread to RGB, a missing alpha is 1),
-// at most kMaxImagePixels (core/image.h). Decoded in place: the RGBA8 image is the only copy of the pixels.
+// at most kMaxImagePixels (core/image.h). Decoded in place: the RGBA8 image is the only copy of the
+// pixels.
 Image readImage(const std::filesystem::path& path);
 
 struct ImageHeader {

@@ -14,7 +14,8 @@ ImageLibrary* loadImageLibrary() {
     if (&SHADELAB_IMAGE_LIBRARY_ENTRY != nullptr) return SHADELAB_IMAGE_LIBRARY_ENTRY();
     // Found through the binary's RUNPATH (the build folder's lib/shadelab, or the installed
     // one): CMakeLists.txt sets it for every program that links shadelab's core.
-    return openModule<ImageLibrary>("libshadelab-oiio.so", "shadelab's image module", SHADELAB_IMAGE_LIBRARY_NAME);
+    return openModule<ImageLibrary>("libshadelab-oiio.so", "shadelab's image module",
+                                    SHADELAB_IMAGE_LIBRARY_NAME);
 }
 
 } // namespace

@@ -1,8 +1,9 @@
 #pragma once
-// What only OpenImageIO does for shadelab (decoding images of any format, comparing), behind one interface that libshadelab-oiio.so implements. The
-// module is opened on first use: a command that needs none of this (render of an untextured
-// model, --help) never loads OpenImageIO and the 260 libraries Debian's build of it brings.
-// Plain types only cross the boundary; errors come back as text (no exception crosses it).
+// What only OpenImageIO does for shadelab (decoding images of any format, comparing), behind one
+// interface that libshadelab-oiio.so implements. The module is opened on first use: a command that
+// needs none of this (render of an untextured model, --help) never loads OpenImageIO and the 260
+// libraries Debian's build of it brings. Plain types only cross the boundary; errors come back as
+// text (no exception crosses it).
 //
 // Encoding PNG, which every render does, is core/png.h's, through libpng.
 #include <cstdint>

@@ -42,14 +42,18 @@ std::vector<std::string_view> partsOf(std::string_view relative) {
 
 // The folder the user named: followed, as anything the user names is.
 Descriptor openFolder(const fs::path& folder, const std::string& what) {
-    Descriptor fd(::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-    if (fd.fd < 0) throw Error("{}: cannot open the folder {}: {}", what, folder.string(), std::strerror(errno));
+    Descriptor fd(
+        ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+    if (fd.fd < 0)
+        throw Error("{}: cannot open the folder {}: {}", what, folder.string(),
+                    std::strerror(errno));
     return fd;
 }
 
 EntryKind kindOf(int parent, const std::string& name) {
     struct stat status {};
-    if (::fstatat(parent, name.c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) return EntryKind::Missing;
+    if (::fstatat(parent, name.c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0)
+        return EntryKind::Missing;
     if (S_ISLNK(status.st_mode)) return EntryKind::Link;
     if (S_ISDIR(status.st_mode)) return EntryKind::Folder;
     if (S_ISREG(status.st_mode)) return EntryKind::RegularFile;
@@ -75,18 +79,22 @@ Walk walkTo(const fs::path& folder, std::string_view relative, const std::string
     requireInside(relative, what);
     const std::vector<std::string_view> parts = partsOf(relative);
     Walk walk;
-    walk.parent = Descriptor(::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+    walk.parent = Descriptor(
+        ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
     if (walk.parent.fd < 0 && errno == ENOENT) { // no folder, so nothing in it
         walk.stop = EntryKind::Missing;
         walk.stoppedAt = folder.string();
         return walk;
     }
-    if (walk.parent.fd < 0) throw Error("{}: cannot open the folder {}: {}", what, folder.string(), std::strerror(errno));
+    if (walk.parent.fd < 0)
+        throw Error("{}: cannot open the folder {}: {}", what, folder.string(),
+                    std::strerror(errno));
     std::string done;
     for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
         const std::string part(parts[i]);
         done += (done.empty() ? "" : "/") + part;
-        Descriptor next(::openat(walk.parent.fd, part.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+        Descriptor next(::openat(walk.parent.fd, part.c_str(),
+                                 O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
         if (next.fd < 0) {
             walk.stop = kindOf(walk.parent.fd, part);
             if (walk.stop == EntryKind::Folder) // there, but not to be opened
@@ -101,7 +109,8 @@ Walk walkTo(const fs::path& folder, std::string_view relative, const std::string
 }
 
 std::string linkRefusal(const fs::path& folder, const std::string& at) {
-    return fmt::format("{} is a symbolic link: shadelab follows no link inside {}", at, folder.string());
+    return fmt::format("{} is a symbolic link: shadelab follows no link inside {}", at,
+                       folder.string());
 }
 
 } // namespace
@@ -112,7 +121,8 @@ std::string insideProblem(std::string_view relative) {
     if (relative.front() == '/') return "is absolute";
     for (std::string_view part : partsOf(relative)) {
         if (part == "..") return "leaves its folder (..)";
-        if (part.empty() || part == ".") return "is not a plain relative path (an empty or '.' part)";
+        if (part.empty() || part == ".")
+            return "is not a plain relative path (an empty or '.' part)";
     }
     return "";
 }
@@ -120,14 +130,18 @@ std::string insideProblem(std::string_view relative) {
 EntryKind entryInside(const fs::path& folder, std::string_view relative, const std::string& what) {
     Walk walk = walkTo(folder, relative, what);
     if (walk.stop == EntryKind::Missing) return EntryKind::Missing;
-    if (walk.stop != EntryKind::Folder) return walk.stop == EntryKind::Link ? EntryKind::Link : EntryKind::Other;
+    if (walk.stop != EntryKind::Folder)
+        return walk.stop == EntryKind::Link ? EntryKind::Link : EntryKind::Other;
     return kindOf(walk.parent.fd, walk.last);
 }
 
-std::optional<std::vector<std::uint8_t>> readFileInsideIfThere(const fs::path& folder, std::string_view relative,
-                                                               std::uintmax_t maxBytes, const std::string& what) {
+std::optional<std::vector<std::uint8_t>> readFileInsideIfThere(const fs::path& folder,
+                                                               std::string_view relative,
+                                                               std::uintmax_t maxBytes,
+                                                               const std::string& what) {
     Walk walk = walkTo(folder, relative, what);
-    if (walk.stop == EntryKind::Link) throw Error("{}: {}", what, linkRefusal(folder, walk.stoppedAt));
+    if (walk.stop == EntryKind::Link)
+        throw Error("{}: {}", what, linkRefusal(folder, walk.stoppedAt));
     if (walk.stop == EntryKind::Missing) return std::nullopt;
     if (walk.stop != EntryKind::Folder) throw Error("{}: {} is not a folder", what, walk.stoppedAt);
     // The type first: opening a device or a FIFO has effects of its own.
@@ -136,17 +150,20 @@ std::optional<std::vector<std::uint8_t>> readFileInsideIfThere(const fs::path& f
         if (errno == ENOENT) return std::nullopt;
         throw Error("{}: cannot read: {}", what, std::strerror(errno));
     }
-    if (S_ISLNK(status.st_mode)) throw Error("{}: {}", what, linkRefusal(folder, std::string(relative)));
-    if (!S_ISREG(status.st_mode)) throw Error("{}: is {}, not a regular file", what, describeFileType(folder / relative));
-    const Descriptor file(
-        ::openat(walk.parent.fd, walk.last.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC));
+    if (S_ISLNK(status.st_mode))
+        throw Error("{}: {}", what, linkRefusal(folder, std::string(relative)));
+    if (!S_ISREG(status.st_mode))
+        throw Error("{}: is {}, not a regular file", what, describeFileType(folder / relative));
+    const Descriptor file(::openat(walk.parent.fd, walk.last.c_str(),
+                                   O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC));
     if (file.fd < 0) throw Error("{}: cannot open for reading: {}", what, std::strerror(errno));
     return readOpenFile(file.fd, maxBytes, what);
 }
 
-std::vector<std::uint8_t> readFileInside(const fs::path& folder, std::string_view relative, std::uintmax_t maxBytes,
-                                         const std::string& what) {
-    std::optional<std::vector<std::uint8_t>> bytes = readFileInsideIfThere(folder, relative, maxBytes, what);
+std::vector<std::uint8_t> readFileInside(const fs::path& folder, std::string_view relative,
+                                         std::uintmax_t maxBytes, const std::string& what) {
+    std::optional<std::vector<std::uint8_t>> bytes =
+        readFileInsideIfThere(folder, relative, maxBytes, what);
     if (!bytes) throw Error("{}: no such file", what);
     return std::move(*bytes);
 }
@@ -163,7 +180,8 @@ void makeFolderInside(const fs::path& folder, std::string_view relative, const s
         const std::string part(view);
         done += (done.empty() ? "" : "/") + part;
         for (int attempt = 0;; ++attempt) {
-            Descriptor next(::openat(parent.fd, part.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+            Descriptor next(
+                ::openat(parent.fd, part.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
             if (next.fd >= 0) {
                 parent = std::move(next);
                 break;
@@ -171,10 +189,12 @@ void makeFolderInside(const fs::path& folder, std::string_view relative, const s
             const EntryKind kind = kindOf(parent.fd, part);
             if (attempt > 2 || (kind != EntryKind::Missing && kind != EntryKind::Link))
                 throw Error("{}: cannot make the folder {}: {}", what, done,
-                            kind == EntryKind::RegularFile || kind == EntryKind::Other ? "a file is in its place"
-                                                                                       : std::strerror(errno));
+                            kind == EntryKind::RegularFile || kind == EntryKind::Other
+                                ? "a file is in its place"
+                                : std::strerror(errno));
             // A link where a folder goes is the folder's to replace: it is never written through.
-            if (kind == EntryKind::Link && ::unlinkat(parent.fd, part.c_str(), 0) != 0 && errno != ENOENT)
+            if (kind == EntryKind::Link && ::unlinkat(parent.fd, part.c_str(), 0) != 0 &&
+                errno != ENOENT)
                 throw Error("{}: cannot remove the link {}: {}", what, done, std::strerror(errno));
             if (::mkdirat(parent.fd, part.c_str(), 0777) != 0 && errno != EEXIST)
                 throw Error("{}: cannot make the folder {}: {}", what, done, std::strerror(errno));
@@ -185,7 +205,8 @@ void makeFolderInside(const fs::path& folder, std::string_view relative, const s
 bool removeLinkInside(const fs::path& folder, std::string_view name) {
     const std::string what = (folder / name).string();
     Walk walk = walkTo(folder, name, what);
-    if (walk.stop != EntryKind::Folder || kindOf(walk.parent.fd, walk.last) != EntryKind::Link) return false;
+    if (walk.stop != EntryKind::Folder || kindOf(walk.parent.fd, walk.last) != EntryKind::Link)
+        return false;
     return ::unlinkat(walk.parent.fd, walk.last.c_str(), 0) == 0;
 }
 

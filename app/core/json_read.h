@@ -19,24 +19,29 @@ std::size_t jsonNestingDepth(std::string_view text);
 // The document of `text`, refused with Error "WHAT: ..." when it is not JSON or nests deeper
 // than `maxDepth` (checked before parsing: nlohmann's parser keeps its own stack, but dumping,
 // comparing and destroying a value recurse per level).
-nlohmann::json parseStrangerJson(std::string_view text, std::size_t maxDepth, const std::string& what);
+nlohmann::json parseStrangerJson(std::string_view text, std::size_t maxDepth,
+                                 const std::string& what);
 
 // `object[key]`, checked; `where` names the object ("run.json", "shards[2]") in the message
 // "WHERE: \"key\" ...". The optional forms return `fallback` where the key is absent.
-const nlohmann::json& jsonMember(const nlohmann::json& object, const char* key, const std::string& where);
+const nlohmann::json& jsonMember(const nlohmann::json& object, const char* key,
+                                 const std::string& where);
 std::string jsonString(const nlohmann::json& object, const char* key, const std::string& where,
                        std::size_t maxBytes = 1u << 20);
-std::int64_t jsonInteger(const nlohmann::json& object, const char* key, const std::string& where, std::int64_t minimum,
-                         std::int64_t maximum);
-double jsonNumber(const nlohmann::json& object, const char* key, const std::string& where, double minimum, double maximum);
+std::int64_t jsonInteger(const nlohmann::json& object, const char* key, const std::string& where,
+                         std::int64_t minimum, std::int64_t maximum);
+double jsonNumber(const nlohmann::json& object, const char* key, const std::string& where,
+                  double minimum, double maximum);
 bool jsonBool(const nlohmann::json& object, const char* key, const std::string& where);
-const nlohmann::json& jsonArray(const nlohmann::json& object, const char* key, const std::string& where,
-                                std::size_t maxElements);
-const nlohmann::json& jsonObject(const nlohmann::json& object, const char* key, const std::string& where);
+const nlohmann::json& jsonArray(const nlohmann::json& object, const char* key,
+                                const std::string& where, std::size_t maxElements);
+const nlohmann::json& jsonObject(const nlohmann::json& object, const char* key,
+                                 const std::string& where);
 
 // The same checks on a value itself (an element of an array): `where` names it ("indices[3]").
-std::string jsonStringValue(const nlohmann::json& value, const std::string& where, std::size_t maxBytes = 1u << 20);
-std::int64_t jsonIntegerValue(const nlohmann::json& value, const std::string& where, std::int64_t minimum,
-                              std::int64_t maximum);
+std::string jsonStringValue(const nlohmann::json& value, const std::string& where,
+                            std::size_t maxBytes = 1u << 20);
+std::int64_t jsonIntegerValue(const nlohmann::json& value, const std::string& where,
+                              std::int64_t minimum, std::int64_t maximum);
 
 } // namespace shadelab

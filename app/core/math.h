@@ -10,8 +10,8 @@
 namespace shadelab {
 
 using glm::dmat3;
-using glm::dvec2;
 using glm::dmat4;
+using glm::dvec2;
 using glm::dvec3;
 using glm::dvec4;
 using glm::mat3;

@@ -63,8 +63,8 @@ public:
         return std::make_unique<OiioReader>(std::move(input), nullptr);
     }
 
-    std::unique_ptr<ImageReader> openEncoded(std::span<const std::uint8_t> bytes, const char* format,
-                                             std::string& error) override {
+    std::unique_ptr<ImageReader> openEncoded(std::span<const std::uint8_t> bytes,
+                                             const char* format, std::string& error) override {
         auto input = OIIO::ImageInput::create(format);
         if (!input) {
             error = std::string("no ") + format + " decoder: " + OIIO::geterror();
@@ -86,13 +86,14 @@ public:
                  float failThreshold, float warnThreshold, ImageDifference& result,
                  std::string& error) override {
         const OIIO::ImageBuf bufferA = wrap(a, width, height), bufferB = wrap(b, width, height);
-        const auto stats = OIIO::ImageBufAlgo::compare(bufferA, bufferB, failThreshold, warnThreshold);
+        const auto stats =
+            OIIO::ImageBufAlgo::compare(bufferA, bufferB, failThreshold, warnThreshold);
         // `stats.error` is not an error here: OpenImageIO sets it whenever pixels fail.
         if (bufferA.has_error() || bufferB.has_error()) {
             error = bufferA.geterror() + bufferB.geterror();
             return false;
         }
-        result = {stats.meanerror, stats.rms_error, stats.PSNR, stats.maxerror,
+        result = {stats.meanerror, stats.rms_error, stats.PSNR,  stats.maxerror,
                   stats.maxx,      stats.maxy,      stats.nfail, stats.nwarn};
         return true;
     }

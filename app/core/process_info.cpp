@@ -16,26 +16,33 @@ namespace shadelab {
 namespace {
 
 std::string shellWord(const std::string& word) {
-    const bool plain = !word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                                               "0123456789_./:=,+-") == std::string::npos;
+    const bool plain = !word.empty() &&
+                       word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                              "0123456789_./:=,+-") == std::string::npos;
     if (plain) return word;
     const bool control = std::any_of(word.begin(), word.end(), [](char c) {
         return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
     });
     if (!control) {
         std::string quoted = "'";
-        for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        for (const char c : word)
+            quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
         return quoted + "'";
     }
     // $'...': every byte the line must not hold literally is an escape.
     std::string quoted = "$'";
     for (const char c : word) {
         const auto byte = static_cast<unsigned char>(c);
-        if (c == '\\' || c == '\'') quoted += std::string("\\") + c;
-        else if (c == '\n') quoted += "\\n";
-        else if (c == '\t') quoted += "\\t";
-        else if (byte < 0x20 || byte == 0x7f) quoted += fmt::format("\\x{:02x}", byte);
-        else quoted += c;
+        if (c == '\\' || c == '\'')
+            quoted += std::string("\\") + c;
+        else if (c == '\n')
+            quoted += "\\n";
+        else if (c == '\t')
+            quoted += "\\t";
+        else if (byte < 0x20 || byte == 0x7f)
+            quoted += fmt::format("\\x{:02x}", byte);
+        else
+            quoted += c;
     }
     return quoted + "'";
 }
@@ -67,8 +74,8 @@ std::string utcTimestamp(std::chrono::system_clock::time_point time) {
     const std::time_t seconds = std::chrono::system_clock::to_time_t(time);
     std::tm utc{};
     gmtime_r(&seconds, &utc);
-    return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", utc.tm_year + 1900, utc.tm_mon + 1, utc.tm_mday,
-                       utc.tm_hour, utc.tm_min, utc.tm_sec);
+    return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", utc.tm_year + 1900, utc.tm_mon + 1,
+                       utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec);
 }
 
 std::string machineDescription() {
@@ -104,9 +111,11 @@ Provenance provenanceFromJson(const nlohmann::json& object, const std::string& w
                  .machine = jsonString(object, "machine", where, 4096),
                  .drivers = {}};
     const nlohmann::json& drivers = jsonObject(object, "drivers", where);
-    if (drivers.size() > 64) throw Error("{}: \"drivers\" names {} backends, more than 64", where, drivers.size());
+    if (drivers.size() > 64)
+        throw Error("{}: \"drivers\" names {} backends, more than 64", where, drivers.size());
     for (const auto& [backend, driver] : drivers.items())
-        p.drivers.emplace(backend, jsonStringValue(driver, fmt::format("{}.drivers.{}", where, backend), 4096));
+        p.drivers.emplace(
+            backend, jsonStringValue(driver, fmt::format("{}.drivers.{}", where, backend), 4096));
     return p;
 }
 

@@ -32,7 +32,8 @@ struct Provenance {
     std::string date;        // when the run began, "2026-12-22T01:30:00Z"
     std::string commandLine; // "build/shadelab bench --quick --out out/bench", as typed
     std::string machine;     // machineDescription()
-    std::map<std::string, std::string> drivers; // "egl" -> "OpenGL ES 3.2 Mesa ..." (the GL strings)
+    std::map<std::string, std::string>
+        drivers; // "egl" -> "OpenGL ES 3.2 Mesa ..." (the GL strings)
 };
 // This process's, beginning now; the drivers are the caller's to fill in.
 Provenance startProvenance();

@@ -38,7 +38,8 @@ Shard parseShard(const std::string& text, const std::string& option) {
     };
     const bool ok = slash != std::string::npos && whole(begin, begin + slash, shard.index) &&
                     whole(begin + slash + 1, end, shard.count);
-    if (!ok || shard.count < 1 || shard.index < 1 || shard.index > shard.count || shard.count > 100'000)
+    if (!ok || shard.count < 1 || shard.index < 1 || shard.index > shard.count ||
+        shard.count > 100'000)
         throw Error("{} '{}': expected K/N, shard K of N, with 1 <= K <= N", option, text);
     return shard;
 }
@@ -53,27 +54,32 @@ std::vector<std::size_t> shardByHash(std::size_t caseCount, const Shard& shard) 
         std::swap(order[i - 1], order[j]);
     }
     std::vector<std::size_t> mine;
-    for (std::size_t i = static_cast<std::size_t>(shard.index - 1); i < order.size(); i += static_cast<std::size_t>(shard.count))
+    for (std::size_t i = static_cast<std::size_t>(shard.index - 1); i < order.size();
+         i += static_cast<std::size_t>(shard.count))
         mine.push_back(order[i]);
     std::sort(mine.begin(), mine.end());
     return mine;
 }
 
-std::vector<std::size_t> shardByCost(const std::vector<std::optional<double>>& known, const Shard& shard) {
+std::vector<std::size_t> shardByCost(const std::vector<std::optional<double>>& known,
+                                     const Shard& shard) {
     std::vector<double> seen;
     for (const std::optional<double>& c : known)
         if (c) seen.push_back(*c);
     std::sort(seen.begin(), seen.end());
     const double median = seen.empty() ? 1.0 : seen[seen.size() / 2];
     std::vector<double> cost;
-    for (const std::optional<double>& c : known) cost.push_back(c.value_or(median));
+    for (const std::optional<double>& c : known)
+        cost.push_back(c.value_or(median));
     std::vector<std::size_t> order(cost.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
     std::vector<double> load(static_cast<std::size_t>(shard.count), 0.0);
     std::vector<std::size_t> mine;
     for (const std::size_t i : order) {
-        const auto least = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+        const auto least =
+            static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
         load[least] += cost[i];
         if (least == static_cast<std::size_t>(shard.index - 1)) mine.push_back(i);
     }

@@ -13,8 +13,8 @@
 namespace shadelab {
 
 struct Shard {
-    int index = 1; // K, 1-based
-    int count = 1; // N
+    int index = 1;            // K, 1-based
+    int count = 1;            // N
     std::string text() const; // "2/4"
     bool operator==(const Shard&) const = default;
 };
@@ -29,6 +29,7 @@ std::vector<std::size_t> shardByHash(std::size_t itemCount, const Shard& shard);
 // without one counts as the median of those known, 1 when none is): costliest first (ties in
 // item order), each to the shard with the least so far (ties to the lowest shard): the
 // classic LPT rule, within 4/3 of the best split. Ascending.
-std::vector<std::size_t> shardByCost(const std::vector<std::optional<double>>& cost, const Shard& shard);
+std::vector<std::size_t> shardByCost(const std::vector<std::optional<double>>& cost,
+                                     const Shard& shard);
 
 } // namespace shadelab

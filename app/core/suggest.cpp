@@ -11,11 +11,13 @@ namespace shadelab {
 
 std::size_t editDistance(std::string_view a, std::string_view b) {
     const auto same = [](char x, char y) {
-        return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+        return std::tolower(static_cast<unsigned char>(x)) ==
+               std::tolower(static_cast<unsigned char>(y));
     };
     // Three rows of the dynamic-programming table: the swap of two neighbours looks two back.
     std::vector<std::size_t> older(b.size() + 1), previous(b.size() + 1), current(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        previous[j] = j;
     for (std::size_t i = 1; i <= a.size(); ++i) {
         current[0] = i;
         for (std::size_t j = 1; j <= b.size(); ++j) {
@@ -30,7 +32,8 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
     return previous[b.size()];
 }
 
-std::optional<std::string> nearestName(std::string_view typed, const std::vector<std::string>& candidates) {
+std::optional<std::string> nearestName(std::string_view typed,
+                                       const std::vector<std::string>& candidates) {
     if (typed.empty()) return std::nullopt;
     const std::size_t allowed = typed.size() <= 4 ? 1 : 2;
     std::optional<std::string> best;
@@ -46,8 +49,10 @@ std::optional<std::string> nearestName(std::string_view typed, const std::vector
     // An abbreviation ("--back" for "--backend") when only one name starts with it.
     std::optional<std::string> prefixed;
     for (const std::string& name : candidates) {
-        if (name.size() > typed.size() && std::equal(typed.begin(), typed.end(), name.begin(), [](char x, char y) {
-                return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+        if (name.size() > typed.size() &&
+            std::equal(typed.begin(), typed.end(), name.begin(), [](char x, char y) {
+                return std::tolower(static_cast<unsigned char>(x)) ==
+                       std::tolower(static_cast<unsigned char>(y));
             })) {
             if (prefixed) return std::nullopt;
             prefixed = name;
@@ -58,12 +63,14 @@ std::optional<std::string> nearestName(std::string_view typed, const std::vector
 
 std::string didYouMean(std::string_view typed, const std::vector<std::string>& candidates) {
     const auto name = nearestName(typed, candidates);
-    return name ? fmt::format("; did you mean '{}'?", *name) : std::string(); // "..." + string: GCC 12's false -Wrestrict
+    return name ? fmt::format("; did you mean '{}'?", *name)
+                : std::string(); // "..." + string: GCC 12's false -Wrestrict
 }
 
 std::string notOneOf(std::string_view value, const std::vector<std::string>& names) {
     if (std::find(names.begin(), names.end(), value) != names.end()) return {};
-    return fmt::format("'{}' is not one of {}{}", printable(value), joinChoices(names), didYouMean(value, names));
+    return fmt::format("'{}' is not one of {}{}", printable(value), joinChoices(names),
+                       didYouMean(value, names));
 }
 
 std::string joinChoices(const std::vector<std::string>& names, std::string_view last) {

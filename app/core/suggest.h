@@ -15,7 +15,8 @@ std::size_t editDistance(std::string_view a, std::string_view b);
 // The candidate nearest to `typed` if it is near enough to be a typo: at most one edit for
 // names up to four letters, two for longer ones, or `typed` being a prefix of exactly one
 // candidate. Ties go to the first candidate in the list.
-std::optional<std::string> nearestName(std::string_view typed, const std::vector<std::string>& candidates);
+std::optional<std::string> nearestName(std::string_view typed,
+                                       const std::vector<std::string>& candidates);
 
 // "; did you mean 'render'?" or "".
 std::string didYouMean(std::string_view typed, const std::vector<std::string>& candidates);

@@ -14,7 +14,8 @@ inline std::vector<std::string> nonEmptyLines(const std::string& text) {
         std::size_t end = text.find('\n', start);
         if (end == std::string::npos) end = text.size();
         std::string line = text.substr(start, end - start);
-        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' '))
+            line.pop_back();
         if (!line.empty()) lines.push_back(std::move(line));
         start = end + 1;
     }
@@ -48,7 +49,8 @@ inline std::string printable(std::string_view text) {
 // that a person reads. The CLI prints every message printable(), which escapes the rest.
 inline std::string excerpt(std::string_view text, std::size_t limit = 80) {
     std::string out;
-    for (char c : text.substr(0, limit)) out += c == '\0' ? std::string("\u2400") : std::string(1, c);
+    for (char c : text.substr(0, limit))
+        out += c == '\0' ? std::string("\u2400") : std::string(1, c);
     if (text.size() > limit) out += "... (" + std::to_string(text.size()) + " bytes)";
     return out;
 }

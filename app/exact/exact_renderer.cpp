@@ -4,8 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "core/error.h"
@@ -28,7 +28,7 @@ struct PreparedInstance {
     AnalyticSurface surface;
     const Material* material = nullptr;
     const ref::TextureSampler* texture = nullptr; // null: untextured
-    std::optional<dvec4> vertexColor;              // COLOR_0, the same at every vertex (requireAnalyticSurfaces)
+    std::optional<dvec4> vertexColor; // COLOR_0, the same at every vertex (requireAnalyticSurfaces)
     dmat4 modelFromEye{1.0};
     dmat3 normalEyeFromModel{1.0};
 };
@@ -57,7 +57,8 @@ public:
     ExactPipeline(const Scene& scene, const Frame& frame) : frame_(frame), specularOnly_(frame) {
         // The specular part of the same lighting function: no ambient, no diffuse.
         specularOnly_.ambient = vec3(0.0f);
-        for (LightEye& light : specularOnly_.lights) light.diffuse = vec3(0.0f);
+        for (LightEye& light : specularOnly_.lights)
+            light.diffuse = vec3(0.0f);
         eyeFromClip_ = glm::inverse(frame.clipFromEye);
         background_ = clamp01(dvec4(frame.background));
 
@@ -115,14 +116,14 @@ private:
         Sampler baseLevel = texture.sampler;
         baseLevel.magFilter = texture.sampler.magFilter == kNearest ? kNearest : kLinear;
         baseLevel.minFilter = baseLevel.magFilter;
-        textures_.emplace_back(textureIndex, std::make_unique<ref::TextureSampler>(
-                                                 scene.images[static_cast<std::size_t>(texture.image)],
-                                                 baseLevel));
+        textures_.emplace_back(
+            textureIndex, std::make_unique<ref::TextureSampler>(
+                              scene.images[static_cast<std::size_t>(texture.image)], baseLevel));
         return *textures_.back().second;
     }
 
-    void intersectInstance(const PreparedInstance& instance, const RayModel& rayModel,
-                           double tMin, double tMax, HitList& hits) const {
+    void intersectInstance(const PreparedInstance& instance, const RayModel& rayModel, double tMin,
+                           double tMax, HitList& hits) const {
         switch (instance.surface.kind) {
         case AnalyticSurface::Kind::Sphere:
             intersectSphere(instance.surface, rayModel, tMin, tMax, hits);
@@ -194,7 +195,8 @@ private:
             if (instance.texture)
                 texture = dvec4(instance.texture->sample(hit.texcoord.x, hit.texcoord.y,
                                                          -std::numeric_limits<double>::infinity()));
-            const std::optional<dvec4> texelColor = sampleTexelColor(material, texture, instance.vertexColor);
+            const std::optional<dvec4> texelColor =
+                sampleTexelColor(material, texture, instance.vertexColor);
             if (!texelColor) continue; // MASK discards
             const dvec4& texel = *texelColor;
 
@@ -246,13 +248,15 @@ void requireAnalyticSurfaces(const Scene& scene) {
         // exact value between the vertices, so it is refused rather than guessed.
         for (const vec4& color : mesh.colors)
             if (color != mesh.colors.front())
-                throw Error("--backend exact: mesh '{}' has a COLOR_0 that varies from vertex to vertex; "
-                            "exact draws vertex colours only where they are the same at every vertex",
-                            mesh.name);
+                throw Error(
+                    "--backend exact: mesh '{}' has a COLOR_0 that varies from vertex to vertex; "
+                    "exact draws vertex colours only where they are the same at every vertex",
+                    mesh.name);
     }
 }
 
-ExactResult renderExactDetailed(const Scene& scene, const Frame& frame, const ExactOptions& options) {
+ExactResult renderExactDetailed(const Scene& scene, const Frame& frame,
+                                const ExactOptions& options) {
     requireAnalyticSurfaces(scene);
     if (frame.width <= 0 || frame.height <= 0) throw Error("--size must be positive");
     if (options.samplesPerAxis < 1 || options.samplesPerAxis > 64)
@@ -286,9 +290,11 @@ ExactResult renderExactDetailed(const Scene& scene, const Frame& frame, const Ex
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     threads = std::clamp(threads, 1, height);
     std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+    for (int i = 1; i < threads; ++i)
+        pool.emplace_back(worker);
     worker();
-    for (std::thread& thread : pool) thread.join();
+    for (std::thread& thread : pool)
+        thread.join();
     return result;
 }
 

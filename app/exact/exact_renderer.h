@@ -25,14 +25,15 @@ void requireAnalyticSurfaces(const Scene& scene);
 // What the exact renderer knows per pixel beyond the colour, for measuring where errors fall.
 // coverage and specular hold width x height values in the Image's order (row 0 at the top).
 struct ExactResult {
-    Image color;                 // RGBA8, rows top to bottom; alpha = coverage over the background's
+    Image color; // RGBA8, rows top to bottom; alpha = coverage over the background's
     std::vector<float> coverage; // fraction of the pixel's samples that hit a surface, 0..1
     std::vector<float> specular; // mean over the samples of the summed specular light weighting
                                  // (Rec. 709 luminance of sum_i specular_i * pow(R.V, alpha)
                                  // at the front-most surface), 0 on misses
 };
 
-ExactResult renderExactDetailed(const Scene& scene, const Frame& frame, const ExactOptions& options);
+ExactResult renderExactDetailed(const Scene& scene, const Frame& frame,
+                                const ExactOptions& options);
 Image renderExact(const Scene& scene, const Frame& frame, const ExactOptions& options);
 
 } // namespace shadelab::exact

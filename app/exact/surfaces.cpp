@@ -12,7 +12,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 double evaluate(const std::array<double, 5>& c, int degree, double x) {
     double value = c[static_cast<std::size_t>(degree)];
-    for (int k = degree - 1; k >= 0; --k) value = value * x + c[static_cast<std::size_t>(k)];
+    for (int k = degree - 1; k >= 0; --k)
+        value = value * x + c[static_cast<std::size_t>(k)];
     return value;
 }
 
@@ -76,7 +77,8 @@ int polynomialRoots(const std::array<double, 5>& c, int degree, double lo, doubl
     for (int i = 0; i <= criticalCount; ++i) {
         const double b = i < criticalCount ? critical[static_cast<std::size_t>(i)] : hi;
         const double valueB = evaluate(c, degree, b);
-        if (valueA == 0.0) add(a);
+        if (valueA == 0.0)
+            add(a);
         else if (valueB != 0.0 && (valueA < 0.0) != (valueB < 0.0))
             add(rootInBracket(c, derivative, degree, a, b, valueA));
         a = b;

@@ -37,7 +37,8 @@ public:
 
     void insert(const Hit& hit) {
         int at = size_;
-        while (at > 0 && hits_[static_cast<std::size_t>(at - 1)].t > hit.t) --at;
+        while (at > 0 && hits_[static_cast<std::size_t>(at - 1)].t > hit.t)
+            --at;
         if (at == kCapacity) return; // farther than all kept, and full
         const int last = size_ < kCapacity ? size_ : kCapacity - 1;
         for (int i = last; i > at; --i)

@@ -43,16 +43,17 @@ Curve curveSegment(const Curve& p, double a, double b) {
 Patch subPatch(const Patch& control, double u0, double u1, double v0, double v1) {
     Patch rowsCut;
     for (std::size_t i = 0; i < 4; ++i) { // each row runs along v
-        const Curve row =
-            curveSegment({control[4 * i], control[4 * i + 1], control[4 * i + 2], control[4 * i + 3]},
-                         v0, v1);
-        for (std::size_t j = 0; j < 4; ++j) rowsCut[4 * i + j] = row[j];
+        const Curve row = curveSegment(
+            {control[4 * i], control[4 * i + 1], control[4 * i + 2], control[4 * i + 3]}, v0, v1);
+        for (std::size_t j = 0; j < 4; ++j)
+            rowsCut[4 * i + j] = row[j];
     }
     Patch result;
     for (std::size_t j = 0; j < 4; ++j) { // each column runs along u
-        const Curve column = curveSegment(
-            {rowsCut[j], rowsCut[4 + j], rowsCut[8 + j], rowsCut[12 + j]}, u0, u1);
-        for (std::size_t i = 0; i < 4; ++i) result[4 * i + j] = column[i];
+        const Curve column =
+            curveSegment({rowsCut[j], rowsCut[4 + j], rowsCut[8 + j], rowsCut[12 + j]}, u0, u1);
+        for (std::size_t i = 0; i < 4; ++i)
+            result[4 * i + j] = column[i];
     }
     return result;
 }
@@ -61,7 +62,8 @@ Patch subPatch(const Patch& control, double u0, double u1, double v0, double v1)
 // a surface point outside it.
 Box controlBox(const Patch& control) {
     Box box;
-    for (const dvec3& p : control) box.add(p);
+    for (const dvec3& p : control)
+        box.add(p);
     const double pad = 1e-9 * (1.0 + std::max(glm::length(box.min), glm::length(box.max)));
     box.min -= dvec3(pad);
     box.max += dvec3(pad);
@@ -114,7 +116,8 @@ struct TeapotIntersector::Query {
 
 TeapotIntersector::TeapotIntersector() {
     const int patchCount = procedural::teapotPatchCount();
-    for (int p = 0; p < patchCount; ++p) patches_.push_back(procedural::teapotPatch(p));
+    for (int p = 0; p < patchCount; ++p)
+        patches_.push_back(procedural::teapotPatch(p));
     constexpr double step = 1.0 / kLeafCells;
     for (int p = 0; p < patchCount; ++p)
         for (int i = 0; i < kLeafCells; ++i)
@@ -126,14 +129,16 @@ TeapotIntersector::TeapotIntersector() {
 
 void TeapotIntersector::addCell(Cell cell, int refinement) {
     const Patch& control = patches_[static_cast<std::size_t>(cell.patch)];
-    const dvec3 centreNormal = procedural::bezierPatchNormal(
-        control, 0.5 * (cell.u0 + cell.u1), 0.5 * (cell.v0 + cell.v1));
+    const dvec3 centreNormal = procedural::bezierPatchNormal(control, 0.5 * (cell.u0 + cell.u1),
+                                                             0.5 * (cell.v0 + cell.v1));
     double widest = 0.0;
     for (int i = 0; i <= 4; ++i)
         for (int j = 0; j <= 4; ++j) {
-            const dvec3 normal = procedural::bezierPatchNormal(
-                control, cell.u0 + (cell.u1 - cell.u0) * i / 4.0, cell.v0 + (cell.v1 - cell.v0) * j / 4.0);
-            widest = std::max(widest, std::acos(std::clamp(glm::dot(normal, centreNormal), -1.0, 1.0)));
+            const dvec3 normal =
+                procedural::bezierPatchNormal(control, cell.u0 + (cell.u1 - cell.u0) * i / 4.0,
+                                              cell.v0 + (cell.v1 - cell.v0) * j / 4.0);
+            widest =
+                std::max(widest, std::acos(std::clamp(glm::dot(normal, centreNormal), -1.0, 1.0)));
         }
     if (widest > kCellNormalCone && refinement < kMaxCellRefinements) {
         const double uMid = 0.5 * (cell.u0 + cell.u1), vMid = 0.5 * (cell.v0 + cell.v1);
@@ -169,7 +174,8 @@ int TeapotIntersector::build(int first, int count) {
         return index;
     }
     const dvec3 extent = centres.max - centres.min;
-    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+    const int axis =
+        extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
     const auto begin = cells_.begin() + first;
     std::nth_element(begin, begin + count / 2, begin + count, [axis](const Cell& a, const Cell& b) {
         return a.box.min[axis] + a.box.max[axis] < b.box.min[axis] + b.box.max[axis];
@@ -193,7 +199,8 @@ void TeapotIntersector::intersect(const RayModel& ray, double tMin, double tMax,
         if (node.count > 0) {
             for (int k = node.first; k < node.first + node.count; ++k) {
                 const Cell& cell = cells_[static_cast<std::size_t>(k)];
-                if (rayHitsBox(cell.box, ray.origin, query.inverseDirection, query.tMin, query.tMax))
+                if (rayHitsBox(cell.box, ray.origin, query.inverseDirection, query.tMin,
+                               query.tMax))
                     solveCell(query, cell, 0);
             }
             continue;
@@ -246,8 +253,12 @@ void TeapotIntersector::solveCell(Query& query, const Cell& cell, int depth) con
     if (query.statistics) ++query.statistics->splits;
     const double uMid = 0.5 * (cell.u0 + cell.u1), vMid = 0.5 * (cell.v0 + cell.v1);
     for (int quarter = 0; quarter < 4; ++quarter) {
-        Cell part{cell.patch, quarter & 1 ? uMid : cell.u0, quarter & 1 ? cell.u1 : uMid,
-                  quarter & 2 ? vMid : cell.v0, quarter & 2 ? cell.v1 : vMid, {}};
+        Cell part{cell.patch,
+                  quarter & 1 ? uMid : cell.u0,
+                  quarter & 1 ? cell.u1 : uMid,
+                  quarter & 2 ? vMid : cell.v0,
+                  quarter & 2 ? cell.v1 : vMid,
+                  {}};
         part.box = controlBox(subPatch(control, part.u0, part.u1, part.v0, part.v1));
         if (rayHitsBox(part.box, query.ray.origin, query.inverseDirection, query.tMin, query.tMax))
             solveCell(query, part, depth + 1);

@@ -46,8 +46,8 @@ private:
     };
     struct Node {
         Box box;
-        int first = 0; // leaf: the first of its cells
-        int count = 0; // leaf: how many cells; 0 for an inner node
+        int first = 0;           // leaf: the first of its cells
+        int count = 0;           // leaf: how many cells; 0 for an inner node
         int left = 0, right = 0; // inner: the children's indices in nodes_
     };
     struct Query;

@@ -15,14 +15,15 @@ thread_local std::string lastDebugError;
 void GL_APIENTRY onDebugMessage(GLenum /*source*/, GLenum type, GLuint /*id*/, GLenum /*severity*/,
                                 GLsizei length, const GLchar* message, const void* /*user*/) {
     if (type != GL_DEBUG_TYPE_ERROR || !message) return;
-    lastDebugError.assign(message, length > 0 ? static_cast<std::size_t>(length) : std::strlen(message));
+    lastDebugError.assign(message,
+                          length > 0 ? static_cast<std::size_t>(length) : std::strlen(message));
 }
 
 } // namespace
 
 void GlApi::load(GetProcAddress getProcAddress, const std::string& backendName) {
-#define SHADELAB_GL_LOAD(type, name)                                                           \
-    name = reinterpret_cast<type>(getProcAddress("gl" #name));                                 \
+#define SHADELAB_GL_LOAD(type, name)                                                               \
+    name = reinterpret_cast<type>(getProcAddress("gl" #name));                                     \
     if (!name) throw Error("{}: the GL context has no gl" #name, backendName);
     SHADELAB_GL_FUNCTIONS(SHADELAB_GL_LOAD)
 #undef SHADELAB_GL_LOAD
@@ -48,12 +49,18 @@ void GlApi::load(GetProcAddress getProcAddress, const std::string& backendName) 
 namespace {
 const char* errorName(GLenum error) {
     switch (error) {
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    default: return "unknown";
+    case GL_INVALID_ENUM:
+        return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+        return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+        return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+        return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+        return "GL_OUT_OF_MEMORY";
+    default:
+        return "unknown";
     }
 }
 } // namespace

@@ -14,10 +14,12 @@ std::string firstError(const std::string& log) {
     const std::vector<std::string> lines = nonEmptyLines(log);
     if (lines.empty()) return "the driver gave no log";
     std::size_t first = 0;
-    while (first < lines.size() && lines[first].find("error") == std::string::npos) ++first;
+    while (first < lines.size() && lines[first].find("error") == std::string::npos)
+        ++first;
     if (first == lines.size()) first = 0;
-    return lines.size() == 1 ? lines[first]
-                             : fmt::format("{} ({} more log lines)", lines[first], lines.size() - 1);
+    return lines.size() == 1
+               ? lines[first]
+               : fmt::format("{} ({} more log lines)", lines[first], lines.size() - 1);
 }
 
 } // namespace
@@ -37,7 +39,8 @@ GLuint compileShaderStage(const GlApi& gl, GLenum stage, const std::string& file
         std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
         gl.GetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
         gl.DeleteShader(shader);
-        throw Error("{}: does not compile: {}", shaderLabel(file), firstError(source.translateLog(log.data())));
+        throw Error("{}: does not compile: {}", shaderLabel(file),
+                    firstError(source.translateLog(log.data())));
     }
     return shader;
 }

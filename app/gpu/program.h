@@ -15,10 +15,10 @@ struct ProgramUniforms {
     GLint specularLightColor = -1;
     GLint spotDirection = -1;
     GLint spotScaleOffset = -1;
-    GLint shininess = -1;         // uShininess
-    GLint baseColorFactor = -1;   // uBaseColorFactor
-    GLint sampler = -1;           // uSampler
-    GLint alphaCutoff = -1;       // uAlphaCutoff
+    GLint shininess = -1;       // uShininess
+    GLint baseColorFactor = -1; // uBaseColorFactor
+    GLint sampler = -1;         // uSampler
+    GLint alphaCutoff = -1;     // uAlphaCutoff
 };
 
 // Compiles one stage of `file` (shaders/) specialised for `variant`; throws Error with the

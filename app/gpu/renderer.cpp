@@ -14,7 +14,8 @@ GLuint uploadArray(const GlApi& gl, GLenum target, const std::vector<T>& data) {
     GLuint buffer = 0;
     gl.GenBuffers(1, &buffer);
     gl.BindBuffer(target, buffer);
-    gl.BufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(), GL_STATIC_DRAW);
+    gl.BufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(),
+                  GL_STATIC_DRAW);
     return buffer;
 }
 
@@ -37,11 +38,13 @@ mat3 toFloat(const dmat3& m) { return mat3(m); }
 } // namespace
 
 Renderer::Renderer(const Context& context)
-    : context_(context), gl_(context.gl()), programs_(std::make_shared<std::vector<std::unique_ptr<Program>>>()) {}
+    : context_(context), gl_(context.gl()),
+      programs_(std::make_shared<std::vector<std::unique_ptr<Program>>>()) {}
 
 Renderer::Renderer(const Context& context, const Renderer& programsOf)
     : context_(context), gl_(context.gl()), programs_(programsOf.programs_) {
-    if (&programsOf.context_ != &context) throw Error("renderers share programs only on one context");
+    if (&programsOf.context_ != &context)
+        throw Error("renderers share programs only on one context");
 }
 
 Renderer::~Renderer() {
@@ -59,7 +62,8 @@ void Renderer::releaseScene() {
         gl_.DeleteBuffers(static_cast<GLsizei>(mesh.buffers.size()), mesh.buffers.data());
     }
     meshes_.clear();
-    for (auto& [index, texture] : textures_) gl_.DeleteTextures(1, &texture);
+    for (auto& [index, texture] : textures_)
+        gl_.DeleteTextures(1, &texture);
     textures_.clear();
     scene_ = nullptr;
     draws_.clear();
@@ -83,9 +87,15 @@ int Renderer::maxFramebufferSize() const {
 VertexArrays vertexArraysFor(const Mesh& source, VertexLayout layout) {
     VertexArrays out;
     switch (layout) {
-    case VertexLayout::FileNormals: out.mesh = withNormals(source, NormalSource::File); break;
-    case VertexLayout::AveragedNormals: out.mesh = withNormals(source, NormalSource::Averaged); break;
-    case VertexLayout::FaceNormals: out.mesh = withNormals(source, NormalSource::Face); break;
+    case VertexLayout::FileNormals:
+        out.mesh = withNormals(source, NormalSource::File);
+        break;
+    case VertexLayout::AveragedNormals:
+        out.mesh = withNormals(source, NormalSource::Averaged);
+        break;
+    case VertexLayout::FaceNormals:
+        out.mesh = withNormals(source, NormalSource::Face);
+        break;
     case VertexLayout::Flat:
         out.mesh = unshareVertices(source);
         out.faces = faceAttributes(out.mesh);
@@ -106,7 +116,8 @@ Renderer::GpuMesh& Renderer::meshFor(int meshIndex, VertexLayout layout) {
     // The file's own normals are uploaded from the scene itself, not from a copy (what a cut
     // mesh of --mode auto uses: the viewer uploads one whenever the choice changes).
     const bool asItIs = layout == VertexLayout::FileNormals && !source.normals.empty();
-    const VertexArrays arrays = asItIs ? VertexArrays{{}, {}, true} : vertexArraysFor(source, layout);
+    const VertexArrays arrays =
+        asItIs ? VertexArrays{{}, {}, true} : vertexArraysFor(source, layout);
     const Mesh& mesh = asItIs ? source : arrays.mesh;
 
     GpuMesh gpu;
@@ -167,8 +178,10 @@ GLuint Renderer::textureFor(int textureIndex) {
     const int magFilter = sampler.magFilter == GL_NEAREST ? GL_NEAREST : GL_LINEAR;
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, minFilter);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, magFilter);
-    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, isWrap(sampler.wrapS) ? sampler.wrapS : GL_REPEAT);
-    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, isWrap(sampler.wrapT) ? sampler.wrapT : GL_REPEAT);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S,
+                      isWrap(sampler.wrapS) ? sampler.wrapS : GL_REPEAT);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T,
+                      isWrap(sampler.wrapT) ? sampler.wrapT : GL_REPEAT);
     if (isMipmapFilter(minFilter)) gl_.GenerateMipmap(GL_TEXTURE_2D);
     gl_.check("uploading a texture");
     textures_.emplace(textureIndex, id);
@@ -177,11 +190,15 @@ GLuint Renderer::textureFor(int textureIndex) {
 
 VertexLayout vertexLayoutFor(const Frame& frame, const Draw& draw) {
     if (drawMode(frame, draw) == ShadingMode::Flat) return VertexLayout::Flat;
-    if (draw.mesh->normalsAsInterpolated) return VertexLayout::FileNormals; // its own, whatever --normals says
+    if (draw.mesh->normalsAsInterpolated)
+        return VertexLayout::FileNormals; // its own, whatever --normals says
     switch (frame.normals) {
-    case NormalSource::File: return VertexLayout::FileNormals;
-    case NormalSource::Averaged: return VertexLayout::AveragedNormals;
-    case NormalSource::Face: return VertexLayout::FaceNormals;
+    case NormalSource::File:
+        return VertexLayout::FileNormals;
+    case NormalSource::Averaged:
+        return VertexLayout::AveragedNormals;
+    case NormalSource::Face:
+        return VertexLayout::FaceNormals;
     }
     return VertexLayout::FileNormals;
 }
@@ -224,7 +241,8 @@ void Renderer::drawInstance(const Frame& frame, const Draw& draw, FrameState& st
     // The layout, the program and the uploaded mesh follow from the mesh, the material and the
     // mode (and the frame): decided again only when one of them changes.
     const ShadingMode mode = drawMode(frame, draw);
-    const bool sameKind = state.program && state.mesh == &mesh && state.material == &material && state.mode == mode;
+    const bool sameKind =
+        state.program && state.mesh == &mesh && state.material == &material && state.mode == mode;
     if (!sameKind) {
         const VertexLayout layout = vertexLayoutFor(frame, draw);
         state.program = &programFor(shaderVariantFor(frame, draw));
@@ -258,7 +276,8 @@ void Renderer::drawInstance(const Frame& frame, const Draw& draw, FrameState& st
     // The material's, when it or the program changes.
     if (!sameKind || programChanged) {
         gl_.Uniform4fv(u.baseColorFactor, 1, glm::value_ptr(material.baseColorFactor));
-        if (material.alphaMode == AlphaMode::Mask) gl_.Uniform1f(u.alphaCutoff, material.alphaCutoff);
+        if (material.alphaMode == AlphaMode::Mask)
+            gl_.Uniform1f(u.alphaCutoff, material.alphaCutoff);
         if (program.variant().textured) {
             gl_.ActiveTexture(GL_TEXTURE0);
             gl_.BindTexture(GL_TEXTURE_2D, textureFor(material.baseColorTexture));
@@ -321,7 +340,8 @@ void Renderer::draw(const Frame& frame) {
     for (const Draw& draw : draws_) {
         if (draw.blended && !blending) {
             gl_.Enable(GL_BLEND);
-            gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+            gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE,
+                                  GL_ONE_MINUS_SRC_ALPHA);
             gl_.DepthMask(GL_FALSE);
             blending = true;
         }
@@ -349,10 +369,11 @@ void Renderer::ensureFramebuffer(int width, int height, bool floatDepth) {
     gl_.BindRenderbuffer(GL_RENDERBUFFER, colorBuffer_);
     gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
     gl_.BindRenderbuffer(GL_RENDERBUFFER, depthBuffer_);
-    gl_.RenderbufferStorage(GL_RENDERBUFFER, floatDepth ? GL_DEPTH_COMPONENT32F : GL_DEPTH_COMPONENT24,
-                            width, height);
+    gl_.RenderbufferStorage(
+        GL_RENDERBUFFER, floatDepth ? GL_DEPTH_COMPONENT32F : GL_DEPTH_COMPONENT24, width, height);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colorBuffer_);
+    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                colorBuffer_);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depthBuffer_);
     gl_.check("creating the off-screen framebuffer");
     const GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
@@ -374,7 +395,8 @@ Image readFramebuffer(const GlApi& gl, int width, int height, const char* what) 
     const std::size_t rowBytes = static_cast<std::size_t>(width) * 4;
     for (int y = 0; y < height; ++y)
         std::memcpy(image.data() + static_cast<std::size_t>(y) * rowBytes,
-                    bottomUp.data() + static_cast<std::size_t>(height - 1 - y) * rowBytes, rowBytes);
+                    bottomUp.data() + static_cast<std::size_t>(height - 1 - y) * rowBytes,
+                    rowBytes);
     return image;
 }
 

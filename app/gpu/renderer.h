@@ -100,15 +100,15 @@ private:
     // material and mode pay only for their own matrices (a million instances of a quad are a
     // million draws): GL keeps a program's uniforms, and the state, from draw to draw.
     struct FrameState {
-        LightUniforms lights;          // lightUniforms(frame), once a frame
-        std::vector<GLuint> framed;    // programs whose per-frame uniforms are set this frame
-        const Mesh* mesh = nullptr;    // the last draw's mesh, material and mode ...
+        LightUniforms lights;       // lightUniforms(frame), once a frame
+        std::vector<GLuint> framed; // programs whose per-frame uniforms are set this frame
+        const Mesh* mesh = nullptr; // the last draw's mesh, material and mode ...
         const Material* material = nullptr;
         ShadingMode mode = ShadingMode::Phong;
-        Program* program = nullptr;    // ... and what they decided
+        Program* program = nullptr; // ... and what they decided
         const GpuMesh* gpu = nullptr;
         GLuint usedProgram = 0, boundVertexArray = 0;
-        int culling = -1;              // 0 off, 1 back faces; -1 not set yet
+        int culling = -1; // 0 off, 1 back faces; -1 not set yet
         GLenum frontFace = 0;
     };
 

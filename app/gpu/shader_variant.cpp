@@ -44,10 +44,12 @@ std::string shaderLabel(std::string_view name) {
 
 const ShaderFile& shaderFile(std::string_view name) {
     if (shaderDirectory) {
-        if (auto it = loadedShaderViews.find(name); it != loadedShaderViews.end()) return it->second;
+        if (auto it = loadedShaderViews.find(name); it != loadedShaderViews.end())
+            return it->second;
         const std::filesystem::path path = *shaderDirectory / name;
         // A shader is source text: 1 MiB is far beyond any (and a FIFO is refused, not waited on).
-        const std::vector<std::uint8_t> bytes = readRegularFile(path, 1u << 20, path.string() + ": shader file");
+        const std::vector<std::uint8_t> bytes =
+            readRegularFile(path, 1u << 20, path.string() + ": shader file");
         auto& stored = loadedShaders[std::string(name)];
         stored = std::make_unique<LoadedShader>(
             LoadedShader{std::string(name), std::string(bytes.begin(), bytes.end())});
@@ -67,9 +69,15 @@ std::string ShaderVariant::defines() const {
     if (textured) out += "#define HAS_TEXTURE\n";
     if (vertexColors) out += "#define HAS_VERTEX_COLOR\n";
     switch (alphaMode) {
-    case AlphaMode::Opaque: out += "#define ALPHA_MODE_OPAQUE\n"; break;
-    case AlphaMode::Mask: out += "#define ALPHA_MODE_MASK\n"; break;
-    case AlphaMode::Blend: out += "#define ALPHA_MODE_BLEND\n"; break;
+    case AlphaMode::Opaque:
+        out += "#define ALPHA_MODE_OPAQUE\n";
+        break;
+    case AlphaMode::Mask:
+        out += "#define ALPHA_MODE_MASK\n";
+        break;
+    case AlphaMode::Blend:
+        out += "#define ALPHA_MODE_BLEND\n";
+        break;
     }
     out += fmt::format("#define FRAGMENT_PRECISION {}\n", toString(precision));
     if (interpolation == Interpolation::Screen) out += "#define SCREEN_SPACE_INTERPOLATION\n";
@@ -98,7 +106,8 @@ void appendFile(const std::string& name, StageSource& stage, int depth) {
         std::smatch match;
         if (std::regex_match(line, match, include)) {
             appendFile(match[1].str(), stage, depth + 1);
-            stage.text += fmt::format("#line {} {}\n", number * kLinesPerFile + lineNumber + 1, number);
+            stage.text +=
+                fmt::format("#line {} {}\n", number * kLinesPerFile + lineNumber + 1, number);
         } else {
             stage.text += line;
             stage.text += '\n';

@@ -19,9 +19,10 @@ struct ShaderVariant {
     AlphaMode alphaMode = AlphaMode::Opaque;
     Precision precision = Precision::Highp;
     Interpolation interpolation = Interpolation::Perspective;
-    bool specularGuard = false;   // SPECULAR_GUARD
-    bool undefinedGuards = true;  // false: LECTURE_UNGUARDED
-    bool normalsAsGiven = false;  // NORMALS_AS_GIVEN: a subdivided mesh's normals (Mesh::normalsAsInterpolated)
+    bool specularGuard = false;  // SPECULAR_GUARD
+    bool undefinedGuards = true; // false: LECTURE_UNGUARDED
+    bool normalsAsGiven =
+        false; // NORMALS_AS_GIVEN: a subdivided mesh's normals (Mesh::normalsAsInterpolated)
 
     std::string defines() const; // the generated #define lines
     friend bool operator==(const ShaderVariant&, const ShaderVariant&) = default;

@@ -74,15 +74,15 @@ ClippedPolygon<T> clipTriangle(const ClipVertex<T>& a, const ClipVertex<T>& b,
     return polygon;
 }
 
-template bool insideClipVolume<double>(const ClipVertex<double> &, const ClipVertex<double> &,
-                                       const ClipVertex<double> &, double);
-template bool insideClipVolume<float>(const ClipVertex<float> &, const ClipVertex<float> &,
-                                      const ClipVertex<float> &, float);
-template ClippedPolygon<double> clipTriangle<double>(const ClipVertex<double> &,
-                                                     const ClipVertex<double> &,
-                                                     const ClipVertex<double> &, int, double);
-template ClippedPolygon<float> clipTriangle<float>(const ClipVertex<float> &,
-                                                   const ClipVertex<float> &,
-                                                   const ClipVertex<float> &, int, float);
+template bool insideClipVolume<double>(const ClipVertex<double>&, const ClipVertex<double>&,
+                                       const ClipVertex<double>&, double);
+template bool insideClipVolume<float>(const ClipVertex<float>&, const ClipVertex<float>&,
+                                      const ClipVertex<float>&, float);
+template ClippedPolygon<double> clipTriangle<double>(const ClipVertex<double>&,
+                                                     const ClipVertex<double>&,
+                                                     const ClipVertex<double>&, int, double);
+template ClippedPolygon<float> clipTriangle<float>(const ClipVertex<float>&,
+                                                   const ClipVertex<float>&,
+                                                   const ClipVertex<float>&, int, float);
 
 } // namespace shadelab::ref

@@ -20,12 +20,8 @@ namespace shadelab::ref {
 
 // Round to nearest, ties to even, for 0 <= x < 2^22: adding and taking away 2^23 (float) or
 // 2^52 (double) leaves the rounded integer, without a libm call per channel.
-inline float roundHalfEven(float x) {
-    return (x + 8388608.0f) - 8388608.0f;
-}
-inline double roundHalfEven(double x) {
-    return (x + 4503599627370496.0) - 4503599627370496.0;
-}
+inline float roundHalfEven(float x) { return (x + 8388608.0f) - 8388608.0f; }
+inline double roundHalfEven(double x) { return (x + 4503599627370496.0) - 4503599627370496.0; }
 
 template <typename T> std::uint8_t toUnorm8(T value) {
     if (!(value > T(0))) return 0; // NaN too

@@ -44,8 +44,8 @@ std::optional<glm::vec<4, T>> shadeFragment(const Frame& frame, const Material& 
     }
     std::optional<V4> vertexColor;
     if (layout.color >= 0)
-        vertexColor = V4(in.varyings[layout.color], in.varyings[layout.color + 1], in.varyings[layout.color + 2],
-                         in.varyings[layout.color + 3]);
+        vertexColor = V4(in.varyings[layout.color], in.varyings[layout.color + 1],
+                         in.varyings[layout.color + 2], in.varyings[layout.color + 3]);
     const std::optional<V4> texelColor = sampleTexelColor(material, in.textureColor, vertexColor);
     if (!texelColor) return std::nullopt;
     return V4(lightWeighting * V3(*texelColor), texelColor->a);

@@ -9,8 +9,8 @@
 //
 // shadeFragmentHalf() is the fragment stage of fragment_shading.h with every operation in
 // Half; the lighting is shading/lighting.h's one phongLightWeighting, instantiated on Half3,
-// whose functions below keep the order Mesa lowers GLSL's built-ins in: dot = x*x' + y*y' + z*z' (one rounding per
-// multiply and add), normalize(v) = v * inversesqrt(dot(v, v)), reflect(I, N) =
+// whose functions below keep the order Mesa lowers GLSL's built-ins in: dot = x*x' + y*y' + z*z'
+// (one rounding per multiply and add), normalize(v) = v * inversesqrt(dot(v, v)), reflect(I, N) =
 // I - (2 * dot(N, I)) * N. Uniforms and varyings are rounded to half on entry, as a mediump
 // declaration makes them. docs/extremes.md measures how close this comes to llvmpipe.
 #include <bit>
@@ -73,9 +73,15 @@ struct Half3 {
     Half3(Half a, Half b, Half c) : x(a), y(b), z(c) {}
     explicit Half3(const vec3& v) : x(v.x), y(v.y), z(v.z) {}
     explicit Half3(Half s) : x(s), y(s), z(s) {}
-    friend Half3 operator+(const Half3& a, const Half3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-    friend Half3 operator-(const Half3& a, const Half3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-    friend Half3 operator*(const Half3& a, const Half3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+    friend Half3 operator+(const Half3& a, const Half3& b) {
+        return {a.x + b.x, a.y + b.y, a.z + b.z};
+    }
+    friend Half3 operator-(const Half3& a, const Half3& b) {
+        return {a.x - b.x, a.y - b.y, a.z - b.z};
+    }
+    friend Half3 operator*(const Half3& a, const Half3& b) {
+        return {a.x * b.x, a.y * b.y, a.z * b.z};
+    }
     friend Half3 operator*(const Half3& a, Half s) { return {a.x * s, a.y * s, a.z * s}; }
     friend Half3 operator*(Half s, const Half3& a) { return {s * a.x, s * a.y, s * a.z}; }
     friend Half3 operator-(const Half3& a) { return {-a.x, -a.y, -a.z}; }
@@ -90,7 +96,8 @@ struct Half4 {
     const Half& operator[](int i) const { return c[i]; }
     friend Half4 operator*(const Half4& a, const Half4& b) {
         Half4 out;
-        for (int i = 0; i < 4; ++i) out.c[i] = a.c[i] * b.c[i];
+        for (int i = 0; i < 4; ++i)
+            out.c[i] = a.c[i] * b.c[i];
         return out;
     }
 };
@@ -115,10 +122,15 @@ inline std::optional<vec4> shadeFragmentHalf(const Frame& frame, const Material&
     };
     Half3 lightWeighting;
     switch (frame.mode) {
-    case ShadingMode::Flat: lightWeighting = Half3(in.flatLightWeighting); break;
-    case ShadingMode::Gouraud: lightWeighting = varying3(layout.lightWeighting); break;
+    case ShadingMode::Flat:
+        lightWeighting = Half3(in.flatLightWeighting);
+        break;
+    case ShadingMode::Gouraud:
+        lightWeighting = varying3(layout.lightWeighting);
+        break;
     case ShadingMode::Phong:
-        lightWeighting = phongLightWeighting(varying3(layout.positionEye), varying3(layout.normalEye), frame);
+        lightWeighting =
+            phongLightWeighting(varying3(layout.positionEye), varying3(layout.normalEye), frame);
         break;
     }
     // surface.glsl's sampleTexelColor(), the one material function, in half.

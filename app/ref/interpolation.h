@@ -18,9 +18,7 @@ inline float fusedMultiplyAdd(float a, float b, float c) {
     return static_cast<float>(static_cast<double>(a) * static_cast<double>(b) +
                               static_cast<double>(c));
 }
-inline double fusedMultiplyAdd(double a, double b, double c) {
-    return a * b + c;
-}
+inline double fusedMultiplyAdd(double a, double b, double c) { return a * b + c; }
 
 // A value over window space: atOrigin is its value at the centre of pixel (0, 0), so the
 // value at pixel (x, y) is atOrigin + dx * x + dy * y, evaluated as llvmpipe's fragment

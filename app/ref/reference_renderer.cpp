@@ -10,7 +10,6 @@
 #include <type_traits>
 
 #include "core/error.h"
-#include "shading/draw_plan.h"
 #include "ref/clipping.h"
 #include "ref/color_output.h"
 #include "ref/fragment_shading.h"
@@ -19,6 +18,7 @@
 #include "ref/rasterizer.h"
 #include "ref/texture_sampling.h"
 #include "ref/viewport.h"
+#include "shading/draw_plan.h"
 
 namespace shadelab::ref {
 namespace {
@@ -60,9 +60,10 @@ public:
     Pipeline(const Scene& scene, const Frame& frame, Scratch<T>& scratch, bool halfFragments,
              RefStatistics* statistics, std::vector<PixelSource>* sources)
         : scene_(scene), frame_(frame), halfFragments_(halfFragments), statistics_(statistics),
-          triangles_(scratch.triangles), planes_(scratch.planes),
-          depthBuffer_(scratch.depthBuffer), bins_(scratch.bins), sources_(sources) {
-        if (sources_) sources_->assign(static_cast<std::size_t>(frame.width) * frame.height, PixelSource{});
+          triangles_(scratch.triangles), planes_(scratch.planes), depthBuffer_(scratch.depthBuffer),
+          bins_(scratch.bins), sources_(sources) {
+        if (sources_)
+            sources_->assign(static_cast<std::size_t>(frame.width) * frame.height, PixelSource{});
         for (ShadingMode mode : kAllShadingModes) {
             Frame& copy = modeFrames_[static_cast<std::size_t>(mode)];
             copy = frame;
@@ -106,8 +107,8 @@ public:
                 const WindowVertex<T> w[3] = {toWindow(a, frame_.width, frame_.height),
                                               toWindow(b, frame_.width, frame_.height),
                                               toWindow(c, frame_.width, frame_.height)};
-                setupTriangle(w, flat, stateIndex, static_cast<std::uint32_t>(t), cullBack, matrices.mirrored,
-                              varyingCount);
+                setupTriangle(w, flat, stateIndex, static_cast<std::uint32_t>(t), cullBack,
+                              matrices.mirrored, varyingCount);
                 continue;
             }
             const ClippedPolygon<T> polygon = clipTriangle(a, b, c, varyingCount, guardBand_);
@@ -117,8 +118,8 @@ public:
                 window[i] = toWindow(polygon.vertices[i], frame_.width, frame_.height);
             for (int i = 1; i + 1 < polygon.count; ++i) {
                 const WindowVertex<T> w[3] = {window[0], window[i], window[i + 1]};
-                setupTriangle(w, flat, stateIndex, static_cast<std::uint32_t>(t), cullBack, matrices.mirrored,
-                              varyingCount);
+                setupTriangle(w, flat, stateIndex, static_cast<std::uint32_t>(t), cullBack,
+                              matrices.mirrored, varyingCount);
             }
         }
     }
@@ -127,7 +128,7 @@ public:
         const int width = frame_.width, height = frame_.height;
         const std::size_t pixels = static_cast<std::size_t>(width) * height;
         Image image(width, height, writeColor(glm::vec<4, T>(frame_.background)));
-        colorBuffer_ = reinterpret_cast<Rgba8 *>(image.data()); // Rgba8 is 4 bytes, RGBA
+        colorBuffer_ = reinterpret_cast<Rgba8*>(image.data()); // Rgba8 is 4 bytes, RGBA
         depthBuffer_.assign(pixels, depthValue(T(1)));
 
         // Bin triangles by tile row, in draw order.
@@ -181,7 +182,8 @@ private:
         for (const ClipVertex<T>& v : vs.vertices) {
             bool ok = finite(v.positionClip.x) && finite(v.positionClip.y) &&
                       finite(v.positionClip.z) && finite(v.positionClip.w);
-            for (int k = 0; k < vs.layout.count; ++k) ok = ok && finite(v.varyings[k]);
+            for (int k = 0; k < vs.layout.count; ++k)
+                ok = ok && finite(v.varyings[k]);
             if (!ok) ++statistics_->nonFiniteVertices;
         }
         for (const glm::vec<3, T>& c : vs.flatLightWeighting)
@@ -321,8 +323,8 @@ private:
                         depthBuffer_[index] = depth;
                     }
                     if (sources_)
-                        (*sources_)[static_cast<std::size_t>(frame_.height - 1 - py) * width + px] = {
-                            state.instance, tri.sourceTriangle};
+                        (*sources_)[static_cast<std::size_t>(frame_.height - 1 - py) * width + px] =
+                            {state.instance, tri.sourceTriangle};
                 }
             }
         }
@@ -355,7 +357,7 @@ private:
     std::vector<std::uint32_t>& depthBuffer_; // 24-bit unorm, GL rows: row 0 at the bottom
     std::vector<std::vector<std::uint32_t>>& bins_;
     std::map<int, std::unique_ptr<TextureSampler>> textures_;
-    Rgba8* colorBuffer_ = nullptr; // the Image being drawn, rows top to bottom
+    Rgba8* colorBuffer_ = nullptr;                // the Image being drawn, rows top to bottom
     std::vector<PixelSource>* sources_ = nullptr; // RefOptions::sources, rows top to bottom
 };
 
@@ -365,7 +367,8 @@ Image render(const Scene& scene, const Frame& frame, int threads, bool halfFragm
     thread_local Scratch<T> scratch;
     Pipeline<T> pipeline(scene, frame, scratch, halfFragments, statistics, sources);
     // shading/draw_plan.h's order, which gpu::Renderer follows too.
-    for (const Draw& draw : planDraws(scene)) pipeline.drawInstance(draw);
+    for (const Draw& draw : planDraws(scene))
+        pipeline.drawInstance(draw);
     return pipeline.finish(threads);
 }
 

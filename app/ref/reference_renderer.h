@@ -26,7 +26,7 @@ enum class RefPrecision { Double, Float, Half };
 // What the fragments computed, counted before the conversion to unorm8 (which cannot hold a
 // NaN): the testable meaning of "no NaN or Inf reaches a pixel" (docs/extremes.md).
 struct RefStatistics {
-    std::size_t fragments = 0;         // shaded (depth test passed)
+    std::size_t fragments = 0;          // shaded (depth test passed)
     std::size_t nonFiniteFragments = 0; // colour with a NaN or Inf component
     std::size_t nonFiniteVertices = 0;  // vertex outputs (clip position, varyings, flat colour)
 };
@@ -47,7 +47,7 @@ struct RefOptions {
     // with every fragment-shader operation rounded to IEEE half (ref/half.h), as a GPU running
     // `precision mediump float` computes.
     RefPrecision precision = RefPrecision::Double;
-    int threads = 0; // 0: std::thread::hardware_concurrency()
+    int threads = 0;                     // 0: std::thread::hardware_concurrency()
     RefStatistics* statistics = nullptr; // filled in when given
     // Filled in when given: one PixelSource per pixel, rows top to bottom like the Image.
     std::vector<PixelSource>* sources = nullptr;

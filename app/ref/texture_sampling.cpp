@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cmath>
 #include <limits>
 
 namespace shadelab::ref {
@@ -94,9 +93,7 @@ int wrapTexel(int index, int size, int wrapMode) {
     return r < 0 ? r + size : r;
 }
 
-bool SamplerState::mipmapped() const {
-    return isMipmapFilter(minFilter);
-}
+bool SamplerState::mipmapped() const { return isMipmapFilter(minFilter); }
 
 SamplerState resolveSampler(const Sampler& sampler) {
     const auto isWrap = [](int w) {

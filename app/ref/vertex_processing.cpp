@@ -90,7 +90,8 @@ VertexStageOutput<T> processVertices(const Mesh& source, const Material& materia
     // Gouraud and Phong: the layout gpu::Renderer uploads for frame.normals.
     Mesh withVertexNormals;
     const bool fileNormals =
-        (frame.normals == NormalSource::File || source.normalsAsInterpolated) && !source.normals.empty();
+        (frame.normals == NormalSource::File || source.normalsAsInterpolated) &&
+        !source.normals.empty();
     if (!fileNormals) withVertexNormals = withNormals(source, frame.normals);
     const Mesh& mesh = fileNormals ? source : withVertexNormals;
     out.indices = mesh.indices;
@@ -100,8 +101,9 @@ VertexStageOutput<T> processVertices(const Mesh& source, const Material& materia
         const V4 vertexPositionEye4 = u.mvMatrix * V4(V3(mesh.positions[i]), T(1));
         const V3 vertexPositionEye3 = V3(vertexPositionEye4) / vertexPositionEye4.w;
         // NORMALS_AS_GIVEN (a subdivided mesh's, Phong's interpolated already): not renormalised.
-        const V3 vertexNormalEye = source.normalsAsInterpolated ? V3(u.nMatrix * V3(mesh.normals[i]))
-                                                                : V3(glm::normalize(u.nMatrix * V3(mesh.normals[i])));
+        const V3 vertexNormalEye = source.normalsAsInterpolated
+                                       ? V3(u.nMatrix * V3(mesh.normals[i]))
+                                       : V3(glm::normalize(u.nMatrix * V3(mesh.normals[i])));
         if (frame.mode == ShadingMode::Gouraud) {
             const V3 lightWeighting =
                 phongLightWeighting(V3(vertexPositionEye3), V3(vertexNormalEye), frame);
@@ -119,9 +121,9 @@ VertexStageOutput<T> processVertices(const Mesh& source, const Material& materia
     return out;
 }
 
-template VertexStageOutput<double> processVertices<double>(const Mesh &, const Material &,
-                                                           const Frame &, const InstanceMatrices &);
-template VertexStageOutput<float> processVertices<float>(const Mesh &, const Material &,
-                                                         const Frame &, const InstanceMatrices &);
+template VertexStageOutput<double> processVertices<double>(const Mesh&, const Material&,
+                                                           const Frame&, const InstanceMatrices&);
+template VertexStageOutput<float> processVertices<float>(const Mesh&, const Material&, const Frame&,
+                                                         const InstanceMatrices&);
 
 } // namespace shadelab::ref

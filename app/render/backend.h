@@ -10,9 +10,9 @@ namespace shadelab::render {
 
 enum class BackendKind { Egl, Osmesa, Cpu, Exact };
 
-const char* toString(BackendKind kind); // "egl", "osmesa", "cpu", "exact"
+const char* toString(BackendKind kind);         // "egl", "osmesa", "cpu", "exact"
 const std::vector<std::string>& backendNames(); // in that order
-bool isGpu(BackendKind kind);                    // egl, osmesa
+bool isGpu(BackendKind kind);                   // egl, osmesa
 
 // Throws Error "OPTION: 'eglx' is not one of egl, osmesa, cpu or exact; did you mean 'egl'?"
 // (core's notOneOf: the CLI's validator of --backend words it the same way).

@@ -5,7 +5,9 @@
 namespace shadelab::render {
 namespace {
 
-gpu::Backend gpuBackend(BackendKind kind) { return kind == BackendKind::Osmesa ? gpu::Backend::Osmesa : gpu::Backend::Egl; }
+gpu::Backend gpuBackend(BackendKind kind) {
+    return kind == BackendKind::Osmesa ? gpu::Backend::Osmesa : gpu::Backend::Egl;
+}
 
 class GpuSceneRenderer final : public SceneRenderer {
 public:
@@ -33,8 +35,11 @@ private:
 
 class CpuSceneRenderer final : public SceneRenderer {
 public:
-    CpuSceneRenderer(const Scene& scene, const ref::RefOptions& options) : scene_(scene), options_(options) {}
-    void draw(const Frame& frame) override { image_ = ref::renderReference(scene_, frame, options_); }
+    CpuSceneRenderer(const Scene& scene, const ref::RefOptions& options)
+        : scene_(scene), options_(options) {}
+    void draw(const Frame& frame) override {
+        image_ = ref::renderReference(scene_, frame, options_);
+    }
     Image readBack(const Frame&) override { return image_; }
     std::string description() const override {
         const char* precision = options_.precision == ref::RefPrecision::Float  ? "float"
@@ -51,13 +56,15 @@ private:
 
 class ExactSceneRenderer final : public SceneRenderer {
 public:
-    ExactSceneRenderer(const Scene& scene, const exact::ExactOptions& options) : scene_(scene), options_(options) {
+    ExactSceneRenderer(const Scene& scene, const exact::ExactOptions& options)
+        : scene_(scene), options_(options) {
         exact::requireAnalyticSurfaces(scene_);
     }
     void draw(const Frame& frame) override { image_ = exact::renderExact(scene_, frame, options_); }
     Image readBack(const Frame&) override { return image_; }
     std::string description() const override {
-        return "exact: ray-cast analytic surfaces in double, " + std::to_string(options_.samplesPerAxis) + "x" +
+        return "exact: ray-cast analytic surfaces in double, " +
+               std::to_string(options_.samplesPerAxis) + "x" +
                std::to_string(options_.samplesPerAxis) + " samples per pixel";
     }
 
@@ -85,18 +92,23 @@ gpu::Context& GpuContexts::get(BackendKind kind) {
     return *context;
 }
 
-std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& scene, const BackendOptions& options,
+std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& scene,
+                                                 const BackendOptions& options,
                                                  GpuContexts* shared) {
     switch (kind) {
     case BackendKind::Egl:
     case BackendKind::Osmesa: {
-        if (shared) return std::make_unique<GpuSceneRenderer>(nullptr, shared->get(kind), scene, shared->programsOf(kind));
+        if (shared)
+            return std::make_unique<GpuSceneRenderer>(nullptr, shared->get(kind), scene,
+                                                      shared->programsOf(kind));
         auto owned = gpu::createHeadlessContext(gpuBackend(kind));
         gpu::Context& context = *owned;
         return std::make_unique<GpuSceneRenderer>(std::move(owned), context, scene);
     }
-    case BackendKind::Cpu: return std::make_unique<CpuSceneRenderer>(scene, options.reference);
-    case BackendKind::Exact: return std::make_unique<ExactSceneRenderer>(scene, options.exact);
+    case BackendKind::Cpu:
+        return std::make_unique<CpuSceneRenderer>(scene, options.reference);
+    case BackendKind::Exact:
+        return std::make_unique<ExactSceneRenderer>(scene, options.exact);
     }
     return nullptr;
 }

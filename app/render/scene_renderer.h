@@ -28,7 +28,8 @@ public:
     // an EGL and an OSMesa context. draw() and readBack() leave it to the caller, so a timed
     // frame times only the frame; render() does it itself.
     virtual void makeCurrent() const {}
-    // Draws `frame` to completion (a GPU backend: glFinish, as llvmpipe draws on threads of its own).
+    // Draws `frame` to completion (a GPU backend: glFinish, as llvmpipe draws on threads of its
+    // own).
     virtual void draw(const Frame& frame) = 0;
     // The image of the last draw(frame): glReadPixels on a GPU backend.
     virtual Image readBack(const Frame& frame) = 0;
@@ -70,6 +71,7 @@ private:
 // its own context, or takes it from `shared`. exact throws Error when a mesh of the scene has
 // no analytic surface.
 std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& scene,
-                                                 const BackendOptions& options = {}, GpuContexts* shared = nullptr);
+                                                 const BackendOptions& options = {},
+                                                 GpuContexts* shared = nullptr);
 
 } // namespace shadelab::render

@@ -12,15 +12,19 @@ struct AnalyticSurface {
     double radius = 1.0;      // Sphere
     double majorRadius = 1.0; // Torus: the tube's centre circle around Y
     double minorRadius = 0.35;
-    double halfExtent = 1.0;  // Plane: x and z from -halfExtent to +halfExtent
+    double halfExtent = 1.0; // Plane: x and z from -halfExtent to +halfExtent
 };
 
 inline const char* toString(AnalyticSurface::Kind kind) {
     switch (kind) {
-    case AnalyticSurface::Kind::Sphere: return "sphere";
-    case AnalyticSurface::Kind::Torus: return "torus";
-    case AnalyticSurface::Kind::Plane: return "plane";
-    case AnalyticSurface::Kind::Teapot: return "teapot";
+    case AnalyticSurface::Kind::Sphere:
+        return "sphere";
+    case AnalyticSurface::Kind::Torus:
+        return "torus";
+    case AnalyticSurface::Kind::Plane:
+        return "plane";
+    case AnalyticSurface::Kind::Teapot:
+        return "teapot";
     }
     return "?";
 }

@@ -18,7 +18,6 @@ namespace shadelab {
 namespace fs = std::filesystem;
 namespace {
 
-
 // Counts above this are refused before anything is allocated for them: 2^26 elements is far
 // beyond any model shadelab is meant for and keeps one attribute array under 1 GiB.
 constexpr std::size_t kMaxElements = std::size_t{1} << 26;
@@ -34,7 +33,8 @@ public:
     Loader(const tinygltf::Model& model, std::string file, std::vector<std::string>& warnings,
            std::uint64_t inputBytes)
         : model_(model), file_(std::move(file)), warnings_(warnings), inputBytes_(inputBytes),
-          valuesLeft_(decodedValueBudget(inputBytes)), pixelsLeft_(decodedPixelBudget(inputBytes)) {}
+          valuesLeft_(decodedValueBudget(inputBytes)), pixelsLeft_(decodedPixelBudget(inputBytes)) {
+    }
 
     // `encoded`: the bytes of the images named by URI, by image index (ImageSink).
     Scene build(int sceneOption, std::vector<std::vector<std::uint8_t>> encoded);
@@ -44,16 +44,17 @@ private:
     [[noreturn]] void fail(fmt::format_string<Args...> format, Args&&... args) const {
         throw Error("{}: {}", file_, fmt::format(format, std::forward<Args>(args)...));
     }
-    template <typename... Args>
-    void warn(fmt::format_string<Args...> format, Args&&... args) {
-        warnings_.push_back(fmt::format("{}: {}", file_, fmt::format(format, std::forward<Args>(args)...)));
+    template <typename... Args> void warn(fmt::format_string<Args...> format, Args&&... args) {
+        warnings_.push_back(
+            fmt::format("{}: {}", file_, fmt::format(format, std::forward<Args>(args)...)));
     }
 
     std::vector<double> readAccessor(int index, int& components, const std::string& what) const;
     std::vector<float> readFloats(int index, int components, const std::string& what) const;
     std::vector<std::uint32_t> readIndices(int index, const std::string& what) const;
     void checkBufferRange(int bufferViewIndex, std::size_t offset, std::size_t stride,
-                          std::size_t count, std::size_t elementSize, const std::string& what) const;
+                          std::size_t count, std::size_t elementSize,
+                          const std::string& what) const;
 
     void convertMaterials(Scene& scene);
     void warnUnsupportedExtensions();
@@ -68,7 +69,8 @@ private:
     std::string file_;
     std::vector<std::string>& warnings_;
     std::uint64_t inputBytes_;
-    mutable std::uint64_t valuesLeft_; // decoded accessor values the file may still ask for (reads charge it)
+    mutable std::uint64_t
+        valuesLeft_; // decoded accessor values the file may still ask for (reads charge it)
     std::uint64_t pixelsLeft_; // decoded image pixels it may still ask for
     std::map<std::string, std::vector<std::size_t>> unsupportedOnTextures_; // extension: materials
     std::vector<std::vector<int>> meshPrimitives_; // glTF mesh -> shadelab meshes
@@ -79,23 +81,32 @@ private:
 
 int componentCount(int type) {
     switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    default: return 0; // matrices are not vertex attributes shadelab reads
+    case TINYGLTF_TYPE_SCALAR:
+        return 1;
+    case TINYGLTF_TYPE_VEC2:
+        return 2;
+    case TINYGLTF_TYPE_VEC3:
+        return 3;
+    case TINYGLTF_TYPE_VEC4:
+        return 4;
+    default:
+        return 0; // matrices are not vertex attributes shadelab reads
     }
 }
 
 int componentSize(int componentType) {
     switch (componentType) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return 1;
     case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        return 2;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        return 4;
+    default:
+        return 0;
     }
 }
 
@@ -125,9 +136,12 @@ double decodeComponent(const unsigned char* p, int componentType, bool normalize
         const double c = load<std::uint16_t>(p);
         return normalized ? c / 65535.0 : c;
     }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load<std::uint32_t>(p);
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(p);
-    default: return 0.0;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        return load<std::uint32_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        return load<float>(p);
+    default:
+        return 0.0;
     }
 }
 
@@ -162,7 +176,8 @@ void Loader::checkBufferRange(int bufferViewIndex, std::size_t offset, std::size
              what, count, elementSize, stride, offset, bufferViewIndex, view.byteLength);
 }
 
-std::vector<double> Loader::readAccessor(int index, int& components, const std::string& what) const {
+std::vector<double> Loader::readAccessor(int index, int& components,
+                                         const std::string& what) const {
     if (index < 0 || index >= static_cast<int>(model_.accessors.size()))
         fail("{}: accessor {} does not exist", what, index);
     const tinygltf::Accessor& accessor = model_.accessors[index];
@@ -189,19 +204,19 @@ std::vector<double> Loader::readAccessor(int index, int& components, const std::
         if (stride < elementSize)
             fail("{}: byte stride {} is smaller than an element ({} bytes)", label, stride,
                  elementSize);
-        checkBufferRange(accessor.bufferView, accessor.byteOffset, stride, count, elementSize, label);
+        checkBufferRange(accessor.bufferView, accessor.byteOffset, stride, count, elementSize,
+                         label);
     }
     chargeValues(std::uint64_t{count} * static_cast<std::uint64_t>(components), label);
     std::vector<double> values(count * components, 0.0); // no buffer view: zeros (spec 3.6.2.3)
     if (accessor.bufferView >= 0) {
         const tinygltf::BufferView* view = &model_.bufferViews[accessor.bufferView];
-        const unsigned char* base = model_.buffers[view->buffer].data.data() + view->byteOffset +
-                                    accessor.byteOffset;
+        const unsigned char* base =
+            model_.buffers[view->buffer].data.data() + view->byteOffset + accessor.byteOffset;
         for (std::size_t i = 0; i < count; ++i)
             for (int c = 0; c < components; ++c)
-                values[i * components + c] = decodeComponent(base + i * stride + c * size,
-                                                             accessor.componentType,
-                                                             accessor.normalized);
+                values[i * components + c] = decodeComponent(
+                    base + i * stride + c * size, accessor.componentType, accessor.normalized);
     }
 
     if (accessor.sparse.isSparse) {
@@ -216,10 +231,12 @@ std::vector<double> Loader::readAccessor(int index, int& components, const std::
             fail("{}: sparse indices have component type {}, not an unsigned integer", label,
                  sparse.indices.componentType);
         const auto n = static_cast<std::size_t>(sparse.count);
-        checkBufferRange(sparse.indices.bufferView, static_cast<std::size_t>(sparse.indices.byteOffset),
-                         indexSize, n, indexSize, label + " sparse indices");
-        checkBufferRange(sparse.values.bufferView, static_cast<std::size_t>(sparse.values.byteOffset),
-                         elementSize, n, elementSize, label + " sparse values");
+        checkBufferRange(sparse.indices.bufferView,
+                         static_cast<std::size_t>(sparse.indices.byteOffset), indexSize, n,
+                         indexSize, label + " sparse indices");
+        checkBufferRange(sparse.values.bufferView,
+                         static_cast<std::size_t>(sparse.values.byteOffset), elementSize, n,
+                         elementSize, label + " sparse values");
         const auto& indexView = model_.bufferViews[sparse.indices.bufferView];
         const auto& valueView = model_.bufferViews[sparse.values.bufferView];
         const unsigned char* indexBase = model_.buffers[indexView.buffer].data.data() +
@@ -232,9 +249,9 @@ std::vector<double> Loader::readAccessor(int index, int& components, const std::
             if (target >= count)
                 fail("{}: sparse index {} is out of range ({} elements)", label, target, count);
             for (int c = 0; c < components; ++c)
-                values[target * components + c] = decodeComponent(
-                    valueBase + i * elementSize + c * size, accessor.componentType,
-                    accessor.normalized);
+                values[target * components + c] =
+                    decodeComponent(valueBase + i * elementSize + c * size, accessor.componentType,
+                                    accessor.normalized);
         }
     }
     return values;
@@ -257,7 +274,8 @@ std::vector<std::uint32_t> Loader::readIndices(int index, const std::string& wha
         fail("{}: accessor {} does not exist", what, index);
     const int type = model_.accessors[index].componentType;
     if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-        type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+        type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
         fail("{} (accessor {}): indices must be unsigned integers, not component type {}", what,
              index, type);
     int components = 0;
@@ -302,8 +320,9 @@ void Loader::convertMaterials(Scene& scene) {
         out.name = in.name;
         const auto& factor = in.pbrMetallicRoughness.baseColorFactor;
         if (factor.size() == 4)
-            out.baseColorFactor = vec4(static_cast<float>(factor[0]), static_cast<float>(factor[1]),
-                                       static_cast<float>(factor[2]), static_cast<float>(factor[3]));
+            out.baseColorFactor =
+                vec4(static_cast<float>(factor[0]), static_cast<float>(factor[1]),
+                     static_cast<float>(factor[2]), static_cast<float>(factor[3]));
         const auto& texture = in.pbrMetallicRoughness.baseColorTexture;
         if (texture.index >= 0) {
             if (texture.index >= static_cast<int>(scene.textures.size()))
@@ -342,7 +361,8 @@ std::vector<std::uint32_t> toTriangleList(const std::vector<std::uint32_t>& v, i
             out.insert(out.end(), {v[i], v[i + 1 + odd], v[i + 2 - odd]});
         }
     } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
-        for (std::size_t i = 0; i + 2 < v.size(); ++i) out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
+        for (std::size_t i = 0; i + 2 < v.size(); ++i)
+            out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
     }
     return out;
 }
@@ -350,7 +370,8 @@ std::vector<std::uint32_t> toTriangleList(const std::vector<std::uint32_t>& v, i
 template <typename V> std::vector<V> toVectors(const std::vector<float>& flat, int width) {
     std::vector<V> out(flat.size() / width);
     for (std::size_t i = 0; i < out.size(); ++i)
-        for (int c = 0; c < width; ++c) out[i][c] = flat[i * width + c];
+        for (int c = 0; c < width; ++c)
+            out[i][c] = flat[i * width + c];
     return out;
 }
 
@@ -392,7 +413,8 @@ void Loader::repairNormals(Mesh& mesh, const std::string& what) {
             const dvec3 u = p[(corner + 1) % 3] - p[corner], w = p[(corner + 2) % 3] - p[corner];
             const double lu = glm::length(u), lw = glm::length(w);
             if (lu == 0.0 || lw == 0.0) continue;
-            sums[v[corner]] += (n / length) * std::acos(std::clamp(glm::dot(u, w) / (lu * lw), -1.0, 1.0));
+            sums[v[corner]] +=
+                (n / length) * std::acos(std::clamp(glm::dot(u, w) / (lu * lw), -1.0, 1.0));
         }
     }
     std::size_t left = 0;
@@ -402,10 +424,12 @@ void Loader::repairNormals(Mesh& mesh, const std::string& what) {
         mesh.normals[i] = length > 0.0 ? vec3(sums[i] / length) : vec3(0.0f);
         left += !(length > 0.0);
     }
-    warn("{}: {} of {} NORMAL vectors are zero, NaN or infinite (the first: vertex {}); replaced by "
-         "the average of their triangles' face normals{}",
-         what, badCount, mesh.normals.size(), first,
-         left ? fmt::format(" ({} in no triangle with an area stay zero: ambient light only)", left) : "");
+    warn(
+        "{}: {} of {} NORMAL vectors are zero, NaN or infinite (the first: vertex {}); replaced by "
+        "the average of their triangles' face normals{}",
+        what, badCount, mesh.normals.size(), first,
+        left ? fmt::format(" ({} in no triangle with an area stay zero: ambient light only)", left)
+             : "");
 }
 
 void Loader::convertMeshes(Scene& scene) {
@@ -418,9 +442,11 @@ void Loader::convertMeshes(Scene& scene) {
             const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
             if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
                 mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-                static const char* const kModeNames[] = {"points", "lines", "a line loop", "a line strip"};
+                static const char* const kModeNames[] = {"points", "lines", "a line loop",
+                                                         "a line strip"};
                 if (mode >= 0 && mode <= 3)
-                    warn("{}: {} (mode {}) not drawn: shadelab shades triangles", what, kModeNames[mode], mode);
+                    warn("{}: {} (mode {}) not drawn: shadelab shades triangles", what,
+                         kModeNames[mode], mode);
                 else
                     warn("{}: unknown primitive mode {}, not drawn", what, mode);
                 continue;
@@ -438,7 +464,8 @@ void Loader::convertMeshes(Scene& scene) {
 
             Mesh mesh;
             mesh.name = gltfMesh.name.empty() ? what : gltfMesh.name;
-            mesh.positions = toVectors<vec3>(readFloats(attribute("POSITION"), 3, what + " POSITION"), 3);
+            mesh.positions =
+                toVectors<vec3>(readFloats(attribute("POSITION"), 3, what + " POSITION"), 3);
             const std::size_t vertexCount = mesh.positions.size();
             for (std::size_t i = 0; i < vertexCount; ++i)
                 if (!std::isfinite(mesh.positions[i].x) || !std::isfinite(mesh.positions[i].y) ||
@@ -450,7 +477,8 @@ void Loader::convertMeshes(Scene& scene) {
                          vertexCount);
             };
             if (attribute("NORMAL") >= 0) {
-                mesh.normals = toVectors<vec3>(readFloats(attribute("NORMAL"), 3, what + " NORMAL"), 3);
+                mesh.normals =
+                    toVectors<vec3>(readFloats(attribute("NORMAL"), 3, what + " NORMAL"), 3);
                 sameCount(mesh.normals, "NORMAL");
             }
             for (int set = 0; set < 2; ++set) {
@@ -479,8 +507,9 @@ void Loader::convertMeshes(Scene& scene) {
                             firstBad = i;
                         }
                 if (nonFinite)
-                    warn("{}: {} COLOR_0 values are NaN or infinite (the first at vertex {}); drawn as 1", what,
-                         nonFinite, firstBad);
+                    warn("{}: {} COLOR_0 values are NaN or infinite (the first at vertex {}); "
+                         "drawn as 1",
+                         what, nonFinite, firstBad);
             }
 
             std::vector<std::uint32_t> order;
@@ -492,11 +521,13 @@ void Loader::convertMeshes(Scene& scene) {
                              order[i], i, vertexCount);
             } else {
                 order.resize(vertexCount);
-                for (std::size_t i = 0; i < vertexCount; ++i) order[i] = static_cast<std::uint32_t>(i);
+                for (std::size_t i = 0; i < vertexCount; ++i)
+                    order[i] = static_cast<std::uint32_t>(i);
             }
             if (mode == TINYGLTF_MODE_TRIANGLES && order.size() % 3)
-                warn("{}: {} {} is not a multiple of 3; the last {} are not drawn", what, order.size(),
-                     primitive.indices >= 0 ? "indices" : "vertices", order.size() % 3);
+                warn("{}: {} {} is not a multiple of 3; the last {} are not drawn", what,
+                     order.size(), primitive.indices >= 0 ? "indices" : "vertices",
+                     order.size() % 3);
             mesh.indices = toTriangleList(order, mode);
             if (!mesh.normals.empty()) repairNormals(mesh, what);
 
@@ -504,7 +535,8 @@ void Loader::convertMeshes(Scene& scene) {
                 fail("{}: material {} does not exist", what, primitive.material);
             mesh.material = primitive.material;
             const Material& material = scene.materialOf(mesh);
-            if (material.baseColorTexture >= 0 && mesh.texcoords[material.baseColorTexCoord].empty())
+            if (material.baseColorTexture >= 0 &&
+                mesh.texcoords[material.baseColorTexCoord].empty())
                 warn("{}: its material's texture reads TEXCOORD_{}, which it lacks", what,
                      material.baseColorTexCoord);
             meshPrimitives_[m].push_back(static_cast<int>(scene.meshes.size()));
@@ -517,7 +549,8 @@ dmat4 localTransform(const tinygltf::Node& node) {
     if (node.matrix.size() == 16) {
         dmat4 m;
         for (int c = 0; c < 4; ++c)
-            for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[c * 4 + r]; // column-major, as GLM
+            for (int r = 0; r < 4; ++r)
+                m[c][r] = node.matrix[c * 4 + r]; // column-major, as GLM
         return m;
     }
     dmat4 m(1.0);
@@ -526,7 +559,8 @@ dmat4 localTransform(const tinygltf::Node& node) {
     if (node.rotation.size() == 4) // glTF stores x, y, z, w
         m *= glm::mat4_cast(glm::normalize(
             glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2])));
-    if (node.scale.size() == 3) m = glm::scale(m, dvec3(node.scale[0], node.scale[1], node.scale[2]));
+    if (node.scale.size() == 3)
+        m = glm::scale(m, dvec3(node.scale[0], node.scale[1], node.scale[2]));
     return m;
 }
 
@@ -552,9 +586,11 @@ void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, in
     // Finite in double is not enough: GL draws in float, and lighting squares distances.
     double largest = 0.0;
     for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r) largest = std::max(largest, std::fabs(worldFromNode[c][r]));
+        for (int r = 0; r < 4; ++r)
+            largest = std::max(largest, std::fabs(worldFromNode[c][r]));
     if (largest > kMaxTransformEntry)
-        fail("node {}: its transform reaches {:g}, beyond what shadelab draws in float (at most {:g}: "
+        fail("node {}: its transform reaches {:g}, beyond what shadelab draws in float (at most "
+             "{:g}: "
              "squared, it must stay finite)",
              index, largest, kMaxTransformEntry);
 
@@ -562,7 +598,8 @@ void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, in
         if (node.mesh >= static_cast<int>(model_.meshes.size()))
             fail("node {}: mesh {} does not exist", index, node.mesh);
         if (node.skin >= 0) warn("node {}: skin ignored, drawn in its bind pose", index);
-        for (int mesh : meshPrimitives_[node.mesh]) scene.instances.push_back({mesh, worldFromNode});
+        for (int mesh : meshPrimitives_[node.mesh])
+            scene.instances.push_back({mesh, worldFromNode});
     }
     if (node.camera >= 0) {
         if (node.camera >= static_cast<int>(model_.cameras.size()))
@@ -570,7 +607,8 @@ void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, in
         const tinygltf::Camera& in = model_.cameras[node.camera];
         // A camera scaled to nothing sees nothing (glTF cameras must not be scaled at all).
         if (const double det = glm::determinant(dmat3(worldFromNode)); !(std::fabs(det) > 1e-30))
-            fail("node {}: camera {} is scaled to nothing (its transform's determinant is {:g}), so it "
+            fail("node {}: camera {} is scaled to nothing (its transform's determinant is {:g}), "
+                 "so it "
                  "would see no picture",
                  index, node.camera, det);
         Camera camera;
@@ -611,10 +649,13 @@ void Loader::placeNode(Scene& scene, int index, const dmat4& worldFromParent, in
         out.outerConeRadians = in.spot.outerConeAngle;
         out.positionWorld = dvec3(worldFromNode * dvec4(0.0, 0.0, 0.0, 1.0));
         out.directionWorld = glm::normalize(dmat3(worldFromNode) * dvec3(0.0, 0.0, -1.0));
-        if (scene.lights.size() < kMaxSceneLights) scene.lights.push_back(out);
-        else ++lightsLeftOut_;
+        if (scene.lights.size() < kMaxSceneLights)
+            scene.lights.push_back(out);
+        else
+            ++lightsLeftOut_;
     }
-    for (int child : node.children) placeNode(scene, child, worldFromNode, depth + 1);
+    for (int child : node.children)
+        placeNode(scene, child, worldFromNode, depth + 1);
     onPath_[index] = false;
 }
 
@@ -642,23 +683,29 @@ void Loader::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_
             std::span<const std::uint8_t> bytes;
             if (image.bufferView >= 0) {
                 checkBufferRange(image.bufferView, 0, 1, 0, 1, what);
-                const tinygltf::BufferView& view = model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
-                bytes = {model_.buffers[static_cast<std::size_t>(view.buffer)].data.data() + view.byteOffset,
+                const tinygltf::BufferView& view =
+                    model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
+                bytes = {model_.buffers[static_cast<std::size_t>(view.buffer)].data.data() +
+                             view.byteOffset,
                          view.byteLength};
             } else if (i < encoded.size()) {
                 bytes = encoded[i];
             }
             if (bytes.empty()) {
                 state[i] = -1;
-                warn("{} ('{}') could not be read, so material {} is drawn untextured", what, image.uri, m);
+                warn("{} ('{}') could not be read, so material {} is drawn untextured", what,
+                     image.uri, m);
             } else {
-                const ImageHeader header = readImageHeader(bytes, fmt::format("{}: {}", file_, what));
+                const ImageHeader header =
+                    readImageHeader(bytes, fmt::format("{}: {}", file_, what));
                 const std::uint64_t pixels = std::uint64_t{static_cast<unsigned>(header.width)} *
                                              static_cast<unsigned>(header.height);
                 if (pixels > pixelsLeft_)
-                    fail("{}: {}x{} pixels, past shadelab's budget for the images of this file of {} "
+                    fail("{}: {}x{} pixels, past shadelab's budget for the images of this file of "
+                         "{} "
                          "pixels (2^24 + 16 per byte of its {} input bytes; docs/hostile.md)",
-                         what, header.width, header.height, decodedPixelBudget(inputBytes_), inputBytes_);
+                         what, header.width, header.height, decodedPixelBudget(inputBytes_),
+                         inputBytes_);
                 pixelsLeft_ -= pixels;
                 scene.images[i] = decodeImage(bytes, fmt::format("{}: {}", file_, what));
                 state[i] = 1;
@@ -670,7 +717,10 @@ void Loader::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_
     // Every texture a material still names has its pixels (the renderers rely on it).
     for (Material& material : scene.materials)
         if (material.baseColorTexture >= 0 &&
-            scene.images[static_cast<std::size_t>(scene.textures[static_cast<std::size_t>(material.baseColorTexture)].image)].empty())
+            scene
+                .images[static_cast<std::size_t>(
+                    scene.textures[static_cast<std::size_t>(material.baseColorTexture)].image)]
+                .empty())
             material.baseColorTexture = -1;
 }
 
@@ -680,7 +730,8 @@ void Loader::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_
 void Loader::warnUnsupportedExtensions() {
     std::vector<std::string> names;
     for (const std::string& name : model_.extensionsUsed)
-        if (!isSupportedExtension(name) && std::find(names.begin(), names.end(), name) == names.end())
+        if (!isSupportedExtension(name) &&
+            std::find(names.begin(), names.end(), name) == names.end())
             names.push_back(name);
     for (const auto& [name, materials] : unsupportedOnTextures_) // used without being declared
         if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
@@ -688,12 +739,15 @@ void Loader::warnUnsupportedExtensions() {
         std::string where;
         if (const auto it = unsupportedOnTextures_.find(name); it != unsupportedOnTextures_.end()) {
             const std::vector<std::size_t>& materials = it->second;
-            constexpr std::size_t kListed = 8; // a file with 10,000 materials gets a line, not a page
+            constexpr std::size_t kListed =
+                8; // a file with 10,000 materials gets a line, not a page
             std::string list;
             for (std::size_t k = 0; k < std::min(materials.size(), kListed); ++k)
                 list += fmt::format("{}{}", k ? ", " : "", materials[k]);
-            if (materials.size() > kListed) list += fmt::format(" and {} more", materials.size() - kListed);
-            where = fmt::format(" (on the base colour texture of material{} {})", materials.size() > 1 ? "s" : "", list);
+            if (materials.size() > kListed)
+                list += fmt::format(" and {} more", materials.size() - kListed);
+            where = fmt::format(" (on the base colour texture of material{} {})",
+                                materials.size() > 1 ? "s" : "", list);
         }
         warn("extension {} is not supported, ignored{}", name, where);
     }
@@ -714,10 +768,10 @@ Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> enco
             throw Error("--scene {}: {} has {} scene(s)", sceneOption, file_, model_.scenes.size());
         roots = model_.scenes[sceneOption].nodes;
     } else if (!model_.scenes.empty()) {
-        const int chosen = model_.defaultScene >= 0 &&
-                                   model_.defaultScene < static_cast<int>(model_.scenes.size())
-                               ? model_.defaultScene
-                               : 0;
+        const int chosen =
+            model_.defaultScene >= 0 && model_.defaultScene < static_cast<int>(model_.scenes.size())
+                ? model_.defaultScene
+                : 0;
         roots = model_.scenes[chosen].nodes;
     } else {
         // No scene: draw every node that is nobody's child (glTF allows files without scenes).
@@ -729,9 +783,11 @@ Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> enco
             if (!isChild[i]) roots.push_back(static_cast<int>(i));
         if (!model_.nodes.empty()) warn("has no scene; drawing its {} root node(s)", roots.size());
     }
-    for (int root : roots) placeNode(scene, root, dmat4(1.0), 0);
+    for (int root : roots)
+        placeNode(scene, root, dmat4(1.0), 0);
     if (lightsLeftOut_ > 0)
-        warn("places {} lights; drawn with the first {} (each light is a uniform of every shader), {} left out",
+        warn("places {} lights; drawn with the first {} (each light is a uniform of every shader), "
+             "{} left out",
              kMaxSceneLights + lightsLeftOut_, kMaxSceneLights, lightsLeftOut_);
     if (scene.instances.empty()) warn("the scene has no triangles to draw");
     decodeDrawnImages(scene, std::move(encoded));
@@ -742,7 +798,8 @@ Scene Loader::build(int sceneOption, std::vector<std::vector<std::uint8_t>> enco
 
 namespace {
 
-LoadedScene loadDocument(GltfDocument document, const std::string& file, const GltfLoadOptions& options) {
+LoadedScene loadDocument(GltfDocument document, const std::string& file,
+                         const GltfLoadOptions& options) {
     LoadedScene result;
     result.warnings = std::move(document.warnings);
     Loader loader(document.model, file, result.warnings, document.bytesRead); // the second: build
@@ -754,13 +811,15 @@ LoadedScene loadDocument(GltfDocument document, const std::string& file, const G
 
 LoadedScene loadGltfFromMemory(std::span<const std::uint8_t> bytes, const std::string& file,
                                const fs::path& folder, const GltfLoadOptions& options) {
-    return loadDocument(readGltfDocument(bytes, file, folder), file, options); // read and check, then build
+    return loadDocument(readGltfDocument(bytes, file, folder), file,
+                        options); // read and check, then build
 }
 
 LoadedScene loadGltf(const fs::path& path, const GltfLoadOptions& options) {
     const std::string file = path.string();
     std::vector<std::uint8_t> bytes = readRegularFile(path, kMaxReadBytes, file);
-    return loadDocument(readGltfDocument(std::move(bytes), file, path.parent_path()), file, options);
+    return loadDocument(readGltfDocument(std::move(bytes), file, path.parent_path()), file,
+                        options);
 }
 
 } // namespace shadelab

@@ -18,8 +18,12 @@ namespace shadelab {
 // accessors may decode, summed over every read (a primitive that reuses an accessor counts it
 // again), and the pixels of the images its drawn materials use. A file that asks for more is
 // refused, before the allocation, in one line naming the budget.
-inline std::uint64_t decodedValueBudget(std::uint64_t inputBytes) { return (std::uint64_t{1} << 22) + 2 * inputBytes; }
-inline std::uint64_t decodedPixelBudget(std::uint64_t inputBytes) { return (std::uint64_t{1} << 24) + 16 * inputBytes; }
+inline std::uint64_t decodedValueBudget(std::uint64_t inputBytes) {
+    return (std::uint64_t{1} << 22) + 2 * inputBytes;
+}
+inline std::uint64_t decodedPixelBudget(std::uint64_t inputBytes) {
+    return (std::uint64_t{1} << 24) + 16 * inputBytes;
+}
 
 struct GltfLoadOptions {
     int scene = -1; // -1: the file's default scene (or its first, or every root node)

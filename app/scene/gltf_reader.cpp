@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "core/json_read.h"
 #include "core/files.h"
+#include "core/json_read.h"
 #include "core/text.h"
 #include "scene/gltf_schema.h"
 
@@ -26,7 +26,8 @@ constexpr std::size_t kMaxJsonDepth = 256;
 
 std::string joinLines(const std::string& text) {
     std::string out;
-    for (const std::string& line : nonEmptyLines(text)) out += (out.empty() ? "" : "; ") + line;
+    for (const std::string& line : nonEmptyLines(text))
+        out += (out.empty() ? "" : "; ") + line;
     return out;
 }
 
@@ -53,7 +54,8 @@ bool keepImageCallback(tinygltf::Image* image, const int imageIndex, std::string
     if (image->bufferView >= 0) return true; // read from the checked view later
     if (sink.encoded.size() <= static_cast<std::size_t>(imageIndex))
         sink.encoded.resize(static_cast<std::size_t>(imageIndex) + 1);
-    if (bytes && size > 0) sink.encoded[static_cast<std::size_t>(imageIndex)].assign(bytes, bytes + size);
+    if (bytes && size > 0)
+        sink.encoded[static_cast<std::size_t>(imageIndex)].assign(bytes, bytes + size);
     return true;
 }
 
@@ -66,7 +68,8 @@ struct Lift {
 // nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error
 // while parsing value - invalid literal; last read: 'no'" as "line 1, column 2: invalid literal",
 // the column counted in the file's text (lifted strings held no line break).
-std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e, std::string_view text, const std::vector<Lift>& lifts) {
+std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e, std::string_view text,
+                              const std::vector<Lift>& lifts) {
     const std::string what = e.what();
     std::size_t shift = 0, line = 1, column = 0;
     const std::size_t error = std::min<std::size_t>(e.byte, text.size());
@@ -74,11 +77,14 @@ std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e, std::string_
     for (const Lift& lift : lifts)
         if (lift.at < error) shift += lift.removed;
     std::string where = fmt::format("byte {}", e.byte + shift);
-    if (const int matched = std::sscanf(what.c_str() + std::min(what.find(" at line "), what.size()), " at line %zu, column %zu", &line, &column);
+    if (const int matched =
+            std::sscanf(what.c_str() + std::min(what.find(" at line "), what.size()),
+                        " at line %zu, column %zu", &line, &column);
         matched == 2) {
         std::size_t sameLine = 0;
         for (const Lift& lift : lifts)
-            if (lift.at < error && (lineStart == std::string_view::npos || lift.at > lineStart)) sameLine += lift.removed;
+            if (lift.at < error && (lineStart == std::string_view::npos || lift.at > lineStart))
+                sameLine += lift.removed;
         where = fmt::format("line {}, column {}", line, column + sameLine);
     }
     std::string reason;
@@ -95,18 +101,22 @@ std::string jsonSyntaxProblem(const nlohmann::json::parse_error& e, std::string_
 // before it is parsed (core/json_read.h): a parse callback would see every value, and
 // nlohmann's callback parser looks through an object's members each time one ends, which cost
 // the square of a list's length (a million samplers took minutes).
-nlohmann::json parseJson(std::string_view text, const std::string& file, const std::vector<Lift>& lifts) {
+nlohmann::json parseJson(std::string_view text, const std::string& file,
+                         const std::vector<Lift>& lifts) {
     if (jsonNestingDepth(text) > kMaxJsonDepth)
-        throw Error("{}: not a valid glTF file: its JSON nests deeper than shadelab's limit of {} levels", file,
-                    kMaxJsonDepth);
+        throw Error(
+            "{}: not a valid glTF file: its JSON nests deeper than shadelab's limit of {} levels",
+            file, kMaxJsonDepth);
     try {
         return nlohmann::json::parse(text.begin(), text.end());
     } catch (const nlohmann::json::parse_error& e) {
-        throw Error("{}: not a valid glTF file: it is not JSON: {}", file, jsonSyntaxProblem(e, text, lifts));
+        throw Error("{}: not a valid glTF file: it is not JSON: {}", file,
+                    jsonSyntaxProblem(e, text, lifts));
     } catch (const nlohmann::json::exception& e) {
         // out_of_range: a number too large for a double ("number overflow parsing '1e999'").
         std::string why = e.what();
-        if (const auto end = why.find("] "); why.starts_with("[json.exception") && end != std::string::npos)
+        if (const auto end = why.find("] ");
+            why.starts_with("[json.exception") && end != std::string::npos)
             why = why.substr(end + 2);
         throw Error("{}: not a valid glTF file: it is not JSON: {}", file, why);
     }
@@ -114,7 +124,8 @@ nlohmann::json parseJson(std::string_view text, const std::string& file, const s
 
 std::uint32_t readU32(std::span<const std::uint8_t> bytes, std::size_t at) {
     return static_cast<std::uint32_t>(bytes[at]) | static_cast<std::uint32_t>(bytes[at + 1]) << 8 |
-           static_cast<std::uint32_t>(bytes[at + 2]) << 16 | static_cast<std::uint32_t>(bytes[at + 3]) << 24;
+           static_cast<std::uint32_t>(bytes[at + 2]) << 16 |
+           static_cast<std::uint32_t>(bytes[at + 3]) << 24;
 }
 
 // The GLB container (glTF 2.0, 4.4): a 12-byte header, a JSON chunk, an optional BIN chunk,
@@ -124,22 +135,26 @@ std::string_view checkGlbContainer(std::span<const std::uint8_t> bytes, const st
     const auto broken = [&file](const std::string& why) {
         return Error("{}: not a valid glTF binary file: {}", file, why);
     };
-    if (bytes.size() < 20) throw broken(fmt::format("{} bytes is shorter than a GLB header", bytes.size()));
+    if (bytes.size() < 20)
+        throw broken(fmt::format("{} bytes is shorter than a GLB header", bytes.size()));
     const std::uint32_t version = readU32(bytes, 4), length = readU32(bytes, 8);
     if (version != 2) throw broken(fmt::format("GLB version {}; shadelab reads glTF 2.0", version));
     if (length != bytes.size())
-        throw broken(fmt::format("its header says {} bytes, the file has {}", length, bytes.size()));
+        throw broken(
+            fmt::format("its header says {} bytes, the file has {}", length, bytes.size()));
     const std::uint64_t jsonLength = readU32(bytes, 12);
     if (readU32(bytes, 16) != 0x4E4F534Au) throw broken("the first chunk is not JSON");
     if (20 + jsonLength > length)
-        throw broken(fmt::format("the JSON chunk of {} bytes runs past the end of the file", jsonLength));
+        throw broken(
+            fmt::format("the JSON chunk of {} bytes runs past the end of the file", jsonLength));
     const std::uint64_t binAt = 20 + jsonLength;
     if (binAt < length) {
         if (binAt + 8 > length) throw broken("the file ends inside a chunk header");
         const std::uint64_t binLength = readU32(bytes, binAt);
         if (binAt + 8 + binLength > length)
-            throw broken(fmt::format("the chunk at byte {} declares {} bytes, {} more than the file holds",
-                                     binAt, binLength, binAt + 8 + binLength - length));
+            throw broken(
+                fmt::format("the chunk at byte {} declares {} bytes, {} more than the file holds",
+                            binAt, binLength, binAt + 8 + binLength - length));
     }
     return {reinterpret_cast<const char*>(bytes.data()) + 20, static_cast<std::size_t>(jsonLength)};
 }
@@ -162,10 +177,12 @@ std::optional<std::vector<std::uint8_t>> decodeBase64(std::string_view text) {
         std::array<std::int8_t, 256> t{};
         t.fill(-1);
         const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-        for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(alphabet[i])] = static_cast<std::int8_t>(i);
+        for (int i = 0; i < 64; ++i)
+            t[static_cast<unsigned char>(alphabet[i])] = static_cast<std::int8_t>(i);
         return t;
     }();
-    while (!text.empty() && text.back() == '=') text.remove_suffix(1);
+    while (!text.empty() && text.back() == '=')
+        text.remove_suffix(1);
     if (text.size() % 4 == 1) return std::nullopt;
     std::vector<std::uint8_t> out;
     out.reserve(text.size() / 4 * 3 + 2);
@@ -176,14 +193,17 @@ std::optional<std::vector<std::uint8_t>> decodeBase64(std::string_view text) {
         if (value < 0) return std::nullopt;
         bits = bits << 6 | static_cast<std::uint32_t>(value);
         if (++count == 4) {
-            out.insert(out.end(), {static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 8),
-                                   static_cast<std::uint8_t>(bits)});
+            out.insert(out.end(),
+                       {static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 8),
+                        static_cast<std::uint8_t>(bits)});
             bits = 0;
             count = 0;
         }
     }
     if (count == 2) out.push_back(static_cast<std::uint8_t>(bits >> 4));
-    if (count == 3) out.insert(out.end(), {static_cast<std::uint8_t>(bits >> 10), static_cast<std::uint8_t>(bits >> 2)});
+    if (count == 3)
+        out.insert(out.end(),
+                   {static_cast<std::uint8_t>(bits >> 10), static_cast<std::uint8_t>(bits >> 2)});
     return out;
 }
 
@@ -199,7 +219,8 @@ constexpr std::size_t kLiftBytes = 64u << 10;
 // escape inside, a base64 data URI that decodes); any other is left for takeDataUris, which
 // names the buffer or image of a broken one. A lifted string anywhere but a buffer's or an
 // image's uri becomes a name nothing reads.
-std::size_t liftLargeDataUris(std::span<char> json, std::vector<std::vector<std::uint8_t>>& inlined, std::vector<Lift>& lifts) {
+std::size_t liftLargeDataUris(std::span<char> json, std::vector<std::vector<std::uint8_t>>& inlined,
+                              std::vector<Lift>& lifts) {
     std::size_t read = 0, write = 0;
     const auto copy = [&](std::size_t until) {
         if (write != read) std::memmove(json.data() + write, json.data() + read, until - read);
@@ -207,7 +228,8 @@ std::size_t liftLargeDataUris(std::span<char> json, std::vector<std::vector<std:
         read = until;
     };
     while (read < json.size()) {
-        const char* quote = static_cast<const char*>(std::memchr(json.data() + read, '"', json.size() - read));
+        const char* quote =
+            static_cast<const char*>(std::memchr(json.data() + read, '"', json.size() - read));
         if (!quote) break;
         const std::size_t begin = static_cast<std::size_t>(quote - json.data()) + 1;
         bool escaped = false;
@@ -220,7 +242,8 @@ std::size_t liftLargeDataUris(std::span<char> json, std::vector<std::vector<std:
         const std::string_view text(json.data() + begin, end - begin);
         std::optional<std::vector<std::uint8_t>> bytes;
         if (!escaped && text.size() >= kLiftBytes && text.starts_with("data:"))
-            if (const std::size_t comma = text.find(','); comma != std::string_view::npos && text.substr(0, comma).ends_with(";base64"))
+            if (const std::size_t comma = text.find(',');
+                comma != std::string_view::npos && text.substr(0, comma).ends_with(";base64"))
                 bytes = decodeBase64(text.substr(comma + 1));
         if (!bytes) {
             copy(end + 1);
@@ -228,7 +251,8 @@ std::size_t liftLargeDataUris(std::span<char> json, std::vector<std::vector<std:
         }
         copy(begin); // up to and with the opening quote
         const std::string name = fmt::format("{}{}", kInlinePrefix, inlined.size());
-        std::memcpy(json.data() + write, name.data(), name.size()); // behind `read`: the URI is decoded
+        std::memcpy(json.data() + write, name.data(),
+                    name.size()); // behind `read`: the URI is decoded
         write += name.size();
         lifts.push_back({write, text.size() - name.size()});
         read = end; // the closing quote comes with the next copy
@@ -241,7 +265,8 @@ std::size_t liftLargeDataUris(std::span<char> json, std::vector<std::vector<std:
 // Replaces the data URIs of buffers and images in `document` by kInlinePrefix names; their
 // bytes go to `inlined`, by that index. Returns the JSON text to parse, or nothing when it had
 // none.
-std::optional<std::string> takeDataUris(nlohmann::json& document, std::vector<std::vector<std::uint8_t>>& inlined,
+std::optional<std::string> takeDataUris(nlohmann::json& document,
+                                        std::vector<std::vector<std::uint8_t>>& inlined,
                                         const std::string& file) {
     bool changed = false;
     for (const char* kind : {"buffers", "images"}) {
@@ -255,9 +280,13 @@ std::optional<std::string> takeDataUris(nlohmann::json& document, std::vector<st
             const std::string& text = uri->get_ref<const std::string&>();
             if (!text.starts_with("data:")) continue;
             const auto comma = text.find(',');
-            if (comma == std::string::npos || std::string_view(text).substr(0, comma).ends_with(";base64") == false)
-                throw Error("{}: {}[{}].uri: a data URI that is not base64 (data:[TYPE];base64,DATA)", file, kind, i);
-            std::optional<std::vector<std::uint8_t>> bytes = decodeBase64(std::string_view(text).substr(comma + 1));
+            if (comma == std::string::npos ||
+                std::string_view(text).substr(0, comma).ends_with(";base64") == false)
+                throw Error(
+                    "{}: {}[{}].uri: a data URI that is not base64 (data:[TYPE];base64,DATA)", file,
+                    kind, i);
+            std::optional<std::vector<std::uint8_t>> bytes =
+                decodeBase64(std::string_view(text).substr(comma + 1));
             if (!bytes) throw Error("{}: {}[{}].uri: its data is not valid base64", file, kind, i);
             *uri = fmt::format("{}{}", kInlinePrefix, inlined.size()); // frees the URI's text
             inlined.push_back(std::move(*bytes));
@@ -270,12 +299,14 @@ std::optional<std::string> takeDataUris(nlohmann::json& document, std::vector<st
 
 // The GLB `bytes` with its JSON chunk replaced by `json` (padded with spaces, as the spec says).
 std::vector<std::uint8_t> withJsonChunk(std::span<const std::uint8_t> bytes, std::string json) {
-    while (json.size() % 4) json += ' ';
+    while (json.size() % 4)
+        json += ' ';
     const std::size_t oldJson = readU32(bytes, 12);
     const std::span<const std::uint8_t> rest = bytes.subspan(20 + oldJson);
     std::vector<std::uint8_t> out(20 + json.size() + rest.size());
     const auto u32 = [&out](std::size_t at, std::size_t v) {
-        for (int i = 0; i < 4; ++i) out[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+        for (int i = 0; i < 4; ++i)
+            out[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
     };
     std::memcpy(out.data(), bytes.data(), 8); // magic, version
     u32(8, out.size());
@@ -287,13 +318,14 @@ std::vector<std::uint8_t> withJsonChunk(std::span<const std::uint8_t> bytes, std
 }
 
 struct FileAccess {
-    fs::path folder; // canonical
+    fs::path folder;    // canonical
     std::string prefix; // the folder as tinygltf joins it in front of a URI
     std::string file;
     std::string error;                // a refusal: the load fails with it
     std::vector<std::string> missing; // URIs that name no file
     std::uint64_t bytesRead = 0;      // by every file read so far (the model's own bytes too)
-    std::vector<std::vector<std::uint8_t>> inlined; // decoded data URIs, served as kInlinePrefix + i
+    std::vector<std::vector<std::uint8_t>>
+        inlined; // decoded data URIs, served as kInlinePrefix + i
 
     // The data URI a kInlinePrefix name stands for, or -1.
     int inlinedIndex(const std::string& path) const {
@@ -320,7 +352,8 @@ struct FileAccess {
     bool allowed(const std::string& path) {
         std::error_code ec;
         const fs::path resolved = fs::weakly_canonical(fs::path(path), ec);
-        const auto [end, rest] = std::mismatch(folder.begin(), folder.end(), resolved.begin(), resolved.end());
+        const auto [end, rest] =
+            std::mismatch(folder.begin(), folder.end(), resolved.begin(), resolved.end());
         if (!ec && end == folder.end()) return true;
         if (error.empty())
             error = fmt::format("{}: refuses to read '{}': it is outside the model's folder", file,
@@ -338,22 +371,24 @@ bool fileExistsCallback(const std::string& path, void* user) {
     const std::string type = describeFileType(path);
     if (type == "a regular file") return true;
     if (type == "nothing") {
-        if (std::find(access.missing.begin(), access.missing.end(), access.uriOf(path)) == access.missing.end())
+        if (std::find(access.missing.begin(), access.missing.end(), access.uriOf(path)) ==
+            access.missing.end())
             access.missing.push_back(access.uriOf(path));
     } else if (access.error.empty()) {
-        access.error = fmt::format("{}: refuses to read '{}': it is {}, not a regular file", access.file,
-                                   access.uriOf(path), type);
+        access.error = fmt::format("{}: refuses to read '{}': it is {}, not a regular file",
+                                   access.file, access.uriOf(path), type);
     }
     return false;
 }
 
 std::string expandFilePathCallback(const std::string& path, void*) { return path; }
 
-bool readWholeFileCallback(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-                           void* user) {
+bool readWholeFileCallback(std::vector<unsigned char>* out, std::string* err,
+                           const std::string& path, void* user) {
     auto& access = *static_cast<FileAccess*>(user);
     if (const int index = access.inlinedIndex(path); index >= 0) {
-        *out = std::move(access.inlined[static_cast<std::size_t>(index)]); // no copy: tinygltf swaps it in
+        *out = std::move(
+            access.inlined[static_cast<std::size_t>(index)]); // no copy: tinygltf swaps it in
         return true;
     }
     if (!access.allowed(path)) {
@@ -362,8 +397,10 @@ bool readWholeFileCallback(std::vector<unsigned char>* out, std::string* err, co
     }
     try {
         // The limit is on everything a model makes shadelab read, not on each file.
-        const std::uint64_t left = access.bytesRead < kMaxReadBytes ? kMaxReadBytes - access.bytesRead : 0;
-        *out = readRegularFile(path, left, fmt::format("{}: '{}'", access.file, access.uriOf(path)));
+        const std::uint64_t left =
+            access.bytesRead < kMaxReadBytes ? kMaxReadBytes - access.bytesRead : 0;
+        *out =
+            readRegularFile(path, left, fmt::format("{}: '{}'", access.file, access.uriOf(path)));
         access.bytesRead += out->size();
         return true;
     } catch (const Error& e) {
@@ -373,7 +410,8 @@ bool readWholeFileCallback(std::vector<unsigned char>* out, std::string* err, co
     }
 }
 
-bool writeWholeFileCallback(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+bool writeWholeFileCallback(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                            void*) {
     if (err) *err = "shadelab never writes through the glTF loader";
     return false;
 }
@@ -385,25 +423,33 @@ GltfDocument readGltfDocument(std::span<const std::uint8_t> bytes, const std::st
     return readGltfDocument(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), file, folder);
 }
 
-GltfDocument readGltfDocument(std::vector<std::uint8_t> fileBytes, const std::string& file, const fs::path& folder) {
+GltfDocument readGltfDocument(std::vector<std::uint8_t> fileBytes, const std::string& file,
+                              const fs::path& folder) {
     const bool binary = fileBytes.size() >= 4 && std::memcmp(fileBytes.data(), "glTF", 4) == 0;
     // What tinygltf would trust, checked first: the GLB container, then the JSON's depth.
-    std::string_view json = binary ? checkGlbContainer(fileBytes, file)
-                                   : std::string_view(reinterpret_cast<const char*>(fileBytes.data()), fileBytes.size());
+    std::string_view json =
+        binary
+            ? checkGlbContainer(fileBytes, file)
+            : std::string_view(reinterpret_cast<const char*>(fileBytes.data()), fileBytes.size());
     GltfDocument result;
     FileAccess access;
     // Large data URIs decoded straight from the file's text, which is shortened in place.
     std::vector<Lift> lifts;
     const std::size_t jsonAt = binary ? 20 : 0;
-    std::size_t jsonLength = liftLargeDataUris({reinterpret_cast<char*>(fileBytes.data()) + jsonAt, json.size()}, access.inlined, lifts);
+    std::size_t jsonLength = liftLargeDataUris(
+        {reinterpret_cast<char*>(fileBytes.data()) + jsonAt, json.size()}, access.inlined, lifts);
     if (!lifts.empty()) {
         if (binary) { // the JSON chunk padded to 4 bytes, the rest of the file moved up behind it
             const std::size_t oldEnd = jsonAt + json.size();
-            while (jsonLength % 4) fileBytes[jsonAt + jsonLength++] = ' ';
-            std::memmove(fileBytes.data() + jsonAt + jsonLength, fileBytes.data() + oldEnd, fileBytes.size() - oldEnd);
+            while (jsonLength % 4)
+                fileBytes[jsonAt + jsonLength++] = ' ';
+            std::memmove(fileBytes.data() + jsonAt + jsonLength, fileBytes.data() + oldEnd,
+                         fileBytes.size() - oldEnd);
             fileBytes.resize(fileBytes.size() - (oldEnd - jsonAt - jsonLength));
             const auto u32 = [&](std::size_t at, std::size_t v) {
-                for (int i = 0; i < 4; ++i) fileBytes[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+                for (int i = 0; i < 4; ++i)
+                    fileBytes[at + static_cast<std::size_t>(i)] =
+                        static_cast<std::uint8_t>(v >> (8 * i));
             };
             u32(8, fileBytes.size());
             u32(12, jsonLength);
@@ -434,7 +480,8 @@ GltfDocument readGltfDocument(std::vector<std::uint8_t> fileBytes, const std::st
     access.prefix = baseDir.empty() ? "" : (baseDir.back() == '/' ? baseDir : baseDir + "/");
     access.file = file;
     access.bytesRead = bytes.size();
-    for (const auto& data : access.inlined) access.bytesRead += data.size();
+    for (const auto& data : access.inlined)
+        access.bytesRead += data.size();
     parser.SetFsCallbacks({fileExistsCallback, expandFilePathCallback, readWholeFileCallback,
                            writeWholeFileCallback, &access});
     tinygltf::Model& model = result.model;

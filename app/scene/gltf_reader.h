@@ -20,7 +20,7 @@ namespace shadelab {
 constexpr std::uintmax_t kMaxReadBytes = std::uintmax_t{1} << 30;
 
 struct GltfDocument {
-    tinygltf::Model model;                               // checked, buffers loaded
+    tinygltf::Model model;                                // checked, buffers loaded
     std::vector<std::vector<std::uint8_t>> encodedImages; // by image index: bytes of URI images
     std::uint64_t bytesRead = 0;                          // the file and every file it named
     std::vector<std::string> warnings;                    // each names the file
@@ -31,6 +31,7 @@ GltfDocument readGltfDocument(std::span<const std::uint8_t> bytes, const std::st
                               const std::filesystem::path& folder);
 // The same from the file's bytes, which it may rewrite in place (large data URIs are decoded
 // from them before the JSON is parsed): no copy of the file is made.
-GltfDocument readGltfDocument(std::vector<std::uint8_t> bytes, const std::string& file, const std::filesystem::path& folder);
+GltfDocument readGltfDocument(std::vector<std::uint8_t> bytes, const std::string& file,
+                              const std::filesystem::path& folder);
 
 } // namespace shadelab

@@ -17,15 +17,23 @@ const std::set<std::string> kSupportedExtensions = {"KHR_mesh_quantization", "KH
 
 std::string typeName(const json& value) {
     switch (value.type()) {
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::null: return "null";
-    case json::value_t::number_float: return "a number";
+    case json::value_t::object:
+        return "an object";
+    case json::value_t::array:
+        return "an array";
+    case json::value_t::string:
+        return "a string";
+    case json::value_t::boolean:
+        return "a boolean";
+    case json::value_t::null:
+        return "null";
+    case json::value_t::number_float:
+        return "a number";
     case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return "an integer";
-    default: return "something else";
+    case json::value_t::number_unsigned:
+        return "an integer";
+    default:
+        return "something else";
     }
 }
 
@@ -33,9 +41,12 @@ std::string typeName(const json& value) {
 std::string escapeToken(const std::string& key) {
     std::string out;
     for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
     }
     return out;
 }
@@ -54,8 +65,12 @@ private:
     void warn(const std::string& path, const std::string& problem) {
         warnings_.push_back(fmt::format("{}: {}: {}", file_, path, problem));
     }
-    static std::string at(const std::string& path, const std::string& key) { return path + "/" + escapeToken(key); }
-    static std::string at(const std::string& path, std::size_t index) { return fmt::format("{}/{}", path, index); }
+    static std::string at(const std::string& path, const std::string& key) {
+        return path + "/" + escapeToken(key);
+    }
+    static std::string at(const std::string& path, std::size_t index) {
+        return fmt::format("{}/{}", path, index);
+    }
 
     const json* member(const json& object, const char* key) const {
         auto it = object.find(key);
@@ -68,7 +83,8 @@ private:
 
     // --- the kinds of value -------------------------------------------------------------------
     const json& object(const json& value, const std::string& path) const {
-        if (!value.is_object()) fail(path, fmt::format("must be an object, is {}", typeName(value)));
+        if (!value.is_object())
+            fail(path, fmt::format("must be an object, is {}", typeName(value)));
         return value;
     }
     static bool isInteger(const json& value) {
@@ -82,17 +98,22 @@ private:
         return value.get<double>();
     }
     long long integer(const json& value, const std::string& path) const {
-        if (!isInteger(value)) fail(path, fmt::format("must be an integer, is {}", value.is_number() ? value.dump() : typeName(value)));
+        if (!isInteger(value))
+            fail(path, fmt::format("must be an integer, is {}",
+                                   value.is_number() ? value.dump() : typeName(value)));
         return value.is_number_float() ? static_cast<long long>(value.get<double>())
-               : value.is_number_unsigned() && value.get<std::uint64_t>() > 9007199254740992ull ? 9007199254740992ll
-                                                                                                  : value.get<long long>();
+               : value.is_number_unsigned() && value.get<std::uint64_t>() > 9007199254740992ull
+                   ? 9007199254740992ll
+                   : value.get<long long>();
     }
 
     // An optional member of `object`; `check` is called with it and its path when present.
-    template <typename Check> void optional(const json& object, const char* key, const std::string& path, Check check) {
+    template <typename Check>
+    void optional(const json& object, const char* key, const std::string& path, Check check) {
         if (const json* value = member(object, key)) check(*value, at(path, key));
     }
-    template <typename Check> void required(const json& object, const char* key, const std::string& path, Check check) {
+    template <typename Check>
+    void required(const json& object, const char* key, const std::string& path, Check check) {
         const json* value = member(object, key);
         if (!value) fail(path, fmt::format("'{}' is required", key));
         check(*value, at(path, key));
@@ -100,10 +121,13 @@ private:
     // An array of objects, each checked by `check(object, path)`.
     template <typename Check> void objects(const json& list, const std::string& path, Check check) {
         if (!list.is_array()) fail(path, fmt::format("must be an array, is {}", typeName(list)));
-        for (std::size_t i = 0; i < list.size(); ++i) check(object(list[i], at(path, i)), at(path, i));
+        for (std::size_t i = 0; i < list.size(); ++i)
+            check(object(list[i], at(path, i)), at(path, i));
     }
     template <typename Check> void topLevel(const char* key, Check check) {
-        if (const json* list = member(root_, key)) objects(*list, fmt::format("/{}", key), check); // not "/" + string: GCC 12's false -Wrestrict
+        if (const json* list = member(root_, key))
+            objects(*list, fmt::format("/{}", key),
+                    check); // not "/" + string: GCC 12's false -Wrestrict
     }
 
     auto integerIn(long long lo, long long hi) {
@@ -133,22 +157,28 @@ private:
             const long long v = integer(value, path);
             const std::size_t count = countOf(collection);
             if (v < 0 || static_cast<std::size_t>(v) >= count)
-                fail(path, fmt::format("{} is not an index into {} ({} element{})", v, collection, count,
-                                       count == 1 ? "" : "s"));
+                fail(path, fmt::format("{} is not an index into {} ({} element{})", v, collection,
+                                       count, count == 1 ? "" : "s"));
         };
     }
     auto numbers(std::size_t count) {
         return [this, count](const json& value, const std::string& path) {
-            if (!value.is_array()) fail(path, fmt::format("must be an array of {} numbers, is {}", count, typeName(value)));
-            if (value.size() != count) fail(path, fmt::format("must hold {} numbers, holds {}", count, value.size()));
-            for (std::size_t i = 0; i < value.size(); ++i) number(value[i], at(path, i));
+            if (!value.is_array())
+                fail(path,
+                     fmt::format("must be an array of {} numbers, is {}", count, typeName(value)));
+            if (value.size() != count)
+                fail(path, fmt::format("must hold {} numbers, holds {}", count, value.size()));
+            for (std::size_t i = 0; i < value.size(); ++i)
+                number(value[i], at(path, i));
         };
     }
     // An array whose every element passes `each(element, path)`.
     template <typename Each> auto arrayOf(Each each) {
         return [this, each](const json& list, const std::string& path) {
-            if (!list.is_array()) fail(path, fmt::format("must be an array, is {}", typeName(list)));
-            for (std::size_t i = 0; i < list.size(); ++i) each(list[i], at(path, i));
+            if (!list.is_array())
+                fail(path, fmt::format("must be an array, is {}", typeName(list)));
+            for (std::size_t i = 0; i < list.size(); ++i)
+                each(list[i], at(path, i));
         };
     }
     auto numberList() {
@@ -157,7 +187,8 @@ private:
     auto indices(const char* collection) { return arrayOf(indexInto(collection)); }
     auto string() {
         return [this](const json& value, const std::string& path) {
-            if (!value.is_string()) fail(path, fmt::format("must be a string, is {}", typeName(value)));
+            if (!value.is_string())
+                fail(path, fmt::format("must be a string, is {}", typeName(value)));
         };
     }
     auto oneOf(std::initializer_list<const char*> allowed) {
@@ -166,12 +197,14 @@ private:
             string()(value, path);
             for (const std::string& a : values)
                 if (value == a) return;
-            fail(path, fmt::format("'{}' is not one of the values glTF allows", value.get<std::string>()));
+            fail(path, fmt::format("'{}' is not one of the values glTF allows",
+                                   value.get<std::string>()));
         };
     }
     auto boolean() {
         return [this](const json& value, const std::string& path) {
-            if (!value.is_boolean()) fail(path, fmt::format("must be a boolean, is {}", typeName(value)));
+            if (!value.is_boolean())
+                fail(path, fmt::format("must be a boolean, is {}", typeName(value)));
         };
     }
     auto objectValue() {
@@ -180,7 +213,8 @@ private:
     // Cosmetic: a name of the wrong type is reported and ignored.
     void cosmetic(const json& owner, const std::string& path) {
         if (const json* value = member(owner, "name"); value && !value->is_string())
-            warn(at(path, "name"), fmt::format("must be a string, is {}; ignored", typeName(*value)));
+            warn(at(path, "name"),
+                 fmt::format("must be a string, is {}; ignored", typeName(*value)));
     }
     void common(const json& owner, const std::string& path) {
         cosmetic(owner, path);
@@ -191,7 +225,8 @@ private:
             const json& info = object(value, path);
             required(info, "index", path, indexInto("textures"));
             optional(info, "texCoord", path, integerIn(0, 1 << 30));
-            optional(info, "scale", path, [this](const json& v, const std::string& p) { number(v, p); });
+            optional(info, "scale", path,
+                     [this](const json& v, const std::string& p) { number(v, p); });
             optional(info, "strength", path, numberIn(0.0, 1.0));
             optional(info, "extensions", path, objectValue());
         };
@@ -221,15 +256,19 @@ void Schema::asset() {
         // glTF 1.0 has no required asset.version and names its shaders at the top level.
         if (member(root_, "techniques") || member(root_, "programs") || member(root_, "shaders"))
             fail("/asset", "missing, and the file looks like glTF 1.0: shadelab reads glTF 2.0");
-        fail("", "'asset' is required (a glTF 2.0 file starts with \"asset\": {\"version\": \"2.0\"})");
+        fail("",
+             "'asset' is required (a glTF 2.0 file starts with \"asset\": {\"version\": \"2.0\"})");
     }
     object(*asset, "/asset");
     // Early glTF 1.0 exporters (collada2gltf, e.g. CesiumMilkTruck in Debian's assimp test
     // models) wrote the version as a number; a file from before 2.0 is named as such, not
     // reported as a type error.
-    if (const json* version = member(*asset, "version"); version && version->is_number() && *version < 2)
-        fail("/asset/version", fmt::format("glTF {} (written as a number, as glTF 1.0 exporters did): shadelab "
-                                           "reads glTF 2.0", version->dump()));
+    if (const json* version = member(*asset, "version");
+        version && version->is_number() && *version < 2)
+        fail("/asset/version",
+             fmt::format("glTF {} (written as a number, as glTF 1.0 exporters did): shadelab "
+                         "reads glTF 2.0",
+                         version->dump()));
     required(*asset, "version", "/asset", string());
     const std::string version = (*asset)["version"].get<std::string>();
     if (!version.starts_with("2."))
@@ -243,14 +282,18 @@ void Schema::asset() {
 // and docs/hostile.md's memory bound has a term for it.
 void Schema::elementCount() {
     std::size_t total = 0;
-    for (const char* name : {"accessors", "animations", "buffers", "bufferViews", "cameras", "images", "materials",
-                             "meshes", "nodes", "samplers", "scenes", "skins", "textures"})
+    for (const char* name :
+         {"accessors", "animations", "buffers", "bufferViews", "cameras", "images", "materials",
+          "meshes", "nodes", "samplers", "scenes", "skins", "textures"})
         total += countOf(name);
     if (const json* extensions = member(root_, "extensions"); extensions && extensions->is_object())
-        if (const json* lights = member(*extensions, "KHR_lights_punctual"); lights && lights->is_object())
-            if (const json* list = member(*lights, "lights"); list && list->is_array()) total += list->size();
+        if (const json* lights = member(*extensions, "KHR_lights_punctual");
+            lights && lights->is_object())
+            if (const json* list = member(*lights, "lights"); list && list->is_array())
+                total += list->size();
     if (total > kMaxGltfElements)
-        fail("", fmt::format("its arrays hold {} elements (nodes, meshes, accessors, materials, ...), more than the {} "
+        fail("", fmt::format("its arrays hold {} elements (nodes, meshes, accessors, materials, "
+                             "...), more than the {} "
                              "shadelab reads",
                              total, kMaxGltfElements));
 }
@@ -258,16 +301,19 @@ void Schema::elementCount() {
 void Schema::extensions() {
     std::set<std::string> used;
     optional(root_, "extensionsUsed", "", arrayOf([&](const json& value, const std::string& path) {
-        string()(value, path);
-        used.insert(value.get<std::string>());
-    }));
-    optional(root_, "extensionsRequired", "", arrayOf([&](const json& value, const std::string& path) {
-        string()(value, path);
-        const std::string name = value.get<std::string>();
-        if (!isSupportedExtension(name))
-            throw Error("{}: requires extension {}, which shadelab does not support", file_, name);
-        if (!used.count(name)) fail(path, fmt::format("{} is required but not in extensionsUsed", name));
-    }));
+                 string()(value, path);
+                 used.insert(value.get<std::string>());
+             }));
+    optional(root_, "extensionsRequired", "",
+             arrayOf([&](const json& value, const std::string& path) {
+                 string()(value, path);
+                 const std::string name = value.get<std::string>();
+                 if (!isSupportedExtension(name))
+                     throw Error("{}: requires extension {}, which shadelab does not support",
+                                 file_, name);
+                 if (!used.count(name))
+                     fail(path, fmt::format("{} is required but not in extensionsUsed", name));
+             }));
     optional(root_, "extensions", "", objectValue());
 }
 
@@ -288,20 +334,32 @@ void Schema::scenesAndNodes() {
         optional(node, "rotation", path, numbers(4));
         optional(node, "scale", path, numbers(3));
         optional(node, "weights", path, numberList());
-        if (member(node, "matrix") && (member(node, "translation") || member(node, "rotation") || member(node, "scale")))
-            fail(path, "has both 'matrix' and translation, rotation or scale (glTF allows one or the other)");
+        if (member(node, "matrix") &&
+            (member(node, "translation") || member(node, "rotation") || member(node, "scale")))
+            fail(path, "has both 'matrix' and translation, rotation or scale (glTF allows one or "
+                       "the other)");
         if (const json* ext = member(node, "extensions"); ext && ext->is_object())
-            optional(*ext, "KHR_lights_punctual", at(path, "extensions"), [&](const json& value, const std::string& p) {
-                required(object(value, p), "light", p, [&](const json& light, const std::string& lp) {
-                    const long long index = integer(light, lp);
-                    std::size_t count = 0;
-                    if (const json* e = member(root_, "extensions"); e && e->is_object())
-                        if (const json* k = member(*e, "KHR_lights_punctual"); k && k->is_object())
-                            if (const json* l = member(*k, "lights"); l && l->is_array()) count = l->size();
-                    if (index < 0 || static_cast<std::size_t>(index) >= count)
-                        fail(lp, fmt::format("{} is not an index into KHR_lights_punctual's lights ({})", index, count));
+            optional(
+                *ext, "KHR_lights_punctual", at(path, "extensions"),
+                [&](const json& value, const std::string& p) {
+                    required(
+                        object(value, p), "light", p,
+                        [&](const json& light, const std::string& lp) {
+                            const long long index = integer(light, lp);
+                            std::size_t count = 0;
+                            if (const json* e = member(root_, "extensions"); e && e->is_object())
+                                if (const json* k = member(*e, "KHR_lights_punctual");
+                                    k && k->is_object())
+                                    if (const json* l = member(*k, "lights"); l && l->is_array())
+                                        count = l->size();
+                            if (index < 0 || static_cast<std::size_t>(index) >= count)
+                                fail(
+                                    lp,
+                                    fmt::format(
+                                        "{} is not an index into KHR_lights_punctual's lights ({})",
+                                        index, count));
+                        });
                 });
-            });
     });
 }
 
@@ -311,15 +369,18 @@ void Schema::meshes() {
         required(mesh, "primitives", path, [&](const json& list, const std::string& p) {
             objects(list, p, [&](const json& primitive, const std::string& pp) {
                 optional(primitive, "extensions", pp, objectValue());
-                required(primitive, "attributes", pp, [&](const json& attributes, const std::string& ap) {
-                    for (const auto& [key, value] : object(attributes, ap).items()) indexInto("accessors")(value, at(ap, key));
-                });
+                required(primitive, "attributes", pp,
+                         [&](const json& attributes, const std::string& ap) {
+                             for (const auto& [key, value] : object(attributes, ap).items())
+                                 indexInto("accessors")(value, at(ap, key));
+                         });
                 optional(primitive, "indices", pp, indexInto("accessors"));
                 optional(primitive, "material", pp, indexInto("materials"));
                 optional(primitive, "mode", pp, integerIn(0, 6));
                 optional(primitive, "targets", pp, [&](const json& targets, const std::string& tp) {
                     objects(targets, tp, [&](const json& target, const std::string& t) {
-                        for (const auto& [key, value] : target.items()) indexInto("accessors")(value, at(t, key));
+                        for (const auto& [key, value] : target.items())
+                            indexInto("accessors")(value, at(t, key));
                     });
                 });
             });
@@ -332,24 +393,27 @@ void Schema::meshes() {
 void Schema::materials() {
     topLevel("materials", [&](const json& material, const std::string& path) {
         common(material, path);
-        optional(material, "pbrMetallicRoughness", path, [&](const json& value, const std::string& p) {
-            const json& pbr = object(value, p);
-            optional(pbr, "baseColorFactor", p, [&](const json& factor, const std::string& fp) {
-                numbers(4)(factor, fp);
-                for (std::size_t i = 0; i < 4; ++i) numberIn(0.0, 1.0)(factor[i], at(fp, i));
+        optional(
+            material, "pbrMetallicRoughness", path, [&](const json& value, const std::string& p) {
+                const json& pbr = object(value, p);
+                optional(pbr, "baseColorFactor", p, [&](const json& factor, const std::string& fp) {
+                    numbers(4)(factor, fp);
+                    for (std::size_t i = 0; i < 4; ++i)
+                        numberIn(0.0, 1.0)(factor[i], at(fp, i));
+                });
+                optional(pbr, "baseColorTexture", p, textureInfo());
+                optional(pbr, "metallicFactor", p, numberIn(0.0, 1.0));
+                optional(pbr, "roughnessFactor", p, numberIn(0.0, 1.0));
+                optional(pbr, "metallicRoughnessTexture", p, textureInfo());
+                optional(pbr, "extensions", p, objectValue());
             });
-            optional(pbr, "baseColorTexture", p, textureInfo());
-            optional(pbr, "metallicFactor", p, numberIn(0.0, 1.0));
-            optional(pbr, "roughnessFactor", p, numberIn(0.0, 1.0));
-            optional(pbr, "metallicRoughnessTexture", p, textureInfo());
-            optional(pbr, "extensions", p, objectValue());
-        });
         optional(material, "normalTexture", path, textureInfo());
         optional(material, "occlusionTexture", path, textureInfo());
         optional(material, "emissiveTexture", path, textureInfo());
         optional(material, "emissiveFactor", path, [&](const json& factor, const std::string& fp) {
             numbers(3)(factor, fp);
-            for (std::size_t i = 0; i < 3; ++i) numberIn(0.0, 1.0)(factor[i], at(fp, i));
+            for (std::size_t i = 0; i < 3; ++i)
+                numberIn(0.0, 1.0)(factor[i], at(fp, i));
         });
         optional(material, "alphaMode", path, oneOf({"OPAQUE", "MASK", "BLEND"}));
         optional(material, "alphaCutoff", path, numberIn(0.0, HUGE_VAL));
@@ -370,7 +434,8 @@ void Schema::texturesImagesSamplers() {
         optional(image, "bufferView", path, indexInto("bufferViews"));
         const bool uri = member(image, "uri"), view = member(image, "bufferView");
         if (uri == view) fail(path, "must have exactly one of 'uri' and 'bufferView'");
-        if (view && !member(image, "mimeType")) fail(path, "an image in a buffer view needs 'mimeType'");
+        if (view && !member(image, "mimeType"))
+            fail(path, "an image in a buffer view needs 'mimeType'");
     });
     topLevel("samplers", [&](const json& sampler, const std::string& path) {
         common(sampler, path);
@@ -390,8 +455,10 @@ void Schema::accessors() {
         required(accessor, "componentType", path, componentType);
         optional(accessor, "normalized", path, boolean());
         required(accessor, "count", path, integerIn(1, 1ll << 53));
-        required(accessor, "type", path, oneOf({"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"}));
-        for (const char* bound : {"min", "max"}) optional(accessor, bound, path, numberList());
+        required(accessor, "type", path,
+                 oneOf({"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"}));
+        for (const char* bound : {"min", "max"})
+            optional(accessor, bound, path, numberList());
         optional(accessor, "sparse", path, [&](const json& value, const std::string& p) {
             const json& sparse = object(value, p);
             required(sparse, "count", p, integerIn(1, 1ll << 53));
@@ -421,17 +488,21 @@ void Schema::buffersAndViews() {
         required(view, "byteLength", path, integerIn(1, 1ll << 53));
         optional(view, "byteStride", path, [&](const json& value, const std::string& p) {
             const long long stride = integer(value, p);
-            if (stride < 4 || stride > 252 || stride % 4) fail(p, fmt::format("{} is not a multiple of 4 in 4..252", stride));
+            if (stride < 4 || stride > 252 || stride % 4)
+                fail(p, fmt::format("{} is not a multiple of 4 in 4..252", stride));
         });
         optional(view, "target", path, integerOneOf({34962, 34963}));
         // The view must lie inside the buffer's declared length.
         const json& buffer = root_["buffers"][view["buffer"].get<std::size_t>()];
         const auto offset = member(view, "byteOffset") ? view["byteOffset"].get<double>() : 0.0;
         const auto length = view["byteLength"].get<double>();
-        const auto bufferLength = buffer.is_object() && member(buffer, "byteLength") ? buffer["byteLength"].get<double>() : 0.0;
+        const auto bufferLength = buffer.is_object() && member(buffer, "byteLength")
+                                      ? buffer["byteLength"].get<double>()
+                                      : 0.0;
         if (offset + length > bufferLength)
-            fail(path, fmt::format("bytes {}..{} run past the end of buffer {} ({} bytes)", offset, offset + length,
-                                   view["buffer"].get<std::size_t>(), bufferLength));
+            fail(path,
+                 fmt::format("bytes {}..{} run past the end of buffer {} ({} bytes)", offset,
+                             offset + length, view["buffer"].get<std::size_t>(), bufferLength));
     });
 }
 
@@ -445,17 +516,21 @@ void Schema::cameras() {
                 const json& perspective = object(value, p);
                 required(perspective, "yfov", p, [&](const json& v, const std::string& vp) {
                     const double yfov = number(v, vp);
-                    if (!(yfov > 0.0 && yfov < M_PI)) fail(vp, fmt::format("{} is not an angle in (0, pi)", yfov));
+                    if (!(yfov > 0.0 && yfov < M_PI))
+                        fail(vp, fmt::format("{} is not an angle in (0, pi)", yfov));
                 });
                 required(perspective, "znear", p, [&](const json& v, const std::string& vp) {
-                    if (!(number(v, vp) > 0.0)) fail(vp, fmt::format("{} must be greater than 0", v.get<double>()));
+                    if (!(number(v, vp) > 0.0))
+                        fail(vp, fmt::format("{} must be greater than 0", v.get<double>()));
                 });
                 optional(perspective, "zfar", p, [&](const json& v, const std::string& vp) {
                     if (!(number(v, vp) > perspective["znear"].get<double>()))
-                        fail(vp, fmt::format("{} must be greater than znear ({})", v.get<double>(), perspective["znear"].get<double>()));
+                        fail(vp, fmt::format("{} must be greater than znear ({})", v.get<double>(),
+                                             perspective["znear"].get<double>()));
                 });
                 optional(perspective, "aspectRatio", p, [&](const json& v, const std::string& vp) {
-                    if (!(number(v, vp) > 0.0)) fail(vp, fmt::format("{} must be greater than 0", v.get<double>()));
+                    if (!(number(v, vp) > 0.0))
+                        fail(vp, fmt::format("{} must be greater than 0", v.get<double>()));
                 });
             });
         } else {
@@ -466,11 +541,13 @@ void Schema::cameras() {
                         if (number(v, vp) == 0.0) fail(vp, "must not be 0");
                     });
                 required(orthographic, "znear", p, [&](const json& v, const std::string& vp) {
-                    if (!(number(v, vp) >= 0.0)) fail(vp, fmt::format("{} must not be negative", v.get<double>()));
+                    if (!(number(v, vp) >= 0.0))
+                        fail(vp, fmt::format("{} must not be negative", v.get<double>()));
                 });
                 required(orthographic, "zfar", p, [&](const json& v, const std::string& vp) {
                     if (!(number(v, vp) > orthographic["znear"].get<double>()))
-                        fail(vp, fmt::format("{} must be greater than znear ({})", v.get<double>(), orthographic["znear"].get<double>()));
+                        fail(vp, fmt::format("{} must be greater than znear ({})", v.get<double>(),
+                                             orthographic["znear"].get<double>()));
                 });
             });
         }
@@ -490,27 +567,37 @@ void Schema::lights() {
             required(light, "type", path, string());
             optional(light, "color", path, [&](const json& color, const std::string& cp) {
                 numbers(3)(color, cp);
-                for (std::size_t i = 0; i < 3; ++i) numberIn(0.0, 1.0)(color[i], at(cp, i));
+                for (std::size_t i = 0; i < 3; ++i)
+                    numberIn(0.0, 1.0)(color[i], at(cp, i));
             });
             optional(light, "intensity", path, [&](const json& v, const std::string& p) {
-                if (number(v, p) < 0.0) warn(p, fmt::format("{} is negative: the light takes light away", v.get<double>()));
+                if (number(v, p) < 0.0)
+                    warn(p, fmt::format("{} is negative: the light takes light away",
+                                        v.get<double>()));
             });
             optional(light, "range", path, [&](const json& v, const std::string& p) {
-                if (!(number(v, p) > 0.0)) fail(p, fmt::format("{} must be greater than 0", v.get<double>()));
+                if (!(number(v, p) > 0.0))
+                    fail(p, fmt::format("{} must be greater than 0", v.get<double>()));
             });
             const std::string type = light["type"].get<std::string>();
             if (type != "directional" && type != "point" && type != "spot")
-                warn(at(path, "type"), fmt::format("'{}' is not a light type glTF knows; drawn as a point light", type));
+                warn(at(path, "type"),
+                     fmt::format("'{}' is not a light type glTF knows; drawn as a point light",
+                                 type));
             if (type == "spot")
                 required(light, "spot", path, [&](const json& value, const std::string& sp) {
                     const json& spot = object(value, sp);
                     double inner = 0.0, outer = M_PI / 4;
-                    optional(spot, "innerConeAngle", sp, [&](const json& v, const std::string& p) { inner = number(v, p); });
-                    optional(spot, "outerConeAngle", sp, [&](const json& v, const std::string& p) { outer = number(v, p); });
+                    optional(spot, "innerConeAngle", sp,
+                             [&](const json& v, const std::string& p) { inner = number(v, p); });
+                    optional(spot, "outerConeAngle", sp,
+                             [&](const json& v, const std::string& p) { outer = number(v, p); });
                     if (!(inner >= 0.0 && outer > 0.0 && outer <= M_PI / 2))
-                        fail(sp, fmt::format("cone angles {} and {} are outside 0..pi/2", inner, outer));
+                        fail(sp, fmt::format("cone angles {} and {} are outside 0..pi/2", inner,
+                                             outer));
                     if (inner >= outer)
-                        warn(sp, fmt::format("innerConeAngle {} is not less than outerConeAngle {}: the cone has a hard edge",
+                        warn(sp, fmt::format("innerConeAngle {} is not less than outerConeAngle "
+                                             "{}: the cone has a hard edge",
                                              inner, outer));
                 });
         });
@@ -540,12 +627,15 @@ void Schema::skinsAndAnimations() {
                 required(channel, "sampler", p, [&](const json& v, const std::string& vp) {
                     const long long index = integer(v, vp);
                     if (index < 0 || static_cast<std::size_t>(index) >= samplers)
-                        fail(vp, fmt::format("{} is not an index into this animation's samplers ({})", index, samplers));
+                        fail(vp,
+                             fmt::format("{} is not an index into this animation's samplers ({})",
+                                         index, samplers));
                 });
                 required(channel, "target", p, [&](const json& v, const std::string& tp) {
                     const json& target = object(v, tp);
                     optional(target, "node", tp, indexInto("nodes"));
-                    required(target, "path", tp, oneOf({"translation", "rotation", "scale", "weights"}));
+                    required(target, "path", tp,
+                             oneOf({"translation", "rotation", "scale", "weights"}));
                 });
             });
         });
@@ -572,7 +662,8 @@ void Schema::check() {
 
 bool isSupportedExtension(const std::string& name) { return kSupportedExtensions.count(name) > 0; }
 
-void checkGltfSchema(const nlohmann::json& document, const std::string& file, std::vector<std::string>& warnings) {
+void checkGltfSchema(const nlohmann::json& document, const std::string& file,
+                     std::vector<std::string>& warnings) {
     Schema(document, file, warnings).check();
 }
 

@@ -43,12 +43,15 @@ vec3 faceNormal(const vec3& a, const vec3& b, const vec3& c) {
     return length > 0.0 ? vec3(n / length) : vec3(0.0f);
 }
 
-std::vector<std::uint32_t> weldPositions(const std::vector<vec3>& positions, std::size_t* weldedCount) {
+std::vector<std::uint32_t> weldPositions(const std::vector<vec3>& positions,
+                                         std::size_t* weldedCount) {
     std::unordered_map<PositionKey, std::uint32_t, PositionKeyHash> weldedIndex;
     std::vector<std::uint32_t> welded(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i)
-        welded[i] = weldedIndex.try_emplace(keyOf(positions[i]), static_cast<std::uint32_t>(weldedIndex.size()))
-                        .first->second;
+        welded[i] =
+            weldedIndex
+                .try_emplace(keyOf(positions[i]), static_cast<std::uint32_t>(weldedIndex.size()))
+                .first->second;
     if (weldedCount) *weldedCount = weldedIndex.size();
     return welded;
 }
@@ -67,7 +70,8 @@ std::vector<vec3> averagedNormals(const Mesh& mesh) {
         if (length == 0.0) continue;
         for (int corner = 0; corner < 3; ++corner) {
             const dvec3& here = p[corner];
-            const double angle = angleBetween(p[(corner + 1) % 3] - here, p[(corner + 2) % 3] - here);
+            const double angle =
+                angleBetween(p[(corner + 1) % 3] - here, p[(corner + 2) % 3] - here);
             sums[welded[v[corner]]] += (n / length) * angle;
         }
     }

@@ -16,7 +16,7 @@ constexpr int kMaxTessellation = 4096;
 bool parseCounts(std::string_view text, int& first, int& second) {
     const char* end = text.data() + text.size();
     auto [next, ec] = std::from_chars(text.data(), end, first);
-    if (ec != std::errc() ) return false;
+    if (ec != std::errc()) return false;
     second = 0;
     if (next == end) return true;
     if (*next != 'x') return false;
@@ -40,18 +40,25 @@ ProceduralSpec parseProceduralSpec(const std::string& spec) {
     const std::size_t colon = spec.find(':');
     if (colon == std::string::npos) throw fail("no tessellation");
     const std::string shape = spec.substr(0, colon);
-    if (shape == "sphere") parsed.kind = AnalyticSurface::Kind::Sphere;
-    else if (shape == "torus") parsed.kind = AnalyticSurface::Kind::Torus;
-    else if (shape == "plane") parsed.kind = AnalyticSurface::Kind::Plane;
-    else if (shape == "teapot") parsed.kind = AnalyticSurface::Kind::Teapot;
-    else throw fail("unknown shape");
-    if (!parseCounts(std::string_view(spec).substr(colon + 1), parsed.tessellation, parsed.secondary))
+    if (shape == "sphere")
+        parsed.kind = AnalyticSurface::Kind::Sphere;
+    else if (shape == "torus")
+        parsed.kind = AnalyticSurface::Kind::Torus;
+    else if (shape == "plane")
+        parsed.kind = AnalyticSurface::Kind::Plane;
+    else if (shape == "teapot")
+        parsed.kind = AnalyticSurface::Kind::Teapot;
+    else
+        throw fail("unknown shape");
+    if (!parseCounts(std::string_view(spec).substr(colon + 1), parsed.tessellation,
+                     parsed.secondary))
         throw fail("the tessellation is not a number");
-    const bool twoCounts = parsed.kind == AnalyticSurface::Kind::Sphere ||
-                           parsed.kind == AnalyticSurface::Kind::Torus;
+    const bool twoCounts =
+        parsed.kind == AnalyticSurface::Kind::Sphere || parsed.kind == AnalyticSurface::Kind::Torus;
     if (!twoCounts && parsed.secondary != 0) throw fail("this shape takes one count");
-    const int minimum = parsed.kind == AnalyticSurface::Kind::Plane ? 1
-                        : parsed.kind == AnalyticSurface::Kind::Teapot ? 2 : 3;
+    const int minimum = parsed.kind == AnalyticSurface::Kind::Plane    ? 1
+                        : parsed.kind == AnalyticSurface::Kind::Teapot ? 2
+                                                                       : 3;
     const int secondary = parsed.secondary != 0 ? parsed.secondary : parsed.tessellation / 2;
     if (parsed.tessellation < minimum || parsed.tessellation > kMaxTessellation ||
         (twoCounts && (secondary < (parsed.kind == AnalyticSurface::Kind::Sphere ? 2 : 3) ||

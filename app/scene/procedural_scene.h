@@ -15,7 +15,7 @@ namespace shadelab {
 
 struct ProceduralSpec {
     AnalyticSurface::Kind kind = AnalyticSurface::Kind::Sphere;
-    bool cube = false;   // `cube`: no analytic surface, kind unused
+    bool cube = false;     // `cube`: no analytic surface, kind unused
     int tessellation = 16; // segments around (sphere, torus), quads per side (plane, teapot)
     int secondary = 0;     // rings (sphere), minor segments (torus); 0 = tessellation / 2
 };

@@ -23,7 +23,8 @@ const Material& Scene::materialOf(const Mesh& mesh) const {
 
 std::size_t Scene::triangleCount() const {
     std::size_t count = 0;
-    for (const Instance& instance : instances) count += meshes[instance.mesh].triangleCount();
+    for (const Instance& instance : instances)
+        count += meshes[instance.mesh].triangleCount();
     return count;
 }
 

@@ -43,11 +43,11 @@ struct Material {
 struct Mesh {
     std::string name;
     std::vector<vec3> positions;
-    std::vector<vec3> normals;      // empty when the file has none
-    std::vector<vec2> texcoords[2]; // TEXCOORD_0, TEXCOORD_1
-    std::vector<vec4> colors;       // COLOR_0, RGB widened with alpha 1
+    std::vector<vec3> normals;          // empty when the file has none
+    std::vector<vec2> texcoords[2];     // TEXCOORD_0, TEXCOORD_1
+    std::vector<vec4> colors;           // COLOR_0, RGB widened with alpha 1
     std::vector<std::uint32_t> indices; // three per triangle, counter-clockwise = front
-    int material = -1;              // index into Scene::materials, -1 = glTF's default material
+    int material = -1;                  // index into Scene::materials, -1 = glTF's default material
     // The normals are Phong's interpolated eye-space normals, written back to model space
     // (scene/subdivision.h): Gouraud and Phong use them as they are (not --normals, and not
     // renormalised in the vertex shader: ShaderVariant::normalsAsGiven).

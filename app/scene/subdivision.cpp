@@ -8,7 +8,6 @@
 #include <optional>
 #include <unordered_map>
 
-
 #include "core/error.h"
 #include "scene/normals.h"
 
@@ -50,14 +49,18 @@ Welded weldNearPositions(const std::vector<vec3>& positions) {
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
         }
-    const double extent = positions.empty() || lo.x > hi.x ? 0.0 : double(std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}));
+    const double extent = positions.empty() || lo.x > hi.x
+                              ? 0.0
+                              : double(std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}));
     const double tolerance = std::ldexp(extent, -20);
     Welded w;
     w.number.resize(positions.size());
-    if (!(tolerance > 0.0) || !std::isfinite(tolerance)) { // a point, or nothing finite: bit-equal only
+    if (!(tolerance > 0.0) ||
+        !std::isfinite(tolerance)) { // a point, or nothing finite: bit-equal only
         w.number = weldPositions(positions);
         for (std::size_t i = 0; i < positions.size(); ++i)
-            if (w.number[i] == w.representative.size()) w.representative.push_back(static_cast<std::uint32_t>(i));
+            if (w.number[i] == w.representative.size())
+                w.representative.push_back(static_cast<std::uint32_t>(i));
         return w;
     }
     // A grid of cells one tolerance wide: a near position is in the same or a neighbouring cell.
@@ -66,7 +69,8 @@ Welded weldNearPositions(const std::vector<vec3>& positions) {
             return static_cast<std::size_t>(c[0] * 73856093 ^ c[1] * 19349663 ^ c[2] * 83492791);
         }
     };
-    std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>, CellHash> cells; // -> numbers
+    std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>, CellHash>
+        cells; // -> numbers
     const dvec3 origin(lo);
     for (std::size_t i = 0; i < positions.size(); ++i) {
         const dvec3 p(positions[i]);
@@ -105,15 +109,18 @@ Welded weldNearPositions(const std::vector<vec3>& positions) {
 
 class Builder {
 public:
-    Builder(const Mesh& mesh, const dmat3& eyeNormalFromModel, bool textured) : in_(mesh), textured_(textured) {
+    Builder(const Mesh& mesh, const dmat3& eyeNormalFromModel, bool textured)
+        : in_(mesh), textured_(textured) {
         out_.name = mesh.name;
         out_.material = mesh.material;
         out_.normalsAsInterpolated = true;
         normalEye_ = eyeNormalFromModel;
         const double det = glm::determinant(eyeNormalFromModel);
         // A singular normal matrix belongs to an instance scaled to nothing: it covers no pixel.
-        modelFromNormalEye_ = std::isfinite(det) && det != 0.0 ? glm::inverse(eyeNormalFromModel) : dmat3(0.0);
-        for (int set = 0; set < 2; ++set) hasTexcoords_[set] = !mesh.texcoords[set].empty();
+        modelFromNormalEye_ =
+            std::isfinite(det) && det != 0.0 ? glm::inverse(eyeNormalFromModel) : dmat3(0.0);
+        for (int set = 0; set < 2; ++set)
+            hasTexcoords_[set] = !mesh.texcoords[set].empty();
         hasColors_ = !mesh.colors.empty();
         welded_ = weldNearPositions(mesh.positions);
     }
@@ -124,7 +131,9 @@ public:
     // shaders normalise it), texture coordinates and colour, to float rounding.
     bool sameAttributes(std::uint32_t a, std::uint32_t b) const {
         if (a == b) return true;
-        const auto near = [](double x, double y) { return std::abs(x - y) <= 1e-5 * std::max({1.0, std::abs(x), std::abs(y)}); };
+        const auto near = [](double x, double y) {
+            return std::abs(x - y) <= 1e-5 * std::max({1.0, std::abs(x), std::abs(y)});
+        };
         const dvec3 na = normalEye(a), nb = normalEye(b);
         for (int i = 0; i < 3; ++i)
             if (!near(na[i], nb[i])) return false;
@@ -141,7 +150,9 @@ public:
     // The output vertex of an original vertex.
     std::uint32_t corner(std::uint32_t vertex) {
         const auto [it, added] = corners_.try_emplace(vertex, 0u);
-        if (added) it->second = addVertex(dvec3(in_.positions[vertex]), {vertex, vertex, vertex}, {1.0, 0.0, 0.0});
+        if (added)
+            it->second =
+                addVertex(dvec3(in_.positions[vertex]), {vertex, vertex, vertex}, {1.0, 0.0, 0.0});
         return it->second;
     }
 
@@ -190,19 +201,23 @@ private:
         return length > 0.0 && std::isfinite(length) ? n / length : dvec3(0.0);
     }
 
-    std::uint32_t addVertex(const dvec3& position, std::array<std::uint32_t, 3> from, const dvec3& w) {
+    std::uint32_t addVertex(const dvec3& position, std::array<std::uint32_t, 3> from,
+                            const dvec3& w) {
         out_.positions.push_back(vec3(position));
-        const dvec3 blended = normalEye(from[0]) * w[0] + normalEye(from[1]) * w[1] + normalEye(from[2]) * w[2];
+        const dvec3 blended =
+            normalEye(from[0]) * w[0] + normalEye(from[1]) * w[1] + normalEye(from[2]) * w[2];
         out_.normals.push_back(vec3(modelFromNormalEye_ * blended));
         for (int set = 0; set < 2; ++set)
             if (hasTexcoords_[set]) {
                 const auto& uv = in_.texcoords[set];
-                out_.texcoords[set].push_back(vec2(dvec2(uv[from[0]]) * w[0] + dvec2(uv[from[1]]) * w[1] +
+                out_.texcoords[set].push_back(vec2(dvec2(uv[from[0]]) * w[0] +
+                                                   dvec2(uv[from[1]]) * w[1] +
                                                    dvec2(uv[from[2]]) * w[2]));
             }
         if (hasColors_) {
             const auto& c = in_.colors;
-            out_.colors.push_back(vec4(dvec4(c[from[0]]) * w[0] + dvec4(c[from[1]]) * w[1] + dvec4(c[from[2]]) * w[2]));
+            out_.colors.push_back(vec4(dvec4(c[from[0]]) * w[0] + dvec4(c[from[1]]) * w[1] +
+                                       dvec4(c[from[2]]) * w[2]));
         }
         return static_cast<std::uint32_t>(out_.positions.size() - 1);
     }
@@ -230,16 +245,20 @@ bool samplesTexture(const Scene& scene, const Mesh& mesh) {
            scene.materials[mesh.material].baseColorTexture >= 0;
 }
 
-Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel, bool textured,
-                     std::span<const char> facing) {
+Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel,
+                     bool textured, std::span<const char> facing) {
     if (mesh.normals.size() != mesh.positions.size())
         throw Error("{}: subdividing needs a normal per vertex", mesh.name);
     if (levels.size() != mesh.triangleCount())
-        throw Error("{}: {} subdivision levels for {} triangles", mesh.name, levels.size(), mesh.triangleCount());
+        throw Error("{}: {} subdivision levels for {} triangles", mesh.name, levels.size(),
+                    mesh.triangleCount());
     if (!facing.empty() && facing.size() != mesh.triangleCount())
-        throw Error("{}: {} facings for {} triangles", mesh.name, facing.size(), mesh.triangleCount());
+        throw Error("{}: {} facings for {} triangles", mesh.name, facing.size(),
+                    mesh.triangleCount());
     Builder builder(mesh, eyeNormalFromModel, textured);
-    const auto levelOf = [&](std::size_t t) { return std::clamp(levels[t], 1, kMaxSubdivisionLevel); };
+    const auto levelOf = [&](std::size_t t) {
+        return std::clamp(levels[t], 1, kMaxSubdivisionLevel);
+    };
 
     // An edge is cut into the largest level asked for by a triangle on it, except a crease: an
     // edge whose triangles give its ends different attributes (a hard edge's normals, a texture
@@ -250,7 +269,8 @@ Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3&
     // behind the surface (the torus at 1920x1080 showed its far side through one such pixel).
     struct EdgeUse {
         int cuts = 0;
-        std::uint32_t lo = 0, hi = 0; // the first triangle's vertices at the ends (by welded number)
+        std::uint32_t lo = 0,
+                      hi = 0; // the first triangle's vertices at the ends (by welded number)
         bool crease = false;
         char facing = 0; // the first triangle's
     };
@@ -259,7 +279,8 @@ Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3&
         for (int e = 0; e < 3; ++e) {
             std::uint32_t u = mesh.indices[3 * t + e], v = mesh.indices[3 * t + (e + 1) % 3];
             if (builder.welded(u) > builder.welded(v)) std::swap(u, v);
-            const auto [it, added] = edgeCuts.try_emplace(edgeKey(builder.welded(u), builder.welded(v)));
+            const auto [it, added] =
+                edgeCuts.try_emplace(edgeKey(builder.welded(u), builder.welded(v)));
             EdgeUse& use = it->second;
             const char faces = facing.empty() ? char(1) : facing[t];
             if (faces != 0 && faces != 1) use.crease = true; // edge-on: on the contour
@@ -267,7 +288,8 @@ Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3&
                 use.lo = u;
                 use.hi = v;
                 use.facing = faces;
-            } else if (!builder.sameAttributes(use.lo, u) || !builder.sameAttributes(use.hi, v) || use.facing != faces) {
+            } else if (!builder.sameAttributes(use.lo, u) || !builder.sameAttributes(use.hi, v) ||
+                       use.facing != faces) {
                 use.crease = true;
             }
             use.cuts = std::max(use.cuts, levelOf(t));
@@ -286,31 +308,39 @@ Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3&
         total += n * n;
     }
     if (total > kMaxSubdividedTriangles)
-        throw Error("{}: subdivided it would have {} triangles, more than shadelab's limit of {}", mesh.name,
-                    total, kMaxSubdividedTriangles);
+        throw Error("{}: subdivided it would have {} triangles, more than shadelab's limit of {}",
+                    mesh.name, total, kMaxSubdividedTriangles);
 
     std::vector<std::uint32_t> row; // the output vertex of each grid point, (a, b) at index(a, b)
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-        const std::uint32_t c[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]};
-        const int cuts01 = cutsOf(c[0], c[1]), cuts12 = cutsOf(c[1], c[2]), cuts20 = cutsOf(c[2], c[0]);
+        const std::uint32_t c[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1],
+                                    mesh.indices[3 * t + 2]};
+        const int cuts01 = cutsOf(c[0], c[1]), cuts12 = cutsOf(c[1], c[2]),
+                  cuts20 = cutsOf(c[2], c[0]);
         const int n = std::max({levelOf(t), cuts01, cuts12, cuts20});
         const auto index = [n](int a, int b) { return static_cast<std::size_t>(b) * (n + 1) + a; };
         row.assign(static_cast<std::size_t>(n + 1) * (n + 1), 0u);
         for (int b = 0; b <= n; ++b)
             for (int a = 0; a + b <= n; ++a) {
                 std::uint32_t vertex;
-                if (b == 0) vertex = builder.onEdge(c[0], c[1], nearestCut(a, n, cuts01), cuts01);
-                else if (a + b == n) vertex = builder.onEdge(c[1], c[2], nearestCut(b, n, cuts12), cuts12);
-                else if (a == 0) vertex = builder.onEdge(c[2], c[0], nearestCut(n - b, n, cuts20), cuts20);
-                else vertex = builder.inside(c, dvec3(n - a - b, a, b) / static_cast<double>(n));
+                if (b == 0)
+                    vertex = builder.onEdge(c[0], c[1], nearestCut(a, n, cuts01), cuts01);
+                else if (a + b == n)
+                    vertex = builder.onEdge(c[1], c[2], nearestCut(b, n, cuts12), cuts12);
+                else if (a == 0)
+                    vertex = builder.onEdge(c[2], c[0], nearestCut(n - b, n, cuts20), cuts20);
+                else
+                    vertex = builder.inside(c, dvec3(n - a - b, a, b) / static_cast<double>(n));
                 row[index(a, b)] = vertex;
             }
         const auto parent = static_cast<std::uint32_t>(t);
         for (int b = 0; b < n; ++b)
             for (int a = 0; a + b < n; ++a) {
-                builder.triangle(row[index(a, b)], row[index(a + 1, b)], row[index(a, b + 1)], parent);
+                builder.triangle(row[index(a, b)], row[index(a + 1, b)], row[index(a, b + 1)],
+                                 parent);
                 if (a + b + 2 <= n)
-                    builder.triangle(row[index(a + 1, b)], row[index(a + 1, b + 1)], row[index(a, b + 1)], parent);
+                    builder.triangle(row[index(a + 1, b)], row[index(a + 1, b + 1)],
+                                     row[index(a, b + 1)], parent);
             }
     }
     return builder.finish();

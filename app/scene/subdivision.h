@@ -23,7 +23,7 @@
 namespace shadelab {
 
 struct Subdivided {
-    Mesh mesh;                                // normals as Phong interpolates them (see above)
+    Mesh mesh;                                 // normals as Phong interpolates them (see above)
     std::vector<std::uint32_t> parentTriangle; // per new triangle, the triangle it came from
 };
 

@@ -16,14 +16,15 @@ std::vector<Draw> planDraws(const Scene& scene) {
             const Material& material = scene.materialOf(mesh);
             const bool blended = material.alphaMode == AlphaMode::Blend;
             if (blended != blendedPass) continue;
-            draws.push_back({i, &instance, &mesh, &material, blended, drawIsTextured(mesh, material),
-                             !mesh.colors.empty()});
+            draws.push_back({i, &instance, &mesh, &material, blended,
+                             drawIsTextured(mesh, material), !mesh.colors.empty()});
         }
     return draws;
 }
 
 ShadingMode drawMode(const Frame& frame, const Draw& draw) {
-    return draw.instanceIndex < frame.instanceModes.size() ? frame.instanceModes[draw.instanceIndex] : frame.mode;
+    return draw.instanceIndex < frame.instanceModes.size() ? frame.instanceModes[draw.instanceIndex]
+                                                           : frame.mode;
 }
 
 } // namespace shadelab

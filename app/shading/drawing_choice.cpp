@@ -21,7 +21,8 @@ bool DrawingChoice::mixed() const { return mode == ShadingMode::Gouraud && phong
 
 std::size_t DrawingChoice::phongCount() const {
     std::size_t count = 0;
-    for (char p : phong) count += p != 0;
+    for (char p : phong)
+        count += p != 0;
     return count;
 }
 
@@ -33,12 +34,15 @@ std::vector<double> windowAreas2(const Mesh& mesh, const Instance& instance, con
         dvec2 s[3];
         bool inFront = true;
         for (int i = 0; i < 3 && inFront; ++i) {
-            const dvec4 clip = clipFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0);
+            const dvec4 clip =
+                clipFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * t + i]]), 1.0);
             inFront = clip.w > 0.0;
-            s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width, (clip.y / clip.w + 1.0) * 0.5 * frame.height);
+            s[i] = dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width,
+                         (clip.y / clip.w + 1.0) * 0.5 * frame.height);
         }
         if (!inFront) continue;
-        const double twice = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+        const double twice =
+            (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
         areas[t] = m.mirrored ? -twice : twice;
     }
     return areas;
@@ -48,8 +52,10 @@ std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const
     const std::vector<double> areas = windowAreas2(mesh, instance, frame);
     std::vector<char> facing(areas.size(), 2);
     for (std::size_t t = 0; t < areas.size(); ++t)
-        if (areas[t] > 0.0) facing[t] = 1;
-        else if (areas[t] < 0.0) facing[t] = 0;
+        if (areas[t] > 0.0)
+            facing[t] = 1;
+        else if (areas[t] < 0.0)
+            facing[t] = 0;
     return facing;
 }
 
@@ -75,7 +81,8 @@ Mesh withOnlyUsedVertices(const Mesh& mesh, const std::vector<std::uint32_t>& in
         if (values.empty()) return;
         std::remove_reference_t<decltype(values)> picked;
         picked.reserve(kept.size());
-        for (std::uint32_t v : kept) picked.push_back(values[v]);
+        for (std::uint32_t v : kept)
+            picked.push_back(values[v]);
         values = std::move(picked);
     };
     pick(out.positions);
@@ -93,17 +100,22 @@ ChosenMeshes chosenMeshes(const Scene& scene, const Instance& instance, const Fr
     // The normals Gouraud and Phong would use (--normals), then Phong's at every new vertex.
     const Mesh source = withNormals(scene.meshes[instance.mesh], frame.normals);
     if (!choice.phong.empty() && choice.phong.size() != source.triangleCount())
-        throw Error("a mixed drawing of {} triangles for a mesh of {}", choice.phong.size(), source.triangleCount());
-    const std::vector<int> levels = choice.levels.empty() ? std::vector<int>(source.triangleCount(), 1) : choice.levels;
+        throw Error("a mixed drawing of {} triangles for a mesh of {}", choice.phong.size(),
+                    source.triangleCount());
+    const std::vector<int> levels =
+        choice.levels.empty() ? std::vector<int>(source.triangleCount(), 1) : choice.levels;
     const dmat3 normalMatrix = instanceMatrices(frame, instance).normalEyeFromModel;
     Subdivided cut = subdivide(source, levels, normalMatrix, samplesTexture(scene, source),
-                               choice.contoursWhole ? windowFacing(source, instance, frame) : std::vector<char>{});
+                               choice.contoursWhole ? windowFacing(source, instance, frame)
+                                                    : std::vector<char>{});
     if (choice.mixed()) {
         // The same vertices, the triangles parted by their parent's mode.
         std::vector<std::uint32_t> phongIndices, gouraudIndices;
         for (std::size_t t = 0; t < cut.parentTriangle.size(); ++t) {
-            std::vector<std::uint32_t>& into = choice.phong[cut.parentTriangle[t]] ? phongIndices : gouraudIndices;
-            into.insert(into.end(), cut.mesh.indices.begin() + 3 * t, cut.mesh.indices.begin() + 3 * t + 3);
+            std::vector<std::uint32_t>& into =
+                choice.phong[cut.parentTriangle[t]] ? phongIndices : gouraudIndices;
+            into.insert(into.end(), cut.mesh.indices.begin() + 3 * t,
+                        cut.mesh.indices.begin() + 3 * t + 3);
         }
         out.phongPart = withOnlyUsedVertices(cut.mesh, phongIndices);
         out.drawn = withOnlyUsedVertices(cut.mesh, gouraudIndices);

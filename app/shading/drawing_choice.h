@@ -23,7 +23,7 @@ struct DrawingChoice {
     bool contoursWhole = false;
 
     bool subdivides() const;
-    bool mixed() const;            // some triangles in Phong
+    bool mixed() const;             // some triangles in Phong
     std::size_t phongCount() const; // how many
 };
 

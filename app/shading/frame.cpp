@@ -9,9 +9,12 @@ namespace shadelab {
 
 const char* toString(ShadingMode mode) {
     switch (mode) {
-    case ShadingMode::Flat: return "flat";
-    case ShadingMode::Gouraud: return "gouraud";
-    case ShadingMode::Phong: return "phong";
+    case ShadingMode::Flat:
+        return "flat";
+    case ShadingMode::Gouraud:
+        return "gouraud";
+    case ShadingMode::Phong:
+        return "phong";
     }
     return "?";
 }
@@ -26,9 +29,12 @@ const char* toString(Interpolation interpolation) {
 
 const char* toString(NormalSource source) {
     switch (source) {
-    case NormalSource::File: return "file";
-    case NormalSource::Averaged: return "averaged";
-    case NormalSource::Face: return "face";
+    case NormalSource::File:
+        return "file";
+    case NormalSource::Averaged:
+        return "averaged";
+    case NormalSource::Face:
+        return "face";
     }
     return "?";
 }
@@ -51,7 +57,8 @@ void resolveCamera(const Scene& scene, const RenderSettings& settings, Frame& fr
         const Camera& camera = scene.cameras[index];
         // The camera node's transform may carry scale; the view matrix is its rigid inverse.
         dmat4 worldFromCamera = camera.worldFromCamera;
-        for (int c = 0; c < 3; ++c) worldFromCamera[c] = dvec4(glm::normalize(dvec3(worldFromCamera[c])), 0.0);
+        for (int c = 0; c < 3; ++c)
+            worldFromCamera[c] = dvec4(glm::normalize(dvec3(worldFromCamera[c])), 0.0);
         frame.eyeFromWorld = glm::inverse(worldFromCamera);
         frame.znear = settings.znear.value_or(camera.znear);
         if (camera.perspective) {
@@ -82,7 +89,8 @@ void resolveCamera(const Scene& scene, const RenderSettings& settings, Frame& fr
         const double fovX = 2.0 * std::atan(std::tan(fovY / 2.0) * aspect);
         // A 10% margin keeps the silhouette off the image border.
         const double distance = 1.1 * bounds.radius / std::sin(std::min(fovY, fovX) / 2.0);
-        eye = target + glm::normalize(settings.viewDirection.value_or(kFramingDirection)) * distance;
+        eye =
+            target + glm::normalize(settings.viewDirection.value_or(kFramingDirection)) * distance;
     }
     if (glm::length(eye - target) == 0.0) throw Error("--eye and --target are the same point");
     if (glm::length(glm::cross(glm::normalize(target - eye), glm::normalize(settings.up))) < 1e-9)

@@ -11,10 +11,10 @@ namespace shadelab {
 
 // One light as the shaders see it (the lecture's uniforms, one array entry per light).
 struct LightEye {
-    vec4 position;      // uLightPosition: w = 1 a point in eye space; w = 0 the direction
-                        // *towards* a directional light
-    vec3 diffuse;       // uDiffuseLightColor
-    vec3 specular;      // uSpecularLightColor
+    vec4 position; // uLightPosition: w = 1 a point in eye space; w = 0 the direction
+                   // *towards* a directional light
+    vec3 diffuse;  // uDiffuseLightColor
+    vec3 specular; // uSpecularLightColor
     bool spot = false;
     vec3 spotDirection{0.0f, 0.0f, -1.0f}; // where a spot light shines, eye space
     float spotScale = 0.0f;                // KHR_lights_punctual's cone falloff:
@@ -55,9 +55,9 @@ Frame resolveFrame(const Scene& scene, const RenderSettings& settings);
 
 // Per instance: the lecture's uMVMatrix and uNMatrix, composed in double.
 struct InstanceMatrices {
-    dmat4 eyeFromModel;    // uMVMatrix
+    dmat4 eyeFromModel;       // uMVMatrix
     dmat3 normalEyeFromModel; // uNMatrix
-    bool mirrored;         // det < 0: the winding flips, so front faces are clockwise
+    bool mirrored;            // det < 0: the winding flips, so front faces are clockwise
 };
 InstanceMatrices instanceMatrices(const Frame& frame, const Instance& instance);
 

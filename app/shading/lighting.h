@@ -36,7 +36,8 @@ template <typename V3> bool usableDirection(const V3& v, const Frame& frame) {
     return lengthSquared > S(0.0f) && !isinf(lengthSquared);
 }
 
-template <typename V3> V3 phongLightWeighting(const V3& positionEye3, const V3& normalEye, const Frame& frame) {
+template <typename V3>
+V3 phongLightWeighting(const V3& positionEye3, const V3& normalEye, const Frame& frame) {
     using S = LightingScalar<V3>;
     using std::clamp, std::max, std::pow;
     const S zero(0.0f);
@@ -56,13 +57,16 @@ template <typename V3> V3 phongLightWeighting(const V3& positionEye3, const V3& 
             const V3 reflectionVector = normalize(reflected);
             rdotv = max(dot(reflectionVector, viewVectorEye), zero);
         }
-        S specularLightWeighting = frame.undefinedGuards && !(rdotv > zero) ? zero : pow(rdotv, shininess);
+        S specularLightWeighting =
+            frame.undefinedGuards && !(rdotv > zero) ? zero : pow(rdotv, shininess);
         if (frame.specularGuard && !(diffuseLightWeighting > zero))
             specularLightWeighting = zero; // light behind the surface
-        V3 lightI = V3(light.diffuse) * diffuseLightWeighting + V3(light.specular) * specularLightWeighting;
+        V3 lightI =
+            V3(light.diffuse) * diffuseLightWeighting + V3(light.specular) * specularLightWeighting;
         if (light.spot) {
             const S cone =
-                clamp(dot(V3(light.spotDirection), -vectorToLightSource) * S(light.spotScale) + S(light.spotOffset),
+                clamp(dot(V3(light.spotDirection), -vectorToLightSource) * S(light.spotScale) +
+                          S(light.spotOffset),
                       zero, S(1.0f));
             lightI = lightI * (cone * cone);
         }

@@ -15,8 +15,8 @@
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/files.h"
-#include "core/inside.h"
 #include "core/image_io.h"
+#include "core/inside.h"
 #include "core/text.h"
 #include "ref/color_output.h"
 #include "scene/gltf_loader.h"
@@ -60,17 +60,24 @@ CompareResult comparisonFrom(const json& j) {
     r.failingPixels = j.at("failing_pixels").get<std::size_t>();
     r.warningPixels = j.at("warning_pixels").get<std::size_t>();
     const std::string verdict = j.at("verdict").get<std::string>();
-    if (verdict == toString(CompareVerdict::Fail)) r.verdict = CompareVerdict::Fail;
-    else if (verdict == toString(CompareVerdict::Warn)) r.verdict = CompareVerdict::Warn;
-    else if (verdict == toString(CompareVerdict::Pass)) r.verdict = CompareVerdict::Pass;
-    else throw Error("suite worker: a comparison of verdict '{}'", excerpt(verdict)); // never read as a pass
+    if (verdict == toString(CompareVerdict::Fail))
+        r.verdict = CompareVerdict::Fail;
+    else if (verdict == toString(CompareVerdict::Warn))
+        r.verdict = CompareVerdict::Warn;
+    else if (verdict == toString(CompareVerdict::Pass))
+        r.verdict = CompareVerdict::Pass;
+    else
+        throw Error("suite worker: a comparison of verdict '{}'",
+                    excerpt(verdict)); // never read as a pass
     if (j.contains("only_first")) r.coveredOnlyInA = j["only_first"].get<std::size_t>();
     if (j.contains("only_second")) r.coveredOnlyInB = j["only_second"].get<std::size_t>();
     return r;
 }
 
 const char* statusOf(CompareVerdict verdict) {
-    return verdict == CompareVerdict::Fail ? "fail" : verdict == CompareVerdict::Warn ? "warn" : "pass";
+    return verdict == CompareVerdict::Fail   ? "fail"
+           : verdict == CompareVerdict::Warn ? "warn"
+                                             : "pass";
 }
 
 // The test-only fault: "abort:CASE" or "sleep:CASE" from SHADELAB_SUITE_WORKER_FAULT.
@@ -84,14 +91,16 @@ void injectFault(const std::string& name) {
 
 // A line to the runner; a runner that stopped listening ends the worker.
 void writeLine(int fd, const std::string& line) {
-    if (writeAll(fd, line.data(), line.size()) != 0) throw Error("suite worker: the runner stopped listening");
+    if (writeAll(fd, line.data(), line.size()) != 0)
+        throw Error("suite worker: the runner stopped listening");
 }
 
 } // namespace
 
 json toJson(const CaseRequest& r) {
-    return {{"case", r.suiteCase},         {"folder", r.folder}, {"heatmap", r.heatmap},
-            {"golden_folder", r.goldenFolder}, {"golden", r.golden}, {"update_golden", r.updateGolden}};
+    return {{"case", r.suiteCase},  {"folder", r.folder},
+            {"heatmap", r.heatmap}, {"golden_folder", r.goldenFolder},
+            {"golden", r.golden},   {"update_golden", r.updateGolden}};
 }
 
 CaseRequest requestFrom(const json& j) {
@@ -108,7 +117,11 @@ CaseRequest requestFrom(const json& j) {
 }
 
 json toJson(const CaseOutcome& o) {
-    json j = {{"name", o.name}, {"status", o.status}, {"detail", o.detail}, {"driver", o.driver}, {"seconds", o.seconds}};
+    json j = {{"name", o.name},
+              {"status", o.status},
+              {"detail", o.detail},
+              {"driver", o.driver},
+              {"seconds", o.seconds}};
     if (o.comparison) j["comparison"] = comparisonJson(*o.comparison);
     return j;
 }
@@ -159,7 +172,8 @@ const Scene& CaseRunner::sceneFor(const SuiteCase& c, std::string& warnings) {
 render::SceneRenderer& CaseRunner::rendererFor(const std::string& backend, const Scene& scene) {
     auto& renderer = renderers_[backend];
     if (!renderer)
-        renderer = render::makeSceneRenderer(render::parseBackendName(backend, "backend"), scene, {}, &contexts_);
+        renderer = render::makeSceneRenderer(render::parseBackendName(backend, "backend"), scene,
+                                             {}, &contexts_);
     return *renderer;
 }
 
@@ -177,7 +191,8 @@ CaseOutcome CaseRunner::run(const CaseRequest& request) {
         outcome.driver = first.description();
         const Image a = first.render(frame);
         const Rgba8 background = ref::writeColor(settings.background);
-        const std::filesystem::path golden = std::filesystem::path(request.goldenFolder) / request.golden;
+        const std::filesystem::path golden =
+            std::filesystem::path(request.goldenFolder) / request.golden;
         if (c.againstGolden() && request.updateGolden) {
             writeFileInside(request.goldenFolder, request.golden, encodePng(a, golden.string()));
             outcome.status = "pass";
@@ -185,25 +200,36 @@ CaseOutcome CaseRunner::run(const CaseRequest& request) {
         } else {
             Image b;
             if (c.againstGolden()) {
-                // Inside the goldens folder, no link followed: a golden is a file someone committed.
-                const auto bytes = readFileInsideIfThere(request.goldenFolder, request.golden, kMaxGoldenBytes, golden.string());
-                if (!bytes) throw Error("no golden {}: write it with suite run --update-goldens, and review it", golden.string());
+                // Inside the goldens folder, no link followed: a golden is a file someone
+                // committed.
+                const auto bytes = readFileInsideIfThere(request.goldenFolder, request.golden,
+                                                         kMaxGoldenBytes, golden.string());
+                if (!bytes)
+                    throw Error(
+                        "no golden {}: write it with suite run --update-goldens, and review it",
+                        golden.string());
                 b = decodeImage(*bytes, golden.string());
                 if (b.width() != a.width() || b.height() != a.height())
-                    throw Error("golden {} is {}x{}, the case draws {}x{}: write it again with suite run --update-goldens, "
-                                "and review it", golden.string(), b.width(), b.height(), a.width(), a.height());
+                    throw Error("golden {} is {}x{}, the case draws {}x{}: write it again with "
+                                "suite run --update-goldens, "
+                                "and review it",
+                                golden.string(), b.width(), b.height(), a.width(), a.height());
             } else {
                 b = rendererFor(c.against, scene).render(frame);
             }
             const CompareResult result = compareImages(a, b, c.thresholds, background);
             outcome.status = statusOf(result.verdict);
             if (result.verdict != CompareVerdict::Pass)
-                outcome.detail = fmt::format("max error {:.4g} / 255 at ({}, {}); {} pixels ({:.4g}%) over the fail threshold, {} over the warn threshold",
-                                             result.maxError, result.maxX, result.maxY, result.failingPixels,
-                                             result.failingPercent(), result.warningPixels);
+                outcome.detail =
+                    fmt::format("max error {:.4g} / 255 at ({}, {}); {} pixels ({:.4g}%) over the "
+                                "fail threshold, {} over the warn threshold",
+                                result.maxError, result.maxX, result.maxY, result.failingPixels,
+                                result.failingPercent(), result.warningPixels);
             if (result.verdict == CompareVerdict::Fail && !request.heatmap.empty()) {
-                const std::filesystem::path heatmap = std::filesystem::path(request.folder) / request.heatmap;
-                writeFileInside(request.folder, request.heatmap, encodePng(differenceHeatmap(a, b, background), heatmap.string()));
+                const std::filesystem::path heatmap =
+                    std::filesystem::path(request.folder) / request.heatmap;
+                writeFileInside(request.folder, request.heatmap,
+                                encodePng(differenceHeatmap(a, b, background), heatmap.string()));
             }
             outcome.comparison = result;
         }
@@ -213,7 +239,8 @@ CaseOutcome CaseRunner::run(const CaseRequest& request) {
         outcome.comparison.reset();
         outcome.detail = e.what();
     }
-    outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    outcome.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return outcome;
 }
 
@@ -249,7 +276,11 @@ int runWorker(std::istream& in, int out, const std::vector<std::string>& backend
     const auto start = std::chrono::steady_clock::now();
     CaseRunner runner;
     runner.startBackends(backends);
-    writeLine(out, json{{"ready", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}.dump() + '\n');
+    writeLine(
+        out, json{{"ready",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}
+                     .dump() +
+                 '\n');
     std::string line;
     while (std::getline(in, line)) {
         if (line.empty()) continue;

@@ -19,10 +19,10 @@ namespace shadelab::suite {
 
 struct CaseRequest {
     SuiteCase suiteCase;
-    std::string folder;       // the run's output folder
-    std::string heatmap;      // where a failure's heat map goes inside it ("": none)
-    std::string goldenFolder; // the suite's goldens, for a case against its golden
-    std::string golden;       // the golden image inside goldenFolder
+    std::string folder;        // the run's output folder
+    std::string heatmap;       // where a failure's heat map goes inside it ("": none)
+    std::string goldenFolder;  // the suite's goldens, for a case against its golden
+    std::string golden;        // the golden image inside goldenFolder
     bool updateGolden = false; // draw and store the golden instead of comparing
 };
 
@@ -30,8 +30,8 @@ struct CaseOutcome {
     std::string name;
     std::string status = "fail"; // pass, warn or fail; the runner adds crash, timeout and the rest
     std::optional<CompareResult> comparison;
-    std::string detail;  // why it failed, "golden written", a loader's warnings
-    std::string driver;  // "egl: OpenGL ES 3.2 Mesa 22.3.6, llvmpipe (...)"
+    std::string detail; // why it failed, "golden written", a loader's warnings
+    std::string driver; // "egl: OpenGL ES 3.2 Mesa 22.3.6, llvmpipe (...)"
     double seconds = 0.0;
 };
 
@@ -60,7 +60,8 @@ private:
     std::string sceneKey_;
     std::unique_ptr<Scene> scene_;
     std::string sceneWarnings_;
-    std::map<std::string, std::unique_ptr<render::SceneRenderer>> renderers_; // of scene_, by backend
+    std::map<std::string, std::unique_ptr<render::SceneRenderer>>
+        renderers_; // of scene_, by backend
 };
 
 // The worker's loop: first the `backends` started and a line {"ready": seconds} on `out`,

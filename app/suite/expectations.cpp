@@ -18,7 +18,8 @@ constexpr std::uintmax_t kMaxBaselineBytes = 64u << 20;
 constexpr std::uintmax_t kMaxPatternBytes = 4u << 20;
 constexpr std::size_t kMaxBaselineFields = 64; // results.csv has 22
 
-std::vector<std::uint8_t> readBytes(const std::filesystem::path& file, const std::string& option, std::uintmax_t limit) {
+std::vector<std::uint8_t> readBytes(const std::filesystem::path& file, const std::string& option,
+                                    std::uintmax_t limit) {
     return readRegularFile(file, limit, option + " " + file.string());
 }
 
@@ -29,7 +30,8 @@ std::string_view textOf(const std::vector<std::uint8_t>& bytes) {
 PatternList readPatterns(const std::filesystem::path& file, const std::string& option) {
     const std::vector<std::uint8_t> bytes = readBytes(file, option, kMaxPatternBytes);
     std::string_view text = textOf(bytes);
-    if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3); // a byte order mark an editor wrote
+    if (text.starts_with("\xEF\xBB\xBF"))
+        text.remove_prefix(3); // a byte order mark an editor wrote
     std::vector<PatternLine> lines;
     std::size_t start = 0;
     for (std::size_t number = 1; start < text.size(); ++number) {
@@ -39,7 +41,8 @@ PatternList readPatterns(const std::filesystem::path& file, const std::string& o
         // Blanks around a pattern are not part of it (a pattern for a space: [ ]).
         const auto first = line.find_first_not_of(" \t\r");
         if (first == std::string_view::npos || line[first] == '#') continue;
-        lines.push_back({std::string(line.substr(first, line.find_last_not_of(" \t\r") - first + 1)), number});
+        lines.push_back(
+            {std::string(line.substr(first, line.find_last_not_of(" \t\r") - first + 1)), number});
     }
     return PatternList(std::move(lines), file.string(), option + " " + file.string());
 }
@@ -47,7 +50,8 @@ PatternList readPatterns(const std::filesystem::path& file, const std::string& o
 } // namespace
 
 bool failsTheRun(const std::string& status) {
-    return status == "fail" || status == "crash" || status == "timeout" || status == "unexpected-pass";
+    return status == "fail" || status == "crash" || status == "timeout" ||
+           status == "unexpected-pass";
 }
 
 bool Expectations::skipped(const std::string& name) const { return skips.matches(name); }
@@ -72,7 +76,8 @@ Expectations loadExpectations(const std::optional<std::filesystem::path>& baseli
                               const std::optional<std::filesystem::path>& flakes) {
     Expectations e;
     if (baseline) {
-        const std::vector<std::uint8_t> bytes = readBytes(*baseline, "--baseline", kMaxBaselineBytes);
+        const std::vector<std::uint8_t> bytes =
+            readBytes(*baseline, "--baseline", kMaxBaselineBytes);
         CsvReader reader(textOf(bytes), kMaxBaselineFields, baseline->string());
         const std::vector<std::string> failing{"fail", "crash", "timeout"};
         for (bool first = true; reader.next(); first = false) {
@@ -81,8 +86,8 @@ Expectations loadExpectations(const std::optional<std::filesystem::path>& baseli
             if (first && r[0] == "case") continue; // a results.csv or failures.csv header
             if (r.size() < 2) throw Error("{}: expected 'case,status'", reader.where());
             if (const std::string refusal = notOneOf(r[1], failing); !refusal.empty())
-                throw Error("{}: {}: a baseline lists what is known to fail: {}", reader.where(), excerpt(r[0]),
-                            refusal);
+                throw Error("{}: {}: a baseline lists what is known to fail: {}", reader.where(),
+                            excerpt(r[0]), refusal);
             e.baseline[r[0]] = r[1];
         }
     }

@@ -34,8 +34,9 @@ Expectations loadExpectations(const std::optional<std::filesystem::path>& baseli
                               const std::optional<std::filesystem::path>& flakes);
 
 // The statuses a run records, and which of them fail it.
-inline constexpr const char* kStatuses[] = {"pass", "warn", "fail", "crash", "timeout", "skip",
-                                            "expected-fail", "unexpected-pass", "flake"};
+inline constexpr const char* kStatuses[] = {"pass",    "warn", "fail",          "crash",
+                                            "timeout", "skip", "expected-fail", "unexpected-pass",
+                                            "flake"};
 bool failsTheRun(const std::string& status); // fail, crash, timeout, unexpected-pass
 
 } // namespace shadelab::suite

@@ -10,8 +10,8 @@
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/inside.h"
-#include "core/text.h"
 #include "core/process_info.h"
+#include "core/text.h"
 #include "suite/expectations.h"
 #include "suite/results.h"
 #include "suite/run_record.h"
@@ -33,17 +33,23 @@ struct ShardRun {
 
 // A failure's heat map and log, as a run writes them: heatmaps/CASE.png and logs/CASE.log. A
 // row naming anything else is refused (its name comes from a stranger's file).
-void checkAttachment(const fs::path& dir, const ResultRow& row, const std::string& file, const std::string& expected,
-                     std::vector<std::string>& attached) {
+void checkAttachment(const fs::path& dir, const ResultRow& row, const std::string& file,
+                     const std::string& expected, std::vector<std::string>& attached) {
     if (file != expected)
-        throw Error("{}: case {} names '{}' where its run writes {}", (dir / "results.csv").string(), row.name,
-                    excerpt(file), expected);
+        throw Error("{}: case {} names '{}' where its run writes {}",
+                    (dir / "results.csv").string(), row.name, excerpt(file), expected);
     const std::string what = fmt::format("{}: case {}", (dir / file).string(), row.name);
     switch (entryInside(dir, file, what)) {
-    case EntryKind::RegularFile: attached.push_back(file); return;
-    case EntryKind::Missing: return; // not kept with the shard: the merged row names it all the same
-    case EntryKind::Link: readFileInside(dir, file, 0, what); return; // throws, naming the link
-    default: throw Error("{}: is not a regular file", what);
+    case EntryKind::RegularFile:
+        attached.push_back(file);
+        return;
+    case EntryKind::Missing:
+        return; // not kept with the shard: the merged row names it all the same
+    case EntryKind::Link:
+        readFileInside(dir, file, 0, what);
+        return; // throws, naming the link
+    default:
+        throw Error("{}: is not a regular file", what);
     }
 }
 
@@ -59,24 +65,30 @@ ShardRun readShard(const fs::path& dir) {
         throw Error("{}: the run did not end (no report.json): --resume it first", dir.string());
     run.report = readReportRecord(dir);
     if (!run.report.complete)
-        throw Error("{}: the run was stopped before its end (report.json): --resume it first", dir.string());
+        throw Error("{}: the run was stopped before its end (report.json): --resume it first",
+                    dir.string());
     run.results = readResults(dir, "results.csv");
     const std::set<std::string> mine(run.run.names.begin(), run.run.names.end());
-    if (mine.size() != run.run.names.size()) throw Error("{}: names a case twice", (dir / "run.json").string());
+    if (mine.size() != run.run.names.size())
+        throw Error("{}: names a case twice", (dir / "run.json").string());
     std::set<std::string> seen;
     for (const ResultRow& row : run.results.rows) {
         if (!mine.contains(row.name))
-            throw Error("{}: results.csv holds {}, which is not one of its shard's cases", dir.string(),
-                        excerpt(row.name));
-        if (!seen.insert(row.name).second) throw Error("{}: results.csv holds {} twice", dir.string(), row.name);
+            throw Error("{}: results.csv holds {}, which is not one of its shard's cases",
+                        dir.string(), excerpt(row.name));
+        if (!seen.insert(row.name).second)
+            throw Error("{}: results.csv holds {} twice", dir.string(), row.name);
         run.summedSeconds += row.seconds;
-        if (!row.heatmap.empty()) checkAttachment(dir, row, row.heatmap, "heatmaps/" + row.name + ".png", run.attached);
-        if (const auto log = row.detail.rfind("(log: "); log != std::string::npos && row.detail.back() == ')')
-            checkAttachment(dir, row, row.detail.substr(log + 6, row.detail.size() - log - 7), "logs/" + row.name + ".log",
-                            run.attached);
+        if (!row.heatmap.empty())
+            checkAttachment(dir, row, row.heatmap, "heatmaps/" + row.name + ".png", run.attached);
+        if (const auto log = row.detail.rfind("(log: ");
+            log != std::string::npos && row.detail.back() == ')')
+            checkAttachment(dir, row, row.detail.substr(log + 6, row.detail.size() - log - 7),
+                            "logs/" + row.name + ".log", run.attached);
     }
     if (seen.size() != mine.size())
-        throw Error("{}: results.csv holds {} of its shard's {} cases: it was cut short", dir.string(), seen.size(), mine.size());
+        throw Error("{}: results.csv holds {} of its shard's {} cases: it was cut short",
+                    dir.string(), seen.size(), mine.size());
     return run;
 }
 
@@ -84,7 +96,8 @@ ShardRun readShard(const fs::path& dir) {
 std::string shardList(const std::vector<std::string>& shards) {
     constexpr std::size_t kNamed = 10;
     if (shards.size() <= kNamed) return fmt::format("{}", fmt::join(shards, ", "));
-    return fmt::format("{} and {} more", fmt::join(shards.begin(), shards.begin() + kNamed, ", "), shards.size() - kNamed);
+    return fmt::format("{} and {} more", fmt::join(shards.begin(), shards.begin() + kNamed, ", "),
+                       shards.size() - kNamed);
 }
 
 } // namespace
@@ -95,38 +108,49 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
     if (fs::exists(fs::symlink_status(out / "results.csv", ec)))
         throw Error("--out {}: holds the results of a run; pick another folder", out.string());
     std::vector<ShardRun> runs;
-    for (const fs::path& dir : dirs) runs.push_back(readShard(dir));
+    for (const fs::path& dir : dirs)
+        runs.push_back(readShard(dir));
     const ShardRun& first = runs.front();
     const int count = first.run.shard.count;
     std::map<int, const ShardRun*> byShard;
     for (const ShardRun& run : runs) {
         if (run.run.hash != first.run.hash)
-            throw Error("{}: ran another suite than {} (case list hash {}, not {})", run.dir.string(), first.dir.string(),
-                        excerpt(run.run.hash), excerpt(first.run.hash));
+            throw Error("{}: ran another suite than {} (case list hash {}, not {})",
+                        run.dir.string(), first.dir.string(), excerpt(run.run.hash),
+                        excerpt(first.run.hash));
         if (run.run.cases != first.run.cases)
-            throw Error("{}: its suite has {} cases, {}'s {}", run.dir.string(), run.run.cases, first.dir.string(), first.run.cases);
+            throw Error("{}: its suite has {} cases, {}'s {}", run.dir.string(), run.run.cases,
+                        first.dir.string(), first.run.cases);
         if (run.run.shard.count != count || run.run.split != first.run.split)
-            throw Error("{}: ran shard {} split by {}, {} shard {} split by {}: shards of different splits", run.dir.string(),
-                        run.run.shard.text(), run.run.split, first.dir.string(), first.run.shard.text(), first.run.split);
+            throw Error(
+                "{}: ran shard {} split by {}, {} shard {} split by {}: shards of different splits",
+                run.dir.string(), run.run.shard.text(), run.run.split, first.dir.string(),
+                first.run.shard.text(), first.run.split);
         const auto [it, fresh] = byShard.emplace(run.run.shard.index, &run);
-        if (!fresh) throw Error("{} and {} both ran shard {}", it->second->dir.string(), run.dir.string(), run.run.shard.text());
+        if (!fresh)
+            throw Error("{} and {} both ran shard {}", it->second->dir.string(), run.dir.string(),
+                        run.run.shard.text());
     }
     // Every case exactly once.
-    std::map<std::size_t, std::pair<const ShardRun*, std::size_t>> byIndex; // suite index -> run, row
+    std::map<std::size_t, std::pair<const ShardRun*, std::size_t>>
+        byIndex; // suite index -> run, row
     std::map<std::string, const ShardRun*> byName;
     for (const ShardRun& run : runs) {
         std::map<std::string, std::size_t> indexOf;
-        for (std::size_t i = 0; i < run.run.names.size(); ++i) indexOf[run.run.names[i]] = run.run.indices[i];
+        for (std::size_t i = 0; i < run.run.names.size(); ++i)
+            indexOf[run.run.names[i]] = run.run.indices[i];
         for (std::size_t row = 0; row < run.results.rows.size(); ++row) {
             const std::string& name = run.results.rows[row].name;
             const auto [named, freshName] = byName.emplace(name, &run);
             if (!freshName)
-                throw Error("case {} is in both {} and {}", name, named->second->dir.string(), run.dir.string());
+                throw Error("case {} is in both {} and {}", name, named->second->dir.string(),
+                            run.dir.string());
             const auto [it, fresh] = byIndex.emplace(indexOf.at(name), std::pair{&run, row});
             if (!fresh)
-                throw Error("case {} of {} and case {} of {} are both the suite's case {}", name, run.dir.string(),
-                            it->second.first->results.rows[it->second.second].name, it->second.first->dir.string(),
-                            it->first);
+                throw Error("case {} of {} and case {} of {} are both the suite's case {}", name,
+                            run.dir.string(),
+                            it->second.first->results.rows[it->second.second].name,
+                            it->second.first->dir.string(), it->first);
         }
     }
     if (byIndex.size() != first.run.cases) {
@@ -134,10 +158,13 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
         for (int k = 1; k <= count; ++k)
             if (!byShard.contains(k)) missing.push_back(Shard{k, count}.text());
         if (missing.empty())
-            throw Error("the runs hold {} of the suite's {} cases, though every shard is there: they were cut from "
-                        "different --durations files", byIndex.size(), first.run.cases);
-        throw Error("the runs hold {} of the suite's {} cases: shard{} {} {} missing", byIndex.size(), first.run.cases,
-                    missing.size() == 1 ? "" : "s", shardList(missing), missing.size() == 1 ? "is" : "are");
+            throw Error("the runs hold {} of the suite's {} cases, though every shard is there: "
+                        "they were cut from "
+                        "different --durations files",
+                        byIndex.size(), first.run.cases);
+        throw Error("the runs hold {} of the suite's {} cases: shard{} {} {} missing",
+                    byIndex.size(), first.run.cases, missing.size() == 1 ? "" : "s",
+                    shardList(missing), missing.size() == 1 ? "is" : "are");
     }
 
     // The merged run, in the suite's order; each row keeps its own provenance.
@@ -187,17 +214,22 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
                      .complete = true,
                      .provenance = startProvenance()};
     for (const ShardRun& run : runs)
-        for (const auto& [backend, driver] : run.report.provenance.drivers) report.provenance.drivers.emplace(backend, driver);
+        for (const auto& [backend, driver] : run.report.provenance.drivers)
+            report.provenance.drivers.emplace(backend, driver);
     json document = reportJson(report, rows);
-    document["merged"] = {{"shards", shards}, {"split", first.run.split}, {"longest_over_mean", balance}};
+    document["merged"] = {
+        {"shards", shards}, {"split", first.run.split}, {"longest_over_mean", balance}};
     std::string md = reportMarkdown(report, rows);
-    md += fmt::format("\n## Shards\n\nSplit by {}; the longest shard's summed case durations are {:.2f}x the mean.\n\n"
-                      "| shard | folder | cases | summed case durations | machine | commit |\n|---|---|---|---|---|---|\n",
+    md += fmt::format("\n## Shards\n\nSplit by {}; the longest shard's summed case durations are "
+                      "{:.2f}x the mean.\n\n"
+                      "| shard | folder | cases | summed case durations | machine | commit "
+                      "|\n|---|---|---|---|---|---|\n",
                       first.run.split, balance);
     for (const ShardRun& run : runs) {
         const Provenance& p = run.report.provenance;
-        md += fmt::format("| {} | `{}` | {} | {:.3f} s | {} | {} |\n", run.run.shard.text(), run.dir.string(),
-                          run.run.names.size(), run.summedSeconds, markdownCell(p.machine), markdownCell(p.commit));
+        md += fmt::format("| {} | `{}` | {} | {:.3f} s | {} | {} |\n", run.run.shard.text(),
+                          run.dir.string(), run.run.names.size(), run.summedSeconds,
+                          markdownCell(p.machine), markdownCell(p.commit));
     }
     // The failures' heat maps and logs come along, so the merged report's links work: each read
     // inside its shard's folder (no link followed) and written inside --out, with the rest.
@@ -205,17 +237,21 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
     FileSet files;
     for (const ShardRun& run : runs)
         for (const std::string& file : run.attached)
-            files.stageInside(out, file, readFileInside(run.dir, file, kMaxAttachmentBytes, (run.dir / file).string()));
+            files.stageInside(
+                out, file,
+                readFileInside(run.dir, file, kMaxAttachmentBytes, (run.dir / file).string()));
     files.stage(out / "results.csv", text.results);
     files.stage(out / "failures.csv", text.failures);
     files.stage(out / "report.json", document.dump(2) + "\n");
     files.stage(out / "report.md", md);
     files.commit();
     const RunCounts counts = countRows(rows);
-    stream << fmt::format("suite {}: {} shards merged: {} cases: {}; the longest shard's summed case durations {:.2f}x the mean; {}\n",
+    stream << fmt::format("suite {}: {} shards merged: {} cases: {}; the longest shard's summed "
+                          "case durations {:.2f}x the mean; {}\n",
                           first.run.name, runs.size(), rows.size(), countsText(counts), balance,
                           counts.failing == 0 ? "nothing unexpected"
-                                              : fmt::format("{} unexpected, in {}", counts.failing, (out / "failures.csv").string()));
+                                              : fmt::format("{} unexpected, in {}", counts.failing,
+                                                            (out / "failures.csv").string()));
     return counts.failing == 0 ? 0 : 1;
 }
 

@@ -12,6 +12,7 @@
 namespace shadelab::suite {
 
 // Exit code: 0 when nothing failed the merged run, 1 otherwise; throws Error for a refusal.
-int mergeRuns(const std::vector<std::filesystem::path>& runs, const std::filesystem::path& out, std::ostream& stream);
+int mergeRuns(const std::vector<std::filesystem::path>& runs, const std::filesystem::path& out,
+              std::ostream& stream);
 
 } // namespace shadelab::suite

@@ -27,8 +27,10 @@ std::string closed(const std::string& text) {
     bool quoting = false;
     for (std::size_t i = 0; i + 1 < text.size(); ++i) {
         if (text[i] != '\\') continue;
-        if (!quoting && text[i + 1] == 'Q') quoting = true;
-        else if (quoting && text[i + 1] == 'E') quoting = false;
+        if (!quoting && text[i + 1] == 'Q')
+            quoting = true;
+        else if (quoting && text[i + 1] == 'E')
+            quoting = false;
         ++i;
     }
     return quoting ? text + "\\E" : text;
@@ -36,19 +38,22 @@ std::string closed(const std::string& text) {
 
 } // namespace
 
-PatternList::PatternList(std::vector<PatternLine> lines, const std::string& file, const std::string& what) : lines_(std::move(lines)) {
+PatternList::PatternList(std::vector<PatternLine> lines, const std::string& file,
+                         const std::string& what)
+    : lines_(std::move(lines)) {
     if (lines_.empty()) return;
     std::string any;
     for (const PatternLine& line : lines_) {
         const RE2 alone(line.text, options(kPatternMemory));
         if (!alone.ok())
-            throw Error("{}:{}: '{}' is not a regular expression: {}", file, line.line, excerpt(line.text), excerpt(alone.error(), 160));
+            throw Error("{}:{}: '{}' is not a regular expression: {}", file, line.line,
+                        excerpt(line.text), excerpt(alone.error(), 160));
         any += (any.empty() ? "(?:" : "|(?:") + closed(line.text) + ")";
     }
     auto matcher = std::make_shared<const RE2>(any, options(kMatcherMemory));
     if (!matcher->ok())
-        throw Error("{}: its {} patterns together are more than the matcher's {} MiB: {}", what, lines_.size(),
-                    kMatcherMemory >> 20, excerpt(matcher->error(), 160));
+        throw Error("{}: its {} patterns together are more than the matcher's {} MiB: {}", what,
+                    lines_.size(), kMatcherMemory >> 20, excerpt(matcher->error(), 160));
     any_ = std::move(matcher);
 }
 

@@ -18,11 +18,28 @@ namespace {
 
 using nlohmann::json;
 
-const std::vector<std::string> kColumns{
-    "case",          "status",         "expected",    "pixels",      "max_error",   "mean_error",
-    "rmse",          "psnr",           "failing_pixels", "failing_percent", "warning_pixels", "only_first",
-    "only_second",   "duration_s",     "detail",      "heatmap",     "shadelab_version", "commit",
-    "date",          "command_line",   "machine",     "driver"};
+const std::vector<std::string> kColumns{"case",
+                                        "status",
+                                        "expected",
+                                        "pixels",
+                                        "max_error",
+                                        "mean_error",
+                                        "rmse",
+                                        "psnr",
+                                        "failing_pixels",
+                                        "failing_percent",
+                                        "warning_pixels",
+                                        "only_first",
+                                        "only_second",
+                                        "duration_s",
+                                        "detail",
+                                        "heatmap",
+                                        "shadelab_version",
+                                        "commit",
+                                        "date",
+                                        "command_line",
+                                        "machine",
+                                        "driver"};
 
 double numberFrom(const std::string& text, const std::string& where) {
     if (text == "inf") return kInfinity;
@@ -35,11 +52,13 @@ double numberFrom(const std::string& text, const std::string& where) {
 }
 
 // A whole number of at most `maximum` (a pixel count: at most an image's 64 Mpixel).
-std::size_t countFrom(const std::string& text, const std::string& where, const char* column, std::size_t maximum) {
+std::size_t countFrom(const std::string& text, const std::string& where, const char* column,
+                      std::size_t maximum) {
     std::size_t value = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (ec != std::errc() || end != text.data() + text.size() || value > maximum)
-        throw Error("{}: {} '{}' is not a whole number from 0 to {}", where, column, excerpt(text), maximum);
+        throw Error("{}: {} '{}' is not a whole number from 0 to {}", where, column, excerpt(text),
+                    maximum);
     return value;
 }
 
@@ -53,20 +72,22 @@ std::string resultsHeader() { return csvLine(kColumns); }
 std::string resultLine(const ResultRow& row, const Provenance& p) {
     std::vector<std::string> f{row.name, row.status, row.expected};
     if (const auto& c = row.comparison) {
-        f.insert(f.end(), {std::to_string(c->pixelCount()), numberText(c->maxError), numberText(c->meanError), numberText(c->rmse),
-                           numberText(c->psnr), std::to_string(c->failingPixels), numberText(c->failingPercent()),
+        f.insert(f.end(), {std::to_string(c->pixelCount()), numberText(c->maxError),
+                           numberText(c->meanError), numberText(c->rmse), numberText(c->psnr),
+                           std::to_string(c->failingPixels), numberText(c->failingPercent()),
                            std::to_string(c->warningPixels),
                            c->coveredOnlyInA ? std::to_string(*c->coveredOnlyInA) : "",
                            c->coveredOnlyInB ? std::to_string(*c->coveredOnlyInB) : ""});
     } else {
         f.insert(f.end(), 10, "");
     }
-    f.insert(f.end(), {fmt::format("{:.3f}", row.seconds), row.detail, row.heatmap, p.version, p.commit, p.date,
-                       p.commandLine, p.machine, row.driver});
+    f.insert(f.end(), {fmt::format("{:.3f}", row.seconds), row.detail, row.heatmap, p.version,
+                       p.commit, p.date, p.commandLine, p.machine, row.driver});
     return csvLine(f);
 }
 
-ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<const Provenance*>& provenance) {
+ResultsText resultsText(const std::vector<ResultRow>& rows,
+                        const std::vector<const Provenance*>& provenance) {
     ResultsText text{resultsHeader(), resultsHeader()};
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const std::string line = resultLine(rows[i], *provenance[i]);
@@ -85,7 +106,8 @@ std::string_view textOf(const std::vector<std::uint8_t>& bytes) {
 } // namespace
 
 ResultsFile readResults(const std::filesystem::path& file) {
-    return parseResults(textOf(readRegularFile(file, kMaxResultsBytes, file.string())), file.string());
+    return parseResults(textOf(readRegularFile(file, kMaxResultsBytes, file.string())),
+                        file.string());
 }
 
 ResultsFile readResults(const std::filesystem::path& folder, const std::string& name) {
@@ -97,17 +119,20 @@ ResultsFile parseResults(std::string_view text, const std::string& what) {
     ResultsFile results;
     CsvReader reader(text, kColumns.size(), what);
     if (!reader.next() || reader.fields() != kColumns)
-        throw Error("{}: not a suite's results file (its first line is not results.csv's header)", what);
+        throw Error("{}: not a suite's results file (its first line is not results.csv's header)",
+                    what);
     results.completeBytes = reader.completeBytes();
     // A last record without its line break was cut short: it is not a result.
     while (reader.next() && reader.complete()) {
         const std::vector<std::string>& r = reader.fields();
         const std::string where = reader.where();
-        if (r.size() != kColumns.size()) throw Error("{}: {} fields, not {}", where, r.size(), kColumns.size());
+        if (r.size() != kColumns.size())
+            throw Error("{}: {} fields, not {}", where, r.size(), kColumns.size());
         ResultRow row;
         row.name = r[0];
         row.status = r[1];
-        if (std::find(std::begin(kStatuses), std::end(kStatuses), row.status) == std::end(kStatuses))
+        if (std::find(std::begin(kStatuses), std::end(kStatuses), row.status) ==
+            std::end(kStatuses))
             throw Error("{}: '{}' is not a status", where, excerpt(row.status));
         row.expected = r[2];
         if (!r[3].empty()) {
@@ -120,18 +145,28 @@ ResultsFile parseResults(std::string_view text, const std::string& what) {
             c.psnr = numberFrom(r[7], where);
             c.failingPixels = countFrom(r[8], where, "failing_pixels", kMaxPixels);
             c.warningPixels = countFrom(r[10], where, "warning_pixels", kMaxPixels);
-            if (!r[11].empty()) c.coveredOnlyInA = countFrom(r[11], where, "only_first", kMaxPixels);
-            if (!r[12].empty()) c.coveredOnlyInB = countFrom(r[12], where, "only_second", kMaxPixels);
+            if (!r[11].empty())
+                c.coveredOnlyInA = countFrom(r[11], where, "only_first", kMaxPixels);
+            if (!r[12].empty())
+                c.coveredOnlyInB = countFrom(r[12], where, "only_second", kMaxPixels);
             row.comparison = c;
         }
         row.seconds = numberFrom(r[13], where);
-        if (!(row.seconds >= 0.0 && row.seconds < 1e9)) throw Error("{}: duration_s {} is not a duration", where, r[13]);
+        if (!(row.seconds >= 0.0 && row.seconds < 1e9))
+            throw Error("{}: duration_s {} is not a duration", where, r[13]);
         row.detail = r[14];
         row.heatmap = r[15];
-        const Provenance p{.version = r[16], .commit = r[17], .date = r[18], .commandLine = r[19], .machine = r[20], .drivers = {}};
-        const std::shared_ptr<const Provenance>* last = results.provenance.empty() ? nullptr : &results.provenance.back();
-        if (last && (*last)->version == p.version && (*last)->commit == p.commit && (*last)->date == p.date &&
-            (*last)->commandLine == p.commandLine && (*last)->machine == p.machine)
+        const Provenance p{.version = r[16],
+                           .commit = r[17],
+                           .date = r[18],
+                           .commandLine = r[19],
+                           .machine = r[20],
+                           .drivers = {}};
+        const std::shared_ptr<const Provenance>* last =
+            results.provenance.empty() ? nullptr : &results.provenance.back();
+        if (last && (*last)->version == p.version && (*last)->commit == p.commit &&
+            (*last)->date == p.date && (*last)->commandLine == p.commandLine &&
+            (*last)->machine == p.machine)
             results.provenance.push_back(*last);
         else
             results.provenance.push_back(std::make_shared<const Provenance>(p));
@@ -167,11 +202,19 @@ json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
     json failures = json::array();
     for (const ResultRow& row : rows)
         if (failsTheRun(row.status))
-            failures.push_back({{"case", row.name}, {"status", row.status}, {"expected", row.expected},
-                                {"max_error", row.comparison ? json(row.comparison->maxError) : json(nullptr)},
-                                {"detail", row.detail}, {"heatmap", row.heatmap}});
+            failures.push_back(
+                {{"case", row.name},
+                 {"status", row.status},
+                 {"expected", row.expected},
+                 {"max_error", row.comparison ? json(row.comparison->maxError) : json(nullptr)},
+                 {"detail", row.detail},
+                 {"heatmap", row.heatmap}});
     const Provenance& p = report.provenance;
-    return {{"suite", {{"name", report.suiteName}, {"file", report.suiteFile}, {"hash", report.suiteHash}, {"cases", report.suiteCases}}},
+    return {{"suite",
+             {{"name", report.suiteName},
+              {"file", report.suiteFile},
+              {"hash", report.suiteHash},
+              {"cases", report.suiteCases}}},
             {"shard", report.shard},
             {"cases", report.cases},
             {"complete", report.complete},
@@ -185,41 +228,58 @@ json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
             {"worker_start_seconds", report.workerStartSeconds},
             {"failures", failures},
             {"provenance",
-             {{"shadelab_version", p.version}, {"commit", p.commit}, {"date", p.date}, {"command_line", p.commandLine},
-              {"machine", p.machine}, {"drivers", p.drivers}}}};
+             {{"shadelab_version", p.version},
+              {"commit", p.commit},
+              {"date", p.date},
+              {"command_line", p.commandLine},
+              {"machine", p.machine},
+              {"drivers", p.drivers}}}};
 }
 
 std::string markdownCell(std::string_view text) {
     std::string cell = printable(text);
-    for (std::size_t i = 0; (i = cell.find('|', i)) != std::string::npos; i += 2) cell.replace(i, 1, "\\|");
+    for (std::size_t i = 0; (i = cell.find('|', i)) != std::string::npos; i += 2)
+        cell.replace(i, 1, "\\|");
     return cell;
 }
 
 std::string reportMarkdown(const RunReport& report, const std::vector<ResultRow>& rows) {
     const RunCounts counts = countRows(rows);
     const Provenance& p = report.provenance;
-    std::string md = fmt::format("# Suite {}: {}\n\n", report.suiteName, counts.failing == 0 ? "no unexpected result" : fmt::format("{} unexpected", counts.failing));
+    std::string md =
+        fmt::format("# Suite {}: {}\n\n", report.suiteName,
+                    counts.failing == 0 ? "no unexpected result"
+                                        : fmt::format("{} unexpected", counts.failing));
     if (report.mergedShards > 0)
-        md += fmt::format("`{}` merged {} shards: {} of {} cases ({}); the longest shard took {:.1f} s, with {} workers in all.\n\n",
-                          p.commandLine, report.mergedShards, counts.total, report.cases, countsText(counts), report.seconds,
-                          report.jobs);
+        md += fmt::format("`{}` merged {} shards: {} of {} cases ({}); the longest shard took "
+                          "{:.1f} s, with {} workers in all.\n\n",
+                          p.commandLine, report.mergedShards, counts.total, report.cases,
+                          countsText(counts), report.seconds, report.jobs);
     else
-        md += fmt::format("`{}` ran {} of {} cases{} ({}) in {:.1f} s with {} workers{}.\n\n", p.commandLine, counts.total,
-                          report.cases,
-                          report.shard == "1/1" ? "" : fmt::format(" (shard {} of the suite's {})", report.shard, report.suiteCases),
-                          countsText(counts), report.seconds, report.jobs,
-                          report.complete ? "" : "; it was stopped before the end (`--resume` continues)");
-    md += fmt::format("shadelab {} (commit {}), {}, on {}.\n\n", p.version, p.commit.empty() ? "unknown" : p.commit, p.date, p.machine);
-    for (const auto& [backend, driver] : p.drivers) md += fmt::format("- {}: {}\n", backend, driver);
-    md += fmt::format("\nSuite file `{}`, case list hash `{}`.\n", report.suiteFile, report.suiteHash);
+        md += fmt::format(
+            "`{}` ran {} of {} cases{} ({}) in {:.1f} s with {} workers{}.\n\n", p.commandLine,
+            counts.total, report.cases,
+            report.shard == "1/1"
+                ? ""
+                : fmt::format(" (shard {} of the suite's {})", report.shard, report.suiteCases),
+            countsText(counts), report.seconds, report.jobs,
+            report.complete ? "" : "; it was stopped before the end (`--resume` continues)");
+    md += fmt::format("shadelab {} (commit {}), {}, on {}.\n\n", p.version,
+                      p.commit.empty() ? "unknown" : p.commit, p.date, p.machine);
+    for (const auto& [backend, driver] : p.drivers)
+        md += fmt::format("- {}: {}\n", backend, driver);
+    md += fmt::format("\nSuite file `{}`, case list hash `{}`.\n", report.suiteFile,
+                      report.suiteHash);
     if (counts.failing > 0) {
-        md += "\n| case | status | expected | max error | detail | heat map |\n|---|---|---|---|---|---|\n";
+        md += "\n| case | status | expected | max error | detail | heat map "
+              "|\n|---|---|---|---|---|---|\n";
         for (const ResultRow& row : rows) {
             if (!failsTheRun(row.status)) continue;
             const std::string detail = markdownCell(row.detail);
-            md += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", row.name, row.status, row.expected,
-                              row.comparison ? fmt::format("{} / 255", row.comparison->maxError) : "",
-                              detail, row.heatmap.empty() ? "" : fmt::format("[png]({})", row.heatmap));
+            md += fmt::format(
+                "| `{}` | {} | {} | {} | {} | {} |\n", row.name, row.status, row.expected,
+                row.comparison ? fmt::format("{} / 255", row.comparison->maxError) : "", detail,
+                row.heatmap.empty() ? "" : fmt::format("[png]({})", row.heatmap));
         }
     }
     return md;

@@ -42,7 +42,8 @@ std::string resultLine(const ResultRow& row, const Provenance& provenance);
 struct ResultsText {
     std::string results, failures;
 };
-ResultsText resultsText(const std::vector<ResultRow>& rows, const std::vector<const Provenance*>& provenance);
+ResultsText resultsText(const std::vector<ResultRow>& rows,
+                        const std::vector<const Provenance*>& provenance);
 
 // The rows of a results.csv (or failures.csv), in file order; a last line cut short (a write
 // the machine did not finish) is left out, and `completeBytes` says where the complete lines end.
@@ -70,15 +71,15 @@ std::string countsText(const RunCounts& counts); // "130 pass, 2 warn, 1 expecte
 
 struct RunReport {
     std::string suiteName, suiteFile, suiteHash;
-    std::size_t cases = 0;     // this run's (its shard's)
+    std::size_t cases = 0;      // this run's (its shard's)
     std::size_t suiteCases = 0; // in the suite
     std::string shard = "1/1";
-    double seconds = 0.0;      // wall time of this run (not of a resumed run's first part)
-    int jobs = 0;              // workers at once
-    int workersStarted = 0;    // in all (a crashed or timed-out worker is replaced)
+    double seconds = 0.0;            // wall time of this run (not of a resumed run's first part)
+    int jobs = 0;                    // workers at once
+    int workersStarted = 0;          // in all (a crashed or timed-out worker is replaced)
     double workerStartSeconds = 0.0; // their start-up, summed (not in any case's duration)
     int mergedShards = 0;            // suite merge's report: the shards it merged
-    bool complete = true;      // false when a signal stopped the run
+    bool complete = true;            // false when a signal stopped the run
     Provenance provenance;
 };
 nlohmann::json reportJson(const RunReport& report, const std::vector<ResultRow>& rows);

@@ -22,15 +22,17 @@ constexpr std::size_t kMaxRunFileDepth = 16;
 json readRunJson(const fs::path& folder, const char* name) {
     const std::string what = (folder / name).string();
     const std::vector<std::uint8_t> bytes = readFileInside(folder, name, kMaxRunFileBytes, what);
-    return parseStrangerJson(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), kMaxRunFileDepth,
-                             what);
+    return parseStrangerJson(
+        std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+        kMaxRunFileDepth, what);
 }
 
 } // namespace
 
 json toJson(const RunRecord& r) {
-    return {{"suite", r.suiteFile},   {"name", r.name},   {"hash", r.hash},       {"cases", r.cases},
-            {"shard", r.shard.text()}, {"split", r.split}, {"indices", r.indices}, {"names", r.names}};
+    return {{"suite", r.suiteFile}, {"name", r.name},          {"hash", r.hash},
+            {"cases", r.cases},     {"shard", r.shard.text()}, {"split", r.split},
+            {"indices", r.indices}, {"names", r.names}};
 }
 
 RunRecord readRunRecord(const fs::path& folder) {
@@ -48,18 +50,22 @@ RunRecord readRunRecord(const fs::path& folder) {
     const json& indices = jsonArray(j, "indices", what, r.cases);
     const json& names = jsonArray(j, "names", what, r.cases);
     if (indices.size() != names.size())
-        throw Error("{}: {} indices and {} names: they differ in number", what, indices.size(), names.size());
+        throw Error("{}: {} indices and {} names: they differ in number", what, indices.size(),
+                    names.size());
     r.indices.reserve(indices.size());
     r.names.reserve(names.size());
     for (std::size_t i = 0; i < indices.size(); ++i) {
         const std::string at = fmt::format("{}: indices[{}]", what, i);
-        const auto index = static_cast<std::size_t>(jsonIntegerValue(indices[i], at, 0, static_cast<std::int64_t>(r.cases) - 1));
+        const auto index = static_cast<std::size_t>(
+            jsonIntegerValue(indices[i], at, 0, static_cast<std::int64_t>(r.cases) - 1));
         if (!r.indices.empty() && index <= r.indices.back())
-            throw Error("{}: {} does not come after {} (the list ascends, each case once)", at, index, r.indices.back());
+            throw Error("{}: {} does not come after {} (the list ascends, each case once)", at,
+                        index, r.indices.back());
         r.indices.push_back(index);
         std::string name = jsonStringValue(names[i], fmt::format("{}: names[{}]", what, i), 4096);
         if (const std::string problem = caseNameProblem(name); !problem.empty())
-            throw Error("{}: names[{}]: '{}' is not a case name: {}", what, i, excerpt(name), problem);
+            throw Error("{}: names[{}]: '{}' is not a case name: {}", what, i, excerpt(name),
+                        problem);
         r.names.push_back(std::move(name));
     }
     return r;

@@ -23,7 +23,7 @@ struct RunRecord {
     std::string suiteFile, name, hash;
     std::size_t cases = 0; // in the whole suite
     Shard shard;
-    std::string split = "hash"; // or "durations"
+    std::string split = "hash";       // or "durations"
     std::vector<std::size_t> indices; // the shard's cases: their places in the suite, ascending
     std::vector<std::string> names;   // and their names
 };

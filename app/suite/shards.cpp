@@ -4,7 +4,8 @@
 
 namespace shadelab::suite {
 
-std::vector<std::size_t> shardByDuration(const std::vector<SuiteCase>& cases, const std::map<std::string, double>& durations,
+std::vector<std::size_t> shardByDuration(const std::vector<SuiteCase>& cases,
+                                         const std::map<std::string, double>& durations,
                                          const Shard& shard) {
     std::vector<std::optional<double>> cost;
     for (const SuiteCase& c : cases) {

@@ -12,7 +12,8 @@ namespace shadelab::suite {
 
 // The indices of shard K of N from the durations of an earlier run (case name -> seconds; a
 // case without one counts as the median of those known), dealt longest first.
-std::vector<std::size_t> shardByDuration(const std::vector<SuiteCase>& cases, const std::map<std::string, double>& durations,
+std::vector<std::size_t> shardByDuration(const std::vector<SuiteCase>& cases,
+                                         const std::map<std::string, double>& durations,
                                          const Shard& shard);
 
 } // namespace shadelab::suite

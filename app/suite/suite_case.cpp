@@ -16,7 +16,8 @@ std::string vec3Text(const dvec3& v) { return fmt::format("{},{},{}", v.x, v.y, 
 
 json vec3Json(const dvec3& v) { return json::array({v.x, v.y, v.z}); }
 dvec3 vec3From(const json& j) {
-    if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+    if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
+        !j[2].is_number())
         throw Error("expected three numbers");
     return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
@@ -37,16 +38,20 @@ std::string caseNameProblem(std::string_view name) {
         const std::string_view part = name.substr(start, slash - start);
         if (part.empty()) return "it has an empty part (a '/' at an end, or two together)";
         if (part == "." || part == "..") return fmt::format("a part is '{}'", part);
-        if (part.size() > kMaxCaseNamePart) return fmt::format("a part is {} bytes, more than {}", part.size(), kMaxCaseNamePart);
+        if (part.size() > kMaxCaseNamePart)
+            return fmt::format("a part is {} bytes, more than {}", part.size(), kMaxCaseNamePart);
         for (char ch : part)
-            if (!std::isalnum(static_cast<unsigned char>(ch)) && std::string_view("._+-").find(ch) == std::string_view::npos)
+            if (!std::isalnum(static_cast<unsigned char>(ch)) &&
+                std::string_view("._+-").find(ch) == std::string_view::npos)
                 return "a part holds a byte other than letters, digits and ._+-";
         if (slash == name.size()) return "";
         start = slash + 1;
     }
 }
 
-json numberJson(double value) { return std::isinf(value) ? json(value > 0 ? "inf" : "-inf") : json(value); }
+json numberJson(double value) {
+    return std::isinf(value) ? json(value > 0 ? "inf" : "-inf") : json(value);
+}
 
 double numberFromJson(const json& j) {
     if (j.is_string() && (j.get<std::string>() == "inf" || j.get<std::string>() == "-inf"))
@@ -54,7 +59,9 @@ double numberFromJson(const json& j) {
     return j.get<double>();
 }
 
-std::string numberText(double value) { return std::isinf(value) ? (value > 0 ? "inf" : "-inf") : fmt::format("{}", value); }
+std::string numberText(double value) {
+    return std::isinf(value) ? (value > 0 ? "inf" : "-inf") : fmt::format("{}", value);
+}
 
 RenderSettings SuiteCase::settings() const {
     RenderSettings s;
@@ -73,21 +80,26 @@ RenderSettings SuiteCase::settings() const {
 std::vector<std::string> SuiteCase::compareCommand() const {
     if (againstGolden()) return {};
     std::vector<std::string> words{"compare"};
-    if (procedural.empty()) words.push_back(path);
-    else words.insert(words.end(), {"--procedural", procedural});
-    words.insert(words.end(), {"--mode", toString(mode), "--backend", backend, "--against", against, "--size",
-                               fmt::format("{}x{}", width, height)});
-    if (camera.gltfCamera) words.insert(words.end(), {"--camera", std::to_string(*camera.gltfCamera)});
+    if (procedural.empty())
+        words.push_back(path);
+    else
+        words.insert(words.end(), {"--procedural", procedural});
+    words.insert(words.end(), {"--mode", toString(mode), "--backend", backend, "--against", against,
+                               "--size", fmt::format("{}x{}", width, height)});
+    if (camera.gltfCamera)
+        words.insert(words.end(), {"--camera", std::to_string(*camera.gltfCamera)});
     if (camera.eye) words.insert(words.end(), {"--eye", vec3Text(*camera.eye)});
     if (camera.target) words.insert(words.end(), {"--target", vec3Text(*camera.target)});
-    if (camera.viewDirection) words.insert(words.end(), {"--view-direction", vec3Text(*camera.viewDirection)});
+    if (camera.viewDirection)
+        words.insert(words.end(), {"--view-direction", vec3Text(*camera.viewDirection)});
     if (camera.up) words.insert(words.end(), {"--up", vec3Text(*camera.up)});
-    if (camera.fovYDegrees) words.insert(words.end(), {"--fov", fmt::format("{}", *camera.fovYDegrees)});
+    if (camera.fovYDegrees)
+        words.insert(words.end(), {"--fov", fmt::format("{}", *camera.fovYDegrees)});
     const CompareThresholds& t = thresholds;
-    words.insert(words.end(), {"--fail", numberText(t.fail), "--failpercent", numberText(t.failPercent),
-                               "--hardfail", numberText(t.hardFail), "--warn", numberText(t.warn),
-                               "--warnpercent", numberText(t.warnPercent), "--hardwarn",
-                               numberText(t.hardWarn)});
+    words.insert(words.end(), {"--fail", numberText(t.fail), "--failpercent",
+                               numberText(t.failPercent), "--hardfail", numberText(t.hardFail),
+                               "--warn", numberText(t.warn), "--warnpercent",
+                               numberText(t.warnPercent), "--hardwarn", numberText(t.hardWarn)});
     return words;
 }
 
@@ -138,7 +150,8 @@ void from_json(const json& j, SuiteCase& c) {
         if (camera.contains("gltf_camera")) c.camera.gltfCamera = camera["gltf_camera"].get<int>();
         if (camera.contains("eye")) c.camera.eye = vec3From(camera["eye"]);
         if (camera.contains("target")) c.camera.target = vec3From(camera["target"]);
-        if (camera.contains("view_direction")) c.camera.viewDirection = vec3From(camera["view_direction"]);
+        if (camera.contains("view_direction"))
+            c.camera.viewDirection = vec3From(camera["view_direction"]);
         if (camera.contains("up")) c.camera.up = vec3From(camera["up"]);
         if (camera.contains("fov")) c.camera.fovYDegrees = camera["fov"].get<double>();
         const json& t = j.at("thresholds");

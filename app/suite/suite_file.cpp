@@ -14,11 +14,11 @@
 
 #include "core/error.h"
 #include "core/files.h"
+#include "core/image.h"
 #include "core/inside.h"
 #include "core/json_read.h"
-#include "core/text.h"
-#include "core/image.h"
 #include "core/suggest.h"
+#include "core/text.h"
 #include "render/backend.h"
 #include "scene/procedural_scene.h"
 
@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr std::uintmax_t kMaxSuiteFileBytes = 16u << 20; // a suite is text a person writes
-constexpr std::size_t kMaxSuiteDepth = 256;                // toml++'s TOML_MAX_NESTED_VALUES
+constexpr std::size_t kMaxSuiteDepth = 256;              // toml++'s TOML_MAX_NESTED_VALUES
 // More cases than any corpus needs (dEQP's GLES suites hold about half as many), and few enough
 // to list in memory: a file whose lists multiply past it is refused before it is expanded.
 constexpr std::uintmax_t kMaxCases = 1'000'000;
@@ -38,12 +38,14 @@ constexpr std::uintmax_t kMaxCases = 1'000'000;
 json toJson(const toml::node& node, const std::string& where) {
     if (const toml::table* table = node.as_table()) {
         json object = json::object();
-        for (auto&& [key, value] : *table) object[std::string(key.str())] = toJson(value, where + "." + std::string(key.str()));
+        for (auto&& [key, value] : *table)
+            object[std::string(key.str())] = toJson(value, where + "." + std::string(key.str()));
         return object;
     }
     if (const toml::array* array = node.as_array()) {
         json list = json::array();
-        for (const toml::node& value : *array) list.push_back(toJson(value, where));
+        for (const toml::node& value : *array)
+            list.push_back(toJson(value, where));
         return list;
     }
     if (const auto* s = node.as_string()) return s->get();
@@ -65,34 +67,45 @@ void refuseWhatTomlPlusPlusMishandles(std::string_view text, const std::string& 
     for (std::size_t i = 0; i < text.size(); ++column) {
         const auto byte = static_cast<unsigned char>(text[i]);
         if (byte == '\n') ++line, column = 0;
-        const int length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xE ? 3 : (byte >> 3) == 0x1E ? 4 : 1;
-        if (length == 1 || i + static_cast<std::size_t>(length) > text.size()) { // ASCII, or not UTF-8: toml++ says so
+        const int length = byte < 0x80           ? 1
+                           : (byte >> 5) == 0x6  ? 2
+                           : (byte >> 4) == 0xE  ? 3
+                           : (byte >> 3) == 0x1E ? 4
+                                                 : 1;
+        if (length == 1 || i + static_cast<std::size_t>(length) >
+                               text.size()) { // ASCII, or not UTF-8: toml++ says so
             ++i;
             continue;
         }
         char32_t code = byte & (0x7F >> length);
-        for (int k = 1; k < length; ++k) code = code << 6 | (static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]) & 0x3F);
+        for (int k = 1; k < length; ++k)
+            code = code << 6 |
+                   (static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]) & 0x3F);
         for (const auto& [low, high] : kMishandled)
             if (code >= low && code <= high)
-                throw Error("{}:{}:{}: U+{:04X} ('{}'): this TOML reader (toml++ 3.3) cannot read it safely; write its "
-                            "escape sequence in a quoted string, or the suite in JSON", file, line, column,
-                            static_cast<std::uint32_t>(code), text.substr(i, static_cast<std::size_t>(length)));
+                throw Error("{}:{}:{}: U+{:04X} ('{}'): this TOML reader (toml++ 3.3) cannot read "
+                            "it safely; write its "
+                            "escape sequence in a quoted string, or the suite in JSON",
+                            file, line, column, static_cast<std::uint32_t>(code),
+                            text.substr(i, static_cast<std::size_t>(length)));
         i += static_cast<std::size_t>(length);
     }
 }
 
 json readDocument(const fs::path& file) {
-    const std::vector<std::uint8_t> bytes = readRegularFile(file, kMaxSuiteFileBytes, file.string());
+    const std::vector<std::uint8_t> bytes =
+        readRegularFile(file, kMaxSuiteFileBytes, file.string());
     const std::string text(bytes.begin(), bytes.end());
     const std::string extension = file.extension().string();
-    if (extension == ".json") return parseStrangerJson(text, kMaxSuiteDepth, file.string()); // as TOML's limit
-    if (extension != ".toml")
-        throw Error("{}: a suite file is .toml or .json", file.string());
+    if (extension == ".json")
+        return parseStrangerJson(text, kMaxSuiteDepth, file.string()); // as TOML's limit
+    if (extension != ".toml") throw Error("{}: a suite file is .toml or .json", file.string());
     refuseWhatTomlPlusPlusMishandles(text, file.string());
     try {
         return toJson(toml::parse(text, file.string()), "");
     } catch (const toml::parse_error& e) {
-        throw Error("{}:{}:{}: {}", file.string(), e.source().begin.line, e.source().begin.column, e.description());
+        throw Error("{}:{}:{}: {}", file.string(), e.source().begin.line, e.source().begin.column,
+                    e.description());
     }
 }
 
@@ -101,13 +114,15 @@ class Reader {
 public:
     // `file` absolute (what paths are relative to), `shown` as the user typed it (what the
     // messages name).
-    Reader(const fs::path& file, const fs::path& shown) : file_(shown), folder_(file.parent_path()) {}
+    Reader(const fs::path& file, const fs::path& shown)
+        : file_(shown), folder_(file.parent_path()) {}
 
     [[noreturn]] void fail(const std::string& where, const std::string& what) const {
         throw Error("{}: {}{}", file_.string(), where.empty() ? "" : where + ": ", what);
     }
 
-    void onlyKeys(const json& object, const std::string& where, const std::vector<std::string>& known) const {
+    void onlyKeys(const json& object, const std::string& where,
+                  const std::vector<std::string>& known) const {
         if (!object.is_object()) fail(where, "expected a table");
         for (const auto& [key, value] : object.items())
             if (std::find(known.begin(), known.end(), key) == known.end())
@@ -120,18 +135,21 @@ public:
     }
 
     std::vector<std::string> strings(const json& value, const std::string& where) const {
-        if (!value.is_array() || value.empty()) fail(where, "expected a list of one or more strings");
+        if (!value.is_array() || value.empty())
+            fail(where, "expected a list of one or more strings");
         std::vector<std::string> list;
         for (const json& item : value) {
             const std::string text = string(item, where);
-            if (std::find(list.begin(), list.end(), text) != list.end()) fail(where, fmt::format("'{}' is listed twice", text));
+            if (std::find(list.begin(), list.end(), text) != list.end())
+                fail(where, fmt::format("'{}' is listed twice", text));
             list.push_back(text);
         }
         return list;
     }
 
     dvec3 vector3(const json& value, const std::string& where) const {
-        if (!value.is_array() || value.size() != 3 || !std::all_of(value.begin(), value.end(), [](const json& v) {
+        if (!value.is_array() || value.size() != 3 ||
+            !std::all_of(value.begin(), value.end(), [](const json& v) {
                 return v.is_number() && std::isfinite(v.get<double>());
             }))
             fail(where, "expected three finite numbers, [x, y, z]");
@@ -144,7 +162,8 @@ public:
             if (text == "inf") return kInfinity;
             return parseThreshold(file_.string() + ": " + where, text);
         }
-        if (!value.is_number() || !(value.get<double>() >= 0.0)) fail(where, "expected a number >= 0, 'N/255' or 'inf'");
+        if (!value.is_number() || !(value.get<double>() >= 0.0))
+            fail(where, "expected a number >= 0, 'N/255' or 'inf'");
         return value.get<double>();
     }
 
@@ -164,15 +183,17 @@ struct CaseSettings {
     std::vector<std::string> cameras{"default"};
     CompareThresholds thresholds = rendererAgreementThresholds();
 };
-const std::vector<std::string> kSettingKeys{"modes", "backends", "against", "sizes", "cameras", "thresholds"};
+const std::vector<std::string> kSettingKeys{"modes", "backends", "against",
+                                            "sizes", "cameras",  "thresholds"};
 
 void applySettings(const Reader& r, const json& object, const std::string& where,
                    const std::map<std::string, CameraSpec>& cameras, CaseSettings& s) {
     if (object.contains("modes")) {
         s.modes.clear();
         for (const std::string& name : r.strings(object["modes"], where + ".modes")) {
-            const auto known = std::find_if(std::begin(kAllShadingModes), std::end(kAllShadingModes),
-                                            [&](ShadingMode m) { return name == toString(m); });
+            const auto known =
+                std::find_if(std::begin(kAllShadingModes), std::end(kAllShadingModes),
+                             [&](ShadingMode m) { return name == toString(m); });
             if (known == std::end(kAllShadingModes))
                 r.fail(where + ".modes", notOneOf(name, {"flat", "gouraud", "phong"}));
             s.modes.push_back(*known);
@@ -180,14 +201,16 @@ void applySettings(const Reader& r, const json& object, const std::string& where
     }
     if (object.contains("backends")) {
         s.backends = r.strings(object["backends"], where + ".backends");
-        for (const std::string& name : s.backends) render::parseBackendName(name, r.file().string() + ": " + where + ".backends");
+        for (const std::string& name : s.backends)
+            render::parseBackendName(name, r.file().string() + ": " + where + ".backends");
     }
     if (object.contains("against")) {
         s.against = r.string(object["against"], where + ".against");
         if (s.against != kAgainstGolden) {
             std::vector<std::string> names = render::backendNames();
             names.push_back(kAgainstGolden);
-            if (const std::string refusal = notOneOf(s.against, names); !refusal.empty()) r.fail(where + ".against", refusal);
+            if (const std::string refusal = notOneOf(s.against, names); !refusal.empty())
+                r.fail(where + ".against", refusal);
         }
     }
     if (object.contains("sizes")) {
@@ -197,9 +220,13 @@ void applySettings(const Reader& r, const json& object, const std::string& where
             int width = 0, height = 0;
             const char* begin = text.data();
             const char* end = begin + text.size();
-            const bool ok = x != std::string::npos && std::from_chars(begin, begin + x, width).ptr == begin + x &&
-                            std::from_chars(begin + x + 1, end, height).ptr == end && width > 0 && height > 0;
-            if (!ok) r.fail(where + ".sizes", fmt::format("'{}' is not WIDTHxHEIGHT, two positive integers", text));
+            const bool ok = x != std::string::npos &&
+                            std::from_chars(begin, begin + x, width).ptr == begin + x &&
+                            std::from_chars(begin + x + 1, end, height).ptr == end && width > 0 &&
+                            height > 0;
+            if (!ok)
+                r.fail(where + ".sizes",
+                       fmt::format("'{}' is not WIDTHxHEIGHT, two positive integers", text));
             checkImageSize(width, height, r.file().string() + ": " + where + ".sizes");
             s.sizes.emplace_back(width, height);
         }
@@ -207,21 +234,27 @@ void applySettings(const Reader& r, const json& object, const std::string& where
     if (object.contains("cameras")) {
         s.cameras = r.strings(object["cameras"], where + ".cameras");
         std::vector<std::string> known{"default"};
-        for (const auto& [name, camera] : cameras) known.push_back(name);
+        for (const auto& [name, camera] : cameras)
+            known.push_back(name);
         for (const std::string& name : s.cameras)
             if (name != "default" && !cameras.contains(name))
-                r.fail(where + ".cameras", fmt::format("no camera '{}' in [cameras]{}", name, didYouMean(name, known)));
+                r.fail(where + ".cameras",
+                       fmt::format("no camera '{}' in [cameras]{}", name, didYouMean(name, known)));
     }
     if (object.contains("thresholds")) {
         const json& t = object["thresholds"];
         const std::string at = where + ".thresholds";
         r.onlyKeys(t, at, {"fail", "failpercent", "hardfail", "warn", "warnpercent", "hardwarn"});
         if (t.contains("fail")) s.thresholds.fail = r.threshold(t["fail"], at + ".fail");
-        if (t.contains("failpercent")) s.thresholds.failPercent = r.threshold(t["failpercent"], at + ".failpercent");
-        if (t.contains("hardfail")) s.thresholds.hardFail = r.threshold(t["hardfail"], at + ".hardfail");
+        if (t.contains("failpercent"))
+            s.thresholds.failPercent = r.threshold(t["failpercent"], at + ".failpercent");
+        if (t.contains("hardfail"))
+            s.thresholds.hardFail = r.threshold(t["hardfail"], at + ".hardfail");
         if (t.contains("warn")) s.thresholds.warn = r.threshold(t["warn"], at + ".warn");
-        if (t.contains("warnpercent")) s.thresholds.warnPercent = r.threshold(t["warnpercent"], at + ".warnpercent");
-        if (t.contains("hardwarn")) s.thresholds.hardWarn = r.threshold(t["hardwarn"], at + ".hardwarn");
+        if (t.contains("warnpercent"))
+            s.thresholds.warnPercent = r.threshold(t["warnpercent"], at + ".warnpercent");
+        if (t.contains("hardwarn"))
+            s.thresholds.hardWarn = r.threshold(t["hardwarn"], at + ".hardwarn");
     }
 }
 
@@ -231,10 +264,12 @@ CameraSpec readCamera(const Reader& r, const std::string& name, const json& obje
     CameraSpec camera;
     camera.name = name;
     if (object.contains("gltf_camera")) {
-        if (!object["gltf_camera"].is_number_integer() || object["gltf_camera"].get<long long>() < 0 ||
+        if (!object["gltf_camera"].is_number_integer() ||
+            object["gltf_camera"].get<long long>() < 0 ||
             object["gltf_camera"].get<long long>() > 1'000'000)
             r.fail(where + ".gltf_camera", "expected a camera index, 0 or more");
-        if (object.size() > 1) r.fail(where, "gltf_camera takes the file's camera whole: give it alone");
+        if (object.size() > 1)
+            r.fail(where, "gltf_camera takes the file's camera whole: give it alone");
         camera.gltfCamera = object["gltf_camera"].get<int>();
     }
     if (object.contains("eye")) camera.eye = r.vector3(object["eye"], where + ".eye");
@@ -242,7 +277,8 @@ CameraSpec readCamera(const Reader& r, const std::string& name, const json& obje
     if (object.contains("view_direction")) {
         if (camera.eye) r.fail(where, "give eye or view_direction, not both");
         camera.viewDirection = r.vector3(object["view_direction"], where + ".view_direction");
-        if (glm::length(*camera.viewDirection) == 0.0) r.fail(where + ".view_direction", "must not be zero");
+        if (glm::length(*camera.viewDirection) == 0.0)
+            r.fail(where + ".view_direction", "must not be zero");
     }
     if (object.contains("up")) {
         camera.up = r.vector3(object["up"], where + ".up");
@@ -263,9 +299,11 @@ CameraSpec readCamera(const Reader& r, const std::string& name, const json& obje
 std::string nameFrom(const std::string& text) {
     std::string name;
     for (char ch : text)
-        name += (std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("._+-").find(ch) != std::string_view::npos) ? ch
-                : ch == ':'                                                                                          ? '-'
-                                                                                                                     : '_';
+        name += (std::isalnum(static_cast<unsigned char>(ch)) ||
+                 std::string_view("._+-").find(ch) != std::string_view::npos)
+                    ? ch
+                : ch == ':' ? '-'
+                            : '_';
     if (name.empty() || name == "." || name == "..") name = "_" + name;
     return name;
 }
@@ -285,21 +323,28 @@ extern "C" int noteUnreadable(const char* path, int error) {
     return 0; // go on: a readable match elsewhere still counts
 }
 
-std::vector<std::string> globFiles(const Reader& r, const std::string& pattern, const std::string& where) {
-    const fs::path full = fs::path(pattern).is_absolute() ? fs::path(pattern) : r.folder() / pattern;
+std::vector<std::string> globFiles(const Reader& r, const std::string& pattern,
+                                   const std::string& where) {
+    const fs::path full =
+        fs::path(pattern).is_absolute() ? fs::path(pattern) : r.folder() / pattern;
     glob_t found{};
     gUnreadable.clear();
     const int status = ::glob(full.c_str(), 0, noteUnreadable, &found);
     std::vector<std::string> files;
     if (status == 0)
-        for (std::size_t i = 0; i < found.gl_pathc; ++i) files.emplace_back(found.gl_pathv[i]);
+        for (std::size_t i = 0; i < found.gl_pathc; ++i)
+            files.emplace_back(found.gl_pathv[i]);
     ::globfree(&found);
     if (status == GLOB_NOSPACE) throw std::bad_alloc();
     if (files.empty())
-        r.fail(where, fmt::format("'{}' matches no file{}", excerpt(pattern),
-                                  gUnreadable.empty() ? "" : fmt::format(" (a folder could not be read: {})", gUnreadable)));
+        r.fail(where,
+               fmt::format("'{}' matches no file{}", excerpt(pattern),
+                           gUnreadable.empty()
+                               ? ""
+                               : fmt::format(" (a folder could not be read: {})", gUnreadable)));
     std::sort(files.begin(), files.end());
-    for (const std::string& file : files) requireRegularFile(file, r.file().string() + ": " + where + ": " + file);
+    for (const std::string& file : files)
+        requireRegularFile(file, r.file().string() + ": " + where + ": " + file);
     return files;
 }
 
@@ -313,12 +358,16 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
     r.onlyKeys(document, "", {"name", "goldens", "defaults", "cameras", "models"});
     Suite suite;
     suite.file = file;
-    suite.name = document.contains("name") ? r.string(document["name"], "name") : file.stem().string();
+    suite.name =
+        document.contains("name") ? r.string(document["name"], "name") : file.stem().string();
     // Inside the suite's folder: --update-goldens writes there, and a suite is a stranger's file.
-    std::string goldens = document.contains("goldens") ? r.string(document["goldens"], "goldens") : "goldens";
-    while (goldens.size() > 1 && goldens.back() == '/') goldens.pop_back();
+    std::string goldens =
+        document.contains("goldens") ? r.string(document["goldens"], "goldens") : "goldens";
+    while (goldens.size() > 1 && goldens.back() == '/')
+        goldens.pop_back();
     if (const std::string problem = insideProblem(goldens); !problem.empty())
-        r.fail("goldens", fmt::format("'{}' {}: the goldens are a folder inside the suite's folder", excerpt(goldens), problem));
+        r.fail("goldens", fmt::format("'{}' {}: the goldens are a folder inside the suite's folder",
+                                      excerpt(goldens), problem));
     suite.goldens = (r.folder() / goldens).lexically_normal();
 
     std::map<std::string, CameraSpec> cameras;
@@ -327,7 +376,8 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
         if (!table.is_object()) r.fail("cameras", "expected a table of named cameras");
         for (const auto& [name, camera] : table.items()) {
             if (name == "default" || nameFrom(name) != name)
-                r.fail("cameras." + name, "a camera's name is letters, digits and ._+-, and not 'default'");
+                r.fail("cameras." + name,
+                       "a camera's name is letters, digits and ._+-, and not 'default'");
             cameras[name] = readCamera(r, name, camera);
         }
     }
@@ -337,7 +387,8 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
         applySettings(r, document["defaults"], "defaults", cameras, defaults);
     }
 
-    if (!document.contains("models") || !document["models"].is_array() || document["models"].empty())
+    if (!document.contains("models") || !document["models"].is_array() ||
+        document["models"].empty())
         r.fail("models", "expected one or more [[models]]");
     std::vector<std::string> modelKeys{"path", "procedural", "name"};
     modelKeys.insert(modelKeys.end(), kSettingKeys.begin(), kSettingKeys.end());
@@ -349,11 +400,14 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
         CaseSettings settings = defaults;
         applySettings(r, entry, where, cameras, settings);
         const bool hasPath = entry.contains("path"), hasProcedural = entry.contains("procedural");
-        if (hasPath == hasProcedural) r.fail(where, "give a path or a procedural spec (one of them)");
+        if (hasPath == hasProcedural)
+            r.fail(where, "give a path or a procedural spec (one of them)");
         std::optional<std::string> given;
         if (entry.contains("name")) {
             given = r.string(entry["name"], where + ".name");
-            if (nameFrom(*given) != *given) r.fail(where + ".name", fmt::format("'{}': a name is letters, digits and ._+-", *given));
+            if (nameFrom(*given) != *given)
+                r.fail(where + ".name",
+                       fmt::format("'{}': a name is letters, digits and ._+-", *given));
         }
         if (hasProcedural) {
             const std::string spec = r.string(entry["procedural"], where + ".procedural");
@@ -362,18 +416,21 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
             } catch (const Error& e) {
                 r.fail(where + ".procedural", e.what());
             }
-            models.push_back({given.value_or(nameFrom(spec)), "", "", spec, settings, given.has_value(), where});
+            models.push_back(
+                {given.value_or(nameFrom(spec)), "", "", spec, settings, given.has_value(), where});
             continue;
         }
         const std::string pattern = r.string(entry["path"], where + ".path");
         const std::vector<std::string> files = globFiles(r, pattern, where + ".path");
         if (given && files.size() > 1)
-            r.fail(where + ".name", fmt::format("'{}' matches {} files: one name cannot name them all", pattern, files.size()));
+            r.fail(where + ".name",
+                   fmt::format("'{}' matches {} files: one name cannot name them all", pattern,
+                               files.size()));
         for (const std::string& found : files) {
             const fs::path absolute = fs::path(found).lexically_normal();
             const std::string relative = absolute.lexically_relative(r.folder()).string();
-            models.push_back({given.value_or(nameFrom(absolute.stem().string())), relative, absolute.string(), "",
-                              settings, given.has_value(), where});
+            models.push_back({given.value_or(nameFrom(absolute.stem().string())), relative,
+                              absolute.string(), "", settings, given.has_value(), where});
         }
     }
 
@@ -381,14 +438,16 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
     // takes to tell them apart: BoxTextured-glTF.BoxTextured, BoxTextured-glTF-Binary.BoxTextured.
     for (int depth = 1; depth < 8; ++depth) {
         std::map<std::string, int> uses;
-        for (const Model& m : models) ++uses[m.name];
+        for (const Model& m : models)
+            ++uses[m.name];
         bool clash = false;
         for (Model& m : models) {
             if (uses[m.name] < 2 || m.named || m.path.empty()) continue;
             clash = true;
             fs::path folder = fs::path(m.path).parent_path();
             std::string name = nameFrom(fs::path(m.path).stem().string());
-            for (int d = 0; d < depth && !folder.filename().empty(); ++d, folder = folder.parent_path())
+            for (int d = 0; d < depth && !folder.filename().empty();
+                 ++d, folder = folder.parent_path())
                 name = nameFrom(folder.filename().string()) + "." + name;
             m.name = name;
         }
@@ -398,23 +457,29 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
     for (const Model& m : models) {
         const auto [it, fresh] = byName.emplace(m.name, &m);
         if (!fresh)
-            r.fail(m.where, fmt::format("two models are named '{}' ({} and {}): give them a name", m.name,
-                                        it->second->file.empty() ? it->second->procedural : it->second->file,
-                                        m.file.empty() ? m.procedural : m.file));
+            r.fail(m.where,
+                   fmt::format("two models are named '{}' ({} and {}): give them a name", m.name,
+                               it->second->file.empty() ? it->second->procedural : it->second->file,
+                               m.file.empty() ? m.procedural : m.file));
     }
 
     std::uintmax_t total = 0;
     for (const Model& m : models) {
         // In double: four factors of up to the file's size each cannot overflow it.
-        const double count = static_cast<double>(m.settings.modes.size()) * static_cast<double>(m.settings.backends.size()) *
-                             static_cast<double>(m.settings.sizes.size()) * static_cast<double>(m.settings.cameras.size());
-        if (count > static_cast<double>(kMaxCases) || (total += static_cast<std::uintmax_t>(count)) > kMaxCases)
+        const double count = static_cast<double>(m.settings.modes.size()) *
+                             static_cast<double>(m.settings.backends.size()) *
+                             static_cast<double>(m.settings.sizes.size()) *
+                             static_cast<double>(m.settings.cameras.size());
+        if (count > static_cast<double>(kMaxCases) ||
+            (total += static_cast<std::uintmax_t>(count)) > kMaxCases)
             r.fail(m.where, fmt::format("the suite expands to more than {} cases", kMaxCases));
     }
     for (const Model& m : models) {
         for (const std::string& backend : m.settings.backends) {
             if (backend == m.settings.against)
-                r.fail(m.where, fmt::format("backend {} is compared with itself: pick another `against`", backend));
+                r.fail(m.where,
+                       fmt::format("backend {} is compared with itself: pick another `against`",
+                                   backend));
         }
         for (ShadingMode mode : m.settings.modes)
             for (const std::string& backend : m.settings.backends)
@@ -432,9 +497,11 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
                         c.height = height;
                         if (cameraName != "default") c.camera = cameras.at(cameraName);
                         c.thresholds = m.settings.thresholds;
-                        c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backend, width, height, cameraName);
+                        c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backend,
+                                             width, height, cameraName);
                         if (const std::string problem = caseNameProblem(c.name); !problem.empty())
-                            r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}", excerpt(c.name), problem));
+                            r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}",
+                                                        excerpt(c.name), problem));
                         suite.cases.push_back(std::move(c));
                     }
     }

@@ -32,11 +32,11 @@
 namespace shadelab::suite {
 
 struct Suite {
-    std::string name;            // the file's `name`, or its stem
-    std::filesystem::path file;  // the suite file, absolute
+    std::string name;              // the file's `name`, or its stem
+    std::filesystem::path file;    // the suite file, absolute
     std::filesystem::path goldens; // where golden images live, absolute
     std::vector<SuiteCase> cases;
-    std::string hash;            // caseListHash(cases)
+    std::string hash; // caseListHash(cases)
 
     // goldens/teapot/phong/egl/96x72/default.png
     std::filesystem::path goldenFor(const SuiteCase& c) const;

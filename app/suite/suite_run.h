@@ -18,9 +18,9 @@ struct RunOptions {
     double timeoutSeconds = 60.0;
     bool resume = false;
     bool updateGoldens = false;
-    std::optional<Shard> shard;                      // run only shard K of N
+    std::optional<Shard> shard;                     // run only shard K of N
     std::optional<std::filesystem::path> durations; // split by an earlier results.csv's durations
-    std::vector<std::string> workerCommand; // {"/proc/self/exe", "suite", "worker"}
+    std::vector<std::string> workerCommand;         // {"/proc/self/exe", "suite", "worker"}
 };
 
 // Returns the exit code: 0 when nothing failed the run, 1 otherwise. Throws Error for a suite,

@@ -34,14 +34,16 @@ void closeFd(int& fd) {
 
 std::string signalName(int signal) {
     const char* abbreviation = ::sigabbrev_np(signal);
-    return abbreviation ? fmt::format("signal {} (SIG{})", signal, abbreviation) : fmt::format("signal {}", signal);
+    return abbreviation ? fmt::format("signal {} (SIG{})", signal, abbreviation)
+                        : fmt::format("signal {}", signal);
 }
 
 // Appends what `fd` (non-blocking; -1: none) holds now to `into`.
 void drain(int fd, std::string& into) {
     char buffer[65536];
     ssize_t n;
-    while (fd >= 0 && (n = ::read(fd, buffer, sizeof buffer)) > 0) into.append(buffer, static_cast<std::size_t>(n));
+    while (fd >= 0 && (n = ::read(fd, buffer, sizeof buffer)) > 0)
+        into.append(buffer, static_cast<std::size_t>(n));
 }
 
 // The last non-empty line of a log, printable, for the result's one-line detail.
@@ -49,7 +51,8 @@ std::string lastLine(const std::string& log) {
     std::size_t end = log.find_last_not_of("\r\n");
     if (end == std::string::npos) return "";
     const std::size_t begin = log.rfind('\n', end);
-    std::string line = log.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+    std::string line = log.substr(begin == std::string::npos ? 0 : begin + 1,
+                                  end - (begin == std::string::npos ? 0 : begin + 1) + 1);
     if (line.size() > 300) line = line.substr(0, 300) + "...";
     return printable(line);
 }
@@ -59,8 +62,8 @@ std::string lastLine(const std::string& log) {
 struct WorkerPool::Worker {
     pid_t pid = -1;
     int toWorker = -1, fromWorker = -1, errors = -1;
-    std::string pending; // stdout read but not yet a whole line
-    std::string log;     // stderr during the current case
+    std::string pending;                // stdout read but not yet a whole line
+    std::string log;                    // stderr during the current case
     std::optional<std::size_t> request; // the case it is on
     Clock::time_point started, deadline;
     bool outputClosed = false;
@@ -68,15 +71,18 @@ struct WorkerPool::Worker {
 };
 
 WorkerPool::WorkerPool(std::vector<std::string> command, int jobs, double timeoutSeconds)
-    : command_(std::move(command)), jobs_(std::max(1, jobs)), timeoutSeconds_(timeoutSeconds), workers_(jobs_) {}
+    : command_(std::move(command)), jobs_(std::max(1, jobs)), timeoutSeconds_(timeoutSeconds),
+      workers_(jobs_) {}
 
 WorkerPool::~WorkerPool() {
-    for (Worker& worker : workers_) stop(worker);
+    for (Worker& worker : workers_)
+        stop(worker);
 }
 
 void WorkerPool::start(Worker& w) {
     int in[2], out[2], err[2];
-    if (::pipe2(in, O_CLOEXEC) != 0) throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
+    if (::pipe2(in, O_CLOEXEC) != 0)
+        throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
     if (::pipe2(out, O_CLOEXEC) != 0) {
         ::close(in[0]), ::close(in[1]);
         throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
@@ -92,7 +98,8 @@ void WorkerPool::start(Worker& w) {
     posix_spawn_file_actions_adddup2(&actions, err[1], 2);
     posix_spawnattr_t attributes;
     posix_spawnattr_init(&attributes);
-    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF |
+                                              POSIX_SPAWN_SETSIGMASK);
     posix_spawnattr_setpgroup(&attributes, 0);
     sigset_t all, none;
     sigfillset(&all);
@@ -102,16 +109,19 @@ void WorkerPool::start(Worker& w) {
     posix_spawnattr_setsigdefault(&attributes, &all); // the runner's handlers are not the worker's
     posix_spawnattr_setsigmask(&attributes, &none);
     std::vector<char*> argv;
-    for (std::string& word : command_) argv.push_back(word.data());
+    for (std::string& word : command_)
+        argv.push_back(word.data());
     argv.push_back(nullptr);
-    const int status = ::posix_spawn(&w.pid, command_[0].c_str(), &actions, &attributes, argv.data(), environ);
+    const int status =
+        ::posix_spawn(&w.pid, command_[0].c_str(), &actions, &attributes, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     posix_spawnattr_destroy(&attributes);
     ::close(in[0]), ::close(out[1]), ::close(err[1]);
     if (status != 0) {
         ::close(in[1]), ::close(out[0]), ::close(err[0]);
         w.pid = -1;
-        throw Error("suite run: cannot start a worker ({}): {}", command_[0], std::strerror(status));
+        throw Error("suite run: cannot start a worker ({}): {}", command_[0],
+                    std::strerror(status));
     }
     w.toWorker = in[1];
     w.fromWorker = out[0];
@@ -139,9 +149,11 @@ void WorkerPool::stop(Worker& w) {
 }
 
 std::vector<std::string> WorkerPool::finish(double graceSeconds) {
-    for (Worker& w : workers_) closeFd(w.toWorker);
+    for (Worker& w : workers_)
+        closeFd(w.toWorker);
     std::vector<std::string> problems;
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(graceSeconds));
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(graceSeconds));
     for (Worker& w : workers_) {
         if (w.pid < 0) continue;
         std::string said;
@@ -153,12 +165,18 @@ std::vector<std::string> WorkerPool::finish(double graceSeconds) {
         }
         if (reaped == w.pid) drain(w.errors, said);
         if (reaped != w.pid) {
-            problems.push_back(fmt::format("worker {} did not end within {} s of its input closing; killed", w.pid, graceSeconds));
+            problems.push_back(
+                fmt::format("worker {} did not end within {} s of its input closing; killed", w.pid,
+                            graceSeconds));
         } else {
             w.pid = -1;
-            if (WIFSIGNALED(status)) problems.push_back(fmt::format("worker ended by {}", signalName(WTERMSIG(status))));
-            else if (WEXITSTATUS(status) != 0) problems.push_back(fmt::format("worker exited with status {}", WEXITSTATUS(status)));
-            else said.clear();
+            if (WIFSIGNALED(status))
+                problems.push_back(fmt::format("worker ended by {}", signalName(WTERMSIG(status))));
+            else if (WEXITSTATUS(status) != 0)
+                problems.push_back(
+                    fmt::format("worker exited with status {}", WEXITSTATUS(status)));
+            else
+                said.clear();
         }
         if (!problems.empty() && !said.empty()) problems.back() += ":\n" + said;
         stop(w);
@@ -169,7 +187,8 @@ std::vector<std::string> WorkerPool::finish(double graceSeconds) {
 void WorkerPool::run(const std::vector<CaseRequest>& requests,
                      const std::function<void(std::size_t, WorkerResult)>& done, int stopFd) {
     std::size_t next = 0, finished = 0;
-    const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutSeconds_));
+    const auto timeout =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutSeconds_));
 
     // Ends `w`'s case as crash or timeout, and the worker with it.
     const auto lose = [&](Worker& w, const std::string& status, const std::string& why) {
@@ -196,7 +215,8 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
             w.log.clear();
             w.started = Clock::now();
             w.deadline = w.started + timeout;
-            if (writeAll(w.toWorker, line.data(), line.size()) != 0) w.outputClosed = true; // it died: reaped below as a crash
+            if (writeAll(w.toWorker, line.data(), line.size()) != 0)
+                w.outputClosed = true; // it died: reaped below as a crash
         }
 
         std::vector<pollfd> fds;
@@ -206,19 +226,24 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
         for (Worker& w : workers_) {
             if (!w.request) continue;
             nearest = std::min(nearest, w.deadline);
-            if (w.fromWorker >= 0 && !w.outputClosed) fds.push_back({w.fromWorker, POLLIN, 0}), owners.emplace_back(&w, true);
+            if (w.fromWorker >= 0 && !w.outputClosed)
+                fds.push_back({w.fromWorker, POLLIN, 0}), owners.emplace_back(&w, true);
             if (w.errors >= 0) fds.push_back({w.errors, POLLIN, 0}), owners.emplace_back(&w, false);
         }
         int waitMs = 0;
-        bool anyClosed = std::any_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.request && w.outputClosed; });
+        bool anyClosed = std::any_of(workers_.begin(), workers_.end(),
+                                     [](const Worker& w) { return w.request && w.outputClosed; });
         if (!anyClosed && nearest != Clock::time_point::max()) {
-            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(nearest - Clock::now()).count();
+            const auto left =
+                std::chrono::duration_cast<std::chrono::milliseconds>(nearest - Clock::now())
+                    .count();
             waitMs = static_cast<int>(std::clamp<long long>(left + 1, 0, 60'000));
         }
         const int ready = ::poll(fds.data(), fds.size(), waitMs);
         if (ready < 0 && errno != EINTR) throw Error("suite run: poll: {}", std::strerror(errno));
         if (stopFd >= 0 && ready > 0 && (fds[0].revents & POLLIN)) {
-            for (Worker& w : workers_) stop(w);
+            for (Worker& w : workers_)
+                stop(w);
             return;
         }
         for (std::size_t i = 0; ready > 0 && i < fds.size(); ++i) {
@@ -230,7 +255,8 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
             const ssize_t n = ::read(fd, buffer, sizeof buffer);
             if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
             if (!owners[i].second) {
-                if (n <= 0) closeFd(w->errors);
+                if (n <= 0)
+                    closeFd(w->errors);
                 else {
                     w->log.append(buffer, static_cast<std::size_t>(n));
                     if (w->log.size() > kLogTail) w->log.erase(0, w->log.size() - kLogTail);
@@ -254,7 +280,9 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
                     w->started = Clock::now();
                     w->deadline = w->started + timeout;
                 } catch (const std::exception& e) {
-                    lose(*w, "crash", fmt::format("the worker did not start as a worker ({})", printable(e.what())));
+                    lose(*w, "crash",
+                         fmt::format("the worker did not start as a worker ({})",
+                                     printable(e.what())));
                     continue;
                 }
                 newline = w->pending.find('\n');
@@ -266,7 +294,9 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
             try {
                 result.outcome = outcomeFrom(nlohmann::json::parse(line));
             } catch (const std::exception& e) {
-                lose(*w, "crash", fmt::format("the worker answered with something else ({})", printable(e.what())));
+                lose(*w, "crash",
+                     fmt::format("the worker answered with something else ({})",
+                                 printable(e.what())));
                 continue;
             }
             const std::size_t index = *w->request;
@@ -284,21 +314,24 @@ void WorkerPool::run(const std::vector<CaseRequest>& requests,
             if (!w.request || !w.outputClosed) continue;
             int status = 0;
             pid_t reaped = 0;
-            for (int tries = 0; tries < 200 && (reaped = ::waitpid(w.pid, &status, WNOHANG)) == 0; ++tries)
+            for (int tries = 0; tries < 200 && (reaped = ::waitpid(w.pid, &status, WNOHANG)) == 0;
+                 ++tries)
                 std::this_thread::sleep_for(std::chrono::milliseconds(10));
             drain(w.errors, w.log); // what it said on stderr before it went
             std::string why = w.ready ? "the worker died" : "the worker died while it started";
             if (reaped == w.pid) {
                 w.pid = -1;
-                why = WIFSIGNALED(status) ? "the worker died of " + signalName(WTERMSIG(status))
-                                          : fmt::format("the worker exited with status {}", WEXITSTATUS(status));
+                why = WIFSIGNALED(status)
+                          ? "the worker died of " + signalName(WTERMSIG(status))
+                          : fmt::format("the worker exited with status {}", WEXITSTATUS(status));
             }
             lose(w, "crash", why);
         }
         const auto now = Clock::now();
         for (Worker& w : workers_)
             if (w.request && now >= w.deadline)
-                lose(w, "timeout", fmt::format("no result within {} s; the worker was killed", timeoutSeconds_));
+                lose(w, "timeout",
+                     fmt::format("no result within {} s; the worker was killed", timeoutSeconds_));
     }
 }
 

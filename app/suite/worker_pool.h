@@ -38,9 +38,13 @@ public:
     // what it wrote to stderr on the way out; those still running then are killed.
     std::vector<std::string> finish(double graceSeconds = 10.0);
 
-    int size() const { return jobs_; }               // workers at once
-    double startSeconds() const { return startSeconds_; } // the workers' start-up, summed (their "ready" lines)
-    int workersStarted() const { return started_; } // in all, a crash's or timeout's replacements included
+    int size() const { return jobs_; } // workers at once
+    double startSeconds() const {
+        return startSeconds_;
+    } // the workers' start-up, summed (their "ready" lines)
+    int workersStarted() const {
+        return started_;
+    } // in all, a crash's or timeout's replacements included
 
 private:
     struct Worker;

@@ -15,15 +15,15 @@
 #include <limits>
 #include <string>
 #include <system_error>
-#include <vector>
 #include <unistd.h>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/image.h"
-#include "core/atomic_write.h"
 #include "core/image_io.h"
 #include "scene/procedural.h"
 
@@ -61,10 +61,10 @@ struct Asset {
 class BufferBuilder {
 public:
     // Appends a tightly packed array and returns its bufferView's index.
-    template <typename T>
-    int addView(const std::vector<T>& values, int target, Json& bufferViews) {
+    template <typename T> int addView(const std::vector<T>& values, int target, Json& bufferViews) {
         // Every view starts 4-byte aligned, enough for any component type.
-        while (bytes_.size() % 4 != 0) bytes_.push_back(0);
+        while (bytes_.size() % 4 != 0)
+            bytes_.push_back(0);
         const std::size_t offset = bytes_.size();
         const std::size_t length = values.size() * sizeof(T);
         bytes_.resize(offset + length);
@@ -81,7 +81,8 @@ private:
 
 Json floats(std::initializer_list<float> values) {
     Json array = Json::array();
-    for (float value : values) array.push_back(static_cast<double>(value));
+    for (float value : values)
+        array.push_back(static_cast<double>(value));
     return array;
 }
 
@@ -94,8 +95,7 @@ void writeAsset(const fs::path& outDir, const Asset& asset) {
     Json accessors = Json::array();
     BufferBuilder buffer;
 
-    const auto addAccessor = [&](int view, int componentType, std::size_t count,
-                                 const char* type) {
+    const auto addAccessor = [&](int view, int componentType, std::size_t count, const char* type) {
         accessors.push_back(Json{{"bufferView", view},
                                  {"componentType", componentType},
                                  {"count", count},
@@ -113,8 +113,8 @@ void writeAsset(const fs::path& outDir, const Asset& asset) {
                                      kFloat, vertexCount, "VEC3");
     accessors[static_cast<std::size_t>(position)]["min"] = floats({low.x, low.y, low.z});
     accessors[static_cast<std::size_t>(position)]["max"] = floats({high.x, high.y, high.z});
-    const int normal = addAccessor(buffer.addView(mesh.normals, kArrayBuffer, bufferViews),
-                                   kFloat, vertexCount, "VEC3");
+    const int normal = addAccessor(buffer.addView(mesh.normals, kArrayBuffer, bufferViews), kFloat,
+                                   vertexCount, "VEC3");
     const int texcoord = addAccessor(buffer.addView(mesh.texcoords[0], kArrayBuffer, bufferViews),
                                      kFloat, vertexCount, "VEC2");
     int indices = 0;
@@ -139,17 +139,15 @@ void writeAsset(const fs::path& outDir, const Asset& asset) {
         {"scene", 0},
         {"scenes", Json::array({Json{{"name", asset.baseName}, {"nodes", {0}}}})},
         {"nodes", Json::array({Json{{"name", asset.baseName}, {"mesh", 0}}})},
-        {"meshes", Json::array({Json{
-                       {"name", mesh.name},
-                       {"primitives", Json::array({Json{{"attributes",
-                                                         {{"POSITION", position},
-                                                          {"NORMAL", normal},
-                                                          {"TEXCOORD_0", texcoord}}},
-                                                        {"indices", indices},
-                                                        {"material", 0},
-                                                        {"mode", kTriangles}}})}}})},
-        {"materials",
-         Json::array({Json{{"name", asset.baseName}, {"pbrMetallicRoughness", pbr}}})},
+        {"meshes", Json::array({Json{{"name", mesh.name},
+                                     {"primitives", Json::array({Json{{"attributes",
+                                                                       {{"POSITION", position},
+                                                                        {"NORMAL", normal},
+                                                                        {"TEXCOORD_0", texcoord}}},
+                                                                      {"indices", indices},
+                                                                      {"material", 0},
+                                                                      {"mode", kTriangles}}})}}})},
+        {"materials", Json::array({Json{{"name", asset.baseName}, {"pbrMetallicRoughness", pbr}}})},
     };
     if (asset.checkerTexture) {
         gltf["textures"] = Json::array({Json{{"sampler", 0}, {"source", 0}}});
@@ -189,7 +187,8 @@ int run(int argc, char** argv) {
         {"teapot", procedural::teapot(8), {0.85, 0.85, 0.8, 1.0}},
     }};
     writePng(outDir / kCheckerImage, procedural::checkerboard());
-    for (const Asset& asset : assets) writeAsset(outDir, asset);
+    for (const Asset& asset : assets)
+        writeAsset(outDir, asset);
     return 0;
 }
 

@@ -15,8 +15,9 @@ namespace shadelab::viewer {
 namespace {
 
 bool sameLight(const LightEye& a, const LightEye& b) {
-    return a.position == b.position && a.diffuse == b.diffuse && a.specular == b.specular && a.spot == b.spot &&
-           a.spotDirection == b.spotDirection && a.spotScale == b.spotScale && a.spotOffset == b.spotOffset;
+    return a.position == b.position && a.diffuse == b.diffuse && a.specular == b.specular &&
+           a.spot == b.spot && a.spotDirection == b.spotDirection && a.spotScale == b.spotScale &&
+           a.spotOffset == b.spotOffset;
 }
 
 // The chooser's thread below the window's: Linux keeps a nice value per thread. Nice +10
@@ -30,13 +31,15 @@ void lowerThisThreadsPriority() {
 } // namespace
 
 bool sameChoiceInputs(const Frame& a, const Frame& b, bool viewpoint) {
-    if (a.width != b.width || a.height != b.height || a.normals != b.normals || a.precision != b.precision ||
-        a.interpolation != b.interpolation || a.ambient != b.ambient || a.shininess != b.shininess ||
-        a.background != b.background || a.specularGuard != b.specularGuard ||
-        a.undefinedGuards != b.undefinedGuards || a.floatDepth != b.floatDepth || a.lights.size() != b.lights.size())
+    if (a.width != b.width || a.height != b.height || a.normals != b.normals ||
+        a.precision != b.precision || a.interpolation != b.interpolation ||
+        a.ambient != b.ambient || a.shininess != b.shininess || a.background != b.background ||
+        a.specularGuard != b.specularGuard || a.undefinedGuards != b.undefinedGuards ||
+        a.floatDepth != b.floatDepth || a.lights.size() != b.lights.size())
         return false;
     if (!viewpoint) return true;
-    if (a.eyeFromWorld != b.eyeFromWorld || a.clipFromEye != b.clipFromEye || a.znear != b.znear || a.zfar != b.zfar)
+    if (a.eyeFromWorld != b.eyeFromWorld || a.clipFromEye != b.clipFromEye || a.znear != b.znear ||
+        a.zfar != b.zfar)
         return false;
     for (std::size_t i = 0; i < a.lights.size(); ++i)
         if (!sameLight(a.lights[i], b.lights[i])) return false;
@@ -50,13 +53,15 @@ bool AutoChoice::holdsFor(const Scene& askedScene, const Frame& phongFrame, int 
     if (!sameChoiceInputs(frame, phongFrame, false)) return false;
     if (budget == 0) return true;
     for (std::size_t i = 0; i < boxes.size(); ++i)
-        if (!choice::phongCheapestUpTo(*source, source->meshes[source->instances[i].mesh], phongFrame, boxes[i],
-                                       choice::boxPixels(boxes[i], source->instances[i], phongFrame), cost))
+        if (!choice::phongCheapestUpTo(
+                *source, source->meshes[source->instances[i].mesh], phongFrame, boxes[i],
+                choice::boxPixels(boxes[i], source->instances[i], phongFrame), cost))
             return false;
     return true;
 }
 
-AutoChooser::AutoChooser(choice::CostModel cost) : cost_(std::move(cost)), thread_([this] { work(); }) {}
+AutoChooser::AutoChooser(choice::CostModel cost)
+    : cost_(std::move(cost)), thread_([this] { work(); }) {}
 
 AutoChooser::~AutoChooser() {
     {
@@ -105,11 +110,13 @@ AutoChoice AutoChooser::chooseNewestHere() {
         return out;
     }
     const Request request = newest_;
-    if (next_ && next_->number == request.number) next_.reset(); // not started: the chooser need not
+    if (next_ && next_->number == request.number)
+        next_.reset(); // not started: the chooser need not
     lock.unlock();
     const auto start = std::chrono::steady_clock::now();
     AutoChoice made = choose(request);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     made.madeInMs = ms;
     lock.lock();
     if (request.number > finished_) {
@@ -124,7 +131,8 @@ AutoChoice AutoChooser::chooseNewestHere() {
 
 std::optional<AutoChoice> AutoChooser::waitForNewest(std::chrono::milliseconds limit) {
     std::unique_lock lock(mutex_);
-    if (!changed_.wait_for(lock, limit, [this] { return finished_ == requested_ && done_; })) return std::nullopt;
+    if (!changed_.wait_for(lock, limit, [this] { return finished_ == requested_ && done_; }))
+        return std::nullopt;
     std::optional<AutoChoice> out = std::move(done_);
     done_.reset();
     return out;
@@ -145,18 +153,22 @@ AutoChoice AutoChooser::choose(const Request& request) const {
         const auto start = std::chrono::steady_clock::now();
         choice::PredictOptions options;
         options.threads = 1;
-        out.decision = choice::predictDrawings(*request.scene, request.frame, request.budget, cost_, options);
+        out.decision =
+            choice::predictDrawings(*request.scene, request.frame, request.budget, cost_, options);
         out.decision.decideMs =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
         const std::vector<DrawingChoice> choices = out.decision.choices();
-        const bool cuts = std::any_of(choices.begin(), choices.end(),
-                                      [](const DrawingChoice& c) { return c.subdivides() || c.mixed(); });
+        const bool cuts = std::any_of(choices.begin(), choices.end(), [](const DrawingChoice& c) {
+            return c.subdivides() || c.mixed();
+        });
         Frame drawn = request.frame;
         if (cuts) {
             out.scene = std::make_shared<const Scene>(withChoices(*request.scene, drawn, choices));
         } else {
             drawn.instanceModes.clear();
-            for (const DrawingChoice& c : choices) drawn.instanceModes.push_back(c.mode);
+            for (const DrawingChoice& c : choices)
+                drawn.instanceModes.push_back(c.mode);
         }
         out.instanceModes = drawn.instanceModes;
         out.trianglesDrawn = (out.scene ? *out.scene : *request.scene).triangleCount();
@@ -188,7 +200,9 @@ void AutoChooser::work() {
         lock.unlock();
         const auto start = std::chrono::steady_clock::now();
         AutoChoice made = choose(request);
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
         lock.lock();
         if (request.number <= finished_) continue; // made on the caller's thread meanwhile
         made.madeInMs = ms;

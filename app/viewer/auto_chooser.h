@@ -32,7 +32,7 @@ namespace shadelab::viewer {
 bool sameChoiceInputs(const Frame& a, const Frame& b, bool viewpoint = true);
 
 struct AutoChoice {
-    std::uint64_t request = 0; // which request it answers (AutoChooser::request's number)
+    std::uint64_t request = 0;     // which request it answers (AutoChooser::request's number)
     const Scene* source = nullptr; // the scene it was chosen for
     Frame frame;                   // the frame it was chosen for (in Phong)
     choice::AutoDecision decision;
@@ -41,7 +41,7 @@ struct AutoChoice {
     std::shared_ptr<const Scene> scene;
     std::vector<ShadingMode> instanceModes; // for the drawing scene's instances
     std::size_t trianglesDrawn = 0;
-    std::string error; // why no choice could be made (then the window draws Phong)
+    std::string error;     // why no choice could be made (then the window draws Phong)
     double madeInMs = 0.0; // wall time the chooser took over it (prediction and cut)
     int budget = 0;
     // Every primitive Phong because no other drawing is cheaper at the pixels its box covers
@@ -52,7 +52,8 @@ struct AutoChoice {
     std::vector<choice::ModelBox> boxes; // per instance of `source`, with phongByCost
 
     // Whether this choice is the prediction's for `scene` drawn as `phongFrame` within `budget`.
-    bool holdsFor(const Scene& askedScene, const Frame& phongFrame, int budgetAsked, const choice::CostModel& cost) const;
+    bool holdsFor(const Scene& askedScene, const Frame& phongFrame, int budgetAsked,
+                  const choice::CostModel& cost) const;
 };
 
 class AutoChooser {
@@ -95,11 +96,11 @@ private:
     const choice::CostModel cost_;
     mutable std::mutex mutex_;
     std::condition_variable changed_;
-    std::optional<Request> next_;      // waiting to be started
-    Request newest_;                   // the newest request (waiting, under way or done)
-    std::optional<AutoChoice> done_;   // finished, not taken
-    std::uint64_t requested_ = 0;      // the newest request's number
-    std::uint64_t finished_ = 0;       // the newest finished request's number
+    std::optional<Request> next_;    // waiting to be started
+    Request newest_;                 // the newest request (waiting, under way or done)
+    std::optional<AutoChoice> done_; // finished, not taken
+    std::uint64_t requested_ = 0;    // the newest request's number
+    std::uint64_t finished_ = 0;     // the newest finished request's number
     std::vector<double> timesMs_;
     bool stop_ = false;
     std::thread thread_; // last: started once the members it uses exist

@@ -64,12 +64,19 @@ std::optional<Action> actionForGlfwKey(int key) {
 
 bool repeats(Action action) {
     switch (action) {
-    case Action::ShininessDown: case Action::ShininessUp:
-    case Action::BudgetDown: case Action::BudgetUp:
-    case Action::OrbitLeft: case Action::OrbitRight: case Action::OrbitUp: case Action::OrbitDown:
-    case Action::ZoomIn: case Action::ZoomOut:
+    case Action::ShininessDown:
+    case Action::ShininessUp:
+    case Action::BudgetDown:
+    case Action::BudgetUp:
+    case Action::OrbitLeft:
+    case Action::OrbitRight:
+    case Action::OrbitUp:
+    case Action::OrbitDown:
+    case Action::ZoomIn:
+    case Action::ZoomOut:
         return true;
-    default: return false;
+    default:
+        return false;
     }
 }
 
@@ -87,18 +94,21 @@ std::vector<Action> parseKeyList(const std::string& list) {
         if (const std::size_t star = name.rfind('*'); star != std::string::npos && star > 0) {
             const std::string digits = name.substr(star + 1);
             if (digits.empty() || digits.size() > 7 ||
-                !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }) ||
+                !std::all_of(digits.begin(), digits.end(),
+                             [](unsigned char c) { return std::isdigit(c); }) ||
                 (count = std::stol(digits)) < 1)
-                throw Error("--keys '{}': '{}' must be NAME*N with N from 1 to {}", list, name, kMostPresses);
+                throw Error("--keys '{}': '{}' must be NAME*N with N from 1 to {}", list, name,
+                            kMostPresses);
             name.resize(star);
         }
         const auto binding =
             std::find_if(std::begin(kBindings), std::end(kBindings),
                          [&](const KeyBinding& b) { return upper(b.name) == upper(name); });
         if (binding == std::end(kBindings))
-            throw Error("--keys '{}': no key '{}' (keys: 1 2 3 A F G P - + N T I W [ ] Left Right Up Down "
-                        "PgUp PgDn R S H Esc Q, NAME*N for N presses; L needs the mouse)",
-                        list, name);
+            throw Error(
+                "--keys '{}': no key '{}' (keys: 1 2 3 A F G P - + N T I W [ ] Left Right Up Down "
+                "PgUp PgDn R S H Esc Q, NAME*N for N presses; L needs the mouse)",
+                list, name);
         if (static_cast<long>(actions.size()) + count > kMostPresses)
             throw Error("--keys '{}': more than {} presses", list, kMostPresses);
         actions.insert(actions.end(), static_cast<std::size_t>(count), binding->action);

@@ -12,20 +12,20 @@ enum class Action {
     Flat,
     Gouraud,
     Phong,
-    Auto,                // --mode auto: the cheapest drawing within the budget, chosen as the camera moves
-    BudgetDown,          // auto's budget E one step lower / higher (0 to 255)
+    Auto,       // --mode auto: the cheapest drawing within the budget, chosen as the camera moves
+    BudgetDown, // auto's budget E one step lower / higher (0 to 255)
     BudgetUp,
-    CycleNormals,        // file -> averaged -> face
+    CycleNormals, // file -> averaged -> face
     ToggleTexture,
     ToggleInterpolation, // perspective-correct <-> screen-space
     ToggleWireframe,
     ShininessDown,
     ShininessUp,
-    OrbitLeft,           // the camera turned about the target by a fixed step (the keys a script
-    OrbitRight,          // can press where a person drags)
+    OrbitLeft,  // the camera turned about the target by a fixed step (the keys a script
+    OrbitRight, // can press where a person drags)
     OrbitUp,
     OrbitDown,
-    ZoomIn,              // one scroll click's zoom
+    ZoomIn, // one scroll click's zoom
     ZoomOut,
     ResetCamera,
     Screenshot,

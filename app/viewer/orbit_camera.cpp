@@ -26,7 +26,8 @@ void OrbitCamera::rotate(double yawRadians, double pitchRadians) {
     // Keep at least ~1 degree from either pole.
     constexpr double kPoleMargin = 0.02;
     const double polar = std::acos(std::clamp(glm::dot(direction, up_), -1.0, 1.0));
-    const double newPolar = std::clamp(polar - pitchRadians, kPoleMargin, glm::pi<double>() - kPoleMargin);
+    const double newPolar =
+        std::clamp(polar - pitchRadians, kPoleMargin, glm::pi<double>() - kPoleMargin);
     const dvec3 right = glm::cross(up_, direction);
     // A positive turn about right = up x direction moves the eye down, away from `up`.
     if (glm::length(right) > 1e-12)

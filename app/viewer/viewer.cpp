@@ -13,10 +13,10 @@
 #include <fmt/format.h>
 
 #include "choice/cost_model.h"
-#include "core/error.h"
-#include "core/text.h"
 #include "core/atomic_write.h"
+#include "core/error.h"
 #include "core/image_io.h"
+#include "core/text.h"
 #include "gpu/platform/glfw_api.h"
 #include "gpu/platform/glfw_window.h"
 #include "gpu/renderer.h"
@@ -29,7 +29,7 @@ namespace shadelab::viewer {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kFramePeriodMs = 1000.0 / 60.0; // the interactive frame rate cap
+constexpr double kFramePeriodMs = 1000.0 / 60.0;               // the interactive frame rate cap
 constexpr double kOrbitStepRadians = glm::pi<double>() / 36.0; // an arrow key's turn: 5 degrees
 // The cost model auto weighs the drawings with: the window is llvmpipe like the egl backend,
 // so `view --mode auto` chooses what `render --mode auto` (on egl) chooses for the same camera.
@@ -68,12 +68,14 @@ bool hasTextures(const Scene& scene) {
 // needs to know about the switch.
 Scene withoutTextures(const Scene& scene) {
     Scene copy = scene;
-    for (Material& material : copy.materials) material.baseColorTexture = -1;
+    for (Material& material : copy.materials)
+        material.baseColorTexture = -1;
     return copy;
 }
 
 std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
-    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    for (std::size_t at = text.find(from); at != std::string::npos;
+         at = text.find(from, at + to.size()))
         text.replace(at, from.size(), to);
     return text;
 }
@@ -84,7 +86,8 @@ public:
         : scene_(scene), options_(options), initial_(options.settings), settings_(options.settings),
           window_(windowTitle(), options.settings.width, options.settings.height),
           renderer_(window_), autoRenderer_(window_, renderer_), wireframe_(window_.gl()),
-          autoOn_(options.startInAuto), budget_(options.budget), keyChangedQuestion_(options.startInAuto) {
+          autoOn_(options.startInAuto), budget_(options.budget),
+          keyChangedQuestion_(options.startInAuto) {
         renderer_.setScene(scene_);
         if (hasTextures(scene_)) {
             untexturedScene_ = std::make_unique<Scene>(withoutTextures(scene_));
@@ -117,7 +120,9 @@ private:
     void screenshot();
     void beginOrbit();
     void switchToAuto();
-    const Scene& shownScene() const { return !textureOn_ && untexturedScene_ ? *untexturedScene_ : scene_; }
+    const Scene& shownScene() const {
+        return !textureOn_ && untexturedScene_ ? *untexturedScene_ : scene_;
+    }
     // Auto: asks for the choice of `phongFrame` if it asks something new, and adopts a
     // finished choice (`waitForIt`: the choice of this very frame, waiting if need be).
     void updateAuto(const Frame& phongFrame, bool waitForIt);
@@ -146,7 +151,8 @@ private:
     std::unique_ptr<gpu::Renderer> untexturedRenderer_;
     gpu::Renderer autoRenderer_; // the scene of the current auto choice, when it cuts a primitive
     WireframeOverlay wireframe_;
-    std::unique_ptr<WireframeOverlay> autoWireframe_; // the current auto scene's edges (W shows the cut)
+    std::unique_ptr<WireframeOverlay>
+        autoWireframe_; // the current auto scene's edges (W shows the cut)
 
     // --mode auto (A): the chooser's thread is started by the first switch to auto.
     bool autoOn_ = false;
@@ -158,11 +164,12 @@ private:
     const Scene* requestedScene_ = nullptr;
     int requestedBudget_ = -1;
     std::string lastAutoError_;
-    bool keyChangedQuestion_ = false; // a key changed what auto is asked: the next frame waits a little
-    Frame movingFrame_;                  // the question of the last frame, and since when it stands
+    bool keyChangedQuestion_ =
+        false;          // a key changed what auto is asked: the next frame waits a little
+    Frame movingFrame_; // the question of the last frame, and since when it stands
     Clock::time_point movingSince_{};
-    Clock::time_point answeredAt_{};     // when the current choice arrived
-    bool autoCurrent_ = false;           // the choice drawn answers this frame's question
+    Clock::time_point answeredAt_{}; // when the current choice arrived
+    bool autoCurrent_ = false;       // the choice drawn answers this frame's question
     bool adopted_ = false;
 };
 
@@ -172,9 +179,11 @@ void Viewer::onKey(GLFWwindow* window, int key, int /*scancode*/, int action, in
         viewer.lightHeld_ = action != GLFW_RELEASE;
         return;
     }
-    // The steps (shininess, budget, orbit, zoom) follow key repeat; every other key acts once per press.
+    // The steps (shininess, budget, orbit, zoom) follow key repeat; every other key acts once per
+    // press.
     if (const auto mapped = actionForGlfwKey(key))
-        if (action == GLFW_PRESS || (action == GLFW_REPEAT && repeats(*mapped))) viewer.pending_.push_back(*mapped);
+        if (action == GLFW_PRESS || (action == GLFW_REPEAT && repeats(*mapped)))
+            viewer.pending_.push_back(*mapped);
 }
 
 void Viewer::onMouseButton(GLFWwindow* window, int button, int action, int /*mods*/) {
@@ -226,11 +235,13 @@ void Viewer::beginOrbit() {
 // else, A says why it stays and changes nothing.
 void Viewer::switchToAuto() {
     if (settings_.interpolation == Interpolation::Screen) {
-        std::cout << "A: auto chooses against perspective-correct Phong; press I first" << std::endl;
+        std::cout << "A: auto chooses against perspective-correct Phong; press I first"
+                  << std::endl;
         return;
     }
     if (settings_.precision == Precision::Mediump) {
-        std::cout << "A: auto chooses against Phong at highp; start without --precision mediump" << std::endl;
+        std::cout << "A: auto chooses against Phong at highp; start without --precision mediump"
+                  << std::endl;
         return;
     }
     autoOn_ = true;
@@ -239,21 +250,39 @@ void Viewer::switchToAuto() {
 
 void Viewer::apply(Action action) {
     switch (action) {
-    case Action::Auto: case Action::BudgetDown: case Action::BudgetUp: case Action::CycleNormals:
-    case Action::ToggleTexture: case Action::ShininessDown: case Action::ShininessUp:
+    case Action::Auto:
+    case Action::BudgetDown:
+    case Action::BudgetUp:
+    case Action::CycleNormals:
+    case Action::ToggleTexture:
+    case Action::ShininessDown:
+    case Action::ShininessUp:
         keyChangedQuestion_ = true;
         break;
-    default: break;
+    default:
+        break;
     }
     switch (action) {
-    case Action::Flat: autoOn_ = false; settings_.mode = ShadingMode::Flat; break;
-    case Action::Gouraud: autoOn_ = false; settings_.mode = ShadingMode::Gouraud; break;
-    case Action::Phong: autoOn_ = false; settings_.mode = ShadingMode::Phong; break;
-    case Action::Auto: switchToAuto(); break;
+    case Action::Flat:
+        autoOn_ = false;
+        settings_.mode = ShadingMode::Flat;
+        break;
+    case Action::Gouraud:
+        autoOn_ = false;
+        settings_.mode = ShadingMode::Gouraud;
+        break;
+    case Action::Phong:
+        autoOn_ = false;
+        settings_.mode = ShadingMode::Phong;
+        break;
+    case Action::Auto:
+        switchToAuto();
+        break;
     case Action::BudgetDown:
     case Action::BudgetUp:
         budget_ = std::clamp(budget_ + (action == Action::BudgetUp ? 1 : -1), 0, 255);
-        if (!autoOn_) std::cout << "auto's budget: E = " << budget_ << " (A switches to auto)" << std::endl;
+        if (!autoOn_)
+            std::cout << "auto's budget: E = " << budget_ << " (A switches to auto)" << std::endl;
         break;
     case Action::CycleNormals:
         settings_.normals = settings_.normals == NormalSource::File       ? NormalSource::Averaged
@@ -266,24 +295,37 @@ void Viewer::apply(Action action) {
         break;
     case Action::ToggleInterpolation:
         if (autoOn_) {
-            std::cout << "I: auto chooses against perspective-correct Phong; press 1, 2 or 3 first" << std::endl;
+            std::cout << "I: auto chooses against perspective-correct Phong; press 1, 2 or 3 first"
+                      << std::endl;
             break;
         }
         settings_.interpolation = settings_.interpolation == Interpolation::Perspective
                                       ? Interpolation::Screen
                                       : Interpolation::Perspective;
         break;
-    case Action::ToggleWireframe: wireframeOn_ = !wireframeOn_; break;
-    case Action::ShininessDown: settings_.shininess = std::max(settings_.shininess / 2.0f, 1.0f); break;
+    case Action::ToggleWireframe:
+        wireframeOn_ = !wireframeOn_;
+        break;
+    case Action::ShininessDown:
+        settings_.shininess = std::max(settings_.shininess / 2.0f, 1.0f);
+        break;
     case Action::ShininessUp:
         settings_.shininess = std::min(std::max(settings_.shininess * 2.0f, 1.0f), 4096.0f);
         break;
-    case Action::OrbitLeft: case Action::OrbitRight: case Action::OrbitUp: case Action::OrbitDown:
+    case Action::OrbitLeft:
+    case Action::OrbitRight:
+    case Action::OrbitUp:
+    case Action::OrbitDown:
         beginOrbit();
-        orbit_.rotate(action == Action::OrbitLeft ? kOrbitStepRadians : action == Action::OrbitRight ? -kOrbitStepRadians : 0.0,
-                      action == Action::OrbitUp ? -kOrbitStepRadians : action == Action::OrbitDown ? kOrbitStepRadians : 0.0);
+        orbit_.rotate(action == Action::OrbitLeft    ? kOrbitStepRadians
+                      : action == Action::OrbitRight ? -kOrbitStepRadians
+                                                     : 0.0,
+                      action == Action::OrbitUp     ? -kOrbitStepRadians
+                      : action == Action::OrbitDown ? kOrbitStepRadians
+                                                    : 0.0);
         break;
-    case Action::ZoomIn: case Action::ZoomOut:
+    case Action::ZoomIn:
+    case Action::ZoomOut:
         beginOrbit();
         orbit_.zoom(action == Action::ZoomIn ? 1.0 : -1.0);
         break;
@@ -291,9 +333,15 @@ void Viewer::apply(Action action) {
         orbit_.reset();
         settings_.lightPositionEye = initial_.lightPositionEye;
         break;
-    case Action::Screenshot: screenshot(); break;
-    case Action::Help: std::cout << keysHelp() << std::flush; break;
-    case Action::Quit: quit_ = true; break;
+    case Action::Screenshot:
+        screenshot();
+        break;
+    case Action::Help:
+        std::cout << keysHelp() << std::flush;
+        break;
+    case Action::Quit:
+        quit_ = true;
+        break;
     }
 }
 
@@ -339,15 +387,18 @@ bool Viewer::autoChoiceShown() const {
 }
 
 void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
-    if (!chooser_) chooser_ = std::make_unique<AutoChooser>(choice::costModelFor(kAutoCostModel, window_.description()).model);
+    if (!chooser_)
+        chooser_ = std::make_unique<AutoChooser>(
+            choice::costModelFor(kAutoCostModel, window_.description()).model);
     // A finished choice first, so that the question below is put to the newest one.
     if (std::optional<AutoChoice> made = chooser_->take()) adopt(std::move(*made));
     const Scene& scene = shownScene();
-    const bool asked = requested_ != 0 && requestedScene_ == &scene && requestedBudget_ == budget_ &&
-                       sameChoiceInputs(requestedFrame_, phongFrame);
+    const bool asked = requested_ != 0 && requestedScene_ == &scene &&
+                       requestedBudget_ == budget_ && sameChoiceInputs(requestedFrame_, phongFrame);
     // A choice that holds for every viewpoint (the largest meshes: Phong at any camera) is
     // not asked again while the camera or the light moves.
-    const bool holds = autoChoice_ && autoChoice_->request == requested_ && autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost());
+    const bool holds = autoChoice_ && autoChoice_->request == requested_ &&
+                       autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost());
     const Clock::time_point now = Clock::now();
     if (requested_ == 0 || !sameChoiceInputs(movingFrame_, phongFrame)) {
         movingFrame_ = phongFrame;
@@ -358,9 +409,10 @@ void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
     const bool settingChanged = requestedScene_ != &scene || requestedBudget_ != budget_;
     const bool answered = autoChoice_ && autoChoice_->request == requested_;
     const bool rested = millisecondsBetween(movingSince_, now) >= kRestMs;
-    const bool dutyAllows =
-        answered && millisecondsBetween(answeredAt_, now) >= kMotionDutyFactor * autoChoice_->madeInMs;
-    const bool askNow = requested_ == 0 || settingChanged || waitForIt || keyChangedQuestion_ || rested || dutyAllows;
+    const bool dutyAllows = answered && millisecondsBetween(answeredAt_, now) >=
+                                            kMotionDutyFactor * autoChoice_->madeInMs;
+    const bool askNow = requested_ == 0 || settingChanged || waitForIt || keyChangedQuestion_ ||
+                        rested || dutyAllows;
     if (!asked && !holds && askNow) {
         requested_ = chooser_->request(scene, phongFrame, budget_);
         requestedFrame_ = phongFrame;
@@ -371,11 +423,13 @@ void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
     if (waitForIt && behind) {
         adopt(chooser_->chooseNewestHere());
     } else if (keyChangedQuestion_ && behind) {
-        if (std::optional<AutoChoice> made = chooser_->waitForNewest(kKeyWaitsForChoice)) adopt(std::move(*made));
+        if (std::optional<AutoChoice> made = chooser_->waitForNewest(kKeyWaitsForChoice))
+            adopt(std::move(*made));
     }
     keyChangedQuestion_ = false;
     // holdsFor is the whole rule (a cut choice: its own frame; Phong by cost: the boxes).
-    autoCurrent_ = autoChoice_ && autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost());
+    autoCurrent_ =
+        autoChoice_ && autoChoice_->holdsFor(scene, phongFrame, budget_, chooser_->cost());
     if (adopted_) refreshTitle();
     adopted_ = false;
 }
@@ -412,9 +466,9 @@ void Viewer::screenshot() {
     drawFrame(frame);
     const Image image = gpu::readFramebuffer(window_.gl(), frame.width, frame.height,
                                              "reading back the window's framebuffer");
-    const std::string path = replaceAll(replaceAll(options_.screenshotPattern, "{n}",
-                                                   std::to_string(++screenshots_)),
-                                        "{mode}", modeName());
+    const std::string path =
+        replaceAll(replaceAll(options_.screenshotPattern, "{n}", std::to_string(++screenshots_)),
+                   "{mode}", modeName());
     try {
         writePng(path, image);
         std::cout << "screenshot: " << path << std::endl;
@@ -466,7 +520,8 @@ int Viewer::run() {
     double titleWorkMs = 0.0; // drawing and presenting, without the wait for the next frame
     while (!quit_ && !window_.closeRequested()) {
         gpu::glfwApi().PollEvents();
-        if (scripted < options_.scriptedKeys.size()) pending_.push_back(options_.scriptedKeys[scripted++]);
+        if (scripted < options_.scriptedKeys.size())
+            pending_.push_back(options_.scriptedKeys[scripted++]);
         while (!pending_.empty() && !quit_) {
             const Action action = pending_.front();
             pending_.pop_front();
@@ -504,7 +559,8 @@ int Viewer::run() {
             // A person needs no more than 60 frames a second, and Xvfb and many software
             // setups ignore the swap interval: wait out the rest of the frame for input instead
             // of spinning, so the viewer leaves the CPU to everything else.
-            const double spareSeconds = (kFramePeriodMs - millisecondsBetween(drawStart, now)) / 1000.0;
+            const double spareSeconds =
+                (kFramePeriodMs - millisecondsBetween(drawStart, now)) / 1000.0;
             if (spareSeconds > 0.0) gpu::glfwApi().WaitEventsTimeout(spareSeconds);
         }
     }
@@ -512,26 +568,32 @@ int Viewer::run() {
     if (options_.frames && !frameTimesMs.empty()) {
         const std::size_t n = frameTimesMs.size();
         const double middle = median(frameTimesMs);
-        const double mean = std::accumulate(frameTimesMs.begin(), frameTimesMs.end(), 0.0) / static_cast<double>(n);
+        const double mean =
+            std::accumulate(frameTimesMs.begin(), frameTimesMs.end(), 0.0) / static_cast<double>(n);
         // The first frame uploads the scene and starts everything: the worst is of the others.
-        const double worst = n > 1 ? *std::max_element(frameTimesMs.begin() + 1, frameTimesMs.end()) : frameTimesMs[0];
-        std::cout << fmt::format("{} frames at {}x{} ({}, {}): frame time mean {:.2f} ms, median "
-                                 "{:.2f} ms, worst {:.2f} ms after the first ({:.2f} ms) ({:.1f} fps by the median)\n",
-                                 n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(), mean,
-                                 middle, worst, frameTimesMs[0], 1000.0 / middle);
+        const double worst = n > 1 ? *std::max_element(frameTimesMs.begin() + 1, frameTimesMs.end())
+                                   : frameTimesMs[0];
+        std::cout << fmt::format(
+            "{} frames at {}x{} ({}, {}): frame time mean {:.2f} ms, median "
+            "{:.2f} ms, worst {:.2f} ms after the first ({:.2f} ms) ({:.1f} fps by the median)\n",
+            n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(), mean, middle,
+            worst, frameTimesMs[0], 1000.0 / middle);
         if (options_.frameTimesPath) {
             std::string lines;
-            for (double ms : frameTimesMs) lines += fmt::format("{:.3f}\n", ms);
+            for (double ms : frameTimesMs)
+                lines += fmt::format("{:.3f}\n", ms);
             writeFileAtomically(*options_.frameTimesPath, lines); // throws Error naming the file
         }
         if (chooser_) {
             // What the chooser's thread did meanwhile: how many cameras it caught up with.
             const std::vector<double> predictions = chooser_->predictionTimesMs();
-            std::cout << fmt::format("auto {}: {} predictions while drawing (median {:.2f} ms, worst {:.2f} ms); "
-                                     "last choice: {}\n",
-                                     budget_, predictions.size(), median(predictions),
-                                     predictions.empty() ? 0.0 : *std::max_element(predictions.begin(), predictions.end()),
-                                     autoChoiceShown() ? autoChoice_->decision.mix() : std::string("none yet"));
+            std::cout << fmt::format(
+                "auto {}: {} predictions while drawing (median {:.2f} ms, worst {:.2f} ms); "
+                "last choice: {}\n",
+                budget_, predictions.size(), median(predictions),
+                predictions.empty() ? 0.0
+                                    : *std::max_element(predictions.begin(), predictions.end()),
+                autoChoiceShown() ? autoChoice_->decision.mix() : std::string("none yet"));
         }
     }
     return 0;

@@ -13,11 +13,13 @@
 namespace shadelab::viewer {
 
 struct ViewerOptions {
-    RenderSettings settings;        // the start: mode, camera, light, window size (--size)
-    bool startInAuto = false;       // --mode auto (settings.mode is then Phong, drawn until the first choice)
-    int budget = 2;                 // --max-error: auto's budget E at the start (A, - and +)
-    std::optional<int> frames;      // --frames N: draw N frames, print frame times, exit
-    std::optional<std::string> frameTimesPath; // --frame-times FILE: with --frames, each frame's ms, one a line
+    RenderSettings settings; // the start: mode, camera, light, window size (--size)
+    bool startInAuto =
+        false;      // --mode auto (settings.mode is then Phong, drawn until the first choice)
+    int budget = 2; // --max-error: auto's budget E at the start (A, - and +)
+    std::optional<int> frames; // --frames N: draw N frames, print frame times, exit
+    std::optional<std::string>
+        frameTimesPath; // --frame-times FILE: with --frames, each frame's ms, one a line
     std::vector<Action> scriptedKeys; // --keys: one applied before each frame, in order
     // Where S writes: {n} becomes the screenshot's number in this run (1, 2, ...), {mode} the
     // shading mode.

@@ -30,7 +30,6 @@ std::vector<std::uint32_t> edgeIndices(const Mesh& mesh) {
     return lines;
 }
 
-
 } // namespace
 
 WireframeOverlay::~WireframeOverlay() {
@@ -54,7 +53,8 @@ void WireframeOverlay::prepare(const Scene& scene) {
         gl_.BindVertexArray(edges.vertexArray);
         gl_.GenBuffers(2, edges.buffers);
         gl_.BindBuffer(GL_ARRAY_BUFFER, edges.buffers[0]);
-        gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.positions.size() * sizeof(vec3)),
+        gl_.BufferData(GL_ARRAY_BUFFER,
+                       static_cast<GLsizeiptr>(mesh.positions.size() * sizeof(vec3)),
                        mesh.positions.data(), GL_STATIC_DRAW);
         gl_.EnableVertexAttribArray(gpu::kPositionLocation);
         gl_.VertexAttribPointer(gpu::kPositionLocation, 3, GL_FLOAT, GL_FALSE, 0, nullptr);

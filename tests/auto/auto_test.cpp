@@ -5,17 +5,17 @@
 // The CI subset runs by default; SHADELAB_AUTO_MATRIX=full runs the whole matrix (ctest label
 // long, -DSHADELAB_LONG_TESTS=ON).
 #include <algorithm>
-#include <sys/wait.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <sys/wait.h>
 #include <vector>
 
 #include <fmt/format.h>
@@ -60,7 +60,8 @@ choice::DrawScene drawOn(render::BackendKind backend) {
 struct AutoScene {
     std::string name;
     std::function<Scene()> make;
-    std::function<void(const Scene&, RenderSettings&)> farCamera = [](const Scene&, RenderSettings&) {};
+    std::function<void(const Scene&, RenderSettings&)> farCamera = [](const Scene&,
+                                                                      RenderSettings&) {};
     // Lights the frame as the scene needs (the facet: a directional light).
     std::function<void(Frame&)> light = [](Frame&) {};
 };
@@ -87,12 +88,17 @@ const std::vector<AutoScene>& autoScenes() {
             settings.zfar = bench.zfar;
         };
         facet.light = [](Frame& frame) {
-            for (LightEye& light : frame.lights) light.position = vec4(glm::normalize(vec3(-0.6f, 0.6f, 1.0f)), 0.0f);
+            for (LightEye& light : frame.lights)
+                light.position = vec4(glm::normalize(vec3(-0.6f, 0.6f, 1.0f)), 0.0f);
         };
         s.push_back(facet);
-        s.push_back({"BoxTextured", [] { return loadModel(kKhronosModels / "BoxTextured-glTF/BoxTextured.gltf"); }});
-        s.push_back({"2CylinderEngine",
-                     [] { return loadModel(kKhronosModels / "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"); }});
+        s.push_back({"BoxTextured", [] {
+                         return loadModel(kKhronosModels / "BoxTextured-glTF/BoxTextured.gltf");
+                     }});
+        s.push_back({"2CylinderEngine", [] {
+                         return loadModel(kKhronosModels /
+                                          "2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
+                     }});
         return s;
     }();
     return scenes;
@@ -122,8 +128,9 @@ struct AutoCase {
     float shininess = 32.0f;
 
     std::string name() const {
-        std::string n = fmt::format("{}_E{}_{}x{}_{}_{}", scene, budget, width, height,
-                                    camera == Camera::Far ? "far" : "close", render::toString(backend));
+        std::string n =
+            fmt::format("{}_E{}_{}x{}_{}_{}", scene, budget, width, height,
+                        camera == Camera::Far ? "far" : "close", render::toString(backend));
         for (char& c : n)
             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
         return n;
@@ -147,7 +154,8 @@ Frame phongFrameOf(const AutoCase& c) {
     } else {
         const BoundingSphere bounds = boundingSphere(scene);
         settings.target = bounds.center;
-        settings.eye = bounds.center + glm::normalize(dvec3(0.35, 0.45, 1.0)) * (1.25 * bounds.radius);
+        settings.eye =
+            bounds.center + glm::normalize(dvec3(0.35, 0.45, 1.0)) * (1.25 * bounds.radius);
         settings.znear = 0.01 * bounds.radius;
         settings.zfar = 4.0 * bounds.radius;
     }
@@ -158,9 +166,10 @@ Frame phongFrameOf(const AutoCase& c) {
 
 // What the test measures of an auto image against the Phong image, on its own.
 struct Check {
-    int largest = 0;                  // over pixels both cover
-    std::size_t coverageDiffers = 0;  // covered in one image only
-    std::size_t cracks = 0;           // Phong's interior pixels (all 8 neighbours covered) the auto image leaves empty
+    int largest = 0;                 // over pixels both cover
+    std::size_t coverageDiffers = 0; // covered in one image only
+    std::size_t cracks =
+        0; // Phong's interior pixels (all 8 neighbours covered) the auto image leaves empty
     std::size_t covered = 0;
 };
 
@@ -171,13 +180,16 @@ Check check(const Image& chosen, const Image& phong) {
         for (int x = 0; x < phong.width(); ++x) {
             const bool inChosen = covered(chosen, x, y), inPhong = covered(phong, x, y);
             if (inPhong) ++k.covered;
-            if (inChosen && inPhong) k.largest = std::max(k.largest, channelDifference(chosen.at(x, y), phong.at(x, y)));
+            if (inChosen && inPhong)
+                k.largest = std::max(k.largest, channelDifference(chosen.at(x, y), phong.at(x, y)));
             if (inChosen == inPhong) continue;
             ++k.coverageDiffers;
-            if (!inPhong || x == 0 || y == 0 || x + 1 == phong.width() || y + 1 == phong.height()) continue;
+            if (!inPhong || x == 0 || y == 0 || x + 1 == phong.width() || y + 1 == phong.height())
+                continue;
             bool interior = true;
             for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) interior = interior && covered(phong, x + dx, y + dy);
+                for (int dx = -1; dx <= 1; ++dx)
+                    interior = interior && covered(phong, x + dx, y + dy);
             if (interior) ++k.cracks;
         }
     return k;
@@ -196,15 +208,17 @@ struct Outcome {
 
 enum class Decide { Measure, Predict };
 
-Outcome decideAndDraw(const AutoCase& c, Decide how = Decide::Measure, const choice::PredictOptions& options = {}) {
+Outcome decideAndDraw(const AutoCase& c, Decide how = Decide::Measure,
+                      const choice::PredictOptions& options = {}) {
     const Scene& scene = sceneOf(c.scene);
     const Frame phongFrame = phongFrameOf(c);
     const std::string backend = render::toString(c.backend);
     Outcome o;
     o.decision = how == Decide::Measure
-                     ? choice::chooseDrawings(scene, phongFrame, c.budget, choice::costModelShipped(backend),
-                                              drawOn(c.backend))
-                     : choice::predictDrawings(scene, phongFrame, c.budget, choice::costModelShipped(backend), options);
+                     ? choice::chooseDrawings(scene, phongFrame, c.budget,
+                                              choice::costModelShipped(backend), drawOn(c.backend))
+                     : choice::predictDrawings(scene, phongFrame, c.budget,
+                                               choice::costModelShipped(backend), options);
     o.frame = phongFrame;
     o.scene = withChoices(scene, o.frame, o.decision.choices());
     o.chosen = drawOn(c.backend)(o.scene, o.frame);
@@ -215,7 +229,8 @@ Outcome decideAndDraw(const AutoCase& c, Decide how = Decide::Measure, const cho
 std::vector<AutoCase> matrix(bool full) {
     std::vector<AutoCase> cases;
     const std::vector<render::BackendKind> backends =
-        full ? std::vector{render::BackendKind::Egl, render::BackendKind::Osmesa, render::BackendKind::Cpu}
+        full ? std::vector{render::BackendKind::Egl, render::BackendKind::Osmesa,
+                           render::BackendKind::Cpu}
              : std::vector{render::BackendKind::Egl};
     for (const AutoScene& s : autoScenes())
         for (render::BackendKind backend : backends)
@@ -227,9 +242,10 @@ std::vector<AutoCase> matrix(bool full) {
                             // The subset: every scene and camera at the small size, budgets 1
                             // and 8 far, 2 and 4 close; the large size at budget 2, far.
                             const bool small = w == 160;
-                            const bool picked = small ? (camera == Camera::Far ? budget == 1 || budget == 8
-                                                                               : budget == 2 || budget == 4)
-                                                      : budget == 2 && camera == Camera::Far;
+                            const bool picked =
+                                small ? (camera == Camera::Far ? budget == 1 || budget == 8
+                                                               : budget == 2 || budget == 4)
+                                      : budget == 2 && camera == Camera::Far;
                             if (!picked) continue;
                         }
                         cases.push_back(c);
@@ -246,7 +262,8 @@ std::string describe(const choice::AutoDecision& d) {
     for (const choice::PrimitiveDecision& p : d.primitives) {
         text += fmt::format("[{} px:", p.pixels);
         for (const choice::Candidate& c : p.candidates)
-            text += fmt::format(" {} {}{}{} {:.4f}ms", c.name(), c.largest, c.bound >= 0.0 ? fmt::format("/{:.2f}", c.bound) : "",
+            text += fmt::format(" {} {}{}{} {:.4f}ms", c.name(), c.largest,
+                                c.bound >= 0.0 ? fmt::format("/{:.2f}", c.bound) : "",
                                 c.withinBudget ? "*" : "", c.costMs);
         text += " -> " + p.choice().name() + "] ";
     }
@@ -267,20 +284,25 @@ TEST_P(AutoMatrix, EveryPixelWithinTheBudgetOfPhongWithoutCracks) {
     const std::string mix = o.decision.primitives.size() <= 4 ? describe(o.decision) : "";
     RecordProperty("largest", k.largest);
     RecordProperty("coverage_differs", static_cast<int>(k.coverageDiffers));
-    RecordProperty("cost_ratio", fmt::format("{:.3f}", o.decision.costMs() / o.decision.phongCostMs()));
+    RecordProperty("cost_ratio",
+                   fmt::format("{:.3f}", o.decision.costMs() / o.decision.phongCostMs()));
     EXPECT_LE(k.largest, c.budget) << c.name() << ": " << mix;
     EXPECT_LE(k.coverageDiffers, allowance(o.phong)) << c.name() << ": " << mix;
     EXPECT_EQ(k.cracks, 0u) << c.name() << ": " << mix;
     EXPECT_GT(k.covered, 0u) << c.name() << ": the scene is not in view";
     // The oracle's own report agrees with the independent measurement.
     int reported = 0;
-    for (const choice::PrimitiveDecision& p : o.decision.primitives) reported = std::max(reported, p.largest);
+    for (const choice::PrimitiveDecision& p : o.decision.primitives)
+        reported = std::max(reported, p.largest);
     EXPECT_EQ(reported, k.largest) << c.name();
-    EXPECT_LE(o.decision.costMs(), o.decision.phongCostMs() + 1e-9) << c.name() << ": never dearer than Phong";
+    EXPECT_LE(o.decision.costMs(), o.decision.phongCostMs() + 1e-9)
+        << c.name() << ": never dearer than Phong";
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, AutoMatrix, ::testing::ValuesIn(matrix(fullMatrix())),
-                         [](const ::testing::TestParamInfo<AutoCase>& param) { return param.param.name(); });
+                         [](const ::testing::TestParamInfo<AutoCase>& param) {
+                             return param.param.name();
+                         });
 
 // The prediction (issue 20): the drawings chosen without drawing, held to the same checks, and
 // every primitive's a priori bound at least what is measured (less the one step of rounding).
@@ -292,14 +314,17 @@ TEST_P(PredictedMatrix, EveryPixelWithinTheBudgetOfPhongWithoutCracks) {
     const Check k = check(o.chosen, o.phong);
     const std::string mix = o.decision.primitives.size() <= 4 ? describe(o.decision) : "";
     RecordProperty("largest", k.largest);
-    RecordProperty("cost_ratio", fmt::format("{:.3f}", o.decision.costMs() / o.decision.phongCostMs()));
+    RecordProperty("cost_ratio",
+                   fmt::format("{:.3f}", o.decision.costMs() / o.decision.phongCostMs()));
     EXPECT_LE(k.largest, c.budget) << c.name() << ": " << mix;
     EXPECT_LE(k.coverageDiffers, allowance(o.phong)) << c.name() << ": " << mix;
     EXPECT_EQ(k.cracks, 0u) << c.name() << ": " << mix;
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, PredictedMatrix, ::testing::ValuesIn(matrix(fullMatrix())),
-                         [](const ::testing::TestParamInfo<AutoCase>& param) { return param.param.name(); });
+                         [](const ::testing::TestParamInfo<AutoCase>& param) {
+                             return param.param.name();
+                         });
 
 // A mixed drawing (docs/auto.md): on the teapot, whose lid knob has a zero normal that no
 // Gouraud subdivision follows, the prediction draws the triangles where Gouraud cannot pay for
@@ -314,7 +339,8 @@ TEST(AutoPrediction, MixedDrawingOnTheTeapotWithinBudgetWithoutCracks) {
     ASSERT_TRUE(drawing.mixed()) << describe(o.decision);
     EXPECT_LT(drawing.phongCount(), o.decision.primitives[0].trianglesBefore);
     ASSERT_EQ(o.scene.instances.size(), 2u); // the Gouraud part, and the Phong part appended
-    ASSERT_EQ(o.frame.instanceModes, (std::vector<ShadingMode>{ShadingMode::Gouraud, ShadingMode::Phong}));
+    ASSERT_EQ(o.frame.instanceModes,
+              (std::vector<ShadingMode>{ShadingMode::Gouraud, ShadingMode::Phong}));
     const Check k = check(o.chosen, o.phong);
     EXPECT_LE(k.largest, c.budget) << describe(o.decision);
     EXPECT_LE(k.coverageDiffers, allowance(o.phong));
@@ -324,7 +350,8 @@ TEST(AutoPrediction, MixedDrawingOnTheTeapotWithinBudgetWithoutCracks) {
     Frame allGouraud = o.frame;
     allGouraud.instanceModes.back() = ShadingMode::Gouraud;
     const Check broken = check(drawOn(c.backend)(o.scene, allGouraud), o.phong);
-    EXPECT_GT(broken.largest, 2 * c.budget) << "the Phong part drawn in Gouraud should miss the budget";
+    EXPECT_GT(broken.largest, 2 * c.budget)
+        << "the Phong part drawn in Gouraud should miss the budget";
 }
 
 // The case the bench found (docs/auto.md, "Contours"): the coarse torus at 1920x1080, where a
@@ -339,8 +366,10 @@ TEST(AutoPrediction, TheCoarseTorusAtFullHdKeepsItsContourWhole) {
     const Frame phongFrame = resolveFrame(scene, settings);
     // Priced by the shipped model, whose blocks see the slivers of the contour's fans, the choice
     // never costs more than Phong (issue 38: the cut auto drew here was 1.7x slower in the bench).
-    const choice::AutoDecision shipped = choice::predictDrawings(scene, phongFrame, 2, choice::costModelShipped("egl"));
-    EXPECT_LE(shipped.primitives[0].choice().costMs, shipped.primitives[0].candidates.back().costMs) << describe(shipped);
+    const choice::AutoDecision shipped =
+        choice::predictDrawings(scene, phongFrame, 2, choice::costModelShipped("egl"));
+    EXPECT_LE(shipped.primitives[0].choice().costMs, shipped.primitives[0].candidates.back().costMs)
+        << describe(shipped);
     // Under a model where only Phong's fragments cost, the prediction cuts; drawn, its cut keeps
     // the contour whole and the budget.
     choice::CostModel cutsPay;
@@ -361,20 +390,23 @@ TEST(AutoPrediction, TheCoarseTorusAtFullHdKeepsItsContourWhole) {
 }
 
 // The negative control the prediction is held to: bounding the lighting as if the shininess
-// were 2 (a predictor blind to it) lets Gouraud through, cut too coarsely, on the shiny sphere, and the image breaks the
-// budget; the real bound keeps it.
+// were 2 (a predictor blind to it) lets Gouraud through, cut too coarsely, on the shiny sphere, and
+// the image breaks the budget; the real bound keeps it.
 TEST(AutoPrediction, IgnoringTheShininessBreaksTheBudgetOnTheShinySphere) {
     AutoCase c{"sphere:16", 2, 640, 480, Camera::Close, render::BackendKind::Egl};
     choice::PredictOptions careless;
     careless.ignoreShininess = true;
     const Outcome wrong = decideAndDraw(c, Decide::Predict, careless);
-    EXPECT_NE(wrong.decision.primitives[0].choice().drawing.mode, ShadingMode::Phong) << describe(wrong.decision);
+    EXPECT_NE(wrong.decision.primitives[0].choice().drawing.mode, ShadingMode::Phong)
+        << describe(wrong.decision);
     EXPECT_GT(check(wrong.chosen, wrong.phong).largest, c.budget) << describe(wrong.decision);
-    RecordProperty("blind", fmt::format("{}, largest {}", wrong.decision.primitives[0].choice().name(),
-                                        check(wrong.chosen, wrong.phong).largest));
+    RecordProperty("blind",
+                   fmt::format("{}, largest {}", wrong.decision.primitives[0].choice().name(),
+                               check(wrong.chosen, wrong.phong).largest));
     const Outcome right = decideAndDraw(c, Decide::Predict);
-    RecordProperty("bounded", fmt::format("{}, largest {}", right.decision.primitives[0].choice().name(),
-                                          check(right.chosen, right.phong).largest));
+    RecordProperty("bounded",
+                   fmt::format("{}, largest {}", right.decision.primitives[0].choice().name(),
+                               check(right.chosen, right.phong).largest));
     EXPECT_LE(check(right.chosen, right.phong).largest, c.budget) << describe(right.decision);
 }
 
@@ -384,12 +416,14 @@ TEST(AutoPrediction, TheBoundIsAtLeastWhatIsMeasured) {
     for (const char* scene : {"sphere:16", "torus:24", "facet", "BoxTextured", "plane:4"}) {
         const AutoCase c{scene, 8, 320, 240, Camera::Close, render::BackendKind::Egl};
         const Outcome o = decideAndDraw(c, Decide::Predict);
-        const choice::PhongReference reference = choice::phongReference(sceneOf(scene), phongFrameOf(c), drawOn(c.backend));
+        const choice::PhongReference reference =
+            choice::phongReference(sceneOf(scene), phongFrameOf(c), drawOn(c.backend));
         const std::vector<choice::Measurement> measured = choice::measureAll(
             sceneOf(scene), phongFrameOf(c), o.decision.choices(), reference, drawOn(c.backend));
         for (std::size_t i = 0; i < measured.size(); ++i) {
             const choice::Candidate& chosen = o.decision.primitives[i].choice();
-            EXPECT_LE(measured[i].largest, std::floor(chosen.bound) + 1) << scene << ": " << describe(o.decision);
+            EXPECT_LE(measured[i].largest, std::floor(chosen.bound) + 1)
+                << scene << ": " << describe(o.decision);
         }
     }
 }
@@ -413,7 +447,8 @@ TEST(AutoChecks, CatchADrawingOverBudgetAndACrack) {
     ref::RefOptions options;
     options.sources = &sources;
     ref::renderReference(o.scene, choice::measuringFrame(o.frame), options);
-    const ref::PixelSource centre = sources[static_cast<std::size_t>(c.height / 2) * c.width + c.width / 2];
+    const ref::PixelSource centre =
+        sources[static_cast<std::size_t>(c.height / 2) * c.width + c.width / 2];
     ASSERT_EQ(centre.instance, 0u);
     Mesh& cut = o.scene.meshes[o.scene.instances[0].mesh];
     const auto first = cut.indices.begin() + static_cast<std::ptrdiff_t>(3 * centre.triangle);
@@ -441,7 +476,8 @@ TEST(AutoChoices, PhongOrFineSubdivisionNearATightHighlight) {
     c.shininess = 512.0f;
     const Outcome o = decideAndDraw(c);
     const choice::Candidate& chosen = o.decision.primitives[0].choice();
-    EXPECT_TRUE(chosen.drawing.mode == ShadingMode::Phong || chosen.drawing.subdivides()) << describe(o.decision);
+    EXPECT_TRUE(chosen.drawing.mode == ShadingMode::Phong || chosen.drawing.subdivides())
+        << describe(o.decision);
     if (chosen.drawing.subdivides()) {
         // Fine where the highlight is: the triangle under Phong's brightest pixel is cut at
         // least 4 times, and more finely than the coarsest (adaptive, not uniform).
@@ -450,7 +486,8 @@ TEST(AutoChoices, PhongOrFineSubdivisionNearATightHighlight) {
         std::size_t brightest = 0;
         int brightness = -1;
         for (std::size_t i = 0; i < reference.sources.size(); ++i) {
-            const Rgba8 p = reference.image.at(static_cast<int>(i % c.width), static_cast<int>(i / c.width));
+            const Rgba8 p =
+                reference.image.at(static_cast<int>(i % c.width), static_cast<int>(i / c.width));
             if (p.a != 0 && p.r + p.g + p.b > brightness) {
                 brightness = p.r + p.g + p.b;
                 brightest = i;
@@ -459,7 +496,8 @@ TEST(AutoChoices, PhongOrFineSubdivisionNearATightHighlight) {
         const std::vector<int>& levels = chosen.drawing.levels;
         const int atHighlight = levels.at(reference.sources[brightest].triangle);
         EXPECT_GE(atHighlight, 4) << describe(o.decision);
-        EXPECT_GT(atHighlight, *std::min_element(levels.begin(), levels.end())) << describe(o.decision);
+        EXPECT_GT(atHighlight, *std::min_element(levels.begin(), levels.end()))
+            << describe(o.decision);
     }
     EXPECT_LE(check(o.chosen, o.phong).largest, c.budget);
 }
@@ -487,7 +525,8 @@ TEST(AutoChoices, GpuAndCpuAgreeOnTheAutoImage) {
         const Outcome o = decideAndDraw(c);
         const Image cpu = drawOn(render::BackendKind::Cpu)(o.scene, o.frame);
         const Agreement agreement = measureAgreement(o.chosen, cpu);
-        EXPECT_EQ(checkAgreement(agreement, llvmpipeTolerance()), "") << scene << ": " << agreement.summary();
+        EXPECT_EQ(checkAgreement(agreement, llvmpipeTolerance()), "")
+            << scene << ": " << agreement.summary();
     }
 }
 
@@ -498,7 +537,8 @@ std::string runShadelab(const std::string& arguments, int* exitCode) {
     FILE* pipe = popen(command.c_str(), "r");
     std::string out;
     std::array<char, 4096> buffer{};
-    while (pipe && fgets(buffer.data(), static_cast<int>(buffer.size()), pipe)) out += buffer.data();
+    while (pipe && fgets(buffer.data(), static_cast<int>(buffer.size()), pipe))
+        out += buffer.data();
     const int status = pipe ? pclose(pipe) : -1;
     *exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return out;
@@ -514,17 +554,20 @@ struct AutoRun {
     Frame phongFrame;
 };
 
-AutoRun runAuto(const std::string& spec, int width, int height, int budget, const std::string& extra,
-                const std::string& name) {
+AutoRun runAuto(const std::string& spec, int width, int height, int budget,
+                const std::string& extra, const std::string& name) {
     const fs::path dir = fs::path(::testing::TempDir()) / "shadelab-auto-cli";
     fs::create_directories(dir);
     AutoRun run;
     run.png = (dir / name).string();
-    run.options = fmt::format("--procedural {} --size {}x{} --max-error {} {} -o {}", spec, width, height, budget, extra,
-                              run.png);
-    const std::string json = runShadelab("render --mode auto --json --verify " + run.options, &run.exitCode);
-    if (run.exitCode == 0) run.document = nlohmann::json::parse(json);
-    else ADD_FAILURE() << json;
+    run.options = fmt::format("--procedural {} --size {}x{} --max-error {} {} -o {}", spec, width,
+                              height, budget, extra, run.png);
+    const std::string json =
+        runShadelab("render --mode auto --json --verify " + run.options, &run.exitCode);
+    if (run.exitCode == 0)
+        run.document = nlohmann::json::parse(json);
+    else
+        ADD_FAILURE() << json;
     RenderSettings settings;
     settings.width = width;
     settings.height = height;
@@ -540,7 +583,8 @@ std::vector<std::string> explainLines(const AutoRun& run) {
     EXPECT_EQ(exitCode, 0) << text;
     std::istringstream lines(text);
     std::vector<std::string> rows;
-    for (std::string line; std::getline(lines, line);) rows.push_back(line);
+    for (std::string line; std::getline(lines, line);)
+        rows.push_back(line);
     return rows;
 }
 
@@ -553,8 +597,8 @@ TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
     const Frame& phongFrame = run.phongFrame;
 
     // The same decision in-process.
-    const choice::AutoDecision decision = choice::chooseDrawings(scene, phongFrame, 4, choice::costModelShipped("egl"),
-                                                                 drawOn(render::BackendKind::Egl));
+    const choice::AutoDecision decision = choice::chooseDrawings(
+        scene, phongFrame, 4, choice::costModelShipped("egl"), drawOn(render::BackendKind::Egl));
     ASSERT_EQ(decision.primitives.size(), 1u);
     const choice::PrimitiveDecision& p = decision.primitives[0];
 
@@ -610,22 +654,29 @@ TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
     EXPECT_EQ(rows[0], "wrote " + png);
     EXPECT_EQ(rows[5].rfind("frame predicted ", 0), 0u) << rows[5];
     EXPECT_NE(rows[5].find("; cost model: "), std::string::npos) << rows[5];
-    EXPECT_EQ(rows[1].rfind(fmt::format("auto, within 4 steps of phong on egl: 1 {} (1 primitives); cost {:.3f} ms, "
-                                        "phong {:.3f} ms; {} images drawn to decide",
-                                        p.choice().name(), decision.costMs(), decision.phongCostMs(), decision.imagesDrawn),
-                            0),
-              0u)
+    EXPECT_EQ(
+        rows[1].rfind(
+            fmt::format(
+                "auto, within 4 steps of phong on egl: 1 {} (1 primitives); cost {:.3f} ms, "
+                "phong {:.3f} ms; {} images drawn to decide",
+                p.choice().name(), decision.costMs(), decision.phongCostMs(), decision.imagesDrawn),
+            0),
+        0u)
         << rows[1];
     std::istringstream header(rows[2]);
     std::vector<std::string> columns;
-    for (std::string word; header >> word;) columns.push_back(word);
+    for (std::string word; header >> word;)
+        columns.push_back(word);
     EXPECT_EQ(std::vector<std::string>(columns.begin(), columns.begin() + 7),
-              (std::vector<std::string>{"primitive", "triangles", "drawn", "pixels", "chosen", "largest", "cost"}));
+              (std::vector<std::string>{"primitive", "triangles", "drawn", "pixels", "chosen",
+                                        "largest", "cost"}));
     std::istringstream row(rows[3]);
     std::vector<std::string> t;
-    for (std::string word; row >> word;) t.push_back(word);
+    for (std::string word; row >> word;)
+        t.push_back(word);
     const std::string chosen = p.choice().name();
-    const std::size_t nameWords = static_cast<std::size_t>(std::count(chosen.begin(), chosen.end(), ' ')) + 1;
+    const std::size_t nameWords =
+        static_cast<std::size_t>(std::count(chosen.begin(), chosen.end(), ' ')) + 1;
     ASSERT_GE(t.size(), 7 + nameWords) << rows[3];
     EXPECT_EQ(t[0], "0");
     EXPECT_EQ(t[1], scene.meshes[0].name);
@@ -633,7 +684,8 @@ TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
     EXPECT_EQ(t[3], std::to_string(p.choice().triangles));
     EXPECT_EQ(t[4], std::to_string(p.pixels));
     std::string name = t[5];
-    for (std::size_t w = 1; w < nameWords; ++w) name += " " + t[5 + w];
+    for (std::size_t w = 1; w < nameWords; ++w)
+        name += " " + t[5 + w];
     EXPECT_EQ(name, chosen);
     EXPECT_EQ(t[5 + nameWords], std::to_string(p.largest));
     EXPECT_EQ(t[6 + nameWords], fmt::format("{:.3f}", p.choice().costMs));
@@ -642,10 +694,12 @@ TEST(AutoCommandLine, OracleJsonAndExplainSayWhatWasDecided) {
         tried += fmt::format("{}{} {}{} {:.3f} ms", tried.empty() ? "" : ", ", c.name(), c.largest,
                              c.withinBudget ? "*" : "", c.costMs);
     EXPECT_EQ(rows[3].substr(rows[3].size() - tried.size()), tried) << rows[3];
-    EXPECT_EQ(rows[4].rfind(fmt::format("pixels covered in only one of the chosen and the phong image: {} of 30000",
-                                        decision.coveredInOneOnly),
-                            0),
-              0u)
+    EXPECT_EQ(
+        rows[4].rfind(
+            fmt::format("pixels covered in only one of the chosen and the phong image: {} of 30000",
+                        decision.coveredInOneOnly),
+            0),
+        0u)
         << rows[4];
 }
 
@@ -660,7 +714,8 @@ TEST(AutoCommandLine, PredictionJsonVerifyAndExplainSayWhatWasPredicted) {
     const Frame& phongFrame = run.phongFrame;
     const choice::CostModel cost = choice::costModelShipped("egl");
     const choice::AutoDecision predicted = choice::predictDrawings(scene, phongFrame, 4, cost);
-    const choice::AutoDecision oracle = choice::chooseDrawings(scene, phongFrame, 4, cost, drawOn(render::BackendKind::Egl));
+    const choice::AutoDecision oracle =
+        choice::chooseDrawings(scene, phongFrame, 4, cost, drawOn(render::BackendKind::Egl));
     ASSERT_EQ(predicted.primitives.size(), 1u);
     const choice::PrimitiveDecision& p = predicted.primitives[0];
     // The sphere at 640x480 is not Gouraud-exact at 4 steps: the prediction cuts it.
@@ -684,8 +739,10 @@ TEST(AutoCommandLine, PredictionJsonVerifyAndExplainSayWhatWasPredicted) {
         const nlohmann::json& c = j.at("candidates")[i];
         EXPECT_EQ(c.at("drawing"), p.candidates[i].name());
         EXPECT_EQ(c.at("within_budget"), p.candidates[i].withinBudget);
-        if (std::isfinite(p.candidates[i].bound)) EXPECT_NEAR(c.at("bound").get<double>(), p.candidates[i].bound, 1e-9);
-        else EXPECT_TRUE(c.at("bound").is_null());
+        if (std::isfinite(p.candidates[i].bound))
+            EXPECT_NEAR(c.at("bound").get<double>(), p.candidates[i].bound, 1e-9);
+        else
+            EXPECT_TRUE(c.at("bound").is_null());
     }
 
     // --verify: measured within the budget and within the bound; the oracle's choice beside it.
@@ -705,23 +762,27 @@ TEST(AutoCommandLine, PredictionJsonVerifyAndExplainSayWhatWasPredicted) {
     // --explain: the bound column, the chosen drawing's bound, nothing drawn to decide.
     const std::vector<std::string> rows = explainLines(run);
     ASSERT_EQ(rows.size(), 6u);
-    EXPECT_EQ(rows[5].rfind(fmt::format("frame predicted {:.3f} ms, in phong {:.3f} ms", a.at("frame_ms").get<double>(),
+    EXPECT_EQ(rows[5].rfind(fmt::format("frame predicted {:.3f} ms, in phong {:.3f} ms",
+                                        a.at("frame_ms").get<double>(),
                                         a.at("phong_frame_ms").get<double>()),
                             0),
               0u)
         << rows[5];
     EXPECT_GT(a.at("frame_ms").get<double>(), 0.0);
     EXPECT_EQ(a.at("cost_model"), "shipped"); // the tests' environment names no calibration
-    EXPECT_EQ(rows[1].rfind(fmt::format("auto, within 4 steps of phong on egl: {} (1 primitives); cost {:.3f} ms, "
-                                        "phong {:.3f} ms; predicted in ",
-                                        predicted.mix(), predicted.costMs(), predicted.phongCostMs()),
-                            0),
-              0u)
+    EXPECT_EQ(
+        rows[1].rfind(
+            fmt::format("auto, within 4 steps of phong on egl: {} (1 primitives); cost {:.3f} ms, "
+                        "phong {:.3f} ms; predicted in ",
+                        predicted.mix(), predicted.costMs(), predicted.phongCostMs()),
+            0),
+        0u)
         << rows[1];
     EXPECT_NE(rows[1].find("nothing drawn to decide"), std::string::npos) << rows[1];
     std::istringstream header(rows[2]);
     std::vector<std::string> columns;
-    for (std::string word; header >> word;) columns.push_back(word);
+    for (std::string word; header >> word;)
+        columns.push_back(word);
     ASSERT_GE(columns.size(), 7u);
     EXPECT_EQ(columns[5], "bound");
     EXPECT_NE(rows[3].find(fmt::format("{:.2f}", p.choice().bound)), std::string::npos) << rows[3];

@@ -18,8 +18,8 @@ using Json = nlohmann::json;
 using Group = std::tuple<std::string, std::string, long long, long long, std::string, long long>;
 
 inline Group groupOf(const Json& row) {
-    return {row.at("backend").get<std::string>(), row.at("precision").get<std::string>(),
-            row.at("width").get<long long>(), row.at("height").get<long long>(),
+    return {row.at("backend").get<std::string>(),       row.at("precision").get<std::string>(),
+            row.at("width").get<long long>(),           row.at("height").get<long long>(),
             row.at("interpolation").get<std::string>(), row.at("lights").get<long long>()};
 }
 
@@ -31,12 +31,13 @@ inline std::string describe(const Group& g) {
 // rmse[group][mode][tessellation] for one scene (and precision, if given).
 using ErrorTable = std::map<Group, std::map<std::string, std::map<long long, double>>>;
 
-inline ErrorTable errorTable(const Json& rows, const std::string& scene, const std::string& column = "rmse") {
+inline ErrorTable errorTable(const Json& rows, const std::string& scene,
+                             const std::string& column = "rmse") {
     ErrorTable table;
     for (const Json& row : rows)
         if (row.at("scene") == scene)
-            table[groupOf(row)][row.at("mode").get<std::string>()][row.at("tessellation").get<long long>()] =
-                row.at(column).get<double>();
+            table[groupOf(row)][row.at("mode").get<std::string>()]
+                 [row.at("tessellation").get<long long>()] = row.at(column).get<double>();
     return table;
 }
 
@@ -50,8 +51,9 @@ inline std::vector<std::string> modeOrderingViolations(const Json& rows, const s
         for (const auto& [t, phong] : modes.at("phong")) {
             const double gouraud = modes.at("gouraud").at(t), flat = modes.at("flat").at(t);
             if (!(phong < gouraud && gouraud < flat))
-                violations.push_back(fmt::format("{} {} {} at {}: phong {:.3f}, gouraud {:.3f}, flat {:.3f}",
-                                                 scene, describe(group), precision, t, phong, gouraud, flat));
+                violations.push_back(
+                    fmt::format("{} {} {} at {}: phong {:.3f}, gouraud {:.3f}, flat {:.3f}", scene,
+                                describe(group), precision, t, phong, gouraud, flat));
         }
     }
     return violations;
@@ -68,8 +70,9 @@ inline std::vector<std::string> tessellationViolations(const Json& rows, const s
             long long previousT = 0;
             for (const auto& [t, rmse] : byTessellation) {
                 if (previousT != 0 && !(rmse < previous))
-                    violations.push_back(fmt::format("{} {} {}: rmse {:.3f} at {} is not below {:.3f} at {}",
-                                                     scene, describe(group), mode, rmse, t, previous, previousT));
+                    violations.push_back(
+                        fmt::format("{} {} {}: rmse {:.3f} at {} is not below {:.3f} at {}", scene,
+                                    describe(group), mode, rmse, t, previous, previousT));
                 previous = rmse;
                 previousT = t;
             }

@@ -13,9 +13,9 @@
 #include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
+#include "bench/bench_checks.h"
 #include "bench/bench_matrix.h"
 #include "bench/bench_table.h"
-#include "bench/bench_checks.h"
 #include "core/build_info.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -51,16 +51,19 @@ std::string readText(const fs::path& path) {
 TEST(BenchOutput, CsvHasTheNamedColumnsAndOneRowPerCell) {
     const std::string csv = readText(benchDir() / "bench.csv");
     const std::string header = csv.substr(0, csv.find('\n'));
-    for (const char* column : {"scene", "mode", "tessellation", "backend", "precision", "width", "height",
-                               "frame_ms_median", "rmse", "max_error"})
-        EXPECT_NE((',' + header + ',').find(std::string(",") + column + ","), std::string::npos) << column;
+    for (const char* column : {"scene", "mode", "tessellation", "backend", "precision", "width",
+                               "height", "frame_ms_median", "rmse", "max_error"})
+        EXPECT_NE((',' + header + ',').find(std::string(",") + column + ","), std::string::npos)
+            << column;
     std::size_t lines = 0;
-    for (char c : csv) lines += c == '\n';
+    for (char c : csv)
+        lines += c == '\n';
     EXPECT_EQ(lines - 1, benchJson().at("rows").size());
     EXPECT_EQ(benchJson().at("rows").size(), bench::expandMatrix(bench::quickConfig()).size());
     // The JSON's columns are the CSV's, in order, then the provenance columns.
     std::vector<std::string> names;
-    for (const Json& column : benchJson().at("columns")) names.push_back(column.at("name").get<std::string>());
+    for (const Json& column : benchJson().at("columns"))
+        names.push_back(column.at("name").get<std::string>());
     const std::string jsonHeader = fmt::format("{}", fmt::join(names, ","));
     EXPECT_EQ(header, jsonHeader + ",shadelab_version,commit,date,command_line,machine,driver");
 }
@@ -71,10 +74,14 @@ std::vector<std::string> csvFields(const std::string& line) {
     bool quoted = false;
     for (std::size_t i = 0; i < line.size(); ++i) {
         const char c = line[i];
-        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') fields.back() += '"', ++i;
-        else if (c == '"') quoted = !quoted;
-        else if (c == ',' && !quoted) fields.emplace_back();
-        else fields.back() += c;
+        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+            fields.back() += '"', ++i;
+        else if (c == '"')
+            quoted = !quoted;
+        else if (c == ',' && !quoted)
+            fields.emplace_back();
+        else
+            fields.back() += c;
     }
     return fields;
 }
@@ -85,11 +92,14 @@ TEST(BenchOutput, BothFilesSayWhereTheyCameFrom) {
     const Json& p = benchJson().at("provenance");
     EXPECT_EQ(p.at("shadelab_version").get<std::string>(), shadelabVersion());
     EXPECT_EQ(p.at("commit").get<std::string>(), shadelabCommit());
-    EXPECT_TRUE(std::regex_match(p.at("date").get<std::string>(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
+    EXPECT_TRUE(std::regex_match(p.at("date").get<std::string>(),
+                                 std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
         << p.at("date");
     const std::string command = p.at("command_line").get<std::string>();
-    EXPECT_NE(command.find(" bench --quick"), std::string::npos) << command; // the fixture's command
-    EXPECT_NE(p.at("machine").get<std::string>().find("hardware threads"), std::string::npos) << p.dump();
+    EXPECT_NE(command.find(" bench --quick"), std::string::npos)
+        << command; // the fixture's command
+    EXPECT_NE(p.at("machine").get<std::string>().find("hardware threads"), std::string::npos)
+        << p.dump();
     const auto drivers = p.at("drivers").get<std::map<std::string, std::string>>();
     ASSERT_TRUE(drivers.contains("egl")) << p.dump();
     EXPECT_NE(drivers.at("egl").find("Mesa"), std::string::npos) << drivers.at("egl");
@@ -100,7 +110,8 @@ TEST(BenchOutput, BothFilesSayWhereTheyCameFrom) {
     std::getline(csv, line);
     const std::vector<std::string> header = csvFields(line);
     const auto column = [&](const std::string& name) {
-        return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+        return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
+                                        header.begin());
     };
     std::size_t rows = 0;
     while (std::getline(csv, line)) {
@@ -129,9 +140,10 @@ TEST(BenchOutput, EveryCellWasTimedAndMeasured) {
 }
 
 TEST(BenchOutput, PicturesAreWhole) {
-    for (const char* name : {"pareto.png", "backends.png", "perspective.png", "lights.png", "contact-sheet.png",
-                             "exact/sphere-320x240.png", "exact/plane-320x240.png", "exact/facet-320x240.png",
-                             "exact/lights-320x240.png", "exact/lights-320x240-4lights.png"}) {
+    for (const char* name :
+         {"pareto.png", "backends.png", "perspective.png", "lights.png", "contact-sheet.png",
+          "exact/sphere-320x240.png", "exact/plane-320x240.png", "exact/facet-320x240.png",
+          "exact/lights-320x240.png", "exact/lights-320x240-4lights.png"}) {
         const Image image = readImage(benchDir() / name);
         EXPECT_GT(image.width(), 100) << name;
         EXPECT_GT(image.height(), 100) << name;
@@ -163,7 +175,8 @@ TEST(BenchOutput, TheJsonReadsBackToTheSameResults) {
         bench::resultsFromJson(broken);
         ADD_FAILURE() << "a row without rmse was accepted";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("rows[3]: no \"rmse\""), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("rows[3]: no \"rmse\""), std::string::npos)
+            << e.what();
     }
 }
 
@@ -174,29 +187,36 @@ std::vector<std::string> autoViolations(const Json& rows) {
     for (const Json& row : rows) {
         const bool isAuto = row.at("mode") == "auto";
         if (!isAuto) {
-            for (const char* column : {"budget", "auto_mix", "phong_max_error", "oracle_frame_ms_median"})
-                if (!row.at(column).is_null()) found.push_back(fmt::format("{} on a {} cell", column, row.at("mode").dump()));
+            for (const char* column :
+                 {"budget", "auto_mix", "phong_max_error", "oracle_frame_ms_median"})
+                if (!row.at(column).is_null())
+                    found.push_back(fmt::format("{} on a {} cell", column, row.at("mode").dump()));
             continue;
         }
         const int budget = row.at("budget").get<int>();
         const double image = row.at("width").get<double>() * row.at("height").get<double>();
         if (row.at("phong_max_error").get<int>() > budget)
-            found.push_back(fmt::format("{}: {} steps from phong, budget {}", row.at("scene").dump(),
+            found.push_back(fmt::format("{}: {} steps from phong, budget {}",
+                                        row.at("scene").dump(),
                                         row.at("phong_max_error").get<int>(), budget));
         if (row.at("phong_coverage_mismatch_pixels").get<double>() > 1e-4 * image)
             found.push_back(fmt::format("{}: coverage differs", row.at("scene").dump()));
-        if (row.at("auto_mix").get<std::string>().empty() || row.at("oracle_mix").get<std::string>().empty())
+        if (row.at("auto_mix").get<std::string>().empty() ||
+            row.at("oracle_mix").get<std::string>().empty())
             found.push_back("no mix");
-        if (!(row.at("oracle_frame_ms_median").get<double>() > 0.0) || !(row.at("oracle_decide_ms").get<double>() > 0.0))
+        if (!(row.at("oracle_frame_ms_median").get<double>() > 0.0) ||
+            !(row.at("oracle_decide_ms").get<double>() > 0.0))
             found.push_back("the oracle not timed");
-        if (!(row.at("decide_ms").get<double>() >= 0.0)) found.push_back("the prediction not timed");
+        if (!(row.at("decide_ms").get<double>() >= 0.0))
+            found.push_back("the prediction not timed");
     }
     return found;
 }
 
 TEST(BenchAuto, EveryAutoCellWithinItsBudgetOfPhongAndTheOracleTimedBeside) {
     std::size_t autos = 0;
-    for (const Json& row : benchJson().at("rows")) autos += row.at("mode") == "auto";
+    for (const Json& row : benchJson().at("rows"))
+        autos += row.at("mode") == "auto";
     EXPECT_GT(autos, 0u);
     EXPECT_EQ(benchJson().at("config").at("budgets"), Json::array({2}));
     const std::vector<std::string> found = autoViolations(benchJson().at("rows"));
@@ -219,8 +239,10 @@ TEST(BenchAuto, EveryAutoCellWithinItsBudgetOfPhongAndTheOracleTimedBeside) {
 // The lecture's ordering at equal tessellation on the shiny sphere, for highp on every
 // backend.
 TEST(BenchOrdering, PhongBeatsGouraudBeatsFlatAtEqualTessellation) {
-    const auto violations = bench_checks::modeOrderingViolations(benchJson().at("rows"), "sphere", "highp");
-    for (const std::string& v : violations) ADD_FAILURE() << v;
+    const auto violations =
+        bench_checks::modeOrderingViolations(benchJson().at("rows"), "sphere", "highp");
+    for (const std::string& v : violations)
+        ADD_FAILURE() << v;
 }
 
 // The same ordering with several lights (several highlights) at every light count.
@@ -229,8 +251,10 @@ TEST(BenchOrdering, PhongBeatsGouraudBeatsFlatWithSeveralLights) {
     for (const Json& row : benchJson().at("rows"))
         if (row.at("scene") == "lights") counts.insert(row.at("lights").get<long long>());
     EXPECT_EQ(counts, (std::set<long long>{1, 4}));
-    const auto violations = bench_checks::modeOrderingViolations(benchJson().at("rows"), "lights", "highp");
-    for (const std::string& v : violations) ADD_FAILURE() << v;
+    const auto violations =
+        bench_checks::modeOrderingViolations(benchJson().at("rows"), "lights", "highp");
+    for (const std::string& v : violations)
+        ADD_FAILURE() << v;
 }
 
 // Each light count is measured against its own exact image: the lights scene's 1-light cells
@@ -240,10 +264,12 @@ TEST(BenchOutput, EachLightCountHasItsOwnExactImage) {
     const Image four = readImage(benchDir() / "exact" / "lights-320x240-4lights.png");
     EXPECT_TRUE(one == readImage(benchDir() / "exact" / "sphere-320x240.png"));
     EXPECT_FALSE(one == four);
-    const auto rmseOf = [&](const std::string& scene, long long lights, const std::string& backend) {
+    const auto rmseOf = [&](const std::string& scene, long long lights,
+                            const std::string& backend) {
         for (const Json& row : benchJson().at("rows"))
-            if (row.at("scene") == scene && row.at("lights") == lights && row.at("tessellation") == 16 &&
-                row.at("mode") == "phong" && row.at("backend") == backend && row.at("precision") == "highp")
+            if (row.at("scene") == scene && row.at("lights") == lights &&
+                row.at("tessellation") == 16 && row.at("mode") == "phong" &&
+                row.at("backend") == backend && row.at("precision") == "highp")
                 return row.at("rmse").get<double>();
         return -1.0;
     };
@@ -256,8 +282,10 @@ TEST(BenchOutput, EachLightCountHasItsOwnExactImage) {
 
 TEST(BenchOrdering, ErrorFallsAsTessellationRises) {
     for (const char* precision : {"highp", "mediump"}) {
-        const auto violations = bench_checks::tessellationViolations(benchJson().at("rows"), "sphere", precision);
-        for (const std::string& v : violations) ADD_FAILURE() << v;
+        const auto violations =
+            bench_checks::tessellationViolations(benchJson().at("rows"), "sphere", precision);
+        for (const std::string& v : violations)
+            ADD_FAILURE() << v;
     }
 }
 
@@ -266,8 +294,10 @@ TEST(BenchOrdering, ChecksFailOnDoctoredResults) {
     Json swapped = benchJson().at("rows");
     for (Json& row : swapped)
         if (row.at("scene") == "sphere" && row.at("tessellation") == 16) {
-            if (row.at("mode") == "phong") row["mode"] = "gouraud";
-            else if (row.at("mode") == "gouraud") row["mode"] = "phong";
+            if (row.at("mode") == "phong")
+                row["mode"] = "gouraud";
+            else if (row.at("mode") == "gouraud")
+                row["mode"] = "phong";
         }
     EXPECT_FALSE(bench_checks::modeOrderingViolations(swapped, "sphere", "highp").empty());
     Json flattened = benchJson().at("rows");
@@ -281,8 +311,13 @@ TEST(BenchExact, ExactImageIsDeterministic) {
     const bench::BenchConfig config = bench::quickConfig();
     const bench::BenchScene& sphere = config.scenes.front();
     const Scene framing = bench::framingScene(sphere);
-    bench::BenchCell cell{sphere, ShadingMode::Phong, 0, render::BackendKind::Exact, Precision::Highp,
-                          Interpolation::Perspective, config.sizes.front()};
+    bench::BenchCell cell{sphere,
+                          ShadingMode::Phong,
+                          0,
+                          render::BackendKind::Exact,
+                          Precision::Highp,
+                          Interpolation::Perspective,
+                          config.sizes.front()};
     const Frame frame = bench::cellFrame(framing, cell, config);
     exact::ExactOptions one, three;
     one.samplesPerAxis = three.samplesPerAxis = config.exactSamples;

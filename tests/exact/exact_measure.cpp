@@ -44,7 +44,8 @@ void printDifference(const char* what, const Image& a, const Image& b) {
         }
     const double pixels = static_cast<double>(a.width()) * a.height();
     std::printf("%-34s RMSE %6.3f  max %3d  pixels > 1: %.3f%%\n", what,
-                std::sqrt(sum / (4.0 * pixels)), worst, 100.0 * static_cast<double>(overOne) / pixels);
+                std::sqrt(sum / (4.0 * pixels)), worst,
+                100.0 * static_cast<double>(overOne) / pixels);
 }
 
 void timing() {
@@ -74,8 +75,8 @@ void convergence() {
         const Image truth = exact::renderExact(scene, frame, options);
         for (const int n : {1, 2, 4, 8}) {
             options.samplesPerAxis = n;
-            const std::string what = std::string(spec) + " " + std::to_string(n) + "x" +
-                                     std::to_string(n) + " vs 16x16";
+            const std::string what =
+                std::string(spec) + " " + std::to_string(n) + "x" + std::to_string(n) + " vs 16x16";
             printDifference(what.c_str(), exact::renderExact(scene, frame, options), truth);
         }
         const std::string what = std::string(spec) + " cpu reference vs 16x16";

@@ -83,8 +83,8 @@ double rmse(const Image& a, const Image& b) {
 }
 
 int maxChannelDifference(Rgba8 a, Rgba8 b) {
-    return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b),
-                     std::abs(a.a - b.a)});
+    return std::max(
+        {std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});
 }
 
 Frame framedFrame(const Scene& scene, int width, int height) {
@@ -119,8 +119,8 @@ TEST(ExactPixels, SphereUnderAnInstanceTransform) {
     // The sphere scaled by 2 and moved to (0, 0, -3): hit at (0, 0, -1), eye space (0, 0, -6).
     // A mirroring transform (x -> -x) on top must change nothing: the normals still point out.
     Scene scene = proceduralScene("sphere:16");
-    scene.instances[0].worldFromModel = glm::translate(dmat4(1.0), dvec3(0, 0, -3)) *
-                                        glm::scale(dmat4(1.0), dvec3(-2.0, 2.0, 2.0));
+    scene.instances[0].worldFromModel =
+        glm::translate(dmat4(1.0), dvec3(0, 0, -3)) * glm::scale(dmat4(1.0), dvec3(-2.0, 2.0, 2.0));
     const Frame frame = lookAtFrame(21, 21, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30.0, {0, 6, -6});
     const Image image = renderExact(scene, frame, samples(1));
     // L = normalize((0, 6, -6) - (0, 0, -6)) = (0, 1, 0): N.L = 0; R = -L + 0 = (0, -1, 0),
@@ -130,8 +130,8 @@ TEST(ExactPixels, SphereUnderAnInstanceTransform) {
 
     // The same sphere without the mirror gives the same bytes at 2x2 samples.
     Scene unmirrored = scene;
-    unmirrored.instances[0].worldFromModel = glm::translate(dmat4(1.0), dvec3(0, 0, -3)) *
-                                             glm::scale(dmat4(1.0), dvec3(2.0));
+    unmirrored.instances[0].worldFromModel =
+        glm::translate(dmat4(1.0), dvec3(0, 0, -3)) * glm::scale(dmat4(1.0), dvec3(2.0));
     const Frame lit = lookAtFrame(41, 31, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 40.0, {-3, 3, 0});
     EXPECT_EQ(renderExact(scene, lit, samples(2)), renderExact(unmirrored, lit, samples(2)));
 }
@@ -143,7 +143,7 @@ TEST(ExactPixels, TorusPixelMatchesTheLightingEquation) {
     const Frame frame = lookAtFrame(21, 21, {1, 0, 5}, {1, 0, 0}, {0, 1, 0}, 30.0, {2, 2, 0});
     const Image image = renderExact(scene, frame, samples(1));
 
-    const double z = std::sqrt(1.35 * 1.35 - 1.0);   // 0.906918...
+    const double z = std::sqrt(1.35 * 1.35 - 1.0);    // 0.906918...
     const dvec3 positionEye(0.0, 0.0, z - 5.0);       // the eye sits at (1, 0, 5)
     const dvec3 normalEye(1.0 / 1.35, 0.0, z / 1.35); // away from the tube's centre (1, 0, 0)
     const dvec3 toLight = dvec3(2, 2, 0) - positionEye;
@@ -157,7 +157,8 @@ TEST(ExactPixels, TorusPixelMatchesTheLightingEquation) {
     expectPixel(image, 10, 10, weighting * base);
 
     // From (0, 5, 0) straight down the centre ray goes through the hole.
-    const Frame throughHole = lookAtFrame(21, 21, {0, 5, 0}, {0, 0, 0}, {0, 0, -1}, 30.0, {2, 2, 0});
+    const Frame throughHole =
+        lookAtFrame(21, 21, {0, 5, 0}, {0, 0, 0}, {0, 0, -1}, 30.0, {2, 2, 0});
     EXPECT_EQ(renderExact(scene, throughHole, samples(1)).at(10, 10), (Rgba8{0, 0, 0, 0}));
 }
 
@@ -181,8 +182,8 @@ TEST(ExactPixels, TexturedPlanePixelsMatchTheCheckerboard) {
 
     const auto centrePixel = [&](double u, double v) {
         const dvec3 above((2.0 * u - 1.0) * 2.0, 5.0, (2.0 * v - 1.0) * 2.0);
-        const Frame frame = lookAtFrame(21, 21, above, above - dvec3(0, 5, 0), {0, 0, -1}, 20.0,
-                                        {1, 2, 0});
+        const Frame frame =
+            lookAtFrame(21, 21, above, above - dvec3(0, 5, 0), {0, 0, -1}, 20.0, {1, 2, 0});
         return renderExact(scene, frame, samples(1));
     };
     // u = 16 / 256, v = 48 / 256: between texel centres 15.5, 16.5 and 47.5, 48.5, all four in
@@ -284,7 +285,8 @@ TEST(ExactPixels, VertexColoursTintAsSurfaceGlslMultipliesThem) {
         exact::requireAnalyticSurfaces(scene);
         ADD_FAILURE() << "a varying COLOR_0 was accepted";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("COLOR_0 that varies from vertex to vertex"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("COLOR_0 that varies from vertex to vertex"),
+                  std::string::npos)
             << e.what();
     }
 }
@@ -302,7 +304,8 @@ TEST(ExactGeometry, SphereSilhouetteAreaMatchesItsProjection) {
     for (const int n : {4, 8}) {
         const exact::ExactResult result = renderExactDetailed(scene, frame, samples(n));
         double area = 0.0;
-        for (const float c : result.coverage) area += static_cast<double>(c);
+        for (const float c : result.coverage)
+            area += static_cast<double>(c);
         std::cout << "[ measured ] " << n << "x" << n << ": silhouette area " << area
                   << " pixels, projection " << expected << "\n";
         // Regular-grid coverage of a circle: the error falls with the sample spacing.
@@ -319,7 +322,8 @@ TEST(ExactGeometry, OrthographicSilhouetteAndHeadOnPixel) {
     frame.clipFromEye = glm::ortho(-2.0, 2.0, -2.0, 2.0, frame.znear, frame.zfar);
     const exact::ExactResult result = renderExactDetailed(scene, frame, samples(8));
     double area = 0.0;
-    for (const float c : result.coverage) area += static_cast<double>(c);
+    for (const float c : result.coverage)
+        area += static_cast<double>(c);
     EXPECT_NEAR(area, std::numbers::pi * 16.0 * 16.0, 0.5);
 
     // Pixel (32, 32)'s single sample sits at the image centre: hit (0, 0, -4) eye space.
@@ -414,8 +418,9 @@ double bruteForceNearestFront(const exact::RayModel& ray) {
         // Skip a patch whose control points all lie more than 0.3 from the ray on one side.
         bool near = false;
         for (const dvec3& point : control)
-            near = near || glm::length(point - (ray.origin + glm::dot(point - ray.origin, ray.direction) *
-                                                                   ray.direction)) < 1.5;
+            near = near ||
+                   glm::length(point - (ray.origin + glm::dot(point - ray.origin, ray.direction) *
+                                                         ray.direction)) < 1.5;
         if (!near) continue;
         for (int i = 0; i <= 32; ++i)
             for (int j = 0; j <= 32; ++j) {
@@ -435,13 +440,15 @@ double bruteForceNearestFront(const exact::RayModel& ray) {
                     t += step.z;
                     if (u < -0.5 || u > 1.5 || v < -0.5 || v > 1.5) break;
                     point = procedural::evaluateBezierPatch(control, u, v);
-                    converged = std::abs(step.x) + std::abs(step.y) < 1e-13 &&
-                                glm::length(point.position - (ray.origin + t * ray.direction)) < 1e-10;
+                    converged =
+                        std::abs(step.x) + std::abs(step.y) < 1e-13 &&
+                        glm::length(point.position - (ray.origin + t * ray.direction)) < 1e-10;
                 }
                 if (!converged || u < -1e-9 || u > 1 + 1e-9 || v < -1e-9 || v > 1 + 1e-9) continue;
                 const dvec3 normal = procedural::bezierPatchNormal(control, std::clamp(u, 0.0, 1.0),
                                                                    std::clamp(v, 0.0, 1.0));
-                if (glm::dot(normal, ray.direction) < 0.0 && t > 0.0 && (nearest < 0.0 || t < nearest))
+                if (glm::dot(normal, ray.direction) < 0.0 && t > 0.0 &&
+                    (nearest < 0.0 || t < nearest))
                     nearest = t;
             }
     }
@@ -455,7 +462,8 @@ TEST(ExactGeometry, TeapotFindsTheNearestCrossingAtTheSilhouettes) {
     const Scene scene = proceduralScene("teapot:4");
     const exact::TeapotIntersector& teapot = exact::TeapotIntersector::shared();
     int rays = 0, wrong = 0;
-    for (const dvec3 direction : {dvec3(0.35, 0.45, 1.0), dvec3(-1.0, 0.1, 0.2), dvec3(1.0, -0.3, -0.5)}) {
+    for (const dvec3 direction :
+         {dvec3(0.35, 0.45, 1.0), dvec3(-1.0, 0.1, 0.2), dvec3(1.0, -0.3, -0.5)}) {
         RenderSettings settings;
         settings.width = 64;
         settings.height = 48;
@@ -464,7 +472,8 @@ TEST(ExactGeometry, TeapotFindsTheNearestCrossingAtTheSilhouettes) {
         const Frame frame = resolveFrame(scene, settings);
         const exact::ExactResult coverage = renderExactDetailed(scene, frame, samples(2));
         const dmat4 eyeFromClip = glm::inverse(frame.clipFromEye);
-        const dmat4 modelFromEye = glm::inverse(instanceMatrices(frame, scene.instances[0]).eyeFromModel);
+        const dmat4 modelFromEye =
+            glm::inverse(instanceMatrices(frame, scene.instances[0]).eyeFromModel);
         for (int y = 0; y < 48; ++y)
             for (int x = 0; x < 64; ++x) {
                 const float c = coverage.coverage[static_cast<std::size_t>(y * 64 + x)];
@@ -488,7 +497,8 @@ TEST(ExactGeometry, TeapotFindsTheNearestCrossingAtTheSilhouettes) {
                 }
             }
     }
-    std::cout << "[ measured ] silhouette rays " << rays << ", nearest front crossing wrong " << wrong << "\n";
+    std::cout << "[ measured ] silhouette rays " << rays << ", nearest front crossing wrong "
+              << wrong << "\n";
     EXPECT_GT(rays, 1500);
     EXPECT_EQ(wrong, 0);
 }
@@ -497,7 +507,8 @@ TEST(ExactGeometry, PolynomialRootsAreFoundNearDoubleRoots) {
     std::array<double, 4> roots{};
     // (x - 1)(x - 2)(x - 3)(x - 4) = x^4 - 10 x^3 + 35 x^2 - 50 x + 24.
     ASSERT_EQ(exact::polynomialRoots({24, -50, 35, -10, 1}, 4, -10, 10, roots), 4);
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(roots[static_cast<std::size_t>(i)], i + 1.0, 1e-14);
+    for (int i = 0; i < 4; ++i)
+        EXPECT_NEAR(roots[static_cast<std::size_t>(i)], i + 1.0, 1e-14);
     // Two roots 2e-6 apart (a ray that just grazes): (x^2 - 1e-12)(x^2 + 1).
     ASSERT_EQ(exact::polynomialRoots({-1e-12, 0, 1 - 1e-12, 0, 1}, 4, -10, 10, roots), 2);
     EXPECT_NEAR(roots[0], -1e-6, 1e-18);
@@ -518,13 +529,15 @@ TEST(ExactSampling, ConvergesAsSamplesIncrease) {
     const Frame frame = framedFrame(scene, 96, 72);
     const Image reference = renderExact(scene, frame, samples(16));
     std::vector<Image> images;
-    for (const int n : {1, 2, 4, 8}) images.push_back(renderExact(scene, frame, samples(n)));
+    for (const int n : {1, 2, 4, 8})
+        images.push_back(renderExact(scene, frame, samples(n)));
     double previousStep = 1e9, previousError = 1e9;
     for (std::size_t k = 0; k < images.size(); ++k) {
         const double error = rmse(images[k], reference);
         std::cout << "[ measured ] " << (1 << k) << "x" << (1 << k) << ": RMSE to 16x16 " << error;
-        if (k > 0) std::cout << ", to " << (1 << (k - 1)) << "x" << (1 << (k - 1)) << " "
-                             << rmse(images[k], images[k - 1]);
+        if (k > 0)
+            std::cout << ", to " << (1 << (k - 1)) << "x" << (1 << (k - 1)) << " "
+                      << rmse(images[k], images[k - 1]);
         std::cout << "\n";
         EXPECT_LT(error, previousError) << "samples level " << k;
         previousError = error;
@@ -584,8 +597,8 @@ TEST(ExactRefusal, MeshWithoutASurfaceIsNamed) {
 // --- against the CPU reference -------------------------------------------------------------
 
 struct InteriorAgreement {
-    int pixels = 0;       // compared: the pixel and its 8 neighbours covered in both images
-    int maxDifference = 0; // 8-bit steps, any channel
+    int pixels = 0;         // compared: the pixel and its 8 neighbours covered in both images
+    int maxDifference = 0;  // 8-bit steps, any channel
     double withinOne = 0.0; // fraction within one step
 };
 
@@ -598,16 +611,19 @@ InteriorAgreement interiorAgreement(const exact::ExactResult& exactImage, const 
             bool interior = true;
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx)
-                    interior = interior &&
-                               exactImage.coverage[static_cast<std::size_t>((y + dy) * width + x + dx)] == 1.0f &&
-                               reference.at(x + dx, y + dy).a == 255;
+                    interior =
+                        interior &&
+                        exactImage.coverage[static_cast<std::size_t>((y + dy) * width + x + dx)] ==
+                            1.0f &&
+                        reference.at(x + dx, y + dy).a == 255;
             if (!interior) continue;
             const int d = maxChannelDifference(exactImage.color.at(x, y), reference.at(x, y));
             ++agreement.pixels;
             agreement.maxDifference = std::max(agreement.maxDifference, d);
             withinOne += d <= 1 ? 1 : 0;
         }
-    agreement.withinOne = agreement.pixels ? static_cast<double>(withinOne) / agreement.pixels : 0.0;
+    agreement.withinOne =
+        agreement.pixels ? static_cast<double>(withinOne) / agreement.pixels : 0.0;
     // Printed for docs/exact.md, which quotes these numbers.
     std::cout << "[ measured ] interior pixels " << agreement.pixels << ", max difference "
               << agreement.maxDifference << ", within one step " << agreement.withinOne << "\n";
@@ -630,13 +646,14 @@ TEST(ExactVersusReference, FineSphereAgreesAwayFromTheSilhouette) {
     // pixels by a little more.
     const exact::ExactResult truth = renderExactDetailed(fine, frame, samples(4));
     const InteriorAgreement averaged = interiorAgreement(truth, reference);
-    EXPECT_LE(averaged.maxDifference, 3);  // measured 3
+    EXPECT_LE(averaged.maxDifference, 3); // measured 3
     EXPECT_GE(averaged.withinOne, 0.995); // measured 0.9991
 
     // Negative control: a coarse sphere's Phong shading (interpolated normals and flat
     // facets) is visibly off the truth.
     const Scene coarse = proceduralScene("sphere:12");
-    const InteriorAgreement off = interiorAgreement(truth, ref::renderReference(coarse, frame, inDouble));
+    const InteriorAgreement off =
+        interiorAgreement(truth, ref::renderReference(coarse, frame, inDouble));
     EXPECT_GT(off.maxDifference, 4);
     EXPECT_LT(off.withinOne, 0.9);
 }
@@ -658,12 +675,14 @@ TEST(ExactVersusReference, PlaneTextureLinesUpWithTheTessellatedPlane) {
     EXPECT_LE(worst, 1);
     // Negative control: the texture shifted by one texel does not line up.
     Scene shifted = scene;
-    for (vec2& uv : shifted.meshes[0].texcoords[0]) uv.x += 1.0f / 256.0f;
+    for (vec2& uv : shifted.meshes[0].texcoords[0])
+        uv.x += 1.0f / 256.0f;
     const Image off = ref::renderReference(shifted, frame, inDouble);
     int worstShifted = 0;
     for (int y = 0; y < 96; ++y)
         for (int x = 0; x < 96; ++x)
-            worstShifted = std::max(worstShifted, maxChannelDifference(truth.color.at(x, y), off.at(x, y)));
+            worstShifted =
+                std::max(worstShifted, maxChannelDifference(truth.color.at(x, y), off.at(x, y)));
     std::cout << "[ measured ] plane: largest difference " << worst << ", shifted texture "
               << worstShifted << "\n";
     EXPECT_GT(worstShifted, 50);
@@ -690,15 +709,16 @@ TEST(ExactVersusReference, TeapotAgreesWithAFineTessellation) {
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             covered += truth.color.at(x, y).a > 0 ? 1 : 0;
-            coverageMismatches += (truth.color.at(x, y).a > 0) != (reference.at(x, y).a > 0) ? 1 : 0;
+            coverageMismatches +=
+                (truth.color.at(x, y).a > 0) != (reference.at(x, y).a > 0) ? 1 : 0;
         }
     std::cout << "[ measured ] teapot coverage mismatches " << coverageMismatches << " of "
               << covered << " covered pixels\n";
     EXPECT_LT(coverageMismatches, covered / 500);
 
     // Negative control: teapot:2 is far from the patches.
-    const InteriorAgreement coarse =
-        interiorAgreement(truth, ref::renderReference(proceduralScene("teapot:2"), frame, inDouble));
+    const InteriorAgreement coarse = interiorAgreement(
+        truth, ref::renderReference(proceduralScene("teapot:2"), frame, inDouble));
     EXPECT_GT(coarse.maxDifference, 10);
     EXPECT_LT(coarse.withinOne, 0.8);
 }

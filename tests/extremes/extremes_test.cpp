@@ -62,7 +62,8 @@ std::vector<gpu::Backend> gpuBackends() {
 
 fs::path probeShaderFolder() {
     static const fs::path folder = [] {
-        const fs::path f = fs::temp_directory_path() / ("shadelab-nan-probe-" + std::to_string(::getpid()));
+        const fs::path f =
+            fs::temp_directory_path() / ("shadelab-nan-probe-" + std::to_string(::getpid()));
         fs::create_directories(f);
         for (const auto& entry : fs::directory_iterator(kSourceDir / "shaders")) {
             std::ifstream in(entry.path());
@@ -120,7 +121,8 @@ std::size_t gpuNonFinitePixels(gpu::Backend backend, const Scene& scene, const F
     gpu::useEmbeddedShaders();
     std::size_t n = 0;
     for (int y = 0; y < image.height(); ++y)
-        for (int x = 0; x < image.width(); ++x) n += image.at(x, y).a == 128;
+        for (int x = 0; x < image.width(); ++x)
+            n += image.at(x, y).a == 128;
     return n;
 }
 
@@ -141,7 +143,8 @@ Scene sceneOf(std::vector<Mesh> meshes, std::vector<Material> materials = {Mater
     for (std::size_t i = 0; i < meshes.size(); ++i) {
         if (meshes[i].material < 0) meshes[i].material = 0;
         scene.meshes.push_back(std::move(meshes[i]));
-        scene.instances.push_back({static_cast<int>(i), i < transforms.size() ? transforms[i] : dmat4(1.0)});
+        scene.instances.push_back(
+            {static_cast<int>(i), i < transforms.size() ? transforms[i] : dmat4(1.0)});
     }
     return scene;
 }
@@ -160,15 +163,18 @@ Mesh triangles(const std::vector<vec3>& corners, vec3 normal = {0, 0, 1}) {
     Mesh m;
     m.positions = corners;
     m.normals.assign(corners.size(), normal);
-    for (std::uint32_t i = 0; i < corners.size(); ++i) m.indices.push_back(i);
+    for (std::uint32_t i = 0; i < corners.size(); ++i)
+        m.indices.push_back(i);
     return m;
 }
 
 // A square in z = z0 facing +z, from -h to h, n x n quads.
 Mesh square(float h, float z0, int n = 8) {
     Mesh m = procedural::plane(n, h); // XZ plane facing +Y: turn it to face +Z
-    for (vec3& p : m.positions) p = vec3(p.x, -p.z, z0);
-    for (vec3& nn : m.normals) nn = vec3(0, 0, 1);
+    for (vec3& p : m.positions)
+        p = vec3(p.x, -p.z, z0);
+    for (vec3& nn : m.normals)
+        nn = vec3(0, 0, 1);
     return m;
 }
 
@@ -181,8 +187,8 @@ struct CaseSetup {
 
 struct Outcome { // one backend
     std::string backend;
-    Agreement agreement;          // GPU against the reference (empty for cpu)
-    std::size_t nonFinite = 0;    // GPU: probe pixels; cpu: fragments
+    Agreement agreement;       // GPU against the reference (empty for cpu)
+    std::size_t nonFinite = 0; // GPU: probe pixels; cpu: fragments
     std::size_t nonFiniteVertices = 0;
     Image image;
 };
@@ -200,7 +206,9 @@ struct ExtremeCase {
     std::string what; // one line for docs/extremes.md: what happens and why
     std::function<CaseSetup(ShadingMode)> build;
     // Agreement rule: the pixel tests' unless the case says why not.
-    std::function<AgreementTolerance(ShadingMode)> tolerance = [](ShadingMode) { return pixelTolerance(); };
+    std::function<AgreementTolerance(ShadingMode)> tolerance = [](ShadingMode) {
+        return pixelTolerance();
+    };
     std::string toleranceReason = "tests/pixel tolerance";
     // Case-specific assertions; returns a note for the report.
     std::function<std::string(const CaseResult&, ShadingMode)> check;
@@ -224,7 +232,9 @@ std::size_t pixelsApart(const Image& a, const Image& b) {
     for (int y = 0; y < a.height(); ++y)
         for (int x = 0; x < a.width(); ++x) {
             const Rgba8 p = a.at(x, y), q = b.at(x, y);
-            if (p.a != q.a || std::abs(p.r - q.r) > 1 || std::abs(p.g - q.g) > 1 || std::abs(p.b - q.b) > 1) ++n;
+            if (p.a != q.a || std::abs(p.r - q.r) > 1 || std::abs(p.g - q.g) > 1 ||
+                std::abs(p.b - q.b) > 1)
+                ++n;
         }
     return n;
 }
@@ -239,7 +249,8 @@ CaseSetup farCase(ShadingMode mode, double offset, bool bakeIntoFloatVertices = 
     Mesh m = sphere();
     dmat4 transform = glm::translate(dmat4(1.0), dvec3(offset, offset * 0.5, -offset));
     if (bakeIntoFloatVertices) { // what composing in float would do: world positions in float
-        for (vec3& p : m.positions) p = vec3(dvec3(p) + dvec3(offset, offset * 0.5, -offset));
+        for (vec3& p : m.positions)
+            p = vec3(dvec3(p) + dvec3(offset, offset * 0.5, -offset));
         transform = dmat4(1.0);
     }
     CaseSetup s{sceneOf({m}, {Material{}}, {transform}), baseSettings(mode)};
@@ -256,8 +267,10 @@ CaseSetup scaledCase(ShadingMode mode, dvec3 scale, bool bake = false) {
     Mesh m = sphere();
     dmat4 transform = glm::scale(dmat4(1.0), scale);
     if (bake) { // the ellipsoid itself, normals by the inverse transpose, at scale 1
-        for (vec3& p : m.positions) p = vec3(dvec3(p) * scale);
-        for (vec3& n : m.normals) n = vec3(glm::normalize(dvec3(n) / scale));
+        for (vec3& p : m.positions)
+            p = vec3(dvec3(p) * scale);
+        for (vec3& n : m.normals)
+            n = vec3(glm::normalize(dvec3(n) / scale));
         transform = dmat4(1.0);
     }
     CaseSetup s{sceneOf({m}, {Material{}}, {transform}), baseSettings(mode)};
@@ -272,7 +285,8 @@ CaseSetup scaledCase(ShadingMode mode, dvec3 scale, bool bake = false) {
 // Sphere with some vertex normals replaced by `bad` (every 5th vertex).
 CaseSetup badNormalCase(ShadingMode mode, vec3 bad) {
     Mesh m = sphere();
-    for (std::size_t i = 0; i < m.normals.size(); i += 5) m.normals[i] = bad;
+    for (std::size_t i = 0; i < m.normals.size(); i += 5)
+        m.normals[i] = bad;
     return {sceneOf({m}), baseSettings(mode)};
 }
 
@@ -294,8 +308,9 @@ LoadedScene loadSphereFile(vec3 bad, bool nanPosition = false) {
     const int indices = g.addAccessor(g.addView(m.indices), 5125, m.indices.size(), "SCALAR");
     g.addMesh({{"POSITION", position}, {"NORMAL", normal}}, indices);
     g.setScene({g.addNode({{"mesh", 0}})});
-    g.json["buffers"] = {{{"byteLength", g.bytes().size()},
-                          {"uri", "data:application/octet-stream;base64," + test::TestGltf::base64(g.bytes())}}};
+    g.json["buffers"] = {
+        {{"byteLength", g.bytes().size()},
+         {"uri", "data:application/octet-stream;base64," + test::TestGltf::base64(g.bytes())}}};
     const std::string text = g.json.dump();
     return loadGltfFromMemory({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()},
                               "bad-normals.gltf", fs::temp_directory_path());
@@ -306,13 +321,16 @@ LoadedScene loadSphereFile(vec3 bad, bool nanPosition = false) {
 LoadedScene loadNanTexcoordFile() {
     test::TestGltf g;
     const int position = g.addFloats({-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}, "VEC3", 3);
-    const int texcoord =
-        g.addAccessor(g.addView(std::vector<float>{0, 0, kNaN, kNaN, 1, 1, 0.25f, kNaN}), 5126, 4, "VEC2");
-    const int indices = g.addAccessor(g.addView(std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}), 5125, 6, "SCALAR");
+    const int texcoord = g.addAccessor(
+        g.addView(std::vector<float>{0, 0, kNaN, kNaN, 1, 1, 0.25f, kNaN}), 5126, 4, "VEC2");
+    const int indices =
+        g.addAccessor(g.addView(std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}), 5125, 6, "SCALAR");
     g.json["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
     g.json["textures"] = {{{"source", 0}}};
-    g.json["images"] = {{{"uri", "data:image/png;base64," + test::TestGltf::base64(test::tinyPng())}}};
-    g.setScene({g.addNode({{"mesh", g.addMesh({{"POSITION", position}, {"TEXCOORD_0", texcoord}}, indices, -1, 0)}})});
+    g.json["images"] = {
+        {{"uri", "data:image/png;base64," + test::TestGltf::base64(test::tinyPng())}}};
+    g.setScene({g.addNode({{"mesh", g.addMesh({{"POSITION", position}, {"TEXCOORD_0", texcoord}},
+                                              indices, -1, 0)}})});
     const std::string text = g.embeddedText();
     return loadGltfFromMemory({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()},
                               "nan-texcoords.gltf", fs::temp_directory_path());
@@ -322,8 +340,8 @@ std::vector<ExtremeCase> extremeCases() {
     std::vector<ExtremeCase> cases;
     // Shininess.
     const std::pair<const char*, float> shininesses[] = {
-        {"shininess_0", 0.0f},     {"shininess_1e-6", 1e-6f}, {"shininess_1", 1.0f},
-        {"shininess_32", 32.0f},   {"shininess_1e3", 1e3f},   {"shininess_1e5", 1e5f},
+        {"shininess_0", 0.0f},    {"shininess_1e-6", 1e-6f}, {"shininess_1", 1.0f},
+        {"shininess_32", 32.0f},  {"shininess_1e3", 1e3f},   {"shininess_1e5", 1e5f},
         {"shininess_1e30", 1e30f}};
     for (auto [name, a] : shininesses) {
         ExtremeCase c;
@@ -333,7 +351,8 @@ std::vector<ExtremeCase> extremeCases() {
             c.what = "pow(0,0) undefined: guard gives 0 where R.V <= 0, so the specular is a "
                      "hard-edged disc of full strength where R.V > 0";
         } else if (a < 1.0f) {
-            c.what = "x^1e-6 is ~1 wherever R.V > 0: a disc of full specular (guard only at R.V = 0)";
+            c.what =
+                "x^1e-6 is ~1 wherever R.V > 0: a disc of full specular (guard only at R.V = 0)";
         } else if (a > 1e4f) {
             c.what = "the highlight shrinks below a pixel: pow underflows to 0 (never NaN)";
         } else {
@@ -383,8 +402,10 @@ std::vector<ExtremeCase> extremeCases() {
                  "clipped";
         c.build = [](ShadingMode mode) {
             Mesh m = sphere(); // pole (0, 1, 0) turned to (0, 0, 1), moved to (0, 0, 0)
-            for (vec3& p : m.positions) p = vec3(p.x, -p.z, p.y - 1.0f);
-            for (vec3& n : m.normals) n = -vec3(n.x, -n.z, n.y); // seen from inside
+            for (vec3& p : m.positions)
+                p = vec3(p.x, -p.z, p.y - 1.0f);
+            for (vec3& n : m.normals)
+                n = -vec3(n.x, -n.z, n.y); // seen from inside
             CaseSetup s{sceneOf({m}, {colored(vec4(1.0f), true)}), baseSettings(mode)};
             s.settings.eye = dvec3(0.0);
             s.settings.target = dvec3(0, 0, -1);
@@ -409,7 +430,7 @@ std::vector<ExtremeCase> extremeCases() {
             s.settings.znear = 1.0;
             s.settings.zfar = 10.0;
             s.settings.lightPositionEye = vec3(0, 0, -12); // behind the sphere, on the axis
-            s.settings.shininess = 4.0f; // a broad ring
+            s.settings.shininess = 4.0f;                   // a broad ring
             s.settings.specularGuard = guard;
             return s;
         };
@@ -423,8 +444,10 @@ std::vector<ExtremeCase> extremeCases() {
                     ++covered;
                     lit += maxChannel(p) > 27;
                 }
-            if (guard) EXPECT_EQ(lit, 0u) << "guarded: nothing but ambient";
-            else EXPECT_GT(lit, covered / 20) << "the lecture's specular ring";
+            if (guard)
+                EXPECT_EQ(lit, 0u) << "guarded: nothing but ambient";
+            else
+                EXPECT_GT(lit, covered / 20) << "the lecture's specular ring";
             return fmt::format("{} of {} covered pixels brighter than ambient", lit, covered);
         };
         cases.push_back(c);
@@ -438,37 +461,45 @@ std::vector<ExtremeCase> extremeCases() {
         c.name = name;
         c.what = fmt::format("every 5th vertex normal bad ({}): guard gives ambient where N is "
                              "not usable; Phong interpolates the NaN over the vertex's triangles; "
-                             "flat uses face normals, unaffected", why);
+                             "flat uses face normals, unaffected",
+                             why);
         c.build = [bad = bad](ShadingMode mode) { return badNormalCase(mode, bad); };
         cases.push_back(c);
     }
     {
         ExtremeCase c;
         c.name = "file_texcoords_nan";
-        c.what = "NaN texture coordinates (s and t at one vertex, t alone at another) on a textured "
-                 "square: GL leaves the sample undefined; llvmpipe samples a NaN coordinate as 0, and so "
-                 "does the reference (ref/texture_sampling.cpp; it drew black there before)";
-        c.build = [](ShadingMode mode) { return CaseSetup{loadNanTexcoordFile().scene, baseSettings(mode)}; };
+        c.what =
+            "NaN texture coordinates (s and t at one vertex, t alone at another) on a textured "
+            "square: GL leaves the sample undefined; llvmpipe samples a NaN coordinate as 0, and "
+            "so "
+            "does the reference (ref/texture_sampling.cpp; it drew black there before)";
+        c.build = [](ShadingMode mode) {
+            return CaseSetup{loadNanTexcoordFile().scene, baseSettings(mode)};
+        };
         cases.push_back(c);
     }
     // The same bad normals in a file: the loader repairs them (gltf_loader.cpp, repairNormals).
     for (auto [name, bad, why] : badNormals) {
         ExtremeCase c;
         c.name = std::string("file_") + name;
-        c.what = "the same normals in a glTF file, through loadGltf: one warning naming the "
-                 "primitive and the count; each bad NORMAL replaced by the angle-weighted average of "
-                 "its triangles' face normals, so no vertex is left to the guard";
+        c.what =
+            "the same normals in a glTF file, through loadGltf: one warning naming the "
+            "primitive and the count; each bad NORMAL replaced by the angle-weighted average of "
+            "its triangles' face normals, so no vertex is left to the guard";
         c.build = [bad = bad](ShadingMode mode) {
             return CaseSetup{loadSphereFile(bad).scene, baseSettings(mode)};
         };
         c.check = [bad = bad](const CaseResult& r, ShadingMode mode) {
             const LoadedScene loaded = loadSphereFile(bad);
             const Mesh& mesh = loaded.scene.meshes.at(0);
-            const std::size_t badCount = (mesh.normals.size() + kBadNormalStride - 1) / kBadNormalStride;
+            const std::size_t badCount =
+                (mesh.normals.size() + kBadNormalStride - 1) / kBadNormalStride;
             EXPECT_EQ(loaded.warnings.size(), 1u);
-            const std::string expected = fmt::format("bad-normals.gltf: mesh 0 primitive 0: {} of {} NORMAL "
-                                                     "vectors are zero, NaN or infinite (the first: vertex 0)",
-                                                     badCount, mesh.normals.size());
+            const std::string expected =
+                fmt::format("bad-normals.gltf: mesh 0 primitive 0: {} of {} NORMAL "
+                            "vectors are zero, NaN or infinite (the first: vertex 0)",
+                            badCount, mesh.normals.size());
             EXPECT_TRUE(!loaded.warnings.empty() && loaded.warnings[0].starts_with(expected))
                 << (loaded.warnings.empty() ? "no warning" : loaded.warnings[0]);
             // Every repaired normal is unit and within one facet's angle (360/32 degrees) of the
@@ -478,16 +509,19 @@ std::vector<ExtremeCase> extremeCases() {
                 const dvec3 n(mesh.normals[i]);
                 EXPECT_NEAR(glm::length(n), 1.0, 1e-6) << "vertex " << i;
                 const double cosine = glm::dot(n, glm::normalize(dvec3(mesh.positions[i])));
-                worstDegrees = std::max(worstDegrees, glm::degrees(std::acos(std::clamp(cosine, -1.0, 1.0))));
+                worstDegrees =
+                    std::max(worstDegrees, glm::degrees(std::acos(std::clamp(cosine, -1.0, 1.0))));
             }
             EXPECT_LT(worstDegrees, 360.0 / 32.0);
             // Against the intact sphere: what the repair changes in the image.
             const CaseSetup intact{sceneOf({sphere()}), baseSettings(mode)};
-            const Image expectedImage = renderCpu(intact.scene, resolveFrame(intact.scene, intact.settings));
+            const Image expectedImage =
+                renderCpu(intact.scene, resolveFrame(intact.scene, intact.settings));
             const Agreement a = measureAgreement(r.reference, expectedImage);
-            return fmt::format("repaired normals at most {:.2f} deg from the true ones; against the intact "
-                               "sphere: {:.2f}% within 1, max {}", worstDegrees, a.withinOnePercent(),
-                               a.maxDifference);
+            return fmt::format(
+                "repaired normals at most {:.2f} deg from the true ones; against the intact "
+                "sphere: {:.2f}% within 1, max {}",
+                worstDegrees, a.withinOnePercent(), a.maxDifference);
         };
         cases.push_back(c);
     }
@@ -543,7 +577,8 @@ std::vector<ExtremeCase> extremeCases() {
         c.build = [offset](ShadingMode mode) { return farCase(mode, offset); };
         c.check = [](const CaseResult& r, ShadingMode mode) {
             const CaseSetup origin = farCase(mode, 0.0);
-            const Image atOrigin = renderCpu(origin.scene, resolveFrame(origin.scene, origin.settings));
+            const Image atOrigin =
+                renderCpu(origin.scene, resolveFrame(origin.scene, origin.settings));
             const std::size_t cpuApart = pixelsApart(r.reference, atOrigin);
             EXPECT_EQ(cpuApart, 0u) << "cpu: differs from the scene at the origin";
             std::size_t gpuApart = 0;
@@ -553,12 +588,14 @@ std::vector<ExtremeCase> extremeCases() {
                 gpuApart = std::max(gpuApart, pixelsApart(o.image, gpuOrigin));
             }
             EXPECT_EQ(gpuApart, 0u) << "gpu: differs from the scene at the origin";
-            return fmt::format("pixels > 1 step from the origin image: cpu {}, gpu {}", cpuApart, gpuApart);
+            return fmt::format("pixels > 1 step from the origin image: cpu {}, gpu {}", cpuApart,
+                               gpuApart);
         };
         cases.push_back(c);
     }
-    const std::tuple<const char*, dvec3> scales[] = {
-        {"scale_1e-6", dvec3(1e-6)}, {"scale_1e6", dvec3(1e6)}, {"scale_nonuniform", dvec3(3.0, 1.0, 0.2)}};
+    const std::tuple<const char*, dvec3> scales[] = {{"scale_1e-6", dvec3(1e-6)},
+                                                     {"scale_1e6", dvec3(1e6)},
+                                                     {"scale_nonuniform", dvec3(3.0, 1.0, 0.2)}};
     for (auto [name, scale] : scales) {
         ExtremeCase c;
         c.name = name;
@@ -567,7 +604,8 @@ std::vector<ExtremeCase> extremeCases() {
         c.build = [scale = scale](ShadingMode mode) { return scaledCase(mode, scale); };
         c.check = [scale = scale](const CaseResult& r, ShadingMode mode) {
             const CaseSetup baked = scaledCase(mode, scale, true);
-            const Image expected = renderCpu(baked.scene, resolveFrame(baked.scene, baked.settings));
+            const Image expected =
+                renderCpu(baked.scene, resolveFrame(baked.scene, baked.settings));
             const Agreement a = measureAgreement(r.reference, expected);
             // Flat: the baked mesh's face normals are recomputed from float positions.
             EXPECT_EQ(checkAgreement(a, pixelTolerance()), "") << a.summary();
@@ -586,10 +624,13 @@ std::vector<ExtremeCase> extremeCases() {
                        "0.01 behind shows through (z-fighting)";
         c.build = [floatDepth](ShadingMode mode) {
             Mesh inner = sphere(), outer = sphere();
-            for (vec3& p : outer.positions) p *= 1.01f;
-            CaseSetup s{sceneOf({inner, outer}, {colored(vec4(1, 0, 0, 1)), colored(vec4(0, 1, 0, 1))}),
-                    baseSettings(mode)};
-            for (std::size_t i = 0; i < 2; ++i) s.scene.meshes[i].material = static_cast<int>(i);
+            for (vec3& p : outer.positions)
+                p *= 1.01f;
+            CaseSetup s{
+                sceneOf({inner, outer}, {colored(vec4(1, 0, 0, 1)), colored(vec4(0, 1, 0, 1))}),
+                baseSettings(mode)};
+            for (std::size_t i = 0; i < 2; ++i)
+                s.scene.meshes[i].material = static_cast<int>(i);
             s.settings.eye = dvec3(0, 0, 4);
             s.settings.target = dvec3(0.0);
             s.settings.znear = 1e-6;
@@ -615,10 +656,13 @@ std::vector<ExtremeCase> extremeCases() {
                         ++covered;
                         red += p.r > p.g;
                     }
-                return covered ? 100.0 * static_cast<double>(red) / static_cast<double>(covered) : 0.0;
+                return covered ? 100.0 * static_cast<double>(red) / static_cast<double>(covered)
+                               : 0.0;
             };
-            std::string note = fmt::format("inner sphere visible on cpu {:.1f}%", redShare(r.reference));
-            for (const Outcome& o : r.gpu) note += fmt::format(", {} {:.1f}%", o.backend, redShare(o.image));
+            std::string note =
+                fmt::format("inner sphere visible on cpu {:.1f}%", redShare(r.reference));
+            for (const Outcome& o : r.gpu)
+                note += fmt::format(", {} {:.1f}%", o.backend, redShare(o.image));
             EXPECT_GT(redShare(r.reference), 1.0) << "z-fighting expected at near 1e-6";
             return note + " of covered pixels";
         };
@@ -733,7 +777,8 @@ std::vector<MatrixParam> matrixParams() {
     std::vector<MatrixParam> params;
     const std::size_t n = extremeCases().size();
     for (std::size_t i = 0; i < n; ++i)
-        for (ShadingMode mode : kAllShadingModes) params.push_back({i, mode});
+        for (ShadingMode mode : kAllShadingModes)
+            params.push_back({i, mode});
     return params;
 }
 
@@ -763,7 +808,8 @@ TEST_P(Extremes, FiniteAndAgreeing) {
 
 INSTANTIATE_TEST_SUITE_P(Matrix, Extremes, ::testing::ValuesIn(matrixParams()),
                          [](const ::testing::TestParamInfo<MatrixParam>& p) {
-                             std::string n = allCases()[p.param.index].name + "_" + toString(p.param.mode);
+                             std::string n =
+                                 allCases()[p.param.index].name + "_" + toString(p.param.mode);
                              for (char& ch : n)
                                  if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                              return n;
@@ -779,7 +825,8 @@ TEST(ExtremesControl, UnguardedNaNNormalsAreDetected) {
     frame.undefinedGuards = false;
     ref::RefStatistics statistics;
     renderCpu(s.scene, frame, &statistics);
-    std::cout << "unguarded: cpu " << statistics.nonFiniteFragments << " of " << statistics.fragments << '\n';
+    std::cout << "unguarded: cpu " << statistics.nonFiniteFragments << " of "
+              << statistics.fragments << '\n';
     EXPECT_GT(statistics.nonFiniteFragments, 0u);
     // llvmpipe's max() returns the operand that is not NaN (measured: 0 probe pixels here),
     // so the lecture's max(dot(N, L), 0) hides a NaN normal; C++'s std::max passes it on.
@@ -799,7 +846,8 @@ TEST(ExtremesControl, ProbeSeesAnInfiniteColour) {
         std::string text((std::istreambuf_iterator<char>(in)), {});
         const std::string line = "INTERPOLATED(vNormalEye));\n";
         if (entry.path().filename() == "phong.frag")
-            text.insert(text.find(line) + line.size(), "    lightWeighting /= uShininess - 32.0;\n");
+            text.insert(text.find(line) + line.size(),
+                        "    lightWeighting /= uShininess - 32.0;\n");
         std::ofstream(folder / entry.path().filename()) << text;
     }
     for (gpu::Backend backend : gpuBackends())
@@ -817,8 +865,8 @@ TEST(ExtremesControl, ProbeSeesAnInfiniteColour) {
                     n += image.at(x, y).a == 128;
                     covered += image.at(x, y).a != 0;
                 }
-            std::cout << toString(backend) << " " << toString(precision) << ": " << n << " of " << covered
-                      << " pixels flagged\n";
+            std::cout << toString(backend) << " " << toString(precision) << ": " << n << " of "
+                      << covered << " pixels flagged\n";
             EXPECT_GT(n, covered / 2) << toString(backend) << " " << toString(precision);
         }
     fs::remove_all(folder);
@@ -833,7 +881,8 @@ TEST(ExtremesControl, FloatWorldPositionsFarAwayFail) {
         const CaseSetup baked = farCase(ShadingMode::Phong, offset, true);
         const Image far = renderCpu(baked.scene, resolveFrame(baked.scene, baked.settings));
         const std::size_t apart = pixelsApart(far, atOrigin);
-        std::cout << "float world positions at " << offset << ": " << apart << " pixels > 1 step apart\n";
+        std::cout << "float world positions at " << offset << ": " << apart
+                  << " pixels > 1 step apart\n";
         EXPECT_GT(apart, 20u);
     }
 }
@@ -845,7 +894,8 @@ TEST(ExtremesFile, NonFinitePositionIsRefused) {
         loadSphereFile(vec3(0, 0, 1), true);
         FAIL() << "a NaN POSITION was accepted";
     } catch (const Error& e) {
-        EXPECT_EQ(std::string(e.what()), "bad-normals.gltf: mesh 0 primitive 0: POSITION 7 is not finite");
+        EXPECT_EQ(std::string(e.what()),
+                  "bad-normals.gltf: mesh 0 primitive 0: POSITION 7 is not finite");
     }
 }
 
@@ -855,7 +905,8 @@ TEST(ExtremesFile, GoodNormalsAreLeftAlone) {
     EXPECT_TRUE(loaded.warnings.empty());
     const Mesh intact = sphere();
     for (std::size_t i = 0; i < intact.normals.size(); ++i)
-        ASSERT_EQ(loaded.scene.meshes.at(0).normals[i], i % kBadNormalStride ? intact.normals[i] : vec3(0, 0, 1));
+        ASSERT_EQ(loaded.scene.meshes.at(0).normals[i],
+                  i % kBadNormalStride ? intact.normals[i] : vec3(0, 0, 1));
 }
 
 // --- half precision -------------------------------------------------------------------
@@ -863,7 +914,7 @@ TEST(ExtremesFile, GoodNormalsAreLeftAlone) {
 TEST(Half, RoundsAsIeeeBinary16) {
     using ref::roundToHalf;
     EXPECT_EQ(roundToHalf(1.0f), 1.0f);
-    EXPECT_EQ(roundToHalf(1.0f + 1.0f / 2048.0f), 1.0f);                 // tie to even
+    EXPECT_EQ(roundToHalf(1.0f + 1.0f / 2048.0f), 1.0f);                  // tie to even
     EXPECT_EQ(roundToHalf(1.0f + 3.0f / 2048.0f), 1.0f + 2.0f / 1024.0f); // tie to even, up
     EXPECT_EQ(roundToHalf(1.0f + 1.5f / 2048.0f), 1.0f + 1.0f / 1024.0f);
     EXPECT_EQ(roundToHalf(65504.0f), 65504.0f);
@@ -871,7 +922,7 @@ TEST(Half, RoundsAsIeeeBinary16) {
     EXPECT_TRUE(std::isinf(roundToHalf(65520.0f)));
     EXPECT_TRUE(std::isinf(roundToHalf(-1e6f)) && roundToHalf(-1e6f) < 0.0f);
     EXPECT_EQ(roundToHalf(std::ldexp(1.0f, -24)), std::ldexp(1.0f, -24)); // smallest subnormal
-    EXPECT_EQ(roundToHalf(std::ldexp(1.0f, -25)), 0.0f);                   // tie to even: 0
+    EXPECT_EQ(roundToHalf(std::ldexp(1.0f, -25)), 0.0f);                  // tie to even: 0
     EXPECT_EQ(roundToHalf(std::ldexp(1.5f, -25)), std::ldexp(1.0f, -24));
     EXPECT_EQ(roundToHalf(std::ldexp(3.0f, -25)), std::ldexp(2.0f, -24)); // 1.5 ulp -> 2
     EXPECT_TRUE(std::isnan(roundToHalf(kNaN)));
@@ -909,33 +960,37 @@ std::vector<MediumpCase> mediumpCases() {
     return {
         {"sphere_phong", "white 64x32 Phong sphere, 320x240 (the issue's measurement)",
          [] {
-             CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}), baseSettings(ShadingMode::Phong, 320, 240)};
+             CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}),
+                         baseSettings(ShadingMode::Phong, 320, 240)};
              return s;
          }},
         {"pow_near_1", "shininess 1000: R.V in half steps of 2^-11 near 1, pow bands the highlight",
          [] {
-             CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}), baseSettings(ShadingMode::Phong, 320, 240)};
+             CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}),
+                         baseSettings(ShadingMode::Phong, 320, 240)};
              s.settings.shininess = 1000.0f;
              return s;
          }},
-        {"eye_space_300", "sphere 300 units away: dot(P, P) = 9e4 > 65504 overflows, V unusable, "
-                          "no specular (guard; unguarded the same, V = P * inversesqrt(Inf) = 0: see "
-                          "the distance table)",
+        {"eye_space_300",
+         "sphere 300 units away: dot(P, P) = 9e4 > 65504 overflows, V unusable, "
+         "no specular (guard; unguarded the same, V = P * inversesqrt(Inf) = 0: see "
+         "the distance table)",
          [] {
              CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}, {Material{}},
-                             {glm::scale(dmat4(1.0), dvec3(40.0))}),
-                     baseSettings(ShadingMode::Phong, 320, 240)};
+                                 {glm::scale(dmat4(1.0), dvec3(40.0))}),
+                         baseSettings(ShadingMode::Phong, 320, 240)};
              s.settings.eye = dvec3(0, 0, 300);
              s.settings.target = dvec3(0.0);
              s.settings.lightPositionEye = vec3(-100, 100, -250);
              return s;
          }},
-        {"tiny_scene", "sphere of radius 1e-3 seen from 4e-3: dot(P, P) ~ 1e-5 is subnormal "
-                       "in half, normalize loses bits",
+        {"tiny_scene",
+         "sphere of radius 1e-3 seen from 4e-3: dot(P, P) ~ 1e-5 is subnormal "
+         "in half, normalize loses bits",
          [] {
              CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}, {Material{}},
-                             {glm::scale(dmat4(1.0), dvec3(1e-3))}),
-                     baseSettings(ShadingMode::Phong, 320, 240)};
+                                 {glm::scale(dmat4(1.0), dvec3(1e-3))}),
+                         baseSettings(ShadingMode::Phong, 320, 240)};
              s.settings.eye = dvec3(0, 0, 4e-3);
              s.settings.target = dvec3(0.0);
              s.settings.lightPositionEye = vec3(-2e-3f, 2e-3f, 0);
@@ -952,9 +1007,11 @@ TEST_P(Mediump, HalfEmulationComesCloserToLlvmpipeMediumpThanDouble) {
     const MediumpMeasure m = measureMediump(s.scene, s.settings, gpu::Backend::Egl);
     std::cout << c.name << ": half vs gpu mediump: " << m.emulationVsGpu.summary()
               << "\n  double vs gpu mediump: " << m.doubleVsGpu.summary()
-              << "\n  gpu mediump differs from gpu highp on " << m.mediumpPixelsChanged << " pixels\n";
+              << "\n  gpu mediump differs from gpu highp on " << m.mediumpPixelsChanged
+              << " pixels\n";
     // Pixels not bit-equal to llvmpipe's mediump: fewer with the emulation than with double.
-    EXPECT_LT(m.emulationVsGpu.covered - m.emulationVsGpu.exact, m.doubleVsGpu.covered - m.doubleVsGpu.exact);
+    EXPECT_LT(m.emulationVsGpu.covered - m.emulationVsGpu.exact,
+              m.doubleVsGpu.covered - m.doubleVsGpu.exact);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, Mediump, ::testing::Range<std::size_t>(0, 4),
@@ -974,7 +1031,8 @@ const double kDistances[] = {100.0, 250.0, 300.0, 1000.0, 1e5};
 constexpr double kHalfOverflowDistance = 255.9; // sqrt(65504)
 
 CaseSetup distanceCase(double d) {
-    CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}, {Material{}}, {glm::scale(dmat4(1.0), dvec3(0.1 * d))}),
+    CaseSetup s{sceneOf({procedural::uvSphere(64, 32)}, {Material{}},
+                        {glm::scale(dmat4(1.0), dvec3(0.1 * d))}),
                 baseSettings(ShadingMode::Phong, 160, 120)};
     s.settings.eye = dvec3(0, 0, d);
     s.settings.target = dvec3(0.0);
@@ -992,7 +1050,7 @@ struct DistanceSide {
 };
 struct DistanceMeasure {
     std::size_t covered = 0, lit = 0; // lit: the diffuse shows (the double render without specular)
-    DistanceSide highp; // egl, highp: where the highlight is
+    DistanceSide highp;               // egl, highp: where the highlight is
     std::map<std::string, DistanceSide> guarded, unguarded; // egl, osmesa, half
 };
 
@@ -1046,16 +1104,16 @@ TEST_P(MediumpDistance, GuardsKeepPixelsFiniteAndTheHighlightGoesPast256) {
     const DistanceMeasure m = measureDistance(d);
     // From the geometry: points seen lie 0.9 d .. d from the eye, 0.23 d .. 0.43 d from the light.
     const bool within = d < kHalfOverflowDistance;
-    const bool viewOverflows = 0.9 * d > kHalfOverflowDistance;        // dot(P, P) = Inf everywhere
-    const bool lightWithin = 0.43 * d < kHalfOverflowDistance;         // dot(L, L) finite everywhere
-    const bool lightOverflows = 0.23 * d > kHalfOverflowDistance;      // dot(L, L) = Inf everywhere
+    const bool viewOverflows = 0.9 * d > kHalfOverflowDistance;   // dot(P, P) = Inf everywhere
+    const bool lightWithin = 0.43 * d < kHalfOverflowDistance;    // dot(L, L) finite everywhere
+    const bool lightOverflows = 0.23 * d > kHalfOverflowDistance; // dot(L, L) = Inf everywhere
     const bool lightOverflowsSomewhere = 0.43 * d > kHalfOverflowDistance;
     ASSERT_GT(m.highp.specular, 20u) << "highp shows a highlight";
     ASSERT_GT(m.lit, m.covered / 2);
     for (const auto& [who, side] : m.guarded) {
-        std::cout << "d " << d << " guarded " << who << ": non-finite " << side.nonFinite << ", specular "
-                  << side.specular << " (highp " << m.highp.specular << "), unlit " << side.unlit << " of "
-                  << m.lit << " lit\n";
+        std::cout << "d " << d << " guarded " << who << ": non-finite " << side.nonFinite
+                  << ", specular " << side.specular << " (highp " << m.highp.specular << "), unlit "
+                  << side.unlit << " of " << m.lit << " lit\n";
         EXPECT_EQ(side.nonFinite, 0u) << who << ": NaN/Inf reaches the colour with the guards";
         // The guard finds dot(P, P) = Inf: V unusable, no specular; dot(L, L) = Inf: the
         // light is dropped, ambient only.
@@ -1073,8 +1131,8 @@ TEST_P(MediumpDistance, GuardsKeepPixelsFiniteAndTheHighlightGoesPast256) {
         }
     }
     for (const auto& [who, side] : m.unguarded) {
-        std::cout << "d " << d << " unguarded " << who << ": non-finite " << side.nonFinite << ", specular "
-                  << side.specular << ", unlit " << side.unlit << '\n';
+        std::cout << "d " << d << " unguarded " << who << ": non-finite " << side.nonFinite
+                  << ", specular " << side.specular << ", unlit " << side.unlit << '\n';
         if (within) {
             EXPECT_EQ(side.nonFinite, 0u) << who;
             EXPECT_GT(side.specular, m.highp.specular / 2) << who;
@@ -1108,18 +1166,23 @@ std::string agreementCell(const Agreement& a) {
 int writeReport(const fs::path& path) {
     std::ostringstream table;
     table << "| case | mode | cpu: fragments, NaN/Inf (vertices) | ";
-    for (gpu::Backend b : gpuBackends()) table << toString(b) << ": within 1 / max / >1 (coverage) | " << toString(b) << " NaN px | ";
+    for (gpu::Backend b : gpuBackends())
+        table << toString(b) << ": within 1 / max / >1 (coverage) | " << toString(b)
+              << " NaN px | ";
     table << "result | what happens, why |\n|---|---|---|";
-    for (std::size_t i = 0; i < gpuBackends().size(); ++i) table << "---|---|";
+    for (std::size_t i = 0; i < gpuBackends().size(); ++i)
+        table << "---|---|";
     table << "---|---|\n";
     for (const ExtremeCase& c : allCases())
         for (ShadingMode mode : kAllShadingModes) {
             const CaseResult r = runCase(c, mode);
             bool ok = r.statistics.nonFiniteFragments == 0;
-            table << "| " << c.name << " | " << toString(mode) << " | " << r.statistics.fragments << ", "
-                  << r.statistics.nonFiniteFragments << " (" << r.statistics.nonFiniteVertices << ") | ";
+            table << "| " << c.name << " | " << toString(mode) << " | " << r.statistics.fragments
+                  << ", " << r.statistics.nonFiniteFragments << " ("
+                  << r.statistics.nonFiniteVertices << ") | ";
             for (const Outcome& o : r.gpu) {
-                ok = ok && o.nonFinite == 0 && checkAgreement(o.agreement, c.tolerance(mode)).empty();
+                ok = ok && o.nonFinite == 0 &&
+                     checkAgreement(o.agreement, c.tolerance(mode)).empty();
                 table << agreementCell(o.agreement) << " | " << o.nonFinite << " | ";
             }
             std::string note;
@@ -1127,8 +1190,11 @@ int writeReport(const fs::path& path) {
                 note = c.check(r, mode);
                 ok = ok && !::testing::Test::HasFailure();
             }
-            table << (ok ? "pass" : "FAIL") << " | " << c.what << (note.empty() ? "" : ". Measured: " + note)
-                  << (c.toleranceReason != "tests/pixel tolerance" ? ". Tolerance: " + c.toleranceReason : "")
+            table << (ok ? "pass" : "FAIL") << " | " << c.what
+                  << (note.empty() ? "" : ". Measured: " + note)
+                  << (c.toleranceReason != "tests/pixel tolerance"
+                          ? ". Tolerance: " + c.toleranceReason
+                          : "")
                   << " |\n";
             std::cerr << c.name << " " << toString(mode) << '\n';
         }
@@ -1144,27 +1210,31 @@ int writeReport(const fs::path& path) {
              << m.mediumpPixelsChanged << " | " << c.what << " |\n";
     }
     std::ostringstream far;
-    far << "| eye distance d | points seen: from the eye / from the light | highp: specular px, lit px | guarded: NaN / specular / unlit px | unguarded: NaN / specular / unlit px |\n"
+    far << "| eye distance d | points seen: from the eye / from the light | highp: specular px, "
+           "lit px | guarded: NaN / specular / unlit px | unguarded: NaN / specular / unlit px |\n"
            "|---|---|---|---|---|\n";
     for (double d : kDistances) {
         const DistanceMeasure m = measureDistance(d);
         const auto cells = [](const std::map<std::string, DistanceSide>& sides) {
             std::string cell;
             for (const auto& [who, side] : sides)
-                cell += fmt::format("{}{} {} / {} / {}", cell.empty() ? "" : "; ", who, side.nonFinite,
-                                    side.specular, side.unlit);
+                cell += fmt::format("{}{} {} / {} / {}", cell.empty() ? "" : "; ", who,
+                                    side.nonFinite, side.specular, side.unlit);
             return cell;
         };
-        far << fmt::format("| {:g} | {:g} .. {:g} / {:g} .. {:g} | {}, {} | {} | {} |\n", d, 0.9 * d, d, 0.23 * d,
-                           0.43 * d, m.highp.specular, m.lit, cells(m.guarded), cells(m.unguarded));
+        far << fmt::format("| {:g} | {:g} .. {:g} / {:g} .. {:g} | {}, {} | {} | {} |\n", d,
+                           0.9 * d, d, 0.23 * d, 0.43 * d, m.highp.specular, m.lit,
+                           cells(m.guarded), cells(m.unguarded));
     }
     std::ifstream in(path);
     std::string doc((std::istreambuf_iterator<char>(in)), {});
     const auto replaceBetween = [&](const std::string& tag, const std::string& body) {
         const std::string begin = "<!-- " + tag + " begin -->", end = "<!-- " + tag + " end -->";
         const auto b = doc.find(begin), e = doc.find(end);
-        if (b == std::string::npos || e == std::string::npos) doc += "\n" + begin + "\n" + body + end + "\n";
-        else doc.replace(b, e - b, begin + "\n" + body);
+        if (b == std::string::npos || e == std::string::npos)
+            doc += "\n" + begin + "\n" + body + end + "\n";
+        else
+            doc.replace(b, e - b, begin + "\n" + body);
     };
     replaceBetween("matrix", table.str());
     replaceBetween("mediump", half.str());

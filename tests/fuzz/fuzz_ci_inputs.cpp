@@ -30,7 +30,17 @@ namespace {
 namespace fs = std::filesystem;
 using namespace shadelab;
 
-enum class Reader : std::uint8_t { SuiteToml, SuiteJson, Baseline, Skips, Flakes, Csv, Results, RunFolder, Count };
+enum class Reader : std::uint8_t {
+    SuiteToml,
+    SuiteJson,
+    Baseline,
+    Skips,
+    Flakes,
+    Csv,
+    Results,
+    RunFolder,
+    Count
+};
 
 // The folder the files are written to, emptied before every input so that nothing an earlier
 // input wrote is there to be globbed or read. Its name is fixed (run_fuzz.sh names one per build
@@ -66,7 +76,8 @@ const std::vector<std::string>& caseNames() {
     static const std::vector<std::string> names = [] {
         std::vector<std::string> list{"a/b", "teapot/phong/egl/96x72/default", "xyxyz", ""};
         std::string longName;
-        while (longName.size() < 30'000) longName += "model-x/phong/egl/96x72/";
+        while (longName.size() < 30'000)
+            longName += "model-x/phong/egl/96x72/";
         longName.resize(30'000);
         list.push_back(longName);
         return list;
@@ -76,8 +87,11 @@ const std::vector<std::string>& caseNames() {
 
 void readExpectations(std::string_view bytes, Reader reader) {
     const fs::path file = writeFile(freshFolder() / "expectations", bytes);
-    const auto as = [&](Reader r) { return reader == r ? std::optional<fs::path>(file) : std::nullopt; };
-    const suite::Expectations e = suite::loadExpectations(as(Reader::Baseline), as(Reader::Skips), as(Reader::Flakes));
+    const auto as = [&](Reader r) {
+        return reader == r ? std::optional<fs::path>(file) : std::nullopt;
+    };
+    const suite::Expectations e =
+        suite::loadExpectations(as(Reader::Baseline), as(Reader::Skips), as(Reader::Flakes));
     for (const std::string& name : caseNames()) {
         (void)e.skipped(name);
         (void)e.statusOf(name, "fail");
@@ -91,7 +105,8 @@ void readInput(Reader reader, std::string_view bytes) {
         // A glob from the root or climbing out of the folder ("/*/*/*/*", "../../*/*/*") walks the
         // machine's disk: 1.6 s and 380 MiB for four levels here, over ten minutes for six, a
         // cost that is the disk's, not shadelab's. So no input that could spell one: "**" (glob(3)
-        // reads it as "*"), a wildcard after a slash, or an escaped slash ("\u002F", TOML and JSON).
+        // reads it as "*"), a wildcard after a slash, or an escaped slash ("\u002F", TOML and
+        // JSON).
         for (const std::string_view walk : {"/*", "**", "/?", "/[", "002f", "002F"})
             if (bytes.find(walk) != std::string_view::npos) return;
         const char* name = reader == Reader::SuiteToml ? "x.toml" : "x.json";
@@ -105,7 +120,8 @@ void readInput(Reader reader, std::string_view bytes) {
         return;
     case Reader::Csv: {
         CsvReader csv(bytes, 22, "fuzz"); // results.csv's field count
-        while (csv.next()) (void)csv.where();
+        while (csv.next())
+            (void)csv.where();
         return;
     }
     case Reader::Results:

@@ -25,7 +25,10 @@ int main(int argc, char** argv) {
     int status = 0;
     rusage usage{};
     if (::wait4(child, &status, 0, &usage) != child) return 2;
-    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "peak_rss_kib=%ld wall_ms=%lld\n", usage.ru_maxrss, static_cast<long long>(ms));
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                        std::chrono::steady_clock::now() - start)
+                        .count();
+    std::fprintf(stderr, "peak_rss_kib=%ld wall_ms=%lld\n", usage.ru_maxrss,
+                 static_cast<long long>(ms));
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }

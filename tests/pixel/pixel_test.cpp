@@ -33,7 +33,7 @@ const fs::path kKhronosModels = "/usr/share/assimp/models/glTF2";
 AgreementTolerance measuredTolerance() { return llvmpipeTolerance(); }
 
 struct PixelCase {
-    std::string model;   // an asset name, or a path under kKhronosModels
+    std::string model; // an asset name, or a path under kKhronosModels
     ShadingMode mode = ShadingMode::Phong;
     gpu::Backend backend = gpu::Backend::Egl;
     Interpolation interpolation = Interpolation::Perspective;
@@ -58,20 +58,27 @@ struct PixelCase {
 
 std::vector<PixelCase> pixelCases() {
     std::vector<PixelCase> cases;
-    const std::vector<gpu::Backend> backends = gpu::backendCompiledIn(gpu::Backend::Osmesa)
-                                                   ? std::vector{gpu::Backend::Egl, gpu::Backend::Osmesa}
-                                                   : std::vector{gpu::Backend::Egl};
-    const std::vector<std::string> models = {"sphere", "cube", "torus", "plane", "teapot",
+    const std::vector<gpu::Backend> backends =
+        gpu::backendCompiledIn(gpu::Backend::Osmesa)
+            ? std::vector{gpu::Backend::Egl, gpu::Backend::Osmesa}
+            : std::vector{gpu::Backend::Egl};
+    const std::vector<std::string> models = {"sphere",
+                                             "cube",
+                                             "torus",
+                                             "plane",
+                                             "teapot",
                                              "BoxTextured-glTF/BoxTextured.gltf",
                                              "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"};
     for (const std::string& model : models)
         for (gpu::Backend backend : backends)
-            for (ShadingMode mode : kAllShadingModes) cases.push_back({model, mode, backend});
+            for (ShadingMode mode : kAllShadingModes)
+                cases.push_back({model, mode, backend});
     // The lecture's perspective distortion: the textured plane at a grazing angle, with GL's
     // perspective-correct interpolation and with the screen-space one.
     for (gpu::Backend backend : backends)
         for (ShadingMode mode : kAllShadingModes)
-            for (Interpolation interpolation : {Interpolation::Perspective, Interpolation::Screen}) {
+            for (Interpolation interpolation :
+                 {Interpolation::Perspective, Interpolation::Screen}) {
                 PixelCase c{"plane", mode, backend, interpolation};
                 c.grazing = true;
                 cases.push_back(c);
@@ -121,7 +128,8 @@ void saveForInspection(const std::string& name, const Image& gpu, const Image& r
             heat.set(x, y, {static_cast<std::uint8_t>(std::min(255, d * 32)), 0, 0, 255});
         }
     writePng(folder / (name + "-difference.png"), heat);
-    std::cout << "images: " << (folder / (name + "-{gpu,reference,difference}.png")).string() << '\n';
+    std::cout << "images: " << (folder / (name + "-{gpu,reference,difference}.png")).string()
+              << '\n';
 }
 
 struct Measured {
@@ -152,7 +160,9 @@ TEST_P(Pixel, GpuAgreesWithTheReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, Pixel, ::testing::ValuesIn(pixelCases()),
-                         [](const ::testing::TestParamInfo<PixelCase>& param) { return param.param.name(); });
+                         [](const ::testing::TestParamInfo<PixelCase>& param) {
+                             return param.param.name();
+                         });
 
 // --- negative controls: each real bug must fail the tolerance the cases pass ---------------
 
@@ -163,7 +173,8 @@ TEST(PixelNegativeControl, MovingTheLightSlightlyFails) {
     RenderSettings settings = caseSettings({"sphere"});
     const Frame frame = resolveFrame(scene, settings);
     Frame moved = frame;
-    moved.lights[0].position += vec4(0.02f * glm::length(vec3(frame.lights[0].position)), 0, 0, 0); // 2%
+    moved.lights[0].position +=
+        vec4(0.02f * glm::length(vec3(frame.lights[0].position)), 0, 0, 0); // 2%
     const Agreement a = measureAgreement(renderGpu(gpu::Backend::Egl, scene, frame),
                                          ref::renderReference(scene, moved));
     std::cout << "light moved by 2%: " << a.summary() << '\n';
@@ -190,15 +201,17 @@ TEST(PixelNegativeControl, SwappingTheInterpolationFails) {
     RenderSettings settings = caseSettings(c);
     const Frame screen = resolveFrame(scene, settings);
     settings.interpolation = Interpolation::Perspective;
-    const Agreement a = measureAgreement(renderGpu(gpu::Backend::Egl, scene, screen),
-                                         ref::renderReference(scene, resolveFrame(scene, settings)));
+    const Agreement a =
+        measureAgreement(renderGpu(gpu::Backend::Egl, scene, screen),
+                         ref::renderReference(scene, resolveFrame(scene, settings)));
     std::cout << "screen against perspective interpolation: " << a.summary() << '\n';
     EXPECT_NE(checkAgreement(a, measuredTolerance()), "");
 }
 
 // A shader that forgets uNMatrix (normals left in model space), on a model seen off-axis.
 TEST(PixelNegativeControl, DroppingTheNormalMatrixFails) {
-    const fs::path folder = fs::temp_directory_path() / ("shadelab-no-nmatrix-" + std::to_string(::getpid()));
+    const fs::path folder =
+        fs::temp_directory_path() / ("shadelab-no-nmatrix-" + std::to_string(::getpid()));
     fs::create_directories(folder);
     for (const auto& entry : fs::directory_iterator(kSourceDir / "shaders")) {
         std::ifstream in(entry.path());
@@ -269,18 +282,19 @@ TEST(Golden, TheReferenceStillDrawsTheApprovedImages) {
 // --- the report and the goldens, written on request -------------------------------------
 
 int writeAgreementReport(const fs::path& path) {
-    std::string table = "| case | covered | exact | off by 1 | by 2-3 | by more (away from edges) | "
-                        "max (away from edges) | coverage mismatches (away from edges) | "
-                        "within 1/255 | result |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    std::string table =
+        "| case | covered | exact | off by 1 | by 2-3 | by more (away from edges) | "
+        "max (away from edges) | coverage mismatches (away from edges) | "
+        "within 1/255 | result |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const PixelCase& c : pixelCases()) {
         const Agreement a = measure(c).agreement;
         const bool ok = checkAgreement(a, c.tolerance).empty();
-        table += fmt::format("| {} | {} | {} | {} | {} | {} ({}) | {} ({}) | {} ({}) | {:.4f}% | {} |\n",
-                             c.name(), a.covered, a.exact, a.offByOne, a.offByTwoOrThree,
-                             a.offByMore, a.offByMoreAwayFromEdges, a.maxDifference,
-                             a.maxDifferenceAwayFromEdges, a.coverageMismatch,
-                             a.coverageMismatchAwayFromEdges, a.withinOnePercent(),
-                             ok ? "pass" : std::string("FAIL (") + c.toleranceReason + ")");
+        table +=
+            fmt::format("| {} | {} | {} | {} | {} | {} ({}) | {} ({}) | {} ({}) | {:.4f}% | {} |\n",
+                        c.name(), a.covered, a.exact, a.offByOne, a.offByTwoOrThree, a.offByMore,
+                        a.offByMoreAwayFromEdges, a.maxDifference, a.maxDifferenceAwayFromEdges,
+                        a.coverageMismatch, a.coverageMismatchAwayFromEdges, a.withinOnePercent(),
+                        ok ? "pass" : std::string("FAIL (") + c.toleranceReason + ")");
         std::cerr << c.name() << ": " << a.summary() << '\n';
     }
     std::ofstream out(path);
@@ -318,7 +332,8 @@ int main(int argc, char** argv) {
     for (int i = 1; i + 1 < argc; ++i) {
         if (std::strcmp(argv[i], "--agreement-report") == 0)
             return shadelab::writeAgreementReport(argv[i + 1]);
-        if (std::strcmp(argv[i], "--write-goldens") == 0) return shadelab::writeGoldens(argv[i + 1]);
+        if (std::strcmp(argv[i], "--write-goldens") == 0)
+            return shadelab::writeGoldens(argv[i + 1]);
     }
     ::testing::InitGoogleTest(&argc, argv);
     return RUN_ALL_TESTS();

@@ -29,9 +29,7 @@ std::filesystem::path asset(const char* name) {
     return std::filesystem::path(SHADELAB_SOURCE_DIR) / "assets" / name;
 }
 
-Scene loadAsset(const char* name) {
-    return loadGltf(asset(name)).scene;
-}
+Scene loadAsset(const char* name) { return loadGltf(asset(name)).scene; }
 
 Scene sphereScene(int segments, int rings) {
     Scene scene;
@@ -57,7 +55,7 @@ protected:
     }
 
     static AgreementStats measure(const Scene& scene, const Frame& frame,
-                                   ref::RefPrecision precision, const char* name) {
+                                  ref::RefPrecision precision, const char* name) {
         auto start = std::chrono::steady_clock::now();
         const Image gpu = gpuImage(scene, frame);
         const double gpuMs =

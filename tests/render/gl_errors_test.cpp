@@ -22,14 +22,18 @@ TEST_P(GlErrors, AnErrorNamesTheCallAndTheDriversMessage) {
         FAIL() << "no error";
     } catch (const Error& e) {
         const std::string message = e.what();
-        EXPECT_EQ(message.rfind("enabling capability 0x1234: GL error 0x0500 (GL_INVALID_ENUM): ", 0), 0u)
+        EXPECT_EQ(
+            message.rfind("enabling capability 0x1234: GL error 0x0500 (GL_INVALID_ENUM): ", 0), 0u)
             << message;
-        EXPECT_GT(message.size(), std::string("enabling capability 0x1234: GL error 0x0500 (GL_INVALID_ENUM): ").size());
+        EXPECT_GT(
+            message.size(),
+            std::string("enabling capability 0x1234: GL error 0x0500 (GL_INVALID_ENUM): ").size());
     }
     gl.check("after the report"); // the error was consumed
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, GlErrors, ::testing::Values(gpu::Backend::Egl, gpu::Backend::Osmesa),
+INSTANTIATE_TEST_SUITE_P(Backends, GlErrors,
+                         ::testing::Values(gpu::Backend::Egl, gpu::Backend::Osmesa),
                          [](const ::testing::TestParamInfo<gpu::Backend>& backend) {
                              return std::string(gpu::toString(backend.param));
                          });

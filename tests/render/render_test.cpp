@@ -36,7 +36,9 @@ protected:
         context_ = test::contextOrSkip(GetParam());
         if (!context_) GTEST_SKIP() << toString(GetParam()) << " is not built";
     }
-    Image render(const Scene& scene, const Frame& frame) { return test::renderOn(*context_, scene, frame); }
+    Image render(const Scene& scene, const Frame& frame) {
+        return test::renderOn(*context_, scene, frame);
+    }
     std::unique_ptr<gpu::Context> context_;
 };
 
@@ -95,7 +97,8 @@ TEST_P(RenderTest, PhongHighlightLandsAtThePredictedPixel) {
     double bestWeight = -1.0;
     for (int i = 0; i <= 400; ++i)
         for (int j = 0; j <= 800; ++j) { // the whole sphere, finely
-            const double theta = glm::radians(180.0 * i / 400.0), phi = glm::radians(360.0 * j / 800.0);
+            const double theta = glm::radians(180.0 * i / 400.0),
+                         phi = glm::radians(360.0 * j / 800.0);
             const dvec3 normal(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
                                std::cos(theta));
             if (glm::dot(normal, eyeWorld - normal) <= 0.0) continue; // not visible
@@ -132,7 +135,8 @@ std::vector<std::vector<Rgba8>> colorsInsideTriangles(const Image& image, const 
         dvec2 p[3];
         for (int k = 0; k < 3; ++k)
             p[k] = projectToImage(frame, dvec3(mesh.positions[mesh.indices[t + k]]));
-        const double area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
+        const double area =
+            (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
         if (area >= 0.0) continue; // back-facing (image y points down: front faces have area < 0)
         std::vector<Rgba8> colors;
         for (int y = 0; y < image.height(); ++y)
@@ -158,7 +162,8 @@ TEST_P(RenderTest, FlatShadingGivesEachTriangleOneColour) {
     ASSERT_GT(triangles.size(), 40u); // of the ~110 facing the eye, those over ~4 pixels
     std::set<std::uint32_t> distinct;
     for (const auto& colors : triangles) {
-        for (const Rgba8& c : colors) ASSERT_EQ(c, colors.front());
+        for (const Rgba8& c : colors)
+            ASSERT_EQ(c, colors.front());
         distinct.insert(colors.front().r << 16 | colors.front().g << 8 | colors.front().b);
     }
     EXPECT_GT(distinct.size(), triangles.size() / 2); // and triangles differ from each other
@@ -167,7 +172,8 @@ TEST_P(RenderTest, FlatShadingGivesEachTriangleOneColour) {
     const Frame gouraud = resolveFrame(scene, sphereSettings(ShadingMode::Gouraud));
     int varying = 0;
     for (const auto& colors : colorsInsideTriangles(render(scene, gouraud), scene, gouraud))
-        varying += std::any_of(colors.begin(), colors.end(), [&](Rgba8 c) { return c != colors.front(); });
+        varying +=
+            std::any_of(colors.begin(), colors.end(), [&](Rgba8 c) { return c != colors.front(); });
     EXPECT_GT(varying, static_cast<int>(triangles.size()) * 3 / 4);
 }
 
@@ -323,7 +329,8 @@ TEST_P(RenderTest, BlendedSurfacesMixWithTheBackground) {
     // Only the front half is drawn (back faces culled): 0.5 x white over black.
     EXPECT_NEAR(c.r, 128, 1);
     scene.materials[0].alphaMode = AlphaMode::Opaque; // negative control
-    EXPECT_EQ(render(scene, frame).at(static_cast<int>(center.x), static_cast<int>(center.y)).r, 255);
+    EXPECT_EQ(render(scene, frame).at(static_cast<int>(center.x), static_cast<int>(center.y)).r,
+              255);
 }
 
 TEST_P(RenderTest, SizesBeyondTheDriverLimitAreRefused) {
@@ -358,7 +365,8 @@ TEST(RenderBackends, EglAndOsmesaAgreeExactly) {
         settings.height = 150;
         settings.mode = mode;
         const Frame frame = resolveFrame(torus.scene, settings);
-        EXPECT_EQ(test::renderOn(*egl, torus.scene, frame), test::renderOn(*osmesa, torus.scene, frame))
+        EXPECT_EQ(test::renderOn(*egl, torus.scene, frame),
+                  test::renderOn(*osmesa, torus.scene, frame))
             << toString(mode);
     }
 }

@@ -25,7 +25,8 @@ TEST(SceneRenderer, EveryBackendDrawsThroughTheOneInterface) {
     const Frame frame = frameOf(scene);
     for (const std::string& name : render::backendNames()) {
         const render::BackendKind kind = render::parseBackendName(name, "test");
-        if (kind == render::BackendKind::Osmesa && !gpu::backendCompiledIn(gpu::Backend::Osmesa)) continue;
+        if (kind == render::BackendKind::Osmesa && !gpu::backendCompiledIn(gpu::Backend::Osmesa))
+            continue;
         SCOPED_TRACE(name);
         render::BackendOptions options;
         options.exact.samplesPerAxis = 1;
@@ -53,7 +54,8 @@ TEST(SceneRenderer, ASharedContextDrawsWhatAnOwnContextDraws) {
     const auto second = render::makeSceneRenderer(render::BackendKind::Egl, scene, {}, &shared);
     EXPECT_EQ(first->render(frame), own);
     EXPECT_EQ(second->render(frame), own);
-    EXPECT_EQ(&shared.get(render::BackendKind::Egl), &shared.get(render::BackendKind::Egl)); // one context
+    EXPECT_EQ(&shared.get(render::BackendKind::Egl),
+              &shared.get(render::BackendKind::Egl)); // one context
 }
 
 TEST(BackendNames, OneParserWithOneRefusal) {
@@ -62,14 +64,18 @@ TEST(BackendNames, OneParserWithOneRefusal) {
         render::parseBackendName("osmsa", "--backends");
         ADD_FAILURE() << "osmsa was accepted";
     } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "--backends: 'osmsa' is not one of egl, osmesa, cpu or exact; did you mean 'osmesa'?");
+        EXPECT_STREQ(
+            e.what(),
+            "--backends: 'osmsa' is not one of egl, osmesa, cpu or exact; did you mean 'osmesa'?");
     }
     EXPECT_EQ(render::parseBackendName("cpu", "--backend"), render::BackendKind::Cpu);
     try {
         render::parseBackendName("gpu", "--backend");
         ADD_FAILURE() << "gpu was accepted";
     } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "--backend: 'gpu' is not one of egl, osmesa, cpu or exact; did you mean 'cpu'?");
+        EXPECT_STREQ(
+            e.what(),
+            "--backend: 'gpu' is not one of egl, osmesa, cpu or exact; did you mean 'cpu'?");
     }
 }
 

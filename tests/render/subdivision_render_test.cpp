@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "choice/refine.h"
 #include "core/error.h"
 #include "ref/reference_renderer.h"
 #include "scene/normals.h"
 #include "scene/procedural.h"
 #include "scene/subdivision.h"
-#include "choice/refine.h"
 #include "shading/drawing_choice.h"
 #include "support/render_helpers.h"
 
@@ -60,8 +60,8 @@ Difference coveredDifference(const Image& a, const Image& b, Rgba8 background) {
             if (inA != inB) {
                 ++d.onlyOne;
             } else if (inA) {
-                d.largest = std::max({d.largest, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
-                                      std::abs(p.a - q.a)});
+                d.largest = std::max({d.largest, std::abs(p.r - q.r), std::abs(p.g - q.g),
+                                      std::abs(p.b - q.b), std::abs(p.a - q.a)});
             }
         }
     return d;
@@ -91,7 +91,8 @@ TEST_P(Convergence, GouraudOnTheSubdividedMeshFallsToPhongsOneStepFloor) {
     const Frame gouraudFrame = resolveFrame(original, settings);
     const Rgba8 background = phong.at(0, 0); // the camera frames the sphere with a margin
     ASSERT_EQ(phong.at(phong.width() - 1, phong.height() - 1), background);
-    const dmat3 normalMatrix = instanceMatrices(gouraudFrame, original.instances[0]).normalEyeFromModel;
+    const dmat3 normalMatrix =
+        instanceMatrices(gouraudFrame, original.instances[0]).normalEyeFromModel;
 
     std::vector<int> errors;
     for (int level : {1, 2, 4, 8, 16, 32, 64}) {
@@ -102,9 +103,11 @@ TEST_P(Convergence, GouraudOnTheSubdividedMeshFallsToPhongsOneStepFloor) {
         EXPECT_LE(d.onlyOne, phong.width() * phong.height() / 10000) << "level " << level;
     }
     ::testing::Test::RecordProperty("largestByLevel", ::testing::PrintToString(errors));
-    EXPECT_GT(errors.front(), 20) << ::testing::PrintToString(errors); // the coarse mesh misses the highlight
+    EXPECT_GT(errors.front(), 20) << ::testing::PrintToString(
+        errors); // the coarse mesh misses the highlight
     for (std::size_t i = 1; i < errors.size(); ++i)
-        EXPECT_LE(errors[i], std::max(errors[i - 1], 1)) << "does not fall: " << ::testing::PrintToString(errors);
+        EXPECT_LE(errors[i], std::max(errors[i - 1], 1))
+            << "does not fall: " << ::testing::PrintToString(errors);
     EXPECT_LE(errors.back(), 1) << "errors by level: " << ::testing::PrintToString(errors);
 
     // The trap the lecture sets: renormalised at each new vertex, as gouraud.vert does for a
@@ -113,7 +116,8 @@ TEST_P(Convergence, GouraudOnTheSubdividedMeshFallsToPhongsOneStepFloor) {
     const std::vector<int> levels(coarse.triangleCount(), 32);
     Mesh renormalised = subdivide(coarse, levels, normalMatrix, false).mesh;
     renormalised.normalsAsInterpolated = false;
-    const Difference trap = coveredDifference(render(sphereScene(renormalised), gouraudFrame), phong, background);
+    const Difference trap =
+        coveredDifference(render(sphereScene(renormalised), gouraudFrame), phong, background);
     EXPECT_GT(trap.largest, 3) << "renormalising should not converge to Phong";
 }
 
@@ -132,7 +136,8 @@ TEST_P(InstanceModes, EachInstanceIsDrawnInItsOwnModeAsAFrameOfThatModeDrawsIt) 
     const Frame phongFrame = resolveFrame(scene, settings);
     Frame mixed = phongFrame;
     mixed.instanceModes = {ShadingMode::Flat, ShadingMode::Phong};
-    const Image flat = render(scene, flatFrame), phong = render(scene, phongFrame), both = render(scene, mixed);
+    const Image flat = render(scene, flatFrame), phong = render(scene, phongFrame),
+                both = render(scene, mixed);
     const int half = both.width() / 2; // the spheres do not reach the middle column
     int leftDiffersFromFlat = 0, rightDiffersFromPhong = 0, leftDiffersFromPhong = 0;
     for (int y = 0; y < both.height(); ++y)
@@ -152,7 +157,6 @@ TEST_P(InstanceModes, EachInstanceIsDrawnInItsOwnModeAsAFrameOfThatModeDrawsIt) 
 INSTANTIATE_TEST_SUITE_P(Backends, InstanceModes, ::testing::Values("egl", "cpu"),
                          [](const auto& test) { return std::string(test.param); });
 
-
 // withChoices: the scene and frame that draw each instance as chosen, pixel for pixel what the
 // same drawing built by hand gives.
 class Choices : public Convergence {};
@@ -162,20 +166,23 @@ TEST_P(Choices, EachInstanceIsDrawnAsChosenSubdividedOrNot) {
     const Scene scene = twoSpheres(sphere);
     const Frame phongFrame = resolveFrame(scene, wideSettings());
     const std::vector<DrawingChoice> choices = {
-        {ShadingMode::Gouraud, std::vector<int>(sphere.triangleCount(), 8)}, {ShadingMode::Flat, {}}};
+        {ShadingMode::Gouraud, std::vector<int>(sphere.triangleCount(), 8)},
+        {ShadingMode::Flat, {}}};
     Frame chosenFrame = phongFrame;
     const Scene chosen = withChoices(scene, chosenFrame, choices);
     ASSERT_EQ(chosen.meshes.size(), 2u); // the original and instance 0's own cut copy
     EXPECT_EQ(chosen.instances[0].mesh, 1);
     EXPECT_EQ(chosen.instances[1].mesh, 0);
-    EXPECT_EQ(chosenFrame.instanceModes, (std::vector<ShadingMode>{ShadingMode::Gouraud, ShadingMode::Flat}));
+    EXPECT_EQ(chosenFrame.instanceModes,
+              (std::vector<ShadingMode>{ShadingMode::Gouraud, ShadingMode::Flat}));
     EXPECT_EQ(chosen.meshes[1].triangleCount(), sphere.triangleCount() * 64);
 
     // By hand: instance 0's mesh cut with its own normal matrix, drawn in Gouraud; instance 1 flat.
     Scene left = scene;
     left.meshes[0] = subdivide(scene.meshes[0], choices[0].levels,
                                instanceMatrices(phongFrame, scene.instances[0]).normalEyeFromModel,
-                               samplesTexture(scene, scene.meshes[0])).mesh;
+                               samplesTexture(scene, scene.meshes[0]))
+                         .mesh;
     Frame gouraudFrame = phongFrame, flatFrame = phongFrame;
     gouraudFrame.mode = ShadingMode::Gouraud;
     flatFrame.mode = ShadingMode::Flat;
@@ -184,8 +191,10 @@ TEST_P(Choices, EachInstanceIsDrawnAsChosenSubdividedOrNot) {
     int differsLeft = 0, differsRight = 0, differsFromPhong = 0;
     for (int y = 0; y < image.height(); ++y)
         for (int x = 0; x < image.width(); ++x) {
-            if (x < image.width() / 2) differsLeft += image.at(x, y) != byHandLeft.at(x, y);
-            else differsRight += image.at(x, y) != byHandRight.at(x, y);
+            if (x < image.width() / 2)
+                differsLeft += image.at(x, y) != byHandLeft.at(x, y);
+            else
+                differsRight += image.at(x, y) != byHandRight.at(x, y);
             differsFromPhong += image.at(x, y) != phong.at(x, y);
         }
     EXPECT_EQ(differsLeft, 0);
@@ -199,12 +208,12 @@ TEST_P(Choices, EachInstanceIsDrawnAsChosenSubdividedOrNot) {
 INSTANTIATE_TEST_SUITE_P(Backends, Choices, ::testing::Values("egl", "cpu"),
                          [](const auto& test) { return std::string(test.param); });
 
-
 // RefOptions::sources: the instance and triangle under each pixel, where --mode auto's oracle
 // attributes differences. Each drawn pixel's centre lies in the triangle it names, projected
 // with the frame's matrices; background pixels name nothing; asking does not change the image.
 TEST(PixelSources, NameTheInstanceAndTheTriangleUnderEachPixel) {
-    const Scene scene = twoSpheres(withNormals(procedural::uvSphere(12, 8), NormalSource::File), 0.3);
+    const Scene scene =
+        twoSpheres(withNormals(procedural::uvSphere(12, 8), NormalSource::File), 0.3);
     const Frame frame = resolveFrame(scene, wideSettings());
     std::vector<ref::PixelSource> sources;
     ref::RefOptions options;
@@ -227,19 +236,24 @@ TEST(PixelSources, NameTheInstanceAndTheTriangleUnderEachPixel) {
             dvec2 p[3];
             for (int c = 0; c < 3; ++c)
                 p[c] = test::projectToImage(
-                    frame, dvec3(instance.worldFromModel * dvec4(dvec3(mesh.positions[mesh.indices[3 * s.triangle + c]]), 1.0)));
+                    frame,
+                    dvec3(instance.worldFromModel *
+                          dvec4(dvec3(mesh.positions[mesh.indices[3 * s.triangle + c]]), 1.0)));
             const dvec2 centre(x + 0.5, y + 0.5);
-            const auto edge = [](dvec2 a, dvec2 b, dvec2 q) { return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x); };
-            const double e0 = edge(p[0], p[1], centre), e1 = edge(p[1], p[2], centre), e2 = edge(p[2], p[0], centre);
+            const auto edge = [](dvec2 a, dvec2 b, dvec2 q) {
+                return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+            };
+            const double e0 = edge(p[0], p[1], centre), e1 = edge(p[1], p[2], centre),
+                         e2 = edge(p[2], p[0], centre);
             const double eps = 1e-3 * std::abs(edge(p[0], p[1], p[2]));
-            const bool inside = (e0 >= -eps && e1 >= -eps && e2 >= -eps) || (e0 <= eps && e1 <= eps && e2 <= eps);
+            const bool inside =
+                (e0 >= -eps && e1 >= -eps && e2 >= -eps) || (e0 <= eps && e1 <= eps && e2 <= eps);
             outside += !inside;
         }
     EXPECT_GT(drawn[0], 1000u);
     EXPECT_GT(drawn[1], 1000u);
     EXPECT_EQ(outside, 0u);
 }
-
 
 // choice::refineGouraud: Gouraud within the budget of Phong by cutting finer only the
 // triangles over it, measured on the backend itself, in fewer triangles than a uniform cut.
@@ -255,7 +269,8 @@ TEST_P(Refine, ReachesTheBudgetWithFewerTrianglesThanAUniformCut) {
     const choice::PhongReference reference = choice::phongReference(scene, phongFrame, draw);
     const std::size_t original = scene.meshes[0].triangleCount();
     for (int budget : {2, 8}) {
-        const choice::Refinement r = choice::refineGouraud(scene, phongFrame, 0, budget, reference, draw);
+        const choice::Refinement r =
+            choice::refineGouraud(scene, phongFrame, 0, budget, reference, draw);
         ASSERT_TRUE(r.withinBudget) << "budget " << budget;
         EXPECT_LE(r.measurement.largest, budget);
         EXPECT_GT(r.rounds, 1); // the mesh as it is misses the highlight by far
@@ -269,8 +284,8 @@ TEST_P(Refine, ReachesTheBudgetWithFewerTrianglesThanAUniformCut) {
                                         std::to_string(r.measurement.triangles));
     }
     // Measuring Phong itself against the reference gives nothing: the measurement is sound.
-    const choice::Measurement phong =
-        choice::measure(scene, phongFrame, 0, DrawingChoice{ShadingMode::Phong, {}}, reference, draw);
+    const choice::Measurement phong = choice::measure(
+        scene, phongFrame, 0, DrawingChoice{ShadingMode::Phong, {}}, reference, draw);
     EXPECT_EQ(phong.largest, 0);
     EXPECT_GT(phong.pixels, 5000u);
 }

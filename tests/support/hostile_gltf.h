@@ -68,7 +68,8 @@ inline std::vector<std::uint8_t> glbImageView(std::uint64_t byteOffset, std::uin
     TestGltf file = texturedTriangle();
     const int view = file.addView(tinyPng());
     auto& json = file.json;
-    json["bufferViews"][view]["byteOffset"] = json["bufferViews"][view]["byteOffset"].get<std::uint64_t>() + byteOffset;
+    json["bufferViews"][view]["byteOffset"] =
+        json["bufferViews"][view]["byteOffset"].get<std::uint64_t>() + byteOffset;
     json["bufferViews"][view]["byteLength"] = byteLength;
     json["images"] = {{{"bufferView", view}, {"mimeType", "image/png"}}};
     return file.binaryBytes();
@@ -76,32 +77,38 @@ inline std::vector<std::uint8_t> glbImageView(std::uint64_t byteOffset, std::uin
 
 // --- memory: a few kilobytes that ask for gigabytes (docs/hostile.md, "Memory") -------------
 
-inline void pngChunk(std::vector<std::uint8_t>& png, const char* type, const std::vector<std::uint8_t>& data) {
+inline void pngChunk(std::vector<std::uint8_t>& png, const char* type,
+                     const std::vector<std::uint8_t>& data) {
     const auto u32 = [&png](std::uint32_t v) {
-        for (int shift = 24; shift >= 0; shift -= 8) png.push_back(static_cast<std::uint8_t>(v >> shift));
+        for (int shift = 24; shift >= 0; shift -= 8)
+            png.push_back(static_cast<std::uint8_t>(v >> shift));
     };
     u32(static_cast<std::uint32_t>(data.size()));
     const std::size_t start = png.size();
     png.insert(png.end(), type, type + 4);
     png.insert(png.end(), data.begin(), data.end());
-    u32(static_cast<std::uint32_t>(::crc32(0, png.data() + start, static_cast<uInt>(png.size() - start))));
+    u32(static_cast<std::uint32_t>(
+        ::crc32(0, png.data() + start, static_cast<uInt>(png.size() - start))));
 }
 
 // An RGBA PNG of `width` x `height` transparent black pixels: deflate makes 1 KB of it per
 // MB of pixels, so a small file declares (and really holds) a huge image. With
 // `headerOnly`, the image data is left out: the header alone says how large it is.
-inline std::vector<std::uint8_t> zeroPng(std::uint32_t width, std::uint32_t height, bool headerOnly = false) {
+inline std::vector<std::uint8_t> zeroPng(std::uint32_t width, std::uint32_t height,
+                                         bool headerOnly = false) {
     std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
     std::vector<std::uint8_t> header;
     for (std::uint32_t v : {width, height})
-        for (int shift = 24; shift >= 0; shift -= 8) header.push_back(static_cast<std::uint8_t>(v >> shift));
+        for (int shift = 24; shift >= 0; shift -= 8)
+            header.push_back(static_cast<std::uint8_t>(v >> shift));
     header.insert(header.end(), {8, 6, 0, 0, 0}); // 8 bits, RGBA
     pngChunk(png, "IHDR", header);
     std::vector<std::uint8_t> compressed;
     if (!headerOnly) {
         z_stream z{};
         deflateInit(&z, 9);
-        const std::vector<std::uint8_t> row(std::size_t{width} * 4 + 1, 0); // filter byte 0, then zeros
+        const std::vector<std::uint8_t> row(std::size_t{width} * 4 + 1,
+                                            0); // filter byte 0, then zeros
         std::vector<std::uint8_t> chunk(1 << 16);
         for (std::uint32_t y = 0; y <= height; ++y) {
             z.next_in = const_cast<Bytef*>(row.data());
@@ -111,7 +118,8 @@ inline std::vector<std::uint8_t> zeroPng(std::uint32_t width, std::uint32_t heig
                 z.next_out = chunk.data();
                 z.avail_out = static_cast<uInt>(chunk.size());
                 deflate(&z, flush);
-                compressed.insert(compressed.end(), chunk.data(), chunk.data() + (chunk.size() - z.avail_out));
+                compressed.insert(compressed.end(), chunk.data(),
+                                  chunk.data() + (chunk.size() - z.avail_out));
             } while (z.avail_out == 0);
         }
         deflateEnd(&z);
@@ -159,7 +167,8 @@ inline std::string zeroAccessors(int primitives, std::size_t count) {
 
 // A textured triangle whose images are the given PNGs as data URIs; with `drawnImage` >= 0 the
 // material uses that image, otherwise no material uses any of them.
-inline std::string texturedWithImages(const std::vector<std::vector<std::uint8_t>>& pngs, int drawnImage) {
+inline std::string texturedWithImages(const std::vector<std::vector<std::uint8_t>>& pngs,
+                                      int drawnImage) {
     TestGltf file = texturedTriangle();
     file.json["images"] = nlohmann::json::array();
     for (const auto& png : pngs)
@@ -180,9 +189,11 @@ inline std::string bigDataUri(std::size_t megabytes) {
     std::string text = file.embeddedText();
     nlohmann::json json = nlohmann::json::parse(text);
     std::vector<std::uint8_t> payload(megabytes << 20);
-    for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<std::uint8_t>(i * 2654435761u >> 24);
-    json["buffers"].push_back({{"byteLength", payload.size()},
-                               {"uri", "data:application/octet-stream;base64," + TestGltf::base64(payload)}});
+    for (std::size_t i = 0; i < payload.size(); ++i)
+        payload[i] = static_cast<std::uint8_t>(i * 2654435761u >> 24);
+    json["buffers"].push_back(
+        {{"byteLength", payload.size()},
+         {"uri", "data:application/octet-stream;base64," + TestGltf::base64(payload)}});
     return json.dump();
 }
 

@@ -27,12 +27,13 @@ public:
 
     // Appends raw bytes (4-byte aligned) as a new buffer view; returns its index.
     template <typename T> int addView(const std::vector<T>& values, int byteStride = 0) {
-        while (bytes_.size() % 4) bytes_.push_back(0);
+        while (bytes_.size() % 4)
+            bytes_.push_back(0);
         const std::size_t offset = bytes_.size();
         bytes_.resize(offset + values.size() * sizeof(T));
         std::memcpy(bytes_.data() + offset, values.data(), values.size() * sizeof(T));
-        nlohmann::json view = {{"buffer", 0}, {"byteOffset", offset},
-                               {"byteLength", values.size() * sizeof(T)}};
+        nlohmann::json view = {
+            {"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(T)}};
         if (byteStride) view["byteStride"] = byteStride;
         json["bufferViews"].push_back(view);
         return static_cast<int>(json["bufferViews"].size()) - 1;
@@ -40,7 +41,8 @@ public:
 
     int addAccessor(int view, int componentType, std::size_t count, const std::string& type,
                     bool normalized = false, std::size_t byteOffset = 0) {
-        nlohmann::json accessor = {{"componentType", componentType}, {"count", count}, {"type", type}};
+        nlohmann::json accessor = {
+            {"componentType", componentType}, {"count", count}, {"type", type}};
         if (view >= 0) accessor["bufferView"] = view;
         if (normalized) accessor["normalized"] = true;
         if (byteOffset) accessor["byteOffset"] = byteOffset;
@@ -99,14 +101,16 @@ public:
         finishBuffer(bin.filename().string());
         std::ofstream(path) << json.dump(2);
         std::ofstream(bin, std::ios::binary)
-            .write(reinterpret_cast<const char*>(bytes_.data()), static_cast<std::streamsize>(bytes_.size()));
+            .write(reinterpret_cast<const char*>(bytes_.data()),
+                   static_cast<std::streamsize>(bytes_.size()));
     }
 
     // Writes a .glb: header, JSON chunk, BIN chunk.
     void writeBinary(const std::filesystem::path& path) {
         const std::vector<std::uint8_t> glb = binaryBytes();
         std::ofstream(path, std::ios::binary)
-            .write(reinterpret_cast<const char*>(glb.data()), static_cast<std::streamsize>(glb.size()));
+            .write(reinterpret_cast<const char*>(glb.data()),
+                   static_cast<std::streamsize>(glb.size()));
     }
 
     // The .glb in memory.
@@ -120,14 +124,18 @@ public:
     // an empty `bin` leaves the BIN chunk out.
     static std::vector<std::uint8_t> glbFile(std::string text, std::vector<std::uint8_t> bin,
                                              long long binLength = -1) {
-        while (text.size() % 4) text += ' ';
-        while (bin.size() % 4) bin.push_back(0);
+        while (text.size() % 4)
+            text += ' ';
+        while (bin.size() % 4)
+            bin.push_back(0);
         std::vector<std::uint8_t> out;
         const auto u32 = [&out](std::uint32_t v) {
-            for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+            for (int i = 0; i < 4; ++i)
+                out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
         };
         const auto bytes = [&out](const void* p, std::size_t n) {
-            out.insert(out.end(), static_cast<const std::uint8_t*>(p), static_cast<const std::uint8_t*>(p) + n);
+            out.insert(out.end(), static_cast<const std::uint8_t*>(p),
+                       static_cast<const std::uint8_t*>(p) + n);
         };
         bytes("glTF", 4);
         u32(2);
@@ -136,7 +144,8 @@ public:
         bytes("JSON", 4);
         bytes(text.data(), text.size());
         if (!bin.empty()) {
-            u32(static_cast<std::uint32_t>(binLength >= 0 ? binLength : static_cast<long long>(bin.size())));
+            u32(static_cast<std::uint32_t>(binLength >= 0 ? binLength
+                                                          : static_cast<long long>(bin.size())));
             bytes("BIN\0", 4);
             bytes(bin.data(), bin.size());
         }
@@ -158,7 +167,8 @@ public:
             out += {alphabet[(v >> 18) & 63], alphabet[(v >> 12) & 63], '=', '='};
         } else if (i + 2 == data.size()) {
             const std::uint32_t v = (data[i] << 16) | (data[i + 1] << 8);
-            out += {alphabet[(v >> 18) & 63], alphabet[(v >> 12) & 63], alphabet[(v >> 6) & 63], '='};
+            out +=
+                {alphabet[(v >> 18) & 63], alphabet[(v >> 12) & 63], alphabet[(v >> 6) & 63], '='};
         }
         return out;
     }

@@ -20,7 +20,9 @@ void write(const std::filesystem::path& path, const void* data, std::size_t size
     }
 }
 
-void write(const std::filesystem::path& path, const std::string& text) { write(path, text.data(), text.size()); }
+void write(const std::filesystem::path& path, const std::string& text) {
+    write(path, text.data(), text.size());
+}
 
 void write(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
     write(path, bytes.data(), bytes.size());
@@ -44,7 +46,8 @@ int main(int argc, char** argv) {
     write(folder / "glb-bin-past-end-4.glb", glbBinChunkPastTheFile(4));
     write(folder / "image-view-valid.glb", glbImageView(0, tinyPng().size()));
     write(folder / "image-view-past-buffer.glb", glbImageView(0, tinyPng().size() + 4096));
-    write(folder / "image-view-far-offset.glb", glbImageView(std::uint64_t{1} << 40, tinyPng().size()));
+    write(folder / "image-view-far-offset.glb",
+          glbImageView(std::uint64_t{1} << 40, tinyPng().size()));
     write(folder / "image-data-uri.gltf", texturedWithImages({tinyPng()}, 0));
     // Memory (issue 13): a few kilobytes that ask for gigabytes.
     write(folder / "accessor-past-view.gltf", accessorPastItsView((std::size_t{1} << 26) - 1));

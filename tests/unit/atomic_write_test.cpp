@@ -23,7 +23,8 @@ std::string contentsOf(const std::filesystem::path& path) {
 
 std::set<std::string> entriesOf(const std::filesystem::path& folder) {
     std::set<std::string> names;
-    for (const auto& entry : std::filesystem::directory_iterator(folder)) names.insert(entry.path().filename().string());
+    for (const auto& entry : std::filesystem::directory_iterator(folder))
+        names.insert(entry.path().filename().string());
     return names;
 }
 
@@ -50,7 +51,8 @@ template <typename Body> std::string underFileSizeLimit(rlim_t limit, Body body)
     ::close(out[1]);
     std::string said;
     char buffer[512];
-    for (ssize_t n; (n = ::read(out[0], buffer, sizeof buffer)) > 0;) said.append(buffer, static_cast<std::size_t>(n));
+    for (ssize_t n; (n = ::read(out[0], buffer, sizeof buffer)) > 0;)
+        said.append(buffer, static_cast<std::size_t>(n));
     ::close(out[0]);
     int status = 0;
     ::waitpid(child, &status, 0);
@@ -61,9 +63,8 @@ template <typename Body> std::string underFileSizeLimit(rlim_t limit, Body body)
 TEST(AtomicWrite, AFileSizeLimitFailsTheWriteSaysWhyAndKeepsTheOldFile) {
     test::TempDir dir;
     writeFileAtomically(dir / "keep.png", std::string_view("the old, good file"));
-    const std::string said = underFileSizeLimit(4096, [&] {
-        writeFileAtomically(dir / "keep.png", std::string(100000, 'x'));
-    });
+    const std::string said = underFileSizeLimit(
+        4096, [&] { writeFileAtomically(dir / "keep.png", std::string(100000, 'x')); });
     // The system's reason, not "Success" (errno read before the temporary is removed).
     EXPECT_EQ(said, (dir / "keep.png").string() + ": cannot write: File too large");
     EXPECT_EQ(contentsOf(dir / "keep.png"), "the old, good file");
@@ -72,7 +73,8 @@ TEST(AtomicWrite, AFileSizeLimitFailsTheWriteSaysWhyAndKeepsTheOldFile) {
 
 TEST(AtomicWrite, AFileSetWhoseThirdFileFailsReplacesNone) {
     test::TempDir dir;
-    for (const char* name : {"a.png", "b.png", "c.png"}) writeFileAtomically(dir / name, std::string_view(name));
+    for (const char* name : {"a.png", "b.png", "c.png"})
+        writeFileAtomically(dir / name, std::string_view(name));
     // The first two fit under the limit, the third does not.
     const std::string said = underFileSizeLimit(4096, [&] {
         FileSet set;
@@ -82,7 +84,8 @@ TEST(AtomicWrite, AFileSetWhoseThirdFileFailsReplacesNone) {
         set.commit();
     });
     EXPECT_EQ(said, (dir / "c.png").string() + ": cannot write: File too large");
-    for (const char* name : {"a.png", "b.png", "c.png"}) EXPECT_EQ(contentsOf(dir / name), name);
+    for (const char* name : {"a.png", "b.png", "c.png"})
+        EXPECT_EQ(contentsOf(dir / name), name);
     EXPECT_EQ(entriesOf(dir.path()), (std::set<std::string>{"a.png", "b.png", "c.png"}));
     // A folder in the third file's place: refused before anything lands.
     std::filesystem::remove(dir / "c.png");

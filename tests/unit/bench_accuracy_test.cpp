@@ -62,7 +62,8 @@ TEST(BenchAccuracy, SilhouetteMismatchCountsCoverageDisagreements) {
     const exact::ExactResult exact = exactImage(8, 4, 4, {200, 200, 200, 255});
     Image image = exact.color;
     // The render draws one column too many, and misses one covered pixel.
-    for (int y = 0; y < 4; ++y) image.set(4, y, {200, 200, 200, 255});
+    for (int y = 0; y < 4; ++y)
+        image.set(4, y, {200, 200, 200, 255});
     image.set(0, 0, kBackground);
     const Accuracy a = measureAccuracy(image, exact);
     EXPECT_EQ(a.footprintPixels, 20u); // 16 covered exactly + 4 drawn only by the render

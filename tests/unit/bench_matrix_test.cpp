@@ -17,7 +17,8 @@ TEST(BenchMatrix, TheLightsStudyCrossesEveryLightCount) {
     config.scenes = {benchScene("lights")};
     config.budgets.clear(); // the modes only
     std::set<int> counts;
-    for (const BenchCell& cell : expandMatrix(config)) counts.insert(cell.lights);
+    for (const BenchCell& cell : expandMatrix(config))
+        counts.insert(cell.lights);
     EXPECT_EQ(counts, (std::set<int>{1, 2, 4, 8}));
     EXPECT_EQ(expandMatrix(config).size(), 3u * 4u * config.modes.size() * config.backends.size() *
                                                config.precisions.size() * config.sizes.size());
@@ -36,8 +37,14 @@ TEST(BenchMatrix, SeveralLightsAreTheOneLightTurnedAboutTheViewAxis) {
     const BenchConfig config = quickConfig();
     const BenchScene scene = benchScene("lights");
     const Scene framing = framingScene(scene);
-    BenchCell cell{scene, ShadingMode::Phong, 16, render::BackendKind::Egl, Precision::Highp,
-                   Interpolation::Perspective, config.sizes.front(), 1};
+    BenchCell cell{scene,
+                   ShadingMode::Phong,
+                   16,
+                   render::BackendKind::Egl,
+                   Precision::Highp,
+                   Interpolation::Perspective,
+                   config.sizes.front(),
+                   1};
     const Frame single = cellFrame(framing, cell, config);
     ASSERT_EQ(single.lights.size(), 1u);
     const LightEye one = single.lights.front();
@@ -53,10 +60,13 @@ TEST(BenchMatrix, SeveralLightsAreTheOneLightTurnedAboutTheViewAxis) {
             const LightEye& light = frame.lights[static_cast<std::size_t>(i)];
             const dvec3 o = dvec3(light.position) - centerEye;
             EXPECT_EQ(light.position.w, 1.0f);
-            EXPECT_NEAR(glm::length(o), glm::length(offset), 1e-4 * glm::length(offset)) << n << " " << i;
+            EXPECT_NEAR(glm::length(o), glm::length(offset), 1e-4 * glm::length(offset))
+                << n << " " << i;
             EXPECT_NEAR(o.z, offset.z, 1e-4 * glm::length(offset)) << n << " " << i;
-            const double angle = std::atan2(offset.x * o.y - offset.y * o.x, offset.x * o.x + offset.y * o.y);
-            const double expected = std::remainder(2.0 * glm::pi<double>() * i / n, 2.0 * glm::pi<double>());
+            const double angle =
+                std::atan2(offset.x * o.y - offset.y * o.x, offset.x * o.x + offset.y * o.y);
+            const double expected =
+                std::remainder(2.0 * glm::pi<double>() * i / n, 2.0 * glm::pi<double>());
             EXPECT_NEAR(angle, expected, 1e-5) << n << " " << i;
             EXPECT_EQ(light.specular, one.specular);
             diffuseSum += light.diffuse;
@@ -75,7 +85,8 @@ TEST(BenchMatrix, AutoCellsPerBudgetOnTheGpuBackendsAtHighp) {
     EXPECT_EQ(config.budgets, (std::vector<int>{1, 2, 4, 8}));
     std::size_t autos = 0, expected = 0;
     for (const BenchScene& scene : config.scenes)
-        expected += scene.tessellations.size() * sizesOf(scene, config).size() * 2 /* egl, osmesa */ * 4;
+        expected +=
+            scene.tessellations.size() * sizesOf(scene, config).size() * 2 /* egl, osmesa */ * 4;
     const std::vector<BenchCell> cells = expandMatrix(config);
     for (std::size_t i = 0; i < cells.size(); ++i) {
         const BenchCell& cell = cells[i];
@@ -89,7 +100,8 @@ TEST(BenchMatrix, AutoCellsPerBudgetOnTheGpuBackendsAtHighp) {
         EXPECT_EQ(cell.modeName(), "auto");
         // After the mode cells of its group.
         for (std::size_t j = i + 1; j < cells.size(); ++j) {
-            if (cells[j].scene.name == cell.scene.name && cells[j].tessellation == cell.tessellation) {
+            if (cells[j].scene.name == cell.scene.name &&
+                cells[j].tessellation == cell.tessellation) {
                 EXPECT_TRUE(cells[j].isAuto()) << cells[j].label();
             }
         }
@@ -98,20 +110,24 @@ TEST(BenchMatrix, AutoCellsPerBudgetOnTheGpuBackendsAtHighp) {
     // The torus and the teapot are measured at 1920x1080 too (where Phong is expensive).
     for (const char* name : {"torus", "teapot", "sphere"}) {
         bool large = false;
-        for (const BenchCell& cell : cells) large = large || (cell.scene.name == name && cell.size.width == 1920);
+        for (const BenchCell& cell : cells)
+            large = large || (cell.scene.name == name && cell.size.width == 1920);
         EXPECT_TRUE(large) << name;
     }
-    const BenchCell& first = *std::find_if(cells.begin(), cells.end(), [](const BenchCell& c) { return c.isAuto(); });
+    const BenchCell& first =
+        *std::find_if(cells.begin(), cells.end(), [](const BenchCell& c) { return c.isAuto(); });
     EXPECT_EQ(first.label(), "sphere:8 auto 1 egl highp 400x300");
 
     BenchConfig cpuOnly = quickConfig();
     cpuOnly.backends = {render::BackendKind::Cpu};
     std::size_t cpuAutos = 0;
-    for (const BenchCell& cell : expandMatrix(cpuOnly)) cpuAutos += cell.isAuto() && cell.backend == render::BackendKind::Cpu;
+    for (const BenchCell& cell : expandMatrix(cpuOnly))
+        cpuAutos += cell.isAuto() && cell.backend == render::BackendKind::Cpu;
     EXPECT_GT(cpuAutos, 0u);
     BenchConfig mediumOnly = quickConfig();
     mediumOnly.precisions = {Precision::Mediump};
-    for (const BenchCell& cell : expandMatrix(mediumOnly)) EXPECT_FALSE(cell.isAuto()) << cell.label();
+    for (const BenchCell& cell : expandMatrix(mediumOnly))
+        EXPECT_FALSE(cell.isAuto()) << cell.label();
 }
 
 } // namespace

@@ -1,6 +1,7 @@
-// The bench's shards (docs/usage.md, "The bench in shards"): whole groups per shard, the shard records in
-// bench.json, the merge's refusals, the exact image files the shards share, and the report and
-// the cost fit, which never compare two shards' frame times. No GL: the results are made here.
+// The bench's shards (docs/usage.md, "The bench in shards"): whole groups per shard, the shard
+// records in bench.json, the merge's refusals, the exact image files the shards share, and the
+// report and the cost fit, which never compare two shards' frame times. No GL: the results are made
+// here.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -37,7 +38,8 @@ BenchConfig smallConfig() {
     config.backends = {render::BackendKind::Cpu};
     config.precisions = {Precision::Highp};
     config.sizes = {{8, 6}};
-    for (BenchScene& scene : config.scenes) scene.sizes.clear();
+    for (BenchScene& scene : config.scenes)
+        scene.sizes.clear();
     config.budgets.clear();
     return config;
 }
@@ -55,9 +57,12 @@ BenchPlan planOf(Shard shard, std::optional<std::map<std::string, double>> secon
 BenchResults madeUpRun(const BenchConfig& config, Shard shard, double msScale = 1.0) {
     BenchResults results;
     results.config = config;
-    results.provenance = {.version = "0.1.0", .commit = fmt::format("c{}", shard.index), .date = fmt::format("day {}", shard.index),
+    results.provenance = {.version = "0.1.0",
+                          .commit = fmt::format("c{}", shard.index),
+                          .date = fmt::format("day {}", shard.index),
                           .commandLine = fmt::format("shadelab bench --shard {}", shard.text()),
-                          .machine = fmt::format("machine {}", shard.index), .drivers = {{"cpu", "reference"}}};
+                          .machine = fmt::format("machine {}", shard.index),
+                          .drivers = {{"cpu", "reference"}}};
     ShardRecord record;
     record.shard = shard;
     const std::vector<BenchGroup> groups = benchGroups(config);
@@ -66,22 +71,28 @@ BenchResults madeUpRun(const BenchConfig& config, Shard shard, double msScale = 
         record.groupSeconds.push_back(1.0 + static_cast<double>(i));
     }
     for (const BenchCell& cell : expandMatrix(config)) {
-        if (std::find(record.groups.begin(), record.groups.end(), groupOf(cell)) == record.groups.end()) continue;
+        if (std::find(record.groups.begin(), record.groups.end(), groupOf(cell)) ==
+            record.groups.end())
+            continue;
         BenchRow row;
         row.cell = cell;
         row.triangles = static_cast<std::size_t>(cell.tessellation * cell.tessellation);
         row.coveredPixels = 20;
         const double error = 40.0 / cell.tessellation;
-        row.accuracy.rmse = cell.mode == ShadingMode::Phong ? error : cell.mode == ShadingMode::Gouraud ? 2.5 * error : 4 * error;
+        row.accuracy.rmse = cell.mode == ShadingMode::Phong     ? error
+                            : cell.mode == ShadingMode::Gouraud ? 2.5 * error
+                                                                : 4 * error;
         row.accuracy.highlightRmse = row.accuracy.rmse;
         row.accuracy.footprintPixels = 30;
-        row.timing.medianMs = msScale * (0.5 + 0.01 * static_cast<double>(row.triangles) + (cell.mode == ShadingMode::Phong ? 1.0 : 0.0));
+        row.timing.medianMs = msScale * (0.5 + 0.01 * static_cast<double>(row.triangles) +
+                                         (cell.mode == ShadingMode::Phong ? 1.0 : 0.0));
         row.timing.q1Ms = row.timing.q3Ms = row.timing.medianMs;
         row.timing.framesMs = {row.timing.medianMs};
         results.rows.push_back(row);
     }
     for (const BenchScene& scene : config.scenes)
-        if (std::any_of(record.groups.begin(), record.groups.end(), [&](const BenchGroup& g) { return g.scene == scene.name; }))
+        if (std::any_of(record.groups.begin(), record.groups.end(),
+                        [&](const BenchGroup& g) { return g.scene == scene.name; }))
             results.exactImages.push_back({scene.name, {8, 6}, 1, {}, 0.5});
     results.totalSeconds = 3.0;
     record.provenance = results.provenance;
@@ -99,7 +110,9 @@ struct Folder {
         std::ofstream(path / name) << document.dump();
         return path / name;
     }
-    fs::path write(const std::string& name, const BenchResults& results) const { return write(name, jsonDocument(results)); }
+    fs::path write(const std::string& name, const BenchResults& results) const {
+        return write(name, jsonDocument(results));
+    }
 };
 
 std::string refusal(const std::vector<fs::path>& files) {
@@ -122,18 +135,23 @@ TEST(BenchShards, AShardIsASetOfWholeGroupsAndTheShardsCoverTheMatrixOnce) {
         for (int k = 1; k <= n; ++k) {
             const auto mine = groupsOfShard(groups, planOf({k, n}));
             EXPECT_EQ(mine, groupsOfShard(groups, planOf({k, n}))); // deterministic
-            for (std::size_t i : mine) ++owners[groups[i].text()];
+            for (std::size_t i : mine)
+                ++owners[groups[i].text()];
         }
         EXPECT_EQ(owners.size(), groups.size()) << n;
-        for (const auto& [group, count] : owners) EXPECT_EQ(count, 1) << group << " of " << n << " shards";
+        for (const auto& [group, count] : owners)
+            EXPECT_EQ(count, 1) << group << " of " << n << " shards";
     }
     // The rows of a shard's run are its groups' cells only, whole: every size, mode and backend.
     const BenchResults run = madeUpRun(config, {2, 3});
     for (const BenchRow& row : run.rows)
-        EXPECT_NE(std::find(run.shards[0].groups.begin(), run.shards[0].groups.end(), groupOf(row.cell)), run.shards[0].groups.end());
+        EXPECT_NE(
+            std::find(run.shards[0].groups.begin(), run.shards[0].groups.end(), groupOf(row.cell)),
+            run.shards[0].groups.end());
     std::size_t cells = 0;
     for (const BenchCell& cell : expandMatrix(config))
-        cells += std::count(run.shards[0].groups.begin(), run.shards[0].groups.end(), groupOf(cell));
+        cells +=
+            std::count(run.shards[0].groups.begin(), run.shards[0].groups.end(), groupOf(cell));
     EXPECT_EQ(run.rows.size(), cells);
     EXPECT_GT(cells, run.shards[0].groups.size());
 }
@@ -141,8 +159,9 @@ TEST(BenchShards, AShardIsASetOfWholeGroupsAndTheShardsCoverTheMatrixOnce) {
 TEST(BenchShards, DurationsDealTheCostliestGroupsFirst) {
     const std::vector<BenchGroup> groups = benchGroups(smallConfig());
     // sphere:64 costs as much as all the rest together: alone in its shard.
-    const std::map<std::string, double> seconds{{"sphere:8", 1}, {"sphere:16", 2}, {"sphere:32", 3},
-                                                {"sphere:64", 10}, {"plane:1", 2}, {"plane:2", 2}};
+    const std::map<std::string, double> seconds{{"sphere:8", 1},  {"sphere:16", 2},
+                                                {"sphere:32", 3}, {"sphere:64", 10},
+                                                {"plane:1", 2},   {"plane:2", 2}};
     const BenchPlan first = planOf({1, 2}, seconds), second = planOf({2, 2}, seconds);
     EXPECT_EQ(groupsOfShard(groups, first), (std::vector<std::size_t>{3}));
     EXPECT_EQ(groupsOfShard(groups, second), (std::vector<std::size_t>{0, 1, 2, 4, 5}));
@@ -173,7 +192,8 @@ TEST(BenchShards, ShardRecordsSurviveBenchJsonAndNameEachRowsShard) {
         resultsFromJson(edited);
         ADD_FAILURE() << "a row of a group no shard measured was accepted";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("which no shard measured"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("which no shard measured"), std::string::npos)
+            << e.what();
     }
 }
 
@@ -182,7 +202,8 @@ TEST(BenchShards, AMatrixTooLargeToExpandIsRefusedNotExpanded) {
     EXPECT_EQ(matrixCellCount(config), static_cast<double>(expandMatrix(config).size()));
     BenchConfig withAuto = quickConfig();
     EXPECT_EQ(matrixCellCount(withAuto), static_cast<double>(expandMatrix(withAuto).size()));
-    EXPECT_EQ(matrixCellCount(fullConfig()), static_cast<double>(expandMatrix(fullConfig()).size()));
+    EXPECT_EQ(matrixCellCount(fullConfig()),
+              static_cast<double>(expandMatrix(fullConfig()).size()));
     // A stranger's bench.json: each cell holds its scene (with its ladder), so 100,000
     // tessellations would be 10^10 numbers to expand; and many short lists multiply out.
     const auto refusal = [](json document) -> std::string {
@@ -197,31 +218,40 @@ TEST(BenchShards, AMatrixTooLargeToExpandIsRefusedNotExpanded) {
     EXPECT_EQ(refusal(fine), "");
     json longLadder = fine;
     std::vector<int> ladder(100'000);
-    for (std::size_t i = 0; i < ladder.size(); ++i) ladder[i] = 8 + static_cast<int>(i);
+    for (std::size_t i = 0; i < ladder.size(); ++i)
+        ladder[i] = 8 + static_cast<int>(i);
     longLadder["config"]["scenes"][0]["tessellations"] = ladder;
-    EXPECT_NE(refusal(longLadder).find("the sphere has 100000 tessellations, more than the 256"), std::string::npos)
+    EXPECT_NE(refusal(longLadder).find("the sphere has 100000 tessellations, more than the 256"),
+              std::string::npos)
         << refusal(longLadder);
     json manySizes = fine;
     std::vector<std::string> sizes(65);
-    for (std::size_t i = 0; i < sizes.size(); ++i) sizes[i] = fmt::format("{}x8", 8 + i);
+    for (std::size_t i = 0; i < sizes.size(); ++i)
+        sizes[i] = fmt::format("{}x8", 8 + i);
     manySizes["config"]["scenes"][0]["sizes"] = sizes;
-    EXPECT_NE(refusal(manySizes).find("65 sizes, more than the 64"), std::string::npos) << refusal(manySizes);
+    EXPECT_NE(refusal(manySizes).find("65 sizes, more than the 64"), std::string::npos)
+        << refusal(manySizes);
     json wide = fine; // 256 tessellations x 64 sizes x 9 budgets... past 100,000 cells
     std::vector<int> ladder256(256);
-    for (std::size_t i = 0; i < ladder256.size(); ++i) ladder256[i] = 8 + static_cast<int>(i);
+    for (std::size_t i = 0; i < ladder256.size(); ++i)
+        ladder256[i] = 8 + static_cast<int>(i);
     std::vector<std::string> sizes64(64);
-    for (std::size_t i = 0; i < sizes64.size(); ++i) sizes64[i] = fmt::format("{}x8", 8 + i);
+    for (std::size_t i = 0; i < sizes64.size(); ++i)
+        sizes64[i] = fmt::format("{}x8", 8 + i);
     wide["config"]["scenes"][0]["tessellations"] = ladder256;
     wide["config"]["scenes"][0]["sizes"] = sizes64;
     wide["config"]["scenes"][0]["light_counts"] = std::vector<int>{1, 2, 3, 4};
-    EXPECT_NE(refusal(wide).find("cells, more than the 100,000 a bench measures"), std::string::npos) << refusal(wide);
+    EXPECT_NE(refusal(wide).find("cells, more than the 100,000 a bench measures"),
+              std::string::npos)
+        << refusal(wide);
 }
 
 TEST(BenchShards, TheMergeIsEveryShardsRowsInTheMatrixOrderEachWithItsMachine) {
     const BenchConfig config = smallConfig();
     Folder folder;
     std::vector<fs::path> files;
-    for (int k = 3; k >= 1; --k) files.push_back(folder.write(fmt::format("s{}.json", k), madeUpRun(config, {k, 3})));
+    for (int k = 3; k >= 1; --k)
+        files.push_back(folder.write(fmt::format("s{}.json", k), madeUpRun(config, {k, 3})));
     const BenchResults merged = mergeShards(files);
     ASSERT_EQ(merged.shards.size(), 3u);
     EXPECT_FALSE(merged.isPartial());
@@ -231,11 +261,14 @@ TEST(BenchShards, TheMergeIsEveryShardsRowsInTheMatrixOrderEachWithItsMachine) {
         EXPECT_EQ(merged.rows[i].cell.label(), cells[i].label());
         const ShardRecord* by = merged.measuredBy(merged.rows[i]);
         ASSERT_NE(by, nullptr);
-        EXPECT_NE(std::find(by->groups.begin(), by->groups.end(), groupOf(cells[i])), by->groups.end()) << cells[i].label();
+        EXPECT_NE(std::find(by->groups.begin(), by->groups.end(), groupOf(cells[i])),
+                  by->groups.end())
+            << cells[i].label();
     }
     // bench.csv: each row's provenance columns are its shard's.
     const std::string csv = csvText(merged);
-    for (int k = 1; k <= 3; ++k) EXPECT_NE(csv.find(fmt::format("machine {}", k)), std::string::npos) << k;
+    for (int k = 1; k <= 3; ++k)
+        EXPECT_NE(csv.find(fmt::format("machine {}", k)), std::string::npos) << k;
     // The merged file reads back as it was, and in another order merges to the same rows.
     const BenchResults again = resultsFromJson(jsonDocument(merged));
     EXPECT_EQ(jsonDocument(again)["rows"], jsonDocument(merged)["rows"]);
@@ -244,7 +277,8 @@ TEST(BenchShards, TheMergeIsEveryShardsRowsInTheMatrixOrderEachWithItsMachine) {
     EXPECT_EQ(jsonDocument(mergeShards(files))["rows"], jsonDocument(merged)["rows"]);
     // A merged file is not a shard to merge again.
     const fs::path twice = folder.write("merged.json", merged);
-    EXPECT_NE(refusal({twice}).find("is a merge of 3 shards already"), std::string::npos) << refusal({twice});
+    EXPECT_NE(refusal({twice}).find("is a merge of 3 shards already"), std::string::npos)
+        << refusal({twice});
 }
 
 TEST(BenchShards, TheMergeRefusesMissingDuplicatedForeignAndTruncatedShards) {
@@ -255,7 +289,8 @@ TEST(BenchShards, TheMergeRefusesMissingDuplicatedForeignAndTruncatedShards) {
     const fs::path s3 = folder.write("s3.json", madeUpRun(config, {3, 3}));
     const auto expectRefused = [&](const std::vector<fs::path>& files, const std::string& text) {
         const std::string message = refusal(files);
-        EXPECT_NE(message.find(text), std::string::npos) << "'" << message << "' does not say '" << text << "'";
+        EXPECT_NE(message.find(text), std::string::npos)
+            << "'" << message << "' does not say '" << text << "'";
         EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     };
     expectRefused({s1, s2}, "shard 3/3 is missing");
@@ -265,19 +300,22 @@ TEST(BenchShards, TheMergeRefusesMissingDuplicatedForeignAndTruncatedShards) {
     BenchConfig other = config;
     other.frames = config.frames + 1;
     expectRefused({s1, folder.write("foreign.json", madeUpRun(other, {2, 3})), s3},
-                  fmt::format("another matrix than {} (frames {} against {})", s1.string(), config.frames, other.frames));
+                  fmt::format("another matrix than {} (frames {} against {})", s1.string(),
+                              config.frames, other.frames));
     // Another split.
     expectRefused({s1, folder.write("whole.json", madeUpRun(config, {1, 1}))}, "of another split");
     // Another kind of split, though the groups fit.
     json relabelled = jsonDocument(madeUpRun(config, {2, 3}));
     relabelled["shards"][0]["split"] = "durations";
-    expectRefused({s1, folder.write("relabelled.json", relabelled), s3}, "shard 2/3 was cut by durations");
+    expectRefused({s1, folder.write("relabelled.json", relabelled), s3},
+                  "shard 2/3 was cut by durations");
     // A row lost, and a row too many.
     json cut = jsonDocument(madeUpRun(config, {2, 3}));
     const std::size_t rows = cut["rows"].size();
     cut["rows"].erase(rows - 1);
-    expectRefused({s1, folder.write("cut.json", cut), s3},
-                  fmt::format("holds {} rows where its groups have {} cells (no row for", rows - 1, rows));
+    expectRefused(
+        {s1, folder.write("cut.json", cut), s3},
+        fmt::format("holds {} rows where its groups have {} cells (no row for", rows - 1, rows));
     json doubled = jsonDocument(madeUpRun(config, {2, 3}));
     doubled["rows"].push_back(doubled["rows"][0]);
     expectRefused({s1, folder.write("doubled.json", doubled), s3}, "is there twice");
@@ -291,7 +329,8 @@ TEST(BenchShards, TheMergeRefusesMissingDuplicatedForeignAndTruncatedShards) {
             moved["rows"].push_back(row);
     expectRefused({s1, folder.write("moved.json", moved), s3}, "is in shard 1/3 and in shard 2/3");
     // Not a bench.json at all, cut short, or from before shards.
-    std::ofstream(folder.path / "short.json") << jsonDocument(madeUpRun(config, {2, 3})).dump().substr(0, 300);
+    std::ofstream(folder.path / "short.json")
+        << jsonDocument(madeUpRun(config, {2, 3})).dump().substr(0, 300);
     expectRefused({s1, folder.path / "short.json", s3}, "short.json: not a bench.json");
     json old = jsonDocument(madeUpRun(config, {2, 3}));
     old.erase("shards");
@@ -312,17 +351,24 @@ TEST(BenchShards, TheReportComparesFrameTimesWithinAShardOnly) {
     // against another's, and each row names its shard.
     Folder folder;
     std::vector<fs::path> files;
-    for (int k = 1; k <= 3; ++k) files.push_back(folder.write(fmt::format("s{}.json", k), madeUpRun(config, {k, 3}, k)));
+    for (int k = 1; k <= 3; ++k)
+        files.push_back(folder.write(fmt::format("s{}.json", k), madeUpRun(config, {k, 3}, k)));
     const BenchResults merged = mergeShards(files);
-    const BenchRow* phong = findRow(merged, "sphere", ShadingMode::Phong, 8, render::BackendKind::Cpu, Precision::Highp, {8, 6});
-    const BenchRow* gouraud = findRow(merged, "sphere", ShadingMode::Gouraud, 16, render::BackendKind::Cpu, Precision::Highp, {8, 6});
+    const BenchRow* phong = findRow(merged, "sphere", ShadingMode::Phong, 8,
+                                    render::BackendKind::Cpu, Precision::Highp, {8, 6});
+    const BenchRow* gouraud = findRow(merged, "sphere", ShadingMode::Gouraud, 16,
+                                      render::BackendKind::Cpu, Precision::Highp, {8, 6});
     ASSERT_TRUE(phong && gouraud);
-    ASSERT_FALSE(merged.sameMeasurement(*phong, *gouraud)) << "the made-up split put sphere:8 and sphere:16 together";
+    ASSERT_FALSE(merged.sameMeasurement(*phong, *gouraud))
+        << "the made-up split put sphere:8 and sphere:16 together";
     const std::string report = markdownReport(merged, "out", "out/report.md");
     EXPECT_EQ(report.find("ms a frame against Phong's"), std::string::npos) << report;
-    EXPECT_NE(report.find("frame times not compared: measured in different shards"), std::string::npos) << report;
+    EXPECT_NE(report.find("frame times not compared: measured in different shards"),
+              std::string::npos)
+        << report;
     EXPECT_NE(report.find("Measured in 3 shards"), std::string::npos) << report;
-    for (int k = 1; k <= 3; ++k) EXPECT_NE(report.find(fmt::format("| {}/3 | machine {} |", k, k)), std::string::npos) << k;
+    for (int k = 1; k <= 3; ++k)
+        EXPECT_NE(report.find(fmt::format("| {}/3 | machine {} |", k, k)), std::string::npos) << k;
     EXPECT_NE(report.find("| shard |\n"), std::string::npos) << report; // the scene tables' column
 }
 
@@ -348,7 +394,8 @@ TEST(BenchShards, AnExactImageFileReadsBackAndRefusesAnythingElse) {
     EXPECT_EQ(back->specular, image.result.specular);
 
     const auto refused = [&](const std::string& content, const ExactKey& wanted) -> std::string {
-        std::ofstream(folder.path / exactFileName(wanted), std::ios::binary | std::ios::trunc) << content;
+        std::ofstream(folder.path / exactFileName(wanted), std::ios::binary | std::ios::trunc)
+            << content;
         try {
             readExactFile(folder.path, wanted);
         } catch (const Error& e) {
@@ -358,22 +405,27 @@ TEST(BenchShards, AnExactImageFileReadsBackAndRefusesAnythingElse) {
     };
     ExactKey otherSamples = key;
     otherSamples.samples = key.samples + 1;
-    EXPECT_NE(refused(bytes, otherSamples).find(fmt::format("computed for samples {}, this run needs {}", key.samples, otherSamples.samples)),
+    EXPECT_NE(refused(bytes, otherSamples)
+                  .find(fmt::format("computed for samples {}, this run needs {}", key.samples,
+                                    otherSamples.samples)),
               std::string::npos);
     ExactKey otherBuild = key;
     otherBuild.build = "0.0.1 other";
     EXPECT_NE(refused(bytes, otherBuild).find("computed for build"), std::string::npos);
-    EXPECT_NE(refused(bytes.substr(0, bytes.size() - 1), key).find("cut short or padded"), std::string::npos);
+    EXPECT_NE(refused(bytes.substr(0, bytes.size() - 1), key).find("cut short or padded"),
+              std::string::npos);
     EXPECT_NE(refused(bytes + "x", key).find("cut short or padded"), std::string::npos);
     EXPECT_NE(refused("P6\n5 3\n255\n", key).find("not an exact image file"), std::string::npos);
     EXPECT_NE(refused(bytes.substr(0, 30), key).find("cut short in its header"), std::string::npos);
     // Values no exact image holds: a coverage above 1, a NaN specular weighting.
     exact::ExactResult bad = image.result;
     bad.coverage[3] = 1.5f;
-    EXPECT_NE(refused(encodeExactFile(key, bad), key).find("pixel 3 has coverage 1.5"), std::string::npos);
+    EXPECT_NE(refused(encodeExactFile(key, bad), key).find("pixel 3 has coverage 1.5"),
+              std::string::npos);
     bad = image.result;
     bad.specular[7] = std::nanf("");
-    EXPECT_NE(refused(encodeExactFile(key, bad), key).find("pixel 7 has specular weighting"), std::string::npos);
+    EXPECT_NE(refused(encodeExactFile(key, bad), key).find("pixel 7 has specular weighting"),
+              std::string::npos);
 }
 
 } // namespace

@@ -265,7 +265,8 @@ TEST(ChartText, TextChangesPixelsInsideItsBoxOnly) {
     EXPECT_GT(v.height(), v.width());
     EXPECT_GT(countPixels(tall, v, dark), 100);
     const PixelBox vGrown{v.x0 - 2, v.y0 - 2, v.x1 + 2, v.y1 + 2};
-    EXPECT_EQ(countPixels(tall, {0, 0, tall.width(), tall.height()}, dark), countPixels(tall, vGrown, dark));
+    EXPECT_EQ(countPixels(tall, {0, 0, tall.width(), tall.height()}, dark),
+              countPixels(tall, vGrown, dark));
 }
 
 TEST(ChartText, TitleAndAxisLabelsDraw) {
@@ -293,8 +294,9 @@ TEST(ChartText, TitleAndAxisLabelsDraw) {
 // Light counts and subdivisions are ticked where they were measured (1, 2, 4, 8), not at round
 // numbers between them (3, 5, 6, 7); the negative control: the same data without the option.
 TEST(ChartLayoutTest, TicksAtTheDataWhereAsked) {
-    const std::vector<ChartSeries> data{series("flat", chartColor(0), {{1, 5, ""}, {2, 6, ""}, {8, 9, ""}}),
-                                        series("phong", chartColor(1), {{4, 7, ""}, {8, 10, ""}})};
+    const std::vector<ChartSeries> data{
+        series("flat", chartColor(0), {{1, 5, ""}, {2, 6, ""}, {8, 9, ""}}),
+        series("phong", chartColor(1), {{4, 7, ""}, {8, 10, ""}})};
     ChartAxes axes;
     axes.logX = false;
     axes.xTicksAtData = true;
@@ -308,7 +310,8 @@ TEST(ChartLayoutTest, TicksAtTheDataWhereAsked) {
     // On a log axis too: the perspective chart's 1, 4, 16 quads per side.
     axes.logX = true;
     axes.xTicksAtData = true;
-    const ChartLayout log = layoutChart(axes, {series("plane", chartColor(2), {{1, 3, ""}, {4, 2, ""}, {16, 1, ""}})});
+    const ChartLayout log =
+        layoutChart(axes, {series("plane", chartColor(2), {{1, 3, ""}, {4, 2, ""}, {16, 1, ""}})});
     EXPECT_EQ(log.x.ticks, (std::vector<double>{1, 4, 16}));
 }
 
@@ -316,14 +319,16 @@ TEST(ChartLayoutTest, TicksAtTheDataWhereAsked) {
 // interpolation): their markers are spread sideways, so both show; unequal points stay where
 // the data puts them.
 TEST(ChartLayoutTest, EqualPointsOfTwoSeriesAreSpreadApart) {
-    const std::vector<ChartSeries> data{series("gouraud screen", chartColor(0), {{1, 5, ""}, {4, 3, ""}}),
-                                        series("phong screen", chartColor(1), {{1, 5, ""}, {4, 2, ""}})};
+    const std::vector<ChartSeries> data{
+        series("gouraud screen", chartColor(0), {{1, 5, ""}, {4, 3, ""}}),
+        series("phong screen", chartColor(1), {{1, 5, ""}, {4, 2, ""}})};
     ChartAxes axes;
     const ChartLayout layout = layoutChart(axes, data);
     ASSERT_EQ(layout.markers.size(), 2u);
     const auto a = *layout.markers[0][0], b = *layout.markers[1][0];
     const auto data0 = *layout.toPixel(1, 5);
-    EXPECT_GE(std::abs(a.first - b.first), 2 * layout.markerRadius) << "the markers still cover each other";
+    EXPECT_GE(std::abs(a.first - b.first), 2 * layout.markerRadius)
+        << "the markers still cover each other";
     EXPECT_DOUBLE_EQ(a.second, data0.second);
     EXPECT_NEAR((a.first + b.first) / 2, data0.first, 1e-9); // centred on the data
     // Points that differ are where the data is.
@@ -347,14 +352,18 @@ TEST(ChartLayoutTest, SpreadsAreInTheRangeAndDrawnAsBars) {
     EXPECT_LT(layout.x.min, 2.0);
     EXPECT_GT(layout.x.max, 50.0);
     const Image image = drawChart(axes, data);
-    const auto centre = *layout.toPixel(10, 5), low = *layout.toPixel(2, 5), high = *layout.toPixel(50, 5);
+    const auto centre = *layout.toPixel(10, 5), low = *layout.toPixel(2, 5),
+               high = *layout.toPixel(50, 5);
     const auto isBar = [&](Rgba8 p) { return channelDistance(p, kWhite) > 60; };
-    for (double x : {low.first + 2, (low.first + centre.first) / 2, (centre.first + high.first) / 2, high.first - 2})
+    for (double x : {low.first + 2, (low.first + centre.first) / 2, (centre.first + high.first) / 2,
+                     high.first - 2})
         EXPECT_TRUE(isBar(pixelAt(image, {x, centre.second}))) << "no bar at x " << x;
     EXPECT_FALSE(isBar(pixelAt(image, {high.first + 8, centre.second})));
     // Without the spread nothing is drawn there (the negative control).
-    const Image plain = drawChart(axes, {series("phong", chartColor(1), {{10, 5, ""}, {20, 8, ""}})});
-    const ChartLayout plainLayout = layoutChart(axes, {series("phong", chartColor(1), {{10, 5, ""}, {20, 8, ""}})});
+    const Image plain =
+        drawChart(axes, {series("phong", chartColor(1), {{10, 5, ""}, {20, 8, ""}})});
+    const ChartLayout plainLayout =
+        layoutChart(axes, {series("phong", chartColor(1), {{10, 5, ""}, {20, 8, ""}})});
     const auto plainLow = *plainLayout.toPixel(12, 5);
     EXPECT_FALSE(isBar(pixelAt(plain, plainLow))) << "a bar without a spread";
 }
@@ -488,7 +497,8 @@ TEST(ChartDegenerate, PrimitivesFarOffOrNotFiniteDrawNothing) {
 std::string svgColour(Rgba8 c) {
     const auto percent = [](std::uint8_t v) {
         std::string text = fmt::format("{:.6f}", v / 2.55);
-        while (text.back() == '0') text.pop_back(); // cairo writes 44.705882%, 100%
+        while (text.back() == '0')
+            text.pop_back(); // cairo writes 44.705882%, 100%
         if (text.back() == '.') text.pop_back();
         return text + "%";
     };
@@ -496,14 +506,16 @@ std::string svgColour(Rgba8 c) {
 }
 
 TEST(ChartSvg, EverySeriesIsInTheDocumentAtThePagesSize) {
-    const std::vector<ChartSeries> data{series("flat", chartColor(0), {{1, 5, "8"}, {10, 3, "64"}}),
-                                        series("phong", chartColor(2), {{2, 4, "8"}, {20, 1, "64"}})};
+    const std::vector<ChartSeries> data{
+        series("flat", chartColor(0), {{1, 5, "8"}, {10, 3, "64"}}),
+        series("phong", chartColor(2), {{2, 4, "8"}, {20, 1, "64"}})};
     ChartAxes axes;
     axes.width = 900;
     axes.height = 600;
     const std::string svg = drawChartSvg(axes, data);
     EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
-    EXPECT_NE(svg.find(R"(width="900px" height="600px" viewBox="0 0 900 600")"), std::string::npos) << svg.substr(0, 300);
+    EXPECT_NE(svg.find(R"(width="900px" height="600px" viewBox="0 0 900 600")"), std::string::npos)
+        << svg.substr(0, 300);
     EXPECT_NE(svg.find(svgColour(chartColor(0))), std::string::npos) << svgColour(chartColor(0));
     EXPECT_NE(svg.find(svgColour(chartColor(2))), std::string::npos) << svgColour(chartColor(2));
     EXPECT_EQ(svg.find(svgColour(chartColor(5))), std::string::npos) << svgColour(chartColor(5));

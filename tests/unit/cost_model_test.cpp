@@ -28,13 +28,16 @@ using choice::DrawWork;
 DrawWork bruteForce(dvec2 a, dvec2 b, dvec2 c, int width, int height) {
     const double area2 = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
     if (area2 < 0.0) std::swap(b, c);
-    const auto edge = [](dvec2 p, dvec2 q, dvec2 x) { return (q.x - p.x) * (x.y - p.y) - (q.y - p.y) * (x.x - p.x); };
+    const auto edge = [](dvec2 p, dvec2 q, dvec2 x) {
+        return (q.x - p.x) * (x.y - p.y) - (q.y - p.y) * (x.x - p.x);
+    };
     std::set<std::pair<int, int>> blocks, halves, tiles;
     DrawWork w;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             const dvec2 centre(x + 0.5, y + 0.5);
-            if (edge(a, b, centre) >= 0.0 && edge(b, c, centre) >= 0.0 && edge(c, a, centre) >= 0.0) {
+            if (edge(a, b, centre) >= 0.0 && edge(b, c, centre) >= 0.0 &&
+                edge(c, a, centre) >= 0.0) {
                 w.pixels += 1.0;
                 blocks.insert({x / 4, y / 4});
                 halves.insert({x / 4, y / 2});
@@ -54,13 +57,15 @@ TEST(DrawWork, ATrianglesPixelsBlocksAndHalvesAreTheCentresInside) {
         const dvec2 a(x(random), y(random)), b(x(random), y(random)), c(x(random), y(random));
         const DrawWork counted = choice::triangleWork(a, b, c, 160, 120);
         const DrawWork expected = bruteForce(a, b, c, 160, 120);
-        const std::string what = fmt::format("({}, {}) ({}, {}) ({}, {})", a.x, a.y, b.x, b.y, c.x, c.y);
+        const std::string what =
+            fmt::format("({}, {}) ({}, {}) ({}, {})", a.x, a.y, b.x, b.y, c.x, c.y);
         // Exact: random corners put no pixel centre on an edge (GL's tie rule is not modelled),
         // and a convex triangle's covered columns in a band are one run.
         EXPECT_EQ(counted.pixels, expected.pixels) << what;
         EXPECT_EQ(counted.blocks, expected.blocks) << what;
         EXPECT_EQ(counted.halves, expected.halves) << what;
-        EXPECT_GE(counted.overlapped, counted.blocks) << what; // a block with a centre is overlapped
+        EXPECT_GE(counted.overlapped, counted.blocks)
+            << what; // a block with a centre is overlapped
         if (expected.pixels > 0.0) {
             EXPECT_EQ(counted.rasterised, 1.0) << what;
             EXPECT_EQ(counted.tiles, expected.tiles) << what;
@@ -73,7 +78,8 @@ TEST(DrawWork, ASliverCostsItsBlocksNotItsArea) {
     const DrawWork compact = choice::triangleWork({10, 10}, {21.3, 10}, {10, 21.3}, 640, 640);
     const DrawWork sliver = choice::triangleWork({100, 10}, {100.25, 10}, {100, 522}, 640, 640);
     EXPECT_NEAR(compact.pixels, 64.0, 8.0);
-    EXPECT_NEAR(sliver.pixels, 64.0, 64.0); // centres in a quarter-pixel strip: about a quarter of the rows
+    EXPECT_NEAR(sliver.pixels, 64.0,
+                64.0); // centres in a quarter-pixel strip: about a quarter of the rows
     EXPECT_LE(compact.blocks, 12.0); // a 12-pixel square's half over 4 x 4 block columns and rows
     EXPECT_GE(sliver.overlapped, 128.0); // every band of 4 of its 512 rows
     EXPECT_GT(sliver.overlapped, 10.0 * compact.overlapped);
@@ -81,7 +87,8 @@ TEST(DrawWork, ASliverCostsItsBlocksNotItsArea) {
     EXPECT_EQ(choice::triangleWork({-50, -50}, {-40, -50}, {-50, -40}, 640, 480).rasterised, 0.0);
     // A vertex just in front of the eye lands far outside: counted within the image, no overflow.
     // It covers the whole image: every pixel, block and tile of it.
-    const DrawWork huge = choice::triangleWork({-1e300, -1e300}, {1e300, -1e300}, {0, 1e300}, 640, 480);
+    const DrawWork huge =
+        choice::triangleWork({-1e300, -1e300}, {1e300, -1e300}, {0, 1e300}, 640, 480);
     EXPECT_EQ(huge.rasterised, 1.0);
     EXPECT_EQ(huge.pixels, 640.0 * 480.0);
     EXPECT_EQ(huge.blocks, 160.0 * 120.0);
@@ -128,7 +135,8 @@ TEST(CostFit, RecoversAKnownModelAndLeavesUnmeasuredTermsAtZero) {
 TEST(CostModel, TheShippedModelsPriceTheLecturesTrade) {
     for (const char* backend : {"egl", "osmesa", "cpu"}) {
         const choice::CostModel& m = choice::costModelShipped(backend);
-        for (std::size_t t = 0; t < choice::kCostTerms; ++t) EXPECT_GE(m.ms[t], 0.0) << backend << " " << choice::termName(t);
+        for (std::size_t t = 0; t < choice::kCostTerms; ++t)
+            EXPECT_GE(m.ms[t], 0.0) << backend << " " << choice::termName(t);
         // A frame costs something, and a screenful of Phong's fragments more than Gouraud's.
         choice::DrawShape full;
         full.work = {1.0, 1000.0, 2000.0, 1000.0, 40.0, 30000.0, 60000.0, 30000.0, 480000.0};
@@ -149,8 +157,10 @@ public:
         setenv(name, value.c_str(), 1);
     }
     ~ScopedVariable() {
-        if (old_) setenv(name_, old_->c_str(), 1);
-        else unsetenv(name_);
+        if (old_)
+            setenv(name_, old_->c_str(), 1);
+        else
+            unsetenv(name_);
     }
 
 private:
@@ -167,16 +177,20 @@ choice::FittedModel fitted(const std::string& backend, const std::string& driver
     f.date = "2026-12-23T00:00:00Z";
     f.version = "0.1.0";
     f.cells = 3;
-    for (std::size_t t = 0; t < choice::kCostTerms; ++t) f.model.ms[t] = 1e-6 * static_cast<double>(t + 1);
+    for (std::size_t t = 0; t < choice::kCostTerms; ++t)
+        f.model.ms[t] = 1e-6 * static_cast<double>(t + 1);
     return f;
 }
 
-void writeText(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+void writeText(const std::filesystem::path& path, const std::string& text) {
+    std::ofstream(path) << text;
+}
 
 TEST(CostFile, ReadsBackWhatItWritesAndIsUsedOnlyForItsDriverAndThreads) {
     test::TempDir dir;
     const auto path = dir / "cost-model.json";
-    writeText(path, choice::costFileText({fitted("egl", "llvmpipe A"), fitted("osmesa", "llvmpipe B")}));
+    writeText(path,
+              choice::costFileText({fitted("egl", "llvmpipe A"), fitted("osmesa", "llvmpipe B")}));
     const std::vector<choice::FittedModel> back = choice::readCostFile(path);
     ASSERT_EQ(back.size(), 2u);
     EXPECT_EQ(back[1].driver, "llvmpipe B");
@@ -195,13 +209,16 @@ TEST(CostFile, ReadsBackWhatItWritesAndIsUsedOnlyForItsDriverAndThreads) {
     EXPECT_EQ(other.source, "shipped");
     {
         // Another rasteriser thread count, the same driver.
-        const ScopedVariable threads("LP_NUM_THREADS", std::to_string(choice::rasteriserThreads("egl") + 3));
+        const ScopedVariable threads("LP_NUM_THREADS",
+                                     std::to_string(choice::rasteriserThreads("egl") + 3));
         const choice::ChosenCostModel moreThreads = choice::chooseCostModel("egl", "llvmpipe A");
-        EXPECT_NE(moreThreads.warning.find("rasteriser threads"), std::string::npos) << moreThreads.warning;
+        EXPECT_NE(moreThreads.warning.find("rasteriser threads"), std::string::npos)
+            << moreThreads.warning;
         EXPECT_EQ(moreThreads.model.ms, choice::costModelShipped("egl").ms);
     }
     // A backend the file has no model for: the shipped one, quietly.
-    const choice::ChosenCostModel cpu = choice::chooseCostModel("cpu", choice::cpuDriverDescription());
+    const choice::ChosenCostModel cpu =
+        choice::chooseCostModel("cpu", choice::cpuDriverDescription());
     EXPECT_EQ(cpu.warning, "");
     EXPECT_EQ(cpu.source, "shipped");
 }

@@ -17,7 +17,8 @@ TEST(DynamicLibrary, AMissingLibraryNamesItselfAndThePackage) {
         FAIL() << "opened a library that does not exist";
     } catch (const Error& e) {
         const std::string message = e.what();
-        EXPECT_EQ(message.rfind("--backend x: cannot load libshadelab-no-such-module.so: ", 0), 0u) << message;
+        EXPECT_EQ(message.rfind("--backend x: cannot load libshadelab-no-such-module.so: ", 0), 0u)
+            << message;
         EXPECT_NE(message.find("(install shadelab-x)"), std::string::npos) << message;
         EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     }

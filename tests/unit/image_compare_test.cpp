@@ -78,11 +78,11 @@ TEST(ImageCompare, HeatmapColoursTheSizeOfEachDifference) {
     b.set(4, 0, kBackground);
     const Image heat = differenceHeatmap(a, b, kBackground);
     const Rgba8 same = heat.at(0, 0);
-    EXPECT_EQ(same.r, same.g); // grey where equal
-    EXPECT_EQ(heat.at(1, 0), (Rgba8{40, 90, 255, 255}));  // 1 step: blue
-    EXPECT_EQ(heat.at(2, 0), (Rgba8{0, 220, 60, 255}));   // 3 steps: green
-    EXPECT_EQ(heat.at(3, 0), (Rgba8{255, 230, 0, 255}));  // 10 steps: yellow
-    EXPECT_EQ(heat.at(4, 0), (Rgba8{255, 0, 255, 255}));  // coverage: magenta
+    EXPECT_EQ(same.r, same.g);                           // grey where equal
+    EXPECT_EQ(heat.at(1, 0), (Rgba8{40, 90, 255, 255})); // 1 step: blue
+    EXPECT_EQ(heat.at(2, 0), (Rgba8{0, 220, 60, 255}));  // 3 steps: green
+    EXPECT_EQ(heat.at(3, 0), (Rgba8{255, 230, 0, 255})); // 10 steps: yellow
+    EXPECT_EQ(heat.at(4, 0), (Rgba8{255, 0, 255, 255})); // coverage: magenta
 }
 
 TEST(ImageCompare, ParsesThresholdsBothWays) {

@@ -5,13 +5,12 @@
 #include <fstream>
 #include <set>
 
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "core/error.h"
 #include "core/atomic_write.h"
+#include "core/error.h"
 #include "core/image_io.h"
 #include "support/test_gltf.h"
 
@@ -37,7 +36,8 @@ TEST(ImageIo, AFailedWriteLeavesTheExistingFileAndNoTemporary) {
     std::filesystem::create_directory(dir / "folder.png");
     EXPECT_THROW(writePng(dir / "folder.png", before), Error);
     int entries = 0;
-    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++entries;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path()))
+        ++entries;
     EXPECT_EQ(entries, 2); // keep.png and folder.png, no .tmp left behind
 }
 
@@ -60,9 +60,10 @@ TEST(ImageIo, TemporaryNamesAreRecognisedExactly) {
     EXPECT_EQ(temporaryFileName("a.png", 123, 4), ".a.png.123.4.tmp");
     EXPECT_EQ(temporaryFileWriter(".a.png.123.4.tmp", "a.png"), 123);
     EXPECT_EQ(temporaryFileWriter(".x.y.png.7.0.tmp", "x.y.png"), 7); // dots in the target
-    for (const char* other : {"a.png.123.4.tmp", ".a.png.123.4.tm", ".a.png.123.tmp", ".a.png.12x.4.tmp",
-                              ".a.png..4.tmp", ".a.png.123..tmp", ".b.png.123.4.tmp", ".aa.png.123.4.tmp",
-                              ".a.png.123.4.5.tmp", "a.png", ".a.png.1234567890.0.tmp"})
+    for (const char* other :
+         {"a.png.123.4.tmp", ".a.png.123.4.tm", ".a.png.123.tmp", ".a.png.12x.4.tmp",
+          ".a.png..4.tmp", ".a.png.123..tmp", ".b.png.123.4.tmp", ".aa.png.123.4.tmp",
+          ".a.png.123.4.5.tmp", "a.png", ".a.png.1234567890.0.tmp"})
         EXPECT_FALSE(temporaryFileWriter(other, "a.png")) << other;
 }
 
@@ -141,7 +142,8 @@ TEST(ImageIo, ASignalDuringTheWriteRemovesTheTemporaryAndKeepsTheOldFile) {
         ::waitpid(children[i], &status, 0);
         EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signals[i])
             << "signal " << signals[i] << ": status " << status;
-        EXPECT_EQ(entriesOf(dir.path()), std::set<std::string>{"keep.png"}) << "signal " << signals[i];
+        EXPECT_EQ(entriesOf(dir.path()), std::set<std::string>{"keep.png"})
+            << "signal " << signals[i];
         EXPECT_EQ(readImage(dir / "keep.png"), before);
     }
 }

@@ -31,7 +31,9 @@ protected:
         write(root_ / "shard/heatmaps/a.png", "png");
     }
     void TearDown() override { fs::remove_all(root_); }
-    static void write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+    static void write(const fs::path& path, const std::string& text) {
+        std::ofstream(path) << text;
+    }
     static std::string read(const fs::path& path) {
         std::ifstream in(path);
         return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -48,7 +50,8 @@ protected:
 };
 
 TEST(InsidePaths, OnlyPlainRelativePathsStayInside) {
-    for (const char* good : {"a", "heatmaps/a/b.png", ".hidden", "a..b"}) EXPECT_EQ(insideProblem(good), "") << good;
+    for (const char* good : {"a", "heatmaps/a/b.png", ".hidden", "a..b"})
+        EXPECT_EQ(insideProblem(good), "") << good;
     EXPECT_EQ(insideProblem(""), "is empty");
     EXPECT_EQ(insideProblem("/etc/passwd"), "is absolute");
     EXPECT_EQ(insideProblem("heatmaps/../../x"), "leaves its folder (..)");
@@ -60,7 +63,8 @@ TEST(InsidePaths, OnlyPlainRelativePathsStayInside) {
 }
 
 TEST_F(Inside, AFileIsReadThroughNoLinkAndItsProblemsNamed) {
-    EXPECT_EQ(readFileInside(root_ / "shard", "heatmaps/a.png", 100, "a"), (std::vector<std::uint8_t>{'p', 'n', 'g'}));
+    EXPECT_EQ(readFileInside(root_ / "shard", "heatmaps/a.png", 100, "a"),
+              (std::vector<std::uint8_t>{'p', 'n', 'g'}));
     EXPECT_EQ(entryInside(root_ / "shard", "heatmaps/a.png", "a"), EntryKind::RegularFile);
     EXPECT_EQ(entryInside(root_ / "shard", "heatmaps", "a"), EntryKind::Folder);
     EXPECT_EQ(entryInside(root_ / "shard", "nothing/here", "a"), EntryKind::Missing);
@@ -71,19 +75,30 @@ TEST_F(Inside, AFileIsReadThroughNoLinkAndItsProblemsNamed) {
     fs::create_symlink(root_ / "outside/secret", root_ / "shard/heatmaps/link.png");
     fs::create_symlink("a.png", root_ / "shard/heatmaps/near.png");
     EXPECT_EQ(entryInside(root_ / "shard", "logs/secret", "x"), EntryKind::Link);
-    EXPECT_NE(refusal([&] { readFileInside(root_ / "shard", "logs/secret", 100, "logs"); })
-                  .find("logs is a symbolic link: shadelab follows no link inside"),
+    EXPECT_NE(refusal([&] {
+                  readFileInside(root_ / "shard", "logs/secret", 100, "logs");
+              }).find("logs is a symbolic link: shadelab follows no link inside"),
               std::string::npos);
-    EXPECT_NE(refusal([&] { readFileInside(root_ / "shard", "heatmaps/link.png", 100, "l"); }).find("heatmaps/link.png is a symbolic link"),
+    EXPECT_NE(refusal([&] {
+                  readFileInside(root_ / "shard", "heatmaps/link.png", 100, "l");
+              }).find("heatmaps/link.png is a symbolic link"),
               std::string::npos);
-    EXPECT_NE(refusal([&] { readFileInside(root_ / "shard", "heatmaps/near.png", 100, "n"); }).find("is a symbolic link"),
+    EXPECT_NE(refusal([&] {
+                  readFileInside(root_ / "shard", "heatmaps/near.png", 100, "n");
+              }).find("is a symbolic link"),
               std::string::npos);
-    EXPECT_NE(refusal([&] { readFileInside(root_ / "shard", "heatmaps/../../outside/secret", 100, "d"); }).find("leaves its folder"),
+    EXPECT_NE(refusal([&] {
+                  readFileInside(root_ / "shard", "heatmaps/../../outside/secret", 100, "d");
+              }).find("leaves its folder"),
               std::string::npos);
-    EXPECT_NE(refusal([&] { readFileInside(root_ / "shard", "heatmaps/a.png", 2, "big"); }).find("3 bytes is more than"),
+    EXPECT_NE(refusal([&] {
+                  readFileInside(root_ / "shard", "heatmaps/a.png", 2, "big");
+              }).find("3 bytes is more than"),
               std::string::npos);
     ASSERT_EQ(::mkfifo((root_ / "shard/fifo").c_str(), 0600), 0);
-    EXPECT_NE(refusal([&] { readFileInside(root_ / "shard", "fifo", 100, "fifo"); }).find("is a FIFO, not a regular file"),
+    EXPECT_NE(refusal([&] {
+                  readFileInside(root_ / "shard", "fifo", 100, "fifo");
+              }).find("is a FIFO, not a regular file"),
               std::string::npos);
     // The folder itself is the user's: a link to it is followed.
     fs::create_directory_symlink(root_ / "shard", root_ / "shard-link");
@@ -93,9 +108,9 @@ TEST_F(Inside, AFileIsReadThroughNoLinkAndItsProblemsNamed) {
 TEST_F(Inside, WritesReplaceTheLinksTheyMeetAndNeverWriteThroughThem) {
     const fs::path out = root_ / "out";
     fs::create_directories(out);
-    fs::create_directory_symlink(root_ / "outside", out / "heatmaps");  // a folder's place
-    fs::create_symlink(root_ / "outside/secret", out / "results.csv");   // a file's place
-    fs::create_symlink(root_ / "outside/created", out / "report.md");    // dangling
+    fs::create_directory_symlink(root_ / "outside", out / "heatmaps"); // a folder's place
+    fs::create_symlink(root_ / "outside/secret", out / "results.csv"); // a file's place
+    fs::create_symlink(root_ / "outside/created", out / "report.md");  // dangling
     FileSet files;
     files.stageInside(out, "heatmaps/a/b.png", std::string_view("heat"));
     files.stageInside(out, "results.csv", std::string_view("rows"));
@@ -110,7 +125,9 @@ TEST_F(Inside, WritesReplaceTheLinksTheyMeetAndNeverWriteThroughThem) {
     EXPECT_EQ(read(out / "results.csv"), "rows");
     EXPECT_EQ(read(out / "report.md"), "report");
     // A name that leaves --out is refused before anything is written.
-    EXPECT_NE(refusal([&] { writeFileInside(out, "../outside/secret", std::string_view("x")); }).find("leaves its folder"),
+    EXPECT_NE(refusal([&] {
+                  writeFileInside(out, "../outside/secret", std::string_view("x"));
+              }).find("leaves its folder"),
               std::string::npos);
     EXPECT_EQ(read(root_ / "outside/secret"), "secret");
     // removeLinkInside takes a link away, and leaves a file alone.
@@ -132,18 +149,33 @@ TEST(StrangerJson, DepthIsBoundedAndEveryValueCheckedWithItsKeyNamed) {
         }
         return "";
     };
-    EXPECT_NE(refusal([] { parseStrangerJson(std::string(40, '[') + std::string(40, ']'), 16, "run.json"); })
-                  .find("run.json: its JSON nests 40 levels deep, more than the 16"),
+    EXPECT_NE(refusal([] {
+                  parseStrangerJson(std::string(40, '[') + std::string(40, ']'), 16, "run.json");
+              }).find("run.json: its JSON nests 40 levels deep, more than the 16"),
               std::string::npos);
-    EXPECT_NE(refusal([] { parseStrangerJson("{", 16, "run.json"); }).find("run.json: not JSON"), std::string::npos);
-    const nlohmann::json j = parseStrangerJson(R"({"n": -1, "big": 18446744073709551615, "s": "x", "f": 1.5, "a": [1, 2, 3]})", 4, "f");
-    EXPECT_NE(refusal([&] { jsonInteger(j, "n", "f", 0, 10); }).find("f: \"n\": -1 is not a whole number from 0 to 10"), std::string::npos);
-    EXPECT_NE(refusal([&] { jsonInteger(j, "big", "f", 0, 1000); }).find("is more than 1000"), std::string::npos);
-    EXPECT_NE(refusal([&] { jsonInteger(j, "s", "f", 0, 10); }).find("\"s\": is a string, not a whole number"), std::string::npos);
-    EXPECT_NE(refusal([&] { jsonInteger(j, "f", "f", 0, 10); }).find("is a number, not a whole number"), std::string::npos);
-    EXPECT_NE(refusal([&] { jsonString(j, "n", "f"); }).find("\"n\": is an integer, not a string"), std::string::npos);
-    EXPECT_NE(refusal([&] { jsonArray(j, "a", "f", 2); }).find("3 elements, more than 2"), std::string::npos);
-    EXPECT_NE(refusal([&] { jsonNumber(j, "missing", "f", 0, 1); }).find("f: no \"missing\""), std::string::npos);
+    EXPECT_NE(refusal([] { parseStrangerJson("{", 16, "run.json"); }).find("run.json: not JSON"),
+              std::string::npos);
+    const nlohmann::json j = parseStrangerJson(
+        R"({"n": -1, "big": 18446744073709551615, "s": "x", "f": 1.5, "a": [1, 2, 3]})", 4, "f");
+    EXPECT_NE(refusal([&] {
+                  jsonInteger(j, "n", "f", 0, 10);
+              }).find("f: \"n\": -1 is not a whole number from 0 to 10"),
+              std::string::npos);
+    EXPECT_NE(refusal([&] { jsonInteger(j, "big", "f", 0, 1000); }).find("is more than 1000"),
+              std::string::npos);
+    EXPECT_NE(refusal([&] {
+                  jsonInteger(j, "s", "f", 0, 10);
+              }).find("\"s\": is a string, not a whole number"),
+              std::string::npos);
+    EXPECT_NE(
+        refusal([&] { jsonInteger(j, "f", "f", 0, 10); }).find("is a number, not a whole number"),
+        std::string::npos);
+    EXPECT_NE(refusal([&] { jsonString(j, "n", "f"); }).find("\"n\": is an integer, not a string"),
+              std::string::npos);
+    EXPECT_NE(refusal([&] { jsonArray(j, "a", "f", 2); }).find("3 elements, more than 2"),
+              std::string::npos);
+    EXPECT_NE(refusal([&] { jsonNumber(j, "missing", "f", 0, 1); }).find("f: no \"missing\""),
+              std::string::npos);
     EXPECT_EQ(jsonInteger(j, "n", "f", -5, 5), -1);
     EXPECT_EQ(jsonString(j, "s", "f"), "x");
 }
@@ -153,7 +185,8 @@ TEST(StrangerCsv, RecordsAreReadOneAtATimeWithTheirFieldsBounded) {
     const std::string blank(1u << 20, '\n');
     CsvReader reader(blank, 4, "blank.csv");
     std::size_t records = 0;
-    while (reader.next()) ++records;
+    while (reader.next())
+        ++records;
     EXPECT_EQ(records, blank.size());
     const std::string commas(1000, ',');
     CsvReader wide(commas, 64, "commas.csv");
@@ -163,7 +196,9 @@ TEST(StrangerCsv, RecordsAreReadOneAtATimeWithTheirFieldsBounded) {
     } catch (const Error& e) {
         EXPECT_STREQ(e.what(), "commas.csv:1: more than 64 fields in a record");
     }
-    CsvReader bom("\xEF\xBB\xBF" "case,status\n", 4, "bom.csv");
+    CsvReader bom("\xEF\xBB\xBF"
+                  "case,status\n",
+                  4, "bom.csv");
     ASSERT_TRUE(bom.next());
     EXPECT_EQ(bom.fields(), (std::vector<std::string>{"case", "status"}));
 }

@@ -20,8 +20,9 @@ namespace fs = std::filesystem;
 // The level of each part: a file may include a part of a lower level, or its own part.
 const std::map<std::string, int>& layers() {
     static const std::map<std::string, int> levels = {
-        {"core", 0},   {"scene", 1},  {"shading", 2}, {"gpu", 3},   {"ref", 3},   {"compare", 3},
-        {"exact", 4},  {"choice", 4}, {"render", 5}, {"viewer", 6},  {"bench", 6}, {"suite", 6}, {"cli", 7},   {"tools", 7},
+        {"core", 0},    {"scene", 1}, {"shading", 2}, {"gpu", 3},    {"ref", 3},
+        {"compare", 3}, {"exact", 4}, {"choice", 4},  {"render", 5}, {"viewer", 6},
+        {"bench", 6},   {"suite", 6}, {"cli", 7},     {"tools", 7},
     };
     return levels;
 }
@@ -33,7 +34,8 @@ std::vector<std::string> layerViolations(const fs::path& appDir) {
     const std::regex include(R"(^\s*#\s*include\s*"([a-z_]+)/([^"]+)\")");
     for (const auto& entry : fs::recursive_directory_iterator(appDir)) {
         const fs::path path = entry.path();
-        if (!entry.is_regular_file() || (path.extension() != ".h" && path.extension() != ".cpp")) continue;
+        if (!entry.is_regular_file() || (path.extension() != ".h" && path.extension() != ".cpp"))
+            continue;
         const fs::path relative = fs::relative(path, appDir);
         const std::string part = relative.begin()->string();
         const std::string where = "app/" + relative.generic_string();
@@ -49,8 +51,8 @@ std::vector<std::string> layerViolations(const fs::path& appDir) {
             if (!std::regex_search(line, match, include)) continue;
             const std::string used = match[1];
             const auto level = layers().find(used);
-            const std::string at = where + ":" + std::to_string(number) + ": " + part + " includes " + used + "/" +
-                                   match[2].str();
+            const std::string at = where + ":" + std::to_string(number) + ": " + part +
+                                   " includes " + used + "/" + match[2].str();
             if (level == layers().end())
                 violations.push_back(at + " (" + used + " is no part of the layers)");
             else if (used != part && level->second >= own->second)
@@ -61,9 +63,11 @@ std::vector<std::string> layerViolations(const fs::path& appDir) {
 }
 
 TEST(Layers, EveryIncludeUnderAppReachesOnlyDownward) {
-    const std::vector<std::string> violations = layerViolations(fs::path(SHADELAB_SOURCE_DIR) / "app");
+    const std::vector<std::string> violations =
+        layerViolations(fs::path(SHADELAB_SOURCE_DIR) / "app");
     std::string all;
-    for (const std::string& v : violations) all += v + "\n";
+    for (const std::string& v : violations)
+        all += v + "\n";
     EXPECT_TRUE(violations.empty()) << all;
 }
 
@@ -71,11 +75,16 @@ TEST(Layers, AnUpwardOrSidewaysIncludeIsNamedWithItsFileAndLine) {
     // The negative control: a tree with the bench reaching into cli (as bench_matrix.h did),
     // gpu into ref (siblings) and core into scene, each named; downward includes pass.
     test::TempDir dir;
-    for (const char* folder : {"core", "bench", "gpu", "scene"}) fs::create_directories(dir / folder);
-    std::ofstream(dir / "bench/bench_matrix.h") << "#pragma once\n#include \"core/image.h\"\n#include \"cli/backends.h\"\n";
-    std::ofstream(dir / "gpu/renderer.cpp") << "#include \"gpu/renderer.h\"\n  #  include \"ref/half.h\"\n#include <vector>\n";
-    std::ofstream(dir / "core/image.h") << "// #include \"scene/scene.h\" is only a comment\n#include \"scene/scene.h\"\n";
-    std::ofstream(dir / "scene/scene.cpp") << "#include \"core/image.h\"\n#include \"scene/scene.h\"\n";
+    for (const char* folder : {"core", "bench", "gpu", "scene"})
+        fs::create_directories(dir / folder);
+    std::ofstream(dir / "bench/bench_matrix.h")
+        << "#pragma once\n#include \"core/image.h\"\n#include \"cli/backends.h\"\n";
+    std::ofstream(dir / "gpu/renderer.cpp")
+        << "#include \"gpu/renderer.h\"\n  #  include \"ref/half.h\"\n#include <vector>\n";
+    std::ofstream(dir / "core/image.h")
+        << "// #include \"scene/scene.h\" is only a comment\n#include \"scene/scene.h\"\n";
+    std::ofstream(dir / "scene/scene.cpp")
+        << "#include \"core/image.h\"\n#include \"scene/scene.h\"\n";
     std::vector<std::string> violations = layerViolations(dir.path());
     std::sort(violations.begin(), violations.end());
     const std::vector<std::string> expected = {

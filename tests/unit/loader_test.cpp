@@ -16,7 +16,8 @@ namespace {
 using test::TempDir;
 using test::TestGltf;
 
-constexpr int kFloat = 5126, kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125;
+constexpr int kFloat = 5126, kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123,
+              kUInt = 5125;
 
 // One triangle (0,0,0), (1,0,0), (0,1,0) facing +Z.
 TestGltf triangleFile() {
@@ -69,8 +70,8 @@ TEST(Loader, ComposesTheNodeHierarchy) {
     const int child = file.addNode({{"mesh", mesh},
                                     {"rotation", {0.0, 0.0, std::sqrt(0.5), std::sqrt(0.5)}},
                                     {"scale", {2.0, 2.0, 2.0}}});
-    const int parent = file.addNode({{"children", {child}},
-                                     {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 10, 0, 0, 1}}});
+    const int parent = file.addNode(
+        {{"children", {child}}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 10, 0, 0, 1}}});
     file.setScene({parent});
     file.writeEmbedded(dir / "h.gltf");
     const Scene scene = loadGltf(dir / "h.gltf").scene;
@@ -151,7 +152,8 @@ TEST(Loader, TurnsStripsAndFansIntoListsKeepingTheWinding) {
     const LoadedScene loaded = loadGltf(dir / "m.gltf");
     ASSERT_EQ(loaded.scene.meshes.size(), 2u); // the points are skipped...
     ASSERT_EQ(loaded.warnings.size(), 1u);     // ...with a warning naming them
-    EXPECT_NE(loaded.warnings[0].find("mesh 2 primitive 0: points (mode 0) not drawn"), std::string::npos)
+    EXPECT_NE(loaded.warnings[0].find("mesh 2 primitive 0: points (mode 0) not drawn"),
+              std::string::npos)
         << loaded.warnings[0];
     // strip 0 1 2 3 -> (0 1 2), (1 3 2); fan 0 1 2 3 -> (1 2 0), (2 3 0)
     EXPECT_EQ(loaded.scene.meshes[0].indices, (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2}));
@@ -161,16 +163,19 @@ TEST(Loader, TurnsStripsAndFansIntoListsKeepingTheWinding) {
 TEST(Loader, ReadsMaterialsCamerasAndLights) {
     TempDir dir;
     TestGltf file = triangleFile();
-    file.json["materials"] = {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 1.0, 0.75}}}},
-                               {"alphaMode", "MASK"},
-                               {"alphaCutoff", 0.3},
-                               {"doubleSided", true}}};
+    file.json["materials"] = {
+        {{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 1.0, 0.75}}}},
+         {"alphaMode", "MASK"},
+         {"alphaCutoff", 0.3},
+         {"doubleSided", true}}};
     file.json["meshes"][0]["primitives"][0]["material"] = 0;
     file.json["cameras"] = {{{"type", "perspective"},
                              {"perspective", {{"yfov", 0.5}, {"znear", 0.25}, {"zfar", 50.0}}}}};
     file.json["extensionsUsed"] = {"KHR_lights_punctual"};
     file.json["extensions"]["KHR_lights_punctual"]["lights"] = {
-        {{"type", "spot"}, {"color", {1.0, 0.5, 0.25}}, {"intensity", 2.0},
+        {{"type", "spot"},
+         {"color", {1.0, 0.5, 0.25}},
+         {"intensity", 2.0},
          {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.4}}}}};
     file.addNode({{"camera", 0}, {"translation", {0.0, 0.0, 5.0}}});
     file.addNode({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}},
@@ -236,8 +241,9 @@ TEST(LoaderErrors, NotJson) {
     const std::string message = errorOf(dir / "bad.gltf");
     // Where and what, in shadelab's words: not nlohmann's "[json.exception.parse_error.101]
     // parse error at ...: syntax error while parsing object key - ...; last read: ..." text.
-    EXPECT_EQ(message, (dir / "bad.gltf").string() + ": not a valid glTF file: it is not JSON: line 1, column 4: "
-                                                      "invalid literal")
+    EXPECT_EQ(message, (dir / "bad.gltf").string() +
+                           ": not a valid glTF file: it is not JSON: line 1, column 4: "
+                           "invalid literal")
         << message;
 }
 
@@ -245,11 +251,13 @@ TEST(LoaderErrors, GltfOneIsNamedAsSuchWhateverTypeItsVersionHas) {
     TempDir dir;
     // collada2gltf's glTF 1.0 (Debian's CesiumMilkTruck): "version": 1, a number.
     std::ofstream(dir / "v1.gltf") << R"({"asset": {"version": 1}, "meshes": {}})";
-    EXPECT_EQ(errorOf(dir / "v1.gltf"), (dir / "v1.gltf").string() +
-                                            ": /asset/version: glTF 1 (written as a number, as glTF 1.0 exporters "
-                                            "did): shadelab reads glTF 2.0");
+    EXPECT_EQ(errorOf(dir / "v1.gltf"),
+              (dir / "v1.gltf").string() +
+                  ": /asset/version: glTF 1 (written as a number, as glTF 1.0 exporters "
+                  "did): shadelab reads glTF 2.0");
     std::ofstream(dir / "v1s.gltf") << R"({"asset": {"version": "1.0"}})";
-    EXPECT_EQ(errorOf(dir / "v1s.gltf"), (dir / "v1s.gltf").string() + ": /asset/version: glTF 1.0: shadelab reads glTF 2.0");
+    EXPECT_EQ(errorOf(dir / "v1s.gltf"),
+              (dir / "v1s.gltf").string() + ": /asset/version: glTF 1.0: shadelab reads glTF 2.0");
     // A number that is no glTF version at all stays a type error.
     std::ofstream(dir / "v2n.gltf") << R"({"asset": {"version": 2}})";
     EXPECT_NE(errorOf(dir / "v2n.gltf").find("/asset/version: must be a string"), std::string::npos)
@@ -269,9 +277,11 @@ TEST(Loader, WarnsOncePerUnsupportedExtensionNamingWhereItIsUsed) {
     file.writeEmbedded(dir / "tt.gltf");
     const std::vector<std::string> warnings = loadGltf(dir / "tt.gltf").warnings;
     ASSERT_EQ(warnings.size(), 2u) << ::testing::PrintToString(warnings);
-    EXPECT_EQ(warnings[0], (dir / "tt.gltf").string() + ": extension KHR_texture_transform is not supported, ignored "
-                                                        "(on the base colour texture of materials 0, 1, 2)");
-    EXPECT_EQ(warnings[1], (dir / "tt.gltf").string() + ": extension EXT_unheard_of is not supported, ignored");
+    EXPECT_EQ(warnings[0], (dir / "tt.gltf").string() +
+                               ": extension KHR_texture_transform is not supported, ignored "
+                               "(on the base colour texture of materials 0, 1, 2)");
+    EXPECT_EQ(warnings[1],
+              (dir / "tt.gltf").string() + ": extension EXT_unheard_of is not supported, ignored");
 }
 
 TEST(LoaderErrors, MissingExternalBuffer) {
@@ -287,7 +297,8 @@ TEST(LoaderErrors, IndexOutOfRange) {
     TempDir dir;
     TestGltf file;
     const int p = file.addFloats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3);
-    const int order = file.addAccessor(file.addView(std::vector<std::uint32_t>{0, 1, 7}), kUInt, 3, "SCALAR");
+    const int order =
+        file.addAccessor(file.addView(std::vector<std::uint32_t>{0, 1, 7}), kUInt, 3, "SCALAR");
     file.setScene({file.addNode({{"mesh", file.addMesh({{"POSITION", p}}, order)}})});
     file.writeEmbedded(dir / "i.gltf");
     EXPECT_NE(errorOf(dir / "i.gltf").find("index 7 at position 2 is out of range (3 vertices)"),
@@ -382,7 +393,8 @@ TEST(LoaderErrors, BufferUrisMayNotLeaveTheModelsFolder) {
     std::filesystem::create_symlink(dir / "outside.bin", dir / "model" / "link.bin");
     file.json["buffers"][0]["uri"] = "link.bin";
     std::ofstream(dir / "model" / "link.gltf") << file.json.dump();
-    EXPECT_NE(errorOf(dir / "model" / "link.gltf").find("outside the model's folder"), std::string::npos);
+    EXPECT_NE(errorOf(dir / "model" / "link.gltf").find("outside the model's folder"),
+              std::string::npos);
 }
 
 TEST(LoaderErrors, FilesBeyondTheMemoryBudgetAreNotRead) {

@@ -23,7 +23,8 @@ TEST(Matrices, NormalMatrixIsTheInverseTransposeOfTheModelView) {
     const dmat3 n = normalMatrix(m);
     const dmat3 expected = glm::transpose(glm::inverse(dmat3(m)));
     for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) EXPECT_NEAR(n[c][r], expected[c][r], 1e-12);
+        for (int r = 0; r < 3; ++r)
+            EXPECT_NEAR(n[c][r], expected[c][r], 1e-12);
     // What it is for: a normal stays perpendicular to the surface under non-uniform scale.
     const dvec3 tangent = glm::normalize(dvec3(1, -1, 0)), normal = glm::normalize(dvec3(1, 1, 0));
     EXPECT_NEAR(glm::dot(dmat3(m) * tangent, n * normal), 0.0, 1e-12);

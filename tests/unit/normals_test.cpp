@@ -25,8 +25,10 @@ TEST(Normals, AveragedNormalOfACubeCornerIsTheDiagonal) {
     Mesh mesh;
     const auto quad = [&](vec3 a, vec3 b, vec3 c, vec3 d) { // counter-clockwise seen from outside
         const auto base = static_cast<std::uint32_t>(mesh.positions.size());
-        for (const vec3& p : {a, b, c, d}) mesh.positions.push_back(p);
-        for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) mesh.indices.push_back(base + i);
+        for (const vec3& p : {a, b, c, d})
+            mesh.positions.push_back(p);
+        for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u})
+            mesh.indices.push_back(base + i);
     };
     quad({1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}); // +X
     quad({0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}); // +Y
@@ -51,7 +53,8 @@ TEST(Normals, AngleWeightingIgnoresHowAFaceIsSplit) {
         const float a = static_cast<float>(i) / slivers * 1.5707964f;
         mesh.positions.push_back({std::cos(a), std::sin(a), 0});
     }
-    for (std::uint32_t i = 1; i <= slivers; ++i) mesh.indices.insert(mesh.indices.end(), {0, i, i + 1});
+    for (std::uint32_t i = 1; i <= slivers; ++i)
+        mesh.indices.insert(mesh.indices.end(), {0, i, i + 1});
     // Face B: (0,0,0), (0,0,1), (1,0,0): normal cross((0,0,1), (1,0,0)) = (0,1,0).
     const auto b = static_cast<std::uint32_t>(mesh.positions.size());
     mesh.positions.insert(mesh.positions.end(), {{0, 0, 1}, {1, 0, 0}});
@@ -74,7 +77,8 @@ TEST(Normals, UnsharingGivesEveryCornerItsOwnVertex) {
     const FaceAttributes faces = faceAttributes(unshared);
     expectNear(faces.centroids[0], vec3(1.0f / 3, 1.0f / 3, 0));
     expectNear(faces.centroids[4], vec3(2.0f / 3, 2.0f / 3, 0));
-    for (const vec3& n : faces.normals) expectNear(n, {0, 0, 1});
+    for (const vec3& n : faces.normals)
+        expectNear(n, {0, 0, 1});
 }
 
 TEST(Normals, FileNormalsFallBackToFaceNormalsWhenAbsent) {

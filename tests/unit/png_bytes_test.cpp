@@ -40,9 +40,10 @@ TEST(ImageIo, LibpngWritesTheBytesOpenImageIoWrote) {
     Image gradient(800, 600); // a rendered frame's smooth shading over a flat background
     for (int y = 0; y < gradient.height(); ++y)
         for (int x = 0; x < gradient.width(); ++x)
-            gradient.set(x, y, x > 200 && x < 600 ? Rgba8{static_cast<std::uint8_t>(x / 4),
-                                                         static_cast<std::uint8_t>(y / 3), 40, 255}
-                                                  : Rgba8{25, 25, 30, 255});
+            gradient.set(x, y,
+                         x > 200 && x < 600 ? Rgba8{static_cast<std::uint8_t>(x / 4),
+                                                    static_cast<std::uint8_t>(y / 3), 40, 255}
+                                            : Rgba8{25, 25, 30, 255});
     for (const Image& image : {Image(1, 1, {1, 2, 3, 4}), noise(3, 2), noise(257, 129), gradient}) {
         const std::vector<std::uint8_t> ours = encodePng(image, "test");
         EXPECT_EQ(ours, encodedByOpenImageIo(image)) << image.width() << "x" << image.height();

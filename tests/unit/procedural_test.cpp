@@ -46,7 +46,8 @@ void expectWellFormed(const Mesh& mesh) {
     EXPECT_TRUE(mesh.colors.empty());
     ASSERT_EQ(mesh.indices.size() % 3, 0u);
     ASSERT_GT(mesh.indices.size(), 0u);
-    for (std::uint32_t index : mesh.indices) ASSERT_LT(index, count);
+    for (std::uint32_t index : mesh.indices)
+        ASSERT_LT(index, count);
     for (std::size_t i = 0; i < count; ++i) {
         const vec3& normal = mesh.normals[i];
         ASSERT_TRUE(std::isfinite(normal.x) && std::isfinite(normal.y) && std::isfinite(normal.z))
@@ -103,7 +104,8 @@ void expectTexcoordsSpanUnitSquare(const Mesh& mesh) {
 
 Bounds boundsOf(const Mesh& mesh) {
     Bounds bounds;
-    for (const vec3& p : mesh.positions) bounds.add(dvec3(p));
+    for (const vec3& p : mesh.positions)
+        bounds.add(dvec3(p));
     return bounds;
 }
 

@@ -10,15 +10,18 @@ namespace shadelab {
 namespace {
 
 TEST(ProcessInfo, TheCommandLineQuotesOnlyWhatAShellWouldSplitOrExpand) {
-    EXPECT_EQ(shellCommandLine({"build/shadelab", "bench", "--quick", "--out", "out/bench", "--sizes=320x240,640x480"}),
+    EXPECT_EQ(shellCommandLine({"build/shadelab", "bench", "--quick", "--out", "out/bench",
+                                "--sizes=320x240,640x480"}),
               "build/shadelab bench --quick --out out/bench --sizes=320x240,640x480");
     EXPECT_EQ(shellCommandLine({"shadelab", "render", "my model.gltf", "it's", "", "$HOME", "a*"}),
               "shadelab render 'my model.gltf' 'it'\\''s' '' '$HOME' 'a*'");
     // A control byte, a line break above all, would split the command into two lines: $'...'.
-    EXPECT_EQ(shellCommandLine({"shadelab", "compare", "evil\n; touch PWNED #.gltf", "tab\there", "it's\x1b\\"}),
+    EXPECT_EQ(shellCommandLine(
+                  {"shadelab", "compare", "evil\n; touch PWNED #.gltf", "tab\there", "it's\x1b\\"}),
               "shadelab compare $'evil\\n; touch PWNED #.gltf' $'tab\\there' $'it\\'s\\x1b\\\\'");
     // This process's own: the test binary, as it was started.
-    EXPECT_NE(thisCommandLine().find("shadelab_unit_tests"), std::string::npos) << thisCommandLine();
+    EXPECT_NE(thisCommandLine().find("shadelab_unit_tests"), std::string::npos)
+        << thisCommandLine();
 }
 
 TEST(ProcessInfo, TheDateIsIso8601InUtc) {

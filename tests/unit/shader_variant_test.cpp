@@ -50,8 +50,10 @@ TEST(ShaderVariant, EachModeUsesItsOwnFiles) {
     // Gouraud lights per vertex: the lighting model is in its vertex stage only.
     ShaderVariant gouraud;
     gouraud.mode = ShadingMode::Gouraud;
-    EXPECT_NE(assembleStage("gouraud.vert", gouraud).text.find("phongLightWeighting("), std::string::npos);
-    EXPECT_EQ(assembleStage("gouraud.frag", gouraud).text.find("phongLightWeighting("), std::string::npos);
+    EXPECT_NE(assembleStage("gouraud.vert", gouraud).text.find("phongLightWeighting("),
+              std::string::npos);
+    EXPECT_EQ(assembleStage("gouraud.frag", gouraud).text.find("phongLightWeighting("),
+              std::string::npos);
 }
 
 TEST(ShaderVariant, TranslatesDriverLogLocationsToFiles) {

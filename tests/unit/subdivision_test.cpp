@@ -40,7 +40,8 @@ std::map<std::pair<std::uint32_t, std::uint32_t>, int> edgeUses(const Mesh& mesh
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
         for (int e = 0; e < 3; ++e) {
-            std::uint32_t a = welded[mesh.indices[3 * t + e]], b = welded[mesh.indices[3 * t + (e + 1) % 3]];
+            std::uint32_t a = welded[mesh.indices[3 * t + e]],
+                          b = welded[mesh.indices[3 * t + (e + 1) % 3]];
             if (a > b) std::swap(a, b);
             ++uses[{a, b}];
         }
@@ -49,7 +50,8 @@ std::map<std::pair<std::uint32_t, std::uint32_t>, int> edgeUses(const Mesh& mesh
 
 int edgesNotUsedTwice(const Mesh& mesh) {
     int count = 0;
-    for (const auto& [edge, n] : edgeUses(mesh)) count += n != 2;
+    for (const auto& [edge, n] : edgeUses(mesh))
+        count += n != 2;
     return count;
 }
 
@@ -66,11 +68,15 @@ TEST(Subdivision, AUniformLevelCutsATriangleIntoLevelSquaredInItsPlane) {
             // Counter-clockwise like its parent: the normal of every piece is +Z.
             EXPECT_GT(faceNormal(out.mesh.positions[out.mesh.indices[3 * t]],
                                  out.mesh.positions[out.mesh.indices[3 * t + 1]],
-                                 out.mesh.positions[out.mesh.indices[3 * t + 2]]).z, 0.99f);
+                                 out.mesh.positions[out.mesh.indices[3 * t + 2]])
+                          .z,
+                      0.99f);
         }
         EXPECT_NEAR(total, 1.0, 1e-6);
-        for (const vec3& p : out.mesh.positions) EXPECT_EQ(p.z, 0.0f);
-        EXPECT_EQ(out.mesh.positions.size(), static_cast<std::size_t>((level + 1) * (level + 2) / 2));
+        for (const vec3& p : out.mesh.positions)
+            EXPECT_EQ(p.z, 0.0f);
+        EXPECT_EQ(out.mesh.positions.size(),
+                  static_cast<std::size_t>((level + 1) * (level + 2) / 2));
     }
 }
 
@@ -78,7 +84,8 @@ TEST(Subdivision, NewVerticesCarryPhongsInterpolatedNormalNotRenormalised) {
     const Mesh mesh = oneTriangle();
     // A non-uniform scale: the eye-space normals are normalised before they are blended, as
     // phong.vert normalises and phong.frag interpolates.
-    const dmat3 eyeNormalFromModel = glm::transpose(glm::inverse(dmat3(glm::scale(dmat4(1.0), dvec3(1, 3, 0.5)))));
+    const dmat3 eyeNormalFromModel =
+        glm::transpose(glm::inverse(dmat3(glm::scale(dmat4(1.0), dvec3(1, 3, 0.5)))));
     const int levels[] = {4};
     const Subdivided out = subdivide(mesh, levels, eyeNormalFromModel, false);
     const auto eye = [&](const vec3& n) { return glm::normalize(eyeNormalFromModel * dvec3(n)); };
@@ -87,7 +94,8 @@ TEST(Subdivision, NewVerticesCarryPhongsInterpolatedNormalNotRenormalised) {
         const dvec3 p(out.mesh.positions[i]);
         // Barycentric weights of p in the parent (0,0,0), (2,0,0), (0,1,0).
         const double w1 = p.x / 2.0, w2 = p.y, w0 = 1.0 - w1 - w2;
-        const dvec3 expected = eye(mesh.normals[0]) * w0 + eye(mesh.normals[1]) * w1 + eye(mesh.normals[2]) * w2;
+        const dvec3 expected =
+            eye(mesh.normals[0]) * w0 + eye(mesh.normals[1]) * w1 + eye(mesh.normals[2]) * w2;
         const dvec3 got = eyeNormalFromModel * dvec3(out.mesh.normals[i]);
         EXPECT_NEAR(glm::length(got - expected), 0.0, 1e-6) << i;
         sawShortNormal |= glm::length(got) < 0.99;
@@ -101,7 +109,8 @@ TEST(Subdivision, NewVerticesCarryPhongsInterpolatedNormalNotRenormalised) {
 // sphere is closed, welded by position.
 Mesh closedSphere() {
     Mesh sphere = withNormals(procedural::uvSphere(8, 6), NormalSource::File);
-    for (vec3& p : sphere.positions) p = glm::round(p * 65536.0f) / 65536.0f;
+    for (vec3& p : sphere.positions)
+        p = glm::round(p * 65536.0f) / 65536.0f;
     return sphere;
 }
 
@@ -110,7 +119,8 @@ TEST(Subdivision, NeighboursAgreeOnEveryEdgeWhateverTheirLevels) {
     ASSERT_EQ(edgesNotUsedTwice(sphere), 0);
     std::mt19937 random(3);
     std::vector<int> levels(sphere.triangleCount());
-    for (int& level : levels) level = 1 + static_cast<int>(random() % 5);
+    for (int& level : levels)
+        level = 1 + static_cast<int>(random() % 5);
     const Subdivided out = subdivide(sphere, levels, dmat3(1.0), false);
     EXPECT_GT(out.mesh.triangleCount(), sphere.triangleCount() * 3);
     EXPECT_EQ(edgesNotUsedTwice(out.mesh), 0) << "a T-junction leaves a crack";
@@ -128,8 +138,10 @@ TEST(Subdivision, NeighboursAgreeOnEveryEdgeWhateverTheirLevels) {
         const int level[] = {levels[t]};
         const Mesh piece = subdivide(one, level, dmat3(1.0), false).mesh;
         const auto base = static_cast<std::uint32_t>(separately.positions.size());
-        separately.positions.insert(separately.positions.end(), piece.positions.begin(), piece.positions.end());
-        for (std::uint32_t i : piece.indices) separately.indices.push_back(base + i);
+        separately.positions.insert(separately.positions.end(), piece.positions.begin(),
+                                    piece.positions.end());
+        for (std::uint32_t i : piece.indices)
+            separately.indices.push_back(base + i);
     }
     EXPECT_GT(edgesNotUsedTwice(separately), 0);
 }
@@ -137,10 +149,12 @@ TEST(Subdivision, NeighboursAgreeOnEveryEdgeWhateverTheirLevels) {
 TEST(Subdivision, TheSurfaceItCoversIsTheOriginalOne) {
     const Mesh sphere = withNormals(procedural::uvSphere(8, 6), NormalSource::File);
     std::vector<int> levels(sphere.triangleCount(), 1);
-    for (std::size_t t = 0; t < levels.size(); t += 3) levels[t] = 6;
+    for (std::size_t t = 0; t < levels.size(); t += 3)
+        levels[t] = 6;
     const Subdivided out = subdivide(sphere, levels, dmat3(1.0), false);
     std::vector<double> parentArea(sphere.triangleCount(), 0.0);
-    for (std::size_t t = 0; t < out.mesh.triangleCount(); ++t) parentArea[out.parentTriangle[t]] += area(out.mesh, t);
+    for (std::size_t t = 0; t < out.mesh.triangleCount(); ++t)
+        parentArea[out.parentTriangle[t]] += area(out.mesh, t);
     for (std::size_t t = 0; t < sphere.triangleCount(); ++t)
         EXPECT_NEAR(parentArea[t], area(sphere, t), 1e-6 * (1.0 + area(sphere, t))) << t;
 }
@@ -152,7 +166,8 @@ TEST(Subdivision, AContourIsNotCut) {
     const Mesh sphere = closedSphere();
     std::vector<char> facing(sphere.triangleCount());
     for (std::size_t t = 0; t < sphere.triangleCount(); ++t) {
-        const dvec3 a(sphere.positions[sphere.indices[3 * t]]), b(sphere.positions[sphere.indices[3 * t + 1]]),
+        const dvec3 a(sphere.positions[sphere.indices[3 * t]]),
+            b(sphere.positions[sphere.indices[3 * t + 1]]),
             c(sphere.positions[sphere.indices[3 * t + 2]]);
         facing[t] = glm::cross(b - a, c - a).z > 0.0 ? 1 : 0;
     }
@@ -185,7 +200,8 @@ TEST(Subdivision, RefusesWhatWouldExceedItsLimitAndMeshesWithoutNormals) {
         subdivide(sphere, levels, dmat3(1.0), false);
         FAIL() << "subdivided past the limit";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("more than shadelab's limit"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("more than shadelab's limit"), std::string::npos)
+            << e.what();
     }
 }
 

@@ -28,12 +28,14 @@ using nlohmann::json;
 class SuiteFile : public ::testing::Test {
 protected:
     void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("shadelab-suite-test-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        dir_ = fs::temp_directory_path() /
+               ("shadelab-suite-test-" + std::to_string(::getpid()) + "-" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
         fs::remove_all(dir_);
         fs::create_directories(dir_ / "models" / "a");
         fs::create_directories(dir_ / "models" / "b");
-        for (const char* name : {"models/a/box.gltf", "models/b/box.gltf", "models/ball.gltf", "models/cone.gltf"})
+        for (const char* name :
+             {"models/a/box.gltf", "models/b/box.gltf", "models/ball.gltf", "models/cone.gltf"})
             std::ofstream(dir_ / name) << "{}";
     }
     void TearDown() override { fs::remove_all(dir_); }
@@ -52,7 +54,8 @@ protected:
     }
     static std::vector<std::string> names(const Suite& suite) {
         std::vector<std::string> list;
-        for (const SuiteCase& c : suite.cases) list.push_back(c.name);
+        for (const SuiteCase& c : suite.cases)
+            list.push_back(c.name);
         return list;
     }
     fs::path dir_;
@@ -78,9 +81,9 @@ sizes = ["16x16"]
     EXPECT_EQ(names(suite), (std::vector<std::string>{
                                 "sphere-8/phong/egl/64x48/default", "sphere-8/phong/egl/64x48/side",
                                 "sphere-8/phong/egl/32x24/default", "sphere-8/phong/egl/32x24/side",
-                                "sphere-8/flat/egl/64x48/default",  "sphere-8/flat/egl/64x48/side",
-                                "sphere-8/flat/egl/32x24/default",  "sphere-8/flat/egl/32x24/side",
-                                "cone/gouraud/egl/16x16/default",   "cone/gouraud/egl/16x16/side"}));
+                                "sphere-8/flat/egl/64x48/default", "sphere-8/flat/egl/64x48/side",
+                                "sphere-8/flat/egl/32x24/default", "sphere-8/flat/egl/32x24/side",
+                                "cone/gouraud/egl/16x16/default", "cone/gouraud/egl/16x16/side"}));
     const SuiteCase& side = suite.cases[1];
     ASSERT_TRUE(side.camera.viewDirection);
     EXPECT_EQ(*side.camera.viewDirection, dvec3(1, 0, 0));
@@ -94,7 +97,8 @@ sizes = ["16x16"]
 }
 
 TEST_F(SuiteFile, TheSameFileGivesTheSameCasesAndHashAndAnyChangeAnotherHash) {
-    const std::string text = "[[models]]\nprocedural = \"torus:8\"\n[[models]]\npath = \"models/*.gltf\"\n";
+    const std::string text =
+        "[[models]]\nprocedural = \"torus:8\"\n[[models]]\npath = \"models/*.gltf\"\n";
     const Suite first = loadSuite(write("suite.toml", text));
     const Suite second = loadSuite(write("suite.toml", text));
     EXPECT_EQ(names(first), names(second));
@@ -102,13 +106,20 @@ TEST_F(SuiteFile, TheSameFileGivesTheSameCasesAndHashAndAnyChangeAnotherHash) {
     EXPECT_EQ(first.hash.size(), 16u);
     EXPECT_EQ(first.cases.size(), 3u * 3u); // torus, ball and cone; three modes
     // A threshold, a size or a mode changes the hash; so does the order of the models.
-    EXPECT_NE(loadSuite(write("suite.toml", text + "thresholds = { fail = 0.01 }\n")).hash, first.hash);
-    EXPECT_NE(loadSuite(write("suite.toml", "[defaults]\nsizes = [\"97x72\"]\n" + text)).hash, first.hash);
-    EXPECT_NE(loadSuite(write("suite.toml", "[[models]]\npath = \"models/*.gltf\"\n[[models]]\nprocedural = \"torus:8\"\n")).hash,
+    EXPECT_NE(loadSuite(write("suite.toml", text + "thresholds = { fail = 0.01 }\n")).hash,
               first.hash);
+    EXPECT_NE(loadSuite(write("suite.toml", "[defaults]\nsizes = [\"97x72\"]\n" + text)).hash,
+              first.hash);
+    EXPECT_NE(
+        loadSuite(
+            write("suite.toml",
+                  "[[models]]\npath = \"models/*.gltf\"\n[[models]]\nprocedural = \"torus:8\"\n"))
+            .hash,
+        first.hash);
     // Where the suite lives does not: shards check out the same suite elsewhere.
     fs::create_directories(dir_ / "elsewhere" / "models");
-    for (const char* name : {"ball.gltf", "cone.gltf"}) fs::copy_file(dir_ / "models" / name, dir_ / "elsewhere/models" / name);
+    for (const char* name : {"ball.gltf", "cone.gltf"})
+        fs::copy_file(dir_ / "models" / name, dir_ / "elsewhere/models" / name);
     const Suite moved = loadSuite(write("elsewhere/suite.toml", text));
     EXPECT_NE(moved.cases[3].path, first.cases[3].path);
     EXPECT_EQ(moved.hash, first.hash);
@@ -131,10 +142,11 @@ path = "models/cube.gltf"
 path = "models/cone.gltf"
 name = "pointy"
 )"));
-    EXPECT_EQ(names(suite), (std::vector<std::string>{"a.box/flat/egl/96x72/default", "b.box/flat/egl/96x72/default",
-                                                      "ball/flat/egl/96x72/default", "cube/flat/egl/96x72/default",
-                                                      "models.cube/flat/egl/96x72/default",
-                                                      "pointy/flat/egl/96x72/default"}));
+    EXPECT_EQ(names(suite),
+              (std::vector<std::string>{
+                  "a.box/flat/egl/96x72/default", "b.box/flat/egl/96x72/default",
+                  "ball/flat/egl/96x72/default", "cube/flat/egl/96x72/default",
+                  "models.cube/flat/egl/96x72/default", "pointy/flat/egl/96x72/default"}));
 }
 
 TEST_F(SuiteFile, TomlAndJsonWithTheSameKeysAreTheSameSuite) {
@@ -159,7 +171,8 @@ cameras = ["top"]
     ASSERT_EQ(toml.cases.size(), 6u);
     EXPECT_EQ(toml.cases[1].name, "plane-4/flat/osmesa/96x72/top");
     EXPECT_DOUBLE_EQ(toml.cases[0].thresholds.fail, 2.0 / 255.0);
-    EXPECT_EQ(toml.cases[0].thresholds.failPercent, rendererAgreementThresholds().failPercent); // the default kept
+    EXPECT_EQ(toml.cases[0].thresholds.failPercent,
+              rendererAgreementThresholds().failPercent); // the default kept
     EXPECT_TRUE(std::isinf(toml.cases[0].thresholds.hardFail));
 }
 
@@ -172,42 +185,55 @@ TEST_F(SuiteFile, EachProblemIsOneLineNamingTheFileAndTheKey) {
         EXPECT_EQ(error.find('\n'), std::string::npos) << error;
     };
     const std::string model = "[[models]]\nprocedural = \"sphere:8\"\n";
-    expectError("[defaults]\nmodez = [\"flat\"]\n" + model, "defaults: unknown key 'modez'; did you mean 'modes'?");
+    expectError("[defaults]\nmodez = [\"flat\"]\n" + model,
+                "defaults: unknown key 'modez'; did you mean 'modes'?");
     expectError("nmae = \"x\"\n" + model, "unknown key 'nmae'; did you mean 'name'?");
-    expectError("[defaults]\nmodes = [\"flat\", \"flat\"]\n" + model, "defaults.modes: 'flat' is listed twice");
-    expectError("[defaults]\nmodes = [\"phnog\"]\n" + model, "'phnog' is not one of flat, gouraud or phong; did you mean 'phong'?");
+    expectError("[defaults]\nmodes = [\"flat\", \"flat\"]\n" + model,
+                "defaults.modes: 'flat' is listed twice");
+    expectError("[defaults]\nmodes = [\"phnog\"]\n" + model,
+                "'phnog' is not one of flat, gouraud or phong; did you mean 'phong'?");
     expectError("[defaults]\nbackends = [\"elg\"]\n" + model, "did you mean 'egl'?");
-    expectError("[defaults]\nsizes = [\"96x\"]\n" + model, "defaults.sizes: '96x' is not WIDTHxHEIGHT");
+    expectError("[defaults]\nsizes = [\"96x\"]\n" + model,
+                "defaults.sizes: '96x' is not WIDTHxHEIGHT");
     expectError("[defaults]\nsizes = [\"99999x99999\"]\n" + model, "defaults.sizes");
     expectError("[defaults]\ncameras = [\"sied\"]\n[cameras.side]\nup = [0, 0, 1]\n" + model,
                 "defaults.cameras: no camera 'sied' in [cameras]; did you mean 'side'?");
     expectError("[defaults]\nagainst = \"egl\"\n" + model, "backend egl is compared with itself");
     expectError("[defaults]\nthresholds = { fail = -1 }\n" + model, "defaults.thresholds.fail");
-    expectError("[defaults]\nthresholds = { failpercnt = 1 }\n" + model, "did you mean 'failpercent'?");
-    expectError("[[models]]\npath = \"models/*.obj\"\n", "models[0].path: 'models/*.obj' matches no file");
-    expectError("[[models]]\npath = \"models/*.gltf\"\nname = \"all\"\n", "models[0].name: 'models/*.gltf' matches 2 files");
+    expectError("[defaults]\nthresholds = { failpercnt = 1 }\n" + model,
+                "did you mean 'failpercent'?");
+    expectError("[[models]]\npath = \"models/*.obj\"\n",
+                "models[0].path: 'models/*.obj' matches no file");
+    expectError("[[models]]\npath = \"models/*.gltf\"\nname = \"all\"\n",
+                "models[0].name: 'models/*.gltf' matches 2 files");
     expectError("[[models]]\nprocedural = \"sphere:x\"\n", "models[0].procedural");
     expectError("[[models]]\nname = \"x\"\n", "models[0]: give a path or a procedural spec");
     expectError(model + model, "two models are named 'sphere-8'");
     expectError("name = \"x\"\n", "models: expected one or more [[models]]");
-    expectError("[cameras.side]\neye = [1, 2]\n" + model, "cameras.side.eye: expected three finite numbers");
-    expectError("[cameras.side]\ngltf_camera = 0\nfov = 20\n" + model, "gltf_camera takes the file's camera whole");
+    expectError("[cameras.side]\neye = [1, 2]\n" + model,
+                "cameras.side.eye: expected three finite numbers");
+    expectError("[cameras.side]\ngltf_camera = 0\nfov = 20\n" + model,
+                "gltf_camera takes the file's camera whole");
     expectError("[defaults\n", file + ":1:"); // toml++'s line and column
     {
         // Lists that multiply past a million cases are refused before anything is expanded.
         std::string sizes = "[defaults]\nsizes = [";
-        for (int w = 1; w <= 1100; ++w) sizes += fmt::format("\"{}x1\",", w);
+        for (int w = 1; w <= 1100; ++w)
+            sizes += fmt::format("\"{}x1\",", w);
         sizes += "]\ncameras = [";
-        for (int c = 0; c < 400; ++c) sizes += fmt::format("\"c{}\",", c);
+        for (int c = 0; c < 400; ++c)
+            sizes += fmt::format("\"c{}\",", c);
         sizes += "]\n";
-        for (int c = 0; c < 400; ++c) sizes += fmt::format("[cameras.c{}]\nup = [0, 0, 1]\n", c);
+        for (int c = 0; c < 400; ++c)
+            sizes += fmt::format("[cameras.c{}]\nup = [0, 0, 1]\n", c);
         expectError(sizes + model, "models[0]: the suite expands to more than 1000000 cases");
     }
     try {
         loadSuite(write("suite.yaml", "models: []"));
         ADD_FAILURE() << "a .yaml suite was read";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("a suite file is .toml or .json"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("a suite file is .toml or .json"), std::string::npos)
+            << e.what();
     }
     try {
         loadSuite(dir_ / "missing.toml");
@@ -234,13 +260,36 @@ against = "golden"
 )"));
     ASSERT_EQ(suite.cases.size(), 2u);
     EXPECT_EQ(suite.cases[0].compareCommand(),
-              (std::vector<std::string>{"compare", (dir_ / "models/ball.gltf").string(), "--mode", "gouraud", "--backend", "egl",
-                                        "--against", "cpu", "--size", "96x72", "--view-direction", "1,-0.5,0.25", "--up",
-                                        "0,0,1", "--fail", "0.00392156862745098", "--failpercent", "0.5", "--hardfail",
-                                        "inf", "--warn", "0.00196078431372549", "--warnpercent", "1", "--hardwarn", "inf"}));
+              (std::vector<std::string>{"compare",
+                                        (dir_ / "models/ball.gltf").string(),
+                                        "--mode",
+                                        "gouraud",
+                                        "--backend",
+                                        "egl",
+                                        "--against",
+                                        "cpu",
+                                        "--size",
+                                        "96x72",
+                                        "--view-direction",
+                                        "1,-0.5,0.25",
+                                        "--up",
+                                        "0,0,1",
+                                        "--fail",
+                                        "0.00392156862745098",
+                                        "--failpercent",
+                                        "0.5",
+                                        "--hardfail",
+                                        "inf",
+                                        "--warn",
+                                        "0.00196078431372549",
+                                        "--warnpercent",
+                                        "1",
+                                        "--hardwarn",
+                                        "inf"}));
     // Against its golden: no one command does that.
     EXPECT_TRUE(suite.cases[1].compareCommand().empty());
-    EXPECT_EQ(suite.goldenFor(suite.cases[1]), dir_ / "goldens/teapot-4/gouraud/egl/96x72/default.png");
+    EXPECT_EQ(suite.goldenFor(suite.cases[1]),
+              dir_ / "goldens/teapot-4/gouraud/egl/96x72/default.png");
     // The case travels to the worker as JSON and comes back equal.
     const SuiteCase back = json(suite.cases[0]).get<SuiteCase>();
     EXPECT_EQ(json(back), json(suite.cases[0]));
@@ -257,14 +306,17 @@ TEST(SuiteExpectations, TheBaselineSkipsAndFlakesDecideTheStatusAsDeqpRunnerDoes
     EXPECT_EQ(e.statusOf("new/case", "fail"), "fail");
     EXPECT_EQ(e.statusOf("known/fail", "fail"), "expected-fail");
     EXPECT_EQ(e.statusOf("known/fail", "pass"), "unexpected-pass");
-    EXPECT_EQ(e.statusOf("known/fail", "crash"), "crash"); // a failure other than the known one is new
+    EXPECT_EQ(e.statusOf("known/fail", "crash"),
+              "crash"); // a failure other than the known one is new
     EXPECT_EQ(e.statusOf("known/crash", "crash"), "expected-fail");
     EXPECT_EQ(e.statusOf("a/wobbly/case", "timeout"), "flake");
     EXPECT_EQ(e.statusOf("a/wobbly/case", "pass"), "pass");
     EXPECT_TRUE(e.skipped("sphere/flat/egl/96x72/default"));
     EXPECT_FALSE(e.skipped("sphere/phong/egl/96x72/default"));
-    for (const char* status : {"fail", "crash", "timeout", "unexpected-pass"}) EXPECT_TRUE(failsTheRun(status)) << status;
-    for (const char* status : {"pass", "warn", "skip", "expected-fail", "flake"}) EXPECT_FALSE(failsTheRun(status)) << status;
+    for (const char* status : {"fail", "crash", "timeout", "unexpected-pass"})
+        EXPECT_TRUE(failsTheRun(status)) << status;
+    for (const char* status : {"pass", "warn", "skip", "expected-fail", "flake"})
+        EXPECT_FALSE(failsTheRun(status)) << status;
 }
 
 TEST(SuiteWorkerProtocol, AnOutcomeReadsBackAsWrittenAndAnUnknownVerdictIsNoPass) {
@@ -288,22 +340,29 @@ TEST(SuiteWorkerProtocol, AnOutcomeReadsBackAsWrittenAndAnUnknownVerdictIsNoPass
         outcomeFrom(j);
         ADD_FAILURE() << "an unknown verdict was read";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("a comparison of verdict 'FAIL!'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("a comparison of verdict 'FAIL!'"), std::string::npos)
+            << e.what();
     }
 }
 
 TEST(SuitePatterns, RE2MatchesInLinearTimeWhatABacktrackingEngineCannot) {
     // Each of these hangs or overflows the stack of std::regex on a 30-letter name.
     const std::string deep = std::string(20000, '(') + "zq" + std::string(20000, ')');
-    const PatternList patterns({{"(.|.)*Z", 1}, {"(a*)*b", 2}, {deep, 3}, {std::string(100000, 'q'), 4}, {"^sphere/(?i)PHONG/", 5}},
+    const PatternList patterns({{"(.|.)*Z", 1},
+                                {"(a*)*b", 2},
+                                {deep, 3},
+                                {std::string(100000, 'q'), 4},
+                                {"^sphere/(?i)PHONG/", 5}},
                                "p.txt", "--skips p.txt");
     const std::string name(30000, 'a');
     EXPECT_FALSE(patterns.matches(name));
     EXPECT_TRUE(patterns.matches(name + "b"));
     EXPECT_TRUE(patterns.matches("xxZ"));
     EXPECT_TRUE(patterns.matches("..zq.."));
-    EXPECT_TRUE(patterns.matches("sphere/phong/egl/96x72/default")); // a flag stays in its own pattern
-    EXPECT_FALSE(PatternList({{"(?i)X", 1}, {"Y", 2}}, "p.txt", "p").matches("y")); // ... and does not reach the next
+    EXPECT_TRUE(
+        patterns.matches("sphere/phong/egl/96x72/default")); // a flag stays in its own pattern
+    EXPECT_FALSE(PatternList({{"(?i)X", 1}, {"Y", 2}}, "p.txt", "p")
+                     .matches("y")); // ... and does not reach the next
     // \Q without \E quotes to the end of its own pattern, not into the next one.
     const PatternList quoted({{"\\Qa+b", 1}, {"^c", 2}}, "q.txt", "q");
     EXPECT_TRUE(quoted.matches("xa+by"));
@@ -313,18 +372,23 @@ TEST(SuitePatterns, RE2MatchesInLinearTimeWhatABacktrackingEngineCannot) {
         PatternList({{"ok", 1}, {std::string("a\0(", 3), 2}}, "n.txt", "n");
         ADD_FAILURE() << "a broken pattern was taken";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("n.txt:2: 'a\u2400(' is not a regular expression"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("n.txt:2: 'a\u2400(' is not a regular expression"),
+                  std::string::npos)
+            << e.what();
     }
 }
 
 TEST_F(SuiteFile, ExpectationFilesAreReadAndTheirMistakesNamedByLine) {
-    const Expectations e = loadExpectations(write("baseline.csv", resultsHeader() + "a/b,fail\n# a comment\nc/d,timeout,more,fields\n"),
-                                            write("skips.txt", "# comment\n\n/flat/\n"), write("flakes.txt", "^torus"));
-    EXPECT_EQ(e.baseline, (std::map<std::string, std::string>{{"a/b", "fail"}, {"c/d", "timeout"}}));
+    const Expectations e = loadExpectations(
+        write("baseline.csv", resultsHeader() + "a/b,fail\n# a comment\nc/d,timeout,more,fields\n"),
+        write("skips.txt", "# comment\n\n/flat/\n"), write("flakes.txt", "^torus"));
+    EXPECT_EQ(e.baseline,
+              (std::map<std::string, std::string>{{"a/b", "fail"}, {"c/d", "timeout"}}));
     ASSERT_EQ(e.skips.size(), 1u);
     EXPECT_EQ(e.skips.lines()[0].line, 3u);
     EXPECT_TRUE(e.statusOf("torus/phong", "fail") == "flake");
-    const auto errorOf = [&](const std::optional<fs::path>& baseline, const std::optional<fs::path>& skips) -> std::string {
+    const auto errorOf = [&](const std::optional<fs::path>& baseline,
+                             const std::optional<fs::path>& skips) -> std::string {
         try {
             loadExpectations(baseline, skips, std::nullopt);
         } catch (const Error& error) {
@@ -332,19 +396,29 @@ TEST_F(SuiteFile, ExpectationFilesAreReadAndTheirMistakesNamedByLine) {
         }
         return "";
     };
-    EXPECT_NE(errorOf(write("pass.csv", "a/b,pass\n"), std::nullopt).find("pass.csv:1: a/b: a baseline lists what is known to fail"),
+    EXPECT_NE(errorOf(write("pass.csv", "a/b,pass\n"), std::nullopt)
+                  .find("pass.csv:1: a/b: a baseline lists what is known to fail"),
               std::string::npos);
-    EXPECT_NE(errorOf(write("short.csv", "a/b\n"), std::nullopt).find("short.csv:1: expected 'case,status'"), std::string::npos);
+    EXPECT_NE(errorOf(write("short.csv", "a/b\n"), std::nullopt)
+                  .find("short.csv:1: expected 'case,status'"),
+              std::string::npos);
     // Lines, not records: a quoted detail may hold a line break.
-    EXPECT_NE(errorOf(write("lines.csv", "case,status,detail\na/b,fail,\"two\nlines\"\nc/d,pass\n"), std::nullopt).find("lines.csv:4: c/d"),
+    EXPECT_NE(errorOf(write("lines.csv", "case,status,detail\na/b,fail,\"two\nlines\"\nc/d,pass\n"),
+                      std::nullopt)
+                  .find("lines.csv:4: c/d"),
               std::string::npos);
-    EXPECT_NE(errorOf(std::nullopt, write("bad.txt", "ok\n(\n")).find("bad.txt:2: '(' is not a regular expression"),
+    EXPECT_NE(errorOf(std::nullopt, write("bad.txt", "ok\n(\n"))
+                  .find("bad.txt:2: '(' is not a regular expression"),
               std::string::npos);
 }
 
 TEST_F(SuiteFile, ResultsReadBackAsWrittenAndALineCutShortIsNoResult) {
-    Provenance p{.version = "0.1.0", .commit = "abc, modified", .date = "2026-12-22T00:00:00Z",
-                 .commandLine = "shadelab suite run 'my suite.toml' --out x", .machine = "CPU, with a comma", .drivers = {}};
+    Provenance p{.version = "0.1.0",
+                 .commit = "abc, modified",
+                 .date = "2026-12-22T00:00:00Z",
+                 .commandLine = "shadelab suite run 'my suite.toml' --out x",
+                 .machine = "CPU, with a comma",
+                 .drivers = {}};
     CompareResult c;
     c.width = 96;
     c.height = 72;
@@ -356,16 +430,28 @@ TEST_F(SuiteFile, ResultsReadBackAsWrittenAndALineCutShortIsNoResult) {
     c.warningPixels = 9;
     c.coveredOnlyInA = 1;
     c.coveredOnlyInB = 0;
-    const ResultRow failed{.name = "teapot/phong/egl/96x72/default", .status = "fail", .expected = "", .comparison = c,
-                           .seconds = 0.25, .detail = "max error 3 / 255, \"quoted\"\nand a second line",
-                           .heatmap = "heatmaps/teapot/phong/egl/96x72/default.png", .driver = "egl: Mesa, llvmpipe"};
-    const ResultRow skipped{.name = "cube/flat/egl/96x72/default", .status = "skip", .expected = "",
-                            .comparison = std::nullopt, .seconds = 0.0, .detail = "", .heatmap = "", .driver = ""};
+    const ResultRow failed{.name = "teapot/phong/egl/96x72/default",
+                           .status = "fail",
+                           .expected = "",
+                           .comparison = c,
+                           .seconds = 0.25,
+                           .detail = "max error 3 / 255, \"quoted\"\nand a second line",
+                           .heatmap = "heatmaps/teapot/phong/egl/96x72/default.png",
+                           .driver = "egl: Mesa, llvmpipe"};
+    const ResultRow skipped{.name = "cube/flat/egl/96x72/default",
+                            .status = "skip",
+                            .expected = "",
+                            .comparison = std::nullopt,
+                            .seconds = 0.0,
+                            .detail = "",
+                            .heatmap = "",
+                            .driver = ""};
     const std::string text = resultsHeader() + resultLine(failed, p) + resultLine(skipped, p);
     const ResultsFile whole = readResults(write("results.csv", text));
     ASSERT_EQ(whole.rows.size(), 2u);
     EXPECT_EQ(whole.completeBytes, text.size());
-    EXPECT_EQ(resultLine(whole.rows[0], *whole.provenance[0]), resultLine(failed, p)); // read back, written again: the same
+    EXPECT_EQ(resultLine(whole.rows[0], *whole.provenance[0]),
+              resultLine(failed, p)); // read back, written again: the same
     EXPECT_EQ(resultLine(whole.rows[1], *whole.provenance[1]), resultLine(skipped, p));
     EXPECT_EQ(whole.rows[0].detail, failed.detail);
     EXPECT_EQ(whole.provenance[0]->machine, "CPU, with a comma");
@@ -377,7 +463,9 @@ TEST_F(SuiteFile, ResultsReadBackAsWrittenAndALineCutShortIsNoResult) {
     EXPECT_EQ(partial.completeBytes, (resultsHeader() + resultLine(failed, p)).size());
     // Not a results file.
     EXPECT_THROW(readResults(write("other.csv", "a,b\n1,2\n")), Error);
-    EXPECT_THROW(readResults(write("bad.csv", resultsHeader() + "x,finished" + std::string(20, ',') + "\n")), Error);
+    EXPECT_THROW(
+        readResults(write("bad.csv", resultsHeader() + "x,finished" + std::string(20, ',') + "\n")),
+        Error);
 }
 
 TEST(SuiteShards, EveryNthOfAFixedShuffleIsDisjointCoversAndBalances) {
@@ -391,16 +479,19 @@ TEST(SuiteShards, EveryNthOfAFixedShuffleIsDisjointCoversAndBalances) {
                 // Sizes differ by one at most.
                 EXPECT_LE(mine.size(), cases / static_cast<std::size_t>(n) + 1);
                 EXPECT_GE(mine.size(), cases / static_cast<std::size_t>(n));
-                for (const std::size_t i : mine) ++owner[i];
+                for (const std::size_t i : mine)
+                    ++owner[i];
             }
-            EXPECT_TRUE(std::all_of(owner.begin(), owner.end(), [](int o) { return o == 1; })) << cases << " cases, " << n << " shards";
+            EXPECT_TRUE(std::all_of(owner.begin(), owner.end(), [](int o) { return o == 1; }))
+                << cases << " cases, " << n << " shards";
         }
     }
     // A shuffle, not a stripe: shard 1 of 4 is not every fourth case from the first, and its
     // cases spread over the whole list.
     const std::vector<std::size_t> first = shardByHash(132, {1, 4});
     std::vector<std::size_t> stripe;
-    for (std::size_t i = 0; i < 132; i += 4) stripe.push_back(i);
+    for (std::size_t i = 0; i < 132; i += 4)
+        stripe.push_back(i);
     EXPECT_NE(first, stripe);
     EXPECT_LT(first.front(), 20u);
     EXPECT_GT(first.back(), 112u);
@@ -410,16 +501,19 @@ TEST(SuiteShards, EveryNthOfAFixedShuffleIsDisjointCoversAndBalances) {
 
 TEST(SuiteShards, DurationsAreDealtLongestFirstToTheLeastLoadedShard) {
     std::vector<SuiteCase> cases(6);
-    for (std::size_t i = 0; i < cases.size(); ++i) cases[i].name = fmt::format("c{}", i);
+    for (std::size_t i = 0; i < cases.size(); ++i)
+        cases[i].name = fmt::format("c{}", i);
     // 5, 4, 3, 3, 2 and one unknown (the median of those known, 3): LPT over two shards deals
     // 5 (c1) and 4 (c3), then 3 (c2) to the 4, 3 (c4) to the 5, 3 (c5) to the 7, 2 (c0) to the
     // 8: {c0, c1, c4} = 10 and {c2, c3, c5} = 10.
-    const std::map<std::string, double> durations{{"c0", 2}, {"c1", 5}, {"c2", 3}, {"c3", 4}, {"c4", 3}};
+    const std::map<std::string, double> durations{
+        {"c0", 2}, {"c1", 5}, {"c2", 3}, {"c3", 4}, {"c4", 3}};
     const auto a = shardByDuration(cases, durations, {1, 2});
     const auto b = shardByDuration(cases, durations, {2, 2});
     const auto sum = [&](const std::vector<std::size_t>& shard) {
         double total = 0;
-        for (std::size_t i : shard) total += durations.contains(cases[i].name) ? durations.at(cases[i].name) : 3.0;
+        for (std::size_t i : shard)
+            total += durations.contains(cases[i].name) ? durations.at(cases[i].name) : 3.0;
         return total;
     };
     EXPECT_EQ(a.size() + b.size(), cases.size());
@@ -427,7 +521,8 @@ TEST(SuiteShards, DurationsAreDealtLongestFirstToTheLeastLoadedShard) {
     EXPECT_DOUBLE_EQ(sum(b), 10.0);
     EXPECT_EQ(a, (std::vector<std::size_t>{0, 1, 4}));
     // A hash split of the same six cases cannot promise that.
-    EXPECT_EQ(shardByDuration(cases, {}, {1, 3}).size(), 2u); // no durations: all equal, dealt round
+    EXPECT_EQ(shardByDuration(cases, {}, {1, 3}).size(),
+              2u); // no durations: all equal, dealt round
 }
 
 TEST(SuiteShards, AShardIsKOfNFromOne) {
@@ -439,7 +534,10 @@ TEST(SuiteShards, AShardIsKOfNFromOne) {
             parseShard(bad, "--shard");
             ADD_FAILURE() << bad;
         } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find("--shard '" + std::string(bad) + "': expected K/N"), std::string::npos) << e.what();
+            EXPECT_NE(
+                std::string(e.what()).find("--shard '" + std::string(bad) + "': expected K/N"),
+                std::string::npos)
+                << e.what();
         }
     }
 }
@@ -448,7 +546,8 @@ TEST(Csv, QuotesWhatNeedsItAndReadsItBack) {
     EXPECT_EQ(csvField("plain"), "plain");
     EXPECT_EQ(csvField("a,b"), "\"a,b\"");
     EXPECT_EQ(csvField("say \"hi\""), "\"say \"\"hi\"\"\"");
-    const std::string text = csvLine({"a", "b,c", "d\"e", "line\nbreak", ""}) + "x,y\r\n" + "last,unfinished";
+    const std::string text =
+        csvLine({"a", "b,c", "d\"e", "line\nbreak", ""}) + "x,y\r\n" + "last,unfinished";
     CsvReader reader(text, 8, "t.csv");
     std::vector<std::vector<std::string>> records;
     std::vector<std::size_t> lines;

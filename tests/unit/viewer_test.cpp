@@ -20,29 +20,36 @@ namespace {
 
 TEST(ViewerKeys, AScriptRepeatsAKeyWithNameStarN) {
     const std::vector<Action> script = parseKeyList("A,Left*3,+,PgUp*2,-*2,S");
-    const std::vector<Action> expected = {Action::Auto,       Action::OrbitLeft, Action::OrbitLeft, Action::OrbitLeft,
-                                          Action::BudgetUp,   Action::ZoomIn,    Action::ZoomIn,    Action::BudgetDown,
-                                          Action::BudgetDown, Action::Screenshot};
+    const std::vector<Action> expected = {Action::Auto,      Action::OrbitLeft,  Action::OrbitLeft,
+                                          Action::OrbitLeft, Action::BudgetUp,   Action::ZoomIn,
+                                          Action::ZoomIn,    Action::BudgetDown, Action::BudgetDown,
+                                          Action::Screenshot};
     EXPECT_EQ(script, expected);
-    EXPECT_EQ(parseKeyList("left*1,pgdn"), (std::vector<Action>{Action::OrbitLeft, Action::ZoomOut}));
+    EXPECT_EQ(parseKeyList("left*1,pgdn"),
+              (std::vector<Action>{Action::OrbitLeft, Action::ZoomOut}));
 }
 
 TEST(ViewerKeys, ABadCountOrNameIsRefusedNamingIt) {
-    for (const char* bad : {"Left*0", "Left*", "Left*x", "Left*-1", "Left*99999999", "Nope*2", "*3"}) {
+    for (const char* bad :
+         {"Left*0", "Left*", "Left*x", "Left*-1", "Left*99999999", "Nope*2", "*3"}) {
         try {
             parseKeyList(bad);
             ADD_FAILURE() << bad << " was accepted";
         } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find(std::string("--keys '") + bad + "'"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(std::string("--keys '") + bad + "'"),
+                      std::string::npos)
+                << e.what();
         }
     }
     EXPECT_THROW(parseKeyList("Left*600000,Left*600000"), Error); // over a million presses
 }
 
 TEST(ViewerKeys, StepsRepeatAndSwitchesDoNot) {
-    for (Action a : {Action::BudgetUp, Action::BudgetDown, Action::OrbitUp, Action::ZoomOut, Action::ShininessUp})
+    for (Action a : {Action::BudgetUp, Action::BudgetDown, Action::OrbitUp, Action::ZoomOut,
+                     Action::ShininessUp})
         EXPECT_TRUE(repeats(a));
-    for (Action a : {Action::Auto, Action::Phong, Action::Screenshot, Action::ToggleTexture, Action::Quit})
+    for (Action a :
+         {Action::Auto, Action::Phong, Action::Screenshot, Action::ToggleTexture, Action::Quit})
         EXPECT_FALSE(repeats(a));
 }
 
@@ -67,7 +74,8 @@ TEST(AutoChooser, AFrameAsksSomethingNewOnlyWhenWhatThePredictionReadsChanges) {
     Frame other = base;
     other.mode = ShadingMode::Flat;
     other.instanceModes = {ShadingMode::Gouraud};
-    EXPECT_TRUE(sameChoiceInputs(base, other)) << "the mode is what auto decides, not what it reads";
+    EXPECT_TRUE(sameChoiceInputs(base, other))
+        << "the mode is what auto decides, not what it reads";
 
     const auto differs = [&](auto change, const char* what) {
         RenderSettings s = settings;
@@ -91,7 +99,8 @@ TEST(AutoChooser, TheChoiceIsThePredictionOfTheNewestRequest) {
     settings.height = 300;
     // Three cameras asked for in a row: the last is the one waited for.
     Frame newest;
-    const std::uint64_t last = askForCameras(chooser, scene, settings, {{0.0, 0.0, 8.0}, {0.0, 0.0, 5.0}, {0.0, 0.0, 3.0}}, 2, newest);
+    const std::uint64_t last = askForCameras(
+        chooser, scene, settings, {{0.0, 0.0, 8.0}, {0.0, 0.0, 5.0}, {0.0, 0.0, 3.0}}, 2, newest);
     const AutoChoice made = chooser.waitForNewest();
     EXPECT_EQ(made.request, last);
     ASSERT_TRUE(made.error.empty()) << made.error;
@@ -119,7 +128,8 @@ TEST(AutoChooser, AChoiceThatCutsNothingDrawsTheSceneItselfInItsModes) {
     const AutoChoice made = chooser.waitForNewest();
     ASSERT_TRUE(made.error.empty()) << made.error;
     EXPECT_FALSE(made.scene);
-    EXPECT_EQ(made.instanceModes, std::vector<ShadingMode>(scene.instances.size(), ShadingMode::Phong));
+    EXPECT_EQ(made.instanceModes,
+              std::vector<ShadingMode>(scene.instances.size(), ShadingMode::Phong));
     EXPECT_EQ(made.trianglesDrawn, scene.triangleCount());
 }
 
@@ -160,7 +170,8 @@ TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionC
     const Frame turned = frameOf(scene, settings);
     EXPECT_FALSE(sameChoiceInputs(made.frame, turned));
     EXPECT_TRUE(made.holdsFor(scene, turned, 2, cost));
-    EXPECT_EQ(choice::predictDrawings(scene, turned, 2, cost).mix(), "1 phong") << "holdsFor said what the prediction says";
+    EXPECT_EQ(choice::predictDrawings(scene, turned, 2, cost).mix(), "1 phong")
+        << "holdsFor said what the prediction says";
 
     EXPECT_FALSE(made.holdsFor(scene, turned, 3, cost)) << "another budget";
     const Scene other = proceduralScene("torus:512");
@@ -168,7 +179,8 @@ TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionC
     settings.width = 1920;
     settings.height = 1080;
     settings.eye.reset();
-    EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost)) << "a window large enough for Gouraud to pay";
+    EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost))
+        << "a window large enough for Gouraud to pay";
 }
 
 TEST(AutoChooser, ACutChoiceHoldsOnlyForItsOwnCamera) {
@@ -199,7 +211,8 @@ TEST(AutoChooser, TheNewestChoiceMadeHereIsThePredictionAndIsHandedOutOnce) {
     AutoChooser chooser(cost);
     RenderSettings settings;
     Frame newest;
-    const std::uint64_t last = askForCameras(chooser, scene, settings, {{0.0, 1.0, 9.0}, {0.0, 1.0, 6.0}, {0.0, 1.0, 4.0}}, 4, newest);
+    const std::uint64_t last = askForCameras(
+        chooser, scene, settings, {{0.0, 1.0, 9.0}, {0.0, 1.0, 6.0}, {0.0, 1.0, 4.0}}, 4, newest);
     const AutoChoice made = chooser.chooseNewestHere();
     EXPECT_EQ(made.request, last);
     ASSERT_TRUE(made.error.empty()) << made.error;

@@ -21,14 +21,17 @@ std::string glString(const GlApi& gl, GLenum name) {
 }
 } // namespace
 
-std::string Context::description() const { return glString(gl_, GL_VERSION) + ", " + glString(gl_, GL_RENDERER); }
+std::string Context::description() const {
+    return glString(gl_, GL_VERSION) + ", " + glString(gl_, GL_RENDERER);
+}
 
 Context::Facts Context::facts() const {
     Facts all = {{"GL_VENDOR", glString(gl_, GL_VENDOR)},
                  {"GL_RENDERER", glString(gl_, GL_RENDERER)},
                  {"GL_VERSION", glString(gl_, GL_VERSION)},
                  {"GL_SHADING_LANGUAGE_VERSION", glString(gl_, GL_SHADING_LANGUAGE_VERSION)}};
-    for (auto& fact : platformFacts()) all.push_back(std::move(fact));
+    for (auto& fact : platformFacts())
+        all.push_back(std::move(fact));
     return all;
 }
 

@@ -12,16 +12,26 @@ namespace {
 
 const char* eglErrorName(EGLint error) {
     switch (error) {
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    default: return "EGL error";
+    case EGL_NOT_INITIALIZED:
+        return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+        return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+        return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+        return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+        return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+        return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+        return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+        return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+        return "EGL_BAD_PARAMETER";
+    default:
+        return "EGL error";
     }
 }
 
@@ -38,7 +48,8 @@ public:
             eglGetProcAddress("eglGetPlatformDisplayEXT"));
         if (!getPlatformDisplay) fail("EGL has no eglGetPlatformDisplayEXT");
         if (extensions.find("EGL_MESA_platform_surfaceless") != std::string::npos)
-            display_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+            display_ =
+                getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         EGLint major = 0, minor = 0;
         if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor)) {
             platform_ = "device";
@@ -47,8 +58,8 @@ public:
                 fail("cannot open a headless EGL display (surfaceless or device platform)");
         }
         if (!eglBindAPI(EGL_OPENGL_ES_API)) fail("cannot bind the OpenGL ES API");
-        const EGLint contextAttributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3,
-                                            EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
+        const EGLint contextAttributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION,
+                                            0, EGL_NONE};
         // No config and no surface: EGL_KHR_no_config_context + EGL_KHR_surfaceless_context.
         context_ = eglCreateContext(display_, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, contextAttributes);
         if (context_ == EGL_NO_CONTEXT) {
@@ -88,7 +99,8 @@ private:
         const auto text = [this](EGLint name) {
             const char* s = eglQueryString(display_, name);
             std::string value = s ? s : "?";
-            while (!value.empty() && value.back() == ' ') value.pop_back(); // Mesa ends EGL_CLIENT_APIS with one
+            while (!value.empty() && value.back() == ' ')
+                value.pop_back(); // Mesa ends EGL_CLIENT_APIS with one
             return value;
         };
         return {{"EGL_VENDOR", text(EGL_VENDOR)},
@@ -109,7 +121,8 @@ private:
 
     EGLDisplay display_ = EGL_NO_DISPLAY;
     EGLContext context_ = EGL_NO_CONTEXT;
-    const char* platform_ = "surfaceless"; // EGL_MESA_platform_surfaceless, else EGL_EXT_platform_device
+    const char* platform_ =
+        "surfaceless"; // EGL_MESA_platform_surfaceless, else EGL_EXT_platform_device
 };
 
 } // namespace

@@ -8,30 +8,30 @@
 
 namespace shadelab::gpu {
 
-#define SHADELAB_GLFW_FUNCTIONS(X)                                                             \
-    X(Init)                                                                                    \
-    X(Terminate)                                                                               \
-    X(SetErrorCallback)                                                                        \
-    X(DefaultWindowHints)                                                                      \
-    X(WindowHint)                                                                              \
-    X(CreateWindow)                                                                            \
-    X(DestroyWindow)                                                                           \
-    X(MakeContextCurrent)                                                                      \
-    X(GetProcAddress)                                                                          \
-    X(SetWindowTitle)                                                                          \
-    X(SwapInterval)                                                                            \
-    X(SwapBuffers)                                                                             \
-    X(GetFramebufferSize)                                                                      \
-    X(GetWindowSize)                                                                           \
-    X(WindowShouldClose)                                                                       \
-    X(SetWindowUserPointer)                                                                    \
-    X(GetWindowUserPointer)                                                                    \
-    X(SetKeyCallback)                                                                          \
-    X(SetMouseButtonCallback)                                                                  \
-    X(SetCursorPosCallback)                                                                    \
-    X(SetScrollCallback)                                                                       \
-    X(GetCursorPos)                                                                            \
-    X(PollEvents)                                                                              \
+#define SHADELAB_GLFW_FUNCTIONS(X)                                                                 \
+    X(Init)                                                                                        \
+    X(Terminate)                                                                                   \
+    X(SetErrorCallback)                                                                            \
+    X(DefaultWindowHints)                                                                          \
+    X(WindowHint)                                                                                  \
+    X(CreateWindow)                                                                                \
+    X(DestroyWindow)                                                                               \
+    X(MakeContextCurrent)                                                                          \
+    X(GetProcAddress)                                                                              \
+    X(SetWindowTitle)                                                                              \
+    X(SwapInterval)                                                                                \
+    X(SwapBuffers)                                                                                 \
+    X(GetFramebufferSize)                                                                          \
+    X(GetWindowSize)                                                                               \
+    X(WindowShouldClose)                                                                           \
+    X(SetWindowUserPointer)                                                                        \
+    X(GetWindowUserPointer)                                                                        \
+    X(SetKeyCallback)                                                                              \
+    X(SetMouseButtonCallback)                                                                      \
+    X(SetCursorPosCallback)                                                                        \
+    X(SetScrollCallback)                                                                           \
+    X(GetCursorPos)                                                                                \
+    X(PollEvents)                                                                                  \
     X(WaitEventsTimeout)
 
 struct GlfwApi {

@@ -68,8 +68,11 @@ GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
     }
     glfwApi().MakeContextCurrent(window_);
     try {
-        gl_.load([](const char* name) { return reinterpret_cast<void*>(glfwApi().GetProcAddress(name)); },
-                 "view");
+        gl_.load(
+            [](const char* name) {
+                return reinterpret_cast<void*>(glfwApi().GetProcAddress(name));
+            },
+            "view");
     } catch (...) {
         glfwApi().DestroyWindow(window_);
         glfwApi().Terminate();
@@ -82,7 +85,9 @@ GlfwWindow::~GlfwWindow() {
     glfwApi().Terminate();
 }
 
-void GlfwWindow::setTitle(const std::string& title) { glfwApi().SetWindowTitle(window_, title.c_str()); }
+void GlfwWindow::setTitle(const std::string& title) {
+    glfwApi().SetWindowTitle(window_, title.c_str());
+}
 void GlfwWindow::setSwapInterval(int interval) { glfwApi().SwapInterval(interval); }
 void GlfwWindow::swapBuffers() { glfwApi().SwapBuffers(window_); }
 void GlfwWindow::framebufferSize(int& width, int& height) const {
@@ -96,7 +101,8 @@ void GlfwWindow::makeCurrent() const { glfwApi().MakeContextCurrent(window_); }
 // for `info` (Debian's libglfw3-dev is the version of libglfw3 it depends on).
 const char* glfwVersionText() {
 #define SHADELAB_STRINGIFY(x) #x
-#define SHADELAB_VERSION_TEXT(a, b, c) SHADELAB_STRINGIFY(a) "." SHADELAB_STRINGIFY(b) "." SHADELAB_STRINGIFY(c)
+#define SHADELAB_VERSION_TEXT(a, b, c)                                                             \
+    SHADELAB_STRINGIFY(a) "." SHADELAB_STRINGIFY(b) "." SHADELAB_STRINGIFY(c)
     return SHADELAB_VERSION_TEXT(GLFW_VERSION_MAJOR, GLFW_VERSION_MINOR, GLFW_VERSION_REVISION);
 #undef SHADELAB_VERSION_TEXT
 #undef SHADELAB_STRINGIFY

@@ -56,9 +56,11 @@ public:
             throw Error("--backend osmesa: cannot create an OSMesa GL 4.3 core context; try "
                         "--backend egl");
         if (!osmesa().makeCurrent(context_, &pixel_, GL_UNSIGNED_BYTE, 1, 1))
-            throw Error("--backend osmesa: cannot make the OSMesa context current; try --backend egl");
-        gl_.load([](const char* name) { return reinterpret_cast<void*>(osmesa().getProcAddress(name)); },
-                 "--backend osmesa");
+            throw Error(
+                "--backend osmesa: cannot make the OSMesa context current; try --backend egl");
+        gl_.load(
+            [](const char* name) { return reinterpret_cast<void*>(osmesa().getProcAddress(name)); },
+            "--backend osmesa");
     }
 
     ~OsmesaContext() override {
@@ -74,8 +76,10 @@ public:
 
 private:
     Facts platformFacts() const override {
-        return {{"OSMesa", std::to_string(OSMESA_MAJOR_VERSION) + "." + std::to_string(OSMESA_MINOR_VERSION) + "." +
-                               std::to_string(OSMESA_PATCH_VERSION) + " (GL 4.3 core profile context)"}};
+        return {{"OSMesa", std::to_string(OSMESA_MAJOR_VERSION) + "." +
+                               std::to_string(OSMESA_MINOR_VERSION) + "." +
+                               std::to_string(OSMESA_PATCH_VERSION) +
+                               " (GL 4.3 core profile context)"}};
     }
 
     OSMesaContext context_ = nullptr;

@@ -29,7 +29,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
-#include "gpu/gl_api.h" // GL's enums
+#include "gpu/gl_api.h"   // GL's enums
 #include "gpu/renderer.h" // lightUniforms
 #include "gpu/shader_variant.h"
 #include "scene/builtin_scene.h"
@@ -51,24 +51,27 @@ int parseSide(const char* text, const char* what) {
     return value;
 }
 
-template <typename T>
-std::string_view bytesOf(const std::vector<T>& data) {
+template <typename T> std::string_view bytesOf(const std::vector<T>& data) {
     return {reinterpret_cast<const char*>(data.data()), data.size() * sizeof(T)};
 }
 
 // Floats in their shortest round-trip form: strtof reads back the very same value.
 std::string floats(const float* values, std::size_t count) {
     std::string out;
-    for (std::size_t i = 0; i < count; ++i) out += fmt::format(" {}", values[i]);
+    for (std::size_t i = 0; i < count; ++i)
+        out += fmt::format(" {}", values[i]);
     return out;
 }
 
 class Inputs {
 public:
     explicit Inputs(fs::path dir) : dir_(std::move(dir)) {}
-    void file(const std::string& name, std::string_view bytes) { writeFileAtomically(dir_ / name, bytes); }
+    void file(const std::string& name, std::string_view bytes) {
+        writeFileAtomically(dir_ / name, bytes);
+    }
     void line(const std::string& text) { text_ += text + '\n'; }
-    void uniform(const char* name, const char* type, int count, const float* values, std::size_t n) {
+    void uniform(const char* name, const char* type, int count, const float* values,
+                 std::size_t n) {
         line(fmt::format("{} uniform {} {}{}", name, type, count, floats(values, n)));
     }
     void finish() { file("frame.txt", text_); }
@@ -97,11 +100,14 @@ void writeInputs(const fs::path& dir, int width, int height) {
     const Material& material = *draw.material;
     fs::create_directories(dir);
     Inputs out(dir);
-    out.line(fmt::format("# shadelab-bare inputs: the built-in scene at {}x{}, as gpu::Renderer draws it", width, height));
+    out.line(fmt::format(
+        "# shadelab-bare inputs: the built-in scene at {}x{}, as gpu::Renderer draws it", width,
+        height));
 
     // Renderer::ensureFramebuffer and Renderer::draw.
     out.line(fmt::format("size int {} {}", frame.width, frame.height));
-    out.line("depth_format enum " + hex(frame.floatDepth ? GL_DEPTH_COMPONENT32F : GL_DEPTH_COMPONENT24));
+    out.line("depth_format enum " +
+             hex(frame.floatDepth ? GL_DEPTH_COMPONENT32F : GL_DEPTH_COMPONENT24));
     out.line(fmt::format("viewport int 0 0 {} {}", frame.width, frame.height));
     out.line("clear_color float" + floats(glm::value_ptr(frame.background), 4));
     out.line("clear_depth float 1");
@@ -119,10 +125,11 @@ void writeInputs(const fs::path& dir, int width, int height) {
     out.line("fragment_shader file fragment.glsl");
     // gpu::buildProgram binds every name, declared or not (gpu/program.cpp).
     const std::pair<const char*, unsigned> locations[] = {
-        {"aVertexPosition", gpu::kPositionLocation}, {"aVertexNormal", gpu::kNormalLocation},
+        {"aVertexPosition", gpu::kPositionLocation},     {"aVertexNormal", gpu::kNormalLocation},
         {"aTextureCoordinates", gpu::kTexCoordLocation}, {"aVertexColor", gpu::kColorLocation},
-        {"aFaceCentroid", gpu::kFaceCentroidLocation}, {"aFaceNormal", gpu::kFaceNormalLocation}};
-    for (const auto& [name, location] : locations) out.line(fmt::format("{} location {}", name, location));
+        {"aFaceCentroid", gpu::kFaceCentroidLocation},   {"aFaceNormal", gpu::kFaceNormalLocation}};
+    for (const auto& [name, location] : locations)
+        out.line(fmt::format("{} location {}", name, location));
 
     // The uniforms, in Renderer::drawInstance's order and conversions (double -> float).
     const InstanceMatrices matrices = instanceMatrices(frame, instance);
@@ -141,12 +148,15 @@ void writeInputs(const fs::path& dir, int width, int height) {
     out.uniform("uDiffuseLightColor", "vec3", count, glm::value_ptr(lights.diffuse[0]), 3 * n);
     out.uniform("uSpecularLightColor", "vec3", count, glm::value_ptr(lights.specular[0]), 3 * n);
     if (variant.spotLights) {
-        out.uniform("uSpotDirection", "vec3", count, glm::value_ptr(lights.spotDirections[0]), 3 * n);
-        out.uniform("uSpotScaleOffset", "vec2", count, glm::value_ptr(lights.spotScaleOffsets[0]), 2 * n);
+        out.uniform("uSpotDirection", "vec3", count, glm::value_ptr(lights.spotDirections[0]),
+                    3 * n);
+        out.uniform("uSpotScaleOffset", "vec2", count, glm::value_ptr(lights.spotScaleOffsets[0]),
+                    2 * n);
     }
     out.uniform("uShininess", "float", 1, &frame.shininess, 1);
     out.uniform("uBaseColorFactor", "vec4", 1, glm::value_ptr(material.baseColorFactor), 4);
-    if (material.alphaMode == AlphaMode::Mask) out.uniform("uAlphaCutoff", "float", 1, &material.alphaCutoff, 1);
+    if (material.alphaMode == AlphaMode::Mask)
+        out.uniform("uAlphaCutoff", "float", 1, &material.alphaCutoff, 1);
 
     out.line(fmt::format("cull_face int {}", material.doubleSided ? 0 : 1));
     out.line("cull_face_mode enum " + hex(GL_BACK));
@@ -155,7 +165,8 @@ void writeInputs(const fs::path& dir, int width, int height) {
     // Renderer::meshFor: one tightly packed float buffer per attribute, then the indices.
     const gpu::VertexArrays arrays = gpu::vertexArraysFor(*draw.mesh, layout);
     const Mesh& mesh = arrays.mesh;
-    const auto attribute = [&](const char* name, const auto& data, unsigned location, int components) {
+    const auto attribute = [&](const char* name, const auto& data, unsigned location,
+                               int components) {
         const std::string file = fmt::format("attribute{}.bin", location);
         out.file(file, bytesOf(data));
         out.line(fmt::format("{} attribute {} {} {}", name, location, components, file));
@@ -187,7 +198,8 @@ int main(int argc, char** argv) {
         return 1;
     }
     try {
-        shadelab::writeInputs(argv[1], shadelab::parseSide(argv[2], "WIDTH"), shadelab::parseSide(argv[3], "HEIGHT"));
+        shadelab::writeInputs(argv[1], shadelab::parseSide(argv[2], "WIDTH"),
+                              shadelab::parseSide(argv[3], "HEIGHT"));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "shadelab-bare-inputs: %s\n", e.what());
         return 1;

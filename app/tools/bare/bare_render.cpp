@@ -42,7 +42,8 @@ std::string readFile(const std::string& path) {
     std::string bytes;
     char buffer[1 << 16];
     std::size_t n = 0;
-    while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) bytes.append(buffer, n);
+    while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0)
+        bytes.append(buffer, n);
     const bool bad = std::ferror(file) != 0;
     std::fclose(file);
     if (bad) fail("%s: cannot read it", path.c_str());
@@ -53,7 +54,8 @@ long toInteger(const std::string& text, const char* what) {
     char* end = nullptr;
     errno = 0;
     const long value = std::strtol(text.c_str(), &end, 0);
-    if (text.empty() || *end != '\0' || errno != 0) fail("%s '%s': not an integer", what, text.c_str());
+    if (text.empty() || *end != '\0' || errno != 0)
+        fail("%s '%s': not an integer", what, text.c_str());
     return value;
 }
 
@@ -77,13 +79,16 @@ struct Inputs {
 
     const std::string& value(const std::string& name, std::size_t i) const {
         const auto it = state.find(name);
-        if (it == state.end() || it->second.size() <= i) fail("%s/frame.txt: no %s value %zu", dir.c_str(), name.c_str(), i);
+        if (it == state.end() || it->second.size() <= i)
+            fail("%s/frame.txt: no %s value %zu", dir.c_str(), name.c_str(), i);
         return it->second[i];
     }
     GLint integer(const std::string& name, std::size_t i = 0) const {
         return static_cast<GLint>(toInteger(value(name, i), name.c_str()));
     }
-    GLfloat real(const std::string& name, std::size_t i = 0) const { return std::strtof(value(name, i).c_str(), nullptr); }
+    GLfloat real(const std::string& name, std::size_t i = 0) const {
+        return std::strtof(value(name, i).c_str(), nullptr);
+    }
     std::string file(const std::string& name) const { return readFile(dir + "/" + value(name, 0)); }
 };
 
@@ -98,20 +103,25 @@ Inputs readInputs(const std::string& dir) {
         if (!(words >> name)) continue;
         std::vector<std::string> values;
         words >> type;
-        while (words >> word) values.push_back(word);
+        while (words >> word)
+            values.push_back(word);
         if (type.empty()) fail("%s/frame.txt: '%s' has no type", dir.c_str(), name.c_str());
         if (type == "location" && values.size() == 1) {
-            in.locations.emplace_back(name, static_cast<GLuint>(toInteger(values[0], name.c_str())));
+            in.locations.emplace_back(name,
+                                      static_cast<GLuint>(toInteger(values[0], name.c_str())));
         } else if (type == "attribute" && values.size() == 3) {
             in.attributes.push_back({static_cast<GLuint>(toInteger(values[0], name.c_str())),
                                      static_cast<GLint>(toInteger(values[1], name.c_str())),
                                      readFile(dir + "/" + values[2])});
         } else if (type == "uniform" && values.size() >= 2) {
-            Uniform u{name, values[0], static_cast<GLsizei>(toInteger(values[1], name.c_str())), {}};
-            for (std::size_t i = 2; i < values.size(); ++i) u.values.push_back(std::strtof(values[i].c_str(), nullptr));
+            Uniform u{
+                name, values[0], static_cast<GLsizei>(toInteger(values[1], name.c_str())), {}};
+            for (std::size_t i = 2; i < values.size(); ++i)
+                u.values.push_back(std::strtof(values[i].c_str(), nullptr));
             in.uniforms.push_back(std::move(u));
         } else if (type == "location" || type == "attribute" || type == "uniform") {
-            fail("%s/frame.txt: '%s %s' has the wrong number of values", dir.c_str(), name.c_str(), type.c_str());
+            fail("%s/frame.txt: '%s %s' has the wrong number of values", dir.c_str(), name.c_str(),
+                 type.c_str());
         } else {
             in.state[name] = std::move(values);
         }
@@ -121,22 +131,27 @@ Inputs readInputs(const std::string& dir) {
 
 void createContext(EGLDisplay& display, EGLContext& context) {
     const char* extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    auto getPlatformDisplay =
-        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-    if (!extensions || !std::strstr(extensions, "EGL_MESA_platform_surfaceless") || !getPlatformDisplay)
+    auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    if (!extensions || !std::strstr(extensions, "EGL_MESA_platform_surfaceless") ||
+        !getPlatformDisplay)
         fail("EGL has no EGL_MESA_platform_surfaceless");
     display = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     EGLint major = 0, minor = 0;
-    if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) fail("cannot open the surfaceless EGL display");
+    if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor))
+        fail("cannot open the surfaceless EGL display");
     if (!eglBindAPI(EGL_OPENGL_ES_API)) fail("cannot bind the OpenGL ES API");
-    const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
+    const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
+                                 EGL_NONE};
     context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
     if (context == EGL_NO_CONTEXT) fail("cannot create an OpenGL ES 3 context without a config");
-    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) fail("cannot make the context current");
+    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context))
+        fail("cannot make the context current");
 }
 
 void checkGl(const char* what) {
-    if (const GLenum error = glGetError(); error != GL_NO_ERROR) fail("%s: GL error 0x%04x", what, error);
+    if (const GLenum error = glGetError(); error != GL_NO_ERROR)
+        fail("%s: GL error 0x%04x", what, error);
 }
 
 GLuint compile(GLenum stage, const std::string& text, const char* what) {
@@ -159,8 +174,10 @@ void setUniform(GLuint program, const Uniform& u) {
     const std::map<std::string, std::size_t> sizes = {{"float", 1}, {"vec2", 2}, {"vec3", 3},
                                                       {"vec4", 4},  {"mat3", 9}, {"mat4", 16}};
     const auto size = sizes.find(u.type);
-    if (size == sizes.end() || u.count < 1 || u.values.size() != size->second * static_cast<std::size_t>(u.count))
-        fail("uniform %s: '%s' with %zu values for a count of %d", u.name.c_str(), u.type.c_str(), u.values.size(), u.count);
+    if (size == sizes.end() || u.count < 1 ||
+        u.values.size() != size->second * static_cast<std::size_t>(u.count))
+        fail("uniform %s: '%s' with %zu values for a count of %d", u.name.c_str(), u.type.c_str(),
+             u.values.size(), u.count);
     const float* v = u.values.data();
     if (u.type == "float") glUniform1fv(location, u.count, v);
     if (u.type == "vec2") glUniform2fv(location, u.count, v);
@@ -174,8 +191,10 @@ void enable(GLenum capability, bool on) { on ? glEnable(capability) : glDisable(
 
 // Draws into the bound framebuffer as gpu::Renderer::draw does.
 void draw(const Inputs& in) {
-    glViewport(in.integer("viewport", 0), in.integer("viewport", 1), in.integer("viewport", 2), in.integer("viewport", 3));
-    glClearColor(in.real("clear_color", 0), in.real("clear_color", 1), in.real("clear_color", 2), in.real("clear_color", 3));
+    glViewport(in.integer("viewport", 0), in.integer("viewport", 1), in.integer("viewport", 2),
+               in.integer("viewport", 3));
+    glClearColor(in.real("clear_color", 0), in.real("clear_color", 1), in.real("clear_color", 2),
+                 in.real("clear_color", 3));
     glClearDepthf(in.real("clear_depth"));
     glDepthMask(in.integer("depth_mask") ? GL_TRUE : GL_FALSE);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -184,11 +203,13 @@ void draw(const Inputs& in) {
     enable(GL_BLEND, in.integer("blend") != 0);
 
     const GLuint vertex = compile(GL_VERTEX_SHADER, in.file("vertex_shader"), "the vertex shader");
-    const GLuint fragment = compile(GL_FRAGMENT_SHADER, in.file("fragment_shader"), "the fragment shader");
+    const GLuint fragment =
+        compile(GL_FRAGMENT_SHADER, in.file("fragment_shader"), "the fragment shader");
     const GLuint program = glCreateProgram();
     glAttachShader(program, vertex);
     glAttachShader(program, fragment);
-    for (const auto& [name, location] : in.locations) glBindAttribLocation(program, location, name.c_str());
+    for (const auto& [name, location] : in.locations)
+        glBindAttribLocation(program, location, name.c_str());
     glLinkProgram(program);
     glDeleteShader(vertex);
     glDeleteShader(fragment);
@@ -196,7 +217,8 @@ void draw(const Inputs& in) {
     glGetProgramiv(program, GL_LINK_STATUS, &linked);
     if (!linked) fail("the shaders do not link");
     glUseProgram(program);
-    for (const Uniform& u : in.uniforms) setUniform(program, u);
+    for (const Uniform& u : in.uniforms)
+        setUniform(program, u);
 
     enable(GL_CULL_FACE, in.integer("cull_face") != 0);
     glCullFace(static_cast<GLenum>(in.integer("cull_face_mode")));
@@ -238,8 +260,10 @@ void onPngError(png_structp png, png_const_charp message) {
 }
 void onPngWarning(png_structp, png_const_charp) {}
 
-bool encodePng(std::FILE* file, png_uint_32 width, png_uint_32 height, png_bytepp rows, PngError& error) {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, onPngError, onPngWarning);
+bool encodePng(std::FILE* file, png_uint_32 width, png_uint_32 height, png_bytepp rows,
+               PngError& error) {
+    png_structp png =
+        png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, onPngError, onPngWarning);
     if (!png) return false;
     png_infop info = png_create_info_struct(png);
     if (!info || setjmp(error.jump)) {
@@ -266,19 +290,24 @@ void writePng(const std::string& path, int width, int height, std::vector<unsign
     const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
     const std::string temporary = folder + "." + name + "." + std::to_string(getpid()) + ".tmp";
     std::vector<png_bytep> rows(static_cast<std::size_t>(height));
-    for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = topDown.data() + y * static_cast<std::size_t>(width) * 4;
+    for (std::size_t y = 0; y < rows.size(); ++y)
+        rows[y] = topDown.data() + y * static_cast<std::size_t>(width) * 4;
 
     std::FILE* file = std::fopen(temporary.c_str(), "wb");
-    if (!file) fail("%s: cannot create its temporary %s: %s", path.c_str(), temporary.c_str(), std::strerror(errno));
+    if (!file)
+        fail("%s: cannot create its temporary %s: %s", path.c_str(), temporary.c_str(),
+             std::strerror(errno));
     PngError error;
-    const bool encoded = encodePng(file, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), rows.data(), error);
+    const bool encoded = encodePng(file, static_cast<png_uint_32>(width),
+                                   static_cast<png_uint_32>(height), rows.data(), error);
     const bool flushed = encoded && std::fflush(file) == 0 && fsync(fileno(file)) == 0;
     const int reason = errno;
     const bool closed = std::fclose(file) == 0;
     if (encoded && flushed && closed && std::rename(temporary.c_str(), path.c_str()) == 0) return;
     const int last = errno;
     std::remove(temporary.c_str());
-    if (!encoded) fail("%s: libpng: %s", path.c_str(), error.message[0] ? error.message : "out of memory");
+    if (!encoded)
+        fail("%s: libpng: %s", path.c_str(), error.message[0] ? error.message : "out of memory");
     fail("%s: %s", path.c_str(), std::strerror(flushed ? last : reason));
 }
 
@@ -295,7 +324,8 @@ int main(int argc, char** argv) {
     const int width = side(argv[2], "WIDTH"), height = side(argv[3], "HEIGHT");
     const Inputs in = readInputs(argv[1]);
     if (in.integer("size", 0) != width || in.integer("size", 1) != height)
-        fail("%s was written for %dx%d, not %dx%d", argv[1], in.integer("size", 0), in.integer("size", 1), width, height);
+        fail("%s was written for %dx%d, not %dx%d", argv[1], in.integer("size", 0),
+             in.integer("size", 1), width, height);
 
     EGLDisplay display = EGL_NO_DISPLAY;
     EGLContext context = EGL_NO_CONTEXT;
@@ -305,7 +335,8 @@ int main(int argc, char** argv) {
     GLint renderbufferLimit = 0, viewportLimit[2] = {0, 0};
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbufferLimit);
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewportLimit);
-    if (width > renderbufferLimit || height > renderbufferLimit || width > viewportLimit[0] || height > viewportLimit[1])
+    if (width > renderbufferLimit || height > renderbufferLimit || width > viewportLimit[0] ||
+        height > viewportLimit[1])
         fail("%dx%d: larger than this driver's limit", width, height);
     GLuint framebuffer = 0, color = 0, depth = 0;
     glGenFramebuffers(1, &framebuffer);
@@ -314,23 +345,28 @@ int main(int argc, char** argv) {
     glBindRenderbuffer(GL_RENDERBUFFER, color);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
     glBindRenderbuffer(GL_RENDERBUFFER, depth);
-    glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(in.integer("depth_format")), width, height);
+    glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(in.integer("depth_format")), width,
+                          height);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
     checkGl("creating the off-screen framebuffer");
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) fail("the off-screen framebuffer is incomplete");
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        fail("the off-screen framebuffer is incomplete");
 
     draw(in);
 
     // gpu::readFramebuffer: GL's row 0 is the bottom, the PNG's the top.
     const std::size_t rowBytes = static_cast<std::size_t>(width) * 4;
-    std::vector<unsigned char> bottomUp(rowBytes * static_cast<std::size_t>(height)), topDown(bottomUp.size());
+    std::vector<unsigned char> bottomUp(rowBytes * static_cast<std::size_t>(height)),
+        topDown(bottomUp.size());
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
     checkGl("reading back the image");
     for (std::size_t y = 0; y < static_cast<std::size_t>(height); ++y)
-        std::memcpy(topDown.data() + y * rowBytes, bottomUp.data() + (static_cast<std::size_t>(height) - 1 - y) * rowBytes, rowBytes);
+        std::memcpy(topDown.data() + y * rowBytes,
+                    bottomUp.data() + (static_cast<std::size_t>(height) - 1 - y) * rowBytes,
+                    rowBytes);
     writePng(argv[4], width, height, topDown);
 
     eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
