@@ -83,6 +83,11 @@ if(SHADELAB_FRESH_ROOT_TESTS)
     set_tests_properties(fresh_root PROPERTIES LABELS fresh-root TIMEOUT 3600 RUN_SERIAL TRUE)
 endif()
 
+# The C++ of app/ and tests/ as Debian 12's clang-format 14 writes it (label format; a second
+# here), with its negative control.
+add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/format_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format PROPERTIES LABELS format TIMEOUT 120)
+
 # Hostile inputs, written by the tests' own generator (tests/support/hostile_gltf.h), and a
 # peak-memory meter: the memory test (label cli) holds each to docs/hostile.md's bound; the
 # fuzzer starts from the small ones.
