@@ -27,6 +27,7 @@ add_library(shadelab_core STATIC
     core/process_info.cpp
     core/csv.cpp
     core/shards.cpp
+    core/statistics.cpp
     ${build_info_source})
 add_dependencies(shadelab_core shadelab_build_info_source shadelab_oiio)
 target_include_directories(shadelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
