@@ -71,6 +71,11 @@ add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_F
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
 
+# The lists the docs keep by hand (labels, layers, usage.md's synopses) held to the build.
+add_test(NAME docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_test.sh $<TARGET_FILE:shadelab>
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(docs PROPERTIES LABELS cli TIMEOUT 60)
+
 # What cmake --install and the .deb hold (tests/package): quick, in every run. Installing the
 # .deb into a fresh Debian root takes minutes, root and the network: label fresh-root, only with
 # -DSHADELAB_FRESH_ROOT_TESTS=ON (docs/install.md).
