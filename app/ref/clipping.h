@@ -4,6 +4,8 @@
 // the viewport (|x|, |y| <= guardBand * w), which keeps window coordinates inside the
 // rasterizer's fixed-point range without changing which pixels a triangle covers. Varyings at
 // a new vertex are interpolated linearly in clip space, which is perspective-correct.
+// Does not model: user clip planes (gl_ClipDistance), depth clamping; x and y are not clipped to
+// the viewport (the rasterizer's bounding box keeps to the target).
 #include "ref/vertex_processing.h"
 
 namespace shadelab::ref {

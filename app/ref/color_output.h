@@ -7,6 +7,10 @@
 //    alpha, in llvmpipe's 8-bit integer arithmetic (measured: bit-exact on a flat-shaded blend);
 //  - depth: z_w clamped to [0, 1], times 2^24 - 1, rounded to nearest; or, for a float depth
 //    buffer (Frame::floatDepth), z_w clamped and rounded to float.
+// Does not model: blend functions, equations or a constant colour other than the ones above
+// (shadelab uses none), a depth function other than GL_LESS, the stencil test, write masks
+// (but a blended draw's depth test without depth writes), logic ops, dithering, sRGB colour
+// buffers. llvmpipe's conversion to depth24 is assumed round to nearest, not measured.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -2,6 +2,11 @@
 // The fragment stage of the three modes (flat.frag, gouraud.frag, phong.frag) on interpolated
 // varyings, with the one lighting function (shading/lighting.h) and the one material function
 // (shading/surface.h, surface.glsl's sampleTexelColor()). Read it beside the shaders.
+// Does not model: llvmpipe's pow and normalize to the last bit (isolated one-step pixels in
+// Phong, docs/reference.md "Not matched"); glTF material beyond the lecture's model (no
+// metallic-roughness, normal, occlusion or emissive textures: k_a = k_d = k_s = the texel
+// colour); a discard other than MASK's cutoff; a renormalised Phong normal (the lecture's
+// shader does not renormalise it either).
 #include <optional>
 
 #include "ref/vertex_processing.h"

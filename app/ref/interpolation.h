@@ -7,6 +7,8 @@
 //  - screen (Interpolation::Screen, the lecture's perspective distortion): planes of v itself;
 //  - flat: not interpolated at all (the provoking vertex's value rides on the triangle);
 //  - depth: z_w is always a plane in window space (GL's rule for depth).
+// Does not model: centroid or per-sample interpolation (one sample, at the centre), polygon
+// offset on depth.
 #include "ref/viewport.h"
 
 namespace shadelab::ref {

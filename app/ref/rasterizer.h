@@ -10,6 +10,13 @@
 //    triangle only for left edges and for bottom edges (y up), which is llvmpipe's top-left
 //    rule in its own row order (GL window row 0 first): two triangles sharing an edge cover
 //    each pixel on it once.
+// Does not model:
+//  - multisampling: one sample, at the pixel centre;
+//  - lines and points: triangles only (the loader turns strips and fans into lists; the
+//    viewer's wireframe lines are drawn by GL alone);
+//  - polygon offset, the scissor test;
+//  - a window-system framebuffer, whose flipped rows would make the rule top-left: the rule
+//    is a framebuffer object's, which the headless backends draw into.
 #include <cstdint>
 #include <optional>
 

@@ -11,6 +11,11 @@
 //   texture_sampling   7  filters, mipmaps, wraps, per-quad level of detail
 //   color_output       8  unorm8 and depth24 conversion, blending
 //   fragment_shading      the fragment shaders and the material model
+// Each stage's header says what that stage does not model. The pipeline as a whole does not
+// model: multisampling, lines and points, instanced drawing (one draw per instance, as
+// gpu::Renderer), a colour buffer other than GL_RGBA8 or a depth buffer other than depth24 and
+// float depth (Frame::floatDepth), sorting of blended instances (drawn in scene order after the
+// opaque and masked ones, as gpu::Renderer draws them).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -5,6 +5,10 @@
 // The mip chain is built as Mesa's glGenerateMipmap does on llvmpipe: each level is a
 // bilinear blit of the one above, which for even sizes is the 2x2 box average, rounded to
 // unorm8 (docs/reference.md).
+// Does not model: anisotropic filtering, LOD bias and min/max LOD clamps, base and max levels
+// (the whole chain is used), sRGB decoding (texels are used as stored, texel / 255), textures
+// other than 2D GL_RGBA8 (no cube maps, 3D or array textures, compressed formats, depth
+// compare), border colours; an untextured draw does no texture work.
 #include <vector>
 
 #include "core/image.h"

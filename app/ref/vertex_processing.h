@@ -3,6 +3,12 @@
 // with the same uniforms (uMVMatrix, uPMatrix, uNMatrix), the same mesh layout per mode and
 // NormalSource as gpu::Renderer, and the same varyings. Templated on the scalar: double uses
 // the double matrices of the Frame, float the float matrices the GPU is given.
+// Does not model: skinning and morph targets (the loader warns and draws the bind pose and the
+// base mesh); attributes beyond position, normal, the material's one TEXCOORD_n, COLOR_0 and
+// flat's face centroid and normal; averaged or face normals unless Frame::normals asks; texture
+// coordinates for an untextured draw; point size, transform feedback; the order of llvmpipe's
+// float operations from the vertex shader to the window position (one-step differences,
+// docs/reference.md "Not matched").
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -3,6 +3,8 @@
 // glDepthRange(0, 1)): x_w = x_ndc * w/2 + w/2, y_w = y_ndc * h/2 + h/2, z_w = z_ndc / 2 + 1/2,
 // in GL window space (y up, pixel (i, j) centred at (i + 0.5, j + 0.5)). The divide multiplies
 // by 1/w_clip, as Mesa's draw module does, and keeps 1/w for perspective-correct interpolation.
+// Does not model: a viewport other than the whole target, a depth range other than 0..1,
+// several viewports.
 #include "ref/vertex_processing.h"
 
 namespace shadelab::ref {
