@@ -8,8 +8,9 @@
 #    tests/unit/layers_test.cpp's table, at its levels;
 #  - the tables of contents: a doc over 250 lines links each of its ## headings, and every
 #    link to a heading finds one;
-#  - the command synopses of docs/usage.md: each names a command `shadelab ... --help` knows,
-#    only options that help lists, and the Usage line's required arguments; every command has one.
+#  - the command synopses of docs/usage.md (and the `shadelab ...` lines of auto.md, exact.md and
+#    suite.md): each names a command `shadelab ... --help` knows, only options that help lists,
+#    and the Usage line's required arguments; in usage.md every command has one.
 # Each finding is one line: FILE:LINE: what differs. The negative controls: copies of the docs
 # with one label, one layer and one option spoiled must fail the same checks.
 # Usage: docs_test.sh SHADELAB SOURCE BUILD
@@ -180,7 +181,7 @@ usage_line() { # PATH...: its Usage line into $usage
     while IFS= read -r line; do [[ $line == "Usage: "* ]] && { usage=$line; return; }; done <<<"${helps[${*:-.}]}"
 }
 
-check_synopses() { # DOC
+check_synopses() { # DOC [complete]: complete, every command must have a synopsis there
     local doc=$1 line text words path usage help word option argument rest seen=" "
     while read -r line text; do
         read -ra words <<<"$text"
@@ -210,6 +211,7 @@ check_synopses() { # DOC
             [[ " $text " =~ \ $argument(\.\.\.|\.[a-z]+)?\  ]] || report "$doc:$line: 'shadelab ${path[*]}' takes $argument ($usage), which the synopsis leaves out"
         done
     done < <(synopses "$doc")
+    [ "${2:-}" = complete ] || return 0
     # Every command (and every command's command) has a synopsis.
     local command sub
     learn
@@ -267,7 +269,7 @@ expect_failure "$label_doc without label '${labels[0]}'" check_labels "$scratch/
 sed 's/^level 0  core /level 0  core, nowhere /' docs/DESIGN.md > "$scratch/extra-layer.md"
 expect_failure "DESIGN.md with a layer 'nowhere'" check_design_levels "$scratch/extra-layer.md"
 sed '0,/^shadelab render /s/^shadelab render /shadelab render --no-such-option /' docs/usage.md > "$scratch/bad-option.md"
-expect_failure "usage.md with --no-such-option" check_synopses "$scratch/bad-option.md"
+expect_failure "usage.md with --no-such-option" check_synopses "$scratch/bad-option.md" complete
 
 sed '/^- \[Conventions\]/d' docs/DESIGN.md > "$scratch/no-contents-line.md"
 expect_failure "DESIGN.md's contents without Conventions" check_anchors "$scratch/no-contents-line.md"
@@ -281,10 +283,11 @@ check_design_levels docs/DESIGN.md
 check_design_parts docs/DESIGN.md
 check_layout docs/usage.md
 check_chain app/CMakeLists.txt
-check_synopses docs/usage.md
+check_synopses docs/usage.md complete
+for doc in docs/auto.md docs/exact.md docs/suite.md; do check_synopses "$doc"; done
 
 if [ $findings -gt 0 ]; then
     echo "docs: $findings difference(s) between the docs and the build" >&2
     exit 1
 fi
-echo "docs: labels (${#labels[@]}), layers ($(wc -l < "$scratch/layers") parts) and usage.md's synopses agree with the build"
+echo "docs: labels (${#labels[@]}), layers ($(wc -l < "$scratch/layers") parts) , the tables of contents and the synopses agree with the build"
