@@ -290,4 +290,4 @@ if [ $findings -gt 0 ]; then
     echo "docs: $findings difference(s) between the docs and the build" >&2
     exit 1
 fi
-echo "docs: labels (${#labels[@]}), layers ($(wc -l < "$scratch/layers") parts) , the tables of contents and the synopses agree with the build"
+echo "docs: labels (${#labels[@]}), layers ($(wc -l < "$scratch/layers") parts), the tables of contents and the synopses agree with the build"
