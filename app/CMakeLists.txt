@@ -2,8 +2,10 @@
 # parts below it; tests/unit/layers_test.cpp holds the #includes to the same order:
 #
 #   core <- scene <- shading <- {gpu, ref, compare} <- {exact, choice} <- render <- {viewer, bench, suite} <- cli
+#   core <- plot <- bench
 #
-# (compare needs only core; exact uses ref's colour output and texture sampling.)
+# (compare needs only core; exact uses ref's colour output and texture sampling; plot, the
+# charts and their drawing, needs only core.)
 
 # --- core: images, image files, files from strangers, atomic writes, text, the version --------
 # The version and the git commit, written at every build (cmake/BuildInfo.cmake), rewritten only
@@ -149,22 +151,25 @@ add_library(shadelab_bench STATIC
     bench/exact_file.cpp
     bench/bench_figures.cpp
     bench/bench_report.cpp
-    bench/chart.cpp
     bench/calibrate.cpp
     bench/cost_fit.cpp
     bench/contact_sheet.cpp
-    bench/progress.cpp
-    bench/canvas_library.cpp)
+    bench/progress.cpp)
 # Eigen: the non-negative least squares of the cost model's fit (bench/cost_fit.cpp), header-only.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare shadelab_choice PRIVATE Eigen3::Eigen shadelab_warnings)
-add_dependencies(shadelab_bench shadelab_cairo)
+target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_compare shadelab_choice shadelab_plot PRIVATE Eigen3::Eigen shadelab_warnings)
 
-# The chart module, libshadelab-cairo.so: bench/canvas.h over cairo, opened by bench's first
-# chart (and by info, for cairo's version), so render and --help never load cairo, fontconfig,
+# --- plot: charts (layout, axis ticks), the drawing primitives on a page, the chart module ------
+# Needs only core; bench draws its Pareto charts and contact sheet with it.
+add_library(shadelab_plot STATIC plot/page.cpp plot/axis_ticks.cpp plot/chart.cpp plot/canvas_library.cpp)
+target_link_libraries(shadelab_plot PUBLIC shadelab_core PRIVATE shadelab_warnings)
+add_dependencies(shadelab_plot shadelab_cairo)
+
+# The chart module, libshadelab-cairo.so: plot/canvas.h over cairo, opened by the first chart or
+# page (and by info, for cairo's version), so render and --help never load cairo, fontconfig,
 # freetype and pixman.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-svg freetype2)
-add_library(shadelab_cairo MODULE bench/cairo_module.cpp)
+add_library(shadelab_cairo MODULE plot/cairo_module.cpp)
 target_include_directories(shadelab_cairo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadelab_cairo PRIVATE PkgConfig::CAIRO shadelab_warnings)
 set_target_properties(shadelab_cairo PROPERTIES OUTPUT_NAME shadelab-cairo

@@ -4,10 +4,10 @@
 
 #include <fmt/format.h>
 
-#include "bench/chart.h"
 #include "bench/contact_sheet.h"
 #include "compare/image_compare.h"
 #include "core/image_io.h"
+#include "plot/chart.h"
 
 namespace shadelab::bench {
 namespace {

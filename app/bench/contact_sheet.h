@@ -2,13 +2,13 @@
 // A contact sheet: a grid of labelled cells (rows e.g. shading modes, columns e.g.
 // tessellations), each cell one or more images side by side (e.g. a render and its error
 // heatmap) and a caption (e.g. "RMSE 3.2"). Images of any size are scaled, aspect kept, into
-// one common slot size. Text as in bench/chart.h (throws Error if the font is missing).
+// one common slot size. Text as in plot/page.h (throws Error if the font is missing).
 #include <cstddef>
 #include <string>
 #include <vector>
 
-#include "bench/chart.h"
 #include "core/image.h"
+#include "plot/page.h"
 
 namespace shadelab::bench {
 

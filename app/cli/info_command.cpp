@@ -15,7 +15,6 @@
 #include <glm/detail/setup.hpp>
 #include <nlohmann/json.hpp>
 
-#include "bench/canvas.h"
 #include "cli/commands.h"
 #include "cli/info.h"
 #include "core/build_info.h"
@@ -24,6 +23,7 @@
 #include "core/text.h"
 #include "gpu/platform/context.h"
 #include "gpu/platform/glfw_window.h"
+#include "plot/canvas.h"
 
 namespace shadelab::cli {
 namespace fs = std::filesystem;

@@ -13,11 +13,12 @@
 
 #include <fmt/format.h>
 
-#include "bench/chart.h"
 #include "bench/contact_sheet.h"
 #include "bench/progress.h"
 #include "compare/image_compare.h"
 #include "core/error.h"
+#include "plot/axis_ticks.h"
+#include "plot/chart.h"
 
 namespace shadelab::bench {
 namespace {

@@ -17,12 +17,13 @@ namespace shadelab {
 namespace {
 namespace fs = std::filesystem;
 
-// The level of each part: a file may include a part of a lower level, or its own part.
+// The level of each part: a file may include a part of a lower level, or its own part. plot (the
+// charts) needs only core: above it, below bench (and beside everything between).
 const std::map<std::string, int>& layers() {
     static const std::map<std::string, int> levels = {
-        {"core", 0},    {"scene", 1}, {"shading", 2}, {"gpu", 3},    {"ref", 3},
-        {"compare", 3}, {"exact", 4}, {"choice", 4},  {"render", 5}, {"viewer", 6},
-        {"bench", 6},   {"suite", 6}, {"cli", 7},     {"tools", 7},
+        {"core", 0},   {"scene", 1},   {"plot", 1},  {"shading", 2}, {"gpu", 3},
+        {"ref", 3},    {"compare", 3}, {"exact", 4}, {"choice", 4},  {"render", 5},
+        {"viewer", 6}, {"bench", 6},   {"suite", 6}, {"cli", 7},     {"tools", 7},
     };
     return levels;
 }
@@ -73,9 +74,10 @@ TEST(Layers, EveryIncludeUnderAppReachesOnlyDownward) {
 
 TEST(Layers, AnUpwardOrSidewaysIncludeIsNamedWithItsFileAndLine) {
     // The negative control: a tree with the bench reaching into cli (as bench_matrix.h did),
-    // gpu into ref (siblings) and core into scene, each named; downward includes pass.
+    // gpu into ref (siblings), core into scene and plot into bench, each named; downward
+    // includes pass.
     test::TempDir dir;
-    for (const char* folder : {"core", "bench", "gpu", "scene"})
+    for (const char* folder : {"core", "bench", "gpu", "scene", "plot"})
         fs::create_directories(dir / folder);
     std::ofstream(dir / "bench/bench_matrix.h")
         << "#pragma once\n#include \"core/image.h\"\n#include \"cli/backends.h\"\n";
@@ -85,12 +87,16 @@ TEST(Layers, AnUpwardOrSidewaysIncludeIsNamedWithItsFileAndLine) {
         << "// #include \"scene/scene.h\" is only a comment\n#include \"scene/scene.h\"\n";
     std::ofstream(dir / "scene/scene.cpp")
         << "#include \"core/image.h\"\n#include \"scene/scene.h\"\n";
+    std::ofstream(dir / "plot/chart.cpp")
+        << "#include \"core/image.h\"\n#include \"bench/bench_figures.h\"\n";
+    std::ofstream(dir / "bench/bench_figures.cpp") << "#include \"plot/chart.h\"\n";
     std::vector<std::string> violations = layerViolations(dir.path());
     std::sort(violations.begin(), violations.end());
     const std::vector<std::string> expected = {
         "app/bench/bench_matrix.h:3: bench includes cli/backends.h (cli is not below bench)",
         "app/core/image.h:2: core includes scene/scene.h (scene is not below core)",
         "app/gpu/renderer.cpp:2: gpu includes ref/half.h (ref is not below gpu)",
+        "app/plot/chart.cpp:2: plot includes bench/bench_figures.h (bench is not below plot)",
     };
     EXPECT_EQ(violations, expected);
 }

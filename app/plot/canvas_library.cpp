@@ -1,4 +1,4 @@
-#include "bench/canvas.h"
+#include "plot/canvas.h"
 
 #include "core/dynamic_library.h"
 

@@ -1,4 +1,4 @@
-// libshadelab-cairo.so: bench/canvas.h over cairo. It links cairo and FreeType only; the
+// libshadelab-cairo.so: plot/canvas.h over cairo. It links cairo and FreeType only; the
 // font is the file shadelab names (FreeType opens it), not whatever fontconfig would choose.
 #include <cairo-ft.h>
 #include <cairo-svg.h>
@@ -11,7 +11,7 @@
 #include <map>
 #include <mutex>
 
-#include "bench/canvas.h"
+#include "plot/canvas.h"
 
 namespace shadelab::bench {
 namespace {
