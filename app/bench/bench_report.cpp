@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include <fmt/ranges.h>
 
 #include <fmt/format.h>
+
+#include "bench/cost_fit.h"
+#include "core/statistics.h"
 
 namespace shadelab::bench {
 namespace fs = std::filesystem;
@@ -78,72 +83,103 @@ std::string gouraudAgainstPhong(const BenchResults& results, const BenchScene& s
 
 // 2. What Phong costs over Gouraud per fragment on llvmpipe: at the largest size, where the
 // fragments dominate, per tessellation; the median of the ratios.
-std::string phongCost(const BenchResults& results, const BenchScene& sphere) {
+struct PhongCostFigures {
+    Size largest;
+    std::vector<int> tessellations; // those with both frames
+    // Phong's frame over Gouraud's; the nanoseconds Phong adds per covered pixel.
+    std::vector<double> ratios, extraNs;
+};
+
+std::optional<PhongCostFigures> phongCostFigures(const BenchResults& results,
+                                                 const BenchScene& sphere) {
     const BenchConfig& c = results.config;
-    if (c.sizes.empty()) return "";
-    const Size largest = *std::max_element(c.sizes.begin(), c.sizes.end(), [](Size a, Size b) {
+    if (c.sizes.empty()) return std::nullopt;
+    PhongCostFigures f;
+    f.largest = *std::max_element(c.sizes.begin(), c.sizes.end(), [](Size a, Size b) {
         return a.width * a.height < b.width * b.height;
     });
-    std::vector<double> ratios, extraNs;
-    std::string perTessellation;
     for (int t : sphere.tessellations) {
         const BenchRow* g = findRow(results, sphere.name, ShadingMode::Gouraud, t, shownBackend(c),
-                                    shownPrecision(c), largest);
+                                    shownPrecision(c), f.largest);
         const BenchRow* p = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c),
-                                    shownPrecision(c), largest);
+                                    shownPrecision(c), f.largest);
         if (!g || !p || g->timing.medianMs <= 0.0 || p->coveredPixels == 0) continue;
-        ratios.push_back(p->timing.medianMs / g->timing.medianMs);
-        extraNs.push_back((p->timing.medianMs - g->timing.medianMs) * 1e6 /
-                          static_cast<double>(p->coveredPixels));
-        perTessellation +=
-            fmt::format("{}{}: {:.2f}x", perTessellation.empty() ? "" : ", ", t, ratios.back());
+        f.tessellations.push_back(t);
+        f.ratios.push_back(p->timing.medianMs / g->timing.medianMs);
+        f.extraNs.push_back((p->timing.medianMs - g->timing.medianMs) * 1e6 /
+                            static_cast<double>(p->coveredPixels));
     }
-    if (ratios.empty()) return "";
+    if (f.ratios.empty()) return std::nullopt;
+    return f;
+}
+
+std::string phongCostText(const BenchConfig& c, const BenchScene& sphere,
+                          const PhongCostFigures& f) {
+    std::string perTessellation;
+    for (std::size_t i = 0; i < f.ratios.size(); ++i)
+        perTessellation += fmt::format("{}{}: {:.2f}x", perTessellation.empty() ? "" : ", ",
+                                       f.tessellations[i], f.ratios[i]);
     return fmt::format(
         "- **What Phong costs.** On {} at {}, a Phong frame takes a median **{:.2f}x** a Gouraud "
         "frame of the same sphere (per tessellation: {}), about **{:.1f} ns more per covered "
         "pixel** (median). Phong evaluates the lighting per fragment, Gouraud per vertex, so the "
         "ratio {} as the tessellation rises from {} to {} ({:.2f}x to {:.2f}x).\n",
-        render::toString(shownBackend(c)), sizeText(largest), quantile(ratios, 0.5),
-        perTessellation, quantile(extraNs, 0.5),
-        ratios.back() < ratios.front() ? "narrows" : "does not narrow",
-        sphere.tessellations.front(), sphere.tessellations.back(), ratios.front(), ratios.back());
+        render::toString(shownBackend(c)), sizeText(f.largest), median(f.ratios), perTessellation,
+        median(f.extraNs), f.ratios.back() < f.ratios.front() ? "narrows" : "does not narrow",
+        sphere.tessellations.front(), sphere.tessellations.back(), f.ratios.front(),
+        f.ratios.back());
 }
 
 // 3. How error falls with subdivision: the exponent k of error ~ n^-k between the coarsest
 // level and the one before the error stops falling by more than 10%.
-std::string errorBySubdivision(const BenchResults& results, const BenchScene& sphere) {
+struct ErrorFall {
+    ShadingMode mode{};
+    std::vector<std::pair<int, double>> points; // tessellation, RMS error; at least two
+    std::size_t last = 1;                       // the points[0..last] the exponent is fitted on
+    double k = 0.0;
+    double interiorAtFinest = 0.0; // the finest level's error over fully covered pixels
+    bool levelsOff() const { return last + 1 < points.size(); }
+};
+
+std::vector<ErrorFall> errorFalls(const BenchResults& results, const BenchScene& sphere) {
+    std::vector<ErrorFall> falls;
+    for (ShadingMode mode : results.config.modes) {
+        ErrorFall f;
+        f.mode = mode;
+        for (int t : sphere.tessellations)
+            if (const BenchRow* row = shownRow(results, sphere.name, mode, t))
+                f.points.emplace_back(t, row->accuracy.rmse);
+        if (f.points.size() < 2) continue;
+        const auto& points = f.points;
+        while (f.last + 1 < points.size() &&
+               points[f.last + 1].second < 0.9 * points[f.last].second)
+            ++f.last;
+        f.k = -std::log(points[f.last].second / points[0].second) /
+              std::log(static_cast<double>(points[f.last].first) / points[0].first);
+        const BenchRow* finest = shownRow(results, sphere.name, mode, sphere.tessellations.back());
+        f.interiorAtFinest = finest ? finest->accuracy.interiorRmse : 0.0;
+        falls.push_back(std::move(f));
+    }
+    return falls;
+}
+
+std::string errorBySubdivisionText(const BenchScene& sphere, const std::vector<ErrorFall>& falls) {
     std::string text = fmt::format("- **Error by subdivision** ({}, RMS steps from the exact image "
                                    "at each tessellation):\n",
                                    sphere.name);
-    for (ShadingMode mode : results.config.modes) {
-        std::vector<std::pair<int, double>> points;
-        for (int t : sphere.tessellations)
-            if (const BenchRow* row = shownRow(results, sphere.name, mode, t))
-                points.emplace_back(t, row->accuracy.rmse);
-        if (points.size() < 2) continue;
-        const auto interiorAtFinest = [&](ShadingMode m) {
-            const BenchRow* row = shownRow(results, sphere.name, m, sphere.tessellations.back());
-            return row ? row->accuracy.interiorRmse : 0.0;
-        };
-        std::size_t last = 1;
-        while (last + 1 < points.size() && points[last + 1].second < 0.9 * points[last].second)
-            ++last;
-        const double k = -std::log(points[last].second / points[0].second) /
-                         std::log(static_cast<double>(points[last].first) / points[0].first);
+    for (const ErrorFall& f : falls) {
         std::string values;
-        for (const auto& [t, rmse] : points)
+        for (const auto& [t, rmse] : f.points)
             values += fmt::format("{}{}: {:.2f}", values.empty() ? "" : ", ", t, rmse);
-        text +=
-            fmt::format("  - {}: {}; from {} to {} segments the error goes as n^-{:.2f}{}.\n",
-                        toString(mode), values, points[0].first, points[last].first, k,
-                        last + 1 < points.size()
-                            ? fmt::format(", then levels off near {:.2f}: what is left is mostly "
-                                          "the silhouette (a rasterised pixel is in or out, the "
-                                          "exact one partly covered); on fully covered pixels "
-                                          "the finest level is {:.2f} RMS",
-                                          points.back().second, interiorAtFinest(mode))
-                            : "");
+        text += fmt::format(
+            "  - {}: {}; from {} to {} segments the error goes as n^-{:.2f}{}.\n", toString(f.mode),
+            values, f.points[0].first, f.points[f.last].first, f.k,
+            f.levelsOff() ? fmt::format(", then levels off near {:.2f}: what is left is mostly "
+                                        "the silhouette (a rasterised pixel is in or out, the "
+                                        "exact one partly covered); on fully covered pixels "
+                                        "the finest level is {:.2f} RMS",
+                                        f.points.back().second, f.interiorAtFinest)
+                          : "");
     }
     return text;
 }
@@ -205,32 +241,39 @@ std::string perspectiveDistortion(const BenchResults& results) {
 
 // 6. mediump: llvmpipe's real fp16 and the CPU's half emulation against exact, on the
 // finest sphere (where the tessellation's own error is smallest); and what it costs.
-std::string mediump(const BenchResults& results, const BenchScene& sphere) {
+struct MediumpErrors {
+    render::BackendKind backend{};
+    const BenchRow* highp = nullptr;
+    const BenchRow* mediump = nullptr;
+};
+
+struct MediumpFigures {
+    Size size; // the reference size, of the errors
+    int finest = 0;
+    std::vector<MediumpErrors> errors; // by backend, where both precisions were measured
+    // mediump's frame over highp's: every GPU cell; Phong on the sphere at the largest size.
+    std::vector<double> costRatios, phongRatios;
+    Size largest;
+};
+
+std::optional<MediumpFigures> mediumpFigures(const BenchResults& results,
+                                             const BenchScene& sphere) {
     const BenchConfig& c = results.config;
     const auto has = [&](Precision p) {
         return std::find(c.precisions.begin(), c.precisions.end(), p) != c.precisions.end();
     };
     if (!has(Precision::Mediump) || !has(Precision::Highp) || !hasMode(c, ShadingMode::Phong))
-        return "";
-    const Size size = referenceSize(c);
-    const int finest = sphere.tessellations.back();
-    std::string errors;
+        return std::nullopt;
+    MediumpFigures f;
+    f.size = referenceSize(c);
+    f.finest = sphere.tessellations.back();
     for (render::BackendKind backend : c.backends) {
-        const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, finest, backend,
-                                    Precision::Highp, size);
-        const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, finest, backend,
-                                    Precision::Mediump, size);
-        if (!h || !m) continue;
-        errors += fmt::format(
-            "{}{} {}: {:.2f} RMS (max {:.0f}) on fully covered pixels against highp's "
-            "{:.2f} (max {:.0f}), {:.2f} against {:.2f} in the highlight",
-            errors.empty() ? "" : "; ", render::toString(backend),
-            backend == render::BackendKind::Cpu ? "half emulation" : "mediump (real fp16)",
-            m->accuracy.interiorRmse, m->accuracy.interiorMaxError, h->accuracy.interiorRmse,
-            h->accuracy.interiorMaxError, m->accuracy.highlightRmse, h->accuracy.highlightRmse);
+        const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, f.finest, backend,
+                                    Precision::Highp, f.size);
+        const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, f.finest, backend,
+                                    Precision::Mediump, f.size);
+        if (h && m) f.errors.push_back({backend, h, m});
     }
-    if (errors.empty()) return "";
-    std::vector<double> costRatios;
     for (const BenchRow& m : results.rows) {
         if (m.cell.precision != Precision::Mediump || m.cell.backend == render::BackendKind::Cpu ||
             m.cell.isAuto())
@@ -239,36 +282,52 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
             findRow(results, m.cell.scene.name, m.cell.mode, m.cell.tessellation, m.cell.backend,
                     Precision::Highp, m.cell.size, m.cell.interpolation, m.cell.lights);
         if (h && h->timing.medianMs > 0.0)
-            costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
+            f.costRatios.push_back(m.timing.medianMs / h->timing.medianMs);
     }
-    std::string text = fmt::format("- **mediump** (Phong sphere, {} segments, {}): {}.", finest,
-                                   sizeText(size), errors);
     // Where the fragments dominate: Phong at the largest size.
-    std::vector<double> phongRatios;
-    Size largest = c.sizes.empty() ? Size{} : c.sizes.front();
+    f.largest = c.sizes.empty() ? Size{} : c.sizes.front();
     for (Size s : c.sizes)
-        if (s.width * s.height > largest.width * largest.height) largest = s;
+        if (s.width * s.height > f.largest.width * f.largest.height) f.largest = s;
     for (int t : sphere.tessellations) {
         const BenchRow* h = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c),
-                                    Precision::Highp, largest);
+                                    Precision::Highp, f.largest);
         const BenchRow* m = findRow(results, sphere.name, ShadingMode::Phong, t, shownBackend(c),
-                                    Precision::Mediump, largest);
+                                    Precision::Mediump, f.largest);
         if (h && m && h->timing.medianMs > 0.0)
-            phongRatios.push_back(m->timing.medianMs / h->timing.medianMs);
+            f.phongRatios.push_back(m->timing.medianMs / h->timing.medianMs);
     }
-    if (!costRatios.empty()) {
-        const double ratio = quantile(costRatios, 0.5);
+    return f;
+}
+
+std::string mediumpText(const BenchConfig& c, const MediumpFigures& f) {
+    std::string errors;
+    for (const MediumpErrors& e : f.errors) {
+        const BenchRow *h = e.highp, *m = e.mediump;
+        errors += fmt::format(
+            "{}{} {}: {:.2f} RMS (max {:.0f}) on fully covered pixels against highp's "
+            "{:.2f} (max {:.0f}), {:.2f} against {:.2f} in the highlight",
+            errors.empty() ? "" : "; ", render::toString(e.backend),
+            e.backend == render::BackendKind::Cpu ? "half emulation" : "mediump (real fp16)",
+            m->accuracy.interiorRmse, m->accuracy.interiorMaxError, h->accuracy.interiorRmse,
+            h->accuracy.interiorMaxError, m->accuracy.highlightRmse, h->accuracy.highlightRmse);
+    }
+    if (errors.empty()) return "";
+    std::string text = fmt::format("- **mediump** (Phong sphere, {} segments, {}): {}.", f.finest,
+                                   sizeText(f.size), errors);
+    if (!f.costRatios.empty()) {
+        const double ratio = median(f.costRatios);
         text += fmt::format(
             " {}: a mediump frame takes a median **{:.2f}x** the highp frame of the same "
             "cell (range {:.2f}x to {:.2f}x over {} GPU cells).",
             ratio > 1.0 ? "On llvmpipe mediump is not the cheaper option"
                         : "On llvmpipe mediump is the cheaper option here",
-            ratio, quantile(costRatios, 0.0), quantile(costRatios, 1.0), costRatios.size());
-        if (!phongRatios.empty())
+            ratio, shadelab::quantile(f.costRatios, 0.0), shadelab::quantile(f.costRatios, 1.0),
+            f.costRatios.size());
+        if (!f.phongRatios.empty())
             text += fmt::format(
                 " Where the fragment shader dominates (Phong on the sphere at {}, {}), "
                 "mediump takes a median {:.2f}x highp's time.",
-                sizeText(largest), render::toString(shownBackend(c)), quantile(phongRatios, 0.5));
+                sizeText(f.largest), render::toString(shownBackend(c)), median(f.phongRatios));
     }
     return text + "\n";
 }
@@ -276,13 +335,112 @@ std::string mediump(const BenchResults& results, const BenchScene& sphere) {
 // 7. What a light costs: the lights study's median frame time against the light count (the
 // least-squares slope), per mode and tessellation; what a shader for more lights than the
 // scene has would cost; the first frame, which compiles the bigger shader.
-std::string lightCost(const BenchResults& results) {
+//
+// A cell's cost per light is "measured" only where the most-lights frame and the fewest-lights
+// frame differ by more than the wider of their interquartile ranges.
+struct LightSlope {
+    int tessellation = 0;
+    double slope = 0.0;
+    double fewestMs = 0.0, mostMs = 0.0; // the fewest-lights and the most-lights frames
+    double spread = 0.0;                 // the wider of their interquartile ranges
+    bool aboveSpread = false;
+};
+
+struct LightCostFigures {
+    const BenchScene* study = nullptr;
+    int fewest = 0, most = 0;                              // light counts
+    std::map<ShadingMode, std::vector<LightSlope>> slopes; // by tessellation, coarse to fine
+    double largestRatio =
+        0.0; // of the most-lights frame to the fewest-lights frame, where measured
+    // At the coarsest tessellation: Phong's first frames with the fewest and the most lights;
+    // Gouraud's and Phong's highlights with the most.
+    const BenchRow* phongFewest = nullptr;
+    const BenchRow* phongMost = nullptr;
+    const BenchRow* gouraudMost = nullptr;
+};
+
+// The slope of one mode at one tessellation; nullopt where fewer than two light counts were
+// measured.
+std::optional<LightSlope> lightSlope(const BenchResults& results, const BenchScene& study,
+                                     ShadingMode mode, int tessellation) {
+    std::vector<const BenchRow*> rows; // by light count, ascending
+    for (int n : study.lightCounts)
+        if (const BenchRow* row =
+                shownRow(results, study.name, mode, tessellation, Interpolation::Perspective, n))
+            rows.push_back(row);
+    if (rows.size() < 2) return std::nullopt;
+    std::vector<std::pair<double, double>> msByLights;
+    for (const BenchRow* r : rows)
+        msByLights.emplace_back(r->cell.lights, r->timing.medianMs);
+    LightSlope s;
+    s.tessellation = tessellation;
+    s.slope = leastSquaresSlope(msByLights);
+    const Timing &fewestTiming = rows.front()->timing, &mostTiming = rows.back()->timing;
+    s.fewestMs = fewestTiming.medianMs;
+    s.mostMs = mostTiming.medianMs;
+    s.spread = std::max(fewestTiming.q3Ms - fewestTiming.q1Ms, mostTiming.q3Ms - mostTiming.q1Ms);
+    s.aboveSpread = s.mostMs - s.fewestMs > s.spread && s.slope > 0.0;
+    return s;
+}
+
+// Not a cost: sub-millisecond frames on llvmpipe swing by more than their quartiles show from
+// one cell to the next.
+bool fasterWithMoreLights(const LightSlope& s) { return s.mostMs < s.fewestMs - s.spread; }
+
+std::optional<LightCostFigures> lightCostFigures(const BenchResults& results) {
     const BenchConfig& c = results.config;
-    const BenchScene* study = sceneNamed(c, "lights");
-    if (!study || study->lightCounts.size() < 2) return "";
-    const int fewest = study->lightCounts.front(), most = study->lightCounts.back();
+    LightCostFigures f;
+    f.study = sceneNamed(c, "lights");
+    if (!f.study || f.study->lightCounts.size() < 2) return std::nullopt;
+    f.fewest = f.study->lightCounts.front();
+    f.most = f.study->lightCounts.back();
+    for (ShadingMode mode : c.modes)
+        for (int t : f.study->tessellations) {
+            const std::optional<LightSlope> s = lightSlope(results, *f.study, mode, t);
+            if (!s) continue;
+            f.slopes[mode].push_back(*s);
+            if (!fasterWithMoreLights(*s) && s->aboveSpread && s->fewestMs > 0)
+                f.largestRatio = std::max(f.largestRatio, s->mostMs / s->fewestMs);
+        }
+    const int t = f.study->tessellations.front();
+    const auto at = [&](ShadingMode mode, int lights) {
+        return shownRow(results, f.study->name, mode, t, Interpolation::Perspective, lights);
+    };
+    f.phongFewest = at(ShadingMode::Phong, f.fewest);
+    f.phongMost = at(ShadingMode::Phong, f.most);
+    f.gouraudMost = at(ShadingMode::Gouraud, f.most);
+    return f;
+}
+
+// One mode's line: each tessellation's cost per light, or why none is given.
+std::string lightSlopesText(const std::vector<LightSlope>& slopes, int most) {
+    std::string line;
+    for (const LightSlope& s : slopes) {
+        const int t = s.tessellation;
+        const double base = s.fewestMs, last = s.mostMs;
+        if (fasterWithMoreLights(s)) {
+            line +=
+                fmt::format("{}{} segments no cost measured (the {}-light frame was the faster: "
+                            "{:.3f} ms against {:.3f} ms)",
+                            line.empty() ? "" : "; ", t, most, last, base);
+        } else if (s.aboveSpread) {
+            line += fmt::format(
+                "{}{} segments {:+.3f} ms per light on {:.3f} ms ({} lights: {:.2f}x)",
+                line.empty() ? "" : "; ", t, s.slope, base, most, base > 0 ? last / base : 0.0);
+        } else {
+            line += fmt::format(
+                "{}{} segments no cost above the spread ({:.3f} ms, {} lights {:.3f} ms, "
+                "interquartile range up to {:.3f} ms)",
+                line.empty() ? "" : "; ", t, base, most, last, s.spread);
+        }
+    }
+    return line;
+}
+
+std::string lightCostText(const BenchConfig& c, const LightCostFigures& f) {
+    const int fewest = f.fewest, most = f.most;
     std::string counts;
-    for (int n : study->lightCounts)
+    for (int n : f.study->lightCounts)
         counts += fmt::format("{}{}", counts.empty() ? "" : ", ", n);
     std::string text = fmt::format(
         "- **What a light costs** (the sphere with {} point lights, {} {}, {}; every count is its "
@@ -290,108 +448,47 @@ std::string lightCost(const BenchResults& results) {
         "slope of the median frame time over the light counts), on the {}-light frame:\n",
         counts, render::toString(shownBackend(c)), toString(shownPrecision(c)),
         sizeText(referenceSize(c)), fewest);
-    // A cell's cost per light is "measured" only where the most-lights frame and the
-    // fewest-lights frame differ by more than the wider of their interquartile ranges.
-    struct LightSlope {
-        int tessellation = 0;
-        double slope = 0.0;
-        bool aboveSpread = false;
+    const auto slopesOf = [&](ShadingMode mode) {
+        const auto found = f.slopes.find(mode);
+        return found == f.slopes.end() ? std::vector<LightSlope>{} : found->second;
     };
-    std::map<ShadingMode, std::vector<LightSlope>> slopes; // by tessellation, coarse to fine
-    double largestRatio =
-        0.0; // of the most-lights frame to the fewest-lights frame, where measured
     for (ShadingMode mode : c.modes) {
-        std::string line;
-        for (int t : study->tessellations) {
-            std::vector<const BenchRow*> rows; // by light count, ascending
-            for (int n : study->lightCounts)
-                if (const BenchRow* row =
-                        shownRow(results, study->name, mode, t, Interpolation::Perspective, n))
-                    rows.push_back(row);
-            if (rows.size() < 2) continue;
-            double meanX = 0, meanY = 0;
-            for (const BenchRow* r : rows)
-                meanX += r->cell.lights, meanY += r->timing.medianMs;
-            meanX /= static_cast<double>(rows.size());
-            meanY /= static_cast<double>(rows.size());
-            double sxy = 0, sxx = 0;
-            for (const BenchRow* r : rows) {
-                const double dx = r->cell.lights - meanX;
-                sxy += dx * (r->timing.medianMs - meanY);
-                sxx += dx * dx;
-            }
-            const double slope = sxx > 0 ? sxy / sxx : 0.0;
-            const Timing &fewestTiming = rows.front()->timing, &mostTiming = rows.back()->timing;
-            const double base = fewestTiming.medianMs, last = mostTiming.medianMs;
-            const double spread =
-                std::max(fewestTiming.q3Ms - fewestTiming.q1Ms, mostTiming.q3Ms - mostTiming.q1Ms);
-            const bool aboveSpread = last - base > spread && slope > 0.0;
-            slopes[mode].push_back({t, slope, aboveSpread});
-            if (last < base - spread) {
-                // Not a cost: sub-millisecond frames on llvmpipe swing by more than their
-                // quartiles show from one cell to the next.
-                line += fmt::format(
-                    "{}{} segments no cost measured (the {}-light frame was the faster: "
-                    "{:.3f} ms against {:.3f} ms)",
-                    line.empty() ? "" : "; ", t, most, last, base);
-            } else if (aboveSpread) {
-                if (base > 0) largestRatio = std::max(largestRatio, last / base);
-                line += fmt::format(
-                    "{}{} segments {:+.3f} ms per light on {:.3f} ms ({} lights: {:.2f}x)",
-                    line.empty() ? "" : "; ", t, slope, base, most, base > 0 ? last / base : 0.0);
-            } else {
-                line += fmt::format(
-                    "{}{} segments no cost above the spread ({:.3f} ms, {} lights {:.3f} ms, "
-                    "interquartile range up to {:.3f} ms)",
-                    line.empty() ? "" : "; ", t, base, most, last, spread);
-            }
-        }
+        const std::string line = lightSlopesText(slopesOf(mode), most);
         if (!line.empty()) text += fmt::format("  - {}: {}.\n", toString(mode), line);
     }
     const auto perLight = [&](ShadingMode mode) {
         std::string list;
-        for (const LightSlope& s : slopes[mode])
+        for (const LightSlope& s : slopesOf(mode))
             list += fmt::format("{}{} ms at {} segments", list.empty() ? "" : ", ",
                                 s.aboveSpread ? fmt::format("{:.3f}", s.slope) : std::string("~0"),
                                 s.tessellation);
         return list;
     };
+    const int t = f.study->tessellations.front();
     std::string notes;
     if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong))
         notes +=
             fmt::format(" Gouraud lights each vertex, so a light costs it {}; Phong lights each "
                         "fragment, {}.",
                         perLight(ShadingMode::Gouraud), perLight(ShadingMode::Phong));
-    if (hasMode(c, ShadingMode::Phong)) {
-        const int t = study->tessellations.front();
-        const BenchRow* one = shownRow(results, study->name, ShadingMode::Phong, t,
-                                       Interpolation::Perspective, fewest);
-        const BenchRow* many =
-            shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, most);
-        if (one && many)
-            notes += fmt::format(
-                " A fresh renderer's first Phong frame (shader compilation included) takes {:.1f} "
-                "ms with {} {} and {:.1f} ms with {} ({} segments).",
-                one->timing.firstFrameMs, fewest, fewest == 1 ? "light" : "lights",
-                many->timing.firstFrameMs, most, t);
-    }
-    if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong)) {
-        const int t = study->tessellations.front();
-        const BenchRow* g = shownRow(results, study->name, ShadingMode::Gouraud, t,
-                                     Interpolation::Perspective, most);
-        const BenchRow* p =
-            shownRow(results, study->name, ShadingMode::Phong, t, Interpolation::Perspective, most);
-        if (g && p)
-            notes += fmt::format(
-                " With {} lights ({} highlights) at {} segments, Gouraud is {:.2f} steps RMS from "
-                "the exact image in the highlights and Phong {:.2f}.",
-                most, most, t, g->accuracy.highlightRmse, p->accuracy.highlightRmse);
-    }
-    if (largestRatio > 1.05)
+    if (hasMode(c, ShadingMode::Phong) && f.phongFewest && f.phongMost)
+        notes += fmt::format(
+            " A fresh renderer's first Phong frame (shader compilation included) takes {:.1f} "
+            "ms with {} {} and {:.1f} ms with {} ({} segments).",
+            f.phongFewest->timing.firstFrameMs, fewest, fewest == 1 ? "light" : "lights",
+            f.phongMost->timing.firstFrameMs, most, t);
+    if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong) && f.gouraudMost &&
+        f.phongMost)
+        notes += fmt::format(
+            " With {} lights ({} highlights) at {} segments, Gouraud is {:.2f} steps RMS from "
+            "the exact image in the highlights and Phong {:.2f}.",
+            most, most, t, f.gouraudMost->accuracy.highlightRmse,
+            f.phongMost->accuracy.highlightRmse);
+    if (f.largestRatio > 1.05)
         notes += fmt::format(
             " Up to {:.2f}x the frame time is what a shader written for {} lights costs a "
             "scene that has {}: why shadelab compiles one variant per light count.",
-            largestRatio, most, fewest);
+            f.largestRatio, most, fewest);
     if (!notes.empty()) text += "  -" + notes + "\n";
     return text;
 }
@@ -399,27 +496,144 @@ std::string lightCost(const BenchResults& results) {
 // 8. --mode auto (docs/auto.md): every auto cell against its budget of Phong on its own
 // backend; per scene at its largest size and E = 2, the speed-up over Phong, auto's frame
 // against the oracle's, and what was chosen; the prediction's time on the largest mesh.
-std::string autoAgainstPhong(const BenchResults& results) {
-    const BenchConfig& c = results.config;
-    if (c.budgets.empty()) return "";
+struct AutoBudgets {
     std::size_t cells = 0, within = 0;
     int largestStep = 0;
-    std::string over;
+    std::vector<const BenchRow*> over; // beyond the budget or the coverage
+};
+
+// One scene at its largest size: auto's cells against Phong's and the oracle's.
+struct AutoSceneFigures {
+    const BenchScene* scene = nullptr;
+    Size largest;
+    std::vector<double> speedUps, againstOracle; // Phong's frame / auto's, auto's / the oracle's
+    int allPhong = 0, slower = 0;
+    std::vector<std::pair<int, const AutoFigures*>> chosen; // by tessellation
+};
+
+struct AutoFiguresOfRun {
+    AutoBudgets budgets;
+    render::BackendKind backend{};
+    int budget = 0;
+    std::vector<AutoSceneFigures> scenes; // those with a cell compared
+    // The largest mesh's auto cell and its Phong cell; the prediction's time over the oracle's.
+    const BenchRow* biggest = nullptr;
+    const BenchRow* biggestPhong = nullptr;
+    std::vector<double> oracleDecide;
+};
+
+AutoBudgets autoBudgets(const BenchResults& results) {
+    AutoBudgets b;
     for (const BenchRow& row : results.rows) {
         if (!row.autoFigures) continue;
-        ++cells;
+        ++b.cells;
         const AutoFigures& a = *row.autoFigures;
         const double image = static_cast<double>(row.cell.size.width) * row.cell.size.height;
-        largestStep = std::max(largestStep, a.phongLargest);
+        b.largestStep = std::max(b.largestStep, a.phongLargest);
         if (a.phongLargest <= row.cell.budget &&
             static_cast<double>(a.phongCoverageMismatch) <= 1e-4 * image)
-            ++within;
+            ++b.within;
         else
-            over += fmt::format("{}{} ({} steps, {} pixels covered in one only)",
-                                over.empty() ? "" : "; ", row.cell.label(), a.phongLargest,
-                                a.phongCoverageMismatch);
+            b.over.push_back(&row);
     }
-    if (cells == 0) return "";
+    return b;
+}
+
+AutoSceneFigures autoSceneFigures(const BenchResults& results, const BenchScene& scene,
+                                  render::BackendKind backend, int budget) {
+    AutoSceneFigures f;
+    f.scene = &scene;
+    for (Size s : sizesOf(scene, results.config))
+        if (s.width * s.height > f.largest.width * f.largest.height) f.largest = s;
+    for (int t : scene.tessellations) {
+        const BenchRow* phong =
+            findRow(results, scene.name, ShadingMode::Phong, t, backend, Precision::Highp,
+                    f.largest, Interpolation::Perspective, shownLightCount(scene));
+        const BenchRow* chosen = nullptr;
+        for (const BenchRow& row : results.rows)
+            if (row.autoFigures && row.cell.scene.name == scene.name &&
+                row.cell.tessellation == t && row.cell.backend == backend &&
+                row.cell.budget == budget && row.cell.size.width == f.largest.width &&
+                row.cell.size.height == f.largest.height)
+                chosen = &row;
+        if (!chosen || !phong || !(chosen->timing.medianMs > 0.0)) continue;
+        const AutoFigures& a = *chosen->autoFigures;
+        f.speedUps.push_back(phong->timing.medianMs / chosen->timing.medianMs);
+        if (a.oracleTiming.medianMs > 0.0)
+            f.againstOracle.push_back(chosen->timing.medianMs / a.oracleTiming.medianMs);
+        if (a.mix == "1 phong") ++f.allPhong;
+        const double spread = std::max(chosen->timing.q3Ms - chosen->timing.q1Ms,
+                                       phong->timing.q3Ms - phong->timing.q1Ms);
+        if (a.mix != "1 phong" && chosen->timing.medianMs - phong->timing.medianMs > spread)
+            ++f.slower;
+        f.chosen.emplace_back(t, &a);
+    }
+    return f;
+}
+
+std::optional<AutoFiguresOfRun> autoFiguresOfRun(const BenchResults& results) {
+    const BenchConfig& c = results.config;
+    if (c.budgets.empty()) return std::nullopt;
+    AutoFiguresOfRun f;
+    f.budgets = autoBudgets(results);
+    if (f.budgets.cells == 0) return std::nullopt;
+    f.backend = shownBackend(c);
+    f.budget =
+        std::find(c.budgets.begin(), c.budgets.end(), 2) != c.budgets.end() ? 2 : c.budgets.front();
+    for (const BenchScene& scene : c.scenes) {
+        AutoSceneFigures s = autoSceneFigures(results, scene, f.backend, f.budget);
+        if (!s.speedUps.empty()) f.scenes.push_back(std::move(s));
+    }
+    // The prediction's time where it matters most: the largest mesh, against its Phong frame.
+    for (const BenchRow& row : results.rows) {
+        if (!row.autoFigures || row.cell.backend != f.backend) continue;
+        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong,
+                                        row.cell.tessellation, f.backend, Precision::Highp,
+                                        row.cell.size, Interpolation::Perspective, row.cell.lights);
+        if (!phong) continue;
+        if (!f.biggestPhong || phong->triangles > f.biggestPhong->triangles ||
+            (phong->triangles == f.biggestPhong->triangles &&
+             row.autoFigures->decideMs > f.biggest->autoFigures->decideMs)) {
+            f.biggest = &row;
+            f.biggestPhong = phong;
+        }
+    }
+    for (const BenchRow& row : results.rows)
+        if (row.autoFigures && row.autoFigures->oracleDecideMs > 0.0)
+            f.oracleDecide.push_back(row.autoFigures->decideMs / row.autoFigures->oracleDecideMs);
+    return f;
+}
+
+std::string autoSceneText(const AutoSceneFigures& f, render::BackendKind backend, int budget) {
+    std::string mixes;
+    for (const auto& [t, a] : f.chosen)
+        mixes += fmt::format("{}{}: {}{}", mixes.empty() ? "" : "; ", t, a->mix,
+                             a->oracleMix == a->mix ? std::string()
+                                                    : fmt::format(" (oracle {})", a->oracleMix));
+    const auto oracle = [&](double q) {
+        return f.againstOracle.empty() ? 0.0 : shadelab::quantile(f.againstOracle, q);
+    };
+    return fmt::format("  - {} at {} ({}), E = {}: auto's median speed-up over Phong across "
+                       "{} tessellations **{:.2f}x** "
+                       "(range {:.2f}x to {:.2f}x); its frame takes a median **{:.2f}x** the "
+                       "oracle's (range {:.2f}x to "
+                       "{:.2f}x); {} of {} chose Phong throughout (Phong's draws); elsewhere "
+                       "slower than Phong by more than "
+                       "the interquartile range in {}. Chosen, by tessellation: {}.\n",
+                       f.scene->name, sizeText(f.largest), render::toString(backend), budget,
+                       f.speedUps.size(), median(f.speedUps), shadelab::quantile(f.speedUps, 0.0),
+                       shadelab::quantile(f.speedUps, 1.0), oracle(0.5), oracle(0.0), oracle(1.0),
+                       f.allPhong, f.speedUps.size(), f.slower, mixes);
+}
+
+std::string autoText(const BenchConfig& c, const AutoFiguresOfRun& f) {
+    const AutoBudgets& b = f.budgets;
+    std::string over;
+    for (const BenchRow* row : b.over)
+        over +=
+            fmt::format("{}{} ({} steps, {} pixels covered in one only)", over.empty() ? "" : "; ",
+                        row->cell.label(), row->autoFigures->phongLargest,
+                        row->autoFigures->phongCoverageMismatch);
     std::string budgets;
     for (int e : c.budgets)
         budgets += fmt::format("{}{}", budgets.empty() ? "" : ", ", e);
@@ -427,91 +641,22 @@ std::string autoAgainstPhong(const BenchResults& results) {
         "- **`--mode auto`** (the predicted choice drawn; budgets {} steps; {} cells). Against "
         "Phong on the "
         "same backend, **{} of {} cells are within their budget** (largest step {}{}){}.\n",
-        budgets, cells, within, cells, largestStep,
+        budgets, b.cells, b.within, b.cells, b.largestStep,
         ", pixels covered in only one image at most 0.01%",
         over.empty() ? "" : fmt::format("; over: {}", over));
-    const render::BackendKind backend = shownBackend(c);
-    const int budget =
-        std::find(c.budgets.begin(), c.budgets.end(), 2) != c.budgets.end() ? 2 : c.budgets.front();
-    for (const BenchScene& scene : c.scenes) {
-        Size largest{};
-        for (Size s : sizesOf(scene, c))
-            if (s.width * s.height > largest.width * largest.height) largest = s;
-        std::vector<double> speedUps, againstOracle;
-        std::string mixes;
-        int allPhong = 0, slower = 0;
-        for (int t : scene.tessellations) {
-            const BenchRow* phong =
-                findRow(results, scene.name, ShadingMode::Phong, t, backend, Precision::Highp,
-                        largest, Interpolation::Perspective, shownLightCount(scene));
-            const BenchRow* chosen = nullptr;
-            for (const BenchRow& row : results.rows)
-                if (row.autoFigures && row.cell.scene.name == scene.name &&
-                    row.cell.tessellation == t && row.cell.backend == backend &&
-                    row.cell.budget == budget && row.cell.size.width == largest.width &&
-                    row.cell.size.height == largest.height)
-                    chosen = &row;
-            if (!chosen || !phong || !(chosen->timing.medianMs > 0.0)) continue;
-            const AutoFigures& a = *chosen->autoFigures;
-            speedUps.push_back(phong->timing.medianMs / chosen->timing.medianMs);
-            if (a.oracleTiming.medianMs > 0.0)
-                againstOracle.push_back(chosen->timing.medianMs / a.oracleTiming.medianMs);
-            if (a.mix == "1 phong") ++allPhong;
-            const double spread = std::max(chosen->timing.q3Ms - chosen->timing.q1Ms,
-                                           phong->timing.q3Ms - phong->timing.q1Ms);
-            if (a.mix != "1 phong" && chosen->timing.medianMs - phong->timing.medianMs > spread)
-                ++slower;
-            mixes += fmt::format("{}{}: {}{}", mixes.empty() ? "" : "; ", t, a.mix,
-                                 a.oracleMix == a.mix ? std::string()
-                                                      : fmt::format(" (oracle {})", a.oracleMix));
-        }
-        if (speedUps.empty()) continue;
-        text += fmt::format("  - {} at {} ({}), E = {}: auto's median speed-up over Phong across "
-                            "{} tessellations **{:.2f}x** "
-                            "(range {:.2f}x to {:.2f}x); its frame takes a median **{:.2f}x** the "
-                            "oracle's (range {:.2f}x to "
-                            "{:.2f}x); {} of {} chose Phong throughout (Phong's draws); elsewhere "
-                            "slower than Phong by more than "
-                            "the interquartile range in {}. Chosen, by tessellation: {}.\n",
-                            scene.name, sizeText(largest), render::toString(backend), budget,
-                            speedUps.size(), quantile(speedUps, 0.5), quantile(speedUps, 0.0),
-                            quantile(speedUps, 1.0),
-                            againstOracle.empty() ? 0.0 : quantile(againstOracle, 0.5),
-                            againstOracle.empty() ? 0.0 : quantile(againstOracle, 0.0),
-                            againstOracle.empty() ? 0.0 : quantile(againstOracle, 1.0), allPhong,
-                            speedUps.size(), slower, mixes);
-    }
-    // The prediction's time where it matters most: the largest mesh, against its Phong frame.
-    const BenchRow* biggest = nullptr;
-    const BenchRow* biggestPhong = nullptr;
-    for (const BenchRow& row : results.rows) {
-        if (!row.autoFigures || row.cell.backend != backend) continue;
-        const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong,
-                                        row.cell.tessellation, backend, Precision::Highp,
-                                        row.cell.size, Interpolation::Perspective, row.cell.lights);
-        if (!phong) continue;
-        if (!biggestPhong || phong->triangles > biggestPhong->triangles ||
-            (phong->triangles == biggestPhong->triangles &&
-             row.autoFigures->decideMs > biggest->autoFigures->decideMs)) {
-            biggest = &row;
-            biggestPhong = phong;
-        }
-    }
-    std::vector<double> decideRatios, oracleDecide;
-    for (const BenchRow& row : results.rows)
-        if (row.autoFigures && row.autoFigures->oracleDecideMs > 0.0)
-            oracleDecide.push_back(row.autoFigures->decideMs / row.autoFigures->oracleDecideMs);
-    if (biggest && biggestPhong->timing.medianMs > 0.0)
-        text += fmt::format("  - The prediction for the largest mesh ({}, {} triangles, {}) took "
-                            "{:.2f} ms, {:.1f}% of its Phong "
-                            "frame ({:.2f} ms). Over all auto cells the prediction took a median "
-                            "{:.3f}x the oracle's time to "
-                            "decide (the oracle draws and measures images).\n",
-                            biggest->cell.label(), biggestPhong->triangles,
-                            biggest->autoFigures->mix, biggest->autoFigures->decideMs,
-                            100.0 * biggest->autoFigures->decideMs / biggestPhong->timing.medianMs,
-                            biggestPhong->timing.medianMs,
-                            oracleDecide.empty() ? 0.0 : quantile(oracleDecide, 0.5));
+    for (const AutoSceneFigures& scene : f.scenes)
+        text += autoSceneText(scene, f.backend, f.budget);
+    if (f.biggest && f.biggestPhong->timing.medianMs > 0.0)
+        text += fmt::format(
+            "  - The prediction for the largest mesh ({}, {} triangles, {}) took "
+            "{:.2f} ms, {:.1f}% of its Phong "
+            "frame ({:.2f} ms). Over all auto cells the prediction took a median "
+            "{:.3f}x the oracle's time to "
+            "decide (the oracle draws and measures images).\n",
+            f.biggest->cell.label(), f.biggestPhong->triangles, f.biggest->autoFigures->mix,
+            f.biggest->autoFigures->decideMs,
+            100.0 * f.biggest->autoFigures->decideMs / f.biggestPhong->timing.medianMs,
+            f.biggestPhong->timing.medianMs, f.oracleDecide.empty() ? 0.0 : median(f.oracleDecide));
     return text;
 }
 
@@ -545,7 +690,7 @@ std::string costModelAgainstFrames(const BenchResults& results) {
         for (const auto& [key, e] : byBackendAndMode)
             text += fmt::format(
                 "  - {} {}: {} cells, median relative error **{:.1f}%**, worst {:.1f}% ({})\n",
-                key.first, key.second, e.relative.size(), 100.0 * quantile(e.relative, 0.5),
+                key.first, key.second, e.relative.size(), 100.0 * median(e.relative),
                 100.0 * e.worst, e.worstLabel);
     }
     std::size_t autoCells = 0;
@@ -746,15 +891,17 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir,
     if (const BenchScene* sphere = sceneNamed(c, "sphere")) {
         if (hasMode(c, ShadingMode::Gouraud) && hasMode(c, ShadingMode::Phong)) {
             text += gouraudAgainstPhong(results, *sphere);
-            text += phongCost(results, *sphere);
+            if (const auto phong = phongCostFigures(results, *sphere))
+                text += phongCostText(c, *sphere, *phong);
         }
-        text += errorBySubdivision(results, *sphere);
-        text += mediump(results, *sphere);
+        text += errorBySubdivisionText(*sphere, errorFalls(results, *sphere));
+        if (const auto precisions = mediumpFigures(results, *sphere))
+            text += mediumpText(c, *precisions);
     }
     text += flatExact(results);
     text += perspectiveDistortion(results);
-    text += lightCost(results);
-    text += autoAgainstPhong(results);
+    if (const auto lights = lightCostFigures(results)) text += lightCostText(c, *lights);
+    if (const auto autos = autoFiguresOfRun(results)) text += autoText(c, *autos);
     text += costModelAgainstFrames(results);
     text += "\n## Pictures\n\n";
     text +=
