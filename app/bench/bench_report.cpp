@@ -663,60 +663,78 @@ std::string autoText(const BenchConfig& c, const AutoFiguresOfRun& f) {
 // The cost model against the frames (docs/auto.md "The cost model"): per backend and mode, how
 // far each cell's predicted frame is from its measured median; and the auto cells whose median
 // is above Phong's third quartile in the same group (auto dearer than Phong beyond its spread).
-std::string costModelAgainstFrames(const BenchResults& results) {
-    struct Errors {
-        std::vector<double> relative;
-        double worst = -1.0;
-        std::string worstLabel;
-    };
-    std::map<std::pair<std::string, std::string>, Errors> byBackendAndMode;
+struct PredictionErrors {
+    std::vector<double> relative; // |predicted - measured| / measured, cell by cell
+    double worst = -1.0;
+    const BenchRow* worstRow = nullptr;
+};
+
+struct CostModelFigures {
+    std::map<std::pair<std::string, std::string>, PredictionErrors> byBackendAndMode;
+    std::size_t autoCells = 0; // with a Phong cell to compare
+    int aboveCount = 0;
+    // The first 12 auto cells above Phong's third quartile, each with its Phong cell.
+    std::vector<std::pair<const BenchRow*, const BenchRow*>> above;
+};
+
+CostModelFigures costModelFigures(const BenchResults& results) {
+    CostModelFigures f;
     for (const BenchRow& row : results.rows) {
         if (row.predictedMs < 0.0 || !(row.timing.medianMs > 0.0)) continue;
-        Errors& e = byBackendAndMode[{render::toString(row.cell.backend), row.cell.modeName()}];
+        PredictionErrors& e =
+            f.byBackendAndMode[{render::toString(row.cell.backend), row.cell.modeName()}];
         const double relative =
             std::abs(row.predictedMs - row.timing.medianMs) / row.timing.medianMs;
         e.relative.push_back(relative);
         if (relative > e.worst) {
             e.worst = relative;
-            e.worstLabel = fmt::format("{}: {:.3f} ms predicted, {:.3f} measured", row.cell.label(),
-                                       row.predictedMs, row.timing.medianMs);
+            e.worstRow = &row;
         }
     }
-    std::string text;
-    if (!byBackendAndMode.empty()) {
-        text += "- **The cost model** (the frame each cell's drawing is predicted to take, "
-                "`predicted_ms`, against "
-                "its measured median; the model auto decided with):\n";
-        for (const auto& [key, e] : byBackendAndMode)
-            text += fmt::format(
-                "  - {} {}: {} cells, median relative error **{:.1f}%**, worst {:.1f}% ({})\n",
-                key.first, key.second, e.relative.size(), 100.0 * median(e.relative),
-                100.0 * e.worst, e.worstLabel);
-    }
-    std::size_t autoCells = 0;
-    std::string above;
-    int aboveCount = 0;
     for (const BenchRow& row : results.rows) {
         if (!row.autoFigures || !(row.timing.medianMs > 0.0)) continue;
         const BenchRow* phong = findRow(results, row.cell.scene.name, ShadingMode::Phong,
                                         row.cell.tessellation, row.cell.backend, Precision::Highp,
                                         row.cell.size, Interpolation::Perspective, row.cell.lights);
         if (!phong) continue;
-        ++autoCells;
+        ++f.autoCells;
         if (row.timing.medianMs > phong->timing.q3Ms) {
-            ++aboveCount;
-            if (aboveCount <= 12)
-                above += fmt::format("{}{} ({}: {:.3f} ms, Phong's third quartile {:.3f})",
-                                     above.empty() ? "" : "; ", row.cell.label(),
-                                     row.autoFigures->mix, row.timing.medianMs, phong->timing.q3Ms);
+            ++f.aboveCount;
+            if (f.aboveCount <= 12) f.above.emplace_back(&row, phong);
         }
     }
-    if (autoCells > 0)
-        text += fmt::format("- **Auto against Phong's spread**: {} of {} auto cells have a median "
-                            "frame above Phong's "
-                            "third quartile in the same group{}{}{}.\n",
-                            aboveCount, autoCells, above.empty() ? "" : ": ", above,
-                            aboveCount > 12 ? fmt::format(" and {} more", aboveCount - 12) : "");
+    return f;
+}
+
+std::string costModelText(const CostModelFigures& f) {
+    std::string text;
+    if (!f.byBackendAndMode.empty()) {
+        text += "- **The cost model** (the frame each cell's drawing is predicted to take, "
+                "`predicted_ms`, against "
+                "its measured median; the model auto decided with):\n";
+        for (const auto& [key, e] : f.byBackendAndMode) {
+            const BenchRow& worst = *e.worstRow;
+            const std::string worstLabel =
+                fmt::format("{}: {:.3f} ms predicted, {:.3f} measured", worst.cell.label(),
+                            worst.predictedMs, worst.timing.medianMs);
+            text += fmt::format(
+                "  - {} {}: {} cells, median relative error **{:.1f}%**, worst {:.1f}% ({})\n",
+                key.first, key.second, e.relative.size(), 100.0 * median(e.relative),
+                100.0 * e.worst, worstLabel);
+        }
+    }
+    std::string above;
+    for (const auto& [row, phong] : f.above)
+        above += fmt::format("{}{} ({}: {:.3f} ms, Phong's third quartile {:.3f})",
+                             above.empty() ? "" : "; ", row->cell.label(), row->autoFigures->mix,
+                             row->timing.medianMs, phong->timing.q3Ms);
+    if (f.autoCells > 0)
+        text +=
+            fmt::format("- **Auto against Phong's spread**: {} of {} auto cells have a median "
+                        "frame above Phong's "
+                        "third quartile in the same group{}{}{}.\n",
+                        f.aboveCount, f.autoCells, above.empty() ? "" : ": ", above,
+                        f.aboveCount > 12 ? fmt::format(" and {} more", f.aboveCount - 12) : "");
     return text;
 }
 
@@ -902,7 +920,7 @@ std::string markdownReport(const BenchResults& results, const fs::path& outDir,
     text += perspectiveDistortion(results);
     if (const auto lights = lightCostFigures(results)) text += lightCostText(c, *lights);
     if (const auto autos = autoFiguresOfRun(results)) text += autoText(c, *autos);
-    text += costModelAgainstFrames(results);
+    text += costModelText(costModelFigures(results));
     text += "\n## Pictures\n\n";
     text +=
         fmt::format("![Pareto chart: frame time against error]({}/pareto.{})\n\n", links, chart);
