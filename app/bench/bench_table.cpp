@@ -494,13 +494,27 @@ void readShards(const json& list, BenchResults& results) {
     }
 }
 
-} // namespace
+bool sameSize(Size a, Size b) { return a.width == b.width && a.height == b.height; }
 
-BenchResults resultsFromJson(const json& document) {
-    if (!document.is_object()) throw Error("the document is not an object");
-    BenchResults results;
-    BenchConfig& config = results.config;
-    const json& config_ = jsonObject(document, "config", "top level");
+Size sizeAt(const json& value, const std::string& where) {
+    return parseSize(jsonStringValue(value, where, 64), where);
+}
+
+// `object`'s "sizes", none twice.
+std::vector<Size> uniqueSizes(const json& object, const std::string& where) {
+    const json& list = jsonArray(object, "sizes", where, 64);
+    std::vector<Size> sizes;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const Size size = sizeAt(list[i], fmt::format("{}.sizes[{}]", where, i));
+        if (std::any_of(sizes.begin(), sizes.end(),
+                        [&](Size other) { return sameSize(size, other); }))
+            throw Error("{}.sizes[{}]: {}x{} is there twice", where, i, size.width, size.height);
+        sizes.push_back(size);
+    }
+    return sizes;
+}
+
+void readConfigNumbers(const json& config_, BenchConfig& config) {
     // The limits of the command line (cli/bench_command.cpp): a file may not ask for more.
     config.quick = field<bool>(config_, "quick", "config");
     config.shininess = static_cast<float>(jsonNumber(config_, "shininess", "config", 0.0, 1e6));
@@ -513,66 +527,59 @@ BenchResults resultsFromJson(const json& document) {
     config.switchWarmupMs = config_.contains("switch_warmup_ms")
                                 ? jsonNumber(config_, "switch_warmup_ms", "config", 0.0, 1e6)
                                 : 0.0;
-    const auto sizeAt = [](const json& value, const std::string& where) {
-        return parseSize(jsonStringValue(value, where, 64), where);
-    };
-    const auto sameSize = [](Size a, Size b) { return a.width == b.width && a.height == b.height; };
-    const auto uniqueSizes = [&](const json& object, const std::string& where) {
-        const json& list = jsonArray(object, "sizes", where, 64);
-        std::vector<Size> sizes;
-        for (std::size_t i = 0; i < list.size(); ++i) {
-            const Size size = sizeAt(list[i], fmt::format("{}.sizes[{}]", where, i));
-            if (std::any_of(sizes.begin(), sizes.end(),
-                            [&](Size other) { return sameSize(size, other); }))
-                throw Error("{}.sizes[{}]: {}x{} is there twice", where, i, size.width,
-                            size.height);
-            sizes.push_back(size);
-        }
-        return sizes;
-    };
+}
+
+// One of config.scenes, not yet among `config`'s.
+BenchScene readScene(const json& entry, const std::string& where, const BenchConfig& config) {
+    BenchScene scene = benchScene(jsonString(entry, "name", where, 64));
+    if (std::any_of(config.scenes.begin(), config.scenes.end(),
+                    [&](const BenchScene& s) { return s.name == scene.name; }))
+        throw Error("{}: the {} is there twice", where, scene.name);
+    // checkMatrixSize's limits, said before anything is read of the lists.
+    if (const json& ladder = jsonArray(entry, "tessellations", where, 1u << 20);
+        ladder.size() > 256)
+        throw Error("{}: the {} has {} tessellations, more than the 256 a matrix may have", where,
+                    scene.name, ladder.size());
+    if (const json& sizes = jsonArray(entry, "sizes", where, 1u << 20); sizes.size() > 64)
+        throw Error("{}: the {} has {} sizes, more than the 64 a matrix may have", where,
+                    scene.name, sizes.size());
+    scene.tessellations = uniqueList<int>(
+        entry, "tessellations", where, 256, [](const json& v, const std::string& at) {
+            return static_cast<int>(jsonIntegerValue(v, at, 1, 4096));
+        });
+    scene.sizes = uniqueSizes(entry, where);
+    if (scene.sizes.size() == config.sizes.size() &&
+        std::equal(scene.sizes.begin(), scene.sizes.end(), config.sizes.begin(), sameSize))
+        scene.sizes.clear(); // the config's: as fullConfig() and quickConfig() leave them
+    // Files written before the lights study have no "light_counts": one light.
+    scene.lightCounts =
+        entry.contains("light_counts")
+            ? uniqueList<int>(entry, "light_counts", where, 16,
+                              [](const json& v, const std::string& at) {
+                                  return static_cast<int>(jsonIntegerValue(v, at, 1, 16));
+                              })
+            : std::vector<int>{1};
+    std::sort(scene.lightCounts.begin(),
+              scene.lightCounts.end()); // BenchScene keeps them ascending
+    return scene;
+}
+
+// The matrix of the file; `listed`: the file lists the modes, backends and precisions (older
+// files leave them to the rows).
+BenchConfig readConfig(const json& config_, bool listed) {
+    BenchConfig config;
+    readConfigNumbers(config_, config);
     config.sizes = uniqueSizes(config_, "config");
     const json& scenes = jsonArray(config_, "scenes", "config", 64);
-    for (const json& entry : scenes) {
-        const std::string where = fmt::format("config.scenes[{}]", config.scenes.size());
-        BenchScene scene = benchScene(jsonString(entry, "name", where, 64));
-        if (std::any_of(config.scenes.begin(), config.scenes.end(),
-                        [&](const BenchScene& s) { return s.name == scene.name; }))
-            throw Error("{}: the {} is there twice", where, scene.name);
-        // checkMatrixSize's limits, said before anything is read of the lists.
-        if (const json& ladder = jsonArray(entry, "tessellations", where, 1u << 20);
-            ladder.size() > 256)
-            throw Error("{}: the {} has {} tessellations, more than the 256 a matrix may have",
-                        where, scene.name, ladder.size());
-        if (const json& sizes = jsonArray(entry, "sizes", where, 1u << 20); sizes.size() > 64)
-            throw Error("{}: the {} has {} sizes, more than the 64 a matrix may have", where,
-                        scene.name, sizes.size());
-        scene.tessellations = uniqueList<int>(
-            entry, "tessellations", where, 256, [](const json& v, const std::string& at) {
-                return static_cast<int>(jsonIntegerValue(v, at, 1, 4096));
-            });
-        scene.sizes = uniqueSizes(entry, where);
-        if (scene.sizes.size() == config.sizes.size() &&
-            std::equal(scene.sizes.begin(), scene.sizes.end(), config.sizes.begin(), sameSize))
-            scene.sizes.clear(); // the config's: as fullConfig() and quickConfig() leave them
-        // Files written before the lights study have no "light_counts": one light.
-        scene.lightCounts =
-            entry.contains("light_counts")
-                ? uniqueList<int>(entry, "light_counts", where, 16,
-                                  [](const json& v, const std::string& at) {
-                                      return static_cast<int>(jsonIntegerValue(v, at, 1, 16));
-                                  })
-                : std::vector<int>{1};
-        std::sort(scene.lightCounts.begin(),
-                  scene.lightCounts.end()); // BenchScene keeps them ascending
-        config.scenes.push_back(std::move(scene));
-    }
+    for (const json& entry : scenes)
+        config.scenes.push_back(
+            readScene(entry, fmt::format("config.scenes[{}]", config.scenes.size()), config));
     // Files written before auto cells have no "budgets".
     if (config_.contains("budgets"))
         config.budgets = uniqueList<int>(
             config_, "budgets", "config", 255, [](const json& v, const std::string& at) {
                 return static_cast<int>(jsonIntegerValue(v, at, 1, 255));
             });
-    const bool listed = config_.contains("modes");
     if (listed) {
         config.modes = uniqueList<ShadingMode>(config_, "modes", "config", 8,
                                                [](const json& v, const std::string& at) {
@@ -590,7 +597,12 @@ BenchResults resultsFromJson(const json& document) {
     // What is expanded from the file's matrix (its groups, the merge's cells) stays within what a
     // bench measures; checked before the rows, which are held to its cells.
     checkMatrixSize(config, "config");
+    return config;
+}
 
+// The rows, each a cell of the matrix once.
+void readRows(const json& document, bool listed, BenchResults& results) {
+    BenchConfig& config = results.config;
     std::set<std::string> cells; // the matrix's, when the file lists its dimensions
     if (listed)
         for (const BenchCell& cell : expandMatrix(config))
@@ -618,6 +630,10 @@ BenchResults resultsFromJson(const json& document) {
         }
         results.rows.push_back(std::move(r));
     }
+}
+
+void readExactImages(const json& document, BenchResults& results) {
+    const BenchConfig& config = results.config;
     // The exact images: each of a scene, a size and a light count of the matrix, once.
     std::set<std::string> exactStems;
     for (const json& entry : jsonArray(document, "exact_images", "top level", 100'000)) {
@@ -648,7 +664,9 @@ BenchResults resultsFromJson(const json& document) {
         image.renderSeconds = jsonNumber(entry, "seconds", where, 0.0, 1e9);
         results.exactImages.push_back(std::move(image));
     }
-    results.totalSeconds = jsonNumber(document, "total_seconds", "top level", 0.0, 1e12);
+}
+
+void readProvenance(const json& document, BenchResults& results) {
     if (document.contains("provenance")) {
         results.provenance =
             provenanceFromJson(jsonObject(document, "provenance", "top level"), "provenance");
@@ -658,6 +676,20 @@ BenchResults resultsFromJson(const json& document) {
         if (document.contains("machine"))
             results.provenance.machine = field<std::string>(document, "machine", "top level");
     }
+}
+
+} // namespace
+
+BenchResults resultsFromJson(const json& document) {
+    if (!document.is_object()) throw Error("the document is not an object");
+    BenchResults results;
+    const json& config_ = jsonObject(document, "config", "top level");
+    const bool listed = config_.contains("modes");
+    results.config = readConfig(config_, listed);
+    readRows(document, listed, results);
+    readExactImages(document, results);
+    results.totalSeconds = jsonNumber(document, "total_seconds", "top level", 0.0, 1e12);
+    readProvenance(document, results);
     // Files written before shards have none: their rows are one run's.
     if (document.contains("shards"))
         readShards(jsonArray(document, "shards", "top level", 100'000), results);
