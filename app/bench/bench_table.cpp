@@ -319,10 +319,12 @@ std::string csvText(const BenchResults& results) {
     return text;
 }
 
-nlohmann::json jsonDocument(const BenchResults& results) {
-    using nlohmann::json;
-    const BenchConfig& config = results.config;
-    json document;
+namespace {
+
+using nlohmann::json;
+
+// The matrix: what a file read back measures again (resultsFromJson's readConfig).
+json configJson(const BenchConfig& config) {
     json scenes = json::array();
     for (const BenchScene& scene : config.scenes) {
         json sceneSizes = json::array();
@@ -343,23 +345,25 @@ nlohmann::json jsonDocument(const BenchResults& results) {
         backends.push_back(render::toString(backend));
     for (Precision precision : config.precisions)
         precisions.push_back(toString(precision));
-    document["config"] = {{"quick", config.quick},
-                          {"scenes", scenes},
-                          {"budgets", config.budgets},
-                          {"modes", modes},
-                          {"backends", backends},
-                          {"precisions", precisions},
-                          {"sizes", sizes},
-                          {"shininess", config.shininess},
-                          {"frames", config.frames},
-                          {"cpu_frames", config.cpuFrames},
-                          {"warmup", config.warmup},
-                          {"repeats", config.repeats},
-                          {"exact_samples", config.exactSamples},
-                          {"switch_warmup_ms", config.switchWarmupMs}};
-    document["provenance"] = provenanceJson(results.provenance);
+    return {{"quick", config.quick},
+            {"scenes", scenes},
+            {"budgets", config.budgets},
+            {"modes", modes},
+            {"backends", backends},
+            {"precisions", precisions},
+            {"sizes", sizes},
+            {"shininess", config.shininess},
+            {"frames", config.frames},
+            {"cpu_frames", config.cpuFrames},
+            {"warmup", config.warmup},
+            {"repeats", config.repeats},
+            {"exact_samples", config.exactSamples},
+            {"switch_warmup_ms", config.switchWarmupMs}};
+}
+
+json shardsJson(const std::vector<ShardRecord>& records) {
     json shards = json::array();
-    for (const ShardRecord& record : results.shards) {
+    for (const ShardRecord& record : records) {
         json groups = json::array();
         for (std::size_t g = 0; g < record.groups.size(); ++g)
             groups.push_back(
@@ -373,22 +377,31 @@ nlohmann::json jsonDocument(const BenchResults& results) {
                           {"provenance", provenanceJson(record.provenance)},
                           {"total_seconds", record.totalSeconds}});
     }
-    document["shards"] = shards;
+    return shards;
+}
+
+json exactImagesJson(const std::vector<ExactImage>& images) {
     json exact = json::array();
-    for (const ExactImage& image : results.exactImages)
+    for (const ExactImage& image : images)
         exact.push_back({{"scene", image.scene},
                          {"width", image.size.width},
                          {"height", image.size.height},
                          {"lights", image.lights},
                          {"seconds", image.renderSeconds}});
-    document["exact_images"] = exact;
-    document["total_seconds"] = results.totalSeconds;
+    return exact;
+}
+
+json columnsJson() {
     json columns = json::array();
     for (const Column& column : benchColumns())
         columns.push_back({{"name", column.name}, {"meaning", column.meaning}});
-    document["columns"] = columns;
+    return columns;
+}
+
+// Each row a column name to its value (null where the column has none).
+json rowsJson(const std::vector<BenchRow>& benchRows) {
     json rows = json::array();
-    for (const BenchRow& row : results.rows) {
+    for (const BenchRow& row : benchRows) {
         json object = json::object();
         for (const Column& column : benchColumns())
             std::visit(
@@ -401,7 +414,20 @@ nlohmann::json jsonDocument(const BenchResults& results) {
                 column.value(row));
         rows.push_back(std::move(object));
     }
-    document["rows"] = std::move(rows);
+    return rows;
+}
+
+} // namespace
+
+nlohmann::json jsonDocument(const BenchResults& results) {
+    json document;
+    document["config"] = configJson(results.config);
+    document["provenance"] = provenanceJson(results.provenance);
+    document["shards"] = shardsJson(results.shards);
+    document["exact_images"] = exactImagesJson(results.exactImages);
+    document["total_seconds"] = results.totalSeconds;
+    document["columns"] = columnsJson();
+    document["rows"] = rowsJson(results.rows);
     return document;
 }
 
