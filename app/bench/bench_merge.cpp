@@ -64,19 +64,8 @@ std::string firstDifference(const json& a, const json& b) {
     return "";
 }
 
-} // namespace
-
-fs::path benchJsonOf(const fs::path& shard) {
-    std::error_code ec;
-    return fs::is_directory(shard, ec) ? shard / "bench.json" : shard;
-}
-
-BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs::path>* folders) {
-    if (arguments.empty())
-        throw Error("--merge: name the shards' bench.json files or --out folders");
-    std::vector<ShardFile> files;
-    for (const fs::path& argument : arguments)
-        files.push_back(readShardFile(argument));
+// The shards by index: one matrix, one N, one kind of split, each shard once and none missing.
+std::map<int, const ShardFile*> shardsOfOneSplit(const std::vector<ShardFile>& files) {
     const ShardFile& first = files.front();
     const int count = first.results.shards.front().shard.count;
     std::map<int, const ShardFile*> byIndex;
@@ -103,13 +92,40 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs:
     if (!missing.empty())
         throw Error("--merge: shard{} {} {} missing", missing.size() > 1 ? "s" : "",
                     fmt::join(missing, ", "), missing.size() > 1 ? "are" : "is");
+    return byIndex;
+}
 
-    BenchResults merged;
-    merged.config = first.results.config;
-    merged.provenance = startProvenance();
-    // Every group of the matrix in exactly one shard, and each shard's rows exactly its groups'
-    // cells.
-    const std::vector<BenchCell> cells = expandMatrix(merged.config);
+// A shard's rows are exactly the cells of its groups.
+void checkShardRows(const ShardFile& file, const std::vector<BenchCell>& cells) {
+    const ShardRecord& record = file.results.shards.front();
+    std::set<std::string> mine; // the record's groups (a file's list may be long)
+    for (const BenchGroup& group : record.groups)
+        mine.insert(group.text());
+    std::multiset<std::string> expected, found;
+    for (const BenchCell& cell : cells)
+        if (mine.contains(groupOf(cell).text())) expected.insert(cell.label());
+    for (const BenchRow& row : file.results.rows)
+        found.insert(row.cell.label());
+    if (found != expected) {
+        std::vector<std::string> absent, extra;
+        std::set_difference(expected.begin(), expected.end(), found.begin(), found.end(),
+                            std::back_inserter(absent));
+        std::set_difference(found.begin(), found.end(), expected.begin(), expected.end(),
+                            std::back_inserter(extra));
+        throw Error(
+            "--merge {}: shard {} holds {} rows where its groups have {} cells ({})", file.name,
+            record.shard.text(), found.size(), expected.size(),
+            !absent.empty()
+                ? fmt::format("no row for {}", absent.front())
+                : fmt::format("{} is not a cell of its groups, or is there twice", extra.front()));
+    }
+}
+
+// Which shard measured each group: every group of the matrix in exactly one shard, each shard's
+// rows exactly its groups' cells.
+std::map<std::string, const ShardFile*> groupOwners(const std::map<int, const ShardFile*>& byIndex,
+                                                    const BenchConfig& config) {
+    const std::vector<BenchCell> cells = expandMatrix(config);
     std::map<std::string, const ShardFile*> owner;
     for (const auto& [index, file] : byIndex) {
         const ShardRecord& record = file->results.shards.front();
@@ -123,42 +139,19 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs:
                             it->second->results.shards.front().shard.text(), record.shard.text(),
                             it->second->name);
         }
-        std::set<std::string> mine; // the record's groups (a file's list may be long)
-        for (const BenchGroup& group : record.groups)
-            mine.insert(group.text());
-        std::multiset<std::string> expected, found;
-        for (const BenchCell& cell : cells)
-            if (mine.contains(groupOf(cell).text())) expected.insert(cell.label());
-        for (const BenchRow& row : file->results.rows)
-            found.insert(row.cell.label());
-        if (found != expected) {
-            std::vector<std::string> absent, extra;
-            std::set_difference(expected.begin(), expected.end(), found.begin(), found.end(),
-                                std::back_inserter(absent));
-            std::set_difference(found.begin(), found.end(), expected.begin(), expected.end(),
-                                std::back_inserter(extra));
-            throw Error("--merge {}: shard {} holds {} rows where its groups have {} cells ({})",
-                        file->name, record.shard.text(), found.size(), expected.size(),
-                        !absent.empty()
-                            ? fmt::format("no row for {}", absent.front())
-                            : fmt::format("{} is not a cell of its groups, or is there twice",
-                                          extra.front()));
-        }
+        checkShardRows(*file, cells);
     }
-    for (const BenchGroup& group : benchGroups(merged.config))
+    for (const BenchGroup& group : benchGroups(config))
         if (!owner.contains(group.text()))
             throw Error("--merge: group {} is in no shard: shards cut differently (another "
                         "--durations file?)",
                         group.text());
+    return owner;
+}
 
-    // Rows in the matrix's order (group by group), each naming its shard's record.
-    for (const auto& [index, file] : byIndex) {
-        merged.shards.push_back(file->results.shards.front());
-        if (folders) {
-            const fs::path folder = fs::path(file->name).parent_path();
-            folders->push_back(folder.empty() ? fs::path(".") : folder);
-        }
-    }
+// Rows in the matrix's order (group by group), each naming its shard's record.
+void mergeRows(const std::map<int, const ShardFile*>& byIndex,
+               const std::map<std::string, const ShardFile*>& owner, BenchResults& merged) {
     std::map<std::string, std::vector<const BenchRow*>> rowsOf; // by group, in each shard's order
     for (const auto& [index, file] : byIndex)
         for (const BenchRow& row : file->results.rows)
@@ -171,7 +164,10 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs:
             merged.rows.back().shard = record;
         }
     }
-    // The exact images each shard used, once each (shards of one scene share them).
+}
+
+// The exact images each shard used, once each (shards of one scene share them); the seconds.
+void mergeExactImages(const std::map<int, const ShardFile*>& byIndex, BenchResults& merged) {
     std::set<std::string> exactStems;
     for (const auto& [index, file] : byIndex) {
         for (const ExactImage& image : file->results.exactImages)
@@ -179,6 +175,36 @@ BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs:
                 merged.exactImages.push_back(image);
         merged.totalSeconds += file->results.totalSeconds;
     }
+}
+
+} // namespace
+
+fs::path benchJsonOf(const fs::path& shard) {
+    std::error_code ec;
+    return fs::is_directory(shard, ec) ? shard / "bench.json" : shard;
+}
+
+BenchResults mergeShards(const std::vector<fs::path>& arguments, std::vector<fs::path>* folders) {
+    if (arguments.empty())
+        throw Error("--merge: name the shards' bench.json files or --out folders");
+    std::vector<ShardFile> files;
+    for (const fs::path& argument : arguments)
+        files.push_back(readShardFile(argument));
+    const std::map<int, const ShardFile*> byIndex = shardsOfOneSplit(files);
+
+    BenchResults merged;
+    merged.config = files.front().results.config;
+    merged.provenance = startProvenance();
+    const std::map<std::string, const ShardFile*> owner = groupOwners(byIndex, merged.config);
+    for (const auto& [index, file] : byIndex) {
+        merged.shards.push_back(file->results.shards.front());
+        if (folders) {
+            const fs::path folder = fs::path(file->name).parent_path();
+            folders->push_back(folder.empty() ? fs::path(".") : folder);
+        }
+    }
+    mergeRows(byIndex, owner, merged);
+    mergeExactImages(byIndex, merged);
     for (const ShardRecord& record : merged.shards)
         for (const auto& [backend, driver] : record.provenance.drivers)
             merged.provenance.drivers.emplace(backend, driver);
