@@ -80,12 +80,9 @@ struct SheetGeometry {
     std::size_t captionLines = 0;
 };
 
-SheetGeometry sheetGeometry(const ContactSheet& sheet) {
-    SheetGeometry g;
+// Rows, columns and images per cell: the headers' and the cells' most; the most caption lines.
+void countGrid(const ContactSheet& sheet, SheetGeometry& g) {
     ContactSheetLayout& layout = g.layout;
-    std::tie(layout.slotWidth, layout.slotHeight) = slotSize(sheet);
-    const SheetFonts f = g.fonts = sheetFonts(layout.slotWidth);
-
     layout.rows = std::max(sheet.rowHeaders.size(), sheet.cells.size());
     layout.columns = sheet.columnHeaders.size();
     layout.imagesPerCell = std::max<std::size_t>(1, sheet.imageLabels.size());
@@ -96,7 +93,13 @@ SheetGeometry sheetGeometry(const ContactSheet& sheet) {
             g.captionLines = std::max(g.captionLines, lines(cell.caption).size());
         }
     }
+}
 
+// A column as wide as its images, its header and its widest caption line; returns the row
+// headers' width (with their gaps).
+int measureColumns(const ContactSheet& sheet, SheetGeometry& g) {
+    const ContactSheetLayout& layout = g.layout;
+    const SheetFonts& f = g.fonts;
     g.cellImagesWidth = static_cast<int>(layout.imagesPerCell) * layout.slotWidth +
                         static_cast<int>(layout.imagesPerCell - 1) * f.innerGap;
     g.columnWidth = g.cellImagesWidth;
@@ -110,7 +113,14 @@ SheetGeometry sheetGeometry(const ContactSheet& sheet) {
     for (const std::string& header : sheet.rowHeaders)
         rowHeaderWidth = std::max(rowHeaderWidth, textWidth(header, f.base));
     if (rowHeaderWidth) rowHeaderWidth += 2 * f.gap;
+    return rowHeaderWidth;
+}
 
+// Top to bottom: the title, the column headers, the image labels, the grid, the key; the
+// sheet's height.
+void placeDown(const ContactSheet& sheet, SheetGeometry& g) {
+    ContactSheetLayout& layout = g.layout;
+    const SheetFonts& f = g.fonts;
     const int captionLineHeight = lineHeight(f.small) + f.innerGap;
     g.cellHeight =
         layout.slotHeight +
@@ -123,23 +133,31 @@ SheetGeometry sheetGeometry(const ContactSheet& sheet) {
     g.labelsTop = y;
     if (!sheet.imageLabels.empty()) y += lineHeight(f.small) + f.gap;
     g.gridTop = y;
-    g.gridLeft = f.margin + rowHeaderWidth;
-    const auto rows = static_cast<int>(layout.rows), columns = static_cast<int>(layout.columns);
+    const auto rows = static_cast<int>(layout.rows);
     y += rows * g.cellHeight + std::max(0, rows - 1) * f.rowGap;
     g.keyTop = y + f.gap * 2;
     const bool hasKey = !sheet.key.empty() || !sheet.keyTitle.empty();
     if (hasKey) y = g.keyTop + lineHeight(f.small);
     layout.height = y + f.margin;
+}
 
+// The widest of the grid, the title and the key (at least 200 pixels).
+int sheetWidth(const ContactSheet& sheet, const SheetGeometry& g) {
+    const SheetFonts& f = g.fonts;
+    const auto columns = static_cast<int>(g.layout.columns);
     int keyWidth = textWidth(sheet.keyTitle, f.small);
     for (const ColorKeyEntry& entry : sheet.key)
         keyWidth += 3 * f.gap + lineHeight(f.small) + textWidth(entry.text, f.small);
-    layout.width = std::max(
+    return std::max(
         {g.gridLeft + columns * g.columnWidth + std::max(0, columns - 1) * f.columnGap + f.margin,
          2 * f.margin + textWidth(sheet.title, f.title), 2 * f.margin + keyWidth, 200});
-    if (static_cast<long long>(layout.width) * layout.height > (1LL << 28))
-        throw Error("contact sheet: {}x{} pixels is too large", layout.width, layout.height);
+}
 
+// Each image's slot, row by row, column by column, image by image; a cell's images centred in
+// its column.
+void placeSlots(SheetGeometry& g) {
+    ContactSheetLayout& layout = g.layout;
+    const SheetFonts& f = g.fonts;
     for (std::size_t row = 0; row < layout.rows; ++row)
         for (std::size_t column = 0; column < layout.columns; ++column) {
             const int cellLeft = g.gridLeft +
@@ -153,6 +171,21 @@ SheetGeometry sheetGeometry(const ContactSheet& sheet) {
                     {left, cellTop, left + layout.slotWidth, cellTop + layout.slotHeight});
             }
         }
+}
+
+SheetGeometry sheetGeometry(const ContactSheet& sheet) {
+    SheetGeometry g;
+    ContactSheetLayout& layout = g.layout;
+    std::tie(layout.slotWidth, layout.slotHeight) = slotSize(sheet);
+    g.fonts = sheetFonts(layout.slotWidth);
+    countGrid(sheet, g);
+    const int rowHeaderWidth = measureColumns(sheet, g);
+    placeDown(sheet, g);
+    g.gridLeft = g.fonts.margin + rowHeaderWidth;
+    layout.width = sheetWidth(sheet, g);
+    if (static_cast<long long>(layout.width) * layout.height > (1LL << 28))
+        throw Error("contact sheet: {}x{} pixels is too large", layout.width, layout.height);
+    placeSlots(g);
     return g;
 }
 
@@ -162,16 +195,12 @@ ContactSheetLayout layoutContactSheet(const ContactSheet& sheet) {
     return sheetGeometry(sheet).layout;
 }
 
-Image drawContactSheet(const ContactSheet& sheet) {
-    const SheetGeometry g = sheetGeometry(sheet);
+namespace {
+
+// Over each column of the first row: its header and its images' labels.
+void drawColumnHeaders(Page& out, const ContactSheet& sheet, const SheetGeometry& g) {
     const ContactSheetLayout& layout = g.layout;
     const SheetFonts& f = g.fonts;
-    Page out(layout.width, layout.height, CanvasKind::Raster);
-
-    if (!sheet.title.empty())
-        drawText(out, sheet.title, f.margin, g.titleTop, {.size = f.title, .color = kTextColor});
-    if (layout.rows == 0 || layout.columns == 0)
-        return out.raster(); // headers need a row to sit over
     for (std::size_t column = 0; column < layout.columns; ++column) {
         const PixelBox& first = layout.slot(0, column, 0);
         const PixelBox& last = layout.slot(0, column, layout.imagesPerCell - 1);
@@ -184,7 +213,41 @@ Image drawContactSheet(const ContactSheet& sheet) {
                      {.size = f.small, .color = kCaptionColor, .alignX = TextAlign::Center});
         }
     }
+}
 
+// A cell's slots (background and border, each image fitted and centred) and its caption; a
+// missing cell (null) leaves its slots blank.
+void drawCell(Page& out, const ContactSheet& sheet, const SheetGeometry& g, std::size_t row,
+              std::size_t column, const ContactCell* cell) {
+    const ContactSheetLayout& layout = g.layout;
+    const SheetFonts& f = g.fonts;
+    for (std::size_t i = 0; i < layout.imagesPerCell; ++i) {
+        const PixelBox& slot = layout.slot(row, column, i);
+        fillBox(out, slot, sheet.slotBackground);
+        outlineBox(out, {slot.x0 - 1, slot.y0 - 1, slot.x1 + 1, slot.y1 + 1}, kSlotBorder);
+        if (!cell || i >= cell->images.size() || cell->images[i].empty()) continue;
+        const Image& image = cell->images[i];
+        const auto [w, h] =
+            fittedSize(image.width(), image.height(), layout.slotWidth, layout.slotHeight);
+        // Over the slot's background, which shows through transparent pixels.
+        drawImage(out, image, slot.x0 + (layout.slotWidth - w) / 2,
+                  slot.y0 + (layout.slotHeight - h) / 2, w, h);
+    }
+    if (!cell) return;
+    const PixelBox& first = layout.slot(row, column, 0);
+    const PixelBox& last = layout.slot(row, column, layout.imagesPerCell - 1);
+    int y = first.y1 + f.gap;
+    for (const std::string& line : lines(cell->caption)) {
+        drawText(out, line, (first.x0 + last.x1) / 2, y,
+                 {.size = f.small, .color = kCaptionColor, .alignX = TextAlign::Center});
+        y += lineHeight(f.small) + f.innerGap;
+    }
+}
+
+// Each row: its header, then its cells.
+void drawRows(Page& out, const ContactSheet& sheet, const SheetGeometry& g) {
+    const ContactSheetLayout& layout = g.layout;
+    const SheetFonts& f = g.fonts;
     for (std::size_t row = 0; row < layout.rows; ++row) {
         const PixelBox& rowFirst = layout.slot(row, 0, 0);
         if (row < sheet.rowHeaders.size())
@@ -194,30 +257,14 @@ Image drawContactSheet(const ContactSheet& sheet) {
             const ContactCell* cell = row < sheet.cells.size() && column < sheet.cells[row].size()
                                           ? &sheet.cells[row][column]
                                           : nullptr;
-            for (std::size_t i = 0; i < layout.imagesPerCell; ++i) {
-                const PixelBox& slot = layout.slot(row, column, i);
-                fillBox(out, slot, sheet.slotBackground);
-                outlineBox(out, {slot.x0 - 1, slot.y0 - 1, slot.x1 + 1, slot.y1 + 1}, kSlotBorder);
-                if (!cell || i >= cell->images.size() || cell->images[i].empty()) continue;
-                const Image& image = cell->images[i];
-                const auto [w, h] =
-                    fittedSize(image.width(), image.height(), layout.slotWidth, layout.slotHeight);
-                // Over the slot's background, which shows through transparent pixels.
-                drawImage(out, image, slot.x0 + (layout.slotWidth - w) / 2,
-                          slot.y0 + (layout.slotHeight - h) / 2, w, h);
-            }
-            if (!cell) continue;
-            const PixelBox& first = layout.slot(row, column, 0);
-            const PixelBox& last = layout.slot(row, column, layout.imagesPerCell - 1);
-            int y = first.y1 + f.gap;
-            for (const std::string& line : lines(cell->caption)) {
-                drawText(out, line, (first.x0 + last.x1) / 2, y,
-                         {.size = f.small, .color = kCaptionColor, .alignX = TextAlign::Center});
-                y += lineHeight(f.small) + f.innerGap;
-            }
+            drawCell(out, sheet, g, row, column, cell);
         }
     }
+}
 
+// The key's title, then a swatch and its text for each entry, in one line.
+void drawKey(Page& out, const ContactSheet& sheet, const SheetGeometry& g) {
+    const SheetFonts& f = g.fonts;
     int x = f.margin;
     if (!sheet.keyTitle.empty())
         x = drawText(out, sheet.keyTitle, x, g.keyTop, {.size = f.small, .color = kTextColor}).x1 +
@@ -232,6 +279,22 @@ Image drawContactSheet(const ContactSheet& sheet) {
                 .x1 +
             f.gap;
     }
+}
+
+} // namespace
+
+Image drawContactSheet(const ContactSheet& sheet) {
+    const SheetGeometry g = sheetGeometry(sheet);
+    const ContactSheetLayout& layout = g.layout;
+    Page out(layout.width, layout.height, CanvasKind::Raster);
+    if (!sheet.title.empty())
+        drawText(out, sheet.title, g.fonts.margin, g.titleTop,
+                 {.size = g.fonts.title, .color = kTextColor});
+    if (layout.rows == 0 || layout.columns == 0)
+        return out.raster(); // headers need a row to sit over
+    drawColumnHeaders(out, sheet, g);
+    drawRows(out, sheet, g);
+    drawKey(out, sheet, g);
     return out.raster();
 }
 
