@@ -14,6 +14,7 @@
 #include "core/files.h"
 #include "core/json_read.h"
 #include "core/shards.h"
+#include "core/statistics.h"
 #include "core/text.h"
 
 namespace shadelab::bench {
@@ -190,14 +191,18 @@ const std::vector<Column>& benchColumns() {
                  throw Error("{}: \"predicted_ms\" {} is not a time", c.where, r.predictedMs);
          }},
         {"round_median_ms_min", "lowest of the per-round medians",
-         [](const BenchRow& r) -> CellValue { return quantile(r.timing.roundMediansMs, 0.0); },
+         [](const BenchRow& r) -> CellValue {
+             return shadelab::quantile(r.timing.roundMediansMs, 0.0);
+         },
          // The file keeps the lowest and the highest round median: read back as two rounds.
          [](BenchRow& r, const json* v, const ColumnReader& c) {
              r.timing.roundMediansMs.resize(2);
              r.timing.roundMediansMs[0] = as<double>(v, c);
          }},
         {"round_median_ms_max", "highest of the per-round medians",
-         [](const BenchRow& r) -> CellValue { return quantile(r.timing.roundMediansMs, 1.0); },
+         [](const BenchRow& r) -> CellValue {
+             return shadelab::quantile(r.timing.roundMediansMs, 1.0);
+         },
          [](BenchRow& r, const json* v, const ColumnReader& c) {
              r.timing.roundMediansMs.resize(2);
              r.timing.roundMediansMs[1] = as<double>(v, c);
