@@ -52,6 +52,8 @@ add_library(shadelab_scene STATIC
     scene/procedural_scene.cpp
     scene/builtin_scene.cpp
     scene/gltf_loader.cpp
+    scene/gltf_accessors.cpp
+    scene/gltf_scene_builder.cpp
     scene/gltf_schema.cpp
     scene/gltf_reader.cpp)
 target_link_libraries(shadelab_scene PUBLIC shadelab_core TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json

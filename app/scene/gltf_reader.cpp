@@ -506,7 +506,7 @@ GltfDocument readGltfDocument(std::vector<std::uint8_t> fileBytes, const std::st
         throw Error("{}: not a valid glTF {}file: {}", file, binary ? "binary " : "",
                     reason.empty() ? "unknown parse error" : reason);
     }
-    // tinygltf's own lines about image files it could not find: the Loader says it better,
+    // tinygltf's own lines about image files it could not find: the scene builder says it better,
     // for the images a drawn material uses.
     std::string kept;
     for (const std::string& line : nonEmptyLines(warn))

@@ -1,11 +1,11 @@
 #pragma once
 // The loader's first job, as Filament's gltfio splits it: reading and checking a glTF file
-// before anything is built from it (scene/gltf_loader.cpp builds the Scene). In order: the GLB
-// container, the JSON's nesting depth, the document against the specification
+// before anything is built from it (scene/gltf_scene_builder.cpp builds the Scene). In order: the
+// GLB container, the JSON's nesting depth, the document against the specification
 // (scene/gltf_schema.h), data URIs decoded once, then tinygltf parses, with every file it reads
 // going through shadelab's sandbox (the model's folder, regular files only, the read budget).
-// Images are not decoded here: their encoded bytes are kept for the Loader, which decodes the
-// drawn ones. docs/hostile.md lists what is checked and what each defect gets.
+// Images are not decoded here: their encoded bytes are kept for the scene builder, which decodes
+// the drawn ones. docs/hostile.md lists what is checked and what each defect gets.
 #include <cstdint>
 #include <filesystem>
 #include <span>
