@@ -29,56 +29,37 @@ namespace {
 double crossing(const dvec2& p, const dvec2& q, double y) {
     return p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x);
 }
-} // namespace
 
-DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width, int height) {
-    DrawWork work;
-    const double lowY = std::min({a.y, b.y, c.y}), highY = std::max({a.y, b.y, c.y});
-    const double lowX = std::min({a.x, b.x, c.x}), highX = std::max({a.x, b.x, c.x});
-    if (!std::isfinite(lowY) || !std::isfinite(highY) || !std::isfinite(lowX) ||
-        !std::isfinite(highX))
-        return work;
-    if (highX < 0.0 || lowX > width || highY < 0.0 || lowY > height)
-        return work; // off screen: culled
-    work.rasterised = 1.0;
-    // Pixel rows whose centre (y + 0.5) the triangle spans, within the image.
-    // (Clamped in double before the cast: a vertex just in front of the eye lands far outside.)
-    const auto toInt = [](double v, double low, double high) {
-        return static_cast<int>(std::clamp(v, low, high));
-    };
-    const int firstRow = toInt(std::ceil(lowY - 0.5), 0.0, height);
-    const int lastRow = toInt(std::ceil(highY - 0.5) - 1.0, -1.0, height - 1.0);
-    const dvec2 corners[3] = {a, b, c};
-    constexpr int kBlock = static_cast<int>(kBlockSize), kTile = static_cast<int>(kTileSize);
-    // A triangle inside one block (a fine mesh's, mostly) overlaps that block and its tile, and
-    // covers no centre at all where it spans no row's: no walk.
-    const bool oneBlock = std::floor(lowX / kBlockSize) == std::floor(highX / kBlockSize) &&
-                          std::floor(lowY / kBlockSize) == std::floor(highY / kBlockSize);
-    if (oneBlock && lastRow < firstRow) {
-        work.tiles = 1.0;
-        work.overlapped = 1.0;
-        return work;
+// Clamped in double before the cast: a vertex just in front of the eye lands far outside.
+int toInt(double v, double low, double high) { return static_cast<int>(std::clamp(v, low, high)); }
+
+constexpr int kBlock = static_cast<int>(kBlockSize), kTile = static_cast<int>(kTileSize);
+
+// A band of rows (a block's 4, a half's 2, a tile's 64) and the columns its rows cover.
+struct Band {
+    int index = -1, first = 0, last = -1;
+
+    // The band's cells of `size` columns added to `count`; the band emptied.
+    void close(int size, double& count) {
+        if (index >= 0 && last >= first) count += last / size - first / size + 1;
+        *this = {};
     }
-    // Per band of rows (a block's 4, a half's 2, a tile's 64), the columns its rows cover.
-    struct Band {
-        int index = -1, first = 0, last = -1;
-    };
-    Band block, half, tile;
-    const auto close = [](Band& band, int size, double& count) {
-        if (band.index >= 0 && band.last >= band.first)
-            count += band.last / size - band.first / size + 1;
-        band = {};
-    };
-    const auto extend = [](Band& band, int index, int first, int last) {
-        if (band.last < band.first) {
-            band.first = first;
-            band.last = last;
+    void extend(int row, int firstColumn, int lastColumn) {
+        if (last < first) {
+            first = firstColumn;
+            last = lastColumn;
         } else {
-            band.first = std::min(band.first, first);
-            band.last = std::max(band.last, last);
+            first = std::min(first, firstColumn);
+            last = std::max(last, lastColumn);
         }
-        band.index = index;
-    };
+        index = row;
+    }
+};
+
+// The pixels, 4 x 4 blocks, 4 x 2 halves and 64 x 64 tiles with a pixel centre inside, row by
+// row from `firstRow` to `lastRow`.
+void countCentres(const dvec2 corners[3], int firstRow, int lastRow, int width, DrawWork& work) {
+    Band block, half, tile;
     for (int row = firstRow; row <= lastRow; ++row) {
         const double y = row + 0.5;
         double left = std::numeric_limits<double>::infinity(), right = -left;
@@ -95,23 +76,22 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
         const int last = toInt(std::ceil(right - 0.5) - 1.0, -1.0, width - 1.0);
         if (last < first) continue;
         work.pixels += last - first + 1;
-        if (row / kBlock != block.index) close(block, kBlock, work.blocks);
-        if (row / 2 != half.index) close(half, kBlock, work.halves);
-        if (row / kTile != tile.index) close(tile, kTile, work.tiles);
-        extend(block, row / kBlock, first, last);
-        extend(half, row / 2, first, last);
-        extend(tile, row / kTile, first, last);
+        if (row / kBlock != block.index) block.close(kBlock, work.blocks);
+        if (row / 2 != half.index) half.close(kBlock, work.halves);
+        if (row / kTile != tile.index) tile.close(kTile, work.tiles);
+        block.extend(row / kBlock, first, last);
+        half.extend(row / 2, first, last);
+        tile.extend(row / kTile, first, last);
     }
-    close(block, kBlock, work.blocks);
-    close(half, kBlock, work.halves);
-    close(tile, kTile, work.tiles);
-    if (work.tiles == 0.0) work.tiles = 1.0; // binned into its tile, though it covers no centre
-    if (oneBlock) {
-        work.overlapped = 1.0;
-        return work;
-    }
-    // The 4 x 4 blocks it overlaps: per band of 4 rows, its extent across between the band's
-    // edges (where it crosses them, and its corners inside).
+    block.close(kBlock, work.blocks);
+    half.close(kBlock, work.halves);
+    tile.close(kTile, work.tiles);
+}
+
+// The 4 x 4 blocks it overlaps, added to work.overlapped: per band of 4 rows, its extent across
+// between the band's edges (where it crosses them, and its corners inside).
+void countOverlapped(const dvec2 corners[3], double lowY, double highY, int width, int height,
+                     DrawWork& work) {
     const int firstBand = toInt(std::floor(lowY / kBlock), 0.0, height);
     const int lastBand = toInt(std::floor(highY / kBlock), -1.0, (height - 1) / kBlock);
     const int lastColumn = (width - 1) / kBlock;
@@ -138,6 +118,39 @@ DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width,
         const int last = toInt(std::floor(right / kBlock), -1.0, lastColumn);
         if (last >= first) work.overlapped += last - first + 1;
     }
+}
+} // namespace
+
+DrawWork triangleWork(const dvec2& a, const dvec2& b, const dvec2& c, int width, int height) {
+    DrawWork work;
+    const double lowY = std::min({a.y, b.y, c.y}), highY = std::max({a.y, b.y, c.y});
+    const double lowX = std::min({a.x, b.x, c.x}), highX = std::max({a.x, b.x, c.x});
+    if (!std::isfinite(lowY) || !std::isfinite(highY) || !std::isfinite(lowX) ||
+        !std::isfinite(highX))
+        return work;
+    if (highX < 0.0 || lowX > width || highY < 0.0 || lowY > height)
+        return work; // off screen: culled
+    work.rasterised = 1.0;
+    // Pixel rows whose centre (y + 0.5) the triangle spans, within the image.
+    const int firstRow = toInt(std::ceil(lowY - 0.5), 0.0, height);
+    const int lastRow = toInt(std::ceil(highY - 0.5) - 1.0, -1.0, height - 1.0);
+    const dvec2 corners[3] = {a, b, c};
+    // A triangle inside one block (a fine mesh's, mostly) overlaps that block and its tile, and
+    // covers no centre at all where it spans no row's: no walk.
+    const bool oneBlock = std::floor(lowX / kBlockSize) == std::floor(highX / kBlockSize) &&
+                          std::floor(lowY / kBlockSize) == std::floor(highY / kBlockSize);
+    if (oneBlock && lastRow < firstRow) {
+        work.tiles = 1.0;
+        work.overlapped = 1.0;
+        return work;
+    }
+    countCentres(corners, firstRow, lastRow, width, work);
+    if (work.tiles == 0.0) work.tiles = 1.0; // binned into its tile, though it covers no centre
+    if (oneBlock) {
+        work.overlapped = 1.0;
+        return work;
+    }
+    countOverlapped(corners, lowY, highY, width, height, work);
     return work;
 }
 
