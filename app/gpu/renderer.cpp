@@ -233,7 +233,6 @@ LightUniforms lightUniforms(const Frame& frame) {
 }
 
 void Renderer::drawInstance(const Frame& frame, const Draw& draw, FrameState& state) {
-    const Instance& instance = *draw.instance;
     const Mesh& mesh = *draw.mesh;
     if (mesh.indices.empty()) return;
     const Material& material = *draw.material;
@@ -246,57 +245,73 @@ void Renderer::drawInstance(const Frame& frame, const Draw& draw, FrameState& st
     if (!sameKind) {
         const VertexLayout layout = vertexLayoutFor(frame, draw);
         state.program = &programFor(shaderVariantFor(frame, draw));
-        state.gpu = &meshFor(instance.mesh, layout);
+        state.gpu = &meshFor(draw.instance->mesh, layout);
     }
     Program& program = *state.program;
-    const ProgramUniforms& u = program.uniforms();
     const bool programChanged = state.usedProgram != program.id();
     if (programChanged) {
         gl_.UseProgram(program.id());
         state.usedProgram = program.id();
     }
-    // What every draw of the frame shares: once a frame in each program (GL keeps a program's
-    // uniforms until they are set again).
-    if (std::find(state.framed.begin(), state.framed.end(), program.id()) == state.framed.end()) {
-        const mat4 pMatrix = toFloat(frame.clipFromEye);
-        gl_.UniformMatrix4fv(u.pMatrix, 1, GL_FALSE, glm::value_ptr(pMatrix));
-        const LightUniforms& lights = state.lights;
-        const auto count = static_cast<GLsizei>(frame.lights.size());
-        gl_.Uniform3fv(u.ambientLightColor, 1, glm::value_ptr(frame.ambient));
-        gl_.Uniform4fv(u.lightPosition, count, glm::value_ptr(lights.positions[0]));
-        gl_.Uniform3fv(u.diffuseLightColor, count, glm::value_ptr(lights.diffuse[0]));
-        gl_.Uniform3fv(u.specularLightColor, count, glm::value_ptr(lights.specular[0]));
-        if (program.variant().spotLights) {
-            gl_.Uniform3fv(u.spotDirection, count, glm::value_ptr(lights.spotDirections[0]));
-            gl_.Uniform2fv(u.spotScaleOffset, count, glm::value_ptr(lights.spotScaleOffsets[0]));
-        }
-        gl_.Uniform1f(u.shininess, frame.shininess);
-        state.framed.push_back(program.id());
-    }
+    setFrameUniforms(frame, program, state);
     // The material's, when it or the program changes.
-    if (!sameKind || programChanged) {
-        gl_.Uniform4fv(u.baseColorFactor, 1, glm::value_ptr(material.baseColorFactor));
-        if (material.alphaMode == AlphaMode::Mask)
-            gl_.Uniform1f(u.alphaCutoff, material.alphaCutoff);
-        if (program.variant().textured) {
-            gl_.ActiveTexture(GL_TEXTURE0);
-            gl_.BindTexture(GL_TEXTURE_2D, textureFor(material.baseColorTexture));
-            gl_.Uniform1i(u.sampler, 0);
-        }
-    }
+    if (!sameKind || programChanged) setMaterialUniforms(material, program);
     state.mesh = &mesh;
     state.material = &material;
     state.mode = mode;
+    const InstanceMatrices matrices = setInstanceUniforms(frame, *draw.instance, program);
+    setFaceCulling(material, matrices.mirrored, state);
+    drawMesh(*state.gpu, state);
+}
 
-    // The instance's own.
+// What every draw of the frame shares: once a frame in each program (GL keeps a program's
+// uniforms until they are set again).
+void Renderer::setFrameUniforms(const Frame& frame, const Program& program, FrameState& state) {
+    if (std::find(state.framed.begin(), state.framed.end(), program.id()) != state.framed.end())
+        return;
+    const ProgramUniforms& u = program.uniforms();
+    const mat4 pMatrix = toFloat(frame.clipFromEye);
+    gl_.UniformMatrix4fv(u.pMatrix, 1, GL_FALSE, glm::value_ptr(pMatrix));
+    const LightUniforms& lights = state.lights;
+    const auto count = static_cast<GLsizei>(frame.lights.size());
+    gl_.Uniform3fv(u.ambientLightColor, 1, glm::value_ptr(frame.ambient));
+    gl_.Uniform4fv(u.lightPosition, count, glm::value_ptr(lights.positions[0]));
+    gl_.Uniform3fv(u.diffuseLightColor, count, glm::value_ptr(lights.diffuse[0]));
+    gl_.Uniform3fv(u.specularLightColor, count, glm::value_ptr(lights.specular[0]));
+    if (program.variant().spotLights) {
+        gl_.Uniform3fv(u.spotDirection, count, glm::value_ptr(lights.spotDirections[0]));
+        gl_.Uniform2fv(u.spotScaleOffset, count, glm::value_ptr(lights.spotScaleOffsets[0]));
+    }
+    gl_.Uniform1f(u.shininess, frame.shininess);
+    state.framed.push_back(program.id());
+}
+
+void Renderer::setMaterialUniforms(const Material& material, const Program& program) {
+    const ProgramUniforms& u = program.uniforms();
+    gl_.Uniform4fv(u.baseColorFactor, 1, glm::value_ptr(material.baseColorFactor));
+    if (material.alphaMode == AlphaMode::Mask) gl_.Uniform1f(u.alphaCutoff, material.alphaCutoff);
+    if (program.variant().textured) {
+        gl_.ActiveTexture(GL_TEXTURE0);
+        gl_.BindTexture(GL_TEXTURE_2D, textureFor(material.baseColorTexture));
+        gl_.Uniform1i(u.sampler, 0);
+    }
+}
+
+// The instance's own: its model-view and normal matrices.
+InstanceMatrices Renderer::setInstanceUniforms(const Frame& frame, const Instance& instance,
+                                               const Program& program) {
+    const ProgramUniforms& u = program.uniforms();
     const InstanceMatrices matrices = instanceMatrices(frame, instance);
     const mat4 mvMatrix = toFloat(matrices.eyeFromModel);
     const mat3 nMatrix = toFloat(matrices.normalEyeFromModel);
     gl_.UniformMatrix4fv(u.mvMatrix, 1, GL_FALSE, glm::value_ptr(mvMatrix));
     gl_.UniformMatrix3fv(u.nMatrix, 1, GL_FALSE, glm::value_ptr(nMatrix));
+    return matrices;
+}
 
-    // GL decides front and back from the winding in window space; a mirroring transform turns
-    // counter-clockwise triangles clockwise there.
+// GL decides front and back from the winding in window space; a mirroring transform turns
+// counter-clockwise triangles clockwise there.
+void Renderer::setFaceCulling(const Material& material, bool mirrored, FrameState& state) {
     if (const int culling = material.doubleSided ? 0 : 1; culling != state.culling) {
         if (culling == 0) {
             gl_.Disable(GL_CULL_FACE);
@@ -306,12 +321,13 @@ void Renderer::drawInstance(const Frame& frame, const Draw& draw, FrameState& st
         }
         state.culling = culling;
     }
-    if (const GLenum frontFace = matrices.mirrored ? GL_CW : GL_CCW; frontFace != state.frontFace) {
+    if (const GLenum frontFace = mirrored ? GL_CW : GL_CCW; frontFace != state.frontFace) {
         gl_.FrontFace(frontFace);
         state.frontFace = frontFace;
     }
+}
 
-    const GpuMesh& gpu = *state.gpu;
+void Renderer::drawMesh(const GpuMesh& gpu, FrameState& state) {
     if (gpu.vertexArray != state.boundVertexArray) {
         gl_.BindVertexArray(gpu.vertexArray);
         state.boundVertexArray = gpu.vertexArray;

@@ -116,6 +116,13 @@ private:
     Program& programFor(const ShaderVariant& variant);
     GLuint textureFor(int textureIndex);
     void drawInstance(const Frame& frame, const Draw& draw, FrameState& state);
+    // drawInstance's steps, in its order.
+    void setFrameUniforms(const Frame& frame, const Program& program, FrameState& state);
+    void setMaterialUniforms(const Material& material, const Program& program);
+    InstanceMatrices setInstanceUniforms(const Frame& frame, const Instance& instance,
+                                         const Program& program);
+    void setFaceCulling(const Material& material, bool mirrored, FrameState& state);
+    void drawMesh(const GpuMesh& gpu, FrameState& state);
     void releaseScene();
     void ensureFramebuffer(int width, int height, bool floatDepth);
 
