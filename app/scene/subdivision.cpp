@@ -42,7 +42,9 @@ struct Welded {
     std::vector<std::uint32_t> representative; // per number
 };
 
-Welded weldNearPositions(const std::vector<vec3>& positions) {
+// Two positions are one within 2^-20 of the finite positions' extent on every axis; `lowest`
+// gets the low corner of their box.
+double weldTolerance(const std::vector<vec3>& positions, vec3& lowest) {
     vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
     for (const vec3& p : positions)
         if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
@@ -52,26 +54,76 @@ Welded weldNearPositions(const std::vector<vec3>& positions) {
     const double extent = positions.empty() || lo.x > hi.x
                               ? 0.0
                               : double(std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}));
-    const double tolerance = std::ldexp(extent, -20);
+    lowest = lo;
+    return std::ldexp(extent, -20);
+}
+
+// A point, or nothing finite: bit-equal positions only.
+Welded weldEqualPositions(const std::vector<vec3>& positions) {
     Welded w;
-    w.number.resize(positions.size());
-    if (!(tolerance > 0.0) ||
-        !std::isfinite(tolerance)) { // a point, or nothing finite: bit-equal only
-        w.number = weldPositions(positions);
-        for (std::size_t i = 0; i < positions.size(); ++i)
-            if (w.number[i] == w.representative.size())
-                w.representative.push_back(static_cast<std::uint32_t>(i));
-        return w;
+    w.number = weldPositions(positions);
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        if (w.number[i] == w.representative.size())
+            w.representative.push_back(static_cast<std::uint32_t>(i));
+    return w;
+}
+
+// A grid of cells one tolerance wide: a near position is in the same or a neighbouring cell.
+class NearGrid {
+public:
+    using Cell = std::array<std::int64_t, 3>;
+
+    NearGrid(const dvec3& origin, double tolerance) : origin_(origin), tolerance_(tolerance) {}
+
+    Cell cellOf(const dvec3& p) const {
+        const dvec3 q = (p - origin_) / tolerance_; // at most 2^20 per axis
+        return {static_cast<std::int64_t>(std::floor(q.x)),
+                static_cast<std::int64_t>(std::floor(q.y)),
+                static_cast<std::int64_t>(std::floor(q.z))};
     }
-    // A grid of cells one tolerance wide: a near position is in the same or a neighbouring cell.
+
+    // The first number, in the cell of p and its neighbours, whose representative is within
+    // the tolerance of p.
+    std::optional<std::uint32_t> find(const dvec3& p, const Cell& cell,
+                                      const std::vector<vec3>& positions,
+                                      const std::vector<std::uint32_t>& representative) const {
+        std::optional<std::uint32_t> found;
+        for (int dz = -1; dz <= 1 && !found; ++dz)
+            for (int dy = -1; dy <= 1 && !found; ++dy)
+                for (int dx = -1; dx <= 1 && !found; ++dx) {
+                    const auto it = cells_.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+                    if (it == cells_.end()) continue;
+                    for (std::uint32_t number : it->second) {
+                        const dvec3 d = glm::abs(dvec3(positions[representative[number]]) - p);
+                        if (d.x <= tolerance_ && d.y <= tolerance_ && d.z <= tolerance_) {
+                            found = number;
+                            break;
+                        }
+                    }
+                }
+        return found;
+    }
+
+    void add(const Cell& cell, std::uint32_t number) { cells_[cell].push_back(number); }
+
+private:
     struct CellHash {
-        std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
+        std::size_t operator()(const Cell& c) const {
             return static_cast<std::size_t>(c[0] * 73856093 ^ c[1] * 19349663 ^ c[2] * 83492791);
         }
     };
-    std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>, CellHash>
-        cells; // -> numbers
-    const dvec3 origin(lo);
+    dvec3 origin_;
+    double tolerance_;
+    std::unordered_map<Cell, std::vector<std::uint32_t>, CellHash> cells_; // -> numbers
+};
+
+Welded weldNearPositions(const std::vector<vec3>& positions) {
+    vec3 lo;
+    const double tolerance = weldTolerance(positions, lo);
+    if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return weldEqualPositions(positions);
+    Welded w;
+    w.number.resize(positions.size());
+    NearGrid grid{dvec3(lo), tolerance};
     for (std::size_t i = 0; i < positions.size(); ++i) {
         const dvec3 p(positions[i]);
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
@@ -79,28 +131,12 @@ Welded weldNearPositions(const std::vector<vec3>& positions) {
             w.representative.push_back(static_cast<std::uint32_t>(i));
             continue;
         }
-        const dvec3 q = (p - origin) / tolerance; // at most 2^20 per axis
-        const std::array<std::int64_t, 3> cell{static_cast<std::int64_t>(std::floor(q.x)),
-                                               static_cast<std::int64_t>(std::floor(q.y)),
-                                               static_cast<std::int64_t>(std::floor(q.z))};
-        std::optional<std::uint32_t> found;
-        for (int dz = -1; dz <= 1 && !found; ++dz)
-            for (int dy = -1; dy <= 1 && !found; ++dy)
-                for (int dx = -1; dx <= 1 && !found; ++dx) {
-                    const auto it = cells.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
-                    if (it == cells.end()) continue;
-                    for (std::uint32_t number : it->second) {
-                        const dvec3 d = glm::abs(dvec3(positions[w.representative[number]]) - p);
-                        if (d.x <= tolerance && d.y <= tolerance && d.z <= tolerance) {
-                            found = number;
-                            break;
-                        }
-                    }
-                }
+        const NearGrid::Cell cell = grid.cellOf(p);
+        std::optional<std::uint32_t> found = grid.find(p, cell, positions, w.representative);
         if (!found) {
             found = static_cast<std::uint32_t>(w.representative.size());
             w.representative.push_back(static_cast<std::uint32_t>(i));
-            cells[cell].push_back(*found);
+            grid.add(cell, *found);
         }
         w.number[i] = *found;
     }
