@@ -494,6 +494,56 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
 
 } // namespace
 
+namespace {
+
+// `range(begin, end)` over [0, n): two halves on two threads when there is enough to share
+// (each triangle is independent), an exception on either thrown here.
+template <typename Range> void inHalves(std::size_t n, int threads, const Range& range) {
+    if (n < 2048 || threads < 2 || std::thread::hardware_concurrency() < 2) {
+        range(0, n);
+        return;
+    }
+    std::exception_ptr failure;
+    std::thread other([&] {
+        try {
+            range(n / 2, n);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+    });
+    try {
+        range(0, n / 2);
+    } catch (...) {
+        other.join();
+        throw;
+    }
+    other.join();
+    if (failure) std::rethrow_exception(failure);
+}
+
+// Triangle t of the mesh in eye space, and its corners in model space.
+TriangleEye triangleEye(const Mesh& mesh, std::size_t t, const InstanceMatrices& m,
+                        dvec3 model[3]) {
+    TriangleEye e;
+    for (int i = 0; i < 3; ++i) {
+        const std::uint32_t v = mesh.indices[3 * t + i];
+        model[i] = dvec3(mesh.positions[v]);
+        e.p[i] = dvec3(m.eyeFromModel * dvec4(model[i], 1.0));
+        e.u[i] = cornerNormal(mesh, v, m.normalEyeFromModel);
+    }
+    return e;
+}
+
+// flat.vert's face normal: normalize(uNMatrix normalize(cross(b - a, c - a))).
+dvec3 faceNormalEye(const dvec3 model[3], const dmat3& normalEyeFromModel) {
+    const dvec3 faceModel = glm::cross(model[1] - model[0], model[2] - model[0]);
+    const dvec3 faceEye = normalEyeFromModel * faceModel;
+    const double length = glm::length(faceEye);
+    return length > 0.0 ? faceEye / length : dvec3(0.0);
+}
+
+} // namespace
+
 std::vector<TriangleBound> boundPieces(const Scene& scene, const Mesh& mesh,
                                        const Instance& instance, const Frame& frame,
                                        const PredictOptions& options, double enough,
@@ -507,17 +557,11 @@ std::vector<TriangleBound> boundPieces(const Scene& scene, const Mesh& mesh,
     Frame lit = frame;
     if (options.ignoreShininess) lit.shininess = 2.0f;
     std::vector<TriangleBound> bounds(mesh.triangleCount());
-    const auto range = [&](std::size_t begin, std::size_t end) {
+    inHalves(bounds.size(), options.threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t t = begin; t < end; ++t) {
             if (parents.phong && (*parents.phong)[(*parents.ofPiece)[t]]) continue; // bound 0
-            TriangleEye e;
             dvec3 model[3];
-            for (int i = 0; i < 3; ++i) {
-                const std::uint32_t v = mesh.indices[3 * t + i];
-                model[i] = dvec3(mesh.positions[v]);
-                e.p[i] = dvec3(m.eyeFromModel * dvec4(model[i], 1.0));
-                e.u[i] = cornerNormal(mesh, v, m.normalEyeFromModel);
-            }
+            const TriangleEye e = triangleEye(mesh, t, m, model);
             if (parents.bounds) {
                 const TriangleBound& parent = (*parents.bounds)[(*parents.ofPiece)[t]];
                 const double rho = std::sqrt(rhoSquared(e.p));
@@ -529,36 +573,10 @@ std::vector<TriangleBound> boundPieces(const Scene& scene, const Mesh& mesh,
                     continue;
                 }
             }
-            // flat.vert's face normal: normalize(uNMatrix normalize(cross(b - a, c - a))).
-            const dvec3 faceModel = glm::cross(model[1] - model[0], model[2] - model[0]);
-            const dvec3 faceEye = m.normalEyeFromModel * faceModel;
-            const double length = glm::length(faceEye);
             bounds[t] =
-                boundTriangle(e, length > 0.0 ? faceEye / length : dvec3(0.0), lit, texel, enough);
+                boundTriangle(e, faceNormalEye(model, m.normalEyeFromModel), lit, texel, enough);
         }
-    };
-    // Two halves on two threads when there is enough to share (each triangle is independent).
-    const std::size_t n = bounds.size();
-    if (n < 2048 || options.threads < 2 || std::thread::hardware_concurrency() < 2) {
-        range(0, n);
-    } else {
-        std::exception_ptr failure;
-        std::thread other([&] {
-            try {
-                range(n / 2, n);
-            } catch (...) {
-                failure = std::current_exception();
-            }
-        });
-        try {
-            range(0, n / 2);
-        } catch (...) {
-            other.join();
-            throw;
-        }
-        other.join();
-        if (failure) std::rethrow_exception(failure);
-    }
+    });
     return bounds;
 }
 

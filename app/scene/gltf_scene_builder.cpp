@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
+#include <span>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -47,6 +49,11 @@ private:
     void convertTextures(Scene& scene);
 
     void convertMeshes(Scene& scene);
+    std::optional<Mesh> convertPrimitive(const Scene& scene, const tinygltf::Mesh& gltfMesh,
+                                         const tinygltf::Primitive& primitive,
+                                         const std::string& what);
+    void readVertexAttributes(const tinygltf::Primitive& primitive, const std::string& what,
+                              Mesh& mesh);
     bool isDrawnMode(int mode, const std::string& what);
     std::vector<vec3> readPositions(int accessor, const std::string& what);
     std::vector<vec4> readColors(int accessor, const std::string& what);
@@ -67,6 +74,11 @@ private:
                     const dmat4& worldFromNode);
 
     void decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_t>> encoded);
+    std::vector<bool> drawnMaterials(const Scene& scene) const;
+    std::span<const std::uint8_t>
+    encodedBytes(std::size_t i, const std::vector<std::vector<std::uint8_t>>& encoded,
+                 const std::string& what) const;
+    Image decodeWithinBudget(std::span<const std::uint8_t> bytes, const std::string& what);
 
     const tinygltf::Model& model_;
     std::string file_;
@@ -161,6 +173,12 @@ std::vector<std::uint32_t> toTriangleList(const std::vector<std::uint32_t>& v, i
     return out;
 }
 
+// The accessor of a primitive's attribute, -1 where it has none.
+int attributeOf(const tinygltf::Primitive& primitive, const char* name) {
+    auto it = primitive.attributes.find(name);
+    return it == primitive.attributes.end() ? -1 : it->second;
+}
+
 template <typename V> std::vector<V> toVectors(const std::vector<float>& flat, int width) {
     std::vector<V> out(flat.size() / width);
     for (std::size_t i = 0; i < out.size(); ++i)
@@ -231,54 +249,67 @@ void SceneBuilder::convertMeshes(Scene& scene) {
     for (std::size_t m = 0; m < model_.meshes.size(); ++m) {
         const tinygltf::Mesh& gltfMesh = model_.meshes[m];
         for (std::size_t p = 0; p < gltfMesh.primitives.size(); ++p) {
-            const tinygltf::Primitive& primitive = gltfMesh.primitives[p];
             const std::string what = fmt::format("mesh {} primitive {}", m, p);
-            const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
-            if (!isDrawnMode(mode, what)) continue;
-            const auto attribute = [&](const char* name) {
-                auto it = primitive.attributes.find(name);
-                return it == primitive.attributes.end() ? -1 : it->second;
-            };
-            if (attribute("POSITION") < 0) {
-                warn("{}: has no POSITION, not drawn", what);
-                continue;
-            }
-            if (!primitive.targets.empty()) warn("{}: morph targets are not supported", what);
-            if (attribute("JOINTS_0") >= 0) warn("{}: skinning is not supported", what);
-
-            Mesh mesh;
-            mesh.name = gltfMesh.name.empty() ? what : gltfMesh.name;
-            mesh.positions = readPositions(attribute("POSITION"), what);
-            const std::size_t vertexCount = mesh.positions.size();
-            const auto sameCount = [&](const auto& values, const char* name) {
-                if (values.size() != vertexCount)
-                    fail("{}: {} has {} elements but POSITION has {}", what, name, values.size(),
-                         vertexCount);
-            };
-            if (attribute("NORMAL") >= 0) {
-                mesh.normals = toVectors<vec3>(
-                    accessors_.readFloats(attribute("NORMAL"), 3, what + " NORMAL"), 3);
-                sameCount(mesh.normals, "NORMAL");
-            }
-            for (int set = 0; set < 2; ++set) {
-                const std::string name = fmt::format("TEXCOORD_{}", set);
-                if (attribute(name.c_str()) < 0) continue;
-                mesh.texcoords[set] = toVectors<vec2>(
-                    accessors_.readFloats(attribute(name.c_str()), 2, what + " " + name), 2);
-                sameCount(mesh.texcoords[set], name.c_str());
-            }
-            if (const int colors = attribute("COLOR_0"); colors >= 0) {
-                mesh.colors = readColors(colors, what);
-                sameCount(mesh.colors, "COLOR_0");
-                replaceNonFiniteColors(mesh.colors, what);
-            }
-
-            mesh.indices = readTriangleList(primitive, mode, vertexCount, what);
-            if (!mesh.normals.empty()) repairNormals(mesh, what);
-            assignMaterial(scene, mesh, primitive.material, what);
+            std::optional<Mesh> mesh =
+                convertPrimitive(scene, gltfMesh, gltfMesh.primitives[p], what);
+            if (!mesh) continue;
             meshPrimitives_[m].push_back(static_cast<int>(scene.meshes.size()));
-            scene.meshes.push_back(std::move(mesh));
+            scene.meshes.push_back(std::move(*mesh));
         }
+    }
+}
+
+// Empty where the primitive is not drawn (not triangles, no POSITION), with a warning.
+std::optional<Mesh> SceneBuilder::convertPrimitive(const Scene& scene,
+                                                   const tinygltf::Mesh& gltfMesh,
+                                                   const tinygltf::Primitive& primitive,
+                                                   const std::string& what) {
+    const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
+    if (!isDrawnMode(mode, what)) return std::nullopt;
+    const int positions = attributeOf(primitive, "POSITION");
+    if (positions < 0) {
+        warn("{}: has no POSITION, not drawn", what);
+        return std::nullopt;
+    }
+    if (!primitive.targets.empty()) warn("{}: morph targets are not supported", what);
+    if (attributeOf(primitive, "JOINTS_0") >= 0) warn("{}: skinning is not supported", what);
+
+    Mesh mesh;
+    mesh.name = gltfMesh.name.empty() ? what : gltfMesh.name;
+    mesh.positions = readPositions(positions, what);
+    readVertexAttributes(primitive, what, mesh);
+    mesh.indices = readTriangleList(primitive, mode, mesh.positions.size(), what);
+    if (!mesh.normals.empty()) repairNormals(mesh, what);
+    assignMaterial(scene, mesh, primitive.material, what);
+    return mesh;
+}
+
+// NORMAL, TEXCOORD_0 and _1 and COLOR_0 where the primitive has them, each with POSITION's
+// count of elements.
+void SceneBuilder::readVertexAttributes(const tinygltf::Primitive& primitive,
+                                        const std::string& what, Mesh& mesh) {
+    const std::size_t vertexCount = mesh.positions.size();
+    const auto sameCount = [&](const auto& values, const char* name) {
+        if (values.size() != vertexCount)
+            fail("{}: {} has {} elements but POSITION has {}", what, name, values.size(),
+                 vertexCount);
+    };
+    if (const int normals = attributeOf(primitive, "NORMAL"); normals >= 0) {
+        mesh.normals = toVectors<vec3>(accessors_.readFloats(normals, 3, what + " NORMAL"), 3);
+        sameCount(mesh.normals, "NORMAL");
+    }
+    for (int set = 0; set < 2; ++set) {
+        const std::string name = fmt::format("TEXCOORD_{}", set);
+        const int texcoords = attributeOf(primitive, name.c_str());
+        if (texcoords < 0) continue;
+        mesh.texcoords[set] =
+            toVectors<vec2>(accessors_.readFloats(texcoords, 2, what + " " + name), 2);
+        sameCount(mesh.texcoords[set], name.c_str());
+    }
+    if (const int colors = attributeOf(primitive, "COLOR_0"); colors >= 0) {
+        mesh.colors = readColors(colors, what);
+        sameCount(mesh.colors, "COLOR_0");
+        replaceNonFiniteColors(mesh.colors, what);
     }
 }
 
@@ -506,11 +537,7 @@ void SceneBuilder::placeLight(Scene& scene, int index, const tinygltf::Node& nod
 // a warning naming it; an image that is there but does not decode is refused.
 void SceneBuilder::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::uint8_t>> encoded) {
     scene.images.assign(model_.images.size(), Image{});
-    std::vector<bool> drawn(scene.materials.size(), false);
-    for (const Instance& instance : scene.instances) {
-        const int material = scene.meshes[static_cast<std::size_t>(instance.mesh)].material;
-        if (material >= 0) drawn[static_cast<std::size_t>(material)] = true;
-    }
+    const std::vector<bool> drawn = drawnMaterials(scene);
     std::vector<int> state(model_.images.size(), 0); // 0 not needed, 1 decoded, -1 missing
     for (std::size_t m = 0; m < scene.materials.size(); ++m) {
         Material& material = scene.materials[m];
@@ -519,36 +546,14 @@ void SceneBuilder::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::
         if (index < 0) continue;
         const auto i = static_cast<std::size_t>(index);
         if (state[i] == 0) {
-            const tinygltf::Image& image = model_.images[i];
             const std::string what = fmt::format("image {}", index);
-            std::span<const std::uint8_t> bytes;
-            if (image.bufferView >= 0) {
-                accessors_.checkBufferRange(image.bufferView, 0, 1, 0, 1, what);
-                const tinygltf::BufferView& view =
-                    model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
-                bytes = {model_.buffers[static_cast<std::size_t>(view.buffer)].data.data() +
-                             view.byteOffset,
-                         view.byteLength};
-            } else if (i < encoded.size()) {
-                bytes = encoded[i];
-            }
+            const std::span<const std::uint8_t> bytes = encodedBytes(i, encoded, what);
             if (bytes.empty()) {
                 state[i] = -1;
                 warn("{} ('{}') could not be read, so material {} is drawn untextured", what,
-                     image.uri, m);
+                     model_.images[i].uri, m);
             } else {
-                const ImageHeader header =
-                    readImageHeader(bytes, fmt::format("{}: {}", file_, what));
-                const std::uint64_t pixels = std::uint64_t{static_cast<unsigned>(header.width)} *
-                                             static_cast<unsigned>(header.height);
-                if (pixels > pixelsLeft_)
-                    fail("{}: {}x{} pixels, past shadelab's budget for the images of this file of "
-                         "{} "
-                         "pixels (2^24 + 16 per byte of its {} input bytes; docs/hostile.md)",
-                         what, header.width, header.height, decodedPixelBudget(inputBytes_),
-                         inputBytes_);
-                pixelsLeft_ -= pixels;
-                scene.images[i] = decodeImage(bytes, fmt::format("{}: {}", file_, what));
+                scene.images[i] = decodeWithinBudget(bytes, what);
                 state[i] = 1;
                 if (i < encoded.size()) std::vector<std::uint8_t>().swap(encoded[i]);
             }
@@ -563,6 +568,48 @@ void SceneBuilder::decodeDrawnImages(Scene& scene, std::vector<std::vector<std::
                     scene.textures[static_cast<std::size_t>(material.baseColorTexture)].image)]
                 .empty())
             material.baseColorTexture = -1;
+}
+
+// Per material, whether a placed instance draws it.
+std::vector<bool> SceneBuilder::drawnMaterials(const Scene& scene) const {
+    std::vector<bool> drawn(scene.materials.size(), false);
+    for (const Instance& instance : scene.instances) {
+        const int material = scene.meshes[static_cast<std::size_t>(instance.mesh)].material;
+        if (material >= 0) drawn[static_cast<std::size_t>(material)] = true;
+    }
+    return drawn;
+}
+
+// Image i's encoded bytes: its buffer view's (checked first), or its file's; empty where its
+// file could not be read.
+std::span<const std::uint8_t>
+SceneBuilder::encodedBytes(std::size_t i, const std::vector<std::vector<std::uint8_t>>& encoded,
+                           const std::string& what) const {
+    const tinygltf::Image& image = model_.images[i];
+    if (image.bufferView >= 0) {
+        accessors_.checkBufferRange(image.bufferView, 0, 1, 0, 1, what);
+        const tinygltf::BufferView& view =
+            model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
+        return {model_.buffers[static_cast<std::size_t>(view.buffer)].data.data() + view.byteOffset,
+                view.byteLength};
+    }
+    if (i < encoded.size()) return encoded[i];
+    return {};
+}
+
+// Its header read first: an image past the pixel budget is refused before it is decoded.
+Image SceneBuilder::decodeWithinBudget(std::span<const std::uint8_t> bytes,
+                                       const std::string& what) {
+    const ImageHeader header = readImageHeader(bytes, fmt::format("{}: {}", file_, what));
+    const std::uint64_t pixels =
+        std::uint64_t{static_cast<unsigned>(header.width)} * static_cast<unsigned>(header.height);
+    if (pixels > pixelsLeft_)
+        fail("{}: {}x{} pixels, past shadelab's budget for the images of this file of "
+             "{} "
+             "pixels (2^24 + 16 per byte of its {} input bytes; docs/hostile.md)",
+             what, header.width, header.height, decodedPixelBudget(inputBytes_), inputBytes_);
+    pixelsLeft_ -= pixels;
+    return decodeImage(bytes, fmt::format("{}: {}", file_, what));
 }
 
 // One warning per extension and file, however many objects use it (TextureTransformTest names
