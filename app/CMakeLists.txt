@@ -54,6 +54,8 @@ add_library(shadelab_scene STATIC
     scene/procedural_scene.cpp
     scene/builtin_scene.cpp
     scene/gltf_loader.cpp
+    scene/gltf_accessors.cpp
+    scene/gltf_scene_builder.cpp
     scene/gltf_schema.cpp
     scene/gltf_reader.cpp)
 target_link_libraries(shadelab_scene PUBLIC shadelab_core TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
@@ -129,7 +131,8 @@ target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnin
 
 # --- choice: --mode auto's measured choice of a drawing per primitive (docs/auto.md) -------------
 add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_file.cpp choice/cost_model.cpp choice/draw_work.cpp
-    choice/predict.cpp choice/refine.cpp)
+    choice/predict.cpp choice/predict_refinement.cpp choice/triangle_bound.cpp choice/window_coverage.cpp
+    choice/refine.cpp)
 target_link_libraries(shadelab_choice PUBLIC shadelab_ref shadelab_compare PRIVATE shadelab_warnings)
 
 # --- render: the one renderer interface and the backend registry --------------------------------
