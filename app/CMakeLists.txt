@@ -178,6 +178,7 @@ add_library(shadelab_suite STATIC
     suite/expectations.cpp
     suite/results.cpp
     suite/run_record.cpp
+    suite/worker_protocol.cpp
     suite/case_runner.cpp
     suite/worker_pool.cpp
     suite/shards.cpp

@@ -4,41 +4,16 @@
 // case's thresholds, write the heat map of a failure, and say how it went. A worker keeps its
 // GPU contexts, their compiled programs and the last scenes from case to case: that is what
 // start-up a shell loop of `compare` pays per case.
+#include <istream>
 #include <map>
 #include <memory>
-#include <optional>
 #include <string>
+#include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "compare/image_compare.h"
 #include "render/scene_renderer.h"
-#include "suite/suite_case.h"
+#include "suite/worker_protocol.h"
 
 namespace shadelab::suite {
-
-struct CaseRequest {
-    SuiteCase suiteCase;
-    std::string folder;        // the run's output folder
-    std::string heatmap;       // where a failure's heat map goes inside it ("": none)
-    std::string goldenFolder;  // the suite's goldens, for a case against its golden
-    std::string golden;        // the golden image inside goldenFolder
-    bool updateGolden = false; // draw and store the golden instead of comparing
-};
-
-struct CaseOutcome {
-    std::string name;
-    std::string status = "fail"; // pass, warn or fail; the runner adds crash, timeout and the rest
-    std::optional<CompareResult> comparison;
-    std::string detail; // why it failed, "golden written", a loader's warnings
-    std::string driver; // "egl: OpenGL ES 3.2 Mesa 22.3.6, llvmpipe (...)"
-    double seconds = 0.0;
-};
-
-nlohmann::json toJson(const CaseRequest& request);
-CaseRequest requestFrom(const nlohmann::json& j);
-nlohmann::json toJson(const CaseOutcome& outcome);
-CaseOutcome outcomeFrom(const nlohmann::json& j); // throws Error on a malformed outcome
 
 class CaseRunner {
 public:
@@ -54,6 +29,9 @@ public:
 
 private:
     const Scene& sceneFor(const SuiteCase& c, std::string& warnings);
+    // The case's drawing, and what it is compared with, into `outcome`; throws Error for the
+    // case's own problems.
+    void drawAndCompare(const CaseRequest& request, const Scene& scene, CaseOutcome& outcome);
     render::SceneRenderer& rendererFor(const std::string& backend, const Scene& scene);
 
     render::GpuContexts contexts_{true};
@@ -64,10 +42,10 @@ private:
         renderers_; // of scene_, by backend
 };
 
-// The worker's loop: first the `backends` started and a line {"ready": seconds} on `out`,
-// then a request per line on `in`, an outcome per line on `out`, until `in` ends. A test-only
-// hook (SHADELAB_SUITE_WORKER_FAULT=abort:CASE or
-// sleep:CASE, docs/suite.md) makes it abort or hang on the named case.
+// The worker's loop (worker_protocol.h): first the `backends` started and its ready line on
+// `out`, then a request per line on `in`, an outcome per line on `out`, until `in` ends. A
+// test-only hook (SHADELAB_SUITE_WORKER_FAULT=abort:CASE or sleep:CASE, docs/suite.md) makes it
+// abort or hang on the named case.
 int runWorker(std::istream& in, int out, const std::vector<std::string>& backends);
 
 } // namespace shadelab::suite

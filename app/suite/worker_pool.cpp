@@ -184,155 +184,197 @@ std::vector<std::string> WorkerPool::finish(double graceSeconds) {
     return problems;
 }
 
+struct WorkerPool::Batch {
+    const std::vector<CaseRequest>& requests;
+    const std::function<void(std::size_t, WorkerResult)>& done;
+    Clock::duration timeout;
+    std::size_t next = 0, finished = 0;
+};
+
 void WorkerPool::run(const std::vector<CaseRequest>& requests,
                      const std::function<void(std::size_t, WorkerResult)>& done, int stopFd) {
-    std::size_t next = 0, finished = 0;
-    const auto timeout =
-        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutSeconds_));
-
-    // Ends `w`'s case as crash or timeout, and the worker with it.
-    const auto lose = [&](Worker& w, const std::string& status, const std::string& why) {
-        WorkerResult result;
-        const std::size_t index = *w.request;
-        result.outcome.name = requests[index].suiteCase.name;
-        result.outcome.status = status;
-        result.outcome.seconds = std::chrono::duration<double>(Clock::now() - w.started).count();
-        result.log = w.log;
-        const std::string last = lastLine(w.log);
-        result.outcome.detail = last.empty() ? why : why + ": " + last;
-        stop(w);
-        ++finished;
-        done(index, std::move(result));
-    };
-
-    while (finished < requests.size()) {
-        // Give every idle worker the next case.
-        for (Worker& w : workers_) {
-            if (w.request || next >= requests.size()) continue;
-            if (w.pid < 0) start(w);
-            const std::string line = toJson(requests[next]).dump() + '\n';
-            w.request = next++;
-            w.log.clear();
-            w.started = Clock::now();
-            w.deadline = w.started + timeout;
-            if (writeAll(w.toWorker, line.data(), line.size()) != 0)
-                w.outputClosed = true; // it died: reaped below as a crash
-        }
-
-        std::vector<pollfd> fds;
-        std::vector<std::pair<Worker*, bool>> owners; // the worker, and whether it is its stdout
-        if (stopFd >= 0) fds.push_back({stopFd, POLLIN, 0}), owners.emplace_back(nullptr, false);
-        auto nearest = Clock::time_point::max();
-        for (Worker& w : workers_) {
-            if (!w.request) continue;
-            nearest = std::min(nearest, w.deadline);
-            if (w.fromWorker >= 0 && !w.outputClosed)
-                fds.push_back({w.fromWorker, POLLIN, 0}), owners.emplace_back(&w, true);
-            if (w.errors >= 0) fds.push_back({w.errors, POLLIN, 0}), owners.emplace_back(&w, false);
-        }
-        int waitMs = 0;
-        bool anyClosed = std::any_of(workers_.begin(), workers_.end(),
-                                     [](const Worker& w) { return w.request && w.outputClosed; });
-        if (!anyClosed && nearest != Clock::time_point::max()) {
-            const auto left =
-                std::chrono::duration_cast<std::chrono::milliseconds>(nearest - Clock::now())
-                    .count();
-            waitMs = static_cast<int>(std::clamp<long long>(left + 1, 0, 60'000));
-        }
-        const int ready = ::poll(fds.data(), fds.size(), waitMs);
-        if (ready < 0 && errno != EINTR) throw Error("suite run: poll: {}", std::strerror(errno));
-        if (stopFd >= 0 && ready > 0 && (fds[0].revents & POLLIN)) {
+    Batch batch{.requests = requests,
+                .done = done,
+                .timeout = std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(timeoutSeconds_))};
+    while (batch.finished < requests.size()) {
+        giveIdleWorkersCases(batch);
+        if (!pollAndRead(batch, stopFd)) {
             for (Worker& w : workers_)
                 stop(w);
             return;
         }
-        for (std::size_t i = 0; ready > 0 && i < fds.size(); ++i) {
-            Worker* w = owners[i].first;
-            if (!w || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-            char buffer[65536];
-            const int fd = owners[i].second ? w->fromWorker : w->errors;
-            if (fd < 0) continue;
-            const ssize_t n = ::read(fd, buffer, sizeof buffer);
-            if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
-            if (!owners[i].second) {
-                if (n <= 0)
-                    closeFd(w->errors);
-                else {
-                    w->log.append(buffer, static_cast<std::size_t>(n));
-                    if (w->log.size() > kLogTail) w->log.erase(0, w->log.size() - kLogTail);
-                }
-                continue;
-            }
-            if (n <= 0) {
-                w->outputClosed = true;
-                continue;
-            }
-            w->pending.append(buffer, static_cast<std::size_t>(n));
-            auto newline = w->pending.find('\n');
-            // The worker's first line says it is ready, and how long its start took.
-            if (newline != std::string::npos && !w->ready) {
-                const std::string line = w->pending.substr(0, newline);
-                w->pending.erase(0, newline + 1);
-                try {
-                    startSeconds_ += nlohmann::json::parse(line).at("ready").get<double>();
-                    w->ready = true;
-                    // The case's clock starts now: its time limit is for the case, not the start.
-                    w->started = Clock::now();
-                    w->deadline = w->started + timeout;
-                } catch (const std::exception& e) {
-                    lose(*w, "crash",
-                         fmt::format("the worker did not start as a worker ({})",
-                                     printable(e.what())));
-                    continue;
-                }
-                newline = w->pending.find('\n');
-            }
-            if (newline == std::string::npos || !w->request) continue;
-            const std::string line = w->pending.substr(0, newline);
-            w->pending.erase(0, newline + 1);
-            WorkerResult result;
-            try {
-                result.outcome = outcomeFrom(nlohmann::json::parse(line));
-            } catch (const std::exception& e) {
-                lose(*w, "crash",
-                     fmt::format("the worker answered with something else ({})",
-                                 printable(e.what())));
-                continue;
-            }
-            const std::size_t index = *w->request;
-            if (result.outcome.name != requests[index].suiteCase.name) {
-                lose(*w, "crash", "the worker answered for another case");
-                continue;
-            }
-            result.log = w->log;
-            w->request.reset();
-            ++finished;
-            done(index, std::move(result));
-        }
-        // A worker whose output ended died: reap it and record its case as crash.
-        for (Worker& w : workers_) {
-            if (!w.request || !w.outputClosed) continue;
-            int status = 0;
-            pid_t reaped = 0;
-            for (int tries = 0; tries < 200 && (reaped = ::waitpid(w.pid, &status, WNOHANG)) == 0;
-                 ++tries)
-                std::this_thread::sleep_for(std::chrono::milliseconds(10));
-            drain(w.errors, w.log); // what it said on stderr before it went
-            std::string why = w.ready ? "the worker died" : "the worker died while it started";
-            if (reaped == w.pid) {
-                w.pid = -1;
-                why = WIFSIGNALED(status)
-                          ? "the worker died of " + signalName(WTERMSIG(status))
-                          : fmt::format("the worker exited with status {}", WEXITSTATUS(status));
-            }
-            lose(w, "crash", why);
-        }
-        const auto now = Clock::now();
-        for (Worker& w : workers_)
-            if (w.request && now >= w.deadline)
-                lose(w, "timeout",
-                     fmt::format("no result within {} s; the worker was killed", timeoutSeconds_));
+        reapDeadWorkers(batch);
+        killLateWorkers(batch);
     }
+}
+
+// Ends `w`'s case as crash or timeout, and the worker with it.
+void WorkerPool::lose(Batch& batch, Worker& w, const std::string& status, const std::string& why) {
+    WorkerResult result;
+    const std::size_t index = *w.request;
+    result.outcome.name = batch.requests[index].suiteCase.name;
+    result.outcome.status = status;
+    result.outcome.seconds = std::chrono::duration<double>(Clock::now() - w.started).count();
+    result.log = w.log;
+    const std::string last = lastLine(w.log);
+    result.outcome.detail = last.empty() ? why : why + ": " + last;
+    stop(w);
+    ++batch.finished;
+    batch.done(index, std::move(result));
+}
+
+// Gives every idle worker the next case.
+void WorkerPool::giveIdleWorkersCases(Batch& batch) {
+    for (Worker& w : workers_) {
+        if (w.request || batch.next >= batch.requests.size()) continue;
+        if (w.pid < 0) start(w);
+        const std::string line = protocolLine(toJson(batch.requests[batch.next]));
+        w.request = batch.next++;
+        w.log.clear();
+        w.started = Clock::now();
+        w.deadline = w.started + batch.timeout;
+        if (writeAll(w.toWorker, line.data(), line.size()) != 0)
+            w.outputClosed = true; // it died: reaped below as a crash
+    }
+}
+
+// Until the nearest deadline; no wait while a worker's output has ended (it is reaped now).
+int WorkerPool::pollWaitMs() const {
+    auto nearest = Clock::time_point::max();
+    for (const Worker& w : workers_)
+        if (w.request) nearest = std::min(nearest, w.deadline);
+    const bool anyClosed = std::any_of(workers_.begin(), workers_.end(),
+                                       [](const Worker& w) { return w.request && w.outputClosed; });
+    if (anyClosed || nearest == Clock::time_point::max()) return 0;
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(nearest - Clock::now()).count();
+    return static_cast<int>(std::clamp<long long>(left + 1, 0, 60'000));
+}
+
+bool WorkerPool::pollAndRead(Batch& batch, int stopFd) {
+    std::vector<pollfd> fds;
+    std::vector<std::pair<Worker*, bool>> owners; // the worker, and whether it is its stdout
+    if (stopFd >= 0) fds.push_back({stopFd, POLLIN, 0}), owners.emplace_back(nullptr, false);
+    for (Worker& w : workers_) {
+        if (!w.request) continue;
+        if (w.fromWorker >= 0 && !w.outputClosed)
+            fds.push_back({w.fromWorker, POLLIN, 0}), owners.emplace_back(&w, true);
+        if (w.errors >= 0) fds.push_back({w.errors, POLLIN, 0}), owners.emplace_back(&w, false);
+    }
+    const int ready = ::poll(fds.data(), fds.size(), pollWaitMs());
+    if (ready < 0 && errno != EINTR) throw Error("suite run: poll: {}", std::strerror(errno));
+    if (stopFd >= 0 && ready > 0 && (fds[0].revents & POLLIN)) return false;
+    for (std::size_t i = 0; ready > 0 && i < fds.size(); ++i) {
+        Worker* w = owners[i].first;
+        if (!w || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        readPipe(batch, *w, owners[i].second);
+    }
+    return true;
+}
+
+// What one of `w`'s pipes holds now: its stderr kept as the case's log (the tail), its stdout's
+// lines taken as its answers.
+void WorkerPool::readPipe(Batch& batch, Worker& w, bool isOutput) {
+    char buffer[65536];
+    const int fd = isOutput ? w.fromWorker : w.errors;
+    if (fd < 0) return;
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && (errno == EAGAIN || errno == EINTR)) return;
+    if (!isOutput) {
+        if (n <= 0)
+            closeFd(w.errors);
+        else {
+            w.log.append(buffer, static_cast<std::size_t>(n));
+            if (w.log.size() > kLogTail) w.log.erase(0, w.log.size() - kLogTail);
+        }
+        return;
+    }
+    if (n <= 0) {
+        w.outputClosed = true;
+        return;
+    }
+    w.pending.append(buffer, static_cast<std::size_t>(n));
+    takeLines(batch, w);
+}
+
+void WorkerPool::takeLines(Batch& batch, Worker& w) {
+    auto newline = w.pending.find('\n');
+    // The worker's first line says it is ready, and how long its start took.
+    if (newline != std::string::npos && !w.ready) {
+        const std::string line = w.pending.substr(0, newline);
+        w.pending.erase(0, newline + 1);
+        if (!takeReadyLine(batch, w, line)) return;
+        newline = w.pending.find('\n');
+    }
+    if (newline == std::string::npos || !w.request) return;
+    const std::string line = w.pending.substr(0, newline);
+    w.pending.erase(0, newline + 1);
+    takeOutcome(batch, w, line);
+}
+
+bool WorkerPool::takeReadyLine(Batch& batch, Worker& w, const std::string& line) {
+    try {
+        startSeconds_ += readySeconds(line);
+        w.ready = true;
+        // The case's clock starts now: its time limit is for the case, not the start.
+        w.started = Clock::now();
+        w.deadline = w.started + batch.timeout;
+        return true;
+    } catch (const std::exception& e) {
+        lose(batch, w, "crash",
+             fmt::format("the worker did not start as a worker ({})", printable(e.what())));
+        return false;
+    }
+}
+
+void WorkerPool::takeOutcome(Batch& batch, Worker& w, const std::string& line) {
+    WorkerResult result;
+    try {
+        result.outcome = outcomeFrom(nlohmann::json::parse(line));
+    } catch (const std::exception& e) {
+        lose(batch, w, "crash",
+             fmt::format("the worker answered with something else ({})", printable(e.what())));
+        return;
+    }
+    const std::size_t index = *w.request;
+    if (result.outcome.name != batch.requests[index].suiteCase.name) {
+        lose(batch, w, "crash", "the worker answered for another case");
+        return;
+    }
+    result.log = w.log;
+    w.request.reset();
+    ++batch.finished;
+    batch.done(index, std::move(result));
+}
+
+// A worker whose output ended died: reap it and record its case as crash.
+void WorkerPool::reapDeadWorkers(Batch& batch) {
+    for (Worker& w : workers_) {
+        if (!w.request || !w.outputClosed) continue;
+        int status = 0;
+        pid_t reaped = 0;
+        for (int tries = 0; tries < 200 && (reaped = ::waitpid(w.pid, &status, WNOHANG)) == 0;
+             ++tries)
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        drain(w.errors, w.log); // what it said on stderr before it went
+        std::string why = w.ready ? "the worker died" : "the worker died while it started";
+        if (reaped == w.pid) {
+            w.pid = -1;
+            why = WIFSIGNALED(status)
+                      ? "the worker died of " + signalName(WTERMSIG(status))
+                      : fmt::format("the worker exited with status {}", WEXITSTATUS(status));
+        }
+        lose(batch, w, "crash", why);
+    }
+}
+
+void WorkerPool::killLateWorkers(Batch& batch) {
+    const auto now = Clock::now();
+    for (Worker& w : workers_)
+        if (w.request && now >= w.deadline)
+            lose(batch, w, "timeout",
+                 fmt::format("no result within {} s; the worker was killed", timeoutSeconds_));
 }
 
 } // namespace shadelab::suite

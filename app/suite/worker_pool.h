@@ -48,8 +48,21 @@ public:
 
 private:
     struct Worker;
+    struct Batch; // one run()'s requests, its callback and how far it got
     void start(Worker& worker);
     void stop(Worker& worker);
+    void giveIdleWorkersCases(Batch& batch);
+    // Waits for the workers' pipes (until the nearest deadline) and reads what came; false once
+    // `stopFd` is readable.
+    bool pollAndRead(Batch& batch, int stopFd);
+    int pollWaitMs() const;
+    void readPipe(Batch& batch, Worker& worker, bool isOutput);
+    void takeLines(Batch& batch, Worker& worker);
+    bool takeReadyLine(Batch& batch, Worker& worker, const std::string& line);
+    void takeOutcome(Batch& batch, Worker& worker, const std::string& line);
+    void reapDeadWorkers(Batch& batch);
+    void killLateWorkers(Batch& batch);
+    void lose(Batch& batch, Worker& worker, const std::string& status, const std::string& why);
 
     std::vector<std::string> command_;
     int jobs_;
