@@ -12,6 +12,7 @@
 #include "core/inside.h"
 #include "core/process_info.h"
 #include "core/text.h"
+#include "suite/attachments.h"
 #include "suite/expectations.h"
 #include "suite/results.h"
 #include "suite/run_record.h"
@@ -80,11 +81,9 @@ ShardRun readShard(const fs::path& dir) {
             throw Error("{}: results.csv holds {} twice", dir.string(), row.name);
         run.summedSeconds += row.seconds;
         if (!row.heatmap.empty())
-            checkAttachment(dir, row, row.heatmap, "heatmaps/" + row.name + ".png", run.attached);
-        if (const auto log = row.detail.rfind("(log: ");
-            log != std::string::npos && row.detail.back() == ')')
-            checkAttachment(dir, row, row.detail.substr(log + 6, row.detail.size() - log - 7),
-                            "logs/" + row.name + ".log", run.attached);
+            checkAttachment(dir, row, row.heatmap, heatmapFile(row.name), run.attached);
+        if (const auto log = notedLog(row.detail))
+            checkAttachment(dir, row, *log, logFile(row.name), run.attached);
     }
     if (seen.size() != mine.size())
         throw Error("{}: results.csv holds {} of its shard's {} cases: it was cut short",
@@ -100,18 +99,9 @@ std::string shardList(const std::vector<std::string>& shards) {
                        shards.size() - kNamed);
 }
 
-} // namespace
-
-int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostream& stream) {
-    if (dirs.empty()) throw Error("suite merge: name the runs to merge");
-    std::error_code ec;
-    if (fs::exists(fs::symlink_status(out / "results.csv", ec)))
-        throw Error("--out {}: holds the results of a run; pick another folder", out.string());
-    std::vector<ShardRun> runs;
-    for (const fs::path& dir : dirs)
-        runs.push_back(readShard(dir));
+// Each shard once, all of one suite and one split: the shards by their index.
+std::map<int, const ShardRun*> shardsByIndex(const std::vector<ShardRun>& runs) {
     const ShardRun& first = runs.front();
-    const int count = first.run.shard.count;
     std::map<int, const ShardRun*> byShard;
     for (const ShardRun& run : runs) {
         if (run.run.hash != first.run.hash)
@@ -121,7 +111,7 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
         if (run.run.cases != first.run.cases)
             throw Error("{}: its suite has {} cases, {}'s {}", run.dir.string(), run.run.cases,
                         first.dir.string(), first.run.cases);
-        if (run.run.shard.count != count || run.run.split != first.run.split)
+        if (run.run.shard.count != first.run.shard.count || run.run.split != first.run.split)
             throw Error(
                 "{}: ran shard {} split by {}, {} shard {} split by {}: shards of different splits",
                 run.dir.string(), run.run.shard.text(), run.run.split, first.dir.string(),
@@ -131,9 +121,13 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
             throw Error("{} and {} both ran shard {}", it->second->dir.string(), run.dir.string(),
                         run.run.shard.text());
     }
-    // Every case exactly once.
-    std::map<std::size_t, std::pair<const ShardRun*, std::size_t>>
-        byIndex; // suite index -> run, row
+    return byShard;
+}
+
+// Where each of the suite's cases was run: suite index -> run, row. No case twice.
+using CasePlaces = std::map<std::size_t, std::pair<const ShardRun*, std::size_t>>;
+CasePlaces placeCases(const std::vector<ShardRun>& runs) {
+    CasePlaces byIndex;
     std::map<std::string, const ShardRun*> byName;
     for (const ShardRun& run : runs) {
         std::map<std::string, std::size_t> indexOf;
@@ -153,41 +147,66 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
                             it->second.first->dir.string(), it->first);
         }
     }
-    if (byIndex.size() != first.run.cases) {
-        std::vector<std::string> missing;
-        for (int k = 1; k <= count; ++k)
-            if (!byShard.contains(k)) missing.push_back(Shard{k, count}.text());
-        if (missing.empty())
-            throw Error("the runs hold {} of the suite's {} cases, though every shard is there: "
-                        "they were cut from "
-                        "different --durations files",
-                        byIndex.size(), first.run.cases);
-        throw Error("the runs hold {} of the suite's {} cases: shard{} {} {} missing",
-                    byIndex.size(), first.run.cases, missing.size() == 1 ? "" : "s",
-                    shardList(missing), missing.size() == 1 ? "is" : "are");
-    }
+    return byIndex;
+}
 
-    // The merged run, in the suite's order; each row keeps its own provenance.
+// No case in none of the shards: a missing shard is named.
+void refuseMissingCases(const CasePlaces& byIndex, const std::map<int, const ShardRun*>& byShard,
+                        const RunRecord& first) {
+    if (byIndex.size() == first.cases) return;
+    const int count = first.shard.count;
+    std::vector<std::string> missing;
+    for (int k = 1; k <= count; ++k)
+        if (!byShard.contains(k)) missing.push_back(Shard{k, count}.text());
+    if (missing.empty())
+        throw Error("the runs hold {} of the suite's {} cases, though every shard is there: "
+                    "they were cut from "
+                    "different --durations files",
+                    byIndex.size(), first.cases);
+    throw Error("the runs hold {} of the suite's {} cases: shard{} {} {} missing", byIndex.size(),
+                first.cases, missing.size() == 1 ? "" : "s", shardList(missing),
+                missing.size() == 1 ? "is" : "are");
+}
+
+// The merged run's rows, in the suite's order; each row keeps its own provenance.
+struct MergedRows {
     std::vector<ResultRow> rows;
-    std::vector<const Provenance*> rowProvenance;
+    std::vector<const Provenance*> provenance;
+};
+MergedRows mergedRows(const CasePlaces& byIndex) {
+    MergedRows merged;
     for (const auto& [index, where] : byIndex) {
-        rows.push_back(where.first->results.rows[where.second]);
-        rowProvenance.push_back(where.first->results.provenance[where.second].get());
+        merged.rows.push_back(where.first->results.rows[where.second]);
+        merged.provenance.push_back(where.first->results.provenance[where.second].get());
     }
-    const ResultsText text = resultsText(rows, rowProvenance);
+    return merged;
+}
+
+// The longest shard's summed case durations over the mean (1 when nothing took time).
+double shardBalance(const std::vector<ShardRun>& runs) {
     double longest = 0.0, total = 0.0;
-    json shards = json::array();
     for (const ShardRun& run : runs) {
         longest = std::max(longest, run.summedSeconds);
         total += run.summedSeconds;
+    }
+    const double mean = total / static_cast<double>(runs.size());
+    return mean > 0.0 ? longest / mean : 1.0;
+}
+
+json shardsJson(const std::vector<ShardRun>& runs) {
+    json shards = json::array();
+    for (const ShardRun& run : runs)
         shards.push_back({{"folder", run.dir.string()},
                           {"shard", run.run.shard.text()},
                           {"cases", run.run.names.size()},
                           {"summed_case_seconds", run.summedSeconds},
                           {"seconds", run.report.seconds},
                           {"provenance", provenanceJson(run.report.provenance)}});
-    }
-    const double mean = total / static_cast<double>(runs.size());
+    return shards;
+}
+
+RunReport mergedReport(const std::vector<ShardRun>& runs) {
+    const ShardRun& first = runs.front();
     // The merged run's wall time is its longest shard's (they ran side by side, or so a
     // scheduler means them to); its workers are all the shards'.
     double longestSeconds = 0.0, workerStartSeconds = 0.0;
@@ -198,8 +217,6 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
         workersStarted += run.report.workersStarted;
         workerStartSeconds += run.report.workerStartSeconds;
     }
-    const double balance = mean > 0.0 ? longest / mean : 1.0;
-
     RunReport report{.suiteName = first.run.name,
                      .suiteFile = first.report.suiteFile,
                      .suiteHash = first.run.hash,
@@ -216,30 +233,64 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
     for (const ShardRun& run : runs)
         for (const auto& [backend, driver] : run.report.provenance.drivers)
             report.provenance.drivers.emplace(backend, driver);
-    json document = reportJson(report, rows);
-    document["merged"] = {
-        {"shards", shards}, {"split", first.run.split}, {"longest_over_mean", balance}};
-    std::string md = reportMarkdown(report, rows);
-    md += fmt::format("\n## Shards\n\nSplit by {}; the longest shard's summed case durations are "
-                      "{:.2f}x the mean.\n\n"
-                      "| shard | folder | cases | summed case durations | machine | commit "
-                      "|\n|---|---|---|---|---|---|\n",
-                      first.run.split, balance);
+    return report;
+}
+
+// report.md's "Shards" section.
+std::string shardsMarkdown(const std::vector<ShardRun>& runs, double balance) {
+    std::string md =
+        fmt::format("\n## Shards\n\nSplit by {}; the longest shard's summed case durations are "
+                    "{:.2f}x the mean.\n\n"
+                    "| shard | folder | cases | summed case durations | machine | commit "
+                    "|\n|---|---|---|---|---|---|\n",
+                    runs.front().run.split, balance);
     for (const ShardRun& run : runs) {
         const Provenance& p = run.report.provenance;
         md += fmt::format("| {} | `{}` | {} | {:.3f} s | {} | {} |\n", run.run.shard.text(),
                           run.dir.string(), run.run.names.size(), run.summedSeconds,
                           markdownCell(p.machine), markdownCell(p.commit));
     }
-    // The failures' heat maps and logs come along, so the merged report's links work: each read
-    // inside its shard's folder (no link followed) and written inside --out, with the rest.
+    return md;
+}
+
+// The failures' heat maps and logs come along, so the merged report's links work: each read
+// inside its shard's folder (no link followed) and written inside --out, with the rest.
+void stageAttachments(FileSet& files, const std::vector<ShardRun>& runs, const fs::path& out) {
     constexpr std::uintmax_t kMaxAttachmentBytes = 512u << 20;
-    FileSet files;
     for (const ShardRun& run : runs)
         for (const std::string& file : run.attached)
             files.stageInside(
                 out, file,
                 readFileInside(run.dir, file, kMaxAttachmentBytes, (run.dir / file).string()));
+}
+
+} // namespace
+
+int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostream& stream) {
+    if (dirs.empty()) throw Error("suite merge: name the runs to merge");
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(out / "results.csv", ec)))
+        throw Error("--out {}: holds the results of a run; pick another folder", out.string());
+    std::vector<ShardRun> runs;
+    for (const fs::path& dir : dirs)
+        runs.push_back(readShard(dir));
+    const ShardRun& first = runs.front();
+    const std::map<int, const ShardRun*> byShard = shardsByIndex(runs);
+    // Every case exactly once.
+    const CasePlaces byIndex = placeCases(runs);
+    refuseMissingCases(byIndex, byShard, first.run);
+
+    const MergedRows merged = mergedRows(byIndex);
+    const std::vector<ResultRow>& rows = merged.rows;
+    const ResultsText text = resultsText(rows, merged.provenance);
+    const double balance = shardBalance(runs);
+    const RunReport report = mergedReport(runs);
+    json document = reportJson(report, rows);
+    document["merged"] = {
+        {"shards", shardsJson(runs)}, {"split", first.run.split}, {"longest_over_mean", balance}};
+    const std::string md = reportMarkdown(report, rows) + shardsMarkdown(runs, balance);
+    FileSet files;
+    stageAttachments(files, runs, out);
     files.stage(out / "results.csv", text.results);
     files.stage(out / "failures.csv", text.failures);
     files.stage(out / "report.json", document.dump(2) + "\n");
