@@ -183,6 +183,8 @@ add_library(shadelab_suite STATIC
     suite/worker_pool.cpp
     suite/shards.cpp
     suite/merge.cpp
+    suite/append_file.cpp
+    suite/stop_signals.cpp
     suite/attachments.cpp
     suite/suite_run.cpp)
 target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE PkgConfig::RE2 shadelab_warnings)

@@ -1,25 +1,24 @@
 #include "suite/suite_run.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <unistd.h>
-
-#include <cerrno>
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <memory>
 
 #include <fmt/format.h>
 
 #include "core/atomic_write.h"
 #include "core/error.h"
-#include "core/files.h"
 #include "core/inside.h"
 #include "core/process_info.h"
 #include "core/text.h"
+#include "suite/append_file.h"
+#include "suite/attachments.h"
 #include "suite/expectations.h"
 #include "suite/results.h"
 #include "suite/run_record.h"
+#include "suite/stop_signals.h"
 #include "suite/suite_file.h"
 #include "suite/worker_pool.h"
 
@@ -27,112 +26,323 @@ namespace shadelab::suite {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
-
-// The signal handler's pipe: a stop is a byte the worker pool's poll() sees.
-int stopPipe[2] = {-1, -1};
-volatile sig_atomic_t stopSignal = 0;
-
-void onStopSignal(int signal) {
-    stopSignal = signal;
-    const char byte = 1;
-    [[maybe_unused]] const ssize_t n = ::write(stopPipe[1], &byte, 1);
-}
-
-// Ends the process by the stop signal that came, as a shell expects of a stopped child (the
-// value returned only where the signal's default action is not to end it).
-int endBySignal() {
-    const int signal = stopSignal;
-    stopSignal = 0;
-    ::signal(signal, SIG_DFL);
-    ::raise(signal);
-    return 128 + signal;
-}
-
-class StopSignals {
-public:
-    StopSignals() {
-        if (::pipe2(stopPipe, O_CLOEXEC | O_NONBLOCK) != 0)
-            throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
-        struct sigaction action {};
-        action.sa_handler = onStopSignal;
-        sigemptyset(&action.sa_mask);
-        for (int i = 0; i < 3; ++i)
-            ::sigaction(kSignals[i], &action, &previous_[i]);
-        struct sigaction ignore {};
-        ignore.sa_handler = SIG_IGN;
-        ::sigaction(SIGPIPE, &ignore, &previousPipe_); // a dead worker's pipe is an error to handle
-    }
-    ~StopSignals() {
-        for (int i = 0; i < 3; ++i)
-            ::sigaction(kSignals[i], &previous_[i], nullptr);
-        ::sigaction(SIGPIPE, &previousPipe_, nullptr);
-        ::close(stopPipe[0]), ::close(stopPipe[1]);
-        stopPipe[0] = stopPipe[1] = -1;
-    }
-    int fd() const { return stopPipe[0]; }
-
-private:
-    static constexpr int kSignals[3] = {SIGTERM, SIGINT, SIGHUP};
-    struct sigaction previous_[3]{};
-    struct sigaction previousPipe_ {};
-};
-
-// A file the run appends a line to per case, each line flushed to the disk before the next
-// case is recorded: a stop at any moment leaves whole lines. Lines that cost nothing to redo
-// (a skipped case's) wait for the next flush (flush()), so that a suite of a million skips is
-// not a million syncs. The file is FOLDER/NAME, never a symbolic link's target: a link there
-// is removed before a new file is made, and an existing file is opened with O_NOFOLLOW.
-class AppendFile {
-public:
-    AppendFile(const fs::path& folder, const std::string& name, bool truncateTo, std::size_t length)
-        : path_(folder / name) {
-        if (!truncateTo) removeLinkInside(folder, name);
-        fd_ =
-            ::open(path_.c_str(),
-                   O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW | (truncateTo ? 0 : O_TRUNC), 0644);
-        if (fd_ < 0)
-            throw Error("{}: cannot write: {}", path_.string(),
-                        errno == ELOOP ? "it is a symbolic link" : std::strerror(errno));
-        if (truncateTo && ::ftruncate(fd_, static_cast<off_t>(length)) != 0)
-            throw Error("{}: cannot cut its unfinished last line: {}", path_.string(),
-                        std::strerror(errno));
-        if (::lseek(fd_, 0, SEEK_END) < 0)
-            throw Error("{}: cannot seek: {}", path_.string(), std::strerror(errno));
-    }
-    ~AppendFile() { ::close(fd_); }
-    AppendFile(const AppendFile&) = delete;
-    AppendFile& operator=(const AppendFile&) = delete;
-
-    void append(const std::string& line) {
-        pending_ += line;
-        flush();
-    }
-    // Kept until the next flush, or until enough waits to be worth a write.
-    void appendLater(const std::string& line) {
-        pending_ += line;
-        if (pending_.size() >= (1u << 20)) flush();
-    }
-    void flush() {
-        if (pending_.empty()) return;
-        if (const int error = writeAll(fd_, pending_.data(), pending_.size()); error != 0)
-            throw Error("{}: cannot write: {}", path_.string(), std::strerror(error));
-        pending_.clear();
-        if (::fdatasync(fd_) != 0)
-            throw Error("{}: cannot flush to disk: {}", path_.string(), std::strerror(errno));
-    }
-
-private:
-    fs::path path_;
-    int fd_ = -1;
-    std::string pending_;
-};
 
 // "egl: OpenGL ES 3.2 Mesa ..." -> {"egl", "OpenGL ES 3.2 Mesa ..."}.
 std::pair<std::string, std::string> splitDriver(const std::string& driver) {
     const auto colon = driver.find(": ");
     if (colon == std::string::npos) return {driver, driver};
     return {driver.substr(0, colon), driver.substr(colon + 2)};
+}
+
+// The cases this run takes: all, or its shard's.
+struct Selection {
+    std::vector<std::size_t> indices; // places in the suite, ascending
+    std::string split;                // how the shard was cut: "hash" or "durations"
+    std::vector<bool> selected;       // by place in the suite
+};
+
+Selection selectCases(const Suite& suite, const RunOptions& options, const Shard& shard) {
+    Selection s;
+    if (options.durations) {
+        if (!options.shard)
+            throw Error("--durations {}: it splits shards: give --shard K/N too",
+                        options.durations->string());
+        std::map<std::string, double> durations;
+        for (const ResultRow& row : readResults(*options.durations).rows)
+            if (row.status != "skip") durations[row.name] = row.seconds;
+        s.indices = shardByDuration(suite.cases, durations, shard);
+    } else {
+        s.indices = shardByHash(suite.cases.size(), shard);
+    }
+    s.split = options.durations ? "durations" : "hash";
+    s.selected.assign(suite.cases.size(), false);
+    for (const std::size_t i : s.indices)
+        s.selected[i] = true;
+    return s;
+}
+
+// Each case's row and the provenance it was recorded with (this run's, or an earlier part's),
+// by place in the suite.
+using Recorded =
+    std::vector<std::optional<std::pair<ResultRow, std::shared_ptr<const Provenance>>>>;
+
+// What an earlier run of this folder recorded (--resume), in the suite's order.
+struct EarlierRun {
+    bool resuming = false;
+    Recorded recorded;
+    std::size_t keptBytes = 0; // results.csv's complete lines
+};
+
+EarlierRun readEarlierRun(const Suite& suite, const RunOptions& options, const Shard& shard,
+                          const Selection& selection) {
+    const fs::path& dir = options.out;
+    EarlierRun earlier;
+    earlier.recorded.resize(suite.cases.size());
+    std::map<std::string, std::size_t> indexOf;
+    for (std::size_t i = 0; i < suite.cases.size(); ++i)
+        indexOf[suite.cases[i].name] = i;
+    // A link counts as there (fs::exists would follow it, and a dangling one would be written
+    // through).
+    std::error_code ec;
+    const bool there = fs::exists(fs::symlink_status(dir / "results.csv", ec));
+    earlier.resuming = options.resume && there;
+    if (!options.resume && there)
+        throw Error(
+            "--out {}: holds the results of a run; --resume continues it, or pick another folder",
+            dir.string());
+    if (!earlier.resuming) return earlier;
+    if (entryInside(dir, "run.json", "--resume " + dir.string()) == EntryKind::Missing)
+        throw Error("--resume: {}: no run.json, which tells --resume what ran", dir.string());
+    const RunRecord run = readRunRecord(dir);
+    if (run.hash != suite.hash)
+        throw Error("--resume: {} ran another suite (case list hash {}, this one's {})",
+                    dir.string(), excerpt(run.hash), suite.hash);
+    if (run.shard != shard || run.split != selection.split)
+        throw Error("--resume: {} ran shard {} (split by {}), not shard {} (split by {})",
+                    dir.string(), run.shard.text(), run.split, shard.text(), selection.split);
+    if (run.indices != selection.indices)
+        throw Error("--resume: {} ran shard {} with other cases: its --durations file was another",
+                    dir.string(), shard.text());
+    ResultsFile results = readResults(dir, "results.csv");
+    earlier.keptBytes = results.completeBytes;
+    for (std::size_t i = 0; i < results.rows.size(); ++i) {
+        const auto it = indexOf.find(results.rows[i].name);
+        if (it == indexOf.end() || !selection.selected[it->second])
+            throw Error("--resume: {}: case {} is not in the suite{}",
+                        (dir / "results.csv").string(), excerpt(results.rows[i].name),
+                        shard.count > 1 ? " shard " + shard.text() : "");
+        if (!earlier.recorded[it->second])
+            earlier.recorded[it->second] = std::pair{results.rows[i], results.provenance[i]};
+    }
+    return earlier;
+}
+
+// What suite merge checks a shard by: the suite (its hash and size), the shard and how it was
+// cut, and the cases it holds (their places in the suite, and names).
+void writeRunRecord(const fs::path& dir, const Suite& suite, const Shard& shard,
+                    const Selection& selection) {
+    RunRecord run{.suiteFile = suite.file.string(),
+                  .name = suite.name,
+                  .hash = suite.hash,
+                  .cases = suite.cases.size(),
+                  .shard = shard,
+                  .split = selection.split,
+                  .indices = selection.indices,
+                  .names = {}};
+    for (const std::size_t i : selection.indices)
+        run.names.push_back(suite.cases[i].name);
+    writeFileInside(dir, "run.json", toJson(run).dump(2) + "\n");
+}
+
+// The rows of a run, in the suite's order, each with its provenance.
+struct FinalRows {
+    std::vector<ResultRow> rows;
+    std::vector<const Provenance*> provenance;
+    std::vector<std::shared_ptr<const Provenance>> keep; // what provenance points at
+};
+
+// Records each case as it ends: its line appended to results.csv (and to failures.csv, and
+// said on stderr, when it fails the run), its row kept for the final files.
+class Recorder {
+public:
+    Recorder(const fs::path& dir, EarlierRun earlier, const Provenance& provenance,
+             std::ostream& err)
+        : recorded_(std::move(earlier.recorded)),
+          rowProvenance_(std::make_shared<const Provenance>(provenance)), // the rows' (no drivers)
+          results_(dir, "results.csv", earlier.resuming, earlier.keptBytes),
+          failures_(dir, "failures.csv", false,
+                    0), // rewritten: the kept rows' failures, then new ones
+          err_(err) {
+        if (!earlier.resuming) results_.append(resultsHeader());
+        failures_.append(resultsHeader());
+        for (const auto& entry : recorded_)
+            if (entry && failsTheRun(entry->first.status))
+                failures_.append(resultLine(entry->first, *entry->second));
+    }
+
+    bool has(std::size_t index) const { return recorded_[index].has_value(); }
+
+    void record(std::size_t index, ResultRow row) {
+        const std::string line = resultLine(row, *rowProvenance_);
+        // A skip is decided again by a resumed run: it need not reach the disk before the next
+        // case.
+        if (row.status == "skip")
+            results_.appendLater(line);
+        else
+            results_.append(line);
+        if (failsTheRun(row.status)) {
+            failures_.append(line);
+            err_ << fmt::format("suite: {} {}{}\n", row.status, row.name,
+                                row.detail.empty() ? "" : ": " + row.detail);
+        }
+        recorded_[index] = std::pair{std::move(row), rowProvenance_};
+    }
+
+    // The rows recorded, moved out (their memory back before the final files are built).
+    FinalRows takeRows() {
+        FinalRows rows;
+        for (auto& entry : recorded_)
+            if (entry)
+                rows.rows.push_back(std::move(entry->first)),
+                    rows.keep.push_back(std::move(entry->second)),
+                    rows.provenance.push_back(rows.keep.back().get());
+        recorded_ = {};
+        return rows;
+    }
+
+    void flush() { results_.flush(); }
+
+private:
+    Recorded recorded_;
+    std::shared_ptr<const Provenance> rowProvenance_;
+    AppendFile results_, failures_;
+    std::ostream& err_;
+};
+
+// The cases the workers are to run (each request's place in the suite beside it); the skipped
+// ones are recorded here, the ones an earlier part recorded left out.
+struct Requests {
+    std::vector<CaseRequest> requests;
+    std::vector<std::size_t> caseOf;
+};
+
+Requests queueCases(const Suite& suite, const Selection& selection,
+                    const Expectations& expectations, const RunOptions& options,
+                    Recorder& recorder) {
+    Requests queued;
+    for (std::size_t i = 0; i < suite.cases.size(); ++i) {
+        if (recorder.has(i) || !selection.selected[i]) continue;
+        const SuiteCase& c = suite.cases[i];
+        if (expectations.skipped(c.name)) {
+            recorder.record(i, {.name = c.name,
+                                .status = "skip",
+                                .expected = expectations.expected(c.name),
+                                .comparison = {},
+                                .seconds = 0.0,
+                                .detail = "",
+                                .heatmap = "",
+                                .driver = ""});
+            continue;
+        }
+        queued.requests.push_back({.suiteCase = c,
+                                   .folder = options.out.string(),
+                                   .heatmap = heatmapFile(c.name),
+                                   .goldenFolder = suite.goldens.string(),
+                                   .golden = c.againstGolden() ? c.name + ".png" : "",
+                                   .updateGolden = options.updateGoldens && c.againstGolden()});
+        queued.caseOf.push_back(i);
+    }
+    return queued;
+}
+
+// The workers start the GPU backends the cases draw with before their first case.
+std::vector<std::string> workerCommandFor(std::vector<std::string> command,
+                                          const std::vector<CaseRequest>& requests) {
+    std::vector<std::string> backends;
+    for (const CaseRequest& request : requests)
+        for (const std::string& name : {request.suiteCase.backend, request.suiteCase.against})
+            if (name != kAgainstGolden &&
+                std::find(backends.begin(), backends.end(), name) == backends.end())
+                backends.push_back(name);
+    if (!backends.empty()) {
+        std::string list;
+        for (const std::string& name : backends)
+            list += (list.empty() ? "" : ",") + name;
+        command.insert(command.end(), {"--backends", list});
+    }
+    return command;
+}
+
+// A worker's result as the run's row: the expectations applied, the heat map it wrote, and the
+// log of a crashed or timed-out worker written beside it.
+ResultRow rowOf(const WorkerResult& result, const CaseRequest& request,
+                const Expectations& expectations, const fs::path& dir) {
+    const CaseOutcome& o = result.outcome;
+    ResultRow row{.name = o.name,
+                  .status = expectations.statusOf(o.name, o.status),
+                  .expected = expectations.expected(o.name),
+                  .comparison = o.comparison,
+                  .seconds = o.seconds,
+                  .detail = o.detail,
+                  .heatmap = "",
+                  .driver = o.driver};
+    const std::string& heatmap = request.heatmap;
+    if (o.status == "fail" && entryInside(dir, heatmap, heatmap) == EntryKind::RegularFile)
+        row.heatmap = heatmap;
+    if ((o.status == "crash" || o.status == "timeout") && !result.log.empty()) {
+        const std::string log = logFile(request.suiteCase.name);
+        writeFileInside(dir, log, result.log);
+        row.detail += logNote(log);
+    }
+    return row;
+}
+
+// How the workers' part of the run went.
+struct WorkersRun {
+    bool stopped = false;
+    int workers = 0, started = 0;
+    double startSeconds = 0.0;
+};
+
+WorkersRun runWorkers(const Requests& queued, const Expectations& expectations,
+                      const RunOptions& options, Recorder& recorder, Provenance& provenance,
+                      std::ostream& err) {
+    const std::vector<CaseRequest>& requests = queued.requests;
+    WorkersRun run;
+    StopSignals signals;
+    WorkerPool pool(
+        workerCommandFor(options.workerCommand, requests),
+        std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, requests.size()))),
+        options.timeoutSeconds);
+    pool.run(
+        requests,
+        [&](std::size_t r, WorkerResult result) {
+            ResultRow row = rowOf(result, requests[r], expectations, options.out);
+            if (!result.outcome.driver.empty())
+                provenance.drivers.emplace(splitDriver(result.outcome.driver));
+            recorder.record(queued.caseOf[r], std::move(row));
+        },
+        signals.fd());
+    run.stopped = stopSignalCaught() != 0;
+    run.workers = requests.empty() ? 0 : pool.size();
+    run.started = pool.workersStarted();
+    run.startSeconds = pool.startSeconds();
+    // A worker that fails on its way out (a leak report, a crash in a destructor) is a
+    // defect to see, though every case had its answer.
+    if (!run.stopped)
+        for (const std::string& problem : pool.finish())
+            err << "shadelab: warning: suite run: " << problem << '\n';
+    return run;
+}
+
+// results.csv and failures.csv in the suite's order (they were appended in the order cases
+// ended; a stopped run keeps its appended lines for --resume), report.json and report.md.
+void writeFinalFiles(const fs::path& dir, bool stopped, const FinalRows& rows,
+                     const RunReport& report) {
+    FileSet files;
+    if (!stopped) {
+        const ResultsText text = resultsText(rows.rows, rows.provenance);
+        files.stageInside(dir, "results.csv", text.results);
+        files.stageInside(dir, "failures.csv", text.failures);
+    }
+    files.stageInside(dir, "report.json", reportJson(report, rows.rows).dump(2) + "\n");
+    files.stageInside(dir, "report.md", reportMarkdown(report, rows.rows));
+    files.commit();
+}
+
+// The line a completed run ends with, on stdout.
+std::string summaryLine(const Suite& suite, const Shard& shard, const Selection& selection,
+                        const RunReport& report, const RunCounts& counts,
+                        const fs::path& failuresPath) {
+    const std::size_t cases = selection.indices.size();
+    return fmt::format("suite {}{}: {} in {:.1f} s ({} worker{}); {}\n", suite.name,
+                       shard.count > 1 ? fmt::format(" shard {}: {} of {} cases", shard.text(),
+                                                     cases, suite.cases.size())
+                                       : fmt::format(": {} case{}", cases, cases == 1 ? "" : "s"),
+                       countsText(counts), report.seconds, report.jobs, report.jobs == 1 ? "" : "s",
+                       counts.failing == 0 ? "nothing unexpected"
+                                           : fmt::format("{} unexpected, in {}", counts.failing,
+                                                         failuresPath.string()));
 }
 
 } // namespace
@@ -143,238 +353,40 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     const Expectations expectations =
         loadExpectations(options.baseline, options.skips, options.flakes);
     const fs::path dir = options.out;
-    const fs::path resultsPath = dir / "results.csv", failuresPath = dir / "failures.csv";
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
         throw Error("--out {}: is not a folder", dir.string());
 
-    // The cases this run takes: all, or its shard's.
     const Shard shard = options.shard.value_or(Shard{});
-    std::vector<std::size_t> selection;
-    if (options.durations) {
-        if (!options.shard)
-            throw Error("--durations {}: it splits shards: give --shard K/N too",
-                        options.durations->string());
-        std::map<std::string, double> durations;
-        for (const ResultRow& row : readResults(*options.durations).rows)
-            if (row.status != "skip") durations[row.name] = row.seconds;
-        selection = shardByDuration(suite.cases, durations, shard);
-    } else {
-        selection = shardByHash(suite.cases.size(), shard);
-    }
-    const std::string split = options.durations ? "durations" : "hash";
-    std::vector<bool> selected(suite.cases.size(), false);
-    for (const std::size_t i : selection)
-        selected[i] = true;
-
-    // What an earlier run of this folder recorded (--resume), in the suite's order.
-    std::map<std::string, std::size_t> indexOf;
-    for (std::size_t i = 0; i < suite.cases.size(); ++i)
-        indexOf[suite.cases[i].name] = i;
-    // Each case's row and the provenance it was recorded with (this run's, or an earlier part's).
-    std::vector<std::optional<std::pair<ResultRow, std::shared_ptr<const Provenance>>>> recorded(
-        suite.cases.size());
-    std::size_t keptBytes = 0;
-    // A link counts as there (fs::exists would follow it, and a dangling one would be written
-    // through).
-    const bool there = fs::exists(fs::symlink_status(resultsPath, ec));
-    const bool resuming = options.resume && there;
-    if (!options.resume && there)
-        throw Error(
-            "--out {}: holds the results of a run; --resume continues it, or pick another folder",
-            dir.string());
-    if (resuming) {
-        if (entryInside(dir, "run.json", "--resume " + dir.string()) == EntryKind::Missing)
-            throw Error("--resume: {}: no run.json, which tells --resume what ran", dir.string());
-        const RunRecord run = readRunRecord(dir);
-        if (run.hash != suite.hash)
-            throw Error("--resume: {} ran another suite (case list hash {}, this one's {})",
-                        dir.string(), excerpt(run.hash), suite.hash);
-        if (run.shard != shard || run.split != split)
-            throw Error("--resume: {} ran shard {} (split by {}), not shard {} (split by {})",
-                        dir.string(), run.shard.text(), run.split, shard.text(), split);
-        if (run.indices != selection)
-            throw Error(
-                "--resume: {} ran shard {} with other cases: its --durations file was another",
-                dir.string(), shard.text());
-        ResultsFile earlier = readResults(dir, "results.csv");
-        keptBytes = earlier.completeBytes;
-        for (std::size_t i = 0; i < earlier.rows.size(); ++i) {
-            const auto it = indexOf.find(earlier.rows[i].name);
-            if (it == indexOf.end() || !selected[it->second])
-                throw Error("--resume: {}: case {} is not in the suite{}",
-                            (dir / "results.csv").string(), excerpt(earlier.rows[i].name),
-                            shard.count > 1 ? " shard " + shard.text() : "");
-            if (!recorded[it->second])
-                recorded[it->second] = std::pair{earlier.rows[i], earlier.provenance[i]};
-        }
-    }
+    const Selection selection = selectCases(suite, options, shard);
+    EarlierRun earlier = readEarlierRun(suite, options, shard, selection);
     fs::create_directories(dir, ec);
     if (ec) throw Error("--out {}: cannot make the folder: {}", dir.string(), ec.message());
-    // What suite merge checks a shard by: the suite (its hash and size), the shard and how it was
-    // cut, and the cases it holds (their places in the suite, and names).
-    RunRecord run{.suiteFile = suite.file.string(),
-                  .name = suite.name,
-                  .hash = suite.hash,
-                  .cases = suite.cases.size(),
-                  .shard = shard,
-                  .split = split,
-                  .indices = selection,
-                  .names = {}};
-    for (const std::size_t i : selection)
-        run.names.push_back(suite.cases[i].name);
-    writeFileInside(dir, "run.json", toJson(run).dump(2) + "\n");
+    writeRunRecord(dir, suite, shard, selection);
 
     Provenance provenance =
         startProvenance(); // the report's: the drivers are added as cases report them
-    const auto rowProvenance =
-        std::make_shared<const Provenance>(provenance); // the rows' (no drivers)
-    AppendFile results(dir, "results.csv", resuming, keptBytes);
-    if (!resuming) results.append(resultsHeader());
-    AppendFile failures(dir, "failures.csv", false,
-                        0); // rewritten: the kept rows' failures, then new ones
-    failures.append(resultsHeader());
-    for (const auto& entry : recorded)
-        if (entry && failsTheRun(entry->first.status))
-            failures.append(resultLine(entry->first, *entry->second));
+    Recorder recorder(dir, std::move(earlier), provenance, err);
+    const Requests queued = queueCases(suite, selection, expectations, options, recorder);
+    const WorkersRun workers = runWorkers(queued, expectations, options, recorder, provenance, err);
 
-    const auto record = [&](std::size_t index, ResultRow row) {
-        const std::string line = resultLine(row, provenance);
-        // A skip is decided again by a resumed run: it need not reach the disk before the next
-        // case.
-        if (row.status == "skip")
-            results.appendLater(line);
-        else
-            results.append(line);
-        if (failsTheRun(row.status)) {
-            failures.append(line);
-            err << fmt::format("suite: {} {}{}\n", row.status, row.name,
-                               row.detail.empty() ? "" : ": " + row.detail);
-        }
-        recorded[index] = std::pair{std::move(row), rowProvenance};
-    };
-
-    std::vector<CaseRequest> requests;
-    std::vector<std::size_t> requestCase;
-    for (std::size_t i = 0; i < suite.cases.size(); ++i) {
-        if (recorded[i] || !selected[i]) continue;
-        const SuiteCase& c = suite.cases[i];
-        if (expectations.skipped(c.name)) {
-            record(i, {.name = c.name,
-                       .status = "skip",
-                       .expected = expectations.expected(c.name),
-                       .comparison = {},
-                       .seconds = 0.0,
-                       .detail = "",
-                       .heatmap = "",
-                       .driver = ""});
-            continue;
-        }
-        requests.push_back({.suiteCase = c,
-                            .folder = dir.string(),
-                            .heatmap = "heatmaps/" + c.name + ".png",
-                            .goldenFolder = suite.goldens.string(),
-                            .golden = c.againstGolden() ? c.name + ".png" : "",
-                            .updateGolden = options.updateGoldens && c.againstGolden()});
-        requestCase.push_back(i);
-    }
-
-    // The workers start the GPU backends the cases draw with before their first case.
-    std::vector<std::string> backends;
-    for (const CaseRequest& request : requests)
-        for (const std::string& name : {request.suiteCase.backend, request.suiteCase.against})
-            if (name != kAgainstGolden &&
-                std::find(backends.begin(), backends.end(), name) == backends.end())
-                backends.push_back(name);
-    std::vector<std::string> workerCommand = options.workerCommand;
-    if (!backends.empty()) {
-        std::string list;
-        for (const std::string& name : backends)
-            list += (list.empty() ? "" : ",") + name;
-        workerCommand.insert(workerCommand.end(), {"--backends", list});
-    }
-
-    bool stopped = false;
-    int workers = 0, started = 0;
-    double startSeconds = 0.0;
-    {
-        StopSignals signals;
-        WorkerPool pool(workerCommand,
-                        std::min<int>(options.jobs,
-                                      static_cast<int>(std::max<std::size_t>(1, requests.size()))),
-                        options.timeoutSeconds);
-        pool.run(
-            requests,
-            [&](std::size_t r, WorkerResult result) {
-                const std::size_t index = requestCase[r];
-                const CaseOutcome& o = result.outcome;
-                ResultRow row{.name = o.name,
-                              .status = expectations.statusOf(o.name, o.status),
-                              .expected = expectations.expected(o.name),
-                              .comparison = o.comparison,
-                              .seconds = o.seconds,
-                              .detail = o.detail,
-                              .heatmap = "",
-                              .driver = o.driver};
-                const std::string& heatmap = requests[r].heatmap;
-                if (o.status == "fail" &&
-                    entryInside(dir, heatmap, heatmap) == EntryKind::RegularFile)
-                    row.heatmap = heatmap;
-                if ((o.status == "crash" || o.status == "timeout") && !result.log.empty()) {
-                    const std::string log = "logs/" + requests[r].suiteCase.name + ".log";
-                    writeFileInside(dir, log, result.log);
-                    row.detail += fmt::format(" (log: {})", log);
-                }
-                if (!o.driver.empty()) provenance.drivers.emplace(splitDriver(o.driver));
-                record(index, std::move(row));
-            },
-            signals.fd());
-        stopped = stopSignal != 0;
-        workers = requests.empty() ? 0 : pool.size();
-        started = pool.workersStarted();
-        startSeconds = pool.startSeconds();
-        // A worker that fails on its way out (a leak report, a crash in a destructor) is a
-        // defect to see, though every case had its answer.
-        if (!stopped)
-            for (const std::string& problem : pool.finish())
-                err << "shadelab: warning: suite run: " << problem << '\n';
-    }
-
-    std::vector<ResultRow> rows;
-    std::vector<const Provenance*> rowsProvenance;
-    std::vector<std::shared_ptr<const Provenance>> keep; // what rowsProvenance points at
-    for (auto& entry : recorded)
-        if (entry)
-            rows.push_back(std::move(entry->first)), keep.push_back(std::move(entry->second)),
-                rowsProvenance.push_back(keep.back().get());
-    recorded = {}; // (its memory back before the final files are built)
-    RunReport report{
+    const FinalRows rows = recorder.takeRows();
+    const RunReport report{
         .suiteName = suite.name,
         .suiteFile = suite.file.string(),
         .suiteHash = suite.hash,
-        .cases = selection.size(),
+        .cases = selection.indices.size(),
         .suiteCases = suite.cases.size(),
         .shard = shard.text(),
         .seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-        .jobs = workers,
-        .workersStarted = started,
-        .workerStartSeconds = startSeconds,
-        .complete = !stopped,
+        .jobs = workers.workers,
+        .workersStarted = workers.started,
+        .workerStartSeconds = workers.startSeconds,
+        .complete = !workers.stopped,
         .provenance = provenance};
-    results.flush();
-    FileSet files;
-    if (!stopped) {
-        // The whole run in the suite's order (it was appended in the order cases ended); a
-        // stopped run keeps its appended lines for --resume.
-        const ResultsText text = resultsText(rows, rowsProvenance);
-        files.stageInside(dir, "results.csv", text.results);
-        files.stageInside(dir, "failures.csv", text.failures);
-    }
-    files.stageInside(dir, "report.json", reportJson(report, rows).dump(2) + "\n");
-    files.stageInside(dir, "report.md", reportMarkdown(report, rows));
-    files.commit();
-    const RunCounts counts = countRows(rows);
-    if (stopped) {
+    recorder.flush();
+    writeFinalFiles(dir, workers.stopped, rows, report);
+    if (workers.stopped) {
         // The command as typed, so that the rest runs with the same expectations and workers.
         const std::string again = provenance.commandLine.empty()
                                       ? fmt::format("shadelab suite run {} --out {}",
@@ -382,25 +394,17 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
                                       : provenance.commandLine;
         err << fmt::format(
             "shadelab: suite run stopped by SIG{} after {} of {} cases; `{}{}` continues\n",
-            ::sigabbrev_np(stopSignal), rows.size(), selection.size(), again,
+            ::sigabbrev_np(stopSignalCaught()), rows.rows.size(), selection.indices.size(), again,
             options.resume ? "" : " --resume");
         err.flush();
         return endBySignal();
     }
-    out << fmt::format("suite {}{}: {} in {:.1f} s ({} worker{}); {}\n", suite.name,
-                       shard.count > 1 ? fmt::format(" shard {}: {} of {} cases", shard.text(),
-                                                     selection.size(), suite.cases.size())
-                                       : fmt::format(": {} case{}", selection.size(),
-                                                     selection.size() == 1 ? "" : "s"),
-                       countsText(counts), report.seconds, workers, workers == 1 ? "" : "s",
-                       counts.failing == 0 ? "nothing unexpected"
-                                           : fmt::format("{} unexpected, in {}", counts.failing,
-                                                         failuresPath.string()));
+    out << summaryLine(suite, shard, selection, report, countRows(rows.rows), dir / "failures.csv");
     out.flush();
     // A stop that came while the last workers ended: every case has its result and the files
     // say so, but the process still ends by the signal, as it was told to.
-    if (stopSignal != 0) return endBySignal();
-    return counts.failing == 0 ? 0 : 1;
+    if (stopSignalCaught() != 0) return endBySignal();
+    return countRows(rows.rows).failing == 0 ? 0 : 1;
 }
 
 } // namespace shadelab::suite
