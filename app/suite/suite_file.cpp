@@ -348,19 +348,9 @@ std::vector<std::string> globFiles(const Reader& r, const std::string& pattern,
     return files;
 }
 
-} // namespace
-
-fs::path Suite::goldenFor(const SuiteCase& c) const { return goldens / (c.name + ".png"); }
-
-Suite expandSuite(const json& document, const fs::path& suiteFile) {
-    const fs::path file = fs::absolute(suiteFile).lexically_normal();
-    const Reader r(file, suiteFile);
-    r.onlyKeys(document, "", {"name", "goldens", "defaults", "cameras", "models"});
-    Suite suite;
-    suite.file = file;
-    suite.name =
-        document.contains("name") ? r.string(document["name"], "name") : file.stem().string();
-    // Inside the suite's folder: --update-goldens writes there, and a suite is a stranger's file.
+// The goldens' folder, absolute. Inside the suite's folder: --update-goldens writes there, and
+// a suite is a stranger's file.
+fs::path goldensFolder(const Reader& r, const json& document) {
     std::string goldens =
         document.contains("goldens") ? r.string(document["goldens"], "goldens") : "goldens";
     while (goldens.size() > 1 && goldens.back() == '/')
@@ -368,74 +358,82 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
     if (const std::string problem = insideProblem(goldens); !problem.empty())
         r.fail("goldens", fmt::format("'{}' {}: the goldens are a folder inside the suite's folder",
                                       excerpt(goldens), problem));
-    suite.goldens = (r.folder() / goldens).lexically_normal();
+    return (r.folder() / goldens).lexically_normal();
+}
 
+// [cameras]: the named cameras.
+std::map<std::string, CameraSpec> readCameras(const Reader& r, const json& document) {
     std::map<std::string, CameraSpec> cameras;
-    if (document.contains("cameras")) {
-        const json& table = document["cameras"];
-        if (!table.is_object()) r.fail("cameras", "expected a table of named cameras");
-        for (const auto& [name, camera] : table.items()) {
-            if (name == "default" || nameFrom(name) != name)
-                r.fail("cameras." + name,
-                       "a camera's name is letters, digits and ._+-, and not 'default'");
-            cameras[name] = readCamera(r, name, camera);
-        }
+    if (!document.contains("cameras")) return cameras;
+    const json& table = document["cameras"];
+    if (!table.is_object()) r.fail("cameras", "expected a table of named cameras");
+    for (const auto& [name, camera] : table.items()) {
+        if (name == "default" || nameFrom(name) != name)
+            r.fail("cameras." + name,
+                   "a camera's name is letters, digits and ._+-, and not 'default'");
+        cameras[name] = readCamera(r, name, camera);
     }
-    CaseSettings defaults;
-    if (document.contains("defaults")) {
-        r.onlyKeys(document["defaults"], "defaults", kSettingKeys);
-        applySettings(r, document["defaults"], "defaults", cameras, defaults);
-    }
+    return cameras;
+}
 
+// One [[models]] entry: a procedural model, or a path's (a glob's) models, appended to `models`.
+void readModel(const Reader& r, const json& entry, const std::string& where,
+               const std::vector<std::string>& modelKeys, const CaseSettings& defaults,
+               const std::map<std::string, CameraSpec>& cameras, std::vector<Model>& models) {
+    r.onlyKeys(entry, where, modelKeys);
+    CaseSettings settings = defaults;
+    applySettings(r, entry, where, cameras, settings);
+    const bool hasPath = entry.contains("path"), hasProcedural = entry.contains("procedural");
+    if (hasPath == hasProcedural) r.fail(where, "give a path or a procedural spec (one of them)");
+    std::optional<std::string> given;
+    if (entry.contains("name")) {
+        given = r.string(entry["name"], where + ".name");
+        if (nameFrom(*given) != *given)
+            r.fail(where + ".name",
+                   fmt::format("'{}': a name is letters, digits and ._+-", *given));
+    }
+    if (hasProcedural) {
+        const std::string spec = r.string(entry["procedural"], where + ".procedural");
+        try {
+            parseProceduralSpec(spec);
+        } catch (const Error& e) {
+            r.fail(where + ".procedural", e.what());
+        }
+        models.push_back(
+            {given.value_or(nameFrom(spec)), "", "", spec, settings, given.has_value(), where});
+        return;
+    }
+    const std::string pattern = r.string(entry["path"], where + ".path");
+    const std::vector<std::string> files = globFiles(r, pattern, where + ".path");
+    if (given && files.size() > 1)
+        r.fail(where + ".name", fmt::format("'{}' matches {} files: one name cannot name them all",
+                                            pattern, files.size()));
+    for (const std::string& found : files) {
+        const fs::path absolute = fs::path(found).lexically_normal();
+        const std::string relative = absolute.lexically_relative(r.folder()).string();
+        models.push_back({given.value_or(nameFrom(absolute.stem().string())), relative,
+                          absolute.string(), "", settings, given.has_value(), where});
+    }
+}
+
+// [[models]], each with [defaults] under its own settings.
+std::vector<Model> readModels(const Reader& r, const json& document, const CaseSettings& defaults,
+                              const std::map<std::string, CameraSpec>& cameras) {
     if (!document.contains("models") || !document["models"].is_array() ||
         document["models"].empty())
         r.fail("models", "expected one or more [[models]]");
     std::vector<std::string> modelKeys{"path", "procedural", "name"};
     modelKeys.insert(modelKeys.end(), kSettingKeys.begin(), kSettingKeys.end());
     std::vector<Model> models;
-    for (std::size_t index = 0; index < document["models"].size(); ++index) {
-        const json& entry = document["models"][index];
-        const std::string where = fmt::format("models[{}]", index);
-        r.onlyKeys(entry, where, modelKeys);
-        CaseSettings settings = defaults;
-        applySettings(r, entry, where, cameras, settings);
-        const bool hasPath = entry.contains("path"), hasProcedural = entry.contains("procedural");
-        if (hasPath == hasProcedural)
-            r.fail(where, "give a path or a procedural spec (one of them)");
-        std::optional<std::string> given;
-        if (entry.contains("name")) {
-            given = r.string(entry["name"], where + ".name");
-            if (nameFrom(*given) != *given)
-                r.fail(where + ".name",
-                       fmt::format("'{}': a name is letters, digits and ._+-", *given));
-        }
-        if (hasProcedural) {
-            const std::string spec = r.string(entry["procedural"], where + ".procedural");
-            try {
-                parseProceduralSpec(spec);
-            } catch (const Error& e) {
-                r.fail(where + ".procedural", e.what());
-            }
-            models.push_back(
-                {given.value_or(nameFrom(spec)), "", "", spec, settings, given.has_value(), where});
-            continue;
-        }
-        const std::string pattern = r.string(entry["path"], where + ".path");
-        const std::vector<std::string> files = globFiles(r, pattern, where + ".path");
-        if (given && files.size() > 1)
-            r.fail(where + ".name",
-                   fmt::format("'{}' matches {} files: one name cannot name them all", pattern,
-                               files.size()));
-        for (const std::string& found : files) {
-            const fs::path absolute = fs::path(found).lexically_normal();
-            const std::string relative = absolute.lexically_relative(r.folder()).string();
-            models.push_back({given.value_or(nameFrom(absolute.stem().string())), relative,
-                              absolute.string(), "", settings, given.has_value(), where});
-        }
-    }
+    for (std::size_t index = 0; index < document["models"].size(); ++index)
+        readModel(r, document["models"][index], fmt::format("models[{}]", index), modelKeys,
+                  defaults, cameras, models);
+    return models;
+}
 
-    // Files of one stem in different folders take their folders' names in front, as many as it
-    // takes to tell them apart: BoxTextured-glTF.BoxTextured, BoxTextured-glTF-Binary.BoxTextured.
+// Files of one stem in different folders take their folders' names in front, as many as it
+// takes to tell them apart: BoxTextured-glTF.BoxTextured, BoxTextured-glTF-Binary.BoxTextured.
+void nameByFolders(std::vector<Model>& models) {
     for (int depth = 1; depth < 8; ++depth) {
         std::map<std::string, int> uses;
         for (const Model& m : models)
@@ -453,6 +451,9 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
         }
         if (!clash) break;
     }
+}
+
+void refuseSameNames(const Reader& r, const std::vector<Model>& models) {
     std::map<std::string, const Model*> byName;
     for (const Model& m : models) {
         const auto [it, fresh] = byName.emplace(m.name, &m);
@@ -462,7 +463,9 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
                                it->second->file.empty() ? it->second->procedural : it->second->file,
                                m.file.empty() ? m.procedural : m.file));
     }
+}
 
+void refuseTooManyCases(const Reader& r, const std::vector<Model>& models) {
     std::uintmax_t total = 0;
     for (const Model& m : models) {
         // In double: four factors of up to the file's size each cannot overflow it.
@@ -474,37 +477,68 @@ Suite expandSuite(const json& document, const fs::path& suiteFile) {
             (total += static_cast<std::uintmax_t>(count)) > kMaxCases)
             r.fail(m.where, fmt::format("the suite expands to more than {} cases", kMaxCases));
     }
-    for (const Model& m : models) {
-        for (const std::string& backend : m.settings.backends) {
-            if (backend == m.settings.against)
-                r.fail(m.where,
-                       fmt::format("backend {} is compared with itself: pick another `against`",
-                                   backend));
-        }
-        for (ShadingMode mode : m.settings.modes)
-            for (const std::string& backend : m.settings.backends)
-                for (const auto& [width, height] : m.settings.sizes)
-                    for (const std::string& cameraName : m.settings.cameras) {
-                        SuiteCase c;
-                        c.model = m.name;
-                        c.file = m.file;
-                        c.path = m.path;
-                        c.procedural = m.procedural;
-                        c.mode = mode;
-                        c.backend = backend;
-                        c.against = m.settings.against;
-                        c.width = width;
-                        c.height = height;
-                        if (cameraName != "default") c.camera = cameras.at(cameraName);
-                        c.thresholds = m.settings.thresholds;
-                        c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backend,
-                                             width, height, cameraName);
-                        if (const std::string problem = caseNameProblem(c.name); !problem.empty())
-                            r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}",
-                                                        excerpt(c.name), problem));
-                        suite.cases.push_back(std::move(c));
-                    }
+}
+
+// A model's cases, appended to `cases`: its modes, backends, sizes and cameras in their listed
+// order.
+void expandModel(const Reader& r, const Model& m, const std::map<std::string, CameraSpec>& cameras,
+                 std::vector<SuiteCase>& cases) {
+    for (const std::string& backend : m.settings.backends) {
+        if (backend == m.settings.against)
+            r.fail(
+                m.where,
+                fmt::format("backend {} is compared with itself: pick another `against`", backend));
     }
+    for (ShadingMode mode : m.settings.modes)
+        for (const std::string& backend : m.settings.backends)
+            for (const auto& [width, height] : m.settings.sizes)
+                for (const std::string& cameraName : m.settings.cameras) {
+                    SuiteCase c;
+                    c.model = m.name;
+                    c.file = m.file;
+                    c.path = m.path;
+                    c.procedural = m.procedural;
+                    c.mode = mode;
+                    c.backend = backend;
+                    c.against = m.settings.against;
+                    c.width = width;
+                    c.height = height;
+                    if (cameraName != "default") c.camera = cameras.at(cameraName);
+                    c.thresholds = m.settings.thresholds;
+                    c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backend,
+                                         width, height, cameraName);
+                    if (const std::string problem = caseNameProblem(c.name); !problem.empty())
+                        r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}",
+                                                    excerpt(c.name), problem));
+                    cases.push_back(std::move(c));
+                }
+}
+
+} // namespace
+
+fs::path Suite::goldenFor(const SuiteCase& c) const { return goldens / (c.name + ".png"); }
+
+Suite expandSuite(const json& document, const fs::path& suiteFile) {
+    const fs::path file = fs::absolute(suiteFile).lexically_normal();
+    const Reader r(file, suiteFile);
+    r.onlyKeys(document, "", {"name", "goldens", "defaults", "cameras", "models"});
+    Suite suite;
+    suite.file = file;
+    suite.name =
+        document.contains("name") ? r.string(document["name"], "name") : file.stem().string();
+    suite.goldens = goldensFolder(r, document);
+    const std::map<std::string, CameraSpec> cameras = readCameras(r, document);
+    CaseSettings defaults;
+    if (document.contains("defaults")) {
+        r.onlyKeys(document["defaults"], "defaults", kSettingKeys);
+        applySettings(r, document["defaults"], "defaults", cameras, defaults);
+    }
+    std::vector<Model> models = readModels(r, document, defaults, cameras);
+    nameByFolders(models);
+    refuseSameNames(r, models);
+    refuseTooManyCases(r, models);
+    for (const Model& m : models)
+        expandModel(r, m, cameras, suite.cases);
     suite.hash = caseListHash(suite.cases);
     return suite;
 }
