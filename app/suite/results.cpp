@@ -197,19 +197,25 @@ std::string countsText(const RunCounts& counts) {
     return text.empty() ? "nothing run" : text;
 }
 
+namespace {
+
+// A row of report.json's "failures".
+json failureJson(const ResultRow& row) {
+    return {{"case", row.name},
+            {"status", row.status},
+            {"expected", row.expected},
+            {"max_error", row.comparison ? json(row.comparison->maxError) : json(nullptr)},
+            {"detail", row.detail},
+            {"heatmap", row.heatmap}};
+}
+
+} // namespace
+
 json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
     const RunCounts counts = countRows(rows);
     json failures = json::array();
     for (const ResultRow& row : rows)
-        if (failsTheRun(row.status))
-            failures.push_back(
-                {{"case", row.name},
-                 {"status", row.status},
-                 {"expected", row.expected},
-                 {"max_error", row.comparison ? json(row.comparison->maxError) : json(nullptr)},
-                 {"detail", row.detail},
-                 {"heatmap", row.heatmap}});
-    const Provenance& p = report.provenance;
+        if (failsTheRun(row.status)) failures.push_back(failureJson(row));
     return {{"suite",
              {{"name", report.suiteName},
               {"file", report.suiteFile},
@@ -227,13 +233,7 @@ json reportJson(const RunReport& report, const std::vector<ResultRow>& rows) {
             {"workers_started", report.workersStarted},
             {"worker_start_seconds", report.workerStartSeconds},
             {"failures", failures},
-            {"provenance",
-             {{"shadelab_version", p.version},
-              {"commit", p.commit},
-              {"date", p.date},
-              {"command_line", p.commandLine},
-              {"machine", p.machine},
-              {"drivers", p.drivers}}}};
+            {"provenance", provenanceJson(report.provenance)}};
 }
 
 std::string markdownCell(std::string_view text) {

@@ -103,15 +103,55 @@ std::vector<std::string> SuiteCase::compareCommand() const {
     return words;
 }
 
+namespace {
+
+json cameraJson(const CameraSpec& camera) {
+    json j = {{"name", camera.name}};
+    if (camera.gltfCamera) j["gltf_camera"] = *camera.gltfCamera;
+    if (camera.eye) j["eye"] = vec3Json(*camera.eye);
+    if (camera.target) j["target"] = vec3Json(*camera.target);
+    if (camera.viewDirection) j["view_direction"] = vec3Json(*camera.viewDirection);
+    if (camera.up) j["up"] = vec3Json(*camera.up);
+    if (camera.fovYDegrees) j["fov"] = *camera.fovYDegrees;
+    return j;
+}
+
+CameraSpec cameraFrom(const json& j) {
+    CameraSpec camera;
+    camera.name = j.at("name").get<std::string>();
+    if (j.contains("gltf_camera")) camera.gltfCamera = j["gltf_camera"].get<int>();
+    if (j.contains("eye")) camera.eye = vec3From(j["eye"]);
+    if (j.contains("target")) camera.target = vec3From(j["target"]);
+    if (j.contains("view_direction")) camera.viewDirection = vec3From(j["view_direction"]);
+    if (j.contains("up")) camera.up = vec3From(j["up"]);
+    if (j.contains("fov")) camera.fovYDegrees = j["fov"].get<double>();
+    return camera;
+}
+
+// The keys of the suite file's `thresholds` (suite_file.cpp reads a person's spelling of them).
+json thresholdsJson(const CompareThresholds& t) {
+    return {{"fail", numberJson(t.fail)},
+            {"failpercent", numberJson(t.failPercent)},
+            {"hardfail", numberJson(t.hardFail)},
+            {"warn", numberJson(t.warn)},
+            {"warnpercent", numberJson(t.warnPercent)},
+            {"hardwarn", numberJson(t.hardWarn)}};
+}
+
+CompareThresholds thresholdsFrom(const json& j) {
+    CompareThresholds t;
+    t.fail = numberFromJson(j.at("fail"));
+    t.failPercent = numberFromJson(j.at("failpercent"));
+    t.hardFail = numberFromJson(j.at("hardfail"));
+    t.warn = numberFromJson(j.at("warn"));
+    t.warnPercent = numberFromJson(j.at("warnpercent"));
+    t.hardWarn = numberFromJson(j.at("hardwarn"));
+    return t;
+}
+
+} // namespace
+
 void to_json(json& j, const SuiteCase& c) {
-    json camera = {{"name", c.camera.name}};
-    if (c.camera.gltfCamera) camera["gltf_camera"] = *c.camera.gltfCamera;
-    if (c.camera.eye) camera["eye"] = vec3Json(*c.camera.eye);
-    if (c.camera.target) camera["target"] = vec3Json(*c.camera.target);
-    if (c.camera.viewDirection) camera["view_direction"] = vec3Json(*c.camera.viewDirection);
-    if (c.camera.up) camera["up"] = vec3Json(*c.camera.up);
-    if (c.camera.fovYDegrees) camera["fov"] = *c.camera.fovYDegrees;
-    const CompareThresholds& t = c.thresholds;
     j = {{"name", c.name},
          {"model", c.model},
          {"file", c.file},
@@ -122,14 +162,8 @@ void to_json(json& j, const SuiteCase& c) {
          {"against", c.against},
          {"width", c.width},
          {"height", c.height},
-         {"camera", camera},
-         {"thresholds",
-          {{"fail", numberJson(t.fail)},
-           {"failpercent", numberJson(t.failPercent)},
-           {"hardfail", numberJson(t.hardFail)},
-           {"warn", numberJson(t.warn)},
-           {"warnpercent", numberJson(t.warnPercent)},
-           {"hardwarn", numberJson(t.hardWarn)}}}};
+         {"camera", cameraJson(c.camera)},
+         {"thresholds", thresholdsJson(c.thresholds)}};
 }
 
 void from_json(const json& j, SuiteCase& c) {
@@ -144,23 +178,8 @@ void from_json(const json& j, SuiteCase& c) {
         c.against = j.at("against").get<std::string>();
         c.width = j.at("width").get<int>();
         c.height = j.at("height").get<int>();
-        const json& camera = j.at("camera");
-        c.camera = {};
-        c.camera.name = camera.at("name").get<std::string>();
-        if (camera.contains("gltf_camera")) c.camera.gltfCamera = camera["gltf_camera"].get<int>();
-        if (camera.contains("eye")) c.camera.eye = vec3From(camera["eye"]);
-        if (camera.contains("target")) c.camera.target = vec3From(camera["target"]);
-        if (camera.contains("view_direction"))
-            c.camera.viewDirection = vec3From(camera["view_direction"]);
-        if (camera.contains("up")) c.camera.up = vec3From(camera["up"]);
-        if (camera.contains("fov")) c.camera.fovYDegrees = camera["fov"].get<double>();
-        const json& t = j.at("thresholds");
-        c.thresholds.fail = numberFromJson(t.at("fail"));
-        c.thresholds.failPercent = numberFromJson(t.at("failpercent"));
-        c.thresholds.hardFail = numberFromJson(t.at("hardfail"));
-        c.thresholds.warn = numberFromJson(t.at("warn"));
-        c.thresholds.warnPercent = numberFromJson(t.at("warnpercent"));
-        c.thresholds.hardWarn = numberFromJson(t.at("hardwarn"));
+        c.camera = cameraFrom(j.at("camera"));
+        c.thresholds = thresholdsFrom(j.at("thresholds"));
     } catch (const json::exception& e) {
         throw Error("a malformed suite case: {}", e.what());
     }
