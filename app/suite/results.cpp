@@ -115,6 +115,61 @@ ResultsFile readResults(const std::filesystem::path& folder, const std::string& 
     return parseResults(textOf(readFileInside(folder, name, kMaxResultsBytes, what)), what);
 }
 
+namespace {
+
+// A row's comparison columns (pixels to only_second), present when `pixels` is.
+CompareResult comparisonFrom(const std::vector<std::string>& r, const std::string& where) {
+    CompareResult c;
+    c.width = static_cast<int>(countFrom(r[3], where, "pixels", kMaxPixels));
+    c.height = 1;
+    c.maxError = numberFrom(r[4], where);
+    c.meanError = numberFrom(r[5], where);
+    c.rmse = numberFrom(r[6], where);
+    c.psnr = numberFrom(r[7], where);
+    c.failingPixels = countFrom(r[8], where, "failing_pixels", kMaxPixels);
+    c.warningPixels = countFrom(r[10], where, "warning_pixels", kMaxPixels);
+    if (!r[11].empty()) c.coveredOnlyInA = countFrom(r[11], where, "only_first", kMaxPixels);
+    if (!r[12].empty()) c.coveredOnlyInB = countFrom(r[12], where, "only_second", kMaxPixels);
+    return c;
+}
+
+// One record of results.csv as a row, checked.
+ResultRow rowFrom(const std::vector<std::string>& r, const std::string& where) {
+    if (r.size() != kColumns.size())
+        throw Error("{}: {} fields, not {}", where, r.size(), kColumns.size());
+    ResultRow row;
+    row.name = r[0];
+    row.status = r[1];
+    if (std::find(std::begin(kStatuses), std::end(kStatuses), row.status) == std::end(kStatuses))
+        throw Error("{}: '{}' is not a status", where, excerpt(row.status));
+    row.expected = r[2];
+    if (!r[3].empty()) row.comparison = comparisonFrom(r, where);
+    row.seconds = numberFrom(r[13], where);
+    if (!(row.seconds >= 0.0 && row.seconds < 1e9))
+        throw Error("{}: duration_s {} is not a duration", where, r[13]);
+    row.detail = r[14];
+    row.heatmap = r[15];
+    row.driver = r[21];
+    return row;
+}
+
+// A record's provenance columns.
+Provenance provenanceFrom(const std::vector<std::string>& r) {
+    return {.version = r[16],
+            .commit = r[17],
+            .date = r[18],
+            .commandLine = r[19],
+            .machine = r[20],
+            .drivers = {}};
+}
+
+bool sameProvenance(const Provenance& a, const Provenance& b) {
+    return a.version == b.version && a.commit == b.commit && a.date == b.date &&
+           a.commandLine == b.commandLine && a.machine == b.machine;
+}
+
+} // namespace
+
 ResultsFile parseResults(std::string_view text, const std::string& what) {
     ResultsFile results;
     CsvReader reader(text, kColumns.size(), what);
@@ -125,52 +180,13 @@ ResultsFile parseResults(std::string_view text, const std::string& what) {
     // A last record without its line break was cut short: it is not a result.
     while (reader.next() && reader.complete()) {
         const std::vector<std::string>& r = reader.fields();
-        const std::string where = reader.where();
-        if (r.size() != kColumns.size())
-            throw Error("{}: {} fields, not {}", where, r.size(), kColumns.size());
-        ResultRow row;
-        row.name = r[0];
-        row.status = r[1];
-        if (std::find(std::begin(kStatuses), std::end(kStatuses), row.status) ==
-            std::end(kStatuses))
-            throw Error("{}: '{}' is not a status", where, excerpt(row.status));
-        row.expected = r[2];
-        if (!r[3].empty()) {
-            CompareResult c;
-            c.width = static_cast<int>(countFrom(r[3], where, "pixels", kMaxPixels));
-            c.height = 1;
-            c.maxError = numberFrom(r[4], where);
-            c.meanError = numberFrom(r[5], where);
-            c.rmse = numberFrom(r[6], where);
-            c.psnr = numberFrom(r[7], where);
-            c.failingPixels = countFrom(r[8], where, "failing_pixels", kMaxPixels);
-            c.warningPixels = countFrom(r[10], where, "warning_pixels", kMaxPixels);
-            if (!r[11].empty())
-                c.coveredOnlyInA = countFrom(r[11], where, "only_first", kMaxPixels);
-            if (!r[12].empty())
-                c.coveredOnlyInB = countFrom(r[12], where, "only_second", kMaxPixels);
-            row.comparison = c;
-        }
-        row.seconds = numberFrom(r[13], where);
-        if (!(row.seconds >= 0.0 && row.seconds < 1e9))
-            throw Error("{}: duration_s {} is not a duration", where, r[13]);
-        row.detail = r[14];
-        row.heatmap = r[15];
-        const Provenance p{.version = r[16],
-                           .commit = r[17],
-                           .date = r[18],
-                           .commandLine = r[19],
-                           .machine = r[20],
-                           .drivers = {}};
-        const std::shared_ptr<const Provenance>* last =
-            results.provenance.empty() ? nullptr : &results.provenance.back();
-        if (last && (*last)->version == p.version && (*last)->commit == p.commit &&
-            (*last)->date == p.date && (*last)->commandLine == p.commandLine &&
-            (*last)->machine == p.machine)
-            results.provenance.push_back(*last);
+        ResultRow row = rowFrom(r, reader.where());
+        const Provenance p = provenanceFrom(r);
+        // Rows of one run share one provenance.
+        if (!results.provenance.empty() && sameProvenance(*results.provenance.back(), p))
+            results.provenance.push_back(results.provenance.back());
         else
             results.provenance.push_back(std::make_shared<const Provenance>(p));
-        row.driver = r[21];
         results.rows.push_back(std::move(row));
         results.completeBytes = reader.completeBytes();
     }
