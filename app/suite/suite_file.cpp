@@ -186,76 +186,93 @@ struct CaseSettings {
 const std::vector<std::string> kSettingKeys{"modes", "backends", "against",
                                             "sizes", "cameras",  "thresholds"};
 
+std::vector<ShadingMode> readModes(const Reader& r, const json& value, const std::string& where) {
+    std::vector<ShadingMode> modes;
+    for (const std::string& name : r.strings(value, where)) {
+        const auto known = std::find_if(std::begin(kAllShadingModes), std::end(kAllShadingModes),
+                                        [&](ShadingMode m) { return name == toString(m); });
+        if (known == std::end(kAllShadingModes))
+            r.fail(where, notOneOf(name, {"flat", "gouraud", "phong"}));
+        modes.push_back(*known);
+    }
+    return modes;
+}
+
+// A backend's name, or kAgainstGolden.
+std::string readAgainst(const Reader& r, const json& value, const std::string& where) {
+    std::string against = r.string(value, where);
+    if (against != kAgainstGolden) {
+        std::vector<std::string> names = render::backendNames();
+        names.push_back(kAgainstGolden);
+        if (const std::string refusal = notOneOf(against, names); !refusal.empty())
+            r.fail(where, refusal);
+    }
+    return against;
+}
+
+std::vector<std::pair<int, int>> readSizes(const Reader& r, const json& value,
+                                           const std::string& where) {
+    std::vector<std::pair<int, int>> sizes;
+    for (const std::string& text : r.strings(value, where)) {
+        const auto x = text.find('x');
+        int width = 0, height = 0;
+        const char* begin = text.data();
+        const char* end = begin + text.size();
+        const bool ok =
+            x != std::string::npos && std::from_chars(begin, begin + x, width).ptr == begin + x &&
+            std::from_chars(begin + x + 1, end, height).ptr == end && width > 0 && height > 0;
+        if (!ok)
+            r.fail(where, fmt::format("'{}' is not WIDTHxHEIGHT, two positive integers", text));
+        checkImageSize(width, height, r.file().string() + ": " + where);
+        sizes.emplace_back(width, height);
+    }
+    return sizes;
+}
+
+// Names of "default" or of [cameras].
+std::vector<std::string> readCameraNames(const Reader& r, const json& value,
+                                         const std::string& where,
+                                         const std::map<std::string, CameraSpec>& cameras) {
+    std::vector<std::string> names = r.strings(value, where);
+    std::vector<std::string> known{"default"};
+    for (const auto& [name, camera] : cameras)
+        known.push_back(name);
+    for (const std::string& name : names)
+        if (name != "default" && !cameras.contains(name))
+            r.fail(where,
+                   fmt::format("no camera '{}' in [cameras]{}", name, didYouMean(name, known)));
+    return names;
+}
+
+// The thresholds `t` gives, over `thresholds`.
+void readThresholds(const Reader& r, const json& t, const std::string& at,
+                    CompareThresholds& thresholds) {
+    r.onlyKeys(t, at, {"fail", "failpercent", "hardfail", "warn", "warnpercent", "hardwarn"});
+    if (t.contains("fail")) thresholds.fail = r.threshold(t["fail"], at + ".fail");
+    if (t.contains("failpercent"))
+        thresholds.failPercent = r.threshold(t["failpercent"], at + ".failpercent");
+    if (t.contains("hardfail")) thresholds.hardFail = r.threshold(t["hardfail"], at + ".hardfail");
+    if (t.contains("warn")) thresholds.warn = r.threshold(t["warn"], at + ".warn");
+    if (t.contains("warnpercent"))
+        thresholds.warnPercent = r.threshold(t["warnpercent"], at + ".warnpercent");
+    if (t.contains("hardwarn")) thresholds.hardWarn = r.threshold(t["hardwarn"], at + ".hardwarn");
+}
+
 void applySettings(const Reader& r, const json& object, const std::string& where,
                    const std::map<std::string, CameraSpec>& cameras, CaseSettings& s) {
-    if (object.contains("modes")) {
-        s.modes.clear();
-        for (const std::string& name : r.strings(object["modes"], where + ".modes")) {
-            const auto known =
-                std::find_if(std::begin(kAllShadingModes), std::end(kAllShadingModes),
-                             [&](ShadingMode m) { return name == toString(m); });
-            if (known == std::end(kAllShadingModes))
-                r.fail(where + ".modes", notOneOf(name, {"flat", "gouraud", "phong"}));
-            s.modes.push_back(*known);
-        }
-    }
+    if (object.contains("modes")) s.modes = readModes(r, object["modes"], where + ".modes");
     if (object.contains("backends")) {
         s.backends = r.strings(object["backends"], where + ".backends");
         for (const std::string& name : s.backends)
             render::parseBackendName(name, r.file().string() + ": " + where + ".backends");
     }
-    if (object.contains("against")) {
-        s.against = r.string(object["against"], where + ".against");
-        if (s.against != kAgainstGolden) {
-            std::vector<std::string> names = render::backendNames();
-            names.push_back(kAgainstGolden);
-            if (const std::string refusal = notOneOf(s.against, names); !refusal.empty())
-                r.fail(where + ".against", refusal);
-        }
-    }
-    if (object.contains("sizes")) {
-        s.sizes.clear();
-        for (const std::string& text : r.strings(object["sizes"], where + ".sizes")) {
-            const auto x = text.find('x');
-            int width = 0, height = 0;
-            const char* begin = text.data();
-            const char* end = begin + text.size();
-            const bool ok = x != std::string::npos &&
-                            std::from_chars(begin, begin + x, width).ptr == begin + x &&
-                            std::from_chars(begin + x + 1, end, height).ptr == end && width > 0 &&
-                            height > 0;
-            if (!ok)
-                r.fail(where + ".sizes",
-                       fmt::format("'{}' is not WIDTHxHEIGHT, two positive integers", text));
-            checkImageSize(width, height, r.file().string() + ": " + where + ".sizes");
-            s.sizes.emplace_back(width, height);
-        }
-    }
-    if (object.contains("cameras")) {
-        s.cameras = r.strings(object["cameras"], where + ".cameras");
-        std::vector<std::string> known{"default"};
-        for (const auto& [name, camera] : cameras)
-            known.push_back(name);
-        for (const std::string& name : s.cameras)
-            if (name != "default" && !cameras.contains(name))
-                r.fail(where + ".cameras",
-                       fmt::format("no camera '{}' in [cameras]{}", name, didYouMean(name, known)));
-    }
-    if (object.contains("thresholds")) {
-        const json& t = object["thresholds"];
-        const std::string at = where + ".thresholds";
-        r.onlyKeys(t, at, {"fail", "failpercent", "hardfail", "warn", "warnpercent", "hardwarn"});
-        if (t.contains("fail")) s.thresholds.fail = r.threshold(t["fail"], at + ".fail");
-        if (t.contains("failpercent"))
-            s.thresholds.failPercent = r.threshold(t["failpercent"], at + ".failpercent");
-        if (t.contains("hardfail"))
-            s.thresholds.hardFail = r.threshold(t["hardfail"], at + ".hardfail");
-        if (t.contains("warn")) s.thresholds.warn = r.threshold(t["warn"], at + ".warn");
-        if (t.contains("warnpercent"))
-            s.thresholds.warnPercent = r.threshold(t["warnpercent"], at + ".warnpercent");
-        if (t.contains("hardwarn"))
-            s.thresholds.hardWarn = r.threshold(t["hardwarn"], at + ".hardwarn");
-    }
+    if (object.contains("against"))
+        s.against = readAgainst(r, object["against"], where + ".against");
+    if (object.contains("sizes")) s.sizes = readSizes(r, object["sizes"], where + ".sizes");
+    if (object.contains("cameras"))
+        s.cameras = readCameraNames(r, object["cameras"], where + ".cameras", cameras);
+    if (object.contains("thresholds"))
+        readThresholds(r, object["thresholds"], where + ".thresholds", s.thresholds);
 }
 
 CameraSpec readCamera(const Reader& r, const std::string& name, const json& object) {
