@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -79,23 +80,32 @@ WorkerPool::~WorkerPool() {
         stop(worker);
 }
 
-void WorkerPool::start(Worker& w) {
-    int in[2], out[2], err[2];
-    if (::pipe2(in, O_CLOEXEC) != 0)
-        throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
-    if (::pipe2(out, O_CLOEXEC) != 0) {
-        ::close(in[0]), ::close(in[1]);
-        throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
-    }
-    if (::pipe2(err, O_CLOEXEC) != 0) {
-        ::close(in[0]), ::close(in[1]), ::close(out[0]), ::close(out[1]);
-        throw Error("suite run: cannot make a pipe: {}", std::strerror(errno));
-    }
+namespace {
+
+// A worker's stdin, stdout and stderr pipes ([0] the read end); none left open when one of
+// them cannot be made.
+using Pipes = std::array<std::array<int, 2>, 3>;
+Pipes makePipes() {
+    Pipes pipes{};
+    for (std::size_t i = 0; i < pipes.size(); ++i)
+        if (::pipe2(pipes[i].data(), O_CLOEXEC) != 0) {
+            const int error = errno;
+            for (std::size_t j = 0; j < i; ++j)
+                ::close(pipes[j][0]), ::close(pipes[j][1]);
+            throw Error("suite run: cannot make a pipe: {}", std::strerror(error));
+        }
+    return pipes;
+}
+
+// Starts `command` on the pipes' worker ends, in a process group of its own, with every signal
+// at its default and none blocked (the runner's handlers are not the worker's). Returns
+// posix_spawn's status.
+int spawnWorker(std::vector<std::string>& command, const Pipes& pipes, pid_t& pid) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, in[0], 0);
-    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
-    posix_spawn_file_actions_adddup2(&actions, err[1], 2);
+    posix_spawn_file_actions_adddup2(&actions, pipes[0][0], 0);
+    posix_spawn_file_actions_adddup2(&actions, pipes[1][1], 1);
+    posix_spawn_file_actions_adddup2(&actions, pipes[2][1], 2);
     posix_spawnattr_t attributes;
     posix_spawnattr_init(&attributes);
     posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF |
@@ -109,23 +119,31 @@ void WorkerPool::start(Worker& w) {
     posix_spawnattr_setsigdefault(&attributes, &all); // the runner's handlers are not the worker's
     posix_spawnattr_setsigmask(&attributes, &none);
     std::vector<char*> argv;
-    for (std::string& word : command_)
+    for (std::string& word : command)
         argv.push_back(word.data());
     argv.push_back(nullptr);
     const int status =
-        ::posix_spawn(&w.pid, command_[0].c_str(), &actions, &attributes, argv.data(), environ);
+        ::posix_spawn(&pid, command[0].c_str(), &actions, &attributes, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     posix_spawnattr_destroy(&attributes);
-    ::close(in[0]), ::close(out[1]), ::close(err[1]);
+    return status;
+}
+
+} // namespace
+
+void WorkerPool::start(Worker& w) {
+    const Pipes pipes = makePipes();
+    const int status = spawnWorker(command_, pipes, w.pid);
+    ::close(pipes[0][0]), ::close(pipes[1][1]), ::close(pipes[2][1]);
     if (status != 0) {
-        ::close(in[1]), ::close(out[0]), ::close(err[0]);
+        ::close(pipes[0][1]), ::close(pipes[1][0]), ::close(pipes[2][0]);
         w.pid = -1;
         throw Error("suite run: cannot start a worker ({}): {}", command_[0],
                     std::strerror(status));
     }
-    w.toWorker = in[1];
-    w.fromWorker = out[0];
-    w.errors = err[0];
+    w.toWorker = pipes[0][1];
+    w.fromWorker = pipes[1][0];
+    w.errors = pipes[2][0];
     ::fcntl(w.fromWorker, F_SETFL, O_NONBLOCK);
     ::fcntl(w.errors, F_SETFL, O_NONBLOCK);
     w.pending.clear();
