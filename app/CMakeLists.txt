@@ -186,10 +186,14 @@ add_library(shadelab_suite STATIC
     suite/expectations.cpp
     suite/results.cpp
     suite/run_record.cpp
+    suite/worker_protocol.cpp
     suite/case_runner.cpp
     suite/worker_pool.cpp
     suite/shards.cpp
     suite/merge.cpp
+    suite/append_file.cpp
+    suite/stop_signals.cpp
+    suite/attachments.cpp
     suite/suite_run.cpp)
 target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE PkgConfig::RE2 shadelab_warnings)
 # toml++ compiled into the one file that reads suites (its header-only form), rather than
