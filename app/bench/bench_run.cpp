@@ -36,10 +36,10 @@ Timing summarise(std::vector<std::vector<double>> rounds) {
     Timing timing;
     for (const std::vector<double>& round : rounds) {
         timing.framesMs.insert(timing.framesMs.end(), round.begin(), round.end());
-        timing.roundMediansMs.push_back(quantile(round, 0.5));
+        timing.roundMediansMs.push_back(median(round));
     }
     timing.frames = timing.framesMs.size();
-    timing.medianMs = quantile(timing.framesMs, 0.5);
+    timing.medianMs = median(timing.framesMs);
     timing.q1Ms = quantile(timing.framesMs, 0.25);
     timing.q3Ms = quantile(timing.framesMs, 0.75);
     timing.minMs = quantile(timing.framesMs, 0.0);
@@ -149,7 +149,7 @@ public:
                             images[g] = renderer.readBack(frame);
                             readbacks.push_back(millisecondsSince(start));
                         }
-                        readbackMs[g] = quantile(readbacks, 0.5);
+                        readbackMs[g] = median(readbacks);
                     } else {
                         images[g] = renderer.readBack(frame);
                     }
@@ -309,16 +309,6 @@ private:
 };
 
 } // namespace
-
-double quantile(std::vector<double> values, double q) {
-    if (values.empty()) return 0.0;
-    std::sort(values.begin(), values.end());
-    const double position = q * static_cast<double>(values.size() - 1);
-    const auto below = static_cast<std::size_t>(position);
-    const std::size_t above = std::min(below + 1, values.size() - 1);
-    const double fraction = position - static_cast<double>(below);
-    return values[below] + (values[above] - values[below]) * fraction;
-}
 
 double BenchRow::trianglesPerSecond() const {
     return timing.medianMs > 0.0 ? static_cast<double>(triangles) / (timing.medianMs * 1e-3) : 0.0;

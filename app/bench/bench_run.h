@@ -13,6 +13,7 @@
 #include "core/image.h"
 #include "core/process_info.h"
 #include "core/shards.h"
+#include "core/statistics.h" // quantile, for the files that read Timing
 
 namespace shadelab::bench {
 
@@ -147,8 +148,5 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan = {},
 // broken or was computed for another key.
 std::map<std::string, exact::ExactResult> readSharedExactImages(const BenchConfig& config,
                                                                 const BenchPlan& plan);
-
-// Quantiles of unsorted values by linear interpolation (q in 0..1); 0 for none.
-double quantile(std::vector<double> values, double q);
 
 } // namespace shadelab::bench

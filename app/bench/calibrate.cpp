@@ -11,6 +11,7 @@
 #include "choice/cost_file.h"
 #include "choice/draw_work.h"
 #include "core/process_info.h"
+#include "core/statistics.h"
 #include "render/scene_renderer.h"
 #include "shading/drawing_choice.h"
 
@@ -234,7 +235,7 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
                     t.renderer->draw(t.frame);
                     framesMs.push_back(millisecondsSince(frame));
                 }
-                t.roundMediansMs.push_back(quantile(framesMs, 0.5));
+                t.roundMediansMs.push_back(median(framesMs));
             }
         std::vector<FitSample> samples;
         for (Timed& t : timed) {
@@ -247,7 +248,7 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
             cell.counts = choice::termCounts(choice::frameWork(t.setup->scene, t.frame));
             // The median of the rounds' medians: a round the machine slowed down for does not
             // count.
-            cell.measuredMs = quantile(t.roundMediansMs, 0.5);
+            cell.measuredMs = median(t.roundMediansMs);
             samples.push_back({cell.counts, cell.measuredMs});
             calibration.cells.push_back(std::move(cell));
         }

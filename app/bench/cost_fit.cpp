@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "core/error.h"
+#include "core/statistics.h"
 
 namespace shadelab::bench {
 
@@ -18,10 +19,8 @@ FitQuality fitQuality(const std::vector<double>& predictedMs,
     FitQuality q;
     q.cells = relative.size();
     if (relative.empty()) return q;
-    std::sort(relative.begin(), relative.end());
-    const std::size_t n = relative.size();
-    q.medianRelativeError = n % 2 ? relative[n / 2] : 0.5 * (relative[n / 2 - 1] + relative[n / 2]);
-    q.largestRelativeError = relative.back();
+    q.largestRelativeError = *std::max_element(relative.begin(), relative.end());
+    q.medianRelativeError = median(std::move(relative));
     return q;
 }
 

@@ -4,10 +4,12 @@
 #include <charconv>
 #include <cstdint>
 #include <numeric>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/statistics.h"
 
 namespace shadelab {
 namespace {
@@ -66,11 +68,10 @@ std::vector<std::size_t> shardByCost(const std::vector<std::optional<double>>& k
     std::vector<double> seen;
     for (const std::optional<double>& c : known)
         if (c) seen.push_back(*c);
-    std::sort(seen.begin(), seen.end());
-    const double median = seen.empty() ? 1.0 : seen[seen.size() / 2];
+    const double unknown = seen.empty() ? 1.0 : median(std::move(seen));
     std::vector<double> cost;
     for (const std::optional<double>& c : known)
-        cost.push_back(c.value_or(median));
+        cost.push_back(c.value_or(unknown));
     std::vector<std::size_t> order(cost.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(),

@@ -1,5 +1,5 @@
 #pragma once
-// Library and driver messages come in lines; shadelab's errors are one line.
+// Text helpers: library and driver messages come in lines; shadelab's errors are one line.
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +20,15 @@ inline std::vector<std::string> nonEmptyLines(const std::string& text) {
         start = end + 1;
     }
     return lines;
+}
+
+// `text` with every `from` replaced by `to`, left to right; a replacement is not searched again
+// (so `to` may contain `from`). `from` must not be empty.
+inline std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos;
+         at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
+    return text;
 }
 
 // `text` safe to print on a terminal: bytes from a file (a URI, a name, an extension) may hold

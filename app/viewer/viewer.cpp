@@ -16,6 +16,7 @@
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/statistics.h"
 #include "core/text.h"
 #include "gpu/platform/glfw_api.h"
 #include "gpu/platform/glfw_window.h"
@@ -51,13 +52,6 @@ double millisecondsBetween(Clock::time_point from, Clock::time_point to) {
     return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
-double median(std::vector<double> values) {
-    if (values.empty()) return 0.0;
-    std::sort(values.begin(), values.end());
-    const std::size_t n = values.size();
-    return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2.0;
-}
-
 bool hasTextures(const Scene& scene) {
     return std::any_of(scene.materials.begin(), scene.materials.end(),
                        [](const Material& m) { return m.baseColorTexture >= 0; });
@@ -71,13 +65,6 @@ Scene withoutTextures(const Scene& scene) {
     for (Material& material : copy.materials)
         material.baseColorTexture = -1;
     return copy;
-}
-
-std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
-    for (std::size_t at = text.find(from); at != std::string::npos;
-         at = text.find(from, at + to.size()))
-        text.replace(at, from.size(), to);
-    return text;
 }
 
 class Viewer {
