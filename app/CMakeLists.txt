@@ -131,8 +131,8 @@ add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_file.cpp c
 target_link_libraries(shadelab_choice PUBLIC shadelab_ref shadelab_compare PRIVATE shadelab_warnings)
 
 # --- render: the one renderer interface and the backend registry --------------------------------
-add_library(shadelab_render STATIC render/backend.cpp render/scene_renderer.cpp)
-target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_ref shadelab_exact PRIVATE shadelab_warnings)
+add_library(shadelab_render STATIC render/backend.cpp render/scene_renderer.cpp render/draw_scene.cpp)
+target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_ref shadelab_exact shadelab_choice PRIVATE shadelab_warnings)
 
 # --- viewer: the interactive window ---------------------------------------------------------------
 add_library(shadelab_viewer STATIC viewer/auto_chooser.cpp viewer/keys.cpp viewer/orbit_camera.cpp viewer/wireframe.cpp viewer/viewer.cpp)

@@ -18,6 +18,7 @@
 #include "core/atomic_write.h"
 #include "core/build_info.h"
 #include "core/process_info.h"
+#include "render/draw_scene.h"
 #include "render/scene_renderer.h"
 #include "scene/procedural_scene.h"
 #include "shading/drawing_choice.h"
@@ -233,10 +234,8 @@ private:
         const choice::AutoDecision predicted =
             choice::predictDrawings(scene, phongFrame, cell.budget, cost);
         a.figures.decideMs = millisecondsSince(start);
-        const render::BackendOptions options = optionsOf(cell);
-        const choice::DrawScene draw = [&](const Scene& s, const Frame& f) {
-            return render::makeSceneRenderer(cell.backend, s, options, &contexts_)->render(f);
-        };
+        const choice::DrawScene draw =
+            render::drawSceneOn(cell.backend, optionsOf(cell), contexts_);
         start = Clock::now();
         const choice::AutoDecision oracle =
             choice::chooseDrawings(scene, phongFrame, cell.budget, cost, draw);

@@ -10,16 +10,10 @@
 #include "choice/draw_work.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "render/draw_scene.h"
 
 namespace shadelab::cli {
 namespace {
-
-choice::DrawScene drawOn(BackendKind backend, const BackendOptions& options,
-                         render::GpuContexts& contexts) {
-    return [backend, &options, &contexts](const Scene& scene, const Frame& frame) {
-        return render::makeSceneRenderer(backend, scene, options, &contexts)->render(frame);
-    };
-}
 
 std::string primitiveName(const choice::PrimitiveDecision& p) {
     return p.mesh.empty() ? fmt::format("{}", p.instance)
@@ -86,17 +80,18 @@ const choice::ChosenCostModel& costModelOf(BackendKind backend, render::GpuConte
     return choice::costModelFor(render::toString(backend), driver);
 }
 
-AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& o,
-                           BackendKind backend, const BackendOptions& backendOptions,
-                           render::GpuContexts& contexts) {
+AutoDrawing makeAutoDrawing(const Scene& scene, const Frame& phongFrame, const AutoOptions& o,
+                            BackendKind backend, const BackendOptions& backendOptions,
+                            render::GpuContexts& contexts) {
     AutoDrawing drawing;
     const int budget = o.maxError.value_or(kDefaultMaxError);
     const choice::ChosenCostModel& chosen = costModelOf(backend, contexts);
     const choice::CostModel& cost = chosen.model;
     const auto start = std::chrono::steady_clock::now();
-    drawing.decision = o.oracle ? choice::chooseDrawings(scene, phongFrame, budget, cost,
-                                                         drawOn(backend, backendOptions, contexts))
-                                : choice::predictDrawings(scene, phongFrame, budget, cost);
+    drawing.decision =
+        o.oracle ? choice::chooseDrawings(scene, phongFrame, budget, cost,
+                                          render::drawSceneOn(backend, backendOptions, contexts))
+                 : choice::predictDrawings(scene, phongFrame, budget, cost);
     drawing.decision.decideMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     drawing.frame = phongFrame;
@@ -131,7 +126,7 @@ std::vector<std::size_t> Verification::aboveBound(const choice::AutoDecision& de
 Verification verifyDrawings(const Scene& scene, const Frame& phongFrame,
                             const choice::AutoDecision& decision, BackendKind backend,
                             const BackendOptions& backendOptions, render::GpuContexts& contexts) {
-    const choice::DrawScene draw = drawOn(backend, backendOptions, contexts);
+    const choice::DrawScene draw = render::drawSceneOn(backend, backendOptions, contexts);
     const choice::PhongReference reference = choice::phongReference(scene, phongFrame, draw);
     Verification v;
     v.budget = decision.budget;

@@ -41,9 +41,11 @@ struct AutoDrawing {
 // (choice/cost_file.h), else the shipped one.
 const choice::ChosenCostModel& costModelOf(BackendKind backend, render::GpuContexts& contexts);
 
-AutoDrawing chooseDrawings(const Scene& scene, const Frame& phongFrame, const AutoOptions& options,
-                           BackendKind backend, const BackendOptions& backendOptions,
-                           render::GpuContexts& contexts);
+// The choice of `options` on `backend` (predicted, or drawn with --oracle), timed and priced,
+// and the scene that draws it.
+AutoDrawing makeAutoDrawing(const Scene& scene, const Frame& phongFrame, const AutoOptions& options,
+                            BackendKind backend, const BackendOptions& backendOptions,
+                            render::GpuContexts& contexts);
 
 // --verify: the chosen drawings against a fresh Phong image of the same backend, per primitive;
 // for a predicted choice also the oracle's (the measured choice), so that the prediction is

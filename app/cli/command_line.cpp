@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "cli/choices.h"
 #include "cli/completion.h"
+#include "cli/option_lists.h"
 #include "cli/usage.h"
 
 namespace shadelab::cli {

@@ -5,9 +5,9 @@
 #include <sstream>
 
 #include "cli/auto_drawing.h"
-#include "cli/choices.h"
 #include "cli/commands.h"
 #include "cli/compare_options.h"
+#include "cli/option_lists.h"
 #include "cli/render_options.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -82,7 +82,7 @@ struct CompareCommand {
         settings.mode = ShadingMode::Phong;
         const Frame phongFrame = resolveFrame(scene, settings);
         const AutoDrawing drawing =
-            chooseDrawings(scene, phongFrame, autoOptions, firstKind, backendOptions, contexts);
+            makeAutoDrawing(scene, phongFrame, autoOptions, firstKind, backendOptions, contexts);
         const Image a =
             render::makeSceneRenderer(firstKind, drawing.scene, backendOptions, &contexts)
                 ->render(drawing.frame);

@@ -59,7 +59,7 @@ int RenderCommand::run() const {
         settings.mode = ShadingMode::Phong;
         const Frame phongFrame = resolveFrame(scene, settings);
         const AutoDrawing drawing =
-            chooseDrawings(scene, phongFrame, autoOptions, backend, backendOptions, contexts);
+            makeAutoDrawing(scene, phongFrame, autoOptions, backend, backendOptions, contexts);
         images.emplace_back(
             outputPath, render::makeSceneRenderer(backend, drawing.scene, backendOptions, &contexts)
                             ->render(drawing.frame));

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <vector>
 
-#include "cli/choices.h"
+#include "cli/option_lists.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "core/text.h"

@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "cli/auto_drawing.h"
-#include "cli/choices.h"
 #include "cli/commands.h"
+#include "cli/option_lists.h"
 #include "cli/render_options.h"
 #include "core/error.h"
 #include "viewer/keys.h"

@@ -22,7 +22,7 @@ std::optional<std::string> nearestName(std::string_view typed,
 std::string didYouMean(std::string_view typed, const std::vector<std::string>& candidates);
 
 // "" when `value` is one of `names`, else "'x' is not one of a, b or c; did you mean 'b'?": the
-// one wording of a refused name, for option values (cli/choices.h) and backend names alike.
+// one wording of a refused name, for option values (cli/option_lists.h) and backend names alike.
 std::string notOneOf(std::string_view value, const std::vector<std::string>& names);
 
 // "a, b, c or d".

@@ -1,4 +1,4 @@
-#include "cli/choices.h"
+#include "cli/option_lists.h"
 
 #include <sstream>
 
