@@ -26,14 +26,11 @@ const char* typeName(mode_t mode) {
     throw Error("{}: is {}, not a regular file", what, typeName(mode));
 }
 
-struct Descriptor {
-    int fd;
-    ~Descriptor() {
-        if (fd >= 0) ::close(fd);
-    }
-};
-
 } // namespace
+
+Descriptor::~Descriptor() {
+    if (fd >= 0) ::close(fd);
+}
 
 std::string describeFileType(const std::filesystem::path& path) {
     struct stat status {};

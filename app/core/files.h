@@ -5,9 +5,25 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace shadelab {
+
+// An open file descriptor, closed when its holder goes (-1 holds none). Moved, never copied, so
+// one descriptor is closed once.
+struct Descriptor {
+    int fd = -1;
+    explicit Descriptor(int value) : fd(value) {}
+    Descriptor(const Descriptor&) = delete;
+    Descriptor& operator=(const Descriptor&) = delete;
+    Descriptor(Descriptor&& other) noexcept : fd(other.fd) { other.fd = -1; }
+    Descriptor& operator=(Descriptor&& other) noexcept {
+        std::swap(fd, other.fd);
+        return *this;
+    }
+    ~Descriptor();
+};
 
 // What a path names, in words for a message: "a regular file", "a folder", "a FIFO",
 // "a character device", "a block device", "a socket", or "nothing" when it does not exist.

@@ -14,21 +14,6 @@ namespace shadelab {
 namespace fs = std::filesystem;
 namespace {
 
-struct Descriptor {
-    int fd = -1;
-    explicit Descriptor(int value) : fd(value) {}
-    Descriptor(const Descriptor&) = delete;
-    Descriptor& operator=(const Descriptor&) = delete;
-    Descriptor(Descriptor&& other) noexcept : fd(other.fd) { other.fd = -1; }
-    Descriptor& operator=(Descriptor&& other) noexcept {
-        std::swap(fd, other.fd);
-        return *this;
-    }
-    ~Descriptor() {
-        if (fd >= 0) ::close(fd);
-    }
-};
-
 std::vector<std::string_view> partsOf(std::string_view relative) {
     std::vector<std::string_view> parts;
     std::size_t start = 0;
