@@ -194,7 +194,7 @@ set_source_files_properties(suite/suite_file.cpp PROPERTIES COMPILE_DEFINITIONS 
 # --- cli: the shadelab command and its subcommands ------------------------------------------------
 add_library(shadelab_cli STATIC
     cli/usage.cpp
-    cli/choices.cpp
+    cli/option_lists.cpp
     cli/command_line.cpp
     cli/completion.cpp
     cli/render_options.cpp
