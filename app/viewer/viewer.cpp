@@ -101,6 +101,20 @@ private:
     static void onScroll(GLFWwindow* window, double xoffset, double yoffset);
 
     void apply(Action action);
+    bool applyModeKey(Action action);
+    bool applyShadingKey(Action action);
+    bool applyCameraKey(Action action);
+    void applyWindowKey(Action action);
+    void applyPendingKeys();
+    // The frames counted for the title since `since`, and their drawing time.
+    struct TitleRate {
+        Clock::time_point since;
+        int frames = 0;
+        double workMs = 0.0; // drawing and presenting, without the wait for the next frame
+    };
+    void countForTitle(TitleRate& rate, Clock::time_point drawStart, Clock::time_point now);
+    void waitOutFrame(Clock::time_point drawStart, Clock::time_point now);
+    void reportFrameTimes(const std::vector<double>& frameTimesMs) const;
     Frame frameFor(ShadingMode mode) const;
     void drawFrame(const Frame& frame);
     void prepare();
@@ -235,7 +249,8 @@ void Viewer::switchToAuto() {
     settings_.mode = ShadingMode::Phong; // drawn until the first choice is ready
 }
 
-void Viewer::apply(Action action) {
+// The keys that change what auto is asked (the next frame waits a little for its answer).
+bool changesAutoQuestion(Action action) {
     switch (action) {
     case Action::Auto:
     case Action::BudgetDown:
@@ -244,61 +259,87 @@ void Viewer::apply(Action action) {
     case Action::ToggleTexture:
     case Action::ShininessDown:
     case Action::ShininessUp:
-        keyChangedQuestion_ = true;
-        break;
+        return true;
     default:
-        break;
+        return false;
     }
+}
+
+void Viewer::apply(Action action) {
+    if (changesAutoQuestion(action)) keyChangedQuestion_ = true;
+    if (!applyModeKey(action) && !applyShadingKey(action) && !applyCameraKey(action))
+        applyWindowKey(action);
+}
+
+// 1, 2, 3, A and the budget: what draws. False for another key.
+bool Viewer::applyModeKey(Action action) {
     switch (action) {
     case Action::Flat:
         autoOn_ = false;
         settings_.mode = ShadingMode::Flat;
-        break;
+        return true;
     case Action::Gouraud:
         autoOn_ = false;
         settings_.mode = ShadingMode::Gouraud;
-        break;
+        return true;
     case Action::Phong:
         autoOn_ = false;
         settings_.mode = ShadingMode::Phong;
-        break;
+        return true;
     case Action::Auto:
         switchToAuto();
-        break;
+        return true;
     case Action::BudgetDown:
     case Action::BudgetUp:
         budget_ = std::clamp(budget_ + (action == Action::BudgetUp ? 1 : -1), 0, 255);
         if (!autoOn_)
             std::cout << "auto's budget: E = " << budget_ << " (A switches to auto)" << std::endl;
-        break;
+        return true;
+    default:
+        return false;
+    }
+}
+
+// Normals, texture, interpolation, wireframe and shininess: how a mode draws. False for another
+// key.
+bool Viewer::applyShadingKey(Action action) {
+    switch (action) {
     case Action::CycleNormals:
         settings_.normals = settings_.normals == NormalSource::File       ? NormalSource::Averaged
                             : settings_.normals == NormalSource::Averaged ? NormalSource::Face
                                                                           : NormalSource::File;
-        break;
+        return true;
     case Action::ToggleTexture:
         if (!untexturedRenderer_) std::cout << "T: this scene has no textures" << std::endl;
         textureOn_ = !textureOn_;
-        break;
+        return true;
     case Action::ToggleInterpolation:
         if (autoOn_) {
             std::cout << "I: auto chooses against perspective-correct Phong; press 1, 2 or 3 first"
                       << std::endl;
-            break;
+            return true;
         }
         settings_.interpolation = settings_.interpolation == Interpolation::Perspective
                                       ? Interpolation::Screen
                                       : Interpolation::Perspective;
-        break;
+        return true;
     case Action::ToggleWireframe:
         wireframeOn_ = !wireframeOn_;
-        break;
+        return true;
     case Action::ShininessDown:
         settings_.shininess = std::max(settings_.shininess / 2.0f, 1.0f);
-        break;
+        return true;
     case Action::ShininessUp:
         settings_.shininess = std::min(std::max(settings_.shininess * 2.0f, 1.0f), 4096.0f);
-        break;
+        return true;
+    default:
+        return false;
+    }
+}
+
+// The orbit, the zoom and the reset (of the camera and the light). False for another key.
+bool Viewer::applyCameraKey(Action action) {
+    switch (action) {
     case Action::OrbitLeft:
     case Action::OrbitRight:
     case Action::OrbitUp:
@@ -310,16 +351,24 @@ void Viewer::apply(Action action) {
                       action == Action::OrbitUp     ? -kOrbitStepRadians
                       : action == Action::OrbitDown ? kOrbitStepRadians
                                                     : 0.0);
-        break;
+        return true;
     case Action::ZoomIn:
     case Action::ZoomOut:
         beginOrbit();
         orbit_.zoom(action == Action::ZoomIn ? 1.0 : -1.0);
-        break;
+        return true;
     case Action::ResetCamera:
         orbit_.reset();
         settings_.lightPositionEye = initial_.lightPositionEye;
-        break;
+        return true;
+    default:
+        return false;
+    }
+}
+
+// The screenshot, the help and quitting.
+void Viewer::applyWindowKey(Action action) {
+    switch (action) {
     case Action::Screenshot:
         screenshot();
         break;
@@ -328,6 +377,8 @@ void Viewer::apply(Action action) {
         break;
     case Action::Quit:
         quit_ = true;
+        break;
+    default:
         break;
     }
 }
@@ -502,18 +553,13 @@ int Viewer::run() {
 
     std::vector<double> frameTimesMs;
     std::size_t scripted = 0;
-    Clock::time_point previous = Clock::now(), titleSince = previous;
-    int titleFrames = 0;
-    double titleWorkMs = 0.0; // drawing and presenting, without the wait for the next frame
+    Clock::time_point previous = Clock::now();
+    TitleRate rate{previous};
     while (!quit_ && !window_.closeRequested()) {
         gpu::glfwApi().PollEvents();
         if (scripted < options_.scriptedKeys.size())
             pending_.push_back(options_.scriptedKeys[scripted++]);
-        while (!pending_.empty() && !quit_) {
-            const Action action = pending_.front();
-            pending_.pop_front();
-            apply(action);
-        }
+        applyPendingKeys();
         if (quit_) break;
         int width = 0, height = 0;
         window_.framebufferSize(width, height);
@@ -530,60 +576,78 @@ int Viewer::run() {
         const Clock::time_point now = Clock::now();
         frameTimesMs.push_back(millisecondsBetween(previous, now));
         previous = now;
-        ++titleFrames;
-        titleWorkMs += millisecondsBetween(drawStart, now);
-        if (const double since = millisecondsBetween(titleSince, now); since >= 500.0) {
-            titleFps_ = 1000.0 * titleFrames / since;
-            titleFrameMs_ = titleWorkMs / titleFrames;
-            refreshTitle();
-            titleSince = now;
-            titleFrames = 0;
-            titleWorkMs = 0.0;
-        }
+        countForTitle(rate, drawStart, now);
         if (options_.frames) {
             if (frameTimesMs.size() >= static_cast<std::size_t>(*options_.frames)) break;
         } else {
-            // A person needs no more than 60 frames a second, and Xvfb and many software
-            // setups ignore the swap interval: wait out the rest of the frame for input instead
-            // of spinning, so the viewer leaves the CPU to everything else.
-            const double spareSeconds =
-                (kFramePeriodMs - millisecondsBetween(drawStart, now)) / 1000.0;
-            if (spareSeconds > 0.0) gpu::glfwApi().WaitEventsTimeout(spareSeconds);
+            waitOutFrame(drawStart, now);
         }
     }
 
-    if (options_.frames && !frameTimesMs.empty()) {
-        const std::size_t n = frameTimesMs.size();
-        const double middle = median(frameTimesMs);
-        const double mean =
-            std::accumulate(frameTimesMs.begin(), frameTimesMs.end(), 0.0) / static_cast<double>(n);
-        // The first frame uploads the scene and starts everything: the worst is of the others.
-        const double worst = n > 1 ? *std::max_element(frameTimesMs.begin() + 1, frameTimesMs.end())
-                                   : frameTimesMs[0];
-        std::cout << fmt::format(
-            "{} frames at {}x{} ({}, {}): frame time mean {:.2f} ms, median "
-            "{:.2f} ms, worst {:.2f} ms after the first ({:.2f} ms) ({:.1f} fps by the median)\n",
-            n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(), mean, middle,
-            worst, frameTimesMs[0], 1000.0 / middle);
-        if (options_.frameTimesPath) {
-            std::string lines;
-            for (double ms : frameTimesMs)
-                lines += fmt::format("{:.3f}\n", ms);
-            writeFileAtomically(*options_.frameTimesPath, lines); // throws Error naming the file
-        }
-        if (chooser_) {
-            // What the chooser's thread did meanwhile: how many cameras it caught up with.
-            const std::vector<double> predictions = chooser_->predictionTimesMs();
-            std::cout << fmt::format(
-                "auto {}: {} predictions while drawing (median {:.2f} ms, worst {:.2f} ms); "
-                "last choice: {}\n",
-                budget_, predictions.size(), median(predictions),
-                predictions.empty() ? 0.0
-                                    : *std::max_element(predictions.begin(), predictions.end()),
-                autoChoiceShown() ? autoChoice_->decision.mix() : std::string("none yet"));
-        }
-    }
+    if (options_.frames && !frameTimesMs.empty()) reportFrameTimes(frameTimesMs);
     return 0;
+}
+
+void Viewer::applyPendingKeys() {
+    while (!pending_.empty() && !quit_) {
+        const Action action = pending_.front();
+        pending_.pop_front();
+        apply(action);
+    }
+}
+
+// The title's rate: every half second, the frames a second and what a frame cost to draw and
+// present over that time.
+void Viewer::countForTitle(TitleRate& rate, Clock::time_point drawStart, Clock::time_point now) {
+    ++rate.frames;
+    rate.workMs += millisecondsBetween(drawStart, now);
+    if (const double since = millisecondsBetween(rate.since, now); since >= 500.0) {
+        titleFps_ = 1000.0 * rate.frames / since;
+        titleFrameMs_ = rate.workMs / rate.frames;
+        refreshTitle();
+        rate = TitleRate{now};
+    }
+}
+
+// A person needs no more than 60 frames a second, and Xvfb and many software setups ignore the
+// swap interval: wait out the rest of the frame for input instead of spinning, so the viewer
+// leaves the CPU to everything else.
+void Viewer::waitOutFrame(Clock::time_point drawStart, Clock::time_point now) {
+    const double spareSeconds = (kFramePeriodMs - millisecondsBetween(drawStart, now)) / 1000.0;
+    if (spareSeconds > 0.0) gpu::glfwApi().WaitEventsTimeout(spareSeconds);
+}
+
+// --frames: the frame times' summary, the file of them (--frame-times), and what auto's chooser
+// did meanwhile.
+void Viewer::reportFrameTimes(const std::vector<double>& frameTimesMs) const {
+    const std::size_t n = frameTimesMs.size();
+    const double middle = median(frameTimesMs);
+    const double mean =
+        std::accumulate(frameTimesMs.begin(), frameTimesMs.end(), 0.0) / static_cast<double>(n);
+    // The first frame uploads the scene and starts everything: the worst is of the others.
+    const double worst =
+        n > 1 ? *std::max_element(frameTimesMs.begin() + 1, frameTimesMs.end()) : frameTimesMs[0];
+    std::cout << fmt::format(
+        "{} frames at {}x{} ({}, {}): frame time mean {:.2f} ms, median "
+        "{:.2f} ms, worst {:.2f} ms after the first ({:.2f} ms) ({:.1f} fps by the median)\n",
+        n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(), mean, middle,
+        worst, frameTimesMs[0], 1000.0 / middle);
+    if (options_.frameTimesPath) {
+        std::string lines;
+        for (double ms : frameTimesMs)
+            lines += fmt::format("{:.3f}\n", ms);
+        writeFileAtomically(*options_.frameTimesPath, lines); // throws Error naming the file
+    }
+    if (chooser_) {
+        // What the chooser's thread did meanwhile: how many cameras it caught up with.
+        const std::vector<double> predictions = chooser_->predictionTimesMs();
+        std::cout << fmt::format(
+            "auto {}: {} predictions while drawing (median {:.2f} ms, worst {:.2f} ms); "
+            "last choice: {}\n",
+            budget_, predictions.size(), median(predictions),
+            predictions.empty() ? 0.0 : *std::max_element(predictions.begin(), predictions.end()),
+            autoChoiceShown() ? autoChoice_->decision.mix() : std::string("none yet"));
+    }
 }
 
 } // namespace
