@@ -230,88 +230,126 @@ std::vector<CommandSpec> describeCommandLine(const CLI::App& app) {
     return commands;
 }
 
-std::string bashCompletion(const std::vector<CommandSpec>& commands) {
+namespace {
+
+// The commands that have commands of their own ("suite") as a case pattern; no parent: a
+// pattern that matches no command word.
+std::string bashNestingPattern(const std::vector<CommandSpec>& commands) {
     std::vector<std::string> parents;
     for (const CommandSpec& command : commands)
         if (!command.name.empty() && !isNested(command) &&
             !childrenOf(command.name, commands).empty())
             parents.push_back(command.name);
-    // No parent: a pattern that matches no command word.
-    const std::string nestingPattern = parents.empty() ? "\"\"" : joined(parents, "|");
-    std::string script =
-        "# bash completion for shadelab, written by `shadelab completion bash` from its own "
-        "command line\n"
-        "# (" +
-        versionLine() +
-        ").\n\n"
-        "_shadelab_paths() { # $1: -f (files) or -d (folders); $2: the word so far\n"
-        "    compopt -o filenames 2>/dev/null\n"
-        "    local IFS=$'\\n'\n"
-        "    COMPREPLY=($(compgen \"$1\" -- \"$2\"))\n"
-        "}\n\n"
-        "_shadelab() {\n"
-        "    local cur=${COMP_WORDS[COMP_CWORD]} prev=${COMP_WORDS[COMP_CWORD-1]} command=\"\" i\n"
-        "    # --option=value: bash splits the word at '=' (COMP_WORDBREAKS).\n"
-        "    if [[ $cur == = ]]; then\n"
-        "        cur=\"\"\n"
-        "    elif [[ $prev == = && $COMP_CWORD -ge 2 ]]; then\n"
-        "        prev=${COMP_WORDS[COMP_CWORD-2]}\n"
-        "    fi\n"
-        "    # The command: the first word that is not one of shadelab's own flags; a command\n"
-        "    # that has commands of its own (suite) takes the next such word too (\"suite run\").\n"
-        "    for ((i = 1; i < COMP_CWORD; i++)); do\n"
-        "        [[ ${COMP_WORDS[i]} == -* ]] && continue\n"
-        "        if [[ -z $command ]]; then\n"
-        "            command=${COMP_WORDS[i]}\n"
-        "            case $command in\n"
-        "                " +
-        nestingPattern +
-        ") continue ;;\n"
-        "            esac\n"
-        "        else\n"
-        "            command=\"$command ${COMP_WORDS[i]}\"\n"
-        "        fi\n"
-        "        break\n"
-        "    done\n"
-        "    # The value of the option before the word.\n"
-        "    case $command:$prev in\n";
+    return parents.empty() ? "\"\"" : joined(parents, "|");
+}
+
+// The script up to the case of option values: the path helper, and the loop that finds the
+// command.
+std::string bashPreamble(const std::string& nestingPattern) {
+    return "# bash completion for shadelab, written by `shadelab completion bash` from its own "
+           "command line\n"
+           "# (" +
+           versionLine() +
+           ").\n\n"
+           "_shadelab_paths() { # $1: -f (files) or -d (folders); $2: the word so far\n"
+           "    compopt -o filenames 2>/dev/null\n"
+           "    local IFS=$'\\n'\n"
+           "    COMPREPLY=($(compgen \"$1\" -- \"$2\"))\n"
+           "}\n\n"
+           "_shadelab() {\n"
+           "    local cur=${COMP_WORDS[COMP_CWORD]} prev=${COMP_WORDS[COMP_CWORD-1]} command=\"\" "
+           "i\n"
+           "    # --option=value: bash splits the word at '=' (COMP_WORDBREAKS).\n"
+           "    if [[ $cur == = ]]; then\n"
+           "        cur=\"\"\n"
+           "    elif [[ $prev == = && $COMP_CWORD -ge 2 ]]; then\n"
+           "        prev=${COMP_WORDS[COMP_CWORD-2]}\n"
+           "    fi\n"
+           "    # The command: the first word that is not one of shadelab's own flags; a command\n"
+           "    # that has commands of its own (suite) takes the next such word too (\"suite "
+           "run\").\n"
+           "    for ((i = 1; i < COMP_CWORD; i++)); do\n"
+           "        [[ ${COMP_WORDS[i]} == -* ]] && continue\n"
+           "        if [[ -z $command ]]; then\n"
+           "            command=${COMP_WORDS[i]}\n"
+           "            case $command in\n"
+           "                " +
+           nestingPattern +
+           ") continue ;;\n"
+           "            esac\n"
+           "        else\n"
+           "            command=\"$command ${COMP_WORDS[i]}\"\n"
+           "        fi\n"
+           "        break\n"
+           "    done\n";
+}
+
+// The case branches of an option's value: what each option offers, the typed ones of a command
+// in one branch.
+std::string bashValueBranches(const std::vector<CommandSpec>& commands) {
+    std::string branches;
     for (const CommandSpec& command : commands) {
         std::vector<std::string> typed; // values with nothing to offer, in one branch
         for (const OptionSpec& option : command.options) {
             if (option.value == ValueKind::Other)
                 typed.push_back(bashPattern(command.name, option.names));
             else if (option.value != ValueKind::None)
-                script += "        " + bashPattern(command.name, option.names) + ") " +
-                          bashValues(option.value, option.choices, commands) + "; return ;;\n";
+                branches += "        " + bashPattern(command.name, option.names) + ") " +
+                            bashValues(option.value, option.choices, commands) + "; return ;;\n";
         }
         if (!typed.empty())
-            script += "        " + joined(typed, "|") + ") return ;; # typed, not chosen\n";
+            branches += "        " + joined(typed, "|") + ") return ;; # typed, not chosen\n";
     }
-    script += "    esac\n"
-              "    if [[ $cur == -* ]]; then\n"
-              "        case $command in\n";
+    return branches;
+}
+
+// The case branches of a word starting with '-': each command's option names.
+std::string bashOptionBranches(const std::vector<CommandSpec>& commands) {
+    std::string branches;
     for (const CommandSpec& command : commands)
-        script += "            \"" + command.name + "\") COMPREPLY=($(compgen -W \"" +
-                  joined(optionNames(command)) + "\" -- \"$cur\")) ;;\n";
-    script += "        esac\n"
-              "        return\n"
-              "    fi\n"
-              "    case $command in\n"
-              "        \"\") COMPREPLY=($(compgen -W \"" +
-              joined(commandNames(commands)) + "\" -- \"$cur\")) ;;\n";
+        branches += "            \"" + command.name + "\") COMPREPLY=($(compgen -W \"" +
+                    joined(optionNames(command)) + "\" -- \"$cur\")) ;;\n";
+    return branches;
+}
+
+// The case branches of any other word: the command names, or a command's first positional.
+std::string bashPositionalBranches(const std::vector<CommandSpec>& commands) {
+    std::string branches = "        \"\") COMPREPLY=($(compgen -W \"" +
+                           joined(commandNames(commands)) + "\" -- \"$cur\")) ;;\n";
     for (const CommandSpec& command : commands) {
         if (command.name.empty() || command.positionals.empty()) continue;
         const OptionSpec& first = command.positionals.front();
-        script += "        " + bashWord(command.name) + ") " +
-                  bashValues(first.value, first.choices, commands) + " ;;\n";
+        branches += "        " + bashWord(command.name) + ") " +
+                    bashValues(first.value, first.choices, commands) + " ;;\n";
     }
-    script += "    esac\n"
-              "}\n\n"
-              "complete -F _shadelab shadelab\n";
-    return script;
+    return branches;
 }
 
-std::string zshCompletion(const std::vector<CommandSpec>& commands) {
+} // namespace
+
+std::string bashCompletion(const std::vector<CommandSpec>& commands) {
+    return bashPreamble(bashNestingPattern(commands)) +
+           "    # The value of the option before the word.\n"
+           "    case $command:$prev in\n" +
+           bashValueBranches(commands) +
+           "    esac\n"
+           "    if [[ $cur == -* ]]; then\n"
+           "        case $command in\n" +
+           bashOptionBranches(commands) +
+           "        esac\n"
+           "        return\n"
+           "    fi\n"
+           "    case $command in\n" +
+           bashPositionalBranches(commands) +
+           "    esac\n"
+           "}\n\n"
+           "complete -F _shadelab shadelab\n";
+}
+
+namespace {
+
+// The script up to the case of its state: shadelab's own options, then a command.
+std::string zshPreamble(const std::vector<CommandSpec>& commands) {
     std::string script = "#compdef shadelab\n"
                          "# zsh completion for shadelab, written by `shadelab completion zsh` from "
                          "its own command line\n"
@@ -324,72 +362,99 @@ std::string zshCompletion(const std::vector<CommandSpec>& commands) {
                          "    _arguments -C \\\n";
     for (const OptionSpec& option : commands.front().options)
         script += "        " + zshOptionSpec(option, commands) + " \\\n";
-    script += "        '1:command:->command' \\\n"
-              "        '*::argument:->argument' && ret=0\n"
-              "    case $state in\n"
-              "    command)\n"
-              "        local -a commands=(\n";
+    return script + "        '1:command:->command' \\\n"
+                    "        '*::argument:->argument' && ret=0\n";
+}
+
+// The command names with their descriptions, for _describe.
+std::string zshCommandList(const std::vector<CommandSpec>& commands) {
+    std::string list;
     for (const CommandSpec& command : commands)
         if (!command.name.empty() && !isNested(command))
-            script += "            '" + command.name + ":" + zshQuoted(command.description) + "'\n";
-    script += "        )\n"
-              "        _describe -t commands 'shadelab command' commands && ret=0\n"
-              "        ;;\n"
-              "    argument)\n"
-              "        curcontext=${curcontext%:*:*}:shadelab-$words[1]:\n"
-              "        case $words[1] in\n";
-    // One command's _arguments, its lines indented by `indent`.
-    const auto arguments = [&](const CommandSpec& command, const std::string& indent) {
-        std::string text = indent + "_arguments \\\n";
-        for (const OptionSpec& option : command.options)
-            text += indent + "    " + zshOptionSpec(option, commands) + " \\\n";
-        int index = 1;
-        for (const OptionSpec& positional : command.positionals)
-            text += indent + "    '" + std::to_string(index++) + ":" +
-                    zshQuoted(positional.names.front()) + ":" +
-                    zshQuoted(zshAction(positional.value, positional.choices, commands)) + "' \\\n";
-        return text + indent + "    && ret=0\n";
-    };
+            list += "            '" + command.name + ":" + zshQuoted(command.description) + "'\n";
+    return list;
+}
+
+// One command's _arguments, its lines indented by `indent`.
+std::string zshArguments(const CommandSpec& command, const std::string& indent,
+                         const std::vector<CommandSpec>& commands) {
+    std::string text = indent + "_arguments \\\n";
+    for (const OptionSpec& option : command.options)
+        text += indent + "    " + zshOptionSpec(option, commands) + " \\\n";
+    int index = 1;
+    for (const OptionSpec& positional : command.positionals)
+        text += indent + "    '" + std::to_string(index++) + ":" +
+                zshQuoted(positional.names.front()) + ":" +
+                zshQuoted(zshAction(positional.value, positional.choices, commands)) + "' \\\n";
+    return text + indent + "    && ret=0\n";
+}
+
+// suite run ...: the command's command first, then its own arguments.
+std::string zshNestedBranch(const CommandSpec& command,
+                            const std::vector<const CommandSpec*>& children,
+                            const std::vector<CommandSpec>& commands) {
+    std::string script = "            if (( CURRENT == 2 )); then\n"
+                         "                local -a subcommands=(\n";
+    for (const CommandSpec* child : children)
+        script += "                    '" + child->name.substr(command.name.size() + 1) + ":" +
+                  zshQuoted(child->description) + "'\n";
+    script += "                )\n"
+              "                _describe -t commands '" +
+              command.name +
+              " command' subcommands && ret=0\n"
+              "            else\n"
+              "                case $words[2] in\n";
+    for (const CommandSpec* child : children) {
+        script += "                " + child->name.substr(command.name.size() + 1) +
+                  ")\n"
+                  "                    shift words\n"
+                  "                    (( CURRENT-- ))\n"
+                  "                    curcontext=${curcontext%:*}-" +
+                  child->name.substr(command.name.size() + 1) + ":\n" +
+                  zshArguments(*child, "                    ", commands) +
+                  "                    ;;\n";
+    }
+    return script + "                esac\n"
+                    "            fi\n"
+                    "            ;;\n";
+}
+
+// The case branch of each of shadelab's commands: its arguments, or its commands'.
+std::string zshCommandBranches(const std::vector<CommandSpec>& commands) {
+    std::string branches;
     for (const CommandSpec& command : commands) {
         if (command.name.empty() || isNested(command)) continue;
-        script += "        " + command.name + ")\n";
+        branches += "        " + command.name + ")\n";
         const std::vector<const CommandSpec*> children = childrenOf(command.name, commands);
-        if (children.empty()) {
-            script += arguments(command, "            ") + "            ;;\n";
-            continue;
-        }
-        // suite run ...: the command's command first, then its own arguments.
-        script += "            if (( CURRENT == 2 )); then\n"
-                  "                local -a subcommands=(\n";
-        for (const CommandSpec* child : children)
-            script += "                    '" + child->name.substr(command.name.size() + 1) + ":" +
-                      zshQuoted(child->description) + "'\n";
-        script += "                )\n"
-                  "                _describe -t commands '" +
-                  command.name +
-                  " command' subcommands && ret=0\n"
-                  "            else\n"
-                  "                case $words[2] in\n";
-        for (const CommandSpec* child : children) {
-            script += "                " + child->name.substr(command.name.size() + 1) +
-                      ")\n"
-                      "                    shift words\n"
-                      "                    (( CURRENT-- ))\n"
-                      "                    curcontext=${curcontext%:*}-" +
-                      child->name.substr(command.name.size() + 1) + ":\n" +
-                      arguments(*child, "                    ") + "                    ;;\n";
-        }
-        script += "                esac\n"
-                  "            fi\n"
-                  "            ;;\n";
+        if (children.empty())
+            branches += zshArguments(command, "            ", commands) + "            ;;\n";
+        else
+            branches += zshNestedBranch(command, children, commands);
     }
-    script += "        esac\n"
-              "        ;;\n"
-              "    esac\n"
-              "    return ret\n"
-              "}\n\n"
-              "_shadelab \"$@\"\n";
-    return script;
+    return branches;
+}
+
+} // namespace
+
+std::string zshCompletion(const std::vector<CommandSpec>& commands) {
+    return zshPreamble(commands) +
+           "    case $state in\n"
+           "    command)\n"
+           "        local -a commands=(\n" +
+           zshCommandList(commands) +
+           "        )\n"
+           "        _describe -t commands 'shadelab command' commands && ret=0\n"
+           "        ;;\n"
+           "    argument)\n"
+           "        curcontext=${curcontext%:*:*}:shadelab-$words[1]:\n"
+           "        case $words[1] in\n" +
+           zshCommandBranches(commands) +
+           "        esac\n"
+           "        ;;\n"
+           "    esac\n"
+           "    return ret\n"
+           "}\n\n"
+           "_shadelab \"$@\"\n";
 }
 
 } // namespace shadelab::cli
