@@ -412,6 +412,88 @@ struct BenchCommand {
     }
 };
 
+// --quick, and where the results go.
+void addRunOptions(CLI::App* sub, BenchCommand& command) {
+    sub->add_flag(
+        "--quick", command.quick,
+        "a small matrix: the sphere, the textured plane, the flat facet and the sphere with 1 "
+        "and 4 lights, on egl and cpu, at 320x240 (docs/usage.md: about 20 s)");
+    sub->add_option("--out", command.out,
+                    "folder for bench.csv, bench.json, the PNGs, and exact/ (the exact images)")
+        ->type_name("DIR")
+        ->capture_default_str();
+    sub->add_option("--markdown", command.markdown,
+                    "also write a Markdown report (docs/trade.md) linking the PNGs in --out")
+        ->type_name("FILE");
+}
+
+// The matrix: the scenes, modes, budgets, tessellations, lights, backends, precisions and sizes,
+// and how each cell is measured.
+void addMatrixOptions(CLI::App* sub, BenchCommand& command) {
+    sub->add_option(
+        "--scenes", command.scenes,
+        "comma-separated: sphere, torus, plane, teapot, facet (flat's exact case), lights "
+        "(the sphere with 1, 2, 4 and 8 lights)");
+    sub->add_option("--modes", command.modes,
+                    "comma-separated: flat, gouraud, phong, auto (--mode auto at each of "
+                    "--budgets; default: all)");
+    sub->add_option(
+        "--budgets", command.budgets,
+        "comma-separated error budgets E (1 to 255 steps) of the auto cells (default 1,2,4,8; "
+        "--quick: 2)");
+    sub->add_option("--tessellations", command.tessellations,
+                    "comma-separated, for every scene (default: each scene's own ladder)");
+    sub->add_option("--lights", command.lights,
+                    "comma-separated light counts (1 to 16) for every scene (default: 1; the "
+                    "lights scene 1,2,4,8)");
+    sub->add_option("--backends", command.backends, "comma-separated: egl, osmesa, cpu");
+    sub->add_option("--precisions", command.precisions, "comma-separated: highp, mediump");
+    sub->add_option("--sizes", command.sizes, "comma-separated WxH list");
+    sub->add_option("--frames", command.frames, "timed GPU frames per cell and round");
+    sub->add_option("--repeats", command.repeats, "rounds over the cells");
+    sub->add_option("--samples", command.samples, "the exact image's N x N samples per pixel");
+    sub->add_option("--shininess", command.shininess, "Phong exponent of every scene (default 32)");
+}
+
+// Redrawing an earlier run, the charts' format and the progress bar.
+void addOutputOptions(CLI::App* sub, BenchCommand& command) {
+    sub->add_option("--from", command.from,
+                    "redraw the charts (and --markdown's report) from an earlier run's bench.json, "
+                    "measuring nothing; --out defaults to the file's folder")
+        ->type_name("FILE");
+    sub->add_option("--chart-format", command.chartFormat,
+                    "png, svg or png,svg: the charts' files (the contact sheet is a PNG in either)")
+        ->capture_default_str();
+    sub->add_flag("--no-progress", command.noProgress, "no progress bar even on a terminal");
+}
+
+// Shards: one of N measured, the exact images they share, and their merge.
+void addShardOptions(CLI::App* sub, BenchCommand& command) {
+    sub->add_option(
+           "--shard", command.shard,
+           "measure only shard K of N (1-based): whole groups (a scene at a tessellation, every "
+           "size), every "
+           "Nth of them shuffled with a fixed seed, from the Kth; merge the shards with --merge")
+        ->type_name("K/N");
+    sub->add_option("--durations", command.durations,
+                    "with --shard: cut the shards by an earlier run's bench.json, costliest groups "
+                    "first to the least "
+                    "loaded shard")
+        ->type_name("FILE");
+    sub->add_option("--exact-dir", command.exactDir,
+                    "a folder of exact images shared by the shards: each read from it where there, "
+                    "else computed and "
+                    "written to it")
+        ->type_name("DIR");
+    sub->add_flag("--merge", command.merge,
+                  "merge the shards named (their --out folders or bench.json files) into --out, "
+                  "with the charts and "
+                  "--markdown's report; measures nothing");
+    sub->add_option("SHARD", command.shards, "with --merge: a shard's --out folder or bench.json")
+        ->type_name("DIR")
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 } // namespace
 
 Command addBenchCommand(CLI::App& app) {
@@ -419,72 +501,10 @@ Command addBenchCommand(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "bench", "measure the speed-for-accuracy trade: time and error against the exact image of "
                  "every mode x tessellation x backend x precision x size");
-    sub->add_flag(
-        "--quick", command->quick,
-        "a small matrix: the sphere, the textured plane, the flat facet and the sphere with 1 "
-        "and 4 lights, on egl and cpu, at 320x240 (docs/usage.md: about 20 s)");
-    sub->add_option("--out", command->out,
-                    "folder for bench.csv, bench.json, the PNGs, and exact/ (the exact images)")
-        ->type_name("DIR")
-        ->capture_default_str();
-    sub->add_option("--markdown", command->markdown,
-                    "also write a Markdown report (docs/trade.md) linking the PNGs in --out")
-        ->type_name("FILE");
-    sub->add_option(
-        "--scenes", command->scenes,
-        "comma-separated: sphere, torus, plane, teapot, facet (flat's exact case), lights "
-        "(the sphere with 1, 2, 4 and 8 lights)");
-    sub->add_option("--modes", command->modes,
-                    "comma-separated: flat, gouraud, phong, auto (--mode auto at each of "
-                    "--budgets; default: all)");
-    sub->add_option(
-        "--budgets", command->budgets,
-        "comma-separated error budgets E (1 to 255 steps) of the auto cells (default 1,2,4,8; "
-        "--quick: 2)");
-    sub->add_option("--tessellations", command->tessellations,
-                    "comma-separated, for every scene (default: each scene's own ladder)");
-    sub->add_option("--lights", command->lights,
-                    "comma-separated light counts (1 to 16) for every scene (default: 1; the "
-                    "lights scene 1,2,4,8)");
-    sub->add_option("--backends", command->backends, "comma-separated: egl, osmesa, cpu");
-    sub->add_option("--precisions", command->precisions, "comma-separated: highp, mediump");
-    sub->add_option("--sizes", command->sizes, "comma-separated WxH list");
-    sub->add_option("--frames", command->frames, "timed GPU frames per cell and round");
-    sub->add_option("--repeats", command->repeats, "rounds over the cells");
-    sub->add_option("--samples", command->samples, "the exact image's N x N samples per pixel");
-    sub->add_option("--shininess", command->shininess,
-                    "Phong exponent of every scene (default 32)");
-    sub->add_option("--from", command->from,
-                    "redraw the charts (and --markdown's report) from an earlier run's bench.json, "
-                    "measuring nothing; --out defaults to the file's folder")
-        ->type_name("FILE");
-    sub->add_option("--chart-format", command->chartFormat,
-                    "png, svg or png,svg: the charts' files (the contact sheet is a PNG in either)")
-        ->capture_default_str();
-    sub->add_flag("--no-progress", command->noProgress, "no progress bar even on a terminal");
-    sub->add_option(
-           "--shard", command->shard,
-           "measure only shard K of N (1-based): whole groups (a scene at a tessellation, every "
-           "size), every "
-           "Nth of them shuffled with a fixed seed, from the Kth; merge the shards with --merge")
-        ->type_name("K/N");
-    sub->add_option("--durations", command->durations,
-                    "with --shard: cut the shards by an earlier run's bench.json, costliest groups "
-                    "first to the least "
-                    "loaded shard")
-        ->type_name("FILE");
-    sub->add_option("--exact-dir", command->exactDir,
-                    "a folder of exact images shared by the shards: each read from it where there, "
-                    "else computed and "
-                    "written to it")
-        ->type_name("DIR");
-    sub->add_flag("--merge", command->merge,
-                  "merge the shards named (their --out folders or bench.json files) into --out, "
-                  "with the charts and "
-                  "--markdown's report; measures nothing");
-    sub->add_option("SHARD", command->shards, "with --merge: a shard's --out folder or bench.json")
-        ->type_name("DIR")
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    addRunOptions(sub, *command);
+    addMatrixOptions(sub, *command);
+    addOutputOptions(sub, *command);
+    addShardOptions(sub, *command);
     CLI::Option* outOption = sub->get_option("--out");
     return [command, sub, outOption]() {
         if (!sub->parsed()) return -1;

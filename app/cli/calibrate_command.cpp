@@ -135,6 +135,106 @@ nlohmann::ordered_json calibrationJson(const bench::BackendCalibration& c) {
             {"cells", cells}};
 }
 
+// The file to write: --out, else the one the commands read.
+fs::path costFileToWrite(const CalibrateCommand& command) {
+    const fs::path path = command.out.empty() ? choice::costFilePath() : fs::path(command.out);
+    if (path.empty())
+        throw Error("--out: no file named, and neither SHADELAB_COST_MODEL, "
+                    "XDG_CONFIG_HOME nor HOME is set");
+    return path;
+}
+
+// What is kept: the file's models of other backends. A broken file is refused before
+// anything is measured, not overwritten.
+std::vector<choice::FittedModel> modelsAlreadyIn(const fs::path& path) {
+    std::vector<choice::FittedModel> kept;
+    std::error_code error;
+    if (fs::exists(fs::symlink_status(path, error))) {
+        try {
+            kept = choice::readCostFile(path);
+        } catch (const Error& e) {
+            throw Error("{} (not overwritten: remove it, or name another file with --out)",
+                        e.what());
+        }
+    }
+    return kept;
+}
+
+// The calibration of each backend, with a progress bar (unless --no-progress).
+std::vector<bench::BackendCalibration>
+measureBackends(const CalibrateCommand& command, const std::vector<render::BackendKind>& backends) {
+    bench::CalibrationOptions options;
+    options.backends = backends;
+    options.small = command.quick;
+    if (command.quick) options.msPerCell = 30.0;
+    bench::ProgressBar bar(!command.noProgress);
+    options.progress = [&](int done, int total, const std::string& label) {
+        bar.update(done, total, label);
+    };
+    std::vector<bench::BackendCalibration> calibrations = bench::calibrate(options);
+    bar.finish();
+    return calibrations;
+}
+
+// The file's models: those kept of the backends not calibrated now, then the new fits.
+std::vector<choice::FittedModel>
+modelsToWrite(const std::vector<choice::FittedModel>& kept,
+              const std::vector<render::BackendKind>& backends,
+              const std::vector<bench::BackendCalibration>& calibrations) {
+    const std::string date = utcTimestamp(std::chrono::system_clock::now());
+    std::vector<choice::FittedModel> models;
+    for (const choice::FittedModel& f : kept) {
+        bool replaced = false;
+        for (render::BackendKind b : backends)
+            replaced = replaced || f.backend == render::toString(b);
+        if (!replaced) models.push_back(f);
+    }
+    for (const bench::BackendCalibration& c : calibrations) {
+        choice::FittedModel f;
+        f.backend = render::toString(c.backend);
+        f.driver = c.driver;
+        f.threads = c.threads;
+        f.machine = c.machine;
+        f.date = date;
+        f.version = shadelabVersion();
+        f.cells = c.cells.size();
+        f.medianRelativeError = c.quality.medianRelativeError;
+        f.largestRelativeError = c.quality.largestRelativeError;
+        f.model = c.model;
+        models.push_back(std::move(f));
+    }
+    return models;
+}
+
+// What was measured and where it went: JSON (--json) or the table of each backend.
+void printCalibrations(const CalibrateCommand& command,
+                       const std::vector<bench::BackendCalibration>& calibrations,
+                       const fs::path& path) {
+    if (command.json) {
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        for (const bench::BackendCalibration& c : calibrations)
+            list.push_back(calibrationJson(c));
+        std::cout << nlohmann::ordered_json{{"wrote", path.string()}, {"calibrations", list}}.dump(
+                         2)
+                  << "\n";
+    } else {
+        for (const bench::BackendCalibration& c : calibrations)
+            printCalibration(c, std::cout);
+        std::cout << "wrote " << printable(path.string()) << "\n";
+    }
+}
+
+int runCalibrate(const CalibrateCommand& command) {
+    const std::vector<render::BackendKind> backends = parseBackends(command.backends);
+    const fs::path path = costFileToWrite(command);
+    const std::vector<choice::FittedModel> kept = modelsAlreadyIn(path);
+    if (!path.parent_path().empty()) fs::create_directories(path.parent_path());
+    const std::vector<bench::BackendCalibration> calibrations = measureBackends(command, backends);
+    writeFileAtomically(path, choice::costFileText(modelsToWrite(kept, backends, calibrations)));
+    printCalibrations(command, calibrations, path);
+    return kExitOk;
+}
+
 } // namespace
 
 Command addCalibrateCommand(CLI::App& app) {
@@ -164,74 +264,7 @@ Command addCalibrateCommand(CLI::App& app) {
     return [command, sub]() {
         if (!sub->parsed()) return -1;
         try {
-            const std::vector<render::BackendKind> backends = parseBackends(command->backends);
-            const fs::path path =
-                command->out.empty() ? choice::costFilePath() : fs::path(command->out);
-            if (path.empty())
-                throw Error("--out: no file named, and neither SHADELAB_COST_MODEL, "
-                            "XDG_CONFIG_HOME nor HOME is set");
-            // What is kept: the file's models of other backends. A broken file is refused before
-            // anything is measured, not overwritten.
-            std::vector<choice::FittedModel> kept;
-            std::error_code error;
-            if (fs::exists(fs::symlink_status(path, error))) {
-                try {
-                    kept = choice::readCostFile(path);
-                } catch (const Error& e) {
-                    throw Error("{} (not overwritten: remove it, or name another file with --out)",
-                                e.what());
-                }
-            }
-            if (!path.parent_path().empty()) fs::create_directories(path.parent_path());
-
-            bench::CalibrationOptions options;
-            options.backends = backends;
-            options.small = command->quick;
-            if (command->quick) options.msPerCell = 30.0;
-            bench::ProgressBar bar(!command->noProgress);
-            options.progress = [&](int done, int total, const std::string& label) {
-                bar.update(done, total, label);
-            };
-            const std::vector<bench::BackendCalibration> calibrations = bench::calibrate(options);
-            bar.finish();
-
-            const std::string date = utcTimestamp(std::chrono::system_clock::now());
-            std::vector<choice::FittedModel> models;
-            for (const choice::FittedModel& f : kept) {
-                bool replaced = false;
-                for (render::BackendKind b : backends)
-                    replaced = replaced || f.backend == render::toString(b);
-                if (!replaced) models.push_back(f);
-            }
-            for (const bench::BackendCalibration& c : calibrations) {
-                choice::FittedModel f;
-                f.backend = render::toString(c.backend);
-                f.driver = c.driver;
-                f.threads = c.threads;
-                f.machine = c.machine;
-                f.date = date;
-                f.version = shadelabVersion();
-                f.cells = c.cells.size();
-                f.medianRelativeError = c.quality.medianRelativeError;
-                f.largestRelativeError = c.quality.largestRelativeError;
-                f.model = c.model;
-                models.push_back(std::move(f));
-            }
-            writeFileAtomically(path, choice::costFileText(models));
-            if (command->json) {
-                nlohmann::ordered_json list = nlohmann::ordered_json::array();
-                for (const bench::BackendCalibration& c : calibrations)
-                    list.push_back(calibrationJson(c));
-                std::cout << nlohmann::ordered_json{{"wrote", path.string()},
-                                                    {"calibrations", list}}
-                                 .dump(2)
-                          << "\n";
-            } else {
-                for (const bench::BackendCalibration& c : calibrations)
-                    printCalibration(c, std::cout);
-                std::cout << "wrote " << printable(path.string()) << "\n";
-            }
-            return kExitOk;
+            return runCalibrate(*command);
         } catch (const std::exception& e) {
             std::cerr << "shadelab calibrate: " << printable(e.what()) << "\n";
             return kExitError;

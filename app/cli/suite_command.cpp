@@ -79,6 +79,102 @@ int runWorker(const std::vector<std::string>& backends) {
     return suite::runWorker(std::cin, protocol, backends);
 }
 
+// suite run: its options.
+CLI::App* addRunCommand(CLI::App& suite, SuiteCommand& command) {
+    CLI::App* run =
+        suite.add_subcommand("run", "run a suite's cases; writes results.csv, failures.csv, "
+                                    "heat maps and a report into --out");
+    run->add_option("SUITE", command.run.suiteFile, "the suite file (.toml or .json)")
+        ->type_name("FILE")
+        ->required();
+    run->add_option("--out", command.run.out, "the folder of the results")
+        ->type_name("DIR")
+        ->required();
+    run->add_option("--baseline", command.run.baseline,
+                    "known failures, 'case,status' lines (a previous run's failures.csv)")
+        ->type_name("FILE");
+    run->add_option("--skips", command.run.skips,
+                    "regular expressions of cases not to run, one per line")
+        ->type_name("FILE");
+    run->add_option("--flakes", command.run.flakes,
+                    "regular expressions of cases whose failure is a flake, not a failure")
+        ->type_name("FILE");
+    run->add_option("--jobs,-j", command.jobs,
+                    "worker processes (default: one per hardware thread)")
+        ->type_name("N");
+    run->add_option(
+           "--timeout", command.run.timeoutSeconds,
+           "seconds a case may take before its worker is killed and it is recorded as timeout")
+        ->type_name("SECONDS")
+        ->capture_default_str();
+    run->add_flag("--resume", command.run.resume,
+                  "continue the run recorded in --out where it stopped");
+    run->add_option("--shard", command.shard,
+                    "run only shard K of N (1-based): every Nth case of the suite shuffled with a "
+                    "fixed seed, from the Kth")
+        ->type_name("K/N");
+    run->add_option("--fraction", command.fraction,
+                    "deqp-runner's name: --fraction N --fraction-start K is --shard K/N")
+        ->type_name("N");
+    run->add_option("--fraction-start", command.fractionStart,
+                    "with --fraction: the shard, from 1 (default 1)")
+        ->type_name("K");
+    run->add_option("--durations", command.run.durations,
+                    "cut the shards by an earlier run's results.csv: longest cases first to the "
+                    "least loaded shard")
+        ->type_name("FILE");
+    run->add_flag("--update-goldens", command.run.updateGoldens,
+                  "draw the cases compared against goldens and store their images as the goldens");
+    return run;
+}
+
+CLI::App* addListCommand(CLI::App& suite, SuiteCommand& command) {
+    CLI::App* list = suite.add_subcommand("list", "print a suite's cases, one name per line");
+    list->add_option("SUITE", command.listSuite, "the suite file (.toml or .json)")
+        ->type_name("FILE")
+        ->required();
+    list->add_flag("--commands", command.commands,
+                   "print each case as the shadelab compare command it runs");
+    return list;
+}
+
+CLI::App* addMergeCommand(CLI::App& suite, SuiteCommand& command) {
+    CLI::App* merge = suite.add_subcommand(
+        "merge", "merge the shards of one suite, run in folders of their own, into one run");
+    merge->add_option("RUN", command.mergeRuns, "a shard's --out folder")
+        ->type_name("DIR")
+        ->required()
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    merge->add_option("--out", command.mergeOut, "the folder of the merged results")
+        ->type_name("DIR")
+        ->required();
+    return merge;
+}
+
+CLI::App* addWorkerCommand(CLI::App& suite, SuiteCommand& command) {
+    CLI::App* worker = suite.add_subcommand("worker", "");
+    worker->group(""); // started by suite run, not by people: not in the help
+    worker
+        ->add_option("--backends", command.workerBackends,
+                     "the backends to start before the first case")
+        ->delimiter(',');
+    return worker;
+}
+
+// suite run: its numbers checked, then the run.
+int runCases(const SuiteCommand& command) {
+    if (command.jobs < 1 || command.jobs > 1024)
+        throw Error("--jobs {}: must be between 1 and 1024 worker processes", command.jobs);
+    if (!(command.run.timeoutSeconds >= 0.1 && command.run.timeoutSeconds <= 86400.0))
+        throw Error("--timeout {}: must be between 0.1 and 86400 seconds",
+                    command.run.timeoutSeconds);
+    suite::RunOptions options = command.run;
+    options.jobs = command.jobs;
+    options.shard = shardOf(command);
+    options.workerCommand = {"/proc/self/exe", "suite", "worker"};
+    return suite::runSuite(options, std::cout, std::cerr);
+}
+
 } // namespace
 
 Command addSuiteCommand(CLI::App& app) {
@@ -88,75 +184,10 @@ Command addSuiteCommand(CLI::App& app) {
         "pixel-diff runs over a model corpus (a suite file), in long-lived workers; exit 0 "
         "when nothing unexpected failed, 1 otherwise, 2 on error");
     sub->require_subcommand(1);
-
-    CLI::App* run =
-        sub->add_subcommand("run", "run a suite's cases; writes results.csv, failures.csv, "
-                                   "heat maps and a report into --out");
-    run->add_option("SUITE", command->run.suiteFile, "the suite file (.toml or .json)")
-        ->type_name("FILE")
-        ->required();
-    run->add_option("--out", command->run.out, "the folder of the results")
-        ->type_name("DIR")
-        ->required();
-    run->add_option("--baseline", command->run.baseline,
-                    "known failures, 'case,status' lines (a previous run's failures.csv)")
-        ->type_name("FILE");
-    run->add_option("--skips", command->run.skips,
-                    "regular expressions of cases not to run, one per line")
-        ->type_name("FILE");
-    run->add_option("--flakes", command->run.flakes,
-                    "regular expressions of cases whose failure is a flake, not a failure")
-        ->type_name("FILE");
-    run->add_option("--jobs,-j", command->jobs,
-                    "worker processes (default: one per hardware thread)")
-        ->type_name("N");
-    run->add_option(
-           "--timeout", command->run.timeoutSeconds,
-           "seconds a case may take before its worker is killed and it is recorded as timeout")
-        ->type_name("SECONDS")
-        ->capture_default_str();
-    run->add_flag("--resume", command->run.resume,
-                  "continue the run recorded in --out where it stopped");
-    run->add_option("--shard", command->shard,
-                    "run only shard K of N (1-based): every Nth case of the suite shuffled with a "
-                    "fixed seed, from the Kth")
-        ->type_name("K/N");
-    run->add_option("--fraction", command->fraction,
-                    "deqp-runner's name: --fraction N --fraction-start K is --shard K/N")
-        ->type_name("N");
-    run->add_option("--fraction-start", command->fractionStart,
-                    "with --fraction: the shard, from 1 (default 1)")
-        ->type_name("K");
-    run->add_option("--durations", command->run.durations,
-                    "cut the shards by an earlier run's results.csv: longest cases first to the "
-                    "least loaded shard")
-        ->type_name("FILE");
-    run->add_flag("--update-goldens", command->run.updateGoldens,
-                  "draw the cases compared against goldens and store their images as the goldens");
-
-    CLI::App* list = sub->add_subcommand("list", "print a suite's cases, one name per line");
-    list->add_option("SUITE", command->listSuite, "the suite file (.toml or .json)")
-        ->type_name("FILE")
-        ->required();
-    list->add_flag("--commands", command->commands,
-                   "print each case as the shadelab compare command it runs");
-
-    CLI::App* merge = sub->add_subcommand(
-        "merge", "merge the shards of one suite, run in folders of their own, into one run");
-    merge->add_option("RUN", command->mergeRuns, "a shard's --out folder")
-        ->type_name("DIR")
-        ->required()
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    merge->add_option("--out", command->mergeOut, "the folder of the merged results")
-        ->type_name("DIR")
-        ->required();
-
-    CLI::App* worker = sub->add_subcommand("worker", "");
-    worker->group(""); // started by suite run, not by people: not in the help
-    worker
-        ->add_option("--backends", command->workerBackends,
-                     "the backends to start before the first case")
-        ->delimiter(',');
+    CLI::App* run = addRunCommand(*sub, *command);
+    CLI::App* list = addListCommand(*sub, *command);
+    CLI::App* merge = addMergeCommand(*sub, *command);
+    CLI::App* worker = addWorkerCommand(*sub, *command);
 
     return [command, sub, run, list, merge, worker]() {
         if (!sub->parsed()) return -1;
@@ -164,19 +195,7 @@ Command addSuiteCommand(CLI::App& app) {
         if (list->parsed()) return listCases(*command);
         if (merge->parsed())
             return suite::mergeRuns(command->mergeRuns, command->mergeOut, std::cout);
-        if (run->parsed()) {
-            if (command->jobs < 1 || command->jobs > 1024)
-                throw Error("--jobs {}: must be between 1 and 1024 worker processes",
-                            command->jobs);
-            if (!(command->run.timeoutSeconds >= 0.1 && command->run.timeoutSeconds <= 86400.0))
-                throw Error("--timeout {}: must be between 0.1 and 86400 seconds",
-                            command->run.timeoutSeconds);
-            suite::RunOptions options = command->run;
-            options.jobs = command->jobs;
-            options.shard = shardOf(*command);
-            options.workerCommand = {"/proc/self/exe", "suite", "worker"};
-            return suite::runSuite(options, std::cout, std::cerr);
-        }
+        if (run->parsed()) return runCases(*command);
         return -1;
     };
 }
