@@ -139,22 +139,26 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
         ->type_name("DIR");
 }
 
-RenderSettings toSettings(const RenderOptions& o) {
-    RenderSettings s;
-    {
-        const auto x = o.size.find('x');
-        int width = 0, height = 0;
-        const char* begin = o.size.data();
-        const char* end = begin + o.size.size();
-        const bool ok = x != std::string::npos &&
-                        std::from_chars(begin, begin + x, width).ptr == begin + x &&
-                        std::from_chars(begin + x + 1, end, height).ptr == end;
-        if (!ok || width <= 0 || height <= 0)
-            throw Error("--size '{}': expected WIDTHxHEIGHT, two positive integers", o.size);
-        checkImageSize(width, height, "--size"); // the same limit on every backend
-        s.width = width;
-        s.height = height;
-    }
+namespace {
+
+// --size WxH, held to the limit every backend has.
+void setImageSize(const RenderOptions& o, RenderSettings& s) {
+    const auto x = o.size.find('x');
+    int width = 0, height = 0;
+    const char* begin = o.size.data();
+    const char* end = begin + o.size.size();
+    const bool ok = x != std::string::npos &&
+                    std::from_chars(begin, begin + x, width).ptr == begin + x &&
+                    std::from_chars(begin + x + 1, end, height).ptr == end;
+    if (!ok || width <= 0 || height <= 0)
+        throw Error("--size '{}': expected WIDTHxHEIGHT, two positive integers", o.size);
+    checkImageSize(width, height, "--size"); // the same limit on every backend
+    s.width = width;
+    s.height = height;
+}
+
+// --eye, --target, --view-direction, --up, --fov, --near, --far and --camera.
+void setCamera(const RenderOptions& o, RenderSettings& s) {
     if (o.eye) s.eye = parseVec3("--eye", *o.eye);
     if (o.target) s.target = parseVec3("--target", *o.target);
     if (o.viewDirection) {
@@ -179,6 +183,10 @@ RenderSettings toSettings(const RenderOptions& o) {
     s.znear = o.znear;
     s.zfar = o.zfar;
     s.camera = o.camera;
+}
+
+// --light, --ambient, --diffuse, --specular and --shininess.
+void setLighting(const RenderOptions& o, RenderSettings& s) {
     if (o.light) s.lightPositionEye = vec3(parseVec3("--light", *o.light));
     if (o.ambient) s.ambient = parseColor("--ambient", *o.ambient);
     if (o.diffuse) s.diffuse = parseColor("--diffuse", *o.diffuse);
@@ -186,15 +194,26 @@ RenderSettings toSettings(const RenderOptions& o) {
     if (!std::isfinite(o.shininess) || o.shininess < 0.0)
         throw Error("--shininess {}: must be a finite number >= 0", o.shininess);
     s.shininess = static_cast<float>(o.shininess);
-    if (o.background) {
-        const auto v = parseNumbers("--background", *o.background, 3, 4, "R,G,B or R,G,B,A");
-        for (double c : v)
-            if (c < 0.0 || c > 1.0)
-                throw Error("--background '{}': components must be within 0..1", *o.background);
-        s.background =
-            vec4(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]),
-                 v.size() == 4 ? static_cast<float>(v[3]) : 1.0f);
-    }
+}
+
+// --background R,G,B[,A], each within 0..1 (alpha 1 when left out).
+vec4 parseBackground(const std::string& text) {
+    const auto v = parseNumbers("--background", text, 3, 4, "R,G,B or R,G,B,A");
+    for (double c : v)
+        if (c < 0.0 || c > 1.0)
+            throw Error("--background '{}': components must be within 0..1", text);
+    return vec4(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]),
+                v.size() == 4 ? static_cast<float>(v[3]) : 1.0f);
+}
+
+} // namespace
+
+RenderSettings toSettings(const RenderOptions& o) {
+    RenderSettings s;
+    setImageSize(o, s);
+    setCamera(o, s);
+    setLighting(o, s);
+    if (o.background) s.background = parseBackground(*o.background);
     s.normals = o.normals == "averaged" ? NormalSource::Averaged
                 : o.normals == "face"   ? NormalSource::Face
                                         : NormalSource::File;
