@@ -1,6 +1,7 @@
 #include "bench/calibrate.h"
 
 #include <chrono>
+#include <functional>
 #include <memory>
 
 #include <fmt/format.h>
@@ -173,10 +174,107 @@ std::vector<Setup> setups(bool small) {
     return out;
 }
 
+using Say = std::function<void(const std::string&)>;
+
+// A (scene, mode) with a renderer of its own, alive for the rounds.
+struct TimedCell {
+    const Setup* setup;
+    Frame frame;
+    std::unique_ptr<render::SceneRenderer> renderer;
+    std::vector<double> roundMediansMs;
+};
+
+// Every scene's cells on `backend`, each drawn once: compiled and uploaded, untimed.
+std::vector<TimedCell> warmCells(const std::vector<Setup>& scenes, render::BackendKind backend,
+                                 render::GpuContexts& contexts, const Say& say) {
+    std::vector<TimedCell> timed;
+    for (const Setup& s : scenes)
+        for (ShadingMode mode : kAllShadingModes) {
+            if (s.study == "auto" && mode != ShadingMode::Phong)
+                continue; // its modes are the choice's
+            TimedCell t{&s, s.frame, nullptr, {}};
+            t.frame.mode = mode;
+            say(fmt::format("{}: {} {} (compiling, uploading)", render::toString(backend), s.label,
+                            toString(mode)));
+            t.renderer = render::makeSceneRenderer(backend, s.scene, {}, &contexts);
+            t.renderer->render(t.frame); // compiles and uploads, untimed
+            timed.push_back(std::move(t));
+        }
+    return timed;
+}
+
+// One round of one cell: frames drawn until there are enough and enough time has passed; their
+// median.
+double timeRound(TimedCell& t, const CalibrationOptions& options) {
+    t.renderer->makeCurrent();
+    t.renderer->draw(t.frame); // this cell's framebuffer, warm
+    const auto start = Clock::now();
+    std::vector<double> framesMs;
+    while (static_cast<int>(framesMs.size()) < options.minimumFrames ||
+           millisecondsSince(start) < options.msPerCell) {
+        const auto frame = Clock::now();
+        t.renderer->draw(t.frame);
+        framesMs.push_back(millisecondsSince(frame));
+    }
+    return median(framesMs);
+}
+
+// The cells measured, the model fitted to them, and each cell's fitted time and the fit's
+// quality.
+void fitCells(const std::vector<TimedCell>& timed, BackendCalibration& calibration) {
+    std::vector<FitSample> samples;
+    for (const TimedCell& t : timed) {
+        CalibrationCell cell;
+        cell.label = t.setup->study == "auto"
+                         ? t.setup->label
+                         : fmt::format("{} {}", t.setup->label, toString(t.frame.mode));
+        cell.study = t.setup->study;
+        cell.mode = t.frame.mode;
+        cell.counts = choice::termCounts(choice::frameWork(t.setup->scene, t.frame));
+        // The median of the rounds' medians: a round the machine slowed down for does not
+        // count.
+        cell.measuredMs = median(t.roundMediansMs);
+        samples.push_back({cell.counts, cell.measuredMs});
+        calibration.cells.push_back(std::move(cell));
+    }
+    calibration.model = fitCostTerms(samples);
+    std::vector<double> fitted, measured;
+    for (CalibrationCell& cell : calibration.cells) {
+        cell.fittedMs = calibration.model.of(cell.counts);
+        fitted.push_back(cell.fittedMs);
+        measured.push_back(cell.measuredMs);
+    }
+    calibration.quality = fitQuality(fitted, measured);
+}
+
+BackendCalibration calibrateBackend(render::BackendKind backend, const std::vector<Setup>& scenes,
+                                    const CalibrationOptions& options, const Say& say) {
+    const auto began = Clock::now();
+    BackendCalibration calibration;
+    calibration.backend = backend;
+    calibration.machine = machineDescription();
+    calibration.threads = choice::rasteriserThreads(render::toString(backend));
+    render::GpuContexts contexts;
+    if (render::isGpu(backend))
+        calibration.driver = contexts.get(backend).description();
+    else
+        calibration.driver = choice::cpuDriverDescription();
+    std::vector<TimedCell> timed = warmCells(scenes, backend, contexts, say);
+    for (int round = 0; round < options.rounds; ++round)
+        for (TimedCell& t : timed) {
+            say(fmt::format("{}: {} {} (round {}/{})", render::toString(backend), t.setup->label,
+                            toString(t.frame.mode), round + 1, options.rounds));
+            t.roundMediansMs.push_back(timeRound(t, options));
+        }
+    fitCells(timed, calibration);
+    calibration.seconds = millisecondsSince(began) / 1000.0;
+    return calibration;
+}
+
 } // namespace
 
 std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
-    std::vector<Setup> scenes = setups(options.small);
+    const std::vector<Setup> scenes = setups(options.small);
     // Progress: per backend, each cell compiled once and timed once a round.
     std::size_t cellsPerBackend = 0;
     for (const Setup& s : scenes)
@@ -184,85 +282,13 @@ std::vector<BackendCalibration> calibrate(const CalibrationOptions& options) {
     const int perBackend = static_cast<int>(cellsPerBackend) * (1 + options.rounds);
     const int total = perBackend * static_cast<int>(options.backends.size());
     int done = 0;
-    const auto say = [&](const std::string& text) {
+    const Say say = [&](const std::string& text) {
         if (options.progress) options.progress(done, total, text);
         ++done;
     };
     std::vector<BackendCalibration> out;
-    for (render::BackendKind backend : options.backends) {
-        const auto began = Clock::now();
-        BackendCalibration calibration;
-        calibration.backend = backend;
-        calibration.machine = machineDescription();
-        calibration.threads = choice::rasteriserThreads(render::toString(backend));
-        render::GpuContexts contexts;
-        if (render::isGpu(backend))
-            calibration.driver = contexts.get(backend).description();
-        else
-            calibration.driver = choice::cpuDriverDescription();
-        // Every (scene, mode) a renderer of its own, alive for the rounds.
-        struct Timed {
-            const Setup* setup;
-            Frame frame;
-            std::unique_ptr<render::SceneRenderer> renderer;
-            std::vector<double> roundMediansMs;
-        };
-        std::vector<Timed> timed;
-        for (const Setup& s : scenes)
-            for (ShadingMode mode : kAllShadingModes) {
-                if (s.study == "auto" && mode != ShadingMode::Phong)
-                    continue; // its modes are the choice's
-                Timed t{&s, s.frame, nullptr, {}};
-                t.frame.mode = mode;
-                say(fmt::format("{}: {} {} (compiling, uploading)", render::toString(backend),
-                                s.label, toString(mode)));
-                t.renderer = render::makeSceneRenderer(backend, s.scene, {}, &contexts);
-                t.renderer->render(t.frame); // compiles and uploads, untimed
-                timed.push_back(std::move(t));
-            }
-        for (int round = 0; round < options.rounds; ++round)
-            for (std::size_t i = 0; i < timed.size(); ++i) {
-                Timed& t = timed[i];
-                say(fmt::format("{}: {} {} (round {}/{})", render::toString(backend),
-                                t.setup->label, toString(t.frame.mode), round + 1, options.rounds));
-                t.renderer->makeCurrent();
-                t.renderer->draw(t.frame); // this cell's framebuffer, warm
-                const auto start = Clock::now();
-                std::vector<double> framesMs;
-                while (static_cast<int>(framesMs.size()) < options.minimumFrames ||
-                       millisecondsSince(start) < options.msPerCell) {
-                    const auto frame = Clock::now();
-                    t.renderer->draw(t.frame);
-                    framesMs.push_back(millisecondsSince(frame));
-                }
-                t.roundMediansMs.push_back(median(framesMs));
-            }
-        std::vector<FitSample> samples;
-        for (Timed& t : timed) {
-            CalibrationCell cell;
-            cell.label = t.setup->study == "auto"
-                             ? t.setup->label
-                             : fmt::format("{} {}", t.setup->label, toString(t.frame.mode));
-            cell.study = t.setup->study;
-            cell.mode = t.frame.mode;
-            cell.counts = choice::termCounts(choice::frameWork(t.setup->scene, t.frame));
-            // The median of the rounds' medians: a round the machine slowed down for does not
-            // count.
-            cell.measuredMs = median(t.roundMediansMs);
-            samples.push_back({cell.counts, cell.measuredMs});
-            calibration.cells.push_back(std::move(cell));
-        }
-        calibration.model = fitCostTerms(samples);
-        std::vector<double> fitted, measured;
-        for (CalibrationCell& cell : calibration.cells) {
-            cell.fittedMs = calibration.model.of(cell.counts);
-            fitted.push_back(cell.fittedMs);
-            measured.push_back(cell.measuredMs);
-        }
-        calibration.quality = fitQuality(fitted, measured);
-        calibration.seconds = millisecondsSince(began) / 1000.0;
-        out.push_back(std::move(calibration));
-    }
+    for (render::BackendKind backend : options.backends)
+        out.push_back(calibrateBackend(backend, scenes, options, say));
     return out;
 }
 
