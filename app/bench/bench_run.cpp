@@ -18,6 +18,7 @@
 #include "core/atomic_write.h"
 #include "core/build_info.h"
 #include "core/process_info.h"
+#include "render/draw_scene.h"
 #include "render/scene_renderer.h"
 #include "scene/procedural_scene.h"
 #include "shading/drawing_choice.h"
@@ -36,10 +37,10 @@ Timing summarise(std::vector<std::vector<double>> rounds) {
     Timing timing;
     for (const std::vector<double>& round : rounds) {
         timing.framesMs.insert(timing.framesMs.end(), round.begin(), round.end());
-        timing.roundMediansMs.push_back(quantile(round, 0.5));
+        timing.roundMediansMs.push_back(median(round));
     }
     timing.frames = timing.framesMs.size();
-    timing.medianMs = quantile(timing.framesMs, 0.5);
+    timing.medianMs = median(timing.framesMs);
     timing.q1Ms = quantile(timing.framesMs, 0.25);
     timing.q3Ms = quantile(timing.framesMs, 0.75);
     timing.minMs = quantile(timing.framesMs, 0.0);
@@ -149,7 +150,7 @@ public:
                             images[g] = renderer.readBack(frame);
                             readbacks.push_back(millisecondsSince(start));
                         }
-                        readbackMs[g] = quantile(readbacks, 0.5);
+                        readbackMs[g] = median(readbacks);
                     } else {
                         images[g] = renderer.readBack(frame);
                     }
@@ -233,10 +234,8 @@ private:
         const choice::AutoDecision predicted =
             choice::predictDrawings(scene, phongFrame, cell.budget, cost);
         a.figures.decideMs = millisecondsSince(start);
-        const render::BackendOptions options = optionsOf(cell);
-        const choice::DrawScene draw = [&](const Scene& s, const Frame& f) {
-            return render::makeSceneRenderer(cell.backend, s, options, &contexts_)->render(f);
-        };
+        const choice::DrawScene draw =
+            render::drawSceneOn(cell.backend, optionsOf(cell), contexts_);
         start = Clock::now();
         const choice::AutoDecision oracle =
             choice::chooseDrawings(scene, phongFrame, cell.budget, cost, draw);
@@ -309,16 +308,6 @@ private:
 };
 
 } // namespace
-
-double quantile(std::vector<double> values, double q) {
-    if (values.empty()) return 0.0;
-    std::sort(values.begin(), values.end());
-    const double position = q * static_cast<double>(values.size() - 1);
-    const auto below = static_cast<std::size_t>(position);
-    const std::size_t above = std::min(below + 1, values.size() - 1);
-    const double fraction = position - static_cast<double>(below);
-    return values[below] + (values[above] - values[below]) * fraction;
-}
 
 double BenchRow::trianglesPerSecond() const {
     return timing.medianMs > 0.0 ? static_cast<double>(triangles) / (timing.medianMs * 1e-3) : 0.0;
