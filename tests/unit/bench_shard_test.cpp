@@ -21,6 +21,7 @@
 #include "bench/bench_table.h"
 #include "bench/exact_file.h"
 #include "core/error.h"
+#include "support/error_message.h"
 #include "support/test_gltf.h"
 
 namespace shadelab::bench {
@@ -116,12 +117,7 @@ struct Folder {
 };
 
 std::string refusal(const std::vector<fs::path>& files) {
-    try {
-        mergeShards(files);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return test::errorMessageOf([&] { mergeShards(files); });
 }
 
 TEST(BenchShards, AShardIsASetOfWholeGroupsAndTheShardsCoverTheMatrixOnce) {
@@ -207,12 +203,7 @@ TEST(BenchShards, AMatrixTooLargeToExpandIsRefusedNotExpanded) {
     // A stranger's bench.json: each cell holds its scene (with its ladder), so 100,000
     // tessellations would be 10^10 numbers to expand; and many short lists multiply out.
     const auto refusal = [](json document) -> std::string {
-        try {
-            resultsFromJson(document);
-        } catch (const Error& e) {
-            return e.what();
-        }
-        return "";
+        return test::errorMessageOf([&] { resultsFromJson(document); });
     };
     const json fine = jsonDocument(madeUpRun(config, {1, 1}));
     EXPECT_EQ(refusal(fine), "");
@@ -396,12 +387,7 @@ TEST(BenchShards, AnExactImageFileReadsBackAndRefusesAnythingElse) {
     const auto refused = [&](const std::string& content, const ExactKey& wanted) -> std::string {
         std::ofstream(folder.path / exactFileName(wanted), std::ios::binary | std::ios::trunc)
             << content;
-        try {
-            readExactFile(folder.path, wanted);
-        } catch (const Error& e) {
-            return e.what();
-        }
-        return "";
+        return test::errorMessageOf([&] { readExactFile(folder.path, wanted); });
     };
     ExactKey otherSamples = key;
     otherSamples.samples = key.samples + 1;

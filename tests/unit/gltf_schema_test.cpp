@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "scene/gltf_loader.h"
+#include "support/error_message.h"
 #include "support/hostile_gltf.h"
 #include "support/test_gltf.h"
 
@@ -40,13 +41,10 @@ json validFile() {
 std::string errorOf(const json& document) {
     TempDir dir;
     const std::string text = document.dump();
-    try {
+    return test::errorMessageOf([&] {
         loadGltfFromMemory({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()},
                            "m.gltf", dir.path());
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    });
 }
 
 std::string warningsOf(const json& document) {

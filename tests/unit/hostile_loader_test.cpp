@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "scene/gltf_loader.h"
+#include "support/error_message.h"
 #include "support/hostile_gltf.h"
 #include "support/test_gltf.h"
 
@@ -23,23 +24,13 @@ using test::TestGltf;
 
 std::string errorOfBytes(const std::vector<std::uint8_t>& bytes,
                          const std::filesystem::path& folder) {
-    try {
-        loadGltfFromMemory(bytes, "hostile.glb", folder);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return test::errorMessageOf([&] { loadGltfFromMemory(bytes, "hostile.glb", folder); });
 }
 
 std::vector<std::uint8_t> bytesOf(const std::string& text) { return {text.begin(), text.end()}; }
 
 std::string errorOfFile(const std::filesystem::path& path) {
-    try {
-        loadGltf(path);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return test::errorMessageOf([&] { loadGltf(path); });
 }
 
 #define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << (text)

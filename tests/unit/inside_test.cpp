@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/inside.h"
 #include "core/json_read.h"
+#include "support/error_message.h"
 
 namespace shadelab {
 namespace {
@@ -38,14 +39,7 @@ protected:
         std::ifstream in(path);
         return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     }
-    template <typename F> static std::string refusal(F f) {
-        try {
-            f();
-        } catch (const Error& e) {
-            return e.what();
-        }
-        return "";
-    }
+    template <typename F> static std::string refusal(F f) { return test::errorMessageOf(f); }
     fs::path root_;
 };
 
@@ -141,14 +135,7 @@ TEST_F(Inside, WritesReplaceTheLinksTheyMeetAndNeverWriteThroughThem) {
 TEST(StrangerJson, DepthIsBoundedAndEveryValueCheckedWithItsKeyNamed) {
     EXPECT_EQ(jsonNestingDepth(R"({"a": [1, {"b": "[[[[{{"}], "c": "\"[" })"), 3u);
     EXPECT_EQ(jsonNestingDepth(std::string(100000, '[') + std::string(100000, ']')), 100000u);
-    const auto refusal = [](auto f) -> std::string {
-        try {
-            f();
-        } catch (const Error& e) {
-            return e.what();
-        }
-        return "";
-    };
+    const auto refusal = [](auto f) { return test::errorMessageOf(f); };
     EXPECT_NE(refusal([] {
                   parseStrangerJson(std::string(40, '[') + std::string(40, ']'), 16, "run.json");
               }).find("run.json: its JSON nests 40 levels deep, more than the 16"),

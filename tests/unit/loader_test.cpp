@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "scene/gltf_loader.h"
+#include "support/error_message.h"
 #include "support/hostile_gltf.h"
 #include "support/test_gltf.h"
 
@@ -29,12 +30,7 @@ TestGltf triangleFile() {
 }
 
 std::string errorOf(const std::filesystem::path& path) {
-    try {
-        loadGltf(path);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return test::errorMessageOf([&] { loadGltf(path); });
 }
 
 TEST(Loader, ReadsATriangleFromAnEmbeddedBuffer) {

@@ -17,6 +17,7 @@
 #include "suite/results.h"
 #include "suite/shards.h"
 #include "suite/suite_file.h"
+#include "support/error_message.h"
 
 namespace shadelab::suite {
 namespace {
@@ -45,12 +46,7 @@ protected:
     }
     // The Error's message of loading `text` as suite.toml ("" if it loads).
     std::string errorOf(const std::string& text) {
-        try {
-            loadSuite(write("suite.toml", text));
-        } catch (const Error& e) {
-            return e.what();
-        }
-        return "";
+        return test::errorMessageOf([&] { loadSuite(write("suite.toml", text)); });
     }
     static std::vector<std::string> names(const Suite& suite) {
         std::vector<std::string> list;
@@ -389,12 +385,7 @@ TEST_F(SuiteFile, ExpectationFilesAreReadAndTheirMistakesNamedByLine) {
     EXPECT_TRUE(e.statusOf("torus/phong", "fail") == "flake");
     const auto errorOf = [&](const std::optional<fs::path>& baseline,
                              const std::optional<fs::path>& skips) -> std::string {
-        try {
-            loadExpectations(baseline, skips, std::nullopt);
-        } catch (const Error& error) {
-            return error.what();
-        }
-        return "";
+        return test::errorMessageOf([&] { loadExpectations(baseline, skips, std::nullopt); });
     };
     EXPECT_NE(errorOf(write("pass.csv", "a/b,pass\n"), std::nullopt)
                   .find("pass.csv:1: a/b: a baseline lists what is known to fail"),
