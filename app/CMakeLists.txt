@@ -4,6 +4,8 @@
 #   core <- scene <- shading <- {gpu, ref, compare} <- {exact, choice} <- render <- {viewer, bench, suite} <- cli
 #
 # (compare needs only core; exact uses ref's colour output and texture sampling.)
+# Above cli: tools/ (programs: make_assets) and measure/ (measurement tools; they may use every
+# part, and nothing links them).
 
 # --- core: images, image files, files from strangers, atomic writes, text, the version --------
 # The version and the git commit, written at every build (cmake/BuildInfo.cmake), rewritten only
@@ -218,25 +220,10 @@ target_link_libraries(shadelab PRIVATE shadelab_cli shadelab_warnings)
 # The binary lands at build/shadelab, where the README's commands call it.
 set_target_properties(shadelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# Every part at once, for the tests that span them.
-add_library(shadelab_lib INTERFACE)
-target_link_libraries(shadelab_lib INTERFACE shadelab_cli)
-
 # Writes assets/: the project's own models, so their origin is clear.
 add_executable(shadelab-make-assets tools/make_assets.cpp)
 target_link_libraries(shadelab-make-assets PRIVATE shadelab_scene shadelab_warnings)
 set_target_properties(shadelab-make-assets PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# The start-up yardstick (app/tools/bare/measure_startup.sh): a bare EGL + GLES + libpng
-# program drawing what shadelab draws, and the program that writes its inputs.
-add_subdirectory(tools/bare)
-
-# Speed measurements (Google Benchmark): never run by the tests; built with them (BUILD_TESTING).
-if(BUILD_TESTING)
-    find_package(benchmark REQUIRED)
-    add_executable(shadelab-benchmarks bench/benchmarks.cpp)
-    # It times OpenImageIO's own PNG writer against encodePng's: linked here, not in shadelab.
-    target_link_libraries(shadelab-benchmarks PRIVATE shadelab_bench shadelab_warnings benchmark::benchmark
-                          PkgConfig::OIIO)
-    set_target_properties(shadelab-benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-endif()
+# The measurement tools (benchmarks, probes, the start-up yardstick): app/measure/CMakeLists.txt.
+add_subdirectory(measure)

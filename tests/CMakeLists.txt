@@ -21,48 +21,65 @@ function(shadelab_add_gtest target label)
     endif()
 endfunction()
 
-add_executable(shadelab_unit_tests
+# The unit tests (label unit), a binary per part of app/ (app/CMakeLists.txt), each linking only
+# that part's library: a part that reaches past its layer fails to link here. A test that needs
+# two parts is in the higher part's binary; docs/testing.md says where a new test goes.
+# shadelab_unit_test_binaries builds them all (tests/sanitize/run_sanitized.sh).
+add_custom_target(shadelab_unit_test_binaries)
+function(shadelab_add_unit_tests part)
+    set(target shadelab_unit_${part})
+    add_executable(${target} ${ARGN})
+    target_link_libraries(${target} PRIVATE shadelab_${part} shadelab_warnings GTest::gtest_main)
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    shadelab_add_gtest(${target} unit)
+    add_dependencies(shadelab_unit_test_binaries ${target})
+endfunction()
+
+shadelab_add_unit_tests(core
+    unit/atomic_write_test.cpp
+    unit/dynamic_library_test.cpp
+    unit/image_io_test.cpp
+    unit/inside_test.cpp
+    unit/process_info_test.cpp
+    unit/layers_test.cpp) # reads app/ as text: it links nothing of the parts it checks
+target_compile_definitions(shadelab_unit_core PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # layers_test
+
+# Links OpenImageIO itself (its PNG writer is the reference of encodePng's bytes): apart, so the
+# other unit tests start without it.
+add_executable(shadelab_png_bytes_tests unit/png_bytes_test.cpp)
+target_link_libraries(shadelab_png_bytes_tests PRIVATE shadelab_core shadelab_warnings GTest::gtest_main PkgConfig::OIIO)
+shadelab_add_gtest(shadelab_png_bytes_tests unit)
+add_dependencies(shadelab_unit_test_binaries shadelab_png_bytes_tests)
+
+shadelab_add_unit_tests(scene
     unit/loader_test.cpp
     unit/hostile_loader_test.cpp
     unit/gltf_schema_test.cpp
     unit/normals_test.cpp
     unit/subdivision_test.cpp
-    unit/matrices_test.cpp
-    unit/shader_variant_test.cpp
-    unit/procedural_test.cpp
-    unit/image_io_test.cpp
-    unit/dynamic_library_test.cpp
-    unit/atomic_write_test.cpp
-    unit/inside_test.cpp
-    unit/image_compare_test.cpp
-    unit/chart_test.cpp
+    unit/procedural_test.cpp)
+target_link_libraries(shadelab_unit_scene PRIVATE ZLIB::ZLIB) # support/hostile_gltf.h deflates
+
+shadelab_add_unit_tests(shading unit/matrices_test.cpp)
+shadelab_add_unit_tests(gpu unit/shader_variant_test.cpp)
+# The reference pipeline's stages alone (ref_stage_test), and the draw plan with ref's halves.
+shadelab_add_unit_tests(ref unit/ref_stage_test.cpp unit/draw_plan_test.cpp)
+shadelab_add_unit_tests(compare unit/image_compare_test.cpp)
+shadelab_add_unit_tests(viewer unit/viewer_test.cpp)
+shadelab_add_unit_tests(bench
     unit/bench_accuracy_test.cpp
     unit/bench_matrix_test.cpp
-    unit/command_line_test.cpp
-    unit/completion_test.cpp
-    unit/process_info_test.cpp
-    unit/suite_test.cpp
     unit/bench_shard_test.cpp
-    unit/layers_test.cpp
-    unit/draw_plan_test.cpp
-    unit/cost_model_test.cpp
-    unit/viewer_test.cpp
-)
-target_link_libraries(shadelab_unit_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
-target_link_libraries(shadelab_unit_tests PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
-target_include_directories(shadelab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(shadelab_unit_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # layers_test
-shadelab_add_gtest(shadelab_unit_tests unit)
+    unit/chart_test.cpp
+    unit/cost_model_test.cpp) # the cost model's fit is bench's (bench/cost_fit.h)
+shadelab_add_unit_tests(suite unit/suite_test.cpp)
+shadelab_add_unit_tests(cli unit/command_line_test.cpp unit/completion_test.cpp)
 
-# Links OpenImageIO itself (its PNG writer is the reference of encodePng's bytes): apart, so the
-# other unit tests start without it.
-add_executable(shadelab_png_bytes_tests unit/png_bytes_test.cpp)
-target_link_libraries(shadelab_png_bytes_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main PkgConfig::OIIO)
-shadelab_add_gtest(shadelab_png_bytes_tests unit)
-
+# Draws through a headless backend (label render): the renderers, GL errors, subdivision's
+# refinement (choice), and the reference's agreement with llvmpipe (ref_agreement_test).
 add_executable(shadelab_render_tests render/render_test.cpp render/gl_errors_test.cpp render/scene_renderer_test.cpp
-               render/subdivision_render_test.cpp)
-target_link_libraries(shadelab_render_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+               render/subdivision_render_test.cpp render/ref_agreement_test.cpp)
+target_link_libraries(shadelab_render_tests PRIVATE shadelab_render shadelab_choice shadelab_warnings GTest::gtest_main)
 target_include_directories(shadelab_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_render_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 shadelab_add_gtest(shadelab_render_tests render)
@@ -107,23 +124,17 @@ add_test(NAME gltf_scaling COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory/scaling_te
          $<TARGET_FILE:shadelab_peak_rss>)
 set_tests_properties(gltf_scaling PROPERTIES LABELS cli TIMEOUT 600)
 
-# The CPU reference pipeline's own stage tests.
-add_subdirectory(ref)
-
 # GPU against the CPU reference (label pixel): tests/pixel/pixel_test.cpp.
 add_executable(shadelab_pixel_tests pixel/pixel_test.cpp)
-target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest)
+target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_gpu shadelab_ref shadelab_compare shadelab_warnings GTest::gtest)
 target_compile_definitions(shadelab_pixel_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 shadelab_add_gtest(shadelab_pixel_tests pixel)
 
 # The exact ray-cast backend against the lighting equation, geometry and the reference (label
 # exact, no GL): tests/exact/exact_test.cpp.
 add_executable(shadelab_exact_tests exact/exact_test.cpp)
-target_link_libraries(shadelab_exact_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+target_link_libraries(shadelab_exact_tests PRIVATE shadelab_exact shadelab_warnings GTest::gtest_main)
 shadelab_add_gtest(shadelab_exact_tests exact)
-# Prints the timings and convergence figures docs/exact.md quotes; not a test.
-add_executable(shadelab_exact_measure exact/exact_measure.cpp)
-target_link_libraries(shadelab_exact_measure PRIVATE shadelab_lib shadelab_warnings)
 
 # The interactive viewer under its own Xvfb, driven by real X key events (label window).
 add_test(NAME window COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window/window_test.sh
@@ -159,7 +170,7 @@ set_tests_properties(suite_hostile PROPERTIES LABELS suite TIMEOUT 300)
 
 # Numerical extremes on egl, osmesa and the reference (label extremes): tests/extremes/.
 add_executable(shadelab_extremes_tests extremes/extremes_test.cpp)
-target_link_libraries(shadelab_extremes_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest
+target_link_libraries(shadelab_extremes_tests PRIVATE shadelab_gpu shadelab_ref shadelab_compare shadelab_warnings GTest::gtest
                       nlohmann_json::nlohmann_json ZLIB::ZLIB) # support/: glTF files in memory
 target_include_directories(shadelab_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_extremes_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -193,7 +204,7 @@ add_test(NAME bench_quick COMMAND $<TARGET_FILE:shadelab> bench --quick --no-pro
          --out ${CMAKE_CURRENT_BINARY_DIR}/bench-quick)
 set_tests_properties(bench_quick PROPERTIES LABELS bench TIMEOUT 300 FIXTURES_SETUP bench_output)
 add_executable(shadelab_bench_tests bench/bench_test.cpp)
-target_link_libraries(shadelab_bench_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+target_link_libraries(shadelab_bench_tests PRIVATE shadelab_bench shadelab_warnings GTest::gtest_main)
 target_include_directories(shadelab_bench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 shadelab_add_gtest(shadelab_bench_tests bench
     PROPERTIES FIXTURES_REQUIRED bench_output
@@ -210,7 +221,7 @@ set_tests_properties(bench_shards PROPERTIES LABELS bench TIMEOUT 300)
 # The start-up yardstick stays a yardstick: shadelab-bare, fed by shadelab-bare-inputs, must
 # write the very PNG `shadelab render` writes at both sizes (and differ from its flat image).
 # One timed round is printed, never asserted: speed lives in the measurement, not in tests.
-add_test(NAME startup_yardstick COMMAND ${PROJECT_SOURCE_DIR}/app/tools/bare/measure_startup.sh
+add_test(NAME startup_yardstick COMMAND ${PROJECT_SOURCE_DIR}/app/measure/bare/measure_startup.sh
          ${PROJECT_BINARY_DIR} 1)
 set_tests_properties(startup_yardstick PROPERTIES LABELS bench TIMEOUT 300)
 
@@ -218,7 +229,7 @@ set_tests_properties(startup_yardstick PROPERTIES LABELS bench TIMEOUT 300)
 # of scenes, budgets, sizes, cameras and backends in CI; the whole matrix (SHADELAB_AUTO_MATRIX=
 # full) is auto_matrix, label long (-DSHADELAB_LONG_TESTS=ON), which the README's command leaves out.
 add_executable(shadelab_auto_tests auto/auto_test.cpp)
-target_link_libraries(shadelab_auto_tests PRIVATE shadelab_lib shadelab_warnings GTest::gtest_main)
+target_link_libraries(shadelab_auto_tests PRIVATE shadelab_bench shadelab_warnings GTest::gtest_main)
 target_include_directories(shadelab_auto_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shadelab_auto_tests PRIVATE SHADELAB_BINARY="$<TARGET_FILE:shadelab>") # --json, --explain
 add_dependencies(shadelab_auto_tests shadelab)

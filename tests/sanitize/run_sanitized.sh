@@ -17,9 +17,9 @@ build_dir=$2
 cmake -S "$source_dir" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADELAB_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG -Wno-maybe-uninitialized" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     >/dev/null
-# Only what the three labels run: the binary (corpus) and the unit and extremes tests.
-cmake --build "$build_dir" --parallel 2 --target shadelab shadelab_unit_tests shadelab_png_bytes_tests shadelab_ref_tests \
-    shadelab_extremes_tests >/dev/null
+# Only what the three labels run: the binary (corpus), the unit tests (a binary per part,
+# shadelab_unit_test_binaries) and the extremes tests.
+cmake --build "$build_dir" --parallel 2 --target shadelab shadelab_unit_test_binaries shadelab_extremes_tests >/dev/null
 # Reports with function names, or no run at all (the suppressions match function names).
 # shellcheck source=../support/symbolizer.sh
 source "$source_dir/tests/support/symbolizer.sh"

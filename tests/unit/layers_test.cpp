@@ -22,7 +22,7 @@ const std::map<std::string, int>& layers() {
     static const std::map<std::string, int> levels = {
         {"core", 0},    {"scene", 1}, {"shading", 2}, {"gpu", 3},    {"ref", 3},
         {"compare", 3}, {"exact", 4}, {"choice", 4},  {"render", 5}, {"viewer", 6},
-        {"bench", 6},   {"suite", 6}, {"cli", 7},     {"tools", 7},
+        {"bench", 6},   {"suite", 6}, {"cli", 7},     {"tools", 7},  {"measure", 8},
     };
     return levels;
 }

@@ -20,8 +20,7 @@ TEST(ProcessInfo, TheCommandLineQuotesOnlyWhatAShellWouldSplitOrExpand) {
                   {"shadelab", "compare", "evil\n; touch PWNED #.gltf", "tab\there", "it's\x1b\\"}),
               "shadelab compare $'evil\\n; touch PWNED #.gltf' $'tab\\there' $'it\\'s\\x1b\\\\'");
     // This process's own: the test binary, as it was started.
-    EXPECT_NE(thisCommandLine().find("shadelab_unit_tests"), std::string::npos)
-        << thisCommandLine();
+    EXPECT_NE(thisCommandLine().find("shadelab_unit_core"), std::string::npos) << thisCommandLine();
 }
 
 TEST(ProcessInfo, TheDateIsIso8601InUtc) {

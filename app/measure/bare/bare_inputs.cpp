@@ -94,7 +94,7 @@ void writeInputs(const fs::path& dir, int width, int height) {
     const std::vector<Draw> draws = planDraws(scene);
     if (draws.size() != 1 || draws[0].blended || draws[0].textured)
         throw Error("the built-in scene is no longer one opaque, untextured draw: shadelab-bare "
-                    "cannot draw it (extend app/tools/bare)");
+                    "cannot draw it (extend app/measure/bare)");
     const Draw& draw = draws[0];
     const Instance& instance = *draw.instance;
     const Material& material = *draw.material;

@@ -1,5 +1,5 @@
 // Times the reference (double, float, one thread) and llvmpipe on the 64x32 Phong sphere at
-// 800x600: build-ref/tests/ref/shadelab_ref_bench gpu. Best of 15 runs each; not a test.
+// 800x600: build/shadelab-ref-bench gpu. Best of 15 runs each; not a test.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

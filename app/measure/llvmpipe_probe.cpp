@@ -1,6 +1,6 @@
 // Probes llvmpipe's rasterization and output conversion through the GPU renderer, to establish
 // the facts the CPU reference matches (docs/reference.md). Prints what it measures; asserts
-// nothing. Run: build-ref/tests/ref/shadelab_llvmpipe_probe
+// nothing. Run: build/shadelab-llvmpipe-probe
 #include <cmath>
 #include <cstdio>
 #include <string>

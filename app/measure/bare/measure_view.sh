@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The viewer beside glmark2's shading scene, in the same X server, one after the other.
 #
-#   app/tools/bare/measure_view.sh BUILD_DIR [ROUNDS]
+#   app/measure/bare/measure_view.sh BUILD_DIR [ROUNDS]
 #
 # glmark2 (Debian 12 package glmark2-es2-x11: `apt-get install glmark2-es2-x11`) draws its
 # 14,348-triangle cat with Gouraud and Phong shading at 800x600 through EGL on X11; shadelab

@@ -1,7 +1,7 @@
 // The numbers docs/exact.md quotes; prints only, not a test.
-//   build/tests/shadelab_exact_measure timing       renderExact's time per image (best of 3 at
-//                                                   400 x 300, one run at 1920 x 1080)
-//   build/tests/shadelab_exact_measure convergence  N x N against 16 x 16, and the reference
+//   build/shadelab-exact-measure timing       renderExact's time per image (best of 3 at
+//                                             400 x 300, one run at 1920 x 1080)
+//   build/shadelab-exact-measure convergence  N x N against 16 x 16, and the reference
 // Default framing, transparent background, as tests/exact does.
 #include <algorithm>
 #include <chrono>

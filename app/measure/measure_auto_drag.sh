@@ -6,7 +6,7 @@
 # every frame of every round but each run's first (which uploads the scene), the median of the
 # rounds' worst frames, and the worst of all; for auto, how many predictions the chooser made.
 #
-#   app/tools/measure_auto_drag.sh BUILD_DIR [ROUNDS] [FRAMES] [SCENE SIZE]...
+#   app/measure/measure_auto_drag.sh BUILD_DIR [ROUNDS] [FRAMES] [SCENE SIZE]...
 #
 # Default: 5 rounds of 120 frames on the bench's largest mesh (torus:1024 at 800x600) and the
 # meshes whose prediction takes longest (teapot:16 and torus:512 at 1920x1080). A measurement,
