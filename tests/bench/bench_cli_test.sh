@@ -8,8 +8,8 @@ shadelab=$1
 source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=../support/harness.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/harness.sh"
 
 # expect_error "WHAT THE LINE MUST SAY" ARGS...: exit 2, one line on stderr containing it.
 expect_error() {

@@ -9,11 +9,8 @@ trap 'rm -rf "$work"' EXIT
 # No calibration of the machine's user decides what --mode auto draws here (choice/cost_file.h).
 export XDG_CONFIG_HOME="$work/config"
 unset SHADELAB_COST_MODEL
-failures=0
-passes=0
-
-pass() { passes=$((passes + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=../support/harness.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/harness.sh"
 
 runner=() # a command to run shadelab under (prlimit), for expect_error
 # expect_error CODE OPTION_OR_FILE_TEXT -- ARGS...: exit code CODE, exactly one stderr line that
@@ -500,5 +497,4 @@ if [[ $backends == *osmesa* ]]; then
         || fail "render --backend osmesa loads: $(echo "$loaded" | grep -E "$heavy" | tr '\n' ' ')"
 fi
 
-echo "cli: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict cli

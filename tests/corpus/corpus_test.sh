@@ -14,8 +14,10 @@ corpus=/usr/share/assimp/models/glTF2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 [ -d "$corpus" ] || { echo "FAIL: $corpus is missing (cmake/setup.sh installs assimp-testmodels)"; exit 1; }
+# shellcheck source-path=SCRIPTDIR source=../support/harness.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/harness.sh"
 
-failures=0 rendered=0 warned=0 refused=0 index=0
+rendered=0 warned=0 refused=0 index=0
 rows=""
 while IFS= read -r -d '' file; do
     index=$((index + 1))
@@ -34,8 +36,7 @@ while IFS= read -r -d '' file; do
         outcome="refused"; refused=$((refused + 1))
     else
         outcome="FAIL (exit $code)"
-        echo "FAIL: $name: exit $code, $lines stderr lines: $(cat "$work/stderr")"
-        failures=$((failures + 1))
+        fail "$name: exit $code, $lines stderr lines: $(cat "$work/stderr")"
     fi
     rows+="| \`$name\` | $outcome | $message |"$'\n'
 done < <(find "$corpus" \( -name '*.gltf' -o -name '*.glb' \) -print0 | sort -z)

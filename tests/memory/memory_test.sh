@@ -8,9 +8,8 @@ set -u
 shadelab=$1 peak_rss=$2 hostile_files=$3 source_dir=$4 report=${5:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0 passes=0
-pass() { passes=$((passes + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=../support/harness.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/harness.sh"
 
 "$hostile_files" "$work/h" || { echo "FAIL: $hostile_files did not write the cases"; exit 1; }
 
@@ -102,5 +101,4 @@ done
 box=/usr/share/assimp/models/glTF2/BoxTextured-glTF
 measure "BoxTextured (Khronos)" ok "$(du -cb "$box"/* | tail -1 | cut -f1)" $((800 * 600)) - - -- render "$box/BoxTextured.gltf" -o "$work/o.png"
 
-echo "memory: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict memory

@@ -89,5 +89,4 @@ for kind in nodes samplers accessors materials; do
         "${took[100000]}" "${took[1000000]}" "$p5" "$p6" $((kib / 1024))
     unset took
 done
-echo "scaling: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict scaling

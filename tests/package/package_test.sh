@@ -12,10 +12,8 @@ set -u
 build_dir=$(cd "$1" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
-pass() { passes=$((passes + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=../support/harness.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/harness.sh"
 
 shadelab=$build_dir/shadelab
 # The commands, as the binary lists them (man pages and completion follow the same list).
@@ -143,5 +141,4 @@ else
     else fail "check_package refused the doctored package for other reasons: $(cat "$work/doctored.out")"; fi
 fi
 
-echo "package: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict package

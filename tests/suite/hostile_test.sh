@@ -342,5 +342,4 @@ expect_error goldens "goldens: '/tmp' is absolute: the goldens are a folder insi
 
 untouched "every command"
 [ -n "$report" ] && printf '| case | outcome | input bytes | peak RSS | bound | wall |\n| --- | --- | ---: | ---: | ---: | ---: |\n%s' "$measured"
-echo "hostile: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict hostile

@@ -1,11 +1,10 @@
-# Shared by tests/suite/suite_test.sh, shard_test.sh and tests/bench/shard_test.sh (sourced): the counters, shadelab under a
-# watchdog, the one-line-error rule, and results.csv read through python's csv module. The
-# sourcing script sets $shadelab and $work first.
+# Shared by tests/suite/suite_test.sh, shard_test.sh, hostile_test.sh, tests/bench/shard_test.sh
+# and tests/memory/scaling_test.sh (sourced): the harness's counters (tests/support/harness.sh),
+# shadelab under a watchdog, the one-line-error rule, and results.csv read through python's csv
+# module. The sourcing script sets $shadelab and $work first.
 # shellcheck shell=bash
-failures=0
-passes=0
-pass() { passes=$((passes + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=../support/harness.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/harness.sh"
 
 # sl NAME [VAR=VALUE...] -- ARGS...: shadelab ARGS under a minute's watchdog (many times what a
 # small suite or a shard of the shipped one takes: past it shadelab hangs, 124/137), with

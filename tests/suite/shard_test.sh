@@ -324,5 +324,4 @@ expect_rc same 0
 [ "$(csvq "$work/resume/1/results.csv" status)" = "$(csvq "$h/1/results.csv" status)" ] && pass \
     || fail "--fraction 4 --resume of shard 1/4: results.csv changed"
 
-echo "suite shards: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict "suite shards"

@@ -8,10 +8,8 @@ shadelab=$1
 source_dir=$(cd "$2" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
-pass() { passes=$((passes + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=../support/harness.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/harness.sh"
 
 suite=$source_dir/tests/suite/shipped.toml
 timeout -k 5 170 "$shadelab" suite run "$suite" --out "$work/run" -j 2 >"$work/out" 2>"$work/err"
@@ -68,5 +66,4 @@ print(f"strict control: {len(differing)} of {len(strict)} cases differ and fail"
 sys.exit(1 if problems else 0)
 PY
 
-echo "shipped suite: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict "shipped suite"

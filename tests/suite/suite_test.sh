@@ -298,5 +298,4 @@ sys.exit(0 if ok else 1)
 EOF
 done
 
-echo "suite: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict suite

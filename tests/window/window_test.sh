@@ -19,10 +19,8 @@ trap cleanup EXIT
 # No calibration of the machine's user decides what --mode auto draws here (choice/cost_file.h).
 export XDG_CONFIG_HOME="$work/config"
 unset SHADELAB_COST_MODEL
-failures=0
-passes=0
-pass() { passes=$((passes + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck source-path=SCRIPTDIR source=../support/harness.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/harness.sh"
 fatal() { echo "FAIL: $*"; [ -f "$work/view.log" ] && cat "$work/view.log"; exit 1; }
 
 # The window's default framebuffer is the X visual's format (BGRA), render's is an RGBA8 FBO;
@@ -308,5 +306,4 @@ grep -Eq '^20 frames at 400x300 \(auto, .*worst [0-9.]+ ms' "$work/auto-frames.l
     grep -Eq '^auto 2: [0-9]+ predictions while drawing \(median [0-9.]+ ms, worst [0-9.]+ ms\); last choice: 1 gouraud x[0-9]+ \+ phong$' "$work/auto-frames.log" &&
     pass || fail "view --mode auto --frames 20: $(cat "$work/auto-frames.log")"
 
-echo "window tests: $passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+verdict "window tests"
