@@ -1,4 +1,4 @@
-# Tests, labelled by what they need (see docs/DESIGN.md):
+# Tests, labelled by what they need, a folder a label (docs/testing.md says where a new test goes):
 #   unit   no GL at all
 #   render draws through a headless backend (EGL / OSMesa on llvmpipe)
 #   cli    runs the shadelab binary as a user would
