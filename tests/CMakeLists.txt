@@ -65,12 +65,13 @@ shadelab_add_unit_tests(gpu unit/shader_variant_test.cpp)
 # The reference pipeline's stages alone (ref_stage_test), and the draw plan with ref's halves.
 shadelab_add_unit_tests(ref unit/ref_stage_test.cpp unit/draw_plan_test.cpp)
 shadelab_add_unit_tests(compare unit/image_compare_test.cpp)
+shadelab_add_unit_tests(plot unit/plot_test.cpp)
 shadelab_add_unit_tests(viewer unit/viewer_test.cpp)
 shadelab_add_unit_tests(bench
     unit/bench_accuracy_test.cpp
     unit/bench_matrix_test.cpp
     unit/bench_shard_test.cpp
-    unit/chart_test.cpp
+    unit/contact_sheet_test.cpp
     unit/cost_model_test.cpp) # the cost model's fit is bench's (bench/cost_fit.h)
 shadelab_add_unit_tests(suite unit/suite_test.cpp)
 shadelab_add_unit_tests(cli unit/command_line_test.cpp unit/completion_test.cpp)

@@ -36,7 +36,7 @@ struct LightUniforms {
 LightUniforms lightUniforms(const Frame& frame);
 
 // What a draw sends GL, decided apart from the Renderer so that another program can send the
-// same (app/tools/bare/ draws the built-in scene with these and nothing else of shadelab's).
+// same (app/measure/bare/ draws the built-in scene with these and nothing else of shadelab's).
 // The vertex layout of a mode: indexed with vertex normals (from the file, averaged, or per
 // face) for Gouraud and Phong, one vertex per triangle corner with face centroid and normal
 // for flat.
