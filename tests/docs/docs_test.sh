@@ -5,7 +5,8 @@
 #    and no other line lists five labels or more (point at docs/testing.md instead);
 #  - the layers: DESIGN.md's `level N  parts` lines, DESIGN.md's table of parts, usage.md's
 #    Layout and app/CMakeLists.txt's chain (its libraries) name exactly the parts of
-#    tests/unit/layers_test.cpp's table, at its levels;
+#    tests/unit/layers_test.cpp's table, at its levels (the chain's lines together: a part at
+#    its furthest position on any);
 #  - the tables of contents: a doc over 250 lines links each of its ## headings, and every
 #    link to a heading finds one;
 #  - the command synopses of docs/usage.md (and the `shadelab ...` lines of auto.md, exact.md and
@@ -143,12 +144,16 @@ check_layout() { # usage.md's Layout: the app/PART/ lines
     done < "$scratch/folders-diff"
 }
 
-check_chain() { # app/CMakeLists.txt: "#   core <- scene <- {gpu, ref, compare} <- ..."
+check_chain() { # app/CMakeLists.txt: "#   core <- scene <- {gpu, ref, compare} <- ..." lines
     local file=$1 line
     line=$(grep -n -m1 '^#   core <-' "$file" | cut -d: -f1)
     [ -n "$line" ] || { report "$file:1: no '#   core <- ...' chain"; return; }
-    sed -n "${line}p" "$file" | sed 's/^#   //' | awk -F' <- ' '{ for (i = 1; i <= NF; i++) {
-        gsub(/[{}]/, "", $i); n = split($i, parts, ", "); for (j = 1; j <= n; j++) print parts[j], i - 1 } }' \
+    # Every chain line counts (a second one, "core <- plot <- bench", names a side branch): a
+    # part's level is its furthest position on any of them, its longest way down to core.
+    grep '^#   core <-' "$file" | sed 's/^#   //' | awk -F' <- ' '{ for (i = 1; i <= NF; i++) {
+        gsub(/[{}]/, "", $i); n = split($i, parts, ", ")
+        for (j = 1; j <= n; j++) if (!(parts[j] in at) || at[parts[j]] < i - 1) at[parts[j]] = i - 1 } }
+        END { for (part in at) print part, at[part] }' \
         | sort > "$scratch/found"
     # The chain's positions count library levels: renumber the table's the same way.
     awk '{ print $2 }' "$scratch/library-layers" | sort -un | awk '{ print $1, NR - 1 }' > "$scratch/renumber"
@@ -268,6 +273,8 @@ grep -v "^| \`${labels[0]}\`" "$label_doc" > "$scratch/no-label.md"
 expect_failure "$label_doc without label '${labels[0]}'" check_labels "$scratch/no-label.md"
 sed 's/^level 0  core /level 0  core, nowhere /' docs/DESIGN.md > "$scratch/extra-layer.md"
 expect_failure "DESIGN.md with a layer 'nowhere'" check_design_levels "$scratch/extra-layer.md"
+sed '0,/^#   core <-/s/^#   core <-/#   core <- nowhere <-/' app/CMakeLists.txt > "$scratch/extra-chain.txt"
+expect_failure "app/CMakeLists.txt's chain with a level 'nowhere'" check_chain "$scratch/extra-chain.txt"
 sed '0,/^shadelab render /s/^shadelab render /shadelab render --no-such-option /' docs/usage.md > "$scratch/bad-option.md"
 expect_failure "usage.md with --no-such-option" check_synopses "$scratch/bad-option.md" complete
 
