@@ -20,6 +20,12 @@ struct Chart {
 
 std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
 
+// What every figure shows, for its title: "egl highp, 800x600".
+std::string shownSettings(const BenchConfig& config) {
+    return fmt::format("{} {}, {}", render::toString(shownBackend(config)),
+                       toString(shownPrecision(config)), sizeText(referenceSize(config)));
+}
+
 // A point at a row's median time and its error, the time's interquartile range as its bar.
 ChartPoint timeAgainstError(const BenchRow& row) {
     ChartPoint point{row.timing.medianMs, row.accuracy.rmse, std::to_string(row.cell.tessellation)};
@@ -70,9 +76,8 @@ Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
         if (!curve.points.empty()) series.push_back(std::move(curve));
     }
     return {timeAgainstErrorAxes(
-                fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
-                            scene.name, render::toString(shownBackend(config)),
-                            toString(shownPrecision(config)), sizeText(referenceSize(config)))),
+                fmt::format("{}: frame time against error ({}), labelled by tessellation",
+                            scene.name, shownSettings(config))),
             std::move(series)};
 }
 
@@ -122,9 +127,8 @@ Chart perspectiveChart(const BenchResults& results, const BenchScene& scene) {
             series.push_back(std::move(curve));
         }
     ChartAxes axes;
-    axes.title = fmt::format("textured plane at a grazing angle: error by subdivision ({} {}, {})",
-                             render::toString(shownBackend(config)),
-                             toString(shownPrecision(config)), sizeText(referenceSize(config)));
+    axes.title = fmt::format("textured plane at a grazing angle: error by subdivision ({})",
+                             shownSettings(config));
     axes.xLabel = "quads per side";
     axes.yLabel = "RMSE against the exact image, 8-bit steps";
     axes.logX = true;
@@ -161,9 +165,7 @@ Chart lightsChart(const BenchResults& results, const BenchScene& scene) {
             series.push_back(std::move(curve));
         }
     ChartAxes axes;
-    axes.title = fmt::format("sphere: frame time by light count ({} {}, {})",
-                             render::toString(shownBackend(config)),
-                             toString(shownPrecision(config)), sizeText(referenceSize(config)));
+    axes.title = fmt::format("sphere: frame time by light count ({})", shownSettings(config));
     axes.xLabel = "point lights (one shader variant each)";
     axes.yLabel = "median frame time, ms (draw + glFinish); bars: first to third quartile";
     axes.logX = false;
@@ -178,9 +180,8 @@ Image contactSheet(const BenchResults& results) {
     const BenchConfig& config = results.config;
     const BenchScene& scene = config.scenes.front();
     ContactSheet sheet;
-    sheet.title = fmt::format("{}: renders and their errors against the exact image ({} {}, {})",
-                              scene.name, render::toString(shownBackend(config)),
-                              toString(shownPrecision(config)), sizeText(referenceSize(config)));
+    sheet.title = fmt::format("{}: renders and their errors against the exact image ({})",
+                              scene.name, shownSettings(config));
     for (ShadingMode mode : config.modes)
         sheet.rowHeaders.push_back(toString(mode));
     for (int t : scene.tessellations)

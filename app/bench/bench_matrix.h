@@ -90,8 +90,8 @@ struct BenchCell {
     Interpolation interpolation = Interpolation::Perspective;
     Size size;
     int lights = 1;
-    int budget =
-        0; // an auto cell's error budget E in 8-bit steps (mode: Phong, its reference); 0: not auto
+    // an auto cell's error budget E in 8-bit steps (mode: Phong, its reference); 0: not auto
+    int budget = 0;
     bool isAuto() const { return budget > 0; }
     std::string modeName() const; // "flat", "gouraud", "phong" or "auto"
     std::string label()

@@ -350,8 +350,8 @@ struct LightCostFigures {
     const BenchScene* study = nullptr;
     int fewest = 0, most = 0;                              // light counts
     std::map<ShadingMode, std::vector<LightSlope>> slopes; // by tessellation, coarse to fine
-    double largestRatio =
-        0.0; // of the most-lights frame to the fewest-lights frame, where measured
+    // of the most-lights frame to the fewest-lights frame, where measured
+    double largestRatio = 0.0;
     // At the coarsest tessellation: Phong's first frames with the fewest and the most lights;
     // Gouraud's and Phong's highlights with the most.
     const BenchRow* phongFewest = nullptr;

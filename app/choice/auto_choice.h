@@ -40,8 +40,8 @@ struct AutoDecision {
     // Pixels the chosen image covers that the Phong image does not, or the reverse, over all
     // primitives (a primitive counts only those the Phong image gave it).
     std::size_t coveredInOneOnly = 0;
-    int imagesDrawn =
-        0; // images drawn to decide, the Phong reference included (0: predicted, or E = 0)
+    // Images drawn to decide, the Phong reference included (0: predicted, or E = 0).
+    int imagesDrawn = 0;
     bool predicted = false; // by the a priori bound (predictDrawings), not by drawing
     double decideMs = 0.0;  // wall time taken to decide, measured by the caller (0: not measured)
     // The cost model's whole frame, the chosen drawings and every primitive in Phong (< 0: not
@@ -63,12 +63,12 @@ struct AutoDecision {
 AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget,
                             const CostModel& cost, const DrawScene& draw);
 
-// The predicted choice (issue 20): per primitive, the cheapest drawing whose a priori bound is
-// within budget (predict.h), without drawing anything. Same refusals as chooseDrawings.
 // What the draws of `drawing` for the scene's instance `instance` cost in `frame` by the model.
 double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame,
                  const DrawingChoice& drawing, const CostModel& cost);
 
+// The predicted choice: per primitive, the cheapest drawing whose a priori bound is within
+// budget (predict.h), without drawing anything. Same refusals as chooseDrawings.
 AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int budget,
                              const CostModel& cost, const PredictOptions& options = {});
 

@@ -23,15 +23,15 @@ inline constexpr double kBlockSize = 4.0; // the fragment shader's 4 x 4 block
 
 struct DrawWork {
     double draws = 0.0; // draw calls
-    double vertices =
-        0.0; // vertex shader invocations (vertexShaderRuns), not the mesh's vertex count
+    // vertex shader invocations (vertexShaderRuns), not the mesh's vertex count
+    double vertices = 0.0;
     double triangles = 0.0;  // triangles assembled (clipped, culled)
     double rasterised = 0.0; // of them set up and binned: facing the eye, on screen
     double tiles = 0.0;      // 64 x 64 tiles they touch, summed over the triangles
     double blocks = 0.0;     // 4 x 4 blocks with a pixel centre inside, summed over the triangles
     double halves = 0.0; // of their 4 x 2 halves, those with a pixel centre inside (an 8-wide step)
-    double overlapped =
-        0.0; // 4 x 4 blocks the triangles overlap, a pixel centre inside or not (edge-tested)
+    // 4 x 4 blocks the triangles overlap, a pixel centre inside or not (edge-tested)
+    double overlapped = 0.0;
     double pixels = 0.0; // pixels covered, summed over the triangles (overdraw counted)
 
     DrawWork& operator+=(const DrawWork& other);

@@ -256,8 +256,8 @@ std::optional<Candidate> Refinement::run() {
     // corners carry Phong's interpolated normals), tighter than its parent's; a parent with
     // a piece over budget is cut more finely (or drawn in Phong), and the cut is bounded again.
     const dmat3 normalMatrix = instanceMatrices(in_.frame, in_.instance).normalEyeFromModel;
-    const std::vector<char> facing =
-        windowFacing(in_.mesh, in_.instance, in_.frame); // as withChoices cuts it
+    // as withChoices cuts it
+    const std::vector<char> facing = windowFacing(in_.mesh, in_.instance, in_.frame);
     for (int round = 0; round < 16; ++round) {
         if (!worthCutting()) break;
         const Subdivided cut =

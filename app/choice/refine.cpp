@@ -111,8 +111,8 @@ std::vector<Refinement> refineGouraudAll(const Scene& scene, const Frame& phongF
             // The next levels: the triangles over budget cut twice as finely.
             std::vector<int> next = result.choice.levels;
             bool finer = false;
-            std::size_t estimate =
-                0; // triangles, each cut by its own level (the edges may add some)
+            // triangles, each cut by its own level (the edges may add some)
+            std::size_t estimate = 0;
             for (std::size_t t = 0; t < next.size(); ++t) {
                 if (result.measurement.largestPerTriangle[t] > budget &&
                     next[t] < kMaxSubdivisionLevel) {

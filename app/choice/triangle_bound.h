@@ -57,8 +57,8 @@ struct TriangleBound {
 inline constexpr int kSampleGrid = 8;
 
 struct PredictOptions {
-    bool ignoreShininess =
-        false; // a negative control: the lighting bounded as if the shininess were 2
+    // a negative control: the lighting bounded as if the shininess were 2
+    bool ignoreShininess = false;
     // Threads that bound the triangles (1 or 2): 2 where the machine has them and a mesh has
     // enough triangles to share; the viewer's chooser uses 1, leaving a core to the frame.
     int threads = 2;
@@ -79,8 +79,8 @@ std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh,
 struct PieceParents {
     const std::vector<TriangleBound>* bounds = nullptr;
     const std::vector<std::uint32_t>* ofPiece = nullptr;
-    const std::vector<char>* phong =
-        nullptr; // parents drawn in Phong: their pieces are Phong's own (bound 0)
+    // parents drawn in Phong: their pieces are Phong's own (bound 0)
+    const std::vector<char>* phong = nullptr;
 };
 
 // boundTriangles for the pieces of a cut mesh (scene/subdivision.h), each settled by its

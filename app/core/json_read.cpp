@@ -10,28 +10,6 @@ using nlohmann::json;
 
 namespace {
 
-const char* typeName(const json& value) {
-    switch (value.type()) {
-    case json::value_t::null:
-        return "null";
-    case json::value_t::object:
-        return "an object";
-    case json::value_t::array:
-        return "an array";
-    case json::value_t::string:
-        return "a string";
-    case json::value_t::boolean:
-        return "a boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-        return "an integer";
-    case json::value_t::number_float:
-        return "a number";
-    default:
-        return "a value";
-    }
-}
-
 std::string keyed(const std::string& where, const char* key) {
     return fmt::format("{}: \"{}\"", where, key);
 }
@@ -68,8 +46,8 @@ json parseStrangerJson(std::string_view text, std::size_t maxDepth, const std::s
         return json::parse(text.begin(), text.end());
     } catch (const json::exception&
                  e) { // parse_error, and out_of_range for a number past a double (1e999)
-        std::string why =
-            e.what(); // "[json.exception.parse_error.101] parse error at ...": the words only
+        // "[json.exception.parse_error.101] parse error at ...": the words only
+        std::string why = e.what();
         if (const auto end = why.find("] ");
             why.starts_with("[json.exception") && end != std::string::npos)
             why.erase(0, end + 2);
@@ -78,14 +56,14 @@ json parseStrangerJson(std::string_view text, std::size_t maxDepth, const std::s
 }
 
 const json& jsonMember(const json& object, const char* key, const std::string& where) {
-    if (!object.is_object()) throw Error("{}: is {}, not an object", where, typeName(object));
+    if (!object.is_object()) throw Error("{}: is {}, not an object", where, jsonTypeName(object));
     const auto it = object.find(key);
     if (it == object.end()) throw Error("{}: no \"{}\"", where, key);
     return *it;
 }
 
 std::string jsonStringValue(const json& value, const std::string& where, std::size_t maxBytes) {
-    if (!value.is_string()) throw Error("{}: is {}, not a string", where, typeName(value));
+    if (!value.is_string()) throw Error("{}: is {}, not a string", where, jsonTypeName(value));
     const std::string& text = value.get_ref<const std::string&>();
     if (text.size() > maxBytes)
         throw Error("{}: a string of {} bytes, more than {}", where, text.size(), maxBytes);
@@ -103,7 +81,7 @@ std::int64_t jsonIntegerValue(const json& value, const std::string& where, std::
     } else if (value.is_number_integer()) {
         number = value.get<std::int64_t>();
     } else {
-        throw Error("{}: is {}, not a whole number", where, typeName(value));
+        throw Error("{}: is {}, not a whole number", where, jsonTypeName(value));
     }
     if (number < minimum || number > maximum)
         throw Error("{}: {} is not a whole number from {} to {}", where, number, minimum, maximum);
@@ -124,7 +102,7 @@ double jsonNumber(const json& object, const char* key, const std::string& where,
                   double maximum) {
     const json& value = jsonMember(object, key, where);
     if (!value.is_number())
-        throw Error("{}: is {}, not a number", keyed(where, key), typeName(value));
+        throw Error("{}: is {}, not a number", keyed(where, key), jsonTypeName(value));
     const double number = value.get<double>();
     if (!(number >= minimum && number <= maximum))
         throw Error("{}: {} is not a number from {} to {}", keyed(where, key), number, minimum,
@@ -135,7 +113,7 @@ double jsonNumber(const json& object, const char* key, const std::string& where,
 bool jsonBool(const json& object, const char* key, const std::string& where) {
     const json& value = jsonMember(object, key, where);
     if (!value.is_boolean())
-        throw Error("{}: is {}, not true or false", keyed(where, key), typeName(value));
+        throw Error("{}: is {}, not true or false", keyed(where, key), jsonTypeName(value));
     return value.get<bool>();
 }
 
@@ -143,7 +121,7 @@ const json& jsonArray(const json& object, const char* key, const std::string& wh
                       std::size_t maxElements) {
     const json& value = jsonMember(object, key, where);
     if (!value.is_array())
-        throw Error("{}: is {}, not an array", keyed(where, key), typeName(value));
+        throw Error("{}: is {}, not an array", keyed(where, key), jsonTypeName(value));
     if (value.size() > maxElements)
         throw Error("{}: {} elements, more than {}", keyed(where, key), value.size(), maxElements);
     return value;
@@ -152,8 +130,30 @@ const json& jsonArray(const json& object, const char* key, const std::string& wh
 const json& jsonObject(const json& object, const char* key, const std::string& where) {
     const json& value = jsonMember(object, key, where);
     if (!value.is_object())
-        throw Error("{}: is {}, not an object", keyed(where, key), typeName(value));
+        throw Error("{}: is {}, not an object", keyed(where, key), jsonTypeName(value));
     return value;
+}
+
+const char* jsonTypeName(const json& value) {
+    switch (value.type()) {
+    case json::value_t::null:
+        return "null";
+    case json::value_t::object:
+        return "an object";
+    case json::value_t::array:
+        return "an array";
+    case json::value_t::string:
+        return "a string";
+    case json::value_t::boolean:
+        return "a boolean";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+        return "an integer";
+    case json::value_t::number_float:
+        return "a number";
+    default:
+        return "a value";
+    }
 }
 
 } // namespace shadelab

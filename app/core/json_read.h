@@ -22,6 +22,10 @@ std::size_t jsonNestingDepth(std::string_view text);
 nlohmann::json parseStrangerJson(std::string_view text, std::size_t maxDepth,
                                  const std::string& what);
 
+// What a value is, as a message says it: "an object", "an array", "a string", "a boolean",
+// "null", "an integer", "a number" ("a value" for the kinds no text parses to).
+const char* jsonTypeName(const nlohmann::json& value);
+
 // `object[key]`, checked; `where` names the object ("run.json", "shards[2]") in the message
 // "WHERE: \"key\" ...". The optional forms return `fallback` where the key is absent.
 const nlohmann::json& jsonMember(const nlohmann::json& object, const char* key,

@@ -21,8 +21,8 @@ struct ShaderVariant {
     Interpolation interpolation = Interpolation::Perspective;
     bool specularGuard = false;  // SPECULAR_GUARD
     bool undefinedGuards = true; // false: LECTURE_UNGUARDED
-    bool normalsAsGiven =
-        false; // NORMALS_AS_GIVEN: a subdivided mesh's normals (Mesh::normalsAsInterpolated)
+    // NORMALS_AS_GIVEN: a subdivided mesh's normals (Mesh::normalsAsInterpolated)
+    bool normalsAsGiven = false;
 
     std::string defines() const; // the generated #define lines
     friend bool operator==(const ShaderVariant&, const ShaderVariant&) = default;

@@ -627,8 +627,8 @@ void SceneBuilder::warnUnsupportedExtensions() {
         std::string where;
         if (const auto it = unsupportedOnTextures_.find(name); it != unsupportedOnTextures_.end()) {
             const std::vector<std::size_t>& materials = it->second;
-            constexpr std::size_t kListed =
-                8; // a file with 10,000 materials gets a line, not a page
+            // a file with 10,000 materials gets a line, not a page
+            constexpr std::size_t kListed = 8;
             std::string list;
             for (std::size_t k = 0; k < std::min(materials.size(), kListed); ++k)
                 list += fmt::format("{}{}", k ? ", " : "", materials[k]);

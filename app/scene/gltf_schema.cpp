@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/json_read.h"
 
 namespace shadelab {
 namespace {
@@ -14,28 +15,6 @@ namespace {
 using nlohmann::json;
 
 const std::set<std::string> kSupportedExtensions = {"KHR_mesh_quantization", "KHR_lights_punctual"};
-
-std::string typeName(const json& value) {
-    switch (value.type()) {
-    case json::value_t::object:
-        return "an object";
-    case json::value_t::array:
-        return "an array";
-    case json::value_t::string:
-        return "a string";
-    case json::value_t::boolean:
-        return "a boolean";
-    case json::value_t::null:
-        return "null";
-    case json::value_t::number_float:
-        return "a number";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-        return "an integer";
-    default:
-        return "something else";
-    }
-}
 
 // A JSON pointer (RFC 6901), as glTF-Validator names what it reports.
 std::string escapeToken(const std::string& key) {
@@ -84,7 +63,7 @@ private:
     // --- the kinds of value -------------------------------------------------------------------
     const json& object(const json& value, const std::string& path) const {
         if (!value.is_object())
-            fail(path, fmt::format("must be an object, is {}", typeName(value)));
+            fail(path, fmt::format("must be an object, is {}", jsonTypeName(value)));
         return value;
     }
     static bool isInteger(const json& value) {
@@ -94,13 +73,14 @@ private:
         return std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 9.007199254740992e15;
     }
     double number(const json& value, const std::string& path) const {
-        if (!value.is_number()) fail(path, fmt::format("must be a number, is {}", typeName(value)));
+        if (!value.is_number())
+            fail(path, fmt::format("must be a number, is {}", jsonTypeName(value)));
         return value.get<double>();
     }
     long long integer(const json& value, const std::string& path) const {
         if (!isInteger(value))
             fail(path, fmt::format("must be an integer, is {}",
-                                   value.is_number() ? value.dump() : typeName(value)));
+                                   value.is_number() ? value.dump() : jsonTypeName(value)));
         return value.is_number_float() ? static_cast<long long>(value.get<double>())
                : value.is_number_unsigned() && value.get<std::uint64_t>() > 9007199254740992ull
                    ? 9007199254740992ll
@@ -120,7 +100,8 @@ private:
     }
     // An array of objects, each checked by `check(object, path)`.
     template <typename Check> void objects(const json& list, const std::string& path, Check check) {
-        if (!list.is_array()) fail(path, fmt::format("must be an array, is {}", typeName(list)));
+        if (!list.is_array())
+            fail(path, fmt::format("must be an array, is {}", jsonTypeName(list)));
         for (std::size_t i = 0; i < list.size(); ++i)
             check(object(list[i], at(path, i)), at(path, i));
     }
@@ -164,8 +145,8 @@ private:
     auto numbers(std::size_t count) {
         return [this, count](const json& value, const std::string& path) {
             if (!value.is_array())
-                fail(path,
-                     fmt::format("must be an array of {} numbers, is {}", count, typeName(value)));
+                fail(path, fmt::format("must be an array of {} numbers, is {}", count,
+                                       jsonTypeName(value)));
             if (value.size() != count)
                 fail(path, fmt::format("must hold {} numbers, holds {}", count, value.size()));
             for (std::size_t i = 0; i < value.size(); ++i)
@@ -176,7 +157,7 @@ private:
     template <typename Each> auto arrayOf(Each each) {
         return [this, each](const json& list, const std::string& path) {
             if (!list.is_array())
-                fail(path, fmt::format("must be an array, is {}", typeName(list)));
+                fail(path, fmt::format("must be an array, is {}", jsonTypeName(list)));
             for (std::size_t i = 0; i < list.size(); ++i)
                 each(list[i], at(path, i));
         };
@@ -188,7 +169,7 @@ private:
     auto string() {
         return [this](const json& value, const std::string& path) {
             if (!value.is_string())
-                fail(path, fmt::format("must be a string, is {}", typeName(value)));
+                fail(path, fmt::format("must be a string, is {}", jsonTypeName(value)));
         };
     }
     auto oneOf(std::initializer_list<const char*> allowed) {
@@ -204,7 +185,7 @@ private:
     auto boolean() {
         return [this](const json& value, const std::string& path) {
             if (!value.is_boolean())
-                fail(path, fmt::format("must be a boolean, is {}", typeName(value)));
+                fail(path, fmt::format("must be a boolean, is {}", jsonTypeName(value)));
         };
     }
     auto objectValue() {
@@ -214,7 +195,7 @@ private:
     void cosmetic(const json& owner, const std::string& path) {
         if (const json* value = member(owner, "name"); value && !value->is_string())
             warn(at(path, "name"),
-                 fmt::format("must be a string, is {}; ignored", typeName(*value)));
+                 fmt::format("must be a string, is {}; ignored", jsonTypeName(*value)));
     }
     void common(const json& owner, const std::string& path) {
         cosmetic(owner, path);

@@ -364,8 +364,8 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
     if (ec) throw Error("--out {}: cannot make the folder: {}", dir.string(), ec.message());
     writeRunRecord(dir, suite, shard, selection);
 
-    Provenance provenance =
-        startProvenance(); // the report's: the drivers are added as cases report them
+    // the report's: the drivers are added as cases report them
+    Provenance provenance = startProvenance();
     Recorder recorder(dir, std::move(earlier), provenance, err);
     const Requests queued = queueCases(suite, selection, expectations, options, recorder);
     const WorkersRun workers = runWorkers(queued, expectations, options, recorder, provenance, err);

@@ -168,8 +168,8 @@ Frame phongFrameOf(const AutoCase& c) {
 struct Check {
     int largest = 0;                 // over pixels both cover
     std::size_t coverageDiffers = 0; // covered in one image only
-    std::size_t cracks =
-        0; // Phong's interior pixels (all 8 neighbours covered) the auto image leaves empty
+    // Phong's interior pixels (all 8 neighbours covered) the auto image leaves empty
+    std::size_t cracks = 0;
     std::size_t covered = 0;
 };
 

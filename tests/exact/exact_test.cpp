@@ -298,8 +298,8 @@ TEST(ExactGeometry, SphereSilhouetteAreaMatchesItsProjection) {
     // tan(asin(0.2)) / tan(fov / 2) in NDC, so pi (radius * 32)^2 pixels in a 64 x 64 image.
     const Scene scene = proceduralScene("sphere:16");
     const Frame frame = lookAtFrame(64, 64, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30.0, {2, 2, 0});
-    const double radiusPixels =
-        std::tan(std::asin(0.2)) / std::tan(glm::radians(15.0)) * 32.0; // 24.43
+    // 24.43
+    const double radiusPixels = std::tan(std::asin(0.2)) / std::tan(glm::radians(15.0)) * 32.0;
     const double expected = std::numbers::pi * radiusPixels * radiusPixels;
     for (const int n : {4, 8}) {
         const exact::ExactResult result = renderExactDetailed(scene, frame, samples(n));

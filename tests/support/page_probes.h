@@ -9,9 +9,8 @@
 #include "core/image.h"
 #include "plot/page.h"
 
-namespace shadelab::test {
-
-using bench::PixelBox;
+// In plot's namespace (shadelab::bench), beside the Page they probe.
+namespace shadelab::bench {
 
 inline constexpr Rgba8 kWhite{255, 255, 255, 255};
 
@@ -46,4 +45,4 @@ inline PixelBox boundsOf(const Image& image, Rgba8 colour, const PixelBox& withi
     return box;
 }
 
-} // namespace shadelab::test
+} // namespace shadelab::bench

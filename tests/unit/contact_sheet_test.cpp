@@ -22,12 +22,6 @@
 namespace shadelab::bench {
 namespace {
 
-using test::boundsOf;
-using test::channelDistance;
-using test::countPixels;
-using test::kWhite;
-using test::pixelAt;
-
 // ---- the contact sheet -------------------------------------------------------------------
 
 Rgba8 cellColour(std::size_t row, std::size_t column, std::size_t image) {

@@ -65,8 +65,8 @@ TEST(GltfSchema, TheValidFileLoadsWithoutAWord) {
 
 TEST(GltfSchema, PropertiesOfTheWrongTypeAreRefusedWithTheirPointer) {
     json f = validFile();
-    f["meshes"][0]["primitives"] =
-        f["meshes"][0]["primitives"][0]; // an object where an array must be
+    // an object where an array must be
+    f["meshes"][0]["primitives"] = f["meshes"][0]["primitives"][0];
     EXPECT_EQ(errorOf(f), "m.gltf: /meshes/0/primitives: must be an array, is an object");
     f = validFile();
     f["materials"][0]["pbrMetallicRoughness"] = json::array();

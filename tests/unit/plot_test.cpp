@@ -14,12 +14,6 @@
 namespace shadelab::bench {
 namespace {
 
-using test::boundsOf;
-using test::channelDistance;
-using test::countPixels;
-using test::kWhite;
-using test::pixelAt;
-
 void expectFiniteAxis(const ChartAxis& axis) {
     EXPECT_TRUE(std::isfinite(axis.min));
     EXPECT_TRUE(std::isfinite(axis.max));

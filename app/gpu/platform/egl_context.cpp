@@ -121,8 +121,8 @@ private:
 
     EGLDisplay display_ = EGL_NO_DISPLAY;
     EGLContext context_ = EGL_NO_CONTEXT;
-    const char* platform_ =
-        "surfaceless"; // EGL_MESA_platform_surfaceless, else EGL_EXT_platform_device
+    // EGL_MESA_platform_surfaceless, else EGL_EXT_platform_device
+    const char* platform_ = "surfaceless";
 };
 
 } // namespace
