@@ -86,84 +86,131 @@ Json floats(std::initializer_list<float> values) {
     return array;
 }
 
-// Writes OUTDIR/<baseName>.gltf and .bin.
-void writeAsset(const fs::path& outDir, const Asset& asset) {
-    const Mesh& mesh = asset.mesh;
-    const std::size_t vertexCount = mesh.positions.size();
-
+// The asset's buffer with its views and their accessors, as they grow.
+struct GltfBuffers {
     Json bufferViews = Json::array();
     Json accessors = Json::array();
     BufferBuilder buffer;
 
-    const auto addAccessor = [&](int view, int componentType, std::size_t count, const char* type) {
+    // Appends an accessor and returns its index.
+    int addAccessor(int view, int componentType, std::size_t count, const char* type) {
         accessors.push_back(Json{{"bufferView", view},
                                  {"componentType", componentType},
                                  {"count", count},
                                  {"type", type}});
         return static_cast<int>(accessors.size()) - 1;
-    };
+    }
+};
 
-    // POSITION must carry its bounds (glTF 2.0, 3.6.2.4).
+// The accessors' indices of the one primitive.
+struct PrimitiveAccessors {
+    int position, normal, texcoord, indices;
+};
+
+// POSITION must carry its bounds (glTF 2.0, 3.6.2.4).
+int addPositions(GltfBuffers& buffers, const Mesh& mesh) {
     vec3 low(std::numeric_limits<float>::max()), high(std::numeric_limits<float>::lowest());
     for (const vec3& p : mesh.positions) {
         low = glm::min(low, p);
         high = glm::max(high, p);
     }
-    const int position = addAccessor(buffer.addView(mesh.positions, kArrayBuffer, bufferViews),
-                                     kFloat, vertexCount, "VEC3");
-    accessors[static_cast<std::size_t>(position)]["min"] = floats({low.x, low.y, low.z});
-    accessors[static_cast<std::size_t>(position)]["max"] = floats({high.x, high.y, high.z});
-    const int normal = addAccessor(buffer.addView(mesh.normals, kArrayBuffer, bufferViews), kFloat,
-                                   vertexCount, "VEC3");
-    const int texcoord = addAccessor(buffer.addView(mesh.texcoords[0], kArrayBuffer, bufferViews),
-                                     kFloat, vertexCount, "VEC2");
-    int indices = 0;
-    if (vertexCount <= std::numeric_limits<std::uint16_t>::max()) {
-        std::vector<std::uint16_t> narrow(mesh.indices.begin(), mesh.indices.end());
-        indices = addAccessor(buffer.addView(narrow, kElementArrayBuffer, bufferViews),
-                              kUnsignedShort, narrow.size(), "SCALAR");
-    } else {
-        indices = addAccessor(buffer.addView(mesh.indices, kElementArrayBuffer, bufferViews),
-                              kUnsignedInt, mesh.indices.size(), "SCALAR");
-    }
+    const int position = buffers.addAccessor(
+        buffers.buffer.addView(mesh.positions, kArrayBuffer, buffers.bufferViews), kFloat,
+        mesh.positions.size(), "VEC3");
+    buffers.accessors[static_cast<std::size_t>(position)]["min"] = floats({low.x, low.y, low.z});
+    buffers.accessors[static_cast<std::size_t>(position)]["max"] = floats({high.x, high.y, high.z});
+    return position;
+}
 
+// 16-bit indices where every vertex fits, else 32-bit.
+int addIndices(GltfBuffers& buffers, const Mesh& mesh) {
+    if (mesh.positions.size() <= std::numeric_limits<std::uint16_t>::max()) {
+        std::vector<std::uint16_t> narrow(mesh.indices.begin(), mesh.indices.end());
+        return buffers.addAccessor(
+            buffers.buffer.addView(narrow, kElementArrayBuffer, buffers.bufferViews),
+            kUnsignedShort, narrow.size(), "SCALAR");
+    }
+    return buffers.addAccessor(
+        buffers.buffer.addView(mesh.indices, kElementArrayBuffer, buffers.bufferViews),
+        kUnsignedInt, mesh.indices.size(), "SCALAR");
+}
+
+// The mesh's attributes and indices into the buffer, in this order.
+PrimitiveAccessors addMeshData(GltfBuffers& buffers, const Mesh& mesh) {
+    const std::size_t vertexCount = mesh.positions.size();
+    PrimitiveAccessors primitive{};
+    primitive.position = addPositions(buffers, mesh);
+    primitive.normal =
+        buffers.addAccessor(buffers.buffer.addView(mesh.normals, kArrayBuffer, buffers.bufferViews),
+                            kFloat, vertexCount, "VEC3");
+    primitive.texcoord = buffers.addAccessor(
+        buffers.buffer.addView(mesh.texcoords[0], kArrayBuffer, buffers.bufferViews), kFloat,
+        vertexCount, "VEC2");
+    primitive.indices = addIndices(buffers, mesh);
+    return primitive;
+}
+
+Json pbrMaterial(const Asset& asset) {
     Json pbr{{"baseColorFactor", asset.baseColorFactor},
              // Dielectric: glTF's default metallicFactor of 1 would look black in a PBR viewer.
              {"metallicFactor", 0.0},
              {"roughnessFactor", 0.5}};
     if (asset.checkerTexture) pbr["baseColorTexture"] = Json{{"index", 0}};
+    return pbr;
+}
 
-    const std::string binName = asset.baseName + ".bin";
-    Json gltf{
+// The scene, its node, mesh and material; the buffers are added after.
+Json gltfDocument(const Asset& asset, const PrimitiveAccessors& primitive) {
+    return Json{
         {"asset", {{"version", "2.0"}, {"generator", "shadelab-make-assets"}}},
         {"scene", 0},
         {"scenes", Json::array({Json{{"name", asset.baseName}, {"nodes", {0}}}})},
         {"nodes", Json::array({Json{{"name", asset.baseName}, {"mesh", 0}}})},
-        {"meshes", Json::array({Json{{"name", mesh.name},
-                                     {"primitives", Json::array({Json{{"attributes",
-                                                                       {{"POSITION", position},
-                                                                        {"NORMAL", normal},
-                                                                        {"TEXCOORD_0", texcoord}}},
-                                                                      {"indices", indices},
-                                                                      {"material", 0},
-                                                                      {"mode", kTriangles}}})}}})},
-        {"materials", Json::array({Json{{"name", asset.baseName}, {"pbrMetallicRoughness", pbr}}})},
+        {"meshes",
+         Json::array({Json{{"name", asset.mesh.name},
+                           {"primitives", Json::array({Json{{"attributes",
+                                                             {{"POSITION", primitive.position},
+                                                              {"NORMAL", primitive.normal},
+                                                              {"TEXCOORD_0", primitive.texcoord}}},
+                                                            {"indices", primitive.indices},
+                                                            {"material", 0},
+                                                            {"mode", kTriangles}}})}}})},
+        {"materials", Json::array({Json{{"name", asset.baseName},
+                                        {"pbrMetallicRoughness", pbrMaterial(asset)}}})},
     };
-    if (asset.checkerTexture) {
-        gltf["textures"] = Json::array({Json{{"sampler", 0}, {"source", 0}}});
-        gltf["images"] = Json::array({Json{{"uri", kCheckerImage}}});
-        gltf["samplers"] = Json::array({Json{{"magFilter", kLinear},
-                                             {"minFilter", kLinearMipmapLinear},
-                                             {"wrapS", kRepeat},
-                                             {"wrapT", kRepeat}}});
-    }
-    gltf["buffers"] = Json::array({Json{{"uri", binName}, {"byteLength", buffer.bytes().size()}}});
-    gltf["bufferViews"] = bufferViews;
-    gltf["accessors"] = accessors;
+}
 
-    writeFileAtomically(outDir / binName,
-                        std::string_view(reinterpret_cast<const char*>(buffer.bytes().data()),
-                                         buffer.bytes().size()));
+void addCheckerTexture(Json& gltf) {
+    gltf["textures"] = Json::array({Json{{"sampler", 0}, {"source", 0}}});
+    gltf["images"] = Json::array({Json{{"uri", kCheckerImage}}});
+    gltf["samplers"] = Json::array({Json{{"magFilter", kLinear},
+                                         {"minFilter", kLinearMipmapLinear},
+                                         {"wrapS", kRepeat},
+                                         {"wrapT", kRepeat}}});
+}
+
+void addBuffers(Json& gltf, const GltfBuffers& buffers, const std::string& binName) {
+    gltf["buffers"] =
+        Json::array({Json{{"uri", binName}, {"byteLength", buffers.buffer.bytes().size()}}});
+    gltf["bufferViews"] = buffers.bufferViews;
+    gltf["accessors"] = buffers.accessors;
+}
+
+void writeBin(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
+    writeFileAtomically(
+        path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+// Writes OUTDIR/<baseName>.gltf and .bin.
+void writeAsset(const fs::path& outDir, const Asset& asset) {
+    GltfBuffers buffers;
+    const PrimitiveAccessors primitive = addMeshData(buffers, asset.mesh);
+    Json gltf = gltfDocument(asset, primitive);
+    if (asset.checkerTexture) addCheckerTexture(gltf);
+    const std::string binName = asset.baseName + ".bin";
+    addBuffers(gltf, buffers, binName);
+
+    writeBin(outDir / binName, buffers.buffer.bytes());
     const std::string text = gltf.dump(2) + "\n";
     writeFileAtomically(outDir / (asset.baseName + ".gltf"), text);
 }
