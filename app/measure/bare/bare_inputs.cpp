@@ -83,28 +83,25 @@ private:
 
 std::string hex(unsigned value) { return fmt::format("0x{:04x}", value); }
 
-void writeInputs(const fs::path& dir, int width, int height) {
-    // `shadelab render -o x.png`: no MODEL, so the built-in scene, with the options' defaults,
-    // which are RenderSettings' own (cli/render_options.h).
-    const Scene scene = builtinScene();
+// `shadelab render -o x.png`: no MODEL, so the built-in scene, with the options' defaults,
+// which are RenderSettings' own (cli/render_options.h).
+Frame builtinFrame(const Scene& scene, int width, int height) {
     RenderSettings settings;
     settings.width = width;
     settings.height = height;
-    const Frame frame = resolveFrame(scene, settings);
+    return resolveFrame(scene, settings);
+}
+
+Draw onlyDraw(const Scene& scene) {
     const std::vector<Draw> draws = planDraws(scene);
     if (draws.size() != 1 || draws[0].blended || draws[0].textured)
         throw Error("the built-in scene is no longer one opaque, untextured draw: shadelab-bare "
                     "cannot draw it (extend app/measure/bare)");
-    const Draw& draw = draws[0];
-    const Instance& instance = *draw.instance;
-    const Material& material = *draw.material;
-    fs::create_directories(dir);
-    Inputs out(dir);
-    out.line(fmt::format(
-        "# shadelab-bare inputs: the built-in scene at {}x{}, as gpu::Renderer draws it", width,
-        height));
+    return draws[0];
+}
 
-    // Renderer::ensureFramebuffer and Renderer::draw.
+// Renderer::ensureFramebuffer and Renderer::draw.
+void writeFramebufferState(Inputs& out, const Frame& frame) {
     out.line(fmt::format("size int {} {}", frame.width, frame.height));
     out.line("depth_format enum " +
              hex(frame.floatDepth ? GL_DEPTH_COMPONENT32F : GL_DEPTH_COMPONENT24));
@@ -115,10 +112,10 @@ void writeInputs(const fs::path& dir, int width, int height) {
     out.line("depth_test int 1");
     out.line("depth_func enum " + hex(GL_LESS));
     out.line("blend int 0");
+}
 
-    // Renderer::drawInstance: the layout and the ShaderVariant, by the Renderer's own rules.
-    const gpu::VertexLayout layout = gpu::vertexLayoutFor(frame, draw);
-    const gpu::ShaderVariant variant = gpu::shaderVariantFor(frame, draw);
+// The ShaderVariant's two stages and the attributes' locations.
+void writeProgram(Inputs& out, const gpu::ShaderVariant& variant) {
     out.file("vertex.glsl", gpu::assembleStage(gpu::vertexFileOf(variant.mode), variant).text);
     out.file("fragment.glsl", gpu::assembleStage(gpu::fragmentFileOf(variant.mode), variant).text);
     out.line("vertex_shader file vertex.glsl");
@@ -130,15 +127,18 @@ void writeInputs(const fs::path& dir, int width, int height) {
         {"aFaceCentroid", gpu::kFaceCentroidLocation},   {"aFaceNormal", gpu::kFaceNormalLocation}};
     for (const auto& [name, location] : locations)
         out.line(fmt::format("{} location {}", name, location));
+}
 
-    // The uniforms, in Renderer::drawInstance's order and conversions (double -> float).
-    const InstanceMatrices matrices = instanceMatrices(frame, instance);
+void writeMatrixUniforms(Inputs& out, const Frame& frame, const InstanceMatrices& matrices) {
     const mat4 mvMatrix(matrices.eyeFromModel);
     const mat4 pMatrix(frame.clipFromEye);
     const mat3 nMatrix(matrices.normalEyeFromModel);
     out.uniform("uMVMatrix", "mat4", 1, glm::value_ptr(mvMatrix), 16);
     out.uniform("uPMatrix", "mat4", 1, glm::value_ptr(pMatrix), 16);
     out.uniform("uNMatrix", "mat3", 1, glm::value_ptr(nMatrix), 9);
+}
+
+void writeLightUniforms(Inputs& out, const Frame& frame, const gpu::ShaderVariant& variant) {
     const std::size_t n = frame.lights.size();
     if (n == 0) throw Error("internal: a frame without lights");
     const gpu::LightUniforms lights = gpu::lightUniforms(frame);
@@ -153,16 +153,23 @@ void writeInputs(const fs::path& dir, int width, int height) {
         out.uniform("uSpotScaleOffset", "vec2", count, glm::value_ptr(lights.spotScaleOffsets[0]),
                     2 * n);
     }
+}
+
+void writeMaterialUniforms(Inputs& out, const Frame& frame, const Material& material) {
     out.uniform("uShininess", "float", 1, &frame.shininess, 1);
     out.uniform("uBaseColorFactor", "vec4", 1, glm::value_ptr(material.baseColorFactor), 4);
     if (material.alphaMode == AlphaMode::Mask)
         out.uniform("uAlphaCutoff", "float", 1, &material.alphaCutoff, 1);
+}
 
+void writeFaceCulling(Inputs& out, const Material& material, bool mirrored) {
     out.line(fmt::format("cull_face int {}", material.doubleSided ? 0 : 1));
     out.line("cull_face_mode enum " + hex(GL_BACK));
-    out.line("front_face enum " + hex(matrices.mirrored ? GL_CW : GL_CCW));
+    out.line("front_face enum " + hex(mirrored ? GL_CW : GL_CCW));
+}
 
-    // Renderer::meshFor: one tightly packed float buffer per attribute, then the indices.
+// Renderer::meshFor: one tightly packed float buffer per attribute, then the indices.
+void writeVertexArrays(Inputs& out, const Draw& draw, gpu::VertexLayout layout) {
     const gpu::VertexArrays arrays = gpu::vertexArraysFor(*draw.mesh, layout);
     const Mesh& mesh = arrays.mesh;
     const auto attribute = [&](const char* name, const auto& data, unsigned location,
@@ -186,6 +193,32 @@ void writeInputs(const fs::path& dir, int width, int height) {
     } else {
         out.line(fmt::format("draw_count int {}", mesh.positions.size()));
     }
+}
+
+void writeInputs(const fs::path& dir, int width, int height) {
+    const Scene scene = builtinScene();
+    const Frame frame = builtinFrame(scene, width, height);
+    const Draw draw = onlyDraw(scene);
+    fs::create_directories(dir);
+    Inputs out(dir);
+    out.line(fmt::format(
+        "# shadelab-bare inputs: the built-in scene at {}x{}, as gpu::Renderer draws it", width,
+        height));
+    writeFramebufferState(out, frame);
+
+    // Renderer::drawInstance: the layout and the ShaderVariant, by the Renderer's own rules.
+    const gpu::VertexLayout layout = gpu::vertexLayoutFor(frame, draw);
+    const gpu::ShaderVariant variant = gpu::shaderVariantFor(frame, draw);
+    writeProgram(out, variant);
+
+    // The uniforms, in Renderer::drawInstance's order and conversions (double -> float).
+    const InstanceMatrices matrices = instanceMatrices(frame, *draw.instance);
+    writeMatrixUniforms(out, frame, matrices);
+    writeLightUniforms(out, frame, variant);
+    writeMaterialUniforms(out, frame, *draw.material);
+    writeFaceCulling(out, *draw.material, matrices.mirrored);
+
+    writeVertexArrays(out, draw, layout);
     out.finish();
 }
 
