@@ -220,6 +220,151 @@ void placeMarkers(ChartLayout& layout, const std::vector<ChartSeries>& series, d
         }
 }
 
+// ---- the layout's steps ---------------------------------------------------------------------
+
+// The points counted before the layout: the ranges of those shown, and how many are left out.
+struct PointCensus {
+    DataRange xs, ys;
+    std::vector<double> xValues; // of the points shown, for xTicksAtData
+    std::size_t total = 0, notFinite = 0, xNotPositive = 0, yNotPositive = 0;
+};
+
+PointCensus countPoints(const ChartAxes& axes, const std::vector<ChartSeries>& series) {
+    PointCensus c;
+    // A spread's end widens the range where the axis can show it.
+    const auto addSpread = [](DataRange& range, double v, bool log) {
+        if (std::isfinite(v) && (!log || v > 0.0)) range.add(v);
+    };
+    for (const ChartSeries& s : series)
+        for (const ChartPoint& p : s.points) {
+            ++c.total;
+            if (!std::isfinite(p.x) || !std::isfinite(p.y))
+                ++c.notFinite;
+            else if (axes.logX && !(p.x > 0.0))
+                ++c.xNotPositive;
+            else if (axes.logY && !(p.y > 0.0))
+                ++c.yNotPositive;
+            else {
+                c.xs.add(p.x), c.ys.add(p.y);
+                c.xValues.push_back(p.x);
+                addSpread(c.xs, p.xLow, axes.logX), addSpread(c.xs, p.xHigh, axes.logX);
+                addSpread(c.ys, p.yLow, axes.logY), addSpread(c.ys, p.yHigh, axes.logY);
+            }
+        }
+    std::sort(c.xValues.begin(), c.xValues.end());
+    c.xValues.erase(std::unique(c.xValues.begin(), c.xValues.end()), c.xValues.end());
+    return c;
+}
+
+void noteLeftOut(std::vector<std::string>& notes, const PointCensus& c) {
+    if (c.total == 0)
+        notes.push_back("no data");
+    else if (!c.xs.any)
+        notes.push_back("no point can be shown");
+    if (c.notFinite)
+        notes.push_back(fmt::format("left out: {} not finite", pointsText(c.notFinite)));
+    if (c.xNotPositive)
+        notes.push_back(
+            fmt::format("left out: {} with x <= 0 (log axis)", pointsText(c.xNotPositive)));
+    if (c.yNotPositive)
+        notes.push_back(
+            fmt::format("left out: {} with y <= 0 (log axis)", pointsText(c.yNotPositive)));
+}
+
+void fillAxes(ChartLayout& layout, const ChartAxes& axes, const PointCensus& c) {
+    layout.x.log = axes.logX;
+    layout.y.log = axes.logY;
+    std::tie(layout.x.min, layout.x.max) = paddedRange(c.xs, axes.logX);
+    std::tie(layout.y.min, layout.y.max) = paddedRange(c.ys, axes.logY);
+    fillAxisTicks(layout.x, std::clamp(axes.width / 160, 3, 10),
+                  axes.xTicksAtData ? c.xValues : std::vector<double>{});
+    fillAxisTicks(layout.y, std::clamp(axes.height / 110, 3, 10));
+}
+
+// The room the tick labels take beside the plot: the widest y label, half the last x label.
+struct TickLabelRoom {
+    int yTickWidth = 0, lastXTickHalf = 0;
+};
+
+TickLabelRoom measureTickLabels(const ChartLayout& layout, const ChartFonts& f) {
+    const TextStyle tickStyle{.size = f.tick};
+    TickLabelRoom room;
+    for (const std::string& label : layout.y.tickLabels)
+        room.yTickWidth = std::max(room.yTickWidth, measureText(label, 0, 0, tickStyle).width());
+    if (!layout.x.tickLabels.empty())
+        room.lastXTickHalf =
+            measureText(layout.x.tickLabels.back(), 0, 0, tickStyle).width() / 2 + 1;
+    return room;
+}
+
+// The plot's box: the page less the margins, the title, the axes' labels, the notes and the
+// legend.
+void placePlot(ChartLayout& layout, const ChartAxes& axes, const std::vector<ChartSeries>& series,
+               const ChartFonts& f) {
+    const TickLabelRoom room = measureTickLabels(layout, f);
+    const Legend legend = measureLegend(series, f);
+    const int top = f.margin + (axes.title.empty() ? f.gap : lineHeight(f.title) + f.gap * 2);
+    const int left = f.margin + (axes.yLabel.empty() ? 0 : lineHeight(f.axisLabel) + f.gap) +
+                     room.yTickWidth + f.gap + f.tickLength;
+    const int notesHeight =
+        static_cast<int>(layout.notes.size()) * (lineHeight(f.note) + f.gap / 2);
+    const int bottom = f.tickLength + f.gap + lineHeight(f.tick) +
+                       (axes.xLabel.empty() ? 0 : f.gap * 2 + lineHeight(f.axisLabel)) +
+                       (notesHeight ? f.gap + notesHeight : 0) + f.margin;
+    const int right =
+        f.margin + std::max(room.lastXTickHalf, legend.width ? legend.width + 2 * f.gap : 0);
+    layout.plotLeft = left;
+    layout.plotTop = top;
+    layout.plotRight = axes.width - right;
+    layout.plotBottom = axes.height - bottom;
+    if (layout.plotRight - layout.plotLeft < 60 || layout.plotBottom - layout.plotTop < 60)
+        throw Error("chart: {}x{} pixels leaves no room for the plot beside its labels", axes.width,
+                    axes.height);
+}
+
+// Each x tick label's span in pixels along the axis, left to right.
+std::vector<std::pair<double, double>> xTickExtents(const ChartLayout& layout,
+                                                    const ChartFonts& f) {
+    const TextStyle tickStyle{.size = f.tick};
+    std::vector<std::pair<double, double>> extents;
+    for (std::size_t i = 0; i < layout.x.ticks.size(); ++i) {
+        const double centre = layout.toPixel(layout.x.ticks[i], layout.y.min)->first;
+        const double half = measureText(layout.x.tickLabels[i], 0, 0, tickStyle).width() / 2.0;
+        extents.emplace_back(centre - half, centre + half);
+    }
+    return extents;
+}
+
+// Each y tick label's span in pixels along the axis, top to bottom.
+std::vector<std::pair<double, double>> yTickExtents(const ChartLayout& layout,
+                                                    const ChartFonts& f) {
+    std::vector<std::pair<double, double>> extents;
+    const double tickHeight = lineHeight(f.tick);
+    for (std::size_t i = layout.y.ticks.size(); i-- > 0;) { // top to bottom
+        const double centre = layout.toPixel(layout.x.min, layout.y.ticks[i])->second;
+        extents.emplace_back(centre - tickHeight / 2, centre + tickHeight / 2);
+    }
+    return extents;
+}
+
+// thinTickLabels on an axis whose extents run the other way round (y: top to bottom).
+void thinTickLabelsReversed(ChartAxis& axis, const std::vector<std::pair<double, double>>& extents,
+                            double spacing) {
+    std::reverse(axis.tickLabels.begin(), axis.tickLabels.end());
+    std::reverse(axis.ticks.begin(), axis.ticks.end());
+    thinTickLabels(axis, extents, spacing);
+    std::reverse(axis.tickLabels.begin(), axis.tickLabels.end());
+    std::reverse(axis.ticks.begin(), axis.ticks.end());
+}
+
+// Tick labels that would touch their neighbours are left out.
+void thinAxesTickLabels(ChartLayout& layout, const ChartFonts& f) {
+    const std::vector<std::pair<double, double>> xExtents = xTickExtents(layout, f);
+    const std::vector<std::pair<double, double>> yExtents = yTickExtents(layout, f);
+    thinTickLabels(layout.x, xExtents, f.gap * 1.5);
+    thinTickLabelsReversed(layout.y, yExtents, f.gap * 0.5);
+}
+
 } // namespace
 
 // ---- public: palette, axes -----------------------------------------------------------------
@@ -266,99 +411,12 @@ ChartLayout layoutChart(const ChartAxes& axes, const std::vector<ChartSeries>& s
     ChartLayout layout;
     layout.width = axes.width;
     layout.height = axes.height;
-
-    DataRange xs, ys;
-    std::vector<double> xValues; // of the points shown, for xTicksAtData
-    std::size_t total = 0, notFinite = 0, xNotPositive = 0, yNotPositive = 0;
-    // A spread's end widens the range where the axis can show it.
-    const auto addSpread = [](DataRange& range, double v, bool log) {
-        if (std::isfinite(v) && (!log || v > 0.0)) range.add(v);
-    };
-    for (const ChartSeries& s : series)
-        for (const ChartPoint& p : s.points) {
-            ++total;
-            if (!std::isfinite(p.x) || !std::isfinite(p.y))
-                ++notFinite;
-            else if (axes.logX && !(p.x > 0.0))
-                ++xNotPositive;
-            else if (axes.logY && !(p.y > 0.0))
-                ++yNotPositive;
-            else {
-                xs.add(p.x), ys.add(p.y);
-                xValues.push_back(p.x);
-                addSpread(xs, p.xLow, axes.logX), addSpread(xs, p.xHigh, axes.logX);
-                addSpread(ys, p.yLow, axes.logY), addSpread(ys, p.yHigh, axes.logY);
-            }
-        }
-    std::sort(xValues.begin(), xValues.end());
-    xValues.erase(std::unique(xValues.begin(), xValues.end()), xValues.end());
-    if (total == 0)
-        layout.notes.push_back("no data");
-    else if (!xs.any)
-        layout.notes.push_back("no point can be shown");
-    if (notFinite)
-        layout.notes.push_back(fmt::format("left out: {} not finite", pointsText(notFinite)));
-    if (xNotPositive)
-        layout.notes.push_back(
-            fmt::format("left out: {} with x <= 0 (log axis)", pointsText(xNotPositive)));
-    if (yNotPositive)
-        layout.notes.push_back(
-            fmt::format("left out: {} with y <= 0 (log axis)", pointsText(yNotPositive)));
-
-    layout.x.log = axes.logX;
-    layout.y.log = axes.logY;
-    std::tie(layout.x.min, layout.x.max) = paddedRange(xs, axes.logX);
-    std::tie(layout.y.min, layout.y.max) = paddedRange(ys, axes.logY);
-    fillAxisTicks(layout.x, std::clamp(axes.width / 160, 3, 10),
-                  axes.xTicksAtData ? xValues : std::vector<double>{});
-    fillAxisTicks(layout.y, std::clamp(axes.height / 110, 3, 10));
-
+    const PointCensus census = countPoints(axes, series);
+    noteLeftOut(layout.notes, census);
+    fillAxes(layout, axes, census);
     const ChartFonts f = chartFonts(axes.width, axes.height);
-    const TextStyle tickStyle{.size = f.tick};
-    int yTickWidth = 0;
-    for (const std::string& label : layout.y.tickLabels)
-        yTickWidth = std::max(yTickWidth, measureText(label, 0, 0, tickStyle).width());
-    int lastXTickHalf = 0;
-    if (!layout.x.tickLabels.empty())
-        lastXTickHalf = measureText(layout.x.tickLabels.back(), 0, 0, tickStyle).width() / 2 + 1;
-
-    const Legend legend = measureLegend(series, f);
-    const int top = f.margin + (axes.title.empty() ? f.gap : lineHeight(f.title) + f.gap * 2);
-    const int left = f.margin + (axes.yLabel.empty() ? 0 : lineHeight(f.axisLabel) + f.gap) +
-                     yTickWidth + f.gap + f.tickLength;
-    const int notesHeight =
-        static_cast<int>(layout.notes.size()) * (lineHeight(f.note) + f.gap / 2);
-    const int bottom = f.tickLength + f.gap + lineHeight(f.tick) +
-                       (axes.xLabel.empty() ? 0 : f.gap * 2 + lineHeight(f.axisLabel)) +
-                       (notesHeight ? f.gap + notesHeight : 0) + f.margin;
-    const int right =
-        f.margin + std::max(lastXTickHalf, legend.width ? legend.width + 2 * f.gap : 0);
-    layout.plotLeft = left;
-    layout.plotTop = top;
-    layout.plotRight = axes.width - right;
-    layout.plotBottom = axes.height - bottom;
-    if (layout.plotRight - layout.plotLeft < 60 || layout.plotBottom - layout.plotTop < 60)
-        throw Error("chart: {}x{} pixels leaves no room for the plot beside its labels", axes.width,
-                    axes.height);
-
-    // Tick labels that would touch their neighbours are left out.
-    std::vector<std::pair<double, double>> xExtents, yExtents;
-    for (std::size_t i = 0; i < layout.x.ticks.size(); ++i) {
-        const double centre = layout.toPixel(layout.x.ticks[i], layout.y.min)->first;
-        const double half = measureText(layout.x.tickLabels[i], 0, 0, tickStyle).width() / 2.0;
-        xExtents.emplace_back(centre - half, centre + half);
-    }
-    const double tickHeight = lineHeight(f.tick);
-    for (std::size_t i = layout.y.ticks.size(); i-- > 0;) { // top to bottom
-        const double centre = layout.toPixel(layout.x.min, layout.y.ticks[i])->second;
-        yExtents.emplace_back(centre - tickHeight / 2, centre + tickHeight / 2);
-    }
-    thinTickLabels(layout.x, xExtents, f.gap * 1.5);
-    std::reverse(layout.y.tickLabels.begin(), layout.y.tickLabels.end());
-    std::reverse(layout.y.ticks.begin(), layout.y.ticks.end());
-    thinTickLabels(layout.y, yExtents, f.gap * 0.5);
-    std::reverse(layout.y.tickLabels.begin(), layout.y.tickLabels.end());
-    std::reverse(layout.y.ticks.begin(), layout.y.ticks.end());
+    placePlot(layout, axes, series, f);
+    thinAxesTickLabels(layout, f);
     placeMarkers(layout, series, f.markerRadius);
     return layout;
 }
