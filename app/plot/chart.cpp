@@ -428,31 +428,94 @@ struct PlacedPoint {
     std::size_t series, index;
 };
 
-// Picks, for each point label, the spot around its marker that covers the fewest other
-// markers, labels and lines, staying inside the plot; prefers the upper right.
-void drawPointLabels(Page& page, const ChartLayout& layout, const std::vector<ChartSeries>& series,
-                     const std::vector<PlacedPoint>& points,
-                     const std::vector<std::pair<PlacedPoint, PlacedPoint>>& segments,
-                     const ChartFonts& f) {
-    const double radius = f.markerRadius + 1.5;
-    std::vector<PixelBox> taken;
+using Segments = std::vector<std::pair<PlacedPoint, PlacedPoint>>;
+using PixelSamples = std::vector<std::pair<double, double>>;
+
+// The boxes the markers cover, `radius` around each centre.
+std::vector<PixelBox> markerBoxes(const std::vector<PlacedPoint>& points, double radius) {
+    std::vector<PixelBox> boxes;
     for (const PlacedPoint& p : points)
-        taken.push_back(
+        boxes.push_back(
             {static_cast<int>(std::floor(p.x - radius)), static_cast<int>(std::floor(p.y - radius)),
              static_cast<int>(std::ceil(p.x + radius)), static_cast<int>(std::ceil(p.y + radius))});
-    // Lines as samples every few pixels; a label over a line is legible (halo) but worse.
-    std::vector<std::pair<double, double>> lineSamples;
+    return boxes;
+}
+
+// Lines as samples every few pixels; a label over a line is legible (halo) but worse.
+PixelSamples sampleLines(const Segments& segments) {
+    PixelSamples samples;
     for (const auto& [a, b] : segments) {
         const double length = std::hypot(b.x - a.x, b.y - a.y);
         const int steps = std::max(1, static_cast<int>(length / 3.0));
         for (int i = 0; i <= steps; ++i) {
             const double t = static_cast<double>(i) / steps;
-            lineSamples.emplace_back(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+            samples.emplace_back(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
         }
     }
+    return samples;
+}
+
+// The label's top left corners to try around its marker, `d` away, the preferred first.
+std::array<std::pair<double, double>, 8> labelCorners(const PlacedPoint& p, double w, double h,
+                                                      double d) {
+    const double diagonal = d * 0.75;
+    return {{
+        {p.x + diagonal, p.y - diagonal - h}, // upper right
+        {p.x + diagonal, p.y + diagonal},     // lower right
+        {p.x - diagonal - w, p.y - diagonal - h},
+        {p.x - diagonal - w, p.y + diagonal},
+        {p.x + d, p.y - h / 2}, // right
+        {p.x - d - w, p.y - h / 2},
+        {p.x - w / 2, p.y - d - h}, // above
+        {p.x - w / 2, p.y + d},
+    }};
+}
+
+// What a label's box at the `rank`-th corner costs: leaving the plot, covering markers and
+// labels (by the area covered), crossing lines, and a little for each rank down.
+double labelCost(const PixelBox& box, std::size_t rank, const PixelBox& plot,
+                 const std::vector<PixelBox>& taken, const PixelSamples& lineSamples) {
+    double cost = 0.1 * static_cast<double>(rank);
+    if (box.x0 < plot.x0 || box.y0 < plot.y0 || box.x1 > plot.x1 || box.y1 > plot.y1)
+        cost += 1000.0;
+    for (const PixelBox& other : taken)
+        if (box.overlaps(other)) {
+            const int ow = std::min(box.x1, other.x1) - std::max(box.x0, other.x0);
+            const int oh = std::min(box.y1, other.y1) - std::max(box.y0, other.y0);
+            cost += 10.0 + ow * oh;
+        }
+    for (const auto& [sx, sy] : lineSamples)
+        if (sx >= box.x0 && sx < box.x1 && sy >= box.y0 && sy < box.y1) cost += 3.0;
+    return cost;
+}
+
+// The cheapest of the corners' boxes (a pixel larger than the text all round).
+PixelBox bestLabelBox(const std::array<std::pair<double, double>, 8>& corners, const PixelBox& size,
+                      const PixelBox& plot, const std::vector<PixelBox>& taken,
+                      const PixelSamples& lineSamples) {
+    double bestCost = 1e300;
+    PixelBox best;
+    for (std::size_t c = 0; c < corners.size(); ++c) {
+        const int x0 = static_cast<int>(std::lround(corners[c].first));
+        const int y0 = static_cast<int>(std::lround(corners[c].second));
+        const PixelBox box{x0 - 1, y0 - 1, x0 + size.width() + 1, y0 + size.height() + 1};
+        const double cost = labelCost(box, c, plot, taken, lineSamples);
+        if (cost < bestCost) bestCost = cost, best = box;
+    }
+    return best;
+}
+
+// Picks, for each point label, the spot around its marker that covers the fewest other
+// markers, labels and lines, staying inside the plot; prefers the upper right.
+void drawPointLabels(Page& page, const ChartLayout& layout, const std::vector<ChartSeries>& series,
+                     const std::vector<PlacedPoint>& points, const Segments& segments,
+                     const ChartFonts& f) {
+    const double radius = f.markerRadius + 1.5;
+    std::vector<PixelBox> taken = markerBoxes(points, radius);
+    const PixelSamples lineSamples = sampleLines(segments);
     const PixelBox plot{static_cast<int>(layout.plotLeft), static_cast<int>(layout.plotTop),
                         static_cast<int>(layout.plotRight), static_cast<int>(layout.plotBottom)};
-    const double d = radius + 2.0, diagonal = d * 0.75;
+    const double d = radius + 2.0;
     for (const PlacedPoint& p : points) {
         const std::string& text = series[p.series].points[p.index].label;
         if (text.empty()) continue;
@@ -460,35 +523,8 @@ void drawPointLabels(Page& page, const ChartLayout& layout, const std::vector<Ch
             .size = f.pointLabel, .color = darker(series[p.series].color, 0.75), .halo = kWhite};
         const PixelBox size = measureText(text, 0, 0, style);
         const double w = size.width(), h = size.height();
-        const std::array<std::pair<double, double>, 8> corners{{
-            {p.x + diagonal, p.y - diagonal - h}, // upper right
-            {p.x + diagonal, p.y + diagonal},     // lower right
-            {p.x - diagonal - w, p.y - diagonal - h},
-            {p.x - diagonal - w, p.y + diagonal},
-            {p.x + d, p.y - h / 2}, // right
-            {p.x - d - w, p.y - h / 2},
-            {p.x - w / 2, p.y - d - h}, // above
-            {p.x - w / 2, p.y + d},
-        }};
-        double bestCost = 1e300;
-        PixelBox best;
-        for (std::size_t c = 0; c < corners.size(); ++c) {
-            const int x0 = static_cast<int>(std::lround(corners[c].first));
-            const int y0 = static_cast<int>(std::lround(corners[c].second));
-            const PixelBox box{x0 - 1, y0 - 1, x0 + size.width() + 1, y0 + size.height() + 1};
-            double cost = 0.1 * static_cast<double>(c);
-            if (box.x0 < plot.x0 || box.y0 < plot.y0 || box.x1 > plot.x1 || box.y1 > plot.y1)
-                cost += 1000.0;
-            for (const PixelBox& other : taken)
-                if (box.overlaps(other)) {
-                    const int ow = std::min(box.x1, other.x1) - std::max(box.x0, other.x0);
-                    const int oh = std::min(box.y1, other.y1) - std::max(box.y0, other.y0);
-                    cost += 10.0 + ow * oh;
-                }
-            for (const auto& [sx, sy] : lineSamples)
-                if (sx >= box.x0 && sx < box.x1 && sy >= box.y0 && sy < box.y1) cost += 3.0;
-            if (cost < bestCost) bestCost = cost, best = box;
-        }
+        const PixelBox best =
+            bestLabelBox(labelCorners(p, w, h, d), size, plot, taken, lineSamples);
         // measureText(.., 0, 0) puts the box's corner at (0, 0) plus an offset: keep it.
         drawText(page, text, best.x0 + 1 - size.x0, best.y0 + 1 - size.y0, style);
         taken.push_back(best);
@@ -499,25 +535,24 @@ void drawPointLabels(Page& page, const ChartLayout& layout, const std::vector<Ch
 
 namespace {
 
-void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes,
-                 const std::vector<ChartSeries>& series) {
-    const ChartFonts f = chartFonts(axes.width, axes.height);
-    const double left = layout.plotLeft, right = layout.plotRight, top = layout.plotTop,
-                 bottom = layout.plotBottom;
-    // Grid lines on pixel centres, so that they are one crisp pixel wide.
-    const auto crisp = [](double v) { return std::floor(v) + 0.5; };
+// Grid lines on pixel centres, so that they are one crisp pixel wide.
+double crisp(double v) { return std::floor(v) + 0.5; }
 
+void drawMinorGrid(Page& page, const ChartLayout& layout) {
     for (double v : layout.x.minorTicks) {
         const double px = crisp(layout.toPixel(v, layout.y.min)->first);
-        drawLine(page, px, top, px, bottom, 1.0, kMinorGridColor);
+        drawLine(page, px, layout.plotTop, px, layout.plotBottom, 1.0, kMinorGridColor);
     }
     for (double v : layout.y.minorTicks) {
         const double py = crisp(layout.toPixel(layout.x.min, v)->second);
-        drawLine(page, left, py, right, py, 1.0, kMinorGridColor);
+        drawLine(page, layout.plotLeft, py, layout.plotRight, py, 1.0, kMinorGridColor);
     }
+}
+
+// Each x tick: its grid line, its tick below the plot, its label under that.
+void drawXTicks(Page& page, const ChartLayout& layout, const ChartFonts& f) {
+    const double top = layout.plotTop, bottom = layout.plotBottom;
     const TextStyle xTickStyle{.size = f.tick, .color = kTextColor, .alignX = TextAlign::Center};
-    const TextStyle yTickStyle{
-        .size = f.tick, .color = kTextColor, .alignX = TextAlign::End, .alignY = TextAlign::Center};
     for (std::size_t i = 0; i < layout.x.ticks.size(); ++i) {
         const double px = crisp(layout.toPixel(layout.x.ticks[i], layout.y.min)->first);
         drawLine(page, px, top, px, bottom, 1.0, kGridColor);
@@ -525,6 +560,13 @@ void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes,
         drawText(page, layout.x.tickLabels[i], static_cast<int>(px),
                  static_cast<int>(bottom) + f.tickLength + f.gap, xTickStyle);
     }
+}
+
+// Each y tick: its grid line, its tick left of the plot, its label left of that.
+void drawYTicks(Page& page, const ChartLayout& layout, const ChartFonts& f) {
+    const double left = layout.plotLeft, right = layout.plotRight;
+    const TextStyle yTickStyle{
+        .size = f.tick, .color = kTextColor, .alignX = TextAlign::End, .alignY = TextAlign::Center};
     for (std::size_t i = 0; i < layout.y.ticks.size(); ++i) {
         const double py = crisp(layout.toPixel(layout.x.min, layout.y.ticks[i])->second);
         drawLine(page, left, py, right, py, 1.0, kGridColor);
@@ -532,14 +574,20 @@ void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes,
         drawText(page, layout.y.tickLabels[i], static_cast<int>(left) - f.tickLength - f.gap,
                  static_cast<int>(py), yTickStyle);
     }
-    outlineBox(page,
-               {static_cast<int>(left), static_cast<int>(top), static_cast<int>(right) + 1,
-                static_cast<int>(bottom) + 1},
-               kFrameColor);
+}
 
-    // Labels, title and notes.
-    const int plotCentreX = static_cast<int>((left + right) / 2);
-    int below = static_cast<int>(bottom) + f.tickLength + f.gap + lineHeight(f.tick);
+void drawPlotFrame(Page& page, const ChartLayout& layout) {
+    outlineBox(page,
+               {static_cast<int>(layout.plotLeft), static_cast<int>(layout.plotTop),
+                static_cast<int>(layout.plotRight) + 1, static_cast<int>(layout.plotBottom) + 1},
+               kFrameColor);
+}
+
+// Below the plot's x tick labels: the x axis's label, then the layout's notes.
+void drawXLabelAndNotes(Page& page, const ChartLayout& layout, const ChartAxes& axes,
+                        const ChartFonts& f) {
+    const int plotCentreX = static_cast<int>((layout.plotLeft + layout.plotRight) / 2);
+    int below = static_cast<int>(layout.plotBottom) + f.tickLength + f.gap + lineHeight(f.tick);
     if (!axes.xLabel.empty()) {
         below += f.gap * 2;
         drawText(page, axes.xLabel, plotCentreX, below,
@@ -548,11 +596,19 @@ void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes,
     }
     below += f.gap;
     for (const std::string& note : layout.notes) {
-        drawText(page, note, static_cast<int>(left), below, {.size = f.note, .color = kNoteColor});
+        drawText(page, note, static_cast<int>(layout.plotLeft), below,
+                 {.size = f.note, .color = kNoteColor});
         below += lineHeight(f.note) + f.gap / 2;
     }
+}
+
+// The y axis's label, upright along the left margin, and the title above the plot.
+void drawYLabelAndTitle(Page& page, const ChartLayout& layout, const ChartAxes& axes,
+                        const ChartFonts& f) {
+    const int plotCentreX = static_cast<int>((layout.plotLeft + layout.plotRight) / 2);
     if (!axes.yLabel.empty())
-        drawText(page, axes.yLabel, f.margin, static_cast<int>((top + bottom) / 2),
+        drawText(page, axes.yLabel, f.margin,
+                 static_cast<int>((layout.plotTop + layout.plotBottom) / 2),
                  {.size = f.axisLabel,
                   .color = kTextColor,
                   .alignX = TextAlign::Start,
@@ -561,79 +617,122 @@ void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes,
     if (!axes.title.empty())
         drawText(page, axes.title, plotCentreX, f.margin,
                  {.size = f.title, .color = kTextColor, .alignX = TextAlign::Center});
+}
 
-    // Series: all lines first, then all markers on top, then the labels around them.
+// The series' shown points at their markers' centres, and the lines between those connected.
+struct SeriesPixels {
     std::vector<PlacedPoint> points;
-    std::vector<std::pair<PlacedPoint, PlacedPoint>> segments;
+    Segments segments;
+};
+
+SeriesPixels placeSeries(const ChartLayout& layout, const std::vector<ChartSeries>& series) {
+    SeriesPixels placed;
     for (std::size_t s = 0; s < series.size(); ++s) {
         std::optional<PlacedPoint> previous;
         for (std::size_t i = 0; i < series[s].points.size(); ++i) {
             const auto& pixel = layout.markers[s][i];
             if (!pixel) continue; // left out and noted by the layout
             const PlacedPoint p{pixel->first, pixel->second, s, i};
-            if (series[s].connect && previous) segments.emplace_back(*previous, p);
-            points.push_back(p);
+            if (series[s].connect && previous) placed.segments.emplace_back(*previous, p);
+            placed.points.push_back(p);
             previous = p;
         }
     }
+    return placed;
+}
+
+void drawSeriesLines(Page& page, const Segments& segments, const std::vector<ChartSeries>& series,
+                     const ChartFonts& f) {
     for (const auto& [a, b] : segments)
         drawLine(page, a.x, a.y, b.x, b.y, f.lineWidth, series[a.series].color,
                  series[a.series].dashes);
-    // Spreads: a bar with end caps through the marker, on the marker's own (spread) position.
-    // The point labels avoid them as they avoid the lines.
+}
+
+// A point's spreads: a bar with end caps through the marker, on the marker's own (spread)
+// position. Each bar drawn is added to `obstacles`, which the point labels avoid as they avoid
+// the lines.
+void drawSpread(Page& page, const ChartLayout& layout, const std::vector<ChartSeries>& series,
+                const PlacedPoint& p, const ChartFonts& f, Segments& obstacles) {
     const double cap = f.markerRadius;
-    std::vector<std::pair<PlacedPoint, PlacedPoint>> obstacles = segments;
-    for (const PlacedPoint& p : points) {
-        const ChartPoint& point = series[p.series].points[p.index];
-        const Rgba8 color = darker(series[p.series].color, 0.85);
-        const auto bar = [&](double x0, double y0, double x1, double y1) {
-            drawLine(page, x0, y0, x1, y1, f.lineWidth * 0.8, color);
-            obstacles.emplace_back(PlacedPoint{x0, y0, p.series, p.index},
-                                   PlacedPoint{x1, y1, p.series, p.index});
-        };
-        const auto data = layout.toPixel(point.x, point.y);
-        if (const auto lo = layout.toPixel(point.xLow, point.y),
-            hi = layout.toPixel(point.xHigh, point.y);
-            data && lo && hi) {
-            const double shift = p.x - data->first; // the marker's sideways spread
-            bar(lo->first + shift, p.y, hi->first + shift, p.y);
-            for (double end : {lo->first + shift, hi->first + shift})
-                bar(end, p.y - cap, end, p.y + cap);
-        }
-        if (const auto lo = layout.toPixel(point.x, point.yLow),
-            hi = layout.toPixel(point.x, point.yHigh);
-            data && lo && hi) {
-            bar(p.x, lo->second, p.x, hi->second);
-            for (double end : {lo->second, hi->second})
-                bar(p.x - cap, end, p.x + cap, end);
-        }
+    const ChartPoint& point = series[p.series].points[p.index];
+    const Rgba8 color = darker(series[p.series].color, 0.85);
+    const auto bar = [&](double x0, double y0, double x1, double y1) {
+        drawLine(page, x0, y0, x1, y1, f.lineWidth * 0.8, color);
+        obstacles.emplace_back(PlacedPoint{x0, y0, p.series, p.index},
+                               PlacedPoint{x1, y1, p.series, p.index});
+    };
+    const auto data = layout.toPixel(point.x, point.y);
+    if (const auto lo = layout.toPixel(point.xLow, point.y),
+        hi = layout.toPixel(point.xHigh, point.y);
+        data && lo && hi) {
+        const double shift = p.x - data->first; // the marker's sideways spread
+        bar(lo->first + shift, p.y, hi->first + shift, p.y);
+        for (double end : {lo->first + shift, hi->first + shift})
+            bar(end, p.y - cap, end, p.y + cap);
     }
+    if (const auto lo = layout.toPixel(point.x, point.yLow),
+        hi = layout.toPixel(point.x, point.yHigh);
+        data && lo && hi) {
+        bar(p.x, lo->second, p.x, hi->second);
+        for (double end : {lo->second, hi->second})
+            bar(p.x - cap, end, p.x + cap, end);
+    }
+}
+
+void drawMarkers(Page& page, const std::vector<PlacedPoint>& points,
+                 const std::vector<ChartSeries>& series, const ChartFonts& f) {
     for (const PlacedPoint& p : points)
         drawMarker(page, p.x, p.y, f.markerRadius, markerFor(p.series), series[p.series].color,
                    kWhite);
-    drawPointLabels(page, layout, series, points, obstacles, f);
+}
 
-    // The legend, outside the plot on the right, so it never hides data.
+// The legend, outside the plot on the right, so it never hides data.
+void drawLegend(Page& page, const ChartLayout& layout, const std::vector<ChartSeries>& series,
+                const ChartFonts& f) {
     const Legend legend = measureLegend(series, f);
-    if (!legend.entries.empty()) {
-        const int x0 = static_cast<int>(right) + 2 * f.gap, y0 = static_cast<int>(top);
-        outlineBox(page, {x0, y0, x0 + legend.width, y0 + legend.height}, kGridColor);
-        for (std::size_t row = 0; row < legend.entries.size(); ++row) {
-            const ChartSeries& s = series[legend.entries[row]];
-            const int rowTop = y0 + legend.padding + static_cast<int>(row) * legend.rowHeight;
-            const double centreY = rowTop + lineHeight(f.base) / 2.0;
-            const double swatchLeft = x0 + legend.padding,
-                         swatchRight = swatchLeft + legend.swatchWidth;
-            if (s.connect)
-                drawLine(page, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color,
-                         s.dashes);
-            drawMarker(page, (swatchLeft + swatchRight) / 2, centreY, f.markerRadius,
-                       markerFor(legend.entries[row]), s.color, kWhite);
-            drawText(page, s.name, static_cast<int>(swatchRight) + f.gap,
-                     static_cast<int>(std::lround(centreY)),
-                     {.size = f.base, .color = kTextColor, .alignY = TextAlign::Center});
-        }
+    if (legend.entries.empty()) return;
+    const int x0 = static_cast<int>(layout.plotRight) + 2 * f.gap,
+              y0 = static_cast<int>(layout.plotTop);
+    outlineBox(page, {x0, y0, x0 + legend.width, y0 + legend.height}, kGridColor);
+    for (std::size_t row = 0; row < legend.entries.size(); ++row) {
+        const ChartSeries& s = series[legend.entries[row]];
+        const int rowTop = y0 + legend.padding + static_cast<int>(row) * legend.rowHeight;
+        const double centreY = rowTop + lineHeight(f.base) / 2.0;
+        const double swatchLeft = x0 + legend.padding,
+                     swatchRight = swatchLeft + legend.swatchWidth;
+        if (s.connect)
+            drawLine(page, swatchLeft, centreY, swatchRight, centreY, f.lineWidth, s.color,
+                     s.dashes);
+        drawMarker(page, (swatchLeft + swatchRight) / 2, centreY, f.markerRadius,
+                   markerFor(legend.entries[row]), s.color, kWhite);
+        drawText(page, s.name, static_cast<int>(swatchRight) + f.gap,
+                 static_cast<int>(std::lround(centreY)),
+                 {.size = f.base, .color = kTextColor, .alignY = TextAlign::Center});
     }
+}
+
+void drawChartOn(Page& page, const ChartLayout& layout, const ChartAxes& axes,
+                 const std::vector<ChartSeries>& series) {
+    const ChartFonts f = chartFonts(axes.width, axes.height);
+    drawMinorGrid(page, layout);
+    drawXTicks(page, layout, f);
+    drawYTicks(page, layout, f);
+    drawPlotFrame(page, layout);
+
+    // Labels, title and notes.
+    drawXLabelAndNotes(page, layout, axes, f);
+    drawYLabelAndTitle(page, layout, axes, f);
+
+    // Series: all lines first, then all markers on top, then the labels around them.
+    const SeriesPixels placed = placeSeries(layout, series);
+    drawSeriesLines(page, placed.segments, series, f);
+    Segments obstacles = placed.segments;
+    for (const PlacedPoint& p : placed.points)
+        drawSpread(page, layout, series, p, f, obstacles);
+    drawMarkers(page, placed.points, series, f);
+    drawPointLabels(page, layout, series, placed.points, obstacles, f);
+
+    drawLegend(page, layout, series, f);
 }
 
 } // namespace
