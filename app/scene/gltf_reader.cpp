@@ -416,6 +416,115 @@ bool writeWholeFileCallback(std::string* err, const std::string&, const std::vec
     return false;
 }
 
+// A GLB whose JSON chunk, at 20, shrank to `jsonLength` bytes ending before `oldEnd`: the chunk
+// padded to 4 bytes, the rest of the file moved up behind it, the header's lengths written anew.
+// Returns the padded length.
+std::size_t closeGlbAfterJson(std::vector<std::uint8_t>& fileBytes, std::size_t oldEnd,
+                              std::size_t jsonLength) {
+    const std::size_t jsonAt = 20;
+    while (jsonLength % 4)
+        fileBytes[jsonAt + jsonLength++] = ' ';
+    std::memmove(fileBytes.data() + jsonAt + jsonLength, fileBytes.data() + oldEnd,
+                 fileBytes.size() - oldEnd);
+    fileBytes.resize(fileBytes.size() - (oldEnd - jsonAt - jsonLength));
+    const auto u32 = [&](std::size_t at, std::size_t v) {
+        for (int i = 0; i < 4; ++i)
+            fileBytes[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+    };
+    u32(8, fileBytes.size());
+    u32(12, jsonLength);
+    return jsonLength;
+}
+
+// Large data URIs decoded straight from the file's text, which is shortened in place. Returns
+// the JSON text as it is now.
+std::string_view liftFromFile(std::vector<std::uint8_t>& fileBytes, bool binary,
+                              std::string_view json,
+                              std::vector<std::vector<std::uint8_t>>& inlined,
+                              std::vector<Lift>& lifts) {
+    const std::size_t jsonAt = binary ? 20 : 0;
+    std::size_t jsonLength = liftLargeDataUris(
+        {reinterpret_cast<char*>(fileBytes.data()) + jsonAt, json.size()}, inlined, lifts);
+    if (lifts.empty()) return json;
+    if (binary)
+        jsonLength = closeGlbAfterJson(fileBytes, jsonAt + json.size(), jsonLength);
+    else
+        fileBytes.resize(jsonLength);
+    return {reinterpret_cast<const char*>(fileBytes.data()) + jsonAt, jsonLength};
+}
+
+// The document against the specification, every property with its JSON pointer
+// (scene/gltf_schema.h), before tinygltf reads what it would trust. Data URIs decoded here,
+// once; returns the bytes for tinygltf to parse without them, in `rewritten` where they
+// changed.
+std::span<const std::uint8_t> checkedLeanBytes(std::span<const std::uint8_t> bytes, bool binary,
+                                               std::string_view json, const std::string& file,
+                                               const std::vector<Lift>& lifts, FileAccess& access,
+                                               GltfDocument& result,
+                                               std::vector<std::uint8_t>& rewritten) {
+    nlohmann::json document = parseJson(json, file, lifts);
+    checkGltfSchema(document, file, result.warnings);
+    if (std::optional<std::string> lean = takeDataUris(document, access.inlined, file)) {
+        rewritten = binary ? withJsonChunk(bytes, std::move(*lean))
+                           : std::vector<std::uint8_t>(lean->begin(), lean->end());
+        return rewritten;
+    }
+    return bytes;
+}
+
+// What the file callbacks need: the folder they may read in, and the bytes read so far.
+// Returns the folder as tinygltf's base directory.
+std::string openAccess(FileAccess& access, const fs::path& folder, const std::string& file,
+                       std::size_t modelBytes) {
+    std::error_code ec;
+    access.folder = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
+    const std::string baseDir = folder.string();
+    access.prefix = baseDir.empty() ? "" : (baseDir.back() == '/' ? baseDir : baseDir + "/");
+    access.file = file;
+    access.bytesRead = modelBytes;
+    for (const auto& data : access.inlined)
+        access.bytesRead += data.size();
+    return baseDir;
+}
+
+bool loadWithTinygltf(tinygltf::TinyGLTF& parser, tinygltf::Model& model, bool binary,
+                      std::span<const std::uint8_t> bytes, const std::string& baseDir,
+                      std::string& err, std::string& warn) {
+    return binary ? parser.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                                static_cast<unsigned int>(bytes.size()), baseDir)
+                  : parser.LoadASCIIFromString(&model, &err, &warn,
+                                               reinterpret_cast<const char*>(bytes.data()),
+                                               static_cast<unsigned int>(bytes.size()), baseDir);
+}
+
+// The load's refusals, in this order: a file the callbacks refused, an image, tinygltf's error.
+void checkLoaded(bool ok, const FileAccess& access, const ImageSink& sink, const std::string& err,
+                 const std::string& file, bool binary) {
+    if (!access.error.empty()) throw Error(access.error);
+    if (!sink.error.empty()) throw Error(sink.error);
+    if (ok) return;
+    // A buffer that names no file: say so (tinygltf's "File not found" after a second look
+    // in the working directory says less). A missing buffer fails the load, a missing image
+    // only warns, so the error text tells which of the missing URIs was a buffer.
+    for (const std::string& uri : access.missing)
+        if (err.find("File not found : " + uri) != std::string::npos)
+            throw Error("{}: buffer '{}' does not exist (no such file in {})", file, uri,
+                        access.folder.string());
+    const std::string reason = joinLines(err);
+    throw Error("{}: not a valid glTF {}file: {}", file, binary ? "binary " : "",
+                reason.empty() ? "unknown parse error" : reason);
+}
+
+// tinygltf's warnings but its own lines about image files it could not find: the scene builder
+// says it better, for the images a drawn material uses.
+std::string keptWarnings(const std::string& warn) {
+    std::string kept;
+    for (const std::string& line : nonEmptyLines(warn))
+        if (!line.starts_with("File not found") && !line.starts_with("Failed to load external"))
+            kept += line + "\n";
+    return joinLines(kept);
+}
+
 } // namespace
 
 GltfDocument readGltfDocument(std::span<const std::uint8_t> bytes, const std::string& file,
@@ -433,86 +542,21 @@ GltfDocument readGltfDocument(std::vector<std::uint8_t> fileBytes, const std::st
             : std::string_view(reinterpret_cast<const char*>(fileBytes.data()), fileBytes.size());
     GltfDocument result;
     FileAccess access;
-    // Large data URIs decoded straight from the file's text, which is shortened in place.
     std::vector<Lift> lifts;
-    const std::size_t jsonAt = binary ? 20 : 0;
-    std::size_t jsonLength = liftLargeDataUris(
-        {reinterpret_cast<char*>(fileBytes.data()) + jsonAt, json.size()}, access.inlined, lifts);
-    if (!lifts.empty()) {
-        if (binary) { // the JSON chunk padded to 4 bytes, the rest of the file moved up behind it
-            const std::size_t oldEnd = jsonAt + json.size();
-            while (jsonLength % 4)
-                fileBytes[jsonAt + jsonLength++] = ' ';
-            std::memmove(fileBytes.data() + jsonAt + jsonLength, fileBytes.data() + oldEnd,
-                         fileBytes.size() - oldEnd);
-            fileBytes.resize(fileBytes.size() - (oldEnd - jsonAt - jsonLength));
-            const auto u32 = [&](std::size_t at, std::size_t v) {
-                for (int i = 0; i < 4; ++i)
-                    fileBytes[at + static_cast<std::size_t>(i)] =
-                        static_cast<std::uint8_t>(v >> (8 * i));
-            };
-            u32(8, fileBytes.size());
-            u32(12, jsonLength);
-        } else {
-            fileBytes.resize(jsonLength);
-        }
-        json = {reinterpret_cast<const char*>(fileBytes.data()) + jsonAt, jsonLength};
-    }
-    std::span<const std::uint8_t> bytes = fileBytes;
-    // The document against the specification, every property with its JSON pointer
-    // (scene/gltf_schema.h), before tinygltf reads what it would trust.
-    nlohmann::json document = parseJson(json, file, lifts);
-    checkGltfSchema(document, file, result.warnings);
-    // Data URIs decoded here, once; tinygltf then parses the JSON without them.
+    json = liftFromFile(fileBytes, binary, json, access.inlined, lifts);
     std::vector<std::uint8_t> rewritten;
-    if (std::optional<std::string> lean = takeDataUris(document, access.inlined, file)) {
-        rewritten = binary ? withJsonChunk(bytes, std::move(*lean))
-                           : std::vector<std::uint8_t>(lean->begin(), lean->end());
-        bytes = rewritten;
-    }
-    document = nlohmann::json(); // tinygltf parses its own
+    const std::span<const std::uint8_t> bytes =
+        checkedLeanBytes(fileBytes, binary, json, file, lifts, access, result, rewritten);
     ImageSink sink{{}, file, {}};
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(keepImageCallback, &sink);
-    std::error_code ec;
-    access.folder = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
-    const std::string baseDir = folder.string();
-    access.prefix = baseDir.empty() ? "" : (baseDir.back() == '/' ? baseDir : baseDir + "/");
-    access.file = file;
-    access.bytesRead = bytes.size();
-    for (const auto& data : access.inlined)
-        access.bytesRead += data.size();
+    const std::string baseDir = openAccess(access, folder, file, bytes.size());
     parser.SetFsCallbacks({fileExistsCallback, expandFilePathCallback, readWholeFileCallback,
                            writeWholeFileCallback, &access});
-    tinygltf::Model& model = result.model;
     std::string err, warn;
-    const bool ok =
-        binary ? parser.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                             static_cast<unsigned int>(bytes.size()), baseDir)
-               : parser.LoadASCIIFromString(&model, &err, &warn,
-                                            reinterpret_cast<const char*>(bytes.data()),
-                                            static_cast<unsigned int>(bytes.size()), baseDir);
-    if (!access.error.empty()) throw Error(access.error);
-    if (!sink.error.empty()) throw Error(sink.error);
-    if (!ok) {
-        // A buffer that names no file: say so (tinygltf's "File not found" after a second look
-        // in the working directory says less). A missing buffer fails the load, a missing image
-        // only warns, so the error text tells which of the missing URIs was a buffer.
-        for (const std::string& uri : access.missing)
-            if (err.find("File not found : " + uri) != std::string::npos)
-                throw Error("{}: buffer '{}' does not exist (no such file in {})", file, uri,
-                            access.folder.string());
-        const std::string reason = joinLines(err);
-        throw Error("{}: not a valid glTF {}file: {}", file, binary ? "binary " : "",
-                    reason.empty() ? "unknown parse error" : reason);
-    }
-    // tinygltf's own lines about image files it could not find: the scene builder says it better,
-    // for the images a drawn material uses.
-    std::string kept;
-    for (const std::string& line : nonEmptyLines(warn))
-        if (!line.starts_with("File not found") && !line.starts_with("Failed to load external"))
-            kept += line + "\n";
-    if (const std::string w = joinLines(kept); !w.empty())
+    const bool ok = loadWithTinygltf(parser, result.model, binary, bytes, baseDir, err, warn);
+    checkLoaded(ok, access, sink, err, file, binary);
+    if (const std::string w = keptWarnings(warn); !w.empty())
         result.warnings.push_back(fmt::format("{}: {}", file, w));
     result.encodedImages = std::move(sink.encoded);
     result.bytesRead = access.bytesRead;

@@ -274,6 +274,130 @@ private:
 // (corner 2 - corner 0). On an edge it moves to the nearest of the edge's own cuts.
 int nearestCut(int step, int n, int cuts) { return (2 * step * cuts + n) / (2 * n); }
 
+// The level triangle t asks for, within the limits.
+int levelOf(std::span<const int> levels, std::size_t t) {
+    return std::clamp(levels[t], 1, kMaxSubdivisionLevel);
+}
+
+void checkSubdivisionInputs(const Mesh& mesh, std::span<const int> levels,
+                            std::span<const char> facing) {
+    if (mesh.normals.size() != mesh.positions.size())
+        throw Error("{}: subdividing needs a normal per vertex", mesh.name);
+    if (levels.size() != mesh.triangleCount())
+        throw Error("{}: {} subdivision levels for {} triangles", mesh.name, levels.size(),
+                    mesh.triangleCount());
+    if (!facing.empty() && facing.size() != mesh.triangleCount())
+        throw Error("{}: {} facings for {} triangles", mesh.name, facing.size(),
+                    mesh.triangleCount());
+}
+
+// An edge is cut into the largest level asked for by a triangle on it, except a crease: an
+// edge whose triangles give its ends different attributes (a hard edge's normals, a texture
+// seam's coordinates, colours) stays as it is. A cut point lies on the edge only up to float
+// rounding, so a pixel centre on the edge could change sides, and across a crease that
+// changes its colour; on the original edge both sides keep the pixels they had. A contour
+// (its triangles face the eye differently) likewise: there the other side is what lies
+// behind the surface (the torus at 1920x1080 showed its far side through one such pixel).
+struct EdgeUse {
+    int cuts = 0;
+    std::uint32_t lo = 0,
+                  hi = 0; // the first triangle's vertices at the ends (by welded number)
+    bool crease = false;
+    char facing = 0; // the first triangle's
+};
+
+// The cuts of every edge, by the welded numbers of its ends.
+class EdgeCuts {
+public:
+    EdgeCuts(const Mesh& mesh, std::span<const int> levels, std::span<const char> facing,
+             const Builder& builder)
+        : builder_(builder) {
+        for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+            for (int e = 0; e < 3; ++e)
+                use(mesh.indices[3 * t + e], mesh.indices[3 * t + (e + 1) % 3],
+                    facing.empty() ? char(1) : facing[t], levelOf(levels, t));
+        for (auto& [key, use] : uses_)
+            if (use.crease) use.cuts = 1;
+    }
+
+    int cutsOf(std::uint32_t u, std::uint32_t v) const {
+        return uses_.at(edgeKey(builder_.welded(u), builder_.welded(v))).cuts;
+    }
+
+private:
+    // A triangle facing `faces` and asking for `level` uses the edge from u to v.
+    void use(std::uint32_t u, std::uint32_t v, char faces, int level) {
+        if (builder_.welded(u) > builder_.welded(v)) std::swap(u, v);
+        const auto [it, added] = uses_.try_emplace(edgeKey(builder_.welded(u), builder_.welded(v)));
+        EdgeUse& use = it->second;
+        if (faces != 0 && faces != 1) use.crease = true; // edge-on: on the contour
+        if (added) {
+            use.lo = u;
+            use.hi = v;
+            use.facing = faces;
+        } else if (!builder_.sameAttributes(use.lo, u) || !builder_.sameAttributes(use.hi, v) ||
+                   use.facing != faces) {
+            use.crease = true;
+        }
+        use.cuts = std::max(use.cuts, level);
+    }
+
+    const Builder& builder_;
+    std::unordered_map<std::uint64_t, EdgeUse> uses_;
+};
+
+// What triangle t is cut into: its own level or its edges' largest.
+int gridCuts(const Mesh& mesh, std::span<const int> levels, const EdgeCuts& edges, std::size_t t) {
+    const std::uint32_t* c = &mesh.indices[3 * t];
+    return std::max({levelOf(levels, t), edges.cutsOf(c[0], c[1]), edges.cutsOf(c[1], c[2]),
+                     edges.cutsOf(c[2], c[0])});
+}
+
+void checkSubdividedTotal(const Mesh& mesh, std::span<const int> levels, const EdgeCuts& edges) {
+    std::size_t total = 0;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        const std::size_t n = static_cast<std::size_t>(gridCuts(mesh, levels, edges, t));
+        total += n * n;
+    }
+    if (total > kMaxSubdividedTriangles)
+        throw Error("{}: subdivided it would have {} triangles, more than shadelab's limit of {}",
+                    mesh.name, total, kMaxSubdividedTriangles);
+}
+
+// The output vertex of each grid point of triangle c cut into n, (a, b) at b * (n + 1) + a.
+void gridVertices(Builder& builder, const EdgeCuts& edges, const std::uint32_t c[3], int n,
+                  std::vector<std::uint32_t>& row) {
+    const int cuts01 = edges.cutsOf(c[0], c[1]), cuts12 = edges.cutsOf(c[1], c[2]),
+              cuts20 = edges.cutsOf(c[2], c[0]);
+    row.assign(static_cast<std::size_t>(n + 1) * (n + 1), 0u);
+    for (int b = 0; b <= n; ++b)
+        for (int a = 0; a + b <= n; ++a) {
+            std::uint32_t vertex;
+            if (b == 0)
+                vertex = builder.onEdge(c[0], c[1], nearestCut(a, n, cuts01), cuts01);
+            else if (a + b == n)
+                vertex = builder.onEdge(c[1], c[2], nearestCut(b, n, cuts12), cuts12);
+            else if (a == 0)
+                vertex = builder.onEdge(c[2], c[0], nearestCut(n - b, n, cuts20), cuts20);
+            else
+                vertex = builder.inside(c, dvec3(n - a - b, a, b) / static_cast<double>(n));
+            row[static_cast<std::size_t>(b) * (n + 1) + a] = vertex;
+        }
+}
+
+// The grid's triangles, in the orientation of their parent.
+void gridTriangles(Builder& builder, const std::vector<std::uint32_t>& row, int n,
+                   std::uint32_t parent) {
+    const auto index = [n](int a, int b) { return static_cast<std::size_t>(b) * (n + 1) + a; };
+    for (int b = 0; b < n; ++b)
+        for (int a = 0; a + b < n; ++a) {
+            builder.triangle(row[index(a, b)], row[index(a + 1, b)], row[index(a, b + 1)], parent);
+            if (a + b + 2 <= n)
+                builder.triangle(row[index(a + 1, b)], row[index(a + 1, b + 1)],
+                                 row[index(a, b + 1)], parent);
+        }
+}
+
 } // namespace
 
 bool samplesTexture(const Scene& scene, const Mesh& mesh) {
@@ -283,101 +407,17 @@ bool samplesTexture(const Scene& scene, const Mesh& mesh) {
 
 Subdivided subdivide(const Mesh& mesh, std::span<const int> levels, const dmat3& eyeNormalFromModel,
                      bool textured, std::span<const char> facing) {
-    if (mesh.normals.size() != mesh.positions.size())
-        throw Error("{}: subdividing needs a normal per vertex", mesh.name);
-    if (levels.size() != mesh.triangleCount())
-        throw Error("{}: {} subdivision levels for {} triangles", mesh.name, levels.size(),
-                    mesh.triangleCount());
-    if (!facing.empty() && facing.size() != mesh.triangleCount())
-        throw Error("{}: {} facings for {} triangles", mesh.name, facing.size(),
-                    mesh.triangleCount());
+    checkSubdivisionInputs(mesh, levels, facing);
     Builder builder(mesh, eyeNormalFromModel, textured);
-    const auto levelOf = [&](std::size_t t) {
-        return std::clamp(levels[t], 1, kMaxSubdivisionLevel);
-    };
-
-    // An edge is cut into the largest level asked for by a triangle on it, except a crease: an
-    // edge whose triangles give its ends different attributes (a hard edge's normals, a texture
-    // seam's coordinates, colours) stays as it is. A cut point lies on the edge only up to float
-    // rounding, so a pixel centre on the edge could change sides, and across a crease that
-    // changes its colour; on the original edge both sides keep the pixels they had. A contour
-    // (its triangles face the eye differently) likewise: there the other side is what lies
-    // behind the surface (the torus at 1920x1080 showed its far side through one such pixel).
-    struct EdgeUse {
-        int cuts = 0;
-        std::uint32_t lo = 0,
-                      hi = 0; // the first triangle's vertices at the ends (by welded number)
-        bool crease = false;
-        char facing = 0; // the first triangle's
-    };
-    std::unordered_map<std::uint64_t, EdgeUse> edgeCuts;
-    for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
-        for (int e = 0; e < 3; ++e) {
-            std::uint32_t u = mesh.indices[3 * t + e], v = mesh.indices[3 * t + (e + 1) % 3];
-            if (builder.welded(u) > builder.welded(v)) std::swap(u, v);
-            const auto [it, added] =
-                edgeCuts.try_emplace(edgeKey(builder.welded(u), builder.welded(v)));
-            EdgeUse& use = it->second;
-            const char faces = facing.empty() ? char(1) : facing[t];
-            if (faces != 0 && faces != 1) use.crease = true; // edge-on: on the contour
-            if (added) {
-                use.lo = u;
-                use.hi = v;
-                use.facing = faces;
-            } else if (!builder.sameAttributes(use.lo, u) || !builder.sameAttributes(use.hi, v) ||
-                       use.facing != faces) {
-                use.crease = true;
-            }
-            use.cuts = std::max(use.cuts, levelOf(t));
-        }
-    for (auto& [key, use] : edgeCuts)
-        if (use.crease) use.cuts = 1;
-    const auto cutsOf = [&](std::uint32_t u, std::uint32_t v) {
-        return edgeCuts.at(edgeKey(builder.welded(u), builder.welded(v))).cuts;
-    };
-
-    std::size_t total = 0;
-    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-        const std::uint32_t* c = &mesh.indices[3 * t];
-        const std::size_t n = static_cast<std::size_t>(
-            std::max({levelOf(t), cutsOf(c[0], c[1]), cutsOf(c[1], c[2]), cutsOf(c[2], c[0])}));
-        total += n * n;
-    }
-    if (total > kMaxSubdividedTriangles)
-        throw Error("{}: subdivided it would have {} triangles, more than shadelab's limit of {}",
-                    mesh.name, total, kMaxSubdividedTriangles);
-
-    std::vector<std::uint32_t> row; // the output vertex of each grid point, (a, b) at index(a, b)
+    const EdgeCuts edges(mesh, levels, facing, builder);
+    checkSubdividedTotal(mesh, levels, edges);
+    std::vector<std::uint32_t> row; // reused: one triangle's grid at a time
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
         const std::uint32_t c[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1],
                                     mesh.indices[3 * t + 2]};
-        const int cuts01 = cutsOf(c[0], c[1]), cuts12 = cutsOf(c[1], c[2]),
-                  cuts20 = cutsOf(c[2], c[0]);
-        const int n = std::max({levelOf(t), cuts01, cuts12, cuts20});
-        const auto index = [n](int a, int b) { return static_cast<std::size_t>(b) * (n + 1) + a; };
-        row.assign(static_cast<std::size_t>(n + 1) * (n + 1), 0u);
-        for (int b = 0; b <= n; ++b)
-            for (int a = 0; a + b <= n; ++a) {
-                std::uint32_t vertex;
-                if (b == 0)
-                    vertex = builder.onEdge(c[0], c[1], nearestCut(a, n, cuts01), cuts01);
-                else if (a + b == n)
-                    vertex = builder.onEdge(c[1], c[2], nearestCut(b, n, cuts12), cuts12);
-                else if (a == 0)
-                    vertex = builder.onEdge(c[2], c[0], nearestCut(n - b, n, cuts20), cuts20);
-                else
-                    vertex = builder.inside(c, dvec3(n - a - b, a, b) / static_cast<double>(n));
-                row[index(a, b)] = vertex;
-            }
-        const auto parent = static_cast<std::uint32_t>(t);
-        for (int b = 0; b < n; ++b)
-            for (int a = 0; a + b < n; ++a) {
-                builder.triangle(row[index(a, b)], row[index(a + 1, b)], row[index(a, b + 1)],
-                                 parent);
-                if (a + b + 2 <= n)
-                    builder.triangle(row[index(a + 1, b)], row[index(a + 1, b + 1)],
-                                     row[index(a, b + 1)], parent);
-            }
+        const int n = gridCuts(mesh, levels, edges, t);
+        gridVertices(builder, edges, c, n, row);
+        gridTriangles(builder, row, n, static_cast<std::uint32_t>(t));
     }
     return builder.finish();
 }
