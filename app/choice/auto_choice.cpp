@@ -192,6 +192,95 @@ AutoDecision predictDrawings(const Scene& scene, const Frame& phongFrame, int bu
     return decision;
 }
 
+namespace {
+// Flat and Gouraud as they are: every primitive in one image each.
+void addUnrefinedCandidates(const Scene& scene, const Frame& frame, int budget,
+                            std::size_t allowance, const CostModel& cost,
+                            const PhongReference& reference, const DrawScene& draw,
+                            AutoDecision& decision) {
+    const std::size_t n = scene.instances.size();
+    for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Gouraud}) {
+        const std::vector<DrawingChoice> all(n, DrawingChoice{mode, {}});
+        const std::vector<Measurement> m = measureAll(scene, frame, all, reference, draw);
+        ++decision.imagesDrawn;
+        for (std::size_t i = 0; i < n; ++i) {
+            PrimitiveDecision& p = decision.primitives[i];
+            p.candidates.push_back(
+                measured(scene, i, frame, {mode, {}}, m[i], budget, allowance, cost));
+        }
+    }
+}
+
+// Phong last among each primitive's candidates; then refined Gouraud where neither is within
+// budget, and only while it can be cheaper than the cheapest drawing within budget so far
+// (Phong at worst).
+std::vector<RefineRequest> addPhongAskRefinement(const Scene& scene, const Frame& frame,
+                                                 const CostModel& cost, AutoDecision& decision) {
+    std::vector<RefineRequest> requests;
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        PrimitiveDecision& p = decision.primitives[i];
+        p.candidates.push_back(phongCandidate(scene, i, frame, cost));
+        const std::size_t best = chooseCandidate(p.candidates);
+        if (p.candidates[best].drawing.mode != ShadingMode::Phong || p.pixels == 0) continue;
+        const Candidate& gouraud = p.candidates[1];
+        if (gouraud.withinBudget) continue;
+        // A cut pays only where it beats Phong by the margin.
+        const std::size_t stop = trianglesBelow(
+            scene, i, frame, cost, (1.0 - kPhongMargin) * p.candidates[best].costMs, p.pixels);
+        if (stop != 0 && stop <= p.trianglesBefore) continue; // cannot pay off at any level
+        requests.push_back({i, stop});
+    }
+    return requests;
+}
+
+// The refined drawings, before Phong among the candidates of the primitives that asked.
+void addRefinedCandidates(const Scene& scene, const Frame& frame,
+                          const std::vector<RefineRequest>& requests, int budget,
+                          std::size_t allowance, const CostModel& cost,
+                          const PhongReference& reference, const DrawScene& draw,
+                          AutoDecision& decision) {
+    const std::vector<Refinement> refined =
+        refineGouraudAll(scene, frame, requests, budget, reference, draw);
+    int rounds = 0;
+    for (std::size_t r = 0; r < requests.size(); ++r) {
+        rounds = std::max(rounds, refined[r].rounds);
+        PrimitiveDecision& p = decision.primitives[requests[r].instance];
+        Candidate c = measured(scene, requests[r].instance, frame, refined[r].choice,
+                               refined[r].measurement, budget, allowance, cost);
+        if (!refined[r].withinBudget) c.withinBudget = false;
+        if (c.drawing.subdivides()) p.candidates.insert(p.candidates.end() - 1, std::move(c));
+    }
+    decision.imagesDrawn += rounds;
+}
+
+// The chosen drawings together, measured once more: a primitive whose pixels another's
+// choice changed (where they meet) and that misses the budget falls back to Phong. Returns
+// whether a choice changed.
+bool remeasureTogether(const Scene& scene, const Frame& frame, int budget, std::size_t allowance,
+                       const PhongReference& reference, const DrawScene& draw,
+                       AutoDecision& decision) {
+    std::size_t extra = 0;
+    const std::vector<Measurement> m =
+        measureAll(scene, frame, decision.choices(), reference, draw, &extra);
+    ++decision.imagesDrawn;
+    bool changed = false;
+    decision.coveredInOneOnly = extra;
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        PrimitiveDecision& p = decision.primitives[i];
+        p.largest = m[i].largest;
+        p.coveredInOneOnly = m[i].coveredInOneOnly;
+        decision.coveredInOneOnly += m[i].coveredInOneOnly;
+        if (p.choice().drawing.mode != ShadingMode::Phong &&
+            (m[i].largest > budget || m[i].coveredInOneOnly > allowance)) {
+            p.candidates[p.chosen].withinBudget = false;
+            p.chosen = chooseCandidate(p.candidates);
+            changed = true;
+        }
+    }
+    return changed;
+}
+} // namespace
+
 AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int budget,
                             const CostModel& cost, const DrawScene& draw) {
     Frame frame;
@@ -209,73 +298,16 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
     for (std::size_t i = 0; i < n; ++i)
         decision.primitives[i].pixels = reference.pixelsOf[i];
 
-    // Flat and Gouraud as they are: every primitive in one image each.
-    for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Gouraud}) {
-        const std::vector<DrawingChoice> all(n, DrawingChoice{mode, {}});
-        const std::vector<Measurement> m = measureAll(scene, frame, all, reference, draw);
-        ++decision.imagesDrawn;
-        for (std::size_t i = 0; i < n; ++i) {
-            PrimitiveDecision& p = decision.primitives[i];
-            p.candidates.push_back(
-                measured(scene, i, frame, {mode, {}}, m[i], budget, allowance, cost));
-        }
-    }
-    // Refined Gouraud where neither is within budget, and only while it can be cheaper than
-    // the cheapest drawing within budget so far (Phong at worst).
-    std::vector<RefineRequest> requests;
-    for (std::size_t i = 0; i < n; ++i) {
-        PrimitiveDecision& p = decision.primitives[i];
-        p.candidates.push_back(phongCandidate(scene, i, frame, cost));
-        const std::size_t best = chooseCandidate(p.candidates);
-        if (p.candidates[best].drawing.mode != ShadingMode::Phong || p.pixels == 0) continue;
-        const Candidate& gouraud = p.candidates[1];
-        if (gouraud.withinBudget) continue;
-        // A cut pays only where it beats Phong by the margin.
-        const std::size_t stop = trianglesBelow(
-            scene, i, frame, cost, (1.0 - kPhongMargin) * p.candidates[best].costMs, p.pixels);
-        if (stop != 0 && stop <= p.trianglesBefore) continue; // cannot pay off at any level
-        requests.push_back({i, stop});
-    }
-    if (!requests.empty()) {
-        const std::vector<Refinement> refined =
-            refineGouraudAll(scene, frame, requests, budget, reference, draw);
-        int rounds = 0;
-        for (std::size_t r = 0; r < requests.size(); ++r) {
-            rounds = std::max(rounds, refined[r].rounds);
-            PrimitiveDecision& p = decision.primitives[requests[r].instance];
-            Candidate c = measured(scene, requests[r].instance, frame, refined[r].choice,
-                                   refined[r].measurement, budget, allowance, cost);
-            if (!refined[r].withinBudget) c.withinBudget = false;
-            if (c.drawing.subdivides()) p.candidates.insert(p.candidates.end() - 1, std::move(c));
-        }
-        decision.imagesDrawn += rounds;
-    }
+    addUnrefinedCandidates(scene, frame, budget, allowance, cost, reference, draw, decision);
+    const std::vector<RefineRequest> requests = addPhongAskRefinement(scene, frame, cost, decision);
+    if (!requests.empty())
+        addRefinedCandidates(scene, frame, requests, budget, allowance, cost, reference, draw,
+                             decision);
     for (PrimitiveDecision& p : decision.primitives)
         p.chosen = chooseCandidate(p.candidates);
-
-    // The chosen drawings together, measured once more: a primitive whose pixels another's
-    // choice changed (where they meet) and that misses the budget falls back to Phong.
-    for (;;) {
-        std::size_t extra = 0;
-        const std::vector<Measurement> m =
-            measureAll(scene, frame, decision.choices(), reference, draw, &extra);
-        ++decision.imagesDrawn;
-        bool changed = false;
-        decision.coveredInOneOnly = extra;
-        for (std::size_t i = 0; i < n; ++i) {
-            PrimitiveDecision& p = decision.primitives[i];
-            p.largest = m[i].largest;
-            p.coveredInOneOnly = m[i].coveredInOneOnly;
-            decision.coveredInOneOnly += m[i].coveredInOneOnly;
-            if (p.choice().drawing.mode != ShadingMode::Phong &&
-                (m[i].largest > budget || m[i].coveredInOneOnly > allowance)) {
-                p.candidates[p.chosen].withinBudget = false;
-                p.chosen = chooseCandidate(p.candidates);
-                changed = true;
-            }
-        }
-        if (!changed) return decision;
+    while (remeasureTogether(scene, frame, budget, allowance, reference, draw, decision)) {
     }
+    return decision;
 }
 
 } // namespace shadelab::choice

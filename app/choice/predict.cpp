@@ -95,6 +95,66 @@ double costToBeat(const std::vector<Candidate>& candidates, double phongMs) {
     return bestMs;
 }
 
+// Phong the only candidate, at `pixels`.
+Prediction phongOnly(const Candidate& phong, std::size_t pixels) {
+    Prediction p;
+    p.pixels = pixels;
+    p.candidates = {phong};
+    return p;
+}
+
+// What each mode costs drawing the mesh as it is, from its window's sums.
+struct WholeMs {
+    double phong, flat, gouraud;
+};
+
+WholeMs wholeMs(const PrimitiveCost& msOf, const WindowSum& sum, std::size_t triangles,
+                const ModelBox& box) {
+    const auto msWhole = [&](ShadingMode mode) {
+        return msOf.ms(mode, wholeWork(sum, mode, triangles, box));
+    };
+    WholeMs ms;
+    ms.phong = msWhole(ShadingMode::Phong);
+    ms.flat = msWhole(ShadingMode::Flat);
+    ms.gouraud = msWhole(ShadingMode::Gouraud);
+    return ms;
+}
+
+// Whether flat or Gouraud as they are beats Phong by the margin. Where neither does there is
+// nothing to bound: a cut only adds to Gouraud's work (the pixels stay, the pieces' set-ups and
+// edges add), so no candidate can. The counts are a pass over the window, far less than the
+// bound's.
+bool unrefinedCanBeatPhong(const WholeMs& ms) {
+    return ms.flat <= (1.0 - kPhongMargin) * ms.phong ||
+           ms.gouraud <= (1.0 - kPhongMargin) * ms.phong;
+}
+
+// Flat and Gouraud with the mesh as it is, each bounded by its triangles' largest bound.
+void addBoundedCandidates(const std::vector<TriangleBound>& bounds, std::size_t triangles,
+                          const WholeMs& ms, int budget, double within,
+                          std::vector<Candidate>& candidates) {
+    double flatBound = 0.0, gouraudBound = 0.0;
+    for (const TriangleBound& b : bounds) {
+        flatBound = std::max(flatBound, b.flat);
+        gouraudBound = std::max(gouraudBound, b.own);
+    }
+    candidates.push_back(
+        boundedCandidate({ShadingMode::Flat, {}}, triangles, flatBound, ms.flat, budget, within));
+    candidates.push_back(boundedCandidate({ShadingMode::Gouraud, {}}, triangles, gouraudBound,
+                                          ms.gouraud, budget, within));
+}
+
+// Refined Gouraud: each triangle cut so that its pieces' bound is within budget, if that
+// can cost less than the cheapest drawing within budget so far.
+void addRefinedCandidate(const RefinementInput& in, const PrimitiveCost& msOf, double phongMs,
+                         int budget, std::vector<Candidate>& candidates) {
+    const double bestMs = costToBeat(candidates, phongMs);
+    if (budget > 0 && !candidates[1].withinBudget && candidates[1].costMs < bestMs) {
+        if (std::optional<Candidate> refined = refinedGouraud(in, msOf, bestMs))
+            candidates.push_back(std::move(*refined));
+    }
+}
+
 } // namespace
 
 Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const Frame& phongFrame,
@@ -104,7 +164,6 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     const std::size_t triangles = given.triangleCount();
     const bool doubleSided = scene.materialOf(given).doubleSided;
     const PrimitiveCost msOf{scene, given, phongFrame, cost};
-    Prediction p;
     Candidate phong = phongCandidate(triangles);
     // Where flat and Gouraud, with the mesh's own triangles, cost more than Phong at every
     // pixel count the primitive can cover (its bounding box on screen), Phong is the choice
@@ -113,29 +172,18 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     const ModelBox box = modelBox(given);
     const std::size_t most = boxPixels(box, instance, phongFrame);
     if (phongCheapestUpTo(scene, given, phongFrame, box, most, cost)) {
-        p.pixels = most;
         phong.costMs = msOf.ms(ShadingMode::Phong, meshWork(given, instance, phongFrame,
                                                             doubleSided, ShadingMode::Phong));
-        p.candidates = {phong};
-        return p;
+        return phongOnly(phong, most);
     }
     // The screen area is at most the image's.
     const WindowTriangles window = windowTriangles(given, instance, phongFrame, doubleSided);
     const WindowSum sum = windowSum(window, triangles, phongFrame);
-    const auto msWhole = [&](ShadingMode mode) {
-        return msOf.ms(mode, wholeWork(sum, mode, triangles, box));
-    };
-    p.pixels = static_cast<std::size_t>(
+    const std::size_t pixels = static_cast<std::size_t>(
         std::min(sum.area, static_cast<double>(phongFrame.width) * phongFrame.height));
-    phong.costMs = msWhole(ShadingMode::Phong);
-    // Nothing to bound where flat and Gouraud as they are do not beat Phong by the margin: a
-    // cut only adds to Gouraud's work (the pixels stay, the pieces' set-ups and edges add), so
-    // no candidate can. The counts are a pass over the window, far less than the bound's.
-    if (!(msWhole(ShadingMode::Flat) <= (1.0 - kPhongMargin) * phong.costMs) &&
-        !(msWhole(ShadingMode::Gouraud) <= (1.0 - kPhongMargin) * phong.costMs)) {
-        p.candidates = {phong};
-        return p;
-    }
+    const WholeMs ms = wholeMs(msOf, sum, triangles, box);
+    phong.costMs = ms.phong;
+    if (!unrefinedCanBeatPhong(ms)) return phongOnly(phong, pixels);
     // Within budget: bound < E (then rounding keeps every pixel within E), less 1/64 step for
     // the GPU's float arithmetic. A triangle's bound is tightened (sampled) only where the
     // analytic one is not already within.
@@ -143,25 +191,12 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
     const std::vector<TriangleBound> bounds =
         boundTriangles(scene, mesh, instance, phongFrame, options, within);
-    double flatBound = 0.0, gouraudBound = 0.0;
-    for (const TriangleBound& b : bounds) {
-        flatBound = std::max(flatBound, b.flat);
-        gouraudBound = std::max(gouraudBound, b.own);
-    }
-    p.candidates.push_back(boundedCandidate({ShadingMode::Flat, {}}, triangles, flatBound,
-                                            msWhole(ShadingMode::Flat), budget, within));
-    p.candidates.push_back(boundedCandidate({ShadingMode::Gouraud, {}}, triangles, gouraudBound,
-                                            msWhole(ShadingMode::Gouraud), budget, within));
-
-    // Refined Gouraud: each triangle cut so that its pieces' bound is within budget, if that
-    // can cost less than the cheapest drawing within budget so far.
-    const double bestMs = costToBeat(p.candidates, phong.costMs);
-    if (budget > 0 && !p.candidates[1].withinBudget && p.candidates[1].costMs < bestMs) {
-        const RefinementInput in{scene,  mesh,   instance, phongFrame, options,
-                                 window, bounds, within,   doubleSided};
-        if (std::optional<Candidate> refined = refinedGouraud(in, msOf, bestMs))
-            p.candidates.push_back(std::move(*refined));
-    }
+    Prediction p;
+    p.pixels = pixels;
+    addBoundedCandidates(bounds, triangles, ms, budget, within, p.candidates);
+    const RefinementInput in{scene,  mesh,   instance, phongFrame, options,
+                             window, bounds, within,   doubleSided};
+    addRefinedCandidate(in, msOf, phong.costMs, budget, p.candidates);
     p.candidates.push_back(phong);
     p.chosen = chooseCandidate(p.candidates); // never dearer than Phong by the model
     return p;
