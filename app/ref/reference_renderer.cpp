@@ -250,84 +250,104 @@ private:
     void rasterizeTriangle(const RasterTriangle<T>& tri, int rowBegin, int rowEnd,
                            FragmentCounts& counts) {
         const CoverageSetup& c = tri.coverage;
-        const DrawState& state = states_[static_cast<std::size_t>(tri.state)];
-        const int count = state.layout.count;
         const int yBegin = std::max(c.minY, rowBegin) & ~1, yEnd = std::min(c.maxY + 1, rowEnd);
-        const int xBegin = c.minX & ~1, xEnd = c.maxX + 1;
-        const int width = frame_.width;
         for (int qy = yBegin; qy < yEnd; qy += 2) {
             // Pixels of the quad row outside the rows or columns this call draws.
             unsigned rowMask = 0xF;
             if (qy < rowBegin || qy < c.minY) rowMask &= ~0x3u;
             if (qy + 1 >= yEnd) rowMask &= ~0xCu;
-            // The edge functions at the quad's pixel 0, stepped two pixels at a time.
-            std::int64_t edgeAt[3];
-            for (int e = 0; e < 3; ++e)
-                edgeAt[e] = c.edges[e].at(xBegin, qy);
-            for (int qx = xBegin; qx < xEnd; qx += 2) {
-                // The 2x2 quad: 0 (qx, qy), 1 (qx+1, qy), 2 (qx, qy+1), 3 (qx+1, qy+1).
-                unsigned mask = rowMask;
-                if (qx < c.minX) mask &= ~0x5u;
-                if (qx + 1 >= xEnd) mask &= ~0xAu;
-                for (int e = 0; e < 3; ++e) {
-                    const std::int64_t e0 = edgeAt[e], e1 = e0 + c.edges[e].stepX;
-                    const std::int64_t e2 = e0 + c.edges[e].stepY, e3 = e1 + c.edges[e].stepY;
-                    mask &= (e0 > 0 ? 1u : 0u) | (e1 > 0 ? 2u : 0u) | (e2 > 0 ? 4u : 0u) |
-                            (e3 > 0 ? 8u : 0u);
-                    edgeAt[e] = e0 + 2 * c.edges[e].stepX;
-                }
-                if (!mask) continue;
-                std::optional<T> lambda;
-                T quadUv[4][2] = {};
-                if (state.texture) {
-                    // Texture coordinates at all four pixels, covered or not (helpers), and
-                    // one level of detail for the quad from the differences to pixel 0.
-                    const int at = state.layout.texcoord;
-                    for (int k = 0; k < 4; ++k) {
-                        T v[kMaxVaryings];
-                        interpolate(tri, count, qx + (k & 1), qy + (k >> 1), v);
-                        quadUv[k][0] = v[at];
-                        quadUv[k][1] = v[at + 1];
-                    }
-                    lambda = state.texture->levelOfDetail(
-                        quadUv[1][0] - quadUv[0][0], quadUv[1][1] - quadUv[0][1],
-                        quadUv[2][0] - quadUv[0][0], quadUv[2][1] - quadUv[0][1]);
-                }
-                for (int k = 0; k < 4; ++k) {
-                    if (!(mask & (1u << k))) continue;
-                    const int px = qx + (k & 1), py = qy + (k >> 1);
-                    const std::size_t index = static_cast<std::size_t>(py) * width + px;
-                    // GL's row 0 is the bottom; an Image's row 0 is the top.
-                    Rgba8& pixel =
-                        colorBuffer_[static_cast<std::size_t>(frame_.height - 1 - py) * width + px];
-                    const std::uint32_t depth = depthValue(tri.depth.at(px, py));
-                    if (!(depth < depthBuffer_[index])) continue; // GL_LESS
-                    T varyings[kMaxVaryings];
-                    interpolate(tri, count, px, py, varyings);
-                    FragmentInput<T> in;
-                    in.varyings = varyings;
-                    in.flatLightWeighting = tri.flatLightWeighting;
-                    if (state.texture)
-                        in.textureColor =
-                            state.texture->sample(quadUv[k][0], quadUv[k][1], *lambda);
-                    const std::optional<glm::vec<4, T>> color = shade(state, in);
-                    if (!color) continue; // discarded
-                    ++counts.fragments;
-                    if (!std::isfinite(color->r) || !std::isfinite(color->g) ||
-                        !std::isfinite(color->b) || !std::isfinite(color->a))
-                        ++counts.nonFinite;
-                    if (state.blend) {
-                        pixel = blendColor(*color, pixel);
-                    } else {
-                        pixel = writeColor(*color);
-                        depthBuffer_[index] = depth;
-                    }
-                    if (sources_)
-                        (*sources_)[static_cast<std::size_t>(frame_.height - 1 - py) * width + px] =
-                            {state.instance, tri.sourceTriangle};
-                }
-            }
+            rasterizeQuadRow(tri, qy, rowMask, counts);
         }
+    }
+
+    // The triangle's 2x2 quads on the row of quads at qy, pixels outside `rowMask` left alone.
+    void rasterizeQuadRow(const RasterTriangle<T>& tri, int qy, unsigned rowMask,
+                          FragmentCounts& counts) {
+        const CoverageSetup& c = tri.coverage;
+        const DrawState& state = states_[static_cast<std::size_t>(tri.state)];
+        const int xBegin = c.minX & ~1, xEnd = c.maxX + 1;
+        // The edge functions at the quad's pixel 0, stepped two pixels at a time.
+        std::int64_t edgeAt[3];
+        for (int e = 0; e < 3; ++e)
+            edgeAt[e] = c.edges[e].at(xBegin, qy);
+        for (int qx = xBegin; qx < xEnd; qx += 2) {
+            // The 2x2 quad: 0 (qx, qy), 1 (qx+1, qy), 2 (qx, qy+1), 3 (qx+1, qy+1).
+            unsigned mask = rowMask;
+            if (qx < c.minX) mask &= ~0x5u;
+            if (qx + 1 >= xEnd) mask &= ~0xAu;
+            mask &= coveredInQuad(c, edgeAt);
+            if (!mask) continue;
+            std::optional<T> lambda;
+            T quadUv[4][2] = {};
+            if (state.texture) lambda = quadTexcoords(tri, state, qx, qy, quadUv);
+            for (int k = 0; k < 4; ++k)
+                if (mask & (1u << k))
+                    drawFragment(tri, state, qx + (k & 1), qy + (k >> 1), quadUv[k], lambda,
+                                 counts);
+        }
+    }
+
+    // The quad's pixels inside all three edges, from the edge functions at its pixel 0; steps
+    // `edgeAt` on to the next quad.
+    static unsigned coveredInQuad(const CoverageSetup& c, std::int64_t (&edgeAt)[3]) {
+        unsigned mask = 0xF;
+        for (int e = 0; e < 3; ++e) {
+            const std::int64_t e0 = edgeAt[e], e1 = e0 + c.edges[e].stepX;
+            const std::int64_t e2 = e0 + c.edges[e].stepY, e3 = e1 + c.edges[e].stepY;
+            mask &=
+                (e0 > 0 ? 1u : 0u) | (e1 > 0 ? 2u : 0u) | (e2 > 0 ? 4u : 0u) | (e3 > 0 ? 8u : 0u);
+            edgeAt[e] = e0 + 2 * c.edges[e].stepX;
+        }
+        return mask;
+    }
+
+    // Texture coordinates at all four pixels, covered or not (helpers), and one level of
+    // detail for the quad from the differences to pixel 0 (returned).
+    T quadTexcoords(const RasterTriangle<T>& tri, const DrawState& state, int qx, int qy,
+                    T (&quadUv)[4][2]) const {
+        const int at = state.layout.texcoord;
+        for (int k = 0; k < 4; ++k) {
+            T v[kMaxVaryings];
+            interpolate(tri, state.layout.count, qx + (k & 1), qy + (k >> 1), v);
+            quadUv[k][0] = v[at];
+            quadUv[k][1] = v[at + 1];
+        }
+        return state.texture->levelOfDetail(
+            quadUv[1][0] - quadUv[0][0], quadUv[1][1] - quadUv[0][1], quadUv[2][0] - quadUv[0][0],
+            quadUv[2][1] - quadUv[0][1]);
+    }
+
+    // Pixel (px, py) of the triangle: the depth test, the fragment shaded, its colour written
+    // or blended. `uv` and `lambda`: its texture coordinates and its quad's level of detail.
+    void drawFragment(const RasterTriangle<T>& tri, const DrawState& state, int px, int py,
+                      const T (&uv)[2], const std::optional<T>& lambda, FragmentCounts& counts) {
+        const int width = frame_.width;
+        const std::size_t index = static_cast<std::size_t>(py) * width + px;
+        // GL's row 0 is the bottom; an Image's row 0 is the top.
+        Rgba8& pixel = colorBuffer_[static_cast<std::size_t>(frame_.height - 1 - py) * width + px];
+        const std::uint32_t depth = depthValue(tri.depth.at(px, py));
+        if (!(depth < depthBuffer_[index])) return; // GL_LESS
+        T varyings[kMaxVaryings];
+        interpolate(tri, state.layout.count, px, py, varyings);
+        FragmentInput<T> in;
+        in.varyings = varyings;
+        in.flatLightWeighting = tri.flatLightWeighting;
+        if (state.texture) in.textureColor = state.texture->sample(uv[0], uv[1], *lambda);
+        const std::optional<glm::vec<4, T>> color = shade(state, in);
+        if (!color) return; // discarded
+        ++counts.fragments;
+        if (!std::isfinite(color->r) || !std::isfinite(color->g) || !std::isfinite(color->b) ||
+            !std::isfinite(color->a))
+            ++counts.nonFinite;
+        if (state.blend) {
+            pixel = blendColor(*color, pixel);
+        } else {
+            pixel = writeColor(*color);
+            depthBuffer_[index] = depth;
+        }
+        if (sources_)
+            (*sources_)[static_cast<std::size_t>(frame_.height - 1 - py) * width + px] = {
+                state.instance, tri.sourceTriangle};
     }
 
     std::optional<glm::vec<4, T>> shade(const DrawState& state, const FragmentInput<T>& in) const {

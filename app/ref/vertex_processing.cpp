@@ -54,40 +54,63 @@ VaryingLayout layoutFor(ShadingMode mode, bool textured, bool colored) {
     return layout;
 }
 
-} // namespace
-
+// flat.vert: every triangle has its own vertices carrying its centroid and face normal.
 template <typename T>
-VertexStageOutput<T> processVertices(const Mesh& source, const Material& material,
-                                     const Frame& frame, const InstanceMatrices& matrices) {
+void flatVertices(const Mesh& source, const Material& material, const Frame& frame,
+                  const Uniforms<T>& u, VertexStageOutput<T>& out) {
     using V3 = glm::vec<3, T>;
     using V4 = glm::vec<4, T>;
-    const Uniforms<T> u = uniformsOf<T>(frame, matrices);
-    VertexStageOutput<T> out;
-    out.layout = layoutFor(frame.mode, drawIsTextured(source, material), !source.colors.empty());
-
-    if (frame.mode == ShadingMode::Flat) {
-        // flat.vert: every triangle has its own vertices carrying its centroid and face normal.
-        const Mesh mesh = unshareVertices(source);
-        const FaceAttributes faces = faceAttributes(mesh);
-        out.vertices.resize(mesh.positions.size());
-        out.indices = mesh.indices;
-        out.flatLightWeighting.resize(mesh.triangleCount());
-        for (std::size_t t = 0; t < out.flatLightWeighting.size(); ++t) {
-            // The lighting model once per triangle: all three vertices compute the same value.
-            const V4 centroidEye4 = u.mvMatrix * V4(V3(faces.centroids[3 * t]), T(1));
-            const V3 faceNormalEye = glm::normalize(u.nMatrix * V3(faces.normals[3 * t]));
-            out.flatLightWeighting[t] =
-                phongLightWeighting(V3(V3(centroidEye4) / centroidEye4.w), faceNormalEye, frame);
-        }
-        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-            out.vertices[i].positionClip = u.pMvMatrix * V4(V3(mesh.positions[i]), T(1));
-            passSurfaceAttributes(mesh, material, out.layout, static_cast<std::uint32_t>(i),
-                                  out.vertices[i]);
-        }
-        return out;
+    const Mesh mesh = unshareVertices(source);
+    const FaceAttributes faces = faceAttributes(mesh);
+    out.vertices.resize(mesh.positions.size());
+    out.indices = mesh.indices;
+    out.flatLightWeighting.resize(mesh.triangleCount());
+    for (std::size_t t = 0; t < out.flatLightWeighting.size(); ++t) {
+        // The lighting model once per triangle: all three vertices compute the same value.
+        const V4 centroidEye4 = u.mvMatrix * V4(V3(faces.centroids[3 * t]), T(1));
+        const V3 faceNormalEye = glm::normalize(u.nMatrix * V3(faces.normals[3 * t]));
+        out.flatLightWeighting[t] =
+            phongLightWeighting(V3(V3(centroidEye4) / centroidEye4.w), faceNormalEye, frame);
     }
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        out.vertices[i].positionClip = u.pMvMatrix * V4(V3(mesh.positions[i]), T(1));
+        passSurfaceAttributes(mesh, material, out.layout, static_cast<std::uint32_t>(i),
+                              out.vertices[i]);
+    }
+}
 
-    // Gouraud and Phong: the layout gpu::Renderer uploads for frame.normals.
+// gouraud.vert's and phong.vert's own varyings of vertex i: the light weighting, or the
+// normal and position in eye space.
+template <typename T>
+void eyeVaryings(const Mesh& source, const Mesh& mesh, const Frame& frame, const Uniforms<T>& u,
+                 const VaryingLayout& layout, std::size_t i, ClipVertex<T>& vertex) {
+    using V3 = glm::vec<3, T>;
+    using V4 = glm::vec<4, T>;
+    const V4 vertexPositionEye4 = u.mvMatrix * V4(V3(mesh.positions[i]), T(1));
+    const V3 vertexPositionEye3 = V3(vertexPositionEye4) / vertexPositionEye4.w;
+    // NORMALS_AS_GIVEN (a subdivided mesh's, Phong's interpolated already): not renormalised.
+    const V3 vertexNormalEye = source.normalsAsInterpolated
+                                   ? V3(u.nMatrix * V3(mesh.normals[i]))
+                                   : V3(glm::normalize(u.nMatrix * V3(mesh.normals[i])));
+    if (frame.mode == ShadingMode::Gouraud) {
+        const V3 lightWeighting =
+            phongLightWeighting(V3(vertexPositionEye3), V3(vertexNormalEye), frame);
+        for (int c = 0; c < 3; ++c)
+            vertex.varyings[layout.lightWeighting + c] = lightWeighting[c];
+    } else {
+        for (int c = 0; c < 3; ++c) {
+            vertex.varyings[layout.normalEye + c] = vertexNormalEye[c];
+            vertex.varyings[layout.positionEye + c] = vertexPositionEye3[c];
+        }
+    }
+}
+
+// Gouraud and Phong: the layout gpu::Renderer uploads for frame.normals.
+template <typename T>
+void smoothVertices(const Mesh& source, const Material& material, const Frame& frame,
+                    const Uniforms<T>& u, VertexStageOutput<T>& out) {
+    using V3 = glm::vec<3, T>;
+    using V4 = glm::vec<4, T>;
     Mesh withVertexNormals;
     const bool fileNormals =
         (frame.normals == NormalSource::File || source.normalsAsInterpolated) &&
@@ -98,26 +121,24 @@ VertexStageOutput<T> processVertices(const Mesh& source, const Material& materia
     out.vertices.resize(mesh.positions.size());
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         ClipVertex<T>& vertex = out.vertices[i];
-        const V4 vertexPositionEye4 = u.mvMatrix * V4(V3(mesh.positions[i]), T(1));
-        const V3 vertexPositionEye3 = V3(vertexPositionEye4) / vertexPositionEye4.w;
-        // NORMALS_AS_GIVEN (a subdivided mesh's, Phong's interpolated already): not renormalised.
-        const V3 vertexNormalEye = source.normalsAsInterpolated
-                                       ? V3(u.nMatrix * V3(mesh.normals[i]))
-                                       : V3(glm::normalize(u.nMatrix * V3(mesh.normals[i])));
-        if (frame.mode == ShadingMode::Gouraud) {
-            const V3 lightWeighting =
-                phongLightWeighting(V3(vertexPositionEye3), V3(vertexNormalEye), frame);
-            for (int c = 0; c < 3; ++c)
-                vertex.varyings[out.layout.lightWeighting + c] = lightWeighting[c];
-        } else {
-            for (int c = 0; c < 3; ++c) {
-                vertex.varyings[out.layout.normalEye + c] = vertexNormalEye[c];
-                vertex.varyings[out.layout.positionEye + c] = vertexPositionEye3[c];
-            }
-        }
+        eyeVaryings(source, mesh, frame, u, out.layout, i, vertex);
         vertex.positionClip = u.pMvMatrix * V4(V3(mesh.positions[i]), T(1));
         passSurfaceAttributes(mesh, material, out.layout, static_cast<std::uint32_t>(i), vertex);
     }
+}
+
+} // namespace
+
+template <typename T>
+VertexStageOutput<T> processVertices(const Mesh& source, const Material& material,
+                                     const Frame& frame, const InstanceMatrices& matrices) {
+    const Uniforms<T> u = uniformsOf<T>(frame, matrices);
+    VertexStageOutput<T> out;
+    out.layout = layoutFor(frame.mode, drawIsTextured(source, material), !source.colors.empty());
+    if (frame.mode == ShadingMode::Flat)
+        flatVertices(source, material, frame, u, out);
+    else
+        smoothVertices(source, material, frame, u, out);
     return out;
 }
 
