@@ -143,29 +143,29 @@ private:
         }
     }
 
-    // One camera ray through NDC (xNdc, yNdc): every instance's hits in depth order, then the
-    // first that survives culling and alpha, as GL's depth test would keep it.
-    SampleResult traceSample(double xNdc, double yNdc) const {
+    struct EyeRay {
+        dvec3 origin, direction; // unit direction
+    };
+
+    // The camera ray through NDC (xNdc, yNdc), in eye space.
+    EyeRay eyeRay(double xNdc, double yNdc) const {
         // Unproject the near plane and the middle of the depth range: for a perspective, an
         // orthographic and an infinite perspective projection alike, both are finite points.
         const dvec4 nearH = eyeFromClip_ * dvec4(xNdc, yNdc, -1.0, 1.0);
         const dvec4 midH = eyeFromClip_ * dvec4(xNdc, yNdc, 0.0, 1.0);
         const dvec3 originEye = dvec3(nearH) / nearH.w;
         const dvec3 directionEye = glm::normalize(dvec3(midH) / midH.w - originEye);
+        return {originEye, directionEye};
+    }
 
-        SampleResult result;
-        result.color = background_;
-        // GL clips to znear <= -z_eye <= zfar.
-        if (!(directionEye.z < 0.0)) return result;
-        const double tNear = (frame_.znear + originEye.z) / -directionEye.z;
-        const double tFar = (frame_.zfar + originEye.z) / -directionEye.z;
-
+    // Every instance's hits between tNear and tFar along the eye ray, in depth order.
+    NearestHits<EyeHit> hitsAlong(const EyeRay& ray, double tNear, double tFar) const {
         NearestHits<EyeHit> eyeHits;
         HitList modelHits;
         for (std::size_t k = 0; k < instances_.size(); ++k) {
             const PreparedInstance& instance = instances_[k];
-            const dvec3 originModel = dvec3(instance.modelFromEye * dvec4(originEye, 1.0));
-            const dvec3 directionModel = dmat3(instance.modelFromEye) * directionEye;
+            const dvec3 originModel = dvec3(instance.modelFromEye * dvec4(ray.origin, 1.0));
+            const dvec3 directionModel = dmat3(instance.modelFromEye) * ray.direction;
             // t along the eye ray is t along this model-space ray (the map is affine);
             // with the direction made unit, distances scale by its length.
             const double scale = glm::length(directionModel);
@@ -177,53 +177,85 @@ private:
                 eyeHits.insert({modelHits[h].t / scale, static_cast<int>(k),
                                 modelHits[h].normalModel, modelHits[h].texcoord});
         }
+        return eyeHits;
+    }
+
+    struct LitHit {
+        dvec4 color;
+        dvec3 positionEye, normalEye;
+    };
+
+    // The lit colour of a hit, or nothing where it is culled or discarded.
+    std::optional<LitHit> litHit(const EyeHit& hit, const EyeRay& ray) const {
+        const PreparedInstance& instance = instances_[static_cast<std::size_t>(hit.instance)];
+        const Material& material = *instance.material;
+        const dvec3 normalEye = glm::normalize(instance.normalEyeFromModel * hit.normalModel);
+        // Back faces: culled unless double-sided, and then lit with the same normal, as
+        // the GPU path does (no flip towards the eye).
+        if (!material.doubleSided && glm::dot(normalEye, ray.direction) > 0.0) return std::nullopt;
+
+        // surface.glsl's sampleTexelColor(), the one material function (shading/surface.h).
+        std::optional<dvec4> texture;
+        if (instance.texture)
+            texture = dvec4(instance.texture->sample(hit.texcoord.x, hit.texcoord.y,
+                                                     -std::numeric_limits<double>::infinity()));
+        const std::optional<dvec4> texelColor =
+            sampleTexelColor(material, texture, instance.vertexColor);
+        if (!texelColor) return std::nullopt; // MASK discards
+        const dvec4& texel = *texelColor;
+
+        const dvec3 positionEye = ray.origin + hit.t * ray.direction;
+        const dvec3 lightWeighting = phongLightWeighting(positionEye, normalEye, frame_);
+        return LitHit{clamp01(dvec4(lightWeighting * dvec3(texel), texel.a)), positionEye,
+                      normalEye};
+    }
+
+    // One camera ray through NDC (xNdc, yNdc): every instance's hits in depth order, then the
+    // first that survives culling and alpha, as GL's depth test would keep it.
+    SampleResult traceSample(double xNdc, double yNdc) const {
+        const EyeRay ray = eyeRay(xNdc, yNdc);
+        SampleResult result;
+        result.color = background_;
+        // GL clips to znear <= -z_eye <= zfar.
+        if (!(ray.direction.z < 0.0)) return result;
+        const double tNear = (frame_.znear + ray.origin.z) / -ray.direction.z;
+        const double tFar = (frame_.zfar + ray.origin.z) / -ray.direction.z;
+        const NearestHits<EyeHit> eyeHits = hitsAlong(ray, tNear, tFar);
 
         // Blended hits in front of the first opaque one, nearest first.
         std::array<dvec4, NearestHits<EyeHit>::kCapacity> blended;
         int blendedCount = 0;
         for (int h = 0; h < eyeHits.size(); ++h) {
-            const EyeHit& hit = eyeHits[h];
-            const PreparedInstance& instance = instances_[static_cast<std::size_t>(hit.instance)];
-            const Material& material = *instance.material;
-            const dvec3 normalEye = glm::normalize(instance.normalEyeFromModel * hit.normalModel);
-            // Back faces: culled unless double-sided, and then lit with the same normal, as
-            // the GPU path does (no flip towards the eye).
-            if (!material.doubleSided && glm::dot(normalEye, directionEye) > 0.0) continue;
-
-            // surface.glsl's sampleTexelColor(), the one material function (shading/surface.h).
-            std::optional<dvec4> texture;
-            if (instance.texture)
-                texture = dvec4(instance.texture->sample(hit.texcoord.x, hit.texcoord.y,
-                                                         -std::numeric_limits<double>::infinity()));
-            const std::optional<dvec4> texelColor =
-                sampleTexelColor(material, texture, instance.vertexColor);
-            if (!texelColor) continue; // MASK discards
-            const dvec4& texel = *texelColor;
-
-            const dvec3 positionEye = originEye + hit.t * directionEye;
-            const dvec3 lightWeighting = phongLightWeighting(positionEye, normalEye, frame_);
-            const dvec4 color = clamp01(dvec4(lightWeighting * dvec3(texel), texel.a));
+            const std::optional<LitHit> lit = litHit(eyeHits[h], ray);
+            if (!lit) continue;
             if (!result.covered) {
                 result.covered = true;
                 result.specular =
-                    luminance(phongLightWeighting(positionEye, normalEye, specularOnly_));
+                    luminance(phongLightWeighting(lit->positionEye, lit->normalEye, specularOnly_));
             }
-            if (material.alphaMode == AlphaMode::Blend) {
-                blended[static_cast<std::size_t>(blendedCount++)] = color;
+            const PreparedInstance& instance =
+                instances_[static_cast<std::size_t>(eyeHits[h].instance)];
+            if (instance.material->alphaMode == AlphaMode::Blend) {
+                blended[static_cast<std::size_t>(blendedCount++)] = lit->color;
                 continue;
             }
-            result.color = color;
+            result.color = lit->color;
             break;
         }
-        // Back to front, GL's SRC_ALPHA, ONE_MINUS_SRC_ALPHA (colour) and ONE,
-        // ONE_MINUS_SRC_ALPHA (alpha), in exact arithmetic.
+        blendBackToFront(blended, blendedCount, result.color);
+        return result;
+    }
+
+    // Back to front, GL's SRC_ALPHA, ONE_MINUS_SRC_ALPHA (colour) and ONE,
+    // ONE_MINUS_SRC_ALPHA (alpha), in exact arithmetic.
+    static void blendBackToFront(const std::array<dvec4, NearestHits<EyeHit>::kCapacity>& blended,
+                                 int blendedCount, dvec4& color) {
         for (int b = blendedCount - 1; b >= 0; --b) {
             const dvec4& source = blended[static_cast<std::size_t>(b)];
-            const dvec4 destination = result.color;
-            result.color = dvec4(dvec3(source) * source.a + dvec3(destination) * (1.0 - source.a),
-                                 source.a + destination.a * (1.0 - source.a));
+            const dvec4 destination = color;
+            color = dvec4(dvec3(source) * source.a + dvec3(destination) * (1.0 - source.a),
+                          source.a + destination.a * (1.0 - source.a));
         }
-        return result;
     }
 
     const Frame& frame_;
