@@ -456,7 +456,7 @@ std::string_view liftFromFile(std::vector<std::uint8_t>& fileBytes, bool binary,
 // The document against the specification, every property with its JSON pointer
 // (scene/gltf_schema.h), before tinygltf reads what it would trust. Data URIs decoded here,
 // once; returns the bytes for tinygltf to parse without them, in `rewritten` where they
-// changed.
+// changed. The document goes with the return: tinygltf parses its own.
 std::span<const std::uint8_t> checkedLeanBytes(std::span<const std::uint8_t> bytes, bool binary,
                                                std::string_view json, const std::string& file,
                                                const std::vector<Lift>& lifts, FileAccess& access,
@@ -515,8 +515,8 @@ void checkLoaded(bool ok, const FileAccess& access, const ImageSink& sink, const
                 reason.empty() ? "unknown parse error" : reason);
 }
 
-// tinygltf's warnings but its own lines about image files it could not find: the scene builder
-// says it better, for the images a drawn material uses.
+// tinygltf's warnings without its own lines about image files it could not find: the scene
+// builder says it better, for the images a drawn material uses.
 std::string keptWarnings(const std::string& warn) {
     std::string kept;
     for (const std::string& line : nonEmptyLines(warn))

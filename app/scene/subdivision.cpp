@@ -314,8 +314,8 @@ public:
         : builder_(builder) {
         for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
             for (int e = 0; e < 3; ++e)
-                use(mesh.indices[3 * t + e], mesh.indices[3 * t + (e + 1) % 3],
-                    facing.empty() ? char(1) : facing[t], levelOf(levels, t));
+                addUse(mesh.indices[3 * t + e], mesh.indices[3 * t + (e + 1) % 3],
+                       facing.empty() ? char(1) : facing[t], levelOf(levels, t));
         for (auto& [key, use] : uses_)
             if (use.crease) use.cuts = 1;
     }
@@ -326,7 +326,7 @@ public:
 
 private:
     // A triangle facing `faces` and asking for `level` uses the edge from u to v.
-    void use(std::uint32_t u, std::uint32_t v, char faces, int level) {
+    void addUse(std::uint32_t u, std::uint32_t v, char faces, int level) {
         if (builder_.welded(u) > builder_.welded(v)) std::swap(u, v);
         const auto [it, added] = uses_.try_emplace(edgeKey(builder_.welded(u), builder_.welded(v)));
         EdgeUse& use = it->second;
