@@ -69,8 +69,10 @@ std::vector<ShadingMode> parseModes(const std::string& mode) {
     return {ShadingMode::Phong};
 }
 
-void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
-                      const std::string& backendHelp) {
+namespace {
+
+// MODEL or --procedural: what is drawn.
+void addSceneSourceOptions(CLI::App& command, RenderOptions& o) {
     // One model: a second is a mistake, not an override (the other options' last one wins).
     command
         .add_option("MODEL", o.model, "glTF 2.0 file (.gltf or .glb); none: the built-in sphere")
@@ -79,18 +81,24 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
     command.add_option("--procedural", o.procedural,
                        "instead of MODEL, a scene from a formula: sphere:S[xR], torus:M[xN], "
                        "plane:N (textured), teapot:N or cube");
-    if (target == DrawTarget::Headless) {
-        command.add_option("--backend", o.backend, backendHelp)
-            ->check(oneOf(render::backendNames()))
-            ->capture_default_str();
-        command.add_option("--samples", o.samples,
-                           "the exact backend's N x N ray-cast samples per pixel (default 4)");
-        command
-            .add_option("--reference-precision", o.referencePrecision,
-                        "the cpu backend's arithmetic: double (default, accurate), float, or half "
-                        "(float, with the fragment shader in IEEE half, as a mediump GPU computes)")
-            ->check(oneOf({"double", "float", "half"}));
-    }
+}
+
+// --backend, --samples and --reference-precision: which headless renderer draws, and how.
+void addBackendOptions(CLI::App& command, RenderOptions& o, const std::string& backendHelp) {
+    command.add_option("--backend", o.backend, backendHelp)
+        ->check(oneOf(render::backendNames()))
+        ->capture_default_str();
+    command.add_option("--samples", o.samples,
+                       "the exact backend's N x N ray-cast samples per pixel (default 4)");
+    command
+        .add_option("--reference-precision", o.referencePrecision,
+                    "the cpu backend's arithmetic: double (default, accurate), float, or half "
+                    "(float, with the fragment shader in IEEE half, as a mediump GPU computes)")
+        ->check(oneOf({"double", "float", "half"}));
+}
+
+// --size and the camera: --eye ... --camera, and --scene.
+void addViewOptions(CLI::App& command, RenderOptions& o) {
     command.add_option("--size", o.size, "image size WxH")->capture_default_str();
     command.add_option("--eye", o.eye, "camera position X,Y,Z (world); default: frames the scene");
     command.add_option("--target", o.target, "point looked at X,Y,Z; default: the scene's centre");
@@ -103,6 +111,10 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
     command.add_option("--far", o.zfar, "far plane distance; default: fits the scene");
     command.add_option("--camera", o.camera, "use the scene's N-th glTF camera (node order)");
     command.add_option("--scene", o.scene, "draw the file's scene N instead of its default");
+}
+
+// The light, the material's exponent and the clear colour.
+void addLightOptions(CLI::App& command, RenderOptions& o) {
     command.add_option("--light", o.light, "point light X,Y,Z in eye space (uLightPosition)");
     command.add_option("--ambient", o.ambient, "ambient light colour R,G,B; default 0.1,0.1,0.1");
     command.add_option("--diffuse", o.diffuse, "diffuse light colour R,G,B; default 0.7,0.7,0.7");
@@ -111,6 +123,10 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
     command.add_option("--shininess", o.shininess, "Phong exponent alpha")->capture_default_str();
     command.add_option("--background", o.background,
                        "clear colour R,G,B[,A]; default 0.1,0.1,0.1,1");
+}
+
+// --normals, --precision, --interpolation and --specular-guard: how the shading is computed.
+void addShadingOptions(CLI::App& command, RenderOptions& o) {
     command.add_option("--normals", o.normals, "vertex normals: file, averaged or face")
         ->check(oneOf({"file", "averaged", "face"}))
         ->capture_default_str();
@@ -127,6 +143,10 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
         ->capture_default_str();
     command.add_flag("--specular-guard", o.specularGuard,
                      "no specular where N.L <= 0 (the lecture adds it behind the surface too)");
+}
+
+// --depth (headless only) and --shaders: the framebuffer's depth and the program's source.
+void addPipelineOptions(CLI::App& command, RenderOptions& o, DrawTarget target) {
     if (target == DrawTarget::Headless)
         command
             .add_option("--depth", o.depth, "depth buffer: 24 (unorm, default) or float (32-bit)")
@@ -137,6 +157,19 @@ void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
                     "read the shader files from DIR (an edited copy of shaders/), not the "
                     "built-in ones")
         ->type_name("DIR");
+}
+
+} // namespace
+
+// In this order: --help lists them so, and the completion scripts follow it.
+void addRenderOptions(CLI::App& command, RenderOptions& o, DrawTarget target,
+                      const std::string& backendHelp) {
+    addSceneSourceOptions(command, o);
+    if (target == DrawTarget::Headless) addBackendOptions(command, o, backendHelp);
+    addViewOptions(command, o);
+    addLightOptions(command, o);
+    addShadingOptions(command, o);
+    addPipelineOptions(command, o, target);
 }
 
 namespace {
