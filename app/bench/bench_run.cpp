@@ -48,6 +48,14 @@ Timing summarise(std::vector<std::vector<double>> rounds) {
     return timing;
 }
 
+std::size_t coveredPixels(const Image& image) {
+    std::size_t covered = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x)
+            if (image.at(x, y).a > 0) ++covered;
+    return covered;
+}
+
 // The cells of one scene at one tessellation share the uploaded scene; their rounds
 // interleave, so a change in the machine's load falls on all of them alike. Every backend is
 // driven through render::SceneRenderer, as `render` and `compare` draw: draw() is the timed
@@ -58,52 +66,64 @@ public:
                 const std::vector<std::size_t>& group, const Scene& framing, BenchResults& results,
                 render::GpuContexts& contexts, const std::function<void(const std::string&)>& step)
         : config_(config), cells_(cells), group_(group), framing_(framing), results_(results),
-          contexts_(contexts), step_(step) {}
+          contexts_(contexts), step_(step),
+          scene_(benchSceneAt(cells[group.front()].scene, cells[group.front()].tessellation)),
+          rounds_(group.size()), oracleRounds_(group.size()), firstFrameMs_(group.size()),
+          readbackMs_(group.size()), images_(group.size()) {}
 
     void run() {
-        const BenchCell& first = cells_[group_.front()];
-        const Scene scene = benchSceneAt(first.scene, first.tessellation);
-        // One warm renderer per backend (a GPU one draws every precision: the shader variant
-        // follows the frame) and, on the cpu backend, per precision (double or half).
-        std::map<RendererKey, std::unique_ptr<render::SceneRenderer>> renderers;
+        makeRenderers();
+        decideAutoCells();
+        drawFirstFrames();
+        timeRounds();
+        for (std::size_t g = 0; g < group_.size(); ++g)
+            recordRow(g);
+    }
+
+private:
+    // One warm renderer per backend (a GPU one draws every precision: the shader variant
+    // follows the frame) and, on the cpu backend, per precision (double or half).
+    void makeRenderers() {
         for (std::size_t index : group_) {
             const BenchCell& cell = cells_[index];
-            if (renderers.count(keyOf(cell))) continue;
+            if (renderers_.count(keyOf(cell))) continue;
             if (render::isGpu(cell.backend))
                 results_.provenance.drivers[render::toString(cell.backend)] =
                     contexts_.get(cell.backend).description();
-            renderers[keyOf(cell)] =
-                render::makeSceneRenderer(cell.backend, scene, optionsOf(cell), &contexts_);
+            renderers_[keyOf(cell)] =
+                render::makeSceneRenderer(cell.backend, scene_, optionsOf(cell), &contexts_);
         }
-        // Auto cells: the choices, predicted and measured, each with a renderer of its own.
-        std::map<std::size_t, AutoDrawings> autos;
+    }
+
+    // Auto cells: the choices, predicted and measured, each with a renderer of its own.
+    void decideAutoCells() {
         for (std::size_t g = 0; g < group_.size(); ++g)
             if (cells_[group_[g]].isAuto()) {
                 step_(fmt::format("{} (deciding)", cells_[group_[g]].label()));
-                AutoDrawings& a = autos.emplace(g, decide(cells_[group_[g]], scene)).first->second;
+                AutoDrawings& a =
+                    autos_.emplace(g, decide(cells_[group_[g]], scene_)).first->second;
                 const BenchCell& cell = cells_[group_[g]];
                 a.predicted = render::makeSceneRenderer(cell.backend, a.predictedScene,
                                                         optionsOf(cell), &contexts_);
                 a.oracle = render::makeSceneRenderer(cell.backend, a.oracleScene, optionsOf(cell),
                                                      &contexts_);
             }
+    }
 
-        std::vector<std::vector<std::vector<double>>> rounds(group_.size()),
-            oracleRounds(group_.size());
-        std::vector<double> firstFrameMs(group_.size()), readbackMs(group_.size());
-        std::vector<Image> images(group_.size());
-        // What a cell draws: its scene and frame, and (auto) the oracle's beside it.
-        const auto drawn = [&](std::size_t g) -> std::pair<const Scene*, Frame> {
-            const auto it = autos.find(g);
-            if (it != autos.end()) return {&it->second.predictedScene, it->second.predictedFrame};
-            return {&scene, cellFrame(framing_, cells_[group_[g]], config_)};
-        };
-        const auto rendererOf = [&](std::size_t g) -> render::SceneRenderer& {
-            const auto it = autos.find(g);
-            return it != autos.end() ? *it->second.predicted : *renderers[keyOf(cells_[group_[g]])];
-        };
+    // What a cell draws: its scene and frame, and (auto) the oracle's beside it.
+    std::pair<const Scene*, Frame> drawn(std::size_t g) const {
+        const auto it = autos_.find(g);
+        if (it != autos_.end()) return {&it->second.predictedScene, it->second.predictedFrame};
+        return {&scene_, cellFrame(framing_, cells_[group_[g]], config_)};
+    }
 
-        // First frames: a fresh renderer (GPU: compiles its program, uploads the mesh).
+    render::SceneRenderer& rendererOf(std::size_t g) {
+        const auto it = autos_.find(g);
+        return it != autos_.end() ? *it->second.predicted : *renderers_[keyOf(cells_[group_[g]])];
+    }
+
+    // First frames: a fresh renderer (GPU: compiles its program, uploads the mesh).
+    void drawFirstFrames() {
         for (std::size_t g = 0; g < group_.size(); ++g) {
             const BenchCell& cell = cells_[group_[g]];
             const auto [cellScene, frame] = drawn(g);
@@ -111,99 +131,125 @@ public:
             {
                 const auto fresh = render::makeSceneRenderer(cell.backend, *cellScene,
                                                              optionsOf(cell), &contexts_);
-                images[g] = fresh->render(frame);
+                images_[g] = fresh->render(frame);
             }
-            firstFrameMs[g] = millisecondsSince(start);
-            if (render::isGpu(cell.backend)) {
-                render::SceneRenderer& renderer = rendererOf(g);
-                renderer.makeCurrent();
-                for (int i = 0; i < config_.warmup; ++i)
-                    renderer.draw(frame);
-                if (autos.count(g)) {
-                    AutoDrawings& a = autos.at(g);
-                    a.oracle->makeCurrent();
-                    for (int i = 0; i < config_.warmup; ++i)
-                        a.oracle->draw(a.oracleFrame);
-                }
-            }
-        }
-
-        // Each round starts at another cell (spread evenly over the group), so an effect of the
-        // order within a round falls on different cells. (It did not remove the slow first cell
-        // after a backend switch; the warm-up below did.)
-        const std::size_t groupSize = group_.size();
-        for (int round = 0; round < config_.repeats; ++round)
-            for (std::size_t step = 0; step < groupSize; ++step) {
-                const std::size_t g = (step + static_cast<std::size_t>(round) * groupSize /
-                                                  static_cast<std::size_t>(config_.repeats)) %
-                                      groupSize;
-                const BenchCell& cell = cells_[group_[g]];
-                step_(fmt::format("{} (round {}/{})", cell.label(), round + 1, config_.repeats));
-                const Frame frame = drawn(g).second;
-                render::SceneRenderer& renderer = rendererOf(g);
-                timeFrames(cell, renderer, frame, rounds[g].emplace_back());
-                if (round + 1 == config_.repeats) {
-                    if (render::isGpu(cell.backend)) {
-                        std::vector<double> readbacks;
-                        for (int i = 0; i < 3; ++i) {
-                            const auto start = Clock::now();
-                            images[g] = renderer.readBack(frame);
-                            readbacks.push_back(millisecondsSince(start));
-                        }
-                        readbackMs[g] = median(readbacks);
-                    } else {
-                        images[g] = renderer.readBack(frame);
-                    }
-                }
-                // The oracle's choice right after, so both see the same load.
-                if (autos.count(g)) {
-                    AutoDrawings& a = autos.at(g);
-                    timeFrames(cell, *a.oracle, a.oracleFrame, oracleRounds[g].emplace_back());
-                }
-            }
-
-        for (std::size_t g = 0; g < group_.size(); ++g) {
-            BenchRow row;
-            row.cell = cells_[group_[g]];
-            row.triangles = drawn(g).first->triangleCount();
-            {
-                const auto [cellScene, frame] = drawn(g);
-                row.predictedMs =
-                    costModel(row.cell.backend).frameMs(choice::frameWork(*cellScene, frame));
-            }
-            row.timing = summarise(std::move(rounds[g]));
-            row.timing.firstFrameMs = firstFrameMs[g];
-            row.timing.readbackMedianMs = readbackMs[g];
-            for (int y = 0; y < images[g].height(); ++y)
-                for (int x = 0; x < images[g].width(); ++x)
-                    if (images[g].at(x, y).a > 0) ++row.coveredPixels;
-            const ExactImage* exact = results_.exactFor(row.cell);
-            row.accuracy = measureAccuracy(images[g], exact->result);
-            if (autos.count(g)) {
-                AutoDrawings& a = autos.at(g);
-                a.figures.oracleTiming = summarise(std::move(oracleRounds[g]));
-                // Against Phong on the same backend: what the budget promises.
-                const Image phong =
-                    renderers[keyOf(row.cell)]->render(cellFrame(framing_, row.cell, config_));
-                for (int y = 0; y < phong.height(); ++y)
-                    for (int x = 0; x < phong.width(); ++x) {
-                        const Rgba8 p = phong.at(x, y), q = images[g].at(x, y);
-                        if ((p.a > 0) != (q.a > 0))
-                            ++a.figures.phongCoverageMismatch;
-                        else if (p.a > 0)
-                            a.figures.phongLargest =
-                                std::max({a.figures.phongLargest, std::abs(p.r - q.r),
-                                          std::abs(p.g - q.g), std::abs(p.b - q.b)});
-                    }
-                row.autoFigures = std::move(a.figures);
-            }
-            if (keepsImage(config_, row.cell))
-                results_.images[results_.rows.size()] = std::move(images[g]);
-            results_.rows.push_back(std::move(row));
+            firstFrameMs_[g] = millisecondsSince(start);
+            if (render::isGpu(cell.backend)) warmUp(g, frame);
         }
     }
 
-private:
+    // The warm renderer's untimed frames before the rounds (an auto cell's oracle's too).
+    void warmUp(std::size_t g, const Frame& frame) {
+        render::SceneRenderer& renderer = rendererOf(g);
+        renderer.makeCurrent();
+        for (int i = 0; i < config_.warmup; ++i)
+            renderer.draw(frame);
+        if (autos_.count(g)) {
+            AutoDrawings& a = autos_.at(g);
+            a.oracle->makeCurrent();
+            for (int i = 0; i < config_.warmup; ++i)
+                a.oracle->draw(a.oracleFrame);
+        }
+    }
+
+    void timeRounds() {
+        for (int round = 0; round < config_.repeats; ++round)
+            for (std::size_t step = 0; step < group_.size(); ++step)
+                timeCell(cellAt(round, step), round);
+    }
+
+    // Each round starts at another cell (spread evenly over the group), so an effect of the
+    // order within a round falls on different cells. (It did not remove the slow first cell
+    // after a backend switch; the warm-up in timeFrames did.)
+    std::size_t cellAt(int round, std::size_t step) const {
+        const std::size_t groupSize = group_.size();
+        return (step + static_cast<std::size_t>(round) * groupSize /
+                           static_cast<std::size_t>(config_.repeats)) %
+               groupSize;
+    }
+
+    // One cell's turn in a round: its frames, its image after the last round, and (auto) the
+    // oracle's frames.
+    void timeCell(std::size_t g, int round) {
+        const BenchCell& cell = cells_[group_[g]];
+        step_(fmt::format("{} (round {}/{})", cell.label(), round + 1, config_.repeats));
+        const Frame frame = drawn(g).second;
+        render::SceneRenderer& renderer = rendererOf(g);
+        timeFrames(cell, renderer, frame, rounds_[g].emplace_back());
+        if (round + 1 == config_.repeats) readBack(g, cell, renderer, frame);
+        // The oracle's choice right after, so both see the same load.
+        if (autos_.count(g)) {
+            AutoDrawings& a = autos_.at(g);
+            timeFrames(cell, *a.oracle, a.oracleFrame, oracleRounds_[g].emplace_back());
+        }
+    }
+
+    // The cell's image; on a GPU timed, the median of three readbacks.
+    void readBack(std::size_t g, const BenchCell& cell, render::SceneRenderer& renderer,
+                  const Frame& frame) {
+        if (render::isGpu(cell.backend)) {
+            std::vector<double> readbacks;
+            for (int i = 0; i < 3; ++i) {
+                const auto start = Clock::now();
+                images_[g] = renderer.readBack(frame);
+                readbacks.push_back(millisecondsSince(start));
+            }
+            readbackMs_[g] = median(readbacks);
+        } else {
+            images_[g] = renderer.readBack(frame);
+        }
+    }
+
+    // The cell's row in the results, and its image where the contact sheet shows it.
+    void recordRow(std::size_t g) {
+        BenchRow row = rowOf(g);
+        if (keepsImage(config_, row.cell))
+            results_.images[results_.rows.size()] = std::move(images_[g]);
+        results_.rows.push_back(std::move(row));
+    }
+
+    // What the cell drew, its times, and its image against the exact one.
+    BenchRow rowOf(std::size_t g) {
+        BenchRow row;
+        row.cell = cells_[group_[g]];
+        row.triangles = drawn(g).first->triangleCount();
+        {
+            const auto [cellScene, frame] = drawn(g);
+            row.predictedMs =
+                costModel(row.cell.backend).frameMs(choice::frameWork(*cellScene, frame));
+        }
+        row.timing = summarise(std::move(rounds_[g]));
+        row.timing.firstFrameMs = firstFrameMs_[g];
+        row.timing.readbackMedianMs = readbackMs_[g];
+        row.coveredPixels = coveredPixels(images_[g]);
+        const ExactImage* exact = results_.exactFor(row.cell);
+        row.accuracy = measureAccuracy(images_[g], exact->result);
+        if (autos_.count(g)) row.autoFigures = autoFiguresOf(g, row.cell);
+        return row;
+    }
+
+    // An auto cell's figures: its decision's, the oracle's times, and its image against Phong.
+    AutoFigures autoFiguresOf(std::size_t g, const BenchCell& cell) {
+        AutoDrawings& a = autos_.at(g);
+        a.figures.oracleTiming = summarise(std::move(oracleRounds_[g]));
+        compareWithPhong(cell, images_[g], a.figures);
+        return std::move(a.figures);
+    }
+
+    // Against Phong on the same backend: what the budget promises.
+    void compareWithPhong(const BenchCell& cell, const Image& image, AutoFigures& figures) {
+        const Image phong = renderers_[keyOf(cell)]->render(cellFrame(framing_, cell, config_));
+        for (int y = 0; y < phong.height(); ++y)
+            for (int x = 0; x < phong.width(); ++x) {
+                const Rgba8 p = phong.at(x, y), q = image.at(x, y);
+                if ((p.a > 0) != (q.a > 0))
+                    ++figures.phongCoverageMismatch;
+                else if (p.a > 0)
+                    figures.phongLargest = std::max({figures.phongLargest, std::abs(p.r - q.r),
+                                                     std::abs(p.g - q.g), std::abs(p.b - q.b)});
+            }
+    }
+
     // The cost model auto decides with on a backend, and that predicts every cell's frame.
     const choice::CostModel& costModel(render::BackendKind backend) {
         auto it = costModels_.find(backend);
@@ -303,6 +349,14 @@ private:
     BenchResults& results_;
     render::GpuContexts& contexts_;
     const std::function<void(const std::string&)>& step_;
+    const Scene scene_; // the group's scene at its tessellation
+    std::map<RendererKey, std::unique_ptr<render::SceneRenderer>> renderers_;
+    std::map<std::size_t, AutoDrawings> autos_; // by the cell's place in the group
+    // By the cell's place in the group: its rounds' frame times (and its oracle's), its first
+    // frame and readback times, its image.
+    std::vector<std::vector<std::vector<double>>> rounds_, oracleRounds_;
+    std::vector<double> firstFrameMs_, readbackMs_;
+    std::vector<Image> images_;
     std::optional<render::BackendKind> previousBackend_; // of the cell measured last
     std::map<render::BackendKind, choice::CostModel> costModels_;
 };
@@ -428,6 +482,106 @@ std::map<std::string, exact::ExactResult> readSharedExactImages(const BenchConfi
     return images;
 }
 
+namespace {
+
+// The record of the shard this run measures: which groups, cut how.
+ShardRecord startShardRecord(const BenchConfig& config, const BenchPlan& plan) {
+    ShardRecord record;
+    record.shard = plan.shard;
+    record.split = plan.groupSeconds ? "durations" : "hash";
+    record.groups = shardGroups(config, plan);
+    return record;
+}
+
+bool measures(const ShardRecord& record, const BenchGroup& group) {
+    return std::find(record.groups.begin(), record.groups.end(), group) != record.groups.end();
+}
+
+bool isAmong(const std::vector<const BenchScene*>& scenes, const BenchScene& scene) {
+    return std::find(scenes.begin(), scenes.end(), &scene) != scenes.end();
+}
+
+// The progress bar's steps: every exact image, every auto cell's decision, every round of every
+// measured cell.
+int progressSteps(const BenchConfig& config, const std::vector<BenchCell>& cells,
+                  const ShardRecord& record, const std::vector<const BenchScene*>& exactScenes) {
+    int exactCount = 0, deciding = 0, measuredCells = 0;
+    for (const BenchScene& scene : config.scenes)
+        if (isAmong(exactScenes, scene))
+            exactCount +=
+                static_cast<int>(sizesOf(scene, config).size() * scene.lightCounts.size());
+    for (const BenchCell& cell : cells)
+        if (measures(record, groupOf(cell))) {
+            ++measuredCells;
+            if (cell.isAuto()) ++deciding;
+        }
+    return exactCount + deciding + measuredCells * config.repeats;
+}
+
+// The exact image of a scene at one size and light count: read from the shared folder where it
+// is there, else computed.
+ExactImage exactImageOf(const BenchScene& scene, const Scene& framing, Size size, int lights,
+                        const BenchConfig& config, const BenchPlan& plan,
+                        const std::function<void(const std::string&)>& step) {
+    BenchCell cell{scene,
+                   ShadingMode::Phong,
+                   0,
+                   render::BackendKind::Exact,
+                   Precision::Highp,
+                   Interpolation::Perspective,
+                   size,
+                   lights};
+    ExactImage exact{scene.name, size, lights, {}, 0.0};
+    const ExactKey key = exactKeyOf(exact, config);
+    const auto shared = plan.sharedExact.find(exactImageStem(scene.name, size, lights));
+    const bool read = shared != plan.sharedExact.end();
+    step(fmt::format("exact {} {}x{}{}{}", scene.name, size.width, size.height,
+                     lights != 1 ? fmt::format(" {} lights", lights) : "", read ? " (read)" : ""));
+    if (read) {
+        exact.result = shared->second; // its seconds stay 0: not computed here
+    } else {
+        const auto exactStart = Clock::now();
+        exact::ExactOptions options;
+        options.samplesPerAxis = config.exactSamples;
+        exact.result =
+            exact::renderExactDetailed(framing, cellFrame(framing, cell, config), options);
+        exact.renderSeconds = millisecondsSince(exactStart) * 1e-3;
+        // For the shards still to come (each file lands whole: a shard beside this one reads
+        // the whole image or none).
+        if (!plan.exactDir.empty())
+            writeFileInside(plan.exactDir, exactFileName(key), encodeExactFile(key, exact.result));
+    }
+    return exact;
+}
+
+// The indices of the cells of one scene at one tessellation: the group measured together.
+std::vector<std::size_t> cellsOfGroup(const std::vector<BenchCell>& cells, const BenchScene& scene,
+                                      int tessellation) {
+    std::vector<std::size_t> group;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+        if (cells[i].scene.name == scene.name && cells[i].tessellation == tessellation)
+            group.push_back(i);
+    return group;
+}
+
+// A scene's groups that the shard measures, each timed as a whole for --durations.
+void measureGroupsOf(const BenchScene& scene, const Scene& framing,
+                     const std::vector<BenchCell>& cells, const BenchConfig& config,
+                     render::GpuContexts& contexts,
+                     const std::function<void(const std::string&)>& step, ShardRecord& record,
+                     BenchResults& results) {
+    for (int tessellation : scene.tessellations) {
+        if (!measures(record, {scene.name, tessellation})) continue;
+        const std::vector<std::size_t> group = cellsOfGroup(cells, scene, tessellation);
+        if (group.empty()) continue;
+        const auto groupStart = Clock::now();
+        GroupRunner(config, cells, group, framing, results, contexts, step).run();
+        record.groupSeconds.push_back(millisecondsSince(groupStart) * 1e-3);
+    }
+}
+
+} // namespace
+
 BenchResults runBench(const BenchConfig& config, const BenchPlan& plan,
                       const ProgressCallback& progress) {
     // Mesa's on-disk shader cache would turn a first frame's compilation into a file read on
@@ -440,29 +594,10 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan,
     const std::vector<BenchCell> cells = expandMatrix(config);
 
     // The shard's groups, and the scenes they need the exact images of.
-    ShardRecord record;
-    record.shard = plan.shard;
-    record.split = plan.groupSeconds ? "durations" : "hash";
-    record.groups = shardGroups(config, plan);
-    const auto measured = [&](const BenchGroup& group) {
-        return std::find(record.groups.begin(), record.groups.end(), group) != record.groups.end();
-    };
+    ShardRecord record = startShardRecord(config, plan);
     const std::vector<const BenchScene*> exactScenes = scenesNeedingExact(config, record.groups);
-    const auto needsExact = [&](const BenchScene& scene) {
-        return std::find(exactScenes.begin(), exactScenes.end(), &scene) != exactScenes.end();
-    };
 
-    int exactCount = 0, deciding = 0, measuredCells = 0;
-    for (const BenchScene& scene : config.scenes)
-        if (needsExact(scene))
-            exactCount +=
-                static_cast<int>(sizesOf(scene, config).size() * scene.lightCounts.size());
-    for (const BenchCell& cell : cells)
-        if (measured(groupOf(cell))) {
-            ++measuredCells;
-            if (cell.isAuto()) ++deciding;
-        }
-    const int total = exactCount + deciding + measuredCells * config.repeats;
+    const int total = progressSteps(config, cells, record, exactScenes);
     int done = 0;
     const std::function<void(const std::string&)> step = [&](const std::string& label) {
         if (progress) progress(done, total, label);
@@ -471,53 +606,13 @@ BenchResults runBench(const BenchConfig& config, const BenchPlan& plan,
 
     render::GpuContexts contexts;
     for (const BenchScene& scene : config.scenes) {
-        if (!needsExact(scene)) continue;
+        if (!isAmong(exactScenes, scene)) continue;
         const Scene framing = framingScene(scene);
         for (const Size& size : sizesOf(scene, config))
-            for (int lights : scene.lightCounts) {
-                BenchCell cell{scene,
-                               ShadingMode::Phong,
-                               0,
-                               render::BackendKind::Exact,
-                               Precision::Highp,
-                               Interpolation::Perspective,
-                               size,
-                               lights};
-                ExactImage exact{scene.name, size, lights, {}, 0.0};
-                const ExactKey key = exactKeyOf(exact, config);
-                const auto shared = plan.sharedExact.find(exactImageStem(scene.name, size, lights));
-                const bool read = shared != plan.sharedExact.end();
-                step(fmt::format("exact {} {}x{}{}{}", scene.name, size.width, size.height,
-                                 lights != 1 ? fmt::format(" {} lights", lights) : "",
-                                 read ? " (read)" : ""));
-                if (read) {
-                    exact.result = shared->second; // its seconds stay 0: not computed here
-                } else {
-                    const auto exactStart = Clock::now();
-                    exact::ExactOptions options;
-                    options.samplesPerAxis = config.exactSamples;
-                    exact.result = exact::renderExactDetailed(
-                        framing, cellFrame(framing, cell, config), options);
-                    exact.renderSeconds = millisecondsSince(exactStart) * 1e-3;
-                    // For the shards still to come (each file lands whole: a shard beside this
-                    // one reads the whole image or none).
-                    if (!plan.exactDir.empty())
-                        writeFileInside(plan.exactDir, exactFileName(key),
-                                        encodeExactFile(key, exact.result));
-                }
-                results.exactImages.push_back(std::move(exact));
-            }
-        for (int tessellation : scene.tessellations) {
-            if (!measured({scene.name, tessellation})) continue;
-            std::vector<std::size_t> group;
-            for (std::size_t i = 0; i < cells.size(); ++i)
-                if (cells[i].scene.name == scene.name && cells[i].tessellation == tessellation)
-                    group.push_back(i);
-            if (group.empty()) continue;
-            const auto groupStart = Clock::now();
-            GroupRunner(config, cells, group, framing, results, contexts, step).run();
-            record.groupSeconds.push_back(millisecondsSince(groupStart) * 1e-3);
-        }
+            for (int lights : scene.lightCounts)
+                results.exactImages.push_back(
+                    exactImageOf(scene, framing, size, lights, config, plan, step));
+        measureGroupsOf(scene, framing, cells, config, contexts, step, record, results);
     }
     results.provenance.drivers["cpu"] =
         "shadelab's reference pipeline (double; mediump: IEEE half emulation)";
