@@ -63,94 +63,124 @@ struct BenchCommand {
 
     bench::BenchConfig config() const {
         bench::BenchConfig c = quick ? bench::quickConfig() : bench::fullConfig();
-        if (scenes) {
-            c.scenes.clear();
-            // A scene named twice is measured once (its groups would be run twice).
-            for (const std::string& name : splitList(*scenes))
-                if (std::none_of(c.scenes.begin(), c.scenes.end(),
-                                 [&](const bench::BenchScene& s) { return s.name == name; }))
-                    c.scenes.push_back(bench::benchScene(name));
-            if (c.scenes.empty()) throw Error("--scenes '{}': name at least one scene", *scenes);
+        if (scenes) setScenes(c);
+        if (tessellations) setTessellations(c);
+        if (lights) setLights(c);
+        if (modes) setModes(c);
+        if (budgets) setBudgets(c);
+        if (backends) setBackends(c);
+        if (precisions) setPrecisions(c);
+        if (sizes) setSizes(c);
+        setCountsAndShininess(c);
+        bench::checkMatrixSize(c, "bench");
+        return c;
+    }
+
+    // Ascending, each once.
+    static void sortUnique(std::vector<int>& values) {
+        std::sort(values.begin(), values.end());
+        values.erase(std::unique(values.begin(), values.end()), values.end());
+    }
+
+    void setScenes(bench::BenchConfig& c) const {
+        c.scenes.clear();
+        // A scene named twice is measured once (its groups would be run twice).
+        for (const std::string& name : splitList(*scenes))
+            if (std::none_of(c.scenes.begin(), c.scenes.end(),
+                             [&](const bench::BenchScene& s) { return s.name == name; }))
+                c.scenes.push_back(bench::benchScene(name));
+        if (c.scenes.empty()) throw Error("--scenes '{}': name at least one scene", *scenes);
+    }
+
+    void setTessellations(bench::BenchConfig& c) const {
+        std::vector<int> ladder;
+        for (const std::string& t : splitList(*tessellations))
+            ladder.push_back(parsePositive("--tessellations", t, 4096));
+        if (ladder.empty()) throw Error("--tessellations '{}': name at least one", *tessellations);
+        sortUnique(ladder); // coarse to fine, each once
+        for (bench::BenchScene& scene : c.scenes) {
+            refuseTessellations(scene, ladder);
+            scene.tessellations = ladder;
         }
-        if (tessellations) {
-            std::vector<int> ladder;
-            for (const std::string& t : splitList(*tessellations))
-                ladder.push_back(parsePositive("--tessellations", t, 4096));
-            if (ladder.empty())
-                throw Error("--tessellations '{}': name at least one", *tessellations);
-            std::sort(ladder.begin(), ladder.end()); // coarse to fine, each once
-            ladder.erase(std::unique(ladder.begin(), ladder.end()), ladder.end());
-            for (bench::BenchScene& scene : c.scenes) {
-                const int minimum = scene.kind == AnalyticSurface::Kind::Plane    ? 1
-                                    : scene.kind == AnalyticSurface::Kind::Teapot ? 2
-                                                                                  : 4;
-                for (int t : ladder)
-                    if (t < minimum || (scene.kind == AnalyticSurface::Kind::Teapot && t > 512))
-                        throw Error("--tessellations {}: out of range for the {}", t, scene.name);
-                scene.tessellations = ladder;
-            }
+    }
+
+    // Each scene's surface has its own range of tessellations.
+    static void refuseTessellations(const bench::BenchScene& scene,
+                                    const std::vector<int>& ladder) {
+        const int minimum = scene.kind == AnalyticSurface::Kind::Plane    ? 1
+                            : scene.kind == AnalyticSurface::Kind::Teapot ? 2
+                                                                          : 4;
+        for (int t : ladder)
+            if (t < minimum || (scene.kind == AnalyticSurface::Kind::Teapot && t > 512))
+                throw Error("--tessellations {}: out of range for the {}", t, scene.name);
+    }
+
+    void setLights(bench::BenchConfig& c) const {
+        std::vector<int> counts;
+        for (const std::string& n : splitList(*lights))
+            counts.push_back(parsePositive("--lights", n, 16));
+        if (counts.empty()) throw Error("--lights '{}': name at least one light count", *lights);
+        sortUnique(counts);
+        for (bench::BenchScene& scene : c.scenes)
+            scene.lightCounts = counts;
+    }
+
+    // --modes, with auto among them or not: the budgets auto is measured at (2 unless
+    // --budgets), none without auto.
+    void setModes(bench::BenchConfig& c) const {
+        c.modes.clear();
+        bool autoMode = false;
+        for (const std::string& m : splitList(*modes)) {
+            if (m == "auto")
+                autoMode = true;
+            else
+                c.modes.push_back(bench::parseMode(m, "--modes"));
         }
-        if (lights) {
-            std::vector<int> counts;
-            for (const std::string& n : splitList(*lights))
-                counts.push_back(parsePositive("--lights", n, 16));
-            if (counts.empty())
-                throw Error("--lights '{}': name at least one light count", *lights);
-            std::sort(counts.begin(), counts.end());
-            counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
-            for (bench::BenchScene& scene : c.scenes)
-                scene.lightCounts = counts;
-        }
-        if (modes) {
-            c.modes.clear();
-            bool autoMode = false;
-            for (const std::string& m : splitList(*modes)) {
-                if (m == "auto")
-                    autoMode = true;
-                else
-                    c.modes.push_back(bench::parseMode(m, "--modes"));
-            }
-            if (c.modes.empty() && !autoMode)
-                throw Error("--modes '{}': name at least one mode", *modes);
-            if (!autoMode) {
-                if (budgets)
-                    throw Error("--budgets {}: --modes '{}' has no auto", *budgets, *modes);
-                c.budgets.clear();
-            } else if (c.budgets.empty()) {
-                c.budgets = {2};
-            }
-        }
-        if (budgets) {
+        if (c.modes.empty() && !autoMode)
+            throw Error("--modes '{}': name at least one mode", *modes);
+        if (!autoMode) {
+            if (budgets) throw Error("--budgets {}: --modes '{}' has no auto", *budgets, *modes);
             c.budgets.clear();
-            for (const std::string& e : splitList(*budgets))
-                c.budgets.push_back(parsePositive("--budgets", e, 255));
-            if (c.budgets.empty())
-                throw Error("--budgets '{}': name at least one budget", *budgets);
-            std::sort(c.budgets.begin(), c.budgets.end());
-            c.budgets.erase(std::unique(c.budgets.begin(), c.budgets.end()), c.budgets.end());
+        } else if (c.budgets.empty()) {
+            c.budgets = {2};
         }
-        if (backends) {
-            c.backends.clear();
-            for (const std::string& b : splitList(*backends))
-                c.backends.push_back(bench::parseBackend(b, "--backends"));
-            if (c.backends.empty())
-                throw Error("--backends '{}': name at least one backend", *backends);
-        }
-        if (precisions) {
-            c.precisions.clear();
-            for (const std::string& p : splitList(*precisions))
-                c.precisions.push_back(bench::parsePrecision(p, "--precisions"));
-            if (c.precisions.empty())
-                throw Error("--precisions '{}': name at least one", *precisions);
-        }
-        if (sizes) {
-            c.sizes.clear();
-            for (const std::string& s : splitList(*sizes))
-                c.sizes.push_back(bench::parseSize(s, "--sizes"));
-            if (c.sizes.empty()) throw Error("--sizes '{}': name at least one size", *sizes);
-            for (bench::BenchScene& scene : c.scenes)
-                scene.sizes.clear();
-        }
+    }
+
+    void setBudgets(bench::BenchConfig& c) const {
+        c.budgets.clear();
+        for (const std::string& e : splitList(*budgets))
+            c.budgets.push_back(parsePositive("--budgets", e, 255));
+        if (c.budgets.empty()) throw Error("--budgets '{}': name at least one budget", *budgets);
+        sortUnique(c.budgets);
+    }
+
+    void setBackends(bench::BenchConfig& c) const {
+        c.backends.clear();
+        for (const std::string& b : splitList(*backends))
+            c.backends.push_back(bench::parseBackend(b, "--backends"));
+        if (c.backends.empty())
+            throw Error("--backends '{}': name at least one backend", *backends);
+    }
+
+    void setPrecisions(bench::BenchConfig& c) const {
+        c.precisions.clear();
+        for (const std::string& p : splitList(*precisions))
+            c.precisions.push_back(bench::parsePrecision(p, "--precisions"));
+        if (c.precisions.empty()) throw Error("--precisions '{}': name at least one", *precisions);
+    }
+
+    // --sizes: every scene's, in place of the sizes a scene has of its own.
+    void setSizes(bench::BenchConfig& c) const {
+        c.sizes.clear();
+        for (const std::string& s : splitList(*sizes))
+            c.sizes.push_back(bench::parseSize(s, "--sizes"));
+        if (c.sizes.empty()) throw Error("--sizes '{}': name at least one size", *sizes);
+        for (bench::BenchScene& scene : c.scenes)
+            scene.sizes.clear();
+    }
+
+    // --frames, --repeats, --samples and --shininess.
+    void setCountsAndShininess(bench::BenchConfig& c) const {
         if (frames) c.frames = parsePositive("--frames", std::to_string(*frames), 100000);
         if (repeats) c.repeats = parsePositive("--repeats", std::to_string(*repeats), 1000);
         if (samples) c.exactSamples = parsePositive("--samples", std::to_string(*samples), 64);
@@ -159,8 +189,6 @@ struct BenchCommand {
                 throw Error("--shininess {}: must be a finite number >= 0", *shininess);
             c.shininess = static_cast<float>(*shininess);
         }
-        bench::checkMatrixSize(c, "bench");
-        return c;
     }
 
     // --chart-format: png, svg or both (comma-separated).
@@ -352,6 +380,11 @@ struct BenchCommand {
                 shards.front());
         if (merge) return mergeShards(formats);
         if (from) return redraw(formats);
+        return measure(formats);
+    }
+
+    // The run itself: the matrix (or the shard's part of it) measured and written.
+    int measure(bench::ChartFormats formats) const {
         const bench::BenchConfig c = config();
         bench::BenchPlan p = plan();
         if (p.shard.count > 1 && markdown)
@@ -363,11 +396,22 @@ struct BenchCommand {
         // folder, every GPU backend.
         p.sharedExact = bench::readSharedExactImages(c, p);
         prepareOut(out);
-        {
-            render::GpuContexts probe; // started and stopped: the run starts its own
-            for (BackendKind backend : c.backends)
-                if (render::isGpu(backend)) probe.get(backend);
-        }
+        probeGpuBackends(c);
+        announce(c, p);
+        const bench::BenchResults results = runWithProgress(c, p);
+        const std::size_t written = writeResults(results, formats);
+        printWritten(results, p, written);
+        return kExitOk;
+    }
+
+    static void probeGpuBackends(const bench::BenchConfig& c) {
+        render::GpuContexts probe; // started and stopped: the run starts its own
+        for (BackendKind backend : c.backends)
+            if (render::isGpu(backend)) probe.get(backend);
+    }
+
+    // What is about to be measured, and where it goes.
+    void announce(const bench::BenchConfig& c, const bench::BenchPlan& p) const {
         const std::vector<bench::BenchGroup> groups = bench::benchGroups(c);
         const std::size_t shardGroups = bench::groupsOfShard(groups, p).size();
         std::cerr << fmt::format("shadelab bench: {} cells, {} round(s) each, into {}{}\n",
@@ -376,14 +420,23 @@ struct BenchCommand {
                                      ? fmt::format(" (shard {}: {} of the {} groups)",
                                                    p.shard.text(), shardGroups, groups.size())
                                      : "");
+    }
+
+    bench::BenchResults runWithProgress(const bench::BenchConfig& c,
+                                        const bench::BenchPlan& p) const {
         bench::ProgressBar bar(!noProgress);
-        const bench::BenchResults results =
+        bench::BenchResults results =
             bench::runBench(c, p, [&](int done, int total, const std::string& label) {
                 bar.update(done, total, label);
             });
         bar.finish();
+        return results;
+    }
 
-        // Everything is computed before anything is written; each file lands whole.
+    // Everything is computed before anything is written; each file lands whole. Returns how
+    // many files were written.
+    std::size_t writeResults(const bench::BenchResults& results,
+                             bench::ChartFormats formats) const {
         const fs::path dir(out);
         // The results, their pictures and the report land together or not at all.
         FileSet files;
@@ -400,6 +453,12 @@ struct BenchCommand {
             }
         const std::size_t written = files.size();
         files.commit();
+        return written;
+    }
+
+    void printWritten(const bench::BenchResults& results, const bench::BenchPlan& p,
+                      std::size_t written) const {
+        const fs::path dir(out);
         std::cout << fmt::format("{} cells in {:.0f} s: wrote {} files into {}{}",
                                  results.rows.size(), results.totalSeconds, written, dir.string(),
                                  markdown ? " and " + *markdown : std::string());
@@ -408,7 +467,6 @@ struct BenchCommand {
                                      "(shadelab bench --merge)",
                                      p.shard.text());
         std::cout << '\n';
-        return kExitOk;
     }
 };
 
