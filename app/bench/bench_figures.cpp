@@ -10,6 +10,8 @@
 #include "plot/chart.h"
 
 namespace shadelab::bench {
+// The page, charts and colours of plot/.
+using namespace plot;
 namespace {
 
 // A chart's definition: drawn as PNG, SVG or both.

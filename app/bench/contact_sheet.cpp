@@ -8,6 +8,8 @@
 #include "core/image_io.h"
 
 namespace shadelab::bench {
+// The page, charts and colours of plot/.
+using namespace plot;
 namespace {
 
 constexpr Rgba8 kWhite{255, 255, 255, 255};

@@ -12,6 +12,8 @@
 
 namespace shadelab::bench {
 
+using plot::PixelBox;
+
 struct ContactCell {
     std::vector<Image> images; // side by side; an empty Image leaves its slot blank
     std::string caption;       // under the images; '\n' separates lines

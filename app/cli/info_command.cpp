@@ -110,7 +110,7 @@ ShaderCache shaderCache() {
 // everything else).
 std::string chartLibraryVersion() {
     try {
-        return bench::canvasLibrary().version();
+        return plot::canvasLibrary().version();
     } catch (const Error& e) {
         return std::string("unavailable: ") + e.what();
     }

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 namespace {
 
 double powerOfTen(int exponent) {
@@ -80,4 +80,4 @@ std::vector<double> logMinorTicks(double min, double max, const std::vector<doub
     return minor;
 }
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

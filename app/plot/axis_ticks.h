@@ -3,7 +3,7 @@
 // log axis's lighter lines between them.
 #include <vector>
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 
 // Tick values. Linear: multiples of 1, 2 or 5 x 10^k, about `targetCount` of them inside
 // [min, max]. Log (0 < min): 1-2-5 in each decade for up to 2.5 decades, decades up to 12, then
@@ -14,4 +14,4 @@ std::vector<double> logTicks(double min, double max);
 // `ticks`.
 std::vector<double> logMinorTicks(double min, double max, const std::vector<double>& ticks);
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

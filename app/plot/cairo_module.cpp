@@ -13,7 +13,7 @@
 
 #include "plot/canvas.h"
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 namespace {
 
 void setColor(cairo_t* cr, Rgba8 c) {
@@ -281,9 +281,9 @@ public:
 };
 
 } // namespace
-} // namespace shadelab::bench
+} // namespace shadelab::plot
 
-extern "C" shadelab::bench::CanvasLibrary* SHADELAB_CANVAS_LIBRARY_ENTRY() {
-    static shadelab::bench::CairoLibrary library;
+extern "C" shadelab::plot::CanvasLibrary* SHADELAB_CANVAS_LIBRARY_ENTRY() {
+    static shadelab::plot::CairoLibrary library;
     return &library;
 }

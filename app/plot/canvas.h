@@ -13,7 +13,7 @@
 
 #include "core/image.h" // Rgba8 only: the module links nothing of shadelab
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 
 enum class CanvasKind { Raster, Svg };
 
@@ -74,4 +74,4 @@ extern "C" CanvasLibrary* SHADELAB_CANVAS_LIBRARY_ENTRY();
 // module and why it cannot be loaded.
 CanvasLibrary& canvasLibrary();
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

@@ -2,7 +2,7 @@
 
 #include "core/dynamic_library.h"
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 namespace {
 
 CanvasLibrary* loadCanvasLibrary() {
@@ -18,4 +18,4 @@ CanvasLibrary& canvasLibrary() {
     return *library;
 }
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "plot/axis_ticks.h"
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 namespace {
 
 Rgba8 darker(Rgba8 color, double factor) {
@@ -752,4 +752,4 @@ std::string drawChartSvg(const ChartAxes& axes, const std::vector<ChartSeries>& 
     return page.svg();
 }
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

@@ -12,7 +12,7 @@
 #include "core/image.h"
 #include "plot/page.h"
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 
 struct ChartPoint {
     double x = 0.0, y = 0.0;
@@ -88,4 +88,4 @@ std::string drawChartSvg(const ChartAxes& axes, const std::vector<ChartSeries>& 
 // Distinguishable colours (Okabe and Ito's colour-blind-safe set), repeating after 8.
 Rgba8 chartColor(std::size_t index);
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

@@ -10,7 +10,7 @@
 
 #include "core/error.h"
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 namespace {
 
 constexpr Rgba8 kWhite{255, 255, 255, 255};
@@ -221,4 +221,4 @@ std::string Page::svg() {
     return svg;
 }
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

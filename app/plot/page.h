@@ -14,7 +14,7 @@
 #include "core/image.h"
 #include "plot/canvas.h"
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 
 inline constexpr const char* kChartFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 inline constexpr const char* kChartFontPackage = "fonts-dejavu-core";
@@ -83,4 +83,4 @@ void drawMarker(Page& page, double x, double y, double radius, MarkerShape shape
 // `image` scaled into the rectangle at (x, y) of width x height pixels (filtered down, nearest up).
 void drawImage(Page& page, const Image& image, double x, double y, double width, double height);
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

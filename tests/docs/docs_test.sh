@@ -112,20 +112,27 @@ check_design_levels() { # DESIGN.md: the lines "level N  part, part   libraries"
     compare_layers "$doc:$first" "$scratch/layers" "$scratch/found"
 }
 
+# The parts a list names ($3, one a line) against layers_test.cpp's, each difference reported
+# at $1 ("FILE:LINE") with $2's wording of where a part is listed ("a row", "an app/PART/ line").
+report_part_differences() {
+    local where=$1 listing=$2 found=$3
+    cut -d' ' -f1 "$scratch/layers" | sort > "$scratch/parts"
+    diff "$scratch/parts" "$found" | sed -n 's/^\([<>]\) //p' > "$scratch/parts-diff" || true
+    while read -r part; do
+        if grep -qx "$part" "$scratch/parts"; then
+            report "$where: part '$part' (tests/unit/layers_test.cpp) has no $listing"
+        else
+            report "$where: $listing names '$part', which tests/unit/layers_test.cpp does not"
+        fi
+    done < "$scratch/parts-diff"
+}
+
 check_design_parts() { # DESIGN.md: the table's rows "| part | `app/part/` ..."
     local doc=$1 first
     first=$(grep -n -m1 '^| [a-z_]* | `app/' "$doc" | cut -d: -f1)
     [ -n "$first" ] || { report "$doc:1: no table of parts"; return; }
     sed -n 's/^| \([a-z_]*\) | `app\/.*/\1/p' "$doc" | sort > "$scratch/found-parts"
-    cut -d' ' -f1 "$scratch/layers" | sort > "$scratch/parts"
-    diff "$scratch/parts" "$scratch/found-parts" | sed -n 's/^\([<>]\) //p' > "$scratch/parts-diff" || true
-    while read -r part; do
-        if grep -qx "$part" "$scratch/parts"; then
-            report "$doc:$first: part '$part' (tests/unit/layers_test.cpp) has no row in the table of parts"
-        else
-            report "$doc:$first: the table of parts has a row '$part', which tests/unit/layers_test.cpp does not"
-        fi
-    done < "$scratch/parts-diff"
+    report_part_differences "$doc:$first" "row in the table of parts" "$scratch/found-parts"
 }
 
 check_layout() { # usage.md's Layout: the app/PART/ lines
@@ -133,15 +140,7 @@ check_layout() { # usage.md's Layout: the app/PART/ lines
     first=$(grep -n -m1 '^app/[a-z_]*/ ' "$doc" | cut -d: -f1)
     [ -n "$first" ] || { report "$doc:1: no Layout of app/'s folders"; return; }
     sed -n 's/^app\/\([a-z_]*\)\/ .*/\1/p' "$doc" | sort > "$scratch/found-folders"
-    cut -d' ' -f1 "$scratch/layers" | sort > "$scratch/parts"
-    diff "$scratch/parts" "$scratch/found-folders" | sed -n 's/^\([<>]\) //p' > "$scratch/folders-diff" || true
-    while read -r part; do
-        if grep -qx "$part" "$scratch/parts"; then
-            report "$doc:$first: part '$part' (tests/unit/layers_test.cpp) has no app/$part/ line"
-        else
-            report "$doc:$first: app/$part/ is listed, but tests/unit/layers_test.cpp has no part '$part'"
-        fi
-    done < "$scratch/folders-diff"
+    report_part_differences "$doc:$first" "app/PART/ line in the Layout" "$scratch/found-folders"
 }
 
 check_chain() { # app/CMakeLists.txt: "#   core <- scene <- {gpu, ref, compare} <- ..." lines

@@ -9,8 +9,8 @@
 #include "core/image.h"
 #include "plot/page.h"
 
-// In plot's namespace (shadelab::bench), beside the Page they probe.
-namespace shadelab::bench {
+// In plot's namespace, beside the Page they probe.
+namespace shadelab::plot {
 
 inline constexpr Rgba8 kWhite{255, 255, 255, 255};
 
@@ -45,4 +45,4 @@ inline PixelBox boundsOf(const Image& image, Rgba8 colour, const PixelBox& withi
     return box;
 }
 
-} // namespace shadelab::bench
+} // namespace shadelab::plot

@@ -20,6 +20,8 @@
 #include "support/page_probes.h"
 
 namespace shadelab::bench {
+// The page, charts and colours of plot/.
+using namespace plot;
 namespace {
 
 // ---- the contact sheet -------------------------------------------------------------------

@@ -11,7 +11,7 @@
 #include "plot/chart.h"
 #include "support/page_probes.h"
 
-namespace shadelab::bench {
+namespace shadelab::plot {
 namespace {
 
 void expectFiniteAxis(const ChartAxis& axis) {
@@ -524,4 +524,4 @@ TEST(ChartPalette, ColoursAreDistinct) {
 }
 
 } // namespace
-} // namespace shadelab::bench
+} // namespace shadelab::plot
