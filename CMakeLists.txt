@@ -75,6 +75,7 @@ if(SHADELAB_FUZZ)
     # core/inside.cpp for atomic_write.cpp's FileSet::stageInside, core/json_read.cpp for
     # gltf_reader.cpp's jsonNestingDepth.
     add_executable(shadelab_fuzz_gltf tests/fuzz/fuzz_gltf.cpp app/scene/gltf_loader.cpp
+        app/scene/gltf_accessors.cpp app/scene/gltf_scene_builder.cpp
         app/scene/scene.cpp app/core/image.cpp app/core/image_io.cpp app/core/files.cpp app/core/atomic_write.cpp
         app/core/inside.cpp app/core/json_read.cpp app/core/image_library.cpp app/core/oiio_module.cpp
         app/core/dynamic_library.cpp app/scene/gltf_schema.cpp app/scene/gltf_reader.cpp)
@@ -95,9 +96,9 @@ if(SHADELAB_FUZZ)
     # draws through render::SceneRenderer.
     add_executable(shadelab_fuzz_ci_inputs tests/fuzz/fuzz_ci_inputs.cpp
         app/suite/suite_file.cpp app/suite/suite_case.cpp app/suite/patterns.cpp app/suite/expectations.cpp
-        app/suite/results.cpp app/suite/run_record.cpp
+        app/suite/results.cpp app/suite/run_record.cpp app/suite/attachments.cpp app/suite/worker_protocol.cpp
         app/core/csv.cpp app/core/files.cpp app/core/inside.cpp app/core/json_read.cpp
-        app/core/process_info.cpp app/core/shards.cpp app/core/suggest.cpp app/core/image.cpp
+        app/core/process_info.cpp app/core/shards.cpp app/core/statistics.cpp app/core/suggest.cpp app/core/image.cpp
         ${PROJECT_BINARY_DIR}/app/build_info.cpp
         app/core/image_library.cpp app/core/dynamic_library.cpp app/compare/image_compare.cpp app/shading/frame.cpp
         app/render/backend.cpp app/scene/procedural_scene.cpp app/scene/procedural.cpp app/scene/scene.cpp)
