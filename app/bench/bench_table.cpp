@@ -81,10 +81,9 @@ long long asInteger(std::size_t n) { return static_cast<long long>(n); }
 long long asInt(int n) { return n; }
 double asReal(double x) { return x; }
 
-} // namespace
-
-const std::vector<Column>& benchColumns() {
-    static const std::vector<Column> columns = {
+// What a cell is: its scene and backend.
+std::vector<Column> cellColumns() {
+    return {
         {"scene", "procedural shape",
          [](const BenchRow& r) -> CellValue { return r.cell.scene.name; },
          [](BenchRow& r, const json* v, const ColumnReader& c) {
@@ -114,6 +113,12 @@ const std::vector<Column>& benchColumns() {
          [](BenchRow& r, const json* v, const ColumnReader& c) {
              r.cell.backend = parseBackend(as<std::string>(v, c), c.where);
          }},
+    };
+}
+
+// How the cell draws: precision, interpolation, lights, budget and size.
+std::vector<Column> drawingColumns() {
+    return {
         {"precision",
          "fragment precision: highp, or mediump (llvmpipe: real fp16; cpu: the half emulation)",
          [](const BenchRow& r) -> CellValue { return std::string(toString(r.cell.precision)); },
@@ -150,6 +155,12 @@ const std::vector<Column>& benchColumns() {
         {"height", "image height",
          [](const BenchRow& r) -> CellValue { return static_cast<long long>(r.cell.size.height); },
          SHADELAB_READ(cell.size.height, int)},
+    };
+}
+
+// How long its frames took: their count and quartiles, and the prediction.
+std::vector<Column> frameColumns() {
+    return {
         {"frames", "timed frames over all rounds",
          [](const BenchRow& r) { return integer(r.timing.frames); },
          // The single frames are not in the file, only how many there were.
@@ -190,6 +201,12 @@ const std::vector<Column>& benchColumns() {
              if (v && !v->is_null() && !(r.predictedMs >= 0.0 && r.predictedMs < 1e9))
                  throw Error("{}: \"predicted_ms\" {} is not a time", c.where, r.predictedMs);
          }},
+    };
+}
+
+// Its rounds, its read-back and first frame, and the rates they give.
+std::vector<Column> rateColumns() {
+    return {
         {"round_median_ms_min", "lowest of the per-round medians",
          [](const BenchRow& r) -> CellValue {
              return shadelab::quantile(r.timing.roundMediansMs, 0.0);
@@ -220,6 +237,12 @@ const std::vector<Column>& benchColumns() {
          [](const BenchRow& r) -> CellValue { return r.trianglesPerSecond(); }, nullptr},
         {"fragments_per_s", "covered pixels / median frame time",
          [](const BenchRow& r) -> CellValue { return r.fragmentsPerSecond(); }, nullptr},
+    };
+}
+
+// How far from the exact image: the errors, where they fall, the footprint.
+std::vector<Column> accuracyColumns() {
+    return {
         {"rmse", "RMS error against the exact image over the footprint, 8-bit steps",
          [](const BenchRow& r) -> CellValue { return r.accuracy.rmse; },
          SHADELAB_READ(accuracy.rmse, double)},
@@ -252,6 +275,12 @@ const std::vector<Column>& benchColumns() {
          [](const BenchRow& r) { return integer(r.accuracy.footprintPixels); },
          SHADELAB_READ(accuracy.footprintPixels, std::size_t)},
         // Auto cells (docs/auto.md): the prediction, and the oracle's choice timed beside it.
+    };
+}
+
+// --mode auto's cells: the decision, its bound and its cost, and the oracle's.
+std::vector<Column> autoColumns() {
+    return {
         {"auto_mix", "auto: the predicted choice (\"1 gouraud x8\"), what the cell draws",
          SHADELAB_AUTO(mix, asText)},
         {"auto_bound", "auto: the largest a priori bound of the chosen drawings, steps",
@@ -277,6 +306,19 @@ const std::vector<Column>& benchColumns() {
         {"oracle_frame_ms_q3", "auto: its third quartile",
          SHADELAB_AUTO(oracleTiming.q3Ms, asReal)},
     };
+}
+
+} // namespace
+
+const std::vector<Column>& benchColumns() {
+    static const std::vector<Column> columns = [] {
+        std::vector<Column> all;
+        for (std::vector<Column> group : {cellColumns(), drawingColumns(), frameColumns(),
+                                          rateColumns(), accuracyColumns(), autoColumns()})
+            all.insert(all.end(), std::make_move_iterator(group.begin()),
+                       std::make_move_iterator(group.end()));
+        return all;
+    }();
     return columns;
 }
 #undef SHADELAB_READ
