@@ -479,7 +479,8 @@ std::vector<ExtremeCase> extremeCases() {
         };
         cases.push_back(c);
     }
-    // The same bad normals in a file: the loader repairs them (gltf_loader.cpp, repairNormals).
+    // The same bad normals in a file: the loader repairs them (gltf_scene_builder.cpp,
+    // repairNormals).
     for (auto [name, bad, why] : badNormals) {
         ExtremeCase c;
         c.name = std::string("file_") + name;
