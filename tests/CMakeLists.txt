@@ -106,7 +106,7 @@ if(SHADELAB_FRESH_ROOT_TESTS)
     set_tests_properties(fresh_root PROPERTIES LABELS fresh-root TIMEOUT 3600 RUN_SERIAL TRUE)
 endif()
 
-# The C++ of app/ and tests/ as Debian 12's clang-format 14 writes it (label format; a second
+# The C++ of app/ and tests/ as Debian 12's clang-format 14 writes it (label format; about 2 s
 # here), with its negative control.
 add_test(NAME format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/format_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format PROPERTIES LABELS format TIMEOUT 120)

@@ -98,11 +98,9 @@ private:
     // Auto cells: the choices, predicted and measured, each with a renderer of its own.
     void decideAutoCells() {
         for (std::size_t g = 0; g < group_.size(); ++g)
-            if (cells_[group_[g]].isAuto()) {
-                step_(fmt::format("{} (deciding)", cells_[group_[g]].label()));
-                AutoDrawings& a =
-                    autos_.emplace(g, decide(cells_[group_[g]], scene_)).first->second;
-                const BenchCell& cell = cells_[group_[g]];
+            if (const BenchCell& cell = cells_[group_[g]]; cell.isAuto()) {
+                step_(fmt::format("{} (deciding)", cell.label()));
+                AutoDrawings& a = autos_.emplace(g, decide(cell, scene_)).first->second;
                 a.predicted = render::makeSceneRenderer(cell.backend, a.predictedScene,
                                                         optionsOf(cell), &contexts_);
                 a.oracle = render::makeSceneRenderer(cell.backend, a.oracleScene, optionsOf(cell),
