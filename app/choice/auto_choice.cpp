@@ -74,7 +74,7 @@ std::size_t trianglesBelow(const Scene& scene, std::size_t instance, const Frame
 std::size_t chooseCandidate(const std::vector<Candidate>& candidates) {
     std::size_t phong = candidates.size();
     for (std::size_t i = 0; i < candidates.size(); ++i)
-        if (candidates[i].drawing.mode == ShadingMode::Phong && !candidates[i].drawing.subdivides())
+        if (candidates[i].drawing.mode == ShadingMode::Phong && candidates[i].drawing.asGiven())
             phong = i;
     const std::size_t best = cheapestWithinBudget(candidates);
     if (phong == candidates.size() || best == candidates.size() || best == phong) return best;
@@ -91,6 +91,8 @@ double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame,
 }
 
 std::string Candidate::name() const {
+    if (drawing.simplifies())
+        return fmt::format("{} coarse x{}", toString(drawing.mode), drawing.blockSize);
     if (drawing.mode != ShadingMode::Gouraud) return toString(drawing.mode);
     int finest = 1;
     for (std::size_t t = 0; t < drawing.levels.size(); ++t)
@@ -139,7 +141,7 @@ double AutoDecision::phongCostMs() const {
     double sum = 0.0;
     for (const PrimitiveDecision& p : primitives)
         for (const Candidate& c : p.candidates)
-            if (c.drawing.mode == ShadingMode::Phong) sum += c.costMs;
+            if (c.drawing.mode == ShadingMode::Phong && c.drawing.asGiven()) sum += c.costMs;
     return sum;
 }
 
@@ -221,7 +223,9 @@ std::vector<RefineRequest> addPhongAskRefinement(const Scene& scene, const Frame
         PrimitiveDecision& p = decision.primitives[i];
         p.candidates.push_back(phongCandidate(scene, i, frame, cost));
         const std::size_t best = chooseCandidate(p.candidates);
-        if (p.candidates[best].drawing.mode != ShadingMode::Phong || p.pixels == 0) continue;
+        if (!p.candidates[best].drawing.asGiven() ||
+            p.candidates[best].drawing.mode != ShadingMode::Phong || p.pixels == 0)
+            continue;
         const Candidate& gouraud = p.candidates[1];
         if (gouraud.withinBudget) continue;
         // A cut pays only where it beats Phong by the margin.
@@ -270,7 +274,7 @@ bool remeasureTogether(const Scene& scene, const Frame& frame, int budget, std::
         p.largest = m[i].largest;
         p.coveredInOneOnly = m[i].coveredInOneOnly;
         decision.coveredInOneOnly += m[i].coveredInOneOnly;
-        if (p.choice().drawing.mode != ShadingMode::Phong &&
+        if (!(p.choice().drawing.mode == ShadingMode::Phong && p.choice().drawing.asGiven()) &&
             (m[i].largest > budget || m[i].coveredInOneOnly > allowance)) {
             p.candidates[p.chosen].withinBudget = false;
             p.chosen = chooseCandidate(p.candidates);

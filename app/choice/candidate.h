@@ -17,6 +17,9 @@ struct Candidate {
     double costMs = 0.0;              // the cost model's, for its triangles and the pixels
     bool withinBudget = false;
     double bound = -1.0; // predicted: the a priori bound, steps (< 0: not predicted)
+    // A simplified drawing: its blocks drawn coarse, of all its whole blocks (the rest keep their
+    // cells: near a contour, or over budget).
+    std::size_t coarseBlocks = 0, blocks = 0;
 
     std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong"
 };

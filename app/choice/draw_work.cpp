@@ -265,7 +265,7 @@ std::vector<DrawShape> choiceDraws(const Scene& scene, std::size_t instanceIndex
         shape.work = meshWork(drawn, instance, frame, doubleSided, mode);
         out.push_back(shape);
     };
-    if (!choice.subdivides() && !choice.mixed()) {
+    if (choice.asGiven()) {
         add(mesh, choice.mode);
         return out;
     }

@@ -3,6 +3,7 @@
 #include <array>
 
 #include "choice/predict_refinement.h"
+#include "choice/simplified_bound.h"
 #include "scene/normals.h"
 
 namespace shadelab::choice {
@@ -155,6 +156,20 @@ void addRefinedCandidate(const RefinementInput& in, const PrimitiveCost& msOf, d
     }
 }
 
+// The simplified candidates (choice/simplified_bound.h) beside the others, before Phong, and the
+// choice made again: they are weighed however the mesh's own triangles fared, since a mesh
+// whose vertices cost more than Phong's fragments save is what they are for.
+Prediction withSimplified(Prediction p, const Scene& scene, std::size_t instance,
+                          const Frame& frame, double within, const PrimitiveCost& msOf,
+                          const PredictOptions& options) {
+    std::vector<Candidate> simplified =
+        simplifiedCandidates(scene, instance, frame, within, msOf, options);
+    p.candidates.insert(p.candidates.end() - 1, std::make_move_iterator(simplified.begin()),
+                        std::make_move_iterator(simplified.end()));
+    p.chosen = chooseCandidate(p.candidates);
+    return p;
+}
+
 } // namespace
 
 Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const Frame& phongFrame,
@@ -169,12 +184,17 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     // pixel count the primitive can cover (its bounding box on screen), Phong is the choice
     // and there is nothing to bound: a fine mesh, whose vertices cost more than Phong's
     // fragments save (sphere:1024 at 800x600: Gouraud 87 ms, Phong 70 ms in docs/trade/bench.json).
+    // Within budget: bound < E (then rounding keeps every pixel within E), less 1/64 step for
+    // the GPU's float arithmetic. A triangle's bound is tightened (sampled) only where the
+    // analytic one is not already within.
+    const double within = budget - 1.0 / 64.0;
     const ModelBox box = modelBox(given);
     const std::size_t most = boxPixels(box, instance, phongFrame);
     if (phongCheapestUpTo(scene, given, phongFrame, box, most, cost)) {
         phong.costMs = msOf.ms(ShadingMode::Phong, meshWork(given, instance, phongFrame,
                                                             doubleSided, ShadingMode::Phong));
-        return phongOnly(phong, most);
+        return withSimplified(phongOnly(phong, most), scene, instanceIndex, phongFrame, within,
+                              msOf, options);
     }
     // The screen area is at most the image's.
     const WindowTriangles window = windowTriangles(given, instance, phongFrame, doubleSided);
@@ -183,11 +203,9 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         std::min(sum.area, static_cast<double>(phongFrame.width) * phongFrame.height));
     const WholeMs ms = wholeMs(msOf, sum, triangles, box);
     phong.costMs = ms.phong;
-    if (!unrefinedCanBeatPhong(ms)) return phongOnly(phong, pixels);
-    // Within budget: bound < E (then rounding keeps every pixel within E), less 1/64 step for
-    // the GPU's float arithmetic. A triangle's bound is tightened (sampled) only where the
-    // analytic one is not already within.
-    const double within = budget - 1.0 / 64.0;
+    if (!unrefinedCanBeatPhong(ms))
+        return withSimplified(phongOnly(phong, pixels), scene, instanceIndex, phongFrame, within,
+                              msOf, options);
     const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
     const std::vector<TriangleBound> bounds =
         boundTriangles(scene, mesh, instance, phongFrame, options, within);
@@ -198,8 +216,8 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
                              window, bounds, within,   doubleSided};
     addRefinedCandidate(in, msOf, phong.costMs, budget, p.candidates);
     p.candidates.push_back(phong);
-    p.chosen = chooseCandidate(p.candidates); // never dearer than Phong by the model
-    return p;
+    // never dearer than Phong by the model
+    return withSimplified(std::move(p), scene, instanceIndex, phongFrame, within, msOf, options);
 }
 
 } // namespace shadelab::choice

@@ -94,20 +94,6 @@ double normalRate(const dvec3 p[3], const dvec3 u[3], double* alongN) {
 
 double maxComponent(const vec3& v) { return std::max({double(v.x), double(v.y), double(v.z)}); }
 
-// The largest colour a texel of the primitive can have: baseColorFactor x texture (<= 1) x COLOR_0.
-double largestTexel(const Scene& scene, const Mesh& mesh) {
-    double factor = 1.0;
-    if (mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size())
-        factor = maxComponent(vec3(scene.materials[mesh.material].baseColorFactor));
-    double colors = 1.0;
-    if (!mesh.colors.empty()) {
-        colors = 0.0;
-        for (const vec4& c : mesh.colors)
-            colors = std::max(colors, maxComponent(vec3(c)));
-    }
-    return std::max(0.0, factor * colors);
-}
-
 // Phong's normal at a corner (phong.vert): uNMatrix n, normalised unless the mesh's normals are
 // already Phong's interpolated ones (a subdivided mesh).
 dvec3 cornerNormal(const Mesh& mesh, std::uint32_t vertex, const dmat3& normalMatrix) {
@@ -584,6 +570,19 @@ std::vector<TriangleBound> boundTriangles(const Scene& scene, const Mesh& mesh,
                                           const Instance& instance, const Frame& frame,
                                           const PredictOptions& options, double enough) {
     return boundPieces(scene, mesh, instance, frame, options, enough, {});
+}
+
+double largestTexel(const Scene& scene, const Mesh& mesh) {
+    double factor = 1.0;
+    if (mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size())
+        factor = maxComponent(vec3(scene.materials[mesh.material].baseColorFactor));
+    double colors = 1.0;
+    if (!mesh.colors.empty()) {
+        colors = 0.0;
+        for (const vec4& c : mesh.colors)
+            colors = std::max(colors, maxComponent(vec3(c)));
+    }
+    return std::max(0.0, factor * colors);
 }
 
 } // namespace shadelab::choice

@@ -59,10 +59,17 @@ inline constexpr int kSampleGrid = 8;
 struct PredictOptions {
     // a negative control: the lighting bounded as if the shininess were 2
     bool ignoreShininess = false;
+    // a negative control: simplified blocks chosen without asking whether they face the eye, so
+    // a contour may lie inside a coarse block (choice/simplified_bound.h)
+    bool ignoreContours = false;
     // Threads that bound the triangles (1 or 2): 2 where the machine has them and a mesh has
     // enough triangles to share; the viewer's chooser uses 1, leaving a core to the frame.
     int threads = 2;
 };
+
+// The largest colour a texel of the primitive can have: baseColorFactor x texture (<= 1) x
+// COLOR_0.
+double largestTexel(const Scene& scene, const Mesh& mesh);
 
 // Per triangle of `mesh` drawn as `instance` in `frame` (normals as Gouraud and Phong use them:
 // the caller passes withNormals(mesh, frame.normals)); kUnbounded where no bound holds (a spot

@@ -450,6 +450,7 @@ Mesh uvSphere(int segments, int rings, float radius) {
     Mesh mesh;
     mesh.name = "uvSphere";
     mesh.surface = AnalyticSurface{AnalyticSurface::Kind::Sphere, radius};
+    mesh.grid = GridLayout{AnalyticSurface::Kind::Sphere, segments, rings};
 
     // Longitude phi = 2 pi u turns from +Z towards +X, so u grows to the right seen from
     // outside; colatitude theta = pi v runs from +Y down.
@@ -539,6 +540,7 @@ Mesh torus(int majorSegments, int minorSegments, float majorRadius, float minorR
     mesh.surface = AnalyticSurface{.kind = AnalyticSurface::Kind::Torus,
                                    .majorRadius = majorRadius,
                                    .minorRadius = minorRadius};
+    mesh.grid = GridLayout{AnalyticSurface::Kind::Torus, majorSegments, minorSegments};
 
     // u turns around Y as on the sphere (from +Z towards +X); v = 0 is the outer equator and
     // v grows downwards there, so the texture reads unmirrored from outside.
@@ -570,6 +572,7 @@ Mesh plane(int subdivisions, float halfExtent) {
     Mesh mesh;
     mesh.name = "plane";
     mesh.surface = AnalyticSurface{.kind = AnalyticSurface::Kind::Plane, .halfExtent = halfExtent};
+    mesh.grid = GridLayout{AnalyticSurface::Kind::Plane, subdivisions, subdivisions};
 
     // Seen from above, +X is right and +Z is down: the picture's orientation for u and v.
     for (int i = 0; i <= subdivisions; ++i) {
@@ -595,6 +598,7 @@ Mesh teapot(int tessellation) {
     Mesh mesh;
     mesh.name = "teapot";
     mesh.surface = AnalyticSurface{.kind = AnalyticSurface::Kind::Teapot};
+    mesh.grid = GridLayout{AnalyticSurface::Kind::Teapot, tessellation, tessellation};
 
     // The data's Z up becomes Y up by a quarter turn about X, (x, y, z) -> (x, z, -y): a
     // rotation, so it keeps every patch's orientation.

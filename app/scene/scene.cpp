@@ -1,6 +1,7 @@
 #include "scene/scene.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace shadelab {
 
@@ -41,6 +42,40 @@ BoundingSphere boundingSphere(const Scene& scene) {
             sphere.radius = std::max(sphere.radius, glm::length(world - sphere.center));
         }
     return sphere;
+}
+
+Mesh withOnlyUsedVertices(const Mesh& mesh, const std::vector<std::uint32_t>& indices) {
+    constexpr std::uint32_t kUnused = ~std::uint32_t{0};
+    std::vector<std::uint32_t> renumbered(mesh.positions.size(), kUnused);
+    std::vector<std::uint32_t> kept;
+    Mesh out;
+    out.name = mesh.name;
+    out.material = mesh.material;
+    out.normalsAsInterpolated = mesh.normalsAsInterpolated;
+    out.surface = mesh.surface;
+    out.grid = mesh.grid;
+    out.indices.reserve(indices.size());
+    for (std::uint32_t v : indices) {
+        if (renumbered[v] == kUnused) {
+            renumbered[v] = static_cast<std::uint32_t>(kept.size());
+            kept.push_back(v);
+        }
+        out.indices.push_back(renumbered[v]);
+    }
+    // Only the values used are copied, not the whole mesh's (a coarse drawing of a million
+    // triangles uses a fraction of them).
+    const auto pick = [&](const auto& values, auto& into) {
+        if (values.empty()) return;
+        into.reserve(kept.size());
+        for (std::uint32_t v : kept)
+            into.push_back(values[v]);
+    };
+    pick(mesh.positions, out.positions);
+    pick(mesh.normals, out.normals);
+    pick(mesh.texcoords[0], out.texcoords[0]);
+    pick(mesh.texcoords[1], out.texcoords[1]);
+    pick(mesh.colors, out.colors);
+    return out;
 }
 
 } // namespace shadelab

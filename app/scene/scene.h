@@ -2,6 +2,7 @@
 // The scene as every renderer sees it, independent of glTF and of GL: triangle meshes in
 // model space, placed in world space by instances, with materials, textures, cameras and
 // lights. Data flows one way: file -> Scene -> renderer -> Image.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,14 @@ struct Material {
     bool doubleSided = false;
 };
 
+// The builder and the counts of a procedural mesh (scene/procedural.h): uvSphere(u = segments,
+// v = rings), torus(u = major, v = minor segments), plane(u = v = subdivisions), teapot(u = v =
+// tessellation).
+struct GridLayout {
+    AnalyticSurface::Kind kind = AnalyticSurface::Kind::Sphere;
+    int u = 0, v = 0;
+};
+
 // A triangle list. Every attribute array is empty or has positions.size() entries.
 struct Mesh {
     std::string name;
@@ -54,9 +63,17 @@ struct Mesh {
     bool normalsAsInterpolated = false;
     // The surface the triangles approximate, for procedural meshes (the exact renderer's).
     std::optional<AnalyticSurface> surface;
+    // How a procedural mesh's vertices lie in rows and columns (scene/grid_chart.h), so that
+    // --mode auto can draw the same surface with fewer triangles (scene/coarse_grid.h).
+    std::optional<GridLayout> grid;
 
     std::size_t triangleCount() const { return indices.size() / 3; }
 };
+
+// `mesh` with only the vertices `indices` use, in their order: a part of a drawing holds (and
+// uploads) its own vertices, not the whole mesh's. The values are copied bit for bit, so where
+// two parts meet they still share every position and normal (no crack).
+Mesh withOnlyUsedVertices(const Mesh& mesh, const std::vector<std::uint32_t>& indices);
 
 struct Instance {
     int mesh = 0;

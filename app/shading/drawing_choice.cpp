@@ -59,44 +59,13 @@ std::vector<char> windowFacing(const Mesh& mesh, const Instance& instance, const
     return facing;
 }
 
-namespace {
-// `mesh` with only the vertices `indices` use, in their order: a part of a mixed drawing
-// holds (and uploads) its own vertices, not the whole cut's. The values are copied bit for
-// bit, so where the two parts meet they still share every position and normal (no crack).
-Mesh withOnlyUsedVertices(const Mesh& mesh, const std::vector<std::uint32_t>& indices) {
-    constexpr std::uint32_t kUnused = ~std::uint32_t{0};
-    std::vector<std::uint32_t> renumbered(mesh.positions.size(), kUnused);
-    std::vector<std::uint32_t> kept;
-    Mesh out = mesh;
-    out.indices.clear();
-    out.indices.reserve(indices.size());
-    for (std::uint32_t v : indices) {
-        if (renumbered[v] == kUnused) {
-            renumbered[v] = static_cast<std::uint32_t>(kept.size());
-            kept.push_back(v);
-        }
-        out.indices.push_back(renumbered[v]);
-    }
-    const auto pick = [&](auto& values) {
-        if (values.empty()) return;
-        std::remove_reference_t<decltype(values)> picked;
-        picked.reserve(kept.size());
-        for (std::uint32_t v : kept)
-            picked.push_back(values[v]);
-        values = std::move(picked);
-    };
-    pick(out.positions);
-    pick(out.normals);
-    pick(out.texcoords[0]);
-    pick(out.texcoords[1]);
-    pick(out.colors);
-    return out;
-}
-} // namespace
-
 ChosenMeshes chosenMeshes(const Scene& scene, const Instance& instance, const Frame& frame,
                           const DrawingChoice& choice) {
     ChosenMeshes out;
+    if (choice.simplifies()) {
+        out.drawn = *choice.simplified;
+        return out;
+    }
     // The normals Gouraud and Phong would use (--normals), then Phong's at every new vertex.
     const Mesh source = withNormals(scene.meshes[instance.mesh], frame.normals);
     if (!choice.phong.empty() && choice.phong.size() != source.triangleCount())
@@ -133,7 +102,7 @@ Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choi
     for (std::size_t i = 0; i < choices.size(); ++i) {
         const DrawingChoice& choice = choices[i];
         frame.instanceModes.push_back(choice.mode);
-        if (!choice.subdivides() && !choice.mixed()) continue;
+        if (choice.asGiven()) continue;
         Instance& instance = scene.instances[i];
         ChosenMeshes meshes = chosenMeshes(scene, instance, frame, choice);
         if (meshes.phongPart) {

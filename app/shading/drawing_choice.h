@@ -1,6 +1,7 @@
 #pragma once
 // What `--mode auto` decides for each instance, and the scene and frame that draw it
 // (docs/auto.md): a mode, and for Gouraud a subdivision level per triangle (scene/subdivision.h).
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -21,8 +22,15 @@ struct DrawingChoice {
     // prediction draws, since it cannot see what lies behind a contour whose cut points move a
     // pixel centre across it by rounding; the oracle measures that and may cut them.
     bool contoursWhole = false;
+    // Drawn instead of the instance's mesh, in `mode` (Phong): the same surface with fewer
+    // triangles (scene/coarse_grid.h), shared by every copy of the choice; null: the mesh as it
+    // is. `blockSize` names it (cells a side of its coarse blocks).
+    std::shared_ptr<const Mesh> simplified{};
+    int blockSize = 0;
 
     bool subdivides() const;
+    bool simplifies() const { return simplified != nullptr; }
+    bool asGiven() const { return !subdivides() && !mixed() && !simplifies(); } // the mesh as it is
     bool mixed() const;             // some triangles in Phong
     std::size_t phongCount() const; // how many
 };
@@ -46,13 +54,13 @@ struct ChosenMeshes {
 ChosenMeshes chosenMeshes(const Scene& scene, const Instance& instance, const Frame& frame,
                           const DrawingChoice& choice);
 
-// `scene` with each instance drawn as `choices` says (one per instance): an instance whose
-// choice subdivides gets a mesh of its own, cut with the normal matrix it has in `frame`
-// (Phong's normals depend on it) and appended to the meshes; the originals stay. A mixed
-// choice's cut mesh is split in two that share every vertex (no crack where they meet): the
-// instance draws the Gouraud part, and an instance appended after the scene's own draws the
-// Phong part. `frame`'s instanceModes are set to the chosen modes (Phong for the appended).
-// Throws Error when a choice does not fit its mesh.
+// `scene` with each instance drawn as `choices` says (one per instance): a simplified choice's
+// instance draws its mesh (appended); an instance whose choice subdivides gets a mesh of its own,
+// cut with the normal matrix it has in `frame` (Phong's normals depend on it) and appended to the
+// meshes; the originals stay. A mixed choice's cut mesh is split in two that share every vertex (no
+// crack where they meet): the instance draws the Gouraud part, and an instance appended after the
+// scene's own draws the Phong part. `frame`'s instanceModes are set to the chosen modes (Phong for
+// the appended). Throws Error when a choice does not fit its mesh.
 Scene withChoices(Scene scene, Frame& frame, std::span<const DrawingChoice> choices);
 
 } // namespace shadelab

@@ -8,6 +8,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include "choice/simplified_bound.h"
 #include "core/error.h"
 #include "shading/drawing_choice.h"
 
@@ -53,7 +54,8 @@ bool AutoChoice::holdsFor(const Scene& askedScene, const Frame& phongFrame, int 
     if (!sameChoiceInputs(frame, phongFrame, false)) return false;
     if (budget == 0) return true;
     for (std::size_t i = 0; i < boxes.size(); ++i)
-        if (!choice::phongCheapestUpTo(
+        if (choice::maySimplify(*source, i, phongFrame) ||
+            !choice::phongCheapestUpTo(
                 *source, source->meshes[source->instances[i].mesh], phongFrame, boxes[i],
                 choice::boxPixels(boxes[i], source->instances[i], phongFrame), cost))
             return false;
@@ -159,9 +161,8 @@ AutoChoice AutoChooser::choose(const Request& request) const {
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
         const std::vector<DrawingChoice> choices = out.decision.choices();
-        const bool cuts = std::any_of(choices.begin(), choices.end(), [](const DrawingChoice& c) {
-            return c.subdivides() || c.mixed();
-        });
+        const bool cuts = std::any_of(choices.begin(), choices.end(),
+                                      [](const DrawingChoice& c) { return !c.asGiven(); });
         Frame drawn = request.frame;
         if (cuts) {
             out.scene = std::make_shared<const Scene>(withChoices(*request.scene, drawn, choices));

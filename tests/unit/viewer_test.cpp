@@ -150,11 +150,20 @@ TEST(AutoChooser, AFrameAutoCannotChooseForIsReportedNotThrown) {
 namespace shadelab::viewer {
 namespace {
 
-// A fine mesh in a small window: no drawing is cheaper than Phong at any camera that shows
-// it whole, so the choice is not predicted again as the camera turns (the bench's largest mesh
-// at 800x600 is such a case: torus:1024).
+// A mesh as a file gives it, without a procedural layout to simplify (choice/simplified_bound.h).
+Scene withoutLayout(Scene scene) {
+    for (Mesh& mesh : scene.meshes)
+        mesh.grid.reset();
+    return scene;
+}
+
+// A fine mesh in a small window: no drawing of its own triangles is cheaper than Phong at any
+// camera that shows it whole, so the choice is not predicted again as the camera turns (the
+// bench's largest mesh at 800x600 is such a case: torus:1024), where the mesh cannot be drawn
+// with fewer triangles.
 TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionChooses) {
-    const Scene scene = proceduralScene("torus:512"); // 131,072 vertices in 768 pixels
+    const Scene scene =
+        withoutLayout(proceduralScene("torus:512")); // 131,072 vertices in 768 pixels
     const choice::CostModel& cost = choice::costModelShipped("egl");
     RenderSettings settings;
     settings.width = 32;
@@ -174,13 +183,32 @@ TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionC
         << "holdsFor said what the prediction says";
 
     EXPECT_FALSE(made.holdsFor(scene, turned, 3, cost)) << "another budget";
-    const Scene other = proceduralScene("torus:512");
+    const Scene other = withoutLayout(proceduralScene("torus:512"));
     EXPECT_FALSE(made.holdsFor(other, turned, 2, cost)) << "another scene";
     settings.width = 1920;
     settings.height = 1080;
     settings.eye.reset();
     EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost))
         << "a window large enough for Gouraud to pay";
+}
+
+// The same mesh with its layout: fewer triangles are cheaper than Phong there, so Phong by cost
+// does not hold, and the choice is predicted again as the camera turns.
+TEST(AutoChooser, AFineProceduralMeshInASmallWindowIsDrawnWithFewerTriangles) {
+    const Scene scene = proceduralScene("torus:512");
+    const choice::CostModel& cost = choice::costModelShipped("egl");
+    RenderSettings settings;
+    settings.width = 32;
+    settings.height = 24;
+    AutoChooser chooser(cost);
+    chooser.request(scene, frameOf(scene, settings), 2);
+    const AutoChoice made = chooser.waitForNewest();
+    ASSERT_TRUE(made.error.empty()) << made.error;
+    EXPECT_FALSE(made.phongByCost);
+    EXPECT_NE(made.decision.mix().find("coarse"), std::string::npos) << made.decision.mix();
+    EXPECT_LT(made.trianglesDrawn, scene.triangleCount() / 4);
+    settings.eye = dvec3(2.0, 3.0, 4.0);
+    EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost));
 }
 
 TEST(AutoChooser, ACutChoiceHoldsOnlyForItsOwnCamera) {

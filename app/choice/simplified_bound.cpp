@@ -1,0 +1,739 @@
+#include "choice/simplified_bound.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <string_view>
+#include <unordered_map>
+
+#include "scene/coarse_grid.h"
+
+namespace shadelab::choice {
+namespace {
+
+constexpr double kInfinite = std::numeric_limits<double>::infinity();
+
+double angleBetween(const dvec3& a, const dvec3& b) {
+    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+}
+
+// How far a direction to a point turns when the point moves by `moved`, seen from `distance`.
+double turnOf(double moved, double distance) {
+    if (!(distance > 0.0)) return kInfinite;
+    return moved >= distance ? std::numbers::pi : std::asin(moved / distance);
+}
+
+// The shortest unit blend of `normals`: no blend of them is shorter than their least dot
+// product with their normalised sum (|a| >= a . m for a unit m).
+double shortestBlend(std::initializer_list<dvec3> normals) {
+    dvec3 sum(0.0);
+    for (const dvec3& n : normals)
+        sum += n;
+    const double length = glm::length(sum);
+    if (!(length > 0.0)) return 0.0;
+    double least = kInfinite;
+    for (const dvec3& n : normals)
+        least = std::min(least, glm::dot(n, sum / length));
+    return least;
+}
+
+// How fast the unit normal interpolated on a triangle turns per unit length: the operator norm
+// of the blend's Jacobian (the largest generalised eigenvalue of N^T N against E^T E) over the
+// blend's shortest length.
+double normalTurnRate(const std::array<dvec3, 3>& p, const std::array<dvec3, 3>& n) {
+    const dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const dvec3 n1 = n[1] - n[0], n2 = n[2] - n[0];
+    const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+    const double h11 = glm::dot(n1, n1), h12 = glm::dot(n1, n2), h22 = glm::dot(n2, n2);
+    const double a = g11 * g22 - g12 * g12;
+    if (!(a > 1e-24 * g11 * g22)) return kInfinite; // a degenerate triangle
+    const double b = h11 * g22 + h22 * g11 - 2.0 * h12 * g12;
+    const double c = h11 * h22 - h12 * h12;
+    const double largest = (b + std::sqrt(std::max(0.0, b * b - 4.0 * a * c))) / (2.0 * a);
+    const double shortest = shortestBlend({n[0], n[1], n[2]});
+    return shortest > 0.0 ? std::sqrt(std::max(0.0, largest)) / shortest : kInfinite;
+}
+
+// What the bound needs of a mesh whatever the view, computed once per mesh (model space).
+struct MeshCharts {
+    GridCharts charts;
+    std::vector<dvec3> position, normal;
+    std::vector<std::vector<double>> cellTurn; // per chart, per cell: its triangles' largest rate
+    // Per block size (kSimplifiedBlockSizes), per chart, per block: how near another sheet of the
+    // mesh comes (a lower bound; infinite where none is within a block's size). Empty for a
+    // mesh of one chart.
+    std::vector<std::vector<std::vector<double>>> otherSheet;
+};
+
+// A block's fine vertices' bounding sphere, and the positions of those on its chart's border.
+struct BlockSphere {
+    std::size_t chart = 0;
+    int br = 0, bc = 0;
+    dvec3 centre{0.0};
+    double radius = 0.0;
+    std::vector<dvec3> border;
+};
+
+BlockSphere blockSphere(const MeshCharts& m, std::size_t chart, int br, int bc, int s) {
+    const GridChart& g = m.charts.charts[chart];
+    BlockSphere b{chart, br, bc, dvec3(0.0), 0.0, {}};
+    const int r0 = br * s, c0 = bc * s;
+    for (int r = r0; r <= r0 + s; ++r)
+        for (int c = c0; c <= c0 + s; ++c) {
+            b.centre += m.position[g.vertex(r, c)];
+            if (r == 0 || c == 0 || r == g.rows || c == g.columns)
+                b.border.push_back(m.position[g.vertex(r, c)]);
+        }
+    b.centre /= static_cast<double>((s + 1) * (s + 1));
+    for (int r = r0; r <= r0 + s; ++r)
+        for (int c = c0; c <= c0 + s; ++c)
+            b.radius = std::max(b.radius, glm::length(m.position[g.vertex(r, c)] - b.centre));
+    return b;
+}
+
+// Two blocks of different charts that share a vertex position on their borders continue one
+// sheet across a seam (the teapot's patches); any other block of another chart is another sheet.
+bool shareSeam(const BlockSphere& a, const BlockSphere& b, double tolerance) {
+    for (const dvec3& p : a.border)
+        for (const dvec3& q : b.border)
+            if (glm::length(p - q) <= tolerance) return true;
+    return false;
+}
+
+// How near another sheet comes to each block (MeshCharts::otherSheet), through a grid of
+// cells twice the largest block's radius: a block's spheres within a block's size are looked at.
+std::vector<std::vector<double>> otherSheetDistances(const MeshCharts& m, int s) {
+    const BlockGrid blocks = blockGrid(m.charts, s);
+    std::vector<BlockSphere> all;
+    double largest = 0.0;
+    std::vector<std::vector<double>> out;
+    for (std::size_t k = 0; k < blocks.charts.size(); ++k) {
+        out.emplace_back(static_cast<std::size_t>(blocks.charts[k].rows * blocks.charts[k].columns),
+                         kInfinite);
+        for (int br = 0; br < blocks.charts[k].rows; ++br)
+            for (int bc = 0; bc < blocks.charts[k].columns; ++bc) {
+                all.push_back(blockSphere(m, k, br, bc, s));
+                largest = std::max(largest, all.back().radius);
+            }
+    }
+    if (!(largest > 0.0)) return out;
+    const double cell = 2.0 * largest, cap = largest, tolerance = 1e-6 * largest;
+    const auto cellOf = [&](const dvec3& p) { return glm::ivec3(glm::floor(p / cell)); };
+    const auto key = [](const glm::ivec3& c) {
+        return (static_cast<std::int64_t>(c.x) * 73856093) ^
+               (static_cast<std::int64_t>(c.y) * 19349663) ^
+               (static_cast<std::int64_t>(c.z) * 83492791);
+    };
+    std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+    for (std::size_t i = 0; i < all.size(); ++i)
+        grid[key(cellOf(all[i].centre))].push_back(i);
+    for (BlockSphere& b : all) {
+        const glm::ivec3 at = cellOf(b.centre);
+        double nearest = kInfinite;
+        for (int dx = -2; dx <= 2; ++dx)
+            for (int dy = -2; dy <= 2; ++dy)
+                for (int dz = -2; dz <= 2; ++dz) {
+                    const auto found = grid.find(key(at + glm::ivec3(dx, dy, dz)));
+                    if (found == grid.end()) continue;
+                    for (std::size_t j : found->second) {
+                        const BlockSphere& o = all[j];
+                        if (o.chart == b.chart) continue;
+                        const double lower = glm::length(o.centre - b.centre) - b.radius - o.radius;
+                        if (lower >= cap || lower >= nearest || shareSeam(b, o, tolerance))
+                            continue;
+                        nearest = std::max(0.0, lower);
+                    }
+                }
+        out[b.chart][static_cast<std::size_t>(b.br * blocks.charts[b.chart].columns + b.bc)] =
+            nearest;
+    }
+    return out;
+}
+
+std::shared_ptr<const MeshCharts> buildMeshCharts(const Mesh& mesh, GridCharts charts) {
+    auto out = std::make_shared<MeshCharts>();
+    out->charts = std::move(charts);
+    out->position.assign(mesh.positions.begin(), mesh.positions.end());
+    out->normal.assign(mesh.normals.begin(), mesh.normals.end());
+    for (std::size_t k = 0; k < out->charts.charts.size(); ++k) {
+        const GridChart& g = out->charts.charts[k];
+        std::vector<double> turn(static_cast<std::size_t>(g.rows * g.columns), kInfinite);
+        for (int r = 0; r < g.rows; ++r)
+            for (int c = 0; c < g.columns; ++c) {
+                if (!out->charts.whole(k, r, c)) continue;
+                double rate = 0.0;
+                for (std::int32_t t : out->charts.trianglesOf(k, r, c)) {
+                    std::array<dvec3, 3> p, n;
+                    for (int i = 0; i < 3; ++i) {
+                        const std::uint32_t v = mesh.indices[3 * static_cast<std::size_t>(t) + i];
+                        p[i] = out->position[v];
+                        n[i] = out->normal[v];
+                    }
+                    rate = std::max(rate, normalTurnRate(p, n));
+                }
+                turn[static_cast<std::size_t>(r * g.columns + c)] = rate;
+            }
+        out->cellTurn.push_back(std::move(turn));
+    }
+    if (out->charts.charts.size() > 1)
+        for (const int size : kSimplifiedBlockSizes)
+            out->otherSheet.push_back(otherSheetDistances(*out, size));
+    return out;
+}
+
+// Computed once per mesh and kept for the next prediction (the viewer predicts again as the
+// camera moves): the last few meshes, by their contents.
+std::shared_ptr<const MeshCharts> meshCharts(const Mesh& mesh) {
+    static std::mutex mutex;
+    static std::deque<std::pair<std::size_t, std::shared_ptr<const MeshCharts>>> kept;
+    const auto bytes = [](const auto& values) {
+        return std::string_view(reinterpret_cast<const char*>(values.data()),
+                                values.size() * sizeof(values[0]));
+    };
+    const std::size_t key = std::hash<std::string_view>{}(bytes(mesh.positions)) ^
+                            (std::hash<std::string_view>{}(bytes(mesh.normals)) * 31) ^
+                            (std::hash<std::string_view>{}(bytes(mesh.indices)) * 131);
+    {
+        const std::lock_guard lock(mutex);
+        for (const auto& [k, charts] : kept)
+            if (k == key && charts->position.size() == mesh.positions.size()) return charts;
+    }
+    std::optional<GridCharts> charts = gridCharts(mesh);
+    if (!charts) return nullptr;
+    std::shared_ptr<const MeshCharts> built = buildMeshCharts(mesh, std::move(*charts));
+    const std::lock_guard lock(mutex);
+    kept.emplace_front(key, built);
+    if (kept.size() > 4) kept.pop_back();
+    return built;
+}
+
+// A block's two surfaces compared at the same chart point, model space: the unit normals'
+// largest angle phi0 and the surfaces' largest distance G.
+struct BlockGap {
+    bool valid = false;
+    double phi0 = kInfinite, gap = kInfinite;
+    // The part of the surfaces' gap across the normal m of the block's centre vertex, and how far
+    // the block's normals turn from m.
+    double across = kInfinite, spread = kInfinite;
+};
+
+using ChartPoint = dvec2; // (row, column)
+
+// The points of the overlay of a block's coarse triangles on its cells where the differences
+// peak: every fine vertex of the block, and where a fan edge crosses a fine edge (a row, a
+// column or a diagonal r + c = k of the chart).
+std::vector<ChartPoint> overlayPoints(const std::vector<ChartTriangle>& triangles, int r0, int c0,
+                                      int s) {
+    std::vector<ChartPoint> points;
+    for (int r = r0; r <= r0 + s; ++r)
+        for (int c = c0; c <= c0 + s; ++c)
+            points.push_back(ChartPoint(r, c));
+    if (triangles.size() <= 2) return points; // the corner triangles follow fine diagonals
+    for (const ChartTriangle& t : triangles) {
+        const ChartPoint from(t[0][0], t[0][1]), to(t[1][0], t[1][1]); // centre -> outline
+        const auto crossings = [&](double a, double b) {
+            if (a == b) return;
+            for (double k = std::ceil(std::min(a, b)); k <= std::max(a, b); k += 1.0) {
+                const double u = (k - a) / (b - a);
+                if (u > 0.0 && u < 1.0) points.push_back(from + u * (to - from));
+            }
+        };
+        crossings(from.x, to.x);
+        crossings(from.y, to.y);
+        crossings(from.x + from.y, to.x + to.y);
+    }
+    return points;
+}
+
+// The barycentrics of `q` in the chart triangle `t`, or none outside it.
+std::optional<dvec3> inTriangle(const ChartTriangle& t, const ChartPoint& q) {
+    const ChartPoint a(t[0][0], t[0][1]), b(t[1][0], t[1][1]), c(t[2][0], t[2][1]);
+    const auto cross = [](const ChartPoint& u, const ChartPoint& v) {
+        return u.x * v.y - u.y * v.x;
+    };
+    const double area = cross(b - a, c - a);
+    const double wb = cross(q - a, c - a) / area, wc = cross(b - a, q - a) / area;
+    const double wa = 1.0 - wb - wc;
+    constexpr double e = -1e-9;
+    if (wa < e || wb < e || wc < e) return std::nullopt;
+    return dvec3(wa, wb, wc);
+}
+
+struct Blend {
+    dvec3 position, normal;
+};
+
+// The fine mesh at chart point q of block (r0, c0, s): its cell's triangle there.
+Blend fineAt(const MeshCharts& m, const GridChart& g, const ChartPoint& q, int r0, int c0, int s) {
+    const int r = std::clamp(static_cast<int>(std::floor(q.x)), r0, r0 + s - 1);
+    const int c = std::clamp(static_cast<int>(std::floor(q.y)), c0, c0 + s - 1);
+    const double fr = q.x - r, fc = q.y - c;
+    std::array<std::uint32_t, 3> v;
+    dvec3 w;
+    if (fr + fc <= 1.0) {
+        v = {g.vertex(r, c), g.vertex(r + 1, c), g.vertex(r, c + 1)};
+        w = dvec3(1.0 - fr - fc, fr, fc);
+    } else {
+        v = {g.vertex(r, c + 1), g.vertex(r + 1, c), g.vertex(r + 1, c + 1)};
+        w = dvec3(1.0 - fr, 1.0 - fc, fr + fc - 1.0);
+    }
+    Blend b{dvec3(0.0), dvec3(0.0)};
+    for (int i = 0; i < 3; ++i) {
+        b.position += w[i] * m.position[v[i]];
+        b.normal += w[i] * m.normal[v[i]];
+    }
+    return b;
+}
+
+BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& blocks, int br, int bc,
+                  unsigned kept) {
+    const GridChart& g = m.charts.charts[chart];
+    const int s = blocks.size, r0 = br * s, c0 = bc * s;
+    BlockGap out;
+    for (int r = r0; r < r0 + s; ++r)
+        for (int c = c0; c < c0 + s; ++c)
+            if (!m.charts.whole(chart, r, c)) return out; // a zero-area cell: kept as it is
+    const std::vector<ChartTriangle> triangles = coarseBlockTriangles(blocks, br, bc, kept);
+    const auto normalAt = [&](const std::array<int, 2>& rc) {
+        return m.normal[g.vertex(rc[0], rc[1])];
+    };
+    double shortest = kInfinite;
+    for (const ChartTriangle& t : triangles)
+        shortest =
+            std::min(shortest, shortestBlend({normalAt(t[0]), normalAt(t[1]), normalAt(t[2])}));
+    if (!(shortest > 0.5)) return out;
+    // m: the centre vertex's normal; every normal of either drawing lies within `spread` of it
+    // (a blend of normals lies in their cone).
+    const dvec3 centreNormal = glm::normalize(m.normal[g.vertex(r0 + s / 2, c0 + s / 2)]);
+    double spread = 0.0;
+    for (int r = r0; r <= r0 + s; ++r)
+        for (int c = c0; c <= c0 + s; ++c)
+            spread = std::max(spread, angleBetween(m.normal[g.vertex(r, c)], centreNormal));
+    double angle = 0.0, gap = 0.0, across = 0.0;
+    for (const ChartPoint& q : overlayPoints(triangles, r0, c0, s)) {
+        std::optional<dvec3> w;
+        const ChartTriangle* in = nullptr;
+        for (const ChartTriangle& t : triangles)
+            if ((w = inTriangle(t, q))) {
+                in = &t;
+                break;
+            }
+        if (!in) return out; // not inside the block's triangles: no bound
+        Blend coarse{dvec3(0.0), dvec3(0.0)};
+        for (int i = 0; i < 3; ++i) {
+            const std::uint32_t v = g.vertex((*in)[i][0], (*in)[i][1]);
+            coarse.position += (*w)[i] * m.position[v];
+            coarse.normal += (*w)[i] * m.normal[v];
+        }
+        const Blend fine = fineAt(m, g, q, r0, c0, s);
+        angle = std::max(angle, angleBetween(coarse.normal, fine.normal));
+        const dvec3 d = fine.position - coarse.position;
+        gap = std::max(gap, glm::length(d));
+        across = std::max(across, glm::length(d - glm::dot(d, centreNormal) * centreNormal));
+    }
+    out.valid = true;
+    // Between the overlay's vertices both unit normals move along arcs of at most 2 spread; the
+    // normalised blend strays from an even pace along its arc by at most 0.016 of the arc cubed
+    // (measured over arcs up to 0.6 radians), so (2 spread)^3 / 8 covers both with room.
+    out.phi0 = angle + std::pow(2.0 * spread, 3.0) / 8.0;
+    out.gap = gap;
+    out.across = across;
+    out.spread = spread;
+    return out;
+}
+
+// The view: the mesh's vertices in eye space, which cells face the eye, the scale of the
+// instance (a similarity), the lights.
+struct View {
+    const Frame& frame;
+    std::vector<dvec3> positionEye, normalEye;
+    std::vector<std::vector<char>> cellFront, cellBack; // per chart, per cell: all its triangles
+    bool doubleSided = false;
+    double scale = 1.0;
+    bool mirrored = false;
+    double steps = 0.0; // 255 x the largest texel
+};
+
+// Whether the instance's eyeFromModel is a rotation times a scale (angles kept, lengths scaled).
+std::optional<double> similarityScale(const dmat4& eyeFromModel) {
+    const dmat3 m(eyeFromModel);
+    const dmat3 mtm = glm::transpose(m) * m;
+    const double s2 = (mtm[0][0] + mtm[1][1] + mtm[2][2]) / 3.0;
+    if (!(s2 > 0.0) || !std::isfinite(s2)) return std::nullopt;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            if (std::abs(mtm[i][j] - (i == j ? s2 : 0.0)) > 1e-9 * s2) return std::nullopt;
+    return std::sqrt(s2);
+}
+
+// Whether cell (r, c) of the chart, or the cell a wrapping chart puts there, faces the eye; a
+// cell past a border that does not wrap is not asked.
+bool facesAt(const std::vector<std::vector<char>>& cells, const GridChart& g, std::size_t chart,
+             int r, int c) {
+    if (r < 0 || r >= g.rows) {
+        if (!g.wrapsRows) return true;
+        r = (r + g.rows) % g.rows;
+    }
+    if (c < 0 || c >= g.columns) {
+        if (!g.wrapsColumns) return true;
+        c = (c + g.columns) % g.columns;
+    }
+    return cells[chart][static_cast<std::size_t>(r * g.columns + c)] != 0;
+}
+
+// Whether every cell of the block and of the ring around it is in `cells` (front or back).
+bool allAround(const std::vector<std::vector<char>>& cells, const GridChart& g, std::size_t chart,
+               int r0, int c0, int s) {
+    for (int r = r0 - 1; r <= r0 + s; ++r)
+        for (int c = c0 - 1; c <= c0 + s; ++c)
+            if (!facesAt(cells, g, chart, r, c)) return false;
+    return true;
+}
+
+// Whether every coarse triangle faces away from the eye (its plane's side, the same at every
+// point of it): culled, as the block's cells are.
+bool allFaceAway(const View& view, const GridChart& g, const std::vector<ChartTriangle>& tris) {
+    for (const ChartTriangle& t : tris) {
+        std::array<dvec3, 3> p;
+        for (int i = 0; i < 3; ++i)
+            p[i] = view.positionEye[g.vertex(t[i][0], t[i][1])];
+        dvec3 face = glm::cross(p[1] - p[0], p[2] - p[0]);
+        if (view.mirrored) face = -face;
+        if (!(glm::dot(face, -p[0]) < 0.0)) return false;
+    }
+    return true;
+}
+
+double turnAround(const MeshCharts& m, const GridChart& g, std::size_t chart, int r0, int c0,
+                  int s) {
+    double turn = 0.0;
+    for (int r = r0 - 1; r <= r0 + s; ++r)
+        for (int c = c0 - 1; c <= c0 + s; ++c) {
+            int rr = r, cc = c;
+            if (rr < 0 || rr >= g.rows) {
+                if (!g.wrapsRows) continue;
+                rr = (rr + g.rows) % g.rows;
+            }
+            if (cc < 0 || cc >= g.columns) {
+                if (!g.wrapsColumns) continue;
+                cc = (cc + g.columns) % g.columns;
+            }
+            turn = std::max(turn, m.cellTurn[chart][static_cast<std::size_t>(rr * g.columns + cc)]);
+        }
+    return turn;
+}
+
+// The coarse triangles in eye space: all facing the eye, and the least cosine of the angle
+// between a ray to a corner and the triangle's normal (0 where one faces away).
+double leastCosine(const View& view, const GridChart& g, const std::vector<ChartTriangle>& tris) {
+    double least = 1.0;
+    for (const ChartTriangle& t : tris) {
+        std::array<dvec3, 3> p;
+        for (int i = 0; i < 3; ++i)
+            p[i] = view.positionEye[g.vertex(t[i][0], t[i][1])];
+        dvec3 face = glm::cross(p[1] - p[0], p[2] - p[0]);
+        if (view.mirrored) face = -face;
+        const double length = glm::length(face);
+        if (!(length > 0.0)) return 0.0;
+        for (const dvec3& corner : p)
+            least = std::min(least, glm::dot(face / length, -glm::normalize(corner)));
+    }
+    return std::max(least, 0.0);
+}
+
+// A block's bound in steps, and how far a ray runs between its two surfaces (eye space).
+struct BlockBound {
+    double steps = kInfinite;
+    double run = kInfinite;
+};
+
+// The block's bound in steps, from its gaps and the view (the header's derivation).
+double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
+                     const BlockGrid& blocks, int br, int bc, unsigned kept, const BlockGap& gap,
+                     const PredictOptions& options, double& runOut) {
+    if (!gap.valid) return kInfinite;
+    const GridChart& g = m.charts.charts[chart];
+    const int s = blocks.size, r0 = br * s, c0 = bc * s;
+    const std::vector<ChartTriangle> tris = coarseBlockTriangles(blocks, br, bc, kept);
+    // Facing away in both drawings, cells and coarse triangles alike: culled, nothing drawn.
+    if (!view.doubleSided && allAround(view.cellBack, g, chart, r0, c0, s) &&
+        allFaceAway(view, g, tris)) {
+        runOut = 0.0;
+        return 0.0;
+    }
+    if (!options.ignoreContours && !allAround(view.cellFront, g, chart, r0, c0, s))
+        return kInfinite;
+    const double cosine = leastCosine(view, g, tris);
+    if (!(cosine > 0.0) && !options.ignoreContours) return kInfinite;
+    const double gapEye = gap.gap * view.scale;
+    const double run = cosine > 0.0 ? gapEye / cosine : kInfinite; // x_c to x_f along the ray
+    runOut = run;
+    const double turn = turnAround(m, g, chart, r0, c0, s) / view.scale;
+    // How far along the mesh x_f lies from the mesh's point at q: the gap's part across m, the
+    // rest of the gap tilted by at most the spread, and the ray's run across m (its sine to the
+    // coarse triangle, plus the spread between that triangle and m).
+    const double sine = std::sqrt(std::max(0.0, 1.0 - cosine * cosine));
+    const double along = gap.across * view.scale + gap.spread * gapEye + run * (sine + gap.spread);
+    const double phi = gap.phi0 + turn * along;
+    if (!std::isfinite(phi)) return kInfinite;
+
+    const std::uint32_t centreVertex = g.vertex(r0 + s / 2, c0 + s / 2);
+    const dvec3 centre = view.positionEye[centreVertex];
+    const dvec3 n0 = view.normalEye[centreVertex];
+    double radius = 0.0, spread = 0.0; // of the block's corners around its centre
+    for (const ChartTriangle& t : tris)
+        for (const auto& rc : t) {
+            const std::uint32_t v = g.vertex(rc[0], rc[1]);
+            radius = std::max(radius, glm::length(view.positionEye[v] - centre));
+            spread = std::max(spread, angleBetween(view.normalEye[v], n0));
+        }
+    const double eyeDistance = glm::length(centre) - radius;
+    const dvec3 v0 = -glm::normalize(centre);
+    const double viewSpread = turnOf(radius, eyeDistance), viewMove = turnOf(run, eyeDistance);
+    const double a = static_cast<double>(view.frame.shininess);
+    double bound = 0.0;
+    for (const LightEye& light : view.frame.lights) {
+        if (light.spot) return kInfinite;
+        dvec3 l0;
+        double lightSpread = 0.0, lightMove = 0.0;
+        if (light.position.w != 0.0f) {
+            const dvec3 toLight = dvec3(light.position) / double(light.position.w) - centre;
+            const double distance = glm::length(toLight) - radius;
+            l0 = glm::normalize(toLight);
+            lightSpread = turnOf(radius, distance);
+            lightMove = turnOf(run, distance);
+        } else {
+            l0 = glm::normalize(dvec3(light.position));
+        }
+        const double kd = std::max({light.diffuse.x, light.diffuse.y, light.diffuse.z});
+        const double ks = std::max({light.specular.x, light.specular.y, light.specular.z});
+        // N.L over both drawings: N within spread + phi of n0, L within lightSpread of l0.
+        const double nl = angleBetween(n0, l0);
+        const double nlTurn = spread + phi + lightSpread + lightMove;
+        if (nl - nlTurn < 0.5 * std::numbers::pi) bound += kd * (phi + lightMove);
+        if (ks <= 0.0) continue;
+        if (a < 1.0) return kInfinite;
+        const dvec3 r0v = 2.0 * glm::dot(n0, l0) * n0 - l0;
+        const double rv = angleBetween(r0v, v0);
+        const double rvTurn =
+            2.0 * (spread + phi) + lightSpread + lightMove + viewSpread + viewMove;
+        const double tHigh =
+            rv - rvTurn >= 0.5 * std::numbers::pi ? 0.0 : std::cos(std::max(0.0, rv - rvTurn));
+        bound += ks * a * std::pow(tHigh, a - 1.0) * (2.0 * phi + lightMove + viewMove);
+        // The guard cuts the highlight off where N.L changes sign inside the block: a step.
+        if (view.frame.specularGuard && nl + nlTurn > 0.5 * std::numbers::pi &&
+            nl - nlTurn < 0.5 * std::numbers::pi)
+            bound += ks * std::pow(tHigh, a);
+    }
+    return view.steps * bound;
+}
+
+BlockBound blockBound(const MeshCharts& m, const View& view, std::size_t chart,
+                      const BlockGrid& blocks, int br, int bc, unsigned kept,
+                      const PredictOptions& options) {
+    BlockBound b;
+    b.steps = lightingBound(m, view, chart, blocks, br, bc, kept,
+                            blockGap(m, chart, blocks, br, bc, kept), options, b.run);
+    return b;
+}
+
+View makeView(const MeshCharts& m, const Scene& scene, const Mesh& mesh, const Instance& instance,
+              const Frame& frame, double scale) {
+    View view{frame, {}, {}, {}, {}, scene.materialOf(mesh).doubleSided, scale, false, 0.0};
+    const InstanceMatrices mats = instanceMatrices(frame, instance);
+    view.mirrored = mats.mirrored;
+    view.positionEye.reserve(m.position.size());
+    view.normalEye.reserve(m.normal.size());
+    for (std::size_t v = 0; v < m.position.size(); ++v) {
+        view.positionEye.push_back(dvec3(mats.eyeFromModel * dvec4(m.position[v], 1.0)));
+        const dvec3 n = mats.normalEyeFromModel * m.normal[v];
+        view.normalEye.push_back(glm::length(n) > 0.0 ? glm::normalize(n) : n);
+    }
+    const std::vector<char> facing = windowFacing(mesh, instance, frame);
+    for (std::size_t k = 0; k < m.charts.charts.size(); ++k) {
+        const GridChart& g = m.charts.charts[k];
+        std::vector<char> front(static_cast<std::size_t>(g.rows * g.columns), 0);
+        std::vector<char> back(front.size(), 0);
+        for (int r = 0; r < g.rows; ++r)
+            for (int c = 0; c < g.columns; ++c) {
+                const auto all = [&](char side) {
+                    bool every = m.charts.whole(k, r, c);
+                    for (std::int32_t t : m.charts.trianglesOf(k, r, c))
+                        every = every && t >= 0 && facing[static_cast<std::size_t>(t)] == side;
+                    return every;
+                };
+                front[static_cast<std::size_t>(r * g.columns + c)] = all(1);
+                back[static_cast<std::size_t>(r * g.columns + c)] = all(0);
+            }
+        view.cellFront.push_back(std::move(front));
+        view.cellBack.push_back(std::move(back));
+    }
+    view.steps = 255.0 * largestTexel(scene, mesh);
+    return view;
+}
+
+// The blocks drawn coarse at block size s: each within budget with its corners alone and
+// farther from another sheet of the mesh than the rays' runs can cross (so no depth order
+// changes), then each that meets a finer one checked again with the vertices it keeps, until
+// none is over.
+struct ChosenBlocks {
+    CoarseBlocks coarse;
+    std::size_t count = 0, total = 0;
+    double bound = 0.0;
+};
+
+struct BlockChoice {
+    const MeshCharts& m;
+    const View& view;
+    const BlockGrid& blocks;
+    std::size_t sizeIndex;
+    double within;
+    const PredictOptions& options;
+    double longestRun = 0.0; // of the blocks within budget by their corners alone
+
+    double sheetDistance(std::size_t chart, std::size_t block) const {
+        return m.otherSheet.empty() ? kInfinite : m.otherSheet[sizeIndex][chart][block];
+    }
+    // Whether a block bounded as `b` may be coarse: within budget, its ray's run no longer than
+    // the longest the others were allowed, and no other sheet within both runs.
+    bool allows(const BlockBound& b, std::size_t chart, std::size_t block) const {
+        return b.steps < within && b.run <= longestRun &&
+               (options.ignoreContours || sheetDistance(chart, block) > b.run + longestRun);
+    }
+};
+
+// Per chart, per block: its bound and its ray's run with its corners alone.
+struct FirstBounds {
+    std::vector<std::vector<double>> steps, runs;
+};
+
+FirstBounds firstBounds(BlockChoice& choice) {
+    std::vector<std::vector<double>> bounds;
+    std::vector<std::vector<double>> runs;
+    for (std::size_t k = 0; k < choice.m.charts.charts.size(); ++k) {
+        const BlockGrid::Chart& b = choice.blocks.charts[k];
+        std::vector<double> bound(static_cast<std::size_t>(b.rows * b.columns), kInfinite);
+        std::vector<double> run(bound.size(), kInfinite);
+        for (int br = 0; br < b.rows; ++br)
+            for (int bc = 0; bc < b.columns; ++bc) {
+                const std::size_t i = static_cast<std::size_t>(br * b.columns + bc);
+                const BlockBound bb =
+                    blockBound(choice.m, choice.view, k, choice.blocks, br, bc, 0, choice.options);
+                bound[i] = bb.steps;
+                run[i] = bb.run;
+                if (bb.steps < choice.within && std::isfinite(bb.run))
+                    choice.longestRun = std::max(choice.longestRun, bb.run);
+            }
+        bounds.push_back(std::move(bound));
+        runs.push_back(std::move(run));
+    }
+    return {std::move(bounds), std::move(runs)};
+}
+
+ChosenBlocks chooseBlocks(BlockChoice& choice) {
+    ChosenBlocks out;
+    FirstBounds first = firstBounds(choice);
+    const std::size_t charts = choice.m.charts.charts.size();
+    std::vector<std::vector<double>>& bounds = first.steps;
+    for (std::size_t k = 0; k < charts; ++k) {
+        std::vector<char> coarse(bounds[k].size(), 0);
+        for (std::size_t i = 0; i < coarse.size(); ++i)
+            coarse[i] = choice.allows({bounds[k][i], first.runs[k][i]}, k, i);
+        out.total += coarse.size();
+        out.coarse.push_back(std::move(coarse));
+    }
+    // Blocks that keep an edge's vertices: checked with their fan, a block that misses made fine,
+    // its neighbours checked again.
+    struct Pending {
+        std::size_t chart;
+        int br, bc;
+    };
+    std::deque<Pending> pending;
+    for (std::size_t k = 0; k < charts; ++k)
+        for (int br = 0; br < choice.blocks.charts[k].rows; ++br)
+            for (int bc = 0; bc < choice.blocks.charts[k].columns; ++bc)
+                pending.push_back({k, br, bc});
+    while (!pending.empty()) {
+        const auto [k, br, bc] = pending.front();
+        pending.pop_front();
+        const BlockGrid::Chart& b = choice.blocks.charts[k];
+        const std::size_t i = static_cast<std::size_t>(br * b.columns + bc);
+        if (!out.coarse[k][i]) continue;
+        const unsigned kept = keptEdges(choice.m.charts, choice.blocks, out.coarse, k, br, bc);
+        if (kept == 0) continue;
+        const BlockBound bb =
+            blockBound(choice.m, choice.view, k, choice.blocks, br, bc, kept, choice.options);
+        bounds[k][i] = bb.steps;
+        if (choice.allows(bb, k, i)) continue;
+        out.coarse[k][i] = 0;
+        const GridChart& g = choice.m.charts.charts[k];
+        for (const auto& [dr, dc] : {std::pair{0, -1}, {1, 0}, {0, 1}, {-1, 0}}) {
+            int r = br + dr, c = bc + dc;
+            if (g.wrapsRows) r = (r + b.rows) % b.rows;
+            if (g.wrapsColumns) c = (c + b.columns) % b.columns;
+            if (r >= 0 && r < b.rows && c >= 0 && c < b.columns) pending.push_back({k, r, c});
+        }
+    }
+    for (std::size_t k = 0; k < charts; ++k)
+        for (std::size_t i = 0; i < out.coarse[k].size(); ++i)
+            if (out.coarse[k][i]) {
+                ++out.count;
+                out.bound = std::max(out.bound, bounds[k][i]);
+            }
+    return out;
+}
+
+} // namespace
+
+bool maySimplify(const Scene& scene, std::size_t instanceIndex, const Frame& frame) {
+    const Instance& instance = scene.instances.at(instanceIndex);
+    const Mesh& mesh = scene.meshes.at(instance.mesh);
+    const Material& material = scene.materialOf(mesh);
+    return mesh.grid && frame.normals == NormalSource::File && material.baseColorTexture < 0 &&
+           mesh.colors.empty() &&
+           similarityScale(instanceMatrices(frame, instance).eyeFromModel).has_value();
+}
+
+std::vector<Candidate> simplifiedCandidates(const Scene& scene, std::size_t instanceIndex,
+                                            const Frame& frame, double within,
+                                            const PrimitiveCost& cost,
+                                            const PredictOptions& options) {
+    if (!maySimplify(scene, instanceIndex, frame)) return {};
+    const Instance& instance = scene.instances.at(instanceIndex);
+    const Mesh& mesh = scene.meshes.at(instance.mesh);
+    const Material& material = scene.materialOf(mesh);
+    const std::optional<double> scale =
+        similarityScale(instanceMatrices(frame, instance).eyeFromModel);
+    const std::shared_ptr<const MeshCharts> charts = meshCharts(mesh);
+    if (!charts) return {};
+    const View view = makeView(*charts, scene, mesh, instance, frame, *scale);
+    std::vector<Candidate> out;
+    for (std::size_t sizeIndex = 0; sizeIndex < std::size(kSimplifiedBlockSizes); ++sizeIndex) {
+        const int size = kSimplifiedBlockSizes[sizeIndex];
+        const BlockGrid blocks = blockGrid(charts->charts, size);
+        BlockChoice choice{*charts, view, blocks, sizeIndex, within, options};
+        const ChosenBlocks chosen = chooseBlocks(choice);
+        if (chosen.count == 0) continue;
+        Candidate c;
+        c.drawing.mode = ShadingMode::Phong;
+        c.drawing.simplified =
+            std::make_shared<const Mesh>(coarseMesh(mesh, charts->charts, blocks, chosen.coarse));
+        c.drawing.blockSize = size;
+        c.triangles = c.drawing.simplified->triangleCount();
+        c.largest = -1;
+        c.bound = chosen.bound;
+        c.withinBudget = true;
+        c.coarseBlocks = chosen.count;
+        c.blocks = chosen.total;
+        c.costMs = cost.ms(ShadingMode::Phong, meshWork(*c.drawing.simplified, instance, frame,
+                                                        material.doubleSided, ShadingMode::Phong));
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
+} // namespace shadelab::choice
