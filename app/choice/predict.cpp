@@ -156,18 +156,22 @@ void addRefinedCandidate(const RefinementInput& in, const PrimitiveCost& msOf, d
     }
 }
 
-// The simplified candidates (choice/simplified_bound.h) beside the others, before Phong, and the
-// choice made again: they are weighed however the mesh's own triangles fared, since a mesh
-// whose vertices cost more than Phong's fragments save is what they are for.
-Prediction withSimplified(Prediction p, const Scene& scene, std::size_t instance,
-                          const Frame& frame, double within, const PrimitiveCost& msOf,
-                          const PredictOptions& options) {
-    std::vector<Candidate> simplified =
-        simplifiedCandidates(scene, instance, frame, within, msOf, options);
+// The simplified candidates (choice/simplified_bound.h) before Phong, and the choice made
+// again: they are weighed however the mesh's own triangles fared, since a mesh whose vertices
+// cost more than Phong's fragments save is what they are for.
+Prediction withSimplified(Prediction p, std::vector<Candidate> simplified) {
     p.candidates.insert(p.candidates.end() - 1, std::make_move_iterator(simplified.begin()),
                         std::make_move_iterator(simplified.end()));
     p.chosen = chooseCandidate(p.candidates);
     return p;
+}
+
+// Whether a simplified candidate already costs no more than flat or Gouraud with the mesh as
+// it is: then neither can win (a cut only adds to Gouraud's work), and nothing is bounded.
+bool simplifiedBeatsUnrefined(const std::vector<Candidate>& simplified, const WholeMs& ms) {
+    for (const Candidate& c : simplified)
+        if (c.costMs <= std::min(ms.flat, ms.gouraud)) return true;
+    return false;
 }
 
 } // namespace
@@ -190,11 +194,13 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     const double within = budget - 1.0 / 64.0;
     const ModelBox box = modelBox(given);
     const std::size_t most = boxPixels(box, instance, phongFrame);
+    const auto simplified = [&] {
+        return simplifiedCandidates(scene, instanceIndex, phongFrame, within, msOf, options);
+    };
     if (phongCheapestUpTo(scene, given, phongFrame, box, most, cost)) {
         phong.costMs = msOf.ms(ShadingMode::Phong, meshWork(given, instance, phongFrame,
                                                             doubleSided, ShadingMode::Phong));
-        return withSimplified(phongOnly(phong, most), scene, instanceIndex, phongFrame, within,
-                              msOf, options);
+        return withSimplified(phongOnly(phong, most), simplified());
     }
     // The screen area is at most the image's.
     const WindowTriangles window = windowTriangles(given, instance, phongFrame, doubleSided);
@@ -203,21 +209,24 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         std::min(sum.area, static_cast<double>(phongFrame.width) * phongFrame.height));
     const WholeMs ms = wholeMs(msOf, sum, triangles, box);
     phong.costMs = ms.phong;
-    if (!unrefinedCanBeatPhong(ms))
-        return withSimplified(phongOnly(phong, pixels), scene, instanceIndex, phongFrame, within,
-                              msOf, options);
+    std::vector<Candidate> fewer = simplified();
+    if (!unrefinedCanBeatPhong(ms) || simplifiedBeatsUnrefined(fewer, ms))
+        return withSimplified(phongOnly(phong, pixels), std::move(fewer));
     const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
     const std::vector<TriangleBound> bounds =
         boundTriangles(scene, mesh, instance, phongFrame, options, within);
     Prediction p;
     p.pixels = pixels;
     addBoundedCandidates(bounds, triangles, ms, budget, within, p.candidates);
+    // Before the refinement, which need not beat them (what it must beat: costToBeat).
+    p.candidates.insert(p.candidates.end(), std::make_move_iterator(fewer.begin()),
+                        std::make_move_iterator(fewer.end()));
     const RefinementInput in{scene,  mesh,   instance, phongFrame, options,
                              window, bounds, within,   doubleSided};
     addRefinedCandidate(in, msOf, phong.costMs, budget, p.candidates);
     p.candidates.push_back(phong);
-    // never dearer than Phong by the model
-    return withSimplified(std::move(p), scene, instanceIndex, phongFrame, within, msOf, options);
+    p.chosen = chooseCandidate(p.candidates); // never dearer than Phong by the model
+    return p;
 }
 
 } // namespace shadelab::choice

@@ -59,15 +59,28 @@ double normalTurnRate(const std::array<dvec3, 3>& p, const std::array<dvec3, 3>&
 }
 
 // What the bound needs of a mesh whatever the view, computed once per mesh (model space).
-struct MeshCharts {
+struct ChartData {
     GridCharts charts;
-    std::vector<dvec3> position, normal;
+    std::size_t vertices = 0;
     std::vector<std::vector<double>> cellTurn; // per chart, per cell: its triangles' largest rate
     // Per block size (kSimplifiedBlockSizes), per chart, per block: how near another sheet of the
     // mesh comes (a lower bound; infinite where none is within a block's size). Empty for a
     // mesh of one chart.
     std::vector<std::vector<std::vector<double>>> otherSheet;
 };
+
+// The mesh and its chart data, for one prediction (the data is kept, the mesh is the caller's).
+struct MeshCharts {
+    const GridCharts& charts;
+    const std::vector<vec3>& position; // model space
+    const std::vector<vec3>& normal;
+    const std::vector<std::vector<double>>& cellTurn;
+    const std::vector<std::vector<std::vector<double>>>& otherSheet;
+};
+
+MeshCharts meshChartsOf(const ChartData& data, const Mesh& mesh) {
+    return {data.charts, mesh.positions, mesh.normals, data.cellTurn, data.otherSheet};
+}
 
 // A block's fine vertices' bounding sphere, and the positions of those on its chart's border.
 struct BlockSphere {
@@ -84,14 +97,15 @@ BlockSphere blockSphere(const MeshCharts& m, std::size_t chart, int br, int bc, 
     const int r0 = br * s, c0 = bc * s;
     for (int r = r0; r <= r0 + s; ++r)
         for (int c = c0; c <= c0 + s; ++c) {
-            b.centre += m.position[g.vertex(r, c)];
+            b.centre += dvec3(m.position[g.vertex(r, c)]);
             if (r == 0 || c == 0 || r == g.rows || c == g.columns)
-                b.border.push_back(m.position[g.vertex(r, c)]);
+                b.border.push_back(dvec3(m.position[g.vertex(r, c)]));
         }
     b.centre /= static_cast<double>((s + 1) * (s + 1));
     for (int r = r0; r <= r0 + s; ++r)
         for (int c = c0; c <= c0 + s; ++c)
-            b.radius = std::max(b.radius, glm::length(m.position[g.vertex(r, c)] - b.centre));
+            b.radius =
+                std::max(b.radius, glm::length(dvec3(m.position[g.vertex(r, c)]) - b.centre));
     return b;
 }
 
@@ -121,7 +135,7 @@ std::vector<std::vector<double>> otherSheetDistances(const MeshCharts& m, int s)
             }
     }
     if (!(largest > 0.0)) return out;
-    const double cell = 2.0 * largest, cap = largest, tolerance = 1e-6 * largest;
+    const double cell = 3.0 * largest, cap = largest, tolerance = 1e-6 * largest;
     const auto cellOf = [&](const dvec3& p) { return glm::ivec3(glm::floor(p / cell)); };
     const auto key = [](const glm::ivec3& c) {
         return (static_cast<std::int64_t>(c.x) * 73856093) ^
@@ -134,9 +148,9 @@ std::vector<std::vector<double>> otherSheetDistances(const MeshCharts& m, int s)
     for (BlockSphere& b : all) {
         const glm::ivec3 at = cellOf(b.centre);
         double nearest = kInfinite;
-        for (int dx = -2; dx <= 2; ++dx)
-            for (int dy = -2; dy <= 2; ++dy)
-                for (int dz = -2; dz <= 2; ++dz) {
+        for (int dx = -1; dx <= 1; ++dx) // centres within 3 x the largest radius
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
                     const auto found = grid.find(key(at + glm::ivec3(dx, dy, dz)));
                     if (found == grid.end()) continue;
                     for (std::size_t j : found->second) {
@@ -154,11 +168,10 @@ std::vector<std::vector<double>> otherSheetDistances(const MeshCharts& m, int s)
     return out;
 }
 
-std::shared_ptr<const MeshCharts> buildMeshCharts(const Mesh& mesh, GridCharts charts) {
-    auto out = std::make_shared<MeshCharts>();
+std::shared_ptr<const ChartData> buildChartData(const Mesh& mesh, GridCharts charts) {
+    auto out = std::make_shared<ChartData>();
     out->charts = std::move(charts);
-    out->position.assign(mesh.positions.begin(), mesh.positions.end());
-    out->normal.assign(mesh.normals.begin(), mesh.normals.end());
+    out->vertices = mesh.positions.size();
     for (std::size_t k = 0; k < out->charts.charts.size(); ++k) {
         const GridChart& g = out->charts.charts[k];
         std::vector<double> turn(static_cast<std::size_t>(g.rows * g.columns), kInfinite);
@@ -170,8 +183,8 @@ std::shared_ptr<const MeshCharts> buildMeshCharts(const Mesh& mesh, GridCharts c
                     std::array<dvec3, 3> p, n;
                     for (int i = 0; i < 3; ++i) {
                         const std::uint32_t v = mesh.indices[3 * static_cast<std::size_t>(t) + i];
-                        p[i] = out->position[v];
-                        n[i] = out->normal[v];
+                        p[i] = dvec3(mesh.positions[v]);
+                        n[i] = dvec3(mesh.normals[v]);
                     }
                     rate = std::max(rate, normalTurnRate(p, n));
                 }
@@ -179,17 +192,41 @@ std::shared_ptr<const MeshCharts> buildMeshCharts(const Mesh& mesh, GridCharts c
             }
         out->cellTurn.push_back(std::move(turn));
     }
-    if (out->charts.charts.size() > 1)
-        for (const int size : kSimplifiedBlockSizes)
-            out->otherSheet.push_back(otherSheetDistances(*out, size));
+    if (out->charts.charts.size() > 1) {
+        // The smallest blocks' distances, and a larger block's the least of its small ones' (its
+        // region is theirs; a seam a small pair does not share only makes it nearer).
+        const int smallest = kSimplifiedBlockSizes[0];
+        out->otherSheet.push_back(otherSheetDistances(meshChartsOf(*out, mesh), smallest));
+        for (std::size_t k = 1; k < std::size(kSimplifiedBlockSizes); ++k) {
+            const int ratio = kSimplifiedBlockSizes[k] / smallest;
+            std::vector<std::vector<double>> larger;
+            for (std::size_t chart = 0; chart < out->charts.charts.size(); ++chart) {
+                const GridChart& g = out->charts.charts[chart];
+                const int rows = g.rows / kSimplifiedBlockSizes[k];
+                const int columns = g.columns / kSimplifiedBlockSizes[k];
+                const int smallColumns = g.columns / smallest;
+                std::vector<double> d(static_cast<std::size_t>(rows * columns), kInfinite);
+                for (int br = 0; br < rows; ++br)
+                    for (int bc = 0; bc < columns; ++bc)
+                        for (int r = br * ratio; r < (br + 1) * ratio; ++r)
+                            for (int c = bc * ratio; c < (bc + 1) * ratio; ++c)
+                                d[static_cast<std::size_t>(br * columns + bc)] =
+                                    std::min(d[static_cast<std::size_t>(br * columns + bc)],
+                                             out->otherSheet[0][chart][static_cast<std::size_t>(
+                                                 r * smallColumns + c)]);
+                larger.push_back(std::move(d));
+            }
+            out->otherSheet.push_back(std::move(larger));
+        }
+    }
     return out;
 }
 
 // Computed once per mesh and kept for the next prediction (the viewer predicts again as the
 // camera moves): the last few meshes, by their contents.
-std::shared_ptr<const MeshCharts> meshCharts(const Mesh& mesh) {
+std::shared_ptr<const ChartData> chartData(const Mesh& mesh) {
     static std::mutex mutex;
-    static std::deque<std::pair<std::size_t, std::shared_ptr<const MeshCharts>>> kept;
+    static std::deque<std::pair<std::size_t, std::shared_ptr<const ChartData>>> kept;
     const auto bytes = [](const auto& values) {
         return std::string_view(reinterpret_cast<const char*>(values.data()),
                                 values.size() * sizeof(values[0]));
@@ -200,11 +237,11 @@ std::shared_ptr<const MeshCharts> meshCharts(const Mesh& mesh) {
     {
         const std::lock_guard lock(mutex);
         for (const auto& [k, charts] : kept)
-            if (k == key && charts->position.size() == mesh.positions.size()) return charts;
+            if (k == key && charts->vertices == mesh.positions.size()) return charts;
     }
     std::optional<GridCharts> charts = gridCharts(mesh);
     if (!charts) return nullptr;
-    std::shared_ptr<const MeshCharts> built = buildMeshCharts(mesh, std::move(*charts));
+    std::shared_ptr<const ChartData> built = buildChartData(mesh, std::move(*charts));
     const std::lock_guard lock(mutex);
     kept.emplace_front(key, built);
     if (kept.size() > 4) kept.pop_back();
@@ -283,8 +320,8 @@ Blend fineAt(const MeshCharts& m, const GridChart& g, const ChartPoint& q, int r
     }
     Blend b{dvec3(0.0), dvec3(0.0)};
     for (int i = 0; i < 3; ++i) {
-        b.position += w[i] * m.position[v[i]];
-        b.normal += w[i] * m.normal[v[i]];
+        b.position += w[i] * dvec3(m.position[v[i]]);
+        b.normal += w[i] * dvec3(m.normal[v[i]]);
     }
     return b;
 }
@@ -299,7 +336,7 @@ BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& block
             if (!m.charts.whole(chart, r, c)) return out; // a zero-area cell: kept as it is
     const std::vector<ChartTriangle> triangles = coarseBlockTriangles(blocks, br, bc, kept);
     const auto normalAt = [&](const std::array<int, 2>& rc) {
-        return m.normal[g.vertex(rc[0], rc[1])];
+        return dvec3(m.normal[g.vertex(rc[0], rc[1])]);
     };
     double shortest = kInfinite;
     for (const ChartTriangle& t : triangles)
@@ -308,11 +345,11 @@ BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& block
     if (!(shortest > 0.5)) return out;
     // m: the centre vertex's normal; every normal of either drawing lies within `spread` of it
     // (a blend of normals lies in their cone).
-    const dvec3 centreNormal = glm::normalize(m.normal[g.vertex(r0 + s / 2, c0 + s / 2)]);
+    const dvec3 centreNormal = glm::normalize(dvec3(m.normal[g.vertex(r0 + s / 2, c0 + s / 2)]));
     double spread = 0.0;
     for (int r = r0; r <= r0 + s; ++r)
         for (int c = c0; c <= c0 + s; ++c)
-            spread = std::max(spread, angleBetween(m.normal[g.vertex(r, c)], centreNormal));
+            spread = std::max(spread, angleBetween(dvec3(m.normal[g.vertex(r, c)]), centreNormal));
     double angle = 0.0, gap = 0.0, across = 0.0;
     for (const ChartPoint& q : overlayPoints(triangles, r0, c0, s)) {
         std::optional<dvec3> w;
@@ -326,8 +363,8 @@ BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& block
         Blend coarse{dvec3(0.0), dvec3(0.0)};
         for (int i = 0; i < 3; ++i) {
             const std::uint32_t v = g.vertex((*in)[i][0], (*in)[i][1]);
-            coarse.position += (*w)[i] * m.position[v];
-            coarse.normal += (*w)[i] * m.normal[v];
+            coarse.position += (*w)[i] * dvec3(m.position[v]);
+            coarse.normal += (*w)[i] * dvec3(m.normal[v]);
         }
         const Blend fine = fineAt(m, g, q, r0, c0, s);
         angle = std::max(angle, angleBetween(coarse.normal, fine.normal));
@@ -350,7 +387,7 @@ BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& block
 // instance (a similarity), the lights.
 struct View {
     const Frame& frame;
-    std::vector<dvec3> positionEye, normalEye;
+    std::vector<vec3> positionEye, normalEye; // per vertex (float: what the bound asks of them)
     std::vector<std::vector<char>> cellFront, cellBack; // per chart, per cell: all its triangles
     bool doubleSided = false;
     double scale = 1.0;
@@ -400,7 +437,7 @@ bool allFaceAway(const View& view, const GridChart& g, const std::vector<ChartTr
     for (const ChartTriangle& t : tris) {
         std::array<dvec3, 3> p;
         for (int i = 0; i < 3; ++i)
-            p[i] = view.positionEye[g.vertex(t[i][0], t[i][1])];
+            p[i] = dvec3(view.positionEye[g.vertex(t[i][0], t[i][1])]);
         dvec3 face = glm::cross(p[1] - p[0], p[2] - p[0]);
         if (view.mirrored) face = -face;
         if (!(glm::dot(face, -p[0]) < 0.0)) return false;
@@ -434,7 +471,7 @@ double leastCosine(const View& view, const GridChart& g, const std::vector<Chart
     for (const ChartTriangle& t : tris) {
         std::array<dvec3, 3> p;
         for (int i = 0; i < 3; ++i)
-            p[i] = view.positionEye[g.vertex(t[i][0], t[i][1])];
+            p[i] = dvec3(view.positionEye[g.vertex(t[i][0], t[i][1])]);
         dvec3 face = glm::cross(p[1] - p[0], p[2] - p[0]);
         if (view.mirrored) face = -face;
         const double length = glm::length(face);
@@ -482,14 +519,14 @@ double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
     if (!std::isfinite(phi)) return kInfinite;
 
     const std::uint32_t centreVertex = g.vertex(r0 + s / 2, c0 + s / 2);
-    const dvec3 centre = view.positionEye[centreVertex];
-    const dvec3 n0 = view.normalEye[centreVertex];
+    const dvec3 centre(view.positionEye[centreVertex]);
+    const dvec3 n0(view.normalEye[centreVertex]);
     double radius = 0.0, spread = 0.0; // of the block's corners around its centre
     for (const ChartTriangle& t : tris)
         for (const auto& rc : t) {
             const std::uint32_t v = g.vertex(rc[0], rc[1]);
-            radius = std::max(radius, glm::length(view.positionEye[v] - centre));
-            spread = std::max(spread, angleBetween(view.normalEye[v], n0));
+            radius = std::max(radius, glm::length(dvec3(view.positionEye[v]) - centre));
+            spread = std::max(spread, angleBetween(dvec3(view.normalEye[v]), n0));
         }
     const double eyeDistance = glm::length(centre) - radius;
     const dvec3 v0 = -glm::normalize(centre);
@@ -542,18 +579,41 @@ BlockBound blockBound(const MeshCharts& m, const View& view, std::size_t chart,
 }
 
 View makeView(const MeshCharts& m, const Scene& scene, const Mesh& mesh, const Instance& instance,
-              const Frame& frame, double scale) {
+              const Frame& frame, double scale, int threads) {
     View view{frame, {}, {}, {}, {}, scene.materialOf(mesh).doubleSided, scale, false, 0.0};
     const InstanceMatrices mats = instanceMatrices(frame, instance);
     view.mirrored = mats.mirrored;
-    view.positionEye.reserve(m.position.size());
-    view.normalEye.reserve(m.normal.size());
-    for (std::size_t v = 0; v < m.position.size(); ++v) {
-        view.positionEye.push_back(dvec3(mats.eyeFromModel * dvec4(m.position[v], 1.0)));
-        const dvec3 n = mats.normalEyeFromModel * m.normal[v];
-        view.normalEye.push_back(glm::length(n) > 0.0 ? glm::normalize(n) : n);
-    }
-    const std::vector<char> facing = windowFacing(mesh, instance, frame);
+    const std::size_t n = m.position.size();
+    view.positionEye.resize(n);
+    view.normalEye.resize(n);
+    // Each vertex in eye space and in the window (w <= 0: behind the eye), once.
+    std::vector<vec2> window(n);
+    std::vector<char> inFront(n);
+    inHalves(n, threads, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+            const dvec3 positionEye(mats.eyeFromModel * dvec4(dvec3(m.position[v]), 1.0));
+            view.positionEye[v] = vec3(positionEye);
+            const dvec3 normal = mats.normalEyeFromModel * dvec3(m.normal[v]);
+            view.normalEye[v] = vec3(glm::length(normal) > 0.0 ? glm::normalize(normal) : normal);
+            const dvec4 clip = frame.clipFromEye * dvec4(positionEye, 1.0);
+            inFront[v] = clip.w > 0.0;
+            window[v] = vec2(dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width,
+                                   (clip.y / clip.w + 1.0) * 0.5 * frame.height));
+        }
+    });
+    // How each triangle faces the eye, as windowFacing says: 1 front, 0 back, 2 edge-on or
+    // crossing the eye plane.
+    std::vector<char> facing(mesh.triangleCount(), 2);
+    inHalves(facing.size(), threads, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t) {
+            const std::uint32_t* v = &mesh.indices[3 * t];
+            if (!inFront[v[0]] || !inFront[v[1]] || !inFront[v[2]]) continue;
+            const dvec2 a(window[v[0]]), b(window[v[1]]), c(window[v[2]]);
+            double twice = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+            if (view.mirrored) twice = -twice;
+            facing[t] = twice > 0.0 ? 1 : twice < 0.0 ? 0 : 2;
+        }
+    });
     for (std::size_t k = 0; k < m.charts.charts.size(); ++k) {
         const GridChart& g = m.charts.charts[k];
         std::vector<char> front(static_cast<std::size_t>(g.rows * g.columns), 0);
@@ -618,16 +678,19 @@ FirstBounds firstBounds(BlockChoice& choice) {
         const BlockGrid::Chart& b = choice.blocks.charts[k];
         std::vector<double> bound(static_cast<std::size_t>(b.rows * b.columns), kInfinite);
         std::vector<double> run(bound.size(), kInfinite);
-        for (int br = 0; br < b.rows; ++br)
-            for (int bc = 0; bc < b.columns; ++bc) {
-                const std::size_t i = static_cast<std::size_t>(br * b.columns + bc);
+        inHalves(bound.size(), choice.options.threads, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i) {
+                const int br = static_cast<int>(i) / b.columns,
+                          bc = static_cast<int>(i) % b.columns;
                 const BlockBound bb =
                     blockBound(choice.m, choice.view, k, choice.blocks, br, bc, 0, choice.options);
                 bound[i] = bb.steps;
                 run[i] = bb.run;
-                if (bb.steps < choice.within && std::isfinite(bb.run))
-                    choice.longestRun = std::max(choice.longestRun, bb.run);
             }
+        });
+        for (std::size_t i = 0; i < bound.size(); ++i)
+            if (bound[i] < choice.within && std::isfinite(run[i]))
+                choice.longestRun = std::max(choice.longestRun, run[i]);
         bounds.push_back(std::move(bound));
         runs.push_back(std::move(run));
     }
@@ -708,12 +771,20 @@ std::vector<Candidate> simplifiedCandidates(const Scene& scene, std::size_t inst
     const Material& material = scene.materialOf(mesh);
     const std::optional<double> scale =
         similarityScale(instanceMatrices(frame, instance).eyeFromModel);
-    const std::shared_ptr<const MeshCharts> charts = meshCharts(mesh);
-    if (!charts) return {};
-    const View view = makeView(*charts, scene, mesh, instance, frame, *scale);
-    std::vector<Candidate> out;
-    for (std::size_t sizeIndex = 0; sizeIndex < std::size(kSimplifiedBlockSizes); ++sizeIndex) {
+    const std::shared_ptr<const ChartData> data = chartData(mesh);
+    if (!data) return {};
+    const MeshCharts mc = meshChartsOf(*data, mesh);
+    const MeshCharts* charts = &mc;
+    const View view = makeView(*charts, scene, mesh, instance, frame, *scale, options.threads);
+    std::vector<Candidate> built;
+    std::size_t fewest = mesh.triangleCount();
+    // The largest blocks first: a size whose every block coarse would still draw a quarter more
+    // triangles than the fewest so far (s x s cells become two triangles at best) is not tried.
+    for (std::size_t k = std::size(kSimplifiedBlockSizes); k-- > 0;) {
+        const std::size_t sizeIndex = k;
         const int size = kSimplifiedBlockSizes[sizeIndex];
+        const std::size_t atBest = mesh.triangleCount() / static_cast<std::size_t>(size * size);
+        if (4 * atBest > 5 * fewest) continue;
         const BlockGrid blocks = blockGrid(charts->charts, size);
         BlockChoice choice{*charts, view, blocks, sizeIndex, within, options};
         const ChosenBlocks chosen = chooseBlocks(choice);
@@ -729,6 +800,15 @@ std::vector<Candidate> simplifiedCandidates(const Scene& scene, std::size_t inst
         c.withinBudget = true;
         c.coarseBlocks = chosen.count;
         c.blocks = chosen.total;
+        fewest = std::min(fewest, c.triangles);
+        built.push_back(std::move(c));
+    }
+    // Priced (a pass over the drawn triangles in the window) where it may be the cheapest: the
+    // sizes draw the same pixels, so what they cost apart is mostly their triangles, and one with
+    // a quarter more than the fewest is not weighed.
+    std::vector<Candidate> out;
+    for (Candidate& c : built) {
+        if (4 * c.triangles > 5 * fewest) continue;
         c.costMs = cost.ms(ShadingMode::Phong, meshWork(*c.drawing.simplified, instance, frame,
                                                         material.doubleSided, ShadingMode::Phong));
         out.push_back(std::move(c));

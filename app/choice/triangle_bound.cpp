@@ -482,31 +482,6 @@ TriangleBound boundTriangle(const TriangleEye& t, const dvec3& faceNormalEye, co
 
 namespace {
 
-// `range(begin, end)` over [0, n): two halves on two threads when there is enough to share
-// (each triangle is independent), an exception on either thrown here.
-template <typename Range> void inHalves(std::size_t n, int threads, const Range& range) {
-    if (n < 2048 || threads < 2 || std::thread::hardware_concurrency() < 2) {
-        range(0, n);
-        return;
-    }
-    std::exception_ptr failure;
-    std::thread other([&] {
-        try {
-            range(n / 2, n);
-        } catch (...) {
-            failure = std::current_exception();
-        }
-    });
-    try {
-        range(0, n / 2);
-    } catch (...) {
-        other.join();
-        throw;
-    }
-    other.join();
-    if (failure) std::rethrow_exception(failure);
-}
-
 // Triangle t of the mesh in eye space, and its corners in model space.
 TriangleEye triangleEye(const Mesh& mesh, std::size_t t, const InstanceMatrices& m,
                         dvec3 model[3]) {

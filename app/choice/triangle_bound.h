@@ -15,7 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include "scene/scene.h"
@@ -66,6 +68,31 @@ struct PredictOptions {
     // enough triangles to share; the viewer's chooser uses 1, leaving a core to the frame.
     int threads = 2;
 };
+
+// `range(begin, end)` over [0, n): two halves on two threads when there is enough to share
+// (each item independent: a triangle, a block), an exception on either thrown here.
+template <typename Range> void inHalves(std::size_t n, int threads, const Range& range) {
+    if (n < 2048 || threads < 2 || std::thread::hardware_concurrency() < 2) {
+        range(0, n);
+        return;
+    }
+    std::exception_ptr failure;
+    std::thread other([&] {
+        try {
+            range(n / 2, n);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+    });
+    try {
+        range(0, n / 2);
+    } catch (...) {
+        other.join();
+        throw;
+    }
+    other.join();
+    if (failure) std::rethrow_exception(failure);
+}
 
 // The largest colour a texel of the primitive can have: baseColorFactor x texture (<= 1) x
 // COLOR_0.
