@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "choice/simplified_bound.h"
 #include "core/error.h"
 
 namespace shadelab::choice {
@@ -213,6 +214,38 @@ void addUnrefinedCandidates(const Scene& scene, const Frame& frame, int budget,
     }
 }
 
+// The prediction's simplified drawings (choice/simplified_bound.h), measured: one image per
+// block size, every primitive that has one drawn so in it. Measured, not bounded: each is within
+// budget where its pixels are.
+void addSimplifiedCandidates(const Scene& scene, const Frame& frame, int budget,
+                             std::size_t allowance, const CostModel& cost,
+                             const PhongReference& reference, const DrawScene& draw,
+                             AutoDecision& decision) {
+    const std::size_t n = scene.instances.size();
+    std::vector<std::vector<Candidate>> simplified(n);
+    std::size_t rounds = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
+        const PrimitiveCost msOf{scene, mesh, frame, cost};
+        simplified[i] = simplifiedCandidates(scene, i, frame, budget - 1.0 / 64.0, msOf, {});
+        rounds = std::max(rounds, simplified[i].size());
+    }
+    for (std::size_t round = 0; round < rounds; ++round) {
+        std::vector<DrawingChoice> all(n, DrawingChoice{ShadingMode::Phong, {}});
+        for (std::size_t i = 0; i < n; ++i)
+            if (round < simplified[i].size()) all[i] = simplified[i][round].drawing;
+        const std::vector<Measurement> m = measureAll(scene, frame, all, reference, draw);
+        ++decision.imagesDrawn;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (round >= simplified[i].size()) continue;
+            Candidate c = measured(scene, i, frame, all[i], m[i], budget, allowance, cost);
+            c.blocks = simplified[i][round].blocks;
+            c.bound = -1.0;
+            decision.primitives[i].candidates.push_back(std::move(c));
+        }
+    }
+}
+
 // Phong last among each primitive's candidates; then refined Gouraud where neither is within
 // budget, and only while it can be cheaper than the cheapest drawing within budget so far
 // (Phong at worst).
@@ -303,6 +336,7 @@ AutoDecision chooseDrawings(const Scene& scene, const Frame& phongFrame, int bud
         decision.primitives[i].pixels = reference.pixelsOf[i];
 
     addUnrefinedCandidates(scene, frame, budget, allowance, cost, reference, draw, decision);
+    addSimplifiedCandidates(scene, frame, budget, allowance, cost, reference, draw, decision);
     const std::vector<RefineRequest> requests = addPhongAskRefinement(scene, frame, cost, decision);
     if (!requests.empty())
         addRefinedCandidates(scene, frame, requests, budget, allowance, cost, reference, draw,

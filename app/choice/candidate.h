@@ -9,6 +9,16 @@
 
 namespace shadelab::choice {
 
+// A simplified drawing's blocks of size x size cells (choice/simplified_bound.h): how many are
+// drawn coarse, and why the others keep their cells.
+struct SimplifiedBlocks {
+    int size = 0;
+    std::size_t total = 0, coarse = 0;
+    std::size_t atContours = 0; // a contour in or next to the block: the outline kept whole
+    std::size_t nearSheets = 0; // another sheet of the mesh nearer than the rays' runs
+    std::size_t overBudget = 0; // the bound at E or above (or a cell the builder left out)
+};
+
 struct Candidate {
     DrawingChoice drawing;
     std::size_t triangles = 0;
@@ -16,10 +26,8 @@ struct Candidate {
     std::size_t coveredInOneOnly = 0; // of the primitive's pixels
     double costMs = 0.0;              // the cost model's, for its triangles and the pixels
     bool withinBudget = false;
-    double bound = -1.0; // predicted: the a priori bound, steps (< 0: not predicted)
-    // A simplified drawing: its blocks drawn coarse, of all its whole blocks (the rest keep their
-    // cells: near a contour, or over budget).
-    std::size_t coarseBlocks = 0, blocks = 0;
+    double bound = -1.0;       // predicted: the a priori bound, steps (< 0: not predicted)
+    SimplifiedBlocks blocks{}; // a simplified drawing's blocks (size 0: not one)
 
     std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong"
 };

@@ -483,15 +483,20 @@ double leastCosine(const View& view, const GridChart& g, const std::vector<Chart
 }
 
 // A block's bound in steps, and how far a ray runs between its two surfaces (eye space).
+// Why a block keeps its cells (SimplifiedBlocks counts them).
+enum class Kept : char { No, Contour, Sheet, Budget };
+
 struct BlockBound {
     double steps = kInfinite;
     double run = kInfinite;
+    Kept why = Kept::Budget; // where steps is infinite
 };
 
 // The block's bound in steps, from its gaps and the view (the header's derivation).
 double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
                      const BlockGrid& blocks, int br, int bc, unsigned kept, const BlockGap& gap,
-                     const PredictOptions& options, double& runOut) {
+                     const PredictOptions& options, double& runOut, Kept& why) {
+    why = Kept::Budget;
     if (!gap.valid) return kInfinite;
     const GridChart& g = m.charts.charts[chart];
     const int s = blocks.size, r0 = br * s, c0 = bc * s;
@@ -502,10 +507,14 @@ double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
         runOut = 0.0;
         return 0.0;
     }
+    // The negative control takes every ray head-on, blind to a contour inside the block and to
+    // how far the silhouette moves.
+    why = Kept::Contour;
     if (!options.ignoreContours && !allAround(view.cellFront, g, chart, r0, c0, s))
         return kInfinite;
-    const double cosine = leastCosine(view, g, tris);
-    if (!(cosine > 0.0) && !options.ignoreContours) return kInfinite;
+    const double cosine = options.ignoreContours ? 1.0 : leastCosine(view, g, tris);
+    if (!(cosine > 0.0)) return kInfinite;
+    why = Kept::Budget;
     const double gapEye = gap.gap * view.scale;
     const double run = cosine > 0.0 ? gapEye / cosine : kInfinite; // x_c to x_f along the ray
     runOut = run;
@@ -574,7 +583,7 @@ BlockBound blockBound(const MeshCharts& m, const View& view, std::size_t chart,
                       const PredictOptions& options) {
     BlockBound b;
     b.steps = lightingBound(m, view, chart, blocks, br, bc, kept,
-                            blockGap(m, chart, blocks, br, bc, kept), options, b.run);
+                            blockGap(m, chart, blocks, br, bc, kept), options, b.run, b.why);
     return b;
 }
 
@@ -642,7 +651,7 @@ View makeView(const MeshCharts& m, const Scene& scene, const Mesh& mesh, const I
 // none is over.
 struct ChosenBlocks {
     CoarseBlocks coarse;
-    std::size_t count = 0, total = 0;
+    SimplifiedBlocks blocks;
     double bound = 0.0;
 };
 
@@ -658,56 +667,54 @@ struct BlockChoice {
     double sheetDistance(std::size_t chart, std::size_t block) const {
         return m.otherSheet.empty() ? kInfinite : m.otherSheet[sizeIndex][chart][block];
     }
-    // Whether a block bounded as `b` may be coarse: within budget, its ray's run no longer than
-    // the longest the others were allowed, and no other sheet within both runs.
-    bool allows(const BlockBound& b, std::size_t chart, std::size_t block) const {
-        return b.steps < within && b.run <= longestRun &&
-               (options.ignoreContours || sheetDistance(chart, block) > b.run + longestRun);
+    // Whether a block bounded as `b` may be coarse (Kept::No): within budget, its ray's run no
+    // longer than the longest the others were allowed, and no other sheet within both runs.
+    Kept allows(const BlockBound& b, std::size_t chart, std::size_t block) const {
+        if (!(b.steps < within)) return std::isfinite(b.steps) ? Kept::Budget : b.why;
+        if (!(b.run <= longestRun)) return Kept::Budget;
+        if (!options.ignoreContours && !(sheetDistance(chart, block) > b.run + longestRun))
+            return Kept::Sheet;
+        return Kept::No;
     }
 };
 
-// Per chart, per block: its bound and its ray's run with its corners alone.
-struct FirstBounds {
-    std::vector<std::vector<double>> steps, runs;
-};
-
-FirstBounds firstBounds(BlockChoice& choice) {
-    std::vector<std::vector<double>> bounds;
-    std::vector<std::vector<double>> runs;
+// Per chart, per block: its bound with its corners alone; the longest run of those within
+// budget is kept in `choice`.
+std::vector<std::vector<BlockBound>> firstBounds(BlockChoice& choice) {
+    std::vector<std::vector<BlockBound>> bounds;
     for (std::size_t k = 0; k < choice.m.charts.charts.size(); ++k) {
         const BlockGrid::Chart& b = choice.blocks.charts[k];
-        std::vector<double> bound(static_cast<std::size_t>(b.rows * b.columns), kInfinite);
-        std::vector<double> run(bound.size(), kInfinite);
+        std::vector<BlockBound> bound(static_cast<std::size_t>(b.rows * b.columns));
         inHalves(bound.size(), choice.options.threads, [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = begin; i < end; ++i) {
-                const int br = static_cast<int>(i) / b.columns,
-                          bc = static_cast<int>(i) % b.columns;
-                const BlockBound bb =
+                const int br = static_cast<int>(i) / b.columns;
+                const int bc = static_cast<int>(i) % b.columns;
+                bound[i] =
                     blockBound(choice.m, choice.view, k, choice.blocks, br, bc, 0, choice.options);
-                bound[i] = bb.steps;
-                run[i] = bb.run;
             }
         });
-        for (std::size_t i = 0; i < bound.size(); ++i)
-            if (bound[i] < choice.within && std::isfinite(run[i]))
-                choice.longestRun = std::max(choice.longestRun, run[i]);
+        for (const BlockBound& bb : bound)
+            if (bb.steps < choice.within && std::isfinite(bb.run))
+                choice.longestRun = std::max(choice.longestRun, bb.run);
         bounds.push_back(std::move(bound));
-        runs.push_back(std::move(run));
     }
-    return {std::move(bounds), std::move(runs)};
+    return bounds;
 }
 
 ChosenBlocks chooseBlocks(BlockChoice& choice) {
     ChosenBlocks out;
-    FirstBounds first = firstBounds(choice);
+    std::vector<std::vector<BlockBound>> bounds = firstBounds(choice);
     const std::size_t charts = choice.m.charts.charts.size();
-    std::vector<std::vector<double>>& bounds = first.steps;
+    std::vector<std::vector<Kept>> why;
     for (std::size_t k = 0; k < charts; ++k) {
+        std::vector<Kept> kept(bounds[k].size());
         std::vector<char> coarse(bounds[k].size(), 0);
-        for (std::size_t i = 0; i < coarse.size(); ++i)
-            coarse[i] = choice.allows({bounds[k][i], first.runs[k][i]}, k, i);
-        out.total += coarse.size();
+        for (std::size_t i = 0; i < coarse.size(); ++i) {
+            kept[i] = choice.allows(bounds[k][i], k, i);
+            coarse[i] = kept[i] == Kept::No;
+        }
         out.coarse.push_back(std::move(coarse));
+        why.push_back(std::move(kept));
     }
     // Blocks that keep an edge's vertices: checked with their fan, a block that misses made fine,
     // its neighbours checked again.
@@ -728,10 +735,10 @@ ChosenBlocks chooseBlocks(BlockChoice& choice) {
         if (!out.coarse[k][i]) continue;
         const unsigned kept = keptEdges(choice.m.charts, choice.blocks, out.coarse, k, br, bc);
         if (kept == 0) continue;
-        const BlockBound bb =
+        bounds[k][i] =
             blockBound(choice.m, choice.view, k, choice.blocks, br, bc, kept, choice.options);
-        bounds[k][i] = bb.steps;
-        if (choice.allows(bb, k, i)) continue;
+        why[k][i] = choice.allows(bounds[k][i], k, i);
+        if (why[k][i] == Kept::No) continue;
         out.coarse[k][i] = 0;
         const GridChart& g = choice.m.charts.charts[k];
         for (const auto& [dr, dc] : {std::pair{0, -1}, {1, 0}, {0, 1}, {-1, 0}}) {
@@ -741,12 +748,26 @@ ChosenBlocks chooseBlocks(BlockChoice& choice) {
             if (r >= 0 && r < b.rows && c >= 0 && c < b.columns) pending.push_back({k, r, c});
         }
     }
+    out.blocks.size = choice.blocks.size;
     for (std::size_t k = 0; k < charts; ++k)
-        for (std::size_t i = 0; i < out.coarse[k].size(); ++i)
-            if (out.coarse[k][i]) {
-                ++out.count;
-                out.bound = std::max(out.bound, bounds[k][i]);
+        for (std::size_t i = 0; i < out.coarse[k].size(); ++i) {
+            ++out.blocks.total;
+            switch (why[k][i]) {
+            case Kept::No:
+                ++out.blocks.coarse;
+                out.bound = std::max(out.bound, bounds[k][i].steps);
+                break;
+            case Kept::Contour:
+                ++out.blocks.atContours;
+                break;
+            case Kept::Sheet:
+                ++out.blocks.nearSheets;
+                break;
+            case Kept::Budget:
+                ++out.blocks.overBudget;
+                break;
             }
+        }
     return out;
 }
 
@@ -788,7 +809,7 @@ std::vector<Candidate> simplifiedCandidates(const Scene& scene, std::size_t inst
         const BlockGrid blocks = blockGrid(charts->charts, size);
         BlockChoice choice{*charts, view, blocks, sizeIndex, within, options};
         const ChosenBlocks chosen = chooseBlocks(choice);
-        if (chosen.count == 0) continue;
+        if (chosen.blocks.coarse == 0) continue;
         Candidate c;
         c.drawing.mode = ShadingMode::Phong;
         c.drawing.simplified =
@@ -798,8 +819,7 @@ std::vector<Candidate> simplifiedCandidates(const Scene& scene, std::size_t inst
         c.largest = -1;
         c.bound = chosen.bound;
         c.withinBudget = true;
-        c.coarseBlocks = chosen.count;
-        c.blocks = chosen.total;
+        c.blocks = chosen.blocks;
         fewest = std::min(fewest, c.triangles);
         built.push_back(std::move(c));
     }

@@ -197,6 +197,13 @@ void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::o
             p.trianglesBefore, chosen.triangles, p.pixels, chosen.name(), chosenWidth,
             predicted ? boundText(chosen.bound) : std::to_string(p.largest), chosen.costMs, tried);
     }
+    for (const choice::PrimitiveDecision& p : d.primitives)
+        if (const choice::SimplifiedBlocks& b = p.choice().blocks; b.size > 0)
+            out << fmt::format("{}: {} of {} blocks of {}x{} cells drawn as two triangles each "
+                               "(fewer triangles, the same surface); kept as they are: {} at a "
+                               "contour, {} near another sheet, {} over budget\n",
+                               primitiveName(p), b.coarse, b.total, b.size, b.size, b.atContours,
+                               b.nearSheets, b.overBudget);
     if (predicted)
         out << "pixels: the front faces' screen area, at most the image's; a bound below E keeps "
                "every pixel within E\n";
@@ -262,6 +269,17 @@ void printVerification(const Verification& v, const choice::AutoDecision& d, Bac
                        d.primitives.size() - static_cast<std::size_t>(differ), d.primitives.size());
 }
 
+// A simplified drawing's blocks (choice/candidate.h), null for any other drawing.
+nlohmann::json blocksJson(const choice::SimplifiedBlocks& b) {
+    if (b.size == 0) return nullptr;
+    return {{"size", b.size},
+            {"total", b.total},
+            {"coarse", b.coarse},
+            {"kept_at_contours", b.atContours},
+            {"kept_near_sheets", b.nearSheets},
+            {"kept_over_budget", b.overBudget}};
+}
+
 nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) {
     nlohmann::json primitives = nlohmann::json::array();
     const bool costed = d.budget > 0; // E = 0 measures and predicts nothing: no pixels, no costs
@@ -280,7 +298,8 @@ nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) 
                  {"covered_in_one_only",
                   d.predicted ? nlohmann::json() : nlohmann::json(c.coveredInOneOnly)},
                  {"cost_ms", costed ? nlohmann::json(c.costMs) : nlohmann::json()},
-                 {"within_budget", c.withinBudget}});
+                 {"within_budget", c.withinBudget},
+                 {"blocks", blocksJson(c.blocks)}});
         primitives.push_back(
             {{"instance", p.instance},
              {"mesh", p.mesh},
@@ -294,6 +313,7 @@ nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) 
              {"covered_in_one_only",
               d.predicted ? nlohmann::json() : nlohmann::json(p.coveredInOneOnly)},
              {"cost_ms", costed ? nlohmann::json(p.choice().costMs) : nlohmann::json()},
+             {"blocks", blocksJson(p.choice().blocks)},
              {"candidates", candidates}});
     }
     return {{"backend", render::toString(backend)},
