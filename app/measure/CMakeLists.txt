@@ -15,6 +15,8 @@
 #                                measure_startup.sh (its test: startup_yardstick) and
 #                                measure_view.sh against glmark2
 #   measure_auto_drag.sh         --mode auto's smoothness while dragging (docs/auto.md)
+#   measure_auto_verify.sh       --mode auto's prediction verified over a sweep of cells
+#                                (docs/auto.md "Fewer triangles")
 #   measure_bench_shards.sh      the bench's matrix in N shards (docs/usage.md)
 #   measure_shard_balance.sh     the suite's shards' balance (docs/suite.md)
 #   measure_suite_speed.sh       suite run against compare over the same cases (docs/suite.md)

@@ -428,6 +428,84 @@ TEST(AutoPrediction, TheBoundIsAtLeastWhatIsMeasured) {
     }
 }
 
+// Issue 40 (docs/auto.md "Fewer triangles"): a fine procedural mesh drawn with blocks of its
+// cells as two triangles, where the bound allows: within budget and within its bound, no crack,
+// the outline the mesh's own, and far fewer triangles than the mesh has.
+struct FineCase {
+    const char* spec;
+    Camera camera;
+    bool simplifies; // the choice is a simplified drawing
+};
+
+Outcome predictAndDraw(const Scene& scene, const FineCase& f, int budget,
+                       const choice::PredictOptions& options = {}) {
+    RenderSettings settings;
+    settings.width = 640;
+    settings.height = 480;
+    settings.background = vec4(0.1f, 0.1f, 0.1f, 0.0f);
+    if (f.camera == Camera::Close) {
+        const BoundingSphere bounds = boundingSphere(scene);
+        settings.target = bounds.center;
+        settings.eye =
+            bounds.center + glm::normalize(dvec3(0.35, 0.45, 1.0)) * (1.25 * bounds.radius);
+        settings.znear = 0.01 * bounds.radius;
+        settings.zfar = 4.0 * bounds.radius;
+    }
+    Outcome o;
+    o.frame = resolveFrame(scene, settings);
+    const Frame phongFrame = o.frame;
+    o.decision = choice::predictDrawings(scene, phongFrame, budget, choice::costModelShipped("egl"),
+                                         options);
+    o.scene = withChoices(scene, o.frame, o.decision.choices());
+    o.chosen = drawOn(render::BackendKind::Egl)(o.scene, o.frame);
+    o.phong = drawOn(render::BackendKind::Egl)(scene, phongFrame);
+    return o;
+}
+
+TEST(AutoPrediction, AFineMeshIsDrawnWithFewerTrianglesWithinBudget) {
+    for (const FineCase& f :
+         {FineCase{"torus:256", Camera::Far, true}, FineCase{"sphere:256", Camera::Close, true},
+          FineCase{"teapot:32", Camera::Far, false}}) {
+        const Scene scene = proceduralScene(f.spec);
+        const Outcome o = predictAndDraw(scene, f, 2);
+        const choice::Candidate& chosen = o.decision.primitives[0].choice();
+        const Check k = check(o.chosen, o.phong);
+        RecordProperty(f.spec, fmt::format("{}, {} of {} triangles, bound {:.2f}, largest {}",
+                                           chosen.name(), chosen.triangles, scene.triangleCount(),
+                                           chosen.bound, k.largest));
+        EXPECT_LE(k.largest, 2) << f.spec << ": " << describe(o.decision);
+        EXPECT_LE(k.largest, std::floor(chosen.bound) + 1)
+            << f.spec << ": " << describe(o.decision);
+        EXPECT_LE(k.coverageDiffers, allowance(o.phong)) << f.spec << ": " << describe(o.decision);
+        EXPECT_EQ(k.cracks, 0u) << f.spec;
+        if (!f.simplifies) continue;
+        EXPECT_GT(chosen.blocks.size, 0) << f.spec << ": " << describe(o.decision);
+        EXPECT_LT(chosen.triangles, scene.triangleCount() / 2) << f.spec;
+        EXPECT_GT(chosen.blocks.atContours, 0u) << f.spec << ": the outline keeps its cells";
+    }
+}
+
+// The negative control issue 40 asks for: blocks chosen blind to the silhouette (every ray
+// taken head-on, a contour inside a block not asked: PredictOptions::ignoreContours) move the
+// outline, and the pixels covered in one image only exceed 0.01% of the image.
+TEST(AutoPrediction, IgnoringTheSilhouetteBreaksTheCoverageRule) {
+    const FineCase f{"torus:256", Camera::Far, true};
+    const Scene scene = proceduralScene(f.spec);
+    choice::PredictOptions blind;
+    blind.ignoreContours = true;
+    const Outcome wrong = predictAndDraw(scene, f, 2, blind);
+    const Check broken = check(wrong.chosen, wrong.phong);
+    RecordProperty("blind", fmt::format("{}, covered in one only {}",
+                                        wrong.decision.primitives[0].choice().name(),
+                                        broken.coverageDiffers));
+    EXPECT_GT(broken.coverageDiffers, allowance(wrong.phong)) << describe(wrong.decision);
+    const Outcome right = predictAndDraw(scene, f, 2);
+    const Check kept = check(right.chosen, right.phong);
+    EXPECT_EQ(kept.coverageDiffers, 0u) << describe(right.decision);
+    EXPECT_LE(kept.largest, 2) << describe(right.decision);
+    EXPECT_GT(right.decision.primitives[0].choice().blocks.size, 0) << describe(right.decision);
+}
+
 // The check above can fail: Gouraud on the mesh as it is (what auto must not choose on the
 // sphere) is far over budget, and a triangle taken out of a subdivided mesh is a crack.
 TEST(AutoChecks, CatchADrawingOverBudgetAndACrack) {

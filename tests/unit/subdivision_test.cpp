@@ -13,6 +13,7 @@
 #include "scene/normals.h"
 #include "scene/procedural.h"
 #include "scene/subdivision.h"
+#include "support/mesh_edges.h"
 
 namespace shadelab {
 namespace {
@@ -31,28 +32,6 @@ double area(const Mesh& mesh, std::size_t t) {
     const dvec3 a(mesh.positions[mesh.indices[3 * t]]), b(mesh.positions[mesh.indices[3 * t + 1]]),
         c(mesh.positions[mesh.indices[3 * t + 2]]);
     return 0.5 * glm::length(glm::cross(b - a, c - a));
-}
-
-// How many triangles use each edge, the edge named by its two positions (welded): on a closed
-// surface without T-junctions every edge is used exactly twice.
-std::map<std::pair<std::uint32_t, std::uint32_t>, int> edgeUses(const Mesh& mesh) {
-    const std::vector<std::uint32_t> welded = weldPositions(mesh.positions);
-    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
-    for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
-        for (int e = 0; e < 3; ++e) {
-            std::uint32_t a = welded[mesh.indices[3 * t + e]],
-                          b = welded[mesh.indices[3 * t + (e + 1) % 3]];
-            if (a > b) std::swap(a, b);
-            ++uses[{a, b}];
-        }
-    return uses;
-}
-
-int edgesNotUsedTwice(const Mesh& mesh) {
-    int count = 0;
-    for (const auto& [edge, n] : edgeUses(mesh))
-        count += n != 2;
-    return count;
 }
 
 TEST(Subdivision, AUniformLevelCutsATriangleIntoLevelSquaredInItsPlane) {
