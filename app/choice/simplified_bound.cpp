@@ -431,16 +431,27 @@ bool allAround(const std::vector<std::vector<char>>& cells, const GridChart& g, 
     return true;
 }
 
+// A coarse triangle in eye space: its corners, and its normal towards its front (not unit).
+struct EyeTriangle {
+    std::array<dvec3, 3> corners;
+    dvec3 face;
+};
+
+EyeTriangle eyeTriangle(const View& view, const GridChart& g, const ChartTriangle& t) {
+    EyeTriangle e;
+    for (int i = 0; i < 3; ++i)
+        e.corners[i] = dvec3(view.positionEye[g.vertex(t[i][0], t[i][1])]);
+    e.face = glm::cross(e.corners[1] - e.corners[0], e.corners[2] - e.corners[0]);
+    if (view.mirrored) e.face = -e.face;
+    return e;
+}
+
 // Whether every coarse triangle faces away from the eye (its plane's side, the same at every
 // point of it): culled, as the block's cells are.
 bool allFaceAway(const View& view, const GridChart& g, const std::vector<ChartTriangle>& tris) {
     for (const ChartTriangle& t : tris) {
-        std::array<dvec3, 3> p;
-        for (int i = 0; i < 3; ++i)
-            p[i] = dvec3(view.positionEye[g.vertex(t[i][0], t[i][1])]);
-        dvec3 face = glm::cross(p[1] - p[0], p[2] - p[0]);
-        if (view.mirrored) face = -face;
-        if (!(glm::dot(face, -p[0]) < 0.0)) return false;
+        const EyeTriangle e = eyeTriangle(view, g, t);
+        if (!(glm::dot(e.face, -e.corners[0]) < 0.0)) return false;
     }
     return true;
 }
@@ -469,15 +480,11 @@ double turnAround(const MeshCharts& m, const GridChart& g, std::size_t chart, in
 double leastCosine(const View& view, const GridChart& g, const std::vector<ChartTriangle>& tris) {
     double least = 1.0;
     for (const ChartTriangle& t : tris) {
-        std::array<dvec3, 3> p;
-        for (int i = 0; i < 3; ++i)
-            p[i] = dvec3(view.positionEye[g.vertex(t[i][0], t[i][1])]);
-        dvec3 face = glm::cross(p[1] - p[0], p[2] - p[0]);
-        if (view.mirrored) face = -face;
-        const double length = glm::length(face);
+        const EyeTriangle e = eyeTriangle(view, g, t);
+        const double length = glm::length(e.face);
         if (!(length > 0.0)) return 0.0;
-        for (const dvec3& corner : p)
-            least = std::min(least, glm::dot(face / length, -glm::normalize(corner)));
+        for (const dvec3& corner : e.corners)
+            least = std::min(least, glm::dot(e.face / length, -glm::normalize(corner)));
     }
     return std::max(least, 0.0);
 }

@@ -137,9 +137,17 @@ struct AutoCase {
     }
 };
 
-// The Phong frame of a case, cleared to alpha 0 (coverage is alpha > 0). Close: a third of the
-// default distance from the scene's centre, so a triangle of a coarse mesh covers thousands of
-// pixels.
+// Close: a third of the default distance from the scene's centre, so a triangle of a coarse mesh
+// covers thousands of pixels.
+void closeCamera(const Scene& scene, RenderSettings& settings) {
+    const BoundingSphere bounds = boundingSphere(scene);
+    settings.target = bounds.center;
+    settings.eye = bounds.center + glm::normalize(dvec3(0.35, 0.45, 1.0)) * (1.25 * bounds.radius);
+    settings.znear = 0.01 * bounds.radius;
+    settings.zfar = 4.0 * bounds.radius;
+}
+
+// The Phong frame of a case, cleared to alpha 0 (coverage is alpha > 0).
 Frame phongFrameOf(const AutoCase& c) {
     const Scene& scene = sceneOf(c.scene);
     const AutoScene& s = autoScene(c.scene);
@@ -149,16 +157,10 @@ Frame phongFrameOf(const AutoCase& c) {
     settings.mode = ShadingMode::Phong;
     settings.shininess = c.shininess;
     settings.background = vec4(0.1f, 0.1f, 0.1f, 0.0f);
-    if (c.camera == Camera::Far) {
+    if (c.camera == Camera::Far)
         s.farCamera(scene, settings);
-    } else {
-        const BoundingSphere bounds = boundingSphere(scene);
-        settings.target = bounds.center;
-        settings.eye =
-            bounds.center + glm::normalize(dvec3(0.35, 0.45, 1.0)) * (1.25 * bounds.radius);
-        settings.znear = 0.01 * bounds.radius;
-        settings.zfar = 4.0 * bounds.radius;
-    }
+    else
+        closeCamera(scene, settings);
     Frame frame = resolveFrame(scene, settings);
     s.light(frame);
     return frame;
@@ -443,14 +445,7 @@ Outcome predictAndDraw(const Scene& scene, const FineCase& f, int budget,
     settings.width = 640;
     settings.height = 480;
     settings.background = vec4(0.1f, 0.1f, 0.1f, 0.0f);
-    if (f.camera == Camera::Close) {
-        const BoundingSphere bounds = boundingSphere(scene);
-        settings.target = bounds.center;
-        settings.eye =
-            bounds.center + glm::normalize(dvec3(0.35, 0.45, 1.0)) * (1.25 * bounds.radius);
-        settings.znear = 0.01 * bounds.radius;
-        settings.zfar = 4.0 * bounds.radius;
-    }
+    if (f.camera == Camera::Close) closeCamera(scene, settings);
     Outcome o;
     o.frame = resolveFrame(scene, settings);
     const Frame phongFrame = o.frame;

@@ -157,6 +157,20 @@ Scene withoutLayout(Scene scene) {
     return scene;
 }
 
+// The 32x24 window's settings, and what the chooser made of `scene` in it.
+RenderSettings smallWindow() {
+    RenderSettings settings;
+    settings.width = 32;
+    settings.height = 24;
+    return settings;
+}
+
+AutoChoice chosenInSmallWindow(const Scene& scene, const choice::CostModel& cost) {
+    AutoChooser chooser(cost);
+    chooser.request(scene, frameOf(scene, smallWindow()), 2);
+    return chooser.waitForNewest();
+}
+
 // A fine mesh in a small window: no drawing of its own triangles is cheaper than Phong at any
 // camera that shows it whole, so the choice is not predicted again as the camera turns (the
 // bench's largest mesh at 800x600 is such a case: torus:1024), where the mesh cannot be drawn
@@ -165,12 +179,8 @@ TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionC
     const Scene scene =
         withoutLayout(proceduralScene("torus:512")); // 131,072 vertices in 768 pixels
     const choice::CostModel& cost = choice::costModelShipped("egl");
-    RenderSettings settings;
-    settings.width = 32;
-    settings.height = 24;
-    AutoChooser chooser(cost);
-    chooser.request(scene, frameOf(scene, settings), 2);
-    const AutoChoice made = chooser.waitForNewest();
+    RenderSettings settings = smallWindow();
+    const AutoChoice made = chosenInSmallWindow(scene, cost);
     ASSERT_TRUE(made.error.empty()) << made.error;
     ASSERT_TRUE(made.phongByCost) << made.decision.mix();
     EXPECT_EQ(made.decision.mix(), "1 phong");
@@ -197,12 +207,8 @@ TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionC
 TEST(AutoChooser, AFineProceduralMeshInASmallWindowIsDrawnWithFewerTriangles) {
     const Scene scene = proceduralScene("torus:512");
     const choice::CostModel& cost = choice::costModelShipped("egl");
-    RenderSettings settings;
-    settings.width = 32;
-    settings.height = 24;
-    AutoChooser chooser(cost);
-    chooser.request(scene, frameOf(scene, settings), 2);
-    const AutoChoice made = chooser.waitForNewest();
+    RenderSettings settings = smallWindow();
+    const AutoChoice made = chosenInSmallWindow(scene, cost);
     ASSERT_TRUE(made.error.empty()) << made.error;
     EXPECT_FALSE(made.phongByCost);
     EXPECT_NE(made.decision.mix().find("coarse"), std::string::npos) << made.decision.mix();
