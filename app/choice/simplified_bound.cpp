@@ -21,6 +21,18 @@ double angleBetween(const dvec3& a, const dvec3& b) {
     return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }
 
+// The largest angle of many pairs, kept as 1 - cos (monotone in the angle, no arc tangent per
+// pair) and turned into the angle once.
+struct LargestAngle {
+    double oneLessCosine = 0.0;
+    void add(const dvec3& a, const dvec3& unit) { // `unit` of length 1
+        const double length = glm::length(a);
+        oneLessCosine =
+            std::max(oneLessCosine, length > 0.0 ? 1.0 - glm::dot(a, unit) / length : 2.0);
+    }
+    double radians() const { return std::acos(std::clamp(1.0 - oneLessCosine, -1.0, 1.0)); }
+};
+
 // How far a direction to a point turns when the point moves by `moved`, seen from `distance`.
 double turnOf(double moved, double distance) {
     if (!(distance > 0.0)) return kInfinite;
@@ -346,11 +358,13 @@ BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& block
     // m: the centre vertex's normal; every normal of either drawing lies within `spread` of it
     // (a blend of normals lies in their cone).
     const dvec3 centreNormal = glm::normalize(dvec3(m.normal[g.vertex(r0 + s / 2, c0 + s / 2)]));
-    double spread = 0.0;
+    LargestAngle spreadAngle;
     for (int r = r0; r <= r0 + s; ++r)
         for (int c = c0; c <= c0 + s; ++c)
-            spread = std::max(spread, angleBetween(dvec3(m.normal[g.vertex(r, c)]), centreNormal));
-    double angle = 0.0, gap = 0.0, across = 0.0;
+            spreadAngle.add(dvec3(m.normal[g.vertex(r, c)]), centreNormal);
+    const double spread = spreadAngle.radians();
+    LargestAngle angle;
+    double gap = 0.0, across = 0.0;
     for (const ChartPoint& q : overlayPoints(triangles, r0, c0, s)) {
         std::optional<dvec3> w;
         const ChartTriangle* in = nullptr;
@@ -367,7 +381,7 @@ BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& block
             coarse.normal += (*w)[i] * dvec3(m.normal[v]);
         }
         const Blend fine = fineAt(m, g, q, r0, c0, s);
-        angle = std::max(angle, angleBetween(coarse.normal, fine.normal));
+        angle.add(coarse.normal, glm::normalize(fine.normal));
         const dvec3 d = fine.position - coarse.position;
         gap = std::max(gap, glm::length(d));
         across = std::max(across, glm::length(d - glm::dot(d, centreNormal) * centreNormal));
@@ -376,7 +390,7 @@ BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& block
     // Between the overlay's vertices both unit normals move along arcs of at most 2 spread; the
     // normalised blend strays from an even pace along its arc by at most 0.016 of the arc cubed
     // (measured over arcs up to 0.6 radians), so (2 spread)^3 / 8 covers both with room.
-    out.phi0 = angle + std::pow(2.0 * spread, 3.0) / 8.0;
+    out.phi0 = angle.radians() + std::pow(2.0 * spread, 3.0) / 8.0;
     out.gap = gap;
     out.across = across;
     out.spread = spread;
@@ -497,12 +511,13 @@ struct BlockBound {
     double steps = kInfinite;
     double run = kInfinite;
     Kept why = Kept::Budget; // where steps is infinite
+    bool culled = false;     // facing away in both drawings: nothing drawn, no depth written
 };
 
 // The block's bound in steps, from its gaps and the view (the header's derivation).
 double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
                      const BlockGrid& blocks, int br, int bc, unsigned kept, const BlockGap& gap,
-                     const PredictOptions& options, double& runOut, Kept& why) {
+                     const PredictOptions& options, double& runOut, Kept& why, bool& culled) {
     why = Kept::Budget;
     if (!gap.valid) return kInfinite;
     const GridChart& g = m.charts.charts[chart];
@@ -512,6 +527,7 @@ double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
     if (!view.doubleSided && allAround(view.cellBack, g, chart, r0, c0, s) &&
         allFaceAway(view, g, tris)) {
         runOut = 0.0;
+        culled = true;
         return 0.0;
     }
     // The negative control takes every ray head-on, blind to a contour inside the block and to
@@ -523,7 +539,7 @@ double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
     if (!(cosine > 0.0)) return kInfinite;
     why = Kept::Budget;
     const double gapEye = gap.gap * view.scale;
-    const double run = cosine > 0.0 ? gapEye / cosine : kInfinite; // x_c to x_f along the ray
+    const double run = gapEye / cosine; // x_c to x_f along the ray
     runOut = run;
     const double turn = turnAround(m, g, chart, r0, c0, s) / view.scale;
     // How far along the mesh x_f lies from the mesh's point at q: the gap's part across m, the
@@ -589,8 +605,9 @@ BlockBound blockBound(const MeshCharts& m, const View& view, std::size_t chart,
                       const BlockGrid& blocks, int br, int bc, unsigned kept,
                       const PredictOptions& options) {
     BlockBound b;
-    b.steps = lightingBound(m, view, chart, blocks, br, bc, kept,
-                            blockGap(m, chart, blocks, br, bc, kept), options, b.run, b.why);
+    b.steps =
+        lightingBound(m, view, chart, blocks, br, bc, kept,
+                      blockGap(m, chart, blocks, br, bc, kept), options, b.run, b.why, b.culled);
     return b;
 }
 
@@ -674,14 +691,15 @@ struct BlockChoice {
     double sheetDistance(std::size_t chart, std::size_t block) const {
         return m.otherSheet.empty() ? kInfinite : m.otherSheet[sizeIndex][chart][block];
     }
-    // Whether a block bounded as `b` may be coarse (Kept::No): within budget, its ray's run no
-    // longer than the longest the others were allowed, and no other sheet within both runs.
+    // Whether a block bounded as `b` may be coarse (Kept::No): within budget, and where another
+    // sheet is near, its ray's run no longer than the longest counted (longestRun) and that
+    // sheet farther than both runs.
     Kept allows(const BlockBound& b, std::size_t chart, std::size_t block) const {
+        if (b.culled) return Kept::No; // draws nothing in either drawing: no sheet to cross
         if (!(b.steps < within)) return std::isfinite(b.steps) ? Kept::Budget : b.why;
-        if (!(b.run <= longestRun)) return Kept::Budget;
-        if (!options.ignoreContours && !(sheetDistance(chart, block) > b.run + longestRun))
-            return Kept::Sheet;
-        return Kept::No;
+        const double sheet = sheetDistance(chart, block);
+        if (options.ignoreContours || !std::isfinite(sheet)) return Kept::No;
+        return b.run <= longestRun && sheet > b.run + longestRun ? Kept::No : Kept::Sheet;
     }
 };
 
@@ -700,9 +718,12 @@ std::vector<std::vector<BlockBound>> firstBounds(BlockChoice& choice) {
                     blockBound(choice.m, choice.view, k, choice.blocks, br, bc, 0, choice.options);
             }
         });
-        for (const BlockBound& bb : bound)
-            if (bb.steps < choice.within && std::isfinite(bb.run))
-                choice.longestRun = std::max(choice.longestRun, bb.run);
+        // A block's run matters only to another sheet's blocks near it: one with none near (the
+        // distances are symmetric) is not counted.
+        for (std::size_t i = 0; i < bound.size(); ++i)
+            if (bound[i].steps < choice.within && std::isfinite(bound[i].run) &&
+                std::isfinite(choice.sheetDistance(k, i)))
+                choice.longestRun = std::max(choice.longestRun, bound[i].run);
         bounds.push_back(std::move(bound));
     }
     return bounds;
