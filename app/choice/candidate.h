@@ -1,6 +1,7 @@
 #pragma once
 // One drawing of a primitive that `--mode auto` weighed: measured by the oracle
 // (auto_choice.h) or bounded by the prediction (predict.h). name() is in auto_choice.cpp.
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -9,14 +10,15 @@
 
 namespace shadelab::choice {
 
-// A simplified drawing's blocks of size x size cells (choice/simplified_bound.h): how many are
-// drawn coarse, and why the others keep their cells.
+// A simplified drawing's blocks (choice/simplified_bound.h): how many of each size are drawn
+// coarse, and why the other cells keep their own triangles.
 struct SimplifiedBlocks {
-    int size = 0;
-    std::size_t total = 0, coarse = 0;
-    std::size_t atContours = 0; // a contour in or next to the block: the outline kept whole
+    int largest = 0;                        // cells a side of its largest block (0: not one)
+    std::array<std::size_t, 3> coarse{};    // blocks of 2, 4 and 8 cells a side
+    std::size_t cells = 0, cellsCoarse = 0; // in the mesh's charts, and in its coarse blocks
+    std::size_t atContours = 0; // cells kept: a contour in or next to their block (the outline)
     std::size_t nearSheets = 0; // another sheet of the mesh nearer than the rays' runs
-    std::size_t overBudget = 0; // the bound at E or above (or a cell the builder left out)
+    std::size_t overBudget = 0; // the bound at E or above, or a cell left out
 };
 
 struct Candidate {
@@ -27,7 +29,7 @@ struct Candidate {
     double costMs = 0.0;              // the cost model's, for its triangles and the pixels
     bool withinBudget = false;
     double bound = -1.0;       // predicted: the a priori bound, steps (< 0: not predicted)
-    SimplifiedBlocks blocks{}; // a simplified drawing's blocks (size 0: not one)
+    SimplifiedBlocks blocks{}; // a simplified drawing's blocks (largest 0: not one)
 
     std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong"
 };

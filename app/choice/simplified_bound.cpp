@@ -132,16 +132,26 @@ bool shareSeam(const BlockSphere& a, const BlockSphere& b, double tolerance) {
 
 // How near another sheet comes to each block (MeshCharts::otherSheet), through a grid of
 // cells twice the largest block's radius: a block's spheres within a block's size are looked at.
+// The whole blocks of `size` cells a side in each chart: rows and columns of them, from (0, 0).
+struct Tiling {
+    int rows = 0, columns = 0;
+};
+std::vector<Tiling> tilingOf(const GridCharts& charts, int size) {
+    std::vector<Tiling> out;
+    for (const GridChart& g : charts.charts)
+        out.push_back({g.rows / size, g.columns / size});
+    return out;
+}
+
 std::vector<std::vector<double>> otherSheetDistances(const MeshCharts& m, int s) {
-    const BlockGrid blocks = blockGrid(m.charts, s);
+    const std::vector<Tiling> blocks = tilingOf(m.charts, s);
     std::vector<BlockSphere> all;
     double largest = 0.0;
     std::vector<std::vector<double>> out;
-    for (std::size_t k = 0; k < blocks.charts.size(); ++k) {
-        out.emplace_back(static_cast<std::size_t>(blocks.charts[k].rows * blocks.charts[k].columns),
-                         kInfinite);
-        for (int br = 0; br < blocks.charts[k].rows; ++br)
-            for (int bc = 0; bc < blocks.charts[k].columns; ++bc) {
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+        out.emplace_back(static_cast<std::size_t>(blocks[k].rows * blocks[k].columns), kInfinite);
+        for (int br = 0; br < blocks[k].rows; ++br)
+            for (int bc = 0; bc < blocks[k].columns; ++bc) {
                 all.push_back(blockSphere(m, k, br, bc, s));
                 largest = std::max(largest, all.back().radius);
             }
@@ -174,8 +184,7 @@ std::vector<std::vector<double>> otherSheetDistances(const MeshCharts& m, int s)
                         nearest = std::max(0.0, lower);
                     }
                 }
-        out[b.chart][static_cast<std::size_t>(b.br * blocks.charts[b.chart].columns + b.bc)] =
-            nearest;
+        out[b.chart][static_cast<std::size_t>(b.br * blocks[b.chart].columns + b.bc)] = nearest;
     }
     return out;
 }
@@ -338,15 +347,10 @@ Blend fineAt(const MeshCharts& m, const GridChart& g, const ChartPoint& q, int r
     return b;
 }
 
-BlockGap blockGap(const MeshCharts& m, std::size_t chart, const BlockGrid& blocks, int br, int bc,
-                  unsigned kept) {
+BlockGap blockGap(const MeshCharts& m, std::size_t chart, int r0, int c0, int s,
+                  const std::vector<ChartTriangle>& triangles) {
     const GridChart& g = m.charts.charts[chart];
-    const int s = blocks.size, r0 = br * s, c0 = bc * s;
     BlockGap out;
-    for (int r = r0; r < r0 + s; ++r)
-        for (int c = c0; c < c0 + s; ++c)
-            if (!m.charts.whole(chart, r, c)) return out; // a zero-area cell: kept as it is
-    const std::vector<ChartTriangle> triangles = coarseBlockTriangles(blocks, br, bc, kept);
     const auto normalAt = [&](const std::array<int, 2>& rc) {
         return dvec3(m.normal[g.vertex(rc[0], rc[1])]);
     };
@@ -515,14 +519,12 @@ struct BlockBound {
 };
 
 // The block's bound in steps, from its gaps and the view (the header's derivation).
-double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
-                     const BlockGrid& blocks, int br, int bc, unsigned kept, const BlockGap& gap,
+double lightingBound(const MeshCharts& m, const View& view, std::size_t chart, int r0, int c0,
+                     int s, const std::vector<ChartTriangle>& tris, const BlockGap& gap,
                      const PredictOptions& options, double& runOut, Kept& why, bool& culled) {
     why = Kept::Budget;
     if (!gap.valid) return kInfinite;
     const GridChart& g = m.charts.charts[chart];
-    const int s = blocks.size, r0 = br * s, c0 = bc * s;
-    const std::vector<ChartTriangle> tris = coarseBlockTriangles(blocks, br, bc, kept);
     // Facing away in both drawings, cells and coarse triangles alike: culled, nothing drawn.
     if (!view.doubleSided && allAround(view.cellBack, g, chart, r0, c0, s) &&
         allFaceAway(view, g, tris)) {
@@ -601,14 +603,20 @@ double lightingBound(const MeshCharts& m, const View& view, std::size_t chart,
     return view.steps * bound;
 }
 
-BlockBound blockBound(const MeshCharts& m, const View& view, std::size_t chart,
-                      const BlockGrid& blocks, int br, int bc, unsigned kept,
+// A block's bound drawn as `outline` says (its corners alone, or a fan onto more of them).
+BlockBound blockBound(const MeshCharts& m, const View& view, std::size_t chart, int r0, int c0,
+                      int s, const std::vector<ChartVertex>& outline,
                       const PredictOptions& options) {
     BlockBound b;
-    b.steps =
-        lightingBound(m, view, chart, blocks, br, bc, kept,
-                      blockGap(m, chart, blocks, br, bc, kept), options, b.run, b.why, b.culled);
+    const std::vector<ChartTriangle> tris = coarseBlockTriangles(outline, r0, c0, s);
+    b.steps = lightingBound(m, view, chart, r0, c0, s, tris, blockGap(m, chart, r0, c0, s, tris),
+                            options, b.run, b.why, b.culled);
     return b;
+}
+
+// The outline of a block drawn as its corners alone.
+std::vector<ChartVertex> cornersOf(int r0, int c0, int s) {
+    return {{r0, c0}, {r0 + s, c0}, {r0 + s, c0 + s}, {r0, c0 + s}};
 }
 
 View makeView(const MeshCharts& m, const Scene& scene, const Mesh& mesh, const Instance& instance,
@@ -669,133 +677,250 @@ View makeView(const MeshCharts& m, const Scene& scene, const Mesh& mesh, const I
     return view;
 }
 
-// The blocks drawn coarse at block size s: each within budget with its corners alone and
-// farther from another sheet of the mesh than the rays' runs can cross (so no depth order
-// changes), then each that meets a finer one checked again with the vertices it keeps, until
-// none is over.
-struct ChosenBlocks {
-    CoarseBlocks coarse;
-    SimplifiedBlocks blocks;
-    double bound = 0.0;
-};
-
+// The blocks drawn coarse, of every size at once (docs/auto.md "Fewer triangles"):
+// 1. every aligned block of every size bounded with its corners alone;
+// 2. from the largest size down, each block within budget, farther from another sheet of the
+//    mesh than the rays' runs can cross (so no depth order changes), and not inside a larger
+//    coarse block, is coarse;
+// 3. each coarse block whose outline gains vertices of its finer neighbours is bounded again
+//    as its fan; one that misses is made finer (its four quarters where they qualify, else its
+//    cells), and its neighbours are checked again, until none misses.
 struct BlockChoice {
     const MeshCharts& m;
     const View& view;
-    const BlockGrid& blocks;
-    std::size_t sizeIndex;
     double within;
     const PredictOptions& options;
-    double longestRun = 0.0; // of the blocks within budget by their corners alone
+    // Per size (kSimplifiedBlockSizes), per chart, per aligned block: its first bound.
+    std::vector<std::vector<std::vector<BlockBound>>> first;
+    double longestRun = 0.0; // of the blocks within budget with another sheet near
 
-    double sheetDistance(std::size_t chart, std::size_t block) const {
-        return m.otherSheet.empty() ? kInfinite : m.otherSheet[sizeIndex][chart][block];
+    static std::size_t sizeIndexOf(int size) {
+        std::size_t i = 0;
+        while (kSimplifiedBlockSizes[i] != size)
+            ++i;
+        return i;
+    }
+    std::size_t blockIndex(std::size_t chart, int r0, int c0, int size) const {
+        const int columns = m.charts.charts[chart].columns / size;
+        return static_cast<std::size_t>((r0 / size) * columns + c0 / size);
+    }
+    double sheetDistance(std::size_t chart, int r0, int c0, int size) const {
+        return m.otherSheet.empty()
+                   ? kInfinite
+                   : m.otherSheet[sizeIndexOf(size)][chart][blockIndex(chart, r0, c0, size)];
     }
     // Whether a block bounded as `b` may be coarse (Kept::No): within budget, and where another
     // sheet is near, its ray's run no longer than the longest counted (longestRun) and that
     // sheet farther than both runs.
-    Kept allows(const BlockBound& b, std::size_t chart, std::size_t block) const {
+    Kept allows(const BlockBound& b, std::size_t chart, int r0, int c0, int size) const {
         if (b.culled) return Kept::No; // draws nothing in either drawing: no sheet to cross
         if (!(b.steps < within)) return std::isfinite(b.steps) ? Kept::Budget : b.why;
-        const double sheet = sheetDistance(chart, block);
+        const double sheet = sheetDistance(chart, r0, c0, size);
         if (options.ignoreContours || !std::isfinite(sheet)) return Kept::No;
         return b.run <= longestRun && sheet > b.run + longestRun ? Kept::No : Kept::Sheet;
     }
+    const BlockBound& firstBound(std::size_t chart, int r0, int c0, int size) const {
+        return first[sizeIndexOf(size)][chart][blockIndex(chart, r0, c0, size)];
+    }
 };
 
-// Per chart, per block: its bound with its corners alone; the longest run of those within
-// budget is kept in `choice`.
-std::vector<std::vector<BlockBound>> firstBounds(BlockChoice& choice) {
-    std::vector<std::vector<BlockBound>> bounds;
-    for (std::size_t k = 0; k < choice.m.charts.charts.size(); ++k) {
-        const BlockGrid::Chart& b = choice.blocks.charts[k];
-        std::vector<BlockBound> bound(static_cast<std::size_t>(b.rows * b.columns));
-        inHalves(bound.size(), choice.options.threads, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t i = begin; i < end; ++i) {
-                const int br = static_cast<int>(i) / b.columns;
-                const int bc = static_cast<int>(i) % b.columns;
-                bound[i] =
-                    blockBound(choice.m, choice.view, k, choice.blocks, br, bc, 0, choice.options);
+// Step 1: every aligned block of every size that fits its chart, bounded with its corners alone
+// (two threads); a block that does not fit (past the chart, or a cell left out) is not bounded.
+void firstBounds(BlockChoice& choice) {
+    const GridCharts& charts = choice.m.charts;
+    for (const int size : kSimplifiedBlockSizes) {
+        std::vector<std::vector<BlockBound>> perChart;
+        for (std::size_t k = 0; k < charts.charts.size(); ++k) {
+            const Tiling t = tilingOf(charts, size)[k];
+            std::vector<BlockBound> bounds(static_cast<std::size_t>(t.rows * t.columns));
+            inHalves(bounds.size(), choice.options.threads,
+                     [&](std::size_t begin, std::size_t end) {
+                         for (std::size_t i = begin; i < end; ++i) {
+                             const int r0 = static_cast<int>(i) / t.columns * size;
+                             const int c0 = static_cast<int>(i) % t.columns * size;
+                             if (!blockFits(charts, k, r0, c0, size)) continue; // infinite, Budget
+                             bounds[i] = blockBound(choice.m, choice.view, k, r0, c0, size,
+                                                    cornersOf(r0, c0, size), choice.options);
+                         }
+                     });
+            for (std::size_t i = 0; i < bounds.size(); ++i) {
+                const int r0 = static_cast<int>(i) / t.columns * size;
+                const int c0 = static_cast<int>(i) % t.columns * size;
+                if (bounds[i].steps < choice.within && std::isfinite(bounds[i].run) &&
+                    std::isfinite(choice.sheetDistance(k, r0, c0, size)))
+                    choice.longestRun = std::max(choice.longestRun, bounds[i].run);
             }
-        });
-        // A block's run matters only to another sheet's blocks near it: one with none near (the
-        // distances are symmetric) is not counted.
-        for (std::size_t i = 0; i < bound.size(); ++i)
-            if (bound[i].steps < choice.within && std::isfinite(bound[i].run) &&
-                std::isfinite(choice.sheetDistance(k, i)))
-                choice.longestRun = std::max(choice.longestRun, bound[i].run);
-        bounds.push_back(std::move(bound));
+            perChart.push_back(std::move(bounds));
+        }
+        choice.first.push_back(std::move(perChart));
     }
-    return bounds;
 }
 
-ChosenBlocks chooseBlocks(BlockChoice& choice) {
-    ChosenBlocks out;
-    std::vector<std::vector<BlockBound>> bounds = firstBounds(choice);
-    const std::size_t charts = choice.m.charts.charts.size();
-    std::vector<std::vector<Kept>> why;
-    for (std::size_t k = 0; k < charts; ++k) {
-        std::vector<Kept> kept(bounds[k].size());
-        std::vector<char> coarse(bounds[k].size(), 0);
-        for (std::size_t i = 0; i < coarse.size(); ++i) {
-            kept[i] = choice.allows(bounds[k][i], k, i);
-            coarse[i] = kept[i] == Kept::No;
-        }
-        out.coarse.push_back(std::move(coarse));
-        why.push_back(std::move(kept));
+// The drawing being chosen: its blocks, which block covers each cell, the vertices it uses.
+struct Layout {
+    CoarseBlocks coarse;
+    std::vector<std::vector<std::int32_t>> owner; // per chart, per cell: its block's first cell
+    std::vector<std::vector<double>> bound;       // per chart, per first cell: the block's bound
+
+    void place(const GridChart& g, std::size_t chart, int r0, int c0, int size, double steps) {
+        const std::size_t origin = static_cast<std::size_t>(r0 * g.columns + c0);
+        coarse[chart][origin] = static_cast<std::uint8_t>(size);
+        bound[chart][origin] = steps;
+        for (int r = r0; r < r0 + size; ++r)
+            for (int c = c0; c < c0 + size; ++c)
+                owner[chart][static_cast<std::size_t>(r * g.columns + c)] =
+                    static_cast<std::int32_t>(origin);
     }
-    // Blocks that keep an edge's vertices: checked with their fan, a block that misses made fine,
-    // its neighbours checked again.
-    struct Pending {
-        std::size_t chart;
-        int br, bc;
+    void clear(const GridChart& g, std::size_t chart, int r0, int c0, int size) {
+        coarse[chart][static_cast<std::size_t>(r0 * g.columns + c0)] = 0;
+        for (int r = r0; r < r0 + size; ++r)
+            for (int c = c0; c < c0 + size; ++c)
+                owner[chart][static_cast<std::size_t>(r * g.columns + c)] = -1;
+    }
+};
+
+// Step 2: the largest blocks first, each where its first bound allows and no coarse block
+// covers it yet.
+Layout placeBlocks(const BlockChoice& choice) {
+    const GridCharts& charts = choice.m.charts;
+    Layout layout{noCoarseBlocks(charts), {}, {}};
+    for (const GridChart& g : charts.charts) {
+        layout.owner.emplace_back(static_cast<std::size_t>(g.rows * g.columns), -1);
+        layout.bound.emplace_back(static_cast<std::size_t>(g.rows * g.columns), 0.0);
+    }
+    for (std::size_t i = std::size(kSimplifiedBlockSizes); i-- > 0;) {
+        const int size = kSimplifiedBlockSizes[i];
+        for (std::size_t k = 0; k < charts.charts.size(); ++k) {
+            const GridChart& g = charts.charts[k];
+            for (int r0 = 0; r0 + size <= g.rows; r0 += size)
+                for (int c0 = 0; c0 + size <= g.columns; c0 += size) {
+                    if (layout.owner[k][static_cast<std::size_t>(r0 * g.columns + c0)] >= 0)
+                        continue; // inside a larger coarse block
+                    const BlockBound& b = choice.firstBound(k, r0, c0, size);
+                    if (choice.allows(b, k, r0, c0, size) == Kept::No)
+                        layout.place(g, k, r0, c0, size, b.steps);
+                }
+        }
+    }
+    return layout;
+}
+
+struct Pending {
+    std::size_t chart;
+    int r0, c0, size;
+};
+
+// The coarse blocks that touch the block at (r0, c0) of `size` across an edge or a corner.
+void pushNeighbours(const Layout& layout, const GridChart& g, std::size_t chart, int r0, int c0,
+                    int size, std::deque<Pending>& pending) {
+    const auto at = [&](int r, int c) {
+        if (r < 0 || r >= g.rows) {
+            if (!g.wrapsRows) return;
+            r = (r + g.rows) % g.rows;
+        }
+        if (c < 0 || c >= g.columns) {
+            if (!g.wrapsColumns) return;
+            c = (c + g.columns) % g.columns;
+        }
+        const std::int32_t origin =
+            layout.owner[chart][static_cast<std::size_t>(r * g.columns + c)];
+        if (origin < 0) return;
+        const int size0 = layout.coarse[chart][static_cast<std::size_t>(origin)];
+        if (size0 > 0) pending.push_back({chart, origin / g.columns, origin % g.columns, size0});
     };
-    std::deque<Pending> pending;
-    for (std::size_t k = 0; k < charts; ++k)
-        for (int br = 0; br < choice.blocks.charts[k].rows; ++br)
-            for (int bc = 0; bc < choice.blocks.charts[k].columns; ++bc)
-                pending.push_back({k, br, bc});
-    while (!pending.empty()) {
-        const auto [k, br, bc] = pending.front();
-        pending.pop_front();
-        const BlockGrid::Chart& b = choice.blocks.charts[k];
-        const std::size_t i = static_cast<std::size_t>(br * b.columns + bc);
-        if (!out.coarse[k][i]) continue;
-        const unsigned kept = keptEdges(choice.m.charts, choice.blocks, out.coarse, k, br, bc);
-        if (kept == 0) continue;
-        bounds[k][i] =
-            blockBound(choice.m, choice.view, k, choice.blocks, br, bc, kept, choice.options);
-        why[k][i] = choice.allows(bounds[k][i], k, i);
-        if (why[k][i] == Kept::No) continue;
-        out.coarse[k][i] = 0;
-        const GridChart& g = choice.m.charts.charts[k];
-        for (const auto& [dr, dc] : {std::pair{0, -1}, {1, 0}, {0, 1}, {-1, 0}}) {
-            int r = br + dr, c = bc + dc;
-            if (g.wrapsRows) r = (r + b.rows) % b.rows;
-            if (g.wrapsColumns) c = (c + b.columns) % b.columns;
-            if (r >= 0 && r < b.rows && c >= 0 && c < b.columns) pending.push_back({k, r, c});
-        }
+    for (int k = -1; k <= size; ++k) {
+        at(r0 - 1, c0 + k);
+        at(r0 + size, c0 + k);
+        at(r0 + k, c0 - 1);
+        at(r0 + k, c0 + size);
     }
-    out.blocks.size = choice.blocks.size;
-    for (std::size_t k = 0; k < charts; ++k)
-        for (std::size_t i = 0; i < out.coarse[k].size(); ++i) {
-            ++out.blocks.total;
-            switch (why[k][i]) {
-            case Kept::No:
-                ++out.blocks.coarse;
-                out.bound = std::max(out.bound, bounds[k][i].steps);
-                break;
-            case Kept::Contour:
-                ++out.blocks.atContours;
-                break;
-            case Kept::Sheet:
-                ++out.blocks.nearSheets;
-                break;
-            case Kept::Budget:
-                ++out.blocks.overBudget;
-                break;
-            }
+}
+
+// Step 3: a block whose outline has gained vertices is bounded as its fan; one that misses is
+// made finer, its neighbours checked again. Returns why each cell left fine was kept.
+void stitchBlocks(const BlockChoice& choice, Layout& layout) {
+    const GridCharts& charts = choice.m.charts;
+    UsedVertices used(charts, layout.coarse);
+    std::deque<Pending> pending;
+    for (std::size_t k = 0; k < charts.charts.size(); ++k) {
+        const GridChart& g = charts.charts[k];
+        for (int r = 0; r < g.rows; ++r)
+            for (int c = 0; c < g.columns; ++c)
+                if (const int size = layout.coarse[k][static_cast<std::size_t>(r * g.columns + c)])
+                    pending.push_back({k, r, c, size});
+    }
+    while (!pending.empty()) {
+        const auto [k, r0, c0, size] = pending.front();
+        pending.pop_front();
+        const GridChart& g = charts.charts[k];
+        if (layout.coarse[k][static_cast<std::size_t>(r0 * g.columns + c0)] != size) continue;
+        const std::vector<ChartVertex> outline = blockOutline(used, k, r0, c0, size);
+        if (outline.size() == 4) continue; // its corners alone: its first bound holds
+        const BlockBound b =
+            blockBound(choice.m, choice.view, k, r0, c0, size, outline, choice.options);
+        if (choice.allows(b, k, r0, c0, size) == Kept::No) {
+            layout.bound[k][static_cast<std::size_t>(r0 * g.columns + c0)] = b.steps;
+            continue;
         }
+        // Finer: each quarter where its first bound allows it, else its cells.
+        layout.clear(g, k, r0, c0, size);
+        const int half = size / 2;
+        for (int dr = 0; dr < size; dr += half)
+            for (int dc = 0; dc < size; dc += half) {
+                const int r = r0 + dr, c = c0 + dc;
+                const bool quarter =
+                    half >= kSimplifiedBlockSizes[0] &&
+                    choice.allows(choice.firstBound(k, r, c, half), k, r, c, half) == Kept::No;
+                if (quarter) {
+                    layout.place(g, k, r, c, half, choice.firstBound(k, r, c, half).steps);
+                    used.useCorners(k, r, c, half);
+                    pending.push_back({k, r, c, half});
+                } else {
+                    for (int rr = r; rr < r + half; ++rr)
+                        for (int cc = c; cc < c + half; ++cc)
+                            used.useCorners(k, rr, cc, 1);
+                }
+            }
+        pushNeighbours(layout, g, k, r0, c0, size, pending);
+    }
+}
+
+// What the chosen blocks are: how many of each size, the cells they cover, and why each other
+// cell keeps its own triangles (the reason its 2 x 2 block was refused; past the last whole block,
+// or a cell left out: over budget).
+SimplifiedBlocks describeBlocks(const BlockChoice& choice, const Layout& layout, double& bound) {
+    const GridCharts& charts = choice.m.charts;
+    SimplifiedBlocks out;
+    bound = 0.0;
+    const int smallest = kSimplifiedBlockSizes[0];
+    for (std::size_t k = 0; k < charts.charts.size(); ++k) {
+        const GridChart& g = charts.charts[k];
+        for (int r = 0; r < g.rows; ++r)
+            for (int c = 0; c < g.columns; ++c) {
+                const std::size_t cell = static_cast<std::size_t>(r * g.columns + c);
+                ++out.cells;
+                if (const int size = layout.coarse[k][cell]) {
+                    ++out.coarse[choice.sizeIndexOf(size)];
+                    out.largest = std::max(out.largest, size);
+                    bound = std::max(bound, layout.bound[k][cell]);
+                }
+                if (layout.owner[k][cell] >= 0) {
+                    ++out.cellsCoarse;
+                    continue;
+                }
+                const int r0 = r / smallest * smallest, c0 = c / smallest * smallest;
+                Kept why = Kept::Budget;
+                if (blockFits(charts, k, r0, c0, smallest))
+                    why =
+                        choice.allows(choice.firstBound(k, r0, c0, smallest), k, r0, c0, smallest);
+                if (why == Kept::Contour)
+                    ++out.atContours;
+                else if (why == Kept::Sheet)
+                    ++out.nearSheets;
+                else
+                    ++out.overBudget; // refused, or refused only once stitched
+            }
+    }
     return out;
 }
 
@@ -825,42 +950,24 @@ std::vector<Candidate> simplifiedCandidates(const Scene& scene, std::size_t inst
     const MeshCharts mc = meshChartsOf(*data, mesh);
     const MeshCharts* charts = &mc;
     const View view = makeView(*charts, scene, mesh, instance, frame, *scale, options.threads);
-    std::vector<Candidate> built;
-    std::size_t fewest = mesh.triangleCount();
-    // The largest blocks first: a size whose every block coarse would still draw a quarter more
-    // triangles than the fewest so far (s x s cells become two triangles at best) is not tried.
-    for (std::size_t k = std::size(kSimplifiedBlockSizes); k-- > 0;) {
-        const std::size_t sizeIndex = k;
-        const int size = kSimplifiedBlockSizes[sizeIndex];
-        const std::size_t atBest = mesh.triangleCount() / static_cast<std::size_t>(size * size);
-        if (4 * atBest > 5 * fewest) continue;
-        const BlockGrid blocks = blockGrid(charts->charts, size);
-        BlockChoice choice{*charts, view, blocks, sizeIndex, within, options};
-        const ChosenBlocks chosen = chooseBlocks(choice);
-        if (chosen.blocks.coarse == 0) continue;
-        Candidate c;
-        c.drawing.mode = ShadingMode::Phong;
-        c.drawing.simplified =
-            std::make_shared<const Mesh>(coarseMesh(mesh, charts->charts, blocks, chosen.coarse));
-        c.drawing.blockSize = size;
-        c.triangles = c.drawing.simplified->triangleCount();
-        c.largest = -1;
-        c.bound = chosen.bound;
-        c.withinBudget = true;
-        c.blocks = chosen.blocks;
-        fewest = std::min(fewest, c.triangles);
-        built.push_back(std::move(c));
-    }
-    // Priced (a pass over the drawn triangles in the window) where it may be the cheapest: the
-    // sizes draw the same pixels, so what they cost apart is mostly their triangles, and one with
-    // a quarter more than the fewest is not weighed.
+    BlockChoice choice{*charts, view, within, options, {}, 0.0};
+    firstBounds(choice);
+    Layout layout = placeBlocks(choice);
+    stitchBlocks(choice, layout);
+    Candidate c;
+    c.blocks = describeBlocks(choice, layout, c.bound);
+    if (c.blocks.cellsCoarse == 0) return {};
+    c.drawing.mode = ShadingMode::Phong;
+    c.drawing.simplified =
+        std::make_shared<const Mesh>(coarseMesh(mesh, charts->charts, layout.coarse));
+    c.drawing.blockSize = c.blocks.largest;
+    c.triangles = c.drawing.simplified->triangleCount();
+    c.largest = -1;
+    c.withinBudget = true;
+    c.costMs = cost.ms(ShadingMode::Phong, meshWork(*c.drawing.simplified, instance, frame,
+                                                    material.doubleSided, ShadingMode::Phong));
     std::vector<Candidate> out;
-    for (Candidate& c : built) {
-        if (4 * c.triangles > 5 * fewest) continue;
-        c.costMs = cost.ms(ShadingMode::Phong, meshWork(*c.drawing.simplified, instance, frame,
-                                                        material.doubleSided, ShadingMode::Phong));
-        out.push_back(std::move(c));
-    }
+    out.push_back(std::move(c));
     return out;
 }
 

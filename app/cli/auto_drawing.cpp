@@ -198,12 +198,13 @@ void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::o
             predicted ? boundText(chosen.bound) : std::to_string(p.largest), chosen.costMs, tried);
     }
     for (const choice::PrimitiveDecision& p : d.primitives)
-        if (const choice::SimplifiedBlocks& b = p.choice().blocks; b.size > 0)
-            out << fmt::format("{}: {} of {} blocks of {}x{} cells drawn as two triangles each "
-                               "(fewer triangles, the same surface); kept as they are: {} at a "
-                               "contour, {} near another sheet, {} over budget\n",
-                               primitiveName(p), b.coarse, b.total, b.size, b.size, b.atContours,
-                               b.nearSheets, b.overBudget);
+        if (const choice::SimplifiedBlocks& b = p.choice().blocks; b.largest > 0)
+            out << fmt::format(
+                "{}: {} of {} cells drawn in coarse blocks (the same surface, fewer triangles: "
+                "{} of 8x8 cells, {} of 4x4, {} of 2x2, each two triangles); kept as they are: {} "
+                "at a contour, {} near another sheet, {} over budget\n",
+                primitiveName(p), b.cellsCoarse, b.cells, b.coarse[2], b.coarse[1], b.coarse[0],
+                b.atContours, b.nearSheets, b.overBudget);
     if (predicted)
         out << "pixels: the front faces' screen area, at most the image's; a bound below E keeps "
                "every pixel within E\n";
@@ -271,13 +272,16 @@ void printVerification(const Verification& v, const choice::AutoDecision& d, Bac
 
 // A simplified drawing's blocks (choice/candidate.h), null for any other drawing.
 nlohmann::json blocksJson(const choice::SimplifiedBlocks& b) {
-    if (b.size == 0) return nullptr;
-    return {{"size", b.size},
-            {"total", b.total},
-            {"coarse", b.coarse},
-            {"kept_at_contours", b.atContours},
-            {"kept_near_sheets", b.nearSheets},
-            {"kept_over_budget", b.overBudget}};
+    if (b.largest == 0) return nullptr;
+    return {{"largest", b.largest},
+            {"blocks_8x8", b.coarse[2]},
+            {"blocks_4x4", b.coarse[1]},
+            {"blocks_2x2", b.coarse[0]},
+            {"cells", b.cells},
+            {"cells_coarse", b.cellsCoarse},
+            {"cells_kept_at_contours", b.atContours},
+            {"cells_kept_near_sheets", b.nearSheets},
+            {"cells_kept_over_budget", b.overBudget}};
 }
 
 nlohmann::json decisionJson(const choice::AutoDecision& d, BackendKind backend) {

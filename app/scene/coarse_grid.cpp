@@ -2,79 +2,118 @@
 
 namespace shadelab {
 
-BlockGrid blockGrid(const GridCharts& charts, int size) {
-    BlockGrid blocks;
-    blocks.size = size;
+CoarseBlocks noCoarseBlocks(const GridCharts& charts) {
+    CoarseBlocks coarse;
     for (const GridChart& g : charts.charts)
-        blocks.charts.push_back({g.rows / size, g.columns / size});
-    return blocks;
+        coarse.emplace_back(static_cast<std::size_t>(g.rows * g.columns), std::uint8_t{0});
+    return coarse;
+}
+
+bool blockFits(const GridCharts& charts, std::size_t chart, int r0, int c0, int size) {
+    const GridChart& g = charts.charts[chart];
+    if (r0 < 0 || c0 < 0 || r0 + size > g.rows || c0 + size > g.columns) return false;
+    for (int r = r0; r < r0 + size; ++r)
+        for (int c = c0; c < c0 + size; ++c)
+            if (!charts.whole(chart, r, c)) return false;
+    return true;
 }
 
 namespace {
 
-// Whether the block at (blockRow, blockColumn), stepped by (dr, dc), is coarse; a wrapping chart
-// whose blocks tile it whole wraps round, anything else past the whole blocks is not coarse.
-bool neighbourCoarse(const GridChart& g, const BlockGrid::Chart& b, int size,
-                     const std::vector<char>& coarse, int blockRow, int blockColumn, int dr,
-                     int dc) {
-    int r = blockRow + dr, c = blockColumn + dc;
-    if (r < 0 || r >= b.rows) {
-        if (!g.wrapsRows || b.rows * size != g.rows) return false;
-        r = (r + b.rows) % b.rows;
+// Per chart, per cell: whether a coarse block covers it.
+std::vector<std::vector<char>> coveredCells(const GridCharts& charts, const CoarseBlocks& coarse) {
+    std::vector<std::vector<char>> covered;
+    for (std::size_t k = 0; k < charts.charts.size(); ++k) {
+        const GridChart& g = charts.charts[k];
+        std::vector<char> cells(static_cast<std::size_t>(g.rows * g.columns), 0);
+        for (int r = 0; r < g.rows; ++r)
+            for (int c = 0; c < g.columns; ++c)
+                if (const int s = coarse[k][static_cast<std::size_t>(r * g.columns + c)]; s > 0)
+                    for (int rr = r; rr < r + s; ++rr)
+                        for (int cc = c; cc < c + s; ++cc)
+                            cells[static_cast<std::size_t>(rr * g.columns + cc)] = 1;
+        covered.push_back(std::move(cells));
     }
-    if (c < 0 || c >= b.columns) {
-        if (!g.wrapsColumns || b.columns * size != g.columns) return false;
-        c = (c + b.columns) % b.columns;
-    }
-    return coarse[static_cast<std::size_t>(r * b.columns + c)] != 0;
+    return covered;
 }
 
 } // namespace
 
-unsigned keptEdges(const GridCharts& charts, const BlockGrid& blocks, const CoarseBlocks& coarse,
-                   std::size_t chart, int blockRow, int blockColumn) {
-    const GridChart& g = charts.charts[chart];
-    const BlockGrid::Chart& b = blocks.charts[chart];
-    const auto across = [&](int dr, int dc) {
-        return neighbourCoarse(g, b, blocks.size, coarse[chart], blockRow, blockColumn, dr, dc);
-    };
-    unsigned kept = 0;
-    if (!across(0, -1)) kept |= 1u;
-    if (!across(1, 0)) kept |= 2u;
-    if (!across(0, 1)) kept |= 4u;
-    if (!across(-1, 0)) kept |= 8u;
-    return kept;
+UsedVertices::UsedVertices(const GridCharts& charts, const CoarseBlocks& coarse) : charts_(charts) {
+    std::size_t total = 0;
+    for (const GridChart& g : charts.charts) {
+        first_.push_back(total);
+        total += static_cast<std::size_t>((g.rows + 1) * (g.columns + 1));
+    }
+    used_.assign(total, 0);
+    const std::vector<std::vector<char>> covered = coveredCells(charts, coarse);
+    for (std::size_t k = 0; k < charts.charts.size(); ++k) {
+        const GridChart& g = charts.charts[k];
+        for (int r = 0; r < g.rows; ++r)
+            for (int c = 0; c < g.columns; ++c) {
+                const std::size_t cell = static_cast<std::size_t>(r * g.columns + c);
+                if (coarse[k][cell] > 0) useCorners(k, r, c, coarse[k][cell]);
+                if (!covered[k][cell]) useCorners(k, r, c, 1);
+            }
+        // Borders that do not wrap are locked: every vertex on them used.
+        for (int r = 0; r <= g.rows; ++r)
+            for (int c = 0; c <= g.columns; ++c) {
+                const bool rowBorder = !g.wrapsRows && (r == 0 || r == g.rows);
+                const bool columnBorder = !g.wrapsColumns && (c == 0 || c == g.columns);
+                if (rowBorder || columnBorder) used_[index(k, r, c)] = 1;
+            }
+    }
 }
 
-std::vector<ChartTriangle> coarseBlockTriangles(const BlockGrid& blocks, int blockRow,
-                                                int blockColumn, unsigned kept) {
-    const int s = blocks.size;
-    const int r0 = blockRow * s, c0 = blockColumn * s;
-    if (kept == 0) // the two triangles of a cell, s cells wide
+std::size_t UsedVertices::index(std::size_t chart, int r, int c) const {
+    const GridChart& g = charts_.charts[chart];
+    if (g.wrapsRows && r == g.rows) r = 0; // the seam's two copies are one vertex here
+    if (g.wrapsColumns && c == g.columns) c = 0;
+    return first_[chart] + static_cast<std::size_t>(r * (g.columns + 1) + c);
+}
+
+void UsedVertices::useCorners(std::size_t chart, int r0, int c0, int size) {
+    used_[index(chart, r0, c0)] = 1;
+    used_[index(chart, r0 + size, c0)] = 1;
+    used_[index(chart, r0, c0 + size)] = 1;
+    used_[index(chart, r0 + size, c0 + size)] = 1;
+}
+
+bool UsedVertices::used(std::size_t chart, int r, int c) const {
+    return used_[index(chart, r, c)] != 0;
+}
+
+std::vector<ChartVertex> blockOutline(const UsedVertices& used, std::size_t chart, int r0, int c0,
+                                      int size) {
+    std::vector<ChartVertex> outline;
+    const auto edge = [&](ChartVertex from, ChartVertex step) {
+        for (int k = 0; k < size; ++k) {
+            const ChartVertex v{from[0] + k * step[0], from[1] + k * step[1]};
+            if (k == 0 || used.used(chart, v[0], v[1])) outline.push_back(v);
+        }
+    };
+    edge({r0, c0}, {1, 0});
+    edge({r0 + size, c0}, {0, 1});
+    edge({r0 + size, c0 + size}, {-1, 0});
+    edge({r0, c0 + size}, {0, -1});
+    return outline;
+}
+
+std::vector<ChartTriangle> coarseBlockTriangles(const std::vector<ChartVertex>& outline, int r0,
+                                                int c0, int size) {
+    const int s = size;
+    if (outline.size() == 4) // the two triangles of a cell, s cells wide
         return {ChartTriangle{{{r0, c0}, {r0 + s, c0}, {r0, c0 + s}}},
                 ChartTriangle{{{r0, c0 + s}, {r0 + s, c0}, {r0 + s, c0 + s}}}};
-    // The outline, corner to corner: down the first column, along the last row, up the last
-    // column, back along the first row; an edge that is kept has every vertex on it.
-    std::vector<std::array<int, 2>> outline;
-    const auto edge = [&](std::array<int, 2> from, std::array<int, 2> step, unsigned bit) {
-        const int inner = (kept & bit) != 0 ? s : 1;
-        for (int k = 0; k < s; k += s / inner)
-            outline.push_back({from[0] + k * step[0], from[1] + k * step[1]});
-    };
-    edge({r0, c0}, {1, 0}, 1u);
-    edge({r0 + s, c0}, {0, 1}, 2u);
-    edge({r0 + s, c0 + s}, {-1, 0}, 4u);
-    edge({r0, c0 + s}, {0, -1}, 8u);
     // The outline runs counter-clockwise in (row, column), as (r, c) (r + 1, c) (r, c + 1) does.
-    const std::array<int, 2> centre{r0 + s / 2, c0 + s / 2};
+    const ChartVertex centre{r0 + s / 2, c0 + s / 2};
     std::vector<ChartTriangle> fan;
     for (std::size_t k = 0; k < outline.size(); ++k)
         fan.push_back({centre, outline[k], outline[(k + 1) % outline.size()]});
     return fan;
 }
 
-Mesh coarseMesh(const Mesh& mesh, const GridCharts& charts, const BlockGrid& blocks,
-                const CoarseBlocks& coarse) {
+Mesh coarseMesh(const Mesh& mesh, const GridCharts& charts, const CoarseBlocks& coarse) {
     std::vector<std::uint32_t> indices;
     indices.reserve(mesh.indices.size());
     const auto original = [&](std::int32_t t) {
@@ -82,28 +121,22 @@ Mesh coarseMesh(const Mesh& mesh, const GridCharts& charts, const BlockGrid& blo
         const auto at = mesh.indices.begin() + 3 * static_cast<std::ptrdiff_t>(t);
         indices.insert(indices.end(), at, at + 3);
     };
-    const int s = blocks.size;
+    const UsedVertices used(charts, coarse);
+    const std::vector<std::vector<char>> covered = coveredCells(charts, coarse);
     for (std::size_t k = 0; k < charts.charts.size(); ++k) {
         const GridChart& g = charts.charts[k];
-        const BlockGrid::Chart& b = blocks.charts[k];
-        const auto isCoarse = [&](int r, int c) {
-            const int br = r / s, bc = c / s;
-            return br < b.rows && bc < b.columns &&
-                   coarse[k][static_cast<std::size_t>(br * b.columns + bc)] != 0;
-        };
         for (int r = 0; r < g.rows; ++r)
             for (int c = 0; c < g.columns; ++c) {
-                if (!isCoarse(r, c)) {
+                const std::size_t cell = static_cast<std::size_t>(r * g.columns + c);
+                if (const int s = coarse[k][cell]; s > 0) {
+                    for (const ChartTriangle& t :
+                         coarseBlockTriangles(blockOutline(used, k, r, c, s), r, c, s))
+                        for (const auto& [row, column] : t)
+                            indices.push_back(g.vertex(row, column));
+                } else if (!covered[k][cell]) {
                     for (std::int32_t t : charts.trianglesOf(k, r, c))
                         original(t);
-                    continue;
                 }
-                if (r % s != 0 || c % s != 0) continue; // the block is drawn at its first cell
-                const int br = r / s, bc = c / s;
-                for (const ChartTriangle& t : coarseBlockTriangles(
-                         blocks, br, bc, keptEdges(charts, blocks, coarse, k, br, bc)))
-                    for (const auto& [row, column] : t)
-                        indices.push_back(g.vertex(row, column));
             }
     }
     for (std::uint32_t t : charts.otherTriangles)

@@ -474,7 +474,7 @@ TEST(AutoPrediction, AFineMeshIsDrawnWithFewerTrianglesWithinBudget) {
         EXPECT_LE(k.coverageDiffers, allowance(o.phong)) << f.spec << ": " << describe(o.decision);
         EXPECT_EQ(k.cracks, 0u) << f.spec;
         if (!f.simplifies) continue;
-        EXPECT_GT(chosen.blocks.size, 0) << f.spec << ": " << describe(o.decision);
+        EXPECT_GT(chosen.blocks.largest, 0) << f.spec << ": " << describe(o.decision);
         EXPECT_LT(chosen.triangles, scene.triangleCount() / 2) << f.spec;
         EXPECT_GT(chosen.blocks.atContours, 0u) << f.spec << ": the outline keeps its cells";
     }
@@ -498,7 +498,7 @@ TEST(AutoPrediction, IgnoringTheSilhouetteBreaksTheCoverageRule) {
     const Check kept = check(right.chosen, right.phong);
     EXPECT_EQ(kept.coverageDiffers, 0u) << describe(right.decision);
     EXPECT_LE(kept.largest, 2) << describe(right.decision);
-    EXPECT_GT(right.decision.primitives[0].choice().blocks.size, 0) << describe(right.decision);
+    EXPECT_GT(right.decision.primitives[0].choice().blocks.largest, 0) << describe(right.decision);
 }
 
 // The check above can fail: Gouraud on the mesh as it is (what auto must not choose on the

@@ -75,27 +75,32 @@ int cracksOf(Mesh mesh) {
     return edgesNotUsedTwice(mesh);
 }
 
-CoarseBlocks everyBlock(const BlockGrid& blocks, char value) {
-    CoarseBlocks coarse;
-    for (const BlockGrid::Chart& b : blocks.charts)
-        coarse.emplace_back(static_cast<std::size_t>(b.rows * b.columns), value);
+// Every aligned block of `size` in every chart coarse.
+CoarseBlocks everyBlock(const GridCharts& charts, int size) {
+    CoarseBlocks coarse = noCoarseBlocks(charts);
+    for (std::size_t k = 0; k < charts.charts.size(); ++k) {
+        const GridChart& g = charts.charts[k];
+        for (int r = 0; r + size <= g.rows; r += size)
+            for (int c = 0; c + size <= g.columns; c += size)
+                coarse[k][static_cast<std::size_t>(r * g.columns + c)] =
+                    static_cast<std::uint8_t>(size);
+    }
     return coarse;
 }
 
 TEST(CoarseGrid, EveryBlockCoarseDrawsTheCornersAlone) {
-    const Mesh torus = procedural::torus(32, 16, 1.0f, 0.35f);
+    // (a tube of fewer than 3 blocks around would be flat: its two sides on the same edges)
+    const Mesh torus = procedural::torus(64, 32, 1.0f, 0.35f);
     const GridCharts charts = *gridCharts(torus);
-    for (int size : {2, 4}) {
-        const BlockGrid blocks = blockGrid(charts, size);
-        const Mesh coarse = coarseMesh(torus, charts, blocks, everyBlock(blocks, 1));
+    for (int size : {2, 4, 8}) {
+        const Mesh coarse = coarseMesh(torus, charts, everyBlock(charts, size));
         EXPECT_EQ(coarse.triangleCount(), torus.triangleCount() / (size * size)) << size;
         EXPECT_EQ(cracksOf(coarse), 0) << size;
         EXPECT_FALSE(coarse.grid) << "no longer the builder's layout";
     }
     EXPECT_EQ(cracksOf(torus), 0) << "the mesh itself";
     // None coarse: the mesh's own triangles.
-    const BlockGrid blocks = blockGrid(charts, 2);
-    const Mesh same = coarseMesh(torus, charts, blocks, everyBlock(blocks, 0));
+    const Mesh same = coarseMesh(torus, charts, noCoarseBlocks(charts));
     EXPECT_EQ(same.triangleCount(), torus.triangleCount());
 }
 
@@ -112,70 +117,102 @@ bool verticesAreTheMeshs(const Mesh& coarse, const Mesh& mesh) {
     return true;
 }
 
-// Any mix of coarse and fine blocks is watertight: where a coarse block meets a finer one it
-// keeps the shared edge's vertices. The negative control: the same blocks drawn with their
-// corners alone leave T-junctions, edges used once.
-TEST(CoarseGrid, AnyMixOfCoarseAndFineBlocksHasNoCrack) {
+// A random quadtree of blocks in one chart: each 8 x 8 block coarse, or its quarters, each
+// coarse at 4 or split again into 2 x 2 blocks, each coarse or left as cells.
+CoarseBlocks randomBlocks(const GridCharts& charts, std::mt19937& random) {
+    CoarseBlocks coarse = noCoarseBlocks(charts);
+    const GridChart& g = charts.charts[0];
+    const auto set = [&](int r, int c, int size) {
+        coarse[0][static_cast<std::size_t>(r * g.columns + c)] = static_cast<std::uint8_t>(size);
+    };
+    for (int r8 = 0; r8 + 8 <= g.rows; r8 += 8)
+        for (int c8 = 0; c8 + 8 <= g.columns; c8 += 8) {
+            if (random() % 3 == 0) {
+                set(r8, c8, 8);
+                continue;
+            }
+            for (int r4 = r8; r4 < r8 + 8; r4 += 4)
+                for (int c4 = c8; c4 < c8 + 8; c4 += 4) {
+                    if (random() % 3 == 0) {
+                        set(r4, c4, 4);
+                        continue;
+                    }
+                    for (int r2 = r4; r2 < r4 + 4; r2 += 2)
+                        for (int c2 = c4; c2 < c4 + 4; c2 += 2)
+                            if (random() % 2 == 0) set(r2, c2, 2);
+                }
+        }
+    return coarse;
+}
+
+// Any mix of block sizes and cells is watertight: every vertex one side uses on an edge, the
+// other uses too. The negative control: the same blocks drawn with their corners alone leave
+// T-junctions, edges used once.
+TEST(CoarseGrid, AnyMixOfBlockSizesAndCellsHasNoCrack) {
     std::mt19937 random(7);
     for (const Mesh& mesh :
          {procedural::torus(32, 16, 1.0f, 0.35f), procedural::uvSphere(32, 18)}) {
         const GridCharts charts = *gridCharts(mesh);
-        for (int size : {2, 4, 8}) {
-            const BlockGrid blocks = blockGrid(charts, size);
-            CoarseBlocks coarse = everyBlock(blocks, 0);
-            for (auto& chart : coarse)
-                for (char& b : chart)
-                    b = static_cast<char>(random() % 2);
-            const Mesh drawn = coarseMesh(mesh, charts, blocks, coarse);
-            EXPECT_EQ(cracksOf(drawn), 0) << mesh.name << " x" << size;
-            EXPECT_LT(drawn.triangleCount(), mesh.triangleCount()) << mesh.name << " x" << size;
-            EXPECT_TRUE(verticesAreTheMeshs(drawn, mesh)) << mesh.name << " x" << size;
+        for (int trial = 0; trial < 4; ++trial) {
+            const CoarseBlocks coarse = randomBlocks(charts, random);
+            const Mesh drawn = coarseMesh(mesh, charts, coarse);
+            EXPECT_EQ(cracksOf(drawn), 0) << mesh.name << " trial " << trial;
+            EXPECT_LT(drawn.triangleCount(), mesh.triangleCount()) << mesh.name;
+            EXPECT_TRUE(verticesAreTheMeshs(drawn, mesh)) << mesh.name;
 
-            // The control: every coarse block as its two corner triangles, fine blocks as cells.
+            // The control: every coarse block as its two corner triangles, the rest as cells.
             Mesh unstitched = mesh;
             unstitched.indices.clear();
             const GridChart& g = charts.charts[0];
+            std::vector<char> covered(static_cast<std::size_t>(g.rows * g.columns), 0);
             for (int r = 0; r < g.rows; ++r)
-                for (int c = 0; c < g.columns; ++c) {
-                    const int br = r / size, bc = c / size;
-                    const bool isCoarse =
-                        br < blocks.charts[0].rows && bc < blocks.charts[0].columns &&
-                        coarse[0][static_cast<std::size_t>(br * blocks.charts[0].columns + bc)];
-                    if (!isCoarse) {
+                for (int c = 0; c < g.columns; ++c)
+                    if (const int size = coarse[0][static_cast<std::size_t>(r * g.columns + c)]) {
+                        const std::vector<ChartVertex> corners{
+                            {r, c}, {r + size, c}, {r + size, c + size}, {r, c + size}};
+                        for (const ChartTriangle& t : coarseBlockTriangles(corners, r, c, size))
+                            for (const auto& [row, column] : t)
+                                unstitched.indices.push_back(g.vertex(row, column));
+                        for (int rr = r; rr < r + size; ++rr)
+                            for (int cc = c; cc < c + size; ++cc)
+                                covered[static_cast<std::size_t>(rr * g.columns + cc)] = 1;
+                    }
+            for (int r = 0; r < g.rows; ++r)
+                for (int c = 0; c < g.columns; ++c)
+                    if (!covered[static_cast<std::size_t>(r * g.columns + c)])
                         for (std::int32_t t : charts.trianglesOf(0, r, c))
                             for (int i = 0; i < 3; ++i)
                                 unstitched.indices.push_back(mesh.indices[3 * t + i]);
-                    } else if (r % size == 0 && c % size == 0) {
-                        for (const ChartTriangle& t : coarseBlockTriangles(blocks, br, bc, 0))
-                            for (const auto& [row, column] : t)
-                                unstitched.indices.push_back(g.vertex(row, column));
-                    }
-                }
             for (std::uint32_t t : charts.otherTriangles)
                 for (int i = 0; i < 3; ++i)
                     unstitched.indices.push_back(mesh.indices[3 * t + i]);
-            EXPECT_GT(cracksOf(unstitched), 0) << mesh.name << " x" << size;
+            EXPECT_GT(cracksOf(unstitched), 0) << mesh.name << " trial " << trial;
         }
     }
 }
 
-// A block that keeps an edge is a fan from its centre over its outline, wound as the cells are.
-TEST(CoarseGrid, AKeptEdgeMakesAFanWoundAsTheCells) {
-    const Mesh plane = procedural::plane(4, 1.0f);
+// A block whose outline has more than its corners is a fan from its centre, wound as the cells;
+// a locked border keeps every vertex; a block among coarse ones of its size keeps its corners.
+TEST(CoarseGrid, AnOutlineWithMoreThanItsCornersMakesAFanWoundAsTheCells) {
+    const Mesh plane = procedural::plane(8, 1.0f);
     const GridCharts charts = *gridCharts(plane);
-    const BlockGrid blocks = blockGrid(charts, 4);
-    for (unsigned kept = 0; kept < 16; ++kept) {
-        const std::vector<ChartTriangle> tris = coarseBlockTriangles(blocks, 0, 0, kept);
-        std::size_t outline = 4;
-        for (unsigned bit = 1; bit < 16; bit <<= 1)
-            outline += (kept & bit) ? 3 : 0;
-        EXPECT_EQ(tris.size(), kept == 0 ? 2u : outline) << kept;
-        for (const ChartTriangle& t : tris) {
-            const int cross = (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) -
-                              (t[2][0] - t[0][0]) * (t[1][1] - t[0][1]);
-            EXPECT_GT(cross, 0) << "counter-clockwise in (row, column), as a cell";
-        }
+    CoarseBlocks coarse = noCoarseBlocks(charts);
+    coarse[0][0] = 4; // the block at (0, 0); the other cells drawn as they are
+    const UsedVertices used(charts, coarse);
+    const std::vector<ChartVertex> outline = blockOutline(used, 0, 0, 0, 4);
+    EXPECT_EQ(outline.size(), 16u) << "two locked borders and two edges along cells";
+    const std::vector<ChartTriangle> fan = coarseBlockTriangles(outline, 0, 0, 4);
+    EXPECT_EQ(fan.size(), 16u);
+    for (const ChartTriangle& t : fan) {
+        const int cross =
+            (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[2][0] - t[0][0]) * (t[1][1] - t[0][1]);
+        EXPECT_GT(cross, 0) << "counter-clockwise in (row, column), as a cell";
     }
+    const Mesh torus = procedural::torus(32, 16, 1.0f, 0.35f);
+    const GridCharts torusCharts = *gridCharts(torus);
+    const UsedVertices allCoarse(torusCharts, everyBlock(torusCharts, 4));
+    EXPECT_EQ(blockOutline(allCoarse, 0, 4, 28, 4).size(), 4u) << "wrapping round the seam";
+    EXPECT_EQ(coarseBlockTriangles(blockOutline(allCoarse, 0, 4, 28, 4), 4, 28, 4).size(), 2u);
 }
 
 } // namespace
