@@ -3,6 +3,7 @@
 // (auto_choice.h) or bounded by the prediction (predict.h). name() is in auto_choice.cpp.
 #include <array>
 #include <cstddef>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -10,11 +11,14 @@
 
 namespace shadelab::choice {
 
-// A simplified drawing's blocks (choice/simplified_bound.h): how many of each size are drawn
-// coarse, and why the other cells keep their own triangles.
+// The sizes of a simplified drawing's blocks, cells a side (choice/simplified_bound.h).
+inline constexpr int kSimplifiedBlockSizes[] = {2, 4, 8, 16};
+
+// A simplified drawing's blocks: how many of each size are drawn coarse, and why the other cells
+// keep their own triangles.
 struct SimplifiedBlocks {
-    int largest = 0;                        // cells a side of its largest block (0: not one)
-    std::array<std::size_t, 3> coarse{};    // blocks of 2, 4 and 8 cells a side
+    int largest = 0; // cells a side of its largest block (0: not one)
+    std::array<std::size_t, std::size(kSimplifiedBlockSizes)> coarse{}; // per size
     std::size_t cells = 0, cellsCoarse = 0; // in the mesh's charts, and in its coarse blocks
     std::size_t atContours = 0; // cells kept: a contour in or next to their block (the outline)
     std::size_t nearSheets = 0; // another sheet of the mesh nearer than the rays' runs

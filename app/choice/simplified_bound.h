@@ -29,8 +29,6 @@
 
 namespace shadelab::choice {
 
-inline constexpr int kSimplifiedBlockSizes[] = {2, 4, 8};
-
 // Whether simplifiedCandidates may find one for the instance: its mesh has a procedural
 // layout, the normals are the file's, it is neither textured nor coloured per vertex, and the
 // instance is a similarity. Where not, a choice of Phong by cost holds for every camera

@@ -198,13 +198,19 @@ void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::o
             predicted ? boundText(chosen.bound) : std::to_string(p.largest), chosen.costMs, tried);
     }
     for (const choice::PrimitiveDecision& p : d.primitives)
-        if (const choice::SimplifiedBlocks& b = p.choice().blocks; b.largest > 0)
-            out << fmt::format(
-                "{}: {} of {} cells drawn in coarse blocks (the same surface, fewer triangles: "
-                "{} of 8x8 cells, {} of 4x4, {} of 2x2, each two triangles); kept as they are: {} "
-                "at a contour, {} near another sheet, {} over budget\n",
-                primitiveName(p), b.cellsCoarse, b.cells, b.coarse[2], b.coarse[1], b.coarse[0],
-                b.atContours, b.nearSheets, b.overBudget);
+        if (const choice::SimplifiedBlocks& b = p.choice().blocks; b.largest > 0) {
+            std::string sizes; // the largest first
+            for (std::size_t i = b.coarse.size(); i-- > 0;)
+                if (b.coarse[i] > 0)
+                    sizes += fmt::format("{}{} of {}x{}", sizes.empty() ? "" : ", ", b.coarse[i],
+                                         choice::kSimplifiedBlockSizes[i],
+                                         choice::kSimplifiedBlockSizes[i]);
+            out << fmt::format("{}: {} of {} cells drawn in coarse blocks (the same surface, fewer "
+                               "triangles: {} cells, each block two triangles); kept as they are: "
+                               "{} at a contour, {} near another sheet, {} over budget\n",
+                               primitiveName(p), b.cellsCoarse, b.cells, sizes, b.atContours,
+                               b.nearSheets, b.overBudget);
+        }
     if (predicted)
         out << "pixels: the front faces' screen area, at most the image's; a bound below E keeps "
                "every pixel within E\n";
@@ -273,10 +279,11 @@ void printVerification(const Verification& v, const choice::AutoDecision& d, Bac
 // A simplified drawing's blocks (choice/candidate.h), null for any other drawing.
 nlohmann::json blocksJson(const choice::SimplifiedBlocks& b) {
     if (b.largest == 0) return nullptr;
+    nlohmann::json bySize = nlohmann::json::object(); // "8": blocks of 8 x 8 cells drawn coarse
+    for (std::size_t i = 0; i < b.coarse.size(); ++i)
+        bySize[std::to_string(choice::kSimplifiedBlockSizes[i])] = b.coarse[i];
     return {{"largest", b.largest},
-            {"blocks_8x8", b.coarse[2]},
-            {"blocks_4x4", b.coarse[1]},
-            {"blocks_2x2", b.coarse[0]},
+            {"coarse_blocks", bySize},
             {"cells", b.cells},
             {"cells_coarse", b.cellsCoarse},
             {"cells_kept_at_contours", b.atContours},
