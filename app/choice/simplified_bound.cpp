@@ -516,6 +516,7 @@ struct BlockBound {
     double run = kInfinite;
     Kept why = Kept::Budget; // where steps is infinite
     bool culled = false;     // facing away in both drawings: nothing drawn, no depth written
+    bool bounded = false;    // computed (a first bound is computed where it is asked for)
 };
 
 // The block's bound in steps, from its gaps and the view (the header's derivation).
@@ -724,35 +725,54 @@ struct BlockChoice {
     }
 };
 
-// Step 1: every aligned block of every size that fits its chart, bounded with its corners alone
-// (two threads); a block that does not fit (past the chart, or a cell left out) is not bounded.
+// The first bounds (corners alone) of the listed blocks of `size` not bounded yet, on two
+// threads; a block that does not fit (past the chart, or a cell left out) stays infinite.
+struct BlockAt {
+    std::size_t chart;
+    int r0, c0;
+};
+void boundBlocks(BlockChoice& choice, int size, const std::vector<BlockAt>& blocks) {
+    std::vector<std::vector<BlockBound>>& bounds = choice.first[BlockChoice::sizeIndexOf(size)];
+    inHalves(blocks.size(), choice.options.threads, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const auto [k, r0, c0] = blocks[i];
+            BlockBound& b = bounds[k][choice.blockIndex(k, r0, c0, size)];
+            if (b.bounded) continue;
+            if (blockFits(choice.m.charts, k, r0, c0, size))
+                b = blockBound(choice.m, choice.view, k, r0, c0, size, cornersOf(r0, c0, size),
+                               choice.options);
+            b.bounded = true;
+        }
+    });
+}
+
+const BlockBound& ensureFirst(BlockChoice& choice, std::size_t chart, int r0, int c0, int size) {
+    boundBlocks(choice, size, {{chart, r0, c0}});
+    return choice.firstBound(chart, r0, c0, size);
+}
+
+// Step 1: room for every aligned block's first bound, computed where it is asked for; those near
+// another sheet at once, for the longest run any of them may have (BlockChoice::longestRun).
 void firstBounds(BlockChoice& choice) {
     const GridCharts& charts = choice.m.charts;
     for (const int size : kSimplifiedBlockSizes) {
         std::vector<std::vector<BlockBound>> perChart;
+        std::vector<BlockAt> nearSheets;
         for (std::size_t k = 0; k < charts.charts.size(); ++k) {
             const Tiling t = tilingOf(charts, size)[k];
-            std::vector<BlockBound> bounds(static_cast<std::size_t>(t.rows * t.columns));
-            inHalves(bounds.size(), choice.options.threads,
-                     [&](std::size_t begin, std::size_t end) {
-                         for (std::size_t i = begin; i < end; ++i) {
-                             const int r0 = static_cast<int>(i) / t.columns * size;
-                             const int c0 = static_cast<int>(i) % t.columns * size;
-                             if (!blockFits(charts, k, r0, c0, size)) continue; // infinite, Budget
-                             bounds[i] = blockBound(choice.m, choice.view, k, r0, c0, size,
-                                                    cornersOf(r0, c0, size), choice.options);
-                         }
-                     });
-            for (std::size_t i = 0; i < bounds.size(); ++i) {
-                const int r0 = static_cast<int>(i) / t.columns * size;
-                const int c0 = static_cast<int>(i) % t.columns * size;
-                if (bounds[i].steps < choice.within && std::isfinite(bounds[i].run) &&
-                    std::isfinite(choice.sheetDistance(k, r0, c0, size)))
-                    choice.longestRun = std::max(choice.longestRun, bounds[i].run);
-            }
-            perChart.push_back(std::move(bounds));
+            perChart.emplace_back(static_cast<std::size_t>(t.rows * t.columns));
+            for (int r0 = 0; r0 < t.rows * size; r0 += size)
+                for (int c0 = 0; c0 < t.columns * size; c0 += size)
+                    if (std::isfinite(choice.sheetDistance(k, r0, c0, size)))
+                        nearSheets.push_back({k, r0, c0});
         }
         choice.first.push_back(std::move(perChart));
+        boundBlocks(choice, size, nearSheets);
+        for (const auto& [k, r0, c0] : nearSheets) {
+            const BlockBound& b = choice.firstBound(k, r0, c0, size);
+            if (b.steps < choice.within && std::isfinite(b.run))
+                choice.longestRun = std::max(choice.longestRun, b.run);
+        }
     }
 }
 
@@ -781,7 +801,7 @@ struct Layout {
 
 // Step 2: the largest blocks first, each where its first bound allows and no coarse block
 // covers it yet.
-Layout placeBlocks(const BlockChoice& choice) {
+Layout placeBlocks(BlockChoice& choice) {
     const GridCharts& charts = choice.m.charts;
     Layout layout{noCoarseBlocks(charts), {}, {}};
     for (const GridChart& g : charts.charts) {
@@ -790,16 +810,19 @@ Layout placeBlocks(const BlockChoice& choice) {
     }
     for (std::size_t i = std::size(kSimplifiedBlockSizes); i-- > 0;) {
         const int size = kSimplifiedBlockSizes[i];
+        std::vector<BlockAt> open; // not inside a larger coarse block
         for (std::size_t k = 0; k < charts.charts.size(); ++k) {
             const GridChart& g = charts.charts[k];
             for (int r0 = 0; r0 + size <= g.rows; r0 += size)
-                for (int c0 = 0; c0 + size <= g.columns; c0 += size) {
-                    if (layout.owner[k][static_cast<std::size_t>(r0 * g.columns + c0)] >= 0)
-                        continue; // inside a larger coarse block
-                    const BlockBound& b = choice.firstBound(k, r0, c0, size);
-                    if (choice.allows(b, k, r0, c0, size) == Kept::No)
-                        layout.place(g, k, r0, c0, size, b.steps);
-                }
+                for (int c0 = 0; c0 + size <= g.columns; c0 += size)
+                    if (layout.owner[k][static_cast<std::size_t>(r0 * g.columns + c0)] < 0)
+                        open.push_back({k, r0, c0});
+        }
+        boundBlocks(choice, size, open);
+        for (const auto& [k, r0, c0] : open) {
+            const BlockBound& b = choice.firstBound(k, r0, c0, size);
+            if (choice.allows(b, k, r0, c0, size) == Kept::No)
+                layout.place(charts.charts[k], k, r0, c0, size, b.steps);
         }
     }
     return layout;
@@ -838,7 +861,7 @@ void pushNeighbours(const Layout& layout, const GridChart& g, std::size_t chart,
 
 // Step 3: a block whose outline has gained vertices is bounded as its fan; one that misses is
 // made finer, its neighbours checked again. Returns why each cell left fine was kept.
-void stitchBlocks(const BlockChoice& choice, Layout& layout) {
+void stitchBlocks(BlockChoice& choice, Layout& layout) {
     const GridCharts& charts = choice.m.charts;
     UsedVertices used(charts, layout.coarse);
     std::deque<Pending> pending;
@@ -870,7 +893,7 @@ void stitchBlocks(const BlockChoice& choice, Layout& layout) {
                 const int r = r0 + dr, c = c0 + dc;
                 const bool quarter =
                     half >= kSimplifiedBlockSizes[0] &&
-                    choice.allows(choice.firstBound(k, r, c, half), k, r, c, half) == Kept::No;
+                    choice.allows(ensureFirst(choice, k, r, c, half), k, r, c, half) == Kept::No;
                 if (quarter) {
                     layout.place(g, k, r, c, half, choice.firstBound(k, r, c, half).steps);
                     used.useCorners(k, r, c, half);
@@ -888,7 +911,7 @@ void stitchBlocks(const BlockChoice& choice, Layout& layout) {
 // What the chosen blocks are: how many of each size, the cells they cover, and why each other
 // cell keeps its own triangles (the reason its 2 x 2 block was refused; past the last whole block,
 // or a cell left out: over budget).
-SimplifiedBlocks describeBlocks(const BlockChoice& choice, const Layout& layout, double& bound) {
+SimplifiedBlocks describeBlocks(BlockChoice& choice, const Layout& layout, double& bound) {
     const GridCharts& charts = choice.m.charts;
     SimplifiedBlocks out;
     bound = 0.0;
@@ -911,8 +934,8 @@ SimplifiedBlocks describeBlocks(const BlockChoice& choice, const Layout& layout,
                 const int r0 = r / smallest * smallest, c0 = c / smallest * smallest;
                 Kept why = Kept::Budget;
                 if (blockFits(charts, k, r0, c0, smallest))
-                    why =
-                        choice.allows(choice.firstBound(k, r0, c0, smallest), k, r0, c0, smallest);
+                    why = choice.allows(ensureFirst(choice, k, r0, c0, smallest), k, r0, c0,
+                                        smallest);
                 if (why == Kept::Contour)
                     ++out.atContours;
                 else if (why == Kept::Sheet)
