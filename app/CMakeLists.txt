@@ -135,7 +135,7 @@ target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnin
 # --- choice: --mode auto's measured choice of a drawing per primitive (docs/auto.md) -------------
 add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_file.cpp choice/cost_model.cpp choice/draw_work.cpp
     choice/predict.cpp choice/predict_refinement.cpp choice/triangle_bound.cpp choice/window_coverage.cpp
-    choice/simplified_bound.cpp
+    choice/simplified_bound.cpp choice/chart_data.cpp choice/block_bound.cpp
     choice/refine.cpp)
 target_link_libraries(shadelab_choice PUBLIC shadelab_ref shadelab_compare PRIVATE shadelab_warnings)
 

@@ -25,7 +25,7 @@ for spec in sphere:64 sphere:256 sphere:1024 torus:64 torus:256 torus:1024 teapo
                 out=$("$shadelab" render --procedural "$spec" --size "$size" --mode auto \
                     --max-error "$budget" "${direction[@]}" --verify -o "$image" 2>&1) || rc=$?
                 bad=$(grep -c 'over the budget\|above its predicted bound' <<<"$out" || true)
-                chosen=$(grep -o 'predicted [a-z0-9 +]* (' <<<"$out" | head -1 | sed 's/ ($//')
+                chosen=$( (grep -o 'verify: predicted [^;]* at [0-9.]* ms' <<<"$out" || true) | head -1 | sed 's/^verify: predicted //; s/ at [0-9.]* ms$//')
                 echo "$spec $size E$budget view $view: exit $rc, $bad broken, $chosen"
                 runs=$((runs + 1))
                 if [ "$rc" != 0 ] || [ "$bad" != 0 ]; then broken=$((broken + 1)); fi
