@@ -20,6 +20,16 @@ bool blockFits(const GridCharts& charts, std::size_t chart, int r0, int c0, int 
 
 namespace {
 
+// `visit(chart, g, r, c, cell)` for every cell of every chart, row by row.
+template <typename Visit> void forEachCell(const GridCharts& charts, const Visit& visit) {
+    for (std::size_t k = 0; k < charts.charts.size(); ++k) {
+        const GridChart& g = charts.charts[k];
+        for (int r = 0; r < g.rows; ++r)
+            for (int c = 0; c < g.columns; ++c)
+                visit(k, g, r, c, static_cast<std::size_t>(r * g.columns + c));
+    }
+}
+
 // Per chart, per cell: whether a coarse block covers it.
 std::vector<std::vector<char>> coveredCells(const GridCharts& charts, const CoarseBlocks& coarse) {
     std::vector<std::vector<char>> covered;
@@ -47,14 +57,12 @@ UsedVertices::UsedVertices(const GridCharts& charts, const CoarseBlocks& coarse)
     }
     used_.assign(total, 0);
     const std::vector<std::vector<char>> covered = coveredCells(charts, coarse);
+    forEachCell(charts, [&](std::size_t k, const GridChart&, int r, int c, std::size_t cell) {
+        if (coarse[k][cell] > 0) useCorners(k, r, c, coarse[k][cell]);
+        if (!covered[k][cell]) useCorners(k, r, c, 1);
+    });
     for (std::size_t k = 0; k < charts.charts.size(); ++k) {
         const GridChart& g = charts.charts[k];
-        for (int r = 0; r < g.rows; ++r)
-            for (int c = 0; c < g.columns; ++c) {
-                const std::size_t cell = static_cast<std::size_t>(r * g.columns + c);
-                if (coarse[k][cell] > 0) useCorners(k, r, c, coarse[k][cell]);
-                if (!covered[k][cell]) useCorners(k, r, c, 1);
-            }
         // Borders that do not wrap are locked: every vertex on them used.
         for (int r = 0; r <= g.rows; ++r)
             for (int c = 0; c <= g.columns; ++c) {
@@ -123,22 +131,17 @@ Mesh coarseMesh(const Mesh& mesh, const GridCharts& charts, const CoarseBlocks& 
     };
     const UsedVertices used(charts, coarse);
     const std::vector<std::vector<char>> covered = coveredCells(charts, coarse);
-    for (std::size_t k = 0; k < charts.charts.size(); ++k) {
-        const GridChart& g = charts.charts[k];
-        for (int r = 0; r < g.rows; ++r)
-            for (int c = 0; c < g.columns; ++c) {
-                const std::size_t cell = static_cast<std::size_t>(r * g.columns + c);
-                if (const int s = coarse[k][cell]; s > 0) {
-                    for (const ChartTriangle& t :
-                         coarseBlockTriangles(blockOutline(used, k, r, c, s), r, c, s))
-                        for (const auto& [row, column] : t)
-                            indices.push_back(g.vertex(row, column));
-                } else if (!covered[k][cell]) {
-                    for (std::int32_t t : charts.trianglesOf(k, r, c))
-                        original(t);
-                }
-            }
-    }
+    forEachCell(charts, [&](std::size_t k, const GridChart& g, int r, int c, std::size_t cell) {
+        if (const int s = coarse[k][cell]; s > 0) {
+            for (const ChartTriangle& t :
+                 coarseBlockTriangles(blockOutline(used, k, r, c, s), r, c, s))
+                for (const auto& [row, column] : t)
+                    indices.push_back(g.vertex(row, column));
+        } else if (!covered[k][cell]) {
+            for (std::int32_t t : charts.trianglesOf(k, r, c))
+                original(t);
+        }
+    });
     for (std::uint32_t t : charts.otherTriangles)
         original(static_cast<std::int32_t>(t));
     Mesh out = withOnlyUsedVertices(mesh, indices);
