@@ -75,8 +75,7 @@ std::size_t trianglesBelow(const Scene& scene, std::size_t instance, const Frame
 std::size_t chooseCandidate(const std::vector<Candidate>& candidates) {
     std::size_t phong = candidates.size();
     for (std::size_t i = 0; i < candidates.size(); ++i)
-        if (candidates[i].drawing.mode == ShadingMode::Phong && candidates[i].drawing.asGiven())
-            phong = i;
+        if (candidates[i].drawing.plainPhong()) phong = i;
     const std::size_t best = cheapestWithinBudget(candidates);
     if (phong == candidates.size() || best == candidates.size() || best == phong) return best;
     return candidates[best].costMs <= (1.0 - kPhongMargin) * candidates[phong].costMs ? best
@@ -93,7 +92,7 @@ double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame,
 
 std::string Candidate::name() const {
     if (drawing.simplifies())
-        return fmt::format("{} coarse x{}", toString(drawing.mode), drawing.blockSize);
+        return fmt::format("{} coarse x{}", toString(drawing.mode), blocks.largest);
     if (drawing.mode != ShadingMode::Gouraud) return toString(drawing.mode);
     int finest = 1;
     for (std::size_t t = 0; t < drawing.levels.size(); ++t)
@@ -142,7 +141,7 @@ double AutoDecision::phongCostMs() const {
     double sum = 0.0;
     for (const PrimitiveDecision& p : primitives)
         for (const Candidate& c : p.candidates)
-            if (c.drawing.mode == ShadingMode::Phong && c.drawing.asGiven()) sum += c.costMs;
+            if (c.drawing.plainPhong()) sum += c.costMs;
     return sum;
 }
 
@@ -214,35 +213,31 @@ void addUnrefinedCandidates(const Scene& scene, const Frame& frame, int budget,
     }
 }
 
-// The prediction's simplified drawings (choice/simplified_bound.h), measured: one image per
-// block size, every primitive that has one drawn so in it. Measured, not bounded: each is within
-// budget where its pixels are.
+// The prediction's simplified drawings (choice/simplified_bound.h), measured: every primitive
+// that has one drawn so in one image. Measured, not bounded: each is within budget where its
+// pixels are.
 void addSimplifiedCandidates(const Scene& scene, const Frame& frame, int budget,
                              std::size_t allowance, const CostModel& cost,
                              const PhongReference& reference, const DrawScene& draw,
                              AutoDecision& decision) {
     const std::size_t n = scene.instances.size();
-    std::vector<std::vector<Candidate>> simplified(n);
-    std::size_t rounds = 0;
+    std::vector<std::optional<Candidate>> simplified(n);
+    std::vector<DrawingChoice> all(n, DrawingChoice{ShadingMode::Phong, {}});
     for (std::size_t i = 0; i < n; ++i) {
-        const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
-        const PrimitiveCost msOf{scene, mesh, frame, cost};
-        simplified[i] = simplifiedCandidates(scene, i, frame, budget - 1.0 / 64.0, msOf, {});
-        rounds = std::max(rounds, simplified[i].size());
+        const PrimitiveCost msOf{scene, scene.meshes.at(scene.instances[i].mesh), frame, cost};
+        simplified[i] = simplifiedCandidate(scene, i, frame, budget - 1.0 / 64.0, msOf, {});
+        if (simplified[i]) all[i] = simplified[i]->drawing;
     }
-    for (std::size_t round = 0; round < rounds; ++round) {
-        std::vector<DrawingChoice> all(n, DrawingChoice{ShadingMode::Phong, {}});
-        for (std::size_t i = 0; i < n; ++i)
-            if (round < simplified[i].size()) all[i] = simplified[i][round].drawing;
-        const std::vector<Measurement> m = measureAll(scene, frame, all, reference, draw);
-        ++decision.imagesDrawn;
-        for (std::size_t i = 0; i < n; ++i) {
-            if (round >= simplified[i].size()) continue;
-            Candidate c = measured(scene, i, frame, all[i], m[i], budget, allowance, cost);
-            c.blocks = simplified[i][round].blocks;
-            c.bound = -1.0;
-            decision.primitives[i].candidates.push_back(std::move(c));
-        }
+    if (std::none_of(simplified.begin(), simplified.end(),
+                     [](const std::optional<Candidate>& c) { return c.has_value(); }))
+        return;
+    const std::vector<Measurement> m = measureAll(scene, frame, all, reference, draw);
+    ++decision.imagesDrawn;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!simplified[i]) continue;
+        Candidate c = measured(scene, i, frame, all[i], m[i], budget, allowance, cost);
+        c.blocks = simplified[i]->blocks;
+        decision.primitives[i].candidates.push_back(std::move(c));
     }
 }
 
@@ -256,9 +251,7 @@ std::vector<RefineRequest> addPhongAskRefinement(const Scene& scene, const Frame
         PrimitiveDecision& p = decision.primitives[i];
         p.candidates.push_back(phongCandidate(scene, i, frame, cost));
         const std::size_t best = chooseCandidate(p.candidates);
-        if (!p.candidates[best].drawing.asGiven() ||
-            p.candidates[best].drawing.mode != ShadingMode::Phong || p.pixels == 0)
-            continue;
+        if (!p.candidates[best].drawing.plainPhong() || p.pixels == 0) continue;
         const Candidate& gouraud = p.candidates[1];
         if (gouraud.withinBudget) continue;
         // A cut pays only where it beats Phong by the margin.
@@ -307,7 +300,7 @@ bool remeasureTogether(const Scene& scene, const Frame& frame, int budget, std::
         p.largest = m[i].largest;
         p.coveredInOneOnly = m[i].coveredInOneOnly;
         decision.coveredInOneOnly += m[i].coveredInOneOnly;
-        if (!(p.choice().drawing.mode == ShadingMode::Phong && p.choice().drawing.asGiven()) &&
+        if (!p.choice().drawing.plainPhong() &&
             (m[i].largest > budget || m[i].coveredInOneOnly > allowance)) {
             p.candidates[p.chosen].withinBudget = false;
             p.chosen = chooseCandidate(p.candidates);

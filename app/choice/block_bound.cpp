@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "choice/in_halves.h"
 #include "shading/drawing_choice.h"
 
 namespace shadelab::choice {
@@ -163,15 +164,8 @@ namespace {
 // cell past a border that does not wrap is not asked.
 bool facesAt(const std::vector<std::vector<char>>& cells, const GridChart& g, std::size_t chart,
              int r, int c) {
-    if (r < 0 || r >= g.rows) {
-        if (!g.wrapsRows) return true;
-        r = (r + g.rows) % g.rows;
-    }
-    if (c < 0 || c >= g.columns) {
-        if (!g.wrapsColumns) return true;
-        c = (c + g.columns) % g.columns;
-    }
-    return cells[chart][static_cast<std::size_t>(r * g.columns + c)] != 0;
+    const std::optional<std::size_t> cell = g.cell(r, c);
+    return !cell || cells[chart][*cell] != 0;
 }
 
 // Whether every cell of the block and of the ring around it is in `cells` (front or back).
@@ -212,18 +206,9 @@ double turnAround(const MeshCharts& m, const GridChart& g, std::size_t chart, in
                   int s) {
     double turn = 0.0;
     for (int r = r0 - 1; r <= r0 + s; ++r)
-        for (int c = c0 - 1; c <= c0 + s; ++c) {
-            int rr = r, cc = c;
-            if (rr < 0 || rr >= g.rows) {
-                if (!g.wrapsRows) continue;
-                rr = (rr + g.rows) % g.rows;
-            }
-            if (cc < 0 || cc >= g.columns) {
-                if (!g.wrapsColumns) continue;
-                cc = (cc + g.columns) % g.columns;
-            }
-            turn = std::max(turn, m.cellTurn[chart][static_cast<std::size_t>(rr * g.columns + cc)]);
-        }
+        for (int c = c0 - 1; c <= c0 + s; ++c)
+            if (const std::optional<std::size_t> cell = g.cell(r, c))
+                turn = std::max(turn, m.cellTurn[chart][*cell]);
     return turn;
 }
 

@@ -35,7 +35,8 @@ struct Candidate {
     double bound = -1.0;       // predicted: the a priori bound, steps (< 0: not predicted)
     SimplifiedBlocks blocks{}; // a simplified drawing's blocks (largest 0: not one)
 
-    std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong"
+    std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong",
+                              // "phong coarse x16" (the largest block)
 };
 
 // A drawing other than Phong is chosen only where the model prices it at least this share

@@ -156,22 +156,19 @@ void addRefinedCandidate(const RefinementInput& in, const PrimitiveCost& msOf, d
     }
 }
 
-// The simplified candidates (choice/simplified_bound.h) before Phong, and the choice made
-// again: they are weighed however the mesh's own triangles fared, since a mesh whose vertices
-// cost more than Phong's fragments save is what they are for.
-Prediction withSimplified(Prediction p, std::vector<Candidate> simplified) {
-    p.candidates.insert(p.candidates.end() - 1, std::make_move_iterator(simplified.begin()),
-                        std::make_move_iterator(simplified.end()));
+// The simplified candidate (choice/simplified_bound.h), if any, before Phong, and the choice
+// made again: it is weighed however the mesh's own triangles fared, since a mesh whose vertices
+// cost more than Phong's fragments save is what it is for.
+Prediction withSimplified(Prediction p, std::optional<Candidate> simplified) {
+    if (simplified) p.candidates.insert(p.candidates.end() - 1, std::move(*simplified));
     p.chosen = chooseCandidate(p.candidates);
     return p;
 }
 
-// Whether a simplified candidate already costs no more than flat or Gouraud with the mesh as
+// Whether the simplified candidate already costs no more than flat or Gouraud with the mesh as
 // it is: then neither can win (a cut only adds to Gouraud's work), and nothing is bounded.
-bool simplifiedBeatsUnrefined(const std::vector<Candidate>& simplified, const WholeMs& ms) {
-    for (const Candidate& c : simplified)
-        if (c.costMs <= std::min(ms.flat, ms.gouraud)) return true;
-    return false;
+bool simplifiedBeatsUnrefined(const std::optional<Candidate>& simplified, const WholeMs& ms) {
+    return simplified && simplified->costMs <= std::min(ms.flat, ms.gouraud);
 }
 
 } // namespace
@@ -195,7 +192,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     const ModelBox box = modelBox(given);
     const std::size_t most = boxPixels(box, instance, phongFrame);
     const auto simplified = [&] {
-        return simplifiedCandidates(scene, instanceIndex, phongFrame, within, msOf, options);
+        return simplifiedCandidate(scene, instanceIndex, phongFrame, within, msOf, options);
     };
     if (phongCheapestUpTo(scene, given, phongFrame, box, most, cost)) {
         phong.costMs = msOf.ms(ShadingMode::Phong, meshWork(given, instance, phongFrame,
@@ -209,7 +206,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
         std::min(sum.area, static_cast<double>(phongFrame.width) * phongFrame.height));
     const WholeMs ms = wholeMs(msOf, sum, triangles, box);
     phong.costMs = ms.phong;
-    std::vector<Candidate> fewer = simplified();
+    std::optional<Candidate> fewer = simplified();
     if (!unrefinedCanBeatPhong(ms) || simplifiedBeatsUnrefined(fewer, ms))
         return withSimplified(phongOnly(phong, pixels), std::move(fewer));
     const Mesh mesh = given.normalsAsInterpolated ? given : withNormals(given, phongFrame.normals);
@@ -219,8 +216,7 @@ Prediction predictDrawing(const Scene& scene, std::size_t instanceIndex, const F
     p.pixels = pixels;
     addBoundedCandidates(bounds, triangles, ms, budget, within, p.candidates);
     // Before the refinement, which need not beat them (what it must beat: costToBeat).
-    p.candidates.insert(p.candidates.end(), std::make_move_iterator(fewer.begin()),
-                        std::make_move_iterator(fewer.end()));
+    if (fewer) p.candidates.push_back(std::move(*fewer));
     const RefinementInput in{scene,  mesh,   instance, phongFrame, options,
                              window, bounds, within,   doubleSided};
     addRefinedCandidate(in, msOf, phong.costMs, budget, p.candidates);

@@ -7,6 +7,7 @@
 
 #include "choice/block_bound.h"
 #include "choice/chart_data.h"
+#include "choice/in_halves.h"
 #include "scene/coarse_grid.h"
 
 namespace shadelab::choice {
@@ -171,16 +172,9 @@ struct Pending {
 void pushNeighbours(const Layout& layout, const GridChart& g, std::size_t chart, int r0, int c0,
                     int size, std::deque<Pending>& pending) {
     const auto at = [&](int r, int c) {
-        if (r < 0 || r >= g.rows) {
-            if (!g.wrapsRows) return;
-            r = (r + g.rows) % g.rows;
-        }
-        if (c < 0 || c >= g.columns) {
-            if (!g.wrapsColumns) return;
-            c = (c + g.columns) % g.columns;
-        }
-        const std::int32_t origin =
-            layout.owner[chart][static_cast<std::size_t>(r * g.columns + c)];
+        const std::optional<std::size_t> cell = g.cell(r, c);
+        if (!cell) return;
+        const std::int32_t origin = layout.owner[chart][*cell];
         if (origin < 0) return;
         const int size0 = layout.coarse[chart][static_cast<std::size_t>(origin)];
         if (size0 > 0) pending.push_back({chart, origin / g.columns, origin % g.columns, size0});
@@ -283,49 +277,53 @@ SimplifiedBlocks describeBlocks(BlockChoice& choice, const Layout& layout, doubl
 
 } // namespace
 
-bool maySimplify(const Scene& scene, std::size_t instanceIndex, const Frame& frame) {
+namespace {
+// The instance's scale where the candidate may be tried (maySimplify), else none.
+std::optional<double> simplifiableScale(const Scene& scene, std::size_t instanceIndex,
+                                        const Frame& frame) {
     const Instance& instance = scene.instances.at(instanceIndex);
     const Mesh& mesh = scene.meshes.at(instance.mesh);
     const Material& material = scene.materialOf(mesh);
-    return mesh.grid && frame.normals == NormalSource::File && material.baseColorTexture < 0 &&
-           mesh.colors.empty() &&
-           similarityScale(instanceMatrices(frame, instance).eyeFromModel).has_value();
+    if (!mesh.grid || frame.normals != NormalSource::File || material.baseColorTexture >= 0 ||
+        !mesh.colors.empty())
+        return std::nullopt;
+    return similarityScale(instanceMatrices(frame, instance).eyeFromModel);
+}
+} // namespace
+
+bool maySimplify(const Scene& scene, std::size_t instance, const Frame& frame) {
+    return simplifiableScale(scene, instance, frame).has_value();
 }
 
-std::vector<Candidate> simplifiedCandidates(const Scene& scene, std::size_t instanceIndex,
-                                            const Frame& frame, double within,
-                                            const PrimitiveCost& cost,
-                                            const PredictOptions& options) {
-    if (!maySimplify(scene, instanceIndex, frame)) return {};
+std::optional<Candidate> simplifiedCandidate(const Scene& scene, std::size_t instanceIndex,
+                                             const Frame& frame, double within,
+                                             const PrimitiveCost& cost,
+                                             const PredictOptions& options) {
+    const std::optional<double> scale = simplifiableScale(scene, instanceIndex, frame);
+    if (!scale) return std::nullopt;
     const Instance& instance = scene.instances.at(instanceIndex);
     const Mesh& mesh = scene.meshes.at(instance.mesh);
-    const Material& material = scene.materialOf(mesh);
-    const std::optional<double> scale =
-        similarityScale(instanceMatrices(frame, instance).eyeFromModel);
     const std::shared_ptr<const ChartData> data = chartData(mesh);
-    if (!data) return {};
-    const MeshCharts mc = meshChartsOf(*data, mesh);
-    const MeshCharts* charts = &mc;
-    const View view = makeView(*charts, scene, mesh, instance, frame, *scale, options.threads);
-    BlockChoice choice{*charts, view, within, options, {}, 0.0};
+    if (!data) return std::nullopt;
+    const MeshCharts charts = meshChartsOf(*data, mesh);
+    const View view = makeView(charts, scene, mesh, instance, frame, *scale, options.threads);
+    BlockChoice choice{charts, view, within, options, {}, 0.0};
     firstBounds(choice);
     Layout layout = placeBlocks(choice);
     stitchBlocks(choice, layout);
     Candidate c;
     c.blocks = describeBlocks(choice, layout, c.bound);
-    if (c.blocks.cellsCoarse == 0) return {};
+    if (c.blocks.cellsCoarse == 0) return std::nullopt;
     c.drawing.mode = ShadingMode::Phong;
     c.drawing.simplified =
-        std::make_shared<const Mesh>(coarseMesh(mesh, charts->charts, layout.coarse));
-    c.drawing.blockSize = c.blocks.largest;
+        std::make_shared<const Mesh>(coarseMesh(mesh, charts.charts, layout.coarse));
     c.triangles = c.drawing.simplified->triangleCount();
     c.largest = -1;
     c.withinBudget = true;
-    c.costMs = cost.ms(ShadingMode::Phong, meshWork(*c.drawing.simplified, instance, frame,
-                                                    material.doubleSided, ShadingMode::Phong));
-    std::vector<Candidate> out;
-    out.push_back(std::move(c));
-    return out;
+    c.costMs = cost.ms(ShadingMode::Phong,
+                       meshWork(*c.drawing.simplified, instance, frame,
+                                scene.materialOf(mesh).doubleSided, ShadingMode::Phong));
+    return c;
 }
 
 } // namespace shadelab::choice

@@ -21,7 +21,7 @@
 //   diffuse by phi + dL, specular by a tHigh^(a - 1) (2 phi + dL + dV), tHigh the largest R.V
 //   over the block.
 #include <cstddef>
-#include <vector>
+#include <optional>
 
 #include "choice/candidate.h"
 #include "choice/predict_refinement.h"
@@ -31,7 +31,7 @@
 
 namespace shadelab::choice {
 
-// Whether simplifiedCandidates may find one for the instance: its mesh has a procedural
+// Whether simplifiedCandidate may find one for the instance: its mesh has a procedural
 // layout, the normals are the file's, it is neither textured nor coloured per vertex, and the
 // instance is a similarity. Where not, a choice of Phong by cost holds for every camera
 // (viewer/auto_chooser.h).
@@ -44,9 +44,9 @@ bool maySimplify(const Scene& scene, std::size_t instance, const Frame& frame);
 // is coarse where its bound is below `within`, every cell of it and around it faces the eye, and
 // no other sheet of the mesh is nearer than the rays' runs (options.ignoreContours: the negative
 // control, none of that asked and every ray taken head-on).
-std::vector<Candidate> simplifiedCandidates(const Scene& scene, std::size_t instance,
-                                            const Frame& frame, double within,
-                                            const PrimitiveCost& cost,
-                                            const PredictOptions& options);
+std::optional<Candidate> simplifiedCandidate(const Scene& scene, std::size_t instance,
+                                             const Frame& frame, double within,
+                                             const PrimitiveCost& cost,
+                                             const PredictOptions& options);
 
 } // namespace shadelab::choice

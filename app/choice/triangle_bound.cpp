@@ -1,9 +1,8 @@
 #include "choice/triangle_bound.h"
 
-#include <exception>
 #include <optional>
-#include <thread>
 
+#include "choice/in_halves.h"
 #include "core/error.h"
 #include "shading/lighting.h"
 

@@ -33,17 +33,14 @@ template <typename Visit> void forEachCell(const GridCharts& charts, const Visit
 // Per chart, per cell: whether a coarse block covers it.
 std::vector<std::vector<char>> coveredCells(const GridCharts& charts, const CoarseBlocks& coarse) {
     std::vector<std::vector<char>> covered;
-    for (std::size_t k = 0; k < charts.charts.size(); ++k) {
-        const GridChart& g = charts.charts[k];
-        std::vector<char> cells(static_cast<std::size_t>(g.rows * g.columns), 0);
-        for (int r = 0; r < g.rows; ++r)
-            for (int c = 0; c < g.columns; ++c)
-                if (const int s = coarse[k][static_cast<std::size_t>(r * g.columns + c)]; s > 0)
-                    for (int rr = r; rr < r + s; ++rr)
-                        for (int cc = c; cc < c + s; ++cc)
-                            cells[static_cast<std::size_t>(rr * g.columns + cc)] = 1;
-        covered.push_back(std::move(cells));
-    }
+    for (const GridChart& g : charts.charts)
+        covered.emplace_back(static_cast<std::size_t>(g.rows * g.columns), 0);
+    forEachCell(charts, [&](std::size_t k, const GridChart& g, int r, int c, std::size_t cell) {
+        if (const int s = coarse[k][cell]; s > 0)
+            for (int rr = r; rr < r + s; ++rr)
+                for (int cc = c; cc < c + s; ++cc)
+                    covered[k][static_cast<std::size_t>(rr * g.columns + cc)] = 1;
+    });
     return covered;
 }
 

@@ -27,6 +27,19 @@ struct GridChart {
         return first + static_cast<std::uint32_t>(r) * rowStride +
                static_cast<std::uint32_t>(c) * columnStride;
     }
+    // The index (r * columns + c) of cell (r, c), or of the cell a wrapping chart puts there;
+    // none past a border that does not wrap.
+    std::optional<std::size_t> cell(int r, int c) const {
+        if (r < 0 || r >= rows) {
+            if (!wrapsRows) return std::nullopt;
+            r = (r % rows + rows) % rows;
+        }
+        if (c < 0 || c >= columns) {
+            if (!wrapsColumns) return std::nullopt;
+            c = (c % columns + columns) % columns;
+        }
+        return static_cast<std::size_t>(r * columns + c);
+    }
 };
 
 struct GridCharts {

@@ -24,13 +24,13 @@ struct DrawingChoice {
     bool contoursWhole = false;
     // Drawn instead of the instance's mesh, in `mode` (Phong): the same surface with fewer
     // triangles (scene/coarse_grid.h), shared by every copy of the choice; null: the mesh as it
-    // is. `blockSize` names it (cells a side of its coarse blocks).
+    // is.
     std::shared_ptr<const Mesh> simplified{};
-    int blockSize = 0;
 
     bool subdivides() const;
     bool simplifies() const { return simplified != nullptr; }
     bool asGiven() const { return !subdivides() && !mixed() && !simplifies(); } // the mesh as it is
+    bool plainPhong() const { return mode == ShadingMode::Phong && asGiven(); } // auto's reference
     bool mixed() const;             // some triangles in Phong
     std::size_t phongCount() const; // how many
 };

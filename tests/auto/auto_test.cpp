@@ -490,9 +490,9 @@ TEST(AutoPrediction, IgnoringTheSilhouetteBreaksTheCoverageRule) {
     blind.ignoreContours = true;
     const Outcome wrong = predictAndDraw(scene, f, 2, blind);
     const Check broken = check(wrong.chosen, wrong.phong);
-    RecordProperty("blind", fmt::format("{}, covered in one only {}",
+    RecordProperty("blind", fmt::format("{}, covered in one only {}, largest {}",
                                         wrong.decision.primitives[0].choice().name(),
-                                        broken.coverageDiffers));
+                                        broken.coverageDiffers, broken.largest));
     EXPECT_GT(broken.coverageDiffers, allowance(wrong.phong)) << describe(wrong.decision);
     const Outcome right = predictAndDraw(scene, f, 2);
     const Check kept = check(right.chosen, right.phong);
