@@ -30,6 +30,8 @@ find_package(PkgConfig REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# --mode auto's fewer triangles on meshes from files (scene/mesh_patches)
+find_package(meshoptimizer REQUIRED)
 # OpenImageIO through pkg-config: Debian's CMake config insists on its command-line tools
 # (openimageio-tools, which pulls in Qt) being installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

@@ -53,6 +53,7 @@ add_library(shadelab_scene STATIC
     scene/subdivision.cpp
     scene/grid_chart.cpp
     scene/coarse_grid.cpp
+    scene/mesh_patches.cpp
     scene/procedural.cpp
     scene/procedural_scene.cpp
     scene/builtin_scene.cpp
@@ -62,7 +63,7 @@ add_library(shadelab_scene STATIC
     scene/gltf_schema.cpp
     scene/gltf_reader.cpp)
 target_link_libraries(shadelab_scene PUBLIC shadelab_core TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-                      PRIVATE shadelab_warnings)
+                      PRIVATE meshoptimizer::meshoptimizer shadelab_warnings)
 
 # --- shading: settings -> Frame, the lighting model in C++ -------------------------------------
 add_library(shadelab_shading STATIC shading/frame.cpp shading/draw_plan.cpp shading/drawing_choice.cpp)
@@ -136,6 +137,7 @@ target_link_libraries(shadelab_exact PUBLIC shadelab_ref PRIVATE shadelab_warnin
 add_library(shadelab_choice STATIC choice/auto_choice.cpp choice/cost_file.cpp choice/cost_model.cpp choice/draw_work.cpp
     choice/predict.cpp choice/predict_refinement.cpp choice/triangle_bound.cpp choice/window_coverage.cpp
     choice/simplified_bound.cpp choice/chart_data.cpp choice/block_bound.cpp
+    choice/light_terms.cpp choice/eye_mesh.cpp choice/patch_data.cpp choice/patch_bound.cpp
     choice/refine.cpp)
 target_link_libraries(shadelab_choice PUBLIC shadelab_ref shadelab_compare PRIVATE shadelab_warnings)
 

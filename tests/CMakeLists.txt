@@ -58,6 +58,7 @@ shadelab_add_unit_tests(scene
     unit/normals_test.cpp
     unit/subdivision_test.cpp
     unit/coarse_grid_test.cpp
+    unit/mesh_patches_test.cpp
     unit/procedural_test.cpp)
 target_link_libraries(shadelab_unit_scene PRIVATE ZLIB::ZLIB) # support/hostile_gltf.h deflates
 

@@ -91,6 +91,8 @@ double drawingMs(const Scene& scene, std::size_t instance, const Frame& frame,
 }
 
 std::string Candidate::name() const {
+    if (drawing.simplifies() && blocks.patches)
+        return fmt::format("{} simplified", toString(drawing.mode));
     if (drawing.simplifies())
         return fmt::format("{} coarse x{}", toString(drawing.mode), blocks.largest);
     if (drawing.mode != ShadingMode::Gouraud) return toString(drawing.mode);

@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <numbers>
 
+#include "choice/eye_mesh.h"
 #include "choice/in_halves.h"
+#include "choice/light_terms.h"
 #include "shading/drawing_choice.h"
 
 namespace shadelab::choice {
@@ -229,10 +231,6 @@ double leastCosine(const View& view, const GridChart& g, const std::vector<Chart
 // How far apart the ray's two hits are and how far the normals at them differ (the header's
 // first three steps): phi, and the run from x_c to x_f; none where a contour is in or next to
 // the block (why: Contour).
-struct RayReach {
-    double phi = kNoBound, run = kNoBound;
-};
-
 std::optional<RayReach> rayReach(const MeshCharts& m, const View& view, std::size_t chart, int r0,
                                  int c0, int s, const std::vector<ChartTriangle>& tris,
                                  const BlockGap& gap, const PredictOptions& options, Kept& why) {
@@ -259,16 +257,10 @@ std::optional<RayReach> rayReach(const MeshCharts& m, const View& view, std::siz
     return reach;
 }
 
-// The block around its centre vertex, eye space: where it is, its normal, and how far its corners
-// lie and turn from them.
-struct BlockSpan {
-    dvec3 centre{0.0}, normal{0.0};
-    double radius = 0.0, spread = 0.0;
-};
-
-BlockSpan blockSpan(const View& view, const GridChart& g, int r0, int c0, int s,
-                    const std::vector<ChartTriangle>& tris) {
-    BlockSpan span;
+// The block around its centre vertex, eye space.
+SurfaceSpan blockSpan(const View& view, const GridChart& g, int r0, int c0, int s,
+                      const std::vector<ChartTriangle>& tris) {
+    SurfaceSpan span;
     const std::uint32_t centreVertex = g.vertex(r0 + s / 2, c0 + s / 2);
     span.centre = dvec3(view.positionEye[centreVertex]);
     span.normal = dvec3(view.normalEye[centreVertex]);
@@ -281,52 +273,6 @@ BlockSpan blockSpan(const View& view, const GridChart& g, int r0, int c0, int s,
                 std::max(span.spread, angleBetween(dvec3(view.normalEye[v]), span.normal));
         }
     return span;
-}
-
-// One light's terms (the header's last step), in units of the light's colour times the texel:
-// diffuse by phi + dL where N.L can be positive, specular by a tHigh^(a - 1) (2 phi + dL + dV),
-// and the specular guard's step where N.L changes sign in the block. kNoBound for a spot light
-// or a shininess below 1.
-double lightBound(const View& view, const LightEye& light, const BlockSpan& span,
-                  const RayReach& reach) {
-    if (light.spot) return kNoBound;
-    const double eyeDistance = glm::length(span.centre) - span.radius;
-    const dvec3 v0 = -glm::normalize(span.centre);
-    const double viewSpread = turnOf(span.radius, eyeDistance);
-    const double viewMove = turnOf(reach.run, eyeDistance);
-    dvec3 l0;
-    double lightSpread = 0.0, lightMove = 0.0;
-    if (light.position.w != 0.0f) {
-        const dvec3 toLight = dvec3(light.position) / double(light.position.w) - span.centre;
-        const double distance = glm::length(toLight) - span.radius;
-        l0 = glm::normalize(toLight);
-        lightSpread = turnOf(span.radius, distance);
-        lightMove = turnOf(reach.run, distance);
-    } else {
-        l0 = glm::normalize(dvec3(light.position));
-    }
-    const double kd = std::max({light.diffuse.x, light.diffuse.y, light.diffuse.z});
-    const double ks = std::max({light.specular.x, light.specular.y, light.specular.z});
-    const double phi = reach.phi, a = static_cast<double>(view.frame.shininess);
-    // N.L over both drawings: N within spread + phi of n0, L within lightSpread of l0.
-    const dvec3 n0 = span.normal;
-    const double nl = angleBetween(n0, l0);
-    const double nlTurn = span.spread + phi + lightSpread + lightMove;
-    double bound = nl - nlTurn < 0.5 * std::numbers::pi ? kd * (phi + lightMove) : 0.0;
-    if (ks <= 0.0) return bound;
-    if (a < 1.0) return kNoBound;
-    const dvec3 r0v = 2.0 * glm::dot(n0, l0) * n0 - l0;
-    const double rv = angleBetween(r0v, v0);
-    const double rvTurn =
-        2.0 * (span.spread + phi) + lightSpread + lightMove + viewSpread + viewMove;
-    const double tHigh =
-        rv - rvTurn >= 0.5 * std::numbers::pi ? 0.0 : std::cos(std::max(0.0, rv - rvTurn));
-    bound += ks * a * std::pow(tHigh, a - 1.0) * (2.0 * phi + lightMove + viewMove);
-    // The guard cuts the highlight off where N.L changes sign inside the block: a step.
-    if (view.frame.specularGuard && nl + nlTurn > 0.5 * std::numbers::pi &&
-        nl - nlTurn < 0.5 * std::numbers::pi)
-        bound += ks * std::pow(tHigh, a);
-    return bound;
 }
 
 // The block's bound in steps, from its gaps and the view (the header's derivation).
@@ -348,11 +294,7 @@ double lightingBound(const MeshCharts& m, const View& view, std::size_t chart, i
     if (!reach) return kNoBound;
     runOut = reach->run;
     if (!std::isfinite(reach->phi)) return kNoBound;
-    const BlockSpan span = blockSpan(view, g, r0, c0, s, tris);
-    double bound = 0.0;
-    for (const LightEye& light : view.frame.lights)
-        bound += lightBound(view, light, span, *reach);
-    return view.steps * bound;
+    return view.steps * lightsBound(view.frame, blockSpan(view, g, r0, c0, s, tris), *reach);
 }
 
 } // namespace
@@ -373,40 +315,17 @@ std::vector<ChartVertex> cornersOf(int r0, int c0, int s) {
 
 View makeView(const MeshCharts& m, const Scene& scene, const Mesh& mesh, const Instance& instance,
               const Frame& frame, double scale, int threads) {
-    View view{frame, {}, {}, {}, {}, scene.materialOf(mesh).doubleSided, scale, false, 0.0};
-    const InstanceMatrices mats = instanceMatrices(frame, instance);
-    view.mirrored = mats.mirrored;
-    const std::size_t n = m.position.size();
-    view.positionEye.resize(n);
-    view.normalEye.resize(n);
-    // Each vertex in eye space and in the window (w <= 0: behind the eye), once.
-    std::vector<vec2> window(n);
-    std::vector<char> inFront(n);
-    inHalves(n, threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) {
-            const dvec3 positionEye(mats.eyeFromModel * dvec4(dvec3(m.position[v]), 1.0));
-            view.positionEye[v] = vec3(positionEye);
-            const dvec3 normal = mats.normalEyeFromModel * dvec3(m.normal[v]);
-            view.normalEye[v] = vec3(glm::length(normal) > 0.0 ? glm::normalize(normal) : normal);
-            const dvec4 clip = frame.clipFromEye * dvec4(positionEye, 1.0);
-            inFront[v] = clip.w > 0.0;
-            window[v] = vec2(dvec2((clip.x / clip.w + 1.0) * 0.5 * frame.width,
-                                   (clip.y / clip.w + 1.0) * 0.5 * frame.height));
-        }
-    });
-    // How each triangle faces the eye, as windowFacing says: 1 front, 0 back, 2 edge-on or
-    // crossing the eye plane.
-    std::vector<char> facing(mesh.triangleCount(), 2);
-    inHalves(facing.size(), threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t t = begin; t < end; ++t) {
-            const std::uint32_t* v = &mesh.indices[3 * t];
-            if (!inFront[v[0]] || !inFront[v[1]] || !inFront[v[2]]) continue;
-            const dvec2 a(window[v[0]]), b(window[v[1]]), c(window[v[2]]);
-            double twice = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-            if (view.mirrored) twice = -twice;
-            facing[t] = twice > 0.0 ? 1 : twice < 0.0 ? 0 : 2;
-        }
-    });
+    EyeMesh eye = eyeMesh(mesh, instance, frame, threads);
+    View view{frame,
+              std::move(eye.positionEye),
+              std::move(eye.normalEye),
+              {},
+              {},
+              scene.materialOf(mesh).doubleSided,
+              scale,
+              eye.mirrored,
+              0.0};
+    const std::vector<char>& facing = eye.facing;
     for (std::size_t k = 0; k < m.charts.charts.size(); ++k) {
         const GridChart& g = m.charts.charts[k];
         std::vector<char> front(static_cast<std::size_t>(g.rows * g.columns), 0);

@@ -15,8 +15,11 @@ namespace shadelab::choice {
 inline constexpr int kSimplifiedBlockSizes[] = {2, 4, 8, 16};
 
 // A simplified drawing's blocks: how many of each size are drawn coarse, and why the other cells
-// keep their own triangles.
+// keep their own triangles. For a mesh from a file (`patches`), the counts are of patches
+// (scene/mesh_patches.h), `coarse` is per level (kPatchLevelErrors), `largest` is the coarsest
+// level drawn (1 to 3).
 struct SimplifiedBlocks {
+    bool patches = false;
     int largest = 0; // cells a side of its largest block (0: not one)
     std::array<std::size_t, std::size(kSimplifiedBlockSizes)> coarse{}; // per size
     std::size_t cells = 0, cellsCoarse = 0; // in the mesh's charts, and in its coarse blocks
@@ -36,7 +39,8 @@ struct Candidate {
     SimplifiedBlocks blocks{}; // a simplified drawing's blocks (largest 0: not one)
 
     std::string name() const; // "flat", "gouraud", "gouraud x8" (the finest level), "phong",
-                              // "phong coarse x16" (the largest block)
+                              // "phong coarse x16" (the largest block), "phong
+                              // simplified" (a file's mesh)
 };
 
 // A drawing other than Phong is chosen only where the model prices it at least this share

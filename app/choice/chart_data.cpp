@@ -27,23 +27,6 @@ std::vector<Tiling> tilingOf(const GridCharts& charts, int size) {
 
 namespace {
 
-// How fast the unit normal interpolated on a triangle turns per unit length: the operator norm
-// of the blend's Jacobian (the largest generalised eigenvalue of N^T N against E^T E) over the
-// blend's shortest length.
-double normalTurnRate(const std::array<dvec3, 3>& p, const std::array<dvec3, 3>& n) {
-    const dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
-    const dvec3 n1 = n[1] - n[0], n2 = n[2] - n[0];
-    const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
-    const double h11 = glm::dot(n1, n1), h12 = glm::dot(n1, n2), h22 = glm::dot(n2, n2);
-    const double a = g11 * g22 - g12 * g12;
-    if (!(a > 1e-24 * g11 * g22)) return kNoBound; // a degenerate triangle
-    const double b = h11 * g22 + h22 * g11 - 2.0 * h12 * g12;
-    const double c = h11 * h22 - h12 * h12;
-    const double largest = (b + std::sqrt(std::max(0.0, b * b - 4.0 * a * c))) / (2.0 * a);
-    const double shortest = shortestBlend({n[0], n[1], n[2]});
-    return shortest > 0.0 ? std::sqrt(std::max(0.0, largest)) / shortest : kNoBound;
-}
-
 // A block's fine vertices' bounding sphere, and the positions of those on its chart's border.
 struct BlockSphere {
     std::size_t chart = 0;

@@ -8,9 +8,11 @@
 namespace shadelab::choice {
 
 // `range(begin, end)` over [0, n): two halves on two threads when there is enough to share
-// (each item independent: a triangle, a block), an exception on either thrown here.
-template <typename Range> void inHalves(std::size_t n, int threads, const Range& range) {
-    if (n < 2048 || threads < 2 || std::thread::hardware_concurrency() < 2) {
+// (each item independent: a triangle, a block; `least` of them at least, fewer where each is
+// much work: a patch), an exception on either thrown here.
+template <typename Range>
+void inHalves(std::size_t n, int threads, const Range& range, std::size_t least = 2048) {
+    if (n < least || threads < 2 || std::thread::hardware_concurrency() < 2) {
         range(0, n);
         return;
     }

@@ -8,6 +8,7 @@
 #include "choice/block_bound.h"
 #include "choice/chart_data.h"
 #include "choice/in_halves.h"
+#include "choice/patch_bound.h"
 #include "scene/coarse_grid.h"
 
 namespace shadelab::choice {
@@ -53,7 +54,8 @@ struct BlockChoice {
         if (!(b.steps < within)) return std::isfinite(b.steps) ? Kept::Budget : b.why;
         const double sheet = sheetDistance(chart, r0, c0, size);
         if (options.ignoreContours || !std::isfinite(sheet)) return Kept::No;
-        return b.run <= longestRun && sheet > b.run + longestRun ? Kept::No : Kept::Sheet;
+        return b.run <= longestRun && sheet > (b.run + longestRun) / view.scale ? Kept::No
+                                                                                : Kept::Sheet;
     }
     const BlockBound& firstBound(std::size_t chart, int r0, int c0, int size) const {
         return first[sizeIndexOf(size)][chart][blockIndex(chart, r0, c0, size)];
@@ -284,8 +286,8 @@ std::optional<double> simplifiableScale(const Scene& scene, std::size_t instance
     const Instance& instance = scene.instances.at(instanceIndex);
     const Mesh& mesh = scene.meshes.at(instance.mesh);
     const Material& material = scene.materialOf(mesh);
-    if (!mesh.grid || frame.normals != NormalSource::File || material.baseColorTexture >= 0 ||
-        !mesh.colors.empty())
+    if (frame.normals != NormalSource::File || mesh.normals.size() != mesh.positions.size() ||
+        mesh.normalsAsInterpolated || material.baseColorTexture >= 0 || !mesh.colors.empty())
         return std::nullopt;
     return similarityScale(instanceMatrices(frame, instance).eyeFromModel);
 }
@@ -303,6 +305,8 @@ std::optional<Candidate> simplifiedCandidate(const Scene& scene, std::size_t ins
     if (!scale) return std::nullopt;
     const Instance& instance = scene.instances.at(instanceIndex);
     const Mesh& mesh = scene.meshes.at(instance.mesh);
+    if (!mesh.grid)
+        return patchCandidate(scene, instanceIndex, frame, *scale, within, cost, options);
     const std::shared_ptr<const ChartData> data = chartData(mesh);
     if (!data) return std::nullopt;
     const MeshCharts charts = meshChartsOf(*data, mesh);

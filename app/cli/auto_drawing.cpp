@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "render/draw_scene.h"
+#include "scene/mesh_patches.h"
 
 namespace shadelab::cli {
 namespace {
@@ -153,6 +154,30 @@ nlohmann::json boundJson(double bound) {
     return bound < 0.0 || std::isinf(bound) ? nlohmann::json() : nlohmann::json(bound);
 }
 
+// A simplified drawing in words: a procedural mesh's blocks, or a file's patches.
+std::string blocksText(const choice::SimplifiedBlocks& b) {
+    std::string sizes; // the largest first
+    if (b.patches) {
+        for (std::size_t i = kPatchLevelCount; i-- > 0;)
+            if (b.coarse[i] > 0)
+                sizes += fmt::format("{}{} at error {:g}", sizes.empty() ? "" : ", ", b.coarse[i],
+                                     kPatchLevelErrors[i]);
+        return fmt::format("{} of {} patches simplified (meshoptimizer, each patch's border "
+                           "locked: {} of its extent); kept as they are: {} at a contour, {} "
+                           "near another sheet, {} over budget",
+                           b.cellsCoarse, b.cells, sizes, b.atContours, b.nearSheets, b.overBudget);
+    }
+    for (std::size_t i = b.coarse.size(); i-- > 0;)
+        if (b.coarse[i] > 0)
+            sizes +=
+                fmt::format("{}{} of {}x{}", sizes.empty() ? "" : ", ", b.coarse[i],
+                            choice::kSimplifiedBlockSizes[i], choice::kSimplifiedBlockSizes[i]);
+    return fmt::format("{} of {} cells drawn in coarse blocks (the same surface, fewer "
+                       "triangles: {} cells, each block two triangles); kept as they are: {} at a "
+                       "contour, {} near another sheet, {} over budget",
+                       b.cellsCoarse, b.cells, sizes, b.atContours, b.nearSheets, b.overBudget);
+}
+
 std::string percentOf(std::size_t part, std::size_t whole) {
     return fmt::format(
         "{:.4f}%", whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
@@ -198,19 +223,8 @@ void printExplanation(const choice::AutoDecision& d, BackendKind backend, std::o
             predicted ? boundText(chosen.bound) : std::to_string(p.largest), chosen.costMs, tried);
     }
     for (const choice::PrimitiveDecision& p : d.primitives)
-        if (const choice::SimplifiedBlocks& b = p.choice().blocks; b.largest > 0) {
-            std::string sizes; // the largest first
-            for (std::size_t i = b.coarse.size(); i-- > 0;)
-                if (b.coarse[i] > 0)
-                    sizes += fmt::format("{}{} of {}x{}", sizes.empty() ? "" : ", ", b.coarse[i],
-                                         choice::kSimplifiedBlockSizes[i],
-                                         choice::kSimplifiedBlockSizes[i]);
-            out << fmt::format("{}: {} of {} cells drawn in coarse blocks (the same surface, fewer "
-                               "triangles: {} cells, each block two triangles); kept as they are: "
-                               "{} at a contour, {} near another sheet, {} over budget\n",
-                               primitiveName(p), b.cellsCoarse, b.cells, sizes, b.atContours,
-                               b.nearSheets, b.overBudget);
-        }
+        if (const choice::SimplifiedBlocks& b = p.choice().blocks; b.largest > 0)
+            out << primitiveName(p) << ": " << blocksText(b) << "\n";
     if (predicted)
         out << "pixels: the front faces' screen area, at most the image's; a bound below E keeps "
                "every pixel within E\n";
@@ -279,6 +293,18 @@ void printVerification(const Verification& v, const choice::AutoDecision& d, Bac
 // A simplified drawing's blocks (choice/candidate.h), null for any other drawing.
 nlohmann::json blocksJson(const choice::SimplifiedBlocks& b) {
     if (b.largest == 0) return nullptr;
+    if (b.patches) {
+        nlohmann::json byLevel = nlohmann::json::array(); // patches drawn at each level
+        for (std::size_t i = 0; i < kPatchLevelCount; ++i)
+            byLevel.push_back(b.coarse[i]);
+        return {{"patches", b.cells},
+                {"patches_simplified", b.cellsCoarse},
+                {"patches_by_level", byLevel},
+                {"coarsest_level", b.largest},
+                {"patches_kept_at_contours", b.atContours},
+                {"patches_kept_near_sheets", b.nearSheets},
+                {"patches_kept_over_budget", b.overBudget}};
+    }
     nlohmann::json bySize = nlohmann::json::object(); // "8": blocks of 8 x 8 cells drawn coarse
     for (std::size_t i = 0; i < b.coarse.size(); ++i)
         bySize[std::to_string(choice::kSimplifiedBlockSizes[i])] = b.coarse[i];

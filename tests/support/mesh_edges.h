@@ -30,4 +30,24 @@ inline int edgesNotUsedTwice(const Mesh& mesh) {
     return count;
 }
 
+// Edges not used twice once the seams' duplicated vertices are one (the builders compute the
+// u = 1 column apart from u = 0, a rounding away: sin(2 pi) is not 0).
+inline int cracksOf(Mesh mesh) {
+    for (vec3& p : mesh.positions)
+        p = glm::round(p * 1e5f) / 1e5f;
+    return edgesNotUsedTwice(mesh);
+}
+
+// Edges used an odd number of times once the seams are one: a hole's or a T-junction's (a
+// closed surface uses each edge an even number of times; twice, or four times where two patches
+// of a file's mesh both lay a sliver across the seam between them: scene/mesh_patches.h).
+inline int holesOf(Mesh mesh) {
+    for (vec3& p : mesh.positions)
+        p = glm::round(p * 1e5f) / 1e5f;
+    int count = 0;
+    for (const auto& [edge, n] : edgeUses(mesh))
+        count += n % 2;
+    return count;
+}
+
 } // namespace shadelab

@@ -67,14 +67,6 @@ TEST(GridCharts, AMeshItsBuilderDidNotMakeAsItIsHasNone) {
     EXPECT_FALSE(gridCharts(outOfRange));
 }
 
-// Edges not used twice once the seams' duplicated vertices are one (the builders compute the
-// u = 1 column apart from u = 0, a rounding away: sin(2 pi) is not 0).
-int cracksOf(Mesh mesh) {
-    for (vec3& p : mesh.positions)
-        p = glm::round(p * 1e5f) / 1e5f;
-    return edgesNotUsedTwice(mesh);
-}
-
 // Every aligned block of `size` in every chart coarse.
 CoarseBlocks everyBlock(const GridCharts& charts, int size) {
     CoarseBlocks coarse = noCoarseBlocks(charts);

@@ -150,10 +150,21 @@ TEST(AutoChooser, AFrameAutoCannotChooseForIsReportedNotThrown) {
 namespace shadelab::viewer {
 namespace {
 
-// A mesh as a file gives it, without a procedural layout to simplify (choice/simplified_bound.h).
+// A mesh as a file gives it, without a procedural layout (drawn with fewer triangles through
+// its patches: choice/patch_bound.h).
 Scene withoutLayout(Scene scene) {
     for (Mesh& mesh : scene.meshes)
         mesh.grid.reset();
+    return scene;
+}
+
+// A mesh from a file coloured per vertex: no drawing with fewer triangles is tried
+// (choice::maySimplify), so a choice of Phong by cost holds.
+Scene colouredPerVertex(Scene scene) {
+    for (Mesh& mesh : scene.meshes) {
+        mesh.grid.reset();
+        mesh.colors.assign(mesh.positions.size(), vec4(1.0f));
+    }
     return scene;
 }
 
@@ -177,7 +188,7 @@ AutoChoice chosenInSmallWindow(const Scene& scene, const choice::CostModel& cost
 // with fewer triangles.
 TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionChooses) {
     const Scene scene =
-        withoutLayout(proceduralScene("torus:512")); // 131,072 vertices in 768 pixels
+        colouredPerVertex(proceduralScene("torus:512")); // 131,072 vertices in 768 pixels
     const choice::CostModel& cost = choice::costModelShipped("egl");
     RenderSettings settings = smallWindow();
     const AutoChoice made = chosenInSmallWindow(scene, cost);
@@ -193,7 +204,7 @@ TEST(AutoChooser, APhongByCostChoiceHoldsAsTheCameraTurnsAndIsWhatThePredictionC
         << "holdsFor said what the prediction says";
 
     EXPECT_FALSE(made.holdsFor(scene, turned, 3, cost)) << "another budget";
-    const Scene other = withoutLayout(proceduralScene("torus:512"));
+    const Scene other = colouredPerVertex(proceduralScene("torus:512"));
     EXPECT_FALSE(made.holdsFor(other, turned, 2, cost)) << "another scene";
     settings.width = 1920;
     settings.height = 1080;
@@ -213,6 +224,21 @@ TEST(AutoChooser, AFineProceduralMeshInASmallWindowIsDrawnWithFewerTriangles) {
     EXPECT_FALSE(made.phongByCost);
     EXPECT_NE(made.decision.mix().find("coarse"), std::string::npos) << made.decision.mix();
     EXPECT_LT(made.trianglesDrawn, scene.triangleCount() / 4);
+    settings.eye = dvec3(2.0, 3.0, 4.0);
+    EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost));
+}
+
+// The same mesh as a file gives it: its patches simplified (choice/patch_bound.h), so fewer
+// triangles there too, and the choice is predicted again as the camera turns.
+TEST(AutoChooser, AFineMeshFromAFileInASmallWindowIsDrawnWithFewerTriangles) {
+    const Scene scene = withoutLayout(proceduralScene("torus:512"));
+    const choice::CostModel& cost = choice::costModelShipped("egl");
+    RenderSettings settings = smallWindow();
+    const AutoChoice made = chosenInSmallWindow(scene, cost);
+    ASSERT_TRUE(made.error.empty()) << made.error;
+    EXPECT_FALSE(made.phongByCost);
+    EXPECT_NE(made.decision.mix().find("simplified"), std::string::npos) << made.decision.mix();
+    EXPECT_LT(made.trianglesDrawn, scene.triangleCount() * 3 / 4);
     settings.eye = dvec3(2.0, 3.0, 4.0);
     EXPECT_FALSE(made.holdsFor(scene, frameOf(scene, settings), 2, cost));
 }
