@@ -13,6 +13,8 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -24,6 +26,7 @@
 
 #include "bench/bench_matrix.h"
 #include "choice/auto_choice.h"
+#include "choice/simplified_bound.h"
 #include "compare/agreement.h"
 #include "compare/image_compare.h"
 #include "ref/reference_renderer.h"
@@ -499,6 +502,87 @@ TEST(AutoPrediction, IgnoringTheSilhouetteBreaksTheCoverageRule) {
     EXPECT_EQ(kept.coverageDiffers, 0u) << describe(right.decision);
     EXPECT_LE(kept.largest, 2) << describe(right.decision);
     EXPECT_GT(right.decision.primitives[0].choice().blocks.largest, 0) << describe(right.decision);
+}
+
+// The same for meshes from files (docs/auto.md "Fewer triangles: meshes from files"): a
+// procedural mesh without its layout is simplified patch by patch (choice/patch_bound.h). The
+// candidate is drawn whether or not auto would choose it: within budget and within its bound,
+// no crack, the outline the mesh's own.
+Scene asFromAFile(Scene scene) {
+    for (Mesh& mesh : scene.meshes)
+        mesh.grid.reset();
+    return scene;
+}
+
+struct Simplified {
+    std::optional<choice::Candidate> candidate;
+    Image drawn, phong;
+};
+
+Simplified drawSimplified(const Scene& scene, const FineCase& f, int budget,
+                          const choice::PredictOptions& options = {}) {
+    RenderSettings settings;
+    settings.width = 640;
+    settings.height = 480;
+    settings.background = vec4(0.1f, 0.1f, 0.1f, 0.0f);
+    if (f.camera == Camera::Close) closeCamera(scene, settings);
+    Frame frame = resolveFrame(scene, settings);
+    const Frame phongFrame = frame;
+    const choice::PrimitiveCost cost{scene, scene.meshes[0], frame,
+                                     choice::costModelShipped("egl")};
+    Simplified s;
+    s.candidate = choice::simplifiedCandidate(scene, 0, frame, budget - 1.0 / 64.0, cost, options);
+    s.phong = drawOn(render::BackendKind::Egl)(scene, phongFrame);
+    if (!s.candidate) return s;
+    const DrawingChoice drawing = s.candidate->drawing;
+    s.drawn = drawOn(render::BackendKind::Egl)(
+        withChoices(scene, frame, std::span<const DrawingChoice>(&drawing, 1)), frame);
+    return s;
+}
+
+TEST(AutoPrediction, AFineMeshFromAFileIsDrawnWithFewerTrianglesWithinBudget) {
+    for (const FineCase& f :
+         {FineCase{"torus:256", Camera::Far, true}, FineCase{"sphere:256", Camera::Close, true},
+          FineCase{"teapot:32", Camera::Far, true}}) {
+        const Scene scene = asFromAFile(proceduralScene(f.spec));
+        const Simplified s = drawSimplified(scene, f, 2);
+        ASSERT_TRUE(s.candidate) << f.spec << ": no patch simplified";
+        const choice::Candidate& c = *s.candidate;
+        const Check k = check(s.drawn, s.phong);
+        const choice::SimplifiedBlocks& b = c.blocks;
+        RecordProperty(f.spec, fmt::format("{} of {} triangles, {} of {} patches, bound {:.2f}, "
+                                           "largest {}",
+                                           c.triangles, scene.triangleCount(), b.cellsCoarse,
+                                           b.cells, c.bound, k.largest));
+        EXPECT_TRUE(b.patches) << f.spec;
+        EXPECT_LE(k.largest, 2) << f.spec;
+        EXPECT_LE(k.largest, std::floor(c.bound) + 1) << f.spec;
+        EXPECT_LE(k.coverageDiffers, allowance(s.phong)) << f.spec;
+        EXPECT_EQ(k.cracks, 0u) << f.spec;
+        EXPECT_LT(c.triangles, scene.triangleCount() * 9 / 10) << f.spec;
+        EXPECT_GT(b.atContours, 0u) << f.spec << ": the outline keeps its patches";
+    }
+}
+
+// The negative control for meshes from files: patches chosen blind to the silhouette (with E = 8,
+// so coarser levels, the torus close) move the outline past 0.01% of the image; chosen as the
+// bound says (E = 2), no pixel is covered in one only.
+TEST(AutoPrediction, IgnoringTheSilhouetteOfAFilesMeshBreaksTheCoverageRule) {
+    const FineCase f{"torus:256", Camera::Close, true};
+    const Scene scene = asFromAFile(proceduralScene(f.spec));
+    choice::PredictOptions blind;
+    blind.ignoreContours = true;
+    const Simplified wrong = drawSimplified(scene, f, 8, blind);
+    ASSERT_TRUE(wrong.candidate);
+    const Check broken = check(wrong.drawn, wrong.phong);
+    RecordProperty("blind", fmt::format("covered in one only {}, largest {}",
+                                        broken.coverageDiffers, broken.largest));
+    EXPECT_GT(broken.coverageDiffers, allowance(wrong.phong));
+    const Simplified right = drawSimplified(scene, f, 2);
+    ASSERT_TRUE(right.candidate);
+    const Check kept = check(right.drawn, right.phong);
+    EXPECT_EQ(kept.coverageDiffers, 0u);
+    EXPECT_LE(kept.largest, 2);
 }
 
 // The check above can fail: Gouraud on the mesh as it is (what auto must not choose on the
