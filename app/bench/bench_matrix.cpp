@@ -69,6 +69,16 @@ std::vector<int> defaultTessellations(AnalyticSurface::Kind kind) {
 BenchScene benchScene(const std::string& name) {
     BenchScene scene;
     scene.name = name;
+    // sphere-file, torus-file, teapot-file: the mesh as a file gives it (no procedural layout),
+    // what --mode auto simplifies patch by patch (choice/patch_bound.h).
+    const std::string shape =
+        name.ends_with("-file") ? name.substr(0, name.size() - std::size("-file") + 1) : name;
+    if (shape != name && (shape == "sphere" || shape == "torus" || shape == "teapot")) {
+        scene = benchScene(shape);
+        scene.name = name;
+        scene.asFile = true;
+        return scene;
+    }
     if (name == "sphere")
         scene.kind = AnalyticSurface::Kind::Sphere;
     else if (name == "torus")
@@ -82,7 +92,8 @@ BenchScene benchScene(const std::string& name) {
     else if (name == "lights")
         scene.kind = AnalyticSurface::Kind::Sphere;
     else
-        throw Error("--scenes: unknown scene '{}' (sphere, torus, plane, teapot, facet, lights)",
+        throw Error("--scenes: unknown scene '{}' (sphere, torus, plane, teapot, facet, lights, "
+                    "sphere-file, torus-file, teapot-file)",
                     name);
     scene.tessellations = defaultTessellations(scene.kind);
     scene.interpolationStudy = name == "plane";
@@ -310,6 +321,9 @@ Scene benchSceneAt(const BenchScene& scene, int tessellation) {
     spec.kind = scene.kind;
     spec.tessellation = tessellation;
     Scene built = proceduralScene(spec);
+    if (scene.asFile)
+        for (Mesh& mesh : built.meshes)
+            mesh.grid.reset();
     if (!scene.textured) {
         for (Material& material : built.materials)
             material.baseColorTexture = -1;

@@ -36,6 +36,9 @@ struct BenchScene {
     // variant (NUM_LIGHTS) and its own exact image: what a light costs per vertex (Gouraud) and per
     // fragment (Phong). Every scene but "lights" has one.
     std::vector<int> lightCounts{1};
+    // The mesh as a file gives it, without its builder's layout ("torus-file"): --mode auto
+    // draws it with fewer triangles patch by patch, not block by block.
+    bool asFile = false;
 };
 
 struct BenchConfig {

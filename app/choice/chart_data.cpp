@@ -4,12 +4,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <deque>
-#include <mutex>
-#include <string_view>
+#include <optional>
 #include <unordered_map>
 
 #include "choice/candidate.h"
+#include "choice/kept_per_mesh.h"
 #include "choice/normal_angles.h"
 
 namespace shadelab::choice {
@@ -167,30 +166,12 @@ std::shared_ptr<const ChartData> buildChartData(const Mesh& mesh, GridCharts cha
 
 } // namespace
 
-// Computed once per mesh and kept for the next prediction (the viewer predicts again as the
-// camera moves): the last few meshes, by their contents.
 std::shared_ptr<const ChartData> chartData(const Mesh& mesh) {
-    static std::mutex mutex;
-    static std::deque<std::pair<std::size_t, std::shared_ptr<const ChartData>>> kept;
-    const auto bytes = [](const auto& values) {
-        return std::string_view(reinterpret_cast<const char*>(values.data()),
-                                values.size() * sizeof(values[0]));
-    };
-    const std::size_t key = std::hash<std::string_view>{}(bytes(mesh.positions)) ^
-                            (std::hash<std::string_view>{}(bytes(mesh.normals)) * 31) ^
-                            (std::hash<std::string_view>{}(bytes(mesh.indices)) * 131);
-    {
-        const std::lock_guard lock(mutex);
-        for (const auto& [k, charts] : kept)
-            if (k == key && charts->vertices == mesh.positions.size()) return charts;
-    }
-    std::optional<GridCharts> charts = gridCharts(mesh);
-    if (!charts) return nullptr;
-    std::shared_ptr<const ChartData> built = buildChartData(mesh, std::move(*charts));
-    const std::lock_guard lock(mutex);
-    kept.emplace_front(key, built);
-    if (kept.size() > 4) kept.pop_back();
-    return built;
+    return keptPerMesh<ChartData>(mesh, [](const Mesh& m) -> std::shared_ptr<const ChartData> {
+        std::optional<GridCharts> charts = gridCharts(m);
+        if (!charts) return nullptr;
+        return buildChartData(m, std::move(*charts));
+    });
 }
 
 } // namespace shadelab::choice

@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
-#include <mutex>
 #include <optional>
-#include <string_view>
-#include <unordered_map>
 
 #include "choice/in_halves.h"
+#include "choice/kept_per_mesh.h"
 
 namespace shadelab::choice {
 namespace {
@@ -509,27 +506,7 @@ std::shared_ptr<const PatchData> buildPatchData(const Mesh& mesh) {
 } // namespace
 
 std::shared_ptr<const PatchData> patchData(const Mesh& mesh) {
-    static std::mutex mutex;
-    static std::deque<std::pair<std::size_t, std::shared_ptr<const PatchData>>> kept;
-    const auto bytes = [](const auto& values) {
-        return std::string_view(reinterpret_cast<const char*>(values.data()),
-                                values.size() * sizeof(values[0]));
-    };
-    const std::size_t key = std::hash<std::string_view>{}(bytes(mesh.positions)) ^
-                            (std::hash<std::string_view>{}(bytes(mesh.normals)) * 31) ^
-                            (std::hash<std::string_view>{}(bytes(mesh.indices)) * 131);
-    {
-        const std::lock_guard lock(mutex);
-        for (const auto& [k, data] : kept)
-            if (k == key && data->vertices == mesh.positions.size() &&
-                data->indices == mesh.indices.size())
-                return data;
-    }
-    std::shared_ptr<const PatchData> built = buildPatchData(mesh);
-    const std::lock_guard lock(mutex);
-    kept.emplace_front(key, built);
-    if (kept.size() > 4) kept.pop_back();
-    return built;
+    return keptPerMesh<PatchData>(mesh, buildPatchData);
 }
 
 } // namespace shadelab::choice

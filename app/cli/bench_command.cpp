@@ -491,7 +491,8 @@ void addMatrixOptions(CLI::App* sub, BenchCommand& command) {
     sub->add_option(
         "--scenes", command.scenes,
         "comma-separated: sphere, torus, plane, teapot, facet (flat's exact case), lights "
-        "(the sphere with 1, 2, 4 and 8 lights)");
+        "(the sphere with 1, 2, 4 and 8 lights), sphere-file, torus-file, teapot-file (the "
+        "mesh as a file gives it: no procedural layout)");
     sub->add_option("--modes", command.modes,
                     "comma-separated: flat, gouraud, phong, auto (--mode auto at each of "
                     "--budgets; default: all)");

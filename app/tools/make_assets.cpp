@@ -1,6 +1,7 @@
 // shadelab-make-assets OUTDIR: writes the committed test models (assets/*.gltf, *.bin and the
 // plane's checker texture) from app/scene/procedural, so where they come from is on record
 // and they can be made again byte for byte.
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <bit>
@@ -26,6 +27,7 @@
 #include "core/image.h"
 #include "core/image_io.h"
 #include "scene/procedural.h"
+#include "scene/procedural_scene.h"
 
 namespace shadelab {
 namespace {
@@ -215,15 +217,46 @@ void writeAsset(const fs::path& outDir, const Asset& asset) {
     writeFileAtomically(outDir / (asset.baseName + ".gltf"), text);
 }
 
+constexpr const char* kUsage =
+    "usage: shadelab-make-assets OUTDIR\n"
+    "       shadelab-make-assets --procedural SPEC [--procedural SPEC ...] OUTDIR\n"
+    "the first writes the shipped assets; the second each SPEC's mesh (as render --procedural\n"
+    "SPEC draws it: sphere:1024, teapot:64) as a file, OUTDIR/sphere-1024.gltf: the mesh with\n"
+    "no procedural layout, what --mode auto sees of a file's mesh\n";
+
+// --procedural SPEC: the spec's mesh written as a file, named after it.
+void writeProcedural(const fs::path& outDir, const std::string& spec) {
+    Scene scene = proceduralScene(spec); // refuses a spec it does not take, in one line
+    const vec4 colour = scene.materialOf(scene.meshes[0]).baseColorFactor;
+    std::string name = spec;
+    std::replace(name.begin(), name.end(), ':', '-');
+    writeAsset(outDir,
+               {name, std::move(scene.meshes[0]), {colour.r, colour.g, colour.b, colour.a}});
+}
+
 int run(int argc, char** argv) {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: shadelab-make-assets OUTDIR\n");
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h" || args[0] == "help")) {
+        std::fputs(kUsage, stdout);
+        return 0;
+    }
+    std::vector<std::string> specs;
+    std::size_t i = 0;
+    for (; i + 1 < args.size() && args[i] == "--procedural"; i += 2)
+        specs.push_back(args[i + 1]);
+    if (i + 1 != args.size() || args.back().starts_with("-")) {
+        std::fputs(kUsage, stderr);
         return 1;
     }
-    const fs::path outDir = argv[1];
+    const fs::path outDir = args.back();
     std::error_code ec;
     fs::create_directories(outDir, ec);
     if (ec) throw Error("{}: cannot create folder: {}", outDir.string(), ec.message());
+    if (!specs.empty()) {
+        for (const std::string& spec : specs)
+            writeProcedural(outDir, spec);
+        return 0;
+    }
 
     const std::array<Asset, 5> assets{{
         // Deliberately coarse: Gouraud shading visibly misses the highlight between vertices.

@@ -442,15 +442,20 @@ struct FineCase {
     bool simplifies; // the choice is a simplified drawing
 };
 
-Outcome predictAndDraw(const Scene& scene, const FineCase& f, int budget,
-                       const choice::PredictOptions& options = {}) {
+// A fine case's frame: 640x480, its camera.
+Frame fineFrame(const Scene& scene, const FineCase& f) {
     RenderSettings settings;
     settings.width = 640;
     settings.height = 480;
     settings.background = vec4(0.1f, 0.1f, 0.1f, 0.0f);
     if (f.camera == Camera::Close) closeCamera(scene, settings);
+    return resolveFrame(scene, settings);
+}
+
+Outcome predictAndDraw(const Scene& scene, const FineCase& f, int budget,
+                       const choice::PredictOptions& options = {}) {
     Outcome o;
-    o.frame = resolveFrame(scene, settings);
+    o.frame = fineFrame(scene, f);
     const Frame phongFrame = o.frame;
     o.decision = choice::predictDrawings(scene, phongFrame, budget, choice::costModelShipped("egl"),
                                          options);
@@ -521,12 +526,7 @@ struct Simplified {
 
 Simplified drawSimplified(const Scene& scene, const FineCase& f, int budget,
                           const choice::PredictOptions& options = {}) {
-    RenderSettings settings;
-    settings.width = 640;
-    settings.height = 480;
-    settings.background = vec4(0.1f, 0.1f, 0.1f, 0.0f);
-    if (f.camera == Camera::Close) closeCamera(scene, settings);
-    Frame frame = resolveFrame(scene, settings);
+    Frame frame = fineFrame(scene, f);
     const Frame phongFrame = frame;
     const choice::PrimitiveCost cost{scene, scene.meshes[0], frame,
                                      choice::costModelShipped("egl")};
