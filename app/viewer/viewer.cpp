@@ -509,7 +509,13 @@ void Viewer::screenshot() {
                    "{mode}", modeName());
     try {
         writePng(path, image);
-        std::cout << "screenshot: " << path << std::endl;
+        // In auto, what the screenshot drew: the choice and its triangles.
+        std::string drawn;
+        if (autoOn_ && autoChoiceShown())
+            drawn = fmt::format(" (auto {}: {}, {} of {} triangles drawn)", budget_,
+                                autoChoice_->decision.mix(), autoChoice_->trianglesDrawn,
+                                scene_.triangleCount());
+        std::cout << "screenshot: " << path << drawn << std::endl;
     } catch (const Error& e) {
         // A failed screenshot is reported; the window stays open.
         std::cerr << "shadelab: " << printable(e.what()) << std::endl;

@@ -306,4 +306,24 @@ grep -Eq '^20 frames at 400x300 \(auto, .*worst [0-9.]+ ms' "$work/auto-frames.l
     grep -Eq '^auto 2: [0-9]+ predictions while drawing \(median [0-9.]+ ms, worst [0-9.]+ ms\); last choice: 1 gouraud x[0-9]+ \+ phong$' "$work/auto-frames.log" &&
     pass || fail "view --mode auto --frames 20: $(cat "$work/auto-frames.log")"
 
+# --- fewer triangles as the camera zooms (issue 40, docs/auto.md "Fewer triangles"): a fine
+# torus, procedural and as a file, in auto, zoomed out and in by keys; at each camera the auto
+# screenshot is within 2 steps of the Phong one and drawn with fewer triangles than the mesh.
+# The negative control: a screenshot against another camera's Phong is over the budget.
+"$(dirname "$shadelab")/shadelab-make-assets" --procedural torus:256 "$work/files" >/dev/null ||
+    fail "shadelab-make-assets --procedural torus:256"
+for model in "--procedural torus:256" "$work/files/torus-256.gltf"; do
+    # shellcheck disable=SC2086 # the model is one or two words
+    "$shadelab" view $model --size 400x300 --mode auto --frames 60 \
+        --keys 'S,3,S,A,PgDn*6,S,3,S,A,PgUp*12,S,3,S' --screenshot "$work/fewer-{n}-{mode}.png" \
+        >"$work/fewer.log" 2>&1 || fail "view $model --mode auto zoomed: $(cat "$work/fewer.log")"
+    for n in 1 3 5; do
+        within "$model zoom $n: auto within 2 steps of Phong" 2 "$work/fewer-$n-auto.png" "$work/fewer-$((n + 1))-phong.png"
+    done
+    over "$model: the first camera's auto against the zoomed-out Phong" 2 "$work/fewer-1-auto.png" "$work/fewer-4-phong.png"
+    drawn=$(sed -nE 's/^screenshot: .* \(auto 2: .*, ([0-9]+) of 65536 triangles drawn\)$/\1/p' "$work/fewer.log")
+    [ "$(wc -l <<<"$drawn")" -eq 3 ] && [ "$(sort -n <<<"$drawn" | tail -1)" -lt 65536 ] && pass ||
+        fail "$model: each auto screenshot drawn with fewer triangles than the mesh: $(grep '^screenshot' "$work/fewer.log" | tr '\n' ' ')"
+done
+
 verdict "window tests"
