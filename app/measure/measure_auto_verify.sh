@@ -10,7 +10,7 @@
 # 640x480 and 1920x1080; E = 1, 2, 4, 8; the default view and two others. 216 runs, about 10
 # minutes here. The files sweep: the same meshes at 256 and 1024 (the teapot at 32 and 64)
 # written as glTF files by shadelab-make-assets --procedural (no layout: simplified patch by
-# patch, choice/patch_bound.h); E = 2 and 8; 144 runs, about 15 minutes. Default: all.
+# patch, choice/patch_bound.h); E = 2 and 8; 72 runs, about 15 minutes. Default: all.
 set -euo pipefail
 build=${1:?usage: measure_auto_verify.sh BUILD_DIR [procedural|files|all]}
 which=${2:-all}
