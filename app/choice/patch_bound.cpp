@@ -57,6 +57,7 @@ double leastCosine(const PatchView& v, const std::vector<std::uint32_t>& indices
     for (std::size_t i = 0; i + 2 < indices.size(); i += 3) {
         const dvec3 f = v.face(&indices[i]);
         const double length = glm::length(f);
+        if (length == 0.0) continue; // on a line: drawn as nothing
         if (!(length > 0.0)) return 0.0;
         for (int k = 0; k < 3; ++k)
             least = std::min(least, glm::dot(f / length, -glm::normalize(v.at(indices[i + k]))));
@@ -127,7 +128,8 @@ PatchPick pickLevel(const PatchView& v, std::size_t p, double within) {
     const PatchGeometry& g = v.data.geometry[p];
     for (const std::vector<std::uint32_t>& level : v.data.patches[p].levels)
         pick.tried = pick.tried || !level.empty();
-    if (!pick.tried || !g.overPlane) return pick; // no bound: over budget
+    if (pick.tried && g.crowded) pick.why = Kept::Sheet;       // a crowd of patches: another sheet
+    if (!pick.tried || g.crowded || !g.overPlane) return pick; // else no bound: over budget
     const SurfaceSpan span = patchSpan(v, g);
     for (std::size_t level = kPatchLevelCount; level-- > 0;) {
         if (!g.levels[level].valid) continue;

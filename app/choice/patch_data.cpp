@@ -51,7 +51,8 @@ std::optional<double> faceTilt(const MeshView& m, const std::vector<std::uint32_
         const dvec3 face =
             glm::cross(m.position(indices[i + 1]) - a, m.position(indices[i + 2]) - a);
         const double length = glm::length(face);
-        const double cosine = length > 0.0 ? glm::dot(face, axis) / length : 0.0;
+        if (length == 0.0) continue; // three vertices on a line (a border's): drawn as nothing
+        const double cosine = glm::dot(face, axis) / length;
         if (!(cosine >= kLevelFaceCosine)) return std::nullopt;
         least = std::min(least, cosine);
     }
@@ -226,6 +227,7 @@ double largestTurn(const MeshView& m, const std::vector<std::uint32_t>& indices)
             p[k] = m.position(indices[i + k]);
             n[k] = m.normal(indices[i + k]);
         }
+        if (glm::length(glm::cross(p[1] - p[0], p[2] - p[0])) == 0.0) continue; // on a line
         largest = std::max(largest, normalTurnRate(p, n));
     }
     return largest;
@@ -246,6 +248,7 @@ PatchLevelGap levelGap(const MeshView& m, const Plane& plane, const PatchGeometr
         for (int k = 0; k < 3; ++k)
             t.at[k] = plane.at(m.position(t.v[k]));
         t.twiceArea = cross2(t.at[1] - t.at[0], t.at[2] - t.at[0]);
+        if (t.twiceArea == 0.0) continue; // on a line: covers no point of the plane
         if (!(t.twiceArea > 0.0) ||
             !(shortestBlend({m.normal(t.v[0]), m.normal(t.v[1]), m.normal(t.v[2])}) > 0.5))
             return out;
@@ -271,6 +274,12 @@ PatchLevelGap levelGap(const MeshView& m, const Plane& plane, const PatchGeometr
     out.gap = sum.gap;
     return out;
 }
+
+// More patches than this at one point or in one cell, more than this many other sheets in
+// reach, two steps of more than 4 x this many patches, or a ring of more than 8 patches'
+// triangles: a crowd (a hub of fins, a stack of layers), kept as it is, and what finding it
+// costs is bounded.
+constexpr std::size_t kCrowded = 256;
 
 // The triangles at each vertex (offsets into one list), and the patch of each triangle.
 struct Adjacency {
@@ -298,11 +307,13 @@ Adjacency adjacencyOf(const Mesh& mesh, const std::vector<MeshPatch>& patches) {
 
 // The ring's triangles, the normals' turn rate over the patch and its ring, and how far the
 // ring reaches past the patch (its triangles' least height).
-void ringOf(const MeshView& m, const Adjacency& a, std::uint32_t patch, const MeshPatch& mp,
+bool ringOf(const MeshView& m, const Adjacency& a, std::uint32_t patch, const MeshPatch& mp,
             PatchGeometry& g) {
     for (const std::uint32_t v : g.vertices)
-        for (std::uint32_t i = a.first[v]; i < a.first[v + 1]; ++i)
+        for (std::uint32_t i = a.first[v]; i < a.first[v + 1]; ++i) {
             if (a.patchOf[a.triangles[i]] != patch) g.ring.push_back(a.triangles[i]);
+            if (g.ring.size() > 8 * kPatchTriangles) return false; // a hub: crowded
+        }
     std::sort(g.ring.begin(), g.ring.end());
     g.ring.erase(std::unique(g.ring.begin(), g.ring.end()), g.ring.end());
     const auto corners = [&](std::uint32_t t, std::array<dvec3, 3>& p, std::array<dvec3, 3>& n) {
@@ -328,12 +339,19 @@ void ringOf(const MeshView& m, const Adjacency& a, std::uint32_t patch, const Me
             width = std::min(width, longest > 0.0 ? twice / longest : 0.0);
         }
     if (!g.ring.empty()) g.ringWidth = width;
+    return true;
 }
 
 PatchGeometry geometryOf(const MeshView& m, const Adjacency& a, std::uint32_t patch,
                          const MeshPatch& mp) {
     PatchGeometry g;
     const std::vector<std::uint32_t> fine = indicesOf(m.mesh, mp.triangles);
+    g.drawsNothing = true;
+    for (std::size_t i = 0; i + 2 < fine.size(); i += 3)
+        g.drawsNothing =
+            g.drawsNothing &&
+            glm::length(glm::cross(m.position(fine[i + 1]) - m.position(fine[i]),
+                                   m.position(fine[i + 2]) - m.position(fine[i]))) == 0.0;
     g.vertices = fine;
     std::sort(g.vertices.begin(), g.vertices.end());
     g.vertices.erase(std::unique(g.vertices.begin(), g.vertices.end()), g.vertices.end());
@@ -350,8 +368,9 @@ PatchGeometry geometryOf(const MeshView& m, const Adjacency& a, std::uint32_t pa
             nearest = d;
             g.centre = v;
         }
-    ringOf(m, a, patch, mp, g);
+    g.crowded = !ringOf(m, a, patch, mp, g);
     g.longestEdge = longestEdge(m, fine);
+    if (g.crowded) return g;
     if (!(glm::length(sum) > 0.0) || !std::isfinite(glm::length(sum))) return g;
     g.axis = glm::normalize(sum);
     const Plane plane = planeOf(g.axis);
@@ -372,7 +391,8 @@ PatchGeometry geometryOf(const MeshView& m, const Adjacency& a, std::uint32_t pa
 // The patches that share a vertex or a vertex's position with each patch (one sheet with it),
 // sorted.
 std::vector<std::vector<std::uint32_t>> neighboursOf(const Mesh& mesh, const Adjacency& a,
-                                                     std::size_t patches) {
+                                                     std::vector<PatchGeometry>& geometry) {
+    const std::size_t patches = geometry.size();
     std::vector<std::uint32_t> byPosition(mesh.positions.size());
     for (std::uint32_t v = 0; v < byPosition.size(); ++v)
         byPosition[v] = v;
@@ -389,10 +409,14 @@ std::vector<std::vector<std::uint32_t>> neighboursOf(const Mesh& mesh, const Adj
         here.clear();
         for (; j < byPosition.size() && key(byPosition[j]) == key(byPosition[i]); ++j)
             for (std::uint32_t k = a.first[byPosition[j]]; k < a.first[byPosition[j] + 1]; ++k)
-                here.push_back(a.patchOf[a.triangles[k]]);
+                if (const std::uint32_t p = a.patchOf[a.triangles[k]]; !geometry[p].drawsNothing)
+                    here.push_back(p);
         std::sort(here.begin(), here.end());
         here.erase(std::unique(here.begin(), here.end()), here.end());
-        if (here.size() > 1)
+        if (here.size() > kCrowded) // a point many patches meet at: none of them is simplified
+            for (const std::uint32_t p : here)
+                geometry[p].crowded = true;
+        else if (here.size() > 1)
             for (const std::uint32_t p : here)
                 out[p].insert(out[p].end(), here.begin(), here.end());
         i = j;
@@ -407,13 +431,19 @@ std::vector<std::vector<std::uint32_t>> neighboursOf(const Mesh& mesh, const Adj
 // The patches within two steps of each (neighbours, and their neighbours): the same sheet as it,
 // sorted.
 std::vector<std::vector<std::uint32_t>> nearPatches(const Mesh& mesh, const Adjacency& a,
-                                                    std::size_t patches) {
-    const std::vector<std::vector<std::uint32_t>> one = neighboursOf(mesh, a, patches);
-    std::vector<std::vector<std::uint32_t>> two(patches);
-    for (std::size_t p = 0; p < patches; ++p) {
+                                                    std::vector<PatchGeometry>& geometry) {
+    const std::vector<std::vector<std::uint32_t>> one = neighboursOf(mesh, a, geometry);
+    std::vector<std::vector<std::uint32_t>> two(geometry.size());
+    for (std::size_t p = 0; p < geometry.size(); ++p) {
+        if (geometry[p].crowded) continue;
         two[p] = one[p];
-        for (const std::uint32_t q : one[p])
+        for (const std::uint32_t q : one[p]) {
+            if (two[p].size() + one[q].size() > 4 * kCrowded) {
+                geometry[p].crowded = true;
+                break;
+            }
             two[p].insert(two[p].end(), one[q].begin(), one[q].end());
+        }
         std::sort(two[p].begin(), two[p].end());
         two[p].erase(std::unique(two[p].begin(), two[p].end()), two[p].end());
     }
@@ -423,64 +453,69 @@ std::vector<std::vector<std::uint32_t>> nearPatches(const Mesh& mesh, const Adja
 // How near two patches' triangles come, at least: their vertices' least distance, less both
 // patches' longest edges (a point of a triangle lies within its longest edge of a vertex).
 double vertexDistance(const Mesh& mesh, const PatchGeometry& p, const PatchGeometry& o) {
+    const double edges = p.longestEdge + o.longestEdge;
     double least = kNoBound;
     for (const std::uint32_t x : p.vertices)
-        for (const std::uint32_t y : o.vertices)
+        for (const std::uint32_t y : o.vertices) {
             least =
                 std::min(least, glm::length(dvec3(mesh.positions[x]) - dvec3(mesh.positions[y])));
-    return std::max(0.0, least - p.longestEdge - o.longestEdge);
+            if (least <= edges) return 0.0; // as near as can be told
+        }
+    return std::max(0.0, least - edges);
 }
 
 // How near a patch more than two steps away comes to each (PatchGeometry::otherSheet), through
 // cells of 3 e a side (e: the longest edge of any patch): a patch with no vertex in a cell next
 // to one of this patch's cells has every vertex 3 e away, so its triangles e; one that has is
 // measured vertex by vertex.
-void otherSheets(const Mesh& mesh, const Adjacency& a, const std::vector<MeshPatch>& patches,
-                 std::vector<PatchGeometry>& geometry) {
-    const std::size_t base = patches.size();
+void otherSheets(const Mesh& mesh, const Adjacency& a, std::vector<PatchGeometry>& geometry) {
     double longest = 0.0;
     for (const PatchGeometry& g : geometry)
         longest = std::max(longest, g.longestEdge);
     if (!(longest > 0.0) || !std::isfinite(longest)) return;
     const double cell = 3.0 * longest;
-    const auto key = [&](const vec3& x) {
-        const glm::ivec3 c(glm::floor(dvec3(x) / cell));
-        return std::array<int, 3>{c.x, c.y, c.z};
+    const auto key = [&](const vec3& x) { // clamped: far cells merge, which only finds more
+        const dvec3 c = glm::clamp(glm::floor(dvec3(x) / cell), dvec3(-1e9), dvec3(1e9));
+        return std::array<int, 3>{int(c.x), int(c.y), int(c.z)};
     };
     std::vector<std::pair<std::array<int, 3>, std::uint32_t>> occupied; // cell, patch
-    for (std::uint32_t p = 0; p < base; ++p)
+    for (std::uint32_t p = 0; p < geometry.size(); ++p)
         for (const std::uint32_t v : geometry[p].vertices)
-            occupied.push_back({key(mesh.positions[v]), p});
+            if (!geometry[p].drawsNothing) occupied.push_back({key(mesh.positions[v]), p});
     std::sort(occupied.begin(), occupied.end());
     occupied.erase(std::unique(occupied.begin(), occupied.end()), occupied.end());
-    const std::vector<std::vector<std::uint32_t>> near = nearPatches(mesh, a, base);
+    const std::vector<std::vector<std::uint32_t>> near = nearPatches(mesh, a, geometry);
     std::vector<std::uint32_t> found;
     std::vector<std::array<int, 3>> cells;
-    for (std::uint32_t p = 0; p < base; ++p) {
+    for (std::uint32_t p = 0; p < geometry.size(); ++p) {
+        PatchGeometry& g = geometry[p];
         found.clear();
         cells.clear();
-        for (const std::uint32_t v : geometry[p].vertices)
+        for (const std::uint32_t v : g.vertices)
             cells.push_back(key(mesh.positions[v]));
         std::sort(cells.begin(), cells.end());
         cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
         for (const std::array<int, 3>& at : cells)
-            for (int dx = -1; dx <= 1; ++dx)
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dz = -1; dz <= 1; ++dz) {
-                        const std::array<int, 3> c{at[0] + dx, at[1] + dy, at[2] + dz};
-                        auto i = std::lower_bound(occupied.begin(), occupied.end(),
-                                                  std::make_pair(c, std::uint32_t{0}));
-                        for (; i != occupied.end() && i->first == c; ++i)
-                            if (i->second != p &&
-                                !std::binary_search(near[p].begin(), near[p].end(), i->second))
-                                found.push_back(i->second);
-                    }
+            for (int d = 0; d < 27 && !g.crowded; ++d) {
+                const std::array<int, 3> c{at[0] + d % 3 - 1, at[1] + d / 3 % 3 - 1,
+                                           at[2] + d / 9 - 1};
+                auto i = std::lower_bound(occupied.begin(), occupied.end(),
+                                          std::make_pair(c, std::uint32_t{0}));
+                // Bounded: more patches than kCrowded in one cell is a crowd, near.
+                for (std::size_t here = 0; i != occupied.end() && i->first == c; ++i) {
+                    g.crowded = g.crowded || ++here > kCrowded;
+                    if (i->second != p &&
+                        !std::binary_search(near[p].begin(), near[p].end(), i->second))
+                        found.push_back(i->second);
+                }
+            }
         std::sort(found.begin(), found.end());
         found.erase(std::unique(found.begin(), found.end()), found.end());
-        double nearest = longest;
-        for (const std::uint32_t q : found)
-            nearest = std::min(nearest, vertexDistance(mesh, geometry[p], geometry[q]));
-        geometry[p].otherSheet = nearest;
+        g.crowded = g.crowded || found.size() > kCrowded;
+        double nearest = g.crowded ? 0.0 : longest;
+        for (std::size_t k = 0; k < found.size() && !g.crowded && nearest > 0.0; ++k)
+            nearest = std::min(nearest, vertexDistance(mesh, g, geometry[found[k]]));
+        g.otherSheet = nearest;
     }
 }
 
@@ -499,7 +534,7 @@ std::shared_ptr<const PatchData> buildPatchData(const Mesh& mesh) {
                 out->geometry[p] = geometryOf(m, a, static_cast<std::uint32_t>(p), out->patches[p]);
         },
         64);
-    otherSheets(mesh, a, out->patches, out->geometry);
+    otherSheets(mesh, a, out->geometry);
     return out;
 }
 
