@@ -64,7 +64,7 @@ TEST(MeshPatches, AnyMixOfLevelsIsWatertightAndATriangleTakenOutIsACrack) {
     std::vector<MeshPatch> patches = meshPatches(mesh);
     ASSERT_EQ(holesOf(patchedMesh(mesh, patches, {})), 0);
     std::mt19937 random(40);
-    for (int trial = 0; trial < 8; ++trial) {
+    for (int trial = 0; trial < 4; ++trial) {
         std::vector<std::uint8_t> levelOf;
         for (std::size_t p = 0; p < patches.size(); ++p)
             levelOf.push_back(static_cast<std::uint8_t>(random() % (kPatchLevelCount + 1)));

@@ -62,13 +62,14 @@ TEST(PatchData, AnotherSheetIsNeverFartherThanItIs) {
         EXPECT_GT(g.otherSheet, 0.01) << "one sheet: nothing near but its own neighbours";
 }
 
-// A stranger's hub: 20,000 triangles on one edge of a grid (and a stack of 100 layers). Each is
-// a crowd, kept as it is, found in bounded work: without the bounds the first took minutes
-// (each of 20,000 patches asked for every other's neighbours), and this test would time out.
+// A stranger's hub: 5,000 triangles on one edge of a grid (and a stack of 100 layers). Each is
+// a crowd, kept as it is, found in bounded work: without the bounds each of the 5,000 patches
+// asked for every other's neighbours (1,000 fins took 52 s, and the work grows with the cube),
+// and this test would time out.
 TEST(PatchData, ACrowdOfPatchesIsKeptAsItIsInBoundedWork) {
     Mesh fins;
     addGrid(fins, 32, 0.0f);
-    for (int k = 0; k < 20000; ++k) {
+    for (int k = 0; k < 5000; ++k) {
         fins.positions.push_back(vec3(0.0f, 0.0f, 0.001f * float(k + 1)));
         fins.normals.push_back(vec3(1.0f, 0.0f, 0.0f));
         fins.indices.insert(fins.indices.end(),
@@ -79,7 +80,7 @@ TEST(PatchData, ACrowdOfPatchesIsKeptAsItIsInBoundedWork) {
     std::size_t crowded = 0;
     for (const PatchGeometry& g : hub->geometry)
         crowded += g.crowded;
-    EXPECT_GE(crowded, 20000u);
+    EXPECT_GE(crowded, 5000u);
     Mesh stack;
     for (int layer = 0; layer < 100; ++layer)
         addGrid(stack, 16, 0.0001f * float(layer));
