@@ -105,8 +105,10 @@ TEST(MeshPatches, DegenerateAndNonManifoldTrianglesAreLeftAsTheyAre) {
     for (const MeshPatch& patch : patches) {
         for (const std::vector<std::uint32_t>& level : patch.levels)
             EXPECT_TRUE(level.empty()) << "too few triangles to simplify";
-        if (std::find(patch.triangles.begin(), patch.triangles.end(), 2u) != patch.triangles.end())
+        if (std::find(patch.triangles.begin(), patch.triangles.end(), 2u) !=
+            patch.triangles.end()) {
             EXPECT_EQ(patch.triangles.size(), 1u) << "the triangle with a repeated vertex";
+        }
     }
     std::size_t total = 0;
     for (const MeshPatch& patch : patches)
