@@ -64,7 +64,7 @@ target_link_libraries(shadelab_unit_scene PRIVATE ZLIB::ZLIB) # support/hostile_
 
 shadelab_add_unit_tests(shading unit/matrices_test.cpp)
 shadelab_add_unit_tests(choice unit/patch_data_test.cpp)
-shadelab_add_unit_tests(gpu unit/shader_variant_test.cpp)
+shadelab_add_unit_tests(gpu unit/shader_variant_test.cpp unit/gl_driver_test.cpp)
 # The reference pipeline's stages alone (ref_stage_test), and the draw plan with ref's halves.
 shadelab_add_unit_tests(ref unit/ref_stage_test.cpp unit/draw_plan_test.cpp)
 shadelab_add_unit_tests(compare unit/image_compare_test.cpp)

@@ -54,6 +54,21 @@ BackendInfo gpuBackend(gpu::Backend backend) {
     return info;
 }
 
+// egl with each of Mesa's software drivers asked for by name, one after another (each context
+// gone before the next: Mesa reads the driver when a display is initialised).
+BackendInfo eglDriver(gpu::GlDriver driver) {
+    BackendInfo info;
+    info.name = fmt::format("egl:{}", gpu::toString(driver));
+    try {
+        const auto context = gpu::createEglContext(driver);
+        info.facts = context->facts();
+        info.available = true;
+    } catch (const Error& e) {
+        info.problem = e.what();
+    }
+    return info;
+}
+
 // Mesa's on-disk shader cache, by Mesa's own rules (src/util/disk_cache_os.c): off when
 // MESA_SHADER_CACHE_DISABLE is true; in $MESA_SHADER_CACHE_DIR, else $XDG_CACHE_HOME, else
 // ~/.cache, each with mesa_shader_cache/ below it.
@@ -152,7 +167,9 @@ std::string sizeText(std::uintmax_t bytes) {
 nlohmann::ordered_json systemInfo() {
     nlohmann::ordered_json out;
     out["shadelab"] = {{"version", shadelabVersion()}, {"commit", shadelabCommit()}};
-    for (const BackendInfo& b : {gpuBackend(gpu::Backend::Egl), gpuBackend(gpu::Backend::Osmesa)}) {
+    for (const BackendInfo& b : {gpuBackend(gpu::Backend::Egl), eglDriver(gpu::GlDriver::Llvmpipe),
+                                 eglDriver(gpu::GlDriver::Softpipe), eglDriver(gpu::GlDriver::Zink),
+                                 gpuBackend(gpu::Backend::Osmesa)}) {
         nlohmann::ordered_json entry = {{"built_in", b.builtIn}, {"available", b.available}};
         if (!b.problem.empty()) entry["problem"] = b.problem;
         for (const auto& [key, value] : b.facts)

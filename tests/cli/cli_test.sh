@@ -89,6 +89,14 @@ if "$shadelab" info >"$work/info" 2>"$work/err"; then
 else
     fail "info failed: $(cat "$work/err")"
 fi
+# Each of Mesa's software drivers asked for by name (issue 41's first part): its GL_RENDERER is
+# its own, whatever GALLIUM_DRIVER says for the process; egl alone follows the environment (the
+# negative control: there softpipe is not llvmpipe).
+renderer_of() { awk -v section="$2:" '$1 == section { on = 1; next } /^[^ ]/ { on = 0 } on && $1 == "GL_RENDERER:" { $1 = ""; sub(/^ /, ""); print; exit }' "$1"; }
+GALLIUM_DRIVER=softpipe "$shadelab" info >"$work/drivers" 2>"$work/err" || fail "info with GALLIUM_DRIVER: $(cat "$work/err")"
+[[ "$(renderer_of "$work/drivers" egl:llvmpipe)" == llvmpipe* ]] && [ "$(renderer_of "$work/drivers" egl:softpipe)" = softpipe ] \
+    && [[ "$(renderer_of "$work/drivers" egl:zink)" == "zink ("* ]] && [ "$(renderer_of "$work/drivers" egl)" = softpipe ] \
+    && pass || fail "each driver by name: $(grep -A2 '^egl' "$work/drivers" | tr '\n' ' ')"
 MESA_SHADER_CACHE_DISABLE=true "$shadelab" info | grep -q "^Mesa shader cache: off (MESA_SHADER_CACHE_DISABLE=true)$" \
     && pass || fail "info does not see the shader cache turned off"
 MESA_SHADER_CACHE_DIR="$work/cache" "$shadelab" info | grep -qF "Mesa shader cache: $work/cache/mesa_shader_cache (from MESA_SHADER_CACHE_DIR)" \

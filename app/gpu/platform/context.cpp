@@ -14,6 +14,26 @@ bool backendCompiledIn([[maybe_unused]] Backend backend) {
 #endif
 }
 
+const char* toString(GlDriver driver) {
+    switch (driver) {
+    case GlDriver::Llvmpipe:
+        return "llvmpipe";
+    case GlDriver::Softpipe:
+        return "softpipe";
+    case GlDriver::Zink:
+        return "zink";
+    case GlDriver::Default:
+        break;
+    }
+    return "";
+}
+
+bool rendererIs(GlDriver driver, std::string_view renderer) {
+    const std::string_view name = toString(driver);
+    return renderer.starts_with(name) &&
+           (renderer.size() == name.size() || renderer[name.size()] == ' ');
+}
+
 namespace {
 std::string glString(const GlApi& gl, GLenum name) {
     const GLubyte* s = gl.GetString(name);

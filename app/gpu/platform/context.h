@@ -4,6 +4,7 @@
 // on every context (headless EGL, OSMesa, the viewer's GLFW window).
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -43,7 +44,16 @@ protected:
 // backend cannot start, naming the other backend to try.
 std::unique_ptr<Context> createHeadlessContext(Backend backend);
 
-std::unique_ptr<Context> createEglContext();
+// Mesa's software drivers for the EGL backend (docs/DESIGN.md "Open work", issue 41): Default is
+// whatever the environment picks (llvmpipe unless GALLIUM_DRIVER says otherwise); the others
+// are asked for when the display is initialised (Mesa reads the driver then, per display) and
+// checked against GL_RENDERER.
+enum class GlDriver { Default, Llvmpipe, Softpipe, Zink };
+const char* toString(GlDriver driver); // "", "llvmpipe", "softpipe", "zink"
+// Whether GL_RENDERER names the driver ("zink (llvmpipe (LLVM 15.0.6, 256 bits))" is zink).
+bool rendererIs(GlDriver driver, std::string_view renderer);
+
+std::unique_ptr<Context> createEglContext(GlDriver driver = GlDriver::Default);
 std::unique_ptr<Context> createOsmesaContext();
 
 } // namespace shadelab::gpu

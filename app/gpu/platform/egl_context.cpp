@@ -4,6 +4,11 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+#include <cstdlib>
+#include <mutex>
+#include <optional>
+#include <string>
+
 #include "core/error.h"
 #include "gpu/platform/context.h"
 
@@ -39,9 +44,51 @@ const char* eglErrorName(EGLint error) {
     throw Error("--backend egl: {} ({}); try --backend osmesa", what, eglErrorName(eglGetError()));
 }
 
+// The environment Mesa reads a display's driver from, set for one eglInitialize and put back
+// (under a lock: the environment is the process's). zink takes a CPU Vulkan device (lavapipe)
+// only where LIBGL_ALWAYS_SOFTWARE is set, and is loaded by the loader's override, not
+// GALLIUM_DRIVER (which would load swrast_dri.so).
+class DriverEnvironment {
+public:
+    explicit DriverEnvironment(GlDriver driver) {
+        if (driver == GlDriver::Default) return;
+        lock_.emplace(mutex());
+        const bool zink = driver == GlDriver::Zink;
+        set("GALLIUM_DRIVER", zink ? nullptr : toString(driver));
+        set("MESA_LOADER_DRIVER_OVERRIDE", zink ? "zink" : nullptr);
+        set("LIBGL_ALWAYS_SOFTWARE", zink ? "1" : nullptr);
+    }
+    ~DriverEnvironment() {
+        for (const auto& [name, value] : saved_)
+            if (value)
+                setenv(name, value->c_str(), 1);
+            else
+                unsetenv(name);
+    }
+    DriverEnvironment(const DriverEnvironment&) = delete;
+    DriverEnvironment& operator=(const DriverEnvironment&) = delete;
+
+private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    void set(const char* name, const char* value) {
+        const char* old = std::getenv(name);
+        saved_.emplace_back(name, old ? std::optional<std::string>(old) : std::nullopt);
+        if (value)
+            setenv(name, value, 1);
+        else
+            unsetenv(name);
+    }
+    std::optional<std::lock_guard<std::mutex>> lock_;
+    std::vector<std::pair<const char*, std::optional<std::string>>> saved_;
+};
+
 class EglContext final : public Context {
 public:
-    EglContext() {
+    explicit EglContext(GlDriver driver) {
+        const DriverEnvironment environment(driver); // read by eglInitialize
         const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
         const std::string extensions = clientExtensions ? clientExtensions : "";
         auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
@@ -127,6 +174,27 @@ private:
 
 } // namespace
 
-std::unique_ptr<Context> createEglContext() { return std::make_unique<EglContext>(); }
+std::unique_ptr<Context> createEglContext(GlDriver driver) {
+    std::unique_ptr<Context> context;
+    try {
+        context = std::make_unique<EglContext>(driver);
+    } catch (const Error&) {
+        if (driver != GlDriver::Zink) throw;
+        // zink runs on a Vulkan driver: lavapipe, Debian's mesa-vulkan-drivers.
+        throw Error("--backend egl:zink: Mesa's zink cannot start: it needs a Vulkan driver "
+                    "(Debian's mesa-vulkan-drivers: lavapipe)");
+    }
+    if (driver == GlDriver::Default) return context;
+    // The driver asked for, or a refusal (the context goes first, its display terminated).
+    const GLubyte* renderer = context->gl().GetString(GL_RENDERER);
+    const std::string name = renderer ? reinterpret_cast<const char*>(renderer) : "?";
+    if (!rendererIs(driver, name)) {
+        context.reset();
+        throw Error("--backend egl:{}: Mesa gave '{}' (another EGL context of this process holds "
+                    "the display, or this Mesa has no {})",
+                    toString(driver), name, toString(driver));
+    }
+    return context;
+}
 
 } // namespace shadelab::gpu
