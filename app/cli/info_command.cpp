@@ -39,14 +39,13 @@ struct BackendInfo {
     Facts facts;
 };
 
-BackendInfo gpuBackend(gpu::Backend backend) {
+// What a context made by `make` says of itself, or why it cannot start.
+template <typename Make> BackendInfo probed(std::string name, bool builtIn, const Make& make) {
     BackendInfo info;
-    info.name = gpu::toString(backend);
-    info.builtIn = gpu::backendCompiledIn(backend);
-    try { // a backend this build lacks is refused by createHeadlessContext, with its reason
-
-        const auto context = gpu::createHeadlessContext(backend);
-        info.facts = context->facts();
+    info.name = std::move(name);
+    info.builtIn = builtIn;
+    try {
+        info.facts = make()->facts();
         info.available = true;
     } catch (const Error& e) {
         info.problem = e.what();
@@ -54,19 +53,17 @@ BackendInfo gpuBackend(gpu::Backend backend) {
     return info;
 }
 
+// A backend this build lacks is refused by createHeadlessContext, with its reason.
+BackendInfo gpuBackend(gpu::Backend backend) {
+    return probed(gpu::toString(backend), gpu::backendCompiledIn(backend),
+                  [&] { return gpu::createHeadlessContext(backend); });
+}
+
 // egl with each of Mesa's software drivers asked for by name, one after another (each context
 // gone before the next: Mesa reads the driver when a display is initialised).
 BackendInfo eglDriver(gpu::GlDriver driver) {
-    BackendInfo info;
-    info.name = fmt::format("egl:{}", gpu::toString(driver));
-    try {
-        const auto context = gpu::createEglContext(driver);
-        info.facts = context->facts();
-        info.available = true;
-    } catch (const Error& e) {
-        info.problem = e.what();
-    }
-    return info;
+    return probed(fmt::format("egl:{}", gpu::toString(driver)), true,
+                  [&] { return gpu::createEglContext(driver); });
 }
 
 // Mesa's on-disk shader cache, by Mesa's own rules (src/util/disk_cache_os.c): off when
