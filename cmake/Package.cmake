@@ -28,7 +28,8 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 #   libgl1-mesa-dri   Mesa's drivers: llvmpipe, which libEGL's Mesa vendor loads
 #   fonts-dejavu-core DejaVuSans.ttf, read by bench's charts and contact sheet
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libosmesa6, libglfw3, libgles2, libgl1-mesa-dri, fonts-dejavu-core")
-# The tests' and the viewer's X tools are for development, not for running shadelab.
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "xvfb")
+# The tests' and the viewer's X tools are for development, not for running shadelab; zink
+# (info's egl:zink) runs on lavapipe, Mesa's Vulkan driver, which llvmpipe does not need.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "xvfb, mesa-vulkan-drivers")
 set(CPACK_PACKAGE_DIRECTORY ${PROJECT_BINARY_DIR})
 include(CPack)
