@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "choice/eye_mesh.h"
-#include "choice/in_halves.h"
 #include "choice/light_terms.h"
+#include "core/in_halves.h"
 #include "shading/drawing_choice.h"
 
 namespace shadelab::choice {

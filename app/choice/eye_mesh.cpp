@@ -1,6 +1,6 @@
 #include "choice/eye_mesh.h"
 
-#include "choice/in_halves.h"
+#include "core/in_halves.h"
 #include "shading/drawing_choice.h"
 
 namespace shadelab::choice {

@@ -5,11 +5,10 @@
 #include <memory>
 
 #include "choice/block_bound.h"
-#include "choice/draw_work.h"
 #include "choice/eye_mesh.h"
-#include "choice/in_halves.h"
 #include "choice/light_terms.h"
 #include "choice/patch_data.h"
+#include "core/in_halves.h"
 
 namespace shadelab::choice {
 namespace {
@@ -17,7 +16,6 @@ namespace {
 // The mesh seen from the eye, with what the bound asks of the instance and its material.
 struct PatchView {
     const PatchData& data;
-    const Mesh& mesh;
     const EyeMesh& eye;
     const Frame& frame;
     double scale = 1.0;
@@ -83,22 +81,27 @@ struct PatchBound {
     bool culled = false;     // facing away in both drawings: nothing drawn, no depth written
 };
 
+// How the patch and its ring face the eye, the same for every level.
+struct PatchFacing {
+    bool front = false, back = false; // all of them
+};
+
 // A level's bound in steps (the header's derivation).
-PatchBound levelBound(const PatchView& v, std::size_t p, std::size_t level,
-                      const SurfaceSpan& span) {
+PatchBound levelBound(const PatchView& v, std::size_t p, std::size_t level, const SurfaceSpan& span,
+                      const PatchFacing& facing) {
     const PatchGeometry& g = v.data.geometry[p];
     const PatchLevelGap& gap = g.levels[level];
     const std::vector<std::uint32_t>& tris = v.data.patches[p].levels[level];
     PatchBound b;
     if (!gap.valid) return b;
-    if (!v.doubleSided && allFacing(v, p, 0) && allFaceAway(v, tris)) {
+    if (!v.doubleSided && facing.back && allFaceAway(v, tris)) {
         b.steps = b.run = 0.0;
         b.culled = true;
         return b;
     }
     // The negative control takes every ray head-on, blind to a contour in or next to the patch.
     b.why = Kept::Contour;
-    if (!v.options.ignoreContours && !allFacing(v, p, 1)) return b;
+    if (!v.options.ignoreContours && !facing.front) return b;
     const double cosine = v.options.ignoreContours ? 1.0 : leastCosine(v, tris);
     if (!(cosine > 0.0)) return b;
     b.why = Kept::Budget;
@@ -131,9 +134,12 @@ PatchPick pickLevel(const PatchView& v, std::size_t p, double within) {
     if (pick.tried && g.crowded) pick.why = Kept::Sheet;       // a crowd of patches: another sheet
     if (!pick.tried || g.crowded || !g.overPlane) return pick; // else no bound: over budget
     const SurfaceSpan span = patchSpan(v, g);
+    PatchFacing facing;
+    facing.front = allFacing(v, p, 1);
+    facing.back = !facing.front && allFacing(v, p, 0);
     for (std::size_t level = kPatchLevelCount; level-- > 0;) {
         if (!g.levels[level].valid) continue;
-        const PatchBound b = levelBound(v, p, level, span);
+        const PatchBound b = levelBound(v, p, level, span, facing);
         if (b.culled || b.steps < within) {
             pick.level = static_cast<std::uint8_t>(level + 1);
             pick.bound = b;
@@ -196,8 +202,8 @@ std::optional<Candidate> patchCandidate(const Scene& scene, std::size_t instance
     const std::shared_ptr<const PatchData> data = patchData(mesh);
     const EyeMesh eye = eyeMesh(mesh, instance, frame, options.threads);
     const bool doubleSided = scene.materialOf(mesh).doubleSided;
-    const PatchView v{
-        *data, mesh, eye, frame, scale, doubleSided, 255.0 * largestTexel(scene, mesh), options};
+    const PatchView v{*data,  eye, frame, scale, doubleSided, 255.0 * largestTexel(scene, mesh),
+                      options};
     std::vector<PatchPick> picks(data->patches.size());
     inHalves(
         picks.size(), options.threads,
@@ -207,19 +213,15 @@ std::optional<Candidate> patchCandidate(const Scene& scene, std::size_t instance
         },
         64);
     keepNearSheets(v, picks);
-    Candidate c;
-    c.blocks = describePatches(picks, c.bound);
-    if (c.blocks.cellsCoarse == 0) return std::nullopt;
+    double bound = 0.0;
+    const SimplifiedBlocks blocks = describePatches(picks, bound);
+    if (blocks.cellsCoarse == 0) return std::nullopt;
     std::vector<std::uint8_t> levelOf;
     for (const PatchPick& pick : picks)
         levelOf.push_back(pick.level);
-    c.drawing.mode = ShadingMode::Phong;
-    c.drawing.simplified = std::make_shared<const Mesh>(patchedMesh(mesh, data->patches, levelOf));
-    c.triangles = c.drawing.simplified->triangleCount();
-    c.largest = -1;
-    c.withinBudget = true;
-    c.costMs = cost.ms(ShadingMode::Phong, meshWork(*c.drawing.simplified, instance, frame,
-                                                    doubleSided, ShadingMode::Phong));
+    Candidate c = fewerTriangles(patchedMesh(mesh, data->patches, levelOf), instance, cost);
+    c.blocks = blocks;
+    c.bound = bound;
     return c;
 }
 

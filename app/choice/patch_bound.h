@@ -12,7 +12,8 @@
 //   one simple loop, the same at every level), so q names one point of each. Their normals'
 //   unnormalised blends and their positions are affine on each piece of the overlay of the two
 //   triangulations over the plane, so the normals' angle phi0 and the surfaces' distance G at
-//   the same q are taken at the overlay's vertices, with the grid's remainder (2 spread)^3 / 8.
+//   the same q are taken at the overlay's vertices, with the grid's remainder for the arc the
+//   normals move along on one overlay piece, cubed over 8.
 // - The ray leaves the level, along the axis, at a rate of at least cos(alpha) (its least
 //   cosine to the level's faces), and the mesh is within G of the level along the axis: it meets
 //   the mesh within G / cos(alpha) of x_c, the run.

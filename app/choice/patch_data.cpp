@@ -4,8 +4,8 @@
 #include <cmath>
 #include <optional>
 
-#include "choice/in_halves.h"
 #include "choice/kept_per_mesh.h"
+#include "core/in_halves.h"
 
 namespace shadelab::choice {
 namespace {
@@ -31,15 +31,6 @@ struct MeshView {
     dvec3 position(std::uint32_t v) const { return dvec3(mesh.positions[v]); }
     dvec3 normal(std::uint32_t v) const { return dvec3(mesh.normals[v]); }
 };
-
-std::vector<std::uint32_t> indicesOf(const Mesh& mesh, const std::vector<std::uint32_t>& tris) {
-    std::vector<std::uint32_t> out;
-    out.reserve(3 * tris.size());
-    for (const std::uint32_t t : tris)
-        for (int k = 0; k < 3; ++k)
-            out.push_back(mesh.indices[3 * std::size_t{t} + k]);
-    return out;
-}
 
 // The faces' largest angle from the axis; none where one lies within 78 degrees of edge-on to
 // the plane or has no area (then the plane does not see it once).
@@ -233,12 +224,19 @@ double largestTurn(const MeshView& m, const std::vector<std::uint32_t>& indices)
     return largest;
 }
 
+// What every level of a patch is compared with: the patch's triangles, their edges, their
+// longest edge and the widest angle between two normals of one of them (once per patch).
+struct FineSide {
+    std::vector<std::uint32_t> indices;
+    std::vector<Edge> edges;
+    double longestEdge = 0.0, widest = 0.0;
+};
+
 // A level against the patch over its plane: the normals compared and the surfaces' distance at
 // the overlay's vertices (the patch's dropped vertices, and where the level's edges cross the
 // patch's; at the vertices both keep, both drawings are the same), as for a grid's blocks.
 PatchLevelGap levelGap(const MeshView& m, const Plane& plane, const PatchGeometry& g,
-                       const std::vector<std::uint32_t>& fine,
-                       const std::vector<std::uint32_t>& coarse) {
+                       const FineSide& fine, const std::vector<std::uint32_t>& coarse) {
     PatchLevelGap out;
     const std::optional<double> tilt = faceTilt(m, coarse, plane.axis);
     if (!tilt) return out;
@@ -259,7 +257,7 @@ PatchLevelGap levelGap(const MeshView& m, const Plane& plane, const PatchGeometr
     kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
     GapSum sum;
     if (!addDroppedVertices(m, plane, tris, g.vertices, kept, sum)) return out;
-    addCrossings(m, plane, edgesOf(coarse), edgesOf(fine), sum);
+    addCrossings(m, plane, edgesOf(coarse), fine.edges, sum);
     out.valid = true;
     out.tilt = *tilt;
     // Between the overlay's vertices, on a piece of one level triangle and one patch triangle,
@@ -268,8 +266,8 @@ PatchLevelGap levelGap(const MeshView& m, const Plane& plane, const PatchGeometr
     // the piece, which lies over one patch triangle (no wider than its longest edge, 1 / cos(tilt)
     // longer on the level). That arc is the grid's remainder's 2 spread (docs/auto.md "Fewer
     // triangles").
-    const double across = longestEdge(m, fine) / std::cos(*tilt);
-    const double arc = std::max(largestTurn(m, coarse) * across, widestAngle(m, fine));
+    const double across = fine.longestEdge / std::cos(*tilt);
+    const double arc = std::max(largestTurn(m, coarse) * across, fine.widest);
     out.phi0 = sum.angle.radians() + std::pow(arc, 3.0) / 8.0;
     out.gap = sum.gap;
     return out;
@@ -345,21 +343,14 @@ bool ringOf(const MeshView& m, const Adjacency& a, std::uint32_t patch, const Me
 PatchGeometry geometryOf(const MeshView& m, const Adjacency& a, std::uint32_t patch,
                          const MeshPatch& mp) {
     PatchGeometry g;
-    const std::vector<std::uint32_t> fine = indicesOf(m.mesh, mp.triangles);
-    g.drawsNothing = true;
-    for (std::size_t i = 0; i + 2 < fine.size(); i += 3)
-        g.drawsNothing =
-            g.drawsNothing &&
-            glm::length(glm::cross(m.position(fine[i + 1]) - m.position(fine[i]),
-                                   m.position(fine[i + 2]) - m.position(fine[i]))) == 0.0;
-    g.vertices = fine;
+    FineSide fine{patchIndices(m.mesh, mp), {}, 0.0, 0.0};
+    const dvec3 sum = meanFace(m.mesh, fine.indices);
+    // A patch grows only over triangles with an area; one without is a patch of its own.
+    g.drawsNothing = mp.triangles.size() == 1 && sum == dvec3(0.0);
+    g.vertices = fine.indices;
     std::sort(g.vertices.begin(), g.vertices.end());
     g.vertices.erase(std::unique(g.vertices.begin(), g.vertices.end()), g.vertices.end());
-    dvec3 sum(0.0), middle(0.0);
-    for (std::size_t i = 0; i + 2 < fine.size(); i += 3) {
-        const dvec3 p = m.position(fine[i]);
-        sum += glm::cross(m.position(fine[i + 1]) - p, m.position(fine[i + 2]) - p);
-    }
+    dvec3 middle(0.0);
     for (const std::uint32_t v : g.vertices)
         middle += m.position(v) / static_cast<double>(g.vertices.size());
     double nearest = kNoBound;
@@ -369,19 +360,17 @@ PatchGeometry geometryOf(const MeshView& m, const Adjacency& a, std::uint32_t pa
             g.centre = v;
         }
     g.crowded = !ringOf(m, a, patch, mp, g);
-    g.longestEdge = longestEdge(m, fine);
+    g.longestEdge = fine.longestEdge = longestEdge(m, fine.indices);
     if (g.crowded) return g;
     if (!(glm::length(sum) > 0.0) || !std::isfinite(glm::length(sum))) return g;
     g.axis = glm::normalize(sum);
     const Plane plane = planeOf(g.axis);
-    const std::optional<double> tilt = faceTilt(m, fine, g.axis);
-    g.overPlane = tilt && oneSimpleLoop(m, boundaryChain(fine), plane);
+    const std::optional<double> tilt = faceTilt(m, fine.indices, g.axis);
+    g.overPlane = tilt && oneSimpleLoop(m, boundaryChain(fine.indices), plane);
     if (!g.overPlane) return g;
     g.tilt = *tilt;
-    LargestAngle spread;
-    for (const std::uint32_t v : g.vertices)
-        spread.add(m.normal(v), g.axis);
-    g.spread = spread.radians();
+    fine.edges = edgesOf(fine.indices);
+    fine.widest = widestAngle(m, fine.indices);
     for (std::size_t level = 0; level < kPatchLevelCount; ++level)
         if (!mp.levels[level].empty())
             g.levels[level] = levelGap(m, plane, g, fine, mp.levels[level]);

@@ -26,10 +26,9 @@ struct PatchLevelGap {
 struct PatchGeometry {
     dvec3 axis{0.0};        // the plane's normal: the patch's area-weighted face normal
     bool overPlane = false; // every face within 78 degrees of the axis, the border one simple loop
-    double spread = kNoBound;  // the patch's vertex normals' largest angle from the axis
-    double tilt = kNoBound;    // its faces' largest angle from the axis
-    double turn = kNoBound;    // the normals' largest turn rate per unit length, patch and ring
-    double ringWidth = 0.0;    // how far past the patch's border its ring reaches, at least
+    double tilt = kNoBound; // its faces' largest angle from the axis
+    double turn = kNoBound; // the normals' largest turn rate per unit length, patch and ring
+    double ringWidth = 0.0; // how far past the patch's border its ring reaches, at least
     double longestEdge = 0.0;  // of its triangles
     bool crowded = false;      // many patches meet at it or near it: kept as it is
     bool drawsNothing = false; // every triangle on a line: no sheet, no neighbour, no crowd

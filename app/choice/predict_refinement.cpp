@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 
 #include "scene/subdivision.h"
 #include "shading/drawing_choice.h"
@@ -284,6 +285,19 @@ double PrimitiveCost::ms(ShadingMode mode, const DrawWork& work) const {
     DrawShape shape = drawShape(scene, mesh, frame, mode);
     shape.work = work;
     return cost.drawMs(shape);
+}
+
+Candidate fewerTriangles(Mesh simplified, const Instance& instance, const PrimitiveCost& cost) {
+    Candidate c;
+    c.drawing.mode = ShadingMode::Phong;
+    c.drawing.simplified = std::make_shared<const Mesh>(std::move(simplified));
+    c.triangles = c.drawing.simplified->triangleCount();
+    c.largest = -1;
+    c.withinBudget = true;
+    c.costMs = cost.ms(ShadingMode::Phong,
+                       meshWork(*c.drawing.simplified, instance, cost.frame,
+                                cost.scene.materialOf(cost.mesh).doubleSided, ShadingMode::Phong));
+    return c;
 }
 
 std::optional<Candidate> refinedGouraud(const RefinementInput& in, const PrimitiveCost& cost,

@@ -26,6 +26,10 @@ struct PrimitiveCost {
     double ms(ShadingMode mode, const DrawWork& work) const;
 };
 
+// The fewer-triangles candidate (choice/simplified_bound.h, choice/patch_bound.h): `simplified`
+// drawn in Phong as `instance`, within budget by its bound, priced by `cost`; not measured yet.
+Candidate fewerTriangles(Mesh simplified, const Instance& instance, const PrimitiveCost& cost);
+
 struct RefinementInput {
     const Scene& scene;
     const Mesh& mesh; // with the normals Gouraud and Phong use (withNormals)

@@ -7,8 +7,8 @@
 
 #include "choice/block_bound.h"
 #include "choice/chart_data.h"
-#include "choice/in_halves.h"
 #include "choice/patch_bound.h"
+#include "core/in_halves.h"
 #include "scene/coarse_grid.h"
 
 namespace shadelab::choice {
@@ -315,18 +315,12 @@ std::optional<Candidate> simplifiedCandidate(const Scene& scene, std::size_t ins
     firstBounds(choice);
     Layout layout = placeBlocks(choice);
     stitchBlocks(choice, layout);
-    Candidate c;
-    c.blocks = describeBlocks(choice, layout, c.bound);
-    if (c.blocks.cellsCoarse == 0) return std::nullopt;
-    c.drawing.mode = ShadingMode::Phong;
-    c.drawing.simplified =
-        std::make_shared<const Mesh>(coarseMesh(mesh, charts.charts, layout.coarse));
-    c.triangles = c.drawing.simplified->triangleCount();
-    c.largest = -1;
-    c.withinBudget = true;
-    c.costMs = cost.ms(ShadingMode::Phong,
-                       meshWork(*c.drawing.simplified, instance, frame,
-                                scene.materialOf(mesh).doubleSided, ShadingMode::Phong));
+    double bound = 0.0;
+    const SimplifiedBlocks blocks = describeBlocks(choice, layout, bound);
+    if (blocks.cellsCoarse == 0) return std::nullopt;
+    Candidate c = fewerTriangles(coarseMesh(mesh, charts.charts, layout.coarse), instance, cost);
+    c.blocks = blocks;
+    c.bound = bound;
     return c;
 }
 

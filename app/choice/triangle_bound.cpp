@@ -2,8 +2,8 @@
 
 #include <optional>
 
-#include "choice/in_halves.h"
 #include "core/error.h"
+#include "core/in_halves.h"
 #include "shading/lighting.h"
 
 namespace shadelab::choice {

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <exception>
 #include <limits>
-#include <thread>
+
+#include "core/in_halves.h"
 
 namespace shadelab {
 namespace {
@@ -111,17 +111,6 @@ bool oneWayEdges(const std::vector<std::uint32_t>& indices) {
     return std::adjacent_find(edges.begin(), edges.end()) == edges.end();
 }
 
-// The patch's mean face (its faces' normals weighted by area), not unit.
-dvec3 meanFace(const Mesh& mesh, const std::vector<std::uint32_t>& indices) {
-    dvec3 sum(0.0);
-    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-        const dvec3 a(mesh.positions[indices[t]]);
-        sum += glm::cross(dvec3(mesh.positions[indices[t + 1]]) - a,
-                          dvec3(mesh.positions[indices[t + 2]]) - a);
-    }
-    return sum;
-}
-
 // Whether every face of `indices` lies within kLevelFaceCosine of `axis`: no face folds back
 // against the patch (a sliver across a curved border would, drawn over its neighbour's).
 bool facesAlong(const Mesh& mesh, const std::vector<std::uint32_t>& indices, const dvec3& axis) {
@@ -156,9 +145,7 @@ void simplifyPatch(const Mesh& mesh, MeshPatch& patch, std::vector<std::uint32_t
                          {mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z});
     for (const std::uint32_t v : vertices)
         local[v] = kNone;
-    std::vector<std::uint32_t> global;
-    for (const std::uint32_t i : indices)
-        global.push_back(vertices[i]);
+    const std::vector<std::uint32_t> global = patchIndices(mesh, patch);
     const BoundaryChain border = boundaryChain(global);
     const dvec3 axis = meanFace(mesh, global);
     std::size_t before = patch.triangles.size();
@@ -180,6 +167,26 @@ void simplifyPatch(const Mesh& mesh, MeshPatch& patch, std::vector<std::uint32_t
 }
 
 } // namespace
+
+std::vector<std::uint32_t> patchIndices(const Mesh& mesh, const MeshPatch& patch) {
+    std::vector<std::uint32_t> out;
+    out.reserve(3 * patch.triangles.size());
+    for (const std::uint32_t t : patch.triangles)
+        out.insert(out.end(), mesh.indices.begin() + 3 * std::ptrdiff_t{t},
+                   mesh.indices.begin() + 3 * std::ptrdiff_t{t} + 3);
+    return out;
+}
+
+// The patch's mean face (its faces' normals weighted by area), not unit.
+dvec3 meanFace(const Mesh& mesh, const std::vector<std::uint32_t>& indices) {
+    dvec3 sum(0.0);
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+        const dvec3 a(mesh.positions[indices[t]]);
+        sum += glm::cross(dvec3(mesh.positions[indices[t + 1]]) - a,
+                          dvec3(mesh.positions[indices[t + 2]]) - a);
+    }
+    return sum;
+}
 
 BoundaryChain boundaryChain(const std::vector<std::uint32_t>& indices) {
     std::vector<DirectedEdge> uses; // each edge, smaller index first; the other way: swapped
@@ -213,33 +220,14 @@ BoundaryChain boundaryChain(const std::vector<std::uint32_t>& indices) {
 std::vector<MeshPatch> meshPatches(const Mesh& mesh) {
     const std::vector<std::array<std::uint32_t, 3>> next = edgeNeighbours(mesh);
     std::vector<MeshPatch> patches = growPatches(mesh, next);
-    // Two threads, each over every other patch, with its own scratch.
-    const auto simplifyEvery = [&](std::size_t first) {
-        std::vector<std::uint32_t> local(mesh.positions.size(), kNone);
-        for (std::size_t p = first; p < patches.size(); p += 2)
-            simplifyPatch(mesh, patches[p], local);
-    };
-    if (patches.size() < 64 || std::thread::hardware_concurrency() < 2) {
-        simplifyEvery(0);
-        simplifyEvery(1);
-        return patches;
-    }
-    std::exception_ptr failure;
-    std::thread other([&] {
-        try {
-            simplifyEvery(1);
-        } catch (...) {
-            failure = std::current_exception();
-        }
-    });
-    try {
-        simplifyEvery(0);
-    } catch (...) {
-        other.join();
-        throw;
-    }
-    other.join();
-    if (failure) std::rethrow_exception(failure);
+    inHalves(
+        patches.size(), 2,
+        [&](std::size_t begin, std::size_t end) {
+            std::vector<std::uint32_t> local(mesh.positions.size(), kNone); // this half's own
+            for (std::size_t p = begin; p < end; ++p)
+                simplifyPatch(mesh, patches[p], local);
+        },
+        64);
     return patches;
 }
 
@@ -253,9 +241,8 @@ Mesh patchedMesh(const Mesh& mesh, const std::vector<MeshPatch>& patches,
             indices.insert(indices.end(), simplified.begin(), simplified.end());
             continue;
         }
-        for (const std::uint32_t t : patches[p].triangles)
-            indices.insert(indices.end(), mesh.indices.begin() + 3 * std::ptrdiff_t{t},
-                           mesh.indices.begin() + 3 * std::ptrdiff_t{t} + 3);
+        const std::vector<std::uint32_t> own = patchIndices(mesh, patches[p]);
+        indices.insert(indices.end(), own.begin(), own.end());
     }
     return withOnlyUsedVertices(mesh, indices);
 }

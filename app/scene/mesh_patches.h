@@ -48,6 +48,13 @@ struct MeshPatch {
 // patch of its own with no level.
 std::vector<MeshPatch> meshPatches(const Mesh& mesh);
 
+// The patch's triangles as the mesh's vertex indices, three a triangle.
+std::vector<std::uint32_t> patchIndices(const Mesh& mesh, const MeshPatch& patch);
+
+// The mean face of the triangles of `indices` (their faces' normals weighted by area), not
+// unit: a patch's axis.
+dvec3 meanFace(const Mesh& mesh, const std::vector<std::uint32_t>& indices);
+
 // A directed edge of a boundary chain: from, to.
 using DirectedEdge = std::array<std::uint32_t, 2>;
 

@@ -19,14 +19,6 @@ Mesh asFromAFile(Mesh mesh) {
     return mesh;
 }
 
-std::vector<std::uint32_t> indicesOf(const Mesh& mesh, const MeshPatch& patch) {
-    std::vector<std::uint32_t> out;
-    for (const std::uint32_t t : patch.triangles)
-        for (int k = 0; k < 3; ++k)
-            out.push_back(mesh.indices[3 * std::size_t{t} + k]);
-    return out;
-}
-
 TEST(MeshPatches, EveryTriangleIsInOnePatchAndEveryLevelHasThePatchsBorder) {
     for (const Mesh& mesh :
          {asFromAFile(procedural::torus(256, 128, 1.0f, 0.35f)),
@@ -38,7 +30,7 @@ TEST(MeshPatches, EveryTriangleIsInOnePatchAndEveryLevelHasThePatchsBorder) {
             EXPECT_LE(patch.triangles.size(), kPatchTriangles) << mesh.name;
             for (const std::uint32_t t : patch.triangles)
                 ++seen[t];
-            const BoundaryChain border = boundaryChain(indicesOf(mesh, patch));
+            const BoundaryChain border = boundaryChain(patchIndices(mesh, patch));
             std::size_t before = patch.triangles.size();
             for (const std::vector<std::uint32_t>& level : patch.levels) {
                 if (level.empty()) continue;

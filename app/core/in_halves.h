@@ -1,11 +1,11 @@
 #pragma once
 // Work over independent items shared between two threads (the prediction's bounds: triangles,
-// blocks, vertices).
+// blocks, vertices; a file's patches simplified).
 #include <cstddef>
 #include <exception>
 #include <thread>
 
-namespace shadelab::choice {
+namespace shadelab {
 
 // `range(begin, end)` over [0, n): two halves on two threads when there is enough to share
 // (each item independent: a triangle, a block; `least` of them at least, fewer where each is
@@ -34,4 +34,4 @@ void inHalves(std::size_t n, int threads, const Range& range, std::size_t least 
     if (failure) std::rethrow_exception(failure);
 }
 
-} // namespace shadelab::choice
+} // namespace shadelab
