@@ -135,7 +135,7 @@ set_tests_properties(gltf_scaling PROPERTIES LABELS cli TIMEOUT 600)
 
 # GPU against the CPU reference (label pixel): tests/pixel/pixel_test.cpp.
 add_executable(shadelab_pixel_tests pixel/pixel_test.cpp)
-target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_gpu shadelab_ref shadelab_compare shadelab_warnings GTest::gtest)
+target_link_libraries(shadelab_pixel_tests PRIVATE shadelab_render shadelab_gpu shadelab_ref shadelab_compare shadelab_warnings GTest::gtest)
 target_compile_definitions(shadelab_pixel_tests PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 shadelab_add_gtest(shadelab_pixel_tests pixel)
 

@@ -31,6 +31,7 @@ bool isKnownBackend(std::string_view name) {
 int rasteriserThreads(std::string_view backend) {
     const int cpus = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (backend == "cpu") return cpus;
+    if (backend == "egl:softpipe") return 1; // softpipe rasterises on the calling thread
     if (const char* set = std::getenv("LP_NUM_THREADS"); set && *set) {
         char* end = nullptr;
         const long n = std::strtol(set, &end, 10);

@@ -100,14 +100,29 @@ const CostModel& costModelShipped(std::string_view backend) {
                                    0,         0,         0.001512,  0,         1.459e-05, 1.896e-05,
                                    0,         0,         0.001402,  0,         0,         3.586e-05,
                                    2.622e-05, 2.795e-05}};
+    // Fitted by `shadelab calibrate --backends egl:softpipe,egl:zink` (session 18, this
+    // 2-core machine, Mesa 22.3.6): softpipe shades per pixel in an interpreter on one thread,
+    // so Phong's per-pixel lights dominate; zink runs on lavapipe, llvmpipe under Vulkan.
+    static const CostModel softpipe{
+        {0,         2.434e-06, 0, 0,         0,         2.865e-07, 1.048e-05, 0.001417,  0.0004619,
+         0.0005784, 0.0003789, 0, 0.0001889, 2.142e-06, 0.002689,  0.0004562, 0.0004024, 6.808e-05,
+         0.0001605, 0,         0, 0.0002751, 0,         0.0002373, 0,         0.002844}};
+    static const CostModel zink{{0.1691,    4.968e-07, 8.438e-06, 0.0001078, 0,         7.509e-06,
+                                 5.153e-07, 5.758e-05, 0.00425,   7.025e-06, 1.114e-05, 1.705e-05,
+                                 0,         0,         0.004188,  5.031e-06, 1.811e-05, 1.893e-05,
+                                 0,         0,         0.004111,  0,         2.477e-05, 2.741e-05,
+                                 0,         2.872e-05}};
     static const CostModel cpu{
         {0.06841,   3.52e-07,  4.539e-05, 1.327e-05, 0, 0,         8.233e-06, 0.0002197, 0,
          3.863e-05, 8.406e-06, 0,         2.453e-06, 0, 0,         9.553e-05, 3.723e-05, 1.609e-05,
          0,         0,         0,         0,         0, 0.0001037, 0,         7.665e-05}};
-    if (backend == "egl") return egl;
+    if (backend == "egl" || backend == "egl:llvmpipe") return egl;
+    if (backend == "egl:softpipe") return softpipe;
+    if (backend == "egl:zink") return zink;
     if (backend == "osmesa") return osmesa;
     if (backend == "cpu") return cpu;
-    throw Error("no cost model for the {} backend (--mode auto draws on egl, osmesa or cpu)",
+    throw Error("no cost model for the {} backend (--mode auto draws on egl, egl:llvmpipe, "
+                "egl:softpipe, egl:zink, osmesa or cpu)",
                 backend);
 }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include <unistd.h>
 
@@ -160,6 +161,16 @@ struct BenchCommand {
             c.backends.push_back(bench::parseBackend(b, "--backends"));
         if (c.backends.empty())
             throw Error("--backends '{}': name at least one backend", *backends);
+        // A group's cells interleave their rounds, so all its renderers live at once, and Mesa
+        // gives a process two EGL displays, one driver each (render::GpuContexts).
+        std::set<BackendKind> egl;
+        for (BackendKind backend : c.backends)
+            if (render::isEgl(backend)) egl.insert(backend);
+        if (egl.size() > render::GpuContexts::kMaxEglDrivers)
+            throw Error("--backends '{}': at most two of egl, egl:llvmpipe, egl:softpipe and "
+                        "egl:zink in one run (Mesa sets one driver per EGL display, and a process "
+                        "has two); measure the others in a second run",
+                        *backends);
     }
 
     void setPrecisions(bench::BenchConfig& c) const {
@@ -505,7 +516,8 @@ void addMatrixOptions(CLI::App* sub, BenchCommand& command) {
     sub->add_option("--lights", command.lights,
                     "comma-separated light counts (1 to 16) for every scene (default: 1; the "
                     "lights scene 1,2,4,8)");
-    sub->add_option("--backends", command.backends, "comma-separated: egl, osmesa, cpu");
+    sub->add_option("--backends", command.backends,
+                    "comma-separated: egl, egl:llvmpipe, egl:softpipe, egl:zink, osmesa, cpu");
     sub->add_option("--precisions", command.precisions, "comma-separated: highp, mediump");
     sub->add_option("--sizes", command.sizes, "comma-separated WxH list");
     sub->add_option("--frames", command.frames, "timed GPU frames per cell and round");

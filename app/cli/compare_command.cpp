@@ -1,5 +1,6 @@
 // shadelab compare: render a scene on a GPU backend and on the CPU reference (or another
 // backend) and compare the two images.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -46,6 +47,10 @@ struct CompareCommand {
         int exitCode = kExitOk;
         FileSet outputs; // every image of the run lands together, after the last comparison
         std::ostringstream report; // printed once they have
+        // Which driver drew each side (two Mesa drivers may be compared in one command).
+        if (!compare.json)
+            report << "drawn by: " << first->description() << "; against: " << second->description()
+                   << '\n';
         for (ShadingMode m : modes) {
             settings.mode = m;
             const Frame frame = resolveFrame(scene, settings);
@@ -60,8 +65,10 @@ struct CompareCommand {
             if (save) {
                 for (const auto& [backend, image] :
                      {std::pair{options.backend, &a}, std::pair{against, &b}}) {
+                    std::string name = backend; // egl:softpipe is saved as egl-softpipe
+                    std::replace(name.begin(), name.end(), ':', '-');
                     const std::string path =
-                        withSuffix(*save, std::string(toString(m)) + "-" + backend);
+                        withSuffix(*save, std::string(toString(m)) + "-" + name);
                     outputs.stage(path, encodePng(*image, path));
                 }
             }

@@ -21,14 +21,15 @@ struct ViewCommand {
     std::optional<std::string> keys;
     std::optional<int> maxError; // auto's budget at the start; A uses it whatever --mode is
     viewer::ViewerOptions viewerOptions;
+    std::optional<std::string> backend;
 
     int run();
 };
 
 int ViewCommand::run() {
     // Everything that can fail on the user's input fails here, before a window opens. (View
-    // has no --backend, --samples, --reference-precision or --depth: it draws through its
-    // window's GLES context, with a 24-bit depth buffer.)
+    // has no --samples, --reference-precision or --depth: it draws through its window's GLES
+    // context, with a 24-bit depth buffer; --backend names that context's EGL driver.)
     if (frames && *frames <= 0) throw Error("--frames {}: must be at least 1", *frames);
     if (viewerOptions.frameTimesPath && !frames)
         throw Error("--frame-times {}: only --frames measures frame times",
@@ -43,6 +44,11 @@ int ViewCommand::run() {
     viewerOptions.settings.mode =
         viewerOptions.startInAuto ? ShadingMode::Phong : parseModes(mode).front();
     viewerOptions.frames = frames;
+    if (backend) {
+        const render::BackendKind kind = render::parseBackendName(*backend, "--backend");
+        viewerOptions.eglDriver = render::glDriverOf(kind);
+        viewerOptions.costModel = *backend;
+    }
     if (keys) viewerOptions.scriptedKeys = viewer::parseKeyList(*keys);
     const Scene scene = loadScene(options);
     return viewer::runViewer(scene, viewerOptions);
@@ -77,6 +83,10 @@ Command addViewCommand(CLI::App& app) {
                     "where S writes its PNG; {n} = the screenshot's number, {mode} = the mode")
         ->type_name("FILE")
         ->capture_default_str();
+    sub->add_option("--backend", command->backend,
+                    "the window's context: EGL with Mesa's default driver or the one named "
+                    "(egl, egl:llvmpipe, egl:softpipe, egl:zink; default: GLX first, then EGL)")
+        ->check(oneOf({"egl", "egl:llvmpipe", "egl:softpipe", "egl:zink"}));
     addRenderOptions(*sub, command->options, DrawTarget::Window);
     // --size is the window's starting size.
     sub->footer(viewer::keysHelp());

@@ -49,6 +49,17 @@ Agreement measureAgreement(const Image& gpu, const Image& reference) {
             }
         return false;
     };
+    const auto likeANeighbour = [&](int x, int y) {
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                if (covered(reference, nx, ny) &&
+                    difference(gpu.at(x, y), reference.at(nx, ny)) <= 1)
+                    return true;
+            }
+        return false;
+    };
     Agreement a;
     a.pixels = static_cast<std::size_t>(w) * h;
     for (int y = 0; y < h; ++y)
@@ -71,11 +82,18 @@ Agreement measureAgreement(const Image& gpu, const Image& reference) {
                 ++a.offByTwoOrThree;
             else
                 ++a.offByMore;
+            const bool neighbourLike = d > 1 && likeANeighbour(x, y);
+            a.likeANeighbour += neighbourLike;
             if (d > 1 && !atEdge(x, y)) {
                 a.maxDifferenceAwayFromEdges = std::max(a.maxDifferenceAwayFromEdges, d);
+                if (!neighbourLike)
+                    a.maxDifferenceAwayFromEdgesUnlikeNeighbours =
+                        std::max(a.maxDifferenceAwayFromEdgesUnlikeNeighbours, d);
                 if (d > 3) ++a.offByMoreAwayFromEdges;
             } else if (d <= 1) {
                 a.maxDifferenceAwayFromEdges = std::max(a.maxDifferenceAwayFromEdges, d);
+                a.maxDifferenceAwayFromEdgesUnlikeNeighbours =
+                    std::max(a.maxDifferenceAwayFromEdgesUnlikeNeighbours, d);
             }
         }
     return a;
@@ -89,9 +107,11 @@ std::string checkAgreement(const Agreement& a, const AgreementTolerance& t) {
     if (a.withinOnePercent() < t.minWithinOnePercent)
         add(fmt::format("only {:.4f}% of pixels within 1/255 (at least {}% required)",
                         a.withinOnePercent(), t.minWithinOnePercent));
-    if (a.maxDifferenceAwayFromEdges > t.maxDifferenceAwayFromEdges)
-        add(fmt::format("{}/255 away from an edge (at most {} allowed)",
-                        a.maxDifferenceAwayFromEdges, t.maxDifferenceAwayFromEdges));
+    const int awayFromEdges = t.neighbourLikeAtEdges ? a.maxDifferenceAwayFromEdgesUnlikeNeighbours
+                                                     : a.maxDifferenceAwayFromEdges;
+    if (awayFromEdges > t.maxDifferenceAwayFromEdges)
+        add(fmt::format("{}/255 away from an edge (at most {} allowed)", awayFromEdges,
+                        t.maxDifferenceAwayFromEdges));
     const double mismatchPercent =
         a.pixels ? 100.0 * static_cast<double>(a.coverageMismatch) / static_cast<double>(a.pixels)
                  : 0.0;

@@ -24,6 +24,11 @@ struct Agreement {
     std::size_t coverageMismatchAwayFromEdges = 0;
     int maxDifference = 0; // 8-bit steps, largest channel, both covered
     int maxDifferenceAwayFromEdges = 0;
+    // Pixels off by more than 1 whose colour is within 1 of a neighbour's in the reference:
+    // the triangle next to it drew the pixel (another rule of rasterisation), and the largest
+    // difference away from edges among the pixels that are not such.
+    std::size_t likeANeighbour = 0;
+    int maxDifferenceAwayFromEdgesUnlikeNeighbours = 0;
 
     // Pixels within one step, a coverage mismatch counting as not, in % of all pixels.
     double withinOnePercent() const;
@@ -38,6 +43,9 @@ struct AgreementTolerance {
     int maxDifferenceAwayFromEdges = 3; // never more than 3/255 away from an edge
     double maxCoverageMismatchPercent = 0.02;         // isolated edge pixels only...
     std::size_t maxCoverageMismatchAwayFromEdges = 0; // ...and none elsewhere
+    // A driver with another rule of rasterisation (softpipe): a pixel drawn as its neighbour
+    // in the reference is, is held as a pixel at an edge.
+    bool neighbourLikeAtEdges = false;
 };
 
 // The tolerance the pixel and extremes suites hold llvmpipe (highp) against the reference
@@ -50,6 +58,15 @@ inline AgreementTolerance llvmpipeTolerance() {
     t.maxDifferenceAwayFromEdges = 2;
     t.maxCoverageMismatchPercent = 0.01;
     t.maxCoverageMismatchAwayFromEdges = 0;
+    return t;
+}
+
+// softpipe (`egl:softpipe`) against the reference with softpipe's level of detail
+// (ref::LodRule::Softpipe): llvmpipe's tolerance, with the pixels its float triangle setup
+// gives to the triangle beside them held as edge pixels (docs/agreement.md, "softpipe").
+inline AgreementTolerance softpipeTolerance() {
+    AgreementTolerance t = llvmpipeTolerance();
+    t.neighbourLikeAtEdges = true;
     return t;
 }
 

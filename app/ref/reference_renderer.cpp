@@ -58,10 +58,10 @@ template <typename T> struct Scratch {
 template <typename T> class Pipeline {
 public:
     Pipeline(const Scene& scene, const Frame& frame, Scratch<T>& scratch, bool halfFragments,
-             RefStatistics* statistics, std::vector<PixelSource>* sources)
-        : scene_(scene), frame_(frame), halfFragments_(halfFragments), statistics_(statistics),
-          triangles_(scratch.triangles), planes_(scratch.planes), depthBuffer_(scratch.depthBuffer),
-          bins_(scratch.bins), sources_(sources) {
+             LodRule lod, RefStatistics* statistics, std::vector<PixelSource>* sources)
+        : scene_(scene), frame_(frame), halfFragments_(halfFragments), lod_(lod),
+          statistics_(statistics), triangles_(scratch.triangles), planes_(scratch.planes),
+          depthBuffer_(scratch.depthBuffer), bins_(scratch.bins), sources_(sources) {
         if (sources_)
             sources_->assign(static_cast<std::size_t>(frame.width) * frame.height, PixelSource{});
         for (ShadingMode mode : kAllShadingModes) {
@@ -194,7 +194,8 @@ private:
         auto& slot = textures_[textureIndex];
         if (!slot) {
             const Texture& texture = scene_.textures[textureIndex];
-            slot = std::make_unique<TextureSampler>(scene_.images[texture.image], texture.sampler);
+            slot = std::make_unique<TextureSampler>(scene_.images[texture.image], texture.sampler,
+                                                    lod_);
         }
         return *slot;
     }
@@ -369,6 +370,7 @@ private:
     // draws' states point at them until the last triangle is shaded.
     std::array<Frame, std::size(kAllShadingModes)> modeFrames_;
     bool halfFragments_ = false;
+    LodRule lod_ = LodRule::Llvmpipe;
     RefStatistics* statistics_ = nullptr;
     T guardBand_;
     std::vector<DrawState> states_;
@@ -383,9 +385,10 @@ private:
 
 template <typename T>
 Image render(const Scene& scene, const Frame& frame, int threads, bool halfFragments,
-             RefStatistics* statistics, std::vector<PixelSource>* sources) {
+             const RefOptions& options) {
     thread_local Scratch<T> scratch;
-    Pipeline<T> pipeline(scene, frame, scratch, halfFragments, statistics, sources);
+    Pipeline<T> pipeline(scene, frame, scratch, halfFragments, options.textureLod,
+                         options.statistics, options.sources);
     // shading/draw_plan.h's order, which gpu::Renderer follows too.
     for (const Draw& draw : planDraws(scene))
         pipeline.drawInstance(draw);
@@ -400,8 +403,8 @@ Image renderReference(const Scene& scene, const Frame& frame, const RefOptions& 
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (options.precision != RefPrecision::Double)
         return render<float>(scene, frame, threads, options.precision == RefPrecision::Half,
-                             options.statistics, options.sources);
-    return render<double>(scene, frame, threads, false, options.statistics, options.sources);
+                             options);
+    return render<double>(scene, frame, threads, false, options);
 }
 
 } // namespace shadelab::ref

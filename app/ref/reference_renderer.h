@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "ref/texture_sampling.h"
 #include "scene/scene.h"
 #include "shading/frame.h"
 
@@ -56,6 +57,9 @@ struct RefOptions {
     RefStatistics* statistics = nullptr; // filled in when given
     // Filled in when given: one PixelSource per pixel, rows top to bottom like the Image.
     std::vector<PixelSource>* sources = nullptr;
+    // The level of detail's rule (ref/texture_sampling.h): llvmpipe's, or softpipe's to hold
+    // `egl:softpipe` to.
+    LodRule textureLod = LodRule::Llvmpipe;
 };
 
 // Same bytes for the same input, whatever the thread count.

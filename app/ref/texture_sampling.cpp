@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace shadelab::ref {
@@ -110,8 +112,8 @@ SamplerState resolveSampler(const Sampler& sampler) {
     return state;
 }
 
-TextureSampler::TextureSampler(const Image& image, const Sampler& sampler)
-    : state_(resolveSampler(sampler)) {
+TextureSampler::TextureSampler(const Image& image, const Sampler& sampler, LodRule lod)
+    : state_(resolveSampler(sampler)), lod_(lod) {
     // Only a mipmap filter samples below level 0 (glGenerateMipmap runs only then).
     if (state_.mipmapped())
         levels_ = buildMipChain(image);
@@ -119,9 +121,28 @@ TextureSampler::TextureSampler(const Image& image, const Sampler& sampler)
         levels_.push_back(levelZero(image));
 }
 
+namespace {
+// Mesa's util_fast_log2 (u_math.h): the exponent, and log2(1 + m / 256) for the 23-bit mantissa
+// rounded to 8 bits (its table), in float.
+template <typename T> T softpipeLog2(T rho) {
+    if (!(rho > T(0))) return -std::numeric_limits<T>::infinity();
+    if (!std::isfinite(rho)) return std::numeric_limits<T>::infinity();
+    std::uint32_t bits = 0;
+    const float x = static_cast<float>(rho);
+    std::memcpy(&bits, &x, sizeof bits);
+    const int exponent = static_cast<int>((bits >> 23) & 0xFF) - 127;
+    const std::uint32_t index = ((bits & 0x7FFFFF) + (1u << 14)) >> 15; // 0 to 256
+    const float mantissa = static_cast<float>(std::log2(1.0 + index / 256.0));
+    return static_cast<T>(static_cast<float>(exponent) + mantissa);
+}
+} // namespace
+
 template <typename T> T TextureSampler::levelOfDetail(T dsdx, T dtdx, T dsdy, T dtdy) const {
     const T width = static_cast<T>(levels_[0].width), height = static_cast<T>(levels_[0].height);
     const T dudx = dsdx * width, dvdx = dtdx * height, dudy = dsdy * width, dvdy = dtdy * height;
+    if (lod_ == LodRule::Softpipe)
+        return softpipeLog2(
+            std::max({std::abs(dudx), std::abs(dudy), std::abs(dvdx), std::abs(dvdy)}));
     // llvmpipe (measured against the GPU, docs/reference.md): rho^2 = the larger squared
     // length, lambda = log2(rho^2) / 2 with a log2 that is exact at powers of two and linear in
     // the mantissa between them (lp_build_fast_log2). GL's exact log2 was 2 steps off on 0.05%

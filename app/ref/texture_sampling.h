@@ -37,12 +37,23 @@ struct SamplerState {
 };
 SamplerState resolveSampler(const Sampler& sampler);
 
+// Whose rule the level of detail follows: GL leaves rho's approximation to the implementation
+// (ES 3.0, 8.14.1: any function between max(|du|, |dv|) and |du| + |dv| per axis), and Mesa's
+// software drivers pick differently.
+//  - Llvmpipe: rho^2 = the larger squared length of the two derivative vectors, lambda =
+//    log2(rho^2) / 2 with a log2 exact at powers of two and linear in the mantissa between them
+//    (gallivm's lp_build_fast_log2).
+//  - Softpipe: rho = the largest of |du/dx|, |du/dy|, |dv/dx|, |dv/dy| (sp_tex_sample.c's
+//    compute_lambda_2d), lambda = util_fast_log2(rho): the float's exponent plus log2 of its
+//    mantissa rounded to 8 bits.
+enum class LodRule { Llvmpipe, Softpipe };
+
 class TextureSampler {
 public:
-    TextureSampler(const Image& image, const Sampler& sampler);
+    TextureSampler(const Image& image, const Sampler& sampler, LodRule lod = LodRule::Llvmpipe);
 
     // The level of detail from the derivatives of (s, t) in texture coordinates (not texels),
-    // as llvmpipe computes it: GL's rho, with llvmpipe's piecewise-linear log2.
+    // by the sampler's LodRule.
     template <typename T> T levelOfDetail(T dsdx, T dtdx, T dsdy, T dtdy) const;
 
     // texture(sampler, (s, t)) at level of detail lambda.
@@ -55,6 +66,7 @@ private:
     glm::vec<4, T> sampleLevel(const MipLevel& level, T s, T t, int filter) const;
 
     SamplerState state_;
+    LodRule lod_;
     std::vector<MipLevel> levels_;
 };
 

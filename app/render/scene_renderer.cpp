@@ -1,24 +1,28 @@
 #include "render/scene_renderer.h"
 
+#include <algorithm>
+
 #include "gpu/renderer.h"
 
 namespace shadelab::render {
 namespace {
 
-gpu::Backend gpuBackend(BackendKind kind) {
-    return kind == BackendKind::Osmesa ? gpu::Backend::Osmesa : gpu::Backend::Egl;
+// A fresh context for a GPU backend: OSMesa, or EGL with the backend's driver.
+std::unique_ptr<gpu::Context> startContext(BackendKind kind) {
+    if (isEgl(kind)) return gpu::createEglContext(glDriverOf(kind));
+    return gpu::createHeadlessContext(gpuBackendOf(kind));
 }
 
 class GpuSceneRenderer final : public SceneRenderer {
 public:
     // `owned` is null when `context` belongs to a GpuContexts; `programsOf`, when not null,
     // lends its program cache.
-    GpuSceneRenderer(std::unique_ptr<gpu::Context> owned, gpu::Context& context, const Scene& scene,
-                     const gpu::Renderer* programsOf = nullptr)
+    GpuSceneRenderer(BackendKind kind, std::unique_ptr<gpu::Context> owned, gpu::Context& context,
+                     const Scene& scene, const gpu::Renderer* programsOf = nullptr)
         : owned_(std::move(owned)), context_(context),
           renderer_(programsOf ? std::make_unique<gpu::Renderer>(context_, *programsOf)
                                : std::make_unique<gpu::Renderer>(context_)),
-          description_(std::string(context_.backendName()) + ": " + context_.description()) {
+          description_(std::string(toString(kind)) + ": " + context_.description()) {
         renderer_->setScene(scene);
     }
     void makeCurrent() const override { context_.makeCurrent(); }
@@ -87,9 +91,25 @@ const gpu::Renderer* GpuContexts::programsOf(BackendKind kind) {
 }
 
 gpu::Context& GpuContexts::get(BackendKind kind) {
+    lastUse_[kind] = ++uses_;
     auto& context = contexts_[kind];
-    if (!context) context = gpu::createHeadlessContext(gpuBackend(kind));
+    if (!context) context = startContext(kind);
     return *context;
+}
+
+void GpuContexts::makeRoomFor(BackendKind kind, const std::function<void(BackendKind)>& closing) {
+    std::vector<BackendKind> others; // the EGL drivers held besides `kind`
+    for (const auto& [held, context] : contexts_)
+        if (context && held != kind && isEgl(held) && isEgl(kind)) others.push_back(held);
+    if (contexts_.contains(kind) || others.size() < kMaxEglDrivers) return;
+    std::sort(others.begin(), others.end(),
+              [&](BackendKind a, BackendKind b) { return lastUse_[a] < lastUse_[b]; });
+    others.resize(others.size() - (kMaxEglDrivers - 1)); // all but the last used
+    for (BackendKind evicted : others) {
+        if (closing) closing(evicted);
+        programs_.erase(evicted);
+        contexts_.erase(evicted);
+    }
 }
 
 std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& scene,
@@ -97,13 +117,16 @@ std::unique_ptr<SceneRenderer> makeSceneRenderer(BackendKind kind, const Scene& 
                                                  GpuContexts* shared) {
     switch (kind) {
     case BackendKind::Egl:
+    case BackendKind::EglLlvmpipe:
+    case BackendKind::EglSoftpipe:
+    case BackendKind::EglZink:
     case BackendKind::Osmesa: {
         if (shared)
-            return std::make_unique<GpuSceneRenderer>(nullptr, shared->get(kind), scene,
+            return std::make_unique<GpuSceneRenderer>(kind, nullptr, shared->get(kind), scene,
                                                       shared->programsOf(kind));
-        auto owned = gpu::createHeadlessContext(gpuBackend(kind));
+        auto owned = startContext(kind);
         gpu::Context& context = *owned;
-        return std::make_unique<GpuSceneRenderer>(std::move(owned), context, scene);
+        return std::make_unique<GpuSceneRenderer>(kind, std::move(owned), context, scene);
     }
     case BackendKind::Cpu:
         return std::make_unique<CpuSceneRenderer>(scene, options.reference);

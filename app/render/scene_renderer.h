@@ -4,9 +4,11 @@
 // times: the frame complete), read it back (timed apart), describe yourself. `render`,
 // `compare` and `bench` draw through it; the registry below is the one place a backend name
 // becomes a renderer.
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "exact/exact_renderer.h"
 #include "gpu/platform/context.h"
@@ -58,6 +60,12 @@ public:
     explicit GpuContexts(bool sharePrograms = false);
     ~GpuContexts();
     gpu::Context& get(BackendKind kind); // throws Error in one line if the backend cannot start
+    // Mesa gives a process two EGL displays, one driver each (gpu/platform/egl_context.cpp):
+    // before a third EGL driver is asked for, the least recently used other one is closed, with
+    // its programs; `closing` is called first with each backend closed, for the caller to drop
+    // the renderers it made on it.
+    void makeRoomFor(BackendKind kind, const std::function<void(BackendKind)>& closing = {});
+    static constexpr std::size_t kMaxEglDrivers = 2;
     // The renderer whose program cache the context's renderers share; null without sharePrograms.
     const gpu::Renderer* programsOf(BackendKind kind);
 
@@ -65,6 +73,8 @@ private:
     bool sharePrograms_;
     std::map<BackendKind, std::unique_ptr<gpu::Context>> contexts_;
     std::map<BackendKind, std::unique_ptr<gpu::Renderer>> programs_; // before contexts_ goes
+    std::map<BackendKind, unsigned long> lastUse_;
+    unsigned long uses_ = 0;
 };
 
 // The registry: a renderer of `kind` for `scene`, which must outlive it. A GPU renderer starts

@@ -120,10 +120,13 @@ const Scene& CaseRunner::sceneFor(const SuiteCase& c, std::string& warnings) {
 }
 
 render::SceneRenderer& CaseRunner::rendererFor(const std::string& backend, const Scene& scene) {
+    if (const auto held = renderers_.find(backend); held != renderers_.end()) return *held->second;
+    const render::BackendKind kind = render::parseBackendName(backend, "backend");
+    // A third EGL driver closes another (GpuContexts), its renderers first.
+    contexts_.makeRoomFor(
+        kind, [&](render::BackendKind closed) { renderers_.erase(render::toString(closed)); });
     auto& renderer = renderers_[backend];
-    if (!renderer)
-        renderer = render::makeSceneRenderer(render::parseBackendName(backend, "backend"), scene,
-                                             {}, &contexts_);
+    renderer = render::makeSceneRenderer(kind, scene, {}, &contexts_);
     return *renderer;
 }
 
@@ -184,6 +187,7 @@ void CaseRunner::startBackends(const std::vector<std::string>& backends) {
             // shard split is cut by depend on how many workers measured them).
             for (const char* spec : {"sphere:8", "plane:1"}) {
                 const Scene warmUp = proceduralScene(spec);
+                contexts_.makeRoomFor(kind); // no renderers yet to close
                 const auto renderer = render::makeSceneRenderer(kind, warmUp, {}, &contexts_);
                 for (ShadingMode mode : kAllShadingModes) {
                     RenderSettings settings;

@@ -522,7 +522,11 @@ void expandModel(const Reader& r, const Model& m, const std::map<std::string, Ca
                     c.height = height;
                     if (cameraName != "default") c.camera = cameras.at(cameraName);
                     c.thresholds = m.settings.thresholds;
-                    c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backend,
+                    // A case name's parts are file names ([A-Za-z0-9._+-]): egl:softpipe is
+                    // named egl-softpipe.
+                    std::string backendPart = backend;
+                    std::replace(backendPart.begin(), backendPart.end(), ':', '-');
+                    c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backendPart,
                                          width, height, cameraName);
                     if (const std::string problem = caseNameProblem(c.name); !problem.empty())
                         r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}",

@@ -32,9 +32,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kFramePeriodMs = 1000.0 / 60.0;               // the interactive frame rate cap
 constexpr double kOrbitStepRadians = glm::pi<double>() / 36.0; // an arrow key's turn: 5 degrees
-// The cost model auto weighs the drawings with: the window is llvmpipe like the egl backend,
-// so `view --mode auto` chooses what `render --mode auto` (on egl) chooses for the same camera.
-constexpr const char* kAutoCostModel = "egl";
 // A key that changes what auto is asked (A, the budget, N, T, the shininess) waits this long
 // for the new choice, so the frame after the key shows it (the built-in sphere's takes 20 to
 // 60 ms); a longer prediction is drawn when it is ready, Phong or the last choice meanwhile.
@@ -71,7 +68,8 @@ class Viewer {
 public:
     Viewer(const Scene& scene, const ViewerOptions& options)
         : scene_(scene), options_(options), initial_(options.settings), settings_(options.settings),
-          window_(windowTitle(), options.settings.width, options.settings.height),
+          window_(windowTitle(), options.settings.width, options.settings.height,
+                  options.eglDriver),
           renderer_(window_), autoRenderer_(window_, renderer_), wireframe_(window_.gl()),
           autoOn_(options.startInAuto), budget_(options.budget),
           keyChangedQuestion_(options.startInAuto) {
@@ -427,7 +425,7 @@ bool Viewer::autoChoiceShown() const {
 void Viewer::updateAuto(const Frame& phongFrame, bool waitForIt) {
     if (!chooser_)
         chooser_ = std::make_unique<AutoChooser>(
-            choice::costModelFor(kAutoCostModel, window_.description()).model);
+            choice::costModelFor(options_.costModel, window_.description()).model);
     // A finished choice first, so that the question below is put to the newest one.
     if (std::optional<AutoChoice> made = chooser_->take()) adopt(std::move(*made));
     const Scene& scene = shownScene();
@@ -634,10 +632,10 @@ void Viewer::reportFrameTimes(const std::vector<double>& frameTimesMs) const {
     const double worst =
         n > 1 ? *std::max_element(frameTimesMs.begin() + 1, frameTimesMs.end()) : frameTimesMs[0];
     std::cout << fmt::format(
-        "{} frames at {}x{} ({}, {}): frame time mean {:.2f} ms, median "
+        "{} frames at {}x{} ({}, {}: {}): frame time mean {:.2f} ms, median "
         "{:.2f} ms, worst {:.2f} ms after the first ({:.2f} ms) ({:.1f} fps by the median)\n",
-        n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(), mean, middle,
-        worst, frameTimesMs[0], 1000.0 / middle);
+        n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(),
+        window_.description(), mean, middle, worst, frameTimesMs[0], 1000.0 / middle);
     if (options_.frameTimesPath) {
         std::string lines;
         for (double ms : frameTimesMs)

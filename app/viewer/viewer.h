@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "gpu/platform/context.h"
 #include "scene/scene.h"
 #include "shading/settings.h"
 #include "viewer/keys.h"
@@ -24,6 +25,11 @@ struct ViewerOptions {
     // Where S writes: {n} becomes the screenshot's number in this run (1, 2, ...), {mode} the
     // shading mode.
     std::string screenshotPattern = "shadelab-view-{n}-{mode}.png";
+    // --backend egl[:DRIVER]: the window's context is EGL's with that Mesa driver (none: GLX
+    // first, as glmark2 does). auto weighs its drawings with that backend's cost model, so
+    // `view --mode auto` chooses what `render --mode auto` on it chooses for the same camera.
+    std::optional<gpu::GlDriver> eglDriver;
+    std::string costModel = "egl";
 };
 
 // Opens the window and runs until Esc / Q, the window is closed, or --frames are drawn.

@@ -97,6 +97,38 @@ GALLIUM_DRIVER=softpipe "$shadelab" info >"$work/drivers" 2>"$work/err" || fail 
 [[ "$(renderer_of "$work/drivers" egl:llvmpipe)" == llvmpipe* ]] && [ "$(renderer_of "$work/drivers" egl:softpipe)" = softpipe ] \
     && [[ "$(renderer_of "$work/drivers" egl:zink)" == "zink ("* ]] && [ "$(renderer_of "$work/drivers" egl)" = softpipe ] \
     && pass || fail "each driver by name: $(grep -A2 '^egl' "$work/drivers" | tr '\n' ' ')"
+# The driver as part of the backend name, in every command (issue 41): two drivers compared in
+# one command, each side naming its own renderer; a misspelt driver refused in one line.
+if "$shadelab" compare --backend egl:llvmpipe --against egl:softpipe --size 64x48 >"$work/drivers-compare" 2>"$work/err"; then
+    grep -Eq "^drawn by: egl:llvmpipe: OpenGL ES .*llvmpipe.*; against: egl:softpipe: OpenGL ES .*, softpipe$" "$work/drivers-compare" \
+        && grep -q "^phong: egl:llvmpipe against egl:softpipe$" "$work/drivers-compare" \
+        && pass || fail "compare of two drivers: $(cat "$work/drivers-compare")"
+else
+    fail "compare of two drivers failed: $(cat "$work/err" "$work/drivers-compare")"
+fi
+"$shadelab" render --backend egl:zink --size 64x48 -o "$work/zink.png" 2>"$work/err" && [ -s "$work/zink.png" ] \
+    && pass || fail "render on egl:zink: $(cat "$work/err")"
+expect_error 2 "did you mean 'egl:softpipe'?" -- render --backend egl:softpip -o "$work/never.png"
+expect_error 2 "at most two of egl, egl:llvmpipe, egl:softpipe and egl:zink in one run" -- \
+    bench --backends egl,egl:softpipe,egl:zink --out "$work/never-bench"
+# A suite expands over drivers like any backend; one worker draws all three (two EGL displays
+# at a time: the third closes the least recently used).
+cat >"$work/drivers.toml" <<'TOML'
+[defaults]
+modes = ["phong"]
+sizes = ["64x48"]
+backends = ["egl:llvmpipe", "egl:softpipe", "egl:zink"]
+
+[[models]]
+procedural = "sphere:8"
+TOML
+if "$shadelab" suite run "$work/drivers.toml" --out "$work/drivers-suite" -j 1 >"$work/suite-out" 2>"$work/err"; then
+    for driver in llvmpipe softpipe zink; do
+        grep -q "^sphere-8/phong/egl-$driver/64x48/default,pass," "$work/drivers-suite/results.csv" || { fail "suite over drivers: no pass for $driver: $(cat "$work/drivers-suite/results.csv")"; break; }
+    done && pass
+else
+    fail "suite over drivers failed: $(cat "$work/err" "$work/suite-out")"
+fi
 MESA_SHADER_CACHE_DISABLE=true "$shadelab" info | grep -q "^Mesa shader cache: off (MESA_SHADER_CACHE_DISABLE=true)$" \
     && pass || fail "info does not see the shader cache turned off"
 MESA_SHADER_CACHE_DIR="$work/cache" "$shadelab" info | grep -qF "Mesa shader cache: $work/cache/mesa_shader_cache (from MESA_SHADER_CACHE_DIR)" \

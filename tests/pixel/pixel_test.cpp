@@ -8,6 +8,7 @@
 // change that moves the GPU and the reference the same way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -21,11 +22,13 @@
 #include "gpu/renderer.h"
 #include "gpu/shader_files.h"
 #include "ref/reference_renderer.h"
+#include "render/scene_renderer.h"
 #include "scene/gltf_loader.h"
 
 namespace shadelab {
 namespace {
 namespace fs = std::filesystem;
+using render::BackendKind;
 
 const fs::path kSourceDir = SHADELAB_SOURCE_DIR;
 const fs::path kKhronosModels = "/usr/share/assimp/models/glTF2";
@@ -35,7 +38,7 @@ AgreementTolerance measuredTolerance() { return llvmpipeTolerance(); }
 struct PixelCase {
     std::string model; // an asset name, or a path under kKhronosModels
     ShadingMode mode = ShadingMode::Phong;
-    gpu::Backend backend = gpu::Backend::Egl;
+    BackendKind backend = BackendKind::Egl;
     Interpolation interpolation = Interpolation::Perspective;
     bool grazing = false; // the textured plane seen at a grazing angle
     AgreementTolerance tolerance = measuredTolerance();
@@ -45,7 +48,9 @@ struct PixelCase {
         std::string model_ = fs::path(model).stem().string();
         for (char& c : model_)
             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-        std::string n = model_ + "_" + toString(mode) + "_" + toString(backend);
+        std::string backend_ = toString(backend);
+        std::replace(backend_.begin(), backend_.end(), ':', '_');
+        std::string n = model_ + "_" + toString(mode) + "_" + backend_;
         if (grazing) n += "_grazing";
         if (interpolation == Interpolation::Screen) n += "_screen";
         return n;
@@ -56,12 +61,41 @@ struct PixelCase {
     }
 };
 
+// gtest prints a failing case by its name, not its bytes.
+void PrintTo(const PixelCase& c, std::ostream* os) { *os << c.name(); }
+
+// A case held to its driver's tolerance, with the reason written beside it (docs/agreement.md).
+PixelCase withTolerance(PixelCase c) {
+    switch (c.backend) {
+    case BackendKind::EglSoftpipe:
+        c.tolerance = softpipeTolerance();
+        c.toleranceReason =
+            "softpipe: against the reference with softpipe's level of detail; its float "
+            "triangle setup gives some pixels on a shared edge to the other triangle, which in "
+            "flat shading is the step between two faces (docs/agreement.md)";
+        break;
+    case BackendKind::EglZink:
+        c.toleranceReason = "zink: measured like llvmpipe, which lavapipe is (docs/agreement.md)";
+        break;
+    default:
+        break;
+    }
+    return c;
+}
+
+// The reference a case's driver is held to: softpipe's level of detail for softpipe.
+ref::RefOptions referenceOptionsFor(BackendKind backend) {
+    ref::RefOptions options;
+    if (backend == BackendKind::EglSoftpipe) options.textureLod = ref::LodRule::Softpipe;
+    return options;
+}
+
 std::vector<PixelCase> pixelCases() {
     std::vector<PixelCase> cases;
-    const std::vector<gpu::Backend> backends =
-        gpu::backendCompiledIn(gpu::Backend::Osmesa)
-            ? std::vector{gpu::Backend::Egl, gpu::Backend::Osmesa}
-            : std::vector{gpu::Backend::Egl};
+    std::vector<BackendKind> backends{BackendKind::Egl};
+    if (gpu::backendCompiledIn(gpu::Backend::Osmesa)) backends.push_back(BackendKind::Osmesa);
+    // Mesa's other software drivers, each held to its own tolerance (driverTolerance).
+    backends.insert(backends.end(), {BackendKind::EglSoftpipe, BackendKind::EglZink});
     const std::vector<std::string> models = {"sphere",
                                              "cube",
                                              "torus",
@@ -70,18 +104,18 @@ std::vector<PixelCase> pixelCases() {
                                              "BoxTextured-glTF/BoxTextured.gltf",
                                              "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"};
     for (const std::string& model : models)
-        for (gpu::Backend backend : backends)
+        for (BackendKind backend : backends)
             for (ShadingMode mode : kAllShadingModes)
-                cases.push_back({model, mode, backend});
+                cases.push_back(withTolerance({model, mode, backend}));
     // The lecture's perspective distortion: the textured plane at a grazing angle, with GL's
     // perspective-correct interpolation and with the screen-space one.
-    for (gpu::Backend backend : backends)
+    for (BackendKind backend : backends)
         for (ShadingMode mode : kAllShadingModes)
             for (Interpolation interpolation :
                  {Interpolation::Perspective, Interpolation::Screen}) {
                 PixelCase c{"plane", mode, backend, interpolation};
                 c.grazing = true;
-                cases.push_back(c);
+                cases.push_back(withTolerance(c));
             }
     return cases;
 }
@@ -101,14 +135,14 @@ RenderSettings caseSettings(const PixelCase& c) {
     return settings;
 }
 
-gpu::Context& contextFor(gpu::Backend backend) {
-    static std::map<gpu::Backend, std::unique_ptr<gpu::Context>> contexts;
-    auto& context = contexts[backend];
-    if (!context) context = gpu::createHeadlessContext(backend);
-    return *context;
+// The cases' contexts, one per backend (a third EGL driver closes the least recently used).
+gpu::Context& contextFor(BackendKind backend) {
+    static render::GpuContexts contexts;
+    contexts.makeRoomFor(backend);
+    return contexts.get(backend);
 }
 
-Image renderGpu(gpu::Backend backend, const Scene& scene, const Frame& frame) {
+Image renderGpu(BackendKind backend, const Scene& scene, const Frame& frame) {
     gpu::Renderer renderer(contextFor(backend));
     renderer.setScene(scene);
     return renderer.render(frame);
@@ -142,7 +176,7 @@ Measured measure(const PixelCase& c) {
     const Frame frame = resolveFrame(scene, caseSettings(c));
     Measured m;
     m.gpu = renderGpu(c.backend, scene, frame);
-    m.reference = ref::renderReference(scene, frame);
+    m.reference = ref::renderReference(scene, frame, referenceOptionsFor(c.backend));
     m.agreement = measureAgreement(m.gpu, m.reference);
     return m;
 }
@@ -175,7 +209,7 @@ TEST(PixelNegativeControl, MovingTheLightSlightlyFails) {
     Frame moved = frame;
     moved.lights[0].position +=
         vec4(0.02f * glm::length(vec3(frame.lights[0].position)), 0, 0, 0); // 2%
-    const Agreement a = measureAgreement(renderGpu(gpu::Backend::Egl, scene, frame),
+    const Agreement a = measureAgreement(renderGpu(BackendKind::Egl, scene, frame),
                                          ref::renderReference(scene, moved));
     std::cout << "light moved by 2%: " << a.summary() << '\n';
     EXPECT_NE(checkAgreement(a, measuredTolerance()), "");
@@ -188,7 +222,7 @@ TEST(PixelNegativeControl, SwappingTwoModesFails) {
     const Frame gouraud = resolveFrame(scene, settings);
     settings.mode = ShadingMode::Phong;
     const Frame phong = resolveFrame(scene, settings);
-    const Agreement a = measureAgreement(renderGpu(gpu::Backend::Egl, scene, gouraud),
+    const Agreement a = measureAgreement(renderGpu(BackendKind::Egl, scene, gouraud),
                                          ref::renderReference(scene, phong));
     std::cout << "gouraud against phong: " << a.summary() << '\n';
     EXPECT_NE(checkAgreement(a, measuredTolerance()), "");
@@ -196,13 +230,13 @@ TEST(PixelNegativeControl, SwappingTwoModesFails) {
 
 TEST(PixelNegativeControl, SwappingTheInterpolationFails) {
     const Scene scene = assetScene("plane.gltf");
-    PixelCase c{"plane", ShadingMode::Phong, gpu::Backend::Egl, Interpolation::Screen};
+    PixelCase c{"plane", ShadingMode::Phong, BackendKind::Egl, Interpolation::Screen};
     c.grazing = true;
     RenderSettings settings = caseSettings(c);
     const Frame screen = resolveFrame(scene, settings);
     settings.interpolation = Interpolation::Perspective;
     const Agreement a =
-        measureAgreement(renderGpu(gpu::Backend::Egl, scene, screen),
+        measureAgreement(renderGpu(BackendKind::Egl, scene, screen),
                          ref::renderReference(scene, resolveFrame(scene, settings)));
     std::cout << "screen against perspective interpolation: " << a.summary() << '\n';
     EXPECT_NE(checkAgreement(a, measuredTolerance()), "");
@@ -226,13 +260,63 @@ TEST(PixelNegativeControl, DroppingTheNormalMatrixFails) {
         PixelCase c{"torus", mode};
         const Frame frame = resolveFrame(scene, caseSettings(c));
         gpu::useShaderDirectory(folder);
-        const Image broken = renderGpu(gpu::Backend::Egl, scene, frame);
+        const Image broken = renderGpu(BackendKind::Egl, scene, frame);
         gpu::useEmbeddedShaders();
         const Agreement a = measureAgreement(broken, ref::renderReference(scene, frame));
         std::cout << toString(mode) << " without uNMatrix: " << a.summary() << '\n';
         EXPECT_NE(checkAgreement(a, measuredTolerance()), "") << toString(mode);
     }
     fs::remove_all(folder);
+}
+
+// --- the drivers: each is what it names, and each tolerance is the narrowest that holds ------
+
+TEST(PixelDrivers, EachContextIsTheDriverItNames) {
+    for (const auto& [backend, name] : {std::pair{BackendKind::EglLlvmpipe, "llvmpipe"},
+                                        std::pair{BackendKind::EglSoftpipe, "softpipe"},
+                                        std::pair{BackendKind::EglZink, "zink"}}) {
+        const gpu::Context& context = contextFor(backend);
+        context.makeCurrent();
+        const std::string renderer =
+            reinterpret_cast<const char*>(context.gl().GetString(GL_RENDERER));
+        EXPECT_TRUE(renderer.starts_with(name)) << toString(backend) << " gave " << renderer;
+    }
+}
+
+// softpipe held to llvmpipe's tolerance fails where docs/agreement.md says it differs: the flat
+// torus, whose faces' steps of 3 move with the shared edges.
+TEST(PixelNegativeControl, SoftpipeFailsLlvmpipesTolerance) {
+    const Measured m =
+        measure(withTolerance({"torus", ShadingMode::Flat, BackendKind::EglSoftpipe}));
+    std::cout << "softpipe, flat torus: " << m.agreement.summary() << '\n';
+    EXPECT_EQ(checkAgreement(m.agreement, softpipeTolerance()), "");
+    EXPECT_NE(checkAgreement(m.agreement, llvmpipeTolerance()), "");
+}
+
+// Without softpipe's level of detail the reference does not hold softpipe's textured images.
+TEST(PixelNegativeControl, SoftpipeAgainstLlvmpipesLevelOfDetailFails) {
+    const PixelCase c = withTolerance({"plane", ShadingMode::Phong, BackendKind::EglSoftpipe});
+    const Scene scene = loadGltf(c.path()).scene;
+    const Frame frame = resolveFrame(scene, caseSettings(c));
+    const Agreement a =
+        measureAgreement(renderGpu(c.backend, scene, frame), ref::renderReference(scene, frame));
+    std::cout << "softpipe against llvmpipe's level of detail: " << a.summary() << '\n';
+    EXPECT_NE(checkAgreement(a, softpipeTolerance()), "");
+}
+
+// softpipe's tolerance still fails a real bug: Gouraud drawn where Phong is expected.
+TEST(PixelNegativeControl, SoftpipesToleranceFailsSwappedModes) {
+    const Scene scene = assetScene("sphere.gltf");
+    RenderSettings settings = caseSettings({"sphere"});
+    settings.mode = ShadingMode::Gouraud;
+    const Frame gouraud = resolveFrame(scene, settings);
+    settings.mode = ShadingMode::Phong;
+    const Frame phong = resolveFrame(scene, settings);
+    const Agreement a = measureAgreement(
+        renderGpu(BackendKind::EglSoftpipe, scene, gouraud),
+        ref::renderReference(scene, phong, referenceOptionsFor(BackendKind::EglSoftpipe)));
+    std::cout << "softpipe, gouraud against phong: " << a.summary() << '\n';
+    EXPECT_NE(checkAgreement(a, softpipeTolerance()), "");
 }
 
 // --- goldens: the reference itself, against images a person has looked at ------------------
@@ -281,38 +365,85 @@ TEST(Golden, TheReferenceStillDrawsTheApprovedImages) {
 
 // --- the report and the goldens, written on request -------------------------------------
 
-int writeAgreementReport(const fs::path& path) {
+// One driver's table: its cases, their measured agreement and whether each holds.
+std::string agreementTable(BackendKind backend) {
     std::string table =
         "| case | covered | exact | off by 1 | by 2-3 | by more (away from edges) | "
-        "max (away from edges) | coverage mismatches (away from edges) | "
-        "within 1/255 | result |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        "max (away from edges) | coverage mismatches (away from edges) | off by 2+ like a "
+        "neighbour | within 1/255 | result |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const PixelCase& c : pixelCases()) {
+        if (c.backend != backend) continue;
         const Agreement a = measure(c).agreement;
         const bool ok = checkAgreement(a, c.tolerance).empty();
-        table +=
-            fmt::format("| {} | {} | {} | {} | {} | {} ({}) | {} ({}) | {} ({}) | {:.4f}% | {} |\n",
-                        c.name(), a.covered, a.exact, a.offByOne, a.offByTwoOrThree, a.offByMore,
-                        a.offByMoreAwayFromEdges, a.maxDifference, a.maxDifferenceAwayFromEdges,
-                        a.coverageMismatch, a.coverageMismatchAwayFromEdges, a.withinOnePercent(),
-                        ok ? "pass" : std::string("FAIL (") + c.toleranceReason + ")");
+        table += fmt::format(
+            "| {} | {} | {} | {} | {} | {} ({}) | {} ({}) | {} ({}) | {} | {:.4f}% | {} |\n",
+            c.name(), a.covered, a.exact, a.offByOne, a.offByTwoOrThree, a.offByMore,
+            a.offByMoreAwayFromEdges, a.maxDifference, a.maxDifferenceAwayFromEdges,
+            a.coverageMismatch, a.coverageMismatchAwayFromEdges, a.likeANeighbour,
+            a.withinOnePercent(), ok ? "pass" : std::string("FAIL (") + c.toleranceReason + ")");
         std::cerr << c.name() << ": " << a.summary() << '\n';
     }
+    return table;
+}
+
+// What each driver's table is measured against, and why its tolerance is what it is.
+struct DriverSection {
+    BackendKind backend;
+    const char* heading;
+    const char* text;
+};
+const DriverSection kDriverSections[] = {
+    {BackendKind::Egl, "llvmpipe through EGL (`egl`)",
+     "The tolerance of every case (`llvmpipeTolerance()` in app/compare/agreement.h): at least "
+     "99.95% of pixels within 1/255, nothing more than 2/255 away from an edge, coverage "
+     "mismatches only at edges and on at most 0.01% of pixels. Every case measures within 1/255 "
+     "everywhere; the tolerance keeps one step of headroom away from edges, and the negative "
+     "controls (a light moved by 2%, Gouraud against Phong, shaders without uNMatrix) fail it by "
+     "far (their numbers are printed by `build/tests/shadelab_pixel_tests "
+     "--gtest_filter='PixelNegativeControl*'`)."},
+    {BackendKind::Osmesa, "llvmpipe through OSMesa (`osmesa`)",
+     "The same driver as `egl` behind another platform: the same tolerance, the same numbers."},
+    {BackendKind::EglSoftpipe, "softpipe (`egl:softpipe`)",
+     "Mesa's reference rasteriser, an interpreter of the shaders in float on one thread. Held "
+     "against the reference with softpipe's level of detail (`ref::LodRule::Softpipe`: rho is "
+     "the largest of the four derivatives in texels, where llvmpipe takes the longer derivative "
+     "vector, and Mesa's table log2); with llvmpipe's, the textured cases differ by up to 15/255 "
+     "at the checker's edges on about 1% of pixels "
+     "(`PixelNegativeControl.SoftpipeAgainstLlvmpipesLevelOfDetailFails`). Its tolerance "
+     "(`softpipeTolerance()`) is llvmpipe's, with one rule of rasterisation added: softpipe sets "
+     "up triangles in float, not in llvmpipe's 1/256-pixel fixed point, so a pixel centre on or "
+     "next to an edge shared by two triangles may go to the other one. Such a pixel has the "
+     "colour of its neighbour in the reference (the column \"off by 2+ like a neighbour\") and "
+     "is held as an edge pixel: in flat shading it is the step between two faces, up to 29/255 "
+     "at the torus's silhouette and 3/255 between faces whose colours differ by 3, which "
+     "llvmpipe's tolerance refuses (`PixelNegativeControl.SoftpipeFailsLlvmpipesTolerance`). "
+     "The tolerance still fails Gouraud drawn for Phong "
+     "(`PixelNegativeControl.SoftpipesToleranceFailsSwappedModes`)."},
+    {BackendKind::EglZink, "zink on lavapipe (`egl:zink`)",
+     "Mesa's GL on Vulkan, here on lavapipe (Debian's mesa-vulkan-drivers), which rasterises "
+     "and shades with llvmpipe's code: held to llvmpipe's tolerance, and it measures within "
+     "1/255 everywhere, as llvmpipe does."},
+};
+
+int writeAgreementReport(const fs::path& path) {
+    std::string report =
+        "# GPU against the CPU reference: measured agreement\n\n"
+        "Generated by `build/tests/shadelab_pixel_tests --agreement-report docs/agreement.md` "
+        "(do not edit by hand). Every case of the `pixel` test label, per Mesa driver: the "
+        "driver at highp against the reference pipeline in double precision, 400x300, the "
+        "default framing camera and light. Differences are the largest channel difference in "
+        "8-bit steps; \"away from edges\" excludes pixels next to a silhouette or a colour step "
+        "of more than 3 in the reference (see app/compare/agreement.h); \"like a neighbour\" "
+        "counts the pixels off by 2 or more whose colour is within 1/255 of one of their 8 "
+        "neighbours in the reference.\n";
+    for (const DriverSection& section : kDriverSections) {
+        if (section.backend == BackendKind::Osmesa && !gpu::backendCompiledIn(gpu::Backend::Osmesa))
+            continue;
+        report += fmt::format("\n## {}\n\n{}\n\n", section.heading, section.text) +
+                  agreementTable(section.backend);
+    }
     std::ofstream out(path);
-    out << "# GPU against the CPU reference: measured agreement\n\n"
-           "Generated by `build/tests/shadelab_pixel_tests --agreement-report docs/agreement.md` "
-           "(do not edit by hand). Every case of the `pixel` test label: llvmpipe at highp "
-           "(`egl` or `osmesa`) against the reference pipeline in double precision, 400x300, "
-           "the default framing camera and light. Differences are the largest channel "
-           "difference in 8-bit steps; \"away from edges\" excludes pixels next to a silhouette "
-           "or a colour step of more than 3 in the reference (see app/compare/agreement.h).\n\n"
-           "The tolerance of every case (`llvmpipeTolerance()` in app/compare/agreement.h): "
-           "at least 99.95% of pixels within 1/255, nothing more than 2/255 away from an edge, "
-           "coverage mismatches only at edges and on at most 0.01% of pixels. Every case "
-           "measures within 1/255 everywhere; the tolerance keeps one step of headroom away "
-           "from edges, and the negative controls (a light moved by 2%, Gouraud against Phong, "
-           "shaders without uNMatrix) fail it by far (their numbers are printed by "
-           "`build/tests/shadelab_pixel_tests --gtest_filter='PixelNegativeControl*'`).\n\n"
-        << table;
+    out << report;
     std::cout << "wrote " << path.string() << '\n';
     return 0;
 }

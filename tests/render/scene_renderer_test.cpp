@@ -64,18 +64,16 @@ TEST(BackendNames, OneParserWithOneRefusal) {
         render::parseBackendName("osmsa", "--backends");
         ADD_FAILURE() << "osmsa was accepted";
     } catch (const Error& e) {
-        EXPECT_STREQ(
-            e.what(),
-            "--backends: 'osmsa' is not one of egl, osmesa, cpu or exact; did you mean 'osmesa'?");
+        EXPECT_STREQ(e.what(), "--backends: 'osmsa' is not one of egl, egl:llvmpipe, egl:softpipe, "
+                               "egl:zink, osmesa, cpu or exact; did you mean 'osmesa'?");
     }
     EXPECT_EQ(render::parseBackendName("cpu", "--backend"), render::BackendKind::Cpu);
     try {
         render::parseBackendName("gpu", "--backend");
         ADD_FAILURE() << "gpu was accepted";
     } catch (const Error& e) {
-        EXPECT_STREQ(
-            e.what(),
-            "--backend: 'gpu' is not one of egl, osmesa, cpu or exact; did you mean 'cpu'?");
+        EXPECT_STREQ(e.what(), "--backend: 'gpu' is not one of egl, egl:llvmpipe, egl:softpipe, "
+                               "egl:zink, osmesa, cpu or exact; did you mean 'cpu'?");
     }
 }
 

@@ -139,11 +139,14 @@ TEST(CommandLine, HelpListsOnlyWhatTheCommandUses) {
     CommandLine cli;
     const std::string view = helpText(cli.app, "view");
     const std::string render = helpText(cli.app, "render");
-    for (const char* option : {"--backend", "--samples", "--reference-precision", "--depth"}) {
+    for (const char* option : {"--samples", "--reference-precision", "--depth"}) {
         EXPECT_EQ(view.find(option), std::string::npos) << option << " in view's help:\n" << view;
         EXPECT_NE(render.find(option), std::string::npos)
             << option << " missing from render's help";
     }
+    // view's --backend names only the window's EGL drivers: no cpu, exact or osmesa.
+    EXPECT_NE(view.find("egl:softpipe"), std::string::npos) << view;
+    EXPECT_EQ(view.find("osmesa"), std::string::npos) << view;
     // Usage names the program, whatever argv[0] was.
     EXPECT_NE(render.find("\nUsage: shadelab render [OPTIONS] [MODEL]\n"), std::string::npos)
         << render;

@@ -301,6 +301,28 @@ TEST(TextureSampling, FiltersAndLevelOfDetail) {
     EXPECT_NEAR(linear.levelOfDetail(std::sqrt(3.0) / 2.0, 0.0, 0.0, 0.0), 0.75, 1e-12);
 }
 
+// softpipe's rule (LodRule::Softpipe): rho is the largest single derivative in texels, not the
+// longer derivative vector, and its log2 is Mesa's table of 8 mantissa bits.
+TEST(TextureSampling, SoftpipesLevelOfDetailTakesTheLargestDerivative) {
+    Sampler sampler;
+    sampler.minFilter = 0x2703; // LINEAR_MIPMAP_LINEAR
+    const Image image = imageOf(2, 2, {0, 255, 255, 0});
+    const TextureSampler llvmpipe(image, sampler, LodRule::Llvmpipe);
+    const TextureSampler softpipe(image, sampler, LodRule::Softpipe);
+    // Along one axis the two agree: one texel per pixel, lambda 0; two, 1.
+    EXPECT_NEAR(softpipe.levelOfDetail(0.5, 0.0, 0.0, 0.5), 0.0, 1e-6);
+    EXPECT_NEAR(softpipe.levelOfDetail(1.0, 0.0, 0.0, 1.0), 1.0, 1e-6);
+    // A diagonal step of one texel in u and in v: softpipe's rho is 1 (lambda 0), llvmpipe's
+    // rho^2 is 2 (lambda 0.5). The negative control: the rules differ where the issue's
+    // textured cases differ.
+    EXPECT_NEAR(softpipe.levelOfDetail(0.5, 0.5, 0.0, 0.0), 0.0, 1e-6);
+    EXPECT_NEAR(llvmpipe.levelOfDetail(0.5, 0.5, 0.0, 0.0), 0.5, 1e-12);
+    // Between powers of two, Mesa's table: log2(3) from 1 + 128/256 = 1.5, 1.58496.
+    EXPECT_NEAR(softpipe.levelOfDetail(1.5, 0.0, 0.0, 0.0), std::log2(3.0), 1e-6);
+    // 1 + 1/1000 rounds to the table's first entry: exactly 0.
+    EXPECT_EQ(softpipe.levelOfDetail(1.001 / 2.0, 0.0, 0.0, 0.0), 0.0);
+}
+
 TEST(ColorOutput, MaskDiscardsAndBlendMixesOverOpaque) {
     const Frame frame = ndcFrame(8, 8);
     const std::vector<vec3> full = {

@@ -63,8 +63,10 @@ code=$?
 "$shadelab" render "$work/missing.gltf" -o "$work/x.png" 2>"$work/render-err"
 [ "$code" -eq 2 ] && [ -s "$work/view-err" ] && cmp -s "$work/view-err" "$work/render-err" && pass ||
     fail "view of a missing model: exit $code, '$(cat "$work/view-err")' vs render's '$(cat "$work/render-err")'"
+# view's --backend names the window's EGL driver (issue 41); osmesa draws no window.
 "$shadelab" view --backend osmesa >/dev/null 2>"$work/err"
-[ $? -eq 2 ] && grep -q -- "view: unknown option '--backend'" "$work/err" && pass || fail "view --backend osmesa: $(cat "$work/err")"
+[ $? -eq 2 ] && grep -q -- "view: --backend: 'osmesa' is not one of egl, egl:llvmpipe, egl:softpipe or egl:zink" "$work/err" \
+    && pass || fail "view --backend osmesa: $(cat "$work/err")"
 "$shadelab" view --help >"$work/help" 2>&1 && grep -q "Esc / Q" "$work/help" && grep -q "3 / P" "$work/help" &&
     pass || fail "view --help lists the keys"
 
@@ -296,6 +298,12 @@ grep -qF "$work/plane-1.png: cannot write: File too large" "$work/limited.log" &
 "$shadelab" view "$asset" --size 200x150 --frames 5 >"$work/frames.log" 2>&1
 grep -Eq '^5 frames at 200x150 .*mean [0-9.]+ ms, median [0-9.]+ ms, worst [0-9.]+ ms' "$work/frames.log" && pass ||
     fail "--frames 5: $(cat "$work/frames.log")"
+# Each EGL driver by name draws the window, and the report names its renderer.
+for driver in softpipe zink; do
+    "$shadelab" view --backend "egl:$driver" --frames 2 --size 64x48 >"$work/driver-frames" 2>"$work/err" \
+        && grep -Eq "^2 frames at 64x48 \(phong, glfw-egl: OpenGL ES 3\.[0-9] Mesa [^)]*, $driver" "$work/driver-frames" \
+        && pass || fail "view --backend egl:$driver: $(cat "$work/driver-frames" "$work/err")"
+done
 # --mode auto from the start, with a scripted drag (NAME*N): the first screenshot is render's
 # choice; the frames line says how many predictions the chooser made while the window drew.
 "$shadelab" view "$asset" --size $size --mode auto --frames 20 --keys 'S,Left*10,S' --screenshot "$work/scripted-{n}-{mode}.png" \

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "gpu/platform/context.h"
+#include "gpu/platform/driver_environment.h"
 
 namespace shadelab::gpu {
 namespace {
@@ -44,66 +45,128 @@ const char* eglErrorName(EGLint error) {
     throw Error("--backend egl: {} ({}); try --backend osmesa", what, eglErrorName(eglGetError()));
 }
 
-// The environment Mesa reads a display's driver from, set for one eglInitialize and put back
-// (under a lock: the environment is the process's). zink takes a CPU Vulkan device (lavapipe)
-// only where LIBGL_ALWAYS_SOFTWARE is set, and is loaded by the loader's override, not
-// GALLIUM_DRIVER (which would load swrast_dri.so).
-class DriverEnvironment {
+struct NoDisplayLeft : Error {
+    using Error::Error;
+};
+
+class Displays {
 public:
-    explicit DriverEnvironment(GlDriver driver) {
-        if (driver == GlDriver::Default) return;
-        lock_.emplace(mutex());
-        const bool zink = driver == GlDriver::Zink;
-        set("GALLIUM_DRIVER", zink ? nullptr : toString(driver));
-        set("MESA_LOADER_DRIVER_OVERRIDE", zink ? "zink" : nullptr);
-        set("LIBGL_ALWAYS_SOFTWARE", zink ? "1" : nullptr);
+    struct Slot {
+        EGLDisplay display = EGL_NO_DISPLAY;
+        const char* platform = "";
+        GlDriver driver = GlDriver::Default;
+        int users = 0;
+    };
+
+    static Displays& instance() {
+        static Displays displays;
+        return displays;
     }
-    ~DriverEnvironment() {
-        for (const auto& [name, value] : saved_)
-            if (value)
-                setenv(name, value->c_str(), 1);
-            else
-                unsetenv(name);
+
+    Slot& acquire(GlDriver driver) {
+        const std::lock_guard lock(mutex_);
+        for (Slot& slot : slots_)
+            if (slot.users > 0 && slot.driver == driver) {
+                ++slot.users;
+                return slot;
+            }
+        for (Slot& slot : slots_)
+            if (slot.users == 0 && initialise(slot, driver)) return slot;
+        if (slots_[0].users > 0 && slots_[1].users > 0)
+            throw NoDisplayLeft(
+                "--backend egl{}{}: this process already holds EGL displays for {} and {}; "
+                "Mesa sets a display's driver once, so a third needs another process",
+                driver == GlDriver::Default ? "" : ":", toString(driver), nameOf(slots_[0].driver),
+                nameOf(slots_[1].driver));
+        fail("cannot open a headless EGL display (surfaceless or device platform)");
     }
-    DriverEnvironment(const DriverEnvironment&) = delete;
-    DriverEnvironment& operator=(const DriverEnvironment&) = delete;
+
+    void release(Slot& slot) {
+        const std::lock_guard lock(mutex_);
+        if (--slot.users == 0) {
+            eglTerminate(slot.display);
+            slot.display = EGL_NO_DISPLAY;
+        }
+    }
 
 private:
-    static std::mutex& mutex() {
-        static std::mutex m;
-        return m;
+    Displays() {
+        slots_[0].platform = "surfaceless";
+        slots_[1].platform = "device";
     }
-    void set(const char* name, const char* value) {
-        const char* old = std::getenv(name);
-        saved_.emplace_back(name, old ? std::optional<std::string>(old) : std::nullopt);
-        if (value)
-            setenv(name, value, 1);
-        else
-            unsetenv(name);
+    static const char* nameOf(GlDriver driver) {
+        return driver == GlDriver::Default ? "the default driver" : toString(driver);
     }
-    std::optional<std::lock_guard<std::mutex>> lock_;
-    std::vector<std::pair<const char*, std::optional<std::string>>> saved_;
+
+    // Opens the slot's display with `driver`'s environment around eglInitialize (which reads
+    // it); false where the platform is missing or will not start.
+    static bool initialise(Slot& slot, GlDriver driver) {
+        const DriverEnvironment environment(driver);
+        auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+            eglGetProcAddress("eglGetPlatformDisplayEXT"));
+        if (!getPlatformDisplay) fail("EGL has no eglGetPlatformDisplayEXT");
+        EGLDisplay display = EGL_NO_DISPLAY;
+        if (std::string_view(slot.platform) == "surfaceless") {
+            const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+            const std::string extensions = clientExtensions ? clientExtensions : "";
+            if (extensions.find("EGL_MESA_platform_surfaceless") != std::string::npos)
+                display =
+                    getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+        } else {
+            display = deviceDisplay(getPlatformDisplay);
+        }
+        EGLint major = 0, minor = 0;
+        if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) return false;
+        slot.display = display;
+        slot.driver = driver;
+        slot.users = 1;
+        return true;
+    }
+
+    static EGLDisplay deviceDisplay(PFNEGLGETPLATFORMDISPLAYEXTPROC getPlatformDisplay) {
+        auto queryDevices =
+            reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+        if (!queryDevices) return EGL_NO_DISPLAY;
+        EGLDeviceEXT devices[8];
+        EGLint count = 0;
+        if (!queryDevices(8, devices, &count) || count == 0) return EGL_NO_DISPLAY;
+        return getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[0], nullptr);
+    }
+
+    std::mutex mutex_;
+    Slot slots_[2];
 };
 
 class EglContext final : public Context {
 public:
-    explicit EglContext(GlDriver driver) {
-        const DriverEnvironment environment(driver); // read by eglInitialize
-        const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-        const std::string extensions = clientExtensions ? clientExtensions : "";
-        auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-            eglGetProcAddress("eglGetPlatformDisplayEXT"));
-        if (!getPlatformDisplay) fail("EGL has no eglGetPlatformDisplayEXT");
-        if (extensions.find("EGL_MESA_platform_surfaceless") != std::string::npos)
-            display_ =
-                getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-        EGLint major = 0, minor = 0;
-        if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor)) {
-            platform_ = "device";
-            display_ = deviceDisplay(getPlatformDisplay);
-            if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor))
-                fail("cannot open a headless EGL display (surfaceless or device platform)");
+    explicit EglContext(GlDriver driver)
+        : slot_(Displays::instance().acquire(driver)), display_(slot_.display) {
+        try {
+            start();
+        } catch (...) {
+            Displays::instance().release(slot_);
+            throw;
         }
+    }
+
+    ~EglContext() override {
+        eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
+        Displays::instance().release(slot_);
+    }
+
+    const char* backendName() const override { return "egl"; }
+
+    void makeCurrent() const override {
+        // EGL still counts its context as current after OSMesa took libglapi's slot and would
+        // skip a plain eglMakeCurrent: release it first.
+        if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT) ||
+            !eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+            throw Error("--backend egl: cannot make the EGL context current again");
+    }
+
+private:
+    void start() {
         if (!eglBindAPI(EGL_OPENGL_ES_API)) fail("cannot bind the OpenGL ES API");
         const EGLint contextAttributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION,
                                             0, EGL_NONE};
@@ -123,25 +186,6 @@ public:
                  "--backend egl");
     }
 
-    ~EglContext() override {
-        if (display_ != EGL_NO_DISPLAY) {
-            eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-            if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
-            eglTerminate(display_);
-        }
-    }
-
-    const char* backendName() const override { return "egl"; }
-
-    void makeCurrent() const override {
-        // EGL still counts its context as current after OSMesa took libglapi's slot and would
-        // skip a plain eglMakeCurrent: release it first.
-        if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT) ||
-            !eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
-            throw Error("--backend egl: cannot make the EGL context current again");
-    }
-
-private:
     Facts platformFacts() const override {
         const auto text = [this](EGLint name) {
             const char* s = eglQueryString(display_, name);
@@ -153,23 +197,12 @@ private:
         return {{"EGL_VENDOR", text(EGL_VENDOR)},
                 {"EGL_VERSION", text(EGL_VERSION)},
                 {"EGL_CLIENT_APIS", text(EGL_CLIENT_APIS)},
-                {"EGL platform", platform_}};
+                {"EGL platform", slot_.platform}};
     }
 
-    static EGLDisplay deviceDisplay(PFNEGLGETPLATFORMDISPLAYEXTPROC getPlatformDisplay) {
-        auto queryDevices =
-            reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-        if (!queryDevices) return EGL_NO_DISPLAY;
-        EGLDeviceEXT devices[8];
-        EGLint count = 0;
-        if (!queryDevices(8, devices, &count) || count == 0) return EGL_NO_DISPLAY;
-        return getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[0], nullptr);
-    }
-
-    EGLDisplay display_ = EGL_NO_DISPLAY;
+    Displays::Slot& slot_;
+    EGLDisplay display_;
     EGLContext context_ = EGL_NO_CONTEXT;
-    // EGL_MESA_platform_surfaceless, else EGL_EXT_platform_device
-    const char* platform_ = "surfaceless";
 };
 
 } // namespace
@@ -178,6 +211,8 @@ std::unique_ptr<Context> createEglContext(GlDriver driver) {
     std::unique_ptr<Context> context;
     try {
         context = std::make_unique<EglContext>(driver);
+    } catch (const NoDisplayLeft&) {
+        throw;
     } catch (const Error&) {
         if (driver != GlDriver::Zink) throw;
         // zink runs on a Vulkan driver: lavapipe, Debian's mesa-vulkan-drivers.
@@ -190,8 +225,8 @@ std::unique_ptr<Context> createEglContext(GlDriver driver) {
     const std::string name = renderer ? reinterpret_cast<const char*>(renderer) : "?";
     if (!rendererIs(driver, name)) {
         context.reset();
-        throw Error("--backend egl:{}: Mesa gave '{}' (another EGL context of this process holds "
-                    "the display, or this Mesa has no {})",
+        throw Error("--backend egl:{}: Mesa gave '{}' (this Mesa has no {}, or the environment "
+                    "overrides it: MESA_LOADER_DRIVER_OVERRIDE)",
                     toString(driver), name, toString(driver));
     }
     return context;

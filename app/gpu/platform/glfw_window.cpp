@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "gpu/platform/driver_environment.h"
 #include "gpu/platform/glfw_api.h"
 
 namespace shadelab::gpu {
@@ -38,7 +39,10 @@ GLFWwindow* createWindow(const std::string& title, int width, int height, int cr
 
 } // namespace
 
-GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
+GlfwWindow::GlfwWindow(const std::string& title, int width, int height,
+                       std::optional<GlDriver> eglDriver) {
+    // Read by Mesa when GLFW initialises EGL, in the window's creation.
+    const DriverEnvironment environment(eglDriver.value_or(GlDriver::Default));
     glfwApi().SetErrorCallback(recordGlfwError);
     if (!environmentSet("DISPLAY") && !environmentSet("WAYLAND_DISPLAY"))
         throw Error("view: no display (DISPLAY is not set), so no window can open; "
@@ -52,7 +56,7 @@ GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
     // built-in sphere at 800x600, 4.3 ms a frame through GLX against 19 ms through EGL).
     // SHADELAB_VIEW_CONTEXT=egl or =glx asks for one only.
     const char* forcedApi = std::getenv("SHADELAB_VIEW_CONTEXT");
-    const std::string forced = forcedApi ? forcedApi : "";
+    const std::string forced = eglDriver ? "egl" : forcedApi ? forcedApi : "";
     if (forced != "egl") {
         window_ = createWindow(title, width, height, GLFW_NATIVE_CONTEXT_API);
         backendName_ = "glfw-glx";
@@ -73,6 +77,13 @@ GlfwWindow::GlfwWindow(const std::string& title, int width, int height) {
                 return reinterpret_cast<void*>(glfwApi().GetProcAddress(name));
             },
             "view");
+        if (eglDriver && *eglDriver != GlDriver::Default) {
+            const GLubyte* renderer = gl_.GetString(GL_RENDERER);
+            const std::string name = renderer ? reinterpret_cast<const char*>(renderer) : "?";
+            if (!rendererIs(*eglDriver, name))
+                throw Error("view --backend egl:{}: Mesa gave '{}' (this Mesa has no {})",
+                            toString(*eglDriver), name, toString(*eglDriver));
+        }
     } catch (...) {
         glfwApi().DestroyWindow(window_);
         glfwApi().Terminate();

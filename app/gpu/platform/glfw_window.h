@@ -2,6 +2,7 @@
 // The viewer's window: a GLFW window with an OpenGL ES 3.0 context, made current on the calling
 // thread, its GlApi loaded through glfwGetProcAddress. A Context like the headless ones, so
 // gpu::Renderer draws into it unchanged (into the default framebuffer, with draw()).
+#include <optional>
 #include <string>
 
 #include "gpu/platform/context.h"
@@ -13,8 +14,11 @@ namespace shadelab::gpu {
 class GlfwWindow final : public Context {
 public:
     // Opens a window of width x height screen coordinates. Throws Error in one line when there
-    // is no display (pointing to `shadelab render`) or no GLES 3 context can be had.
-    GlfwWindow(const std::string& title, int width, int height);
+    // is no display (pointing to `shadelab render`) or no GLES 3 context can be had. With
+    // `eglDriver` the context is EGL's (not GLX's) with that Mesa driver, checked against
+    // GL_RENDERER as the headless contexts are (`view --backend egl:softpipe`).
+    GlfwWindow(const std::string& title, int width, int height,
+               std::optional<GlDriver> eglDriver = std::nullopt);
     ~GlfwWindow() override;
     GlfwWindow(const GlfwWindow&) = delete;
     GlfwWindow& operator=(const GlfwWindow&) = delete;
