@@ -50,8 +50,15 @@ ChartAxes timeAgainstErrorAxes(std::string title) {
     return axes;
 }
 
-Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
+// The Pareto chart of `backend` (the shown one, or another GPU backend: a chart per driver), at
+// the shown precision and size.
+Chart paretoChart(const BenchResults& results, const BenchScene& scene,
+                  render::BackendKind backend) {
     const BenchConfig& config = results.config;
+    const auto drawnHere = [&](const BenchCell& cell) {
+        return cell.backend == backend && cell.precision == shownPrecision(config) &&
+               isAtReferenceSize(config, cell);
+    };
     std::vector<ChartSeries> series;
     for (std::size_t m = 0; m < config.modes.size(); ++m) {
         ChartSeries curve;
@@ -59,7 +66,7 @@ Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
         curve.color = chartColor(m);
         for (const BenchRow& row : results.rows)
             if (!row.cell.isAuto() && row.cell.scene.name == scene.name &&
-                row.cell.mode == config.modes[m] && isShown(config, row.cell) &&
+                row.cell.mode == config.modes[m] && drawnHere(row.cell) &&
                 row.cell.interpolation == Interpolation::Perspective &&
                 row.cell.lights == shownLightCount(scene))
                 curve.points.push_back(timeAgainstError(row));
@@ -73,13 +80,14 @@ Chart paretoChart(const BenchResults& results, const BenchScene& scene) {
         curve.dashes = kVariantDashes;
         for (const BenchRow& row : results.rows)
             if (row.cell.isAuto() && row.cell.budget == config.budgets[b] &&
-                row.cell.scene.name == scene.name && isShown(config, row.cell))
+                row.cell.scene.name == scene.name && drawnHere(row.cell))
                 curve.points.push_back(timeAgainstError(row));
         if (!curve.points.empty()) series.push_back(std::move(curve));
     }
     return {timeAgainstErrorAxes(
-                fmt::format("{}: frame time against error ({}), labelled by tessellation",
-                            scene.name, shownSettings(config))),
+                fmt::format("{}: frame time against error ({} {}, {}), labelled by tessellation",
+                            scene.name, render::toString(backend), toString(shownPrecision(config)),
+                            sizeText(referenceSize(config)))),
             std::move(series)};
 }
 
@@ -217,12 +225,32 @@ Image contactSheet(const BenchResults& results) {
 
 } // namespace
 
+std::vector<render::BackendKind> otherGpuBackends(const BenchConfig& config) {
+    std::vector<render::BackendKind> others;
+    for (render::BackendKind backend : config.backends)
+        if (render::isGpu(backend) && backend != shownBackend(config) &&
+            std::find(others.begin(), others.end(), backend) == others.end())
+            others.push_back(backend);
+    return others;
+}
+
+std::string paretoChartName(render::BackendKind backend) {
+    std::string name = std::string("pareto-") + render::toString(backend);
+    std::replace(name.begin(), name.end(), ':', '-');
+    return name;
+}
+
 Figures drawFigures(const BenchResults& results, ChartFormats formats) {
     Figures figures;
     const BenchConfig& config = results.config;
     if (config.scenes.empty()) return figures;
     std::vector<std::pair<std::string, Chart>> charts;
-    charts.emplace_back("pareto", paretoChart(results, config.scenes.front()));
+    charts.emplace_back("pareto",
+                        paretoChart(results, config.scenes.front(), shownBackend(config)));
+    // Each other GPU backend (another Mesa driver) its own.
+    for (render::BackendKind backend : otherGpuBackends(config))
+        charts.emplace_back(paretoChartName(backend),
+                            paretoChart(results, config.scenes.front(), backend));
     // Beside it, where more than egl highp was measured.
     if (config.backends.size() * config.precisions.size() > 1)
         charts.emplace_back("backends", backendsChart(results, config.scenes.front()));

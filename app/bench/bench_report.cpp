@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "bench/bench_figures.h"
 #include "bench/cost_fit.h"
 #include "core/statistics.h"
 
@@ -939,6 +940,9 @@ std::string reportPictures(const BenchResults& results, const fs::path& outDir,
     const BenchConfig& c = results.config;
     std::string text =
         fmt::format("![Pareto chart: frame time against error]({}/pareto.{})\n\n", links, chart);
+    for (render::BackendKind backend : otherGpuBackends(results.config))
+        text += fmt::format("![Pareto chart on {}]({}/{}.{})\n\n", render::toString(backend), links,
+                            paretoChartName(backend), chart);
     if (results.shards.size() > 1)
         text += "The charts put each tessellation at its own shard's frame time: between "
                 "tessellations measured in "

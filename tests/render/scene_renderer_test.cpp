@@ -77,5 +77,44 @@ TEST(BackendNames, OneParserWithOneRefusal) {
     }
 }
 
+// Two Mesa drivers live in one process, each on its own EGL display and each its own renderer
+// (issue 41); a third is refused in one line while both are held, and GpuContexts makes room
+// for it by closing the least recently used, its renderers first.
+TEST(Drivers, TwoAtOnceAndAThirdByClosingTheLeastUsed) {
+    const Scene scene = proceduralScene("sphere:8");
+    const Frame frame = frameOf(scene);
+    {
+        const auto llvmpipe = render::makeSceneRenderer(render::BackendKind::EglLlvmpipe, scene);
+        const auto softpipe = render::makeSceneRenderer(render::BackendKind::EglSoftpipe, scene);
+        EXPECT_NE(llvmpipe->description().find(", llvmpipe"), std::string::npos);
+        EXPECT_NE(softpipe->description().find(", softpipe"), std::string::npos);
+        // Drawn in turn, each stays its own driver (the same image, within a step or two).
+        EXPECT_EQ(llvmpipe->render(frame).width(), softpipe->render(frame).width());
+        EXPECT_NE(softpipe->description().find(", softpipe"), std::string::npos);
+        try {
+            render::makeSceneRenderer(render::BackendKind::EglZink, scene);
+            ADD_FAILURE() << "a third driver was started while two displays were held";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("a third needs another process"),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+    render::GpuContexts contexts;
+    std::vector<render::BackendKind> closed;
+    for (render::BackendKind kind :
+         {render::BackendKind::EglLlvmpipe, render::BackendKind::EglSoftpipe,
+          render::BackendKind::EglZink, render::BackendKind::EglLlvmpipe}) {
+        contexts.makeRoomFor(kind, [&](render::BackendKind c) { closed.push_back(c); });
+        const auto renderer = render::makeSceneRenderer(kind, scene, {}, &contexts);
+        const std::string driver = render::toString(kind);
+        EXPECT_NE(renderer->description().find(driver.substr(4)), std::string::npos)
+            << renderer->description();
+    }
+    // zink closed llvmpipe (used first), llvmpipe again closed softpipe.
+    EXPECT_EQ(closed,
+              (std::vector{render::BackendKind::EglLlvmpipe, render::BackendKind::EglSoftpipe}));
+}
+
 } // namespace
 } // namespace shadelab

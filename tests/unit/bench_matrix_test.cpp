@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/bench_figures.h"
 #include "bench/bench_matrix.h"
 #include "core/error.h"
 
@@ -128,6 +129,27 @@ TEST(BenchMatrix, AutoCellsPerBudgetOnTheGpuBackendsAtHighp) {
     mediumOnly.precisions = {Precision::Mediump};
     for (const BenchCell& cell : expandMatrix(mediumOnly))
         EXPECT_FALSE(cell.isAuto()) << cell.label();
+}
+
+} // namespace
+} // namespace shadelab::bench
+
+namespace shadelab::bench {
+namespace {
+
+// A Pareto chart per GPU backend (issue 41: one per Mesa driver): the shown backend's is
+// pareto.png, each other GPU backend's is named after it; the cpu backend gets none.
+TEST(BenchFigures, EachOtherGpuBackendHasAParetoChartOfItsOwn) {
+    BenchConfig config;
+    config.backends = {render::BackendKind::EglLlvmpipe, render::BackendKind::Cpu,
+                       render::BackendKind::EglSoftpipe, render::BackendKind::EglZink};
+    EXPECT_EQ(shownBackend(config), render::BackendKind::EglLlvmpipe);
+    const std::vector<render::BackendKind> others = otherGpuBackends(config);
+    ASSERT_EQ(others.size(), 2u);
+    EXPECT_EQ(paretoChartName(others[0]), "pareto-egl-softpipe");
+    EXPECT_EQ(paretoChartName(others[1]), "pareto-egl-zink");
+    config.backends = {render::BackendKind::Egl, render::BackendKind::Cpu};
+    EXPECT_TRUE(otherGpuBackends(config).empty());
 }
 
 } // namespace
