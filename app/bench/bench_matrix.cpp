@@ -22,7 +22,8 @@ render::BackendKind parseBackend(const std::string& text, const std::string& whe
     const render::BackendKind kind = render::parseBackendName(text, where);
     if (kind == render::BackendKind::Exact)
         throw Error(
-            "{}: 'exact' is the bench's reference, not a backend it measures (egl, osmesa or cpu)",
+            "{}: 'exact' is the bench's reference, not a backend it measures (egl, egl:DRIVER, "
+            "osmesa or cpu)",
             where);
     return kind;
 }

@@ -22,8 +22,12 @@ constexpr const char* kFormat = "shadelab-cost-model";
 constexpr std::int64_t kFormatVersion = 1;
 constexpr std::uintmax_t kMaxFileBytes = 1u << 20;
 
+// render::backendNames() less exact (choice lies below render: the names are repeated here,
+// and tests/unit/cost_model_test.cpp holds them to render's).
 bool isKnownBackend(std::string_view name) {
-    return name == "egl" || name == "osmesa" || name == "cpu";
+    for (std::string_view known : kCalibratedBackends)
+        if (name == known) return true;
+    return false;
 }
 
 } // namespace
@@ -72,7 +76,9 @@ std::vector<FittedModel> readCostFile(const std::filesystem::path& path) {
         FittedModel f;
         f.backend = jsonString(m, "backend", at, 16);
         if (!isKnownBackend(f.backend))
-            throw Error("{}: unknown backend '{}' (egl, osmesa, cpu)", at, f.backend);
+            throw Error("{}: unknown backend '{}' (egl, egl:llvmpipe, egl:softpipe, egl:zink, "
+                        "osmesa, cpu)",
+                        at, f.backend);
         for (const FittedModel& earlier : out)
             if (earlier.backend == f.backend)
                 throw Error("{}: a second model for {}", at, f.backend);

@@ -14,6 +14,10 @@
 
 namespace shadelab::choice {
 
+// The backends a cost model is fitted for: render::backendNames() less exact.
+inline constexpr std::string_view kCalibratedBackends[] = {
+    "egl", "egl:llvmpipe", "egl:softpipe", "egl:zink", "osmesa", "cpu"};
+
 // The threads that rasterise on a backend: llvmpipe's LP_NUM_THREADS where set, else the
 // CPUs (at most 16, llvmpipe's limit in Mesa 22); the cpu reference's hardware threads.
 int rasteriserThreads(std::string_view backend);
@@ -21,7 +25,7 @@ int rasteriserThreads(std::string_view backend);
 std::string cpuDriverDescription();
 
 struct FittedModel {
-    std::string backend; // "egl", "osmesa", "cpu"
+    std::string backend; // one of kCalibratedBackends
     std::string driver;  // the GL strings of the context it was fitted on
     int threads = 0;     // rasteriserThreads when fitted
     std::string machine; // machineDescription()

@@ -58,7 +58,7 @@ void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& 
         if (backend == BackendKind::Exact)
             throw Error(
                 "--mode auto: the exact backend ray-casts the surfaces and draws no candidates; "
-                "choose on egl, osmesa or cpu");
+                "choose on egl (or egl:DRIVER), osmesa or cpu");
     // The budget is measured against Phong at highp (the cpu backend: float or double), and a
     // mediump drawing is not one of the candidates.
     if (render.precision == "mediump")

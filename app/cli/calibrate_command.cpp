@@ -46,7 +46,8 @@ std::vector<render::BackendKind> parseBackends(const std::string& text) {
         if (!seen) out.push_back(kind);
     }
     if (out.empty())
-        throw Error("--backends '{}': name at least one backend (egl, osmesa, cpu)", text);
+        throw Error("--backends '{}': name at least one backend (egl, egl:DRIVER, osmesa, cpu)",
+                    text);
     return out;
 }
 
@@ -245,7 +246,8 @@ Command addCalibrateCommand(CLI::App& app) {
                                         "cost of each term, write the file render, compare, view "
                                         "and bench read (about 50 s a backend)");
     sub->add_option("--backends", command->backends,
-                    "comma-separated: egl, osmesa, cpu (default egl,osmesa)");
+                    "comma-separated: egl, egl:llvmpipe, egl:softpipe, egl:zink, osmesa, cpu "
+                    "(default egl,osmesa)");
     sub->add_option(
         "-o,--out", command->out,
         "the cost-model file to write (default $SHADELAB_COST_MODEL, else "

@@ -150,9 +150,10 @@ Command addCompareCommand(CLI::App& app) {
         "compare", "render on a GPU backend and on the CPU reference, compare the images; exit 0 "
                    "within tolerance, 1 over it, 2 on error");
     addModeOption(*sub, command->mode);
-    addRenderOptions(*sub, command->options, DrawTarget::Headless,
-                     "the first renderer: egl, osmesa, cpu or exact");
-    sub->add_option("--against", command->against, "the second renderer: egl, osmesa, cpu or exact")
+    addRenderOptions(
+        *sub, command->options, DrawTarget::Headless,
+        "the first renderer: egl, egl:llvmpipe, egl:softpipe, egl:zink, osmesa, cpu or exact");
+    sub->add_option("--against", command->against, "the second renderer, any of --backend's")
         ->check(oneOf(render::backendNames()))
         ->capture_default_str();
     sub->add_option("--save", command->save,

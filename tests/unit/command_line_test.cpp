@@ -154,7 +154,10 @@ TEST(CommandLine, HelpListsOnlyWhatTheCommandUses) {
     const std::string compare = helpText(cli.app, "compare");
     EXPECT_NE(compare.find("1.5/255"), std::string::npos) << compare;
     EXPECT_EQ(compare.find("0.00588"), std::string::npos) << compare;
-    EXPECT_NE(compare.find("the first renderer: egl, osmesa, cpu or exact"), std::string::npos)
+    EXPECT_NE(
+        compare.find(
+            "the first renderer: egl, egl:llvmpipe, egl:softpipe, egl:zink, osmesa, cpu or exact"),
+        std::string::npos)
         << compare;
     try {
         helpText(cli.app, "comapre");

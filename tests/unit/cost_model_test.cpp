@@ -16,6 +16,7 @@
 #include "choice/cost_model.h"
 #include "choice/draw_work.h"
 #include "core/error.h"
+#include "render/backend.h"
 #include "support/test_gltf.h"
 
 namespace shadelab {
@@ -221,6 +222,29 @@ TEST(CostFile, ReadsBackWhatItWritesAndIsUsedOnlyForItsDriverAndThreads) {
         choice::chooseCostModel("cpu", choice::cpuDriverDescription());
     EXPECT_EQ(cpu.warning, "");
     EXPECT_EQ(cpu.source, "shipped");
+}
+
+// Every backend that draws triangles, Mesa's drivers included, has a shipped model and may be
+// calibrated into the file (issue 41: each driver its own cost constants); exact has neither.
+TEST(CostFile, EveryDriverHasItsOwnModel) {
+    std::set<std::string> calibrated(std::begin(choice::kCalibratedBackends),
+                                     std::end(choice::kCalibratedBackends));
+    for (const std::string& name : render::backendNames()) {
+        EXPECT_EQ(calibrated.count(name), name == "exact" ? 0u : 1u) << name;
+        if (name != "exact") EXPECT_NO_THROW(choice::costModelShipped(name)) << name;
+    }
+    EXPECT_THROW(choice::costModelShipped("exact"), Error);
+    // softpipe's is its own: its per-pixel Phong light term is not llvmpipe's.
+    EXPECT_NE(choice::costModelShipped("egl:softpipe").ms, choice::costModelShipped("egl").ms);
+    EXPECT_EQ(choice::costModelShipped("egl:llvmpipe").ms, choice::costModelShipped("egl").ms);
+    test::TempDir dir;
+    const auto path = dir / "cost-model.json";
+    writeText(path, choice::costFileText({fitted("egl:softpipe", "softpipe"),
+                                          fitted("egl:zink", "zink (llvmpipe)")}));
+    const std::vector<choice::FittedModel> back = choice::readCostFile(path);
+    ASSERT_EQ(back.size(), 2u);
+    EXPECT_EQ(back[0].backend, "egl:softpipe");
+    EXPECT_EQ(back[1].backend, "egl:zink");
 }
 
 TEST(CostFile, ABrokenOrMissingFileIsNamedAndTheShippedModelDecides) {
