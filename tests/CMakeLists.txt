@@ -170,6 +170,11 @@ set_tests_properties(suite_shipped PROPERTIES LABELS suite TIMEOUT 180)
 add_test(NAME suite_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/shard_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(suite_shards PROPERTIES LABELS suite TIMEOUT 300)
+# JUnit XML (label suite; about 5 s here): suite run's junit.xml and suite junit read back by
+# Debian's python3-junitparser, every status, hostile names, --limit and --template.
+add_test(NAME suite_junit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/junit_test.sh $<TARGET_FILE:shadelab>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(suite_junit PROPERTIES LABELS suite TIMEOUT 180)
 # Files from strangers in CI (label suite): shard folders, run folders, --out, baselines, skips,
 # flakes, suites and bench.json files written to lead outside, crash, hang or exhaust; nothing
 # outside changes, refusals are one line, the largest inputs' peak memory is bounded.

@@ -1,4 +1,4 @@
-// shadelab suite run|list: pixel-diff runs over a model corpus in long-lived workers
+// shadelab suite run|list|merge|junit: pixel-diff runs over a model corpus in long-lived workers
 // (app/suite/, docs/suite.md); `suite worker` is the worker, started by `suite run` only.
 #include <signal.h>
 #include <sys/prctl.h>
@@ -9,9 +9,11 @@
 #include <thread>
 
 #include "cli/commands.h"
+#include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/process_info.h"
 #include "suite/case_runner.h"
+#include "suite/junit.h"
 #include "suite/merge.h"
 #include "suite/suite_file.h"
 #include "suite/suite_run.h"
@@ -29,6 +31,10 @@ struct SuiteCommand {
     std::vector<std::filesystem::path> mergeRuns;
     std::filesystem::path mergeOut;
     std::vector<std::string> workerBackends;
+    // suite junit
+    std::filesystem::path junitResults, junitOut;
+    std::optional<std::size_t> junitLimit;
+    std::string junitTemplate, junitName = "shadelab";
 };
 
 // --shard K/N, or deqp-runner's --fraction N [--fraction-start K] (K defaults to 1).
@@ -151,6 +157,44 @@ CLI::App* addMergeCommand(CLI::App& suite, SuiteCommand& command) {
     return merge;
 }
 
+CLI::App* addJunitCommand(CLI::App& suite, SuiteCommand& command) {
+    CLI::App* junit = suite.add_subcommand(
+        "junit", "write a results.csv or failures.csv as JUnit XML, the report CI systems show");
+    junit->add_option("RESULTS", command.junitResults, "a run's results.csv or failures.csv")
+        ->type_name("FILE")
+        ->required();
+    junit->add_option("--output,-o", command.junitOut, "the JUnit XML file to write")
+        ->type_name("FILE")
+        ->required();
+    junit
+        ->add_option("--limit", command.junitLimit,
+                     "list at most N failing cases (deqp-runner's --limit; the rest counted in "
+                     "the property failures_not_listed)")
+        ->type_name("N");
+    junit
+        ->add_option("--template", command.junitTemplate,
+                     "a URL added to each failure, {{testcase}} replaced by the case's name "
+                     "(deqp-runner's --template)")
+        ->type_name("URL");
+    junit->add_option("--name", command.junitName, "the testsuite's name")->capture_default_str();
+    return junit;
+}
+
+// suite junit: the rows read as a stranger's file, the XML written whole or not at all.
+int writeJunit(const SuiteCommand& command) {
+    const suite::ResultsFile results = suite::readResults(command.junitResults);
+    suite::JunitOptions options;
+    options.suiteName = command.junitName;
+    if (command.junitLimit) options.limit = *command.junitLimit;
+    options.urlTemplate = command.junitTemplate;
+    const Provenance provenance =
+        results.provenance.empty() ? Provenance{} : *results.provenance.front();
+    FileSet files;
+    files.stage(command.junitOut, suite::junitXml(results.rows, provenance, options));
+    files.commit();
+    return kExitOk;
+}
+
 CLI::App* addWorkerCommand(CLI::App& suite, SuiteCommand& command) {
     CLI::App* worker = suite.add_subcommand("worker", "");
     worker->group(""); // started by suite run, not by people: not in the help
@@ -187,15 +231,17 @@ Command addSuiteCommand(CLI::App& app) {
     CLI::App* run = addRunCommand(*sub, *command);
     CLI::App* list = addListCommand(*sub, *command);
     CLI::App* merge = addMergeCommand(*sub, *command);
+    CLI::App* junit = addJunitCommand(*sub, *command);
     CLI::App* worker = addWorkerCommand(*sub, *command);
 
-    return [command, sub, run, list, merge, worker]() {
+    return [command, sub, run, list, merge, junit, worker]() {
         if (!sub->parsed()) return -1;
         if (worker->parsed()) return runWorker(command->workerBackends);
         if (list->parsed()) return listCases(*command);
         if (merge->parsed())
             return suite::mergeRuns(command->mergeRuns, command->mergeOut, std::cout);
         if (run->parsed()) return runCases(*command);
+        if (junit->parsed()) return writeJunit(*command);
         return -1;
     };
 }

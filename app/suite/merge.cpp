@@ -14,6 +14,7 @@
 #include "core/text.h"
 #include "suite/attachments.h"
 #include "suite/expectations.h"
+#include "suite/junit.h"
 #include "suite/results.h"
 #include "suite/run_record.h"
 
@@ -295,6 +296,8 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
     files.stage(out / "failures.csv", text.failures);
     files.stage(out / "report.json", document.dump(2) + "\n");
     files.stage(out / "report.md", md);
+    files.stage(out / "junit.xml",
+                junitXml(rows, report.provenance, {.suiteName = report.suiteName}));
     files.commit();
     const RunCounts counts = countRows(rows);
     stream << fmt::format("suite {}: {} shards merged: {} cases: {}; the longest shard's summed "

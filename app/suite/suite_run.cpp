@@ -16,6 +16,7 @@
 #include "suite/append_file.h"
 #include "suite/attachments.h"
 #include "suite/expectations.h"
+#include "suite/junit.h"
 #include "suite/results.h"
 #include "suite/run_record.h"
 #include "suite/stop_signals.h"
@@ -327,6 +328,8 @@ void writeFinalFiles(const fs::path& dir, bool stopped, const FinalRows& rows,
     }
     files.stageInside(dir, "report.json", reportJson(report, rows.rows).dump(2) + "\n");
     files.stageInside(dir, "report.md", reportMarkdown(report, rows.rows));
+    files.stageInside(dir, "junit.xml",
+                      junitXml(rows.rows, report.provenance, {.suiteName = report.suiteName}));
     files.commit();
 }
 

@@ -131,6 +131,10 @@ csvq "$work/merged/results.csv" status >"$work/merged.statuses"
 cmp -s "$work/base.statuses" "$work/merged.statuses" && pass \
     || fail "merge: (case,status) differ from the unsharded run's: $(diff "$work/base.statuses" "$work/merged.statuses" | head -5 | tr '\n' ' ')"
 [ "$(rows "$work/merged/failures.csv")" -eq 0 ] && pass || fail "merge: failures.csv holds $(csvq "$work/merged/failures.csv" status)"
+# The merged junit.xml holds the 132 cases in the suite's order (tests/suite/junit_test.sh reads
+# its contents with a JUnit parser).
+grep -q '<testsuite name="shipped" tests="132" failures="0" errors="0" skipped="0"' "$work/merged/junit.xml" \
+    && [ "$(grep -c '<testcase ' "$work/merged/junit.xml")" -eq 132 ] && pass || fail "merge: junit.xml: $(head -3 "$work/merged/junit.xml")"
 # Each row keeps its own shard's provenance: the command line that ran it.
 for k in 1 2 3 4; do sed "s|\$|,$k|" "$work/hash$k.names"; done >"$work/shard-of"
 csvq "$work/merged/results.csv" command_line | awk -F, -v dir="$work/hash/" '

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "suite/case_runner.h"
 #include "suite/expectations.h"
+#include "suite/junit.h"
 #include "suite/results.h"
 #include "suite/shards.h"
 #include "suite/suite_file.h"
@@ -555,6 +556,50 @@ TEST(Csv, QuotesWhatNeedsItAndReadsItBack) {
     EXPECT_EQ(records[1], (std::vector<std::string>{"x", "y"}));
     EXPECT_EQ(records[2], (std::vector<std::string>{"last", "unfinished"}));
     EXPECT_EQ(reader.completeBytes(), text.size() - std::string("last,unfinished").size());
+}
+
+// JUnit's text (suite/junit.h): XML's five characters escaped, UTF-8 kept, what XML 1.0
+// cannot hold as \xNN: control bytes, stray, overlong and surrogate sequences.
+TEST(Junit, TextIsEscapedAndOnlyValidUtf8Kept) {
+    EXPECT_EQ(xmlEscaped("a<&\">'b"), "a&lt;&amp;&quot;&gt;&apos;b");
+    EXPECT_EQ(xmlEscaped("tab\tline\n"), "tab&#9;line&#10;");
+    EXPECT_EQ(xmlEscaped("caf\xc3\xa9 \xe2\x82\xac"), "caf\xc3\xa9 \xe2\x82\xac"); // é €
+    EXPECT_EQ(xmlEscaped("\x01\x1b[31m"), "\\x01\\x1b[31m");
+    EXPECT_EQ(xmlEscaped("\xff"), "\\xff");
+    EXPECT_EQ(xmlEscaped("\xc0\x80"), "\\xc0\\x80");          // overlong NUL
+    EXPECT_EQ(xmlEscaped("\xed\xa0\x80"), "\\xed\\xa0\\x80"); // a surrogate
+    EXPECT_EQ(xmlEscaped("\xe2\x82"), "\\xe2\\x82");          // cut short
+}
+
+TEST(Junit, EachStatusIsWrittenAsCiSystemsShowIt) {
+    std::vector<ResultRow> rows;
+    for (const char* status : {"pass", "fail", "crash", "skip", "flake"}) {
+        ResultRow row;
+        row.name = fmt::format("m/{}/egl/8x8/default", status);
+        row.status = status;
+        row.detail = status;
+        rows.push_back(row);
+    }
+    rows[1].heatmap = "heatmaps/m/fail/egl/8x8/default.png";
+    Provenance provenance;
+    provenance.date = "2026-12-24T12:00:00Z";
+    const std::string xml = junitXml(rows, provenance, {.suiteName = "s"});
+    EXPECT_NE(xml.find(R"(tests="5" failures="1" errors="1" skipped="1")"), std::string::npos)
+        << xml;
+    EXPECT_NE(xml.find(R"(timestamp="2026-12-24T12:00:00")"), std::string::npos) << xml;
+    EXPECT_NE(xml.find(R"(<testcase classname="m" name="pass/egl/8x8/default" time="0.000"/>)"),
+              std::string::npos)
+        << xml;
+    EXPECT_NE(xml.find(R"(<failure type="fail" message="fail">fail</failure>)"), std::string::npos);
+    EXPECT_NE(xml.find("[[ATTACHMENT|heatmaps/m/fail/egl/8x8/default.png]]"), std::string::npos);
+    EXPECT_NE(xml.find(R"(<error type="crash")"), std::string::npos);
+    EXPECT_NE(xml.find(R"(<skipped type="skip")"), std::string::npos);
+    EXPECT_NE(xml.find(R"(<flakyFailure type="flake")"), std::string::npos);
+    // --limit 0: no failing testcase, both counted as not listed.
+    const std::string none = junitXml(rows, provenance, {.limit = 0});
+    EXPECT_NE(none.find(R"(tests="3" failures="0" errors="0" skipped="1")"), std::string::npos)
+        << none;
+    EXPECT_NE(none.find(R"(<property name="failures_not_listed" value="2"/>)"), std::string::npos);
 }
 
 } // namespace
