@@ -295,25 +295,7 @@ Frame cellFrame(const Scene& framing, const BenchCell& cell, const BenchConfig& 
         for (LightEye& light : frame.lights)
             light.position = vec4(glm::normalize(vec3(-0.6f, 0.6f, 1.0f)), 0.0f);
     }
-    if (cell.lights > 1 && frame.lights.size() == 1) {
-        const LightEye first = frame.lights.front();
-        const BoundingSphere bounds = boundingSphere(framing);
-        const dvec3 centerEye = dvec3(frame.eyeFromWorld * dvec4(bounds.center, 1.0));
-        const dvec3 offset =
-            dvec3(first.position) - (first.position.w != 0.0f ? centerEye : dvec3(0.0));
-        frame.lights.clear();
-        for (int i = 0; i < cell.lights; ++i) {
-            const double angle = 2.0 * glm::pi<double>() * i / cell.lights;
-            const double c = std::cos(angle), s = std::sin(angle);
-            // About the eye's z axis, the view direction: x and y turn, the depth stays.
-            const dvec3 turned(c * offset.x - s * offset.y, s * offset.x + c * offset.y, offset.z);
-            LightEye light = first;
-            light.position = first.position.w != 0.0f ? vec4(vec3(centerEye + turned), 1.0f)
-                                                      : vec4(vec3(turned), 0.0f);
-            light.diffuse = first.diffuse / static_cast<float>(cell.lights);
-            frame.lights.push_back(light);
-        }
-    }
+    lightsInARing(frame, framing, cell.lights);
     return frame;
 }
 

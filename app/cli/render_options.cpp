@@ -121,6 +121,11 @@ void addLightOptions(CLI::App& command, RenderOptions& o) {
     command.add_option("--specular", o.specular,
                        "specular light colour R,G,B; default 0.7,0.7,0.7");
     command.add_option("--shininess", o.shininess, "Phong exponent alpha")->capture_default_str();
+    command
+        .add_option("--lights", o.lights,
+                    "the one light as N lights (1 to 16) in a ring about the view axis, each "
+                    "1/N of its diffuse (the bench's lights study)")
+        ->capture_default_str();
     command.add_option("--background", o.background,
                        "clear colour R,G,B[,A]; default 0.1,0.1,0.1,1");
 }
@@ -218,7 +223,7 @@ void setCamera(const RenderOptions& o, RenderSettings& s) {
     s.camera = o.camera;
 }
 
-// --light, --ambient, --diffuse, --specular and --shininess.
+// --light, --ambient, --diffuse, --specular, --shininess and --lights.
 void setLighting(const RenderOptions& o, RenderSettings& s) {
     if (o.light) s.lightPositionEye = vec3(parseVec3("--light", *o.light));
     if (o.ambient) s.ambient = parseColor("--ambient", *o.ambient);
@@ -227,6 +232,9 @@ void setLighting(const RenderOptions& o, RenderSettings& s) {
     if (!std::isfinite(o.shininess) || o.shininess < 0.0)
         throw Error("--shininess {}: must be a finite number >= 0", o.shininess);
     s.shininess = static_cast<float>(o.shininess);
+    if (o.lights < 1 || o.lights > 16)
+        throw Error("--lights {}: must be between 1 and 16", o.lights);
+    s.lights = o.lights;
 }
 
 // --background R,G,B[,A], each within 0..1 (alpha 1 when left out).

@@ -35,6 +35,7 @@ struct RenderOptions {
     double fov = 45.0;
     std::optional<double> znear, zfar;
     double shininess = 32.0;
+    int lights = 1; // --lights N
     std::optional<int> scene, camera;
     std::optional<std::string>
         shaders; // --shaders DIR: edited shader files instead of the built-in

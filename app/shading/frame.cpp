@@ -168,7 +168,29 @@ Frame resolveFrame(const Scene& scene, const RenderSettings& settings) {
     frame.floatDepth = settings.floatDepth;
     resolveCamera(scene, settings, frame);
     resolveLights(scene, settings, frame);
+    if (settings.lights > 1) lightsInARing(frame, scene, settings.lights);
     return frame;
+}
+
+void lightsInARing(Frame& frame, const Scene& scene, int count) {
+    if (count <= 1 || frame.lights.size() != 1) return;
+    const LightEye first = frame.lights.front();
+    const BoundingSphere bounds = boundingSphere(scene);
+    const dvec3 centerEye = dvec3(frame.eyeFromWorld * dvec4(bounds.center, 1.0));
+    const dvec3 offset =
+        dvec3(first.position) - (first.position.w != 0.0f ? centerEye : dvec3(0.0));
+    frame.lights.clear();
+    for (int i = 0; i < count; ++i) {
+        const double angle = 2.0 * glm::pi<double>() * i / count;
+        const double c = std::cos(angle), s = std::sin(angle);
+        // About the eye's z axis, the view direction: x and y turn, the depth stays.
+        const dvec3 turned(c * offset.x - s * offset.y, s * offset.x + c * offset.y, offset.z);
+        LightEye light = first;
+        light.position = first.position.w != 0.0f ? vec4(vec3(centerEye + turned), 1.0f)
+                                                  : vec4(vec3(turned), 0.0f);
+        light.diffuse = first.diffuse / static_cast<float>(count);
+        frame.lights.push_back(light);
+    }
 }
 
 InstanceMatrices instanceMatrices(const Frame& frame, const Instance& instance) {

@@ -53,6 +53,11 @@ struct Frame {
 // Throws Error for settings the scene cannot satisfy (e.g. --camera out of range).
 Frame resolveFrame(const Scene& scene, const RenderSettings& settings);
 
+// The frame's one light as `count` lights in a ring about the view axis through the scene's
+// centre, each with 1/count of its diffuse (the same specular): the bench's lights study and
+// `--lights N`. A frame with several lights of its own is left as it is.
+void lightsInARing(Frame& frame, const Scene& scene, int count);
+
 // Per instance: the lecture's uMVMatrix and uNMatrix, composed in double.
 struct InstanceMatrices {
     dmat4 eyeFromModel;       // uMVMatrix

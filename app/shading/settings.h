@@ -56,6 +56,7 @@ struct RenderSettings {
     std::optional<vec3> diffuse;          // uDiffuseLightColor
     std::optional<vec3> specular;         // uSpecularLightColor
     float shininess = 32.0f;              // the lecture's `const float shininess = 32.0`
+    int lights = 1; // --lights N: the one light as N in a ring (lightsInARing), 1 to 16
     vec4 background{0.1f, 0.1f, 0.1f, 1.0f};
 
     bool specularGuard = false; // --specular-guard: no specular where N.L <= 0

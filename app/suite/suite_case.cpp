@@ -28,6 +28,14 @@ ShadingMode modeFrom(const std::string& name) {
     throw Error("mode '{}': expected flat, gouraud or phong", name);
 }
 
+// The value whose toString is `name`.
+template <typename T>
+T namedFrom(const std::string& name, std::initializer_list<T> values, const char* what) {
+    for (T value : values)
+        if (name == toString(value)) return value;
+    throw Error("{} '{}' is not known", what, name);
+}
+
 } // namespace
 
 std::string caseNameProblem(std::string_view name) {
@@ -74,6 +82,10 @@ RenderSettings SuiteCase::settings() const {
     s.viewDirection = camera.viewDirection;
     if (camera.up) s.up = *camera.up;
     if (camera.fovYDegrees) s.fovYDegrees = *camera.fovYDegrees;
+    s.precision = precision;
+    s.normals = normals;
+    s.interpolation = interpolation;
+    s.lights = lights;
     return s;
 }
 
@@ -95,6 +107,12 @@ std::vector<std::string> SuiteCase::compareCommand() const {
     if (camera.up) words.insert(words.end(), {"--up", vec3Text(*camera.up)});
     if (camera.fovYDegrees)
         words.insert(words.end(), {"--fov", fmt::format("{}", *camera.fovYDegrees)});
+    if (precision != Precision::Highp)
+        words.insert(words.end(), {"--precision", toString(precision)});
+    if (normals != NormalSource::File) words.insert(words.end(), {"--normals", toString(normals)});
+    if (interpolation != Interpolation::Perspective)
+        words.insert(words.end(), {"--interpolation", toString(interpolation)});
+    if (lights != 1) words.insert(words.end(), {"--lights", std::to_string(lights)});
     const CompareThresholds& t = thresholds;
     words.insert(words.end(), {"--fail", numberText(t.fail), "--failpercent",
                                numberText(t.failPercent), "--hardfail", numberText(t.hardFail),
@@ -164,6 +182,12 @@ void to_json(json& j, const SuiteCase& c) {
          {"height", c.height},
          {"camera", cameraJson(c.camera)},
          {"thresholds", thresholdsJson(c.thresholds)}};
+    // Only where not the default, so that a suite without these keys keeps its case-list hash.
+    if (c.precision != Precision::Highp) j["precision"] = toString(c.precision);
+    if (c.normals != NormalSource::File) j["normals"] = toString(c.normals);
+    if (c.interpolation != Interpolation::Perspective)
+        j["interpolation"] = toString(c.interpolation);
+    if (c.lights != 1) j["lights"] = c.lights;
 }
 
 void from_json(const json& j, SuiteCase& c) {
@@ -180,6 +204,19 @@ void from_json(const json& j, SuiteCase& c) {
         c.height = j.at("height").get<int>();
         c.camera = cameraFrom(j.at("camera"));
         c.thresholds = thresholdsFrom(j.at("thresholds"));
+        if (j.contains("precision"))
+            c.precision = namedFrom(j["precision"].get<std::string>(),
+                                    {Precision::Highp, Precision::Mediump}, "precision");
+        if (j.contains("normals"))
+            c.normals = namedFrom(j["normals"].get<std::string>(),
+                                  {NormalSource::File, NormalSource::Averaged, NormalSource::Face},
+                                  "normals");
+        if (j.contains("interpolation"))
+            c.interpolation =
+                namedFrom(j["interpolation"].get<std::string>(),
+                          {Interpolation::Perspective, Interpolation::Screen}, "interpolation");
+        if (j.contains("lights")) c.lights = j["lights"].get<int>();
+        if (c.lights < 1 || c.lights > 16) throw Error("lights {}: expected 1 to 16", c.lights);
     } catch (const json::exception& e) {
         throw Error("a malformed suite case: {}", e.what());
     }

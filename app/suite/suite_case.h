@@ -40,6 +40,12 @@ struct SuiteCase {
     int width = 96, height = 72;
     CameraSpec camera;
     CompareThresholds thresholds = rendererAgreementThresholds();
+    // The shading's settings (suite keys precisions, normals, interpolations, lights); a value
+    // other than the default is a part of the name ("teapot/phong/egl/96x72/default/mediump").
+    Precision precision = Precision::Highp;
+    NormalSource normals = NormalSource::File;
+    Interpolation interpolation = Interpolation::Perspective;
+    int lights = 1;
 
     bool againstGolden() const { return against == kAgainstGolden; }
     // The settings the case renders with (everything else at render's defaults).

@@ -182,9 +182,46 @@ struct CaseSettings {
     std::vector<std::pair<int, int>> sizes{{96, 72}};
     std::vector<std::string> cameras{"default"};
     CompareThresholds thresholds = rendererAgreementThresholds();
+    // How the shading is computed (render's --precision, --normals, --interpolation, --lights):
+    // a case's name has a part for each that is not the default.
+    std::vector<Precision> precisions{Precision::Highp};
+    std::vector<NormalSource> normals{NormalSource::File};
+    std::vector<Interpolation> interpolations{Interpolation::Perspective};
+    std::vector<int> lights{1};
 };
-const std::vector<std::string> kSettingKeys{"modes", "backends", "against",
-                                            "sizes", "cameras",  "thresholds"};
+const std::vector<std::string> kSettingKeys{"modes",          "backends",   "against",    "sizes",
+                                            "cameras",        "thresholds", "precisions", "normals",
+                                            "interpolations", "lights"};
+
+// A list of names, each one of `values`' toString names: the values in the listed order.
+template <typename T, std::size_t N>
+std::vector<T> readNamed(const Reader& r, const json& value, const std::string& where,
+                         const T (&values)[N]) {
+    std::vector<std::string> names;
+    for (const T& v : values)
+        names.emplace_back(toString(v));
+    std::vector<T> out;
+    for (const std::string& name : r.strings(value, where)) {
+        const auto known = std::find(names.begin(), names.end(), name);
+        if (known == names.end()) r.fail(where, notOneOf(name, names));
+        out.push_back(values[known - names.begin()]);
+    }
+    return out;
+}
+
+std::vector<int> readLights(const Reader& r, const json& value, const std::string& where) {
+    if (!value.is_array() || value.empty()) r.fail(where, "expected a list of light counts");
+    std::vector<int> counts;
+    for (const json& item : value) {
+        if (!item.is_number_integer() || item.get<long long>() < 1 || item.get<long long>() > 16)
+            r.fail(where, "a light count is a whole number from 1 to 16");
+        const int count = item.get<int>();
+        if (std::find(counts.begin(), counts.end(), count) != counts.end())
+            r.fail(where, fmt::format("{} is listed twice", count));
+        counts.push_back(count);
+    }
+    return counts;
+}
 
 std::vector<ShadingMode> readModes(const Reader& r, const json& value, const std::string& where) {
     std::vector<ShadingMode> modes;
@@ -273,6 +310,19 @@ void applySettings(const Reader& r, const json& object, const std::string& where
         s.cameras = readCameraNames(r, object["cameras"], where + ".cameras", cameras);
     if (object.contains("thresholds"))
         readThresholds(r, object["thresholds"], where + ".thresholds", s.thresholds);
+    static constexpr Precision kPrecisions[] = {Precision::Highp, Precision::Mediump};
+    static constexpr NormalSource kNormals[] = {NormalSource::File, NormalSource::Averaged,
+                                                NormalSource::Face};
+    static constexpr Interpolation kInterpolations[] = {Interpolation::Perspective,
+                                                        Interpolation::Screen};
+    if (object.contains("precisions"))
+        s.precisions = readNamed(r, object["precisions"], where + ".precisions", kPrecisions);
+    if (object.contains("normals"))
+        s.normals = readNamed(r, object["normals"], where + ".normals", kNormals);
+    if (object.contains("interpolations"))
+        s.interpolations =
+            readNamed(r, object["interpolations"], where + ".interpolations", kInterpolations);
+    if (object.contains("lights")) s.lights = readLights(r, object["lights"], where + ".lights");
 }
 
 CameraSpec readCamera(const Reader& r, const std::string& name, const json& object) {
@@ -485,15 +535,45 @@ void refuseSameNames(const Reader& r, const std::vector<Model>& models) {
 void refuseTooManyCases(const Reader& r, const std::vector<Model>& models) {
     std::uintmax_t total = 0;
     for (const Model& m : models) {
-        // In double: four factors of up to the file's size each cannot overflow it.
-        const double count = static_cast<double>(m.settings.modes.size()) *
-                             static_cast<double>(m.settings.backends.size()) *
-                             static_cast<double>(m.settings.sizes.size()) *
-                             static_cast<double>(m.settings.cameras.size());
+        // In double: eight factors of up to the file's size each cannot overflow it.
+        const CaseSettings& s = m.settings;
+        const double count =
+            static_cast<double>(s.modes.size()) * static_cast<double>(s.backends.size()) *
+            static_cast<double>(s.sizes.size()) * static_cast<double>(s.cameras.size()) *
+            static_cast<double>(s.precisions.size()) * static_cast<double>(s.normals.size()) *
+            static_cast<double>(s.interpolations.size()) * static_cast<double>(s.lights.size());
         if (count > static_cast<double>(kMaxCases) ||
             (total += static_cast<std::uintmax_t>(count)) > kMaxCases)
             r.fail(m.where, fmt::format("the suite expands to more than {} cases", kMaxCases));
     }
+}
+
+// One case for each precision, normals, interpolation and light count of `m` (the last varying
+// fastest), each a part of its name where it is not the default.
+void expandShading(const Reader& r, const Model& m, const SuiteCase& base,
+                   std::vector<SuiteCase>& cases) {
+    for (Precision precision : m.settings.precisions)
+        for (NormalSource normals : m.settings.normals)
+            for (Interpolation interpolation : m.settings.interpolations)
+                for (int lights : m.settings.lights) {
+                    SuiteCase c = base;
+                    c.precision = precision;
+                    c.normals = normals;
+                    c.interpolation = interpolation;
+                    c.lights = lights;
+                    // (fmt, not "/" + std::string: GCC 12 warns -Wrestrict on the latter)
+                    if (precision != Precision::Highp)
+                        c.name += fmt::format("/{}", toString(precision));
+                    if (normals != NormalSource::File)
+                        c.name += fmt::format("/{}", toString(normals));
+                    if (interpolation != Interpolation::Perspective)
+                        c.name += fmt::format("/{}", toString(interpolation));
+                    if (lights != 1) c.name += fmt::format("/lights-{}", lights);
+                    if (const std::string problem = caseNameProblem(c.name); !problem.empty())
+                        r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}",
+                                                    excerpt(c.name), problem));
+                    cases.push_back(std::move(c));
+                }
 }
 
 // A model's cases, appended to `cases`: its modes, backends, sizes and cameras in their listed
@@ -528,10 +608,7 @@ void expandModel(const Reader& r, const Model& m, const std::map<std::string, Ca
                     std::replace(backendPart.begin(), backendPart.end(), ':', '-');
                     c.name = fmt::format("{}/{}/{}/{}x{}/{}", m.name, toString(mode), backendPart,
                                          width, height, cameraName);
-                    if (const std::string problem = caseNameProblem(c.name); !problem.empty())
-                        r.fail(m.where, fmt::format("the case name '{}' cannot be used: {}",
-                                                    excerpt(c.name), problem));
-                    cases.push_back(std::move(c));
+                    expandShading(r, m, c, cases);
                 }
 }
 

@@ -129,6 +129,12 @@ if "$shadelab" suite run "$work/drivers.toml" --out "$work/drivers-suite" -j 1 >
 else
     fail "suite over drivers failed: $(cat "$work/err" "$work/suite-out")"
 fi
+# --lights N: the one light as N in a ring (the bench's lights study, a suite key): another image,
+# and a count out of range refused in one line.
+"$shadelab" render --size 64x48 --lights 4 -o "$work/lights4.png" 2>"$work/err" \
+    && "$shadelab" render --size 64x48 -o "$work/lights1.png" 2>>"$work/err" \
+    && ! cmp -s "$work/lights4.png" "$work/lights1.png" && pass || fail "--lights 4 drew the same image: $(cat "$work/err")"
+expect_error 2 "--lights 17: must be between 1 and 16" -- render --lights 17 -o "$work/never.png"
 MESA_SHADER_CACHE_DISABLE=true "$shadelab" info | grep -q "^Mesa shader cache: off (MESA_SHADER_CACHE_DISABLE=true)$" \
     && pass || fail "info does not see the shader cache turned off"
 MESA_SHADER_CACHE_DIR="$work/cache" "$shadelab" info | grep -qF "Mesa shader cache: $work/cache/mesa_shader_cache (from MESA_SHADER_CACHE_DIR)" \

@@ -3,6 +3,7 @@
 // and the CSV underneath. The runs themselves, with workers, are tests/suite/suite_test.sh's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -91,6 +92,65 @@ sizes = ["16x16"]
     EXPECT_EQ(cone.path, (dir_ / "models/cone.gltf").string());
     EXPECT_EQ(cone.settings().mode, ShadingMode::Gouraud);
     EXPECT_FALSE(cone.settings().viewDirection);
+}
+
+// The shading's keys (issue 42): precisions, normals, interpolations, lights and a driver
+// expand like the others, the last fastest, each a part of the name where it is not the
+// default; the case renders with them and its compare command says them.
+TEST_F(SuiteFile, ShadingKeysExpandAndAreNamedWhereNotTheDefault) {
+    const Suite suite = loadSuite(write("suite.toml", R"(
+[defaults]
+modes = ["phong"]
+sizes = ["8x8"]
+backends = ["egl:softpipe"]
+precisions = ["highp", "mediump"]
+normals = ["averaged"]
+interpolations = ["screen", "perspective"]
+lights = [1, 4]
+[[models]]
+procedural = "sphere:8"
+)"));
+    EXPECT_EQ(names(suite), (std::vector<std::string>{
+                                "sphere-8/phong/egl-softpipe/8x8/default/averaged/screen",
+                                "sphere-8/phong/egl-softpipe/8x8/default/averaged/screen/lights-4",
+                                "sphere-8/phong/egl-softpipe/8x8/default/averaged",
+                                "sphere-8/phong/egl-softpipe/8x8/default/averaged/lights-4",
+                                "sphere-8/phong/egl-softpipe/8x8/default/mediump/averaged/screen",
+                                "sphere-8/phong/egl-softpipe/8x8/default/mediump/averaged/screen/"
+                                "lights-4",
+                                "sphere-8/phong/egl-softpipe/8x8/default/mediump/averaged",
+                                "sphere-8/phong/egl-softpipe/8x8/default/mediump/averaged/"
+                                "lights-4"}));
+    const SuiteCase& c = suite.cases[5];
+    EXPECT_EQ(c.backend, "egl:softpipe");
+    const RenderSettings settings = c.settings();
+    EXPECT_EQ(settings.precision, Precision::Mediump);
+    EXPECT_EQ(settings.normals, NormalSource::Averaged);
+    EXPECT_EQ(settings.interpolation, Interpolation::Screen);
+    EXPECT_EQ(settings.lights, 4);
+    const std::vector<std::string> words = c.compareCommand();
+    for (const std::vector<std::string> pair : {std::vector<std::string>{"--precision", "mediump"},
+                                                {"--normals", "averaged"},
+                                                {"--interpolation", "screen"},
+                                                {"--lights", "4"},
+                                                {"--backend", "egl:softpipe"}})
+        EXPECT_NE(std::search(words.begin(), words.end(), pair.begin(), pair.end()), words.end())
+            << pair[0];
+    // A worker's request carries them; a case at the defaults writes none of them, so a suite
+    // without these keys keeps its case-list hash.
+    SuiteCase back;
+    from_json(json(c), back);
+    EXPECT_EQ(back.precision, Precision::Mediump);
+    EXPECT_EQ(back.lights, 4);
+    EXPECT_FALSE(json(SuiteCase{}).contains("precision"));
+    EXPECT_FALSE(json(SuiteCase{}).contains("lights"));
+    // Refused in one line: an unknown name, a light count out of range.
+    EXPECT_NE(errorOf("[defaults]\nprecisions = [\"lowp\"]\n[[models]]\nprocedural = \"cube\"\n")
+                  .find("'lowp' is not one of highp or mediump"),
+              std::string::npos);
+    EXPECT_NE(errorOf("[defaults]\nlights = [0]\n[[models]]\nprocedural = \"cube\"\n")
+                  .find("a light count is a whole number from 1 to 16"),
+              std::string::npos);
 }
 
 TEST_F(SuiteFile, TheSameFileGivesTheSameCasesAndHashAndAnyChangeAnotherHash) {
