@@ -186,6 +186,7 @@ set_target_properties(shadelab_cairo PROPERTIES OUTPUT_NAME shadelab-cairo
 
 # --- suite: pixel-diff runs over a model corpus in long-lived workers (docs/suite.md) -------------
 add_library(shadelab_suite STATIC
+    suite/determinism.cpp
     suite/junit.cpp
     suite/suite_case.cpp
     suite/suite_file.cpp

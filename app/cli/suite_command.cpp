@@ -1,5 +1,6 @@
-// shadelab suite run|list|merge|junit: pixel-diff runs over a model corpus in long-lived workers
-// (app/suite/, docs/suite.md); `suite worker` is the worker, started by `suite run` only.
+// shadelab suite run|list|merge|junit|determinism: pixel-diff runs over a model corpus in
+// long-lived workers (app/suite/, docs/suite.md); `suite worker` is the worker, started by `suite
+// run` only.
 #include <signal.h>
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include "core/error.h"
 #include "core/process_info.h"
 #include "suite/case_runner.h"
+#include "suite/determinism.h"
 #include "suite/junit.h"
 #include "suite/merge.h"
 #include "suite/suite_file.h"
@@ -31,6 +33,7 @@ struct SuiteCommand {
     std::vector<std::filesystem::path> mergeRuns;
     std::filesystem::path mergeOut;
     std::vector<std::string> workerBackends;
+    suite::DeterminismOptions determinism;
     // suite junit
     std::filesystem::path junitResults, junitOut;
     std::optional<std::size_t> junitLimit;
@@ -105,6 +108,11 @@ CLI::App* addRunCommand(CLI::App& suite, SuiteCommand& command) {
     run->add_option("--flakes", command.run.flakes,
                     "regular expressions of cases whose failure is a flake, not a failure")
         ->type_name("FILE");
+    run->add_option("--reruns", command.run.reruns,
+                    "run a case whose failure fails the run again, up to N times, each in a "
+                    "fresh worker: one that then passes is a flake (deqp-runner's way)")
+        ->type_name("N")
+        ->capture_default_str();
     run->add_option("--jobs,-j", command.jobs,
                     "worker processes (default: one per hardware thread)")
         ->type_name("N");
@@ -195,6 +203,26 @@ int writeJunit(const SuiteCommand& command) {
     return kExitOk;
 }
 
+CLI::App* addDeterminismCommand(CLI::App& suite, SuiteCommand& command) {
+    suite::DeterminismOptions& d = command.determinism;
+    CLI::App* determinism = suite.add_subcommand(
+        "determinism", "run a suite's cases several times cold and list, as a --flakes file, "
+                       "every case whose images' bytes differ between runs");
+    determinism->add_option("SUITE", d.suiteFile, "the suite file (.toml or .json)")
+        ->type_name("FILE")
+        ->required();
+    determinism->add_option("--output,-o", d.out, "the --flakes file to write")
+        ->type_name("FILE")
+        ->required();
+    determinism
+        ->add_option("--runs", d.runs, "how many times each case is run, each in fresh workers")
+        ->capture_default_str();
+    determinism->add_option("--cases", d.cases,
+                            "a regular expression (RE2): only the cases it matches");
+    determinism->add_option("--jobs,-j", command.jobs, "worker processes at once")->type_name("N");
+    return determinism;
+}
+
 CLI::App* addWorkerCommand(CLI::App& suite, SuiteCommand& command) {
     CLI::App* worker = suite.add_subcommand("worker", "");
     worker->group(""); // started by suite run, not by people: not in the help
@@ -209,6 +237,8 @@ CLI::App* addWorkerCommand(CLI::App& suite, SuiteCommand& command) {
 int runCases(const SuiteCommand& command) {
     if (command.jobs < 1 || command.jobs > 1024)
         throw Error("--jobs {}: must be between 1 and 1024 worker processes", command.jobs);
+    if (command.run.reruns < 0 || command.run.reruns > 100)
+        throw Error("--reruns {}: must be between 0 and 100", command.run.reruns);
     if (!(command.run.timeoutSeconds >= 0.1 && command.run.timeoutSeconds <= 86400.0))
         throw Error("--timeout {}: must be between 0.1 and 86400 seconds",
                     command.run.timeoutSeconds);
@@ -232,9 +262,10 @@ Command addSuiteCommand(CLI::App& app) {
     CLI::App* list = addListCommand(*sub, *command);
     CLI::App* merge = addMergeCommand(*sub, *command);
     CLI::App* junit = addJunitCommand(*sub, *command);
+    CLI::App* determinism = addDeterminismCommand(*sub, *command);
     CLI::App* worker = addWorkerCommand(*sub, *command);
 
-    return [command, sub, run, list, merge, junit, worker]() {
+    return [command, sub, run, list, merge, junit, determinism, worker]() {
         if (!sub->parsed()) return -1;
         if (worker->parsed()) return runWorker(command->workerBackends);
         if (list->parsed()) return listCases(*command);
@@ -242,6 +273,15 @@ Command addSuiteCommand(CLI::App& app) {
             return suite::mergeRuns(command->mergeRuns, command->mergeOut, std::cout);
         if (run->parsed()) return runCases(*command);
         if (junit->parsed()) return writeJunit(*command);
+        if (determinism->parsed()) {
+            suite::DeterminismOptions options = command->determinism;
+            if (command->jobs < 1 || command->jobs > 1024)
+                throw Error("--jobs {}: must be between 1 and 1024 worker processes",
+                            command->jobs);
+            options.jobs = command->jobs;
+            options.workerCommand = {"/proc/self/exe", "suite", "worker"};
+            return suite::runDeterminism(options, std::cout);
+        }
         return -1;
     };
 }

@@ -5,9 +5,11 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <random>
 #include <thread>
 
 #include <fmt/format.h>
@@ -77,12 +79,47 @@ void writeHeatmap(const CaseRequest& request, const Image& heatmap) {
 }
 
 // The test-only fault: "abort:CASE" or "sleep:CASE" from SHADELAB_SUITE_WORKER_FAULT.
-void injectFault(const std::string& name) {
+// "" or the detail of a failure the fault forces on this run of the case: fail-every:K:CASE
+// fails its attempts 0, K, 2K, ... (one run in K: a flake that --reruns finds, or with K = 1 a
+// failure that stays); fail-random:P:SEED:CASE fails an attempt with probability P, drawn from
+// SEED and the attempt (the same each time the same seed is run).
+std::string injectFault(const std::string& name, int attempt) {
     const char* fault = std::getenv("SHADELAB_SUITE_WORKER_FAULT");
-    if (!fault) return;
+    if (!fault) return "";
     const std::string text = fault;
     if (text == "abort:" + name) std::abort();
     if (text == "sleep:" + name) std::this_thread::sleep_for(std::chrono::hours(1));
+    unsigned every = 0;
+    char caseName[256] = {};
+    if (std::sscanf(fault, "fail-every:%u:%255s", &every, caseName) == 2 && every > 0 &&
+        name == caseName && attempt % static_cast<int>(every) == 0)
+        return fmt::format("test-only fault: fails one run in {} (attempt {})", every, attempt);
+    double rate = 0.0;
+    unsigned long long seed = 0;
+    if (std::sscanf(fault, "fail-random:%lf:%llu:%255s", &rate, &seed, caseName) == 3 &&
+        name == caseName) {
+        std::mt19937_64 draw(seed * 1'000'003ULL + static_cast<unsigned long long>(attempt));
+        if (std::uniform_real_distribution<double>(0.0, 1.0)(draw) < rate)
+            return fmt::format("test-only fault: fails at random, rate {} (attempt {})", rate,
+                               attempt);
+    }
+    return "";
+}
+
+// FNV-1a over both images' sizes and bytes, as 16 hex digits.
+std::string imagesHash(const Image& a, const Image& b) {
+    std::uint64_t hash = 14695981039346656037ULL;
+    const auto add = [&](const void* data, std::size_t size) {
+        const auto* bytes = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < size; ++i)
+            hash = (hash ^ bytes[i]) * 1099511628211ULL;
+    };
+    for (const Image* image : {&a, &b}) {
+        const int size[2] = {image->width(), image->height()};
+        add(size, sizeof size);
+        add(image->data(), image->byteCount());
+    }
+    return fmt::format("{:016x}", hash);
 }
 
 // A line to the runner; a runner that stopped listening ends the worker.
@@ -164,6 +201,7 @@ void CaseRunner::drawAndCompare(const CaseRequest& request, const Scene& scene,
     }
     const Image b =
         c.againstGolden() ? readGolden(request, a) : rendererFor(c.against, scene).render(frame);
+    outcome.imageHash = imagesHash(a, b);
     const Rgba8 background = ref::writeColor(settings.background);
     const CompareResult result = compareImages(a, b, c.thresholds, background);
     outcome.status = statusOf(result.verdict);
@@ -213,8 +251,14 @@ int runWorker(std::istream& in, int out, const std::vector<std::string>& backend
     while (std::getline(in, line)) {
         if (line.empty()) continue;
         const CaseRequest request = requestFrom(nlohmann::json::parse(line));
-        injectFault(request.suiteCase.name);
-        writeLine(out, protocolLine(toJson(runner.run(request))));
+        const std::string forced = injectFault(request.suiteCase.name, request.attempt);
+        CaseOutcome outcome = runner.run(request);
+        if (!forced.empty()) outcome.status = "fail", outcome.detail = forced;
+        // vary:CASE, a test-only fault: the case's images differ from one worker to the next.
+        const char* fault = std::getenv("SHADELAB_SUITE_WORKER_FAULT");
+        if (fault && fault == "vary:" + request.suiteCase.name)
+            outcome.imageHash = fmt::format("{}-{}", outcome.imageHash, ::getpid());
+        writeLine(out, protocolLine(toJson(outcome)));
     }
     return 0;
 }

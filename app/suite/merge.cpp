@@ -296,8 +296,9 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
     files.stage(out / "failures.csv", text.failures);
     files.stage(out / "report.json", document.dump(2) + "\n");
     files.stage(out / "report.md", md);
-    files.stage(out / "junit.xml",
-                junitXml(rows, report.provenance, {.suiteName = report.suiteName}));
+    JunitOptions junit;
+    junit.suiteName = report.suiteName;
+    files.stage(out / "junit.xml", junitXml(rows, report.provenance, junit));
     files.commit();
     const RunCounts counts = countRows(rows);
     stream << fmt::format("suite {}: {} shards merged: {} cases: {}; the longest shard's summed "

@@ -236,24 +236,6 @@ Requests queueCases(const Suite& suite, const Selection& selection,
     return queued;
 }
 
-// The workers start the GPU backends the cases draw with before their first case.
-std::vector<std::string> workerCommandFor(std::vector<std::string> command,
-                                          const std::vector<CaseRequest>& requests) {
-    std::vector<std::string> backends;
-    for (const CaseRequest& request : requests)
-        for (const std::string& name : {request.suiteCase.backend, request.suiteCase.against})
-            if (name != kAgainstGolden &&
-                std::find(backends.begin(), backends.end(), name) == backends.end())
-                backends.push_back(name);
-    if (!backends.empty()) {
-        std::string list;
-        for (const std::string& name : backends)
-            list += (list.empty() ? "" : ",") + name;
-        command.insert(command.end(), {"--backends", list});
-    }
-    return command;
-}
-
 // A worker's result as the run's row: the expectations applied, the heat map it wrote, and the
 // log of a crashed or timed-out worker written beside it.
 ResultRow rowOf(const WorkerResult& result, const CaseRequest& request,
@@ -285,6 +267,42 @@ struct WorkersRun {
     double startSeconds = 0.0;
 };
 
+// A failure the run would count that --reruns runs again: fail, crash or timeout.
+bool rerunnable(const WorkerResult& result, const ResultRow& row, const RunOptions& options) {
+    const std::string& raw = result.outcome.status;
+    return options.reruns > 0 && failsTheRun(row.status) &&
+           (raw == "fail" || raw == "crash" || raw == "timeout");
+}
+
+// Reruns the first failure `row` of `request` up to --reruns times, each in a worker of its own
+// (started for that run only): a run that passes makes the case a flake. `row` becomes what
+// is recorded; false when a stop signal came first.
+bool rerun(const CaseRequest& request, const Expectations& expectations, const RunOptions& options,
+           ResultRow& row, int stopFd) {
+    for (int attempt = 1; attempt <= options.reruns; ++attempt) {
+        CaseRequest again = request;
+        again.attempt = attempt;
+        again.heatmap = ""; // the first failure's heat map is the one kept
+        std::optional<WorkerResult> result;
+        WorkerPool fresh(workerCommandFor(options.workerCommand, {again}), 1,
+                         options.timeoutSeconds);
+        fresh.run(
+            {again}, [&](std::size_t, WorkerResult r) { result = std::move(r); }, stopFd);
+        if (!result) return false; // stopped
+        const std::string status =
+            expectations.statusOf(result->outcome.name, result->outcome.status);
+        if (!failsTheRun(status)) {
+            row.status = "flake";
+            row.detail = fmt::format("flake: {} of {} runs failed, passed on rerun {}; first: {}",
+                                     attempt, attempt + 1, attempt, row.detail);
+            return true;
+        }
+    }
+    row.detail =
+        fmt::format("{} of {} runs failed: {}", options.reruns + 1, options.reruns + 1, row.detail);
+    return true;
+}
+
 WorkersRun runWorkers(const Requests& queued, const Expectations& expectations,
                       const RunOptions& options, Recorder& recorder, Provenance& provenance,
                       std::ostream& err) {
@@ -295,15 +313,26 @@ WorkersRun runWorkers(const Requests& queued, const Expectations& expectations,
         workerCommandFor(options.workerCommand, requests),
         std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, requests.size()))),
         options.timeoutSeconds);
+    std::vector<std::pair<std::size_t, ResultRow>> failed; // rerun once the others are done
     pool.run(
         requests,
         [&](std::size_t r, WorkerResult result) {
             ResultRow row = rowOf(result, requests[r], expectations, options.out);
             if (!result.outcome.driver.empty())
                 provenance.drivers.emplace(splitDriver(result.outcome.driver));
-            recorder.record(queued.caseOf[r], std::move(row));
+            if (rerunnable(result, row, options))
+                failed.emplace_back(r, std::move(row));
+            else
+                recorder.record(queued.caseOf[r], std::move(row));
         },
         signals.fd());
+    // The reruns after every first run: a failure's reruns do not hold up the other cases.
+    for (auto& [r, row] : failed) {
+        if (stopSignalCaught() != 0 ||
+            !rerun(requests[r], expectations, options, row, signals.fd()))
+            break; // not recorded: --resume runs the case again
+        recorder.record(queued.caseOf[r], std::move(row));
+    }
     run.stopped = stopSignalCaught() != 0;
     run.workers = requests.empty() ? 0 : pool.size();
     run.started = pool.workersStarted();
@@ -328,8 +357,9 @@ void writeFinalFiles(const fs::path& dir, bool stopped, const FinalRows& rows,
     }
     files.stageInside(dir, "report.json", reportJson(report, rows.rows).dump(2) + "\n");
     files.stageInside(dir, "report.md", reportMarkdown(report, rows.rows));
-    files.stageInside(dir, "junit.xml",
-                      junitXml(rows.rows, report.provenance, {.suiteName = report.suiteName}));
+    JunitOptions junit;
+    junit.suiteName = report.suiteName;
+    files.stageInside(dir, "junit.xml", junitXml(rows.rows, report.provenance, junit));
     files.commit();
 }
 

@@ -21,6 +21,9 @@ struct RunOptions {
     std::optional<Shard> shard;                     // run only shard K of N
     std::optional<std::filesystem::path> durations; // split by an earlier results.csv's durations
     std::vector<std::string> workerCommand;         // {"/proc/self/exe", "suite", "worker"}
+    // --reruns N: a case whose failure (fail, crash, timeout) would fail the run is run again,
+    // up to N times, each time in a fresh worker; one that then passes is a flake.
+    int reruns = 0;
 };
 
 // Returns the exit code: 0 when nothing failed the run, 1 otherwise. Throws Error for a suite,

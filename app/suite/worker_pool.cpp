@@ -395,4 +395,21 @@ void WorkerPool::killLateWorkers(Batch& batch) {
                  fmt::format("no result within {} s; the worker was killed", timeoutSeconds_));
 }
 
+std::vector<std::string> workerCommandFor(std::vector<std::string> command,
+                                          const std::vector<CaseRequest>& requests) {
+    std::vector<std::string> backends;
+    for (const CaseRequest& request : requests)
+        for (const std::string& name : {request.suiteCase.backend, request.suiteCase.against})
+            if (name != kAgainstGolden &&
+                std::find(backends.begin(), backends.end(), name) == backends.end())
+                backends.push_back(name);
+    if (!backends.empty()) {
+        std::string list;
+        for (const std::string& name : backends)
+            list += (list.empty() ? "" : ",") + name;
+        command.insert(command.end(), {"--backends", list});
+    }
+    return command;
+}
+
 } // namespace shadelab::suite

@@ -72,4 +72,9 @@ private:
     double startSeconds_ = 0.0;
 };
 
+// The worker's command line for `requests`: `command` and --backends naming the GPU backends
+// their cases draw with, which a worker starts before its first case.
+std::vector<std::string> workerCommandFor(std::vector<std::string> command,
+                                          const std::vector<CaseRequest>& requests);
+
 } // namespace shadelab::suite

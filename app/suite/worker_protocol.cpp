@@ -56,7 +56,8 @@ CompareResult comparisonFrom(const json& j) {
 json toJson(const CaseRequest& r) {
     return {{"case", r.suiteCase},  {"folder", r.folder},
             {"heatmap", r.heatmap}, {"golden_folder", r.goldenFolder},
-            {"golden", r.golden},   {"update_golden", r.updateGolden}};
+            {"golden", r.golden},   {"update_golden", r.updateGolden},
+            {"attempt", r.attempt}};
 }
 
 CaseRequest requestFrom(const json& j) {
@@ -66,7 +67,8 @@ CaseRequest requestFrom(const json& j) {
                 .heatmap = j.at("heatmap").get<std::string>(),
                 .goldenFolder = j.at("golden_folder").get<std::string>(),
                 .golden = j.at("golden").get<std::string>(),
-                .updateGolden = j.at("update_golden").get<bool>()};
+                .updateGolden = j.at("update_golden").get<bool>(),
+                .attempt = j.value("attempt", 0)};
     } catch (const json::exception& e) {
         throw Error("suite worker: a malformed request: {}", e.what());
     }
@@ -79,6 +81,7 @@ json toJson(const CaseOutcome& o) {
               {"driver", o.driver},
               {"seconds", o.seconds}};
     if (o.comparison) j["comparison"] = comparisonJson(*o.comparison);
+    if (!o.imageHash.empty()) j["image_hash"] = o.imageHash;
     return j;
 }
 
@@ -91,6 +94,7 @@ CaseOutcome outcomeFrom(const json& j) {
         o.driver = j.at("driver").get<std::string>();
         o.seconds = j.at("seconds").get<double>();
         if (j.contains("comparison")) o.comparison = comparisonFrom(j["comparison"]);
+        o.imageHash = j.value("image_hash", "");
         if (o.status != "pass" && o.status != "warn" && o.status != "fail")
             throw Error("suite worker: an outcome of status '{}'", o.status);
         return o;

@@ -66,4 +66,10 @@ print(f"strict control: {len(differing)} of {len(strict)} cases differ and fail"
 sys.exit(1 if problems else 0)
 PY
 
+# Determinism (issue 42): the shipped suite's 132 cases, run twice in fresh workers, draw the
+# same bytes every time (tests/suite/suite_test.sh has the negative control).
+timeout -k 5 170 "$shadelab" suite determinism "$suite" --runs 2 -j 2 -o "$work/determinism.txt" >"$work/det.out" 2>"$work/det.err" \
+    && grep -q "^suite shipped: 132 case(s) run 2 times cold; 0 drew different images$" "$work/det.out" \
+    && pass || fail "determinism of the shipped suite: $(cat "$work/det.out" "$work/det.err" "$work/determinism.txt")"
+
 verdict "shipped suite"

@@ -163,6 +163,48 @@ csvq "$work/crash/results.csv" status >"$work/crash.statuses"
 [ "$(wc -l <"$work/crash.statuses")" -eq 9 ] && same_except "$work/ok.statuses" "$work/crash.statuses" "$victim" \
     && pass || fail "abort hook: other cases changed: $(diff "$work/ok.statuses" "$work/crash.statuses")"
 
+# --- 5b. flakes found by rerunning (--reruns, issue 42) ------------------------------------------
+# A fault that fails one run in three: the first run fails, its rerun in a fresh worker passes,
+# so the case is a flake with "1 of 2 runs failed" and the run passes.
+sl flaky "SHADELAB_SUITE_WORKER_FAULT=fail-every:3:$victim" -- suite run "$work/small.toml" --out "$work/flaky" -j 2 --reruns 3
+expect_rc flaky 0
+[ "$(csvq "$work/flaky/results.csv" status "$victim")" = flake ] \
+    && csvq "$work/flaky/results.csv" detail "$victim" | grep -q "^flake: 1 of 2 runs failed, passed on rerun 1; first: test-only fault" \
+    && pass || fail "--reruns: $victim is $(csvq "$work/flaky/results.csv" status "$victim"): $(csvq "$work/flaky/results.csv" detail "$victim")"
+grep -q '<flakyFailure type="flake"' "$work/flaky/junit.xml" && pass || fail "--reruns: junit.xml has no flakyFailure"
+csvq "$work/flaky/results.csv" status >"$work/flaky.statuses"
+same_except "$work/ok.statuses" "$work/flaky.statuses" "$victim" && pass \
+    || fail "--reruns: other cases changed: $(diff "$work/ok.statuses" "$work/flaky.statuses")"
+# The negative control: a case that fails every run stays a failure, every run counted.
+sl always "SHADELAB_SUITE_WORKER_FAULT=fail-every:1:$victim" -- suite run "$work/small.toml" --out "$work/always" -j 2 --reruns 3
+expect_rc always 1
+[ "$(csvq "$work/always/results.csv" status "$victim")" = fail ] \
+    && csvq "$work/always/results.csv" detail "$victim" | grep -q "^4 of 4 runs failed: test-only fault" \
+    && pass || fail "--reruns: an always failing $victim is $(csvq "$work/always/results.csv" status "$victim"): $(csvq "$work/always/results.csv" detail "$victim")"
+# Without --reruns the one-in-three fault is a plain failure.
+sl norerun "SHADELAB_SUITE_WORKER_FAULT=fail-every:3:$victim" -- suite run "$work/small.toml" --out "$work/norerun" -j 2
+expect_rc norerun 1
+sl badreruns -- suite run "$work/small.toml" --out "$work/badreruns" --reruns 101
+expect_error badreruns "--reruns 101: must be between 0 and 100"
+
+# --- 5c. determinism: the cases run cold several times, differing bytes listed as flakes -------
+sl determinism -- suite determinism "$work/small.toml" --runs 2 -o "$work/determinism.txt" -j 2
+expect_rc determinism 0
+grep -q "^# shadelab suite determinism: 2 cold runs, 0 case(s) whose images differ$" "$work/determinism.txt" \
+    && ! grep -qv '^#' "$work/determinism.txt" && pass || fail "determinism of the small suite: $(cat "$work/determinism.txt")"
+# The negative control: a case whose image differs from one worker to the next is listed, with
+# its rate, as a pattern --flakes reads back (and that then makes its failure a flake).
+sl vary "SHADELAB_SUITE_WORKER_FAULT=vary:$victim" -- suite determinism "$work/small.toml" --runs 3 -o "$work/vary.txt" -j 2
+expect_rc vary 1
+grep -q "^# rate 0.667 (3 different images in 3 runs), egl: OpenGL ES" "$work/vary.txt" \
+    && [ "$(grep -v '^#' "$work/vary.txt")" = "^torus/gouraud/egl/64x48/default\$" ] \
+    && pass || fail "determinism with a varying case: $(cat "$work/vary.txt")"
+sl readback "SHADELAB_SUITE_WORKER_FAULT=fail-every:1:$victim" -- suite run "$work/small.toml" --out "$work/readback" -j 2 --flakes "$work/vary.txt"
+expect_rc readback 0
+[ "$(csvq "$work/readback/results.csv" status "$victim")" = flake ] && pass || fail "--flakes of determinism's file: $victim is $(csvq "$work/readback/results.csv" status "$victim")"
+sl determinism1 -- suite determinism "$work/small.toml" --runs 1 -o "$work/never.txt"
+expect_error determinism1 "--runs 1: must be between 2 and 1000"
+
 # --- 6. a hanging worker is contained --------------------------------------------------------
 mark=$$-$RANDOM-timeout
 start=$(date +%s)

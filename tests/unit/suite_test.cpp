@@ -129,11 +129,11 @@ procedural = "sphere:8"
     EXPECT_EQ(settings.interpolation, Interpolation::Screen);
     EXPECT_EQ(settings.lights, 4);
     const std::vector<std::string> words = c.compareCommand();
-    for (const std::vector<std::string> pair : {std::vector<std::string>{"--precision", "mediump"},
-                                                {"--normals", "averaged"},
-                                                {"--interpolation", "screen"},
-                                                {"--lights", "4"},
-                                                {"--backend", "egl:softpipe"}})
+    for (const std::vector<std::string>& pair : {std::vector<std::string>{"--precision", "mediump"},
+                                                 {"--normals", "averaged"},
+                                                 {"--interpolation", "screen"},
+                                                 {"--lights", "4"},
+                                                 {"--backend", "egl:softpipe"}})
         EXPECT_NE(std::search(words.begin(), words.end(), pair.begin(), pair.end()), words.end())
             << pair[0];
     // A worker's request carries them; a case at the defaults writes none of them, so a suite
@@ -643,7 +643,9 @@ TEST(Junit, EachStatusIsWrittenAsCiSystemsShowIt) {
     rows[1].heatmap = "heatmaps/m/fail/egl/8x8/default.png";
     Provenance provenance;
     provenance.date = "2026-12-24T12:00:00Z";
-    const std::string xml = junitXml(rows, provenance, {.suiteName = "s"});
+    JunitOptions named;
+    named.suiteName = "s";
+    const std::string xml = junitXml(rows, provenance, named);
     EXPECT_NE(xml.find(R"(tests="5" failures="1" errors="1" skipped="1")"), std::string::npos)
         << xml;
     EXPECT_NE(xml.find(R"(timestamp="2026-12-24T12:00:00")"), std::string::npos) << xml;
@@ -656,7 +658,9 @@ TEST(Junit, EachStatusIsWrittenAsCiSystemsShowIt) {
     EXPECT_NE(xml.find(R"(<skipped type="skip")"), std::string::npos);
     EXPECT_NE(xml.find(R"(<flakyFailure type="flake")"), std::string::npos);
     // --limit 0: no failing testcase, both counted as not listed.
-    const std::string none = junitXml(rows, provenance, {.limit = 0});
+    JunitOptions limited;
+    limited.limit = 0;
+    const std::string none = junitXml(rows, provenance, limited);
     EXPECT_NE(none.find(R"(tests="3" failures="0" errors="0" skipped="1")"), std::string::npos)
         << none;
     EXPECT_NE(none.find(R"(<property name="failures_not_listed" value="2"/>)"), std::string::npos);
