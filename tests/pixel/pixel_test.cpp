@@ -215,15 +215,21 @@ TEST(PixelNegativeControl, MovingTheLightSlightlyFails) {
     EXPECT_NE(checkAgreement(a, measuredTolerance()), "");
 }
 
-TEST(PixelNegativeControl, SwappingTwoModesFails) {
+// Gouraud drawn on `backend` against the reference's Phong: a real bug, for the negative
+// controls of llvmpipe's tolerance and of softpipe's.
+Agreement gouraudAgainstPhong(BackendKind backend) {
     const Scene scene = assetScene("sphere.gltf");
     RenderSettings settings = caseSettings({"sphere"});
     settings.mode = ShadingMode::Gouraud;
     const Frame gouraud = resolveFrame(scene, settings);
     settings.mode = ShadingMode::Phong;
     const Frame phong = resolveFrame(scene, settings);
-    const Agreement a = measureAgreement(renderGpu(BackendKind::Egl, scene, gouraud),
-                                         ref::renderReference(scene, phong));
+    return measureAgreement(renderGpu(backend, scene, gouraud),
+                            ref::renderReference(scene, phong, referenceOptionsFor(backend)));
+}
+
+TEST(PixelNegativeControl, SwappingTwoModesFails) {
+    const Agreement a = gouraudAgainstPhong(BackendKind::Egl);
     std::cout << "gouraud against phong: " << a.summary() << '\n';
     EXPECT_NE(checkAgreement(a, measuredTolerance()), "");
 }
@@ -306,15 +312,7 @@ TEST(PixelNegativeControl, SoftpipeAgainstLlvmpipesLevelOfDetailFails) {
 
 // softpipe's tolerance still fails a real bug: Gouraud drawn where Phong is expected.
 TEST(PixelNegativeControl, SoftpipesToleranceFailsSwappedModes) {
-    const Scene scene = assetScene("sphere.gltf");
-    RenderSettings settings = caseSettings({"sphere"});
-    settings.mode = ShadingMode::Gouraud;
-    const Frame gouraud = resolveFrame(scene, settings);
-    settings.mode = ShadingMode::Phong;
-    const Frame phong = resolveFrame(scene, settings);
-    const Agreement a = measureAgreement(
-        renderGpu(BackendKind::EglSoftpipe, scene, gouraud),
-        ref::renderReference(scene, phong, referenceOptionsFor(BackendKind::EglSoftpipe)));
+    const Agreement a = gouraudAgainstPhong(BackendKind::EglSoftpipe);
     std::cout << "softpipe, gouraud against phong: " << a.summary() << '\n';
     EXPECT_NE(checkAgreement(a, softpipeTolerance()), "");
 }
