@@ -162,9 +162,9 @@ render::SceneRenderer& CaseRunner::rendererFor(const std::string& backend, const
     // A third EGL driver closes another (GpuContexts), its renderers first.
     contexts_.makeRoomFor(
         kind, [&](render::BackendKind closed) { renderers_.erase(render::toString(closed)); });
-    auto& renderer = renderers_[backend];
-    renderer = render::makeSceneRenderer(kind, scene, {}, &contexts_);
-    return *renderer;
+    // Made before it is kept: a backend that cannot start leaves no empty entry behind.
+    auto renderer = render::makeSceneRenderer(kind, scene, {}, &contexts_);
+    return *(renderers_[backend] = std::move(renderer));
 }
 
 CaseOutcome CaseRunner::run(const CaseRequest& request) {
