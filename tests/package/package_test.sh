@@ -70,8 +70,8 @@ got=$(bash -c 'source "$1"; COMP_WORDS=(shadelab render --mode ""); COMP_CWORD=3
 [ "$got" = "flat gouraud phong all auto" ] && pass || fail "bash completion of render --mode gave '$got'"
 got=$(bash -c 'source "$1"; COMP_WORDS=(shadelab help re); COMP_CWORD=2; _shadelab; echo "${COMPREPLY[*]}"' _ "$completion")
 [ "$got" = "render" ] && pass || fail "bash completion of 'help re' gave '$got'"
-got=$(bash -c 'source "$1"; COMP_WORDS=(shadelab suite run x.toml --re); COMP_CWORD=4; _shadelab; echo "${COMPREPLY[*]}"' _ "$completion")
-[ "$got" = "--resume" ] && pass || fail "bash completion of 'suite run x.toml --re' gave '$got'"
+got=$(bash -c 'source "$1"; COMP_WORDS=(shadelab suite run x.toml --res); COMP_CWORD=4; _shadelab; echo "${COMPREPLY[*]}"' _ "$completion")
+[ "$got" = "--resume" ] && pass || fail "bash completion of 'suite run x.toml --res' gave '$got'"
 # zsh: the script parses (its completions are checked in tests/unit/completion_test.cpp).
 if zsh -n "$root/share/zsh/site-functions/_shadelab" 2>"$work/zsh.err"; then pass
 else fail "zsh -n _shadelab: $(head -2 "$work/zsh.err")"; fi
