@@ -57,8 +57,9 @@ if not differing: problems.append("no case of the shipped suite differs: the con
 for case, row in strict.items():
     want = "fail" if case in differing else "pass"
     if row["status"] != want: problems.append(f"{case}: {row['status']}, expected {want}")
-    if want == "fail" and not open(os.path.join(sys.argv[2], row["heatmap"]), "rb").read(4) == b"\x89PNG":
-        problems.append(f"{case}: no heat map")
+    heatmap = os.path.join(sys.argv[2], row["heatmap"]) if row["heatmap"] else ""
+    if want == "fail" and not (heatmap and os.path.isfile(heatmap) and open(heatmap, "rb").read(4) == b"\x89PNG"):
+        problems.append(f"{case}: no heat map ({row['status']}: {row['detail']})")
 failures = list(csv.DictReader(open(sys.argv[2] + "/failures.csv")))
 if sorted(r["case"] for r in failures) != sorted(differing): problems.append("failures.csv is not the failing cases")
 for problem in problems[:20]: print("FAIL:", problem)
