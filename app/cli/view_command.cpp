@@ -54,6 +54,14 @@ int ViewCommand::run() {
     return viewer::runViewer(scene, viewerOptions);
 }
 
+// The backends a window can be: egl and each egl:DRIVER of render's names.
+std::vector<std::string> eglBackendNames() {
+    std::vector<std::string> names;
+    for (const std::string& name : render::backendNames())
+        if (render::isEgl(render::parseBackendName(name, "--backend"))) names.push_back(name);
+    return names;
+}
+
 } // namespace
 
 Command addViewCommand(CLI::App& app) {
@@ -86,7 +94,7 @@ Command addViewCommand(CLI::App& app) {
     sub->add_option("--backend", command->backend,
                     "the window's context: EGL with Mesa's default driver or the one named "
                     "(egl, egl:llvmpipe, egl:softpipe, egl:zink; default: GLX first, then EGL)")
-        ->check(oneOf({"egl", "egl:llvmpipe", "egl:softpipe", "egl:zink"}));
+        ->check(oneOf(eglBackendNames()));
     addRenderOptions(*sub, command->options, DrawTarget::Window);
     // --size is the window's starting size.
     sub->footer(viewer::keysHelp());

@@ -98,10 +98,12 @@ gpu::Context& GpuContexts::get(BackendKind kind) {
 }
 
 void GpuContexts::makeRoomFor(BackendKind kind, const std::function<void(BackendKind)>& closing) {
-    std::vector<BackendKind> others; // the EGL drivers held besides `kind`
-    for (const auto& [held, context] : contexts_)
-        if (context && held != kind && isEgl(held) && isEgl(kind)) others.push_back(held);
-    if (contexts_.contains(kind) || others.size() < kMaxEglDrivers) return;
+    const auto held = contexts_.find(kind);
+    if (!isEgl(kind) || (held != contexts_.end() && held->second)) return;
+    std::vector<BackendKind> others; // the other EGL drivers held
+    for (const auto& [backend, context] : contexts_)
+        if (context && isEgl(backend)) others.push_back(backend);
+    if (others.size() < kMaxEglDrivers) return;
     std::sort(others.begin(), others.end(),
               [&](BackendKind a, BackendKind b) { return lastUse_[a] < lastUse_[b]; });
     others.resize(others.size() - (kMaxEglDrivers - 1)); // all but the last used

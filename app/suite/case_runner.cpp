@@ -201,7 +201,7 @@ void CaseRunner::drawAndCompare(const CaseRequest& request, const Scene& scene,
     }
     const Image b =
         c.againstGolden() ? readGolden(request, a) : rendererFor(c.against, scene).render(frame);
-    outcome.imageHash = imagesHash(a, b);
+    if (request.hashImages) outcome.imageHash = imagesHash(a, b);
     const Rgba8 background = ref::writeColor(settings.background);
     const CompareResult result = compareImages(a, b, c.thresholds, background);
     outcome.status = statusOf(result.verdict);

@@ -29,7 +29,9 @@ std::vector<CaseRequest> requestsOf(const Suite& suite, const DeterminismOptions
                                 .heatmap = "",
                                 .goldenFolder = suite.goldens.string(),
                                 .golden = c.againstGolden() ? c.name + ".png" : "",
-                                .updateGolden = false});
+                                .updateGolden = false,
+                                .attempt = 0,
+                                .hashImages = true});
     if (requests.empty())
         throw Error("--cases '{}': matches none of the suite's {} cases",
                     options.cases.value_or(""), suite.cases.size());

@@ -223,18 +223,6 @@ std::vector<int> readLights(const Reader& r, const json& value, const std::strin
     return counts;
 }
 
-std::vector<ShadingMode> readModes(const Reader& r, const json& value, const std::string& where) {
-    std::vector<ShadingMode> modes;
-    for (const std::string& name : r.strings(value, where)) {
-        const auto known = std::find_if(std::begin(kAllShadingModes), std::end(kAllShadingModes),
-                                        [&](ShadingMode m) { return name == toString(m); });
-        if (known == std::end(kAllShadingModes))
-            r.fail(where, notOneOf(name, {"flat", "gouraud", "phong"}));
-        modes.push_back(*known);
-    }
-    return modes;
-}
-
 // A backend's name, or kAgainstGolden.
 std::string readAgainst(const Reader& r, const json& value, const std::string& where) {
     std::string against = r.string(value, where);
@@ -297,7 +285,8 @@ void readThresholds(const Reader& r, const json& t, const std::string& at,
 
 void applySettings(const Reader& r, const json& object, const std::string& where,
                    const std::map<std::string, CameraSpec>& cameras, CaseSettings& s) {
-    if (object.contains("modes")) s.modes = readModes(r, object["modes"], where + ".modes");
+    if (object.contains("modes"))
+        s.modes = readNamed(r, object["modes"], where + ".modes", kAllShadingModes);
     if (object.contains("backends")) {
         s.backends = r.strings(object["backends"], where + ".backends");
         for (const std::string& name : s.backends)

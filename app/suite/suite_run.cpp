@@ -274,32 +274,51 @@ bool rerunnable(const WorkerResult& result, const ResultRow& row, const RunOptio
            (raw == "fail" || raw == "crash" || raw == "timeout");
 }
 
-// Reruns the first failure `row` of `request` up to --reruns times, each in a worker of its own
-// (started for that run only): a run that passes makes the case a flake. `row` becomes what
-// is recorded; false when a stop signal came first.
-bool rerun(const CaseRequest& request, const Expectations& expectations, const RunOptions& options,
-           ResultRow& row, int stopFd) {
+// A failure held back for --reruns: its request and its first run's row.
+struct HeldFailure {
+    std::size_t request;
+    ResultRow row;
+    bool passed = false;
+};
+
+// Reruns the held failures, up to --reruns rounds, each round's cases over the workers at once
+// and each case in a fresh worker: a rerun that passes makes its case a flake, and later rounds
+// take only the ones still failing. Each row's detail says how many of its runs failed. False
+// when a stop signal came first (then none of them is recorded: --resume runs them again).
+bool rerunFailures(const std::vector<CaseRequest>& requests, std::vector<HeldFailure>& failed,
+                   const Expectations& expectations, const RunOptions& options, int stopFd) {
     for (int attempt = 1; attempt <= options.reruns; ++attempt) {
-        CaseRequest again = request;
-        again.attempt = attempt;
-        again.heatmap = ""; // the first failure's heat map is the one kept
-        std::optional<WorkerResult> result;
-        WorkerPool fresh(workerCommandFor(options.workerCommand, {again}), 1,
-                         options.timeoutSeconds);
+        std::vector<HeldFailure*> pending;
+        std::vector<CaseRequest> again;
+        for (HeldFailure& f : failed)
+            if (!f.passed) {
+                pending.push_back(&f);
+                again.push_back(requests[f.request]);
+                again.back().attempt = attempt;
+                again.back().heatmap = ""; // the first failure's heat map is the one kept
+            }
+        if (again.empty()) break;
+        WorkerPool fresh(workerCommandFor(options.workerCommand, again),
+                         std::min<int>(options.jobs, static_cast<int>(again.size())),
+                         options.timeoutSeconds, true);
         fresh.run(
-            {again}, [&](std::size_t, WorkerResult r) { result = std::move(r); }, stopFd);
-        if (!result) return false; // stopped
-        const std::string status =
-            expectations.statusOf(result->outcome.name, result->outcome.status);
-        if (!failsTheRun(status)) {
-            row.status = "flake";
-            row.detail = fmt::format("flake: {} of {} runs failed, passed on rerun {}; first: {}",
-                                     attempt, attempt + 1, attempt, row.detail);
-            return true;
-        }
+            again,
+            [&](std::size_t i, WorkerResult r) {
+                HeldFailure& f = *pending[i];
+                if (failsTheRun(expectations.statusOf(r.outcome.name, r.outcome.status))) return;
+                f.passed = true;
+                f.row.status = "flake";
+                f.row.detail = fmt::format("flake: {} of {} runs failed, passed on rerun {}; "
+                                           "first: {}",
+                                           attempt, attempt + 1, attempt, f.row.detail);
+            },
+            stopFd);
+        if (stopSignalCaught() != 0) return false;
     }
-    row.detail =
-        fmt::format("{} of {} runs failed: {}", options.reruns + 1, options.reruns + 1, row.detail);
+    for (HeldFailure& f : failed)
+        if (!f.passed)
+            f.row.detail = fmt::format("{} of {} runs failed: {}", options.reruns + 1,
+                                       options.reruns + 1, f.row.detail);
     return true;
 }
 
@@ -313,7 +332,7 @@ WorkersRun runWorkers(const Requests& queued, const Expectations& expectations,
         workerCommandFor(options.workerCommand, requests),
         std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, requests.size()))),
         options.timeoutSeconds);
-    std::vector<std::pair<std::size_t, ResultRow>> failed; // rerun once the others are done
+    std::vector<HeldFailure> failed; // rerun once every case has had its first run
     pool.run(
         requests,
         [&](std::size_t r, WorkerResult result) {
@@ -321,18 +340,16 @@ WorkersRun runWorkers(const Requests& queued, const Expectations& expectations,
             if (!result.outcome.driver.empty())
                 provenance.drivers.emplace(splitDriver(result.outcome.driver));
             if (rerunnable(result, row, options))
-                failed.emplace_back(r, std::move(row));
+                failed.push_back({r, std::move(row)});
             else
                 recorder.record(queued.caseOf[r], std::move(row));
         },
         signals.fd());
     // The reruns after every first run: a failure's reruns do not hold up the other cases.
-    for (auto& [r, row] : failed) {
-        if (stopSignalCaught() != 0 ||
-            !rerun(requests[r], expectations, options, row, signals.fd()))
-            break; // not recorded: --resume runs the case again
-        recorder.record(queued.caseOf[r], std::move(row));
-    }
+    if (!failed.empty() && stopSignalCaught() == 0 &&
+        rerunFailures(requests, failed, expectations, options, signals.fd()))
+        for (HeldFailure& f : failed)
+            recorder.record(queued.caseOf[f.request], std::move(f.row));
     run.stopped = stopSignalCaught() != 0;
     run.workers = requests.empty() ? 0 : pool.size();
     run.started = pool.workersStarted();

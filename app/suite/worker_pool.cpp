@@ -71,9 +71,10 @@ struct WorkerPool::Worker {
     bool ready = false; // its "ready" line came
 };
 
-WorkerPool::WorkerPool(std::vector<std::string> command, int jobs, double timeoutSeconds)
+WorkerPool::WorkerPool(std::vector<std::string> command, int jobs, double timeoutSeconds,
+                       bool workerPerCase)
     : command_(std::move(command)), jobs_(std::max(1, jobs)), timeoutSeconds_(timeoutSeconds),
-      workers_(jobs_) {}
+      workerPerCase_(workerPerCase), workers_(jobs_) {}
 
 WorkerPool::~WorkerPool() {
     for (Worker& worker : workers_)
@@ -362,6 +363,7 @@ void WorkerPool::takeOutcome(Batch& batch, Worker& w, const std::string& line) {
     }
     result.log = w.log;
     w.request.reset();
+    if (workerPerCase_) stop(w); // the next case gets a fresh worker
     ++batch.finished;
     batch.done(index, std::move(result));
 }

@@ -21,7 +21,10 @@ struct WorkerResult {
 class WorkerPool {
 public:
     // `command`: the worker's program and arguments ({"/proc/self/exe", "suite", "worker"}).
-    WorkerPool(std::vector<std::string> command, int jobs, double timeoutSeconds);
+    // With `workerPerCase` each worker is ended after its case, so every case runs in a fresh
+    // one (--reruns: nothing of an earlier case's process state carries over).
+    WorkerPool(std::vector<std::string> command, int jobs, double timeoutSeconds,
+               bool workerPerCase = false);
     ~WorkerPool(); // kills and reaps whatever still runs
     WorkerPool(const WorkerPool&) = delete;
     WorkerPool& operator=(const WorkerPool&) = delete;
@@ -67,6 +70,7 @@ private:
     std::vector<std::string> command_;
     int jobs_;
     double timeoutSeconds_;
+    bool workerPerCase_;
     std::vector<Worker> workers_;
     int started_ = 0;
     double startSeconds_ = 0.0;

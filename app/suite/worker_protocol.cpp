@@ -57,7 +57,7 @@ json toJson(const CaseRequest& r) {
     return {{"case", r.suiteCase},  {"folder", r.folder},
             {"heatmap", r.heatmap}, {"golden_folder", r.goldenFolder},
             {"golden", r.golden},   {"update_golden", r.updateGolden},
-            {"attempt", r.attempt}};
+            {"attempt", r.attempt}, {"hash_images", r.hashImages}};
 }
 
 CaseRequest requestFrom(const json& j) {
@@ -68,7 +68,8 @@ CaseRequest requestFrom(const json& j) {
                 .goldenFolder = j.at("golden_folder").get<std::string>(),
                 .golden = j.at("golden").get<std::string>(),
                 .updateGolden = j.at("update_golden").get<bool>(),
-                .attempt = j.value("attempt", 0)};
+                .attempt = j.value("attempt", 0),
+                .hashImages = j.value("hash_images", false)};
     } catch (const json::exception& e) {
         throw Error("suite worker: a malformed request: {}", e.what());
     }

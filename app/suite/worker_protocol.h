@@ -21,6 +21,7 @@ struct CaseRequest {
     std::string golden;        // the golden image inside goldenFolder
     bool updateGolden = false; // draw and store the golden instead of comparing
     int attempt = 0;           // 0 the first run, 1.. its reruns (--reruns)
+    bool hashImages = false;   // fill CaseOutcome::imageHash (suite determinism only)
 };
 
 struct CaseOutcome {
@@ -30,7 +31,8 @@ struct CaseOutcome {
     std::string detail; // why it failed, "golden written", a loader's warnings
     std::string driver; // "egl: OpenGL ES 3.2 Mesa 22.3.6, llvmpipe (...)"
     // The drawn images' bytes, hashed (FNV-1a, 16 hex digits; the compared image's too): what
-    // `suite determinism` compares between cold runs. "" where nothing was drawn.
+    // `suite determinism` compares between cold runs. "" where nothing was drawn or it was not
+    // asked for (CaseRequest::hashImages).
     std::string imageHash;
     double seconds = 0.0;
 };

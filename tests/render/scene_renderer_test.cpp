@@ -88,9 +88,24 @@ TEST(Drivers, TwoAtOnceAndAThirdByClosingTheLeastUsed) {
         const auto softpipe = render::makeSceneRenderer(render::BackendKind::EglSoftpipe, scene);
         EXPECT_NE(llvmpipe->description().find(", llvmpipe"), std::string::npos);
         EXPECT_NE(softpipe->description().find(", softpipe"), std::string::npos);
-        // Drawn in turn, each stays its own driver (the same image, within a step or two).
-        EXPECT_EQ(llvmpipe->render(frame).width(), softpipe->render(frame).width());
-        EXPECT_NE(softpipe->description().find(", softpipe"), std::string::npos);
+        // Drawn in turn, each stays its own driver: both draw the sphere, and their contexts,
+        // made current one after the other, still name their own renderers.
+        for (auto* renderer : {llvmpipe.get(), softpipe.get(), llvmpipe.get()}) {
+            const Image image = renderer->render(frame);
+            EXPECT_EQ(image.at(48, 36).a, 255) << renderer->description();
+        }
+        render::GpuContexts both;
+        for (int turn = 0; turn < 2; ++turn)
+            for (const auto& [kind, name] :
+                 {std::pair{render::BackendKind::EglLlvmpipe, "llvmpipe"},
+                  std::pair{render::BackendKind::EglSoftpipe, "softpipe"}}) {
+                const gpu::Context& context = both.get(kind);
+                context.makeCurrent();
+                EXPECT_TRUE(gpu::rendererIs(
+                    render::glDriverOf(kind),
+                    reinterpret_cast<const char*>(context.gl().GetString(GL_RENDERER))))
+                    << name << " on turn " << turn;
+            }
         try {
             render::makeSceneRenderer(render::BackendKind::EglZink, scene);
             ADD_FAILURE() << "a third driver was started while two displays were held";

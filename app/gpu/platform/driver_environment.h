@@ -57,11 +57,4 @@ private:
     std::vector<std::pair<const char*, std::optional<std::string>>> saved_;
 };
 
-// The process's headless EGL displays. Mesa keeps one display per platform and native display
-// and reads its driver when it is initialised, so each display has one driver: contexts of that
-// driver share it, and it is terminated when the last of them goes. Two displays exist
-// (surfaceless and the device platform's software device), so two drivers at most live in one
-// process at once; a third is refused in one line (a suite worker or the bench then closes the
-// contexts it holds before it asks for another driver).
-
 } // namespace shadelab::gpu

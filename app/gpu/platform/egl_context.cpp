@@ -49,6 +49,12 @@ struct NoDisplayLeft : Error {
     using Error::Error;
 };
 
+// The process's headless EGL displays. Mesa keeps one display per platform and native display
+// and reads its driver when it is initialised, so each display has one driver: contexts of that
+// driver share it, and it is terminated when the last of them goes. Two displays exist
+// (surfaceless and the device platform's software device), so two drivers at most live in one
+// process at once; a third is refused in one line (render::GpuContexts::makeRoomFor closes the
+// least recently used one first where a command can: a suite worker; the bench refuses a third).
 class Displays {
 public:
     struct Slot {
