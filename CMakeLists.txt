@@ -51,6 +51,7 @@ pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 
 include(cmake/Warnings.cmake)
 include(cmake/EmbedShaders.cmake)
+include(cmake/EmbedText.cmake)
 include(cmake/Soname.cmake)
 
 # shadelab's own modules (libshadelab-oiio.so), opened at run time: every program of the build

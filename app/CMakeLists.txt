@@ -202,7 +202,14 @@ add_library(shadelab_suite STATIC
     suite/append_file.cpp
     suite/stop_signals.cpp
     suite/attachments.cpp
+    suite/report_html.cpp
     suite/suite_run.cpp)
+# report.html's style and script, kept as files of their own (read beside report_html.cpp).
+shadelab_embed_text(shadelab_suite
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_report_page.cpp
+    HEADER suite/report_page.h NAMESPACE shadelab::suite
+    FILES ${CMAKE_CURRENT_SOURCE_DIR}/suite/report_page.css ${CMAKE_CURRENT_SOURCE_DIR}/suite/report_page.js
+    NAMES reportPageCss reportPageJs)
 target_link_libraries(shadelab_suite PUBLIC shadelab_render shadelab_compare PRIVATE PkgConfig::RE2 shadelab_warnings)
 # toml++ compiled into the one file that reads suites (its header-only form), rather than
 # libtomlplusplus.so linked into every start of shadelab for the one command that reads TOML

@@ -1,4 +1,4 @@
-// shadelab suite run|list|merge|junit|determinism: pixel-diff runs over a model corpus in
+// shadelab suite run|list|merge|junit|report|determinism: pixel-diff runs over a model corpus in
 // long-lived workers (app/suite/, docs/suite.md); `suite worker` is the worker, started by `suite
 // run` only.
 #include <signal.h>
@@ -12,11 +12,14 @@
 #include "cli/commands.h"
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/inside.h"
 #include "core/process_info.h"
 #include "suite/case_runner.h"
 #include "suite/determinism.h"
 #include "suite/junit.h"
 #include "suite/merge.h"
+#include "suite/report_html.h"
+#include "suite/run_record.h"
 #include "suite/suite_file.h"
 #include "suite/suite_run.h"
 
@@ -38,6 +41,9 @@ struct SuiteCommand {
     std::filesystem::path junitResults, junitOut;
     std::optional<std::size_t> junitLimit;
     std::string junitTemplate, junitName = "shadelab";
+    // suite report
+    std::filesystem::path reportResults, reportOut;
+    std::optional<std::string> reportName;
 };
 
 // --shard K/N, or deqp-runner's --fraction N [--fraction-start K] (K defaults to 1).
@@ -203,6 +209,51 @@ int writeJunit(const SuiteCommand& command) {
     return kExitOk;
 }
 
+CLI::App* addReportCommand(CLI::App& suite, SuiteCommand& command) {
+    CLI::App* report = suite.add_subcommand(
+        "report", "write a results.csv or failures.csv as report.html, the page a person opens");
+    report->add_option("RESULTS", command.reportResults, "a run's results.csv or failures.csv")
+        ->type_name("FILE")
+        ->required();
+    report->add_option("--output,-o", command.reportOut, "the HTML file to write")
+        ->type_name("FILE")
+        ->required();
+    report->add_option("--name", command.reportName,
+                       "the suite's name in the page (default: the run's, from its run.json)");
+    return report;
+}
+
+// suite report: the rows read as a stranger's file; the pictures are the ones in the results'
+// folder, linked from wherever the page is written, which is written whole or not at all.
+int writeReport(const SuiteCommand& command) {
+    namespace fs = std::filesystem;
+    const suite::ResultsFile results = suite::readResults(command.reportResults);
+    const fs::path folder = fs::absolute(command.reportResults).lexically_normal().parent_path();
+    suite::HtmlReportOptions options;
+    options.suiteName = command.reportName.value_or("shadelab");
+    if (entryInside(folder, "run.json", folder.string()) == EntryKind::RegularFile) {
+        const suite::RunRecord run = suite::readRunRecord(folder);
+        if (!command.reportName) options.suiteName = run.name;
+        options.suiteFile = run.suiteFile;
+    }
+    const fs::path from = fs::absolute(command.reportOut).lexically_normal().parent_path();
+    const std::string prefix = folder.lexically_relative(from).generic_string();
+    options.linkPrefix = prefix == "." || prefix.empty() ? "" : prefix + "/";
+    options.kept = [folder](const std::string& file) {
+        try {
+            return entryInside(folder, file, file) == EntryKind::RegularFile;
+        } catch (const Error&) {
+            return false; // a name that leads outside the folder is no picture of this run
+        }
+    };
+    const Provenance provenance =
+        results.provenance.empty() ? Provenance{} : *results.provenance.front();
+    FileSet files;
+    files.stage(command.reportOut, suite::htmlReport(results.rows, provenance, options));
+    files.commit();
+    return kExitOk;
+}
+
 CLI::App* addDeterminismCommand(CLI::App& suite, SuiteCommand& command) {
     suite::DeterminismOptions& d = command.determinism;
     CLI::App* determinism = suite.add_subcommand(
@@ -262,10 +313,11 @@ Command addSuiteCommand(CLI::App& app) {
     CLI::App* list = addListCommand(*sub, *command);
     CLI::App* merge = addMergeCommand(*sub, *command);
     CLI::App* junit = addJunitCommand(*sub, *command);
+    CLI::App* report = addReportCommand(*sub, *command);
     CLI::App* determinism = addDeterminismCommand(*sub, *command);
     CLI::App* worker = addWorkerCommand(*sub, *command);
 
-    return [command, sub, run, list, merge, junit, determinism, worker]() {
+    return [command, sub, run, list, merge, junit, report, determinism, worker]() {
         if (!sub->parsed()) return -1;
         if (worker->parsed()) return runWorker(command->workerBackends);
         if (list->parsed()) return listCases(*command);
@@ -273,6 +325,7 @@ Command addSuiteCommand(CLI::App& app) {
             return suite::mergeRuns(command->mergeRuns, command->mergeOut, std::cout);
         if (run->parsed()) return runCases(*command);
         if (junit->parsed()) return writeJunit(*command);
+        if (report->parsed()) return writeReport(*command);
         if (determinism->parsed()) {
             suite::DeterminismOptions options = command->determinism;
             if (command->jobs < 1 || command->jobs > 1024)

@@ -4,6 +4,10 @@ namespace shadelab::suite {
 
 std::string heatmapFile(const std::string& caseName) { return "heatmaps/" + caseName + ".png"; }
 
+std::string actualFile(const std::string& caseName) { return "actual/" + caseName + ".png"; }
+
+std::string expectedFile(const std::string& caseName) { return "expected/" + caseName + ".png"; }
+
 std::string logFile(const std::string& caseName) { return "logs/" + caseName + ".log"; }
 
 std::string logNote(const std::string& log) { return " (log: " + log + ")"; }

@@ -24,6 +24,7 @@
 #include "scene/gltf_loader.h"
 #include "scene/procedural_scene.h"
 #include "shading/frame.h"
+#include "suite/attachments.h"
 
 namespace shadelab::suite {
 namespace {
@@ -73,9 +74,18 @@ std::string failureDetail(const CompareResult& result) {
                        result.failingPercent(), result.warningPixels);
 }
 
-void writeHeatmap(const CaseRequest& request, const Image& heatmap) {
-    const std::filesystem::path path = std::filesystem::path(request.folder) / request.heatmap;
-    writeFileInside(request.folder, request.heatmap, encodePng(heatmap, path.string()));
+// A failed comparison's pictures: the heat map where the request says, and the two images
+// compared beside it (attachments.h), for report.html.
+void writeFailureImages(const CaseRequest& request, const Image& drawn, const Image& expected,
+                        const Image& heatmap) {
+    const std::string& name = request.suiteCase.name;
+    for (const auto& [file, image] :
+         {std::pair<std::string, const Image*>{request.heatmap, &heatmap},
+          {actualFile(name), &drawn},
+          {expectedFile(name), &expected}}) {
+        const std::filesystem::path path = std::filesystem::path(request.folder) / file;
+        writeFileInside(request.folder, file, encodePng(*image, path.string()));
+    }
 }
 
 // The test-only fault: "abort:CASE" or "sleep:CASE" from SHADELAB_SUITE_WORKER_FAULT.
@@ -207,7 +217,7 @@ void CaseRunner::drawAndCompare(const CaseRequest& request, const Scene& scene,
     outcome.status = statusOf(result.verdict);
     if (result.verdict != CompareVerdict::Pass) outcome.detail = failureDetail(result);
     if (result.verdict == CompareVerdict::Fail && !request.heatmap.empty())
-        writeHeatmap(request, differenceHeatmap(a, b, background));
+        writeFailureImages(request, a, b, differenceHeatmap(a, b, background));
     outcome.comparison = result;
 }
 

@@ -30,17 +30,6 @@ std::size_t utf8Length(std::string_view text, std::size_t i) {
     return codePoint < smallest || surrogate || codePoint > 0x10FFFF ? 0 : length;
 }
 
-std::string percentEncoded(std::string_view text) {
-    std::string out;
-    for (unsigned char c : text) {
-        const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
-                           (c >= '0' && c <= '9') || c == '-' || c == '.' || c == '_' || c == '~' ||
-                           c == '/';
-        out += plain ? std::string(1, static_cast<char>(c)) : fmt::format("%{:02X}", c);
-    }
-    return out;
-}
-
 std::string withCase(std::string text, std::string_view caseName) {
     const std::string placeholder = "{{testcase}}", value = percentEncoded(caseName);
     for (std::size_t at = 0; (at = text.find(placeholder, at)) != std::string::npos;
@@ -85,7 +74,7 @@ std::string testcaseXml(const ResultRow& row, const JunitOptions& options) {
     std::string detail = row.detail.empty() ? row.status : row.detail;
     if (!row.expected.empty()) detail += fmt::format(" (the baseline expected {})", row.expected);
     if (!options.urlTemplate.empty() && (element == "failure" || element == "error"))
-        detail += "\n" + withCase(options.urlTemplate, row.name);
+        detail.append("\n").append(withCase(options.urlTemplate, row.name));
     std::string body;
     if (!element.empty())
         body += fmt::format(R"(      <{} type="{}" message="{}">{}</{}>)", element, row.status,
@@ -93,7 +82,7 @@ std::string testcaseXml(const ResultRow& row, const JunitOptions& options) {
                 "\n";
     std::string out = row.status == "warn" ? row.detail : row.status == "flake" ? "flake" : "";
     if (!row.heatmap.empty())
-        out += (out.empty() ? "" : "\n") + fmt::format("[[ATTACHMENT|{}]]", row.heatmap);
+        out.append(out.empty() ? "" : "\n").append(fmt::format("[[ATTACHMENT|{}]]", row.heatmap));
     if (!out.empty()) body += fmt::format("      <system-out>{}</system-out>\n", xmlEscaped(out));
     return xml + (body.empty() ? "/>\n" : ">\n" + body + "    </testcase>\n");
 }
@@ -116,6 +105,20 @@ std::string propertiesXml(const Provenance& p, const Counts& counts) {
 }
 
 } // namespace
+
+std::string percentEncoded(std::string_view text) {
+    std::string out;
+    for (unsigned char c : text) {
+        const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+                           (c >= '0' && c <= '9') || c == '-' || c == '.' || c == '_' || c == '~' ||
+                           c == '/';
+        if (plain)
+            out += static_cast<char>(c);
+        else
+            out += fmt::format("%{:02X}", c);
+    }
+    return out;
+}
 
 std::string xmlEscaped(std::string_view text) {
     std::string out;

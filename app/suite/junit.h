@@ -35,6 +35,9 @@ struct JunitOptions {
 // cannot hold (control bytes but tab and line breaks, bytes that are not UTF-8) as \xNN.
 std::string xmlEscaped(std::string_view text);
 
+// `text` as a URL's path: every byte but letters, digits, -._~ and '/' as %XX.
+std::string percentEncoded(std::string_view text);
+
 // The document for `rows`, with `provenance` (the first row's run) as its properties.
 std::string junitXml(const std::vector<ResultRow>& rows, const Provenance& provenance,
                      const JunitOptions& options = {});

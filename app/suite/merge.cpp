@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <memory>
 #include <set>
 
 #include <fmt/format.h>
@@ -15,6 +16,7 @@
 #include "suite/attachments.h"
 #include "suite/expectations.h"
 #include "suite/junit.h"
+#include "suite/report_html.h"
 #include "suite/results.h"
 #include "suite/run_record.h"
 
@@ -81,8 +83,12 @@ ShardRun readShard(const fs::path& dir) {
         if (!seen.insert(row.name).second)
             throw Error("{}: results.csv holds {} twice", dir.string(), row.name);
         run.summedSeconds += row.seconds;
-        if (!row.heatmap.empty())
+        if (!row.heatmap.empty()) {
             checkAttachment(dir, row, row.heatmap, heatmapFile(row.name), run.attached);
+            // The two images compared go with their heat map, by the same name.
+            for (const std::string& image : {actualFile(row.name), expectedFile(row.name)})
+                checkAttachment(dir, row, image, image, run.attached);
+        }
         if (const auto log = notedLog(row.detail))
             checkAttachment(dir, row, *log, logFile(row.name), run.attached);
     }
@@ -265,6 +271,19 @@ void stageAttachments(FileSet& files, const std::vector<ShardRun>& runs, const f
                 readFileInside(run.dir, file, kMaxAttachmentBytes, (run.dir / file).string()));
 }
 
+// report.html's: the attachments are the ones staged beside it; the shards' cases are not
+// known here (only their names), so no compare command.
+HtmlReportOptions htmlOptions(const std::vector<ShardRun>& runs, const RunReport& report) {
+    auto attached = std::make_shared<std::set<std::string>>();
+    for (const ShardRun& run : runs)
+        attached->insert(run.attached.begin(), run.attached.end());
+    HtmlReportOptions options;
+    options.suiteName = report.suiteName;
+    options.suiteFile = report.suiteFile;
+    options.kept = [attached](const std::string& file) { return attached->contains(file); };
+    return options;
+}
+
 } // namespace
 
 int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostream& stream) {
@@ -299,6 +318,8 @@ int mergeRuns(const std::vector<fs::path>& dirs, const fs::path& out, std::ostre
     JunitOptions junit;
     junit.suiteName = report.suiteName;
     files.stage(out / "junit.xml", junitXml(rows, report.provenance, junit));
+    files.stage(out / "report.html",
+                htmlReport(rows, report.provenance, htmlOptions(runs, report)));
     files.commit();
     const RunCounts counts = countRows(rows);
     stream << fmt::format("suite {}: {} shards merged: {} cases: {}; the longest shard's summed "

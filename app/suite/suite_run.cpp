@@ -17,6 +17,7 @@
 #include "suite/attachments.h"
 #include "suite/expectations.h"
 #include "suite/junit.h"
+#include "suite/report_html.h"
 #include "suite/results.h"
 #include "suite/run_record.h"
 #include "suite/stop_signals.h"
@@ -362,10 +363,36 @@ WorkersRun runWorkers(const Requests& queued, const Expectations& expectations,
     return run;
 }
 
+// report.html's: the failures' pictures as the workers left them in the run's folder, and each
+// case's compare command from the suite.
+HtmlReportOptions htmlOptions(const Suite& suite, const fs::path& dir) {
+    HtmlReportOptions options;
+    options.suiteName = suite.name;
+    options.suiteFile = suite.file.string();
+    options.kept = [dir](const std::string& file) {
+        return entryInside(dir, file, (dir / file).string()) == EntryKind::RegularFile;
+    };
+    // The cases by name, made when a failing case first asks.
+    auto byName = std::make_shared<std::map<std::string, const SuiteCase*>>();
+    options.compareCommand = [&suite, byName](const std::string& name) {
+        if (byName->empty())
+            for (const SuiteCase& c : suite.cases)
+                byName->emplace(c.name, &c);
+        const auto it = byName->find(name);
+        if (it == byName->end()) return std::string();
+        std::vector<std::string> words = it->second->compareCommand();
+        if (words.empty()) return std::string();
+        words.insert(words.begin(), "shadelab");
+        return shellCommandLine(words);
+    };
+    return options;
+}
+
 // results.csv and failures.csv in the suite's order (they were appended in the order cases
-// ended; a stopped run keeps its appended lines for --resume), report.json and report.md.
+// ended; a stopped run keeps its appended lines for --resume), report.json, report.md,
+// junit.xml and report.html.
 void writeFinalFiles(const fs::path& dir, bool stopped, const FinalRows& rows,
-                     const RunReport& report) {
+                     const RunReport& report, const Suite& suite) {
     FileSet files;
     if (!stopped) {
         const ResultsText text = resultsText(rows.rows, rows.provenance);
@@ -377,6 +404,8 @@ void writeFinalFiles(const fs::path& dir, bool stopped, const FinalRows& rows,
     JunitOptions junit;
     junit.suiteName = report.suiteName;
     files.stageInside(dir, "junit.xml", junitXml(rows.rows, report.provenance, junit));
+    files.stageInside(dir, "report.html",
+                      htmlReport(rows.rows, report.provenance, htmlOptions(suite, dir)));
     files.commit();
 }
 
@@ -435,7 +464,7 @@ int runSuite(const RunOptions& options, std::ostream& out, std::ostream& err) {
         .complete = !workers.stopped,
         .provenance = provenance};
     recorder.flush();
-    writeFinalFiles(dir, workers.stopped, rows, report);
+    writeFinalFiles(dir, workers.stopped, rows, report, suite);
     if (workers.stopped) {
         // The command as typed, so that the rest runs with the same expectations and workers.
         const std::string again = provenance.commandLine.empty()
