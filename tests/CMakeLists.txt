@@ -175,6 +175,12 @@ set_tests_properties(suite_shards PROPERTIES LABELS suite TIMEOUT 300)
 add_test(NAME suite_junit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/junit_test.sh $<TARGET_FILE:shadelab>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(suite_junit PROPERTIES LABELS suite TIMEOUT 180)
+# report.html (label suite; about 20 s here): suite run, merge and report write it, and Debian's
+# chromium, headless, opens it as a person does: counts, filters, a failing case's three images,
+# the magnifier, a stranger's markup left inert, 1,000 cases (tests/suite/report_browser.py).
+add_test(NAME suite_report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite/report_test.sh $<TARGET_FILE:shadelab>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(suite_report PROPERTIES LABELS suite TIMEOUT 300)
 # Files from strangers in CI (label suite): shard folders, run folders, --out, baselines, skips,
 # flakes, suites and bench.json files written to lead outside, crash, hang or exhaust; nothing
 # outside changes, refusals are one line, the largest inputs' peak memory is bounded.
