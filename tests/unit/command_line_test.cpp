@@ -79,7 +79,8 @@ TEST(CommandLine, AMistypedCommandGetsASuggestionAndThePointerToHelp) {
 TEST(CommandLine, ACommandsCommandIsNamedWithItsParentAndItsOwnHelp) {
     EXPECT_EQ(
         CommandLine().errorOf({"suite"}),
-        "suite: name a command: run, list, merge, junit or determinism (see shadelab help suite)");
+        "suite: name a command: run, list, merge, junit, report or determinism (see shadelab help "
+        "suite)");
     EXPECT_EQ(CommandLine().errorOf({"suite", "rnu"}),
               "suite: 'rnu' is not a suite command; did you mean 'run'? (see shadelab help suite)");
     EXPECT_EQ(CommandLine().errorOf({"suite", "run", "s.toml"}),

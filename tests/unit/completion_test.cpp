@@ -44,8 +44,8 @@ TEST(Completion, DescribesEveryCommandAndOptionOfTheCommandLine) {
     // suite run starts, is left out.
     EXPECT_EQ(names, (std::vector<std::string>{"", "render", "compare", "diff", "view", "bench",
                                                "calibrate", "suite", "suite run", "suite list",
-                                               "suite merge", "suite junit", "suite determinism",
-                                               "info", "help", "completion"}));
+                                               "suite merge", "suite junit", "suite report",
+                                               "suite determinism", "info", "help", "completion"}));
     // Every option CLI11 knows, for every command, by every name.
     const auto check = [&](const CLI::App* command, const std::string& name) {
         for (const CLI::Option* option :
@@ -61,7 +61,7 @@ TEST(Completion, DescribesEveryCommandAndOptionOfTheCommandLine) {
     }
     // suite's first word is one of its commands.
     EXPECT_EQ(cli.command("suite").positionals.front().choices,
-              (std::vector<std::string>{"run", "list", "merge", "junit", "determinism"}));
+              (std::vector<std::string>{"run", "list", "merge", "junit", "report", "determinism"}));
 }
 
 TEST(Completion, CompletesEachValueByItsKind) {

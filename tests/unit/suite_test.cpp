@@ -13,9 +13,11 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "suite/attachments.h"
 #include "suite/case_runner.h"
 #include "suite/expectations.h"
 #include "suite/junit.h"
+#include "suite/report_html.h"
 #include "suite/results.h"
 #include "suite/shards.h"
 #include "suite/suite_file.h"
@@ -664,6 +666,80 @@ TEST(Junit, EachStatusIsWrittenAsCiSystemsShowIt) {
     EXPECT_NE(none.find(R"(tests="3" failures="0" errors="0" skipped="1")"), std::string::npos)
         << none;
     EXPECT_NE(none.find(R"(<property name="failures_not_listed" value="2"/>)"), std::string::npos);
+}
+
+// report.html's markup (the browser's view is tests/suite/report_test.sh's).
+TEST(HtmlReport, FailingCasesGetTheirPicturesAndCommandsAndStrangersTextIsEscaped) {
+    std::vector<ResultRow> rows(3);
+    rows[0].name = "m/phong/egl/8x8/default";
+    rows[0].status = "pass";
+    rows[1].name = "m/flat/egl/8x8/default";
+    rows[1].status = "fail";
+    rows[1].heatmap = heatmapFile(rows[1].name);
+    rows[1].detail = "<script>alert(1)</script>";
+    rows[2].name = "n/flat/egl/8x8/default";
+    rows[2].status = "crash";
+    rows[2].detail = "worker crashed" + logNote(logFile(rows[2].name));
+    Provenance provenance;
+    provenance.machine = "a \"machine\" & more";
+    HtmlReportOptions options;
+    options.suiteName = "s<1>";
+    options.suiteFile = "suites/s.toml";
+    options.linkPrefix = "../run/";
+    options.nonce = "abc";
+    // Every picture kept but the expected image.
+    options.kept = [](const std::string& file) { return file.rfind("expected/", 0) != 0; };
+    options.compareCommand = [](const std::string& name) {
+        return name == "m/flat/egl/8x8/default" ? std::string("shadelab compare m.gltf") : "";
+    };
+    const std::string html = htmlReport(rows, provenance, options);
+    const auto has = [&](const std::string& text) { return html.find(text) != std::string::npos; };
+    EXPECT_TRUE(has("<title>shadelab suite s&lt;1&gt;: 1 pass, 1 fail, 1 crash</title>"));
+    EXPECT_TRUE(has("script-src 'nonce-abc'")) << "the policy runs only the page's own script";
+    EXPECT_TRUE(has("<script nonce=\"abc\">"));
+    EXPECT_FALSE(has("<script>alert(1)")) << "a detail's markup is text";
+    EXPECT_TRUE(has("&lt;script&gt;alert(1)&lt;/script&gt;"));
+    EXPECT_TRUE(has("a &quot;machine&quot; &amp; more"));
+    EXPECT_TRUE(has(R"(<p class="verdict fails">2 unexpected</p>)"));
+    // The failing case: its result and heat map linked from the report's folder, its expected
+    // image said to be missing, its commands.
+    EXPECT_TRUE(has(R"(src="../run/actual/m/flat/egl/8x8/default.png")"));
+    EXPECT_TRUE(has(R"(src="../run/heatmaps/m/flat/egl/8x8/default.png")"));
+    EXPECT_FALSE(has(R"(src="../run/expected/)"));
+    EXPECT_TRUE(has("expected/m/flat/egl/8x8/default.png: not kept with the run"));
+    EXPECT_TRUE(has("shadelab compare m.gltf"));
+    EXPECT_TRUE(
+        has("shadelab suite run suites/s.toml --cases &apos;^m/flat/egl/8x8/default$&apos;"));
+    // The crash: a section with its log, no pictures.
+    EXPECT_TRUE(has(R"(<article class="failure" id="case-2")"));
+    EXPECT_TRUE(has(R"(<a href="../run/logs/n/flat/egl/8x8/default.log">)"));
+    // The passing case: a table row, no section.
+    EXPECT_FALSE(has(R"(id="case-0")"));
+    EXPECT_TRUE(
+        has(R"(<tr data-status="pass" data-model="m" data-name="m/phong/egl/8x8/default")"));
+    // Filters for the models and statuses there are.
+    EXPECT_TRUE(has(R"(<option value="n">n</option>)"));
+    EXPECT_TRUE(has(R"(<option value="crash">crash</option>)"));
+    EXPECT_FALSE(has(R"(<option value="timeout">)"));
+}
+
+TEST(HtmlReport, APictureNameIsPercentEncodedAndEachNonceIsNew) {
+    std::vector<ResultRow> rows(1);
+    rows[0].name = "m+1/flat/egl/8x8/default";
+    rows[0].status = "fail";
+    rows[0].heatmap = heatmapFile(rows[0].name);
+    HtmlReportOptions options;
+    options.kept = [](const std::string&) { return true; };
+    options.linkPrefix = "a dir/";
+    const std::string html = htmlReport(rows, {}, options);
+    EXPECT_NE(html.find(R"(src="a%20dir/heatmaps/m%2B1/flat/egl/8x8/default.png")"),
+              std::string::npos);
+    const auto nonceOf = [](const std::string& page) {
+        const std::size_t at = page.find("'nonce-") + 7;
+        return page.substr(at, page.find('\'', at) - at);
+    };
+    EXPECT_EQ(nonceOf(html).size(), 32u);
+    EXPECT_NE(nonceOf(html), nonceOf(htmlReport(rows, {}, options)));
 }
 
 } // namespace
