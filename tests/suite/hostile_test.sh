@@ -73,6 +73,8 @@ if grep -q "^$stepped," "$work/s1/results.csv"; then bad=s1 good=s2; else bad=s2
 sl merged -- suite merge "$work/s1" "$work/s2" --out "$work/m0"
 expect_rc merged 1 # the control: the shards as written merge, their failure's heat map copied
 [ -f "$work/m0/heatmaps/$stepped.png" ] && pass || fail "merged: the heat map was not copied"
+[ -f "$work/m0/actual/$stepped.png" ] && [ -f "$work/m0/expected/$stepped.png" ] && pass \
+    || fail "merged: the two images compared were not copied with their heat map"
 
 # shard NAME: a copy of the failing shard to tamper with, in $work/NAME
 shard() { rm -rf "${work:?}/$1"; cp -r "$work/$bad" "$work/$1"; }
@@ -83,6 +85,14 @@ sl link-heatmaps -- suite merge "$work/link-heatmaps" "$work/$good" --out "$work
 expect_error link-heatmaps "heatmaps is a symbolic link" "follows no link inside"
 absent link-heatmaps "$work/m1"
 untouched link-heatmaps "$work/m1"
+
+# The images beside a heat map, found by its name: a link in their place is refused alike.
+shard link-actual
+rm -f "$work/link-actual/actual/$stepped.png"
+ln -s "$outside/passwd" "$work/link-actual/actual/$stepped.png"
+sl link-actual -- suite merge "$work/link-actual" "$work/$good" --out "$work/m1a"
+expect_error link-actual "default.png is a symbolic link"
+absent link-actual "$work/m1a"
 
 shard named-passwd
 sed -i "s#heatmaps/$stepped.png#heatmaps/../../outside/passwd#" "$work/named-passwd/results.csv"
