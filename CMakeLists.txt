@@ -21,6 +21,9 @@ set(SHADELAB_FUZZ_SECONDS 3600 CACHE STRING "How long the long fuzz test fuzzes,
 # The Debian package installed with apt into a fresh debootstrap'ed root (label fresh-root):
 # minutes, root and the network, so off by default (docs/install.md).
 option(SHADELAB_FRESH_ROOT_TESTS "Add the test that installs the .deb into a fresh Debian 12 root (label fresh-root)" OFF)
+# docs/suite.md's GitLab CI and Slurm recipes run by gitlab-ci-local and on a one-node Slurm
+# (label scheduler): npm's registry, apt, root and minutes, so off by default (docs/testing.md).
+option(SHADELAB_SCHEDULER_TESTS "Add the tests of the scheduler recipes (label scheduler)" OFF)
 # ctest runs each gtest binary as one test; ON registers every gtest case as a test of its own
 # (`ctest -R Loader`), at a process start per case (tests/CMakeLists.txt).
 option(SHADELAB_TEST_PER_CASE "Register every gtest case as its own ctest test" OFF)

@@ -108,6 +108,18 @@ if(SHADELAB_FRESH_ROOT_TESTS)
     add_test(NAME fresh_root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/fresh_root_test.sh ${PROJECT_BINARY_DIR})
     set_tests_properties(fresh_root PROPERTIES LABELS fresh-root TIMEOUT 3600 RUN_SERIAL TRUE)
 endif()
+# docs/suite.md's scheduler recipes, run as the doc shows them (label scheduler, only with
+# -DSHADELAB_SCHEDULER_TESTS=ON): the GitLab CI one by gitlab-ci-local from npm, the Slurm one
+# on a one-node cluster the test starts as root. Each runs the shipped suite 3 times.
+if(SHADELAB_SCHEDULER_TESTS)
+    set(scheduler_tests ${CMAKE_CURRENT_SOURCE_DIR}/suite/scheduler)
+    add_test(NAME scheduler_gitlab_ci_local COMMAND ${scheduler_tests}/gitlab_ci_local_test.sh
+             $<TARGET_FILE:shadelab> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+    add_test(NAME scheduler_slurm COMMAND ${scheduler_tests}/slurm_test.sh $<TARGET_FILE:shadelab>
+             ${PROJECT_SOURCE_DIR})
+    set_tests_properties(scheduler_gitlab_ci_local scheduler_slurm PROPERTIES LABELS scheduler
+                         TIMEOUT 1200 RUN_SERIAL TRUE)
+endif()
 
 # The C++ of app/ and tests/ as Debian 12's clang-format 14 writes it (label format; about 2 s
 # here), with its negative control.
