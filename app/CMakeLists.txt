@@ -115,6 +115,8 @@ set(SHADELAB_SHADER_FILES
     ${PROJECT_SOURCE_DIR}/shaders/phong.frag
     ${PROJECT_SOURCE_DIR}/shaders/wireframe.vert
     ${PROJECT_SOURCE_DIR}/shaders/wireframe.frag
+    ${PROJECT_SOURCE_DIR}/shaders/label.vert
+    ${PROJECT_SOURCE_DIR}/shaders/label.frag
 )
 shadelab_embed_shaders(shadelab_gpu
     OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
@@ -146,8 +148,9 @@ add_library(shadelab_render STATIC render/backend.cpp render/scene_renderer.cpp 
 target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_ref shadelab_exact shadelab_choice PRIVATE shadelab_warnings)
 
 # --- viewer: the interactive window ---------------------------------------------------------------
-add_library(shadelab_viewer STATIC viewer/auto_chooser.cpp viewer/keys.cpp viewer/orbit_camera.cpp viewer/wireframe.cpp viewer/viewer.cpp)
-target_link_libraries(shadelab_viewer PUBLIC shadelab_gpu shadelab_choice PRIVATE shadelab_warnings)
+add_library(shadelab_viewer STATIC viewer/auto_chooser.cpp viewer/keys.cpp viewer/labels.cpp viewer/orbit_camera.cpp
+    viewer/panes.cpp viewer/wireframe.cpp viewer/viewer.cpp)
+target_link_libraries(shadelab_viewer PUBLIC shadelab_gpu shadelab_choice PRIVATE shadelab_plot shadelab_warnings)
 target_include_directories(shadelab_viewer PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # --- bench: the speed-for-accuracy matrix, its charts, contact sheet and report -----------------

@@ -22,6 +22,7 @@ struct ViewCommand {
     std::optional<int> maxError; // auto's budget at the start; A uses it whatever --mode is
     viewer::ViewerOptions viewerOptions;
     std::optional<std::string> backend;
+    std::optional<std::string> panes;
 
     int run();
 };
@@ -50,6 +51,20 @@ int ViewCommand::run() {
         viewerOptions.costModel = *backend;
     }
     if (keys) viewerOptions.scriptedKeys = viewer::parseKeyList(*keys);
+    if (panes) {
+        if (viewerOptions.startInAuto)
+            throw Error("--panes {}: the panes show their own modes; auto draws the whole window "
+                        "(give --mode flat, gouraud or phong)",
+                        *panes);
+        for (const std::string& name : splitList(*panes)) {
+            if (name != "flat" && name != "gouraud" && name != "phong")
+                throw Error("--panes {}: '{}' is not one of flat, gouraud or phong", *panes, name);
+            viewerOptions.panes.push_back(parseModes(name).front());
+        }
+        if (viewerOptions.panes.empty() || viewerOptions.panes.size() > 6)
+            throw Error("--panes {}: give 1 to 6 modes, e.g. flat,gouraud,phong", *panes);
+    }
+    viewerOptions.procedural = options.procedural.value_or("");
     const Scene scene = loadScene(options);
     return viewer::runViewer(scene, viewerOptions);
 }
@@ -91,6 +106,10 @@ Command addViewCommand(CLI::App& app) {
                     "where S writes its PNG; {n} = the screenshot's number, {mode} = the mode")
         ->type_name("FILE")
         ->capture_default_str();
+    sub->add_option("--panes", command->panes,
+                    "start split into panes side by side, one mode each, e.g. flat,gouraud,phong "
+                    "(key V)")
+        ->type_name("MODES");
     sub->add_option("--backend", command->backend,
                     "the window's context: EGL with Mesa's default driver or the one named "
                     "(egl, egl:llvmpipe, egl:softpipe, egl:zink; default: GLX first, then EGL)")

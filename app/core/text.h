@@ -64,4 +64,14 @@ inline std::string excerpt(std::string_view text, std::size_t limit = 80) {
     return out;
 }
 
+// 1234567 as "1,234,567": counts a person reads at a glance (a label across a room).
+inline std::string withThousands(unsigned long long value) {
+    std::string digits = std::to_string(value), out;
+    for (std::size_t i = 0; i < digits.size(); ++i) {
+        if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+        out += digits[i];
+    }
+    return out;
+}
+
 } // namespace shadelab

@@ -23,6 +23,7 @@ namespace shadelab::gpu {
     X(PFNGLFRONTFACEPROC, FrontFace)                                                               \
     X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                                               \
     X(PFNGLVIEWPORTPROC, Viewport)                                                                 \
+    X(PFNGLSCISSORPROC, Scissor)                                                                   \
     X(PFNGLCLEARCOLORPROC, ClearColor)                                                             \
     X(PFNGLCLEARDEPTHFPROC, ClearDepthf)                                                           \
     X(PFNGLCLEARPROC, Clear)                                                                       \

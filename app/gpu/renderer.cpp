@@ -341,6 +341,20 @@ void Renderer::drawMesh(const GpuMesh& gpu, FrameState& state) {
 void Renderer::draw(const Frame& frame) {
     if (!scene_) throw Error("internal: Renderer::draw without a scene");
     gl_.Viewport(0, 0, frame.width, frame.height);
+    drawInViewport(frame);
+}
+
+void Renderer::drawAt(const Frame& frame, int x, int y) {
+    if (!scene_) throw Error("internal: Renderer::drawAt without a scene");
+    gl_.Viewport(x, y, frame.width, frame.height);
+    // glClear ignores the viewport: the scissor keeps it to the pane.
+    gl_.Scissor(x, y, frame.width, frame.height);
+    gl_.Enable(GL_SCISSOR_TEST);
+    drawInViewport(frame);
+    gl_.Disable(GL_SCISSOR_TEST);
+}
+
+void Renderer::drawInViewport(const Frame& frame) {
     gl_.ClearColor(frame.background.r, frame.background.g, frame.background.b, frame.background.a);
     gl_.ClearDepthf(1.0f);
     gl_.DepthMask(GL_TRUE);

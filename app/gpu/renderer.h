@@ -73,6 +73,10 @@ public:
     // Draws into the currently bound framebuffer (viewport 0, 0, width, height): clears to the
     // background, then the opaque and masked instances, then the blended ones in scene order.
     void draw(const Frame& frame);
+    // The same into the rectangle of the frame's size whose lower-left corner is (x, y) (GL's
+    // window coordinates, y up), clearing only that rectangle: one pane of the viewer's window.
+    // Its pixels are draw()'s: a viewport offset by whole pixels moves every sample with it.
+    void drawAt(const Frame& frame, int x, int y);
 
     // Draws into an off-screen RGBA8 + 24-bit depth framebuffer (32-bit float depth with
     // frame.floatDepth) of the frame's size and reads it back, rows top to bottom.
@@ -123,6 +127,7 @@ private:
                                          const Program& program);
     void setFaceCulling(const Material& material, bool mirrored, FrameState& state);
     void drawMesh(const GpuMesh& gpu, FrameState& state);
+    void drawInViewport(const Frame& frame); // draw()'s work once the viewport is set
     void releaseScene();
     void ensureFramebuffer(int width, int height, bool floatDepth);
 

@@ -42,6 +42,9 @@ constexpr KeyBinding kBindings[] = {
     {GLFW_KEY_PAGE_UP, "PgUp", Action::ZoomIn},
     {GLFW_KEY_PAGE_DOWN, "PgDn", Action::ZoomOut},
     {GLFW_KEY_R, "R", Action::ResetCamera},
+    {GLFW_KEY_V, "V", Action::TogglePanes},
+    {GLFW_KEY_COMMA, "<", Action::TessellationDown}, // the keys that say < and > (shifted)
+    {GLFW_KEY_PERIOD, ">", Action::TessellationUp},
     {GLFW_KEY_S, "S", Action::Screenshot},
     {GLFW_KEY_H, "H", Action::Help},
     {GLFW_KEY_ESCAPE, "Esc", Action::Quit},
@@ -107,7 +110,7 @@ std::vector<Action> parseKeyList(const std::string& list) {
         if (binding == std::end(kBindings))
             throw Error(
                 "--keys '{}': no key '{}' (keys: 1 2 3 A F G P - + N T I W [ ] Left Right Up Down "
-                "PgUp PgDn R S H Esc Q, NAME*N for N presses; L needs the mouse)",
+                "PgUp PgDn R V < > S H Esc Q, NAME*N for N presses; L needs the mouse)",
                 list, name);
         if (static_cast<long>(actions.size()) + count > kMostPresses)
             throw Error("--keys '{}': more than {} presses", list, kMostPresses);
@@ -135,6 +138,9 @@ std::string keysHelp() {
            "  arrows    orbit by 5 degrees a press\n"
            "  scroll    zoom (PgUp / PgDn: one click in / out)\n"
            "  R         reset the camera (and the light)\n"
+           "  V         panes side by side: flat, Gouraud and Phong (or --panes), one camera,\n"
+           "            each labelled with its triangles and drawing time; V again: one mode\n"
+           "  < / >     a --procedural scene's segments halved / doubled\n"
            "  S         screenshot of the framebuffer to a PNG (its path is printed)\n"
            "  H         print these keys\n"
            "  Esc / Q   quit\n";

@@ -28,6 +28,9 @@ enum class Action {
     ZoomIn, // one scroll click's zoom
     ZoomOut,
     ResetCamera,
+    TogglePanes,      // V: flat / Gouraud / Phong side by side, and back
+    TessellationDown, // < and >: a procedural scene's segments halved / doubled
+    TessellationUp,
     Screenshot,
     Help,
     Quit,

@@ -21,9 +21,12 @@
 #include "gpu/platform/glfw_api.h"
 #include "gpu/platform/glfw_window.h"
 #include "gpu/renderer.h"
+#include "scene/procedural_scene.h"
 #include "shading/frame.h"
 #include "viewer/auto_chooser.h"
+#include "viewer/labels.h"
 #include "viewer/orbit_camera.h"
+#include "viewer/panes.h"
 #include "viewer/wireframe.h"
 
 namespace shadelab::viewer {
@@ -67,18 +70,19 @@ Scene withoutTextures(const Scene& scene) {
 class Viewer {
 public:
     Viewer(const Scene& scene, const ViewerOptions& options)
-        : scene_(scene), options_(options), initial_(options.settings), settings_(options.settings),
+        : scene_(&scene), options_(options), procedural_(options.procedural),
+          panesOn_(!options.panes.empty()),
+          paneModes_(options.panes.empty() ? std::vector<ShadingMode>(std::begin(kAllShadingModes),
+                                                                      std::end(kAllShadingModes))
+                                           : options.panes),
+          initial_(options.settings), settings_(options.settings),
           window_(windowTitle(), options.settings.width, options.settings.height,
                   options.eglDriver),
-          renderer_(window_), autoRenderer_(window_, renderer_), wireframe_(window_.gl()),
+          renderer_(window_), autoRenderer_(window_, renderer_),
+          wireframe_(std::make_unique<WireframeOverlay>(window_.gl())), labels_(window_.gl()),
           autoOn_(options.startInAuto), budget_(options.budget),
           keyChangedQuestion_(options.startInAuto) {
-        renderer_.setScene(scene_);
-        if (hasTextures(scene_)) {
-            untexturedScene_ = std::make_unique<Scene>(withoutTextures(scene_));
-            untexturedRenderer_ = std::make_unique<gpu::Renderer>(window_, renderer_);
-            untexturedRenderer_->setScene(*untexturedScene_);
-        }
+        useScene();
         gpu::glfwApi().SetWindowUserPointer(window_.handle(), this);
         gpu::glfwApi().SetKeyCallback(window_.handle(), onKey);
         gpu::glfwApi().SetMouseButtonCallback(window_.handle(), onMouseButton);
@@ -114,13 +118,19 @@ private:
     void waitOutFrame(Clock::time_point drawStart, Clock::time_point now);
     void reportFrameTimes(const std::vector<double>& frameTimesMs) const;
     Frame frameFor(ShadingMode mode) const;
+    Frame frameFor(ShadingMode mode, int width, int height) const;
     void drawFrame(const Frame& frame);
+    void useScene();
+    void retessellate(bool finer);
+    void togglePanes();
+    void drawPanes();
+    std::string paneLabel(std::size_t pane) const;
     void prepare();
     void screenshot();
     void beginOrbit();
     void switchToAuto();
     const Scene& shownScene() const {
-        return !textureOn_ && untexturedScene_ ? *untexturedScene_ : scene_;
+        return !textureOn_ && untexturedScene_ ? *untexturedScene_ : *scene_;
     }
     // Auto: asks for the choice of `phongFrame` if it asks something new, and adopts a
     // finished choice (`waitForIt`: the choice of this very frame, waiting if need be).
@@ -131,8 +141,14 @@ private:
     std::string windowTitle(double fps = 0.0, double frameMs = 0.0) const;
     void refreshTitle() { window_.setTitle(windowTitle(titleFps_, titleFrameMs_)); }
 
-    const Scene& scene_;
+    const Scene* scene_;                // what is drawn: the caller's, or ownedScene_
+    std::unique_ptr<Scene> ownedScene_; // the scene < and > made at another tessellation
     const ViewerOptions& options_;
+    std::string procedural_; // the shown scene's --procedural spec ("": a file or the built-in)
+    // V, --panes: whether the window is split, and each pane's mode (before window_: its title
+    // names them).
+    bool panesOn_;
+    std::vector<ShadingMode> paneModes_;
     const RenderSettings initial_;
     RenderSettings settings_;
     OrbitCamera orbit_;
@@ -149,7 +165,8 @@ private:
     gpu::Renderer renderer_;
     std::unique_ptr<gpu::Renderer> untexturedRenderer_;
     gpu::Renderer autoRenderer_; // the scene of the current auto choice, when it cuts a primitive
-    WireframeOverlay wireframe_;
+    std::unique_ptr<WireframeOverlay> wireframe_; // made again for another scene
+    LabelOverlay labels_;
     std::unique_ptr<WireframeOverlay>
         autoWireframe_; // the current auto scene's edges (W shows the cut)
 
@@ -170,6 +187,9 @@ private:
     Clock::time_point answeredAt_{}; // when the current choice arrived
     bool autoCurrent_ = false;       // the choice drawn answers this frame's question
     bool adopted_ = false;
+
+    // What each pane's drawing took since its label's last refresh, and at it (the figure).
+    std::vector<double> paneWorkMs_, paneShownMs_;
 };
 
 void Viewer::onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
@@ -204,7 +224,7 @@ void Viewer::onCursor(GLFWwindow* window, double x, double y) {
         // The light goes where the cursor is, in the plane of the eye, as far out as the
         // default light (which sits at (-0.6 d, 0.6 d, 0), d = the distance to the scene).
         const double d = glm::length(dvec3(viewer.lastFrame_.eyeFromWorld *
-                                           dvec4(boundingSphere(viewer.scene_).center, 1.0)));
+                                           dvec4(boundingSphere(*viewer.scene_).center, 1.0)));
         const double nx = 2.0 * x / width - 1.0, ny = 1.0 - 2.0 * y / height;
         viewer.settings_.lightPositionEye = vec3(dvec3(nx * d, ny * d, 0.0));
     } else if (viewer.dragging_) {
@@ -226,13 +246,17 @@ void Viewer::onScroll(GLFWwindow* window, double /*xoffset*/, double yoffset) {
 void Viewer::beginOrbit() {
     if (orbit_.active()) return;
     const dvec3 eye = dvec3(glm::inverse(lastFrame_.eyeFromWorld)[3]);
-    const dvec3 target = settings_.target.value_or(boundingSphere(scene_).center);
+    const dvec3 target = settings_.target.value_or(boundingSphere(*scene_).center);
     orbit_.begin(eye, target, settings_.up);
 }
 
 // Auto chooses against perspective-correct Phong at highp: where the window draws something
 // else, A says why it stays and changes nothing.
 void Viewer::switchToAuto() {
+    if (panesOn_) {
+        std::cout << "A: auto draws the whole window; press V first" << std::endl;
+        return;
+    }
     if (settings_.interpolation == Interpolation::Screen) {
         std::cout << "A: auto chooses against perspective-correct Phong; press I first"
                   << std::endl;
@@ -364,9 +388,16 @@ bool Viewer::applyCameraKey(Action action) {
     }
 }
 
-// The screenshot, the help and quitting.
+// The panes, the tessellation, the screenshot, the help and quitting.
 void Viewer::applyWindowKey(Action action) {
     switch (action) {
+    case Action::TogglePanes:
+        togglePanes();
+        break;
+    case Action::TessellationDown:
+    case Action::TessellationUp:
+        retessellate(action == Action::TessellationUp);
+        break;
     case Action::Screenshot:
         screenshot();
         break;
@@ -382,15 +413,24 @@ void Viewer::applyWindowKey(Action action) {
 }
 
 Frame Viewer::frameFor(ShadingMode mode) const {
+    int width = 0, height = 0;
+    window_.framebufferSize(width, height);
+    return frameFor(mode, width, height);
+}
+
+// A frame of `mode` from the window's camera at width x height: the whole window's, or a pane's
+// (whose default framing is then render's at the pane's size).
+Frame Viewer::frameFor(ShadingMode mode, int width, int height) const {
     RenderSettings settings = settings_;
     settings.mode = mode;
-    window_.framebufferSize(settings.width, settings.height);
+    settings.width = width;
+    settings.height = height;
     if (orbit_.active()) {
         settings.camera.reset();
         settings.eye = orbit_.eye();
         settings.target = orbit_.target();
     }
-    return resolveFrame(scene_, settings);
+    return resolveFrame(*scene_, settings);
 }
 
 void Viewer::drawFrame(const Frame& frame) {
@@ -415,7 +455,119 @@ void Viewer::drawFrame(const Frame& frame) {
     } else {
         base.draw(frame);
     }
-    if (wireframeOn_) wireframe_.draw(scene_, frame);
+    if (wireframeOn_) wireframe_->draw(*scene_, frame);
+}
+
+// The renderers, the untextured copy and the wireframe for *scene_: at the start, and when < or >
+// made the scene again. Auto's chooser goes with the scene it was asked about (its thread may be
+// reading it).
+void Viewer::useScene() {
+    chooser_.reset();
+    autoChoice_.reset();
+    requested_ = 0;
+    requestedScene_ = nullptr;
+    autoWireframe_.reset();
+    renderer_.setScene(*scene_);
+    untexturedRenderer_.reset();
+    untexturedScene_.reset();
+    if (hasTextures(*scene_)) {
+        untexturedScene_ = std::make_unique<Scene>(withoutTextures(*scene_));
+        untexturedRenderer_ = std::make_unique<gpu::Renderer>(window_, renderer_);
+        untexturedRenderer_->setScene(*untexturedScene_);
+    }
+    wireframe_ = std::make_unique<WireframeOverlay>(window_.gl());
+}
+
+// < and >: a procedural scene again at half or twice its segments (both counts where the spec
+// names two). Anything else says in one line why it stays, and the window goes on.
+void Viewer::retessellate(bool finer) {
+    const char* key = finer ? ">" : "<";
+    if (procedural_.empty()) {
+        std::cerr << "shadelab: view: " << key
+                  << ": a model file (or the built-in sphere) has no tessellation to change; "
+                     "--procedural sphere:N, torus:N, plane:N and teapot:N have"
+                  << std::endl;
+        return;
+    }
+    const ProceduralSpec spec = parseProceduralSpec(procedural_);
+    if (spec.cube || autoOn_) {
+        std::cerr << "shadelab: view: " << key << ": "
+                  << (spec.cube ? "the cube has no tessellation to change (its faces are flat)"
+                                : "auto chooses its own triangles; press 1, 2 or 3 first")
+                  << std::endl;
+        return;
+    }
+    ProceduralSpec next = spec;
+    next.tessellation = finer ? spec.tessellation * 2 : spec.tessellation / 2;
+    if (spec.secondary != 0) next.secondary = finer ? spec.secondary * 2 : spec.secondary / 2;
+    std::unique_ptr<Scene> made;
+    try {
+        made = std::make_unique<Scene>(proceduralScene(parseProceduralSpec(toString(next))));
+    } catch (const Error& e) {
+        std::cerr << "shadelab: view: " << key << ": " << toString(spec) << " is the "
+                  << (finer ? "finest" : "coarsest") << " it goes (" << printable(e.what()) << ")"
+                  << std::endl;
+        return;
+    }
+    // The old scene is dropped only once the renderers have the new one.
+    ownedScene_.swap(made);
+    scene_ = ownedScene_.get();
+    useScene();
+    procedural_ = toString(next);
+    std::cout << key << ": " << procedural_ << ", " << scene_->triangleCount() << " triangles"
+              << std::endl;
+    refreshTitle();
+}
+
+// V: the panes on and off. Auto chooses for the whole window, one drawing at a time.
+void Viewer::togglePanes() {
+    if (autoOn_) {
+        std::cerr << "shadelab: view: V: the panes show their own modes, not auto's choice; press "
+                     "1, 2 or 3 first"
+                  << std::endl;
+        return;
+    }
+    panesOn_ = !panesOn_;
+    refreshTitle();
+}
+
+// The panes: each its mode from this frame's camera at the pane's size, timed to its end
+// (glFinish: what the pane costs, for its label), then the labels in their bands.
+void Viewer::drawPanes() {
+    const gpu::GlApi& gl = window_.gl();
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    int width = 0, height = 0;
+    window_.framebufferSize(width, height);
+    gl.Viewport(0, 0, width, height);
+    gl.ClearColor(0.15f, 0.15f, 0.15f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    const PaneLayout layout = paneLayout(width, height, static_cast<int>(paneModes_.size()));
+    paneWorkMs_.resize(paneModes_.size(), 0.0);
+    paneShownMs_.resize(paneModes_.size(), 0.0);
+    gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
+    for (std::size_t i = 0; i < layout.scenes.size(); ++i) {
+        const Clock::time_point start = Clock::now();
+        const WindowRect& rect = layout.scenes[i];
+        const Frame frame = frameFor(paneModes_[i], rect.width, rect.height);
+        base.drawAt(frame, rect.x, rect.y);
+        if (wireframeOn_) wireframe_->draw(*scene_, frame);
+        gl.Finish();
+        paneWorkMs_[i] += millisecondsBetween(start, Clock::now());
+        if (i == 0) lastFrame_ = frame; // the orbit and the light start from it
+    }
+    for (std::size_t i = 0; i < layout.labels.size(); ++i)
+        labels_.draw(i, paneLabel(i), layout.labels[i]);
+}
+
+// "Gouraud | 2,304 triangles | 1.8 ms": the pane's mode, what it draws, and its drawing time
+// over the last half second.
+std::string Viewer::paneLabel(std::size_t pane) const {
+    const ShadingMode mode = paneModes_[pane];
+    const std::string name = mode == ShadingMode::Flat      ? "flat"
+                             : mode == ShadingMode::Gouraud ? "Gouraud"
+                                                            : "Phong";
+    return fmt::format("{} | {} triangles | {:.1f} ms", name,
+                       withThousands(scene_->triangleCount()), paneShownMs_[pane]);
 }
 
 bool Viewer::autoChoiceShown() const {
@@ -498,8 +650,12 @@ void Viewer::prepare() {
 // In auto, of the choice for this camera: it waits for the prediction if one is under way.
 void Viewer::screenshot() {
     const Frame frame = frameFor(settings_.mode);
-    if (autoOn_) updateAuto(frame, true);
-    drawFrame(frame);
+    if (panesOn_) {
+        drawPanes(); // the whole window, its panes and their labels
+    } else {
+        if (autoOn_) updateAuto(frame, true);
+        drawFrame(frame);
+    }
     const Image image = gpu::readFramebuffer(window_.gl(), frame.width, frame.height,
                                              "reading back the window's framebuffer");
     const std::string path =
@@ -512,7 +668,7 @@ void Viewer::screenshot() {
         if (autoOn_ && autoChoiceShown())
             drawn = fmt::format(" (auto {}: {}, {} of {} triangles drawn)", budget_,
                                 autoChoice_->decision.mix(), autoChoice_->trianglesDrawn,
-                                scene_.triangleCount());
+                                scene_->triangleCount());
         std::cout << "screenshot: " << path << drawn << std::endl;
     } catch (const Error& e) {
         // A failed screenshot is reported; the window stays open.
@@ -520,7 +676,9 @@ void Viewer::screenshot() {
     }
 }
 
-std::string Viewer::modeName() const { return autoOn_ ? "auto" : toString(settings_.mode); }
+std::string Viewer::modeName() const {
+    return panesOn_ ? "panes" : autoOn_ ? "auto" : toString(settings_.mode);
+}
 
 std::string Viewer::windowTitle(double fps, double frameMs) const {
     std::string mode = toString(settings_.mode);
@@ -535,8 +693,14 @@ std::string Viewer::windowTitle(double fps, double frameMs) const {
             drawn = fmt::format(" ({} drawn)", autoChoice_->trianglesDrawn);
         }
     }
+    if (panesOn_) {
+        std::vector<std::string> names;
+        for (ShadingMode paneMode : paneModes_)
+            names.push_back(toString(paneMode));
+        mode = fmt::format("panes {}", fmt::join(names, " | "));
+    }
     std::string title = fmt::format("shadelab view | {} | shininess {:g} | {} triangles{}", mode,
-                                    settings_.shininess, scene_.triangleCount(), drawn);
+                                    settings_.shininess, scene_->triangleCount(), drawn);
     if (settings_.normals != NormalSource::File)
         title += fmt::format(" | {} normals", toString(settings_.normals));
     if (!textureOn_) title += " | texture off";
@@ -572,9 +736,13 @@ int Viewer::run() {
             continue;
         }
         const Clock::time_point drawStart = Clock::now();
-        lastFrame_ = frameFor(settings_.mode);
-        if (autoOn_) updateAuto(lastFrame_, false);
-        drawFrame(lastFrame_);
+        if (panesOn_) {
+            drawPanes();
+        } else {
+            lastFrame_ = frameFor(settings_.mode);
+            if (autoOn_) updateAuto(lastFrame_, false);
+            drawFrame(lastFrame_);
+        }
         window_.swapBuffers();
 
         const Clock::time_point now = Clock::now();
@@ -608,6 +776,10 @@ void Viewer::countForTitle(TitleRate& rate, Clock::time_point drawStart, Clock::
     if (const double since = millisecondsBetween(rate.since, now); since >= 500.0) {
         titleFps_ = 1000.0 * rate.frames / since;
         titleFrameMs_ = rate.workMs / rate.frames;
+        for (std::size_t i = 0; i < paneWorkMs_.size(); ++i) {
+            paneShownMs_[i] = paneWorkMs_[i] / rate.frames;
+            paneWorkMs_[i] = 0.0;
+        }
         refreshTitle();
         rate = TitleRate{now};
     }
@@ -626,6 +798,8 @@ void Viewer::waitOutFrame(Clock::time_point drawStart, Clock::time_point now) {
 void Viewer::reportFrameTimes(const std::vector<double>& frameTimesMs) const {
     const std::size_t n = frameTimesMs.size();
     const double middle = median(frameTimesMs);
+    int windowWidth = 0, windowHeight = 0;
+    window_.framebufferSize(windowWidth, windowHeight);
     const double mean =
         std::accumulate(frameTimesMs.begin(), frameTimesMs.end(), 0.0) / static_cast<double>(n);
     // The first frame uploads the scene and starts everything: the worst is of the others.
@@ -633,9 +807,11 @@ void Viewer::reportFrameTimes(const std::vector<double>& frameTimesMs) const {
         n > 1 ? *std::max_element(frameTimesMs.begin() + 1, frameTimesMs.end()) : frameTimesMs[0];
     std::cout << fmt::format(
         "{} frames at {}x{} ({}, {}: {}): frame time mean {:.2f} ms, median "
-        "{:.2f} ms, worst {:.2f} ms after the first ({:.2f} ms) ({:.1f} fps by the median)\n",
-        n, lastFrame_.width, lastFrame_.height, modeName(), window_.backendName(),
-        window_.description(), mean, middle, worst, frameTimesMs[0], 1000.0 / middle);
+        "{:.2f} ms, worst {:.2f} ms after the first ({:.2f} ms) ({:.1f} fps by the median); "
+        "{} triangles{}\n",
+        n, windowWidth, windowHeight, modeName(), window_.backendName(), window_.description(),
+        mean, middle, worst, frameTimesMs[0], 1000.0 / middle, scene_->triangleCount(),
+        panesOn_ ? fmt::format(" in each of {} panes", paneModes_.size()) : "");
     if (options_.frameTimesPath) {
         std::string lines;
         for (double ms : frameTimesMs)

@@ -30,6 +30,12 @@ struct ViewerOptions {
     // `view --mode auto` chooses what `render --mode auto` on it chooses for the same camera.
     std::optional<gpu::GlDriver> eglDriver;
     std::string costModel = "egl";
+    // --panes MODES: start split into these panes (V toggles them; empty: flat, Gouraud, Phong
+    // when V is pressed).
+    std::vector<ShadingMode> panes;
+    // The scene's --procedural spec, which < and > tessellate again ("": a file or the built-in
+    // scene, which they leave as it is).
+    std::string procedural;
 };
 
 // Opens the window and runs until Esc / Q, the window is closed, or --frames are drawn.

@@ -9,11 +9,13 @@
 #include "choice/auto_choice.h"
 #include "choice/cost_model.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "scene/builtin_scene.h"
 #include "scene/procedural_scene.h"
 #include "shading/frame.h"
 #include "viewer/auto_chooser.h"
 #include "viewer/keys.h"
+#include "viewer/panes.h"
 
 namespace shadelab::viewer {
 namespace {
@@ -51,6 +53,48 @@ TEST(ViewerKeys, StepsRepeatAndSwitchesDoNot) {
     for (Action a :
          {Action::Auto, Action::Phong, Action::Screenshot, Action::ToggleTexture, Action::Quit})
         EXPECT_FALSE(repeats(a));
+}
+
+TEST(ViewerKeys, ThePanesAndTheTessellationHaveKeys) {
+    EXPECT_EQ(parseKeyList("V,<,>*2"),
+              (std::vector<Action>{Action::TogglePanes, Action::TessellationDown,
+                                   Action::TessellationUp, Action::TessellationUp}));
+    // A scene made again is no step to hold down.
+    EXPECT_FALSE(repeats(Action::TessellationUp));
+    EXPECT_FALSE(repeats(Action::TogglePanes));
+}
+
+TEST(ViewerPanes, ALabelsCountIsGroupedInThousands) {
+    EXPECT_EQ(withThousands(0), "0");
+    EXPECT_EQ(withThousands(999), "999");
+    EXPECT_EQ(withThousands(1000), "1,000");
+    EXPECT_EQ(withThousands(2304), "2,304");
+    EXPECT_EQ(withThousands(16777216), "16,777,216");
+}
+
+TEST(ViewerPanes, ColumnsOfEqualWidthUnderABandOfTheirOwn) {
+    const PaneLayout three = paneLayout(720, 300, 3);
+    ASSERT_EQ(three.scenes.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+        const WindowRect& scene = three.scenes[static_cast<std::size_t>(i)];
+        const WindowRect& label = three.labels[static_cast<std::size_t>(i)];
+        EXPECT_EQ(scene.x, 240 * i);
+        EXPECT_EQ(scene.y, 0); // GL's window coordinates: the scene at the bottom
+        EXPECT_EQ(scene.width, 240);
+        EXPECT_EQ(scene.height, 280);
+        EXPECT_EQ(label.x, scene.x);
+        EXPECT_EQ(label.y, 280);
+        EXPECT_EQ(label.height, 20);
+    }
+    // The band follows the height, between 20 and 48 pixels; columns left over stay empty.
+    EXPECT_EQ(labelBandHeight(1080), 48);
+    EXPECT_EQ(labelBandHeight(480), 30);
+    const PaneLayout wide = paneLayout(1921, 1080, 3);
+    EXPECT_EQ(wide.scenes.back().x + wide.scenes.back().width, 1920);
+    EXPECT_EQ(wide.scenes.front().height, 1032);
+    // Too small for a pane: none.
+    EXPECT_TRUE(paneLayout(2, 300, 3).scenes.empty());
+    EXPECT_TRUE(paneLayout(300, 20, 3).scenes.empty());
 }
 
 Frame frameOf(const Scene& scene, RenderSettings settings) { return resolveFrame(scene, settings); }

@@ -314,6 +314,61 @@ grep -Eq '^20 frames at 400x300 \(auto, .*worst [0-9.]+ ms' "$work/auto-frames.l
     grep -Eq '^auto 2: [0-9]+ predictions while drawing \(median [0-9.]+ ms, worst [0-9.]+ ms\); last choice: 1 gouraud x[0-9]+ \+ phong$' "$work/auto-frames.log" &&
     pass || fail "view --mode auto --frames 20: $(cat "$work/auto-frames.log")"
 
+# --- the panes (issue 43): V and --panes split the window into flat, Gouraud and Phong, one
+# camera, each pane render's image at the pane's size, a label band above each; < and > halve and
+# double a procedural scene's segments. 720x300: three panes of 240 x (300 - 20), the band 20.
+png=$source_dir/tests/support/png.py
+pane() { # SHOT INDEX OUT: pane INDEX (0-based) of a 720x300 screenshot, without its band
+    /usr/bin/python3 "$png" crop "$1" $(($2 * 240)) 20 240 280 "$3"
+}
+"$shadelab" view --procedural sphere:16 --size 720x300 --panes flat,gouraud,phong \
+    --keys 'S,>,S,<,<,<,<,V,S,V,S,Esc' --screenshot "$work/panes-{n}-{mode}.png" >"$work/panes.log" 2>"$work/panes.err" ||
+    fail "view --panes: $(cat "$work/panes.log" "$work/panes.err")"
+for spec in sphere:16 sphere:32x16; do
+    for mode in flat gouraud phong; do
+        "$shadelab" render --procedural "$spec" --mode "$mode" --size 240x280 -o "$work/render-$spec-$mode.png" >/dev/null
+    done
+done
+index=0
+for mode in flat gouraud phong; do
+    pane "$work/panes-1-panes.png" $index "$work/pane-$mode.png"
+    same "pane $index against render --mode $mode at the pane's size" "$work/pane-$mode.png" "$work/render-sphere:16-$mode.png"
+    pane "$work/panes-2-panes.png" $index "$work/pane-fine-$mode.png"
+    same "pane $index after > against render sphere:32x16" "$work/pane-fine-$mode.png" "$work/render-sphere:32x16-$mode.png"
+    # The band holds the label's text: light pixels on its dark grey.
+    lit=$(/usr/bin/python3 "$png" count-above "$work/panes-1-panes.png" $((index * 240)) 0 240 20 200)
+    [ "$lit" -gt 20 ] && pass || fail "pane $index's label band has $lit light pixels: no text"
+    index=$((index + 1))
+done
+# The negative controls: a pane against another mode's image, the coarse pane against the fine.
+differs "the flat pane against render's Gouraud" "$work/pane-flat.png" "$work/render-sphere:16-gouraud.png"
+differs "the Gouraud pane before > against after" "$work/pane-gouraud.png" "$work/pane-fine-gouraud.png"
+grep -qx '>: sphere:32x16, 960 triangles' "$work/panes.log" && grep -qx '<: sphere:4x2, 8 triangles' "$work/panes.log" &&
+    pass || fail "< and > say the new spec and its triangles: $(cat "$work/panes.log")"
+# The fifth < is one past the coarsest: one line, and the window goes on to V and S.
+[ "$(wc -l <"$work/panes.err")" -eq 1 ] && grep -q '^shadelab: view: <: sphere:4x2 is the coarsest it goes' "$work/panes.err" &&
+    pass || fail "< past the coarsest: $(cat "$work/panes.err")"
+# V leaves the panes (the window is one Phong view), V again brings them back.
+"$shadelab" render --procedural sphere:4x2 --size 720x300 -o "$work/render-single.png" >/dev/null
+same "V: one view, as render draws the window" "$work/panes-3-phong.png" "$work/render-single.png"
+[ -f "$work/panes-4-panes.png" ] && pass || fail "V again: no screenshot of the panes"
+# --frames names the triangles and the panes.
+"$shadelab" view --procedural sphere:16 --size 360x120 --panes gouraud,phong --frames 3 --keys '>' >"$work/panes-frames.log" 2>&1
+grep -Eq '^3 frames at 360x120 \(panes, .*; 960 triangles in each of 2 panes$' "$work/panes-frames.log" &&
+    pass || fail "view --panes --frames with >: $(cat "$work/panes-frames.log")"
+# Bad input: a model file and the cube have no tessellation; one line each, the window goes on.
+for model in "$asset" "--procedural cube"; do
+    # shellcheck disable=SC2086 # the model is one or two words
+    "$shadelab" view $model --size 64x48 --keys '>,S,Esc' --screenshot "$work/fixed-{n}.png" >"$work/fixed.log" 2>"$work/fixed.err"
+    code=$?
+    [ "$code" -eq 0 ] && [ "$(wc -l <"$work/fixed.err")" -eq 1 ] && grep -q 'no tessellation to change' "$work/fixed.err" &&
+        grep -q '^screenshot: ' "$work/fixed.log" && pass || fail "> on $model: exit $code: $(cat "$work/fixed.err")"
+done
+"$shadelab" view --panes flat,bogus >"$work/bad.out" 2>"$work/bad.err"
+code=$?
+[ "$code" -eq 2 ] && [ "$(wc -l <"$work/bad.err")" -eq 1 ] && grep -q "^shadelab: --panes flat,bogus: 'bogus' is not one of" "$work/bad.err" &&
+    pass || fail "--panes with a wrong mode: exit $code: $(cat "$work/bad.err")"
+
 # --- fewer triangles as the camera zooms (issue 40, docs/auto.md "Fewer triangles"): a fine
 # torus, procedural and as a file, in auto, zoomed out and in by keys; at each camera the auto
 # screenshot is within 2 steps of the Phong one and drawn with fewer triangles than the mesh.
