@@ -148,9 +148,10 @@ add_library(shadelab_render STATIC render/backend.cpp render/scene_renderer.cpp 
 target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_ref shadelab_exact shadelab_choice PRIVATE shadelab_warnings)
 
 # --- viewer: the interactive window ---------------------------------------------------------------
-add_library(shadelab_viewer STATIC viewer/auto_chooser.cpp viewer/keys.cpp viewer/labels.cpp viewer/orbit_camera.cpp
-    viewer/panes.cpp viewer/wireframe.cpp viewer/viewer.cpp)
-target_link_libraries(shadelab_viewer PUBLIC shadelab_gpu shadelab_choice PRIVATE shadelab_plot shadelab_warnings)
+add_library(shadelab_viewer STATIC viewer/auto_chooser.cpp viewer/keys.cpp viewer/overlay.cpp viewer/orbit_camera.cpp
+    viewer/error_view.cpp viewer/panes.cpp viewer/wireframe.cpp viewer/viewer.cpp)
+target_link_libraries(shadelab_viewer PUBLIC shadelab_gpu shadelab_choice PRIVATE shadelab_exact shadelab_compare shadelab_plot
+    shadelab_warnings)
 target_include_directories(shadelab_viewer PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # --- bench: the speed-for-accuracy matrix, its charts, contact sheet and report -----------------

@@ -131,19 +131,17 @@ Image differenceHeatmap(const Image& a, const Image& b, std::optional<Rgba8> bac
             const Rgba8 pa = a.at(x, y), pb = b.at(x, y);
             const int d = channelDifference(pa, pb);
             if (background && ((pa == *background) != (pb == *background))) {
-                out.set(x, y, {255, 0, 255, 255});
+                out.set(x, y, kHeatmapCoverageColor);
             } else if (d == 0) {
                 const auto grey =
                     static_cast<std::uint8_t>((pa.r * 54 + pa.g * 183 + pa.b * 19) / 256 / 3);
                 out.set(x, y, {grey, grey, grey, 255});
-            } else if (d == 1) {
-                out.set(x, y, {40, 90, 255, 255});
-            } else if (d <= 3) {
-                out.set(x, y, {0, 220, 60, 255});
-            } else if (d <= 15) {
-                out.set(x, y, {255, 230, 0, 255});
             } else {
-                out.set(x, y, {255, 30, 0, 255});
+                for (const HeatmapBand& band : kHeatmapBands)
+                    if (d <= band.to) {
+                        out.set(x, y, band.color);
+                        break;
+                    }
             }
         }
     return out;

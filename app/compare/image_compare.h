@@ -73,6 +73,19 @@ int channelDifference(Rgba8 a, Rgba8 b);
 Image differenceHeatmap(const Image& a, const Image& b,
                         std::optional<Rgba8> background = std::nullopt);
 
+// The heat map's scale, as its legends draw it: each band of differences (in 8-bit steps, `to`
+// included; the last open-ended) and its colour, then the colour of "drawn in one image only".
+struct HeatmapBand {
+    int from, to;
+    Rgba8 color;
+    const char* label; // "1", "2-3", "4-15", "16+"
+};
+inline constexpr HeatmapBand kHeatmapBands[] = {{1, 1, {40, 90, 255, 255}, "1"},
+                                                {2, 3, {0, 220, 60, 255}, "2-3"},
+                                                {4, 15, {255, 230, 0, 255}, "4-15"},
+                                                {16, 255, {255, 30, 0, 255}, "16+"}};
+inline constexpr Rgba8 kHeatmapCoverageColor{255, 0, 255, 255};
+
 // Parses a threshold as idiff writes it (0.004) or in 8-bit steps (1/255). Throws Error naming
 // the option.
 double parseThreshold(const std::string& option, const std::string& text);

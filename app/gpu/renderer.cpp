@@ -416,16 +416,20 @@ void Renderer::ensureFramebuffer(int width, int height, bool floatDepth) {
 }
 
 Image readFramebuffer(const GlApi& gl, int width, int height, const char* what) {
+    return readFramebuffer(gl, 0, 0, width, height, what);
+}
+
+Image readFramebuffer(const GlApi& gl, int x, int y, int width, int height, const char* what) {
     Image image(width, height);
     std::vector<std::uint8_t> bottomUp(image.byteCount());
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
+    gl.ReadPixels(x, y, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
     gl.check(what);
     // GL's row 0 is the bottom of the picture; an Image's row 0 is the top.
     const std::size_t rowBytes = static_cast<std::size_t>(width) * 4;
-    for (int y = 0; y < height; ++y)
-        std::memcpy(image.data() + static_cast<std::size_t>(y) * rowBytes,
-                    bottomUp.data() + static_cast<std::size_t>(height - 1 - y) * rowBytes,
+    for (int row = 0; row < height; ++row)
+        std::memcpy(image.data() + static_cast<std::size_t>(row) * rowBytes,
+                    bottomUp.data() + static_cast<std::size_t>(height - 1 - row) * rowBytes,
                     rowBytes);
     return image;
 }

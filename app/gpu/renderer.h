@@ -25,6 +25,8 @@ namespace shadelab::gpu {
 // Reads the bound framebuffer's colour (0, 0, width, height) as an Image, flipping GL's
 // bottom-up rows so row 0 is the top. `what` names it in a GL error.
 Image readFramebuffer(const GlApi& gl, int width, int height, const char* what);
+// The rectangle whose lower-left pixel is (x, y) (GL's window coordinates): one pane's.
+Image readFramebuffer(const GlApi& gl, int x, int y, int width, int height, const char* what);
 
 // The frame's lights as the shaders' uniform arrays (uLightPosition[NUM_LIGHTS], ...), one
 // entry per light in the frame's order.

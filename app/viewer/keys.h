@@ -29,6 +29,7 @@ enum class Action {
     ZoomOut,
     ResetCamera,
     TogglePanes,      // V: flat / Gouraud / Phong side by side, and back
+    CycleError,       // E: the panes' heat maps against Phong, against exact, off
     TessellationDown, // < and >: a procedural scene's segments halved / doubled
     TessellationUp,
     Screenshot,

@@ -21,11 +21,13 @@
 #include "gpu/platform/glfw_api.h"
 #include "gpu/platform/glfw_window.h"
 #include "gpu/renderer.h"
+#include "ref/color_output.h"
 #include "scene/procedural_scene.h"
 #include "shading/frame.h"
 #include "viewer/auto_chooser.h"
-#include "viewer/labels.h"
+#include "viewer/error_view.h"
 #include "viewer/orbit_camera.h"
+#include "viewer/overlay.h"
 #include "viewer/panes.h"
 #include "viewer/wireframe.h"
 
@@ -79,7 +81,7 @@ public:
           window_(windowTitle(), options.settings.width, options.settings.height,
                   options.eglDriver),
           renderer_(window_), autoRenderer_(window_, renderer_),
-          wireframe_(std::make_unique<WireframeOverlay>(window_.gl())), labels_(window_.gl()),
+          wireframe_(std::make_unique<WireframeOverlay>(window_.gl())), overlay_(window_.gl()),
           autoOn_(options.startInAuto), budget_(options.budget),
           keyChangedQuestion_(options.startInAuto) {
         useScene();
@@ -123,8 +125,12 @@ private:
     void useScene();
     void retessellate(bool finer);
     void togglePanes();
-    void drawPanes();
+    void drawPanes(bool forScreenshot = false);
     std::string paneLabel(std::size_t pane) const;
+    void cycleError();
+    ErrorJob errorJob(const PaneLayout& layout, const std::vector<Frame>& frames);
+    void updateError(const PaneLayout& layout, const std::vector<Frame>& frames, bool here);
+    bool errorStale() const;
     void prepare();
     void screenshot();
     void beginOrbit();
@@ -166,7 +172,7 @@ private:
     std::unique_ptr<gpu::Renderer> untexturedRenderer_;
     gpu::Renderer autoRenderer_; // the scene of the current auto choice, when it cuts a primitive
     std::unique_ptr<WireframeOverlay> wireframe_; // made again for another scene
-    LabelOverlay labels_;
+    Overlay overlay_;
     std::unique_ptr<WireframeOverlay>
         autoWireframe_; // the current auto scene's edges (W shows the cut)
 
@@ -190,6 +196,17 @@ private:
 
     // What each pane's drawing took since its label's last refresh, and at it (the figure).
     std::vector<double> paneWorkMs_, paneShownMs_;
+
+    // E: the panes' error (error_view.h): against what (none: off), the worker, the newest heat
+    // maps and the camera and scene they are of, the job under way, and results to drop (made
+    // against another reference).
+    std::optional<ErrorReference> errorReference_;
+    std::unique_ptr<ErrorWorker> errorWorker_;
+    std::optional<ErrorResult> errorShown_;
+    Frame errorFrame_, errorAskedFrame_;
+    const Scene *errorScene_ = nullptr, *errorAskedScene_ = nullptr;
+    std::uint64_t errorJobs_ = 0, errorDropBelow_ = 0;
+    std::vector<double> errorTimesMs_; // of the heat maps the worker made, for --frames
 };
 
 void Viewer::onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
@@ -394,6 +411,9 @@ void Viewer::applyWindowKey(Action action) {
     case Action::TogglePanes:
         togglePanes();
         break;
+    case Action::CycleError:
+        cycleError();
+        break;
     case Action::TessellationDown:
     case Action::TessellationUp:
         retessellate(action == Action::TessellationUp);
@@ -463,6 +483,8 @@ void Viewer::drawFrame(const Frame& frame) {
 // reading it).
 void Viewer::useScene() {
     chooser_.reset();
+    errorWorker_.reset(); // the exact image may be reading the scene
+    errorShown_.reset();
     autoChoice_.reset();
     requested_ = 0;
     requestedScene_ = nullptr;
@@ -532,8 +554,9 @@ void Viewer::togglePanes() {
 }
 
 // The panes: each its mode from this frame's camera at the pane's size, timed to its end
-// (glFinish: what the pane costs, for its label), then the labels in their bands.
-void Viewer::drawPanes() {
+// (glFinish: what the pane costs, for its label); with E their heat maps over them; then the
+// labels in their bands. `forScreenshot`: the heat maps of this very frame, made here.
+void Viewer::drawPanes(bool forScreenshot) {
     const gpu::GlApi& gl = window_.gl();
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     int width = 0, height = 0;
@@ -545,19 +568,115 @@ void Viewer::drawPanes() {
     paneWorkMs_.resize(paneModes_.size(), 0.0);
     paneShownMs_.resize(paneModes_.size(), 0.0);
     gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
+    std::vector<Frame> frames;
     for (std::size_t i = 0; i < layout.scenes.size(); ++i) {
         const Clock::time_point start = Clock::now();
         const WindowRect& rect = layout.scenes[i];
-        const Frame frame = frameFor(paneModes_[i], rect.width, rect.height);
-        base.drawAt(frame, rect.x, rect.y);
-        if (wireframeOn_) wireframe_->draw(*scene_, frame);
+        frames.push_back(frameFor(paneModes_[i], rect.width, rect.height));
+        base.drawAt(frames.back(), rect.x, rect.y);
+        if (wireframeOn_) wireframe_->draw(*scene_, frames.back());
         gl.Finish();
         paneWorkMs_[i] += millisecondsBetween(start, Clock::now());
-        if (i == 0) lastFrame_ = frame; // the orbit and the light start from it
+    }
+    if (!frames.empty()) lastFrame_ = frames.front(); // the orbit and the light start from it
+    if (errorReference_ && !frames.empty()) {
+        updateError(layout, frames, forScreenshot);
+        gl.BindFramebuffer(GL_FRAMEBUFFER, 0); // an off-screen Phong may have bound its own
+        if (errorShown_ && errorShown_->heatmaps.size() == layout.scenes.size())
+            for (std::size_t i = 0; i < layout.scenes.size(); ++i)
+                if (errorShown_->heatmaps[i].width() == layout.scenes[i].width &&
+                    errorShown_->heatmaps[i].height() == layout.scenes[i].height)
+                    overlay_.drawImage(i, errorShown_->heatmaps[i], errorShown_->number,
+                                       layout.scenes[i]);
     }
     for (std::size_t i = 0; i < layout.labels.size(); ++i)
-        labels_.draw(i, paneLabel(i), layout.labels[i]);
+        overlay_.drawText(i, paneLabel(i), layout.labels[i], errorReference_.has_value());
 }
+
+// E: off -> against Phong -> against the exact image (procedural scenes) -> off. The panes come
+// on with it.
+void Viewer::cycleError() {
+    if (autoOn_) {
+        std::cerr << "shadelab: view: E: the error shows in the panes, and auto draws the whole "
+                     "window; press 1, 2 or 3 first"
+                  << std::endl;
+        return;
+    }
+    if (!errorReference_) {
+        errorReference_ = ErrorReference::Phong;
+        panesOn_ = true;
+    } else if (*errorReference_ == ErrorReference::Phong && procedural_.empty()) {
+        std::cerr << "shadelab: view: E: the exact image is drawn only for --procedural scenes "
+                     "(their true surfaces); the error is off"
+                  << std::endl;
+        errorReference_.reset();
+    } else if (*errorReference_ == ErrorReference::Phong) {
+        errorReference_ = ErrorReference::Exact;
+    } else {
+        errorReference_.reset();
+    }
+    errorShown_.reset();
+    errorDropBelow_ = errorJobs_ + 1; // a job under way was made against the other reference
+    refreshTitle();
+}
+
+// What the worker needs for this frame: every pane read back from the window, and the reference:
+// the Phong pane's image (or Phong drawn off-screen at the panes' size), or the scene and camera
+// for the exact image.
+ErrorJob Viewer::errorJob(const PaneLayout& layout, const std::vector<Frame>& frames) {
+    ErrorJob job;
+    job.number = ++errorJobs_;
+    job.reference = *errorReference_;
+    job.background = ref::writeColor(frames.front().background);
+    for (const WindowRect& rect : layout.scenes)
+        job.panes.push_back(gpu::readFramebuffer(window_.gl(), rect.x, rect.y, rect.width,
+                                                 rect.height, "reading back a pane"));
+    const auto phong = std::find(paneModes_.begin(), paneModes_.end(), ShadingMode::Phong);
+    if (job.reference == ErrorReference::Exact) {
+        job.scene = &shownScene();
+        job.frame = frameFor(ShadingMode::Phong, layout.scenes[0].width, layout.scenes[0].height);
+    } else if (phong != paneModes_.end() &&
+               static_cast<std::size_t>(phong - paneModes_.begin()) < job.panes.size()) {
+        job.phong = job.panes[static_cast<std::size_t>(phong - paneModes_.begin())];
+    } else {
+        gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
+        job.phong = base.render(
+            frameFor(ShadingMode::Phong, layout.scenes[0].width, layout.scenes[0].height));
+    }
+    return job;
+}
+
+// The newest finished heat maps taken; a new job when the worker is free and what is shown is of
+// another camera, light or scene (or, for S, made here and now).
+void Viewer::updateError(const PaneLayout& layout, const std::vector<Frame>& frames, bool here) {
+    if (!errorWorker_) errorWorker_ = std::make_unique<ErrorWorker>();
+    if (std::optional<ErrorResult> done = errorWorker_->take();
+        done && done->number >= errorDropBelow_) {
+        errorTimesMs_.push_back(done->madeInMs);
+        errorShown_ = std::move(done);
+        errorFrame_ = errorAskedFrame_;
+        errorScene_ = errorAskedScene_;
+    }
+    const bool stale = errorStale() || !sameChoiceInputs(errorFrame_, frames.front());
+    if (here && (stale || !errorShown_)) {
+        errorShown_ = makeErrorMaps(errorJob(layout, frames));
+        errorFrame_ = frames.front();
+        errorScene_ = &shownScene();
+    } else if (stale && !errorWorker_->busy()) {
+        errorAskedFrame_ = frames.front();
+        errorAskedScene_ = &shownScene();
+        errorWorker_->submit(errorJob(layout, frames));
+    }
+    if (errorShown_ && !errorShown_->error.empty()) {
+        std::cerr << "shadelab: view: E: " << printable(errorShown_->error) << "; the error is off"
+                  << std::endl;
+        errorReference_.reset();
+        errorShown_.reset();
+    }
+}
+
+// Whether the heat maps shown are of another scene than the one drawn (or there are none).
+bool Viewer::errorStale() const { return !errorShown_ || errorScene_ != &shownScene(); }
 
 // "Gouraud | 2,304 triangles | 1.8 ms": the pane's mode, what it draws, and its drawing time
 // over the last half second.
@@ -566,8 +685,16 @@ std::string Viewer::paneLabel(std::size_t pane) const {
     const std::string name = mode == ShadingMode::Flat      ? "flat"
                              : mode == ShadingMode::Gouraud ? "Gouraud"
                                                             : "Phong";
-    return fmt::format("{} | {} triangles | {:.1f} ms", name,
-                       withThousands(scene_->triangleCount()), paneShownMs_[pane]);
+    const std::string drawn =
+        fmt::format("{} | {} triangles | {:.1f} ms", name, withThousands(scene_->triangleCount()),
+                    paneShownMs_[pane]);
+    if (!errorReference_) return drawn;
+    // E: "Gouraud - Phong: max 12/255", and "stale" while the camera has moved on from it.
+    if (!errorShown_ || pane >= errorShown_->maxError.size())
+        return fmt::format("{} - {}: computing", name, toString(*errorReference_));
+    return fmt::format(
+        "{} - {}: max {}/255{}", name, toString(*errorReference_), errorShown_->maxError[pane],
+        errorStale() || !sameChoiceInputs(errorFrame_, lastFrame_) ? " | stale" : "");
 }
 
 bool Viewer::autoChoiceShown() const {
@@ -651,7 +778,7 @@ void Viewer::prepare() {
 void Viewer::screenshot() {
     const Frame frame = frameFor(settings_.mode);
     if (panesOn_) {
-        drawPanes(); // the whole window, its panes and their labels
+        drawPanes(true); // the whole window, its panes (with E the heat maps of this frame)
     } else {
         if (autoOn_) updateAuto(frame, true);
         drawFrame(frame);
@@ -818,6 +945,12 @@ void Viewer::reportFrameTimes(const std::vector<double>& frameTimesMs) const {
             lines += fmt::format("{:.3f}\n", ms);
         writeFileAtomically(*options_.frameTimesPath, lines); // throws Error naming the file
     }
+    if (!errorTimesMs_.empty())
+        // What E's thread did meanwhile: how often the heat maps caught up with the camera.
+        std::cout << fmt::format(
+            "E: {} heat maps while drawing (median {:.2f} ms, worst {:.2f} ms)\n",
+            errorTimesMs_.size(), median(errorTimesMs_),
+            *std::max_element(errorTimesMs_.begin(), errorTimesMs_.end()));
     if (chooser_) {
         // What the chooser's thread did meanwhile: how many cameras it caught up with.
         const std::vector<double> predictions = chooser_->predictionTimesMs();

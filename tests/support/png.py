@@ -7,6 +7,9 @@ Usage: png.py crop IN.png X Y WIDTH HEIGHT OUT.png   the rectangle whose top-lef
        png.py count-above IN.png X Y WIDTH HEIGHT LEVEL
                                                       prints how many of its pixels have a
                                                       channel above LEVEL (0-255)
+       png.py count-coloured IN.png X Y WIDTH HEIGHT  prints how many of its pixels are not
+                                                      grey (R, G and B not all equal)
+       png.py pixel IN.png X Y 1 1                    prints that pixel as R,G,B,A
 """
 import struct
 import sys
@@ -78,6 +81,10 @@ if __name__ == "__main__":
     rows = cut(path, x, y, width, height)
     if command == "crop":
         write_png(sys.argv[7], width, height, rows)
+    elif command == "count-coloured":
+        print(sum(1 for row in rows for p in row if not p[0] == p[1] == p[2]))
+    elif command == "pixel":
+        print(",".join(map(str, rows[0][0])))
     elif command == "count-above":
         level = int(sys.argv[7])
         print(sum(1 for row in rows for p in row if max(p[:3]) > level))

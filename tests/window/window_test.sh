@@ -369,6 +369,46 @@ code=$?
 [ "$code" -eq 2 ] && [ "$(wc -l <"$work/bad.err")" -eq 1 ] && grep -q "^shadelab: --panes flat,bogus: 'bogus' is not one of" "$work/bad.err" &&
     pass || fail "--panes with a wrong mode: exit $code: $(cat "$work/bad.err")"
 
+# E: each pane's heat map against the Phong pane, as compare's difference picture of the same
+# pair (diff --heatmap of the panes read from the screenshot before E), made for the very frame S
+# saves; the Phong pane's own is of identical images, so all grey (the negative control beside
+# the flat pane's colours). A second E on a model file: exact draws only procedural scenes, one
+# line on stderr, the error off, the window goes on.
+"$shadelab" view "$asset" --size 720x300 --panes flat,gouraud,phong --keys 'S,E,S,E,S,Esc' \
+    --screenshot "$work/error-{n}-{mode}.png" >"$work/error.log" 2>"$work/error.err" ||
+    fail "view --panes with E: $(cat "$work/error.log" "$work/error.err")"
+background=$(/usr/bin/python3 "$png" pixel "$work/error-1-panes.png" 1 21 1 1)
+pane "$work/error-1-panes.png" 2 "$work/error-phong.png"
+index=0
+for mode in flat gouraud phong; do
+    pane "$work/error-1-panes.png" $index "$work/error-$mode.png"
+    "$shadelab" diff "$work/error-$mode.png" "$work/error-phong.png" --background "$background" \
+        --heatmap "$work/expected-heat-$mode.png" >/dev/null 2>&1
+    pane "$work/error-2-panes.png" $index "$work/heat-$mode.png"
+    identical "E: the $mode pane's heat map against diff --heatmap of it and the Phong pane" \
+        "$work/heat-$mode.png" "$work/expected-heat-$mode.png"
+    index=$((index + 1))
+done
+coloured=$(/usr/bin/python3 "$png" count-coloured "$work/heat-phong.png" 0 0 240 280)
+[ "$coloured" -eq 0 ] && pass || fail "E: the Phong pane against itself has $coloured coloured pixels"
+coloured=$(/usr/bin/python3 "$png" count-coloured "$work/heat-flat.png" 0 0 240 280)
+[ "$coloured" -gt 1000 ] && pass || fail "E: the flat pane's heat map has only $coloured coloured pixels"
+[ "$(wc -l <"$work/error.err")" -eq 1 ] && grep -q '^shadelab: view: E: the exact image is drawn only for --procedural scenes' "$work/error.err" &&
+    pass || fail "E against exact on a model file: $(cat "$work/error.err")"
+pane "$work/error-3-panes.png" 0 "$work/after-error-flat.png"
+identical "after E is off, the flat pane is drawn again" "$work/after-error-flat.png" "$work/error-flat.png"
+# Against the exact image, on a procedural scene: the heat map of the pane and render's exact
+# image of the same camera at the pane's size.
+"$shadelab" view --procedural sphere:8 --size 360x120 --panes flat,phong --keys 'S,E,E,S,Esc' \
+    --screenshot "$work/exact-{n}-{mode}.png" >"$work/exact.log" 2>&1 || fail "view E E: $(cat "$work/exact.log")"
+"$shadelab" render --procedural sphere:8 --backend exact --size 180x100 -o "$work/exact-render.png" >/dev/null
+/usr/bin/python3 "$png" crop "$work/exact-1-panes.png" 0 20 180 100 "$work/exact-flat.png"
+/usr/bin/python3 "$png" crop "$work/exact-2-panes.png" 0 20 180 100 "$work/exact-heat.png"
+background=$(/usr/bin/python3 "$png" pixel "$work/exact-1-panes.png" 1 21 1 1)
+"$shadelab" diff "$work/exact-flat.png" "$work/exact-render.png" --background "$background" \
+    --heatmap "$work/expected-exact-heat.png" >/dev/null 2>&1
+identical "E E: the flat pane's heat map against the exact image" "$work/exact-heat.png" "$work/expected-exact-heat.png"
+
 # --- fewer triangles as the camera zooms (issue 40, docs/auto.md "Fewer triangles"): a fine
 # torus, procedural and as a file, in auto, zoomed out and in by keys; at each camera the auto
 # screenshot is within 2 steps of the Phong one and drawn with fewer triangles than the mesh.
