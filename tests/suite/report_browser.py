@@ -49,7 +49,9 @@ class Browser:
              "--no-default-browser-check", "--disable-extensions", "--hide-scrollbars",
              "--force-device-scale-factor=1", "--force-color-profile=srgb",
              f"--window-size={width},{height}", f"--user-data-dir={self.profile}",
-             "--remote-debugging-port=0", "about:blank"],
+             # Chromium refuses a DevTools socket from an origin it was not told to allow
+             # (403 on the handshake, seen in a fresh Debian root); the client sends none.
+             "--remote-debugging-port=0", "--remote-allow-origins=*", "about:blank"],
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         port_file = os.path.join(self.profile, "DevToolsActivePort")
         deadline = time.time() + 30
@@ -60,7 +62,8 @@ class Browser:
         port = open(port_file).read().split()[0]
         targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list"))
         page = next(t for t in targets if t["type"] == "page")
-        self.socket = websocket.create_connection(page["webSocketDebuggerUrl"], timeout=60)
+        self.socket = websocket.create_connection(page["webSocketDebuggerUrl"], timeout=60,
+                                                  suppress_origin=True)
         self.next_id = 0
         self.events = []
         self.call("Page.enable")
