@@ -23,7 +23,8 @@
 //    unnormalised N of length 1/sqrt(2) along L) gets no specular;
 // LECTURE_UNGUARDED removes these guards (tests only: it shows what the lecture's code does).
 // shadelab's generated #defines: NUM_LIGHTS (>= 1), HAS_SPOT_LIGHTS when a spot light is in
-// the scene, SPECULAR_GUARD, LECTURE_UNGUARDED.
+// the scene, SPECULAR_GUARD, LECTURE_UNGUARDED; and the lecture's experiments (view's U and C,
+// --renormalize and --light-terms): RENORMALIZE_NORMAL, NO_AMBIENT, NO_DIFFUSE, NO_SPECULAR.
 
 uniform vec3 uAmbientLightColor;
 // Eye space. w = 1: a point light at xyz (the lecture's uLightPosition); w = 0: a directional
@@ -49,8 +50,21 @@ bool usableDirection(vec3 v) {
 #endif
 }
 
+// Phong's interpolated normal as the lighting takes it: as it arrives (the lecture's code), or
+// made unit length where that is defined (RENORMALIZE_NORMAL: the lecture's "why normalise?").
+vec3 fragmentNormal(vec3 normalEye) {
+#ifdef RENORMALIZE_NORMAL
+    if (usableDirection(normalEye)) return normalize(normalEye);
+#endif
+    return normalEye;
+}
+
 vec3 phongLightWeighting(vec3 positionEye3, vec3 normalEye) {
+#ifdef NO_AMBIENT
+    vec3 weighting = vec3(0.0); // the lecture's experiment: the ambient term left out
+#else
     vec3 weighting = uAmbientLightColor;
+#endif
     if (!usableDirection(normalEye)) return weighting; // no normal: ambient only
     bool eyeAtPoint = !usableDirection(positionEye3);
     // Calculate viewVector (V) in eye coordinates as (0.0, 0.0, 0.0) - positionEye3
@@ -77,6 +91,12 @@ vec3 phongLightWeighting(vec3 positionEye3, vec3 normalEye) {
 #endif
 #ifdef SPECULAR_GUARD
         if (!(diffuseLightWeighting > 0.0)) specularLightWeighting = 0.0; // light behind
+#endif
+#ifdef NO_SPECULAR
+        specularLightWeighting = 0.0;
+#endif
+#ifdef NO_DIFFUSE
+        diffuseLightWeighting = 0.0;
 #endif
         vec3 lightI = uDiffuseLightColor[i] * diffuseLightWeighting +
                       uSpecularLightColor[i] * specularLightWeighting;

@@ -16,7 +16,8 @@ out vec4 fragColor; // the lecture's gl_FragColor
 #include "surface.glsl"
 
 void main() {
-    vec3 lightWeighting = phongLightWeighting(INTERPOLATED(vPositionEye3), INTERPOLATED(vNormalEye));
+    vec3 lightWeighting =
+        phongLightWeighting(INTERPOLATED(vPositionEye3), fragmentNormal(INTERPOLATED(vNormalEye)));
 
     // Sample the texture, modulate texel color with lightweighting and write as final color
     vec4 texelColor = sampleTexelColor();

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include <fmt/format.h>
 
 #include "choice/cost_file.h"
 #include "choice/draw_work.h"
+#include "cli/option_lists.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "render/draw_scene.h"
@@ -69,6 +71,11 @@ void checkAutoOptions(const AutoOptions& o, bool autoMode, const RenderOptions& 
         throw Error(
             "--mode auto: the budget is measured against Phong at highp, and --reference-precision "
             "half is mediump's emulation; use double or float");
+    const std::vector<std::string> terms = splitList(render.lightTerms);
+    if (render.renormalize || std::set<std::string>(terms.begin(), terms.end()).size() != 3)
+        throw Error(
+            "--mode auto: the budget is measured against the lecture's Phong, every term and the "
+            "normal as interpolated; leave out --renormalize and --light-terms");
     if (render.interpolation == "screen")
         throw Error(
             "--mode auto: with --interpolation screen no candidate converges to Phong (each "

@@ -9,6 +9,7 @@
 #include "cli/option_lists.h"
 #include "core/error.h"
 #include "core/image.h"
+#include "core/suggest.h"
 #include "core/text.h"
 #include "gpu/shader_files.h"
 #include "scene/builtin_scene.h"
@@ -148,6 +149,14 @@ void addShadingOptions(CLI::App& command, RenderOptions& o) {
         ->capture_default_str();
     command.add_flag("--specular-guard", o.specularGuard,
                      "no specular where N.L <= 0 (the lecture adds it behind the surface too)");
+    // The lecture's experiments ("why normalise?", each reflection component alone).
+    command.add_flag("--renormalize", o.renormalize,
+                     "Phong: make the interpolated normal unit length before lighting (the "
+                     "lecture's code does not)");
+    command
+        .add_option("--light-terms", o.lightTerms,
+                    "the reflection components summed: any of ambient, diffuse, specular")
+        ->capture_default_str();
 }
 
 // --depth (headless only) and --shaders: the framebuffer's depth and the program's source.
@@ -262,6 +271,23 @@ RenderSettings toSettings(const RenderOptions& o) {
     s.interpolation =
         o.interpolation == "screen" ? Interpolation::Screen : Interpolation::Perspective;
     s.specularGuard = o.specularGuard;
+    s.renormalizeNormal = o.renormalize;
+    s.ambientTerm = s.diffuseTerm = s.specularTerm = false;
+    const std::vector<std::string> terms = splitList(o.lightTerms);
+    if (terms.empty())
+        throw Error("--light-terms '{}': name at least one of ambient, diffuse, specular",
+                    o.lightTerms);
+    for (const std::string& term : terms) {
+        if (term == "ambient")
+            s.ambientTerm = true;
+        else if (term == "diffuse")
+            s.diffuseTerm = true;
+        else if (term == "specular")
+            s.specularTerm = true;
+        else
+            throw Error("--light-terms '{}': {}", o.lightTerms,
+                        notOneOf(term, {"ambient", "diffuse", "specular"}));
+    }
     s.floatDepth = o.depth == "float";
     if (o.shaders) gpu::useShaderDirectory(*o.shaders);
     return s;

@@ -28,8 +28,10 @@ struct RenderOptions {
     std::string normals = "file";
     std::string precision = "highp";
     std::string interpolation = "perspective";
-    std::string depth = "24";   // --depth 24|float
-    bool specularGuard = false; // --specular-guard
+    std::string depth = "24";                            // --depth 24|float
+    bool specularGuard = false;                          // --specular-guard
+    bool renormalize = false;                            // --renormalize
+    std::string lightTerms = "ambient,diffuse,specular"; // --light-terms
     std::optional<std::string> eye, target, viewDirection, up, light, ambient, diffuse, specular,
         background;
     double fov = 45.0;

@@ -215,6 +215,11 @@ ShaderVariant shaderVariantFor(const Frame& frame, const Draw& draw) {
     variant.precision = frame.precision;
     variant.interpolation = frame.interpolation;
     variant.specularGuard = frame.specularGuard;
+    // Only Phong's fragment stage has an interpolated normal to renormalise.
+    variant.renormalizeNormal = frame.renormalizeNormal && variant.mode == ShadingMode::Phong;
+    variant.ambientTerm = frame.ambientTerm;
+    variant.diffuseTerm = frame.diffuseTerm;
+    variant.specularTerm = frame.specularTerm;
     variant.undefinedGuards = frame.undefinedGuards;
     variant.normalsAsGiven = variant.mode != ShadingMode::Flat && draw.mesh->normalsAsInterpolated;
     return variant;

@@ -82,6 +82,10 @@ std::string ShaderVariant::defines() const {
     out += fmt::format("#define FRAGMENT_PRECISION {}\n", toString(precision));
     if (interpolation == Interpolation::Screen) out += "#define SCREEN_SPACE_INTERPOLATION\n";
     if (specularGuard) out += "#define SPECULAR_GUARD\n";
+    if (renormalizeNormal) out += "#define RENORMALIZE_NORMAL\n";
+    if (!ambientTerm) out += "#define NO_AMBIENT\n";
+    if (!diffuseTerm) out += "#define NO_DIFFUSE\n";
+    if (!specularTerm) out += "#define NO_SPECULAR\n";
     if (!undefinedGuards) out += "#define LECTURE_UNGUARDED\n";
     if (normalsAsGiven) out += "#define NORMALS_AS_GIVEN\n";
     return out;

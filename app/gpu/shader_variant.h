@@ -19,8 +19,10 @@ struct ShaderVariant {
     AlphaMode alphaMode = AlphaMode::Opaque;
     Precision precision = Precision::Highp;
     Interpolation interpolation = Interpolation::Perspective;
-    bool specularGuard = false;  // SPECULAR_GUARD
-    bool undefinedGuards = true; // false: LECTURE_UNGUARDED
+    bool specularGuard = false;                                       // SPECULAR_GUARD
+    bool renormalizeNormal = false;                                   // RENORMALIZE_NORMAL (Phong)
+    bool ambientTerm = true, diffuseTerm = true, specularTerm = true; // NO_AMBIENT ... when off
+    bool undefinedGuards = true;                                      // false: LECTURE_UNGUARDED
     // NORMALS_AS_GIVEN: a subdivided mesh's normals (Mesh::normalsAsInterpolated)
     bool normalsAsGiven = false;
 

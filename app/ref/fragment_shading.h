@@ -38,12 +38,14 @@ std::optional<glm::vec<4, T>> shadeFragment(const Frame& frame, const Material& 
         break;
     }
     case ShadingMode::Phong: {
-        // phong.frag: the interpolated normal is used as it arrives, not renormalised.
+        // phong.frag: the interpolated normal is used as it arrives, not renormalised (unless
+        // the frame asks: fragmentNormal).
         const T* n = in.varyings + layout.normalEye;
         const T* p = in.varyings + layout.positionEye;
         const V3 vNormalEye(n[0], n[1], n[2]);
         const V3 vPositionEye3(p[0], p[1], p[2]);
-        lightWeighting = phongLightWeighting(vPositionEye3, vNormalEye, frame);
+        lightWeighting =
+            phongLightWeighting(vPositionEye3, fragmentNormal(vNormalEye, frame), frame);
         break;
     }
     }

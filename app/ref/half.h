@@ -129,8 +129,8 @@ inline std::optional<vec4> shadeFragmentHalf(const Frame& frame, const Material&
         lightWeighting = varying3(layout.lightWeighting);
         break;
     case ShadingMode::Phong:
-        lightWeighting =
-            phongLightWeighting(varying3(layout.positionEye), varying3(layout.normalEye), frame);
+        lightWeighting = phongLightWeighting(
+            varying3(layout.positionEye), fragmentNormal(varying3(layout.normalEye), frame), frame);
         break;
     }
     // surface.glsl's sampleTexelColor(), the one material function, in half.

@@ -165,6 +165,10 @@ Frame resolveFrame(const Scene& scene, const RenderSettings& settings) {
     frame.shininess = settings.shininess;
     frame.background = settings.background;
     frame.specularGuard = settings.specularGuard;
+    frame.renormalizeNormal = settings.renormalizeNormal;
+    frame.ambientTerm = settings.ambientTerm;
+    frame.diffuseTerm = settings.diffuseTerm;
+    frame.specularTerm = settings.specularTerm;
     frame.floatDepth = settings.floatDepth;
     resolveCamera(scene, settings, frame);
     resolveLights(scene, settings, frame);

@@ -46,6 +46,12 @@ struct Frame {
     // the guards of pow(0, 0) and normalize(0) (LECTURE_UNGUARDED; tests only).
     bool specularGuard = false;
     bool undefinedGuards = true;
+    // The lecture's experiments (shaders/lighting.glsl): renormalizeNormal, Phong's interpolated
+    // normal normalised before lighting (RENORMALIZE_NORMAL; off: the lecture's code); the terms
+    // summed (NO_AMBIENT, NO_DIFFUSE, NO_SPECULAR when off).
+    bool renormalizeNormal = false;
+    bool ambientTerm = true, diffuseTerm = true, specularTerm = true;
+    bool allLightTerms() const { return ambientTerm && diffuseTerm && specularTerm; }
     // GL_DEPTH_COMPONENT32F instead of GL_DEPTH_COMPONENT24 (both renderers).
     bool floatDepth = false;
 };

@@ -8,7 +8,9 @@
 // (see shaders/lighting.glsl): specular even when N.L < 0 (unless frame.specularGuard,
 // SPECULAR_GUARD), no renormalisation of the normal it is given; and the same guards where the
 // lecture's formula is undefined (pow(0, 0), normalize of a zero, NaN or Inf vector), which
-// change nothing where it is defined (docs/extremes.md).
+// change nothing where it is defined (docs/extremes.md). The lecture's experiments are the
+// frame's too: a term left out (frame.ambientTerm ...) adds nothing, and fragmentNormal()
+// renormalises Phong's normal where frame.renormalizeNormal asks.
 // frame.undefinedGuards = false is LECTURE_UNGUARDED (tests only).
 //
 // What V3 must offer: V3(vec3) and V3(S) (S = the scalar dot returns), S(float), + - * between
@@ -36,12 +38,20 @@ template <typename V3> bool usableDirection(const V3& v, const Frame& frame) {
     return lengthSquared > S(0.0f) && !isinf(lengthSquared);
 }
 
+// lighting.glsl's fragmentNormal(): Phong's interpolated normal as the lighting takes it, used
+// as it arrives (the lecture), or made unit length where that is defined (renormalizeNormal,
+// the lecture's "why normalise?").
+template <typename V3> V3 fragmentNormal(const V3& normalEye, const Frame& frame) {
+    if (!frame.renormalizeNormal || !usableDirection(normalEye, frame)) return normalEye;
+    return normalize(normalEye);
+}
+
 template <typename V3>
 V3 phongLightWeighting(const V3& positionEye3, const V3& normalEye, const Frame& frame) {
     using S = LightingScalar<V3>;
     using std::clamp, std::max, std::pow;
     const S zero(0.0f);
-    V3 weighting = V3(frame.ambient);
+    V3 weighting = frame.ambientTerm ? V3(frame.ambient) : V3(zero);
     if (!usableDirection(normalEye, frame)) return weighting; // no normal: ambient only
     const bool eyeAtPoint = !usableDirection(positionEye3, frame);
     const V3 viewVectorEye = eyeAtPoint ? V3(zero) : -normalize(positionEye3);
@@ -50,7 +60,7 @@ V3 phongLightWeighting(const V3& positionEye3, const V3& normalEye, const Frame&
         const V3 toLight = V3(vec3(light.position)) - positionEye3 * S(light.position.w);
         if (!usableDirection(toLight, frame)) continue; // the light is at the point
         const V3 vectorToLightSource = normalize(toLight);
-        const S diffuseLightWeighting = max(dot(normalEye, vectorToLightSource), zero);
+        S diffuseLightWeighting = max(dot(normalEye, vectorToLightSource), zero);
         const V3 reflected = reflect(-vectorToLightSource, normalEye);
         S rdotv = zero;
         if (usableDirection(reflected, frame)) {
@@ -61,6 +71,8 @@ V3 phongLightWeighting(const V3& positionEye3, const V3& normalEye, const Frame&
             frame.undefinedGuards && !(rdotv > zero) ? zero : pow(rdotv, shininess);
         if (frame.specularGuard && !(diffuseLightWeighting > zero))
             specularLightWeighting = zero; // light behind the surface
+        if (!frame.specularTerm) specularLightWeighting = zero;
+        if (!frame.diffuseTerm) diffuseLightWeighting = zero;
         V3 lightI =
             V3(light.diffuse) * diffuseLightWeighting + V3(light.specular) * specularLightWeighting;
         if (light.spot) {

@@ -60,7 +60,11 @@ struct RenderSettings {
     vec4 background{0.1f, 0.1f, 0.1f, 1.0f};
 
     bool specularGuard = false; // --specular-guard: no specular where N.L <= 0
-    bool floatDepth = false;    // --depth float: a 32-bit float depth buffer
+    // The lecture's experiments (view's U and C): --renormalize, Phong's interpolated normal
+    // made unit length in the fragment stage; --light-terms, the reflection components summed.
+    bool renormalizeNormal = false;
+    bool ambientTerm = true, diffuseTerm = true, specularTerm = true;
+    bool floatDepth = false; // --depth float: a 32-bit float depth buffer
 };
 
 // Defaults for the one point light when the scene brings none.

@@ -36,6 +36,8 @@ bool sameChoiceInputs(const Frame& a, const Frame& b, bool viewpoint) {
         a.precision != b.precision || a.interpolation != b.interpolation ||
         a.ambient != b.ambient || a.shininess != b.shininess || a.background != b.background ||
         a.specularGuard != b.specularGuard || a.undefinedGuards != b.undefinedGuards ||
+        a.renormalizeNormal != b.renormalizeNormal || a.ambientTerm != b.ambientTerm ||
+        a.diffuseTerm != b.diffuseTerm || a.specularTerm != b.specularTerm ||
         a.floatDepth != b.floatDepth || a.lights.size() != b.lights.size())
         return false;
     if (!viewpoint) return true;

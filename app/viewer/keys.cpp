@@ -44,6 +44,8 @@ constexpr KeyBinding kBindings[] = {
     {GLFW_KEY_R, "R", Action::ResetCamera},
     {GLFW_KEY_V, "V", Action::TogglePanes},
     {GLFW_KEY_E, "E", Action::CycleError},
+    {GLFW_KEY_U, "U", Action::ToggleRenormalize},
+    {GLFW_KEY_C, "C", Action::CycleLightTerms},
     {GLFW_KEY_COMMA, "<", Action::TessellationDown}, // the keys that say < and > (shifted)
     {GLFW_KEY_PERIOD, ">", Action::TessellationUp},
     {GLFW_KEY_S, "S", Action::Screenshot},
@@ -111,7 +113,7 @@ std::vector<Action> parseKeyList(const std::string& list) {
         if (binding == std::end(kBindings))
             throw Error(
                 "--keys '{}': no key '{}' (keys: 1 2 3 A F G P - + N T I W [ ] Left Right Up Down "
-                "PgUp PgDn R V E < > S H Esc Q, NAME*N for N presses; L needs the mouse)",
+                "PgUp PgDn R V E U C < > S H Esc Q, NAME*N for N presses; L needs the mouse)",
                 list, name);
         if (static_cast<long>(actions.size()) + count > kMostPresses)
             throw Error("--keys '{}': more than {} presses", list, kMostPresses);
@@ -143,6 +145,10 @@ std::string keysHelp() {
            "            each labelled with its triangles and drawing time; V again: one mode\n"
            "  E         the panes' error as compare's heat map: against Phong, against the\n"
            "            exact image (--procedural scenes), off\n"
+           "  U         Phong's interpolated normal renormalised / as it arrives (the\n"
+           "            lecture's \"why normalise?\"; --renormalize)\n"
+           "  C         the light's components: all, then ambient, diffuse, specular alone\n"
+           "            (--light-terms)\n"
            "  < / >     a --procedural scene's segments halved / doubled\n"
            "  S         screenshot of the framebuffer to a PNG (its path is printed)\n"
            "  H         print these keys\n"

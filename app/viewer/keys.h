@@ -28,9 +28,11 @@ enum class Action {
     ZoomIn, // one scroll click's zoom
     ZoomOut,
     ResetCamera,
-    TogglePanes,      // V: flat / Gouraud / Phong side by side, and back
-    CycleError,       // E: the panes' heat maps against Phong, against exact, off
-    TessellationDown, // < and >: a procedural scene's segments halved / doubled
+    TogglePanes,       // V: flat / Gouraud / Phong side by side, and back
+    CycleError,        // E: the panes' heat maps against Phong, against exact, off
+    ToggleRenormalize, // U: Phong's interpolated normal renormalised or as it arrives
+    CycleLightTerms,   // C: every reflection component, then ambient, diffuse, specular alone
+    TessellationDown,  // < and >: a procedural scene's segments halved / doubled
     TessellationUp,
     Screenshot,
     Help,

@@ -107,6 +107,8 @@ private:
     void apply(Action action);
     bool applyModeKey(Action action);
     bool applyShadingKey(Action action);
+    void applyExperimentKey(Action action);
+    std::string lightTermsName() const;
     bool applyCameraKey(Action action);
     void applyWindowKey(Action action);
     void applyPendingKeys();
@@ -274,6 +276,12 @@ void Viewer::switchToAuto() {
         std::cout << "A: auto draws the whole window; press V first" << std::endl;
         return;
     }
+    if (settings_.renormalizeNormal ||
+        !(settings_.ambientTerm && settings_.diffuseTerm && settings_.specularTerm)) {
+        std::cout << "A: auto chooses against the lecture's Phong; press U or C back first"
+                  << std::endl;
+        return;
+    }
     if (settings_.interpolation == Interpolation::Screen) {
         std::cout << "A: auto chooses against perspective-correct Phong; press I first"
                   << std::endl;
@@ -368,12 +376,57 @@ bool Viewer::applyShadingKey(Action action) {
     case Action::ShininessDown:
         settings_.shininess = std::max(settings_.shininess / 2.0f, 1.0f);
         return true;
+    case Action::ToggleRenormalize:
+    case Action::CycleLightTerms:
+        applyExperimentKey(action);
+        return true;
     case Action::ShininessUp:
         settings_.shininess = std::min(std::max(settings_.shininess * 2.0f, 1.0f), 4096.0f);
         return true;
     default:
         return false;
     }
+}
+
+// U and C, the lecture's experiments: they change what Phong is, which auto measures against.
+void Viewer::applyExperimentKey(Action action) {
+    const char* key = action == Action::ToggleRenormalize ? "U" : "C";
+    if (autoOn_) {
+        std::cout << key << ": auto measures against the lecture's Phong; press 1, 2 or 3 first"
+                  << std::endl;
+        return;
+    }
+    if (action == Action::ToggleRenormalize) {
+        settings_.renormalizeNormal = !settings_.renormalizeNormal;
+        std::cout << "U: Phong's interpolated normal "
+                  << (settings_.renormalizeNormal ? "renormalised" : "as it arrives (the lecture)")
+                  << std::endl;
+    } else {
+        // all -> ambient -> diffuse -> specular -> all (another mix, from --light-terms: all)
+        RenderSettings& t = settings_;
+        const int now = t.ambientTerm && t.diffuseTerm && t.specularTerm     ? 0
+                        : t.ambientTerm && !t.diffuseTerm && !t.specularTerm ? 1
+                        : !t.ambientTerm && t.diffuseTerm && !t.specularTerm ? 2
+                        : !t.ambientTerm && !t.diffuseTerm && t.specularTerm ? 3
+                                                                             : 3;
+        const int next = (now + 1) % 4;
+        t.ambientTerm = next == 0 || next == 1;
+        t.diffuseTerm = next == 0 || next == 2;
+        t.specularTerm = next == 0 || next == 3;
+        std::cout << "C: " << lightTermsName() << std::endl;
+    }
+    refreshTitle();
+}
+
+// "ambient only", "ambient + specular" (--light-terms), "every light term".
+std::string Viewer::lightTermsName() const {
+    const RenderSettings& t = settings_;
+    if (t.ambientTerm && t.diffuseTerm && t.specularTerm) return "every light term";
+    std::vector<std::string> on;
+    if (t.ambientTerm) on.emplace_back("ambient");
+    if (t.diffuseTerm) on.emplace_back("diffuse");
+    if (t.specularTerm) on.emplace_back("specular");
+    return on.size() == 1 ? on.front() + " only" : fmt::format("{}", fmt::join(on, " + "));
 }
 
 // The orbit, the zoom and the reset (of the camera and the light). False for another key.
@@ -688,13 +741,17 @@ std::string Viewer::paneLabel(std::size_t pane) const {
     const std::string drawn =
         fmt::format("{} | {} triangles | {:.1f} ms", name, withThousands(scene_->triangleCount()),
                     paneShownMs_[pane]);
-    if (!errorReference_) return drawn;
+    std::string experiments;
+    if (settings_.renormalizeNormal) experiments += " | renormalised";
+    if (!(settings_.ambientTerm && settings_.diffuseTerm && settings_.specularTerm))
+        experiments += " | " + lightTermsName();
+    if (!errorReference_) return drawn + experiments;
     // E: "Gouraud - Phong: max 12/255", and "stale" while the camera has moved on from it.
     if (!errorShown_ || pane >= errorShown_->maxError.size())
         return fmt::format("{} - {}: computing", name, toString(*errorReference_));
     return fmt::format(
-        "{} - {}: max {}/255{}", name, toString(*errorReference_), errorShown_->maxError[pane],
-        errorStale() || !sameChoiceInputs(errorFrame_, lastFrame_) ? " | stale" : "");
+        "{} - {}: max {}/255{}{}", name, toString(*errorReference_), errorShown_->maxError[pane],
+        errorStale() || !sameChoiceInputs(errorFrame_, lastFrame_) ? " | stale" : "", experiments);
 }
 
 bool Viewer::autoChoiceShown() const {
@@ -832,6 +889,9 @@ std::string Viewer::windowTitle(double fps, double frameMs) const {
         title += fmt::format(" | {} normals", toString(settings_.normals));
     if (!textureOn_) title += " | texture off";
     if (settings_.interpolation == Interpolation::Screen) title += " | screen-space";
+    if (settings_.renormalizeNormal) title += " | renormalised";
+    if (!(settings_.ambientTerm && settings_.diffuseTerm && settings_.specularTerm))
+        title += " | " + lightTermsName();
     if (wireframeOn_) title += " | wireframe";
     // The frame rate shown, and what a frame costs to draw and present (capped at 60 fps, the
     // cost tells how fast it could go).

@@ -135,6 +135,22 @@ fi
     && "$shadelab" render --size 64x48 -o "$work/lights1.png" 2>>"$work/err" \
     && ! cmp -s "$work/lights4.png" "$work/lights1.png" && pass || fail "--lights 4 drew the same image: $(cat "$work/err")"
 expect_error 2 "--lights 17: must be between 1 and 16" -- render --lights 17 -o "$work/never.png"
+# The lecture's experiments (view's U and C): each drawn by the GPU as the CPU reference computes
+# it, on every GPU backend, in every mode; each another image than the lecture's Phong.
+for experiment in --renormalize "--light-terms ambient" "--light-terms diffuse" "--light-terms specular,ambient"; do
+    for backend in egl osmesa; do
+        # shellcheck disable=SC2086 # the experiment is one or two words
+        "$shadelab" compare --procedural sphere:8 --size 96x72 --mode all --backend "$backend" $experiment \
+            >"$work/experiment.out" 2>&1 && pass || fail "compare $experiment on $backend: $(tail -3 "$work/experiment.out")"
+    done
+    # shellcheck disable=SC2086
+    "$shadelab" render --procedural sphere:8 --size 96x72 $experiment -o "$work/experiment.png" >/dev/null 2>"$work/err" \
+        && "$shadelab" render --procedural sphere:8 --size 96x72 -o "$work/lecture.png" >/dev/null 2>>"$work/err" \
+        && ! cmp -s "$work/experiment.png" "$work/lecture.png" && pass || fail "$experiment drew the lecture's image: $(cat "$work/err")"
+done
+expect_error 2 "--light-terms 'ambient,glow': 'glow' is not one of ambient, diffuse or specular" -- \
+    render --light-terms ambient,glow -o "$work/never.png"
+expect_error 2 "--mode auto: the budget is measured against the lecture's Phong" -- render --mode auto --renormalize -o "$work/never.png"
 MESA_SHADER_CACHE_DISABLE=true "$shadelab" info | grep -q "^Mesa shader cache: off (MESA_SHADER_CACHE_DISABLE=true)$" \
     && pass || fail "info does not see the shader cache turned off"
 MESA_SHADER_CACHE_DIR="$work/cache" "$shadelab" info | grep -qF "Mesa shader cache: $work/cache/mesa_shader_cache (from MESA_SHADER_CACHE_DIR)" \

@@ -845,7 +845,7 @@ TEST(ExtremesControl, ProbeSeesAnInfiniteColour) {
     for (const auto& entry : fs::directory_iterator(probeShaderFolder())) {
         std::ifstream in(entry.path());
         std::string text((std::istreambuf_iterator<char>(in)), {});
-        const std::string line = "INTERPOLATED(vNormalEye));\n";
+        const std::string line = "fragmentNormal(INTERPOLATED(vNormalEye)));\n";
         if (entry.path().filename() == "phong.frag")
             text.insert(text.find(line) + line.size(),
                         "    lightWeighting /= uShininess - 32.0;\n");

@@ -409,6 +409,30 @@ background=$(/usr/bin/python3 "$png" pixel "$work/exact-1-panes.png" 1 21 1 1)
     --heatmap "$work/expected-exact-heat.png" >/dev/null 2>&1
 identical "E E: the flat pane's heat map against the exact image" "$work/exact-heat.png" "$work/expected-exact-heat.png"
 
+# U and C, the lecture's experiments: the panes equal render with --renormalize, then with
+# --light-terms diffuse (C twice: ambient alone, then diffuse alone). The negative control: the
+# renormalised Phong pane against the lecture's.
+"$shadelab" view --procedural sphere:8 --size 720x300 --panes flat,gouraud,phong --keys 'S,U,S,U,C,C,S,Esc' \
+    --screenshot "$work/lecture-{n}-{mode}.png" >"$work/lecture.log" 2>&1 || fail "view U C: $(cat "$work/lecture.log")"
+index=0
+for mode in flat gouraud phong; do
+    "$shadelab" render --procedural sphere:8 --mode "$mode" --size 240x280 --renormalize -o "$work/render-unit-$mode.png" >/dev/null
+    "$shadelab" render --procedural sphere:8 --mode "$mode" --size 240x280 --light-terms diffuse -o "$work/render-diffuse-$mode.png" >/dev/null
+    pane "$work/lecture-2-panes.png" $index "$work/unit-$mode.png"
+    same "U: the $mode pane against render --renormalize" "$work/unit-$mode.png" "$work/render-unit-$mode.png"
+    pane "$work/lecture-3-panes.png" $index "$work/diffuse-$mode.png"
+    same "C C: the $mode pane against render --light-terms diffuse" "$work/diffuse-$mode.png" "$work/render-diffuse-$mode.png"
+    index=$((index + 1))
+done
+pane "$work/lecture-1-panes.png" 2 "$work/lecture-phong.png"
+differs "U renormalises Phong's normal" "$work/unit-phong.png" "$work/lecture-phong.png"
+differs "C C leaves diffuse alone" "$work/diffuse-phong.png" "$work/lecture-phong.png"
+grep -qx "U: Phong's interpolated normal renormalised" "$work/lecture.log" && grep -qx 'C: diffuse only' "$work/lecture.log" &&
+    pass || fail "U and C say what they did: $(cat "$work/lecture.log")"
+"$shadelab" view --mode auto --light-terms specular >"$work/bad.out" 2>"$work/bad.err"
+[ $? -eq 2 ] && grep -q 'leave out --renormalize and --light-terms' "$work/bad.err" && pass ||
+    fail "view --mode auto --light-terms: $(cat "$work/bad.err")"
+
 # --- fewer triangles as the camera zooms (issue 40, docs/auto.md "Fewer triangles"): a fine
 # torus, procedural and as a file, in auto, zoomed out and in by keys; at each camera the auto
 # screenshot is within 2 steps of the Phong one and drawn with fewer triangles than the mesh.
