@@ -346,13 +346,17 @@ void Renderer::drawMesh(const GpuMesh& gpu, FrameState& state) {
 void Renderer::draw(const Frame& frame) {
     if (!scene_) throw Error("internal: Renderer::draw without a scene");
     gl_.Viewport(0, 0, frame.width, frame.height);
+    gl_.ClearColor(frame.background.r, frame.background.g, frame.background.b, frame.background.a);
+    gl_.ClearDepthf(1.0f);
+    gl_.DepthMask(GL_TRUE);
+    gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     drawInViewport(frame);
 }
 
 void Renderer::drawAt(const Frame& frame, int x, int y) {
     if (!scene_) throw Error("internal: Renderer::drawAt without a scene");
     gl_.Viewport(x, y, frame.width, frame.height);
-    // glClear ignores the viewport: the scissor keeps it to the pane.
+    // The scissor keeps a wireframe's line ends to the pane; the caller cleared it.
     gl_.Scissor(x, y, frame.width, frame.height);
     gl_.Enable(GL_SCISSOR_TEST);
     drawInViewport(frame);
@@ -360,10 +364,6 @@ void Renderer::drawAt(const Frame& frame, int x, int y) {
 }
 
 void Renderer::drawInViewport(const Frame& frame) {
-    gl_.ClearColor(frame.background.r, frame.background.g, frame.background.b, frame.background.a);
-    gl_.ClearDepthf(1.0f);
-    gl_.DepthMask(GL_TRUE);
-    gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     gl_.Enable(GL_DEPTH_TEST);
     gl_.DepthFunc(GL_LESS);
     gl_.Disable(GL_BLEND);

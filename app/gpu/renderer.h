@@ -76,8 +76,10 @@ public:
     // background, then the opaque and masked instances, then the blended ones in scene order.
     void draw(const Frame& frame);
     // The same into the rectangle of the frame's size whose lower-left corner is (x, y) (GL's
-    // window coordinates, y up), clearing only that rectangle: one pane of the viewer's window.
-    // Its pixels are draw()'s: a viewport offset by whole pixels moves every sample with it.
+    // window coordinates, y up), which the caller has cleared to the background (the viewer
+    // clears its window once for all its panes: a scissored clear per pane cost llvmpipe more
+    // than the pane's drawing). Its pixels are draw()'s: a viewport offset by whole pixels moves
+    // every sample with it.
     void drawAt(const Frame& frame, int x, int y);
 
     // Draws into an off-screen RGBA8 + 24-bit depth framebuffer (32-bit float depth with

@@ -198,6 +198,7 @@ private:
 
     // What each pane's drawing took since its label's last refresh, and at it (the figure).
     std::vector<double> paneWorkMs_, paneShownMs_;
+    int panesTimed_ = 0; // frames of panes since the labels' last refresh
 
     // E: the panes' error (error_view.h): against what (none: off), the worker, the newest heat
     // maps and the camera and scene they are of, the job under way, and results to drop (made
@@ -606,28 +607,36 @@ void Viewer::togglePanes() {
     refreshTitle();
 }
 
-// The panes: each its mode from this frame's camera at the pane's size, timed to its end
-// (glFinish: what the pane costs, for its label); with E their heat maps over them; then the
-// labels in their bands. `forScreenshot`: the heat maps of this very frame, made here.
+// The panes: each its mode from this frame's camera at the pane's size, timed to its end; with E
+// their heat maps over them; then the labels in their bands. `forScreenshot`: the heat maps of this
+// very frame, made here.
 void Viewer::drawPanes(bool forScreenshot) {
     const gpu::GlApi& gl = window_.gl();
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     int width = 0, height = 0;
     window_.framebufferSize(width, height);
     gl.Viewport(0, 0, width, height);
-    gl.ClearColor(0.15f, 0.15f, 0.15f, 1.0f);
+    // Once for every pane, in their common background (the bands are drawn over).
+    const vec4 background = settings_.background;
+    gl.ClearColor(background.r, background.g, background.b, background.a);
+    gl.ClearDepthf(1.0f);
+    gl.DepthMask(GL_TRUE);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     const PaneLayout layout = paneLayout(width, height, static_cast<int>(paneModes_.size()));
     paneWorkMs_.resize(paneModes_.size(), 0.0);
     paneShownMs_.resize(paneModes_.size(), 0.0);
     gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
     std::vector<Frame> frames;
+    ++panesTimed_;
     for (std::size_t i = 0; i < layout.scenes.size(); ++i) {
         const Clock::time_point start = Clock::now();
         const WindowRect& rect = layout.scenes[i];
         frames.push_back(frameFor(paneModes_[i], rect.width, rect.height));
         base.drawAt(frames.back(), rect.x, rect.y);
         if (wireframeOn_) wireframe_->draw(*scene_, frames.back());
+        // Each pane finished before the next (glFinish): its time for the label, and faster on
+        // llvmpipe than three panes in one go (the cat's three at 1920x1080, one Xvfb, one
+        // after the other: 17.3 ms a frame against 22.0).
         gl.Finish();
         paneWorkMs_[i] += millisecondsBetween(start, Clock::now());
     }
@@ -963,10 +972,11 @@ void Viewer::countForTitle(TitleRate& rate, Clock::time_point drawStart, Clock::
     if (const double since = millisecondsBetween(rate.since, now); since >= 500.0) {
         titleFps_ = 1000.0 * rate.frames / since;
         titleFrameMs_ = rate.workMs / rate.frames;
-        for (std::size_t i = 0; i < paneWorkMs_.size(); ++i) {
-            paneShownMs_[i] = paneWorkMs_[i] / rate.frames;
+        for (std::size_t i = 0; i < paneWorkMs_.size() && panesTimed_ > 0; ++i) {
+            paneShownMs_[i] = paneWorkMs_[i] / panesTimed_;
             paneWorkMs_[i] = 0.0;
         }
+        panesTimed_ = 0;
         refreshTitle();
         rate = TitleRate{now};
     }
