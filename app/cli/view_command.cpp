@@ -1,4 +1,5 @@
 // shadelab view: the interactive window (app/viewer/), with the render options of `render`.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -57,10 +58,17 @@ int ViewCommand::run() {
                         "(give --mode flat, gouraud or phong)",
                         *panes);
         for (const std::string& name : splitList(*panes)) {
-            if (name != "flat" && name != "gouraud" && name != "phong")
-                throw Error("--panes {}: '{}' is not one of flat, gouraud or phong", *panes, name);
-            viewerOptions.panes.push_back(parseModes(name).front());
+            if (name != "flat" && name != "gouraud" && name != "phong" && name != "auto")
+                throw Error("--panes {}: '{}' is not one of flat, gouraud, phong or auto", *panes,
+                            name);
+            // An auto pane is asked about its Phong frame, and draws its choice.
+            viewerOptions.panes.push_back(parseModes(name == "auto" ? "phong" : name).front());
+            viewerOptions.autoPanes.push_back(name == "auto");
         }
+        // An auto pane's own refusals, as --mode auto's.
+        if (std::find(viewerOptions.autoPanes.begin(), viewerOptions.autoPanes.end(), true) !=
+            viewerOptions.autoPanes.end())
+            checkAutoOptions(AutoOptions{maxError}, true, options, {});
         if (viewerOptions.panes.empty() || viewerOptions.panes.size() > 6)
             throw Error("--panes {}: give 1 to 6 modes, e.g. flat,gouraud,phong", *panes);
     }
@@ -108,7 +116,7 @@ Command addViewCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--panes", command->panes,
                     "start split into panes side by side, one mode each, e.g. flat,gouraud,phong "
-                    "(key V)")
+                    "or flat,gouraud,phong,auto (key V)")
         ->type_name("MODES");
     sub->add_option("--backend", command->backend,
                     "the window's context: EGL with Mesa's default driver or the one named "

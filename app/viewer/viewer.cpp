@@ -77,6 +77,8 @@ public:
           paneModes_(options.panes.empty() ? std::vector<ShadingMode>(std::begin(kAllShadingModes),
                                                                       std::end(kAllShadingModes))
                                            : options.panes),
+          paneAuto_(options.panes.empty() ? std::vector<bool>(paneModes_.size(), false)
+                                          : options.autoPanes),
           initial_(options.settings), settings_(options.settings),
           window_(windowTitle(), options.settings.width, options.settings.height,
                   options.eglDriver),
@@ -157,6 +159,12 @@ private:
     // names them).
     bool panesOn_;
     std::vector<ShadingMode> paneModes_;
+    std::vector<bool> paneAuto_; // the auto pane: the cheapest drawing within E of Phong
+    bool autoDrawn() const {     // auto draws the window, or a pane of it
+        return autoOn_ ||
+               (panesOn_ && std::find(paneAuto_.begin(), paneAuto_.end(), true) != paneAuto_.end());
+    }
+    void drawChoiceAt(const Frame& frame, int x, int y);
     const RenderSettings initial_;
     RenderSettings settings_;
     OrbitCamera orbit_;
@@ -362,7 +370,7 @@ bool Viewer::applyShadingKey(Action action) {
         textureOn_ = !textureOn_;
         return true;
     case Action::ToggleInterpolation:
-        if (autoOn_) {
+        if (autoDrawn()) {
             std::cout << "I: auto chooses against perspective-correct Phong; press 1, 2 or 3 first"
                       << std::endl;
             return true;
@@ -392,7 +400,7 @@ bool Viewer::applyShadingKey(Action action) {
 // U and C, the lecture's experiments: they change what Phong is, which auto measures against.
 void Viewer::applyExperimentKey(Action action) {
     const char* key = action == Action::ToggleRenormalize ? "U" : "C";
-    if (autoOn_) {
+    if (autoDrawn()) {
         std::cout << key << ": auto measures against the lecture's Phong; press 1, 2 or 3 first"
                   << std::endl;
         return;
@@ -532,6 +540,29 @@ void Viewer::drawFrame(const Frame& frame) {
     if (wireframeOn_) wireframe_->draw(*scene_, frame);
 }
 
+// The auto pane: the newest choice drawn at the pane (Phong until the first), as drawFrame draws
+// it in the whole window.
+void Viewer::drawChoiceAt(const Frame& frame, int x, int y) {
+    gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
+    if (!autoChoiceShown()) {
+        base.drawAt(frame, x, y);
+        if (wireframeOn_) wireframe_->draw(*scene_, frame);
+        return;
+    }
+    Frame chosen = frame;
+    chosen.instanceModes = autoChoice_->instanceModes;
+    if (autoChoice_->scene) {
+        autoRenderer_.drawAt(chosen, x, y);
+        if (wireframeOn_) {
+            if (!autoWireframe_) autoWireframe_ = std::make_unique<WireframeOverlay>(window_.gl());
+            autoWireframe_->draw(*autoChoice_->scene, chosen);
+        }
+        return;
+    }
+    base.drawAt(chosen, x, y);
+    if (wireframeOn_) wireframe_->draw(*scene_, chosen);
+}
+
 // The renderers, the untextured copy and the wireframe for *scene_: at the start, and when < or >
 // made the scene again. Auto's chooser goes with the scene it was asked about (its thread may be
 // reading it).
@@ -566,7 +597,7 @@ void Viewer::retessellate(bool finer) {
         return;
     }
     const ProceduralSpec spec = parseProceduralSpec(procedural_);
-    if (spec.cube || autoOn_) {
+    if (spec.cube || autoDrawn()) {
         std::cerr << "shadelab: view: " << key << ": "
                   << (spec.cube ? "the cube has no tessellation to change (its faces are flat)"
                                 : "auto chooses its own triangles; press 1, 2 or 3 first")
@@ -632,8 +663,14 @@ void Viewer::drawPanes(bool forScreenshot) {
         const Clock::time_point start = Clock::now();
         const WindowRect& rect = layout.scenes[i];
         frames.push_back(frameFor(paneModes_[i], rect.width, rect.height));
-        base.drawAt(frames.back(), rect.x, rect.y);
-        if (wireframeOn_) wireframe_->draw(*scene_, frames.back());
+        if (paneAuto_[i]) {
+            // The auto pane: the choice for this pane's Phong frame (S waits for this very one).
+            updateAuto(frames.back(), forScreenshot);
+            drawChoiceAt(frames.back(), rect.x, rect.y);
+        } else {
+            base.drawAt(frames.back(), rect.x, rect.y);
+            if (wireframeOn_) wireframe_->draw(*scene_, frames.back());
+        }
         // Each pane finished before the next (glFinish): its time for the label, and faster on
         // llvmpipe than three panes in one go (the cat's three at 1920x1080, one Xvfb, one
         // after the other: 17.3 ms a frame against 22.0).
@@ -693,13 +730,14 @@ ErrorJob Viewer::errorJob(const PaneLayout& layout, const std::vector<Frame>& fr
     for (const WindowRect& rect : layout.scenes)
         job.panes.push_back(gpu::readFramebuffer(window_.gl(), rect.x, rect.y, rect.width,
                                                  rect.height, "reading back a pane"));
-    const auto phong = std::find(paneModes_.begin(), paneModes_.end(), ShadingMode::Phong);
+    std::size_t phong = paneModes_.size();
+    for (std::size_t i = 0; i < paneModes_.size() && phong == paneModes_.size(); ++i)
+        if (paneModes_[i] == ShadingMode::Phong && !paneAuto_[i]) phong = i;
     if (job.reference == ErrorReference::Exact) {
         job.scene = &shownScene();
         job.frame = frameFor(ShadingMode::Phong, layout.scenes[0].width, layout.scenes[0].height);
-    } else if (phong != paneModes_.end() &&
-               static_cast<std::size_t>(phong - paneModes_.begin()) < job.panes.size()) {
-        job.phong = job.panes[static_cast<std::size_t>(phong - paneModes_.begin())];
+    } else if (phong < job.panes.size()) {
+        job.phong = job.panes[phong];
     } else {
         gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
         job.phong = base.render(
@@ -744,12 +782,23 @@ bool Viewer::errorStale() const { return !errorShown_ || errorScene_ != &shownSc
 // over the last half second.
 std::string Viewer::paneLabel(std::size_t pane) const {
     const ShadingMode mode = paneModes_[pane];
-    const std::string name = mode == ShadingMode::Flat      ? "flat"
-                             : mode == ShadingMode::Gouraud ? "Gouraud"
-                                                            : "Phong";
+    std::string name = paneAuto_[pane]                ? fmt::format("auto {}", budget_)
+                       : mode == ShadingMode::Flat    ? "flat"
+                       : mode == ShadingMode::Gouraud ? "Gouraud"
+                                                      : "Phong";
+    std::string triangles = withThousands(scene_->triangleCount());
+    if (paneAuto_[pane]) {
+        // "auto 2: 1 gouraud x5 + phong | 576 (the mesh's 224) triangles", "choosing" meanwhile.
+        if (!autoChoiceShown()) {
+            name += ": choosing (Phong meanwhile)";
+        } else {
+            name += ": " + autoChoice_->decision.mix() + (autoCurrent_ ? "" : " (choosing)");
+            triangles =
+                withThousands(autoChoice_->trianglesDrawn) + " (the mesh's " + triangles + ")";
+        }
+    }
     const std::string drawn =
-        fmt::format("{} | {} triangles | {:.1f} ms", name, withThousands(scene_->triangleCount()),
-                    paneShownMs_[pane]);
+        fmt::format("{} | {} triangles | {:.1f} ms", name, triangles, paneShownMs_[pane]);
     std::string experiments;
     if (settings_.renormalizeNormal) experiments += " | renormalised";
     if (!(settings_.ambientTerm && settings_.diffuseTerm && settings_.specularTerm))
@@ -858,7 +907,7 @@ void Viewer::screenshot() {
         writePng(path, image);
         // In auto, what the screenshot drew: the choice and its triangles.
         std::string drawn;
-        if (autoOn_ && autoChoiceShown())
+        if (autoDrawn() && autoChoiceShown())
             drawn = fmt::format(" (auto {}: {}, {} of {} triangles drawn)", budget_,
                                 autoChoice_->decision.mix(), autoChoice_->trianglesDrawn,
                                 scene_->triangleCount());
@@ -888,8 +937,8 @@ std::string Viewer::windowTitle(double fps, double frameMs) const {
     }
     if (panesOn_) {
         std::vector<std::string> names;
-        for (ShadingMode paneMode : paneModes_)
-            names.push_back(toString(paneMode));
+        for (std::size_t i = 0; i < paneModes_.size(); ++i)
+            names.push_back(paneAuto_[i] ? "auto" : toString(paneModes_[i]));
         mode = fmt::format("panes {}", fmt::join(names, " | "));
     }
     std::string title = fmt::format("shadelab view | {} | shininess {:g} | {} triangles{}", mode,

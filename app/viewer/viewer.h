@@ -31,8 +31,10 @@ struct ViewerOptions {
     std::optional<gpu::GlDriver> eglDriver;
     std::string costModel = "egl";
     // --panes MODES: start split into these panes (V toggles them; empty: flat, Gouraud, Phong
-    // when V is pressed).
+    // when V is pressed). An auto pane is `autoPanes`' true at its place, its mode Phong (what
+    // auto is asked about).
     std::vector<ShadingMode> panes;
+    std::vector<bool> autoPanes;
     // The scene's --procedural spec, which < and > tessellate again ("": a file or the built-in
     // scene, which they leave as it is).
     std::string procedural;

@@ -433,6 +433,24 @@ grep -qx "U: Phong's interpolated normal renormalised" "$work/lecture.log" && gr
 [ $? -eq 2 ] && grep -q 'leave out --renormalize and --light-terms' "$work/bad.err" && pass ||
     fail "view --mode auto --light-terms: $(cat "$work/bad.err")"
 
+# An auto pane (--panes ...,auto): render --mode auto's choice for the same camera at the pane's
+# size; with E its heat map against the Phong pane within the budget (no band past 2 steps); the
+# negative control: the Gouraud pane's is not.
+"$shadelab" view --procedural sphere:16 --size 720x300 --panes gouraud,phong,auto --keys 'S,E,S,Esc' \
+    --screenshot "$work/autopane-{n}.png" >"$work/autopane.log" 2>&1 || fail "view --panes ...,auto: $(cat "$work/autopane.log")"
+"$shadelab" render --procedural sphere:16 --mode auto --size 240x280 -o "$work/render-autopane.png" >/dev/null
+pane "$work/autopane-1.png" 2 "$work/autopane.png"
+same "the auto pane against render --mode auto at the pane's size" "$work/autopane.png" "$work/render-autopane.png"
+pane "$work/autopane-1.png" 1 "$work/autopane-phong.png"
+within "the auto pane within 2 steps of the Phong pane" 2 "$work/autopane.png" "$work/autopane-phong.png"
+pane "$work/autopane-1.png" 0 "$work/autopane-gouraud.png"
+over "the Gouraud pane is not within 2 steps of Phong" 2 "$work/autopane-gouraud.png" "$work/autopane-phong.png"
+grep -Eq '^screenshot: .*autopane-1.png \(auto 2: .+ triangles drawn\)$' "$work/autopane.log" &&
+    pass || fail "S names the auto pane's choice: $(cat "$work/autopane.log")"
+"$shadelab" view --panes phong,auto --interpolation screen >"$work/bad.out" 2>"$work/bad.err"
+[ $? -eq 2 ] && grep -q 'with --interpolation screen no candidate converges' "$work/bad.err" && pass ||
+    fail "view --panes ...,auto --interpolation screen: $(cat "$work/bad.err")"
+
 # --- fewer triangles as the camera zooms (issue 40, docs/auto.md "Fewer triangles"): a fine
 # torus, procedural and as a file, in auto, zoomed out and in by keys; at each camera the auto
 # screenshot is within 2 steps of the Phong one and drawn with fewer triangles than the mesh.
