@@ -343,6 +343,11 @@ done
 # The negative controls: a pane against another mode's image, the coarse pane against the fine.
 differs "the flat pane against render's Gouraud" "$work/pane-flat.png" "$work/render-sphere:16-gouraud.png"
 differs "the Gouraud pane before > against after" "$work/pane-gouraud.png" "$work/pane-fine-gouraud.png"
+# On screen: the label bands before and after > differ (their drawing times are still the first
+# frames' 0.0 ms, refreshed only after half a second: the triangle count is what changed).
+/usr/bin/python3 "$png" crop "$work/panes-1-panes.png" 0 0 240 20 "$work/band-1.png"
+/usr/bin/python3 "$png" crop "$work/panes-2-panes.png" 0 0 240 20 "$work/band-2.png"
+! cmp -s "$work/band-1.png" "$work/band-2.png" && pass || fail "> left the label's triangle count as it was"
 grep -qx '>: sphere:32x16, 960 triangles' "$work/panes.log" && grep -qx '<: sphere:4x2, 8 triangles' "$work/panes.log" &&
     pass || fail "< and > say the new spec and its triangles: $(cat "$work/panes.log")"
 # The fifth < is one past the coarsest: one line, and the window goes on to V and S.
