@@ -1,5 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
 project(shadelab VERSION 0.1.0 LANGUAGES C CXX)
+# Unity builds, 8 sources a batch (CMake's CMAKE_UNITY_BUILD): the headers every part includes
+# (fmt, nlohmann-json, CLI11, glm, GoogleTest) are parsed once a batch instead of once a file, which
+# CI's 20 minutes need (docs/DESIGN.md, "Unity builds"); the sanitizer's and the fuzzer's builds
+# follow. -DCMAKE_UNITY_BUILD=OFF builds file by file.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+    set(CMAKE_UNITY_BUILD ON)
+endif()
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8 CACHE STRING "Sources compiled together in a unity build")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -62,6 +62,9 @@ add_library(shadelab_scene STATIC
     scene/gltf_scene_builder.cpp
     scene/gltf_schema.cpp
     scene/gltf_reader.cpp)
+# Compiled on its own in a unity build: its text parameters are named `json`, which the
+# `using nlohmann::json` of a file batched before it would shadow (-Wshadow).
+set_source_files_properties(scene/gltf_reader.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(shadelab_scene PUBLIC shadelab_core TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
                       PRIVATE meshoptimizer::meshoptimizer shadelab_warnings)
 

@@ -20,8 +20,6 @@ struct Chart {
     std::vector<ChartSeries> series;
 };
 
-std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
-
 // What every figure shows, for its title: "egl highp, 800x600".
 std::string shownSettings(const BenchConfig& config) {
     return fmt::format("{} {}, {}", render::toString(shownBackend(config)),

@@ -12,6 +12,8 @@
 
 namespace shadelab::bench {
 
+std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
+
 ShadingMode parseMode(const std::string& text, const std::string& where) {
     for (ShadingMode mode : kAllShadingModes)
         if (text == toString(mode)) return mode;

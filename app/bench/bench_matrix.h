@@ -16,6 +16,7 @@ namespace shadelab::bench {
 struct Size {
     int width = 0, height = 0;
 };
+std::string sizeText(Size size); // "800x600"
 
 // One scene of the matrix: a procedural shape at several tessellations, with its camera.
 struct BenchScene {

@@ -19,8 +19,6 @@ namespace shadelab::bench {
 namespace fs = std::filesystem;
 namespace {
 
-std::string sizeText(Size size) { return fmt::format("{}x{}", size.width, size.height); }
-
 const BenchScene* sceneNamed(const BenchConfig& config, const std::string& name) {
     for (const BenchScene& scene : config.scenes)
         if (scene.name == name) return &scene;

@@ -48,9 +48,9 @@ DrawWork evenCut(const DrawWork& whole, double span, int level) {
 // most 4 times a round, 2 times where the bound is infinite. The oracle doubles; the
 // finer steps keep a neighbour, whose shared edges follow the finer side, from being cut
 // further than it needs.
-class Refinement {
+class GouraudRefinement {
 public:
-    Refinement(const RefinementInput& in, const PrimitiveCost& cost, double bestMs)
+    GouraudRefinement(const RefinementInput& in, const PrimitiveCost& cost, double bestMs)
         : in_(in), cost_(cost), bestMs_(bestMs), triangles_(in.mesh.triangleCount()),
           own_(triangles_), span_(triangles_, 0.0), target_(0.85 * in.within),
           levels_(triangles_, 1), inPhong_(triangles_, 0) {
@@ -101,7 +101,7 @@ private:
     std::vector<char> inPhong_;
 };
 
-int Refinement::finerLevel(int level, double b) const {
+int GouraudRefinement::finerLevel(int level, double b) const {
     const double factor = std::isfinite(b) ? std::clamp(std::sqrt(b / target_), 1.25, 4.0) : 2.0;
     return std::min(kMaxSubdivisionLevel,
                     std::max(level + 1, static_cast<int>(std::ceil(level * factor))));
@@ -112,13 +112,13 @@ int Refinement::finerLevel(int level, double b) const {
 // cost model's even cut is cheaper, or it stays over budget at the finest level (around
 // a zero normal), or, once cut, its pieces as drawn cost more (the fans of a contour
 // kept whole are slivers: their blocks, not their area, are what they cost).
-double Refinement::phongOn(std::size_t t) const {
+double GouraudRefinement::phongOn(std::size_t t) const {
     DrawWork w = own_[t];
     w.vertices = kRunsPerPiece;
     return cost_.ms(ShadingMode::Phong, w);
 }
 
-int Refinement::breakEven(std::size_t t) const {
+int GouraudRefinement::breakEven(std::size_t t) const {
     const double limit = phongOn(t);
     int level = 0;
     for (int l = 1; l <= kMaxSubdivisionLevel; ++l) {
@@ -128,7 +128,7 @@ int Refinement::breakEven(std::size_t t) const {
     return level;
 }
 
-void Refinement::refineOrPhong(std::size_t t, double b) {
+void GouraudRefinement::refineOrPhong(std::size_t t, double b) {
     const int next = finerLevel(levels_[t], b);
     if (next > breakEven(t) || (levels_[t] == kMaxSubdivisionLevel)) {
         inPhong_[t] = 1;
@@ -139,7 +139,7 @@ void Refinement::refineOrPhong(std::size_t t, double b) {
 }
 
 // What the drawing costs with these levels, cut evenly: its Gouraud and Phong draws.
-double Refinement::estimate() const {
+double GouraudRefinement::estimate() const {
     DrawWork gouraud, phongPart;
     for (std::size_t t = 0; t < triangles_; ++t) {
         if (inPhong_[t]) {
@@ -156,7 +156,7 @@ double Refinement::estimate() const {
 
 // Another round is worth it while a triangle is left to Gouraud, the estimate beats bestMs and
 // the cut stays within half the subdivision's limit.
-bool Refinement::worthCutting() const {
+bool GouraudRefinement::worthCutting() const {
     std::size_t gouraudLeft = 0, estimateTriangles = 0;
     for (std::size_t t = 0; t < triangles_; ++t) {
         gouraudLeft += !inPhong_[t];
@@ -167,8 +167,9 @@ bool Refinement::worthCutting() const {
              estimateTriangles > kMaxSubdividedTriangles / 2);
 }
 
-Refinement::PieceBounds Refinement::worstPieces(const Subdivided& cut,
-                                                const std::vector<TriangleBound>& pieces) const {
+GouraudRefinement::PieceBounds
+GouraudRefinement::worstPieces(const Subdivided& cut,
+                               const std::vector<TriangleBound>& pieces) const {
     PieceBounds b;
     b.worst.assign(triangles_, 0.0); // each Gouraud parent's worst piece
     for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
@@ -181,7 +182,7 @@ Refinement::PieceBounds Refinement::worstPieces(const Subdivided& cut,
     return b;
 }
 
-Refinement::CutParts Refinement::cutParts(const Subdivided& cut) const {
+GouraudRefinement::CutParts GouraudRefinement::cutParts(const Subdivided& cut) const {
     const WindowTriangles cutWindow =
         windowTriangles(cut.mesh, in_.instance, in_.frame, in_.doubleSided);
     CutParts parts;
@@ -203,7 +204,7 @@ Refinement::CutParts Refinement::cutParts(const Subdivided& cut) const {
 
 // A parent whose pieces cost more in Gouraud than the parent whole in Phong goes to Phong;
 // true if any did (then the cut is made again).
-bool Refinement::moveDearParentsToPhong(const std::vector<DrawWork>& parentPieces) {
+bool GouraudRefinement::moveDearParentsToPhong(const std::vector<DrawWork>& parentPieces) {
     bool moved = false;
     for (std::size_t t = 0; t < triangles_; ++t) {
         if (inPhong_[t]) continue;
@@ -218,7 +219,8 @@ bool Refinement::moveDearParentsToPhong(const std::vector<DrawWork>& parentPiece
     return moved;
 }
 
-Candidate Refinement::candidateOf(const Subdivided& cut, double bound, CutParts parts) const {
+Candidate GouraudRefinement::candidateOf(const Subdivided& cut, double bound,
+                                         CutParts parts) const {
     // The vertex shader's runs over each part as drawn: a mixed drawing's parts keep
     // only their own vertices, numbered by first use (withChoices).
     const auto renumbered = [&](std::vector<std::uint32_t> indices) {
@@ -250,7 +252,7 @@ Candidate Refinement::candidateOf(const Subdivided& cut, double bound, CutParts 
     return c;
 }
 
-std::optional<Candidate> Refinement::run() {
+std::optional<Candidate> GouraudRefinement::run() {
     for (std::size_t t = 0; t < triangles_; ++t)
         if (!(in_.bounds[t].own < in_.within)) refineOrPhong(t, in_.bounds[t].own);
     // The pieces of the cut mesh are triangles Gouraud draws: each gets its own bound (its
@@ -302,7 +304,7 @@ Candidate fewerTriangles(Mesh simplified, const Instance& instance, const Primit
 
 std::optional<Candidate> refinedGouraud(const RefinementInput& in, const PrimitiveCost& cost,
                                         double bestMs) {
-    return Refinement(in, cost, bestMs).run();
+    return GouraudRefinement(in, cost, bestMs).run();
 }
 
 } // namespace shadelab::choice

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,10 @@ void requireRegularFile(const std::filesystem::path& path, const std::string& wh
 // is still refused) and its type checked on the open descriptor.
 std::vector<std::uint8_t> readRegularFile(const std::filesystem::path& path,
                                           std::uintmax_t maxBytes, const std::string& what);
+// The bytes read as text, without a copy (they must outlive the view).
+inline std::string_view textOf(const std::vector<std::uint8_t>& bytes) {
+    return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
 
 // The bytes of an open descriptor `fd` (not closed here): checked with fstat to be a regular
 // file of at most `maxBytes`, then read whole (EINTR retried; a file that shrinks while read

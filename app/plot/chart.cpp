@@ -19,7 +19,6 @@ Rgba8 darker(Rgba8 color, double factor) {
     return {scale(color.r), scale(color.g), scale(color.b), color.a};
 }
 
-constexpr Rgba8 kWhite{255, 255, 255, 255};
 constexpr Rgba8 kTextColor{33, 33, 33, 255};
 constexpr Rgba8 kNoteColor{110, 110, 110, 255};
 constexpr Rgba8 kFrameColor{120, 120, 120, 255};

@@ -13,8 +13,6 @@
 namespace shadelab::plot {
 namespace {
 
-constexpr Rgba8 kWhite{255, 255, 255, 255};
-
 // ---- text --------------------------------------------------------------------------------
 
 const char* fontFile() {

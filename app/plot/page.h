@@ -18,6 +18,7 @@ namespace shadelab::plot {
 
 inline constexpr const char* kChartFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 inline constexpr const char* kChartFontPackage = "fonts-dejavu-core";
+inline constexpr Rgba8 kWhite{255, 255, 255, 255}; // a page's paper, a label's halo
 
 // A page to draw on, white: a raster (for a PNG) or an SVG document, drawn by cairo in the
 // chart module (plot/canvas.h). Throws Error if the font or the module is missing.

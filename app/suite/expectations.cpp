@@ -23,10 +23,6 @@ std::vector<std::uint8_t> readBytes(const std::filesystem::path& file, const std
     return readRegularFile(file, limit, option + " " + file.string());
 }
 
-std::string_view textOf(const std::vector<std::uint8_t>& bytes) {
-    return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
-}
-
 PatternList readPatterns(const std::filesystem::path& file, const std::string& option) {
     const std::vector<std::uint8_t> bytes = readBytes(file, option, kMaxPatternBytes);
     std::string_view text = textOf(bytes);

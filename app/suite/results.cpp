@@ -97,14 +97,6 @@ ResultsText resultsText(const std::vector<ResultRow>& rows,
     return text;
 }
 
-namespace {
-
-std::string_view textOf(const std::vector<std::uint8_t>& bytes) {
-    return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
-}
-
-} // namespace
-
 ResultsFile readResults(const std::filesystem::path& file) {
     return parseResults(textOf(readRegularFile(file, kMaxResultsBytes, file.string())),
                         file.string());

@@ -12,8 +12,6 @@
 // In plot's namespace, beside the Page they probe.
 namespace shadelab::plot {
 
-inline constexpr Rgba8 kWhite{255, 255, 255, 255};
-
 inline int channelDistance(Rgba8 a, Rgba8 b) {
     return std::max(
         {std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b), std::abs(a.a - b.a)});

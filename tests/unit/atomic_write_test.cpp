@@ -11,6 +11,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "support/folder_entries.h"
 #include "support/test_gltf.h"
 
 namespace shadelab {
@@ -21,12 +22,7 @@ std::string contentsOf(const std::filesystem::path& path) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-std::set<std::string> entriesOf(const std::filesystem::path& folder) {
-    std::set<std::string> names;
-    for (const auto& entry : std::filesystem::directory_iterator(folder))
-        names.insert(entry.path().filename().string());
-    return names;
-}
+using test_support::entriesOf;
 
 // Runs `body` in a child process under a file-size limit of `limit` bytes (RLIMIT_FSIZE, as
 // `ulimit -f` or `prlimit --fsize` set it); returns what the child wrote to its pipe: the

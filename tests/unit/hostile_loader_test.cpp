@@ -240,7 +240,8 @@ TEST(HostileFiles, LargeDataUrisAreDecodedFromTheTextItselfAndPositionsStayTheFi
     const std::string broken = large.substr(0, large.rfind('}')) + ", oops}";
     std::string expected;
     try {
-        (void)nlohmann::json::parse(broken);
+        const nlohmann::json parsed = nlohmann::json::parse(broken); // throws, as a file's would
+        static_cast<void>(parsed);
     } catch (const nlohmann::json::parse_error& e) {
         const std::string what = e.what();
         expected = what.substr(what.find(" at ") + 4,

@@ -12,6 +12,7 @@
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "support/folder_entries.h"
 #include "support/test_gltf.h"
 
 namespace shadelab {
@@ -41,12 +42,7 @@ TEST(ImageIo, AFailedWriteLeavesTheExistingFileAndNoTemporary) {
     EXPECT_EQ(entries, 2); // keep.png and folder.png, no .tmp left behind
 }
 
-std::set<std::string> entriesOf(const std::filesystem::path& folder) {
-    std::set<std::string> names;
-    for (const auto& entry : std::filesystem::directory_iterator(folder))
-        names.insert(entry.path().filename().string());
-    return names;
-}
+using test_support::entriesOf;
 
 // A PID that belonged to a process which has exited and been reaped.
 pid_t deadPid() {
