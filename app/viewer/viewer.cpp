@@ -134,13 +134,17 @@ private:
     void cycleError();
     ErrorJob errorJob(const PaneLayout& layout, const std::vector<Frame>& frames);
     void updateError(const PaneLayout& layout, const std::vector<Frame>& frames, bool here);
-    bool errorStale() const;
+    bool errorStale(const Frame& frame) const;
     void prepare();
     void screenshot();
     void beginOrbit();
     void switchToAuto();
     const Scene& shownScene() const {
         return !textureOn_ && untexturedScene_ ? *untexturedScene_ : *scene_;
+    }
+    // What draws shownScene(): T's untextured copy has a renderer of its own.
+    gpu::Renderer& shownRenderer() {
+        return !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
     }
     // Auto: asks for the choice of `phongFrame` if it asks something new, and adopts a
     // finished choice (`waitForIt`: the choice of this very frame, waiting if need be).
@@ -518,8 +522,7 @@ Frame Viewer::frameFor(ShadingMode mode, int width, int height) const {
 void Viewer::drawFrame(const Frame& frame) {
     const gpu::GlApi& gl = window_.gl();
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
-    const bool untextured = !textureOn_ && untexturedRenderer_;
-    gpu::Renderer& base = untextured ? *untexturedRenderer_ : renderer_;
+    gpu::Renderer& base = shownRenderer();
     if (autoOn_ && autoChoiceShown()) {
         // The newest choice, drawn from this frame's camera: while the camera moves it may be
         // the choice of a camera a prediction behind (docs/auto.md "In the viewer").
@@ -543,7 +546,7 @@ void Viewer::drawFrame(const Frame& frame) {
 // The auto pane: the newest choice drawn at the pane (Phong until the first), as drawFrame draws
 // it in the whole window.
 void Viewer::drawChoiceAt(const Frame& frame, int x, int y) {
-    gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
+    gpu::Renderer& base = shownRenderer();
     if (!autoChoiceShown()) {
         base.drawAt(frame, x, y);
         if (wireframeOn_) wireframe_->draw(*scene_, frame);
@@ -656,7 +659,7 @@ void Viewer::drawPanes(bool forScreenshot) {
     const PaneLayout layout = paneLayout(width, height, static_cast<int>(paneModes_.size()));
     paneWorkMs_.resize(paneModes_.size(), 0.0);
     paneShownMs_.resize(paneModes_.size(), 0.0);
-    gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
+    gpu::Renderer& base = shownRenderer();
     std::vector<Frame> frames;
     ++panesTimed_;
     for (std::size_t i = 0; i < layout.scenes.size(); ++i) {
@@ -739,7 +742,7 @@ ErrorJob Viewer::errorJob(const PaneLayout& layout, const std::vector<Frame>& fr
     } else if (phong < job.panes.size()) {
         job.phong = job.panes[phong];
     } else {
-        gpu::Renderer& base = !textureOn_ && untexturedRenderer_ ? *untexturedRenderer_ : renderer_;
+        gpu::Renderer& base = shownRenderer();
         job.phong = base.render(
             frameFor(ShadingMode::Phong, layout.scenes[0].width, layout.scenes[0].height));
     }
@@ -757,8 +760,8 @@ void Viewer::updateError(const PaneLayout& layout, const std::vector<Frame>& fra
         errorFrame_ = errorAskedFrame_;
         errorScene_ = errorAskedScene_;
     }
-    const bool stale = errorStale() || !sameChoiceInputs(errorFrame_, frames.front());
-    if (here && (stale || !errorShown_)) {
+    const bool stale = errorStale(frames.front());
+    if (here && stale) {
         errorShown_ = makeErrorMaps(errorJob(layout, frames));
         errorFrame_ = frames.front();
         errorScene_ = &shownScene();
@@ -775,8 +778,11 @@ void Viewer::updateError(const PaneLayout& layout, const std::vector<Frame>& fra
     }
 }
 
-// Whether the heat maps shown are of another scene than the one drawn (or there are none).
-bool Viewer::errorStale() const { return !errorShown_ || errorScene_ != &shownScene(); }
+// Whether the heat maps shown are of another scene, camera or light than `frame`'s (or there are
+// none).
+bool Viewer::errorStale(const Frame& frame) const {
+    return !errorShown_ || errorScene_ != &shownScene() || !sameChoiceInputs(errorFrame_, frame);
+}
 
 // "Gouraud | 2,304 triangles | 1.8 ms": the pane's mode, what it draws, and its drawing time
 // over the last half second.
@@ -807,9 +813,9 @@ std::string Viewer::paneLabel(std::size_t pane) const {
     // E: "Gouraud - Phong: max 12/255", and "stale" while the camera has moved on from it.
     if (!errorShown_ || pane >= errorShown_->maxError.size())
         return fmt::format("{} - {}: computing", name, toString(*errorReference_));
-    return fmt::format(
-        "{} - {}: max {}/255{}{}", name, toString(*errorReference_), errorShown_->maxError[pane],
-        errorStale() || !sameChoiceInputs(errorFrame_, lastFrame_) ? " | stale" : "", experiments);
+    return fmt::format("{} - {}: max {}/255{}{}", name, toString(*errorReference_),
+                       errorShown_->maxError[pane], errorStale(lastFrame_) ? " | stale" : "",
+                       experiments);
 }
 
 bool Viewer::autoChoiceShown() const {
